@@ -1,0 +1,462 @@
+"""Physical configuration of the SEIS leveling system (LVL).
+
+One frozen dataclass, :class:`LVLConfig`, holds every number the 21-degree-of-freedom model
+of Sect. 4.1 of Fayon et al. (2018) needs, in SI units.  Variants are made with
+:func:`dataclasses.replace` (or :func:`with_fields`, which also accepts field names given as
+strings, as on the command line).  Configurations are saved to and loaded from TOML with an
+exact round trip (:func:`save_config`, :func:`load_config`).
+
+Numbers from the paper
+----------------------
+* Table 2: total mass 9.082 kg, total inertia matrix about the assembly centre of gravity,
+  leg masses 0.052-0.098 kg, ``kv_p`` = 3.3e6 N/m, ``kh_p`` = 4-12.5e5 N/m.
+* Sect. 2: three linear-actuator legs with a stroke of 59 mm; Table 1 gives leg lengths
+  (foot tip to the attachment point on the ring) from 75.5 mm (fully retracted) so the
+  longest leg is 75.5 + 59 = 134.5 mm.
+* Table 1's tilt columns follow from the leg lengths with the leg axes on a circle of radius
+  0.125 m (the ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is
+  15.0 degrees (see :mod:`seislvl.geometry`).
+
+Leg mass and platform-leg horizontal stiffness versus extraction
+----------------------------------------------------------------
+The paper says the extracted length sets each leg's mass and ``kh_p`` (Sect. 4.1) and gives
+the ranges of Table 2, but not the law.  :func:`leg_mass_from_length` and
+:func:`kh_p_from_length` interpolate linearly in the extraction ``e = L - 75.5 mm`` between the
+fully retracted (0.052 kg, 12.5e5 N/m) and fully extracted (0.098 kg, 4e5 N/m) ends: the
+simplest law that honours both published ends.  Check against Sect. 4.2, which quotes
+``kh_p`` = 7.9e5 N/m for "a mean extraction": the linear law gives 7.9e5 N/m at an extraction
+of 31.9 mm (L = 107.4 mm, 54 % of the stroke); at exactly half the stroke (29.5 mm) it gives
+8.25e5 N/m, 4.4 % above the quoted value.  A law linear in compliance (1/k) would give
+6.06e5 N/m at half stroke, much further off, so the linear-stiffness law is the one kept.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tomli_w
+
+from seislvl.errors import ConfigError
+
+__all__ = [
+    "ACTUATOR_STROKE_M",
+    "KH_P_EXTRACTED_N_M",
+    "KH_P_RETRACTED_N_M",
+    "LEG_LENGTH_MAX_M",
+    "LEG_LENGTH_MIN_M",
+    "LEG_MASS_EXTRACTED_KG",
+    "LEG_MASS_RETRACTED_KG",
+    "TABLE2_INERTIA_KG_M2",
+    "TABLE2_KV_P_N_M",
+    "TABLE2_TOTAL_MASS_KG",
+    "LVLConfig",
+    "config_from_dict",
+    "config_to_dict",
+    "kh_p_from_length",
+    "leg_mass_from_length",
+    "load_config",
+    "parse_field_value",
+    "save_config",
+    "with_fields",
+]
+
+#: Fully retracted leg length, foot tip to ring attachment (Table 1, rows 1-2) [m].
+LEG_LENGTH_MIN_M = 0.0755
+#: Actuator stroke (Sect. 2: "extracted and retracted up to 59 mm") [m].
+ACTUATOR_STROKE_M = 0.059
+#: Fully extracted leg length: 75.5 mm + 59 mm [m].
+LEG_LENGTH_MAX_M = LEG_LENGTH_MIN_M + ACTUATOR_STROKE_M
+#: Leg mass, fully retracted and fully extracted (Table 2 range) [kg].
+LEG_MASS_RETRACTED_KG = 0.052
+LEG_MASS_EXTRACTED_KG = 0.098
+#: Platform-leg horizontal stiffness, retracted and extracted (Table 2 range) [N/m].
+KH_P_RETRACTED_N_M = 12.5e5
+KH_P_EXTRACTED_N_M = 4.0e5
+#: Platform-leg vertical stiffness (Table 2; "provided by the engineering team", Sect. 5.1) [N/m].
+TABLE2_KV_P_N_M = 3.3e6
+#: Total mass (Table 2) [kg].
+TABLE2_TOTAL_MASS_KG = 9.082
+#: Total inertia matrix about the assembly centre of gravity (Table 2) [kg m^2].
+TABLE2_INERTIA_KG_M2 = (
+    (0.237, -0.012, -0.002),
+    (-0.012, 0.244, -0.001),
+    (-0.002, -0.001, 0.108),
+)
+
+_PER_FOOT = ("kv_g", "kh_g", "c_g")
+_PER_LEG_OPTIONAL = ("leg_masses_kg", "kh_p")
+_TRIPLES = ("leg_lengths_m", "kv_p", *_PER_FOOT, *_PER_LEG_OPTIONAL)
+_LENGTH_TOL_M = 1e-12
+
+
+def _check_length(length_m: float, name: str) -> float:
+    value = float(length_m)
+    if not (
+        math.isfinite(value)
+        and LEG_LENGTH_MIN_M - _LENGTH_TOL_M <= value <= LEG_LENGTH_MAX_M + _LENGTH_TOL_M
+    ):
+        raise ConfigError(
+            name,
+            length_m,
+            f"{LEG_LENGTH_MIN_M} to {LEG_LENGTH_MAX_M} m (the actuator's 59 mm stroke)",
+        )
+    return value
+
+
+def _extraction_fraction(length_m: float, name: str) -> float:
+    value = _check_length(length_m, name)
+    return min(max((value - LEG_LENGTH_MIN_M) / ACTUATOR_STROKE_M, 0.0), 1.0)
+
+
+def leg_mass_from_length(length_m: float) -> float:
+    """Mass of one leg [kg] for a leg length [m], linear in the extraction.
+
+    Parameters
+    ----------
+    length_m
+        Leg length from foot tip to ring attachment, 0.0755-0.1345 m.
+
+    Returns
+    -------
+    float
+        0.052 kg fully retracted to 0.098 kg fully extracted (Table 2).
+
+    Raises
+    ------
+    ConfigError
+        If the length is outside the actuator's range.
+    """
+    x = _extraction_fraction(length_m, "leg_length_m")
+    return LEG_MASS_RETRACTED_KG + x * (LEG_MASS_EXTRACTED_KG - LEG_MASS_RETRACTED_KG)
+
+
+def kh_p_from_length(length_m: float) -> float:
+    """Platform-leg horizontal stiffness [N/m] for a leg length [m], linear in the extraction.
+
+    Parameters
+    ----------
+    length_m
+        Leg length from foot tip to ring attachment, 0.0755-0.1345 m.
+
+    Returns
+    -------
+    float
+        12.5e5 N/m fully retracted to 4e5 N/m fully extracted (Table 2).
+
+    Raises
+    ------
+    ConfigError
+        If the length is outside the actuator's range.
+
+    Notes
+    -----
+    Sect. 4.2 quotes 7.9e5 N/m for "a mean extraction"; this law reaches it at L = 107.4 mm
+    and gives 8.25e5 N/m at half stroke (see the module docstring).
+    """
+    x = _extraction_fraction(length_m, "leg_length_m")
+    return KH_P_RETRACTED_N_M + x * (KH_P_EXTRACTED_N_M - KH_P_RETRACTED_N_M)
+
+
+def _triple(name: str, value: Any) -> tuple[float, float, float]:
+    if isinstance(value, str):
+        raise ConfigError(name, value, "a number or a sequence of three numbers")
+    if isinstance(value, Sequence | np.ndarray):
+        items = value.ravel().tolist() if isinstance(value, np.ndarray) else list(value)
+        if len(items) != 3:
+            raise ConfigError(name, value, "a number or a sequence of three numbers (one per leg)")
+    else:
+        items = [value] * 3
+    out = []
+    for item in items:
+        try:
+            out.append(float(item))
+        except (TypeError, ValueError):
+            raise ConfigError(name, value, "numbers") from None
+    return (out[0], out[1], out[2])
+
+
+def _check_positive(name: str, value: float, *, allow_inf: bool = False) -> None:
+    ok = value > 0 and (math.isfinite(value) or (allow_inf and value == math.inf))
+    if not ok:
+        rng = "> 0 (math.inf allowed)" if allow_inf else "> 0 and finite"
+        raise ConfigError(name, value, rng)
+
+
+def _check_stiffness(name: str, value: float) -> None:
+    if not (value >= 0):  # also rejects NaN
+        raise ConfigError(name, value, ">= 0; math.inf makes the link rigid")
+
+
+@dataclass(frozen=True)
+class LVLConfig:
+    """A configuration of the LVL tripod and its ground coupling (Table 2 of the paper).
+
+    Per-leg quantities accept one number (the same for all legs) or three (legs 1, 2, 3) and
+    are stored as 3-tuples.  Stiffnesses may be ``0`` (no link) or ``math.inf`` (a rigid link,
+    applied by eliminating degrees of freedom, see :func:`seislvl.matrices.constraint_matrix`).
+
+    The defaults are the paper's baseline: the LVL flight model with all legs fully retracted
+    and the ground parameters fitted in Fig. 13 (Table 1, first row).
+
+    Parameters
+    ----------
+    total_mass_kg
+        Total mass of the assembly, platform plus legs (Table 2: 9.082 kg).
+    total_inertia_kg_m2
+        Total inertia matrix about the assembly centre of gravity, 3 x 3, symmetric positive
+        definite (Table 2).
+    leg_lengths_m
+        Leg lengths from the foot tip to the attachment point on the ring (as Table 1 defines
+        them), 0.0755-0.1345 m.  Default 75.5 mm for all legs (fully retracted, Table 1 row 1).
+    leg_circle_radius_m
+        Radius of the circle carrying the three leg axes.  0.125 m: the ring's 25 cm diameter
+        (Sect. 2); with it Table 1's tilt columns follow from the leg lengths.
+    cg_height_m
+        Height of the assembly centre of gravity above the plane of the leg attachment points.
+        Not given in the paper.  Default 0.03 m: the centre of gravity of the assembly is
+        dominated by the VBB sphere, whose centre sits about mid-height in the ring, a few
+        centimetres above the lower attachment screws.  This is an assumption; the horizontal
+        eigenfrequencies change with it through the rocking coupling (quantified in the README
+        and in ``tests/test_modes.py``).
+    leg_tube_radius_m
+        Radius of a leg seen as a solid cylinder, for its own inertia (Eq. 13).  Not given in
+        the paper; default 0.01 m (the foot cone is 10 mm wide, Sect. 2, and the tube is
+        wider).  The legs are light, so the frequencies hardly depend on it.
+    leg_masses_kg
+        Leg masses; ``None`` (default) derives them from the leg lengths with
+        :func:`leg_mass_from_length` (Table 2 range).
+    kv_p
+        Platform-leg vertical spring constant (Table 2: 3.3e6 N/m).
+    kh_p
+        Platform-leg horizontal spring constant; ``None`` (default) derives it from the leg
+        lengths with :func:`kh_p_from_length` (Table 2 range).
+    kv_g
+        Foot-ground vertical spring constant [N/m].  The paper fits no value for Figs. 13-15
+        ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1, and Fig. 16 shows
+        no effect of ``kv_g`` on the horizontal resonances).  Default 1e7 N/m, for the hard lab
+        floors of Figs. 13 and 15 (floor coating, aluminium plate).  In this model ``kv_g``
+        sets the platform's rocking modes: below about 1.5e6 N/m they fall under 50 Hz and mix
+        with the horizontal modes, against the paper's statement that only two modes lie below
+        50 Hz (Sect. 5.1); from a few 1e6 N/m upwards the horizontal frequencies are within
+        1 % of their rigid-ground limit, the regime in which the paper's statements hold.  The
+        value is therefore chosen in that regime, not fitted to a frequency; the dependence is
+        tested and reported (README, ``seislvl reproduce``).  On regolith use the 5.5e5 N/m
+        measured for one SEIS foot in simulant (Fig. 20), as the sand and Mars presets do.
+    kh_g
+        Foot-ground horizontal spring constant [N/m] (Fig. 13 fit: 3.15e5).
+    c_g
+        Ground torque on each leg for tilts perpendicular to the vertical [N m/rad] (Eq. 10;
+        Fig. 13 fit: 3.7e4).
+    q
+        Attenuation quality factor of the ground's elastic forces (Sect. 4.1; Fig. 13 fit: 33).
+        It does not change eigenfrequencies; transfer functions scale the ground stiffnesses by
+        (1 + i/Q).  ``math.inf`` means no attenuation.
+
+    Raises
+    ------
+    ConfigError
+        For any value out of its range, and when the platform's inertia (total inertia less the
+        legs', Eq. 11) or mass is not positive.
+    """
+
+    total_mass_kg: float = TABLE2_TOTAL_MASS_KG
+    total_inertia_kg_m2: tuple[tuple[float, float, float], ...] = TABLE2_INERTIA_KG_M2
+    leg_lengths_m: tuple[float, float, float] = (LEG_LENGTH_MIN_M,) * 3
+    leg_circle_radius_m: float = 0.125
+    cg_height_m: float = 0.03
+    leg_tube_radius_m: float = 0.01
+    leg_masses_kg: tuple[float, float, float] | None = None
+    kv_p: tuple[float, float, float] = (TABLE2_KV_P_N_M,) * 3
+    kh_p: tuple[float, float, float] | None = None
+    kv_g: tuple[float, float, float] = (1.0e7,) * 3
+    kh_g: tuple[float, float, float] = (3.15e5,) * 3
+    c_g: tuple[float, float, float] = (3.7e4,) * 3
+    q: float = 33.0
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        for name in _TRIPLES:
+            value = getattr(self, name)
+            if value is None and name in _PER_LEG_OPTIONAL:
+                continue
+            set_(self, name, _triple(name, value))
+        for name in (
+            "total_mass_kg",
+            "leg_circle_radius_m",
+            "cg_height_m",
+            "leg_tube_radius_m",
+            "q",
+        ):
+            try:
+                set_(self, name, float(getattr(self, name)))
+            except (TypeError, ValueError):
+                raise ConfigError(name, getattr(self, name), "a number") from None
+        _check_positive("total_mass_kg", self.total_mass_kg)
+        _check_positive("leg_circle_radius_m", self.leg_circle_radius_m)
+        if not (math.isfinite(self.cg_height_m) and abs(self.cg_height_m) <= 0.5):
+            raise ConfigError("cg_height_m", self.cg_height_m, "finite, -0.5 to 0.5 m")
+        if not (0 < self.leg_tube_radius_m < self.leg_circle_radius_m):
+            raise ConfigError(
+                "leg_tube_radius_m",
+                self.leg_tube_radius_m,
+                f"> 0 and < leg_circle_radius_m = {self.leg_circle_radius_m} m",
+            )
+        _check_positive("q", self.q, allow_inf=True)
+        for i, length in enumerate(self.leg_lengths_m):
+            _check_length(length, f"leg_lengths_m[{i}]")
+        if self.leg_masses_kg is not None:
+            for i, mass in enumerate(self.leg_masses_kg):
+                _check_positive(f"leg_masses_kg[{i}]", mass)
+        for name in ("kv_p", "kh_p", *_PER_FOOT):
+            values = getattr(self, name)
+            if values is None:
+                continue
+            for i, value in enumerate(values):
+                _check_stiffness(f"{name}[{i}]", value)
+        set_(self, "total_inertia_kg_m2", _check_inertia(self.total_inertia_kg_m2))
+        legs_mass = sum(self.effective_leg_masses_kg)
+        if legs_mass >= self.total_mass_kg:
+            raise ConfigError(
+                "total_mass_kg",
+                self.total_mass_kg,
+                f"> the legs' total mass {legs_mass:.4g} kg (the platform mass must be positive)",
+            )
+        # Platform inertia (Eq. 11) must be positive definite; computed once and cached.
+        from seislvl.bodies import lvl_bodies
+
+        lvl_bodies(self)
+
+    @property
+    def effective_leg_masses_kg(self) -> tuple[float, float, float]:
+        """Leg masses in use: ``leg_masses_kg`` or the length law (Table 2 range) [kg]."""
+        if self.leg_masses_kg is not None:
+            return self.leg_masses_kg
+        m = [leg_mass_from_length(length) for length in self.leg_lengths_m]
+        return (m[0], m[1], m[2])
+
+    @property
+    def effective_kh_p(self) -> tuple[float, float, float]:
+        """Platform-leg horizontal stiffnesses in use: ``kh_p`` or the length law [N/m]."""
+        if self.kh_p is not None:
+            return self.kh_p
+        k = [kh_p_from_length(length) for length in self.leg_lengths_m]
+        return (k[0], k[1], k[2])
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        """Total inertia as a (3, 3) array [kg m^2]."""
+        return np.array(self.total_inertia_kg_m2, dtype=float)
+
+
+def _check_inertia(value: Any) -> tuple[tuple[float, float, float], ...]:
+    name = "total_inertia_kg_m2"
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(name, value, "a 3 x 3 matrix of numbers") from None
+    if arr.shape != (3, 3) or not np.all(np.isfinite(arr)):
+        raise ConfigError(name, value, "a finite 3 x 3 matrix")
+    scale = float(np.max(np.abs(arr))) or 1.0
+    if not np.allclose(arr, arr.T, rtol=0, atol=1e-12 * scale):
+        raise ConfigError(name, value, "a symmetric matrix")
+    if np.min(np.linalg.eigvalsh(arr)) <= 0:
+        raise ConfigError(name, value, "a positive definite matrix")
+    return tuple(tuple(float(x) for x in row) for row in arr)
+
+
+FIELD_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(LVLConfig) if f.init)
+
+
+def parse_field_value(name: str, text: str) -> Any:
+    """Parse a command-line value for field ``name`` (``"1e5"`` or ``"1e5,2e5,3e5"``).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown field or an unparsable number.
+    """
+    if name not in FIELD_NAMES:
+        raise ConfigError(name, text, f"one of the fields {', '.join(FIELD_NAMES)}")
+    parts = [p.strip() for p in text.split(",")]
+    try:
+        numbers = [float(p) for p in parts]
+    except ValueError:
+        raise ConfigError(name, text, "a number or comma-separated numbers") from None
+    if name == "total_inertia_kg_m2":
+        if len(numbers) != 9:
+            raise ConfigError(name, text, "nine comma-separated numbers (row by row)")
+        return tuple(tuple(numbers[3 * i : 3 * i + 3]) for i in range(3))
+    return numbers[0] if len(numbers) == 1 else tuple(numbers)
+
+
+def with_fields(config: LVLConfig, **changes: Any) -> LVLConfig:
+    """Return a copy of ``config`` with fields replaced (names checked).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown field name or an invalid value.
+    """
+    for name in changes:
+        if name not in FIELD_NAMES:
+            raise ConfigError(name, changes[name], f"one of the fields {', '.join(FIELD_NAMES)}")
+    return dataclasses.replace(config, **changes)
+
+
+def config_to_dict(config: LVLConfig) -> dict[str, Any]:
+    """Plain-data view of a configuration (lists for tuples; ``None`` fields left out)."""
+    out: dict[str, Any] = {}
+    for name in FIELD_NAMES:
+        value = getattr(config, name)
+        if value is None:
+            continue
+        if name == "total_inertia_kg_m2":
+            value = [list(row) for row in value]
+        elif isinstance(value, tuple):
+            value = list(value)
+        out[name] = value
+    return out
+
+
+def config_from_dict(data: Mapping[str, Any]) -> LVLConfig:
+    """Build a configuration from plain data; unknown keys raise.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown field or an invalid value.
+    """
+    for key in data:
+        if key not in FIELD_NAMES:
+            raise ConfigError(str(key), data[key], f"one of the fields {', '.join(FIELD_NAMES)}")
+    return LVLConfig(**dict(data))
+
+
+def save_config(config: LVLConfig, path: str | Path) -> None:
+    """Write a configuration as TOML (exact round trip with :func:`load_config`)."""
+    Path(path).write_text(tomli_w.dumps(config_to_dict(config)), encoding="utf-8")
+
+
+def load_config(path: str | Path) -> LVLConfig:
+    """Read a TOML configuration written by :func:`save_config` or by hand.
+
+    Raises
+    ------
+    ConfigError
+        For a file that is not valid TOML, unknown fields or invalid values.
+    """
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("config file", str(path), f"valid TOML ({exc})") from None
+    except OSError as exc:
+        raise ConfigError("config file", str(path), f"a readable file ({exc.strerror})") from None
+    return config_from_dict(data)

@@ -1,0 +1,35 @@
+"""Exceptions raised by seislvl.
+
+Every validation failure raises :class:`ConfigError` (a :class:`ValueError`), whose
+message names the field, the offending value and the allowed range, so that the
+command line can print it as one line.
+"""
+
+from __future__ import annotations
+
+__all__ = ["ConfigError", "SeislvlError"]
+
+
+class SeislvlError(Exception):
+    """Base class of every error raised on purpose by seislvl."""
+
+
+class ConfigError(SeislvlError, ValueError):
+    """An invalid configuration value, preset name, field name or option.
+
+    Parameters
+    ----------
+    field
+        Name of the offending field (as written in the configuration or on the
+        command line).
+    value
+        The value that was given.
+    allowed
+        Human-readable description of the allowed range.
+    """
+
+    def __init__(self, field: str, value: object, allowed: str) -> None:
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{field}: invalid value {value!r}; allowed: {allowed}")

@@ -1,0 +1,159 @@
+"""Geometry of the LVL tripod: leg positions, ground tilt, levelling.
+
+Conventions (Figs. 1, 2 and 9 of the paper): X and Y horizontal in the SEIS frame, Z up.
+Leg 1 lies on the +X axis; the legs are numbered clockwise seen from the top, so leg 2 is at
+azimuth -120 degrees and leg 3 at +120 degrees from +X (counted counter-clockwise), the design
+being symmetric about the X axis (the +/-Y symmetry of Sect. 3.3.1).  The platform stays
+level and each foot tip sits ``L_i`` below the common plane of the attachment points.
+
+Ground tilt is the slope of the plane through the three foot tips: ``tilt_x = atan(dz/dx)``
+and ``tilt_y = atan(dz/dy)``, positive when the ground rises towards +X (+Y).  With these
+conventions Table 1's tilt columns follow from its leg lengths (a shorter leg means higher
+ground under that foot).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
+from seislvl.errors import ConfigError
+
+__all__ = [
+    "LEG_AZIMUTHS_DEG",
+    "MAX_GROUND_TILT_DEG",
+    "GroundTilt",
+    "ground_tilt",
+    "leg_axis_xy",
+    "level_leg_lengths",
+]
+
+#: Azimuths of legs 1, 2, 3 from +X, counter-clockwise, in degrees (clockwise numbering).
+LEG_AZIMUTHS_DEG = (0.0, -120.0, 120.0)
+#: Largest ground slope the LVL is designed to level (Sect. 2) [deg].
+MAX_GROUND_TILT_DEG = 15.0
+
+
+def leg_axis_xy(radius_m: float = 0.125) -> NDArray[np.float64]:
+    """Horizontal positions of the three leg axes, shape (3, 2) [m]."""
+    az = np.deg2rad(LEG_AZIMUTHS_DEG)
+    return radius_m * np.column_stack([np.cos(az), np.sin(az)])
+
+
+@dataclass(frozen=True)
+class GroundTilt:
+    """Slope of the ground plane under the three feet.
+
+    Attributes
+    ----------
+    tilt_x_deg, tilt_y_deg
+        ``atan`` of the slope along X and along Y [deg] (Table 1 columns).
+    total_deg
+        Angle between the ground plane and the horizontal [deg].
+    downhill_azimuth_deg
+        Azimuth (from +X, counter-clockwise) of steepest descent [deg]; NaN on flat ground.
+    """
+
+    tilt_x_deg: float
+    tilt_y_deg: float
+    total_deg: float
+    downhill_azimuth_deg: float
+
+
+def ground_tilt(leg_lengths_m: Sequence[float], *, radius_m: float = 0.125) -> GroundTilt:
+    """Ground tilt implied by three leg lengths on a level platform.
+
+    Parameters
+    ----------
+    leg_lengths_m
+        Lengths of legs 1, 2, 3 [m] (foot tip to ring attachment, Table 1).
+    radius_m
+        Radius of the leg-axis circle [m].
+
+    Returns
+    -------
+    GroundTilt
+
+    Raises
+    ------
+    ConfigError
+        If not three finite lengths.
+    """
+    lengths = np.asarray(leg_lengths_m, dtype=float)
+    if lengths.shape != (3,) or not np.all(np.isfinite(lengths)):
+        raise ConfigError("leg_lengths_m", leg_lengths_m, "three finite lengths in metres")
+    xy = leg_axis_xy(radius_m)
+    # Foot heights relative to the attachment plane are -L_i; fit z = a x + b y + c.
+    a, b, _ = np.linalg.solve(np.column_stack([xy, np.ones(3)]), -lengths)
+    scale = float(np.max(np.abs(lengths))) or 1.0
+    a = 0.0 if abs(a) < 1e-12 * scale / radius_m else float(a)  # round-off on flat ground
+    b = 0.0 if abs(b) < 1e-12 * scale / radius_m else float(b)
+    slope = math.hypot(a, b)
+    downhill = math.degrees(math.atan2(-b, -a)) if slope > 0 else math.nan
+    return GroundTilt(
+        tilt_x_deg=math.degrees(math.atan(a)),
+        tilt_y_deg=math.degrees(math.atan(b)),
+        total_deg=math.degrees(math.atan(slope)),
+        downhill_azimuth_deg=downhill,
+    )
+
+
+def level_leg_lengths(
+    tilt_x_deg: float,
+    tilt_y_deg: float,
+    *,
+    radius_m: float = 0.125,
+    shortest_m: float = LEG_LENGTH_MIN_M,
+) -> tuple[float, float, float]:
+    """Leg lengths that keep the platform level on a given ground slope.
+
+    The uphill leg is set to ``shortest_m`` (default fully retracted, the lowest deployment,
+    as planned on Mars) and the others are extended to reach the ground.
+
+    Parameters
+    ----------
+    tilt_x_deg, tilt_y_deg
+        Ground slope along X and Y as in :func:`ground_tilt` [deg].
+    radius_m
+        Radius of the leg-axis circle [m].
+    shortest_m
+        Length of the shortest (uphill) leg [m].
+
+    Returns
+    -------
+    tuple of float
+        Lengths of legs 1, 2, 3 [m].
+
+    Raises
+    ------
+    ConfigError
+        If the slope exceeds 15 degrees (the LVL's design limit, Sect. 2) or a leg would
+        leave the actuator's 75.5-134.5 mm range.
+    """
+    for name, value in (("tilt_x_deg", tilt_x_deg), ("tilt_y_deg", tilt_y_deg)):
+        if not (math.isfinite(value) and abs(value) < 90):
+            raise ConfigError(name, value, "finite, between -90 and 90 degrees")
+    a = math.tan(math.radians(tilt_x_deg))
+    b = math.tan(math.radians(tilt_y_deg))
+    total = math.degrees(math.atan(math.hypot(a, b)))
+    if total > MAX_GROUND_TILT_DEG + 1e-9:
+        raise ConfigError(
+            "ground tilt", round(total, 6), f"<= {MAX_GROUND_TILT_DEG} degrees (Sect. 2)"
+        )
+    if not (LEG_LENGTH_MIN_M <= shortest_m <= LEG_LENGTH_MAX_M):
+        raise ConfigError("shortest_m", shortest_m, f"{LEG_LENGTH_MIN_M} to {LEG_LENGTH_MAX_M} m")
+    xy = leg_axis_xy(radius_m)
+    height = xy @ np.array([a, b])  # ground height under each foot, up to a constant
+    lengths = shortest_m + (height.max() - height)
+    if lengths.max() > LEG_LENGTH_MAX_M + 1e-12:
+        raise ConfigError(
+            "leg length",
+            round(float(lengths.max()), 6),
+            f"<= {LEG_LENGTH_MAX_M} m: the slope needs more than the actuator's stroke",
+        )
+    return (float(lengths[0]), float(lengths[1]), float(lengths[2]))

@@ -1,0 +1,251 @@
+"""Eigenmodes of the LVL model: frequencies, mass-normalised shapes and labels (Sect. 4.2).
+
+The generalised eigenproblem ``K phi = omega^2 M phi`` is solved with
+:func:`scipy.linalg.eigh` on the null space of the rigid-link constraints
+(:func:`seislvl.matrices.constraint_matrix`).  Each mode gets a label from where its kinetic
+energy sits (platform translation X/Y/Z, rocking about X/Y, yaw, or a leg's horizontal,
+vertical or tilt motion), the platform's share of the modal kinetic energy, and, for modes with
+platform horizontal motion, the azimuth of that motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import NDArray
+
+from seislvl.config import LVLConfig
+from seislvl.errors import SeislvlError
+from seislvl.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
+
+__all__ = ["Modes", "eigenmodes", "solve_modes"]
+
+_ZERO_TOL = 1e-11  # eigenvalues below this fraction of the largest are rigid-body modes
+_DEGENERATE_TOL = 1e-7
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Eigenmodes of one configuration, sorted by frequency.
+
+    Attributes
+    ----------
+    frequencies_hz
+        (n_modes,), >= 0; rigid-body modes are exactly 0.
+    shapes
+        (n_dof, n_modes), mass-normalised (``shapes.T @ M @ shapes = I``), in the order of
+        ``dof_names``; each column's largest component is positive.
+    dof_names
+        Names of the DOF (see :data:`seislvl.matrices.DOF_NAMES`).
+    labels
+        One label per mode.
+    energy
+        (n_dof, n_modes) share of each mode's kinetic energy per DOF (columns sum to 1).
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    shapes: NDArray[np.float64]
+    dof_names: tuple[str, ...]
+    labels: tuple[str, ...]
+    energy: NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return self.frequencies_hz.size
+
+    def _share(self, prefix: str, comps: tuple[str, ...] | None = None) -> NDArray[np.float64]:
+        rows = [
+            j
+            for j, name in enumerate(self.dof_names)
+            if name.startswith(prefix) and (comps is None or name.split()[1] in comps)
+        ]
+        return self.energy[rows].sum(axis=0) if rows else np.zeros(len(self))
+
+    @property
+    def platform_share(self) -> NDArray[np.float64]:
+        """Platform's share of each mode's kinetic energy, (n_modes,)."""
+        return self._share("platform")
+
+    @property
+    def platform_horizontal_share(self) -> NDArray[np.float64]:
+        """Share of kinetic energy in the platform's horizontal translation, (n_modes,)."""
+        return self._share("platform", ("ux", "uy"))
+
+    @property
+    def direction_deg(self) -> NDArray[np.float64]:
+        """Azimuth of the platform's horizontal translation (0-180 deg from +X), (n_modes,).
+
+        NaN for modes without platform horizontal motion.
+        """
+        ix, iy = self.dof_names.index("platform ux"), self.dof_names.index("platform uy")
+        ux, uy = self.shapes[ix], self.shapes[iy]
+        az = np.degrees(np.arctan2(uy, ux)) % 180.0
+        return np.where(self.platform_horizontal_share > 1e-6, az, np.nan)
+
+    def horizontal_pair(self) -> tuple[int, int]:
+        """Indices of the two horizontal platform modes, lower frequency first.
+
+        They are the two modes with the largest share of kinetic energy in platform horizontal
+        translation, which keeps their identity when a leg or rocking mode crosses them.
+        """
+        if len(self) < 2:
+            raise SeislvlError("fewer than two modes: no horizontal pair")
+        i, j = np.argsort(-self.platform_horizontal_share, kind="stable")[:2]
+        return (int(min(i, j)), int(max(i, j)))
+
+    @property
+    def horizontal_frequencies_hz(self) -> NDArray[np.float64]:
+        """Frequencies of :meth:`horizontal_pair` [Hz], shape (2,)."""
+        return self.frequencies_hz[list(self.horizontal_pair())]
+
+    def count_below(self, freq_hz: float) -> int:
+        """Number of modes with frequency below ``freq_hz`` (rigid-body modes included)."""
+        return int(np.count_nonzero(self.frequencies_hz < freq_hz))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: frequencies, labels, platform shares and directions."""
+        d = self.direction_deg
+        return {
+            "frequencies_hz": self.frequencies_hz.tolist(),
+            "labels": list(self.labels),
+            "platform_share": self.platform_share.tolist(),
+            "horizontal_direction_deg": [None if np.isnan(x) else float(x) for x in d],
+            "horizontal_pair": list(self.horizontal_pair()) if len(self) >= 2 else [],
+        }
+
+
+def _label(names: tuple[str, ...], e: NDArray[np.float64], phi: NDArray[np.float64]) -> str:
+    bodies: dict[str, float] = {}
+    for name, value in zip(names, e, strict=True):
+        body = name.split()[0]
+        bodies[body] = bodies.get(body, 0.0) + value
+    body = max(bodies, key=bodies.__getitem__)
+    comp = {
+        name.split()[1]: (value, x)
+        for name, value, x in zip(names, e, phi, strict=True)
+        if name.startswith(body + " ")
+    }
+
+    def get(c: str) -> float:
+        return comp.get(c, (0.0, 0.0))[0]
+
+    def amp(c: str) -> float:
+        return abs(comp.get(c, (0.0, 0.0))[1])
+
+    groups = {
+        "horizontal": get("ux") + get("uy"),
+        "vertical": get("uz"),
+        "tilt": get("rx") + get("ry"),
+        "yaw": get("rz"),
+    }
+    kind = max(groups, key=groups.__getitem__)
+    if body == "platform":
+        if kind == "horizontal":
+            return "platform translation " + ("X" if amp("ux") >= amp("uy") else "Y")
+        if kind == "vertical":
+            return "platform translation Z"
+        if kind == "tilt":
+            return "platform rocking about " + ("X" if amp("rx") >= amp("ry") else "Y")
+        return "platform yaw"
+    return f"{body[:3]} {body[3:]} {kind}"
+
+
+def _align_degenerate(lam: NDArray, phi: NDArray, names: tuple[str, ...]) -> None:
+    """Fix the basis of exactly degenerate pairs: the first has no platform uy motion."""
+    ix, iy = names.index("platform ux"), names.index("platform uy")
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    k = 0
+    while k < lam.size - 1:
+        if abs(lam[k + 1] - lam[k]) <= _DEGENERATE_TOL * max(abs(lam[k]), 1e-12 * scale):
+            h = phi[[ix, iy]][:, [k, k + 1]]
+            if np.hypot(h[1, 0], h[1, 1]) > 0:
+                a = np.arctan2(-h[1, 0], h[1, 1])
+                c, s = np.cos(a), np.sin(a)
+                v0, v1 = phi[:, k].copy(), phi[:, k + 1].copy()
+                phi[:, k] = c * v0 + s * v1
+                phi[:, k + 1] = -s * v0 + c * v1
+            k += 2
+        else:
+            k += 1
+
+
+def solve_modes(
+    m: NDArray[np.float64],
+    k: NDArray[np.float64],
+    c: NDArray[np.float64] | None = None,
+    *,
+    names: tuple[str, ...],
+) -> Modes:
+    """Solve ``K phi = omega^2 M phi`` subject to ``C phi = 0``.
+
+    Parameters
+    ----------
+    m, k
+        Mass and stiffness matrices, (n, n), symmetric; ``m`` positive definite.
+    c
+        Constraint rows (n_c, n) or ``None``.
+    names
+        DOF names, length n.
+
+    Returns
+    -------
+    Modes
+        ``n - rank(C)`` modes.
+
+    Raises
+    ------
+    SeislvlError
+        If an eigenvalue is negative beyond round-off (``K`` not positive semi-definite).
+    """
+    if c is not None and c.shape[0]:
+        basis = scipy.linalg.null_space(c)
+        mr, kr = basis.T @ m @ basis, basis.T @ k @ basis
+    else:
+        basis, mr, kr = None, m, k
+    n_modes = mr.shape[0]
+    if n_modes == 0:
+        empty = np.zeros((m.shape[0], 0))
+        return Modes(np.zeros(0), empty, names, (), empty)
+    lam, psi = scipy.linalg.eigh(kr, mr)
+    phi = psi if basis is None else basis @ psi
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    if lam[0] < -_ZERO_TOL * scale:
+        raise SeislvlError(f"stiffness matrix is not positive semi-definite (eigenvalue {lam[0]})")
+    lam = np.where(lam < _ZERO_TOL * scale, 0.0, lam)
+    _align_degenerate(lam, phi, names)
+    big = np.argmax(np.abs(phi), axis=0)
+    phi *= np.sign(phi[big, np.arange(n_modes)])
+    energy = phi * (m @ phi)
+    freqs = np.sqrt(lam) / (2.0 * np.pi)
+    labels = tuple(_label(names, energy[:, j], phi[:, j]) for j in range(n_modes))
+    return Modes(freqs, phi, names, labels, energy)
+
+
+def eigenmodes(config: LVLConfig, *, rotations: bool = True) -> Modes:
+    """Eigenmodes of the LVL model for one configuration.
+
+    Parameters
+    ----------
+    config
+        The LVL configuration.
+    rotations
+        ``True``: the 21-DOF model (Sect. 4.1); ``False``: the 12-DOF translation-only model
+        of the first validation steps (Sect. 4.2, Fig. 10 a-e).
+
+    Returns
+    -------
+    Modes
+        21 (or 12) modes less one per rigid-link constraint.
+
+    Notes
+    -----
+    Eq. 14 of the paper solves the same problem with Matlab's ``eig``.
+    """
+    return solve_modes(
+        mass_matrix(config, rotations=rotations),
+        stiffness_matrix(config, rotations=rotations),
+        constraint_matrix(config, rotations=rotations),
+        names=dof_names(rotations=rotations),
+    )

@@ -1,0 +1,227 @@
+"""Named configurations from the paper, each with its source.
+
+* ``table1-1`` ... ``table1-6``: the six ambient-noise measurements of Table 1 (mass, leg
+  lengths, tilts, measured ``f_x`` and ``f_y``).  The paper fits no ground parameters for rows
+  2-4, so every ``table1-N`` preset carries the generic ground set of Fig. 12
+  (``kv_g`` = 1e6 N/m, ``kh_g`` = 3e5 N/m, ``C_g`` = 5.73e3 N m/rad): they are starting points
+  for fitting the ground, not predictions.
+* ``fig13``, ``fig14``, ``fig15``: Table 1 rows 1, 5 and 6 with the ground parameters and Q the
+  paper fitted to the measured transfer functions (captions of Figs. 13-15).
+* ``fig12``: the parameter set of Fig. 12 on fully retracted legs.
+* ``mars-nominal``: a deployment on Mars: shortest legs (the planned lowest deployment,
+  Sect. 3.3.2), Table 2 mass, and ground parameters in the ranges of Sect. 5.1.1.
+
+``kv_g`` is not fitted in the paper: hard lab floors (Figs. 13, 15) use 1e7 N/m, sand and Mars
+use 5.5e5 N/m, the stiffness measured for one SEIS foot in Mojave simulant (Fig. 20); see
+:class:`seislvl.config.LVLConfig` for the reasoning.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+from seislvl.config import LVLConfig, config_to_dict
+from seislvl.errors import ConfigError
+
+__all__ = [
+    "PRESETS",
+    "TABLE1",
+    "Preset",
+    "Table1Row",
+    "get_preset",
+    "preset_config",
+    "preset_names",
+]
+
+#: Foot-ground vertical stiffness on hard lab floors (chosen, see LVLConfig.kv_g) [N/m].
+KV_G_HARD_FLOOR_N_M = 1.0e7
+#: Vertical stiffness of one SEIS foot in Mojave simulant at 1640 kg/m^3 (Fig. 20) [N/m].
+KV_G_REGOLITH_N_M = 5.5e5
+
+
+@dataclass(frozen=True)
+class Table1Row:
+    """One measurement of Table 1 (ambient-noise transfer function of the LVL).
+
+    Attributes
+    ----------
+    number
+        Row number, 1-6.
+    location, surface, lsa
+        Test site, ground surface and load-shunt-assembly state as printed.
+    mass_kg
+        Total mass (row 6 is printed as "~9000 g").
+    leg_lengths_m
+        Legs 1-3, foot tip to ring attachment.
+    tilt_x_deg, tilt_y_deg
+        Printed tilt columns.
+    fx_hz, fy_hz
+        Measured horizontal resonance frequencies.  For row 6 they were measured on the SP
+        axes, 120 degrees apart, not on X and Y (the table's asterisk).
+    """
+
+    number: int
+    location: str
+    surface: str
+    mass_kg: float
+    leg_lengths_m: tuple[float, float, float]
+    tilt_x_deg: float
+    tilt_y_deg: float
+    lsa: str
+    fx_hz: float
+    fy_hz: float
+
+    @property
+    def measured_on_sp_axes(self) -> bool:
+        """True for row 6, measured with the horizontal SP sensors."""
+        return self.number == 6
+
+
+TABLE1: tuple[Table1Row, ...] = (
+    Table1Row(
+        1, "MPS", "Floor coating", 9.082, (0.0755, 0.0755, 0.0755), 0, 0, "no LSA", 45.4, 45.4
+    ),
+    Table1Row(
+        2, "MPS", "Magmatic rock", 9.082, (0.0755, 0.1257, 0.1257), 15, 0, "no LSA", 36.5, 34.7
+    ),
+    Table1Row(3, "CNES", "Sand", 8.924, (0.1047, 0.1130, 0.1076), 1.7, 1.4, "open", 34.8, 34.0),
+    Table1Row(4, "CNES", "Sand", 8.924, (0.0894, 0.1214, 0.1129), 8.4, 2.2, "open", 33.0, 30.9),
+    Table1Row(5, "CNES", "Sand", 8.924, (0.0788, 0.1333, 0.1100), 12.9, 6.1, "open", 36.1, 37.6),
+    Table1Row(6, "CNES", "Aluminium", 9.0, (0.1045, 0.1045, 0.1045), 0, 0, "closed", 40.2, 40.1),
+)
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A named configuration with its source in the paper.
+
+    Attributes
+    ----------
+    name
+        Preset name (``seislvl modes --preset NAME``).
+    source
+        Where the numbers come from.
+    config
+        The configuration.
+    measured
+        The Table 1 measurement it describes, if any.
+    """
+
+    name: str
+    source: str
+    config: LVLConfig
+    measured: Table1Row | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view."""
+        out: dict[str, Any] = {"name": self.name, "source": self.source}
+        out["config"] = config_to_dict(self.config)
+        if self.measured is not None:
+            row = self.measured
+            out["measured"] = {
+                "table1_row": row.number,
+                "surface": row.surface,
+                "fx_hz": row.fx_hz,
+                "fy_hz": row.fy_hz,
+                "tilt_x_deg": row.tilt_x_deg,
+                "tilt_y_deg": row.tilt_y_deg,
+                "measured_on_sp_axes": row.measured_on_sp_axes,
+            }
+        return out
+
+
+_FIG12_GROUND = {"kv_g": 1.0e6, "kh_g": 3.0e5, "c_g": 5.73e3}
+
+
+def _row_config(row: Table1Row, **ground: Any) -> LVLConfig:
+    return LVLConfig(total_mass_kg=row.mass_kg, leg_lengths_m=row.leg_lengths_m, **ground)
+
+
+def _build() -> dict[str, Preset]:
+    presets: dict[str, Preset] = {}
+    for row in TABLE1:
+        name = f"table1-{row.number}"
+        presets[name] = Preset(
+            name,
+            f"Table 1 row {row.number} ({row.location}, {row.surface}); ground: Fig. 12 set "
+            "(not fitted)",
+            _row_config(row, **_FIG12_GROUND),
+            row,
+        )
+    presets["fig13"] = Preset(
+        "fig13",
+        "Fig. 13: Table 1 row 1 (MPS floor coating), fitted Q = 33, kh_g = 3.15e5 N/m, "
+        "C_g = 3.7e4 N m/rad; kv_g = 1e7 N/m chosen (hard floor)",
+        _row_config(TABLE1[0], kv_g=KV_G_HARD_FLOOR_N_M, kh_g=3.15e5, c_g=3.7e4, q=33.0),
+        TABLE1[0],
+    )
+    presets["fig14"] = Preset(
+        "fig14",
+        "Fig. 14: Table 1 row 5 (CNES sand, 15 deg tilted), fitted Q = 60 and per-leg "
+        "kh_g = 1.3e5, 6.1e5, 0.63e5 N/m, C_g = 6.88e4, 6.3e4, 1.1e4 N m/rad; "
+        "kv_g = 5.5e5 N/m (Fig. 20, sand)",
+        _row_config(
+            TABLE1[4],
+            kv_g=KV_G_REGOLITH_N_M,
+            kh_g=(1.3e5, 6.1e5, 0.63e5),
+            c_g=(6.88e4, 6.3e4, 1.1e4),
+            q=60.0,
+        ),
+        TABLE1[4],
+    )
+    presets["fig15"] = Preset(
+        "fig15",
+        "Fig. 15: Table 1 row 6 (CNES aluminium, SP sensors), fitted Q = 40, kh_g = 2.9e5 "
+        "N/m, C_g = 1.72e4 N m/rad; kv_g = 1e7 N/m chosen (hard floor)",
+        _row_config(TABLE1[5], kv_g=KV_G_HARD_FLOOR_N_M, kh_g=2.9e5, c_g=1.72e4, q=40.0),
+        TABLE1[5],
+    )
+    presets["fig12"] = Preset(
+        "fig12",
+        "Fig. 12 caption: kv_p = 3.3e6 N/m, kv_g = 1e6 N/m, kh_g = 3e5 N/m, "
+        "C_g = 5.73e3 N m/rad; Table 2 mass and inertia, legs fully retracted",
+        LVLConfig(**_FIG12_GROUND),
+    )
+    presets["mars-nominal"] = Preset(
+        "mars-nominal",
+        "Mars deployment: legs fully retracted (lowest deployment), Table 2 mass and inertia; "
+        "kh_g and C_g at the geometric centres of the Poulos & Davis ranges of Sect. 5.1.1 "
+        "(8e5-2e6 N/m, 5e2-1.4e3 N m/rad), kv_g = 5.5e5 N/m (Fig. 20), Q = 40 (middle of the "
+        "fitted 33-60)",
+        LVLConfig(
+            kv_g=KV_G_REGOLITH_N_M,
+            kh_g=math.sqrt(8e5 * 2e6),
+            c_g=math.sqrt(5e2 * 1.4e3),
+            q=40.0,
+        ),
+    )
+    return presets
+
+
+PRESETS: dict[str, Preset] = _build()
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names of all presets."""
+    return tuple(PRESETS)
+
+
+def get_preset(name: str) -> Preset:
+    """Look a preset up by name.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown name (the message lists the known ones).
+    """
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ConfigError("preset", name, f"one of {', '.join(PRESETS)}") from None
+
+
+def preset_config(name: str, **changes: Any) -> LVLConfig:
+    """Configuration of preset ``name``, optionally with fields replaced."""
+    return replace(get_preset(name).config, **changes)
