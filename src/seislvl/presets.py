@@ -91,6 +91,7 @@ TABLE1: tuple[Table1Row, ...] = (
     Table1Row(5, "CNES", "Sand", 8.924, (0.0788, 0.1333, 0.1100), 12.9, 6.1, "open", 36.1, 37.6),
     Table1Row(6, "CNES", "Aluminium", 9.0, (0.1045, 0.1045, 0.1045), 0, 0, "closed", 40.2, 40.1),
 )
+# fmt: on
 
 
 @dataclass(frozen=True)
