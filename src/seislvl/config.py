@@ -92,7 +92,7 @@ TABLE2_INERTIA_KG_M2 = (
 
 _PER_FOOT = ("kv_g", "kh_g", "c_g")
 _PER_LEG_OPTIONAL = ("leg_masses_kg", "kh_p")
-_TRIPLES = ("leg_lengths_m", "kv_p", *_PER_FOOT, *_PER_LEG_OPTIONAL)
+_TRIPLES = ("leg_lengths_m", "kv_p", "kr_p", *_PER_FOOT, *_PER_LEG_OPTIONAL)
 _LENGTH_TOL_M = 1e-12
 
 
@@ -237,6 +237,13 @@ class LVLConfig:
     kh_p
         Platform-leg horizontal spring constant; ``None`` (default) derives it from the leg
         lengths with :func:`kh_p_from_length` (Table 2 range).
+    kr_p
+        Platform-leg tilt stiffness [N m/rad], resisting the relative rotation of a leg and the
+        platform about horizontal axes.  Default 0, the paper's model: Eqs. 7-9 join each leg
+        to the platform by one point spring at the top of the leg, which transmits no moment,
+        so without ground a leg swings freely about its top (six zero-frequency mechanisms on
+        top of the six rigid-body modes).  The real legs are screwed to the ring at two places
+        (Sect. 2), which resists that rotation; a positive value models it.
     kv_g
         Foot-ground vertical spring constant [N/m].  The paper fits no value for Figs. 13-15
         ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1, and Fig. 16 shows
@@ -244,8 +251,8 @@ class LVLConfig:
         floors of Figs. 13 and 15 (floor coating, aluminium plate).  In this model ``kv_g``
         sets the platform's rocking modes: below about 1.5e6 N/m they fall under 50 Hz and mix
         with the horizontal modes, against the paper's statement that only two modes lie below
-        50 Hz (Sect. 5.1); from a few 1e6 N/m upwards the horizontal frequencies are within
-        1 % of their rigid-ground limit, the regime in which the paper's statements hold.  The
+        50 Hz (Sect. 5.1); from 5e6 N/m upwards the horizontal frequencies are within 1 % of
+        their rigid-ground limit, the regime in which the paper's statements hold.  The
         value is therefore chosen in that regime, not fitted to a frequency; the dependence is
         tested and reported (README, ``seislvl reproduce``).  On regolith use the 5.5e5 N/m
         measured for one SEIS foot in simulant (Fig. 20), as the sand and Mars presets do.
@@ -275,6 +282,7 @@ class LVLConfig:
     leg_masses_kg: tuple[float, float, float] | None = None
     kv_p: tuple[float, float, float] = (TABLE2_KV_P_N_M,) * 3
     kh_p: tuple[float, float, float] | None = None
+    kr_p: tuple[float, float, float] = (0.0,) * 3
     kv_g: tuple[float, float, float] = (1.0e7,) * 3
     kh_g: tuple[float, float, float] = (3.15e5,) * 3
     c_g: tuple[float, float, float] = (3.7e4,) * 3
@@ -315,7 +323,7 @@ class LVLConfig:
         if self.leg_masses_kg is not None:
             for i, mass in enumerate(self.leg_masses_kg):
                 _check_positive(f"leg_masses_kg[{i}]", mass)
-        for name in ("kv_p", "kh_p", *_PER_FOOT):
+        for name in ("kv_p", "kh_p", "kr_p", *_PER_FOOT):
             values = getattr(self, name)
             if values is None:
                 continue

@@ -163,8 +163,19 @@ def _add_spring(k: NDArray[np.float64], op: NDArray[np.float64], kh: float, kv: 
         k += kv * (op[2:3].T @ op[2:3])
 
 
+def _tilt_operator(i: int) -> NDArray[np.float64]:
+    """Relative tilt (rx, ry) of platform and leg ``i``, shape (2, 21)."""
+    op = np.zeros((2, N_DOF))
+    s = 6 + 5 * i
+    op[0, 3], op[1, 4] = 1.0, 1.0
+    op[0, s + 3], op[1, s + 4] = -1.0, -1.0
+    return op
+
+
 def structural_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
-    """Stiffness of the three platform-leg springs (Eqs. 2 and 7), finite parts only [N/m].
+    """Stiffness of the three platform-leg links (Eqs. 2 and 7), finite parts only [N/m].
+
+    Includes the optional platform-leg tilt stiffness ``kr_p`` (zero in the paper's model).
 
     Returns
     -------
@@ -174,6 +185,10 @@ def structural_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArra
     k = np.zeros((N_DOF, N_DOF))
     for i in range(3):
         _add_spring(k, top[i], config.effective_kh_p[i], config.kv_p[i])
+        kr = config.kr_p[i]
+        if kr and math.isfinite(kr):
+            op = _tilt_operator(i)
+            k += kr * (op.T @ op)
     return _restrict(k, rotations)
 
 
@@ -232,7 +247,8 @@ def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[n
     """Rigid links (infinite stiffnesses) as linear constraints ``C q = 0``.
 
     A rigid horizontal (vertical) link forbids relative displacement along X and Y (along Z)
-    at the spring's points; a rigid ground torque forbids the leg's tilts.
+    at the spring's points; a rigid ground torque forbids the leg's tilts; a rigid ``kr_p``
+    forbids relative tilt of leg and platform.
 
     Returns
     -------
@@ -250,6 +266,8 @@ def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[n
                 rows.extend([op[0], op[1]])
             if kv == math.inf:
                 rows.append(op[2])
+        if rotations and config.kr_p[i] == math.inf:
+            rows.extend(_tilt_operator(i))
         if rotations and config.c_g[i] == math.inf:
             s = 6 + 5 * i
             for c in (3, 4):

@@ -23,7 +23,7 @@ from seislvl.matrices import constraint_matrix, dof_names, mass_matrix, stiffnes
 
 __all__ = ["Modes", "eigenmodes", "solve_modes"]
 
-_ZERO_TOL = 1e-11  # eigenvalues below this fraction of the largest are rigid-body modes
+_ZERO_TOL = 1e-13  # |eigenvalue| below this fraction of the largest: round-off, set to 0
 _DEGENERATE_TOL = 1e-7
 
 
@@ -81,7 +81,9 @@ class Modes:
         """
         ix, iy = self.dof_names.index("platform ux"), self.dof_names.index("platform uy")
         ux, uy = self.shapes[ix], self.shapes[iy]
-        az = np.degrees(np.arctan2(uy, ux)) % 180.0
+        sign = np.where(ux != 0, np.sign(ux), 1.0)  # an axis, not a vector: fold to ux >= 0
+        az = np.degrees(np.arctan2(sign * uy, sign * ux))
+        az = np.where(np.abs(az) < 1e-9, 0.0, az) % 180.0  # -1e-18 deg is 0, not 180
         return np.where(self.platform_horizontal_share > 1e-6, az, np.nan)
 
     def horizontal_pair(self) -> tuple[int, int]:

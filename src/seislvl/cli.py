@@ -1,0 +1,231 @@
+"""Command line: ``seislvl presets | modes | sweep | config | tilt | level | reproduce``.
+
+Invalid input is reported as one line on standard error with exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from seislvl import __version__
+from seislvl.config import LVLConfig, config_to_dict, load_config, parse_field_value, with_fields
+from seislvl.errors import SeislvlError
+from seislvl.geometry import ground_tilt, level_leg_lengths
+from seislvl.modes import eigenmodes
+from seislvl.presets import PRESETS, get_preset
+
+__all__ = ["main"]
+
+
+class _UsageError(SeislvlError):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse would exit; raise instead
+        raise _UsageError(message)
+
+
+def _add_config_args(p: argparse.ArgumentParser) -> None:
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--preset", help="preset name (see `seislvl presets`); default fig13")
+    g.add_argument("--config", type=Path, help="configuration file (TOML)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="replace a field, e.g. kh_g=2e5 or kh_g=1e5,2e5,3e5 (repeatable)",
+    )
+
+
+def _config(args: argparse.Namespace) -> LVLConfig:
+    if args.config is not None:
+        config = load_config(args.config)
+    else:
+        config = get_preset(args.preset or "fig13").config
+    changes = {}
+    for item in args.set:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise _UsageError(f"--set expects FIELD=VALUE, got {item!r}")
+        changes[name.strip()] = parse_field_value(name.strip(), value)
+    return with_fields(config, **changes) if changes else config
+
+
+def _print_json(data: object) -> None:
+    print(json.dumps(data, indent=1, allow_nan=False))
+
+
+def _cmd_presets(args: argparse.Namespace) -> int:
+    if args.json:
+        _print_json([p.to_dict() for p in PRESETS.values()])
+        return 0
+    for p in PRESETS.values():
+        print(f"{p.name:14s} {p.source}")
+    return 0
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    config = _config(args)
+    modes = eigenmodes(config, rotations=not args.translation_only)
+    if args.json:
+        _print_json(modes.to_dict())
+        return 0
+    pair = modes.horizontal_pair() if len(modes) >= 2 else ()
+    direction = modes.direction_deg
+    print(f"{'mode':>4} {'f [Hz]':>10}  {'label':30s} {'platform':>8} {'azimuth':>8}")
+    for k, (f, label, share) in enumerate(
+        zip(modes.frequencies_hz, modes.labels, modes.platform_share, strict=True)
+    ):
+        az = "" if np.isnan(direction[k]) or k not in pair else f"{direction[k]:.1f}"
+        mark = " *" if k in pair else ""
+        print(f"{k + 1:4d} {f:10.2f}  {label:30s} {share:8.3f} {az:>8}{mark}")
+    print("* horizontal platform modes (azimuth of motion from +X, degrees)")
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from seislvl.sweeps import default_sweep_values, sweep
+
+    config = _config(args)
+    values = default_sweep_values(args.parameter, n=args.n)
+    if args.min is not None or args.max is not None:
+        lo = values[0] if args.min is None else args.min
+        hi = values[-1] if args.max is None else args.max
+        log = args.parameter in ("kh_g", "kv_g", "c_g")
+        if log and (lo <= 0 or hi <= 0):
+            raise _UsageError(f"--min/--max must be > 0 for {args.parameter}")
+        values = np.geomspace(lo, hi, args.n) if log else np.linspace(lo, hi, args.n)
+    result = sweep(config, args.parameter, values)
+    if args.plot:
+        from seislvl.plotting import plot_sweep
+
+        ax = plot_sweep(result)
+        ax.figure.savefig(args.plot, dpi=120)
+    if args.json:
+        _print_json(result.to_dict())
+        return 0
+    print(
+        f"{args.parameter + ' [' + result.unit + ']':>22} {'f1 [Hz]':>9} {'f2 [Hz]':>9}"
+        f" {'modes<50Hz':>10}"
+    )
+    for v, (f1, f2), c in zip(
+        result.values, result.horizontal_hz, result.count_below(50.0), strict=True
+    ):
+        print(f"{v:22.5g} {f1:9.2f} {f2:9.2f} {c:10d}")
+    return 0
+
+
+def _cmd_config(args: argparse.Namespace) -> int:
+    import tomli_w
+
+    text = tomli_w.dumps(config_to_dict(_config(args)))
+    if args.output:
+        Path(args.output).write_text(text, encoding="utf-8")
+    else:
+        print(text, end="")
+    return 0
+
+
+def _cmd_tilt(args: argparse.Namespace) -> int:
+    t = ground_tilt(args.lengths)
+    if args.json:
+        _print_json(
+            {"tilt_x_deg": t.tilt_x_deg, "tilt_y_deg": t.tilt_y_deg, "total_deg": t.total_deg}
+        )
+    else:
+        print(
+            f"tilt X {t.tilt_x_deg:.2f} deg, tilt Y {t.tilt_y_deg:.2f} deg, "
+            f"total {t.total_deg:.2f} deg"
+        )
+    return 0
+
+
+def _cmd_level(args: argparse.Namespace) -> int:
+    lengths = level_leg_lengths(args.tilt_x, args.tilt_y)
+    if args.json:
+        _print_json({"leg_lengths_m": list(lengths)})
+    else:
+        print("leg lengths [m]: " + ", ".join(f"{x:.4f}" for x in lengths))
+    return 0
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from seislvl.report import reproduce
+
+    rep = reproduce(args.output, quick=args.quick)
+    print(f"wrote {rep.index_html} and {rep.out_dir / 'results.json'}")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="seislvl", description=__doc__.splitlines()[0])
+    p.add_argument("--version", action="version", version=f"seislvl {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    s = sub.add_parser("presets", help="list the presets and their sources")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_presets)
+
+    s = sub.add_parser("modes", help="all eigenmodes of a configuration")
+    _add_config_args(s)
+    s.add_argument(
+        "--translation-only", action="store_true", help="12-DOF translation-only model (Sect. 4.2)"
+    )
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_modes)
+
+    s = sub.add_parser("sweep", help="horizontal frequencies against one parameter")
+    s.add_argument("parameter", choices=["mass", "leg-length", "kh_g", "kv_g", "c_g", "cg-height"])
+    _add_config_args(s)
+    s.add_argument("--min", type=float)
+    s.add_argument("--max", type=float)
+    s.add_argument("--n", type=int, default=21)
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.set_defaults(func=_cmd_sweep)
+
+    s = sub.add_parser("config", help="print or write a configuration as TOML")
+    _add_config_args(s)
+    s.add_argument("-o", "--output", type=Path)
+    s.set_defaults(func=_cmd_config)
+
+    s = sub.add_parser("tilt", help="ground tilt from three leg lengths [m]")
+    s.add_argument("lengths", type=float, nargs=3, metavar="L")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_tilt)
+
+    s = sub.add_parser("level", help="leg lengths that level the platform on a slope")
+    s.add_argument("--tilt-x", type=float, required=True, help="ground slope along X [deg]")
+    s.add_argument("--tilt-y", type=float, default=0.0, help="ground slope along Y [deg]")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_level)
+
+    s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
+    s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))
+    s.add_argument("--quick", action="store_true", help="coarser sweeps")
+    s.set_defaults(func=_cmd_reproduce)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (2 for invalid input)."""
+    try:
+        args = _parser().parse_args(argv)
+        if getattr(args, "n", 2) < 2:
+            raise _UsageError("--n must be >= 2")
+        return args.func(args)
+    except SeislvlError as exc:
+        print(f"seislvl: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

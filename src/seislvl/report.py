@@ -1,0 +1,402 @@
+"""``seislvl reproduce``: regenerate the paper's model results as an HTML report.
+
+Writes ``DIR/index.html``, ``DIR/results.json`` and the figures (PNG) beside them.  Every
+model number is shown next to the paper's, with the difference.  Sections so far:
+
+* Table 1: tilts from the leg lengths, and the horizontal resonances of the fitted
+  configurations (Figs. 13-15) against the measured ones;
+* the validation ladder of Fig. 10 with its analytic limits (Eqs. 15-16);
+* the mode shapes of Fig. 11;
+* the sensitivity studies of Figs. 12 and 16, and the check of the statement of Sect. 5.1
+  that only two modes lie below 50 Hz (range of ``kv_g`` where it holds);
+* the dependence of the results on the two quantities the paper does not give (``kv_g`` for
+  the fitted presets and the height of the centre of gravity).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from seislvl import __version__
+from seislvl.geometry import ground_tilt
+from seislvl.modes import eigenmodes
+from seislvl.plotting import plot_ladder, plot_mode_shape, plot_modes, plot_sweep
+from seislvl.presets import TABLE1, get_preset
+from seislvl.sweeps import mode_count_range, sweep, swept_config
+from seislvl.validation import ladder_base, validation_ladder
+
+__all__ = ["Report", "reproduce"]
+
+_FITTED = {1: "fig13", 5: "fig14", 6: "fig15"}
+
+
+@dataclass
+class Report:
+    """What :func:`reproduce` wrote.
+
+    Attributes
+    ----------
+    out_dir
+        Output folder.
+    results
+        The content of ``results.json``.
+    figures
+        Names of the figure files written.
+    """
+
+    out_dir: Path
+    results: dict[str, Any] = field(default_factory=dict)
+    figures: list[str] = field(default_factory=list)
+    _html: list[str] = field(default_factory=list, repr=False)
+
+    @property
+    def index_html(self) -> Path:
+        return self.out_dir / "index.html"
+
+    def section(self, title: str, text: str) -> None:
+        self._html.append(f"<h2>{html.escape(title)}</h2>\n<p>{text}</p>")
+
+    def table(self, header: list[str], rows: list[list[Any]]) -> None:
+        def cell(x: Any) -> str:
+            if isinstance(x, float):
+                return "" if math.isnan(x) else f"{x:.4g}"
+            return html.escape(str(x))
+
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{cell(c)}</td>" for c in r) + "</tr>" for r in rows)
+        self._html.append(f"<table><tr>{head}</tr>{body}</table>")
+
+    def figure(self, fig: plt.Figure, name: str, caption: str) -> None:
+        fig.savefig(self.out_dir / name, dpi=110)
+        plt.close(fig)
+        self.figures.append(name)
+        self._html.append(
+            f'<figure><img src="{name}" alt="{html.escape(caption)}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+        )
+
+    def write(self) -> None:
+        style = (
+            "body{font-family:sans-serif;max-width:1100px;margin:auto}"
+            "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;"
+            "padding:3px 7px;font-size:90%}img{max-width:100%}"
+        )
+        page = (
+            f"<!doctype html><html><head><meta charset='utf-8'><title>seislvl report</title>"
+            f"<style>{style}</style></head><body><h1>seislvl {__version__}: reproduction of "
+            "Fayon et al. (2018)</h1>" + "\n".join(self._html) + "</body></html>"
+        )
+        self.index_html.write_text(page, encoding="utf-8")
+        (self.out_dir / "results.json").write_text(
+            json.dumps(self.results, indent=1, allow_nan=False, default=_json_default),
+            encoding="utf-8",
+        )
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(type(obj))
+
+
+def _pct(model: float, paper: float) -> float:
+    return 100.0 * (model - paper) / paper
+
+
+def _table1(rep: Report) -> None:
+    rows_tilt, rows_f, results = [], [], []
+    for row in TABLE1:
+        tilt = ground_tilt(row.leg_lengths_m)
+        rows_tilt.append(
+            [
+                row.number,
+                row.surface,
+                row.tilt_x_deg,
+                tilt.tilt_x_deg,
+                row.tilt_y_deg,
+                tilt.tilt_y_deg,
+            ]
+        )
+        name = _FITTED.get(row.number, f"table1-{row.number}")
+        modes = eigenmodes(get_preset(name).config)
+        f1, f2 = modes.horizontal_frequencies_hz
+        measured = sorted((row.fx_hz, row.fy_hz))
+        rows_f.append(
+            [
+                row.number,
+                name,
+                measured[0],
+                f1,
+                _pct(f1, measured[0]),
+                measured[1],
+                f2,
+                _pct(f2, measured[1]),
+                modes.count_below(50.0),
+            ]
+        )
+        results.append(
+            {
+                "row": row.number,
+                "preset": name,
+                "fitted_in_paper": row.number in _FITTED,
+                "tilt_x_deg": {"paper": row.tilt_x_deg, "model": tilt.tilt_x_deg},
+                "tilt_y_deg": {"paper": row.tilt_y_deg, "model": tilt.tilt_y_deg},
+                "measured_hz": measured,
+                "model_hz": [f1, f2],
+                "modes_below_50hz": modes.count_below(50.0),
+            }
+        )
+    rep.results["table1"] = results
+    rep.section(
+        "Table 1: tilts and horizontal resonances",
+        "Tilts follow from the leg lengths with leg axes on a 0.125 m circle. Frequencies: "
+        "rows 1, 5, 6 use the ground parameters the paper fitted (Figs. 13-15); rows 2-4 have "
+        "no published fit and carry the generic ground set of Fig. 12, so their differences "
+        "only show how far that set is from each measurement. Pairs are sorted (low, high); "
+        "row 6 was measured on the SP axes.",
+    )
+    rep.table(
+        ["row", "surface", "tilt X paper", "tilt X model", "tilt Y paper", "tilt Y model"],
+        rows_tilt,
+    )
+    rep.table(
+        [
+            "row",
+            "preset",
+            "f1 measured",
+            "f1 model",
+            "diff %",
+            "f2 measured",
+            "f2 model",
+            "diff %",
+            "modes < 50 Hz",
+        ],
+        rows_f,
+    )
+
+
+def _ladder(rep: Report) -> None:
+    steps = validation_ladder()
+    rows, results = [], []
+    for s in steps:
+        rows.append(
+            [
+                s.key,
+                s.description,
+                len(s.modes),
+                s.n_zero_modes,
+                s.expected_zero_modes,
+                s.paper_hz if s.paper_hz else "",
+                s.analytic_hz if s.analytic_hz else "",
+                s.vertical_mode_hz if s.vertical_mode_hz else "",
+            ]
+        )
+        results.append(
+            {
+                "step": s.key,
+                "description": s.description,
+                "rotations": s.rotations,
+                "n_modes": len(s.modes),
+                "n_zero_modes": s.n_zero_modes,
+                "expected_zero_modes": s.expected_zero_modes,
+                "paper_hz": s.paper_hz,
+                "analytic_hz": s.analytic_hz,
+                "model_vertical_hz": s.vertical_mode_hz,
+                "frequencies_hz": s.modes.frequencies_hz,
+                "labels": list(s.modes.labels),
+            }
+        )
+    rep.results["ladder"] = results
+    light = validation_ladder(base=replace(ladder_base(), leg_masses_kg=(1e-6,) * 3))
+    c_model, c_light = steps[2].vertical_mode_hz, light[2].vertical_mode_hz
+    rep.results["ladder_step_c_massless_legs_hz"] = c_light
+    rep.section(
+        "Fig. 10: validation ladder",
+        "5.3 kg, legs at half stroke. Rigid links are eliminated, so each step has as many "
+        "modes as free DOF. Eq. 16 assumes massless legs; the model's vertical mode in step (c) "
+        f"includes the legs' mass and is {_pct(c_model, 104.9):+.2f} % from 104.9 Hz; with "
+        f"1 mg legs it is {c_light:.2f} Hz.",
+    )
+    rep.table(
+        [
+            "step",
+            "release",
+            "modes",
+            "zero modes",
+            "expected",
+            "paper [Hz]",
+            "Eq. 16 [Hz]",
+            "model vertical [Hz]",
+        ],
+        rows,
+    )
+    rep.figure(plot_ladder(steps), "fig10_ladder.png", "Fig. 10 analogue: all modes per step")
+
+
+def _fig11(rep: Report) -> None:
+    config = get_preset("fig13").config
+    modes = eigenmodes(config)
+    rep.results["fig11"] = {"preset": "fig13", **modes.to_dict()}
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.3), layout="constrained")
+    plot_modes(modes, ax=axes[0], title="fig13 preset: all 21 modes")
+    i, j = modes.horizontal_pair()
+    plot_mode_shape(config, modes, i, ax=axes[1])
+    plot_mode_shape(config, modes, j, ax=axes[2])
+    rep.section(
+        "Fig. 11: the 21 modes and the two horizontal platform modes",
+        f"Preset fig13. Horizontal modes: {modes.frequencies_hz[i]:.2f} Hz and "
+        f"{modes.frequencies_hz[j]:.2f} Hz (azimuths {modes.direction_deg[i]:.0f} and "
+        f"{modes.direction_deg[j]:.0f} deg; the off-diagonal term of Table 2's inertia sets "
+        "the axes of the nearly degenerate pair).",
+    )
+    rep.table(
+        ["mode", "f [Hz]", "label", "platform share"],
+        [
+            [k + 1, f, lab, s]
+            for k, (f, lab, s) in enumerate(
+                zip(modes.frequencies_hz, modes.labels, modes.platform_share, strict=True)
+            )
+        ],
+    )
+    rep.figure(fig, "fig11_modes.png", "Fig. 11 analogue")
+
+
+def _sweeps(rep: Report, n: int) -> None:
+    base = get_preset("fig12").config
+    results: dict[str, Any] = {}
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
+    rows = []
+    for ax, param in zip(axes, ("mass", "leg-length"), strict=True):
+        s = sweep(base, param, n=n)
+        results[param] = s.to_dict()
+        plot_sweep(s, ax=ax)
+        d = np.diff(s.horizontal_hz, axis=0)
+        rows.append(
+            [
+                param,
+                "decrease",
+                bool(np.all(d < 0)),
+                s.horizontal_hz[0].min(),
+                s.horizontal_hz[-1].min(),
+            ]
+        )
+    rep.results["fig12"] = results
+    rep.section(
+        "Fig. 12: frequency against mass and leg length",
+        "Fig. 12 parameter set (kv_g = 1e6 N/m, kh_g = 3e5 N/m, C_g = 5.73e3 N m/rad). Mass "
+        "changes scale the inertia with it; leg masses and kh_p follow the length laws. The "
+        "paper states that both horizontal frequencies decrease when either grows.",
+    )
+    rep.table(
+        ["parameter", "paper's trend", "model monotone", "f at start [Hz]", "f at end [Hz]"], rows
+    )
+    rep.figure(fig, "fig12_sweeps.png", "Fig. 12 analogue (grey: other modes below 100 Hz)")
+
+    results16: dict[str, Any] = {}
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4), layout="constrained")
+    rows = []
+    for ax, param in zip(axes, ("kh_g", "kv_g", "c_g"), strict=True):
+        s = sweep(base, param, n=n)
+        results16[param] = s.to_dict()
+        plot_sweep(s, ax=ax)
+        h = s.horizontal_hz
+        rows.append(
+            [param, float(h.min()), float(h.max()), 100 * float(h.max() - h.min()) / float(h.min())]
+        )
+    rep.results["fig16"] = results16
+    rep.section(
+        "Fig. 16: sensitivity to the ground parameters",
+        "Same base set. The paper: kh_g and C_g raise the horizontal frequencies considerably, "
+        "kv_g over six decades does not change them. In this model kv_g moves the rocking "
+        "modes, which cross the horizontal modes near kv_g = 1e6 N/m and mix with them there; "
+        "away from the crossing the horizontal frequencies stay within a few per cent.",
+    )
+    rep.table(["parameter", "min f [Hz]", "max f [Hz]", "range %"], rows)
+    rep.figure(fig, "fig16_sensitivity.png", "Fig. 16 analogue")
+
+
+def _assumptions(rep: Report, n: int) -> None:
+    rows, results = [], {}
+    for name in ("fig13", "fig14", "fig15", "fig12", "mars-nominal"):
+        r = mode_count_range(get_preset(name).config, "kv_g", n=max(n, 21))
+        results[name] = {"lower_n_m": r.lower, "upper_n_m": r.upper}
+        rows.append([name, "never" if r.lower is None else f"{r.lower:.3g} to {r.upper:.3g}"])
+    rep.results["two_modes_below_50hz_kv_g_range"] = results
+    rep.section(
+        "Sect. 5.1: 'only two modes below 50 Hz'",
+        "Range of kv_g (N/m, searched 1e4-1e12) where exactly two modes lie below 50 Hz. "
+        "Where it never holds, the yaw mode (or the rocking modes) is below 50 Hz too.",
+    )
+    rep.table(["preset", "kv_g range"], rows)
+
+    kv_values = [5.5e5, 1e6, 2e6, 1e7, 1e8]
+    h_values = [0.0, 0.01, 0.03, 0.05, 0.08]
+    dep: dict[str, Any] = {}
+    rows = []
+    for name in ("fig13", "fig15"):
+        config = get_preset(name).config
+        kv = [
+            eigenmodes(swept_config(config, "kv_g", v)).horizontal_frequencies_hz.tolist()
+            for v in kv_values
+        ]
+        hh = [
+            eigenmodes(swept_config(config, "cg-height", v)).horizontal_frequencies_hz.tolist()
+            for v in h_values
+        ]
+        dep[name] = {
+            "kv_g_n_m": kv_values,
+            "kv_g_hz": kv,
+            "cg_height_m": h_values,
+            "cg_height_hz": hh,
+        }
+        rows += [[name, f"kv_g = {v:.2g}", *f] for v, f in zip(kv_values, kv, strict=True)]
+        rows += [[name, f"cg height = {v} m", *f] for v, f in zip(h_values, hh, strict=True)]
+    rep.results["assumption_dependence"] = dep
+    rep.section(
+        "What the answers depend on that the paper does not give",
+        "Horizontal frequencies of the fitted lab presets against kv_g and the height of the "
+        "centre of gravity above the attachment plane (defaults 1e7 N/m and 0.03 m).",
+    )
+    rep.table(["preset", "value", "f1 [Hz]", "f2 [Hz]"], rows)
+
+
+def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
+    """Regenerate the paper's model results into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir
+        Folder for ``index.html``, ``results.json`` and the figures (created if needed).
+    quick
+        Coarser sweeps (about 10 s instead of about 30 s).
+
+    Returns
+    -------
+    Report
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rep = Report(out)
+    rep.results["seislvl_version"] = __version__
+    rep.results["quick"] = quick
+    n = 13 if quick else 41
+    _table1(rep)
+    _ladder(rep)
+    _fig11(rep)
+    _sweeps(rep, n)
+    _assumptions(rep, n)
+    rep.write()
+    return rep

@@ -1,0 +1,218 @@
+"""Sensitivity of the eigenfrequencies to one parameter (Figs. 12 and 16).
+
+* ``mass``: total mass, inertia scaled with it (Fig. 12a, 5-12 kg);
+* ``leg-length``: all three legs at the same length over the stroke, leg masses and ``kh_p``
+  following the length laws of :mod:`seislvl.config` (Fig. 12b);
+* ``kh_g``, ``kv_g``, ``c_g``: the same ground parameter under all feet, over decades (Fig. 16);
+* ``cg-height``: height of the assembly CoG above the attachment plane (a quantity the paper
+  does not give; swept to show what the model's answers depend on).
+
+The horizontal platform modes are tracked by their kinetic energy
+(:meth:`seislvl.modes.Modes.horizontal_pair`), not by their rank.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from seislvl.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M, LVLConfig
+from seislvl.errors import ConfigError
+from seislvl.modes import eigenmodes
+from seislvl.validation import scaled_mass
+
+__all__ = [
+    "SWEEP_PARAMETERS",
+    "ModeCountRange",
+    "Sweep",
+    "default_sweep_values",
+    "mode_count_range",
+    "sweep",
+    "swept_config",
+]
+
+#: Parameters :func:`sweep` knows, with their unit and default range.
+SWEEP_PARAMETERS: dict[str, tuple[str, float, float, bool]] = {
+    "mass": ("kg", 5.0, 12.0, False),
+    "leg-length": ("m", LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, False),
+    "kh_g": ("N/m", 1e4, 1e8, True),
+    "kv_g": ("N/m", 1e4, 1e10, True),
+    "c_g": ("N m/rad", 1e2, 1e7, True),
+    "cg-height": ("m", -0.02, 0.1, False),
+}
+
+
+def _check_parameter(parameter: str) -> None:
+    if parameter not in SWEEP_PARAMETERS:
+        raise ConfigError("parameter", parameter, f"one of {', '.join(SWEEP_PARAMETERS)}")
+
+
+def default_sweep_values(parameter: str, *, n: int = 41) -> NDArray[np.float64]:
+    """Default grid for ``parameter``: linear, or logarithmic for the stiffnesses."""
+    _check_parameter(parameter)
+    if n < 2:
+        raise ConfigError("n", n, ">= 2")
+    _, lo, hi, log = SWEEP_PARAMETERS[parameter]
+    return np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n)
+
+
+def swept_config(config: LVLConfig, parameter: str, value: float) -> LVLConfig:
+    """``config`` with ``parameter`` set to ``value`` (see the module docstring)."""
+    _check_parameter(parameter)
+    value = float(value)
+    if parameter == "mass":
+        return scaled_mass(config, value)
+    if parameter == "leg-length":
+        return replace(config, leg_lengths_m=(value,) * 3)
+    if parameter == "cg-height":
+        return replace(config, cg_height_m=value)
+    return replace(config, **{parameter: value})
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Eigenfrequencies along one parameter.
+
+    Attributes
+    ----------
+    parameter, unit
+        Swept parameter and its unit.
+    values
+        (n,) parameter values.
+    frequencies_hz
+        (n, n_modes) all eigenfrequencies at each value.
+    horizontal_hz
+        (n, 2) the two horizontal platform modes, lower first.
+    """
+
+    parameter: str
+    unit: str
+    values: NDArray[np.float64]
+    frequencies_hz: NDArray[np.float64]
+    horizontal_hz: NDArray[np.float64]
+
+    def count_below(self, freq_hz: float) -> NDArray[np.int64]:
+        """Number of modes below ``freq_hz`` at each value, (n,)."""
+        return np.count_nonzero(self.frequencies_hz < freq_hz, axis=1)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view."""
+        return {
+            "parameter": self.parameter,
+            "unit": self.unit,
+            "values": self.values.tolist(),
+            "horizontal_hz": self.horizontal_hz.tolist(),
+            "frequencies_hz": self.frequencies_hz.tolist(),
+        }
+
+
+def sweep(
+    config: LVLConfig, parameter: str, values: ArrayLike | None = None, *, n: int = 41
+) -> Sweep:
+    """Eigenfrequencies of ``config`` as ``parameter`` varies (Figs. 12 and 16).
+
+    Parameters
+    ----------
+    config
+        Starting configuration; only ``parameter`` changes.
+    parameter
+        One of :data:`SWEEP_PARAMETERS`.
+    values
+        Values to visit; default :func:`default_sweep_values` with ``n`` points.
+    n
+        Number of default points.
+
+    Returns
+    -------
+    Sweep
+
+    Raises
+    ------
+    ConfigError
+        For an unknown parameter or a value the configuration rejects.
+    """
+    grid = default_sweep_values(parameter, n=n) if values is None else np.asarray(values, float)
+    _check_parameter(parameter)
+    if grid.ndim != 1 or grid.size == 0:
+        raise ConfigError("values", values, "a non-empty 1-D sequence")
+    modes = [eigenmodes(swept_config(config, parameter, v)) for v in grid]
+    return Sweep(
+        parameter,
+        SWEEP_PARAMETERS[parameter][0],
+        grid,
+        np.array([m.frequencies_hz for m in modes]),
+        np.array([m.horizontal_frequencies_hz for m in modes]),
+    )
+
+
+@dataclass(frozen=True)
+class ModeCountRange:
+    """Where along a parameter exactly ``count`` modes lie below ``freq_hz``.
+
+    Attributes
+    ----------
+    parameter, freq_hz, count
+        What was asked.
+    lower, upper
+        Bounds of the interval of the searched range where the count holds (refined by
+        bisection); ``None`` if it never holds; ``upper`` is the end of the searched range
+        when the count still holds there.
+    """
+
+    parameter: str
+    freq_hz: float
+    count: int
+    lower: float | None
+    upper: float | None
+
+
+def _count(config: LVLConfig, parameter: str, value: float, freq_hz: float) -> int:
+    return eigenmodes(swept_config(config, parameter, value)).count_below(freq_hz)
+
+
+def mode_count_range(
+    config: LVLConfig,
+    parameter: str = "kv_g",
+    *,
+    freq_hz: float = 50.0,
+    count: int = 2,
+    lo: float = 1e4,
+    hi: float = 1e12,
+    n: int = 81,
+) -> ModeCountRange:
+    """Find the range of ``parameter`` where exactly ``count`` modes lie below ``freq_hz``.
+
+    Tests the statement of Sect. 5.1 that only two modes lie below 50 Hz.  A logarithmic
+    grid locates the first interval where the count holds; its ends are refined by bisection
+    to 0.1 % of the value.
+
+    Returns
+    -------
+    ModeCountRange
+    """
+    _check_parameter(parameter)
+    grid = np.geomspace(lo, hi, n)
+    ok = np.array([_count(config, parameter, v, freq_hz) == count for v in grid])
+    if not ok.any():
+        return ModeCountRange(parameter, freq_hz, count, None, None)
+    first = int(np.argmax(ok))
+    last = first
+    while last + 1 < n and ok[last + 1]:
+        last += 1
+
+    def refine(bad: float, good: float) -> float:
+        while abs(math.log(good / bad)) > 1e-3:
+            mid = math.sqrt(bad * good)
+            if _count(config, parameter, mid, freq_hz) == count:
+                good = mid
+            else:
+                bad = mid
+        return good
+
+    lower = float(grid[0]) if first == 0 else refine(grid[first - 1], grid[first])
+    upper = float(grid[-1]) if last == n - 1 else refine(grid[last + 1], grid[last])
+    return ModeCountRange(parameter, freq_hz, count, lower, upper)

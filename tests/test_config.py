@@ -1,0 +1,173 @@
+"""Configuration: defaults from Table 2, length laws, validation, TOML round trip."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from seislvl.config import (
+    KH_P_EXTRACTED_N_M,
+    KH_P_RETRACTED_N_M,
+    LEG_LENGTH_MAX_M,
+    LEG_LENGTH_MIN_M,
+    LVLConfig,
+    config_from_dict,
+    config_to_dict,
+    kh_p_from_length,
+    leg_mass_from_length,
+    load_config,
+    parse_field_value,
+    save_config,
+    with_fields,
+)
+from seislvl.errors import ConfigError
+from seislvl.presets import PRESETS
+
+
+def test_defaults_follow_table2():
+    c = LVLConfig()
+    assert c.total_mass_kg == 9.082
+    assert c.total_inertia_kg_m2[0] == (0.237, -0.012, -0.002)
+    assert c.kv_p == (3.3e6,) * 3
+    assert c.leg_lengths_m == (0.0755,) * 3
+
+
+def test_stroke_is_59_mm():
+    assert LEG_LENGTH_MAX_M - LEG_LENGTH_MIN_M == pytest.approx(0.059, abs=1e-12)
+    assert LEG_LENGTH_MAX_M == pytest.approx(0.1345)
+
+
+def test_length_laws_hit_table2_ends():
+    assert leg_mass_from_length(LEG_LENGTH_MIN_M) == pytest.approx(0.052)
+    assert leg_mass_from_length(LEG_LENGTH_MAX_M) == pytest.approx(0.098)
+    assert kh_p_from_length(LEG_LENGTH_MIN_M) == pytest.approx(KH_P_RETRACTED_N_M)
+    assert kh_p_from_length(LEG_LENGTH_MAX_M) == pytest.approx(KH_P_EXTRACTED_N_M)
+
+
+def test_linear_kh_p_law_against_mean_extraction_value():
+    """Sect. 4.2 quotes kh_p = 7.9e5 N/m for "a mean extraction".
+
+    The linear law reaches 7.9e5 N/m at L = 107.4 mm (54 % of the stroke) and gives
+    8.25e5 N/m at half stroke, 4.4 % above the quoted value.
+    """
+    assert kh_p_from_length(0.0755 + 0.059 * 4.6 / 8.5) == pytest.approx(7.9e5, rel=1e-12)
+    assert kh_p_from_length(0.0755 + 0.0295) == pytest.approx(8.25e5, rel=1e-12)
+
+
+def test_laws_are_monotone():
+    lengths = np.linspace(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 20)
+    assert np.all(np.diff([leg_mass_from_length(x) for x in lengths]) > 0)
+    assert np.all(np.diff([kh_p_from_length(x) for x in lengths]) < 0)
+
+
+def test_scalar_and_per_leg_values_are_normalised():
+    c = LVLConfig(kh_g=2e5, c_g=[1e3, 2e3, 3e3])
+    assert c.kh_g == (2e5, 2e5, 2e5)
+    assert c.c_g == (1e3, 2e3, 3e3)
+    assert c.effective_kh_p == (kh_p_from_length(0.0755),) * 3
+    assert c.effective_leg_masses_kg == (leg_mass_from_length(0.0755),) * 3
+
+
+def test_replace_makes_variants():
+    c = LVLConfig()
+    d = dataclasses.replace(c, kh_g=1e5)
+    assert d.kh_g == (1e5,) * 3 and c.kh_g == (3.15e5,) * 3
+    assert with_fields(c, q=60) == dataclasses.replace(c, q=60.0)
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [
+        ({"total_mass_kg": -1.0}, "total_mass_kg"),
+        ({"total_mass_kg": 0.0}, "total_mass_kg"),
+        ({"total_mass_kg": math.nan}, "total_mass_kg"),
+        ({"total_mass_kg": 0.1}, "total_mass_kg"),  # less than the legs
+        ({"kh_g": -1.0}, "kh_g[0]"),
+        ({"kv_p": (1e6, math.nan, 1e6)}, "kv_p[1]"),
+        ({"c_g": (1.0, 1.0, -5.0)}, "c_g[2]"),
+        ({"kh_p": -3.0}, "kh_p[0]"),
+        ({"leg_lengths_m": (0.07, 0.08, 0.08)}, "leg_lengths_m[0]"),
+        ({"leg_lengths_m": (0.08, 0.08, 0.14)}, "leg_lengths_m[2]"),
+        ({"leg_lengths_m": (0.08, 0.08)}, "leg_lengths_m"),
+        ({"leg_masses_kg": (0.0, 0.05, 0.05)}, "leg_masses_kg[0]"),
+        ({"q": 0.0}, "q"),
+        ({"q": math.nan}, "q"),
+        ({"leg_circle_radius_m": 0.0}, "leg_circle_radius_m"),
+        ({"leg_tube_radius_m": 0.2}, "leg_tube_radius_m"),
+        ({"cg_height_m": math.inf}, "cg_height_m"),
+        ({"total_inertia_kg_m2": ((1, 0.1, 0), (0, 1, 0), (0, 0, 1))}, "total_inertia_kg_m2"),
+        ({"total_inertia_kg_m2": ((1, 0, 0), (0, -1, 0), (0, 0, 1))}, "total_inertia_kg_m2"),
+        ({"total_inertia_kg_m2": ((1, 0), (0, 1))}, "total_inertia_kg_m2"),
+        # positive definite, but smaller than the legs' share: platform inertia not PD (Eq. 11)
+        ({"total_inertia_kg_m2": ((1e-4, 0, 0), (0, 1e-4, 0), (0, 0, 1e-4))},
+         "total_inertia_kg_m2"),
+        ({"kh_g": "soft"}, "kh_g"),
+    ],
+)
+def test_invalid_values_raise_config_error_naming_field(changes, field):
+    with pytest.raises(ConfigError) as info:
+        LVLConfig(**changes)
+    assert info.value.field == field
+    assert field in str(info.value) and "allowed" in str(info.value)
+
+
+def test_error_message_names_value_and_range():
+    with pytest.raises(ConfigError, match=r"leg_lengths_m\[1\]: invalid value 0\.2; allowed: "
+                                          r"0\.0755 to 0\.1345 m"):
+        LVLConfig(leg_lengths_m=(0.08, 0.2, 0.08))
+
+
+def test_zero_and_infinite_stiffness_allowed():
+    c = LVLConfig(kh_g=0.0, kv_g=math.inf, c_g=(0.0, math.inf, 1e3), q=math.inf)
+    assert c.kv_g == (math.inf,) * 3
+
+
+def test_unknown_field_rejected():
+    with pytest.raises(ConfigError, match="stiffnes"):
+        with_fields(LVLConfig(), stiffnes=1.0)
+    with pytest.raises(ConfigError):
+        config_from_dict({"mass": 9.0})
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_toml_round_trip_is_exact(tmp_path, name):
+    config = PRESETS[name].config
+    path = tmp_path / "c.toml"
+    save_config(config, path)
+    assert load_config(path) == config
+
+
+def test_toml_round_trip_with_inf_and_overrides(tmp_path):
+    config = LVLConfig(kv_g=math.inf, kh_g=(1e5, 0.0, 3.3e5), kh_p=7.9e5,
+                       leg_masses_kg=(0.06, 0.07, 0.08), q=math.inf, cg_height_m=0.1 / 3)
+    path = tmp_path / "c.toml"
+    save_config(config, path)
+    loaded = load_config(path)
+    assert loaded == config
+    assert config_to_dict(loaded) == config_to_dict(config)
+
+
+def test_bad_toml_file(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text("kh_g = [1e5,\n")
+    with pytest.raises(ConfigError, match="config file"):
+        load_config(path)
+    with pytest.raises(ConfigError, match="readable"):
+        load_config(tmp_path / "missing.toml")
+    path.write_text("kh_g = -4.0\n")
+    with pytest.raises(ConfigError, match=r"kh_g\[0\]"):
+        load_config(path)
+
+
+def test_parse_field_value():
+    assert parse_field_value("kh_g", "1e5") == 1e5
+    assert parse_field_value("kh_g", "1e5, 2e5,3e5") == (1e5, 2e5, 3e5)
+    inertia = parse_field_value("total_inertia_kg_m2", "1,0,0,0,1,0,0,0,1")
+    assert inertia == ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+    with pytest.raises(ConfigError):
+        parse_field_value("kh_g", "abc")
+    with pytest.raises(ConfigError):
+        parse_field_value("nope", "1")
+    with pytest.raises(ConfigError):
+        parse_field_value("total_inertia_kg_m2", "1,2")

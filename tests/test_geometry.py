@@ -1,0 +1,79 @@
+"""Ground tilt from leg lengths and the inverse (Table 1 tilt columns, Sect. 2)."""
+
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from seislvl.errors import ConfigError
+from seislvl.geometry import ground_tilt, leg_axis_xy, level_leg_lengths
+from seislvl.presets import TABLE1
+
+
+@pytest.mark.parametrize("row", TABLE1, ids=lambda r: f"row{r.number}")
+def test_table1_tilts_within_0p2_degree(row):
+    """Table 1 prints tilts to 0.1 degree; the plane through the feet reproduces them."""
+    t = ground_tilt(row.leg_lengths_m)
+    assert t.tilt_x_deg == pytest.approx(row.tilt_x_deg, abs=0.2)
+    assert t.tilt_y_deg == pytest.approx(row.tilt_y_deg, abs=0.2)
+
+
+def test_fifteen_degrees_is_50p2_mm_over_1p5_r():
+    lengths = level_leg_lengths(15.0, 0.0)
+    assert lengths[0] == pytest.approx(0.0755)
+    assert lengths[1] - lengths[0] == pytest.approx(1.5 * 0.125 * math.tan(math.radians(15)))
+    assert lengths[1] == pytest.approx(0.1257, abs=5e-5)  # Table 1 row 2
+    assert lengths[1] == lengths[2]
+
+
+def test_leg_layout_clockwise_from_x():
+    xy = leg_axis_xy(0.125)
+    assert xy[0] == pytest.approx([0.125, 0.0])
+    assert xy[1, 1] < 0 < xy[2, 1]  # leg 2 at -120 deg: clockwise seen from the top
+    assert xy[1, 0] == pytest.approx(xy[2, 0])
+
+
+def test_mirror_symmetry_flips_tilt_y():
+    a = ground_tilt((0.08, 0.11, 0.09))
+    b = ground_tilt((0.08, 0.09, 0.11))
+    assert b.tilt_y_deg == pytest.approx(-a.tilt_y_deg)
+    assert b.tilt_x_deg == pytest.approx(a.tilt_x_deg)
+
+
+def test_equal_legs_are_flat():
+    t = ground_tilt((0.1, 0.1, 0.1))
+    assert t.tilt_x_deg == 0.0 and t.tilt_y_deg == 0.0 and math.isnan(t.downhill_azimuth_deg)
+
+
+@given(
+    r=st.floats(0.0, 15.0 - 1e-6),
+    az=st.floats(-180.0, 180.0),
+)
+def test_level_then_tilt_round_trip(r, az):
+    slope = math.tan(math.radians(r))
+    tx = math.degrees(math.atan(slope * math.cos(math.radians(az))))
+    ty = math.degrees(math.atan(slope * math.sin(math.radians(az))))
+    lengths = level_leg_lengths(tx, ty)
+    assert min(lengths) == pytest.approx(0.0755)
+    t = ground_tilt(lengths)
+    assert t.tilt_x_deg == pytest.approx(tx, abs=1e-9)
+    assert t.tilt_y_deg == pytest.approx(ty, abs=1e-9)
+
+
+@pytest.mark.parametrize(("tx", "ty"), [(15.5, 0.0), (11.0, 11.0), (math.nan, 0.0), (0.0, 95.0)])
+def test_level_rejects_beyond_design(tx, ty):
+    with pytest.raises(ConfigError):
+        level_leg_lengths(tx, ty)
+
+
+def test_level_rejects_stroke_overrun():
+    with pytest.raises(ConfigError, match="stroke"):
+        level_leg_lengths(14.0, 0.0, shortest_m=0.12)
+
+
+def test_tilt_rejects_bad_input():
+    with pytest.raises(ConfigError):
+        ground_tilt((0.1, 0.1))
+    with pytest.raises(ConfigError):
+        ground_tilt((0.1, math.nan, 0.1))

@@ -1,0 +1,219 @@
+"""Eigenmodes: orthogonality, scaling laws, symmetry, labels, and the paper's lab fits."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from seislvl.config import LVLConfig
+from seislvl.matrices import mass_matrix, stiffness_matrix
+from seislvl.modes import eigenmodes
+from seislvl.presets import PRESETS, get_preset
+from seislvl.sweeps import mode_count_range, sweep
+
+ISOTROPIC = ((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108))
+
+
+def test_shapes_are_mass_normalised(fig13):
+    modes = eigenmodes(fig13)
+    m, k = mass_matrix(fig13), stiffness_matrix(fig13)
+    phi = modes.shapes
+    assert np.allclose(phi.T @ m @ phi, np.eye(21), atol=1e-10)
+    omega2 = (2 * np.pi * modes.frequencies_hz) ** 2
+    assert np.allclose(phi.T @ k @ phi, np.diag(omega2), rtol=1e-9, atol=1e-6 * omega2.max())
+    assert np.allclose(modes.energy.sum(axis=0), 1.0)
+    assert np.all(np.diff(modes.frequencies_hz) >= 0)
+
+
+def _explicit(c):
+    return dataclasses.replace(c, kh_p=c.effective_kh_p, leg_masses_kg=c.effective_leg_masses_kg)
+
+
+def test_stiffness_times_four_doubles_frequencies(fig13):
+    c = _explicit(fig13)
+    f = eigenmodes(c).frequencies_hz
+    scaled = dataclasses.replace(
+        c,
+        **{k: tuple(4 * x for x in getattr(c, k)) for k in ("kv_p", "kh_p", "kv_g", "kh_g", "c_g")},
+    )
+    assert np.allclose(eigenmodes(scaled).frequencies_hz, 2 * f, rtol=1e-9)
+
+
+def test_masses_times_four_halve_frequencies(fig13):
+    c = _explicit(fig13)
+    f = eigenmodes(c).frequencies_hz
+    scaled = dataclasses.replace(
+        c,
+        total_mass_kg=4 * c.total_mass_kg,
+        total_inertia_kg_m2=tuple(tuple(4 * x for x in row) for row in c.total_inertia_kg_m2),
+        leg_masses_kg=tuple(4 * m for m in c.leg_masses_kg),
+    )
+    assert np.allclose(eigenmodes(scaled).frequencies_hz, f / 2, rtol=1e-9)
+
+
+def test_no_ground_gives_exactly_six_rigid_body_modes():
+    """Without ground the assembly is free: six rigid-body modes, provided the leg-platform
+    joint resists relative tilt (kr_p > 0, the legs being screwed at two places)."""
+    modes = eigenmodes(LVLConfig(kv_g=0.0, kh_g=0.0, c_g=0.0, kr_p=1e3))
+    assert np.count_nonzero(modes.frequencies_hz == 0.0) == 6
+    assert modes.frequencies_hz[6] > 100.0
+    translation_only = eigenmodes(LVLConfig(kv_g=0.0, kh_g=0.0, c_g=0.0), rotations=False)
+    assert np.count_nonzero(translation_only.frequencies_hz == 0.0) == 3
+
+
+def test_no_ground_in_the_papers_joint_adds_six_leg_swing_mechanisms():
+    """In Eqs. 7-9 as written a leg hangs from one point spring, which transmits no moment:
+    with no ground each leg swings freely about its top in two directions, so the free
+    assembly has 6 rigid-body modes plus 6 zero-frequency leg mechanisms."""
+    modes = eigenmodes(LVLConfig(kv_g=0.0, kh_g=0.0, c_g=0.0))
+    zero = modes.frequencies_hz == 0.0
+    assert np.count_nonzero(zero) == 12
+    legs = [modes.labels[k] for k in np.flatnonzero(zero) if modes.labels[k].startswith("leg")]
+    assert len(legs) >= 3
+
+
+def test_symmetric_tripod_gives_degenerate_horizontal_pair():
+    """Equal legs, equal feet and an inertia symmetric about Z: the three-fold symmetry makes
+    the two horizontal modes degenerate; the basis is fixed to X and Y."""
+    modes = eigenmodes(LVLConfig(total_inertia_kg_m2=ISOTROPIC))
+    f = modes.horizontal_frequencies_hz
+    assert f[1] - f[0] < 1e-7 * f[0]
+    i, j = modes.horizontal_pair()
+    assert modes.labels[i] == "platform translation X"
+    assert modes.labels[j] == "platform translation Y"
+    assert modes.direction_deg[i] == pytest.approx(0.0, abs=1e-6)
+    assert modes.direction_deg[j] == pytest.approx(90.0, abs=1e-6)
+
+
+def test_table2_inertia_keeps_pair_nearly_degenerate(fig13):
+    """With Table 2's (slightly anisotropic) inertia the pair stays within 0.5 %."""
+    f = eigenmodes(fig13).horizontal_frequencies_hz
+    assert f[1] / f[0] - 1 < 5e-3
+
+
+def test_series_law_of_leg_and_ground_compliances():
+    """With rigid vertical links, no CoG offset and (near) massless legs, each leg is three
+    compliances in series: 1/k = 1/kh_p + 1/kh_g + L^2/C_g (leg rotating on the ground torque).
+    This is the origin of the trade-off curve of Eq. 19."""
+    L, kh_p, kh_g, c_g = 0.1, 8e5, 3e5, 2e4
+    c = LVLConfig(leg_lengths_m=(L,) * 3, kh_p=kh_p, kh_g=kh_g, c_g=c_g, kv_g=math.inf,
+                  kv_p=math.inf, cg_height_m=0.0, total_inertia_kg_m2=ISOTROPIC,
+                  leg_masses_kg=(1e-5,) * 3)
+    k_leg = 1 / (1 / kh_p + 1 / kh_g + L**2 / c_g)
+    expected = math.sqrt(3 * k_leg / c.total_mass_kg) / (2 * math.pi)
+    assert eigenmodes(c).horizontal_frequencies_hz == pytest.approx([expected] * 2, rel=1e-4)
+    modes = eigenmodes(c)
+    yaw = modes.frequencies_hz[modes.labels.index("platform yaw")]
+    from seislvl.bodies import lvl_bodies
+
+    j_zz = lvl_bodies(c).platform_inertia_kg_m2[2, 2]
+    assert yaw == pytest.approx(math.sqrt(3 * k_leg * 0.125**2 / j_zz) / (2 * math.pi), rel=1e-4)
+
+
+def test_horizontal_pair_is_tracked_by_energy_not_rank():
+    """On soft vertical ground the rocking modes drop below the horizontal ones; the pair must
+    still be the platform's horizontal translations."""
+    modes = eigenmodes(LVLConfig(kv_g=1e5))
+    i, j = modes.horizontal_pair()
+    assert (i, j) != (0, 1)
+    assert all("translation X" in modes.labels[k] or "translation Y" in modes.labels[k]
+               for k in (i, j))
+    assert modes.platform_horizontal_share[[i, j]].min() > 0.5
+
+
+def test_to_dict_is_json_ready(fig13):
+    import json
+
+    d = eigenmodes(fig13).to_dict()
+    assert len(d["frequencies_hz"]) == len(d["labels"]) == 21
+    json.dumps(d, allow_nan=False)
+
+
+def test_fig13_published_fit_against_table1_row1():
+    """Fig. 13 fit (Q = 33, kh_g = 3.15e5 N/m, C_g = 3.7e4 N m/rad) against the measured
+    45.4/45.4 Hz of Table 1 row 1.  The model gives 44.76/44.78 Hz, 1.4 % low, with the two
+    quantities the paper does not give at their defaults (kv_g = 1e7 N/m, CoG 3 cm above the
+    attachment plane); moving the CoG to the attachment plane gives 45.16 Hz.  The tolerance,
+    2 %, covers those assumptions; the paper's 0.3 Hz measurement scatter is 0.7 %."""
+    f = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
+    assert f == pytest.approx([45.4, 45.4], rel=0.02)
+
+
+def test_fig15_published_fit_against_table1_row6():
+    """Fig. 15 fit (Q = 40, kh_g = 2.9e5 N/m, C_g = 1.72e4 N m/rad) against 40.2/40.1 Hz
+    (Table 1 row 6, measured on the SP axes).  The model gives 39.95/39.96 Hz (-0.6 %)."""
+    f = eigenmodes(get_preset("fig15").config).horizontal_frequencies_hz
+    assert f == pytest.approx([40.1, 40.2], rel=0.01)
+
+
+def test_fig14_published_fit_disagrees_with_table1_row5():
+    """Fig. 14's per-leg fit against 36.1/37.6 Hz (Table 1 row 5): the model gives
+    27.3/30.9 Hz with kv_g = 5.5e5 N/m (sand, Fig. 20) and 27.9/33.9 Hz on rigid vertical
+    ground.  No ordering of the published per-leg values onto the legs lifts the lower mode
+    above 28 Hz: leg 3's kh_g = 0.63e5 N/m makes that leg's series compliance
+    (1/kh_p + 1/kh_g + L^2/C_g) dominate, and the total horizontal stiffness is about 20 %
+    below what 36-38 Hz needs.  We think the paper's model or its printed per-leg values
+    differ from Eqs. 1-10 as written (e.g. the leg numbering used for the fit); the preset is
+    kept as published and the gap is reported, not tuned away."""
+    import itertools
+
+    c = get_preset("fig14").config
+    f = eigenmodes(c).horizontal_frequencies_hz
+    assert 26.0 < f[0] < 29.0 and 29.0 < f[1] < 32.0
+    best_low = max(
+        eigenmodes(dataclasses.replace(c, kh_g=tuple(c.kh_g[i] for i in p),
+                                       c_g=tuple(c.c_g[i] for i in p),
+                                       kv_g=math.inf)).horizontal_frequencies_hz[0]
+        for p in itertools.permutations(range(3))
+    )
+    assert best_low < 30.0 < 36.1
+
+
+def test_only_two_modes_below_50hz_needs_stiff_vertical_ground():
+    """Sect. 5.1: "only two of the obtained frequencies are below 50 Hz".  For the Fig. 13 fit
+    this holds in the model for kv_g above about 1.24e6 N/m; below, the two rocking modes
+    fall under 50 Hz too."""
+    c = get_preset("fig13").config
+    assert eigenmodes(c).count_below(50.0) == 2
+    r = mode_count_range(c, "kv_g")
+    assert 1.0e6 < r.lower < 1.5e6
+    assert r.upper == pytest.approx(1e12)
+    assert eigenmodes(dataclasses.replace(c, kv_g=0.9 * r.lower)).count_below(50.0) > 2
+
+
+def test_fig15_yaw_mode_is_below_50hz():
+    """For the Fig. 15 fit the yaw mode (46 Hz) lies below 50 Hz for every kv_g: the model
+    cannot satisfy 'only two modes below 50 Hz' there."""
+    c = get_preset("fig15").config
+    modes = eigenmodes(c)
+    assert modes.count_below(50.0) == 3
+    assert modes.labels[2] == "platform yaw"
+    assert mode_count_range(c, "kv_g", n=21).lower is None
+
+
+def test_kv_g_dependence_of_fitted_presets():
+    """The horizontal frequencies of the Fig. 13 fit move by less than 1 % for kv_g from
+    5e6 N/m up (rigid-ground limit 44.9 Hz; 1.4 % at 3e6 N/m), but by more than 5 % near
+    1e6 N/m, where the rocking modes cross them."""
+    c = get_preset("fig13").config
+    stiff = sweep(c, "kv_g", np.geomspace(5e6, 1e12, 9)).horizontal_hz
+    assert np.ptp(stiff, axis=0).max() / stiff.min() < 0.01
+    soft = eigenmodes(dataclasses.replace(c, kv_g=1e6)).horizontal_frequencies_hz
+    assert np.abs(soft / stiff[-1] - 1).max() > 0.05
+
+
+def test_higher_centre_of_gravity_lowers_horizontal_modes():
+    """The CoG height (not in the paper) couples translation to rocking: above the attachment
+    plane, a higher CoG lowers the horizontal frequencies."""
+    s = sweep(get_preset("fig13").config, "cg-height", np.linspace(0.01, 0.1, 10))
+    assert np.all(np.diff(s.horizontal_hz[:, 0]) < 0)
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_solves(name):
+    modes = eigenmodes(PRESETS[name].config)
+    assert len(modes) == 21
+    assert np.all(modes.frequencies_hz > 0)
+    f = modes.horizontal_frequencies_hz
+    assert 20.0 < f[0] <= f[1] < 60.0
