@@ -2,9 +2,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import pytest  # noqa: E402
+import pytest
 
-from seislvl.presets import get_preset  # noqa: E402
+from seislvl.presets import get_preset
 
 
 @pytest.fixture

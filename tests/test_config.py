@@ -100,8 +100,10 @@ def test_replace_makes_variants():
         ({"total_inertia_kg_m2": ((1, 0, 0), (0, -1, 0), (0, 0, 1))}, "total_inertia_kg_m2"),
         ({"total_inertia_kg_m2": ((1, 0), (0, 1))}, "total_inertia_kg_m2"),
         # positive definite, but smaller than the legs' share: platform inertia not PD (Eq. 11)
-        ({"total_inertia_kg_m2": ((1e-4, 0, 0), (0, 1e-4, 0), (0, 0, 1e-4))},
-         "total_inertia_kg_m2"),
+        (
+            {"total_inertia_kg_m2": ((1e-4, 0, 0), (0, 1e-4, 0), (0, 0, 1e-4))},
+            "total_inertia_kg_m2",
+        ),
         ({"kh_g": "soft"}, "kh_g"),
     ],
 )
@@ -113,8 +115,11 @@ def test_invalid_values_raise_config_error_naming_field(changes, field):
 
 
 def test_error_message_names_value_and_range():
-    with pytest.raises(ConfigError, match=r"leg_lengths_m\[1\]: invalid value 0\.2; allowed: "
-                                          r"0\.0755 to 0\.1345 m"):
+    with pytest.raises(
+        ConfigError,
+        match=r"leg_lengths_m\[1\]: invalid value 0\.2; allowed: "
+        r"0\.0755 to 0\.1345 m",
+    ):
         LVLConfig(leg_lengths_m=(0.08, 0.2, 0.08))
 
 
@@ -139,8 +144,14 @@ def test_toml_round_trip_is_exact(tmp_path, name):
 
 
 def test_toml_round_trip_with_inf_and_overrides(tmp_path):
-    config = LVLConfig(kv_g=math.inf, kh_g=(1e5, 0.0, 3.3e5), kh_p=7.9e5,
-                       leg_masses_kg=(0.06, 0.07, 0.08), q=math.inf, cg_height_m=0.1 / 3)
+    config = LVLConfig(
+        kv_g=math.inf,
+        kh_g=(1e5, 0.0, 3.3e5),
+        kh_p=7.9e5,
+        leg_masses_kg=(0.06, 0.07, 0.08),
+        q=math.inf,
+        cg_height_m=0.1 / 3,
+    )
     path = tmp_path / "c.toml"
     save_config(config, path)
     loaded = load_config(path)

@@ -76,8 +76,14 @@ def _rigid_motion(c, translation, rotation):
 
 @pytest.mark.parametrize(
     ("translation", "rotation"),
-    [((1, 0, 0), (0, 0, 0)), ((0, 1, 0), (0, 0, 0)), ((0, 0, 1), (0, 0, 0)),
-     ((0, 0, 0), (1, 0, 0)), ((0, 0, 0), (0, 1, 0)), ((0, 0, 0), (0, 0, 1))],
+    [
+        ((1, 0, 0), (0, 0, 0)),
+        ((0, 1, 0), (0, 0, 0)),
+        ((0, 0, 1), (0, 0, 0)),
+        ((0, 0, 0), (1, 0, 0)),
+        ((0, 0, 0), (0, 1, 0)),
+        ((0, 0, 0), (0, 0, 1)),
+    ],
 )
 def test_rigid_motions_strain_no_platform_leg_spring(translation, rotation):
     """Structural springs (Eq. 7) store no energy under a rigid motion of the assembly: the leg

@@ -97,9 +97,17 @@ def test_series_law_of_leg_and_ground_compliances():
     compliances in series: 1/k = 1/kh_p + 1/kh_g + L^2/C_g (leg rotating on the ground torque).
     This is the origin of the trade-off curve of Eq. 19."""
     L, kh_p, kh_g, c_g = 0.1, 8e5, 3e5, 2e4
-    c = LVLConfig(leg_lengths_m=(L,) * 3, kh_p=kh_p, kh_g=kh_g, c_g=c_g, kv_g=math.inf,
-                  kv_p=math.inf, cg_height_m=0.0, total_inertia_kg_m2=ISOTROPIC,
-                  leg_masses_kg=(1e-5,) * 3)
+    c = LVLConfig(
+        leg_lengths_m=(L,) * 3,
+        kh_p=kh_p,
+        kh_g=kh_g,
+        c_g=c_g,
+        kv_g=math.inf,
+        kv_p=math.inf,
+        cg_height_m=0.0,
+        total_inertia_kg_m2=ISOTROPIC,
+        leg_masses_kg=(1e-5,) * 3,
+    )
     k_leg = 1 / (1 / kh_p + 1 / kh_g + L**2 / c_g)
     expected = math.sqrt(3 * k_leg / c.total_mass_kg) / (2 * math.pi)
     assert eigenmodes(c).horizontal_frequencies_hz == pytest.approx([expected] * 2, rel=1e-4)
@@ -117,8 +125,9 @@ def test_horizontal_pair_is_tracked_by_energy_not_rank():
     modes = eigenmodes(LVLConfig(kv_g=1e5))
     i, j = modes.horizontal_pair()
     assert (i, j) != (0, 1)
-    assert all("translation X" in modes.labels[k] or "translation Y" in modes.labels[k]
-               for k in (i, j))
+    assert all(
+        "translation X" in modes.labels[k] or "translation Y" in modes.labels[k] for k in (i, j)
+    )
     assert modes.platform_horizontal_share[[i, j]].min() > 0.5
 
 
@@ -162,9 +171,11 @@ def test_fig14_published_fit_disagrees_with_table1_row5():
     f = eigenmodes(c).horizontal_frequencies_hz
     assert 26.0 < f[0] < 29.0 and 29.0 < f[1] < 32.0
     best_low = max(
-        eigenmodes(dataclasses.replace(c, kh_g=tuple(c.kh_g[i] for i in p),
-                                       c_g=tuple(c.c_g[i] for i in p),
-                                       kv_g=math.inf)).horizontal_frequencies_hz[0]
+        eigenmodes(
+            dataclasses.replace(
+                c, kh_g=tuple(c.kh_g[i] for i in p), c_g=tuple(c.c_g[i] for i in p), kv_g=math.inf
+            )
+        ).horizontal_frequencies_hz[0]
         for p in itertools.permutations(range(3))
     )
     assert best_low < 30.0 < 36.1

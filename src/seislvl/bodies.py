@@ -19,6 +19,7 @@ legs weigh 0.05-0.1 kg against 9 kg, so the choice moves the platform modes by w
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +29,7 @@ from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
 from seislvl.geometry import leg_axis_xy
 
-__all__ = ["LVLBodies", "lvl_bodies"]
+__all__ = ["LVLBodies", "bodies_from_key", "lvl_bodies"]
 
 
 @dataclass(frozen=True)
@@ -67,12 +68,23 @@ class LVLBodies:
     foot_m: NDArray[np.float64]
 
 
+_EYE3 = np.eye(3)
+
+
 def _parallel_axis(mass: float, r: NDArray[np.float64]) -> NDArray[np.float64]:
-    return mass * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+    return mass * (np.dot(r, r) * _EYE3 - np.outer(r, r))
+
+
+def _positive_definite(a: NDArray[np.float64]) -> bool:
+    try:
+        np.linalg.cholesky(a)
+    except np.linalg.LinAlgError:
+        return False
+    return True
 
 
 def lvl_bodies(config: LVLConfig) -> LVLBodies:
-    """Lay out the platform and legs of ``config`` (cached on the configuration).
+    """Lay out the platform and legs of ``config`` (cached by geometry).
 
     Parameters
     ----------
@@ -88,31 +100,34 @@ def lvl_bodies(config: LVLConfig) -> LVLBodies:
     ConfigError
         If the platform inertia left after removing the legs (Eq. 11) is not positive definite.
     """
-    cached = config._cache.get("bodies")
-    if cached is not None:
-        return cached
-    lengths = np.array(config.leg_lengths_m)
-    masses = np.array(config.effective_leg_masses_kg)
-    xy = leg_axis_xy(config.leg_circle_radius_m)
-    z_top = -config.cg_height_m
+    return bodies_from_key(config.geometry_key)
+
+
+@functools.lru_cache(maxsize=1024)
+def bodies_from_key(key: tuple) -> LVLBodies:
+    """:func:`lvl_bodies` from :attr:`LVLConfig.geometry_key` (cached)."""
+    total_mass, total_inertia, leg_lengths, radius, cg_height, r_tube, leg_masses = key
+    lengths = np.array(leg_lengths)
+    masses = np.array(leg_masses)
+    xy = leg_axis_xy(radius)
+    z_top = -cg_height
     attachment = np.column_stack([xy, np.full(3, z_top)])
     foot = np.column_stack([xy, z_top - lengths])
     leg_cg = np.column_stack([xy, z_top - lengths / 2])
-    r_tube = config.leg_tube_radius_m
     leg_tilt_j = masses * (3 * r_tube**2 + lengths**2) / 12.0
 
-    platform_mass = config.total_mass_kg - masses.sum()
+    platform_mass = total_mass - masses.sum()
     platform_cg = -(masses[:, None] * leg_cg).sum(axis=0) / platform_mass
-    j_p = config.inertia_matrix.copy()
+    j_p = np.array(total_inertia, dtype=float)
     for i in range(3):
         j_leg = np.diag([leg_tilt_j[i], leg_tilt_j[i], masses[i] * r_tube**2 / 2])
         j_p -= j_leg + _parallel_axis(masses[i], leg_cg[i])
     j_p -= _parallel_axis(platform_mass, platform_cg)
     j_p = 0.5 * (j_p + j_p.T)
-    if np.min(np.linalg.eigvalsh(j_p)) <= 0:
+    if not _positive_definite(j_p):
         raise ConfigError(
             "total_inertia_kg_m2",
-            config.total_inertia_kg_m2,
+            total_inertia,
             "large enough that the platform inertia left after removing the legs (Eq. 11) "
             "is positive definite",
         )
@@ -128,5 +143,4 @@ def lvl_bodies(config: LVLConfig) -> LVLBodies:
     )
     for arr in (platform_cg, j_p, masses, leg_cg, leg_tilt_j, attachment, foot):
         arr.flags.writeable = False
-    config._cache["bodies"] = bodies
     return bodies

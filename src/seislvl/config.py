@@ -33,10 +33,11 @@ of 31.9 mm (L = 107.4 mm, 54 % of the stroke); at exactly half the stroke (29.5 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -287,7 +288,6 @@ class LVLConfig:
     kh_g: tuple[float, float, float] = (3.15e5,) * 3
     c_g: tuple[float, float, float] = (3.7e4,) * 3
     q: float = 33.0
-    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -330,14 +330,23 @@ class LVLConfig:
             for i, value in enumerate(values):
                 _check_stiffness(f"{name}[{i}]", value)
         set_(self, "total_inertia_kg_m2", _check_inertia(self.total_inertia_kg_m2))
-        legs_mass = sum(self.effective_leg_masses_kg)
+        if self.leg_masses_kg is None:
+            masses = tuple(leg_mass_from_length(length) for length in self.leg_lengths_m)
+        else:
+            masses = self.leg_masses_kg
+        if self.kh_p is None:
+            kh_p = tuple(kh_p_from_length(length) for length in self.leg_lengths_m)
+        else:
+            kh_p = self.kh_p
+        set_(self, "_derived", (masses, kh_p))
+        legs_mass = sum(masses)
         if legs_mass >= self.total_mass_kg:
             raise ConfigError(
                 "total_mass_kg",
                 self.total_mass_kg,
                 f"> the legs' total mass {legs_mass:.4g} kg (the platform mass must be positive)",
             )
-        # Platform inertia (Eq. 11) must be positive definite; computed once and cached.
+        # Platform inertia (Eq. 11) must be positive definite (computed once, cached).
         from seislvl.bodies import lvl_bodies
 
         lvl_bodies(self)
@@ -345,18 +354,25 @@ class LVLConfig:
     @property
     def effective_leg_masses_kg(self) -> tuple[float, float, float]:
         """Leg masses in use: ``leg_masses_kg`` or the length law (Table 2 range) [kg]."""
-        if self.leg_masses_kg is not None:
-            return self.leg_masses_kg
-        m = [leg_mass_from_length(length) for length in self.leg_lengths_m]
-        return (m[0], m[1], m[2])
+        return self._derived[0]
 
     @property
     def effective_kh_p(self) -> tuple[float, float, float]:
         """Platform-leg horizontal stiffnesses in use: ``kh_p`` or the length law [N/m]."""
-        if self.kh_p is not None:
-            return self.kh_p
-        k = [kh_p_from_length(length) for length in self.leg_lengths_m]
-        return (k[0], k[1], k[2])
+        return self._derived[1]
+
+    @property
+    def geometry_key(self) -> tuple:
+        """The fields that fix the bodies and spring points (not the stiffnesses)."""
+        return (
+            self.total_mass_kg,
+            self.total_inertia_kg_m2,
+            self.leg_lengths_m,
+            self.leg_circle_radius_m,
+            self.cg_height_m,
+            self.leg_tube_radius_m,
+            self.effective_leg_masses_kg,
+        )
 
     @property
     def inertia_matrix(self) -> np.ndarray:
@@ -365,6 +381,14 @@ class LVLConfig:
 
 
 def _check_inertia(value: Any) -> tuple[tuple[float, float, float], ...]:
+    try:
+        return _check_inertia_cached(value)
+    except TypeError:  # unhashable (lists, arrays)
+        return _check_inertia_cached.__wrapped__(value)
+
+
+@functools.lru_cache(maxsize=256)
+def _check_inertia_cached(value: Any) -> tuple[tuple[float, float, float], ...]:
     name = "total_inertia_kg_m2"
     try:
         arr = np.array(value, dtype=float)
@@ -372,11 +396,13 @@ def _check_inertia(value: Any) -> tuple[tuple[float, float, float], ...]:
         raise ConfigError(name, value, "a 3 x 3 matrix of numbers") from None
     if arr.shape != (3, 3) or not np.all(np.isfinite(arr)):
         raise ConfigError(name, value, "a finite 3 x 3 matrix")
-    scale = float(np.max(np.abs(arr))) or 1.0
-    if not np.allclose(arr, arr.T, rtol=0, atol=1e-12 * scale):
+    scale = float(np.abs(arr).max()) or 1.0
+    if float(np.abs(arr - arr.T).max()) > 1e-12 * scale:
         raise ConfigError(name, value, "a symmetric matrix")
-    if np.min(np.linalg.eigvalsh(arr)) <= 0:
-        raise ConfigError(name, value, "a positive definite matrix")
+    try:
+        np.linalg.cholesky(arr)
+    except np.linalg.LinAlgError:
+        raise ConfigError(name, value, "a positive definite matrix") from None
     return tuple(tuple(float(x) for x in row) for row in arr)
 
 

@@ -28,12 +28,13 @@ all rotations held at zero).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.bodies import lvl_bodies
+from seislvl.bodies import bodies_from_key
 from seislvl.config import LVLConfig
 
 __all__ = [
@@ -64,7 +65,6 @@ TRANSLATION_DOFS: tuple[int, ...] = (0, 1, 2) + tuple(
     6 + 5 * i + c for i in range(3) for c in range(3)
 )
 _PLATFORM = slice(0, 6)
-_VERTICAL = np.array([0.0, 0.0, 1.0])
 
 
 def _leg_slice(i: int) -> slice:
@@ -81,10 +81,6 @@ def dof_names(*, rotations: bool = True) -> tuple[str, ...]:
     return tuple(DOF_NAMES[i] for i in dof_indices(rotations=rotations))
 
 
-def _skew(r: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 def point_transform(r: NDArray[np.float64], *, n_rot: int = 3) -> NDArray[np.float64]:
     """``T = [I, -[r]_x]`` mapping a body's (u, theta) to the displacement of point ``r``.
 
@@ -99,27 +95,62 @@ def point_transform(r: NDArray[np.float64], *, n_rot: int = 3) -> NDArray[np.flo
     -------
     ndarray, shape (3, 3 + n_rot)
     """
-    return np.hstack([np.eye(3), -_skew(np.asarray(r, dtype=float))[:, :n_rot]])
+    x, y, z = (float(v) for v in r)
+    t = np.zeros((3, 6))
+    t[0, 0] = t[1, 1] = t[2, 2] = 1.0
+    # -[r]_x: theta x r = -r x theta
+    t[0, 4], t[0, 5] = z, -y
+    t[1, 3], t[1, 5] = -z, x
+    t[2, 3], t[2, 4] = y, -x
+    return t[:, : 3 + n_rot]
 
 
-def _spring_operators(config: LVLConfig) -> tuple[list, list]:
-    """Relative-displacement operators B (3 x 21) of the platform-leg and foot-ground springs."""
-    cached = config._cache.get("operators")
-    if cached is not None:
-        return cached
-    b = lvl_bodies(config)
-    top, foot = [], []
+# Rows of the link operator, ten per leg: platform-leg spring (x, y, z), foot-ground spring
+# (x, y, z), relative tilt of platform and leg (x, y), leg tilt against the ground (x, y).
+_ROWS_PER_LEG = 10
+_TOP, _FOOT, _REL_TILT, _GROUND_TILT = slice(0, 3), slice(3, 6), slice(6, 8), slice(8, 10)
+
+
+def _link_rows(config: LVLConfig) -> NDArray[np.float64]:
+    """Relative displacements/rotations of every link, shape (30, 21) (cached by geometry)."""
+    return _link_rows_cached(config.geometry_key)
+
+
+@functools.lru_cache(maxsize=1024)
+def _link_rows_cached(key: tuple) -> NDArray[np.float64]:
+    b = bodies_from_key(key)
+    rows = np.zeros((3, _ROWS_PER_LEG, N_DOF))
     for i in range(3):
         leg = _leg_slice(i)
-        op = np.zeros((3, N_DOF))
-        op[:, _PLATFORM] = point_transform(b.attachment_m[i] - b.platform_cg_m)
-        op[:, leg] = -point_transform(b.attachment_m[i] - b.leg_cg_m[i], n_rot=2)
-        top.append(op)
-        op = np.zeros((3, N_DOF))
-        op[:, leg] = point_transform(b.foot_m[i] - b.leg_cg_m[i], n_rot=2)
-        foot.append(op)
-    config._cache["operators"] = (top, foot)
-    return top, foot
+        r = rows[i]
+        r[_TOP, _PLATFORM] = point_transform(b.attachment_m[i] - b.platform_cg_m)
+        r[_TOP, leg] = -point_transform(b.attachment_m[i] - b.leg_cg_m[i], n_rot=2)
+        r[_FOOT, leg] = point_transform(b.foot_m[i] - b.leg_cg_m[i], n_rot=2)
+        s = 6 + 5 * i
+        r[6, 3], r[7, 4], r[6, s + 3], r[7, s + 4] = 1.0, 1.0, -1.0, -1.0
+        r[8, s + 3] = r[9, s + 4] = 1.0
+    rows = rows.reshape(3 * _ROWS_PER_LEG, N_DOF)
+    rows.flags.writeable = False
+    return rows
+
+
+def _link_stiffness(config: LVLConfig) -> NDArray[np.float64]:
+    """Stiffness of each row of :func:`_link_rows` (Table 2 symbols), shape (30,)."""
+    w = np.empty((3, _ROWS_PER_LEG))
+    w[:, 0] = w[:, 1] = config.effective_kh_p
+    w[:, 2] = config.kv_p
+    w[:, 3] = w[:, 4] = config.kh_g
+    w[:, 5] = config.kv_g
+    w[:, 6] = w[:, 7] = config.kr_p
+    w[:, 8] = w[:, 9] = config.c_g
+    return w.ravel()
+
+
+def _assemble(rows: NDArray[np.float64], weights: NDArray[np.float64]) -> NDArray[np.float64]:
+    finite = np.where(np.isfinite(weights), weights, 0.0)
+    keep = finite != 0
+    r = rows[keep]
+    return (r.T * finite[keep]) @ r
 
 
 def _restrict(matrix: NDArray[np.float64], rotations: bool) -> NDArray[np.float64]:
@@ -145,7 +176,12 @@ def mass_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.floa
         Block diagonal: ``M_p I``, the platform inertia about its CoG, and for each leg
         ``m_i I`` and its tilt inertia [kg, kg m^2].
     """
-    b = lvl_bodies(config)
+    return _restrict(_mass_matrix_cached(config.geometry_key).copy(), rotations)
+
+
+@functools.lru_cache(maxsize=256)
+def _mass_matrix_cached(key: tuple) -> NDArray[np.float64]:
+    b = bodies_from_key(key)
     m = np.zeros((N_DOF, N_DOF))
     m[0:3, 0:3] = b.platform_mass_kg * np.eye(3)
     m[3:6, 3:6] = b.platform_inertia_kg_m2
@@ -153,23 +189,8 @@ def mass_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.floa
         s = 6 + 5 * i
         m[s : s + 3, s : s + 3] = b.leg_masses_kg[i] * np.eye(3)
         m[s + 3, s + 3] = m[s + 4, s + 4] = b.leg_tilt_inertia_kg_m2[i]
-    return _restrict(m, rotations)
-
-
-def _add_spring(k: NDArray[np.float64], op: NDArray[np.float64], kh: float, kv: float) -> None:
-    if kh and math.isfinite(kh):
-        k += kh * (op[0:1].T @ op[0:1] + op[1:2].T @ op[1:2])
-    if kv and math.isfinite(kv):
-        k += kv * (op[2:3].T @ op[2:3])
-
-
-def _tilt_operator(i: int) -> NDArray[np.float64]:
-    """Relative tilt (rx, ry) of platform and leg ``i``, shape (2, 21)."""
-    op = np.zeros((2, N_DOF))
-    s = 6 + 5 * i
-    op[0, 3], op[1, 4] = 1.0, 1.0
-    op[0, s + 3], op[1, s + 4] = -1.0, -1.0
-    return op
+    m.flags.writeable = False
+    return m
 
 
 def structural_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -181,15 +202,9 @@ def structural_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArra
     -------
     ndarray, shape (21, 21) or (12, 12)
     """
-    top, _ = _spring_operators(config)
-    k = np.zeros((N_DOF, N_DOF))
-    for i in range(3):
-        _add_spring(k, top[i], config.effective_kh_p[i], config.kv_p[i])
-        kr = config.kr_p[i]
-        if kr and math.isfinite(kr):
-            op = _tilt_operator(i)
-            k += kr * (op.T @ op)
-    return _restrict(k, rotations)
+    w = _link_stiffness(config).reshape(3, _ROWS_PER_LEG)
+    w[:, _FOOT] = w[:, _GROUND_TILT] = 0.0
+    return _restrict(_assemble(_link_rows(config), w.ravel()), rotations)
 
 
 def ground_stiffness_basis(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -202,22 +217,23 @@ def ground_stiffness_basis(config: LVLConfig, *, rotations: bool = True) -> NDAr
     ndarray, shape (3 feet, 3 parameters [kv_g, kh_g, c_g], n, n)
         With ``n`` = 21 (or 12 without rotations, where the ``c_g`` matrices are zero).
     """
-    cached = config._cache.get("ground_basis")
-    if cached is None:
-        _, foot = _spring_operators(config)
-        cached = np.zeros((3, 3, N_DOF, N_DOF))
-        for i in range(3):
-            op = foot[i]
-            cached[i, 0] = op[2:3].T @ op[2:3]
-            cached[i, 1] = op[0:1].T @ op[0:1] + op[1:2].T @ op[1:2]
-            s = 6 + 5 * i
-            cached[i, 2, s + 3, s + 3] = cached[i, 2, s + 4, s + 4] = 1.0
-        cached.flags.writeable = False
-        config._cache["ground_basis"] = cached
+    cached = _ground_basis_cached(config.geometry_key)
     if rotations:
         return cached
     idx = np.array(TRANSLATION_DOFS)
     return cached[:, :, idx][:, :, :, idx]
+
+
+@functools.lru_cache(maxsize=256)
+def _ground_basis_cached(key: tuple) -> NDArray[np.float64]:
+    rows = _link_rows_cached(key).reshape(3, _ROWS_PER_LEG, N_DOF)
+    basis = np.zeros((3, 3, N_DOF, N_DOF))
+    for i in range(3):
+        for p, sel in enumerate((slice(5, 6), slice(3, 5), _GROUND_TILT)):
+            r = rows[i, sel]
+            basis[i, p] = r.T @ r
+    basis.flags.writeable = False
+    return basis
 
 
 def stiffness_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -231,16 +247,7 @@ def stiffness_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np
     ndarray, shape (21, 21) or (12, 12)
         Symmetric positive semi-definite.
     """
-    k = structural_stiffness(config)
-    _, foot = _spring_operators(config)
-    for i in range(3):
-        _add_spring(k, foot[i], config.kh_g[i], config.kv_g[i])
-        c = config.c_g[i]
-        if c and math.isfinite(c):
-            s = 6 + 5 * i
-            k[s + 3, s + 3] += c
-            k[s + 4, s + 4] += c
-    return _restrict(k, rotations)
+    return _restrict(_assemble(_link_rows(config), _link_stiffness(config)), rotations)
 
 
 def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -255,26 +262,11 @@ def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[n
     ndarray, shape (n_constraints, 21) or (n_constraints, 12)
         Zero rows when every stiffness is finite.
     """
-    top, foot = _spring_operators(config)
-    rows = []
-    for i in range(3):
-        for op, kh, kv in (
-            (top[i], config.effective_kh_p[i], config.kv_p[i]),
-            (foot[i], config.kh_g[i], config.kv_g[i]),
-        ):
-            if kh == math.inf:
-                rows.extend([op[0], op[1]])
-            if kv == math.inf:
-                rows.append(op[2])
-        if rotations and config.kr_p[i] == math.inf:
-            rows.extend(_tilt_operator(i))
-        if rotations and config.c_g[i] == math.inf:
-            s = 6 + 5 * i
-            for c in (3, 4):
-                row = np.zeros(N_DOF)
-                row[s + c] = 1.0
-                rows.append(row)
-    c = np.array(rows).reshape(-1, N_DOF)
+    rigid = _link_stiffness(config) == math.inf
+    n = N_DOF if rotations else len(TRANSLATION_DOFS)
+    if not rigid.any():
+        return np.zeros((0, n))
+    c = _link_rows(config)[rigid]
     if not rotations:
         c = c[:, np.array(TRANSLATION_DOFS)]
     return c[np.any(c != 0, axis=1)]

@@ -10,6 +10,7 @@ platform horizontal motion, the azimuth of that motion.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -118,59 +119,71 @@ class Modes:
         }
 
 
-def _label(names: tuple[str, ...], e: NDArray[np.float64], phi: NDArray[np.float64]) -> str:
-    bodies: dict[str, float] = {}
-    for name, value in zip(names, e, strict=True):
-        body = name.split()[0]
-        bodies[body] = bodies.get(body, 0.0) + value
-    body = max(bodies, key=bodies.__getitem__)
-    comp = {
-        name.split()[1]: (value, x)
-        for name, value, x in zip(names, e, phi, strict=True)
-        if name.startswith(body + " ")
-    }
-
-    def get(c: str) -> float:
-        return comp.get(c, (0.0, 0.0))[0]
-
-    def amp(c: str) -> float:
-        return abs(comp.get(c, (0.0, 0.0))[1])
-
-    groups = {
-        "horizontal": get("ux") + get("uy"),
-        "vertical": get("uz"),
-        "tilt": get("rx") + get("ry"),
-        "yaw": get("rz"),
-    }
-    kind = max(groups, key=groups.__getitem__)
-    if body == "platform":
-        if kind == "horizontal":
-            return "platform translation " + ("X" if amp("ux") >= amp("uy") else "Y")
-        if kind == "vertical":
-            return "platform translation Z"
-        if kind == "tilt":
-            return "platform rocking about " + ("X" if amp("rx") >= amp("ry") else "Y")
-        return "platform yaw"
-    return f"{body[:3]} {body[3:]} {kind}"
+_KINDS = {"ux": 0, "uy": 0, "uz": 1, "rx": 2, "ry": 2, "rz": 3}
+_KIND_NAMES = ("horizontal", "vertical", "tilt", "yaw")
 
 
-def _align_degenerate(lam: NDArray, phi: NDArray, names: tuple[str, ...]) -> None:
-    """Fix the basis of exactly degenerate pairs: the first has no platform uy motion."""
-    ix, iy = names.index("platform ux"), names.index("platform uy")
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
-    k = 0
-    while k < lam.size - 1:
-        if abs(lam[k + 1] - lam[k]) <= _DEGENERATE_TOL * max(abs(lam[k]), 1e-12 * scale):
-            h = phi[[ix, iy]][:, [k, k + 1]]
-            if np.hypot(h[1, 0], h[1, 1]) > 0:
-                a = np.arctan2(-h[1, 0], h[1, 1])
-                c, s = np.cos(a), np.sin(a)
-                v0, v1 = phi[:, k].copy(), phi[:, k + 1].copy()
-                phi[:, k] = c * v0 + s * v1
-                phi[:, k + 1] = -s * v0 + c * v1
-            k += 2
+@functools.lru_cache(maxsize=8)
+def _dof_groups(names: tuple[str, ...]) -> tuple[tuple[str, ...], NDArray[np.float64], dict]:
+    """Bodies, a (bodies x 4 kinds, n_dof) grouping matrix and each DOF's index by name."""
+    bodies = tuple(dict.fromkeys(name.split()[0] for name in names))
+    group = np.zeros((4 * len(bodies), len(names)))
+    for j, name in enumerate(names):
+        body, comp = name.split()
+        group[4 * bodies.index(body) + _KINDS[comp], j] = 1.0
+    return bodies, group, {name: j for j, name in enumerate(names)}
+
+
+def _labels(names: tuple[str, ...], energy: NDArray, phi: NDArray) -> tuple[str, ...]:
+    bodies, group, index = _dof_groups(names)
+    n = energy.shape[1]
+    e = (group @ energy).reshape(len(bodies), 4, n)  # (body, kind, mode)
+    body_of = np.argmax(e.sum(axis=1), axis=0)
+    kind_of = np.argmax(e[body_of, :, np.arange(n)], axis=1)
+
+    def larger(a: str, b: str) -> NDArray[np.bool_]:
+        ja, jb = index.get(f"platform {a}"), index.get(f"platform {b}")
+        if ja is None or jb is None:
+            return np.ones(n, dtype=bool) if jb is None else np.zeros(n, dtype=bool)
+        return np.abs(phi[ja]) >= np.abs(phi[jb])
+
+    x_trans, x_rock = larger("ux", "uy").tolist(), larger("rx", "ry").tolist()
+    labels = []
+    for mode, (b, kind) in enumerate(zip(body_of.tolist(), kind_of.tolist(), strict=True)):
+        body = bodies[b]
+        if body != "platform":
+            labels.append(f"{body[:3]} {body[3:]} {_KIND_NAMES[kind]}")
+        elif kind == 0:
+            labels.append("platform translation " + ("X" if x_trans[mode] else "Y"))
+        elif kind == 1:
+            labels.append("platform translation Z")
+        elif kind == 2:
+            labels.append("platform rocking about " + ("X" if x_rock[mode] else "Y"))
         else:
-            k += 1
+            labels.append("platform yaw")
+    return tuple(labels)
+
+
+def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, ...]) -> None:
+    """Fix the basis of exactly degenerate pairs with platform horizontal motion: the first
+    mode of the pair gets no platform uy motion."""
+    _, _, index = _dof_groups(names)
+    ix, iy = index["platform ux"], index["platform uy"]
+    floor = 1e-12 * max(float(np.max(np.abs(lam))), 1e-300)
+    close = np.diff(lam) <= _DEGENERATE_TOL * np.maximum(np.abs(lam[:-1]), floor)
+    if not close.any():
+        return
+    horizontal = m[ix, ix] * phi[ix] ** 2 + m[iy, iy] * phi[iy] ** 2 > 0.1  # energy share
+    candidates = np.flatnonzero(close & horizontal[:-1] & horizontal[1:])
+    for k in candidates:
+        if k > 0 and close[k - 1] and k - 1 in candidates:
+            continue  # already paired with the previous mode
+        h = phi[[ix, iy]][:, [k, k + 1]]
+        a = np.arctan2(-h[1, 0], h[1, 1])
+        c, s = np.cos(a), np.sin(a)
+        v0, v1 = phi[:, k].copy(), phi[:, k + 1].copy()
+        phi[:, k] = c * v0 + s * v1
+        phi[:, k + 1] = -s * v0 + c * v1
 
 
 def solve_modes(
@@ -210,18 +223,18 @@ def solve_modes(
     if n_modes == 0:
         empty = np.zeros((m.shape[0], 0))
         return Modes(np.zeros(0), empty, names, (), empty)
-    lam, psi = scipy.linalg.eigh(kr, mr)
+    lam, psi = scipy.linalg.eigh(kr, mr, check_finite=False)
     phi = psi if basis is None else basis @ psi
     scale = max(float(np.max(np.abs(lam))), 1e-300)
     if lam[0] < -_ZERO_TOL * scale:
         raise SeislvlError(f"stiffness matrix is not positive semi-definite (eigenvalue {lam[0]})")
     lam = np.where(lam < _ZERO_TOL * scale, 0.0, lam)
-    _align_degenerate(lam, phi, names)
+    _align_degenerate(lam, phi, m, names)
     big = np.argmax(np.abs(phi), axis=0)
     phi *= np.sign(phi[big, np.arange(n_modes)])
     energy = phi * (m @ phi)
     freqs = np.sqrt(lam) / (2.0 * np.pi)
-    labels = tuple(_label(names, energy[:, j], phi[:, j]) for j in range(n_modes))
+    labels = _labels(names, energy, phi)
     return Modes(freqs, phi, names, labels, energy)
 
 

@@ -1,0 +1,124 @@
+"""Command line: output formats and one-line errors with exit code 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from seislvl.cli import main
+from seislvl.config import load_config
+from seislvl.presets import PRESETS
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_presets_table_and_json(capsys):
+    code, out, _ = run(capsys, "presets")
+    assert code == 0 and "fig13" in out and "mars-nominal" in out
+    code, out, _ = run(capsys, "presets", "--json")
+    data = json.loads(out)
+    assert {d["name"] for d in data} == set(PRESETS)
+    assert next(d for d in data if d["name"] == "fig13")["measured"]["fx_hz"] == 45.4
+
+
+def test_modes_table(capsys):
+    code, out, _ = run(capsys, "modes", "--preset", "fig13")
+    assert code == 0
+    lines = out.splitlines()
+    assert len(lines) == 1 + 21 + 1
+    assert "platform translation" in lines[1] and lines[1].endswith("*")
+
+
+def test_modes_json_with_set(capsys):
+    code, out, _ = run(capsys, "modes", "--preset", "fig13", "--set", "kh_g=1e5", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert set(data) >= {"frequencies_hz", "labels", "platform_share", "horizontal_pair"}
+    code2, out2, _ = run(capsys, "modes", "--preset", "fig13", "--json")
+    assert code2 == 0
+    low = [data["frequencies_hz"][i] for i in data["horizontal_pair"]]
+    high = [json.loads(out2)["frequencies_hz"][i] for i in json.loads(out2)["horizontal_pair"]]
+    assert max(low) < min(high)
+
+
+def test_modes_translation_only(capsys):
+    code, out, _ = run(capsys, "modes", "--translation-only", "--json")
+    assert code == 0
+    assert len(json.loads(out)["frequencies_hz"]) == 12
+
+
+def test_config_file_round_trip(capsys, tmp_path):
+    path = tmp_path / "c.toml"
+    code, _, _ = run(capsys, "config", "--preset", "fig14", "-o", str(path))
+    assert code == 0 and load_config(path) == PRESETS["fig14"].config
+    code, out, _ = run(capsys, "modes", "--config", str(path), "--json")
+    assert code == 0 and len(json.loads(out)["labels"]) == 21
+
+
+def test_sweep_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "s.png"
+    code, out, _ = run(
+        capsys,
+        "sweep",
+        "kh_g",
+        "--min",
+        "1e4",
+        "--max",
+        "1e6",
+        "--n",
+        "4",
+        "--json",
+        "--plot",
+        str(png),
+    )
+    data = json.loads(out)
+    assert code == 0 and len(data["values"]) == 4 and data["values"][0] == pytest.approx(1e4)
+    assert png.stat().st_size > 1000
+    code, out, _ = run(capsys, "sweep", "mass", "--n", "3")
+    assert code == 0 and len(out.splitlines()) == 4
+
+
+def test_tilt_and_level(capsys):
+    code, out, _ = run(capsys, "tilt", "0.0788", "0.1333", "0.11", "--json")
+    t = json.loads(out)
+    assert t["tilt_x_deg"] == pytest.approx(12.9, abs=0.2)
+    code, out, _ = run(capsys, "level", "--tilt-x", "15", "--json")
+    assert code == 0
+    assert json.loads(out)["leg_lengths_m"][1] == pytest.approx(0.1257, abs=5e-5)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["modes", "--preset", "nope"], "preset"),
+        (["modes", "--set", "kh_g=-1"], "kh_g[0]"),
+        (["modes", "--set", "kh_g"], "FIELD=VALUE"),
+        (["modes", "--set", "foo=1"], "foo"),
+        (["modes", "--set", "leg_lengths_m=0.3"], "leg_lengths_m[0]"),
+        (["modes", "--config", "/nonexistent.toml"], "config file"),
+        (["sweep", "kh_g", "--min", "-1"], "--min"),
+        (["sweep", "kh_g", "--n", "1"], "--n"),
+        (["level", "--tilt-x", "20"], "15"),
+        (["bogus"], "invalid choice"),
+    ],
+)
+def test_errors_are_one_line_exit_2(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1 and needle in err
+
+
+def test_console_script_entry_point():
+    proc = subprocess.run(
+        [sys.executable, "-m", "seislvl.cli", "modes", "--set", "q=0"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2 and "q: invalid value 0.0" in proc.stderr

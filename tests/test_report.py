@@ -1,0 +1,45 @@
+"""`seislvl reproduce`: the report has every section, with the paper's numbers beside ours."""
+
+import json
+
+import pytest
+
+from seislvl.cli import main
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    assert main(["reproduce", "-o", str(out), "--quick"]) == 0
+    return out
+
+
+def test_files_written(report):
+    html = (report / "index.html").read_text()
+    for title in ("Table 1", "Fig. 10", "Fig. 11", "Fig. 12", "Fig. 16", "Sect. 5.1"):
+        assert title in html
+    for name in (
+        "fig10_ladder.png",
+        "fig11_modes.png",
+        "fig12_sweeps.png",
+        "fig16_sensitivity.png",
+    ):
+        assert (report / name).stat().st_size > 5000
+        assert name in html
+
+
+def test_results_json_pairs_paper_and_model(report):
+    res = json.loads((report / "results.json").read_text())
+    rows = {r["row"]: r for r in res["table1"]}
+    assert set(rows) == {1, 2, 3, 4, 5, 6}
+    for r in rows.values():
+        assert abs(r["tilt_x_deg"]["model"] - r["tilt_x_deg"]["paper"]) < 0.2
+    assert rows[1]["measured_hz"] == [45.4, 45.4]
+    assert rows[1]["model_hz"][0] == pytest.approx(45.4, rel=0.02)
+    ladder = {s["step"]: s for s in res["ladder"]}
+    assert ladder["b"]["paper_hz"] == 119.7
+    assert ladder["b"]["model_vertical_hz"] == pytest.approx(119.7, abs=0.05)
+    assert res["ladder_step_c_massless_legs_hz"] == pytest.approx(104.9, abs=0.05)
+    assert res["two_modes_below_50hz_kv_g_range"]["fig13"]["lower_n_m"] > 1e6
+    assert len(res["fig11"]["frequencies_hz"]) == 21
+    assert set(res["fig16"]) == {"kh_g", "kv_g", "c_g"}

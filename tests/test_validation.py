@@ -1,0 +1,115 @@
+"""The validation ladder of Sect. 4.2 / Fig. 10 and its analytic limits (Eqs. 15-16)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from seislvl.validation import (
+    ladder_base,
+    scaled_mass,
+    series_stiffness,
+    validation_ladder,
+    vertical_frequency_hz,
+)
+
+
+@pytest.fixture(scope="module")
+def ladder():
+    return {s.key: s for s in validation_ladder()}
+
+
+@pytest.fixture(scope="module")
+def massless_ladder():
+    base = dataclasses.replace(ladder_base(), leg_masses_kg=(1e-7,) * 3)
+    return {s.key: s for s in validation_ladder(base=base)}
+
+
+def test_analytic_steps_match_the_papers_printed_values():
+    """Eq. 16: 3 x 1e6 N/m under 5.3 kg is 119.7 Hz; with kv_p = 3.3e6 N/m in series 104.9 Hz
+    (both printed to 0.1 Hz)."""
+    assert vertical_frequency_hz(1e6, 5.3) == pytest.approx(119.7, abs=0.05)
+    assert vertical_frequency_hz(series_stiffness(3.3e6, 1e6), 5.3) == pytest.approx(
+        104.9, abs=0.05
+    )
+
+
+def test_step_a_two_zero_horizontal_modes(ladder):
+    """(a) Everything rigid but kh_g = 0: only the platform's horizontal translation is free.
+    Rigid links are eliminated, so there is no spurious finite mode (the paper's large-number
+    stiffness left one below 5e5 Hz)."""
+    a = ladder["a"]
+    assert len(a.modes) == 2
+    assert np.all(a.modes.frequencies_hz == 0.0)
+    assert set(a.modes.labels) == {"platform translation X", "platform translation Y"}
+
+
+def test_step_b_vertical_mode_at_119p7_hz(ladder):
+    """(b) kv_g = 1e6 N/m: with legs rigidly joined to the platform the whole 5.3 kg moves on
+    three springs, exactly Eq. 16, whatever the leg masses."""
+    b = ladder["b"]
+    assert b.n_zero_modes == 2
+    assert b.vertical_mode_hz == pytest.approx(119.7, abs=0.05)
+    assert b.vertical_mode_hz == pytest.approx(b.analytic_hz, rel=1e-12)
+
+
+def test_step_c_two_springs_in_series_104p9_hz(ladder, massless_ladder):
+    """(c) kv_p released: 104.9 Hz for massless legs.  With the 75 g legs of the length law
+    the platform mode is 105.8 Hz (the legs' mass sits between the two springs)."""
+    assert massless_ladder["c"].vertical_mode_hz == pytest.approx(104.9, abs=0.05)
+    c = ladder["c"]
+    assert 104.9 < c.vertical_mode_hz < 107.0
+    # the three feet's vertical modes appear, far above
+    assert len(c.modes) == 6
+    feet = [
+        f
+        for f, lab in zip(c.modes.frequencies_hz, c.modes.labels, strict=True)
+        if lab.endswith("vertical")
+    ]
+    assert len(feet) == 3 and min(feet) > 1000.0
+
+
+def test_step_d_leg_horizontal_modes_come_down(ladder):
+    """(d) kh_p = 7.9e5 N/m: 12 DOF, the feet's horizontal modes appear, two zero modes
+    remain because kh_g is still zero."""
+    d = ladder["d"]
+    assert len(d.modes) == 12
+    assert d.n_zero_modes == 2
+    horizontal = [lab for lab in d.modes.labels if lab.endswith("horizontal")]
+    assert len(horizontal) == 6
+
+
+def test_step_e_no_zero_mode_left(ladder):
+    """(e) kh_g = 1e5 N/m: the structure is embedded, the zero modes disappear.  The lowest
+    pair follows kh_p and kh_g in series under the whole mass (within the legs' share)."""
+    e = ladder["e"]
+    assert e.n_zero_modes == 0 and e.expected_zero_modes == 0
+    expected = vertical_frequency_hz(series_stiffness(7.9e5, 1e5), 5.3)
+    assert e.modes.frequencies_hz[:2] == pytest.approx([expected] * 2, rel=0.02)
+
+
+def test_step_f_rotations_added(ladder):
+    """(f) 21 DOF: the translation modes reappear, mixed with rotations; rocking and yaw
+    appear.  The vertical platform mode is unchanged (it does not couple to rotation for a
+    symmetric tripod, up to the inertia's small off-diagonal terms)."""
+    f = ladder["f"]
+    assert len(f.modes) == 21 and f.n_zero_modes == 0
+    labels = set(f.modes.labels)
+    assert {"platform yaw", "platform rocking about X", "platform rocking about Y"} <= labels
+    assert f.vertical_mode_hz == pytest.approx(ladder["e"].vertical_mode_hz, rel=1e-3)
+    # rotations only add flexibility to the horizontal modes (Rayleigh: more DOF, lower f)
+    assert f.modes.horizontal_frequencies_hz.max() < ladder["e"].modes.frequencies_hz[1]
+
+
+def test_scaled_mass_scales_inertia():
+    base = ladder_base()
+    assert base.total_mass_kg == 5.3
+    assert base.total_inertia_kg_m2[0][0] == pytest.approx(0.237 * 5.3 / 9.082)
+    back = scaled_mass(base, 9.082)
+    assert back.total_inertia_kg_m2[2][2] == pytest.approx(0.108)
+
+
+def test_series_stiffness():
+    assert series_stiffness(2.0, 2.0) == 1.0
+    assert math.isclose(series_stiffness(3.3e6, 1e6), 3.3e6 / 4.3)
