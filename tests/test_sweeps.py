@@ -44,12 +44,13 @@ def test_fig16_kh_g_and_c_g_raise_the_frequencies(fig12):
 def test_fig16_kv_g_effect_differs_from_the_paper(fig12):
     """Fig. 16 shows no effect of kv_g over six decades.  In this model kv_g sets the rocking
     modes, which cross the horizontal pair near 1e6 N/m: there the horizontal frequencies move
-    by 8 % (Fig. 12 set), while on either side of the crossing they stay within 3 %."""
+    by up to 15 % (Fig. 12 set, 36.5-44.1 Hz on a 241-point grid), while on either side of the
+    crossing (<= 1e5 and >= 1e7 N/m) they stay within 0.5 %."""
     s = sweep(fig12, "kv_g", np.geomspace(1e4, 1e10, 25))
     h = s.horizontal_hz[:, 0]
     assert np.ptp(h) / h.max() > 0.05
     low, high = h[s.values <= 1e5], h[s.values >= 1e7]
-    assert np.ptp(low) / low.max() < 0.03 and np.ptp(high) / high.max() < 0.03
+    assert np.ptp(low) / low.max() < 0.005 and np.ptp(high) / high.max() < 0.005
 
 
 def test_mode_count_range_on_a_count_that_always_holds(fig12):

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from seislvl.bodies import lvl_bodies
 from seislvl.config import LVLConfig
@@ -60,6 +61,9 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
         else:
             ax.plot(number[k], floor, "o", mfc="none", color=_colour(label))
     ax.set_yscale("log")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    if np.any(f == 0):
+        ax.text(0.02, 0.02, "open markers: 0 Hz", transform=ax.transAxes, fontsize="x-small")
     ax.set_xlabel("mode number")
     ax.set_ylabel("frequency [Hz]")
     handles = [

@@ -322,7 +322,7 @@ def _sweeps(rep: Report, n: int) -> None:
         "Same base set. The paper: kh_g and C_g raise the horizontal frequencies considerably, "
         "kv_g over six decades does not change them. In this model kv_g moves the rocking "
         "modes, which cross the horizontal modes near kv_g = 1e6 N/m and mix with them there; "
-        "away from the crossing the horizontal frequencies stay within a few per cent.",
+        "away from the crossing the horizontal frequencies stay within 0.5 %.",
     )
     rep.table(["parameter", "min f [Hz]", "max f [Hz]", "range %"], rows)
     rep.figure(fig, "fig16_sensitivity.png", "Fig. 16 analogue")
