@@ -117,11 +117,12 @@ def bodies_from_key(key: tuple) -> LVLBodies:
     leg_tilt_j = masses * (3 * r_tube**2 + lengths**2) / 12.0
 
     platform_mass = total_mass - masses.sum()
-    platform_cg = -(masses[:, None] * leg_cg).sum(axis=0) / platform_mass
-    j_p = np.array(total_inertia, dtype=float)
-    for i in range(3):
-        j_leg = np.diag([leg_tilt_j[i], leg_tilt_j[i], masses[i] * r_tube**2 / 2])
-        j_p -= j_leg + _parallel_axis(masses[i], leg_cg[i])
+    platform_cg = -(masses @ leg_cg) / platform_mass
+    # Eq. 11: total inertia less each leg's own inertia and parallel-axis term, less the
+    # platform's own parallel-axis term.
+    own = np.diag([leg_tilt_j.sum(), leg_tilt_j.sum(), (masses * r_tube**2 / 2).sum()])
+    legs = (masses @ np.einsum("ij,ij->i", leg_cg, leg_cg)) * _EYE3 - (leg_cg.T * masses) @ leg_cg
+    j_p = np.array(total_inertia, dtype=float) - own - legs
     j_p -= _parallel_axis(platform_mass, platform_cg)
     j_p = 0.5 * (j_p + j_p.T)
     if not _positive_definite(j_p):

@@ -39,10 +39,14 @@ LEG_AZIMUTHS_DEG = (0.0, -120.0, 120.0)
 MAX_GROUND_TILT_DEG = 15.0
 
 
+_UNIT_XY = np.column_stack(
+    [np.cos(np.deg2rad(LEG_AZIMUTHS_DEG)), np.sin(np.deg2rad(LEG_AZIMUTHS_DEG))]
+)
+
+
 def leg_axis_xy(radius_m: float = 0.125) -> NDArray[np.float64]:
     """Horizontal positions of the three leg axes, shape (3, 2) [m]."""
-    az = np.deg2rad(LEG_AZIMUTHS_DEG)
-    return radius_m * np.column_stack([np.cos(az), np.sin(az)])
+    return radius_m * _UNIT_XY
 
 
 @dataclass(frozen=True)

@@ -47,6 +47,7 @@ __all__ = [
     "ground_stiffness_basis",
     "mass_matrix",
     "point_transform",
+    "point_transforms",
     "stiffness_matrix",
     "structural_stiffness",
 ]
@@ -65,10 +66,6 @@ TRANSLATION_DOFS: tuple[int, ...] = (0, 1, 2) + tuple(
     6 + 5 * i + c for i in range(3) for c in range(3)
 )
 _PLATFORM = slice(0, 6)
-
-
-def _leg_slice(i: int) -> slice:
-    return slice(6 + 5 * i, 11 + 5 * i)
 
 
 def dof_indices(*, rotations: bool = True) -> NDArray[np.intp]:
@@ -95,14 +92,19 @@ def point_transform(r: NDArray[np.float64], *, n_rot: int = 3) -> NDArray[np.flo
     -------
     ndarray, shape (3, 3 + n_rot)
     """
-    x, y, z = (float(v) for v in r)
-    t = np.zeros((3, 6))
-    t[0, 0] = t[1, 1] = t[2, 2] = 1.0
+    return point_transforms(np.asarray(r, dtype=float)[None, :])[0, :, : 3 + n_rot]
+
+
+def point_transforms(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`point_transform` for many points at once: (n, 3) -> (n, 3, 6)."""
+    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    t = np.zeros((r.shape[0], 3, 6))
+    t[:, 0, 0] = t[:, 1, 1] = t[:, 2, 2] = 1.0
     # -[r]_x: theta x r = -r x theta
-    t[0, 4], t[0, 5] = z, -y
-    t[1, 3], t[1, 5] = -z, x
-    t[2, 3], t[2, 4] = y, -x
-    return t[:, : 3 + n_rot]
+    t[:, 0, 4], t[:, 0, 5] = z, -y
+    t[:, 1, 3], t[:, 1, 5] = -z, x
+    t[:, 2, 3], t[:, 2, 4] = y, -x
+    return t
 
 
 # Rows of the link operator, ten per leg: platform-leg spring (x, y, z), foot-ground spring
@@ -120,15 +122,17 @@ def _link_rows(config: LVLConfig) -> NDArray[np.float64]:
 def _link_rows_cached(key: tuple) -> NDArray[np.float64]:
     b = bodies_from_key(key)
     rows = np.zeros((3, _ROWS_PER_LEG, N_DOF))
+    top_p = point_transforms(b.attachment_m - b.platform_cg_m)  # (3, 3, 6)
+    top_leg = point_transforms(b.attachment_m - b.leg_cg_m)[:, :, :5]
+    foot_leg = point_transforms(b.foot_m - b.leg_cg_m)[:, :, :5]
+    rows[:, _TOP, _PLATFORM] = top_p
+    rows[:, 6, 3] = rows[:, 7, 4] = 1.0
     for i in range(3):
-        leg = _leg_slice(i)
-        r = rows[i]
-        r[_TOP, _PLATFORM] = point_transform(b.attachment_m[i] - b.platform_cg_m)
-        r[_TOP, leg] = -point_transform(b.attachment_m[i] - b.leg_cg_m[i], n_rot=2)
-        r[_FOOT, leg] = point_transform(b.foot_m[i] - b.leg_cg_m[i], n_rot=2)
         s = 6 + 5 * i
-        r[6, 3], r[7, 4], r[6, s + 3], r[7, s + 4] = 1.0, 1.0, -1.0, -1.0
-        r[8, s + 3] = r[9, s + 4] = 1.0
+        rows[i, _TOP, s : s + 5] = -top_leg[i]
+        rows[i, _FOOT, s : s + 5] = foot_leg[i]
+        rows[i, 6, s + 3] = rows[i, 7, s + 4] = -1.0
+        rows[i, 8, s + 3] = rows[i, 9, s + 4] = 1.0
     rows = rows.reshape(3 * _ROWS_PER_LEG, N_DOF)
     rows.flags.writeable = False
     return rows
