@@ -41,9 +41,12 @@ __all__ = [
     "DOF_NAMES",
     "N_DOF",
     "TRANSLATION_DOFS",
+    "constraint_ground_input",
     "constraint_matrix",
     "dof_indices",
     "dof_names",
+    "foot_operator",
+    "ground_stiffness",
     "ground_stiffness_basis",
     "mass_matrix",
     "point_transform",
@@ -240,6 +243,22 @@ def _ground_basis_cached(key: tuple) -> NDArray[np.float64]:
     return basis
 
 
+def ground_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
+    """Ground part of [K]: the foot-ground springs and torques, finite parts only.
+
+    ``stiffness_matrix = structural_stiffness + ground_stiffness``; transfer functions scale
+    this part by (1 + i/Q) (Sect. 4.1).
+    """
+    w = _link_stiffness(config).reshape(3, _ROWS_PER_LEG)
+    w[:, _TOP] = w[:, _REL_TILT] = 0.0
+    return _restrict(_assemble(_link_rows(config), w.ravel()), rotations)
+
+
+def foot_operator(config: LVLConfig) -> NDArray[np.float64]:
+    """Displacement of each foot tip from the 21 DOF, shape (3 feet, 3 [x, y, z], 21)."""
+    return _link_rows(config).reshape(3, _ROWS_PER_LEG, N_DOF)[:, _FOOT]
+
+
 def stiffness_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
     """Stiffness matrix [K] of the model (Eqs. 2-10), finite springs only [N/m, N m/rad].
 
@@ -274,3 +293,24 @@ def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[n
     if not rotations:
         c = c[:, np.array(TRANSLATION_DOFS)]
     return c[np.any(c != 0, axis=1)]
+
+
+def constraint_ground_input(config: LVLConfig) -> NDArray[np.float64]:
+    """Right-hand side of the rigid links under ground motion: ``C q = G d``.
+
+    ``d`` holds the ground displacement under each foot, ``(foot1 x, y, z, foot2 x, ...)``.
+    A rigid foot-ground link makes the foot follow the ground along that direction; rigid
+    structural links and a rigid ground torque (the ground does not rotate) have zero
+    right-hand side.
+
+    Returns
+    -------
+    ndarray, shape (n_constraints, 9)
+        Rows in the order of :func:`constraint_matrix` (21-DOF model).
+    """
+    rigid = _link_stiffness(config) == math.inf
+    g = np.zeros((3, _ROWS_PER_LEG, 9))
+    for i in range(3):
+        for c in range(3):
+            g[i, 3 + c, 3 * i + c] = 1.0
+    return g.reshape(3 * _ROWS_PER_LEG, 9)[rigid]

@@ -1,0 +1,310 @@
+"""Transfer functions of the LVL: ground motion -> platform, points and sensors (Eq. 14).
+
+Inputs are ground displacements under the feet, either the same under all three feet
+(``inputs="rigid"``: ground x, y, z; long wavelengths) or independent under each foot
+(``inputs="feet"``: foot1 x, y, z, foot2 x, ... ; short wavelengths such as the HP3 waves of
+Sect. 5.2).  Outputs are displacements (and rotations, in rad) of the platform.  Because the
+system is linear and time-invariant, the same transfer function maps ground velocity to
+platform velocity and ground acceleration to platform acceleration: the arrays are
+dimensionless for translations and in rad/m for rotations.
+
+Attenuation (Sect. 4.1): the ground's elastic forces are scaled by ``(1 + i/Q)`` (a complex
+"hysteretic" stiffness, frequency-independent loss), so the equations of motion are
+
+    (K_s + (1 + i/Q) K_g - omega^2 M) q = (1 + i/Q) F d,
+
+with ``K_s`` the platform-leg springs, ``K_g`` the foot-ground springs and torques, ``F`` the
+forcing of the foot-ground springs by the ground displacement ``d``.  The ground does not
+rotate: the ground torque of Eq. 10 acts on the legs' absolute tilt.  Rigid links
+(infinite stiffness) become constraints ``C q = G d`` (a rigid foot-ground link makes the
+foot follow the ground).
+
+Two solvers give the same answer: ``method="direct"`` solves the complex system at every
+frequency; ``method="modal"`` (default, faster) expands it on the complex eigenvectors of the
+damped system, ``(K - omega^2 M)^-1 = Psi (Lambda - omega^2)^-1 Psi^-1 M^-1``, which is exact
+for any diagonalisable system (degenerate modes included), unlike a real-mode superposition
+with non-proportional damping.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from seislvl.bodies import lvl_bodies
+from seislvl.config import LVLConfig
+from seislvl.errors import ConfigError
+from seislvl.matrices import (
+    constraint_ground_input,
+    constraint_matrix,
+    foot_operator,
+    ground_stiffness,
+    mass_matrix,
+    point_transforms,
+    structural_stiffness,
+)
+
+__all__ = [
+    "PLATFORM_OUTPUTS",
+    "TransferFunction",
+    "frequency_response",
+    "input_names",
+    "platform_output_operator",
+    "point_output_operator",
+]
+
+PLATFORM_OUTPUTS = ("platform x", "platform y", "platform z",
+                    "platform rx", "platform ry", "platform rz")  # fmt: skip
+InputKind = Literal["rigid", "feet"]
+Method = Literal["modal", "direct"]
+
+
+def input_names(inputs: InputKind) -> tuple[str, ...]:
+    """Names of the inputs: ``ground x/y/z`` or ``foot1 x`` ... ``foot3 z``."""
+    if inputs == "rigid":
+        return ("ground x", "ground y", "ground z")
+    if inputs == "feet":
+        return tuple(f"foot{i} {c}" for i in (1, 2, 3) for c in "xyz")
+    raise ConfigError("inputs", inputs, "'rigid' or 'feet'")
+
+
+@dataclass(frozen=True)
+class TransferFunction:
+    """A transfer-function array and its axes.
+
+    Attributes
+    ----------
+    freq_hz
+        (n_freq,) frequencies [Hz].
+    values
+        (n_out, n_in, n_freq) complex.  Output displacement per input ground displacement
+        (equally velocity per velocity, acceleration per acceleration); rotations in rad/m.
+    output_names, input_names
+        Labels of the two first axes.
+    """
+
+    freq_hz: NDArray[np.float64]
+    values: NDArray[np.complex128]
+    output_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+
+    def get(self, output: str, input: str) -> NDArray[np.complex128]:
+        """One transfer function, (n_freq,), by names.
+
+        Raises
+        ------
+        ConfigError
+            For an unknown name.
+        """
+        if output not in self.output_names:
+            raise ConfigError("output", output, f"one of {', '.join(self.output_names)}")
+        if input not in self.input_names:
+            raise ConfigError("input", input, f"one of {', '.join(self.input_names)}")
+        return self.values[self.output_names.index(output), self.input_names.index(input)]
+
+    @property
+    def gain(self) -> NDArray[np.float64]:
+        """``|values|``, (n_out, n_in, n_freq)."""
+        return np.abs(self.values)
+
+    @property
+    def phase_deg(self) -> NDArray[np.float64]:
+        """Phase of ``values`` [deg], (n_out, n_in, n_freq)."""
+        return np.degrees(np.angle(self.values))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view (gain and phase)."""
+        return {
+            "freq_hz": self.freq_hz.tolist(),
+            "outputs": list(self.output_names),
+            "inputs": list(self.input_names),
+            "gain": self.gain.tolist(),
+            "phase_deg": self.phase_deg.tolist(),
+        }
+
+
+def platform_output_operator(config: LVLConfig) -> NDArray[np.float64]:
+    """Translation of the point at the assembly CoG and rotation of the platform, (6, 21)."""
+    b = lvl_bodies(config)
+    op = np.zeros((6, 21))
+    op[0:3, 0:6] = point_transforms(-b.platform_cg_m[None, :])[0]
+    op[3:6, 3:6] = np.eye(3)
+    return op
+
+
+def point_output_operator(
+    config: LVLConfig, points_m: ArrayLike, axes: ArrayLike
+) -> NDArray[np.float64]:
+    """Displacement along ``axes`` of platform points ``points_m``, (n_points, 21).
+
+    Parameters
+    ----------
+    points_m
+        (n, 3) points of the platform relative to the assembly CoG [m].
+    axes
+        (n, 3) directions; normalised here.
+
+    Raises
+    ------
+    ConfigError
+        For wrong shapes or zero-length axes.
+    """
+    p = np.atleast_2d(np.asarray(points_m, dtype=float))
+    a = np.atleast_2d(np.asarray(axes, dtype=float))
+    if p.ndim != 2 or p.shape[1] != 3 or a.shape != p.shape:
+        raise ConfigError("points_m/axes", (p.shape, a.shape), "two (n, 3) arrays")
+    norm = np.linalg.norm(a, axis=1)
+    if not np.all(norm > 0) or not np.all(np.isfinite(p)):
+        raise ConfigError("axes", axes, "finite, non-zero directions")
+    b = lvl_bodies(config)
+    t = point_transforms(p - b.platform_cg_m)  # (n, 3, 6)
+    op = np.zeros((p.shape[0], 21))
+    op[:, 0:6] = np.einsum("nk,nkj->nj", a / norm[:, None], t)
+    return op
+
+
+def _forcing(config: LVLConfig) -> NDArray[np.float64]:
+    """Generalised force per unit ground displacement under each foot, (21, 9), real part."""
+    feet = foot_operator(config)  # (3, 3, 21)
+    f = np.zeros((21, 9))
+    for i in range(3):
+        k = np.array([config.kh_g[i], config.kh_g[i], config.kv_g[i]])
+        k = np.where(np.isfinite(k), k, 0.0)  # rigid directions are constraints
+        f[:, 3 * i : 3 * i + 3] = feet[i].T * k
+    return f
+
+
+def _check_freq(freq_hz: ArrayLike) -> NDArray[np.float64]:
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
+        raise ConfigError("freq_hz", freq_hz, "a non-empty 1-D array of finite values >= 0")
+    return f
+
+
+@dataclass(frozen=True)
+class _Reduced:
+    """The damped system reduced to the null space of the rigid links."""
+
+    basis: NDArray[np.float64]  # N (21, r)
+    particular: NDArray[np.float64]  # P (21, n_in): q = P d + N z satisfies C q = G d
+    m: NDArray[np.float64]  # N^T M N
+    k: NDArray[np.complex128]  # N^T K_c N
+    rhs0: NDArray[np.complex128]  # N^T (F_c - K_c P)  (r, n_in)
+    rhs2: NDArray[np.float64]  # N^T M P  (r, n_in): rhs(omega) = rhs0 + omega^2 rhs2
+
+
+def _reduce(config: LVLConfig, inputs: InputKind) -> _Reduced:
+    loss = 1.0 + (0.0 if np.isinf(config.q) else 1.0 / config.q) * 1j
+    m = mass_matrix(config)
+    k = structural_stiffness(config) + loss * ground_stiffness(config)
+    f = loss * _forcing(config)
+    c = constraint_matrix(config)
+    g = constraint_ground_input(config)
+    if inputs == "rigid":
+        sum_feet = np.tile(np.eye(3), (3, 1))  # (9, 3): the same d under all feet
+        f, g = f @ sum_feet, g @ sum_feet
+    if c.shape[0]:
+        basis = scipy.linalg.null_space(c)
+        particular = np.linalg.pinv(c) @ g
+    else:
+        basis, particular = np.eye(21), np.zeros((21, f.shape[1]))
+    return _Reduced(
+        basis=basis,
+        particular=particular,
+        m=basis.T @ m @ basis,
+        k=basis.T @ k @ basis,
+        rhs0=basis.T @ (f - k @ particular),
+        rhs2=basis.T @ m @ particular,
+    )
+
+
+def _direct(
+    red: _Reduced, omega2: NDArray[np.float64], out: NDArray[np.float64]
+) -> NDArray[np.complex128]:
+    """Outputs (n_out, n_in, n_freq) from one complex solve per frequency."""
+    a = red.k[None, :, :] - omega2[:, None, None] * red.m[None, :, :]
+    rhs = red.rhs0[None] + omega2[:, None, None] * red.rhs2[None]
+    z = np.linalg.solve(a, rhs)  # (n_freq, r, n_in)
+    return np.einsum("or,fri->oif", out, z, optimize=True)
+
+
+def _modal(
+    red: _Reduced, omega2: NDArray[np.float64], out: NDArray[np.float64]
+) -> NDArray[np.complex128]:
+    """Outputs (n_out, n_in, n_freq) by complex modal expansion."""
+    lam, psi = scipy.linalg.eig(red.k, red.m)
+    w = np.linalg.inv(red.m @ psi)  # Psi^-1 M^-1
+    r0, r2 = w @ red.rhs0, w @ red.rhs2  # (modes, n_in)
+    inv = 1.0 / (lam[:, None] - omega2[None, :])  # (modes, n_freq)
+    shapes = out @ psi  # (n_out, modes)
+    # sum_m shapes[o, m] * (r0[m, i] + omega^2 r2[m, i]) / (lam_m - omega^2)
+    a0 = np.einsum("om,mi->oim", shapes, r0).reshape(-1, lam.size) @ inv
+    a2 = np.einsum("om,mi->oim", shapes, r2).reshape(-1, lam.size) @ (inv * omega2[None, :])
+    return (a0 + a2).reshape(out.shape[0], r0.shape[1], omega2.size)
+
+
+def frequency_response(
+    config: LVLConfig,
+    freq_hz: ArrayLike,
+    *,
+    inputs: InputKind = "rigid",
+    outputs: NDArray[np.float64] | None = None,
+    output_names: Sequence[str] | None = None,
+    method: Method = "modal",
+) -> TransferFunction:
+    """Transfer function from ground motion to platform motion (Eq. 14).
+
+    Parameters
+    ----------
+    config
+        The LVL configuration; its ``q`` sets the attenuation.
+    freq_hz
+        Frequencies [Hz], >= 0 (at 0 Hz the ground must hold the structure: every
+        ``kh_g``/``kv_g``/``c_g`` combination that leaves a rigid-body mode makes it singular).
+    inputs
+        ``"rigid"`` (3 inputs) or ``"feet"`` (9 inputs).
+    outputs
+        Output operator (n_out, 21); default :func:`platform_output_operator` (6 outputs).
+    output_names
+        Names of the outputs (default ``platform x`` ... ``platform rz`` or ``out0`` ...).
+    method
+        ``"modal"`` (default) or ``"direct"``; they agree to ~1e-10.
+
+    Returns
+    -------
+    TransferFunction
+        ``values`` of shape (n_out, n_in, n_freq).
+
+    Raises
+    ------
+    ConfigError
+        For invalid frequencies, inputs, method or output operator.
+    """
+    f = _check_freq(freq_hz)
+    names_in = input_names(inputs)
+    if method not in ("modal", "direct"):
+        raise ConfigError("method", method, "'modal' or 'direct'")
+    if outputs is None:
+        op = platform_output_operator(config)
+        names_out = PLATFORM_OUTPUTS if output_names is None else tuple(output_names)
+    else:
+        op = np.atleast_2d(np.asarray(outputs, dtype=float))
+        if op.ndim != 2 or op.shape[1] != 21:
+            raise ConfigError("outputs", op.shape, "an (n_out, 21) output operator")
+        names_out = (
+            tuple(f"out{i}" for i in range(op.shape[0]))
+            if output_names is None
+            else tuple(output_names)
+        )
+    if len(names_out) != op.shape[0]:
+        raise ConfigError("output_names", output_names, f"{op.shape[0]} names")
+    red = _reduce(config, inputs)
+    omega2 = (2.0 * np.pi * f) ** 2
+    solve = _modal if method == "modal" else _direct
+    h = (op @ red.particular)[:, :, None] + solve(red, omega2, op @ red.basis)
+    return TransferFunction(f, h, names_out, names_in)

@@ -1,0 +1,134 @@
+"""The six SEIS sensors and the transfer matrix of Eq. 22 (with Eq. 31)."""
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from seislvl.errors import ConfigError
+from seislvl.sensors import (
+    Sensor,
+    SensorLayout,
+    axis_from_azimuth_dip,
+    condition_number,
+    default_layout,
+    layout_from_inventory,
+    recover_motion,
+    sensor_response,
+    transfer_matrix,
+    vbb_inertia_ratio,
+)
+
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "data" / "insight"
+INVENTORY = SHARED / "XB.ELYSE.03.BH_inventory.xml"
+F = np.array([0.5, 5.0, 20.0, 45.0])
+
+
+def test_vbb_inertia_ratio_is_1p06():
+    """Appendix: J = 2.56e-4 kg m^2, D = 0.0256 m, m = 190 g give (J - mD^2)/(mD^2) ~ 1.06."""
+    assert vbb_inertia_ratio() == pytest.approx(1.06, abs=0.005)
+
+
+def test_default_layout_geometry():
+    """Sect. 2: VBB masses half-way to the ring at 120 deg, axes 30 deg from horizontal; SPs
+    21.65 cm apart at 120 deg; SP1/SP2 horizontal 120 deg apart, SPZ vertical."""
+    lay = default_layout()
+    assert lay.names == ("VBB U", "VBB V", "VBB W", "SP1", "SP2", "SPZ")
+    vbb = np.array([s.position_m for s in lay.sensors[:3]])
+    assert np.allclose(np.hypot(vbb[:, 0], vbb[:, 1]), 0.0625)
+    for s in lay.sensors[:3]:
+        assert math.degrees(math.asin(s.axis[2])) == pytest.approx(30.0)
+        assert float(s.arm_direction @ [0, 0, 1]) == pytest.approx(math.cos(math.radians(30)))
+    sp = np.array([s.position_m for s in lay.sensors[3:]])
+    d = np.linalg.norm(sp[:, None] - sp[None], axis=-1)
+    assert d[np.triu_indices(3, 1)] == pytest.approx([0.2165] * 3, abs=1e-4)
+    sp1, sp2, spz = (np.array(s.axis) for s in lay.sensors[3:])
+    assert math.degrees(math.acos(sp1 @ sp2)) == pytest.approx(120.0)
+    assert spz == pytest.approx([0, 0, 1])
+
+
+def test_rigid_motion_recovered_to_machine_precision():
+    t = transfer_matrix(default_layout(), F)
+    rng = np.random.default_rng(1)
+    x = rng.normal(size=(6, F.size)) + 1j * rng.normal(size=(6, F.size))
+    y = np.einsum("sjf,jf->sf", t, x)
+    assert np.abs(recover_motion(t, y) - x).max() < 1e-10 * np.abs(x).max()
+    y3 = np.einsum("sjf,jif->sif", t, x[:, None, :].repeat(2, axis=1))
+    assert recover_motion(t, y3).shape == (6, 2, F.size)
+
+
+def test_pure_translation_reads_the_axis_projection():
+    lay = dataclasses.replace(default_layout(), rotation_sensitivity=False)
+    t = transfer_matrix(lay, F)
+    for k, s in enumerate(lay.sensors):
+        assert np.allclose(t[k, :3, 0], s.axis)
+        assert np.allclose(t[k, 3:, 0], np.cross(s.position_m, s.axis))
+
+
+def test_vbb_rotation_terms_of_eq31():
+    """The inertial term kappa D is constant, the gravity term falls as 1/f^2; at 10 Hz and
+    c = 150 m/s the inertial term is about 2 % of the acceleration (Appendix)."""
+    on, off = default_layout(), dataclasses.replace(default_layout(), rotation_sensitivity=False)
+    f = np.array([1.0, 10.0, 100.0])
+    d = transfer_matrix(on, f) - transfer_matrix(off, f)
+    u = on.sensors[0]
+    inertial = u.inertia_ratio * u.arm_m * u.pivot
+    gravity = 3.721 * math.cos(math.radians(30)) / (2 * np.pi * f) ** 2
+    for j in range(3):
+        assert np.allclose(d[0, 3 + j], inertial[j] + gravity * u.pivot[j], atol=1e-15)
+    assert np.allclose(d[3:], 0.0)
+    omega, c = 2 * np.pi * 10, 150.0
+    ratio = u.arm_m * omega / (c * math.sin(math.radians(30)))
+    assert ratio == pytest.approx(0.02, abs=0.002)
+    with pytest.raises(ConfigError):
+        transfer_matrix(on, [0.0])
+    assert transfer_matrix(dataclasses.replace(on, gravity_m_s2=0.0), [0.0]).shape == (6, 6, 1)
+
+
+def test_sensor_chain_low_frequency_and_resonance(fig13):
+    """Rigid ground motion along a sensor axis reads 1 at low frequency; the horizontal
+    sensors see the resonance."""
+    lay = default_layout()
+    r = sensor_response(fig13, [0.05, 44.77], layout=lay)
+    for k, s in enumerate(lay.sensors):
+        assert r.values[k, :, 0] @ np.array(s.axis) == pytest.approx(1.0, abs=1e-4)
+    assert r.gain[3, 0, 1] > 10  # SP1 along X at the resonance
+    assert r.gain[5, 2, 1] < 2  # SPZ sees no horizontal resonance vertically
+
+
+def test_sensor_validation():
+    with pytest.raises(ConfigError, match="axis"):
+        Sensor("x", (0, 0, 0), (0, 0, 0))
+    with pytest.raises(ConfigError, match="gain"):
+        Sensor("x", (0, 0, 0), (1, 0, 0), gain=0.0)
+    with pytest.raises(ConfigError, match="distinct"):
+        SensorLayout((Sensor("a", (0, 0, 0), (1, 0, 0)),) * 2)
+    with pytest.raises(ConfigError, match="sensor"):
+        default_layout().sensor("VBB X")
+    with pytest.raises(ConfigError, match="vertical"):
+        Sensor("p", (0, 0, 0), (0, 0, 1), arm_m=0.02, inertia_ratio=1.0).pivot  # noqa: B018
+
+
+def test_axis_from_azimuth_dip():
+    assert axis_from_azimuth_dip(0.0, 0.0) == pytest.approx([1, 0, 0])  # north = +X
+    assert axis_from_azimuth_dip(90.0, 0.0) == pytest.approx([0, -1, 0])  # east = -Y (Z up)
+    assert axis_from_azimuth_dip(0.0, 90.0) == pytest.approx([0, 0, -1])  # dip down
+    assert axis_from_azimuth_dip(90.0, 0.0, x_azimuth_deg=90.0) == pytest.approx([1, 0, 0])
+
+
+@pytest.mark.skipif(not INVENTORY.exists(), reason="shared InSight data not available")
+def test_real_vbb_orientations_give_well_conditioned_translation():
+    """The real U/V/W azimuths and dips (135.1/-29.4, 15.0/-29.2, 255.0/-29.7) span the
+    three translations well: condition number of the VBB translation block about 1.26."""
+    import obspy
+
+    lay = layout_from_inventory(obspy.read_inventory(str(INVENTORY)))
+    u = lay.sensor("VBB U")
+    assert u.axis == pytest.approx(axis_from_azimuth_dip(135.1, -29.4), abs=1e-12)
+    t = transfer_matrix(lay, F)
+    assert np.linalg.cond(t[:3, :3, 0]) < 1.5
+    assert np.all(np.isfinite(condition_number(t)))
+    with pytest.raises(ConfigError, match="channel"):
+        layout_from_inventory(obspy.read_inventory(str(INVENTORY)), channels=("BHZ", "BHV", "BHW"))
