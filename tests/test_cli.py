@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from seislvl.cli import main
@@ -122,3 +123,86 @@ def test_console_script_entry_point():
         check=False,
     )
     assert proc.returncode == 2 and "q: invalid value 0.0" in proc.stderr
+
+
+def test_tf_summary_json_csv_and_plot(capsys, tmp_path):
+    code, out, _ = run(capsys, "tf", "--preset", "fig13", "--n", "2000")
+    assert code == 0 and "platform x" in out and "44." in out
+    code, out, _ = run(capsys, "tf", "--output", "SP1", "--n", "5", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["outputs"] == ["SP1"] and len(data["gain"][0][0]) == 5
+    measured = tmp_path / "m.csv"
+    measured.write_text("freq_hz,gain\n10,1.1\n40,5.0\n45,20.0\n")
+    csv, png = tmp_path / "tf.csv", tmp_path / "tf.png"
+    code, _, _ = run(
+        capsys,
+        "tf",
+        "--input",
+        "foot2",
+        "--output",
+        "0.05,0,0",
+        "--n",
+        "50",
+        "--csv",
+        str(csv),
+        "--plot",
+        str(png),
+        "--measured",
+        str(measured),
+    )
+    assert code == 0 and png.stat().st_size > 1000
+    table = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert table.shape == (50, 1 + 2 * 3 * 3)
+    assert "gain point x / foot2 x" in csv.read_text().splitlines()[0]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["tf", "--output", "nowhere"], "--output"),
+        (["tf", "--fmin", "10", "--fmax", "1"], "--fmin"),
+        (["tf", "--plot", "x.png", "--measured", "/nonexistent.csv"], "measured file"),
+    ],
+)
+def test_tf_errors(capsys, argv, needle):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and needle in err
+
+
+SHARED = __import__("pathlib").Path(__file__).resolve().parents[2] / "shared/data/insight"
+
+
+@pytest.mark.skipif(
+    not (SHARED / "XB.ELYSE.03.BH_inventory.xml").exists(), reason="shared InSight data absent"
+)
+def test_response_command_writes_stationxml(capsys, tmp_path):
+    import obspy
+
+    out = tmp_path / "o.xml"
+    code, text, _ = run(
+        capsys,
+        "response",
+        "--inventory",
+        str(SHARED / "XB.ELYSE.03.BH_inventory.xml"),
+        "--channel",
+        "XB.ELYSE.03.BHW",
+        "--preset",
+        "fig13",
+        "-o",
+        str(out),
+    )
+    assert code == 0 and "VBB W" in text
+    inv = obspy.read_inventory(str(out))
+    stages = inv.select(channel="BHW")[0][0][0].response.response_stages
+    assert stages[0].name == "LVL" and len(stages) == 7
+    code, _, err = run(
+        capsys,
+        "response",
+        "--inventory",
+        str(SHARED / "RESP.XB.ELYSE.65.EHU"),
+        "--channel",
+        "XB.ELYSE.65.EHU",
+        "-o",
+        str(out),
+    )
+    assert code == 2 and "--sensor" in err

@@ -16,7 +16,16 @@ def report(tmp_path_factory):
 
 def test_files_written(report):
     html = (report / "index.html").read_text()
-    for title in ("Table 1", "Fig. 10", "Fig. 11", "Fig. 12", "Fig. 16", "Sect. 5.1"):
+    for title in (
+        "Table 1",
+        "Fig. 10",
+        "Fig. 11",
+        "Fig. 12",
+        "Fig. 16",
+        "Sect. 5.1",
+        "Figs. 13-15",
+        "Eq. 22",
+    ):
         assert title in html
     for name in (
         "fig10_ladder.png",
@@ -43,3 +52,7 @@ def test_results_json_pairs_paper_and_model(report):
     assert res["two_modes_below_50hz_kv_g_range"]["fig13"]["lower_n_m"] > 1e6
     assert len(res["fig11"]["frequencies_hz"]) == 21
     assert set(res["fig16"]) == {"kh_g", "kv_g", "c_g"}
+    tf = res["transfer_functions"]
+    assert tf["fig13"]["peak_hz"][0] == pytest.approx(45.4, rel=0.02)
+    assert tf["fig15"]["peak_hz"][0] == pytest.approx(40.2, rel=0.01)
+    assert res["transfer_matrix"]["default layout"]["vbb_translation_cond"] < 1.5

@@ -1,4 +1,5 @@
-"""Command line: ``seislvl presets | modes | sweep | config | tilt | level | reproduce``.
+"""Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
+reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -158,6 +159,121 @@ def _cmd_level(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tf(config: LVLConfig, args: argparse.Namespace):
+    from seislvl.sensors import default_layout, sensor_response
+    from seislvl.transfer import frequency_response, point_output_operator
+
+    if not (0 <= args.fmin < args.fmax):
+        raise _UsageError(
+            f"--fmin/--fmax must satisfy 0 <= fmin < fmax, got {args.fmin}, {args.fmax}"
+        )
+    freq = (
+        np.geomspace(args.fmin, args.fmax, args.n)
+        if args.fmin > 0
+        else np.linspace(args.fmin, args.fmax, args.n)
+    )
+    inputs = "rigid" if args.input == "rigid" else "feet"
+    layout = default_layout()
+    if args.output == "platform":
+        tf = frequency_response(config, freq, inputs=inputs)
+    elif args.output == "sensors" or args.output in layout.names:
+        tf = sensor_response(config, freq, inputs=inputs, layout=layout)
+        if args.output != "sensors":
+            k = layout.names.index(args.output)
+            tf = type(tf)(tf.freq_hz, tf.values[k : k + 1], (args.output,), tf.input_names)
+    else:
+        try:
+            point = [float(x) for x in args.output.split(",")]
+        except ValueError:
+            point = []
+        if len(point) != 3:
+            raise _UsageError(
+                f"--output must be platform, sensors, a sensor ({', '.join(layout.names)}) "
+                f"or x,y,z in metres; got {args.output!r}"
+            )
+        op = point_output_operator(config, [point] * 3, np.eye(3))
+        names = tuple(f"point {c}" for c in "xyz")
+        tf = frequency_response(config, freq, inputs=inputs, outputs=op, output_names=names)
+    if args.input not in ("rigid",):
+        keep = [i for i, name in enumerate(tf.input_names) if name.startswith(args.input + " ")]
+        tf = type(tf)(
+            tf.freq_hz, tf.values[:, keep], tf.output_names, tuple(tf.input_names[i] for i in keep)
+        )
+    return tf
+
+
+def _cmd_tf(args: argparse.Namespace) -> int:
+    config = _config(args)
+    tf = _tf(config, args)
+    if args.csv:
+        cols, header = [tf.freq_hz], ["freq_hz"]
+        for o, out in enumerate(tf.output_names):
+            for i, inp in enumerate(tf.input_names):
+                cols += [tf.gain[o, i], tf.phase_deg[o, i]]
+                header += [f"gain {out} / {inp}", f"phase_deg {out} / {inp}"]
+        np.savetxt(
+            args.csv, np.column_stack(cols), delimiter=",", header=",".join(header), comments=""
+        )
+    if args.plot:
+        from seislvl.plotting import plot_transfer_gain
+
+        measured = None
+        if args.measured:
+            from seislvl.transfer import load_measured_gain
+
+            measured = {tf.output_names[0]: load_measured_gain(str(args.measured))}
+        pairs = [
+            (o, i)
+            for o in tf.output_names[:2]
+            for i in tf.input_names
+            if o.split()[-1] == i.split()[-1]
+        ] or [(tf.output_names[0], tf.input_names[0])]
+        ax = plot_transfer_gain(tf, pairs, measured=measured)
+        ax.figure.savefig(args.plot, dpi=120)
+    if args.json:
+        _print_json(tf.to_dict())
+    elif not args.csv:
+        print(
+            f"{len(tf.output_names)} outputs x {len(tf.input_names)} inputs x "
+            f"{tf.freq_hz.size} frequencies ({tf.freq_hz[0]:g}-{tf.freq_hz[-1]:g} Hz); "
+            "peak gain of each output (rotations in rad/m):"
+        )
+        for o, out in enumerate(tf.output_names):
+            i, f = np.unravel_index(np.argmax(tf.gain[o]), tf.gain[o].shape)
+            print(
+                f"  {out:14s} {tf.gain[o, i, f]:10.4g} at {tf.freq_hz[f]:8.2f} Hz "
+                f"from {tf.input_names[i]}"
+            )
+    return 0
+
+
+def _cmd_response(args: argparse.Namespace) -> int:
+    from seislvl.response import (
+        append_lvl_stage,
+        lvl_poles_zeros,
+        lvl_response_stage,
+        read_channel_response,
+    )
+
+    config = _config(args)
+    cr = read_channel_response(args.inventory, args.channel)
+    sensor = args.sensor
+    if sensor is None:
+        code = cr.seed_id.split(".")[-1]
+        if code[-1] in "UVW" and code[0] in "BHML":
+            sensor = f"VBB {code[-1]}"
+        else:
+            raise _UsageError(f"cannot tell which sensor {cr.seed_id} is: give --sensor")
+    pz = lvl_poles_zeros(config, sensor=sensor)
+    inv = append_lvl_stage(cr.inventory, cr.seed_id, lvl_response_stage(pz))
+    inv.write(str(args.output), format="STATIONXML")
+    print(
+        f"wrote {args.output}: {cr.seed_id} with an LVL stage ({sensor}, {len(pz.poles)} "
+        f"poles, {len(pz.zeros)} zeros, Q equivalent at {pz.reference_hz:.2f} Hz)"
+    )
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
@@ -208,6 +324,42 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--tilt-y", type=float, default=0.0, help="ground slope along Y [deg]")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_level)
+
+    s = sub.add_parser("tf", help="transfer function ground -> LVL (-> sensors)")
+    _add_config_args(s)
+    s.add_argument(
+        "--input",
+        default="rigid",
+        choices=["rigid", "foot1", "foot2", "foot3"],
+        help="ground motion: the same under all feet, or under one foot",
+    )
+    s.add_argument(
+        "--output",
+        default="platform",
+        help="platform, sensors, a sensor name (e.g. SP1, 'VBB U') or x,y,z [m]",
+    )
+    s.add_argument("--fmin", type=float, default=0.1)
+    s.add_argument("--fmax", type=float, default=100.0)
+    s.add_argument("--n", type=int, default=2000)
+    g = s.add_mutually_exclusive_group()
+    g.add_argument("--json", action="store_true")
+    g.add_argument("--csv", type=Path, metavar="FILE")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.add_argument(
+        "--measured",
+        type=Path,
+        metavar="CSV",
+        help="measured gain (frequency, gain) to draw with --plot",
+    )
+    s.set_defaults(func=_cmd_tf)
+
+    s = sub.add_parser("response", help="append the LVL stage to a channel's response")
+    _add_config_args(s)
+    s.add_argument("--inventory", type=Path, required=True, help="StationXML or RESP file")
+    s.add_argument("--channel", required=True, help="NET.STA.LOC.CHA")
+    s.add_argument("--sensor", help="sensor of the layout (default: VBB U/V/W from the code)")
+    s.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.xml")
+    s.set_defaults(func=_cmd_response)
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))

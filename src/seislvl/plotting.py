@@ -18,9 +18,17 @@ from seislvl.bodies import lvl_bodies
 from seislvl.config import LVLConfig
 from seislvl.modes import Modes
 from seislvl.sweeps import Sweep
+from seislvl.transfer import TransferFunction
 from seislvl.validation import LadderStep
 
-__all__ = ["plot_ladder", "plot_mode_shape", "plot_modes", "plot_sweep"]
+__all__ = [
+    "plot_condition_number",
+    "plot_ladder",
+    "plot_mode_shape",
+    "plot_modes",
+    "plot_sweep",
+    "plot_transfer_gain",
+]
 
 _KIND_COLOURS = {
     "translation X": "tab:blue",
@@ -158,4 +166,64 @@ def plot_sweep(
     ax.set_ylabel("frequency [Hz]")
     ax.legend(fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
+    return ax
+
+
+def plot_transfer_gain(
+    tf: TransferFunction,
+    pairs: Sequence[tuple[str, str]],
+    *,
+    ax: Axes | None = None,
+    measured: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+    offset_decades: float = 0.0,
+    title: str | None = None,
+) -> Axes:
+    """Gain of selected (output, input) pairs against frequency (Figs. 13-15).
+
+    Parameters
+    ----------
+    tf
+        A :class:`seislvl.transfer.TransferFunction`.
+    pairs
+        ``(output name, input name)`` to draw, e.g. ``[("platform x", "ground x")]``.
+    measured
+        Optional measured curves keyed by output name: ``(freq_hz, gain)``, drawn in blue
+        beneath the model (red), as in the paper.
+    offset_decades
+        Shift each successive curve down by this many decades (the paper separates the x and
+        y curves this way); 0 draws them on top of each other.
+    """
+    ax = _new_ax(ax)
+    for k, (out, inp) in enumerate(pairs):
+        scale = 10.0 ** (-offset_decades * k)
+        if measured and out in measured:
+            f_m, g_m = measured[out]
+            ax.loglog(f_m, np.asarray(g_m) * scale, color="tab:blue", lw=1, label=f"measured {out}")
+        ax.loglog(
+            tf.freq_hz,
+            np.abs(tf.get(out, inp)) * scale,
+            color="tab:red",
+            ls="-" if k == 0 else "--",
+            label=f"model {out} / {inp}",
+        )
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("gain" + (" (curves offset)" if offset_decades else ""))
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="x-small")
+    if title:
+        ax.set_title(title, fontsize="small")
+    return ax
+
+
+def plot_condition_number(
+    freq_hz: np.ndarray, cond: np.ndarray, *, ax: Axes | None = None, label: str | None = None
+) -> Axes:
+    """Condition number of the 6 x 6 transfer matrix against frequency."""
+    ax = _new_ax(ax)
+    ax.loglog(freq_hz, cond, label=label)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("condition number of T")
+    ax.grid(True, which="both", alpha=0.3)
+    if label:
+        ax.legend(fontsize="small")
     return ax

@@ -10,7 +10,8 @@ model number is shown next to the paper's, with the difference.  Sections so far
 * the sensitivity studies of Figs. 12 and 16, and the check of the statement of Sect. 5.1
   that only two modes lie below 50 Hz (range of ``kv_g`` where it holds);
 * the dependence of the results on the two quantities the paper does not give (``kv_g`` for
-  the fitted presets and the height of the centre of gravity).
+  the fitted presets and the height of the centre of gravity);
+* the transfer-function gains of Figs. 13-15 and the 6 x 6 transfer matrix of Eq. 22.
 """
 
 from __future__ import annotations
@@ -31,9 +32,24 @@ import numpy as np
 from seislvl import __version__
 from seislvl.geometry import ground_tilt
 from seislvl.modes import eigenmodes
-from seislvl.plotting import plot_ladder, plot_mode_shape, plot_modes, plot_sweep
+from seislvl.plotting import (
+    plot_condition_number,
+    plot_ladder,
+    plot_mode_shape,
+    plot_modes,
+    plot_sweep,
+    plot_transfer_gain,
+)
 from seislvl.presets import TABLE1, get_preset
+from seislvl.response import channel_lvl_response
+from seislvl.sensors import (
+    condition_number,
+    default_layout,
+    layout_from_inventory,
+    transfer_matrix,
+)
 from seislvl.sweeps import mode_count_range, sweep, swept_config
+from seislvl.transfer import TransferFunction, frequency_response
 from seislvl.validation import ladder_base, validation_ladder
 
 __all__ = ["Report", "reproduce"]
@@ -373,6 +389,108 @@ def _assumptions(rep: Report, n: int) -> None:
     rep.table(["preset", "value", "f1 [Hz]", "f2 [Hz]"], rows)
 
 
+def _transfer_figures(rep: Report, n: int) -> None:
+    f = np.linspace(5.0, 100.0, 40 * n)
+    results: dict[str, Any] = {}
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5), layout="constrained")
+    rows = []
+    for ax, name in zip(axes[:2], ("fig13", "fig14"), strict=True):
+        preset = get_preset(name)
+        tf = frequency_response(preset.config, f)
+        pairs = [("platform x", "ground x"), ("platform y", "ground y")]
+        plot_transfer_gain(
+            tf,
+            pairs,
+            ax=ax,
+            offset_decades=1.0,
+            title=f"{name}: Q = {preset.config.q:g} (y curve offset)",
+        )
+        peaks = [float(f[np.argmax(np.abs(tf.get(o, i)))]) for o, i in pairs]
+        gains = [float(np.abs(tf.get(o, i)).max()) for o, i in pairs]
+        row = preset.measured
+        results[name] = {
+            "peak_hz": peaks,
+            "peak_gain": gains,
+            "measured_hz": [row.fx_hz, row.fy_hz],
+        }
+        rows += [
+            [name, d, m, p, _pct(p, m), g]
+            for d, m, p, g in zip("xy", (row.fx_hz, row.fy_hz), peaks, gains, strict=True)
+        ]
+    preset = get_preset("fig15")
+    sp = {k: channel_lvl_response(preset.config, f, sensor=k) for k in ("SP1", "SP2")}
+    tf = TransferFunction(
+        f, np.array([[sp["SP1"]], [sp["SP2"]]]), ("SP1", "SP2"), ("ground along axis",)
+    )
+    plot_transfer_gain(
+        tf,
+        [("SP1", "ground along axis"), ("SP2", "ground along axis")],
+        ax=axes[2],
+        offset_decades=1.0,
+        title="fig15: SP1, SP2 (Q = 40)",
+    )
+    peaks = [float(f[np.argmax(np.abs(sp[k]))]) for k in ("SP1", "SP2")]
+    results["fig15"] = {"peak_hz": peaks, "measured_hz": [40.2, 40.1]}
+    rows += [
+        ["fig15", k, m, p, _pct(p, m), float(np.abs(sp[k]).max())]
+        for k, m, p in zip(("SP1", "SP2"), (40.2, 40.1), peaks, strict=True)
+    ]
+    rep.results["transfer_functions"] = results
+    rep.section(
+        "Figs. 13-15: transfer-function gains",
+        "Gain of the platform's X and Y motion for ground motion along X and Y (Figs. 13, 14; "
+        "the test sensor stood at the platform centre), and of SP1 and SP2 for ground motion "
+        "along their axes (Fig. 15), with the published ground fits and Q. The measured "
+        "curves are not available as numbers, so the comparison is of the peak frequencies "
+        "with Table 1; `seislvl tf --plot FILE --measured CSV` overlays a measured curve.",
+    )
+    rep.table(
+        [
+            "preset",
+            "direction",
+            "measured peak [Hz]",
+            "model peak [Hz]",
+            "diff %",
+            "model peak gain",
+        ],
+        rows,
+    )
+    rep.figure(fig, "fig13_15_transfer.png", "Figs. 13-15 analogues")
+
+
+def _transfer_matrix(rep: Report) -> None:
+    f = np.geomspace(1.0, 100.0, 200)
+    layouts = {"default layout": default_layout()}
+    inventory = Path(__file__).resolve().parents[3] / "shared/data/insight"
+    inv_path = inventory / "XB.ELYSE.03.BH_inventory.xml"
+    if inv_path.exists():
+        import obspy
+
+        layouts["InSight VBB orientations"] = layout_from_inventory(
+            obspy.read_inventory(str(inv_path))
+        )
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    rows, results = [], {}
+    for name, lay in layouts.items():
+        t = transfer_matrix(lay, f)
+        cond = condition_number(t)
+        plot_condition_number(f, cond, ax=ax, label=name)
+        vbb = float(np.linalg.cond(t[:3, :3, -1]))
+        results[name] = {"freq_hz": f, "condition_number": cond, "vbb_translation_cond": vbb}
+        rows.append([name, float(np.interp(10.0, f, cond)), float(np.interp(40.0, f, cond)), vbb])
+    rep.results["transfer_matrix"] = results
+    rep.section(
+        "Eq. 22: the 6 x 6 transfer matrix",
+        "Condition number of T (six outputs against LVL acceleration and angular "
+        "acceleration, m/s^2 and rad/s^2) with the VBB rotation sensitivity of Eq. 31. Below "
+        "a few Hz the VBB gravity-tilt term makes rotation easier to see; above it the "
+        "rotation columns are small (lever arms of 6-12 cm), which is why rotation is the "
+        "hard part (Sect. 5.2). The VBB translation block alone is well conditioned.",
+    )
+    rep.table(["layout", "cond at 10 Hz", "cond at 40 Hz", "cond of VBB translation block"], rows)
+    rep.figure(fig, "eq22_condition.png", "Condition number of the transfer matrix")
+
+
 def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
@@ -398,5 +516,7 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _fig11(rep)
     _sweeps(rep, n)
     _assumptions(rep, n)
+    _transfer_figures(rep, n)
+    _transfer_matrix(rep)
     rep.write()
     return rep

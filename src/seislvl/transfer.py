@@ -54,6 +54,7 @@ __all__ = [
     "TransferFunction",
     "frequency_response",
     "input_names",
+    "load_measured_gain",
     "platform_output_operator",
     "point_output_operator",
 ]
@@ -308,3 +309,24 @@ def frequency_response(
     solve = _modal if method == "modal" else _direct
     h = (op @ red.particular)[:, :, None] + solve(red, omega2, op @ red.basis)
     return TransferFunction(f, h, names_out, names_in)
+
+
+def load_measured_gain(path: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Read a measured gain curve: CSV with columns frequency [Hz], gain (header optional).
+
+    Raises
+    ------
+    ConfigError
+        If the file does not hold two numeric columns with positive frequencies.
+    """
+    try:
+        data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float)
+    except OSError as exc:
+        raise ConfigError("measured file", path, f"a readable CSV ({exc})") from None
+    data = np.atleast_2d(data)
+    data = data[~np.all(np.isnan(data), axis=1)]  # a header line reads as NaN
+    if data.ndim != 2 or data.shape[1] < 2 or data.shape[0] < 2 or np.isnan(data[:, :2]).any():
+        raise ConfigError("measured file", path, "two numeric columns: frequency [Hz], gain")
+    if np.any(data[:, 0] <= 0):
+        raise ConfigError("measured file", path, "frequencies > 0")
+    return data[:, 0], data[:, 1]
