@@ -43,7 +43,12 @@ from numpy.typing import ArrayLike, NDArray
 from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
 from seislvl.geometry import LEG_AZIMUTHS_DEG
-from seislvl.transfer import InputKind, TransferFunction, frequency_response
+from seislvl.transfer import (
+    InputKind,
+    TransferFunction,
+    frequency_response,
+    platform_output_operator,
+)
 
 __all__ = [
     "MARS_GRAVITY_M_S2",
@@ -59,6 +64,7 @@ __all__ = [
     "recover_motion",
     "sensor_response",
     "transfer_matrix",
+    "transfer_matrix_parts",
     "vbb_inertia_ratio",
 ]
 
@@ -288,6 +294,23 @@ def layout_from_inventory(
     return layout
 
 
+def transfer_matrix_parts(layout: SensorLayout) -> tuple[NDArray, NDArray]:
+    """``T(f) = T0 + T2 / omega^2``: the constant part and the VBB gravity-tilt part, (n, 6)."""
+    t0 = np.zeros((len(layout.sensors), 6))
+    t2 = np.zeros_like(t0)
+    for k, s in enumerate(layout.sensors):
+        n, r = np.array(s.axis), np.array(s.position_m)
+        t0[k, 0:3] = n
+        t0[k, 3:6] = np.cross(r, n)
+        if layout.rotation_sensitivity and s.is_pendulum:
+            pivot = s.pivot
+            t0[k, 3:6] += s.inertia_ratio * s.arm_m * pivot
+            t2[k, 3:6] = layout.gravity_m_s2 * float(s.arm_direction @ _UP) * pivot
+        t0[k] *= s.gain
+        t2[k] *= s.gain
+    return t0, t2
+
+
 def transfer_matrix(layout: SensorLayout, freq_hz: ArrayLike) -> NDArray[np.float64]:
     """The 6 x 6 transfer matrix of Eq. 22 with the VBB terms of Eq. 31.
 
@@ -307,22 +330,13 @@ def transfer_matrix(layout: SensorLayout, freq_hz: ArrayLike) -> NDArray[np.floa
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
     if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ConfigError("freq_hz", freq_hz, "a 1-D array of finite values >= 0")
+    t0, t2 = transfer_matrix_parts(layout)
+    if not np.any(t2):
+        return np.repeat(t0[:, :, None], f.size, axis=2)
     omega2 = (2 * np.pi * f) ** 2
-    t = np.zeros((len(layout.sensors), 6, f.size))
-    for k, s in enumerate(layout.sensors):
-        n, r = np.array(s.axis), np.array(s.position_m)
-        t[k, 0:3] = n[:, None]
-        t[k, 3:6] = np.cross(r, n)[:, None]
-        if layout.rotation_sensitivity and s.is_pendulum:
-            pivot = s.pivot
-            t[k, 3:6] += (s.inertia_ratio * s.arm_m * pivot)[:, None]
-            cos_alpha = float(s.arm_direction @ _UP)
-            if layout.gravity_m_s2 and cos_alpha:
-                if np.any(omega2 == 0):
-                    raise ConfigError("freq_hz", 0.0, "> 0 with the VBB gravity term")
-                t[k, 3:6] += np.outer(pivot, layout.gravity_m_s2 * cos_alpha / omega2)
-        t[k] *= s.gain
-    return t
+    if np.any(omega2 == 0):
+        raise ConfigError("freq_hz", 0.0, "> 0 with the VBB gravity term")
+    return t0[:, :, None] + t2[:, :, None] / omega2
 
 
 def recover_motion(t: NDArray[np.float64], outputs: ArrayLike) -> NDArray[np.complex128]:
@@ -375,7 +389,16 @@ def sensor_response(
         ``values`` (6 sensors, n_in, n_freq).
     """
     layout = default_layout() if layout is None else layout
-    h = frequency_response(config, freq_hz, inputs=inputs, method=method)  # type: ignore[arg-type]
-    t = transfer_matrix(layout, h.freq_hz)
-    values = np.einsum("sjf,jif->sif", t, h.values)
+    t0, t2 = transfer_matrix_parts(layout)
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    n = len(layout.sensors)
+    tilted = np.flatnonzero(np.any(t2 != 0, axis=1))  # the VBBs, with the gravity term on
+    if tilted.size and np.any(f == 0):
+        raise ConfigError("freq_hz", 0.0, "> 0 with the VBB gravity term")
+    op = platform_output_operator(config)
+    ops = np.vstack([t0 @ op, t2[tilted] @ op])
+    h = frequency_response(config, f, inputs=inputs, outputs=ops, method=method)  # type: ignore[arg-type]
+    values = h.values[:n]
+    if tilted.size:
+        values[tilted] += h.values[n:] / ((2 * np.pi * f) ** 2)
     return TransferFunction(h.freq_hz, values, layout.names, h.input_names)

@@ -241,12 +241,18 @@ def _modal(
     lam, psi = scipy.linalg.eig(red.k, red.m)
     w = np.linalg.inv(red.m @ psi)  # Psi^-1 M^-1
     r0, r2 = w @ red.rhs0, w @ red.rhs2  # (modes, n_in)
-    inv = 1.0 / (lam[:, None] - omega2[None, :])  # (modes, n_freq)
+    # (r0 + w^2 r2) / (lam - w^2) = -r2 + (r0 + lam r2) / (lam - w^2)
     shapes = out @ psi  # (n_out, modes)
-    # sum_m shapes[o, m] * (r0[m, i] + omega^2 r2[m, i]) / (lam_m - omega^2)
-    a0 = np.einsum("om,mi->oim", shapes, r0).reshape(-1, lam.size) @ inv
-    a2 = np.einsum("om,mi->oim", shapes, r2).reshape(-1, lam.size) @ (inv * omega2[None, :])
-    return (a0 + a2).reshape(out.shape[0], r0.shape[1], omega2.size)
+    static = -(shapes @ r2)  # (n_out, n_in)
+    weights = np.einsum("om,mi->oim", shapes, r0 + lam[:, None] * r2).reshape(-1, lam.size)
+    # 1 / (lam - w^2), written out to avoid numpy's slower complex division
+    d_re = lam.real[:, None] - omega2[None, :]
+    den = d_re**2 + (lam.imag**2)[:, None]
+    inv = np.empty(d_re.shape, dtype=complex)
+    inv.real = d_re / den
+    inv.imag = -lam.imag[:, None] / den
+    dyn = (weights @ inv).reshape(out.shape[0], r0.shape[1], omega2.size)
+    return dyn + static[:, :, None]
 
 
 def frequency_response(

@@ -1,0 +1,13 @@
+"""Run every benchmark: ``python benchmarks/run.py``."""
+
+import runpy
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+for name in ("bench_modes.py", "bench_transfer.py"):
+    print(f"== {name}")
+    sys.argv = [name]
+    runpy.run_path(str(HERE / name), run_name="__main__")
+    print()
