@@ -112,3 +112,21 @@ def test_random_inertia_is_accepted_or_rejected_cleanly(a, b, c, d):
         assert exc.field == "total_inertia_kg_m2"
     else:
         assert np.linalg.eigvalsh(config.inertia_matrix).min() > 0
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(valid_configs(), st.sampled_from(["rigid", "feet"]))
+def test_random_configs_transfer_functions_agree_and_stay_finite(config, inputs):
+    """Modal expansion and direct solve agree for random configurations (rigid links and
+    zero stiffnesses included).  For assemblies the ground barely holds (e.g. one foot with
+    kh_g = 100 N/m and nothing else) the small response is a cancellation of large rigid-body
+    terms in the modal sum, which then keeps about 6 digits, hence 1e-5 here against the
+    1e-8 of the presets (tests/test_transfer.py)."""
+    from seislvl.transfer import frequency_response
+
+    f = np.array([3.0, 17.0, 41.0, 95.0])
+    a = frequency_response(config, f, inputs=inputs)
+    b = frequency_response(config, f, inputs=inputs, method="direct")
+    assert np.all(np.isfinite(a.values))
+    scale = np.abs(b.values).max()
+    assert np.abs(a.values - b.values).max() <= 1e-5 * scale

@@ -11,7 +11,8 @@ model number is shown next to the paper's, with the difference.  Sections so far
   that only two modes lie below 50 Hz (range of ``kv_g`` where it holds);
 * the dependence of the results on the two quantities the paper does not give (``kv_g`` for
   the fitted presets and the height of the centre of gravity);
-* the transfer-function gains of Figs. 13-15 and the 6 x 6 transfer matrix of Eq. 22.
+* the transfer-function gains of Figs. 13-15 and the 6 x 6 transfer matrix of Eq. 22;
+* the SEIS decimation of Sect. 6 applied to an LVL resonance above 50 Hz.
 """
 
 from __future__ import annotations
@@ -41,7 +42,12 @@ from seislvl.plotting import (
     plot_transfer_gain,
 )
 from seislvl.presets import TABLE1, get_preset
-from seislvl.response import channel_lvl_response
+from seislvl.response import (
+    apply_lvl_response,
+    channel_lvl_response,
+    decimate_like_seis,
+    read_channel_response,
+)
 from seislvl.sensors import (
     condition_number,
     default_layout,
@@ -491,6 +497,54 @@ def _transfer_matrix(rep: Report) -> None:
     rep.figure(fig, "eq22_condition.png", "Condition number of the transfer matrix")
 
 
+def _decimation(rep: Report) -> None:
+    resp_path = Path(__file__).resolve().parents[3] / "shared/data/insight/RESP.XB.ELYSE.65.EHU"
+    if not resp_path.exists():
+        rep.section("Sect. 6: data filtering", "Skipped: the SP RESP file is not available.")
+        return
+    import obspy
+    import scipy.signal
+
+    response = read_channel_response(resp_path).response
+    config = replace(get_preset("fig13").config, kh_g=1.5e6, c_g=2e5, q=60.0)
+    f_res = float(eigenmodes(config).horizontal_frequencies_hz[0])
+    fs, n = 500.0, 500 * 120
+    noise = np.random.default_rng(0).normal(size=n)
+    ground = obspy.Stream([obspy.Trace(noise, header={"sampling_rate": fs})])
+    on_lvl = apply_lvl_response(ground, config, sensor="SP1")[0].data
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    f5, p5 = scipy.signal.welch(on_lvl, fs, nperseg=4096)
+    ax.semilogy(f5, p5, color="0.6", label="500 sps on the LVL")
+    peaks = {}
+    for antialias, colour, label in (
+        (True, "tab:blue", "100 sps, FIR (EHU RESP)"),
+        (False, "tab:red", "100 sps, samples picked"),
+    ):
+        x, fs2 = decimate_like_seis(on_lvl, fs, response, antialias=antialias)
+        f, p = scipy.signal.welch(x, fs2, nperseg=1024)
+        ax.semilogy(f, p, color=colour, label=label)
+        band = (f > 5) & (f < 45)
+        peaks[label] = float(p[band].max() / np.median(p[band]))
+    ax.axvline(50, color="k", lw=0.8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD")
+    ax.legend(fontsize="small")
+    rep.results["decimation"] = {
+        "resonance_hz": f_res,
+        "alias_hz": 100 - f_res,
+        "peak_to_median_5_45hz": peaks,
+    }
+    rep.section(
+        "Sect. 6: data filtering",
+        f"A stiff-ground variant of fig13 puts the horizontal resonance at {f_res:.1f} Hz, "
+        "above the 50 Hz Nyquist of 100 sps data. White ground noise through the LVL at 500 sps, "
+        "decimated with the 241-tap FIR of RESP.XB.ELYSE.65.EHU, loses the resonance; picking "
+        f"every fifth sample aliases it to {100 - f_res:.1f} Hz.",
+    )
+    rep.table(["decimation", "PSD peak / median, 5-45 Hz"], [[k, v] for k, v in peaks.items()])
+    rep.figure(fig, "sect6_decimation.png", "Resonance above Nyquist: filtered or aliased")
+
+
 def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
@@ -518,5 +572,6 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _assumptions(rep, n)
     _transfer_figures(rep, n)
     _transfer_matrix(rep)
+    _decimation(rep)
     rep.write()
     return rep

@@ -280,7 +280,10 @@ def frequency_response(
     output_names
         Names of the outputs (default ``platform x`` ... ``platform rz`` or ``out0`` ...).
     method
-        ``"modal"`` (default) or ``"direct"``; they agree to ~1e-10.
+        ``"modal"`` (default) or ``"direct"``; they agree to ~1e-10 relative for the presets.
+        For an assembly the ground barely holds, the small response is a cancellation of
+        large rigid-body terms in the modal sum, which keeps only about 6 digits there: use
+        ``"direct"`` for such cases.
 
     Returns
     -------
