@@ -49,6 +49,7 @@ __all__ = [
     "apply_lvl_response",
     "channel_lvl_response",
     "decimate_like_seis",
+    "fetch_inventory",
     "fir_stages",
     "ground_to_counts",
     "lvl_poles_zeros",
@@ -118,6 +119,39 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
         raise ConfigError("seed_id", seed_id, f"a channel of {path}")
     sid, ch = found[0]
     return ChannelResponse(sid, ch, inv)
+
+
+def fetch_inventory(
+    *,
+    network: str = "XB",
+    station: str = "ELYSE",
+    location: str = "03",
+    channel: str = "BH?",
+    data_centre: str = "IPGP",
+    timeout_s: float = 60.0,
+) -> Any:
+    """Fetch channel metadata with responses from an FDSN data centre (needs network access).
+
+    The InSight SEIS products (network XB, station ELYSE) are served by IPGP and IRIS.
+
+    Raises
+    ------
+    ConfigError
+        If the data centre cannot be reached or has no such channel.
+    """
+    from obspy.clients.fdsn import Client
+
+    try:
+        client = Client(data_centre, timeout=timeout_s)
+        return client.get_stations(
+            network=network, station=station, location=location, channel=channel, level="response"
+        )
+    except Exception as exc:  # connection, HTTP and 'no data' errors all end here
+        raise ConfigError(
+            "FDSN request",
+            f"{data_centre}: {network}.{station}.{location}.{channel}",
+            f"a reachable data centre serving that channel ({type(exc).__name__}: {exc})",
+        ) from None
 
 
 def _layout_without_gravity(layout: SensorLayout | None) -> SensorLayout:
