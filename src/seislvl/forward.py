@@ -21,7 +21,9 @@ displacement rows at attachment ``i``), solved per draw in compiled code:
    kinetic energy, Hellmann-Feynman), each with a two-vector shifted inverse iteration and a
    2 x 2 Rayleigh-Ritz step, so that nearly degenerate pairs keep their identity.
 
-The result equals the full 21-DOF solver to ~1e-12 (tested to 1e-9).  The kernel is compiled
+The result equals the full 21-DOF solver to 1e-9 relative or better; where a foot's torque
+is very stiff (leg tilt modes near 10 kHz) the 21-DOF solver's own round-off,
+``eps lambda_max / lambda``, reaches ~1e-9 and bounds the comparison.  The kernel is compiled
 with Numba on first use and cached on disk, so later runs do not pay the compilation.
 Requires finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 """
