@@ -206,3 +206,48 @@ def test_response_command_writes_stationxml(capsys, tmp_path):
         str(out),
     )
     assert code == 2 and "--sensor" in err
+
+
+def test_invert_and_ground_commands(capsys, tmp_path):
+    png = tmp_path / "f21.png"
+    code, out, _ = run(
+        capsys,
+        "invert",
+        "--preset",
+        "table1-1",
+        "--fx",
+        "45.4",
+        "--fy",
+        "45.4",
+        "--draws",
+        "20000",
+        "--quiet",
+        "--plot",
+        str(png),
+    )
+    assert code == 0 and "trade-off" in out and png.stat().st_size > 1000
+    code, out, _ = run(
+        capsys,
+        "invert",
+        "--fx",
+        "45.4",
+        "--fy",
+        "45.4",
+        "--draws",
+        "5000",
+        "--quiet",
+        "--json",
+        "--seed",
+        "1",
+    )
+    data = json.loads(out)
+    assert data["n_draws"] == 5000 and data["chi2_min"] < 1
+    code, out, _ = run(capsys, "ground", "--E", "2e7", "--nu", "0.22", "--json")
+    g = json.loads(out)
+    assert g["kh_over_c_rad_m2"] == pytest.approx(1548, abs=1)
+    code, out, _ = run(capsys, "ground", "--rho", "1300", "--v-p-modulus", "110", "--json")
+    assert json.loads(out)["E_pa"] == pytest.approx(13.8e6, rel=0.01)
+    code, _, err = run(capsys, "ground", "--nu", "0.2")
+    assert code == 2 and "--E" in err
+    code, _, err = run(capsys, "invert", "--fx", "45", "--fy", "45", "--sigma", "-1")
+    assert code == 2 and "sigma" in err

@@ -51,9 +51,14 @@ def test_vertical_stiffness_and_inverse_without_solution():
         moduli_from_plate(3.15e5, 3.7e4)  # the Fig. 13 fit: ratio 0.008, far from 1-1.71
 
 
-@pytest.mark.parametrize(("kw", "field"), [({"youngs_modulus_pa": -1, "nu": 0.2}, "youngs"),
-                                          ({"youngs_modulus_pa": 1e7, "nu": 0.5}, "nu"),
-                                          ({"youngs_modulus_pa": 1e7, "nu": np.nan}, "nu")])
+@pytest.mark.parametrize(
+    ("kw", "field"),
+    [
+        ({"youngs_modulus_pa": -1, "nu": 0.2}, "youngs"),
+        ({"youngs_modulus_pa": 1e7, "nu": 0.5}, "nu"),
+        ({"youngs_modulus_pa": 1e7, "nu": np.nan}, "nu"),
+    ],
+)
 def test_validation(kw, field):
     with pytest.raises(ConfigError, match=field):
         plate_stiffness(**kw)

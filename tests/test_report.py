@@ -56,3 +56,8 @@ def test_results_json_pairs_paper_and_model(report):
     assert tf["fig13"]["peak_hz"][0] == pytest.approx(45.4, rel=0.02)
     assert tf["fig15"]["peak_hz"][0] == pytest.approx(40.2, rel=0.01)
     assert res["transfer_matrix"]["default layout"]["vbb_translation_cond"] < 1.5
+    inv = {e["row"]: e for e in res["table1_inversions"]}
+    assert inv[1]["kv_g_fixed"]["chi2_min"] < 1 and inv[6]["kv_g_fixed"]["chi2_min"] < 1
+    assert all(e["kv_g_free"]["chi2_min"] < 1 for e in inv.values())
+    assert abs(inv[1]["published_fit"]["trade_off_residual"]) < 0.1
+    assert res["poulos_davis"]["ratio"] == pytest.approx(1548, abs=1)

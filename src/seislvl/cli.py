@@ -1,5 +1,5 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
-reproduce``.
+invert | ground | reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -274,6 +274,132 @@ def _cmd_response(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_invert(args: argparse.Namespace) -> int:
+    from seislvl.inversion import Priors, mcmc, monte_carlo
+
+    config = _config(args)
+    priors = Priors(
+        kh_g=tuple(args.kh_range),
+        c_g=tuple(args.c_range),
+        kv_g=tuple(args.kv_range) if args.kv_range else None,
+    )
+    progress = False if args.quiet else None
+    data = (args.fx, args.fy)
+    if args.method == "mcmc":
+        if args.per_foot or args.dask:
+            raise _UsageError("--method mcmc takes neither --per-foot nor --dask")
+        res = mcmc(
+            config,
+            data,
+            sigma_hz=args.sigma,
+            parameters=args.parameters,
+            radius_m=args.radius,
+            priors=priors,
+            seed=args.seed,
+            progress=progress,
+        )
+        out = {
+            "method": "mcmc",
+            "parameters": list(res.parameters),
+            "acceptance_fraction": res.acceptance_fraction,
+            "quantiles_5_50_95": res.quantiles(),
+        }
+        if args.json:
+            _print_json(out)
+        else:
+            print(
+                f"emcee, {res.samples.shape[0]} samples, acceptance "
+                f"{res.acceptance_fraction:.2f}; 5/50/95 % quantiles:"
+            )
+            for k, q in res.quantiles().items():
+                print(f"  {k:12s} " + "  ".join(f"{x:.4g}" for x in q))
+        return 0
+    res = monte_carlo(
+        config,
+        data,
+        sigma_hz=args.sigma,
+        draws=args.draws,
+        seed=args.seed,
+        priors=priors,
+        per_foot=args.per_foot,
+        progress=progress,
+        dask=args.dask,
+    )
+    summary = res.summary()
+    if args.plot and not args.per_foot:
+        from seislvl.plotting import plot_trade_off
+
+        ax = plot_trade_off(res)
+        ax.figure.savefig(args.plot, dpi=120)
+    if args.json:
+        _print_json(summary)
+        return 0
+    print(
+        f"{res.n_draws} draws, data {res.data_hz[0]:.2f}/{res.data_hz[1]:.2f} Hz, "
+        f"sigma {res.sigma_hz} Hz: chi2_min = {res.chi2_min:.3g}, "
+        f"{summary['n_accepted']} accepted (chi2 <= chi2_min + {res.delta_chi2})"
+    )
+    best = ", ".join(
+        f"{k} = " + "/".join(f"{x:.3g}" for x in np.atleast_1d(v)) for k, v in res.best.items()
+    )
+    print(f"best: {best}")
+    if res.trade_off is not None:
+        t = res.trade_off
+        print(
+            f"trade-off A/kh_g + B/C_g = 1: A = {t.a_n_m:.4g} +- {t.a_err:.2g} N/m, "
+            f"B = {t.b_n_m_rad:.4g} +- {t.b_err:.2g} N m/rad"
+        )
+    if summary["accepted_log10_kh_g_range"] is None:
+        print("no draw came within keep_chi2: the model cannot fit these frequencies here")
+    else:
+        lo, hi = summary["accepted_log10_kh_g_range"]
+        print(
+            f"accepted kh_g spans 10^{lo:.2f}-10^{hi:.2f} N/m: the data fix the curve, "
+            "not the point on it"
+        )
+    return 0
+
+
+def _cmd_ground(args: argparse.Namespace) -> int:
+    from seislvl.ground import (
+        plate_stiffness,
+        stiffness_ratio,
+        youngs_modulus_from_p_modulus_relation,
+        youngs_modulus_from_vs,
+    )
+
+    out: dict[str, float] = {}
+    if args.E is not None:
+        e = args.E
+    elif args.rho is not None and (args.vs is not None or args.vp_modulus is not None):
+        if args.vs is not None:
+            e = youngs_modulus_from_vs(args.rho, args.vs, args.nu)
+            out["E_from_vs_pa"] = e
+        else:
+            e = youngs_modulus_from_p_modulus_relation(args.rho, args.vp_modulus, args.nu)
+            out["E_from_p_modulus_relation_pa"] = e
+    else:
+        raise _UsageError("give --E, or --rho with --vs (or --v-p-modulus)")
+    p = plate_stiffness(e, args.nu, radius_m=args.radius)
+    out.update(
+        {
+            "E_pa": float(e),
+            "nu": args.nu,
+            "radius_m": args.radius,
+            "kh_g_n_m": float(p.kh_n_m),
+            "c_g_n_m_rad": float(p.c_n_m_rad),
+            "kv_g_n_m": float(p.kv_n_m),
+            "kh_over_c_rad_m2": float(stiffness_ratio(args.nu, radius_m=args.radius)),
+        }
+    )
+    if args.json:
+        _print_json(out)
+    else:
+        for k, v in out.items():
+            print(f"{k:28s} {v:.5g}")
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
@@ -360,6 +486,58 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--sensor", help="sensor of the layout (default: VBB U/V/W from the code)")
     s.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.xml")
     s.set_defaults(func=_cmd_response)
+
+    s = sub.add_parser("invert", help="ground parameters from two resonance frequencies")
+    _add_config_args(s)
+    s.add_argument("--fx", type=float, required=True, help="measured frequency [Hz]")
+    s.add_argument("--fy", type=float, required=True, help="measured frequency [Hz]")
+    s.add_argument("--sigma", type=float, default=0.3, help="uncertainty [Hz] (Sect. 3.4)")
+    s.add_argument("--draws", type=int, default=1_000_000)
+    s.add_argument("--per-foot", action="store_true", help="six unknowns (kh_g, C_g per foot)")
+    s.add_argument("--method", choices=["mc", "mcmc"], default="mc")
+    s.add_argument(
+        "--parameters",
+        choices=["kh_c", "E_nu"],
+        default="kh_c",
+        help="mcmc: sample (kh_g, C_g) or (E, nu) through Eq. 17",
+    )
+    s.add_argument("--radius", type=float, default=0.03, help="foot disk radius [m] (E_nu)")
+    s.add_argument("--kh-range", type=float, nargs=2, default=[1e4, 1e7], metavar=("MIN", "MAX"))
+    s.add_argument("--c-range", type=float, nargs=2, default=[1e2, 1e6], metavar=("MIN", "MAX"))
+    s.add_argument(
+        "--kv-range",
+        type=float,
+        nargs=2,
+        metavar=("MIN", "MAX"),
+        help="also draw kv_g (default: the configuration's)",
+    )
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument(
+        "--dask",
+        nargs="?",
+        const="local",
+        metavar="local|ADDRESS",
+        help="split the draws over Dask workers (default local)",
+    )
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.set_defaults(func=_cmd_invert)
+
+    s = sub.add_parser("ground", help="Poulos & Davis stiffness of a foot (Eq. 17)")
+    s.add_argument("--E", type=float, help="Young's modulus [Pa]")
+    s.add_argument("--rho", type=float, help="density [kg/m^3]")
+    s.add_argument("--vs", type=float, help="shear-wave speed [m/s]: E = 2 rho Vs^2 (1+nu)")
+    s.add_argument(
+        "--v-p-modulus",
+        dest="vp_modulus",
+        type=float,
+        help="speed V with rho V^2 the P-wave modulus (the paper's 13.8-35.3 MPa)",
+    )
+    s.add_argument("--nu", type=float, default=0.22)
+    s.add_argument("--radius", type=float, default=0.03, help="foot disk radius [m]")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_ground)
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))

@@ -85,10 +85,15 @@ def forward_geometry(config: LVLConfig) -> ForwardGeometry:
     t = point_transforms(b.attachment_m - b.platform_cg_m).reshape(9, 6)
     m_pp = mass_matrix(config)[:6, :6]
     l_inv = np.linalg.inv(np.linalg.cholesky(m_pp))
-    legs = np.column_stack([
-        config.effective_kh_p, config.kv_p, b.leg_masses_kg, b.leg_tilt_inertia_kg_m2,
-        np.array(config.leg_lengths_m) / 2,
-    ])
+    legs = np.column_stack(
+        [
+            config.effective_kh_p,
+            config.kv_p,
+            b.leg_masses_kg,
+            b.leg_tilt_inertia_kg_m2,
+            np.array(config.leg_lengths_m) / 2,
+        ]
+    )
     return ForwardGeometry(
         u=np.ascontiguousarray(t @ l_inv.T),
         p_h=np.ascontiguousarray(l_inv.T[0:2]),

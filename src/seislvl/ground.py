@@ -45,8 +45,15 @@ __all__ = [
 FOOT_DISK_RADIUS_M = 0.03
 
 
-def _check(name: str, value: ArrayLike, lo: float, hi: float, *, lo_open: bool = True,
-           hi_open: bool = False) -> NDArray[np.float64]:
+def _check(
+    name: str,
+    value: ArrayLike,
+    lo: float,
+    hi: float,
+    *,
+    lo_open: bool = True,
+    hi_open: bool = False,
+) -> NDArray[np.float64]:
     arr = np.asarray(value, dtype=float)
     ok = np.isfinite(arr) & ((arr > lo) if lo_open else (arr >= lo))
     ok &= (arr < hi) if hi_open else (arr <= hi)
@@ -134,7 +141,8 @@ def moduli_from_plate(
     r = kh * a * a / c
     if not (1.0 < r <= 12.0 / 7.0):
         raise ConfigError(
-            "kh_g a^2 / C_g", r,
+            "kh_g a^2 / C_g",
+            r,
             "1 to 12/7 = 1.714 (Eq. 17 with 0 <= nu < 0.5); no elastic half-space matches",
         )
     # 12 nu^2 + (8 r - 24) nu + (12 - 7 r) = 0, smaller root

@@ -78,8 +78,9 @@ def chi2(model_hz: NDArray, data_hz: Sequence[float], sigma_hz: float) -> NDArra
     return (((np.sort(model_hz, axis=-1) - d) / sigma_hz) ** 2).sum(axis=-1)
 
 
-def _draw(rng: np.random.Generator, n: int, priors: Priors, per_foot: bool,
-          kv_default: NDArray) -> dict[str, NDArray]:
+def _draw(
+    rng: np.random.Generator, n: int, priors: Priors, per_foot: bool, kv_default: NDArray
+) -> dict[str, NDArray]:
     shape = (n, 3) if per_foot else (n,)
 
     def log_uniform(lo_hi: tuple[float, float]) -> NDArray:
@@ -87,14 +88,25 @@ def _draw(rng: np.random.Generator, n: int, priors: Priors, per_foot: bool,
         return 10.0 ** rng.uniform(lo, hi, shape)
 
     out = {"kh_g": log_uniform(priors.kh_g), "c_g": log_uniform(priors.c_g)}
-    out["kv_g"] = log_uniform(priors.kv_g) if priors.kv_g else np.broadcast_to(
-        kv_default if per_foot else kv_default[0], shape).copy()
+    out["kv_g"] = (
+        log_uniform(priors.kv_g)
+        if priors.kv_g
+        else np.broadcast_to(kv_default if per_foot else kv_default[0], shape).copy()
+    )
     return out
 
 
-def _chunk(geo: ForwardGeometry, seed: np.random.SeedSequence, n: int, priors: Priors,
-           per_foot: bool, kv_default: NDArray, data: tuple[float, float], sigma: float,
-           keep_chi2: float) -> dict[str, NDArray]:
+def _chunk(
+    geo: ForwardGeometry,
+    seed: np.random.SeedSequence,
+    n: int,
+    priors: Priors,
+    per_foot: bool,
+    kv_default: NDArray,
+    data: tuple[float, float],
+    sigma: float,
+    keep_chi2: float,
+) -> dict[str, NDArray]:
     rng = np.random.default_rng(seed)
     p = _draw(rng, n, priors, per_foot, kv_default)
     f = horizontal_frequencies(geo, p["kh_g"], p["c_g"], p["kv_g"])
@@ -106,7 +118,8 @@ def _chunk(geo: ForwardGeometry, seed: np.random.SeedSequence, n: int, priors: P
     out["chi2"] = c2[keep]
     out["best"] = np.array([c2[best]])
     out["best_params"] = np.concatenate(
-        [np.atleast_1d(p[k][best]).ravel() for k in ("kh_g", "c_g", "kv_g")])
+        [np.atleast_1d(p[k][best]).ravel() for k in ("kh_g", "c_g", "kv_g")]
+    )
     return out
 
 
@@ -234,12 +247,20 @@ class MonteCarloResult:
             "n_accepted": int(acc.sum()),
         }
         for name in ("kh_g", "c_g"):
-            v = np.log10(getattr(self, name)[acc]) if acc.any() else np.array([np.nan])
-            out[f"accepted_log10_{name}_range"] = [float(np.min(v)), float(np.max(v))]
+            if acc.any():
+                v = np.log10(getattr(self, name)[acc])
+                out[f"accepted_log10_{name}_range"] = [float(np.min(v)), float(np.max(v))]
+            else:  # every draw above keep_chi2
+                out[f"accepted_log10_{name}_range"] = None
         if self.trade_off is not None:
             t = self.trade_off
-            out["trade_off"] = {"A_n_m": t.a_n_m, "A_err": t.a_err, "B_n_m_rad": t.b_n_m_rad,
-                                "B_err": t.b_err, "n_points": t.n_points}
+            out["trade_off"] = {
+                "A_n_m": t.a_n_m,
+                "A_err": t.a_err,
+                "B_n_m_rad": t.b_n_m_rad,
+                "B_err": t.b_err,
+                "n_points": t.n_points,
+            }
         return out
 
 
@@ -248,8 +269,7 @@ def _progress(total: int, enabled: bool | None):
         enabled = sys.stderr.isatty()
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, unit="draw", unit_scale=True, disable=not enabled,
-                desc="Monte Carlo")
+    return tqdm(total=total, unit="draw", unit_scale=True, disable=not enabled, desc="Monte Carlo")
 
 
 def monte_carlo(
@@ -333,8 +353,14 @@ def monte_carlo(
         with dask_client(dask) as client:
             from distributed import as_completed
 
-            futures = client.map(_chunk, [geo] * len(sizes), seeds, sizes,
-                                 *[[a] * len(sizes) for a in args], pure=False)
+            futures = client.map(
+                _chunk,
+                [geo] * len(sizes),
+                seeds,
+                sizes,
+                *[[a] * len(sizes) for a in args],
+                pure=False,
+            )
             size_of = {f.key: n for f, n in zip(futures, sizes, strict=True)}
             for fut in as_completed(futures):
                 bar.update(size_of[fut.key])
@@ -344,12 +370,21 @@ def monte_carlo(
     best_chunk = int(np.argmin(cat["best"]))
     bp = parts[best_chunk]["best_params"]
     width = 3 if per_foot else 1
-    best = {"kh_g": bp[:width], "c_g": bp[width:2 * width], "kv_g": bp[2 * width:]}
+    best = {"kh_g": bp[:width], "c_g": bp[width : 2 * width], "kv_g": bp[2 * width :]}
     chi2_min = float(cat["best"][best_chunk])
     result = MonteCarloResult(
-        data_hz=d, sigma_hz=float(sigma_hz), n_draws=draws, seed=seed, per_foot=per_foot,
-        kh_g=cat["kh_g"], c_g=cat["c_g"], kv_g=cat["kv_g"], freq_hz=cat["freq_hz"],
-        chi2=cat["chi2"], chi2_min=chi2_min, best=best,
+        data_hz=d,
+        sigma_hz=float(sigma_hz),
+        n_draws=draws,
+        seed=seed,
+        per_foot=per_foot,
+        kh_g=cat["kh_g"],
+        c_g=cat["c_g"],
+        kv_g=cat["kv_g"],
+        freq_hz=cat["freq_hz"],
+        chi2=cat["chi2"],
+        chi2_min=chi2_min,
+        best=best,
     )
     acc = result.accepted
     if not per_foot and acc.sum() >= 3:
@@ -385,8 +420,9 @@ class MCMCResult:
 
     def quantiles(self, q: Sequence[float] = (0.05, 0.5, 0.95)) -> dict[str, list[float]]:
         """Quantiles of every parameter and derived quantity."""
-        out = {p: np.quantile(self.samples[:, i], q).tolist()
-               for i, p in enumerate(self.parameters)}
+        out = {
+            p: np.quantile(self.samples[:, i], q).tolist() for i, p in enumerate(self.parameters)
+        }
         out.update({k: np.quantile(v, q).tolist() for k, v in self.derived.items()})
         return out
 
@@ -425,8 +461,11 @@ def mcmc(
     if parameters not in ("kh_c", "E_nu"):
         raise ConfigError("parameters", parameters, "'kh_c' or 'E_nu'")
     if burn >= n_steps or n_walkers < 4 or thin < 1:
-        raise ConfigError("n_steps/burn/n_walkers/thin", (n_steps, burn, n_walkers, thin),
-                          "burn < n_steps, n_walkers >= 4, thin >= 1")
+        raise ConfigError(
+            "n_steps/burn/n_walkers/thin",
+            (n_steps, burn, n_walkers, thin),
+            "burn < n_steps, n_walkers >= 4, thin >= 1",
+        )
     data = np.sort(np.asarray(data_hz, dtype=float))
     priors = Priors() if priors is None else priors
     geo = forward_geometry(config)

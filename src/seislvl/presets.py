@@ -2,9 +2,9 @@
 
 * ``table1-1`` ... ``table1-6``: the six ambient-noise measurements of Table 1 (mass, leg
   lengths, tilts, measured ``f_x`` and ``f_y``).  The paper fits no ground parameters for rows
-  2-4, so every ``table1-N`` preset carries the generic ground set of Fig. 12
-  (``kv_g`` = 1e6 N/m, ``kh_g`` = 3e5 N/m, ``C_g`` = 5.73e3 N m/rad): they are starting points
-  for fitting the ground, not predictions.
+  2-4, so every ``table1-N`` preset carries ``kh_g`` = 3e5 N/m and ``C_g`` = 5.73e3 N m/rad
+  of Fig. 12, with ``kv_g`` by surface (below): they are starting points for fitting the
+  ground (:mod:`seislvl.inversion`), not predictions.
 * ``fig13``, ``fig14``, ``fig15``: Table 1 rows 1, 5 and 6 with the ground parameters and Q the
   paper fitted to the measured transfer functions (captions of Figs. 13-15).
 * ``fig12``: the parameter set of Fig. 12 on fully retracted legs.
@@ -31,6 +31,7 @@ __all__ = [
     "Preset",
     "Table1Row",
     "get_preset",
+    "kv_g_for_surface",
     "preset_config",
     "preset_names",
 ]
@@ -140,15 +141,21 @@ def _row_config(row: Table1Row, **ground: Any) -> LVLConfig:
     return LVLConfig(total_mass_kg=row.mass_kg, leg_lengths_m=row.leg_lengths_m, **ground)
 
 
+def kv_g_for_surface(surface: str) -> float:
+    """The chosen foot-ground vertical stiffness for a Table 1 surface: sand 5.5e5 N/m
+    (Fig. 20), hard floors (coating, rock, aluminium) 1e7 N/m."""
+    return KV_G_REGOLITH_N_M if surface.lower() == "sand" else KV_G_HARD_FLOOR_N_M
+
+
 def _build() -> dict[str, Preset]:
     presets: dict[str, Preset] = {}
     for row in TABLE1:
         name = f"table1-{row.number}"
         presets[name] = Preset(
             name,
-            f"Table 1 row {row.number} ({row.location}, {row.surface}); ground: Fig. 12 set "
-            "(not fitted)",
-            _row_config(row, **_FIG12_GROUND),
+            f"Table 1 row {row.number} ({row.location}, {row.surface}); kh_g, C_g of Fig. 12 "
+            f"(not fitted), kv_g = {kv_g_for_surface(row.surface):.3g} N/m ({row.surface})",
+            _row_config(row, kh_g=3.0e5, c_g=5.73e3, kv_g=kv_g_for_surface(row.surface)),
             row,
         )
     presets["fig13"] = Preset(

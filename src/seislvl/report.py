@@ -12,7 +12,8 @@ model number is shown next to the paper's, with the difference.  Sections so far
 * the dependence of the results on the two quantities the paper does not give (``kv_g`` for
   the fitted presets and the height of the centre of gravity);
 * the transfer-function gains of Figs. 13-15 and the 6 x 6 transfer matrix of Eq. 22;
-* the SEIS decimation of Sect. 6 applied to an LVL resonance above 50 Hz.
+* the SEIS decimation of Sect. 6 applied to an LVL resonance above 50 Hz;
+* the Poulos & Davis numbers of Sect. 5.1.1, the Table 1 inversions and Fig. 21.
 """
 
 from __future__ import annotations
@@ -31,7 +32,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from seislvl import __version__
+from seislvl.forward import horizontal_frequencies
 from seislvl.geometry import ground_tilt
+from seislvl.ground import (
+    plate_stiffness,
+    stiffness_ratio,
+    youngs_modulus_from_p_modulus_relation,
+    youngs_modulus_from_vs,
+)
+from seislvl.inversion import Priors, chi2, monte_carlo
 from seislvl.modes import eigenmodes
 from seislvl.plotting import (
     plot_condition_number,
@@ -39,6 +48,7 @@ from seislvl.plotting import (
     plot_mode_shape,
     plot_modes,
     plot_sweep,
+    plot_trade_off,
     plot_transfer_gain,
 )
 from seislvl.presets import TABLE1, get_preset
@@ -545,6 +555,133 @@ def _decimation(rep: Report) -> None:
     rep.figure(fig, "sect6_decimation.png", "Resonance above Nyquist: filtered or aliased")
 
 
+def _ground_section(rep: Report) -> None:
+    e = youngs_modulus_from_p_modulus_relation(
+        np.array([1300.0, 1500.0]), np.array([110.0, 164.0]), 0.22
+    )
+    e_s = youngs_modulus_from_vs(np.array([1300.0, 1500.0]), np.array([110.0, 164.0]), 0.22)
+    p = plate_stiffness(e, 0.22, radius_m=0.03)
+    ratio = float(stiffness_ratio(0.22, radius_m=0.03))
+    rows = [
+        ["kh_g / C_g (a = 3 cm, nu = 0.22) [rad/m^2]", "1548", ratio],
+        [
+            "E, rho V^2 (1+nu)(1-2nu)/(1-nu) [MPa]",
+            "13.8-35.3",
+            f"{e[0] / 1e6:.1f}-{e[1] / 1e6:.1f}",
+        ],
+        [
+            "E, 2 rho Vs^2 (1+nu) [MPa]",
+            "(not in the paper)",
+            f"{e_s[0] / 1e6:.1f}-{e_s[1] / 1e6:.1f}",
+        ],
+        ["kh_g [N/m]", "8e5-2e6", f"{p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g}"],
+        ["C_g [N m/rad]", "5e2-1.4e3", f"{p.c_n_m_rad[0]:.3g}-{p.c_n_m_rad[1]:.3g}"],
+    ]
+    rep.results["poulos_davis"] = {
+        "ratio": ratio,
+        "E_pa": e,
+        "E_from_vs_pa": e_s,
+        "kh_g_n_m": p.kh_n_m,
+        "c_g_n_m_rad": p.c_n_m_rad,
+    }
+    rep.section(
+        "Sect. 5.1.1: Poulos & Davis (Eq. 17)",
+        "The paper's E range for 'a shear wave velocity between 110 and 164 m/s' comes out of "
+        "the relation that takes rho V^2 as the P-wave modulus; the shear-wave relation gives "
+        "about three times more. The kh_g and C_g ranges follow from the paper's E range.",
+    )
+    rep.table(["quantity", "paper", "seislvl"], rows)
+
+
+def _inversion_sections(rep: Report, draws: int) -> None:
+    rows, results = [], []
+    fig21 = None
+    published = {1: ("fig13", 3.15e5, 3.7e4), 6: ("fig15", 2.9e5, 1.72e4)}
+    for row in TABLE1:
+        preset = get_preset(f"table1-{row.number}")
+        data = (row.fx_hz, row.fy_hz)
+        fixed = monte_carlo(preset.config, data, draws=draws, seed=row.number, progress=False)
+        res = monte_carlo(
+            preset.config,
+            data,
+            draws=draws,
+            seed=row.number,
+            progress=False,
+            priors=Priors(kv_g=(1e5, 1e8)),
+        )
+        entry: dict[str, Any] = {
+            "row": row.number,
+            "kv_g_fixed": fixed.summary(),
+            "kv_g_free": res.summary(),
+        }
+        note = ""
+        if row.number in published and fixed.trade_off is not None:
+            name, kh, cg = published[row.number]
+            f = horizontal_frequencies(preset.config, [kh], [cg], preset.config.kv_g[0])
+            c2 = float(chi2(f, data, 0.3)[0])
+            resid = fixed.trade_off.residual(kh, cg)
+            entry["published_fit"] = {
+                "preset": name,
+                "kh_g": kh,
+                "c_g": cg,
+                "trade_off_residual": resid,
+                "chi2": c2,
+            }
+            note = f"{name} fit: A/kh + B/C - 1 = {resid:+.3f}, chi2 = {c2:.2g}"
+        results.append(entry)
+        t = fixed.trade_off
+        rows.append(
+            [
+                row.number,
+                row.surface,
+                f"{row.fx_hz}/{row.fy_hz}",
+                preset.config.kv_g[0],
+                fixed.chi2_min,
+                t.a_n_m if t else float("nan"),
+                t.b_n_m_rad if t else float("nan"),
+                res.chi2_min,
+                float(res.best["kh_g"][0]),
+                float(res.best["c_g"][0]),
+                float(res.best["kv_g"][0]),
+                note,
+            ]
+        )
+        if row.number == 3:
+            fig21 = res
+    rep.results["table1_inversions"] = results
+    rep.section(
+        "Sect. 5.1.2: Table 1 inversions",
+        f"{draws} log-uniform draws per row (kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, shared by "
+        "the feet), sigma = 0.3 Hz; first with kv_g fixed by surface (1e7 N/m on hard floors, "
+        "5.5e5 N/m on sand), then with kv_g drawn too (1e5-1e8 N/m). On sand the fixed "
+        "5.5e5 N/m does not fit: the rocking modes then sit among the horizontal ones. Any "
+        "best point is one of many on the trade-off curve A/kh_g + B/C_g = 1: the data fix "
+        "the curve, not the point. For rows 1 and 6 the paper's fits are compared with the "
+        "curve (0 = on it).",
+    )
+    rep.table(
+        [
+            "row",
+            "surface",
+            "measured [Hz]",
+            "kv_g fixed",
+            "chi2_min",
+            "A [N/m]",
+            "B [N m/rad]",
+            "chi2_min kv free",
+            "best kh_g",
+            "best C_g",
+            "best kv_g",
+            "published fit",
+        ],
+        rows,
+    )
+    if fig21 is not None:
+        ax = plot_trade_off(fig21)
+        ax.set_title("Table 1 row 3 (CNES sand): Fig. 21 analogue", fontsize="small")
+        rep.figure(ax.figure, "fig21_trade_off.png", "Fig. 21 analogue")
+
+
 def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
@@ -573,5 +710,7 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _transfer_figures(rep, n)
     _transfer_matrix(rep)
     _decimation(rep)
+    _ground_section(rep)
+    _inversion_sections(rep, 100_000 if quick else 1_000_000)
     rep.write()
     return rep

@@ -42,8 +42,12 @@ def dask_client(spec: str | Any) -> Iterator[Any]:
                 n = 0
             if n < 1:
                 raise ConfigError("dask", spec, "local:N with N >= 1")
-        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
+        with (
+            LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             yield client
         return
     try:
