@@ -137,19 +137,20 @@ def _assemble(u, k, a):
 
 
 @numba.njit(cache=True)
-def _jacobi(a, vals, vecs, n):
-    """Eigen-decomposition of the leading symmetric n x n block (cyclic Jacobi); destroys it."""
+def _jacobi(a, vals, vecs, n, max_sweeps):
+    """Eigen-decomposition of the leading symmetric n x n block (cyclic Jacobi, at most
+    ``max_sweeps`` sweeps); destroys it."""
     for r in range(n):
         for c in range(n):
             vecs[r, c] = 1.0 if r == c else 0.0
-    for _sweep in range(50):
+    for _sweep in range(max_sweeps):
         off = 0.0
         scale = 0.0
         for p in range(n):
             scale += a[p, p] * a[p, p]
             for q in range(p + 1, n):
                 off += a[p, q] * a[p, q]
-        if off <= 1e-22 * scale:
+        if off <= 1e-14 * scale:
             break
         for p in range(n - 1):
             for q in range(p + 1, n):
@@ -271,7 +272,8 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
         mtot += legs[i, 2]
     _coefficients(ktot / mtot, legs, kh_g, kv_g, c_g, k, dk)
     _assemble(u, k, a)
-    _jacobi(a, vals, vecs, 6)
+    # a few sweeps suffice: the refinement below polishes the candidates
+    _jacobi(a, vals, vecs, 6, 3)
     for j in range(6):
         for r in range(6):
             y[r] = vecs[r, j]
@@ -335,7 +337,7 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
                         acc += z[r, p] * az
                     rr[p, q] = acc
                     rr[q, p] = acc
-            _jacobi(rr, rvals, rv, nk)
+            _jacobi(rr, rvals, rv, nk, 50)
             # the Ritz vector that continues this candidate: largest overlap with its vector
             for p in range(nk):
                 acc = 0.0
@@ -365,7 +367,7 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
         for r in range(6):
             for s in range(nk):
                 ys[r, s] = new_ys[r, s]
-        if change < 1e-13:
+        if change < 1e-7:  # Newton is quadratic: the remaining error is ~change^2
             break
     # the two candidates with the largest exact share, lower frequency first
     lo = 0
