@@ -72,3 +72,18 @@ def test_errors(fig13):
         forward_geometry(LVLConfig(kr_p=1e3))
     with pytest.raises(ConfigError, match="kv_p"):
         forward_geometry(LVLConfig(kv_p=np.inf))
+
+
+def test_directions_match_the_single_configuration_solver():
+    """Mode azimuths (for the per-foot inversion) equal Modes.direction_deg, modulo 180."""
+    from seislvl.forward import horizontal_modes
+
+    c = PRESETS["fig14"].config
+    rng = np.random.default_rng(2)
+    kh, cg = 10 ** rng.uniform(4.5, 6.5, (40, 3)), 10 ** rng.uniform(3, 5, (40, 3))
+    res = horizontal_modes(c, kh, cg, 5.5e5)
+    for i in range(40):
+        m = eigenmodes(dataclasses.replace(c, kh_g=tuple(kh[i]), c_g=tuple(cg[i])))
+        j = list(m.horizontal_pair())
+        d = np.abs(res.direction_deg[i] - m.direction_deg[j])
+        assert np.all(np.minimum(d, 180 - d) < 1e-5)

@@ -122,3 +122,26 @@ def test_dask_local_cluster_gives_the_in_process_result(fig13):
     assert np.array_equal(local.chi2, remote.chi2)
     assert np.array_equal(local.kh_g, remote.kh_g)
     assert local.chi2_min == remote.chi2_min
+
+
+def test_mode_directions_narrow_the_per_foot_inversion():
+    """Per foot, two frequencies leave the feet interchangeable; adding the two mode
+    azimuths (as a tilted, unevenly coupled LVL shows them, Sect. 3.3.1) shrinks the
+    accepted set."""
+    from seislvl.forward import horizontal_modes
+
+    c = get_preset("fig14").config
+    truth = horizontal_modes(c, [c.kh_g], [c.c_g], [c.kv_g])
+    f, d = truth.freq_hz[0], truth.direction_deg[0]
+    kw = {
+        "draws": 60_000,
+        "seed": 5,
+        "per_foot": True,
+        "progress": False,
+        "priors": Priors(kh_g=(3e4, 3e6), c_g=(3e3, 3e5)),
+    }
+    plain = monte_carlo(c, f, **kw)
+    with_dir = monte_carlo(c, f, directions_deg=d, sigma_direction_deg=5.0, **kw)
+    assert with_dir.accepted.sum() < 0.7 * plain.accepted.sum()
+    with pytest.raises(ConfigError):
+        monte_carlo(c, f, directions_deg=(10.0,), **kw)

@@ -42,7 +42,13 @@ from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
 from seislvl.matrices import mass_matrix, point_transforms
 
-__all__ = ["ForwardGeometry", "forward_geometry", "horizontal_frequencies"]
+__all__ = [
+    "ForwardGeometry",
+    "HorizontalModes",
+    "forward_geometry",
+    "horizontal_frequencies",
+    "horizontal_modes",
+]
 
 
 @dataclass(frozen=True)
@@ -384,6 +390,20 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
         hi = tmp
     out[0] = math.sqrt(max(lam[lo], 0.0)) / (2.0 * math.pi)
     out[1] = math.sqrt(max(lam[hi], 0.0)) / (2.0 * math.pi)
+    # azimuth of the platform's horizontal translation, folded to [0, 180) degrees
+    for slot, col in ((2, lo), (3, hi)):
+        hx = 0.0
+        hy = 0.0
+        for r in range(6):
+            hx += p_h[0, r] * ys[r, col]
+            hy += p_h[1, r] * ys[r, col]
+        if hx < 0.0 or (hx == 0.0 and hy < 0.0):
+            hx = -hx
+            hy = -hy
+        az = math.degrees(math.atan2(hy, hx))
+        if abs(az) < 1e-9:
+            az = 0.0
+        out[slot] = az % 180.0
 
 
 @numba.njit(cache=True, parallel=True)
@@ -436,12 +456,37 @@ def horizontal_frequencies(
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
+    return horizontal_modes(geometry, kh_g, c_g, kv_g).freq_hz
+
+
+@dataclass(frozen=True)
+class HorizontalModes:
+    """The two horizontal platform modes of N parameter sets.
+
+    Attributes
+    ----------
+    freq_hz
+        (N, 2) lower and upper frequency [Hz].
+    direction_deg
+        (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
+        :attr:`seislvl.modes.Modes.direction_deg`.
+    """
+
+    freq_hz: NDArray[np.float64]
+    direction_deg: NDArray[np.float64]
+
+
+def horizontal_modes(
+    geometry: ForwardGeometry | LVLConfig, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
+) -> HorizontalModes:
+    """Frequencies and directions of the two horizontal modes (see
+    :func:`horizontal_frequencies` for the parameters)."""
     geo = forward_geometry(geometry) if isinstance(geometry, LVLConfig) else geometry
     kh = _per_foot("kh_g", kh_g, None)
     n = kh.shape[0]
     cg = _per_foot("c_g", c_g, n)
     kv = _per_foot("kv_g", kv_g, n)
-    out = np.empty((n, 2))
+    out = np.empty((n, 4))
     blocks = max(1, min(n, 8 * numba.get_num_threads()))
     _kernel(geo.u, geo.p_h, geo.platform_mass_kg, geo.legs, kh, kv, cg, out, blocks)
-    return out
+    return HorizontalModes(out[:, :2].copy(), out[:, 2:].copy())

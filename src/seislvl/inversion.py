@@ -34,7 +34,12 @@ from numpy.typing import NDArray
 
 from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.forward import ForwardGeometry, forward_geometry, horizontal_frequencies
+from seislvl.forward import (
+    ForwardGeometry,
+    forward_geometry,
+    horizontal_frequencies,
+    horizontal_modes,
+)
 from seislvl.ground import FOOT_DISK_RADIUS_M, plate_stiffness
 
 __all__ = [
@@ -43,6 +48,7 @@ __all__ = [
     "Priors",
     "TradeOff",
     "chi2",
+    "direction_chi2",
     "fit_trade_off",
     "mcmc",
     "monte_carlo",
@@ -96,6 +102,13 @@ def _draw(
     return out
 
 
+def direction_chi2(model_deg: NDArray, data_deg: Sequence[float], sigma_deg: float) -> NDArray:
+    """chi2 of mode azimuths, differences taken modulo 180 degrees (an axis), (N,)."""
+    d = np.abs(np.asarray(model_deg) - np.asarray(data_deg, dtype=float)) % 180.0
+    d = np.minimum(d, 180.0 - d)
+    return ((d / sigma_deg) ** 2).sum(axis=-1)
+
+
 def _chunk(
     geo: ForwardGeometry,
     seed: np.random.SeedSequence,
@@ -106,11 +119,16 @@ def _chunk(
     data: tuple[float, float],
     sigma: float,
     keep_chi2: float,
+    directions: tuple[float, float] | None = None,
+    sigma_dir: float = 5.0,
 ) -> dict[str, NDArray]:
     rng = np.random.default_rng(seed)
     p = _draw(rng, n, priors, per_foot, kv_default)
-    f = horizontal_frequencies(geo, p["kh_g"], p["c_g"], p["kv_g"])
+    modes = horizontal_modes(geo, p["kh_g"], p["c_g"], p["kv_g"])
+    f = modes.freq_hz
     c2 = chi2(f, data, sigma)
+    if directions is not None:
+        c2 = c2 + direction_chi2(modes.direction_deg, directions, sigma_dir)
     keep = c2 <= keep_chi2
     best = int(np.argmin(c2))
     out = {k: v[keep] for k, v in p.items()}
@@ -285,6 +303,8 @@ def monte_carlo(
     keep_chi2: float = 50.0,
     progress: bool | None = None,
     dask: str | Any | None = None,
+    directions_deg: Sequence[float] | None = None,
+    sigma_direction_deg: float = 5.0,
 ) -> MonteCarloResult:
     """Monte Carlo inversion of the two horizontal frequencies (Eq. 18, Fig. 21).
 
@@ -314,6 +334,13 @@ def monte_carlo(
     dask
         ``None`` (in process), ``"local"`` (a ``dask.distributed.LocalCluster``), a
         scheduler address, or a ``distributed.Client``.
+    directions_deg
+        Optional measured azimuths (from +X, modulo 180) of the two modes, in the order of
+        ``data_hz``; they add ``(angle difference / sigma_direction_deg)^2`` to chi2.  The
+        mode directions are what can break the symmetry between the feet in a per-foot
+        inversion (Sect. 3.3.1: the modes "do or do not align with X and Y").
+    sigma_direction_deg
+        Uncertainty of the azimuths [deg].
 
     Returns
     -------
@@ -339,8 +366,26 @@ def monte_carlo(
     kv_default = np.array(config.kv_g)
     sizes = [min(chunk_size, draws - i) for i in range(0, draws, chunk_size)]
     seeds = np.random.SeedSequence(seed).spawn(len(sizes))
-    d = (float(np.sort(data)[0]), float(np.sort(data)[1]))
-    args = (priors, per_foot, kv_default, d, float(sigma_hz), float(keep_chi2))
+    order = np.argsort(data)
+    d = (float(data[order[0]]), float(data[order[1]]))
+    dirs = None
+    if directions_deg is not None:
+        dd = np.asarray(directions_deg, dtype=float)
+        if dd.shape != (2,) or not np.all(np.isfinite(dd)):
+            raise ConfigError("directions_deg", directions_deg, "two finite azimuths [deg]")
+        if not (math.isfinite(sigma_direction_deg) and sigma_direction_deg > 0):
+            raise ConfigError("sigma_direction_deg", sigma_direction_deg, "> 0")
+        dirs = (float(dd[order[0]] % 180), float(dd[order[1]] % 180))
+    args = (
+        priors,
+        per_foot,
+        kv_default,
+        d,
+        float(sigma_hz),
+        float(keep_chi2),
+        dirs,
+        float(sigma_direction_deg),
+    )
     bar = _progress(draws, progress)
     parts: list[dict[str, NDArray]] = []
     if dask is None:
