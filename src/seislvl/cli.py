@@ -511,6 +511,14 @@ def _parser() -> argparse.ArgumentParser:
         metavar=("MIN", "MAX"),
         help="also draw kv_g (default: the configuration's)",
     )
+    s.add_argument(
+        "--directions",
+        type=float,
+        nargs=2,
+        metavar=("DX", "DY"),
+        help="measured mode azimuths [deg from +X] in the order of --fx --fy",
+    )
+    s.add_argument("--sigma-dir", type=float, default=5.0, help="azimuth uncertainty [deg]")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument(
         "--dask",
