@@ -10,24 +10,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import statistics
-import time
 
 import numpy as np
 import scipy.linalg
+from timing import median_time
 
 from seislvl.config import LVLConfig
 from seislvl.matrices import mass_matrix, stiffness_matrix
 from seislvl.modes import eigenmodes
-
-
-def _median_time(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -61,10 +51,10 @@ def main() -> None:
 
     for fn in (build_and_solve, eigh_only, eigvalsh_only):
         fn()  # warm up
-    t_new = _median_time(build_and_solve_new_geometry, args.repeat)
-    t_full = _median_time(build_and_solve, args.repeat)
-    t_eigh = _median_time(eigh_only, args.repeat)
-    t_vals = _median_time(eigvalsh_only, args.repeat)
+    t_new = median_time(build_and_solve_new_geometry, args.repeat)
+    t_full = median_time(build_and_solve, args.repeat)
+    t_eigh = median_time(eigh_only, args.repeat)
+    t_vals = median_time(eigvalsh_only, args.repeat)
     print(f"build + solve, new geometry (nothing cached):      {1e6 * t_new:8.1f} us")
     print(f"build + solve, new ground on a known geometry:     {1e6 * t_full:8.1f} us")
     print(f"scipy.linalg.eigh(K, M) on prebuilt matrices:      {1e6 * t_eigh:8.1f} us")

@@ -8,22 +8,12 @@ direct / modal, measured in this process (median of repeats).
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from timing import median_time
 
 from seislvl.presets import get_preset
 from seislvl.sensors import default_layout, sensor_response
-
-
-def _median(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -36,8 +26,8 @@ def main() -> None:
     modal = sensor_response(config, f, layout=layout)
     direct = sensor_response(config, f, layout=layout, method="direct")
     err = np.abs(modal.values - direct.values).max() / np.abs(direct.values).max()
-    t_modal = _median(lambda: sensor_response(config, f, layout=layout), args.repeat)
-    t_direct = _median(
+    t_modal = median_time(lambda: sensor_response(config, f, layout=layout), args.repeat)
+    t_direct = median_time(
         lambda: sensor_response(config, f, layout=layout, method="direct"), max(3, args.repeat // 3)
     )
     print(f"six sensors x 3 inputs x {args.n_freq} frequencies (max relative difference {err:.1e})")
