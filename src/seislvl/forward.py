@@ -240,34 +240,20 @@ def _quad(u, dk, y):
 
 
 @numba.njit(cache=True)
-def _share(u, p_h, mp, dk, y):
-    """Share of platform horizontal translation in the kinetic energy of platform vector y."""
+def _share(p_h, mp, y, quad):
+    """Share of platform horizontal translation in the kinetic energy of platform vector y,
+    given ``quad = sum dk (u . y)^2`` (minus the legs' kinetic energy)."""
     hx = 0.0
     hy = 0.0
     for r in range(6):
         hx += p_h[0, r] * y[r]
         hy += p_h[1, r] * y[r]
-    return mp * (hx * hx + hy * hy) / (1.0 - _quad(u, dk, y))
+    return mp * (hx * hx + hy * hy) / (1.0 - quad)
 
 
 @numba.njit(cache=True)
-def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
-    k = scratch[0, :9]
-    dk = scratch[1, :9]
-    vals = scratch[2, :6]
-    y = scratch[3, :6]
-    lam = scratch[4, :4]
-    share = scratch[5, :6]
-    rvals = scratch[4, 4:8]
-    a = scratch[6:12, :6]
-    vecs = scratch[12:18, :6]
-    ys = scratch[18:24, 0:4]
-    z = scratch[18:24, 4:8]
-    new_ys = scratch[24:30, 0:4]
-    m = scratch[30:36, :10]
-    rr = scratch[36:40, 0:4]
-    rv = scratch[36:40, 4:8]
-    cand = np.empty(6, dtype=np.int64)
+def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, w):
+    k, dk, vals, y, lam, share, rvals, a, vecs, ys, z, new_ys, m, rr, rv, cand = w
     # the whole assembly on the legs' series compliances (1/kh_p + 1/kh_g + L^2/C_g): an
     # estimate of the horizontal eigenvalue at which to condense first
     ktot = 0.0
@@ -283,7 +269,7 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
     for j in range(6):
         for r in range(6):
             y[r] = vecs[r, j]
-        share[j] = _share(u, p_h, mp, dk, y)
+        share[j] = _share(p_h, mp, y, _quad(u, dk, y))
     # candidates: modes by decreasing share; beyond the first two, those within 0.2 of the
     # second (the shares at the estimated eigenvalue are approximate), at most four
     for j in range(6):
@@ -366,10 +352,11 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
                     acc += z[r, p] * rv[p, pick]
                 y[r] = acc
                 new_ys[r, s] = acc
-            step = (mu - lam[s]) / (1.0 - _quad(u, dk, y))
+            quad = _quad(u, dk, y)
+            step = (mu - lam[s]) / (1.0 - quad)
             lam[s] += step
             change = max(change, abs(step) / abs(lam[s]))
-            share[s] = _share(u, p_h, mp, dk, y)
+            share[s] = _share(p_h, mp, y, quad)
         for r in range(6):
             for s in range(nk):
                 ys[r, s] = new_ys[r, s]
@@ -410,9 +397,27 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, scratch):
 def _kernel(u, p_h, mp, legs, kh_g, kv_g, c_g, out, blocks):
     n = kh_g.shape[0]
     for b in numba.prange(blocks):
-        scratch = np.zeros((40, 10))
+        # contiguous work arrays, allocated once per block of draws
+        w = (
+            np.zeros(9),
+            np.zeros(9),
+            np.zeros(6),
+            np.zeros(6),
+            np.zeros(4),
+            np.zeros(6),
+            np.zeros(4),
+            np.zeros((6, 6)),
+            np.zeros((6, 6)),
+            np.zeros((6, 4)),
+            np.zeros((6, 4)),
+            np.zeros((6, 4)),
+            np.zeros((6, 10)),
+            np.zeros((4, 4)),
+            np.zeros((4, 4)),
+            np.zeros(6, dtype=np.int64),
+        )
         for j in range(b * n // blocks, (b + 1) * n // blocks):
-            _solve_draw(u, p_h, mp, legs, kh_g[j], kv_g[j], c_g[j], out[j], scratch)
+            _solve_draw(u, p_h, mp, legs, kh_g[j], kv_g[j], c_g[j], out[j], w)
 
 
 def _per_foot(name: str, values: ArrayLike, n: int | None) -> NDArray[np.float64]:
