@@ -251,3 +251,43 @@ def test_invert_and_ground_commands(capsys, tmp_path):
     assert code == 2 and "--E" in err
     code, _, err = run(capsys, "invert", "--fx", "45", "--fy", "45", "--sigma", "-1")
     assert code == 2 and "sigma" in err
+
+
+def test_synth_noise_and_resonance_commands(capsys, tmp_path):
+    code, out, _ = run(
+        capsys,
+        "synth-noise",
+        "--preset",
+        "fig14",
+        "--hours",
+        "0.25",
+        "--rotate",
+        "10",
+        "--seed",
+        "1",
+        "-o",
+        str(tmp_path),
+    )
+    assert code == 0 and (tmp_path / "LVL.mseed").exists()
+    png = tmp_path / "tf.png"
+    code, out, _ = run(
+        capsys,
+        "resonance",
+        str(tmp_path / "LVL.mseed"),
+        "--reference",
+        str(tmp_path / "REF.mseed"),
+        "--window",
+        "300",
+        "--json",
+        "--plot",
+        str(png),
+        "--quiet",
+    )
+    data = json.loads(out)
+    assert code == 0 and data["rotation_deg"] == pytest.approx(10.0, abs=1.0)
+    assert data["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
+    assert len(data["track"]["start_times"]) == 3 and png.stat().st_size > 1000
+    code, out, _ = run(capsys, "resonance", str(tmp_path / "LVL.mseed"), "--window", "0")
+    assert code == 0 and "psd" in out
+    code, _, err = run(capsys, "resonance", str(tmp_path / "nothing.mseed"))
+    assert code == 2 and "cannot read" in err

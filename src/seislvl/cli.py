@@ -1,5 +1,5 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
-invert | ground | reproduce``.
+invert | ground | synth-noise | resonance | reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -400,6 +400,103 @@ def _cmd_ground(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_synth_noise(args: argparse.Namespace) -> int:
+    from seislvl.synthetic import synthetic_lab_record
+
+    rec = synthetic_lab_record(
+        _config(args), hours=args.hours, fs_hz=args.fs, rotate_deg=args.rotate, seed=args.seed
+    )
+    test, ref = rec.write(args.output)
+    print(
+        f"wrote {test} (on the LVL) and {ref} (reference on the ground): "
+        f"{args.hours:g} h at {args.fs:g} sps, test sensor rotated {args.rotate:g} deg"
+    )
+    return 0
+
+
+def _read_stream(path: Path) -> object:
+    import obspy
+
+    try:
+        return obspy.read(str(path))
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise _UsageError(f"cannot read {path}: {exc}") from None
+
+
+def _cmd_resonance(args: argparse.Namespace) -> int:
+    from seislvl.resonance import (
+        pick_from_psd,
+        pick_from_transfer,
+        relative_transfer,
+        track_resonances,
+    )
+
+    test = _read_stream(args.test)
+    ref = _read_stream(args.reference) if args.reference else None
+    out: dict[str, object] = {}
+    band = tuple(args.band)
+    if ref is not None:
+        tf, angle = relative_transfer(test, ref, segment_s=args.segment)
+        picks = pick_from_transfer(tf, band_hz=band)
+        out["rotation_deg"] = angle
+    else:
+        tf, picks = None, pick_from_psd(test, segment_s=args.segment, band_hz=band)
+    out["picks"] = picks.to_dict()
+    duration = test[0].stats.npts * test[0].stats.delta
+    if args.window and args.window < duration:
+        track = track_resonances(
+            test,
+            ref,
+            window_s=args.window,
+            segment_s=args.segment,
+            band_hz=band,
+            progress=False if args.quiet else None,
+            dask=args.dask,
+        )
+        out["track"] = {
+            "start_times": [str(t) for t in track.start_times],
+            "freq_hz": np.where(np.isnan(track.freq_hz), None, track.freq_hz).tolist(),
+            "scatter_hz": track.scatter_hz.tolist(),
+            "flags": list(track.flags),
+        }
+    if args.plot:
+        from seislvl.plotting import plot_relative_transfer
+
+        fig = plot_relative_transfer(tf, picks) if tf is not None else None
+        if fig is None:
+            raise _UsageError("--plot needs --reference (a transfer function to draw)")
+        fig.savefig(args.plot, dpi=120)
+    if args.invert:
+        from seislvl.inversion import monte_carlo
+
+        res = monte_carlo(
+            _config(args),
+            picks.freq_hz,
+            draws=args.draws,
+            seed=0,
+            progress=False if args.quiet else None,
+        )
+        out["inversion"] = res.summary()
+    if args.json:
+        _print_json(out)
+        return 0
+    if "rotation_deg" in out:
+        print(f"test sensor rotated {out['rotation_deg']:.2f} deg from the reference")
+    for f, d, u in zip(picks.freq_hz, picks.direction_deg, picks.uncertainty_hz, strict=True):
+        print(f"resonance {f:7.2f} +- {u:.2f} Hz, direction {d:6.1f} deg ({picks.method})")
+    if "track" in out:
+        tr = out["track"]
+        print(
+            f"{len(tr['start_times'])} windows of {args.window:g} s: scatter "
+            + "/".join(f"{x:.2f}" for x in tr["scatter_hz"])
+            + " Hz"
+        )
+    if "inversion" in out:
+        inv = out["inversion"]
+        print(f"inversion: chi2_min {inv['chi2_min']:.3g}, trade-off {inv.get('trade_off')}")
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
@@ -546,6 +643,35 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--radius", type=float, default=0.03, help="foot disk radius [m]")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_ground)
+
+    s = sub.add_parser("synth-noise", help="synthetic lab record: ambient noise through the LVL")
+    _add_config_args(s)
+    s.add_argument("--hours", type=float, default=1.0)
+    s.add_argument("--fs", type=float, default=200.0, help="sampling rate [Hz]")
+    s.add_argument("--rotate", type=float, default=0.0, help="test sensor rotation [deg]")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_synth_noise)
+
+    s = sub.add_parser("resonance", help="LVL resonances from a test (and reference) record")
+    s.add_argument("test", type=Path, help="MiniSEED of the sensor on the LVL")
+    s.add_argument("--reference", type=Path, help="MiniSEED of a sensor on the ground")
+    s.add_argument(
+        "--window",
+        type=float,
+        default=3600.0,
+        help="window length [s] for tracking over long records",
+    )
+    s.add_argument("--segment", type=float, default=20.0, help="Welch segment [s]")
+    s.add_argument("--band", type=float, nargs=2, default=[20.0, 60.0], metavar=("FMIN", "FMAX"))
+    s.add_argument("--dask", nargs="?", const="local", metavar="local|ADDRESS")
+    s.add_argument("--invert", action="store_true", help="pass the picks to the inversion")
+    s.add_argument("--draws", type=int, default=200_000, help="draws for --invert")
+    _add_config_args(s)
+    s.add_argument("--quiet", action="store_true")
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.set_defaults(func=_cmd_resonance)
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))

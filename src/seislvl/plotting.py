@@ -26,6 +26,7 @@ __all__ = [
     "plot_ladder",
     "plot_mode_shape",
     "plot_modes",
+    "plot_relative_transfer",
     "plot_sweep",
     "plot_trade_off",
     "plot_transfer_gain",
@@ -286,3 +287,31 @@ def plot_trade_off(
     ax.set_ylabel("C_g [N m/rad]")
     ax.legend(fontsize="x-small")
     return ax
+
+
+def plot_relative_transfer(
+    tf: object, picks: object | None = None, *, fig: Figure | None = None
+) -> Figure:
+    """Gain, phase and coherence of a measured reference -> test transfer function
+    (:class:`seislvl.resonance.RelativeTransfer`), with the resonance picks."""
+    if fig is None:
+        fig = plt.figure(figsize=(7, 7), layout="constrained")
+    ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
+    names = ("1 (X)", "2 (Y)", "Z")
+    for i, name in enumerate(names):
+        h = tf.h1[i, i]
+        ax_g.semilogy(tf.freq_hz, np.abs(h), lw=0.8, label=name)
+        ax_p.plot(tf.freq_hz, np.degrees(np.angle(h)), lw=0.6)
+        ax_c.plot(tf.freq_hz, tf.coherence[i], lw=0.6)
+    if picks is not None:
+        for f in picks.freq_hz:
+            for ax in (ax_g, ax_p, ax_c):
+                ax.axvline(f, color="k", ls=":", lw=0.8)
+    ax_g.set_ylabel("gain |H1|")
+    ax_g.legend(fontsize="small")
+    ax_p.set_ylabel("phase [deg]")
+    ax_c.set_ylabel("coherence")
+    ax_c.set_xlabel("frequency [Hz]")
+    for ax in (ax_g, ax_p, ax_c):
+        ax.grid(True, alpha=0.3)
+    return fig

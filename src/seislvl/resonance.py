@@ -1,0 +1,492 @@
+"""Measuring the LVL resonances in records (Sect. 3.3-3.4, Fig. 8).
+
+* :func:`check_streams`: the test (and reference) Streams as arrays, with clear errors for
+  mismatched rates, start times, lengths or components, gaps, dead channels, NaNs and clipping.
+* :func:`relative_transfer`: reference -> test transfer function by Welch cross-spectra
+  (H1 = S_rt/S_rr, H2 = S_tt/S_tr, and the PSD ratio the paper uses), coherence and phase
+  (SciPy's ``csd``/``welch``).
+* :func:`alignment_angle`: the rotation of the test sensor about the vertical that minimises
+  the incoherent power between reference and test (Sect. 3.3.1).
+* :func:`pick_from_transfer` and :func:`pick_from_psd`: the two horizontal resonances and
+  their directions, from the 2 x 2 horizontal transfer matrix restricted to the coherent band,
+  or, without a reference (as on Mars), from the test sensor's 2 x 2 horizontal PSD matrix
+  (Sect. 3.4).
+
+Picking: at every frequency the symmetric part of the 2 x 2 matrix is diagonalised; the first
+resonance is the largest eigen-gain and its eigenvector's azimuth; the second is the peak of
+the gain along the perpendicular direction.  Peaks are refined by a parabola through the
+three highest bins; the uncertainty is the spectral resolution over sqrt(12) combined with
+the half-width of the parabola's vertex shift.  PSD picks are made on the raw horizontal
+co-spectral matrix (the paper reads the peaks from the horizontal PSDs alone).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+import scipy.signal
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+
+__all__ = [
+    "RelativeTransfer",
+    "ResonancePicks",
+    "ResonanceTrack",
+    "alignment_angle",
+    "check_streams",
+    "pick_from_psd",
+    "pick_from_transfer",
+    "relative_transfer",
+    "rotate_horizontal",
+    "track_resonances",
+]
+
+_HORIZONTAL = (("1", "E", "X"), ("2", "N", "Y"))
+
+
+def _component(tr: Any) -> str:
+    return tr.stats.channel[-1:].upper()
+
+
+def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDArray | None, float]:
+    """Validate the Streams and return (test (3, n), reference (3, n) or None, rate).
+
+    Components: ``1``/``E``/``X``, ``2``/``N``/``Y`` and ``Z``, one trace each.
+
+    Raises
+    ------
+    ConfigError
+        Naming the problem: gaps (with their times; split the record or merge it first),
+        missing/duplicate components, different sampling rates, start times or lengths,
+        dead (constant) channels, NaNs, or clipped channels (more than 0.1 % of the
+        samples at the channel's extreme value).
+    """
+
+    def arrays(st: Any, label: str) -> tuple[NDArray, float, Any]:
+        gaps = st.get_gaps()
+        if gaps:
+            g = gaps[0]
+            raise ConfigError(
+                f"{label} stream",
+                f"{len(gaps)} gap(s), first {g[0]}.{g[1]}.{g[2]}.{g[3]} {g[4]} - {g[5]}",
+                "continuous traces (split or merge)",
+            )
+        found = {}
+        for tr in st:
+            comp = _component(tr)
+            key = "1" if comp in _HORIZONTAL[0] else "2" if comp in _HORIZONTAL[1] else comp
+            if key in found:
+                raise ConfigError(f"{label} component", comp, "one trace per component")
+            found[key] = tr
+        missing = [c for c in ("1", "2", "Z") if c not in found]
+        if missing:
+            raise ConfigError(f"{label} components", sorted(found), "1/E, 2/N and Z")
+        trs = [found[c] for c in ("1", "2", "Z")]
+        rates = {float(tr.stats.sampling_rate) for tr in trs}
+        starts = [tr.stats.starttime for tr in trs]
+        lengths = {tr.stats.npts for tr in trs}
+        if len(rates) > 1:
+            raise ConfigError(f"{label} sampling rates", sorted(rates), "equal on all components")
+        fs = rates.pop()
+        if max(starts) - min(starts) > 0.5 / fs:
+            raise ConfigError(
+                f"{label} start times", [str(s) for s in starts], "within half a sample"
+            )
+        if len(lengths) > 1:
+            raise ConfigError(f"{label} lengths", sorted(lengths), "equal on all components")
+        data = np.array([np.asarray(tr.data, dtype=float) for tr in trs])
+        for tr, x in zip(trs, data, strict=True):
+            sid = tr.id
+            if not np.all(np.isfinite(x)):
+                raise ConfigError(sid, "NaN or inf samples", "finite samples")
+            if np.ptp(x) == 0:
+                raise ConfigError(sid, "constant (dead) channel", "a live channel")
+            extreme = np.abs(x).max()
+            if np.count_nonzero(np.abs(x) == extreme) > max(3, 1e-3 * x.size):
+                raise ConfigError(sid, f"clipped at {extreme:g}", "unclipped data")
+        return data, fs, starts[0]
+
+    t, fs, t0 = arrays(test, "test")
+    if reference is None:
+        return t, None, fs
+    r, fs_r, r0 = arrays(reference, "reference")
+    if fs_r != fs:
+        raise ConfigError("sampling rates", (fs, fs_r), "the same for test and reference")
+    if abs(r0 - t0) > 0.5 / fs:
+        raise ConfigError("start times", (str(t0), str(r0)), "the same for test and reference")
+    if r.shape != t.shape:
+        raise ConfigError("lengths", (t.shape[1], r.shape[1]), "the same for test and reference")
+    return t, r, fs
+
+
+def rotate_horizontal(data: NDArray, angle_deg: float) -> NDArray:
+    """Rotate components 1, 2 of (3, n) data by ``angle_deg`` about the vertical (undoing a
+    sensor rotated by that angle)."""
+    a = math.radians(angle_deg)
+    c, s = math.cos(a), math.sin(a)
+    out = data.copy()
+    out[0] = c * data[0] - s * data[1]
+    out[1] = s * data[0] + c * data[1]
+    return out
+
+
+@dataclass(frozen=True)
+class RelativeTransfer:
+    """Reference -> test transfer functions (Welch).
+
+    Attributes
+    ----------
+    freq_hz
+        (n_freq,).
+    h1, h2
+        (3 test, 3 reference, n_freq) complex: ``S_rt / S_rr`` and ``S_tt / S_tr``.
+    psd_ratio
+        (3, n_freq) ``sqrt(S_tt / S_rr)`` component by component (the paper's estimate).
+    coherence
+        (3, n_freq) magnitude-squared coherence of each test component with the reference's.
+    n_segments
+        Number of averaged Welch segments.
+    """
+
+    freq_hz: NDArray[np.float64]
+    h1: NDArray[np.complex128]
+    h2: NDArray[np.complex128]
+    psd_ratio: NDArray[np.float64]
+    coherence: NDArray[np.float64]
+    n_segments: int
+
+    @property
+    def phase_deg(self) -> NDArray[np.float64]:
+        """Phase of the diagonal of H1 [deg], (3, n_freq)."""
+        return np.degrees(np.angle(np.einsum("iif->if", self.h1)))
+
+
+def _spectra(x: NDArray, y: NDArray, fs: float, nperseg: int) -> tuple[NDArray, NDArray]:
+    """Cross-spectral matrix S[i, j] = csd(x_i, y_j), (n_x, n_y, n_freq)."""
+    f, s = scipy.signal.csd(x[:, None, :], y[None, :, :], fs=fs, nperseg=nperseg, axis=-1)
+    return f, s
+
+
+def relative_transfer(
+    test: Any, reference: Any, *, segment_s: float = 20.0, align: bool = True
+) -> tuple[RelativeTransfer, float]:
+    """Transfer function of the LVL from a reference on the ground to a test sensor on it.
+
+    Parameters
+    ----------
+    test, reference
+        ObsPy Streams (components 1/E, 2/N, Z), same rate, start and length.
+    segment_s
+        Welch segment length [s] (resolution 1/segment_s; 20 s gives 0.05 Hz).
+    align
+        First rotate the test horizontals by :func:`alignment_angle`.
+
+    Returns
+    -------
+    (RelativeTransfer, rotation angle [deg] applied to the test sensor's horizontals)
+    """
+    t, r, fs = check_streams(test, reference)
+    nperseg = round(segment_s * fs)
+    if nperseg < 16 or nperseg > t.shape[1]:
+        raise ConfigError(
+            "segment_s", segment_s, f"16 samples to the record length ({t.shape[1] / fs:g} s)"
+        )
+    angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
+    t = rotate_horizontal(t, angle)
+    f, s_rr = _spectra(r, r, fs, nperseg)
+    _, s_rt = _spectra(r, t, fs, nperseg)  # (ref, test, f): E[R* T]
+    _, s_tt = _spectra(t, t, fs, nperseg)
+    # H1: T = H R  ->  S_rt[j, i] = sum_k H[i, k] S_rr[j, k]  ->  H = S_tr S_rr^-1
+    s_tr = np.conj(np.transpose(s_rt, (1, 0, 2)))
+    h1 = np.einsum(
+        "ikf,kjf->ijf", s_tr, np.moveaxis(np.linalg.inv(np.moveaxis(s_rr, -1, 0)), 0, -1)
+    )
+    h2 = np.einsum(
+        "ikf,kjf->ijf", s_tt, np.moveaxis(np.linalg.inv(np.moveaxis(s_rt, -1, 0)), 0, -1)
+    )
+    diag_tt = np.einsum("iif->if", s_tt).real
+    diag_rr = np.einsum("iif->if", s_rr).real
+    diag_rt = np.einsum("iif->if", s_rt)
+    coh = np.abs(diag_rt) ** 2 / (diag_rr * diag_tt)
+    n_seg = max(1, (t.shape[1] - nperseg) // (nperseg // 2) + 1)
+    return RelativeTransfer(f, h1, h2, np.sqrt(diag_tt / diag_rr), coh, n_seg), angle
+
+
+def alignment_angle(
+    t: NDArray, r: NDArray, fs: float, *, nperseg: int, band_hz: tuple[float, float] = (1.0, 15.0)
+) -> float:
+    """Angle [deg] by which the test horizontals are rotated relative to the reference,
+    minimising the incoherent power of the test horizontals in ``band_hz`` (where the LVL
+    moves with the ground)."""
+    f, s_tt = _spectra(t[:2], t[:2], fs, nperseg)
+    _, s_tr = _spectra(t[:2], r[:2], fs, nperseg)
+    _, s_rr = _spectra(r[:2], r[:2], fs, nperseg)
+    band = (f >= band_hz[0]) & (f <= band_hz[1])
+    if not band.any():
+        raise ConfigError("band_hz", band_hz, f"within 0-{fs / 2:g} Hz")
+    s_tt, s_tr, s_rr = s_tt[..., band], s_tr[..., band], s_rr[..., band]
+
+    def incoherent(theta_deg: float) -> float:
+        a = math.radians(theta_deg)
+        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        stt = np.einsum("ij,jkf,lk->ilf", rot, s_tt, rot)
+        str_ = np.einsum("ij,jkf->ikf", rot, s_tr)
+        total = 0.0
+        for i in range(2):
+            total += float(np.sum(stt[i, i].real - np.abs(str_[i, i]) ** 2 / s_rr[i, i].real))
+        return total
+
+    grid = np.arange(-180.0, 180.0, 5.0)
+    start = grid[int(np.argmin([incoherent(x) for x in grid]))]
+    res = scipy.optimize.minimize_scalar(
+        incoherent, bounds=(start - 5, start + 5), method="bounded", options={"xatol": 1e-3}
+    )
+    theta = float(res.x)
+    # the incoherent power cannot tell theta from theta + 180 (both horizontals flip sign):
+    # keep the angle for which test and reference are in phase below the resonances
+    a = math.radians(theta)
+    co = (
+        math.cos(a) * s_tr[0, 0]
+        - math.sin(a) * s_tr[1, 0]
+        + math.sin(a) * s_tr[0, 1]
+        + math.cos(a) * s_tr[1, 1]
+    )
+    if float(np.sum(co.real)) < 0:
+        theta += 180.0
+    return float((theta + 180.0) % 360.0 - 180.0)
+
+
+@dataclass(frozen=True)
+class ResonancePicks:
+    """Two horizontal resonances.
+
+    Attributes
+    ----------
+    freq_hz
+        (2,) lower and upper resonance frequency.
+    direction_deg
+        (2,) azimuth of the motion from the X (component 1) axis, in [0, 180).
+    amplitude
+        (2,) gain (transfer function) or background-normalised PSD at the peaks.
+    uncertainty_hz
+        (2,) estimated uncertainty of the frequencies.
+    method
+        ``"transfer"`` or ``"psd"``.
+    """
+
+    freq_hz: NDArray[np.float64]
+    direction_deg: NDArray[np.float64]
+    amplitude: NDArray[np.float64]
+    uncertainty_hz: NDArray[np.float64]
+    method: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "freq_hz": self.freq_hz.tolist(),
+            "direction_deg": self.direction_deg.tolist(),
+            "amplitude": self.amplitude.tolist(),
+            "uncertainty_hz": self.uncertainty_hz.tolist(),
+        }
+
+
+def _peak(f: NDArray, g: NDArray) -> tuple[float, float, float]:
+    k = int(np.argmax(g))
+    df = float(f[1] - f[0])
+    if 0 < k < g.size - 1:
+        y0, y1, y2 = g[k - 1], g[k], g[k + 1]
+        den = y0 - 2 * y1 + y2
+        shift = 0.5 * (y0 - y2) / den if den != 0 else 0.0
+        shift = float(np.clip(shift, -0.5, 0.5))
+    else:
+        shift = 0.0
+    unc = math.hypot(df / math.sqrt(12.0), 0.5 * abs(shift) * df)
+    return float(f[k] + shift * df), float(g[k]), unc
+
+
+def _pick_2x2(f: NDArray, m: NDArray, method: str) -> ResonancePicks:
+    """Picks from a (2, 2, n_freq) transfer or spectral matrix (already restricted to a band):
+    the first direction is the top singular vector where the largest singular value peaks."""
+    mm = np.moveaxis(m, -1, 0)
+    sv = np.linalg.svd(mm, compute_uv=False)[:, 0]
+    k = int(np.argmax(sv))
+    e = np.linalg.svd(mm[k])[2][0].conj()
+    e = np.real(e * np.exp(-1j * np.angle(e[np.argmax(np.abs(e))])))
+    e1 = e / np.linalg.norm(e)
+    e2 = np.array([-e1[1], e1[0]])
+    g1 = np.abs(np.einsum("i,ijf,j->f", e1, m, e1))
+    g2 = np.abs(np.einsum("i,ijf,j->f", e2, m, e2))
+    p1, p2 = _peak(f, g1), _peak(f, g2)
+    d1 = math.degrees(math.atan2(e1[1], e1[0])) % 180.0
+    d2 = (d1 + 90.0) % 180.0
+    picks = sorted([(p1, d1), (p2, d2)], key=lambda x: x[0][0])
+    return ResonancePicks(
+        np.array([p[0][0] for p in picks]),
+        np.array([p[1] for p in picks]),
+        np.array([p[0][1] for p in picks]),
+        np.array([p[0][2] for p in picks]),
+        method,
+    )
+
+
+def pick_from_transfer(
+    tf: RelativeTransfer,
+    *,
+    band_hz: tuple[float, float] = (20.0, 60.0),
+    min_coherence: float = 0.5,
+) -> ResonancePicks:
+    """The two horizontal resonances from the 2 x 2 horizontal block of H1.
+
+    Only frequencies in ``band_hz`` where both horizontal coherences exceed
+    ``min_coherence`` are used.
+
+    Raises
+    ------
+    ConfigError
+        If no frequency of the band is coherent enough.
+    """
+    sel = (tf.freq_hz >= band_hz[0]) & (tf.freq_hz <= band_hz[1])
+    sel &= (tf.coherence[0] >= min_coherence) & (tf.coherence[1] >= min_coherence)
+    if sel.sum() < 5:
+        raise ConfigError(
+            "band_hz/min_coherence",
+            (band_hz, min_coherence),
+            "a band with at least 5 coherent frequencies",
+        )
+    idx = np.flatnonzero(sel)
+    idx = np.arange(idx[0], idx[-1] + 1)  # contiguous range for peak fitting
+    return _pick_2x2(tf.freq_hz[idx], tf.h1[:2, :2, idx], "transfer")
+
+
+def pick_from_psd(
+    test: Any,
+    *,
+    segment_s: float = 20.0,
+    band_hz: tuple[float, float] = (20.0, 60.0),
+) -> ResonancePicks:
+    """The two horizontal resonances from the test sensor alone (no reference, Sect. 3.4).
+
+    The 2 x 2 horizontal co-spectral matrix is picked as in :func:`pick_from_transfer`, as
+    the paper reads the peaks from the raw horizontal PSDs.  No background is divided out:
+    next to the resonances the LVL response has deep anti-resonances and falls steeply
+    above them, and both a local (running-median) and a power-law background lift the small
+    rocking peaks of a soft-ground configuration above the resonances.  The ambient-noise
+    slope biases the picks by far less than the 0.3 Hz scatter (Sect. 3.4).
+    """
+    t, _, fs = check_streams(test)
+    nperseg = round(segment_s * fs)
+    if nperseg < 16 or nperseg > t.shape[1]:
+        raise ConfigError("segment_s", segment_s, "16 samples to the record length")
+    f, s = _spectra(t[:2], t[:2], fs, nperseg)
+    sel = (f >= band_hz[0]) & (f <= min(band_hz[1], fs / 2))
+    if sel.sum() < 5:
+        raise ConfigError("band_hz", band_hz, f"a band inside 0-{fs / 2:g} Hz")
+    return _pick_2x2(f[sel], np.real(s[..., sel]), "psd")  # co-spectrum: real directions
+
+
+@dataclass(frozen=True)
+class ResonanceTrack:
+    """Resonance picks in consecutive windows of a long record.
+
+    Attributes
+    ----------
+    start_times
+        Window start times (ObsPy ``UTCDateTime``), one per window.
+    freq_hz, direction_deg
+        (n_windows, 2) picks; NaN where a window could not be picked.
+    method
+        ``"transfer"`` (with a reference) or ``"psd"``.
+    flags
+        One message per window: empty when picked, else why not (gap, dead channel, ...).
+    """
+
+    start_times: tuple[Any, ...]
+    freq_hz: NDArray[np.float64]
+    direction_deg: NDArray[np.float64]
+    method: str
+    flags: tuple[str, ...]
+
+    @property
+    def scatter_hz(self) -> NDArray[np.float64]:
+        """Standard deviation of each resonance over the picked windows, (2,)."""
+        return np.nanstd(self.freq_hz, axis=0)
+
+
+def _pick_window(
+    test: Any, reference: Any | None, segment_s: float, band_hz: tuple[float, float]
+) -> tuple[NDArray, NDArray, str]:
+    try:
+        if reference is None:
+            p = pick_from_psd(test, segment_s=segment_s, band_hz=band_hz)
+        else:
+            tf, _ = relative_transfer(test, reference, segment_s=segment_s)
+            p = pick_from_transfer(tf, band_hz=band_hz)
+    except ConfigError as exc:
+        return np.full(2, np.nan), np.full(2, np.nan), str(exc)
+    return p.freq_hz, p.direction_deg, ""
+
+
+def track_resonances(
+    test: Any,
+    reference: Any | None = None,
+    *,
+    window_s: float = 3600.0,
+    segment_s: float = 20.0,
+    band_hz: tuple[float, float] = (20.0, 60.0),
+    progress: bool | None = None,
+    dask: str | Any | None = None,
+) -> ResonanceTrack:
+    """Pick the resonances in consecutive windows of a long record (Sect. 3.3.1: 0.3 Hz
+    scatter over 42 hourly windows).
+
+    A window that cannot be picked (a gap, a dead or clipped channel, no coherent band) is
+    flagged and gets NaN, never a silent number.  ``dask`` runs the windows on Dask workers
+    (``"local"`` or a scheduler address), with the same result.
+    """
+    import sys
+
+    from tqdm.auto import tqdm
+
+    if not window_s > 0:
+        raise ConfigError("window_s", window_s, "> 0")
+    t0 = max(tr.stats.starttime for tr in test)
+    t1 = min(tr.stats.endtime for tr in test) + test[0].stats.delta  # end of the last sample
+    starts = []
+    t = t0
+    while t + window_s <= t1 + 1e-6:
+        starts.append(t)
+        t += window_s
+    if not starts:
+        raise ConfigError("window_s", window_s, f"<= the record length ({t1 - t0:g} s)")
+
+    def cut(st: Any, s: Any) -> Any:
+        return st.slice(s, s + window_s - 0.5 * st[0].stats.delta, nearest_sample=False)
+
+    windows = [(cut(test, s), None if reference is None else cut(reference, s)) for s in starts]
+    if progress is None:
+        progress = sys.stderr.isatty()
+    results = []
+    if dask is None:
+        for tw, rw in tqdm(windows, disable=not progress, desc="windows"):
+            results.append(_pick_window(tw, rw, segment_s, band_hz))
+    else:
+        from seislvl.scale import dask_client
+
+        with dask_client(dask) as client:
+            futures = [
+                client.submit(_pick_window, tw, rw, segment_s, band_hz, pure=False)
+                for tw, rw in windows
+            ]
+            results = client.gather(futures)
+    return ResonanceTrack(
+        tuple(starts),
+        np.array([r[0] for r in results]),
+        np.array([r[1] for r in results]),
+        "psd" if reference is None else "transfer",
+        tuple(r[2] for r in results),
+    )

@@ -1,0 +1,146 @@
+"""Resonances from records (Sect. 3.3-3.4): synthetic lab hours end to end, bad data."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from seislvl.errors import ConfigError
+from seislvl.inversion import monte_carlo
+from seislvl.modes import eigenmodes
+from seislvl.presets import get_preset
+from seislvl.resonance import (
+    check_streams,
+    pick_from_psd,
+    pick_from_transfer,
+    relative_transfer,
+    track_resonances,
+)
+from seislvl.synthetic import synthetic_lab_record
+
+obspy = pytest.importorskip("obspy")
+
+
+@pytest.fixture(scope="module")
+def hour13():
+    return synthetic_lab_record(get_preset("fig13").config, hours=1, rotate_deg=12.0, seed=1)
+
+
+@pytest.fixture(scope="module")
+def hour14():
+    return synthetic_lab_record(get_preset("fig14").config, hours=1, rotate_deg=-25.0, seed=2)
+
+
+@pytest.mark.parametrize("which", ["hour13", "hour14"])
+def test_end_to_end_recovers_model_frequencies_rotation_and_psd_picks(which, request):
+    """One synthetic hour (200 sps): the two resonances within 0.3 Hz of the model's, the
+    test sensor's rotation within 1 degree, and the PSD-only picks (no reference) within
+    0.3 Hz of the transfer-function picks (the paper's Fig. 8 agreement)."""
+    rec = request.getfixturevalue(which)
+    tf, angle = relative_transfer(rec.test, rec.reference)
+    picks = pick_from_transfer(tf)
+    model = eigenmodes(rec.config).horizontal_frequencies_hz
+    assert picks.freq_hz == pytest.approx(model, abs=0.3)
+    assert angle == pytest.approx(rec.rotation_deg, abs=1.0)
+    psd = pick_from_psd(rec.test)
+    assert psd.freq_hz == pytest.approx(picks.freq_hz, abs=0.3)
+    assert np.all(tf.coherence[:2, (tf.freq_hz > 1) & (tf.freq_hz < 20)] > 0.95)
+
+
+def test_directions_of_a_split_pair(hour14):
+    """Fig. 14's tilted configuration: modes not along X and Y; the picked azimuths match the
+    model's within a few degrees (in the reference frame, after alignment)."""
+    tf, _ = relative_transfer(hour14.test, hour14.reference)
+    picks = pick_from_transfer(tf)
+    m = eigenmodes(hour14.config)
+    model_dir = m.direction_deg[list(m.horizontal_pair())]
+    d = np.abs(picks.direction_deg - model_dir) % 180
+    assert np.all(np.minimum(d, 180 - d) < 5.0)
+
+
+def test_h1_h2_and_psd_ratio_agree_where_coherent(hour13):
+    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    band = (tf.freq_hz > 2) & (tf.freq_hz < 30)
+    h1 = np.abs(tf.h1[0, 0, band])
+    assert np.abs(tf.h2[0, 0, band]) == pytest.approx(h1, rel=0.05)
+    assert tf.psd_ratio[0, band] == pytest.approx(h1, rel=0.05)
+
+
+def test_found_frequencies_feed_the_inversion(hour13):
+    """The picks of the Fig. 13 hour, inverted, give a trade-off curve on which the preset's
+    own ground parameters lie (within the 95 % region)."""
+    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    picks = pick_from_transfer(tf)
+    c = hour13.config
+    r = monte_carlo(c, picks.freq_hz, draws=60_000, seed=0, progress=False)
+    assert abs(r.trade_off.residual(c.kh_g[0], c.c_g[0])) < 0.02
+
+
+def test_tracking_hour_windows_scatter(hour14):
+    track = track_resonances(hour14.test, hour14.reference, window_s=600)
+    assert track.freq_hz.shape == (6, 2) and all(f == "" for f in track.flags)
+    assert np.all(track.scatter_hz < 0.3)
+    psd = track_resonances(hour14.test, window_s=1200, progress=False)
+    assert psd.method == "psd" and np.all(np.isfinite(psd.freq_hz))
+
+
+def test_tracking_flags_bad_windows(hour14):
+    test = hour14.test.copy()
+    test[0].data[: (600 * 200)] = 0.0  # first window dead on component 1
+    track = track_resonances(test, hour14.reference, window_s=600)
+    assert "dead" in track.flags[0] and np.all(np.isnan(track.freq_hz[0]))
+    assert np.all(np.isfinite(track.freq_hz[1:]))
+
+
+def _copy(st):
+    return st.copy()
+
+
+def test_bad_data_raise_clear_errors(hour13):
+    ref = hour13.reference
+    st = _copy(hour13.test)
+    st[0].data[100] = np.nan
+    with pytest.raises(ConfigError, match="NaN"):
+        check_streams(st)
+    st = _copy(hour13.test)
+    st[1].data[:] = 5.0
+    with pytest.raises(ConfigError, match="dead"):
+        check_streams(st)
+    st = _copy(hour13.test)
+    top = np.abs(st[2].data).max() * 0.3
+    st[2].data = np.clip(st[2].data, -top, top)
+    with pytest.raises(ConfigError, match="clipped"):
+        check_streams(st)
+    st = _copy(hour13.test)
+    st[0].stats.sampling_rate = 100.0
+    with pytest.raises(ConfigError, match="sampling rates"):
+        check_streams(st)
+    st = _copy(hour13.test)
+    st.remove(st[2])
+    with pytest.raises(ConfigError, match="components"):
+        check_streams(st)
+    low = _copy(ref)
+    for tr in low:
+        tr.stats.sampling_rate = 100.0
+    with pytest.raises(ConfigError, match="sampling rates"):
+        check_streams(hour13.test, low)
+    gappy = _copy(hour13.test)
+    a = gappy[0].slice(gappy[0].stats.starttime, gappy[0].stats.starttime + 100)
+    b = gappy[0].slice(gappy[0].stats.starttime + 200, gappy[0].stats.endtime)
+    gappy.remove(gappy[0])
+    gappy += obspy.Stream([a, b])
+    with pytest.raises(ConfigError, match="gap"):
+        check_streams(gappy)
+
+
+def test_mars_like_100_sps_and_miniseed_round_trip(tmp_path):
+    c = dataclasses.replace(get_preset("fig15").config)
+    rec = synthetic_lab_record(c, hours=0.5, fs_hz=100.0, seed=4)
+    test_path, ref_path = rec.write(tmp_path)
+    test, ref = obspy.read(str(test_path)), obspy.read(str(ref_path))
+    assert test[0].stats.channel == "HH1" and test[0].stats.sampling_rate == 100.0
+    tf, _ = relative_transfer(test, ref)
+    picks = pick_from_transfer(tf, band_hz=(20.0, 49.0))
+    assert picks.freq_hz == pytest.approx(eigenmodes(c).horizontal_frequencies_hz, abs=0.3)
+    with pytest.raises(ConfigError):
+        synthetic_lab_record(c, hours=-1)
