@@ -291,3 +291,39 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
     assert code == 0 and "psd" in out
     code, _, err = run(capsys, "resonance", str(tmp_path / "nothing.mseed"))
     assert code == 2 and "cannot read" in err
+
+
+def test_resonance_from_an_sds_archive(capsys, tmp_path):
+    """Records written into an SDS tree (ROOT/YEAR/NET/STA/CHA.D/NET.STA.LOC.CHA.D.YEAR.DOY)
+    are read back through ObsPy's SDS client."""
+    from seislvl.presets import get_preset
+    from seislvl.synthetic import synthetic_lab_record
+
+    rec = synthetic_lab_record(get_preset("fig14").config, hours=0.25, seed=3)
+    for st in (rec.test, rec.reference):
+        for tr in st:
+            s = tr.stats
+            d = tmp_path / f"{s.starttime.year}" / s.network / s.station / f"{s.channel}.D"
+            d.mkdir(parents=True, exist_ok=True)
+            name = f"{tr.id}.D.{s.starttime.year}.{s.starttime.julday:03d}"
+            tr.write(str(d / name), format="MSEED", encoding="FLOAT64")
+    code, out, err = run(
+        capsys,
+        "resonance",
+        "XX.LVL.00.HH?",
+        "--reference",
+        "XX.REF.00.HH?",
+        "--sds",
+        str(tmp_path),
+        "--start",
+        "2018-01-01T00:00:00",
+        "--end",
+        "2018-01-01T00:15:00",
+        "--window",
+        "0",
+        "--json",
+    )
+    assert code == 0, err
+    assert json.loads(out)["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
+    code, _, err = run(capsys, "resonance", "XX.LVL.00.HH?", "--sds", str(tmp_path))
+    assert code == 2 and "--start" in err

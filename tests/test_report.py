@@ -61,3 +61,5 @@ def test_results_json_pairs_paper_and_model(report):
     assert all(e["kv_g_free"]["chi2_min"] < 1 for e in inv.values())
     assert abs(inv[1]["published_fit"]["trade_off_residual"]) < 0.1
     assert res["poulos_davis"]["ratio"] == pytest.approx(1548, abs=1)
+    assert res["resonance_measurement"]["max_abs_diff_hz"] < 0.3
+    assert (report / "fig8_psd_vs_tf.png").exists()

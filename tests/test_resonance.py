@@ -144,3 +144,12 @@ def test_mars_like_100_sps_and_miniseed_round_trip(tmp_path):
     assert picks.freq_hz == pytest.approx(eigenmodes(c).horizontal_frequencies_hz, abs=0.3)
     with pytest.raises(ConfigError):
         synthetic_lab_record(c, hours=-1)
+
+
+def test_tracking_on_dask_gives_the_same_picks(hour14):
+    pytest.importorskip("distributed")
+    local = track_resonances(hour14.test, hour14.reference, window_s=1200, progress=False)
+    remote = track_resonances(
+        hour14.test, hour14.reference, window_s=1200, progress=False, dask="local:2"
+    )
+    assert np.array_equal(local.freq_hz, remote.freq_hz)

@@ -414,9 +414,26 @@ def _cmd_synth_noise(args: argparse.Namespace) -> int:
     return 0
 
 
-def _read_stream(path: Path) -> object:
+def _read_stream(path: Path | str, args: argparse.Namespace | None = None) -> object:
+    """A MiniSEED (or any ObsPy-readable) file, or NET.STA.LOC.CHA from an SDS archive."""
     import obspy
 
+    if args is not None and args.sds is not None:
+        from obspy.clients.filesystem.sds import Client
+
+        if not (args.start and args.end):
+            raise _UsageError("--sds needs --start and --end")
+        parts = str(path).split(".")
+        if len(parts) != 4:
+            raise _UsageError(f"with --sds give NET.STA.LOC.CHA (wildcards allowed), got {path}")
+        try:
+            t1, t2 = obspy.UTCDateTime(args.start), obspy.UTCDateTime(args.end)
+        except Exception as exc:  # ObsPy raises several types for bad times
+            raise _UsageError(f"bad --start/--end: {exc}") from None
+        st = Client(str(args.sds)).get_waveforms(*parts, t1, t2)
+        if not st:
+            raise _UsageError(f"no data for {path} in {args.sds} between {t1} and {t2}")
+        return st
     try:
         return obspy.read(str(path))
     except Exception as exc:  # ObsPy raises many types for unreadable files
@@ -431,8 +448,8 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         track_resonances,
     )
 
-    test = _read_stream(args.test)
-    ref = _read_stream(args.reference) if args.reference else None
+    test = _read_stream(args.test, args)
+    ref = _read_stream(args.reference, args) if args.reference else None
     out: dict[str, object] = {}
     band = tuple(args.band)
     if ref is not None:
@@ -654,8 +671,11 @@ def _parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_synth_noise)
 
     s = sub.add_parser("resonance", help="LVL resonances from a test (and reference) record")
-    s.add_argument("test", type=Path, help="MiniSEED of the sensor on the LVL")
-    s.add_argument("--reference", type=Path, help="MiniSEED of a sensor on the ground")
+    s.add_argument("test", help="MiniSEED of the sensor on the LVL (or NET.STA.LOC.CHA with --sds)")
+    s.add_argument("--reference", help="MiniSEED of a sensor on the ground (or NET.STA.LOC.CHA)")
+    s.add_argument("--sds", type=Path, metavar="ROOT", help="read from an SDS archive")
+    s.add_argument("--start", help="start time (with --sds)")
+    s.add_argument("--end", help="end time (with --sds)")
     s.add_argument(
         "--window",
         type=float,

@@ -13,7 +13,9 @@ model number is shown next to the paper's, with the difference.  Sections so far
   the fitted presets and the height of the centre of gravity);
 * the transfer-function gains of Figs. 13-15 and the 6 x 6 transfer matrix of Eq. 22;
 * the SEIS decimation of Sect. 6 applied to an LVL resonance above 50 Hz;
-* the Poulos & Davis numbers of Sect. 5.1.1, the Table 1 inversions and Fig. 21.
+* the Poulos & Davis numbers of Sect. 5.1.1, the Table 1 inversions and Fig. 21;
+* a synthetic lab measurement: picks against the model and the Fig. 8 histogram of PSD
+  against transfer-function picks over many windows.
 """
 
 from __future__ import annotations
@@ -47,11 +49,18 @@ from seislvl.plotting import (
     plot_ladder,
     plot_mode_shape,
     plot_modes,
+    plot_relative_transfer,
     plot_sweep,
     plot_trade_off,
     plot_transfer_gain,
 )
 from seislvl.presets import TABLE1, get_preset
+from seislvl.resonance import (
+    pick_from_psd,
+    pick_from_transfer,
+    relative_transfer,
+    track_resonances,
+)
 from seislvl.response import (
     apply_lvl_response,
     channel_lvl_response,
@@ -65,6 +74,7 @@ from seislvl.sensors import (
     transfer_matrix,
 )
 from seislvl.sweeps import mode_count_range, sweep, swept_config
+from seislvl.synthetic import synthetic_lab_record
 from seislvl.transfer import TransferFunction, frequency_response
 from seislvl.validation import ladder_base, validation_ladder
 
@@ -682,6 +692,77 @@ def _inversion_sections(rep: Report, draws: int) -> None:
         rep.figure(ax.figure, "fig21_trade_off.png", "Fig. 21 analogue")
 
 
+def _resonance_section(rep: Report, quick: bool) -> None:
+    rows, results = [], {}
+    diffs = []
+    for name, rot in (("fig13", 12.0), ("fig14", -25.0)):
+        config = get_preset(name).config
+        rec = synthetic_lab_record(config, hours=1.0 if quick else 4.0, rotate_deg=rot, seed=7)
+        tf, angle = relative_transfer(rec.test, rec.reference)
+        tf_picks = pick_from_transfer(tf)
+        psd_picks = pick_from_psd(rec.test)
+        model = eigenmodes(config).horizontal_frequencies_hz
+        results[name] = {
+            "model_hz": model,
+            "tf_hz": tf_picks.freq_hz,
+            "psd_hz": psd_picks.freq_hz,
+            "rotation_true_deg": rot,
+            "rotation_found_deg": angle,
+        }
+        rows.append(
+            [
+                name,
+                f"{model[0]:.2f}/{model[1]:.2f}",
+                f"{tf_picks.freq_hz[0]:.2f}/{tf_picks.freq_hz[1]:.2f}",
+                f"{psd_picks.freq_hz[0]:.2f}/{psd_picks.freq_hz[1]:.2f}",
+                rot,
+                angle,
+            ]
+        )
+        track_tf = track_resonances(rec.test, rec.reference, window_s=600, progress=False)
+        track_psd = track_resonances(rec.test, window_s=600, progress=False)
+        diffs.append((track_tf.freq_hz - track_psd.freq_hz).ravel())
+        if name == "fig14":
+            fig = plot_relative_transfer(tf, tf_picks)
+            rep.figure(
+                fig,
+                "sect33_relative_tf.png",
+                "Synthetic lab hour (fig14): gain, phase, coherence and picks",
+            )
+    d = np.concatenate(diffs)
+    d = d[np.isfinite(d)]
+    rep.results["resonance_measurement"] = {
+        **results,
+        "psd_minus_tf_hz": d,
+        "max_abs_diff_hz": float(np.abs(d).max()),
+    }
+    rep.section(
+        "Sects. 3.3-3.4: measuring the resonances (synthetic lab records)",
+        "Synthetic records at 200 sps per preset (10-minute windows for the histogram): "
+        "coloured ground noise, the model's transfer "
+        "function to a test sensor on the platform rotated by a known angle, independent "
+        "self-noise on both sensors. The paper found PSD and transfer-function peaks within "
+        f"0.3 Hz (Fig. 8); here over {d.size} window picks the largest difference is "
+        f"{np.abs(d).max():.2f} Hz.",
+    )
+    rep.table(
+        [
+            "preset",
+            "model [Hz]",
+            "TF picks [Hz]",
+            "PSD picks [Hz]",
+            "rotation [deg]",
+            "found [deg]",
+        ],
+        rows,
+    )
+    fig, ax = plt.subplots(figsize=(5, 3.5), layout="constrained")
+    ax.hist(d, bins=np.arange(-0.4, 0.41, 0.05), color="tab:blue")
+    ax.set_xlabel("PSD pick - TF pick [Hz]")
+    ax.set_ylabel("windows x modes")
+    rep.figure(fig, "fig8_psd_vs_tf.png", "Fig. 8 analogue: PSD vs transfer-function picks")
+
+
 def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
@@ -712,5 +793,6 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _decimation(rep)
     _ground_section(rep)
     _inversion_sections(rep, 100_000 if quick else 1_000_000)
+    _resonance_section(rep, quick)
     rep.write()
     return rep

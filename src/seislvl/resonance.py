@@ -431,6 +431,12 @@ def _pick_window(
     return p.freq_hz, p.direction_deg, ""
 
 
+def _pick_scattered(
+    window: tuple[Any, Any | None], segment_s: float, band_hz: tuple[float, float]
+) -> tuple[NDArray, NDArray, str]:
+    return _pick_window(window[0], window[1], segment_s, band_hz)
+
+
 def track_resonances(
     test: Any,
     reference: Any | None = None,
@@ -478,9 +484,9 @@ def track_resonances(
         from seislvl.scale import dask_client
 
         with dask_client(dask) as client:
+            data = client.scatter(windows)  # ship the samples once, not inside the graph
             futures = [
-                client.submit(_pick_window, tw, rw, segment_s, band_hz, pure=False)
-                for tw, rw in windows
+                client.submit(_pick_scattered, w, segment_s, band_hz, pure=False) for w in data
             ]
             results = client.gather(futures)
     return ResonanceTrack(
