@@ -287,8 +287,12 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
     assert code == 0 and data["rotation_deg"] == pytest.approx(10.0, abs=1.0)
     assert data["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
     assert len(data["track"]["start_times"]) == 3 and png.stat().st_size > 1000
-    code, out, _ = run(capsys, "resonance", str(tmp_path / "LVL.mseed"), "--window", "0")
-    assert code == 0 and "psd" in out
+    assert (tmp_path / "tf_track.png").stat().st_size > 1000
+    psd_png = tmp_path / "psd.png"
+    code, out, _ = run(
+        capsys, "resonance", str(tmp_path / "LVL.mseed"), "--window", "0", "--plot", str(psd_png)
+    )
+    assert code == 0 and "psd" in out and psd_png.stat().st_size > 1000
     code, _, err = run(capsys, "resonance", str(tmp_path / "nothing.mseed"))
     assert code == 2 and "cannot read" in err
 

@@ -460,6 +460,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         tf, picks = None, pick_from_psd(test, segment_s=args.segment, band_hz=band)
     out["picks"] = picks.to_dict()
     duration = test[0].stats.npts * test[0].stats.delta
+    track = None
     if args.window and args.window < duration:
         track = track_resonances(
             test,
@@ -477,12 +478,16 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
             "flags": list(track.flags),
         }
     if args.plot:
-        from seislvl.plotting import plot_relative_transfer
+        from seislvl.plotting import plot_horizontal_psd, plot_relative_transfer, plot_track
 
-        fig = plot_relative_transfer(tf, picks) if tf is not None else None
-        if fig is None:
-            raise _UsageError("--plot needs --reference (a transfer function to draw)")
+        if tf is not None:
+            fig = plot_relative_transfer(tf, picks)
+        else:
+            fig = plot_horizontal_psd(test, picks, segment_s=args.segment).figure
         fig.savefig(args.plot, dpi=120)
+        if track is not None:
+            path = args.plot.with_name(args.plot.stem + "_track" + args.plot.suffix)
+            plot_track(track).figure.savefig(path, dpi=120)
     if args.invert:
         from seislvl.inversion import monte_carlo
 
@@ -690,7 +695,12 @@ def _parser() -> argparse.ArgumentParser:
     _add_config_args(s)
     s.add_argument("--quiet", action="store_true")
     s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.add_argument(
+        "--plot",
+        type=Path,
+        metavar="FILE.png",
+        help="transfer function (or PSDs) with the picks; FILE_track.png: frequency against time",
+    )
     s.set_defaults(func=_cmd_resonance)
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")

@@ -23,11 +23,13 @@ from seislvl.validation import LadderStep
 
 __all__ = [
     "plot_condition_number",
+    "plot_horizontal_psd",
     "plot_ladder",
     "plot_mode_shape",
     "plot_modes",
     "plot_relative_transfer",
     "plot_sweep",
+    "plot_track",
     "plot_trade_off",
     "plot_transfer_gain",
 ]
@@ -315,3 +317,45 @@ def plot_relative_transfer(
     for ax in (ax_g, ax_p, ax_c):
         ax.grid(True, alpha=0.3)
     return fig
+
+
+def plot_horizontal_psd(
+    test: object, picks: object | None = None, *, segment_s: float = 20.0, ax: Axes | None = None
+) -> Axes:
+    """PSDs of the test sensor's three components (Welch), with the resonance picks."""
+    import scipy.signal
+
+    from seislvl.resonance import check_streams
+
+    data, _, fs = check_streams(test)
+    ax = _new_ax(ax)
+    for x, name in zip(data, ("1 (X)", "2 (Y)", "Z"), strict=True):
+        f, p = scipy.signal.welch(x, fs=fs, nperseg=int(segment_s * fs))
+        ax.semilogy(f, p, lw=0.8, label=name)
+    for f0 in getattr(picks, "freq_hz", ()):
+        ax.axvline(f0, color="k", ls=":", lw=0.8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD [counts^2/Hz]")
+    ax.legend(fontsize="small")
+    ax.grid(True, which="both", alpha=0.3)
+    return ax
+
+
+def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
+    """Resonance frequency against time (:class:`seislvl.resonance.ResonanceTrack`)."""
+    ax = _new_ax(ax)
+    t0 = track.start_times[0]
+    hours = np.array([(t - t0) / 3600.0 for t in track.start_times])
+    for k, marker in ((0, "o"), (1, "s")):
+        ax.plot(
+            hours,
+            track.freq_hz[:, k],
+            marker,
+            ms=4,
+            label=f"resonance {k + 1} (scatter {track.scatter_hz[k]:.2f} Hz)",
+        )
+    ax.set_xlabel(f"hours after {t0}")
+    ax.set_ylabel("frequency [Hz]")
+    ax.legend(fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return ax
