@@ -331,3 +331,21 @@ def test_resonance_from_an_sds_archive(capsys, tmp_path):
     assert json.loads(out)["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
     code, _, err = run(capsys, "resonance", "XX.LVL.00.HH?", "--sds", str(tmp_path))
     assert code == 2 and "--start" in err
+
+
+def test_hp3_rotation_and_calibration_commands(capsys, tmp_path):
+    code, out, _ = run(capsys, "hp3", "--distance", "50", "--seed", "2", "-o", str(tmp_path))
+    assert code == 0 and (tmp_path / "hp3.json").exists()
+    png = tmp_path / "rot.png"
+    code, out, _ = run(
+        capsys, "rotation", str(tmp_path), "--band", "10", "20", "--json", "--plot", str(png)
+    )
+    data = json.loads(out)
+    assert code == 0 and data["feet"]["c_m_s"] == pytest.approx(150, rel=0.03)
+    assert png.stat().st_size > 1000
+    code, out, _ = run(
+        capsys, "calibration", "--draws", "5", "--json", "--plot", str(tmp_path / "cal.png")
+    )
+    assert code == 0 and "largest_error_sources" in json.loads(out)
+    code, _, err = run(capsys, "rotation", str(tmp_path / "missing"))
+    assert code == 2 and "HP3 record" in err

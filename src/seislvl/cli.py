@@ -1,5 +1,5 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
-invert | ground | synth-noise | resonance | reproduce``.
+invert | ground | synth-noise | resonance | hp3 | rotation | calibration | reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -519,6 +519,87 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_hp3(args: argparse.Namespace) -> int:
+    from seislvl.hp3 import hp3_wavefield, write_hp3
+
+    rec = hp3_wavefield(
+        distance_m=args.distance, azimuth_deg=args.azimuth, phase_velocity=args.c, seed=args.seed
+    )
+    mseed, meta = write_hp3(rec, str(args.output))
+    print(
+        f"wrote {mseed} and {meta}: Rayleigh waves at {args.c:g} m/s from {args.distance:g} m, "
+        f"azimuth {args.azimuth:g} deg, {rec.fs_hz:g} sps"
+    )
+    return 0
+
+
+def _cmd_rotation(args: argparse.Namespace) -> int:
+    from seislvl.hp3 import read_hp3
+    from seislvl.rotation import (
+        _transverse_axis,
+        fit_phase_velocity,
+        lvl_motion_from_sensors,
+        rotation_from_feet,
+    )
+
+    rec = read_hp3(str(args.records))
+    band = tuple(args.band)
+    feet = rotation_from_feet(rec, geometric_correction=not args.no_correction)
+    fit_feet = fit_phase_velocity(
+        feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
+    )
+    motion = lvl_motion_from_sensors(_config(args), rec)
+    rate = _transverse_axis(rec) @ motion.rotation_rate
+    fit_sens = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=band)
+    out = {
+        "band_hz": list(band),
+        "feet": {"c_m_s": fit_feet.c_m_s, "c_err_m_s": fit_feet.c_err_m_s},
+        "sensors": {
+            "c_m_s": fit_sens.c_m_s,
+            "c_err_m_s": fit_sens.c_err_m_s,
+            "fs_hz": motion.fs_hz,
+        },
+    }
+    if args.plot:
+        from seislvl.plotting import plot_rotation_fit
+
+        plot_rotation_fit(
+            feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, fit_feet
+        ).figure.savefig(args.plot, dpi=120)
+    if args.json:
+        _print_json(out)
+    else:
+        print(
+            f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the feet "
+            f"{fit_feet.c_m_s:.1f} +- {fit_feet.c_err_m_s:.1f} m/s, from the six sensors "
+            f"(100 sps) {fit_sens.c_m_s:.1f} +- {fit_sens.c_err_m_s:.1f} m/s"
+        )
+    return 0
+
+
+def _cmd_calibration(args: argparse.Namespace) -> int:
+    from seislvl.hp3 import hp3_wavefield
+    from seislvl.rotation import calibration_monte_carlo
+
+    rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
+    res = calibration_monte_carlo(_config(args), rec, draws=args.draws, seed=args.seed)
+    summary = res.summary()
+    if args.plot:
+        from seislvl.plotting import plot_phase_velocity_histograms
+
+        plot_phase_velocity_histograms(res).figure.savefig(args.plot, dpi=120)
+    if args.json:
+        _print_json(summary)
+        return 0
+    for band, (acc, rot) in summary["rms_ratio_median"].items():
+        print(
+            f"{band}: median RMS error, vertical acceleration {100 * acc:.2f} %, transverse "
+            f"rotation {100 * rot:.1f} %"
+        )
+    print("largest rotation error sources: " + ", ".join(summary["largest_error_sources"]))
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
@@ -702,6 +783,34 @@ def _parser() -> argparse.ArgumentParser:
         help="transfer function (or PSDs) with the picks; FILE_track.png: frequency against time",
     )
     s.set_defaults(func=_cmd_resonance)
+
+    s = sub.add_parser("hp3", help="synthetic HP3 Rayleigh waves at the LVL feet")
+    s.add_argument("--distance", type=float, default=1.0, help="source distance [m]")
+    s.add_argument("--azimuth", type=float, default=0.0, help="source azimuth from +X [deg]")
+    s.add_argument("--c", type=float, default=150.0, help="phase velocity [m/s]")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_hp3)
+
+    s = sub.add_parser("rotation", help="rotation and phase velocity from HP3 records")
+    s.add_argument("records", type=Path, help="directory written by `seislvl hp3`")
+    s.add_argument("--band", type=float, nargs=2, default=[30.0, 40.0], metavar=("FMIN", "FMAX"))
+    s.add_argument(
+        "--no-correction", action="store_true", help="no 1/sqrt(r) geometric-spreading correction"
+    )
+    _add_config_args(s)
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.set_defaults(func=_cmd_rotation)
+
+    s = sub.add_parser("calibration", help="calibration-error Monte Carlo (Table 3)")
+    s.add_argument("--draws", type=int, default=200)
+    s.add_argument("--distance", type=float, default=1.0, help="HP3 distance [m]")
+    s.add_argument("--seed", type=int, default=0)
+    _add_config_args(s)
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    s.set_defaults(func=_cmd_calibration)
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))

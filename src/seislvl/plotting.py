@@ -27,7 +27,9 @@ __all__ = [
     "plot_ladder",
     "plot_mode_shape",
     "plot_modes",
+    "plot_phase_velocity_histograms",
     "plot_relative_transfer",
+    "plot_rotation_fit",
     "plot_sweep",
     "plot_track",
     "plot_trade_off",
@@ -359,3 +361,54 @@ def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
     ax.legend(fontsize="small")
     ax.grid(True, alpha=0.3)
     return ax
+
+
+def plot_rotation_fit(
+    rotation_rate: np.ndarray,
+    vertical_acceleration: np.ndarray,
+    fs_hz: float,
+    fit: object,
+    *,
+    ax: Axes | None = None,
+) -> Axes:
+    """Fig. 23 (lower): band-passed rotation rate and vertical acceleration / c."""
+    import scipy.signal
+
+    ax = _new_ax(ax, (7, 3.5))
+    sos = scipy.signal.butter(5, fit.band_hz, btype="band", fs=fs_hz, output="sos")
+    t = np.arange(rotation_rate.size) / fs_hz
+    ax.plot(
+        t,
+        scipy.signal.sosfiltfilt(sos, rotation_rate),
+        "k",
+        lw=0.8,
+        label="transverse rotation rate",
+    )
+    ax.plot(
+        t,
+        scipy.signal.sosfiltfilt(sos, vertical_acceleration) / fit.c_m_s,
+        color="0.6",
+        lw=0.8,
+        ls="--",
+        label=f"vertical acceleration / {fit.c_m_s:.0f} m/s",
+    )
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("rad/s")
+    ax.set_title(f"{fit.band_hz[0]:g}-{fit.band_hz[1]:g} Hz", fontsize="small")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def plot_phase_velocity_histograms(result: object, *, fig: Figure | None = None) -> Figure:
+    """Fig. 26: phase velocities fitted under random calibration errors, one panel per band."""
+    bands = list(result.phase_velocity)
+    if fig is None:
+        fig = plt.figure(figsize=(4 * len(bands), 3.2), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(bands)))
+    for ax, b in zip(axes, bands, strict=True):
+        v = result.phase_velocity[b]
+        lo, hi = np.percentile(v, [5, 95])
+        ax.hist(v[(v > lo - (hi - lo)) & (v < hi + (hi - lo))], bins=30, color="tab:blue")
+        ax.set_xlabel("phase velocity [m/s]")
+        ax.set_title(f"{b[0]:g}-{b[1]:g} Hz", fontsize="small")
+    return fig

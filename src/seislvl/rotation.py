@@ -1,0 +1,451 @@
+"""Six-axis rotational seismology with SEIS (Sect. 5.2, Eqs. 20-22, Table 3, Figs. 23-26).
+
+* :func:`rotation_from_feet`: the transverse rotation rate by finite differences of the
+  vertical ground velocity between the feet (Eq. 21; a plane fitted through the three feet),
+  optionally corrected for the 1/sqrt(r) geometric spreading across the tripod, and the
+  vertical velocity as the mean of the feet.  :func:`rotation_from_feet_obspy` computes the
+  same with ObsPy's ``array_rotation_strain`` (Spudich et al.) for a cross-check.
+* :func:`lvl_motion_from_sensors`: ground motion under each foot -> LVL response -> the six
+  sensor outputs (VBB rotation sensitivity on) -> decimation to 100 sps -> the inverse of the
+  transfer matrix (Eq. 22) -> LVL acceleration and rotation rate.
+* :func:`fit_phase_velocity`: Eq. 20, ``rotation rate = vertical acceleration / c``, fitted by
+  least squares after a zero-phase 5th-order Butterworth band-pass (Fig. 23: 10-20 and
+  30-40 Hz).
+* :func:`calibration_monte_carlo`: Table 3's calibration errors drawn at random, the
+  perturbed transfer matrix applied to the true LVL motion and inverted with the nominal one:
+  error spectra, RMS error ratios and phase-velocity histograms (Figs. 24-26), plus a
+  one-at-a-time analysis naming the largest error sources.
+
+Sign conventions: the rotation-rate vector is ``(dv_z/dy, -dv_z/dx, 0)`` (free surface), and
+the transverse axis is ``z x p`` with ``p`` the propagation direction, so that for a plane
+Rayleigh wave the transverse rotation rate equals ``+a_z / c``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.signal
+from numpy.typing import NDArray
+
+from seislvl.config import LVLConfig
+from seislvl.errors import ConfigError
+from seislvl.hp3 import HP3Record
+from seislvl.sensors import Sensor, SensorLayout, default_layout, sensor_response, transfer_matrix
+from seislvl.transfer import frequency_response
+
+__all__ = [
+    "CALIBRATION_ERRORS",
+    "CalibrationResult",
+    "FeetRotation",
+    "LVLMotion",
+    "PhaseVelocityFit",
+    "calibration_monte_carlo",
+    "fit_phase_velocity",
+    "lvl_motion_from_sensors",
+    "rotation_from_feet",
+    "rotation_from_feet_obspy",
+]
+
+#: Table 3 (one standard deviation): positions [m], azimuth and dip [deg], gain and VBB
+#: rotation sensitivity [fraction].
+CALIBRATION_ERRORS = {
+    "vbb_position_m": 500e-6,
+    "sp_position_m": 250e-6,
+    "vbb_azimuth_deg": 0.05,
+    "sp_azimuth_deg": 0.05,
+    "vbb_dip_deg": 0.1,
+    "sp_dip_deg": 0.05,
+    "vbb_gain": 0.0025,
+    "sp_gain": 0.0025,
+    "vbb_rotation_sensitivity": 0.05,
+}
+
+
+def _derivative(x: NDArray, fs: float, order: int = 1) -> NDArray:
+    """Spectral time derivative along the last axis (zero-padded)."""
+    n = x.shape[-1]
+    nfft = int(2 ** math.ceil(math.log2(2 * n)))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    return np.fft.irfft(np.fft.rfft(x, nfft) * (2j * np.pi * f) ** order, nfft)[..., :n]
+
+
+def _integrate(x: NDArray, fs: float) -> NDArray:
+    n = x.shape[-1]
+    nfft = int(2 ** math.ceil(math.log2(2 * n)))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    w = 2j * np.pi * f
+    w[0] = np.inf
+    return np.fft.irfft(np.fft.rfft(x, nfft) / w, nfft)[..., :n]
+
+
+@dataclass(frozen=True)
+class FeetRotation:
+    """Rotation and translation at the LVL centre from the three feet.
+
+    Attributes
+    ----------
+    fs_hz
+        Sampling rate.
+    vertical_velocity, vertical_acceleration
+        Mean of the feet, (n,) [m/s, m/s^2].
+    rotation_rate
+        (3, n) ``(dv_z/dy, -dv_z/dx, 0)`` [rad/s].
+    transverse_rate
+        (n,) rotation rate about the transverse axis ``z x p`` [rad/s] (Eq. 21).
+    """
+
+    fs_hz: float
+    vertical_velocity: NDArray[np.float64]
+    vertical_acceleration: NDArray[np.float64]
+    rotation_rate: NDArray[np.float64]
+    transverse_rate: NDArray[np.float64]
+
+
+def _transverse_axis(record: HP3Record) -> NDArray:
+    p = -record.source_xy / np.linalg.norm(record.source_xy)
+    return np.array([-p[1], p[0], 0.0])  # z x p
+
+
+def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) -> FeetRotation:
+    """Transverse rotation rate by finite differences between the feet (Eq. 21).
+
+    ``geometric_correction`` scales each foot's vertical velocity by ``sqrt(r_i / r_0)`` (the
+    paper's correction of the 1/sqrt(d) spreading, ``r_0`` the source-centre distance) before
+    the differences, so that the gradient is the phase gradient.
+    """
+    fs = record.fs_hz
+    vz = _derivative(record.displacement[:, 2], fs)  # (3, n)
+    if geometric_correction:
+        r = np.linalg.norm(record.feet_xy - record.source_xy, axis=1)
+        vz = vz * np.sqrt(r / np.linalg.norm(record.source_xy))[:, None]
+    a = np.column_stack([np.ones(3), record.feet_xy])
+    coef = np.linalg.solve(a, vz)  # rows: value at centre, d/dx, d/dy
+    rot = np.array([coef[2], -coef[1], np.zeros_like(coef[0])])
+    v_mean = _derivative(record.displacement[:, 2], fs).mean(axis=0)
+    return FeetRotation(fs, v_mean, _derivative(v_mean, fs), rot, _transverse_axis(record) @ rot)
+
+
+def rotation_from_feet_obspy(record: HP3Record, *, vp_over_vs: float = 2.0) -> NDArray:
+    """Rotation rate (3, n) from ObsPy's ``array_rotation_strain`` on the three feet
+    (velocities in, rotation rates out; free-surface condition with the given Vp/Vs)."""
+    from obspy.signal.array_analysis import array_rotation_strain
+
+    v = _derivative(record.displacement, record.fs_hz)  # (3 feet, 3 comps, n)
+    coords = np.column_stack([record.feet_xy, np.zeros(3)])
+    out = array_rotation_strain(
+        np.arange(3), v[:, 0].T, v[:, 1].T, v[:, 2].T, vp_over_vs, 1.0, coords, 1e-12
+    )
+    return np.array([out["ts_w1"], out["ts_w2"], out["ts_w3"]])
+
+
+@dataclass(frozen=True)
+class PhaseVelocityFit:
+    """Least-squares fit of Eq. 20 in one band.
+
+    Attributes
+    ----------
+    c_m_s, c_err_m_s
+        Phase velocity and its standard error (from the residuals, with ``2 B T``
+        independent samples for a band of width B over a record of T seconds).
+    band_hz
+        The band-pass.
+    """
+
+    c_m_s: float
+    c_err_m_s: float
+    band_hz: tuple[float, float]
+
+
+def fit_phase_velocity(
+    rotation_rate: NDArray,
+    vertical_acceleration: NDArray,
+    fs_hz: float,
+    *,
+    band_hz: tuple[float, float] = (30.0, 40.0),
+    order: int = 5,
+) -> PhaseVelocityFit:
+    """Fit ``rotation_rate = vertical_acceleration / c`` (Eq. 20) after a zero-phase
+    Butterworth band-pass.
+
+    Raises
+    ------
+    ConfigError
+        For a band outside (0, Nyquist) or a signal without energy in it.
+    """
+    lo, hi = band_hz
+    if not (0 < lo < hi < fs_hz / 2):
+        raise ConfigError("band_hz", band_hz, f"0 < low < high < {fs_hz / 2:g} Hz")
+    sos = scipy.signal.butter(order, [lo, hi], btype="band", fs=fs_hz, output="sos")
+    r = scipy.signal.sosfiltfilt(sos, rotation_rate)
+    a = scipy.signal.sosfiltfilt(sos, vertical_acceleration)
+    aa = float(a @ a)
+    if aa == 0:
+        raise ConfigError("vertical_acceleration", "no energy in the band", "a signal")
+    s = float(r @ a) / aa
+    res = r - s * a
+    n_eff = max(2.0, 2 * (hi - lo) * a.size / fs_hz)
+    s_err = math.sqrt(float(res @ res) / aa / (n_eff - 1))
+    c = 1.0 / s
+    return PhaseVelocityFit(c, abs(s_err / s**2), (float(lo), float(hi)))
+
+
+@dataclass(frozen=True)
+class LVLMotion:
+    """LVL acceleration and rotation rate recovered from the six sensors.
+
+    Attributes
+    ----------
+    fs_hz
+        Sampling rate after decimation.
+    acceleration
+        (3, n) at the assembly CoG [m/s^2].
+    rotation_rate
+        (3, n) [rad/s].
+    outputs
+        (6, n) the sensor outputs that were inverted.
+    """
+
+    fs_hz: float
+    acceleration: NDArray[np.float64]
+    rotation_rate: NDArray[np.float64]
+    outputs: NDArray[np.float64]
+
+
+def _sensor_outputs(config: LVLConfig, record: HP3Record, layout: SensorLayout) -> NDArray:
+    """The six outputs (acceleration along each axis) at the record's rate, (6, n)."""
+    fs = record.fs_hz
+    d = record.displacement.reshape(9, -1)
+    n = d.shape[-1]
+    nfft = int(2 ** math.ceil(math.log2(2 * n)))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    f[0] = f[1] * 1e-3
+    acc = np.fft.rfft(d, nfft) * (2j * np.pi * f) ** 2
+    h = sensor_response(config, f, layout=layout, inputs="feet").values  # (6, 9, nf)
+    return np.fft.irfft(np.einsum("sif,if->sf", h, acc), nfft)[:, :n]
+
+
+def _invert(outputs: NDArray, layout: SensorLayout, fs: float) -> tuple[NDArray, NDArray]:
+    n = outputs.shape[-1]
+    nfft = int(2 ** math.ceil(math.log2(2 * n)))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    f[0] = f[1] * 1e-3
+    t = transfer_matrix(layout, f)
+    x = np.linalg.solve(np.moveaxis(t, -1, 0), np.fft.rfft(outputs, nfft).T[..., None])[..., 0].T
+    x[:, 0] = 0.0
+    motion = np.fft.irfft(x, nfft)[:, :n]
+    return motion[:3], _integrate(motion[3:], fs)
+
+
+def lvl_motion_from_sensors(
+    config: LVLConfig,
+    record: HP3Record,
+    *,
+    layout: SensorLayout | None = None,
+    decimate_to_hz: float | None = 100.0,
+) -> LVLMotion:
+    """Ground motion under the feet -> six sensor outputs -> (decimation) -> Eq. 22 inverted.
+
+    The decimation is a zero-phase FIR anti-alias filter and a factor ``fs / decimate_to_hz``
+    (500 -> 100 sps); ``None`` keeps the record's rate.
+
+    Raises
+    ------
+    ConfigError
+        If the decimation factor is not an integer.
+    """
+    layout = default_layout() if layout is None else layout
+    y = _sensor_outputs(config, record, layout)
+    fs = record.fs_hz
+    if decimate_to_hz is not None:
+        q = fs / decimate_to_hz
+        if abs(q - round(q)) > 1e-9 or q < 1:
+            raise ConfigError("decimate_to_hz", decimate_to_hz, f"{fs:g} / an integer")
+        if round(q) > 1:
+            y = scipy.signal.decimate(y, round(q), ftype="fir", zero_phase=True, axis=-1)
+            fs = decimate_to_hz
+    acc, rate = _invert(y, layout, fs)
+    return LVLMotion(fs, acc, rate, y)
+
+
+def _perturb(
+    layout: SensorLayout, rng: np.random.Generator, errors: dict[str, float]
+) -> SensorLayout:
+    sensors = []
+    for s in layout.sensors:
+        kind = "vbb" if s.is_pendulum else "sp"
+        pos = np.array(s.position_m) + rng.normal(0, errors.get(f"{kind}_position_m", 0.0), 3)
+        n = np.array(s.axis)
+        daz = math.radians(rng.normal(0, errors.get(f"{kind}_azimuth_deg", 0.0)))
+        rz = np.array(
+            [[math.cos(daz), -math.sin(daz), 0], [math.sin(daz), math.cos(daz), 0], [0, 0, 1]]
+        )
+        n = rz @ n
+        ddip = math.radians(rng.normal(0, errors.get(f"{kind}_dip_deg", 0.0)))
+        h = np.cross([0.0, 0.0, 1.0], n)
+        if np.linalg.norm(h) < 1e-9:  # vertical sensor: tilt about an arbitrary horizontal
+            h = np.array([1.0, 0.0, 0.0])
+        h /= np.linalg.norm(h)
+        n = (
+            n * math.cos(ddip)
+            + np.cross(h, n) * math.sin(ddip)
+            + h * (h @ n) * (1 - math.cos(ddip))
+        )
+        gain = s.gain * (1 + rng.normal(0, errors.get(f"{kind}_gain", 0.0)))
+        ratio = s.inertia_ratio * (
+            1 + rng.normal(0, errors.get("vbb_rotation_sensitivity", 0.0)) if s.is_pendulum else 1.0
+        )
+        sensors.append(Sensor(s.name, tuple(pos), tuple(n), ratio, s.arm_m, gain))
+    return dataclasses.replace(layout, sensors=tuple(sensors))
+
+
+@dataclass(frozen=True)
+class CalibrationResult:
+    """Calibration-error Monte Carlo (Figs. 24-26).
+
+    Attributes
+    ----------
+    freq_hz
+        (n_freq,) of the error spectra.
+    signal_spectrum
+        (2, n_freq) amplitude spectra of the vertical acceleration and transverse rotation rate.
+    error_spectra
+        (n_draws, 2, n_freq) amplitude spectra of their errors.
+    rms_ratio
+        ``{band: (n_draws, 2)}`` RMS error / RMS signal of the vertical acceleration and the
+        transverse rotation rate, band-passed like the phase-velocity fits.
+    phase_velocity
+        ``{band: (n_draws,) fitted c}`` for each band.
+    one_at_a_time
+        ``{error name: (2,) median RMS ratio}`` with only that error switched on.
+    """
+
+    freq_hz: NDArray
+    signal_spectrum: NDArray
+    error_spectra: NDArray
+    rms_ratio: dict[tuple[float, float], NDArray]
+    phase_velocity: dict[tuple[float, float], NDArray]
+    one_at_a_time: dict[str, NDArray]
+
+    def largest_error_sources(self, k: int = 3) -> list[str]:
+        """The ``k`` error types with the largest rotation RMS ratio alone (first band)."""
+        return sorted(self.one_at_a_time, key=lambda e: -self.one_at_a_time[e][1])[:k]
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "rms_ratio_median": {
+                f"{b[0]:g}-{b[1]:g} Hz": np.median(v, axis=0).tolist()
+                for b, v in self.rms_ratio.items()
+            },
+            "rms_ratio_p95": {
+                f"{b[0]:g}-{b[1]:g} Hz": np.percentile(v, 95, axis=0).tolist()
+                for b, v in self.rms_ratio.items()
+            },
+            "phase_velocity": {
+                f"{b[0]:g}-{b[1]:g} Hz": {
+                    "median": float(np.median(v)),
+                    "p5": float(np.percentile(v, 5)),
+                    "p95": float(np.percentile(v, 95)),
+                }
+                for b, v in self.phase_velocity.items()
+            },
+            "one_at_a_time": {k: v.tolist() for k, v in self.one_at_a_time.items()},
+            "largest_error_sources": self.largest_error_sources(),
+        }
+
+
+def calibration_monte_carlo(
+    config: LVLConfig,
+    record: HP3Record,
+    *,
+    layout: SensorLayout | None = None,
+    draws: int = 200,
+    seed: int | None = 0,
+    errors: dict[str, float] | None = None,
+    phase_bands: Sequence[tuple[float, float]] = ((10.0, 20.0), (30.0, 40.0)),
+    one_at_a_time_draws: int = 40,
+) -> CalibrationResult:
+    """Monte Carlo of Table 3's calibration errors on the recovery of LVL motion.
+
+    The true sensor outputs come from a perturbed layout; they are inverted with the nominal
+    transfer matrix.  All at 100 sps after decimation, as recorded.
+    """
+    layout = default_layout() if layout is None else layout
+    errors = dict(CALIBRATION_ERRORS if errors is None else errors)
+    if draws < 1:
+        raise ConfigError("draws", draws, ">= 1")
+    rng = np.random.default_rng(seed)
+    fs = record.fs_hz
+    # true LVL motion (a, alpha) from the model, at the record's rate, then decimated
+    d = record.displacement.reshape(9, -1)
+    n = d.shape[-1]
+    nfft = int(2 ** math.ceil(math.log2(2 * n)))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    f[0] = f[1] * 1e-3
+    acc = np.fft.rfft(d, nfft) * (2j * np.pi * f) ** 2
+    h = frequency_response(config, f, inputs="feet").values  # (6, 9, nf)
+    x_true = np.fft.irfft(np.einsum("oif,if->of", h, acc), nfft)[:, :n]
+    q = round(fs / 100.0)
+    if q > 1:
+        x_true = scipy.signal.decimate(x_true, q, ftype="fir", zero_phase=True, axis=-1)
+        fs = fs / q
+    m = x_true.shape[-1]
+    mfft = int(2 ** math.ceil(math.log2(2 * m)))
+    ff = np.fft.rfftfreq(mfft, 1.0 / fs)
+    ff[0] = ff[1] * 1e-3
+    xs = np.fft.rfft(x_true, mfft)
+    t_nom = np.moveaxis(transfer_matrix(layout, ff), -1, 0)
+    tvec = _transverse_axis(record)
+    sos = {b: scipy.signal.butter(5, b, btype="band", fs=fs, output="sos") for b in phase_bands}
+
+    def quantities(x_spec: NDArray) -> tuple[NDArray, NDArray]:
+        x_t = np.fft.irfft(x_spec, mfft)[:, :m]
+        rate = _integrate(x_t[3:], fs)
+        return x_t[2], tvec @ rate
+
+    az_true, rot_true = quantities(xs)
+    spec = lambda v: np.abs(np.fft.rfft(v, mfft))  # noqa: E731
+    signal = np.array([spec(az_true), spec(rot_true)])
+
+    def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray]:
+        t_true = np.moveaxis(transfer_matrix(_perturb(layout, rng, err), ff), -1, 0)
+        y = np.einsum("fij,jf->if", t_true, xs)
+        x_est = np.linalg.solve(t_nom, y.T[..., None])[..., 0].T
+        az, rot = quantities(x_est)
+        e = np.array([spec(az - az_true), spec(rot - rot_true)])
+        ratios = {}
+        for b, sb in sos.items():
+            num = scipy.signal.sosfiltfilt(sb, np.array([az - az_true, rot - rot_true]))
+            den = scipy.signal.sosfiltfilt(sb, np.array([az_true, rot_true]))
+            ratios[b] = np.sqrt((num**2).sum(axis=1) / (den**2).sum(axis=1))
+        return e, ratios, np.array([az, rot])
+
+    err_spectra = []
+    rms: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
+    fits: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
+    for _ in range(draws):
+        e, r, (az, rot) = one_draw(errors)
+        err_spectra.append(e)
+        for b in phase_bands:
+            rms[b].append(r[b])
+            fits[b].append(fit_phase_velocity(rot, az, fs, band_hz=b).c_m_s)
+    first = phase_bands[0]
+    single = {}
+    for name in errors:
+        only = {k: (v if k == name else 0.0) for k, v in errors.items()}
+        single[name] = np.median(
+            [one_draw(only)[1][first] for _ in range(one_at_a_time_draws)], axis=0
+        )
+    return CalibrationResult(
+        ff,
+        signal,
+        np.array(err_spectra),
+        {b: np.array(v) for b, v in rms.items()},
+        {b: np.array(v) for b, v in fits.items()},
+        single,
+    )
