@@ -63,3 +63,6 @@ def test_results_json_pairs_paper_and_model(report):
     assert res["poulos_davis"]["ratio"] == pytest.approx(1548, abs=1)
     assert res["resonance_measurement"]["max_abs_diff_hz"] < 0.3
     assert (report / "fig8_psd_vs_tf.png").exists()
+    pv = res["phase_velocity"]["10-20 Hz"]
+    assert pv["plane wave, 300 m"] == pytest.approx(150, rel=0.02)
+    assert "vbb_dip_deg" in res["calibration"]["largest_error_sources"]

@@ -15,7 +15,9 @@ model number is shown next to the paper's, with the difference.  Sections so far
 * the SEIS decimation of Sect. 6 applied to an LVL resonance above 50 Hz;
 * the Poulos & Davis numbers of Sect. 5.1.1, the Table 1 inversions and Fig. 21;
 * a synthetic lab measurement: picks against the model and the Fig. 8 histogram of PSD
-  against transfer-function picks over many windows.
+  against transfer-function picks over many windows;
+* rotational seismology (Sect. 5.2): phase velocities (Fig. 23) and the calibration-error
+  Monte Carlo of Table 3 (Figs. 24-26).
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ from seislvl.plotting import (
     plot_ladder,
     plot_mode_shape,
     plot_modes,
+    plot_phase_velocity_histograms,
     plot_relative_transfer,
     plot_sweep,
     plot_trade_off,
@@ -763,6 +766,80 @@ def _resonance_section(rep: Report, quick: bool) -> None:
     rep.figure(fig, "fig8_psd_vs_tf.png", "Fig. 8 analogue: PSD vs transfer-function picks")
 
 
+def _rotation_section(rep: Report, quick: bool) -> None:
+    from seislvl.hp3 import hp3_wavefield
+    from seislvl.rotation import (
+        _transverse_axis,
+        calibration_monte_carlo,
+        fit_phase_velocity,
+        lvl_motion_from_sensors,
+        rotation_from_feet,
+    )
+
+    config = get_preset("fig13").config
+    near = hp3_wavefield(distance_m=1.0)
+    far = hp3_wavefield(distance_m=300.0)
+    bands = ((10.0, 20.0), (30.0, 40.0))
+    paper = {(10.0, 20.0): 141.0, (30.0, 40.0): 131.0}
+    rows, results = [], {}
+    motion = lvl_motion_from_sensors(config, near)
+    rate = _transverse_axis(near) @ motion.rotation_rate
+    for b in bands:
+        vals = {}
+        for label, rec, corr in (
+            ("plane wave, 300 m", far, False),
+            ("1 m, uncorrected", near, False),
+            ("1 m, 1/sqrt(r) corrected", near, True),
+        ):
+            r = rotation_from_feet(rec, geometric_correction=corr)
+            vals[label] = fit_phase_velocity(
+                r.transverse_rate, r.vertical_acceleration, rec.fs_hz, band_hz=b
+            ).c_m_s
+        vals["1 m, six sensors at 100 sps"] = fit_phase_velocity(
+            rate, motion.acceleration[2], motion.fs_hz, band_hz=b
+        ).c_m_s
+        results[f"{b[0]:g}-{b[1]:g} Hz"] = vals
+        rows += [
+            [f"{b[0]:g}-{b[1]:g} Hz", k, v, paper[b] if "sensors" in k else ""]
+            for k, v in vals.items()
+        ]
+    rep.results["phase_velocity"] = results
+    rep.section(
+        "Sect. 5.2, Fig. 23: phase velocity from rotation and acceleration (Eq. 20)",
+        "Synthetic Rayleigh waves at 150 m/s (no body waves; the paper used Kedar et al.'s "
+        "simulations, Rayleigh pole 160 m/s, and found 141 and 131 m/s). The fig13 "
+        "configuration carries the sensors.",
+    )
+    rep.table(["band", "estimate", "c [m/s]", "paper [m/s]"], rows)
+    draws = 40 if quick else 200
+    cal = calibration_monte_carlo(
+        config, near, draws=draws, seed=0, one_at_a_time_draws=10 if quick else 40
+    )
+    summ = cal.summary()
+    rep.results["calibration"] = summ
+    rows = [[band, 100 * v[0], 100 * v[1]] for band, v in summ["rms_ratio_median"].items()]
+    rep.section(
+        "Table 3, Figs. 24-26: calibration errors",
+        f"{draws} random draws of Table 3's errors, inverted with the nominal transfer matrix. "
+        "The paper: acceleration recovered to 0.35 %, rotation to about 10 % in the worst "
+        "case, phase velocity +-5 %, largest sources the VBB dip and the SP and VBB gains. "
+        "Here the ranking agrees and the acceleration error matches, but the rotation error is "
+        "several times larger: the default sensor positions are assumptions (lever arms of "
+        "6-12 cm at one height), which leave the rotation about the transverse (Y) axis "
+        f"poorly resolved. Largest sources: {', '.join(summ['largest_error_sources'])}.",
+    )
+    rep.table(["band", "vertical acceleration RMS error [%]", "transverse rotation [%]"], rows)
+    rep.table(
+        ["error (alone)", "acceleration [%]", "rotation [%]"],
+        [[k, 100 * v[0], 100 * v[1]] for k, v in summ["one_at_a_time"].items()],
+    )
+    rep.figure(
+        plot_phase_velocity_histograms(cal),
+        "fig26_phase_velocity.png",
+        "Fig. 26 analogue: phase velocity under calibration errors",
+    )
+
+
 def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
@@ -794,5 +871,6 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _ground_section(rep)
     _inversion_sections(rep, 100_000 if quick else 1_000_000)
     _resonance_section(rep, quick)
+    _rotation_section(rep, quick)
     rep.write()
     return rep
