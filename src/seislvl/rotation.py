@@ -217,17 +217,23 @@ class LVLMotion:
     outputs: NDArray[np.float64]
 
 
-def _sensor_outputs(config: LVLConfig, record: HP3Record, layout: SensorLayout) -> NDArray:
-    """The six outputs (acceleration along each axis) at the record's rate, (6, n)."""
-    fs = record.fs_hz
+def _through_feet(record: HP3Record, transfer: Any) -> NDArray:
+    """Apply ``transfer(freq_hz) -> (n_out, 9, n_freq)`` to the feet's ground acceleration:
+    (n_out, n) at the record's rate."""
     d = record.displacement.reshape(9, -1)
     n = d.shape[-1]
     nfft = int(2 ** math.ceil(math.log2(2 * n)))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    f = np.fft.rfftfreq(nfft, 1.0 / record.fs_hz)
     f[0] = f[1] * 1e-3
     acc = np.fft.rfft(d, nfft) * (2j * np.pi * f) ** 2
-    h = sensor_response(config, f, layout=layout, inputs="feet").values  # (6, 9, nf)
-    return np.fft.irfft(np.einsum("sif,if->sf", h, acc), nfft)[:, :n]
+    return np.fft.irfft(np.einsum("sif,if->sf", transfer(f), acc), nfft)[:, :n]
+
+
+def _sensor_outputs(config: LVLConfig, record: HP3Record, layout: SensorLayout) -> NDArray:
+    """The six outputs (acceleration along each axis) at the record's rate, (6, n)."""
+    return _through_feet(
+        record, lambda f: sensor_response(config, f, layout=layout, inputs="feet").values
+    )
 
 
 def _invert(outputs: NDArray, layout: SensorLayout, fs: float) -> tuple[NDArray, NDArray]:
@@ -382,14 +388,7 @@ def calibration_monte_carlo(
     rng = np.random.default_rng(seed)
     fs = record.fs_hz
     # true LVL motion (a, alpha) from the model, at the record's rate, then decimated
-    d = record.displacement.reshape(9, -1)
-    n = d.shape[-1]
-    nfft = int(2 ** math.ceil(math.log2(2 * n)))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs)
-    f[0] = f[1] * 1e-3
-    acc = np.fft.rfft(d, nfft) * (2j * np.pi * f) ** 2
-    h = frequency_response(config, f, inputs="feet").values  # (6, 9, nf)
-    x_true = np.fft.irfft(np.einsum("oif,if->of", h, acc), nfft)[:, :n]
+    x_true = _through_feet(record, lambda f: frequency_response(config, f, inputs="feet").values)
     q = round(fs / 100.0)
     if q > 1:
         x_true = scipy.signal.decimate(x_true, q, ftype="fir", zero_phase=True, axis=-1)
