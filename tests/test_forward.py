@@ -87,3 +87,16 @@ def test_directions_match_the_single_configuration_solver():
         j = list(m.horizontal_pair())
         d = np.abs(res.direction_deg[i] - m.direction_deg[j])
         assert np.all(np.minimum(d, 180 - d) < 1e-5)
+
+
+def test_cluster_of_three_nearly_equal_modes_falls_back_to_the_full_solver():
+    """Three modes within 0.5 % (31.50, 31.66, 31.66 Hz): the compiled solver flags the draw
+    and the 21-DOF solver answers it."""
+    from seislvl.forward import horizontal_modes
+
+    c = PRESETS["table1-5"].config
+    kh, cg, kv = 138755.26617518, 36193.62674437, 121834.1090358
+    res = horizontal_modes(c, [kh], [cg], [kv])
+    ref, _, _ = _reference(c, [kh] * 3, [cg] * 3, [kv] * 3)
+    assert res.freq_hz[0] == pytest.approx(ref, rel=1e-9)
+    assert res.n_fallback == 1

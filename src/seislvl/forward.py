@@ -66,12 +66,15 @@ class ForwardGeometry:
         Platform mass.
     legs
         (3, 5): per leg ``kh_p, kv_p, m, J_tilt, L/2``.
+    config
+        The configuration (for the rare draws solved with the full 21-DOF solver).
     """
 
     u: NDArray[np.float64]
     p_h: NDArray[np.float64]
     platform_mass_kg: float
     legs: NDArray[np.float64]
+    config: LVLConfig
 
 
 def forward_geometry(config: LVLConfig) -> ForwardGeometry:
@@ -105,10 +108,11 @@ def forward_geometry(config: LVLConfig) -> ForwardGeometry:
         p_h=np.ascontiguousarray(l_inv.T[0:2]),
         platform_mass_kg=float(b.platform_mass_kg),
         legs=np.ascontiguousarray(legs),
+        config=config,
     )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _coefficients(lam, legs, kh_g, kv_g, c_g, k, dk):
     """k_ic(lambda) and dk_ic/dlambda for the 9 attachment springs."""
     for i in range(3):
@@ -131,7 +135,7 @@ def _coefficients(lam, legs, kh_g, kv_g, c_g, k, dk):
         dk[3 * i + 2] = -m * wz * wz
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _assemble(u, k, a):
     for r in range(6):
         for c in range(r, 6):
@@ -142,7 +146,7 @@ def _assemble(u, k, a):
             a[c, r] = s
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _jacobi(a, vals, vecs, n, max_sweeps):
     """Eigen-decomposition of the leading symmetric n x n block (cyclic Jacobi, at most
     ``max_sweeps`` sweeps); destroys it."""
@@ -188,7 +192,7 @@ def _jacobi(a, vals, vecs, n, max_sweeps):
         vals[p] = a[p, p]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _solve_k(a, sigma, y, z, m, nrhs):
     """z = (a - sigma I)^-1 y for ``nrhs`` right-hand sides (Gaussian elimination with
     partial pivoting); ``m`` is a (6, 6 + nrhs) scratch array."""
@@ -228,7 +232,7 @@ def _solve_k(a, sigma, y, z, m, nrhs):
             z[r, rhs] = s / m[r, r]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _quad(u, dk, y):
     s = 0.0
     for j in range(9):
@@ -239,7 +243,7 @@ def _quad(u, dk, y):
     return s
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _share(p_h, mp, y, quad):
     """Share of platform horizontal translation in the kinetic energy of platform vector y,
     given ``quad = sum dk (u . y)^2`` (minus the legs' kinetic energy)."""
@@ -251,7 +255,7 @@ def _share(p_h, mp, y, quad):
     return mp * (hx * hx + hy * hy) / (1.0 - quad)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, w):
     k, dk, vals, y, lam, share, rvals, a, vecs, ys, z, new_ys, m, rr, rv, cand = w
     # the whole assembly on the legs' series compliances (1/kh_p + 1/kh_g + L^2/C_g): an
@@ -377,6 +381,18 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, w):
         hi = tmp
     out[0] = math.sqrt(max(lam[lo], 0.0)) / (2.0 * math.pi)
     out[1] = math.sqrt(max(lam[hi], 0.0)) / (2.0 * math.pi)
+    # two candidates that converged onto the same mode (a cluster of three nearly equal
+    # modes): flag the draw, the caller solves it with the full 21-DOF solver
+    dot = 0.0
+    n_lo = 0.0
+    n_hi = 0.0
+    for r in range(6):
+        dot += ys[r, lo] * ys[r, hi]
+        n_lo += ys[r, lo] * ys[r, lo]
+        n_hi += ys[r, hi] * ys[r, hi]
+    if not abs(dot) < 0.5 * math.sqrt(n_lo * n_hi):
+        out[0] = math.nan
+        out[1] = math.nan
     # azimuth of the platform's horizontal translation, folded to [0, 180) degrees
     for slot, col in ((2, lo), (3, hi)):
         hx = 0.0
@@ -393,7 +409,7 @@ def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, w):
         out[slot] = az % 180.0
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def _kernel(u, p_h, mp, legs, kh_g, kv_g, c_g, out, blocks):
     n = kh_g.shape[0]
     for b in numba.prange(blocks):
@@ -454,7 +470,8 @@ def horizontal_frequencies(
     -------
     ndarray, shape (N, 2)
         Lower and upper horizontal frequency [Hz], as
-        ``eigenmodes(config).horizontal_frequencies_hz``.
+        ``eigenmodes(config).horizontal_frequencies_hz``.  The rare draws the compiled
+        solver cannot settle (about one in a million) are solved by the 21-DOF solver.
 
     Raises
     ------
@@ -475,10 +492,14 @@ class HorizontalModes:
     direction_deg
         (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
         :attr:`seislvl.modes.Modes.direction_deg`.
+    n_fallback
+        Draws the compiled solver flagged (two candidates converged onto one mode of a
+        cluster of nearly equal modes) and the 21-DOF solver solved instead.
     """
 
     freq_hz: NDArray[np.float64]
     direction_deg: NDArray[np.float64]
+    n_fallback: int = 0
 
 
 def horizontal_modes(
@@ -494,4 +515,14 @@ def horizontal_modes(
     out = np.empty((n, 4))
     blocks = max(1, min(n, 8 * numba.get_num_threads()))
     _kernel(geo.u, geo.p_h, geo.platform_mass_kg, geo.legs, kh, kv, cg, out, blocks)
-    return HorizontalModes(out[:, :2].copy(), out[:, 2:].copy())
+    failed = np.flatnonzero(~np.all(np.isfinite(out), axis=1))
+    for j in failed:  # about one draw in a million: solve it exactly, the slow way
+        from dataclasses import replace
+
+        from seislvl.modes import eigenmodes
+
+        m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))
+        pair = list(m.horizontal_pair())
+        out[j, :2] = m.frequencies_hz[pair]
+        out[j, 2:] = m.direction_deg[pair]
+    return HorizontalModes(out[:, :2].copy(), out[:, 2:].copy(), int(failed.size))

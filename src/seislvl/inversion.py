@@ -127,6 +127,7 @@ def _chunk(
     modes = horizontal_modes(geo, p["kh_g"], p["c_g"], p["kv_g"])
     f = modes.freq_hz
     c2 = chi2(f, data, sigma)
+    c2[~np.isfinite(c2)] = np.inf  # a draw the solver could not converge on is never accepted
     if directions is not None:
         c2 = c2 + direction_chi2(modes.direction_deg, directions, sigma_dir)
     keep = c2 <= keep_chi2

@@ -700,7 +700,7 @@ def _resonance_section(rep: Report, quick: bool) -> None:
     diffs = []
     for name, rot in (("fig13", 12.0), ("fig14", -25.0)):
         config = get_preset(name).config
-        rec = synthetic_lab_record(config, hours=1.0 if quick else 4.0, rotate_deg=rot, seed=7)
+        rec = synthetic_lab_record(config, hours=1.0 if quick else 2.0, rotate_deg=rot, seed=7)
         tf, angle = relative_transfer(rec.test, rec.reference)
         tf_picks = pick_from_transfer(tf)
         psd_picks = pick_from_psd(rec.test)
@@ -848,7 +848,8 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     out_dir
         Folder for ``index.html``, ``results.json`` and the figures (created if needed).
     quick
-        Coarser sweeps (about 10 s instead of about 30 s).
+        Coarser sweeps, 1e5 instead of 1e6 inversion draws, shorter synthetic records (about
+        30 s instead of a few minutes, plus a one-time compilation of about 12 s).
 
     Returns
     -------
