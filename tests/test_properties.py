@@ -4,6 +4,7 @@ the package's own error."""
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -130,3 +131,38 @@ def test_random_configs_transfer_functions_agree_and_stay_finite(config, inputs)
     assert np.all(np.isfinite(a.values))
     scale = np.abs(b.values).max()
     assert np.abs(a.values - b.values).max() <= 1e-5 * scale
+
+
+@settings(max_examples=50, deadline=None)
+@given(e=st.floats(1e5, 1e10), nu=st.floats(0.0, 0.499), a=st.floats(0.005, 0.1))
+def test_poulos_davis_round_trip_for_random_grounds(e, nu, a):
+    """Eq. 17 and its inverse are consistent for any half-space with 0 <= nu < 0.5."""
+    from seislvl.ground import moduli_from_plate, plate_stiffness
+
+    p = plate_stiffness(e, nu, radius_m=a)
+    m = moduli_from_plate(p.kh_n_m, p.c_n_m_rad, radius_m=a)
+    assert m.nu == pytest.approx(nu, abs=1e-6)
+    assert m.youngs_modulus_pa == pytest.approx(e, rel=1e-6)
+
+
+@settings(max_examples=50, deadline=None)
+@given(nu=st.one_of(st.floats(max_value=-1.0), st.floats(min_value=0.5), st.just(math.nan)))
+def test_random_invalid_poisson_ratio_raises(nu):
+    from seislvl.ground import plate_stiffness
+
+    try:
+        plate_stiffness(1e7, nu)
+    except ConfigError as exc:
+        assert exc.field == "nu"
+    else:
+        raise AssertionError("no ConfigError")
+
+
+@settings(max_examples=30, deadline=None)
+@given(kh=st.floats(1e4, 1e7), cg=st.floats(1e2, 1e6), kv=st.floats(1e5, 1e8))
+def test_batched_forward_model_never_crashes_and_stays_positive(kh, cg, kv):
+    from seislvl.forward import horizontal_frequencies
+    from seislvl.presets import get_preset
+
+    f = horizontal_frequencies(get_preset("fig13").config, [kh], [cg], [kv])
+    assert np.all(np.isfinite(f)) and np.all(f > 0) and f[0, 0] <= f[0, 1]

@@ -139,6 +139,8 @@ def moduli_from_plate(
     c = float(_check("c_n_m_rad", c_n_m_rad, 0.0, math.inf, hi_open=True))
     a = float(_check("radius_m", radius_m, 0.0, math.inf, hi_open=True))
     r = kh * a * a / c
+    if 12.0 / 7.0 < r <= 12.0 / 7.0 * (1 + 1e-12):  # nu = 0 up to round-off
+        r = 12.0 / 7.0
     if not (1.0 < r <= 12.0 / 7.0):
         raise ConfigError(
             "kh_g a^2 / C_g",
@@ -147,7 +149,7 @@ def moduli_from_plate(
         )
     # 12 nu^2 + (8 r - 24) nu + (12 - 7 r) = 0, smaller root
     b, cc = 8 * r - 24, 12 - 7 * r
-    nu = (-b - math.sqrt(b * b - 48 * cc)) / 24
+    nu = max((-b - math.sqrt(max(b * b - 48 * cc, 0.0))) / 24, 0.0)
     e = 3 * c * (1 - nu**2) / (4 * a**3)
     return GroundModuli(e, nu)
 
