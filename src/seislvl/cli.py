@@ -609,7 +609,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="seislvl", description=__doc__.splitlines()[0])
+    p = _Parser(
+        prog="seislvl", description="The SEIS leveling-system (LVL) model of Fayon et al. (2018)."
+    )
     p.add_argument("--version", action="version", version=f"seislvl {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
