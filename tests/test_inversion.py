@@ -145,3 +145,11 @@ def test_mode_directions_narrow_the_per_foot_inversion():
     assert with_dir.accepted.sum() < 0.7 * plain.accepted.sum()
     with pytest.raises(ConfigError):
         monte_carlo(c, f, directions_deg=(10.0,), **kw)
+
+
+def test_mcmc_bad_input(fig13):
+    for kw in ({"sigma_hz": 0.0}, {"nu_range": (0.3, 0.6)}):
+        with pytest.raises(ConfigError):
+            mcmc(fig13, (45.4, 45.4), parameters="E_nu", progress=False, **kw)
+    with pytest.raises(ConfigError, match="data_hz"):
+        mcmc(fig13, (45.4, -1.0), progress=False)

@@ -153,3 +153,8 @@ def test_tracking_on_dask_gives_the_same_picks(hour14):
         hour14.test, hour14.reference, window_s=1200, progress=False, dask="local:2"
     )
     assert np.array_equal(local.freq_hz, remote.freq_hz)
+
+
+def test_tracking_rejects_a_reversed_band(hour14):
+    with pytest.raises(ConfigError, match="band_hz"):
+        track_resonances(hour14.test, window_s=600, band_hz=(60.0, 20.0))

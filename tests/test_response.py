@@ -176,3 +176,19 @@ def test_fetch_inventory_asks_the_data_centre(monkeypatch):
     monkeypatch.setattr(obspy.clients.fdsn, "Client", Unreachable)
     with pytest.raises(ConfigError, match="FDSN request"):
         fetch_inventory()
+
+
+@needs_shared
+def test_symmetric_fir_stages_are_expanded_like_obspy():
+    """StationXML stores half of a symmetric (ODD) FIR; the expanded filter has ObsPy's
+    frequency response for each decimation stage of the VBB channel."""
+    cr = read_channel_response(STATIONXML, "XB.ELYSE.03.BHU")
+    stages = fir_stages(cr.response)
+    assert [(t.size, q) for t, q, _ in stages] == [(241, 5), (241, 5), (121, 2)]
+    f = np.linspace(0.1, 9.0, 40)
+    for number, (taps, _, rate) in zip((4, 5, 6), stages, strict=True):
+        ob = cr.response.get_evalresp_response_for_frequencies(
+            f, output="DEF", start_stage=number, end_stage=number
+        )
+        _, h = scipy.signal.freqz(taps / taps.sum(), worN=f, fs=rate)
+        assert np.abs(h) == pytest.approx(np.abs(ob), abs=1e-6)

@@ -124,3 +124,14 @@ def test_errors():
         fit_phase_velocity(
             r.transverse_rate, r.vertical_acceleration, rec.fs_hz, band_hz=(200.0, 300.0)
         )
+
+
+def test_bad_settings_raise():
+    with pytest.raises(ConfigError, match="radial_ratio"):
+        hp3_wavefield(radial_ratio=-1.0)
+    with pytest.raises(ConfigError, match="phase_velocity"):
+        hp3_wavefield(phase_velocity=0.0)
+    rec = hp3_wavefield(distance_m=5.0, strokes=1)
+    r = rotation_from_feet(rec)
+    with pytest.raises(ConfigError, match="order"):
+        fit_phase_velocity(r.transverse_rate, r.vertical_acceleration, rec.fs_hz, order=0)

@@ -94,14 +94,14 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from seislvl.sweeps import default_sweep_values, sweep
+    from seislvl.sweeps import SWEEP_PARAMETERS, default_sweep_values, sweep
 
     config = _config(args)
     values = default_sweep_values(args.parameter, n=args.n)
     if args.min is not None or args.max is not None:
         lo = values[0] if args.min is None else args.min
         hi = values[-1] if args.max is None else args.max
-        log = args.parameter in ("kh_g", "kv_g", "c_g")
+        log = SWEEP_PARAMETERS[args.parameter][3]
         if log and (lo <= 0 or hi <= 0):
             raise _UsageError(f"--min/--max must be > 0 for {args.parameter}")
         values = np.geomspace(lo, hi, args.n) if log else np.linspace(lo, hi, args.n)
@@ -194,7 +194,7 @@ def _tf(config: LVLConfig, args: argparse.Namespace):
         op = point_output_operator(config, [point] * 3, np.eye(3))
         names = tuple(f"point {c}" for c in "xyz")
         tf = frequency_response(config, freq, inputs=inputs, outputs=op, output_names=names)
-    if args.input not in ("rigid",):
+    if args.input != "rigid":
         keep = [i for i, name in enumerate(tf.input_names) if name.startswith(args.input + " ")]
         tf = type(tf)(
             tf.freq_hz, tf.values[:, keep], tf.output_names, tuple(tf.input_names[i] for i in keep)
@@ -628,7 +628,9 @@ def _parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_modes)
 
     s = sub.add_parser("sweep", help="horizontal frequencies against one parameter")
-    s.add_argument("parameter", choices=["mass", "leg-length", "kh_g", "kv_g", "c_g", "cg-height"])
+    from seislvl.sweeps import SWEEP_PARAMETERS
+
+    s.add_argument("parameter", choices=list(SWEEP_PARAMETERS))
     _add_config_args(s)
     s.add_argument("--min", type=float)
     s.add_argument("--max", type=float)

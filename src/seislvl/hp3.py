@@ -123,6 +123,12 @@ def hp3_wavefield(
             (fs_hz, strokes, interval_s, peak_hz, q),
             "positive values",
         )
+    if not (radial_ratio >= 0 and math.isfinite(radial_ratio)):
+        raise ConfigError("radial_ratio", radial_ratio, ">= 0 and finite")
+    if not (amplitude_m > 0 and math.isfinite(amplitude_m)):
+        raise ConfigError("amplitude_m", amplitude_m, "> 0 and finite")
+    if not callable(phase_velocity) and not (phase_velocity > 0 and math.isfinite(phase_velocity)):
+        raise ConfigError("phase_velocity", phase_velocity, "> 0 m/s or a function of f")
     rng = np.random.default_rng(seed)
     a = math.radians(azimuth_deg)
     src = distance_m * np.array([math.cos(a), math.sin(a)])

@@ -506,6 +506,13 @@ def mcmc(
 
     if parameters not in ("kh_c", "E_nu"):
         raise ConfigError("parameters", parameters, "'kh_c' or 'E_nu'")
+    if not (math.isfinite(sigma_hz) and sigma_hz > 0):
+        raise ConfigError("sigma_hz", sigma_hz, "> 0")
+    data_check = np.asarray(data_hz, dtype=float)
+    if data_check.shape != (2,) or not np.all(np.isfinite(data_check) & (data_check > 0)):
+        raise ConfigError("data_hz", data_hz, "two finite frequencies > 0")
+    if not (0 <= nu_range[0] < nu_range[1] < 0.5):
+        raise ConfigError("nu_range", nu_range, "0 <= min < max < 0.5")
     if burn >= n_steps or n_walkers < 4 or thin < 1:
         raise ConfigError(
             "n_steps/burn/n_walkers/thin",

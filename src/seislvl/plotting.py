@@ -17,7 +17,7 @@ from matplotlib.ticker import MaxNLocator
 from seislvl.bodies import lvl_bodies
 from seislvl.config import LVLConfig
 from seislvl.modes import Modes
-from seislvl.sweeps import Sweep
+from seislvl.sweeps import SWEEP_PARAMETERS, Sweep
 from seislvl.transfer import TransferFunction
 from seislvl.validation import LadderStep
 
@@ -166,7 +166,7 @@ def plot_sweep(
     ax.plot(x, result.horizontal_hz[:, 1], "--", color="tab:red", label="horizontal mode 2")
     for f in measured_hz or ():
         ax.axhline(f, color="k", ls=":", lw=1)
-    if result.parameter in ("kh_g", "kv_g", "c_g"):
+    if SWEEP_PARAMETERS[result.parameter][3]:  # stiffnesses: logarithmic grid
         ax.set_xscale("log")
     ax.set_xlabel(f"{result.parameter} [{result.unit}]")
     ax.set_ylabel("frequency [Hz]")

@@ -36,6 +36,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from seislvl import __version__
+from seislvl.config import LVLConfig
 from seislvl.forward import horizontal_frequencies
 from seislvl.geometry import ground_tilt
 from seislvl.ground import (
@@ -57,7 +58,7 @@ from seislvl.plotting import (
     plot_trade_off,
     plot_transfer_gain,
 )
-from seislvl.presets import TABLE1, get_preset
+from seislvl.presets import PRESETS, TABLE1, get_preset
 from seislvl.resonance import (
     pick_from_psd,
     pick_from_transfer,
@@ -83,7 +84,8 @@ from seislvl.validation import ladder_base, validation_ladder
 
 __all__ = ["Report", "reproduce"]
 
-_FITTED = {1: "fig13", 5: "fig14", 6: "fig15"}
+# Table 1 row -> the preset carrying the paper's fit of it (Figs. 13-15)
+_FITTED = {PRESETS[n].measured.number: n for n in ("fig13", "fig14", "fig15")}
 
 
 @dataclass
@@ -353,11 +355,15 @@ def _sweeps(rep: Report, n: int) -> None:
     results16: dict[str, Any] = {}
     fig, axes = plt.subplots(1, 3, figsize=(14, 4), layout="constrained")
     rows = []
+    away = 0.0
     for ax, param in zip(axes, ("kh_g", "kv_g", "c_g"), strict=True):
         s = sweep(base, param, n=n)
         results16[param] = s.to_dict()
         plot_sweep(s, ax=ax)
         h = s.horizontal_hz
+        if param == "kv_g":
+            for side in (s.values <= 1e5, s.values >= 1e7):
+                away = max(away, float(np.ptp(h[side], axis=0).max() / h[side].min()))
         rows.append(
             [param, float(h.min()), float(h.max()), 100 * float(h.max() - h.min()) / float(h.min())]
         )
@@ -367,8 +373,9 @@ def _sweeps(rep: Report, n: int) -> None:
         "Same base set. The paper: kh_g and C_g raise the horizontal frequencies considerably, "
         "kv_g over six decades does not change them. In this model kv_g moves the rocking "
         "modes, which cross the horizontal modes near kv_g = 1e6 N/m and mix with them there; "
-        "away from the crossing the horizontal frequencies stay within 0.5 %.",
+        f"away from the crossing (kv_g <= 1e5 or >= 1e7 N/m) they move by {100 * away:.2f} %.",
     )
+    rep.results["fig16_kv_g_spread_away_from_crossing"] = away
     rep.table(["parameter", "min f [Hz]", "max f [Hz]", "range %"], rows)
     rep.figure(fig, "fig16_sensitivity.png", "Fig. 16 analogue")
 
@@ -413,7 +420,8 @@ def _assumptions(rep: Report, n: int) -> None:
     rep.section(
         "What the answers depend on that the paper does not give",
         "Horizontal frequencies of the fitted lab presets against kv_g and the height of the "
-        "centre of gravity above the attachment plane (defaults 1e7 N/m and 0.03 m).",
+        "centre of gravity above the attachment plane (defaults "
+        f"{LVLConfig().kv_g[0]:.3g} N/m and {LVLConfig().cg_height_m} m).",
     )
     rep.table(["preset", "value", "f1 [Hz]", "f2 [Hz]"], rows)
 
@@ -459,10 +467,11 @@ def _transfer_figures(rep: Report, n: int) -> None:
         title="fig15: SP1, SP2 (Q = 40)",
     )
     peaks = [float(f[np.argmax(np.abs(sp[k]))]) for k in ("SP1", "SP2")]
-    results["fig15"] = {"peak_hz": peaks, "measured_hz": [40.2, 40.1]}
+    measured = (preset.measured.fx_hz, preset.measured.fy_hz)  # on the SP axes (Table 1 *)
+    results["fig15"] = {"peak_hz": peaks, "measured_hz": list(measured)}
     rows += [
         ["fig15", k, m, p, _pct(p, m), float(np.abs(sp[k]).max())]
-        for k, m, p in zip(("SP1", "SP2"), (40.2, 40.1), peaks, strict=True)
+        for k, m, p in zip(("SP1", "SP2"), measured, peaks, strict=True)
     ]
     rep.results["transfer_functions"] = results
     rep.section(
@@ -609,7 +618,10 @@ def _ground_section(rep: Report) -> None:
 def _inversion_sections(rep: Report, draws: int) -> None:
     rows, results = [], []
     fig21 = None
-    published = {1: ("fig13", 3.15e5, 3.7e4), 6: ("fig15", 2.9e5, 1.72e4)}
+    published = {
+        PRESETS[n].measured.number: (n, PRESETS[n].config.kh_g[0], PRESETS[n].config.c_g[0])
+        for n in ("fig13", "fig15")
+    }
     for row in TABLE1:
         preset = get_preset(f"table1-{row.number}")
         data = (row.fx_hz, row.fy_hz)

@@ -460,6 +460,8 @@ def track_resonances(
 
     if not window_s > 0:
         raise ConfigError("window_s", window_s, "> 0")
+    if not (0 < band_hz[0] < band_hz[1]):  # else every window would only be flagged
+        raise ConfigError("band_hz", band_hz, "0 < low < high")
     t0 = max(tr.stats.starttime for tr in test)
     t1 = min(tr.stats.endtime for tr in test) + test[0].stats.delta  # end of the last sample
     starts = []

@@ -396,9 +396,10 @@ def fir_stages(response: Any) -> list[tuple[NDArray[np.float64], int, float]]:
         if coeffs is None or getattr(st, "denominator", None):
             continue
         taps = np.array([float(getattr(c, "real", c)) for c in coeffs])
-        if getattr(st, "symmetry", "NONE") in ("ODD", "EVEN") and st.symmetry == "ODD":
+        symmetry = getattr(st, "symmetry", "NONE")  # StationXML stores half of a symmetric FIR
+        if symmetry == "ODD":
             taps = np.concatenate([taps, taps[-2::-1]])
-        elif getattr(st, "symmetry", "NONE") == "EVEN":
+        elif symmetry == "EVEN":
             taps = np.concatenate([taps, taps[::-1]])
         if taps.size <= 1:
             continue

@@ -179,6 +179,8 @@ def fit_phase_velocity(
         For a band outside (0, Nyquist) or a signal without energy in it.
     """
     lo, hi = band_hz
+    if not (isinstance(order, int) and 1 <= order <= 10):
+        raise ConfigError("order", order, "an integer from 1 to 10")
     if not (0 < lo < hi < fs_hz / 2):
         raise ConfigError("band_hz", band_hz, f"0 < low < high < {fs_hz / 2:g} Hz")
     sos = scipy.signal.butter(order, [lo, hi], btype="band", fs=fs_hz, output="sos")
