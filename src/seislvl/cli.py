@@ -82,14 +82,28 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         return 0
     pair = modes.horizontal_pair() if len(modes) >= 2 else ()
     direction = modes.direction_deg
-    print(f"{'mode':>4} {'f [Hz]':>10}  {'label':30s} {'platform':>8} {'azimuth':>8}")
-    for k, (f, label, share) in enumerate(
-        zip(modes.frequencies_hz, modes.labels, modes.platform_share, strict=True)
+    width = max([30, *(len(label) for label in modes.labels)])
+    print(
+        f"{'mode':>4} {'f [Hz]':>10}  {'label':{width}s} {'platform':>8} {'horiz.':>7} "
+        f"{'azimuth':>8}"
+    )
+    for k, (f, label, share, hshare) in enumerate(
+        zip(
+            modes.frequencies_hz,
+            modes.labels,
+            modes.platform_share,
+            modes.platform_horizontal_share,
+            strict=True,
+        )
     ):
-        az = "" if np.isnan(direction[k]) or k not in pair else f"{direction[k]:.1f}"
+        az = "" if np.isnan(direction[k]) or hshare < 0.01 else f"{direction[k]:.1f}"
         mark = " *" if k in pair else ""
-        print(f"{k + 1:4d} {f:10.2f}  {label:30s} {share:8.3f} {az:>8}{mark}")
-    print("* horizontal platform modes (azimuth of motion from +X, degrees)")
+        print(f"{k + 1:4d} {f:10.2f}  {label:{width}s} {share:8.3f} {hshare:7.3f} {az:>8}{mark}")
+    print(
+        "* the horizontal resonances (rule: seislvl.modes.horizontal_pair_indices); platform: "
+        "platform share of kinetic energy; horiz.: share in platform horizontal translation; "
+        "azimuth of that translation from +X [deg]"
+    )
     return 0
 
 

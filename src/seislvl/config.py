@@ -220,12 +220,20 @@ class LVLConfig:
         Radius of the circle carrying the three leg axes.  0.125 m: the ring's 25 cm diameter
         (Sect. 2); with it Table 1's tilt columns follow from the leg lengths.
     cg_height_m
-        Height of the assembly centre of gravity above the plane of the leg attachment points.
-        Not given in the paper.  Default 0.03 m: the centre of gravity of the assembly is
-        dominated by the VBB sphere, whose centre sits about mid-height in the ring, a few
-        centimetres above the lower attachment screws.  This is an assumption; the horizontal
-        eigenfrequencies change with it through the rocking coupling (quantified in the README
-        and in ``tests/test_modes.py``).
+        Height of the assembly centre of gravity above the plane of the leg attachment points
+        (where the platform-leg springs act).  Not given in the paper.  Default 0, argued from
+        the paper's own statements rather than from a frequency: in this model the height
+        couples the platform's horizontal translation to its rocking, and only through that
+        coupling does ``kv_g`` reach the horizontal modes.  The paper finds that "if k_v^g
+        increases by six orders of magnitude, neither of the horizontal resonance frequencies
+        are impacted" (Sect. 5.1, Fig. 16), that ``kv_g`` "can be selected arbitrarily"
+        (Sect. 4.1), and draws smooth Fig. 16 curves; its trade-off curve (Eq. 19) is the
+        series law of a leg that does not rock.  All of these hold at 0 (``kv_g`` over
+        1e5-1e11 N/m moves the Fig. 13 pair by <= 0.1 %) and fail at a few centimetres (1 cm:
+        3-4 %, 3 cm: 14-16 %, with veering between translation and rocking).  Eq. 3 writes the
+        spring ends relative to the platform's centre of mass and the paper gives no offset, so
+        0 is also the plain reading of its equations.  The dependence of every Table 1 row on
+        this field is in the report (``seislvl reproduce``, "Centre-of-gravity height").
     leg_tube_radius_m
         Radius of a leg seen as a solid cylinder, for its own inertia (Eq. 13).  Not given in
         the paper; default 0.01 m (the foot cone is 10 mm wide, Sect. 2, and the tube is
@@ -247,16 +255,13 @@ class LVLConfig:
         (Sect. 2), which resists that rotation; a positive value models it.
     kv_g
         Foot-ground vertical spring constant [N/m].  The paper fits no value for Figs. 13-15
-        ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1, and Fig. 16 shows
-        no effect of ``kv_g`` on the horizontal resonances).  Default 1e7 N/m, for the hard lab
-        floors of Figs. 13 and 15 (floor coating, aluminium plate).  In this model ``kv_g``
-        sets the platform's rocking modes: below about 1.5e6 N/m they fall under 50 Hz and mix
-        with the horizontal modes, against the paper's statement that only two modes lie below
-        50 Hz (Sect. 5.1); from 5e6 N/m upwards the horizontal frequencies are within 1 % of
-        their rigid-ground limit, the regime in which the paper's statements hold.  The
-        value is therefore chosen in that regime, not fitted to a frequency; the dependence is
-        tested and reported (README, ``seislvl reproduce``).  On regolith use the 5.5e5 N/m
-        measured for one SEIS foot in simulant (Fig. 20), as the sand and Mars presets do.
+        ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1).  Default
+        1e6 N/m, the value the paper uses in its validation (Fig. 10, step b) and in the
+        Fig. 12 caption; the sand and Mars presets use the 5.5e5 N/m measured for one SEIS
+        foot in simulant (Fig. 20).  With ``cg_height_m`` = 0 the horizontal frequencies do
+        not depend on it (< 0.1 %); it sets the rocking and vertical modes, which at 1e6 N/m
+        lie below 50 Hz (the paper's "only two modes below 50 Hz", Sect. 5.1, then does not
+        hold; see the README).
     kh_g
         Foot-ground horizontal spring constant [N/m] (Fig. 13 fit: 3.15e5).
     c_g
@@ -278,13 +283,13 @@ class LVLConfig:
     total_inertia_kg_m2: tuple[tuple[float, float, float], ...] = TABLE2_INERTIA_KG_M2
     leg_lengths_m: tuple[float, float, float] = (LEG_LENGTH_MIN_M,) * 3
     leg_circle_radius_m: float = 0.125
-    cg_height_m: float = 0.03
+    cg_height_m: float = 0.0
     leg_tube_radius_m: float = 0.01
     leg_masses_kg: tuple[float, float, float] | None = None
     kv_p: tuple[float, float, float] = (TABLE2_KV_P_N_M,) * 3
     kh_p: tuple[float, float, float] | None = None
     kr_p: tuple[float, float, float] = (0.0,) * 3
-    kv_g: tuple[float, float, float] = (1.0e7,) * 3
+    kv_g: tuple[float, float, float] = (1.0e6,) * 3
     kh_g: tuple[float, float, float] = (3.15e5,) * 3
     c_g: tuple[float, float, float] = (3.7e4,) * 3
     q: float = 33.0

@@ -11,6 +11,7 @@ platform horizontal motion, the azimuth of that motion.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,10 +23,17 @@ from seislvl.config import LVLConfig
 from seislvl.errors import SeislvlError
 from seislvl.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
 
-__all__ = ["Modes", "eigenmodes", "solve_modes"]
+__all__ = [
+    "VISIBILITY_RATIO",
+    "Modes",
+    "eigenmodes",
+    "horizontal_pair_indices",
+    "solve_modes",
+]
 
 _ZERO_TOL = 1e-13  # |eigenvalue| below this fraction of the largest: round-off, set to 0
 _DEGENERATE_TOL = 1e-7
+_AXIS_TOL_DEG = 1.0  # a mode within this of X or Y is labelled by the axis
 
 
 @dataclass(frozen=True)
@@ -45,6 +53,8 @@ class Modes:
         One label per mode.
     energy
         (n_dof, n_modes) share of each mode's kinetic energy per DOF (columns sum to 1).
+    mass_shapes
+        (n_dof, n_modes) ``M @ shapes`` (``energy = shapes * mass_shapes``).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -52,6 +62,7 @@ class Modes:
     dof_names: tuple[str, ...]
     labels: tuple[str, ...]
     energy: NDArray[np.float64]
+    mass_shapes: NDArray[np.float64]
 
     def __len__(self) -> int:
         return self.frequencies_hz.size
@@ -87,16 +98,36 @@ class Modes:
         az = np.where(np.abs(az) < 1e-9, 0.0, az) % 180.0  # -1e-18 deg is 0, not 180
         return np.where(self.platform_horizontal_share > 1e-6, az, np.nan)
 
-    def horizontal_pair(self) -> tuple[int, int]:
-        """Indices of the two horizontal platform modes, lower frequency first.
+    def horizontal_shares(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Platform horizontal translation of each mode and its share of kinetic energy.
 
-        They are the two modes with the largest share of kinetic energy in platform horizontal
-        translation, which keeps their identity when a leg or rocking mode crosses them.
+        Returns
+        -------
+        h, mh : ndarray, shape (2, n_modes)
+            Rows ``platform ux, uy`` of the mass-normalised shapes and of ``M @ shapes``;
+            ``h * mh`` summed over the rows is :attr:`platform_horizontal_share`, and along any
+            horizontal unit vector ``n`` the share ``(n @ h) * (n @ mh)`` sums to exactly 1
+            over all modes.
+        """
+        rows = [self.dof_names.index("platform ux"), self.dof_names.index("platform uy")]
+        return self.shapes[rows], self.mass_shapes[rows]
+
+    def horizontal_pair(self) -> tuple[int, int]:
+        """Indices of the two horizontal resonances, lower frequency first.
+
+        The rule of :func:`horizontal_pair_indices` (see there): the most horizontal mode,
+        and the mode of the perpendicular coupled system that is nearest to it in frequency
+        among that system's clearly horizontal modes.
+
+        Raises
+        ------
+        SeislvlError
+            With fewer than two modes.
         """
         if len(self) < 2:
             raise SeislvlError("fewer than two modes: no horizontal pair")
-        i, j = np.argsort(-self.platform_horizontal_share, kind="stable")[:2]
-        return (int(min(i, j)), int(max(i, j)))
+        h, mh = self.horizontal_shares()
+        return horizontal_pair_indices(self.frequencies_hz, h, mh)
 
     @property
     def horizontal_frequencies_hz(self) -> NDArray[np.float64]:
@@ -117,6 +148,69 @@ class Modes:
             "horizontal_direction_deg": [None if np.isnan(x) else float(x) for x in d],
             "horizontal_pair": list(self.horizontal_pair()) if len(self) >= 2 else [],
         }
+
+
+#: A mode of the second coupled system counts as one of its horizontal resonances when its
+#: horizontal share across the first resonance's direction is at least this fraction of the
+#: largest such share (its peak in a horizontal sensor is at least half as high).
+VISIBILITY_RATIO = 0.5
+
+
+def horizontal_pair_indices(
+    freq_hz: NDArray[np.float64], h: NDArray[np.float64], mh: NDArray[np.float64]
+) -> tuple[int, int]:
+    """The rule that names the two horizontal resonances among the modes.
+
+    Parameters
+    ----------
+    freq_hz
+        (n,) eigenfrequencies.
+    h, mh
+        (2, n) platform horizontal translation (ux, uy) of the mass-normalised shapes and the
+        same rows of ``M @ shapes`` (see :meth:`Modes.horizontal_shares`).
+
+    Returns
+    -------
+    (int, int)
+        Indices of the pair, lower frequency first.
+
+    Notes
+    -----
+    A horizontal sensor on the platform sees a mode in proportion to its share of kinetic
+    energy in platform horizontal translation, ``s = h . mh`` (the shares of all modes sum to
+    exactly 2, one per horizontal direction).  The rule:
+
+    1. the first resonance ``p`` is the mode with the largest share; its azimuth fixes the
+       first horizontal axis ``n``;
+    2. every other mode's share across that axis, ``b = (n_perp . h)(n_perp . mh)``, measures
+       how much it belongs to the perpendicular coupled system (on a symmetric tripod:
+       translation along ``n_perp`` with rocking about ``n``);
+    3. the second resonance is, among the modes with ``b >= VISIBILITY_RATIO * max(b)``, the
+       one nearest in frequency to ``p``.
+
+    Where the centre of gravity lies above the legs' attachment plane, translation and
+    rocking hybridise (veering, Sect. 5.1) and each coupled system has two branches of
+    comparable share.  Step 3 then takes the partner of ``p`` on the same branch (the
+    near-degenerate mode of the other system) instead of the other system's most horizontal
+    mode on the other branch, so a symmetric tripod's pair stays a pair.  Away from veering,
+    step 3 picks the most horizontal mode of the other system, as a ranking by share would.
+    """
+    s = (h * mh).sum(axis=0)
+    p = int(np.argmax(s))
+    az = math.atan2(float(h[1, p]), float(h[0, p]))
+    across = np.array([-math.sin(az), math.cos(az)])
+    b = (across @ h) * (across @ mh)
+    b[p] = -np.inf
+    top = float(np.max(b))
+    if not top > 1e-12:  # nothing moves across p's axis: take the next most horizontal mode
+        s2 = s.copy()
+        s2[p] = -np.inf
+        q = int(np.argmax(s2))
+    else:
+        cand = np.flatnonzero(b >= VISIBILITY_RATIO * top)
+        dist = np.abs(freq_hz[cand] - freq_hz[p])
+        q = int(cand[np.lexsort((-b[cand], dist))[0]])
+    return (min(p, q), max(p, q))
 
 
 _KINDS = {"ux": 0, "uy": 0, "uz": 1, "rx": 2, "ry": 2, "rz": 3}
@@ -141,24 +235,42 @@ def _labels(names: tuple[str, ...], energy: NDArray, phi: NDArray) -> tuple[str,
     body_of = np.argmax(e.sum(axis=1), axis=0)
     kind_of = np.argmax(e[body_of, :, np.arange(n)], axis=1)
 
-    def larger(a: str, b: str) -> NDArray[np.bool_]:
+    def axis(a: str, b: str) -> list[str]:
+        """'X', 'Y' or 'azimuth N deg' of the horizontal vector (phi[a], phi[b])."""
         ja, jb = index.get(f"platform {a}"), index.get(f"platform {b}")
         if ja is None or jb is None:
-            return np.ones(n, dtype=bool) if jb is None else np.zeros(n, dtype=bool)
-        return np.abs(phi[ja]) >= np.abs(phi[jb])
+            return ["X" if jb is None else "Y"] * n
+        out = []
+        for x, y in zip(phi[ja].tolist(), phi[jb].tolist(), strict=True):
+            az = math.degrees(math.atan2(y, x)) % 180.0
+            if min(az, 180.0 - az) <= _AXIS_TOL_DEG:
+                out.append("X")
+            elif abs(az - 90.0) <= _AXIS_TOL_DEG:
+                out.append("Y")
+            else:
+                out.append(f"azimuth {az:.0f} deg")
+        return out
 
-    x_trans, x_rock = larger("ux", "uy").tolist(), larger("rx", "ry").tolist()
+    trans, rock = axis("ux", "uy"), axis("rx", "ry")
     labels = []
     for mode, (b, kind) in enumerate(zip(body_of.tolist(), kind_of.tolist(), strict=True)):
         body = bodies[b]
         if body != "platform":
             labels.append(f"{body[:3]} {body[3:]} {_KIND_NAMES[kind]}")
         elif kind == 0:
-            labels.append("platform translation " + ("X" if x_trans[mode] else "Y"))
+            t = trans[mode]
+            labels.append(
+                f"platform translation {t}"
+                if len(t) == 1
+                else f"platform horizontal translation, {t}"
+            )
         elif kind == 1:
             labels.append("platform translation Z")
         elif kind == 2:
-            labels.append("platform rocking about " + ("X" if x_rock[mode] else "Y"))
+            r = rock[mode]
+            labels.append(
+                f"platform rocking about {r}" if len(r) == 1 else f"platform rocking, axis {r}"
+            )
         else:
             labels.append("platform yaw")
     return tuple(labels)
@@ -222,7 +334,7 @@ def solve_modes(
     n_modes = mr.shape[0]
     if n_modes == 0:
         empty = np.zeros((m.shape[0], 0))
-        return Modes(np.zeros(0), empty, names, (), empty)
+        return Modes(np.zeros(0), empty, names, (), empty, empty)
     lam, psi = scipy.linalg.eigh(kr, mr, check_finite=False)
     phi = psi if basis is None else basis @ psi
     scale = max(float(np.max(np.abs(lam))), 1e-300)
@@ -232,10 +344,11 @@ def solve_modes(
     _align_degenerate(lam, phi, m, names)
     big = np.argmax(np.abs(phi), axis=0)
     phi *= np.sign(phi[big, np.arange(n_modes)])
-    energy = phi * (m @ phi)
+    m_phi = m @ phi
+    energy = phi * m_phi
     freqs = np.sqrt(lam) / (2.0 * np.pi)
     labels = _labels(names, energy, phi)
-    return Modes(freqs, phi, names, labels, energy)
+    return Modes(freqs, phi, names, labels, energy, m_phi)
 
 
 def eigenmodes(config: LVLConfig, *, rotations: bool = True) -> Modes:

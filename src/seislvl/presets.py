@@ -11,9 +11,11 @@
 * ``mars-nominal``: a deployment on Mars: shortest legs (the planned lowest deployment,
   Sect. 3.3.2), Table 2 mass, and ground parameters in the ranges of Sect. 5.1.1.
 
-``kv_g`` is not fitted in the paper: hard lab floors (Figs. 13, 15) use 1e7 N/m, sand and Mars
-use 5.5e5 N/m, the stiffness measured for one SEIS foot in Mojave simulant (Fig. 20); see
-:class:`seislvl.config.LVLConfig` for the reasoning.
+``kv_g`` is not fitted in the paper: hard lab floors (Figs. 13, 15) use the paper's 1e6 N/m
+(Fig. 10, Fig. 12 caption), sand and Mars use 5.5e5 N/m, the stiffness measured for one SEIS
+foot in Mojave simulant (Fig. 20); with the centre of gravity in the attachment plane
+(:class:`seislvl.config.LVLConfig`, ``cg_height_m``) the horizontal frequencies do not depend
+on it.
 """
 
 from __future__ import annotations
@@ -36,8 +38,9 @@ __all__ = [
     "preset_names",
 ]
 
-#: Foot-ground vertical stiffness on hard lab floors (chosen, see LVLConfig.kv_g) [N/m].
-KV_G_HARD_FLOOR_N_M = 1.0e7
+#: Foot-ground vertical stiffness on hard lab floors: the paper's value of Fig. 10 (step b) and
+#: of the Fig. 12 caption [N/m].
+KV_G_HARD_FLOOR_N_M = 1.0e6
 #: Vertical stiffness of one SEIS foot in Mojave simulant at 1640 kg/m^3 (Fig. 20) [N/m].
 KV_G_REGOLITH_N_M = 5.5e5
 
@@ -143,7 +146,7 @@ def _row_config(row: Table1Row, **ground: Any) -> LVLConfig:
 
 def kv_g_for_surface(surface: str) -> float:
     """The chosen foot-ground vertical stiffness for a Table 1 surface: sand 5.5e5 N/m
-    (Fig. 20), hard floors (coating, rock, aluminium) 1e7 N/m."""
+    (Fig. 20), hard floors (coating, rock, aluminium) 1e6 N/m (Fig. 10, Fig. 12 caption)."""
     return KV_G_REGOLITH_N_M if surface.lower() == "sand" else KV_G_HARD_FLOOR_N_M
 
 
@@ -161,7 +164,7 @@ def _build() -> dict[str, Preset]:
     presets["fig13"] = Preset(
         "fig13",
         "Fig. 13: Table 1 row 1 (MPS floor coating), fitted Q = 33, kh_g = 3.15e5 N/m, "
-        "C_g = 3.7e4 N m/rad; kv_g = 1e7 N/m chosen (hard floor)",
+        "C_g = 3.7e4 N m/rad; kv_g = 1e6 N/m (Fig. 10, Fig. 12 caption)",
         _row_config(TABLE1[0], kv_g=KV_G_HARD_FLOOR_N_M, kh_g=3.15e5, c_g=3.7e4, q=33.0),
         TABLE1[0],
     )
@@ -182,7 +185,7 @@ def _build() -> dict[str, Preset]:
     presets["fig15"] = Preset(
         "fig15",
         "Fig. 15: Table 1 row 6 (CNES aluminium, SP sensors), fitted Q = 40, kh_g = 2.9e5 "
-        "N/m, C_g = 1.72e4 N m/rad; kv_g = 1e7 N/m chosen (hard floor)",
+        "N/m, C_g = 1.72e4 N m/rad; kv_g = 1e6 N/m (Fig. 10, Fig. 12 caption)",
         _row_config(TABLE1[5], kv_g=KV_G_HARD_FLOOR_N_M, kh_g=2.9e5, c_g=1.72e4, q=40.0),
         TABLE1[5],
     )
