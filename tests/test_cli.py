@@ -9,7 +9,8 @@ import pytest
 
 from seislvl.cli import main
 from seislvl.config import load_config
-from seislvl.presets import PRESETS
+from seislvl.modes import eigenmodes
+from seislvl.presets import PRESETS, get_preset
 
 
 def run(capsys, *argv):
@@ -32,7 +33,8 @@ def test_modes_table(capsys):
     assert code == 0
     lines = out.splitlines()
     assert len(lines) == 1 + 21 + 1
-    assert "platform translation" in lines[1] and lines[1].endswith("*")
+    starred = [line for line in lines[1:-1] if line.endswith("*")]
+    assert len(starred) == 2 and all("platform horizontal translation" in x for x in starred)
 
 
 def test_modes_json_with_set(capsys):
@@ -127,7 +129,7 @@ def test_console_script_entry_point():
 
 def test_tf_summary_json_csv_and_plot(capsys, tmp_path):
     code, out, _ = run(capsys, "tf", "--preset", "fig13", "--n", "2000")
-    assert code == 0 and "platform x" in out and "44." in out
+    assert code == 0 and "platform x" in out and "45." in out
     code, out, _ = run(capsys, "tf", "--output", "SP1", "--n", "5", "--json")
     data = json.loads(out)
     assert code == 0 and data["outputs"] == ["SP1"] and len(data["gain"][0][0]) == 5
@@ -285,7 +287,8 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
     )
     data = json.loads(out)
     assert code == 0 and data["rotation_deg"] == pytest.approx(10.0, abs=1.0)
-    assert data["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
+    model = eigenmodes(get_preset("fig14").config).horizontal_frequencies_hz
+    assert data["picks"]["freq_hz"] == pytest.approx(model, abs=0.3)
     assert len(data["track"]["start_times"]) == 3 and png.stat().st_size > 1000
     assert (tmp_path / "tf_track.png").stat().st_size > 1000
     psd_png = tmp_path / "psd.png"
@@ -300,7 +303,6 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
 def test_resonance_from_an_sds_archive(capsys, tmp_path):
     """Records written into an SDS tree (ROOT/YEAR/NET/STA/CHA.D/NET.STA.LOC.CHA.D.YEAR.DOY)
     are read back through ObsPy's SDS client."""
-    from seislvl.presets import get_preset
     from seislvl.synthetic import synthetic_lab_record
 
     rec = synthetic_lab_record(get_preset("fig14").config, hours=0.25, seed=3)
@@ -328,7 +330,8 @@ def test_resonance_from_an_sds_archive(capsys, tmp_path):
         "--json",
     )
     assert code == 0, err
-    assert json.loads(out)["picks"]["freq_hz"] == pytest.approx([27.34, 30.91], abs=0.3)
+    model = eigenmodes(get_preset("fig14").config).horizontal_frequencies_hz
+    assert json.loads(out)["picks"]["freq_hz"] == pytest.approx(model, abs=0.3)
     code, _, err = run(capsys, "resonance", "XX.LVL.00.HH?", "--sds", str(tmp_path))
     assert code == 2 and "--start" in err
 

@@ -126,7 +126,7 @@ def test_horizontal_pair_is_tracked_by_energy_not_rank():
     i, j = modes.horizontal_pair()
     assert (i, j) != (0, 1)
     assert all(
-        "translation X" in modes.labels[k] or "translation Y" in modes.labels[k] for k in (i, j)
+        "translation" in modes.labels[k] and "translation Z" not in modes.labels[k] for k in (i, j)
     )
     assert modes.platform_horizontal_share[[i, j]].min() > 0.5
 
@@ -141,35 +141,38 @@ def test_to_dict_is_json_ready(fig13):
 
 def test_fig13_published_fit_against_table1_row1():
     """Fig. 13 fit (Q = 33, kh_g = 3.15e5 N/m, C_g = 3.7e4 N m/rad) against the measured
-    45.4/45.4 Hz of Table 1 row 1.  The model gives 44.76/44.78 Hz, 1.4 % low, with the two
-    quantities the paper does not give at their defaults (kv_g = 1e7 N/m, CoG 3 cm above the
-    attachment plane); moving the CoG to the attachment plane gives 45.16 Hz.  The tolerance,
-    2 %, covers those assumptions; the paper's 0.3 Hz measurement scatter is 0.7 %."""
+    45.4/45.4 Hz of Table 1 row 1.  The model gives 45.17/45.19 Hz, 0.5 % low, with the two
+    quantities the paper does not give at their defaults (CoG in the attachment plane,
+    kv_g = 1e6 N/m); a CoG 3 cm above the plane would give 48.4/49.6 Hz at this kv_g (veering
+    with rocking) and 44.76 Hz at 1e7 N/m.  The tolerance, 2 %, covers those assumptions; the
+    paper's 0.3 Hz measurement scatter is 0.7 %."""
     f = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
     assert f == pytest.approx([45.4, 45.4], rel=0.02)
 
 
 def test_fig15_published_fit_against_table1_row6():
     """Fig. 15 fit (Q = 40, kh_g = 2.9e5 N/m, C_g = 1.72e4 N m/rad) against 40.2/40.1 Hz
-    (Table 1 row 6, measured on the SP axes).  The model gives 39.95/39.96 Hz (-0.6 %)."""
+    (Table 1 row 6, measured on the SP axes).  The model gives 40.21/40.21 Hz (within
+    0.3 %)."""
     f = eigenmodes(get_preset("fig15").config).horizontal_frequencies_hz
     assert f == pytest.approx([40.1, 40.2], rel=0.01)
 
 
 def test_fig14_published_fit_disagrees_with_table1_row5():
     """Fig. 14's per-leg fit against 36.1/37.6 Hz (Table 1 row 5): the model gives
-    27.3/30.9 Hz with kv_g = 5.5e5 N/m (sand, Fig. 20) and 27.9/33.9 Hz on rigid vertical
-    ground.  No ordering of the published per-leg values onto the legs lifts the lower mode
-    above 28 Hz: leg 3's kh_g = 0.63e5 N/m makes that leg's series compliance
-    (1/kh_p + 1/kh_g + L^2/C_g) dominate, and the total horizontal stiffness is about 20 %
-    below what 36-38 Hz needs.  We think the paper's model or its printed per-leg values
-    differ from Eqs. 1-10 as written (e.g. the leg numbering used for the fit); the preset is
+    28.0/34.0 Hz (-22 % / -10 %) with kv_g = 5.5e5 N/m (sand, Fig. 20), the same on rigid
+    vertical ground (the CoG in the attachment plane leaves kv_g without effect), and
+    27.3/30.9 Hz with the CoG 3 cm higher.  No ordering of the published per-leg values
+    onto the legs lifts the lower mode above 28 Hz: leg 3's kh_g = 0.63e5 N/m makes that leg's
+    series compliance (1/kh_p + 1/kh_g + L^2/C_g) dominate, and the total horizontal
+    stiffness is about 20 % below what 36-38 Hz needs.  We think the paper's model or its
+    printed per-leg values differ from Eqs. 1-10 as written (e.g. the leg numbering used for the fit); the preset is
     kept as published and the gap is reported, not tuned away."""
     import itertools
 
     c = get_preset("fig14").config
     f = eigenmodes(c).horizontal_frequencies_hz
-    assert 26.0 < f[0] < 29.0 and 29.0 < f[1] < 32.0
+    assert 27.0 < f[0] < 29.0 and 33.0 < f[1] < 35.0 < 36.1
     best_low = max(
         eigenmodes(
             dataclasses.replace(
@@ -183,42 +186,64 @@ def test_fig14_published_fit_disagrees_with_table1_row5():
 
 def test_only_two_modes_below_50hz_needs_stiff_vertical_ground():
     """Sect. 5.1: "only two of the obtained frequencies are below 50 Hz".  For the Fig. 13 fit
-    this holds in the model for kv_g above about 1.24e6 N/m; below, the two rocking modes
-    fall under 50 Hz too."""
+    this holds in the model for kv_g above about 1.57e6 N/m; below, the two rocking modes
+    fall under 50 Hz too.  At the paper's kv_g = 1e6 N/m (Fig. 10, Fig. 12 caption, the
+    preset's value) they lie at 42.5 and 44.7 Hz, so the statement does not hold there: a
+    difference from the paper, reported in the README."""
     c = get_preset("fig13").config
-    assert eigenmodes(c).count_below(50.0) == 2
+    modes = eigenmodes(c)
+    assert modes.count_below(50.0) == 4
+    assert {modes.labels[0][:17], modes.labels[1][:17]} == {"platform rocking,"}
     r = mode_count_range(c, "kv_g")
-    assert 1.0e6 < r.lower < 1.5e6
+    assert 1.0e6 < r.lower < 2.0e6
     assert r.upper == pytest.approx(1e12)
     assert eigenmodes(dataclasses.replace(c, kv_g=0.9 * r.lower)).count_below(50.0) > 2
+    assert eigenmodes(dataclasses.replace(c, kv_g=1.1 * r.lower)).count_below(50.0) == 2
 
 
 def test_fig15_yaw_mode_is_below_50hz():
     """For the Fig. 15 fit the yaw mode (46 Hz) lies below 50 Hz for every kv_g: the model
-    cannot satisfy 'only two modes below 50 Hz' there."""
+    cannot satisfy 'only two modes below 50 Hz' there (5 modes at the preset's 1e6 N/m, where
+    the rocking modes are below 50 Hz too; 3 at 1e7 N/m)."""
     c = get_preset("fig15").config
-    modes = eigenmodes(c)
+    assert eigenmodes(c).count_below(50.0) == 5
+    modes = eigenmodes(dataclasses.replace(c, kv_g=1e7))
     assert modes.count_below(50.0) == 3
     assert modes.labels[2] == "platform yaw"
     assert mode_count_range(c, "kv_g", n=21).lower is None
 
 
-def test_kv_g_dependence_of_fitted_presets():
-    """The horizontal frequencies of the Fig. 13 fit move by less than 1 % for kv_g from
-    5e6 N/m up (rigid-ground limit 44.9 Hz; 1.4 % at 3e6 N/m), but by more than 5 % near
-    1e6 N/m, where the rocking modes cross them."""
+def test_kv_g_leaves_the_pair_alone_with_the_cog_in_the_attachment_plane():
+    """Sect. 5.1: "if k_v^g increases by six orders of magnitude, neither of the horizontal
+    resonance frequencies are impacted".  With the default CoG height (0, in the attachment
+    plane) the Fig. 13 pair moves by < 0.1 % over kv_g = 1e5-1e11 N/m; with the CoG 1 cm
+    above the plane by 2-3 %, 3 cm by 9-12 % (translation couples to rocking, whose frequency
+    kv_g sets): the evidence for the default of ``cg_height_m``."""
     c = get_preset("fig13").config
-    stiff = sweep(c, "kv_g", np.geomspace(5e6, 1e12, 9)).horizontal_hz
-    assert np.ptp(stiff, axis=0).max() / stiff.min() < 0.01
-    soft = eigenmodes(dataclasses.replace(c, kv_g=1e6)).horizontal_frequencies_hz
-    assert np.abs(soft / stiff[-1] - 1).max() > 0.05
+    assert c.cg_height_m == 0.0
+    grid = np.geomspace(1e5, 1e11, 13)
+    spread = {}
+    for h in (0.0, 0.01, 0.03):
+        f = sweep(dataclasses.replace(c, cg_height_m=h), "kv_g", grid).horizontal_hz
+        spread[h] = np.ptp(f, axis=0).max() / f.min()
+    assert spread[0.0] < 1e-3
+    assert 0.01 < spread[0.01] < 0.05
+    assert spread[0.03] > 0.08
 
 
 def test_higher_centre_of_gravity_lowers_horizontal_modes():
-    """The CoG height (not in the paper) couples translation to rocking: above the attachment
-    plane, a higher CoG lowers the horizontal frequencies."""
-    s = sweep(get_preset("fig13").config, "cg-height", np.linspace(0.01, 0.1, 10))
-    assert np.all(np.diff(s.horizontal_hz[:, 0]) < 0)
+    """The CoG height (not in the paper) couples translation to rocking.  With the rocking
+    modes above the pair (kv_g = 1e7 N/m: 77/81 Hz), a higher CoG lowers the horizontal
+    frequencies (45.16 Hz at 0, 44.76 at 3 cm, 41.55 at 10 cm), with no branch switch.  With
+    the rocking modes below (the preset's kv_g = 1e6 N/m) it pushes the pair up until the two
+    branches veer, and the sweep flags the switch instead of joining two branches."""
+    c = get_preset("fig13").config
+    s = sweep(dataclasses.replace(c, kv_g=1e7), "cg-height", np.linspace(0.0, 0.1, 11))
+    assert np.all(np.diff(s.horizontal_hz[:, 0]) < 0) and not s.branch_switch.any()
+    soft = sweep(c, "cg-height", np.linspace(0.0, 0.1, 11))
+    assert soft.branch_switch.sum() == 1
+    k = int(np.flatnonzero(soft.branch_switch)[0])
+    assert np.all(np.diff(soft.horizontal_hz[: k + 1, 0]) > 0)
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -1,11 +1,21 @@
 """Sensitivity studies of Figs. 12 and 16."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
+from seislvl.matrices import mass_matrix, stiffness_matrix
+from seislvl.modes import eigenmodes
 from seislvl.presets import get_preset
-from seislvl.sweeps import default_sweep_values, mode_count_range, sweep, swept_config
+from seislvl.sweeps import (
+    SWEEP_PARAMETERS,
+    default_sweep_values,
+    mode_count_range,
+    sweep,
+    swept_config,
+)
 
 
 @pytest.fixture(scope="module")
@@ -41,16 +51,92 @@ def test_fig16_kh_g_and_c_g_raise_the_frequencies(fig12):
         assert h[-1, 0] > 2 * h[0, 0], param
 
 
-def test_fig16_kv_g_effect_differs_from_the_paper(fig12):
-    """Fig. 16 shows no effect of kv_g over six decades.  In this model kv_g sets the rocking
-    modes, which cross the horizontal pair near 1e6 N/m: there the horizontal frequencies move
-    by up to 15 % (Fig. 12 set, 36.5-44.1 Hz on a 241-point grid), while on either side of the
-    crossing (<= 1e5 and >= 1e7 N/m) they stay within 0.5 %."""
-    s = sweep(fig12, "kv_g", np.geomspace(1e4, 1e10, 25))
-    h = s.horizontal_hz[:, 0]
-    assert np.ptp(h) / h.max() > 0.05
-    low, high = h[s.values <= 1e5], h[s.values >= 1e7]
-    assert np.ptp(low) / low.max() < 0.005 and np.ptp(high) / high.max() < 0.005
+def test_fig16_kv_g_has_no_effect_as_in_the_paper(fig12):
+    """Fig. 16 and Sect. 5.1: no effect of kv_g over six decades.  With the CoG in the
+    attachment plane (the default) the Fig. 12 pair moves by < 0.1 % over 1e4-1e10 N/m.  With
+    the CoG 3 cm above it the rocking modes veer with the pair near 1e6 N/m: the pair then
+    moves by more than 5 % and the sweep flags the step where the horizontal character passes
+    to the other branch."""
+    grid = np.geomspace(1e4, 1e10, 25)
+    h = sweep(fig12, "kv_g", grid).horizontal_hz
+    assert np.ptp(h, axis=0).max() / h.min() < 1e-3
+    high = sweep(dataclasses.replace(fig12, cg_height_m=0.03), "kv_g", grid)
+    assert np.ptp(high.horizontal_hz[:, 0]) / high.horizontal_hz[:, 0].max() > 0.05
+    assert high.branch_switch.sum() == 1
+
+
+def _own_change(config, parameter, values):
+    """Each reported horizontal frequency's own derivative (Hellmann-Feynman:
+    d(omega^2)/dp = phi^T (dK/dp - omega^2 dM/dp) phi with mass-normalised phi, the matrix
+    derivatives by central differences), per unit of the grid coordinate (log p for the
+    stiffnesses)."""
+    log = SWEEP_PARAMETERS[parameter][3]
+    out = []
+    for v in values:
+        c = swept_config(config, parameter, v)
+        m = eigenmodes(c)
+        pair = list(m.horizontal_pair())
+        dv = 1e-4 * (v if log else 1.0)
+        cp, cm = swept_config(config, parameter, v + dv), swept_config(config, parameter, v - dv)
+        dk = (stiffness_matrix(cp) - stiffness_matrix(cm)) / (2 * dv)
+        dm = (mass_matrix(cp) - mass_matrix(cm)) / (2 * dv)
+        phi, f = m.shapes[:, pair], m.frequencies_hz[pair]
+        lam = (2 * np.pi * f) ** 2
+        dlam = np.einsum("di,de,ei->i", phi, dk, phi) - lam * np.einsum("di,de,ei->i", phi, dm, phi)
+        out.append(dlam / (8 * np.pi**2 * f) * (v if log else 1.0))
+    return np.array(out)
+
+
+def _excess_jump_hz(config, parameter, values):
+    s = sweep(config, parameter, values)
+    x = np.log(values) if SWEEP_PARAMETERS[parameter][3] else np.asarray(values)
+    d = np.abs(_own_change(config, parameter, values))
+    allowed = 1.5 * np.maximum(d[:-1], d[1:]) * np.diff(x)[:, None]
+    return s, float(np.max(np.abs(np.diff(s.horizontal_hz, axis=0)) - allowed))
+
+
+_FINE = {
+    "kh_g": np.geomspace(1e4, 1e8, 161),
+    "kv_g": np.geomspace(1e4, 1e10, 161),
+    "c_g": np.geomspace(1e2, 1e7, 161),
+    "mass": np.linspace(5.0, 12.0, 71),
+}
+
+
+@pytest.mark.parametrize("name", ["fig12", "fig13"])
+@pytest.mark.parametrize("parameter", sorted(_FINE))
+def test_fine_sweeps_are_continuous_branches(name, parameter):
+    """A sweep is a branch, not a rank: on fine grids no step of either horizontal frequency
+    exceeds 1.5 times what its own derivative allows by more than 0.1 Hz (the width of the
+    avoided crossings with the rocking modes, which the pair passes where the CoG is in the
+    attachment plane), no step is flagged as a branch switch, and the symmetric pair stays a
+    pair (split < 6 %, the scale of Table 2's rocking-inertia difference)."""
+    s, excess = _excess_jump_hz(get_preset(name).config, parameter, _FINE[parameter])
+    assert excess < 0.1
+    assert not s.branch_switch.any()
+    assert np.max(s.horizontal_hz[:, 1] / s.horizontal_hz[:, 0] - 1) < 0.06
+
+
+@pytest.mark.parametrize("parameter", ["kh_g", "c_g"])
+def test_a_veering_pair_stays_a_pair_and_its_branch_switch_is_flagged(fig12, parameter):
+    """With the CoG 3 cm above the attachment plane translation and rocking hybridise: the
+    pair is still taken from one branch (split < 6 %; ranking by share alone mixed the two
+    coupled systems, 17-19 %), and the one step where the horizontal character passes to the
+    other branch is flagged, and detected by the derivative check as well."""
+    high = dataclasses.replace(fig12, cg_height_m=0.03)
+    s, excess = _excess_jump_hz(high, parameter, _FINE[parameter][::4])
+    assert np.max(s.horizontal_hz[:, 1] / s.horizontal_hz[:, 0] - 1) < 0.06
+    assert s.branch_switch.sum() == 1 and excess > 3.0
+
+
+def test_fig12_pair_at_stiff_ground_torque_comes_from_one_branch(fig12):
+    """The case of a 7.6 Hz split (40.78 / 48.37 Hz, one mode from each coupled system) with
+    the CoG 3 cm up and C_g = 1e6 N m/rad: the pair is now 48.37 / 49.53 Hz, the upper
+    branch of both systems."""
+    m = eigenmodes(dataclasses.replace(fig12, cg_height_m=0.03, c_g=1e6))
+    f = m.horizontal_frequencies_hz
+    assert f == pytest.approx([48.37, 49.53], abs=0.01)
+    assert f[1] / f[0] - 1 < 0.03
 
 
 def test_mode_count_range_on_a_count_that_always_holds(fig12):

@@ -96,7 +96,8 @@ def test_step_f_rotations_added(ladder):
     f = ladder["f"]
     assert len(f.modes) == 21 and f.n_zero_modes == 0
     labels = set(f.modes.labels)
-    assert {"platform yaw", "platform rocking about X", "platform rocking about Y"} <= labels
+    assert "platform yaw" in labels
+    assert sum(label.startswith("platform rocking") for label in f.modes.labels) == 2
     assert f.vertical_mode_hz == pytest.approx(ladder["e"].vertical_mode_hz, rel=1e-3)
     # rotations only add flexibility to the horizontal modes (Rayleigh: more DOF, lower f)
     assert f.modes.horizontal_frequencies_hz.max() < ladder["e"].modes.frequencies_hz[1]

@@ -7,8 +7,15 @@
 * ``cg-height``: height of the assembly CoG above the attachment plane (a quantity the paper
   does not give; swept to show what the model's answers depend on).
 
-The horizontal platform modes are tracked by their kinetic energy
-(:meth:`seislvl.modes.Modes.horizontal_pair`), not by their rank.
+At every value the two horizontal resonances are named by the package's one rule
+(:func:`seislvl.modes.horizontal_pair_indices`: the most horizontal mode and its partner in
+the perpendicular coupled system), not by their rank.  Between neighbouring values the sweep
+checks that the pair is the same branch: the overlap of the two pairs' mode shapes (the
+modal assurance criterion, MAC, summed over the pair, so it does not depend on the basis
+of a degenerate pair) is near 1 along a branch and near 0 when the horizontal character has
+passed to another branch (translation-rocking veering, strong when the centre of gravity is
+above the attachment plane).  Such steps are flagged in :attr:`Sweep.branch_switch`, drawn
+as gaps by :func:`seislvl.plotting.plot_sweep` and reported, never joined silently.
 """
 
 from __future__ import annotations
@@ -86,7 +93,12 @@ class Sweep:
     frequencies_hz
         (n, n_modes) all eigenfrequencies at each value.
     horizontal_hz
-        (n, 2) the two horizontal platform modes, lower first.
+        (n, 2) the two horizontal resonances, lower first.
+    horizontal_share
+        (n, 2) their share of kinetic energy in platform horizontal translation.
+    continuity
+        (n - 1,) overlap of the pair's mode shapes between neighbouring values, 0-1 (the
+        mean of the pair's two largest MACs after matching): 1 on one branch.
     """
 
     parameter: str
@@ -94,6 +106,14 @@ class Sweep:
     values: NDArray[np.float64]
     frequencies_hz: NDArray[np.float64]
     horizontal_hz: NDArray[np.float64]
+    horizontal_share: NDArray[np.float64]
+    continuity: NDArray[np.float64]
+
+    @property
+    def branch_switch(self) -> NDArray[np.bool_]:
+        """(n - 1,) True where the pair at the next value is not on the same branch
+        (continuity below :data:`BRANCH_CONTINUITY_MIN`)."""
+        return self.continuity < BRANCH_CONTINUITY_MIN
 
     def count_below(self, freq_hz: float) -> NDArray[np.int64]:
         """Number of modes below ``freq_hz`` at each value, (n,)."""
@@ -106,8 +126,28 @@ class Sweep:
             "unit": self.unit,
             "values": self.values.tolist(),
             "horizontal_hz": self.horizontal_hz.tolist(),
+            "horizontal_share": self.horizontal_share.tolist(),
+            "continuity": self.continuity.tolist(),
+            "branch_switch_after_index": np.flatnonzero(self.branch_switch).tolist(),
             "frequencies_hz": self.frequencies_hz.tolist(),
         }
+
+    def format_text(self) -> str:
+        """The table the command line prints."""
+        lines = [f"{self.parameter + ' [' + self.unit + ']':>20}  {'f1 [Hz]':>9} {'f2 [Hz]':>9}"]
+        switch = np.append(self.branch_switch, False)
+        for v, (f1, f2), sw in zip(self.values, self.horizontal_hz, switch, strict=True):
+            note = "   (next value: another branch)" if sw else ""
+            lines.append(f"{v:20.6g}  {f1:9.3f} {f2:9.3f}{note}")
+        if self.branch_switch.any():
+            lines.append(
+                "the horizontal character passes to another branch where marked (veering of "
+                "translation and rocking): the curve is not continuous there"
+            )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
 
 
 def sweep(
@@ -140,13 +180,50 @@ def sweep(
     if grid.ndim != 1 or grid.size == 0:
         raise ConfigError("values", values, "a non-empty 1-D sequence")
     modes = [eigenmodes(swept_config(config, parameter, v)) for v in grid]
+    pairs = [list(m.horizontal_pair()) for m in modes]
+    continuity = np.array(
+        [
+            pair_continuity(a.shapes[:, pa], b.shapes[:, pb], b.mass_shapes[:, pb])
+            for a, b, pa, pb in zip(modes[:-1], modes[1:], pairs[:-1], pairs[1:], strict=True)
+        ]
+    )
     return Sweep(
         parameter,
         SWEEP_PARAMETERS[parameter][0],
         grid,
         np.array([m.frequencies_hz for m in modes]),
-        np.array([m.horizontal_frequencies_hz for m in modes]),
+        np.array([m.frequencies_hz[p] for m, p in zip(modes, pairs, strict=True)]),
+        np.array([m.platform_horizontal_share[p] for m, p in zip(modes, pairs, strict=True)]),
+        continuity.reshape(-1),
     )
+
+
+#: Pair continuity below which a sweep step is a branch switch (see :class:`Sweep`).
+BRANCH_CONTINUITY_MIN = 0.25
+
+
+def pair_continuity(
+    before: NDArray[np.float64], after: NDArray[np.float64], m_after: NDArray[np.float64]
+) -> float:
+    """How much two pairs of mass-normalised mode shapes span the same motion, 0-1.
+
+    Parameters
+    ----------
+    before, after
+        (n_dof, 2) mass-normalised shapes at two neighbouring parameter values.
+    m_after
+        (n_dof, 2) ``M @ after`` (mass matrix at the second value).
+
+    Returns
+    -------
+    float
+        ``||before^T M after||_F^2 / 2``: the mean of the squared cosines of the principal
+        angles between the two pairs' subspaces (the MAC of each mode with its match, summed),
+        invariant to the basis chosen inside a degenerate pair.  1 for the same pair, 0 for
+        pairs that are M-orthogonal.
+    """
+    overlap = before.T @ m_after
+    return float(min(1.0, np.sum(overlap**2) / 2.0))
 
 
 @dataclass(frozen=True)
