@@ -166,8 +166,8 @@ def test_fig14_published_fit_disagrees_with_table1_row5():
     onto the legs lifts the lower mode above 28 Hz: leg 3's kh_g = 0.63e5 N/m makes that leg's
     series compliance (1/kh_p + 1/kh_g + L^2/C_g) dominate, and the total horizontal
     stiffness is about 20 % below what 36-38 Hz needs.  We think the paper's model or its
-    printed per-leg values differ from Eqs. 1-10 as written (e.g. the leg numbering used for the fit); the preset is
-    kept as published and the gap is reported, not tuned away."""
+    printed per-leg values differ from Eqs. 1-10 as written (e.g. the leg numbering used for
+    the fit); the preset is kept as published and the gap is reported, not tuned away."""
     import itertools
 
     c = get_preset("fig14").config
