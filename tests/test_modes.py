@@ -253,3 +253,23 @@ def test_every_preset_solves(name):
     assert np.all(modes.frequencies_hz > 0)
     f = modes.horizontal_frequencies_hz
     assert 20.0 < f[0] <= f[1] < 60.0
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_pair_is_where_a_horizontal_sensor_sees_the_peaks(name):
+    """Every preset's pair matches the peaks of the platform's horizontal transfer function
+    (rigid ground motion along each mode's azimuth -> platform translation along it, Eq. 14
+    with the preset's Q) within 0.1 Hz.  Along its own azimuth a mode is resolved from its
+    partner (which moves perpendicular to it) even when the two are nearly degenerate."""
+    from seislvl.transfer import frequency_response
+
+    config = PRESETS[name].config
+    modes = eigenmodes(config)
+    pair = modes.horizontal_pair()
+    f = np.arange(15.0, 70.0, 0.005)
+    h = frequency_response(config, f).values[:2, :2]  # platform x, y <- ground x, y
+    for k in pair:
+        az = np.radians(modes.direction_deg[k])
+        n = np.array([np.cos(az), np.sin(az)])
+        gain = np.abs(np.einsum("i,ijf,j->f", n, h, n))
+        assert f[np.argmax(gain)] == pytest.approx(modes.frequencies_hz[k], abs=0.1), name

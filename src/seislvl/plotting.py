@@ -162,8 +162,30 @@ def plot_sweep(
     if all_modes_below_hz is not None:
         f = np.where(result.frequencies_hz < all_modes_below_hz, result.frequencies_hz, np.nan)
         ax.plot(x, f, color="0.8", lw=0.8, zorder=1)
-    ax.plot(x, result.horizontal_hz[:, 0], "-", color="tab:blue", label="horizontal mode 1")
-    ax.plot(x, result.horizontal_hz[:, 1], "--", color="tab:red", label="horizontal mode 2")
+    # a branch switch (Sweep.branch_switch) is drawn as a gap, never joined by a line
+    cut = np.flatnonzero(result.branch_switch) + 1
+    xs = np.insert(np.asarray(x, dtype=float), cut, np.nan)
+    h = np.insert(result.horizontal_hz, cut, np.nan, axis=0)
+    ax.plot(xs, h[:, 0], "-", color="tab:blue", label="horizontal resonance 1")
+    ax.plot(xs, h[:, 1], "--", color="tab:red", label="horizontal resonance 2")
+    for k in cut:
+        ax.axvline(
+            np.sqrt(x[k - 1] * x[k])
+            if SWEEP_PARAMETERS[result.parameter][3]
+            else 0.5 * (x[k - 1] + x[k]),
+            color="0.4",
+            ls=":",
+            lw=1,
+        )
+    if cut.size:
+        ax.text(
+            0.02,
+            0.02,
+            "dotted: the pair passes to another branch (veering)",
+            transform=ax.transAxes,
+            fontsize="x-small",
+            color="0.3",
+        )
     for f in measured_hz or ():
         ax.axhline(f, color="k", ls=":", lw=1)
     if SWEEP_PARAMETERS[result.parameter][3]:  # stiffnesses: logarithmic grid

@@ -36,7 +36,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from seislvl import __version__
-from seislvl.config import LVLConfig
 from seislvl.forward import horizontal_frequencies
 from seislvl.geometry import ground_tilt
 from seislvl.ground import (
@@ -58,7 +57,13 @@ from seislvl.plotting import (
     plot_trade_off,
     plot_transfer_gain,
 )
-from seislvl.presets import PRESETS, TABLE1, get_preset
+from seislvl.presets import (
+    KV_G_HARD_FLOOR_N_M,
+    KV_G_REGOLITH_N_M,
+    PRESETS,
+    TABLE1,
+    get_preset,
+)
 from seislvl.resonance import (
     pick_from_psd,
     pick_from_transfer,
@@ -77,7 +82,7 @@ from seislvl.sensors import (
     layout_from_inventory,
     transfer_matrix,
 )
-from seislvl.sweeps import mode_count_range, sweep, swept_config
+from seislvl.sweeps import mode_count_range, sweep
 from seislvl.synthetic import synthetic_lab_record
 from seislvl.transfer import TransferFunction, frequency_response
 from seislvl.validation import ladder_base, validation_ladder
@@ -355,28 +360,39 @@ def _sweeps(rep: Report, n: int) -> None:
     results16: dict[str, Any] = {}
     fig, axes = plt.subplots(1, 3, figsize=(14, 4), layout="constrained")
     rows = []
-    away = 0.0
     for ax, param in zip(axes, ("kh_g", "kv_g", "c_g"), strict=True):
         s = sweep(base, param, n=n)
         results16[param] = s.to_dict()
         plot_sweep(s, ax=ax)
         h = s.horizontal_hz
-        if param == "kv_g":
-            for side in (s.values <= 1e5, s.values >= 1e7):
-                away = max(away, float(np.ptp(h[side], axis=0).max() / h[side].min()))
         rows.append(
-            [param, float(h.min()), float(h.max()), 100 * float(h.max() - h.min()) / float(h.min())]
+            [
+                param,
+                float(h.min()),
+                float(h.max()),
+                100 * float(h.max() - h.min()) / float(h.min()),
+                int(s.branch_switch.sum()),
+                100 * float(np.max(h[:, 1] / h[:, 0] - 1)),
+            ]
         )
     rep.results["fig16"] = results16
+    kv_spread = rows[1][3]
     rep.section(
         "Fig. 16: sensitivity to the ground parameters",
         "Same base set. The paper: kh_g and C_g raise the horizontal frequencies considerably, "
-        "kv_g over six decades does not change them. In this model kv_g moves the rocking "
-        "modes, which cross the horizontal modes near kv_g = 1e6 N/m and mix with them there; "
-        f"away from the crossing (kv_g <= 1e5 or >= 1e7 N/m) they move by {100 * away:.2f} %.",
+        f"kv_g over six decades does not change them. The model agrees: kv_g moves the pair by "
+        f"{kv_spread:.2f} % over the sweep, with the centre of gravity in the attachment plane "
+        "(the default, see 'Centre-of-gravity height' below). Each curve is one branch: the "
+        "pair is named at every value by the package's rule (most horizontal mode and its "
+        "partner in the perpendicular coupled system) and neighbouring values are checked to "
+        "be the same pair of mode shapes (MAC); 'branch switches' counts the steps where they "
+        "are not (drawn as gaps).",
     )
-    rep.results["fig16_kv_g_spread_away_from_crossing"] = away
-    rep.table(["parameter", "min f [Hz]", "max f [Hz]", "range %"], rows)
+    rep.results["fig16_kv_g_spread_percent"] = kv_spread
+    rep.table(
+        ["parameter", "min f [Hz]", "max f [Hz]", "range %", "branch switches", "max split %"],
+        rows,
+    )
     rep.figure(fig, "fig16_sensitivity.png", "Fig. 16 analogue")
 
 
@@ -394,36 +410,79 @@ def _assumptions(rep: Report, n: int) -> None:
     )
     rep.table(["preset", "kv_g range"], rows)
 
-    kv_values = [5.5e5, 1e6, 2e6, 1e7, 1e8]
-    h_values = [0.0, 0.01, 0.03, 0.05, 0.08]
+    _cg_height(rep)
+    _kh_p(rep)
+
+
+def _cg_height(rep: Report) -> None:
+    """Every Table 1 row's pair against the CoG height and kv_g (issue of the default)."""
+    heights = [0.0, 0.01, 0.03]
+    kv_values = [5.5e5, 1e6, 1e7]
     dep: dict[str, Any] = {}
     rows = []
-    for name in ("fig13", "fig15"):
+    for row in TABLE1:
+        name = _FITTED.get(row.number, f"table1-{row.number}")
         config = get_preset(name).config
-        kv = [
-            eigenmodes(swept_config(config, "kv_g", v)).horizontal_frequencies_hz.tolist()
-            for v in kv_values
-        ]
-        hh = [
-            eigenmodes(swept_config(config, "cg-height", v)).horizontal_frequencies_hz.tolist()
-            for v in h_values
-        ]
-        dep[name] = {
-            "kv_g_n_m": kv_values,
-            "kv_g_hz": kv,
-            "cg_height_m": h_values,
-            "cg_height_hz": hh,
-        }
-        rows += [[name, f"kv_g = {v:.2g}", *f] for v, f in zip(kv_values, kv, strict=True)]
-        rows += [[name, f"cg height = {v} m", *f] for v, f in zip(h_values, hh, strict=True)]
-    rep.results["assumption_dependence"] = dep
+        grid = {}
+        for h in heights:
+            for kv in kv_values:
+                c = replace(config, cg_height_m=h, kv_g=(kv,) * 3)
+                grid[f"{h}/{kv:g}"] = eigenmodes(c).horizontal_frequencies_hz.tolist()
+        dep[name] = {"row": row.number, "cg_height_m/kv_g_n_m": grid}
+        for h in heights:
+            f = [grid[f"{h}/{kv:g}"] for kv in kv_values]
+            lo = np.array([x[0] for x in f])
+            rows.append(
+                [
+                    row.number,
+                    name,
+                    h,
+                    *(f"{a:.2f}/{b:.2f}" for a, b in f),
+                    100 * float(np.ptp(lo) / lo.min()),
+                ]
+            )
+    rep.results["cg_height_dependence"] = dep
     rep.section(
-        "What the answers depend on that the paper does not give",
-        "Horizontal frequencies of the fitted lab presets against kv_g and the height of the "
-        "centre of gravity above the attachment plane (defaults "
-        f"{LVLConfig().kv_g[0]:.3g} N/m and {LVLConfig().cg_height_m} m).",
+        "Centre-of-gravity height and kv_g: what every Table 1 row depends on",
+        "The paper gives neither the height of the assembly's centre of gravity above the "
+        "legs' attachment plane nor kv_g for the lab rows. The height couples horizontal "
+        "translation to rocking, and only through it does kv_g reach the horizontal modes. "
+        "The default height is 0 (the paper's statements that kv_g has no effect over six "
+        "decades and 'can be selected arbitrarily' hold only there, and Eq. 3 writes the "
+        "springs relative to the platform's centre of mass with no offset); the default kv_g "
+        "is the paper's 1e6 N/m on hard floors and 5.5e5 N/m (Fig. 20) on sand. Columns: "
+        "f1/f2 [Hz] for kv_g = 5.5e5, 1e6 and 1e7 N/m; last column: spread of f1 over kv_g.",
     )
-    rep.table(["preset", "value", "f1 [Hz]", "f2 [Hz]"], rows)
+    rep.table(
+        ["row", "preset", "CoG height [m]", "5.5e5 N/m", "1e6 N/m", "1e7 N/m", "kv_g spread %"],
+        rows,
+    )
+
+
+def _kh_p(rep: Report) -> None:
+    """The paper: kh_p 'can be selected arbitrarily'.  It cannot in this model."""
+    config = get_preset("fig13").config
+    values = [4e5, 7.9e5, 12.5e5, math.inf]
+    f = [
+        eigenmodes(replace(config, kh_p=(v,) * 3)).horizontal_frequencies_hz.tolist()
+        for v in values
+    ]
+    rep.results["kh_p_dependence"] = {
+        "preset": "fig13",
+        "kh_p_n_m": [None if math.isinf(v) else v for v in values],
+        "horizontal_hz": f,
+    }
+    rep.section(
+        "Sect. 4.1: 'k_h^p can be selected arbitrarily' - not in this model",
+        "Each leg is three compliances in series, 1/k = 1/kh_p + 1/kh_g + L^2/C_g, so kh_p "
+        "matters as much as kh_g does (this series law is also where the Eq. 19 trade-off "
+        "comes from). Fig. 13 fit with kh_p fixed over Table 2's range and rigid; the default "
+        "follows the leg length (Table 2 range, linear law).",
+    )
+    rep.table(
+        ["kh_p [N/m]", "f1 [Hz]", "f2 [Hz]"],
+        [["rigid" if math.isinf(v) else v, *x] for v, x in zip(values, f, strict=True)],
+    )
 
 
 def _transfer_figures(rep: Report, n: int) -> None:
@@ -677,9 +736,12 @@ def _inversion_sections(rep: Report, draws: int) -> None:
     rep.section(
         "Sect. 5.1.2: Table 1 inversions",
         f"{draws} log-uniform draws per row (kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, shared by "
-        "the feet), sigma = 0.3 Hz; first with kv_g fixed by surface (1e7 N/m on hard floors, "
-        "5.5e5 N/m on sand), then with kv_g drawn too (1e5-1e8 N/m). On sand the fixed "
-        "5.5e5 N/m does not fit: the rocking modes then sit among the horizontal ones. Any "
+        "the feet), sigma = 0.3 Hz; first with kv_g fixed by surface "
+        f"({KV_G_HARD_FLOOR_N_M:.3g} N/m on hard floors, {KV_G_REGOLITH_N_M:.3g} N/m on sand), "
+        "then with kv_g drawn too (1e5-1e8 N/m). With the centre of gravity in the attachment "
+        "plane kv_g hardly matters, so both fit alike; a split between the two measured "
+        "frequencies comes only from the unequal leg lengths, since the feet share their "
+        "ground parameters here. Any "
         "best point is one of many on the trade-off curve A/kh_g + B/C_g = 1: the data fix "
         "the curve, not the point. For rows 1 and 6 the paper's fits are compared with the "
         "curve (0 = on it).",
