@@ -128,14 +128,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(result.to_dict())
         return 0
-    print(
-        f"{args.parameter + ' [' + result.unit + ']':>22} {'f1 [Hz]':>9} {'f2 [Hz]':>9}"
-        f" {'modes<50Hz':>10}"
-    )
-    for v, (f1, f2), c in zip(
-        result.values, result.horizontal_hz, result.count_below(50.0), strict=True
-    ):
-        print(f"{v:22.5g} {f1:9.2f} {f2:9.2f} {c:10d}")
+    print(result.format_text())
     return 0
 
 

@@ -133,16 +133,19 @@ class Sweep:
         }
 
     def format_text(self) -> str:
-        """The table the command line prints."""
-        lines = [f"{self.parameter + ' [' + self.unit + ']':>20}  {'f1 [Hz]':>9} {'f2 [Hz]':>9}"]
+        """The table the command line prints: value, the pair, modes below 50 Hz."""
+        head = f"{self.parameter} [{self.unit}]"
+        lines = [f"{head:>22} {'f1 [Hz]':>9} {'f2 [Hz]':>9} {'modes<50Hz':>10}"]
         switch = np.append(self.branch_switch, False)
-        for v, (f1, f2), sw in zip(self.values, self.horizontal_hz, switch, strict=True):
-            note = "   (next value: another branch)" if sw else ""
-            lines.append(f"{v:20.6g}  {f1:9.3f} {f2:9.3f}{note}")
+        for v, (f1, f2), c, sw in zip(
+            self.values, self.horizontal_hz, self.count_below(50.0), switch, strict=True
+        ):
+            note = "  | next value on another branch" if sw else ""
+            lines.append(f"{v:22.5g} {f1:9.2f} {f2:9.2f} {c:10d}{note}")
         if self.branch_switch.any():
             lines.append(
-                "the horizontal character passes to another branch where marked (veering of "
-                "translation and rocking): the curve is not continuous there"
+                "| the horizontal character passes to another branch between the marked value "
+                "and the next (veering of translation and rocking): not one curve there"
             )
         return "\n".join(lines)
 
