@@ -33,7 +33,7 @@ needs_shared = pytest.mark.skipif(not STATIONXML.exists(), reason="shared InSigh
 F_BAND = np.geomspace(0.1, 45.0, 300)
 
 
-@pytest.mark.parametrize("sensor", ["SP1", "SP2", "SPZ", "VBB U", "VBB W"])
+@pytest.mark.parametrize("sensor", ["SP1", "SP2", "SP3", "VBB U", "VBB W"])
 def test_poles_zeros_reproduce_the_hysteretic_model(fig13, sensor):
     """The viscous equivalent of Q at the horizontal mode stays within 1 % in gain and 1 deg in
     phase of the hysteretic model from 0.1 to 45 Hz (Fig. 13 preset)."""
@@ -109,7 +109,7 @@ def test_resonance_above_nyquist_lost_or_aliased(sp_response):
     fs, n = 500.0, 500 * 120
     rng = np.random.default_rng(3)
     ground = obspy.Stream([obspy.Trace(rng.normal(size=n), header={"sampling_rate": fs})])
-    on_lvl = apply_lvl_response(ground, c, sensor="SP1")[0].data
+    on_lvl = apply_lvl_response(ground, c, sensor="SP2")[0].data
     kept, fs2 = decimate_like_seis(on_lvl, fs, sp_response)
     picked, _ = decimate_like_seis(on_lvl, fs, sp_response, antialias=False)
     f, p_kept = scipy.signal.welch(kept, fs2, nperseg=1024)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.hp3 import hp3_wavefield
+from seislvl.hp3 import fig24_distance_m, hp3_wavefield, plane_love_wave
 from seislvl.presets import get_preset
 from seislvl.rotation import (
     _transverse_axis,
@@ -50,22 +50,61 @@ def test_feet_rotation_matches_obspy_array_rotation_strain(far):
 
 
 def test_near_source_bias_and_geometric_correction(near):
-    """1 m from the mole the feet span 20 % of the distance: uncorrected differences give
-    about 141 m/s (-6 %) in both bands; the 1/sqrt(r) correction brings it to about
-    145 m/s.  The paper, with full simulations (body waves, attenuation), found 131 and
-    141 m/s against 160 m/s for its model."""
-    c = {}
-    for corr in (False, True):
-        r = rotation_from_feet(near, geometric_correction=corr)
-        c[corr] = [
+    """1.13 m from the mole (the Fig. 24 geometry: foot 1 opposite HP3, feet 2 and 3 on its
+    side) the feet span 20 % of the distance: uncorrected differences give about 159 m/s
+    (+6 %) in both bands; the 1/sqrt(r) correction brings it to about 154 m/s.  With the
+    tripod turned round (foot 1 towards the mole) the bias changes sign: 141 and 146 m/s.
+    The paper, with full simulations (body waves, attenuation), found 131 and 141 m/s against
+    160 m/s for its model."""
+
+    def velocities(record, corr):
+        r = rotation_from_feet(record, geometric_correction=corr)
+        return [
             fit_phase_velocity(
-                r.transverse_rate, r.vertical_acceleration, near.fs_hz, band_hz=b
+                r.transverse_rate, r.vertical_acceleration, record.fs_hz, band_hz=b
             ).c_m_s
             for b in ((10, 20), (30, 40))
         ]
-    assert all(135 < x < 146 for x in c[False])
-    assert all(c[True][i] > c[False][i] for i in range(2))
-    assert all(x < 150 for x in c[True])
+
+    c = {corr: velocities(near, corr) for corr in (False, True)}
+    assert all(155 < x < 162 for x in c[False])
+    assert all(150 < c[True][i] < c[False][i] for i in range(2))
+    turned = hp3_wavefield(distance_m=1.0, azimuth_deg=0.0)
+    t = {corr: velocities(turned, corr) for corr in (False, True)}
+    assert all(135 < x < 146 for x in t[False])
+    assert all(t[False][i] < t[True][i] < 150 for i in range(2))
+
+
+def test_fig24_geometry():
+    """Fig. 24 caption: HP3 at 8 deg, feet at -172, 68, -52 deg: foot 1 is opposite the mole
+    and HP3 sees feet 2 and 3 5.8 deg either side of the line through foot 1."""
+    rec = hp3_wavefield()
+    d = rec.feet_xy - rec.source_xy
+    az = np.degrees(np.arctan2(d[:, 1], d[:, 0]))
+    assert az[0] == pytest.approx(0.0, abs=1e-9)
+    assert sorted(np.abs(az[1:])) == pytest.approx([5.8, 5.8], abs=1e-9)
+    r = np.linalg.norm(d, axis=1)
+    assert r[0] > r[1] == pytest.approx(r[2])
+    assert np.linalg.norm(rec.source_xy) == pytest.approx(fig24_distance_m())
+    assert 1.1 < fig24_distance_m() < 1.2  # Brinkman et al. 2022: about 1.2 m
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 37.0, 150.0])
+def test_vertical_rotation_from_the_feet_on_a_plane_love_wave(azimuth):
+    """All three rotations from the feet: the rotation about the vertical comes from the
+    feet's horizontal motion, omega_z = (dv_y/dx - dv_x/dy) / 2, which for a plane Love wave
+    (10 Hz, 150 m/s) is -a_t / (2 c).  Within 5 % of that and equal to ObsPy's
+    array_rotation_strain (ts_w3) to round-off."""
+    rec = plane_love_wave(azimuth_deg=azimuth, phase_velocity=150.0, freq_hz=10.0)
+    ours = rotation_from_feet(rec, geometric_correction=False).rotation_rate[2]
+    theirs = rotation_from_feet_obspy(rec)[2]
+    p = np.radians(azimuth)
+    t_hat = np.array([-np.sin(p), np.cos(p)])
+    acc = np.gradient(np.gradient(rec.displacement[:, :2].mean(axis=0), axis=-1), axis=-1)
+    a_t = t_hat @ acc * rec.fs_hz**2
+    expected = -0.5 * a_t / 150.0
+    assert rms(ours - expected) < 0.05 * rms(expected)
+    assert rms(ours - theirs) < 1e-12 * rms(theirs)
 
 
 def test_dispersive_wave_gives_the_band_velocity(far):

@@ -33,20 +33,22 @@ def test_vbb_inertia_ratio_is_1p06():
 
 def test_default_layout_geometry():
     """Sect. 2: VBB masses half-way to the ring at 120 deg, axes 30 deg from horizontal; SPs
-    21.65 cm apart at 120 deg; SP1/SP2 horizontal 120 deg apart, SPZ vertical."""
+    21.65 cm apart at 120 deg; named as the InSight channels: SP1 vertical, SP2/SP3
+    horizontal 120 deg apart (Table 1 footnote)."""
     lay = default_layout()
-    assert lay.names == ("VBB U", "VBB V", "VBB W", "SP1", "SP2", "SPZ")
+    assert lay.names == ("VBB U", "VBB V", "VBB W", "SP1", "SP2", "SP3")
     vbb = np.array([s.position_m for s in lay.sensors[:3]])
     assert np.allclose(np.hypot(vbb[:, 0], vbb[:, 1]), 0.0625)
     for s in lay.sensors[:3]:
         assert math.degrees(math.asin(s.axis[2])) == pytest.approx(30.0)
-        assert float(s.arm_direction @ [0, 0, 1]) == pytest.approx(math.cos(math.radians(30)))
+        assert float(s.arm @ [0, 0, 1]) == pytest.approx(math.cos(math.radians(30)))
     sp = np.array([s.position_m for s in lay.sensors[3:]])
     d = np.linalg.norm(sp[:, None] - sp[None], axis=-1)
     assert d[np.triu_indices(3, 1)] == pytest.approx([0.2165] * 3, abs=1e-4)
-    sp1, sp2, spz = (np.array(s.axis) for s in lay.sensors[3:])
-    assert math.degrees(math.acos(sp1 @ sp2)) == pytest.approx(120.0)
-    assert spz == pytest.approx([0, 0, 1])
+    sp1, sp2, sp3 = (np.array(s.axis) for s in lay.sensors[3:])
+    assert math.degrees(math.acos(sp2 @ sp3)) == pytest.approx(120.0)
+    assert sp1 == pytest.approx([0, 0, 1])
+    assert all(s.source for s in lay.sensors)
 
 
 def test_rigid_motion_recovered_to_machine_precision():
@@ -94,8 +96,8 @@ def test_sensor_chain_low_frequency_and_resonance(fig13):
     r = sensor_response(fig13, [0.05, 44.77], layout=lay)
     for k, s in enumerate(lay.sensors):
         assert r.values[k, :, 0] @ np.array(s.axis) == pytest.approx(1.0, abs=1e-4)
-    assert r.gain[3, 0, 1] > 10  # SP1 along X at the resonance
-    assert r.gain[5, 2, 1] < 2  # SPZ sees no horizontal resonance vertically
+    assert r.gain[4, 0, 1] > 10  # SP2 along X at the resonance
+    assert r.gain[3, 2, 1] < 2  # SP1 (vertical) sees no horizontal resonance vertically
 
 
 def test_sensor_validation():

@@ -9,12 +9,14 @@ of repeated hammer strokes (Ricker pulses).  There are no body waves and no near
 so the near-source bias of the paper's Fig. 23 (131/141 m/s against 160 m/s) comes here only
 from spreading across the array and from attenuation.
 
-Geometry (Fig. 24 caption): HP3 at azimuth 8 degrees from the SEIS centre, feet at -172, 68
-and -52 degrees in that frame, i.e. leg 1 points towards the mole (the paper's frame is the
-LVL frame turned by -172 degrees).  In the LVL frame the source lies on the +X axis at
-``distance_m`` (default 1.0 m, for which the feet are seen from HP3 within +-5.8 degrees of
-the centre, close to the caption's 8 +- 5.8 degrees); feet 2 and 3 are equidistant from it, as
-in the simulations the paper used.
+Geometry (Fig. 24 caption): HP3 at azimuth 8 degrees from the SEIS centre, the feet at -172,
+68 and -52 degrees, and the feet seen from HP3 at 8, 13.8 and 2.2 degrees.  So foot 1 lies
+exactly opposite the mole and feet 2 and 3 at +-60 degrees from the mole's direction, on its
+side.  In the LVL frame (leg 1 on +X) the default source therefore lies on the -X axis
+(``azimuth_deg`` = 180), and its default distance is the one at which feet 2 and 3 are seen
+5.8 degrees off the line through foot 1, ``R cos 60 + R sin 60 / tan 5.8 deg`` = 1.128 m for
+the 0.125 m leg circle (:func:`fig24_distance_m`; Brinkman et al. 2022 give about 1.2 m for the
+deployed instruments).
 """
 
 from __future__ import annotations
@@ -29,7 +31,35 @@ from numpy.typing import NDArray
 from seislvl.errors import ConfigError
 from seislvl.geometry import leg_axis_xy
 
-__all__ = ["HP3Record", "hp3_wavefield", "read_hp3", "write_hp3"]
+__all__ = [
+    "FIG24_AZIMUTH_DEG",
+    "FIG24_FOOT_SPREAD_DEG",
+    "HP3Record",
+    "fig24_distance_m",
+    "hp3_wavefield",
+    "plane_love_wave",
+    "read_hp3",
+    "write_hp3",
+]
+
+#: Azimuth of HP3 in the LVL frame (leg 1 on +X): opposite foot 1 (Fig. 24 caption: HP3 at
+#: 8 deg, foot 1 at -172 deg).
+FIG24_AZIMUTH_DEG = 180.0
+#: Half the angle under which HP3 sees the two feet on its side (Fig. 24: 13.8 - 8 = 8 - 2.2).
+FIG24_FOOT_SPREAD_DEG = 5.8
+
+
+def fig24_distance_m(leg_circle_radius_m: float = 0.125) -> float:
+    """Distance of HP3 from the SEIS centre implied by the Fig. 24 caption [m].
+
+    Feet 2 and 3 sit at +-60 degrees from the mole's direction on a circle of radius ``R``;
+    HP3 sees them 5.8 degrees off the line through foot 1, so the distance is
+    ``R cos 60 + R sin 60 / tan 5.8 deg``.
+    """
+    r = leg_circle_radius_m
+    return r * math.cos(math.radians(60)) + r * math.sin(math.radians(60)) / math.tan(
+        math.radians(FIG24_FOOT_SPREAD_DEG)
+    )
 
 
 @dataclass(frozen=True)
@@ -74,8 +104,8 @@ def _ricker(t: NDArray, f0: float) -> NDArray:
 
 def hp3_wavefield(
     *,
-    distance_m: float = 1.0,
-    azimuth_deg: float = 0.0,
+    distance_m: float | None = None,
+    azimuth_deg: float = FIG24_AZIMUTH_DEG,
     phase_velocity: float | Callable = 150.0,
     q: float = math.inf,
     radial_ratio: float = 0.68,
@@ -92,7 +122,8 @@ def hp3_wavefield(
     Parameters
     ----------
     distance_m, azimuth_deg
-        Source position from the LVL centre (azimuth from +X, anticlockwise) [m, deg].
+        Source position from the LVL centre (azimuth from +X, anticlockwise) [m, deg];
+        default the Fig. 24 geometry (:func:`fig24_distance_m`, :data:`FIG24_AZIMUTH_DEG`).
     phase_velocity
         Constant [m/s] or a function ``c(f_hz)`` for a dispersive wave.
     q
@@ -113,6 +144,10 @@ def hp3_wavefield(
         For a source inside the tripod or non-positive parameters.
     """
     feet = leg_axis_xy(leg_circle_radius_m)
+    if distance_m is None:
+        distance_m = fig24_distance_m(leg_circle_radius_m)
+    if not (math.isfinite(distance_m) and math.isfinite(azimuth_deg)):
+        raise ConfigError("distance_m/azimuth_deg", (distance_m, azimuth_deg), "finite values")
     if not distance_m > 2 * leg_circle_radius_m:
         raise ConfigError(
             "distance_m", distance_m, f"> {2 * leg_circle_radius_m} m (outside the feet)"
@@ -159,6 +194,57 @@ def hp3_wavefield(
         ur = np.fft.irfft(spec * g * (-1j) * radial_ratio, nfft)[:n]
         out[i, 0], out[i, 1], out[i, 2] = ur * radial[0], ur * radial[1], uz
     return HP3Record(fs_hz, out, feet, src, phase_velocity)
+
+
+def plane_love_wave(
+    *,
+    azimuth_deg: float = 0.0,
+    phase_velocity: float = 150.0,
+    freq_hz: float = 10.0,
+    cycles: float = 20.0,
+    fs_hz: float = 500.0,
+    leg_circle_radius_m: float = 0.125,
+    amplitude_m: float = 1e-9,
+) -> HP3Record:
+    """A plane Love wave (horizontal motion transverse to propagation) at the three feet.
+
+    A tapered sine of ``cycles`` periods at ``freq_hz`` travels along ``azimuth_deg`` (from
+    +X, anticlockwise) with ``phase_velocity``.  Its rotation about the vertical axis is
+    ``omega_z = (dv_y/dx - dv_x/dy) / 2 = -(1/2) a_t / c`` with ``a_t`` the transverse
+    acceleration (transverse unit vector ``z x p``); used to check the vertical-axis rotation
+    from the feet against ObsPy's ``array_rotation_strain``.
+
+    Raises
+    ------
+    ConfigError
+        For non-positive or non-finite parameters.
+    """
+    for name, v in (
+        ("phase_velocity", phase_velocity),
+        ("freq_hz", freq_hz),
+        ("cycles", cycles),
+        ("fs_hz", fs_hz),
+        ("amplitude_m", amplitude_m),
+    ):
+        if not (math.isfinite(v) and v > 0):
+            raise ConfigError(name, v, "> 0 and finite")
+    if not freq_hz < fs_hz / 2:
+        raise ConfigError("freq_hz", freq_hz, f"< {fs_hz / 2:g} Hz (Nyquist)")
+    feet = leg_axis_xy(leg_circle_radius_m)
+    a = math.radians(azimuth_deg)
+    p = np.array([math.cos(a), math.sin(a)])
+    t_hat = np.array([-p[1], p[0]])
+    dur = cycles / freq_hz
+    n = int((dur + 1.0) * fs_hz)
+    t = np.arange(n) / fs_hz
+    out = np.zeros((3, 3, n))
+    for i in range(3):
+        tau = t - 0.5 - float(feet[i] @ p) / phase_velocity
+        win = np.where((tau >= 0) & (tau <= dur), np.sin(np.pi * np.clip(tau, 0, dur) / dur), 0)
+        u = amplitude_m * win**2 * np.sin(2 * np.pi * freq_hz * tau)
+        out[i, 0], out[i, 1] = u * t_hat[0], u * t_hat[1]
+    src = -1e6 * p  # far away, opposite the propagation direction
+    return HP3Record(fs_hz, out, feet, src, float(phase_velocity))
 
 
 def write_hp3(record: HP3Record, directory: str) -> tuple[str, str]:

@@ -514,29 +514,29 @@ def _transfer_figures(rep: Report, n: int) -> None:
             for d, m, p, g in zip("xy", (row.fx_hz, row.fy_hz), peaks, gains, strict=True)
         ]
     preset = get_preset("fig15")
-    sp = {k: channel_lvl_response(preset.config, f, sensor=k) for k in ("SP1", "SP2")}
+    sp = {k: channel_lvl_response(preset.config, f, sensor=k) for k in ("SP2", "SP3")}
     tf = TransferFunction(
-        f, np.array([[sp["SP1"]], [sp["SP2"]]]), ("SP1", "SP2"), ("ground along axis",)
+        f, np.array([[sp["SP2"]], [sp["SP3"]]]), ("SP2", "SP3"), ("ground along axis",)
     )
     plot_transfer_gain(
         tf,
-        [("SP1", "ground along axis"), ("SP2", "ground along axis")],
+        [("SP2", "ground along axis"), ("SP3", "ground along axis")],
         ax=axes[2],
         offset_decades=1.0,
-        title="fig15: SP1, SP2 (Q = 40)",
+        title="fig15: SP2, SP3 (Q = 40)",
     )
-    peaks = [float(f[np.argmax(np.abs(sp[k]))]) for k in ("SP1", "SP2")]
+    peaks = [float(f[np.argmax(np.abs(sp[k]))]) for k in ("SP2", "SP3")]
     measured = (preset.measured.fx_hz, preset.measured.fy_hz)  # on the SP axes (Table 1 *)
     results["fig15"] = {"peak_hz": peaks, "measured_hz": list(measured)}
     rows += [
         ["fig15", k, m, p, _pct(p, m), float(np.abs(sp[k]).max())]
-        for k, m, p in zip(("SP1", "SP2"), measured, peaks, strict=True)
+        for k, m, p in zip(("SP2", "SP3"), measured, peaks, strict=True)
     ]
     rep.results["transfer_functions"] = results
     rep.section(
         "Figs. 13-15: transfer-function gains",
         "Gain of the platform's X and Y motion for ground motion along X and Y (Figs. 13, 14; "
-        "the test sensor stood at the platform centre), and of SP1 and SP2 for ground motion "
+        "the test sensor stood at the platform centre), and of the horizontal SPs (SP2, SP3) for ground motion "
         "along their axes (Fig. 15), with the published ground fits and Q. The measured "
         "curves are not available as numbers, so the comparison is of the peak frequencies "
         "with Table 1; `seislvl tf --plot FILE --measured CSV` overlays a measured curve.",
@@ -602,7 +602,7 @@ def _decimation(rep: Report) -> None:
     fs, n = 500.0, 500 * 120
     noise = np.random.default_rng(0).normal(size=n)
     ground = obspy.Stream([obspy.Trace(noise, header={"sampling_rate": fs})])
-    on_lvl = apply_lvl_response(ground, config, sensor="SP1")[0].data
+    on_lvl = apply_lvl_response(ground, config, sensor="SP2")[0].data
     fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     f5, p5 = scipy.signal.welch(on_lvl, fs, nperseg=4096)
     ax.semilogy(f5, p5, color="0.6", label="500 sps on the LVL")

@@ -41,6 +41,7 @@ from seislvl.transfer import frequency_response
 
 __all__ = [
     "CALIBRATION_ERRORS",
+    "MIN_INVERSION_FREQ_HZ",
     "CalibrationResult",
     "FeetRotation",
     "LVLMotion",
@@ -95,7 +96,9 @@ class FeetRotation:
     vertical_velocity, vertical_acceleration
         Mean of the feet, (n,) [m/s, m/s^2].
     rotation_rate
-        (3, n) ``(dv_z/dy, -dv_z/dx, 0)`` [rad/s].
+        (3, n) ``(dv_z/dy, -dv_z/dx, (dv_y/dx - dv_x/dy) / 2)`` [rad/s]: the two tilts from
+        the vertical motion (free surface) and the rotation about the vertical from the
+        horizontal motion.
     transverse_rate
         (n,) rotation rate about the transverse axis ``z x p`` [rad/s] (Eq. 21).
     """
@@ -117,7 +120,14 @@ def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) 
 
     ``geometric_correction`` scales each foot's vertical velocity by ``sqrt(r_i / r_0)`` (the
     paper's correction of the 1/sqrt(d) spreading, ``r_0`` the source-centre distance) before
-    the differences, so that the gradient is the phase gradient.
+    the differences, so that the gradient is the phase gradient.  The rotation about the
+    vertical comes from a plane fitted through the feet's horizontal velocities, without that
+    correction (Love-type motion; it equals ObsPy's ``array_rotation_strain`` ``ts_w3``).
+
+    Raises
+    ------
+    ConfigError
+        If the three feet are collinear.
     """
     fs = record.fs_hz
     vz = _derivative(record.displacement[:, 2], fs)  # (3, n)
@@ -125,8 +135,13 @@ def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) 
         r = np.linalg.norm(record.feet_xy - record.source_xy, axis=1)
         vz = vz * np.sqrt(r / np.linalg.norm(record.source_xy))[:, None]
     a = np.column_stack([np.ones(3), record.feet_xy])
+    if not abs(np.linalg.det(a)) > 1e-9 * max(1.0, float(np.abs(a).max()) ** 2):
+        raise ConfigError("feet_xy", record.feet_xy.tolist(), "three feet not on one line")
     coef = np.linalg.solve(a, vz)  # rows: value at centre, d/dx, d/dy
-    rot = np.array([coef[2], -coef[1], np.zeros_like(coef[0])])
+    vh = _derivative(record.displacement[:, :2], fs)  # (3 feet, 2, n)
+    gx = np.linalg.solve(a, vh[:, 0])  # v_x: centre, d/dx, d/dy
+    gy = np.linalg.solve(a, vh[:, 1])
+    rot = np.array([coef[2], -coef[1], 0.5 * (gy[1] - gx[2])])
     v_mean = _derivative(record.displacement[:, 2], fs).mean(axis=0)
     return FeetRotation(fs, v_mean, _derivative(v_mean, fs), rot, _transverse_axis(record) @ rot)
 
@@ -238,14 +253,23 @@ def _sensor_outputs(config: LVLConfig, record: HP3Record, layout: SensorLayout) 
     )
 
 
-def _invert(outputs: NDArray, layout: SensorLayout, fs: float) -> tuple[NDArray, NDArray]:
+#: Below this frequency the six-sensor inversion is not attempted: the VBB gravity term of
+#: Eq. 31 grows as 1/f^2 and makes the transfer matrix singular (cond ~ 1e17 near 0 Hz); the
+#: paper itself finds rotation analysis possible only above 5-10 Hz (Sect. 5.2) [Hz].
+MIN_INVERSION_FREQ_HZ = 1.0
+
+
+def _invert(
+    outputs: NDArray, layout: SensorLayout, fs: float, min_freq_hz: float
+) -> tuple[NDArray, NDArray]:
     n = outputs.shape[-1]
     nfft = int(2 ** math.ceil(math.log2(2 * n)))
     f = np.fft.rfftfreq(nfft, 1.0 / fs)
-    f[0] = f[1] * 1e-3
-    t = transfer_matrix(layout, f)
-    x = np.linalg.solve(np.moveaxis(t, -1, 0), np.fft.rfft(outputs, nfft).T[..., None])[..., 0].T
-    x[:, 0] = 0.0
+    keep = f >= min_freq_hz
+    x = np.zeros((6, f.size), dtype=complex)
+    t = transfer_matrix(layout, f[keep])
+    spec = np.fft.rfft(outputs, nfft)[:, keep]
+    x[:, keep] = np.linalg.solve(np.moveaxis(t, -1, 0), spec.T[..., None])[..., 0].T
     motion = np.fft.irfft(x, nfft)[:, :n]
     return motion[:3], _integrate(motion[3:], fs)
 
@@ -256,11 +280,13 @@ def lvl_motion_from_sensors(
     *,
     layout: SensorLayout | None = None,
     decimate_to_hz: float | None = 100.0,
+    min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
 ) -> LVLMotion:
     """Ground motion under the feet -> six sensor outputs -> (decimation) -> Eq. 22 inverted.
 
     The decimation is a zero-phase FIR anti-alias filter and a factor ``fs / decimate_to_hz``
-    (500 -> 100 sps); ``None`` keeps the record's rate.
+    (500 -> 100 sps); ``None`` keeps the record's rate.  Frequencies below ``min_freq_hz``
+    are not inverted (set to zero, see :data:`MIN_INVERSION_FREQ_HZ`).
 
     Raises
     ------
@@ -277,7 +303,9 @@ def lvl_motion_from_sensors(
         if round(q) > 1:
             y = scipy.signal.decimate(y, round(q), ftype="fir", zero_phase=True, axis=-1)
             fs = decimate_to_hz
-    acc, rate = _invert(y, layout, fs)
+    if not (math.isfinite(min_freq_hz) and 0 < min_freq_hz < fs / 2):
+        raise ConfigError("min_freq_hz", min_freq_hz, f"0 < value < {fs / 2:g} Hz")
+    acc, rate = _invert(y, layout, fs, min_freq_hz)
     return LVLMotion(fs, acc, rate, y)
 
 
@@ -377,11 +405,14 @@ def calibration_monte_carlo(
     errors: dict[str, float] | None = None,
     phase_bands: Sequence[tuple[float, float]] = ((10.0, 20.0), (30.0, 40.0)),
     one_at_a_time_draws: int = 40,
+    min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
 ) -> CalibrationResult:
     """Monte Carlo of Table 3's calibration errors on the recovery of LVL motion.
 
     The true sensor outputs come from a perturbed layout; they are inverted with the nominal
-    transfer matrix.  All at 100 sps after decimation, as recorded.
+    transfer matrix.  All at 100 sps after decimation, as recorded.  Frequencies below
+    ``min_freq_hz`` are left out of the inversion (and so of the errors), where the VBB
+    gravity term makes the matrix singular.  The seed defaults to 0.
     """
     layout = default_layout() if layout is None else layout
     errors = dict(CALIBRATION_ERRORS if errors is None else errors)
@@ -398,9 +429,12 @@ def calibration_monte_carlo(
     m = x_true.shape[-1]
     mfft = int(2 ** math.ceil(math.log2(2 * m)))
     ff = np.fft.rfftfreq(mfft, 1.0 / fs)
-    ff[0] = ff[1] * 1e-3
+    keep = ff >= min_freq_hz
+    if not (math.isfinite(min_freq_hz) and 0 < min_freq_hz < fs / 2):
+        raise ConfigError("min_freq_hz", min_freq_hz, f"0 < value < {fs / 2:g} Hz")
     xs = np.fft.rfft(x_true, mfft)
-    t_nom = np.moveaxis(transfer_matrix(layout, ff), -1, 0)
+    xs[:, ~keep] = 0.0  # the truth and the estimate cover the same band
+    t_nom = np.moveaxis(transfer_matrix(layout, ff[keep]), -1, 0)
     tvec = _transverse_axis(record)
     sos = {b: scipy.signal.butter(5, b, btype="band", fs=fs, output="sos") for b in phase_bands}
 
@@ -414,9 +448,10 @@ def calibration_monte_carlo(
     signal = np.array([spec(az_true), spec(rot_true)])
 
     def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray]:
-        t_true = np.moveaxis(transfer_matrix(_perturb(layout, rng, err), ff), -1, 0)
-        y = np.einsum("fij,jf->if", t_true, xs)
-        x_est = np.linalg.solve(t_nom, y.T[..., None])[..., 0].T
+        t_true = np.moveaxis(transfer_matrix(_perturb(layout, rng, err), ff[keep]), -1, 0)
+        y = np.einsum("fij,jf->if", t_true, xs[:, keep])
+        x_est = np.zeros_like(xs)
+        x_est[:, keep] = np.linalg.solve(t_nom, y.T[..., None])[..., 0].T
         az, rot = quantities(x_est)
         e = np.array([spec(az - az_true), spec(rot - rot_true)])
         ratios = {}

@@ -15,18 +15,29 @@ frequency only through the gravity term, which the paper neglects above 7 Hz.  T
 rotation sensitivity (Table 3).
 
 Default layout (Sect. 2, Fig. 2; positions relative to the assembly CoG, LVL frame of
-:mod:`seislvl.geometry`).  Where the text gives no number the choice is stated:
+:mod:`seislvl.geometry`).  Every number is a named field of :class:`Sensor` with its source
+(``Sensor.source``); ``seislvl layout -o FILE.toml`` writes it for editing:
 
-* VBB U, V, W: proof masses half-way from the ring centre to the ring (r = 0.0625 m), at the
-  height of the assembly CoG, at 120 degrees from each other; placed between the legs
-  (azimuths 60, 180, 300 degrees from +X, an assumption), each axis pointing radially outwards
-  and 30 degrees above the horizontal (SEED dip -30, as the real -29.2 to -29.7).  The pivot is
-  horizontal, perpendicular to the axis; the arm is perpendicular to both, tilted 30 degrees
-  from the vertical.
-* SP1, SP2, SPZ: just outside the ring on the 0.125 m circle (21.65 cm apart = 0.125 m x
-  sqrt 3), each 30 degrees clockwise ("to the right", seen from the top) of legs 1, 2, 3 (the
-  30 degrees are an assumption), at the CoG height.  SP1 and SP2 horizontal with axes 120
-  degrees apart (SP1 along +X, SP2 at 120 degrees), SPZ vertical.
+* VBB U, V, W: proof masses half-way from the ring centre to the ring (r = 0.0625 m, Sect. 2)
+  at 120 degrees from each other (Sect. 2); placed between the legs (azimuths 60, 180, 300
+  degrees from +X, U-V-W anticlockwise as the real channels' azimuths 135/15/255 are:
+  assumption), at the height of the assembly CoG (assumption), each axis pointing radially
+  outwards and 30 degrees above the horizontal (SEED dip -29.2 to -29.7 for the real VBBs).
+  The VBBs use gravity to lower their eigenfrequency (Appendix), so they are inverted
+  pendulums: the arm points up, perpendicular to the axis, leaning towards the sphere centre
+  (assumption: the direction is not public).  Eq. 31 with ``(J - mD^2)/(mD^2)`` = 1.06 and
+  D = 25.6 mm (Appendix).
+* SP1, SP2, SP3: as the channels are named on InSight, SP1 (?HU) is the vertical SP and SP2,
+  SP3 (?HV, ?HW) are horizontal with axes 120 degrees apart (Table 1 footnote).  Each sits
+  just outside the ring on the 0.125 m circle, 30 degrees clockwise ("to the right", seen from
+  the top) of a leg (Sect. 2; 21.65 cm apart = 0.125 m x sqrt 3).  Assumptions: SP1 by leg 3,
+  SP2 by leg 1 with its axis along +X, SP3 by leg 2 with its axis at 120 degrees, all at the
+  height of the CoG.  The symmetric alternatives (both horizontal axes tangential, or both
+  radial) make the transfer matrix exactly singular whatever the assignment, so the real
+  axes cannot be symmetric in that way; this choice is not singular.
+
+How much the six-sensor results depend on each of these assumptions is in the report
+(``seislvl reproduce``, Sect. 5.2 layout sensitivity).
 
 Orientations can be read from a StationXML inventory instead (:func:`layout_from_inventory`).
 """
@@ -34,8 +45,10 @@ Orientations can be read from a StationXML inventory instead (:func:`layout_from
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -52,16 +65,24 @@ from seislvl.transfer import (
 
 __all__ = [
     "MARS_GRAVITY_M_S2",
+    "SP_RADIUS_M",
     "VBB_ARM_M",
     "VBB_INERTIA_KG_M2",
     "VBB_MASS_KG",
+    "VBB_RADIUS_M",
     "Sensor",
     "SensorLayout",
     "axis_from_azimuth_dip",
     "condition_number",
     "default_layout",
+    "layout_from_dict",
     "layout_from_inventory",
+    "layout_to_dict",
+    "layout_variants",
+    "load_layout",
     "recover_motion",
+    "rotation_lever_arms",
+    "save_layout",
     "sensor_response",
     "transfer_matrix",
     "transfer_matrix_parts",
@@ -124,6 +145,12 @@ class Sensor:
         Pendulum arm ``D`` from pivot to centre of gravity [m]; 0 for the SPs.
     gain
         Relative gain (1 nominal; calibration errors of Table 3 perturb it).
+    arm_direction
+        For a pendulum: unit vector from pivot to centre of gravity, perpendicular to the
+        axis.  ``None`` (default): the up direction made normal to the axis, an inverted
+        pendulum whose arm leans away from the axis' horizontal direction.
+    source
+        Where the numbers come from ("Sect. 2 ...", "assumption: ...").
     """
 
     name: str
@@ -132,6 +159,8 @@ class Sensor:
     inertia_ratio: float = 0.0
     arm_m: float = 0.0
     gain: float = 1.0
+    arm_direction: tuple[float, float, float] | None = None
+    source: str = ""
 
     def __post_init__(self) -> None:
         pos = np.asarray(self.position_m, dtype=float)
@@ -148,6 +177,23 @@ class Sensor:
             raise ConfigError(f"{self.name}.gain", self.gain, "> 0 and finite")
         object.__setattr__(self, "position_m", tuple(float(x) for x in pos))
         object.__setattr__(self, "axis", tuple(float(x) for x in ax / norm))
+        if not isinstance(self.source, str):
+            raise ConfigError(f"{self.name}.source", self.source, "a string")
+        if self.arm_direction is not None:
+            arm = np.asarray(self.arm_direction, dtype=float)
+            a_norm = float(np.linalg.norm(arm)) if arm.shape == (3,) else 0.0
+            if not (a_norm > 0 and math.isfinite(a_norm)):
+                raise ConfigError(
+                    f"{self.name}.arm_direction", self.arm_direction, "a finite non-zero 3-vector"
+                )
+            arm = arm / a_norm
+            if abs(float(arm @ (ax / norm))) > 1e-6:
+                raise ConfigError(
+                    f"{self.name}.arm_direction",
+                    self.arm_direction,
+                    "perpendicular to the axis (|arm . axis| <= 1e-6)",
+                )
+            object.__setattr__(self, "arm_direction", tuple(float(x) for x in arm))
 
     @property
     def is_pendulum(self) -> bool:
@@ -155,9 +201,12 @@ class Sensor:
         return self.arm_m > 0
 
     @property
-    def arm_direction(self) -> NDArray[np.float64]:
-        """Unit vector from pivot to centre of gravity: the up direction made normal to the
-        axis (an inverted pendulum); its angle with the vertical is ``alpha`` of Eq. 31."""
+    def arm(self) -> NDArray[np.float64]:
+        """Unit vector from pivot to centre of gravity (:attr:`arm_direction`, or the up
+        direction made normal to the axis); its angle with the vertical is ``alpha`` of
+        Eq. 31."""
+        if self.arm_direction is not None:
+            return np.array(self.arm_direction)
         n = np.array(self.axis)
         p = _UP - (_UP @ n) * n
         norm = np.linalg.norm(p)
@@ -168,7 +217,13 @@ class Sensor:
     @property
     def pivot(self) -> NDArray[np.float64]:
         """Pivot direction ``pi = p x n``, so that rotation about it moves the mass along n."""
-        return np.cross(self.arm_direction, np.array(self.axis))
+        return np.cross(self.arm, np.array(self.axis))
+
+    @property
+    def percussion_distance_m(self) -> float:
+        """Distance from the pivot to the centre of percussion, ``J/(mD) = (1 + ratio) D``
+        (52.6 mm for the VBBs); 0 for the SPs."""
+        return (1.0 + self.inertia_ratio) * self.arm_m if self.is_pendulum else 0.0
 
 
 @dataclass(frozen=True)
@@ -219,10 +274,20 @@ class SensorLayout:
         )
 
 
-def _vbb(name: str, azimuth_deg: float, axis: NDArray[np.float64]) -> Sensor:
+#: Radius of the VBB proof masses (half-way to the ring, Sect. 2) and of the SPs (on the ring
+#: circle, 21.65 cm apart, Sect. 2) [m].
+VBB_RADIUS_M = 0.0625
+SP_RADIUS_M = 0.125
+_VBB_SOURCE = (
+    "Sect. 2: half-way to the ring, 120 deg apart; Appendix: J, m, D; assumptions: azimuth "
+    "between the legs, height of the CoG, inverted pendulum leaning inwards"
+)
+
+
+def _vbb(name: str, azimuth_deg: float, axis: NDArray[np.float64], source: str) -> Sensor:
     a = math.radians(azimuth_deg)
-    pos = (0.0625 * math.cos(a), 0.0625 * math.sin(a), 0.0)
-    return Sensor(name, pos, tuple(axis), vbb_inertia_ratio(), VBB_ARM_M)
+    pos = (VBB_RADIUS_M * math.cos(a), VBB_RADIUS_M * math.sin(a), 0.0)
+    return Sensor(name, pos, tuple(axis), vbb_inertia_ratio(), VBB_ARM_M, source=source)
 
 
 def default_layout() -> SensorLayout:
@@ -230,19 +295,24 @@ def default_layout() -> SensorLayout:
     sensors = []
     for name, az in (("VBB U", 60.0), ("VBB V", 180.0), ("VBB W", 300.0)):
         a, e = math.radians(az), math.radians(30.0)
-        sensors.append(
-            _vbb(
-                name,
-                az,
-                np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)]),
-            )
+        axis = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
+        sensors.append(_vbb(name, az, axis, _VBB_SOURCE + "; axis dip -30 deg (SEED)"))
+    # (name, leg it sits by, axis): horizontal axes along +X and at 120 deg
+    sps = (
+        ("SP1", 3, (0.0, 0.0, 1.0)),
+        ("SP2", 1, (1.0, 0.0, 0.0)),
+        ("SP3", 2, (math.cos(math.radians(120)), math.sin(math.radians(120)), 0.0)),
+    )
+    for name, leg, axis in sps:
+        a = math.radians(LEG_AZIMUTHS_DEG[leg - 1] - 30.0)
+        pos = (SP_RADIUS_M * math.cos(a), SP_RADIUS_M * math.sin(a), 0.0)
+        kind = "vertical" if axis[2] else "horizontal"
+        src = (
+            f"InSight channels: {name} {kind}; Sect. 2: on the 0.125 m circle to the right of "
+            f"a leg; assumptions: by leg {leg}, height of the CoG"
+            + ("" if axis[2] else ", axis azimuth (Table 1 footnote: the two 120 deg apart)")
         )
-    sp_axes = {"SP1": (1.0, 0.0, 0.0),
-               "SP2": (math.cos(math.radians(120)), math.sin(math.radians(120)), 0.0),
-               "SPZ": (0.0, 0.0, 1.0)}  # fmt: skip
-    for (name, axis), leg_az in zip(sp_axes.items(), LEG_AZIMUTHS_DEG, strict=True):
-        a = math.radians(leg_az - 30.0)
-        sensors.append(Sensor(name, (0.125 * math.cos(a), 0.125 * math.sin(a), 0.0), axis))
+        sensors.append(Sensor(name, pos, axis, source=src))
     return SensorLayout(tuple(sensors))
 
 
@@ -289,8 +359,8 @@ def layout_from_inventory(
         axis = axis_from_azimuth_dip(float(ch.azimuth), float(ch.dip), x_azimuth_deg=x_azimuth_deg)
         az = math.degrees(math.atan2(axis[1], axis[0]))
         old = layout.sensor(name)
-        new = _vbb(name, az, axis)
-        layout = layout.with_sensor(replace(new, gain=old.gain))
+        new = _vbb(name, az, axis, f"azimuth and dip from the inventory ({code}); " + _VBB_SOURCE)
+        layout = layout.with_sensor(replace(new, gain=old.gain, arm_direction=old.arm_direction))
     return layout
 
 
@@ -305,7 +375,7 @@ def transfer_matrix_parts(layout: SensorLayout) -> tuple[NDArray, NDArray]:
         if layout.rotation_sensitivity and s.is_pendulum:
             pivot = s.pivot
             t0[k, 3:6] += s.inertia_ratio * s.arm_m * pivot
-            t2[k, 3:6] = layout.gravity_m_s2 * float(s.arm_direction @ _UP) * pivot
+            t2[k, 3:6] = layout.gravity_m_s2 * float(s.arm @ _UP) * pivot
         t0[k] *= s.gain
         t2[k] *= s.gain
     return t0, t2
@@ -402,3 +472,223 @@ def sensor_response(
     if tilted.size:
         values[tilted] += h.values[n:] / ((2 * np.pi * f) ** 2)
     return TransferFunction(h.freq_hz, values, layout.names, h.input_names)
+
+
+_SENSOR_FIELDS = (
+    "name",
+    "position_m",
+    "axis",
+    "inertia_ratio",
+    "arm_m",
+    "gain",
+    "arm_direction",
+    "source",
+)
+
+
+def layout_to_dict(layout: SensorLayout) -> dict[str, Any]:
+    """Plain data for TOML: every field of every sensor (``arm_direction`` written out)."""
+    sensors = []
+    for s in layout.sensors:
+        d = {
+            "name": s.name,
+            "position_m": list(s.position_m),
+            "axis": list(s.axis),
+            "inertia_ratio": s.inertia_ratio,
+            "arm_m": s.arm_m,
+            "gain": s.gain,
+            "source": s.source,
+        }
+        if s.is_pendulum:
+            d["arm_direction"] = s.arm.tolist()
+        sensors.append(d)
+    return {
+        "gravity_m_s2": layout.gravity_m_s2,
+        "rotation_sensitivity": layout.rotation_sensitivity,
+        "sensor": sensors,
+    }
+
+
+def _typed(where: str, value: Any, kind: type | tuple[type, ...], allowed: str) -> Any:
+    if isinstance(value, bool) and kind is not bool:
+        raise ConfigError(where, value, allowed)
+    if not isinstance(value, kind):
+        raise ConfigError(where, value, allowed)
+    return value
+
+
+def _vector(where: str, value: Any) -> tuple[float, float, float]:
+    if not (isinstance(value, list | tuple) and len(value) == 3):
+        raise ConfigError(where, value, "three numbers")
+    return tuple(float(_typed(where, x, int | float, "three numbers")) for x in value)
+
+
+def layout_from_dict(data: Mapping[str, Any]) -> SensorLayout:
+    """Build a layout from plain data (as :func:`layout_to_dict` writes); strict types.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key, a value of the wrong type or an invalid value.
+    """
+    for key in data:
+        if key not in ("gravity_m_s2", "rotation_sensitivity", "sensor"):
+            raise ConfigError(str(key), data[key], "gravity_m_s2, rotation_sensitivity, sensor")
+    rows = data.get("sensor")
+    if not isinstance(rows, list) or not rows:
+        raise ConfigError("sensor", rows, "a list of [[sensor]] tables")
+    sensors = []
+    for k, row in enumerate(rows):
+        if not isinstance(row, Mapping):
+            raise ConfigError(f"sensor[{k}]", row, "a table")
+        for key in row:
+            if key not in _SENSOR_FIELDS:
+                raise ConfigError(f"sensor[{k}].{key}", row[key], ", ".join(_SENSOR_FIELDS))
+        for key in ("name", "position_m", "axis"):
+            if key not in row:
+                raise ConfigError(f"sensor[{k}].{key}", None, "present")
+        where = f"sensor[{k}]"
+        arm = row.get("arm_direction")
+        sensors.append(
+            Sensor(
+                _typed(f"{where}.name", row["name"], str, "a string"),
+                _vector(f"{where}.position_m", row["position_m"]),
+                _vector(f"{where}.axis", row["axis"]),
+                float(
+                    _typed(
+                        f"{where}.inertia_ratio",
+                        row.get("inertia_ratio", 0.0),
+                        int | float,
+                        "a number >= 0",
+                    )
+                ),
+                float(
+                    _typed(f"{where}.arm_m", row.get("arm_m", 0.0), int | float, "a number >= 0")
+                ),
+                float(_typed(f"{where}.gain", row.get("gain", 1.0), int | float, "a number > 0")),
+                None if arm is None else _vector(f"{where}.arm_direction", arm),
+                _typed(f"{where}.source", row.get("source", ""), str, "a string"),
+            )
+        )
+    return SensorLayout(
+        tuple(sensors),
+        float(
+            _typed(
+                "gravity_m_s2",
+                data.get("gravity_m_s2", MARS_GRAVITY_M_S2),
+                int | float,
+                "a number >= 0",
+            )
+        ),
+        _typed("rotation_sensitivity", data.get("rotation_sensitivity", True), bool, "true/false"),
+    )
+
+
+def save_layout(layout: SensorLayout, path: str | Path) -> None:
+    """Write a layout as TOML (exact round trip with :func:`load_layout`)."""
+    import tomli_w
+
+    Path(path).write_text(tomli_w.dumps(layout_to_dict(layout)), encoding="utf-8")
+
+
+def load_layout(path: str | Path) -> SensorLayout:
+    """Read a TOML layout written by :func:`save_layout` or by hand.
+
+    Raises
+    ------
+    ConfigError
+        For a file that cannot be read, is not UTF-8 TOML, or holds an invalid layout.
+    """
+    import tomllib
+
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ConfigError("layout file", str(path), f"valid UTF-8 TOML ({exc})") from None
+    except OSError as exc:
+        raise ConfigError("layout file", str(path), f"a readable file ({exc.strerror})") from None
+    return layout_from_dict(data)
+
+
+def rotation_lever_arms(layout: SensorLayout, freq_hz: float = 15.0) -> NDArray[np.float64]:
+    """Effective lever arm of the layout for each rotation axis [m], (3,) for X, Y, Z.
+
+    ``1 / ||row of T^-1||`` for the three angular-acceleration rows of the inverse transfer
+    matrix (Eq. 22 with Eq. 31) at ``freq_hz``: the angular acceleration error per unit of
+    sensor-output error is one over it.  A rotation error of the order of
+    ``(output error) / (lever arm)`` follows: with Table 3's calibration errors about 2 mm
+    divided by it.
+
+    Raises
+    ------
+    ConfigError
+        If the layout does not have exactly six sensors or the matrix is singular.
+    """
+    if len(layout.sensors) != 6:
+        raise ConfigError("sensors", len(layout.sensors), "exactly six for Eq. 22")
+    t = transfer_matrix(layout, [freq_hz])[:, :, 0]
+    try:
+        inv = np.linalg.inv(t)
+    except np.linalg.LinAlgError:
+        raise ConfigError("layout", layout.names, "a non-singular transfer matrix") from None
+    return 1.0 / np.linalg.norm(inv[3:6], axis=1)
+
+
+def layout_variants(base: SensorLayout | None = None) -> dict[str, SensorLayout]:
+    """The default layout with one unstated quantity changed at a time (Sect. 5.2).
+
+    The quantities the sources do not give (see the module docstring): the direction of the
+    VBB pendulum arms, the heights of the proof masses relative to the CoG, and which SP sits
+    by which leg.  Used by the report to show how much the six-sensor results depend on each.
+
+    Returns
+    -------
+    dict
+        Name -> layout; ``"default"`` first.
+    """
+    base = default_layout() if base is None else base
+    out = {"default": base}
+
+    def moved(kind: str, dz: float) -> SensorLayout:
+        return replace(
+            base,
+            sensors=tuple(
+                replace(s, position_m=(s.position_m[0], s.position_m[1], s.position_m[2] + dz))
+                if s.is_pendulum == (kind == "VBB")
+                else s
+                for s in base.sensors
+            ),
+        )
+
+    def flipped(s: Sensor) -> Sensor:
+        if not s.is_pendulum:
+            return s
+        n = np.array(s.axis)
+        h = np.array([n[0], n[1], 0.0])
+        return replace(s, axis=tuple(n - 2 * h), arm_direction=None)
+
+    out["VBB axes inwards (arms lean outwards)"] = replace(
+        base, sensors=tuple(flipped(s) for s in base.sensors)
+    )
+    for dz in (0.05, -0.05):
+        out[f"VBB masses {100 * dz:+.0f} cm"] = moved("VBB", dz)
+        out[f"SP masses {100 * dz:+.0f} cm"] = moved("SP", dz)
+    sps = [s for s in base.sensors if not s.is_pendulum]
+    if len(sps) == 3:
+        vertical = next(s for s in sps if abs(s.axis[2]) > 0.99)
+        spots = [s.position_m for s in sps]
+        for leg_az, leg in zip(LEG_AZIMUTHS_DEG, (1, 2, 3), strict=True):
+            a = math.radians(leg_az - 30.0)
+            spot = min(spots, key=lambda p: math.hypot(p[0] - math.cos(a) * SP_RADIUS_M,
+                                                       p[1] - math.sin(a) * SP_RADIUS_M))  # fmt: skip
+            if spot == vertical.position_m:
+                continue
+            # the vertical SP and the horizontal one at that spot change places
+            other = next(s for s in sps if s.position_m == spot)
+            swap = {vertical.name: replace(vertical, position_m=spot),
+                    other.name: replace(other, position_m=vertical.position_m)}  # fmt: skip
+            out[f"vertical SP by leg {leg}"] = replace(
+                base, sensors=tuple(swap.get(s.name, s) for s in base.sensors)
+            )
+    out["Eq. 31 rotation terms off"] = replace(base, rotation_sensitivity=False)
+    return out
