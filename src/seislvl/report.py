@@ -536,10 +536,11 @@ def _transfer_figures(rep: Report, n: int) -> None:
     rep.section(
         "Figs. 13-15: transfer-function gains",
         "Gain of the platform's X and Y motion for ground motion along X and Y (Figs. 13, 14; "
-        "the test sensor stood at the platform centre), and of the horizontal SPs (SP2, SP3) for ground motion "
-        "along their axes (Fig. 15), with the published ground fits and Q. The measured "
-        "curves are not available as numbers, so the comparison is of the peak frequencies "
-        "with Table 1; `seislvl tf --plot FILE --measured CSV` overlays a measured curve.",
+        "the test sensor stood at the platform centre), and of the horizontal SPs (SP2, SP3) "
+        "for ground motion along their axes (Fig. 15), with the published ground fits and Q. "
+        "The measured curves are not available as numbers, so the comparison is of the peak "
+        "frequencies with Table 1; `seislvl tf --plot FILE --measured CSV` overlays a measured "
+        "curve.",
     )
     rep.table(
         [

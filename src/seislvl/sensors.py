@@ -679,8 +679,8 @@ def layout_variants(base: SensorLayout | None = None) -> dict[str, SensorLayout]
         spots = [s.position_m for s in sps]
         for leg_az, leg in zip(LEG_AZIMUTHS_DEG, (1, 2, 3), strict=True):
             a = math.radians(leg_az - 30.0)
-            spot = min(spots, key=lambda p: math.hypot(p[0] - math.cos(a) * SP_RADIUS_M,
-                                                       p[1] - math.sin(a) * SP_RADIUS_M))  # fmt: skip
+            target = (SP_RADIUS_M * math.cos(a), SP_RADIUS_M * math.sin(a))
+            spot = min(spots, key=lambda p: math.hypot(p[0] - target[0], p[1] - target[1]))
             if spot == vertical.position_m:
                 continue
             # the vertical SP and the horizontal one at that spot change places
