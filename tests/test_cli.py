@@ -169,13 +169,7 @@ def test_tf_errors(capsys, argv, needle):
     assert code == 2 and needle in err
 
 
-SHARED = __import__("pathlib").Path(__file__).resolve().parents[2] / "shared/data/insight"
-
-
-@pytest.mark.skipif(
-    not (SHARED / "XB.ELYSE.03.BH_inventory.xml").exists(), reason="shared InSight data absent"
-)
-def test_response_command_writes_stationxml(capsys, tmp_path):
+def test_response_command_writes_stationxml(capsys, tmp_path, vbb_inventory_path, sp_resp_path):
     import obspy
 
     out = tmp_path / "o.xml"
@@ -183,7 +177,7 @@ def test_response_command_writes_stationxml(capsys, tmp_path):
         capsys,
         "response",
         "--inventory",
-        str(SHARED / "XB.ELYSE.03.BH_inventory.xml"),
+        str(vbb_inventory_path),
         "--channel",
         "XB.ELYSE.03.BHW",
         "--preset",
@@ -192,20 +186,45 @@ def test_response_command_writes_stationxml(capsys, tmp_path):
         str(out),
     )
     assert code == 0 and "VBB W" in text
+    assert "orientation: inventory azimuth 255 deg, dip -29.7 deg" in text
+    assert "read back with ObsPy" in text
     inv = obspy.read_inventory(str(out))
+    stages = inv.select(channel="BHU")[0][0][0].response.response_stages
+    assert len(stages) == 6  # only the chosen channel gets the stage
     stages = inv.select(channel="BHW")[0][0][0].response.response_stages
-    assert stages[0].name == "LVL" and len(stages) == 7
+    assert stages[0].name == "LVL" and len(stages) == 7 and stages[0].normalization_factor > 0
     code, _, err = run(
         capsys,
         "response",
         "--inventory",
-        str(SHARED / "RESP.XB.ELYSE.65.EHU"),
+        str(sp_resp_path),
         "--channel",
         "XB.ELYSE.65.EHU",
         "-o",
         str(out),
     )
     assert code == 2 and "--sensor" in err
+    # a bare file name is found in the data folder (--data); low Q is refused with numbers
+    code, text, err = run(
+        capsys,
+        "response",
+        "--inventory",
+        sp_resp_path.name,
+        "--data",
+        str(sp_resp_path.parent),
+        "--sensor",
+        "SP1",
+        "--set",
+        "q=5",
+        "-o",
+        str(tmp_path / "lowq.xml"),
+    )
+    assert code == 2 and "LVL stage read back" in err and "nothing written" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "lowq.xml").exists()
+    code, _, err = run(
+        capsys, "response", "--inventory", "x.xml", "--data", "/nonexistent", "-o", str(out)
+    )
+    assert code == 2 and "--data" in err
 
 
 def test_invert_and_ground_commands(capsys, tmp_path):

@@ -1,5 +1,6 @@
 """The LVL in the instrument response: poles and zeros, StationXML export, FIR decimation,
-response removal.  Tests with the real InSight files skip when ../shared is absent."""
+response removal.  Tests with the real InSight files find them as the package does
+(SEISLVL_DATA, then ../shared/data/insight); under CI=true a missing file fails them."""
 
 import dataclasses
 from pathlib import Path
@@ -12,24 +13,24 @@ from seislvl.errors import ConfigError
 from seislvl.modes import eigenmodes
 from seislvl.presets import get_preset
 from seislvl.response import (
+    LVLPolesZeros,
     append_lvl_stage,
     apply_lvl_response,
     channel_lvl_response,
     decimate_like_seis,
     fir_stages,
     ground_to_counts,
+    lvl_channel_export,
     lvl_poles_zeros,
     lvl_response_stage,
+    minimal_poles_zeros,
     read_channel_response,
     remove_lvl_response,
+    write_lvl_inventory,
 )
 
 obspy = pytest.importorskip("obspy")
 
-SHARED = Path(__file__).resolve().parents[2] / "shared" / "data" / "insight"
-STATIONXML = SHARED / "XB.ELYSE.03.BH_inventory.xml"
-RESP = SHARED / "RESP.XB.ELYSE.65.EHU"
-needs_shared = pytest.mark.skipif(not STATIONXML.exists(), reason="shared InSight data absent")
 F_BAND = np.geomspace(0.1, 45.0, 300)
 
 
@@ -48,51 +49,177 @@ def test_poles_zeros_reproduce_the_hysteretic_model(fig13, sensor):
 
 
 def test_stage_is_unit_at_low_frequency(fig13):
-    st = lvl_response_stage(lvl_poles_zeros(fig13, sensor="VBB U"))
+    pz = minimal_poles_zeros(lvl_poles_zeros(fig13, sensor="VBB U"), band_hz=(0.01, 56.0))
+    st = lvl_response_stage(pz)
     assert st.stage_gain == pytest.approx(1.0, abs=2e-3)
+    assert st.normalization_factor > 0
     assert st.input_units == st.output_units == "M/S"
 
 
-@needs_shared
-def test_stationxml_export_matches_product_within_2pct_2deg(fig13, tmp_path):
-    """ObsPy's evaluation of the response with the LVL stage equals seislvl's LVL transfer
-    function times the original response within 2 % and 2 degrees, 0.1-45 Hz (Fig. 13
-    preset), also after a StationXML write/read round trip."""
-    cr = read_channel_response(STATIONXML, "XB.ELYSE.03.BHU")
-    stage = lvl_response_stage(lvl_poles_zeros(fig13, sensor="VBB U"))
-    inv = append_lvl_stage(cr.inventory, cr.seed_id, stage)
+CHANNELS = [
+    ("vbb_inventory", "XB.ELYSE.03.BHU", None),
+    ("vbb_inventory", "XB.ELYSE.03.BHV", None),
+    ("vbb_inventory", "XB.ELYSE.03.BHW", None),
+    ("sp_resp", None, "SP1"),
+    ("sp_resp", None, "SPZ"),
+]
+
+
+@pytest.mark.parametrize(("role", "seed_id", "sensor"), CHANNELS)
+def test_stationxml_export_matches_product_within_2pct_2deg(fig13, tmp_path, role, seed_id, sensor):
+    """Every channel of the shared VBB inventory and the SP RESP file: the written file, read
+    back, evaluates (ObsPy, and SciPy's freqs_zpk with k = A0 * stage gain) to seislvl's LVL
+    transfer function times the original response within 2 % and 2 degrees over the stage's
+    band; A0 > 0, no pole or zero far outside the band, the inventory's orientation used."""
+    from conftest import insight_path
+
+    cr = read_channel_response(insight_path(role), seed_id)
+    ex = lvl_channel_export(fig13, cr, sensor=sensor)
     path = tmp_path / "with_lvl.xml"
-    inv.write(str(path), format="STATIONXML")
-    back = read_channel_response(path, "XB.ELYSE.03.BHU")
-    assert len(back.response.response_stages) == len(cr.response.response_stages) + 1
-    assert back.response.response_stages[0].name == "LVL"
-    expected = ground_to_counts(fig13, cr.response, F_BAND, sensor="VBB U")
-    got = back.response.get_evalresp_response_for_frequencies(F_BAND, output="VEL")
+    check = write_lvl_inventory(ex, path)
+    assert check["ok"]
+    back = read_channel_response(path, cr.seed_id)
+    stages = back.response.response_stages
+    assert len(stages) == len(cr.response.response_stages) + 1
+    st = stages[0]
+    assert st.name == "LVL"
+    assert st.normalization_factor > 0
+    assert st.stage_gain == pytest.approx(1.0, abs=2e-3)
+    assert st.normalization_frequency <= 0.1 * eigenmodes(fig13).horizontal_frequencies_hz[0]
+    w_top = 2 * np.pi * ex.band_hz[1]
+    assert np.abs(np.array(st.zeros + st.poles)).max() < 100 * w_top
+    assert len(st.poles) <= 15 and len(st.zeros) < len(st.poles)
+    f = np.geomspace(ex.band_hz[0], ex.band_hz[1], 300)
+    expected = ground_to_counts(fig13, cr.response, f, sensor=ex.sensor, layout=ex.layout)
+    got = back.response.get_evalresp_response_for_frequencies(f, output="VEL")
     ratio = got / expected
     assert np.abs(np.abs(ratio) - 1).max() < 0.02
     assert np.abs(np.degrees(np.angle(ratio))).max() < 2.0
+    k = st.normalization_factor * st.stage_gain
+    _, h = scipy.signal.freqs_zpk(st.zeros, st.poles, k, 2 * np.pi * f)
+    ratio = h / channel_lvl_response(fig13, f, sensor=ex.sensor, layout=ex.layout)
+    assert np.abs(np.abs(ratio) - 1).max() < 0.02
+    assert np.abs(np.degrees(np.angle(ratio))).max() < 2.0
+    if seed_id is not None:  # StationXML has azimuth and dip: the sensor axis follows them
+        ch = cr.channel
+        assert f"azimuth {ch.azimuth:g}" in ex.orientation
+        from seislvl.sensors import axis_from_azimuth_dip
+
+        assert ex.layout.sensor(ex.sensor).axis == pytest.approx(
+            axis_from_azimuth_dip(ch.azimuth, ch.dip), abs=1e-12
+        )
+    else:
+        assert "no azimuth/dip" in ex.orientation
     # the original inventory is untouched
-    assert len(cr.inventory.select(channel="BHU")[0][0][0].response.response_stages) == 6
+    assert len(cr.response.response_stages) == len(stages) - 1
 
 
-@needs_shared
-def test_read_channel_errors():
+def test_library_and_orientation_paths_agree(fig13, vbb_inventory_path):
+    """The README path (layout_from_inventory, then the export) and the command line's path
+    (the channel's own azimuth and dip) give the same stage."""
+    import obspy
+
+    from seislvl.sensors import layout_from_inventory
+
+    cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
+    a = lvl_channel_export(fig13, cr)
+    lay = layout_from_inventory(obspy.read_inventory(str(vbb_inventory_path)))
+    b = lvl_channel_export(fig13, cr, layout=lay, use_orientation=False)
+    assert a.stage.normalization_factor == pytest.approx(b.stage.normalization_factor, rel=1e-9)
+    assert np.sort_complex(a.poles_zeros.zeros) == pytest.approx(
+        np.sort_complex(b.poles_zeros.zeros), rel=1e-9
+    )
+
+
+def test_remove_response_with_the_export_keeps_the_polarity(
+    fig13, tmp_path, vbb_inventory_path, vbb_record_path
+):
+    """ObsPy's remove_response on the S0173a BHU record with the exported file correlates
+    +1 with the original inventory's result (the LVL is 1 in the record's 0.1-4 Hz band)."""
+    import obspy
+
+    cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
+    path = tmp_path / "bhu_lvl.xml"
+    write_lvl_inventory(lvl_channel_export(fig13, cr), path)
+    tr = obspy.read(str(vbb_record_path)).select(channel="BHU")[0]
+    tr.trim(tr.stats.starttime, tr.stats.starttime + 3600)
+    pre = (0.05, 0.1, 3.0, 4.0)
+    a = tr.copy().remove_response(cr.inventory, output="VEL", pre_filt=pre)
+    b = tr.copy().remove_response(obspy.read_inventory(str(path)), output="VEL", pre_filt=pre)
+    assert np.corrcoef(a.data, b.data)[0, 1] > 0.999
+
+
+def test_negative_gain_is_carried_by_the_stage_gain(fig13):
+    """A polarity-inverting LVL (k < 0): A0 stays positive and the stage gain is negative, so
+    ObsPy (which evaluates |A0|) and freqs_zpk both give -1 x the magnitude model."""
+    import obspy
+    from obspy.core.inventory.response import InstrumentSensitivity, Response
+
+    pz = minimal_poles_zeros(lvl_poles_zeros(fig13, sensor="SP1"), band_hz=(0.01, 56.0))
+    neg = LVLPolesZeros(pz.zeros, pz.poles, -pz.gain, pz.reference_hz)
+    st = lvl_response_stage(neg)
+    assert st.normalization_factor > 0 and st.stage_gain < 0
+    resp = Response(
+        instrument_sensitivity=InstrumentSensitivity(1.0, 1.0, "M/S", "M/S"),
+        response_stages=[st],
+    )
+    f = np.geomspace(0.1, 50.0, 100)
+    got = resp.get_evalresp_response_for_frequencies(f, output="VEL")
+    assert got == pytest.approx(-pz.evaluate(f), rel=1e-6)
+    assert obspy is not None
+
+
+def test_write_refuses_a_stage_that_does_not_read_back_right(fig13, tmp_path, sp_resp_path):
+    """A stage differing from the model (here the polarity flipped) is refused with the
+    numbers and nothing is written; a low Q, where the viscous equivalent of the hysteretic
+    loss is poor near the resonances, is refused too."""
+    cr = read_channel_response(sp_resp_path)
+    ex = lvl_channel_export(fig13, cr, sensor="SP1")
+    pz = ex.poles_zeros
+    flipped = lvl_response_stage(LVLPolesZeros(pz.zeros, pz.poles, -pz.gain, pz.reference_hz))
+    bad = dataclasses.replace(ex, inventory=append_lvl_stage(cr.inventory, cr.seed_id, flipped))
+    out = tmp_path / "bad.xml"
+    with pytest.raises(ConfigError, match=r"LVL stage read back.*180\.00 deg"):
+        write_lvl_inventory(bad, out)
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+    low_q = dataclasses.replace(fig13, q=5.0)
+    with pytest.raises(ConfigError, match="nothing written"):
+        write_lvl_inventory(lvl_channel_export(low_q, cr, sensor="SP1"), out)
+    assert not out.exists()
+
+
+def test_minimal_realisation_removes_spurious_zeros(fig13):
+    """The state-space zeros include numerically infinite ones (beyond 1e7 rad/s, one in the
+    right half-plane) and near-cancelling pairs; the minimal realisation drops them and still
+    matches the model within 1 % / 1.5 deg up to 50 Hz."""
+    full = lvl_poles_zeros(fig13, sensor="VBB U")
+    assert np.abs(full.zeros).max() > 1e7
+    pz = minimal_poles_zeros(full, band_hz=(0.01, 56.0))
+    assert np.abs(pz.zeros).max() < 2e4 and np.all(pz.zeros.real < 0)
+    assert len(pz.poles) < len(full.poles)
+    f = np.geomspace(0.1, 50.0, 300)
+    ratio = pz.evaluate(f) / channel_lvl_response(fig13, f, sensor="VBB U")
+    assert np.abs(np.abs(ratio) - 1).max() < 0.01
+    assert np.abs(np.degrees(np.angle(ratio))).max() < 1.5
+    with pytest.raises(ConfigError, match="band_hz"):
+        minimal_poles_zeros(full, band_hz=(10.0, 1.0))
+
+
+def test_read_channel_errors(vbb_inventory_path):
     with pytest.raises(ConfigError, match="seed_id"):
-        read_channel_response(STATIONXML)  # three channels: must say which
+        read_channel_response(vbb_inventory_path)  # three channels: must say which
     with pytest.raises(ConfigError, match="seed_id"):
-        read_channel_response(STATIONXML, "XB.ELYSE.03.BHZ")
+        read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHZ")
     with pytest.raises(ConfigError, match="inventory file"):
         read_channel_response(Path(__file__))
-    cr = read_channel_response(STATIONXML, "XB.ELYSE.03.BHV")
+    cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHV")
     with pytest.raises(ConfigError, match="seed_id"):
         append_lvl_stage(cr.inventory, "XB.ELYSE.03.BHZ", None)
 
 
 @pytest.fixture
-def sp_response():
-    if not RESP.exists():
-        pytest.skip("shared InSight data absent")
-    return read_channel_response(RESP).response
+def sp_response(sp_resp_path):
+    return read_channel_response(sp_resp_path).response
 
 
 def test_resp_fir_stage_is_241_taps_500_to_100(sp_response):
@@ -137,6 +264,10 @@ def test_remove_lvl_response_round_trip(fig13):
     raw = scipy.signal.sosfiltfilt(sos, recorded[0].data)[2000:-2000]
     assert np.sqrt(np.mean((a - b) ** 2)) < 0.01 * np.sqrt(np.mean(a**2))
     assert np.sqrt(np.mean((a - raw) ** 2)) > 0.05 * np.sqrt(np.mean(a**2))  # the LVL did act
+    assert "apply_lvl_response(sensor='SP1')" in recorded[0].stats.processing[-1]
+    note = corrected[0].stats.processing[-1]
+    assert "remove_lvl_response(sensor='SP1', water_level=0.001)" in note and "44.76" in note
+    assert len(corrected[0].stats.processing) == 2 and not ground[0].stats.get("processing")
     with pytest.raises(ConfigError):
         remove_lvl_response(recorded, fig13, sensor="SP1", water_level=1.5)
 
@@ -178,11 +309,10 @@ def test_fetch_inventory_asks_the_data_centre(monkeypatch):
         fetch_inventory()
 
 
-@needs_shared
-def test_symmetric_fir_stages_are_expanded_like_obspy():
+def test_symmetric_fir_stages_are_expanded_like_obspy(vbb_inventory_path):
     """StationXML stores half of a symmetric (ODD) FIR; the expanded filter has ObsPy's
     frequency response for each decimation stage of the VBB channel."""
-    cr = read_channel_response(STATIONXML, "XB.ELYSE.03.BHU")
+    cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
     stages = fir_stages(cr.response)
     assert [(t.size, q) for t, q, _ in stages] == [(241, 5), (241, 5), (121, 2)]
     f = np.linspace(0.1, 9.0, 40)

@@ -2,7 +2,6 @@
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,8 +20,6 @@ from seislvl.sensors import (
     vbb_inertia_ratio,
 )
 
-SHARED = Path(__file__).resolve().parents[2] / "shared" / "data" / "insight"
-INVENTORY = SHARED / "XB.ELYSE.03.BH_inventory.xml"
 F = np.array([0.5, 5.0, 20.0, 45.0])
 
 
@@ -118,17 +115,18 @@ def test_axis_from_azimuth_dip():
     assert axis_from_azimuth_dip(90.0, 0.0, x_azimuth_deg=90.0) == pytest.approx([1, 0, 0])
 
 
-@pytest.mark.skipif(not INVENTORY.exists(), reason="shared InSight data not available")
-def test_real_vbb_orientations_give_well_conditioned_translation():
+def test_real_vbb_orientations_give_well_conditioned_translation(vbb_inventory_path):
     """The real U/V/W azimuths and dips (135.1/-29.4, 15.0/-29.2, 255.0/-29.7) span the
     three translations well: condition number of the VBB translation block about 1.26."""
     import obspy
 
-    lay = layout_from_inventory(obspy.read_inventory(str(INVENTORY)))
+    lay = layout_from_inventory(obspy.read_inventory(str(vbb_inventory_path)))
     u = lay.sensor("VBB U")
     assert u.axis == pytest.approx(axis_from_azimuth_dip(135.1, -29.4), abs=1e-12)
     t = transfer_matrix(lay, F)
     assert np.linalg.cond(t[:3, :3, 0]) < 1.5
     assert np.all(np.isfinite(condition_number(t)))
     with pytest.raises(ConfigError, match="channel"):
-        layout_from_inventory(obspy.read_inventory(str(INVENTORY)), channels=("BHZ", "BHV", "BHW"))
+        layout_from_inventory(
+            obspy.read_inventory(str(vbb_inventory_path)), channels=("BHZ", "BHV", "BHW")
+        )

@@ -17,7 +17,7 @@ import numpy as np
 
 from seislvl import __version__
 from seislvl.config import LVLConfig, config_to_dict, load_config, parse_field_value, with_fields
-from seislvl.errors import SeislvlError
+from seislvl.errors import ConfigError, SeislvlError
 from seislvl.geometry import ground_tilt, level_leg_lengths
 from seislvl.modes import eigenmodes
 from seislvl.presets import PRESETS, get_preset
@@ -45,6 +45,26 @@ def _add_config_args(p: argparse.ArgumentParser) -> None:
         metavar="FIELD=VALUE",
         help="replace a field, e.g. kh_g=2e5 or kh_g=1e5,2e5,3e5 (repeatable)",
     )
+
+
+def _add_data_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--data",
+        type=Path,
+        metavar="DIR",
+        help="folder with the InSight files (default: $SEISLVL_DATA, then the repository's "
+        "../shared/data/insight)",
+    )
+
+
+def _data_file(path: Path | str, args: argparse.Namespace) -> Path:
+    """``path`` as given if it exists, else a bare file name looked up in the data folder."""
+    from seislvl.data import data_file
+
+    p = Path(path)
+    if p.exists() or p.parent != Path("."):
+        return p
+    return data_file(p.name, getattr(args, "data", None))
 
 
 def _config(args: argparse.Namespace) -> LVLConfig:
@@ -249,27 +269,46 @@ def _cmd_tf(args: argparse.Namespace) -> int:
 
 def _cmd_response(args: argparse.Namespace) -> int:
     from seislvl.response import (
-        append_lvl_stage,
-        lvl_poles_zeros,
-        lvl_response_stage,
+        lvl_channel_export,
         read_channel_response,
+        sensor_for_channel,
+        write_lvl_inventory,
     )
 
     config = _config(args)
-    cr = read_channel_response(args.inventory, args.channel)
-    sensor = args.sensor
-    if sensor is None:
-        code = cr.seed_id.split(".")[-1]
-        if code[-1] in "UVW" and code[0] in "BHML":
-            sensor = f"VBB {code[-1]}"
-        else:
-            raise _UsageError(f"cannot tell which sensor {cr.seed_id} is: give --sensor")
-    pz = lvl_poles_zeros(config, sensor=sensor)
-    inv = append_lvl_stage(cr.inventory, cr.seed_id, lvl_response_stage(pz))
-    inv.write(str(args.output), format="STATIONXML")
+    cr = read_channel_response(_data_file(args.inventory, args), args.channel)
+    if args.sensor is None and sensor_for_channel(cr.seed_id.split(".")[-1]) is None:
+        raise ConfigError(
+            "--sensor",
+            None,
+            f"a sensor of the layout for {cr.seed_id} (only VBB U/V/W channel codes are "
+            "recognised; e.g. --sensor SPZ for the vertical SP, which is EHU on InSight)",
+        )
+    export = lvl_channel_export(
+        config,
+        cr,
+        sensor=args.sensor,
+        use_orientation=not args.ignore_orientation,
+        x_azimuth_deg=args.x_azimuth,
+    )
+    check = write_lvl_inventory(export, args.output)
+    if args.json:
+        _print_json({"output": str(args.output), **export.to_dict(), "verification": check})
+        return 0
+    st = export.stage
+    checks = [check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")]
+    gain_err = max(c["max_gain_error"] for c in checks)
+    phase_err = max(c["max_phase_error_deg"] for c in checks)
     print(
-        f"wrote {args.output}: {cr.seed_id} with an LVL stage ({sensor}, {len(pz.poles)} "
-        f"poles, {len(pz.zeros)} zeros, Q equivalent at {pz.reference_hz:.2f} Hz)"
+        f"wrote {args.output}: {cr.seed_id} with an LVL stage ({export.sensor}, "
+        f"{len(st.poles)} poles, {len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
+        f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent at "
+        f"{export.poles_zeros.reference_hz:.2f} Hz)"
+    )
+    print(f"orientation: {export.orientation}")
+    print(
+        f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
+        f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz"
     )
     return 0
 
@@ -685,9 +724,24 @@ def _parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("response", help="append the LVL stage to a channel's response")
     _add_config_args(s)
-    s.add_argument("--inventory", type=Path, required=True, help="StationXML or RESP file")
-    s.add_argument("--channel", required=True, help="NET.STA.LOC.CHA")
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        required=True,
+        help="StationXML or RESP file (a bare name is also looked up in the data folder)",
+    )
+    _add_data_arg(s)
+    s.add_argument("--channel", help="NET.STA.LOC.CHA (may be left out for a one-channel file)")
     s.add_argument("--sensor", help="sensor of the layout (default: VBB U/V/W from the code)")
+    s.add_argument(
+        "--ignore-orientation",
+        action="store_true",
+        help="keep the layout's sensor axis instead of the inventory's azimuth and dip",
+    )
+    s.add_argument(
+        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+    )
+    s.add_argument("--json", action="store_true")
     s.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.xml")
     s.set_defaults(func=_cmd_response)
 

@@ -16,11 +16,23 @@ replaced by its viscous equivalent at the lower horizontal eigenfrequency ``w_h`
 eigenvalues of the Rosenbrock pencil), exactly, for every mode.  The VBB gravity-tilt term of
 Eq. 31, which grows as 1/f^2, is not part of the stage (the paper neglects it above 7 Hz; for
 rigid ground motion it stays below 1e-4 of the output).
+
+The exported stage is a minimal realisation (:func:`minimal_poles_zeros`): pole-zero pairs
+that nearly cancel (modes the channel barely sees) are removed, and the numerically infinite
+zeros of the singular pencil (beyond 1e7 rad/s, some in the right half-plane) are absorbed
+into the gain.  The normalisation factor ``A0`` is positive and the stage gain carries the
+sign, as SEED and StationXML readers expect (ObsPy evaluates ``|A0|``).  One function,
+:func:`lvl_channel_export`, builds the stage for a channel, with the channel's orientation
+from the inventory, and :func:`write_lvl_inventory` reads the file back and evaluates it with
+ObsPy against the model before keeping it.
 """
 
 from __future__ import annotations
 
 import copy
+import math
+import os
+import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -39,11 +51,18 @@ from seislvl.matrices import (
     structural_stiffness,
 )
 from seislvl.modes import eigenmodes
-from seislvl.sensors import SensorLayout, default_layout, sensor_response, transfer_matrix
+from seislvl.sensors import (
+    SensorLayout,
+    default_layout,
+    sensor_response,
+    transfer_matrix,
+    with_channel_orientation,
+)
 from seislvl.transfer import _forcing, platform_output_operator
 
 __all__ = [
     "ChannelResponse",
+    "LVLExport",
     "LVLPolesZeros",
     "append_lvl_stage",
     "apply_lvl_response",
@@ -52,10 +71,15 @@ __all__ = [
     "fetch_inventory",
     "fir_stages",
     "ground_to_counts",
+    "lvl_channel_export",
     "lvl_poles_zeros",
     "lvl_response_stage",
+    "minimal_poles_zeros",
     "read_channel_response",
     "remove_lvl_response",
+    "sensor_for_channel",
+    "verify_lvl_response",
+    "write_lvl_inventory",
 ]
 
 
@@ -291,22 +315,94 @@ def lvl_poles_zeros(
     return LVLPolesZeros(z, p, float(gain.real), w_ref / (2 * np.pi))
 
 
+def minimal_poles_zeros(
+    pz: LVLPolesZeros,
+    *,
+    band_hz: tuple[float, float],
+    cancel_tol: float = 3e-3,
+    far_factor: float = 100.0,
+) -> LVLPolesZeros:
+    """A minimal pole-zero realisation of ``pz`` for the band ``band_hz``.
+
+    Two reductions, both bounded on the ``j omega`` axis:
+
+    * a zero within ``cancel_tol * |Re p|`` of a pole ``p`` cancels it: on the imaginary axis
+      ``|s - z| / |s - p|`` then stays within ``cancel_tol`` of 1 (``|s - p| >= |Re p|``);
+      these are modes the channel barely excites or sees;
+    * a pole or zero beyond ``far_factor`` times the band's upper angular frequency is
+      replaced by its value at ``s = 0`` (``s - x -> -x``, absorbed into the gain), changing
+      the band by about ``1 / far_factor`` at most.  This removes the numerically infinite
+      zeros of the Rosenbrock pencil (near 1e8 rad/s, some in the right half-plane).
+
+    Parameters
+    ----------
+    pz
+        Poles and zeros from :func:`lvl_poles_zeros`.
+    band_hz
+        ``(low, high)`` frequencies the stage is used over [Hz].
+    cancel_tol, far_factor
+        The two thresholds above.
+
+    Returns
+    -------
+    LVLPolesZeros
+        The reduced realisation; :func:`verify_lvl_response` checks it against the model.
+    """
+    if not (0 < band_hz[0] < band_hz[1] and math.isfinite(band_hz[1])):
+        raise ConfigError("band_hz", band_hz, "0 < low < high, finite")
+    if not (0 <= cancel_tol < 0.05):
+        raise ConfigError("cancel_tol", cancel_tol, "0 <= cancel_tol < 0.05")
+    if not far_factor >= 10:
+        raise ConfigError("far_factor", far_factor, ">= 10")
+    zeros, poles = list(pz.zeros), list(pz.poles)
+    while zeros and poles:
+        d = np.array([[abs(p - z) / max(abs(p.real), 1e-300) for p in poles] for z in zeros])
+        i, j = np.unravel_index(int(np.argmin(d)), d.shape)
+        if d[i, j] > cancel_tol:
+            break
+        zeros.pop(int(i))
+        poles.pop(int(j))
+    w_far = far_factor * 2 * np.pi * band_hz[1]
+    gain = complex(pz.gain)
+    far_z = [z for z in zeros if abs(z) > w_far]
+    far_p = [p for p in poles if abs(p) > w_far]
+    gain *= np.prod([-z for z in far_z]) / np.prod([-p for p in far_p])
+    zeros = [z for z in zeros if abs(z) <= w_far]
+    poles = [p for p in poles if abs(p) <= w_far]
+    if abs(gain.imag) > 1e-6 * abs(gain):  # far singularities come in conjugate pairs
+        raise ConfigError("far singularities", gain, "conjugate pairs (a real gain)")
+    return LVLPolesZeros(
+        np.array(zeros, dtype=complex), np.array(poles, dtype=complex), gain.real, pz.reference_hz
+    )
+
+
 def lvl_response_stage(
     pz: LVLPolesZeros, *, stage_sequence_number: int = 1, normalization_frequency_hz: float = 1.0
 ) -> Any:
     """The LVL as an ObsPy ``PolesZerosResponseStage`` (M/S in, M/S out).
 
-    ``stage_gain`` is ``|H|`` at the normalisation frequency (signed as ``Re H``, +1 for the
-    LVL at low frequency) and ``normalization_factor`` ``A0 = k / stage_gain``, so that
-    ``|A0 prod(s - z)/prod(s - p)| = 1`` there, as StationXML expects.  A right-half-plane
-    zero (the sensors off the centre see rotation) makes ``A0`` negative.
+    The normalisation factor ``A0 = 1 / |prod(s - z) / prod(s - p)|`` at the normalisation
+    frequency is positive; the stage gain ``k / A0`` carries the sign of ``k``, so that
+    ``stage_gain * A0 * prod(s - z) / prod(s - p)`` equals ``H(s)`` as SciPy's ``freqs_zpk``
+    (``k = A0 * stage_gain``) and ObsPy (which evaluates ``|A0|``) both compute it.  The
+    normalisation frequency belongs in the flat band, below the resonances (Sect. 3).  Give
+    it a realisation from :func:`minimal_poles_zeros`: the unreduced one has right-half-plane
+    zeros near 1e8 rad/s that turn the shape's sign at the normalisation frequency, and the
+    stage gain then comes out as -1 for a channel of gain +1.
+
+    Raises
+    ------
+    ConfigError
+        If the normalisation frequency is not a positive number.
     """
     from obspy.core.inventory.response import PolesZerosResponseStage
 
+    if not (math.isfinite(normalization_frequency_hz) and normalization_frequency_hz > 0):
+        raise ConfigError("normalization_frequency_hz", normalization_frequency_hz, "> 0")
     s = 2j * np.pi * normalization_frequency_hz
     shape = np.prod(s - pz.zeros) / np.prod(s - pz.poles)
-    h = pz.gain * shape
-    stage_gain = float(abs(h) if h.real >= 0 else -abs(h))
+    a0 = float(1.0 / abs(shape))
+    stage_gain = float(pz.gain / a0)
     return PolesZerosResponseStage(
         stage_sequence_number=stage_sequence_number,
         stage_gain=stage_gain,
@@ -317,7 +413,7 @@ def lvl_response_stage(
         normalization_frequency=normalization_frequency_hz,
         zeros=[complex(x) for x in pz.zeros],
         poles=[complex(x) for x in pz.poles],
-        normalization_factor=float(pz.gain / stage_gain),
+        normalization_factor=a0,
         name="LVL",
         description=f"SEIS leveling system, viscous equivalent of Q at {pz.reference_hz:.2f} Hz",
         input_units_description="Ground velocity along the channel axis",
@@ -360,6 +456,290 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
         f = resp.instrument_sensitivity.frequency if resp.instrument_sensitivity else 1.0
         resp.recalculate_overall_sensitivity(f)
     return inv
+
+
+_VBB_BANDS = "BHMLS"  # SEED band codes of the VBB channels (U/V/W orientation codes)
+
+
+def sensor_for_channel(code: str) -> str | None:
+    """The default-layout sensor of a SEED channel code: ``"VBB U"`` for ``BHU`` etc.
+
+    Returns ``None`` when the code does not name a VBB (the SPs must be given explicitly:
+    on InSight ``EHU`` is the vertical SP, ``EHV``/``EHW`` the horizontal ones).
+    """
+    if len(code) == 3 and code[-1] in "UVW" and code[0] in _VBB_BANDS:
+        return f"VBB {code[-1]}"
+    return None
+
+
+@dataclass(frozen=True)
+class LVLExport:
+    """The LVL stage of one channel, ready to be written (:func:`lvl_channel_export`).
+
+    Attributes
+    ----------
+    seed_id
+        ``NET.STA.LOC.CHA``.
+    sensor
+        Sensor of ``layout`` the stage models.
+    layout
+        The layout used (with the channel's orientation from the inventory by default).
+    orientation
+        Where the sensor's axis came from, in words.
+    config
+        The LVL configuration.
+    poles_zeros
+        The minimal realisation written into the stage.
+    full_size
+        ``(n_poles, n_zeros)`` of the state-space realisation before reduction.
+    stage
+        The ObsPy ``PolesZerosResponseStage``.
+    inventory
+        Copy of the channel's inventory with the stage first in its response.
+    original_response
+        The channel's response without the LVL.
+    band_hz
+        Band the stage is checked over [Hz].
+    """
+
+    seed_id: str
+    sensor: str
+    layout: SensorLayout
+    orientation: str
+    config: LVLConfig
+    poles_zeros: LVLPolesZeros
+    full_size: tuple[int, int]
+    stage: Any
+    inventory: Any
+    original_response: Any
+    band_hz: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Summary for JSON output."""
+        st = self.stage
+        return {
+            "seed_id": self.seed_id,
+            "sensor": self.sensor,
+            "orientation": self.orientation,
+            "n_poles": len(st.poles),
+            "n_zeros": len(st.zeros),
+            "full_n_poles_zeros": list(self.full_size),
+            "normalization_factor": st.normalization_factor,
+            "normalization_frequency_hz": st.normalization_frequency,
+            "stage_gain": st.stage_gain,
+            "band_hz": list(self.band_hz),
+            "max_singularity_rad_s": float(
+                np.abs(np.concatenate([self.poles_zeros.poles, self.poles_zeros.zeros])).max()
+            ),
+        }
+
+
+def lvl_channel_export(
+    config: LVLConfig,
+    channel: ChannelResponse,
+    *,
+    sensor: str | None = None,
+    layout: SensorLayout | None = None,
+    use_orientation: bool = True,
+    x_azimuth_deg: float = 0.0,
+    band_hz: tuple[float, float] | None = None,
+) -> LVLExport:
+    """The LVL response stage of a channel (Sect. 5.2, 7): one path for the command line and
+    the library.
+
+    Parameters
+    ----------
+    config
+        LVL configuration (finite ground stiffnesses).
+    channel
+        From :func:`read_channel_response`.
+    sensor
+        Sensor of the layout; default from the channel code (:func:`sensor_for_channel`).
+    layout
+        Base layout (default :func:`seislvl.sensors.default_layout`).
+    use_orientation
+        Take the sensor's axis from the channel's azimuth and dip (default).  A file without
+        them (a RESP file) keeps the layout's axis, and ``orientation`` says so.
+    x_azimuth_deg
+        Geographic azimuth of the LVL's +X axis [deg].
+    band_hz
+        Band of the stage [Hz]; default 0.01 Hz to 1.25 times the upper horizontal
+        resonance (above it the viscous equivalent of Q drifts from the hysteretic model).
+
+    Returns
+    -------
+    LVLExport
+
+    Raises
+    ------
+    ConfigError
+        If the sensor cannot be told from the channel code, or for invalid values.
+    """
+    code = channel.seed_id.split(".")[-1]
+    if sensor is None:
+        sensor = sensor_for_channel(code)
+        if sensor is None:
+            raise ConfigError(
+                "sensor",
+                None,
+                f"a sensor name for {channel.seed_id} (only VBB U/V/W codes are recognised; "
+                "give e.g. SPZ or SP1)",
+            )
+    lay = default_layout() if layout is None else layout
+    lay.sensor(sensor)  # unknown names raise here
+    ch = channel.channel
+    if not use_orientation:
+        orientation = "the layout's axis (inventory orientation not used)"
+    elif ch.azimuth is None or ch.dip is None:
+        orientation = "the layout's axis (the file gives no azimuth/dip)"
+    else:
+        lay = with_channel_orientation(
+            lay, sensor, float(ch.azimuth), float(ch.dip), x_azimuth_deg=x_azimuth_deg
+        )
+        orientation = (
+            f"inventory azimuth {float(ch.azimuth):g} deg, dip {float(ch.dip):g} deg "
+            f"(LVL +X at azimuth {x_azimuth_deg:g} deg)"
+        )
+    f_h = eigenmodes(config).horizontal_frequencies_hz
+    if band_hz is None:
+        band_hz = (0.01, 1.25 * float(f_h[1]))
+    band_hz = (float(band_hz[0]), float(band_hz[1]))
+    full = lvl_poles_zeros(config, sensor=sensor, layout=lay)
+    pz = minimal_poles_zeros(full, band_hz=band_hz)
+    sens = channel.response.instrument_sensitivity
+    f_norm = float(sens.frequency) if sens is not None and sens.frequency else 1.0
+    if not (band_hz[0] <= f_norm <= 0.1 * float(f_h[0])):
+        f_norm = 0.1 * float(f_h[0])  # flat band: a decade below the lower resonance
+    stage = lvl_response_stage(pz, normalization_frequency_hz=f_norm)
+    inv = append_lvl_stage(channel.inventory, channel.seed_id, stage)
+    return LVLExport(
+        channel.seed_id,
+        sensor,
+        lay,
+        orientation,
+        config,
+        pz,
+        (len(full.poles), len(full.zeros)),
+        stage,
+        inv,
+        channel.response,
+        band_hz,
+    )
+
+
+def _stage_response(stage: Any) -> Any:
+    """A one-stage ObsPy ``Response`` (its sensitivity is the stage's, so evalresp's
+    sensitivity check agrees)."""
+    from obspy.core.inventory.response import InstrumentSensitivity, Response
+
+    sens = InstrumentSensitivity(
+        value=abs(stage.stage_gain),
+        frequency=stage.stage_gain_frequency,
+        input_units=stage.input_units,
+        output_units=stage.output_units,
+    )
+    return Response(instrument_sensitivity=sens, response_stages=[copy.deepcopy(stage)])
+
+
+def verify_lvl_response(
+    export: LVLExport,
+    response: Any,
+    *,
+    n_freq: int = 400,
+    gain_tol: float = 0.02,
+    phase_tol_deg: float = 2.0,
+) -> dict[str, Any]:
+    """Compare a response holding the LVL stage with the model over the export's band.
+
+    Three evaluations against seislvl's hysteretic LVL transfer function
+    (:func:`channel_lvl_response`): ObsPy's evaluation of the whole response divided by the
+    original response (``get_evalresp_response_for_frequencies``), ObsPy's evaluation of
+    the LVL stage alone, and SciPy's ``freqs_zpk`` with ``k = A0 * stage_gain``.
+
+    Returns
+    -------
+    dict
+        ``max_gain_error`` (fraction), ``max_phase_error_deg`` and the frequency of each
+        for every evaluation, and ``ok`` (all within the tolerances).
+    """
+    f = np.geomspace(*export.band_hz, n_freq)
+    model = channel_lvl_response(export.config, f, sensor=export.sensor, layout=export.layout)
+    original = export.original_response.get_evalresp_response_for_frequencies(f, output="VEL")
+    whole = response.get_evalresp_response_for_frequencies(f, output="VEL") / original
+    stage = response.response_stages[0]
+    alone = _stage_response(stage).get_evalresp_response_for_frequencies(f, output="VEL")
+    k = stage.normalization_factor * stage.stage_gain
+    _, zpk = scipy.signal.freqs_zpk(
+        np.array(stage.zeros, dtype=complex), np.array(stage.poles, dtype=complex), k, 2 * np.pi * f
+    )
+    out: dict[str, Any] = {"band_hz": list(export.band_hz), "ok": True}
+    for name, h in (("obspy_response", whole), ("obspy_stage", alone), ("scipy_freqs_zpk", zpk)):
+        ratio = h / model
+        g = np.abs(np.abs(ratio) - 1)
+        ph = np.abs(np.degrees(np.angle(ratio)))
+        out[name] = {
+            "max_gain_error": float(g.max()),
+            "at_hz": float(f[np.argmax(g)]),
+            "max_phase_error_deg": float(ph.max()),
+            "phase_at_hz": float(f[np.argmax(ph)]),
+        }
+        out["ok"] &= bool(g.max() <= gain_tol and ph.max() <= phase_tol_deg)
+    return out
+
+
+def write_lvl_inventory(
+    export: LVLExport,
+    path: str | Path,
+    *,
+    gain_tol: float = 0.02,
+    phase_tol_deg: float = 2.0,
+) -> dict[str, Any]:
+    """Write the inventory with the LVL stage as StationXML, only if it reads back right.
+
+    The file is written next to ``path`` under a temporary name, read back with ObsPy and
+    evaluated (:func:`verify_lvl_response`); it replaces ``path`` only when every
+    evaluation is within ``gain_tol`` and ``phase_tol_deg`` over the export's band.
+
+    Returns
+    -------
+    dict
+        The verification.
+
+    Raises
+    ------
+    ConfigError
+        With the numbers, if the file read back differs from the model (nothing is
+        written), or if ``path`` cannot be written.
+    """
+    target = Path(path)
+    try:
+        fd, tmp = tempfile.mkstemp(suffix=".xml", prefix=".lvl-", dir=target.parent or ".")
+        os.close(fd)
+    except OSError as exc:
+        raise ConfigError("output", str(path), f"a writable location ({exc})") from None
+    try:
+        export.inventory.write(tmp, format="STATIONXML")
+        back = read_channel_response(tmp, export.seed_id)
+        check = verify_lvl_response(
+            export, back.response, gain_tol=gain_tol, phase_tol_deg=phase_tol_deg
+        )
+        if not check["ok"]:
+            worst = max(
+                (check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")),
+                key=lambda c: c["max_gain_error"] / gain_tol + c["max_phase_error_deg"],
+            )
+            raise ConfigError(
+                "LVL stage read back",
+                f"{100 * worst['max_gain_error']:.2f} % at {worst['at_hz']:.3g} Hz, "
+                f"{worst['max_phase_error_deg']:.2f} deg at {worst['phase_at_hz']:.3g} Hz",
+                f"within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model over "
+                f"{export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written",
+            )
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return check
 
 
 def ground_to_counts(
@@ -459,6 +839,15 @@ def _apply(
     water_level: float,
 ) -> Any:
     st = stream.copy()
+    f_h = eigenmodes(config).horizontal_frequencies_hz
+    note = (
+        f"seislvl {_version()}: "
+        + (f"remove_lvl_response(sensor={sensor!r}, water_level={water_level:g})" if invert
+           else f"apply_lvl_response(sensor={sensor!r})")
+        + f": LVL with horizontal modes at {f_h[0]:.2f}/{f_h[1]:.2f} Hz, "
+        + ("divided out" if invert else "applied")
+        + " in the frequency domain"
+    )  # fmt: skip
     for tr in st:
         n = tr.stats.npts
         nfft = int(2 ** np.ceil(np.log2(2 * n)))
@@ -472,7 +861,14 @@ def _apply(
             h = 1.0 / h
         spec = np.fft.rfft(tr.data.astype(float), nfft) * h
         tr.data = np.fft.irfft(spec, nfft)[:n]
+        tr.stats.setdefault("processing", []).append(note)
     return st
+
+
+def _version() -> str:
+    from seislvl import __version__
+
+    return __version__
 
 
 def apply_lvl_response(
@@ -501,7 +897,8 @@ def remove_lvl_response(
     Returns
     -------
     obspy.Stream
-        A corrected copy.
+        A corrected copy; each trace's ``stats.processing`` records the correction (sensor,
+        water level, the configuration's horizontal modes), as ObsPy's own processing does.
     """
     if not 0 <= water_level < 1:
         raise ConfigError("water_level", water_level, "0 <= water_level < 1")

@@ -66,6 +66,7 @@ __all__ = [
     "transfer_matrix",
     "transfer_matrix_parts",
     "vbb_inertia_ratio",
+    "with_channel_orientation",
 ]
 
 #: Mars surface gravity [m/s^2].
@@ -246,6 +247,50 @@ def default_layout() -> SensorLayout:
     return SensorLayout(tuple(sensors))
 
 
+def with_channel_orientation(
+    layout: SensorLayout,
+    name: str,
+    azimuth_deg: float,
+    dip_deg: float,
+    *,
+    x_azimuth_deg: float = 0.0,
+) -> SensorLayout:
+    """Copy of ``layout`` with the axis of sensor ``name`` set from a SEED azimuth and dip.
+
+    A VBB proof mass is put half-way to the ring (0.0625 m) along the horizontal direction of
+    its new axis, as in the default layout; an SP keeps its position.  The sensor's gain is
+    kept.
+
+    Parameters
+    ----------
+    layout
+        Layout to modify.
+    name
+        Sensor of ``layout`` (e.g. ``"VBB U"``).
+    azimuth_deg, dip_deg
+        SEED azimuth (clockwise from north) and dip (positive downwards) [deg].
+    x_azimuth_deg
+        Geographic azimuth of the LVL's +X axis [deg].
+
+    Raises
+    ------
+    ConfigError
+        If the sensor is unknown or the angles are not finite.
+    """
+    old = layout.sensor(name)
+    if not (math.isfinite(azimuth_deg) and math.isfinite(dip_deg) and abs(dip_deg) <= 90):
+        raise ConfigError(
+            f"{name} azimuth/dip", (azimuth_deg, dip_deg), "finite, dip within -90..90 deg"
+        )
+    axis = axis_from_azimuth_dip(azimuth_deg, dip_deg, x_azimuth_deg=x_azimuth_deg)
+    if old.is_pendulum:
+        az = math.degrees(math.atan2(axis[1], axis[0]))
+        new = replace(_vbb(name, az, axis), gain=old.gain)
+    else:
+        new = replace(old, axis=tuple(axis))
+    return layout.with_sensor(new)
+
+
 def layout_from_inventory(
     inventory: object,
     *,
@@ -257,7 +302,7 @@ def layout_from_inventory(
     """Replace VBB orientations by those of an ObsPy ``Inventory`` (azimuth, dip).
 
     Each VBB proof mass is put half-way to the ring (0.0625 m) along the horizontal direction
-    of its axis, as in the default layout.
+    of its axis, as in the default layout (:func:`with_channel_orientation`).
 
     Parameters
     ----------
@@ -286,11 +331,9 @@ def layout_from_inventory(
         ch = chans[0]
         if ch.azimuth is None or ch.dip is None:
             raise ConfigError(f"{code}.azimuth/dip", (ch.azimuth, ch.dip), "numbers")
-        axis = axis_from_azimuth_dip(float(ch.azimuth), float(ch.dip), x_azimuth_deg=x_azimuth_deg)
-        az = math.degrees(math.atan2(axis[1], axis[0]))
-        old = layout.sensor(name)
-        new = _vbb(name, az, axis)
-        layout = layout.with_sensor(replace(new, gain=old.gain))
+        layout = with_channel_orientation(
+            layout, name, float(ch.azimuth), float(ch.dip), x_azimuth_deg=x_azimuth_deg
+        )
     return layout
 
 
