@@ -9,8 +9,11 @@ from seislvl.cli import main
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    from conftest import insight_path
+
+    data = insight_path("sp_resp").parent  # CI: fails if the shared data are missing
     out = tmp_path_factory.mktemp("report")
-    assert main(["reproduce", "-o", str(out), "--quick"]) == 0
+    assert main(["reproduce", "-o", str(out), "--quick", "--data", str(data)]) == 0
     return out
 
 
@@ -66,3 +69,32 @@ def test_results_json_pairs_paper_and_model(report):
     pv = res["phase_velocity"]["10-20 Hz"]
     assert pv["plane wave, 300 m"] == pytest.approx(150, rel=0.02)
     assert "vbb_dip_deg" in res["calibration"]["largest_error_sources"]
+
+
+def test_report_ran_on_the_real_data(report):
+    """With --data every section that can use the InSight files ran on them, and the report
+    says so (section, file, where it was found)."""
+    res = json.loads((report / "results.json").read_text())
+    real = res["real_data"]
+    assert real["source"] == "--data"
+    ran = {e["section"]: e for e in real["sections"]}
+    assert all(e["ran"] for e in ran.values()), ran
+    assert {"Sect. 6: data filtering", "Eq. 22: InSight VBB orientations"} <= set(ran)
+    assert "InSight VBB orientations" in res["transfer_matrix"]
+    assert res["decimation"]["alias_hz"] > 0
+    html = (report / "index.html").read_text()
+    assert "Real InSight data" in html and "Skipped" not in html
+
+
+def test_sections_without_the_file_say_why(tmp_path):
+    from seislvl.data import DataDir
+    from seislvl.report import Report, _decimation, _real_data_section
+
+    rep = Report(tmp_path)
+    empty = DataDir(tmp_path, "SEISLVL_DATA")
+    _decimation(rep, empty)
+    _real_data_section(rep, empty)
+    (entry,) = rep.results["real_data"]["sections"]
+    assert not entry["ran"] and "RESP.XB.ELYSE.65.EHU is not in" in entry["detail"]
+    assert "SEISLVL_DATA" in entry["detail"]
+    assert "decimation" not in rep.results

@@ -1,5 +1,5 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
-invert | ground | synth-noise | resonance | hp3 | rotation | calibration | reproduce``.
+invert | ground | synth-noise | resonance | hp3 | rotation | calibration | fetch | reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -639,10 +639,40 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fetch(args: argparse.Namespace) -> int:
+    from seislvl.data import DATA_ENV
+    from seislvl.response import fetch_inventory, fetch_waveforms
+
+    if (args.start is None) != (args.end is None):
+        raise ConfigError("--start/--end", (args.start, args.end), "both or neither")
+    where = dict(
+        network=args.network,
+        station=args.station,
+        location=args.location,
+        channel=args.channel,
+        data_centre=args.data_centre,
+        timeout_s=args.timeout,
+    )
+    stem = f"{args.network}.{args.station}.{args.location}.{args.channel.rstrip('?*')}"
+    inv = fetch_inventory(**where)
+    args.output.mkdir(parents=True, exist_ok=True)
+    xml = args.output / f"{stem}_inventory.xml"
+    inv.write(str(xml), format="STATIONXML")
+    n = sum(len(sta) for net in inv for sta in net)
+    print(f"wrote {xml}: {n} channel(s) with responses from {args.data_centre}")
+    if args.start is not None:
+        st = fetch_waveforms(args.start, args.end, **where)
+        mseed = args.output / f"{stem}_raw.mseed"
+        st.write(str(mseed), format="MSEED")
+        print(f"wrote {mseed}: {len(st)} trace(s), {sum(tr.stats.npts for tr in st)} samples")
+    print(f"use it with --data {args.output} or {DATA_ENV}={args.output}")
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
-    rep = reproduce(args.output, quick=args.quick)
+    rep = reproduce(args.output, quick=args.quick, data=args.data)
     print(f"wrote {rep.index_html} and {rep.out_dir / 'results.json'}")
     return 0
 
@@ -870,9 +900,22 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", type=Path, metavar="FILE.png")
     s.set_defaults(func=_cmd_calibration)
 
+    s = sub.add_parser("fetch", help="download InSight metadata (and waveforms) over FDSN")
+    s.add_argument("--network", default="XB")
+    s.add_argument("--station", default="ELYSE")
+    s.add_argument("--location", default="03")
+    s.add_argument("--channel", default="BH?", help="channel code, wildcards allowed")
+    s.add_argument("--data-centre", default="IPGP", help="FDSN data centre (IPGP, IRIS or a URL)")
+    s.add_argument("--timeout", type=float, default=60.0, help="seconds per request")
+    s.add_argument("--start", help="also fetch raw waveforms from this time (with --end)")
+    s.add_argument("--end", help="end time of the waveforms")
+    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_fetch)
+
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))
     s.add_argument("--quick", action="store_true", help="coarser sweeps")
+    _add_data_arg(s)
     s.set_defaults(func=_cmd_reproduce)
     return p
 

@@ -37,6 +37,7 @@ import numpy as np
 
 from seislvl import __version__
 from seislvl.config import LVLConfig
+from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
 from seislvl.forward import horizontal_frequencies
 from seislvl.geometry import ground_tilt
 from seislvl.ground import (
@@ -100,11 +101,15 @@ class Report:
         The content of ``results.json``.
     figures
         Names of the figure files written.
+    real_data
+        One entry per section that can use the real InSight files: ``section``, ``file``,
+        ``ran`` (on the real file) and ``detail`` (where it was found, or why not).
     """
 
     out_dir: Path
     results: dict[str, Any] = field(default_factory=dict)
     figures: list[str] = field(default_factory=list)
+    real_data: list[dict[str, Any]] = field(default_factory=list)
     _html: list[str] = field(default_factory=list, repr=False)
 
     @property
@@ -496,12 +501,28 @@ def _transfer_figures(rep: Report, n: int) -> None:
     rep.figure(fig, "fig13_15_transfer.png", "Figs. 13-15 analogues")
 
 
-def _transfer_matrix(rep: Report) -> None:
+def _real_file(rep: Report, data: DataDir | None, role: str, section: str) -> Path | None:
+    """The InSight file for ``section``, recording in the report whether it ran on it."""
+    name = INSIGHT_FILES[role]
+    path = data.file(name) if data is not None else None
+    if path is None:
+        reason = (
+            f"{name} is not in {data.path} (from {data.source})"
+            if data is not None
+            else f"no data folder (give --data DIR or set {DATA_ENV})"
+        )
+    else:
+        reason = f"{path} (from {data.source})"  # type: ignore[union-attr]
+    rep.real_data.append({"section": section, "file": name, "ran": path is not None,
+                          "detail": reason})  # fmt: skip
+    return path
+
+
+def _transfer_matrix(rep: Report, data: DataDir | None) -> None:
     f = np.geomspace(1.0, 100.0, 200)
     layouts = {"default layout": default_layout()}
-    inventory = Path(__file__).resolve().parents[3] / "shared/data/insight"
-    inv_path = inventory / "XB.ELYSE.03.BH_inventory.xml"
-    if inv_path.exists():
+    inv_path = _real_file(rep, data, "vbb_inventory", "Eq. 22: InSight VBB orientations")
+    if inv_path is not None:
         import obspy
 
         layouts["InSight VBB orientations"] = layout_from_inventory(
@@ -529,10 +550,13 @@ def _transfer_matrix(rep: Report) -> None:
     rep.figure(fig, "eq22_condition.png", "Condition number of the transfer matrix")
 
 
-def _decimation(rep: Report) -> None:
-    resp_path = Path(__file__).resolve().parents[3] / "shared/data/insight/RESP.XB.ELYSE.65.EHU"
-    if not resp_path.exists():
-        rep.section("Sect. 6: data filtering", "Skipped: the SP RESP file is not available.")
+def _decimation(rep: Report, data: DataDir | None) -> None:
+    resp_path = _real_file(rep, data, "sp_resp", "Sect. 6: data filtering")
+    if resp_path is None:
+        rep.section(
+            "Sect. 6: data filtering",
+            "Skipped: " + html.escape(rep.real_data[-1]["detail"]) + ".",
+        )
         return
     import obspy
     import scipy.signal
@@ -852,7 +876,32 @@ def _rotation_section(rep: Report, quick: bool) -> None:
     )
 
 
-def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) -> Report:
+def _real_data_section(rep: Report, data: DataDir | None) -> None:
+    where = (
+        f"{html.escape(str(data.path))} (from {data.source})"
+        if data is not None
+        else f"none found (give --data DIR or set {DATA_ENV})"
+    )
+    rep.results["real_data"] = {
+        "data_dir": None if data is None else str(data.path),
+        "source": None if data is None else data.source,
+        "sections": rep.real_data,
+    }
+    rep.section(
+        "Real InSight data",
+        f"Data folder: {where}. Sections that can use the real InSight files, and whether "
+        "they ran on them:",
+    )
+    rep.table(
+        ["section", "file", "ran on real data", "detail"],
+        [[e["section"], e["file"], "yes" if e["ran"] else "skipped", e["detail"]]
+         for e in rep.real_data],
+    )  # fmt: skip
+
+
+def reproduce(
+    out_dir: str | Path = "seislvl-report", *, quick: bool = False, data: str | Path | None = None
+) -> Report:
     """Regenerate the paper's model results into ``out_dir``.
 
     Parameters
@@ -862,11 +911,21 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     quick
         Coarser sweeps, 1e5 instead of 1e6 inversion draws, shorter synthetic records (about
         30 s instead of a few minutes, plus a one-time compilation of about 12 s).
+    data
+        Folder with the real InSight files (:func:`seislvl.data.find_data_dir`: default
+        ``SEISLVL_DATA``, then the repository's ``../shared/data/insight``).  The report lists
+        which sections ran on real data and which were skipped, and why.
 
     Returns
     -------
     Report
+
+    Raises
+    ------
+    ConfigError
+        If ``data`` or ``SEISLVL_DATA`` names something that is not a folder.
     """
+    data_dir = find_data_dir(data)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rep = Report(out)
@@ -879,11 +938,12 @@ def reproduce(out_dir: str | Path = "seislvl-report", *, quick: bool = False) ->
     _sweeps(rep, n)
     _assumptions(rep, n)
     _transfer_figures(rep, n)
-    _transfer_matrix(rep)
-    _decimation(rep)
+    _transfer_matrix(rep, data_dir)
+    _decimation(rep, data_dir)
     _ground_section(rep)
     _inversion_sections(rep, 100_000 if quick else 1_000_000)
     _resonance_section(rep, quick)
     _rotation_section(rep, quick)
+    _real_data_section(rep, data_dir)
     rep.write()
     return rep
