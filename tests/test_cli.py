@@ -368,3 +368,56 @@ def test_hp3_rotation_and_calibration_commands(capsys, tmp_path):
     assert code == 0 and "largest_error_sources" in json.loads(out)
     code, _, err = run(capsys, "rotation", str(tmp_path / "missing"))
     assert code == 2 and "HP3 record" in err
+
+
+def test_tilt_rejects_millimetres(capsys):
+    code, out, err = run(capsys, "tilt", "75.5", "125.7", "125.7")
+    assert code == 2 and out == ""
+    assert "leg_lengths_m[0]" in err and "0.0755 to 0.1345 m" in err and "millimetres" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_real_vbb_record_gives_a_statement_not_picks(
+    capsys, tmp_path, vbb_record_path, vbb_inventory_path
+):
+    """The 10 sps S0173a record: raw U/V/W need the inventory; rotated, the model's
+    resonances (45 Hz) are far above its 5 Hz Nyquist frequency: no picks, exit 2, with the
+    reason; the PSD plot is in m/s and marks the resonances as out of band."""
+    rec, inv = str(vbb_record_path), str(vbb_inventory_path)
+    code, _, err = run(capsys, "resonance", rec)
+    assert code == 2 and "--inventory" in err
+    png = tmp_path / "psd.png"
+    code, out, err = run(
+        capsys, "resonance", rec, "--inventory", inv, "--band", "1", "4", "--plot", str(png)
+    )
+    assert code == 2 and "cannot be in this record" in err and "Nyquist" in err
+    assert "resonance " not in out and "rotated to Z/N/E" in out
+    assert png.stat().st_size > 1000
+    code, out, _ = run(capsys, "resonance", rec, "--inventory", inv, "--json")
+    data = json.loads(out)
+    assert code == 2 and data["picks"] is None and data["units"] == "m/s"
+    assert data["band_check"]["nyquist_hz"] == 5.0 and not data["band_check"]["can_pick"]
+    # forced: the band-edge pick is flagged, and the forced inversion says what it overrode
+    code, out, err = run(
+        capsys, "resonance", rec, "--inventory", inv, "--band", "1", "4", "--force",
+        "--window", "0", "--invert", "--draws", "1000", "--quiet",
+    )  # fmt: skip
+    assert code == 0 and "FLAGGED: band edge" in out
+    assert "forced (--force) despite: flagged picks" in out and "cannot be in this record" in out
+
+
+def test_invert_refuses_flagged_picks_unless_forced(capsys, tmp_path):
+    assert main(["synth-noise", "--preset", "fig14", "--hours", "0.1", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    args = ["resonance", str(tmp_path / "LVL.mseed"), "--window", "0", "--preset", "fig14",
+            "--band", "20", "29", "--invert", "--draws", "2000", "--quiet", "--json"]  # fmt: skip
+    code, out, err = run(capsys, *args)
+    data = json.loads(out)
+    assert code == 2 and "refused" in data["inversion"] and "band edge" in err
+    assert data["picks"]["flagged"] and ["band edge"] in data["picks"]["flags"]
+    code, out, _ = run(capsys, *args, "--force")
+    data = json.loads(out)
+    assert code == 0 and data["inversion"]["forced_despite"]
+    code, out, _ = run(capsys, *args[:6], "--invert", "--draws", "2000", "--quiet", "--json")
+    data = json.loads(out)
+    assert code == 0 and not data["picks"]["flagged"] and "chi2_min" in data["inversion"]

@@ -158,3 +158,70 @@ def test_tracking_on_dask_gives_the_same_picks(hour14):
 def test_tracking_rejects_a_reversed_band(hour14):
     with pytest.raises(ConfigError, match="band_hz"):
         track_resonances(hour14.test, window_s=600, band_hz=(60.0, 20.0))
+
+
+def test_picks_carry_their_quality(hour13):
+    """Good picks: prominent, narrow, away from the edges, coherent; a band cut just above
+    the first resonance flags the second pick at the band edge."""
+    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    p = pick_from_transfer(tf)
+    assert not p.flagged and p.flag_text() == ""
+    assert np.all(p.prominence > 5) and np.all(p.coherence > 0.9)
+    assert np.all(p.width_hz < 5) and np.all(p.edge_distance_hz > 10)
+    d = p.to_dict()
+    assert d["flagged"] is False and len(d["quality"]["prominence"]) == 2
+    q = pick_from_psd(hour13.test, band_hz=(30.0, 44.0))
+    assert q.flagged and any("band edge" in fl for fl in q.flags)
+    assert min(q.edge_distance_hz) < 0.2
+    assert "band edge" in q.flag_text()
+
+
+def test_check_band_against_nyquist_and_model():
+    from seislvl.resonance import check_band
+
+    c = check_band((1.0, 4.0), 10.0, (44.76, 44.78), model="preset fig13")
+    assert not c.can_pick
+    for words in ("cannot be in this record", "Nyquist frequency of 5 Hz", "FIR", "alias",
+                  "Sect. 6", "preset fig13", "44.76"):  # fmt: skip
+        assert words in c.statement
+    c = check_band((20.0, 60.0), 100.0, (44.76, 44.78))
+    assert c.can_pick and c.in_band and c.band_hz == (20.0, 50.0)
+    assert "cut at the Nyquist" in c.statement
+    c = check_band((1.0, 4.0), 100.0, (44.76, 44.78))
+    assert c.can_pick and not c.in_band and "does not contain" in c.statement
+    with pytest.raises(ConfigError, match="--band"):
+        check_band((4.0, 1.0), 100.0, (44.76, 44.78))
+
+
+def test_flagged_windows_are_nan_with_the_reason(hour13):
+    tr = track_resonances(hour13.test, window_s=900.0, band_hz=(30.0, 44.0), progress=False)
+    assert np.all(np.isnan(tr.freq_hz))
+    assert all("band edge" in fl for fl in tr.flags)
+    assert np.all(np.isnan(tr.scatter_hz))
+
+
+def test_prepare_real_uvw_record(vbb_inventory_path, vbb_record_path):
+    """The raw S0173a U/V/W counts: divided by each channel's sensitivity and rotated to
+    Z/N/E with the inventory (ObsPy), or with the whole response removed."""
+    from seislvl.resonance import prepare_record
+
+    inv = obspy.read_inventory(str(vbb_inventory_path))
+    st = obspy.read(str(vbb_record_path))
+    st.trim(st[0].stats.starttime, st[0].stats.starttime + 1200)
+    with pytest.raises(ConfigError, match="--inventory"):
+        prepare_record(st)
+    with pytest.raises(ConfigError, match="U/V/W"):
+        check_streams(st)  # raw U/V/W cannot be picked as they are
+    pr = prepare_record(st, inv)
+    assert sorted(tr.stats.channel for tr in pr.stream) == ["BHE", "BHN", "BHZ"]
+    assert pr.units == "m/s" and "4.9 %" in pr.steps[0] and "rotated" in pr.steps[1]
+    data, _, fs = check_streams(pr.stream)
+    assert fs == 10.0 and np.std(data[2]) < 1e-6  # m/s, not counts
+    # the same as rotating by hand with ObsPy
+    manual = st.copy().remove_sensitivity(inv)
+    manual.rotate("->ZNE", inventory=inv, components=("UVW",))
+    assert pr.stream.select(channel="BHN")[0].data == pytest.approx(
+        manual.select(channel="BHN")[0].data
+    )
+    full = prepare_record(st, inv, remove_response=True)
+    assert "remove_response" in full.steps[0] and full.units == "m/s"

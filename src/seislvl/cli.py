@@ -479,31 +479,87 @@ def _read_stream(path: Path | str, args: argparse.Namespace | None = None) -> ob
         raise _UsageError(f"cannot read {path}: {exc}") from None
 
 
+def _model_name(args: argparse.Namespace) -> str:
+    if getattr(args, "config", None) is not None:
+        name = f"configuration {args.config}"
+    else:
+        name = f"preset {args.preset or 'fig13'}"
+    return name + (" (with --set)" if args.set else "")
+
+
 def _cmd_resonance(args: argparse.Namespace) -> int:
+    import obspy
+
     from seislvl.resonance import (
+        check_band,
         pick_from_psd,
         pick_from_transfer,
+        prepare_record,
         relative_transfer,
         track_resonances,
     )
 
-    test = _read_stream(args.test, args)
-    ref = _read_stream(args.reference, args) if args.reference else None
-    out: dict[str, object] = {}
-    band = tuple(args.band)
+    config = _config(args)
+    inventory = None
+    if args.inventory is not None:
+        path = _data_file(args.inventory, args)
+        try:
+            inventory = obspy.read_inventory(str(path))
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+    test = prepare_record(
+        _read_stream(args.test if args.sds else _data_file(args.test, args), args),
+        inventory,
+        remove_response=args.remove_response,
+    )
+    ref = None
+    if args.reference:
+        ref = prepare_record(
+            _read_stream(args.reference if args.sds else _data_file(args.reference, args), args),
+            inventory,
+            remove_response=args.remove_response,
+        )
+    out: dict[str, object] = {"steps": list(test.steps), "units": test.units}
+    fs = float(test.stream[0].stats.sampling_rate)
+    band_check = check_band(
+        tuple(args.band),
+        fs,
+        eigenmodes(config).horizontal_frequencies_hz,
+        model=_model_name(args),
+    )
+    out["band_check"] = band_check.to_dict()
+    if not args.json:
+        for step in test.steps:
+            print(f"done: {step}")
+    if not band_check.can_pick and not args.force:
+        out["picks"] = None
+        if args.plot:
+            from seislvl.plotting import plot_horizontal_psd
+
+            plot_horizontal_psd(
+                test.stream,
+                segment_s=args.segment,
+                units=test.units,
+                predicted_hz=band_check.predicted_hz,
+            ).figure.savefig(args.plot, dpi=120)
+        if args.json:
+            _print_json(out)
+        print(f"seislvl: no picks: {band_check.statement}", file=sys.stderr)
+        return 2
+    band = band_check.band_hz
     if ref is not None:
-        tf, angle = relative_transfer(test, ref, segment_s=args.segment)
+        tf, angle = relative_transfer(test.stream, ref.stream, segment_s=args.segment)
         picks = pick_from_transfer(tf, band_hz=band)
         out["rotation_deg"] = angle
     else:
-        tf, picks = None, pick_from_psd(test, segment_s=args.segment, band_hz=band)
+        tf, picks = None, pick_from_psd(test.stream, segment_s=args.segment, band_hz=band)
     out["picks"] = picks.to_dict()
-    duration = test[0].stats.npts * test[0].stats.delta
+    duration = test.stream[0].stats.npts * test.stream[0].stats.delta
     track = None
     if args.window and args.window < duration:
         track = track_resonances(
-            test,
-            ref,
+            test.stream,
+            None if ref is None else ref.stream,
             window_s=args.window,
             segment_s=args.segment,
             band_hz=band,
@@ -513,7 +569,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         out["track"] = {
             "start_times": [str(t) for t in track.start_times],
             "freq_hz": np.where(np.isnan(track.freq_hz), None, track.freq_hz).tolist(),
-            "scatter_hz": track.scatter_hz.tolist(),
+            "scatter_hz": np.where(np.isnan(track.scatter_hz), None, track.scatter_hz).tolist(),
             "flags": list(track.flags),
         }
     if args.plot:
@@ -522,39 +578,80 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         if tf is not None:
             fig = plot_relative_transfer(tf, picks)
         else:
-            fig = plot_horizontal_psd(test, picks, segment_s=args.segment).figure
+            fig = plot_horizontal_psd(
+                test.stream,
+                picks,
+                segment_s=args.segment,
+                units=test.units,
+                predicted_hz=band_check.predicted_hz,
+            ).figure
         fig.savefig(args.plot, dpi=120)
         if track is not None:
             path = args.plot.with_name(args.plot.stem + "_track" + args.plot.suffix)
             plot_track(track).figure.savefig(path, dpi=120)
+    refusal = None
     if args.invert:
-        from seislvl.inversion import monte_carlo
+        reasons = []
+        if picks.flagged:
+            reasons.append(f"flagged picks ({picks.flag_text()})")
+        if not band_check.can_pick:
+            reasons.append(band_check.statement)
+        if reasons and not args.force:
+            refusal = "; ".join(reasons)
+        else:
+            from seislvl.inversion import monte_carlo
 
-        res = monte_carlo(
-            _config(args),
-            picks.freq_hz,
-            draws=args.draws,
-            seed=0,
-            progress=False if args.quiet else None,
-        )
-        out["inversion"] = res.summary()
+            res = monte_carlo(
+                config,
+                picks.freq_hz,
+                draws=args.draws,
+                seed=0,
+                progress=False if args.quiet else None,
+            )
+            out["inversion"] = res.summary()
+            if reasons:
+                out["inversion"]["forced_despite"] = reasons
+    if refusal is not None:
+        out["inversion"] = {"refused": refusal}
     if args.json:
         _print_json(out)
-        return 0
-    if "rotation_deg" in out:
-        print(f"test sensor rotated {out['rotation_deg']:.2f} deg from the reference")
-    for f, d, u in zip(picks.freq_hz, picks.direction_deg, picks.uncertainty_hz, strict=True):
-        print(f"resonance {f:7.2f} +- {u:.2f} Hz, direction {d:6.1f} deg ({picks.method})")
-    if "track" in out:
-        tr = out["track"]
+    else:
+        print(f"band check: {band_check.statement}")
+        if "rotation_deg" in out:
+            print(f"test sensor rotated {out['rotation_deg']:.2f} deg from the reference")
+        for k in range(2):
+            quality = (
+                f"prominence {picks.prominence[k]:.1f}, width "
+                + (f"{picks.width_hz[k]:.2f} Hz" if np.isfinite(picks.width_hz[k]) else "open")
+                + f", {picks.edge_distance_hz[k]:.2f} Hz from the band edge"
+                + (
+                    f", coherence {picks.coherence[k]:.2f}"
+                    if np.isfinite(picks.coherence[k])
+                    else ""
+                )
+            )
+            flag = f"  FLAGGED: {', '.join(picks.flags[k])}" if picks.flags[k] else ""
+            print(
+                f"resonance {picks.freq_hz[k]:7.2f} +- {picks.uncertainty_hz[k]:.2f} Hz, "
+                f"direction {picks.direction_deg[k]:6.1f} deg ({picks.method}; {quality}){flag}"
+            )
+        if track is not None:
+            n_bad = sum(1 for fl in track.flags if fl)
+            print(
+                f"{len(track.start_times)} windows of {args.window:g} s ({n_bad} flagged, NaN): "
+                "scatter " + "/".join(f"{x:.2f}" for x in track.scatter_hz) + " Hz"
+            )
+        if "inversion" in out and refusal is None:
+            inv = out["inversion"]
+            print(f"inversion: chi2_min {inv['chi2_min']:.3g}, trade-off {inv.get('trade_off')}")
+            for reason in inv.get("forced_despite", []):
+                print(f"inversion forced (--force) despite: {reason}")
+    if refusal is not None:
         print(
-            f"{len(tr['start_times'])} windows of {args.window:g} s: scatter "
-            + "/".join(f"{x:.2f}" for x in tr["scatter_hz"])
-            + " Hz"
+            f"seislvl: error: --invert: refused: {refusal}; allowed: unflagged picks (or --force)",
+            file=sys.stderr,
         )
-    if "inversion" in out:
-        inv = out["inversion"]
-        print(f"inversion: chi2_min {inv['chi2_min']:.3g}, trade-off {inv.get('trade_off')}")
+        return 2
     return 0
 
 
@@ -858,8 +955,26 @@ def _parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--segment", type=float, default=20.0, help="Welch segment [s]")
     s.add_argument("--band", type=float, nargs=2, default=[20.0, 60.0], metavar=("FMIN", "FMAX"))
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: rotate raw U/V/W channels to Z/N/E (ObsPy), after dividing by each "
+        "channel's sensitivity",
+    )
+    s.add_argument(
+        "--remove-response",
+        action="store_true",
+        help="with --inventory: remove the whole instrument response (velocity) instead",
+    )
+    _add_data_arg(s)
     s.add_argument("--dask", nargs="?", const="local", metavar="local|ADDRESS")
     s.add_argument("--invert", action="store_true", help="pass the picks to the inversion")
+    s.add_argument(
+        "--force",
+        action="store_true",
+        help="pick although the resonances cannot be in the record, and invert flagged picks",
+    )
     s.add_argument("--draws", type=int, default=200_000, help="draws for --invert")
     _add_config_args(s)
     s.add_argument("--quiet", action="store_true")

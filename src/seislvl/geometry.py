@@ -86,11 +86,23 @@ def ground_tilt(leg_lengths_m: Sequence[float], *, radius_m: float = 0.125) -> G
     Raises
     ------
     ConfigError
-        If not three finite lengths.
+        If not three finite lengths within the actuator's stroke (0.0755-0.1345 m, Sect. 2),
+        as :func:`level_leg_lengths` and the configuration check them; a value that fits
+        once divided by 1000 gets a hint about units.
     """
     lengths = np.asarray(leg_lengths_m, dtype=float)
     if lengths.shape != (3,) or not np.all(np.isfinite(lengths)):
         raise ConfigError("leg_lengths_m", leg_lengths_m, "three finite lengths in metres")
+    for i, length in enumerate(lengths):
+        if not (LEG_LENGTH_MIN_M - 1e-12 <= length <= LEG_LENGTH_MAX_M + 1e-12):
+            hint = ""
+            if LEG_LENGTH_MIN_M <= length / 1000 <= LEG_LENGTH_MAX_M:
+                hint = f"; lengths are in metres: {length:g} looks like millimetres"
+            raise ConfigError(
+                f"leg_lengths_m[{i}]",
+                float(length),
+                f"{LEG_LENGTH_MIN_M} to {LEG_LENGTH_MAX_M} m (the actuator's 59 mm stroke)" + hint,
+            )
     xy = leg_axis_xy(radius_m)
     # Foot heights relative to the attachment plane are -L_i; fit z = a x + b y + c.
     a, b, _ = np.linalg.solve(np.column_stack([xy, np.ones(3)]), -lengths)

@@ -322,23 +322,60 @@ def plot_relative_transfer(
 
 
 def plot_horizontal_psd(
-    test: object, picks: object | None = None, *, segment_s: float = 20.0, ax: Axes | None = None
+    test: object,
+    picks: object | None = None,
+    *,
+    segment_s: float = 20.0,
+    units: str = "counts",
+    predicted_hz: Sequence[float] | None = None,
+    ax: Axes | None = None,
 ) -> Axes:
-    """PSDs of the test sensor's three components (Welch), with the resonance picks."""
+    """PSDs of the test sensor's three components (Welch) up to the Nyquist frequency, with
+    the resonance picks and the model's predicted resonances.
+
+    Parameters
+    ----------
+    units
+        Units of the samples (``"counts"``, ``"m/s"``): the axis reads ``units^2/Hz``.
+    predicted_hz
+        The model's horizontal resonances: drawn as dashed lines when below the Nyquist
+        frequency, else named in a note as out of this record's band (Sect. 6).
+    """
     import scipy.signal
 
     from seislvl.resonance import check_streams
 
     data, _, fs = check_streams(test)
     ax = _new_ax(ax)
-    for x, name in zip(data, ("1 (X)", "2 (Y)", "Z"), strict=True):
+    names = {}
+    for tr in test:  # type: ignore[attr-defined]
+        c = tr.stats.channel[-1:].upper()
+        names["1" if c in "1EX" else "2" if c in "2NY" else c] = tr.stats.channel
+    for x, key in zip(data, ("1", "2", "Z"), strict=True):
         f, p = scipy.signal.welch(x, fs=fs, nperseg=int(segment_s * fs))
-        ax.semilogy(f, p, lw=0.8, label=name)
+        ax.semilogy(f, p, lw=0.8, label=names.get(key, key))
     for f0 in getattr(picks, "freq_hz", ()):
         ax.axvline(f0, color="k", ls=":", lw=0.8)
+    nyq = fs / 2
+    if predicted_hz is not None:
+        inside = [f0 for f0 in predicted_hz if f0 <= nyq]
+        outside = [f0 for f0 in predicted_hz if f0 > nyq]
+        for i, f0 in enumerate(inside):
+            ax.axvline(f0, color="tab:red", ls="--", lw=1.0,
+                       label="predicted LVL resonance" if i == 0 else None)  # fmt: skip
+        if outside:
+            ax.text(
+                0.98, 0.95,
+                "predicted LVL resonances "
+                + "/".join(f"{f0:.1f}" for f0 in outside)
+                + f" Hz:\nabove the Nyquist frequency ({nyq:g} Hz), not in this record",
+                transform=ax.transAxes, ha="right", va="top", fontsize="small",
+                color="tab:red",
+            )  # fmt: skip
+    ax.set_xlim(0, nyq)
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("PSD [counts^2/Hz]")
-    ax.legend(fontsize="small")
+    ax.set_ylabel(f"PSD [({units})^2/Hz]" if "/" in units else f"PSD [{units}^2/Hz]")
+    ax.legend(fontsize="small", loc="lower left")
     ax.grid(True, which="both", alpha=0.3)
     return ax
 

@@ -10,7 +10,14 @@
 * :func:`pick_from_transfer` and :func:`pick_from_psd`: the two horizontal resonances and
   their directions, from the 2 x 2 horizontal transfer matrix restricted to the coherent band,
   or, without a reference (as on Mars), from the test sensor's 2 x 2 horizontal PSD matrix
-  (Sect. 3.4).
+  (Sect. 3.4).  Every pick carries its quality (prominence over the band's background,
+  half-power width, distance to the band edges, coherence with the reference) and is flagged
+  when it sits at a band edge, is not prominent or not coherent.
+* :func:`check_band`: before picking, the band against the record's Nyquist frequency and
+  the model's predicted resonances; says in words when the resonances cannot be in the record
+  (Sect. 6: the SEIS FIR removes them, plain decimation would alias them).
+* :func:`prepare_record`: raw U/V/W channels rotated to Z/N/E with the inventory (ObsPy),
+  optionally with the instrument response removed, saying what was done and the units.
 
 Picking: at every frequency the symmetric part of the 2 x 2 matrix is diagonalised; the first
 resonance is the largest eigen-gain and its eigenvector's azimuth; the second is the peak of
@@ -23,7 +30,7 @@ co-spectral matrix (the paper reads the peaks from the horizontal PSDs alone).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -34,13 +41,17 @@ from numpy.typing import NDArray
 from seislvl.errors import ConfigError
 
 __all__ = [
+    "BandCheck",
+    "PreparedRecord",
     "RelativeTransfer",
     "ResonancePicks",
     "ResonanceTrack",
     "alignment_angle",
+    "check_band",
     "check_streams",
     "pick_from_psd",
     "pick_from_transfer",
+    "prepare_record",
     "relative_transfer",
     "rotate_horizontal",
     "track_resonances",
@@ -85,7 +96,12 @@ def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDA
             found[key] = tr
         missing = [c for c in ("1", "2", "Z") if c not in found]
         if missing:
-            raise ConfigError(f"{label} components", sorted(found), "1/E, 2/N and Z")
+            hint = (
+                " (raw U/V/W channels: rotate them with the inventory, --inventory FILE)"
+                if {"U", "V", "W"} <= set(found)
+                else ""
+            )
+            raise ConfigError(f"{label} components", sorted(found), "1/E, 2/N and Z" + hint)
         trs = [found[c] for c in ("1", "2", "Z")]
         rates = {float(tr.stats.sampling_rate) for tr in trs}
         starts = [tr.stats.starttime for tr in trs]
@@ -261,22 +277,44 @@ def alignment_angle(
     return float((theta + 180.0) % 360.0 - 180.0)
 
 
+#: A pick is flagged below this prominence (peak over the median of the band).
+MIN_PROMINENCE = 3.0
+#: A pick is flagged below this coherence with the reference (transfer picks).
+MIN_PICK_COHERENCE = 0.5
+
+
 @dataclass(frozen=True)
 class ResonancePicks:
-    """Two horizontal resonances.
+    """Two horizontal resonances and the quality of each pick.
 
     Attributes
     ----------
     freq_hz
         (2,) lower and upper resonance frequency.
     direction_deg
-        (2,) azimuth of the motion from the X (component 1) axis, in [0, 180).
+        (2,) azimuth of the motion from the X (component 1) axis, in [0, 180).  The second
+        direction is perpendicular to the first by construction.
     amplitude
-        (2,) gain (transfer function) or background-normalised PSD at the peaks.
+        (2,) gain (transfer function) or PSD at the peaks.
     uncertainty_hz
         (2,) estimated uncertainty of the frequencies.
     method
         ``"transfer"`` or ``"psd"``.
+    band_hz
+        The band the picks were made in.
+    prominence
+        (2,) peak over the median of its gain curve in the band (the background).
+    width_hz
+        (2,) half-power full width; NaN when the peak does not fall to half power inside
+        the band.
+    edge_distance_hz
+        (2,) distance of the pick to the nearer band edge.
+    coherence
+        (2,) mean coherence of the two horizontal components with the reference at the
+        pick; NaN without a reference.
+    flags
+        One tuple of reasons per pick (empty: a good pick): ``"band edge"``,
+        ``"low prominence"``, ``"low coherence"``, ``"no half-power width"``.
     """
 
     freq_hz: NDArray[np.float64]
@@ -284,15 +322,80 @@ class ResonancePicks:
     amplitude: NDArray[np.float64]
     uncertainty_hz: NDArray[np.float64]
     method: str
+    band_hz: tuple[float, float] = (math.nan, math.nan)
+    prominence: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
+    width_hz: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
+    edge_distance_hz: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
+    coherence: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
+    flags: tuple[tuple[str, ...], ...] = ((), ())
+
+    @property
+    def flagged(self) -> bool:
+        """True if either pick has a flag."""
+        return any(self.flags)
+
+    def flag_text(self) -> str:
+        """The flags in words (empty when none)."""
+        return "; ".join(
+            f"{f:.2f} Hz: {', '.join(fl)}"
+            for f, fl in zip(self.freq_hz, self.flags, strict=True)
+            if fl
+        )
 
     def to_dict(self) -> dict[str, Any]:
+        def clean(a: NDArray) -> list[float | None]:
+            return [None if not np.isfinite(x) else float(x) for x in a]
+
         return {
             "method": self.method,
             "freq_hz": self.freq_hz.tolist(),
             "direction_deg": self.direction_deg.tolist(),
             "amplitude": self.amplitude.tolist(),
             "uncertainty_hz": self.uncertainty_hz.tolist(),
+            "band_hz": clean(np.array(self.band_hz)),
+            "quality": {
+                "prominence": clean(self.prominence),
+                "width_hz": clean(self.width_hz),
+                "edge_distance_hz": clean(self.edge_distance_hz),
+                "coherence": clean(self.coherence),
+                "min_prominence": MIN_PROMINENCE,
+                "min_coherence": MIN_PICK_COHERENCE,
+            },
+            "flags": [list(fl) for fl in self.flags],
+            "flagged": self.flagged,
         }
+
+
+def _quality(
+    f: NDArray, g: NDArray, f_pick: float, coherence: float
+) -> tuple[float, float, float, tuple[str, ...]]:
+    """Prominence, half-power width, edge distance and flags of one pick on curve ``g``."""
+    k = int(np.argmin(np.abs(f - f_pick)))
+    df = float(f[1] - f[0])
+    peak = float(g[k])
+    lo = k
+    while lo > 0 and g[lo] > peak / 2:
+        lo -= 1
+    hi = k
+    while hi < g.size - 1 and g[hi] > peak / 2:
+        hi += 1
+    closed = g[lo] <= peak / 2 and g[hi] <= peak / 2
+    width = float((hi - lo) * df) if closed else math.nan
+    outside = np.ones(g.size, bool)
+    outside[lo : hi + 1] = False
+    background = float(np.median(g[outside])) if outside.sum() >= 3 else float(np.median(g))
+    prominence = peak / background if background > 0 else math.inf
+    edge = float(min(f_pick - f[0], f[-1] - f_pick))
+    flags = []
+    if edge < 2 * df:
+        flags.append("band edge")
+    elif not closed:
+        flags.append("no half-power width")
+    if not prominence >= MIN_PROMINENCE:
+        flags.append("low prominence")
+    if np.isfinite(coherence) and coherence < MIN_PICK_COHERENCE:
+        flags.append("low coherence")
+    return prominence, width, edge, tuple(flags)
 
 
 def _peak(f: NDArray, g: NDArray) -> tuple[float, float, float]:
@@ -309,9 +412,12 @@ def _peak(f: NDArray, g: NDArray) -> tuple[float, float, float]:
     return float(f[k] + shift * df), float(g[k]), unc
 
 
-def _pick_2x2(f: NDArray, m: NDArray, method: str) -> ResonancePicks:
+def _pick_2x2(
+    f: NDArray, m: NDArray, method: str, coherence: NDArray | None = None
+) -> ResonancePicks:
     """Picks from a (2, 2, n_freq) transfer or spectral matrix (already restricted to a band):
-    the first direction is the top singular vector where the largest singular value peaks."""
+    the first direction is the top singular vector where the largest singular value peaks.
+    ``coherence`` (2, n_freq) of the horizontals with the reference, if any."""
     mm = np.moveaxis(m, -1, 0)
     sv = np.linalg.svd(mm, compute_uv=False)[:, 0]
     k = int(np.argmax(sv))
@@ -324,13 +430,25 @@ def _pick_2x2(f: NDArray, m: NDArray, method: str) -> ResonancePicks:
     p1, p2 = _peak(f, g1), _peak(f, g2)
     d1 = math.degrees(math.atan2(e1[1], e1[0])) % 180.0
     d2 = (d1 + 90.0) % 180.0
-    picks = sorted([(p1, d1), (p2, d2)], key=lambda x: x[0][0])
+    picks = sorted([(p1, d1, g1), (p2, d2, g2)], key=lambda x: x[0][0])
+    coh_out = np.full(2, np.nan)
+    if coherence is not None:
+        coh_out = np.array(
+            [float(np.mean(coherence[:, int(np.argmin(np.abs(f - p[0][0])))])) for p in picks]
+        )
+    quality = [_quality(f, g, p[0], c) for (p, _, g), c in zip(picks, coh_out, strict=True)]
     return ResonancePicks(
         np.array([p[0][0] for p in picks]),
         np.array([p[1] for p in picks]),
         np.array([p[0][1] for p in picks]),
         np.array([p[0][2] for p in picks]),
         method,
+        (float(f[0]), float(f[-1])),
+        np.array([q[0] for q in quality]),
+        np.array([q[1] for q in quality]),
+        np.array([q[2] for q in quality]),
+        coh_out,
+        tuple(q[3] for q in quality),
     )
 
 
@@ -360,7 +478,7 @@ def pick_from_transfer(
         )
     idx = np.flatnonzero(sel)
     idx = np.arange(idx[0], idx[-1] + 1)  # contiguous range for peak fitting
-    return _pick_2x2(tf.freq_hz[idx], tf.h1[:2, :2, idx], "transfer")
+    return _pick_2x2(tf.freq_hz[idx], tf.h1[:2, :2, idx], "transfer", tf.coherence[:2, idx])
 
 
 def pick_from_psd(
@@ -413,8 +531,14 @@ class ResonanceTrack:
 
     @property
     def scatter_hz(self) -> NDArray[np.float64]:
-        """Standard deviation of each resonance over the picked windows, (2,)."""
-        return np.nanstd(self.freq_hz, axis=0)
+        """Standard deviation of each resonance over the picked windows, (2,); NaN where
+        fewer than two windows were picked."""
+        ok = np.isfinite(self.freq_hz)
+        out = np.full(self.freq_hz.shape[1], np.nan)
+        for k in range(out.size):
+            if ok[:, k].sum() >= 2:
+                out[k] = float(np.std(self.freq_hz[ok[:, k], k]))
+        return out
 
 
 def _pick_window(
@@ -428,6 +552,8 @@ def _pick_window(
             p = pick_from_transfer(tf, band_hz=band_hz)
     except ConfigError as exc:
         return np.full(2, np.nan), np.full(2, np.nan), str(exc)
+    if p.flagged:  # a band-edge or weak pick is not a measurement
+        return np.full(2, np.nan), np.full(2, np.nan), f"flagged picks ({p.flag_text()})"
     return p.freq_hz, p.direction_deg, ""
 
 
@@ -450,9 +576,10 @@ def track_resonances(
     """Pick the resonances in consecutive windows of a long record (Sect. 3.3.1: 0.3 Hz
     scatter over 42 hourly windows).
 
-    A window that cannot be picked (a gap, a dead or clipped channel, no coherent band) is
-    flagged and gets NaN, never a silent number.  ``dask`` runs the windows on Dask workers
-    (``"local"`` or a scheduler address), with the same result.
+    A window that cannot be picked (a gap, a dead or clipped channel, no coherent band) or
+    whose picks are flagged (at a band edge, low prominence or coherence, see
+    :class:`ResonancePicks`) gets NaN and the reason, never a silent number.  ``dask`` runs
+    the windows on Dask workers (``"local"`` or a scheduler address), with the same result.
     """
     import sys
 
@@ -498,3 +625,227 @@ def track_resonances(
         "psd" if reference is None else "transfer",
         tuple(r[2] for r in results),
     )
+
+
+@dataclass(frozen=True)
+class BandCheck:
+    """The picking band against the record and the model (:func:`check_band`).
+
+    Attributes
+    ----------
+    band_hz
+        The requested band.
+    nyquist_hz
+        Half the record's sampling rate.
+    predicted_hz
+        The model's two horizontal resonances.
+    can_pick
+        False when the resonances cannot be in the record or the band is unusable.
+    statement
+        The finding in plain words.
+    in_band
+        True when both predicted resonances lie inside the band.
+    """
+
+    band_hz: tuple[float, float]
+    nyquist_hz: float
+    predicted_hz: tuple[float, float]
+    can_pick: bool
+    statement: str
+    in_band: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "band_hz": list(self.band_hz),
+            "nyquist_hz": self.nyquist_hz,
+            "predicted_hz": list(self.predicted_hz),
+            "can_pick": self.can_pick,
+            "in_band": self.in_band,
+            "statement": self.statement,
+        }
+
+
+def check_band(
+    band_hz: tuple[float, float],
+    fs_hz: float,
+    predicted_hz: tuple[float, float] | NDArray,
+    *,
+    model: str = "the model",
+) -> BandCheck:
+    """Compare a picking band with the record's Nyquist frequency and the model's predicted
+    horizontal resonances, before picking (Sects. 3.4, 6).
+
+    Parameters
+    ----------
+    band_hz
+        ``(low, high)`` [Hz].
+    fs_hz
+        The record's sampling rate [Hz].
+    predicted_hz
+        The two horizontal eigenfrequencies of the configuration (:func:`seislvl.eigenmodes`).
+    model
+        How to name the configuration in the statement (e.g. ``"preset fig13"``).
+
+    Returns
+    -------
+    BandCheck
+        ``can_pick`` is False, with the reason, when the predicted resonances lie above the
+        Nyquist frequency (the record cannot hold them: the SEIS FIR removes them, and plain
+        decimation would alias them, Sect. 6), or when the band itself lies outside
+        ``0-Nyquist``.
+
+    Raises
+    ------
+    ConfigError
+        If the band is not ``0 < low < high`` or the rate is not positive.
+    """
+    lo, hi = float(band_hz[0]), float(band_hz[1])
+    if not (math.isfinite(fs_hz) and fs_hz > 0):
+        raise ConfigError("sampling rate", fs_hz, "> 0 Hz")
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise ConfigError("--band", (lo, hi), "0 < FMIN < FMAX [Hz]")
+    nyq = fs_hz / 2
+    p = tuple(float(x) for x in np.sort(np.asarray(predicted_hz, dtype=float)))
+    pred = f"{model} puts the LVL horizontal resonances at {p[0]:.2f} and {p[1]:.2f} Hz"
+    in_band = lo <= p[0] and p[1] <= hi
+    if p[0] > nyq:
+        statement = (
+            f"{pred}, above this record's Nyquist frequency of {nyq:g} Hz ({fs_hz:g} sps): "
+            "the resonances cannot be in this record. The SEIS FIR decimation removes energy "
+            "above the Nyquist frequency, and decimating without it would alias the "
+            "resonances to other frequencies (Sect. 6); a peak found below "
+            f"{nyq:g} Hz is not an LVL resonance. Use data sampled above {2 * p[1]:.0f} sps "
+            "(e.g. the 100 sps SP channels for resonances below 50 Hz)."
+        )
+        return BandCheck((lo, hi), nyq, p, False, statement, in_band)  # type: ignore[arg-type]
+    if lo >= nyq:
+        statement = (
+            f"the band {lo:g}-{hi:g} Hz lies above this record's Nyquist frequency {nyq:g} Hz"
+        )
+        return BandCheck((lo, hi), nyq, p, False, statement, in_band)  # type: ignore[arg-type]
+    notes = [pred]
+    if p[1] > nyq:
+        notes.append(f"the upper one is above this record's Nyquist frequency {nyq:g} Hz")
+    if hi > nyq:
+        notes.append(f"the band is cut at the Nyquist frequency, {lo:g}-{nyq:g} Hz")
+    if not in_band:
+        notes.append(
+            f"the band {lo:g}-{hi:g} Hz does not contain both: picks there may not be the LVL's"
+        )
+    return BandCheck(
+        (lo, min(hi, nyq)),
+        nyq,
+        p,
+        True,
+        "; ".join(notes) + ".",
+        in_band,  # type: ignore[arg-type]
+    )
+
+
+@dataclass(frozen=True)
+class PreparedRecord:
+    """A record made ready for picking (:func:`prepare_record`).
+
+    Attributes
+    ----------
+    stream
+        The Stream (Z/N/E after rotation).
+    units
+        Units of the samples: ``"counts"`` or ``"m/s"``.
+    steps
+        What was done, in words, in order.
+    """
+
+    stream: Any
+    units: str
+    steps: tuple[str, ...]
+
+
+def _has_uvw(st: Any) -> bool:
+    comps = {_component(tr) for tr in st}
+    return {"U", "V", "W"} <= comps
+
+
+def prepare_record(
+    stream: Any,
+    inventory: Any | None = None,
+    *,
+    remove_response: bool = False,
+    pre_filt_fraction: float = 0.8,
+) -> PreparedRecord:
+    """Rotate raw U/V/W channels to Z/N/E with the inventory, optionally removing the
+    instrument response (ObsPy).
+
+    The VBB U/V/W sensitivities differ (up to 5 % on InSight), so counts are not rotated as
+    they are: each channel is first divided by its overall sensitivity
+    (``Stream.remove_sensitivity``, flat band), or, with ``remove_response``, corrected for
+    its whole response (``Stream.remove_response(output="VEL")`` with a cosine pre-filter
+    from 0.005 to ``pre_filt_fraction`` of the Nyquist frequency).  Then
+    ``Stream.rotate("->ZNE", inventory=..., components=("UVW",))`` uses the channels'
+    azimuths and dips.  Streams already in Z/N/E (or 1/2/Z) only get the response step.
+
+    Returns
+    -------
+    PreparedRecord
+
+    Raises
+    ------
+    ConfigError
+        If U/V/W channels come without an inventory, or ObsPy cannot apply it (channel not
+        in the inventory, no response or orientation).
+    """
+    st = stream.copy()
+    steps: list[str] = []
+    units = "counts"
+    uvw = _has_uvw(st)
+    if inventory is None:
+        if uvw:
+            raise ConfigError(
+                "--inventory",
+                None,
+                "a StationXML file with the U/V/W azimuths, dips and responses, to rotate "
+                "the raw U/V/W channels to Z/N/E",
+            )
+        if remove_response:
+            raise ConfigError("--remove-response", True, "used with --inventory")
+        return PreparedRecord(st, units, ())
+    if not 0 < pre_filt_fraction < 1:
+        raise ConfigError("pre_filt_fraction", pre_filt_fraction, "0 < fraction < 1")
+    try:
+        if remove_response:
+            nyq = 0.5 * min(tr.stats.sampling_rate for tr in st)
+            pre = (0.0025 * nyq, 0.005 * nyq, pre_filt_fraction * nyq, 0.95 * nyq)
+            st.detrend("demean")
+            st.remove_response(inventory=inventory, output="VEL", pre_filt=pre)
+            steps.append(
+                "instrument response removed with the inventory (ObsPy remove_response, "
+                f"output velocity, pre-filter {pre[1]:.3g}-{pre[2]:.3g} Hz)"
+            )
+        else:
+            sens = {}
+            for tr in st:
+                sens[tr.stats.channel] = inventory.get_response(
+                    tr.id, tr.stats.starttime
+                ).instrument_sensitivity.value
+            st.remove_sensitivity(inventory)
+            spread = (max(sens.values()) / min(sens.values()) - 1) * 100
+            steps.append(
+                "each channel divided by its sensitivity from the inventory (flat band; the "
+                f"sensitivities differ by up to {spread:.1f} %)"
+            )
+        units = "m/s"
+        if uvw:
+            st.rotate("->ZNE", inventory=inventory, components=("UVW",))
+            steps.append(
+                "U/V/W rotated to Z/N/E with the inventory's azimuths and dips (ObsPy "
+                'Stream.rotate("->ZNE"))'
+            )
+    except ConfigError:
+        raise
+    except Exception as exc:  # ObsPy raises many types for a mismatched inventory
+        raise ConfigError(
+            "--inventory",
+            " ".join(str(exc).split())[:200],
+            "an inventory with the record's channels, their responses and orientations",
+        ) from None
+    return PreparedRecord(st, units, tuple(steps))
