@@ -421,3 +421,19 @@ def test_invert_refuses_flagged_picks_unless_forced(capsys, tmp_path):
     code, out, _ = run(capsys, *args[:6], "--invert", "--draws", "2000", "--quiet", "--json")
     data = json.loads(out)
     assert code == 0 and not data["picks"]["flagged"] and "chi2_min" in data["inversion"]
+
+
+def test_rotation_with_the_real_vbb_orientations(capsys, tmp_path, vbb_inventory_path):
+    """`rotation --inventory` inverts Eq. 22 with the InSight U/V/W azimuths and dips (found
+    by name in --data) and says so; the phase velocity is recovered as with the default."""
+    assert main(["hp3", "--distance", "50", "--seed", "2", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    code, out, _ = run(
+        capsys, "rotation", str(tmp_path), "--band", "10", "20", "--json", "--inventory",
+        vbb_inventory_path.name, "--data", str(vbb_inventory_path.parent),
+    )  # fmt: skip
+    data = json.loads(out)
+    assert code == 0 and "XB.ELYSE.03.BH_inventory.xml" in data["sensor_orientation"]
+    assert data["sensors"]["c_m_s"] == pytest.approx(150, rel=0.1)
+    code, _, err = run(capsys, "rotation", str(tmp_path), "--inventory", str(tmp_path / "no.xml"))
+    assert code == 2 and "--inventory" in err

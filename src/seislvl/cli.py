@@ -684,11 +684,28 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     fit_feet = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
     )
-    motion = lvl_motion_from_sensors(_config(args), rec)
+    layout, orientation = None, "default layout"
+    if args.inventory is not None:
+        import obspy
+
+        from seislvl.sensors import layout_from_inventory
+
+        path = _data_file(args.inventory, args)
+        try:
+            inv = obspy.read_inventory(str(path))
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+        layout = layout_from_inventory(inv, x_azimuth_deg=args.x_azimuth)
+        orientation = (
+            f"VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth "
+            f"{args.x_azimuth:g} deg)"
+        )
+    motion = lvl_motion_from_sensors(_config(args), rec, layout=layout)
     rate = _transverse_axis(rec) @ motion.rotation_rate
     fit_sens = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=band)
     out = {
         "band_hz": list(band),
+        "sensor_orientation": orientation,
         "feet": {"c_m_s": fit_feet.c_m_s, "c_err_m_s": fit_feet.c_err_m_s},
         "sensors": {
             "c_m_s": fit_sens.c_m_s,
@@ -705,6 +722,7 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(out)
     else:
+        print(f"sensor orientations: {orientation}")
         print(
             f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the feet "
             f"{fit_feet.c_m_s:.1f} +- {fit_feet.c_err_m_s:.1f} m/s, from the six sensors "
@@ -1001,6 +1019,16 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--no-correction", action="store_true", help="no 1/sqrt(r) geometric-spreading correction"
     )
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: take the VBB U/V/W azimuths and dips from it (Eq. 22 inverted with them)",
+    )
+    s.add_argument(
+        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+    )
+    _add_data_arg(s)
     _add_config_args(s)
     s.add_argument("--json", action="store_true")
     s.add_argument("--plot", type=Path, metavar="FILE.png")

@@ -1,0 +1,33 @@
+"""The examples in examples/ run as documented, on the real InSight files."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_real_record_example(tmp_path, vbb_record_path):
+    """examples/real_record.py: the S0173a record rotated and corrected with the inventory
+    gives the out-of-band statement; the synthetic 100 sps record gives unflagged picks at
+    the predicted resonances; both figures are written."""
+    env = {**os.environ, "SEISLVL_DATA": str(vbb_record_path.parent), "MPLBACKEND": "Agg"}
+    res = subprocess.run(
+        [sys.executable, str(EXAMPLES / "real_record.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert "U/V/W rotated to Z/N/E" in out and "remove_response" in out
+    assert "S0173a: preset fig13 puts the LVL horizontal resonances at 44.76" in out
+    assert "cannot be in this record" in out
+    picks = [line for line in out.splitlines() if line.startswith("pick ")]
+    assert len(picks) == 2 and all("not flagged" in p for p in picks)
+    assert all(abs(float(p.split()[1]) - 44.8) < 0.3 for p in picks)
+    for name in ("real_record_s0173a.png", "real_record_synthetic_100sps.png"):
+        assert (tmp_path / name).stat().st_size > 5000
