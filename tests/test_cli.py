@@ -225,6 +225,8 @@ def test_response_command_writes_stationxml(capsys, tmp_path, vbb_inventory_path
         capsys, "response", "--inventory", "x.xml", "--data", "/nonexistent", "-o", str(out)
     )
     assert code == 2 and "--data" in err
+    code, _, err = run(capsys, "response", "--inventory", str(vbb_inventory_path), "-o", str(out))
+    assert code == 2 and err.startswith("seislvl: error: --channel") and "XB.ELYSE.03.BHV" in err
 
 
 def test_invert_and_ground_commands(capsys, tmp_path):

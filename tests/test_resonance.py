@@ -191,6 +191,8 @@ def test_check_band_against_nyquist_and_model():
     assert c.can_pick and not c.in_band and "does not contain" in c.statement
     with pytest.raises(ConfigError, match="--band"):
         check_band((4.0, 1.0), 100.0, (44.76, 44.78))
+    with pytest.raises(ConfigError, match=r"--band.*Nyquist frequency \(50 Hz\)"):
+        check_band((60.0, 80.0), 100.0, (44.76, 44.78))
 
 
 def test_flagged_windows_are_nan_with_the_reason(hour13):

@@ -276,7 +276,12 @@ def _cmd_response(args: argparse.Namespace) -> int:
     )
 
     config = _config(args)
-    cr = read_channel_response(_data_file(args.inventory, args), args.channel)
+    try:
+        cr = read_channel_response(_data_file(args.inventory, args), args.channel)
+    except ConfigError as exc:
+        if exc.field != "seed_id":
+            raise
+        raise ConfigError("--channel", exc.value, exc.allowed) from None
     if args.sensor is None and sensor_for_channel(cr.seed_id.split(".")[-1]) is None:
         raise ConfigError(
             "--sensor",

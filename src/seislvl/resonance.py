@@ -691,13 +691,14 @@ def check_band(
     BandCheck
         ``can_pick`` is False, with the reason, when the predicted resonances lie above the
         Nyquist frequency (the record cannot hold them: the SEIS FIR removes them, and plain
-        decimation would alias them, Sect. 6), or when the band itself lies outside
-        ``0-Nyquist``.
+        decimation would alias them, Sect. 6).  A band reaching above the Nyquist frequency
+        is cut there.
 
     Raises
     ------
     ConfigError
-        If the band is not ``0 < low < high`` or the rate is not positive.
+        If the band is not ``0 < low < high`` with ``low`` below the Nyquist frequency, or
+        the rate is not positive.
     """
     lo, hi = float(band_hz[0]), float(band_hz[1])
     if not (math.isfinite(fs_hz) and fs_hz > 0):
@@ -719,10 +720,11 @@ def check_band(
         )
         return BandCheck((lo, hi), nyq, p, False, statement, in_band)  # type: ignore[arg-type]
     if lo >= nyq:
-        statement = (
-            f"the band {lo:g}-{hi:g} Hz lies above this record's Nyquist frequency {nyq:g} Hz"
+        raise ConfigError(
+            "--band",
+            (lo, hi),
+            f"0 < FMIN < FMAX with FMIN below this record's Nyquist frequency ({nyq:g} Hz)",
         )
-        return BandCheck((lo, hi), nyq, p, False, statement, in_band)  # type: ignore[arg-type]
     notes = [pred]
     if p[1] > nyq:
         notes.append(f"the upper one is above this record's Nyquist frequency {nyq:g} Hz")
