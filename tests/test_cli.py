@@ -171,13 +171,7 @@ def test_tf_errors(capsys, argv, needle):
     assert code == 2 and needle in err
 
 
-SHARED = __import__("pathlib").Path(__file__).resolve().parents[2] / "shared/data/insight"
-
-
-@pytest.mark.skipif(
-    not (SHARED / "XB.ELYSE.03.BH_inventory.xml").exists(), reason="shared InSight data absent"
-)
-def test_response_command_writes_stationxml(capsys, tmp_path):
+def test_response_command_writes_stationxml(capsys, tmp_path, vbb_inventory_path, sp_resp_path):
     import obspy
 
     out = tmp_path / "o.xml"
@@ -185,7 +179,7 @@ def test_response_command_writes_stationxml(capsys, tmp_path):
         capsys,
         "response",
         "--inventory",
-        str(SHARED / "XB.ELYSE.03.BH_inventory.xml"),
+        str(vbb_inventory_path),
         "--channel",
         "XB.ELYSE.03.BHW",
         "--preset",
@@ -194,20 +188,48 @@ def test_response_command_writes_stationxml(capsys, tmp_path):
         str(out),
     )
     assert code == 0 and "VBB W" in text
+    assert "orientation: inventory azimuth 255 deg, dip -29.7 deg" in text
+    assert "read back with ObsPy" in text
     inv = obspy.read_inventory(str(out))
+    stages = inv.select(channel="BHU")[0][0][0].response.response_stages
+    assert len(stages) == 6  # only the chosen channel gets the stage
     stages = inv.select(channel="BHW")[0][0][0].response.response_stages
-    assert stages[0].name == "LVL" and len(stages) == 7
+    assert stages[0].name == "LVL" and len(stages) == 7 and stages[0].normalization_factor > 0
     code, _, err = run(
         capsys,
         "response",
         "--inventory",
-        str(SHARED / "RESP.XB.ELYSE.65.EHU"),
+        str(sp_resp_path),
         "--channel",
         "XB.ELYSE.65.EHU",
         "-o",
         str(out),
     )
     assert code == 2 and "--sensor" in err
+    # a bare file name is found in the data folder (--data); low Q is refused with numbers
+    # (on a VBB channel: it sees the horizontal resonance; SP1 is the vertical SP)
+    code, text, err = run(
+        capsys,
+        "response",
+        "--inventory",
+        vbb_inventory_path.name,
+        "--data",
+        str(vbb_inventory_path.parent),
+        "--channel",
+        "XB.ELYSE.03.BHU",
+        "--set",
+        "q=5",
+        "-o",
+        str(tmp_path / "lowq.xml"),
+    )
+    assert code == 2 and "LVL stage read back" in err and "nothing written" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "lowq.xml").exists()
+    code, _, err = run(
+        capsys, "response", "--inventory", "x.xml", "--data", "/nonexistent", "-o", str(out)
+    )
+    assert code == 2 and "--data" in err
+    code, _, err = run(capsys, "response", "--inventory", str(vbb_inventory_path), "-o", str(out))
+    assert code == 2 and err.startswith("seislvl: error: --channel") and "XB.ELYSE.03.BHV" in err
 
 
 def test_invert_and_ground_commands(capsys, tmp_path):
@@ -352,3 +374,79 @@ def test_hp3_rotation_and_calibration_commands(capsys, tmp_path):
     assert code == 0 and "largest_error_sources" in json.loads(out)
     code, _, err = run(capsys, "rotation", str(tmp_path / "missing"))
     assert code == 2 and "HP3 record" in err
+
+
+def test_tilt_rejects_millimetres(capsys):
+    code, out, err = run(capsys, "tilt", "75.5", "125.7", "125.7")
+    assert code == 2 and out == ""
+    assert "leg_lengths_m[0]" in err and "0.0755 to 0.1345 m" in err and "millimetres" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_real_vbb_record_gives_a_statement_not_picks(
+    capsys, tmp_path, vbb_record_path, vbb_inventory_path
+):
+    """The 10 sps S0173a record: raw U/V/W need the inventory; rotated, the model's
+    resonances (45 Hz) are far above its 5 Hz Nyquist frequency: no picks, exit 2, with the
+    reason; the PSD plot is in m/s and marks the resonances as out of band."""
+    rec, inv = str(vbb_record_path), str(vbb_inventory_path)
+    code, _, err = run(capsys, "resonance", rec)
+    assert code == 2 and "--inventory" in err
+    png = tmp_path / "psd.png"
+    code, out, err = run(
+        capsys, "resonance", rec, "--inventory", inv, "--band", "1", "4", "--plot", str(png)
+    )
+    assert code == 2 and "cannot be in this record" in err and "Nyquist" in err
+    assert "resonance " not in out and "rotated to Z/N/E" in out
+    assert png.stat().st_size > 1000
+    code, out, _ = run(capsys, "resonance", rec, "--inventory", inv, "--json")
+    data = json.loads(out)
+    assert code == 2 and data["picks"] is None and data["units"] == "m/s"
+    assert data["band_check"]["nyquist_hz"] == 5.0 and not data["band_check"]["can_pick"]
+    # forced: the band-edge pick is flagged, and the forced inversion says what it overrode
+    code, out, err = run(
+        capsys, "resonance", rec, "--inventory", inv, "--band", "1", "4", "--force",
+        "--window", "0", "--invert", "--draws", "1000", "--quiet",
+    )  # fmt: skip
+    assert code == 0 and "FLAGGED: band edge" in out
+    assert "forced (--force) despite: flagged picks" in out and "cannot be in this record" in out
+
+
+def test_invert_refuses_flagged_picks_unless_forced(capsys, tmp_path):
+    assert main(["synth-noise", "--preset", "fig14", "--hours", "0.1", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    args = ["resonance", str(tmp_path / "LVL.mseed"), "--window", "0", "--preset", "fig14",
+            "--band", "20", "29", "--invert", "--draws", "2000", "--quiet", "--json"]  # fmt: skip
+    code, out, err = run(capsys, *args)
+    data = json.loads(out)
+    assert code == 2 and "refused" in data["inversion"] and "band edge" in err
+    assert data["picks"]["flagged"] and any("band edge" in f for f in data["picks"]["flags"])
+    code, out, _ = run(capsys, *args, "--force")
+    data = json.loads(out)
+    assert code == 0 and data["inversion"]["forced_despite"]
+    code, out, _ = run(capsys, *args[:6], "--invert", "--draws", "2000", "--quiet", "--json")
+    data = json.loads(out)
+    assert code == 0 and not data["picks"]["flagged"] and "chi2_min" in data["inversion"]
+
+
+def test_rotation_with_the_real_vbb_orientations(capsys, tmp_path, vbb_inventory_path):
+    """`rotation --inventory` inverts Eq. 22 with the InSight U/V/W azimuths and dips (found
+    by name in --data) and says so; the phase velocity is recovered as with the default
+    layout (within 2 %).  Both are 12 % below the true 150 m/s at 10-20 Hz on the default
+    ground: the LVL's rocking modes (42-45 Hz at kv_g = 1e6 N/m) make the platform rotate
+    more than the ground, and the assumed layout resolves the transverse rotation with a
+    lever arm of 2.4 mm (README, rotational seismology)."""
+    assert main(["hp3", "--distance", "50", "--seed", "2", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    code, out, _ = run(
+        capsys, "rotation", str(tmp_path), "--band", "10", "20", "--json", "--inventory",
+        vbb_inventory_path.name, "--data", str(vbb_inventory_path.parent),
+    )  # fmt: skip
+    data = json.loads(out)
+    assert code == 0 and "XB.ELYSE.03.BH_inventory.xml" in data["sensor_orientation"]
+    code, out, _ = run(capsys, "rotation", str(tmp_path), "--band", "10", "20", "--json")
+    default = json.loads(out)["sensors"]["c_m_s"]
+    assert data["sensors"]["c_m_s"] == pytest.approx(default, rel=0.02)
+    assert 0.8 * 150 < default < 1.05 * 150
+    code, _, err = run(capsys, "rotation", str(tmp_path), "--inventory", str(tmp_path / "no.xml"))
+    assert code == 2 and "--inventory" in err

@@ -1,5 +1,5 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
-invert | ground | synth-noise | resonance | hp3 | rotation | calibration | reproduce``.
+invert | ground | synth-noise | resonance | hp3 | rotation | calibration | fetch | reproduce``.
 
 Invalid input is reported as one line on standard error with exit code 2.
 """
@@ -17,7 +17,7 @@ import numpy as np
 
 from seislvl import __version__
 from seislvl.config import LVLConfig, config_to_dict, load_config, parse_field_value, with_fields
-from seislvl.errors import SeislvlError
+from seislvl.errors import ConfigError, SeislvlError
 from seislvl.geometry import ground_tilt, level_leg_lengths
 from seislvl.modes import eigenmodes
 from seislvl.presets import PRESETS, get_preset
@@ -45,6 +45,26 @@ def _add_config_args(p: argparse.ArgumentParser) -> None:
         metavar="FIELD=VALUE",
         help="replace a field, e.g. kh_g=2e5 or kh_g=1e5,2e5,3e5 (repeatable)",
     )
+
+
+def _add_data_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--data",
+        type=Path,
+        metavar="DIR",
+        help="folder with the InSight files (default: $SEISLVL_DATA, then the repository's "
+        "../shared/data/insight)",
+    )
+
+
+def _data_file(path: Path | str, args: argparse.Namespace) -> Path:
+    """``path`` as given if it exists, else a bare file name looked up in the data folder."""
+    from seislvl.data import data_file
+
+    p = Path(path)
+    if p.exists() or p.parent != Path("."):
+        return p
+    return data_file(p.name, getattr(args, "data", None))
 
 
 def _config(args: argparse.Namespace) -> LVLConfig:
@@ -256,27 +276,51 @@ def _cmd_tf(args: argparse.Namespace) -> int:
 
 def _cmd_response(args: argparse.Namespace) -> int:
     from seislvl.response import (
-        append_lvl_stage,
-        lvl_poles_zeros,
-        lvl_response_stage,
+        lvl_channel_export,
         read_channel_response,
+        sensor_for_channel,
+        write_lvl_inventory,
     )
 
     config = _config(args)
-    cr = read_channel_response(args.inventory, args.channel)
-    sensor = args.sensor
-    if sensor is None:
-        code = cr.seed_id.split(".")[-1]
-        if code[-1] in "UVW" and code[0] in "BHML":
-            sensor = f"VBB {code[-1]}"
-        else:
-            raise _UsageError(f"cannot tell which sensor {cr.seed_id} is: give --sensor")
-    pz = lvl_poles_zeros(config, sensor=sensor)
-    inv = append_lvl_stage(cr.inventory, cr.seed_id, lvl_response_stage(pz))
-    inv.write(str(args.output), format="STATIONXML")
+    try:
+        cr = read_channel_response(_data_file(args.inventory, args), args.channel)
+    except ConfigError as exc:
+        if exc.field != "seed_id":
+            raise
+        raise ConfigError("--channel", exc.value, exc.allowed) from None
+    if args.sensor is None and sensor_for_channel(cr.seed_id.split(".")[-1]) is None:
+        raise ConfigError(
+            "--sensor",
+            None,
+            f"a sensor of the layout for {cr.seed_id} (only VBB U/V/W channel codes are "
+            "recognised; e.g. --sensor SP1 for the vertical SP, which is EHU on InSight)",
+        )
+    export = lvl_channel_export(
+        config,
+        cr,
+        sensor=args.sensor,
+        use_orientation=not args.ignore_orientation,
+        x_azimuth_deg=args.x_azimuth,
+    )
+    check = write_lvl_inventory(export, args.output)
+    if args.json:
+        _print_json({"output": str(args.output), **export.to_dict(), "verification": check})
+        return 0
+    st = export.stage
+    checks = [check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")]
+    gain_err = max(c["max_gain_error"] for c in checks)
+    phase_err = max(c["max_phase_error_deg"] for c in checks)
     print(
-        f"wrote {args.output}: {cr.seed_id} with an LVL stage ({sensor}, {len(pz.poles)} "
-        f"poles, {len(pz.zeros)} zeros, Q equivalent at {pz.reference_hz:.2f} Hz)"
+        f"wrote {args.output}: {cr.seed_id} with an LVL stage ({export.sensor}, "
+        f"{len(st.poles)} poles, {len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
+        f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent at "
+        f"{export.poles_zeros.reference_hz:.2f} Hz)"
+    )
+    print(f"orientation: {export.orientation}")
+    print(
+        f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
+        f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz"
     )
     return 0
 
@@ -447,31 +491,87 @@ def _read_stream(path: Path | str, args: argparse.Namespace | None = None) -> ob
         raise _UsageError(f"cannot read {path}: {exc}") from None
 
 
+def _model_name(args: argparse.Namespace) -> str:
+    if getattr(args, "config", None) is not None:
+        name = f"configuration {args.config}"
+    else:
+        name = f"preset {args.preset or 'fig13'}"
+    return name + (" (with --set)" if args.set else "")
+
+
 def _cmd_resonance(args: argparse.Namespace) -> int:
+    import obspy
+
     from seislvl.resonance import (
+        check_band,
         pick_from_psd,
         pick_from_transfer,
+        prepare_record,
         relative_transfer,
         track_resonances,
     )
 
-    test = _read_stream(args.test, args)
-    ref = _read_stream(args.reference, args) if args.reference else None
-    out: dict[str, object] = {}
-    band = tuple(args.band)
+    config = _config(args)
+    inventory = None
+    if args.inventory is not None:
+        path = _data_file(args.inventory, args)
+        try:
+            inventory = obspy.read_inventory(str(path))
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+    test = prepare_record(
+        _read_stream(args.test if args.sds else _data_file(args.test, args), args),
+        inventory,
+        remove_response=args.remove_response,
+    )
+    ref = None
+    if args.reference:
+        ref = prepare_record(
+            _read_stream(args.reference if args.sds else _data_file(args.reference, args), args),
+            inventory,
+            remove_response=args.remove_response,
+        )
+    out: dict[str, object] = {"steps": list(test.steps), "units": test.units}
+    fs = float(test.stream[0].stats.sampling_rate)
+    band_check = check_band(
+        tuple(args.band),
+        fs,
+        eigenmodes(config).horizontal_frequencies_hz,
+        model=_model_name(args),
+    )
+    out["band_check"] = band_check.to_dict()
+    if not args.json:
+        for step in test.steps:
+            print(f"done: {step}")
+    if not band_check.can_pick and not args.force:
+        out["picks"] = None
+        if args.plot:
+            from seislvl.plotting import plot_horizontal_psd
+
+            plot_horizontal_psd(
+                test.stream,
+                segment_s=args.segment,
+                units=test.units,
+                predicted_hz=band_check.predicted_hz,
+            ).figure.savefig(args.plot, dpi=120)
+        if args.json:
+            _print_json(out)
+        print(f"seislvl: no picks: {band_check.statement}", file=sys.stderr)
+        return 2
+    band = band_check.band_hz
     if ref is not None:
-        tf, angle = relative_transfer(test, ref, segment_s=args.segment)
+        tf, angle = relative_transfer(test.stream, ref.stream, segment_s=args.segment)
         picks = pick_from_transfer(tf, band_hz=band)
         out["rotation_deg"] = angle
     else:
-        tf, picks = None, pick_from_psd(test, segment_s=args.segment, band_hz=band)
+        tf, picks = None, pick_from_psd(test.stream, segment_s=args.segment, band_hz=band)
     out["picks"] = picks.to_dict()
-    duration = test[0].stats.npts * test[0].stats.delta
+    duration = test.stream[0].stats.npts * test.stream[0].stats.delta
     track = None
     if args.window and args.window < duration:
         track = track_resonances(
-            test,
-            ref,
+            test.stream,
+            None if ref is None else ref.stream,
             window_s=args.window,
             segment_s=args.segment,
             band_hz=band,
@@ -481,7 +581,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         out["track"] = {
             "start_times": [str(t) for t in track.start_times],
             "freq_hz": np.where(np.isnan(track.freq_hz), None, track.freq_hz).tolist(),
-            "scatter_hz": track.scatter_hz.tolist(),
+            "scatter_hz": np.where(np.isnan(track.scatter_hz), None, track.scatter_hz).tolist(),
             "flags": list(track.flags),
         }
     if args.plot:
@@ -490,39 +590,80 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         if tf is not None:
             fig = plot_relative_transfer(tf, picks)
         else:
-            fig = plot_horizontal_psd(test, picks, segment_s=args.segment).figure
+            fig = plot_horizontal_psd(
+                test.stream,
+                picks,
+                segment_s=args.segment,
+                units=test.units,
+                predicted_hz=band_check.predicted_hz,
+            ).figure
         fig.savefig(args.plot, dpi=120)
         if track is not None:
             path = args.plot.with_name(args.plot.stem + "_track" + args.plot.suffix)
             plot_track(track).figure.savefig(path, dpi=120)
+    refusal = None
     if args.invert:
-        from seislvl.inversion import monte_carlo
+        reasons = []
+        if picks.flagged:
+            reasons.append(f"flagged picks ({picks.flag_text()})")
+        if not band_check.can_pick:
+            reasons.append(band_check.statement)
+        if reasons and not args.force:
+            refusal = "; ".join(reasons)
+        else:
+            from seislvl.inversion import monte_carlo
 
-        res = monte_carlo(
-            _config(args),
-            picks.freq_hz,
-            draws=args.draws,
-            seed=0,
-            progress=False if args.quiet else None,
-        )
-        out["inversion"] = res.summary()
+            res = monte_carlo(
+                config,
+                picks.freq_hz,
+                draws=args.draws,
+                seed=0,
+                progress=False if args.quiet else None,
+            )
+            out["inversion"] = res.summary()
+            if reasons:
+                out["inversion"]["forced_despite"] = reasons
+    if refusal is not None:
+        out["inversion"] = {"refused": refusal}
     if args.json:
         _print_json(out)
-        return 0
-    if "rotation_deg" in out:
-        print(f"test sensor rotated {out['rotation_deg']:.2f} deg from the reference")
-    for f, d, u in zip(picks.freq_hz, picks.direction_deg, picks.uncertainty_hz, strict=True):
-        print(f"resonance {f:7.2f} +- {u:.2f} Hz, direction {d:6.1f} deg ({picks.method})")
-    if "track" in out:
-        tr = out["track"]
+    else:
+        print(f"band check: {band_check.statement}")
+        if "rotation_deg" in out:
+            print(f"test sensor rotated {out['rotation_deg']:.2f} deg from the reference")
+        for k in range(2):
+            quality = (
+                f"prominence {picks.prominence[k]:.1f}, width "
+                + (f"{picks.width_hz[k]:.2f} Hz" if np.isfinite(picks.width_hz[k]) else "open")
+                + f", {picks.edge_distance_hz[k]:.2f} Hz from the band edge"
+                + (
+                    f", coherence {picks.coherence[k]:.2f}"
+                    if np.isfinite(picks.coherence[k])
+                    else ""
+                )
+            )
+            flag = f"  FLAGGED: {', '.join(picks.flags[k])}" if picks.flags[k] else ""
+            print(
+                f"resonance {picks.freq_hz[k]:7.2f} +- {picks.uncertainty_hz[k]:.2f} Hz, "
+                f"direction {picks.direction_deg[k]:6.1f} deg ({picks.method}; {quality}){flag}"
+            )
+        if track is not None:
+            n_bad = sum(1 for fl in track.flags if fl)
+            print(
+                f"{len(track.start_times)} windows of {args.window:g} s ({n_bad} flagged, NaN): "
+                "scatter " + "/".join(f"{x:.2f}" for x in track.scatter_hz) + " Hz"
+            )
+        if "inversion" in out and refusal is None:
+            inv = out["inversion"]
+            print(f"inversion: chi2_min {inv['chi2_min']:.3g}, trade-off {inv.get('trade_off')}")
+            for reason in inv.get("forced_despite", []):
+                print(f"inversion forced (--force) despite: {reason}")
+    if refusal is not None:
         print(
-            f"{len(tr['start_times'])} windows of {args.window:g} s: scatter "
-            + "/".join(f"{x:.2f}" for x in tr["scatter_hz"])
-            + " Hz"
+            f"seislvl: error: --invert: refused: {refusal}; allowed: unflagged picks (or --force)",
+            file=sys.stderr,
         )
-    if "inversion" in out:
-        inv = out["inversion"]
-        print(f"inversion: chi2_min {inv['chi2_min']:.3g}, trade-off {inv.get('trade_off')}")
+        return 2
     return 0
 
 
@@ -555,11 +696,28 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     fit_feet = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
     )
-    motion = lvl_motion_from_sensors(_config(args), rec)
+    layout, orientation = None, "default layout"
+    if args.inventory is not None:
+        import obspy
+
+        from seislvl.sensors import layout_from_inventory
+
+        path = _data_file(args.inventory, args)
+        try:
+            inv = obspy.read_inventory(str(path))
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+        layout = layout_from_inventory(inv, x_azimuth_deg=args.x_azimuth)
+        orientation = (
+            f"VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth "
+            f"{args.x_azimuth:g} deg)"
+        )
+    motion = lvl_motion_from_sensors(_config(args), rec, layout=layout)
     rate = _transverse_axis(rec) @ motion.rotation_rate
     fit_sens = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=band)
     out = {
         "band_hz": list(band),
+        "sensor_orientation": orientation,
         "feet": {"c_m_s": fit_feet.c_m_s, "c_err_m_s": fit_feet.c_err_m_s},
         "sensors": {
             "c_m_s": fit_sens.c_m_s,
@@ -576,6 +734,7 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(out)
     else:
+        print(f"sensor orientations: {orientation}")
         print(
             f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the feet "
             f"{fit_feet.c_m_s:.1f} +- {fit_feet.c_err_m_s:.1f} m/s, from the six sensors "
@@ -607,10 +766,40 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fetch(args: argparse.Namespace) -> int:
+    from seislvl.data import DATA_ENV
+    from seislvl.response import fetch_inventory, fetch_waveforms
+
+    if (args.start is None) != (args.end is None):
+        raise ConfigError("--start/--end", (args.start, args.end), "both or neither")
+    where = dict(
+        network=args.network,
+        station=args.station,
+        location=args.location,
+        channel=args.channel,
+        data_centre=args.data_centre,
+        timeout_s=args.timeout,
+    )
+    stem = f"{args.network}.{args.station}.{args.location}.{args.channel.rstrip('?*')}"
+    inv = fetch_inventory(**where)
+    args.output.mkdir(parents=True, exist_ok=True)
+    xml = args.output / f"{stem}_inventory.xml"
+    inv.write(str(xml), format="STATIONXML")
+    n = sum(len(sta) for net in inv for sta in net)
+    print(f"wrote {xml}: {n} channel(s) with responses from {args.data_centre}")
+    if args.start is not None:
+        st = fetch_waveforms(args.start, args.end, **where)
+        mseed = args.output / f"{stem}_raw.mseed"
+        st.write(str(mseed), format="MSEED")
+        print(f"wrote {mseed}: {len(st)} trace(s), {sum(tr.stats.npts for tr in st)} samples")
+    print(f"use it with --data {args.output} or {DATA_ENV}={args.output}")
+    return 0
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from seislvl.report import reproduce
 
-    rep = reproduce(args.output, quick=args.quick)
+    rep = reproduce(args.output, quick=args.quick, data=args.data)
     print(f"wrote {rep.index_html} and {rep.out_dir / 'results.json'}")
     return 0
 
@@ -692,9 +881,24 @@ def _parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("response", help="append the LVL stage to a channel's response")
     _add_config_args(s)
-    s.add_argument("--inventory", type=Path, required=True, help="StationXML or RESP file")
-    s.add_argument("--channel", required=True, help="NET.STA.LOC.CHA")
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        required=True,
+        help="StationXML or RESP file (a bare name is also looked up in the data folder)",
+    )
+    _add_data_arg(s)
+    s.add_argument("--channel", help="NET.STA.LOC.CHA (may be left out for a one-channel file)")
     s.add_argument("--sensor", help="sensor of the layout (default: VBB U/V/W from the code)")
+    s.add_argument(
+        "--ignore-orientation",
+        action="store_true",
+        help="keep the layout's sensor axis instead of the inventory's azimuth and dip",
+    )
+    s.add_argument(
+        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+    )
+    s.add_argument("--json", action="store_true")
     s.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.xml")
     s.set_defaults(func=_cmd_response)
 
@@ -781,8 +985,26 @@ def _parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--segment", type=float, default=20.0, help="Welch segment [s]")
     s.add_argument("--band", type=float, nargs=2, default=[20.0, 60.0], metavar=("FMIN", "FMAX"))
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: rotate raw U/V/W channels to Z/N/E (ObsPy), after dividing by each "
+        "channel's sensitivity",
+    )
+    s.add_argument(
+        "--remove-response",
+        action="store_true",
+        help="with --inventory: remove the whole instrument response (velocity) instead",
+    )
+    _add_data_arg(s)
     s.add_argument("--dask", nargs="?", const="local", metavar="local|ADDRESS")
     s.add_argument("--invert", action="store_true", help="pass the picks to the inversion")
+    s.add_argument(
+        "--force",
+        action="store_true",
+        help="pick although the resonances cannot be in the record, and invert flagged picks",
+    )
     s.add_argument("--draws", type=int, default=200_000, help="draws for --invert")
     _add_config_args(s)
     s.add_argument("--quiet", action="store_true")
@@ -809,6 +1031,16 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--no-correction", action="store_true", help="no 1/sqrt(r) geometric-spreading correction"
     )
+    s.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: take the VBB U/V/W azimuths and dips from it (Eq. 22 inverted with them)",
+    )
+    s.add_argument(
+        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+    )
+    _add_data_arg(s)
     _add_config_args(s)
     s.add_argument("--json", action="store_true")
     s.add_argument("--plot", type=Path, metavar="FILE.png")
@@ -823,9 +1055,22 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", type=Path, metavar="FILE.png")
     s.set_defaults(func=_cmd_calibration)
 
+    s = sub.add_parser("fetch", help="download InSight metadata (and waveforms) over FDSN")
+    s.add_argument("--network", default="XB")
+    s.add_argument("--station", default="ELYSE")
+    s.add_argument("--location", default="03")
+    s.add_argument("--channel", default="BH?", help="channel code, wildcards allowed")
+    s.add_argument("--data-centre", default="IPGP", help="FDSN data centre (IPGP, IRIS or a URL)")
+    s.add_argument("--timeout", type=float, default=60.0, help="seconds per request")
+    s.add_argument("--start", help="also fetch raw waveforms from this time (with --end)")
+    s.add_argument("--end", help="end time of the waveforms")
+    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_fetch)
+
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
     s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))
     s.add_argument("--quick", action="store_true", help="coarser sweeps")
+    _add_data_arg(s)
     s.set_defaults(func=_cmd_reproduce)
     return p
 
