@@ -282,8 +282,10 @@ def frequency_response(
     method
         ``"modal"`` (default) or ``"direct"``; they agree to ~1e-10 relative for the presets.
         For an assembly the ground barely holds, the small response is a cancellation of
-        large rigid-body terms in the modal sum, which keeps only about 6 digits there: use
-        ``"direct"`` for such cases.
+        large rigid-body terms in the modal sum, which keeps only about 6 digits there: the
+        modal result is therefore checked against a direct solve at up to 8 of the
+        frequencies and replaced by the direct solve everywhere when they differ by more
+        than 1e-9 of the response.
 
     Returns
     -------
@@ -315,9 +317,27 @@ def frequency_response(
         raise ConfigError("output_names", output_names, f"{op.shape[0]} names")
     red = _reduce(config, inputs)
     omega2 = (2.0 * np.pi * f) ** 2
-    solve = _modal if method == "modal" else _direct
-    h = (op @ red.particular)[:, :, None] + solve(red, omega2, op @ red.basis)
+    out = op @ red.basis
+    if method == "modal":
+        dyn = _modal(red, omega2, out)
+        # certificate: the modal sum against one direct solve at a few of the frequencies;
+        # where it has lost digits (an assembly the ground barely holds, where the response
+        # is a cancellation of large rigid-body terms) the direct solve answers everywhere
+        probe = np.unique(np.linspace(0, f.size - 1, min(f.size, _MODAL_PROBES)).astype(int))
+        ref = _direct(red, omega2[probe], out)
+        scale = max(float(np.abs(ref).max()), 1e-300)
+        if not np.abs(dyn[:, :, probe] - ref).max() <= _MODAL_TOL * scale:
+            dyn = _direct(red, omega2, out)
+    else:
+        dyn = _direct(red, omega2, out)
+    h = (op @ red.particular)[:, :, None] + dyn
     return TransferFunction(f, h, names_out, names_in)
+
+
+#: Frequencies at which the modal sum is checked against a direct solve, and the agreement
+#: (relative to the largest response there) below which the direct solve is used instead.
+_MODAL_PROBES = 8
+_MODAL_TOL = 1e-9
 
 
 def load_measured_gain(path: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
