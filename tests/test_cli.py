@@ -450,3 +450,59 @@ def test_rotation_with_the_real_vbb_orientations(capsys, tmp_path, vbb_inventory
     assert 0.8 * 150 < default < 1.05 * 150
     code, _, err = run(capsys, "rotation", str(tmp_path), "--inventory", str(tmp_path / "no.xml"))
     assert code == 2 and "--inventory" in err
+
+
+def test_layout_command_and_layout_files(capsys, tmp_path):
+    """`seislvl layout -o FILE` writes the layout with every source; --layout takes it back
+    in tf, rotation and calibration, whose outputs then carry the lever arms and cond(T); a
+    broken layout file is one line and exit 2."""
+    lay = tmp_path / "lay.toml"
+    code, out, _ = run(capsys, "layout", "-o", str(lay))
+    assert code == 0 and lay.exists() and "lever arm about X" in out and "assumptions" in out
+    import tomllib
+
+    import tomli_w
+
+    data = tomllib.loads(lay.read_text())
+    for t in data["sensor"]:
+        if t["name"].startswith("VBB"):
+            t["position_m"][2] = 0.05  # the VBB proof masses 5 cm above the CoG
+    text = tomli_w.dumps(data)
+    code, out, _ = run(capsys, "tf", "--output", "sensors", "--n", "5", "--layout", str(lay))
+    assert code == 0 and "SP1" in out
+    code, out, _ = run(capsys, "calibration", "--draws", "4", "--layout", str(lay), "--json")
+    data = json.loads(out)
+    assert code == 0 and data["inversion"]["lever_arm_mm"][1] == pytest.approx(2.41, abs=0.05)
+    moved = tmp_path / "moved.toml"
+    moved.write_text(text)
+    code, out, _ = run(capsys, "layout", "--layout", str(moved), "--json")
+    assert code == 0 and json.loads(out)["inversion"]["lever_arm_mm"][1] > 20
+    bad = tmp_path / "bad.toml"
+    bad.write_text(lay.read_text().replace('name = "SP1"', "name = 3"))
+    code, _, err = run(capsys, "rotation", str(tmp_path), "--layout", str(bad))
+    assert code == 2 and "name" in err and len(err.strip().splitlines()) == 1
+
+
+def test_rotation_on_a_six_channel_record(capsys, tmp_path):
+    """`seislvl hp3` also writes the six sensor outputs as MiniSEED; `seislvl rotation` on
+    that file inverts Eq. 22, gives the same phase velocity as the modelled path and writes
+    the rotation rates as ?J? channels."""
+    import obspy
+
+    assert main(["hp3", "--seed", "1", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    code, out, _ = run(capsys, "rotation", str(tmp_path), "--band", "10", "20", "--json")
+    modelled = json.loads(out)["sensors"]["c_m_s"]
+    rot = tmp_path / "rot.mseed"
+    code, out, _ = run(
+        capsys, "rotation", str(tmp_path / "six_sensors.mseed"), "--band", "10", "20",
+        "--json", "-o", str(rot),
+    )  # fmt: skip
+    data = json.loads(out)
+    assert code == 0 and data["sensors"]["c_m_s"] == pytest.approx(modelled, rel=1e-6)
+    assert [t.stats.channel for t in obspy.read(str(rot))] == ["HJ1", "HJ2", "HJZ"]
+    st = obspy.read(str(tmp_path / "six_sensors.mseed"))
+    st[0].stats.sampling_rate = 50.0
+    st.write(str(tmp_path / "bad.mseed"), format="MSEED")
+    code, _, err = run(capsys, "rotation", str(tmp_path / "bad.mseed"))
+    assert code == 2 and "sampling_rate" in err

@@ -36,6 +36,11 @@ def test_files_written(report):
         "fig11_modes.png",
         "fig12_sweeps.png",
         "fig16_sensitivity.png",
+        "fig23_rotation.png",
+        "fig24_calibration_spectra.png",
+        "fig25_calibration_traces.png",
+        "fig26_phase_velocity.png",
+        "layout_sensitivity.png",
     ):
         assert (report / name).stat().st_size > 5000
         assert name in html
@@ -121,3 +126,19 @@ def test_sections_without_the_file_say_why(tmp_path):
     assert not entry["ran"] and "RESP.XB.ELYSE.65.EHU is not in" in entry["detail"]
     assert "SEISLVL_DATA" in entry["detail"]
     assert "decimation" not in rep.results
+
+
+def test_sect_5_2_layout_sensitivity(report):
+    """Sect. 5.2: the report shows, per unstated layout quantity, the lever arm and the
+    rotation error, and the paper's ~10 % is reached by some variant (and not by the
+    default, whose transverse lever arm is 2.4 mm)."""
+    res = json.loads((report / "results.json").read_text())
+    rows = {r["variant"]: r for r in res["layout_sensitivity"]}
+    assert rows["default"]["lever_arm_mm"][1] == pytest.approx(2.41, abs=0.05)
+    assert rows["default"]["rotation_error"]["10-20 Hz"] > 0.3
+    assert any(
+        not r["singular"] and r["rotation_error"]["10-20 Hz"] < 0.2 for r in rows.values()
+    )
+    assert res["six_sensor_inversion"]["cond_T"] > 100
+    pv = res["calibration"]["phase_velocity"]["10-20 Hz"]
+    assert pv["true"] == 150.0 and pv["p5"] <= pv["median"] <= pv["p95"]

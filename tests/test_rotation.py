@@ -6,16 +6,16 @@ import dataclasses
 import numpy as np
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.hp3 import fig24_distance_m, hp3_wavefield, plane_love_wave
 from seislvl.presets import get_preset
 from seislvl.rotation import (
-    _transverse_axis,
     calibration_monte_carlo,
     fit_phase_velocity,
     lvl_motion_from_sensors,
     rotation_from_feet,
     rotation_from_feet_obspy,
+    transverse_axis,
 )
 
 
@@ -131,7 +131,7 @@ def test_sensors_recover_the_lvl_motion(near):
     c = dataclasses.replace(get_preset("fig13").config, kv_g=1e7)
     m = lvl_motion_from_sensors(c, near)
     assert m.fs_hz == 100.0 and m.outputs.shape[0] == 6
-    rate = _transverse_axis(near) @ m.rotation_rate
+    rate = transverse_axis(near) @ m.rotation_rate
     fit = fit_phase_velocity(rate, m.acceleration[2], m.fs_hz, band_hz=(10, 20))
     feet = rotation_from_feet(near)
     ref = fit_phase_velocity(
@@ -182,3 +182,71 @@ def test_bad_settings_raise():
     r = rotation_from_feet(rec)
     with pytest.raises(ConfigError, match="order"):
         fit_phase_velocity(r.transverse_rate, r.vertical_acceleration, rec.fs_hz, order=0)
+
+
+def test_calibration_leaves_out_the_near_zero_bins_and_reports_all_three(near):
+    """Below 1 Hz the VBB gravity term makes T singular (cond ~ 1e17 at the first bin): those
+    bins are not inverted; inverting them raises the low-frequency errors of the vertical
+    acceleration and of the vertical-axis rotation by orders of magnitude.
+    The result carries the vertical-axis rotation too, the velocity without calibration
+    errors, the true velocity and kept traces for Fig. 25."""
+    from seislvl.sensors import condition_number, default_layout, transfer_matrix
+
+    assert condition_number(transfer_matrix(default_layout(), [1e-3]))[0] > 1e8
+    c = get_preset("fig13").config
+    r = calibration_monte_carlo(c, near, draws=6, seed=3, one_at_a_time_draws=2)
+    assert r.error_spectra.shape[1] == 3 and np.all(np.isfinite(r.error_spectra))
+    below = r.freq_hz < 1.0
+    every = calibration_monte_carlo(
+        c, near, draws=6, seed=3, one_at_a_time_draws=2, min_freq_hz=0.011
+    )
+    for k in (0, 2):  # vertical acceleration and vertical-axis rotation
+        assert every.error_spectra[:, k, below].max() > 20 * r.error_spectra[:, k, below].max()
+    assert r.traces.shape == (6, 3, r.truth.shape[-1]) and r.true_phase_velocity == 150.0
+    s = r.summary()
+    import json
+
+    json.dumps(s, allow_nan=False)
+    for v in s["phase_velocity"].values():
+        assert v["p5"] <= v["median"] <= v["p95"] and v["true"] == 150.0
+    assert set(s["quantities"]) >= {"vertical rotation"}
+
+
+def test_six_channel_record_recovers_the_rotation_it_was_made_with(near, tmp_path):
+    """The six outputs written as MiniSEED (InSight-like codes), read back and inverted,
+    give the LVL's own rotation rate (from the model's transfer function, decimated the same
+    way) to 1 % in 5-45 Hz, and the rotation rates go out as ?J? channels."""
+    import obspy
+    import scipy.signal
+
+    from seislvl.rotation import (
+        _through_feet,
+        lvl_motion_from_outputs,
+        outputs_from_stream,
+        rotation_stream,
+        six_sensor_stream,
+    )
+    from seislvl.sensors import default_layout
+    from seislvl.transfer import frequency_response
+
+    c = get_preset("fig13").config
+    m = lvl_motion_from_sensors(c, near)
+    path = tmp_path / "six.mseed"
+    six_sensor_stream(m.outputs, m.fs_hz).write(str(path), format="MSEED", encoding="FLOAT64")
+    y, fs = outputs_from_stream(obspy.read(str(path)), default_layout())
+    got = lvl_motion_from_outputs(y, fs)
+    truth = _through_feet(near, lambda f: frequency_response(c, f, inputs="feet").values)
+    truth = scipy.signal.decimate(truth, 5, ftype="fir", zero_phase=True, axis=-1)
+    sos = scipy.signal.butter(4, [5.0, 45.0], btype="band", fs=fs, output="sos")
+    from seislvl.rotation import _integrate
+
+    want = scipy.signal.sosfiltfilt(sos, _integrate(truth[3:], fs))
+    have = scipy.signal.sosfiltfilt(sos, got.rotation_rate)
+    for k in range(3):
+        assert rms(have[k] - want[k]) < 0.01 * rms(want[1])
+    out = rotation_stream(got)
+    assert [t.stats.channel for t in out] == ["HJ1", "HJ2", "HJZ"]
+    st = obspy.read(str(path))
+    st.remove(st.select(location="65", channel="HHU")[0])
+    with pytest.raises(DataError, match="SP1"):
+        outputs_from_stream(st, default_layout())

@@ -132,3 +132,85 @@ def test_real_vbb_orientations_give_well_conditioned_translation(vbb_inventory_p
         layout_from_inventory(
             obspy.read_inventory(str(vbb_inventory_path)), channels=("BHZ", "BHV", "BHW")
         )
+
+
+def test_layout_toml_round_trip_is_exact(tmp_path):
+    from seislvl.sensors import load_layout, save_layout
+
+    lay = default_layout()
+    save_layout(lay, tmp_path / "lay.toml")
+    back = load_layout(tmp_path / "lay.toml")
+    assert back.names == lay.names
+    for a, b in zip(lay.sensors, back.sensors, strict=True):
+        assert a.position_m == b.position_m and a.axis == b.axis and a.source == b.source
+        assert a.inertia_ratio == b.inertia_ratio and a.is_pendulum == b.is_pendulum
+        assert not a.is_pendulum or np.array_equal(a.arm, b.arm)
+    assert np.array_equal(transfer_matrix(lay, F), transfer_matrix(back, F))
+
+
+@pytest.mark.parametrize(
+    ("text", "field"),
+    [
+        ('[[sensor]]\nname = "A"\nposition_m = [0, 0, "x"]\naxis = [1, 0, 0]\n', "position_m"),
+        (
+            '[[sensor]]\nname = "A"\nposition_m = [0, 0, 0]\naxis = [1, 0, 0]\ngain = true\n',
+            "gain",
+        ),
+        ('[[sensor]]\nname = "A"\nposition_m = [0, 0, 0]\naxis = [0, 0, 0]\n', "axis"),
+        ('[[sensor]]\nname = "A"\nposition_m = [0, 0, 0]\naxis = [1, 0, 0]\nmass = 1\n', "mass"),
+        (
+            'rotation_sensitivity = "yes"\n[[sensor]]\nname = "A"\nposition_m = [0, 0, 0]\n'
+            "axis = [1, 0, 0]\n",
+            "rotation_sensitivity",
+        ),
+        (
+            '[[sensor]]\nname = "A"\nposition_m = [0, 0, 0]\naxis = [1, 0, 0]\narm_m = 0.02\n'
+            "inertia_ratio = 1.0\narm_direction = [1, 0, 0]\n",
+            "arm_direction",
+        ),
+        ("gravity_m_s2 = 3.7\n", "sensor"),
+    ],
+)
+def test_layout_file_with_a_bad_field_names_it(tmp_path, text, field):
+    """Strict types: a string, a boolean for a number or an arm along the axis is refused
+    with the field's name."""
+    from seislvl.sensors import load_layout
+
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=field):
+        load_layout(path)
+    path.write_bytes(b"\xff\xfe not utf-8")
+    with pytest.raises(ConfigError, match="layout file"):
+        load_layout(path)
+
+
+def test_lever_arms_of_the_default_layout():
+    """The default layout (issue of the paper's unstated layout): the transverse (Y) rotation
+    is sensed with a lever arm of 2.4 mm only, X 82 mm and Z 68 mm; cond(T) ~ 670 at 15 Hz.
+    The VBB's Eq. 31 term (1.06 x 25.6 mm) nearly cancels the 31 mm of its own r x n."""
+    from seislvl.sensors import condition_number, rotation_lever_arms
+
+    lay = default_layout()
+    arms = rotation_lever_arms(lay) * 1e3
+    assert arms == pytest.approx([81.8, 2.41, 67.7], abs=0.1)
+    assert 600 < condition_number(transfer_matrix(lay, [15.0]))[0] < 750
+    vbb = lay.sensors[0]
+    assert vbb.percussion_distance_m == pytest.approx(0.0526, abs=2e-4)
+
+
+def test_layout_variants_scale_as_one_over_the_lever_arm(fig13):
+    """Rotation error x lever arm about the transverse axis is about the same (~2 mm) for
+    every non-singular variant, across a factor of 15 in lever arm: the error comes from the
+    sensor-output errors of Table 3 divided by the lever arm."""
+    from seislvl.hp3 import hp3_wavefield
+    from seislvl.rotation import layout_sensitivity
+
+    rows = layout_sensitivity(fig13, hp3_wavefield(), draws=12)
+    ok = [r for r in rows if not r["singular"]]
+    assert {r["variant"] for r in rows if r["singular"]} == {"vertical SP by leg 1"}
+    products = [r["rotation_error"]["10-20 Hz"] * r["lever_arm_mm"][1] for r in ok]
+    arms = [r["lever_arm_mm"][1] for r in ok]
+    assert max(arms) / min(arms) > 10
+    assert max(products) / min(products) < 2.0
+    assert 1.0 < np.median(products) < 3.5  # mm

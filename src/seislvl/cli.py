@@ -34,6 +34,15 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(message)
 
 
+def _add_layout_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--layout",
+        type=Path,
+        metavar="FILE.toml",
+        help="six-sensor layout (default: the built-in one; `seislvl layout -o FILE` writes it)",
+    )
+
+
 def _add_config_args(p: argparse.ArgumentParser) -> None:
     g = p.add_mutually_exclusive_group()
     g.add_argument("--preset", help="preset name (see `seislvl presets`); default fig13")
@@ -186,8 +195,65 @@ def _cmd_level(args: argparse.Namespace) -> int:
     return 0
 
 
+def _layout(args: argparse.Namespace):
+    """The sensor layout: ``--layout FILE.toml`` or the default one."""
+    from seislvl.sensors import default_layout, load_layout
+
+    path = getattr(args, "layout", None)
+    return default_layout() if path is None else load_layout(path)
+
+
+def _layout_lines(layout, freq_hz: float = 15.0) -> list[str]:
+    """Lever arms and condition number of the six-sensor inversion (Eq. 22)."""
+    from seislvl.sensors import condition_number, rotation_lever_arms, transfer_matrix
+
+    arms = rotation_lever_arms(layout, freq_hz) * 1e3
+    cond = float(condition_number(transfer_matrix(layout, [freq_hz]))[0])
+    return [
+        f"six-sensor inversion at {freq_hz:g} Hz: lever arm about X {arms[0]:.1f} mm, "
+        f"Y {arms[1]:.1f} mm, Z {arms[2]:.1f} mm; cond(T) {cond:.3g} (a rotation error is "
+        "about the sensor-output error divided by the lever arm)"
+    ]
+
+
+def _layout_dict(layout, freq_hz: float = 15.0) -> dict:
+    from seislvl.sensors import condition_number, rotation_lever_arms, transfer_matrix
+
+    return {
+        "lever_arm_mm": (rotation_lever_arms(layout, freq_hz) * 1e3).tolist(),
+        "cond_T": float(condition_number(transfer_matrix(layout, [freq_hz]))[0]),
+        "at_hz": freq_hz,
+    }
+
+
+def _cmd_layout(args: argparse.Namespace) -> int:
+    from seislvl.sensors import layout_to_dict, save_layout
+
+    layout = _layout(args)
+    if args.output is not None:
+        save_layout(layout, args.output)
+    if args.json:
+        _print_json({**layout_to_dict(layout), "inversion": _layout_dict(layout)})
+        return 0
+    print(f"{'sensor':7s} {'position [mm]':>24s} {'axis':>22s} {'arm':>22s}  source")
+    for sn in layout.sensors:
+        pos = ", ".join(f"{1e3 * x:6.1f}" for x in sn.position_m)
+        ax = ", ".join(f"{x:6.3f}" for x in sn.axis)
+        arm = ", ".join(f"{x:6.3f}" for x in sn.arm) if sn.is_pendulum else "-"
+        print(f"{sn.name:7s} {pos:>24s} {ax:>22s} {arm:>22s}  {sn.source}")
+    print(
+        f"gravity {layout.gravity_m_s2} m/s^2, VBB rotation terms (Eq. 31) "
+        f"{'on' if layout.rotation_sensitivity else 'off'}"
+    )
+    for line in _layout_lines(layout):
+        print(line)
+    if args.output is not None:
+        print(f"wrote {args.output}")
+    return 0
+
+
 def _tf(config: LVLConfig, args: argparse.Namespace):
-    from seislvl.sensors import default_layout, sensor_response
+    from seislvl.sensors import sensor_response
     from seislvl.transfer import frequency_response, point_output_operator
 
     if not (0 <= args.fmin < args.fmax):
@@ -200,7 +266,7 @@ def _tf(config: LVLConfig, args: argparse.Namespace):
         else np.linspace(args.fmin, args.fmax, args.n)
     )
     inputs = "rigid" if args.input == "rigid" else "feet"
-    layout = default_layout()
+    layout = _layout(args)
     if args.output == "platform":
         tf = frequency_response(config, freq, inputs=inputs)
     elif args.output == "sensors" or args.output in layout.names:
@@ -669,14 +735,25 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
 
 def _cmd_hp3(args: argparse.Namespace) -> int:
     from seislvl.hp3 import hp3_wavefield, write_hp3
+    from seislvl.rotation import lvl_motion_from_sensors, six_sensor_stream
 
     rec = hp3_wavefield(
         distance_m=args.distance, azimuth_deg=args.azimuth, phase_velocity=args.c, seed=args.seed
     )
     mseed, meta = write_hp3(rec, str(args.output))
     print(
-        f"wrote {mseed} and {meta}: Rayleigh waves at {args.c:g} m/s from {args.distance:g} m, "
-        f"azimuth {args.azimuth:g} deg, {rec.fs_hz:g} sps"
+        f"wrote {mseed} and {meta}: Rayleigh waves at {args.c:g} m/s from "
+        f"{float(np.linalg.norm(rec.source_xy)):.3f} m, azimuth {args.azimuth:g} deg, "
+        f"{rec.fs_hz:g} sps"
+    )
+    motion = lvl_motion_from_sensors(_config(args), rec, layout=_layout(args))
+    six = Path(args.output) / "six_sensors.mseed"
+    six_sensor_stream(motion.outputs, motion.fs_hz).write(
+        str(six), format="MSEED", encoding="FLOAT64"
+    )
+    print(
+        f"wrote {six}: the six sensor outputs [m/s^2] at {motion.fs_hz:g} sps through the "
+        "LVL model (VBB U/V/W at location 02, SP1-SP3 as ?HU/?HV/?HW at 65)"
     )
     return 0
 
@@ -684,19 +761,15 @@ def _cmd_hp3(args: argparse.Namespace) -> int:
 def _cmd_rotation(args: argparse.Namespace) -> int:
     from seislvl.hp3 import read_hp3
     from seislvl.rotation import (
-        _transverse_axis,
         fit_phase_velocity,
         lvl_motion_from_sensors,
         rotation_from_feet,
+        transverse_axis,
     )
 
-    rec = read_hp3(str(args.records))
     band = tuple(args.band)
-    feet = rotation_from_feet(rec, geometric_correction=not args.no_correction)
-    fit_feet = fit_phase_velocity(
-        feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
-    )
-    layout, orientation = None, "default layout"
+    layout = _layout(args)
+    orientation = "default layout" if args.layout is None else f"layout {args.layout}"
     if args.inventory is not None:
         import obspy
 
@@ -707,13 +780,20 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
             inv = obspy.read_inventory(str(path))
         except Exception as exc:  # ObsPy raises many types for unreadable files
             raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
-        layout = layout_from_inventory(inv, x_azimuth_deg=args.x_azimuth)
-        orientation = (
-            f"VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth "
+        layout = layout_from_inventory(inv, x_azimuth_deg=args.x_azimuth, base=layout)
+        orientation += (
+            f", VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth "
             f"{args.x_azimuth:g} deg)"
         )
+    if args.records.is_file():
+        return _rotation_from_six_channels(args, layout, orientation, band)
+    rec = read_hp3(str(args.records))
+    feet = rotation_from_feet(rec, geometric_correction=not args.no_correction)
+    fit_feet = fit_phase_velocity(
+        feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
+    )
     motion = lvl_motion_from_sensors(_config(args), rec, layout=layout)
-    rate = _transverse_axis(rec) @ motion.rotation_rate
+    rate = transverse_axis(rec) @ motion.rotation_rate
     fit_sens = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=band)
     out = {
         "band_hz": list(band),
@@ -724,6 +804,7 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
             "c_err_m_s": fit_sens.c_err_m_s,
             "fs_hz": motion.fs_hz,
         },
+        "inversion": _layout_dict(layout),
     }
     if args.plot:
         from seislvl.plotting import plot_rotation_fit
@@ -740,6 +821,62 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
             f"{fit_feet.c_m_s:.1f} +- {fit_feet.c_err_m_s:.1f} m/s, from the six sensors "
             f"(100 sps) {fit_sens.c_m_s:.1f} +- {fit_sens.c_err_m_s:.1f} m/s"
         )
+        for line in _layout_lines(layout):
+            print(line)
+    return 0
+
+
+def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: str, band) -> int:
+    """`seislvl rotation RECORD.mseed`: the six SEIS channels -> Eq. 22 inverted -> rotation
+    rates (?J? channels) and the phase velocity of Eq. 20."""
+    import math
+
+    import obspy
+
+    from seislvl.errors import DataError
+    from seislvl.rotation import (
+        fit_phase_velocity,
+        lvl_motion_from_outputs,
+        outputs_from_stream,
+        rotation_stream,
+    )
+
+    try:
+        st = obspy.read(str(args.records))
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise DataError("records", str(args.records), f"a MiniSEED file ({exc})") from None
+    y, fs = outputs_from_stream(st, layout)
+    motion = lvl_motion_from_outputs(y, fs, layout=layout)
+    if not math.isfinite(args.source_azimuth):
+        raise ConfigError("--source-azimuth", args.source_azimuth, "a finite angle [deg]")
+    a = math.radians(args.source_azimuth)
+    transverse = np.array([math.sin(a), -math.cos(a), 0.0])  # z x p, p from the source inwards
+    rate = transverse @ motion.rotation_rate
+    fit = fit_phase_velocity(rate, motion.acceleration[2], fs, band_hz=band)
+    out = {
+        "band_hz": list(band),
+        "sensor_orientation": orientation,
+        "source_azimuth_deg": args.source_azimuth,
+        "sensors": {"c_m_s": fit.c_m_s, "c_err_m_s": fit.c_err_m_s, "fs_hz": fs},
+        "inversion": _layout_dict(layout),
+    }
+    if args.output is not None:
+        rotation_stream(motion, network=st[0].stats.network, station=st[0].stats.station).write(
+            str(args.output), format="MSEED", encoding="FLOAT64"
+        )
+        out["wrote"] = str(args.output)
+    if args.json:
+        _print_json(out)
+        return 0
+    print(f"sensor orientations: {orientation}; six channels at {fs:g} sps")
+    print(
+        f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the six sensors "
+        f"{fit.c_m_s:.1f} +- {fit.c_err_m_s:.1f} m/s (source azimuth {args.source_azimuth:g} deg)"
+    )
+    for line in _layout_lines(layout):
+        print(line)
+    if args.output is not None:
+        print(f"wrote {args.output}: rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)")
     return 0
 
 
@@ -748,8 +885,11 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     from seislvl.rotation import calibration_monte_carlo
 
     rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
-    res = calibration_monte_carlo(_config(args), rec, draws=args.draws, seed=args.seed)
-    summary = res.summary()
+    layout = _layout(args)
+    res = calibration_monte_carlo(
+        _config(args), rec, layout=layout, draws=args.draws, seed=args.seed
+    )
+    summary = {**res.summary(), "inversion": _layout_dict(layout)}
     if args.plot:
         from seislvl.plotting import plot_phase_velocity_histograms
 
@@ -757,12 +897,21 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(summary)
         return 0
-    for band, (acc, rot) in summary["rms_ratio_median"].items():
+    for band, (acc, rot, rot_z) in summary["rms_ratio_median"].items():
         print(
             f"{band}: median RMS error, vertical acceleration {100 * acc:.2f} %, transverse "
-            f"rotation {100 * rot:.1f} %"
+            f"rotation {100 * rot:.1f} %, vertical rotation {100 * rot_z:.1f} % (of the "
+            "transverse rotation)"
+        )
+    for band, v in summary["phase_velocity"].items():
+        true = "" if v["true"] is None else f" (true {v['true']:g} m/s)"
+        print(
+            f"{band}: phase velocity p5-p50-p95 {v['p5']:.1f} / {v['median']:.1f} / "
+            f"{v['p95']:.1f} m/s, without calibration errors {v['nominal']:.1f} m/s{true}"
         )
     print("largest rotation error sources: " + ", ".join(summary["largest_error_sources"]))
+    for line in _layout_lines(layout):
+        print(line)
     return 0
 
 
@@ -877,6 +1026,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar="CSV",
         help="measured gain (frequency, gain) to draw with --plot",
     )
+    _add_layout_arg(s)
     s.set_defaults(func=_cmd_tf)
 
     s = sub.add_parser("response", help="append the LVL stage to a channel's response")
@@ -1018,15 +1168,35 @@ def _parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_resonance)
 
     s = sub.add_parser("hp3", help="synthetic HP3 Rayleigh waves at the LVL feet")
-    s.add_argument("--distance", type=float, default=1.0, help="source distance [m]")
-    s.add_argument("--azimuth", type=float, default=0.0, help="source azimuth from +X [deg]")
+    s.add_argument(
+        "--distance",
+        type=float,
+        default=None,
+        help="source distance [m] (default 1.128, the Fig. 24 geometry)",
+    )
+    s.add_argument(
+        "--azimuth",
+        type=float,
+        default=180.0,
+        help="source azimuth from +X [deg] (default 180: opposite foot 1, Fig. 24)",
+    )
     s.add_argument("--c", type=float, default=150.0, help="phase velocity [m/s]")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    _add_config_args(s)
+    _add_layout_arg(s)
     s.set_defaults(func=_cmd_hp3)
 
-    s = sub.add_parser("rotation", help="rotation and phase velocity from HP3 records")
-    s.add_argument("records", type=Path, help="directory written by `seislvl hp3`")
+    s = sub.add_parser(
+        "rotation",
+        help="rotation and phase velocity from HP3 records or six SEIS channels",
+        description="RECORDS is a directory written by `seislvl hp3` (ground motion at the "
+        "feet: rotation from the feet and from the modelled six sensors), or a MiniSEED file "
+        "with the six SEIS channels (VBB U/V/W at location 0x, SP1-SP3 as ?HU/?HV/?HW at "
+        "6x, in m/s^2): Eq. 22 is inverted with the layout and the rotation rates can be "
+        "written with -o. Example: seislvl rotation DIR/six_sensors.mseed -o rot.mseed",
+    )
+    s.add_argument("records", type=Path, help="`seislvl hp3` directory or six-channel MiniSEED")
     s.add_argument("--band", type=float, nargs=2, default=[30.0, 40.0], metavar=("FMIN", "FMAX"))
     s.add_argument(
         "--no-correction", action="store_true", help="no 1/sqrt(r) geometric-spreading correction"
@@ -1040,20 +1210,54 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
     )
+    s.add_argument(
+        "--source-azimuth",
+        type=float,
+        default=180.0,
+        help="six-channel records: source azimuth from +X [deg], for the transverse axis "
+        "(default 180, HP3 in the Fig. 24 geometry)",
+    )
+    s.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        metavar="ROT.mseed",
+        help="six-channel records: write the rotation rates (?J1, ?J2, ?JZ) as MiniSEED",
+    )
     _add_data_arg(s)
     _add_config_args(s)
+    _add_layout_arg(s)
     s.add_argument("--json", action="store_true")
     s.add_argument("--plot", type=Path, metavar="FILE.png")
     s.set_defaults(func=_cmd_rotation)
 
     s = sub.add_parser("calibration", help="calibration-error Monte Carlo (Table 3)")
     s.add_argument("--draws", type=int, default=200)
-    s.add_argument("--distance", type=float, default=1.0, help="HP3 distance [m]")
+    s.add_argument(
+        "--distance",
+        type=float,
+        default=None,
+        help="HP3 distance [m] (default 1.128, the Fig. 24 geometry)",
+    )
     s.add_argument("--seed", type=int, default=0)
     _add_config_args(s)
+    _add_layout_arg(s)
     s.add_argument("--json", action="store_true")
     s.add_argument("--plot", type=Path, metavar="FILE.png")
     s.set_defaults(func=_cmd_calibration)
+
+    s = sub.add_parser(
+        "layout",
+        help="the six-sensor layout: positions, axes, sources, lever arms; write it as TOML",
+        description="Print the sensor layout (default, or --layout FILE) with the source of "
+        "every number, the lever arm of the six-sensor inversion about each axis and "
+        "cond(T); -o writes it as TOML to edit and pass back with --layout. "
+        "Example: seislvl layout -o my_layout.toml",
+    )
+    _add_layout_arg(s)
+    s.add_argument("-o", "--output", type=Path, metavar="FILE.toml", help="write the layout")
+    s.add_argument("--json", action="store_true", help="print the layout as JSON")
+    s.set_defaults(func=_cmd_layout)
 
     s = sub.add_parser("fetch", help="download InSight metadata (and waveforms) over FDSN")
     s.add_argument("--network", default="XB")

@@ -7,7 +7,7 @@ command line can print it as one line.
 
 from __future__ import annotations
 
-__all__ = ["ConfigError", "SeislvlError"]
+__all__ = ["ConfigError", "DataError", "SeislvlError", "SolverError"]
 
 
 class SeislvlError(Exception):
@@ -33,3 +33,18 @@ class ConfigError(SeislvlError, ValueError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{field}: invalid value {value!r}; allowed: {allowed}")
+
+
+class DataError(SeislvlError, ValueError):
+    """A record or file that cannot be used: missing channels, gaps, wrong rates, unreadable
+    or unwritable files.  Same parameters and message as :class:`ConfigError`."""
+
+    def __init__(self, field: str, value: object, allowed: str) -> None:
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{field}: invalid value {value!r}; allowed: {allowed}")
+
+
+class SolverError(SeislvlError, ArithmeticError):
+    """A numerical step that failed or could not be certified (with the reason)."""

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import matplotlib
 import matplotlib.pyplot as plt
+import matplotlib.ticker
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -22,9 +24,12 @@ from seislvl.transfer import TransferFunction
 from seislvl.validation import LadderStep
 
 __all__ = [
+    "plot_calibration_spectra",
+    "plot_calibration_traces",
     "plot_condition_number",
     "plot_horizontal_psd",
     "plot_ladder",
+    "plot_layout_sensitivity",
     "plot_mode_shape",
     "plot_modes",
     "plot_phase_velocity_histograms",
@@ -37,6 +42,7 @@ __all__ = [
 ]
 
 _KIND_COLOURS = {
+    "horizontal translation": "tab:blue",
     "translation X": "tab:blue",
     "translation Y": "tab:orange",
     "translation Z": "tab:green",
@@ -459,15 +465,110 @@ def plot_rotation_fit(
 
 
 def plot_phase_velocity_histograms(result: object, *, fig: Figure | None = None) -> Figure:
-    """Fig. 26: phase velocities fitted under random calibration errors, one panel per band."""
+    """Fig. 26: phase velocities fitted under random calibration errors, one panel per band,
+    with the true velocity of the wavefield and the value without calibration errors."""
     bands = list(result.phase_velocity)
     if fig is None:
         fig = plt.figure(figsize=(4 * len(bands), 3.2), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(bands)))
+    true = getattr(result, "true_phase_velocity", float("nan"))
     for ax, b in zip(axes, bands, strict=True):
         v = result.phase_velocity[b]
         lo, hi = np.percentile(v, [5, 95])
         ax.hist(v[(v > lo - (hi - lo)) & (v < hi + (hi - lo))], bins=30, color="tab:blue")
+        if np.isfinite(true):
+            ax.axvline(true, color="k", lw=1.2, label=f"true {true:g} m/s")
+        nominal = getattr(result, "nominal_phase_velocity", {}).get(b)
+        if nominal is not None:
+            ax.axvline(nominal, color="tab:red", ls="--", lw=1.0, label=f"no error {nominal:.0f}")
+        ax.axvspan(lo, hi, color="0.85", zorder=0, label="p5-p95")
         ax.set_xlabel("phase velocity [m/s]")
-        ax.set_title(f"{b[0]:g}-{b[1]:g} Hz", fontsize="small")
+        ax.set_ylabel("count")
+        ax.set_title(f"{b[0]:g}-{b[1]:g} Hz ({v.size} draws)", fontsize="small")
+        ax.legend(fontsize="x-small")
     return fig
+
+
+def plot_calibration_spectra(result: object, *, fig: Figure | None = None) -> Figure:
+    """Fig. 24: signal (thick) and calibration-error (thin) amplitude spectra of the
+    vertical acceleration, the transverse and the vertical rotation rate."""
+    if fig is None:
+        fig = plt.figure(figsize=(13, 3.6), layout="constrained")
+    axes = fig.subplots(1, 3)
+    names = ("(A) vertical acceleration", "(B) transverse rotation", "(C) vertical rotation")
+    units = ("m/s^2 / Hz", "rad/s / Hz", "rad/s / Hz")
+    f = result.freq_hz
+    sel = (f > 1.0) & (f < result.fs_hz / 2)
+    for k, ax in enumerate(axes):
+        for e in result.error_spectra[:50, k]:
+            ax.loglog(f[sel], e[sel], color="0.6", lw=0.4)
+        ax.loglog(f[sel], result.signal_spectrum[k, sel], color="k", lw=1.6, label="signal")
+        ax.set_title(names[k], fontsize="small")
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"amplitude [{units[k]}]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(["calibration error"], fontsize="x-small")
+    return fig
+
+
+def plot_calibration_traces(
+    result: object, *, band_hz: tuple[float, float] = (30.0, 40.0), fig: Figure | None = None
+) -> Figure:
+    """Fig. 25: band-passed vertical acceleration and transverse rotation rate with the
+    calibration noise (estimate minus truth) of the kept draws, and the rate computed from the
+    acceleration and the phase velocity without calibration errors."""
+    import scipy.signal
+
+    if fig is None:
+        fig = plt.figure(figsize=(8, 5), layout="constrained")
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    fs = result.fs_hz
+    sos = scipy.signal.butter(5, band_hz, btype="band", fs=fs, output="sos")
+    truth = scipy.signal.sosfiltfilt(sos, result.truth)
+    t = np.arange(truth.shape[-1]) / fs
+    for est in result.traces:
+        noise = scipy.signal.sosfiltfilt(sos, est) - truth
+        ax1.plot(t, noise[0], color="tab:green", lw=0.3, alpha=0.6)
+        ax2.plot(t, noise[1], color="tab:red", lw=0.3, alpha=0.6)
+    ax1.plot(t, truth[0], color="tab:green", lw=0.9, label="vertical acceleration")
+    ax2.plot(t, truth[1], color="tab:red", lw=0.9, label="transverse rotation rate")
+    c = result.nominal_phase_velocity.get(tuple(band_hz))
+    if c is not None:
+        ax2.plot(
+            t, truth[0] / c, color="tab:green", ls="--", lw=0.8, label=f"acceleration / {c:.0f} m/s"
+        )
+    ax1.set_ylabel("m/s^2")
+    ax2.set_ylabel("rad/s")
+    ax2.set_xlabel("time [s]")
+    for ax in (ax1, ax2):
+        ax.legend(fontsize="x-small", loc="upper right")
+    ax1.set_title(
+        f"{band_hz[0]:g}-{band_hz[1]:g} Hz, {fs:g} sps; thin: calibration noise of "
+        f"{len(result.traces)} draws",
+        fontsize="small",
+    )
+    return fig
+
+
+def plot_layout_sensitivity(rows: Sequence[dict], *, ax: Axes | None = None) -> Axes:
+    """Median transverse-rotation error of the calibration Monte Carlo for layout variants
+    (one unstated quantity changed at a time), with the paper's 10 % marked."""
+    ax = _new_ax(ax, (8, 3.8))
+    names = [r["variant"] for r in rows]
+    y = np.arange(len(rows))
+    for k, (band, colour) in enumerate((("10-20 Hz", "tab:blue"), ("30-40 Hz", "tab:orange"))):
+        v = [100 * r["rotation_error"][band] if r["rotation_error"] else np.nan for r in rows]
+        ax.barh(y + 0.2 * (k - 0.5) * 2, v, height=0.38, color=colour, label=band)
+    ax.axvline(10.0, color="k", ls="--", lw=1, label="paper: about 10 %")
+    ax.set_yticks(y, names, fontsize="small")
+    ax.set_xscale("log")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    for k, r in enumerate(rows):
+        if not r["rotation_error"]:
+            ax.text(0.01, k, "singular transfer matrix", transform=ax.get_yaxis_transform(),
+                    va="center", fontsize="x-small")  # fmt: skip
+    ax.set_xlabel("median transverse-rotation RMS error [%]")
+    ax.invert_yaxis()
+    ax.legend(fontsize="x-small")
+    return ax

@@ -34,6 +34,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import scipy.signal
 
 from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
@@ -48,12 +49,16 @@ from seislvl.ground import (
 from seislvl.inversion import Priors, chi2, monte_carlo
 from seislvl.modes import eigenmodes
 from seislvl.plotting import (
+    plot_calibration_spectra,
+    plot_calibration_traces,
     plot_condition_number,
     plot_ladder,
+    plot_layout_sensitivity,
     plot_mode_shape,
     plot_modes,
     plot_phase_velocity_histograms,
     plot_relative_transfer,
+    plot_rotation_fit,
     plot_sweep,
     plot_trade_off,
     plot_transfer_gain,
@@ -866,76 +871,176 @@ def _resonance_section(rep: Report, quick: bool) -> None:
 
 
 def _rotation_section(rep: Report, quick: bool) -> None:
-    from seislvl.hp3 import hp3_wavefield
+    from seislvl.hp3 import fig24_distance_m, hp3_wavefield
     from seislvl.rotation import (
-        _transverse_axis,
         calibration_monte_carlo,
         fit_phase_velocity,
+        layout_sensitivity,
         lvl_motion_from_sensors,
         rotation_from_feet,
+        transverse_axis,
     )
+    from seislvl.sensors import condition_number, default_layout, rotation_lever_arms
 
     config = get_preset("fig13").config
-    near = hp3_wavefield(distance_m=1.0)
+    near = hp3_wavefield()  # the Fig. 24 geometry
     far = hp3_wavefield(distance_m=300.0)
+    d_near = fig24_distance_m()
     bands = ((10.0, 20.0), (30.0, 40.0))
     paper = {(10.0, 20.0): 141.0, (30.0, 40.0): 131.0}
     rows, results = [], {}
     motion = lvl_motion_from_sensors(config, near)
-    rate = _transverse_axis(near) @ motion.rotation_rate
+    rate = transverse_axis(near) @ motion.rotation_rate
+    fits23 = {}
     for b in bands:
         vals = {}
         for label, rec, corr in (
             ("plane wave, 300 m", far, False),
-            ("1 m, uncorrected", near, False),
-            ("1 m, 1/sqrt(r) corrected", near, True),
+            (f"{d_near:.2f} m, uncorrected", near, False),
+            (f"{d_near:.2f} m, 1/sqrt(r) corrected", near, True),
         ):
             r = rotation_from_feet(rec, geometric_correction=corr)
             vals[label] = fit_phase_velocity(
                 r.transverse_rate, r.vertical_acceleration, rec.fs_hz, band_hz=b
             ).c_m_s
-        vals["1 m, six sensors at 100 sps"] = fit_phase_velocity(
-            rate, motion.acceleration[2], motion.fs_hz, band_hz=b
-        ).c_m_s
+        fits23[b] = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=b)
+        vals[f"{d_near:.2f} m, six sensors at 100 sps"] = fits23[b].c_m_s
         results[f"{b[0]:g}-{b[1]:g} Hz"] = vals
         rows += [
             [f"{b[0]:g}-{b[1]:g} Hz", k, v, paper[b] if "sensors" in k else ""]
             for k, v in vals.items()
         ]
     rep.results["phase_velocity"] = results
+    lay = default_layout()
+    arms = rotation_lever_arms(lay) * 1e3
+    cond = float(condition_number(transfer_matrix(lay, [15.0]))[0])
+    rep.results["six_sensor_inversion"] = {"lever_arm_mm": arms.tolist(), "cond_T": cond}
     rep.section(
         "Sect. 5.2, Fig. 23: phase velocity from rotation and acceleration (Eq. 20)",
-        "Synthetic Rayleigh waves at 150 m/s (no body waves; the paper used Kedar et al.'s "
+        f"Synthetic Rayleigh waves at 150 m/s from HP3 {d_near:.3f} m away in the Fig. 24 "
+        "geometry (foot 1 opposite the mole; no body waves: the paper used Kedar et al.'s "
         "simulations, Rayleigh pole 160 m/s, and found 141 and 131 m/s). The fig13 "
-        "configuration carries the sensors.",
+        "configuration carries the sensors; its rocking modes (42.5/44.7 Hz at the paper's "
+        "kv_g = 1e6 N/m) make the LVL rotate more than the ground at 30-40 Hz, where Eq. 20 "
+        "then fails. The default layout's inversion has lever arms of "
+        f"{arms[0]:.1f} / {arms[1]:.1f} / {arms[2]:.1f} mm about X / Y / Z and cond(T) "
+        f"{cond:.0f} at 15 Hz: the transverse axis (Y here) is barely sensed.",
     )
     rep.table(["band", "estimate", "c [m/s]", "paper [m/s]"], rows)
+    fig, axes = plt.subplots(2, 2, figsize=(12, 6), layout="constrained", sharex="col")
+    for k, b in enumerate(bands):
+        sos = scipy.signal.butter(5, b, btype="band", fs=motion.fs_hz, output="sos")
+        t = np.arange(rate.size) / motion.fs_hz
+        axes[0, k].plot(t, scipy.signal.sosfiltfilt(sos, motion.acceleration[2]), color="k", lw=0.7)
+        axes[0, k].set_ylabel("vertical acceleration [m/s^2]")
+        axes[0, k].set_title(f"{b[0]:g}-{b[1]:g} Hz", fontsize="small")
+        plot_rotation_fit(rate, motion.acceleration[2], motion.fs_hz, fits23[b], ax=axes[1, k])
+    rep.figure(fig, "fig23_rotation.png", "Fig. 23 analogue: six-sensor estimates, 100 sps")
+
     draws = 40 if quick else 200
     cal = calibration_monte_carlo(
         config, near, draws=draws, seed=0, one_at_a_time_draws=10 if quick else 40
     )
     summ = cal.summary()
     rep.results["calibration"] = summ
-    rows = [[band, 100 * v[0], 100 * v[1]] for band, v in summ["rms_ratio_median"].items()]
+    rows = [
+        [band, 100 * v[0], 100 * v[1], 100 * v[2]] for band, v in summ["rms_ratio_median"].items()
+    ]
     rep.section(
         "Table 3, Figs. 24-26: calibration errors",
-        f"{draws} random draws of Table 3's errors, inverted with the nominal transfer matrix. "
-        "The paper: acceleration recovered to 0.35 %, rotation to about 10 % in the worst "
-        "case, phase velocity +-5 %, largest sources the VBB dip and the SP and VBB gains. "
-        "Here the ranking agrees and the acceleration error matches, but the rotation error is "
-        "several times larger: the default sensor positions are assumptions (lever arms of "
-        "6-12 cm at one height), which leave the rotation about the transverse (Y) axis "
-        f"poorly resolved. Largest sources: {', '.join(summ['largest_error_sources'])}.",
+        f"{draws} random draws of Table 3's errors (seed 0), inverted with the nominal "
+        "transfer matrix. The paper: acceleration recovered to 0.35 %, rotation to about "
+        "10 % in the worst case, phase velocity +-5 %, largest sources the VBB dip and the "
+        "SP and VBB gains. Here the acceleration error matches and the ranking is similar, "
+        "but the transverse rotation error is several times larger: it is about 2 mm (the "
+        "sensor-output error) over the lever arm, and the default layout's lever arm about "
+        f"the transverse axis is {arms[1]:.1f} mm (see the layout sensitivity below). "
+        "Frequencies below 1 Hz are not inverted (the VBB gravity term makes T singular "
+        f"there). Largest sources: {', '.join(summ['largest_error_sources'])}.",
     )
-    rep.table(["band", "vertical acceleration RMS error [%]", "transverse rotation [%]"], rows)
+    rep.table(
+        [
+            "band",
+            "vertical acceleration RMS error [%]",
+            "transverse rotation [%]",
+            "vertical rotation [% of transverse]",
+        ],
+        rows,
+    )
+    rep.table(
+        ["band", "c p5 [m/s]", "median", "p95", "no calibration error", "true", "p5, p95 vs true"],
+        [
+            [
+                band,
+                v["p5"],
+                v["median"],
+                v["p95"],
+                v["nominal"],
+                v["true"],
+                ", ".join(f"{100 * x:+.0f} %" for x in v["p5_p95_relative_to_true"]),
+            ]
+            for band, v in summ["phase_velocity"].items()
+        ],
+    )
     rep.table(
         ["error (alone)", "acceleration [%]", "rotation [%]"],
         [[k, 100 * v[0], 100 * v[1]] for k, v in summ["one_at_a_time"].items()],
     )
     rep.figure(
+        plot_calibration_spectra(cal),
+        "fig24_calibration_spectra.png",
+        "Fig. 24 analogue: signal and calibration-error spectra",
+    )
+    rep.figure(
+        plot_calibration_traces(cal),
+        "fig25_calibration_traces.png",
+        "Fig. 25 analogue: calibration noise in the time domain, 30-40 Hz",
+    )
+    rep.figure(
         plot_phase_velocity_histograms(cal),
         "fig26_phase_velocity.png",
-        "Fig. 26 analogue: phase velocity under calibration errors",
+        "Fig. 26 analogue: phase velocity under calibration errors (black: true velocity)",
+    )
+
+    sens = layout_sensitivity(config, near, draws=20 if quick else 60)
+    rep.results["layout_sensitivity"] = sens
+
+    def err(row: dict, band: str) -> str:
+        return "singular" if row["singular"] else f"{100 * row['rotation_error'][band]:.1f}"
+
+    rep.section(
+        "Sect. 5.2: what the rotation error depends on (layout sensitivity)",
+        "The sources do not give the direction of the VBB pendulum arms, the heights of the "
+        "proof masses relative to the CoG, nor which SP sits by which leg. Each row changes "
+        "one of them from the default. The rotation error scales as one over the lever arm "
+        "about the transverse axis; the paper's 10 % needs about 20 mm. It is reached if "
+        "the VBB axes point inwards (their arms then lean outwards), if the VBB or the SP "
+        "proof masses sit 5 cm above or below the centre of gravity, or without the Eq. 31 "
+        "term; the vertical SP by leg 1 makes the matrix singular in this layout.",
+    )
+    rep.table(
+        [
+            "variant",
+            "cond(T)",
+            "lever arm X/Y/Z [mm]",
+            "rotation error 10-20 Hz [%]",
+            "30-40 Hz [%]",
+        ],
+        [
+            [
+                r["variant"],
+                r["cond_T"] if not r["singular"] else "singular",
+                "-" if r["singular"] else "/".join(f"{x:.1f}" for x in r["lever_arm_mm"]),
+                err(r, "10-20 Hz"),
+                err(r, "30-40 Hz"),
+            ]
+            for r in sens
+        ],
+    )
+    rep.figure(
+        plot_layout_sensitivity(sens).figure,
+        "layout_sensitivity.png",
+        "Median transverse-rotation error by layout variant (dashed: the paper's 10 %)",
     )
 
 

@@ -42,15 +42,23 @@ from seislvl.transfer import frequency_response
 __all__ = [
     "CALIBRATION_ERRORS",
     "MIN_INVERSION_FREQ_HZ",
+    "SP_LOCATIONS",
+    "VBB_LOCATIONS",
     "CalibrationResult",
     "FeetRotation",
     "LVLMotion",
     "PhaseVelocityFit",
     "calibration_monte_carlo",
     "fit_phase_velocity",
+    "layout_sensitivity",
+    "lvl_motion_from_outputs",
     "lvl_motion_from_sensors",
+    "outputs_from_stream",
     "rotation_from_feet",
     "rotation_from_feet_obspy",
+    "rotation_stream",
+    "six_sensor_stream",
+    "transverse_axis",
 ]
 
 #: Table 3 (one standard deviation): positions [m], azimuth and dip [deg], gain and VBB
@@ -110,7 +118,8 @@ class FeetRotation:
     transverse_rate: NDArray[np.float64]
 
 
-def _transverse_axis(record: HP3Record) -> NDArray:
+def transverse_axis(record: HP3Record) -> NDArray:
+    """Unit transverse axis ``z x p`` of a record (``p`` from the source to the centre)."""
     p = -record.source_xy / np.linalg.norm(record.source_xy)
     return np.array([-p[1], p[0], 0.0])  # z x p
 
@@ -143,7 +152,7 @@ def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) 
     gy = np.linalg.solve(a, vh[:, 1])
     rot = np.array([coef[2], -coef[1], 0.5 * (gy[1] - gx[2])])
     v_mean = _derivative(record.displacement[:, 2], fs).mean(axis=0)
-    return FeetRotation(fs, v_mean, _derivative(v_mean, fs), rot, _transverse_axis(record) @ rot)
+    return FeetRotation(fs, v_mean, _derivative(v_mean, fs), rot, transverse_axis(record) @ rot)
 
 
 def rotation_from_feet_obspy(record: HP3Record, *, vp_over_vs: float = 2.0) -> NDArray:
@@ -303,10 +312,140 @@ def lvl_motion_from_sensors(
         if round(q) > 1:
             y = scipy.signal.decimate(y, round(q), ftype="fir", zero_phase=True, axis=-1)
             fs = decimate_to_hz
-    if not (math.isfinite(min_freq_hz) and 0 < min_freq_hz < fs / 2):
-        raise ConfigError("min_freq_hz", min_freq_hz, f"0 < value < {fs / 2:g} Hz")
-    acc, rate = _invert(y, layout, fs, min_freq_hz)
-    return LVLMotion(fs, acc, rate, y)
+    return lvl_motion_from_outputs(y, fs, layout=layout, min_freq_hz=min_freq_hz)
+
+
+def lvl_motion_from_outputs(
+    outputs: NDArray,
+    fs_hz: float,
+    *,
+    layout: SensorLayout | None = None,
+    min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
+) -> LVLMotion:
+    """Eq. 22 (with Eq. 31) inverted on six recorded sensor outputs.
+
+    Parameters
+    ----------
+    outputs
+        (6, n) accelerations along the sensor axes [m/s^2], in the order of ``layout``.
+    fs_hz
+        Their sampling rate.
+    layout
+        The six sensors (default :func:`seislvl.sensors.default_layout`).
+    min_freq_hz
+        Frequencies below it are not inverted (:data:`MIN_INVERSION_FREQ_HZ`).
+
+    Raises
+    ------
+    ConfigError
+        For a wrong shape, non-finite samples or an invalid ``min_freq_hz``.
+    """
+    layout = default_layout() if layout is None else layout
+    y = np.asarray(outputs, dtype=float)
+    if y.ndim != 2 or len(layout.sensors) != 6 or y.shape[0] != 6 or y.shape[1] < 16:
+        raise ConfigError("outputs", y.shape, "(6, n >= 16): one row per sensor of the layout")
+    if not np.all(np.isfinite(y)):
+        raise ConfigError("outputs", "NaN or inf samples", "finite samples")
+    if not (math.isfinite(fs_hz) and fs_hz > 0):
+        raise ConfigError("fs_hz", fs_hz, "> 0")
+    if not (math.isfinite(min_freq_hz) and 0 < min_freq_hz < fs_hz / 2):
+        raise ConfigError("min_freq_hz", min_freq_hz, f"0 < value < {fs_hz / 2:g} Hz")
+    acc, rate = _invert(y, layout, fs_hz, min_freq_hz)
+    return LVLMotion(float(fs_hz), acc, rate, y)
+
+
+#: Location codes of the InSight VBB (02: 20 sps, 03: 10 sps) and SP (65: 100 sps, 67: 20 sps)
+#: channels; six-sensor records are matched to the layout by them and by the component.
+VBB_LOCATIONS = ("00", "01", "02", "03", "04", "05", "06", "07", "08", "09")
+SP_LOCATIONS = ("60", "61", "62", "63", "64", "65", "66", "67", "68", "69")
+_SENSOR_OF = {("VBB", "U"): "VBB U", ("VBB", "V"): "VBB V", ("VBB", "W"): "VBB W",
+              ("SP", "U"): "SP1", ("SP", "V"): "SP2", ("SP", "W"): "SP3"}  # fmt: skip
+
+
+def six_sensor_stream(
+    outputs: NDArray, fs_hz: float, *, network: str = "XX", station: str = "LVL"
+) -> Any:
+    """Six sensor outputs as an ObsPy Stream with InSight-like codes: VBB U/V/W at location
+    02 (``?HU``/``?HV``/``?HW``), SP1/SP2/SP3 at location 65 (the same components), in
+    m/s^2, in the default layout's order."""
+    import obspy
+
+    band = "H" if fs_hz >= 80 else "B"
+    traces = []
+    for k, (loc, comp) in enumerate([("02", c) for c in "UVW"] + [("65", c) for c in "UVW"]):
+        hdr = {"network": network, "station": station, "location": loc,
+               "channel": f"{band}H{comp}", "sampling_rate": fs_hz}  # fmt: skip
+        traces.append(obspy.Trace(np.asarray(outputs[k], dtype=float).copy(), header=hdr))
+    return obspy.Stream(traces)
+
+
+def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray, float]:
+    """Six sensor outputs (6, n) in ``layout``'s order from a Stream, and their rate.
+
+    Channels are matched by location code (VBB: 0x, SP: 6x, as on InSight) and component
+    (U, V, W; SP1 is the vertical SP ?HU).
+
+    Raises
+    ------
+    DataError
+        For a missing or duplicated channel, unequal rates, start times or lengths, gaps or
+        non-finite samples.
+    """
+    from seislvl.errors import DataError
+
+    found: dict[str, Any] = {}
+    for tr in stream:
+        loc, comp = tr.stats.location, tr.stats.channel[-1:]
+        kind = "VBB" if loc in VBB_LOCATIONS else "SP" if loc in SP_LOCATIONS else None
+        name = _SENSOR_OF.get((kind, comp)) if kind else None
+        if name is None:
+            continue
+        if name in found:
+            raise DataError(f"{tr.id}", "a second trace", "one trace per sensor (merge gaps first)")
+        found[name] = tr
+    missing = [n for n in layout.names if n not in found]
+    if missing:
+        raise DataError(
+            "record",
+            f"no channel for {', '.join(missing)}",
+            "VBB U/V/W at location 0x and SP U/V/W at 6x",
+        )
+    trs = [found[n] for n in layout.names]
+    fs = {float(t.stats.sampling_rate) for t in trs}
+    starts = {float(t.stats.starttime.timestamp) for t in trs}
+    lengths = {t.stats.npts for t in trs}
+    if len(fs) != 1:
+        raise DataError("sampling_rate", sorted(fs), "the same for the six channels")
+    rate = fs.pop()
+    if max(starts) - min(starts) > 0.5 / rate or len(lengths) != 1:
+        raise DataError("start/length", (sorted(starts), sorted(lengths)), "aligned traces")
+    y = np.array([np.asarray(t.data, dtype=float) for t in trs])
+    if np.ma.isMaskedArray(y) or not np.all(np.isfinite(y)):
+        raise DataError("record", "gaps or non-finite samples", "complete, finite traces")
+    return y, rate
+
+
+def rotation_stream(motion: LVLMotion, *, network: str = "XX", station: str = "LVL") -> Any:
+    """The recovered rotation rates as MiniSEED-ready traces with the SEED rotation instrument
+    code J: ``?J1``, ``?J2``, ``?JZ`` about the LVL's X, Y and Z axes [rad/s], location 00."""
+    import obspy
+
+    band = "H" if motion.fs_hz >= 80 else "B"
+    return obspy.Stream(
+        [
+            obspy.Trace(
+                motion.rotation_rate[k].copy(),
+                header={
+                    "network": network,
+                    "station": station,
+                    "location": "00",
+                    "channel": f"{band}J{comp}",
+                    "sampling_rate": motion.fs_hz,
+                },
+            )
+            for k, comp in enumerate("12Z")
+        ]
+    )
 
 
 def _perturb(
@@ -342,23 +481,39 @@ def _perturb(
 
 @dataclass(frozen=True)
 class CalibrationResult:
-    """Calibration-error Monte Carlo (Figs. 24-26).
+    """Calibration-error Monte Carlo (Table 3, Figs. 24-26).
+
+    The three quantities, in this order everywhere: the vertical acceleration at the LVL
+    centre [m/s^2], the rotation rate about the transverse axis and about the vertical
+    [rad/s].
 
     Attributes
     ----------
     freq_hz
         (n_freq,) of the error spectra.
     signal_spectrum
-        (2, n_freq) amplitude spectra of the vertical acceleration and transverse rotation rate.
+        (3, n_freq) amplitude spectra of the three quantities.
     error_spectra
-        (n_draws, 2, n_freq) amplitude spectra of their errors.
+        (n_draws, 3, n_freq) amplitude spectra of their errors.
     rms_ratio
-        ``{band: (n_draws, 2)}`` RMS error / RMS signal of the vertical acceleration and the
-        transverse rotation rate, band-passed like the phase-velocity fits.
+        ``{band: (n_draws, 3)}`` RMS error / RMS signal, band-passed like the phase-velocity
+        fits; the vertical rotation's error is divided by the transverse rotation's RMS
+        (a Rayleigh wave hardly rotates about the vertical, so its own RMS is near zero).
     phase_velocity
-        ``{band: (n_draws,) fitted c}`` for each band.
+        ``{band: (n_draws,) fitted c}`` for each band (Eq. 20 on the estimated motion).
     one_at_a_time
-        ``{error name: (2,) median RMS ratio}`` with only that error switched on.
+        ``{error name: (3,) median RMS ratio}`` in the first band with only that error on.
+    nominal_phase_velocity
+        ``{band: c}`` fitted on the true LVL motion (no calibration error): where the
+        histograms centre.
+    true_phase_velocity
+        Phase velocity of the wavefield (NaN when it is a function of frequency).
+    fs_hz
+        Rate of ``truth`` and ``traces`` (100 sps after decimation).
+    truth
+        (3, n) the true quantities.
+    traces
+        (n_kept, 3, n) the estimated quantities of the first draws (Fig. 25).
     """
 
     freq_hz: NDArray
@@ -367,13 +522,35 @@ class CalibrationResult:
     rms_ratio: dict[tuple[float, float], NDArray]
     phase_velocity: dict[tuple[float, float], NDArray]
     one_at_a_time: dict[str, NDArray]
+    nominal_phase_velocity: dict[tuple[float, float], float]
+    true_phase_velocity: float
+    fs_hz: float
+    truth: NDArray
+    traces: NDArray
 
     def largest_error_sources(self, k: int = 3) -> list[str]:
         """The ``k`` error types with the largest rotation RMS ratio alone (first band)."""
         return sorted(self.one_at_a_time, key=lambda e: -self.one_at_a_time[e][1])[:k]
 
     def summary(self) -> dict[str, Any]:
+        """JSON-ready: medians and 95th percentiles of the RMS ratios, the phase-velocity
+        percentiles (also relative to the true velocity) and the largest error sources."""
+
+        def pv(b: tuple[float, float], v: NDArray) -> dict[str, Any]:
+            p5, p50, p95 = (float(x) for x in np.percentile(v, [5, 50, 95]))
+            true = self.true_phase_velocity
+            rel = [p5 / true - 1, p95 / true - 1] if math.isfinite(true) else [None, None]
+            return {
+                "median": p50,
+                "p5": p5,
+                "p95": p95,
+                "nominal": self.nominal_phase_velocity[b],
+                "true": true if math.isfinite(true) else None,
+                "p5_p95_relative_to_true": rel,
+            }
+
         return {
+            "quantities": ["vertical acceleration", "transverse rotation", "vertical rotation"],
             "rms_ratio_median": {
                 f"{b[0]:g}-{b[1]:g} Hz": np.median(v, axis=0).tolist()
                 for b, v in self.rms_ratio.items()
@@ -383,12 +560,7 @@ class CalibrationResult:
                 for b, v in self.rms_ratio.items()
             },
             "phase_velocity": {
-                f"{b[0]:g}-{b[1]:g} Hz": {
-                    "median": float(np.median(v)),
-                    "p5": float(np.percentile(v, 5)),
-                    "p95": float(np.percentile(v, 95)),
-                }
-                for b, v in self.phase_velocity.items()
+                f"{b[0]:g}-{b[1]:g} Hz": pv(b, v) for b, v in self.phase_velocity.items()
             },
             "one_at_a_time": {k: v.tolist() for k, v in self.one_at_a_time.items()},
             "largest_error_sources": self.largest_error_sources(),
@@ -435,41 +607,45 @@ def calibration_monte_carlo(
     xs = np.fft.rfft(x_true, mfft)
     xs[:, ~keep] = 0.0  # the truth and the estimate cover the same band
     t_nom = np.moveaxis(transfer_matrix(layout, ff[keep]), -1, 0)
-    tvec = _transverse_axis(record)
+    tvec = transverse_axis(record)
     sos = {b: scipy.signal.butter(5, b, btype="band", fs=fs, output="sos") for b in phase_bands}
 
-    def quantities(x_spec: NDArray) -> tuple[NDArray, NDArray]:
+    def quantities(x_spec: NDArray) -> NDArray:
         x_t = np.fft.irfft(x_spec, mfft)[:, :m]
         rate = _integrate(x_t[3:], fs)
-        return x_t[2], tvec @ rate
+        return np.array([x_t[2], tvec @ rate, rate[2]])
 
-    az_true, rot_true = quantities(xs)
-    spec = lambda v: np.abs(np.fft.rfft(v, mfft))  # noqa: E731
-    signal = np.array([spec(az_true), spec(rot_true)])
+    truth = quantities(xs)
+    spec = lambda v: np.abs(np.fft.rfft(v, mfft, axis=-1))  # noqa: E731
+    signal = spec(truth)
 
     def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray]:
         t_true = np.moveaxis(transfer_matrix(_perturb(layout, rng, err), ff[keep]), -1, 0)
         y = np.einsum("fij,jf->if", t_true, xs[:, keep])
         x_est = np.zeros_like(xs)
         x_est[:, keep] = np.linalg.solve(t_nom, y.T[..., None])[..., 0].T
-        az, rot = quantities(x_est)
-        e = np.array([spec(az - az_true), spec(rot - rot_true)])
+        est = quantities(x_est)
+        e = spec(est - truth)
         ratios = {}
         for b, sb in sos.items():
-            num = scipy.signal.sosfiltfilt(sb, np.array([az - az_true, rot - rot_true]))
-            den = scipy.signal.sosfiltfilt(sb, np.array([az_true, rot_true]))
-            ratios[b] = np.sqrt((num**2).sum(axis=1) / (den**2).sum(axis=1))
-        return e, ratios, np.array([az, rot])
+            num = scipy.signal.sosfiltfilt(sb, est - truth)
+            den = scipy.signal.sosfiltfilt(sb, truth)
+            den[2] = den[1]  # a Rayleigh wave hardly rotates about the vertical: compare
+            ratios[b] = np.sqrt((num**2).sum(axis=1) / (den**2).sum(axis=1))  # with Omega_t
+        return e, ratios, est
 
     err_spectra = []
+    kept = []
     rms: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
     fits: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
-    for _ in range(draws):
-        e, r, (az, rot) = one_draw(errors)
+    for k in range(draws):
+        e, r, est = one_draw(errors)
         err_spectra.append(e)
+        if k < _KEPT_TRACES:
+            kept.append(est)
         for b in phase_bands:
             rms[b].append(r[b])
-            fits[b].append(fit_phase_velocity(rot, az, fs, band_hz=b).c_m_s)
+            fits[b].append(fit_phase_velocity(est[1], est[0], fs, band_hz=b).c_m_s)
     first = phase_bands[0]
     single = {}
     for name in errors:
@@ -477,6 +653,8 @@ def calibration_monte_carlo(
         single[name] = np.median(
             [one_draw(only)[1][first] for _ in range(one_at_a_time_draws)], axis=0
         )
+    nominal = {b: fit_phase_velocity(truth[1], truth[0], fs, band_hz=b).c_m_s for b in phase_bands}
+    c = record.phase_velocity
     return CalibrationResult(
         ff,
         signal,
@@ -484,4 +662,64 @@ def calibration_monte_carlo(
         {b: np.array(v) for b, v in rms.items()},
         {b: np.array(v) for b, v in fits.items()},
         single,
+        nominal,
+        float(c) if not callable(c) else math.nan,
+        float(fs),
+        truth,
+        np.array(kept),
     )
+
+
+#: Estimated traces of this many draws are kept for Fig. 25.
+_KEPT_TRACES = 20
+
+
+def layout_sensitivity(
+    config: LVLConfig,
+    record: HP3Record,
+    *,
+    layouts: dict[str, SensorLayout] | None = None,
+    draws: int = 40,
+    seed: int | None = 0,
+) -> list[dict[str, Any]]:
+    """The calibration Monte Carlo for each layout variant (Sect. 5.2).
+
+    Parameters
+    ----------
+    layouts
+        Name -> layout; default :func:`seislvl.sensors.layout_variants` (the default layout
+        with one unstated quantity changed at a time).
+    draws, seed
+        Per variant (seed 0 by default: every variant sees the same error draws).
+
+    Returns
+    -------
+    list of dict
+        Per variant: ``variant``, ``cond_T`` and ``lever_arm_mm`` (X, Y, Z) at 15 Hz,
+        ``rotation_error`` and ``acceleration_error`` (median RMS ratios per band), the
+        phase-velocity ``p5``/``p95`` per band, and ``singular`` with ``rotation_error`` None
+        where the transfer matrix cannot be inverted.
+    """
+    from seislvl.sensors import condition_number, layout_variants, rotation_lever_arms
+
+    layouts = layout_variants() if layouts is None else layouts
+    rows = []
+    for name, layout in layouts.items():
+        cond = float(condition_number(transfer_matrix(layout, [15.0]))[0])
+        row: dict[str, Any] = {"variant": name, "cond_T": cond, "singular": not cond < 1e10}
+        if row["singular"]:
+            row.update(lever_arm_mm=None, rotation_error=None, acceleration_error=None)
+            rows.append(row)
+            continue
+        res = calibration_monte_carlo(
+            config, record, layout=layout, draws=draws, seed=seed, one_at_a_time_draws=1
+        )
+        summ = res.summary()
+        row["lever_arm_mm"] = (rotation_lever_arms(layout) * 1e3).tolist()
+        row["rotation_error"] = {b: v[1] for b, v in summ["rms_ratio_median"].items()}
+        row["acceleration_error"] = {b: v[0] for b, v in summ["rms_ratio_median"].items()}
+        row["phase_velocity_p5_p95"] = {
+            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity"].items()
+        }
+        rows.append(row)
+    return rows
