@@ -227,3 +227,78 @@ def test_prepare_real_uvw_record(vbb_inventory_path, vbb_record_path):
     )
     full = prepare_record(st, inv, remove_response=True)
     assert "remove_response" in full.steps[0] and full.units == "m/s"
+
+
+@pytest.fixture(scope="module")
+def quarter13():
+    return synthetic_lab_record(get_preset("fig13").config, hours=0.25, rotate_deg=10, seed=1)
+
+
+def _scaled(st, factor):
+    out = st.copy()
+    for tr in out:
+        tr.data = tr.data * factor
+    return out
+
+
+def test_records_without_a_resonance_say_so(quarter13):
+    """White noise (no LVL), a swapped reference and an identical reference give no numbers:
+    'no reliable resonance' with the reason, or a refusal naming the reference."""
+    rng = np.random.default_rng(0)
+    white = quarter13.test.copy()
+    for tr in white:
+        tr.data = rng.normal(size=tr.data.size)
+    p = pick_from_psd(white)
+    assert not p.reliable and p.statement().startswith("no reliable resonance")
+    assert p.to_dict()["reliable"] is False
+    swapped = pick_from_transfer(relative_transfer(quarter13.reference, quarter13.test)[0])
+    assert not swapped.reliable and "band edge" in swapped.statement()
+    with pytest.raises(ConfigError, match="identical to the test record"):
+        relative_transfer(quarter13.test, quarter13.test.copy())
+
+
+def test_picks_do_not_depend_on_the_amplitude_scale(quarter13):
+    """Records scaled by 1e-200 or 1e200 give the same picks (the spectra are computed on
+    data brought to unit scale by an exact power of two) instead of band-edge or SVD
+    failures."""
+    ref = pick_from_transfer(relative_transfer(quarter13.test, quarter13.reference)[0])
+    psd = pick_from_psd(quarter13.test)
+    for factor in (1e-200, 1e200):
+        tf, _ = relative_transfer(_scaled(quarter13.test, factor), quarter13.reference)
+        assert pick_from_transfer(tf).freq_hz == pytest.approx(ref.freq_hz, abs=1e-9)
+        assert pick_from_psd(_scaled(quarter13.test, factor)).freq_hz == pytest.approx(
+            psd.freq_hz, abs=1e-9
+        )
+    tf, _ = relative_transfer(_scaled(quarter13.test, 1e-200), quarter13.reference)
+    assert np.abs(tf.h1).max() < 1e-150  # the gain keeps its scale
+
+
+def test_short_records_are_refused_with_the_length_they_need(quarter13):
+    """25 s or 60 s with 20 s Welch segments cannot give a transfer function (1 and 5
+    segments; the 3 x 3 reference matrix is singular or the coherence meaningless): refused
+    with the length needed, not a LinAlgError or a pick claiming 0.015 Hz."""
+    t0 = quarter13.test[0].stats.starttime
+    for seconds in (25, 60):
+        test = quarter13.test.slice(t0, t0 + seconds)
+        ref = quarter13.reference.slice(t0, t0 + seconds)
+        with pytest.raises(ConfigError, match=r"record length.*>= 90 s"):
+            relative_transfer(test, ref)
+
+
+@pytest.mark.parametrize("name", ["fig13", "fig14"])
+def test_stated_uncertainty_covers_the_model(name):
+    """The stated uncertainty combines the spectral resolution with the scatter of four
+    sub-windows; over 8 synthetic 15-minute records the model's frequencies lie within
+    2 sigma of the transfer-function picks in at least 75 % of the cases (about 86 % is what
+    a standard error from four sub-windows gives), within 4 sigma in all.  The resolution
+    alone (0.015 Hz) put clean picks up to 10 sigma away."""
+    c = get_preset(name).config
+    model = eigenmodes(c).horizontal_frequencies_hz
+    z = []
+    for seed in range(8):
+        rec = synthetic_lab_record(c, hours=0.25, seed=seed, rotate_deg=10)
+        p = pick_from_transfer(relative_transfer(rec.test, rec.reference)[0])
+        assert p.reliable and "sub-windows" in p.uncertainty_note
+        z.append((p.freq_hz - model) / p.uncertainty_hz)
+    z = np.abs(np.array(z))
+    assert (z < 2).mean() >= 0.75 and z.max() < 4

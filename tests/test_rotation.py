@@ -250,3 +250,55 @@ def test_six_channel_record_recovers_the_rotation_it_was_made_with(near, tmp_pat
     st.remove(st.select(location="65", channel="HHU")[0])
     with pytest.raises(DataError, match="SP1"):
         outputs_from_stream(st, default_layout())
+
+
+def test_read_hp3_checks_the_geometry_against_the_records(tmp_path):
+    """The records are the truth for the timing: a JSON rate that disagrees with the
+    MiniSEED, a trace starting 10 ms late, a dead foot, unequal lengths, a missing key,
+    fs_hz = 0 and collinear feet are each refused with one message naming the problem
+    (they gave 291/674 m/s, -44.6 m/s, 4.5e8 m/s or tracebacks)."""
+    import json
+
+    import obspy
+
+    from seislvl.hp3 import read_hp3, write_hp3
+
+    good = tmp_path / "good"
+    write_hp3(hp3_wavefield(), str(good))
+    assert read_hp3(str(good)).displacement.shape[:2] == (3, 3)
+
+    def variant(name, edit_meta=None, edit_stream=None):
+        d = tmp_path / name
+        write_hp3(hp3_wavefield(), str(d))
+        if edit_meta:
+            meta = json.loads((d / "hp3.json").read_text())
+            edit_meta(meta)
+            (d / "hp3.json").write_text(json.dumps(meta))
+        if edit_stream:
+            st = obspy.read(str(d / "hp3_feet.mseed"))
+            edit_stream(st)
+            st.write(str(d / "hp3_feet.mseed"), format="MSEED", encoding="FLOAT64")
+        return str(d)
+
+    def late(st):
+        st[4].stats.starttime += 0.01
+
+    def dead(st):
+        for tr in st.select(station="F2"):
+            tr.data = np.zeros_like(tr.data)
+
+    def short(st):
+        st[0].data = st[0].data[:-10]
+
+    cases = {
+        "rate": (lambda m: m.update(fs_hz=1000.0), None, "sampling rate"),
+        "late": (None, late, "start times"),
+        "dead": (None, dead, "F2"),
+        "short": (None, short, "lengths"),
+        "key": (lambda m: m.pop("feet_xy_m"), None, "feet_xy_m"),
+        "zero": (lambda m: m.update(fs_hz=0), None, "fs_hz"),
+        "line": (lambda m: m.update(feet_xy_m=[[0, 0], [1, 0], [2, 0]]), None, "one line"),
+    }
+    for name, (meta, stream, words) in cases.items():
+        with pytest.raises(DataError, match=words):
+            read_hp3(variant(name, meta, stream))

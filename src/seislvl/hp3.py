@@ -291,39 +291,77 @@ def write_hp3(record: HP3Record, directory: str) -> tuple[str, str]:
 
 
 def read_hp3(directory: str) -> HP3Record:
-    """Read what :func:`write_hp3` wrote.
+    """Read what :func:`write_hp3` wrote, checking the geometry against the records.
+
+    The MiniSEED traces are the truth for the timing: their sampling rate must equal the
+    JSON's ``fs_hz``, all nine must start together (within half a sample) and have the same
+    length (nothing is cut silently), be finite, and no foot may be dead (all three
+    components constant); the three feet must not be collinear.
 
     Raises
     ------
-    ConfigError
-        If the files are missing or incomplete.
+    DataError
+        Naming what is missing or inconsistent.
     """
     import json
     from pathlib import Path
 
     import obspy
 
+    from seislvl.errors import DataError
+
     d = Path(directory)
     try:
-        meta = json.loads((d / "hp3.json").read_text())
+        meta = json.loads((d / "hp3.json").read_text(encoding="utf-8"))
         st = obspy.read(str(d / "hp3_feet.mseed"))
-    except (OSError, ValueError) as exc:
-        raise ConfigError("HP3 record", str(d), f"hp3.json and hp3_feet.mseed ({exc})") from None
-    data = []
+    except (OSError, ValueError, TypeError) as exc:
+        raise DataError("HP3 record", str(d), f"hp3.json and hp3_feet.mseed ({exc})") from None
+    if not isinstance(meta, dict):
+        raise DataError("hp3.json", type(meta).__name__, "a JSON object")
+    for key in ("fs_hz", "feet_xy_m", "source_xy_m"):
+        if key not in meta:
+            raise DataError(f"hp3.json {key}", "missing", "present (as write_hp3 writes it)")
+    try:
+        fs = float(meta["fs_hz"])
+        feet = np.asarray(meta["feet_xy_m"], dtype=float)
+        src = np.asarray(meta["source_xy_m"], dtype=float)
+    except (TypeError, ValueError):
+        raise DataError("hp3.json", "non-numeric geometry", "numbers") from None
+    if not (math.isfinite(fs) and fs > 0):
+        raise DataError("hp3.json fs_hz", meta["fs_hz"], "> 0")
+    if feet.shape != (3, 2) or not np.all(np.isfinite(feet)):
+        raise DataError("hp3.json feet_xy_m", meta["feet_xy_m"], "three finite (x, y) pairs")
+    if src.shape != (2,) or not np.all(np.isfinite(src)):
+        raise DataError("hp3.json source_xy_m", meta["source_xy_m"], "a finite (x, y)")
+    area = 0.5 * abs(np.cross(feet[1] - feet[0], feet[2] - feet[0]))
+    if not area > 1e-6 * max(float(np.ptp(feet)), 1e-12) ** 2:
+        raise DataError("hp3.json feet_xy_m", feet.tolist(), "three feet not on one line")
+    traces = []
     for i in range(3):
         for comp in "12Z":
             sel = st.select(station=f"F{i + 1}", component=comp)
             if len(sel) != 1:
-                raise ConfigError(
-                    "HP3 record", f"F{i + 1} {comp}", "one trace per foot and component"
+                raise DataError(
+                    "HP3 record", f"F{i + 1} {comp}: {len(sel)} traces", "one trace per foot"
                 )
-            data.append(sel[0].data.astype(float))
-    n = min(x.size for x in data)
-    disp = np.array([x[:n] for x in data]).reshape(3, 3, n)
-    return HP3Record(
-        float(meta["fs_hz"]),
-        disp,
-        np.array(meta["feet_xy_m"]),
-        np.array(meta["source_xy_m"]),
-        meta.get("phase_velocity_m_s") or float("nan"),
-    )
+            traces.append(sel[0])
+    rates = {float(tr.stats.sampling_rate) for tr in traces}
+    if rates != {fs}:
+        raise DataError(
+            "HP3 record sampling rate", sorted(rates), f"{fs:g} sps as hp3.json says, on all"
+        )
+    starts = [tr.stats.starttime for tr in traces]
+    if max(starts) - min(starts) > 0.5 / fs:
+        raise DataError(
+            "HP3 record start times", f"{min(starts)} to {max(starts)}", "within half a sample"
+        )
+    lengths = {tr.stats.npts for tr in traces}
+    if len(lengths) != 1:
+        raise DataError("HP3 record lengths", sorted(lengths), "equal on the nine traces")
+    disp = np.array([np.asarray(tr.data, dtype=float) for tr in traces]).reshape(3, 3, -1)
+    if not np.all(np.isfinite(disp)):
+        raise DataError("HP3 record", "NaN or inf samples", "finite samples")
+    for i in range(3):
+        if np.all(np.ptp(disp[i], axis=-1) == 0):
+            raise DataError(f"HP3 record F{i + 1}", "dead foot (constant)", "a live foot")
+    return HP3Record(fs, disp, feet, src, meta.get("phase_velocity_m_s") or float("nan"))

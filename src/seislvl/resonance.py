@@ -30,7 +30,7 @@ co-spectral matrix (the paper reads the peaks from the horizontal PSDs alone).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -131,6 +131,8 @@ def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDA
     if reference is None:
         return t, None, fs
     r, fs_r, r0 = arrays(reference, "reference")
+    if r.shape == t.shape and np.array_equal(r, t):
+        raise ConfigError("reference", "identical to the test record", "a separate sensor")
     if fs_r != fs:
         raise ConfigError("sampling rates", (fs, fs_r), "the same for test and reference")
     if abs(r0 - t0) > 0.5 / fs:
@@ -167,6 +169,9 @@ class RelativeTransfer:
         (3, n_freq) magnitude-squared coherence of each test component with the reference's.
     n_segments
         Number of averaged Welch segments.
+    parts
+        The same estimate in up to :data:`SUB_WINDOWS` contiguous parts of the record (for
+        the scatter of the picks); empty when the record is too short.
     """
 
     freq_hz: NDArray[np.float64]
@@ -175,11 +180,45 @@ class RelativeTransfer:
     psd_ratio: NDArray[np.float64]
     coherence: NDArray[np.float64]
     n_segments: int
+    parts: tuple[RelativeTransfer, ...] = ()
+
+    def sub_picks(self, band_hz: tuple[float, float], min_coherence: float) -> list[ResonancePicks]:
+        """Unflagged picks of the parts (see :func:`pick_from_transfer`)."""
+        out = []
+        for part in self.parts:
+            try:
+                p = pick_from_transfer(part, band_hz=band_hz, min_coherence=min_coherence)
+            except ConfigError:
+                continue
+            if not p.flagged:
+                out.append(p)
+        return out
 
     @property
     def phase_deg(self) -> NDArray[np.float64]:
         """Phase of the diagonal of H1 [deg], (3, n_freq)."""
         return np.degrees(np.angle(np.einsum("iif->if", self.h1)))
+
+
+#: Welch segments a transfer-function estimate needs (3 x 3 cross-spectral matrices and their
+#: coherence): with fewer the matrix S_rr is singular or the coherence is meaningless.
+MIN_SEGMENTS_TRANSFER = 8
+#: Segments a PSD pick needs.
+MIN_SEGMENTS_PSD = 4
+#: Sub-windows whose picks' scatter enters the stated uncertainty (when the record is long
+#: enough for each to hold the minimum number of segments).
+SUB_WINDOWS = 4
+
+
+def _unit_scale(x: NDArray) -> float:
+    """A power of two that brings the largest sample near 1: spectra of records scaled by
+    1e-200 or 1e200 then neither underflow nor overflow, and the scale is exact."""
+    m = float(np.max(np.abs(x)))
+    return 2.0 ** -math.frexp(m)[1] if m > 0 and math.isfinite(m) else 1.0
+
+
+def _segments(n: int, nperseg: int) -> int:
+    return max(0, (n - nperseg) // (nperseg // 2) + 1) if n >= nperseg else 0
 
 
 def _spectra(x: NDArray, y: NDArray, fs: float, nperseg: int) -> tuple[NDArray, NDArray]:
@@ -212,25 +251,52 @@ def relative_transfer(
         raise ConfigError(
             "segment_s", segment_s, f"16 samples to the record length ({t.shape[1] / fs:g} s)"
         )
+    n_seg = _segments(t.shape[1], nperseg)
+    if n_seg < MIN_SEGMENTS_TRANSFER:
+        need = (MIN_SEGMENTS_TRANSFER + 1) * segment_s / 2
+        raise ConfigError(
+            "record length",
+            f"{t.shape[1] / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
+            f">= {need:g} s for a transfer function ({MIN_SEGMENTS_TRANSFER} segments), "
+            "or shorter Welch segments (segment_s)",
+        )
+    a, b = _unit_scale(t), _unit_scale(r)  # exact powers of two, undone below
+    t, r = t * a, r * b
     angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
     t = rotate_horizontal(t, angle)
+    g = b / a  # undo the scales: H = H' b / a
+    n = t.shape[1]
+    need = (MIN_SEGMENTS_TRANSFER + 1) * nperseg // 2
+    k = min(SUB_WINDOWS, n // need)
+    cuts = [(j * n // k, (j + 1) * n // k) for j in range(k)] if k >= 2 else []
+    parts = tuple(_transfer(t[:, i:j], r[:, i:j], fs, nperseg, g) for i, j in cuts)
+    return replace(_transfer(t, r, fs, nperseg, g), parts=parts), angle
+
+
+def _transfer(t: NDArray, r: NDArray, fs: float, nperseg: int, g: float) -> RelativeTransfer:
+    """H1, H2, PSD ratio and coherence of aligned (3, n) test and reference arrays; ``g``
+    undoes the amplitude scales."""
     f, s_rr = _spectra(r, r, fs, nperseg)
     _, s_rt = _spectra(r, t, fs, nperseg)  # (ref, test, f): E[R* T]
     _, s_tt = _spectra(t, t, fs, nperseg)
     # H1: T = H R  ->  S_rt[j, i] = sum_k H[i, k] S_rr[j, k]  ->  H = S_tr S_rr^-1
     s_tr = np.conj(np.transpose(s_rt, (1, 0, 2)))
-    h1 = np.einsum(
-        "ikf,kjf->ijf", s_tr, np.moveaxis(np.linalg.inv(np.moveaxis(s_rr, -1, 0)), 0, -1)
-    )
-    h2 = np.einsum(
-        "ikf,kjf->ijf", s_tt, np.moveaxis(np.linalg.inv(np.moveaxis(s_rt, -1, 0)), 0, -1)
-    )
+    try:
+        inv_rr = np.linalg.inv(np.moveaxis(s_rr, -1, 0))
+        inv_rt = np.linalg.inv(np.moveaxis(s_rt, -1, 0))
+    except np.linalg.LinAlgError:
+        raise ConfigError(
+            "reference", "cross-spectral matrix singular", "three independent components"
+        ) from None
+    h1 = np.einsum("ikf,kjf->ijf", s_tr, np.moveaxis(inv_rr, 0, -1))
+    h2 = np.einsum("ikf,kjf->ijf", s_tt, np.moveaxis(inv_rt, 0, -1))
     diag_tt = np.einsum("iif->if", s_tt).real
     diag_rr = np.einsum("iif->if", s_rr).real
     diag_rt = np.einsum("iif->if", s_rt)
-    coh = np.abs(diag_rt) ** 2 / (diag_rr * diag_tt)
-    n_seg = max(1, (t.shape[1] - nperseg) // (nperseg // 2) + 1)
-    return RelativeTransfer(f, h1, h2, np.sqrt(diag_tt / diag_rr), coh, n_seg), angle
+    with np.errstate(divide="ignore", invalid="ignore"):
+        coh = np.nan_to_num(np.abs(diag_rt) ** 2 / (diag_rr * diag_tt))
+        ratio = np.sqrt(diag_tt / diag_rr) * g
+    return RelativeTransfer(f, h1 * g, h2 * g, ratio, coh, _segments(t.shape[1], nperseg))
 
 
 def alignment_angle(
@@ -329,11 +395,34 @@ class ResonancePicks:
     edge_distance_hz: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
     coherence: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
     flags: tuple[tuple[str, ...], ...] = ((), ())
+    uncertainty_note: str = "spectral resolution"
 
     @property
     def flagged(self) -> bool:
         """True if either pick has a flag."""
         return any(self.flags)
+
+    @property
+    def reliable(self) -> bool:
+        """False if either pick is flagged: then there is no reliable resonance."""
+        return not self.flagged
+
+    def statement(self) -> str:
+        """One line: the picks with their uncertainty, or "no reliable resonance" and why."""
+        if self.flagged:
+            return f"no reliable resonance in {self.band_hz[0]:g}-{self.band_hz[1]:g} Hz: " + (
+                self.flag_text()
+            )
+        return (
+            "resonances "
+            + ", ".join(
+                f"{f:.2f} +- {u:.2f} Hz (azimuth {d:.0f} deg)"
+                for f, u, d in zip(
+                    self.freq_hz, self.uncertainty_hz, self.direction_deg, strict=True
+                )
+            )
+            + f" (uncertainty: {self.uncertainty_note})"
+        )
 
     def flag_text(self) -> str:
         """The flags in words (empty when none)."""
@@ -364,6 +453,9 @@ class ResonancePicks:
             },
             "flags": [list(fl) for fl in self.flags],
             "flagged": self.flagged,
+            "reliable": self.reliable,
+            "uncertainty_note": self.uncertainty_note,
+            "statement": self.statement(),
         }
 
 
@@ -487,7 +579,8 @@ def pick_from_transfer(
         )
     idx = np.flatnonzero(sel)
     idx = np.arange(idx[0], idx[-1] + 1)  # contiguous range for peak fitting
-    return _pick_2x2(tf.freq_hz[idx], tf.h1[:2, :2, idx], "transfer", tf.coherence[:2, idx])
+    picks = _pick_2x2(tf.freq_hz[idx], tf.h1[:2, :2, idx], "transfer", tf.coherence[:2, idx])
+    return _with_scatter(picks, list(tf.sub_picks(band_hz, min_coherence)))
 
 
 def pick_from_psd(
@@ -509,11 +602,65 @@ def pick_from_psd(
     nperseg = round(segment_s * fs)
     if nperseg < 16 or nperseg > t.shape[1]:
         raise ConfigError("segment_s", segment_s, "16 samples to the record length")
-    f, s = _spectra(t[:2], t[:2], fs, nperseg)
+    n_seg = _segments(t.shape[1], nperseg)
+    if n_seg < MIN_SEGMENTS_PSD:
+        need = (MIN_SEGMENTS_PSD + 1) * segment_s / 2
+        raise ConfigError(
+            "record length",
+            f"{t.shape[1] / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
+            f">= {need:g} s for a PSD pick ({MIN_SEGMENTS_PSD} segments)",
+        )
+    a = _unit_scale(t[:2])
+    picks = _psd_picks(t[:2] * a, fs, nperseg, band_hz)
+    parts = _sub_picks(
+        t[:2] * a, nperseg, MIN_SEGMENTS_PSD, lambda x: _psd_picks(x, fs, nperseg, band_hz)
+    )
+    return _with_scatter(replace(picks, amplitude=picks.amplitude * (1 / a) * (1 / a)), parts)
+
+
+def _psd_picks(
+    t2: NDArray, fs: float, nperseg: int, band_hz: tuple[float, float]
+) -> ResonancePicks:
+    f, s = _spectra(t2, t2, fs, nperseg)
     sel = (f >= band_hz[0]) & (f <= min(band_hz[1], fs / 2))
     if sel.sum() < 5:
         raise ConfigError("band_hz", band_hz, f"a band inside 0-{fs / 2:g} Hz")
     return _pick_2x2(f[sel], np.real(s[..., sel]), "psd")  # co-spectrum: real directions
+
+
+def _sub_picks(x: NDArray, nperseg: int, min_segments: int, pick: Any) -> list[ResonancePicks]:
+    """Picks in up to :data:`SUB_WINDOWS` contiguous parts of the record, each long enough for
+    ``min_segments`` Welch segments; parts that cannot be picked are left out."""
+    n = x.shape[-1]
+    need = (min_segments + 1) * nperseg // 2
+    k = min(SUB_WINDOWS, n // max(need, 1))
+    out = []
+    if k < 2:
+        return out
+    for j in range(k):
+        part = x[..., j * n // k : (j + 1) * n // k]
+        try:
+            p = pick(part)
+        except ConfigError:
+            continue
+        if not p.flagged:
+            out.append(p)
+    return out
+
+
+def _with_scatter(picks: ResonancePicks, parts: list[ResonancePicks]) -> ResonancePicks:
+    """Add the sub-windows' scatter to the stated uncertainty: the spectral-resolution term
+    of the full record combined with the standard error of the sub-window picks; with fewer
+    than two usable sub-windows the uncertainty is the resolution term alone, and a flag
+    says so."""
+    if len(parts) < 2:
+        note = "uncertainty from the resolution only (record too short for sub-windows)"
+        return replace(picks, uncertainty_note=note)
+    f = np.array([p.freq_hz for p in parts])
+    sem = np.std(f, axis=0, ddof=1) / math.sqrt(len(parts))
+    unc = np.hypot(picks.uncertainty_hz, sem)
+    note = f"resolution and the scatter of {len(parts)} sub-windows"
+    return replace(picks, uncertainty_hz=unc, uncertainty_note=note)
 
 
 @dataclass(frozen=True)
