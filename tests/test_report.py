@@ -136,9 +136,7 @@ def test_sect_5_2_layout_sensitivity(report):
     rows = {r["variant"]: r for r in res["layout_sensitivity"]}
     assert rows["default"]["lever_arm_mm"][1] == pytest.approx(2.41, abs=0.05)
     assert rows["default"]["rotation_error"]["10-20 Hz"] > 0.3
-    assert any(
-        not r["singular"] and r["rotation_error"]["10-20 Hz"] < 0.2 for r in rows.values()
-    )
+    assert any(not r["singular"] and r["rotation_error"]["10-20 Hz"] < 0.2 for r in rows.values())
     assert res["six_sensor_inversion"]["cond_T"] > 100
     pv = res["calibration"]["phase_velocity"]["10-20 Hz"]
     assert pv["true"] == 150.0 and pv["p5"] <= pv["median"] <= pv["p95"]
