@@ -302,3 +302,28 @@ def test_stated_uncertainty_covers_the_model(name):
         z.append((p.freq_hz - model) / p.uncertainty_hz)
     z = np.abs(np.array(z))
     assert (z < 2).mean() >= 0.75 and z.max() < 4
+
+
+def test_lab_records_are_made_block_by_block_without_seams(tmp_path):
+    """The synthetic record does not depend on how it is cut into blocks (the FFT filter has
+    HISTORY_S of past and future around each block, so it neither wraps around nor leaves a
+    seam): 100 s and 360 s blocks agree to 1e-4 of the signal (the hysteretic loss's
+    acausal tail), and the files written block by block read back as the in-memory record."""
+    import obspy
+
+    from seislvl.synthetic import lab_record_blocks, write_lab_record
+
+    c = get_preset("fig13").config
+
+    def whole(block_s):
+        parts = list(lab_record_blocks(c, hours=0.1, block_s=block_s, seed=3))
+        return np.concatenate([p[0] for p in parts], axis=1)
+
+    a, b = whole(100.0), whole(360.0)
+    assert np.abs(a - b).max() < 1e-4 * np.abs(a).max()
+    test, ref = write_lab_record(c, tmp_path, hours=0.1, block_s=100.0, seed=3)
+    st = obspy.read(str(test))
+    assert len(st) == 3 and st[0].stats.npts == a.shape[1]
+    mem = synthetic_lab_record(c, hours=0.1, seed=3)
+    assert np.abs(st.select(component="1")[0].data - mem.test[0].data).max() < 1e-4
+    assert not list(tmp_path.glob(".*.part"))

@@ -518,12 +518,16 @@ def _cmd_ground(args: argparse.Namespace) -> int:
 
 
 def _cmd_synth_noise(args: argparse.Namespace) -> int:
-    from seislvl.synthetic import synthetic_lab_record
+    from seislvl.synthetic import write_lab_record
 
-    rec = synthetic_lab_record(
-        _config(args), hours=args.hours, fs_hz=args.fs, rotate_deg=args.rotate, seed=args.seed
+    test, ref = write_lab_record(
+        _config(args),
+        args.output,
+        hours=args.hours,
+        fs_hz=args.fs,
+        rotate_deg=args.rotate,
+        seed=args.seed,
     )
-    test, ref = rec.write(args.output)
     print(
         f"wrote {test} (on the LVL) and {ref} (reference on the ground): "
         f"{args.hours:g} h at {args.fs:g} sps, test sensor rotated {args.rotate:g} deg"

@@ -221,10 +221,29 @@ def _segments(n: int, nperseg: int) -> int:
     return max(0, (n - nperseg) // (nperseg // 2) + 1) if n >= nperseg else 0
 
 
+#: Welch segments per chunk of :func:`_spectra` (bounds the memory of long records).
+_SEGMENTS_PER_CHUNK = 128
+
+
 def _spectra(x: NDArray, y: NDArray, fs: float, nperseg: int) -> tuple[NDArray, NDArray]:
-    """Cross-spectral matrix S[i, j] = csd(x_i, y_j), (n_x, n_y, n_freq)."""
-    f, s = scipy.signal.csd(x[:, None, :], y[None, :, :], fs=fs, nperseg=nperseg, axis=-1)
-    return f, s
+    """Cross-spectral matrix S[i, j] = csd(x_i, y_j), (n_x, n_y, n_freq).
+
+    SciPy's Welch estimate (Hann window, half overlap, mean of the segments), computed over
+    chunks of :data:`_SEGMENTS_PER_CHUNK` segments and averaged with their counts: the same
+    number as one call on the whole record, in memory that does not grow with its length.
+    """
+    n = x.shape[-1]
+    hop = nperseg - nperseg // 2
+    n_seg = (n - nperseg) // hop + 1
+    total, f = None, None
+    for k0 in range(0, n_seg, _SEGMENTS_PER_CHUNK):
+        k = min(_SEGMENTS_PER_CHUNK, n_seg - k0)
+        i0, i1 = k0 * hop, (k0 + k - 1) * hop + nperseg
+        f, s = scipy.signal.csd(
+            x[:, None, i0:i1], y[None, :, i0:i1], fs=fs, nperseg=nperseg, axis=-1
+        )
+        total = s * k if total is None else total + s * k
+    return f, total / n_seg
 
 
 def relative_transfer(
@@ -261,7 +280,8 @@ def relative_transfer(
             "or shorter Welch segments (segment_s)",
         )
     a, b = _unit_scale(t), _unit_scale(r)  # exact powers of two, undone below
-    t, r = t * a, r * b
+    t *= a  # check_streams returned fresh arrays: scale them in place
+    r *= b
     angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
     t = rotate_horizontal(t, angle)
     g = b / a  # undo the scales: H = H' b / a
