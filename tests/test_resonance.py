@@ -321,7 +321,7 @@ def test_lab_records_are_made_block_by_block_without_seams(tmp_path):
 
     a, b = whole(100.0), whole(360.0)
     assert np.abs(a - b).max() < 1e-4 * np.abs(a).max()
-    test, ref = write_lab_record(c, tmp_path, hours=0.1, block_s=100.0, seed=3)
+    test, _ = write_lab_record(c, tmp_path, hours=0.1, block_s=100.0, seed=3)
     st = obspy.read(str(test))
     assert len(st) == 3 and st[0].stats.npts == a.shape[1]
     mem = synthetic_lab_record(c, hours=0.1, seed=3)
