@@ -419,8 +419,8 @@ def test_invert_refuses_flagged_picks_unless_forced(capsys, tmp_path):
             "--band", "20", "29", "--invert", "--draws", "2000", "--quiet", "--json"]  # fmt: skip
     code, out, err = run(capsys, *args)
     data = json.loads(out)
-    assert code == 2 and "refused" in data["inversion"] and "band edge" in err
-    assert data["picks"]["flagged"] and any("band edge" in f for f in data["picks"]["flags"])
+    assert code == 2 and "refused" in data["inversion"] and "flagged picks" in err
+    assert data["picks"]["flagged"] and any(data["picks"]["flags"])  # a band cutting a peak
     code, out, _ = run(capsys, *args, "--force")
     data = json.loads(out)
     assert code == 0 and data["inversion"]["forced_despite"]

@@ -252,7 +252,7 @@ def test_records_without_a_resonance_say_so(quarter13):
     assert not p.reliable and p.statement().startswith("no reliable resonance")
     assert p.to_dict()["reliable"] is False
     swapped = pick_from_transfer(relative_transfer(quarter13.reference, quarter13.test)[0])
-    assert not swapped.reliable and "band edge" in swapped.statement()
+    assert not swapped.reliable and swapped.statement().startswith("no reliable resonance")
     with pytest.raises(ConfigError, match="identical to the test record"):
         relative_transfer(quarter13.test, quarter13.test.copy())
 

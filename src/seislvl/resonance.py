@@ -142,14 +142,16 @@ def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDA
     return t, r, fs
 
 
-def rotate_horizontal(data: NDArray, angle_deg: float) -> NDArray:
+def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False) -> NDArray:
     """Rotate components 1, 2 of (3, n) data by ``angle_deg`` about the vertical (undoing a
-    sensor rotated by that angle)."""
+    sensor rotated by that angle); ``in_place`` overwrites ``data`` (one component of
+    temporary memory instead of a copy of all three)."""
     a = math.radians(angle_deg)
     c, s = math.cos(a), math.sin(a)
-    out = data.copy()
-    out[0] = c * data[0] - s * data[1]
+    out = data if in_place else data.copy()
+    first = c * data[0] - s * data[1]
     out[1] = s * data[0] + c * data[1]
+    out[0] = first
     return out
 
 
@@ -283,7 +285,7 @@ def relative_transfer(
     t *= a  # check_streams returned fresh arrays: scale them in place
     r *= b
     angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
-    t = rotate_horizontal(t, angle)
+    t = rotate_horizontal(t, angle, in_place=True)
     g = b / a  # undo the scales: H = H' b / a
     n = t.shape[1]
     need = (MIN_SEGMENTS_TRANSFER + 1) * nperseg // 2
