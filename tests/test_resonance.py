@@ -327,3 +327,31 @@ def test_lab_records_are_made_block_by_block_without_seams(tmp_path):
     mem = synthetic_lab_record(c, hours=0.1, seed=3)
     assert np.abs(st.select(component="1")[0].data - mem.test[0].data).max() < 1e-4
     assert not list(tmp_path.glob(".*.part"))
+
+
+def test_long_records_read_window_by_window(tmp_path):
+    """relative_transfer_from_files reads a record window by window from disk (bounded
+    memory): its whole-record picks equal the in-memory estimate's within their
+    uncertainty, the rotation is found as well, and a gap in one window flags only that
+    window (the rest is picked) instead of aborting."""
+    import obspy
+
+    from seislvl.resonance import relative_transfer_from_files
+    from seislvl.synthetic import write_lab_record
+
+    c = get_preset("fig13").config
+    test, ref = write_lab_record(c, tmp_path, hours=0.5, rotate_deg=12, seed=5)
+    w = relative_transfer_from_files(str(test), str(ref), window_s=300)
+    mem, angle = relative_transfer(obspy.read(str(test)), obspy.read(str(ref)))
+    a, b = pick_from_transfer(w.transfer), pick_from_transfer(mem)
+    assert w.angle_deg == pytest.approx(angle, abs=0.01) == pytest.approx(12.0, abs=0.05)
+    assert np.all(np.abs(a.freq_hz - b.freq_hz) < a.uncertainty_hz)
+    assert "sub-windows" in a.uncertainty_note and len(w.windows) == 6
+    st = obspy.read(str(test))
+    t0 = st[0].stats.starttime
+    gappy = st.slice(t0, t0 + 400) + st.slice(t0 + 410, t0 + 1800)
+    gappy.write(str(tmp_path / "gap.mseed"), format="MSEED", encoding="FLOAT64")
+    g = relative_transfer_from_files(str(tmp_path / "gap.mseed"), str(ref), window_s=300)
+    track = g.track()
+    assert "gap" in track.flags[1] and np.all(np.isnan(track.freq_hz[1]))
+    assert np.all(np.isfinite(track.freq_hz[[0, 2, 3, 4, 5]]))

@@ -25,6 +25,8 @@ from __future__ import annotations
 import html
 import json
 import math
+import sys
+import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -1100,18 +1102,32 @@ def reproduce(
     rep.results["seislvl_version"] = __version__
     rep.results["quick"] = quick
     n = 13 if quick else 41
-    _table1(rep)
-    _ladder(rep)
-    _fig11(rep)
-    _sweeps(rep, n)
-    _assumptions(rep, n)
-    _transfer_figures(rep, n)
-    _transfer_matrix(rep, data_dir)
-    _decimation(rep, data_dir)
-    _ground_section(rep)
-    _inversion_sections(rep, 100_000 if quick else 1_000_000)
-    _resonance_section(rep, quick)
-    _rotation_section(rep, quick)
-    _real_data_section(rep, data_dir)
+    draws = 100_000 if quick else 1_000_000
+    sections = {
+        "table1": lambda: _table1(rep),
+        "ladder": lambda: _ladder(rep),
+        "fig11": lambda: _fig11(rep),
+        "sweeps": lambda: _sweeps(rep, n),
+        "assumptions": lambda: _assumptions(rep, n),
+        "transfer": lambda: _transfer_figures(rep, n),
+        "transfer-matrix": lambda: _transfer_matrix(rep, data_dir),
+        "decimation": lambda: _decimation(rep, data_dir),
+        "ground": lambda: _ground_section(rep),
+        "inversion": lambda: _inversion_sections(rep, draws),
+        "resonance": lambda: _resonance_section(rep, quick),
+        "rotation": lambda: _rotation_section(rep, quick),
+        "real-data": lambda: _real_data_section(rep, data_dir),
+    }
+    timings = {}
+    for k, (name, run) in enumerate(sections.items(), start=1):
+        t0 = time.perf_counter()
+        run()
+        timings[name] = round(time.perf_counter() - t0, 2)
+        print(
+            f"reproduce: [{k}/{len(sections)}] {name}: {timings[name]:.1f} s",
+            file=sys.stderr,
+            flush=True,
+        )
+    rep.results["section_seconds"] = timings
     rep.write()
     return rep

@@ -46,6 +46,7 @@ __all__ = [
     "RelativeTransfer",
     "ResonancePicks",
     "ResonanceTrack",
+    "WindowedTransfer",
     "alignment_angle",
     "check_band",
     "check_streams",
@@ -53,6 +54,7 @@ __all__ = [
     "pick_from_transfer",
     "prepare_record",
     "relative_transfer",
+    "relative_transfer_from_files",
     "rotate_horizontal",
     "track_resonances",
 ]
@@ -301,6 +303,13 @@ def _transfer(t: NDArray, r: NDArray, fs: float, nperseg: int, g: float) -> Rela
     f, s_rr = _spectra(r, r, fs, nperseg)
     _, s_rt = _spectra(r, t, fs, nperseg)  # (ref, test, f): E[R* T]
     _, s_tt = _spectra(t, t, fs, nperseg)
+    return _finish(f, s_rr, s_rt, s_tt, _segments(t.shape[1], nperseg), g)
+
+
+def _finish(
+    f: NDArray, s_rr: NDArray, s_rt: NDArray, s_tt: NDArray, n_seg: int, g: float
+) -> RelativeTransfer:
+    """The transfer functions from the (3, 3, n_freq) spectral matrices."""
     # H1: T = H R  ->  S_rt[j, i] = sum_k H[i, k] S_rr[j, k]  ->  H = S_tr S_rr^-1
     s_tr = np.conj(np.transpose(s_rt, (1, 0, 2)))
     try:
@@ -318,7 +327,7 @@ def _transfer(t: NDArray, r: NDArray, fs: float, nperseg: int, g: float) -> Rela
     with np.errstate(divide="ignore", invalid="ignore"):
         coh = np.nan_to_num(np.abs(diag_rt) ** 2 / (diag_rr * diag_tt))
         ratio = np.sqrt(diag_tt / diag_rr) * g
-    return RelativeTransfer(f, h1 * g, h2 * g, ratio, coh, _segments(t.shape[1], nperseg))
+    return RelativeTransfer(f, h1 * g, h2 * g, ratio, coh, n_seg)
 
 
 def alignment_angle(
@@ -330,6 +339,13 @@ def alignment_angle(
     f, s_tt = _spectra(t[:2], t[:2], fs, nperseg)
     _, s_tr = _spectra(t[:2], r[:2], fs, nperseg)
     _, s_rr = _spectra(r[:2], r[:2], fs, nperseg)
+    return _angle_from_spectra(f, s_tt, s_tr, s_rr, fs, band_hz)
+
+
+def _angle_from_spectra(
+    f: NDArray, s_tt: NDArray, s_tr: NDArray, s_rr: NDArray, fs: float, band_hz: tuple
+) -> float:
+    """:func:`alignment_angle` from the horizontal (2, 2, n_freq) spectral matrices."""
     band = (f >= band_hz[0]) & (f <= band_hz[1])
     if not band.any():
         raise ConfigError("band_hz", band_hz, f"within 0-{fs / 2:g} Hz")
@@ -974,10 +990,9 @@ def prepare_record(
         If U/V/W channels come without an inventory, or ObsPy cannot apply it (channel not
         in the inventory, no response or orientation).
     """
-    st = stream.copy()
     steps: list[str] = []
     units = "counts"
-    uvw = _has_uvw(st)
+    uvw = _has_uvw(stream)
     if inventory is None:
         if uvw:
             raise ConfigError(
@@ -988,7 +1003,8 @@ def prepare_record(
             )
         if remove_response:
             raise ConfigError("--remove-response", True, "used with --inventory")
-        return PreparedRecord(st, units, ())
+        return PreparedRecord(stream, units, ())  # nothing to do: no copy of a long record
+    st = stream.copy()
     if not 0 < pre_filt_fraction < 1:
         raise ConfigError("pre_filt_fraction", pre_filt_fraction, "0 < fraction < 1")
     try:
@@ -1029,3 +1045,157 @@ def prepare_record(
             "an inventory with the record's channels, their responses and orientations",
         ) from None
     return PreparedRecord(st, units, tuple(steps))
+
+
+def _rotation3(angle_deg: float) -> NDArray:
+    a = math.radians(angle_deg)
+    return np.array([[math.cos(a), -math.sin(a), 0.0], [math.sin(a), math.cos(a), 0.0], [0, 0, 1]])
+
+
+@dataclass(frozen=True)
+class WindowedTransfer:
+    """:func:`relative_transfer_from_files`: the whole record and each window.
+
+    Attributes
+    ----------
+    transfer
+        The whole record's estimate (the windows' cross-spectra averaged with their segment
+        counts, after one alignment of the test sensor); its ``parts`` are four groups of
+        windows, for the scatter of the picks.
+    angle_deg
+        The test sensor's rotation found on the whole record.
+    start_times
+        Start of each window.
+    windows
+        Per window: its estimate (aligned with the whole record's angle), or ``None``.
+    flags
+        Per window: empty, or why it was left out (gap, dead channel, ...).
+    """
+
+    transfer: RelativeTransfer
+    angle_deg: float
+    start_times: tuple[Any, ...]
+    windows: tuple[RelativeTransfer | None, ...]
+    flags: tuple[str, ...]
+
+    def track(
+        self, *, band_hz: tuple[float, float] = (20.0, 60.0), min_coherence: float = 0.5
+    ) -> ResonanceTrack:
+        """Picks in each window; faulty windows and flagged picks get NaN and the reason."""
+        freq, direc, flags = [], [], []
+        for w, flag in zip(self.windows, self.flags, strict=True):
+            p, why = None, flag
+            if w is not None:
+                try:
+                    p = pick_from_transfer(w, band_hz=band_hz, min_coherence=min_coherence)
+                except ConfigError as exc:
+                    why = str(exc)
+                else:
+                    why = "" if p.reliable else f"flagged picks ({p.flag_text()})"
+            ok = p is not None and p.reliable
+            freq.append(p.freq_hz if ok else np.full(2, np.nan))
+            direc.append(p.direction_deg if ok else np.full(2, np.nan))
+            flags.append(why)
+        return ResonanceTrack(
+            self.start_times, np.array(freq), np.array(direc), "transfer", tuple(flags)
+        )
+
+
+def relative_transfer_from_files(
+    test_path: str,
+    reference_path: str,
+    *,
+    window_s: float = 3600.0,
+    segment_s: float = 20.0,
+    align: bool = True,
+) -> WindowedTransfer:
+    """:func:`relative_transfer` of a long record read window by window from disk.
+
+    Each window is read by time span (ObsPy), checked (:func:`check_streams`) and reduced to
+    its 3 x 3 Welch cross-spectral matrices; the whole record's estimate averages them with
+    their segment counts, so memory grows with one window, not with the record, and time
+    linearly with it.  The test sensor's rotation is found once from the summed spectra and
+    applied to them (``S_tt -> R S_tt R^T``, ``S_rt -> S_rt R^T``).  A faulty window (a
+    gap, a dead or clipped channel, a mismatch) is left out with its reason, and the rest
+    goes on.
+
+    Raises
+    ------
+    ConfigError
+        If no window can be used, or the test file cannot be read.
+    """
+    import obspy
+
+    if not (math.isfinite(window_s) and window_s > 0):
+        raise ConfigError("window_s", window_s, "> 0")
+    try:
+        head = obspy.read(str(test_path), headonly=True)
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise ConfigError("test record", str(test_path), f"a readable file ({exc})") from None
+    t0 = min(tr.stats.starttime for tr in head)
+    t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
+    starts, t = [], t0
+    while t + window_s <= t1 + 1e-6:
+        starts.append(t)
+        t += window_s
+    if not starts:
+        raise ConfigError("window_s", window_s, f"<= the record length ({t1 - t0:g} s)")
+    spectra: list[tuple | None] = []
+    flags: list[str] = []
+    scale: tuple[float, float] | None = None
+    for s0 in starts:
+        s1 = s0 + window_s - 0.5 * head[0].stats.delta
+        try:
+            tw = obspy.read(str(test_path), starttime=s0, endtime=s1, nearest_sample=False)
+            rw = obspy.read(str(reference_path), starttime=s0, endtime=s1, nearest_sample=False)
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            spectra.append(None)
+            flags.append(f"unreadable ({exc})")
+            continue
+        try:
+            x, y, fs = check_streams(tw, rw)
+            nperseg = round(segment_s * fs)
+            if _segments(x.shape[1], nperseg) < MIN_SEGMENTS_TRANSFER:
+                raise ConfigError("window", f"{x.shape[1] / fs:g} s", "8 Welch segments or more")
+        except ConfigError as exc:
+            spectra.append(None)
+            flags.append(str(exc))
+            continue
+        if scale is None:
+            scale = (_unit_scale(x), _unit_scale(y))
+        x *= scale[0]
+        y *= scale[1]
+        f, s_rr = _spectra(y, y, fs, nperseg)
+        _, s_rt = _spectra(y, x, fs, nperseg)
+        _, s_tt = _spectra(x, x, fs, nperseg)
+        spectra.append((s_rr, s_rt, s_tt, _segments(x.shape[1], nperseg), f, fs))
+        flags.append("")
+    good = [sp for sp in spectra if sp is not None]
+    if not good or scale is None:
+        raise ConfigError("record", flags[0], "at least one usable window")
+    f, fs = good[0][4], good[0][5]
+
+    def mean(group: list[tuple]) -> tuple[NDArray, NDArray, NDArray, int]:
+        n = sum(sp[3] for sp in group)
+        return (*(sum(sp[m] * sp[3] for sp in group) / n for m in range(3)), n)
+
+    s_rr, s_rt, s_tt, n_tot = mean(good)
+    angle = 0.0
+    if align:
+        s_tr = np.conj(np.transpose(s_rt, (1, 0, 2)))
+        angle = _angle_from_spectra(f, s_tt[:2, :2], s_tr[:2, :2], s_rr[:2, :2], fs, (1.0, 15.0))
+    rot = _rotation3(angle)
+    g = scale[1] / scale[0]
+
+    def finish(rr: NDArray, rt: NDArray, tt: NDArray, n: int) -> RelativeTransfer:
+        # the test horizontals turned by the angle: t' = R t
+        tt2 = np.einsum("ij,jkf,lk->ilf", rot, tt, rot)
+        rt2 = np.einsum("jkf,lk->jlf", rt, rot)
+        return _finish(f, rr, rt2, tt2, n, g)
+
+    windows = tuple(None if sp is None else finish(*sp[:4]) for sp in spectra)
+    k = min(SUB_WINDOWS, len(good))
+    groups = [good[j * len(good) // k : (j + 1) * len(good) // k] for j in range(k)]
+    parts = tuple(finish(*mean(grp)) for grp in groups) if k >= 2 else ()
+    whole = replace(finish(s_rr, s_rt, s_tt, n_tot), parts=parts)
+    return WindowedTransfer(whole, angle, tuple(starts), windows, tuple(flags))
