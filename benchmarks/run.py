@@ -6,7 +6,13 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-for name in ("bench_modes.py", "bench_transfer.py", "bench_forward.py", "bench_resonance.py"):
+for name in (
+    "bench_modes.py",
+    "bench_transfer.py",
+    "bench_forward.py",
+    "bench_resonance.py",
+    "bench_memory.py",
+):
     print(f"== {name}")
     sys.argv = [name]
     runpy.run_path(str(HERE / name), run_name="__main__")

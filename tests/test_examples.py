@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from seislvl.modes import eigenmodes
 from seislvl.presets import get_preset
 
@@ -35,3 +37,26 @@ def test_real_record_example(tmp_path, vbb_record_path):
     assert all(abs(float(p.split()[1]) - f1) < 0.3 for p in picks)
     for name in ("real_record_s0173a.png", "real_record_synthetic_100sps.png"):
         assert (tmp_path / name).stat().st_size > 5000
+
+
+def test_example_configuration_lists_every_field_and_is_the_fig13_fit():
+    """examples/fig13_all_fields.toml names every field of LVLConfig (two optional ones
+    commented) and loads to exactly the fig13 preset."""
+    from seislvl.config import FIELD_NAMES, load_config
+
+    path = EXAMPLES / "fig13_all_fields.toml"
+    text = path.read_text()
+    assert all(name in text for name in FIELD_NAMES)
+    assert load_config(path) == get_preset("fig13").config
+
+
+def test_example_measured_gain_draws_with_tf(tmp_path):
+    from seislvl.cli import main
+    from seislvl.transfer import load_measured_gain
+
+    f, g = load_measured_gain(str(EXAMPLES / "measured_gain.csv"))
+    assert f.size == g.size >= 5 and np.all(g > 0)
+    png = tmp_path / "tf.png"
+    args = ["tf", "--preset", "fig13", "--plot", str(png), "--measured"]
+    assert main([*args, str(EXAMPLES / "measured_gain.csv")]) == 0
+    assert png.stat().st_size > 5000
