@@ -1,63 +1,107 @@
-"""Batched forward model: exact agreement with the 21-DOF solver, mode identity, errors."""
+"""Batched forward model: the same pair as the 21-DOF solver's rule, certified, and errors."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
 
-from seislvl.config import LVLConfig
+from seislvl.config import (
+    LEG_LENGTH_MAX_M,
+    LEG_LENGTH_MIN_M,
+    TABLE2_INERTIA_KG_M2,
+    TABLE2_TOTAL_MASS_KG,
+    LVLConfig,
+)
 from seislvl.errors import ConfigError
-from seislvl.forward import forward_geometry, horizontal_frequencies
+from seislvl.forward import (
+    _compiled,
+    forward_geometry,
+    horizontal_frequencies,
+    horizontal_modes,
+)
+from seislvl.matrices import _link_rows, _link_stiffness, mass_matrix
 from seislvl.modes import eigenmodes
 from seislvl.presets import PRESETS
 
+EPS = np.finfo(float).eps
+
 
 def _reference(c, kh, cg, kv):
-    """Reference frequencies, the share margin between the 2nd and 3rd most horizontal
-    modes, and the reference's own relative round-off on a frequency,
-    ~ eps * lambda_max / lambda (dense eigh on the 21 x 21 problem)."""
+    """The 21-DOF solver's pair: frequencies, directions, and its own round-off on them.
+
+    The dense solver's eigenvalues are off by about ``eps lambda_max`` (leg tilt modes reach
+    ~30 kHz where C_g is stiff): relative ``eps lambda_max / lambda`` on a frequency, and
+    ``eps lambda_max / gap`` on a shape, so on a direction [rad] (``gap`` the distance to the
+    nearest other eigenvalue)."""
     m = eigenmodes(dataclasses.replace(c, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv)))
-    share = np.sort(m.platform_horizontal_share)[::-1]
-    f = m.horizontal_frequencies_hz
-    roundoff = 50 * np.finfo(float).eps * (m.frequencies_hz.max() / f.min()) ** 2
-    return f, share[1] - share[2], roundoff
+    pair = list(m.horizontal_pair())
+    lam = (2 * np.pi * m.frequencies_hz) ** 2
+    f = m.frequencies_hz[pair]
+    rel = 50 * EPS * lam.max() / lam[pair].min()
+    gaps = [np.min(np.abs(np.delete(lam, j) - lam[j])) for j in pair]
+    ang = 100 * EPS * lam.max() / min(gaps)
+    return f, m.direction_deg[pair], rel, math.degrees(ang)
 
 
-@pytest.mark.parametrize("name", ["fig13", "fig14", "table1-2", "mars-nominal"])
-def test_matches_the_single_configuration_solver(name):
-    """Random per-foot ground parameters over the default prior ranges: the batched solver
-    equals eigenmodes(...).horizontal_frequencies_hz to 1e-9 relative.  The only exceptions
-    allowed are near-ties where the second and third modes have almost the same horizontal
-    share (< 0.03 apart): there the 'horizontal pair' is not well defined.  Where a stiff
-    ground torque puts leg tilt modes near 10 kHz, the tolerance widens to the reference's
-    own round-off."""
-    c = PRESETS[name].config
-    rng = np.random.default_rng(11)
-    n = 150
+def _svd_eigenvalues(c):
+    """Eigenvalues to ~1e-14 relative: ``K = B^T W B`` (springs between points), so they are
+    the squared singular values of ``sqrt(W) B L^-T`` (``M = L L^T``)."""
+    w = _link_stiffness(c)
+    keep = w > 0
+    a = np.sqrt(w[keep])[:, None] * _link_rows(c)[keep]
+    lower = np.linalg.cholesky(mass_matrix(c))
+    g = np.linalg.solve(lower, a.T).T
+    return np.sort(np.linalg.svd(g, compute_uv=False) ** 2)
+
+
+def _compare(c, kh, cg, kv, res, i, svd=False):
+    """Assert that draw ``i`` of ``res`` is the 21-DOF solver's pair (frequency, direction)."""
+    f, d, rel, ang = _reference(c, kh, cg, kv)
+    if svd:  # the exact eigenvalues, nearest to the reference's pair
+        lam = _svd_eigenvalues(
+            dataclasses.replace(c, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv))
+        )
+        exact = np.sqrt(lam[[np.argmin(np.abs(lam - (2 * np.pi * x) ** 2)) for x in f]])
+        np.testing.assert_allclose(res.freq_hz[i], exact / (2 * np.pi), rtol=1e-11)
+    np.testing.assert_allclose(res.freq_hz[i], f, rtol=max(1e-9, rel))
+    delta = np.abs(res.direction_deg[i] - d)
+    assert np.all(np.minimum(delta, 180 - delta) <= max(1e-6, ang))
+
+
+def _draws(rng, n):
     kh = 10 ** rng.uniform(4, 7, (n, 3))
     cg = 10 ** rng.uniform(2, 6, (n, 3))
     kv = 10 ** rng.uniform(5, 8, (n, 3))
-    f = horizontal_frequencies(forward_geometry(c), kh, cg, kv)
-    mismatches = 0
-    for i in range(n):
-        ref, margin, roundoff = _reference(c, kh[i], cg[i], kv[i])
-        if np.abs(f[i] / ref - 1).max() > max(1e-9, roundoff):
-            mismatches += 1
-            assert margin < 0.03
-    assert mismatches <= 2
+    return kh, cg, kv
+
+
+@pytest.mark.parametrize("name", ["fig13", "fig14", "table1-2", "table1-5", "mars-nominal"])
+def test_matches_the_single_configuration_solver(name):
+    """Random per-foot ground parameters over the prior ranges: the batched solver names the
+    same pair as eigenmodes(...).horizontal_pair(), at the exact eigenvalues (1e-11) and within
+    the 21-DOF solver's own round-off of its frequencies and directions."""
+    c = PRESETS[name].config
+    kh, cg, kv = _draws(np.random.default_rng(11), 150)
+    res = horizontal_modes(forward_geometry(c), kh, cg, kv)
+    for i in range(kh.shape[0]):
+        _compare(c, kh[i], cg[i], kv[i], res, i, svd=res.n_fallback == 0)
 
 
 def test_shared_parameters_and_scalar_kv(fig13):
+    """Shared-foot draws on a symmetric tripod: the two translations are degenerate to 1e-8,
+    and the pair and its directions still follow the 21-DOF solver's conventions."""
     rng = np.random.default_rng(5)
-    kh, cg = 10 ** rng.uniform(4, 7, 60), 10 ** rng.uniform(2, 6, 60)
+    kh, cg = 10 ** rng.uniform(4, 7, 200), 10 ** rng.uniform(2, 6, 200)
+    res = horizontal_modes(fig13, kh, cg, 1e7)
+    for i in range(200):
+        _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [1e7] * 3, res, i)
     f = horizontal_frequencies(fig13, kh, cg, 1e7)
-    for i in range(60):
-        ref, _, roundoff = _reference(fig13, [kh[i]] * 3, [cg[i]] * 3, [1e7] * 3)
-        assert f[i] == pytest.approx(ref, rel=max(1e-9, roundoff))
+    np.testing.assert_array_equal(f, res.freq_hz)
 
 
 def test_preset_values(fig13):
-    f = horizontal_frequencies(fig13, [3.15e5], [3.7e4], [1e7])
+    f = horizontal_frequencies(fig13, [3.15e5], [3.7e4], [fig13.kv_g[0]])
     assert f[0] == pytest.approx(eigenmodes(fig13).horizontal_frequencies_hz, rel=1e-10)
 
 
@@ -74,10 +118,13 @@ def test_errors(fig13):
         forward_geometry(LVLConfig(kv_p=np.inf))
 
 
+def test_empty_batch(fig13):
+    res = horizontal_modes(fig13, np.zeros((0, 3)) + 1, np.ones((0, 3)), np.ones((0, 3)))
+    assert res.freq_hz.shape == (0, 2) and res.n_fallback == 0
+
+
 def test_directions_match_the_single_configuration_solver():
     """Mode azimuths (for the per-foot inversion) equal Modes.direction_deg, modulo 180."""
-    from seislvl.forward import horizontal_modes
-
     c = PRESETS["fig14"].config
     rng = np.random.default_rng(2)
     kh, cg = 10 ** rng.uniform(4.5, 6.5, (40, 3)), 10 ** rng.uniform(3, 5, (40, 3))
@@ -89,14 +136,63 @@ def test_directions_match_the_single_configuration_solver():
         assert np.all(np.minimum(d, 180 - d) < 1e-5)
 
 
-def test_cluster_of_three_nearly_equal_modes_falls_back_to_the_full_solver():
-    """Three modes within 0.5 % (31.50, 31.66, 31.66 Hz): the compiled solver flags the draw
-    and the 21-DOF solver answers it."""
-    from seislvl.forward import horizontal_modes
-
+def test_cluster_of_three_nearly_equal_modes():
+    """Three modes within 0.5 % (31.50, 31.66, 31.66 Hz): the refinement keeps each mode's
+    identity and the answer is the 21-DOF solver's."""
     c = PRESETS["table1-5"].config
     kh, cg, kv = 138755.26617518, 36193.62674437, 121834.1090358
     res = horizontal_modes(c, [kh], [cg], [kv])
-    ref, _, _ = _reference(c, [kh] * 3, [cg] * 3, [kv] * 3)
-    assert res.freq_hz[0] == pytest.approx(ref, rel=1e-9)
+    _compare(c, [kh] * 3, [cg] * 3, [kv] * 3, res, 0)
+
+
+def test_uncertified_draw_falls_back_to_the_full_solver(fig13):
+    """A draw whose second mode's share across the first is within the margin of the
+    visibility threshold is not certified: the 21-DOF solver answers it."""
+    kh = [1213206.76409648, 141251.43774082, 9150557.67769631]
+    cg = [3888.79270554, 39953.98535293, 6956.93373705]
+    kv = [48031217.55566582, 2182495.00481506, 164449.35664765]
+    _, code = _compiled(forward_geometry(fig13), *(np.array([x]) for x in (kh, cg, kv)))
+    assert code[0] != 0
+    res = horizontal_modes(fig13, [kh], [cg], [kv])
     assert res.n_fallback == 1
+    _compare(fig13, kh, cg, kv, res, 0)
+
+
+def test_centre_of_gravity_above_the_legs():
+    """With the centre of gravity 0-3 cm above the attachment plane translation and rocking
+    veer (Sect. 5.1): the rule's pair is still matched."""
+    rng = np.random.default_rng(7)
+    for _ in range(8):
+        c = LVLConfig(
+            cg_height_m=rng.uniform(0, 0.03),
+            leg_lengths_m=tuple(rng.uniform(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 3)),
+        )
+        kh, cg, kv = _draws(rng, 40)
+        res = horizontal_modes(c, kh, cg, kv)
+        for i in range(40):
+            _compare(c, kh[i], cg[i], kv[i], res, i)
+
+
+@pytest.mark.slow
+def test_100k_random_geometries_and_per_foot_draws():
+    """1,000 random geometries (leg lengths within the stroke, total mass 5-12 kg with the
+    Table 2 inertia scaled alike) x 100 per-foot draws over the full prior ranges
+    (log-uniform kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, kv_g 1e5-1e8 N/m): every pair is the
+    21-DOF solver's, and fallbacks are rare."""
+    rng = np.random.default_rng(2018)
+    n_fallback = 0
+    for _ in range(1000):
+        mass = rng.uniform(5, 12)
+        c = LVLConfig(
+            total_mass_kg=mass,
+            total_inertia_kg_m2=tuple(
+                tuple(x * mass / TABLE2_TOTAL_MASS_KG for x in row) for row in TABLE2_INERTIA_KG_M2
+            ),
+            leg_lengths_m=tuple(rng.uniform(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 3)),
+        )
+        kh, cg, kv = _draws(rng, 100)
+        res = horizontal_modes(forward_geometry(c), kh, cg, kv)
+        n_fallback += res.n_fallback
+        for i in range(100):
+            _compare(c, kh[i], cg[i], kv[i], res, i)
+    assert n_fallback <= 50

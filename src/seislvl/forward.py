@@ -1,37 +1,82 @@
-"""Batched forward model: the two horizontal eigenfrequencies for many ground parameter sets.
+"""Batched forward model: the two horizontal resonances for many ground parameter sets.
 
-The mass matrix is fixed and only the legs' blocks of the stiffness depend on the ground
-(:func:`seislvl.matrices.ground_stiffness_basis`).  Each leg hangs from one point spring, so it
-can be condensed exactly onto the platform: eliminating a leg's (ux, theta_y), (uy, theta_x)
-and uz leaves, at the attachment point, a horizontal and a vertical spring whose stiffness
-depends on the eigenvalue ``lambda = omega^2``:
+The inversion of Sect. 5.1 needs the two horizontal platform resonances of the 21-DOF model
+(Sect. 4.1, Eqs. 1-13) for very many ground parameter sets.  This module gives exactly what
+:meth:`seislvl.modes.Modes.horizontal_pair` gives (the rule of
+:func:`seislvl.modes.horizontal_pair_indices`), for N draws at once, and certifies each answer;
+a draw whose certificate fails is solved again with the 21-DOF solver
+(:func:`seislvl.modes.eigenmodes`).
+
+Exact condensation of the legs
+------------------------------
+The mass matrix (Eqs. 1, 4, 8, 9, 11-13) is block diagonal by body and only the legs' springs
+depend on the ground (Eqs. 5, 10).  Each leg is joined to the platform by one point spring
+(Eqs. 7-9, no moment) and stands on the ground by one point spring and the torque ``C_g``, so
+it can be eliminated exactly: its (ux, theta_y), (uy, theta_x) and uz leave, at the attachment
+point, a horizontal and a vertical spring whose stiffness depends on ``lambda = omega^2``,
 
     k_h(lambda) = kh_p - kh_p^2 v^T A(lambda)^-1 v,   v = (1, L/2),
     A = kh_p v v^T + kh_g w w^T + diag(0, C_g) - lambda diag(m, J),   w = (1, -L/2),
-    k_v(lambda) = kv_p - kv_p^2 / (kv_p + kv_g - lambda m).
+    k_v(lambda) = kv_p - kv_p^2 / (kv_p + kv_g - lambda m),
 
-The 21-DOF eigenproblem becomes the exact nonlinear 6 x 6 problem
-``(sum_i,c k_ic(lambda) t_ic t_ic^T - lambda M_p) phi = 0`` (``t_ic`` the platform's
-displacement rows at attachment ``i``), solved per draw in compiled code:
+with ``dk/dlambda = -`` (the leg's kinetic energy per unit attachment displacement, squared;
+Hellmann-Feynman).  With ``M_p = L L^T`` the platform block of the mass matrix and ``u_ic``
+the rows of ``T(r_i) L^-T`` (attachment ``i``, component ``c``), the 21-DOF eigenproblem is the
+exact, symmetric, nonlinear 6 x 6 problem
 
-1. static condensation (``lambda = 0``), a 6 x 6 Jacobi eigen-solve, and the choice of the
-   two horizontal platform modes by their kinetic energy (platform horizontal translation
-   over the total, legs included), as :meth:`seislvl.modes.Modes.horizontal_pair` does;
-2. Newton iterations on each of the two eigenvalues (the derivative is minus the legs'
-   kinetic energy, Hellmann-Feynman), each with a two-vector shifted inverse iteration and a
-   2 x 2 Rayleigh-Ritz step, so that nearly degenerate pairs keep their identity.
+    T(lambda) y = (K(lambda) - lambda I) y = 0,   K(lambda) = sum_ic k_ic(lambda) u_ic u_ic^T,
 
-The result equals the full 21-DOF solver to 1e-9 relative or better; where a foot's torque
-is very stiff (leg tilt modes near 10 kHz) the 21-DOF solver's own round-off,
-``eps lambda_max / lambda``, reaches ~1e-9 and bounds the comparison.  The kernel is compiled
-with Numba on first use and cached on disk, so later runs do not pay the compilation.
+whose solutions are the 21 modes; ``phi_platform = L^-T y`` and the mode's kinetic energy is
+``E = y.y - y^T K'(lambda) y`` (platform plus legs).
+
+Algorithm (per draw, the draws laid out across SIMD lanes)
+-----------------------------------------------------------
+1. Start: the problem linearised at ``lambda = 0`` (a Guyan pencil),
+   ``K(0) y = lambda (I - K'(0)) y``, solved by Cholesky and cyclic Jacobi: six eigenpairs,
+   within ~1e-4 in ``lambda`` of the six platform modes, and a basis ``Y`` in which
+   ``T(lambda)`` is nearly diagonal.
+2. Refinement: for each of the six, two Newton steps on ``lambda``, each with one inverse
+   iteration ``T(lambda) z = alpha Y^-T e_j`` solved in the basis ``Y`` through the Schur
+   complement of the mode's own (nearly singular) pivot, so that nearly degenerate modes keep
+   their identity.  The step is ``alpha / E`` (the Rayleigh functional's derivative is
+   ``-E``); two steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt
+   stiffness, which the condensation removes).
+3. The rule of :func:`seislvl.modes.horizontal_pair_indices` on the refined modes: the share of
+   kinetic energy in platform horizontal translation ``s = |y_xy|^2 / E``; ``p = argmax s``;
+   ``b = (n_perp . y_xy)^2 / E`` across ``p``'s azimuth; ``q`` the mode nearest to ``p`` in
+   frequency among those with ``b >= VISIBILITY_RATIO max b``.
+
+Certificate
+-----------
+The shares of all 21 modes sum to exactly 2 (``sum_modes h h^T = M_p^-1 I`` on the platform's
+horizontal translations), and along any horizontal unit vector to exactly 1.  With ``R`` the
+refined modes, no other mode can have ``s > 2 - sum_R s`` nor ``b > 1 - sum_R b``.  A draw is
+certified when
+
+* every refined mode has converged (Newton's last step below 1e-9 relative) and the refined
+  eigenvalues are distinct (relative gap >= 1e-6: no mode found twice, and no pair the 21-DOF
+  solver would re-align as degenerate);
+* the eigen-residual ``|T(lambda) z| / (lambda |z|)`` of each returned mode is below 1e-10;
+* ``s_p`` exceeds the next refined share and ``2 - sum_R s`` by a margin ``delta``;
+  ``1 - sum_R b < VISIBILITY_RATIO max b - delta``; no refined ``b`` is within ``delta`` of the
+  threshold; and the nearest candidate is nearer than the next by 1e-7 ``f_p``.
+
+``delta = 1e-6 + 10 eps lambda_max / g + 10 |step| / g`` (``g`` the smallest gap between
+refined eigenvalues, ``lambda_max`` a bound on the largest eigenvalue of the 21-DOF problem):
+it covers the refined shares' error and the 21-DOF solver's own round-off on its shapes, so a
+certified draw names the same pair as :meth:`seislvl.modes.Modes.horizontal_pair`.  Draws
+that fail (a few per 1e5 over the prior ranges: decisions within ``delta`` of a tie, or
+near-degenerate modes) are solved with :func:`seislvl.modes.eigenmodes`; their number is
+:attr:`HorizontalModes.n_fallback`.
+
+The kernels are compiled with Numba on first use and cached on disk (``cache=True``).
 Requires finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numba
 import numpy as np
@@ -41,6 +86,7 @@ from seislvl.bodies import lvl_bodies
 from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
 from seislvl.matrices import mass_matrix, point_transforms
+from seislvl.modes import VISIBILITY_RATIO, eigenmodes
 
 __all__ = [
     "ForwardGeometry",
@@ -58,7 +104,7 @@ class ForwardGeometry:
     Attributes
     ----------
     u
-        (9, 6) platform displacement rows at the attachments, ``L^-1 t_ic`` with
+        (9, 6) platform displacement rows at the attachments, ``T(r_i) L^-T`` with
         ``M_p = L L^T`` (legs 1-3 x components x, y, z).
     p_h
         (2, 6) rows of ``L^-T`` giving the platform's x and y translation.
@@ -67,7 +113,7 @@ class ForwardGeometry:
     legs
         (3, 5): per leg ``kh_p, kv_p, m, J_tilt, L/2``.
     config
-        The configuration (for the rare draws solved with the full 21-DOF solver).
+        The configuration (for the draws solved with the full 21-DOF solver).
     """
 
     u: NDArray[np.float64]
@@ -78,7 +124,7 @@ class ForwardGeometry:
 
 
 def forward_geometry(config: LVLConfig) -> ForwardGeometry:
-    """Precompute the ground-independent part of ``config`` for :func:`horizontal_frequencies`.
+    """Precompute the ground-independent part of ``config`` for :func:`horizontal_modes`.
 
     Raises
     ------
@@ -112,328 +158,645 @@ def forward_geometry(config: LVLConfig) -> ForwardGeometry:
     )
 
 
-@numba.njit(cache=True, error_model="numpy")
-def _coefficients(lam, legs, kh_g, kv_g, c_g, k, dk):
-    """k_ic(lambda) and dk_ic/dlambda for the 9 attachment springs."""
+# ---------------------------------------------------------------------------------------------
+# Compiled kernel.  Every array's last axis runs over _W draws ("lanes") and every loop over
+# lanes is innermost and branch-free, so that the compiler vectorises across draws.
+
+_W = 64  # draws per SIMD block
+_EPS = 2.220446049250313e-16
+_JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
+_CONVERGED = 1e-9  # relative size of the last Newton step
+_DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
+_RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
+_MARGIN = 1e-6  # floor of the margin on shares
+_TIE_F = 1e-7  # margin on the frequency distances of step 3, relative to f_p
+_TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
+_SWEEPS = 5  # Jacobi sweeps of the start
+_MAX_STEPS = 4  # Newton steps per mode (two, more where a lane has not converged)
+_DEGENERATE = 1e-7  # seislvl.modes re-aligns modes closer than this (relative)
+_HORIZONTAL = 0.1  # ... if both have at least this horizontal share
+
+
+@numba.njit(**_JIT)
+def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
+    """Condensed attachment stiffnesses k_h, k_v of each leg at ``lam`` and d/dlambda."""
     for i in range(3):
-        khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-        a11 = khp + kh_g[i] - lam * m
-        a12 = (khp - kh_g[i]) * h
-        a22 = (khp + kh_g[i]) * h * h + c_g[i] - lam * jt
-        det = a11 * a22 - a12 * a12
-        w1 = khp * (a22 - a12 * h) / det
-        w2 = khp * (a11 * h - a12) / det
-        kh = khp - khp * (w1 + h * w2)
-        dkh = -(m * w1 * w1 + jt * w2 * w2)
-        az = kvp + kv_g[i] - lam * m
-        wz = kvp / az
-        k[3 * i] = kh
-        k[3 * i + 1] = kh
-        k[3 * i + 2] = kvp - kvp * wz
-        dk[3 * i] = dkh
-        dk[3 * i + 1] = dkh
-        dk[3 * i + 2] = -m * wz * wz
+        khp = legs[i, 0]
+        kvp = legs[i, 1]
+        m = legs[i, 2]
+        jt = legs[i, 3]
+        h = legs[i, 4]
+        for ln in range(_W):
+            g = khg[i, ln]
+            a11 = khp + g - lam[ln] * m
+            a12 = (khp - g) * h
+            a22 = (khp + g) * h * h + cg[i, ln] - lam[ln] * jt
+            f = khp / (a11 * a22 - a12 * a12)
+            w1 = (a22 - a12 * h) * f
+            w2 = (a11 * h - a12) * f
+            kh[i, ln] = khp - khp * (w1 + h * w2)
+            dkh[i, ln] = -(m * w1 * w1 + jt * w2 * w2)
+            az = kvg[i, ln] - lam[ln] * m
+            wz = kvp / (kvp + az)
+            kv[i, ln] = wz * az
+            dkv[i, ln] = -m * wz * wz
 
 
-@numba.njit(cache=True, error_model="numpy")
-def _assemble(u, k, a):
+@numba.njit(**_JIT)
+def _jacobi(a, v, sweeps):
+    """Cyclic Jacobi on the symmetric (6, 6, _W) ``a``: ``a`` becomes diagonal (the
+    eigenvalues), ``v`` the eigenvectors (columns)."""
+    cs = np.empty(_W)
+    sn = np.empty(_W)
+    tp = np.empty(_W)
+    for r in range(6):
+        for c in range(6):
+            for ln in range(_W):
+                v[r, c, ln] = 1.0 if r == c else 0.0
+    for _ in range(sweeps):
+        for p in range(5):
+            for q in range(p + 1, 6):
+                for ln in range(_W):
+                    apq = a[p, q, ln]
+                    d = a[q, q, ln] - a[p, p, ln]
+                    t = (2.0 * apq * math.copysign(1.0, d)) / (
+                        abs(d) + math.sqrt(d * d + 4.0 * apq * apq) + 1e-300
+                    )
+                    c = 1.0 / math.sqrt(1.0 + t * t)
+                    cs[ln] = c
+                    sn[ln] = t * c
+                    tp[ln] = t * apq
+                for r in range(6):
+                    if r != p and r != q:
+                        for ln in range(_W):
+                            arp = a[r, p, ln]
+                            arq = a[r, q, ln]
+                            x = cs[ln] * arp - sn[ln] * arq
+                            y = sn[ln] * arp + cs[ln] * arq
+                            a[r, p, ln] = x
+                            a[p, r, ln] = x
+                            a[r, q, ln] = y
+                            a[q, r, ln] = y
+                for ln in range(_W):
+                    a[p, p, ln] -= tp[ln]
+                    a[q, q, ln] += tp[ln]
+                    a[p, q, ln] = 0.0
+                    a[q, p, ln] = 0.0
+                for r in range(6):
+                    for ln in range(_W):
+                        vrp = v[r, p, ln]
+                        vrq = v[r, q, ln]
+                        v[r, p, ln] = cs[ln] * vrp - sn[ln] * vrq
+                        v[r, q, ln] = sn[ln] * vrp + cs[ln] * vrq
+
+
+@numba.njit(**_JIT)
+def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
+    """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, _W) and
+    eigenvectors ``y`` (6, 6, _W), ``y^T (I - K'(0)) y = I``."""
+    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc = wk
+    for ln in range(_W):
+        zero[ln] = 0.0
+    _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
     for r in range(6):
         for c in range(r, 6):
-            s = 0.0
-            for j in range(9):
-                s += k[j] * u[j, r] * u[j, c]
-            a[r, c] = s
-            a[c, r] = s
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _jacobi(a, vals, vecs, n, max_sweeps):
-    """Eigen-decomposition of the leading symmetric n x n block (cyclic Jacobi, at most
-    ``max_sweeps`` sweeps); destroys it."""
-    for r in range(n):
-        for c in range(n):
-            vecs[r, c] = 1.0 if r == c else 0.0
-    for _sweep in range(max_sweeps):
-        off = 0.0
-        scale = 0.0
-        for p in range(n):
-            scale += a[p, p] * a[p, p]
-            for q in range(p + 1, n):
-                off += a[p, q] * a[p, q]
-        if off <= 1e-14 * scale:
-            break
-        for p in range(n - 1):
-            for q in range(p + 1, n):
-                apq = a[p, q]
-                if abs(apq) <= 1e-13 * math.sqrt(abs(a[p, p] * a[q, q])):
-                    continue
-                theta = (a[q, q] - a[p, p]) / (2.0 * apq)
-                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                if theta < 0.0:
-                    t = -t
-                c = 1.0 / math.sqrt(t * t + 1.0)
-                s = t * c
-                for r in range(n):
-                    arp = a[r, p]
-                    arq = a[r, q]
-                    a[r, p] = c * arp - s * arq
-                    a[r, q] = s * arp + c * arq
-                for r in range(n):
-                    apr = a[p, r]
-                    aqr = a[q, r]
-                    a[p, r] = c * apr - s * aqr
-                    a[q, r] = s * apr + c * aqr
-                for r in range(n):
-                    vrp = vecs[r, p]
-                    vrq = vecs[r, q]
-                    vecs[r, p] = c * vrp - s * vrq
-                    vecs[r, q] = s * vrp + c * vrq
-    for p in range(n):
-        vals[p] = a[p, p]
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _solve_k(a, sigma, y, z, m, nrhs):
-    """z = (a - sigma I)^-1 y for ``nrhs`` right-hand sides (Gaussian elimination with
-    partial pivoting); ``m`` is a (6, 6 + nrhs) scratch array."""
-    n = 6
-    for r in range(n):
-        for c in range(n):
-            m[r, c] = a[r, c]
-        m[r, r] -= sigma
-        for c in range(nrhs):
-            m[r, n + c] = y[r, c]
-    for col in range(n):
-        piv = col
-        best = abs(m[col, col])
-        for r in range(col + 1, n):
-            if abs(m[r, col]) > best:
-                best = abs(m[r, col])
-                piv = r
-        if piv != col:
-            for c in range(n + nrhs):
-                tmp = m[col, c]
-                m[col, c] = m[piv, c]
-                m[piv, c] = tmp
-        d = m[col, col]
-        if d == 0.0:
-            d = 1e-300
-            m[col, col] = d
-        for r in range(col + 1, n):
-            f = m[r, col] / d
-            if f != 0.0:
-                for c in range(col, n + nrhs):
-                    m[r, c] -= f * m[col, c]
-    for rhs in range(nrhs):
-        for r in range(n - 1, -1, -1):
-            s = m[r, n + rhs]
-            for c in range(r + 1, n):
-                s -= m[r, c] * z[c, rhs]
-            z[r, rhs] = s / m[r, r]
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _quad(u, dk, y):
-    s = 0.0
-    for j in range(9):
-        d = 0.0
-        for r in range(6):
-            d += u[j, r] * y[r]
-        s += dk[j] * d * d
-    return s
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _share(p_h, mp, y, quad):
-    """Share of platform horizontal translation in the kinetic energy of platform vector y,
-    given ``quad = sum dk (u . y)^2`` (minus the legs' kinetic energy)."""
-    hx = 0.0
-    hy = 0.0
-    for r in range(6):
-        hx += p_h[0, r] * y[r]
-        hy += p_h[1, r] * y[r]
-    return mp * (hx * hx + hy * hy) / (1.0 - quad)
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _solve_draw(u, p_h, mp, legs, kh_g, kv_g, c_g, out, w):
-    k, dk, vals, y, lam, share, rvals, a, vecs, ys, z, new_ys, m, rr, rv, cand = w
-    # the whole assembly on the legs' series compliances (1/kh_p + 1/kh_g + L^2/C_g): an
-    # estimate of the horizontal eigenvalue at which to condense first
-    ktot = 0.0
-    mtot = mp
-    for i in range(3):
-        h2 = 4.0 * legs[i, 4] * legs[i, 4]
-        ktot += 1.0 / (1.0 / legs[i, 0] + 1.0 / kh_g[i] + h2 / c_g[i])
-        mtot += legs[i, 2]
-    _coefficients(ktot / mtot, legs, kh_g, kv_g, c_g, k, dk)
-    _assemble(u, k, a)
-    # a few sweeps suffice: the refinement below polishes the candidates
-    _jacobi(a, vals, vecs, 6, 3)
+            for ln in range(_W):
+                acc[ln] = 0.0
+                x[0, 0, ln] = 1.0 if r == c else 0.0
+            for i in range(3):
+                a = ph[i, r, c]
+                b = pv[i, r, c]
+                for ln in range(_W):
+                    acc[ln] += kh[i, ln] * a + kv[i, ln] * b
+                    x[0, 0, ln] -= dkh[i, ln] * a + dkv[i, ln] * b
+            for ln in range(_W):
+                kmat[r, c, ln] = acc[ln]
+                kmat[c, r, ln] = acc[ln]
+                bmat[r, c, ln] = x[0, 0, ln]
+                bmat[c, r, ln] = x[0, 0, ln]
+    # Cholesky I - K'(0) = R R^T
     for j in range(6):
-        for r in range(6):
-            y[r] = vecs[r, j]
-        share[j] = _share(p_h, mp, y, _quad(u, dk, y))
-    # candidates: modes by decreasing share; beyond the first two, those within 0.2 of the
-    # second (the shares at the estimated eigenvalue are approximate), at most four
-    for j in range(6):
-        cand[j] = j
-    for j in range(6):
-        for t in range(j + 1, 6):
-            if share[cand[t]] > share[cand[j]]:
-                tmp = cand[j]
-                cand[j] = cand[t]
-                cand[t] = tmp
-    nk = 2
-    while nk < 4 and share[cand[1]] - share[cand[nk]] < 0.2:
-        nk += 1
-    for s in range(nk):
-        lam[s] = vals[cand[s]]
-        for r in range(6):
-            ys[r, s] = vecs[r, cand[s]]
-    # keep the candidates sorted by eigenvalue: the s-th Ritz value belongs to candidate s
-    for s in range(nk):
-        for t in range(s + 1, nk):
-            if lam[t] < lam[s]:
-                tmp = lam[s]
-                lam[s] = lam[t]
-                lam[t] = tmp
-                for r in range(6):
-                    tmp = ys[r, s]
-                    ys[r, s] = ys[r, t]
-                    ys[r, t] = tmp
-    for _it in range(30):
-        change = 0.0
-        for s in range(nk):
-            _coefficients(lam[s], legs, kh_g, kv_g, c_g, k, dk)
-            _assemble(u, k, a)
-            _solve_k(a, lam[s] * (1.0 - 1e-9), ys, z, m, nk)
-            # modified Gram-Schmidt
-            for c in range(nk):
-                for p in range(c):
-                    d = 0.0
-                    for r in range(6):
-                        d += z[r, p] * z[r, c]
-                    for r in range(6):
-                        z[r, c] -= d * z[r, p]
-                nrm = 0.0
-                for r in range(6):
-                    nrm += z[r, c] * z[r, c]
-                nrm = math.sqrt(nrm)
-                for r in range(6):
-                    z[r, c] /= nrm
-            # Rayleigh-Ritz in the candidates' subspace
-            for p in range(nk):
-                for q in range(p, nk):
-                    acc = 0.0
-                    for r in range(6):
-                        az = 0.0
-                        for c in range(6):
-                            az += a[r, c] * z[c, q]
-                        acc += z[r, p] * az
-                    rr[p, q] = acc
-                    rr[q, p] = acc
-            _jacobi(rr, rvals, rv, nk, 50)
-            # the Ritz vector that continues this candidate: largest overlap with its vector
-            for p in range(nk):
-                acc = 0.0
-                for r in range(6):
-                    acc += z[r, p] * ys[r, s]
-                y[p] = acc  # coefficients of ys[:, s] in the orthonormal basis z
-            pick = 0
-            best_overlap = -1.0
-            for p in range(nk):
-                acc = 0.0
-                for q in range(nk):
-                    acc += rv[q, p] * y[q]
-                if abs(acc) > best_overlap:
-                    best_overlap = abs(acc)
-                    pick = p
-            mu = rvals[pick]
+        for ln in range(_W):
+            acc[ln] = bmat[j, j, ln]
+        for k in range(j):
+            for ln in range(_W):
+                acc[ln] -= rl[j, k, ln] * rl[j, k, ln]
+        for ln in range(_W):
+            d = math.sqrt(acc[ln])
+            rl[j, j, ln] = d
+            rinv[j, ln] = 1.0 / d
+        for i in range(j + 1, 6):
+            for ln in range(_W):
+                acc[ln] = bmat[i, j, ln]
+            for k in range(j):
+                for ln in range(_W):
+                    acc[ln] -= rl[i, k, ln] * rl[j, k, ln]
+            for ln in range(_W):
+                rl[i, j, ln] = acc[ln] * rinv[j, ln]
+    # x = R^-1 K, then C = R^-1 x^T (symmetric; its upper triangle into bmat, then mirrored)
+    for c in range(6):
+        for i in range(6):
+            for ln in range(_W):
+                acc[ln] = kmat[i, c, ln]
+            for k in range(i):
+                for ln in range(_W):
+                    acc[ln] -= rl[i, k, ln] * x[k, c, ln]
+            for ln in range(_W):
+                x[i, c, ln] = acc[ln] * rinv[i, ln]
+    for c in range(6):
+        for i in range(c + 1):
+            for ln in range(_W):
+                acc[ln] = x[c, i, ln]
+            for k in range(i):
+                for ln in range(_W):
+                    acc[ln] -= rl[i, k, ln] * bmat[k, c, ln]
+            for ln in range(_W):
+                bmat[i, c, ln] = acc[ln] * rinv[i, ln]
+    for c in range(6):
+        for i in range(c + 1, 6):
+            for ln in range(_W):
+                bmat[i, c, ln] = bmat[c, i, ln]
+    _jacobi(bmat, v, _SWEEPS)
+    for m in range(6):
+        for ln in range(_W):
+            lam0[m, ln] = bmat[m, m, ln]
+    # y = R^-T v
+    for m in range(6):
+        for i in range(5, -1, -1):
+            for ln in range(_W):
+                acc[ln] = v[i, m, ln]
+            for k in range(i + 1, 6):
+                for ln in range(_W):
+                    acc[ln] -= rl[k, i, ln] * y[k, m, ln]
+            for ln in range(_W):
+                y[i, m, ln] = acc[ln] * rinv[i, ln]
+
+
+@numba.njit(**_JIT)
+def _refine(u, khg, kvg, cg, legs, y, lam0, lam, s, hx, hy, ke, z, dd, dks, step, wk):
+    """Two Newton steps on each of the six start modes (see the module docstring).
+
+    Outputs, per mode (first axis) and lane: ``lam``, the share ``s``, the platform
+    translation ``hx, hy`` of ``z``, its kinetic energy ``ke``, the vector ``z`` (6, 6, _W),
+    its displacements at the attachments ``dd`` (6, 9, _W), the legs' ``dk/dlambda``
+    ``dks`` (6, 6, _W: per leg horizontal, vertical) and the last relative Newton step
+    ``step``."""
+    w, qh, qv, gm, t, aug, pinv, x, lamc, kh, kv, dkh, dkv, acc, d, zv, fl = wk
+    for jc in range(9):
+        for m in range(6):
+            for ln in range(_W):
+                acc[ln] = 0.0
             for r in range(6):
-                acc = 0.0
-                for p in range(nk):
-                    acc += z[r, p] * rv[p, pick]
-                y[r] = acc
-                new_ys[r, s] = acc
-            quad = _quad(u, dk, y)
-            step = (mu - lam[s]) / (1.0 - quad)
-            lam[s] += step
-            change = max(change, abs(step) / abs(lam[s]))
-            share[s] = _share(p_h, mp, y, quad)
+                c = u[jc, r]
+                if c != 0.0:
+                    for ln in range(_W):
+                        acc[ln] += c * y[r, m, ln]
+            for ln in range(_W):
+                w[jc, m, ln] = acc[ln]
+    for a in range(6):
+        for b in range(a, 6):
+            for ln in range(_W):
+                acc[ln] = 0.0
+            for r in range(6):
+                for ln in range(_W):
+                    acc[ln] += y[r, a, ln] * y[r, b, ln]
+            for ln in range(_W):
+                gm[a, b, ln] = acc[ln]
+            for i in range(3):
+                for ln in range(_W):
+                    hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
+                    qh[i, a, b, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
+                    qv[i, a, b, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
+    for j in range(6):
+        for ln in range(_W):
+            lamc[ln] = lam0[j, ln]
+        for it in range(_MAX_STEPS):
+            if it >= 2:  # a third step only where a lane of the block has not converged
+                worst = 0.0
+                for ln in range(_W):
+                    worst = max(worst, abs(step[j, ln]))
+                if worst < _CONVERGED:
+                    break
+            _coefficients(lamc, legs, khg, kvg, cg, kh, kv, dkh, dkv)
+            for a in range(6):
+                for b in range(a, 6):
+                    for ln in range(_W):
+                        acc[ln] = -lamc[ln] * gm[a, b, ln]
+                    for i in range(3):
+                        for ln in range(_W):
+                            acc[ln] += kh[i, ln] * qh[i, a, b, ln] + kv[i, ln] * qv[i, a, b, ln]
+                    for ln in range(_W):
+                        t[a, b, ln] = acc[ln]
+                        t[b, a, ln] = acc[ln]
+            # Schur complement of mode j's pivot: solve T_RR x_R = -T_Rj (no pivoting: T_RR
+            # is dominated by its diagonal, the start's eigenvalue gaps)
+            for k1 in range(5):
+                a1 = k1 + (k1 >= j)
+                for k2 in range(5):
+                    a2 = k2 + (k2 >= j)
+                    for ln in range(_W):
+                        aug[k1, k2, ln] = t[a1, a2, ln]
+                for ln in range(_W):
+                    aug[k1, 5, ln] = -t[a1, j, ln]
+            for k in range(5):
+                for ln in range(_W):
+                    pinv[k, ln] = 1.0 / aug[k, k, ln]
+                for i in range(k + 1, 5):
+                    for ln in range(_W):
+                        fl[ln] = aug[i, k, ln] * pinv[k, ln]
+                    for c in range(k + 1, 6):
+                        for ln in range(_W):
+                            aug[i, c, ln] -= fl[ln] * aug[k, c, ln]
+            for k in range(4, -1, -1):
+                a1 = k + (k >= j)
+                for ln in range(_W):
+                    acc[ln] = aug[k, 5, ln]
+                for c in range(k + 1, 5):
+                    a2 = c + (c >= j)
+                    for ln in range(_W):
+                        acc[ln] -= aug[k, c, ln] * x[a2, ln]
+                for ln in range(_W):
+                    x[a1, ln] = acc[ln] * pinv[k, ln]
+            for ln in range(_W):
+                x[j, ln] = 1.0
+            # alpha = (T x)_j, Newton step alpha / E with E = z.z - z^T K' z
+            for ln in range(_W):
+                acc[ln] = 0.0
+            for a in range(6):
+                for ln in range(_W):
+                    acc[ln] += t[j, a, ln] * x[a, ln]
+            for r in range(6):
+                for ln in range(_W):
+                    zv[r, ln] = 0.0
+                for m in range(6):
+                    for ln in range(_W):
+                        zv[r, ln] += y[r, m, ln] * x[m, ln]
+            for jc in range(9):
+                for ln in range(_W):
+                    d[jc, ln] = 0.0
+                for m in range(6):
+                    for ln in range(_W):
+                        d[jc, ln] += w[jc, m, ln] * x[m, ln]
+            for ln in range(_W):
+                e = 0.0
+                for r in range(6):
+                    e += zv[r, ln] * zv[r, ln]
+                for i in range(3):
+                    e -= dkh[i, ln] * (d[3 * i, ln] ** 2 + d[3 * i + 1, ln] ** 2)
+                    e -= dkv[i, ln] * d[3 * i + 2, ln] ** 2
+                inc = acc[ln] / e
+                lamc[ln] += inc
+                ke[j, ln] = e
+                step[j, ln] = inc / lamc[ln]
+        for ln in range(_W):
+            lam[j, ln] = lamc[ln]
+            hx[j, ln] = zv[0, ln]
+            hy[j, ln] = zv[1, ln]
+            s[j, ln] = (zv[0, ln] ** 2 + zv[1, ln] ** 2) / ke[j, ln]
         for r in range(6):
-            for s in range(nk):
-                ys[r, s] = new_ys[r, s]
-        if change < 1e-7:  # Newton is quadratic: the remaining error is ~change^2
-            break
-    # the two candidates with the largest exact share, lower frequency first
-    lo = 0
-    for s in range(nk):
-        if share[s] > share[lo]:
-            lo = s
-    hi = 0 if lo != 0 else 1
-    for s in range(nk):
-        if s != lo and share[s] > share[hi]:
-            hi = s
-    if lam[hi] < lam[lo]:
-        tmp = lo
-        lo = hi
-        hi = tmp
-    out[0] = math.sqrt(max(lam[lo], 0.0)) / (2.0 * math.pi)
-    out[1] = math.sqrt(max(lam[hi], 0.0)) / (2.0 * math.pi)
-    # two candidates that converged onto the same mode (a cluster of three nearly equal
-    # modes): flag the draw, the caller solves it with the full 21-DOF solver
-    dot = 0.0
-    n_lo = 0.0
-    n_hi = 0.0
+            for ln in range(_W):
+                z[j, r, ln] = zv[r, ln]
+        for c in range(9):
+            for ln in range(_W):
+                dd[j, c, ln] = d[c, ln]
+        for i in range(3):
+            for ln in range(_W):
+                dks[j, 2 * i, ln] = dkh[i, ln]
+                dks[j, 2 * i + 1, ln] = dkv[i, ln]
+
+
+@numba.njit(**_JIT)
+def _lambda_max(legs, khg, kvg, cg, ln):
+    """An upper estimate of the 21-DOF problem's largest eigenvalue (the legs' own modes)."""
+    big = 0.0
+    for i in range(3):
+        khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+        g = khp + khg[i, ln]
+        big = max(big, g / m + (g * h * h + cg[i, ln]) / jt, (kvp + kvg[i, ln]) / m)
+    return big
+
+
+@numba.njit(**_JIT)
+def _anchored(p, lam, hx, hy, ke, delta, ln):
+    """Steps 2-3 of the rule with first resonance ``p``: the second one and the code."""
+    nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
+    nx = -hy[p, ln] / nrm
+    ny = hx[p, ln] / nrm
+    top = 0.0
+    total = 0.0
+    for j in range(6):
+        if j != p:
+            bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
+            total += bj
+            top = max(top, bj)
+    if not top > _TOP_MIN:
+        return -1, 6
+    thr = VISIBILITY_RATIO * top
+    if not 1.0 - total < thr - delta:  # no unrefined mode is visible across p
+        return -1, 4
+    fp = math.sqrt(lam[p, ln])
+    q = -1
+    dq = np.inf
+    d2 = np.inf
+    for j in range(6):
+        if j != p:
+            bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
+            if not abs(bj - thr) > delta:
+                return -1, 4
+            if bj >= thr:
+                dist = abs(math.sqrt(lam[j, ln]) - fp)
+                if dist < dq:
+                    d2 = dq
+                    dq = dist
+                    q = j
+                elif dist < d2:
+                    d2 = dist
+    if not d2 - dq > _TIE_F * fp:
+        return -1, 5
+    return q, 0
+
+
+@numba.njit(**_JIT)
+def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
+    """Nearly degenerate modes i, j (lam_i <= lam_j): an orthonormal basis of their plane
+    with no platform uy in the first vector, as seislvl.modes fixes such pairs; returns the
+    eigenvalues of the pair's horizontal-share matrix (any basis' shares lie between them),
+    or NaN if the two are not distinct modes."""
+    bij = 0.0
     for r in range(6):
-        dot += ys[r, lo] * ys[r, hi]
-        n_lo += ys[r, lo] * ys[r, lo]
-        n_hi += ys[r, hi] * ys[r, hi]
-    if not abs(dot) < 0.5 * math.sqrt(n_lo * n_hi):
-        out[0] = math.nan
-        out[1] = math.nan
-    # azimuth of the platform's horizontal translation, folded to [0, 180) degrees
-    for slot, col in ((2, lo), (3, hi)):
-        hx = 0.0
-        hy = 0.0
+        bij += z[i, r, ln] * z[j, r, ln]
+    for c in range(9):
+        bij -= dks[i, c // 3 * 2 + (c % 3 == 2), ln] * dd[i, c, ln] * dd[j, c, ln]
+    ki = ke[i, ln]
+    kj = ke[j, ln]
+    if not abs(bij) < 0.5 * math.sqrt(ki * kj):
+        return np.nan, np.nan
+    # B-orthonormal basis (B = I - K'), platform translation components only
+    si = 1.0 / math.sqrt(ki)
+    sj = 1.0 / math.sqrt(kj - bij * bij / ki)
+    xi = hx[i, ln] * si
+    yi = hy[i, ln] * si
+    xj = (hx[j, ln] - bij / ki * hx[i, ln]) * sj
+    yj = (hy[j, ln] - bij / ki * hy[i, ln]) * sj
+    h11 = xi * xi + yi * yi
+    h22 = xj * xj + yj * yj
+    h12 = xi * xj + yi * yj
+    mid = 0.5 * (h11 + h22)
+    rad = math.sqrt(0.25 * (h11 - h22) ** 2 + h12 * h12)
+    r = math.sqrt(yi * yi + yj * yj)
+    c = yj / r
+    sn = -yi / r
+    hx[i, ln] = c * xi + sn * xj
+    hy[i, ln] = 0.0
+    hx[j, ln] = -sn * xi + c * xj
+    hy[j, ln] = -sn * yi + c * yj
+    ke[i, ln] = 1.0
+    ke[j, ln] = 1.0
+    s[i, ln] = hx[i, ln] ** 2
+    s[j, ln] = hx[j, ln] ** 2 + hy[j, ln] ** 2
+    return mid - rad, mid + rad
+
+
+@numba.njit(**_JIT)
+def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code):
+    """The rule of seislvl.modes.horizontal_pair_indices on the six refined modes of each
+    lane, and its certificate: ``pq`` (2, _W) the pair (mode indices), ``code`` 0 where
+    certified, else the failed condition (1 convergence, 2 distinctness, 3 first resonance,
+    4 visibility threshold, 5 nearest-frequency tie, 6 nothing across p)."""
+    for ln in range(_W):
+        pq[0, ln] = 0
+        pq[1, ln] = 1
+        code[ln] = 0
+        worst = 0.0
+        for j in range(6):
+            a = abs(step[j, ln])
+            if not (a < _CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0):
+                code[ln] = 1
+            worst = max(worst, a * lam[j, ln])
+        if code[ln] != 0:
+            continue
+        # the closest pair of refined eigenvalues and the smallest gap between the others
+        di = 0
+        dj = 1
+        for i in range(6):
+            for j in range(i + 1, 6):
+                if abs(lam[i, ln] - lam[j, ln]) < abs(lam[di, ln] - lam[dj, ln]):
+                    di = i
+                    dj = j
+        if lam[dj, ln] < lam[di, ln]:
+            di, dj = dj, di
+        gap = np.inf
+        for i in range(6):
+            for j in range(i + 1, 6):
+                if not ((i == di and j == dj) or (i == dj and j == di)):
+                    gap = min(gap, abs(lam[i, ln] - lam[j, ln]))
+        big = _EPS * _lambda_max(legs, khg, kvg, cg, ln) + worst  # eigenvalue error scale
+        pair_gap = lam[dj, ln] - lam[di, ln]
+        if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
+            code[ln] = 2
+            continue
+        delta = _MARGIN + 10.0 * big / gap
+        # seislvl.modes re-aligns a pair closer than _DEGENERATE (relative, by its own
+        # eigenvalues, ~ big / lambda off ours); a pair not re-aligned keeps its shapes, mixed
+        # by up to ~ big / gap in its plane
+        gr = pair_gap / lam[dj, ln]
+        fuzz = 20.0 * big / lam[dj, ln]
+        degenerate = gr < _DEGENERATE - fuzz
+        if not degenerate and not gr > _DEGENERATE + fuzz:
+            code[ln] = 8
+            continue
+        aligned = False
+        h_hi = 0.0
+        if degenerate:
+            h_lo, h_hi = _align(di, dj, s, hx, hy, ke, z, dd, dks, ln)
+            # seislvl.modes re-aligns the pair if both shares exceed _HORIZONTAL (in its basis;
+            # any basis' shares lie in [h_lo, h_hi])
+            aligned = h_lo > _HORIZONTAL + 0.01
+            if not (aligned or h_hi < _HORIZONTAL - 0.01):
+                code[ln] = 9
+                continue
+        else:
+            delta += 40.0 * big / pair_gap
+        # 1. the most horizontal mode
+        p = 0
+        total = 0.0
+        for j in range(6):
+            total += s[j, ln]
+            if s[j, ln] > s[p, ln]:
+                p = j
+        runner = -1
+        for j in range(6):
+            if j != p and (runner < 0 or s[j, ln] > s[runner, ln]):
+                runner = j
+        rest = 2.0 - total  # bound on any unrefined mode's share
+        for j in range(6):
+            if j != p and j != runner:
+                rest = max(rest, s[j, ln])
+        arbitrary = degenerate and not aligned  # the pair's basis is the solver's choice
+        if arbitrary:
+            if p == di or p == dj or not s[p, ln] - h_hi > delta:
+                code[ln] = 3
+                continue
+            rest = max(rest, h_hi)
+        if s[p, ln] - max(rest, s[runner, ln]) > delta:
+            q, c = _anchored(p, lam, hx, hy, ke, delta, ln)
+            if c != 0:
+                code[ln] = c
+                continue
+        elif s[runner, ln] - rest > delta and not (arbitrary and (runner == di or runner == dj)):
+            # p and the runner-up are too close to rank, but each names the other
+            q1, c1 = _anchored(p, lam, hx, hy, ke, delta, ln)
+            q2, c2 = _anchored(runner, lam, hx, hy, ke, delta, ln)
+            if c1 != 0 or c2 != 0 or q1 != runner or q2 != p:
+                code[ln] = 3
+                continue
+            q = runner
+        else:
+            code[ln] = 3
+            continue
+        if arbitrary:
+            # the pair's modes are below the visibility threshold in any basis
+            nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
+            bq = (hx[p, ln] * hy[q, ln] - hy[p, ln] * hx[q, ln]) ** 2 / (nrm * nrm * ke[q, ln])
+            if q == di or q == dj or not VISIBILITY_RATIO * bq - h_hi > delta:
+                code[ln] = 4
+                continue
+        if lam[q, ln] < lam[p, ln]:
+            pq[0, ln] = q
+            pq[1, ln] = p
+        else:
+            pq[0, ln] = p
+            pq[1, ln] = q
+
+
+@numba.njit(**_JIT)
+def _residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
+    """Eigen-residual |T(lambda) z| / (lambda |z|) of mode ``pq[slot]`` of each lane."""
+    lamg, zg, kh, kv, dkh, dkv, acc = wk
+    for ln in range(_W):
+        m = pq[slot, ln]
+        lamg[ln] = lam[m, ln]
         for r in range(6):
-            hx += p_h[0, r] * ys[r, col]
-            hy += p_h[1, r] * ys[r, col]
-        if hx < 0.0 or (hx == 0.0 and hy < 0.0):
-            hx = -hx
-            hy = -hy
-        az = math.degrees(math.atan2(hy, hx))
-        if abs(az) < 1e-9:
-            az = 0.0
-        out[slot] = az % 180.0
+            zg[r, ln] = z[m, r, ln]
+    _coefficients(lamg, legs, khg, kvg, cg, kh, kv, dkh, dkv)
+    for r in range(6):
+        for ln in range(_W):
+            acc[r, ln] = -lamg[ln] * zg[r, ln]
+    for jc in range(9):
+        i = jc // 3
+        for ln in range(_W):
+            dot = 0.0
+            for r in range(6):
+                dot += u[jc, r] * zg[r, ln]
+            k = kv[i, ln] if jc % 3 == 2 else kh[i, ln]
+            for r in range(6):
+                acc[r, ln] += k * dot * u[jc, r]
+    for ln in range(_W):
+        num = 0.0
+        den = 0.0
+        for r in range(6):
+            num += acc[r, ln] ** 2
+            den += zg[r, ln] ** 2
+        res[ln] = math.sqrt(num / den) / lamg[ln]
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def _kernel(u, p_h, mp, legs, kh_g, kv_g, c_g, out, blocks):
+@numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
+def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, out, code_out, nchunks):
     n = kh_g.shape[0]
-    for b in numba.prange(blocks):
-        # contiguous work arrays, allocated once per block of draws
-        w = (
-            np.zeros(9),
-            np.zeros(9),
-            np.zeros(6),
-            np.zeros(6),
-            np.zeros(4),
-            np.zeros(6),
-            np.zeros(4),
-            np.zeros((6, 6)),
-            np.zeros((6, 6)),
-            np.zeros((6, 4)),
-            np.zeros((6, 4)),
-            np.zeros((6, 4)),
-            np.zeros((6, 10)),
-            np.zeros((4, 4)),
-            np.zeros((4, 4)),
-            np.zeros(6, dtype=np.int64),
+    nblocks = (n + _W - 1) // _W
+    for chunk in numba.prange(nchunks):
+        khg = np.empty((3, _W))
+        kvg = np.empty((3, _W))
+        cg = np.empty((3, _W))
+        y = np.empty((6, 6, _W))
+        lam0 = np.empty((6, _W))
+        lam = np.empty((6, _W))
+        s = np.empty((6, _W))
+        hx = np.empty((6, _W))
+        hy = np.empty((6, _W))
+        ke = np.empty((6, _W))
+        z = np.empty((6, 6, _W))
+        step = np.empty((6, _W))
+        dd = np.empty((6, 9, _W))
+        dks = np.empty((6, 6, _W))
+        pq = np.empty((2, _W), dtype=np.int64)
+        code = np.empty(_W, dtype=np.int64)
+        kh = np.empty((3, _W))
+        kv = np.empty((3, _W))
+        dkh = np.empty((3, _W))
+        dkv = np.empty((3, _W))
+        acc = np.empty(_W)
+        wk_start = (
+            np.empty((6, 6, _W)),
+            np.empty((6, 6, _W)),
+            np.zeros((6, 6, _W)),
+            np.empty((6, _W)),
+            np.empty((6, 6, _W)),
+            np.empty((6, 6, _W)),
+            kh,
+            kv,
+            dkh,
+            dkv,
+            np.empty(_W),
+            acc,
         )
-        for j in range(b * n // blocks, (b + 1) * n // blocks):
-            _solve_draw(u, p_h, mp, legs, kh_g[j], kv_g[j], c_g[j], out[j], w)
+        wk_refine = (
+            np.empty((9, 6, _W)),
+            np.empty((3, 6, 6, _W)),
+            np.empty((3, 6, 6, _W)),
+            np.empty((6, 6, _W)),
+            np.empty((6, 6, _W)),
+            np.empty((5, 6, _W)),
+            np.empty((5, _W)),
+            np.empty((6, _W)),
+            np.empty(_W),
+            kh,
+            kv,
+            dkh,
+            dkv,
+            acc,
+            np.empty((9, _W)),
+            np.empty((6, _W)),
+            np.empty(_W),
+        )
+        wk_res = (np.empty(_W), np.empty((6, _W)), kh, kv, dkh, dkv, np.empty((6, _W)))
+        res0 = np.empty(_W)
+        res1 = np.empty(_W)
+        for blk in range(chunk * nblocks // nchunks, (chunk + 1) * nblocks // nchunks):
+            base = blk * _W
+            for i in range(3):
+                for ln in range(_W):
+                    j = min(base + ln, n - 1)
+                    khg[i, ln] = kh_g[j, i]
+                    kvg[i, ln] = kv_g[j, i]
+                    cg[i, ln] = c_g[j, i]
+            _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk_start)
+            _refine(u, khg, kvg, cg, legs, y, lam0, lam, s, hx, hy, ke, z, dd, dks, step, wk_refine)
+            _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code)
+            _residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
+            _residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
+            for ln in range(min(_W, n - base)):
+                j = base + ln
+                c = code[ln]
+                if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
+                    c = 7
+                code_out[j] = c
+                if c != 0:
+                    for k in range(4):
+                        out[j, k] = np.nan
+                    continue
+                for slot in range(2):
+                    m = pq[slot, ln]
+                    out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
+                    ux = hx[m, ln]
+                    uy = hy[m, ln]
+                    if ux < 0.0 or (ux == 0.0 and uy < 0.0):
+                        ux = -ux
+                        uy = -uy
+                    az = math.degrees(math.atan2(uy, ux))
+                    if abs(az) < 1e-9:
+                        az = 0.0
+                    out[j, 2 + slot] = az % 180.0
 
 
 def _per_foot(name: str, values: ArrayLike, n: int | None) -> NDArray[np.float64]:
@@ -448,6 +811,15 @@ def _per_foot(name: str, values: ArrayLike, n: int | None) -> NDArray[np.float64
         bad = arr[~(np.isfinite(arr) & (arr > 0))].ravel()[0]
         raise ConfigError(name, float(bad), "finite and > 0")
     return np.ascontiguousarray(arr)
+
+
+def _projectors(u: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per leg, ``u_x u_x^T + u_y u_y^T`` and ``u_z u_z^T`` (3, 6, 6)."""
+    rows = u.reshape(3, 3, 6)
+    ph = np.einsum("ia,ib->iab", rows[:, 0], rows[:, 0])
+    ph += np.einsum("ia,ib->iab", rows[:, 1], rows[:, 1])
+    pv = np.einsum("ia,ib->iab", rows[:, 2], rows[:, 2])
+    return np.ascontiguousarray(ph), np.ascontiguousarray(pv)
 
 
 def horizontal_frequencies(
@@ -470,8 +842,7 @@ def horizontal_frequencies(
     -------
     ndarray, shape (N, 2)
         Lower and upper horizontal frequency [Hz], as
-        ``eigenmodes(config).horizontal_frequencies_hz``.  The rare draws the compiled
-        solver cannot settle (about one in a million) are solved by the 21-DOF solver.
+        ``eigenmodes(config).horizontal_frequencies_hz`` (see :func:`horizontal_modes`).
 
     Raises
     ------
@@ -493,8 +864,7 @@ class HorizontalModes:
         (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
         :attr:`seislvl.modes.Modes.direction_deg`.
     n_fallback
-        Draws the compiled solver flagged (two candidates converged onto one mode of a
-        cluster of nearly equal modes) and the 21-DOF solver solved instead.
+        Draws whose certificate failed and that the 21-DOF solver solved instead.
     """
 
     freq_hz: NDArray[np.float64]
@@ -502,25 +872,55 @@ class HorizontalModes:
     n_fallback: int = 0
 
 
+def _compiled(
+    geo: ForwardGeometry, kh: NDArray, cg: NDArray, kv: NDArray
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """The compiled solver alone: (N, 4) frequencies and azimuths (NaN where not certified)
+    and the certificate's code per draw (0: certified)."""
+    n = kh.shape[0]
+    out = np.empty((n, 4))
+    code = np.empty(n, dtype=np.int64)
+    if n:
+        ph, pv = _projectors(geo.u)
+        nchunks = max(1, min(-(-n // _W), 8 * numba.get_num_threads()))
+        _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, out, code, nchunks)
+    return out, code
+
+
 def horizontal_modes(
     geometry: ForwardGeometry | LVLConfig, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
 ) -> HorizontalModes:
-    """Frequencies and directions of the two horizontal modes (see
-    :func:`horizontal_frequencies` for the parameters)."""
+    """Frequencies and directions of the two horizontal modes of N ground parameter sets.
+
+    The pair is the one :meth:`seislvl.modes.Modes.horizontal_pair` names.  Each draw's answer
+    is certified (eigen-residuals and the share sums, see the module docstring); the draws
+    that fail are solved with :func:`seislvl.modes.eigenmodes`.
+
+    Parameters
+    ----------
+    geometry
+        :func:`forward_geometry` of a configuration (or the configuration itself).
+    kh_g, c_g, kv_g
+        (N,) values shared by the three feet, or (N, 3) per foot [N/m, N m/rad, N/m]; a
+        scalar ``kv_g`` is used for every draw.
+
+    Returns
+    -------
+    HorizontalModes
+
+    Raises
+    ------
+    ConfigError
+        For non-positive, non-finite or mis-shaped parameters.
+    """
     geo = forward_geometry(geometry) if isinstance(geometry, LVLConfig) else geometry
     kh = _per_foot("kh_g", kh_g, None)
     n = kh.shape[0]
     cg = _per_foot("c_g", c_g, n)
     kv = _per_foot("kv_g", kv_g, n)
-    out = np.empty((n, 4))
-    blocks = max(1, min(n, 8 * numba.get_num_threads()))
-    _kernel(geo.u, geo.p_h, geo.platform_mass_kg, geo.legs, kh, kv, cg, out, blocks)
-    failed = np.flatnonzero(~np.all(np.isfinite(out), axis=1))
-    for j in failed:  # about one draw in a million: solve it exactly, the slow way
-        from dataclasses import replace
-
-        from seislvl.modes import eigenmodes
-
+    out, code = _compiled(geo, kh, cg, kv)
+    failed = np.flatnonzero(code != 0)
+    for j in failed:
         m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))
         pair = list(m.horizontal_pair())
         out[j, :2] = m.frequencies_hz[pair]
