@@ -1,9 +1,18 @@
-"""Batched forward model: horizontal frequencies for 1e6 ground parameter sets.
+"""Batched forward model: the two horizontal resonances for 1e6 ground parameter sets.
 
-Run: ``python benchmarks/bench_forward.py``.  Prints draws per second of
-:func:`seislvl.forward.horizontal_frequencies` (Numba, compiled once and cached on disk)
-next to a naive loop of ``scipy.linalg.eigh`` on the assembled 21 x 21 matrices measured in
-the same run, and the time for 1e6 draws (Fig. 13 geometry, log-uniform kh_g and C_g).
+Run: ``python benchmarks/bench_forward.py``.  Times, in the same run and for shared-foot and
+per-foot draws (Fig. 13 geometry; log-uniform kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad,
+kv_g 1e5-1e8 N/m):
+
+* a naive loop of ``scipy.linalg.eigh`` on the assembled 21 x 21 matrices (a subsample,
+  extrapolated to 1e6 draws);
+* ``numpy.linalg.eigh`` batched over stacked 21 x 21 mass-normalised matrices (a subsample,
+  extrapolated);
+* :func:`seislvl.forward.horizontal_modes` (compiled once and cached on disk; certified
+  answers, uncertified draws re-solved by the 21-DOF solver, their number printed);
+
+and prints the ratios.  Baselines and kernel use the same threads (``NUMBA_NUM_THREADS``,
+``OMP_NUM_THREADS``).
 """
 
 from __future__ import annotations
@@ -14,49 +23,78 @@ import time
 import numpy as np
 import scipy.linalg
 
-from seislvl.forward import forward_geometry, horizontal_frequencies
+from seislvl.forward import forward_geometry, horizontal_modes
 from seislvl.matrices import ground_stiffness_basis, mass_matrix, structural_stiffness
 from seislvl.presets import get_preset
+
+
+def _draws(rng: np.random.Generator, n: int, per_foot: bool) -> tuple[np.ndarray, ...]:
+    shape = (n, 3) if per_foot else (n,)
+    return (
+        10 ** rng.uniform(4, 7, shape),
+        10 ** rng.uniform(2, 6, shape),
+        10 ** rng.uniform(5, 8, shape),
+    )
+
+
+def _per_foot(x: np.ndarray) -> np.ndarray:
+    return x if x.ndim == 2 else np.repeat(x[:, None], 3, axis=1)
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--draws", type=int, default=1_000_000)
-    p.add_argument("--naive", type=int, default=3000, help="draws for the naive loop")
+    p.add_argument("--naive", type=int, default=2000, help="draws for the scipy loop")
+    p.add_argument("--stacked", type=int, default=20000, help="draws for batched numpy eigh")
     args = p.parse_args()
     config = get_preset("fig13").config
-    rng = np.random.default_rng(0)
-    kh = 10 ** rng.uniform(4, 7, args.draws)
-    cg = 10 ** rng.uniform(2, 6, args.draws)
-
-    # naive: assemble K = K_s + sum kh G_h + C G_c + kv G_v and eigh per draw
     m = mass_matrix(config)
     ks = structural_stiffness(config)
-    g = ground_stiffness_basis(config).sum(axis=0)  # (3 parameters, 21, 21): all feet alike
-    t0 = time.perf_counter()
-    for i in range(args.naive):
-        k = ks + 1e7 * g[0] + kh[i] * g[1] + cg[i] * g[2]
-        scipy.linalg.eigh(k, m, eigvals_only=True)
-    t_naive = (time.perf_counter() - t0) / args.naive
+    g = ground_stiffness_basis(config)  # (3 feet, [kv_g, kh_g, c_g], 21, 21)
+    l_inv = np.linalg.inv(np.linalg.cholesky(m))
 
     t0 = time.perf_counter()
     geo = forward_geometry(config)
-    horizontal_frequencies(geo, kh[:10], cg[:10], 1e7)  # compiles or loads the cache
+    horizontal_modes(geo, [3e5], [3e4], [1e6])  # compiles, or loads the cache
     t_first = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    horizontal_frequencies(geo, kh, cg, 1e7)
-    t_batch = (time.perf_counter() - t0) / args.draws
+
+    print(f"first call (compile or cache load): {t_first:.2f} s")
     print(
-        f"naive eigh loop (eigenvalues only): {1 / t_naive:12.0f} draws/s "
-        f"-> {1e6 * t_naive:6.1f} s per 1e6"
+        f"{'draws':10s} {'naive eigh':>12s} {'stacked eigh':>13s} {'kernel':>9s}"
+        f" {'naive/kernel':>13s} {'stacked/kernel':>15s} {'fallbacks':>10s}"
     )
-    print(
-        f"batched exact forward model:        {1 / t_batch:12.0f} draws/s "
-        f"-> {1e6 * t_batch:6.2f} s per 1e6"
-    )
-    print(f"ratio naive / batched:              {t_naive / t_batch:12.1f}")
-    print(f"first call (compile or cache load): {t_first:12.2f} s")
-    print(f"target 1e6 draws <= 2 s: {'met' if 1e6 * t_batch <= 2 else 'NOT met'}")
+    results = {}
+    for label, per_foot in (("shared", False), ("per-foot", True)):
+        rng = np.random.default_rng(0)
+        kh, cg, kv = _draws(rng, args.draws, per_foot)
+        kh3, cg3, kv3 = _per_foot(kh), _per_foot(cg), _per_foot(kv)
+
+        t0 = time.perf_counter()
+        for i in range(args.naive):
+            k = ks + np.einsum("f,fab->ab", kv3[i], g[:, 0])
+            k += np.einsum("f,fab->ab", kh3[i], g[:, 1]) + np.einsum("f,fab->ab", cg3[i], g[:, 2])
+            scipy.linalg.eigh(k, m)
+        t_naive = (time.perf_counter() - t0) / args.naive * 1e6
+
+        ns = args.stacked
+        t0 = time.perf_counter()
+        k = ks + np.einsum("nf,fab->nab", kv3[:ns], g[:, 0])
+        k += np.einsum("nf,fab->nab", kh3[:ns], g[:, 1])
+        k += np.einsum("nf,fab->nab", cg3[:ns], g[:, 2])
+        np.linalg.eigh(l_inv @ k @ l_inv.T)
+        t_stacked = (time.perf_counter() - t0) / ns * 1e6
+
+        t0 = time.perf_counter()
+        res = horizontal_modes(geo, kh, cg, kv)
+        t_kernel = (time.perf_counter() - t0) / args.draws * 1e6
+        results[label] = t_kernel
+        print(
+            f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_kernel:7.2f} s"
+            f" {t_naive / t_kernel:13.0f} {t_stacked / t_kernel:15.1f} {res.n_fallback:10d}"
+        )
+    print("(seconds per 1e6 draws)")
+    target = results["per-foot"] <= 1.0
+    print(f"target 1e6 per-foot draws <= 1 s: {'met' if target else 'NOT met'}")
 
 
 if __name__ == "__main__":

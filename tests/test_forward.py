@@ -195,4 +195,5 @@ def test_100k_random_geometries_and_per_foot_draws():
         n_fallback += res.n_fallback
         for i in range(100):
             _compare(c, kh[i], cg[i], kv[i], res, i)
+    print(f"fallbacks: {n_fallback} of 100000")
     assert n_fallback <= 50

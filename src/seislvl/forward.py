@@ -171,7 +171,14 @@ _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _MARGIN = 1e-6  # floor of the margin on shares
 _TIE_F = 1e-7  # margin on the frequency distances of step 3, relative to f_p
 _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
-_SWEEPS = 5  # Jacobi sweeps of the start
+_SWEEPS = 4  # Jacobi sweeps of the start
+_START_DTYPE = np.float64  # of the start's Jacobi (float32 loses nearly degenerate pairs)
+_F0 = np.float32(0.0)
+_F1 = np.float32(1.0)
+_F2 = np.float32(2.0)
+_F4 = np.float32(4.0)
+_TINY = np.float32(1e-30)
+_START = 1e-3  # bound on the start's relative error, for the gaps to unrefined modes
 _MAX_STEPS = 4  # Newton steps per mode (two, more where a lane has not converged)
 _DEGENERATE = 1e-7  # seislvl.modes re-aligns modes closer than this (relative)
 _HORIZONTAL = 0.1  # ... if both have at least this horizontal share
@@ -203,45 +210,40 @@ def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
 
 
 @numba.njit(**_JIT)
-def _jacobi(a, v, sweeps):
-    """Cyclic Jacobi on the symmetric (6, 6, _W) ``a``: ``a`` becomes diagonal (the
-    eigenvalues), ``v`` the eigenvectors (columns)."""
-    cs = np.empty(_W)
-    sn = np.empty(_W)
-    tp = np.empty(_W)
+def _jacobi(a, v, sweeps, cs, sn, tp):
+    """Cyclic Jacobi on the symmetric (6, 6, _W) ``a`` (upper triangle used): its diagonal
+    becomes the eigenvalues, ``v`` the eigenvectors (columns)."""
     for r in range(6):
         for c in range(6):
             for ln in range(_W):
-                v[r, c, ln] = 1.0 if r == c else 0.0
+                v[r, c, ln] = _F1 if r == c else _F0
     for _ in range(sweeps):
         for p in range(5):
             for q in range(p + 1, 6):
                 for ln in range(_W):
                     apq = a[p, q, ln]
                     d = a[q, q, ln] - a[p, p, ln]
-                    t = (2.0 * apq * math.copysign(1.0, d)) / (
-                        abs(d) + math.sqrt(d * d + 4.0 * apq * apq) + 1e-300
+                    t = (_F2 * apq * math.copysign(_F1, d)) / (
+                        abs(d) + math.sqrt(d * d + _F4 * apq * apq) + _TINY
                     )
-                    c = 1.0 / math.sqrt(1.0 + t * t)
+                    c = _F1 / math.sqrt(_F1 + t * t)
                     cs[ln] = c
                     sn[ln] = t * c
                     tp[ln] = t * apq
                 for r in range(6):
                     if r != p and r != q:
+                        # a[r, p] and a[r, q] from the upper triangle
+                        rp0, rp1 = (r, p) if r < p else (p, r)
+                        rq0, rq1 = (r, q) if r < q else (q, r)
                         for ln in range(_W):
-                            arp = a[r, p, ln]
-                            arq = a[r, q, ln]
-                            x = cs[ln] * arp - sn[ln] * arq
-                            y = sn[ln] * arp + cs[ln] * arq
-                            a[r, p, ln] = x
-                            a[p, r, ln] = x
-                            a[r, q, ln] = y
-                            a[q, r, ln] = y
+                            arp = a[rp0, rp1, ln]
+                            arq = a[rq0, rq1, ln]
+                            a[rp0, rp1, ln] = cs[ln] * arp - sn[ln] * arq
+                            a[rq0, rq1, ln] = sn[ln] * arp + cs[ln] * arq
                 for ln in range(_W):
                     a[p, p, ln] -= tp[ln]
                     a[q, q, ln] += tp[ln]
-                    a[p, q, ln] = 0.0
-                    a[q, p, ln] = 0.0
+                    a[p, q, ln] = _F0
                 for r in range(6):
                     for ln in range(_W):
                         vrp = v[r, p, ln]
@@ -254,7 +256,7 @@ def _jacobi(a, v, sweeps):
 def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
     """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, _W) and
     eigenvectors ``y`` (6, 6, _W), ``y^T (I - K'(0)) y = I``."""
-    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc = wk
+    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, a32, v32, cs, sn, tp = wk
     for ln in range(_W):
         zero[ln] = 0.0
     _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
@@ -313,13 +315,16 @@ def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
             for ln in range(_W):
                 bmat[i, c, ln] = acc[ln] * rinv[i, ln]
     for c in range(6):
-        for i in range(c + 1, 6):
+        for i in range(c + 1):
             for ln in range(_W):
-                bmat[i, c, ln] = bmat[c, i, ln]
-    _jacobi(bmat, v, _SWEEPS)
+                a32[i, c, ln] = bmat[i, c, ln]
+    _jacobi(a32, v32, _SWEEPS, cs, sn, tp)
     for m in range(6):
         for ln in range(_W):
-            lam0[m, ln] = bmat[m, m, ln]
+            lam0[m, ln] = a32[m, m, ln]
+        for r in range(6):
+            for ln in range(_W):
+                v[r, m, ln] = v32[r, m, ln]
     # y = R^-T v
     for m in range(6):
         for i in range(5, -1, -1):
@@ -330,11 +335,34 @@ def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
                     acc[ln] -= rl[k, i, ln] * y[k, m, ln]
             for ln in range(_W):
                 y[i, m, ln] = acc[ln] * rinv[i, ln]
+    # most horizontal first (y^T (I - K'(0)) y = 1: the share is y_x^2 + y_y^2), by a
+    # branch-free sorting network
+    for m in range(6):
+        for ln in range(_W):
+            x[0, m, ln] = y[0, m, ln] ** 2 + y[1, m, ln] ** 2
+    for sweep in range(5):
+        for m in range(5 - sweep):
+            for ln in range(_W):
+                swap = x[0, m + 1, ln] > x[0, m, ln]
+                a = x[0, m, ln]
+                b = x[0, m + 1, ln]
+                x[0, m, ln] = b if swap else a
+                x[0, m + 1, ln] = a if swap else b
+                a = lam0[m, ln]
+                b = lam0[m + 1, ln]
+                lam0[m, ln] = b if swap else a
+                lam0[m + 1, ln] = a if swap else b
+                for r in range(6):
+                    a = y[r, m, ln]
+                    b = y[r, m + 1, ln]
+                    y[r, m, ln] = b if swap else a
+                    y[r, m + 1, ln] = a if swap else b
 
 
 @numba.njit(**_JIT)
-def _refine(u, khg, kvg, cg, legs, y, lam0, lam, s, hx, hy, ke, z, dd, dks, step, wk):
-    """Two Newton steps on each of the six start modes (see the module docstring).
+def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks, step, wk):
+    """Two Newton steps (more where needed) on each of the first ``nref`` start modes (see
+    the module docstring).
 
     Outputs, per mode (first axis) and lane: ``lam``, the share ``s``, the platform
     translation ``hx, hy`` of ``z``, its kinetic energy ``ke``, the vector ``z`` (6, 6, _W),
@@ -367,7 +395,7 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, lam, s, hx, hy, ke, z, dd, dks, step
                     hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
                     qh[i, a, b, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
                     qv[i, a, b, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
-    for j in range(6):
+    for j in range(nref):
         for ln in range(_W):
             lamc[ln] = lam0[j, ln]
         for it in range(_MAX_STEPS):
@@ -477,14 +505,14 @@ def _lambda_max(legs, khg, kvg, cg, ln):
 
 
 @numba.njit(**_JIT)
-def _anchored(p, lam, hx, hy, ke, delta, ln):
+def _anchored(p, nref, lam, hx, hy, ke, delta, ln):
     """Steps 2-3 of the rule with first resonance ``p``: the second one and the code."""
     nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
     nx = -hy[p, ln] / nrm
     ny = hx[p, ln] / nrm
     top = 0.0
     total = 0.0
-    for j in range(6):
+    for j in range(nref):
         if j != p:
             bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
             total += bj
@@ -498,7 +526,7 @@ def _anchored(p, lam, hx, hy, ke, delta, ln):
     q = -1
     dq = np.inf
     d2 = np.inf
-    for j in range(6):
+    for j in range(nref):
         if j != p:
             bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
             if not abs(bj - thr) > delta:
@@ -558,7 +586,7 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 
 
 @numba.njit(**_JIT)
-def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code):
+def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code):
     """The rule of seislvl.modes.horizontal_pair_indices on the six refined modes of each
     lane, and its certificate: ``pq`` (2, _W) the pair (mode indices), ``code`` 0 where
     certified, else the failed condition (1 convergence, 2 distinctness, 3 first resonance,
@@ -568,7 +596,7 @@ def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
         pq[1, ln] = 1
         code[ln] = 0
         worst = 0.0
-        for j in range(6):
+        for j in range(nref):
             a = abs(step[j, ln])
             if not (a < _CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0):
                 code[ln] = 1
@@ -578,18 +606,22 @@ def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
         # the closest pair of refined eigenvalues and the smallest gap between the others
         di = 0
         dj = 1
-        for i in range(6):
-            for j in range(i + 1, 6):
+        for i in range(nref):
+            for j in range(i + 1, nref):
                 if abs(lam[i, ln] - lam[j, ln]) < abs(lam[di, ln] - lam[dj, ln]):
                     di = i
                     dj = j
         if lam[dj, ln] < lam[di, ln]:
             di, dj = dj, di
         gap = np.inf
-        for i in range(6):
-            for j in range(i + 1, 6):
+        for i in range(nref):
+            for j in range(i + 1, nref):
                 if not ((i == di and j == dj) or (i == dj and j == di)):
                     gap = min(gap, abs(lam[i, ln] - lam[j, ln]))
+        # unrefined modes: at their start values, within ~1e-4 (relative)
+        for i in range(nref):
+            for j in range(nref, 6):
+                gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
         big = _EPS * _lambda_max(legs, khg, kvg, cg, ln) + worst  # eigenvalue error scale
         pair_gap = lam[dj, ln] - lam[di, ln]
         if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
@@ -620,16 +652,16 @@ def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
         # 1. the most horizontal mode
         p = 0
         total = 0.0
-        for j in range(6):
+        for j in range(nref):
             total += s[j, ln]
             if s[j, ln] > s[p, ln]:
                 p = j
         runner = -1
-        for j in range(6):
+        for j in range(nref):
             if j != p and (runner < 0 or s[j, ln] > s[runner, ln]):
                 runner = j
         rest = 2.0 - total  # bound on any unrefined mode's share
-        for j in range(6):
+        for j in range(nref):
             if j != p and j != runner:
                 rest = max(rest, s[j, ln])
         arbitrary = degenerate and not aligned  # the pair's basis is the solver's choice
@@ -639,14 +671,14 @@ def _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
                 continue
             rest = max(rest, h_hi)
         if s[p, ln] - max(rest, s[runner, ln]) > delta:
-            q, c = _anchored(p, lam, hx, hy, ke, delta, ln)
+            q, c = _anchored(p, nref, lam, hx, hy, ke, delta, ln)
             if c != 0:
                 code[ln] = c
                 continue
         elif s[runner, ln] - rest > delta and not (arbitrary and (runner == di or runner == dj)):
             # p and the runner-up are too close to rank, but each names the other
-            q1, c1 = _anchored(p, lam, hx, hy, ke, delta, ln)
-            q2, c2 = _anchored(runner, lam, hx, hy, ke, delta, ln)
+            q1, c1 = _anchored(p, nref, lam, hx, hy, ke, delta, ln)
+            q2, c2 = _anchored(runner, nref, lam, hx, hy, ke, delta, ln)
             if c1 != 0 or c2 != 0 or q1 != runner or q2 != p:
                 code[ln] = 3
                 continue
@@ -701,8 +733,8 @@ def _residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, out, code_out, nchunks):
-    n = kh_g.shape[0]
+def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, out, code_out, nchunks):
+    n = todo.shape[0]
     nblocks = (n + _W - 1) // _W
     for chunk in numba.prange(nchunks):
         khg = np.empty((3, _W))
@@ -739,6 +771,11 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, out, code_out, nchunks):
             dkv,
             np.empty(_W),
             acc,
+            np.empty((6, 6, _W), dtype=_START_DTYPE),
+            np.empty((6, 6, _W), dtype=_START_DTYPE),
+            np.empty(_W, dtype=_START_DTYPE),
+            np.empty(_W, dtype=_START_DTYPE),
+            np.empty(_W, dtype=_START_DTYPE),
         )
         wk_refine = (
             np.empty((9, 6, _W)),
@@ -766,17 +803,38 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, out, code_out, nchunks):
             base = blk * _W
             for i in range(3):
                 for ln in range(_W):
-                    j = min(base + ln, n - 1)
+                    j = todo[min(base + ln, n - 1)]
                     khg[i, ln] = kh_g[j, i]
                     kvg[i, ln] = kv_g[j, i]
                     cg[i, ln] = c_g[j, i]
             _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk_start)
-            _refine(u, khg, kvg, cg, legs, y, lam0, lam, s, hx, hy, ke, z, dd, dks, step, wk_refine)
-            _identify(lam, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code)
+            _refine(
+                u,
+                khg,
+                kvg,
+                cg,
+                legs,
+                y,
+                lam0,
+                nref,
+                lam,
+                s,
+                hx,
+                hy,
+                ke,
+                z,
+                dd,
+                dks,
+                step,
+                wk_refine,
+            )
+            _identify(
+                lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
+            )
             _residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
             _residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
             for ln in range(min(_W, n - base)):
-                j = base + ln
+                j = todo[base + ln]
                 c = code[ln]
                 if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
                     c = 7
@@ -879,11 +937,14 @@ def _compiled(
     and the certificate's code per draw (0: certified)."""
     n = kh.shape[0]
     out = np.empty((n, 4))
-    code = np.empty(n, dtype=np.int64)
-    if n:
-        ph, pv = _projectors(geo.u)
-        nchunks = max(1, min(-(-n // _W), 8 * numba.get_num_threads()))
-        _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, out, code, nchunks)
+    code = np.zeros(n, dtype=np.int64)
+    ph, pv = _projectors(geo.u)
+    todo = np.arange(n)
+    for nref in (3, 6):  # the three most horizontal start modes, then all six where needed
+        if todo.size:
+            nchunks = max(1, min(-(-todo.size // _W), 8 * numba.get_num_threads()))
+            _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, todo, nref, out, code, nchunks)
+            todo = np.flatnonzero(code)
     return out, code
 
 
