@@ -69,6 +69,11 @@ def main() -> None:
         kh, cg, kv = _draws(rng, args.draws, per_foot)
         kh3, cg3, kv3 = _per_foot(kh), _per_foot(cg), _per_foot(kv)
 
+        # the kernel first: BLAS threads left spinning by the baselines would slow it
+        time.sleep(0.5)
+        t0 = time.perf_counter()
+        res = horizontal_modes(geo, kh, cg, kv)
+        t_kernel = (time.perf_counter() - t0) / args.draws * 1e6
         t0 = time.perf_counter()
         for i in range(args.naive):
             k = ks + np.einsum("f,fab->ab", kv3[i], g[:, 0])
@@ -84,9 +89,6 @@ def main() -> None:
         np.linalg.eigh(l_inv @ k @ l_inv.T)
         t_stacked = (time.perf_counter() - t0) / ns * 1e6
 
-        t0 = time.perf_counter()
-        res = horizontal_modes(geo, kh, cg, kv)
-        t_kernel = (time.perf_counter() - t0) / args.draws * 1e6
         results[label] = t_kernel
         print(
             f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_kernel:7.2f} s"

@@ -32,19 +32,25 @@ whose solutions are the 21 modes; ``phi_platform = L^-T y`` and the mode's kinet
 Algorithm (per draw, the draws laid out across SIMD lanes)
 -----------------------------------------------------------
 1. Start: the problem linearised at ``lambda = 0`` (a Guyan pencil),
-   ``K(0) y = lambda (I - K'(0)) y``, solved by Cholesky and cyclic Jacobi: six eigenpairs,
-   within ~1e-4 in ``lambda`` of the six platform modes, and a basis ``Y`` in which
-   ``T(lambda)`` is nearly diagonal.
-2. Refinement: for each of the six, two Newton steps on ``lambda``, each with one inverse
-   iteration ``T(lambda) z = alpha Y^-T e_j`` solved in the basis ``Y`` through the Schur
-   complement of the mode's own (nearly singular) pivot, so that nearly degenerate modes keep
-   their identity.  The step is ``alpha / E`` (the Rayleigh functional's derivative is
-   ``-E``); two steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt
-   stiffness, which the condensation removes).
+   ``K(0) y = lambda (I - K'(0)) y``, solved by Cholesky and a few sweeps of cyclic Jacobi:
+   six eigenpairs within ~1e-4 in ``lambda`` of the six platform modes, and a basis ``Y`` in
+   which ``T(lambda)`` is nearly diagonal.  ``y^T (I - K'(0)) y = 1``, so a start mode's
+   horizontal share is ``|y_xy|^2``; the modes are sorted by it.
+2. Refinement of the three most horizontal start modes: Newton steps on ``lambda`` (two, more
+   in a block where one has not converged), each with one inverse iteration
+   ``T(lambda) z = alpha Y^-T e_j`` solved in the basis ``Y`` through the Schur complement of
+   the mode's own (nearly singular) pivot, so that nearly degenerate modes keep their
+   identity.  The step is ``alpha / E`` (the derivative of ``y^T T(lambda) y`` is ``-E``); two
+   steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt stiffness,
+   which the condensation removes).
 3. The rule of :func:`seislvl.modes.horizontal_pair_indices` on the refined modes: the share of
-   kinetic energy in platform horizontal translation ``s = |y_xy|^2 / E``; ``p = argmax s``;
+   kinetic energy in platform horizontal translation ``s = |y_xy|^2 / E`` (the platform's
+   translations and rotations are uncoupled in ``M_p``); ``p = argmax s``;
    ``b = (n_perp . y_xy)^2 / E`` across ``p``'s azimuth; ``q`` the mode nearest to ``p`` in
    frequency among those with ``b >= VISIBILITY_RATIO max b``.
+4. The draws whose certificate (below) fails, ~0.3 % over the prior ranges, are solved again
+   from a start with twice the Jacobi sweeps, refining all six platform modes; the few that
+   still fail are solved with :func:`seislvl.modes.eigenmodes`.
 
 Certificate
 -----------
@@ -54,19 +60,28 @@ refined modes, no other mode can have ``s > 2 - sum_R s`` nor ``b > 1 - sum_R b`
 certified when
 
 * every refined mode has converged (Newton's last step below 1e-9 relative) and the refined
-  eigenvalues are distinct (relative gap >= 1e-6: no mode found twice, and no pair the 21-DOF
-  solver would re-align as degenerate);
+  eigenvalues are distinct (relative gap >= 1e-6, unrefined modes taken at their start values
+  less 1e-3), but for one pair degenerate to well below the 1e-7 at which
+  :mod:`seislvl.modes` re-aligns a pair (``_align_degenerate``): that pair's two vectors must
+  be distinct (``I - K'``-orthogonal) and are re-aligned the same way when both are clearly
+  horizontal in any basis of their plane, or bounded by their plane's largest share when
+  neither is; a pair within ``8 eps lambda_max / lambda`` of that threshold (the 21-DOF
+  solver's own error on the gap, measured <= 2.6 times this scale) is not certified;
 * the eigen-residual ``|T(lambda) z| / (lambda |z|)`` of each returned mode is below 1e-10;
-* ``s_p`` exceeds the next refined share and ``2 - sum_R s`` by a margin ``delta``;
-  ``1 - sum_R b < VISIBILITY_RATIO max b - delta``; no refined ``b`` is within ``delta`` of the
-  threshold; and the nearest candidate is nearer than the next by 1e-7 ``f_p``.
+* ``s_p`` exceeds the next refined share and ``2 - sum_R s`` by a margin ``delta`` (or both
+  ``p`` and the runner-up exceed the rest by ``delta`` and each, taken as the first
+  resonance, names the other); ``1 - sum_R b < VISIBILITY_RATIO max b - delta``; no refined
+  ``b`` is within ``delta`` of the threshold; and the nearest candidate is nearer than the
+  next by 1e-7 ``f_p``.
 
-``delta = 1e-6 + 10 eps lambda_max / g + 10 |step| / g`` (``g`` the smallest gap between
-refined eigenvalues, ``lambda_max`` a bound on the largest eigenvalue of the 21-DOF problem):
-it covers the refined shares' error and the 21-DOF solver's own round-off on its shapes, so a
-certified draw names the same pair as :meth:`seislvl.modes.Modes.horizontal_pair`.  Draws
-that fail (a few per 1e5 over the prior ranges: decisions within ``delta`` of a tie, or
-near-degenerate modes) are solved with :func:`seislvl.modes.eigenmodes`; their number is
+``delta = 1e-6 + 10 (eps lambda_max + |step|) / g + 12 (eps lambda_max + |step|) / g_pair``
+(``g`` the smallest gap between the refined eigenvalues but the closest pair's, ``g_pair``
+that pair's gap when it is not re-aligned, ``lambda_max`` a bound on the largest eigenvalue
+of the 21-DOF problem): it covers the refined shares' error and the 21-DOF solver's own
+round-off on its shapes, so a certified draw names the same pair as
+:meth:`seislvl.modes.Modes.horizontal_pair`.  The uncertified draws (a few per 1e5 per-foot
+draws, ~6 per 1e4 shared-foot draws on a symmetric tripod, whose two translations are
+degenerate to ~1e-7) are solved with :func:`seislvl.modes.eigenmodes`; their number is
 :attr:`HorizontalModes.n_fallback`.
 
 The kernels are compiled with Numba on first use and cached on disk (``cache=True``).
@@ -171,7 +186,7 @@ _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _MARGIN = 1e-6  # floor of the margin on shares
 _TIE_F = 1e-7  # margin on the frequency distances of step 3, relative to f_p
 _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
-_SWEEPS = 4  # Jacobi sweeps of the start
+_SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
 _START_DTYPE = np.float64  # of the start's Jacobi (float32 loses nearly degenerate pairs)
 _F0 = np.float32(0.0)
 _F1 = np.float32(1.0)
@@ -182,6 +197,9 @@ _START = 1e-3  # bound on the start's relative error, for the gaps to unrefined 
 _MAX_STEPS = 4  # Newton steps per mode (two, more where a lane has not converged)
 _DEGENERATE = 1e-7  # seislvl.modes re-aligns modes closer than this (relative)
 _HORIZONTAL = 0.1  # ... if both have at least this horizontal share
+#: its relative gaps are off ours by up to ~2.6 eps lambda_max / lambda (measured): a pair
+#: within _FUZZ times that of _DEGENERATE is not certified
+_FUZZ = 8.0
 
 
 @numba.njit(**_JIT)
@@ -253,7 +271,7 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
 
 
 @numba.njit(**_JIT)
-def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
+def _start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
     """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, _W) and
     eigenvectors ``y`` (6, 6, _W), ``y^T (I - K'(0)) y = I``."""
     kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, a32, v32, cs, sn, tp = wk
@@ -318,7 +336,7 @@ def _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk):
         for i in range(c + 1):
             for ln in range(_W):
                 a32[i, c, ln] = bmat[i, c, ln]
-    _jacobi(a32, v32, _SWEEPS, cs, sn, tp)
+    _jacobi(a32, v32, sweeps, cs, sn, tp)
     for m in range(6):
         for ln in range(_W):
             lam0[m, ln] = a32[m, m, ln]
@@ -632,7 +650,7 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
         # eigenvalues, ~ big / lambda off ours); a pair not re-aligned keeps its shapes, mixed
         # by up to ~ big / gap in its plane
         gr = pair_gap / lam[dj, ln]
-        fuzz = 20.0 * big / lam[dj, ln]
+        fuzz = _FUZZ * big / lam[dj, ln]
         degenerate = gr < _DEGENERATE - fuzz
         if not degenerate and not gr > _DEGENERATE + fuzz:
             code[ln] = 8
@@ -648,7 +666,7 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
                 code[ln] = 9
                 continue
         else:
-            delta += 40.0 * big / pair_gap
+            delta += 12.0 * big / pair_gap
         # 1. the most horizontal mode
         p = 0
         total = 0.0
@@ -733,7 +751,7 @@ def _residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, out, code_out, nchunks):
+def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out, nchunks):
     n = todo.shape[0]
     nblocks = (n + _W - 1) // _W
     for chunk in numba.prange(nchunks):
@@ -807,7 +825,7 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, out, code_out, nchunks
                     khg[i, ln] = kh_g[j, i]
                     kvg[i, ln] = kv_g[j, i]
                     cg[i, ln] = c_g[j, i]
-            _start(ph, pv, khg, kvg, cg, legs, y, lam0, wk_start)
+            _start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
             _refine(
                 u,
                 khg,
@@ -940,10 +958,11 @@ def _compiled(
     code = np.zeros(n, dtype=np.int64)
     ph, pv = _projectors(geo.u)
     todo = np.arange(n)
-    for nref in (3, 6):  # the three most horizontal start modes, then all six where needed
+    # the three most horizontal start modes, then, where needed, all six from a finer start
+    for nref, sweeps in ((3, _SWEEPS), (6, 2 * _SWEEPS)):
         if todo.size:
             nchunks = max(1, min(-(-todo.size // _W), 8 * numba.get_num_threads()))
-            _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, todo, nref, out, code, nchunks)
+            _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, todo, nref, sweeps, out, code, nchunks)
             todo = np.flatnonzero(code)
     return out, code
 
