@@ -59,7 +59,8 @@ horizontal translations), and along any horizontal unit vector to exactly 1.  Wi
 refined modes, no other mode can have ``s > 2 - sum_R s`` nor ``b > 1 - sum_R b``.  A draw is
 certified when
 
-* every refined mode has converged (Newton's last step below 1e-9 relative) and the refined
+* every refined mode has converged (Newton's last step below 1e-9 relative), within 1e-3 of
+  its start value where some modes are left unrefined, and the refined
   eigenvalues are distinct (relative gap >= 1e-6, unrefined modes taken at their start values
   less 1e-3), but for one pair degenerate to well below the 1e-7 at which
   :mod:`seislvl.modes` re-aligns a pair (``_align_degenerate``): that pair's two vectors must
@@ -75,10 +76,11 @@ certified when
   next by 1e-7 ``f_p``.
 
 ``delta = 1e-6 + 10 (eps lambda_max + |step|) / g + 12 (eps lambda_max + |step|) / g_pair``
-(``g`` the smallest gap between the refined eigenvalues but the closest pair's, ``g_pair``
-that pair's gap when it is not re-aligned, ``lambda_max`` a bound on the largest eigenvalue
-of the 21-DOF problem): it covers the refined shares' error and the 21-DOF solver's own
-round-off on its shapes, so a certified draw names the same pair as
+(``g`` the smallest gap between the refined eigenvalues but the closest pair's, to the
+unrefined start values, and half that to the legs' own modes with their top held;
+``g_pair`` the closest pair's gap when it is not re-aligned; ``lambda_max`` a bound on the
+largest eigenvalue of the 21-DOF problem): it covers the refined shares' error and the
+21-DOF solver's own round-off on its shapes, so a certified draw names the same pair as
 :meth:`seislvl.modes.Modes.horizontal_pair`.  The uncertified draws (a few per 1e5 per-foot
 draws, ~6 per 1e4 shared-foot draws on a symmetric tripod, whose two translations are
 degenerate to ~1e-7) are solved with :func:`seislvl.modes.eigenmodes`; their number is
@@ -523,6 +525,24 @@ def _lambda_max(legs, khg, kvg, cg, ln):
 
 
 @numba.njit(**_JIT)
+def _leg_gap(legs, khg, kvg, cg, lam, ln):
+    """Distance of ``lam`` to the legs' own modes with their top held (the poles of the
+    condensed stiffnesses, near which the 21-DOF problem's leg modes lie)."""
+    gap = np.inf
+    for i in range(3):
+        khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+        g = khg[i, ln]
+        a11 = (khp + g) / m
+        a22 = ((khp + g) * h * h + cg[i, ln]) / jt
+        a12 = (khp - g) * h
+        det = a11 * a22 - a12 * a12 / (m * jt)
+        half = 0.5 * (a11 + a22)
+        low = det / (half + math.sqrt(max(half * half - det, 0.0)))
+        gap = min(gap, abs(lam - low), abs(lam - (kvp + kvg[i, ln]) / m))
+    return gap
+
+
+@numba.njit(**_JIT)
 def _anchored(p, nref, lam, hx, hy, ke, delta, ln):
     """Steps 2-3 of the rule with first resonance ``p``: the second one and the code."""
     nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
@@ -616,8 +636,11 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
         worst = 0.0
         for j in range(nref):
             a = abs(step[j, ln])
+            moved = abs(lam[j, ln] - lam0[j, ln])
             if not (a < _CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0):
                 code[ln] = 1
+            if nref < 6 and not moved <= _START * lam0[j, ln]:
+                code[ln] = 1  # a start this far off: the unrefined start values are in doubt
             worst = max(worst, a * lam[j, ln])
         if code[ln] != 0:
             continue
@@ -640,6 +663,8 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
         for i in range(nref):
             for j in range(nref, 6):
                 gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
+        for i in range(nref):
+            gap = min(gap, 0.5 * _leg_gap(legs, khg, kvg, cg, lam[i, ln], ln))
         big = _EPS * _lambda_max(legs, khg, kvg, cg, ln) + worst  # eigenvalue error scale
         pair_gap = lam[dj, ln] - lam[di, ln]
         if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
