@@ -380,6 +380,12 @@ def _start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
 
 
 @numba.njit(**_JIT)
+def _pk(a, b):
+    """Index of (a, b), a <= b, in a packed upper triangle of a 6 x 6 matrix."""
+    return a * 6 - (a * (a - 1)) // 2 + b - a
+
+
+@numba.njit(**_JIT)
 def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks, step, wk):
     """Two Newton steps (more where needed) on each of the first ``nref`` start modes (see
     the module docstring).
@@ -389,7 +395,10 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
     its displacements at the attachments ``dd`` (6, 9, _W), the legs' ``dk/dlambda``
     ``dks`` (6, 6, _W: per leg horizontal, vertical) and the last relative Newton step
     ``step``."""
-    w, qh, qv, gm, t, aug, pinv, x, lamc, kh, kv, dkh, dkv, acc, d, zv, fl = wk
+    w, q, gm, t, aug, pinv, x, lamc, kh, kv, dkh, dkv, acc, d, zv, fl = wk
+    # w = Y^T u (the attachments' displacements per basis vector); packed upper triangles
+    # (index _pk(a, b), a <= b) of G = Y^T Y and, per leg, of Y^T (u_x u_x^T + u_y u_y^T) Y
+    # and Y^T u_z u_z^T Y, so that Y^T T(lambda) Y = sum k q - lambda G
     for jc in range(9):
         for m in range(6):
             for ln in range(_W):
@@ -403,18 +412,19 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
                 w[jc, m, ln] = acc[ln]
     for a in range(6):
         for b in range(a, 6):
+            k = _pk(a, b)
             for ln in range(_W):
                 acc[ln] = 0.0
             for r in range(6):
                 for ln in range(_W):
                     acc[ln] += y[r, a, ln] * y[r, b, ln]
             for ln in range(_W):
-                gm[a, b, ln] = acc[ln]
+                gm[k, ln] = acc[ln]
             for i in range(3):
                 for ln in range(_W):
                     hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
-                    qh[i, a, b, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
-                    qv[i, a, b, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
+                    q[2 * i, k, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
+                    q[2 * i + 1, k, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
     for j in range(nref):
         for ln in range(_W):
             lamc[ln] = lam0[j, ln]
@@ -426,26 +436,26 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
                 if worst < _CONVERGED:
                     break
             _coefficients(lamc, legs, khg, kvg, cg, kh, kv, dkh, dkv)
-            for a in range(6):
-                for b in range(a, 6):
+            for k in range(21):
+                for ln in range(_W):
+                    acc[ln] = -lamc[ln] * gm[k, ln]
+                for i in range(3):
                     for ln in range(_W):
-                        acc[ln] = -lamc[ln] * gm[a, b, ln]
-                    for i in range(3):
-                        for ln in range(_W):
-                            acc[ln] += kh[i, ln] * qh[i, a, b, ln] + kv[i, ln] * qv[i, a, b, ln]
-                    for ln in range(_W):
-                        t[a, b, ln] = acc[ln]
-                        t[b, a, ln] = acc[ln]
+                        acc[ln] += kh[i, ln] * q[2 * i, k, ln] + kv[i, ln] * q[2 * i + 1, k, ln]
+                for ln in range(_W):
+                    t[k, ln] = acc[ln]
             # Schur complement of mode j's pivot: solve T_RR x_R = -T_Rj (no pivoting: T_RR
             # is dominated by its diagonal, the start's eigenvalue gaps)
             for k1 in range(5):
                 a1 = k1 + (k1 >= j)
                 for k2 in range(5):
                     a2 = k2 + (k2 >= j)
+                    k = _pk(min(a1, a2), max(a1, a2))
                     for ln in range(_W):
-                        aug[k1, k2, ln] = t[a1, a2, ln]
+                        aug[k1, k2, ln] = t[k, ln]
+                k = _pk(min(a1, j), max(a1, j))
                 for ln in range(_W):
-                    aug[k1, 5, ln] = -t[a1, j, ln]
+                    aug[k1, 5, ln] = -t[k, ln]
             for k in range(5):
                 for ln in range(_W):
                     pinv[k, ln] = 1.0 / aug[k, k, ln]
@@ -467,18 +477,19 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
                     x[a1, ln] = acc[ln] * pinv[k, ln]
             for ln in range(_W):
                 x[j, ln] = 1.0
-            # alpha = (T x)_j, Newton step alpha / E with E = z.z - z^T K' z
+            # alpha = (T x)_j, zz = x^T G x, d = w x; Newton step alpha / E, E = zz - z^T K' z
             for ln in range(_W):
                 acc[ln] = 0.0
+                fl[ln] = 0.0
             for a in range(6):
+                k = _pk(min(a, j), max(a, j))
                 for ln in range(_W):
-                    acc[ln] += t[j, a, ln] * x[a, ln]
-            for r in range(6):
-                for ln in range(_W):
-                    zv[r, ln] = 0.0
-                for m in range(6):
+                    acc[ln] += t[k, ln] * x[a, ln]
+                for b in range(a, 6):
+                    k = _pk(a, b)
+                    f = 1.0 if a == b else 2.0
                     for ln in range(_W):
-                        zv[r, ln] += y[r, m, ln] * x[m, ln]
+                        fl[ln] += f * gm[k, ln] * x[a, ln] * x[b, ln]
             for jc in range(9):
                 for ln in range(_W):
                     d[jc, ln] = 0.0
@@ -486,9 +497,7 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
                     for ln in range(_W):
                         d[jc, ln] += w[jc, m, ln] * x[m, ln]
             for ln in range(_W):
-                e = 0.0
-                for r in range(6):
-                    e += zv[r, ln] * zv[r, ln]
+                e = fl[ln]
                 for i in range(3):
                     e -= dkh[i, ln] * (d[3 * i, ln] ** 2 + d[3 * i + 1, ln] ** 2)
                     e -= dkv[i, ln] * d[3 * i + 2, ln] ** 2
@@ -496,6 +505,13 @@ def _refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks
                 lamc[ln] += inc
                 ke[j, ln] = e
                 step[j, ln] = inc / lamc[ln]
+        # the mode's vector z = Y x
+        for r in range(6):
+            for ln in range(_W):
+                zv[r, ln] = 0.0
+            for m in range(6):
+                for ln in range(_W):
+                    zv[r, ln] += y[r, m, ln] * x[m, ln]
         for ln in range(_W):
             lam[j, ln] = lamc[ln]
             hx[j, ln] = zv[0, ln]
@@ -822,10 +838,9 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
         )
         wk_refine = (
             np.empty((9, 6, _W)),
-            np.empty((3, 6, 6, _W)),
-            np.empty((3, 6, 6, _W)),
-            np.empty((6, 6, _W)),
-            np.empty((6, 6, _W)),
+            np.empty((6, 21, _W)),
+            np.empty((21, _W)),
+            np.empty((21, _W)),
             np.empty((5, 6, _W)),
             np.empty((5, _W)),
             np.empty((6, _W)),
