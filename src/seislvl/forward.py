@@ -189,12 +189,6 @@ _MARGIN = 1e-6  # floor of the margin on shares
 _TIE_F = 1e-7  # margin on the frequency distances of step 3, relative to f_p
 _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
-_START_DTYPE = np.float64  # of the start's Jacobi (float32 loses nearly degenerate pairs)
-_F0 = np.float32(0.0)
-_F1 = np.float32(1.0)
-_F2 = np.float32(2.0)
-_F4 = np.float32(4.0)
-_TINY = np.float32(1e-30)
 _START = 1e-3  # bound on the start's relative error, for the gaps to unrefined modes
 _MAX_STEPS = 4  # Newton steps per mode (two, more where a lane has not converged)
 _DEGENERATE = 1e-7  # seislvl.modes re-aligns modes closer than this (relative)
@@ -236,17 +230,17 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
     for r in range(6):
         for c in range(6):
             for ln in range(_W):
-                v[r, c, ln] = _F1 if r == c else _F0
+                v[r, c, ln] = 1.0 if r == c else 0.0
     for _ in range(sweeps):
         for p in range(5):
             for q in range(p + 1, 6):
                 for ln in range(_W):
                     apq = a[p, q, ln]
                     d = a[q, q, ln] - a[p, p, ln]
-                    t = (_F2 * apq * math.copysign(_F1, d)) / (
-                        abs(d) + math.sqrt(d * d + _F4 * apq * apq) + _TINY
+                    t = (2.0 * apq * math.copysign(1.0, d)) / (
+                        abs(d) + math.sqrt(d * d + 4.0 * apq * apq) + 1e-300
                     )
-                    c = _F1 / math.sqrt(_F1 + t * t)
+                    c = 1.0 / math.sqrt(1.0 + t * t)
                     cs[ln] = c
                     sn[ln] = t * c
                     tp[ln] = t * apq
@@ -263,7 +257,7 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
                 for ln in range(_W):
                     a[p, p, ln] -= tp[ln]
                     a[q, q, ln] += tp[ln]
-                    a[p, q, ln] = _F0
+                    a[p, q, ln] = 0.0
                 for r in range(6):
                     for ln in range(_W):
                         vrp = v[r, p, ln]
@@ -276,7 +270,7 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
 def _start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
     """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, _W) and
     eigenvectors ``y`` (6, 6, _W), ``y^T (I - K'(0)) y = I``."""
-    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, a32, v32, cs, sn, tp = wk
+    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, aj, vj, cs, sn, tp = wk
     for ln in range(_W):
         zero[ln] = 0.0
     _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
@@ -337,14 +331,14 @@ def _start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
     for c in range(6):
         for i in range(c + 1):
             for ln in range(_W):
-                a32[i, c, ln] = bmat[i, c, ln]
-    _jacobi(a32, v32, sweeps, cs, sn, tp)
+                aj[i, c, ln] = bmat[i, c, ln]
+    _jacobi(aj, vj, sweeps, cs, sn, tp)
     for m in range(6):
         for ln in range(_W):
-            lam0[m, ln] = a32[m, m, ln]
+            lam0[m, ln] = aj[m, m, ln]
         for r in range(6):
             for ln in range(_W):
-                v[r, m, ln] = v32[r, m, ln]
+                v[r, m, ln] = vj[r, m, ln]
     # y = R^-T v
     for m in range(6):
         for i in range(5, -1, -1):
@@ -793,6 +787,11 @@ def _residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
 
 @numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
 def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out, nchunks):
+    """The draws ``todo`` in blocks of _W lanes, ``nchunks`` chunks of blocks in parallel:
+    start (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes, the rule, its certificate
+    and the returned modes' eigen-residuals.  Writes ``out[j]`` (lower and upper frequency
+    [Hz], their azimuths [deg]; NaN where not certified) and ``code_out[j]`` (0: certified,
+    7: eigen-residual, else as :func:`_identify`)."""
     n = todo.shape[0]
     nblocks = (n + _W - 1) // _W
     for chunk in numba.prange(nchunks):
@@ -830,11 +829,11 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
             dkv,
             np.empty(_W),
             acc,
-            np.empty((6, 6, _W), dtype=_START_DTYPE),
-            np.empty((6, 6, _W), dtype=_START_DTYPE),
-            np.empty(_W, dtype=_START_DTYPE),
-            np.empty(_W, dtype=_START_DTYPE),
-            np.empty(_W, dtype=_START_DTYPE),
+            np.empty((6, 6, _W)),
+            np.empty((6, 6, _W)),
+            np.empty(_W),
+            np.empty(_W),
+            np.empty(_W),
         )
         wk_refine = (
             np.empty((9, 6, _W)),
