@@ -179,7 +179,7 @@ def forward_geometry(config: LVLConfig) -> ForwardGeometry:
 # Compiled kernel.  Every array's last axis runs over _W draws ("lanes") and every loop over
 # lanes is innermost and branch-free, so that the compiler vectorises across draws.
 
-_W = 64  # draws per SIMD block
+_W = 128  # draws per SIMD block
 _EPS = 2.220446049250313e-16
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 _CONVERGED = 1e-9  # relative size of the last Newton step
@@ -535,9 +535,10 @@ def _lambda_max(legs, khg, kvg, cg, ln):
 
 
 @numba.njit(**_JIT)
-def _leg_gap(legs, khg, kvg, cg, lam, ln):
-    """Distance of ``lam`` to the legs' own modes with their top held (the poles of the
-    condensed stiffnesses, near which the 21-DOF problem's leg modes lie)."""
+def _leg_gap(legs, khg, kvg, cg, lam, nref, ln):
+    """Smallest distance of the refined eigenvalues to the legs' own modes with their top
+    held (the poles of the condensed stiffnesses, near which the 21-DOF problem's leg modes
+    lie)."""
     gap = np.inf
     for i in range(3):
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
@@ -548,7 +549,9 @@ def _leg_gap(legs, khg, kvg, cg, lam, ln):
         det = a11 * a22 - a12 * a12 / (m * jt)
         half = 0.5 * (a11 + a22)
         low = det / (half + math.sqrt(max(half * half - det, 0.0)))
-        gap = min(gap, abs(lam - low), abs(lam - (kvp + kvg[i, ln]) / m))
+        vert = (kvp + kvg[i, ln]) / m
+        for j in range(nref):
+            gap = min(gap, abs(lam[j, ln] - low), abs(lam[j, ln] - vert))
     return gap
 
 
@@ -673,8 +676,7 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
         for i in range(nref):
             for j in range(nref, 6):
                 gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
-        for i in range(nref):
-            gap = min(gap, 0.5 * _leg_gap(legs, khg, kvg, cg, lam[i, ln], ln))
+        gap = min(gap, 0.5 * _leg_gap(legs, khg, kvg, cg, lam, nref, ln))
         big = _EPS * _lambda_max(legs, khg, kvg, cg, ln) + worst  # eigenvalue error scale
         pair_gap = lam[dj, ln] - lam[di, ln]
         if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
@@ -1000,8 +1002,9 @@ def _compiled(
     # the three most horizontal start modes, then, where needed, all six from a finer start
     for nref, sweeps in ((3, _SWEEPS), (6, 2 * _SWEEPS)):
         if todo.size:
-            nchunks = max(1, min(-(-todo.size // _W), 8 * numba.get_num_threads()))
-            _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, todo, nref, sweeps, out, code, nchunks)
+            nchunks = max(1, min(-(-todo.size // _W), 32 * numba.get_num_threads()))
+            with numba.parallel_chunksize(1):  # chunks handed out as threads free up
+                _kernel(geo.u, ph, pv, geo.legs, kh, kv, cg, todo, nref, sweeps, out, code, nchunks)
             todo = np.flatnonzero(code)
     return out, code
 
