@@ -333,7 +333,8 @@ def read_hp3(directory: str) -> HP3Record:
         raise DataError("hp3.json feet_xy_m", meta["feet_xy_m"], "three finite (x, y) pairs")
     if src.shape != (2,) or not np.all(np.isfinite(src)):
         raise DataError("hp3.json source_xy_m", meta["source_xy_m"], "a finite (x, y)")
-    area = 0.5 * abs(np.cross(feet[1] - feet[0], feet[2] - feet[0]))
+    u, v = feet[1] - feet[0], feet[2] - feet[0]
+    area = 0.5 * abs(float(u[0] * v[1] - u[1] * v[0]))
     if not area > 1e-6 * max(float(np.ptp(feet)), 1e-12) ** 2:
         raise DataError("hp3.json feet_xy_m", feet.tolist(), "three feet not on one line")
     traces = []

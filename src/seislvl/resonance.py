@@ -653,7 +653,9 @@ def pick_from_psd(
     parts = _sub_picks(
         t[:2] * a, nperseg, MIN_SEGMENTS_PSD, lambda x: _psd_picks(x, fs, nperseg, band_hz)
     )
-    return _with_scatter(replace(picks, amplitude=picks.amplitude * (1 / a) * (1 / a)), parts)
+    with np.errstate(over="ignore"):  # a PSD beyond float range is inf, not an error
+        amplitude = picks.amplitude * (1 / a) * (1 / a)
+    return _with_scatter(replace(picks, amplitude=amplitude), parts)
 
 
 def _psd_picks(
