@@ -35,6 +35,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import numbers
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -54,6 +55,8 @@ __all__ = [
     "LEG_LENGTH_MIN_M",
     "LEG_MASS_EXTRACTED_KG",
     "LEG_MASS_RETRACTED_KG",
+    "Q_MIN",
+    "STIFFNESS_MAX",
     "TABLE2_INERTIA_KG_M2",
     "TABLE2_KV_P_N_M",
     "TABLE2_TOTAL_MASS_KG",
@@ -90,6 +93,17 @@ TABLE2_INERTIA_KG_M2 = (
     (-0.012, 0.244, -0.001),
     (-0.002, -0.001, 0.108),
 )
+
+#: Largest finite stiffness accepted [N/m for kv/kh, N m/rad for kr_p and c_g]; stiffer links
+#: are ``math.inf`` (rigid, eliminated exactly).  Up to 1e12 the eigenfrequencies are within
+#: 0.1 % of the rigid limit; above about 1e13 the stiffness matrix spans more than the ~16
+#: digits of double precision against the masses, and the solver loses the low modes (a
+#: c_g of 1e14 N m/rad gave 0 Hz horizontal modes, 1e308 overflowed).
+STIFFNESS_MAX = 1e12
+#: Smallest quality factor accepted: below 1 the ground's loss term (1/Q) exceeds its elastic
+#: force, outside the small-damping reading of Sect. 4.1 (1e-308 overflowed the transfer
+#: function).
+Q_MIN = 1.0
 
 _PER_FOOT = ("kv_g", "kh_g", "c_g")
 _PER_LEG_OPTIONAL = ("leg_masses_kg", "kh_p")
@@ -165,21 +179,28 @@ def kh_p_from_length(length_m: float) -> float:
     return KH_P_RETRACTED_N_M + x * (KH_P_EXTRACTED_N_M - KH_P_RETRACTED_N_M)
 
 
+def _is_number(item: Any) -> bool:
+    """A real number, not text and not a boolean (``true`` in TOML is no number)."""
+    return isinstance(item, numbers.Real) and not isinstance(item, bool | np.bool_)
+
+
+def _as_float(name: str, item: Any, whole: Any, allowed: str = "a number") -> float:
+    if not _is_number(item):
+        raise ConfigError(name, whole, f"{allowed} (not text or true/false)")
+    return float(item)
+
+
 def _triple(name: str, value: Any) -> tuple[float, float, float]:
-    if isinstance(value, str):
-        raise ConfigError(name, value, "a number or a sequence of three numbers")
+    allowed = "a number or a sequence of three numbers (one per leg)"
+    if isinstance(value, str | bytes):
+        raise ConfigError(name, value, allowed)
     if isinstance(value, Sequence | np.ndarray):
         items = value.ravel().tolist() if isinstance(value, np.ndarray) else list(value)
         if len(items) != 3:
-            raise ConfigError(name, value, "a number or a sequence of three numbers (one per leg)")
+            raise ConfigError(name, value, allowed)
     else:
         items = [value] * 3
-    out = []
-    for item in items:
-        try:
-            out.append(float(item))
-        except (TypeError, ValueError):
-            raise ConfigError(name, value, "numbers") from None
+    out = [_as_float(name, item, value, allowed) for item in items]
     return (out[0], out[1], out[2])
 
 
@@ -191,8 +212,10 @@ def _check_positive(name: str, value: float, *, allow_inf: bool = False) -> None
 
 
 def _check_stiffness(name: str, value: float) -> None:
-    if not (value >= 0):  # also rejects NaN
-        raise ConfigError(name, value, ">= 0; math.inf makes the link rigid")
+    if not (0 <= value <= STIFFNESS_MAX or value == math.inf):  # also rejects NaN
+        raise ConfigError(
+            name, value, f"0 to {STIFFNESS_MAX:g}, or inf (math.inf) for a rigid link"
+        )
 
 
 @dataclass(frozen=True)
@@ -200,8 +223,11 @@ class LVLConfig:
     """A configuration of the LVL tripod and its ground coupling (Table 2 of the paper).
 
     Per-leg quantities accept one number (the same for all legs) or three (legs 1, 2, 3) and
-    are stored as 3-tuples.  Stiffnesses may be ``0`` (no link) or ``math.inf`` (a rigid link,
-    applied by eliminating degrees of freedom, see :func:`seislvl.matrices.constraint_matrix`).
+    are stored as 3-tuples.  Stiffnesses may be ``0`` (no link), up to :data:`STIFFNESS_MAX`
+    (1e12 N/m or N m/rad, where the eigen-solver still resolves the low modes), or
+    ``math.inf`` (a rigid link, applied by eliminating degrees of freedom, see
+    :func:`seislvl.matrices.constraint_matrix`).  Numbers must be numbers: text and booleans
+    are refused, not converted.
 
     The defaults are the paper's baseline: the LVL flight model with all legs fully retracted
     and the ground parameters fitted in Fig. 13 (Table 1, first row).
@@ -270,7 +296,7 @@ class LVLConfig:
     q
         Attenuation quality factor of the ground's elastic forces (Sect. 4.1; Fig. 13 fit: 33).
         It does not change eigenfrequencies; transfer functions scale the ground stiffnesses by
-        (1 + i/Q).  ``math.inf`` means no attenuation.
+        (1 + i/Q).  At least :data:`Q_MIN` (1); ``math.inf`` means no attenuation.
 
     Raises
     ------
@@ -308,10 +334,8 @@ class LVLConfig:
             "leg_tube_radius_m",
             "q",
         ):
-            try:
-                set_(self, name, float(getattr(self, name)))
-            except (TypeError, ValueError):
-                raise ConfigError(name, getattr(self, name), "a number") from None
+            value = getattr(self, name)
+            set_(self, name, _as_float(name, value, value))
         _check_positive("total_mass_kg", self.total_mass_kg)
         _check_positive("leg_circle_radius_m", self.leg_circle_radius_m)
         if not (math.isfinite(self.cg_height_m) and abs(self.cg_height_m) <= 0.5):
@@ -322,7 +346,8 @@ class LVLConfig:
                 self.leg_tube_radius_m,
                 f"> 0 and < leg_circle_radius_m = {self.leg_circle_radius_m} m",
             )
-        _check_positive("q", self.q, allow_inf=True)
+        if not (Q_MIN <= self.q < math.inf or self.q == math.inf):
+            raise ConfigError("q", self.q, f">= {Q_MIN:g}, or inf (math.inf) for no attenuation")
         for i, length in enumerate(self.leg_lengths_m):
             _check_length(length, f"leg_lengths_m[{i}]")
         if self.leg_masses_kg is not None:
@@ -395,6 +420,8 @@ def _check_inertia(value: Any) -> tuple[tuple[float, float, float], ...]:
 @functools.lru_cache(maxsize=256)
 def _check_inertia_cached(value: Any) -> tuple[tuple[float, float, float], ...]:
     name = "total_inertia_kg_m2"
+    if not _all_numbers(value):
+        raise ConfigError(name, value, "a 3 x 3 matrix of numbers (not text or true/false)")
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -409,6 +436,14 @@ def _check_inertia_cached(value: Any) -> tuple[tuple[float, float, float], ...]:
     except np.linalg.LinAlgError:
         raise ConfigError(name, value, "a positive definite matrix") from None
     return tuple(tuple(float(x) for x in row) for row in arr)
+
+
+def _all_numbers(value: Any) -> bool:
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "fiu"
+    if isinstance(value, Sequence) and not isinstance(value, str | bytes):
+        return all(_all_numbers(v) for v in value)
+    return _is_number(value)
 
 
 FIELD_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(LVLConfig) if f.init)
@@ -480,22 +515,36 @@ def config_from_dict(data: Mapping[str, Any]) -> LVLConfig:
 
 
 def save_config(config: LVLConfig, path: str | Path) -> None:
-    """Write a configuration as TOML (exact round trip with :func:`load_config`)."""
-    Path(path).write_text(tomli_w.dumps(config_to_dict(config)), encoding="utf-8")
+    """Write a configuration as TOML (exact round trip with :func:`load_config`).
+
+    The file is written under a temporary name and renamed into place
+    (:func:`seislvl.io_safe.atomic_write_text`).
+    """
+    from seislvl.io_safe import atomic_write_text
+
+    atomic_write_text(path, tomli_w.dumps(config_to_dict(config)), "config file")
 
 
 def load_config(path: str | Path) -> LVLConfig:
     """Read a TOML configuration written by :func:`save_config` or by hand.
 
+    Values must have their TOML types: ``q = "33"``, ``q = true`` or
+    ``kh_g = [true, true, true]`` are refused, not converted.
+
     Raises
     ------
     ConfigError
-        For a file that is not valid TOML, unknown fields or invalid values.
+        For a file that cannot be read, is not UTF-8 or not valid TOML, unknown fields or
+        invalid values (each naming the field).
     """
     try:
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("config file", str(path), f"valid TOML ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            "config file", str(path), f"UTF-8 text ({exc.reason} at byte {exc.start})"
+        ) from None
     except OSError as exc:
         raise ConfigError("config file", str(path), f"a readable file ({exc.strerror})") from None
     return config_from_dict(data)

@@ -292,6 +292,11 @@ def frequency_response(
     TransferFunction
         ``values`` of shape (n_out, n_in, n_freq).
 
+    Notes
+    -----
+    With every link rigid no degree of freedom is left: the assembly moves with the ground
+    and the response is that rigid motion at every frequency.
+
     Raises
     ------
     ConfigError
@@ -318,7 +323,9 @@ def frequency_response(
     red = _reduce(config, inputs)
     omega2 = (2.0 * np.pi * f) ** 2
     out = op @ red.basis
-    if method == "modal":
+    if red.basis.shape[1] == 0:  # every link rigid: the assembly moves with the ground
+        dyn = np.zeros((op.shape[0], red.particular.shape[1], f.size), dtype=complex)
+    elif method == "modal":
         dyn = _modal(red, omega2, out)
         # certificate: the modal sum against one direct solve at a few of the frequencies;
         # where it has lost digits (an assembly the ground barely holds, where the response
@@ -349,13 +356,21 @@ def load_measured_gain(path: str) -> tuple[NDArray[np.float64], NDArray[np.float
         If the file does not hold two numeric columns with positive frequencies.
     """
     try:
-        data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float)
+        data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float, encoding="utf-8")
     except OSError as exc:
         raise ConfigError("measured file", path, f"a readable CSV ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            "measured file", path, f"a UTF-8 CSV ({exc.reason} at byte {exc.start})"
+        ) from None
+    except ValueError as exc:  # rows of different lengths
+        raise ConfigError("measured file", path, f"a CSV of two numeric columns ({exc})") from None
     data = np.atleast_2d(data)
     data = data[~np.all(np.isnan(data), axis=1)]  # a header line reads as NaN
     if data.ndim != 2 or data.shape[1] < 2 or data.shape[0] < 2 or np.isnan(data[:, :2]).any():
         raise ConfigError("measured file", path, "two numeric columns: frequency [Hz], gain")
+    if not np.all(np.isfinite(data[:, :2])):
+        raise ConfigError("measured file", path, "finite frequencies and gains")
     if np.any(data[:, 0] <= 0):
         raise ConfigError("measured file", path, "frequencies > 0")
     return data[:, 0], data[:, 1]
