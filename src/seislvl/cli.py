@@ -1,28 +1,61 @@
 """Command line: ``seislvl presets | modes | sweep | config | tilt | level | tf | response |
 invert | ground | synth-noise | resonance | hp3 | rotation | calibration | fetch | reproduce``.
 
-Invalid input is reported as one line on standard error with exit code 2.
+Invalid input is reported as one line on standard error (``seislvl: error: FIELD: invalid
+value VALUE; allowed: RANGE``) with exit code 2, and nothing is written: every number is
+checked (finite, in range) when the command line is parsed, every output path before
+anything is computed, and every file is written under a temporary name and renamed into
+place (:mod:`seislvl.io_safe`).  Files that cannot be read or written, text that is not
+UTF-8, a numerical failure or lack of memory also end as one line and exit code 2; warnings
+raised on the way are shown only when the command succeeds.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from seislvl import __version__
 from seislvl.config import LVLConfig, config_to_dict, load_config, parse_field_value, with_fields
-from seislvl.errors import ConfigError, SeislvlError
+from seislvl.errors import ConfigError, DataError, SeislvlError
 from seislvl.geometry import ground_tilt, level_leg_lengths
+from seislvl.io_safe import (
+    atomic_dir,
+    atomic_path,
+    atomic_write_text,
+    check_output_dir,
+    check_output_path,
+    check_plot_path,
+    save_figure,
+)
 from seislvl.modes import eigenmodes
 from seislvl.presets import PRESETS, get_preset
 
-__all__ = ["main"]
+__all__ = ["FREQ_MAX_HZ", "SYNTH_MAX_SAMPLES", "TF_MAX_POINTS", "main"]
+
+#: Highest frequency accepted on the command line [Hz] (far above every LVL mode and every
+#: InSight sampling rate; the model has no meaning there, and omega^2 stays well scaled).
+FREQ_MAX_HZ = 1e4
+#: Most frequencies of ``seislvl tf --n`` (about 1 GiB of working memory at 1e6).
+TF_MAX_POINTS = 1_000_000
+#: Most points of ``seislvl sweep --n`` (one eigenvalue problem each).
+SWEEP_MAX_POINTS = 10_000
+#: Most samples per channel of ``seislvl synth-noise`` (``--hours`` x 3600 x ``--fs``).
+SYNTH_MAX_SAMPLES = 4_000_000
+#: Working memory of ``synth-noise`` per sample per channel (measured peak) [bytes].
+SYNTH_BYTES_PER_SAMPLE = 1200
+#: Most draws of the Monte Carlo inversions and of the calibration Monte Carlo.
+MAX_DRAWS = 100_000_000
+MAX_CALIBRATION_DRAWS = 100_000
 
 
 class _UsageError(SeislvlError):
@@ -32,6 +65,69 @@ class _UsageError(SeislvlError):
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # argparse would exit; raise instead
         raise _UsageError(message)
+
+
+def _number(
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    lo_open: bool = False,
+    integer: bool = False,
+    what: str = "",
+) -> Callable[[str], float]:
+    """An argparse type: a finite number (an integer if ``integer``) in ``[lo, hi]``.
+
+    ``lo_open`` makes the lower bound strict.  A refused value gives one line naming the
+    option (argparse adds ``argument --NAME:``), the value and the allowed range.
+    """
+    parts = ["an integer" if integer else "a finite number"]
+    if lo is not None:
+        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None:
+        parts.append(f"<= {hi:g}")
+    allowed = " ".join(parts[:1]) + (" " + " and ".join(parts[1:]) if parts[1:] else "")
+    allowed += f" {what}" if what else ""
+
+    def parse(text: str) -> float:
+        value: float | int
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            try:  # an integer may be written 1e6
+                value = float(text)
+            except ValueError:
+                value = math.nan
+            if integer and math.isfinite(value) and value.is_integer():
+                value = int(value)
+        ok = isinstance(value, int) if integer else math.isfinite(value)
+        if ok and lo is not None:
+            ok = value > lo if lo_open else value >= lo
+        if ok and hi is not None:
+            ok = value <= hi
+        if not ok:
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}; allowed: {allowed}")
+        return value
+
+    parse.__name__ = "number"
+    return parse
+
+
+_FINITE = _number()
+_POSITIVE = _number(0, lo_open=True)
+_FREQ = _number(0, FREQ_MAX_HZ, what="[Hz]")
+_SEED = _number(0, 2**63 - 1, integer=True)
+_STIFF = _number(0, 1e12, lo_open=True)
+_PLOT_HELP = "figure file; the format from its extension (.png if none)"
+
+
+def _add_seed_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--seed",
+        type=_SEED,
+        default=0,
+        help="seed of the random numbers, an integer >= 0 (default 0: the same output on "
+        "every run)",
+    )
 
 
 def _add_layout_arg(p: argparse.ArgumentParser) -> None:
@@ -90,8 +186,40 @@ def _config(args: argparse.Namespace) -> LVLConfig:
     return with_fields(config, **changes) if changes else config
 
 
+def _json_safe(data: Any, path: str, bad: dict[str, dict[str, int]]) -> Any:
+    """``data`` with numpy types made plain and NaN/inf made ``None`` (counted in ``bad``)."""
+    if isinstance(data, dict):
+        return {k: _json_safe(v, f"{path}.{k}" if path else str(k), bad) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [_json_safe(v, path, bad) for v in data]
+    if isinstance(data, np.ndarray):
+        return _json_safe(data.tolist(), path, bad)
+    if isinstance(data, bool | np.bool_):
+        return bool(data)
+    if isinstance(data, np.integer):
+        return int(data)
+    if isinstance(data, float | np.floating):
+        x = float(data)
+        if math.isfinite(x):
+            return x
+        kind = "NaN" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+        counts = bad.setdefault(path or "(top level)", {})
+        counts[kind] = counts.get(kind, 0) + 1
+        return None
+    return data
+
+
 def _print_json(data: object) -> None:
-    print(json.dumps(data, indent=1, allow_nan=False))
+    """Print ``data`` as strict JSON: a NaN or infinity becomes ``null``, and a top-level
+    ``null_values`` entry says where and what it was (``json.dumps(allow_nan=False)``)."""
+    bad: dict[str, dict[str, int]] = {}
+    safe = _json_safe(data, "", bad)
+    if bad and isinstance(safe, dict):
+        safe["null_values"] = {
+            where: "written as null: " + ", ".join(f"{n} {k}" for k, n in counts.items())
+            for where, counts in bad.items()
+        }
+    print(json.dumps(safe, indent=1, allow_nan=False))
 
 
 def _cmd_presets(args: argparse.Namespace) -> int:
@@ -153,7 +281,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         from seislvl.plotting import plot_sweep
 
         ax = plot_sweep(result)
-        ax.figure.savefig(args.plot, dpi=120)
+        save_figure(ax.figure, args.plot, dpi=120)
     if args.json:
         _print_json(result.to_dict())
         return 0
@@ -166,7 +294,7 @@ def _cmd_config(args: argparse.Namespace) -> int:
 
     text = tomli_w.dumps(config_to_dict(_config(args)))
     if args.output:
-        Path(args.output).write_text(text, encoding="utf-8")
+        atomic_write_text(args.output, text, "--output")
     else:
         print(text, end="")
     return 0
@@ -203,6 +331,14 @@ def _layout(args: argparse.Namespace):
     return default_layout() if path is None else load_layout(path)
 
 
+def _write_layout(layout, path: Path) -> None:
+    import tomli_w
+
+    from seislvl.sensors import layout_to_dict
+
+    atomic_write_text(path, tomli_w.dumps(layout_to_dict(layout)), "--output")
+
+
 def _layout_lines(layout, freq_hz: float = 15.0) -> list[str]:
     """Lever arms and condition number of the six-sensor inversion (Eq. 22)."""
     from seislvl.sensors import condition_number, rotation_lever_arms, transfer_matrix
@@ -227,11 +363,11 @@ def _layout_dict(layout, freq_hz: float = 15.0) -> dict:
 
 
 def _cmd_layout(args: argparse.Namespace) -> int:
-    from seislvl.sensors import layout_to_dict, save_layout
+    from seislvl.sensors import layout_to_dict
 
     layout = _layout(args)
     if args.output is not None:
-        save_layout(layout, args.output)
+        _write_layout(layout, args.output)
     if args.json:
         _print_json({**layout_to_dict(layout), "inversion": _layout_dict(layout)})
         return 0
@@ -304,9 +440,10 @@ def _cmd_tf(args: argparse.Namespace) -> int:
             for i, inp in enumerate(tf.input_names):
                 cols += [tf.gain[o, i], tf.phase_deg[o, i]]
                 header += [f"gain {out} / {inp}", f"phase_deg {out} / {inp}"]
-        np.savetxt(
-            args.csv, np.column_stack(cols), delimiter=",", header=",".join(header), comments=""
-        )
+        with atomic_path(args.csv, "--csv") as tmp:
+            np.savetxt(
+                tmp, np.column_stack(cols), delimiter=",", header=",".join(header), comments=""
+            )
     if args.plot:
         from seislvl.plotting import plot_transfer_gain
 
@@ -322,7 +459,7 @@ def _cmd_tf(args: argparse.Namespace) -> int:
             if o.split()[-1] == i.split()[-1]
         ] or [(tf.output_names[0], tf.input_names[0])]
         ax = plot_transfer_gain(tf, pairs, measured=measured)
-        ax.figure.savefig(args.plot, dpi=120)
+        save_figure(ax.figure, args.plot, dpi=120)
     if args.json:
         _print_json(tf.to_dict())
     elif not args.csv:
@@ -447,7 +584,7 @@ def _cmd_invert(args: argparse.Namespace) -> int:
         from seislvl.plotting import plot_trade_off
 
         ax = plot_trade_off(res)
-        ax.figure.savefig(args.plot, dpi=120)
+        save_figure(ax.figure, args.plot, dpi=120)
     if args.json:
         _print_json(summary)
         return 0
@@ -520,10 +657,25 @@ def _cmd_ground(args: argparse.Namespace) -> int:
 def _cmd_synth_noise(args: argparse.Namespace) -> int:
     from seislvl.synthetic import synthetic_lab_record
 
+    samples = args.hours * 3600.0 * args.fs
+    if samples > SYNTH_MAX_SAMPLES:
+        gib = samples * SYNTH_BYTES_PER_SAMPLE / 2**30
+        longest = SYNTH_MAX_SAMPLES / (3600.0 * args.fs)
+        raise ConfigError(
+            "--hours",
+            args.hours,
+            f"<= {longest:.3g} h at --fs {args.fs:g} ({SYNTH_MAX_SAMPLES:.0e} samples per "
+            f"channel, about {SYNTH_MAX_SAMPLES * SYNTH_BYTES_PER_SAMPLE / 2**30:.1f} GiB of "
+            f"memory; {args.hours:g} h would need about {gib:.3g} GiB)",
+        )
+    if samples < 2:
+        raise ConfigError("--hours", args.hours, f"at least two samples at --fs {args.fs:g}")
     rec = synthetic_lab_record(
         _config(args), hours=args.hours, fs_hz=args.fs, rotate_deg=args.rotate, seed=args.seed
     )
-    test, ref = rec.write(args.output)
+    with atomic_dir(args.output, "--output") as tmp:
+        names = [p.name for p in rec.write(tmp)]
+    test, ref = (args.output / name for name in names)
     print(
         f"wrote {test} (on the LVL) and {ref} (reference on the ground): "
         f"{args.hours:g} h at {args.fs:g} sps, test sensor rotated {args.rotate:g} deg"
@@ -614,12 +766,13 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         if args.plot:
             from seislvl.plotting import plot_horizontal_psd
 
-            plot_horizontal_psd(
+            fig = plot_horizontal_psd(
                 test.stream,
                 segment_s=args.segment,
                 units=test.units,
                 predicted_hz=band_check.predicted_hz,
-            ).figure.savefig(args.plot, dpi=120)
+            ).figure
+            save_figure(fig, args.plot, dpi=120)
         if args.json:
             _print_json(out)
         print(f"seislvl: no picks: {band_check.statement}", file=sys.stderr)
@@ -663,10 +816,10 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
                 units=test.units,
                 predicted_hz=band_check.predicted_hz,
             ).figure
-        fig.savefig(args.plot, dpi=120)
+        save_figure(fig, args.plot, dpi=120)
         if track is not None:
             path = args.plot.with_name(args.plot.stem + "_track" + args.plot.suffix)
-            plot_track(track).figure.savefig(path, dpi=120)
+            save_figure(plot_track(track).figure, path, dpi=120)
     refusal = None
     if args.invert:
         reasons = []
@@ -737,19 +890,22 @@ def _cmd_hp3(args: argparse.Namespace) -> int:
     from seislvl.hp3 import hp3_wavefield, write_hp3
     from seislvl.rotation import lvl_motion_from_sensors, six_sensor_stream
 
+    config, layout = _config(args), _layout(args)
     rec = hp3_wavefield(
         distance_m=args.distance, azimuth_deg=args.azimuth, phase_velocity=args.c, seed=args.seed
     )
-    mseed, meta = write_hp3(rec, str(args.output))
+    motion = lvl_motion_from_sensors(config, rec, layout=layout)
+    with atomic_dir(args.output, "--output") as tmp:
+        names = [Path(p).name for p in write_hp3(rec, str(tmp))]
+        six_sensor_stream(motion.outputs, motion.fs_hz).write(
+            str(tmp / "six_sensors.mseed"), format="MSEED", encoding="FLOAT64"
+        )
+    mseed, meta = (args.output / name for name in names)
+    six = args.output / "six_sensors.mseed"
     print(
         f"wrote {mseed} and {meta}: Rayleigh waves at {args.c:g} m/s from "
         f"{float(np.linalg.norm(rec.source_xy)):.3f} m, azimuth {args.azimuth:g} deg, "
         f"{rec.fs_hz:g} sps"
-    )
-    motion = lvl_motion_from_sensors(_config(args), rec, layout=_layout(args))
-    six = Path(args.output) / "six_sensors.mseed"
-    six_sensor_stream(motion.outputs, motion.fs_hz).write(
-        str(six), format="MSEED", encoding="FLOAT64"
     )
     print(
         f"wrote {six}: the six sensor outputs [m/s^2] at {motion.fs_hz:g} sps through the "
@@ -809,9 +965,10 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     if args.plot:
         from seislvl.plotting import plot_rotation_fit
 
-        plot_rotation_fit(
+        fig = plot_rotation_fit(
             feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, fit_feet
-        ).figure.savefig(args.plot, dpi=120)
+        ).figure
+        save_figure(fig, args.plot, dpi=120)
     if args.json:
         _print_json(out)
     else:
@@ -833,7 +990,6 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
 
     import obspy
 
-    from seislvl.errors import DataError
     from seislvl.rotation import (
         fit_phase_velocity,
         lvl_motion_from_outputs,
@@ -861,9 +1017,9 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
         "inversion": _layout_dict(layout),
     }
     if args.output is not None:
-        rotation_stream(motion, network=st[0].stats.network, station=st[0].stats.station).write(
-            str(args.output), format="MSEED", encoding="FLOAT64"
-        )
+        rot = rotation_stream(motion, network=st[0].stats.network, station=st[0].stats.station)
+        with atomic_path(args.output, "--output") as tmp:
+            rot.write(str(tmp), format="MSEED", encoding="FLOAT64")
         out["wrote"] = str(args.output)
     if args.json:
         _print_json(out)
@@ -893,7 +1049,7 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
     if args.plot:
         from seislvl.plotting import plot_phase_velocity_histograms
 
-        plot_phase_velocity_histograms(res).figure.savefig(args.plot, dpi=120)
+        save_figure(plot_phase_velocity_histograms(res).figure, args.plot, dpi=120)
     if args.json:
         _print_json(summary)
         return 0
@@ -933,13 +1089,15 @@ def _cmd_fetch(args: argparse.Namespace) -> int:
     inv = fetch_inventory(**where)
     args.output.mkdir(parents=True, exist_ok=True)
     xml = args.output / f"{stem}_inventory.xml"
-    inv.write(str(xml), format="STATIONXML")
+    with atomic_path(xml, "--output") as tmp:
+        inv.write(str(tmp), format="STATIONXML")
     n = sum(len(sta) for net in inv for sta in net)
     print(f"wrote {xml}: {n} channel(s) with responses from {args.data_centre}")
     if args.start is not None:
         st = fetch_waveforms(args.start, args.end, **where)
         mseed = args.output / f"{stem}_raw.mseed"
-        st.write(str(mseed), format="MSEED")
+        with atomic_path(mseed, "--output") as tmp:
+            st.write(str(tmp), format="MSEED")
         print(f"wrote {mseed}: {len(st)} trace(s), {sum(tr.stats.npts for tr in st)} samples")
     print(f"use it with --data {args.output} or {DATA_ENV}={args.output}")
     return 0
@@ -977,26 +1135,28 @@ def _parser() -> argparse.ArgumentParser:
 
     s.add_argument("parameter", choices=list(SWEEP_PARAMETERS))
     _add_config_args(s)
-    s.add_argument("--min", type=float)
-    s.add_argument("--max", type=float)
-    s.add_argument("--n", type=int, default=21)
+    s.add_argument("--min", type=_FINITE, help="first value (default: the parameter's range)")
+    s.add_argument("--max", type=_FINITE, help="last value (default: the parameter's range)")
+    s.add_argument(
+        "--n", type=_number(2, SWEEP_MAX_POINTS, integer=True), default=21, help="points"
+    )
     s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
-    s.set_defaults(func=_cmd_sweep)
+    s.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
+    s.set_defaults(func=_cmd_sweep, outputs={"plot": "plot"})
 
     s = sub.add_parser("config", help="print or write a configuration as TOML")
     _add_config_args(s)
-    s.add_argument("-o", "--output", type=Path)
-    s.set_defaults(func=_cmd_config)
+    s.add_argument("-o", "--output", metavar="FILE.toml")
+    s.set_defaults(func=_cmd_config, outputs={"output": "file"})
 
     s = sub.add_parser("tilt", help="ground tilt from three leg lengths [m]")
-    s.add_argument("lengths", type=float, nargs=3, metavar="L")
+    s.add_argument("lengths", type=_FINITE, nargs=3, metavar="L")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_tilt)
 
     s = sub.add_parser("level", help="leg lengths that level the platform on a slope")
-    s.add_argument("--tilt-x", type=float, required=True, help="ground slope along X [deg]")
-    s.add_argument("--tilt-y", type=float, default=0.0, help="ground slope along Y [deg]")
+    s.add_argument("--tilt-x", type=_FINITE, required=True, help="ground slope along X [deg]")
+    s.add_argument("--tilt-y", type=_FINITE, default=0.0, help="ground slope along Y [deg]")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_level)
 
@@ -1013,13 +1173,18 @@ def _parser() -> argparse.ArgumentParser:
         default="platform",
         help="platform, sensors, a sensor name (e.g. SP1, 'VBB U') or x,y,z [m]",
     )
-    s.add_argument("--fmin", type=float, default=0.1)
-    s.add_argument("--fmax", type=float, default=100.0)
-    s.add_argument("--n", type=int, default=2000)
+    s.add_argument("--fmin", type=_FREQ, default=0.1, help="lowest frequency [Hz]")
+    s.add_argument("--fmax", type=_FREQ, default=100.0, help="highest frequency [Hz]")
+    s.add_argument(
+        "--n",
+        type=_number(2, TF_MAX_POINTS, integer=True),
+        default=2000,
+        help="number of frequencies (log-spaced from fmin > 0)",
+    )
     g = s.add_mutually_exclusive_group()
     g.add_argument("--json", action="store_true")
-    g.add_argument("--csv", type=Path, metavar="FILE")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
+    g.add_argument("--csv", metavar="FILE")
+    s.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
     s.add_argument(
         "--measured",
         type=Path,
@@ -1027,7 +1192,7 @@ def _parser() -> argparse.ArgumentParser:
         help="measured gain (frequency, gain) to draw with --plot",
     )
     _add_layout_arg(s)
-    s.set_defaults(func=_cmd_tf)
+    s.set_defaults(func=_cmd_tf, outputs={"plot": "plot", "csv": "file"})
 
     s = sub.add_parser("response", help="append the LVL stage to a channel's response")
     _add_config_args(s)
@@ -1046,18 +1211,23 @@ def _parser() -> argparse.ArgumentParser:
         help="keep the layout's sensor axis instead of the inventory's azimuth and dip",
     )
     s.add_argument(
-        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+        "--x-azimuth", type=_FINITE, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
     )
     s.add_argument("--json", action="store_true")
-    s.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.xml")
-    s.set_defaults(func=_cmd_response)
+    s.add_argument("-o", "--output", required=True, metavar="OUT.xml")
+    s.set_defaults(func=_cmd_response, outputs={"output": "file"})
 
     s = sub.add_parser("invert", help="ground parameters from two resonance frequencies")
     _add_config_args(s)
-    s.add_argument("--fx", type=float, required=True, help="measured frequency [Hz]")
-    s.add_argument("--fy", type=float, required=True, help="measured frequency [Hz]")
-    s.add_argument("--sigma", type=float, default=0.3, help="uncertainty [Hz] (Sect. 3.4)")
-    s.add_argument("--draws", type=int, default=1_000_000)
+    s.add_argument("--fx", type=_FREQ, required=True, help="measured frequency [Hz]")
+    s.add_argument("--fy", type=_FREQ, required=True, help="measured frequency [Hz]")
+    s.add_argument(
+        "--sigma",
+        type=_number(0, FREQ_MAX_HZ, lo_open=True, what="[Hz]"),
+        default=0.3,
+        help="uncertainty [Hz] (Sect. 3.4)",
+    )
+    s.add_argument("--draws", type=_number(1, MAX_DRAWS, integer=True), default=1_000_000)
     s.add_argument("--per-foot", action="store_true", help="six unknowns (kh_g, C_g per foot)")
     s.add_argument("--method", choices=["mc", "mcmc"], default="mc")
     s.add_argument(
@@ -1066,25 +1236,32 @@ def _parser() -> argparse.ArgumentParser:
         default="kh_c",
         help="mcmc: sample (kh_g, C_g) or (E, nu) through Eq. 17",
     )
-    s.add_argument("--radius", type=float, default=0.03, help="foot disk radius [m] (E_nu)")
-    s.add_argument("--kh-range", type=float, nargs=2, default=[1e4, 1e7], metavar=("MIN", "MAX"))
-    s.add_argument("--c-range", type=float, nargs=2, default=[1e2, 1e6], metavar=("MIN", "MAX"))
+    s.add_argument("--radius", type=_POSITIVE, default=0.03, help="foot disk radius [m] (E_nu)")
+    s.add_argument("--kh-range", type=_STIFF, nargs=2, default=[1e4, 1e7], metavar=("MIN", "MAX"))
+    s.add_argument("--c-range", type=_STIFF, nargs=2, default=[1e2, 1e6], metavar=("MIN", "MAX"))
     s.add_argument(
         "--kv-range",
-        type=float,
+        type=_STIFF,
         nargs=2,
         metavar=("MIN", "MAX"),
         help="also draw kv_g (default: the configuration's)",
     )
     s.add_argument(
         "--directions",
-        type=float,
+        type=_FINITE,
         nargs=2,
         metavar=("DX", "DY"),
-        help="measured mode azimuths [deg from +X] in the order of --fx --fy",
+        help="measured mode azimuths [deg from +X] in the order of --fx --fy; they add "
+        "((model - measured) / sigma-dir)^2 to chi2 (needs --per-foot: with the same ground "
+        "under every foot the azimuths are fixed by the geometry)",
     )
-    s.add_argument("--sigma-dir", type=float, default=5.0, help="azimuth uncertainty [deg]")
-    s.add_argument("--seed", type=int, default=0)
+    s.add_argument(
+        "--sigma-dir",
+        type=_number(0, 90, lo_open=True, what="[deg]"),
+        default=None,
+        help="azimuth uncertainty [deg] (with --directions; default 5)",
+    )
+    _add_seed_arg(s)
     s.add_argument(
         "--dask",
         nargs="?",
@@ -1094,32 +1271,40 @@ def _parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
-    s.set_defaults(func=_cmd_invert)
+    s.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
+    s.set_defaults(func=_cmd_invert, outputs={"plot": "plot"})
 
     s = sub.add_parser("ground", help="Poulos & Davis stiffness of a foot (Eq. 17)")
-    s.add_argument("--E", type=float, help="Young's modulus [Pa]")
-    s.add_argument("--rho", type=float, help="density [kg/m^3]")
-    s.add_argument("--vs", type=float, help="shear-wave speed [m/s]: E = 2 rho Vs^2 (1+nu)")
+    s.add_argument("--E", type=_POSITIVE, help="Young's modulus [Pa]")
+    s.add_argument("--rho", type=_POSITIVE, help="density [kg/m^3]")
+    s.add_argument("--vs", type=_POSITIVE, help="shear-wave speed [m/s]: E = 2 rho Vs^2 (1+nu)")
     s.add_argument(
         "--v-p-modulus",
         dest="vp_modulus",
-        type=float,
+        type=_POSITIVE,
         help="speed V with rho V^2 the P-wave modulus (the paper's 13.8-35.3 MPa)",
     )
-    s.add_argument("--nu", type=float, default=0.22)
-    s.add_argument("--radius", type=float, default=0.03, help="foot disk radius [m]")
+    s.add_argument("--nu", type=_FINITE, default=0.22, help="Poisson's ratio")
+    s.add_argument("--radius", type=_POSITIVE, default=0.03, help="foot disk radius [m]")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_ground)
 
     s = sub.add_parser("synth-noise", help="synthetic lab record: ambient noise through the LVL")
     _add_config_args(s)
-    s.add_argument("--hours", type=float, default=1.0)
-    s.add_argument("--fs", type=float, default=200.0, help="sampling rate [Hz]")
-    s.add_argument("--rotate", type=float, default=0.0, help="test sensor rotation [deg]")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
-    s.set_defaults(func=_cmd_synth_noise)
+    s.add_argument(
+        "--hours",
+        type=_POSITIVE,
+        default=1.0,
+        help=f"record length [h]; at most {SYNTH_MAX_SAMPLES:.0e} samples per channel "
+        f"(5.6 h at 200 sps; about {SYNTH_BYTES_PER_SAMPLE} bytes of memory per sample)",
+    )
+    s.add_argument(
+        "--fs", type=_number(0, FREQ_MAX_HZ, lo_open=True), default=200.0, help="sampling rate [Hz]"
+    )
+    s.add_argument("--rotate", type=_FINITE, default=0.0, help="test sensor rotation [deg]")
+    _add_seed_arg(s)
+    s.add_argument("-o", "--output", required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_synth_noise, outputs={"output": "dir"})
 
     s = sub.add_parser("resonance", help="LVL resonances from a test (and reference) record")
     s.add_argument("test", help="MiniSEED of the sensor on the LVL (or NET.STA.LOC.CHA with --sds)")
@@ -1129,12 +1314,12 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--end", help="end time (with --sds)")
     s.add_argument(
         "--window",
-        type=float,
+        type=_number(0),
         default=3600.0,
         help="window length [s] for tracking over long records",
     )
-    s.add_argument("--segment", type=float, default=20.0, help="Welch segment [s]")
-    s.add_argument("--band", type=float, nargs=2, default=[20.0, 60.0], metavar=("FMIN", "FMAX"))
+    s.add_argument("--segment", type=_POSITIVE, default=20.0, help="Welch segment [s]")
+    s.add_argument("--band", type=_FREQ, nargs=2, default=[20.0, 60.0], metavar=("FMIN", "FMAX"))
     s.add_argument(
         "--inventory",
         type=Path,
@@ -1155,37 +1340,42 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="pick although the resonances cannot be in the record, and invert flagged picks",
     )
-    s.add_argument("--draws", type=int, default=200_000, help="draws for --invert")
+    s.add_argument(
+        "--draws",
+        type=_number(1, MAX_DRAWS, integer=True),
+        default=200_000,
+        help="draws for --invert",
+    )
     _add_config_args(s)
     s.add_argument("--quiet", action="store_true")
     s.add_argument("--json", action="store_true")
     s.add_argument(
         "--plot",
-        type=Path,
         metavar="FILE.png",
-        help="transfer function (or PSDs) with the picks; FILE_track.png: frequency against time",
+        help="transfer function (or PSDs) with the picks; FILE_track.png: frequency against "
+        "time (" + _PLOT_HELP + ")",
     )
-    s.set_defaults(func=_cmd_resonance)
+    s.set_defaults(func=_cmd_resonance, outputs={"plot": "plot"})
 
     s = sub.add_parser("hp3", help="synthetic HP3 Rayleigh waves at the LVL feet")
     s.add_argument(
         "--distance",
-        type=float,
+        type=_POSITIVE,
         default=None,
         help="source distance [m] (default 1.128, the Fig. 24 geometry)",
     )
     s.add_argument(
         "--azimuth",
-        type=float,
+        type=_FINITE,
         default=180.0,
         help="source azimuth from +X [deg] (default 180: opposite foot 1, Fig. 24)",
     )
-    s.add_argument("--c", type=float, default=150.0, help="phase velocity [m/s]")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
+    s.add_argument("--c", type=_POSITIVE, default=150.0, help="phase velocity [m/s]")
+    _add_seed_arg(s)
+    s.add_argument("-o", "--output", required=True, metavar="DIR")
     _add_config_args(s)
     _add_layout_arg(s)
-    s.set_defaults(func=_cmd_hp3)
+    s.set_defaults(func=_cmd_hp3, outputs={"output": "dir"})
 
     s = sub.add_parser(
         "rotation",
@@ -1197,7 +1387,7 @@ def _parser() -> argparse.ArgumentParser:
         "written with -o. Example: seislvl rotation DIR/six_sensors.mseed -o rot.mseed",
     )
     s.add_argument("records", type=Path, help="`seislvl hp3` directory or six-channel MiniSEED")
-    s.add_argument("--band", type=float, nargs=2, default=[30.0, 40.0], metavar=("FMIN", "FMAX"))
+    s.add_argument("--band", type=_FREQ, nargs=2, default=[30.0, 40.0], metavar=("FMIN", "FMAX"))
     s.add_argument(
         "--no-correction", action="store_true", help="no 1/sqrt(r) geometric-spreading correction"
     )
@@ -1208,11 +1398,11 @@ def _parser() -> argparse.ArgumentParser:
         help="StationXML: take the VBB U/V/W azimuths and dips from it (Eq. 22 inverted with them)",
     )
     s.add_argument(
-        "--x-azimuth", type=float, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
+        "--x-azimuth", type=_FINITE, default=0.0, help="geographic azimuth of the LVL +X axis [deg]"
     )
     s.add_argument(
         "--source-azimuth",
-        type=float,
+        type=_FINITE,
         default=180.0,
         help="six-channel records: source azimuth from +X [deg], for the transverse axis "
         "(default 180, HP3 in the Fig. 24 geometry)",
@@ -1220,7 +1410,6 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "-o",
         "--output",
-        type=Path,
         metavar="ROT.mseed",
         help="six-channel records: write the rotation rates (?J1, ?J2, ?JZ) as MiniSEED",
     )
@@ -1228,23 +1417,23 @@ def _parser() -> argparse.ArgumentParser:
     _add_config_args(s)
     _add_layout_arg(s)
     s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
-    s.set_defaults(func=_cmd_rotation)
+    s.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
+    s.set_defaults(func=_cmd_rotation, outputs={"output": "file", "plot": "plot"})
 
     s = sub.add_parser("calibration", help="calibration-error Monte Carlo (Table 3)")
-    s.add_argument("--draws", type=int, default=200)
+    s.add_argument("--draws", type=_number(1, MAX_CALIBRATION_DRAWS, integer=True), default=200)
     s.add_argument(
         "--distance",
-        type=float,
+        type=_POSITIVE,
         default=None,
         help="HP3 distance [m] (default 1.128, the Fig. 24 geometry)",
     )
-    s.add_argument("--seed", type=int, default=0)
+    _add_seed_arg(s)
     _add_config_args(s)
     _add_layout_arg(s)
     s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", type=Path, metavar="FILE.png")
-    s.set_defaults(func=_cmd_calibration)
+    s.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
+    s.set_defaults(func=_cmd_calibration, outputs={"plot": "plot"})
 
     s = sub.add_parser(
         "layout",
@@ -1255,9 +1444,9 @@ def _parser() -> argparse.ArgumentParser:
         "Example: seislvl layout -o my_layout.toml",
     )
     _add_layout_arg(s)
-    s.add_argument("-o", "--output", type=Path, metavar="FILE.toml", help="write the layout")
+    s.add_argument("-o", "--output", metavar="FILE.toml", help="write the layout")
     s.add_argument("--json", action="store_true", help="print the layout as JSON")
-    s.set_defaults(func=_cmd_layout)
+    s.set_defaults(func=_cmd_layout, outputs={"output": "file"})
 
     s = sub.add_parser("fetch", help="download InSight metadata (and waveforms) over FDSN")
     s.add_argument("--network", default="XB")
@@ -1265,33 +1454,109 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--location", default="03")
     s.add_argument("--channel", default="BH?", help="channel code, wildcards allowed")
     s.add_argument("--data-centre", default="IPGP", help="FDSN data centre (IPGP, IRIS or a URL)")
-    s.add_argument("--timeout", type=float, default=60.0, help="seconds per request")
+    s.add_argument(
+        "--timeout", type=_number(0, 3600, lo_open=True), default=60.0, help="seconds per request"
+    )
     s.add_argument("--start", help="also fetch raw waveforms from this time (with --end)")
     s.add_argument("--end", help="end time of the waveforms")
-    s.add_argument("-o", "--output", type=Path, required=True, metavar="DIR")
-    s.set_defaults(func=_cmd_fetch)
+    s.add_argument("-o", "--output", required=True, metavar="DIR")
+    s.set_defaults(func=_cmd_fetch, outputs={"output": "dir"})
 
     s = sub.add_parser("reproduce", help="regenerate the paper's results as a report")
-    s.add_argument("-o", "--output", type=Path, default=Path("seislvl-report"))
+    s.add_argument("-o", "--output", default="seislvl-report", metavar="DIR")
     s.add_argument("--quick", action="store_true", help="coarser sweeps")
     _add_data_arg(s)
-    s.set_defaults(func=_cmd_reproduce)
+    s.set_defaults(func=_cmd_reproduce, outputs={"output": "dir"})
     return p
 
 
+_OPTION = {"plot": "--plot", "csv": "--csv", "output": "--output"}
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Check every output path of the command before anything is computed (and make the
+    checked ones :class:`~pathlib.Path`)."""
+    for name, kind in getattr(args, "outputs", {}).items():
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        field = _OPTION[name]
+        if kind == "plot":
+            path = check_plot_path(value, field)
+        elif kind == "file":
+            path = check_output_path(value, field)
+        else:
+            path = check_output_dir(value, field)
+        setattr(args, name, path)
+
+
+def _error_line(exc: BaseException) -> str:
+    """One line for an error that ends the command."""
+    if isinstance(exc, SeislvlError):
+        text = str(exc)
+    elif isinstance(exc, OSError):
+        where = exc.filename if exc.filename is not None else "file"
+        text = f"{where}: {exc.strerror or exc}"
+        if exc.filename2 is not None:
+            text = f"{where} -> {exc.filename2}: {exc.strerror or exc}"
+    elif isinstance(exc, UnicodeDecodeError):
+        text = f"input text: not UTF-8 ({exc.reason} at byte {exc.start})"
+    elif isinstance(exc, MemoryError):
+        text = f"not enough memory ({exc or 'allocation failed'}); ask for fewer points or draws"
+    elif isinstance(exc, np.linalg.LinAlgError):
+        text = f"numerical failure ({exc}); the configuration is probably out of its range"
+    else:
+        text = f"{type(exc).__name__}: {exc}"
+    return "seislvl: error: " + " ".join(text.split())
+
+
+def _show(caught: list[warnings.WarningMessage]) -> None:
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit code (2 for invalid input)."""
-    try:
-        args = _parser().parse_args(argv)
-        if getattr(args, "n", 2) < 2:
-            raise _UsageError("--n must be >= 2")
-        return args.func(args)
-    except SeislvlError as exc:
-        print(f"seislvl: error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:  # output piped into `head` and friends
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+    """Run the command line; returns the exit code.
+
+    0 on success and 2 for invalid input, a file that cannot be read or written, text that
+    is not UTF-8, a numerical failure or lack of memory: one line ``seislvl: error: ...``
+    on standard error, never a traceback.  Warnings are shown only when the command
+    succeeds.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        try:
+            args = _parser().parse_args(argv)
+            _check_outputs(args)
+            with np.errstate(over="warn", invalid="warn", divide="warn"):
+                code = args.func(args)
+        except BrokenPipeError:  # output piped into `head` and friends
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 0
+        except KeyboardInterrupt:
+            print("seislvl: interrupted", file=sys.stderr)
+            return 130
+        except (
+            SeislvlError,
+            OSError,
+            UnicodeError,
+            MemoryError,
+            np.linalg.LinAlgError,
+            ValueError,
+            ArithmeticError,
+        ) as exc:
+            print(_error_line(exc), file=sys.stderr)
+            return 2
+        except Exception as exc:  # a bug: still one line, with its own exit code
+            print(
+                f"seislvl: internal error: {type(exc).__name__}: {' '.join(str(exc).split())} "
+                "(please report it with the command line)",
+                file=sys.stderr,
+            )
+            return 1
+    if code == 0:
+        _show(caught)
+    return code
 
 
 if __name__ == "__main__":  # pragma: no cover

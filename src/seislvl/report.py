@@ -38,6 +38,7 @@ import scipy.signal
 
 from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
+from seislvl.errors import DataError
 from seislvl.forward import horizontal_frequencies
 from seislvl.geometry import ground_tilt
 from seislvl.ground import (
@@ -47,6 +48,7 @@ from seislvl.ground import (
     youngs_modulus_from_vs,
 )
 from seislvl.inversion import Priors, chi2, monte_carlo
+from seislvl.io_safe import check_output_dir, replace_dir
 from seislvl.modes import eigenmodes
 from seislvl.plotting import (
     plot_calibration_spectra,
@@ -1076,6 +1078,9 @@ def reproduce(
     ----------
     out_dir
         Folder for ``index.html``, ``results.json`` and the figures (created if needed).
+        The report is built in a temporary sibling folder that replaces ``out_dir`` when
+        complete: an error or an interruption leaves the previous report (or nothing).  An
+        existing ``out_dir`` must be empty or a previous report.
     quick
         Coarser sweeps, 1e5 instead of 1e6 inversion draws, shorter synthetic records (about
         30 s instead of a few minutes, plus a one-time compilation of about 12 s).
@@ -1092,11 +1097,32 @@ def reproduce(
     ------
     ConfigError
         If ``data`` or ``SEISLVL_DATA`` names something that is not a folder.
+    DataError
+        If ``out_dir`` is a file, is not writable, or is a folder holding other files.
     """
     data_dir = find_data_dir(data)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    rep = Report(out)
+    out = _check_report_dir(out_dir)
+    with replace_dir(out, "output") as tmp:  # the report appears whole or not at all
+        rep = _build(Report(tmp), quick, data_dir)
+    return replace(rep, out_dir=out)
+
+
+def _check_report_dir(out_dir: str | Path) -> Path:
+    """The report folder: new, empty or a previous report (which is replaced whole)."""
+    out = check_output_dir(out_dir, "output")
+    if out.is_dir():
+        names = {p.name for p in out.iterdir()}
+        if names and not {"index.html", "results.json"} <= names:
+            raise DataError(
+                "output",
+                str(out_dir),
+                "a new or empty folder, or a previous report (holding index.html and "
+                "results.json), which is replaced as a whole",
+            )
+    return out
+
+
+def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
     rep.results["seislvl_version"] = __version__
     rep.results["quick"] = quick
     n = 13 if quick else 41

@@ -629,10 +629,13 @@ def layout_from_dict(data: Mapping[str, Any]) -> SensorLayout:
 
 
 def save_layout(layout: SensorLayout, path: str | Path) -> None:
-    """Write a layout as TOML (exact round trip with :func:`load_layout`)."""
+    """Write a layout as TOML (exact round trip with :func:`load_layout`), under a temporary
+    name renamed into place (:func:`seislvl.io_safe.atomic_write_text`)."""
     import tomli_w
 
-    Path(path).write_text(tomli_w.dumps(layout_to_dict(layout)), encoding="utf-8")
+    from seislvl.io_safe import atomic_write_text
+
+    atomic_write_text(path, tomli_w.dumps(layout_to_dict(layout)), "layout file")
 
 
 def load_layout(path: str | Path) -> SensorLayout:

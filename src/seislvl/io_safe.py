@@ -1,0 +1,280 @@
+"""Safe output files: checked before any computation, written whole or not at all.
+
+Every file seislvl writes goes first to a temporary name in the folder of its target and is
+then renamed into place with :func:`os.replace` (atomic on POSIX and Windows within one
+file system): an interrupted run, a full disk or an error half-way leaves the previous file
+(or nothing) behind, never a truncated one.  Folders of outputs (a report, a synthetic
+record) are written into a temporary sibling folder and moved into place when complete.
+
+:func:`check_output_path` refuses, before anything is computed, an empty name, an existing
+folder, a missing parent folder, a parent that is a file or not writable and (for figures) a
+format matplotlib cannot write.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from seislvl.errors import DataError
+
+__all__ = [
+    "atomic_dir",
+    "atomic_path",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "check_output_dir",
+    "check_output_path",
+    "check_plot_path",
+    "plot_formats",
+    "replace_dir",
+    "save_figure",
+]
+
+
+def _fail(field: str, path: object, allowed: str) -> DataError:
+    return DataError(field, str(path), allowed)
+
+
+def _check_parent(parent: Path, field: str, path: object) -> None:
+    if not parent.exists():
+        raise _fail(field, path, f"a path in an existing folder ({parent} does not exist)")
+    if not parent.is_dir():
+        raise _fail(field, path, f"a path in a folder ({parent} is not a folder)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise _fail(field, path, f"a path in a writable folder ({parent} is not writable)")
+
+
+def check_output_path(path: str | os.PathLike[str], field: str = "output") -> Path:
+    """Check that ``path`` can be written as a file, before anything is computed.
+
+    Parameters
+    ----------
+    path
+        Target file.
+    field
+        Name of the option, for the message (e.g. ``--csv``).
+
+    Returns
+    -------
+    pathlib.Path
+        The path.
+
+    Raises
+    ------
+    DataError
+        For an empty name, an existing folder, a missing or read-only parent folder or a
+        parent that is a file.
+    """
+    text = os.fspath(path)
+    if not str(text).strip():
+        raise _fail(field, text, "a file name (not empty)")
+    p = Path(text)
+    if p.is_dir():
+        raise _fail(field, text, "a file name (this is an existing folder)")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise _fail(field, text, "a writable file (this one is read-only)")
+    _check_parent(p.parent, field, text)
+    return p
+
+
+def check_output_dir(path: str | os.PathLike[str], field: str = "output") -> Path:
+    """Check that ``path`` can be used as an output folder (existing or to be made).
+
+    Raises
+    ------
+    DataError
+        For an empty name, an existing file, or a parent that is missing, a file or not
+        writable; or an existing folder that is not writable.
+    """
+    text = os.fspath(path)
+    if not str(text).strip():
+        raise _fail(field, text, "a folder name (not empty)")
+    p = Path(text)
+    if p.exists() and not p.is_dir():
+        raise _fail(field, text, "a folder (this is an existing file)")
+    if p.is_dir():
+        if not os.access(p, os.W_OK | os.X_OK):
+            raise _fail(field, text, "a writable folder (this one is read-only)")
+        return p
+    parent = p.parent
+    while not parent.exists() and parent != parent.parent:  # made with parents=True
+        parent = parent.parent
+    _check_parent(parent, field, text)
+    return p
+
+
+def plot_formats() -> dict[str, str]:
+    """File formats matplotlib can write (extension -> description)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return FigureCanvasBase.get_supported_filetypes()
+
+
+def check_plot_path(path: str | os.PathLike[str], field: str = "--plot") -> Path:
+    """:func:`check_output_path` for a figure, also checking the format.
+
+    A name without an extension gets ``.png`` (as matplotlib would append it).
+
+    Returns
+    -------
+    pathlib.Path
+        The file that will be written.
+
+    Raises
+    ------
+    DataError
+        As :func:`check_output_path`, or for a format matplotlib cannot write.
+    """
+    text = os.fspath(path)
+    if not str(text).strip():
+        raise _fail(field, text, "a file name such as fig.png (not empty)")
+    p = Path(text)
+    if p.is_dir():
+        raise _fail(field, text, "a file name such as fig.png (this is an existing folder)")
+    if not p.suffix:
+        p = p.with_name(p.name + ".png")
+    fmt = p.suffix[1:].lower()
+    formats = plot_formats()
+    if fmt not in formats:
+        raise _fail(field, text, f"a figure file ending in .{', .'.join(sorted(formats))}")
+    return check_output_path(p, field)
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str], field: str = "output") -> Iterator[Path]:
+    """Yield a temporary file name next to ``path``; rename it to ``path`` on success.
+
+    The temporary name keeps the extension of ``path`` (writers that infer the format from
+    it keep working).  On any exception the temporary file is removed and ``path`` is left
+    as it was.
+
+    Raises
+    ------
+    DataError
+        If no file can be created in the target's folder.
+    """
+    target = Path(os.fspath(path))
+    parent = target.parent
+    try:
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{target.name}.", suffix=f".tmp{target.suffix}", dir=parent
+        )
+        os.close(fd)
+    except OSError as exc:
+        raise _fail(field, path, f"a writable location ({exc.strerror or exc})") from None
+    try:
+        yield Path(tmp)
+        mode = 0o666 & ~_umask()
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, field: str = "output") -> None:
+    """Write ``data`` to ``path`` through a temporary file and :func:`os.replace`."""
+    with atomic_path(path, field) as tmp:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+
+
+def atomic_write_text(
+    path: str | os.PathLike[str], text: str, field: str = "output", encoding: str = "utf-8"
+) -> None:
+    """Write ``text`` to ``path`` through a temporary file and :func:`os.replace`."""
+    atomic_write_bytes(path, text.encode(encoding), field)
+
+
+def save_figure(fig: Any, path: str | os.PathLike[str], field: str = "--plot", **kw: Any) -> Path:
+    """Save a matplotlib figure atomically (format from the extension, ``.png`` if none).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    target = check_plot_path(path, field)
+    with atomic_path(target, field) as tmp:
+        fig.savefig(tmp, format=target.suffix[1:].lower(), **kw)
+    return target
+
+
+@contextlib.contextmanager
+def atomic_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator[Path]:
+    """Yield a temporary folder next to ``path``; move its files into ``path`` on success.
+
+    ``path`` is created if needed and other files in it are kept; each file is moved with
+    :func:`os.replace`, so every file in ``path`` is either the old one or a whole new one.
+    On an exception nothing is moved and the temporary folder is removed.
+
+    Raises
+    ------
+    DataError
+        If the folder cannot be made.
+    """
+    target = check_output_dir(path, field)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target))
+    except OSError as exc:
+        raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
+    try:
+        yield tmp
+        for item in sorted(tmp.iterdir()):
+            os.replace(item, target / item.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def replace_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator[Path]:
+    """Yield a temporary sibling folder that replaces the folder ``path`` as a whole.
+
+    On success an existing ``path`` is renamed aside, the new folder renamed into its place
+    and the old one removed; on an exception the new folder is removed and ``path`` is left
+    untouched.
+
+    Raises
+    ------
+    DataError
+        If the folder cannot be made.
+    """
+    target = check_output_dir(path, field)
+    parent = target.absolute().parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent))
+    except OSError as exc:
+        raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
+    old = None
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=parent))
+            os.replace(target, old / target.name)
+        try:
+            os.replace(tmp, target)
+        except BaseException:
+            if old is not None:  # put the previous folder back
+                os.replace(old / target.name, target)
+            raise
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
