@@ -182,3 +182,68 @@ def test_parse_field_value():
         parse_field_value("nope", "1")
     with pytest.raises(ConfigError):
         parse_field_value("total_inertia_kg_m2", "1,2")
+
+
+@pytest.mark.parametrize(
+    ("text", "field"),
+    [
+        ('q = "33"\n', "q"),
+        ("q = true\n", "q"),
+        ("kh_g = [true, true, true]\n", "kh_g"),
+        ('kh_g = [1e5, "2e5", 3e5]\n', "kh_g"),
+        ('total_mass_kg = "9"\n', "total_mass_kg"),
+        ("total_inertia_kg_m2 = [[true, 0, 0], [0, 1, 0], [0, 0, 1]]\n", "total_inertia_kg_m2"),
+        ("leg_lengths_m = 0.08\nkv_g = false\n", "kv_g"),
+    ],
+)
+def test_toml_types_are_strict(tmp_path, text, field):
+    """Text and booleans are refused, naming the field, instead of being converted."""
+    path = tmp_path / "c.toml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=field) as info:
+        load_config(path)
+    assert "not text or true/false" in str(info.value)
+    with pytest.raises(ConfigError, match=field):
+        config_from_dict(__import__("tomllib").loads(text))
+
+
+def test_numpy_numbers_are_numbers():
+    c = LVLConfig(kh_g=np.float64(2e5), q=np.int64(40), c_g=np.array([1e4, 2e4, 3e4]))
+    assert c.kh_g == (2e5,) * 3 and c.q == 40.0 and isinstance(c.q, float)
+
+
+def test_non_utf8_config_is_one_error(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_bytes("# r\u00e9glage\nq = 33\n".encode("latin-1"))
+    with pytest.raises(ConfigError, match="UTF-8") as info:
+        load_config(path)
+    assert "\n" not in str(info.value) and "config file" in str(info.value)
+
+
+@pytest.mark.parametrize("field", ["kv_p", "kh_p", "kr_p", "kv_g", "kh_g", "c_g"])
+def test_stiffness_upper_bound(field):
+    from seislvl.config import STIFFNESS_MAX
+
+    assert getattr(LVLConfig(**{field: STIFFNESS_MAX}), field) == (STIFFNESS_MAX,) * 3
+    assert getattr(LVLConfig(**{field: math.inf}), field) == (math.inf,) * 3
+    for bad in (1.0001 * STIFFNESS_MAX, 1e308, -math.inf, math.nan):
+        with pytest.raises(ConfigError, match=rf"{field}\[0\].*1e\+12.*rigid"):
+            LVLConfig(**{field: bad})
+
+
+def test_q_lower_bound():
+    from seislvl.config import Q_MIN
+
+    assert LVLConfig(q=Q_MIN).q == Q_MIN and LVLConfig(q=math.inf).q == math.inf
+    for bad in (0.999, 1e-308, 0.0, -1.0, math.nan, -math.inf):
+        with pytest.raises(ConfigError, match="q: invalid value"):
+            LVLConfig(q=bad)
+
+
+def test_save_config_leaves_no_temporary_file(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text("old")
+    save_config(PRESETS["fig14"].config, path)
+    assert load_config(path) == PRESETS["fig14"].config and [
+        p.name for p in tmp_path.iterdir()
+    ] == ["c.toml"]

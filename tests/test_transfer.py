@@ -127,3 +127,12 @@ def test_names_and_errors(fig13):
         frequency_response(fig13, [1.0], outputs=np.ones((2, 5)))
     with pytest.raises(ConfigError):
         point_output_operator(fig13, [[0, 0, 0]], [[0, 0, 0]])
+
+
+def test_every_link_rigid_gives_the_rigid_ground_motion():
+    """With every link rigid no degree of freedom is left: the platform moves with the
+    ground (identity for the translations, no rotation), at every frequency."""
+    rigid = {k: math.inf for k in ("kv_p", "kh_p", "kv_g", "kh_g", "c_g")}
+    tf = frequency_response(LVLConfig(**rigid), [0.0, 1.0, 45.0, 1e3])
+    assert np.allclose(tf.values[:3], np.eye(3)[:, :, None] * np.ones(4), atol=1e-12)
+    assert np.allclose(tf.values[3:], 0.0, atol=1e-12)

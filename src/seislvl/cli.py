@@ -117,6 +117,9 @@ _POSITIVE = _number(0, lo_open=True)
 _FREQ = _number(0, FREQ_MAX_HZ, what="[Hz]")
 _SEED = _number(0, 2**63 - 1, integer=True)
 _STIFF = _number(0, 1e12, lo_open=True)
+_RADIUS = _number(0, 1, lo_open=True, what="[m]")
+_DISTANCE = _number(0, 1e3, lo_open=True, what="[m]")
+_SPEED = _number(0, 1e5, lo_open=True, what="[m/s]")
 _PLOT_HELP = "figure file; the format from its extension (.png if none)"
 
 
@@ -176,7 +179,7 @@ def _config(args: argparse.Namespace) -> LVLConfig:
     if args.config is not None:
         config = load_config(args.config)
     else:
-        config = get_preset(args.preset or "fig13").config
+        config = get_preset("fig13" if args.preset is None else args.preset).config
     changes = {}
     for item in args.set:
         name, sep, value = item.partition("=")
@@ -539,9 +542,18 @@ def _cmd_invert(args: argparse.Namespace) -> int:
     )
     progress = False if args.quiet else None
     data = (args.fx, args.fy)
+    if args.sigma_dir is not None and args.directions is None:
+        raise ConfigError("--sigma-dir", args.sigma_dir, "only with --directions DX DY")
+    sigma_dir = 5.0 if args.sigma_dir is None else args.sigma_dir
     if args.method == "mcmc":
         if args.per_foot or args.dask:
             raise _UsageError("--method mcmc takes neither --per-foot nor --dask")
+        if args.directions is not None:
+            raise ConfigError(
+                "--directions",
+                args.directions,
+                "only with --method mc (the emcee sampler fits the frequencies alone)",
+            )
         res = mcmc(
             config,
             data,
@@ -578,8 +590,13 @@ def _cmd_invert(args: argparse.Namespace) -> int:
         per_foot=args.per_foot,
         progress=progress,
         dask=args.dask,
+        directions_deg=args.directions,
+        sigma_direction_deg=sigma_dir,
     )
     summary = res.summary()
+    if args.directions is not None:
+        summary["directions_deg"] = list(args.directions)
+        summary["sigma_direction_deg"] = sigma_dir
     if args.plot and not args.per_foot:
         from seislvl.plotting import plot_trade_off
 
@@ -588,9 +605,14 @@ def _cmd_invert(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(summary)
         return 0
+    directions = (
+        ""
+        if args.directions is None
+        else f", azimuths {args.directions[0]:g}/{args.directions[1]:g} +- {sigma_dir:g} deg"
+    )
     print(
         f"{res.n_draws} draws, data {res.data_hz[0]:.2f}/{res.data_hz[1]:.2f} Hz, "
-        f"sigma {res.sigma_hz} Hz: chi2_min = {res.chi2_min:.3g}, "
+        f"sigma {res.sigma_hz} Hz{directions}: chi2_min = {res.chi2_min:.3g}, "
         f"{summary['n_accepted']} accepted (chi2 <= chi2_min + {res.delta_chi2})"
     )
     best = ", ".join(
@@ -1236,7 +1258,7 @@ def _parser() -> argparse.ArgumentParser:
         default="kh_c",
         help="mcmc: sample (kh_g, C_g) or (E, nu) through Eq. 17",
     )
-    s.add_argument("--radius", type=_POSITIVE, default=0.03, help="foot disk radius [m] (E_nu)")
+    s.add_argument("--radius", type=_RADIUS, default=0.03, help="foot disk radius [m] (E_nu)")
     s.add_argument("--kh-range", type=_STIFF, nargs=2, default=[1e4, 1e7], metavar=("MIN", "MAX"))
     s.add_argument("--c-range", type=_STIFF, nargs=2, default=[1e2, 1e6], metavar=("MIN", "MAX"))
     s.add_argument(
@@ -1251,9 +1273,11 @@ def _parser() -> argparse.ArgumentParser:
         type=_FINITE,
         nargs=2,
         metavar=("DX", "DY"),
-        help="measured mode azimuths [deg from +X] in the order of --fx --fy; they add "
-        "((model - measured) / sigma-dir)^2 to chi2 (needs --per-foot: with the same ground "
-        "under every foot the azimuths are fixed by the geometry)",
+        help="measured mode azimuths [deg from +X, modulo 180] in the order of --fx --fy; "
+        "they add ((model - measured) / sigma-dir)^2 to chi2 (--method mc).  They constrain "
+        "the draws where the azimuths depend on the ground: per foot (--per-foot), or with "
+        "legs of different lengths; with three equal legs and the same ground under each "
+        "foot the azimuths are fixed by the inertia and only test the fit",
     )
     s.add_argument(
         "--sigma-dir",
@@ -1275,17 +1299,21 @@ def _parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_invert, outputs={"plot": "plot"})
 
     s = sub.add_parser("ground", help="Poulos & Davis stiffness of a foot (Eq. 17)")
-    s.add_argument("--E", type=_POSITIVE, help="Young's modulus [Pa]")
-    s.add_argument("--rho", type=_POSITIVE, help="density [kg/m^3]")
-    s.add_argument("--vs", type=_POSITIVE, help="shear-wave speed [m/s]: E = 2 rho Vs^2 (1+nu)")
+    s.add_argument(
+        "--E", type=_number(0, 1e13, lo_open=True, what="[Pa]"), help="Young's modulus [Pa]"
+    )
+    s.add_argument(
+        "--rho", type=_number(0, 1e5, lo_open=True, what="[kg/m^3]"), help="density [kg/m^3]"
+    )
+    s.add_argument("--vs", type=_SPEED, help="shear-wave speed [m/s]: E = 2 rho Vs^2 (1+nu)")
     s.add_argument(
         "--v-p-modulus",
         dest="vp_modulus",
-        type=_POSITIVE,
+        type=_SPEED,
         help="speed V with rho V^2 the P-wave modulus (the paper's 13.8-35.3 MPa)",
     )
     s.add_argument("--nu", type=_FINITE, default=0.22, help="Poisson's ratio")
-    s.add_argument("--radius", type=_POSITIVE, default=0.03, help="foot disk radius [m]")
+    s.add_argument("--radius", type=_RADIUS, default=0.03, help="foot disk radius [m]")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_ground)
 
@@ -1360,7 +1388,7 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("hp3", help="synthetic HP3 Rayleigh waves at the LVL feet")
     s.add_argument(
         "--distance",
-        type=_POSITIVE,
+        type=_DISTANCE,
         default=None,
         help="source distance [m] (default 1.128, the Fig. 24 geometry)",
     )
@@ -1370,7 +1398,7 @@ def _parser() -> argparse.ArgumentParser:
         default=180.0,
         help="source azimuth from +X [deg] (default 180: opposite foot 1, Fig. 24)",
     )
-    s.add_argument("--c", type=_POSITIVE, default=150.0, help="phase velocity [m/s]")
+    s.add_argument("--c", type=_SPEED, default=150.0, help="phase velocity [m/s]")
     _add_seed_arg(s)
     s.add_argument("-o", "--output", required=True, metavar="DIR")
     _add_config_args(s)
@@ -1424,7 +1452,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--draws", type=_number(1, MAX_CALIBRATION_DRAWS, integer=True), default=200)
     s.add_argument(
         "--distance",
-        type=_POSITIVE,
+        type=_DISTANCE,
         default=None,
         help="HP3 distance [m] (default 1.128, the Fig. 24 geometry)",
     )
@@ -1511,8 +1539,13 @@ def _error_line(exc: BaseException) -> str:
 
 
 def _show(caught: list[warnings.WarningMessage]) -> None:
+    """Print the warnings a successful command raised, once each, on standard error."""
+    seen = set()
     for w in caught:
-        warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
+        text = warnings.formatwarning(w.message, w.category, w.filename, w.lineno, w.line)
+        if text not in seen:
+            seen.add(text)
+            sys.stderr.write(text)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -1524,7 +1557,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     succeeds.
     """
     with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("default")
         try:
             args = _parser().parse_args(argv)
             _check_outputs(args)

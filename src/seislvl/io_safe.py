@@ -137,6 +137,8 @@ def check_plot_path(path: str | os.PathLike[str], field: str = "--plot") -> Path
     p = Path(text)
     if p.is_dir():
         raise _fail(field, text, "a file name such as fig.png (this is an existing folder)")
+    if p.name.endswith("."):
+        raise _fail(field, text, "a file name with an extension such as .png (not a bare dot)")
     if not p.suffix:
         p = p.with_name(p.name + ".png")
     fmt = p.suffix[1:].lower()
@@ -157,7 +159,8 @@ def atomic_path(path: str | os.PathLike[str], field: str = "output") -> Iterator
     Raises
     ------
     DataError
-        If no file can be created in the target's folder.
+        If no file can be created in the target's folder, or writing it fails with an
+        :class:`OSError` (a full disk, for instance).
     """
     target = Path(os.fspath(path))
     parent = target.parent
@@ -169,10 +172,12 @@ def atomic_path(path: str | os.PathLike[str], field: str = "output") -> Iterator
     except OSError as exc:
         raise _fail(field, path, f"a writable location ({exc.strerror or exc})") from None
     try:
-        yield Path(tmp)
-        mode = 0o666 & ~_umask()
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
+        try:
+            yield Path(tmp)
+            os.chmod(tmp, 0o666 & ~_umask())
+            os.replace(tmp, target)
+        except OSError as exc:  # full disk, quota, a folder that went away
+            raise _fail(field, path, f"a writable location ({exc.strerror or exc})") from None
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
@@ -234,9 +239,12 @@ def atomic_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator[
     except OSError as exc:
         raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
     try:
-        yield tmp
-        for item in sorted(tmp.iterdir()):
-            os.replace(item, target / item.name)
+        try:
+            yield tmp
+            for item in sorted(tmp.iterdir()):
+                os.replace(item, target / item.name)
+        except OSError as exc:
+            raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
