@@ -138,6 +138,8 @@ def _set_cases() -> list[list[str]]:
         ["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--per-foot"],
         ["invert", "--fx", "45", "--fy", "46", "--kh-range", "1e7", "1e4"],
         ["invert", "--fx", "45", "--fy", "46", "--method", "bogus"],
+        ["invert", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"],
+        ["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--plot", "p.png"],
         ["ground"],
         ["ground", "--rho", "1300"],
         ["bogus"],

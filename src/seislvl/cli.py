@@ -545,6 +545,12 @@ def _cmd_invert(args: argparse.Namespace) -> int:
     if args.sigma_dir is not None and args.directions is None:
         raise ConfigError("--sigma-dir", args.sigma_dir, "only with --directions DX DY")
     sigma_dir = 5.0 if args.sigma_dir is None else args.sigma_dir
+    if args.plot is not None and (args.per_foot or args.method == "mcmc"):
+        raise ConfigError(
+            "--plot",
+            str(args.plot),
+            "only with --method mc and shared ground parameters (the Fig. 21 trade-off)",
+        )
     if args.method == "mcmc":
         if args.per_foot or args.dask:
             raise _UsageError("--method mcmc takes neither --per-foot nor --dask")
