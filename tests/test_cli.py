@@ -715,3 +715,15 @@ def test_seed_help_gives_the_default(capsys, command):
         main([command, "--help"])
     out = " ".join(capsys.readouterr().out.split())
     assert "--seed" in out and "default 0" in out and ">= 0" in out
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
+def test_read_only_folder_refused_before_computing(capsys, tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        code, out, err = run(capsys, "tf", "--csv", str(ro / "t.csv"))
+        assert _one_error_line(code, out, err) and "not writable" in err
+    finally:
+        ro.chmod(0o700)

@@ -31,8 +31,6 @@ from __future__ import annotations
 
 import copy
 import math
-import os
-import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -766,16 +764,14 @@ def write_lvl_inventory(
     ------
     ConfigError
         With the numbers, if the file read back differs from the model (nothing is
-        written), or if ``path`` cannot be written.
+        written).
+    DataError
+        If ``path`` cannot be written (nothing is written).
     """
-    target = Path(path)
-    try:
-        fd, tmp = tempfile.mkstemp(suffix=".xml", prefix=".lvl-", dir=target.parent or ".")
-        os.close(fd)
-    except OSError as exc:
-        raise ConfigError("output", str(path), f"a writable location ({exc})") from None
-    try:
-        export.inventory.write(tmp, format="STATIONXML")
+    from seislvl.io_safe import atomic_path
+
+    with atomic_path(Path(path), "output") as tmp:  # renamed into place only if it reads back
+        export.inventory.write(str(tmp), format="STATIONXML")
         back = read_channel_response(tmp, export.seed_id)
         check = verify_lvl_response(
             export, back.response, gain_tol=gain_tol, phase_tol_deg=phase_tol_deg
@@ -792,10 +788,6 @@ def write_lvl_inventory(
                 f"within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model over "
                 f"{export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written",
             )
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return check
 
 
