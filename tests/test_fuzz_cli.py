@@ -58,6 +58,7 @@ def _number_cases() -> list[list[str]]:
     add(["tf"], "--n", BAD_INTS + ["1", "0", "-1", "100000000", "1e9"])
     add(["tf", "--fmin", "10"], "--fmax", ["1", "10"])
     add(["tf", "--n", "5"], "--output", ["nowhere", "1,2", "a,b,c", "nan,0,0x", ""])
+    add(["tf", "--n", "5"], "--output", ["nan,0,0", "0,inf,0", "1e308,0,0", "0,0,11"])
     add(["tf"], "--input", ["foot4", "", "rigid2"])
     add(["level"], "--tilt-x", NONFINITE + ["20", "-16", "1e300"])
     add(["level", "--tilt-x", "1"], "--tilt-y", NONFINITE + ["16"])

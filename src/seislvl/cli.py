@@ -423,7 +423,10 @@ def _tf(config: LVLConfig, args: argparse.Namespace):
                 f"--output must be platform, sensors, a sensor ({', '.join(layout.names)}) "
                 f"or x,y,z in metres; got {args.output!r}"
             )
-        op = point_output_operator(config, [point] * 3, np.eye(3))
+        try:
+            op = point_output_operator(config, [point] * 3, np.eye(3))
+        except ConfigError as exc:
+            raise ConfigError("--output", args.output, f"x,y,z in metres: {exc.allowed}") from None
         names = tuple(f"point {c}" for c in "xyz")
         tf = frequency_response(config, freq, inputs=inputs, outputs=op, output_names=names)
     if args.input != "rigid":

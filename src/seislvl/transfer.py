@@ -51,6 +51,7 @@ from seislvl.matrices import (
 
 __all__ = [
     "PLATFORM_OUTPUTS",
+    "POINT_MAX_M",
     "TransferFunction",
     "frequency_response",
     "input_names",
@@ -138,6 +139,10 @@ def platform_output_operator(config: LVLConfig) -> NDArray[np.float64]:
     return op
 
 
+#: Farthest output point accepted by :func:`point_output_operator` [m] (the ring is 25 cm wide).
+POINT_MAX_M = 10.0
+
+
 def point_output_operator(
     config: LVLConfig, points_m: ArrayLike, axes: ArrayLike
 ) -> NDArray[np.float64]:
@@ -153,14 +158,19 @@ def point_output_operator(
     Raises
     ------
     ConfigError
-        For wrong shapes or zero-length axes.
+        For wrong shapes, points that are not finite or farther than :data:`POINT_MAX_M`
+        from the CoG, or zero-length axes.
     """
     p = np.atleast_2d(np.asarray(points_m, dtype=float))
     a = np.atleast_2d(np.asarray(axes, dtype=float))
     if p.ndim != 2 or p.shape[1] != 3 or a.shape != p.shape:
         raise ConfigError("points_m/axes", (p.shape, a.shape), "two (n, 3) arrays")
+    if not np.all(np.isfinite(p)) or np.abs(p).max() > POINT_MAX_M:
+        raise ConfigError(
+            "points_m", points_m, f"finite coordinates within {POINT_MAX_M:g} m of the CoG"
+        )
     norm = np.linalg.norm(a, axis=1)
-    if not np.all(norm > 0) or not np.all(np.isfinite(p)):
+    if not np.all(np.isfinite(a)) or not np.all(norm > 0):
         raise ConfigError("axes", axes, "finite, non-zero directions")
     b = lvl_bodies(config)
     t = point_transforms(p - b.platform_cg_m)  # (n, 3, 6)
