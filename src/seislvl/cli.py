@@ -45,7 +45,8 @@ __all__ = ["FREQ_MAX_HZ", "SYNTH_MAX_SAMPLES", "TF_MAX_POINTS", "main"]
 #: Highest frequency accepted on the command line [Hz] (far above every LVL mode and every
 #: InSight sampling rate; the model has no meaning there, and omega^2 stays well scaled).
 FREQ_MAX_HZ = 1e4
-#: Most frequencies of ``seislvl tf --n`` (about 1 GiB of working memory at 1e6).
+#: Most frequencies of ``seislvl tf --n`` (measured working memory: about 1.3 kB per frequency
+#: for the platform, 2.4 kB from the feet: 1.2-2.3 GiB at 1e6).
 TF_MAX_POINTS = 1_000_000
 #: Most points of ``seislvl sweep --n`` (one eigenvalue problem each).
 SWEEP_MAX_POINTS = 10_000
@@ -974,6 +975,10 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
         )
     if args.records.is_file():
         return _rotation_from_six_channels(args, layout, orientation, band)
+    if args.output is not None:
+        raise ConfigError(
+            "--output", str(args.output), "only with a six-channel MiniSEED record (not a folder)"
+        )
     rec = read_hp3(str(args.records))
     feet = rotation_from_feet(rec, geometric_correction=not args.no_correction)
     fit_feet = fit_phase_velocity(
