@@ -216,8 +216,8 @@ def _file_cases() -> list[list[str]]:
 def _output_cases() -> list[list[str]]:
     """Outputs that cannot be written: refused before anything is computed."""
     cases = []
-    bad_files = ["", "DIR", "missing/x.out", "FILE/x.out", "/proc/seislvl-no/x.out"]
-    bad_plots = [*bad_files, "x.xyz", "x.", "DIR/"]
+    bad_files = ["", "DIR", "missing/x.out", "FILE/x.out", "/proc/seislvl-no/x.out", "new/"]
+    bad_plots = [*bad_files, "x.xyz", "x.", "DIR/", "newdir/"]
     for p in bad_plots:
         cases.append(["sweep", "kh_g", "--n", "3", "--plot", p.replace(".out", ".png")])
         cases.append(["tf", "--n", "5", "--plot", p.replace(".out", ".png")])

@@ -74,6 +74,8 @@ def check_output_path(path: str | os.PathLike[str], field: str = "output") -> Pa
     text = os.fspath(path)
     if not str(text).strip():
         raise _fail(field, text, "a file name (not empty)")
+    if str(text).endswith(("/", os.sep)):
+        raise _fail(field, text, "a file name (this names a folder)")
     p = Path(text)
     if p.is_dir():
         raise _fail(field, text, "a file name (this is an existing folder)")
@@ -134,6 +136,8 @@ def check_plot_path(path: str | os.PathLike[str], field: str = "--plot") -> Path
     text = os.fspath(path)
     if not str(text).strip():
         raise _fail(field, text, "a file name such as fig.png (not empty)")
+    if str(text).endswith(("/", os.sep)):
+        raise _fail(field, text, "a file name such as fig.png (this names a folder)")
     p = Path(text)
     if p.is_dir():
         raise _fail(field, text, "a file name such as fig.png (this is an existing folder)")
