@@ -51,6 +51,7 @@ from seislvl.matrices import (
 
 __all__ = [
     "PLATFORM_OUTPUTS",
+    "POINT_MAX_M",
     "TransferFunction",
     "frequency_response",
     "input_names",
@@ -138,6 +139,10 @@ def platform_output_operator(config: LVLConfig) -> NDArray[np.float64]:
     return op
 
 
+#: Farthest output point accepted by :func:`point_output_operator` [m] (the ring is 25 cm wide).
+POINT_MAX_M = 10.0
+
+
 def point_output_operator(
     config: LVLConfig, points_m: ArrayLike, axes: ArrayLike
 ) -> NDArray[np.float64]:
@@ -153,14 +158,19 @@ def point_output_operator(
     Raises
     ------
     ConfigError
-        For wrong shapes or zero-length axes.
+        For wrong shapes, points that are not finite or farther than :data:`POINT_MAX_M`
+        from the CoG, or zero-length axes.
     """
     p = np.atleast_2d(np.asarray(points_m, dtype=float))
     a = np.atleast_2d(np.asarray(axes, dtype=float))
     if p.ndim != 2 or p.shape[1] != 3 or a.shape != p.shape:
         raise ConfigError("points_m/axes", (p.shape, a.shape), "two (n, 3) arrays")
+    if not np.all(np.isfinite(p)) or np.abs(p).max() > POINT_MAX_M:
+        raise ConfigError(
+            "points_m", points_m, f"finite coordinates within {POINT_MAX_M:g} m of the CoG"
+        )
     norm = np.linalg.norm(a, axis=1)
-    if not np.all(norm > 0) or not np.all(np.isfinite(p)):
+    if not np.all(np.isfinite(a)) or not np.all(norm > 0):
         raise ConfigError("axes", axes, "finite, non-zero directions")
     b = lvl_bodies(config)
     t = point_transforms(p - b.platform_cg_m)  # (n, 3, 6)
@@ -292,6 +302,11 @@ def frequency_response(
     TransferFunction
         ``values`` of shape (n_out, n_in, n_freq).
 
+    Notes
+    -----
+    With every link rigid no degree of freedom is left: the assembly moves with the ground
+    and the response is that rigid motion at every frequency.
+
     Raises
     ------
     ConfigError
@@ -318,7 +333,9 @@ def frequency_response(
     red = _reduce(config, inputs)
     omega2 = (2.0 * np.pi * f) ** 2
     out = op @ red.basis
-    if method == "modal":
+    if red.basis.shape[1] == 0:  # every link rigid: the assembly moves with the ground
+        dyn = np.zeros((op.shape[0], red.particular.shape[1], f.size), dtype=complex)
+    elif method == "modal":
         dyn = _modal(red, omega2, out)
         # certificate: the modal sum against one direct solve at a few of the frequencies;
         # where it has lost digits (an assembly the ground barely holds, where the response
@@ -349,13 +366,21 @@ def load_measured_gain(path: str) -> tuple[NDArray[np.float64], NDArray[np.float
         If the file does not hold two numeric columns with positive frequencies.
     """
     try:
-        data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float)
+        data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float, encoding="utf-8")
     except OSError as exc:
         raise ConfigError("measured file", path, f"a readable CSV ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            "measured file", path, f"a UTF-8 CSV ({exc.reason} at byte {exc.start})"
+        ) from None
+    except ValueError as exc:  # rows of different lengths
+        raise ConfigError("measured file", path, f"a CSV of two numeric columns ({exc})") from None
     data = np.atleast_2d(data)
     data = data[~np.all(np.isnan(data), axis=1)]  # a header line reads as NaN
     if data.ndim != 2 or data.shape[1] < 2 or data.shape[0] < 2 or np.isnan(data[:, :2]).any():
         raise ConfigError("measured file", path, "two numeric columns: frequency [Hz], gain")
+    if not np.all(np.isfinite(data[:, :2])):
+        raise ConfigError("measured file", path, "finite frequencies and gains")
     if np.any(data[:, 0] <= 0):
         raise ConfigError("measured file", path, "frequencies > 0")
     return data[:, 0], data[:, 1]
