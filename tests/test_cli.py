@@ -4,7 +4,6 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -627,22 +626,25 @@ def test_config_output_is_atomic_and_checked(capsys, tmp_path):
 def test_synth_noise_folder_is_written_whole(capsys, tmp_path, monkeypatch):
     """A failure after the first MiniSEED file: nothing appears in the output folder (other
     files there are kept)."""
-    from seislvl.synthetic import SyntheticRecord
+    import seislvl.synthetic as synthetic
 
     out_dir = tmp_path / "rec"
     out_dir.mkdir()
     (out_dir / "notes.txt").write_text("mine\n")
-    real = SyntheticRecord.write
+    real = synthetic.lab_record_blocks
 
-    def fail_half_way(self, directory):
-        self.test.write(str(Path(directory) / "LVL.mseed"), format="MSEED")
+    def fail_half_way(*args, **kwargs):
+        blocks = real(*args, **kwargs)
+        yield next(blocks)  # one block written, then the disk fills
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(SyntheticRecord, "write", fail_half_way)
-    code, out, err = run(capsys, "synth-noise", "--hours", "0.01", "-o", str(out_dir))
+    monkeypatch.setattr(synthetic, "lab_record_blocks", fail_half_way)
+    code, out, err = run(
+        capsys, "synth-noise", "--hours", "0.02", "-o", str(out_dir), "--seed", "1"
+    )
     assert _one_error_line(code, out, err) and "No space left" in err
     assert os.listdir(out_dir) == ["notes.txt"]
-    monkeypatch.setattr(SyntheticRecord, "write", real)
+    monkeypatch.setattr(synthetic, "lab_record_blocks", real)
     code, out, _ = run(capsys, "synth-noise", "--hours", "0.01", "-o", str(out_dir))
     assert code == 0 and sorted(os.listdir(out_dir)) == ["LVL.mseed", "REF.mseed", "notes.txt"]
     assert str(out_dir / "LVL.mseed") in out
@@ -727,3 +729,28 @@ def test_read_only_folder_refused_before_computing(capsys, tmp_path):
         assert _one_error_line(code, out, err) and "not writable" in err
     finally:
         ro.chmod(0o700)
+
+
+def test_resonance_reads_a_long_record_window_by_window(capsys, tmp_path):
+    """A test and a reference file longer than --window are read window by window from disk
+    (bounded memory); a gap in one window flags that window only and the run goes on."""
+    import obspy
+
+    assert main(["synth-noise", "--preset", "fig13", "--hours", "0.5", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    st = obspy.read(str(tmp_path / "LVL.mseed"))
+    t0 = st[0].stats.starttime
+    (st.slice(t0, t0 + 700) + st.slice(t0 + 710, t0 + 1800)).write(
+        str(tmp_path / "GAP.mseed"), format="MSEED", encoding="FLOAT64"
+    )
+    code, out, err = run(
+        capsys, "resonance", str(tmp_path / "GAP.mseed"), "--reference",
+        str(tmp_path / "REF.mseed"), "--window", "300", "--json", "--quiet",
+    )  # fmt: skip
+    data = json.loads(out)
+    assert code == 0, err
+    assert data["read"].startswith("window by window")
+    assert data["picks"]["reliable"] and len(data["track"]["flags"]) == 6
+    assert "gap" in data["track"]["flags"][2] and data["track"]["freq_hz"][2] == [None, None]
+    model = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
+    assert data["picks"]["freq_hz"] == pytest.approx(model, abs=0.15)

@@ -768,6 +768,29 @@ def _model_name(args: argparse.Namespace) -> str:
     return name + (" (with --set)" if args.set else "")
 
 
+def _windowed_record(args: argparse.Namespace, inventory: object) -> tuple | None:
+    """For a test and a reference file longer than one window (no SDS, no inventory, no
+    Dask): the record is read window by window from disk instead of at once, so memory
+    stays at one window (``seislvl.resonance.relative_transfer_from_files``).  Returns
+    (prepared test, None, sampling rate, duration) or None."""
+    import obspy
+
+    from seislvl.resonance import PreparedRecord
+
+    if args.sds or inventory is not None or not args.reference or not args.window or args.dask:
+        return None
+    path = _data_file(args.test, args)
+    try:
+        head = obspy.read(str(path), headonly=True)
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise DataError("test record", str(path), f"a MiniSEED file ({exc})") from None
+    t0 = min(tr.stats.starttime for tr in head)
+    t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
+    if t1 - t0 <= args.window:
+        return None
+    return PreparedRecord(None, "counts", ()), None, float(head[0].stats.sampling_rate), t1 - t0
+
+
 def _cmd_resonance(args: argparse.Namespace) -> int:
     import obspy
 
@@ -788,20 +811,27 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
             inventory = obspy.read_inventory(str(path))
         except Exception as exc:  # ObsPy raises many types for unreadable files
             raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
-    test = prepare_record(
-        _read_stream(args.test if args.sds else _data_file(args.test, args), args),
-        inventory,
-        remove_response=args.remove_response,
-    )
-    ref = None
-    if args.reference:
-        ref = prepare_record(
-            _read_stream(args.reference if args.sds else _data_file(args.reference, args), args),
+    windowed = _windowed_record(args, inventory)
+    if windowed is not None:  # a long lab record: read window by window from disk
+        test, ref, fs, duration = windowed
+    else:
+        test = prepare_record(
+            _read_stream(args.test if args.sds else _data_file(args.test, args), args),
             inventory,
             remove_response=args.remove_response,
         )
+        ref = None
+        if args.reference:
+            ref = prepare_record(
+                _read_stream(
+                    args.reference if args.sds else _data_file(args.reference, args), args
+                ),
+                inventory,
+                remove_response=args.remove_response,
+            )
+        fs = float(test.stream[0].stats.sampling_rate)
+        duration = test.stream[0].stats.npts * test.stream[0].stats.delta
     out: dict[str, object] = {"steps": list(test.steps), "units": test.units}
-    fs = float(test.stream[0].stats.sampling_rate)
     band_check = check_band(
         tuple(args.band),
         fs,
@@ -817,6 +847,9 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         if args.plot:
             from seislvl.plotting import plot_horizontal_psd
 
+            if test.stream is None:  # the windowed path read no samples yet
+                test = prepare_record(_read_stream(_data_file(args.test, args), args), None)
+
             fig = plot_horizontal_psd(
                 test.stream,
                 segment_s=args.segment,
@@ -829,16 +862,29 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         print(f"seislvl: no picks: {band_check.statement}", file=sys.stderr)
         return 2
     band = band_check.band_hz
-    if ref is not None:
+    track = None
+    if windowed is not None:
+        from seislvl.resonance import relative_transfer_from_files
+
+        w = relative_transfer_from_files(
+            str(_data_file(args.test, args)),
+            str(_data_file(args.reference, args)),
+            window_s=args.window,
+            segment_s=args.segment,
+        )
+        tf = w.transfer
+        picks = pick_from_transfer(tf, band_hz=band)
+        out["rotation_deg"] = w.angle_deg
+        out["read"] = f"window by window from disk ({args.window:g} s windows)"
+        track = w.track(band_hz=band)
+    elif ref is not None:
         tf, angle = relative_transfer(test.stream, ref.stream, segment_s=args.segment)
         picks = pick_from_transfer(tf, band_hz=band)
         out["rotation_deg"] = angle
     else:
         tf, picks = None, pick_from_psd(test.stream, segment_s=args.segment, band_hz=band)
     out["picks"] = picks.to_dict()
-    duration = test.stream[0].stats.npts * test.stream[0].stats.delta
-    track = None
-    if args.window and args.window < duration:
+    if track is None and args.window and args.window < duration:
         track = track_resonances(
             test.stream,
             None if ref is None else ref.stream,
@@ -848,6 +894,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
             progress=False if args.quiet else None,
             dask=args.dask,
         )
+    if track is not None:
         out["track"] = {
             "start_times": [str(t) for t in track.start_times],
             "freq_hz": np.where(np.isnan(track.freq_hz), None, track.freq_hz).tolist(),
