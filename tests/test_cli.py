@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -719,14 +720,25 @@ def test_seed_help_gives_the_default(capsys, command):
     assert "--seed" in out and "default 0" in out and ">= 0" in out
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
-def test_read_only_folder_refused_before_computing(capsys, tmp_path):
+def test_read_only_folder_refused_before_computing(capsys, tmp_path, monkeypatch):
+    """A folder the user may not write to is refused before any computing.  Root may write
+    anywhere (CI runs as root), so the permission is taken away through os.access, which is
+    what the check asks."""
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
+    real_access = os.access
+
+    def access(path, mode, *a, **k):
+        if Path(path) == ro and mode & os.W_OK:
+            return False
+        return real_access(path, mode, *a, **k)
+
+    monkeypatch.setattr(os, "access", access)
     try:
         code, out, err = run(capsys, "tf", "--csv", str(ro / "t.csv"))
         assert _one_error_line(code, out, err) and "not writable" in err
+        assert not list(ro.iterdir())
     finally:
         ro.chmod(0o700)
 
