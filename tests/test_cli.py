@@ -766,3 +766,9 @@ def test_resonance_reads_a_long_record_window_by_window(capsys, tmp_path):
     assert "gap" in data["track"]["flags"][2] and data["track"]["freq_hz"][2] == [None, None]
     model = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
     assert data["picks"]["freq_hz"] == pytest.approx(model, abs=0.15)
+
+
+def test_bare_command_prints_the_usage(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out
+    assert "usage: seislvl" in out and "reproduce" in out and "resonance" in out

@@ -1321,8 +1321,19 @@ def _parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("invert", help="ground parameters from two resonance frequencies")
     _add_config_args(s)
-    s.add_argument("--fx", type=_FREQ, required=True, help="measured frequency [Hz]")
-    s.add_argument("--fy", type=_FREQ, required=True, help="measured frequency [Hz]")
+    s.add_argument(
+        "--fx",
+        type=_FREQ,
+        required=True,
+        help="measured resonance along the LVL's X axis (Table 1's f_x) [Hz]; the model's pair "
+        "and the data are compared sorted, so which is which does not change chi2",
+    )
+    s.add_argument(
+        "--fy",
+        type=_FREQ,
+        required=True,
+        help="measured resonance along the LVL's Y axis (Table 1's f_y) [Hz]",
+    )
     s.add_argument(
         "--sigma",
         type=_number(0, FREQ_MAX_HZ, lo_open=True, what="[Hz]"),
@@ -1637,9 +1648,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     on standard error, never a traceback.  Warnings are shown only when the command
     succeeds.
     """
+    arguments = sys.argv[1:] if argv is None else list(argv)
+    if not arguments:  # bare `seislvl`: the commands and how to get help on each
+        _parser().print_help()
+        return 0
     with warnings.catch_warnings(record=True) as caught:
         try:
-            args = _parser().parse_args(argv)
+            args = _parser().parse_args(arguments)
             _check_outputs(args)
             with np.errstate(over="warn", invalid="warn", divide="warn"):
                 code = args.func(args)
