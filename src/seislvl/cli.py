@@ -773,22 +773,14 @@ def _windowed_record(args: argparse.Namespace, inventory: object) -> tuple | Non
     Dask): the record is read window by window from disk instead of at once, so memory
     stays at one window (``seislvl.resonance.relative_transfer_from_files``).  Returns
     (prepared test, None, sampling rate, duration) or None."""
-    import obspy
-
-    from seislvl.resonance import PreparedRecord
+    from seislvl.resonance import PreparedRecord, record_span
 
     if args.sds or inventory is not None or not args.reference or not args.window or args.dask:
         return None
-    path = _data_file(args.test, args)
-    try:
-        head = obspy.read(str(path), headonly=True)
-    except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise DataError("test record", str(path), f"a MiniSEED file ({exc})") from None
-    t0 = min(tr.stats.starttime for tr in head)
-    t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
+    t0, t1, fs = record_span(str(_data_file(args.test, args)))
     if t1 - t0 <= args.window:
         return None
-    return PreparedRecord(None, "counts", ()), None, float(head[0].stats.sampling_rate), t1 - t0
+    return PreparedRecord(None, "counts", ()), None, fs, t1 - t0
 
 
 def _cmd_resonance(args: argparse.Namespace) -> int:

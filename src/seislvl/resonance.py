@@ -53,6 +53,7 @@ __all__ = [
     "pick_from_psd",
     "pick_from_transfer",
     "prepare_record",
+    "record_span",
     "relative_transfer",
     "relative_transfer_from_files",
     "rotate_horizontal",
@@ -1103,6 +1104,28 @@ class WindowedTransfer:
         )
 
 
+def record_span(path: str) -> tuple[Any, Any, float]:
+    """Start, end (after the last sample) and sampling rate of a record file, from its
+    headers only.
+
+    Raises
+    ------
+    DataError
+        If ObsPy cannot read the file.
+    """
+    import obspy
+
+    from seislvl.errors import DataError
+
+    try:
+        head = obspy.read(str(path), headonly=True)
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise DataError("record", str(path), f"a readable MiniSEED file ({exc})") from None
+    t0 = min(tr.stats.starttime for tr in head)
+    t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
+    return t0, t1, float(head[0].stats.sampling_rate)
+
+
 def relative_transfer_from_files(
     test_path: str,
     reference_path: str,
@@ -1130,12 +1153,8 @@ def relative_transfer_from_files(
 
     if not (math.isfinite(window_s) and window_s > 0):
         raise ConfigError("window_s", window_s, "> 0")
-    try:
-        head = obspy.read(str(test_path), headonly=True)
-    except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise ConfigError("test record", str(test_path), f"a readable file ({exc})") from None
-    t0 = min(tr.stats.starttime for tr in head)
-    t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
+    t0, t1, fs_head = record_span(test_path)
+    delta = 1.0 / fs_head
     starts, t = [], t0
     while t + window_s <= t1 + 1e-6:
         starts.append(t)
@@ -1146,7 +1165,7 @@ def relative_transfer_from_files(
     flags: list[str] = []
     scale: tuple[float, float] | None = None
     for s0 in starts:
-        s1 = s0 + window_s - 0.5 * head[0].stats.delta
+        s1 = s0 + window_s - 0.5 * delta
         try:
             tw = obspy.read(str(test_path), starttime=s0, endtime=s1, nearest_sample=False)
             rw = obspy.read(str(reference_path), starttime=s0, endtime=s1, nearest_sample=False)
