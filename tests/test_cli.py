@@ -769,6 +769,8 @@ def test_resonance_reads_a_long_record_window_by_window(capsys, tmp_path):
 
 
 def test_bare_command_prints_the_usage(capsys):
-    assert main([]) == 0
-    out = capsys.readouterr().out
-    assert "usage: seislvl" in out and "reproduce" in out and "resonance" in out
+    """Bare `seislvl` prints the usage with every command, and one error line (exit 2)."""
+    code = main([])
+    cap = capsys.readouterr()
+    assert code == 2 and len(cap.err.splitlines()) == 1 and "a command is required" in cap.err
+    assert "usage: seislvl" in cap.out and "reproduce" in cap.out and "resonance" in cap.out

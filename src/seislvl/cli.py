@@ -1641,9 +1641,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     succeeds.
     """
     arguments = sys.argv[1:] if argv is None else list(argv)
-    if not arguments:  # bare `seislvl`: the commands and how to get help on each
+    if not arguments:  # bare `seislvl`: the commands, then the one-line error
         _parser().print_help()
-        return 0
+        print(
+            "seislvl: error: a command is required (listed above; seislvl COMMAND -h)",
+            file=sys.stderr,
+        )
+        return 2
     with warnings.catch_warnings(record=True) as caught:
         try:
             args = _parser().parse_args(arguments)
