@@ -140,3 +140,11 @@ def test_sect_5_2_layout_sensitivity(report):
     assert res["six_sensor_inversion"]["cond_T"] > 100
     pv = res["calibration"]["phase_velocity"]["10-20 Hz"]
     assert pv["true"] == 150.0 and pv["p5"] <= pv["median"] <= pv["p95"]
+
+
+def test_inversion_table_shows_the_curve_not_a_best_point(report):
+    """A best point on the trade-off curve is noise (it moves by up to 100x between runs):
+    the table gives the curve and the accepted ranges, and Fig. 21 says which run it is."""
+    html = (report / "index.html").read_text()
+    assert "accepted kh_g [N/m]" in html and "best kh_g" not in html
+    assert "kv_g drawn too" in html

@@ -708,6 +708,12 @@ def _ground_section(rep: Report) -> None:
     rep.table(["quantity", "paper", "seislvl"], rows)
 
 
+def _log_range(result: Any, name: str) -> str:
+    """The accepted draws' range of one parameter, as 'low-high' (or '-')."""
+    r = result.summary().get(f"accepted_log10_{name}_range")
+    return "-" if not r else f"{10 ** r[0]:.2g}-{10 ** r[1]:.2g}"
+
+
 def _inversion_sections(rep: Report, draws: int) -> None:
     rows, results = [], []
     fig21 = None
@@ -758,9 +764,9 @@ def _inversion_sections(rep: Report, draws: int) -> None:
                 t.a_n_m if t else float("nan"),
                 t.b_n_m_rad if t else float("nan"),
                 res.chi2_min,
-                float(res.best["kh_g"][0]),
-                float(res.best["c_g"][0]),
-                float(res.best["kv_g"][0]),
+                _log_range(fixed, "kh_g"),
+                _log_range(fixed, "c_g"),
+                _log_range(res, "kv_g"),
                 note,
             ]
         )
@@ -777,8 +783,10 @@ def _inversion_sections(rep: Report, draws: int) -> None:
         "frequencies comes only from the unequal leg lengths, since the feet share their "
         "ground parameters here. Any "
         "best point is one of many on the trade-off curve A/kh_g + B/C_g = 1: the data fix "
-        "the curve, not the point. For rows 1 and 6 the paper's fits are compared with the "
-        "curve (0 = on it).",
+        "the curve, not the point, so the table gives the curve (A, B) and the ranges the "
+        "accepted draws span (chi2 <= chi2_min + 5.99), not a best point, which moves by up to "
+        "100x between runs. For rows 1 and 6 the paper's fits are compared with the curve "
+        "(0 = on it).",
     )
     rep.table(
         [
@@ -790,16 +798,18 @@ def _inversion_sections(rep: Report, draws: int) -> None:
             "A [N/m]",
             "B [N m/rad]",
             "chi2_min kv free",
-            "best kh_g",
-            "best C_g",
-            "best kv_g",
+            "accepted kh_g [N/m]",
+            "accepted C_g [N m/rad]",
+            "accepted kv_g (free)",
             "published fit",
         ],
         rows,
     )
     if fig21 is not None:
         ax = plot_trade_off(fig21)
-        ax.set_title("Table 1 row 3 (CNES sand): Fig. 21 analogue", fontsize="small")
+        ax.set_title(
+            "Table 1 row 3 (CNES sand), kv_g drawn too: Fig. 21 analogue", fontsize="small"
+        )
         rep.figure(ax.figure, "fig21_trade_off.png", "Fig. 21 analogue")
 
 
