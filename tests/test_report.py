@@ -147,4 +147,4 @@ def test_inversion_table_shows_the_curve_not_a_best_point(report):
     the table gives the curve and the accepted ranges, and Fig. 21 says which run it is."""
     html = (report / "index.html").read_text()
     assert "accepted kh_g [N/m]" in html and "best kh_g" not in html
-    assert "kv_g drawn too" in html
+    assert "Table 1 row 3, the run with kv_g drawn too" in html

@@ -810,7 +810,11 @@ def _inversion_sections(rep: Report, draws: int) -> None:
         ax.set_title(
             "Table 1 row 3 (CNES sand), kv_g drawn too: Fig. 21 analogue", fontsize="small"
         )
-        rep.figure(ax.figure, "fig21_trade_off.png", "Fig. 21 analogue")
+        rep.figure(
+            ax.figure,
+            "fig21_trade_off.png",
+            "Fig. 21 analogue: Table 1 row 3, the run with kv_g drawn too",
+        )
 
 
 def _resonance_section(rep: Report, quick: bool) -> None:
