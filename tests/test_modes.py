@@ -273,3 +273,13 @@ def test_pair_is_where_a_horizontal_sensor_sees_the_peaks(name):
         n = np.array([np.cos(az), np.sin(az)])
         gain = np.abs(np.einsum("i,ijf,j->f", n, h, n))
         assert f[np.argmax(gain)] == pytest.approx(modes.frequencies_hz[k], abs=0.1), name
+
+
+def test_to_dict_gives_each_modes_horizontal_share(fig13):
+    """The JSON of `seislvl modes` carries what the rule decides on: the horizontal share
+    of every mode, the pair's shares being the two the rule picked."""
+    m = eigenmodes(fig13)
+    d = m.to_dict()
+    assert d["horizontal_share"] == pytest.approx(m.platform_horizontal_share.tolist())
+    i, j = d["horizontal_pair"]
+    assert min(d["horizontal_share"][i], d["horizontal_share"][j]) > 0.9

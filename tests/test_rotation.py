@@ -302,3 +302,18 @@ def test_read_hp3_checks_the_geometry_against_the_records(tmp_path):
     for name, (meta, stream, words) in cases.items():
         with pytest.raises(DataError, match=words):
             read_hp3(variant(name, meta, stream))
+
+
+def test_six_channel_record_with_a_gap_is_refused(near):
+    """A six-channel record merged across a gap (masked samples) is refused, not inverted
+    with the mask dropped."""
+    from seislvl.rotation import outputs_from_stream, six_sensor_stream
+    from seislvl.sensors import default_layout
+
+    m = lvl_motion_from_sensors(get_preset("fig13").config, near)
+    st = six_sensor_stream(m.outputs, m.fs_hz)
+    t0 = st[0].stats.starttime
+    gappy = st.slice(t0, t0 + 3) + st.slice(t0 + 4, t0 + 9)
+    gappy.merge()
+    with pytest.raises(DataError, match="gaps"):
+        outputs_from_stream(gappy, default_layout())

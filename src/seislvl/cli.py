@@ -347,10 +347,8 @@ def _write_layout(layout, path: Path) -> None:
 
 def _layout_lines(layout, freq_hz: float = 15.0) -> list[str]:
     """Lever arms and condition number of the six-sensor inversion (Eq. 22)."""
-    from seislvl.sensors import condition_number, rotation_lever_arms, transfer_matrix
-
-    arms = rotation_lever_arms(layout, freq_hz) * 1e3
-    cond = float(condition_number(transfer_matrix(layout, [freq_hz]))[0])
+    d = _layout_dict(layout, freq_hz)
+    arms, cond = d["lever_arm_mm"], d["cond_T"]
     return [
         f"six-sensor inversion at {freq_hz:g} Hz: lever arm about X {arms[0]:.1f} mm, "
         f"Y {arms[1]:.1f} mm, Z {arms[2]:.1f} mm; cond(T) {cond:.3g} (a rotation error is "

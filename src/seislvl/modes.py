@@ -145,6 +145,7 @@ class Modes:
             "frequencies_hz": self.frequencies_hz.tolist(),
             "labels": list(self.labels),
             "platform_share": self.platform_share.tolist(),
+            "horizontal_share": self.platform_horizontal_share.tolist(),
             "horizontal_direction_deg": [None if np.isnan(x) else float(x) for x in d],
             "horizontal_pair": list(self.horizontal_pair()) if len(self) >= 2 else [],
         }

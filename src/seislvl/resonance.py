@@ -222,6 +222,23 @@ def _unit_scale(x: NDArray) -> float:
     return 2.0 ** -math.frexp(m)[1] if m > 0 and math.isfinite(m) else 1.0
 
 
+def _welch_length(n: int, fs: float, segment_s: float, minimum: int, what: str) -> int:
+    """Samples per Welch segment, after checking that ``n`` samples hold ``minimum``
+    segments (half overlap); the error names the length the estimate needs."""
+    nperseg = round(segment_s * fs)
+    if nperseg < 16 or nperseg > n:
+        raise ConfigError("segment_s", segment_s, f"16 samples to the record length ({n / fs:g} s)")
+    n_seg = _segments(n, nperseg)
+    if n_seg < minimum:
+        raise ConfigError(
+            "record length",
+            f"{n / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
+            f">= {(minimum + 1) * segment_s / 2:g} s for {what} ({minimum} segments), "
+            "or shorter Welch segments (segment_s)",
+        )
+    return nperseg
+
+
 def _segments(n: int, nperseg: int) -> int:
     return max(0, (n - nperseg) // (nperseg // 2) + 1) if n >= nperseg else 0
 
@@ -270,20 +287,7 @@ def relative_transfer(
     (RelativeTransfer, rotation angle [deg] applied to the test sensor's horizontals)
     """
     t, r, fs = check_streams(test, reference)
-    nperseg = round(segment_s * fs)
-    if nperseg < 16 or nperseg > t.shape[1]:
-        raise ConfigError(
-            "segment_s", segment_s, f"16 samples to the record length ({t.shape[1] / fs:g} s)"
-        )
-    n_seg = _segments(t.shape[1], nperseg)
-    if n_seg < MIN_SEGMENTS_TRANSFER:
-        need = (MIN_SEGMENTS_TRANSFER + 1) * segment_s / 2
-        raise ConfigError(
-            "record length",
-            f"{t.shape[1] / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
-            f">= {need:g} s for a transfer function ({MIN_SEGMENTS_TRANSFER} segments), "
-            "or shorter Welch segments (segment_s)",
-        )
+    nperseg = _welch_length(t.shape[1], fs, segment_s, MIN_SEGMENTS_TRANSFER, "a transfer function")
     a, b = _unit_scale(t), _unit_scale(r)  # exact powers of two, undone below
     t *= a  # check_streams returned fresh arrays: scale them in place
     r *= b
@@ -638,17 +642,7 @@ def pick_from_psd(
     slope biases the picks by far less than the 0.3 Hz scatter (Sect. 3.4).
     """
     t, _, fs = check_streams(test)
-    nperseg = round(segment_s * fs)
-    if nperseg < 16 or nperseg > t.shape[1]:
-        raise ConfigError("segment_s", segment_s, "16 samples to the record length")
-    n_seg = _segments(t.shape[1], nperseg)
-    if n_seg < MIN_SEGMENTS_PSD:
-        need = (MIN_SEGMENTS_PSD + 1) * segment_s / 2
-        raise ConfigError(
-            "record length",
-            f"{t.shape[1] / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
-            f">= {need:g} s for a PSD pick ({MIN_SEGMENTS_PSD} segments)",
-        )
+    nperseg = _welch_length(t.shape[1], fs, segment_s, MIN_SEGMENTS_PSD, "a PSD pick")
     a = _unit_scale(t[:2])
     picks = _psd_picks(t[:2] * a, fs, nperseg, band_hz)
     parts = _sub_picks(
@@ -1175,9 +1169,9 @@ def relative_transfer_from_files(
             continue
         try:
             x, y, fs = check_streams(tw, rw)
-            nperseg = round(segment_s * fs)
-            if _segments(x.shape[1], nperseg) < MIN_SEGMENTS_TRANSFER:
-                raise ConfigError("window", f"{x.shape[1] / fs:g} s", "8 Welch segments or more")
+            nperseg = _welch_length(
+                x.shape[1], fs, segment_s, MIN_SEGMENTS_TRANSFER, "a transfer function"
+            )
         except ConfigError as exc:
             spectra.append(None)
             flags.append(str(exc))

@@ -419,8 +419,10 @@ def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray, flo
     rate = fs.pop()
     if max(starts) - min(starts) > 0.5 / rate or len(lengths) != 1:
         raise DataError("start/length", (sorted(starts), sorted(lengths)), "aligned traces")
+    if any(np.ma.isMaskedArray(t.data) for t in trs):
+        raise DataError("record", "gaps (masked traces)", "complete, finite traces")
     y = np.array([np.asarray(t.data, dtype=float) for t in trs])
-    if np.ma.isMaskedArray(y) or not np.all(np.isfinite(y)):
+    if not np.all(np.isfinite(y)):
         raise DataError("record", "gaps or non-finite samples", "complete, finite traces")
     return y, rate
 
