@@ -78,6 +78,13 @@ def test_results_json_pairs_paper_and_model(report):
     assert (report / "fig8_psd_vs_tf.png").exists()
     pv = res["phase_velocity"]["10-20 Hz"]
     assert pv["plane wave, 300 m"] == pytest.approx(150, rel=0.02)
+    for band in ("10-20 Hz", "30-40 Hz"):  # the ground frame equals the feet's plane fit
+        v = res["phase_velocity"][band]
+        assert v["1.13 m, six sensors, LVL response removed"] == pytest.approx(
+            v["1.13 m, uncorrected"], rel=5e-3
+        )
+        ground = res["calibration"]["phase_velocity_ground"][band]
+        assert ground["nominal"] == pytest.approx(v["1.13 m, uncorrected"], rel=5e-3)
     assert "vbb_dip_deg" in res["calibration"]["largest_error_sources"]
 
 
@@ -140,6 +147,11 @@ def test_sect_5_2_layout_sensitivity(report):
     assert res["six_sensor_inversion"]["cond_T"] > 100
     pv = res["calibration"]["phase_velocity"]["10-20 Hz"]
     assert pv["true"] == 150.0 and pv["p5"] <= pv["median"] <= pv["p95"]
+    inward = rows["VBB axes inwards (arms lean outwards)"]["ground_phase_velocity_p5_p95"]
+    for lo, hi in inward.values():  # the variant with the paper's rotation error
+        assert 130 < lo < 158.7 < hi < 185
+    html = (report / "index.html").read_text()
+    assert "ground-frame c p5-p95" in html and "LVL response removed" in html
 
 
 def test_inversion_table_shows_the_curve_not_a_best_point(report):

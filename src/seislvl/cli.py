@@ -1003,6 +1003,7 @@ def _cmd_hp3(args: argparse.Namespace) -> int:
 
 
 def _cmd_rotation(args: argparse.Namespace) -> int:
+    from seislvl.ground_frame import ground_motion_from_platform
     from seislvl.hp3 import read_hp3
     from seislvl.rotation import (
         fit_phase_velocity,
@@ -1040,9 +1041,17 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     fit_feet = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, band_hz=band
     )
-    motion = lvl_motion_from_sensors(_config(args), rec, layout=layout)
+    config = _config(args)
+    motion = lvl_motion_from_sensors(config, rec, layout=layout)
     rate = transverse_axis(rec) @ motion.rotation_rate
     fit_sens = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=band)
+    ground = ground_motion_from_platform(
+        config, motion.acceleration, motion.rotation_rate, motion.fs_hz, feet_xy=rec.feet_xy
+    )
+    fit_ground = fit_phase_velocity(
+        transverse_axis(rec) @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz,
+        band_hz=band,
+    )  # fmt: skip
     out = {
         "band_hz": list(band),
         "sensor_orientation": orientation,
@@ -1051,6 +1060,11 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
             "c_m_s": fit_sens.c_m_s,
             "c_err_m_s": fit_sens.c_err_m_s,
             "fs_hz": motion.fs_hz,
+        },
+        "ground": {
+            "c_m_s": fit_ground.c_m_s,
+            "c_err_m_s": fit_ground.c_err_m_s,
+            **ground.to_dict(),
         },
         "inversion": _layout_dict(layout),
     }
@@ -1068,8 +1082,10 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
         print(
             f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the feet "
             f"{fit_feet.c_m_s:.1f} +- {fit_feet.c_err_m_s:.1f} m/s, from the six sensors "
-            f"(100 sps) {fit_sens.c_m_s:.1f} +- {fit_sens.c_err_m_s:.1f} m/s"
+            f"(100 sps) {fit_sens.c_m_s:.1f} +- {fit_sens.c_err_m_s:.1f} m/s, with the LVL "
+            f"response removed {fit_ground.c_m_s:.1f} +- {fit_ground.c_err_m_s:.1f} m/s"
         )
+        print(str(ground))
         for line in _layout_lines(layout):
             print(line)
     return 0
@@ -1082,7 +1098,10 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
 
     import obspy
 
+    from seislvl.ground_frame import ground_motion_from_platform
     from seislvl.rotation import (
+        MIN_INVERSION_FREQ_HZ,
+        LVLMotion,
         fit_phase_velocity,
         lvl_motion_from_outputs,
         outputs_from_stream,
@@ -1101,14 +1120,29 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
     transverse = np.array([math.sin(a), -math.cos(a), 0.0])  # z x p, p from the source inwards
     rate = transverse @ motion.rotation_rate
     fit = fit_phase_velocity(rate, motion.acceleration[2], fs, band_hz=band)
+    ground = ground_motion_from_platform(
+        _config(args), motion.acceleration, motion.rotation_rate, fs,
+        min_freq_hz=MIN_INVERSION_FREQ_HZ,
+    )  # fmt: skip
+    fit_ground = fit_phase_velocity(
+        transverse @ ground.rotation_rate, ground.acceleration[2], fs, band_hz=band
+    )
     out = {
         "band_hz": list(band),
         "sensor_orientation": orientation,
         "source_azimuth_deg": args.source_azimuth,
         "sensors": {"c_m_s": fit.c_m_s, "c_err_m_s": fit.c_err_m_s, "fs_hz": fs},
+        "ground": {
+            "c_m_s": fit_ground.c_m_s,
+            "c_err_m_s": fit_ground.c_err_m_s,
+            **ground.to_dict(),
+        },
+        "frame_written": args.frame if args.output is not None else None,
         "inversion": _layout_dict(layout),
     }
     if args.output is not None:
+        if args.frame == "ground":
+            motion = LVLMotion(fs, ground.acceleration, ground.rotation_rate, motion.outputs)
         rot = rotation_stream(motion, network=st[0].stats.network, station=st[0].stats.station)
         with atomic_path(args.output, "--output") as tmp:
             rot.write(str(tmp), format="MSEED", encoding="FLOAT64")
@@ -1119,12 +1153,17 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
     print(f"sensor orientations: {orientation}; six channels at {fs:g} sps")
     print(
         f"band {band[0]:g}-{band[1]:g} Hz: phase velocity from the six sensors "
-        f"{fit.c_m_s:.1f} +- {fit.c_err_m_s:.1f} m/s (source azimuth {args.source_azimuth:g} deg)"
+        f"{fit.c_m_s:.1f} +- {fit.c_err_m_s:.1f} m/s (source azimuth {args.source_azimuth:g} deg), "
+        f"with the LVL response removed {fit_ground.c_m_s:.1f} +- {fit_ground.c_err_m_s:.1f} m/s"
     )
+    print(str(ground))
     for line in _layout_lines(layout):
         print(line)
     if args.output is not None:
-        print(f"wrote {args.output}: rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)")
+        print(
+            f"wrote {args.output}: {args.frame} rotation rates about X, Y, Z [rad/s] "
+            "(?J1, ?J2, ?JZ)"
+        )
     return 0
 
 
@@ -1151,12 +1190,14 @@ def _cmd_calibration(args: argparse.Namespace) -> int:
             f"rotation {100 * rot:.1f} %, vertical rotation {100 * rot_z:.1f} % (of the "
             "transverse rotation)"
         )
-    for band, v in summary["phase_velocity"].items():
-        true = "" if v["true"] is None else f" (true {v['true']:g} m/s)"
-        print(
-            f"{band}: phase velocity p5-p50-p95 {v['p5']:.1f} / {v['median']:.1f} / "
-            f"{v['p95']:.1f} m/s, without calibration errors {v['nominal']:.1f} m/s{true}"
-        )
+    for key, frame in (("phase_velocity", "platform"), ("phase_velocity_ground", "ground")):
+        for band, v in summary[key].items():
+            true = "" if v["true"] is None else f" (true {v['true']:g} m/s)"
+            print(
+                f"{band}: phase velocity ({frame} motion) p5-p50-p95 {v['p5']:.1f} / "
+                f"{v['median']:.1f} / {v['p95']:.1f} m/s, without calibration errors "
+                f"{v['nominal']:.1f} m/s{true}"
+            )
     print("largest rotation error sources: " + ", ".join(summary["largest_error_sources"]))
     for line in _layout_lines(layout):
         print(line)
@@ -1522,6 +1563,13 @@ def _parser() -> argparse.ArgumentParser:
         "--output",
         metavar="ROT.mseed",
         help="six-channel records: write the rotation rates (?J1, ?J2, ?JZ) as MiniSEED",
+    )
+    s.add_argument(
+        "--frame",
+        choices=("platform", "ground"),
+        default="platform",
+        help="which rotation -o writes: the platform's (Eq. 22 inverted) or the ground's "
+        "(the LVL's mechanical response of the configuration removed); default platform",
     )
     _add_data_arg(s)
     _add_config_args(s)

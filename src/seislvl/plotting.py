@@ -464,28 +464,43 @@ def plot_rotation_fit(
     return ax
 
 
-def plot_phase_velocity_histograms(result: object, *, fig: Figure | None = None) -> Figure:
+def plot_phase_velocity_histograms(
+    result: object, *, fig: Figure | None = None, frame: str = "platform"
+) -> Figure:
     """Fig. 26: phase velocities fitted under random calibration errors, one panel per band,
-    with the true velocity of the wavefield and the value without calibration errors."""
+    with the true velocity of the wavefield and the value without calibration errors.
+
+    ``frame`` is ``"platform"`` (Eq. 20 on the platform motion, as the paper), ``"ground"``
+    (the LVL's response removed) or ``"both"`` (two rows).
+    """
+    frames = {"platform": ("", "platform"), "ground": ("_ground", "ground")}
+    if frame not in (*frames, "both"):
+        raise ValueError(f"frame: {frame!r}, allowed: platform, ground, both")
+    rows = list(frames.values()) if frame == "both" else [frames[frame]]
     bands = list(result.phase_velocity)
     if fig is None:
-        fig = plt.figure(figsize=(4 * len(bands), 3.2), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(1, len(bands)))
+        fig = plt.figure(figsize=(4 * len(bands), 3.2 * len(rows)), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(len(rows), len(bands)))
     true = getattr(result, "true_phase_velocity", float("nan"))
-    for ax, b in zip(axes, bands, strict=True):
-        v = result.phase_velocity[b]
-        lo, hi = np.percentile(v, [5, 95])
-        ax.hist(v[(v > lo - (hi - lo)) & (v < hi + (hi - lo))], bins=30, color="tab:blue")
-        if np.isfinite(true):
-            ax.axvline(true, color="k", lw=1.2, label=f"true {true:g} m/s")
-        nominal = getattr(result, "nominal_phase_velocity", {}).get(b)
-        if nominal is not None:
-            ax.axvline(nominal, color="tab:red", ls="--", lw=1.0, label=f"no error {nominal:.0f}")
-        ax.axvspan(lo, hi, color="0.85", zorder=0, label="p5-p95")
-        ax.set_xlabel("phase velocity [m/s]")
-        ax.set_ylabel("count")
-        ax.set_title(f"{b[0]:g}-{b[1]:g} Hz ({v.size} draws)", fontsize="small")
-        ax.legend(fontsize="x-small")
+    for (suffix, label), row in zip(rows, axes, strict=True):
+        values = getattr(result, f"phase_velocity{suffix}")
+        nominals = getattr(result, f"nominal_phase_velocity{suffix}", {})
+        for ax, b in zip(row, bands, strict=True):
+            v = values[b]
+            lo, hi = np.percentile(v, [5, 95])
+            ax.hist(v[(v > lo - (hi - lo)) & (v < hi + (hi - lo))], bins=30, color="tab:blue")
+            if np.isfinite(true):
+                ax.axvline(true, color="k", lw=1.2, label=f"true {true:g} m/s")
+            nominal = nominals.get(b)
+            if nominal is not None:
+                ax.axvline(
+                    nominal, color="tab:red", ls="--", lw=1.0, label=f"no error {nominal:.0f}"
+                )
+            ax.axvspan(lo, hi, color="0.85", zorder=0, label="p5-p95")
+            ax.set_xlabel("phase velocity [m/s]")
+            ax.set_ylabel("count")
+            ax.set_title(f"{b[0]:g}-{b[1]:g} Hz, {label} motion ({v.size} draws)", fontsize="small")
+            ax.legend(fontsize="x-small")
     return fig
 
 

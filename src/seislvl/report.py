@@ -889,6 +889,7 @@ def _resonance_section(rep: Report, quick: bool) -> None:
 
 
 def _rotation_section(rep: Report, quick: bool) -> None:
+    from seislvl.ground_frame import ground_motion_from_platform
     from seislvl.hp3 import fig24_distance_m, hp3_wavefield
     from seislvl.rotation import (
         calibration_monte_carlo,
@@ -908,7 +909,11 @@ def _rotation_section(rep: Report, quick: bool) -> None:
     paper = {(10.0, 20.0): 141.0, (30.0, 40.0): 131.0}
     rows, results = [], {}
     motion = lvl_motion_from_sensors(config, near)
-    rate = transverse_axis(near) @ motion.rotation_rate
+    tvec = transverse_axis(near)
+    rate = tvec @ motion.rotation_rate
+    ground = ground_motion_from_platform(
+        config, motion.acceleration, motion.rotation_rate, motion.fs_hz
+    )
     fits23 = {}
     for b in bands:
         vals = {}
@@ -923,9 +928,12 @@ def _rotation_section(rep: Report, quick: bool) -> None:
             ).c_m_s
         fits23[b] = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=b)
         vals[f"{d_near:.2f} m, six sensors at 100 sps"] = fits23[b].c_m_s
+        vals[f"{d_near:.2f} m, six sensors, LVL response removed"] = fit_phase_velocity(
+            tvec @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=b
+        ).c_m_s
         results[f"{b[0]:g}-{b[1]:g} Hz"] = vals
         rows += [
-            [f"{b[0]:g}-{b[1]:g} Hz", k, v, paper[b] if "sensors" in k else ""]
+            [f"{b[0]:g}-{b[1]:g} Hz", k, v, paper[b] if k.endswith("100 sps") else ""]
             for k, v in vals.items()
         ]
     rep.results["phase_velocity"] = results
@@ -942,7 +950,11 @@ def _rotation_section(rep: Report, quick: bool) -> None:
         "kv_g = 1e6 N/m) make the LVL rotate more than the ground at 30-40 Hz, where Eq. 20 "
         "then fails. The default layout's inversion has lever arms of "
         f"{arms[0]:.1f} / {arms[1]:.1f} / {arms[2]:.1f} mm about X / Y / Z and cond(T) "
-        f"{cond:.0f} at 15 Hz: the transverse axis (Y here) is barely sensed.",
+        f"{cond:.0f} at 15 Hz: the transverse axis (Y here) is barely sensed. Removing the "
+        "LVL's mechanical response with the model (its response to rigid ground motion, "
+        "seislvl.ground_frame) gives Eq. 20 the ground's motion: the estimate then equals "
+        "the plane fit through the feet without correction, in both bands. The remaining "
+        "+6 % at 1.13 m is the wavefront's curvature across the feet (300 m away: 150 m/s).",
     )
     rep.table(["band", "estimate", "c [m/s]", "paper [m/s]"], rows)
     fig, axes = plt.subplots(2, 2, figsize=(12, 6), layout="constrained", sharex="col")
@@ -974,7 +986,17 @@ def _rotation_section(rep: Report, quick: bool) -> None:
         "sensor-output error) over the lever arm, and the default layout's lever arm about "
         f"the transverse axis is {arms[1]:.1f} mm (see the layout sensitivity below). "
         "Frequencies below 1 Hz are not inverted (the VBB gravity term makes T singular "
-        f"there). Largest sources: {', '.join(summ['largest_error_sources'])}.",
+        f"there). Largest sources: {', '.join(summ['largest_error_sources'])}. "
+        "Phase velocity: Eq. 20 on the platform motion, as the paper, gives "
+        + " and ".join(f"{v['nominal']:.0f}" for v in summ["phase_velocity"].values())
+        + " m/s without calibration errors (10-20 and 30-40 Hz); the rocking modes near "
+        "42 Hz make the platform rotate more than the ground in 30-40 Hz. With the LVL's "
+        "response removed (ground motion) it gives "
+        + " and ".join(f"{v['nominal']:.0f}" for v in summ["phase_velocity_ground"].values())
+        + " m/s, high by the wavefront's curvature across the feet. The spread about it "
+        "follows the rotation error, which the default layout makes large; the layout "
+        "sensitivity below gives it for each variant, the paper's +-10 % of the true value "
+        "holds in none (the no-error estimate is already about +6 %).",
     )
     rep.table(
         [
@@ -986,18 +1008,31 @@ def _rotation_section(rep: Report, quick: bool) -> None:
         rows,
     )
     rep.table(
-        ["band", "c p5 [m/s]", "median", "p95", "no calibration error", "true", "p5, p95 vs true"],
+        [
+            "band",
+            "motion",
+            "c p5 [m/s]",
+            "median",
+            "p95",
+            "no calibration error",
+            "true",
+            "p5, p95 vs true",
+            "p5, p95 vs no error",
+        ],
         [
             [
                 band,
+                frame,
                 v["p5"],
                 v["median"],
                 v["p95"],
                 v["nominal"],
                 v["true"],
                 ", ".join(f"{100 * x:+.0f} %" for x in v["p5_p95_relative_to_true"]),
+                ", ".join(f"{100 * x:+.0f} %" for x in v["p5_p95_relative_to_nominal"]),
             ]
-            for band, v in summ["phase_velocity"].items()
+            for key, frame in (("phase_velocity", "platform"), ("phase_velocity_ground", "ground"))
+            for band, v in summ[key].items()
         ],
     )
     rep.table(
@@ -1015,9 +1050,10 @@ def _rotation_section(rep: Report, quick: bool) -> None:
         "Fig. 25 analogue: calibration noise in the time domain, 30-40 Hz",
     )
     rep.figure(
-        plot_phase_velocity_histograms(cal),
+        plot_phase_velocity_histograms(cal, frame="both"),
         "fig26_phase_velocity.png",
-        "Fig. 26 analogue: phase velocity under calibration errors (black: true velocity)",
+        "Fig. 26 analogue: phase velocity under calibration errors, platform motion (top) "
+        "and ground motion (bottom); black: true velocity",
     )
 
     sens = layout_sensitivity(config, near, draws=20 if quick else 60)
@@ -1025,6 +1061,12 @@ def _rotation_section(rep: Report, quick: bool) -> None:
 
     def err(row: dict, band: str) -> str:
         return "singular" if row["singular"] else f"{100 * row['rotation_error'][band]:.1f}"
+
+    def spread(row: dict, band: str) -> str:
+        if row["singular"]:
+            return "-"
+        lo, hi = row["ground_phase_velocity_p5_p95"][band]
+        return f"{lo:.0f} to {hi:.0f}"
 
     rep.section(
         "Sect. 5.2: what the rotation error depends on (layout sensitivity)",
@@ -1043,6 +1085,8 @@ def _rotation_section(rep: Report, quick: bool) -> None:
             "lever arm X/Y/Z [mm]",
             "rotation error 10-20 Hz [%]",
             "30-40 Hz [%]",
+            "ground-frame c p5-p95, 10-20 Hz [m/s]",
+            "30-40 Hz [m/s]",
         ],
         [
             [
@@ -1051,6 +1095,8 @@ def _rotation_section(rep: Report, quick: bool) -> None:
                 "-" if r["singular"] else "/".join(f"{x:.1f}" for x in r["lever_arm_mm"]),
                 err(r, "10-20 Hz"),
                 err(r, "30-40 Hz"),
+                spread(r, "10-20 Hz"),
+                spread(r, "30-40 Hz"),
             ]
             for r in sens
         ],

@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
+from seislvl.ground_frame import platform_rigid_response, solve_rigid
 from seislvl.hp3 import HP3Record
 from seislvl.sensors import Sensor, SensorLayout, default_layout, sensor_response, transfer_matrix
 from seislvl.transfer import frequency_response
@@ -502,7 +503,8 @@ class CalibrationResult:
         fits; the vertical rotation's error is divided by the transverse rotation's RMS
         (a Rayleigh wave hardly rotates about the vertical, so its own RMS is near zero).
     phase_velocity
-        ``{band: (n_draws,) fitted c}`` for each band (Eq. 20 on the estimated motion).
+        ``{band: (n_draws,) fitted c}`` for each band: Eq. 20 on the estimated platform
+        motion, as the paper does.
     one_at_a_time
         ``{error name: (3,) median RMS ratio}`` in the first band with only that error on.
     nominal_phase_velocity
@@ -516,6 +518,9 @@ class CalibrationResult:
         (3, n) the true quantities.
     traces
         (n_kept, 3, n) the estimated quantities of the first draws (Fig. 25).
+    phase_velocity_ground, nominal_phase_velocity_ground
+        The same with the LVL's mechanical response removed from each estimate
+        (:mod:`seislvl.ground_frame`): Eq. 20 on the ground's rigid-body motion.
     """
 
     freq_hz: NDArray
@@ -529,6 +534,8 @@ class CalibrationResult:
     fs_hz: float
     truth: NDArray
     traces: NDArray
+    phase_velocity_ground: dict[tuple[float, float], NDArray]
+    nominal_phase_velocity_ground: dict[tuple[float, float], float]
 
     def largest_error_sources(self, k: int = 3) -> list[str]:
         """The ``k`` error types with the largest rotation RMS ratio alone (first band)."""
@@ -538,7 +545,7 @@ class CalibrationResult:
         """JSON-ready: medians and 95th percentiles of the RMS ratios, the phase-velocity
         percentiles (also relative to the true velocity) and the largest error sources."""
 
-        def pv(b: tuple[float, float], v: NDArray) -> dict[str, Any]:
+        def pv(v: NDArray, nominal: float) -> dict[str, Any]:
             p5, p50, p95 = (float(x) for x in np.percentile(v, [5, 50, 95]))
             true = self.true_phase_velocity
             rel = [p5 / true - 1, p95 / true - 1] if math.isfinite(true) else [None, None]
@@ -546,9 +553,10 @@ class CalibrationResult:
                 "median": p50,
                 "p5": p5,
                 "p95": p95,
-                "nominal": self.nominal_phase_velocity[b],
+                "nominal": nominal,
                 "true": true if math.isfinite(true) else None,
                 "p5_p95_relative_to_true": rel,
+                "p5_p95_relative_to_nominal": [p5 / nominal - 1, p95 / nominal - 1],
             }
 
         return {
@@ -562,7 +570,12 @@ class CalibrationResult:
                 for b, v in self.rms_ratio.items()
             },
             "phase_velocity": {
-                f"{b[0]:g}-{b[1]:g} Hz": pv(b, v) for b, v in self.phase_velocity.items()
+                f"{b[0]:g}-{b[1]:g} Hz": pv(v, self.nominal_phase_velocity[b])
+                for b, v in self.phase_velocity.items()
+            },
+            "phase_velocity_ground": {
+                f"{b[0]:g}-{b[1]:g} Hz": pv(v, self.nominal_phase_velocity_ground[b])
+                for b, v in self.phase_velocity_ground.items()
             },
             "one_at_a_time": {k: v.tolist() for k, v in self.one_at_a_time.items()},
             "largest_error_sources": self.largest_error_sources(),
@@ -587,6 +600,10 @@ def calibration_monte_carlo(
     transfer matrix.  All at 100 sps after decimation, as recorded.  Frequencies below
     ``min_freq_hz`` are left out of the inversion (and so of the errors), where the VBB
     gravity term makes the matrix singular.  The seed defaults to 0.
+
+    Each estimate gives two phase velocities per band: Eq. 20 on the platform motion (the
+    paper's) and on the ground's rigid-body motion after removing the LVL's response with
+    the nominal ``config`` (:func:`seislvl.ground_frame.solve_rigid`).
     """
     layout = default_layout() if layout is None else layout
     errors = dict(CALIBRATION_ERRORS if errors is None else errors)
@@ -610,6 +627,13 @@ def calibration_monte_carlo(
     xs[:, ~keep] = 0.0  # the truth and the estimate cover the same band
     t_nom = np.moveaxis(transfer_matrix(layout, ff[keep]), -1, 0)
     tvec = transverse_axis(record)
+    h_rigid = platform_rigid_response(config, ff[keep], feet_xy=record.feet_xy).values
+
+    def to_ground(x_spec: NDArray) -> NDArray:
+        g = np.zeros_like(x_spec)
+        g[:, keep] = solve_rigid(h_rigid, x_spec[:, keep])[0]
+        return g
+
     sos = {b: scipy.signal.butter(5, b, btype="band", fs=fs, output="sos") for b in phase_bands}
 
     def quantities(x_spec: NDArray) -> NDArray:
@@ -621,7 +645,7 @@ def calibration_monte_carlo(
     spec = lambda v: np.abs(np.fft.rfft(v, mfft, axis=-1))  # noqa: E731
     signal = spec(truth)
 
-    def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray]:
+    def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray, NDArray]:
         t_true = np.moveaxis(transfer_matrix(_perturb(layout, rng, err), ff[keep]), -1, 0)
         y = np.einsum("fij,jf->if", t_true, xs[:, keep])
         x_est = np.zeros_like(xs)
@@ -634,20 +658,24 @@ def calibration_monte_carlo(
             den = scipy.signal.sosfiltfilt(sb, truth)
             den[2] = den[1]  # a Rayleigh wave hardly rotates about the vertical: compare
             ratios[b] = np.sqrt((num**2).sum(axis=1) / (den**2).sum(axis=1))  # with Omega_t
-        return e, ratios, est
+        return e, ratios, est, quantities(to_ground(x_est))
 
     err_spectra = []
     kept = []
     rms: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
     fits: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
+    fits_ground: dict[tuple[float, float], list] = {b: [] for b in phase_bands}
     for k in range(draws):
-        e, r, est = one_draw(errors)
+        e, r, est, est_ground = one_draw(errors)
         err_spectra.append(e)
         if k < _KEPT_TRACES:
             kept.append(est)
         for b in phase_bands:
             rms[b].append(r[b])
             fits[b].append(fit_phase_velocity(est[1], est[0], fs, band_hz=b).c_m_s)
+            fits_ground[b].append(
+                fit_phase_velocity(est_ground[1], est_ground[0], fs, band_hz=b).c_m_s
+            )
     first = phase_bands[0]
     single = {}
     for name in errors:
@@ -656,6 +684,10 @@ def calibration_monte_carlo(
             [one_draw(only)[1][first] for _ in range(one_at_a_time_draws)], axis=0
         )
     nominal = {b: fit_phase_velocity(truth[1], truth[0], fs, band_hz=b).c_m_s for b in phase_bands}
+    g_truth = quantities(to_ground(xs))
+    nominal_ground = {
+        b: fit_phase_velocity(g_truth[1], g_truth[0], fs, band_hz=b).c_m_s for b in phase_bands
+    }
     c = record.phase_velocity
     return CalibrationResult(
         ff,
@@ -669,6 +701,8 @@ def calibration_monte_carlo(
         float(fs),
         truth,
         np.array(kept),
+        {b: np.array(v) for b, v in fits_ground.items()},
+        nominal_ground,
     )
 
 
@@ -722,6 +756,9 @@ def layout_sensitivity(
         row["acceleration_error"] = {b: v[0] for b, v in summ["rms_ratio_median"].items()}
         row["phase_velocity_p5_p95"] = {
             b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity"].items()
+        }
+        row["ground_phase_velocity_p5_p95"] = {
+            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity_ground"].items()
         }
         rows.append(row)
     return rows
