@@ -8,7 +8,7 @@ kv_g 1e5-1e8 N/m):
   extrapolated to 1e6 draws);
 * ``numpy.linalg.eigh`` batched over stacked 21 x 21 mass-normalised matrices (a subsample,
   extrapolated);
-* :func:`seislvl.forward.horizontal_modes` (compiled once and cached on disk; certified
+* :func:`seislvl.ground.forward.horizontal_modes` (compiled once and cached on disk; certified
   answers, uncertified draws re-solved by the 21-DOF solver, their number printed; best of
   ``--repeat`` runs);
 
@@ -24,9 +24,8 @@ import time
 import numpy as np
 import scipy.linalg
 
-from seislvl.forward import forward_geometry, horizontal_modes
-from seislvl.matrices import ground_stiffness_basis, mass_matrix, structural_stiffness
-from seislvl.presets import get_preset
+from seislvl.ground import forward_geometry, horizontal_modes
+from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix, structural_stiffness
 
 
 def _draws(rng: np.random.Generator, n: int, per_foot: bool) -> tuple[np.ndarray, ...]:

@@ -22,11 +22,11 @@ from pathlib import Path
 
 _PEAK = "import resource; print('PEAK_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
 _WINDOWED = (
-    "from seislvl.resonance import relative_transfer_from_files as f, pick_from_transfer as p;"
+    "from seislvl.records import relative_transfer_from_files as f, pick_from_transfer as p;"
     "w = f('{d}/LVL.mseed', '{d}/REF.mseed', window_s=3600); print(p(w.transfer).statement());"
 )
 _WHOLE = (
-    "import obspy; from seislvl.resonance import relative_transfer as f, pick_from_transfer as p;"
+    "import obspy; from seislvl.records import relative_transfer as f, pick_from_transfer as p;"
     "tf, a = f(obspy.read('{d}/LVL.mseed'), obspy.read('{d}/REF.mseed'));"
     "print(p(tf).statement());"
 )
@@ -49,7 +49,7 @@ def main() -> None:
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as d:
         synth = (
-            "from seislvl.cli import main; main(['synth-noise', '--preset', 'fig13', "
+            "from seislvl.cli.commands import main; main(['synth-noise', '--preset', 'fig13', "
             f"'--hours', '{args.hours}', '--fs', '{args.fs}', '-o', '{d}'])\n"
         )
         t, gib, _ = _run(synth)

@@ -15,9 +15,7 @@ import numpy as np
 import scipy.linalg
 from timing import median_time
 
-from seislvl.config import LVLConfig
-from seislvl.matrices import mass_matrix, stiffness_matrix
-from seislvl.modes import eigenmodes
+from seislvl.model import LVLConfig, eigenmodes, mass_matrix, stiffness_matrix
 
 
 def main() -> None:

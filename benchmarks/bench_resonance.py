@@ -13,9 +13,8 @@ import time
 import numpy as np
 import obspy
 
-from seislvl.presets import get_preset
-from seislvl.resonance import track_resonances
-from seislvl.synthetic import synthetic_lab_record
+from seislvl.model import get_preset
+from seislvl.records import synthetic_lab_record, track_resonances
 
 
 def _long_record(hours: int, fs: float) -> tuple[obspy.Stream, obspy.Stream]:

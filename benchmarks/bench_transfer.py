@@ -12,8 +12,8 @@ import argparse
 import numpy as np
 from timing import median_time
 
-from seislvl.presets import get_preset
-from seislvl.sensors import default_layout, sensor_response
+from seislvl.frequency import default_layout, sensor_response
+from seislvl.model import get_preset
 
 
 def main() -> None:

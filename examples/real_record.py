@@ -24,8 +24,7 @@ import obspy
 from seislvl import eigenmodes, get_preset
 from seislvl.data import data_file
 from seislvl.plotting import plot_horizontal_psd
-from seislvl.resonance import check_band, pick_from_psd, prepare_record
-from seislvl.synthetic import synthetic_lab_record
+from seislvl.records import check_band, pick_from_psd, prepare_record, synthetic_lab_record
 
 out_dir = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
 out_dir.mkdir(parents=True, exist_ok=True)

@@ -7,7 +7,7 @@ matplotlib.use("Agg")
 import pytest
 
 from seislvl.data import DATA_ENV, INSIGHT_FILES, find_data_dir
-from seislvl.presets import get_preset
+from seislvl.model import get_preset
 
 
 @pytest.fixture

@@ -5,11 +5,16 @@ import dataclasses
 import numpy as np
 import pytest
 
-from seislvl.bodies import lvl_bodies
-from seislvl.config import LVLConfig
-from seislvl.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
-from seislvl.modes import solve_modes
-from seislvl.presets import PRESETS
+from seislvl.model import (
+    PRESETS,
+    LVLConfig,
+    constraint_matrix,
+    dof_names,
+    lvl_bodies,
+    mass_matrix,
+    solve_modes,
+    stiffness_matrix,
+)
 
 
 def _parallel(m, r):

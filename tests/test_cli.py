@@ -10,9 +10,7 @@ import numpy as np
 import pytest
 
 from seislvl.cli import main
-from seislvl.config import load_config
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS, get_preset
+from seislvl.model import PRESETS, eigenmodes, get_preset, load_config
 
 
 def run(capsys, *argv):
@@ -121,7 +119,7 @@ def test_errors_are_one_line_exit_2(capsys, argv, needle):
 
 def test_console_script_entry_point():
     proc = subprocess.run(
-        [sys.executable, "-m", "seislvl.cli", "modes", "--set", "q=0"],
+        [sys.executable, "-m", "seislvl.cli.commands", "modes", "--set", "q=0"],
         capture_output=True,
         text=True,
         check=False,
@@ -327,7 +325,7 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
 def test_resonance_from_an_sds_archive(capsys, tmp_path):
     """Records written into an SDS tree (ROOT/YEAR/NET/STA/CHA.D/NET.STA.LOC.CHA.D.YEAR.DOY)
     are read back through ObsPy's SDS client."""
-    from seislvl.synthetic import synthetic_lab_record
+    from seislvl.records import synthetic_lab_record
 
     rec = synthetic_lab_record(get_preset("fig14").config, hours=0.25, seed=3)
     for st in (rec.test, rec.reference):
@@ -551,7 +549,7 @@ def test_error_boundary_gives_one_line(capsys, monkeypatch, exc):
         warnings.warn("overflow encountered in multiply", RuntimeWarning, stacklevel=1)
         raise exc
 
-    monkeypatch.setattr("seislvl.cli.eigenmodes", fail)
+    monkeypatch.setattr("seislvl.cli.commands.eigenmodes", fail)
     code, out, err = run(capsys, "modes")
     assert _one_error_line(code, out, err), err  # the warning is not shown on exit 2
     assert "Traceback" not in err and "RuntimeWarning" not in err
@@ -566,13 +564,13 @@ def test_warnings_are_shown_when_the_command_succeeds(capsys, monkeypatch):
         warnings.warn("a warning on the way", UserWarning, stacklevel=1)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr("seislvl.cli.eigenmodes", noisy)
+    monkeypatch.setattr("seislvl.cli.commands.eigenmodes", noisy)
     code, out, err = run(capsys, "modes", "--json")
     assert code == 0 and json.loads(out) and "a warning on the way" in err
 
 
 def test_json_has_no_nan_or_inf(capsys):
-    from seislvl.cli import _print_json
+    from seislvl.cli.commands import _print_json
 
     _print_json({"a": [1.0, float("nan"), np.float64("inf")], "b": {"c": -np.inf}, "d": 2})
     out = capsys.readouterr().out
@@ -613,7 +611,9 @@ def test_plot_paths_refused_before_computing(capsys, tmp_path, monkeypatch, bad)
     (tmp_path / "DIR").mkdir()
     (tmp_path / "FILE").write_text("x")
     called = []
-    monkeypatch.setattr("seislvl.transfer.frequency_response", lambda *a, **k: called.append(1))
+    monkeypatch.setattr(
+        "seislvl.frequency.transfer.frequency_response", lambda *a, **k: called.append(1)
+    )
     code, out, err = run(capsys, "tf", "--plot", bad)
     assert _one_error_line(code, out, err) and "--plot" in err and not called
     assert sorted(os.listdir(tmp_path)) == ["DIR", "FILE"]
@@ -641,7 +641,7 @@ def test_config_output_is_atomic_and_checked(capsys, tmp_path):
 def test_synth_noise_folder_is_written_whole(capsys, tmp_path, monkeypatch):
     """A failure after the first MiniSEED file: nothing appears in the output folder (other
     files there are kept)."""
-    import seislvl.synthetic as synthetic
+    import seislvl.records.synthetic as synthetic
 
     out_dir = tmp_path / "rec"
     out_dir.mkdir()
@@ -666,7 +666,7 @@ def test_synth_noise_folder_is_written_whole(capsys, tmp_path, monkeypatch):
 
 
 def test_report_is_written_whole_or_not_at_all(capsys, tmp_path, monkeypatch):
-    import seislvl.report as report
+    import seislvl.report.build as report
     from seislvl.errors import SolverError
 
     out_dir = tmp_path / "rep"

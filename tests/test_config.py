@@ -6,11 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.config import (
+from seislvl.errors import ConfigError
+from seislvl.model import (
     KH_P_EXTRACTED_N_M,
     KH_P_RETRACTED_N_M,
     LEG_LENGTH_MAX_M,
     LEG_LENGTH_MIN_M,
+    PRESETS,
     LVLConfig,
     config_from_dict,
     config_to_dict,
@@ -21,8 +23,6 @@ from seislvl.config import (
     save_config,
     with_fields,
 )
-from seislvl.errors import ConfigError
-from seislvl.presets import PRESETS
 
 
 def test_defaults_follow_table2():
@@ -222,7 +222,7 @@ def test_non_utf8_config_is_one_error(tmp_path):
 
 @pytest.mark.parametrize("field", ["kv_p", "kh_p", "kr_p", "kv_g", "kh_g", "c_g"])
 def test_stiffness_upper_bound(field):
-    from seislvl.config import STIFFNESS_MAX
+    from seislvl.model import STIFFNESS_MAX
 
     assert getattr(LVLConfig(**{field: STIFFNESS_MAX}), field) == (STIFFNESS_MAX,) * 3
     assert getattr(LVLConfig(**{field: math.inf}), field) == (math.inf,) * 3
@@ -232,7 +232,7 @@ def test_stiffness_upper_bound(field):
 
 
 def test_q_lower_bound():
-    from seislvl.config import Q_MIN
+    from seislvl.model import Q_MIN
 
     assert LVLConfig(q=Q_MIN).q == Q_MIN and LVLConfig(q=math.inf).q == math.inf
     for bad in (0.999, 1e-308, 0.0, -1.0, math.nan, -math.inf):

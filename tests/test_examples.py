@@ -7,8 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from seislvl.modes import eigenmodes
-from seislvl.presets import get_preset
+from seislvl.model import eigenmodes, get_preset
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -42,7 +41,7 @@ def test_real_record_example(tmp_path, vbb_record_path):
 def test_example_configuration_lists_every_field_and_is_the_fig13_fit():
     """examples/fig13_all_fields.toml names every field of LVLConfig (two optional ones
     commented) and loads to exactly the fig13 preset."""
-    from seislvl.config import FIELD_NAMES, load_config
+    from seislvl.model.config import FIELD_NAMES, load_config
 
     path = EXAMPLES / "fig13_all_fields.toml"
     text = path.read_text()
@@ -52,7 +51,7 @@ def test_example_configuration_lists_every_field_and_is_the_fig13_fit():
 
 def test_example_measured_gain_draws_with_tf(tmp_path):
     from seislvl.cli import main
-    from seislvl.transfer import load_measured_gain
+    from seislvl.frequency import load_measured_gain
 
     f, g = load_measured_gain(str(EXAMPLES / "measured_gain.csv"))
     assert f.size == g.size >= 5 and np.all(g > 0)

@@ -6,23 +6,23 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.config import (
-    LEG_LENGTH_MAX_M,
-    LEG_LENGTH_MIN_M,
-    TABLE2_INERTIA_KG_M2,
-    TABLE2_TOTAL_MASS_KG,
-    LVLConfig,
-)
 from seislvl.errors import ConfigError
-from seislvl.forward import (
+from seislvl.ground.forward import (
     _compiled,
     forward_geometry,
     horizontal_frequencies,
     horizontal_modes,
 )
-from seislvl.matrices import _link_rows, _link_stiffness, mass_matrix
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS
+from seislvl.model import (
+    LEG_LENGTH_MAX_M,
+    LEG_LENGTH_MIN_M,
+    PRESETS,
+    TABLE2_INERTIA_KG_M2,
+    TABLE2_TOTAL_MASS_KG,
+    LVLConfig,
+    eigenmodes,
+)
+from seislvl.model.matrices import _link_rows, _link_stiffness, mass_matrix
 
 EPS = np.finfo(float).eps
 

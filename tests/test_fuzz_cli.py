@@ -4,7 +4,8 @@ error (``seislvl: error: ...``), never a traceback, and leaves no file behind.
 The table below crosses every subcommand with bad numbers (NaN, infinities, out-of-range,
 negative, huge, not numbers), wrong types in configuration files, missing and unreadable
 inputs, non-UTF-8 files and unwritable outputs; the hypothesis tests throw generated text and
-numbers at the options and at ``--set``.  All run in process through :func:`seislvl.cli.main`.
+numbers at the options and at ``--set``.  All run in process through
+:func:`seislvl.cli.commands.main`.
 """
 
 from __future__ import annotations

@@ -7,8 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from seislvl.errors import ConfigError
-from seislvl.geometry import ground_tilt, leg_axis_xy, level_leg_lengths
-from seislvl.presets import TABLE1
+from seislvl.model import TABLE1, ground_tilt, leg_axis_xy, level_leg_lengths
 
 
 @pytest.mark.parametrize("row", TABLE1, ids=lambda r: f"row{r.number}")

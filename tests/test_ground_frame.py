@@ -8,18 +8,15 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from seislvl.errors import ConfigError
-from seislvl.geometry import leg_axis_xy
-from seislvl.ground_frame import (
+from seislvl.model import get_preset, leg_axis_xy
+from seislvl.rotation import (
     GroundMotion,
+    fit_phase_velocity,
     ground_motion_from_platform,
+    hp3_wavefield,
+    lvl_motion_from_sensors,
     platform_rigid_response,
     rigid_feet_operator,
-)
-from seislvl.hp3 import hp3_wavefield
-from seislvl.presets import get_preset
-from seislvl.rotation import (
-    fit_phase_velocity,
-    lvl_motion_from_sensors,
     rotation_from_feet,
     transverse_axis,
 )
@@ -156,8 +153,8 @@ def test_paper_case_phase_velocity_spread(fig13):
     neither band, and the spread about the no-error value holds +-11 % / +-6 %.  The platform
     frame of the paper gives 139.9 / 61.2 m/s without errors: at 30-40 Hz the rocking modes
     make it useless."""
+    from seislvl.frequency import layout_variants
     from seislvl.rotation import calibration_monte_carlo
-    from seislvl.sensors import layout_variants
 
     rec = hp3_wavefield()
     lay = layout_variants()["VBB axes inwards (arms lean outwards)"]

@@ -4,9 +4,8 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.forward import horizontal_frequencies
-from seislvl.inversion import Priors, chi2, fit_trade_off, mcmc, monte_carlo
-from seislvl.presets import get_preset
+from seislvl.ground import Priors, chi2, fit_trade_off, horizontal_frequencies, mcmc, monte_carlo
+from seislvl.model import get_preset
 
 
 def test_chi2_is_eq18_over_both_frequencies():
@@ -131,7 +130,7 @@ def test_mode_directions_narrow_the_per_foot_inversion():
     """Per foot, two frequencies leave the feet interchangeable; adding the two mode
     azimuths (as a tilted, unevenly coupled LVL shows them, Sect. 3.3.1) shrinks the
     accepted set."""
-    from seislvl.forward import horizontal_modes
+    from seislvl.ground import horizontal_modes
 
     c = get_preset("fig14").config
     truth = horizontal_modes(c, [c.kh_g], [c.c_g], [c.kv_g])

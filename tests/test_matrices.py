@@ -6,19 +6,19 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.bodies import lvl_bodies
-from seislvl.config import LVLConfig
-from seislvl.matrices import (
+from seislvl.model import (
     DOF_NAMES,
     N_DOF,
+    PRESETS,
+    LVLConfig,
     constraint_matrix,
+    eigenmodes,
     ground_stiffness_basis,
+    lvl_bodies,
     mass_matrix,
     stiffness_matrix,
     structural_stiffness,
 )
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

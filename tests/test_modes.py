@@ -6,11 +6,16 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.config import LVLConfig
-from seislvl.matrices import mass_matrix, stiffness_matrix
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS, get_preset
-from seislvl.sweeps import mode_count_range, sweep
+from seislvl.model import (
+    PRESETS,
+    LVLConfig,
+    eigenmodes,
+    get_preset,
+    mass_matrix,
+    mode_count_range,
+    stiffness_matrix,
+    sweep,
+)
 
 ISOTROPIC = ((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108))
 
@@ -113,7 +118,7 @@ def test_series_law_of_leg_and_ground_compliances():
     assert eigenmodes(c).horizontal_frequencies_hz == pytest.approx([expected] * 2, rel=1e-4)
     modes = eigenmodes(c)
     yaw = modes.frequencies_hz[modes.labels.index("platform yaw")]
-    from seislvl.bodies import lvl_bodies
+    from seislvl.model import lvl_bodies
 
     j_zz = lvl_bodies(c).platform_inertia_kg_m2[2, 2]
     assert yaw == pytest.approx(math.sqrt(3 * k_leg * 0.125**2 / j_zz) / (2 * math.pi), rel=1e-4)
@@ -261,7 +266,7 @@ def test_pair_is_where_a_horizontal_sensor_sees_the_peaks(name):
     (rigid ground motion along each mode's azimuth -> platform translation along it, Eq. 14
     with the preset's Q) within 0.1 Hz.  Along its own azimuth a mode is resolved from its
     partner (which moves perpendicular to it) even when the two are nearly degenerate."""
-    from seislvl.transfer import frequency_response
+    from seislvl.frequency import frequency_response
 
     config = PRESETS[name].config
     modes = eigenmodes(config)

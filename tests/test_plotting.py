@@ -4,10 +4,8 @@ import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from seislvl.modes import eigenmodes
+from seislvl.model import eigenmodes, sweep, validation_ladder
 from seislvl.plotting import plot_ladder, plot_mode_shape, plot_modes, plot_sweep
-from seislvl.sweeps import sweep
-from seislvl.validation import validation_ladder
 
 
 def test_plot_modes_on_given_axes(fig13):
@@ -40,9 +38,14 @@ def test_plot_ladder_and_shape_and_sweep(fig13):
 def test_plot_transfer_gain_with_measured_and_condition(fig13, tmp_path):
     import numpy as np
 
+    from seislvl.frequency import (
+        condition_number,
+        default_layout,
+        frequency_response,
+        load_measured_gain,
+        transfer_matrix,
+    )
     from seislvl.plotting import plot_condition_number, plot_transfer_gain
-    from seislvl.sensors import condition_number, default_layout, transfer_matrix
-    from seislvl.transfer import frequency_response, load_measured_gain
 
     path = tmp_path / "m.csv"
     path.write_text("# measured\n10, 1.1\n45, 30\n")
@@ -68,7 +71,7 @@ def test_load_measured_gain_errors(tmp_path):
     import pytest
 
     from seislvl.errors import ConfigError
-    from seislvl.transfer import load_measured_gain
+    from seislvl.frequency import load_measured_gain
 
     bad = tmp_path / "bad.csv"
     bad.write_text("1,2,3\n")

@@ -8,10 +8,16 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from seislvl.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M, LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.matrices import constraint_matrix, mass_matrix, stiffness_matrix
-from seislvl.modes import eigenmodes
+from seislvl.model import (
+    LEG_LENGTH_MAX_M,
+    LEG_LENGTH_MIN_M,
+    LVLConfig,
+    constraint_matrix,
+    eigenmodes,
+    mass_matrix,
+    stiffness_matrix,
+)
 
 lengths = st.floats(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M)
 stiff = st.one_of(st.just(0.0), st.floats(1e2, 1e9), st.just(math.inf))
@@ -123,7 +129,7 @@ def test_random_configs_transfer_functions_agree_and_stay_finite(config, inputs)
     kh_g = 100 N/m and nothing else) the small response is a cancellation of large rigid-body
     terms in the modal sum, which then keeps about 6 digits, hence 1e-5 here against the
     1e-8 of the presets (tests/test_transfer.py)."""
-    from seislvl.transfer import frequency_response
+    from seislvl.frequency import frequency_response
 
     f = np.array([3.0, 17.0, 41.0, 95.0])
     a = frequency_response(config, f, inputs=inputs)
@@ -161,8 +167,8 @@ def test_random_invalid_poisson_ratio_raises(nu):
 @settings(max_examples=30, deadline=None)
 @given(kh=st.floats(1e4, 1e7), cg=st.floats(1e2, 1e6), kv=st.floats(1e5, 1e8))
 def test_batched_forward_model_never_crashes_and_stays_positive(kh, cg, kv):
-    from seislvl.forward import horizontal_frequencies
-    from seislvl.presets import get_preset
+    from seislvl.ground import horizontal_frequencies
+    from seislvl.model import get_preset
 
     f = horizontal_frequencies(get_preset("fig13").config, [kh], [cg], [kv])
     assert np.all(np.isfinite(f)) and np.all(f > 0) and f[0, 0] <= f[0, 1]

@@ -123,7 +123,7 @@ def test_report_ran_on_the_real_data(report):
 
 def test_sections_without_the_file_say_why(tmp_path):
     from seislvl.data import DataDir
-    from seislvl.report import Report, _decimation, _real_data_section
+    from seislvl.report.build import Report, _decimation, _real_data_section
 
     rep = Report(tmp_path)
     empty = DataDir(tmp_path, "SEISLVL_DATA")

@@ -6,17 +6,16 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.inversion import monte_carlo
-from seislvl.modes import eigenmodes
-from seislvl.presets import get_preset
-from seislvl.resonance import (
+from seislvl.ground import monte_carlo
+from seislvl.model import eigenmodes, get_preset
+from seislvl.records import (
     check_streams,
     pick_from_psd,
     pick_from_transfer,
     relative_transfer,
+    synthetic_lab_record,
     track_resonances,
 )
-from seislvl.synthetic import synthetic_lab_record
 
 obspy = pytest.importorskip("obspy")
 
@@ -177,7 +176,7 @@ def test_picks_carry_their_quality(hour13):
 
 
 def test_check_band_against_nyquist_and_model():
-    from seislvl.resonance import check_band
+    from seislvl.records import check_band
 
     c = check_band((1.0, 4.0), 10.0, (44.76, 44.78), model="preset fig13")
     assert not c.can_pick
@@ -205,7 +204,7 @@ def test_flagged_windows_are_nan_with_the_reason(hour13):
 def test_prepare_real_uvw_record(vbb_inventory_path, vbb_record_path):
     """The raw S0173a U/V/W counts: divided by each channel's sensitivity and rotated to
     Z/N/E with the inventory (ObsPy), or with the whole response removed."""
-    from seislvl.resonance import prepare_record
+    from seislvl.records import prepare_record
 
     inv = obspy.read_inventory(str(vbb_inventory_path))
     st = obspy.read(str(vbb_record_path))
@@ -311,7 +310,7 @@ def test_lab_records_are_made_block_by_block_without_seams(tmp_path):
     acausal tail), and the files written block by block read back as the in-memory record."""
     import obspy
 
-    from seislvl.synthetic import lab_record_blocks, write_lab_record
+    from seislvl.records import lab_record_blocks, write_lab_record
 
     c = get_preset("fig13").config
 
@@ -336,8 +335,7 @@ def test_long_records_read_window_by_window(tmp_path):
     window (the rest is picked) instead of aborting."""
     import obspy
 
-    from seislvl.resonance import relative_transfer_from_files
-    from seislvl.synthetic import write_lab_record
+    from seislvl.records import relative_transfer_from_files, write_lab_record
 
     c = get_preset("fig13").config
     test, ref = write_lab_record(c, tmp_path, hours=0.5, rotate_deg=12, seed=5)

@@ -10,8 +10,7 @@ import pytest
 import scipy.signal
 
 from seislvl.errors import ConfigError
-from seislvl.modes import eigenmodes
-from seislvl.presets import get_preset
+from seislvl.model import eigenmodes, get_preset
 from seislvl.response import (
     LVLPolesZeros,
     append_lvl_stage,
@@ -103,7 +102,7 @@ def test_stationxml_export_matches_product_within_2pct_2deg(fig13, tmp_path, rol
     if seed_id is not None:  # StationXML has azimuth and dip: the sensor axis follows them
         ch = cr.channel
         assert f"azimuth {ch.azimuth:g}" in ex.orientation
-        from seislvl.sensors import axis_from_azimuth_dip
+        from seislvl.frequency import axis_from_azimuth_dip
 
         assert ex.layout.sensor(ex.sensor).axis == pytest.approx(
             axis_from_azimuth_dip(ch.azimuth, ch.dip), abs=1e-12
@@ -119,7 +118,7 @@ def test_library_and_orientation_paths_agree(fig13, vbb_inventory_path):
     (the channel's own azimuth and dip) give the same stage."""
     import obspy
 
-    from seislvl.sensors import layout_from_inventory
+    from seislvl.frequency import layout_from_inventory
 
     cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
     a = lvl_channel_export(fig13, cr)

@@ -7,12 +7,14 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError, DataError
-from seislvl.hp3 import fig24_distance_m, hp3_wavefield, plane_love_wave
-from seislvl.presets import get_preset
+from seislvl.model import get_preset
 from seislvl.rotation import (
     calibration_monte_carlo,
+    fig24_distance_m,
     fit_phase_velocity,
+    hp3_wavefield,
     lvl_motion_from_sensors,
+    plane_love_wave,
     rotation_from_feet,
     rotation_from_feet_obspy,
     transverse_axis,
@@ -190,7 +192,7 @@ def test_calibration_leaves_out_the_near_zero_bins_and_reports_all_three(near):
     acceleration and of the vertical-axis rotation by orders of magnitude.
     The result carries the vertical-axis rotation too, the velocity without calibration
     errors, the true velocity and kept traces for Fig. 25."""
-    from seislvl.sensors import condition_number, default_layout, transfer_matrix
+    from seislvl.frequency import condition_number, default_layout, transfer_matrix
 
     assert condition_number(transfer_matrix(default_layout(), [1e-3]))[0] > 1e8
     c = get_preset("fig13").config
@@ -219,15 +221,14 @@ def test_six_channel_record_recovers_the_rotation_it_was_made_with(near, tmp_pat
     import obspy
     import scipy.signal
 
-    from seislvl.rotation import (
+    from seislvl.frequency import default_layout, frequency_response
+    from seislvl.rotation.six_axis import (
         _through_feet,
         lvl_motion_from_outputs,
         outputs_from_stream,
         rotation_stream,
         six_sensor_stream,
     )
-    from seislvl.sensors import default_layout
-    from seislvl.transfer import frequency_response
 
     c = get_preset("fig13").config
     m = lvl_motion_from_sensors(c, near)
@@ -238,7 +239,7 @@ def test_six_channel_record_recovers_the_rotation_it_was_made_with(near, tmp_pat
     truth = _through_feet(near, lambda f: frequency_response(c, f, inputs="feet").values)
     truth = scipy.signal.decimate(truth, 5, ftype="fir", zero_phase=True, axis=-1)
     sos = scipy.signal.butter(4, [5.0, 45.0], btype="band", fs=fs, output="sos")
-    from seislvl.rotation import _integrate
+    from seislvl.rotation.six_axis import _integrate
 
     want = scipy.signal.sosfiltfilt(sos, _integrate(truth[3:], fs))
     have = scipy.signal.sosfiltfilt(sos, got.rotation_rate)
@@ -261,7 +262,7 @@ def test_read_hp3_checks_the_geometry_against_the_records(tmp_path):
 
     import obspy
 
-    from seislvl.hp3 import read_hp3, write_hp3
+    from seislvl.rotation import read_hp3, write_hp3
 
     good = tmp_path / "good"
     write_hp3(hp3_wavefield(), str(good))
@@ -307,8 +308,8 @@ def test_read_hp3_checks_the_geometry_against_the_records(tmp_path):
 def test_six_channel_record_with_a_gap_is_refused(near):
     """A six-channel record merged across a gap (masked samples) is refused, not inverted
     with the mask dropped."""
+    from seislvl.frequency import default_layout
     from seislvl.rotation import outputs_from_stream, six_sensor_stream
-    from seislvl.sensors import default_layout
 
     m = lvl_motion_from_sensors(get_preset("fig13").config, near)
     st = six_sensor_stream(m.outputs, m.fs_hz)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.sensors import (
+from seislvl.frequency import (
     Sensor,
     SensorLayout,
     axis_from_azimuth_dip,
@@ -135,7 +135,7 @@ def test_real_vbb_orientations_give_well_conditioned_translation(vbb_inventory_p
 
 
 def test_layout_toml_round_trip_is_exact(tmp_path):
-    from seislvl.sensors import load_layout, save_layout
+    from seislvl.frequency import load_layout, save_layout
 
     lay = default_layout()
     save_layout(lay, tmp_path / "lay.toml")
@@ -174,7 +174,7 @@ def test_layout_toml_round_trip_is_exact(tmp_path):
 def test_layout_file_with_a_bad_field_names_it(tmp_path, text, field):
     """Strict types: a string, a boolean for a number or an arm along the axis is refused
     with the field's name."""
-    from seislvl.sensors import load_layout
+    from seislvl.frequency import load_layout
 
     path = tmp_path / "bad.toml"
     path.write_text(text)
@@ -189,7 +189,7 @@ def test_lever_arms_of_the_default_layout():
     """The default layout (issue of the paper's unstated layout): the transverse (Y) rotation
     is sensed with a lever arm of 2.4 mm only, X 82 mm and Z 68 mm; cond(T) ~ 670 at 15 Hz.
     The VBB's Eq. 31 term (1.06 x 25.6 mm) nearly cancels the 31 mm of its own r x n."""
-    from seislvl.sensors import condition_number, rotation_lever_arms
+    from seislvl.frequency import condition_number, rotation_lever_arms
 
     lay = default_layout()
     arms = rotation_lever_arms(lay) * 1e3
@@ -203,8 +203,7 @@ def test_layout_variants_scale_as_one_over_the_lever_arm(fig13):
     """Rotation error x lever arm about the transverse axis is about the same (~2 mm) for
     every non-singular variant, across a factor of 15 in lever arm: the error comes from the
     sensor-output errors of Table 3 divided by the lever arm."""
-    from seislvl.hp3 import hp3_wavefield
-    from seislvl.rotation import layout_sensitivity
+    from seislvl.rotation import hp3_wavefield, layout_sensitivity
 
     rows = layout_sensitivity(fig13, hp3_wavefield(), draws=12)
     ok = [r for r in rows if not r["singular"]]

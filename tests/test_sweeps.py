@@ -6,13 +6,14 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.matrices import mass_matrix, stiffness_matrix
-from seislvl.modes import eigenmodes
-from seislvl.presets import get_preset
-from seislvl.sweeps import (
+from seislvl.model import (
     SWEEP_PARAMETERS,
     default_sweep_values,
+    eigenmodes,
+    get_preset,
+    mass_matrix,
     mode_count_range,
+    stiffness_matrix,
     sweep,
     swept_config,
 )

@@ -7,16 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.matrices import mass_matrix, stiffness_matrix
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS, get_preset
-from seislvl.transfer import (
+from seislvl.frequency import (
     PLATFORM_OUTPUTS,
     frequency_response,
     point_output_operator,
 )
+from seislvl.model import PRESETS, LVLConfig, eigenmodes, get_preset, mass_matrix, stiffness_matrix
 
 F = np.linspace(0.05, 120.0, 3001)
 ISOTROPIC = ((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108))

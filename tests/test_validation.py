@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.validation import (
+from seislvl.model import (
     ladder_base,
     scaled_mass,
     series_stiffness,

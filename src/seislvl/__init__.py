@@ -7,17 +7,25 @@ matrices (Eqs. 1-13), eigenmodes, the validation ladder of Sect. 4.2 and the sen
 studies of Figs. 12 and 16.
 """
 
-from seislvl.config import LVLConfig, load_config, save_config, with_fields
 from seislvl.errors import ConfigError, SeislvlError
-from seislvl.geometry import ground_tilt, level_leg_lengths
-from seislvl.matrices import (
+from seislvl.model import (
+    PRESETS,
+    TABLE1,
+    LVLConfig,
+    Modes,
     constraint_matrix,
+    eigenmodes,
+    get_preset,
     ground_stiffness_basis,
+    ground_tilt,
+    level_leg_lengths,
+    load_config,
     mass_matrix,
+    preset_config,
+    save_config,
     stiffness_matrix,
+    with_fields,
 )
-from seislvl.modes import Modes, eigenmodes
-from seislvl.presets import PRESETS, TABLE1, get_preset, preset_config
 
 __version__ = "0.1.0"
 

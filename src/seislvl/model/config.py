@@ -15,7 +15,7 @@ Numbers from the paper
   longest leg is 75.5 + 59 = 134.5 mm.
 * Table 1's tilt columns follow from the leg lengths with the leg axes on a circle of radius
   0.125 m (the ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is
-  15.0 degrees (see :mod:`seislvl.geometry`).
+  15.0 degrees (see :mod:`seislvl.model.geometry`).
 
 Leg mass and platform-leg horizontal stiffness versus extraction
 ----------------------------------------------------------------
@@ -226,7 +226,7 @@ class LVLConfig:
     are stored as 3-tuples.  Stiffnesses may be ``0`` (no link), up to :data:`STIFFNESS_MAX`
     (1e12 N/m or N m/rad, where the eigen-solver still resolves the low modes), or
     ``math.inf`` (a rigid link, applied by eliminating degrees of freedom, see
-    :func:`seislvl.matrices.constraint_matrix`).  Numbers must be numbers: text and booleans
+    :func:`seislvl.model.matrices.constraint_matrix`).  Numbers must be numbers: text and booleans
     are refused, not converted.
 
     The defaults are the paper's baseline: the LVL flight model with all legs fully retracted
@@ -377,7 +377,7 @@ class LVLConfig:
                 f"> the legs' total mass {legs_mass:.4g} kg (the platform mass must be positive)",
             )
         # Platform inertia (Eq. 11) must be positive definite (computed once, cached).
-        from seislvl.bodies import lvl_bodies
+        from seislvl.model.bodies import lvl_bodies
 
         lvl_bodies(self)
 

@@ -2,10 +2,11 @@
 
 The inversion of Sect. 5.1 needs the two horizontal platform resonances of the 21-DOF model
 (Sect. 4.1, Eqs. 1-13) for very many ground parameter sets.  This module gives exactly what
-:meth:`seislvl.modes.Modes.horizontal_pair` gives (the rule of
-:func:`seislvl.modes.horizontal_pair_indices`), for N draws at once, and certifies each answer;
+:meth:`seislvl.model.modes.Modes.horizontal_pair` gives (the rule of
+:func:`seislvl.model.modes.horizontal_pair_indices`), for N draws at once, and certifies each
+answer;
 a draw whose certificate fails is solved again with the 21-DOF solver
-(:func:`seislvl.modes.eigenmodes`).
+(:func:`seislvl.model.modes.eigenmodes`).
 
 Exact condensation of the legs
 ------------------------------
@@ -43,14 +44,15 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    identity.  The step is ``alpha / E`` (the derivative of ``y^T T(lambda) y`` is ``-E``); two
    steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt stiffness,
    which the condensation removes).
-3. The rule of :func:`seislvl.modes.horizontal_pair_indices` on the refined modes: the share of
+3. The rule of :func:`seislvl.model.modes.horizontal_pair_indices` on the refined modes: the
+   share of
    kinetic energy in platform horizontal translation ``s = |y_xy|^2 / E`` (the platform's
    translations and rotations are uncoupled in ``M_p``); ``p = argmax s``;
    ``b = (n_perp . y_xy)^2 / E`` across ``p``'s azimuth; ``q`` the mode nearest to ``p`` in
    frequency among those with ``b >= VISIBILITY_RATIO max b``.
 4. The draws whose certificate (below) fails, ~0.3 % over the prior ranges, are solved again
    from a start with twice the Jacobi sweeps, refining all six platform modes; the few that
-   still fail are solved with :func:`seislvl.modes.eigenmodes`.
+   still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
 
 Certificate
 -----------
@@ -63,7 +65,7 @@ certified when
   its start value where some modes are left unrefined, and the refined
   eigenvalues are distinct (relative gap >= 1e-6, unrefined modes taken at their start values
   less 1e-3), but for one pair degenerate to well below the 1e-7 at which
-  :mod:`seislvl.modes` re-aligns a pair (``_align_degenerate``): that pair's two vectors must
+  :mod:`seislvl.model.modes` re-aligns a pair (``_align_degenerate``): that pair's two vectors must
   be distinct (``I - K'``-orthogonal) and are re-aligned the same way when both are clearly
   horizontal in any basis of their plane, or bounded by their plane's largest share when
   neither is; a pair within ``8 eps lambda_max / lambda`` of that threshold (the 21-DOF
@@ -81,9 +83,9 @@ unrefined start values, and half that to the legs' own modes with their top held
 ``g_pair`` the closest pair's gap when it is not re-aligned; ``lambda_max`` a bound on the
 largest eigenvalue of the 21-DOF problem): it covers the refined shares' error and the
 21-DOF solver's own round-off on its shapes, so a certified draw names the same pair as
-:meth:`seislvl.modes.Modes.horizontal_pair`.  The uncertified draws (a few per 1e5 per-foot
+:meth:`seislvl.model.modes.Modes.horizontal_pair`.  The uncertified draws (a few per 1e5 per-foot
 draws, ~6 per 1e4 shared-foot draws on a symmetric tripod, whose two translations are
-degenerate to ~1e-7) are solved with :func:`seislvl.modes.eigenmodes`; their number is
+degenerate to ~1e-7) are solved with :func:`seislvl.model.modes.eigenmodes`; their number is
 :attr:`HorizontalModes.n_fallback`.
 
 The kernels are compiled with Numba on first use and cached on disk (``cache=True``).
@@ -99,11 +101,15 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.bodies import lvl_bodies
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.matrices import mass_matrix, point_transforms
-from seislvl.modes import VISIBILITY_RATIO, eigenmodes
+from seislvl.model import (
+    VISIBILITY_RATIO,
+    LVLConfig,
+    eigenmodes,
+    lvl_bodies,
+    mass_matrix,
+    point_transforms,
+)
 
 __all__ = [
     "ForwardGeometry",
@@ -191,7 +197,7 @@ _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not c
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
 _START = 1e-3  # bound on the start's relative error, for the gaps to unrefined modes
 _MAX_STEPS = 4  # Newton steps per mode (two, more where a lane has not converged)
-_DEGENERATE = 1e-7  # seislvl.modes re-aligns modes closer than this (relative)
+_DEGENERATE = 1e-7  # seislvl.model.modes re-aligns modes closer than this (relative)
 _HORIZONTAL = 0.1  # ... if both have at least this horizontal share
 #: its relative gaps are off ours by up to ~2.6 eps lambda_max / lambda (measured): a pair
 #: within _FUZZ times that of _DEGENERATE is not certified
@@ -598,7 +604,7 @@ def _anchored(p, nref, lam, hx, hy, ke, delta, ln):
 @numba.njit(**_JIT)
 def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
     """Nearly degenerate modes i, j (lam_i <= lam_j): an orthonormal basis of their plane
-    with no platform uy in the first vector, as seislvl.modes fixes such pairs; returns the
+    with no platform uy in the first vector, as seislvl.model.modes fixes such pairs; returns the
     eigenvalues of the pair's horizontal-share matrix (any basis' shares lie between them),
     or NaN if the two are not distinct modes."""
     bij = 0.0
@@ -638,7 +644,7 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 
 @numba.njit(**_JIT)
 def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code):
-    """The rule of seislvl.modes.horizontal_pair_indices on the six refined modes of each
+    """The rule of seislvl.model.modes.horizontal_pair_indices on the six refined modes of each
     lane, and its certificate: ``pq`` (2, _W) the pair (mode indices), ``code`` 0 where
     certified, else the failed condition (1 convergence, 2 distinctness, 3 first resonance,
     4 visibility threshold, 5 nearest-frequency tie, 6 nothing across p)."""
@@ -683,7 +689,7 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
             code[ln] = 2
             continue
         delta = _MARGIN + 10.0 * big / gap
-        # seislvl.modes re-aligns a pair closer than _DEGENERATE (relative, by its own
+        # seislvl.model.modes re-aligns a pair closer than _DEGENERATE (relative, by its own
         # eigenvalues, ~ big / lambda off ours); a pair not re-aligned keeps its shapes, mixed
         # by up to ~ big / gap in its plane
         gr = pair_gap / lam[dj, ln]
@@ -696,7 +702,8 @@ def _identify(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, 
         h_hi = 0.0
         if degenerate:
             h_lo, h_hi = _align(di, dj, s, hx, hy, ke, z, dd, dks, ln)
-            # seislvl.modes re-aligns the pair if both shares exceed _HORIZONTAL (in its basis;
+            # seislvl.model.modes re-aligns the pair if both shares exceed _HORIZONTAL (in its
+            # basis;
             # any basis' shares lie in [h_lo, h_hi])
             aligned = h_lo > _HORIZONTAL + 0.01
             if not (aligned or h_hi < _HORIZONTAL - 0.01):
@@ -979,7 +986,7 @@ class HorizontalModes:
         (N, 2) lower and upper frequency [Hz].
     direction_deg
         (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
-        :attr:`seislvl.modes.Modes.direction_deg`.
+        :attr:`seislvl.model.modes.Modes.direction_deg`.
     n_fallback
         Draws whose certificate failed and that the 21-DOF solver solved instead.
     """
@@ -1014,9 +1021,9 @@ def horizontal_modes(
 ) -> HorizontalModes:
     """Frequencies and directions of the two horizontal modes of N ground parameter sets.
 
-    The pair is the one :meth:`seislvl.modes.Modes.horizontal_pair` names.  Each draw's answer
+    The pair is the one :meth:`seislvl.model.modes.Modes.horizontal_pair` names.  Each draw's answer
     is certified (eigen-residuals and the share sums, see the module docstring); the draws
-    that fail are solved with :func:`seislvl.modes.eigenmodes`.
+    that fail are solved with :func:`seislvl.model.modes.eigenmodes`.
 
     Parameters
     ----------

@@ -2,7 +2,8 @@
 
 Ground motion (three components, coloured Gaussian noise) is recorded by a reference sensor
 on the ground and, through the LVL transfer function of the model (rigid ground motion ->
-platform translation at the assembly CoG, :func:`seislvl.transfer.frequency_response`), by a
+platform translation at the assembly CoG,
+:func:`seislvl.frequency.transfer.frequency_response`), by a
 test sensor on the platform, optionally rotated about the vertical by a known angle; both
 sensors add independent self-noise.  Channels follow SEED conventions for sensors not aligned
 with north/east: component ``1`` along the LVL's X axis (the reference's), ``2`` along Y,
@@ -19,9 +20,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.transfer import frequency_response
+from seislvl.frequency import frequency_response
+from seislvl.model import LVLConfig
 
 __all__ = [
     "HISTORY_S",

@@ -2,7 +2,7 @@
 
 The generalised eigenproblem ``K phi = omega^2 M phi`` is solved with
 :func:`scipy.linalg.eigh` on the null space of the rigid-link constraints
-(:func:`seislvl.matrices.constraint_matrix`).  Each mode gets a label from where its kinetic
+(:func:`seislvl.model.matrices.constraint_matrix`).  Each mode gets a label from where its kinetic
 energy sits (platform translation X/Y/Z, rocking about X/Y, yaw, or a leg's horizontal,
 vertical or tilt motion), the platform's share of the modal kinetic energy, and, for modes with
 platform horizontal motion, the azimuth of that motion.
@@ -19,9 +19,9 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import SeislvlError
-from seislvl.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
+from seislvl.model.config import LVLConfig
+from seislvl.model.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
 
 __all__ = [
     "VISIBILITY_RATIO",
@@ -48,7 +48,7 @@ class Modes:
         (n_dof, n_modes), mass-normalised (``shapes.T @ M @ shapes = I``), in the order of
         ``dof_names``; each column's largest component is positive.
     dof_names
-        Names of the DOF (see :data:`seislvl.matrices.DOF_NAMES`).
+        Names of the DOF (see :data:`seislvl.model.matrices.DOF_NAMES`).
     labels
         One label per mode.
     energy

@@ -36,14 +36,14 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.bodies import lvl_bodies
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.matrices import (
+from seislvl.model import (
+    LVLConfig,
     constraint_ground_input,
     constraint_matrix,
     foot_operator,
     ground_stiffness,
+    lvl_bodies,
     mass_matrix,
     point_transforms,
     structural_stiffness,

@@ -15,7 +15,7 @@ frequency only through the gravity term, which the paper neglects above 7 Hz.  T
 rotation sensitivity (Table 3).
 
 Default layout (Sect. 2, Fig. 2; positions relative to the assembly CoG, LVL frame of
-:mod:`seislvl.geometry`).  Every number is a named field of :class:`Sensor` with its source
+:mod:`seislvl.model.geometry`).  Every number is a named field of :class:`Sensor` with its source
 (``Sensor.source``); ``seislvl layout -o FILE.toml`` writes it for editing:
 
 * VBB U, V, W: proof masses half-way from the ring centre to the ring (r = 0.0625 m, Sect. 2)
@@ -53,15 +53,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.geometry import LEG_AZIMUTHS_DEG
-from seislvl.transfer import (
+from seislvl.frequency.transfer import (
     InputKind,
     TransferFunction,
     frequency_response,
     platform_output_operator,
 )
+from seislvl.model import LEG_AZIMUTHS_DEG, LVLConfig
 
 __all__ = [
     "MARS_GRAVITY_M_S2",
@@ -491,7 +490,7 @@ def sensor_response(
 ) -> TransferFunction:
     """Full chain ground motion -> LVL -> the six sensors.
 
-    The LVL transfer function (:func:`seislvl.transfer.frequency_response`, platform
+    The LVL transfer function (:func:`seislvl.frequency.transfer.frequency_response`, platform
     translation at the CoG and rotation) times the sensor transfer matrix.  Outputs are
     sensor accelerations per ground acceleration (dimensionless: the same ratio holds for
     velocity or displacement), so a sensor along X on a rigid platform reads 1 at low

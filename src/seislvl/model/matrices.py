@@ -34,8 +34,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.bodies import bodies_from_key
-from seislvl.config import LVLConfig
+from seislvl.model.bodies import bodies_from_key
+from seislvl.model.config import LVLConfig
 
 __all__ = [
     "DOF_NAMES",

@@ -2,20 +2,20 @@
 
 * ``mass``: total mass, inertia scaled with it (Fig. 12a, 5-12 kg);
 * ``leg-length``: all three legs at the same length over the stroke, leg masses and ``kh_p``
-  following the length laws of :mod:`seislvl.config` (Fig. 12b);
+  following the length laws of :mod:`seislvl.model.config` (Fig. 12b);
 * ``kh_g``, ``kv_g``, ``c_g``: the same ground parameter under all feet, over decades (Fig. 16);
 * ``cg-height``: height of the assembly CoG above the attachment plane (a quantity the paper
   does not give; swept to show what the model's answers depend on).
 
 At every value the two horizontal resonances are named by the package's one rule
-(:func:`seislvl.modes.horizontal_pair_indices`: the most horizontal mode and its partner in
+(:func:`seislvl.model.modes.horizontal_pair_indices`: the most horizontal mode and its partner in
 the perpendicular coupled system), not by their rank.  Between neighbouring values the sweep
 checks that the pair is the same branch: the overlap of the two pairs' mode shapes (the
 modal assurance criterion, MAC, summed over the pair, so it does not depend on the basis
 of a degenerate pair) is near 1 along a branch and near 0 when the horizontal character has
 passed to another branch (translation-rocking veering, strong when the centre of gravity is
 above the attachment plane).  Such steps are flagged in :attr:`Sweep.branch_switch`, drawn
-as gaps by :func:`seislvl.plotting.plot_sweep` and reported, never joined silently.
+as gaps by :func:`seislvl.plotting.figures.plot_sweep` and reported, never joined silently.
 """
 
 from __future__ import annotations
@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M, LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.modes import eigenmodes
-from seislvl.validation import scaled_mass
+from seislvl.model.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M, LVLConfig
+from seislvl.model.modes import eigenmodes
+from seislvl.model.validation import scaled_mass
 
 __all__ = [
     "SWEEP_PARAMETERS",

@@ -25,9 +25,7 @@ from typing import Any
 import numpy as np
 
 from seislvl import __version__
-from seislvl.config import LVLConfig, config_to_dict, load_config, parse_field_value, with_fields
 from seislvl.errors import ConfigError, DataError, SeislvlError
-from seislvl.geometry import ground_tilt, level_leg_lengths
 from seislvl.io_safe import (
     atomic_dir,
     atomic_path,
@@ -37,8 +35,18 @@ from seislvl.io_safe import (
     check_plot_path,
     save_figure,
 )
-from seislvl.modes import eigenmodes
-from seislvl.presets import PRESETS, get_preset
+from seislvl.model import (
+    PRESETS,
+    LVLConfig,
+    config_to_dict,
+    eigenmodes,
+    get_preset,
+    ground_tilt,
+    level_leg_lengths,
+    load_config,
+    parse_field_value,
+    with_fields,
+)
 
 __all__ = ["FREQ_MAX_HZ", "SYNTH_MAX_SAMPLES", "TF_MAX_POINTS", "main"]
 
@@ -263,15 +271,16 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         mark = " *" if k in pair else ""
         print(f"{k + 1:4d} {f:10.2f}  {label:{width}s} {share:8.3f} {hshare:7.3f} {az:>8}{mark}")
     print(
-        "* the horizontal resonances (rule: seislvl.modes.horizontal_pair_indices); platform: "
-        "platform share of kinetic energy; horiz.: share in platform horizontal translation; "
+        "* the horizontal resonances (rule: seislvl.model.modes.horizontal_pair_indices); "
+        "platform: platform share of kinetic energy; horiz.: share in platform horizontal "
+        "translation; "
         "azimuth of that translation from +X [deg]"
     )
     return 0
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from seislvl.sweeps import SWEEP_PARAMETERS, default_sweep_values, sweep
+    from seislvl.model import SWEEP_PARAMETERS, default_sweep_values, sweep
 
     config = _config(args)
     values = default_sweep_values(args.parameter, n=args.n)
@@ -331,7 +340,7 @@ def _cmd_level(args: argparse.Namespace) -> int:
 
 def _layout(args: argparse.Namespace):
     """The sensor layout: ``--layout FILE.toml`` or the default one."""
-    from seislvl.sensors import default_layout, load_layout
+    from seislvl.frequency import default_layout, load_layout
 
     path = getattr(args, "layout", None)
     return default_layout() if path is None else load_layout(path)
@@ -340,7 +349,7 @@ def _layout(args: argparse.Namespace):
 def _write_layout(layout, path: Path) -> None:
     import tomli_w
 
-    from seislvl.sensors import layout_to_dict
+    from seislvl.frequency import layout_to_dict
 
     atomic_write_text(path, tomli_w.dumps(layout_to_dict(layout)), "--output")
 
@@ -357,7 +366,7 @@ def _layout_lines(layout, freq_hz: float = 15.0) -> list[str]:
 
 
 def _layout_dict(layout, freq_hz: float = 15.0) -> dict:
-    from seislvl.sensors import condition_number, rotation_lever_arms, transfer_matrix
+    from seislvl.frequency import condition_number, rotation_lever_arms, transfer_matrix
 
     return {
         "lever_arm_mm": (rotation_lever_arms(layout, freq_hz) * 1e3).tolist(),
@@ -367,7 +376,7 @@ def _layout_dict(layout, freq_hz: float = 15.0) -> dict:
 
 
 def _cmd_layout(args: argparse.Namespace) -> int:
-    from seislvl.sensors import layout_to_dict
+    from seislvl.frequency import layout_to_dict
 
     layout = _layout(args)
     if args.output is not None:
@@ -393,8 +402,7 @@ def _cmd_layout(args: argparse.Namespace) -> int:
 
 
 def _tf(config: LVLConfig, args: argparse.Namespace):
-    from seislvl.sensors import sensor_response
-    from seislvl.transfer import frequency_response, point_output_operator
+    from seislvl.frequency import frequency_response, point_output_operator, sensor_response
 
     if not (0 <= args.fmin < args.fmax):
         raise _UsageError(
@@ -456,7 +464,7 @@ def _cmd_tf(args: argparse.Namespace) -> int:
 
         measured = None
         if args.measured:
-            from seislvl.transfer import load_measured_gain
+            from seislvl.frequency import load_measured_gain
 
             measured = {tf.output_names[0]: load_measured_gain(str(args.measured))}
         pairs = [
@@ -536,7 +544,7 @@ def _cmd_response(args: argparse.Namespace) -> int:
 
 
 def _cmd_invert(args: argparse.Namespace) -> int:
-    from seislvl.inversion import Priors, mcmc, monte_carlo
+    from seislvl.ground import Priors, mcmc, monte_carlo
 
     config = _config(args)
     priors = Priors(
@@ -687,7 +695,7 @@ def _cmd_ground(args: argparse.Namespace) -> int:
 
 
 def _cmd_synth_noise(args: argparse.Namespace) -> int:
-    from seislvl.synthetic import write_lab_record
+    from seislvl.records import write_lab_record
 
     samples = args.hours * 3600.0 * args.fs
     if samples > SYNTH_MAX_SAMPLES:
@@ -769,9 +777,9 @@ def _model_name(args: argparse.Namespace) -> str:
 def _windowed_record(args: argparse.Namespace, inventory: object) -> tuple | None:
     """For a test and a reference file longer than one window (no SDS, no inventory, no
     Dask): the record is read window by window from disk instead of at once, so memory
-    stays at one window (``seislvl.resonance.relative_transfer_from_files``).  Returns
+    stays at one window (``seislvl.records.resonance.relative_transfer_from_files``).  Returns
     (prepared test, None, sampling rate, duration) or None."""
-    from seislvl.resonance import PreparedRecord, record_span
+    from seislvl.records import PreparedRecord, record_span
 
     if args.sds or inventory is not None or not args.reference or not args.window or args.dask:
         return None
@@ -784,7 +792,7 @@ def _windowed_record(args: argparse.Namespace, inventory: object) -> tuple | Non
 def _cmd_resonance(args: argparse.Namespace) -> int:
     import obspy
 
-    from seislvl.resonance import (
+    from seislvl.records import (
         check_band,
         pick_from_psd,
         pick_from_transfer,
@@ -854,7 +862,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
     band = band_check.band_hz
     track = None
     if windowed is not None:
-        from seislvl.resonance import relative_transfer_from_files
+        from seislvl.records import relative_transfer_from_files
 
         w = relative_transfer_from_files(
             str(_data_file(args.test, args)),
@@ -918,7 +926,7 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
         if reasons and not args.force:
             refusal = "; ".join(reasons)
         else:
-            from seislvl.inversion import monte_carlo
+            from seislvl.ground import monte_carlo
 
             res = monte_carlo(
                 config,
@@ -975,8 +983,12 @@ def _cmd_resonance(args: argparse.Namespace) -> int:
 
 
 def _cmd_hp3(args: argparse.Namespace) -> int:
-    from seislvl.hp3 import hp3_wavefield, write_hp3
-    from seislvl.rotation import lvl_motion_from_sensors, six_sensor_stream
+    from seislvl.rotation import (
+        hp3_wavefield,
+        lvl_motion_from_sensors,
+        six_sensor_stream,
+        write_hp3,
+    )
 
     config, layout = _config(args), _layout(args)
     rec = hp3_wavefield(
@@ -1003,11 +1015,11 @@ def _cmd_hp3(args: argparse.Namespace) -> int:
 
 
 def _cmd_rotation(args: argparse.Namespace) -> int:
-    from seislvl.ground_frame import ground_motion_from_platform
-    from seislvl.hp3 import read_hp3
     from seislvl.rotation import (
         fit_phase_velocity,
+        ground_motion_from_platform,
         lvl_motion_from_sensors,
+        read_hp3,
         rotation_from_feet,
         transverse_axis,
     )
@@ -1018,7 +1030,7 @@ def _cmd_rotation(args: argparse.Namespace) -> int:
     if args.inventory is not None:
         import obspy
 
-        from seislvl.sensors import layout_from_inventory
+        from seislvl.frequency import layout_from_inventory
 
         path = _data_file(args.inventory, args)
         try:
@@ -1098,11 +1110,11 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
 
     import obspy
 
-    from seislvl.ground_frame import ground_motion_from_platform
     from seislvl.rotation import (
         MIN_INVERSION_FREQ_HZ,
         LVLMotion,
         fit_phase_velocity,
+        ground_motion_from_platform,
         lvl_motion_from_outputs,
         outputs_from_stream,
         rotation_stream,
@@ -1168,8 +1180,7 @@ def _rotation_from_six_channels(args: argparse.Namespace, layout, orientation: s
 
 
 def _cmd_calibration(args: argparse.Namespace) -> int:
-    from seislvl.hp3 import hp3_wavefield
-    from seislvl.rotation import calibration_monte_carlo
+    from seislvl.rotation import calibration_monte_carlo, hp3_wavefield
 
     rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
     layout = _layout(args)
@@ -1264,7 +1275,7 @@ def _parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_modes)
 
     s = sub.add_parser("sweep", help="horizontal frequencies against one parameter")
-    from seislvl.sweeps import SWEEP_PARAMETERS
+    from seislvl.model import SWEEP_PARAMETERS
 
     s.add_argument("parameter", choices=list(SWEEP_PARAMETERS))
     _add_config_args(s)

@@ -41,17 +41,40 @@ import scipy.signal
 from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
 from seislvl.errors import DataError
-from seislvl.forward import horizontal_frequencies
-from seislvl.geometry import ground_tilt
+from seislvl.frequency import (
+    TransferFunction,
+    condition_number,
+    default_layout,
+    frequency_response,
+    layout_from_inventory,
+    transfer_matrix,
+)
 from seislvl.ground import (
+    Priors,
+    chi2,
+    horizontal_frequencies,
+    monte_carlo,
     plate_stiffness,
     stiffness_ratio,
     youngs_modulus_from_p_modulus_relation,
     youngs_modulus_from_vs,
 )
-from seislvl.inversion import Priors, chi2, monte_carlo
 from seislvl.io_safe import check_output_dir, replace_dir
-from seislvl.modes import eigenmodes
+from seislvl.model import (
+    eigenmodes,
+    ground_tilt,
+    ladder_base,
+    mode_count_range,
+    sweep,
+    validation_ladder,
+)
+from seislvl.model.presets import (
+    KV_G_HARD_FLOOR_N_M,
+    KV_G_REGOLITH_N_M,
+    PRESETS,
+    TABLE1,
+    get_preset,
+)
 from seislvl.plotting import (
     plot_calibration_spectra,
     plot_calibration_traces,
@@ -67,17 +90,11 @@ from seislvl.plotting import (
     plot_trade_off,
     plot_transfer_gain,
 )
-from seislvl.presets import (
-    KV_G_HARD_FLOOR_N_M,
-    KV_G_REGOLITH_N_M,
-    PRESETS,
-    TABLE1,
-    get_preset,
-)
-from seislvl.resonance import (
+from seislvl.records import (
     pick_from_psd,
     pick_from_transfer,
     relative_transfer,
+    synthetic_lab_record,
     track_resonances,
 )
 from seislvl.response import (
@@ -86,16 +103,6 @@ from seislvl.response import (
     decimate_like_seis,
     read_channel_response,
 )
-from seislvl.sensors import (
-    condition_number,
-    default_layout,
-    layout_from_inventory,
-    transfer_matrix,
-)
-from seislvl.sweeps import mode_count_range, sweep
-from seislvl.synthetic import synthetic_lab_record
-from seislvl.transfer import TransferFunction, frequency_response
-from seislvl.validation import ladder_base, validation_ladder
 
 __all__ = ["Report", "reproduce"]
 
@@ -889,17 +896,18 @@ def _resonance_section(rep: Report, quick: bool) -> None:
 
 
 def _rotation_section(rep: Report, quick: bool) -> None:
-    from seislvl.ground_frame import ground_motion_from_platform
-    from seislvl.hp3 import fig24_distance_m, hp3_wavefield
+    from seislvl.frequency import condition_number, default_layout, rotation_lever_arms
     from seislvl.rotation import (
         calibration_monte_carlo,
+        fig24_distance_m,
         fit_phase_velocity,
+        ground_motion_from_platform,
+        hp3_wavefield,
         layout_sensitivity,
         lvl_motion_from_sensors,
         rotation_from_feet,
         transverse_axis,
     )
-    from seislvl.sensors import condition_number, default_layout, rotation_lever_arms
 
     config = get_preset("fig13").config
     near = hp3_wavefield()  # the Fig. 24 geometry
@@ -952,7 +960,7 @@ def _rotation_section(rep: Report, quick: bool) -> None:
         f"{arms[0]:.1f} / {arms[1]:.1f} / {arms[2]:.1f} mm about X / Y / Z and cond(T) "
         f"{cond:.0f} at 15 Hz: the transverse axis (Y here) is barely sensed. Removing the "
         "LVL's mechanical response with the model (its response to rigid ground motion, "
-        "seislvl.ground_frame) gives Eq. 20 the ground's motion: the estimate then equals "
+        "seislvl.rotation.ground_frame) gives Eq. 20 the ground's motion: the estimate then equals "
         "the plane fit through the feet without correction, in both bands. The remaining "
         "+6 % at 1.13 m is the wavefront's curvature across the feet (300 m away: 150 m/s).",
     )

@@ -15,7 +15,7 @@ The measured pair is sorted and compared with the model's lower and upper horizo
 independent of which axis a mode is closer to).
 
 Why a trade-off: each leg acts as three compliances in series,
-``1/k = 1/kh_p + 1/kh_g + L^2/C_g`` (:mod:`seislvl.modes` tests), so one frequency fixes
+``1/k = 1/kh_p + 1/kh_g + L^2/C_g`` (:mod:`seislvl.model.modes` tests), so one frequency fixes
 ``1/kh_g + L^2/C_g``: a curve ``A/kh_g + B/C_g = 1`` with ``B ~ A L^2``.  Two nearly equal
 frequencies of a symmetric tripod carry the same information twice; they cannot separate
 kh_g from C_g.
@@ -32,15 +32,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.forward import (
+from seislvl.ground.forward import (
     ForwardGeometry,
     forward_geometry,
     horizontal_frequencies,
     horizontal_modes,
 )
-from seislvl.ground import FOOT_DISK_RADIUS_M, plate_stiffness
+from seislvl.ground.plate import FOOT_DISK_RADIUS_M, plate_stiffness
+from seislvl.model import LVLConfig
 
 __all__ = [
     "MCMCResult",

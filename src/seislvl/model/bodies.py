@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.geometry import leg_axis_xy
+from seislvl.model.config import LVLConfig
+from seislvl.model.geometry import leg_axis_xy
 
 __all__ = ["LVLBodies", "bodies_from_key", "lvl_bodies"]
 

@@ -5,7 +5,7 @@ Rayleigh wave.  The six sensors measure the platform (Eq. 22), which follows the
 well below the LVL resonances: at the paper's ``kv_g = 1e6 N/m`` the fig13 assembly rocks at
 42.5/44.7 Hz, so in the 30-40 Hz band of Fig. 23 the platform rotates about 2.5 times as much
 as the ground and Eq. 20 on platform quantities gives 61 m/s for a 150 m/s wave.  The paper's
-platform quantities are kept as they are (:mod:`seislvl.rotation`); this module removes the
+platform quantities are kept as they are (:mod:`seislvl.rotation.six_axis`); this module removes the
 LVL's mechanical response, which the model knows, so that Eq. 20 sees the ground.
 
 A rigid motion of the ground surface under the tripod, translation ``a`` and rotation
@@ -28,10 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.geometry import leg_axis_xy
-from seislvl.transfer import TransferFunction, frequency_response
+from seislvl.frequency import TransferFunction, frequency_response
+from seislvl.model import LVLConfig, leg_axis_xy
 
 __all__ = [
     "GROUND_NAMES",
@@ -210,7 +209,7 @@ def ground_motion_from_platform(
         The LVL configuration whose response is removed (its ground stiffnesses and ``q``).
     acceleration, rotation_rate
         (3, n) platform acceleration [m/s^2] and rotation rate [rad/s], e.g. an
-        :class:`seislvl.rotation.LVLMotion`'s.
+        :class:`seislvl.rotation.six_axis.LVLMotion`'s.
     fs_hz
         Their sampling rate [Hz].
     feet_xy

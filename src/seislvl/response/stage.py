@@ -4,7 +4,7 @@ decimation and response removal.
 The paper's goal is to put the LVL into the SEIS "dataless" response (Sect. 5.2, 7).  For one
 channel the LVL transfer function is single-input single-output: ground motion along the
 channel's axis (rigid ground motion, the same under the three feet) to the sensor's output
-(:func:`channel_lvl_response`, from :func:`seislvl.sensors.sensor_response`).  Cross-axis
+(:func:`channel_lvl_response`, from :func:`seislvl.frequency.sensors.sensor_response`).  Cross-axis
 terms are left out of a response stage by construction.
 
 Poles and zeros (:func:`lvl_poles_zeros`) come from the model itself, not from a fit: the
@@ -40,23 +40,23 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.matrices import (
-    constraint_matrix,
-    ground_stiffness,
-    mass_matrix,
-    structural_stiffness,
-)
-from seislvl.modes import eigenmodes
-from seislvl.sensors import (
+from seislvl.frequency import (
     SensorLayout,
     default_layout,
     sensor_response,
     transfer_matrix,
     with_channel_orientation,
 )
-from seislvl.transfer import _forcing, platform_output_operator
+from seislvl.frequency.transfer import _forcing, platform_output_operator
+from seislvl.model import (
+    LVLConfig,
+    constraint_matrix,
+    eigenmodes,
+    ground_stiffness,
+    mass_matrix,
+    structural_stiffness,
+)
 
 __all__ = [
     "ChannelResponse",
@@ -327,7 +327,7 @@ def lvl_poles_zeros(
     sensor
         Sensor name of ``layout`` (e.g. ``"SP1"``, ``"VBB U"``).
     layout
-        Sensor layout (default :func:`seislvl.sensors.default_layout`).
+        Sensor layout (default :func:`seislvl.frequency.sensors.default_layout`).
     cancel_rtol
         Pole-zero pairs closer than this (relative) cancel: modes the channel does not see.
 
@@ -611,7 +611,7 @@ def lvl_channel_export(
     sensor
         Sensor of the layout; default from the channel code (:func:`sensor_for_channel`).
     layout
-        Base layout (default :func:`seislvl.sensors.default_layout`).
+        Base layout (default :func:`seislvl.frequency.sensors.default_layout`).
     use_orientation
         Take the sensor's axis from the channel's azimuth and dip (default).  A file without
         them (a RESP file) keeps the layout's axis, and ``orientation`` says so.

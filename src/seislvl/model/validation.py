@@ -13,7 +13,7 @@ d. ``kh_p`` = 7.9e5 N/m ("mean extraction"): the feet's horizontal modes come do
 e. ``kh_g`` = 1e5 N/m: no zero-frequency mode is left;
 f. rotations added: 21 modes.
 
-Infinite stiffnesses are rigid constraints here (:mod:`seislvl.matrices`), so a step has as
+Infinite stiffnesses are rigid constraints here (:mod:`seislvl.model.matrices`), so a step has as
 many modes as it has free DOF: step (a) has exactly the two zero modes, where the paper's
 large-number stiffnesses left "one additional mode ... smaller than 5e5 Hz".
 
@@ -30,8 +30,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from seislvl.config import LVLConfig
-from seislvl.modes import Modes, eigenmodes
+from seislvl.model.config import LVLConfig
+from seislvl.model.modes import Modes, eigenmodes
 
 __all__ = [
     "LADDER_MASS_KG",

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
-from seislvl.geometry import leg_axis_xy
+from seislvl.model import leg_axis_xy
 
 __all__ = [
     "FIG24_AZIMUTH_DEG",

@@ -16,12 +16,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from seislvl.bodies import lvl_bodies
-from seislvl.config import LVLConfig
-from seislvl.modes import Modes
-from seislvl.sweeps import SWEEP_PARAMETERS, Sweep
-from seislvl.transfer import TransferFunction
-from seislvl.validation import LadderStep
+from seislvl.frequency import TransferFunction
+from seislvl.model import SWEEP_PARAMETERS, LadderStep, LVLConfig, Modes, Sweep, lvl_bodies
 
 __all__ = [
     "plot_calibration_spectra",
@@ -157,7 +153,7 @@ def plot_sweep(
     Parameters
     ----------
     result
-        A :class:`seislvl.sweeps.Sweep`.
+        A :class:`seislvl.model.sweeps.Sweep`.
     all_modes_below_hz
         Also draw, faintly, every other mode below this frequency (None: none).
     measured_hz
@@ -217,7 +213,7 @@ def plot_transfer_gain(
     Parameters
     ----------
     tf
-        A :class:`seislvl.transfer.TransferFunction`.
+        A :class:`seislvl.frequency.transfer.TransferFunction`.
     pairs
         ``(output name, input name)`` to draw, e.g. ``[("platform x", "ground x")]``.
     measured
@@ -276,7 +272,7 @@ def plot_trade_off(
     Parameters
     ----------
     result
-        A :class:`seislvl.inversion.MonteCarloResult` (shared parameters).
+        A :class:`seislvl.ground.inversion.MonteCarloResult` (shared parameters).
     published
         ``{label: (kh_g, C_g)}`` drawn as stars.
     """
@@ -325,7 +321,7 @@ def plot_relative_transfer(
     tf: object, picks: object | None = None, *, fig: Figure | None = None
 ) -> Figure:
     """Gain, phase and coherence of a measured reference -> test transfer function
-    (:class:`seislvl.resonance.RelativeTransfer`), with the resonance picks."""
+    (:class:`seislvl.records.resonance.RelativeTransfer`), with the resonance picks."""
     if fig is None:
         fig = plt.figure(figsize=(7, 7), layout="constrained")
     ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
@@ -371,7 +367,7 @@ def plot_horizontal_psd(
     """
     import scipy.signal
 
-    from seislvl.resonance import check_streams
+    from seislvl.records import check_streams
 
     data, _, fs = check_streams(test)
     ax = _new_ax(ax)
@@ -409,7 +405,7 @@ def plot_horizontal_psd(
 
 
 def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
-    """Resonance frequency against time (:class:`seislvl.resonance.ResonanceTrack`)."""
+    """Resonance frequency against time (:class:`seislvl.records.resonance.ResonanceTrack`)."""
     ax = _new_ax(ax)
     t0 = track.start_times[0]
     hours = np.array([(t - t0) / 3600.0 for t in track.start_times])

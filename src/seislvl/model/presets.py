@@ -4,7 +4,7 @@
   lengths, tilts, measured ``f_x`` and ``f_y``).  The paper fits no ground parameters for rows
   2-4, so every ``table1-N`` preset carries ``kh_g`` = 3e5 N/m and ``C_g`` = 5.73e3 N m/rad
   of Fig. 12, with ``kv_g`` by surface (below): they are starting points for fitting the
-  ground (:mod:`seislvl.inversion`), not predictions.
+  ground (:mod:`seislvl.ground.inversion`), not predictions.
 * ``fig13``, ``fig14``, ``fig15``: Table 1 rows 1, 5 and 6 with the ground parameters and Q the
   paper fitted to the measured transfer functions (captions of Figs. 13-15).
 * ``fig12``: the parameter set of Fig. 12 on fully retracted legs.
@@ -14,7 +14,7 @@
 ``kv_g`` is not fitted in the paper: hard lab floors (Figs. 13, 15) use the paper's 1e6 N/m
 (Fig. 10, Fig. 12 caption), sand and Mars use 5.5e5 N/m, the stiffness measured for one SEIS
 foot in Mojave simulant (Fig. 20); with the centre of gravity in the attachment plane
-(:class:`seislvl.config.LVLConfig`, ``cg_height_m``) the horizontal frequencies do not depend
+(:class:`seislvl.model.config.LVLConfig`, ``cg_height_m``) the horizontal frequencies do not depend
 on it.
 """
 
@@ -24,8 +24,8 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
-from seislvl.config import LVLConfig, config_to_dict
 from seislvl.errors import ConfigError
+from seislvl.model.config import LVLConfig, config_to_dict
 
 __all__ = [
     "PRESETS",

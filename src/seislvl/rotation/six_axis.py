@@ -33,12 +33,18 @@ import numpy as np
 import scipy.signal
 from numpy.typing import NDArray
 
-from seislvl.config import LVLConfig
 from seislvl.errors import ConfigError
-from seislvl.ground_frame import platform_rigid_response, solve_rigid
-from seislvl.hp3 import HP3Record
-from seislvl.sensors import Sensor, SensorLayout, default_layout, sensor_response, transfer_matrix
-from seislvl.transfer import frequency_response
+from seislvl.frequency import (
+    Sensor,
+    SensorLayout,
+    default_layout,
+    frequency_response,
+    sensor_response,
+    transfer_matrix,
+)
+from seislvl.model import LVLConfig
+from seislvl.rotation.ground_frame import platform_rigid_response, solve_rigid
+from seislvl.rotation.hp3 import HP3Record
 
 __all__ = [
     "CALIBRATION_ERRORS",
@@ -332,7 +338,7 @@ def lvl_motion_from_outputs(
     fs_hz
         Their sampling rate.
     layout
-        The six sensors (default :func:`seislvl.sensors.default_layout`).
+        The six sensors (default :func:`seislvl.frequency.sensors.default_layout`).
     min_freq_hz
         Frequencies below it are not inverted (:data:`MIN_INVERSION_FREQ_HZ`).
 
@@ -520,7 +526,7 @@ class CalibrationResult:
         (n_kept, 3, n) the estimated quantities of the first draws (Fig. 25).
     phase_velocity_ground, nominal_phase_velocity_ground
         The same with the LVL's mechanical response removed from each estimate
-        (:mod:`seislvl.ground_frame`): Eq. 20 on the ground's rigid-body motion.
+        (:mod:`seislvl.rotation.ground_frame`): Eq. 20 on the ground's rigid-body motion.
     """
 
     freq_hz: NDArray
@@ -603,7 +609,7 @@ def calibration_monte_carlo(
 
     Each estimate gives two phase velocities per band: Eq. 20 on the platform motion (the
     paper's) and on the ground's rigid-body motion after removing the LVL's response with
-    the nominal ``config`` (:func:`seislvl.ground_frame.solve_rigid`).
+    the nominal ``config`` (:func:`seislvl.rotation.ground_frame.solve_rigid`).
     """
     layout = default_layout() if layout is None else layout
     errors = dict(CALIBRATION_ERRORS if errors is None else errors)
@@ -723,8 +729,8 @@ def layout_sensitivity(
     Parameters
     ----------
     layouts
-        Name -> layout; default :func:`seislvl.sensors.layout_variants` (the default layout
-        with one unstated quantity changed at a time).
+        Name -> layout; default :func:`seislvl.frequency.sensors.layout_variants` (the default
+        layout with one unstated quantity changed at a time).
     draws, seed
         Per variant (seed 0 by default: every variant sees the same error draws).
 
@@ -736,7 +742,7 @@ def layout_sensitivity(
         phase-velocity ``p5``/``p95`` per band, and ``singular`` with ``rotation_error`` None
         where the transfer matrix cannot be inverted.
     """
-    from seislvl.sensors import condition_number, layout_variants, rotation_lever_arms
+    from seislvl.frequency import condition_number, layout_variants, rotation_lever_arms
 
     layouts = layout_variants() if layouts is None else layouts
     rows = []

@@ -1,0 +1,59 @@
+"""The ground: plate and half-space stiffness, the certified forward kernel, Monte Carlo and MCMC
+inversion (Sect. 5.1).
+"""
+
+from __future__ import annotations
+
+from seislvl.ground.forward import (
+    ForwardGeometry,
+    HorizontalModes,
+    forward_geometry,
+    horizontal_frequencies,
+    horizontal_modes,
+)
+from seislvl.ground.inversion import (
+    MCMCResult,
+    MonteCarloResult,
+    Priors,
+    TradeOff,
+    chi2,
+    direction_chi2,
+    fit_trade_off,
+    mcmc,
+    monte_carlo,
+)
+from seislvl.ground.plate import (
+    FOOT_DISK_RADIUS_M,
+    GroundModuli,
+    PlateStiffness,
+    moduli_from_plate,
+    plate_stiffness,
+    stiffness_ratio,
+    youngs_modulus_from_p_modulus_relation,
+    youngs_modulus_from_vs,
+)
+
+__all__ = [
+    "FOOT_DISK_RADIUS_M",
+    "ForwardGeometry",
+    "GroundModuli",
+    "HorizontalModes",
+    "MCMCResult",
+    "MonteCarloResult",
+    "PlateStiffness",
+    "Priors",
+    "TradeOff",
+    "chi2",
+    "direction_chi2",
+    "fit_trade_off",
+    "forward_geometry",
+    "horizontal_frequencies",
+    "horizontal_modes",
+    "mcmc",
+    "moduli_from_plate",
+    "monte_carlo",
+    "plate_stiffness",
+    "stiffness_ratio",
+    "youngs_modulus_from_p_modulus_relation",
+    "youngs_modulus_from_vs",
+]

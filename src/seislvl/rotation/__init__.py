@@ -1,0 +1,83 @@
+"""Six-axis rotational seismology: HP3 wavefields, rotation from the feet and the six sensors, the
+ground frame, calibration errors (Sect. 5.2).
+"""
+
+from __future__ import annotations
+
+from seislvl.rotation.ground_frame import (
+    GROUND_NAMES,
+    MAX_CONDITION,
+    GroundMotion,
+    ground_motion_from_platform,
+    platform_rigid_response,
+    rigid_feet_operator,
+    solve_rigid,
+)
+from seislvl.rotation.hp3 import (
+    FIG24_AZIMUTH_DEG,
+    FIG24_FOOT_SPREAD_DEG,
+    HP3Record,
+    fig24_distance_m,
+    hp3_wavefield,
+    plane_love_wave,
+    read_hp3,
+    write_hp3,
+)
+from seislvl.rotation.six_axis import (
+    CALIBRATION_ERRORS,
+    MIN_INVERSION_FREQ_HZ,
+    SP_LOCATIONS,
+    VBB_LOCATIONS,
+    CalibrationResult,
+    FeetRotation,
+    LVLMotion,
+    PhaseVelocityFit,
+    calibration_monte_carlo,
+    fit_phase_velocity,
+    layout_sensitivity,
+    lvl_motion_from_outputs,
+    lvl_motion_from_sensors,
+    outputs_from_stream,
+    rotation_from_feet,
+    rotation_from_feet_obspy,
+    rotation_stream,
+    six_sensor_stream,
+    transverse_axis,
+)
+
+__all__ = [
+    "CALIBRATION_ERRORS",
+    "FIG24_AZIMUTH_DEG",
+    "FIG24_FOOT_SPREAD_DEG",
+    "GROUND_NAMES",
+    "MAX_CONDITION",
+    "MIN_INVERSION_FREQ_HZ",
+    "SP_LOCATIONS",
+    "VBB_LOCATIONS",
+    "CalibrationResult",
+    "FeetRotation",
+    "GroundMotion",
+    "HP3Record",
+    "LVLMotion",
+    "PhaseVelocityFit",
+    "calibration_monte_carlo",
+    "fig24_distance_m",
+    "fit_phase_velocity",
+    "ground_motion_from_platform",
+    "hp3_wavefield",
+    "layout_sensitivity",
+    "lvl_motion_from_outputs",
+    "lvl_motion_from_sensors",
+    "outputs_from_stream",
+    "plane_love_wave",
+    "platform_rigid_response",
+    "read_hp3",
+    "rigid_feet_operator",
+    "rotation_from_feet",
+    "rotation_from_feet_obspy",
+    "rotation_stream",
+    "six_sensor_stream",
+    "solve_rigid",
+    "transverse_axis",
+    "write_hp3",
+]
