@@ -54,6 +54,7 @@ __all__ = [
     "POINT_MAX_M",
     "TransferFunction",
     "frequency_response",
+    "ground_forcing",
     "input_names",
     "load_measured_gain",
     "platform_output_operator",
@@ -179,7 +180,7 @@ def point_output_operator(
     return op
 
 
-def _forcing(config: LVLConfig) -> NDArray[np.float64]:
+def ground_forcing(config: LVLConfig) -> NDArray[np.float64]:
     """Generalised force per unit ground displacement under each foot, (21, 9), real part."""
     feet = foot_operator(config)  # (3, 3, 21)
     f = np.zeros((21, 9))
@@ -213,7 +214,7 @@ def _reduce(config: LVLConfig, inputs: InputKind) -> _Reduced:
     loss = 1.0 + (0.0 if np.isinf(config.q) else 1.0 / config.q) * 1j
     m = mass_matrix(config)
     k = structural_stiffness(config) + loss * ground_stiffness(config)
-    f = loss * _forcing(config)
+    f = loss * ground_forcing(config)
     c = constraint_matrix(config)
     g = constraint_ground_input(config)
     if inputs == "rigid":

@@ -67,7 +67,10 @@ class Modes:
     def __len__(self) -> int:
         return self.frequencies_hz.size
 
-    def _share(self, prefix: str, comps: tuple[str, ...] | None = None) -> NDArray[np.float64]:
+    def share(self, prefix: str, comps: tuple[str, ...] | None = None) -> NDArray[np.float64]:
+        """Share of each mode's kinetic energy in the degrees of freedom whose names start
+        with ``prefix`` (``"platform"``, ``"leg1"`` ...), optionally only the components
+        ``comps`` (``("ux", "uy")``), (n_modes,)."""
         rows = [
             j
             for j, name in enumerate(self.dof_names)
@@ -78,12 +81,12 @@ class Modes:
     @property
     def platform_share(self) -> NDArray[np.float64]:
         """Platform's share of each mode's kinetic energy, (n_modes,)."""
-        return self._share("platform")
+        return self.share("platform")
 
     @property
     def platform_horizontal_share(self) -> NDArray[np.float64]:
         """Share of kinetic energy in the platform's horizontal translation, (n_modes,)."""
-        return self._share("platform", ("ux", "uy"))
+        return self.share("platform", ("ux", "uy"))
 
     @property
     def direction_deg(self) -> NDArray[np.float64]:

@@ -108,7 +108,7 @@ class LadderStep:
     @property
     def vertical_mode_hz(self) -> float | None:
         """Frequency of the mode with the most platform vertical kinetic energy."""
-        share = self.modes._share("platform", ("uz",))
+        share = self.modes.share("platform", ("uz",))
         if not share.size or share.max() < 0.5:
             return None
         return float(self.modes.frequencies_hz[int(np.argmax(share))])

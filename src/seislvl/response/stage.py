@@ -48,7 +48,7 @@ from seislvl.frequency import (
     transfer_matrix,
     with_channel_orientation,
 )
-from seislvl.frequency.transfer import _forcing, platform_output_operator
+from seislvl.frequency.transfer import ground_forcing, platform_output_operator
 from seislvl.model import (
     LVLConfig,
     constraint_matrix,
@@ -300,7 +300,7 @@ def _state_space(config: LVLConfig, sensor_row: NDArray, axis: NDArray, w_ref: f
     k = basis.T @ (structural_stiffness(config) + kg) @ basis
     loss = 0.0 if np.isinf(config.q) else 1.0 / (config.q * w_ref)
     damp = loss * (basis.T @ kg @ basis)
-    force = _forcing(config) @ np.tile(np.eye(3), (3, 1)) @ axis  # (21,)
+    force = ground_forcing(config) @ np.tile(np.eye(3), (3, 1)) @ axis  # (21,)
     b0 = basis.T @ force
     b1 = loss * b0
     n = m.shape[0]
