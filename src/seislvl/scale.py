@@ -24,9 +24,15 @@ def dask_client(spec: str | Any) -> Iterator[Any]:
     Raises
     ------
     ConfigError
-        For a malformed ``local:N`` or a scheduler that cannot be reached.
+        For a malformed ``local:N``, a scheduler that cannot be reached, or Dask not
+        installed (it is the optional extra ``seislvl[dask]``).
     """
-    from distributed import Client, LocalCluster
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise ConfigError(
+            "dask", spec, "Dask installed: pip install 'seislvl[dask]' (optional extra)"
+        ) from None
 
     if isinstance(spec, Client):
         yield spec
