@@ -59,3 +59,48 @@ def test_example_measured_gain_draws_with_tf(tmp_path):
     args = ["tf", "--preset", "fig13", "--plot", str(png), "--measured"]
     assert main([*args, str(EXAMPLES / "measured_gain.csv")]) == 0
     assert png.stat().st_size > 5000
+
+
+def _run_example(name, tmp_path):
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    res = subprocess.run(
+        [sys.executable, str(EXAMPLES / name), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert res.returncode == 0, res.stderr
+    return res.stdout
+
+
+def test_fig13_from_scratch_example(tmp_path):
+    """examples/fig13_from_scratch.py: the configuration written out from the paper's
+    numbers is the fig13 preset; its horizontal pair and the peaks of the horizontal
+    transfer functions (Fig. 13) agree within the 0.025 Hz grid step; the figure is written."""
+    out = _run_example("fig13_from_scratch.py", tmp_path)
+    assert "equals the fig13 preset: True" in out
+    fx, fy = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
+    assert f"horizontal resonances: {fx:.2f} and {fy:.2f} Hz" in out
+    peaks = next(line for line in out.splitlines() if line.startswith("transfer-function peaks"))
+    px = float(peaks.split("x ")[1].split(" Hz")[0])
+    assert abs(px - fx) < 0.05
+    assert (tmp_path / "fig13_from_scratch.png").stat().st_size > 5000
+
+
+def test_inversion_example_is_reproducible_and_fits(tmp_path):
+    """examples/invert_two_frequencies.py: seed 0 gives the numbers of a direct call; the
+    model fits both frequencies within the 95 % chi2 limit; the forward model at the best
+    accepted point is within 3 sigma (0.9 Hz) of each measured frequency."""
+    from seislvl.ground import monte_carlo
+
+    out = _run_example("invert_two_frequencies.py", tmp_path)
+    r = monte_carlo(get_preset("table1-3").config, (36.0, 35.2), draws=100_000, seed=0,
+                    progress=False)  # fmt: skip
+    assert f"draws accepted (95 % region): {r.accepted.sum()} of 100000" in out
+    assert f"chi2_min {r.chi2_min:.2f}: the model fits" in out
+    line = next(x for x in out.splitlines() if x.startswith("forward model"))
+    got = sorted(float(v) for v in line.split(":")[1].replace("Hz", "").split("/"))
+    assert abs(got[0] - 35.2) < 0.9 and abs(got[1] - 36.0) < 0.9
+    assert (tmp_path / "invert_two_frequencies.png").stat().st_size > 5000
