@@ -171,3 +171,27 @@ def test_paper_case_phase_velocity_spread(fig13):
         assert -lim < lo < 0 < hi < lim, band
     assert s["phase_velocity"]["30-40 Hz"]["nominal"] < 0.5 * 150.0
     assert np.median(r.rms_ratio[(10.0, 20.0)][:, 1]) < 0.2  # the paper's ~10 %, within x2
+
+
+def test_ground_motion_protocol(fig13):
+    """to_dict is JSON without NaN (no bin inverted: no condition number), the text is
+    format_text, plot draws the three axes."""
+    import json
+
+    import matplotlib.pyplot as plt
+
+    rec = hp3_wavefield()
+    m = lvl_motion_from_sensors(fig13, rec)
+    g = ground_motion_from_platform(fig13, m.acceleration, m.rotation_rate, m.fs_hz)
+    json.dumps(g.to_dict(), allow_nan=False)
+    assert str(g) == g.format_text() and "largest condition number" in str(g)
+    ax = g.plot()
+    assert len(ax.lines) == 3 and "ground rotation rate" in ax.get_ylabel()
+    assert "m/s^2" in g.plot(quantity="acceleration").get_ylabel()
+    with pytest.raises(ConfigError, match="quantity"):
+        g.plot(quantity="jerk")
+    plt.close("all")
+    empty = dataclasses.replace(g, max_condition=math.nan, excluded_hz=np.array([10.0, 20.0]))
+    d = empty.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["max_condition"] is None and d["excluded_range_hz"] == [10.0, 20.0]

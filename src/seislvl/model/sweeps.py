@@ -15,7 +15,7 @@ modal assurance criterion, MAC, summed over the pair, so it does not depend on t
 of a degenerate pair) is near 1 along a branch and near 0 when the horizontal character has
 passed to another branch (translation-rocking veering, strong when the centre of gravity is
 above the attachment plane).  Such steps are flagged in :attr:`Sweep.branch_switch`, drawn
-as gaps by :func:`seislvl.plotting.figures.plot_sweep` and reported, never joined silently.
+as gaps by :func:`seislvl.plotting.model.plot_sweep` and reported, never joined silently.
 """
 
 from __future__ import annotations

@@ -1,9 +1,23 @@
-"""Six-axis rotational seismology: HP3 wavefields, rotation from the feet and the six sensors, the
-ground frame, calibration errors (Sect. 5.2).
+"""Six-axis rotational seismology (Sect. 5.2): HP3 wavefields, rotation from the feet, the phase
+velocity of Eq. 20, the six sensors inverted, the ground frame, calibration errors (Table 3).
 """
 
 from __future__ import annotations
 
+from seislvl.rotation.calibration import (
+    CALIBRATION_ERRORS,
+    KEPT_TRACES,
+    CalibrationResult,
+    calibration_monte_carlo,
+    layout_sensitivity,
+    perturb_layout,
+)
+from seislvl.rotation.feet import (
+    FeetRotation,
+    rotation_from_feet,
+    rotation_from_feet_obspy,
+    transverse_axis,
+)
 from seislvl.rotation.ground_frame import (
     GROUND_NAMES,
     MAX_CONDITION,
@@ -23,26 +37,19 @@ from seislvl.rotation.hp3 import (
     read_hp3,
     write_hp3,
 )
-from seislvl.rotation.six_axis import (
-    CALIBRATION_ERRORS,
+from seislvl.rotation.phase_velocity import PhaseVelocityFit, band_pass, fit_phase_velocity
+from seislvl.rotation.six_sensors import (
     MIN_INVERSION_FREQ_HZ,
     SP_LOCATIONS,
     VBB_LOCATIONS,
-    CalibrationResult,
-    FeetRotation,
     LVLMotion,
-    PhaseVelocityFit,
-    calibration_monte_carlo,
-    fit_phase_velocity,
-    layout_sensitivity,
+    decimate_records,
     lvl_motion_from_outputs,
     lvl_motion_from_sensors,
     outputs_from_stream,
-    rotation_from_feet,
-    rotation_from_feet_obspy,
     rotation_stream,
     six_sensor_stream,
-    transverse_axis,
+    through_feet,
 )
 
 __all__ = [
@@ -50,6 +57,7 @@ __all__ = [
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
     "GROUND_NAMES",
+    "KEPT_TRACES",
     "MAX_CONDITION",
     "MIN_INVERSION_FREQ_HZ",
     "SP_LOCATIONS",
@@ -60,7 +68,9 @@ __all__ = [
     "HP3Record",
     "LVLMotion",
     "PhaseVelocityFit",
+    "band_pass",
     "calibration_monte_carlo",
+    "decimate_records",
     "fig24_distance_m",
     "fit_phase_velocity",
     "ground_motion_from_platform",
@@ -69,6 +79,7 @@ __all__ = [
     "lvl_motion_from_outputs",
     "lvl_motion_from_sensors",
     "outputs_from_stream",
+    "perturb_layout",
     "plane_love_wave",
     "platform_rigid_response",
     "read_hp3",
@@ -78,6 +89,7 @@ __all__ = [
     "rotation_stream",
     "six_sensor_stream",
     "solve_rigid",
+    "through_feet",
     "transverse_axis",
     "write_hp3",
 ]

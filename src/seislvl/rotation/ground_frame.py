@@ -5,8 +5,8 @@ Rayleigh wave.  The six sensors measure the platform (Eq. 22), which follows the
 well below the LVL resonances: at the paper's ``kv_g = 1e6 N/m`` the fig13 assembly rocks at
 42.5/44.7 Hz, so in the 30-40 Hz band of Fig. 23 the platform rotates about 2.5 times as much
 as the ground and Eq. 20 on platform quantities gives 61 m/s for a 150 m/s wave.  The paper's
-platform quantities are kept as they are (:mod:`seislvl.rotation.six_axis`); this module removes the
-LVL's mechanical response, which the model knows, so that Eq. 20 sees the ground.
+platform quantities are kept as they are (:mod:`seislvl.rotation.six_sensors`); this module
+removes the LVL's mechanical response, which the model knows, so that Eq. 20 sees the ground.
 
 A rigid motion of the ground surface under the tripod, translation ``a`` and rotation
 ``alpha`` about the tripod centre, moves foot ``i`` at ``r_i`` (in the ground plane) by
@@ -24,10 +24,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.dsp import fft_apply
 from seislvl.errors import ConfigError
 from seislvl.frequency import TransferFunction, frequency_response
 from seislvl.model import LVLConfig, leg_axis_xy
@@ -133,12 +135,15 @@ class GroundMotion:
     max_condition: float
     excluded_hz: NDArray[np.float64]
 
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (no traces)."""
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (no traces; a largest condition number without any bin
+        inverted is None)."""
         return {
-            "fs_hz": self.fs_hz,
+            "fs_hz": float(self.fs_hz),
             "samples": int(self.acceleration.shape[-1]),
-            "max_condition": self.max_condition,
+            "max_condition": (
+                float(self.max_condition) if math.isfinite(self.max_condition) else None
+            ),
             "excluded_bins": int(self.excluded_hz.size),
             "excluded_range_hz": (
                 [float(self.excluded_hz.min()), float(self.excluded_hz.max())]
@@ -147,7 +152,8 @@ class GroundMotion:
             ),
         }
 
-    def __str__(self) -> str:
+    def format_text(self) -> str:
+        """One line: length, rate, largest condition number and the bins left out."""
         out = (
             f"ground motion from the platform: {self.acceleration.shape[-1]} samples at "
             f"{self.fs_hz:g} sps, largest condition number {self.max_condition:.3g}"
@@ -158,6 +164,32 @@ class GroundMotion:
                 f"{self.excluded_hz.max():.2f} Hz, condition number above the limit)"
             )
         return out
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Any:
+        """The ground's rotation rate (or, with ``quantity="acceleration"``, acceleration)
+        about each axis against time (:func:`seislvl.plotting.plot_time_series`).
+
+        Raises
+        ------
+        ConfigError
+            For another ``quantity``.
+        """
+        from seislvl.plotting import plot_time_series
+
+        units = {"rotation_rate": "rotation rate [rad/s]", "acceleration": "acceleration [m/s^2]"}
+        if quantity not in units:
+            raise ConfigError("quantity", quantity, "rotation_rate or acceleration")
+        return plot_time_series(
+            getattr(self, quantity),
+            self.fs_hz,
+            labels=("X", "Y", "Z"),
+            ylabel=f"ground {units[quantity]}",
+            title="ground motion (LVL response removed)",
+            ax=ax,
+        )
 
 
 def solve_rigid(
@@ -209,7 +241,7 @@ def ground_motion_from_platform(
         The LVL configuration whose response is removed (its ground stiffnesses and ``q``).
     acceleration, rotation_rate
         (3, n) platform acceleration [m/s^2] and rotation rate [rad/s], e.g. an
-        :class:`seislvl.rotation.six_axis.LVLMotion`'s.
+        :class:`seislvl.rotation.six_sensors.LVLMotion`'s.
     fs_hz
         Their sampling rate [Hz].
     feet_xy
@@ -246,23 +278,28 @@ def ground_motion_from_platform(
         raise ConfigError("max_condition", max_condition, ">= 1")
     if not (math.isfinite(min_freq_hz) and 0 <= min_freq_hz < fs_hz / 2):
         raise ConfigError("min_freq_hz", min_freq_hz, f"0 <= value < {fs_hz / 2:g} Hz")
-    n = a.shape[1]
-    nfft = int(2 ** math.ceil(math.log2(2 * n)))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs_hz)
-    iw = 2j * np.pi * f
-    spec = np.concatenate([np.fft.rfft(a, nfft), np.fft.rfft(r, nfft) * iw])
-    band = f > max(min_freq_hz, 0.0) if min_freq_hz > 0 else f > 0
-    ground = np.zeros_like(spec)
-    h = platform_rigid_response(config, f[band], feet_xy=feet_xy).values
-    g, keep, cond = solve_rigid(h, spec[:, band], max_condition=max_condition)
-    ground[:, band] = g
-    ground[3:, band] /= iw[band]
-    out = np.fft.irfft(ground, nfft)[:, :n]
-    kept_cond = cond[keep]
+    found: dict[str, NDArray] = {}
+
+    def response(f: NDArray, spectrum: NDArray) -> NDArray:
+        # angular acceleration (times i omega) so that the six share one derivative order
+        iw = 2j * np.pi * f
+        spec = spectrum.copy()
+        spec[3:] *= iw
+        band = f > min_freq_hz
+        h = platform_rigid_response(config, f[band], feet_xy=feet_xy).values
+        g, keep, cond = solve_rigid(h, spec[:, band], max_condition=max_condition)
+        ground = np.zeros_like(spec)
+        ground[:, band] = g
+        ground[3:, band] /= iw[band]
+        found.update(cond=cond[keep], excluded=f[band][~keep])
+        return ground
+
+    out = fft_apply(np.concatenate([a, r]), fs_hz, response)
+    kept_cond = found["cond"]
     return GroundMotion(
         float(fs_hz),
         out[:3],
         out[3:],
         float(kept_cond.max()) if kept_cond.size else math.nan,
-        f[band][~keep],
+        found["excluded"],
     )

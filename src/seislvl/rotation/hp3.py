@@ -24,11 +24,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.dsp import fft_apply
 from seislvl.errors import ConfigError
+from seislvl.frames import rotation_about_vertical
 from seislvl.model import leg_axis_xy
 
 __all__ = [
@@ -88,6 +91,7 @@ class HP3Record:
 
     @property
     def time_s(self) -> NDArray[np.float64]:
+        """(n,) sample times [s]."""
         return np.arange(self.displacement.shape[-1]) / self.fs_hz
 
     @property
@@ -95,6 +99,57 @@ class HP3Record:
         """Azimuth (from +X, anticlockwise) of propagation from the source to the centre."""
         d = -self.source_xy
         return math.degrees(math.atan2(d[1], d[0]))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready geometry and amplitudes (no traces; an unknown or dispersive phase
+        velocity is None)."""
+        c = self.phase_velocity
+        c = float(c) if not callable(c) and math.isfinite(c) else None
+        return {
+            "fs_hz": float(self.fs_hz),
+            "samples": int(self.displacement.shape[-1]),
+            "duration_s": self.displacement.shape[-1] / self.fs_hz,
+            "feet_xy_m": self.feet_xy.tolist(),
+            "source_xy_m": self.source_xy.tolist(),
+            "source_distance_m": float(np.linalg.norm(self.source_xy)),
+            "propagation_azimuth_deg": round(self.propagation_azimuth_deg, 9) + 0.0,
+            "phase_velocity_m_s": c,
+            "dispersive": callable(self.phase_velocity),
+            "peak_displacement_m": np.abs(self.displacement).max(axis=-1).tolist(),
+        }
+
+    def format_text(self) -> str:
+        """The record's length, geometry, phase velocity and peak vertical motion."""
+        d = self.to_dict()
+        c = d["phase_velocity_m_s"]
+        c_text = "dispersive" if d["dispersive"] else "unknown" if c is None else f"{c:g} m/s"
+        peaks = " / ".join(f"{p[2]:.3g}" for p in d["peak_displacement_m"])
+        return "\n".join(
+            [
+                f"ground motion at the three feet: {d['samples']} samples at "
+                f"{self.fs_hz:g} sps ({d['duration_s']:g} s)",
+                f"  source {d['source_distance_m']:.3f} m from the centre, propagation "
+                f"azimuth {d['propagation_azimuth_deg']:.1f} deg; phase velocity {c_text}",
+                f"  peak vertical displacement, feet 1 / 2 / 3: {peaks} m",
+            ]
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None) -> Any:
+        """The vertical displacement of the three feet against time
+        (:func:`seislvl.plotting.plot_time_series`); returns the Axes."""
+        from seislvl.plotting import plot_time_series
+
+        return plot_time_series(
+            self.displacement[:, 2],
+            self.fs_hz,
+            labels=("foot 1", "foot 2", "foot 3"),
+            ylabel="vertical displacement [m]",
+            title="ground motion at the feet",
+            ax=ax,
+        )
 
 
 def _ricker(t: NDArray, f0: float) -> NDArray:
@@ -165,8 +220,7 @@ def hp3_wavefield(
     if not callable(phase_velocity) and not (phase_velocity > 0 and math.isfinite(phase_velocity)):
         raise ConfigError("phase_velocity", phase_velocity, "> 0 m/s or a function of f")
     rng = np.random.default_rng(seed)
-    a = math.radians(azimuth_deg)
-    src = distance_m * np.array([math.cos(a), math.sin(a)])
+    src = distance_m * rotation_about_vertical(azimuth_deg)[:2, 0]
     duration = strokes * interval_s + 1.0
     n = int(duration * fs_hz)
     t = np.arange(n) / fs_hz
@@ -174,25 +228,24 @@ def hp3_wavefield(
     for k in range(strokes):
         t0 = 0.5 + k * interval_s + rng.uniform(0, 1.0 / fs_hz)
         stf += _ricker(t - t0, peak_hz)
-    nfft = int(2 ** math.ceil(math.log2(2 * n)))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs_hz)
-    spec = np.fft.rfft(stf, nfft)
-    c = (
-        phase_velocity(np.maximum(f, 1e-3))
-        if callable(phase_velocity)
-        else np.full(f.size, float(phase_velocity))
-    )
+    r = np.linalg.norm(feet - src, axis=1)  # (3,) foot distances
+    radial = (feet - src) / r[:, None]
+
+    def propagate(f: NDArray, spectrum: NDArray) -> NDArray:
+        """(3 feet, [vertical, radial], n_freq): spreading, attenuation and delay."""
+        c = (
+            np.asarray(phase_velocity(np.maximum(f, 1e-3)), dtype=float)
+            if callable(phase_velocity)
+            else np.full(f.size, float(phase_velocity))
+        )
+        att = np.exp(-np.pi * f * r[:, None] / (q * c)) if math.isfinite(q) else 1.0
+        g = amplitude_m / np.sqrt(r)[:, None] * att * np.exp(-2j * np.pi * f * r[:, None] / c)
+        return np.stack([spectrum * g, spectrum * g * (-1j) * radial_ratio], axis=1)
+
+    u = fft_apply(stf, fs_hz, propagate)  # (3 feet, 2, n)
     out = np.zeros((3, 3, n))
-    for i in range(3):
-        vec = feet[i] - src
-        r = float(np.hypot(*vec))
-        radial = vec / r
-        k_r = 2 * np.pi * f * r / c
-        att = np.exp(-np.pi * f * r / (q * c)) if math.isfinite(q) else 1.0
-        g = amplitude_m / math.sqrt(r) * att * np.exp(-1j * k_r)
-        uz = np.fft.irfft(spec * g, nfft)[:n]
-        ur = np.fft.irfft(spec * g * (-1j) * radial_ratio, nfft)[:n]
-        out[i, 0], out[i, 1], out[i, 2] = ur * radial[0], ur * radial[1], uz
+    out[:, 0], out[:, 1] = u[:, 1] * radial[:, :1], u[:, 1] * radial[:, 1:]
+    out[:, 2] = u[:, 0]
     return HP3Record(fs_hz, out, feet, src, phase_velocity)
 
 
@@ -230,10 +283,12 @@ def plane_love_wave(
             raise ConfigError(name, v, "> 0 and finite")
     if not freq_hz < fs_hz / 2:
         raise ConfigError("freq_hz", freq_hz, f"< {fs_hz / 2:g} Hz (Nyquist)")
+    if not math.isfinite(azimuth_deg):
+        raise ConfigError("azimuth_deg", azimuth_deg, "a finite angle [deg]")
     feet = leg_axis_xy(leg_circle_radius_m)
-    a = math.radians(azimuth_deg)
-    p = np.array([math.cos(a), math.sin(a)])
-    t_hat = np.array([-p[1], p[0]])
+    # the frame turned to the propagation azimuth: p its first axis, z x p its second
+    turned = rotation_about_vertical(azimuth_deg)[:2, :2]
+    p, t_hat = turned[:, 0], turned[:, 1]
     dur = cycles / freq_hz
     n = int((dur + 1.0) * fs_hz)
     t = np.arange(n) / fs_hz

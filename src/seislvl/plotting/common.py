@@ -1,0 +1,19 @@
+"""What every figure function shares: the Axes to draw on."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+from matplotlib.axes import Axes
+
+__all__ = ["new_axes"]
+
+
+def new_axes(ax: Axes | None, figsize: tuple[float, float] = (6.0, 4.0)) -> Axes:
+    """``ax`` itself, or the Axes of a new figure of ``figsize`` [in] when it is None.
+
+    Every figure function of :mod:`seislvl.plotting` draws on what this returns, so that it
+    can fill a panel of a larger figure or stand alone.
+    """
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize, layout="constrained")
+    return ax

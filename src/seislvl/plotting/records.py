@@ -1,0 +1,126 @@
+"""Figures of resonances measured in records (Sects. 3.3-3.4, Fig. 8): relative transfer
+functions, PSDs with the picks, and resonance tracks.
+
+Every function draws on ``ax`` (or a new figure when ``ax`` is None) and returns the Axes (or
+the Figure for multi-panel plots).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from seislvl.plotting.common import new_axes
+
+__all__ = ["plot_horizontal_psd", "plot_relative_transfer", "plot_track"]
+
+
+def plot_relative_transfer(
+    tf: object, picks: object | None = None, *, fig: Figure | None = None
+) -> Figure:
+    """Gain, phase and coherence of a measured reference -> test transfer function
+    (:class:`seislvl.records.resonance.RelativeTransfer`), with the resonance picks."""
+    if fig is None:
+        fig = plt.figure(figsize=(7, 7), layout="constrained")
+    ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
+    names = ("1 (X)", "2 (Y)", "Z")
+    for i, name in enumerate(names):
+        h = tf.h1[i, i]
+        ax_g.semilogy(tf.freq_hz, np.abs(h), lw=0.8, label=name)
+        ax_p.plot(tf.freq_hz, np.degrees(np.angle(h)), lw=0.6)
+        ax_c.plot(tf.freq_hz, tf.coherence[i], lw=0.6)
+    if picks is not None:
+        for f in picks.freq_hz:
+            for ax in (ax_g, ax_p, ax_c):
+                ax.axvline(f, color="k", ls=":", lw=0.8)
+    ax_g.set_ylabel("gain |H1|")
+    ax_g.legend(fontsize="small")
+    ax_p.set_ylabel("phase [deg]")
+    ax_c.set_ylabel("coherence")
+    ax_c.set_xlabel("frequency [Hz]")
+    for ax in (ax_g, ax_p, ax_c):
+        ax.grid(True, alpha=0.3)
+    return fig
+
+
+def plot_horizontal_psd(
+    test: object,
+    picks: object | None = None,
+    *,
+    segment_s: float = 20.0,
+    units: str = "counts",
+    predicted_hz: Sequence[float] | None = None,
+    ax: Axes | None = None,
+) -> Axes:
+    """PSDs of the test sensor's three components (Welch) up to the Nyquist frequency, with
+    the resonance picks and the model's predicted resonances.
+
+    Parameters
+    ----------
+    units
+        Units of the samples (``"counts"``, ``"m/s"``): the axis reads ``units^2/Hz``.
+    predicted_hz
+        The model's horizontal resonances: drawn as dashed lines when below the Nyquist
+        frequency, else named in a note as out of this record's band (Sect. 6).
+    """
+    import scipy.signal
+
+    from seislvl.records import check_streams
+
+    data, _, fs = check_streams(test)
+    ax = new_axes(ax)
+    names = {}
+    for tr in test:  # type: ignore[attr-defined]
+        c = tr.stats.channel[-1:].upper()
+        names["1" if c in "1EX" else "2" if c in "2NY" else c] = tr.stats.channel
+    for x, key in zip(data, ("1", "2", "Z"), strict=True):
+        f, p = scipy.signal.welch(x, fs=fs, nperseg=int(segment_s * fs))
+        ax.semilogy(f, p, lw=0.8, label=names.get(key, key))
+    for f0 in getattr(picks, "freq_hz", ()):
+        ax.axvline(f0, color="k", ls=":", lw=0.8)
+    nyq = fs / 2
+    if predicted_hz is not None:
+        inside = [f0 for f0 in predicted_hz if f0 <= nyq]
+        outside = [f0 for f0 in predicted_hz if f0 > nyq]
+        for i, f0 in enumerate(inside):
+            ax.axvline(f0, color="tab:red", ls="--", lw=1.0,
+                       label="predicted LVL resonance" if i == 0 else None)  # fmt: skip
+        if outside:
+            ax.text(
+                0.98, 0.95,
+                "predicted LVL resonances "
+                + "/".join(f"{f0:.1f}" for f0 in outside)
+                + f" Hz:\nabove the Nyquist frequency ({nyq:g} Hz), not in this record",
+                transform=ax.transAxes, ha="right", va="top", fontsize="small",
+                color="tab:red",
+            )  # fmt: skip
+    ax.set_xlim(0, nyq)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"PSD [({units})^2/Hz]" if "/" in units else f"PSD [{units}^2/Hz]")
+    ax.legend(fontsize="small", loc="lower left")
+    ax.grid(True, which="both", alpha=0.3)
+    return ax
+
+
+def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
+    """Resonance frequency against time (:class:`seislvl.records.resonance.ResonanceTrack`)."""
+    ax = new_axes(ax)
+    t0 = track.start_times[0]
+    hours = np.array([(t - t0) / 3600.0 for t in track.start_times])
+    for k, marker in ((0, "o"), (1, "s")):
+        ax.plot(
+            hours,
+            track.freq_hz[:, k],
+            marker,
+            ms=4,
+            label=f"resonance {k + 1} (scatter {track.scatter_hz[k]:.2f} Hz)",
+        )
+    ax.set_xlabel(f"hours after {t0}")
+    ax.set_ylabel("frequency [Hz]")
+    ax.legend(fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return ax

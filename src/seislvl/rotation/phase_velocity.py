@@ -1,0 +1,169 @@
+"""Phase velocity from rotation and acceleration (Sect. 5.2, Eq. 20, Fig. 23).
+
+For a plane Rayleigh wave the rotation rate about the transverse axis is the vertical
+acceleration divided by the phase velocity, ``Omega_t = a_z / c`` (Eq. 20).
+:func:`fit_phase_velocity` fits ``1 / c`` by least squares after a zero-phase 5th-order
+Butterworth band-pass (Fig. 23: 10-20 and 30-40 Hz).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.signal
+from numpy.typing import ArrayLike, NDArray
+
+from seislvl.errors import ConfigError
+
+__all__ = ["PhaseVelocityFit", "band_pass", "fit_phase_velocity"]
+
+
+def band_pass(
+    x: ArrayLike, fs_hz: float, band_hz: tuple[float, float], *, order: int = 5
+) -> NDArray[np.float64]:
+    """Zero-phase Butterworth band-pass along the last axis (the filter of Eq. 20's fits).
+
+    Parameters
+    ----------
+    x
+        (..., n) records.
+    fs_hz
+        Their sampling rate [Hz].
+    band_hz
+        ``(low, high)`` corners [Hz], ``0 < low < high < fs_hz / 2``.
+    order
+        Butterworth order, 1 to 10 (applied forwards and backwards).
+
+    Raises
+    ------
+    ConfigError
+        For an order or a band out of range.
+    """
+    if not (isinstance(order, int) and 1 <= order <= 10):
+        raise ConfigError("order", order, "an integer from 1 to 10")
+    if not (math.isfinite(fs_hz) and fs_hz > 0):
+        raise ConfigError("fs_hz", fs_hz, "> 0")
+    lo, hi = band_hz
+    if not (0 < lo < hi < fs_hz / 2):
+        raise ConfigError("band_hz", band_hz, f"0 < low < high < {fs_hz / 2:g} Hz")
+    sos = scipy.signal.butter(order, [lo, hi], btype="band", fs=fs_hz, output="sos")
+    return scipy.signal.sosfiltfilt(sos, np.asarray(x, dtype=float), axis=-1)
+
+
+@dataclass(frozen=True)
+class PhaseVelocityFit:
+    """Least-squares fit of Eq. 20 in one band.
+
+    Attributes
+    ----------
+    c_m_s, c_err_m_s
+        Phase velocity and its standard error [m/s] (from the residuals, with ``2 B T``
+        independent samples for a band of width B over a record of T seconds).
+    band_hz
+        The band-pass [Hz].
+    order
+        Its Butterworth order.
+    fs_hz
+        Sampling rate of the fitted records [Hz] (NaN when not kept).
+    rotation_rate, vertical_acceleration
+        The records that were fitted, before the band-pass, (n,) [rad/s, m/s^2]; None when
+        not kept.  Used by :meth:`plot`.
+    """
+
+    c_m_s: float
+    c_err_m_s: float
+    band_hz: tuple[float, float]
+    order: int = 5
+    fs_hz: float = math.nan
+    rotation_rate: NDArray[np.float64] | None = field(default=None, compare=False, repr=False)
+    vertical_acceleration: NDArray[np.float64] | None = field(
+        default=None, compare=False, repr=False
+    )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the velocity, its error, the band and the record's rate and length."""
+        return {
+            "c_m_s": float(self.c_m_s),
+            "c_err_m_s": float(self.c_err_m_s),
+            "band_hz": [float(b) for b in self.band_hz],
+            "order": int(self.order),
+            "fs_hz": float(self.fs_hz) if math.isfinite(self.fs_hz) else None,
+            "samples": None if self.rotation_rate is None else int(self.rotation_rate.size),
+        }
+
+    def format_text(self) -> str:
+        """``Eq. 20, 30-40 Hz: c = 154.0 +- 0.3 m/s``."""
+        lo, hi = self.band_hz
+        return f"Eq. 20, {lo:g}-{hi:g} Hz: c = {self.c_m_s:.1f} +- {self.c_err_m_s:.1f} m/s"
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None) -> Any:
+        """Fig. 23 (lower): the band-passed rotation rate and vertical acceleration / c
+        (:func:`seislvl.plotting.plot_rotation_fit`); returns the Axes.
+
+        Raises
+        ------
+        ConfigError
+            If the fit does not keep its records.
+        """
+        from seislvl.plotting import plot_rotation_fit
+
+        if self.rotation_rate is None or self.vertical_acceleration is None:
+            raise ConfigError("PhaseVelocityFit", "no records kept", "a fit_phase_velocity result")
+        return plot_rotation_fit(
+            self.rotation_rate, self.vertical_acceleration, self.fs_hz, self, ax=ax
+        )
+
+
+def fit_phase_velocity(
+    rotation_rate: ArrayLike,
+    vertical_acceleration: ArrayLike,
+    fs_hz: float,
+    *,
+    band_hz: tuple[float, float] = (30.0, 40.0),
+    order: int = 5,
+) -> PhaseVelocityFit:
+    """Fit ``rotation_rate = vertical_acceleration / c`` (Eq. 20) after a zero-phase
+    Butterworth band-pass (:func:`band_pass`).
+
+    Parameters
+    ----------
+    rotation_rate
+        (n,) rotation rate about the transverse axis [rad/s].
+    vertical_acceleration
+        (n,) vertical acceleration [m/s^2].
+    fs_hz
+        Their sampling rate [Hz].
+    band_hz, order
+        The band-pass.
+
+    Raises
+    ------
+    ConfigError
+        For a band outside (0, Nyquist), records of unequal shape, or a signal without
+        energy (or without rotation correlated with it) in the band.
+    """
+    rate = np.asarray(rotation_rate, dtype=float)
+    acc = np.asarray(vertical_acceleration, dtype=float)
+    if rate.ndim != 1 or rate.shape != acc.shape:
+        raise ConfigError("rotation_rate", (rate.shape, acc.shape), "two records of equal length")
+    lo, hi = band_hz
+    r = band_pass(rate, fs_hz, band_hz, order=order)
+    a = band_pass(acc, fs_hz, band_hz, order=order)
+    aa = float(a @ a)
+    if aa == 0:
+        raise ConfigError("vertical_acceleration", "no energy in the band", "a signal")
+    s = float(r @ a) / aa
+    if s == 0:
+        raise ConfigError("rotation_rate", "uncorrelated with the acceleration", "a signal")
+    res = r - s * a
+    n_eff = max(2.0, 2 * (hi - lo) * a.size / fs_hz)
+    s_err = math.sqrt(float(res @ res) / aa / (n_eff - 1))
+    return PhaseVelocityFit(
+        1.0 / s, abs(s_err / s**2), (float(lo), float(hi)), order, float(fs_hz), rate, acc
+    )
