@@ -8,10 +8,6 @@ import pytest
 
 from seislvl.errors import ConfigError
 from seislvl.model import (
-    KH_P_EXTRACTED_N_M,
-    KH_P_RETRACTED_N_M,
-    LEG_LENGTH_MAX_M,
-    LEG_LENGTH_MIN_M,
     PRESETS,
     LVLConfig,
     config_from_dict,
@@ -31,34 +27,6 @@ def test_defaults_follow_table2():
     assert c.total_inertia_kg_m2[0] == (0.237, -0.012, -0.002)
     assert c.kv_p == (3.3e6,) * 3
     assert c.leg_lengths_m == (0.0755,) * 3
-
-
-def test_stroke_is_59_mm():
-    assert LEG_LENGTH_MAX_M - LEG_LENGTH_MIN_M == pytest.approx(0.059, abs=1e-12)
-    assert LEG_LENGTH_MAX_M == pytest.approx(0.1345)
-
-
-def test_length_laws_hit_table2_ends():
-    assert leg_mass_from_length(LEG_LENGTH_MIN_M) == pytest.approx(0.052)
-    assert leg_mass_from_length(LEG_LENGTH_MAX_M) == pytest.approx(0.098)
-    assert kh_p_from_length(LEG_LENGTH_MIN_M) == pytest.approx(KH_P_RETRACTED_N_M)
-    assert kh_p_from_length(LEG_LENGTH_MAX_M) == pytest.approx(KH_P_EXTRACTED_N_M)
-
-
-def test_linear_kh_p_law_against_mean_extraction_value():
-    """Sect. 4.2 quotes kh_p = 7.9e5 N/m for "a mean extraction".
-
-    The linear law reaches 7.9e5 N/m at L = 107.4 mm (54 % of the stroke) and gives
-    8.25e5 N/m at half stroke, 4.4 % above the quoted value.
-    """
-    assert kh_p_from_length(0.0755 + 0.059 * 4.6 / 8.5) == pytest.approx(7.9e5, rel=1e-12)
-    assert kh_p_from_length(0.0755 + 0.0295) == pytest.approx(8.25e5, rel=1e-12)
-
-
-def test_laws_are_monotone():
-    lengths = np.linspace(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 20)
-    assert np.all(np.diff([leg_mass_from_length(x) for x in lengths]) > 0)
-    assert np.all(np.diff([kh_p_from_length(x) for x in lengths]) < 0)
 
 
 def test_scalar_and_per_leg_values_are_normalised():
@@ -247,3 +215,52 @@ def test_save_config_leaves_no_temporary_file(tmp_path):
     assert load_config(path) == PRESETS["fig14"].config and [
         p.name for p in tmp_path.iterdir()
     ] == ["c.toml"]
+
+
+def _module_imports(path):
+    """Modules of seislvl that ``path`` imports anywhere (at module level, type-only or inside
+    a function: a lazy import is a dependency too) and the names taken from them."""
+    import ast
+
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("seislvl"):
+            out.append((node.module, [a.name for a in node.names]))
+        elif isinstance(node, ast.Import):
+            out += [(a.name, []) for a in node.names if a.name.startswith("seislvl")]
+    return out
+
+
+def test_model_frequency_and_ground_have_no_import_cycle_nor_private_imports():
+    """config no longer imports bodies lazily to dodge a cycle: the import graph of the three
+    stages' modules (a package standing for the modules its __init__ imports; imports of
+    other packages, such as the lazy ones of seislvl.plotting, end there) is acyclic, and no
+    module takes another module's underscore name."""
+    from pathlib import Path
+
+    import seislvl
+
+    root = Path(seislvl.__file__).parent
+    graph = {}
+    for pkg in ("model", "frequency", "ground"):
+        for path in sorted((root / pkg).glob("*.py")):
+            name = f"seislvl.{pkg}" + ("" if path.stem == "__init__" else f".{path.stem}")
+            imports = _module_imports(path)
+            graph[name] = {m for m, _ in imports}
+            private = [(m, n) for m, names in imports for n in names if n.startswith("_")]
+            assert not private, f"{name} imports private names {private}"
+    state = {}
+
+    def visit(node, stack):
+        state[node] = "open"
+        for nxt in graph.get(node, ()):
+            if state.get(nxt) == "open":
+                raise AssertionError("import cycle: " + " -> ".join([*stack, node, nxt]))
+            if nxt not in state:
+                visit(nxt, [*stack, node])
+        state[node] = "done"
+
+    for node in graph:
+        if node not in state:
+            visit(node, [])
+    assert "seislvl.model.config" not in graph["seislvl.model.bodies"]

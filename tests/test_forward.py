@@ -8,11 +8,11 @@ import pytest
 
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import (
-    _compiled,
     forward_geometry,
     horizontal_frequencies,
     horizontal_modes,
 )
+from seislvl.ground.kernel import certified_pairs
 from seislvl.model import (
     LEG_LENGTH_MAX_M,
     LEG_LENGTH_MIN_M,
@@ -22,7 +22,7 @@ from seislvl.model import (
     LVLConfig,
     eigenmodes,
 )
-from seislvl.model.matrices import _link_rows, _link_stiffness, mass_matrix
+from seislvl.model.matrices import link_rows, link_stiffness, mass_matrix
 
 EPS = np.finfo(float).eps
 
@@ -47,9 +47,9 @@ def _reference(c, kh, cg, kv):
 def _svd_eigenvalues(c):
     """Eigenvalues to ~1e-14 relative: ``K = B^T W B`` (springs between points), so they are
     the squared singular values of ``sqrt(W) B L^-T`` (``M = L L^T``)."""
-    w = _link_stiffness(c)
+    w = link_stiffness(c)
     keep = w > 0
-    a = np.sqrt(w[keep])[:, None] * _link_rows(c)[keep]
+    a = np.sqrt(w[keep])[:, None] * link_rows(c)[keep]
     lower = np.linalg.cholesky(mass_matrix(c))
     g = np.linalg.solve(lower, a.T).T
     return np.sort(np.linalg.svd(g, compute_uv=False) ** 2)
@@ -151,7 +151,8 @@ def test_uncertified_draw_falls_back_to_the_full_solver(fig13):
     kh = [1213206.76409648, 141251.43774082, 9150557.67769631]
     cg = [3888.79270554, 39953.98535293, 6956.93373705]
     kv = [48031217.55566582, 2182495.00481506, 164449.35664765]
-    _, code = _compiled(forward_geometry(fig13), *(np.array([x]) for x in (kh, cg, kv)))
+    geo = forward_geometry(fig13)
+    _, code = certified_pairs(geo.u, geo.legs, *(np.array([x]) for x in (kh, cg, kv)))
     assert code[0] != 0
     res = horizontal_modes(fig13, [kh], [cg], [kv])
     assert res.n_fallback == 1
@@ -197,3 +198,26 @@ def test_100k_random_geometries_and_per_foot_draws():
             _compare(c, kh[i], cg[i], kv[i], res, i)
     print(f"fallbacks: {n_fallback} of 100000")
     assert n_fallback <= 50
+
+
+def test_horizontal_modes_result_protocol(fig13):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    rng = np.random.default_rng(3)
+    res = horizontal_modes(fig13, *_draws(rng, 20))
+    assert isinstance(res, Result) and len(res) == 20
+    d = res.to_dict()
+    assert json.loads(json.dumps(d)) == d
+    assert d["n_draws"] == 20 and np.array_equal(d["freq_hz"], res.freq_hz)
+    text = str(res)
+    assert text.startswith(f"horizontal modes of 20 ground parameter sets ({res.n_fallback} ")
+    assert f"lower: {res.freq_hz[:, 0].min():.3f}-" in text
+    ax = res.plot()
+    assert ax.get_xlabel() == "lower horizontal frequency [Hz]"
+    plt.close(ax.figure)
+    empty = horizontal_modes(fig13, np.ones((0, 3)), np.ones((0, 3)), np.ones((0, 3)))
+    assert str(empty).count("\n") == 0

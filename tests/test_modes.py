@@ -288,3 +288,39 @@ def test_to_dict_gives_each_modes_horizontal_share(fig13):
     assert d["horizontal_share"] == pytest.approx(m.platform_horizontal_share.tolist())
     i, j = d["horizontal_pair"]
     assert min(d["horizontal_share"][i], d["horizontal_share"][j]) > 0.9
+
+
+def test_result_protocol(fig13):
+    """to_dict (the JSON), format_text (the command line's table, the pair marked) and plot."""
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    modes = eigenmodes(fig13)
+    assert isinstance(modes, Result)
+    assert json.loads(json.dumps(modes.to_dict())) == modes.to_dict()
+    text = str(modes)
+    assert text == modes.format_text()
+    rows = text.splitlines()
+    assert rows[0].split()[:3] == ["mode", "f", "[Hz]"] and len(rows) == 21 + 2
+    marked = [k for k, row in enumerate(rows[1:-1]) if row.endswith(" *")]
+    assert marked == list(modes.horizontal_pair())
+    ax = modes.plot()
+    assert ax.get_ylabel() == "frequency [Hz]" and len(ax.get_lines()) == 21
+    plt.close(ax.figure)
+
+
+def test_degenerate_pair_is_turned_about_the_vertical_onto_x():
+    """An exactly symmetric tripod: the degenerate translation pair is turned (with
+    seislvl.frames) so that its first mode moves along X only, and it stays M-orthonormal."""
+    c = LVLConfig(total_inertia_kg_m2=ISOTROPIC)
+    modes = eigenmodes(c)
+    i, j = modes.horizontal_pair()
+    h, _ = modes.horizontal_shares()
+    assert h[1, i] == pytest.approx(0.0, abs=1e-14) and abs(h[0, i]) > 0.1
+    assert modes.direction_deg[i] == 0.0 and modes.direction_deg[j] == pytest.approx(90.0)
+    m = mass_matrix(c)
+    pair = modes.shapes[:, [i, j]]
+    assert np.allclose(pair.T @ m @ pair, np.eye(2), atol=1e-12)

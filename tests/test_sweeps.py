@@ -160,3 +160,39 @@ def test_sweep_to_dict(fig12):
     d = sweep(fig12, "c_g", n=3).to_dict()
     assert d["parameter"] == "c_g" and d["unit"] == "N m/rad"
     assert len(d["values"]) == len(d["horizontal_hz"]) == 3
+
+
+def test_sweep_result_protocol(fig12):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    s = sweep(fig12, "c_g", n=3)
+    assert isinstance(s, Result)
+    assert json.loads(json.dumps(s.to_dict())) == s.to_dict()
+    assert str(s) == s.format_text() and len(s.format_text().splitlines()) == 4
+    ax = s.plot()
+    assert ax.get_xscale() == "log" and ax.get_xlabel() == "c_g [N m/rad]"
+    plt.close(ax.figure)
+
+
+def test_mode_count_range_result_protocol(fig12):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import ModeCountRange, Result
+
+    r = mode_count_range(fig12, "kv_g", freq_hz=1e8, count=21, n=5)
+    assert isinstance(r, Result) and r.found
+    d = r.to_dict()
+    assert json.loads(json.dumps(d)) == d and d["count"] == 21
+    assert str(r).startswith("exactly 21 modes below 1e+08 Hz: kv_g from 1e+04 to 1e+12 N/m")
+    ax = r.plot()
+    assert ax.get_xscale() == "log" and len(ax.patches) == 1
+    plt.close(ax.figure)
+    none = ModeCountRange("kv_g", 50.0, 30, None, None)
+    assert not none.found and "nowhere" in str(none) and none.to_dict()["lower"] is None
+    plt.close(none.plot().figure)

@@ -133,3 +133,52 @@ def test_every_link_rigid_gives_the_rigid_ground_motion():
     tf = frequency_response(LVLConfig(**rigid), [0.0, 1.0, 45.0, 1e3])
     assert np.allclose(tf.values[:3], np.eye(3)[:, :, None] * np.ones(4), atol=1e-12)
     assert np.allclose(tf.values[3:], 0.0, atol=1e-12)
+
+
+def test_select_by_names_or_indices(fig13):
+    """select keeps the chosen outputs and inputs in the order asked, with their names."""
+    h = frequency_response(fig13, F[::500], inputs="feet")
+    s = h.select(["platform y", 0], "foot2 x")
+    assert s.output_names == ("platform y", "platform x") and s.input_names == ("foot2 x",)
+    assert s.values.shape == (2, 1, h.freq_hz.size)
+    assert np.array_equal(s.values[0, 0], h.get("platform y", "foot2 x"))
+    assert np.array_equal(s.values[1, 0], h.get("platform x", "foot2 x"))
+    assert np.array_equal(h.select().values, h.values)
+    assert np.array_equal(h.select(outputs=range(3)).values, h.values[:3])
+    assert h.select(inputs=-1).input_names == ("foot3 z",)
+    s.values[...] = 0  # a copy
+    assert np.any(h.values != 0)
+    with pytest.raises(ConfigError, match="output"):
+        h.select("platform q")
+    with pytest.raises(ConfigError, match="input"):
+        h.select(inputs=9)
+    with pytest.raises(ConfigError, match="input"):
+        h.select(inputs=[1.5])
+
+
+def test_transfer_function_result_protocol(fig13):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    h = frequency_response(fig13, np.linspace(40.0, 50.0, 201))
+    assert isinstance(h, Result)
+    small = h.select(["platform x"], ["ground x"])
+    assert json.loads(json.dumps(small.to_dict())) == small.to_dict()
+    text = str(h)
+    assert text.splitlines()[0] == (
+        "transfer function: 6 outputs x 3 inputs, 201 frequencies 40-50 Hz"
+    )
+    assert len(text.splitlines()) == 1 + 18
+    peak = next(line for line in text.splitlines() if "platform x / ground x" in line)
+    k = int(np.argmax(h.gain[0, 0]))
+    assert f"at {h.freq_hz[k]:9.3f} Hz" in peak
+    ax = h.plot()
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert labels == [f"model platform {c} / ground {c}" for c in "xyz"]
+    plt.close(ax.figure)
+    ax = h.select("platform rz").plot()  # no matching component: every pair
+    assert len(ax.get_lines()) == 3
+    plt.close(ax.figure)

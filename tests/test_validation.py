@@ -114,3 +114,25 @@ def test_scaled_mass_scales_inertia():
 def test_series_stiffness():
     assert series_stiffness(2.0, 2.0) == 1.0
     assert math.isclose(series_stiffness(3.3e6, 1e6), 3.3e6 / 4.3)
+
+
+def test_steps_follow_the_result_protocol(ladder):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    b = ladder["b"]
+    assert isinstance(b, Result)
+    d = b.to_dict()
+    assert json.loads(json.dumps(d)) == d
+    assert d["key"] == "b" and d["paper_hz"] == 119.7 and d["n_zero_modes"] == 2
+    assert d["vertical_mode_hz"] == pytest.approx(b.vertical_mode_hz)
+    text = str(b)
+    assert text.startswith("(b) kv_g = 1e6 N/m released: 3 modes, 2 at 0 Hz (expected 2)")
+    assert "Eq. 16 119.74 Hz" in text and "paper 119.7 Hz" in text
+    assert "vertical mode" not in str(ladder["a"])  # no platform vertical mode in step a
+    ax = ladder["f"].plot()
+    assert ax.get_title().startswith("(f) rotations added") and len(ax.get_lines()) == 21
+    plt.close(ax.figure)

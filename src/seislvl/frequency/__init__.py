@@ -1,10 +1,10 @@
-"""Frequency domain: transfer functions of the platform (Eq. 14) and of the six SEIS sensors (Eq.
-22).
+"""Frequency domain: transfer functions of the platform (Eq. 14), the six SEIS sensors and their
+layout, and the sensor transfer matrix (Eq. 22).
 """
 
 from __future__ import annotations
 
-from seislvl.frequency.sensors import (
+from seislvl.frequency.layout import (
     MARS_GRAVITY_M_S2,
     SP_RADIUS_M,
     VBB_ARM_M,
@@ -14,21 +14,25 @@ from seislvl.frequency.sensors import (
     Sensor,
     SensorLayout,
     axis_from_azimuth_dip,
-    condition_number,
     default_layout,
-    layout_from_dict,
     layout_from_inventory,
-    layout_to_dict,
     layout_variants,
+    vbb_inertia_ratio,
+    with_channel_orientation,
+)
+from seislvl.frequency.layout_files import (
+    layout_from_dict,
+    layout_to_dict,
     load_layout,
+    save_layout,
+)
+from seislvl.frequency.sensors import (
+    condition_number,
     recover_motion,
     rotation_lever_arms,
-    save_layout,
     sensor_response,
     transfer_matrix,
     transfer_matrix_parts,
-    vbb_inertia_ratio,
-    with_channel_orientation,
 )
 from seislvl.frequency.transfer import (
     PLATFORM_OUTPUTS,

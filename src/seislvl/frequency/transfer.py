@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import scipy.linalg
@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from seislvl.errors import ConfigError
 from seislvl.model import (
     LVLConfig,
+    constrained_reduction,
     constraint_ground_input,
     constraint_matrix,
     foot_operator,
@@ -48,6 +49,9 @@ from seislvl.model import (
     point_transforms,
     structural_stiffness,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "PLATFORM_OUTPUTS",
@@ -110,6 +114,37 @@ class TransferFunction:
             raise ConfigError("input", input, f"one of {', '.join(self.input_names)}")
         return self.values[self.output_names.index(output), self.input_names.index(input)]
 
+    def select(
+        self,
+        outputs: str | int | Sequence[str | int] | None = None,
+        inputs: str | int | Sequence[str | int] | None = None,
+    ) -> TransferFunction:
+        """The transfer function restricted to some outputs and inputs.
+
+        Parameters
+        ----------
+        outputs, inputs
+            Names or indices (one, or a sequence, in the order wanted); ``None`` keeps all.
+
+        Returns
+        -------
+        TransferFunction
+            ``values`` (n_selected_out, n_selected_in, n_freq), a copy; the names follow.
+
+        Raises
+        ------
+        ConfigError
+            For an unknown name or an index out of range.
+        """
+        rows = _positions("output", self.output_names, outputs)
+        cols = _positions("input", self.input_names, inputs)
+        return TransferFunction(
+            self.freq_hz,
+            self.values[np.ix_(rows, cols)],
+            tuple(self.output_names[i] for i in rows),
+            tuple(self.input_names[i] for i in cols),
+        )
+
     @property
     def gain(self) -> NDArray[np.float64]:
         """``|values|``, (n_out, n_in, n_freq)."""
@@ -129,6 +164,81 @@ class TransferFunction:
             "gain": self.gain.tolist(),
             "phase_deg": self.phase_deg.tolist(),
         }
+
+    def format_text(self) -> str:
+        """One line per (output, input) pair: the largest gain and where it is, and the gain
+        at the lowest and highest frequency."""
+        f = self.freq_hz
+        lines = [
+            f"transfer function: {len(self.output_names)} outputs x {len(self.input_names)} "
+            f"inputs, {f.size} frequencies {f.min():g}-{f.max():g} Hz"
+        ]
+        width = max(len(f"{o} / {i}") for o in self.output_names for i in self.input_names)
+        gain = self.gain
+        for a, out in enumerate(self.output_names):
+            for b, inp in enumerate(self.input_names):
+                g = gain[a, b]
+                k = int(np.argmax(g))
+                pair = f"{out} / {inp}"
+                lines.append(
+                    f"  {pair:{width}s}  peak {g[k]:10.4g} at {f[k]:9.3f} Hz; "
+                    f"{g[0]:.4g} at {f[0]:g} Hz, {g[-1]:.4g} at {f[-1]:g} Hz"
+                )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(
+        self, ax: Axes | None = None, *, pairs: Sequence[tuple[str, str]] | None = None
+    ) -> Axes:
+        """Gain against frequency (Figs. 13-15, :func:`seislvl.plotting.plot_transfer_gain`).
+
+        Parameters
+        ----------
+        ax
+            Axes to draw on (a new figure when ``None``).
+        pairs
+            ``(output, input)`` names to draw; default: each output with the input along the
+            same component (``platform x`` / ``ground x`` ...), or every pair where no names
+            match.
+
+        Returns
+        -------
+        Axes
+        """
+        from seislvl.plotting import plot_transfer_gain
+
+        if pairs is None:
+            pairs = [
+                (o, i)
+                for o in self.output_names
+                for i in self.input_names
+                if o.split()[-1] == i.split()[-1]
+            ] or [(o, i) for o in self.output_names for i in self.input_names]
+        return plot_transfer_gain(self, list(pairs), ax=ax)
+
+
+def _positions(
+    what: str, names: tuple[str, ...], which: str | int | Sequence[str | int] | None
+) -> list[int]:
+    """Indices of ``which`` (names or indices) among ``names``; all for ``None``."""
+    if which is None:
+        return list(range(len(names)))
+    items = [which] if isinstance(which, str | int | np.integer) else list(which)
+    out = []
+    for item in items:
+        if isinstance(item, str):
+            if item not in names:
+                raise ConfigError(what, item, f"one of {', '.join(names)}")
+            out.append(names.index(item))
+        elif isinstance(item, int | np.integer) and not isinstance(item, bool):
+            if not -len(names) <= int(item) < len(names):
+                raise ConfigError(what, int(item), f"an index below {len(names)}")
+            out.append(int(item) % len(names))
+        else:
+            raise ConfigError(what, item, "a name or an index")
+    return out
 
 
 def platform_output_operator(config: LVLConfig) -> NDArray[np.float64]:
@@ -220,11 +330,8 @@ def _reduce(config: LVLConfig, inputs: InputKind) -> _Reduced:
     if inputs == "rigid":
         sum_feet = np.tile(np.eye(3), (3, 1))  # (9, 3): the same d under all feet
         f, g = f @ sum_feet, g @ sum_feet
-    if c.shape[0]:
-        basis = scipy.linalg.null_space(c)
-        particular = np.linalg.pinv(c) @ g
-    else:
-        basis, particular = np.eye(21), np.zeros((21, f.shape[1]))
+    free = constrained_reduction(c, g)  # q = P d + N z (Eqs. 1-13, rigid links)
+    basis, particular = free.basis, free.particular
     return _Reduced(
         basis=basis,
         particular=particular,

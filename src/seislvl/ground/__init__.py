@@ -12,14 +12,19 @@ from seislvl.ground.forward import (
     horizontal_modes,
 )
 from seislvl.ground.inversion import (
-    MCMCResult,
-    MonteCarloResult,
+    DELTA_CHI2_95,
     Priors,
     TradeOff,
     chi2,
     direction_chi2,
     fit_trade_off,
+)
+from seislvl.ground.mcmc import (
+    MCMCResult,
     mcmc,
+)
+from seislvl.ground.monte_carlo import (
+    MonteCarloResult,
     monte_carlo,
 )
 from seislvl.ground.plate import (
@@ -34,6 +39,7 @@ from seislvl.ground.plate import (
 )
 
 __all__ = [
+    "DELTA_CHI2_95",
     "FOOT_DISK_RADIUS_M",
     "ForwardGeometry",
     "GroundModuli",

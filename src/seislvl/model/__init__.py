@@ -1,5 +1,5 @@
-"""The mechanical model: configuration, presets, geometry, bodies, matrices, modes, sweeps and the
-Sect. 4.2 validation (Sects. 3-4).
+"""The mechanical model: Table 2, configuration, presets, geometry, bodies, matrices, the
+constrained reduction, modes, sweeps and the Sect. 4.2 validation (Sects. 3-4).
 """
 
 from __future__ import annotations
@@ -7,27 +7,16 @@ from __future__ import annotations
 from seislvl.model.bodies import (
     LVLBodies,
     bodies_from_key,
-    lvl_bodies,
 )
 from seislvl.model.config import (
-    ACTUATOR_STROKE_M,
-    KH_P_EXTRACTED_N_M,
-    KH_P_RETRACTED_N_M,
-    LEG_LENGTH_MAX_M,
-    LEG_LENGTH_MIN_M,
-    LEG_MASS_EXTRACTED_KG,
-    LEG_MASS_RETRACTED_KG,
+    FIELD_NAMES,
     Q_MIN,
     STIFFNESS_MAX,
-    TABLE2_INERTIA_KG_M2,
-    TABLE2_KV_P_N_M,
-    TABLE2_TOTAL_MASS_KG,
     LVLConfig,
     config_from_dict,
     config_to_dict,
-    kh_p_from_length,
-    leg_mass_from_length,
     load_config,
+    lvl_bodies,
     parse_field_value,
     save_config,
     with_fields,
@@ -51,6 +40,8 @@ from seislvl.model.matrices import (
     foot_operator,
     ground_stiffness,
     ground_stiffness_basis,
+    link_rows,
+    link_stiffness,
     mass_matrix,
     point_transform,
     point_transforms,
@@ -74,6 +65,13 @@ from seislvl.model.presets import (
     preset_config,
     preset_names,
 )
+from seislvl.model.reduction import (
+    ConstrainedReduction,
+    constrained_reduction,
+)
+from seislvl.model.results import (
+    Result,
+)
 from seislvl.model.sweeps import (
     SWEEP_PARAMETERS,
     ModeCountRange,
@@ -82,6 +80,21 @@ from seislvl.model.sweeps import (
     mode_count_range,
     sweep,
     swept_config,
+)
+from seislvl.model.table2 import (
+    ACTUATOR_STROKE_M,
+    KH_P_EXTRACTED_N_M,
+    KH_P_RETRACTED_N_M,
+    LEG_LENGTH_MAX_M,
+    LEG_LENGTH_MIN_M,
+    LEG_MASS_EXTRACTED_KG,
+    LEG_MASS_RETRACTED_KG,
+    TABLE2_INERTIA_KG_M2,
+    TABLE2_KV_P_N_M,
+    TABLE2_TOTAL_MASS_KG,
+    check_leg_length,
+    kh_p_from_length,
+    leg_mass_from_length,
 )
 from seislvl.model.validation import (
     LADDER_MASS_KG,
@@ -96,6 +109,7 @@ from seislvl.model.validation import (
 __all__ = [
     "ACTUATOR_STROKE_M",
     "DOF_NAMES",
+    "FIELD_NAMES",
     "KH_P_EXTRACTED_N_M",
     "KH_P_RETRACTED_N_M",
     "LADDER_MASS_KG",
@@ -116,6 +130,7 @@ __all__ = [
     "TABLE2_TOTAL_MASS_KG",
     "TRANSLATION_DOFS",
     "VISIBILITY_RATIO",
+    "ConstrainedReduction",
     "GroundTilt",
     "LVLBodies",
     "LVLConfig",
@@ -123,11 +138,14 @@ __all__ = [
     "ModeCountRange",
     "Modes",
     "Preset",
+    "Result",
     "Sweep",
     "Table1Row",
     "bodies_from_key",
+    "check_leg_length",
     "config_from_dict",
     "config_to_dict",
+    "constrained_reduction",
     "constraint_ground_input",
     "constraint_matrix",
     "default_sweep_values",
@@ -146,6 +164,8 @@ __all__ = [
     "leg_axis_xy",
     "leg_mass_from_length",
     "level_leg_lengths",
+    "link_rows",
+    "link_stiffness",
     "load_config",
     "lvl_bodies",
     "mass_matrix",

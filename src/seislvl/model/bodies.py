@@ -26,10 +26,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
-from seislvl.model.config import LVLConfig
 from seislvl.model.geometry import leg_axis_xy
 
-__all__ = ["LVLBodies", "bodies_from_key", "lvl_bodies"]
+__all__ = ["LVLBodies", "bodies_from_key"]
 
 
 @dataclass(frozen=True)
@@ -83,29 +82,29 @@ def _positive_definite(a: NDArray[np.float64]) -> bool:
     return True
 
 
-def lvl_bodies(config: LVLConfig) -> LVLBodies:
-    """Lay out the platform and legs of ``config`` (cached by geometry).
+@functools.lru_cache(maxsize=1024)
+def bodies_from_key(key: tuple) -> LVLBodies:
+    """Lay out the platform and legs of a geometry (cached).
+
+    :func:`seislvl.model.config.lvl_bodies` calls it with a configuration's
+    :attr:`~seislvl.model.config.LVLConfig.geometry_key`.
 
     Parameters
     ----------
-    config
-        The LVL configuration.
+    key
+        ``(total_mass_kg, total_inertia_kg_m2, leg_lengths_m, leg_circle_radius_m,
+        cg_height_m, leg_tube_radius_m, leg_masses_kg)`` as the configuration holds them.
 
     Returns
     -------
     LVLBodies
+        Read-only arrays.
 
     Raises
     ------
     ConfigError
         If the platform inertia left after removing the legs (Eq. 11) is not positive definite.
     """
-    return bodies_from_key(config.geometry_key)
-
-
-@functools.lru_cache(maxsize=1024)
-def bodies_from_key(key: tuple) -> LVLBodies:
-    """:func:`lvl_bodies` from :attr:`LVLConfig.geometry_key` (cached)."""
     total_mass, total_inertia, leg_lengths, radius, cg_height, r_tube, leg_masses = key
     lengths = np.array(leg_lengths)
     masses = np.array(leg_masses)

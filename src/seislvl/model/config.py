@@ -6,28 +6,12 @@ of Sect. 4.1 of Fayon et al. (2018) needs, in SI units.  Variants are made with
 strings, as on the command line).  Configurations are saved to and loaded from TOML with an
 exact round trip (:func:`save_config`, :func:`load_config`).
 
-Numbers from the paper
-----------------------
-* Table 2: total mass 9.082 kg, total inertia matrix about the assembly centre of gravity,
-  leg masses 0.052-0.098 kg, ``kv_p`` = 3.3e6 N/m, ``kh_p`` = 4-12.5e5 N/m.
-* Sect. 2: three linear-actuator legs with a stroke of 59 mm; Table 1 gives leg lengths
-  (foot tip to the attachment point on the ring) from 75.5 mm (fully retracted) so the
-  longest leg is 75.5 + 59 = 134.5 mm.
-* Table 1's tilt columns follow from the leg lengths with the leg axes on a circle of radius
-  0.125 m (the ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is
-  15.0 degrees (see :mod:`seislvl.model.geometry`).
-
-Leg mass and platform-leg horizontal stiffness versus extraction
-----------------------------------------------------------------
-The paper says the extracted length sets each leg's mass and ``kh_p`` (Sect. 4.1) and gives
-the ranges of Table 2, but not the law.  :func:`leg_mass_from_length` and
-:func:`kh_p_from_length` interpolate linearly in the extraction ``e = L - 75.5 mm`` between the
-fully retracted (0.052 kg, 12.5e5 N/m) and fully extracted (0.098 kg, 4e5 N/m) ends: the
-simplest law that honours both published ends.  Check against Sect. 4.2, which quotes
-``kh_p`` = 7.9e5 N/m for "a mean extraction": the linear law gives 7.9e5 N/m at an extraction
-of 31.9 mm (L = 107.4 mm, 54 % of the stroke); at exactly half the stroke (29.5 mm) it gives
-8.25e5 N/m, 4.4 % above the quoted value.  A law linear in compliance (1/k) would give
-6.06e5 N/m at half stroke, much further off, so the linear-stiffness law is the one kept.
+The defaults and the leg-length laws come from Table 2 (:mod:`seislvl.model.table2`).
+Table 1's tilt columns follow from the leg lengths with the leg axes on a circle of radius
+0.125 m (the ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is
+15.0 degrees (see :mod:`seislvl.model.geometry`).  Building a configuration lays out its
+bodies (:func:`lvl_bodies`, Eqs. 11-13) once, so a platform whose inertia would not be
+positive definite is refused at construction.
 """
 
 from __future__ import annotations
@@ -46,53 +30,31 @@ import numpy as np
 import tomli_w
 
 from seislvl.errors import ConfigError
+from seislvl.io_safe import atomic_write_text
+from seislvl.model.bodies import LVLBodies, bodies_from_key
+from seislvl.model.table2 import (
+    LEG_LENGTH_MIN_M,
+    TABLE2_INERTIA_KG_M2,
+    TABLE2_KV_P_N_M,
+    TABLE2_TOTAL_MASS_KG,
+    check_leg_length,
+    kh_p_from_length,
+    leg_mass_from_length,
+)
 
 __all__ = [
-    "ACTUATOR_STROKE_M",
-    "KH_P_EXTRACTED_N_M",
-    "KH_P_RETRACTED_N_M",
-    "LEG_LENGTH_MAX_M",
-    "LEG_LENGTH_MIN_M",
-    "LEG_MASS_EXTRACTED_KG",
-    "LEG_MASS_RETRACTED_KG",
+    "FIELD_NAMES",
     "Q_MIN",
     "STIFFNESS_MAX",
-    "TABLE2_INERTIA_KG_M2",
-    "TABLE2_KV_P_N_M",
-    "TABLE2_TOTAL_MASS_KG",
     "LVLConfig",
     "config_from_dict",
     "config_to_dict",
-    "kh_p_from_length",
-    "leg_mass_from_length",
     "load_config",
+    "lvl_bodies",
     "parse_field_value",
     "save_config",
     "with_fields",
 ]
-
-#: Fully retracted leg length, foot tip to ring attachment (Table 1, rows 1-2) [m].
-LEG_LENGTH_MIN_M = 0.0755
-#: Actuator stroke (Sect. 2: "extracted and retracted up to 59 mm") [m].
-ACTUATOR_STROKE_M = 0.059
-#: Fully extracted leg length: 75.5 mm + 59 mm [m].
-LEG_LENGTH_MAX_M = LEG_LENGTH_MIN_M + ACTUATOR_STROKE_M
-#: Leg mass, fully retracted and fully extracted (Table 2 range) [kg].
-LEG_MASS_RETRACTED_KG = 0.052
-LEG_MASS_EXTRACTED_KG = 0.098
-#: Platform-leg horizontal stiffness, retracted and extracted (Table 2 range) [N/m].
-KH_P_RETRACTED_N_M = 12.5e5
-KH_P_EXTRACTED_N_M = 4.0e5
-#: Platform-leg vertical stiffness (Table 2; "provided by the engineering team", Sect. 5.1) [N/m].
-TABLE2_KV_P_N_M = 3.3e6
-#: Total mass (Table 2) [kg].
-TABLE2_TOTAL_MASS_KG = 9.082
-#: Total inertia matrix about the assembly centre of gravity (Table 2) [kg m^2].
-TABLE2_INERTIA_KG_M2 = (
-    (0.237, -0.012, -0.002),
-    (-0.012, 0.244, -0.001),
-    (-0.002, -0.001, 0.108),
-)
 
 #: Largest finite stiffness accepted [N/m for kv/kh, N m/rad for kr_p and c_g]; stiffer links
 #: are ``math.inf`` (rigid, eliminated exactly).  Up to 1e12 the eigenfrequencies are within
@@ -108,75 +70,6 @@ Q_MIN = 1.0
 _PER_FOOT = ("kv_g", "kh_g", "c_g")
 _PER_LEG_OPTIONAL = ("leg_masses_kg", "kh_p")
 _TRIPLES = ("leg_lengths_m", "kv_p", "kr_p", *_PER_FOOT, *_PER_LEG_OPTIONAL)
-_LENGTH_TOL_M = 1e-12
-
-
-def _check_length(length_m: float, name: str) -> float:
-    value = float(length_m)
-    if not (
-        math.isfinite(value)
-        and LEG_LENGTH_MIN_M - _LENGTH_TOL_M <= value <= LEG_LENGTH_MAX_M + _LENGTH_TOL_M
-    ):
-        raise ConfigError(
-            name,
-            length_m,
-            f"{LEG_LENGTH_MIN_M} to {LEG_LENGTH_MAX_M} m (the actuator's 59 mm stroke)",
-        )
-    return value
-
-
-def _extraction_fraction(length_m: float, name: str) -> float:
-    value = _check_length(length_m, name)
-    return min(max((value - LEG_LENGTH_MIN_M) / ACTUATOR_STROKE_M, 0.0), 1.0)
-
-
-def leg_mass_from_length(length_m: float) -> float:
-    """Mass of one leg [kg] for a leg length [m], linear in the extraction.
-
-    Parameters
-    ----------
-    length_m
-        Leg length from foot tip to ring attachment, 0.0755-0.1345 m.
-
-    Returns
-    -------
-    float
-        0.052 kg fully retracted to 0.098 kg fully extracted (Table 2).
-
-    Raises
-    ------
-    ConfigError
-        If the length is outside the actuator's range.
-    """
-    x = _extraction_fraction(length_m, "leg_length_m")
-    return LEG_MASS_RETRACTED_KG + x * (LEG_MASS_EXTRACTED_KG - LEG_MASS_RETRACTED_KG)
-
-
-def kh_p_from_length(length_m: float) -> float:
-    """Platform-leg horizontal stiffness [N/m] for a leg length [m], linear in the extraction.
-
-    Parameters
-    ----------
-    length_m
-        Leg length from foot tip to ring attachment, 0.0755-0.1345 m.
-
-    Returns
-    -------
-    float
-        12.5e5 N/m fully retracted to 4e5 N/m fully extracted (Table 2).
-
-    Raises
-    ------
-    ConfigError
-        If the length is outside the actuator's range.
-
-    Notes
-    -----
-    Sect. 4.2 quotes 7.9e5 N/m for "a mean extraction"; this law reaches it at L = 107.4 mm
-    and gives 8.25e5 N/m at half stroke (see the module docstring).
-    """
-    x = _extraction_fraction(length_m, "leg_length_m")
-    return KH_P_RETRACTED_N_M + x * (KH_P_EXTRACTED_N_M - KH_P_RETRACTED_N_M)
 
 
 def _is_number(item: Any) -> bool:
@@ -349,7 +242,7 @@ class LVLConfig:
         if not (Q_MIN <= self.q < math.inf or self.q == math.inf):
             raise ConfigError("q", self.q, f">= {Q_MIN:g}, or inf (math.inf) for no attenuation")
         for i, length in enumerate(self.leg_lengths_m):
-            _check_length(length, f"leg_lengths_m[{i}]")
+            check_leg_length(length, f"leg_lengths_m[{i}]")
         if self.leg_masses_kg is not None:
             for i, mass in enumerate(self.leg_masses_kg):
                 _check_positive(f"leg_masses_kg[{i}]", mass)
@@ -377,9 +270,7 @@ class LVLConfig:
                 f"> the legs' total mass {legs_mass:.4g} kg (the platform mass must be positive)",
             )
         # Platform inertia (Eq. 11) must be positive definite (computed once, cached).
-        from seislvl.model.bodies import lvl_bodies
-
-        lvl_bodies(self)
+        bodies_from_key(self.geometry_key)
 
     @property
     def effective_leg_masses_kg(self) -> tuple[float, float, float]:
@@ -446,6 +337,7 @@ def _all_numbers(value: Any) -> bool:
     return _is_number(value)
 
 
+#: Names of the fields of :class:`LVLConfig` (as the command line's ``--set`` and TOML take them).
 FIELD_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(LVLConfig) if f.init)
 
 
@@ -520,8 +412,6 @@ def save_config(config: LVLConfig, path: str | Path) -> None:
     The file is written under a temporary name and renamed into place
     (:func:`seislvl.io_safe.atomic_write_text`).
     """
-    from seislvl.io_safe import atomic_write_text
-
     atomic_write_text(path, tomli_w.dumps(config_to_dict(config)), "config file")
 
 
@@ -548,3 +438,19 @@ def load_config(path: str | Path) -> LVLConfig:
     except OSError as exc:
         raise ConfigError("config file", str(path), f"a readable file ({exc.strerror})") from None
     return config_from_dict(data)
+
+
+def lvl_bodies(config: LVLConfig) -> LVLBodies:
+    """Lay out the platform and legs of ``config`` (cached by geometry, Eqs. 11-13).
+
+    Parameters
+    ----------
+    config
+        The LVL configuration.
+
+    Returns
+    -------
+    LVLBodies
+        See :func:`seislvl.model.bodies.bodies_from_key`.
+    """
+    return bodies_from_key(config.geometry_key)

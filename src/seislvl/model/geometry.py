@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
-from seislvl.model.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
+from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 
 __all__ = [
     "LEG_AZIMUTHS_DEG",

@@ -48,6 +48,8 @@ __all__ = [
     "foot_operator",
     "ground_stiffness",
     "ground_stiffness_basis",
+    "link_rows",
+    "link_stiffness",
     "mass_matrix",
     "point_transform",
     "point_transforms",
@@ -116,8 +118,21 @@ _ROWS_PER_LEG = 10
 _TOP, _FOOT, _REL_TILT, _GROUND_TILT = slice(0, 3), slice(3, 6), slice(6, 8), slice(8, 10)
 
 
-def _link_rows(config: LVLConfig) -> NDArray[np.float64]:
-    """Relative displacements/rotations of every link, shape (30, 21) (cached by geometry)."""
+def link_rows(config: LVLConfig) -> NDArray[np.float64]:
+    """The link operator ``B``: relative displacement or rotation of every link, (30, 21).
+
+    Ten rows per leg (legs 1-3): the platform-leg spring at the top of the leg (x, y, z,
+    Eq. 7), the foot-ground spring at the foot tip (x, y, z, Eq. 5), the relative tilt of
+    platform and leg (x, y; stiffness ``kr_p``) and the leg's tilt against the ground (x, y;
+    ``C_g``, Eq. 10).  With ``W`` = :func:`link_stiffness` the stiffness matrix is
+    ``K = B^T W B`` over the finite links; the rigid ones are rows of
+    :func:`constraint_matrix`.
+
+    Returns
+    -------
+    ndarray, shape (30, 21)
+        Read-only (cached by geometry).
+    """
     return _link_rows_cached(config.geometry_key)
 
 
@@ -141,8 +156,13 @@ def _link_rows_cached(key: tuple) -> NDArray[np.float64]:
     return rows
 
 
-def _link_stiffness(config: LVLConfig) -> NDArray[np.float64]:
-    """Stiffness of each row of :func:`_link_rows` (Table 2 symbols), shape (30,)."""
+def link_stiffness(config: LVLConfig) -> NDArray[np.float64]:
+    """Stiffness of each row of :func:`link_rows`, shape (30,).
+
+    Per leg: ``kh_p, kh_p, kv_p, kh_g, kh_g, kv_g, kr_p, kr_p, C_g, C_g`` (Table 2 symbols;
+    ``kh_p`` as :attr:`~seislvl.model.config.LVLConfig.effective_kh_p`); ``0`` for no link,
+    ``math.inf`` for a rigid one.
+    """
     w = np.empty((3, _ROWS_PER_LEG))
     w[:, 0] = w[:, 1] = config.effective_kh_p
     w[:, 2] = config.kv_p
@@ -209,9 +229,9 @@ def structural_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArra
     -------
     ndarray, shape (21, 21) or (12, 12)
     """
-    w = _link_stiffness(config).reshape(3, _ROWS_PER_LEG)
+    w = link_stiffness(config).reshape(3, _ROWS_PER_LEG)
     w[:, _FOOT] = w[:, _GROUND_TILT] = 0.0
-    return _restrict(_assemble(_link_rows(config), w.ravel()), rotations)
+    return _restrict(_assemble(link_rows(config), w.ravel()), rotations)
 
 
 def ground_stiffness_basis(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -249,14 +269,14 @@ def ground_stiffness(config: LVLConfig, *, rotations: bool = True) -> NDArray[np
     ``stiffness_matrix = structural_stiffness + ground_stiffness``; transfer functions scale
     this part by (1 + i/Q) (Sect. 4.1).
     """
-    w = _link_stiffness(config).reshape(3, _ROWS_PER_LEG)
+    w = link_stiffness(config).reshape(3, _ROWS_PER_LEG)
     w[:, _TOP] = w[:, _REL_TILT] = 0.0
-    return _restrict(_assemble(_link_rows(config), w.ravel()), rotations)
+    return _restrict(_assemble(link_rows(config), w.ravel()), rotations)
 
 
 def foot_operator(config: LVLConfig) -> NDArray[np.float64]:
     """Displacement of each foot tip from the 21 DOF, shape (3 feet, 3 [x, y, z], 21)."""
-    return _link_rows(config).reshape(3, _ROWS_PER_LEG, N_DOF)[:, _FOOT]
+    return link_rows(config).reshape(3, _ROWS_PER_LEG, N_DOF)[:, _FOOT]
 
 
 def stiffness_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -270,7 +290,7 @@ def stiffness_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np
     ndarray, shape (21, 21) or (12, 12)
         Symmetric positive semi-definite.
     """
-    return _restrict(_assemble(_link_rows(config), _link_stiffness(config)), rotations)
+    return _restrict(_assemble(link_rows(config), link_stiffness(config)), rotations)
 
 
 def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[np.float64]:
@@ -285,11 +305,11 @@ def constraint_matrix(config: LVLConfig, *, rotations: bool = True) -> NDArray[n
     ndarray, shape (n_constraints, 21) or (n_constraints, 12)
         Zero rows when every stiffness is finite.
     """
-    rigid = _link_stiffness(config) == math.inf
+    rigid = link_stiffness(config) == math.inf
     n = N_DOF if rotations else len(TRANSLATION_DOFS)
     if not rigid.any():
         return np.zeros((0, n))
-    c = _link_rows(config)[rigid]
+    c = link_rows(config)[rigid]
     if not rotations:
         c = c[:, np.array(TRANSLATION_DOFS)]
     return c[np.any(c != 0, axis=1)]
@@ -308,7 +328,7 @@ def constraint_ground_input(config: LVLConfig) -> NDArray[np.float64]:
     ndarray, shape (n_constraints, 9)
         Rows in the order of :func:`constraint_matrix` (21-DOF model).
     """
-    rigid = _link_stiffness(config) == math.inf
+    rigid = link_stiffness(config) == math.inf
     g = np.zeros((3, _ROWS_PER_LEG, 9))
     for i in range(3):
         for c in range(3):

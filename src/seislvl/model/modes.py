@@ -13,15 +13,20 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
 from seislvl.errors import SeislvlError
+from seislvl.frames import rotate_horizontal
 from seislvl.model.config import LVLConfig
 from seislvl.model.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
+from seislvl.model.reduction import constrained_reduction
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "VISIBILITY_RATIO",
@@ -153,6 +158,47 @@ class Modes:
             "horizontal_pair": list(self.horizontal_pair()) if len(self) >= 2 else [],
         }
 
+    def format_text(self) -> str:
+        """The table the command line prints: every mode's frequency, label, platform and
+        horizontal shares and azimuth, the horizontal pair marked ``*``."""
+        pair = self.horizontal_pair() if len(self) >= 2 else ()
+        direction = self.direction_deg
+        width = max([30, *(len(label) for label in self.labels)])
+        lines = [
+            f"{'mode':>4} {'f [Hz]':>10}  {'label':{width}s} {'platform':>8} {'horiz.':>7} "
+            f"{'azimuth':>8}"
+        ]
+        for k, (f, label, share, hshare) in enumerate(
+            zip(
+                self.frequencies_hz,
+                self.labels,
+                self.platform_share,
+                self.platform_horizontal_share,
+                strict=True,
+            )
+        ):
+            az = "" if np.isnan(direction[k]) or hshare < 0.01 else f"{direction[k]:.1f}"
+            mark = " *" if k in pair else ""
+            lines.append(
+                f"{k + 1:4d} {f:10.2f}  {label:{width}s} {share:8.3f} {hshare:7.3f} {az:>8}{mark}"
+            )
+        lines.append(
+            "* the horizontal resonances (rule: seislvl.model.modes.horizontal_pair_indices); "
+            "platform: platform share of kinetic energy; horiz.: share in platform horizontal "
+            "translation; azimuth of that translation from +X [deg]"
+        )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Frequencies against mode number (Figs. 10 and 11a,
+        :func:`seislvl.plotting.plot_modes`); returns the Axes."""
+        from seislvl.plotting import plot_modes
+
+        return plot_modes(self, ax=ax)
+
 
 #: A mode of the second coupled system counts as one of its horizontal resonances when its
 #: horizontal share across the first resonance's direction is at least this fraction of the
@@ -201,9 +247,9 @@ def horizontal_pair_indices(
     """
     s = (h * mh).sum(axis=0)
     p = int(np.argmax(s))
-    az = math.atan2(float(h[1, p]), float(h[0, p]))
-    across = np.array([-math.sin(az), math.cos(az)])
-    b = (across @ h) * (across @ mh)
+    az_deg = math.degrees(math.atan2(float(h[1, p]), float(h[0, p])))
+    # components across p's axis: the second axis of the frame turned to p's azimuth
+    b = rotate_horizontal(h, az_deg)[1] * rotate_horizontal(mh, az_deg)[1]
     b[p] = -np.inf
     top = float(np.max(b))
     if not top > 1e-12:  # nothing moves across p's axis: take the next most horizontal mode
@@ -295,11 +341,9 @@ def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, 
         if k > 0 and close[k - 1] and k - 1 in candidates:
             continue  # already paired with the previous mode
         h = phi[[ix, iy]][:, [k, k + 1]]
-        a = np.arctan2(-h[1, 0], h[1, 1])
-        c, s = np.cos(a), np.sin(a)
-        v0, v1 = phi[:, k].copy(), phi[:, k + 1].copy()
-        phi[:, k] = c * v0 + s * v1
-        phi[:, k + 1] = -s * v0 + c * v1
+        # the pair's plane turned about the vertical so that its first mode has no uy
+        a = math.degrees(math.atan2(-h[1, 0], h[1, 1]))
+        phi[:, [k, k + 1]] = rotate_horizontal(phi[:, [k, k + 1]].T, a).T
 
 
 def solve_modes(
@@ -331,8 +375,8 @@ def solve_modes(
         If an eigenvalue is negative beyond round-off (``K`` not positive semi-definite).
     """
     if c is not None and c.shape[0]:
-        basis = scipy.linalg.null_space(c)
-        mr, kr = basis.T @ m @ basis, basis.T @ k @ basis
+        red = constrained_reduction(c)  # rigid links: the free coordinates (Eqs. 1-13)
+        basis, mr, kr = red.basis, red.reduce(m), red.reduce(k)
     else:
         basis, mr, kr = None, m, k
     n_modes = mr.shape[0]

@@ -22,15 +22,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError
-from seislvl.model.config import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M, LVLConfig
+from seislvl.model.config import LVLConfig
 from seislvl.model.modes import eigenmodes
+from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 from seislvl.model.validation import scaled_mass
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "SWEEP_PARAMETERS",
@@ -152,6 +156,13 @@ class Sweep:
     def __str__(self) -> str:
         return self.format_text()
 
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The pair against the parameter, branch switches as gaps (Figs. 12 and 16,
+        :func:`seislvl.plotting.plot_sweep`); returns the Axes."""
+        from seislvl.plotting import plot_sweep
+
+        return plot_sweep(self, ax=ax)
+
 
 def sweep(
     config: LVLConfig, parameter: str, values: ArrayLike | None = None, *, n: int = 41
@@ -248,6 +259,48 @@ class ModeCountRange:
     count: int
     lower: float | None
     upper: float | None
+
+    @property
+    def found(self) -> bool:
+        """Whether the count holds anywhere in the searched range."""
+        return self.lower is not None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view (``None`` bounds where the count never holds)."""
+        return {
+            "parameter": self.parameter,
+            "freq_hz": self.freq_hz,
+            "count": self.count,
+            "lower": self.lower,
+            "upper": self.upper,
+        }
+
+    def format_text(self) -> str:
+        """One line: where exactly ``count`` modes lie below ``freq_hz``."""
+        unit = SWEEP_PARAMETERS[self.parameter][0]
+        head = f"exactly {self.count} modes below {self.freq_hz:g} Hz"
+        if self.lower is None or self.upper is None:
+            return f"{head}: nowhere in the searched range of {self.parameter}"
+        return f"{head}: {self.parameter} from {self.lower:.4g} to {self.upper:.4g} {unit}"
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The interval as a shaded band on the parameter axis; returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6.0, 2.0), layout="constrained")
+        if SWEEP_PARAMETERS[self.parameter][3]:
+            ax.set_xscale("log")
+        if self.lower is not None and self.upper is not None:
+            ax.axvspan(self.lower, self.upper, color="tab:green", alpha=0.4)
+            ax.set_xlim(self.lower / 10, self.upper * 10)
+        ax.set_yticks([])
+        ax.set_xlabel(f"{self.parameter} [{SWEEP_PARAMETERS[self.parameter][0]}]")
+        ax.set_title(self.format_text(), fontsize="small")
+        return ax
 
 
 def _count(config: LVLConfig, parameter: str, value: float, freq_hz: float) -> int:

@@ -27,11 +27,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import Modes, eigenmodes
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "LADDER_MASS_KG",
@@ -112,6 +116,48 @@ class LadderStep:
         if not share.size or share.max() < 0.5:
             return None
         return float(self.modes.frequencies_hz[int(np.argmax(share))])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view: what the step releases, its modes and the expected values."""
+        return {
+            "key": self.key,
+            "description": self.description,
+            "rotations": self.rotations,
+            "frequencies_hz": self.modes.frequencies_hz.tolist(),
+            "labels": list(self.modes.labels),
+            "n_zero_modes": self.n_zero_modes,
+            "expected_zero_modes": self.expected_zero_modes,
+            "vertical_mode_hz": self.vertical_mode_hz,
+            "analytic_hz": self.analytic_hz,
+            "paper_hz": self.paper_hz,
+        }
+
+    def format_text(self) -> str:
+        """Two lines: the step and its counts, then the vertical mode against Eq. 16."""
+        n = len(self.modes)
+        lines = [
+            f"({self.key}) {self.description}: {n} modes, {self.n_zero_modes} at 0 Hz "
+            f"(expected {self.expected_zero_modes})"
+        ]
+        vertical = self.vertical_mode_hz
+        if vertical is not None:
+            line = f"    platform vertical mode {vertical:.2f} Hz"
+            if self.analytic_hz is not None:
+                line += f", Eq. 16 {self.analytic_hz:.2f} Hz"
+            if self.paper_hz is not None:
+                line += f", paper {self.paper_hz:g} Hz"
+            lines.append(line)
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The step's frequencies against mode number (one panel of Fig. 10,
+        :func:`seislvl.plotting.plot_modes`); returns the Axes."""
+        from seislvl.plotting import plot_modes
+
+        return plot_modes(self.modes, ax=ax, title=f"({self.key}) {self.description}")
 
 
 def ladder_base(*, leg_length_m: float = 0.105) -> LVLConfig:

@@ -1,0 +1,206 @@
+"""Compiled driver of the batched forward model: blocks of draws in parallel, and the two
+passes (three refined modes, then all six from a finer start).
+
+:func:`certified_pairs` is the compiled solver alone;
+:func:`seislvl.ground.forward.horizontal_modes` adds the argument checks and solves the
+uncertified draws with the 21-DOF solver.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.ground.certificate import identify_pair
+from seislvl.ground.lanes import LANES, eigen_residual, guyan_start, newton_refine
+
+__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "projectors"]
+
+#: SHA-256 of ``lanes.py`` and ``certificate.py`` (in that order), whose functions this
+#: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
+#: file of the cached function itself, so a change to either must change this line too
+#: (``tests/test_kernel.py`` checks it).
+KERNEL_SOURCES_SHA256 = "a1cfff4993ccf6523938f112a05c8eba0e4fe3618e8e4b26fd693cb51a7ec84c"
+
+_RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
+_SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
+def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out, nchunks):
+    """The draws ``todo`` in blocks of LANES lanes, ``nchunks`` chunks of blocks in parallel:
+    start (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes, the rule, its certificate
+    and the returned modes' eigen-residuals.  Writes ``out[j]`` (lower and upper frequency
+    [Hz], their azimuths [deg]; NaN where not certified) and ``code_out[j]`` (0: certified,
+    7: eigen-residual, else as :func:`identify_pair`)."""
+    n = todo.shape[0]
+    nblocks = (n + LANES - 1) // LANES
+    for chunk in numba.prange(nchunks):
+        khg = np.empty((3, LANES))
+        kvg = np.empty((3, LANES))
+        cg = np.empty((3, LANES))
+        y = np.empty((6, 6, LANES))
+        lam0 = np.empty((6, LANES))
+        lam = np.empty((6, LANES))
+        s = np.empty((6, LANES))
+        hx = np.empty((6, LANES))
+        hy = np.empty((6, LANES))
+        ke = np.empty((6, LANES))
+        z = np.empty((6, 6, LANES))
+        step = np.empty((6, LANES))
+        dd = np.empty((6, 9, LANES))
+        dks = np.empty((6, 6, LANES))
+        pq = np.empty((2, LANES), dtype=np.int64)
+        code = np.empty(LANES, dtype=np.int64)
+        kh = np.empty((3, LANES))
+        kv = np.empty((3, LANES))
+        dkh = np.empty((3, LANES))
+        dkv = np.empty((3, LANES))
+        acc = np.empty(LANES)
+        wk_start = (
+            np.empty((6, 6, LANES)),
+            np.empty((6, 6, LANES)),
+            np.zeros((6, 6, LANES)),
+            np.empty((6, LANES)),
+            np.empty((6, 6, LANES)),
+            np.empty((6, 6, LANES)),
+            kh,
+            kv,
+            dkh,
+            dkv,
+            np.empty(LANES),
+            acc,
+            np.empty((6, 6, LANES)),
+            np.empty((6, 6, LANES)),
+            np.empty(LANES),
+            np.empty(LANES),
+            np.empty(LANES),
+        )
+        wk_refine = (
+            np.empty((9, 6, LANES)),
+            np.empty((6, 21, LANES)),
+            np.empty((21, LANES)),
+            np.empty((21, LANES)),
+            np.empty((5, 6, LANES)),
+            np.empty((5, LANES)),
+            np.empty((6, LANES)),
+            np.empty(LANES),
+            kh,
+            kv,
+            dkh,
+            dkv,
+            acc,
+            np.empty((9, LANES)),
+            np.empty((6, LANES)),
+            np.empty(LANES),
+        )
+        wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
+        res0 = np.empty(LANES)
+        res1 = np.empty(LANES)
+        for blk in range(chunk * nblocks // nchunks, (chunk + 1) * nblocks // nchunks):
+            base = blk * LANES
+            for i in range(3):
+                for ln in range(LANES):
+                    j = todo[min(base + ln, n - 1)]
+                    khg[i, ln] = kh_g[j, i]
+                    kvg[i, ln] = kv_g[j, i]
+                    cg[i, ln] = c_g[j, i]
+            guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
+            newton_refine(
+                u,
+                khg,
+                kvg,
+                cg,
+                legs,
+                y,
+                lam0,
+                nref,
+                lam,
+                s,
+                hx,
+                hy,
+                ke,
+                z,
+                dd,
+                dks,
+                step,
+                wk_refine,
+            )
+            identify_pair(
+                lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
+            )
+            eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
+            eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
+            for ln in range(min(LANES, n - base)):
+                j = todo[base + ln]
+                c = code[ln]
+                if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
+                    c = 7
+                code_out[j] = c
+                if c != 0:
+                    for k in range(4):
+                        out[j, k] = np.nan
+                    continue
+                for slot in range(2):
+                    m = pq[slot, ln]
+                    out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
+                    ux = hx[m, ln]
+                    uy = hy[m, ln]
+                    if ux < 0.0 or (ux == 0.0 and uy < 0.0):
+                        ux = -ux
+                        uy = -uy
+                    az = math.degrees(math.atan2(uy, ux))
+                    if abs(az) < 1e-9:
+                        az = 0.0
+                    out[j, 2 + slot] = az % 180.0
+
+
+def projectors(u: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per leg, ``u_x u_x^T + u_y u_y^T`` and ``u_z u_z^T`` (3, 6, 6)."""
+    rows = u.reshape(3, 3, 6)
+    ph = np.einsum("ia,ib->iab", rows[:, 0], rows[:, 0])
+    ph += np.einsum("ia,ib->iab", rows[:, 1], rows[:, 1])
+    pv = np.einsum("ia,ib->iab", rows[:, 2], rows[:, 2])
+    return np.ascontiguousarray(ph), np.ascontiguousarray(pv)
+
+
+def certified_pairs(
+    u: NDArray[np.float64],
+    legs: NDArray[np.float64],
+    kh: NDArray[np.float64],
+    cg: NDArray[np.float64],
+    kv: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """The compiled solver alone, without the 21-DOF fallback.
+
+    Parameters
+    ----------
+    u, legs
+        :attr:`seislvl.ground.forward.ForwardGeometry.u` and ``.legs``.
+    kh, cg, kv
+        (N, 3) per-foot ``kh_g``, ``C_g``, ``kv_g``, C-contiguous float64.
+
+    Returns
+    -------
+    out : ndarray, shape (N, 4)
+        Lower and upper frequency [Hz] and their azimuths [deg]; NaN where not certified.
+    code : ndarray, shape (N,)
+        The certificate's code per draw: 0 certified, 7 eigen-residual, else the failed
+        condition of :func:`seislvl.ground.certificate.identify_pair`.
+    """
+    n = kh.shape[0]
+    out = np.empty((n, 4))
+    code = np.zeros(n, dtype=np.int64)
+    ph, pv = projectors(u)
+    todo = np.arange(n)
+    # the three most horizontal start modes, then, where needed, all six from a finer start
+    for nref, sweeps in ((3, _SWEEPS), (6, 2 * _SWEEPS)):
+        if todo.size:
+            nchunks = max(1, min(-(-todo.size // LANES), 32 * numba.get_num_threads()))
+            with numba.parallel_chunksize(1):  # chunks handed out as threads free up
+                _kernel(u, ph, pv, legs, kh, kv, cg, todo, nref, sweeps, out, code, nchunks)
+            todo = np.flatnonzero(code)
+    return out, code

@@ -1,0 +1,393 @@
+"""Compiled lanes of the batched forward model: the condensed 6 x 6 problem of each draw.
+
+The algorithm is described in :mod:`seislvl.ground.forward` (and
+``../shared/design/forward-kernel.md``).  Every array's last axis runs over :data:`LANES`
+draws and every loop over lanes is innermost and branch-free, so that the compiler vectorises
+across draws.  This module holds the condensed attachment stiffnesses of the legs, the start
+(the Guyan pencil solved by Cholesky and cyclic Jacobi), the Newton refinement of the start
+modes and the eigen-residual of a returned mode; :mod:`seislvl.ground.certificate` applies
+the rule and its certificate, :mod:`seislvl.ground.kernel` drives the blocks in parallel.
+
+The functions are compiled with Numba on first use and cached on disk (``cache=True``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+__all__ = [
+    "CONVERGED",
+    "JIT_OPTIONS",
+    "LANES",
+    "MAX_STEPS",
+    "eigen_residual",
+    "guyan_start",
+    "newton_refine",
+]
+
+#: Draws per SIMD block ("lanes").
+LANES = 128
+#: Numba options of every lane function (``error_model="numpy"`` lets the loops vectorise).
+JIT_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
+#: Relative size of the last Newton step below which a mode has converged.
+CONVERGED = 1e-9
+#: Newton steps per mode (two, more where a lane has not converged).
+MAX_STEPS = 4
+
+
+@numba.njit(**JIT_OPTIONS)
+def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
+    """Condensed attachment stiffnesses k_h, k_v of each leg at ``lam`` and d/dlambda."""
+    for i in range(3):
+        khp = legs[i, 0]
+        kvp = legs[i, 1]
+        m = legs[i, 2]
+        jt = legs[i, 3]
+        h = legs[i, 4]
+        for ln in range(LANES):
+            g = khg[i, ln]
+            a11 = khp + g - lam[ln] * m
+            a12 = (khp - g) * h
+            a22 = (khp + g) * h * h + cg[i, ln] - lam[ln] * jt
+            f = khp / (a11 * a22 - a12 * a12)
+            w1 = (a22 - a12 * h) * f
+            w2 = (a11 * h - a12) * f
+            kh[i, ln] = khp - khp * (w1 + h * w2)
+            dkh[i, ln] = -(m * w1 * w1 + jt * w2 * w2)
+            az = kvg[i, ln] - lam[ln] * m
+            wz = kvp / (kvp + az)
+            kv[i, ln] = wz * az
+            dkv[i, ln] = -m * wz * wz
+
+
+@numba.njit(**JIT_OPTIONS)
+def _jacobi(a, v, sweeps, cs, sn, tp):
+    """Cyclic Jacobi on the symmetric (6, 6, LANES) ``a`` (upper triangle used): its diagonal
+    becomes the eigenvalues, ``v`` the eigenvectors (columns)."""
+    for r in range(6):
+        for c in range(6):
+            for ln in range(LANES):
+                v[r, c, ln] = 1.0 if r == c else 0.0
+    for _ in range(sweeps):
+        for p in range(5):
+            for q in range(p + 1, 6):
+                for ln in range(LANES):
+                    apq = a[p, q, ln]
+                    d = a[q, q, ln] - a[p, p, ln]
+                    t = (2.0 * apq * math.copysign(1.0, d)) / (
+                        abs(d) + math.sqrt(d * d + 4.0 * apq * apq) + 1e-300
+                    )
+                    c = 1.0 / math.sqrt(1.0 + t * t)
+                    cs[ln] = c
+                    sn[ln] = t * c
+                    tp[ln] = t * apq
+                for r in range(6):
+                    if r != p and r != q:
+                        # a[r, p] and a[r, q] from the upper triangle
+                        rp0, rp1 = (r, p) if r < p else (p, r)
+                        rq0, rq1 = (r, q) if r < q else (q, r)
+                        for ln in range(LANES):
+                            arp = a[rp0, rp1, ln]
+                            arq = a[rq0, rq1, ln]
+                            a[rp0, rp1, ln] = cs[ln] * arp - sn[ln] * arq
+                            a[rq0, rq1, ln] = sn[ln] * arp + cs[ln] * arq
+                for ln in range(LANES):
+                    a[p, p, ln] -= tp[ln]
+                    a[q, q, ln] += tp[ln]
+                    a[p, q, ln] = 0.0
+                for r in range(6):
+                    for ln in range(LANES):
+                        vrp = v[r, p, ln]
+                        vrq = v[r, q, ln]
+                        v[r, p, ln] = cs[ln] * vrp - sn[ln] * vrq
+                        v[r, q, ln] = sn[ln] * vrp + cs[ln] * vrq
+
+
+@numba.njit(**JIT_OPTIONS)
+def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
+    """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, LANES) and
+    eigenvectors ``y`` (6, 6, LANES), ``y^T (I - K'(0)) y = I``."""
+    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, aj, vj, cs, sn, tp = wk
+    for ln in range(LANES):
+        zero[ln] = 0.0
+    _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
+    for r in range(6):
+        for c in range(r, 6):
+            for ln in range(LANES):
+                acc[ln] = 0.0
+                x[0, 0, ln] = 1.0 if r == c else 0.0
+            for i in range(3):
+                a = ph[i, r, c]
+                b = pv[i, r, c]
+                for ln in range(LANES):
+                    acc[ln] += kh[i, ln] * a + kv[i, ln] * b
+                    x[0, 0, ln] -= dkh[i, ln] * a + dkv[i, ln] * b
+            for ln in range(LANES):
+                kmat[r, c, ln] = acc[ln]
+                kmat[c, r, ln] = acc[ln]
+                bmat[r, c, ln] = x[0, 0, ln]
+                bmat[c, r, ln] = x[0, 0, ln]
+    # Cholesky I - K'(0) = R R^T
+    for j in range(6):
+        for ln in range(LANES):
+            acc[ln] = bmat[j, j, ln]
+        for k in range(j):
+            for ln in range(LANES):
+                acc[ln] -= rl[j, k, ln] * rl[j, k, ln]
+        for ln in range(LANES):
+            d = math.sqrt(acc[ln])
+            rl[j, j, ln] = d
+            rinv[j, ln] = 1.0 / d
+        for i in range(j + 1, 6):
+            for ln in range(LANES):
+                acc[ln] = bmat[i, j, ln]
+            for k in range(j):
+                for ln in range(LANES):
+                    acc[ln] -= rl[i, k, ln] * rl[j, k, ln]
+            for ln in range(LANES):
+                rl[i, j, ln] = acc[ln] * rinv[j, ln]
+    # x = R^-1 K, then C = R^-1 x^T (symmetric; its upper triangle into bmat, then mirrored)
+    for c in range(6):
+        for i in range(6):
+            for ln in range(LANES):
+                acc[ln] = kmat[i, c, ln]
+            for k in range(i):
+                for ln in range(LANES):
+                    acc[ln] -= rl[i, k, ln] * x[k, c, ln]
+            for ln in range(LANES):
+                x[i, c, ln] = acc[ln] * rinv[i, ln]
+    for c in range(6):
+        for i in range(c + 1):
+            for ln in range(LANES):
+                acc[ln] = x[c, i, ln]
+            for k in range(i):
+                for ln in range(LANES):
+                    acc[ln] -= rl[i, k, ln] * bmat[k, c, ln]
+            for ln in range(LANES):
+                bmat[i, c, ln] = acc[ln] * rinv[i, ln]
+    for c in range(6):
+        for i in range(c + 1):
+            for ln in range(LANES):
+                aj[i, c, ln] = bmat[i, c, ln]
+    _jacobi(aj, vj, sweeps, cs, sn, tp)
+    for m in range(6):
+        for ln in range(LANES):
+            lam0[m, ln] = aj[m, m, ln]
+        for r in range(6):
+            for ln in range(LANES):
+                v[r, m, ln] = vj[r, m, ln]
+    # y = R^-T v
+    for m in range(6):
+        for i in range(5, -1, -1):
+            for ln in range(LANES):
+                acc[ln] = v[i, m, ln]
+            for k in range(i + 1, 6):
+                for ln in range(LANES):
+                    acc[ln] -= rl[k, i, ln] * y[k, m, ln]
+            for ln in range(LANES):
+                y[i, m, ln] = acc[ln] * rinv[i, ln]
+    # most horizontal first (y^T (I - K'(0)) y = 1: the share is y_x^2 + y_y^2), by a
+    # branch-free sorting network
+    for m in range(6):
+        for ln in range(LANES):
+            x[0, m, ln] = y[0, m, ln] ** 2 + y[1, m, ln] ** 2
+    for sweep in range(5):
+        for m in range(5 - sweep):
+            for ln in range(LANES):
+                swap = x[0, m + 1, ln] > x[0, m, ln]
+                a = x[0, m, ln]
+                b = x[0, m + 1, ln]
+                x[0, m, ln] = b if swap else a
+                x[0, m + 1, ln] = a if swap else b
+                a = lam0[m, ln]
+                b = lam0[m + 1, ln]
+                lam0[m, ln] = b if swap else a
+                lam0[m + 1, ln] = a if swap else b
+                for r in range(6):
+                    a = y[r, m, ln]
+                    b = y[r, m + 1, ln]
+                    y[r, m, ln] = b if swap else a
+                    y[r, m + 1, ln] = a if swap else b
+
+
+@numba.njit(**JIT_OPTIONS)
+def _pk(a, b):
+    """Index of (a, b), a <= b, in a packed upper triangle of a 6 x 6 matrix."""
+    return a * 6 - (a * (a - 1)) // 2 + b - a
+
+
+@numba.njit(**JIT_OPTIONS)
+def newton_refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks, step, wk):
+    """Two Newton steps (more where needed) on each of the first ``nref`` start modes (see
+    the module docstring).
+
+    Outputs, per mode (first axis) and lane: ``lam``, the share ``s``, the platform
+    translation ``hx, hy`` of ``z``, its kinetic energy ``ke``, the vector ``z`` (6, 6, LANES),
+    its displacements at the attachments ``dd`` (6, 9, LANES), the legs' ``dk/dlambda``
+    ``dks`` (6, 6, LANES: per leg horizontal, vertical) and the last relative Newton step
+    ``step``."""
+    w, q, gm, t, aug, pinv, x, lamc, kh, kv, dkh, dkv, acc, d, zv, fl = wk
+    # w = Y^T u (the attachments' displacements per basis vector); packed upper triangles
+    # (index _pk(a, b), a <= b) of G = Y^T Y and, per leg, of Y^T (u_x u_x^T + u_y u_y^T) Y
+    # and Y^T u_z u_z^T Y, so that Y^T T(lambda) Y = sum k q - lambda G
+    for jc in range(9):
+        for m in range(6):
+            for ln in range(LANES):
+                acc[ln] = 0.0
+            for r in range(6):
+                c = u[jc, r]
+                if c != 0.0:
+                    for ln in range(LANES):
+                        acc[ln] += c * y[r, m, ln]
+            for ln in range(LANES):
+                w[jc, m, ln] = acc[ln]
+    for a in range(6):
+        for b in range(a, 6):
+            k = _pk(a, b)
+            for ln in range(LANES):
+                acc[ln] = 0.0
+            for r in range(6):
+                for ln in range(LANES):
+                    acc[ln] += y[r, a, ln] * y[r, b, ln]
+            for ln in range(LANES):
+                gm[k, ln] = acc[ln]
+            for i in range(3):
+                for ln in range(LANES):
+                    hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
+                    q[2 * i, k, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
+                    q[2 * i + 1, k, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
+    for j in range(nref):
+        for ln in range(LANES):
+            lamc[ln] = lam0[j, ln]
+        for it in range(MAX_STEPS):
+            if it >= 2:  # a third step only where a lane of the block has not converged
+                worst = 0.0
+                for ln in range(LANES):
+                    worst = max(worst, abs(step[j, ln]))
+                if worst < CONVERGED:
+                    break
+            _coefficients(lamc, legs, khg, kvg, cg, kh, kv, dkh, dkv)
+            for k in range(21):
+                for ln in range(LANES):
+                    acc[ln] = -lamc[ln] * gm[k, ln]
+                for i in range(3):
+                    for ln in range(LANES):
+                        acc[ln] += kh[i, ln] * q[2 * i, k, ln] + kv[i, ln] * q[2 * i + 1, k, ln]
+                for ln in range(LANES):
+                    t[k, ln] = acc[ln]
+            # Schur complement of mode j's pivot: solve T_RR x_R = -T_Rj (no pivoting: T_RR
+            # is dominated by its diagonal, the start's eigenvalue gaps)
+            for k1 in range(5):
+                a1 = k1 + (k1 >= j)
+                for k2 in range(5):
+                    a2 = k2 + (k2 >= j)
+                    k = _pk(min(a1, a2), max(a1, a2))
+                    for ln in range(LANES):
+                        aug[k1, k2, ln] = t[k, ln]
+                k = _pk(min(a1, j), max(a1, j))
+                for ln in range(LANES):
+                    aug[k1, 5, ln] = -t[k, ln]
+            for k in range(5):
+                for ln in range(LANES):
+                    pinv[k, ln] = 1.0 / aug[k, k, ln]
+                for i in range(k + 1, 5):
+                    for ln in range(LANES):
+                        fl[ln] = aug[i, k, ln] * pinv[k, ln]
+                    for c in range(k + 1, 6):
+                        for ln in range(LANES):
+                            aug[i, c, ln] -= fl[ln] * aug[k, c, ln]
+            for k in range(4, -1, -1):
+                a1 = k + (k >= j)
+                for ln in range(LANES):
+                    acc[ln] = aug[k, 5, ln]
+                for c in range(k + 1, 5):
+                    a2 = c + (c >= j)
+                    for ln in range(LANES):
+                        acc[ln] -= aug[k, c, ln] * x[a2, ln]
+                for ln in range(LANES):
+                    x[a1, ln] = acc[ln] * pinv[k, ln]
+            for ln in range(LANES):
+                x[j, ln] = 1.0
+            # alpha = (T x)_j, zz = x^T G x, d = w x; Newton step alpha / E, E = zz - z^T K' z
+            for ln in range(LANES):
+                acc[ln] = 0.0
+                fl[ln] = 0.0
+            for a in range(6):
+                k = _pk(min(a, j), max(a, j))
+                for ln in range(LANES):
+                    acc[ln] += t[k, ln] * x[a, ln]
+                for b in range(a, 6):
+                    k = _pk(a, b)
+                    f = 1.0 if a == b else 2.0
+                    for ln in range(LANES):
+                        fl[ln] += f * gm[k, ln] * x[a, ln] * x[b, ln]
+            for jc in range(9):
+                for ln in range(LANES):
+                    d[jc, ln] = 0.0
+                for m in range(6):
+                    for ln in range(LANES):
+                        d[jc, ln] += w[jc, m, ln] * x[m, ln]
+            for ln in range(LANES):
+                e = fl[ln]
+                for i in range(3):
+                    e -= dkh[i, ln] * (d[3 * i, ln] ** 2 + d[3 * i + 1, ln] ** 2)
+                    e -= dkv[i, ln] * d[3 * i + 2, ln] ** 2
+                inc = acc[ln] / e
+                lamc[ln] += inc
+                ke[j, ln] = e
+                step[j, ln] = inc / lamc[ln]
+        # the mode's vector z = Y x
+        for r in range(6):
+            for ln in range(LANES):
+                zv[r, ln] = 0.0
+            for m in range(6):
+                for ln in range(LANES):
+                    zv[r, ln] += y[r, m, ln] * x[m, ln]
+        for ln in range(LANES):
+            lam[j, ln] = lamc[ln]
+            hx[j, ln] = zv[0, ln]
+            hy[j, ln] = zv[1, ln]
+            s[j, ln] = (zv[0, ln] ** 2 + zv[1, ln] ** 2) / ke[j, ln]
+        for r in range(6):
+            for ln in range(LANES):
+                z[j, r, ln] = zv[r, ln]
+        for c in range(9):
+            for ln in range(LANES):
+                dd[j, c, ln] = d[c, ln]
+        for i in range(3):
+            for ln in range(LANES):
+                dks[j, 2 * i, ln] = dkh[i, ln]
+                dks[j, 2 * i + 1, ln] = dkv[i, ln]
+
+
+@numba.njit(**JIT_OPTIONS)
+def eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
+    """Eigen-residual |T(lambda) z| / (lambda |z|) of mode ``pq[slot]`` of each lane."""
+    lamg, zg, kh, kv, dkh, dkv, acc = wk
+    for ln in range(LANES):
+        m = pq[slot, ln]
+        lamg[ln] = lam[m, ln]
+        for r in range(6):
+            zg[r, ln] = z[m, r, ln]
+    _coefficients(lamg, legs, khg, kvg, cg, kh, kv, dkh, dkv)
+    for r in range(6):
+        for ln in range(LANES):
+            acc[r, ln] = -lamg[ln] * zg[r, ln]
+    for jc in range(9):
+        i = jc // 3
+        for ln in range(LANES):
+            dot = 0.0
+            for r in range(6):
+                dot += u[jc, r] * zg[r, ln]
+            k = kv[i, ln] if jc % 3 == 2 else kh[i, ln]
+            for r in range(6):
+                acc[r, ln] += k * dot * u[jc, r]
+    for ln in range(LANES):
+        num = 0.0
+        den = 0.0
+        for r in range(6):
+            num += acc[r, ln] ** 2
+            den += zg[r, ln] ** 2
+        res[ln] = math.sqrt(num / den) / lamg[ln]

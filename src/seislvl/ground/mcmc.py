@@ -1,0 +1,196 @@
+"""Bayesian sampling of the ground parameters with emcee (Sect. 5.1.2).
+
+The posterior of the Monte Carlo inversion (the Gaussian likelihood of Eq. 18 on both
+horizontal frequencies), sampled in (log10 kh_g, log10 C_g) with the log-uniform priors of
+:class:`seislvl.ground.inversion.Priors`, or directly in (log10 E, nu) for a foot disk through
+the Poulos & Davis stiffnesses of Eq. 17 (:func:`seislvl.ground.plate.plate_stiffness`).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+from seislvl.ground.forward import forward_geometry, horizontal_frequencies
+from seislvl.ground.inversion import Priors, chi2
+from seislvl.ground.plate import FOOT_DISK_RADIUS_M, plate_stiffness
+from seislvl.model import LVLConfig
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["MCMCResult", "mcmc"]
+
+
+@dataclass(frozen=True)
+class MCMCResult:
+    """emcee samples of the posterior.
+
+    Attributes
+    ----------
+    parameters
+        Names of the sampled parameters (e.g. ``log10_kh_g``, ``log10_c_g`` or
+        ``log10_E``, ``nu``).
+    samples
+        (n_samples, n_parameters) after burn-in and thinning.
+    log_prob
+        (n_samples,).
+    acceptance_fraction
+        Mean acceptance of the walkers.
+    derived
+        Derived quantities per sample, e.g. ``kh_g`` and ``c_g`` for the (E, nu) sampling.
+    """
+
+    parameters: tuple[str, ...]
+    samples: NDArray
+    log_prob: NDArray
+    acceptance_fraction: float
+    derived: dict[str, NDArray]
+
+    def quantiles(self, q: Sequence[float] = (0.05, 0.5, 0.95)) -> dict[str, list[float]]:
+        """Quantiles of every parameter and derived quantity."""
+        out = {
+            p: np.quantile(self.samples[:, i], q).tolist() for i, p in enumerate(self.parameters)
+        }
+        out.update({k: np.quantile(v, q).tolist() for k, v in self.derived.items()})
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view, what the command line prints: the sampled parameters, the
+        acceptance and the 5/50/95 % quantiles."""
+        return {
+            "method": "mcmc",
+            "parameters": list(self.parameters),
+            "acceptance_fraction": self.acceptance_fraction,
+            "quantiles_5_50_95": self.quantiles(),
+        }
+
+    def format_text(self) -> str:
+        """The number of samples, the acceptance and every quantity's 5/50/95 % quantiles."""
+        lines = [
+            f"emcee, {self.samples.shape[0]} samples, acceptance "
+            f"{self.acceptance_fraction:.2f}; 5/50/95 % quantiles:"
+        ]
+        for k, q in self.quantiles().items():
+            lines.append(f"  {k:12s} " + "  ".join(f"{x:.4g}" for x in q))
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The samples in the plane of the two sampled parameters, coloured by log
+        probability; returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(5.5, 4.5), layout="constrained")
+        sc = ax.scatter(
+            self.samples[:, 0], self.samples[:, 1], c=self.log_prob, s=3, cmap="viridis"
+        )
+        ax.figure.colorbar(sc, ax=ax, label="log probability")
+        ax.set_xlabel(self.parameters[0])
+        ax.set_ylabel(self.parameters[1])
+        ax.set_title(
+            f"emcee: {self.samples.shape[0]} samples, acceptance {self.acceptance_fraction:.2f}",
+            fontsize="small",
+        )
+        return ax
+
+
+def mcmc(
+    config: LVLConfig,
+    data_hz: Sequence[float],
+    *,
+    sigma_hz: float = 0.3,
+    parameters: str = "kh_c",
+    radius_m: float = FOOT_DISK_RADIUS_M,
+    nu_range: tuple[float, float] = (0.1, 0.4),
+    log10_e_range: tuple[float, float] = (5.0, 10.0),
+    priors: Priors | None = None,
+    n_walkers: int = 32,
+    n_steps: int = 3000,
+    burn: int = 1000,
+    thin: int = 5,
+    seed: int | None = 0,
+    progress: bool | None = None,
+) -> MCMCResult:
+    """Sample the posterior with emcee.
+
+    ``parameters="kh_c"``: (log10 kh_g, log10 C_g), uniform within the prior ranges (the
+    log-uniform priors of :func:`monte_carlo`).  ``parameters="E_nu"``: (log10 E, nu) with
+    kh_g and C_g from Eq. 17 for a foot disk of ``radius_m``, nu uniform in ``nu_range``.
+    The same Gaussian likelihood as Eq. 18.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown parameterisation or bad settings.
+    """
+    import emcee
+
+    if parameters not in ("kh_c", "E_nu"):
+        raise ConfigError("parameters", parameters, "'kh_c' or 'E_nu'")
+    if not (math.isfinite(sigma_hz) and sigma_hz > 0):
+        raise ConfigError("sigma_hz", sigma_hz, "> 0")
+    data_check = np.asarray(data_hz, dtype=float)
+    if data_check.shape != (2,) or not np.all(np.isfinite(data_check) & (data_check > 0)):
+        raise ConfigError("data_hz", data_hz, "two finite frequencies > 0")
+    if not (0 <= nu_range[0] < nu_range[1] < 0.5):
+        raise ConfigError("nu_range", nu_range, "0 <= min < max < 0.5")
+    if burn >= n_steps or n_walkers < 4 or thin < 1:
+        raise ConfigError(
+            "n_steps/burn/n_walkers/thin",
+            (n_steps, burn, n_walkers, thin),
+            "burn < n_steps, n_walkers >= 4, thin >= 1",
+        )
+    data = np.sort(np.asarray(data_hz, dtype=float))
+    priors = Priors() if priors is None else priors
+    geo = forward_geometry(config)
+    kv = config.kv_g[0]
+    if parameters == "kh_c":
+        lo = np.log10([priors.kh_g[0], priors.c_g[0]])
+        hi = np.log10([priors.kh_g[1], priors.c_g[1]])
+        names = ("log10_kh_g", "log10_c_g")
+    else:
+        lo = np.array([log10_e_range[0], nu_range[0]])
+        hi = np.array([log10_e_range[1], nu_range[1]])
+        names = ("log10_E", "nu")
+
+    def to_ground(theta: NDArray) -> tuple[NDArray, NDArray]:
+        if parameters == "kh_c":
+            return 10.0 ** theta[:, 0], 10.0 ** theta[:, 1]
+        p = plate_stiffness(10.0 ** theta[:, 0], theta[:, 1], radius_m=radius_m)
+        return np.asarray(p.kh_n_m), np.asarray(p.c_n_m_rad)
+
+    def log_prob(theta: NDArray) -> NDArray:
+        theta = np.atleast_2d(theta)
+        inside = np.all((theta >= lo) & (theta <= hi), axis=1)
+        out = np.full(theta.shape[0], -np.inf)
+        if inside.any():
+            kh, cg = to_ground(theta[inside])
+            f = horizontal_frequencies(geo, kh, cg, np.full(kh.size, kv))
+            out[inside] = -0.5 * chi2(f, data, sigma_hz)
+        return out
+
+    rng = np.random.default_rng(seed)
+    start = lo + (hi - lo) * rng.uniform(0.05, 0.95, (n_walkers, 2))
+    sampler = emcee.EnsembleSampler(n_walkers, 2, log_prob, vectorize=True)
+    sampler.random_state = np.random.RandomState(int(rng.integers(2**31))).get_state()
+    if progress is None:
+        progress = sys.stderr.isatty()
+    sampler.run_mcmc(start, n_steps, progress=progress)
+    samples = sampler.get_chain(discard=burn, thin=thin, flat=True)
+    lp = sampler.get_log_prob(discard=burn, thin=thin, flat=True)
+    kh, cg = to_ground(samples)
+    derived = {"kh_g": kh, "c_g": cg}
+    if parameters == "E_nu":
+        derived["E_pa"] = 10.0 ** samples[:, 0]
+    return MCMCResult(names, samples, lp, float(np.mean(sampler.acceptance_fraction)), derived)

@@ -1,0 +1,402 @@
+"""Monte Carlo inversion of the horizontal resonances (Sect. 5.1.2, Eq. 18, Fig. 21).
+
+N log-uniform random draws of the ground parameters, ``chi2 = sum (f_model - f_data)^2 /
+sigma^2`` over both horizontal frequencies (Eq. 18, sigma = 0.3 Hz), the best fits, the
+accepted set (``chi2 <= chi2_min + delta``) with likelihood weights ``exp(-chi2/2)``, and the
+trade-off curve ``A/kh_g + B/C_g = 1`` (Eq. 19) fitted to the accepted solutions.  Draws are
+processed in chunks (bounded memory), each chunk with its own child of one ``SeedSequence``, so
+a seed gives the same result in-process and on Dask (``dask="local"`` or a scheduler address).
+The frequencies come from the certified batched forward model
+(:func:`seislvl.ground.forward.horizontal_modes`); priors, misfit and curve from
+:mod:`seislvl.ground.inversion`.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
+from seislvl.ground.inversion import (
+    DELTA_CHI2_95,
+    Priors,
+    TradeOff,
+    chi2,
+    direction_chi2,
+    fit_trade_off,
+)
+from seislvl.model import LVLConfig
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["MonteCarloResult", "monte_carlo"]
+
+
+def _draw(
+    rng: np.random.Generator, n: int, priors: Priors, per_foot: bool, kv_default: NDArray
+) -> dict[str, NDArray]:
+    shape = (n, 3) if per_foot else (n,)
+
+    def log_uniform(lo_hi: tuple[float, float]) -> NDArray:
+        lo, hi = np.log10(lo_hi)
+        return 10.0 ** rng.uniform(lo, hi, shape)
+
+    out = {"kh_g": log_uniform(priors.kh_g), "c_g": log_uniform(priors.c_g)}
+    out["kv_g"] = (
+        log_uniform(priors.kv_g)
+        if priors.kv_g
+        else np.broadcast_to(kv_default if per_foot else kv_default[0], shape).copy()
+    )
+    return out
+
+
+def _chunk(
+    geo: ForwardGeometry,
+    seed: np.random.SeedSequence,
+    n: int,
+    priors: Priors,
+    per_foot: bool,
+    kv_default: NDArray,
+    data: tuple[float, float],
+    sigma: float,
+    keep_chi2: float,
+    directions: tuple[float, float] | None = None,
+    sigma_dir: float = 5.0,
+) -> dict[str, NDArray]:
+    rng = np.random.default_rng(seed)
+    p = _draw(rng, n, priors, per_foot, kv_default)
+    modes = horizontal_modes(geo, p["kh_g"], p["c_g"], p["kv_g"])
+    f = modes.freq_hz
+    c2 = chi2(f, data, sigma)
+    c2[~np.isfinite(c2)] = np.inf  # a draw the solver could not converge on is never accepted
+    if directions is not None:
+        c2 = c2 + direction_chi2(modes.direction_deg, directions, sigma_dir)
+    keep = c2 <= keep_chi2
+    best = int(np.argmin(c2))
+    out = {k: v[keep] for k, v in p.items()}
+    out["freq_hz"] = f[keep]
+    out["chi2"] = c2[keep]
+    out["best"] = np.array([c2[best]])
+    out["best_params"] = np.concatenate(
+        [np.atleast_1d(p[k][best]).ravel() for k in ("kh_g", "c_g", "kv_g")]
+    )
+    return out
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """Monte Carlo inversion (Sect. 5.1.2, Fig. 21).
+
+    Attributes
+    ----------
+    data_hz, sigma_hz
+        Measured pair (sorted) and its uncertainty.
+    n_draws, seed, per_foot
+        What was run.
+    kh_g, c_g, kv_g
+        Kept draws (chi2 below ``keep_chi2``): (n,) or (n, 3) per foot.
+    freq_hz
+        (n, 2) their model frequencies.
+    chi2
+        (n,).
+    chi2_min
+        Over all draws.
+    best
+        Parameters of the best draw: ``{"kh_g", "c_g", "kv_g"}``.
+    delta_chi2
+        Acceptance: ``chi2 <= chi2_min + delta_chi2`` (95 % for two parameters).
+    trade_off
+        Eq. 19 fitted to the accepted shared-parameter solutions (None per foot).
+    directions_deg, sigma_direction_deg
+        Measured mode azimuths in the order of ``data_hz`` (modulo 180) and their uncertainty,
+        where they were fitted too; else ``None``.
+    """
+
+    data_hz: tuple[float, float]
+    sigma_hz: float
+    n_draws: int
+    seed: int | None
+    per_foot: bool
+    kh_g: NDArray
+    c_g: NDArray
+    kv_g: NDArray
+    freq_hz: NDArray
+    chi2: NDArray
+    chi2_min: float
+    best: dict[str, Any]
+    delta_chi2: float = DELTA_CHI2_95
+    trade_off: TradeOff | None = field(default=None)
+    directions_deg: tuple[float, float] | None = None
+    sigma_direction_deg: float | None = None
+
+    @property
+    def accepted(self) -> NDArray[np.bool_]:
+        """Mask of the kept draws inside the acceptance region."""
+        return self.chi2 <= self.chi2_min + self.delta_chi2
+
+    @property
+    def weights(self) -> NDArray:
+        """Likelihood weights ``exp(-(chi2 - chi2_min)/2)`` of the kept draws."""
+        return np.exp(-0.5 * (self.chi2 - self.chi2_min))
+
+    def contains(self, chi2_value: float) -> bool:
+        """Whether a parameter set with this chi2 lies in the acceptance region."""
+        return chi2_value <= self.chi2_min + self.delta_chi2
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready summary (the same as :meth:`to_dict`)."""
+        return self.to_dict()
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: what was run, the best draw, the accepted ranges and the
+        trade-off curve (the kept draws themselves are left out)."""
+        acc = self.accepted
+        out: dict[str, Any] = {
+            "data_hz": list(self.data_hz),
+            "sigma_hz": self.sigma_hz,
+            "n_draws": self.n_draws,
+            "seed": self.seed,
+            "per_foot": self.per_foot,
+            "chi2_min": self.chi2_min,
+            "best": {k: np.asarray(v).tolist() for k, v in self.best.items()},
+            "n_accepted": int(acc.sum()),
+        }
+        for name in ("kh_g", "c_g"):
+            if acc.any():
+                v = np.log10(getattr(self, name)[acc])
+                out[f"accepted_log10_{name}_range"] = [float(np.min(v)), float(np.max(v))]
+            else:  # every draw above keep_chi2
+                out[f"accepted_log10_{name}_range"] = None
+        if self.trade_off is not None:
+            out["trade_off"] = self.trade_off.to_dict()
+        if self.directions_deg is not None:
+            out["directions_deg"] = list(self.directions_deg)
+            out["sigma_direction_deg"] = self.sigma_direction_deg
+        return out
+
+    def format_text(self) -> str:
+        """What the command line prints: the data, chi2_min and the accepted count, the best
+        draw, the trade-off curve and the accepted kh_g span."""
+        d = self.to_dict()
+        directions = (
+            ""
+            if self.directions_deg is None
+            else f", azimuths {self.directions_deg[0]:g}/{self.directions_deg[1]:g} "
+            f"+- {self.sigma_direction_deg:g} deg"
+        )
+        lines = [
+            f"{self.n_draws} draws, data {self.data_hz[0]:.2f}/{self.data_hz[1]:.2f} Hz, "
+            f"sigma {self.sigma_hz} Hz{directions}: chi2_min = {self.chi2_min:.3g}, "
+            f"{d['n_accepted']} accepted (chi2 <= chi2_min + {self.delta_chi2})"
+        ]
+        best = ", ".join(
+            f"{k} = " + "/".join(f"{x:.3g}" for x in np.atleast_1d(v)) for k, v in self.best.items()
+        )
+        lines.append(f"best: {best}")
+        if self.trade_off is not None:
+            lines.append(self.trade_off.format_text())
+        if d["accepted_log10_kh_g_range"] is None:
+            lines.append(
+                "no draw came within keep_chi2: the model cannot fit these frequencies here"
+            )
+        else:
+            lo, hi = d["accepted_log10_kh_g_range"]
+            lines.append(
+                f"accepted kh_g spans 10^{lo:.2f}-10^{hi:.2f} N/m: the data fix the curve, "
+                "not the point on it"
+            )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Fig. 21: C_g against kh_g of the kept draws with the trade-off curve
+        (:func:`seislvl.plotting.plot_trade_off`); per foot, every foot's kept draws in its
+        own colour, the accepted ones filled.  Returns the Axes."""
+        if not self.per_foot:
+            from seislvl.plotting import plot_trade_off
+
+            return plot_trade_off(self, ax=ax)
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6.0, 4.5), layout="constrained")
+        acc = self.accepted
+        for foot, colour in enumerate(("tab:blue", "tab:orange", "tab:green")):
+            kh, cg = self.kh_g[:, foot], self.c_g[:, foot]
+            ax.scatter(kh[~acc], cg[~acc], s=2, color=colour, alpha=0.15)
+            ax.scatter(kh[acc], cg[acc], s=4, color=colour, label=f"foot {foot + 1} accepted")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("kh_g [N/m]")
+        ax.set_ylabel("C_g [N m/rad]")
+        ax.set_title(f"per-foot Monte Carlo: {int(acc.sum())} accepted", fontsize="small")
+        ax.legend(fontsize="x-small")
+        return ax
+
+
+def _progress(total: int, enabled: bool | None):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, unit="draw", unit_scale=True, disable=not enabled, desc="Monte Carlo")
+
+
+def monte_carlo(
+    config: LVLConfig,
+    data_hz: Sequence[float],
+    *,
+    sigma_hz: float = 0.3,
+    draws: int = 1_000_000,
+    seed: int | None = 0,
+    priors: Priors | None = None,
+    per_foot: bool = False,
+    chunk_size: int = 200_000,
+    keep_chi2: float = 50.0,
+    progress: bool | None = None,
+    dask: str | Any | None = None,
+    directions_deg: Sequence[float] | None = None,
+    sigma_direction_deg: float = 5.0,
+) -> MonteCarloResult:
+    """Monte Carlo inversion of the two horizontal frequencies (Eq. 18, Fig. 21).
+
+    Parameters
+    ----------
+    config
+        LVL configuration (mass, legs, ``kv_g`` unless ``priors.kv_g`` is set).
+    data_hz
+        The two measured horizontal resonance frequencies [Hz].
+    sigma_hz
+        Measurement uncertainty (0.3 Hz, Sect. 3.4).
+    draws
+        Number of random parameter sets.
+    seed
+        Seed of the ``SeedSequence``; the same seed gives the same result with or without Dask.
+    priors
+        Log-uniform ranges (defaults kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad).
+    per_foot
+        Draw kh_g and C_g (and kv_g if ranged) independently for each foot (six unknowns).
+    chunk_size
+        Draws per chunk; memory is about 200 bytes per draw of a chunk.
+    keep_chi2
+        Draws with chi2 above this are discarded (bounded memory); the acceptance region is
+        decided afterwards from the overall minimum.
+    progress
+        Progress bar (tqdm); default: on when standard error is a terminal.
+    dask
+        ``None`` (in process), ``"local"`` (a ``dask.distributed.LocalCluster``), a
+        scheduler address, or a ``distributed.Client``.
+    directions_deg
+        Optional measured azimuths (from +X, modulo 180) of the two modes, in the order of
+        ``data_hz``; they add ``(angle difference / sigma_direction_deg)^2`` to chi2.  The
+        mode directions are what can break the symmetry between the feet in a per-foot
+        inversion (Sect. 3.3.1: the modes "do or do not align with X and Y").
+    sigma_direction_deg
+        Uncertainty of the azimuths [deg].
+
+    Returns
+    -------
+    MonteCarloResult
+
+    Raises
+    ------
+    ConfigError
+        For invalid data, sigma, draws or chunk size.
+    """
+    data = np.asarray(data_hz, dtype=float)
+    if data.shape != (2,) or not np.all(np.isfinite(data)) or np.any(data <= 0):
+        raise ConfigError("data_hz", data_hz, "two finite frequencies > 0")
+    if not (math.isfinite(sigma_hz) and sigma_hz > 0):
+        raise ConfigError("sigma_hz", sigma_hz, "> 0")
+    if int(draws) < 1:
+        raise ConfigError("draws", draws, ">= 1")
+    if int(chunk_size) < 1:
+        raise ConfigError("chunk_size", chunk_size, ">= 1")
+    priors = Priors() if priors is None else priors
+    draws, chunk_size = int(draws), int(chunk_size)
+    geo = forward_geometry(config)
+    kv_default = np.array(config.kv_g)
+    sizes = [min(chunk_size, draws - i) for i in range(0, draws, chunk_size)]
+    seeds = np.random.SeedSequence(seed).spawn(len(sizes))
+    order = np.argsort(data)
+    d = (float(data[order[0]]), float(data[order[1]]))
+    dirs = None
+    if directions_deg is not None:
+        dd = np.asarray(directions_deg, dtype=float)
+        if dd.shape != (2,) or not np.all(np.isfinite(dd)):
+            raise ConfigError("directions_deg", directions_deg, "two finite azimuths [deg]")
+        if not (math.isfinite(sigma_direction_deg) and sigma_direction_deg > 0):
+            raise ConfigError("sigma_direction_deg", sigma_direction_deg, "> 0")
+        dirs = (float(dd[order[0]] % 180), float(dd[order[1]] % 180))
+    args = (
+        priors,
+        per_foot,
+        kv_default,
+        d,
+        float(sigma_hz),
+        float(keep_chi2),
+        dirs,
+        float(sigma_direction_deg),
+    )
+    bar = _progress(draws, progress)
+    parts: list[dict[str, NDArray]] = []
+    if dask is None:
+        for s, n in zip(seeds, sizes, strict=True):
+            parts.append(_chunk(geo, s, n, *args))
+            bar.update(n)
+    else:
+        from seislvl.scale import dask_client
+
+        with dask_client(dask) as client:
+            from distributed import as_completed
+
+            futures = client.map(
+                _chunk,
+                [geo] * len(sizes),
+                seeds,
+                sizes,
+                *[[a] * len(sizes) for a in args],
+                pure=False,
+            )
+            size_of = {f.key: n for f, n in zip(futures, sizes, strict=True)}
+            for fut in as_completed(futures):
+                bar.update(size_of[fut.key])
+            parts = client.gather(futures)  # in submission order: same result as in process
+    bar.close()
+    cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    best_chunk = int(np.argmin(cat["best"]))
+    bp = parts[best_chunk]["best_params"]
+    width = 3 if per_foot else 1
+    best = {"kh_g": bp[:width], "c_g": bp[width : 2 * width], "kv_g": bp[2 * width :]}
+    chi2_min = float(cat["best"][best_chunk])
+    result = MonteCarloResult(
+        data_hz=d,
+        sigma_hz=float(sigma_hz),
+        n_draws=draws,
+        seed=seed,
+        per_foot=per_foot,
+        kh_g=cat["kh_g"],
+        c_g=cat["c_g"],
+        kv_g=cat["kv_g"],
+        freq_hz=cat["freq_hz"],
+        chi2=cat["chi2"],
+        chi2_min=chi2_min,
+        best=best,
+        directions_deg=dirs,
+        sigma_direction_deg=None if dirs is None else float(sigma_direction_deg),
+    )
+    acc = result.accepted
+    if not per_foot and acc.sum() >= 3:
+        trade = fit_trade_off(result.kh_g[acc], result.c_g[acc], result.weights[acc])
+        result = MonteCarloResult(**{**result.__dict__, "trade_off": trade})
+    return result

@@ -1,0 +1,54 @@
+"""The compiled parts of the batched forward model: the certificate's codes and the disk-cache
+stamps that keep the compiled kernels in step with their sources."""
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+
+import seislvl.ground as ground
+from seislvl.ground import certificate, forward_geometry, kernel
+from seislvl.ground.lanes import LANES
+
+GROUND = Path(ground.__file__).parent
+
+
+def _sha256(*names):
+    h = hashlib.sha256()
+    for name in names:
+        h.update((GROUND / name).read_bytes())
+    return h.hexdigest()
+
+
+def test_cache_stamps_match_the_sources():
+    """Numba's disk cache is invalidated only by a change to the file of the cached function:
+    the modules whose compiled code holds another module's functions or constants carry that
+    module's digest, so changing one changes the other (set the value the message gives)."""
+    lanes = _sha256("lanes.py")
+    assert certificate.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
+    both = _sha256("lanes.py", "certificate.py")
+    assert kernel.KERNEL_SOURCES_SHA256 == both, f"KERNEL_SOURCES_SHA256 = {both!r}"
+
+
+def test_certified_pairs_over_several_blocks(fig13):
+    """More draws than one block of lanes, an uneven count: every draw gets a code and the
+    certified ones frequencies and azimuths in [0, 180)."""
+    rng = np.random.default_rng(4)
+    n = 2 * LANES + 37
+    kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
+    geo = forward_geometry(fig13)
+    out, code = kernel.certified_pairs(geo.u, geo.legs, kh, cg, kv)
+    assert out.shape == (n, 4) and code.shape == (n,)
+    ok = code == 0
+    assert ok.mean() > 0.95
+    assert np.all(np.isnan(out[~ok]))
+    assert np.all(out[ok, 0] <= out[ok, 1])
+    assert np.all((out[ok, 2:] >= 0) & (out[ok, 2:] < 180))
+
+
+def test_projectors_split_each_attachment(fig13):
+    geo = forward_geometry(fig13)
+    ph, pv = kernel.projectors(geo.u)
+    rows = geo.u.reshape(3, 3, 6)
+    for i in range(3):
+        assert np.allclose(ph[i] + pv[i], rows[i].T @ rows[i])
