@@ -64,6 +64,8 @@ def test_plain_data_round_trip():
     lay = default_layout()
     d = layout_to_dict(lay)
     assert set(d) == {"gravity_m_s2", "rotation_sensitivity", "sensor"}
-    assert layout_from_dict(d) == lay
+    back = layout_from_dict(d)
+    assert layout_to_dict(back) == d and back.names == lay.names
+    assert np.array_equal(transfer_matrix(back, F), transfer_matrix(lay, F))
     with pytest.raises(ConfigError, match="gravity"):
         layout_from_dict({**d, "gravity": 3.7})

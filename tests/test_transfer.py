@@ -146,6 +146,7 @@ def test_select_by_names_or_indices(fig13):
     assert np.array_equal(h.select().values, h.values)
     assert np.array_equal(h.select(outputs=range(3)).values, h.values[:3])
     assert h.select(inputs=-1).input_names == ("foot3 z",)
+    assert h.select([], "foot1 x").values.shape == (0, 1, h.freq_hz.size)
     s.values[...] = 0  # a copy
     assert np.any(h.values != 0)
     with pytest.raises(ConfigError, match="output"):

@@ -277,15 +277,15 @@ def _vbb(name: str, azimuth_deg: float, axis: NDArray[np.float64], source: str) 
 def default_layout() -> SensorLayout:
     """The default positions and axes of the six sensors (see the module docstring)."""
     sensors = []
+    e = math.radians(30.0)  # axes 30 deg above the horizontal, pointing outwards
     for name, az in (("VBB U", 60.0), ("VBB V", 180.0), ("VBB W", 300.0)):
-        a, e = math.radians(az), math.radians(30.0)
-        axis = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
+        axis = rotation_about_vertical(az) @ np.array([math.cos(e), 0.0, math.sin(e)])
         sensors.append(_vbb(name, az, axis, _VBB_SOURCE + "; axis dip -30 deg (SEED)"))
     # (name, leg it sits by, axis): horizontal axes along +X and at 120 deg
     sps = (
         ("SP1", 3, (0.0, 0.0, 1.0)),
         ("SP2", 1, (1.0, 0.0, 0.0)),
-        ("SP3", 2, (math.cos(math.radians(120)), math.sin(math.radians(120)), 0.0)),
+        ("SP3", 2, tuple(float(x) for x in rotation_about_vertical(120.0) @ [1.0, 0.0, 0.0])),
     )
     for name, leg, axis in sps:
         pos = _on_circle(SP_RADIUS_M, LEG_AZIMUTHS_DEG[leg - 1] - 30.0)

@@ -140,7 +140,7 @@ class TransferFunction:
         cols = _positions("input", self.input_names, inputs)
         return TransferFunction(
             self.freq_hz,
-            self.values[np.ix_(rows, cols)],
+            self.values[np.ix_(np.array(rows, dtype=np.intp), np.array(cols, dtype=np.intp))],
             tuple(self.output_names[i] for i in rows),
             tuple(self.input_names[i] for i in cols),
         )

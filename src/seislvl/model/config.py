@@ -159,12 +159,12 @@ class LVLConfig:
         wider).  The legs are light, so the frequencies hardly depend on it.
     leg_masses_kg
         Leg masses; ``None`` (default) derives them from the leg lengths with
-        :func:`leg_mass_from_length` (Table 2 range).
+        :func:`~seislvl.model.table2.leg_mass_from_length` (Table 2 range).
     kv_p
         Platform-leg vertical spring constant (Table 2: 3.3e6 N/m).
     kh_p
         Platform-leg horizontal spring constant; ``None`` (default) derives it from the leg
-        lengths with :func:`kh_p_from_length` (Table 2 range).
+        lengths with :func:`~seislvl.model.table2.kh_p_from_length` (Table 2 range).
     kr_p
         Platform-leg tilt stiffness [N m/rad], resisting the relative rotation of a leg and the
         platform about horizontal axes.  Default 0, the paper's model: Eqs. 7-9 join each leg

@@ -2,7 +2,7 @@
 
 * ``mass``: total mass, inertia scaled with it (Fig. 12a, 5-12 kg);
 * ``leg-length``: all three legs at the same length over the stroke, leg masses and ``kh_p``
-  following the length laws of :mod:`seislvl.model.config` (Fig. 12b);
+  following the length laws of :mod:`seislvl.model.table2` (Fig. 12b);
 * ``kh_g``, ``kv_g``, ``c_g``: the same ground parameter under all feet, over decades (Fig. 16);
 * ``cg-height``: height of the assembly CoG above the attachment plane (a quantity the paper
   does not give; swept to show what the model's answers depend on).
