@@ -76,3 +76,28 @@ def test_tilt_rejects_bad_input():
         ground_tilt((0.1, 0.1))
     with pytest.raises(ConfigError):
         ground_tilt((0.1, math.nan, 0.1))
+
+
+def test_ground_tilt_result_protocol():
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    t = ground_tilt(TABLE1[1].leg_lengths_m)
+    assert isinstance(t, Result)
+    assert t.to_dict() == {
+        "tilt_x_deg": t.tilt_x_deg,
+        "tilt_y_deg": t.tilt_y_deg,
+        "total_deg": t.total_deg,
+    }
+    assert json.loads(json.dumps(t.to_dict())) == t.to_dict()
+    assert str(t) == "tilt X 14.99 deg, tilt Y 0.00 deg, total 14.99 deg"  # Table 1: 15
+    ax = t.plot()
+    assert len(ax.patches) == 1  # the arrow down the slope
+    plt.close(ax.figure)
+    flat = ground_tilt((0.0755,) * 3)
+    ax = flat.plot()
+    assert not ax.patches  # no downhill direction on flat ground
+    plt.close(ax.figure)

@@ -17,12 +17,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
 from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "LEG_AZIMUTHS_DEG",
@@ -67,6 +71,55 @@ class GroundTilt:
     tilt_y_deg: float
     total_deg: float
     downhill_azimuth_deg: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view: the Table 1 columns and the total tilt (``seislvl tilt --json``)."""
+        return {
+            "tilt_x_deg": self.tilt_x_deg,
+            "tilt_y_deg": self.tilt_y_deg,
+            "total_deg": self.total_deg,
+        }
+
+    def format_text(self) -> str:
+        """One line, as ``seislvl tilt`` prints it."""
+        return (
+            f"tilt X {self.tilt_x_deg:.2f} deg, tilt Y {self.tilt_y_deg:.2f} deg, "
+            f"total {self.total_deg:.2f} deg"
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Top view: the leg axes (leg 1 on +X) and an arrow down the slope, its length the
+        tilt over the 15 degree design limit; returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(4.5, 4.5), layout="constrained")
+        xy = leg_axis_xy(1.0)
+        ax.plot(xy[:, 0], xy[:, 1], "o", color="tab:blue")
+        for i, (x, y) in enumerate(xy, start=1):
+            ax.annotate(f"leg {i}", (x, y), textcoords="offset points", xytext=(4, 4))
+        if math.isfinite(self.downhill_azimuth_deg):
+            a = math.radians(self.downhill_azimuth_deg)
+            r = self.total_deg / MAX_GROUND_TILT_DEG
+            ax.arrow(
+                0,
+                0,
+                r * math.cos(a),
+                r * math.sin(a),
+                width=0.02,
+                length_includes_head=True,
+                color="tab:red",
+            )
+        ax.set_aspect("equal")
+        ax.set_xlim(-1.5, 1.5)
+        ax.set_ylim(-1.5, 1.5)
+        ax.set_xlabel("X")
+        ax.set_ylabel("Y")
+        ax.set_title(f"downhill: {self.format_text()}", fontsize="small")
+        return ax
 
 
 def ground_tilt(leg_lengths_m: Sequence[float], *, radius_m: float = 0.125) -> GroundTilt:
