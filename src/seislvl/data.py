@@ -12,7 +12,7 @@ are looked up, in this order:
    current folder, to a ``pyproject.toml``).
 
 An explicit folder or ``SEISLVL_DATA`` that does not exist is an error, never a silent
-fallback.  :func:`seislvl.response.stage.fetch_inventory` downloads the same metadata from an
+fallback.  :func:`seislvl.response.fetch_inventory` downloads the same metadata from an
 FDSN data centre (``seislvl fetch``).
 """
 

@@ -321,7 +321,7 @@ def plot_relative_transfer(
     tf: object, picks: object | None = None, *, fig: Figure | None = None
 ) -> Figure:
     """Gain, phase and coherence of a measured reference -> test transfer function
-    (:class:`seislvl.records.resonance.RelativeTransfer`), with the resonance picks."""
+    (:class:`seislvl.records.RelativeTransfer`), with the resonance picks."""
     if fig is None:
         fig = plt.figure(figsize=(7, 7), layout="constrained")
     ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
@@ -405,7 +405,7 @@ def plot_horizontal_psd(
 
 
 def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
-    """Resonance frequency against time (:class:`seislvl.records.resonance.ResonanceTrack`)."""
+    """Resonance frequency against time (:class:`seislvl.records.ResonanceTrack`)."""
     ax = _new_ax(ax)
     t0 = track.start_times[0]
     hours = np.array([(t - t0) / 3600.0 for t in track.start_times])

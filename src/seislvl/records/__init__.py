@@ -1,38 +1,85 @@
-"""Records: synthetic lab records, spectra, resonance picking and tracking (Sects. 2.3, 6)."""
+"""Records: synthetic lab records, spectra, resonance picking and tracking (Sects. 3.3-3.4, 6)."""
 
 from __future__ import annotations
 
-from seislvl.records.resonance import (
+from seislvl.records.band import (
     BandCheck,
-    PreparedRecord,
-    RelativeTransfer,
-    ResonancePicks,
-    ResonanceTrack,
-    WindowedTransfer,
-    alignment_angle,
     check_band,
-    check_streams,
+)
+from seislvl.records.files import (
+    WindowedTransfer,
+    record_span,
+    relative_transfer_from_files,
+)
+from seislvl.records.picking import (
+    MIN_PICK_COHERENCE,
+    MIN_PROMINENCE,
+    ResonancePicks,
     pick_from_psd,
     pick_from_transfer,
+    pick_quality,
+)
+from seislvl.records.prepare import (
+    PreparedRecord,
     prepare_record,
-    record_span,
+)
+from seislvl.records.relative import (
+    ALIGNMENT_BAND_HZ,
+    RelativeTransfer,
+    alignment_angle,
+    angle_from_spectra,
     relative_transfer,
-    relative_transfer_from_files,
+    transfer_from_spectra,
+)
+from seislvl.records.spectra import (
+    MIN_SEGMENTS_PSD,
+    MIN_SEGMENTS_TRANSFER,
+    SEGMENTS_PER_CHUNK,
+    SUB_WINDOWS,
+    CrossSpectra,
+    cross_spectra,
+    unit_scale,
+    welch_cross_spectra,
+    welch_length,
+    welch_segments,
+)
+from seislvl.records.streams import (
+    HORIZONTAL_CODES,
+    channel_component,
+    check_streams,
     rotate_horizontal,
-    track_resonances,
 )
 from seislvl.records.synthetic import (
+    COLOUR_TIME_CONSTANTS,
     HISTORY_S,
+    SYNTHETIC_COMPONENTS,
     SyntheticRecord,
+    colour_spectrum,
     coloured_noise,
     lab_record_blocks,
     synthetic_lab_record,
     write_lab_record,
 )
+from seislvl.records.tracking import (
+    ResonanceTrack,
+    track_resonances,
+    window_starts,
+)
 
 __all__ = [
+    "ALIGNMENT_BAND_HZ",
+    "COLOUR_TIME_CONSTANTS",
     "HISTORY_S",
+    "HORIZONTAL_CODES",
+    "MIN_PICK_COHERENCE",
+    "MIN_PROMINENCE",
+    "MIN_SEGMENTS_PSD",
+    "MIN_SEGMENTS_TRANSFER",
+    "SEGMENTS_PER_CHUNK",
+    "SUB_WINDOWS",
+    "SYNTHETIC_COMPONENTS",
     "BandCheck",
+    "CrossSpectra",
     "PreparedRecord",
     "RelativeTransfer",
     "ResonancePicks",
@@ -40,12 +87,17 @@ __all__ = [
     "SyntheticRecord",
     "WindowedTransfer",
     "alignment_angle",
+    "angle_from_spectra",
+    "channel_component",
     "check_band",
     "check_streams",
+    "colour_spectrum",
     "coloured_noise",
+    "cross_spectra",
     "lab_record_blocks",
     "pick_from_psd",
     "pick_from_transfer",
+    "pick_quality",
     "prepare_record",
     "record_span",
     "relative_transfer",
@@ -53,5 +105,11 @@ __all__ = [
     "rotate_horizontal",
     "synthetic_lab_record",
     "track_resonances",
+    "transfer_from_spectra",
+    "unit_scale",
+    "welch_cross_spectra",
+    "welch_length",
+    "welch_segments",
+    "window_starts",
     "write_lab_record",
 ]

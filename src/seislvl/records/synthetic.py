@@ -14,26 +14,47 @@ with north/east: component ``1`` along the LVL's X axis (the reference's), ``2``
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.dsp import fft_apply, rfft_grid
 from seislvl.errors import ConfigError
+from seislvl.frames import rotate_horizontal
 from seislvl.frequency import frequency_response
-from seislvl.model import LVLConfig
+from seislvl.model import LVLConfig, config_to_dict
 
 __all__ = [
+    "COLOUR_TIME_CONSTANTS",
     "HISTORY_S",
+    "SYNTHETIC_COMPONENTS",
     "SyntheticRecord",
+    "colour_spectrum",
     "coloured_noise",
     "lab_record_blocks",
     "synthetic_lab_record",
     "write_lab_record",
 ]
 
-COMPONENTS = ("1", "2", "Z")
+#: Component codes of the synthetic channels: 1 along the LVL's X axis, 2 along Y, Z up.
+SYNTHETIC_COMPONENTS = ("1", "2", "Z")
+
+
+def colour_spectrum(
+    freq_hz: NDArray[np.float64], *, slope: float = -1.0, corner_hz: float = 1.0
+) -> NDArray[np.float64]:
+    """The amplitude spectrum of the ground noise, ``(1 + (f/corner)^2)^(slope/2)``."""
+    return (1.0 + (freq_hz / corner_hz) ** 2) ** (slope / 2.0)
+
+
+#: Time constants ``1 / (2 pi corner)`` of noise drawn before and after a coloured record and
+#: discarded: the colouring's impulse response decays as ``exp(-2 pi corner |t|)``, to
+#: ``exp(-20)`` = 2e-9 of its peak over this span.
+COLOUR_TIME_CONSTANTS = 20.0
 
 
 def coloured_noise(
@@ -48,18 +69,31 @@ def coloured_noise(
     """Gaussian noise with an amplitude spectrum ``(1 + (f/corner)^2)^(slope/2)``.
 
     ``slope = 0`` is white; -1 a pink-like fall-off above the corner (ambient noise rich at
-    low frequency).  Unit variance per channel.
+    low frequency).  Unit variance per channel.  White noise is drawn for
+    :data:`COLOUR_TIME_CONSTANTS` time constants before and after the record, filtered with
+    :func:`seislvl.dsp.fft_apply` (zero-padded: a linear, not a circular, convolution) and
+    cut away, so the filter does not wrap around: the end of the record does not leak into
+    its start, and the first and last samples are as independent as the spectrum makes
+    samples that far apart.
 
     Returns
     -------
     ndarray, shape (channels, n)
+
+    Raises
+    ------
+    ConfigError
+        For ``n < 16``, a non-positive rate or corner, or a non-finite slope.
     """
-    if n < 16 or not (fs_hz > 0):
+    if n < 16 or not (fs_hz > 0 and math.isfinite(fs_hz)):
         raise ConfigError("n/fs_hz", (n, fs_hz), "n >= 16 and fs_hz > 0")
-    spec = np.fft.rfft(rng.normal(size=(channels, n)), axis=-1)
-    f = np.fft.rfftfreq(n, 1.0 / fs_hz)
-    spec *= (1.0 + (f / corner_hz) ** 2) ** (slope / 2.0)
-    x = np.fft.irfft(spec, n, axis=-1)
+    if not (corner_hz > 0 and math.isfinite(corner_hz) and math.isfinite(slope)):
+        raise ConfigError("corner_hz/slope", (corner_hz, slope), "corner_hz > 0, finite slope")
+    hist = 0 if slope == 0 else math.ceil(COLOUR_TIME_CONSTANTS * fs_hz / (2 * math.pi * corner_hz))
+    white = rng.normal(size=(channels, n + 2 * hist))
+    x = fft_apply(
+        white, fs_hz, lambda f, s: s * colour_spectrum(f, slope=slope, corner_hz=corner_hz)
+    )[:, hist : hist + n]
     return x / x.std(axis=-1, keepdims=True)
 
 
@@ -91,6 +125,39 @@ class SyntheticRecord:
             st.write(str(p), format="MSEED", encoding="FLOAT64")
         return paths
 
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view: the channels, the rate, the span, the rotation and the
+        configuration."""
+        tr = self.test[0]  # type: ignore[index]
+        return {
+            "test": [t.id for t in self.test],  # type: ignore[attr-defined]
+            "reference": [t.id for t in self.reference],  # type: ignore[attr-defined]
+            "fs_hz": float(tr.stats.sampling_rate),
+            "starttime": str(tr.stats.starttime),
+            "duration_s": tr.stats.npts * tr.stats.delta,
+            "rotation_deg": self.rotation_deg,
+            "config": config_to_dict(self.config),
+        }
+
+    def format_text(self) -> str:
+        """One line: the channels, the rate, the duration and the rotation."""
+        d = self.to_dict()
+        return (
+            f"synthetic lab record: {d['duration_s'] / 3600:g} h at {d['fs_hz']:g} sps from "
+            f"{d['starttime']}, test {'/'.join(d['test'])} turned {self.rotation_deg:g} deg, "
+            f"reference {'/'.join(d['reference'])}"
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Any:
+        """PSDs of the test sensor's components
+        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Axes."""
+        from seislvl.plotting import plot_horizontal_psd
+
+        return plot_horizontal_psd(self.test, segment_s=segment_s, ax=ax)
+
 
 def _stream(data: NDArray, fs: float, station: str, start: object) -> object:
     import obspy
@@ -108,7 +175,7 @@ def _stream(data: NDArray, fs: float, station: str, start: object) -> object:
                     "starttime": start,
                 },
             )
-            for i, c in enumerate(COMPONENTS)
+            for i, c in enumerate(SYNTHETIC_COMPONENTS)
         ]
     )
 
@@ -127,11 +194,28 @@ def _check(hours: float, fs_hz: float, self_noise: float, rotate_deg: float,
         raise ConfigError("hours", hours, f">= {16 / (3600 * fs_hz):.3g} h (16 samples)")
 
 
-#: Samples of history each block of :func:`lab_record_blocks` filters with and discards:
+#: History each block of :func:`lab_record_blocks` filters with and discards, on each side:
 #: the LVL's impulse response (Q / (pi f) ~ 0.2-0.5 s for the presets) and the noise colouring
 #: (1 / (2 pi corner) = 0.16 s) have died out after it many times over, so the blocks join
-#: without a seam and the FFT filter does not wrap around [s].
+#: without a seam and the FFT filter does not wrap around [s].  A corner below 0.16 Hz
+#: lengthens it to :data:`COLOUR_TIME_CONSTANTS` time constants of the colouring.
 HISTORY_S = 20.0
+
+
+#: Frequencies per call of :func:`seislvl.frequency.frequency_response` when the LVL is
+#: evaluated on an FFT grid: its working memory grows with the number of frequencies (about
+#: 0.5 kB each), the result only by 144 bytes each.
+RESPONSE_CHUNK = 65536
+
+
+def _lvl_on_grid(config: LVLConfig, freq_hz: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """Rigid ground motion -> platform translation at the CoG, (3, 3, n_freq), evaluated
+    :data:`RESPONSE_CHUNK` frequencies at a time."""
+    parts = [
+        frequency_response(config, freq_hz[i : i + RESPONSE_CHUNK]).values[:3]
+        for i in range(0, freq_hz.size, RESPONSE_CHUNK)
+    ]
+    return np.concatenate(parts, axis=-1)
 
 
 def lab_record_blocks(
@@ -146,15 +230,18 @@ def lab_record_blocks(
     vertical_scale: float = 1.0,
     seed: int | None = 0,
     block_s: float = 3600.0,
-):
+) -> Iterator[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """Generate a synthetic lab record block by block (bounded memory), test and reference.
 
-    White Gaussian noise is drawn sample after sample from one generator; each block is
-    filtered in the frequency domain with :data:`HISTORY_S` of the previous samples in
-    front (overlap-discard), by the noise colouring ``(1 + (f/corner)^2)^(slope/2)`` for the
-    ground and by that times the LVL transfer function (rigid ground motion -> platform
-    translation at the CoG) for the platform.  The result does not depend on ``block_s``
-    beyond round-off.  The colouring is normalised to unit variance from its spectrum.
+    White Gaussian noise is drawn sample after sample from one generator per channel; each
+    block is filtered in the frequency domain (:func:`seislvl.dsp.fft_apply`) together with
+    :data:`HISTORY_S` of white noise before and after it, which is then discarded
+    (overlap-discard), by the noise colouring ``(1 + (f/corner)^2)^(slope/2)``
+    (:func:`colour_spectrum`) for the ground and by that times the LVL transfer function
+    (rigid ground motion -> platform translation at the CoG) for the platform.  The result
+    does not depend on ``block_s`` beyond round-off.  The colouring is normalised to unit
+    variance from its spectrum.  The test sensor's horizontals are turned by
+    ``rotate_deg`` with :func:`seislvl.frames.rotate_horizontal`.
 
     Yields
     ------
@@ -164,8 +251,8 @@ def lab_record_blocks(
     _check(hours, fs_hz, self_noise, rotate_deg, vertical_scale)
     if not (math.isfinite(block_s) and block_s > 0):
         raise ConfigError("block_s", block_s, "> 0")
-    import scipy.fft
-
+    if not (corner_hz > 0 and math.isfinite(corner_hz) and math.isfinite(slope)):
+        raise ConfigError("corner_hz/slope", (corner_hz, slope), "corner_hz > 0, finite slope")
     # one generator per channel and noise source, so that the samples do not depend on how
     # the record is cut into blocks
     gens = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(9)]
@@ -175,37 +262,41 @@ def lab_record_blocks(
 
     n_total = round(hours * 3600 * fs_hz)
     block = max(16, min(n_total, round(block_s * fs_hz)))
-    hist = round(HISTORY_S * fs_hz)
-    nfft = scipy.fft.next_fast_len(block + 2 * hist, real=True)
-    f = np.fft.rfftfreq(nfft, 1.0 / fs_hz)
-    colour = (1.0 + (f / corner_hz) ** 2) ** (slope / 2.0)
+    hist_s = max(HISTORY_S, COLOUR_TIME_CONSTANTS / (2 * math.pi * corner_hz))
+    hist = round(hist_s * fs_hz)
+    # every block is filtered on the same padded grid (the last one padded with zeros)
+    n_pad = block + 2 * hist
+    nfft, f = rfft_grid(n_pad, fs_hz)
+    colour = colour_spectrum(f, slope=slope, corner_hz=corner_hz)
     power = (
         colour[0] ** 2
         + 2 * float(np.sum(colour[1:] ** 2))
         - (colour[-1] ** 2 if nfft % 2 == 0 else 0)
     )
     colour /= math.sqrt(power / nfft)  # unit variance for unit white noise (Parseval)
-    lvl = frequency_response(config, np.where(f > 0, f, f[1] * 1e-3)).values[:3]
-    vscale = np.array([1.0, 1.0, vertical_scale])[:, None]
-    a = math.radians(rotate_deg)
-    c, s = math.cos(a), math.sin(a)
-    # white noise from HISTORY_S before the block to HISTORY_S after it: the LVL response
-    # needs the past, the zero-phase colouring the past and the future
+    colour = colour * np.array([1.0, 1.0, vertical_scale])[:, None]
+    lvl = _lvl_on_grid(config, np.where(f > 0, f, f[1] * 1e-3))
+
+    def ground_and_platform(freq: NDArray, spectrum: NDArray) -> NDArray:
+        ground = spectrum * colour
+        return np.concatenate([ground, np.einsum("oif,if->of", lvl, ground)])
+
+    # white noise from the history before the block to the history after it: the LVL
+    # response needs the past, the zero-phase colouring the past and the future
     buffer = draw(0, hist)
     done = 0
     while done < n_total:
         m = min(block, n_total - done)
         if buffer.shape[1] < m + 2 * hist:
             buffer = np.concatenate([buffer, draw(0, m + 2 * hist - buffer.shape[1])], axis=1)
-        white = buffer[:, : m + 2 * hist]
+        white = np.zeros((3, n_pad))
+        white[:, : m + 2 * hist] = buffer[:, : m + 2 * hist]
         buffer = buffer[:, m:]
-        spec = np.fft.rfft(white, nfft, axis=-1) * colour * vscale
-        ground = np.fft.irfft(spec, nfft, axis=-1)[:, hist : hist + m]
-        platform = np.fft.irfft(np.einsum("oif,if->of", lvl, spec), nfft, axis=-1)
-        platform = platform[:, hist : hist + m]
+        both = fft_apply(white, fs_hz, ground_and_platform)[:, hist : hist + m]
+        ground, platform = both[:3], both[3:]
+        # a sensor turned by rotate_deg reads the motion projected on its turned axes
         test = platform
-        # a sensor rotated by a reads the motion projected on its rotated axes
-        test[0], test[1] = c * platform[0] + s * platform[1], -s * platform[0] + c * platform[1]
+        test[:2] = rotate_horizontal(platform[:2], rotate_deg)
         test += self_noise * draw(3, m)
         ref = ground + self_noise * draw(6, m)
         yield test, ref

@@ -1,0 +1,339 @@
+"""The LVL stage of one channel, exported to StationXML and verified (Sects. 5.2, 7).
+
+:func:`lvl_channel_export` builds the stage for a channel, with the channel's orientation
+from the inventory: the poles and zeros of the model (:func:`~seislvl.response.lvl_poles_zeros`),
+reduced to a minimal realisation for the band, as a response stage put first in a copy of
+the channel's inventory.  :func:`write_lvl_inventory` writes the file, reads it back and
+evaluates it with ObsPy and SciPy against the model (:func:`verify_lvl_response`) before
+keeping it.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from seislvl.errors import ConfigError
+from seislvl.frequency import SensorLayout, default_layout, with_channel_orientation
+from seislvl.model import LVLConfig, eigenmodes
+from seislvl.response.channel import (
+    ChannelResponse,
+    channel_lvl_response,
+    read_channel_response,
+    sensor_for_channel,
+)
+from seislvl.response.poles_zeros import (
+    LVLPolesZeros,
+    lvl_poles_zeros,
+    minimal_poles_zeros,
+    zpk_response,
+)
+from seislvl.response.stage import append_lvl_stage, lvl_response_stage
+
+__all__ = [
+    "VERIFIED_BY",
+    "LVLExport",
+    "lvl_channel_export",
+    "verify_lvl_response",
+    "write_lvl_inventory",
+]
+
+#: The evaluations :func:`verify_lvl_response` compares with the model.
+VERIFIED_BY = ("obspy_response", "obspy_stage", "scipy_freqs_zpk")
+
+
+@dataclass(frozen=True)
+class LVLExport:
+    """The LVL stage of one channel, ready to be written (:func:`lvl_channel_export`).
+
+    Attributes
+    ----------
+    seed_id
+        ``NET.STA.LOC.CHA``.
+    sensor
+        Sensor of ``layout`` the stage models.
+    layout
+        The layout used (with the channel's orientation from the inventory by default).
+    orientation
+        Where the sensor's axis came from, in words.
+    config
+        The LVL configuration.
+    poles_zeros
+        The minimal realisation written into the stage.
+    full_size
+        ``(n_poles, n_zeros)`` of the state-space realisation before reduction.
+    stage
+        The ObsPy ``PolesZerosResponseStage``.
+    inventory
+        Copy of the channel's inventory with the stage first in its response.
+    original_response
+        The channel's response without the LVL.
+    band_hz
+        Band the stage is checked over [Hz].
+    """
+
+    seed_id: str
+    sensor: str
+    layout: SensorLayout
+    orientation: str
+    config: LVLConfig
+    poles_zeros: LVLPolesZeros
+    full_size: tuple[int, int]
+    stage: Any
+    inventory: Any
+    original_response: Any
+    band_hz: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Summary for JSON output."""
+        st = self.stage
+        return {
+            "seed_id": self.seed_id,
+            "sensor": self.sensor,
+            "orientation": self.orientation,
+            "n_poles": len(st.poles),
+            "n_zeros": len(st.zeros),
+            "full_n_poles_zeros": list(self.full_size),
+            "normalization_factor": st.normalization_factor,
+            "normalization_frequency_hz": st.normalization_frequency,
+            "stage_gain": st.stage_gain,
+            "band_hz": list(self.band_hz),
+            "max_singularity_rad_s": float(
+                np.abs(np.concatenate([self.poles_zeros.poles, self.poles_zeros.zeros])).max()
+            ),
+        }
+
+    def format_text(self) -> str:
+        """The stage and where the sensor's axis came from, in two lines."""
+        st = self.stage
+        return (
+            f"{self.seed_id} with an LVL stage ({self.sensor}, {len(st.poles)} poles, "
+            f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
+            f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent "
+            f"at {self.poles_zeros.reference_hz:.2f} Hz)\norientation: {self.orientation}"
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None, *, n_freq: int = 400) -> Any:
+        """Gain of the stage (``A0 * stage gain`` with its poles and zeros) and of the model
+        (hysteretic Q) over the export's band, by
+        :func:`seislvl.plotting.plot_transfer_gain`; returns the Axes."""
+        from seislvl.frequency import TransferFunction
+        from seislvl.plotting import plot_transfer_gain
+
+        f = np.geomspace(*self.band_hz, n_freq)
+        st = self.stage
+        k = st.normalization_factor * st.stage_gain
+        stage = zpk_response(st.zeros, st.poles, k, f)
+        model = channel_lvl_response(self.config, f, sensor=self.sensor, layout=self.layout)
+        names = ("LVL stage (poles and zeros)", "seislvl (hysteretic Q)")
+        tf = TransferFunction(f, np.array([[stage], [model]]), names, ("ground",))
+        return plot_transfer_gain(
+            tf, [(n, "ground") for n in names], ax=ax, title=f"{self.seed_id} ({self.sensor})"
+        )
+
+
+def lvl_channel_export(
+    config: LVLConfig,
+    channel: ChannelResponse,
+    *,
+    sensor: str | None = None,
+    layout: SensorLayout | None = None,
+    use_orientation: bool = True,
+    x_azimuth_deg: float = 0.0,
+    band_hz: tuple[float, float] | None = None,
+) -> LVLExport:
+    """The LVL response stage of a channel (Sect. 5.2, 7): one path for the command line and
+    the library.
+
+    Parameters
+    ----------
+    config
+        LVL configuration (finite ground stiffnesses).
+    channel
+        From :func:`read_channel_response`.
+    sensor
+        Sensor of the layout; default from the channel code (:func:`sensor_for_channel`).
+    layout
+        Base layout (default :func:`seislvl.frequency.sensors.default_layout`).
+    use_orientation
+        Take the sensor's axis from the channel's azimuth and dip (default).  A file without
+        them (a RESP file) keeps the layout's axis, and ``orientation`` says so.
+    x_azimuth_deg
+        Geographic azimuth of the LVL's +X axis [deg].
+    band_hz
+        Band of the stage [Hz]; default 0.01 Hz to 1.25 times the upper horizontal
+        resonance (above it the viscous equivalent of Q drifts from the hysteretic model).
+
+    Returns
+    -------
+    LVLExport
+
+    Raises
+    ------
+    ConfigError
+        If the sensor cannot be told from the channel code, or for invalid values.
+    """
+    code = channel.seed_id.split(".")[-1]
+    if sensor is None:
+        sensor = sensor_for_channel(code)
+        if sensor is None:
+            raise ConfigError(
+                "sensor",
+                None,
+                f"a sensor name for {channel.seed_id} (only VBB U/V/W codes are recognised; "
+                "give e.g. SP1, the vertical SP)",
+            )
+    lay = default_layout() if layout is None else layout
+    lay.sensor(sensor)  # unknown names raise here
+    ch = channel.channel
+    if not use_orientation:
+        orientation = "the layout's axis (inventory orientation not used)"
+    elif ch.azimuth is None or ch.dip is None:
+        orientation = "the layout's axis (the file gives no azimuth/dip)"
+    else:
+        lay = with_channel_orientation(
+            lay, sensor, float(ch.azimuth), float(ch.dip), x_azimuth_deg=x_azimuth_deg
+        )
+        orientation = (
+            f"inventory azimuth {float(ch.azimuth):g} deg, dip {float(ch.dip):g} deg "
+            f"(LVL +X at azimuth {x_azimuth_deg:g} deg)"
+        )
+    f_h = eigenmodes(config).horizontal_frequencies_hz
+    if band_hz is None:
+        band_hz = (0.01, 1.25 * float(f_h[1]))
+    band_hz = (float(band_hz[0]), float(band_hz[1]))
+    full = lvl_poles_zeros(config, sensor=sensor, layout=lay)
+    pz = minimal_poles_zeros(full, band_hz=band_hz)
+    sens = channel.response.instrument_sensitivity
+    f_norm = float(sens.frequency) if sens is not None and sens.frequency else 1.0
+    if not (band_hz[0] <= f_norm <= 0.1 * float(f_h[0])):
+        f_norm = 0.1 * float(f_h[0])  # flat band: a decade below the lower resonance
+    stage = lvl_response_stage(pz, normalization_frequency_hz=f_norm)
+    inv = append_lvl_stage(channel.inventory, channel.seed_id, stage)
+    return LVLExport(
+        channel.seed_id,
+        sensor,
+        lay,
+        orientation,
+        config,
+        pz,
+        (len(full.poles), len(full.zeros)),
+        stage,
+        inv,
+        channel.response,
+        band_hz,
+    )
+
+
+def _stage_response(stage: Any) -> Any:
+    """A one-stage ObsPy ``Response`` (its sensitivity is the stage's, so evalresp's
+    sensitivity check agrees)."""
+    from obspy.core.inventory.response import InstrumentSensitivity, Response
+
+    sens = InstrumentSensitivity(
+        value=abs(stage.stage_gain),
+        frequency=stage.stage_gain_frequency,
+        input_units=stage.input_units,
+        output_units=stage.output_units,
+    )
+    return Response(instrument_sensitivity=sens, response_stages=[copy.deepcopy(stage)])
+
+
+def verify_lvl_response(
+    export: LVLExport,
+    response: Any,
+    *,
+    n_freq: int = 400,
+    gain_tol: float = 0.02,
+    phase_tol_deg: float = 2.0,
+) -> dict[str, Any]:
+    """Compare a response holding the LVL stage with the model over the export's band.
+
+    Three evaluations against seislvl's hysteretic LVL transfer function
+    (:func:`channel_lvl_response`): ObsPy's evaluation of the whole response divided by the
+    original response (``get_evalresp_response_for_frequencies``), ObsPy's evaluation of
+    the LVL stage alone, and SciPy's ``freqs_zpk`` with ``k = A0 * stage_gain``.
+
+    Returns
+    -------
+    dict
+        ``max_gain_error`` (fraction), ``max_phase_error_deg`` and the frequency of each
+        for every evaluation, and ``ok`` (all within the tolerances).
+    """
+    f = np.geomspace(*export.band_hz, n_freq)
+    model = channel_lvl_response(export.config, f, sensor=export.sensor, layout=export.layout)
+    original = export.original_response.get_evalresp_response_for_frequencies(f, output="VEL")
+    whole = response.get_evalresp_response_for_frequencies(f, output="VEL") / original
+    stage = response.response_stages[0]
+    alone = _stage_response(stage).get_evalresp_response_for_frequencies(f, output="VEL")
+    k = stage.normalization_factor * stage.stage_gain
+    zpk = zpk_response(stage.zeros, stage.poles, k, f)
+    out: dict[str, Any] = {"band_hz": list(export.band_hz), "ok": True}
+    for name, h in zip(VERIFIED_BY, (whole, alone, zpk), strict=True):
+        ratio = h / model
+        g = np.abs(np.abs(ratio) - 1)
+        ph = np.abs(np.degrees(np.angle(ratio)))
+        out[name] = {
+            "max_gain_error": float(g.max()),
+            "at_hz": float(f[np.argmax(g)]),
+            "max_phase_error_deg": float(ph.max()),
+            "phase_at_hz": float(f[np.argmax(ph)]),
+        }
+        out["ok"] &= bool(g.max() <= gain_tol and ph.max() <= phase_tol_deg)
+    return out
+
+
+def write_lvl_inventory(
+    export: LVLExport,
+    path: str | Path,
+    *,
+    gain_tol: float = 0.02,
+    phase_tol_deg: float = 2.0,
+) -> dict[str, Any]:
+    """Write the inventory with the LVL stage as StationXML, only if it reads back right.
+
+    The file is written next to ``path`` under a temporary name, read back with ObsPy and
+    evaluated (:func:`verify_lvl_response`); it replaces ``path`` only when every
+    evaluation is within ``gain_tol`` and ``phase_tol_deg`` over the export's band.
+
+    Returns
+    -------
+    dict
+        The verification.
+
+    Raises
+    ------
+    ConfigError
+        With the numbers, if the file read back differs from the model (nothing is
+        written).
+    DataError
+        If ``path`` cannot be written (nothing is written).
+    """
+    from seislvl.io_safe import atomic_path
+
+    with atomic_path(Path(path), "output") as tmp:  # renamed into place only if it reads back
+        export.inventory.write(str(tmp), format="STATIONXML")
+        back = read_channel_response(tmp, export.seed_id)
+        check = verify_lvl_response(
+            export, back.response, gain_tol=gain_tol, phase_tol_deg=phase_tol_deg
+        )
+        if not check["ok"]:
+            worst = max(
+                (check[k] for k in VERIFIED_BY),
+                key=lambda c: c["max_gain_error"] / gain_tol + c["max_phase_error_deg"],
+            )
+            raise ConfigError(
+                "LVL stage read back",
+                f"{100 * worst['max_gain_error']:.2f} % at {worst['at_hz']:.3g} Hz, "
+                f"{worst['max_phase_error_deg']:.2f} deg at {worst['phase_at_hz']:.3g} Hz",
+                f"within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model over "
+                f"{export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written",
+            )
+    return check
