@@ -27,7 +27,7 @@ def plot_trade_off(
     Parameters
     ----------
     result
-        A :class:`seislvl.ground.inversion.MonteCarloResult` (shared parameters).
+        A :class:`seislvl.ground.MonteCarloResult` (shared parameters).
     published
         ``{label: (kh_g, C_g)}`` drawn as stars.
     """
