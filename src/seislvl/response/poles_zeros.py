@@ -36,6 +36,7 @@ from seislvl.frequency import (
 )
 from seislvl.model import (
     LVLConfig,
+    constrained_reduction,
     constraint_matrix,
     eigenmodes,
     ground_stiffness,
@@ -158,15 +159,15 @@ def lvl_state_space(
         raise ConfigError(
             "kh_g/kv_g", (config.kh_g, config.kv_g), "finite for a pole-zero representation"
         )
-    c = constraint_matrix(config)
-    basis = scipy.linalg.null_space(c) if c.shape[0] else np.eye(21)
-    m = basis.T @ mass_matrix(config) @ basis
+    red = constrained_reduction(constraint_matrix(config))
+    basis = red.basis
+    m = red.reduce(mass_matrix(config))
     kg = ground_stiffness(config)
-    k = basis.T @ (structural_stiffness(config) + kg) @ basis
+    k = red.reduce(structural_stiffness(config) + kg)
     loss = 0.0 if np.isinf(config.q) else 1.0 / (config.q * w_ref)
-    damp = loss * (basis.T @ kg @ basis)
+    damp = loss * red.reduce(kg)
     force = ground_forcing(config) @ np.tile(np.eye(3), (3, 1)) @ axis  # (21,)
-    b0 = basis.T @ force
+    b0 = red.project(force)
     b1 = loss * b0
     n = m.shape[0]
     minv = np.linalg.inv(m)
