@@ -49,7 +49,7 @@ def main() -> None:
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as d:
         synth = (
-            "from seislvl.cli.commands import main; main(['synth-noise', '--preset', 'fig13', "
+            "from seislvl.cli import main; main(['synth-noise', '--preset', 'fig13', "
             f"'--hours', '{args.hours}', '--fs', '{args.fs}', '-o', '{d}'])\n"
         )
         t, gib, _ = _run(synth)

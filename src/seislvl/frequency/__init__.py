@@ -4,6 +4,11 @@ layout, and the sensor transfer matrix (Eq. 22).
 
 from __future__ import annotations
 
+from seislvl.frequency.inversion_quality import (
+    QUALITY_FREQ_HZ,
+    InversionQuality,
+    inversion_quality,
+)
 from seislvl.frequency.layout import (
     MARS_GRAVITY_M_S2,
     SP_RADIUS_M,
@@ -26,6 +31,16 @@ from seislvl.frequency.layout_files import (
     load_layout,
     save_layout,
 )
+from seislvl.frequency.outputs import (
+    INPUT_CHOICES,
+    PeakGain,
+    frequency_grid,
+    gain_phase_columns,
+    gain_plot_pairs,
+    output_kind,
+    peak_gains,
+    selected_response,
+)
 from seislvl.frequency.sensors import (
     condition_number,
     recover_motion,
@@ -47,34 +62,45 @@ from seislvl.frequency.transfer import (
 )
 
 __all__ = [
+    "INPUT_CHOICES",
     "MARS_GRAVITY_M_S2",
     "PLATFORM_OUTPUTS",
     "POINT_MAX_M",
+    "QUALITY_FREQ_HZ",
     "SP_RADIUS_M",
     "VBB_ARM_M",
     "VBB_INERTIA_KG_M2",
     "VBB_MASS_KG",
     "VBB_RADIUS_M",
+    "InversionQuality",
+    "PeakGain",
     "Sensor",
     "SensorLayout",
     "TransferFunction",
     "axis_from_azimuth_dip",
     "condition_number",
     "default_layout",
+    "frequency_grid",
     "frequency_response",
+    "gain_phase_columns",
+    "gain_plot_pairs",
     "ground_forcing",
     "input_names",
+    "inversion_quality",
     "layout_from_dict",
     "layout_from_inventory",
     "layout_to_dict",
     "layout_variants",
     "load_layout",
     "load_measured_gain",
+    "output_kind",
+    "peak_gains",
     "platform_output_operator",
     "point_output_operator",
     "recover_motion",
     "rotation_lever_arms",
     "save_layout",
+    "selected_response",
     "sensor_response",
     "transfer_matrix",
     "transfer_matrix_parts",

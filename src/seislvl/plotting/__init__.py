@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from seislvl.plotting.common import new_axes
 from seislvl.plotting.frequency import plot_condition_number, plot_transfer_gain
+from seislvl.plotting.gain_panels import (
+    plot_gain_panels,
+)
 from seislvl.plotting.ground import plot_trade_off
 from seislvl.plotting.model import plot_ladder, plot_mode_shape, plot_modes, plot_sweep
 from seislvl.plotting.records import plot_horizontal_psd, plot_relative_transfer, plot_track
@@ -23,6 +26,7 @@ __all__ = [
     "plot_calibration_spectra",
     "plot_calibration_traces",
     "plot_condition_number",
+    "plot_gain_panels",
     "plot_horizontal_psd",
     "plot_ladder",
     "plot_layout_sensitivity",

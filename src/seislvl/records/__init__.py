@@ -2,6 +2,14 @@
 
 from __future__ import annotations
 
+from seislvl.records.analysis import (
+    ResonanceAnalysis,
+    analyse_record_files,
+    analyse_records,
+    invert_picks,
+    longer_than,
+    track_to_dict,
+)
 from seislvl.records.band import (
     BandCheck,
     check_band,
@@ -82,11 +90,14 @@ __all__ = [
     "CrossSpectra",
     "PreparedRecord",
     "RelativeTransfer",
+    "ResonanceAnalysis",
     "ResonancePicks",
     "ResonanceTrack",
     "SyntheticRecord",
     "WindowedTransfer",
     "alignment_angle",
+    "analyse_record_files",
+    "analyse_records",
     "angle_from_spectra",
     "channel_component",
     "check_band",
@@ -94,7 +105,9 @@ __all__ = [
     "colour_spectrum",
     "coloured_noise",
     "cross_spectra",
+    "invert_picks",
     "lab_record_blocks",
+    "longer_than",
     "pick_from_psd",
     "pick_from_transfer",
     "pick_quality",
@@ -105,6 +118,7 @@ __all__ = [
     "rotate_horizontal",
     "synthetic_lab_record",
     "track_resonances",
+    "track_to_dict",
     "transfer_from_spectra",
     "unit_scale",
     "welch_cross_spectra",

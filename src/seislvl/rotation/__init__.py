@@ -38,6 +38,12 @@ from seislvl.rotation.hp3 import (
     write_hp3,
 )
 from seislvl.rotation.phase_velocity import PhaseVelocityFit, band_pass, fit_phase_velocity
+from seislvl.rotation.phase_velocity_paths import (
+    PhaseVelocities,
+    phase_velocities_from_hp3,
+    phase_velocities_from_six_channels,
+    transverse_axis_from_azimuth,
+)
 from seislvl.rotation.six_sensors import (
     MIN_INVERSION_FREQ_HZ,
     SP_LOCATIONS,
@@ -67,6 +73,7 @@ __all__ = [
     "GroundMotion",
     "HP3Record",
     "LVLMotion",
+    "PhaseVelocities",
     "PhaseVelocityFit",
     "band_pass",
     "calibration_monte_carlo",
@@ -80,6 +87,8 @@ __all__ = [
     "lvl_motion_from_sensors",
     "outputs_from_stream",
     "perturb_layout",
+    "phase_velocities_from_hp3",
+    "phase_velocities_from_six_channels",
     "plane_love_wave",
     "platform_rigid_response",
     "read_hp3",
@@ -91,5 +100,6 @@ __all__ = [
     "solve_rigid",
     "through_feet",
     "transverse_axis",
+    "transverse_axis_from_azimuth",
     "write_hp3",
 ]

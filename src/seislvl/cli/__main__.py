@@ -1,0 +1,9 @@
+"""``python -m seislvl.cli``: the ``seislvl`` command line."""
+
+from __future__ import annotations
+
+import sys
+
+from seislvl.cli.main import main
+
+sys.exit(main())

@@ -1,0 +1,97 @@
+"""``seislvl calibration``: the calibration-error Monte Carlo of Table 3 (Sect. 5.2, Fig. 26)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from seislvl.cli.common import (
+    DISTANCE,
+    add_command,
+    add_config_args,
+    add_json_arg,
+    add_layout_arg,
+    add_plot_arg,
+    add_seed_arg,
+    config_from_args,
+    layout_from_args,
+    number,
+)
+from seislvl.cli.emit import Result
+
+__all__ = ["MAX_CALIBRATION_DRAWS", "register", "run"]
+
+#: Most draws of the calibration Monte Carlo (each one inverts a whole record).
+MAX_CALIBRATION_DRAWS = 100_000
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl calibration`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "calibration",
+        help="calibration-error Monte Carlo (Table 3)",
+        description="Draw Table 3's calibration errors of the six sensors, recover the LVL "
+        "motion of an HP3 record with each draw, and give the RMS error ratios, the spread "
+        "of the phase velocity (platform and ground motion, Fig. 26) and the largest error "
+        "sources.",
+        example="seislvl calibration --draws 50 --plot cal.png",
+        handler=run,
+        outputs={"plot": "plot"},
+    )
+    p.add_argument(
+        "--draws",
+        type=number(1, MAX_CALIBRATION_DRAWS, integer=True),
+        default=200,
+        help=f"number of draws, at most {MAX_CALIBRATION_DRAWS} (default 200)",
+    )
+    p.add_argument(
+        "--distance",
+        type=DISTANCE,
+        help="HP3 distance [m] (default 1.128, the Fig. 24 geometry)",
+    )
+    add_seed_arg(p)
+    add_config_args(p)
+    add_layout_arg(p)
+    add_json_arg(p, "the summary")
+    add_plot_arg(p, "the phase-velocity histograms (Fig. 26)")
+
+
+def _lines(summary: dict) -> list[str]:
+    lines = []
+    for band, (acc, rot, rot_z) in summary["rms_ratio_median"].items():
+        lines.append(
+            f"{band}: median RMS error, vertical acceleration {100 * acc:.2f} %, transverse "
+            f"rotation {100 * rot:.1f} %, vertical rotation {100 * rot_z:.1f} % (of the "
+            "transverse rotation)"
+        )
+    for key, frame in (("phase_velocity", "platform"), ("phase_velocity_ground", "ground")):
+        for band, v in summary[key].items():
+            true = "" if v["true"] is None else f" (true {v['true']:g} m/s)"
+            lines.append(
+                f"{band}: phase velocity ({frame} motion) p5-p50-p95 {v['p5']:.1f} / "
+                f"{v['median']:.1f} / {v['p95']:.1f} m/s, without calibration errors "
+                f"{v['nominal']:.1f} m/s{true}"
+            )
+    lines.append("largest rotation error sources: " + ", ".join(summary["largest_error_sources"]))
+    return lines
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The calibration-error Monte Carlo and its summary."""
+    from seislvl.frequency import inversion_quality
+    from seislvl.plotting import plot_phase_velocity_histograms
+    from seislvl.rotation import calibration_monte_carlo, hp3_wavefield
+
+    layout = layout_from_args(args)
+    quality = inversion_quality(layout)
+    rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
+    res = calibration_monte_carlo(
+        config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed
+    )
+    summary = {**res.summary(), "inversion": quality.to_dict()}
+    return Result(
+        data=summary,
+        lines=[*_lines(summary), str(quality)],
+        plots=[("", lambda: plot_phase_velocity_histograms(res))],
+    )

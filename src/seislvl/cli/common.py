@@ -1,0 +1,292 @@
+"""What the commands share: checked number types, the shared options (``--config/--preset/--set``,
+``--layout``, ``--data``, ``--json``, ``--plot``, ``--seed``), how a command is registered, and
+how options become a configuration, a layout and file names.
+
+Every number on the command line is checked when it is parsed (finite, in range): a refused
+value is one line naming the option, the value and the allowed range.  An option that the
+command would not use in the way it is combined is refused (:func:`refuse`), never ignored.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import math
+from collections.abc import Callable, Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+from seislvl.errors import ConfigError, DataError, SeislvlError
+from seislvl.model import LVLConfig, get_preset, load_config, parse_field_value, with_fields
+
+__all__ = [
+    "DISTANCE",
+    "FINITE",
+    "FREQ",
+    "FREQ_MAX_HZ",
+    "MAX_DRAWS",
+    "POSITIVE",
+    "RADIUS",
+    "SPEED",
+    "STIFF",
+    "Parser",
+    "UsageError",
+    "add_command",
+    "add_config_args",
+    "add_data_arg",
+    "add_json_arg",
+    "add_layout_arg",
+    "add_plot_arg",
+    "add_seed_arg",
+    "compact",
+    "config_from_args",
+    "data_file",
+    "layout_from_args",
+    "model_name",
+    "number",
+    "refuse",
+    "renamed_fields",
+]
+
+#: Highest frequency accepted on the command line [Hz] (far above every LVL mode and every
+#: InSight sampling rate; the model has no meaning there, and omega^2 stays well scaled).
+FREQ_MAX_HZ = 1e4
+#: Most draws of the Monte Carlo inversions.
+MAX_DRAWS = 100_000_000
+
+
+class UsageError(SeislvlError):
+    """A command line that cannot be parsed (unknown option, missing value, bad choice)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser that raises :class:`UsageError` instead of exiting, so that the
+    one error boundary (:func:`seislvl.cli.main.main`) reports it."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(message)
+
+
+def number(
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    lo_open: bool = False,
+    integer: bool = False,
+    what: str = "",
+) -> Callable[[str], float]:
+    """An argparse type: a finite number (an integer if ``integer``) in ``[lo, hi]``.
+
+    ``lo_open`` makes the lower bound strict; ``what`` (a unit such as ``[Hz]``) ends the
+    allowed range in messages.  A refused value gives one line naming the option (argparse
+    adds ``argument --NAME:``), the value and the allowed range.  The parser carries
+    ``integer`` and ``unit`` attributes (read by the help checks).
+    """
+    parts = ["an integer" if integer else "a finite number"]
+    if lo is not None:
+        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None:
+        parts.append(f"<= {hi:g}")
+    allowed = " ".join(parts[:1]) + (" " + " and ".join(parts[1:]) if parts[1:] else "")
+    allowed += f" {what}" if what else ""
+
+    def parse(text: str) -> float:
+        value: float | int
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            try:  # an integer may be written 1e6
+                value = float(text)
+            except ValueError:
+                value = math.nan
+            if integer and math.isfinite(value) and value.is_integer():
+                value = int(value)
+        ok = isinstance(value, int) if integer else math.isfinite(value)
+        if ok and lo is not None:
+            ok = value > lo if lo_open else value >= lo
+        if ok and hi is not None:
+            ok = value <= hi
+        if not ok:
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}; allowed: {allowed}")
+        return value
+
+    parse.__name__ = "number"
+    parse.integer = integer  # type: ignore[attr-defined]
+    parse.unit = what  # type: ignore[attr-defined]
+    return parse
+
+
+FINITE = number()
+POSITIVE = number(0, lo_open=True)
+FREQ = number(0, FREQ_MAX_HZ, what="[Hz]")
+SEED = number(0, 2**63 - 1, integer=True)
+STIFF = number(0, 1e12, lo_open=True)
+RADIUS = number(0, 1, lo_open=True, what="[m]")
+DISTANCE = number(0, 1e3, lo_open=True, what="[m]")
+SPEED = number(0, 1e5, lo_open=True, what="[m/s]")
+
+
+def compact(x: float) -> str:
+    """A number in its shortest plain or exponent form: ``1e6``, ``2e5``, ``0.03``, ``150``."""
+    plain = f"{x:g}"
+    mantissa, _, exponent = f"{x:.6e}".partition("e")
+    short = f"{float(mantissa):g}e{int(exponent)}"
+    if "e" in plain or len(short) < len(plain):
+        return short
+    return plain
+
+
+def add_command(
+    subparsers: Any,
+    name: str,
+    *,
+    help: str,
+    description: str,
+    example: str,
+    handler: Callable[[argparse.Namespace], Any],
+    outputs: Mapping[str, str] | None = None,
+) -> argparse.ArgumentParser:
+    """Add command ``name`` with its one-line ``help`` (the command list), ``description``
+    and ``Example:`` line (``seislvl NAME -h``); ``handler(args)`` returns the
+    :class:`seislvl.cli.emit.Result`.  ``outputs`` maps option destinations to the kind of
+    path they name (``"plot"``, ``"file"`` or ``"dir"``), checked before anything is
+    computed."""
+    p = subparsers.add_parser(
+        name, help=help, description=description, epilog=f"Example: {example}"
+    )
+    p.set_defaults(handler=handler, outputs=dict(outputs or {}))
+    return p
+
+
+def add_seed_arg(p: argparse.ArgumentParser) -> None:
+    """``--seed``: the seed of every random draw (default 0)."""
+    p.add_argument(
+        "--seed",
+        type=SEED,
+        default=0,
+        help="seed of the random numbers, an integer >= 0 (default 0: the same output on "
+        "every run)",
+    )
+
+
+def add_layout_arg(p: argparse.ArgumentParser) -> None:
+    """``--layout FILE.toml``: a six-sensor layout instead of the built-in one."""
+    p.add_argument(
+        "--layout",
+        type=Path,
+        metavar="FILE.toml",
+        help="six-sensor layout (default: the built-in one; `seislvl layout -o FILE` writes it)",
+    )
+
+
+def add_config_args(p: argparse.ArgumentParser) -> None:
+    """``--preset NAME`` or ``--config FILE.toml``, and ``--set FIELD=VALUE`` (repeatable)."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument(
+        "--preset", help="preset name (see `seislvl presets`; default fig13 unless --config)"
+    )
+    g.add_argument(
+        "--config", type=Path, metavar="FILE.toml", help="configuration file (TOML; default: "
+        "the preset)",
+    )  # fmt: skip
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="replace a field, in its SI unit: kh_g=2e5 or one value per leg, "
+        "kh_g=1e5,2e5,3e5 (repeatable; default: none)",
+    )
+
+
+def add_data_arg(p: argparse.ArgumentParser) -> None:
+    """``--data DIR``: the folder where bare InSight file names are looked up."""
+    p.add_argument(
+        "--data",
+        type=Path,
+        metavar="DIR",
+        help="folder with the InSight files (default: $SEISLVL_DATA, then the repository's "
+        "../shared/data/insight)",
+    )
+
+
+def add_json_arg(p: argparse.ArgumentParser | Any, what: str = "the result") -> None:
+    """``--json``: print ``what`` as JSON instead of text (``p`` may be a group)."""
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help=f"print {what} as JSON instead of text (default: text)",
+    )
+
+
+def add_plot_arg(p: argparse.ArgumentParser, what: str = "") -> None:
+    """``--plot FILE``: the figure ``what`` describes, format from the extension."""
+    p.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help=(what + "; " if what else "")
+        + "figure file, the format from its extension (.png if none) (default: no figure)",
+    )
+
+
+def refuse(option: str, value: object, allowed: str) -> ConfigError:
+    """The error for an option that would not be used as combined: ``raise refuse(...)``."""
+    if isinstance(value, Path):
+        value = str(value)
+    return ConfigError(option, value, allowed)
+
+
+@contextlib.contextmanager
+def renamed_fields(names: Mapping[str, str]) -> Iterator[None]:
+    """Re-raise a :class:`ConfigError` or :class:`DataError` whose field is a library
+    parameter (``fmin_hz``) under the option that set it (``--fmin``)."""
+    try:
+        yield
+    except (ConfigError, DataError) as exc:
+        if exc.field not in names:
+            raise
+        raise type(exc)(names[exc.field], exc.value, exc.allowed) from None
+
+
+def data_file(path: Path | str, args: argparse.Namespace) -> Path:
+    """``path`` as given if it exists (or names a folder), else a bare file name looked up
+    in the data folder (``--data``, ``$SEISLVL_DATA``, ../shared/data/insight)."""
+    from seislvl.data import data_file as lookup
+
+    p = Path(path)
+    if p.exists() or p.parent != Path("."):
+        return p
+    return lookup(p.name, getattr(args, "data", None))
+
+
+def config_from_args(args: argparse.Namespace) -> LVLConfig:
+    """The configuration of ``--config FILE`` or ``--preset NAME`` (default fig13), with every
+    ``--set FIELD=VALUE`` applied."""
+    if args.config is not None:
+        config = load_config(args.config)
+    else:
+        config = get_preset("fig13" if args.preset is None else args.preset).config
+    changes = {}
+    for item in args.set:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise UsageError(f"--set expects FIELD=VALUE, got {item!r}")
+        changes[name.strip()] = parse_field_value(name.strip(), value)
+    return with_fields(config, **changes) if changes else config
+
+
+def model_name(args: argparse.Namespace) -> str:
+    """How the configuration of the command line is named in statements."""
+    if getattr(args, "config", None) is not None:
+        name = f"configuration {args.config}"
+    else:
+        name = f"preset {args.preset or 'fig13'}"
+    return name + (" (with --set)" if args.set else "")
+
+
+def layout_from_args(args: argparse.Namespace) -> Any:
+    """The sensor layout: ``--layout FILE.toml`` or the default one."""
+    from seislvl.frequency import default_layout, load_layout
+
+    path = getattr(args, "layout", None)
+    return default_layout() if path is None else load_layout(path)

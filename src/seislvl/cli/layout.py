@@ -1,0 +1,66 @@
+"""``seislvl layout``: the six-sensor layout, its sources and its inversion (Eq. 22)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from seislvl.cli.common import add_command, add_json_arg, add_layout_arg, layout_from_args
+from seislvl.cli.emit import Result, Written
+from seislvl.io_safe import atomic_write_text
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl layout`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "layout",
+        help="the six-sensor layout: positions, axes, sources, lever arms; write it as TOML",
+        description="Print the sensor layout (default, or --layout FILE) with the source of "
+        "every number, the lever arm of the six-sensor inversion about each axis and "
+        "cond(T); -o writes it as TOML to edit and pass back with --layout.",
+        example="seislvl layout -o my_layout.toml",
+        handler=run,
+        outputs={"output": "file"},
+    )
+    add_layout_arg(p)
+    p.add_argument(
+        "-o", "--output", metavar="FILE.toml", help="write the layout as TOML (default: none)"
+    )
+    add_json_arg(p, "the layout and its inversion")
+
+
+def _lines(layout: Any, quality: Any) -> list[str]:
+    lines = [f"{'sensor':7s} {'position [mm]':>24s} {'axis':>22s} {'arm':>22s}  source"]
+    for sn in layout.sensors:
+        pos = ", ".join(f"{1e3 * x:6.1f}" for x in sn.position_m)
+        ax = ", ".join(f"{x:6.3f}" for x in sn.axis)
+        arm = ", ".join(f"{x:6.3f}" for x in sn.arm) if sn.is_pendulum else "-"
+        lines.append(f"{sn.name:7s} {pos:>24s} {ax:>22s} {arm:>22s}  {sn.source}")
+    lines.append(
+        f"gravity {layout.gravity_m_s2} m/s^2, VBB rotation terms (Eq. 31) "
+        f"{'on' if layout.rotation_sensitivity else 'off'}"
+    )
+    lines.append(str(quality))
+    return lines
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The layout, its sources and its inversion (and, with ``-o``, the TOML file)."""
+    import tomli_w
+
+    from seislvl.frequency import inversion_quality, layout_to_dict
+
+    layout = layout_from_args(args)
+    quality = inversion_quality(layout)
+    written = []
+    if args.output is not None:
+        atomic_write_text(args.output, tomli_w.dumps(layout_to_dict(layout)), "--output")
+        written.append(Written(args.output, "the layout as TOML (pass it back with --layout)"))
+    return Result(
+        data={**layout_to_dict(layout), "inversion": quality.to_dict()},
+        lines=_lines(layout, quality),
+        written=written,
+    )

@@ -1,0 +1,34 @@
+"""``seislvl presets``: the presets and their sources in the paper."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from seislvl.cli.common import add_command, add_json_arg
+from seislvl.cli.emit import Result
+from seislvl.model import PRESETS
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl presets`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "presets",
+        help="list the presets and their sources",
+        description="List the presets (named configurations of the paper's figures and "
+        "tables) with the source of each; pass a name to --preset.",
+        example="seislvl presets --json",
+        handler=run,
+    )
+    add_json_arg(p, "every preset with its fields")
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The presets and their sources."""
+    return Result(
+        data=[p.to_dict() for p in PRESETS.values()],
+        lines=[f"{p.name:14s} {p.source}" for p in PRESETS.values()],
+    )

@@ -1,0 +1,53 @@
+"""``seislvl reproduce``: regenerate the paper's results as a report."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from seislvl.cli.common import add_command, add_data_arg
+from seislvl.cli.emit import Result, Written
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl reproduce`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "reproduce",
+        help="regenerate the paper's results as a report",
+        description="Regenerate the paper's model results into DIR: index.html, "
+        "results.json and the figures; a 'Real InSight data' table lists which sections ran "
+        "on the real files and which were skipped, and why. DIR is replaced as a whole and "
+        "must be empty or a previous report.",
+        example="seislvl reproduce --quick -o report",
+        handler=run,
+        outputs={"output": "dir"},
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        default="seislvl-report",
+        metavar="DIR",
+        help="report folder (default seislvl-report)",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="coarser sweeps, fewer draws, shorter records (default: the full report)",
+    )
+    add_data_arg(p)
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The report, built by :func:`seislvl.report.reproduce`."""
+    from seislvl.report import reproduce
+
+    rep = reproduce(args.output, quick=args.quick, data=args.data)
+    return Result(
+        written=[
+            Written(rep.index_html, "the report"),
+            Written(rep.out_dir / "results.json", "the report's numbers"),
+        ]
+    )

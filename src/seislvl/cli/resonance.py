@@ -1,0 +1,297 @@
+"""``seislvl resonance``: the LVL resonances from a test (and a reference) record (Sects.
+3.3-3.4)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from seislvl.cli.common import (
+    FREQ,
+    MAX_DRAWS,
+    POSITIVE,
+    UsageError,
+    add_command,
+    add_config_args,
+    add_data_arg,
+    add_json_arg,
+    add_plot_arg,
+    config_from_args,
+    data_file,
+    model_name,
+    number,
+    refuse,
+    renamed_fields,
+)
+from seislvl.cli.emit import Result
+from seislvl.errors import ConfigError
+
+__all__ = ["register", "run"]
+
+#: Draws of ``--invert`` unless ``--draws``.
+DRAWS = 200_000
+_FIELDS = {"dask": "--dask"}
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl resonance`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "resonance",
+        help="LVL resonances from a test (and reference) record",
+        description="Pick the two horizontal resonances: from the test/reference transfer "
+        "function, or from the test sensor's PSDs without a reference; a record longer than "
+        "--window is also tracked window by window (a test and a reference file are then "
+        "read window by window from disk). The band is first checked against the record's "
+        "Nyquist frequency and the resonances the configuration predicts: when they cannot "
+        "be in the record, nothing is picked (exit 2) unless --force. Every pick carries its "
+        "quality; --invert passes unflagged picks to the inversion.",
+        example="seislvl resonance rec/LVL.mseed --reference rec/REF.mseed --window 300 "
+        "--plot tf.png",
+        handler=run,
+        outputs={"plot": "plot"},
+    )
+    p.add_argument("test", help="MiniSEED of the sensor on the LVL (or NET.STA.LOC.CHA with --sds)")
+    p.add_argument(
+        "--reference",
+        help="MiniSEED of a sensor on the ground, or NET.STA.LOC.CHA with --sds (default: "
+        "none, picks from the test sensor's PSDs)",
+    )
+    p.add_argument(
+        "--sds", type=Path, metavar="ROOT", help="read from an SDS archive (default: files)"
+    )
+    p.add_argument("--start", help="with --sds: start time, ISO 8601 (default: none)")
+    p.add_argument("--end", help="with --sds: end time, ISO 8601 (default: none)")
+    p.add_argument(
+        "--window",
+        type=number(0, what="[s]"),
+        default=3600.0,
+        help="window length for tracking long records [s]; 0 for no tracking (default 3600)",
+    )
+    p.add_argument("--segment", type=POSITIVE, default=20.0, help="Welch segment [s] (default 20)")
+    p.add_argument(
+        "--band",
+        type=FREQ,
+        nargs=2,
+        default=[20.0, 60.0],
+        metavar=("FMIN", "FMAX"),
+        help="picking band [Hz] (default 20 60)",
+    )
+    p.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: rotate raw U/V/W channels to Z/N/E (ObsPy), after dividing by each "
+        "channel's sensitivity (default: none; needed for U/V/W records)",
+    )
+    p.add_argument(
+        "--remove-response",
+        action="store_true",
+        help="with --inventory: remove the whole instrument response (velocity) instead "
+        "(default: the sensitivity only)",
+    )
+    add_data_arg(p)
+    p.add_argument(
+        "--dask",
+        nargs="?",
+        const="local",
+        metavar="local|ADDRESS",
+        help="track the windows on Dask workers, local ones when given bare or a scheduler "
+        "ADDRESS (default: no Dask)",
+    )
+    p.add_argument(
+        "--invert",
+        action="store_true",
+        help="pass the picks to the inversion (default: picks only)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="pick although the resonances cannot be in the record, and invert flagged "
+        "picks (default: refuse both)",
+    )
+    p.add_argument(
+        "--draws",
+        type=number(1, MAX_DRAWS, integer=True),
+        help=f"with --invert: number of draws (default {DRAWS})",
+    )
+    add_config_args(p)
+    p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
+    add_json_arg(p, "the picks, their quality and the track")
+    add_plot_arg(
+        p,
+        "the transfer function (or PSDs) with the picks; FILE_track.png: frequency against time",
+    )
+
+
+def _check(args: argparse.Namespace) -> None:
+    """Refuse the options this command line would not use."""
+    if args.sds is None:
+        for option, value in (("--start", args.start), ("--end", args.end)):
+            if value is not None:
+                raise refuse(option, value, "only with --sds ROOT")
+    if args.remove_response and args.inventory is None:
+        raise refuse("--remove-response", True, "only with --inventory FILE.xml")
+    if args.draws is not None and not args.invert:
+        raise refuse("--draws", args.draws, "only with --invert")
+
+
+def _read_stream(path: Path | str, args: argparse.Namespace) -> Any:
+    """A MiniSEED (or any ObsPy-readable) file, or NET.STA.LOC.CHA from an SDS archive."""
+    import obspy
+
+    if args.sds is not None:
+        from obspy.clients.filesystem.sds import Client
+
+        if not (args.start and args.end):
+            raise UsageError("--sds needs --start and --end")
+        parts = str(path).split(".")
+        if len(parts) != 4:
+            raise UsageError(f"with --sds give NET.STA.LOC.CHA (wildcards allowed), got {path}")
+        try:
+            t1, t2 = obspy.UTCDateTime(args.start), obspy.UTCDateTime(args.end)
+        except Exception as exc:  # ObsPy raises several types for bad times
+            raise UsageError(f"bad --start/--end: {exc}") from None
+        st = Client(str(args.sds)).get_waveforms(*parts, t1, t2)
+        if not st:
+            raise UsageError(f"no data for {path} in {args.sds} between {t1} and {t2}")
+        return st
+    try:
+        return obspy.read(str(data_file(path, args)))
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise UsageError(f"cannot read {path}: {exc}") from None
+
+
+def _inventory(args: argparse.Namespace) -> Any:
+    import obspy
+
+    if args.inventory is None:
+        return None
+    path = data_file(args.inventory, args)
+    try:
+        return obspy.read_inventory(str(path))
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+
+
+def _windowed(args: argparse.Namespace, inventory: Any) -> bool:
+    """Read window by window from disk: a test and a reference file (no SDS, inventory or
+    Dask) longer than one window."""
+    from seislvl.records import longer_than
+
+    if args.sds or inventory is not None or not args.reference or not args.window or args.dask:
+        return False
+    return longer_than(str(data_file(args.test, args)), args.window)
+
+
+def _text(analysis: Any, track_window: float) -> list[str]:
+    import numpy as np
+
+    picks, track = analysis.picks, analysis.track
+    lines = [f"band check: {analysis.band_check.statement}"]
+    if analysis.rotation_deg is not None:
+        lines.append(f"test sensor rotated {analysis.rotation_deg:.2f} deg from the reference")
+    for k in range(2):
+        quality = (
+            f"prominence {picks.prominence[k]:.1f}, width "
+            + (f"{picks.width_hz[k]:.2f} Hz" if np.isfinite(picks.width_hz[k]) else "open")
+            + f", {picks.edge_distance_hz[k]:.2f} Hz from the band edge"
+            + (f", coherence {picks.coherence[k]:.2f}" if np.isfinite(picks.coherence[k]) else "")
+        )
+        flag = f"  FLAGGED: {', '.join(picks.flags[k])}" if picks.flags[k] else ""
+        lines.append(
+            f"resonance {picks.freq_hz[k]:7.2f} +- {picks.uncertainty_hz[k]:.2f} Hz, "
+            f"direction {picks.direction_deg[k]:6.1f} deg ({picks.method}; {quality}){flag}"
+        )
+    if track is not None:
+        n_bad = sum(1 for fl in track.flags if fl)
+        lines.append(
+            f"{len(track.start_times)} windows of {track_window:g} s ({n_bad} flagged, NaN): "
+            "scatter " + "/".join(f"{x:.2f}" for x in track.scatter_hz) + " Hz"
+        )
+    return lines
+
+
+def _plots(args: argparse.Namespace, analysis: Any, test: Any) -> list:
+    from seislvl.plotting import plot_horizontal_psd, plot_relative_transfer, plot_track
+    from seislvl.records import prepare_record
+
+    def main_figure() -> Any:
+        if analysis.transfer is not None:
+            return plot_relative_transfer(analysis.transfer, analysis.picks)
+        record = test if test is not None else prepare_record(_read_stream(args.test, args))
+        return plot_horizontal_psd(
+            record.stream,
+            analysis.picks,
+            segment_s=args.segment,
+            units=record.units,
+            predicted_hz=analysis.band_check.predicted_hz,
+        ).figure
+
+    plots = [("", main_figure)]
+    if analysis.track is not None:
+        plots.append(("_track", lambda: plot_track(analysis.track).figure))
+    return plots
+
+
+def run(args: argparse.Namespace) -> Result:
+    """Band check, picks, tracking and, with ``--invert``, the gated inversion; exit
+    code 2 with the output when nothing can be picked or the inversion is refused."""
+    from seislvl.records import analyse_record_files, analyse_records, invert_picks, prepare_record
+
+    _check(args)
+    config = config_from_args(args)
+    inventory = _inventory(args)
+    progress = False if args.quiet else None
+    band = (args.band[0], args.band[1])
+    test = None
+    if _windowed(args, inventory):  # a long lab record: read window by window from disk
+        analysis = analyse_record_files(
+            config, str(data_file(args.test, args)), str(data_file(args.reference, args)),
+            band_hz=band, segment_s=args.segment, window_s=args.window, force=args.force,
+            model=model_name(args),
+        )  # fmt: skip
+        steps, units = (), "counts"
+    else:
+
+        def prepared(name: str) -> Any:
+            return prepare_record(
+                _read_stream(name, args), inventory, remove_response=args.remove_response
+            )
+
+        test = prepared(args.test)
+        ref = None if not args.reference else prepared(args.reference)
+        with renamed_fields(_FIELDS):
+            analysis = analyse_records(
+                config, test.stream, None if ref is None else ref.stream, band_hz=band,
+                segment_s=args.segment, window_s=args.window, force=args.force,
+                model=model_name(args), progress=progress, dask=args.dask,
+            )  # fmt: skip
+        steps, units = test.steps, test.units
+    out = {"steps": list(steps), "units": units, **analysis.to_dict()}
+    lines = [f"done: {step}" for step in steps]
+    plots = _plots(args, analysis, test)
+    if analysis.picks is None:
+        message = f"seislvl: no picks: {analysis.band_check.statement}"
+        return Result(data=out, lines=lines, plots=plots, code=2, message=message)
+    lines += _text(analysis, args.window)
+    if not args.invert:
+        return Result(data=out, lines=lines, plots=plots)
+    inversion = invert_picks(
+        config, analysis, draws=DRAWS if args.draws is None else args.draws, force=args.force,
+        progress=progress,
+    )  # fmt: skip
+    out["inversion"] = inversion
+    if "refused" in inversion:
+        message = (
+            f"seislvl: error: --invert: refused: {inversion['refused']}; allowed: unflagged "
+            "picks (or --force)"
+        )
+        return Result(data=out, lines=lines, plots=plots, code=2, message=message)
+    lines.append(
+        f"inversion: chi2_min {inversion['chi2_min']:.3g}, trade-off {inversion.get('trade_off')}"
+    )
+    for reason in inversion.get("forced_despite", []):
+        lines.append(f"inversion forced (--force) despite: {reason}")
+    return Result(data=out, lines=lines, plots=plots)

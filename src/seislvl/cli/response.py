@@ -1,0 +1,115 @@
+"""``seislvl response``: append the LVL stage to a channel's instrument response."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from seislvl.cli.common import (
+    FINITE,
+    add_command,
+    add_config_args,
+    add_data_arg,
+    add_json_arg,
+    config_from_args,
+    data_file,
+    refuse,
+    renamed_fields,
+)
+from seislvl.cli.emit import Result, Written
+
+__all__ = ["register", "run"]
+
+_FIELDS = {"seed_id": "--channel", "sensor": "--sensor"}
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl response`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "response",
+        help="append the LVL stage to a channel's response",
+        description="Append the LVL as the first stage (minimal poles and zeros, the sensor "
+        "axis from the channel's azimuth and dip) to one channel's response; the file is read "
+        "back with ObsPy and written only if it is within 2 %% / 2 deg of the model.",
+        example="seislvl response --inventory XB.ELYSE.03.BH_inventory.xml "
+        "--channel XB.ELYSE.03.BHU -o bhu_lvl.xml",
+        handler=run,
+        outputs={"output": "file"},
+    )
+    add_config_args(p)
+    p.add_argument(
+        "--inventory",
+        type=Path,
+        required=True,
+        metavar="FILE",
+        help="StationXML or RESP file, required (a bare name is also looked up in the data folder)",
+    )
+    add_data_arg(p)
+    p.add_argument(
+        "--channel",
+        metavar="NET.STA.LOC.CHA",
+        help="the channel (default: the file's only channel)",
+    )
+    p.add_argument(
+        "--sensor",
+        help="sensor of the layout the channel records (default: VBB U/V/W from the channel "
+        "code; e.g. SP1 for the vertical SP, EHU on InSight)",
+    )
+    p.add_argument(
+        "--ignore-orientation",
+        action="store_true",
+        help="keep the layout's sensor axis instead of the inventory's azimuth and dip "
+        "(default: the inventory's)",
+    )
+    p.add_argument(
+        "--x-azimuth",
+        type=FINITE,
+        help="geographic azimuth of the LVL +X axis [deg], to place the inventory's azimuths "
+        "in the LVL frame (default 0)",
+    )
+    add_json_arg(p, "the stage and its verification")
+    p.add_argument(
+        "-o", "--output", required=True, metavar="OUT.xml", help="StationXML to write, required"
+    )
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The LVL stage appended to the channel's response, written and verified."""
+    from seislvl.response import lvl_channel_export, read_channel_response, write_lvl_inventory
+
+    if args.x_azimuth is not None and args.ignore_orientation:
+        raise refuse(
+            "--x-azimuth", args.x_azimuth, "only with the inventory's orientation (not with "
+            "--ignore-orientation)",
+        )  # fmt: skip
+    config = config_from_args(args)
+    with renamed_fields(_FIELDS):
+        cr = read_channel_response(data_file(args.inventory, args), args.channel)
+        export = lvl_channel_export(
+            config,
+            cr,
+            sensor=args.sensor,
+            use_orientation=not args.ignore_orientation,
+            x_azimuth_deg=0.0 if args.x_azimuth is None else args.x_azimuth,
+        )
+    check = write_lvl_inventory(export, args.output)
+    st = export.stage
+    checks = [check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")]
+    gain_err = max(c["max_gain_error"] for c in checks)
+    phase_err = max(c["max_phase_error_deg"] for c in checks)
+    lines = [
+        f"{cr.seed_id} with an LVL stage ({export.sensor}, {len(st.poles)} poles, "
+        f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
+        f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent at "
+        f"{export.poles_zeros.reference_hz:.2f} Hz)",
+        f"orientation: {export.orientation}",
+        f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
+        f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz",
+    ]
+    return Result(
+        data={"output": str(args.output), **export.to_dict(), "verification": check},
+        lines=lines,
+        written=[Written(args.output, f"StationXML, {cr.seed_id} with the LVL stage")],
+    )

@@ -1,0 +1,229 @@
+"""``seislvl rotation``: rotation and phase velocity from HP3 records or six SEIS channels (Sect.
+5.2, Eqs. 20-22)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from seislvl.cli.common import (
+    FINITE,
+    FREQ,
+    add_command,
+    add_config_args,
+    add_data_arg,
+    add_json_arg,
+    add_layout_arg,
+    add_plot_arg,
+    config_from_args,
+    data_file,
+    layout_from_args,
+    refuse,
+    renamed_fields,
+)
+from seislvl.cli.emit import Result, Written
+from seislvl.errors import ConfigError, DataError
+from seislvl.io_safe import atomic_path
+
+__all__ = ["register", "run"]
+
+_FIELDS = {"band_hz": "--band"}
+SOURCE_AZIMUTH_DEG = 180.0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl rotation`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "rotation",
+        help="rotation and phase velocity from HP3 records or six SEIS channels",
+        description="RECORDS is a directory written by `seislvl hp3` (ground motion at the "
+        "feet: rotation from the feet and from the modelled six sensors), or a MiniSEED file "
+        "with the six SEIS channels (VBB U/V/W at location 0x, SP1-SP3 as ?HU/?HV/?HW at "
+        "6x, in m/s^2): Eq. 22 is inverted with the layout and the rotation rates can be "
+        "written with -o. The phase velocity of Eq. 20 is fitted on the platform motion and "
+        "with the LVL response removed (ground).",
+        example="seislvl rotation hp3/six_sensors.mseed -o rot.mseed",
+        handler=run,
+        outputs={"output": "file", "plot": "plot"},
+    )
+    p.add_argument(
+        "records", type=Path, help="`seislvl hp3` directory or six-channel MiniSEED file"
+    )
+    p.add_argument(
+        "--band",
+        type=FREQ,
+        nargs=2,
+        default=[30.0, 40.0],
+        metavar=("FMIN", "FMAX"),
+        help="band-pass of the fits [Hz] (default 30 40)",
+    )
+    p.add_argument(
+        "--no-correction",
+        action="store_true",
+        help="HP3 directories: no 1/sqrt(r) geometric-spreading correction of the feet "
+        "(default: corrected, Eq. 21)",
+    )
+    p.add_argument(
+        "--inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: take the VBB U/V/W azimuths and dips from it (Eq. 22 inverted with "
+        "them; default: the layout's)",
+    )
+    p.add_argument(
+        "--x-azimuth",
+        type=FINITE,
+        help="with --inventory: geographic azimuth of the LVL +X axis [deg] (default 0)",
+    )
+    p.add_argument(
+        "--source-azimuth",
+        type=FINITE,
+        help="six-channel records: source azimuth from +X [deg], for the transverse axis "
+        f"(default {SOURCE_AZIMUTH_DEG:g}, HP3 in the Fig. 24 geometry)",
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="ROT.mseed",
+        help="six-channel records: write the rotation rates (?J1, ?J2, ?JZ) as MiniSEED "
+        "(default: none)",
+    )
+    p.add_argument(
+        "--frame",
+        choices=("platform", "ground"),
+        help="with -o: which rotation to write, the platform's (Eq. 22 inverted) or the "
+        "ground's (the LVL's mechanical response of the configuration removed) (default "
+        "platform)",
+    )
+    add_data_arg(p)
+    add_config_args(p)
+    add_layout_arg(p)
+    add_json_arg(p, "the phase velocities")
+    add_plot_arg(p, "HP3 directories: the fit from the feet (Fig. 23)")
+
+
+def _check(args: argparse.Namespace, six_channels: bool) -> None:
+    """Refuse the options this kind of record would not use."""
+    if args.x_azimuth is not None and args.inventory is None:
+        raise refuse("--x-azimuth", args.x_azimuth, "only with --inventory FILE.xml")
+    if args.data is not None and args.inventory is None:
+        raise refuse("--data", args.data, "only with --inventory (where it is looked up)")
+    if args.frame is not None and args.output is None:
+        raise refuse("--frame", args.frame, "only with -o ROT.mseed")
+    if six_channels:
+        if args.no_correction:
+            raise refuse("--no-correction", True, "only with an HP3 directory (the feet)")
+        if args.plot is not None:
+            raise refuse("--plot", args.plot, "only with an HP3 directory (the feet's fit)")
+        return
+    for option, value in (("--output", args.output), ("--source-azimuth", args.source_azimuth)):
+        if value is not None:
+            raise refuse(option, value, "only with a six-channel MiniSEED record (not a folder)")
+
+
+def _layout(args: argparse.Namespace) -> tuple[Any, str]:
+    """The layout (with the inventory's VBB orientations) and how it was made, in words."""
+    import obspy
+
+    from seislvl.frequency import layout_from_inventory
+
+    layout = layout_from_args(args)
+    orientation = "default layout" if args.layout is None else f"layout {args.layout}"
+    if args.inventory is None:
+        return layout, orientation
+    path = data_file(args.inventory, args)
+    try:
+        inv = obspy.read_inventory(str(path))
+    except Exception as exc:  # ObsPy raises many types for unreadable files
+        raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+    x_azimuth = 0.0 if args.x_azimuth is None else args.x_azimuth
+    layout = layout_from_inventory(inv, x_azimuth_deg=x_azimuth, base=layout)
+    orientation += (
+        f", VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth {x_azimuth:g} deg)"
+    )
+    return layout, orientation
+
+
+def _phase_line(band: tuple, pv: Any, source: str) -> str:
+    feet = "" if pv.feet is None else (
+        f"from the feet {pv.feet.c_m_s:.1f} +- {pv.feet.c_err_m_s:.1f} m/s, "
+    )  # fmt: skip
+    return (
+        f"band {band[0]:g}-{band[1]:g} Hz: phase velocity {feet}from the six sensors "
+        f"({pv.motion.fs_hz:g} sps{source}) {pv.sensors.c_m_s:.1f} +- {pv.sensors.c_err_m_s:.1f} "
+        f"m/s, with the LVL response removed {pv.ground.c_m_s:.1f} +- "
+        f"{pv.ground.c_err_m_s:.1f} m/s"
+    )
+
+
+def _write_rotation(args: argparse.Namespace, pv: Any, stream: Any) -> Written:
+    from seislvl.rotation import LVLMotion, rotation_stream
+
+    frame = args.frame or "platform"
+    motion = pv.motion
+    if frame == "ground":
+        g = pv.ground_motion
+        motion = LVLMotion(motion.fs_hz, g.acceleration, g.rotation_rate, motion.outputs)
+    rot = rotation_stream(motion, network=stream[0].stats.network, station=stream[0].stats.station)
+    with atomic_path(args.output, "--output") as tmp:
+        rot.write(str(tmp), format="MSEED", encoding="FLOAT64")
+    return Written(args.output, f"{frame} rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)")
+
+
+def run(args: argparse.Namespace) -> Result:
+    """Phase velocities from an HP3 directory or six recorded channels (and, with
+    ``-o``, the rotation rates)."""
+    import obspy
+
+    from seislvl.frequency import inversion_quality
+    from seislvl.plotting import plot_rotation_fit
+    from seislvl.rotation import (
+        phase_velocities_from_hp3,
+        phase_velocities_from_six_channels,
+        read_hp3,
+    )
+
+    six_channels = args.records.is_file()
+    _check(args, six_channels)
+    layout, orientation = _layout(args)
+    band = (args.band[0], args.band[1])
+    quality = inversion_quality(layout)
+    out: dict[str, Any] = {"band_hz": list(band), "sensor_orientation": orientation}
+    written, plots = [], []
+    if six_channels:
+        try:
+            stream = obspy.read(str(args.records))
+        except Exception as exc:  # ObsPy raises many types for unreadable files
+            raise DataError("records", str(args.records), f"a MiniSEED file ({exc})") from None
+        azimuth = SOURCE_AZIMUTH_DEG if args.source_azimuth is None else args.source_azimuth
+        with renamed_fields(_FIELDS):
+            pv = phase_velocities_from_six_channels(
+                config_from_args(args), stream, layout=layout, band_hz=band,
+                source_azimuth_deg=azimuth,
+            )  # fmt: skip
+        out["source_azimuth_deg"] = azimuth
+        out.update(pv.to_dict())
+        out["frame_written"] = (args.frame or "platform") if args.output is not None else None
+        head = f"sensor orientations: {orientation}; six channels at {pv.motion.fs_hz:g} sps"
+        source = f", source azimuth {azimuth:g} deg"
+        if args.output is not None:
+            written.append(_write_rotation(args, pv, stream))
+            out["wrote"] = str(args.output)
+    else:
+        rec = read_hp3(str(args.records))
+        with renamed_fields(_FIELDS):
+            pv = phase_velocities_from_hp3(
+                config_from_args(args), rec, layout=layout, band_hz=band,
+                geometric_correction=not args.no_correction,
+            )  # fmt: skip
+        out.update(pv.to_dict())
+        head, source = f"sensor orientations: {orientation}", ""
+        feet = pv.feet_rotation
+        plots.append(("", lambda: plot_rotation_fit(
+            feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, pv.feet
+        ).figure))  # fmt: skip
+    out["inversion"] = quality.to_dict()
+    lines = [head, _phase_line(band, pv, source), str(pv.ground_motion), str(quality)]
+    return Result(data=out, lines=lines, plots=plots, written=written)

@@ -1,0 +1,147 @@
+"""``seislvl tf``: the transfer function ground -> LVL (-> sensors)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from seislvl.cli.common import (
+    FREQ,
+    add_command,
+    add_config_args,
+    add_json_arg,
+    add_layout_arg,
+    add_plot_arg,
+    config_from_args,
+    layout_from_args,
+    number,
+    refuse,
+    renamed_fields,
+)
+from seislvl.cli.emit import Result, Table
+from seislvl.errors import ConfigError
+from seislvl.frequency import (
+    INPUT_CHOICES,
+    TransferFunction,
+    frequency_grid,
+    gain_phase_columns,
+    gain_plot_pairs,
+    load_measured_gain,
+    output_kind,
+    peak_gains,
+    selected_response,
+)
+
+__all__ = ["TF_MAX_POINTS", "register", "run"]
+
+#: Most frequencies of ``seislvl tf --n`` (measured working memory: about 1.3 kB per frequency
+#: for the platform, 2.4 kB from the feet: 1.2-2.3 GiB at 1e6).
+TF_MAX_POINTS = 1_000_000
+
+_FIELDS = {"fmin_hz/fmax_hz": "--fmin/--fmax", "output": "--output", "input": "--input"}
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl tf`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "tf",
+        help="transfer function ground -> LVL (-> sensors)",
+        description="Gain and phase from ground motion to the platform (translation of the "
+        "assembly CoG and rotation, Eq. 14; rotations in rad/m), to the six SEIS sensors "
+        "(Eq. 22 with Eq. 31), to one sensor or to a point of the platform. Without --json "
+        "or --csv: the peak gain of each output.",
+        example="seislvl tf --output sensors --n 500 --plot sensors.png",
+        handler=run,
+        outputs={"plot": "plot", "csv": "file"},
+    )
+    add_config_args(p)
+    p.add_argument(
+        "--input",
+        default="rigid",
+        choices=list(INPUT_CHOICES),
+        help="ground motion: the same under all feet (rigid), or under one foot only "
+        "(default rigid)",
+    )
+    p.add_argument(
+        "--output",
+        default="platform",
+        help="platform, sensors (all six), a sensor name (e.g. SP1, 'VBB U') or a point "
+        "x,y,z of the platform from the assembly CoG [m] (default platform)",
+    )
+    p.add_argument("--fmin", type=FREQ, default=0.1, help="lowest frequency [Hz] (default 0.1)")
+    p.add_argument("--fmax", type=FREQ, default=100.0, help="highest frequency [Hz] (default 100)")
+    p.add_argument(
+        "--n",
+        type=number(2, TF_MAX_POINTS, integer=True),
+        default=2000,
+        help="number of frequencies, log-spaced from fmin > 0, linear from 0 (default 2000)",
+    )
+    g = p.add_mutually_exclusive_group()
+    add_json_arg(g, "the gains and phases")
+    g.add_argument(
+        "--csv",
+        metavar="FILE",
+        help="write the gains and phases [deg] as CSV, one column per output and input "
+        "(default: none)",
+    )
+    add_plot_arg(p, "the gains (every sensor with --output sensors)")
+    p.add_argument(
+        "--measured",
+        type=Path,
+        metavar="CSV",
+        help="measured gain to draw with --plot: CSV of frequency [Hz], gain (default: none)",
+    )
+    add_layout_arg(p)
+
+
+def _figure(tf: TransferFunction, measured: tuple | None) -> Any:
+    from seislvl.plotting import plot_gain_panels, plot_transfer_gain
+
+    pairs = gain_plot_pairs(tf)
+    curves = None if measured is None else {pairs[0][0]: measured}
+    if len(pairs) > 2:  # the six sensors: one panel each
+        return plot_gain_panels(tf, pairs, measured=curves)
+    return plot_transfer_gain(tf, pairs, measured=curves).figure
+
+
+def _summary(tf: TransferFunction) -> list[str]:
+    lines = [
+        f"{len(tf.output_names)} outputs x {len(tf.input_names)} inputs x "
+        f"{tf.freq_hz.size} frequencies ({tf.freq_hz[0]:g}-{tf.freq_hz[-1]:g} Hz); "
+        "peak gain of each output (rotations in rad/m):"
+    ]
+    for p in peak_gains(tf):
+        lines.append(f"  {p.output:14s} {p.gain:10.4g} at {p.freq_hz:8.2f} Hz from {p.input}")
+    return lines
+
+
+def _reads_sensors(output: str) -> bool:
+    """True unless ``output`` names the platform or a point (a name is checked later against
+    the layout's sensors)."""
+    try:
+        return output_kind(output, ()) == "sensors"
+    except ConfigError:
+        return True
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The selected transfer function: peak gains, ``--json``, ``--csv`` and ``--plot``."""
+    if args.measured is not None and args.plot is None:
+        raise refuse("--measured", args.measured, "only with --plot (it is drawn, not fitted)")
+    if args.layout is not None and not _reads_sensors(args.output):
+        raise refuse("--layout", args.layout, "only with --output sensors or a sensor name")
+    measured = None if args.measured is None else load_measured_gain(str(args.measured))
+    layout = layout_from_args(args)
+    with renamed_fields(_FIELDS):
+        freq = frequency_grid(args.fmin, args.fmax, args.n)
+        tf = selected_response(
+            config_from_args(args), freq, output=args.output, input=args.input, layout=layout
+        )
+    return Result(
+        data=tf.to_dict,
+        lines=_summary(tf),
+        table=None if args.csv is None else Table(*gain_phase_columns(tf)),
+        plots=[("", lambda: _figure(tf, measured))],
+    )

@@ -1,0 +1,39 @@
+"""``seislvl tilt``: the ground tilt from three leg lengths."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from seislvl.cli.common import FINITE, add_command, add_json_arg
+from seislvl.cli.emit import Result
+from seislvl.model import ground_tilt
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: Any) -> None:
+    """Add ``seislvl tilt`` and its options to ``subparsers``."""
+    p = add_command(
+        subparsers,
+        "tilt",
+        help="ground tilt from three leg lengths [m]",
+        description="The ground slope under a levelled platform from its three leg lengths, "
+        "each within the actuators' stroke (0.0755-0.1345 m; millimetres get a hint).",
+        example="seislvl tilt 0.0788 0.1333 0.11",
+        handler=run,
+    )
+    p.add_argument("lengths", type=FINITE, nargs=3, metavar="L", help="leg lengths 1, 2, 3 [m]")
+    add_json_arg(p, "the tilt")
+
+
+def run(args: argparse.Namespace) -> Result:
+    """The ground tilt under the three leg lengths."""
+    t = ground_tilt(args.lengths)
+    return Result(
+        data={"tilt_x_deg": t.tilt_x_deg, "tilt_y_deg": t.tilt_y_deg, "total_deg": t.total_deg},
+        lines=[
+            f"tilt X {t.tilt_x_deg:.2f} deg, tilt Y {t.tilt_y_deg:.2f} deg, "
+            f"total {t.total_deg:.2f} deg"
+        ],
+    )

@@ -1,0 +1,270 @@
+"""From a record to the LVL resonances and, if they can be trusted, to the ground (Sects. 3.3-3.4,
+5.1).
+
+The steps, in order: the picking band is checked against the record's Nyquist frequency and
+the resonances the configuration predicts (:func:`seislvl.records.check_band`; when
+they cannot be in the record nothing is picked unless forced); the two horizontal
+resonances are picked from the test/reference transfer function (or from the test sensor's
+PSDs without a reference); a record longer than the window is also tracked window by
+window.  :func:`invert_picks` passes the picks to the Monte Carlo inversion (Eq. 18) only
+when no pick is flagged and the band check passed, or when forced, and then says what it
+overrode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from seislvl.errors import ConfigError
+from seislvl.model import LVLConfig, eigenmodes
+from seislvl.records.band import BandCheck, check_band
+from seislvl.records.files import record_span, relative_transfer_from_files
+from seislvl.records.picking import ResonancePicks, pick_from_psd, pick_from_transfer
+from seislvl.records.relative import RelativeTransfer, relative_transfer
+from seislvl.records.tracking import ResonanceTrack, track_resonances
+
+__all__ = [
+    "ResonanceAnalysis",
+    "analyse_record_files",
+    "analyse_records",
+    "invert_picks",
+    "longer_than",
+    "track_to_dict",
+]
+
+
+@dataclass(frozen=True)
+class ResonanceAnalysis:
+    """The resonances found in one record.
+
+    Attributes
+    ----------
+    band_check
+        The band against the record and the model.
+    picks
+        The two resonances with their quality; ``None`` when the band check found that the
+        resonances cannot be in the record and picking was not forced.
+    transfer
+        The test/reference transfer function the picks come from (``None`` without a
+        reference or without picks).
+    track
+        Picks window by window (``None`` when the record is not longer than the window).
+    rotation_deg
+        The test sensor's rotation from the reference (``None`` without a reference).
+    read
+        How the record was read, in words, when it was read window by window from disk.
+    """
+
+    band_check: BandCheck
+    picks: ResonancePicks | None
+    transfer: RelativeTransfer | None = None
+    track: ResonanceTrack | None = None
+    rotation_deg: float | None = None
+    read: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``band_check``, ``picks``, and where known ``rotation_deg``, ``read``,
+        ``track``."""
+        out: dict[str, Any] = {
+            "band_check": self.band_check.to_dict(),
+            "picks": None if self.picks is None else self.picks.to_dict(),
+        }
+        if self.rotation_deg is not None:
+            out["rotation_deg"] = self.rotation_deg
+        if self.read is not None:
+            out["read"] = self.read
+        if self.track is not None:
+            out["track"] = track_to_dict(self.track)
+        return out
+
+
+def track_to_dict(track: ResonanceTrack) -> dict[str, Any]:
+    """JSON-ready view of a track: start times as text, NaN (unpicked windows) as None."""
+
+    def plain(a: np.ndarray) -> list:
+        return np.where(np.isnan(a), None, a).tolist()
+
+    return {
+        "start_times": [str(t) for t in track.start_times],
+        "freq_hz": plain(track.freq_hz),
+        "scatter_hz": plain(track.scatter_hz),
+        "flags": list(track.flags),
+    }
+
+
+def _band_check(
+    config: LVLConfig, band_hz: tuple[float, float], fs_hz: float, model: str
+) -> BandCheck:
+    predicted = eigenmodes(config).horizontal_frequencies_hz
+    return check_band(tuple(band_hz), fs_hz, predicted, model=model)
+
+
+def analyse_records(
+    config: LVLConfig,
+    test: Any,
+    reference: Any | None = None,
+    *,
+    band_hz: tuple[float, float] = (20.0, 60.0),
+    segment_s: float = 20.0,
+    window_s: float = 3600.0,
+    force: bool = False,
+    model: str = "the model",
+    progress: bool | None = None,
+    dask: str | Any | None = None,
+) -> ResonanceAnalysis:
+    """Band check, picks and (for a record longer than ``window_s``) tracking of records in
+    memory.
+
+    Parameters
+    ----------
+    config
+        The configuration whose predicted resonances the band is checked against.
+    test, reference
+        ObsPy Streams (Z/N/E or 1/2/Z, e.g. from
+        :func:`seislvl.records.prepare_record`); without a reference the picks
+        come from the test sensor's PSDs.
+    band_hz
+        Picking band [Hz].
+    segment_s
+        Welch segment [s].
+    window_s
+        Tracking window [s]; 0 for none.
+    force
+        Pick although the band check finds that the resonances cannot be in the record.
+    model
+        How to name the configuration in the band check's statement.
+    progress, dask
+        Progress bar and Dask scheduler of the tracking
+        (:func:`seislvl.records.track_resonances`).
+
+    Raises
+    ------
+    ConfigError
+        For a band the record cannot be picked in, ``dask`` without tracking (``window_s``
+        0 or not shorter than the record), or a record that cannot be picked.
+    """
+    fs = float(test[0].stats.sampling_rate)
+    duration = test[0].stats.npts * test[0].stats.delta
+    tracked = bool(window_s) and window_s < duration
+    if dask is not None and not tracked:
+        raise ConfigError(
+            "dask",
+            dask,
+            f"only when the record is tracked: a window > 0 s shorter than the record "
+            f"({duration:g} s)",
+        )
+    check = _band_check(config, band_hz, fs, model)
+    if not check.can_pick and not force:
+        return ResonanceAnalysis(check, None)
+    band = check.band_hz
+    transfer, rotation = None, None
+    if reference is not None:
+        transfer, rotation = relative_transfer(test, reference, segment_s=segment_s)
+        picks = pick_from_transfer(transfer, band_hz=band)
+    else:
+        picks = pick_from_psd(test, segment_s=segment_s, band_hz=band)
+    track = None
+    if tracked:
+        track = track_resonances(
+            test,
+            reference,
+            window_s=window_s,
+            segment_s=segment_s,
+            band_hz=band,
+            progress=progress,
+            dask=dask,
+        )
+    return ResonanceAnalysis(check, picks, transfer, track, rotation)
+
+
+def longer_than(path: str, window_s: float) -> bool:
+    """True if the record file ``path`` lasts longer than ``window_s`` (read from its
+    headers only)."""
+    t0, t1, _ = record_span(str(path))
+    return t1 - t0 > window_s
+
+
+def analyse_record_files(
+    config: LVLConfig,
+    test_path: str,
+    reference_path: str,
+    *,
+    band_hz: tuple[float, float] = (20.0, 60.0),
+    segment_s: float = 20.0,
+    window_s: float = 3600.0,
+    force: bool = False,
+    model: str = "the model",
+) -> ResonanceAnalysis:
+    """:func:`analyse_records` for a test and a reference file too long to hold: read window
+    by window from disk, so memory stays at one window
+    (:func:`seislvl.records.relative_transfer_from_files`); the whole record's
+    picks come from the windows' averaged cross-spectra and each window is tracked.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`analyse_records`.
+    DataError
+        If the test file cannot be read.
+    """
+    _, _, fs = record_span(str(test_path))
+    check = _band_check(config, band_hz, fs, model)
+    if not check.can_pick and not force:
+        return ResonanceAnalysis(check, None)
+    band = check.band_hz
+    w = relative_transfer_from_files(
+        str(test_path), str(reference_path), window_s=window_s, segment_s=segment_s
+    )
+    picks = pick_from_transfer(w.transfer, band_hz=band)
+    read = f"window by window from disk ({window_s:g} s windows)"
+    return ResonanceAnalysis(check, picks, w.transfer, w.track(band_hz=band), w.angle_deg, read)
+
+
+def invert_picks(
+    config: LVLConfig,
+    analysis: ResonanceAnalysis,
+    *,
+    draws: int = 200_000,
+    force: bool = False,
+    seed: int = 0,
+    progress: bool | None = None,
+) -> dict[str, Any]:
+    """Pass the picks to the Monte Carlo inversion (Eq. 18), or refuse and say why.
+
+    Flagged picks (:class:`seislvl.records.ResonancePicks`) and a record whose
+    band check failed are not measurements of the LVL resonances: they are refused unless
+    ``force``.
+
+    Returns
+    -------
+    dict
+        ``{"refused": REASONS}``, or the inversion's summary
+        (:meth:`seislvl.ground.inversion.MonteCarloResult.summary`) with
+        ``forced_despite`` (the reasons overridden) when forced.
+
+    Raises
+    ------
+    ConfigError
+        If there are no picks (the band check refused the record and picking was not
+        forced).
+    """
+    from seislvl.ground import monte_carlo
+
+    picks = analysis.picks
+    if picks is None:
+        raise ConfigError("picks", None, "resonance picks (the band check refused the record)")
+    reasons = []
+    if picks.flagged:
+        reasons.append(f"flagged picks ({picks.flag_text()})")
+    if not analysis.band_check.can_pick:
+        reasons.append(analysis.band_check.statement)
+    if reasons and not force:
+        return {"refused": "; ".join(reasons)}
+    res = monte_carlo(config, picks.freq_hz, draws=draws, seed=seed, progress=progress)
+    out = res.summary()
+    if reasons:
+        out["forced_despite"] = reasons
+    return out

@@ -1,0 +1,205 @@
+"""Phase velocity of Rayleigh waves from the LVL's rotation and vertical acceleration (Eq. 20),
+along each path a record allows (Sect. 5.2).
+
+- from the feet: finite differences of the ground motion between the three feet (Eq. 21;
+  HP3 records only, :func:`seislvl.rotation.feet.rotation_from_feet`);
+- from the six sensors: Eq. 22 (with Eq. 31) inverted for the platform's acceleration and
+  rotation rate;
+- in the ground frame: the same with the LVL's mechanical response of the configuration
+  removed (:func:`seislvl.rotation.ground_frame.ground_motion_from_platform`).
+
+The rotation is projected on the transverse axis ``z x p`` (``p`` the propagation direction,
+from the source towards the LVL centre).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+from seislvl.frequency import SensorLayout
+from seislvl.model import LVLConfig
+from seislvl.rotation.feet import FeetRotation, rotation_from_feet, transverse_axis
+from seislvl.rotation.ground_frame import GroundMotion, ground_motion_from_platform
+from seislvl.rotation.hp3 import HP3Record
+from seislvl.rotation.phase_velocity import PhaseVelocityFit, fit_phase_velocity
+from seislvl.rotation.six_sensors import (
+    MIN_INVERSION_FREQ_HZ,
+    LVLMotion,
+    lvl_motion_from_outputs,
+    lvl_motion_from_sensors,
+    outputs_from_stream,
+)
+
+__all__ = [
+    "PhaseVelocities",
+    "phase_velocities_from_hp3",
+    "phase_velocities_from_six_channels",
+    "transverse_axis_from_azimuth",
+]
+
+
+@dataclass(frozen=True)
+class PhaseVelocities:
+    """Eq. 20 fitted along each path of one record.
+
+    Attributes
+    ----------
+    band_hz
+        The band-pass of the fits [Hz].
+    sensors
+        From the six sensors (platform motion).
+    ground
+        With the LVL response removed (ground motion).
+    motion
+        The platform motion recovered from the six sensors.
+    ground_motion
+        The ground motion recovered from it.
+    feet
+        From the feet (HP3 records; ``None`` for six recorded channels).
+    feet_rotation
+        The rotation from the feet the ``feet`` fit used (``None`` likewise).
+    """
+
+    band_hz: tuple[float, float]
+    sensors: PhaseVelocityFit
+    ground: PhaseVelocityFit
+    motion: LVLMotion
+    ground_motion: GroundMotion
+    feet: PhaseVelocityFit | None = None
+    feet_rotation: FeetRotation | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``feet`` (when known), ``sensors`` and ``ground``, each with
+        ``c_m_s`` and ``c_err_m_s``; ``sensors`` with its rate, ``ground`` with
+        :meth:`seislvl.rotation.ground_frame.GroundMotion.to_dict`."""
+        out: dict[str, Any] = {}
+        if self.feet is not None:
+            out["feet"] = {"c_m_s": self.feet.c_m_s, "c_err_m_s": self.feet.c_err_m_s}
+        out["sensors"] = {
+            "c_m_s": self.sensors.c_m_s,
+            "c_err_m_s": self.sensors.c_err_m_s,
+            "fs_hz": self.motion.fs_hz,
+        }
+        out["ground"] = {
+            "c_m_s": self.ground.c_m_s,
+            "c_err_m_s": self.ground.c_err_m_s,
+            **self.ground_motion.to_dict(),
+        }
+        return out
+
+
+def transverse_axis_from_azimuth(source_azimuth_deg: float) -> NDArray[np.float64]:
+    """Unit transverse axis ``z x p`` [LVL frame] for a source at ``source_azimuth_deg``
+    from +X (anticlockwise), ``p`` pointing from the source towards the LVL centre.
+
+    Raises
+    ------
+    ConfigError
+        For an angle that is not finite.
+    """
+    if not math.isfinite(source_azimuth_deg):
+        raise ConfigError("source_azimuth_deg", source_azimuth_deg, "a finite angle [deg]")
+    a = math.radians(source_azimuth_deg)
+    return np.array([math.sin(a), -math.cos(a), 0.0])
+
+
+def phase_velocities_from_hp3(
+    config: LVLConfig,
+    record: HP3Record,
+    *,
+    layout: SensorLayout | None = None,
+    band_hz: tuple[float, float] = (30.0, 40.0),
+    geometric_correction: bool = True,
+) -> PhaseVelocities:
+    """Eq. 20 from the feet, from the modelled six sensors and in the ground frame, for
+    ground motion at the three feet (an HP3 record).
+
+    Parameters
+    ----------
+    config
+        The LVL the sensors sit on, and whose response is removed for the ground frame.
+    record
+        Ground motion at the feet (:func:`seislvl.rotation.hp3.hp3_wavefield`).
+    layout
+        The six sensors (default layout if None).
+    band_hz
+        Band-pass of the fits [Hz].
+    geometric_correction
+        Correct the feet's vertical motion for the 1/sqrt(r) spreading (Eq. 21).
+
+    Raises
+    ------
+    ConfigError
+        For a band outside the records' (0, Nyquist) or without energy.
+    """
+    band = (float(band_hz[0]), float(band_hz[1]))
+    feet = rotation_from_feet(record, geometric_correction=geometric_correction)
+    fit_feet = fit_phase_velocity(
+        feet.transverse_rate, feet.vertical_acceleration, record.fs_hz, band_hz=band
+    )
+    motion = lvl_motion_from_sensors(config, record, layout=layout)
+    axis = transverse_axis(record)
+    fit_sensors = fit_phase_velocity(
+        axis @ motion.rotation_rate, motion.acceleration[2], motion.fs_hz, band_hz=band
+    )
+    ground = ground_motion_from_platform(
+        config, motion.acceleration, motion.rotation_rate, motion.fs_hz, feet_xy=record.feet_xy
+    )
+    fit_ground = fit_phase_velocity(
+        axis @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=band
+    )
+    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground, fit_feet, feet)
+
+
+def phase_velocities_from_six_channels(
+    config: LVLConfig,
+    stream: Any,
+    *,
+    layout: SensorLayout,
+    band_hz: tuple[float, float] = (30.0, 40.0),
+    source_azimuth_deg: float = 180.0,
+) -> PhaseVelocities:
+    """Eq. 20 from six recorded SEIS channels (Eq. 22 inverted) and in the ground frame.
+
+    Parameters
+    ----------
+    config
+        The LVL configuration whose response is removed for the ground frame.
+    stream
+        ObsPy Stream with the six channels (VBB U/V/W at location 0x, SP1-SP3 as
+        ?HU/?HV/?HW at 6x, in m/s^2; :func:`seislvl.rotation.six_sensors.outputs_from_stream`).
+    layout
+        The six sensors, matching the channels.
+    band_hz
+        Band-pass of the fits [Hz].
+    source_azimuth_deg
+        Azimuth of the source from +X [deg], for the transverse axis (180: HP3 in the Fig. 24
+        geometry).
+
+    Raises
+    ------
+    DataError
+        For missing, duplicated or misaligned channels.
+    ConfigError
+        For a band outside (0, Nyquist) or without energy, or an angle that is not finite.
+    """
+    band = (float(band_hz[0]), float(band_hz[1]))
+    axis = transverse_axis_from_azimuth(source_azimuth_deg)
+    y, fs = outputs_from_stream(stream, layout)
+    motion = lvl_motion_from_outputs(y, fs, layout=layout)
+    fit_sensors = fit_phase_velocity(
+        axis @ motion.rotation_rate, motion.acceleration[2], fs, band_hz=band
+    )
+    ground = ground_motion_from_platform(
+        config, motion.acceleration, motion.rotation_rate, fs, min_freq_hz=MIN_INVERSION_FREQ_HZ
+    )
+    fit_ground = fit_phase_velocity(
+        axis @ ground.rotation_rate, ground.acceleration[2], fs, band_hz=band
+    )
+    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground)

@@ -1,0 +1,228 @@
+"""Command line options: every option documented (unit and default), every command with a
+description and a working example, no option ignored silently, and one ``wrote FILE`` line
+per file written."""
+
+import argparse
+import json
+import shlex
+
+import pytest
+
+from seislvl.cli import main
+from seislvl.cli.main import COMMANDS, build_parser
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _one_error_line(code, err, *needles):
+    lines = err.splitlines()
+    return (
+        code == 2
+        and len(lines) == 1
+        and lines[0].startswith("seislvl: error: ")
+        and all(n in lines[0] for n in needles)
+    )
+
+
+def _commands() -> dict[str, argparse.ArgumentParser]:
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return dict(sub.choices)
+
+
+def _shown(value) -> set[str]:
+    """How a default may be written in a help text."""
+    from seislvl.cli.common import compact
+
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return {str(value), f"{value:g}", compact(value)}
+    return {str(value)}
+
+
+_FLAGS = (argparse._StoreTrueAction, argparse._HelpAction, argparse._VersionAction)
+
+
+def test_every_command_is_registered_with_description_and_example():
+    commands = _commands()
+    assert len(commands) == len(COMMANDS) == 18
+    for name, parser in commands.items():
+        assert parser.description and len(parser.description) > 40, name
+        assert parser.epilog and parser.epilog.startswith(f"Example: seislvl {name}"), name
+        parser.format_help()  # every help text formats (no stray %)
+
+
+@pytest.mark.parametrize("name", sorted(_commands()))
+def test_every_example_parses(name):
+    """The Example: line of each command is a valid command line."""
+    example = _commands()[name].epilog.removeprefix("Example: ")
+    argv = shlex.split(example)[1:]
+    args = build_parser().parse_args(argv)
+    assert args.command == name
+
+
+def _undocumented(commands: dict[str, argparse.ArgumentParser]) -> dict[str, list[str]]:
+    """Options without help, defaulted options whose help does not state the default, and
+    numbers (not integers) whose help gives no unit."""
+    found: dict[str, list[str]] = {"no help": [], "no default": [], "no unit": []}
+    for name, parser in commands.items():
+        for action in parser._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            label = f"{name} {'/'.join(action.option_strings) or action.dest}"
+            text = " ".join((action.help or "").split())
+            if not text:
+                found["no help"].append(label)
+                continue
+            if not action.option_strings or action.required or isinstance(action, _FLAGS):
+                pass  # positional, required or a flag: no default to state
+            elif "default" not in text:
+                found["no default"].append(label)
+            elif action.default not in (None, [], argparse.SUPPRESS):
+                values = action.default if isinstance(action.default, list) else [action.default]
+                if not all(any(s in text for s in _shown(v)) for v in values):
+                    found["no default"].append(f"{label} (default {action.default!r})")
+            unit = getattr(action.type, "unit", None)
+            if unit is not None and not getattr(action.type, "integer", False):
+                if "[" not in text and "dimensionless" not in text:
+                    found["no unit"].append(label)
+    return found
+
+
+def test_every_option_has_help_with_its_default_and_unit():
+    assert _undocumented(_commands()) == {"no help": [], "no default": [], "no unit": []}
+
+
+def test_the_help_check_finds_undocumented_options():
+    from seislvl.cli.common import FINITE, number
+
+    p = argparse.ArgumentParser()
+    p.add_argument("--bare")
+    p.add_argument("--n", type=number(integer=True), default=7, help="points (default 5)")
+    p.add_argument("--f", type=FINITE, default=1.0, help="a frequency (default 1)")
+    p.add_argument("--ok", type=FINITE, default=2.5, help="a length [m] (default 2.5)")
+    p.add_argument("--flag", action="store_true", help="a flag")
+    assert _undocumented({"x": p}) == {
+        "no help": ["x --bare"],
+        "no default": ["x --n (default 7)"],
+        "no unit": ["x --f"],
+    }
+
+
+# --- never an option ignored silently --------------------------------------------------
+
+
+REFUSED = [
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--plot", "p.png"], "--plot"),
+    (["invert", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"], "--plot"),
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--draws", "10"], "--draws"),
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--kv-range", "1e5", "1e7"],
+     "--kv-range"),
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--dask"], "--dask"),
+    (["invert", "--fx", "45", "--fy", "46", "--parameters", "E_nu"], "--parameters"),
+    (["invert", "--fx", "45", "--fy", "46", "--radius", "0.05"], "--radius"),
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--radius", "0.05"], "--radius"),
+    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--parameters", "E_nu",
+      "--kh-range", "1e4", "1e6"], "--kh-range"),
+    (["tf", "--n", "5", "--measured", "m.csv"], "--measured"),
+    (["tf", "--n", "5", "--layout", "lay.toml"], "--layout"),
+    (["tf", "--n", "5", "--output", "0.05,0,0", "--layout", "lay.toml"], "--layout"),
+    (["ground", "--E", "2e7", "--vs", "100"], "--vs"),
+    (["ground", "--E", "2e7", "--v-p-modulus", "100"], "--v-p-modulus"),
+    (["ground", "--E", "2e7", "--rho", "1300"], "--rho"),
+    (["ground", "--rho", "1300", "--vs", "100", "--v-p-modulus", "100"], "--v-p-modulus"),
+    (["resonance", "REC", "--start", "2019-01-01"], "--start"),
+    (["resonance", "REC", "--end", "2019-01-01"], "--end"),
+    (["resonance", "REC", "--remove-response"], "--remove-response"),
+    (["resonance", "REC", "--draws", "100"], "--draws"),
+    (["rotation", "HP3", "--x-azimuth", "10"], "--x-azimuth"),
+    (["rotation", "HP3", "--data", "."], "--data"),
+    (["rotation", "HP3", "--frame", "ground"], "--frame"),
+    (["rotation", "HP3", "--source-azimuth", "10"], "--source-azimuth"),
+    (["rotation", "HP3", "-o", "rot.mseed"], "--output"),
+    (["rotation", "six.mseed", "--no-correction"], "--no-correction"),
+    (["rotation", "six.mseed", "--plot", "r.png"], "--plot"),
+    (["response", "--inventory", "x.xml", "--ignore-orientation", "--x-azimuth", "10", "-o",
+      "o.xml"], "--x-azimuth"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("argv", "option"), REFUSED)
+def test_an_option_that_would_be_ignored_is_refused(capsys, tmp_path, monkeypatch, argv, option):
+    """Exit 2, one line naming the option, nothing written."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "HP3").mkdir()
+    (tmp_path / "six.mseed").write_text("six channels\n")
+    (tmp_path / "m.csv").write_text("10,1\n20,2\n")
+    (tmp_path / "lay.toml").write_text("")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    code, out, err = run(capsys, *argv)
+    assert _one_error_line(code, err, option), err
+    assert out == "" and sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_dask_without_tracking_is_refused(capsys, tmp_path):
+    assert main(["synth-noise", "--hours", "0.05", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    rec = str(tmp_path / "LVL.mseed")
+    code, _, err = run(capsys, "resonance", rec, "--window", "0", "--dask", "--quiet")
+    assert _one_error_line(code, err, "--dask", "tracked"), err
+
+
+def test_tf_sensors_plot_draws_all_six(capsys, tmp_path, monkeypatch):
+    import matplotlib.pyplot as plt
+
+    figures = []
+    real_close = plt.close
+    monkeypatch.setattr(plt, "close", lambda fig=None: figures.append(fig))
+    png = tmp_path / "s.png"
+    code, out, _ = run(capsys, "tf", "--output", "sensors", "--n", "20", "--plot", str(png))
+    assert code == 0 and png.stat().st_size > 1000 and f"wrote {png}" in out
+    (fig,) = figures
+    titles = [ax.get_title() for ax in fig.axes if ax.get_visible()]
+    assert [t.split(" / ")[0] for t in titles] == ["VBB U", "VBB V", "VBB W", "SP1", "SP2", "SP3"]
+    assert all(len(ax.get_lines()) == 1 for ax in fig.axes)
+    real_close(fig)
+
+
+# --- one "wrote FILE" line per file written ---------------------------------------------
+
+
+def test_every_written_file_is_reported(capsys, tmp_path):
+    """Each command that writes says so, once per file: on standard output, or on standard
+    error with --json (standard output stays one JSON document)."""
+
+    def wrote(argv, *files, json_out=False):
+        code, out, err = run(capsys, *argv)
+        assert code == 0, err
+        stream = err if json_out else out
+        reported = [line.split(":")[0] for line in stream.splitlines() if line.startswith("wrote ")]
+        assert reported == [f"wrote {f}" for f in files], (argv, stream)
+        assert all(f.stat().st_size > 0 for f in files)
+        if json_out:
+            assert json.loads(out)
+
+    t = tmp_path
+    wrote(["synth-noise", "--hours", "0.1", "-o", str(t / "rec")], t / "rec/LVL.mseed",
+          t / "rec/REF.mseed")  # fmt: skip
+    wrote(["sweep", "mass", "--n", "3", "--plot", str(t / "sw.png")], t / "sw.png")
+    wrote(["sweep", "mass", "--n", "3", "--plot", str(t / "sw")], t / "sw.png")
+    wrote(["tf", "--n", "5", "--plot", str(t / "tf.png"), "--csv", str(t / "tf.csv")],
+          t / "tf.csv", t / "tf.png")  # fmt: skip
+    wrote(["tf", "--n", "5", "--plot", str(t / "tf.svg"), "--json"], t / "tf.svg", json_out=True)
+    wrote(["config", "-o", str(t / "c.toml")], t / "c.toml")
+    wrote(["layout", "-o", str(t / "l.toml"), "--json"], t / "l.toml", json_out=True)
+    wrote(["invert", "--fx", "45", "--fy", "45", "--draws", "2000", "--quiet", "--plot",
+           str(t / "inv.png")], t / "inv.png")  # fmt: skip
+    wrote(["calibration", "--draws", "2", "--plot", str(t / "cal.png")], t / "cal.png")
+    wrote(["hp3", "--seed", "1", "-o", str(t / "hp3")], t / "hp3/hp3_feet.mseed",
+          t / "hp3/hp3.json", t / "hp3/six_sensors.mseed")  # fmt: skip
+    wrote(["rotation", str(t / "hp3"), "--band", "10", "20", "--plot", str(t / "r.png")],
+          t / "r.png")  # fmt: skip
+    wrote(["rotation", str(t / "hp3/six_sensors.mseed"), "--band", "10", "20", "-o",
+           str(t / "rot.mseed"), "--json"], t / "rot.mseed", json_out=True)  # fmt: skip
+    wrote(["resonance", str(t / "rec/LVL.mseed"), "--reference", str(t / "rec/REF.mseed"),
+           "--window", "120", "--quiet", "--plot", str(t / "res.png")], t / "res.png",
+          t / "res_track.png")  # fmt: skip

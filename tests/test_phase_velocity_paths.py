@@ -1,0 +1,62 @@
+"""Phase velocity along each path of a record (seislvl.rotation.phase_velocity_paths, Eqs.
+20-22)."""
+
+import numpy as np
+import pytest
+
+from seislvl.errors import ConfigError
+from seislvl.frequency import default_layout
+from seislvl.rotation import (
+    hp3_wavefield,
+    phase_velocities_from_hp3,
+    phase_velocities_from_six_channels,
+    six_sensor_stream,
+    transverse_axis,
+    transverse_axis_from_azimuth,
+)
+
+
+@pytest.fixture(scope="module")
+def from_hp3():
+    from seislvl.model import get_preset
+
+    config = get_preset("fig13").config
+    rec = hp3_wavefield(distance_m=50.0, seed=2)
+    return config, rec, phase_velocities_from_hp3(config, rec, band_hz=(10.0, 20.0))
+
+
+def test_the_feet_recover_the_phase_velocity(from_hp3):
+    _, rec, pv = from_hp3
+    assert pv.feet.c_m_s == pytest.approx(150.0, rel=0.03)
+    assert pv.band_hz == (10.0, 20.0) and pv.feet_rotation.fs_hz == rec.fs_hz
+    assert 0.8 * 150 < pv.sensors.c_m_s < 1.05 * 150
+    d = pv.to_dict()
+    assert list(d) == ["feet", "sensors", "ground"] and d["sensors"]["fs_hz"] == 100.0
+    assert {"c_m_s", "c_err_m_s", "max_condition", "samples"} <= set(d["ground"])
+
+
+def test_six_recorded_channels_give_the_modelled_sensors_path(from_hp3):
+    config, _, pv = from_hp3
+    st = six_sensor_stream(pv.motion.outputs, pv.motion.fs_hz)
+    six = phase_velocities_from_six_channels(
+        config, st, layout=default_layout(), band_hz=(10.0, 20.0), source_azimuth_deg=180.0
+    )
+    assert six.feet is None and "feet" not in six.to_dict()
+    assert six.sensors.c_m_s == pytest.approx(pv.sensors.c_m_s, rel=1e-6)
+    assert six.ground.c_m_s == pytest.approx(pv.ground.c_m_s, rel=1e-6)
+
+
+def test_transverse_axis_from_the_source_azimuth():
+    rec = hp3_wavefield(distance_m=5.0, azimuth_deg=180.0, seed=0)
+    np.testing.assert_allclose(
+        transverse_axis_from_azimuth(180.0), transverse_axis(rec), atol=1e-12
+    )
+    np.testing.assert_allclose(transverse_axis_from_azimuth(90.0), [1.0, 0.0, 0.0], atol=1e-12)
+    with pytest.raises(ConfigError, match="source_azimuth_deg"):
+        transverse_axis_from_azimuth(float("nan"))
+
+
+def test_a_band_above_nyquist_is_refused(from_hp3):
+    config, rec, _ = from_hp3
+    with pytest.raises(ConfigError, match="band_hz"):
+        phase_velocities_from_hp3(config, rec, band_hz=(10.0, 400.0))
