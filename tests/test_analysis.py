@@ -36,6 +36,10 @@ def test_picks_rotation_and_track_with_a_reference(fig14, record):
     d = a.to_dict()
     assert set(d) == {"band_check", "picks", "rotation_deg", "track"}
     assert len(d["track"]["freq_hz"]) == 3
+    text = a.format_text().splitlines()
+    assert text[0] == f"band check: {a.band_check.statement}" and str(a) == a.format_text()
+    assert text[1].startswith("test sensor rotated") and text[2].startswith("resonance ")
+    assert text[-1].startswith("3 windows of 300 s (")
 
 
 def test_psd_picks_without_a_reference_and_no_tracking(fig14, record):

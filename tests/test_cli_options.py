@@ -226,3 +226,15 @@ def test_every_written_file_is_reported(capsys, tmp_path):
     wrote(["resonance", str(t / "rec/LVL.mseed"), "--reference", str(t / "rec/REF.mseed"),
            "--window", "120", "--quiet", "--plot", str(t / "res.png")], t / "res.png",
           t / "res_track.png")  # fmt: skip
+
+
+def test_a_library_result_is_emitted_through_its_protocol(capsys):
+    """``Result.of``: ``to_dict()`` for --json, ``format_text()`` for the text."""
+    from seislvl.cli.emit import Result, emit
+    from seislvl.model import ground_tilt
+
+    t = ground_tilt([0.0788, 0.1333, 0.11])
+    assert emit(Result.of(t), argparse.Namespace(json=False)) == 0
+    assert capsys.readouterr().out == t.format_text() + "\n"
+    emit(Result.of(t), argparse.Namespace(json=True))
+    assert json.loads(capsys.readouterr().out) == t.to_dict()

@@ -35,3 +35,17 @@ def test_other_frequency_and_a_short_layout():
     assert inversion_quality(layout, 30.0).freq_hz == 30.0
     with pytest.raises(ConfigError, match="six"):
         inversion_quality(replace(layout, sensors=layout.sensors[:5]))
+
+
+def test_follows_the_result_protocol():
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    q = inversion_quality(default_layout())
+    assert isinstance(q, Result) and str(q) == q.format_text()
+    ax = q.plot()
+    heights = [bar.get_height() for bar in ax.patches]
+    assert heights == pytest.approx((q.lever_arm_m * 1e3).tolist())
+    assert f"{q.cond:.3g}" in ax.get_title()
+    plt.close(ax.figure)

@@ -28,7 +28,7 @@ def from_hp3():
 def test_the_feet_recover_the_phase_velocity(from_hp3):
     _, rec, pv = from_hp3
     assert pv.feet.c_m_s == pytest.approx(150.0, rel=0.03)
-    assert pv.band_hz == (10.0, 20.0) and pv.feet_rotation.fs_hz == rec.fs_hz
+    assert pv.band_hz == (10.0, 20.0) and pv.feet.fs_hz == rec.fs_hz
     assert 0.8 * 150 < pv.sensors.c_m_s < 1.05 * 150
     d = pv.to_dict()
     assert list(d) == ["feet", "sensors", "ground"] and d["sensors"]["fs_hz"] == 100.0
@@ -60,3 +60,18 @@ def test_a_band_above_nyquist_is_refused(from_hp3):
     config, rec, _ = from_hp3
     with pytest.raises(ConfigError, match="band_hz"):
         phase_velocities_from_hp3(config, rec, band_hz=(10.0, 400.0))
+
+
+def test_follows_the_result_protocol(from_hp3):
+    import matplotlib.pyplot as plt
+
+    from seislvl.model import Result
+
+    _, _, pv = from_hp3
+    assert isinstance(pv, Result)
+    text = pv.format_text()
+    assert text.startswith("band 10-20 Hz: phase velocity from the feet")
+    assert f"{pv.sensors.c_m_s:.1f}" in text and "ground motion from the platform" in text
+    ax = pv.plot()  # the feet's fit (Fig. 23)
+    assert "10-20 Hz" in ax.get_title()
+    plt.close(ax.figure)

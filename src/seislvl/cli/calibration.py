@@ -57,26 +57,6 @@ def register(subparsers: Any) -> None:
     add_plot_arg(p, "the phase-velocity histograms (Fig. 26)")
 
 
-def _lines(summary: dict) -> list[str]:
-    lines = []
-    for band, (acc, rot, rot_z) in summary["rms_ratio_median"].items():
-        lines.append(
-            f"{band}: median RMS error, vertical acceleration {100 * acc:.2f} %, transverse "
-            f"rotation {100 * rot:.1f} %, vertical rotation {100 * rot_z:.1f} % (of the "
-            "transverse rotation)"
-        )
-    for key, frame in (("phase_velocity", "platform"), ("phase_velocity_ground", "ground")):
-        for band, v in summary[key].items():
-            true = "" if v["true"] is None else f" (true {v['true']:g} m/s)"
-            lines.append(
-                f"{band}: phase velocity ({frame} motion) p5-p50-p95 {v['p5']:.1f} / "
-                f"{v['median']:.1f} / {v['p95']:.1f} m/s, without calibration errors "
-                f"{v['nominal']:.1f} m/s{true}"
-            )
-    lines.append("largest rotation error sources: " + ", ".join(summary["largest_error_sources"]))
-    return lines
-
-
 def run(args: argparse.Namespace) -> Result:
     """The calibration-error Monte Carlo and its summary."""
     from seislvl.frequency import inversion_quality
@@ -89,9 +69,9 @@ def run(args: argparse.Namespace) -> Result:
     res = calibration_monte_carlo(
         config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed
     )
-    summary = {**res.summary(), "inversion": quality.to_dict()}
-    return Result(
-        data=summary,
-        lines=[*_lines(summary), str(quality)],
+    return Result.of(
+        res,
+        data={**res.to_dict(), "inversion": quality.to_dict()},
+        lines=[*res.format_text().splitlines(), quality.format_text()],
         plots=[("", lambda: plot_phase_velocity_histograms(res))],
     )

@@ -78,6 +78,20 @@ class Result:
     code: int = 0
     message: str | None = None
 
+    @classmethod
+    def of(cls, result: Any, **fields: Any) -> Result:
+        """The view of a library result that follows :class:`seislvl.model.Result`: its
+        ``to_dict()`` for ``--json``, its ``format_text()`` for the text and its ``plot()``
+        for ``--plot``; ``fields`` replace or add to them."""
+        view = cls(
+            data=result.to_dict,
+            lines=result.format_text().splitlines(),
+            plots=[("", lambda: result.plot().figure)],
+        )
+        for name, value in fields.items():
+            setattr(view, name, value)
+        return view
+
 
 def json_safe(data: Any, path: str, bad: dict[str, dict[str, int]]) -> Any:
     """``data`` with numpy types made plain and NaN/inf made ``None`` (counted in ``bad``

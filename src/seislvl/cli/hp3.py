@@ -7,8 +7,6 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from seislvl.cli.common import (
     DISTANCE,
     FINITE,
@@ -81,10 +79,7 @@ def run(args: argparse.Namespace) -> Result:
         )
     mseed, meta = (args.output / name for name in names)
     return Result(
-        lines=[
-            f"Rayleigh waves at {args.c:g} m/s from {float(np.linalg.norm(rec.source_xy)):.3f} "
-            f"m, azimuth {args.azimuth:g} deg, {rec.fs_hz:g} sps"
-        ],
+        lines=rec.format_text().splitlines(),
         written=[
             Written(mseed, "ground displacement at the three feet [m]"),
             Written(meta, "the geometry (feet, source, phase velocity)"),

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-import numpy as np
-
 from seislvl.cli.common import (
     FINITE,
     FREQ,
@@ -206,57 +204,12 @@ def _mcmc(args: argparse.Namespace) -> Result:
         seed=args.seed,
         progress=False if args.quiet else None,
     )
-    quantiles = res.quantiles()
-    lines = [
-        f"emcee, {res.samples.shape[0]} samples, acceptance {res.acceptance_fraction:.2f}; "
-        "5/50/95 % quantiles:"
-    ]
-    lines += [f"  {k:12s} " + "  ".join(f"{x:.4g}" for x in q) for k, q in quantiles.items()]
-    data = {
-        "method": "mcmc",
-        "parameters": list(res.parameters),
-        "acceptance_fraction": res.acceptance_fraction,
-        "quantiles_5_50_95": quantiles,
-    }
-    return Result(data=data, lines=lines)
-
-
-def _mc_lines(res: Any, summary: dict, args: argparse.Namespace, sigma_dir: float) -> list[str]:
-    directions = (
-        ""
-        if args.directions is None
-        else f", azimuths {args.directions[0]:g}/{args.directions[1]:g} +- {sigma_dir:g} deg"
-    )
-    lines = [
-        f"{res.n_draws} draws, data {res.data_hz[0]:.2f}/{res.data_hz[1]:.2f} Hz, "
-        f"sigma {res.sigma_hz} Hz{directions}: chi2_min = {res.chi2_min:.3g}, "
-        f"{summary['n_accepted']} accepted (chi2 <= chi2_min + {res.delta_chi2})"
-    ]
-    best = ", ".join(
-        f"{k} = " + "/".join(f"{x:.3g}" for x in np.atleast_1d(v)) for k, v in res.best.items()
-    )
-    lines.append(f"best: {best}")
-    if res.trade_off is not None:
-        t = res.trade_off
-        lines.append(
-            f"trade-off A/kh_g + B/C_g = 1: A = {t.a_n_m:.4g} +- {t.a_err:.2g} N/m, "
-            f"B = {t.b_n_m_rad:.4g} +- {t.b_err:.2g} N m/rad"
-        )
-    if summary["accepted_log10_kh_g_range"] is None:
-        lines.append("no draw came within keep_chi2: the model cannot fit these frequencies here")
-    else:
-        lo, hi = summary["accepted_log10_kh_g_range"]
-        lines.append(
-            f"accepted kh_g spans 10^{lo:.2f}-10^{hi:.2f} N/m: the data fix the curve, "
-            "not the point on it"
-        )
-    return lines
+    return Result.of(res, plots=())
 
 
 def run(args: argparse.Namespace) -> Result:
     """The ground parameters from the two frequencies (Monte Carlo or emcee)."""
     from seislvl.ground import monte_carlo
-    from seislvl.plotting import plot_trade_off
 
     _check(args)
     if args.method == "mcmc":
@@ -275,12 +228,4 @@ def run(args: argparse.Namespace) -> Result:
         directions_deg=args.directions,
         sigma_direction_deg=sigma_dir,
     )
-    summary = res.summary()
-    if args.directions is not None:
-        summary["directions_deg"] = list(args.directions)
-        summary["sigma_direction_deg"] = sigma_dir
-    return Result(
-        data=summary,
-        lines=_mc_lines(res, summary, args, sigma_dir),
-        plots=[("", lambda: plot_trade_off(res).figure)],
-    )
+    return Result.of(res)

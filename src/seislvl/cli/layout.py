@@ -43,7 +43,7 @@ def _lines(layout: Any, quality: Any) -> list[str]:
         f"gravity {layout.gravity_m_s2} m/s^2, VBB rotation terms (Eq. 31) "
         f"{'on' if layout.rotation_sensitivity else 'off'}"
     )
-    lines.append(str(quality))
+    lines.append(quality.format_text())
     return lines
 
 

@@ -185,34 +185,6 @@ def _windowed(args: argparse.Namespace, inventory: Any) -> bool:
     return longer_than(str(data_file(args.test, args)), args.window)
 
 
-def _text(analysis: Any, track_window: float) -> list[str]:
-    import numpy as np
-
-    picks, track = analysis.picks, analysis.track
-    lines = [f"band check: {analysis.band_check.statement}"]
-    if analysis.rotation_deg is not None:
-        lines.append(f"test sensor rotated {analysis.rotation_deg:.2f} deg from the reference")
-    for k in range(2):
-        quality = (
-            f"prominence {picks.prominence[k]:.1f}, width "
-            + (f"{picks.width_hz[k]:.2f} Hz" if np.isfinite(picks.width_hz[k]) else "open")
-            + f", {picks.edge_distance_hz[k]:.2f} Hz from the band edge"
-            + (f", coherence {picks.coherence[k]:.2f}" if np.isfinite(picks.coherence[k]) else "")
-        )
-        flag = f"  FLAGGED: {', '.join(picks.flags[k])}" if picks.flags[k] else ""
-        lines.append(
-            f"resonance {picks.freq_hz[k]:7.2f} +- {picks.uncertainty_hz[k]:.2f} Hz, "
-            f"direction {picks.direction_deg[k]:6.1f} deg ({picks.method}; {quality}){flag}"
-        )
-    if track is not None:
-        n_bad = sum(1 for fl in track.flags if fl)
-        lines.append(
-            f"{len(track.start_times)} windows of {track_window:g} s ({n_bad} flagged, NaN): "
-            "scatter " + "/".join(f"{x:.2f}" for x in track.scatter_hz) + " Hz"
-        )
-    return lines
-
-
 def _plots(args: argparse.Namespace, analysis: Any, test: Any) -> list:
     from seislvl.plotting import plot_horizontal_psd, plot_relative_transfer, plot_track
     from seislvl.records import prepare_record
@@ -275,7 +247,7 @@ def run(args: argparse.Namespace) -> Result:
     if analysis.picks is None:
         message = f"seislvl: no picks: {analysis.band_check.statement}"
         return Result(data=out, lines=lines, plots=plots, code=2, message=message)
-    lines += _text(analysis, args.window)
+    lines += analysis.format_text().splitlines()
     if not args.invert:
         return Result(data=out, lines=lines, plots=plots)
     inversion = invert_picks(

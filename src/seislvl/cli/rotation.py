@@ -146,18 +146,6 @@ def _layout(args: argparse.Namespace) -> tuple[Any, str]:
     return layout, orientation
 
 
-def _phase_line(band: tuple, pv: Any, source: str) -> str:
-    feet = "" if pv.feet is None else (
-        f"from the feet {pv.feet.c_m_s:.1f} +- {pv.feet.c_err_m_s:.1f} m/s, "
-    )  # fmt: skip
-    return (
-        f"band {band[0]:g}-{band[1]:g} Hz: phase velocity {feet}from the six sensors "
-        f"({pv.motion.fs_hz:g} sps{source}) {pv.sensors.c_m_s:.1f} +- {pv.sensors.c_err_m_s:.1f} "
-        f"m/s, with the LVL response removed {pv.ground.c_m_s:.1f} +- "
-        f"{pv.ground.c_err_m_s:.1f} m/s"
-    )
-
-
 def _write_rotation(args: argparse.Namespace, pv: Any, stream: Any) -> Written:
     from seislvl.rotation import LVLMotion, rotation_stream
 
@@ -178,7 +166,6 @@ def run(args: argparse.Namespace) -> Result:
     import obspy
 
     from seislvl.frequency import inversion_quality
-    from seislvl.plotting import plot_rotation_fit
     from seislvl.rotation import (
         phase_velocities_from_hp3,
         phase_velocities_from_six_channels,
@@ -207,10 +194,8 @@ def run(args: argparse.Namespace) -> Result:
         out.update(pv.to_dict())
         out["frame_written"] = (args.frame or "platform") if args.output is not None else None
         head = f"sensor orientations: {orientation}; six channels at {pv.motion.fs_hz:g} sps"
-        source = f", source azimuth {azimuth:g} deg"
         if args.output is not None:
             written.append(_write_rotation(args, pv, stream))
-            out["wrote"] = str(args.output)
     else:
         rec = read_hp3(str(args.records))
         with renamed_fields(_FIELDS):
@@ -219,11 +204,10 @@ def run(args: argparse.Namespace) -> Result:
                 geometric_correction=not args.no_correction,
             )  # fmt: skip
         out.update(pv.to_dict())
-        head, source = f"sensor orientations: {orientation}", ""
-        feet = pv.feet_rotation
-        plots.append(("", lambda: plot_rotation_fit(
-            feet.transverse_rate, feet.vertical_acceleration, rec.fs_hz, pv.feet
-        ).figure))  # fmt: skip
+        head = f"sensor orientations: {orientation}"
+        plots.append(("", lambda: pv.plot().figure))
     out["inversion"] = quality.to_dict()
-    lines = [head, _phase_line(band, pv, source), str(pv.ground_motion), str(quality)]
+    if written:
+        out["wrote"] = str(args.output)
+    lines = [head, *pv.format_text().splitlines(), quality.format_text()]
     return Result(data=out, lines=lines, plots=plots, written=written)

@@ -83,11 +83,4 @@ def _values(args: argparse.Namespace) -> np.ndarray:
 
 def run(args: argparse.Namespace) -> Result:
     """The modes along the swept parameter (Figs. 12, 16)."""
-    from seislvl.plotting import plot_sweep
-
-    result = sweep(config_from_args(args), args.parameter, _values(args))
-    return Result(
-        data=result.to_dict(),
-        lines=[result.format_text()],
-        plots=[("", lambda: plot_sweep(result).figure)],
-    )
+    return Result.of(sweep(config_from_args(args), args.parameter, _values(args)))

@@ -29,7 +29,6 @@ from seislvl.frequency import (
     gain_plot_pairs,
     load_measured_gain,
     output_kind,
-    peak_gains,
     selected_response,
 )
 
@@ -106,17 +105,6 @@ def _figure(tf: TransferFunction, measured: tuple | None) -> Any:
     return plot_transfer_gain(tf, pairs, measured=curves).figure
 
 
-def _summary(tf: TransferFunction) -> list[str]:
-    lines = [
-        f"{len(tf.output_names)} outputs x {len(tf.input_names)} inputs x "
-        f"{tf.freq_hz.size} frequencies ({tf.freq_hz[0]:g}-{tf.freq_hz[-1]:g} Hz); "
-        "peak gain of each output (rotations in rad/m):"
-    ]
-    for p in peak_gains(tf):
-        lines.append(f"  {p.output:14s} {p.gain:10.4g} at {p.freq_hz:8.2f} Hz from {p.input}")
-    return lines
-
-
 def _reads_sensors(output: str) -> bool:
     """True unless ``output`` names the platform or a point (a name is checked later against
     the layout's sensors)."""
@@ -127,7 +115,8 @@ def _reads_sensors(output: str) -> bool:
 
 
 def run(args: argparse.Namespace) -> Result:
-    """The selected transfer function: peak gains, ``--json``, ``--csv`` and ``--plot``."""
+    """The selected transfer function: the peak of each gain, ``--json``, ``--csv`` and
+    ``--plot``."""
     if args.measured is not None and args.plot is None:
         raise refuse("--measured", args.measured, "only with --plot (it is drawn, not fitted)")
     if args.layout is not None and not _reads_sensors(args.output):
@@ -139,9 +128,8 @@ def run(args: argparse.Namespace) -> Result:
         tf = selected_response(
             config_from_args(args), freq, output=args.output, input=args.input, layout=layout
         )
-    return Result(
-        data=tf.to_dict,
-        lines=_summary(tf),
+    return Result.of(
+        tf,
         table=None if args.csv is None else Table(*gain_phase_columns(tf)),
         plots=[("", lambda: _figure(tf, measured))],
     )

@@ -29,11 +29,4 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> Result:
     """The ground tilt under the three leg lengths."""
-    t = ground_tilt(args.lengths)
-    return Result(
-        data={"tilt_x_deg": t.tilt_x_deg, "tilt_y_deg": t.tilt_y_deg, "total_deg": t.total_deg},
-        lines=[
-            f"tilt X {t.tilt_x_deg:.2f} deg, tilt Y {t.tilt_y_deg:.2f} deg, "
-            f"total {t.total_deg:.2f} deg"
-        ],
-    )
+    return Result.of(ground_tilt(args.lengths))

@@ -9,7 +9,7 @@ the VBB terms of Eq. 31).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,6 +21,9 @@ from seislvl.frequency.sensors import (
     transfer_matrix,
 )
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 __all__ = ["QUALITY_FREQ_HZ", "InversionQuality", "inversion_quality"]
 
 #: Frequency at which the inversion is summed up [Hz]: inside the 10-40 Hz bands of the
@@ -30,7 +33,8 @@ QUALITY_FREQ_HZ = 15.0
 
 @dataclass(frozen=True)
 class InversionQuality:
-    """The six-sensor inversion of one layout at one frequency.
+    """The six-sensor inversion of one layout at one frequency (a
+    :class:`seislvl.model.Result`).
 
     Attributes
     ----------
@@ -54,13 +58,30 @@ class InversionQuality:
             "at_hz": self.freq_hz,
         }
 
-    def __str__(self) -> str:
+    def format_text(self) -> str:
+        """One line: the three lever arms and cond(T)."""
         arms = self.lever_arm_m * 1e3
         return (
             f"six-sensor inversion at {self.freq_hz:g} Hz: lever arm about X {arms[0]:.1f} mm, "
             f"Y {arms[1]:.1f} mm, Z {arms[2]:.1f} mm; cond(T) {self.cond:.3g} (a rotation "
             "error is about the sensor-output error divided by the lever arm)"
         )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The lever arm about each axis [mm] as bars, cond(T) in the title; returns the
+        Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(4.0, 3.0), layout="constrained")
+        ax.bar(["X", "Y", "Z"], self.lever_arm_m * 1e3, color="tab:blue")
+        ax.set_ylabel("lever arm [mm]")
+        ax.set_xlabel("rotation axis")
+        ax.set_title(f"{self.freq_hz:g} Hz, cond(T) {self.cond:.3g}", fontsize="small")
+        return ax
 
 
 def inversion_quality(layout: SensorLayout, freq_hz: float = QUALITY_FREQ_HZ) -> InversionQuality:

@@ -38,7 +38,11 @@ __all__ = [
 
 @dataclass(frozen=True)
 class ResonanceAnalysis:
-    """The resonances found in one record.
+    """The resonances found in one record: ``to_dict()`` and ``format_text()`` as the
+    results of :class:`seislvl.model.Result`; its figures are
+    :func:`seislvl.plotting.plot_relative_transfer` (with a reference),
+    :func:`seislvl.plotting.plot_horizontal_psd` (without) and
+    :func:`seislvl.plotting.plot_track`.
 
     Attributes
     ----------
@@ -56,6 +60,8 @@ class ResonanceAnalysis:
         The test sensor's rotation from the reference (``None`` without a reference).
     read
         How the record was read, in words, when it was read window by window from disk.
+    window_s
+        The tracking window [s] (0 without a track).
     """
 
     band_check: BandCheck
@@ -64,21 +70,52 @@ class ResonanceAnalysis:
     track: ResonanceTrack | None = None
     rotation_deg: float | None = None
     read: str | None = None
+    window_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``band_check``, ``picks``, and where known ``rotation_deg``, ``read``,
-        ``track``."""
-        out: dict[str, Any] = {
-            "band_check": self.band_check.to_dict(),
-            "picks": None if self.picks is None else self.picks.to_dict(),
-        }
+        """JSON-ready: ``band_check``, ``rotation_deg`` and ``read`` (where known),
+        ``picks``, ``track`` (where tracked)."""
+        out: dict[str, Any] = {"band_check": self.band_check.to_dict()}
         if self.rotation_deg is not None:
             out["rotation_deg"] = self.rotation_deg
         if self.read is not None:
             out["read"] = self.read
+        out["picks"] = None if self.picks is None else self.picks.to_dict()
         if self.track is not None:
             out["track"] = track_to_dict(self.track)
         return out
+
+    def format_text(self) -> str:
+        """The band check, the test sensor's rotation, each resonance with the quality of
+        its pick, and the track's scatter."""
+        lines = [f"band check: {self.band_check.statement}"]
+        if self.rotation_deg is not None:
+            lines.append(f"test sensor rotated {self.rotation_deg:.2f} deg from the reference")
+        p = self.picks
+        for k in range(2 if p is not None else 0):
+            width = f"{p.width_hz[k]:.2f} Hz" if np.isfinite(p.width_hz[k]) else "open"
+            coherence = f", coherence {p.coherence[k]:.2f}" if np.isfinite(p.coherence[k]) else ""
+            quality = (
+                f"prominence {p.prominence[k]:.1f}, width {width}, "
+                f"{p.edge_distance_hz[k]:.2f} Hz from the band edge{coherence}"
+            )
+            flag = f"  FLAGGED: {', '.join(p.flags[k])}" if p.flags[k] else ""
+            lines.append(
+                f"resonance {p.freq_hz[k]:7.2f} +- {p.uncertainty_hz[k]:.2f} Hz, "
+                f"direction {p.direction_deg[k]:6.1f} deg ({p.method}; {quality}){flag}"
+            )
+        if self.track is not None:
+            n_bad = sum(1 for fl in self.track.flags if fl)
+            lines.append(
+                f"{len(self.track.start_times)} windows of {self.window_s:g} s ({n_bad} "
+                "flagged, NaN): scatter "
+                + "/".join(f"{x:.2f}" for x in self.track.scatter_hz)
+                + " Hz"
+            )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
 
 
 def track_to_dict(track: ResonanceTrack) -> dict[str, Any]:
@@ -177,7 +214,9 @@ def analyse_records(
             progress=progress,
             dask=dask,
         )
-    return ResonanceAnalysis(check, picks, transfer, track, rotation)
+    return ResonanceAnalysis(
+        check, picks, transfer, track, rotation, window_s=window_s if tracked else 0.0
+    )
 
 
 def longer_than(path: str, window_s: float) -> bool:
@@ -220,7 +259,8 @@ def analyse_record_files(
     )
     picks = pick_from_transfer(w.transfer, band_hz=band)
     read = f"window by window from disk ({window_s:g} s windows)"
-    return ResonanceAnalysis(check, picks, w.transfer, w.track(band_hz=band), w.angle_deg, read)
+    track = w.track(band_hz=band)
+    return ResonanceAnalysis(check, picks, w.transfer, track, w.angle_deg, read, window_s)
 
 
 def invert_picks(

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from seislvl.errors import ConfigError
 from seislvl.frequency import SensorLayout
 from seislvl.model import LVLConfig
-from seislvl.rotation.feet import FeetRotation, rotation_from_feet, transverse_axis
+from seislvl.rotation.feet import rotation_from_feet, transverse_axis
 from seislvl.rotation.ground_frame import GroundMotion, ground_motion_from_platform
 from seislvl.rotation.hp3 import HP3Record
 from seislvl.rotation.phase_velocity import PhaseVelocityFit, fit_phase_velocity
@@ -46,7 +46,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class PhaseVelocities:
-    """Eq. 20 fitted along each path of one record.
+    """Eq. 20 fitted along each path of one record (a :class:`seislvl.model.Result`).
 
     Attributes
     ----------
@@ -62,8 +62,9 @@ class PhaseVelocities:
         The ground motion recovered from it.
     feet
         From the feet (HP3 records; ``None`` for six recorded channels).
-    feet_rotation
-        The rotation from the feet the ``feet`` fit used (``None`` likewise).
+    source_azimuth_deg
+        The source azimuth the transverse axis was taken from (six recorded channels;
+        ``None`` for HP3 records, which know their source).
     """
 
     band_hz: tuple[float, float]
@@ -72,7 +73,7 @@ class PhaseVelocities:
     motion: LVLMotion
     ground_motion: GroundMotion
     feet: PhaseVelocityFit | None = None
-    feet_rotation: FeetRotation | None = None
+    source_azimuth_deg: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``feet`` (when known), ``sensors`` and ``ground``, each with
@@ -92,6 +93,35 @@ class PhaseVelocities:
             **self.ground_motion.to_dict(),
         }
         return out
+
+    def format_text(self) -> str:
+        """The velocity along each path, then the ground-frame inversion in one line."""
+        lo, hi = self.band_hz
+        feet = (
+            ""
+            if self.feet is None
+            else f"from the feet {self.feet.c_m_s:.1f} +- {self.feet.c_err_m_s:.1f} m/s, "
+        )
+        source = (
+            ""
+            if self.source_azimuth_deg is None
+            else f", source azimuth {self.source_azimuth_deg:g} deg"
+        )
+        s, g = self.sensors, self.ground
+        return (
+            f"band {lo:g}-{hi:g} Hz: phase velocity {feet}from the six sensors "
+            f"({self.motion.fs_hz:g} sps{source}) {s.c_m_s:.1f} +- {s.c_err_m_s:.1f} m/s, "
+            f"with the LVL response removed {g.c_m_s:.1f} +- {g.c_err_m_s:.1f} m/s\n"
+            f"{self.ground_motion.format_text()}"
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def plot(self, ax: Any = None) -> Any:
+        """Fig. 23 (lower) for the feet's fit, or the six sensors' fit without feet
+        (:meth:`seislvl.rotation.phase_velocity.PhaseVelocityFit.plot`); returns the Axes."""
+        return (self.feet if self.feet is not None else self.sensors).plot(ax=ax)
 
 
 def transverse_axis_from_azimuth(source_azimuth_deg: float) -> NDArray[np.float64]:
@@ -154,7 +184,7 @@ def phase_velocities_from_hp3(
     fit_ground = fit_phase_velocity(
         axis @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=band
     )
-    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground, fit_feet, feet)
+    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground, fit_feet)
 
 
 def phase_velocities_from_six_channels(
@@ -202,4 +232,6 @@ def phase_velocities_from_six_channels(
     fit_ground = fit_phase_velocity(
         axis @ ground.rotation_rate, ground.acceleration[2], fs, band_hz=band
     )
-    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground)
+    return PhaseVelocities(
+        band, fit_sensors, fit_ground, motion, ground, source_azimuth_deg=float(source_azimuth_deg)
+    )
