@@ -1,7 +1,6 @@
 """From records to resonances and ground (seislvl.records.analysis): the band check, picks,
 tracking, the window-by-window path, and the gate before the inversion."""
 
-import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
@@ -12,7 +11,6 @@ from seislvl.records import (
     invert_picks,
     longer_than,
     synthetic_lab_record,
-    track_to_dict,
 )
 
 
@@ -35,7 +33,7 @@ def test_picks_rotation_and_track_with_a_reference(fig14, record):
     assert len(a.track.start_times) == 3 and a.read is None
     d = a.to_dict()
     assert set(d) == {"band_check", "picks", "rotation_deg", "track"}
-    assert len(d["track"]["freq_hz"]) == 3
+    assert len(d["track"]["freq_hz"]) == 3 and d["track"] == a.track.to_dict()
     text = a.format_text().splitlines()
     assert text[0] == f"band check: {a.band_check.statement}" and str(a) == a.format_text()
     assert text[1].startswith("test sensor rotated") and text[2].startswith("resonance ")
@@ -96,17 +94,3 @@ def test_files_read_window_by_window_match_the_record_in_memory(fig14, record, t
     assert w.picks.freq_hz == pytest.approx(m.picks.freq_hz, abs=0.1)
     assert w.rotation_deg == pytest.approx(m.rotation_deg, abs=0.5)
     assert len(w.track.start_times) == 3 and "read" in w.to_dict()
-
-
-def test_track_to_dict_writes_unpicked_windows_as_none(fig14, record):
-    a = analyse_records(fig14, record.test, record.reference, window_s=300.0)
-    track = type(a.track)(
-        a.track.start_times,
-        np.where(np.arange(3)[:, None] == 1, np.nan, a.track.freq_hz),
-        a.track.direction_deg,
-        a.track.method,
-        ("", "gap", ""),
-    )
-    d = track_to_dict(track)
-    assert d["freq_hz"][1] == [None, None] and d["flags"] == ["", "gap", ""]
-    assert all(isinstance(t, str) for t in d["start_times"])

@@ -95,16 +95,11 @@ def run(args: argparse.Namespace) -> Result:
             x_azimuth_deg=0.0 if args.x_azimuth is None else args.x_azimuth,
         )
     check = write_lvl_inventory(export, args.output)
-    st = export.stage
     checks = [check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")]
     gain_err = max(c["max_gain_error"] for c in checks)
     phase_err = max(c["max_phase_error_deg"] for c in checks)
     lines = [
-        f"{cr.seed_id} with an LVL stage ({export.sensor}, {len(st.poles)} poles, "
-        f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
-        f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent at "
-        f"{export.poles_zeros.reference_hz:.2f} Hz)",
-        f"orientation: {export.orientation}",
+        *export.format_text().splitlines(),
         f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
         f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz",
     ]

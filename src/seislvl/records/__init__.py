@@ -8,7 +8,6 @@ from seislvl.records.analysis import (
     analyse_records,
     invert_picks,
     longer_than,
-    track_to_dict,
 )
 from seislvl.records.band import (
     BandCheck,
@@ -118,7 +117,6 @@ __all__ = [
     "rotate_horizontal",
     "synthetic_lab_record",
     "track_resonances",
-    "track_to_dict",
     "transfer_from_spectra",
     "unit_scale",
     "welch_cross_spectra",

@@ -32,7 +32,6 @@ __all__ = [
     "analyse_records",
     "invert_picks",
     "longer_than",
-    "track_to_dict",
 ]
 
 
@@ -82,7 +81,7 @@ class ResonanceAnalysis:
             out["read"] = self.read
         out["picks"] = None if self.picks is None else self.picks.to_dict()
         if self.track is not None:
-            out["track"] = track_to_dict(self.track)
+            out["track"] = self.track.to_dict()
         return out
 
     def format_text(self) -> str:
@@ -116,20 +115,6 @@ class ResonanceAnalysis:
 
     def __str__(self) -> str:
         return self.format_text()
-
-
-def track_to_dict(track: ResonanceTrack) -> dict[str, Any]:
-    """JSON-ready view of a track: start times as text, NaN (unpicked windows) as None."""
-
-    def plain(a: np.ndarray) -> list:
-        return np.where(np.isnan(a), None, a).tolist()
-
-    return {
-        "start_times": [str(t) for t in track.start_times],
-        "freq_hz": plain(track.freq_hz),
-        "scatter_hz": plain(track.scatter_hz),
-        "flags": list(track.flags),
-    }
 
 
 def _band_check(
