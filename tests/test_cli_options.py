@@ -9,7 +9,7 @@ import shlex
 import pytest
 
 from seislvl.cli import main
-from seislvl.cli.main import COMMANDS, build_parser
+from seislvl.cli.app import COMMANDS, build_parser
 
 
 def run(capsys, *argv):

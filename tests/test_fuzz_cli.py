@@ -5,7 +5,7 @@ The table below crosses every subcommand with bad numbers (NaN, infinities, out-
 negative, huge, not numbers), wrong types in configuration files, missing and unreadable
 inputs, non-UTF-8 files and unwritable outputs; the hypothesis tests throw generated text and
 numbers at the options and at ``--set``.  All run in process through
-:func:`seislvl.cli.main.main`.
+:func:`seislvl.cli.app.main`.
 """
 
 from __future__ import annotations

@@ -4,6 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from seislvl.cli.main import main
+from seislvl.cli.app import main
 
 sys.exit(main())

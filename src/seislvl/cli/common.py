@@ -61,7 +61,7 @@ class UsageError(SeislvlError):
 
 class Parser(argparse.ArgumentParser):
     """An argument parser that raises :class:`UsageError` instead of exiting, so that the
-    one error boundary (:func:`seislvl.cli.main.main`) reports it."""
+    one error boundary (:func:`seislvl.cli.app.main`) reports it."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
         raise UsageError(message)
