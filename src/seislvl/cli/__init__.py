@@ -5,8 +5,8 @@ path in :mod:`seislvl.cli.emit`."""
 
 from __future__ import annotations
 
-from seislvl.cli.common import FREQ_MAX_HZ
 from seislvl.cli.app import main
+from seislvl.cli.common import FREQ_MAX_HZ
 from seislvl.cli.synth_noise import SYNTH_MAX_SAMPLES
 from seislvl.cli.tf import TF_MAX_POINTS
 
