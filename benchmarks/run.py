@@ -12,6 +12,7 @@ for name in (
     "bench_forward.py",
     "bench_resonance.py",
     "bench_memory.py",
+    "bench_report.py",
 ):
     print(f"== {name}")
     sys.argv = [name]

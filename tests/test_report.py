@@ -121,18 +121,18 @@ def test_report_ran_on_the_real_data(report):
     assert "Real InSight data" in html and "Skipped" not in html
 
 
-def test_sections_without_the_file_say_why(tmp_path):
-    from seislvl.data import DataDir
-    from seislvl.report.build import Report, _decimation, _real_data_section
+def test_sections_without_the_file_say_why(tmp_path, monkeypatch):
+    from seislvl.report import reproduce
 
-    rep = Report(tmp_path)
-    empty = DataDir(tmp_path, "SEISLVL_DATA")
-    _decimation(rep, empty)
-    _real_data_section(rep, empty)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    monkeypatch.setenv("SEISLVL_DATA", str(empty))
+    rep = reproduce(tmp_path / "out", sections=["decimation"], figure_workers=0)
     (entry,) = rep.results["real_data"]["sections"]
     assert not entry["ran"] and "RESP.XB.ELYSE.65.EHU is not in" in entry["detail"]
     assert "SEISLVL_DATA" in entry["detail"]
     assert "decimation" not in rep.results
+    assert "Skipped: " in (tmp_path / "out" / "index.html").read_text()
 
 
 def test_sect_5_2_layout_sensitivity(report):
@@ -160,3 +160,67 @@ def test_inversion_table_shows_the_curve_not_a_best_point(report):
     html = (report / "index.html").read_text()
     assert "accepted kh_g [N/m]" in html and "best kh_g" not in html
     assert "Table 1 row 3, the run with kv_g drawn too" in html
+
+
+def test_every_difference_has_its_reason(report):
+    """Each paper value is shown as agrees/differs; a difference (and a statement that does
+    not hold) carries its explanation; the known ones are there."""
+    res = json.loads((report / "results.json").read_text())
+    assert res["unexplained"] == []
+    comps = res["comparisons"]
+    assert {c["status"] for c in comps} == {"agrees", "differs"}
+    for c in comps:
+        assert c["paper"]["source"] and c["paper"]["tolerance"] is not None
+        assert (c["status"] == "differs") == bool(c["explanation"])
+    fig14 = [c for c in comps if "fig14" in c["quantity"]]
+    assert fig14 and all(c["status"] == "differs" and "leg 3" in c["explanation"] for c in fig14)
+    fits = [c for c in comps if "(fig13)" in c["quantity"] or "(fig15)" in c["quantity"]]
+    assert len(fits) == 4 and all(c["status"] == "agrees" for c in fits)
+    for c in res["checks"]:
+        assert (c["status"] == "does not hold") == bool(c["explanation"])
+    (sing,) = res["transfer_matrix"]["default layout"]["singular"]
+    assert sing["freq_hz"] == pytest.approx(4.40, abs=0.01)
+    html = (report / "index.html").read_text()
+    assert "angular acceleration about Y" in html and "Paper and model" in html
+
+
+def test_run_metadata_and_contents(report):
+    res = json.loads((report / "results.json").read_text())
+    meta = res["metadata"]
+    assert meta["mode"] == "quick" and meta["seislvl_version"] == res["seislvl_version"]
+    assert meta["date_utc"].endswith("+00:00") and meta["command_line"]
+    assert {"numpy", "scipy", "matplotlib", "numba", "obspy", "jinja2"} <= set(meta["libraries"])
+    assert all(meta["data_files"].values()) and len(meta["data_files"]) == 3
+    assert meta["settings"]["quick"] is True
+    assert meta["sections"] == list(res["section_seconds"])
+    html = (report / "index.html").read_text()
+    assert "Contents" in html and 'href="#inversion"' in html and 'id="inversion"' in html
+    assert "command line" in html and "numpy" in html
+
+
+def test_one_section_with_its_progress_line(tmp_path, capsys):
+    from seislvl.report import reproduce
+
+    rep = reproduce(tmp_path / "one", quick=True, sections=["ground"], figure_workers=0)
+    err = capsys.readouterr().err
+    assert "reproduce: [1/1] ground:" in err
+    assert [s.name for s in rep.section_results] == ["ground"]
+    res = json.loads((rep.out_dir / "results.json").read_text())
+    assert (
+        "poulos_davis" in res and "table1" not in res and res["metadata"]["sections"] == ["ground"]
+    )
+
+
+def test_unknown_section_is_refused_before_anything_is_written(tmp_path):
+    import inspect
+
+    from seislvl.errors import ConfigError
+    from seislvl.report import reproduce
+
+    with pytest.raises(ConfigError) as err:
+        reproduce(tmp_path / "none", sections=["fig99"])
+    assert "table1" in str(err.value) and "layout-sensitivity" in str(err.value)
+    assert not (tmp_path / "none").exists()
+    params = inspect.signature(reproduce).parameters
+    assert params["sections"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert params["sections"].default is None and params["quick"].default is False

@@ -1,0 +1,179 @@
+"""The report's own composite figures, each drawn from data by a module-level function.
+
+Sections hand these functions (or those of :mod:`seislvl.plotting`) and their data to the
+renderer as :class:`seislvl.report.results.FigureSpec`; each returns a matplotlib Figure (or
+Axes) and computes no physics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+
+from seislvl.plotting import (
+    plot_layout_sensitivity,
+    plot_mode_shape,
+    plot_modes,
+    plot_rotation_fit,
+    plot_sweep,
+    plot_trade_off,
+)
+
+__all__ = [
+    "condition_figure",
+    "decimation_figure",
+    "histogram_figure",
+    "layout_figure",
+    "modes_figure",
+    "rotation_figure",
+    "sweeps_figure",
+    "trade_off_figure",
+    "transfer_figure",
+]
+
+
+def modes_figure(config: Any, modes: Any, title: str) -> Figure:
+    """Fig. 11: all modes and the two horizontal platform modes (top view)."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.3), layout="constrained")
+    plot_modes(modes, ax=axes[0], title=title)
+    i, j = modes.horizontal_pair()
+    plot_mode_shape(config, modes, i, ax=axes[1])
+    plot_mode_shape(config, modes, j, ax=axes[2])
+    return fig
+
+
+def sweeps_figure(sweeps: Sequence[Any], width_in: float) -> Figure:
+    """One panel per :class:`seislvl.model.Sweep` (Figs. 12 and 16)."""
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(width_in, 4), layout="constrained")
+    for ax, s in zip(np.atleast_1d(axes), sweeps, strict=True):
+        plot_sweep(s, ax=ax)
+    return fig
+
+
+def transfer_figure(panels: Sequence[dict[str, Any]]) -> Figure:
+    """Figs. 13-15: gain (top, the second curve offset down one decade as in the paper) and
+    phase (bottom) of the model's transfer functions, the measured peak frequencies (Table 1)
+    as dashed lines and the model's peaks as dots.
+
+    Each panel: ``title``, ``freq_hz`` and ``curves``, a list of dicts with ``label``,
+    ``values`` (complex), ``measured_hz`` and ``peak_hz``.
+    """
+    fig, axes = plt.subplots(
+        2,
+        len(panels),
+        figsize=(5 * len(panels), 6.2),
+        layout="constrained",
+        sharex="col",
+        gridspec_kw={"height_ratios": [2, 1]},
+    )
+    axes = np.atleast_2d(axes.T).T if len(panels) == 1 else axes
+    styles = (("tab:red", "-"), ("tab:purple", "--"))
+    for k, panel in enumerate(panels):
+        ax_g, ax_p = axes[0, k], axes[1, k]
+        f = np.asarray(panel["freq_hz"])
+        for n, (curve, (colour, ls)) in enumerate(zip(panel["curves"], styles, strict=False)):
+            h = np.asarray(curve["values"])
+            scale = 10.0 ** (-n)
+            ax_g.loglog(f, np.abs(h) * scale, color=colour, ls=ls, label=f"model {curve['label']}")
+            pk = curve["peak_hz"]
+            ax_g.plot(pk, np.interp(pk, f, np.abs(h)) * scale, "o", color=colour, ms=4)
+            ax_g.axvline(
+                curve["measured_hz"],
+                color=colour,
+                ls=":",
+                lw=1.0,
+                label=f"measured peak {curve['measured_hz']:g} Hz",
+            )
+            ax_p.semilogx(f, np.degrees(np.angle(h)), color=colour, ls=ls)
+            ax_p.axvline(curve["measured_hz"], color=colour, ls=":", lw=1.0)
+        ax_g.set_title(panel["title"], fontsize="small")
+        ax_g.set_ylabel("gain (second curve / 10)")
+        ax_g.grid(True, which="both", alpha=0.3)
+        ax_g.legend(fontsize="x-small")
+        ax_p.set_ylabel("phase [deg]")
+        ax_p.set_yticks([-180, -90, 0, 90, 180])
+        ax_p.set_xlabel("frequency [Hz]")
+        ax_p.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def condition_figure(
+    freq_hz: np.ndarray, conditions: dict[str, np.ndarray], singular_hz: dict[str, list[float]]
+) -> Figure:
+    """Condition number of the Eq. 22 matrix per layout, with its singular frequencies."""
+    fig, ax = plt.subplots(figsize=(6.5, 4), layout="constrained")
+    for name, cond in conditions.items():
+        (line,) = ax.loglog(freq_hz, cond, label=name)
+        for f in singular_hz.get(name, []):
+            ax.axvline(f, color=line.get_color(), ls=":", lw=1)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("condition number of T")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small", title="dotted: T singular", title_fontsize="x-small")
+    return fig
+
+
+def decimation_figure(
+    f_full: np.ndarray,
+    p_full: np.ndarray,
+    curves: Sequence[tuple[str, str, np.ndarray, np.ndarray]],
+) -> Figure:
+    """Sect. 6: PSD at 500 sps and after the two decimations (label, colour, f, PSD)."""
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    ax.semilogy(f_full, p_full, color="0.6", label="500 sps on the LVL")
+    for label, colour, f, p in curves:
+        ax.semilogy(f, p, color=colour, label=label)
+    ax.axvline(50, color="k", lw=0.8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD")
+    ax.legend(fontsize="small")
+    return fig
+
+
+def trade_off_figure(result: Any, title: str, published: dict | None = None) -> Figure:
+    """Fig. 21: a Monte Carlo inversion's kept draws and trade-off curve."""
+    ax = plot_trade_off(result, published=published)
+    ax.set_title(title, fontsize="small")
+    return ax.figure
+
+
+def histogram_figure(differences_hz: np.ndarray, limit_hz: float) -> Figure:
+    """Fig. 8: PSD pick minus transfer-function pick, with the paper's largest difference."""
+    fig, ax = plt.subplots(figsize=(5, 3.5), layout="constrained")
+    edge = max(0.4, float(np.max(np.abs(differences_hz), initial=0.0)) + 0.05)
+    ax.hist(differences_hz, bins=np.arange(-edge, edge + 1e-9, 0.05), color="tab:blue")
+    for x in (-limit_hz, limit_hz):
+        ax.axvline(x, color="k", ls="--", lw=0.8)
+    ax.set_xlabel("PSD pick - TF pick [Hz] (dashed: the paper's largest)")
+    ax.set_ylabel("windows x modes")
+    return fig
+
+
+def rotation_figure(
+    rate: np.ndarray, acceleration: np.ndarray, fs_hz: float, fits: dict[tuple, Any]
+) -> Figure:
+    """Fig. 23: band-passed vertical acceleration (top) and the rotation fit (bottom)."""
+    import scipy.signal
+
+    bands = list(fits)
+    fig, axes = plt.subplots(2, len(bands), figsize=(12, 6), layout="constrained", sharex="col")
+    t = np.arange(rate.size) / fs_hz
+    for k, b in enumerate(bands):
+        sos = scipy.signal.butter(5, b, btype="band", fs=fs_hz, output="sos")
+        axes[0, k].plot(t, scipy.signal.sosfiltfilt(sos, acceleration), color="k", lw=0.7)
+        axes[0, k].set_ylabel("vertical acceleration [m/s^2]")
+        axes[0, k].set_title(f"{b[0]:g}-{b[1]:g} Hz", fontsize="small")
+        plot_rotation_fit(rate, acceleration, fs_hz, fits[b], ax=axes[1, k])
+    return fig
+
+
+def layout_figure(rows: Sequence[dict]) -> Figure:
+    """Median transverse-rotation error per layout variant."""
+    return plot_layout_sensitivity(rows).figure

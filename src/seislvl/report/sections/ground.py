@@ -1,0 +1,261 @@
+"""Report sections on the ground: the Poulos & Davis numbers of Sect. 5.1.1 and the Monte Carlo
+inversions of Table 1 (Sect. 5.1.2, Eqs. 18-19, Fig. 21).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from seislvl.ground import (
+    MonteCarloResult,
+    Priors,
+    chi2,
+    fit_trade_off,
+    horizontal_frequencies,
+    monte_carlo,
+    plate_stiffness,
+    stiffness_ratio,
+    youngs_modulus_from_p_modulus_relation,
+    youngs_modulus_from_vs,
+)
+from seislvl.model import PRESETS, TABLE1, get_preset, kv_g_for_surface
+from seislvl.report.figures import trade_off_figure
+from seislvl.report.published import RESONANCE_SIGMA, paper_value, statement
+from seislvl.report.results import Context, SectionResult
+
+__all__ = ["ground_section", "inversion_section", "split_half"]
+
+
+def ground_section(ctx: Context) -> SectionResult:
+    """Sect. 5.1.1: Eq. 17 with the paper's density, wave speed, Poisson ratio and radius."""
+    sec = SectionResult("ground", "Sect. 5.1.1: Poulos & Davis (Eq. 17)")
+    rho = np.array(paper_value("poulos_davis.density").value)
+    speed = np.array(paper_value("poulos_davis.speed").value)
+    nu = float(paper_value("poulos_davis.nu").value)  # type: ignore[arg-type]
+    a = float(paper_value("poulos_davis.radius").value) / 100.0  # type: ignore[arg-type]
+    e = youngs_modulus_from_p_modulus_relation(rho, speed, nu)
+    e_s = youngs_modulus_from_vs(rho, speed, nu)
+    p = plate_stiffness(e, nu, radius_m=a)
+    ratio = float(stiffness_ratio(nu, radius_m=a))
+    sec.results["poulos_davis"] = {
+        "ratio": ratio,
+        "E_pa": e,
+        "E_from_vs_pa": e_s,
+        "kh_g_n_m": p.kh_n_m,
+        "c_g_n_m_rad": p.c_n_m_rad,
+    }
+    e_hi = float(paper_value("poulos_davis.youngs_modulus").value[1]) * 1e6  # type: ignore[index]
+    c_from_printed = float(plate_stiffness(e_hi, nu, radius_m=a).c_n_m_rad)
+    sec.compare("kh_g / C_g", paper_value("poulos_davis.ratio"), ratio)
+    sec.compare(
+        "E from rho V^2 (1+nu)(1-2nu)/(1-nu)",
+        paper_value("poulos_davis.youngs_modulus"),
+        (e[0] / 1e6, e[1] / 1e6),
+    )
+    sec.compare("kh_g range", paper_value("poulos_davis.kh_g"), tuple(p.kh_n_m))
+    sec.compare(
+        "C_g range",
+        paper_value("poulos_davis.c_g"),
+        tuple(p.c_n_m_rad),
+        f"Eq. 17 with the paper's own upper E = {e_hi / 1e6:g} MPa, a = {a * 100:g} cm and "
+        f"nu = {nu:g} gives C_g = {c_from_printed:.3g} N m/rad, which would print as 1.3e3; "
+        "the printed 1.4e3 does not follow from the printed inputs (a rounding in the paper).",
+    )
+    sec.text(
+        "The paper's E range for 'a shear wave velocity between 110 and 164 m/s' comes out of "
+        "the relation that takes rho V^2 as the P-wave modulus; the shear-wave relation gives "
+        "about three times more. The kh_g and C_g ranges follow from the paper's E range."
+    )
+    sec.table(
+        ["quantity", "paper", "seislvl"],
+        [
+            ["kh_g / C_g (a = 3 cm, nu = 0.22) [rad/m^2]", "1548", ratio],
+            [
+                "E, rho V^2 (1+nu)(1-2nu)/(1-nu) [MPa]",
+                "13.8-35.3",
+                f"{e[0] / 1e6:.1f}-{e[1] / 1e6:.1f}",
+            ],
+            [
+                "E, 2 rho Vs^2 (1+nu) [MPa]",
+                "(not in the paper)",
+                f"{e_s[0] / 1e6:.1f}-{e_s[1] / 1e6:.1f}",
+            ],
+            ["kh_g [N/m]", "8e5-2e6", f"{p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g}"],
+            ["C_g [N m/rad]", "5e2-1.4e3", f"{p.c_n_m_rad[0]:.3g}-{p.c_n_m_rad[1]:.3g}"],
+        ],
+    )
+    return sec
+
+
+def split_half(result: MonteCarloResult) -> dict[str, float | None]:
+    """Monte Carlo uncertainty of chi2_min, A and B: half the difference between the values
+    from the two halves of the kept draws (alternate draws, so each half is a random half
+    of the run).  None where a half has fewer than three accepted draws."""
+    out: dict[str, float | None] = {"chi2_min": None, "A_n_m": None, "B_n_m_rad": None}
+    if result.chi2.size < 6 or result.kh_g.ndim != 1:
+        return out
+    halves = []
+    for k in (0, 1):
+        c2 = result.chi2[k::2]
+        lo = float(c2.min())
+        acc = c2 <= lo + result.delta_chi2
+        t = None
+        if acc.sum() >= 3:
+            t = fit_trade_off(
+                result.kh_g[k::2][acc], result.c_g[k::2][acc], np.exp(-0.5 * (c2[acc] - lo))
+            )
+        halves.append((lo, t))
+    out["chi2_min"] = abs(halves[0][0] - halves[1][0]) / 2
+    if halves[0][1] is not None and halves[1][1] is not None:
+        out["A_n_m"] = abs(halves[0][1].a_n_m - halves[1][1].a_n_m) / 2
+        out["B_n_m_rad"] = abs(halves[0][1].b_n_m_rad - halves[1][1].b_n_m_rad) / 2
+    return out
+
+
+def _log_range(result: MonteCarloResult, name: str) -> str:
+    """The accepted draws' range of one parameter, as 'low-high' (or '-')."""
+    r = result.summary().get(f"accepted_log10_{name}_range")
+    return "-" if not r else f"{10 ** r[0]:.2g}-{10 ** r[1]:.2g}"
+
+
+def _pm(value: float | None, err: float | None, fmt: str = ".3g") -> str:
+    if value is None or not np.isfinite(value):
+        return "-"
+    return f"{value:{fmt}}" + ("" if err is None else f" +- {err:.2g}")
+
+
+def inversion_section(ctx: Context) -> SectionResult:
+    """Sect. 5.1.2: Monte Carlo inversions of every Table 1 row, kv_g fixed and drawn."""
+    sec = SectionResult("inversion", "Sect. 5.1.2: Table 1 inversions")
+    draws, draws_free = ctx.settings.inversion_draws, ctx.settings.inversion_draws_kv_free
+    sigma = float(RESONANCE_SIGMA.value)  # type: ignore[arg-type]
+    published = {
+        PRESETS[n].measured.number: (n, PRESETS[n].config.kh_g[0], PRESETS[n].config.c_g[0])
+        for n in ("fig13", "fig15")
+    }
+    rows, results, curve_checks = [], [], []
+    fig21 = None
+    delta = float("nan")
+    for row in TABLE1:
+        preset = get_preset(f"table1-{row.number}")
+        data = (row.fx_hz, row.fy_hz)
+        fixed = monte_carlo(
+            preset.config, data, draws=draws, seed=row.number, progress=False, sigma_hz=sigma
+        )
+        free = monte_carlo(
+            preset.config,
+            data,
+            draws=draws_free,
+            seed=row.number,
+            progress=False,
+            sigma_hz=sigma,
+            priors=Priors(kv_g=(1e5, 1e8)),
+        )
+        mc = split_half(fixed)
+        delta = fixed.delta_chi2
+        entry: dict[str, Any] = {
+            "row": row.number,
+            "kv_g_fixed": fixed.summary(),
+            "kv_g_free": free.summary(),
+            "monte_carlo_uncertainty": mc,
+        }
+        note = ""
+        t = fixed.trade_off
+        if t is not None:
+            acc = fixed.accepted
+            resid = t.residual(fixed.kh_g[acc], fixed.c_g[acc])
+            span = np.log10(fixed.kh_g[acc].max() / fixed.kh_g[acc].min())
+            curve_checks.append((row.number, float(np.max(np.abs(resid))), float(span)))
+        if row.number in published and t is not None:
+            name, kh, cg = published[row.number]
+            f = horizontal_frequencies(preset.config, [kh], [cg], preset.config.kv_g[0])
+            c2 = float(chi2(f, data, sigma)[0])
+            resid = t.residual(kh, cg)
+            inside = fixed.contains(c2)
+            entry["published_fit"] = {
+                "preset": name,
+                "kh_g": kh,
+                "c_g": cg,
+                "trade_off_residual": resid,
+                "chi2": c2,
+                "in_95_percent_region": inside,
+            }
+            note = (
+                f"{name} fit: A/kh + B/C - 1 = {resid:+.3f}, chi2 = {c2:.2g} "
+                f"({'inside' if inside else 'outside'} the 95 % region)"
+            )
+        results.append(entry)
+        rows.append(
+            [
+                row.number,
+                row.surface,
+                f"{row.fx_hz}/{row.fy_hz}",
+                preset.config.kv_g[0],
+                _pm(fixed.chi2_min, mc["chi2_min"], ".2g"),
+                _pm(t.a_n_m if t else None, mc["A_n_m"]),
+                _pm(t.b_n_m_rad if t else None, mc["B_n_m_rad"]),
+                free.chi2_min,
+                int(fixed.accepted.sum()),
+                _log_range(fixed, "kh_g"),
+                _log_range(fixed, "c_g"),
+                _log_range(free, "kv_g"),
+                note,
+            ]
+        )
+        if row.number == 3:
+            fig21 = free
+    sec.results["table1_inversions"] = results
+    sec.text(
+        f"{draws:,} log-uniform draws per row (kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, shared "
+        f"by the feet), sigma = {sigma:g} Hz (Eq. 18); first with kv_g fixed by surface "
+        f"({kv_g_for_surface('Floor coating'):.3g} N/m on hard floors, "
+        f"{kv_g_for_surface('Sand'):.3g} N/m on sand), then with kv_g drawn too (1e5-1e8 N/m, "
+        f"{draws_free:,} draws). The paper drew one million times. With the centre of gravity "
+        "in the attachment plane kv_g hardly matters, so both fit alike; a split between the "
+        "two measured frequencies comes only from the unequal leg lengths, since the feet "
+        "share their ground parameters here. Any best point is one of many on the trade-off "
+        "curve A/kh_g + B/C_g = 1: the data fix the curve, not the point, so the table gives "
+        f"the curve (A, B) and the ranges the accepted draws span (chi2 <= chi2_min + "
+        f"{delta:.3g}), not a best point, which moves by up to 100x between runs. The "
+        "+- after chi2_min, A and B is the Monte Carlo uncertainty of this run (half the "
+        "difference between the two halves of the draws). For rows 1 and 6 the paper's fits "
+        "are compared with the curve (0 = on it)."
+    )
+    sec.table(
+        [
+            "row",
+            "surface",
+            "measured [Hz]",
+            "kv_g fixed",
+            "chi2_min",
+            "A [N/m]",
+            "B [N m/rad]",
+            "chi2_min kv free",
+            "accepted draws",
+            "accepted kh_g [N/m]",
+            "accepted C_g [N m/rad]",
+            "accepted kv_g (free)",
+            "published fit",
+        ],
+        rows,
+    )
+    worst = max(c[1] for c in curve_checks)
+    narrowest = min(c[2] for c in curve_checks)
+    sec.check(
+        statement("eq19.trade_off"),
+        worst < 0.1 and narrowest > 0.3,
+        f"every row's accepted draws lie within {100 * worst:.1f} % of their fitted curve "
+        f"(|A/kh + B/C - 1|) and span at least {narrowest:.2f} decades of kh_g",
+        "The accepted draws do not follow one curve A/kh + B/C = 1.",
+    )
+    if fig21 is not None:
+        sec.figure(
+            "fig21_trade_off.png",
+            "Fig. 21 analogue: Table 1 row 3, the run with kv_g drawn too",
+            trade_off_figure,
+            fig21,
+            "Table 1 row 3 (CNES sand), kv_g drawn too: Fig. 21 analogue",
+        )
+    return sec

@@ -1,0 +1,76 @@
+"""Rendering: figures drawn in a helper process or here, the HTML from its template, and
+results.json (seislvl.report.render)."""
+
+import json
+
+import numpy as np
+
+from seislvl.report import PaperValue, SectionResult, statement
+from seislvl.report.figures import histogram_figure
+from seislvl.report.render import FigureRenderer, render_html, write_json
+from seislvl.report.results import FigureSpec
+
+
+def test_json_has_no_nan_and_plain_lists(tmp_path):
+    write_json(
+        tmp_path / "r.json",
+        {"a": np.array([1.0, np.nan]), "b": np.float64(np.inf), "c": {"d": (np.int64(2), 3.5)}},
+    )
+    assert json.loads((tmp_path / "r.json").read_text()) == {
+        "a": [1.0, None],
+        "b": None,
+        "c": {"d": [2, 3.5]},
+    }
+
+
+def _specs(n):
+    rng = np.random.default_rng(0)
+    return [
+        FigureSpec(f"h{k}.png", f"h{k}", histogram_figure, (rng.normal(0, 0.1, 50), 0.3))
+        for k in range(n)
+    ]
+
+
+def test_figures_in_this_process_and_in_the_helper(tmp_path):
+    for workers in (0, 1):
+        out = tmp_path / str(workers)
+        out.mkdir()
+        with FigureRenderer(out, workers=workers) as r:
+            assert r.parallel == (workers > 0)
+            for spec in _specs(5):
+                r.submit(spec)
+        assert r.written == [f"h{k}.png" for k in range(5)]  # submission order
+        assert all((out / f"h{k}.png").stat().st_size > 5000 for k in range(5))
+
+
+def test_helper_runs_other_work(tmp_path):
+    with FigureRenderer(tmp_path, workers=1) as r:
+        fut = r.call(sorted, [3, 1, 2])
+        assert fut is not None and fut.result() == [1, 2, 3]
+    with FigureRenderer(tmp_path, workers=0) as r:
+        assert r.call(sorted, [1]) is None  # no helper: the caller runs it
+
+
+def test_html_marks_a_difference_without_a_reason(tmp_path):
+    sec = SectionResult("demo", "Demo section")
+    sec.text("a <b> paragraph")
+    sec.table(["x", "y"], [[1.23456, float("nan")]])
+    v = PaperValue("v", "10", "Hz", "Table 9")
+    sec.compare("explained", v, 20.0, "because")
+    sec.compare("silent", v, 20.0)
+    sec.check(statement("sect6.decimation"), True, "evidence")
+    render_html(
+        tmp_path / "index.html",
+        title="T",
+        metadata=[("mode", "quick")],
+        sections=[("model", sec)],
+        stages=("model",),
+        real_data={"data_dir": None, "source": None, "sections": []},
+    )
+    html = (tmp_path / "index.html").read_text()
+    assert "a &lt;b&gt; paragraph" in html  # escaped
+    assert "<td>1.235</td><td></td>" in html
+    assert 'href="#demo"' in html and "Contents" in html and "mode" in html
+    assert "because" in html and "(no explanation)" in html and 'class="unexplained"' in html
+    assert "0 values agree and 2 differ" in html and "1 without an explanation" in html
+    assert "Real InSight data" in html
