@@ -29,7 +29,7 @@ from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
 from seislvl.errors import DataError
 from seislvl.io_safe import check_output_dir, replace_dir
-from seislvl.report.registry import STAGES, section, select_sections
+from seislvl.report.registry import SECTIONS, STAGES, section, select_sections
 from seislvl.report.render import FigureRenderer, draw_figure, render_html, write_json
 from seislvl.report.results import Context, FigureSpec, SectionResult, Settings
 
@@ -39,6 +39,7 @@ __all__ = ["LIBRARIES", "Report", "reproduce", "run_metadata", "run_section_by_n
 LIBRARIES = ("numpy", "scipy", "matplotlib", "numba", "obspy", "jinja2", "emcee")
 
 _TITLE = f"seislvl {__version__}: reproduction of Fayon et al. (2018)"
+_STAGE_OF = {s.name: s.stage for s in SECTIONS}
 
 
 @dataclass
@@ -74,7 +75,6 @@ class Report:
     section_results: list[SectionResult] = field(default_factory=list)
     metadata: list[tuple[str, str]] = field(default_factory=list)
     figure_workers: int = 1
-    _stages: dict[str, str] = field(default_factory=dict, repr=False)
 
     @property
     def index_html(self) -> Path:
@@ -87,7 +87,7 @@ class Report:
             self.index_html,
             title=_TITLE,
             metadata=self.metadata,
-            sections=[(self._stages.get(s.name, ""), s) for s in self.section_results],
+            sections=[(_STAGE_OF.get(s.name, ""), s) for s in self.section_results],
             stages=STAGES,
             real_data=self.results.get("real_data", _real_data_entry(None, self.real_data)),
         )
@@ -302,7 +302,6 @@ def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
         renderer.wait()
     for sec in chosen:  # report order
         result = done[sec.name]
-        rep._stages[sec.name] = sec.stage
         rep.section_results.append(result)
         clash = set(result.results) & set(rep.results)
         if clash:

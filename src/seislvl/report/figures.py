@@ -16,6 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import FormatStrFormatter, NullFormatter
 
 from seislvl.plotting import (
     plot_layout_sensitivity,
@@ -94,6 +95,9 @@ def transfer_figure(panels: Sequence[dict[str, Any]]) -> Figure:
             ax_p.semilogx(f, np.degrees(np.angle(h)), color=colour, ls=ls)
             ax_p.axvline(curve["measured_hz"], color=colour, ls=":", lw=1.0)
         ax_g.set_title(panel["title"], fontsize="small")
+        ax_g.tick_params(labelbottom=False)
+        ax_p.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+        ax_p.xaxis.set_minor_formatter(NullFormatter())
         ax_g.set_ylabel("gain (second curve / 10)")
         ax_g.grid(True, which="both", alpha=0.3)
         ax_g.legend(fontsize="x-small")

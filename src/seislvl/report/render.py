@@ -81,44 +81,50 @@ class FigureRenderer:
         self.written: list[str] = []
         self.seconds_waited = 0.0
         self._pool: ProcessPoolExecutor | None = None
-        self._futures: list[tuple[FigureSpec, Future[str]]] = []
+        self._failed = False
+        self._queue: list[tuple[FigureSpec, Future[str] | str]] = []
 
     def __enter__(self) -> FigureRenderer:
-        if self.workers > 0:
+        return self
+
+    def _start(self) -> None:
+        """Start the helper on first use (a run without figures never starts one)."""
+        if self._pool is None and self.workers > 0 and not self._failed:
             try:
                 self._pool = ProcessPoolExecutor(
                     max_workers=self.workers, mp_context=multiprocessing.get_context(start_method())
                 )
             except (OSError, ValueError):  # no processes here: draw in this one
-                self._pool = None
-        return self
+                self._failed = True
 
     @property
     def parallel(self) -> bool:
-        """Whether a helper process is running."""
-        return self._pool is not None
+        """Whether figures and :meth:`call` go to a helper process."""
+        return self.workers > 0 and not self._failed
 
     def call(self, fn: Any, *args: Any) -> Future[Any] | None:
         """Run ``fn(*args)`` (module-level, picklable) in the helper, ahead of the figures
         queued after it; None without a helper (the caller then runs it itself)."""
+        self._start()
         if self._pool is None:
             return None
         try:
             return self._pool.submit(fn, *args)
         except (BrokenProcessPool, RuntimeError):
-            self._pool = None
+            self._pool, self._failed = None, True
             return None
 
     def submit(self, spec: FigureSpec) -> None:
         """Queue one figure (or draw it now without a helper)."""
         path = str(self.out_dir / spec.name)
+        self._start()
         if self._pool is not None:
             try:
-                self._futures.append((spec, self._pool.submit(draw_figure, spec, path)))
+                self._queue.append((spec, self._pool.submit(draw_figure, spec, path)))
                 return
             except (BrokenProcessPool, RuntimeError):
-                self._pool = None
-        self.written.append(draw_figure(spec, path))
+                self._pool, self._failed = None, True
+        self._queue.append((spec, draw_figure(spec, path)))
 
     def wait(self) -> list[str]:
         """Wait for the queued figures; returns the names written, in submission order.
@@ -128,19 +134,21 @@ class FigureRenderer:
         """
         t0 = time.perf_counter()
         names: dict[int, str] = {}
-        for k in range(len(self._futures) - 1, -1, -1):
-            spec, fut = self._futures[k]
-            if fut.cancel():
+        for k in range(len(self._queue) - 1, -1, -1):
+            spec, item = self._queue[k]
+            if isinstance(item, str):
+                names[k] = item
+            elif item.cancel():
                 names[k] = draw_figure(spec, str(self.out_dir / spec.name))
-        for k, (spec, fut) in enumerate(self._futures):
+        for k, (spec, item) in enumerate(self._queue):
             if k in names:
                 continue
             try:
-                names[k] = fut.result()
+                names[k] = item.result()  # type: ignore[union-attr]
             except BrokenProcessPool:  # the helper died: draw the rest here
                 names[k] = draw_figure(spec, str(self.out_dir / spec.name))
         self.written += [names[k] for k in sorted(names)]
-        self._futures.clear()
+        self._queue.clear()
         self.seconds_waited += time.perf_counter() - t0
         return self.written
 
