@@ -3,7 +3,18 @@ page from a jinja2 template."""
 
 from __future__ import annotations
 
-from seislvl.report.build import LIBRARIES, Report, reproduce, run_metadata
+from seislvl.report.build import LIBRARIES, Report, reproduce, run_metadata, run_section_by_name
+from seislvl.report.figures import (
+    condition_figure,
+    decimation_figure,
+    histogram_figure,
+    layout_figure,
+    modes_figure,
+    rotation_figure,
+    sweeps_figure,
+    trade_off_figure,
+    transfer_figure,
+)
 from seislvl.report.published import (
     PUBLISHED,
     RESONANCE_SIGMA,
@@ -17,7 +28,23 @@ from seislvl.report.published import (
     statement,
     table1_value,
 )
-from seislvl.report.registry import SECTIONS, STAGES, Section, section_names, select_sections
+from seislvl.report.registry import (
+    SECTIONS,
+    STAGES,
+    Section,
+    section,
+    section_names,
+    select_sections,
+)
+from seislvl.report.render import (
+    DPI,
+    FigureRenderer,
+    draw_figure,
+    json_default,
+    render_html,
+    start_method,
+    write_json,
+)
 from seislvl.report.results import (
     Check,
     Comparison,
@@ -33,6 +60,7 @@ from seislvl.report.results import (
 )
 
 __all__ = [
+    "DPI",
     "LIBRARIES",
     "PUBLISHED",
     "RESONANCE_SIGMA",
@@ -43,6 +71,7 @@ __all__ = [
     "Check",
     "Comparison",
     "Context",
+    "FigureRenderer",
     "FigureSpec",
     "Heading",
     "PaperStatement",
@@ -54,14 +83,30 @@ __all__ = [
     "SectionResult",
     "Settings",
     "Table",
+    "condition_figure",
+    "decimation_figure",
+    "draw_figure",
     "half_unit",
+    "histogram_figure",
+    "json_default",
     "ladder_value",
+    "layout_figure",
+    "modes_figure",
     "paper_value",
     "percent",
+    "render_html",
     "reproduce",
+    "rotation_figure",
     "run_metadata",
+    "run_section_by_name",
+    "section",
     "section_names",
     "select_sections",
+    "start_method",
     "statement",
+    "sweeps_figure",
     "table1_value",
+    "trade_off_figure",
+    "transfer_figure",
+    "write_json",
 ]
