@@ -326,7 +326,7 @@ class Settings:
     def for_mode(cls, quick: bool) -> Settings:
         """The quick or the full sizes."""
         if quick:
-            return cls(True, 13, 800, 50_000, 25_000, 1, 40, 10, 12)
+            return cls(True, 13, 800, 30_000, 15_000, 1, 40, 10, 10)
         return cls(False, 41, 2400, 1_000_000, 200_000, 2, 200, 30, 60)
 
     def to_dict(self) -> dict[str, Any]:
