@@ -21,7 +21,7 @@ def register(subparsers: Any) -> None:
         "results.json and the figures; a 'Real InSight data' table lists which sections ran "
         "on the real files and which were skipped, and why. DIR is replaced as a whole and "
         "must be empty or a previous report.",
-        example="seislvl reproduce --quick -o report",
+        example="seislvl reproduce --quick --section ground -o report",
         handler=run,
         outputs={"output": "dir"},
     )
@@ -37,6 +37,15 @@ def register(subparsers: Any) -> None:
         action="store_true",
         help="coarser sweeps, fewer draws, shorter records (default: the full report)",
     )
+    from seislvl.report import section_names
+
+    p.add_argument(
+        "--section",
+        action="append",
+        metavar="NAME",
+        help="build only this section (repeat for several; default all): "
+        + ", ".join(section_names()),
+    )
     add_data_arg(p)
 
 
@@ -44,7 +53,7 @@ def run(args: argparse.Namespace) -> Result:
     """The report, built by :func:`seislvl.report.reproduce`."""
     from seislvl.report import reproduce
 
-    rep = reproduce(args.output, quick=args.quick, data=args.data)
+    rep = reproduce(args.output, quick=args.quick, data=args.data, sections=args.section)
     return Result(
         written=[
             Written(rep.index_html, "the report"),
