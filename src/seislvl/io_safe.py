@@ -79,6 +79,8 @@ def check_output_path(path: str | os.PathLike[str], field: str = "output") -> Pa
     p = Path(text)
     if p.is_dir():
         raise _fail(field, text, "a file name (this is an existing folder)")
+    if p.exists() and not p.is_file():
+        raise _fail(field, text, "a regular file (this is a device, pipe or socket)")
     if p.exists() and not os.access(p, os.W_OK):
         raise _fail(field, text, "a writable file (this one is read-only)")
     _check_parent(p.parent, field, text)
@@ -163,10 +165,15 @@ def atomic_path(path: str | os.PathLike[str], field: str = "output") -> Iterator
     Raises
     ------
     DataError
-        If no file can be created in the target's folder, or writing it fails with an
+        If no file can be created in the target's folder, the target is not a regular file
+        (a device such as /dev/null, a pipe, a socket), or writing it fails with an
         :class:`OSError` (a full disk, for instance).
     """
-    target = Path(os.fspath(path))
+    # a link is written through (its target is replaced, not the link); a device, pipe or
+    # socket is refused: renaming a file onto it would replace the special file itself
+    target = Path(os.path.realpath(os.fspath(path)))
+    if target.exists() and not target.is_file():
+        raise _fail(field, path, "a regular file (this is a device, pipe or socket)")
     parent = target.parent
     try:
         fd, tmp = tempfile.mkstemp(
