@@ -238,3 +238,14 @@ def test_a_library_result_is_emitted_through_its_protocol(capsys):
     assert capsys.readouterr().out == t.format_text() + "\n"
     emit(Result.of(t), argparse.Namespace(json=True))
     assert json.loads(capsys.readouterr().out) == t.to_dict()
+
+
+@pytest.mark.parametrize("value", ["-1e4", "-1.5E-2", "-3"])
+def test_negative_numbers_in_e_notation_are_values(capsys, value):
+    """``--min -1e4`` is a value that the range check refuses by name, not a missing
+    argument."""
+    from seislvl.cli import main
+
+    code = main(["sweep", "kh_g", "--min", value])
+    err = capsys.readouterr().err
+    assert code == 2 and "--min" in err and "expected one argument" not in err

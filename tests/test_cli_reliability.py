@@ -253,14 +253,14 @@ def test_reproduce_one_section(capsys, tmp_path):
     """``reproduce --section NAME`` builds only the named sections (the metadata says which)
     and an unknown name is one error line naming the valid ones, with nothing written."""
     out_dir = tmp_path / "rep"
-    code, out, err = run(
-        capsys, "reproduce", "--section", "ground", "--section", "table1", "-o", str(out_dir)
-    )
+    code, out, err = run(capsys, "reproduce", "--section", "ground", "table1", "-o", str(out_dir))
     assert code == 0, err
     res = json.loads((out_dir / "results.json").read_text())
     assert res["metadata"]["sections"] == ["table1", "ground"]  # report order
     assert "poulos_davis" in res and "inversion" not in res
     assert f"wrote {out_dir / 'index.html'}" in out
+    code, out, err = run(capsys, "reproduce", "--section", "ladder", "-o", str(out_dir))
+    assert code == 0 and f"wrote {out_dir / 'fig10_ladder.png'}: figure" in out
     bad = tmp_path / "bad"
     code, out, err = run(capsys, "reproduce", "--section", "nope", "-o", str(bad))
     assert _one_error_line(code, out, err) and "layout-sensitivity" in err

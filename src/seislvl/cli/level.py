@@ -20,7 +20,7 @@ def register(subparsers: Any) -> None:
         help="leg lengths that level the platform on a slope",
         description="The three leg lengths that level the platform on a ground sloping by "
         "the given angles (an error beyond 15 degrees or the actuators' stroke).",
-        example="seislvl level --tilt-x 15 --tilt-y 5",
+        example="seislvl level --tilt-x 10 --tilt-y 5",
         handler=run,
     )
     p.add_argument(

@@ -41,7 +41,8 @@ def register(subparsers: Any) -> None:
 
     p.add_argument(
         "--section",
-        action="append",
+        action="extend",
+        nargs="+",
         metavar="NAME",
         help="build only this section (repeat for several; default all): "
         + ", ".join(section_names()),
@@ -58,5 +59,6 @@ def run(args: argparse.Namespace) -> Result:
         written=[
             Written(rep.index_html, "the report"),
             Written(rep.out_dir / "results.json", "the report's numbers"),
+            *(Written(f, "figure") for f in sorted(rep.out_dir.glob("*.png"))),
         ]
     )

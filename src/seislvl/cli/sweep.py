@@ -73,8 +73,8 @@ def _values(args: argparse.Namespace) -> np.ndarray:
     values = default_sweep_values(args.parameter, n=args.n)
     if args.min is None and args.max is None:
         return values
-    lo = values[0] if args.min is None else args.min
-    hi = values[-1] if args.max is None else args.max
+    lo = float(values[0] if args.min is None else args.min)
+    hi = float(values[-1] if args.max is None else args.max)
     log = SWEEP_PARAMETERS[args.parameter][3]
     if log and (lo <= 0 or hi <= 0):
         raise refuse("--min/--max", (lo, hi), f"> 0 for {args.parameter} (log-spaced)")
