@@ -153,3 +153,20 @@ def test_result_protocol_shared_and_per_foot(fig13):
     ax = p.plot()
     assert len(ax.collections) == 6  # kept and accepted draws of each foot
     plt.close(ax.figure)
+
+
+def test_a_misfit_is_said_not_hidden():
+    """Frequencies no drawn ground can give: no draw is kept, ``fits_data`` is False and
+    the text says the model does not fit, instead of '0 accepted' of a best point; a good
+    fit says it fits and names the trade-off curve."""
+    from seislvl.ground import monte_carlo
+    from seislvl.model import get_preset
+
+    c = get_preset("table1-3").config
+    bad = monte_carlo(c, (9000.0, 9000.0), draws=2000, seed=0, progress=False)
+    text = bad.format_text()
+    assert not bad.to_dict()["fits_data"] and "does not fit these frequencies" in text
+    assert "no draw kept" in text and "0 accepted" not in text
+    good = monte_carlo(c, (34.8, 34.0), draws=20000, seed=0, progress=False)
+    assert good.to_dict()["fits_data"] and "does not fit" not in good.format_text()
+    assert "the data fix the curve" in good.format_text()

@@ -147,6 +147,12 @@ class MonteCarloResult:
         """Likelihood weights ``exp(-(chi2 - chi2_min)/2)`` of the kept draws."""
         return np.exp(-0.5 * (self.chi2 - self.chi2_min))
 
+    @property
+    def fit_limit(self) -> float:
+        """95 % point of chi2 for the number of data: 5.991 for the two frequencies, 9.488
+        with the two azimuths too.  ``chi2_min`` above it: the model does not fit."""
+        return 5.991 if self.directions_deg is None else 9.488
+
     def contains(self, chi2_value: float) -> bool:
         """Whether a parameter set with this chi2 lies in the acceptance region."""
         return chi2_value <= self.chi2_min + self.delta_chi2
@@ -168,6 +174,7 @@ class MonteCarloResult:
             "chi2_min": self.chi2_min,
             "best": {k: np.asarray(v).tolist() for k, v in self.best.items()},
             "n_accepted": int(acc.sum()),
+            "fits_data": bool(self.chi2_min <= self.fit_limit),
         }
         for name in ("kh_g", "c_g"):
             if acc.any():
@@ -195,7 +202,11 @@ class MonteCarloResult:
         lines = [
             f"{self.n_draws} draws, data {self.data_hz[0]:.2f}/{self.data_hz[1]:.2f} Hz, "
             f"sigma {self.sigma_hz} Hz{directions}: chi2_min = {self.chi2_min:.3g}, "
-            f"{d['n_accepted']} accepted (chi2 <= chi2_min + {self.delta_chi2})"
+            + (
+                f"{d['n_accepted']} accepted (chi2 <= chi2_min + {self.delta_chi2})"
+                if d["n_accepted"]
+                else "no draw kept (each had chi2 above the keep limit of 50)"
+            )
         ]
         best = ", ".join(
             f"{k} = " + "/".join(f"{x:.3g}" for x in np.atleast_1d(v)) for k, v in self.best.items()
@@ -203,16 +214,26 @@ class MonteCarloResult:
         lines.append(f"best: {best}")
         if self.trade_off is not None:
             lines.append(self.trade_off.format_text())
-        if d["accepted_log10_kh_g_range"] is None:
+        misfit = "frequencies" if self.directions_deg is None else "frequencies and azimuths"
+        if not d["fits_data"]:
             lines.append(
-                "no draw came within keep_chi2: the model cannot fit these frequencies here"
+                f"the model does not fit these {misfit}: chi2_min {self.chi2_min:.3g} > "
+                f"{self.fit_limit} (95 % of chi2 for the data); the accepted draws are only "
+                "the least bad of the drawn ranges, not an estimate"
             )
-        else:
+        if d["accepted_log10_kh_g_range"] is not None:
             lo, hi = d["accepted_log10_kh_g_range"]
-            lines.append(
-                f"accepted kh_g spans 10^{lo:.2f}-10^{hi:.2f} N/m: the data fix the curve, "
-                "not the point on it"
+            tail = (
+                "the data fix the curve, not the point on it"
+                if self.trade_off is not None
+                else "the data do not fix kh_g"
             )
+            lines.append(f"accepted kh_g spans 10^{lo:.2f}-10^{hi:.2f} N/m: {tail}")
+            if d["n_accepted"] < 20:
+                lines.append(
+                    f"only {d['n_accepted']} accepted draws: the region is sampled too thinly "
+                    "to describe it (draw more)"
+                )
         return "\n".join(lines)
 
     def __str__(self) -> str:
