@@ -93,3 +93,25 @@ def test_phase_velocity_fit_protocol(far):
     assert math.isnan(bare.fs_hz) and bare.order == 5
     with pytest.raises(ConfigError, match="no records"):
         bare.plot()
+
+
+def test_a_fit_that_is_not_a_phase_velocity_is_flagged():
+    """Eq. 20's sign reversed gives c < 0, and a rotation unrelated to the acceleration a
+    small correlation: both are flagged with the reason, in the text and the JSON; a
+    proportional pair is reliable."""
+    import json
+
+    rng = np.random.default_rng(0)
+    fs = 100.0
+    a = rng.normal(size=4000)
+    good = fit_phase_velocity(a / 150.0, a, fs, band_hz=(10.0, 20.0))
+    assert good.reliable and good.correlation == pytest.approx(1.0)
+    assert good.c_m_s == pytest.approx(150.0)
+    flipped = fit_phase_velocity(-a / 150.0, a, fs, band_hz=(10.0, 20.0))
+    assert not flipped.reliable and "c < 0" in flipped.problem
+    noise = fit_phase_velocity(a / 150.0 + rng.normal(size=a.size) / 20.0, a, fs,
+                               band_hz=(10.0, 20.0))  # fmt: skip
+    assert noise.c_m_s > 0 and abs(noise.correlation) < 0.7 and not noise.reliable
+    assert "not a phase velocity" in noise.format_text()
+    d = json.loads(json.dumps(noise.to_dict(), allow_nan=False))
+    assert d["reliable"] is False and "correlation" in d["problem"]

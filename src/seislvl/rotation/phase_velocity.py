@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError
 
-__all__ = ["PhaseVelocityFit", "band_pass", "fit_phase_velocity"]
+__all__ = ["MIN_CORRELATION", "PhaseVelocityFit", "band_pass", "fit_phase_velocity"]
 
 
 def band_pass(
@@ -53,6 +53,10 @@ def band_pass(
     return scipy.signal.sosfiltfilt(sos, np.asarray(x, dtype=float), axis=-1)
 
 
+#: Below this correlation of rotation rate and acceleration a fit of Eq. 20 is flagged.
+MIN_CORRELATION = 0.7
+
+
 @dataclass(frozen=True)
 class PhaseVelocityFit:
     """Least-squares fit of Eq. 20 in one band.
@@ -71,6 +75,10 @@ class PhaseVelocityFit:
     rotation_rate, vertical_acceleration
         The records that were fitted, before the band-pass, (n,) [rad/s, m/s^2]; None when
         not kept.  Used by :meth:`plot`.
+    correlation
+        Correlation coefficient of the band-passed rotation rate and acceleration (NaN when
+        not computed).  Eq. 20 makes them proportional: a small one means it does not hold
+        in the band, and ``c`` is then not a phase velocity.
     """
 
     c_m_s: float
@@ -82,6 +90,31 @@ class PhaseVelocityFit:
     vertical_acceleration: NDArray[np.float64] | None = field(
         default=None, compare=False, repr=False
     )
+    correlation: float = math.nan
+
+    @property
+    def problem(self) -> str | None:
+        """Why ``c`` cannot be taken as a phase velocity, or None.
+
+        Negative ``c`` (the rotation is opposite to Eq. 20's sign: the transverse axis or
+        the source azimuth is wrong), or a correlation below :data:`MIN_CORRELATION` (the
+        rotation rate is not proportional to the acceleration in this band)."""
+        if not self.c_m_s > 0:
+            return (
+                "c < 0: the rotation has the opposite sign to Eq. 20 (check the source "
+                "azimuth / transverse axis)"
+            )
+        if math.isfinite(self.correlation) and abs(self.correlation) < MIN_CORRELATION:
+            return (
+                f"correlation {self.correlation:.2f} < {MIN_CORRELATION}: the rotation rate is "
+                "not proportional to the acceleration in this band (Eq. 20 does not hold)"
+            )
+        return None
+
+    @property
+    def reliable(self) -> bool:
+        """True when :attr:`problem` is None."""
+        return self.problem is None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: the velocity, its error, the band and the record's rate and length."""
@@ -92,12 +125,20 @@ class PhaseVelocityFit:
             "order": int(self.order),
             "fs_hz": float(self.fs_hz) if math.isfinite(self.fs_hz) else None,
             "samples": None if self.rotation_rate is None else int(self.rotation_rate.size),
+            "correlation": float(self.correlation) if math.isfinite(self.correlation) else None,
+            "reliable": self.reliable,
+            "problem": self.problem,
         }
 
     def format_text(self) -> str:
         """``Eq. 20, 30-40 Hz: c = 154.0 +- 0.3 m/s``."""
         lo, hi = self.band_hz
-        return f"Eq. 20, {lo:g}-{hi:g} Hz: c = {self.c_m_s:.1f} +- {self.c_err_m_s:.1f} m/s"
+        return f"Eq. 20, {lo:g}-{hi:g} Hz: c = {self.value_text()}"
+
+    def value_text(self) -> str:
+        """``154.0 +- 0.31 m/s``, with ``(not a phase velocity: ...)`` when unreliable."""
+        text = f"{self.c_m_s:.1f} +- {self.c_err_m_s:.2g} m/s"
+        return text if self.reliable else f"{text} (not a phase velocity: {self.problem})"
 
     def __str__(self) -> str:
         return self.format_text()
@@ -164,6 +205,8 @@ def fit_phase_velocity(
     res = r - s * a
     n_eff = max(2.0, 2 * (hi - lo) * a.size / fs_hz)
     s_err = math.sqrt(float(res @ res) / aa / (n_eff - 1))
+    rr = float(r @ r)
+    corr = float(r @ a) / math.sqrt(aa * rr) if rr > 0 else math.nan
     return PhaseVelocityFit(
-        1.0 / s, abs(s_err / s**2), (float(lo), float(hi)), order, float(fs_hz), rate, acc
+        1.0 / s, abs(s_err / s**2), (float(lo), float(hi)), order, float(fs_hz), rate, acc, corr
     )

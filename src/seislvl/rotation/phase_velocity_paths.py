@@ -80,28 +80,21 @@ class PhaseVelocities:
         ``c_m_s`` and ``c_err_m_s``; ``sensors`` with its rate, ``ground`` with
         :meth:`seislvl.rotation.ground_frame.GroundMotion.to_dict`."""
         out: dict[str, Any] = {}
+
+        def fit(f: PhaseVelocityFit) -> dict[str, Any]:
+            return {"c_m_s": f.c_m_s, "c_err_m_s": f.c_err_m_s, "reliable": f.reliable,
+                    "problem": f.problem}  # fmt: skip
+
         if self.feet is not None:
-            out["feet"] = {"c_m_s": self.feet.c_m_s, "c_err_m_s": self.feet.c_err_m_s}
-        out["sensors"] = {
-            "c_m_s": self.sensors.c_m_s,
-            "c_err_m_s": self.sensors.c_err_m_s,
-            "fs_hz": self.motion.fs_hz,
-        }
-        out["ground"] = {
-            "c_m_s": self.ground.c_m_s,
-            "c_err_m_s": self.ground.c_err_m_s,
-            **self.ground_motion.to_dict(),
-        }
+            out["feet"] = fit(self.feet)
+        out["sensors"] = {**fit(self.sensors), "fs_hz": self.motion.fs_hz}
+        out["ground"] = {**fit(self.ground), **self.ground_motion.to_dict()}
         return out
 
     def format_text(self) -> str:
         """The velocity along each path, then the ground-frame inversion in one line."""
         lo, hi = self.band_hz
-        feet = (
-            ""
-            if self.feet is None
-            else f"from the feet {self.feet.c_m_s:.1f} +- {self.feet.c_err_m_s:.1f} m/s, "
-        )
+        feet = "" if self.feet is None else f"from the feet {self.feet.value_text()}, "
         source = (
             ""
             if self.source_azimuth_deg is None
@@ -110,8 +103,8 @@ class PhaseVelocities:
         s, g = self.sensors, self.ground
         return (
             f"band {lo:g}-{hi:g} Hz: phase velocity {feet}from the six sensors "
-            f"({self.motion.fs_hz:g} sps{source}) {s.c_m_s:.1f} +- {s.c_err_m_s:.1f} m/s, "
-            f"with the LVL response removed {g.c_m_s:.1f} +- {g.c_err_m_s:.1f} m/s\n"
+            f"({self.motion.fs_hz:g} sps{source}) {s.value_text()}, "
+            f"with the LVL response removed {g.value_text()}\n"
             f"{self.ground_motion.format_text()}"
         )
 
