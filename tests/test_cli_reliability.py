@@ -265,3 +265,9 @@ def test_reproduce_one_section(capsys, tmp_path):
     code, out, err = run(capsys, "reproduce", "--section", "nope", "-o", str(bad))
     assert _one_error_line(code, out, err) and "layout-sensitivity" in err
     assert not bad.exists()
+
+
+def test_synth_noise_into_a_file_system_without_storage(capsys):
+    """/proc has no storage: the folder is refused as such, not as short of space."""
+    code, out, err = run(capsys, "synth-noise", "--hours", "0.01", "-o", "/proc/seislvl-rec")
+    assert _one_error_line(code, out, err) and "stores nothing" in err

@@ -87,6 +87,8 @@ def _check_size(args: argparse.Namespace) -> None:
         raise refuse("--hours", args.hours, f"at least two samples at --fs {args.fs:g}")
     need = samples * SYNTH_BYTES_PER_SAMPLE
     free = shutil.disk_usage(args.output.parent if not args.output.exists() else args.output)
+    if free.total == 0:  # /proc, /sys: a file system without storage
+        raise refuse("--output", args.output, "a folder on a disk (this one stores nothing)")
     if need > 0.9 * free.free:
         raise refuse(
             "--output",
