@@ -246,3 +246,21 @@ def test_resonance_reads_a_long_record_window_by_window(capsys, tmp_path):
     assert "gap" in data["track"]["flags"][2] and data["track"]["freq_hz"][2] == [None, None]
     model = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
     assert data["picks"]["freq_hz"] == pytest.approx(model, abs=0.15)
+
+
+def test_rotation_takes_the_source_azimuth_from_hp3_json(capsys, tmp_path):
+    """A six-channel record written by ``seislvl hp3 --azimuth 90`` is analysed with that
+    source (from the hp3.json beside it), not the Fig. 24 default: the ground-frame phase
+    velocity is a phase velocity (positive, flagged reliable); ``--source-azimuth`` wins."""
+    from seislvl.cli import main
+
+    assert main(["hp3", "--azimuth", "90", "-o", str(tmp_path)]) == 0
+    capsys.readouterr()
+    rec = str(tmp_path / "six_sensors.mseed")
+    assert main(["rotation", rec, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["source_azimuth_deg"] == 90.0 and d["source_azimuth_from"].endswith("hp3.json")
+    assert d["ground"]["reliable"] and 140 < d["ground"]["c_m_s"] < 165
+    assert main(["rotation", rec, "--json", "--source-azimuth", "180"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["source_azimuth_from"] == "--source-azimuth" and not d["sensors"]["reliable"]

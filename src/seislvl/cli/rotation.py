@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -81,7 +83,8 @@ def register(subparsers: Any) -> None:
         "--source-azimuth",
         type=FINITE,
         help="six-channel records: source azimuth from +X [deg], for the transverse axis "
-        f"(default {SOURCE_AZIMUTH_DEG:g}, HP3 in the Fig. 24 geometry)",
+        "(default: the source of an hp3.json beside the record, else "
+        f"{SOURCE_AZIMUTH_DEG:g}, HP3 in the Fig. 24 geometry)",
     )
     p.add_argument(
         "-o",
@@ -184,13 +187,14 @@ def run(args: argparse.Namespace) -> Result:
             stream = obspy.read(str(args.records))
         except Exception as exc:  # ObsPy raises many types for unreadable files
             raise DataError("records", str(args.records), f"a MiniSEED file ({exc})") from None
-        azimuth = SOURCE_AZIMUTH_DEG if args.source_azimuth is None else args.source_azimuth
+        azimuth, azimuth_from = _source_azimuth(args)
         with renamed_fields(_FIELDS):
             pv = phase_velocities_from_six_channels(
                 config_from_args(args), stream, layout=layout, band_hz=band,
                 source_azimuth_deg=azimuth,
             )  # fmt: skip
         out["source_azimuth_deg"] = azimuth
+        out["source_azimuth_from"] = azimuth_from
         out.update(pv.to_dict())
         out["frame_written"] = (args.frame or "platform") if args.output is not None else None
         head = f"sensor orientations: {orientation}; six channels at {pv.motion.fs_hz:g} sps"
@@ -211,3 +215,18 @@ def run(args: argparse.Namespace) -> Result:
         out["wrote"] = str(args.output)
     lines = [head, *pv.format_text().splitlines(), quality.format_text()]
     return Result(data=out, lines=lines, plots=plots, written=written)
+
+
+def _source_azimuth(args: argparse.Namespace) -> tuple[float, str]:
+    """The source azimuth [deg] and where it came from: ``--source-azimuth``, the
+    ``hp3.json`` that ``seislvl hp3`` wrote beside the record, or the Fig. 24 default."""
+    if args.source_azimuth is not None:
+        return float(args.source_azimuth), "--source-azimuth"
+    meta = Path(args.records).with_name("hp3.json")
+    if meta.is_file():
+        try:
+            x, y = json.loads(meta.read_text())["source_xy_m"]
+            return round(math.degrees(math.atan2(float(y), float(x))), 9), str(meta)
+        except (ValueError, KeyError, TypeError):
+            raise DataError("hp3.json", str(meta), "the JSON that seislvl hp3 writes") from None
+    return SOURCE_AZIMUTH_DEG, "default (Fig. 24)"
