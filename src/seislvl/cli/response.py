@@ -32,7 +32,7 @@ def register(subparsers: Any) -> None:
         help="append the LVL stage to a channel's response",
         description="Append the LVL as the first stage (minimal poles and zeros, the sensor "
         "axis from the channel's azimuth and dip) to one channel's response; the file is read "
-        "back with ObsPy and written only if it is within 2 %% / 2 deg of the model.",
+        "back with ObsPy and written only if it is within 2 % / 2 deg of the model.",
         example="seislvl response --inventory XB.ELYSE.03.BH_inventory.xml "
         "--channel XB.ELYSE.03.BHU -o bhu_lvl.xml",
         handler=run,

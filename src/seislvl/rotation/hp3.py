@@ -128,8 +128,9 @@ class HP3Record:
             [
                 f"ground motion at the three feet: {d['samples']} samples at "
                 f"{self.fs_hz:g} sps ({d['duration_s']:g} s)",
-                f"  source {d['source_distance_m']:.3f} m from the centre, propagation "
-                f"azimuth {d['propagation_azimuth_deg']:.1f} deg; phase velocity {c_text}",
+                f"  source {d['source_distance_m']:.3f} m from the centre at azimuth "
+                f"{(d['propagation_azimuth_deg'] + 180.0) % 360.0:.1f} deg (waves travel "
+                f"towards {d['propagation_azimuth_deg']:.1f} deg); phase velocity {c_text}",
                 f"  peak vertical displacement, feet 1 / 2 / 3: {peaks} m",
             ]
         )

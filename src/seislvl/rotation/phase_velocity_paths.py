@@ -162,6 +162,11 @@ def phase_velocities_from_hp3(
         For a band outside the records' (0, Nyquist) or without energy.
     """
     band = (float(band_hz[0]), float(band_hz[1]))
+    nyquist = min(record.fs_hz, 100.0) / 2  # the six sensors are read at 100 sps
+    if not 0 < band[0] < band[1] < nyquist:
+        raise ConfigError(
+            "band_hz", band, f"0 < low < high < {nyquist:g} Hz (the six sensors at 100 sps)"
+        )
     feet = rotation_from_feet(record, geometric_correction=geometric_correction)
     fit_feet = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, record.fs_hz, band_hz=band
