@@ -75,3 +75,15 @@ def test_follows_the_result_protocol(from_hp3):
     ax = pv.plot()  # the feet's fit (Fig. 23)
     assert "10-20 Hz" in ax.get_title()
     plt.close(ax.figure)
+
+
+def test_band_above_the_sensors_nyquist_is_refused_with_their_limit():
+    """The six sensors are read at 100 sps: a band past 50 Hz is refused naming 50 Hz, not
+    the 250 Hz of the 500 sps feet record."""
+    from seislvl.errors import ConfigError
+    from seislvl.model import get_preset
+    from seislvl.rotation import hp3_wavefield
+    from seislvl.rotation.phase_velocity_paths import phase_velocities_from_hp3
+
+    with pytest.raises(ConfigError, match="< 50 Hz"):
+        phase_velocities_from_hp3(get_preset("fig13").config, hp3_wavefield(), band_hz=(30, 300))
