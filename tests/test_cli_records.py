@@ -142,6 +142,8 @@ def test_real_vbb_record_gives_a_statement_not_picks(
     )  # fmt: skip
     assert code == 0 and "FLAGGED: band edge" in out
     assert "forced (--force) despite: flagged picks" in out and "cannot be in this record" in out
+    line = next(x for x in out.splitlines() if x.startswith("inversion (Sect. 5.1"))
+    assert "draws accepted" in line and "{" not in line  # a sentence, not a dict
 
 
 def test_invert_refuses_flagged_picks_unless_forced(capsys, tmp_path):

@@ -261,9 +261,28 @@ def run(args: argparse.Namespace) -> Result:
             "picks (or --force)"
         )
         return Result(data=out, lines=lines, plots=plots, code=2, message=message)
-    lines.append(
-        f"inversion: chi2_min {inversion['chi2_min']:.3g}, trade-off {inversion.get('trade_off')}"
-    )
+    lines.append(_inversion_line(inversion))
     for reason in inversion.get("forced_despite", []):
         lines.append(f"inversion forced (--force) despite: {reason}")
     return Result(data=out, lines=lines, plots=plots)
+
+
+def _inversion_line(inv: dict[str, Any]) -> str:
+    """One line for the inversion of the picks: the fit, the accepted count, the curve."""
+    fit = (
+        "fits the picks"
+        if inv.get("fits_data")
+        else "does NOT fit the picks (one ground under every foot cannot give them)"
+    )
+    line = (
+        f"inversion (Sect. 5.1, the same ground under every foot): chi2_min "
+        f"{inv['chi2_min']:.3g}, {inv['n_accepted']} of {inv['n_draws']} draws accepted; "
+        f"the model {fit}"
+    )
+    t = inv.get("trade_off")
+    if t:
+        line += (
+            f"; trade-off A/kh_g + B/C_g = 1: A = {t['A_n_m']:.4g} +- {t['A_err']:.2g} N/m, "
+            f"B = {t['B_n_m_rad']:.4g} +- {t['B_err']:.2g} N m/rad"
+        )
+    return line
