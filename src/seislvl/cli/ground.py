@@ -96,4 +96,18 @@ def run(args: argparse.Namespace) -> Result:
             "kh_over_c_rad_m2": float(stiffness_ratio(args.nu, radius_m=args.radius)),
         }
     )
-    return Result(data=out, lines=[f"{k:28s} {v:.5g}" for k, v in out.items()])
+    return Result(data=out, lines=[f"{_LABELS[k]:58s} {v:.5g}" for k, v in out.items()])
+
+
+#: What each number is, with its unit, for the text output (the JSON keeps the names).
+_LABELS = {
+    "E_from_vs_pa": "Young's modulus from 2 rho Vs^2 (1 + nu) [Pa]",
+    "E_from_p_modulus_relation_pa": "Young's modulus from rho V^2 as the P-wave modulus [Pa]",
+    "E_pa": "Young's modulus used [Pa]",
+    "nu": "Poisson's ratio",
+    "radius_m": "foot (disk) radius [m]",
+    "kh_g_n_m": "horizontal stiffness of one foot kh_g (Eq. 17) [N/m]",
+    "c_g_n_m_rad": "torque stiffness of one foot C_g (Eq. 17) [N m/rad]",
+    "kv_g_n_m": "vertical stiffness of one foot kv_g [N/m]",
+    "kh_over_c_rad_m2": "kh_g / C_g [rad/m^2]",
+}
