@@ -23,11 +23,43 @@ __all__ = [
     "plot_calibration_spectra",
     "plot_calibration_traces",
     "plot_layout_sensitivity",
+    "plot_motion",
     "plot_phase_velocity_histogram",
     "plot_phase_velocity_histograms",
     "plot_rotation_fit",
     "plot_time_series",
 ]
+
+
+def plot_motion(
+    motion: object,
+    quantity: str = "rotation_rate",
+    *,
+    title: str,
+    prefix: str = "",
+    ax: Axes | None = None,
+) -> Axes:
+    """The rotation rate (or, with ``quantity="acceleration"``, the acceleration) of a
+    motion about X, Y and Z against time: an :class:`seislvl.rotation.LVLMotion` or a
+    :class:`seislvl.rotation.GroundMotion` (anything with ``fs_hz`` and those two (3, n)
+    records).  ``prefix`` starts the axis label (``"ground "``).
+
+    Raises
+    ------
+    ConfigError
+        For another ``quantity``.
+    """
+    units = {"rotation_rate": "rotation rate [rad/s]", "acceleration": "acceleration [m/s^2]"}
+    if quantity not in units:
+        raise ConfigError("quantity", quantity, "rotation_rate or acceleration")
+    return plot_time_series(
+        getattr(motion, quantity),
+        motion.fs_hz,
+        labels=("X", "Y", "Z"),
+        ylabel=f"{prefix}{units[quantity]}",
+        title=title,
+        ax=ax,
+    )
 
 
 def plot_time_series(

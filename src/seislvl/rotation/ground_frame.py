@@ -170,25 +170,17 @@ class GroundMotion:
 
     def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Any:
         """The ground's rotation rate (or, with ``quantity="acceleration"``, acceleration)
-        about each axis against time (:func:`seislvl.plotting.plot_time_series`).
+        about each axis against time (:func:`seislvl.plotting.plot_motion`).
 
         Raises
         ------
         ConfigError
             For another ``quantity``.
         """
-        from seislvl.plotting import plot_time_series
+        from seislvl.plotting import plot_motion
 
-        units = {"rotation_rate": "rotation rate [rad/s]", "acceleration": "acceleration [m/s^2]"}
-        if quantity not in units:
-            raise ConfigError("quantity", quantity, "rotation_rate or acceleration")
-        return plot_time_series(
-            getattr(self, quantity),
-            self.fs_hz,
-            labels=("X", "Y", "Z"),
-            ylabel=f"ground {units[quantity]}",
-            title="ground motion (LVL response removed)",
-            ax=ax,
+        return plot_motion(
+            self, quantity, title="ground motion (LVL response removed)", prefix="ground ", ax=ax
         )
 
 

@@ -107,25 +107,17 @@ class LVLMotion:
 
     def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Any:
         """The rotation rate (or, with ``quantity="acceleration"``, the acceleration) about
-        each axis against time (:func:`seislvl.plotting.plot_time_series`).
+        each axis against time (:func:`seislvl.plotting.plot_motion`).
 
         Raises
         ------
         ConfigError
             For another ``quantity``.
         """
-        from seislvl.plotting import plot_time_series
+        from seislvl.plotting import plot_motion
 
-        units = {"rotation_rate": "rotation rate [rad/s]", "acceleration": "acceleration [m/s^2]"}
-        if quantity not in units:
-            raise ConfigError("quantity", quantity, "rotation_rate or acceleration")
-        return plot_time_series(
-            getattr(self, quantity),
-            self.fs_hz,
-            labels=_AXES,
-            ylabel=units[quantity],
-            title="LVL motion from the six sensors",
-            ax=ax,
+        return plot_motion(
+            self, quantity, title="LVL motion from the six sensors", prefix="", ax=ax
         )
 
 
