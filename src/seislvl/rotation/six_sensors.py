@@ -53,7 +53,6 @@ VBB_LOCATIONS = ("00", "01", "02", "03", "04", "05", "06", "07", "08", "09")
 SP_LOCATIONS = ("60", "61", "62", "63", "64", "65", "66", "67", "68", "69")
 _SENSOR_OF = {("VBB", "U"): "VBB U", ("VBB", "V"): "VBB V", ("VBB", "W"): "VBB W",
               ("SP", "U"): "SP1", ("SP", "V"): "SP2", ("SP", "W"): "SP3"}  # fmt: skip
-_AXES = ("X", "Y", "Z")
 
 
 @dataclass(frozen=True)
