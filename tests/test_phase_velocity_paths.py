@@ -87,3 +87,25 @@ def test_band_above_the_sensors_nyquist_is_refused_with_their_limit():
 
     with pytest.raises(ConfigError, match="< 50 Hz"):
         phase_velocities_from_hp3(get_preset("fig13").config, hp3_wavefield(), band_hz=(30, 300))
+
+
+def test_ground_velocity_with_left_out_bins_in_the_band_is_flagged():
+    """Bins of the fitted band that the LVL-response removal left out (here by a condition
+    limit of 3, which drops 36.5-50 Hz for fig13) make the ground-frame velocity
+    unreliable, with the reason; with every bin kept it is reliable."""
+    import dataclasses
+
+    from seislvl.model import get_preset
+    from seislvl.rotation import ground_motion_from_platform
+    from seislvl.rotation.phase_velocity_paths import phase_velocities_from_hp3
+
+    config = get_preset("fig13").config
+    pv = phase_velocities_from_hp3(config, hp3_wavefield(), band_hz=(30.0, 40.0))
+    assert pv.ground_problem is None and pv.to_dict()["ground"]["reliable"]
+    m = pv.motion
+    gapped = ground_motion_from_platform(
+        config, m.acceleration, m.rotation_rate, m.fs_hz, max_condition=3.0
+    )
+    bad = dataclasses.replace(pv, ground_motion=gapped)
+    assert "left out" in bad.ground_problem and not bad.to_dict()["ground"]["reliable"]
+    assert "not a phase velocity" in bad.format_text()

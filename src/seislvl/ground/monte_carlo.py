@@ -149,9 +149,13 @@ class MonteCarloResult:
 
     @property
     def fit_limit(self) -> float:
-        """95 % point of chi2 for the number of data: 5.991 for the two frequencies, 9.488
-        with the two azimuths too.  ``chi2_min`` above it: the model does not fit."""
-        return 5.991 if self.directions_deg is None else 9.488
+        """95 % point of chi2 for the number of data (SciPy's ``chi2.ppf``): 5.991 for the
+        two frequencies, 9.488 with the two azimuths too.  ``chi2_min`` above it: the model
+        does not fit."""
+        import scipy.stats
+
+        n_data = 2 if self.directions_deg is None else 4
+        return round(float(scipy.stats.chi2.ppf(0.95, n_data)), 3)
 
     def contains(self, chi2_value: float) -> bool:
         """Whether a parameter set with this chi2 lies in the acceptance region."""

@@ -88,8 +88,27 @@ class PhaseVelocities:
         if self.feet is not None:
             out["feet"] = fit(self.feet)
         out["sensors"] = {**fit(self.sensors), "fs_hz": self.motion.fs_hz}
-        out["ground"] = {**fit(self.ground), **self.ground_motion.to_dict()}
+        problem = self.ground_problem
+        out["ground"] = {**fit(self.ground), **self.ground_motion.to_dict(),
+                         "reliable": problem is None, "problem": problem}  # fmt: skip
         return out
+
+    @property
+    def ground_problem(self) -> str | None:
+        """Why the ground-frame velocity is not a phase velocity, or None: the fit's own
+        problem, or bins of the band that the LVL-response removal left out (their
+        condition number was above the limit)."""
+        if self.ground.problem is not None:
+            return self.ground.problem
+        lo, hi = self.band_hz
+        gap = self.ground_motion.excluded_hz
+        gap = gap[(gap >= lo) & (gap <= hi)]
+        if gap.size:
+            return (
+                f"{gap.size} bins of the band ({gap.min():.2f}-{gap.max():.2f} Hz) were left out "
+                "of the LVL-response removal (ill-conditioned)"
+            )
+        return None
 
     def format_text(self) -> str:
         """The velocity along each path, then the ground-frame inversion in one line."""
@@ -101,10 +120,14 @@ class PhaseVelocities:
             else f", source azimuth {self.source_azimuth_deg:g} deg"
         )
         s, g = self.sensors, self.ground
+        problem = self.ground_problem
+        ground_text = f"{g.c_m_s:.1f} +- {g.c_err_m_s:.2g} m/s" + (
+            "" if problem is None else f" (not a phase velocity: {problem})"
+        )
         return (
             f"band {lo:g}-{hi:g} Hz: phase velocity {feet}from the six sensors "
             f"({self.motion.fs_hz:g} sps{source}) {s.value_text()}, "
-            f"with the LVL response removed {g.value_text()}\n"
+            f"with the LVL response removed {ground_text}\n"
             f"{self.ground_motion.format_text()}"
         )
 
