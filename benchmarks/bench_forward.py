@@ -9,11 +9,13 @@ kv_g 1e5-1e8 N/m):
 * ``numpy.linalg.eigh`` batched over stacked 21 x 21 mass-normalised matrices (a subsample,
   extrapolated);
 * :func:`seislvl.ground.forward.horizontal_modes` (compiled once and cached on disk; certified
-  answers, uncertified draws re-solved by the 21-DOF solver, their number printed; best of
-  ``--repeat`` runs);
+  answers, uncertified draws re-solved by the 21-DOF solver; best of ``--repeat`` runs);
 
-and prints the ratios.  Baselines and kernel use the same threads (``NUMBA_NUM_THREADS``,
-``OMP_NUM_THREADS``).
+and prints the ratios.  Then, once per geometry (fig13, fig14) and kind of draw, what the
+batched model flagged over the 1e6 draws: the fallbacks to the 21-DOF solver, the ambiguous
+pairs (a third horizontal resonance within a factor of 2), the degenerate ones, and the
+smallest relative split of the pair (in omega^2).  Baselines and kernel use the same threads
+(``NUMBA_NUM_THREADS``, ``OMP_NUM_THREADS``).
 """
 
 from __future__ import annotations
@@ -100,6 +102,19 @@ def main() -> None:
     print("(seconds per 1e6 draws)")
     target = results["per-foot"] <= 1.0
     print(f"target 1e6 per-foot draws <= 1 s: {'met' if target else 'NOT met'}")
+    print(
+        f"\n{'geometry':10s} {'draws':10s} {'fallbacks':>10s} {'ambiguous':>10s} "
+        f"{'degenerate':>10s} {'smallest split':>15s}   (per {args.draws:.0e} draws)"
+    )
+    for name in ("fig13", "fig14"):
+        geo_n = forward_geometry(get_preset(name).config)
+        for label, per_foot in (("shared", False), ("per-foot", True)):
+            res = horizontal_modes(geo_n, *_draws(np.random.default_rng(0), args.draws, per_foot))
+            split = 1.0 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
+            print(
+                f"{name:10s} {label:10s} {res.n_fallback:10d} {int(res.ambiguous.sum()):10d} "
+                f"{int(res.degenerate.sum()):10d} {float(np.min(split)):15.2e}"
+            )
 
 
 if __name__ == "__main__":

@@ -30,9 +30,30 @@ def test_modes_table(capsys):
     code, out, _ = run(capsys, "modes", "--preset", "fig13")
     assert code == 0
     lines = out.splitlines()
-    assert len(lines) == 1 + 21 + 1
-    starred = [line for line in lines[1:-1] if line.endswith("*")]
+    assert len(lines) == 1 + 21 + 1 + 2  # header, modes, legend, the pair's two margins
+    starred = [line for line in lines[1:22] if line.endswith("*")]
     assert len(starred) == 2 and all("platform horizontal translation" in x for x in starred)
+    assert lines[-2].startswith("mode 3 at 45.17 Hz: no other mode has a tenth of its share")
+
+
+def test_modes_names_the_translation_not_the_tie_break(capsys):
+    """fig14 with the CoG 6 mm up: across the first resonance's azimuth mode 2 (33.01 Hz,
+    rocking, cross-axis share 0.30) and mode 3 (34.14 Hz, translation, share 0.54) compete;
+    the nearest-frequency tie-break took mode 2.  Gated by share and chosen by peak, the pair
+    is modes 1 and 3, and it is flagged ambiguous: the yaw mode 5 reaches 0.53 of mode 1's
+    share and 0.85 of its peak along its azimuth, a third resonance."""
+    code, out, _ = run(capsys, "modes", "--preset", "fig14", "--set", "cg_height_m=0.006")
+    assert code == 0
+    rows = out.splitlines()[1:22]
+    assert [r.split()[0] for r in rows if r.endswith(" *")] == ["1", "3"]
+    assert [r.split()[0] for r in rows if r.endswith(" +")] == ["5"]
+    assert "34.14  platform horizontal translation" in rows[2]
+    assert "ambiguous: mode 5 reaches 0.528" in out
+    code, out, _ = run(capsys, "modes", "--preset", "fig14", "--set", "cg_height_m=0.006", "--json")
+    pair = json.loads(out)["horizontal_resonances"]
+    assert pair["indices"] == [0, 2] and pair["ambiguous"] and pair["extra"] == [4]
+    assert pair["margin"][0] == pytest.approx([0.527, 0.849], abs=0.005)
+    assert pair["runner_up"] == [4, 1] and not pair["degenerate"]
 
 
 def test_modes_json_with_set(capsys):

@@ -28,20 +28,22 @@ EPS = np.finfo(float).eps
 
 
 def _reference(c, kh, cg, kv):
-    """The 21-DOF solver's pair: frequencies, directions, and its own round-off on them.
+    """The 21-DOF solver's pair (frequencies, directions, margins, flags) and its own
+    round-off on them.
 
-    The dense solver's eigenvalues are off by about ``eps lambda_max`` (leg tilt modes reach
-    ~30 kHz where C_g is stiff): relative ``eps lambda_max / lambda`` on a frequency, and
-    ``eps lambda_max / gap`` on a shape, so on a direction [rad] (``gap`` the distance to the
-    nearest other eigenvalue)."""
+    Its eigenvalues (singular values of the factored stiffness) are off by about
+    ``eps sqrt(lambda_max / lambda)`` relative (leg tilt modes reach ~30 kHz where C_g is
+    stiff), and its shapes by that over the relative gap to the nearest other eigenvalue, so
+    a direction [rad] of a nearly degenerate pair."""
     m = eigenmodes(dataclasses.replace(c, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv)))
-    pair = list(m.horizontal_pair())
+    pair = m.horizontal_resonances()
+    idx = list(pair.indices)
     lam = (2 * np.pi * m.frequencies_hz) ** 2
-    f = m.frequencies_hz[pair]
-    rel = 50 * EPS * lam.max() / lam[pair].min()
-    gaps = [np.min(np.abs(np.delete(lam, j) - lam[j])) for j in pair]
-    ang = 100 * EPS * lam.max() / min(gaps)
-    return f, m.direction_deg[pair], rel, math.degrees(ang)
+    scale = EPS * np.sqrt(lam.max() / lam[idx].min())
+    gaps = [np.min(np.abs(np.delete(lam, j) - lam[j])) / lam[j] for j in idx]
+    ang = 64 * scale / min(gaps)
+    flags = int(pair.ambiguous) | 2 * int(pair.degenerate)
+    return m.frequencies_hz[idx], m.direction_deg[idx], pair.margin, flags, 64 * scale, ang
 
 
 def _svd_eigenvalues(c):
@@ -56,17 +58,24 @@ def _svd_eigenvalues(c):
 
 
 def _compare(c, kh, cg, kv, res, i, svd=False):
-    """Assert that draw ``i`` of ``res`` is the 21-DOF solver's pair (frequency, direction)."""
-    f, d, rel, ang = _reference(c, kh, cg, kv)
+    """Assert that draw ``i`` of ``res`` is the 21-DOF solver's pair: frequencies,
+    directions, margins and flags."""
+    f, d, margin, flags, rel, ang = _reference(c, kh, cg, kv)
     if svd:  # the exact eigenvalues, nearest to the reference's pair
         lam = _svd_eigenvalues(
             dataclasses.replace(c, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv))
         )
         exact = np.sqrt(lam[[np.argmin(np.abs(lam - (2 * np.pi * x) ** 2)) for x in f]])
         np.testing.assert_allclose(res.freq_hz[i], exact / (2 * np.pi), rtol=1e-11)
-    np.testing.assert_allclose(res.freq_hz[i], f, rtol=max(1e-9, rel))
-    delta = np.abs(res.direction_deg[i] - d)
-    assert np.all(np.minimum(delta, 180 - delta) <= max(1e-6, ang))
+    np.testing.assert_allclose(res.freq_hz[i], f, rtol=max(1e-11, rel))
+    assert np.array_equal(np.isnan(res.direction_deg[i]), np.isnan(d))
+    delta = np.abs(res.direction_deg[i] - d)[~np.isnan(d)]
+    assert np.all(np.minimum(delta, 180 - delta) <= max(1e-6, np.degrees(ang)))
+    assert np.array_equal(np.isnan(res.margin[i]), np.isnan(margin))
+    np.testing.assert_allclose(
+        np.nan_to_num(res.margin[i]), np.nan_to_num(margin), rtol=1e-6, atol=1e-9
+    )
+    assert int(res.ambiguous[i]) | 2 * int(res.degenerate[i]) == flags
 
 
 def _draws(rng, n):
@@ -89,8 +98,9 @@ def test_matches_the_single_configuration_solver(name):
 
 
 def test_shared_parameters_and_scalar_kv(fig13):
-    """Shared-foot draws on a symmetric tripod: the two translations are degenerate to 1e-8,
-    and the pair and its directions still follow the 21-DOF solver's conventions."""
+    """Shared-foot draws on a symmetric tripod: the two translations are split by as little as
+    3e-11 (relative), and the pair, its directions (36.93 / 126.93 degrees, the Table 2
+    inertia axes), margins and flags still follow the 21-DOF solver's, within its round-off."""
     rng = np.random.default_rng(5)
     kh, cg = 10 ** rng.uniform(4, 7, 200), 10 ** rng.uniform(2, 6, 200)
     res = horizontal_modes(fig13, kh, cg, 1e7)
@@ -98,6 +108,10 @@ def test_shared_parameters_and_scalar_kv(fig13):
         _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [1e7] * 3, res, i)
     f = horizontal_frequencies(fig13, kh, cg, 1e7)
     np.testing.assert_array_equal(f, res.freq_hz)
+    assert not res.degenerate.any()
+    np.testing.assert_allclose(
+        np.sort(res.direction_deg, axis=1), [[36.93, 126.93]] * 200, atol=0.01
+    )
 
 
 def test_preset_values(fig13):
@@ -145,18 +159,22 @@ def test_cluster_of_three_nearly_equal_modes():
     _compare(c, [kh] * 3, [cg] * 3, [kv] * 3, res, 0)
 
 
-def test_uncertified_draw_falls_back_to_the_full_solver(fig13):
-    """A draw whose second mode's share across the first is within the margin of the
-    visibility threshold is not certified: the 21-DOF solver answers it."""
-    kh = [1213206.76409648, 141251.43774082, 9150557.67769631]
-    cg = [3888.79270554, 39953.98535293, 6956.93373705]
-    kv = [48031217.55566582, 2182495.00481506, 164449.35664765]
-    geo = forward_geometry(fig13)
-    _, code = certified_pairs(geo.u, geo.legs, *(np.array([x]) for x in (kh, cg, kv)))
-    assert code[0] != 0
-    res = horizontal_modes(fig13, [kh], [cg], [kv])
+def test_uncertified_draw_falls_back_to_the_full_solver():
+    """A draw whose Newton refinement does not converge within its steps (fig14 geometry,
+    shared feet; 4 of 1e6 such draws) is not certified: the 21-DOF solver answers it."""
+    c = PRESETS["fig14"].config
+    kh, cg, kv = [5642281.970861313] * 3, [78457.78916945189] * 3, [789068.2770849898] * 3
+    geo = forward_geometry(c)
+    _, code = certified_pairs(
+        geo.u,
+        geo.legs,
+        *(np.array([x]) for x in (kh, cg, kv)),
+        platform_mass_kg=geo.platform_mass_kg,
+    )
+    assert code[0] == 1
+    res = horizontal_modes(c, [kh], [cg], [kv])
     assert res.n_fallback == 1
-    _compare(fig13, kh, cg, kv, res, 0)
+    _compare(c, kh, cg, kv, res, 0)
 
 
 def test_centre_of_gravity_above_the_legs():
@@ -197,7 +215,7 @@ def test_100k_random_geometries_and_per_foot_draws():
         for i in range(100):
             _compare(c, kh[i], cg[i], kv[i], res, i)
     print(f"fallbacks: {n_fallback} of 100000")
-    assert n_fallback <= 50
+    assert n_fallback <= 5
 
 
 def test_horizontal_modes_result_protocol(fig13):
@@ -213,11 +231,71 @@ def test_horizontal_modes_result_protocol(fig13):
     d = res.to_dict()
     assert json.loads(json.dumps(d)) == d
     assert d["n_draws"] == 20 and np.array_equal(d["freq_hz"], res.freq_hz)
+    assert d["n_ambiguous"] == int(res.ambiguous.sum()) and len(d["margin"]) == 20
+    json.dumps(d, allow_nan=False)
     text = str(res)
     assert text.startswith(f"horizontal modes of 20 ground parameter sets ({res.n_fallback} ")
+    assert f"{int(res.ambiguous.sum())} ambiguous" in text
     assert f"lower: {res.freq_hz[:, 0].min():.3f}-" in text
     ax = res.plot()
     assert ax.get_xlabel() == "lower horizontal frequency [Hz]"
     plt.close(ax.figure)
     empty = horizontal_modes(fig13, np.ones((0, 3)), np.ones((0, 3)), np.ones((0, 3)))
     assert str(empty).count("\n") == 0
+
+
+def _exact_directions(c, freq_hz):
+    """Azimuths [deg] of the modes nearest ``freq_hz``, from the 21-DOF eigenproblem solved in
+    50-digit arithmetic (mpmath) on the same matrices: the reference for near-degenerate
+    pairs, whose directions double precision resolves only to ~eps/gap."""
+    import mpmath as mp
+
+    with mp.workdps(50):
+        w = link_stiffness(c)
+        keep = (w > 0) & np.isfinite(w)
+        rows, weights = link_rows(c)[keep], w[keep]
+        k = mp.matrix(21, 21)
+        for r in range(rows.shape[0]):
+            nz = np.flatnonzero(rows[r])
+            for i in nz:
+                for j in nz:
+                    k[int(i), int(j)] += mp.mpf(weights[r]) * rows[r, i] * rows[r, j]
+        lower = mp.cholesky(mp.matrix(mass_matrix(c).tolist()))
+        inv = mp.inverse(lower)
+        a = inv * k * inv.T
+        e, q = mp.eigsy((a + a.T) / 2)
+        phi = inv.T * q
+        lam = np.array([float(x) for x in e])
+        out = []
+        for f in freq_hz:
+            j = int(np.argmin(np.abs(lam - (2 * np.pi * f) ** 2)))
+            ux, uy = float(phi[0, j]), float(phi[1, j])
+            out.append(math.degrees(math.atan2(math.copysign(1, ux) * uy, abs(ux))) % 180)
+    return np.array(out)
+
+
+def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
+    """Shared-foot draws on the symmetric tripod split the pair by 1e-9 to 1e-6 (relative, in
+    omega^2): the batched solver's directions (condensed problem) are within 1e-5 degrees of
+    the 50-digit reference, and the 21-DOF solver's that the uncertified draws fall back to
+    (singular values of the factored stiffness) within 1e-3 degrees, 1e-4 where the pair is
+    split by more than 1e-8.  (A symmetric eigensolver on the assembled matrices is off by
+    eps lambda_max / gap, 0.05-0.65 degrees at 1e-7, and the previous 1e-7 alignment
+    threshold turned such pairs onto 0 / 90 degrees at random.)"""
+    rng = np.random.default_rng(5)
+    n = 4000
+    kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
+    res = horizontal_modes(fig13, kh, cg, kv)
+    split = 1 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
+    picks = [np.flatnonzero((split >= lo) & (split < 10 * lo))[0] for lo in (1e-9, 1e-8, 1e-7)]
+    for i in picks:
+        c = dataclasses.replace(fig13, kh_g=(kh[i],) * 3, c_g=(cg[i],) * 3, kv_g=(kv[i],) * 3)
+        exact = _exact_directions(c, res.freq_hz[i])
+        m = eigenmodes(c)
+        fallback = m.direction_deg[list(m.horizontal_pair())]
+        for got, tol in (
+            (res.direction_deg[i], 1e-5),
+            (fallback, 1e-3 if split[i] < 1e-8 else 1e-4),
+        ):
+            d = np.abs(got - exact)
+            assert np.all(np.minimum(d, 180 - d) < tol), (split[i], got, exact)

@@ -37,13 +37,16 @@ def test_certified_pairs_over_several_blocks(fig13):
     n = 2 * LANES + 37
     kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
     geo = forward_geometry(fig13)
-    out, code = kernel.certified_pairs(geo.u, geo.legs, kh, cg, kv)
-    assert out.shape == (n, 4) and code.shape == (n,)
+    out, code = kernel.certified_pairs(
+        geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg
+    )
+    assert out.shape == (n, 9) and code.shape == (n,)
     ok = code == 0
     assert ok.mean() > 0.95
     assert np.all(np.isnan(out[~ok]))
     assert np.all(out[ok, 0] <= out[ok, 1])
-    assert np.all((out[ok, 2:] >= 0) & (out[ok, 2:] < 180))
+    assert np.all((out[ok, 2:4] >= 0) & (out[ok, 2:4] < 180))
+    assert np.all(np.isin(out[ok, 8], [0, 1, 2, 3]))
 
 
 def test_projectors_split_each_attachment(fig13):

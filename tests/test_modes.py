@@ -80,15 +80,20 @@ def test_no_ground_in_the_papers_joint_adds_six_leg_swing_mechanisms():
 
 def test_symmetric_tripod_gives_degenerate_horizontal_pair():
     """Equal legs, equal feet and an inertia symmetric about Z: the three-fold symmetry makes
-    the two horizontal modes degenerate; the basis is fixed to X and Y."""
+    the two horizontal modes degenerate (to round-off).  The pair is named and flagged
+    degenerate; its directions are undefined, and the labels say so instead of naming the
+    convention's X and Y."""
     modes = eigenmodes(LVLConfig(total_inertia_kg_m2=ISOTROPIC))
     f = modes.horizontal_frequencies_hz
-    assert f[1] - f[0] < 1e-7 * f[0]
-    i, j = modes.horizontal_pair()
-    assert modes.labels[i] == "platform translation X"
-    assert modes.labels[j] == "platform translation Y"
-    assert modes.direction_deg[i] == pytest.approx(0.0, abs=1e-6)
-    assert modes.direction_deg[j] == pytest.approx(90.0, abs=1e-6)
+    assert f[1] - f[0] < 1e-12 * f[0]
+    pair = modes.horizontal_resonances()
+    i, j = pair
+    assert pair.degenerate and not pair.ambiguous
+    assert "directions are undefined" in pair.reason
+    for k in (i, j):
+        assert modes.labels[k] == "platform horizontal translation, degenerate pair"
+        assert np.isnan(modes.direction_deg[k]) and modes.degenerate[k]
+    assert modes.to_dict()["horizontal_direction_deg"][i] is None
 
 
 def test_table2_inertia_keeps_pair_nearly_degenerate(fig13):
@@ -241,14 +246,18 @@ def test_higher_centre_of_gravity_lowers_horizontal_modes():
     modes above the pair (kv_g = 1e7 N/m: 77/81 Hz), a higher CoG lowers the horizontal
     frequencies (45.16 Hz at 0, 44.76 at 3 cm, 41.55 at 10 cm), with no branch switch.  With
     the rocking modes below (the preset's kv_g = 1e6 N/m) it pushes the pair up until the two
-    branches veer, and the sweep flags the switch instead of joining two branches."""
+    branches veer, and the sweep flags the switches instead of joining two branches; from
+    1 cm on four modes share the horizontal motion and the pair is flagged ambiguous."""
     c = get_preset("fig13").config
     s = sweep(dataclasses.replace(c, kv_g=1e7), "cg-height", np.linspace(0.0, 0.1, 11))
     assert np.all(np.diff(s.horizontal_hz[:, 0]) < 0) and not s.branch_switch.any()
     soft = sweep(c, "cg-height", np.linspace(0.0, 0.1, 11))
-    assert soft.branch_switch.sum() == 1
-    k = int(np.flatnonzero(soft.branch_switch)[0])
-    assert np.all(np.diff(soft.horizontal_hz[: k + 1, 0]) > 0)
+    # one mode of the pair passes to the lower branch between 1 and 2 cm, the other between
+    # 5 and 6 cm; each step replaces one mode (a mean MAC of 0.5 would not flag it)
+    assert np.flatnonzero(soft.branch_switch).tolist() == [1, 5]
+    assert np.all(soft.continuity[[1, 5]] < 0.01)
+    assert np.all(np.diff(soft.horizontal_hz[:2, 0]) > 0)
+    assert soft.ambiguous[1:].all()
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -304,8 +313,10 @@ def test_result_protocol(fig13):
     text = str(modes)
     assert text == modes.format_text()
     rows = text.splitlines()
-    assert rows[0].split()[:3] == ["mode", "f", "[Hz]"] and len(rows) == 21 + 2
-    marked = [k for k, row in enumerate(rows[1:-1]) if row.endswith(" *")]
+    pair_lines = modes.horizontal_resonances().format_text().splitlines()
+    assert rows[0].split()[:3] == ["mode", "f", "[Hz]"]
+    assert len(rows) == 21 + 2 + len(pair_lines) and rows[-len(pair_lines) :] == pair_lines
+    marked = [k for k, row in enumerate(rows[1:22]) if row.endswith(" *")]
     assert marked == list(modes.horizontal_pair())
     ax = modes.plot()
     assert ax.get_ylabel() == "frequency [Hz]" and len(ax.get_lines()) == 21
@@ -313,14 +324,16 @@ def test_result_protocol(fig13):
 
 
 def test_degenerate_pair_is_turned_about_the_vertical_onto_x():
-    """An exactly symmetric tripod: the degenerate translation pair is turned (with
-    seislvl.frames) so that its first mode moves along X only, and it stays M-orthonormal."""
+    """An exactly symmetric tripod: the degenerate translation pair's basis is a convention,
+    turned (with seislvl.frames) so that its first mode moves along X only, and it stays
+    M-orthonormal; the directions are reported undefined (NaN), not as the convention's
+    0 and 90 degrees."""
     c = LVLConfig(total_inertia_kg_m2=ISOTROPIC)
     modes = eigenmodes(c)
     i, j = modes.horizontal_pair()
     h, _ = modes.horizontal_shares()
     assert h[1, i] == pytest.approx(0.0, abs=1e-14) and abs(h[0, i]) > 0.1
-    assert modes.direction_deg[i] == 0.0 and modes.direction_deg[j] == pytest.approx(90.0)
+    assert np.isnan(modes.direction_deg[[i, j]]).all()
     m = mass_matrix(c)
     pair = modes.shapes[:, [i, j]]
     assert np.allclose(pair.T @ m @ pair, np.eye(2), atol=1e-12)

@@ -170,3 +170,33 @@ def test_a_misfit_is_said_not_hidden():
     good = monte_carlo(c, (34.8, 34.0), draws=20000, seed=0, progress=False)
     assert good.to_dict()["fits_data"] and "does not fit" not in good.format_text()
     assert "the data fix the curve" in good.format_text()
+
+
+def test_curve_check_shortfall_is_the_order_statistics_of_a_uniform_sample():
+    """The span of n uniform draws falls short of the distribution's by 2 W / (n + 1) on
+    average, with a standard deviation of sqrt(2) W / (n + 1) (checked on 20,000 samples of
+    48); CurveCheck allows the mean and two standard deviations, estimated from the sample's
+    own range R as (2 + 2 sqrt(2)) R / (n - 1), which covers the shortfall of about 95 % of
+    the samples."""
+    from seislvl.ground import CurveCheck
+
+    rng = np.random.default_rng(1)
+    n, width = 48, 0.33
+    x = rng.uniform(0, width, (20_000, n))
+    r = np.ptp(x, axis=1)
+    assert np.mean(width - r) == pytest.approx(2 * width / (n + 1), rel=0.02)
+    assert np.std(width - r) == pytest.approx(np.sqrt(2) * width / (n + 1), rel=0.05)
+    allowed = (2 + 2 * np.sqrt(2)) * r / (n - 1)
+    assert 0.93 < np.mean(width - r <= allowed) < 0.98
+    short = CurveCheck(n, 0.03, 0.25, 0.25 * (2 + 2 * np.sqrt(2)) / (n - 1))
+    assert not short.holds and "a point, not a curve" in short.reason
+    off = CurveCheck(n, 0.2, 1.0, 0.04)
+    assert not off.holds and "20.0 % off the fitted curve" in off.reason
+
+
+def test_curve_check_refuses_per_foot_runs(fig13):
+    from seislvl.errors import ConfigError
+
+    r = monte_carlo(fig13, (45.0, 46.0), draws=2000, per_foot=True, progress=False)
+    with pytest.raises(ConfigError, match="shared ground parameters"):
+        r.curve_check()

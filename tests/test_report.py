@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from seislvl.cli import main
+from seislvl.model import TABLE1, get_preset
 
 
 @pytest.fixture(scope="module")
@@ -224,3 +225,56 @@ def test_unknown_section_is_refused_before_anything_is_written(tmp_path):
     params = inspect.signature(reproduce).parameters
     assert params["sections"].kind is inspect.Parameter.KEYWORD_ONLY
     assert params["sections"].default is None and params["quick"].default is False
+
+
+def test_calibration_acceleration_is_compared_band_by_band(report):
+    """The paper's 0.35 % lies between the two bands' values, which made a span comparison
+    agree although neither band is within its tolerance: each band is now compared alone,
+    both differ, and each reason is built from that band's numbers (its error, the leading
+    sources alone, the weight of the platform's rotation there)."""
+    res = json.loads((report / "results.json").read_text())
+    summ = res["calibration"]["rms_ratio_median"]
+    acc = [c for c in res["comparisons"] if c["quantity"].startswith("vertical acceleration")]
+    assert [c["quantity"] for c in acc] == [
+        "vertical acceleration RMS error, 10-20 Hz",
+        "vertical acceleration RMS error, 30-40 Hz",
+    ]
+    for c, band in zip(acc, ("10-20 Hz", "30-40 Hz"), strict=True):
+        assert c["model"] == pytest.approx(100 * summ[band][0])
+        assert c["status"] == "differs" and abs(c["model"] - 0.35) > 0.005
+        assert f"in {band}, the error is {c['model']:.2f} %" in c["explanation"]
+    assert acc[0]["explanation"] != acc[1]["explanation"]
+    html = (report / "index.html").read_text()
+    assert "the acceleration error matches" not in html
+
+
+def test_youngs_modulus_rows_for_both_relations(report):
+    """The P-wave-modulus relation reproduces the paper's 13.8-35.3 MPa; the shear-wave
+    relation the paper's words name gives 2 (1-nu)/(1-2nu) times more, shown as its own row
+    that differs, with that factor as its reason."""
+    res = json.loads((report / "results.json").read_text())
+    rows = [c for c in res["comparisons"] if c["quantity"].startswith("E from")]
+    assert [c["status"] for c in rows] == ["agrees", "differs"]
+    nu = 0.22
+    factor = 2 * (1 - nu) / (1 - 2 * nu)
+    assert rows[1]["model"] == pytest.approx([x * factor for x in rows[0]["model"]], rel=1e-12)
+    assert f"{factor:.3f} times" in rows[1]["explanation"]
+
+
+def test_trade_off_check_holds_at_both_sample_sizes():
+    """The Eq. 19 check held with the full report's 1e6 draws and failed with the quick
+    report's 3e4 (row 2's 48 accepted draws spanned 0.288 decades of kh_g against a 0.30
+    limit): with the shortfall a sample of that size may have, it holds at both sizes, and its
+    evidence and verdict agree."""
+    from seislvl.ground import monte_carlo
+
+    row = TABLE1[1]
+    config = get_preset("table1-2").config
+    verdicts = []
+    for draws in (30_000, 1_000_000):
+        r = monte_carlo(config, (row.fx_hz, row.fy_hz), draws=draws, seed=2, progress=False)
+        check = r.curve_check()
+        assert check.on_curve and check.worst_residual < 0.05
+        verdicts.append(check.holds)
+        assert check.reason == ""
+    assert verdicts == [True, True]

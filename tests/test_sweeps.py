@@ -88,12 +88,19 @@ def _own_change(config, parameter, values):
     return np.array(out)
 
 
-def _excess_jump_hz(config, parameter, values):
+def _excess_jumps_hz(config, parameter, values):
+    """The sweep and, per step, how far the larger of the pair's two frequency changes
+    exceeds 1.5 times what the modes' own derivatives allow, (n - 1,) [Hz]."""
     s = sweep(config, parameter, values)
     x = np.log(values) if SWEEP_PARAMETERS[parameter][3] else np.asarray(values)
     d = np.abs(_own_change(config, parameter, values))
     allowed = 1.5 * np.maximum(d[:-1], d[1:]) * np.diff(x)[:, None]
-    return s, float(np.max(np.abs(np.diff(s.horizontal_hz, axis=0)) - allowed))
+    return s, np.max(np.abs(np.diff(s.horizontal_hz, axis=0)) - allowed, axis=1)
+
+
+def _excess_jump_hz(config, parameter, values):
+    s, excess = _excess_jumps_hz(config, parameter, values)
+    return s, float(np.max(excess))
 
 
 _FINE = {
@@ -110,34 +117,58 @@ def test_fine_sweeps_are_continuous_branches(name, parameter):
     """A sweep is a branch, not a rank: on fine grids no step of either horizontal frequency
     exceeds 1.5 times what its own derivative allows by more than 0.1 Hz (the width of the
     avoided crossings with the rocking modes, which the pair passes where the CoG is in the
-    attachment plane), no step is flagged as a branch switch, and the symmetric pair stays a
-    pair (split < 6 %, the scale of Table 2's rocking-inertia difference)."""
-    s, excess = _excess_jump_hz(get_preset(name).config, parameter, _FINE[parameter])
+    attachment plane), and the symmetric pair stays a pair (split < 6 %, the scale of Table
+    2's rocking-inertia difference).  At an avoided crossing with a rocking mode, translation
+    and rocking share one axis' horizontal motion half and half: there the pair's mode on that
+    axis passes from one hybrid to the other, a jump of the crossing's width (0.1-0.2 Hz) that
+    the sweep locates and flags (the mean of the two matched MACs, 0.5, hid it), and at the
+    jump the pair is flagged ambiguous (the two hybrids are equal in share and peak)."""
+    config = get_preset(name).config
+    s, excess = _excess_jump_hz(config, parameter, _FINE[parameter])
     assert excess < 0.1
-    assert not s.branch_switch.any()
+    for x in s.jump_at[s.branch_switch]:
+        for side in (1 - 1e-8, 1 + 1e-8):
+            m = eigenmodes(swept_config(config, parameter, x * side))
+            assert m.horizontal_resonances().ambiguous, (name, parameter, x)
     assert np.max(s.horizontal_hz[:, 1] / s.horizontal_hz[:, 0] - 1) < 0.06
 
 
 @pytest.mark.parametrize("parameter", ["kh_g", "c_g"])
-def test_a_veering_pair_stays_a_pair_and_its_branch_switch_is_flagged(fig12, parameter):
-    """With the CoG 3 cm above the attachment plane translation and rocking hybridise: the
-    pair is still taken from one branch (split < 6 %; ranking by share alone mixed the two
-    coupled systems, 17-19 %), and the one step where the horizontal character passes to the
-    other branch is flagged, and detected by the derivative check as well."""
+def test_a_veering_pair_switch_is_flagged(fig12, parameter):
+    """With the CoG 3 cm above the attachment plane translation and rocking hybridise into
+    four resonances of comparable share: the pair is the highest peak on each axis (which
+    can be one mode of each branch, split up to 19 %), every value is flagged ambiguous where
+    the other branch is within a factor of 2, and every step where a frequency jumps (more
+    than 0.1 Hz beyond its own derivative) is flagged as a branch switch."""
     high = dataclasses.replace(fig12, cg_height_m=0.03)
-    s, excess = _excess_jump_hz(high, parameter, _FINE[parameter][::4])
-    assert np.max(s.horizontal_hz[:, 1] / s.horizontal_hz[:, 0] - 1) < 0.06
-    assert s.branch_switch.sum() == 1 and excess > 3.0
+    s, excess = _excess_jumps_hz(high, parameter, _FINE[parameter][::4])
+    assert excess.max() > 3.0
+    jumps = np.flatnonzero(excess > 0.1)
+    assert jumps.size and np.all(s.branch_switch[jumps])
+    assert np.all(s.ambiguous[jumps] | s.ambiguous[jumps + 1])
 
 
-def test_fig12_pair_at_stiff_ground_torque_comes_from_one_branch(fig12):
-    """The case of a 7.6 Hz split (40.78 / 48.37 Hz, one mode from each coupled system) with
-    the CoG 3 cm up and C_g = 1e6 N m/rad: the pair is now 48.37 / 49.53 Hz, the upper
-    branch of both systems."""
-    m = eigenmodes(dataclasses.replace(fig12, cg_height_m=0.03, c_g=1e6))
-    f = m.horizontal_frequencies_hz
-    assert f == pytest.approx([48.37, 49.53], abs=0.01)
-    assert f[1] / f[0] - 1 < 0.03
+def test_fig12_pair_at_stiff_ground_torque_is_the_highest_peak_on_each_axis(fig12):
+    """CoG 3 cm up and C_g = 1e6 N m/rad: four modes share the horizontal motion, two per
+    axis (39.66 / 48.37 Hz along 37 deg, 40.78 / 49.53 Hz along 127 deg).  The pair is the
+    resonance a horizontal sensor sees highest on each axis, 48.37 / 40.78 Hz, checked on the
+    transfer function of Eq. 14 (not on the modal estimate the rule uses), and flagged
+    ambiguous with the two others named."""
+    from seislvl.frequency import frequency_response
+
+    c = dataclasses.replace(fig12, cg_height_m=0.03, c_g=1e6)
+    m = eigenmodes(c)
+    pair = m.horizontal_resonances()
+    f = m.frequencies_hz
+    assert f[list(pair)] == pytest.approx([40.78, 48.37], abs=0.01)
+    assert pair.ambiguous and sorted(f[list(pair.extra)]) == pytest.approx([39.66, 49.53], abs=0.01)
+    grid = np.linspace(35.0, 55.0, 8001)
+    h = frequency_response(c, grid).values[:2, :2]
+    for k in pair:
+        az = np.radians(m.direction_deg[k])
+        n = np.array([np.cos(az), np.sin(az)])
+        gain = np.abs(np.einsum("i,ijf,j->f", n, h, n))
+        assert grid[np.argmax(gain)] == pytest.approx(f[k], abs=0.05)
 
 
 def test_mode_count_range_on_a_count_that_always_holds(fig12):
@@ -196,3 +227,64 @@ def test_mode_count_range_result_protocol(fig12):
     none = ModeCountRange("kv_g", 50.0, 30, None, None)
     assert not none.found and "nowhere" in str(none) and none.to_dict()["lower"] is None
     plt.close(none.plot().figure)
+
+
+def _pair_hz(config, parameter, value):
+    m = eigenmodes(swept_config(config, parameter, value))
+    return m.frequencies_hz[list(m.horizontal_pair())]
+
+
+def _bisected_jump(config, parameter, a, b):
+    """Bisect [a, b] to a relative 1e-9, following the half where the rule's pair changes
+    more; returns the change left across that width [Hz] and where it is."""
+    fa, fb = _pair_hz(config, parameter, a), _pair_hz(config, parameter, b)
+    while abs(b - a) > 1e-9 * max(abs(a), abs(b)):
+        mid = 0.5 * (a + b)
+        fm = _pair_hz(config, parameter, mid)
+        if np.abs(fm - fa).max() >= np.abs(fb - fm).max():
+            b, fb = mid, fm
+        else:
+            a, fa = mid, fm
+    return float(np.abs(fb - fa).max()), 0.5 * (a + b)
+
+
+_JUMP_CASES = {
+    "fig14, CoG 4-8 mm": ("fig14", {}, "cg-height", np.linspace(0.004, 0.008, 5)),
+    "fig15, C_g near 1.9e5": ("fig15", {}, "c_g", np.geomspace(1.5e5, 2.5e5, 9)),
+    "fig14, CoG 3 cm, kv_g near 3.6e5": (
+        "fig14",
+        {"cg_height_m": 0.03},
+        "kv_g",
+        np.geomspace(2e5, 6e5, 9),
+    ),
+    "one soft foot, kv_g near 4.75e5": (
+        "fig13",
+        {"kh_g": (3.15e5, 3.15e5, 3e4)},
+        "kv_g",
+        np.geomspace(2e5, 1e6, 9),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(_JUMP_CASES))
+def test_every_jump_that_survives_bisection_is_flagged(case):
+    """The steps where the mean of the pair's two matched MACs (0.5 when one mode stays and
+    the other is replaced) hid a jump: each step is bisected to a relative 1e-9, and a change
+    of the pair that keeps its size there (> 0.01 Hz) is a jump, which the sweep must flag
+    and locate in the same place.  The fig14 CoG sweep's jump (34.12 -> 33.01 Hz near
+    5.6 mm) came from the nearest-frequency tie-break: gated by share and chosen by peak the
+    pair stays on the translation there, with no jump."""
+    name, fields, parameter, grid = _JUMP_CASES[case]
+    config = dataclasses.replace(get_preset(name).config, **fields)
+    s = sweep(config, parameter, grid)
+    found = 0
+    for k in range(grid.size - 1):
+        size, where = _bisected_jump(config, parameter, grid[k], grid[k + 1])
+        if size > 0.01:
+            found += 1
+            assert s.branch_switch[k], (case, grid[k], size)
+            assert s.jump_at[k] == pytest.approx(where, rel=1e-6)
+    if name == "fig14" and parameter == "cg-height":
+        assert found == 0 and not s.branch_switch.any()
+    else:
+        assert found >= 1

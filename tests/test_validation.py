@@ -42,7 +42,8 @@ def test_step_a_two_zero_horizontal_modes(ladder):
     a = ladder["a"]
     assert len(a.modes) == 2
     assert np.all(a.modes.frequencies_hz == 0.0)
-    assert set(a.modes.labels) == {"platform translation X", "platform translation Y"}
+    assert set(a.modes.labels) == {"platform horizontal translation, degenerate pair"}
+    assert a.modes.degenerate.all() and np.isnan(a.modes.direction_deg).all()
 
 
 def test_step_b_vertical_mode_at_119p7_hz(ladder):

@@ -13,6 +13,7 @@ from seislvl.ground.forward import (
 )
 from seislvl.ground.inversion import (
     DELTA_CHI2_95,
+    CurveCheck,
     Priors,
     TradeOff,
     chi2,
@@ -41,6 +42,7 @@ from seislvl.ground.plate import (
 __all__ = [
     "DELTA_CHI2_95",
     "FOOT_DISK_RADIUS_M",
+    "CurveCheck",
     "ForwardGeometry",
     "GroundModuli",
     "HorizontalModes",

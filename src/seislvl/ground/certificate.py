@@ -1,8 +1,9 @@
 """Compiled certificate of the batched forward model: the rule and its proof, lane by lane.
 
-:func:`identify_pair` applies the rule of :func:`seislvl.model.modes.horizontal_pair_indices`
-to the refined modes of each draw and certifies that no unrefined mode can change its
-answer (the share sums, the gaps and the margins of the "Certificate" section of
+:func:`identify_pair` applies the rule of
+:func:`seislvl.model.horizontal.horizontal_pair_indices` to the refined modes of each draw and
+certifies that neither an unrefined mode nor this solver's own error can change its answer
+(the share sums, the gaps and the margins of the "Certificate" section of
 :mod:`seislvl.ground.forward`).  The lanes are laid out as in :mod:`seislvl.ground.lanes`.
 """
 
@@ -14,37 +15,27 @@ import numba
 import numpy as np
 
 from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES
-from seislvl.model import VISIBILITY_RATIO
+from seislvl.model import AMBIGUITY_RATIO, CONTENDER_SHARE, DEGENERATE_REL_GAP, VISIBILITY_RATIO
 
 __all__ = ["LANES_SOURCE_SHA256", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "d4cee8330d5f6e7f9fa7cd0303eff85d98b40750ab053eb7175a60202e3f5ee3"
+LANES_SOURCE_SHA256 = "79e160f3d5fed1b7c1d9ef9db4f549cb0d42ba3c0d31b5b227bace9742d28e68"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
-_MARGIN = 1e-6  # floor of the margin on shares
-_TIE_F = 1e-7  # margin on the frequency distances of step 3, relative to f_p
+_MARGIN = 1e-9  # floor of the margin on shares (this solver's errors are ~1e-12)
 _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
 _START = 1e-3  # bound on the start's relative error, for the gaps to unrefined modes
-_DEGENERATE = 1e-7  # seislvl.model.modes re-aligns modes closer than this (relative)
-_HORIZONTAL = 0.1  # ... if both have at least this horizontal share
-#: its relative gaps are off ours by up to ~2.6 eps lambda_max / lambda (measured): a pair
-#: within _FUZZ times that of _DEGENERATE is not certified
+_DEGENERATE = DEGENERATE_REL_GAP  # the rule's degeneracy limit (relative, in omega^2)
+_HORIZONTAL = 0.1  # seislvl.model.modes turns a degenerate pair onto +X if both have this
+#: round-off of the condensed problem T(lambda), in units of eps lambda (its entries are of the
+#: size of the platform's eigenvalues, free of the leg-tilt stiffness)
+_ROUND = 64.0
+#: a pair within _FUZZ times this solver's eigenvalue error of _DEGENERATE is not certified
 _FUZZ = 8.0
-
-
-@numba.njit(**JIT_OPTIONS)
-def _lambda_max(legs, khg, kvg, cg, ln):
-    """An upper estimate of the 21-DOF problem's largest eigenvalue (the legs' own modes)."""
-    big = 0.0
-    for i in range(3):
-        khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-        g = khp + khg[i, ln]
-        big = max(big, g / m + (g * h * h + cg[i, ln]) / jt, (kvp + kvg[i, ln]) / m)
-    return big
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -69,43 +60,116 @@ def _leg_gap(legs, khg, kvg, cg, lam, nref, ln):
 
 
 @numba.njit(**JIT_OPTIONS)
-def _anchored(p, nref, lam, hx, hy, ke, delta, ln):
-    """Steps 2-3 of the rule with first resonance ``p``: the second one and the code."""
+def _rel(share, delta):
+    """Relative error of a peak (and of a share) whose share along the axis is ``share``."""
+    return 2.0 * delta * (1.0 + 1.0 / max(share, 1e-300))
+
+
+@numba.njit(**JIT_OPTIONS)
+def _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln):
+    """Share of mode ``j`` along the unit vector (nx, ny) and its peak per unit Q there (up to
+    the common factor ``1 / sqrt(M_p)``)."""
+    ph = nx * hx[j, ln] + ny * hy[j, ln]
+    pg = nx * gx[j, ln] + ny * gy[j, ln]
+    return ph * ph / ke[j, ln], lam[j, ln] * abs(ph) * abs(pg) / gnd[j, ln]
+
+
+@numba.njit(**JIT_OPTIONS)
+def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
+    """Step 2 of the rule across ``p``'s azimuth: the mode with the highest peak among those
+    whose share is at least VISIBILITY_RATIO of the largest; the modes ``s1``, ``s2`` (a
+    degenerate pair in the solver's basis, -1 if none) are left out if their largest share
+    ``h_hi`` in any basis is below the gate.  Returns the mode and the code (0, or 4 a share
+    near the gate, 5 a tie of peaks, 6 nothing across)."""
     nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
     nx = -hy[p, ln] / nrm
     ny = hx[p, ln] / nrm
     top = 0.0
     total = 0.0
     for j in range(nref):
+        a, _ = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        total += a
         if j != p:
-            bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
-            total += bj
-            top = max(top, bj)
+            top = max(top, a)
     if not top > _TOP_MIN:
         return -1, 6
     thr = VISIBILITY_RATIO * top
-    if not 1.0 - total < thr - delta:  # no unrefined mode is visible across p
-        return -1, 4
-    fp = math.sqrt(lam[p, ln])
+    if not (1.0 - total < thr - 2.0 * delta and h_hi < thr - 2.0 * delta):
+        return -1, 4  # an unrefined mode (or the degenerate pair) could pass the gate
     q = -1
-    dq = np.inf
-    d2 = np.inf
+    pk1 = -1.0
+    r1 = 0.0
+    pk2 = -1.0
+    r2 = 0.0
     for j in range(nref):
-        if j != p:
-            bj = (nx * hx[j, ln] + ny * hy[j, ln]) ** 2 / ke[j, ln]
-            if not abs(bj - thr) > delta:
-                return -1, 4
-            if bj >= thr:
-                dist = abs(math.sqrt(lam[j, ln]) - fp)
-                if dist < dq:
-                    d2 = dq
-                    dq = dist
-                    q = j
-                elif dist < d2:
-                    d2 = dist
-    if not d2 - dq > _TIE_F * fp:
+        if j == p or j == s1 or j == s2:
+            continue
+        a, pk = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        if not abs(a - thr) > 2.0 * delta:
+            return -1, 4
+        if a >= thr:
+            r = _rel(a, delta)
+            if pk > pk1:
+                pk2, r2 = pk1, r1
+                q, pk1, r1 = j, pk, r
+            elif pk > pk2:
+                pk2, r2 = pk, r
+    if pk2 >= 0.0 and not pk1 * (1.0 - r1) > pk2 * (1.0 + r2):
         return -1, 5
     return q, 0
+
+
+@numba.njit(**JIT_OPTIONS)
+def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, out, ln):
+    """The margin of resonance ``k`` of the pair (p, q) along its own azimuth: the runner-up's
+    share and peak fractions into ``out`` (NaN without a contender) and its index (-1); code
+    0, or 10 where an unrefined mode, the degenerate pair ``s1``, ``s2``, a contender limit,
+    a tie of runner-ups or the ambiguity limit is within the error."""
+    nrm = math.sqrt(hx[k, ln] ** 2 + hy[k, ln] ** 2)
+    nx = hx[k, ln] / nrm
+    ny = hy[k, ln] / nrm
+    ak, pk = _along(k, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+    if not pk > 0.0:
+        return -1, 10
+    rk = _rel(ak, delta)
+    floor = CONTENDER_SHARE * ak
+    total = 0.0
+    for j in range(nref):
+        a, _ = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        total += a
+    if not (1.0 - total < floor - 2.0 * delta and h_hi < floor - 2.0 * delta):
+        return -1, 10  # an unrefined mode (or the degenerate pair) could be a contender
+    best = -1
+    key1 = -1.0
+    tol1 = 0.0
+    key2 = -1.0
+    tol2 = 0.0
+    out[0] = np.nan
+    out[1] = np.nan
+    for j in range(nref):
+        if j == p or j == q or j == s1 or j == s2:
+            continue
+        a, pj = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        if not abs(a - floor) > 2.0 * delta:
+            return -1, 10
+        if a < floor:
+            continue
+        fs = a / ak
+        fp = pj / pk
+        key = min(fs, fp)
+        tol = key * (_rel(a, delta) + rk)
+        if key > key1:
+            key2, tol2 = key1, tol1
+            best, key1, tol1 = j, key, tol
+            out[0] = fs
+            out[1] = fp
+        elif key > key2:
+            key2, tol2 = key, tol
+    if key2 >= 0.0 and not key1 - tol1 > key2 + tol2:
+        return -1, 10
+    if best >= 0 and not abs(key1 - AMBIGUITY_RATIO) > tol1:
+        return -1, 10
+    return best, 0
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -150,24 +214,36 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 
 
 @numba.njit(**JIT_OPTIONS)
-def identify_pair(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code):
-    """The rule of seislvl.model.modes.horizontal_pair_indices on the six refined modes of each
-    lane, and its certificate: ``pq`` (2, LANES) the pair (mode indices), ``code`` 0 where
-    certified, else the failed condition (1 convergence, 2 distinctness, 3 first resonance,
-    4 visibility threshold, 5 nearest-frequency tie, 6 nothing across p)."""
+def identify_pair(
+    lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg, cg,
+    pq, code, margin, flags,
+):  # fmt: skip
+    """The rule of seislvl.model.horizontal.horizontal_pair_indices on the refined modes of each
+    lane, and its certificate: ``pq`` (2, LANES) the pair (mode indices, lower first), ``code``
+    0 where certified, else the failed condition (1 convergence, 2 distinctness, 3 first
+    resonance, 4 the gate across it, 5 a tie of peaks across it, 6 nothing across it, 8 a
+    pair at the degeneracy limit, 9 a degenerate pair whose basis matters, 10 a margin),
+    ``margin`` (4, LANES) the share and peak fractions of the lower and the upper
+    resonance's runner-up (NaN without one), ``flags`` bit 1 ambiguous, bit 2 degenerate."""
+    out = np.empty(2)
     for ln in range(LANES):
         pq[0, ln] = 0
         pq[1, ln] = 1
         code[ln] = 0
+        flags[ln] = 0
+        for c in range(4):
+            margin[c, ln] = np.nan
         worst = 0.0
+        top = 0.0
         for j in range(nref):
             a = abs(step[j, ln])
             moved = abs(lam[j, ln] - lam0[j, ln])
-            if not (a < CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0):
+            if not (a < CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0 and gnd[j, ln] > 0.0):
                 code[ln] = 1
             if nref < 6 and not moved <= _START * lam0[j, ln]:
                 code[ln] = 1  # a start this far off: the unrefined start values are in doubt
             worst = max(worst, a * lam[j, ln])
+            top = max(top, lam[j, ln])
         if code[ln] != 0:
             continue
         # the closest pair of refined eigenvalues and the smallest gap between the others
@@ -190,17 +266,19 @@ def identify_pair(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, k
             for j in range(nref, 6):
                 gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
         gap = min(gap, 0.5 * _leg_gap(legs, khg, kvg, cg, lam, nref, ln))
-        big = _EPS * _lambda_max(legs, khg, kvg, cg, ln) + worst  # eigenvalue error scale
+        # this solver's error: the last Newton step and the round-off of T(lambda), of the
+        # size of the largest refined eigenvalue, but within the closest pair's plane (in
+        # the start basis, where T is nearly diagonal) of the size of the pair's own
+        big = _ROUND * _EPS * top + worst
+        big_pair = _ROUND * _EPS * lam[dj, ln] + worst
         pair_gap = lam[dj, ln] - lam[di, ln]
         if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
             code[ln] = 2
             continue
         delta = _MARGIN + 10.0 * big / gap
-        # seislvl.model.modes re-aligns a pair closer than _DEGENERATE (relative, by its own
-        # eigenvalues, ~ big / lambda off ours); a pair not re-aligned keeps its shapes, mixed
-        # by up to ~ big / gap in its plane
+        # the rule's degeneracy limit, decided on this solver's eigenvalues
         gr = pair_gap / lam[dj, ln]
-        fuzz = _FUZZ * big / lam[dj, ln]
+        fuzz = _FUZZ * big_pair / lam[dj, ln]
         degenerate = gr < _DEGENERATE - fuzz
         if not degenerate and not gr > _DEGENERATE + fuzz:
             code[ln] = 8
@@ -209,62 +287,85 @@ def identify_pair(lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, k
         h_hi = 0.0
         if degenerate:
             h_lo, h_hi = _align(di, dj, s, hx, hy, ke, z, dd, dks, ln)
-            # seislvl.model.modes re-aligns the pair if both shares exceed _HORIZONTAL (in its
-            # basis;
-            # any basis' shares lie in [h_lo, h_hi])
+            # seislvl.model.modes turns the pair onto +X if both shares exceed _HORIZONTAL in
+            # its basis (any basis' shares lie in [h_lo, h_hi])
             aligned = h_lo > _HORIZONTAL + 0.01
             if not (aligned or h_hi < _HORIZONTAL - 0.01):
                 code[ln] = 9
                 continue
         else:
-            delta += 12.0 * big / pair_gap
-        # 1. the most horizontal mode
-        p = 0
+            delta += 12.0 * big_pair / pair_gap
+        # a degenerate pair in the solver's own basis must be too small to matter anywhere
+        s1 = di if degenerate and not aligned else -1
+        s2 = dj if degenerate and not aligned else -1
+        # 1. gate by total share, the highest peak along the mode's own azimuth
         total = 0.0
+        smax = 0.0
         for j in range(nref):
             total += s[j, ln]
-            if s[j, ln] > s[p, ln]:
-                p = j
-        runner = -1
-        for j in range(nref):
-            if j != p and (runner < 0 or s[j, ln] > s[runner, ln]):
-                runner = j
-        rest = 2.0 - total  # bound on any unrefined mode's share
-        for j in range(nref):
-            if j != p and j != runner:
-                rest = max(rest, s[j, ln])
-        arbitrary = degenerate and not aligned  # the pair's basis is the solver's choice
-        if arbitrary:
-            if p == di or p == dj or not s[p, ln] - h_hi > delta:
-                code[ln] = 3
-                continue
-            rest = max(rest, h_hi)
-        if s[p, ln] - max(rest, s[runner, ln]) > delta:
-            q, c = _anchored(p, nref, lam, hx, hy, ke, delta, ln)
-            if c != 0:
-                code[ln] = c
-                continue
-        elif s[runner, ln] - rest > delta and not (arbitrary and (runner == di or runner == dj)):
-            # p and the runner-up are too close to rank, but each names the other
-            q1, c1 = _anchored(p, nref, lam, hx, hy, ke, delta, ln)
-            q2, c2 = _anchored(runner, nref, lam, hx, hy, ke, delta, ln)
-            if c1 != 0 or c2 != 0 or q1 != runner or q2 != p:
-                code[ln] = 3
-                continue
-            q = runner
-        else:
+            smax = max(smax, s[j, ln])
+        thr = VISIBILITY_RATIO * smax
+        if not (2.0 - total < thr - 2.0 * delta and h_hi < thr - 2.0 * delta):
             code[ln] = 3
             continue
-        if arbitrary:
-            # the pair's modes are below the visibility threshold in any basis
-            nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
-            bq = (hx[p, ln] * hy[q, ln] - hy[p, ln] * hx[q, ln]) ** 2 / (nrm * nrm * ke[q, ln])
-            if q == di or q == dj or not VISIBILITY_RATIO * bq - h_hi > delta:
-                code[ln] = 4
+        p = -1
+        pk1 = -1.0
+        r1 = 0.0
+        p2 = -1
+        pk2 = -1.0
+        r2 = 0.0
+        for j in range(nref):
+            if j == s1 or j == s2:
                 continue
-        if lam[q, ln] < lam[p, ln]:
-            pq[0, ln] = q
-            pq[1, ln] = p
-        else:
-            pq[0, ln] = p
-            pq[1, ln] = q
+            if not abs(s[j, ln] - thr) > 2.0 * delta:
+                code[ln] = 3
+                break
+            if s[j, ln] >= thr:
+                pk = lam[j, ln] * abs(hx[j, ln] * gx[j, ln] + hy[j, ln] * gy[j, ln]) / gnd[j, ln]
+                r = _rel(s[j, ln], delta)
+                if pk > pk1:
+                    p2, pk2, r2 = p, pk1, r1
+                    p, pk1, r1 = j, pk, r
+                elif pk > pk2:
+                    p2, pk2, r2 = j, pk, r
+        if code[ln] != 0:
+            continue
+        q, c = _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln)
+        if p2 >= 0 and not pk1 * (1.0 - r1) > pk2 * (1.0 + r2):
+            # p and the next are too close to rank, but each names the other
+            q2, c2 = _across(p2, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln)
+            if c != 0 or c2 != 0 or q != p2 or q2 != p:
+                code[ln] = 3
+                continue
+        elif c != 0:
+            code[ln] = c
+            continue
+        lo, hi = (q, p) if lam[q, ln] < lam[p, ln] else (p, q)
+        pq[0, ln] = lo
+        pq[1, ln] = hi
+        # 3. the margins along each resonance's own azimuth
+        ambiguous = False
+        for slot in range(2):
+            k = lo if slot == 0 else hi
+            r, c = _margin(
+                k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, out, ln
+            )
+            if c != 0:
+                code[ln] = c
+                break
+            margin[2 * slot, ln] = out[0]
+            margin[2 * slot + 1, ln] = out[1]
+            if r >= 0 and min(out[0], out[1]) >= AMBIGUITY_RATIO:
+                ambiguous = True
+        if code[ln] != 0:
+            continue
+        # 4. degeneracy: of the pair (no direction), or of one of it with another mode
+        if degenerate and aligned:
+            in_p = di == p or di == q
+            in_q = dj == p or dj == q
+            if in_p and in_q:
+                flags[ln] |= 2
+            elif in_p or in_q:
+                ambiguous = True
+        if ambiguous:
+            flags[ln] |= 1

@@ -1,11 +1,11 @@
 """Batched forward model: the two horizontal resonances for many ground parameter sets.
 
 The inversion of Sect. 5.1 needs the two horizontal platform resonances of the 21-DOF model
-(Sect. 4.1, Eqs. 1-13) for very many ground parameter sets.  This module gives exactly what
-:meth:`seislvl.model.modes.Modes.horizontal_pair` gives (the rule of
-:func:`seislvl.model.modes.horizontal_pair_indices`), for N draws at once, and certifies each
-answer;
-a draw whose certificate fails is solved again with the 21-DOF solver
+(Sect. 4.1, Eqs. 1-13) for very many ground parameter sets.  This module gives what
+:meth:`seislvl.model.modes.Modes.horizontal_resonances` gives (the rule of
+:func:`seislvl.model.horizontal.horizontal_pair_indices`: the pair, its margin, the ambiguous
+and degenerate flags), for N draws at once, and certifies each answer; a draw whose
+certificate fails is solved again with the 21-DOF solver
 (:func:`seislvl.model.modes.eigenmodes`).
 
 Exact condensation of the legs
@@ -28,7 +28,11 @@ exact, symmetric, nonlinear 6 x 6 problem
     T(lambda) y = (K(lambda) - lambda I) y = 0,   K(lambda) = sum_ic k_ic(lambda) u_ic u_ic^T,
 
 whose solutions are the 21 modes; ``phi_platform = L^-T y`` and the mode's kinetic energy is
-``E = y.y - y^T K'(lambda) y`` (platform plus legs).
+``E = y.y - y^T K'(lambda) y`` (platform plus legs).  The leg's response to an attachment
+displacement ``a`` (translation ``w1 a``, tilt ``w2 a``, ``(w1, w2) = kh_p A^-1 v``; the foot
+``(w1 - L/2 w2) a``; vertically ``kv_p a_z / (kv_p + kv_g - lambda m)``) gives what the rule
+needs besides the shares: the mode's participation in rigid ground translation
+``Gamma = phi^T M r`` and its strain energy in the foot-ground links.
 
 Algorithm (per draw, the draws laid out across SIMD lanes)
 -----------------------------------------------------------
@@ -43,56 +47,62 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    the mode's own (nearly singular) pivot, so that nearly degenerate modes keep their
    identity.  The step is ``alpha / E`` (the derivative of ``y^T T(lambda) y`` is ``-E``); two
    steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt stiffness,
-   which the condensation removes).
-3. The rule of :func:`seislvl.model.modes.horizontal_pair_indices` on the refined modes: the
-   share of
-   kinetic energy in platform horizontal translation ``s = |y_xy|^2 / E`` (the platform's
-   translations and rotations are uncoupled in ``M_p``); ``p = argmax s``;
-   ``b = (n_perp . y_xy)^2 / E`` across ``p``'s azimuth; ``q`` the mode nearest to ``p`` in
-   frequency among those with ``b >= VISIBILITY_RATIO max b``.
+   which the condensation removes).  Each refined mode's participation and ground strain
+   energy follow from its legs (:func:`seislvl.ground.lanes.participation`).
+3. The rule on the refined modes: shares ``s = |y_xy|^2 / E`` (the platform's translations
+   and rotations are uncoupled in ``M_p``), along an axis ``n`` ``(n . y_xy)^2 / E``, peaks
+   ``lambda |n . y_xy| |n . Gamma| / G`` (``G`` twice the ground strain energy; per unit Q,
+   up to ``1 / sqrt(M_p)``); the first resonance gated by ``s``, chosen by its peak along
+   its azimuth; the second gated by the share across it, chosen by its peak across it; then
+   each one's runner-up along its azimuth, the margin and the flags.
 4. The draws whose certificate (below) fails, ~0.3 % over the prior ranges, are solved again
-   from a start with twice the Jacobi sweeps, refining all six platform modes; the few that
-   still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
+   from a start with twice the Jacobi sweeps and three Newton steps, refining all six
+   platform modes; the few that still fail are solved with
+   :func:`seislvl.model.modes.eigenmodes`.
 
 Certificate
 -----------
-The shares of all 21 modes sum to exactly 2 (``sum_modes h h^T = M_p^-1 I`` on the platform's
+The certificate proves that the exact eigenproblem's answer under the rule is this one.  The
+shares of all 21 modes sum to exactly 2 (``sum_modes h h^T = M_p^-1 I`` on the platform's
 horizontal translations), and along any horizontal unit vector to exactly 1.  With ``R`` the
-refined modes, no other mode can have ``s > 2 - sum_R s`` nor ``b > 1 - sum_R b``.  A draw is
-certified when
+refined modes, no other mode can have ``s > 2 - sum_R s`` nor a share along ``n`` above
+``1 - sum_R (share along n)``: an unrefined mode can pass neither a gate nor the contender
+limit of a margin when that bound lies below it.  A draw is certified when
 
 * every refined mode has converged (Newton's last step below 1e-9 relative), within 1e-3 of
-  its start value where some modes are left unrefined, and the refined
-  eigenvalues are distinct (relative gap >= 1e-6, unrefined modes taken at their start values
-  less 1e-3), but for one pair degenerate to well below the 1e-7 at which
-  :mod:`seislvl.model.modes` re-aligns a pair (``_align_degenerate``): that pair's two vectors must
-  be distinct (``I - K'``-orthogonal) and are re-aligned the same way when both are clearly
-  horizontal in any basis of their plane, or bounded by their plane's largest share when
-  neither is; a pair within ``8 eps lambda_max / lambda`` of that threshold (the 21-DOF
-  solver's own error on the gap, measured <= 2.6 times this scale) is not certified;
+  its start value where some modes are left unrefined, and the refined eigenvalues are
+  distinct (relative gap >= 1e-6, unrefined modes taken at their start values less 1e-3),
+  but for one pair; that pair is on one side of the rule's degeneracy limit
+  (:data:`seislvl.model.horizontal.DEGENERATE_REL_GAP`) by ``8 x`` this solver's error; a
+  degenerate pair's two vectors must be distinct (``I - K'``-orthogonal) and are turned onto
+  +X as :mod:`seislvl.model.modes` does when both are clearly horizontal in any basis of
+  their plane, or bounded by their plane's largest share (below every gate and contender
+  limit) when neither is;
 * the eigen-residual ``|T(lambda) z| / (lambda |z|)`` of each returned mode is below 1e-10;
-* ``s_p`` exceeds the next refined share and ``2 - sum_R s`` by a margin ``delta`` (or both
-  ``p`` and the runner-up exceed the rest by ``delta`` and each, taken as the first
-  resonance, names the other); ``1 - sum_R b < VISIBILITY_RATIO max b - delta``; no refined
-  ``b`` is within ``delta`` of the threshold; and the nearest candidate is nearer than the
-  next by 1e-7 ``f_p``.
+* every gate is clear of every refined share and of the unrefined bound by ``2 delta``; the
+  chosen peak exceeds the next candidate's by the peaks' relative errors
+  ``2 delta (1 + 1/share)`` (or the first resonance and the next each name the other); every
+  margin's contender limit, runner-up and the ambiguity limit are clear by the same errors.
 
-``delta = 1e-6 + 10 (eps lambda_max + |step|) / g + 12 (eps lambda_max + |step|) / g_pair``
-(``g`` the smallest gap between the refined eigenvalues but the closest pair's, to the
-unrefined start values, and half that to the legs' own modes with their top held;
-``g_pair`` the closest pair's gap when it is not re-aligned; ``lambda_max`` a bound on the
-largest eigenvalue of the 21-DOF problem): it covers the refined shares' error and the
-21-DOF solver's own round-off on its shapes, so a certified draw names the same pair as
-:meth:`seislvl.model.modes.Modes.horizontal_pair`.  The uncertified draws (a few per 1e5 per-foot
-draws, ~6 per 1e4 shared-foot draws on a symmetric tripod, whose two translations are
-degenerate to ~1e-7) are solved with :func:`seislvl.model.modes.eigenmodes`; their number is
-:attr:`HorizontalModes.n_fallback`.
+``delta = 1e-9 + 10 big / g + 12 big_pair / g_pair``, with ``big = 64 eps lambda_top + |step|
+lambda`` (this solver's own error: the last Newton step and the round-off of ``T``, whose
+entries are of the size of the largest refined eigenvalue ``lambda_top``; within the closest
+pair's plane in the start basis, of the size of the pair's own, ``big_pair``), ``g`` the
+smallest gap between the refined eigenvalues but the closest pair's, to the unrefined start
+values, and half that to the legs' own modes with their top held, ``g_pair`` the closest
+pair's gap when it is not degenerate.  The uncertified draws (none per 1e6 per-foot or
+shared-foot draws on the fig13 geometry, 4 per 1e6 on fig14; `benchmarks/bench_forward.py`
+prints the count) are solved with :func:`seislvl.model.modes.eigenmodes`; their number is
+:attr:`HorizontalModes.n_fallback`.  That solver's frequencies agree with this one's to
+~2e-13 and its directions to ``eps sqrt(lambda_max / lambda) / gap`` (1e-3 degrees for a
+pair split by 1e-9, 1e-5 degrees by 1e-7; tested against 50-digit arithmetic), where this one
+is within 1e-5 degrees.
 
-The compiled code is in three modules: :mod:`seislvl.ground.lanes` (steps 1-2 and the
-eigen-residual), :mod:`seislvl.ground.certificate` (step 3 and the certificate) and
-:mod:`seislvl.ground.kernel` (the parallel driver and step 4's second pass).  They are
-compiled with Numba on first use and cached on disk (``cache=True``).  Requires finite
-platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
+The compiled code is in three modules: :mod:`seislvl.ground.lanes` (steps 1-2, the
+participation and the eigen-residual), :mod:`seislvl.ground.certificate` (step 3 and the
+certificate) and :mod:`seislvl.ground.kernel` (the parallel driver and step 4's second pass).
+They are compiled with Numba on first use and cached on disk (``cache=True``).  Requires
+finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 """
 
 from __future__ import annotations
@@ -233,7 +243,7 @@ def horizontal_frequencies(
 
 @dataclass(frozen=True)
 class HorizontalModes:
-    """The two horizontal platform modes of N parameter sets.
+    """The two horizontal platform modes of N parameter sets, with their margins.
 
     Attributes
     ----------
@@ -241,32 +251,56 @@ class HorizontalModes:
         (N, 2) lower and upper frequency [Hz].
     direction_deg
         (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
-        :attr:`seislvl.model.modes.Modes.direction_deg`.
+        :attr:`seislvl.model.modes.Modes.direction_deg`; NaN for a degenerate pair.
+    margin
+        (N, 2, 2) for the lower and the upper resonance, the share and peak fractions of its
+        runner-up (:class:`seislvl.model.horizontal.HorizontalPair`); NaN where no other mode
+        has a tenth of its share.
+    ambiguous
+        (N,) a third resonance within a factor of 2 in share and peak (or a pair member
+        degenerate with another mode): the pair is the rule's choice among three.
+    degenerate
+        (N,) the pair is degenerate: its directions are undefined.
     n_fallback
         Draws whose certificate failed and that the 21-DOF solver solved instead.
     """
 
     freq_hz: NDArray[np.float64]
     direction_deg: NDArray[np.float64]
+    margin: NDArray[np.float64]
+    ambiguous: NDArray[np.bool_]
+    degenerate: NDArray[np.bool_]
     n_fallback: int = 0
 
     def __len__(self) -> int:
         return int(self.freq_hz.shape[0])
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready view: both frequencies and azimuths of every draw, and the fallbacks."""
+        """JSON-ready view: every draw's frequencies, azimuths, margins and flags (``None``
+        for an undefined azimuth or a margin without a runner-up), and the fallbacks."""
+
+        def plain(a: NDArray) -> list:
+            return np.where(np.isnan(a), None, a).tolist()
+
         return {
             "n_draws": len(self),
             "n_fallback": self.n_fallback,
+            "n_ambiguous": int(self.ambiguous.sum()),
+            "n_degenerate": int(self.degenerate.sum()),
             "freq_hz": self.freq_hz.tolist(),
-            "direction_deg": self.direction_deg.tolist(),
+            "direction_deg": plain(self.direction_deg),
+            "margin": plain(self.margin),
+            "ambiguous": self.ambiguous.tolist(),
+            "degenerate": self.degenerate.tolist(),
         }
 
     def format_text(self) -> str:
-        """The number of draws and fallbacks and the range of each frequency."""
+        """The number of draws, fallbacks and flagged pairs and the range of each frequency."""
         lines = [
             f"horizontal modes of {len(self)} ground parameter sets "
-            f"({self.n_fallback} solved by the 21-DOF solver)"
+            f"({self.n_fallback} solved by the 21-DOF solver; {int(self.ambiguous.sum())} "
+            f"ambiguous, a third resonance within a factor of 2; {int(self.degenerate.sum())} "
+            "degenerate, no direction)"
         ]
         if len(self):
             for k, name in enumerate(("lower", "upper")):
@@ -280,8 +314,8 @@ class HorizontalModes:
         return self.format_text()
 
     def plot(self, ax: Axes | None = None) -> Axes:
-        """Upper against lower frequency of every draw, coloured by the lower mode's azimuth;
-        returns the Axes."""
+        """Upper against lower frequency of every draw, coloured by the lower mode's azimuth,
+        ambiguous pairs ringed; returns the Axes."""
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -294,11 +328,27 @@ class HorizontalModes:
             cmap="twilight",
             vmin=0.0,
             vmax=180.0,
+            plotnonfinite=True,
         )
+        if self.ambiguous.any():
+            ax.scatter(
+                self.freq_hz[self.ambiguous, 0],
+                self.freq_hz[self.ambiguous, 1],
+                s=16,
+                facecolors="none",
+                edgecolors="k",
+                linewidths=0.5,
+                label="ambiguous (a third resonance)",
+            )
+            ax.legend(fontsize="x-small")
         ax.figure.colorbar(sc, ax=ax, label="azimuth of the lower mode [deg]")
         ax.set_xlabel("lower horizontal frequency [Hz]")
         ax.set_ylabel("upper horizontal frequency [Hz]")
-        ax.set_title(f"{len(self)} draws, {self.n_fallback} fallbacks", fontsize="small")
+        ax.set_title(
+            f"{len(self)} draws, {self.n_fallback} fallbacks, "
+            f"{int(self.ambiguous.sum())} ambiguous",
+            fontsize="small",
+        )
         ax.grid(True, alpha=0.3)
         return ax
 
@@ -306,11 +356,11 @@ class HorizontalModes:
 def horizontal_modes(
     geometry: ForwardGeometry | LVLConfig, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
 ) -> HorizontalModes:
-    """Frequencies and directions of the two horizontal modes of N ground parameter sets.
+    """Frequencies, directions and margins of the two horizontal modes of N parameter sets.
 
-    The pair is the one :meth:`seislvl.model.modes.Modes.horizontal_pair` names.  Each draw's answer
-    is certified (eigen-residuals and the share sums, see the module docstring); the draws
-    that fail are solved with :func:`seislvl.model.modes.eigenmodes`.
+    The pair is the one :meth:`seislvl.model.modes.Modes.horizontal_resonances` names.  Each
+    draw's answer is certified (eigen-residuals, share sums and margins, see the module
+    docstring); the draws that fail are solved with :func:`seislvl.model.modes.eigenmodes`.
 
     Parameters
     ----------
@@ -334,11 +384,22 @@ def horizontal_modes(
     n = kh.shape[0]
     cg = _per_foot("c_g", c_g, n)
     kv = _per_foot("kv_g", kv_g, n)
-    out, code = certified_pairs(geo.u, geo.legs, kh, cg, kv)
+    out, code = certified_pairs(geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg)
     failed = np.flatnonzero(code != 0)
     for j in failed:
         m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))
-        pair = list(m.horizontal_pair())
-        out[j, :2] = m.frequencies_hz[pair]
-        out[j, 2:] = m.direction_deg[pair]
-    return HorizontalModes(out[:, :2].copy(), out[:, 2:].copy(), int(failed.size))
+        pair = m.horizontal_resonances()
+        idx = list(pair.indices)
+        out[j, :2] = m.frequencies_hz[idx]
+        out[j, 2:4] = m.direction_deg[idx]
+        out[j, 4:8] = pair.margin.ravel()
+        out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
+    flags = out[:, 8].astype(np.int64)
+    return HorizontalModes(
+        freq_hz=out[:, :2].copy(),
+        direction_deg=out[:, 2:4].copy(),
+        margin=out[:, 4:8].reshape(n, 2, 2).copy(),
+        ambiguous=(flags & 1).astype(bool),
+        degenerate=(flags & 2).astype(bool),
+        n_fallback=int(failed.size),
+    )

@@ -41,6 +41,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DELTA_CHI2_95",
+    "SPAN_SHORTFALL",
+    "CurveCheck",
     "Priors",
     "TradeOff",
     "chi2",
@@ -79,10 +81,22 @@ def chi2(model_hz: NDArray, data_hz: Sequence[float], sigma_hz: float) -> NDArra
 
 
 def direction_chi2(model_deg: NDArray, data_deg: Sequence[float], sigma_deg: float) -> NDArray:
-    """chi2 of mode azimuths, differences taken modulo 180 degrees (an axis), (N,)."""
-    d = np.abs(np.asarray(model_deg) - np.asarray(data_deg, dtype=float)) % 180.0
+    """chi2 of mode azimuths, differences taken modulo 180 degrees (an axis), (N,).
+
+    A model pair without directions (NaN: a degenerate pair, any two perpendicular axes are
+    its modes) is given the perpendicular pair of axes nearest to the data: with
+    ``e = data_1 - (data_2 - 90)`` folded into [-90, 90), chi2 ``= e^2 / (2 sigma^2)``.
+    """
+    model = np.asarray(model_deg, dtype=float)
+    data = np.asarray(data_deg, dtype=float)
+    d = np.abs(model - data) % 180.0
     d = np.minimum(d, 180.0 - d)
-    return ((d / sigma_deg) ** 2).sum(axis=-1)
+    c2 = ((d / sigma_deg) ** 2).sum(axis=-1)
+    free = np.isnan(model).any(axis=-1)
+    if np.any(free):
+        e = (data[0] - data[1] + 90.0 + 90.0) % 180.0 - 90.0
+        c2 = np.where(free, e**2 / (2.0 * sigma_deg**2), c2)
+    return c2
 
 
 @dataclass(frozen=True)
@@ -182,3 +196,86 @@ def fit_trade_off(kh_g: NDArray, c_g: NDArray, weights: NDArray | None = None) -
     cov = np.linalg.pinv(x.T @ x) * float(resid @ resid) / dof
     err = np.sqrt(np.maximum(np.diag(cov), 0.0))
     return TradeOff(float(coef[0]), float(coef[1]), float(err[0]), float(err[1]), int(kh.size))
+
+
+#: Mean shortfall of a uniform sample's range plus two standard deviations, in units of
+#: ``span / (n - 1)`` (see :class:`CurveCheck`).
+SPAN_SHORTFALL = 2.0 + 2.0 * math.sqrt(2.0)
+
+
+@dataclass(frozen=True)
+class CurveCheck:
+    """Whether the accepted draws follow one trade-off curve ``A/kh_g + B/C_g = 1`` (Eq. 19)
+    and spread along it, with a tolerance from the sample itself.
+
+    The range of ``n`` draws falls short of the range ``W`` of the distribution they come
+    from by ``2 W / (n + 1)`` on average, with a standard deviation of about
+    ``sqrt(2) W / (n + 1)`` (order statistics of a uniform sample), so the span is tested
+    against ``min_span_decades`` with the mean shortfall and two standard deviations allowed:
+    the verdict does not flip with the number of draws.
+
+    Attributes
+    ----------
+    n_accepted
+        Accepted draws.
+    worst_residual
+        ``max |A/kh_g + B/C_g - 1|`` over them (NaN without a curve).
+    span_decades
+        ``log10`` span of their ``kh_g``.
+    span_shortfall
+        ``(2 + 2 sqrt(2)) span / (n - 1)``: how far the sample's span may fall short of its
+        distribution's (mean and two standard deviations, ``W`` estimated by
+        ``span (n + 1) / (n - 1)``) [decades].
+    max_residual, min_span_decades
+        The limits: on one curve, and spread along it rather than a point.
+    """
+
+    n_accepted: int
+    worst_residual: float
+    span_decades: float
+    span_shortfall: float
+    max_residual: float = 0.1
+    min_span_decades: float = 0.3
+
+    @property
+    def on_curve(self) -> bool:
+        """Every accepted draw within ``max_residual`` of the fitted curve."""
+        return bool(self.worst_residual < self.max_residual)
+
+    @property
+    def spread(self) -> bool:
+        """The span reaches ``min_span_decades`` within the sample's shortfall."""
+        return bool(self.span_decades + self.span_shortfall >= self.min_span_decades)
+
+    @property
+    def holds(self) -> bool:
+        """On one curve and spread along it."""
+        return self.on_curve and self.spread
+
+    @property
+    def reason(self) -> str:
+        """What fails, with the numbers ('' when it holds)."""
+        parts = []
+        if not self.on_curve:
+            parts.append(
+                f"an accepted draw lies {100 * self.worst_residual:.1f} % off the fitted curve "
+                f"(limit {100 * self.max_residual:g} %)"
+            )
+        if not self.spread:
+            parts.append(
+                f"the {self.n_accepted} accepted draws span {self.span_decades:.3f} decades of "
+                f"kh_g, short of {self.min_span_decades:g} by more than the "
+                f"{self.span_shortfall:.3f} a sample of that size may miss: a point, not a curve"
+            )
+        return "; ".join(parts)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready record."""
+        return {
+            "n_accepted": self.n_accepted,
+            "worst_residual": self.worst_residual,
+            "span_decades": self.span_decades,
+            "span_shortfall": self.span_shortfall,
+            "holds": self.holds,
+            "reason": self.reason,
+        }

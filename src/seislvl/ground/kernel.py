@@ -15,7 +15,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.ground.certificate import identify_pair
-from seislvl.ground.lanes import LANES, eigen_residual, guyan_start, newton_refine
+from seislvl.ground.lanes import (
+    LANES,
+    eigen_residual,
+    guyan_start,
+    newton_refine,
+    participation,
+)
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "projectors"]
 
@@ -23,19 +29,26 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "projectors"]
 #: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
 #: file of the cached function itself, so a change to either must change this line too
 #: (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "a1cfff4993ccf6523938f112a05c8eba0e4fe3618e8e4b26fd693cb51a7ec84c"
+KERNEL_SOURCES_SHA256 = "dee5ac9a49c6d019a70a43d5df5555ce33c6a54230fe58aef975bcdc890c79c9"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
+_STEPS = 2  # Newton steps per mode (three for the draws refined again: round-off errors)
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out, nchunks):
+def _kernel(
+    u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps, out, code_out,
+    nchunks,
+):  # fmt: skip
     """The draws ``todo`` in blocks of LANES lanes, ``nchunks`` chunks of blocks in parallel:
-    start (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes, the rule, its certificate
-    and the returned modes' eigen-residuals.  Writes ``out[j]`` (lower and upper frequency
-    [Hz], their azimuths [deg]; NaN where not certified) and ``code_out[j]`` (0: certified,
-    7: eigen-residual, else as :func:`identify_pair`)."""
+    start (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps
+    or more), what a horizontal sensor
+    sees of them, the rule, its certificate and the returned modes' eigen-residuals.  Writes
+    ``out[j]`` (lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate
+    pair), the share and peak fractions of the lower and of the upper resonance's runner-up
+    (NaN without one), the flags (1 ambiguous, 2 degenerate); all NaN where not certified)
+    and ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`)."""
     n = todo.shape[0]
     nblocks = (n + LANES - 1) // LANES
     for chunk in numba.prange(nchunks):
@@ -53,8 +66,13 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
         step = np.empty((6, LANES))
         dd = np.empty((6, 9, LANES))
         dks = np.empty((6, 6, LANES))
+        gx = np.empty((6, LANES))
+        gy = np.empty((6, LANES))
+        gnd = np.empty((6, LANES))
         pq = np.empty((2, LANES), dtype=np.int64)
         code = np.empty(LANES, dtype=np.int64)
+        margin = np.empty((4, LANES))
+        flags = np.empty(LANES, dtype=np.int64)
         kh = np.empty((3, LANES))
         kv = np.empty((3, LANES))
         dkh = np.empty((3, LANES))
@@ -118,6 +136,7 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
                 y,
                 lam0,
                 nref,
+                min_steps,
                 lam,
                 s,
                 hx,
@@ -129,9 +148,11 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
                 step,
                 wk_refine,
             )
+            participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
             identify_pair(
-                lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, legs, khg, kvg, cg, pq, code
-            )
+                lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
+                cg, pq, code, margin, flags,
+            )  # fmt: skip
             eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
             eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
             for ln in range(min(LANES, n - base)):
@@ -141,9 +162,12 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
                     c = 7
                 code_out[j] = c
                 if c != 0:
-                    for k in range(4):
+                    for k in range(9):
                         out[j, k] = np.nan
                     continue
+                for k in range(4):
+                    out[j, 4 + k] = margin[k, ln]
+                out[j, 8] = flags[ln]
                 for slot in range(2):
                     m = pq[slot, ln]
                     out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
@@ -155,7 +179,7 @@ def _kernel(u, ph, pv, legs, kh_g, kv_g, c_g, todo, nref, sweeps, out, code_out,
                     az = math.degrees(math.atan2(uy, ux))
                     if abs(az) < 1e-9:
                         az = 0.0
-                    out[j, 2 + slot] = az % 180.0
+                    out[j, 2 + slot] = np.nan if flags[ln] & 2 else az % 180.0
 
 
 def projectors(u: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -173,6 +197,8 @@ def certified_pairs(
     kh: NDArray[np.float64],
     cg: NDArray[np.float64],
     kv: NDArray[np.float64],
+    *,
+    platform_mass_kg: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
@@ -182,25 +208,33 @@ def certified_pairs(
         :attr:`seislvl.ground.forward.ForwardGeometry.u` and ``.legs``.
     kh, cg, kv
         (N, 3) per-foot ``kh_g``, ``C_g``, ``kv_g``, C-contiguous float64.
+    platform_mass_kg
+        :attr:`seislvl.ground.forward.ForwardGeometry.platform_mass_kg` (the platform's
+        weight against the legs' in the participation).
 
     Returns
     -------
-    out : ndarray, shape (N, 4)
-        Lower and upper frequency [Hz] and their azimuths [deg]; NaN where not certified.
+    out : ndarray, shape (N, 9)
+        Lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate pair),
+        the share and peak fractions of the lower and of the upper resonance's runner-up (NaN
+        without one), and the flags (1 ambiguous, 2 degenerate); all NaN where not certified.
     code : ndarray, shape (N,)
         The certificate's code per draw: 0 certified, 7 eigen-residual, else the failed
         condition of :func:`seislvl.ground.certificate.identify_pair`.
     """
     n = kh.shape[0]
-    out = np.empty((n, 4))
+    out = np.empty((n, 9))
     code = np.zeros(n, dtype=np.int64)
     ph, pv = projectors(u)
     todo = np.arange(n)
     # the three most horizontal start modes, then, where needed, all six from a finer start
-    for nref, sweeps in ((3, _SWEEPS), (6, 2 * _SWEEPS)):
+    for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
             nchunks = max(1, min(-(-todo.size // LANES), 32 * numba.get_num_threads()))
             with numba.parallel_chunksize(1):  # chunks handed out as threads free up
-                _kernel(u, ph, pv, legs, kh, kv, cg, todo, nref, sweeps, out, code, nchunks)
+                _kernel(
+                    u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref,
+                    sweeps, steps, out, code, nchunks,
+                )  # fmt: skip
             todo = np.flatnonzero(code)
     return out, code

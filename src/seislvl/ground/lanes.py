@@ -5,7 +5,9 @@ The algorithm is described in :mod:`seislvl.ground.forward` (and
 draws and every loop over lanes is innermost and branch-free, so that the compiler vectorises
 across draws.  This module holds the condensed attachment stiffnesses of the legs, the start
 (the Guyan pencil solved by Cholesky and cyclic Jacobi), the Newton refinement of the start
-modes and the eigen-residual of a returned mode; :mod:`seislvl.ground.certificate` applies
+modes, what a horizontal sensor sees of each (its participation in rigid ground translation
+and its strain energy in the foot-ground links) and the eigen-residual of a returned mode;
+:mod:`seislvl.ground.certificate` applies
 the rule and its certificate, :mod:`seislvl.ground.kernel` drives the blocks in parallel.
 
 The functions are compiled with Numba on first use and cached on disk (``cache=True``).
@@ -25,6 +27,7 @@ __all__ = [
     "eigen_residual",
     "guyan_start",
     "newton_refine",
+    "participation",
 ]
 
 #: Draws per SIMD block ("lanes").
@@ -219,9 +222,12 @@ def _pk(a, b):
 
 
 @numba.njit(**JIT_OPTIONS)
-def newton_refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, dd, dks, step, wk):
-    """Two Newton steps (more where needed) on each of the first ``nref`` start modes (see
-    the module docstring).
+def newton_refine(
+    u, khg, kvg, cg, legs, y, lam0, nref, min_steps, lam, s, hx, hy, ke, z, dd, dks, step, wk
+):  # fmt: skip
+    """``min_steps`` Newton steps (more where needed, up to :data:`MAX_STEPS`) on each of the
+    first ``nref`` start modes (see the module docstring).  The last step's size bounds the
+    error the certificate allows for; a third step makes it round-off.
 
     Outputs, per mode (first axis) and lane: ``lam``, the share ``s``, the platform
     translation ``hx, hy`` of ``z``, its kinetic energy ``ke``, the vector ``z`` (6, 6, LANES),
@@ -262,7 +268,7 @@ def newton_refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, d
         for ln in range(LANES):
             lamc[ln] = lam0[j, ln]
         for it in range(MAX_STEPS):
-            if it >= 2:  # a third step only where a lane of the block has not converged
+            if it >= min_steps:  # another step only where a lane of the block has not converged
                 worst = 0.0
                 for ln in range(LANES):
                     worst = max(worst, abs(step[j, ln]))
@@ -360,6 +366,48 @@ def newton_refine(u, khg, kvg, cg, legs, y, lam0, nref, lam, s, hx, hy, ke, z, d
             for ln in range(LANES):
                 dks[j, 2 * i, ln] = dkh[i, ln]
                 dks[j, 2 * i + 1, ln] = dkv[i, ln]
+
+
+@numba.njit(**JIT_OPTIONS)
+def participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd):
+    """What a horizontal sensor sees of each refined mode, from its condensed legs.
+
+    At the mode's ``lam`` each leg answers an attachment displacement ``a`` with translation
+    ``w1 a`` and tilt ``w2 a`` (horizontal; ``(w1, w2) = kh_p A^-1 v``, see
+    :func:`_coefficients`) and vertical translation ``wz a_z``; the foot moves by
+    ``(w1 - L/2 w2) a``.  Outputs per mode (unnormalised, as ``z``): ``gx, gy`` the
+    participation in rigid ground translation ``sqrt(M_p) z_xy + sum_i m_i w1_i a_i,xy``
+    (``phi^T M r`` times ``sqrt(E)``) and ``gnd`` twice the strain energy in the foot-ground
+    links, ``sum_i (kh_g (w1 - L/2 w2)^2 + C_g w2^2) |a_i,xy|^2 + kv_g wz^2 a_i,z^2`` (times
+    ``E``)."""
+    for j in range(nref):
+        for ln in range(LANES):
+            gx[j, ln] = sqrt_mp * hx[j, ln]
+            gy[j, ln] = sqrt_mp * hy[j, ln]
+            gnd[j, ln] = 0.0
+        for i in range(3):
+            khp = legs[i, 0]
+            kvp = legs[i, 1]
+            m = legs[i, 2]
+            jt = legs[i, 3]
+            h = legs[i, 4]
+            for ln in range(LANES):
+                g = khg[i, ln]
+                a11 = khp + g - lam[j, ln] * m
+                a12 = (khp - g) * h
+                a22 = (khp + g) * h * h + cg[i, ln] - lam[j, ln] * jt
+                f = khp / (a11 * a22 - a12 * a12)
+                w1 = (a22 - a12 * h) * f
+                w2 = (a11 * h - a12) * f
+                wz = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
+                ax = dd[j, 3 * i, ln]
+                ay = dd[j, 3 * i + 1, ln]
+                az = dd[j, 3 * i + 2, ln]
+                gx[j, ln] += m * w1 * ax
+                gy[j, ln] += m * w1 * ay
+                foot = w1 - h * w2
+                gnd[j, ln] += (g * foot * foot + cg[i, ln] * w2 * w2) * (ax * ax + ay * ay)
+                gnd[j, ln] += kvg[i, ln] * wz * wz * az * az
 
 
 @numba.njit(**JIT_OPTIONS)

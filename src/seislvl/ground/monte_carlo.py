@@ -9,6 +9,14 @@ a seed gives the same result in-process and on Dask (``dask="local"`` or a sched
 The frequencies come from the certified batched forward model
 (:func:`seislvl.ground.forward.horizontal_modes`); priors, misfit and curve from
 :mod:`seislvl.ground.inversion`.
+
+Where the feet differ, a draw often has a third resonance carrying horizontal motion within a
+factor of 2 of one of the pair in share and peak (the pair is then flagged ambiguous by
+:func:`seislvl.model.horizontal.horizontal_pair_indices`; about two thirds of per-foot draws
+over the default priors, a few per thousand with shared feet).  The misfit of such a draw
+compares the data with the rule's pair, as for any other draw: the result marks these draws
+(:attr:`MonteCarloResult.ambiguous`) and says how many of the accepted ones are, so that an
+estimate resting on them is read as one choice among the resonances a sensor would see.
 """
 
 from __future__ import annotations
@@ -26,6 +34,8 @@ from seislvl.errors import ConfigError
 from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
 from seislvl.ground.inversion import (
     DELTA_CHI2_95,
+    SPAN_SHORTFALL,
+    CurveCheck,
     Priors,
     TradeOff,
     chi2,
@@ -84,7 +94,9 @@ def _chunk(
     out = {k: v[keep] for k, v in p.items()}
     out["freq_hz"] = f[keep]
     out["chi2"] = c2[keep]
+    out["ambiguous"] = modes.ambiguous[keep]
     out["best"] = np.array([c2[best]])
+    out["best_ambiguous"] = modes.ambiguous[[best]]
     out["best_params"] = np.concatenate(
         [np.atleast_1d(p[k][best]).ravel() for k in ("kh_g", "c_g", "kv_g")]
     )
@@ -118,6 +130,11 @@ class MonteCarloResult:
     directions_deg, sigma_direction_deg
         Measured mode azimuths in the order of ``data_hz`` (modulo 180) and their uncertainty,
         where they were fitted too; else ``None``.
+    ambiguous
+        (n,) the kept draws whose pair is ambiguous (a third horizontal resonance within a
+        factor of 2, see the module docstring).
+    best_ambiguous
+        Whether the best draw's pair is ambiguous.
     """
 
     data_hz: tuple[float, float]
@@ -136,6 +153,8 @@ class MonteCarloResult:
     trade_off: TradeOff | None = field(default=None)
     directions_deg: tuple[float, float] | None = None
     sigma_direction_deg: float | None = None
+    ambiguous: NDArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    best_ambiguous: bool = False
 
     @property
     def accepted(self) -> NDArray[np.bool_]:
@@ -156,6 +175,31 @@ class MonteCarloResult:
 
         n_data = 2 if self.directions_deg is None else 4
         return round(float(scipy.stats.chi2.ppf(0.95, n_data)), 3)
+
+    def curve_check(
+        self, *, max_residual: float = 0.1, min_span_decades: float = 0.3
+    ) -> CurveCheck:
+        """Whether the accepted draws follow the Eq. 19 curve and spread along it
+        (:class:`CurveCheck`; shared ground parameters only).
+
+        Raises
+        ------
+        ConfigError
+            Per foot (no single curve) or with fewer than two accepted draws.
+        """
+        acc = self.accepted
+        n = int(acc.sum())
+        if self.per_foot or self.trade_off is None or n < 2:
+            raise ConfigError(
+                "monte_carlo", "per foot" if self.per_foot else f"{n} accepted draws",
+                "shared ground parameters with a fitted trade-off curve (>= 3 accepted draws)",
+            )  # fmt: skip
+        resid = self.trade_off.residual(self.kh_g[acc], self.c_g[acc])
+        span = float(np.ptp(np.log10(self.kh_g[acc])))
+        return CurveCheck(
+            n, float(np.max(np.abs(resid))), span, SPAN_SHORTFALL * span / (n - 1), max_residual,
+            min_span_decades,
+        )  # fmt: skip
 
     def contains(self, chi2_value: float) -> bool:
         """Whether a parameter set with this chi2 lies in the acceptance region."""
@@ -178,6 +222,8 @@ class MonteCarloResult:
             "chi2_min": self.chi2_min,
             "best": {k: np.asarray(v).tolist() for k, v in self.best.items()},
             "n_accepted": int(acc.sum()),
+            "n_accepted_ambiguous": int(self.ambiguous[acc].sum()),
+            "best_ambiguous": self.best_ambiguous,
             "fits_data": bool(self.chi2_min <= self.fit_limit),
         }
         for name in ("kh_g", "c_g"):
@@ -215,7 +261,14 @@ class MonteCarloResult:
         best = ", ".join(
             f"{k} = " + "/".join(f"{x:.3g}" for x in np.atleast_1d(v)) for k, v in self.best.items()
         )
-        lines.append(f"best: {best}")
+        lines.append(f"best: {best}" + (" (an ambiguous pair)" if self.best_ambiguous else ""))
+        if d["n_accepted_ambiguous"]:
+            lines.append(
+                f"{d['n_accepted_ambiguous']} of the {d['n_accepted']} accepted draws have an "
+                "ambiguous pair (a third horizontal resonance within a factor of 2 in share and "
+                "peak): their chi2 compares the data with the rule's pair, one choice among "
+                "the resonances a sensor would see (seislvl modes names the third)"
+            )
         if self.trade_off is not None:
             lines.append(self.trade_off.format_text())
         misfit = "frequencies" if self.directions_deg is None else "frequencies and azimuths"
@@ -404,6 +457,7 @@ def monte_carlo(
     width = 3 if per_foot else 1
     best = {"kh_g": bp[:width], "c_g": bp[width : 2 * width], "kv_g": bp[2 * width :]}
     chi2_min = float(cat["best"][best_chunk])
+    best_ambiguous = bool(parts[best_chunk]["best_ambiguous"][0])
     result = MonteCarloResult(
         data_hz=d,
         sigma_hz=float(sigma_hz),
@@ -419,6 +473,8 @@ def monte_carlo(
         best=best,
         directions_deg=dirs,
         sigma_direction_deg=None if dirs is None else float(sigma_direction_deg),
+        ambiguous=cat["ambiguous"],
+        best_ambiguous=best_ambiguous,
     )
     acc = result.accepted
     if not per_foot and acc.sum() >= 3:

@@ -29,6 +29,16 @@ from seislvl.model.geometry import (
     leg_axis_xy,
     level_leg_lengths,
 )
+from seislvl.model.horizontal import (
+    AMBIGUITY_RATIO,
+    CONTENDER_SHARE,
+    DEGENERATE_REL_GAP,
+    VISIBILITY_RATIO,
+    HorizontalPair,
+    horizontal_pair_indices,
+    peak_per_q,
+    share_along,
+)
 from seislvl.model.matrices import (
     DOF_NAMES,
     N_DOF,
@@ -38,6 +48,7 @@ from seislvl.model.matrices import (
     dof_indices,
     dof_names,
     foot_operator,
+    ground_link_mask,
     ground_stiffness,
     ground_stiffness_basis,
     link_rows,
@@ -49,10 +60,9 @@ from seislvl.model.matrices import (
     structural_stiffness,
 )
 from seislvl.model.modes import (
-    VISIBILITY_RATIO,
     Modes,
     eigenmodes,
-    horizontal_pair_indices,
+    solve_link_modes,
     solve_modes,
 )
 from seislvl.model.presets import (
@@ -108,6 +118,9 @@ from seislvl.model.validation import (
 
 __all__ = [
     "ACTUATOR_STROKE_M",
+    "AMBIGUITY_RATIO",
+    "CONTENDER_SHARE",
+    "DEGENERATE_REL_GAP",
     "DOF_NAMES",
     "FIELD_NAMES",
     "KH_P_EXTRACTED_N_M",
@@ -132,6 +145,7 @@ __all__ = [
     "VISIBILITY_RATIO",
     "ConstrainedReduction",
     "GroundTilt",
+    "HorizontalPair",
     "LVLBodies",
     "LVLConfig",
     "LadderStep",
@@ -154,6 +168,7 @@ __all__ = [
     "eigenmodes",
     "foot_operator",
     "get_preset",
+    "ground_link_mask",
     "ground_stiffness",
     "ground_stiffness_basis",
     "ground_tilt",
@@ -171,6 +186,7 @@ __all__ = [
     "mass_matrix",
     "mode_count_range",
     "parse_field_value",
+    "peak_per_q",
     "point_transform",
     "point_transforms",
     "preset_config",
@@ -178,6 +194,8 @@ __all__ = [
     "save_config",
     "scaled_mass",
     "series_stiffness",
+    "share_along",
+    "solve_link_modes",
     "solve_modes",
     "stiffness_matrix",
     "structural_stiffness",

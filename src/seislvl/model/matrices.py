@@ -46,6 +46,7 @@ __all__ = [
     "dof_indices",
     "dof_names",
     "foot_operator",
+    "ground_link_mask",
     "ground_stiffness",
     "ground_stiffness_basis",
     "link_rows",
@@ -171,6 +172,17 @@ def link_stiffness(config: LVLConfig) -> NDArray[np.float64]:
     w[:, 6] = w[:, 7] = config.kr_p
     w[:, 8] = w[:, 9] = config.c_g
     return w.ravel()
+
+
+def ground_link_mask() -> NDArray[np.bool_]:
+    """Which rows of :func:`link_rows` are foot-ground links (springs and torques), (30,).
+
+    These are the links whose elastic forces carry the ground's loss ``(1 + i/Q)`` (Sect. 4.1);
+    the platform-leg links are lossless.
+    """
+    mask = np.zeros((3, _ROWS_PER_LEG), dtype=bool)
+    mask[:, _FOOT] = mask[:, _GROUND_TILT] = True
+    return mask.ravel()
 
 
 def _assemble(rows: NDArray[np.float64], weights: NDArray[np.float64]) -> NDArray[np.float64]:

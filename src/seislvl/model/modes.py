@@ -1,11 +1,24 @@
 """Eigenmodes of the LVL model: frequencies, mass-normalised shapes and labels (Sect. 4.2).
 
-The generalised eigenproblem ``K phi = omega^2 M phi`` is solved with
-:func:`scipy.linalg.eigh` on the null space of the rigid-link constraints
-(:func:`seislvl.model.matrices.constraint_matrix`).  Each mode gets a label from where its kinetic
-energy sits (platform translation X/Y/Z, rocking about X/Y, yaw, or a leg's horizontal,
-vertical or tilt motion), the platform's share of the modal kinetic energy, and, for modes with
-platform horizontal motion, the azimuth of that motion.
+The generalised eigenproblem ``K phi = omega^2 M phi`` (Eq. 14 without damping) is solved on
+the null space of the rigid-link constraints
+(:func:`seislvl.model.matrices.constraint_matrix`).  :func:`eigenmodes` uses the springs'
+factored form ``K = B^T W B`` (:func:`seislvl.model.matrices.link_rows`): with
+``M = L L^T``, the squared singular values of ``sqrt(W) B L^-T`` are the eigenvalues and its
+right singular vectors the shapes.  With the ground torque ``C_g`` up to 1e6 N m/rad the leg
+tilt modes reach ~30 kHz, ``lambda_max / lambda ~ 1e7``, and a symmetric eigensolver on
+``L^-1 K L^-T`` is off by ``eps lambda_max``: 1e-9 relative on a platform frequency and
+``eps lambda_max / gap`` on a shape, 0.05-0.65 degrees on the direction of a pair split by
+1e-7.  The singular values are good to about ``eps sqrt(lambda_max / lambda)`` (measured:
+2e-13 relative against the batched solver's condensed problem), and so are the shapes'
+directions to that over the gap.  :func:`solve_modes` solves given matrices with
+:func:`scipy.linalg.eigh`.
+
+Each mode gets a label from where its kinetic energy sits (platform translation X/Y/Z, rocking
+about X/Y, yaw, or a leg's horizontal, vertical or tilt motion), the platform's share of the
+modal kinetic energy, the azimuth of its platform horizontal motion, the share of its strain
+energy in the lossy foot-ground links and its participation in rigid ground translation; the
+last two give the peak a horizontal sensor sees (:mod:`seislvl.model.horizontal`).
 """
 
 from __future__ import annotations
@@ -22,23 +35,36 @@ from numpy.typing import NDArray
 from seislvl.errors import SeislvlError
 from seislvl.frames import rotate_horizontal
 from seislvl.model.config import LVLConfig
-from seislvl.model.matrices import constraint_matrix, dof_names, mass_matrix, stiffness_matrix
+from seislvl.model.horizontal import (
+    DEGENERATE_REL_GAP,
+    HorizontalPair,
+    horizontal_pair_indices,
+    peak_per_q,
+)
+from seislvl.model.matrices import (
+    constraint_matrix,
+    dof_indices,
+    dof_names,
+    ground_link_mask,
+    link_rows,
+    link_stiffness,
+    mass_matrix,
+)
 from seislvl.model.reduction import constrained_reduction
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 __all__ = [
-    "VISIBILITY_RATIO",
     "Modes",
     "eigenmodes",
-    "horizontal_pair_indices",
+    "solve_link_modes",
     "solve_modes",
 ]
 
 _ZERO_TOL = 1e-13  # |eigenvalue| below this fraction of the largest: round-off, set to 0
-_DEGENERATE_TOL = 1e-7
 _AXIS_TOL_DEG = 1.0  # a mode within this of X or Y is labelled by the axis
+_HORIZONTAL = 0.1  # a degenerate pair is turned onto +X if both have this horizontal share
 
 
 @dataclass(frozen=True)
@@ -60,6 +86,14 @@ class Modes:
         (n_dof, n_modes) share of each mode's kinetic energy per DOF (columns sum to 1).
     mass_shapes
         (n_dof, n_modes) ``M @ shapes`` (``energy = shapes * mass_shapes``).
+    ground_share
+        (n_modes,) share of each mode's strain energy in the foot-ground links, whose forces
+        carry the ground's loss ``(1 + i/Q)`` (Sect. 4.1): the mode's loss factor is
+        ``ground_share / Q``.  0 for rigid-body modes.
+    degenerate
+        (n_modes,) True for the modes of a pair split by less than
+        :data:`seislvl.model.horizontal.DEGENERATE_REL_GAP`: their basis is a convention and
+        their directions are undefined.
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -68,6 +102,8 @@ class Modes:
     labels: tuple[str, ...]
     energy: NDArray[np.float64]
     mass_shapes: NDArray[np.float64]
+    ground_share: NDArray[np.float64]
+    degenerate: NDArray[np.bool_]
 
     def __len__(self) -> int:
         return self.frequencies_hz.size
@@ -97,14 +133,15 @@ class Modes:
     def direction_deg(self) -> NDArray[np.float64]:
         """Azimuth of the platform's horizontal translation (0-180 deg from +X), (n_modes,).
 
-        NaN for modes without platform horizontal motion.
+        NaN for modes without platform horizontal motion and for degenerate modes (their
+        direction is undefined, see :attr:`degenerate`).
         """
         ix, iy = self.dof_names.index("platform ux"), self.dof_names.index("platform uy")
         ux, uy = self.shapes[ix], self.shapes[iy]
         sign = np.where(ux != 0, np.sign(ux), 1.0)  # an axis, not a vector: fold to ux >= 0
         az = np.degrees(np.arctan2(sign * uy, sign * ux))
         az = np.where(np.abs(az) < 1e-9, 0.0, az) % 180.0  # -1e-18 deg is 0, not 180
-        return np.where(self.platform_horizontal_share > 1e-6, az, np.nan)
+        return np.where((self.platform_horizontal_share > 1e-6) & ~self.degenerate, az, np.nan)
 
     def horizontal_shares(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Platform horizontal translation of each mode and its share of kinetic energy.
@@ -120,12 +157,27 @@ class Modes:
         rows = [self.dof_names.index("platform ux"), self.dof_names.index("platform uy")]
         return self.shapes[rows], self.mass_shapes[rows]
 
-    def horizontal_pair(self) -> tuple[int, int]:
-        """Indices of the two horizontal resonances, lower frequency first.
+    def participation(self) -> NDArray[np.float64]:
+        """Participation of each mode in rigid ground translation along X and Y, (2, n_modes).
 
-        The rule of :func:`horizontal_pair_indices` (see there): the most horizontal mode,
-        and the mode of the perpendicular coupled system that is nearest to it in frequency
-        among that system's clearly horizontal modes.
+        ``Gamma_k = phi_k^T M r`` with ``r`` the translation of every body by 1 m along X (Y)
+        [kg^1/2]: the sum of the ``ux`` (``uy``) rows of :attr:`mass_shapes`.  For a ground
+        moving rigidly along ``n`` the inertia force drives mode ``k`` with ``n . Gamma_k``.
+        """
+        x = [j for j, name in enumerate(self.dof_names) if name.endswith(" ux")]
+        y = [j for j, name in enumerate(self.dof_names) if name.endswith(" uy")]
+        return np.array([self.mass_shapes[x].sum(axis=0), self.mass_shapes[y].sum(axis=0)])
+
+    def peak_per_q(self, az_deg: float) -> NDArray[np.float64]:
+        """Single-mode resonant gain of each mode along ``az_deg`` divided by the ground's Q,
+        (n_modes,): platform translation along the azimuth per rigid ground translation
+        along it, at the mode's frequency (:func:`seislvl.model.horizontal.peak_per_q`)."""
+        h, _ = self.horizontal_shares()
+        return peak_per_q(h, self.participation(), self.ground_share, az_deg)
+
+    def horizontal_resonances(self) -> HorizontalPair:
+        """The two horizontal resonances with their margin and flags
+        (:func:`seislvl.model.horizontal.horizontal_pair_indices`).
 
         Raises
         ------
@@ -135,7 +187,21 @@ class Modes:
         if len(self) < 2:
             raise SeislvlError("fewer than two modes: no horizontal pair")
         h, mh = self.horizontal_shares()
-        return horizontal_pair_indices(self.frequencies_hz, h, mh)
+        return horizontal_pair_indices(
+            self.frequencies_hz, h, mh, self.participation(), self.ground_share
+        )
+
+    def horizontal_pair(self) -> tuple[int, int]:
+        """Indices of the two horizontal resonances, lower frequency first (the rule of
+        :func:`seislvl.model.horizontal.horizontal_pair_indices`; its margin and flags:
+        :meth:`horizontal_resonances`).
+
+        Raises
+        ------
+        SeislvlError
+            With fewer than two modes.
+        """
+        return self.horizontal_resonances().indices
 
     @property
     def horizontal_frequencies_hz(self) -> NDArray[np.float64]:
@@ -146,27 +212,54 @@ class Modes:
         """Number of modes with frequency below ``freq_hz`` (rigid-body modes included)."""
         return int(np.count_nonzero(self.frequencies_hz < freq_hz))
 
+    def own_peak_per_q(self) -> NDArray[np.float64]:
+        """Each mode's :meth:`peak_per_q` along its own azimuth, (n_modes,) (0 without
+        platform horizontal motion)."""
+        h, _ = self.horizontal_shares()
+        gamma = self.participation()
+        out = np.zeros(len(self))
+        for k in range(len(self)):
+            if np.any(h[:, k] != 0):
+                az = math.degrees(math.atan2(h[1, k], h[0, k]))
+                out[k] = peak_per_q(h[:, [k]], gamma[:, [k]], self.ground_share[[k]], az)[0]
+        return out
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary: frequencies, labels, platform shares and directions."""
+        """JSON-ready summary: frequencies, labels, shares, directions, each mode's peak per
+        unit Q along its azimuth, and the pair with its margin (``horizontal_resonances``)."""
         d = self.direction_deg
-        return {
+        peak = self.own_peak_per_q()
+        out = {
             "frequencies_hz": self.frequencies_hz.tolist(),
             "labels": list(self.labels),
             "platform_share": self.platform_share.tolist(),
             "horizontal_share": self.platform_horizontal_share.tolist(),
             "horizontal_direction_deg": [None if np.isnan(x) else float(x) for x in d],
-            "horizontal_pair": list(self.horizontal_pair()) if len(self) >= 2 else [],
+            "ground_share": self.ground_share.tolist(),
+            "peak_per_q": [None if math.isinf(x) else float(x) for x in peak],
+            "degenerate": self.degenerate.tolist(),
+            "horizontal_pair": [],
+            "horizontal_resonances": None,
         }
+        if len(self) >= 2:
+            pair = self.horizontal_resonances()
+            out["horizontal_pair"] = list(pair.indices)
+            out["horizontal_resonances"] = pair.to_dict()
+        return out
 
     def format_text(self) -> str:
         """The table the command line prints: every mode's frequency, label, platform and
-        horizontal shares and azimuth, the horizontal pair marked ``*``."""
-        pair = self.horizontal_pair() if len(self) >= 2 else ()
+        horizontal shares, azimuth and peak per unit Q, the pair marked ``*`` and a third
+        resonance ``+``, then the pair's margin."""
+        pair = self.horizontal_resonances() if len(self) >= 2 else None
+        marked = () if pair is None else pair.indices
+        extra = () if pair is None else pair.extra
         direction = self.direction_deg
+        peak = self.own_peak_per_q()
         width = max([30, *(len(label) for label in self.labels)])
         lines = [
             f"{'mode':>4} {'f [Hz]':>10}  {'label':{width}s} {'platform':>8} {'horiz.':>7} "
-            f"{'azimuth':>8}"
+            f"{'azimuth':>8} {'peak/Q':>7}"
         ]
         for k, (f, label, share, hshare) in enumerate(
             zip(
@@ -178,15 +271,20 @@ class Modes:
             )
         ):
             az = "" if np.isnan(direction[k]) or hshare < 0.01 else f"{direction[k]:.1f}"
-            mark = " *" if k in pair else ""
+            gain = "" if hshare < 0.01 else f"{peak[k]:.3f}"
+            mark = " *" if k in marked else (" +" if k in extra else "")
             lines.append(
-                f"{k + 1:4d} {f:10.2f}  {label:{width}s} {share:8.3f} {hshare:7.3f} {az:>8}{mark}"
+                f"{k + 1:4d} {f:10.2f}  {label:{width}s} {share:8.3f} {hshare:7.3f} {az:>8} "
+                f"{gain:>7}{mark}"
             )
         lines.append(
-            "* the horizontal resonances (rule: seislvl.model.modes.horizontal_pair_indices); "
-            "platform: platform share of kinetic energy; horiz.: share in platform horizontal "
-            "translation; azimuth of that translation from +X [deg]"
+            "* the horizontal resonances, + a third one within a factor of 2 (rule: "
+            "seislvl.model.horizontal); platform: platform share of kinetic energy; horiz.: "
+            "share in platform horizontal translation; azimuth of that translation from +X "
+            "[deg]; peak/Q: resonant gain along it per unit ground Q (single mode, Eq. 14)"
         )
+        if pair is not None:
+            lines.append(pair.format_text())
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -198,69 +296,6 @@ class Modes:
         from seislvl.plotting import plot_modes
 
         return plot_modes(self, ax=ax)
-
-
-#: A mode of the second coupled system counts as one of its horizontal resonances when its
-#: horizontal share across the first resonance's direction is at least this fraction of the
-#: largest such share (its peak in a horizontal sensor is at least half as high).
-VISIBILITY_RATIO = 0.5
-
-
-def horizontal_pair_indices(
-    freq_hz: NDArray[np.float64], h: NDArray[np.float64], mh: NDArray[np.float64]
-) -> tuple[int, int]:
-    """The rule that names the two horizontal resonances among the modes.
-
-    Parameters
-    ----------
-    freq_hz
-        (n,) eigenfrequencies.
-    h, mh
-        (2, n) platform horizontal translation (ux, uy) of the mass-normalised shapes and the
-        same rows of ``M @ shapes`` (see :meth:`Modes.horizontal_shares`).
-
-    Returns
-    -------
-    (int, int)
-        Indices of the pair, lower frequency first.
-
-    Notes
-    -----
-    A horizontal sensor on the platform sees a mode in proportion to its share of kinetic
-    energy in platform horizontal translation, ``s = h . mh`` (the shares of all modes sum to
-    exactly 2, one per horizontal direction).  The rule:
-
-    1. the first resonance ``p`` is the mode with the largest share; its azimuth fixes the
-       first horizontal axis ``n``;
-    2. every other mode's share across that axis, ``b = (n_perp . h)(n_perp . mh)``, measures
-       how much it belongs to the perpendicular coupled system (on a symmetric tripod:
-       translation along ``n_perp`` with rocking about ``n``);
-    3. the second resonance is, among the modes with ``b >= VISIBILITY_RATIO * max(b)``, the
-       one nearest in frequency to ``p``.
-
-    Where the centre of gravity lies above the legs' attachment plane, translation and
-    rocking hybridise (veering, Sect. 5.1) and each coupled system has two branches of
-    comparable share.  Step 3 then takes the partner of ``p`` on the same branch (the
-    near-degenerate mode of the other system) instead of the other system's most horizontal
-    mode on the other branch, so a symmetric tripod's pair stays a pair.  Away from veering,
-    step 3 picks the most horizontal mode of the other system, as a ranking by share would.
-    """
-    s = (h * mh).sum(axis=0)
-    p = int(np.argmax(s))
-    az_deg = math.degrees(math.atan2(float(h[1, p]), float(h[0, p])))
-    # components across p's axis: the second axis of the frame turned to p's azimuth
-    b = rotate_horizontal(h, az_deg)[1] * rotate_horizontal(mh, az_deg)[1]
-    b[p] = -np.inf
-    top = float(np.max(b))
-    if not top > 1e-12:  # nothing moves across p's axis: take the next most horizontal mode
-        s2 = s.copy()
-        s2[p] = -np.inf
-        q = int(np.argmax(s2))
-    else:
-        cand = np.flatnonzero(b >= VISIBILITY_RATIO * top)
-        dist = np.abs(freq_hz[cand] - freq_hz[p])
-        q = int(cand[np.lexsort((-b[cand], dist))[0]])
-    return (min(p, q), max(p, q))
 
 
 _KINDS = {"ux": 0, "uy": 0, "uz": 1, "rx": 2, "ry": 2, "rz": 3}
@@ -278,7 +313,9 @@ def _dof_groups(names: tuple[str, ...]) -> tuple[tuple[str, ...], NDArray[np.flo
     return bodies, group, {name: j for j, name in enumerate(names)}
 
 
-def _labels(names: tuple[str, ...], energy: NDArray, phi: NDArray) -> tuple[str, ...]:
+def _labels(
+    names: tuple[str, ...], energy: NDArray, phi: NDArray, degenerate: NDArray
+) -> tuple[str, ...]:
     bodies, group, index = _dof_groups(names)
     n = energy.shape[1]
     e = (group @ energy).reshape(len(bodies), 4, n)  # (body, kind, mode)
@@ -286,14 +323,17 @@ def _labels(names: tuple[str, ...], energy: NDArray, phi: NDArray) -> tuple[str,
     kind_of = np.argmax(e[body_of, :, np.arange(n)], axis=1)
 
     def axis(a: str, b: str) -> list[str]:
-        """'X', 'Y' or 'azimuth N deg' of the horizontal vector (phi[a], phi[b])."""
+        """'X', 'Y', 'azimuth N deg' or 'degenerate' of the horizontal vector (phi[a],
+        phi[b])."""
         ja, jb = index.get(f"platform {a}"), index.get(f"platform {b}")
         if ja is None or jb is None:
             return ["X" if jb is None else "Y"] * n
         out = []
-        for x, y in zip(phi[ja].tolist(), phi[jb].tolist(), strict=True):
+        for k, (x, y) in enumerate(zip(phi[ja].tolist(), phi[jb].tolist(), strict=True)):
             az = math.degrees(math.atan2(y, x)) % 180.0
-            if min(az, 180.0 - az) <= _AXIS_TOL_DEG:
+            if degenerate[k]:
+                out.append("degenerate pair")
+            elif min(az, 180.0 - az) <= _AXIS_TOL_DEG:
                 out.append("X")
             elif abs(az - 90.0) <= _AXIS_TOL_DEG:
                 out.append("Y")
@@ -326,16 +366,24 @@ def _labels(names: tuple[str, ...], energy: NDArray, phi: NDArray) -> tuple[str,
     return tuple(labels)
 
 
+def _degenerate(lam: NDArray) -> NDArray[np.bool_]:
+    """Modes within :data:`DEGENERATE_REL_GAP` of a neighbour (relative, in omega^2)."""
+    close = np.diff(lam) <= DEGENERATE_REL_GAP * lam[1:]
+    out = np.zeros(lam.size, dtype=bool)
+    out[:-1] |= close
+    out[1:] |= close
+    return out
+
+
 def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, ...]) -> None:
-    """Fix the basis of exactly degenerate pairs with platform horizontal motion: the first
-    mode of the pair gets no platform uy motion."""
+    """Fix the basis of degenerate pairs with platform horizontal motion by a convention (their
+    directions are reported undefined): the first mode of the pair gets no platform uy."""
     _, _, index = _dof_groups(names)
     ix, iy = index["platform ux"], index["platform uy"]
-    floor = 1e-12 * max(float(np.max(np.abs(lam))), 1e-300)
-    close = np.diff(lam) <= _DEGENERATE_TOL * np.maximum(np.abs(lam[:-1]), floor)
+    close = np.diff(lam) <= DEGENERATE_REL_GAP * lam[1:]
     if not close.any():
         return
-    horizontal = m[ix, ix] * phi[ix] ** 2 + m[iy, iy] * phi[iy] ** 2 > 0.1  # energy share
+    horizontal = m[ix, ix] * phi[ix] ** 2 + m[iy, iy] * phi[iy] ** 2 > _HORIZONTAL
     candidates = np.flatnonzero(close & horizontal[:-1] & horizontal[1:])
     for k in candidates:
         if k > 0 and close[k - 1] and k - 1 in candidates:
@@ -346,14 +394,41 @@ def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, 
         phi[:, [k, k + 1]] = rotate_horizontal(phi[:, [k, k + 1]].T, a).T
 
 
+def _finish(
+    lam: NDArray, phi: NDArray, m: NDArray, strain_ground: NDArray, names: tuple[str, ...]
+) -> Modes:
+    """Zero the round-off eigenvalues, fix degenerate bases and signs, label."""
+    n_modes = lam.size
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    lam = np.where(lam < _ZERO_TOL * scale, 0.0, lam)
+    _align_degenerate(lam, phi, m, names)
+    big = np.argmax(np.abs(phi), axis=0)
+    phi *= np.sign(phi[big, np.arange(n_modes)])
+    m_phi = m @ phi
+    energy = phi * m_phi
+    freqs = np.sqrt(lam) / (2.0 * np.pi)
+    degenerate = _degenerate(lam)
+    labels = _labels(names, energy, phi, degenerate)
+    ground = strain_ground(phi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(lam > 0, ground / lam, 0.0)
+    return Modes(freqs, phi, names, labels, energy, m_phi, np.clip(share, 0.0, 1.0), degenerate)
+
+
+def _empty(names: tuple[str, ...], n_dof: int) -> Modes:
+    empty = np.zeros((n_dof, 0))
+    return Modes(np.zeros(0), empty, names, (), empty, empty, np.zeros(0), np.zeros(0, bool))
+
+
 def solve_modes(
     m: NDArray[np.float64],
     k: NDArray[np.float64],
     c: NDArray[np.float64] | None = None,
     *,
     names: tuple[str, ...],
+    ground: NDArray[np.float64] | None = None,
 ) -> Modes:
-    """Solve ``K phi = omega^2 M phi`` subject to ``C phi = 0``.
+    """Solve ``K phi = omega^2 M phi`` subject to ``C phi = 0`` with :func:`scipy.linalg.eigh`.
 
     Parameters
     ----------
@@ -363,11 +438,15 @@ def solve_modes(
         Constraint rows (n_c, n) or ``None``.
     names
         DOF names, length n.
+    ground
+        The lossy part of ``k`` (the foot-ground links, (n, n)) for
+        :attr:`Modes.ground_share`; ``None``: all of ``k`` is lossy.
 
     Returns
     -------
     Modes
-        ``n - rank(C)`` modes.
+        ``n - rank(C)`` modes.  Its eigenvalues are good to ``eps lambda_max`` (see the
+        module docstring); :func:`eigenmodes` is more accurate.
 
     Raises
     ------
@@ -379,24 +458,70 @@ def solve_modes(
         basis, mr, kr = red.basis, red.reduce(m), red.reduce(k)
     else:
         basis, mr, kr = None, m, k
-    n_modes = mr.shape[0]
-    if n_modes == 0:
-        empty = np.zeros((m.shape[0], 0))
-        return Modes(np.zeros(0), empty, names, (), empty, empty)
+    if mr.shape[0] == 0:
+        return _empty(names, m.shape[0])
     lam, psi = scipy.linalg.eigh(kr, mr, check_finite=False)
     phi = psi if basis is None else basis @ psi
     scale = max(float(np.max(np.abs(lam))), 1e-300)
     if lam[0] < -_ZERO_TOL * scale:
         raise SeislvlError(f"stiffness matrix is not positive semi-definite (eigenvalue {lam[0]})")
-    lam = np.where(lam < _ZERO_TOL * scale, 0.0, lam)
-    _align_degenerate(lam, phi, m, names)
-    big = np.argmax(np.abs(phi), axis=0)
-    phi *= np.sign(phi[big, np.arange(n_modes)])
-    m_phi = m @ phi
-    energy = phi * m_phi
-    freqs = np.sqrt(lam) / (2.0 * np.pi)
-    labels = _labels(names, energy, phi)
-    return Modes(freqs, phi, names, labels, energy, m_phi)
+    lossy = k if ground is None else ground
+    return _finish(lam, phi, m, lambda p: np.einsum("im,ij,jm->m", p, lossy, p), names)
+
+
+def solve_link_modes(
+    m: NDArray[np.float64],
+    rows: NDArray[np.float64],
+    weights: NDArray[np.float64],
+    c: NDArray[np.float64] | None = None,
+    *,
+    names: tuple[str, ...],
+    lossy: NDArray[np.bool_] | None = None,
+) -> Modes:
+    """Solve ``B^T W B phi = omega^2 M phi`` subject to ``C phi = 0`` by a singular value
+    decomposition (see the module docstring).
+
+    Parameters
+    ----------
+    m
+        Mass matrix, (n, n), symmetric positive definite.
+    rows, weights
+        The links: ``B`` (n_links, n) and their stiffnesses ``W`` (n_links,), finite and
+        >= 0 (rigid links belong in ``c``).
+    c
+        Constraint rows (n_c, n) or ``None``.
+    names
+        DOF names, length n.
+    lossy
+        (n_links,) the links whose forces carry the ground's loss, for
+        :attr:`Modes.ground_share`; ``None``: all.
+
+    Returns
+    -------
+    Modes
+        ``n - rank(C)`` modes.
+    """
+    keep = weights > 0
+    a = np.sqrt(weights[keep])[:, None] * rows[keep]
+    if c is not None and c.shape[0]:
+        basis = constrained_reduction(c).basis
+        a, mr = a @ basis, basis.T @ m @ basis
+    else:
+        basis, mr = None, m
+    r = mr.shape[0]
+    if r == 0:
+        return _empty(names, m.shape[0])
+    lower = np.linalg.cholesky(mr)
+    g = scipy.linalg.solve_triangular(lower, a.T, lower=True, check_finite=False).T
+    _, sigma, vt = scipy.linalg.svd(g, full_matrices=True, check_finite=False)
+    lam = np.zeros(r)
+    lam[: sigma.size] = sigma**2
+    order = np.argsort(lam, kind="stable")
+    psi = scipy.linalg.solve_triangular(lower.T, vt.T[:, order], lower=False, check_finite=False)
+    phi = psi if basis is None else basis @ psi
+    mask = np.ones(weights.size, dtype=bool) if lossy is None else lossy
+    ground_rows = np.sqrt(weights[keep & mask])[:, None] * rows[keep & mask]
+    return _finish(lam[order], phi, m, lambda p: ((ground_rows @ p) ** 2).sum(axis=0), names)
 
 
 def eigenmodes(config: LVLConfig, *, rotations: bool = True) -> Modes:
@@ -413,15 +538,22 @@ def eigenmodes(config: LVLConfig, *, rotations: bool = True) -> Modes:
     Returns
     -------
     Modes
-        21 (or 12) modes less one per rigid-link constraint.
+        21 (or 12) modes less one per rigid-link constraint, solved by
+        :func:`solve_link_modes` (eigenvalues to ~``eps sqrt(lambda_max / lambda)``).
 
     Notes
     -----
-    Eq. 14 of the paper solves the same problem with Matlab's ``eig``.
+    Eq. 14 of the paper solves the same problem with Matlab's ``eig``;
+    ``stiffness_matrix(config) = B^T W B`` over the finite links.
     """
-    return solve_modes(
+    w = link_stiffness(config)
+    finite = np.isfinite(w)
+    cols = dof_indices(rotations=rotations)
+    return solve_link_modes(
         mass_matrix(config, rotations=rotations),
-        stiffness_matrix(config, rotations=rotations),
+        link_rows(config)[:, cols],
+        np.where(finite, w, 0.0),
         constraint_matrix(config, rotations=rotations),
         names=dof_names(rotations=rotations),
+        lossy=ground_link_mask(),
     )

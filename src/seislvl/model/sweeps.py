@@ -8,14 +8,26 @@
   does not give; swept to show what the model's answers depend on).
 
 At every value the two horizontal resonances are named by the package's one rule
-(:func:`seislvl.model.modes.horizontal_pair_indices`: the most horizontal mode and its partner in
-the perpendicular coupled system), not by their rank.  Between neighbouring values the sweep
-checks that the pair is the same branch: the overlap of the two pairs' mode shapes (the
-modal assurance criterion, MAC, summed over the pair, so it does not depend on the basis
-of a degenerate pair) is near 1 along a branch and near 0 when the horizontal character has
-passed to another branch (translation-rocking veering, strong when the centre of gravity is
-above the attachment plane).  Such steps are flagged in :attr:`Sweep.branch_switch`, drawn
-as gaps by :func:`seislvl.plotting.model.plot_sweep` and reported, never joined silently.
+(:func:`seislvl.model.horizontal.horizontal_pair_indices`: gated by share, chosen by the peak a
+horizontal sensor sees, with a margin), not by their rank.  Between neighbouring values the sweep
+checks that the pair is one branch, in two ways:
+
+* each mode of the pair is matched with the motion of the pair at the next value (the modal
+  assurance criterion, MAC, as the squared cosines of the principal angles between the two
+  pairs' subspaces, so it does not depend on the basis of a degenerate pair); the smaller of
+  the two matched MACs (:attr:`Sweep.continuity`) is near 1 along a branch and near 0 when
+  even one of the two modes has passed to another;
+* the pair's frequencies are compared with the trapezoid rule on the derivatives of the
+  modes they follow (each tracked by its MAC over a step of 1e-6); a step that departs from
+  it, or whose MAC is below :data:`BRANCH_CONTINUITY_MIN`, is bisected down to a relative
+  width of 1e-9, and a change of the pair that keeps its size there (more than 1e-6 of the
+  frequency) is a jump: the rule passes from one mode to another (translation-rocking
+  veering, strong when the centre of gravity is above the attachment plane, or a third
+  resonance taking over).
+
+Such steps are flagged in :attr:`Sweep.branch_switch` with the value where the jump lies,
+drawn as gaps by :func:`seislvl.plotting.model.plot_sweep` and reported, never joined
+silently.
 """
 
 from __future__ import annotations
@@ -29,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError
 from seislvl.model.config import LVLConfig
-from seislvl.model.modes import eigenmodes
+from seislvl.model.modes import Modes, eigenmodes
 from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 from seislvl.model.validation import scaled_mass
 
@@ -37,6 +49,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 __all__ = [
+    "JUMP_MIN",
+    "JUMP_WIDTH",
     "SWEEP_PARAMETERS",
     "ModeCountRange",
     "Sweep",
@@ -102,7 +116,14 @@ class Sweep:
         (n, 2) their share of kinetic energy in platform horizontal translation.
     continuity
         (n - 1,) overlap of the pair's mode shapes between neighbouring values, 0-1 (the
-        mean of the pair's two largest MACs after matching): 1 on one branch.
+        smaller of the pair's two matched MACs): 1 on one branch, near 0 where one mode of
+        the pair (or both) is replaced.
+    jump_at
+        (n - 1,) where in each step the pair jumps (located to a relative 1e-9), NaN where it
+        does not.
+    ambiguous
+        (n,) the pair is flagged ambiguous at that value (a third resonance within a factor of
+        2, :class:`seislvl.model.horizontal.HorizontalPair`).
     """
 
     parameter: str
@@ -112,12 +133,14 @@ class Sweep:
     horizontal_hz: NDArray[np.float64]
     horizontal_share: NDArray[np.float64]
     continuity: NDArray[np.float64]
+    jump_at: NDArray[np.float64]
+    ambiguous: NDArray[np.bool_]
 
     @property
     def branch_switch(self) -> NDArray[np.bool_]:
-        """(n - 1,) True where the pair at the next value is not on the same branch
-        (continuity below :data:`BRANCH_CONTINUITY_MIN`)."""
-        return self.continuity < BRANCH_CONTINUITY_MIN
+        """(n - 1,) True where the pair jumps to another branch between a value and the next
+        (:attr:`jump_at` located the jump)."""
+        return ~np.isnan(self.jump_at)
 
     def count_below(self, freq_hz: float) -> NDArray[np.int64]:
         """Number of modes below ``freq_hz`` at each value, (n,)."""
@@ -133,23 +156,38 @@ class Sweep:
             "horizontal_share": self.horizontal_share.tolist(),
             "continuity": self.continuity.tolist(),
             "branch_switch_after_index": np.flatnonzero(self.branch_switch).tolist(),
+            "jump_at": [float(x) for x in self.jump_at[self.branch_switch]],
+            "ambiguous": self.ambiguous.tolist(),
             "frequencies_hz": self.frequencies_hz.tolist(),
         }
 
     def format_text(self) -> str:
-        """The table the command line prints: value, the pair, modes below 50 Hz."""
+        """The table the command line prints: value, the pair, modes below 50 Hz, the marks
+        of branch switches and ambiguous pairs."""
         head = f"{self.parameter} [{self.unit}]"
         lines = [f"{head:>22} {'f1 [Hz]':>9} {'f2 [Hz]':>9} {'modes<50Hz':>10}"]
         switch = np.append(self.branch_switch, False)
-        for v, (f1, f2), c, sw in zip(
-            self.values, self.horizontal_hz, self.count_below(50.0), switch, strict=True
+        for v, (f1, f2), c, sw, amb in zip(
+            self.values,
+            self.horizontal_hz,
+            self.count_below(50.0),
+            switch,
+            self.ambiguous,
+            strict=True,
         ):
-            note = "  | next value on another branch" if sw else ""
+            note = ("  ?" if amb else "") + ("  | jump before the next value" if sw else "")
             lines.append(f"{v:22.5g} {f1:9.2f} {f2:9.2f} {c:10d}{note}")
-        if self.branch_switch.any():
+        if self.ambiguous.any():
             lines.append(
-                "| the horizontal character passes to another branch between the marked value "
-                "and the next (veering of translation and rocking): not one curve there"
+                "? ambiguous pair: a third resonance within a factor of 2 in share and peak "
+                "(seislvl modes names it)"
+            )
+        if self.branch_switch.any():
+            where = ", ".join(f"{x:.6g}" for x in self.jump_at[self.branch_switch])
+            lines.append(
+                "| the pair jumps to another branch between the marked value and the next "
+                f"(at {self.parameter} = {where} {self.unit}; veering of translation and "
+                "rocking, or a third resonance taking over): not one curve there"
             )
         return "\n".join(lines)
 
@@ -194,13 +232,22 @@ def sweep(
     if grid.ndim != 1 or grid.size == 0:
         raise ConfigError("values", values, "a non-empty 1-D sequence")
     modes = [eigenmodes(swept_config(config, parameter, v)) for v in grid]
-    pairs = [list(m.horizontal_pair()) for m in modes]
+    resonances = [m.horizontal_resonances() for m in modes]
+    pairs = [list(r.indices) for r in resonances]
     continuity = np.array(
         [
             pair_continuity(a.shapes[:, pa], b.shapes[:, pb], b.mass_shapes[:, pb])
             for a, b, pa, pb in zip(modes[:-1], modes[1:], pairs[:-1], pairs[1:], strict=True)
         ]
-    )
+    ).reshape(-1)
+    tracer = _Tracer(config, parameter, grid)
+    states = [tracer.state(x, m, p) for x, m, p in zip(tracer.x, modes, pairs, strict=True)]
+    jump_at = np.array(
+        [
+            tracer.jump(a, b, suspect=bool(c < BRANCH_CONTINUITY_MIN))
+            for a, b, c in zip(states[:-1], states[1:], continuity, strict=True)
+        ]
+    ).reshape(-1)
     return Sweep(
         parameter,
         SWEEP_PARAMETERS[parameter][0],
@@ -208,8 +255,95 @@ def sweep(
         np.array([m.frequencies_hz for m in modes]),
         np.array([m.frequencies_hz[p] for m, p in zip(modes, pairs, strict=True)]),
         np.array([m.platform_horizontal_share[p] for m, p in zip(modes, pairs, strict=True)]),
-        continuity.reshape(-1),
+        continuity,
+        jump_at,
+        np.array([r.ambiguous for r in resonances], dtype=bool),
     )
+
+
+#: Relative width to which a suspect step is bisected, and the change of the pair across
+#: that width (relative to its frequency) above which the step holds a jump.
+JUMP_WIDTH = 1e-9
+JUMP_MIN = 1e-6
+_TRACK_STEP = 1e-6  # step of the tracked derivatives (relative, or of the grid's span)
+_LINEAR_WIDTH = 1e-6  # below this relative width, bisection follows the larger change only
+
+
+@dataclass(frozen=True)
+class _State:
+    """The pair at one coordinate: frequencies and the tracked derivatives."""
+
+    x: float
+    freq_hz: NDArray[np.float64]
+    slope: NDArray[np.float64]
+
+
+class _Tracer:
+    """Evaluates the rule's pair and the derivatives of the modes it names along a sweep, and
+    bisects steps for jumps (see the module docstring).  Works in ``log(value)`` for the
+    stiffnesses."""
+
+    def __init__(self, config: LVLConfig, parameter: str, grid: NDArray[np.float64]) -> None:
+        self.config, self.parameter = config, parameter
+        self.log = SWEEP_PARAMETERS[parameter][3] and bool(np.all(grid > 0))
+        self.x = np.log(grid) if self.log else np.asarray(grid, dtype=float)
+        span = float(np.ptp(self.x)) if self.x.size > 1 else 0.0
+        self.scale = max(span, float(np.max(np.abs(self.x))) * 1e-3, 1e-12)
+
+    def _modes(self, x: float) -> tuple[Modes, list[int]]:
+        m = eigenmodes(swept_config(self.config, self.parameter, self._value(x)))
+        return m, list(m.horizontal_pair())
+
+    def _value(self, x: float) -> float:
+        return math.exp(x) if self.log else x
+
+    def state(self, x: float, modes: Modes | None = None, pair: list[int] | None = None):
+        """The pair at ``x`` and the derivatives of its two modes, each followed by its MAC
+        to ``x +- dx``."""
+        if modes is None or pair is None:
+            modes, pair = self._modes(x)
+        dx = _TRACK_STEP * max(abs(x), self.scale) if not self.log else _TRACK_STEP
+        ends, offsets = [], []
+        for sign in (-1.0, 1.0):
+            try:
+                other = eigenmodes(
+                    swept_config(self.config, self.parameter, self._value(x + sign * dx))
+                )
+            except ConfigError:  # the end of the parameter's range: a one-sided difference
+                ends.append(modes.frequencies_hz[pair])
+                offsets.append(0.0)
+                continue
+            mac = (modes.shapes[:, pair].T @ other.mass_shapes) ** 2  # (2, n_modes)
+            ends.append(other.frequencies_hz[np.argmax(mac, axis=1)])
+            offsets.append(sign * dx)
+        slope = (ends[1] - ends[0]) / max(offsets[1] - offsets[0], 1e-300)
+        return _State(float(x), modes.frequencies_hz[pair], slope)
+
+    def jump(self, a: _State, b: _State, *, suspect: bool) -> float:
+        """Where between ``a`` and ``b`` the pair jumps (its value), NaN where it does not."""
+        stack = [(a, b, suspect)]
+        while stack:
+            lo, hi, forced = stack.pop()
+            h = hi.x - lo.x
+            width = abs(h) / max(abs(lo.x), abs(hi.x), self.scale)
+            change = float(np.max(np.abs(hi.freq_hz - lo.freq_hz)))
+            if width <= JUMP_WIDTH:
+                if change > JUMP_MIN * float(np.max(hi.freq_hz)):
+                    return self._value(0.5 * (lo.x + hi.x))
+                continue
+            if width <= _LINEAR_WIDTH:  # a jump dwarfs any smooth change here: follow it
+                mid = self.state(0.5 * (lo.x + hi.x))
+                left = float(np.max(np.abs(mid.freq_hz - lo.freq_hz)))
+                right = float(np.max(np.abs(hi.freq_hz - mid.freq_hz)))
+                stack.append((lo, mid, True) if left >= right else (mid, hi, True))
+                continue
+            trapezoid = lo.freq_hz + 0.5 * (lo.slope + hi.slope) * h
+            misfit = np.abs(hi.freq_hz - trapezoid)
+            allowed = 0.25 * np.abs(hi.slope - lo.slope) * abs(h) + JUMP_MIN * hi.freq_hz
+            if forced or np.any(misfit > allowed):
+                mid = self.state(0.5 * (lo.x + hi.x))
+                stack.extend([(mid, hi, False), (lo, mid, False)])
+        return math.nan
 
 
 #: Pair continuity below which a sweep step is a branch switch (see :class:`Sweep`).
@@ -231,13 +365,15 @@ def pair_continuity(
     Returns
     -------
     float
-        ``||before^T M after||_F^2 / 2``: the mean of the squared cosines of the principal
-        angles between the two pairs' subspaces (the MAC of each mode with its match, summed),
-        invariant to the basis chosen inside a degenerate pair.  1 for the same pair, 0 for
-        pairs that are M-orthogonal.
+        The smaller squared singular value of ``before^T M after``: the squared cosine of the
+        larger principal angle between the two pairs' subspaces (the MAC of the worse matched
+        mode), invariant to the basis chosen inside a degenerate pair.  1 for the same pair,
+        0 when one mode of a pair is M-orthogonal to the other pair (one mode replaced, the
+        other kept: their mean would be 0.5).
     """
     overlap = before.T @ m_after
-    return float(min(1.0, np.sum(overlap**2) / 2.0))
+    sigma = np.linalg.svd(overlap, compute_uv=False)
+    return float(min(1.0, sigma[-1] ** 2))
 
 
 @dataclass(frozen=True)

@@ -149,6 +149,8 @@ class CalibrationResult:
     phase_velocity_ground, nominal_phase_velocity_ground
         The same with the LVL's mechanical response removed from each estimate
         (:mod:`seislvl.rotation.ground_frame`): Eq. 20 on the ground's rigid-body motion.
+    one_at_a_time_by_band
+        ``{error name: {band: (3,) median RMS ratio}}``: :attr:`one_at_a_time` in every band.
     """
 
     freq_hz: NDArray
@@ -164,6 +166,19 @@ class CalibrationResult:
     traces: NDArray
     phase_velocity_ground: dict[tuple[float, float], NDArray]
     nominal_phase_velocity_ground: dict[tuple[float, float], float]
+    one_at_a_time_by_band: dict[str, dict[tuple[float, float], NDArray]]
+
+    def rotation_per_acceleration(self) -> dict[tuple[float, float], float]:
+        """RMS angular acceleration about the transverse axis per RMS vertical acceleration of
+        the true motion, band-passed like :attr:`rms_ratio`, per band [rad/m]: how much the
+        errors that act through the platform's rotation (sensor positions, the VBB rotation
+        sensitivity of Eq. 31) weigh against the vertical acceleration."""
+        alpha = np.gradient(self.truth[1], 1.0 / self.fs_hz)
+        out = {}
+        for b in self.rms_ratio:
+            a = band_pass(np.array([alpha, self.truth[0]]), self.fs_hz, b)
+            out[b] = float(np.sqrt((a[0] ** 2).sum() / (a[1] ** 2).sum()))
+        return out
 
     def largest_error_sources(self, k: int = 3) -> list[str]:
         """The ``k`` error types with the largest rotation RMS ratio alone (first band)."""
@@ -206,6 +221,10 @@ class CalibrationResult:
                 for b, v in self.phase_velocity_ground.items()
             },
             "one_at_a_time": {k: v.tolist() for k, v in self.one_at_a_time.items()},
+            "one_at_a_time_by_band": {
+                k: {f"{b[0]:g}-{b[1]:g} Hz": x.tolist() for b, x in v.items()}
+                for k, v in self.one_at_a_time_by_band.items()
+            },
             "largest_error_sources": self.largest_error_sources(),
         }
 
@@ -366,12 +385,12 @@ def calibration_monte_carlo(
             fits_ground[b].append(
                 fit_phase_velocity(est_ground[1], est_ground[0], fs, band_hz=b).c_m_s
             )
-    single = {}
+    single, single_by_band = {}, {}
     for name in errors:
         only = {k: (v if k == name else 0.0) for k, v in errors.items()}
-        single[name] = np.median(
-            [one_draw(only)[1][bands[0]] for _ in range(one_at_a_time_draws)], axis=0
-        )
+        runs = [one_draw(only)[1] for _ in range(one_at_a_time_draws)]
+        single_by_band[name] = {b: np.median([r[b] for r in runs], axis=0) for b in bands}
+        single[name] = single_by_band[name][bands[0]]
     nominal = {b: fit_phase_velocity(truth[1], truth[0], fs, band_hz=b).c_m_s for b in bands}
     nominal_ground = {
         b: fit_phase_velocity(g_truth[1], g_truth[0], fs, band_hz=b).c_m_s for b in bands
@@ -391,6 +410,7 @@ def calibration_monte_carlo(
         np.array(kept),
         {b: np.array(v) for b, v in fits_ground.items()},
         nominal_ground,
+        single_by_band,
     )
 
 

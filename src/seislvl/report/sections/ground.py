@@ -50,9 +50,19 @@ def ground_section(ctx: Context) -> SectionResult:
     c_from_printed = float(plate_stiffness(e_hi, nu, radius_m=a).c_n_m_rad)
     sec.compare("kh_g / C_g", paper_value("poulos_davis.ratio"), ratio)
     sec.compare(
-        "E from rho V^2 (1+nu)(1-2nu)/(1-nu)",
+        "E from rho V^2 (1+nu)(1-2nu)/(1-nu), V taken as the P-wave modulus' speed",
         paper_value("poulos_davis.youngs_modulus"),
         (e[0] / 1e6, e[1] / 1e6),
+    )
+    factor = float(e_s[0] / e[0])
+    sec.compare(
+        "E from 2 rho Vs^2 (1+nu), V taken as the shear-wave speed the paper names",
+        paper_value("poulos_davis.youngs_modulus"),
+        (e_s[0] / 1e6, e_s[1] / 1e6),
+        f"The paper calls V 'a shear wave velocity', but its E range is what the other "
+        f"relation gives: with V = Vs, E = 2 rho Vs^2 (1+nu) = {e_s[0] / 1e6:.1f}-"
+        f"{e_s[1] / 1e6:.1f} MPa, 2 (1-nu) / (1-2nu) = {factor:.3f} times the P-wave-modulus "
+        f"relation's {e[0] / 1e6:.1f}-{e[1] / 1e6:.1f} MPa for nu = {nu:g}.",
     )
     sec.compare("kh_g range", paper_value("poulos_davis.kh_g"), tuple(p.kh_n_m))
     sec.compare(
@@ -64,9 +74,10 @@ def ground_section(ctx: Context) -> SectionResult:
         "the printed 1.4e3 does not follow from the printed inputs (a rounding in the paper).",
     )
     sec.text(
-        "The paper's E range for 'a shear wave velocity between 110 and 164 m/s' comes out of "
-        "the relation that takes rho V^2 as the P-wave modulus; the shear-wave relation gives "
-        "about three times more. The kh_g and C_g ranges follow from the paper's E range."
+        f"The paper's E range for 'a shear wave velocity between {speed[0]:g} and "
+        f"{speed[1]:g} m/s' comes out of the relation that takes rho V^2 as the P-wave "
+        f"modulus; the shear-wave relation gives {factor:.2f} times more. The kh_g and C_g "
+        "ranges follow from the paper's E range."
     )
     sec.table(
         ["quantity", "paper", "seislvl"],
@@ -164,10 +175,9 @@ def inversion_section(ctx: Context) -> SectionResult:
         note = ""
         t = fixed.trade_off
         if t is not None:
-            acc = fixed.accepted
-            resid = t.residual(fixed.kh_g[acc], fixed.c_g[acc])
-            span = np.log10(fixed.kh_g[acc].max() / fixed.kh_g[acc].min())
-            curve_checks.append((row.number, float(np.max(np.abs(resid))), float(span)))
+            curve = fixed.curve_check()
+            entry["curve_check"] = curve.to_dict()
+            curve_checks.append((row.number, curve))
         if row.number in published and t is not None:
             name, kh, cg = published[row.number]
             f = horizontal_frequencies(preset.config, [kh], [cg], preset.config.kv_g[0])
@@ -241,14 +251,17 @@ def inversion_section(ctx: Context) -> SectionResult:
         ],
         rows,
     )
-    worst = max(c[1] for c in curve_checks)
-    narrowest = min(c[2] for c in curve_checks)
+    worst = max(c.worst_residual for _, c in curve_checks)
+    row_n, narrowest = min(curve_checks, key=lambda rc: rc[1].span_decades)
     sec.check(
         statement("eq19.trade_off"),
-        worst < 0.1 and narrowest > 0.3,
+        all(c.holds for _, c in curve_checks),
         f"every row's accepted draws lie within {100 * worst:.1f} % of their fitted curve "
-        f"(|A/kh + B/C - 1|) and span at least {narrowest:.2f} decades of kh_g",
-        "The accepted draws do not follow one curve A/kh + B/C = 1.",
+        f"(|A/kh + B/C - 1|); the narrowest, row {row_n}, spans {narrowest.span_decades:.3f} "
+        f"decades of kh_g with its {narrowest.n_accepted} accepted draws (a sample of that "
+        f"size may fall {narrowest.span_shortfall:.3f} short of its distribution's span; the "
+        f"limit is {narrowest.min_span_decades:g})",
+        "; ".join(f"row {n}: {c.reason}" for n, c in curve_checks if not c.holds),
     )
     if fig21 is not None:
         sec.figure(

@@ -298,12 +298,20 @@ def fig11_section(ctx: Context) -> SectionResult:
     config = get_preset("fig13").config
     modes = eigenmodes(config)
     sec.results["fig11"] = {"preset": "fig13", **modes.to_dict()}
-    i, j = modes.horizontal_pair()
+    pair = modes.horizontal_resonances()
+    i, j = pair
     sec.text(
         f"Preset fig13. Horizontal modes: {modes.frequencies_hz[i]:.2f} Hz and "
         f"{modes.frequencies_hz[j]:.2f} Hz (azimuths {modes.direction_deg[i]:.0f} and "
         f"{modes.direction_deg[j]:.0f} deg; the off-diagonal term of Table 2's inertia sets "
-        "the axes of the nearly degenerate pair)."
+        "the axes of the nearly degenerate pair). "
+        + (
+            f"Ambiguous: {pair.reason}."
+            if pair.ambiguous
+            else "No other mode has a tenth of either one's share along its azimuth."
+            if np.isnan(pair.margin).all()
+            else "Unambiguous: " + pair.format_text().replace("\n", "; ") + "."
+        )
     )
     sec.table(
         ["mode", "f [Hz]", "label", "platform share"],
@@ -376,6 +384,7 @@ def sweeps_section(ctx: Context) -> SectionResult:
                 100 * float(h.max() - h.min()) / float(h.min()),
                 int(s.branch_switch.sum()),
                 100 * float(np.max(h[:, 1] / h[:, 0] - 1)),
+                f"{int(s.ambiguous.sum())} of {s.values.size}",
             ]
         )
     spread = {r[0]: r[3] for r in rows16}
@@ -386,13 +395,23 @@ def sweeps_section(ctx: Context) -> SectionResult:
         f"kv_g over six decades does not change them. The model agrees: kv_g moves the pair by "
         f"{spread['kv_g']:.2f} % over the sweep, with the centre of gravity in the attachment "
         "plane (the default, see 'Centre-of-gravity height' below). Each curve is one branch: "
-        "the pair is named at every value by the package's rule (most horizontal mode and its "
-        "partner in the perpendicular coupled system) and neighbouring values are checked to "
-        "be the same pair of mode shapes (MAC); 'branch switches' counts the steps where they "
-        "are not (drawn as gaps)."
+        "the pair is named at every value by the package's rule (gated by share, chosen by "
+        "the peak a horizontal sensor sees), neighbouring values are checked to carry the same "
+        "pair of mode shapes (the smaller matched MAC) and to follow the modes' own "
+        "derivatives, and a step that does not is bisected to a relative 1e-9; 'branch "
+        "switches' counts the jumps that survive (drawn as gaps), 'ambiguous' the values "
+        "where a third resonance is within a factor of 2 of the pair."
     )
     sec.table(
-        ["parameter", "min f [Hz]", "max f [Hz]", "range %", "branch switches", "max split %"],
+        [
+            "parameter",
+            "min f [Hz]",
+            "max f [Hz]",
+            "range %",
+            "branch switches",
+            "max split %",
+            "ambiguous values",
+        ],
         rows16,
     )
     sec.figure("fig16_sensitivity.png", "Fig. 16 analogue", sweeps_figure, s16, 14.0)

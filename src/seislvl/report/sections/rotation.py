@@ -214,12 +214,26 @@ def calibration_section(ctx: Context) -> SectionResult:
     sec.results["calibration"] = summ
     acc = [100 * v[0] for v in summ["rms_ratio_median"].values()]
     rot = [100 * v[1] for v in summ["rms_ratio_median"].values()]
-    sec.compare(
-        "vertical acceleration RMS error, the two bands",
-        paper_value("calibration.acceleration"),
-        (min(acc), max(acc)),
-        "The paper's single typical value lies outside the span of the two bands.",
-    )
+    weight = cal.rotation_per_acceleration()
+    rocking = ", ".join(f"{f:.1f}" for f in _rocking(get_preset("fig13").config))
+    through_rotation = ("vbb_position_m", "vbb_rotation_sensitivity")
+    for b, a in zip(BANDS, acc, strict=True):
+        alone = {name: 100 * float(v[b][0]) for name, v in cal.one_at_a_time_by_band.items()}
+        lead = sorted(alone, key=lambda k: -alone[k])[:2]
+        others = [w for c, w in weight.items() if c != b]
+        sec.compare(
+            f"vertical acceleration RMS error, {_band(b)}",
+            paper_value("calibration.acceleration"),
+            a,
+            f"The paper gives one value and names no band. Here, in {_band(b)}, the error is "
+            f"{a:.2f} %, led by {lead[0]} ({alone[lead[0]]:.2f} % alone) and {lead[1]} "
+            f"({alone[lead[1]]:.2f} %); the errors acting through the platform's rotation ("
+            + ", ".join(f"{k} {alone[k]:.2f} %" for k in through_rotation)
+            + f" alone) weigh with its angular acceleration per vertical acceleration, "
+            f"{weight[b]:.3g} rad/m in this band against "
+            + ", ".join(f"{w:.3g}" for w in others)
+            + f" in the other (the rocking modes at {rocking} Hz).",
+        )
     arm_of = {name: _transverse_arm_mm(lay) for name, lay in layout_variants().items()}
     scaled = "; ".join(
         f"{name}: {arm:.1f} mm, about {max(rot) * arms[1] / arm:.0f} %"
@@ -254,10 +268,14 @@ def calibration_section(ctx: Context) -> SectionResult:
     )
     sec.text(
         f"{draws} random draws of Table 3's errors (seed 0; the paper: 200), inverted with the "
-        "nominal transfer matrix. The paper: acceleration recovered to 0.35 %, rotation to "
-        "about 10 % in the worst case, phase velocity +-5 %, largest sources the VBB dip and "
-        "the SP and VBB gains. Here the acceleration error matches and the ranking is the "
-        "same, but the transverse rotation error is several times larger: it is about 2 mm "
+        "nominal transfer matrix. The paper: acceleration recovered to "
+        f"{paper_value('calibration.acceleration').printed} %, rotation to about 10 % in the "
+        "worst case, phase velocity +-5 %, largest sources the VBB dip and the SP and VBB "
+        "gains. Here the acceleration error is "
+        + " and ".join(f"{a:.2f} %" for a in acc)
+        + " in the two bands (compared band by band above) and the ranking of the sources is "
+        + ("the same" if set(sources) == {"vbb_dip_deg", "vbb_gain", "sp_gain"} else "not")
+        + ", and the transverse rotation error is several times larger: it is about 2 mm "
         "(the sensor-output error) over the lever arm, and the default layout's lever arm "
         f"about the transverse axis is {arms[1]:.1f} mm (see the layout sensitivity below). "
         "Frequencies below 1 Hz are not inverted (the VBB gravity term makes T singular "
