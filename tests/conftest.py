@@ -15,6 +15,31 @@ def fig13():
     return get_preset("fig13").config
 
 
+#: The series-law tripod: rigid vertical links, the CoG in the attachment plane, isotropic
+#: inertia and near-massless legs, so each leg is kh_p, kh_g and C_g / L^2 in series.
+SERIES = {"length": 0.1, "kh_p": 8e5, "kh_g": 3e5, "c_g": 2e4}
+
+
+@pytest.fixture
+def series_tripod():
+    """The series-law configuration of :data:`SERIES` (LVLConfig)."""
+    import math
+
+    from seislvl.model import LVLConfig
+
+    return LVLConfig(
+        leg_lengths_m=(SERIES["length"],) * 3,
+        kh_p=SERIES["kh_p"],
+        kh_g=SERIES["kh_g"],
+        c_g=SERIES["c_g"],
+        kv_g=math.inf,
+        kv_p=math.inf,
+        cg_height_m=0.0,
+        total_inertia_kg_m2=((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108)),
+        leg_masses_kg=(1e-5,) * 3,
+    )
+
+
 def insight_path(role: str):
     """Path of a real InSight file (roles of ``seislvl.data.INSIGHT_FILES``), found as the
     package finds it (``SEISLVL_DATA``, then the repository's ../shared/data/insight).

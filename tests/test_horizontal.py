@@ -15,7 +15,6 @@ from seislvl.frequency import frequency_response, point_output_operator
 from seislvl.frequency.transfer import ground_forcing
 from seislvl.model import (
     AMBIGUITY_RATIO,
-    LVLConfig,
     eigenmodes,
     get_preset,
     horizontal_pair_indices,
@@ -36,25 +35,16 @@ def _gain_along(config, az_deg, freq_hz):
     return np.abs(n @ h)
 
 
-def test_series_law_gives_the_ground_share_and_the_resonant_gain():
+def test_series_law_gives_the_ground_share_and_the_resonant_gain(series_tripod):
     """Rigid vertical links, CoG in the attachment plane and near-massless legs: each leg is
     three compliances in series (1/kh_p + 1/kh_g + L^2/C_g), so a horizontal mode's strain
     energy in the ground is the ground's part of the compliance, and its resonant gain is
     Q / that share (a hysteretic single degree of freedom).  The model's ground share agrees
     to 1e-4 and Q x peak_per_q with the transfer function's maximum to 1 %."""
-    length, kh_p, kh_g, c_g = 0.1, 8e5, 3e5, 2e4
-    c = LVLConfig(
-        leg_lengths_m=(length,) * 3,
-        kh_p=kh_p,
-        kh_g=kh_g,
-        c_g=c_g,
-        kv_g=math.inf,
-        kv_p=math.inf,
-        cg_height_m=0.0,
-        total_inertia_kg_m2=ISOTROPIC,
-        leg_masses_kg=(1e-5,) * 3,
-        q=50.0,
-    )
+    from conftest import SERIES
+
+    c = dataclasses.replace(series_tripod, q=50.0)
+    length, kh_p, kh_g, c_g = (SERIES[k] for k in ("length", "kh_p", "kh_g", "c_g"))
     compliance = 1 / kh_p + 1 / kh_g + length**2 / c_g
     ground = (1 / kh_g + length**2 / c_g) / compliance
     m = eigenmodes(c)

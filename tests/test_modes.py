@@ -102,22 +102,14 @@ def test_table2_inertia_keeps_pair_nearly_degenerate(fig13):
     assert f[1] / f[0] - 1 < 5e-3
 
 
-def test_series_law_of_leg_and_ground_compliances():
+def test_series_law_of_leg_and_ground_compliances(series_tripod):
     """With rigid vertical links, no CoG offset and (near) massless legs, each leg is three
     compliances in series: 1/k = 1/kh_p + 1/kh_g + L^2/C_g (leg rotating on the ground torque).
     This is the origin of the trade-off curve of Eq. 19."""
-    L, kh_p, kh_g, c_g = 0.1, 8e5, 3e5, 2e4
-    c = LVLConfig(
-        leg_lengths_m=(L,) * 3,
-        kh_p=kh_p,
-        kh_g=kh_g,
-        c_g=c_g,
-        kv_g=math.inf,
-        kv_p=math.inf,
-        cg_height_m=0.0,
-        total_inertia_kg_m2=ISOTROPIC,
-        leg_masses_kg=(1e-5,) * 3,
-    )
+    from conftest import SERIES
+
+    c = series_tripod
+    L, kh_p, kh_g, c_g = (SERIES[k] for k in ("length", "kh_p", "kh_g", "c_g"))
     k_leg = 1 / (1 / kh_p + 1 / kh_g + L**2 / c_g)
     expected = math.sqrt(3 * k_leg / c.total_mass_kg) / (2 * math.pi)
     assert eigenmodes(c).horizontal_frequencies_hz == pytest.approx([expected] * 2, rel=1e-4)

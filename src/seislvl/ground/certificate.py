@@ -22,7 +22,7 @@ __all__ = ["LANES_SOURCE_SHA256", "identify_pair"]
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "79e160f3d5fed1b7c1d9ef9db4f549cb0d42ba3c0d31b5b227bace9742d28e68"
+LANES_SOURCE_SHA256 = "9e6ae4a5325b2b224fe2b24a851154966e542c1b26713192ed7da4fe7d7a81b8"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues

@@ -41,6 +41,17 @@ MAX_STEPS = 4
 
 
 @numba.njit(**JIT_OPTIONS)
+def _leg_weights(khp, m, jt, h, g, c, lam):
+    """A leg's horizontal translation and tilt per unit attachment displacement at ``lam``,
+    ``(w1, w2) = kh_p A^-1 v`` (module docstring of :mod:`seislvl.ground.forward`)."""
+    a11 = khp + g - lam * m
+    a12 = (khp - g) * h
+    a22 = (khp + g) * h * h + c - lam * jt
+    f = khp / (a11 * a22 - a12 * a12)
+    return (a22 - a12 * h) * f, (a11 * h - a12) * f
+
+
+@numba.njit(**JIT_OPTIONS)
 def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
     """Condensed attachment stiffnesses k_h, k_v of each leg at ``lam`` and d/dlambda."""
     for i in range(3):
@@ -50,13 +61,7 @@ def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
         jt = legs[i, 3]
         h = legs[i, 4]
         for ln in range(LANES):
-            g = khg[i, ln]
-            a11 = khp + g - lam[ln] * m
-            a12 = (khp - g) * h
-            a22 = (khp + g) * h * h + cg[i, ln] - lam[ln] * jt
-            f = khp / (a11 * a22 - a12 * a12)
-            w1 = (a22 - a12 * h) * f
-            w2 = (a11 * h - a12) * f
+            w1, w2 = _leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[ln])
             kh[i, ln] = khp - khp * (w1 + h * w2)
             dkh[i, ln] = -(m * w1 * w1 + jt * w2 * w2)
             az = kvg[i, ln] - lam[ln] * m
@@ -393,12 +398,7 @@ def participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gn
             h = legs[i, 4]
             for ln in range(LANES):
                 g = khg[i, ln]
-                a11 = khp + g - lam[j, ln] * m
-                a12 = (khp - g) * h
-                a22 = (khp + g) * h * h + cg[i, ln] - lam[j, ln] * jt
-                f = khp / (a11 * a22 - a12 * a12)
-                w1 = (a22 - a12 * h) * f
-                w2 = (a11 * h - a12) * f
+                w1, w2 = _leg_weights(khp, m, jt, h, g, cg[i, ln], lam[j, ln])
                 wz = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
                 ax = dd[j, 3 * i, ln]
                 ay = dd[j, 3 * i + 1, ln]
