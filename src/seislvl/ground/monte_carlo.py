@@ -263,8 +263,9 @@ class MonteCarloResult:
         )
         lines.append(f"best: {best}" + (" (an ambiguous pair)" if self.best_ambiguous else ""))
         if d["n_accepted_ambiguous"]:
+            verb = "has" if d["n_accepted_ambiguous"] == 1 else "have"
             lines.append(
-                f"{d['n_accepted_ambiguous']} of the {d['n_accepted']} accepted draws have an "
+                f"{d['n_accepted_ambiguous']} of the {d['n_accepted']} accepted draws {verb} an "
                 "ambiguous pair (a third horizontal resonance within a factor of 2 in share and "
                 "peak): their chi2 compares the data with the rule's pair, one choice among "
                 "the resonances a sensor would see (seislvl modes names the third)"
