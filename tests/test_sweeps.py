@@ -288,3 +288,19 @@ def test_every_jump_that_survives_bisection_is_flagged(case):
         assert found == 0 and not s.branch_switch.any()
     else:
         assert found >= 1
+
+
+def test_a_step_the_bisection_cannot_settle_is_flagged(fig12, monkeypatch):
+    """A suspect step whose bisection would need more evaluations than its budget is flagged
+    at its midpoint, not passed as one branch."""
+    import seislvl.model.sweeps as sweeps_module
+
+    config = dataclasses.replace(fig12, cg_height_m=0.03)
+    grid = np.geomspace(1e4, 1e8, 9)
+    settled = sweep(config, "kh_g", grid)
+    monkeypatch.setattr(sweeps_module, "_BUDGET", 0)
+    hurried = sweep(config, "kh_g", grid)
+    assert settled.branch_switch.any()
+    for k in np.flatnonzero(hurried.branch_switch):
+        assert hurried.jump_at[k] == pytest.approx(np.sqrt(grid[k] * grid[k + 1]))
+    assert hurried.branch_switch.sum() >= settled.branch_switch.sum()

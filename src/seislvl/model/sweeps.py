@@ -267,6 +267,9 @@ JUMP_WIDTH = 1e-9
 JUMP_MIN = 1e-6
 _TRACK_STEP = 1e-6  # step of the tracked derivatives (relative, or of the grid's span)
 _LINEAR_WIDTH = 1e-6  # below this relative width, bisection follows the larger change only
+#: Evaluations of the pair a step may take; a step that needs more is flagged (its midpoint
+#: given) rather than passed as one branch.
+_BUDGET = 600
 
 
 @dataclass(frozen=True)
@@ -320,9 +323,15 @@ class _Tracer:
         return _State(float(x), modes.frequencies_hz[pair], slope)
 
     def jump(self, a: _State, b: _State, *, suspect: bool) -> float:
-        """Where between ``a`` and ``b`` the pair jumps (its value), NaN where it does not."""
+        """Where between ``a`` and ``b`` the pair jumps (its value), NaN where it does not
+        (the step's midpoint where the bisection would need more than ``_BUDGET``
+        evaluations)."""
         stack = [(a, b, suspect)]
+        budget = _BUDGET
         while stack:
+            budget -= 1
+            if budget < 0:  # not certified as one branch within the budget
+                return self._value(0.5 * (a.x + b.x))
             lo, hi, forced = stack.pop()
             h = hi.x - lo.x
             width = abs(h) / max(abs(lo.x), abs(hi.x), self.scale)
