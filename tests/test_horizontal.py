@@ -206,3 +206,31 @@ def test_the_rule_depends_on_neither_the_frame_nor_q(modes, angle, scale):
     m = ref.margin[~np.isnan(ref.margin[:, 0])]
     assert np.all(m >= 0)
     assert ref.ambiguous == bool(np.any(np.min(m, axis=1) >= AMBIGUITY_RATIO))
+
+
+def test_a_margin_just_below_the_limit_reads_below_it():
+    """fig14 with the CoG 6 mm up: mode 3's runner-up (mode 2) has 0.4996 of its peak, below
+    the ambiguity limit; printed rounded down (0.499), not as the 0.500 that reads as the limit
+    reached."""
+    c = dataclasses.replace(get_preset("fig14").config, cg_height_m=0.006)
+    pair = eigenmodes(c).horizontal_resonances()
+    share, peak = pair.margin[1]
+    assert pair.runner_up[1] == 1 and 0.499 < peak < AMBIGUITY_RATIO < share
+    assert "runner-up mode 2: 0.549 of its share, 0.499 of its peak" in pair.format_text()
+
+
+def test_the_reason_states_only_fractions_that_make_the_pair_ambiguous():
+    """With no horizontal ground (kh_g = C_g = 0) the zero-frequency modes are degenerate with
+    the pair: the reason says so, and quotes no runner-up's fraction below the limit as "a third
+    resonance within a factor of 2"."""
+    c = dataclasses.replace(get_preset("fig14").config, kh_g=0.0, c_g=0.0)
+    pair = eigenmodes(c).horizontal_resonances()
+    assert pair.ambiguous and "degenerate with a mode of the pair" in pair.reason
+    below = [
+        r
+        for (share, peak), r in zip(pair.margin, pair.runner_up, strict=True)
+        if r >= 0 and min(share, peak) < AMBIGUITY_RATIO
+    ]
+    assert below and set(below) <= set(pair.extra)  # in extra, as degenerate twins only
+    for r in below:
+        assert f"mode {r + 1} reaches" not in pair.reason

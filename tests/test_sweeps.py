@@ -126,7 +126,7 @@ def test_fine_sweeps_are_continuous_branches(name, parameter):
     config = get_preset(name).config
     s, excess = _excess_jump_hz(config, parameter, _FINE[parameter])
     assert excess < 0.1
-    for x in s.jump_at[s.branch_switch]:
+    for x in (x for j in s.jumps for x in j):
         for side in (1 - 1e-8, 1 + 1e-8):
             m = eigenmodes(swept_config(config, parameter, x * side))
             assert m.horizontal_resonances().ambiguous, (name, parameter, x)
@@ -283,7 +283,7 @@ def test_every_jump_that_survives_bisection_is_flagged(case):
         if size > 0.01:
             found += 1
             assert s.branch_switch[k], (case, grid[k], size)
-            assert s.jump_at[k] == pytest.approx(where, rel=1e-6)
+            assert any(x == pytest.approx(where, rel=1e-6) for x in s.jumps[k])
     if name == "fig14" and parameter == "cg-height":
         assert found == 0 and not s.branch_switch.any()
     else:
@@ -302,5 +302,31 @@ def test_a_step_the_bisection_cannot_settle_is_flagged(fig12, monkeypatch):
     hurried = sweep(config, "kh_g", grid)
     assert settled.branch_switch.any()
     for k in np.flatnonzero(hurried.branch_switch):
-        assert hurried.jump_at[k] == pytest.approx(np.sqrt(grid[k] * grid[k + 1]))
+        assert np.sqrt(grid[k] * grid[k + 1]) == pytest.approx(hurried.jumps[k][-1])
     assert hurried.branch_switch.sum() >= settled.branch_switch.sum()
+
+
+def test_every_jump_of_a_step_is_found_whatever_the_grid():
+    """fig14 (unequal legs, CoG in the attachment plane) over kv_g = 2e5-6e5 N/m: translation,
+    rocking and yaw cross, and the pair jumps six times; a grid of 3 values finds the same six
+    jumps as one of 41, in either direction, each at the same place."""
+    config = get_preset("fig14").config
+    found = []
+    for grid in (np.geomspace(2e5, 6e5, 3), np.geomspace(2e5, 6e5, 41), np.geomspace(6e5, 2e5, 3)):
+        s = sweep(config, "kv_g", grid)
+        found.append(sorted(x for j in s.jumps for x in j))
+    assert len(found[0]) == 6
+    for other in found[1:]:
+        np.testing.assert_allclose(other, found[0], rtol=1e-8)
+
+
+def test_a_jump_and_its_return_within_one_step_needs_a_finer_grid():
+    """The limit of the search, stated in Sweep: with the CoG 3 cm up on fig14, the pair leaves
+    its branch near kv_g = 2.4e5 N/m for a window about 3e-4 wide and comes back; a step with
+    both ends on the branch does not see it, a grid fine enough to sample the window does."""
+    config = dataclasses.replace(get_preset("fig14").config, cg_height_m=0.03)
+    coarse = sweep(config, "kv_g", np.geomspace(2e5, 6e5, 6))
+    fine = sweep(config, "kv_g", np.geomspace(2e5, 6e5, 401))
+    near = [x for j in fine.jumps for x in j if 2.3e5 < x < 2.5e5]
+    assert len(near) == 2 and (near[1] - near[0]) / near[0] < 1e-3
+    assert not any(2.3e5 < x < 2.5e5 for j in coarse.jumps for x in j)

@@ -76,6 +76,8 @@ def _values(args: argparse.Namespace) -> np.ndarray:
     lo = float(values[0] if args.min is None else args.min)
     hi = float(values[-1] if args.max is None else args.max)
     log = SWEEP_PARAMETERS[args.parameter][3]
+    if lo == hi:
+        raise refuse("--min/--max", (lo, hi), "two different values")
     if log and (lo <= 0 or hi <= 0):
         raise refuse("--min/--max", (lo, hi), f"> 0 for {args.parameter} (log-spaced)")
     return np.geomspace(lo, hi, args.n) if log else np.linspace(lo, hi, args.n)

@@ -274,10 +274,14 @@ class MonteCarloResult:
             lines.append(self.trade_off.format_text())
         misfit = "frequencies" if self.directions_deg is None else "frequencies and azimuths"
         if not d["fits_data"]:
+            tail = (
+                "the accepted draws are only the least bad of the drawn ranges, not an estimate"
+                if d["n_accepted"]
+                else "no draw comes near the data over the drawn ranges"
+            )
             lines.append(
                 f"the model does not fit these {misfit}: chi2_min {self.chi2_min:.3g} > "
-                f"{self.fit_limit} (95 % of chi2 for the data); the accepted draws are only "
-                "the least bad of the drawn ranges, not an estimate"
+                f"{self.fit_limit} (95 % of chi2 for the data); {tail}"
             )
         if d["accepted_log10_kh_g_range"] is not None:
             lo, hi = d["accepted_log10_kh_g_range"]

@@ -18,7 +18,10 @@ mode through two quantities, both computed per mode by :mod:`seislvl.model.modes
   the foot-ground links).  At ``omega_k`` its gain is ``Q |n . phi_k| |Gamma_k(n)| /
   epsilon_k``; :func:`peak_per_q` is that divided by Q, so the rule does not depend on Q.
 
-The peak alone is not enough: with loss only in the ground, a mode whose strain sits in the
+The peak is the single-mode estimate: where another mode lies within the half-power width
+(``f epsilon / Q``) along the same axis, the transfer function's peak is higher (the two
+add).  The peak alone is not enough: with loss
+only in the ground, a mode whose strain sits in the
 lossless platform-leg springs has a small ``epsilon`` and can peak very high while it barely
 moves the platform.  The rule therefore gates by share and chooses by peak:
 
@@ -190,16 +193,19 @@ class HorizontalPair:
     @property
     def reason(self) -> str:
         """Why the pair is flagged, in one sentence ('' when it is not)."""
-        parts = []
+        parts, named = [], set()
         for k, r, (fs, fp) in zip(self.indices, self.runner_up, self.margin, strict=True):
-            if r in self.extra:
+            if r >= 0 and min(fs, fp) >= AMBIGUITY_RATIO:
+                named.add(r)
                 parts.append(
-                    f"mode {r + 1} reaches {fs:.3f} of mode {k + 1}'s share and {fp:.3f} of "
-                    "its peak along its azimuth (a third resonance within a factor of 2)"
+                    f"mode {r + 1} reaches {_floor3(fs)} of mode {k + 1}'s share and "
+                    f"{_floor3(fp)} of its peak along its azimuth (a third resonance within a "
+                    "factor of 2)"
                 )
-        for k in self.extra:
-            if k not in self.runner_up:
-                parts.append(f"mode {k + 1} is degenerate with a mode of the pair")
+        twins = [k + 1 for k in self.extra if k not in named]
+        if twins:
+            word = "mode" if len(twins) == 1 else "modes"
+            parts.append(f"{word} {', '.join(map(str, twins))} degenerate with a mode of the pair")
         text = "; ".join(parts)
         if self.degenerate:
             text = (text + "; " if text else "") + (
@@ -232,7 +238,9 @@ class HorizontalPair:
             if r < 0:
                 tail = "no other mode has a tenth of its share along its azimuth"
             else:
-                tail = f"runner-up mode {r + 1}: {fs:.3f} of its share, {fp:.3f} of its peak"
+                tail = (
+                    f"runner-up mode {r + 1}: {_floor3(fs)} of its share, {_floor3(fp)} of its peak"
+                )
             lines.append(f"mode {k + 1} at {f:.2f} Hz: {tail}")
         if self.ambiguous or self.degenerate:
             lines.append(("ambiguous: " if self.ambiguous else "") + self.reason)
@@ -258,6 +266,12 @@ class HorizontalPair:
         ax.set_title("ambiguous" if self.ambiguous else "unambiguous", fontsize="small")
         ax.legend(fontsize="x-small")
         return ax
+
+
+def _floor3(x: float) -> str:
+    """A fraction to three decimals, rounded down: 0.4996 prints as 0.499, not as the 0.500
+    that would read as the ambiguity limit reached."""
+    return "inf" if math.isinf(x) else f"{math.floor(x * 1000.0) / 1000.0:.3f}"
 
 
 def _unit_azimuth(h: NDArray[np.float64], k: int) -> float:

@@ -118,9 +118,9 @@ class Sweep:
         (n - 1,) overlap of the pair's mode shapes between neighbouring values, 0-1 (the
         smaller of the pair's two matched MACs): 1 on one branch, near 0 where one mode of
         the pair (or both) is replaced.
-    jump_at
-        (n - 1,) where in each step the pair jumps (located to a relative 1e-9), NaN where it
-        does not.
+    jumps
+        (n - 1,) for each step, where the pair jumps in it (located to a relative 1e-9),
+        ascending; empty where it does not.
     ambiguous
         (n,) the pair is flagged ambiguous at that value (a third resonance within a factor of
         2, :class:`seislvl.model.horizontal.HorizontalPair`).
@@ -133,14 +133,19 @@ class Sweep:
     horizontal_hz: NDArray[np.float64]
     horizontal_share: NDArray[np.float64]
     continuity: NDArray[np.float64]
-    jump_at: NDArray[np.float64]
+    jumps: tuple[tuple[float, ...], ...]
     ambiguous: NDArray[np.bool_]
 
     @property
     def branch_switch(self) -> NDArray[np.bool_]:
         """(n - 1,) True where the pair jumps to another branch between a value and the next
-        (:attr:`jump_at` located the jump)."""
-        return ~np.isnan(self.jump_at)
+        (:attr:`jumps` located the jumps)."""
+        return np.array([bool(j) for j in self.jumps], dtype=bool)
+
+    @property
+    def jump_at(self) -> NDArray[np.float64]:
+        """(n - 1,) the first jump in each step (in the sweep's direction), NaN where none."""
+        return np.array([j[0] if j else math.nan for j in self.jumps])
 
     def count_below(self, freq_hz: float) -> NDArray[np.int64]:
         """Number of modes below ``freq_hz`` at each value, (n,)."""
@@ -156,7 +161,7 @@ class Sweep:
             "horizontal_share": self.horizontal_share.tolist(),
             "continuity": self.continuity.tolist(),
             "branch_switch_after_index": np.flatnonzero(self.branch_switch).tolist(),
-            "jump_at": [float(x) for x in self.jump_at[self.branch_switch]],
+            "jumps": [list(j) for j in self.jumps],
             "ambiguous": self.ambiguous.tolist(),
             "frequencies_hz": self.frequencies_hz.tolist(),
         }
@@ -183,7 +188,7 @@ class Sweep:
                 "(seislvl modes names it)"
             )
         if self.branch_switch.any():
-            where = ", ".join(f"{x:.6g}" for x in self.jump_at[self.branch_switch])
+            where = ", ".join(f"{x:.6g}" for j in self.jumps for x in j)
             lines.append(
                 "| the pair jumps to another branch between the marked value and the next "
                 f"(at {self.parameter} = {where} {self.unit}; veering of translation and "
@@ -242,12 +247,10 @@ def sweep(
     ).reshape(-1)
     tracer = _Tracer(config, parameter, grid)
     states = [tracer.state(x, m, p) for x, m, p in zip(tracer.x, modes, pairs, strict=True)]
-    jump_at = np.array(
-        [
-            tracer.jump(a, b, suspect=bool(c < BRANCH_CONTINUITY_MIN))
-            for a, b, c in zip(states[:-1], states[1:], continuity, strict=True)
-        ]
-    ).reshape(-1)
+    jumps = tuple(
+        tracer.jumps(a, b, suspect=bool(c < BRANCH_CONTINUITY_MIN))
+        for a, b, c in zip(states[:-1], states[1:], continuity, strict=True)
+    )
     return Sweep(
         parameter,
         SWEEP_PARAMETERS[parameter][0],
@@ -256,7 +259,7 @@ def sweep(
         np.array([m.frequencies_hz[p] for m, p in zip(modes, pairs, strict=True)]),
         np.array([m.platform_horizontal_share[p] for m, p in zip(modes, pairs, strict=True)]),
         continuity,
-        jump_at,
+        jumps,
         np.array([r.ambiguous for r in resonances], dtype=bool),
     )
 
@@ -322,23 +325,27 @@ class _Tracer:
         slope = (ends[1] - ends[0]) / max(offsets[1] - offsets[0], 1e-300)
         return _State(float(x), modes.frequencies_hz[pair], slope)
 
-    def jump(self, a: _State, b: _State, *, suspect: bool) -> float:
-        """Where between ``a`` and ``b`` the pair jumps (its value), NaN where it does not
-        (the step's midpoint where the bisection would need more than ``_BUDGET``
-        evaluations)."""
+    def jumps(self, a: _State, b: _State, *, suspect: bool) -> tuple[float, ...]:
+        """Where between ``a`` and ``b`` the pair jumps (values, in the sweep's direction);
+        empty where it does not.  A step whose search would need more than ``_BUDGET``
+        evaluations gets its midpoint as well: it is not certified as one branch.  A jump
+        that returns within the step, both ends on one branch and the trapezoid rule holding,
+        is not seen: a finer grid finds it."""
         stack = [(a, b, suspect)]
+        found: list[float] = []
         budget = _BUDGET
         while stack:
             budget -= 1
-            if budget < 0:  # not certified as one branch within the budget
-                return self._value(0.5 * (a.x + b.x))
+            if budget < 0:
+                found.append(0.5 * (a.x + b.x))
+                break
             lo, hi, forced = stack.pop()
             h = hi.x - lo.x
             width = abs(h) / max(abs(lo.x), abs(hi.x), self.scale)
             change = float(np.max(np.abs(hi.freq_hz - lo.freq_hz)))
             if width <= JUMP_WIDTH:
                 if change > JUMP_MIN * float(np.max(hi.freq_hz)):
-                    return self._value(0.5 * (lo.x + hi.x))
+                    found.append(0.5 * (lo.x + hi.x))
                 continue
             if width <= _LINEAR_WIDTH:  # a jump dwarfs any smooth change here: follow it
                 mid = self.state(0.5 * (lo.x + hi.x))
@@ -352,7 +359,8 @@ class _Tracer:
             if forced or np.any(misfit > allowed):
                 mid = self.state(0.5 * (lo.x + hi.x))
                 stack.extend([(mid, hi, False), (lo, mid, False)])
-        return math.nan
+        step = 1.0 if b.x >= a.x else -1.0
+        return tuple(self._value(x) for x in sorted(set(found), key=lambda x: step * x))
 
 
 #: Pair continuity below which a sweep step is a branch switch (see :class:`Sweep`).
