@@ -30,6 +30,15 @@ def test_cache_stamps_match_the_sources():
     assert kernel.KERNEL_SOURCES_SHA256 == both, f"KERNEL_SOURCES_SHA256 = {both!r}"
 
 
+def test_the_compiled_rule_holds_the_rules_constants():
+    """The certificate writes out the constants of seislvl.model.horizontal (compiled in, so a
+    change of the rule must change certificate.py, which invalidates Numba's cache)."""
+    import seislvl.model.horizontal as rule
+
+    for name, value in certificate.RULE_CONSTANTS.items():
+        assert getattr(rule, name) == value, f"RULE_CONSTANTS[{name!r}] = {getattr(rule, name)!r}"
+
+
 def test_certified_pairs_over_several_blocks(fig13):
     """More draws than one block of lanes, an uneven count: every draw gets a code and the
     certified ones frequencies and azimuths in [0, 180)."""

@@ -15,9 +15,8 @@ import numba
 import numpy as np
 
 from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES
-from seislvl.model import AMBIGUITY_RATIO, CONTENDER_SHARE, DEGENERATE_REL_GAP, VISIBILITY_RATIO
 
-__all__ = ["LANES_SOURCE_SHA256", "identify_pair"]
+__all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
@@ -29,7 +28,19 @@ _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
 _MARGIN = 1e-9  # floor of the margin on shares (this solver's errors are ~1e-12)
 _TOP_MIN = 1e-3  # below this, the rule's branch "nothing moves across p": not certified
 _START = 1e-3  # bound on the start's relative error, for the gaps to unrefined modes
-_DEGENERATE = DEGENERATE_REL_GAP  # the rule's degeneracy limit (relative, in omega^2)
+#: The rule's constants (:mod:`seislvl.model.horizontal`), written out here: the compiled
+#: functions hold them, and Numba's disk cache notices a change to this file only, so a change
+#: of the rule must change these lines too (``tests/test_kernel.py`` checks them).
+RULE_CONSTANTS = {
+    "VISIBILITY_RATIO": 0.5,
+    "AMBIGUITY_RATIO": 0.5,
+    "CONTENDER_SHARE": 0.1,
+    "DEGENERATE_REL_GAP": 1e-11,
+}
+_VISIBILITY = RULE_CONSTANTS["VISIBILITY_RATIO"]
+_AMBIGUITY = RULE_CONSTANTS["AMBIGUITY_RATIO"]
+_CONTENDER = RULE_CONSTANTS["CONTENDER_SHARE"]
+_DEGENERATE = RULE_CONSTANTS["DEGENERATE_REL_GAP"]  # relative, in omega^2
 _HORIZONTAL = 0.1  # seislvl.model.modes turns a degenerate pair onto +X if both have this
 #: round-off of the condensed problem T(lambda), in units of eps lambda (its entries are of the
 #: size of the platform's eigenvalues, free of the leg-tilt stiffness)
@@ -93,7 +104,7 @@ def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
             top = max(top, a)
     if not top > _TOP_MIN:
         return -1, 6
-    thr = VISIBILITY_RATIO * top
+    thr = _VISIBILITY * top
     if not (1.0 - total < thr - 2.0 * delta and h_hi < thr - 2.0 * delta):
         return -1, 4  # an unrefined mode (or the degenerate pair) could pass the gate
     q = -1
@@ -132,7 +143,7 @@ def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ou
     if not pk > 0.0:
         return -1, 10
     rk = _rel(ak, delta)
-    floor = CONTENDER_SHARE * ak
+    floor = _CONTENDER * ak
     total = 0.0
     for j in range(nref):
         a, _ = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
@@ -167,7 +178,7 @@ def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ou
             key2, tol2 = key, tol
     if key2 >= 0.0 and not key1 - tol1 > key2 + tol2:
         return -1, 10
-    if best >= 0 and not abs(key1 - AMBIGUITY_RATIO) > tol1:
+    if best >= 0 and not abs(key1 - _AMBIGUITY) > tol1:
         return -1, 10
     return best, 0
 
@@ -304,7 +315,7 @@ def identify_pair(
         for j in range(nref):
             total += s[j, ln]
             smax = max(smax, s[j, ln])
-        thr = VISIBILITY_RATIO * smax
+        thr = _VISIBILITY * smax
         if not (2.0 - total < thr - 2.0 * delta and h_hi < thr - 2.0 * delta):
             code[ln] = 3
             continue
@@ -355,7 +366,7 @@ def identify_pair(
                 break
             margin[2 * slot, ln] = out[0]
             margin[2 * slot + 1, ln] = out[1]
-            if r >= 0 and min(out[0], out[1]) >= AMBIGUITY_RATIO:
+            if r >= 0 and min(out[0], out[1]) >= _AMBIGUITY:
                 ambiguous = True
         if code[ln] != 0:
             continue

@@ -29,7 +29,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "projectors"]
 #: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
 #: file of the cached function itself, so a change to either must change this line too
 #: (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "aeccba51531c60ae89833db781ca316f156fb6bec88f2418a73439885deec462"
+KERNEL_SOURCES_SHA256 = "6ae3da84d885f41027e68cdd807bd055ec43e22c28eb40d8727ac6ddc1b6bb74"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

@@ -36,6 +36,7 @@ from seislvl.model.horizontal import (
     VISIBILITY_RATIO,
     HorizontalPair,
     horizontal_pair_indices,
+    own_peak_per_q,
     peak_per_q,
     share_along,
 )
@@ -185,6 +186,7 @@ __all__ = [
     "lvl_bodies",
     "mass_matrix",
     "mode_count_range",
+    "own_peak_per_q",
     "parse_field_value",
     "peak_per_q",
     "point_transform",

@@ -72,6 +72,7 @@ __all__ = [
     "VISIBILITY_RATIO",
     "HorizontalPair",
     "horizontal_pair_indices",
+    "own_peak_per_q",
     "peak_per_q",
     "share_along",
 ]
@@ -134,6 +135,17 @@ def peak_per_q(
     """
     c, s = math.cos(math.radians(az_deg)), math.sin(math.radians(az_deg))
     num = np.abs(c * h[0] + s * h[1]) * np.abs(c * gamma[0] + s * gamma[1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = num / ground_share
+    return np.where(num == 0, 0.0, out)
+
+
+def own_peak_per_q(
+    h: NDArray[np.float64], gamma: NDArray[np.float64], ground_share: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """:func:`peak_per_q` of each mode along its own azimuth ``n = h / |h|``, (n,):
+    ``|h . Gamma| / eps`` (0 for a mode without platform horizontal motion)."""
+    num = np.abs((h * gamma).sum(axis=0))
     with np.errstate(divide="ignore", invalid="ignore"):
         out = num / ground_share
     return np.where(num == 0, 0.0, out)
@@ -348,9 +360,7 @@ def horizontal_pair_indices(
     if eps.shape != (n,):
         raise ConfigError("ground_share", eps.shape, f"shape ({n},)")
     s = (h * mh).sum(axis=0)
-    own = np.array(
-        [peak_per_q(h[:, [k]], gamma[:, [k]], eps[[k]], _unit_azimuth(h, k))[0] for k in range(n)]
-    )
+    own = own_peak_per_q(h, gamma, eps)
     p = _argmax_in(s >= VISIBILITY_RATIO * float(np.max(s)), own, s)
     az = _unit_azimuth(h, p)
     b = share_along(h, mh, az + 90.0)

@@ -39,6 +39,7 @@ from seislvl.model.horizontal import (
     DEGENERATE_REL_GAP,
     HorizontalPair,
     horizontal_pair_indices,
+    own_peak_per_q,
     peak_per_q,
 )
 from seislvl.model.matrices import (
@@ -214,15 +215,9 @@ class Modes:
 
     def own_peak_per_q(self) -> NDArray[np.float64]:
         """Each mode's :meth:`peak_per_q` along its own azimuth, (n_modes,) (0 without
-        platform horizontal motion)."""
+        platform horizontal motion; :func:`seislvl.model.horizontal.own_peak_per_q`)."""
         h, _ = self.horizontal_shares()
-        gamma = self.participation()
-        out = np.zeros(len(self))
-        for k in range(len(self)):
-            if np.any(h[:, k] != 0):
-                az = math.degrees(math.atan2(h[1, k], h[0, k]))
-                out[k] = peak_per_q(h[:, [k]], gamma[:, [k]], self.ground_share[[k]], az)[0]
-        return out
+        return own_peak_per_q(h, self.participation(), self.ground_share)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: frequencies, labels, shares, directions, each mode's peak per
