@@ -215,7 +215,7 @@ def test_50k_random_geometries_and_per_foot_draws():
         for i in range(100):
             _compare(c, kh[i], cg[i], kv[i], res, i)
     print(f"fallbacks: {n_fallback} of 50000")
-    assert n_fallback <= 5
+    assert n_fallback <= 1  # below 10 per 1e6 over 1e6 draws: benchmarks/bench_forward.py
 
 
 def test_horizontal_modes_result_protocol(fig13):
