@@ -249,3 +249,8 @@ def test_negative_numbers_in_e_notation_are_values(capsys, value):
     code = main(["sweep", "kh_g", "--min", value])
     err = capsys.readouterr().err
     assert code == 2 and "--min" in err and "expected one argument" not in err
+
+
+def test_a_sweep_of_one_value_is_refused(capsys):
+    code, _, err = run(capsys, "sweep", "kv_g", "--min", "2e5", "--max", "2e5", "--n", "3")
+    assert _one_error_line(code, err, "--min/--max", "two different values")

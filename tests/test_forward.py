@@ -279,9 +279,18 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
     omega^2): the batched solver's directions (condensed problem) are within 1e-5 degrees of
     the 50-digit reference, and the 21-DOF solver's that the uncertified draws fall back to
     (singular values of the factored stiffness) within 1e-3 degrees, 1e-4 where the pair is
-    split by more than 1e-8.  (A symmetric eigensolver on the assembled matrices is off by
-    eps lambda_max / gap, 0.05-0.65 degrees at 1e-7, and the previous 1e-7 alignment
-    threshold turned such pairs onto 0 / 90 degrees at random.)"""
+    split by more than 1e-8.  A symmetric eigensolver on the assembled matrices
+    (``solve_modes``) is off by eps lambda_max / gap: more than a degree on the pair split by
+    4e-9 here (the previous 1e-7 alignment threshold also turned such pairs onto 0 / 90
+    degrees)."""
+    from seislvl.model import (
+        constraint_matrix,
+        dof_names,
+        ground_stiffness,
+        solve_modes,
+        stiffness_matrix,
+    )
+
     rng = np.random.default_rng(5)
     n = 4000
     kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
@@ -299,3 +308,9 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
         ):
             d = np.abs(got - exact)
             assert np.all(np.minimum(d, 180 - d) < tol), (split[i], got, exact)
+        if split[i] < 1e-8:
+            mats = (mass_matrix(c), stiffness_matrix(c), constraint_matrix(c))
+            e = solve_modes(*mats, names=dof_names(), ground=ground_stiffness(c))
+            d = np.abs(e.direction_deg[list(e.horizontal_pair())] - exact)
+            assert split[i] == pytest.approx(4.4e-9, rel=0.01)
+            assert np.all(np.minimum(d, 180 - d) > 1.0)

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from seislvl.errors import ConfigError
@@ -183,23 +183,21 @@ def synthetic_modes(draw):
 
 
 @settings(max_examples=150, deadline=None)
-@given(synthetic_modes(), st.floats(-180.0, 180.0), st.floats(0.01, 100.0))
+@given(synthetic_modes(), st.floats(-180.0, 180.0), st.floats(0.01, 1.0))
 def test_the_rule_depends_on_neither_the_frame_nor_q(modes, angle, scale):
     """Turning every horizontal vector by the same angle (a sensor frame turned about the
     vertical) and scaling every mode's ground share alike (a different Q) leave the pair, its
     margin and its flags unchanged; the margin is a pair of non-negative fractions, and the
     pair is ambiguous exactly where a runner-up is within a factor of 2 in both."""
     f, h, mh, gamma, eps = modes
-    if np.any(np.linalg.norm(h, axis=0) < 1e-3) or np.min(np.diff(f)) < 1e-6 * f.max():
-        return
+    assume(np.all(np.linalg.norm(h, axis=0) >= 1e-3) and np.min(np.diff(f)) >= 1e-6 * f.max())
     ref = horizontal_pair_indices(f, h, mh, gamma, eps)
     turned = horizontal_pair_indices(
         f, _rotate(h, angle), _rotate(mh, angle), _rotate(gamma, angle), scale * eps
     )
     s = (h * mh).sum(axis=0)
     top = np.sort(s)[::-1]
-    if top[0] > 0 and (top[0] - top[1]) / top[0] < 1e-6:
-        return  # an exact tie of the first resonance: either is the rule's
+    assume(not (top[0] > 0 and (top[0] - top[1]) / top[0] < 1e-6))  # a tie: either is the rule's
     assert turned.indices == ref.indices
     np.testing.assert_allclose(turned.margin, ref.margin, rtol=1e-9, atol=1e-12)
     assert turned.ambiguous == ref.ambiguous
@@ -234,3 +232,35 @@ def test_the_reason_states_only_fractions_that_make_the_pair_ambiguous():
     assert below and set(below) <= set(pair.extra)  # in extra, as degenerate twins only
     for r in below:
         assert f"mode {r + 1} reaches" not in pair.reason
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    synthetic_modes(),
+    st.sampled_from(["freq_hz", "h", "mh", "gamma", "ground_share"]),
+    st.sampled_from([math.nan, math.inf, -1.0, 2.0]),
+)
+def test_bad_mode_data_is_refused_with_the_field(modes, field, value):
+    """A non-finite entry, an unsorted or negative frequency, or a ground share outside 0-1
+    is refused with a ConfigError naming the array, never passed on to an argmax."""
+    f, h, mh, gamma, eps = (np.array(x, dtype=float) for x in modes)
+    arrays = {"freq_hz": f, "h": h, "mh": mh, "gamma": gamma, "ground_share": eps}
+    target = arrays[field]
+    if field in ("h", "mh", "gamma") and math.isfinite(value):
+        return  # any finite vector component is valid
+    if field == "freq_hz" and value == 2.0:
+        target[0] = target[-1] + 2.0  # unsorted
+    else:
+        target.flat[0] = value
+    with pytest.raises(ConfigError, match=field):
+        horizontal_pair_indices(f, h, mh, gamma, eps)
+
+
+def test_link_modes_refuse_bad_stiffnesses(fig13):
+    from seislvl.model import link_rows, mass_matrix, solve_link_modes
+
+    rows, m = link_rows(fig13), mass_matrix(fig13)
+    with pytest.raises(ConfigError, match="weights"):
+        solve_link_modes(m, rows, np.full(rows.shape[0], -1.0), names=tuple("x" * 21))
+    with pytest.raises(ConfigError, match="rows/weights"):
+        solve_link_modes(m, rows, np.ones(3), names=tuple("x" * 21))

@@ -46,3 +46,14 @@ def test_trade_off_follows_the_result_protocol():
     kh, cg = line.get_data()
     assert np.allclose(t.residual(kh, cg), 0.0, atol=1e-12)
     plt.close(ax.figure)
+
+
+def test_direction_chi2_of_a_degenerate_pair_takes_the_nearest_perpendicular_axes():
+    """A degenerate pair has no direction (NaN): any two perpendicular axes are its modes, so
+    its chi2 is that of the perpendicular pair nearest the data, e^2 / (2 sigma^2) with
+    e = d1 - (d2 - 90) folded into [-90, 90): 0 for perpendicular data, whatever their
+    azimuth."""
+    model = np.array([[np.nan, np.nan], [10.0, 100.0]])
+    assert direction_chi2(model, [33.0, 123.0], 5.0) == pytest.approx([0.0, 2 * 23**2 / 25])
+    e = (20.0 - (150.0 - 90.0) + 90.0) % 180.0 - 90.0  # -40
+    assert direction_chi2(model[:1], [20.0, 150.0], 4.0)[0] == pytest.approx(e**2 / 32)

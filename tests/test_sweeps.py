@@ -322,11 +322,12 @@ def test_every_jump_of_a_step_is_found_whatever_the_grid():
 
 def test_a_jump_and_its_return_within_one_step_needs_a_finer_grid():
     """The limit of the search, stated in Sweep: with the CoG 3 cm up on fig14, the pair leaves
-    its branch near kv_g = 2.4e5 N/m for a window about 3e-4 wide and comes back; a step with
-    both ends on the branch does not see it, a grid fine enough to sample the window does."""
+    its branch near kv_g = 2.4e5 N/m for a window under 5e-4 of it wide and comes back; a step
+    with both ends on the branch does not see it, a grid fine enough to sample the window
+    does."""
     config = dataclasses.replace(get_preset("fig14").config, cg_height_m=0.03)
     coarse = sweep(config, "kv_g", np.geomspace(2e5, 6e5, 6))
     fine = sweep(config, "kv_g", np.geomspace(2e5, 6e5, 401))
     near = [x for j in fine.jumps for x in j if 2.3e5 < x < 2.5e5]
-    assert len(near) == 2 and (near[1] - near[0]) / near[0] < 1e-3
+    assert len(near) == 2 and (near[1] - near[0]) / near[0] < 5e-4
     assert not any(2.3e5 < x < 2.5e5 for j in coarse.jumps for x in j)

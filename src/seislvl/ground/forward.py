@@ -94,9 +94,9 @@ pair's gap when it is not degenerate.  The uncertified draws (none per 1e6 per-f
 shared-foot draws on the fig13 geometry, 4 per 1e6 on fig14; `benchmarks/bench_forward.py`
 prints the count) are solved with :func:`seislvl.model.modes.eigenmodes`; their number is
 :attr:`HorizontalModes.n_fallback`.  That solver's frequencies agree with this one's to
-~2e-13 and its directions to ``eps sqrt(lambda_max / lambda) / gap`` (1e-3 degrees for a
-pair split by 1e-9, 1e-5 degrees by 1e-7; tested against 50-digit arithmetic), where this one
-is within 1e-5 degrees.
+1e-11 or better and its directions to ``eps sqrt(lambda_max / lambda) / gap`` (within 1e-3
+degrees of 50-digit arithmetic for a pair split by 1e-9, 1e-4 above 1e-8), where this one is
+within 1e-5 degrees (tested).
 
 The compiled code is in three modules: :mod:`seislvl.ground.lanes` (steps 1-2, the
 participation and the eigen-residual), :mod:`seislvl.ground.certificate` (step 3 and the

@@ -1,5 +1,6 @@
 """The mechanical model: Table 2, configuration, presets, geometry, bodies, matrices, the
-constrained reduction, modes, sweeps and the Sect. 4.2 validation (Sects. 3-4).
+constrained reduction, modes and their labels, the horizontal pair, sweeps and the Sect. 4.2
+validation (Sects. 3-4).
 """
 
 from __future__ import annotations

@@ -20,10 +20,9 @@ mode through two quantities, both computed per mode by :mod:`seislvl.model.modes
 
 The peak is the single-mode estimate: where another mode lies within the half-power width
 (``f epsilon / Q``) along the same axis, the transfer function's peak is higher (the two
-add).  The peak alone is not enough: with loss
-only in the ground, a mode whose strain sits in the
-lossless platform-leg springs has a small ``epsilon`` and can peak very high while it barely
-moves the platform.  The rule therefore gates by share and chooses by peak:
+add).  The peak alone is not enough: with loss only in the ground, a mode whose strain sits
+in the lossless platform-leg springs has a small ``epsilon`` and can peak very high while it
+barely moves the platform.  The rule therefore gates by share and chooses by peak:
 
 1. the first resonance ``p``: among the modes whose total horizontal share ``s = a(x) + a(y)``
    is at least :data:`VISIBILITY_RATIO` of the largest, the one with the highest peak along
@@ -59,6 +58,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
+from seislvl.frames import rotate_horizontal
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -71,6 +71,7 @@ __all__ = [
     "DEGENERATE_REL_GAP",
     "VISIBILITY_RATIO",
     "HorizontalPair",
+    "degenerate_pairs",
     "horizontal_pair_indices",
     "own_peak_per_q",
     "peak_per_q",
@@ -87,10 +88,28 @@ AMBIGUITY_RATIO = 0.5
 #: contenders for it: their margin is not reported (a tenth of the share is far below the
 #: ambiguity limit, and the share sums certify it in the batched solver).
 CONTENDER_SHARE = 0.1
-#: Relative gap in omega^2 below which two modes are degenerate: the solvers' eigenvalues are
-#: good to ~5e-13 relative (``eps sqrt(lambda_max / lambda)``), and with the Table 2 inertia
-#: no shared-foot draw of 8e6 over the priors is split by less than 3e-11.
+#: Relative gap in omega^2 below which two modes are degenerate: well above the solvers'
+#: eigenvalue errors (``eps sqrt(lambda_max / lambda)`` for :func:`seislvl.model.eigenmodes`,
+#: the two solvers agree to 1e-11 or better, tested), and below the splits the Table 2
+#: inertia gives a symmetric tripod (``benchmarks/bench_forward.py`` prints the smallest).
 DEGENERATE_REL_GAP = 1e-11
+
+
+def _along(v: NDArray[np.float64], az_deg: float) -> NDArray[np.float64]:
+    """Components of (2, n) horizontal vectors along the axis at ``az_deg`` (the first axis of
+    the frame turned by it, :func:`seislvl.frames.rotate_horizontal`)."""
+    return rotate_horizontal(v, az_deg)[0]
+
+
+def degenerate_pairs(freq_hz: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """(n, n): True for two different modes split by less than :data:`DEGENERATE_REL_GAP`
+    (relative, in omega^2, to the larger)."""
+    lam = (2 * np.pi * np.asarray(freq_hz, dtype=float)) ** 2
+    close = np.abs(lam[:, None] - lam[None, :]) <= DEGENERATE_REL_GAP * np.maximum(
+        lam[:, None], lam[None, :]
+    )
+    np.fill_diagonal(close, False)
+    return close
 
 
 def share_along(h: NDArray[np.float64], mh: NDArray[np.float64], az_deg: float) -> NDArray:
@@ -103,8 +122,7 @@ def share_along(h: NDArray[np.float64], mh: NDArray[np.float64], az_deg: float) 
     az_deg
         Azimuth of the axis from +X [deg].
     """
-    c, s = math.cos(math.radians(az_deg)), math.sin(math.radians(az_deg))
-    return (c * h[0] + s * h[1]) * (c * mh[0] + s * mh[1])
+    return _along(h, az_deg) * _along(mh, az_deg)
 
 
 def peak_per_q(
@@ -133,8 +151,7 @@ def peak_per_q(
         ``inf`` for a mode with no strain in the ground that moves along the axis (no loss:
         an undamped resonance), 0 for one that does not move along it.
     """
-    c, s = math.cos(math.radians(az_deg)), math.sin(math.radians(az_deg))
-    num = np.abs(c * h[0] + s * h[1]) * np.abs(c * gamma[0] + s * gamma[1])
+    num = np.abs(_along(h, az_deg)) * np.abs(_along(gamma, az_deg))
     with np.errstate(divide="ignore", invalid="ignore"):
         out = num / ground_share
     return np.where(num == 0, 0.0, out)
@@ -269,9 +286,11 @@ class HorizontalPair:
         if ax is None:
             _, ax = plt.subplots(figsize=(4.5, 3.0), layout="constrained")
         x = np.arange(2)
-        m = np.nan_to_num(self.margin, nan=0.0)
+        m = np.nan_to_num(self.margin, nan=0.0, posinf=10.0)
         ax.bar(x - 0.18, m[:, 0], 0.36, label="share fraction")
         ax.bar(x + 0.18, m[:, 1], 0.36, label="peak fraction")
+        for k in np.flatnonzero(np.isnan(self.margin[:, 0])):
+            ax.text(k, 0.02, "no contender", ha="center", fontsize="x-small")
         ax.axhline(AMBIGUITY_RATIO, color="k", ls="--", lw=0.8, label="ambiguous above")
         ax.set_xticks(x, [f"mode {k + 1}" for k in self.indices])
         ax.set_ylabel("runner-up / resonance")
@@ -359,6 +378,13 @@ def horizontal_pair_indices(
             raise ConfigError(name, np.shape(arr), f"shape {shape}")
     if eps.shape != (n,):
         raise ConfigError("ground_share", eps.shape, f"shape ({n},)")
+    for name, arr in (("freq_hz", f), ("h", h), ("mh", mh), ("gamma", gamma)):
+        if not np.all(np.isfinite(arr)):
+            raise ConfigError(name, "a non-finite value", "finite values")
+    if np.any(f < 0) or np.any(np.diff(f) < 0):
+        raise ConfigError("freq_hz", "unsorted or negative", "ascending values >= 0")
+    if not np.all((eps >= 0) & (eps <= 1)):
+        raise ConfigError("ground_share", "a value outside 0-1", "shares from 0 to 1")
     s = (h * mh).sum(axis=0)
     own = own_peak_per_q(h, gamma, eps)
     p = _argmax_in(s >= VISIBILITY_RATIO * float(np.max(s)), own, s)
@@ -381,11 +407,7 @@ def horizontal_pair_indices(
         margin[slot] = fs, fp
         if r >= 0 and min(fs, fp) >= AMBIGUITY_RATIO and r not in extra:
             extra.append(r)
-    lam = (2 * np.pi * f) ** 2
-    close = np.abs(lam[:, None] - lam[None, :]) <= DEGENERATE_REL_GAP * np.maximum(
-        lam[:, None], lam[None, :]
-    )
-    np.fill_diagonal(close, False)
+    close = degenerate_pairs(f)
     degenerate = bool(close[pair[0], pair[1]])
     for k in pair:
         for j in np.flatnonzero(close[k]):

@@ -8,10 +8,11 @@ factored form ``K = B^T W B`` (:func:`seislvl.model.matrices.link_rows`): with
 right singular vectors the shapes.  With the ground torque ``C_g`` up to 1e6 N m/rad the leg
 tilt modes reach ~30 kHz, ``lambda_max / lambda ~ 1e7``, and a symmetric eigensolver on
 ``L^-1 K L^-T`` is off by ``eps lambda_max``: 1e-9 relative on a platform frequency and
-``eps lambda_max / gap`` on a shape, 0.05-0.65 degrees on the direction of a pair split by
-1e-7.  The singular values are good to about ``eps sqrt(lambda_max / lambda)`` (measured:
-2e-13 relative against the batched solver's condensed problem), and so are the shapes'
-directions to that over the gap.  :func:`solve_modes` solves given matrices with
+``eps lambda_max / gap`` on a shape: more than a degree on the direction of a pair split by
+4e-9 (tested).  The singular values are good to about ``eps sqrt(lambda_max / lambda)`` (they agree
+with the batched solver's condensed problem to 1e-11 or better, tested), and so are the shapes'
+directions to that over the gap (within 1e-3 degrees of 50-digit arithmetic for a pair split
+by 1e-9, tested).  :func:`solve_modes` solves given matrices with
 :func:`scipy.linalg.eigh`.
 
 Each mode gets a label from where its kinetic energy sits (platform translation X/Y/Z, rocking
@@ -23,8 +24,8 @@ last two give the peak a horizontal sensor sees (:mod:`seislvl.model.horizontal`
 
 from __future__ import annotations
 
-import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -32,16 +33,17 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from seislvl.errors import SeislvlError
+from seislvl.errors import ConfigError, SeislvlError
 from seislvl.frames import rotate_horizontal
 from seislvl.model.config import LVLConfig
 from seislvl.model.horizontal import (
-    DEGENERATE_REL_GAP,
     HorizontalPair,
+    degenerate_pairs,
     horizontal_pair_indices,
     own_peak_per_q,
     peak_per_q,
 )
+from seislvl.model.labels import mode_labels
 from seislvl.model.matrices import (
     constraint_matrix,
     dof_indices,
@@ -64,7 +66,6 @@ __all__ = [
 ]
 
 _ZERO_TOL = 1e-13  # |eigenvalue| below this fraction of the largest: round-off, set to 0
-_AXIS_TOL_DEG = 1.0  # a mode within this of X or Y is labelled by the axis
 _HORIZONTAL = 0.1  # a degenerate pair is turned onto +X if both have this horizontal share
 
 
@@ -293,89 +294,13 @@ class Modes:
         return plot_modes(self, ax=ax)
 
 
-_KINDS = {"ux": 0, "uy": 0, "uz": 1, "rx": 2, "ry": 2, "rz": 3}
-_KIND_NAMES = ("horizontal", "vertical", "tilt", "yaw")
-
-
-@functools.lru_cache(maxsize=8)
-def _dof_groups(names: tuple[str, ...]) -> tuple[tuple[str, ...], NDArray[np.float64], dict]:
-    """Bodies, a (bodies x 4 kinds, n_dof) grouping matrix and each DOF's index by name."""
-    bodies = tuple(dict.fromkeys(name.split()[0] for name in names))
-    group = np.zeros((4 * len(bodies), len(names)))
-    for j, name in enumerate(names):
-        body, comp = name.split()
-        group[4 * bodies.index(body) + _KINDS[comp], j] = 1.0
-    return bodies, group, {name: j for j, name in enumerate(names)}
-
-
-def _labels(
-    names: tuple[str, ...], energy: NDArray, phi: NDArray, degenerate: NDArray
-) -> tuple[str, ...]:
-    bodies, group, index = _dof_groups(names)
-    n = energy.shape[1]
-    e = (group @ energy).reshape(len(bodies), 4, n)  # (body, kind, mode)
-    body_of = np.argmax(e.sum(axis=1), axis=0)
-    kind_of = np.argmax(e[body_of, :, np.arange(n)], axis=1)
-
-    def axis(a: str, b: str) -> list[str]:
-        """'X', 'Y', 'azimuth N deg' or 'degenerate' of the horizontal vector (phi[a],
-        phi[b])."""
-        ja, jb = index.get(f"platform {a}"), index.get(f"platform {b}")
-        if ja is None or jb is None:
-            return ["X" if jb is None else "Y"] * n
-        out = []
-        for k, (x, y) in enumerate(zip(phi[ja].tolist(), phi[jb].tolist(), strict=True)):
-            az = math.degrees(math.atan2(y, x)) % 180.0
-            if degenerate[k]:
-                out.append("degenerate pair")
-            elif min(az, 180.0 - az) <= _AXIS_TOL_DEG:
-                out.append("X")
-            elif abs(az - 90.0) <= _AXIS_TOL_DEG:
-                out.append("Y")
-            else:
-                out.append(f"azimuth {az:.0f} deg")
-        return out
-
-    trans, rock = axis("ux", "uy"), axis("rx", "ry")
-    labels = []
-    for mode, (b, kind) in enumerate(zip(body_of.tolist(), kind_of.tolist(), strict=True)):
-        body = bodies[b]
-        if body != "platform":
-            labels.append(f"{body[:3]} {body[3:]} {_KIND_NAMES[kind]}")
-        elif kind == 0:
-            t = trans[mode]
-            labels.append(
-                f"platform translation {t}"
-                if len(t) == 1
-                else f"platform horizontal translation, {t}"
-            )
-        elif kind == 1:
-            labels.append("platform translation Z")
-        elif kind == 2:
-            r = rock[mode]
-            labels.append(
-                f"platform rocking about {r}" if len(r) == 1 else f"platform rocking, axis {r}"
-            )
-        else:
-            labels.append("platform yaw")
-    return tuple(labels)
-
-
-def _degenerate(lam: NDArray) -> NDArray[np.bool_]:
-    """Modes within :data:`DEGENERATE_REL_GAP` of a neighbour (relative, in omega^2)."""
-    close = np.diff(lam) <= DEGENERATE_REL_GAP * lam[1:]
-    out = np.zeros(lam.size, dtype=bool)
-    out[:-1] |= close
-    out[1:] |= close
-    return out
-
-
-def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, ...]) -> None:
+def _align_degenerate(
+    close: NDArray[np.bool_], phi: NDArray, m: NDArray, names: tuple[str, ...]
+) -> None:
     """Fix the basis of degenerate pairs with platform horizontal motion by a convention (their
-    directions are reported undefined): the first mode of the pair gets no platform uy."""
-    _, _, index = _dof_groups(names)
-    ix, iy = index["platform ux"], index["platform uy"]
-    close = np.diff(lam) <= DEGENERATE_REL_GAP * lam[1:]
+    directions are reported undefined): the first mode of the pair gets no platform uy.
+    ``close``: (n - 1,) mode ``k`` degenerate with mode ``k + 1``."""
+    ix, iy = names.index("platform ux"), names.index("platform uy")
     if not close.any():
         return
     horizontal = m[ix, ix] * phi[ix] ** 2 + m[iy, iy] * phi[iy] ** 2 > _HORIZONTAL
@@ -390,20 +315,26 @@ def _align_degenerate(lam: NDArray, phi: NDArray, m: NDArray, names: tuple[str, 
 
 
 def _finish(
-    lam: NDArray, phi: NDArray, m: NDArray, strain_ground: NDArray, names: tuple[str, ...]
+    lam: NDArray,
+    phi: NDArray,
+    m: NDArray,
+    strain_ground: Callable[[NDArray], NDArray],
+    names: tuple[str, ...],
 ) -> Modes:
-    """Zero the round-off eigenvalues, fix degenerate bases and signs, label."""
+    """Zero the round-off eigenvalues, fix degenerate bases and signs, label;
+    ``strain_ground(phi)`` gives twice each mode's strain energy in the lossy links."""
     n_modes = lam.size
     scale = max(float(np.max(np.abs(lam))), 1e-300)
     lam = np.where(lam < _ZERO_TOL * scale, 0.0, lam)
-    _align_degenerate(lam, phi, m, names)
+    freqs = np.sqrt(lam) / (2.0 * np.pi)
+    close = degenerate_pairs(freqs)
+    _align_degenerate(np.diagonal(close, 1), phi, m, names)
     big = np.argmax(np.abs(phi), axis=0)
     phi *= np.sign(phi[big, np.arange(n_modes)])
     m_phi = m @ phi
     energy = phi * m_phi
-    freqs = np.sqrt(lam) / (2.0 * np.pi)
-    degenerate = _degenerate(lam)
-    labels = _labels(names, energy, phi, degenerate)
+    degenerate = close.any(axis=1)
+    labels = mode_labels(names, energy, phi, degenerate)
     ground = strain_ground(phi)
     with np.errstate(divide="ignore", invalid="ignore"):
         share = np.where(lam > 0, ground / lam, 0.0)
@@ -495,7 +426,20 @@ def solve_link_modes(
     -------
     Modes
         ``n - rank(C)`` modes.
+
+    Raises
+    ------
+    ConfigError
+        For stiffnesses that are not finite and >= 0, or mis-shaped links.
     """
+    if rows.ndim != 2 or weights.shape != (rows.shape[0],) or rows.shape[1] != m.shape[0]:
+        raise ConfigError(
+            "rows/weights", (rows.shape, weights.shape), "(n_links, n) and (n_links,)"
+        )
+    if not np.all(np.isfinite(weights) & (weights >= 0)):
+        raise ConfigError("weights", "a negative or non-finite stiffness", "finite and >= 0")
+    if lossy is not None and np.shape(lossy) != weights.shape:
+        raise ConfigError("lossy", np.shape(lossy), f"shape {weights.shape}")
     keep = weights > 0
     a = np.sqrt(weights[keep])[:, None] * rows[keep]
     if c is not None and c.shape[0]:

@@ -303,7 +303,7 @@ class _Tracer:
     def _value(self, x: float) -> float:
         return math.exp(x) if self.log else x
 
-    def state(self, x: float, modes: Modes | None = None, pair: list[int] | None = None):
+    def state(self, x: float, modes: Modes | None = None, pair: list[int] | None = None) -> _State:
         """The pair at ``x`` and the derivatives of its two modes, each followed by its MAC
         to ``x +- dx``."""
         if modes is None or pair is None:
