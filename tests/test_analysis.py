@@ -3,7 +3,7 @@ tracking, the window-by-window path, and the gate before the inversion."""
 
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.model import eigenmodes, get_preset
 from seislvl.records import (
     analyse_record_files,
@@ -52,7 +52,7 @@ def test_resonances_above_nyquist_are_not_picked_unless_forced(fig14):
     a = analyse_records(fig14, rec.test, rec.reference, band_hz=(5.0, 20.0), window_s=0)
     assert a.picks is None and not a.band_check.can_pick
     assert a.to_dict()["picks"] is None
-    with pytest.raises(ConfigError, match="picks"):
+    with pytest.raises(DataError, match="picks"):
         invert_picks(fig14, a)
     forced = analyse_records(
         fig14, rec.test, rec.reference, band_hz=(5.0, 20.0), window_s=0, force=True

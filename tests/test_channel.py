@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.response import (
     append_lvl_stage,
     channel_lvl_response,
@@ -16,15 +16,13 @@ from seislvl.response import (
     sensor_for_channel,
 )
 
-obspy = pytest.importorskip("obspy")
-
 
 def test_read_channel_errors(vbb_inventory_path):
     with pytest.raises(ConfigError, match="seed_id"):
         read_channel_response(vbb_inventory_path)  # three channels: must say which
     with pytest.raises(ConfigError, match="seed_id"):
         read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHZ")
-    with pytest.raises(ConfigError, match="inventory file"):
+    with pytest.raises(DataError, match="inventory file"):
         read_channel_response(Path(__file__))
     cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHV")
     with pytest.raises(ConfigError, match="seed_id"):

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from seislvl.cli import main
+from seislvl.errors import ConfigError, DataError, SolverError
 from seislvl.model import eigenmodes, get_preset, load_config
 
 
@@ -28,13 +29,17 @@ def _one_error_line(code, out, err):
         OSError(30, "Read-only file system", "x.png"),
         OSError(28, "No space left on device"),
         UnicodeDecodeError("utf-8", b"\xff", 0, 1, "invalid start byte"),
-        np.linalg.LinAlgError("Eigenvalues did not converge"),
         MemoryError("Unable to allocate 15.6 GiB"),
-        ValueError("Format 'xyz' is not supported"),
-        FloatingPointError("overflow"),
+        ConfigError("kh_g", -1.0, "> 0"),
+        DataError("record", "x.mseed", "a readable MiniSEED file"),
+        SolverError("eigenmodes: the eigenproblem failed"),
     ],
 )
-def test_error_boundary_gives_one_line(capsys, monkeypatch, exc):
+def test_refusals_end_as_one_line_with_exit_2(capsys, monkeypatch, exc):
+    """What the package refuses on purpose (its own errors), files that cannot be read or
+    written, text that is not UTF-8 and lack of memory: one line, exit 2, no traceback, and
+    the warnings raised on the way are not shown."""
+
     def fail(*args, **kwargs):
         import warnings
 
@@ -43,8 +48,45 @@ def test_error_boundary_gives_one_line(capsys, monkeypatch, exc):
 
     monkeypatch.setattr("seislvl.cli.modes.eigenmodes", fail)
     code, out, err = run(capsys, "modes")
-    assert _one_error_line(code, out, err), err  # the warning is not shown on exit 2
+    assert _one_error_line(code, out, err), err
     assert "Traceback" not in err and "RuntimeWarning" not in err
+
+
+@pytest.mark.parametrize(
+    "exc",
+    [
+        np.linalg.LinAlgError("Eigenvalues did not converge"),
+        ValueError("Format 'xyz' is not supported"),
+        FloatingPointError("overflow"),
+        KeyError("horizontal_hz"),
+        IndexError("index 3 is out of bounds"),
+    ],
+)
+def test_anything_else_is_an_internal_error_with_exit_1(capsys, monkeypatch, exc):
+    """An exception the package did not raise on purpose is a bug: it is not dressed up as
+    bad input.  One line asking for a report, exit 1; ``--debug`` (anywhere on the line)
+    adds the traceback."""
+
+    def fail(*args, **kwargs):
+        raise exc
+
+    monkeypatch.setattr("seislvl.cli.modes.eigenmodes", fail)
+    code, _, err = run(capsys, "modes")
+    lines = err.splitlines()
+    assert code == 1 and len(lines) == 1, err
+    assert lines[0].startswith("seislvl: internal error: " + type(exc).__name__)
+    assert "please report" in lines[0] and "--debug" in lines[0]
+    code, _, err = run(capsys, "modes", "--debug")
+    assert code == 1 and "Traceback (most recent call last)" in err
+    assert err.splitlines()[-1].startswith("seislvl: internal error: ")
+    code, _, err = run(capsys, "--debug", "modes")
+    assert code == 1 and "Traceback" in err
+
+
+def test_debug_does_not_change_a_successful_run(capsys):
+    plain = run(capsys, "modes", "--preset", "fig13", "--json")
+    debug = run(capsys, "modes", "--preset", "fig13", "--json", "--debug")
+    assert plain[0] == debug[0] == 0 and plain[1] == debug[1]
 
 
 def test_warnings_are_shown_when_the_command_succeeds(capsys, monkeypatch):

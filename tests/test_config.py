@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.model import (
     PRESETS,
     LVLConfig,
@@ -50,7 +50,7 @@ def test_replace_makes_variants():
         ({"total_mass_kg": -1.0}, "total_mass_kg"),
         ({"total_mass_kg": 0.0}, "total_mass_kg"),
         ({"total_mass_kg": math.nan}, "total_mass_kg"),
-        ({"total_mass_kg": 0.1}, "total_mass_kg"),  # less than the legs
+        ({"total_mass_kg": 0.1}, "total_mass_kg/leg_masses_kg"),  # less than the legs
         ({"kh_g": -1.0}, "kh_g[0]"),
         ({"kv_p": (1e6, math.nan, 1e6)}, "kv_p[1]"),
         ({"c_g": (1.0, 1.0, -5.0)}, "c_g[2]"),
@@ -70,7 +70,7 @@ def test_replace_makes_variants():
         # positive definite, but smaller than the legs' share: platform inertia not PD (Eq. 11)
         (
             {"total_inertia_kg_m2": ((1e-4, 0, 0), (0, 1e-4, 0), (0, 0, 1e-4))},
-            "total_inertia_kg_m2",
+            "total_inertia_kg_m2/leg_masses_kg",
         ),
         ({"kh_g": "soft"}, "kh_g"),
     ],
@@ -132,7 +132,7 @@ def test_bad_toml_file(tmp_path):
     path.write_text("kh_g = [1e5,\n")
     with pytest.raises(ConfigError, match="config file"):
         load_config(path)
-    with pytest.raises(ConfigError, match="readable"):
+    with pytest.raises(DataError, match="readable"):
         load_config(tmp_path / "missing.toml")
     path.write_text("kh_g = -4.0\n")
     with pytest.raises(ConfigError, match=r"kh_g\[0\]"):
@@ -183,7 +183,7 @@ def test_numpy_numbers_are_numbers():
 def test_non_utf8_config_is_one_error(tmp_path):
     path = tmp_path / "c.toml"
     path.write_bytes("# r\u00e9glage\nq = 33\n".encode("latin-1"))
-    with pytest.raises(ConfigError, match="UTF-8") as info:
+    with pytest.raises(DataError, match="UTF-8") as info:
         load_config(path)
     assert "\n" not in str(info.value) and "config file" in str(info.value)
 

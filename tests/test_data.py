@@ -7,7 +7,7 @@ import pytest
 
 from seislvl.cli import main
 from seislvl.data import DATA_ENV, INSIGHT_FILES, data_file, find_data_dir
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 
 
 def test_explicit_folder_then_environment_then_repository(tmp_path, monkeypatch):
@@ -19,7 +19,7 @@ def test_explicit_folder_then_environment_then_repository(tmp_path, monkeypatch)
     d = find_data_dir()
     assert d.source == DATA_ENV and d.path == tmp_path / "b"
     assert data_file(INSIGHT_FILES["sp_resp"]) == tmp_path / "b" / INSIGHT_FILES["sp_resp"]
-    with pytest.raises(ConfigError, match="not in"):
+    with pytest.raises(DataError, match="not in"):
         data_file(INSIGHT_FILES["sp_resp"], tmp_path / "a")
     with pytest.raises(ConfigError, match="--data"):
         find_data_dir(tmp_path / "missing")
@@ -51,7 +51,7 @@ def test_repository_fallback_from_the_current_folder(tmp_path, monkeypatch):
     assert d is not None and d.path == shared and d.source == "repository"
     monkeypatch.chdir(tmp_path)
     assert find_data_dir() is None
-    with pytest.raises(ConfigError, match="--data DIR or SEISLVL_DATA"):
+    with pytest.raises(DataError, match="--data DIR or SEISLVL_DATA"):
         data_file("XB.ELYSE.03.BH_inventory.xml")
 
 

@@ -7,10 +7,11 @@ import json
 
 import matplotlib.pyplot as plt
 import numpy as np
+import obspy
 import pytest
 import scipy.signal
 
-from seislvl.errors import ConfigError
+from seislvl.errors import SolverError
 from seislvl.model import eigenmodes
 from seislvl.response import (
     VERIFIED_BY,
@@ -24,8 +25,6 @@ from seislvl.response import (
     verify_lvl_response,
     write_lvl_inventory,
 )
-
-obspy = pytest.importorskip("obspy")
 
 CHANNELS = [
     ("vbb_inventory", "XB.ELYSE.03.BHU", None),
@@ -88,8 +87,6 @@ def test_stationxml_export_matches_product_within_2pct_2deg(fig13, tmp_path, rol
 def test_library_and_orientation_paths_agree(fig13, vbb_inventory_path):
     """The README path (layout_from_inventory, then the export) and the command line's path
     (the channel's own azimuth and dip) give the same stage."""
-    import obspy
-
     from seislvl.frequency import layout_from_inventory
 
     cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
@@ -107,8 +104,6 @@ def test_remove_response_with_the_export_keeps_the_polarity(
 ):
     """ObsPy's remove_response on the S0173a BHU record with the exported file correlates
     +1 with the original inventory's result (the LVL is 1 in the record's 0.1-4 Hz band)."""
-    import obspy
-
     cr = read_channel_response(vbb_inventory_path, "XB.ELYSE.03.BHU")
     path = tmp_path / "bhu_lvl.xml"
     write_lvl_inventory(lvl_channel_export(fig13, cr), path)
@@ -130,11 +125,11 @@ def test_write_refuses_a_stage_that_does_not_read_back_right(fig13, tmp_path, sp
     flipped = lvl_response_stage(LVLPolesZeros(pz.zeros, pz.poles, -pz.gain, pz.reference_hz))
     bad = dataclasses.replace(ex, inventory=append_lvl_stage(cr.inventory, cr.seed_id, flipped))
     out = tmp_path / "bad.xml"
-    with pytest.raises(ConfigError, match=r"LVL stage read back.*180\.00 deg"):
+    with pytest.raises(SolverError, match=r"LVL stage read back.*180\.00 deg"):
         write_lvl_inventory(bad, out)
     assert not out.exists() and list(tmp_path.iterdir()) == []
     low_q = dataclasses.replace(fig13, q=5.0)  # on a horizontal SP, which sees the resonance
-    with pytest.raises(ConfigError, match="nothing written"):
+    with pytest.raises(SolverError, match="nothing written"):
         write_lvl_inventory(lvl_channel_export(low_q, cr, sensor="SP2"), out)
     assert not out.exists()
 

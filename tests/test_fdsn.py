@@ -2,9 +2,7 @@
 
 import pytest
 
-from seislvl.errors import ConfigError
-
-obspy = pytest.importorskip("obspy")
+from seislvl.errors import DataError
 
 
 def test_fetch_inventory_asks_the_data_centre(monkeypatch):
@@ -40,5 +38,5 @@ def test_fetch_inventory_asks_the_data_centre(monkeypatch):
             raise ConnectionError("no route to host")
 
     monkeypatch.setattr(obspy.clients.fdsn, "Client", Unreachable)
-    with pytest.raises(ConfigError, match="FDSN request"):
+    with pytest.raises(DataError, match="FDSN request"):
         fetch_inventory()

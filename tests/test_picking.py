@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import DataError
 from seislvl.ground import monte_carlo
 from seislvl.model import eigenmodes, get_preset
 from seislvl.records import (
@@ -15,8 +15,7 @@ from seislvl.records import (
     relative_transfer,
     synthetic_lab_record,
 )
-
-obspy = pytest.importorskip("obspy")
+from seislvl.report.published import paper_value
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +45,8 @@ def test_end_to_end_recovers_model_frequencies_rotation_and_psd_picks(which, req
     assert picks.freq_hz == pytest.approx(model, abs=0.3)
     assert angle == pytest.approx(rec.rotation_deg, abs=1.0)
     psd = pick_from_psd(rec.test)
-    assert psd.freq_hz == pytest.approx(picks.freq_hz, abs=0.3)
+    fig8 = float(paper_value("fig8.psd_minus_tf_max_hz").value)  # the paper's largest, 0.3 Hz
+    assert np.all(np.abs(psd.freq_hz - picks.freq_hz) <= fig8)
     assert np.all(tf.coherence[:2, (tf.freq_hz > 1) & (tf.freq_hz < 20)] > 0.95)
 
 
@@ -99,7 +99,7 @@ def test_records_without_a_resonance_say_so(quarter13):
     assert p.to_dict()["reliable"] is False
     swapped = pick_from_transfer(relative_transfer(quarter13.reference, quarter13.test)[0])
     assert not swapped.reliable and swapped.statement().startswith("no reliable resonance")
-    with pytest.raises(ConfigError, match="identical to the test record"):
+    with pytest.raises(DataError, match="identical to the test record"):
         relative_transfer(quarter13.test, quarter13.test.copy())
 
 

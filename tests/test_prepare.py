@@ -4,13 +4,12 @@ import json
 
 import matplotlib.pyplot as plt
 import numpy as np
+import obspy
 import pytest
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.model import get_preset
 from seislvl.records import PreparedRecord, check_streams, prepare_record, synthetic_lab_record
-
-obspy = pytest.importorskip("obspy")
 
 
 def test_prepare_real_uvw_record(vbb_inventory_path, vbb_record_path):
@@ -23,7 +22,7 @@ def test_prepare_real_uvw_record(vbb_inventory_path, vbb_record_path):
     st.trim(st[0].stats.starttime, st[0].stats.starttime + 1200)
     with pytest.raises(ConfigError, match="--inventory"):
         prepare_record(st)
-    with pytest.raises(ConfigError, match="U/V/W"):
+    with pytest.raises(DataError, match="U/V/W"):
         check_streams(st)  # raw U/V/W cannot be picked as they are
     pr = prepare_record(st, inv)
     assert sorted(tr.stats.channel for tr in pr.stream) == ["BHE", "BHN", "BHZ"]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from seislvl.errors import ConfigError
+from seislvl.errors import DataError
 from seislvl.model import get_preset
 from seislvl.records import (
     SEGMENTS_PER_CHUNK,
@@ -14,12 +14,10 @@ from seislvl.records import (
     pick_from_psd,
     pick_from_transfer,
     relative_transfer,
-    rotate_horizontal,
     synthetic_lab_record,
+    turn_horizontal,
     welch_cross_spectra,
 )
-
-obspy = pytest.importorskip("obspy")
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +56,7 @@ def test_short_records_are_refused_with_the_length_they_need(quarter13):
     for seconds in (25, 60):
         test = quarter13.test.slice(t0, t0 + seconds)
         ref = quarter13.reference.slice(t0, t0 + seconds)
-        with pytest.raises(ConfigError, match=r"record length.*>= 90 s"):
+        with pytest.raises(DataError, match=r"record length.*>= 90 s"):
             relative_transfer(test, ref)
 
 
@@ -75,11 +73,11 @@ def test_chunked_welch_is_one_call():
 
 
 def test_turned_spectra_are_the_spectra_of_the_turned_record():
-    """CrossSpectra.rotated turns the test sensor as rotate_horizontal turns its samples."""
+    """CrossSpectra.rotated turns the test sensor as turn_horizontal turns its samples."""
     rng = np.random.default_rng(1)
     t, r = rng.normal(size=(3, 4000)), rng.normal(size=(3, 4000))
     a = cross_spectra(t, r, 50.0, 200).rotated(33.0)
-    b = cross_spectra(rotate_horizontal(t, 33.0), r, 50.0, 200)
+    b = cross_spectra(turn_horizontal(t, 33.0), r, 50.0, 200)
     for name in ("s_rr", "s_rt", "s_tt"):
         x, y = getattr(a, name), getattr(b, name)
         assert np.abs(x - y).max() < 1e-12 * np.abs(y).max()
@@ -96,5 +94,5 @@ def test_windows_are_averaged_with_their_segment_counts():
     n1, n2 = one.n_segments, two.n_segments
     assert mean.n_segments == n1 + n2 == 19 + 59
     assert mean.s_tt == pytest.approx((n1 * one.s_tt + n2 * two.s_tt) / (n1 + n2), rel=1e-12)
-    with pytest.raises(ConfigError, match="spectra"):
+    with pytest.raises(DataError, match="spectra"):
         CrossSpectra.average([])

@@ -2,14 +2,13 @@
 rotation with the one rotation helper."""
 
 import numpy as np
+import obspy
 import pytest
 
 from seislvl import frames
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.model import get_preset
-from seislvl.records import check_streams, rotate_horizontal, synthetic_lab_record
-
-obspy = pytest.importorskip("obspy")
+from seislvl.records import check_streams, rotate_horizontal, synthetic_lab_record, turn_horizontal
 
 
 @pytest.fixture(scope="module")
@@ -25,52 +24,63 @@ def test_bad_data_raise_clear_errors(hour13):
     ref = hour13.reference
     st = _copy(hour13.test)
     st[0].data[100] = np.nan
-    with pytest.raises(ConfigError, match="NaN"):
+    with pytest.raises(DataError, match="NaN"):
         check_streams(st)
     st = _copy(hour13.test)
     st[1].data[:] = 5.0
-    with pytest.raises(ConfigError, match="dead"):
+    with pytest.raises(DataError, match="dead"):
         check_streams(st)
     st = _copy(hour13.test)
     top = np.abs(st[2].data).max() * 0.3
     st[2].data = np.clip(st[2].data, -top, top)
-    with pytest.raises(ConfigError, match="clipped"):
+    with pytest.raises(DataError, match="clipped"):
         check_streams(st)
     st = _copy(hour13.test)
     st[0].stats.sampling_rate = 100.0
-    with pytest.raises(ConfigError, match="sampling rates"):
+    with pytest.raises(DataError, match="sampling rates"):
         check_streams(st)
     st = _copy(hour13.test)
     st.remove(st[2])
-    with pytest.raises(ConfigError, match="components"):
+    with pytest.raises(DataError, match="components"):
         check_streams(st)
     low = _copy(ref)
     for tr in low:
         tr.stats.sampling_rate = 100.0
-    with pytest.raises(ConfigError, match="sampling rates"):
+    with pytest.raises(DataError, match="sampling rates"):
         check_streams(hour13.test, low)
     gappy = _copy(hour13.test)
     a = gappy[0].slice(gappy[0].stats.starttime, gappy[0].stats.starttime + 100)
     b = gappy[0].slice(gappy[0].stats.starttime + 200, gappy[0].stats.endtime)
     gappy.remove(gappy[0])
     gappy += obspy.Stream([a, b])
-    with pytest.raises(ConfigError, match="gap"):
+    with pytest.raises(DataError, match="gap"):
         check_streams(gappy)
 
 
 @pytest.mark.parametrize("angle", [0.0, 12.0, -137.5, 90.0])
-def test_rotate_horizontal_undoes_a_sensor_turned_with_frames(angle):
-    """records.rotate_horizontal is seislvl.frames.rotate_horizontal by the opposite angle:
+def test_turn_horizontal_undoes_a_sensor_turned_with_frames(angle):
+    """records.turn_horizontal is seislvl.frames.rotate_horizontal by the opposite angle:
     it undoes a sensor turned by ``angle`` and leaves Z alone, in place or on a copy."""
     data = np.random.default_rng(1).normal(size=(3, 50))
-    out = rotate_horizontal(data, angle)
+    out = turn_horizontal(data, angle)
     assert out[:2] == pytest.approx(frames.rotate_horizontal(data[:2], -angle), abs=1e-14)
     assert np.array_equal(out[2], data[2])
     turned = data.copy()
     turned[:2] = frames.rotate_horizontal(data[:2], angle)
-    assert rotate_horizontal(turned, angle) == pytest.approx(data, abs=1e-13)
+    assert turn_horizontal(turned, angle) == pytest.approx(data, abs=1e-13)
     same = data.copy()
-    assert rotate_horizontal(same, angle, in_place=True) is same
+    assert turn_horizontal(same, angle, in_place=True) is same
     assert same == pytest.approx(out, abs=0)
     with pytest.raises(ConfigError, match="angle_deg"):
-        rotate_horizontal(data, float("nan"))
+        turn_horizontal(data, float("nan"))
+    # a vector along +X turned by +90 deg points along +Y (anticlockwise, seen from above)
+    assert turn_horizontal(np.array([[1.0], [0.0], [0.0]]), 90.0)[:2, 0] == pytest.approx(
+        [0.0, 1.0], abs=1e-15
+    )
+
+
+def test_the_old_name_still_works_and_says_it_is_deprecated():
+    data = np.random.default_rng(2).normal(size=(3, 8))
+    with pytest.warns(DeprecationWarning, match="turn_horizontal"):
+        old = rotate_horizontal(data, 25.0)
+    assert np.array_equal(old, turn_horizontal(data, 25.0))

@@ -7,6 +7,7 @@ import json
 
 import matplotlib.pyplot as plt
 import numpy as np
+import obspy
 import pytest
 import scipy.signal
 
@@ -21,8 +22,6 @@ from seislvl.records import (
     relative_transfer,
     synthetic_lab_record,
 )
-
-obspy = pytest.importorskip("obspy")
 
 
 def test_mars_like_100_sps_and_miniseed_round_trip(tmp_path):

@@ -22,7 +22,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 
 __all__ = [
     "DATA_ENV",
@@ -118,17 +118,17 @@ def data_file(name: str, data: str | Path | None = None) -> Path:
 
     Raises
     ------
-    ConfigError
+    DataError
         Naming where it looked, if the file is not there.
     """
     d = find_data_dir(data)
     if d is None:
-        raise ConfigError(
+        raise DataError(
             "data folder",
             None,
             f"--data DIR or {DATA_ENV} naming the folder with {name} (or `seislvl fetch`)",
         )
     p = d.file(name)
     if p is None:
-        raise ConfigError(name, f"not in {d.path} (from {d.source})", "a folder holding it")
+        raise DataError(name, f"not in {d.path} (from {d.source})", "a folder holding it")
     return p

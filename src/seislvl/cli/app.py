@@ -5,9 +5,12 @@ Invalid input is reported as one line on standard error (``seislvl: error: FIELD
 value VALUE; allowed: RANGE``) with exit code 2, and nothing is written: every number is
 checked (finite, in range) when the command line is parsed, every output path before
 anything is computed, and every file is written under a temporary name and renamed into
-place (:mod:`seislvl.io_safe`).  Files that cannot be read or written, text that is not
-UTF-8, a numerical failure or lack of memory also end as one line and exit code 2; warnings
-raised on the way are shown only when the command succeeds.
+place (:mod:`seislvl.io_safe`).  Every error the package raises on purpose
+(:class:`~seislvl.errors.SeislvlError`: a bad setting, unusable data, a numerical step that
+failed or could not be certified), a file that cannot be read or written, text that is not
+UTF-8 and lack of memory end as one line and exit code 2.  Anything else is a bug: one line
+``seislvl: internal error: ...`` asking for a report, exit code 1, and the traceback with
+``--debug``.  Warnings raised on the way are shown only when the command succeeds.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import traceback
 import warnings
 from collections.abc import Sequence
 
@@ -81,6 +85,12 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Example: seislvl modes --preset fig13 (seislvl COMMAND -h for each command)",
     )
     p.add_argument("--version", action="version", version=f"seislvl {__version__}")
+    p.add_argument(
+        "--debug",
+        action="store_true",
+        help="print the traceback of an internal error (a bug) instead of one line; "
+        "allowed anywhere on the command line",
+    )
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in COMMANDS:
         command.register(sub)
@@ -117,8 +127,6 @@ def _error_line(exc: BaseException) -> str:
         text = f"input text: not UTF-8 ({exc.reason} at byte {exc.start})"
     elif isinstance(exc, MemoryError):
         text = f"not enough memory ({exc or 'allocation failed'}); ask for fewer points or draws"
-    elif isinstance(exc, np.linalg.LinAlgError):
-        text = f"numerical failure ({exc}); the configuration is probably out of its range"
     else:
         text = f"{type(exc).__name__}: {exc}"
     return "seislvl: error: " + " ".join(text.split())
@@ -137,10 +145,14 @@ def _show(caught: list[warnings.WarningMessage]) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code.
 
-    0 on success and 2 for invalid input, a file that cannot be read or written, text that
-    is not UTF-8, a numerical failure or lack of memory: one line ``seislvl: error: ...``
-    on standard error, never a traceback.  Warnings are shown only when the command
-    succeeds.
+    0 on success.  2 for what the package refuses on purpose (any
+    :class:`~seislvl.errors.SeislvlError`: :class:`~seislvl.errors.ConfigError` for a bad
+    setting, :class:`~seislvl.errors.DataError` for unusable data, files or network,
+    :class:`~seislvl.errors.SolverError` for a numerical step that failed or could not be
+    certified), for a file that cannot be read or written, text that is not UTF-8 and lack
+    of memory: one line ``seislvl: error: ...`` on standard error, never a traceback.  1 for
+    anything else, which is a bug: one line asking for a report, and the traceback when
+    ``--debug`` is given.  Warnings are shown only when the command succeeds.
     """
     arguments = sys.argv[1:] if argv is None else list(argv)
     if not arguments:  # bare `seislvl`: the commands, then the one-line error
@@ -150,6 +162,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
+    # --debug may stand anywhere on the line; it is taken out before parsing
+    debug = "--debug" in arguments
+    arguments = [a for a in arguments if a != "--debug"]
     with warnings.catch_warnings(record=True) as caught:
         try:
             args = build_parser().parse_args(arguments)
@@ -162,21 +177,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt:
             print("seislvl: interrupted", file=sys.stderr)
             return 130
-        except (
-            SeislvlError,
-            OSError,
-            UnicodeError,
-            MemoryError,
-            np.linalg.LinAlgError,
-            ValueError,
-            ArithmeticError,
-        ) as exc:
+        except (SeislvlError, OSError, UnicodeError, MemoryError) as exc:
             print(_error_line(exc), file=sys.stderr)
             return 2
-        except Exception as exc:  # a bug: still one line, with its own exit code
+        except Exception as exc:  # a bug: one line, its own exit code, the traceback on demand
+            if debug:
+                traceback.print_exc(file=sys.stderr)
             print(
                 f"seislvl: internal error: {type(exc).__name__}: {' '.join(str(exc).split())} "
-                "(please report it with the command line)",
+                "(a bug: please report it with the command line"
+                + ("" if debug else "; --debug shows the traceback")
+                + ")",
                 file=sys.stderr,
             )
             return 1

@@ -18,6 +18,7 @@ from seislvl.cli.common import (
     number,
 )
 from seislvl.cli.emit import Result
+from seislvl.defaults import CALIBRATION_DRAWS
 
 __all__ = ["MAX_CALIBRATION_DRAWS", "register", "run"]
 
@@ -42,8 +43,8 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--draws",
         type=number(1, MAX_CALIBRATION_DRAWS, integer=True),
-        default=200,
-        help=f"number of draws, at most {MAX_CALIBRATION_DRAWS} (default 200)",
+        default=CALIBRATION_DRAWS,
+        help=f"number of draws, at most {MAX_CALIBRATION_DRAWS} (default {CALIBRATION_DRAWS})",
     )
     p.add_argument(
         "--distance",

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from seislvl.errors import SolverError
+from seislvl.errors import ConfigError
 from seislvl.io_safe import atomic_path, save_figure
 
 __all__ = ["Result", "Table", "Written", "emit", "json_safe", "print_json"]
@@ -142,7 +142,7 @@ def _save_plots(result: Result, path: Path) -> list[Written]:
     import matplotlib.pyplot as plt
 
     if not result.plots:  # the handler refuses --plot where it draws nothing
-        raise SolverError("--plot: this command drew no figure")
+        raise ConfigError("--plot", str(path), "a command that draws a figure")
     out = []
     for suffix, draw in result.plots:
         target = path if not suffix else path.with_name(path.stem + suffix + path.suffix)
@@ -165,7 +165,7 @@ def emit(result: Result, args: argparse.Namespace) -> int:
     csv = getattr(args, "csv", None)
     if csv is not None:
         if result.table is None:
-            raise SolverError("--csv: this command has no table")
+            raise ConfigError("--csv", str(csv), "a command that writes a table")
         written.append(_write_table(result.table, Path(csv)))
     plot = getattr(args, "plot", None)
     if plot is not None:

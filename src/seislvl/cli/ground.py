@@ -16,6 +16,7 @@ from seislvl.cli.common import (
     refuse,
 )
 from seislvl.cli.emit import Result
+from seislvl.defaults import FOOT_DISK_RADIUS_M, POISSON_RATIO
 
 __all__ = ["register", "run"]
 
@@ -54,10 +55,16 @@ def register(subparsers: Any) -> None:
         "(default: none)",
     )
     p.add_argument(
-        "--nu", type=FINITE, default=0.22, help="Poisson's ratio (dimensionless; default 0.22)"
+        "--nu",
+        type=FINITE,
+        default=POISSON_RATIO,
+        help=f"Poisson's ratio (dimensionless; default {POISSON_RATIO:g})",
     )
     p.add_argument(
-        "--radius", type=RADIUS, default=0.03, help="foot disk radius [m] (default 0.03)"
+        "--radius",
+        type=RADIUS,
+        default=FOOT_DISK_RADIUS_M,
+        help=f"foot disk radius [m] (default {FOOT_DISK_RADIUS_M:g})",
     )
     add_json_arg(p, "the stiffnesses")
 

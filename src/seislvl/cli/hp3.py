@@ -19,6 +19,7 @@ from seislvl.cli.common import (
     layout_from_args,
 )
 from seislvl.cli.emit import Result, Written
+from seislvl.defaults import FIG24_AZIMUTH_DEG, FIG24_FOOT_SPREAD_DEG, SURFACE_WAVE_SPEED_M_S
 from seislvl.io_safe import atomic_dir
 
 __all__ = ["register", "run"]
@@ -41,15 +42,23 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--distance",
         type=DISTANCE,
-        help="source distance from the LVL centre [m] (default 1.128, the Fig. 24 geometry)",
+        help="source distance from the LVL centre [m] (default: the Fig. 24 geometry on the "
+        "configuration's leg circle, HP3 seeing feet 2 and 3 "
+        f"{FIG24_FOOT_SPREAD_DEG:g} deg off foot 1)",
     )
     p.add_argument(
         "--azimuth",
         type=FINITE,
-        default=180.0,
-        help="source azimuth from +X [deg] (default 180: opposite foot 1, Fig. 24)",
+        default=FIG24_AZIMUTH_DEG,
+        help=f"source azimuth from +X [deg] (default {FIG24_AZIMUTH_DEG:g}: opposite foot 1, "
+        "Fig. 24)",
     )
-    p.add_argument("--c", type=SPEED, default=150.0, help="phase velocity [m/s] (default 150)")
+    p.add_argument(
+        "--c",
+        type=SPEED,
+        default=SURFACE_WAVE_SPEED_M_S,
+        help=f"phase velocity [m/s] (default {SURFACE_WAVE_SPEED_M_S:g})",
+    )
     add_seed_arg(p)
     p.add_argument(
         "-o", "--output", required=True, metavar="DIR", help="folder to write into, required"
@@ -69,7 +78,11 @@ def run(args: argparse.Namespace) -> Result:
 
     config, layout = config_from_args(args), layout_from_args(args)
     rec = hp3_wavefield(
-        distance_m=args.distance, azimuth_deg=args.azimuth, phase_velocity=args.c, seed=args.seed
+        distance_m=args.distance,
+        azimuth_deg=args.azimuth,
+        phase_velocity=args.c,
+        seed=args.seed,
+        leg_circle_radius_m=config.leg_circle_radius_m,  # the feet of the LVL it drives
     )
     motion = lvl_motion_from_sensors(config, rec, layout=layout)
     with atomic_dir(args.output, "--output") as tmp:

@@ -23,16 +23,24 @@ from seislvl.cli.common import (
     refuse,
 )
 from seislvl.cli.emit import Result
+from seislvl.defaults import (
+    FOOT_DISK_RADIUS_M,
+    MC_DRAWS,
+    PRIOR_C_G,
+    PRIOR_KH_G,
+    SIGMA_DIRECTION_DEG,
+    SIGMA_FREQ_HZ,
+)
 
 __all__ = ["register", "run"]
 
-#: Defaults of the options that only some methods use (so that a given one can be told
-#: from an unused default).
-DRAWS = 1_000_000
-RADIUS_M = 0.03
-KH_RANGE = (1e4, 1e7)
-C_RANGE = (1e2, 1e6)
-SIGMA_DIR_DEG = 5.0
+# The options that only some methods use default to None (so that a given one can be told
+# from an unused default); their defaults are the library's, from seislvl.defaults.
+DRAWS = MC_DRAWS
+RADIUS_M = FOOT_DISK_RADIUS_M
+KH_RANGE = PRIOR_KH_G
+C_RANGE = PRIOR_C_G
+SIGMA_DIR_DEG = SIGMA_DIRECTION_DEG
 
 
 def register(subparsers: Any) -> None:
@@ -66,8 +74,8 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--sigma",
         type=number(0, FREQ_MAX_HZ, lo_open=True, what="[Hz]"),
-        default=0.3,
-        help="uncertainty of the frequencies [Hz] (default 0.3, Sect. 3.4)",
+        default=SIGMA_FREQ_HZ,
+        help=f"uncertainty of the frequencies [Hz] (default {SIGMA_FREQ_HZ:g}, Sect. 3.4)",
     )
     p.add_argument(
         "--method",

@@ -25,6 +25,7 @@ from seislvl.cli.common import (
     renamed_fields,
 )
 from seislvl.cli.emit import Result
+from seislvl.defaults import PICK_BAND_HZ, format_band
 from seislvl.errors import ConfigError
 
 __all__ = ["register", "run"]
@@ -74,9 +75,9 @@ def register(subparsers: Any) -> None:
         "--band",
         type=FREQ,
         nargs=2,
-        default=[20.0, 60.0],
+        default=list(PICK_BAND_HZ),
         metavar=("FMIN", "FMAX"),
-        help="picking band [Hz] (default 20 60)",
+        help=f"picking band [Hz] (default {format_band(PICK_BAND_HZ)})",
     )
     p.add_argument(
         "--inventory",

@@ -25,13 +25,13 @@ from seislvl.cli.common import (
     renamed_fields,
 )
 from seislvl.cli.emit import Result, Written
+from seislvl.defaults import FIG24_AZIMUTH_DEG, PHASE_BAND_HZ, format_band
 from seislvl.errors import ConfigError, DataError
 from seislvl.io_safe import atomic_path
 
 __all__ = ["register", "run"]
 
 _FIELDS = {"band_hz": "--band"}
-SOURCE_AZIMUTH_DEG = 180.0
 
 
 def register(subparsers: Any) -> None:
@@ -57,9 +57,9 @@ def register(subparsers: Any) -> None:
         "--band",
         type=FREQ,
         nargs=2,
-        default=[30.0, 40.0],
+        default=list(PHASE_BAND_HZ),
         metavar=("FMIN", "FMAX"),
-        help="band-pass of the fits [Hz] (default 30 40)",
+        help=f"band-pass of the fits [Hz] (default {format_band(PHASE_BAND_HZ)})",
     )
     p.add_argument(
         "--no-correction",
@@ -84,7 +84,7 @@ def register(subparsers: Any) -> None:
         type=FINITE,
         help="six-channel records: source azimuth from +X [deg], for the transverse axis "
         "(default: the source of an hp3.json beside the record, else "
-        f"{SOURCE_AZIMUTH_DEG:g}, HP3 in the Fig. 24 geometry)",
+        f"{FIG24_AZIMUTH_DEG:g}, HP3 in the Fig. 24 geometry)",
     )
     p.add_argument(
         "-o",
@@ -188,9 +188,11 @@ def run(args: argparse.Namespace) -> Result:
         except Exception as exc:  # ObsPy raises many types for unreadable files
             raise DataError("records", str(args.records), f"a MiniSEED file ({exc})") from None
         azimuth, azimuth_from = _source_azimuth(args)
+        config = config_from_args(args)
+        _check_feet_beside(args, config)
         with renamed_fields(_FIELDS):
             pv = phase_velocities_from_six_channels(
-                config_from_args(args), stream, layout=layout, band_hz=band,
+                config, stream, layout=layout, band_hz=band,
                 source_azimuth_deg=azimuth,
             )  # fmt: skip
         out["source_azimuth_deg"] = azimuth
@@ -217,6 +219,21 @@ def run(args: argparse.Namespace) -> Result:
     return Result(data=out, lines=lines, plots=plots, written=written)
 
 
+def _check_feet_beside(args: argparse.Namespace, config: Any) -> None:
+    """Refuse a six-channel record whose ``hp3.json`` puts the feet elsewhere than the
+    configuration (the ground frame removes the LVL response at the configuration's feet)."""
+    from seislvl.rotation import check_feet
+
+    meta = Path(args.records).with_name("hp3.json")
+    if not meta.is_file():
+        return
+    try:
+        feet = json.loads(meta.read_text())["feet_xy_m"]
+    except (ValueError, KeyError, TypeError):
+        raise DataError("hp3.json", str(meta), "the JSON that seislvl hp3 writes") from None
+    check_feet(config, feet, what=str(meta))
+
+
 def _source_azimuth(args: argparse.Namespace) -> tuple[float, str]:
     """The source azimuth [deg] and where it came from: ``--source-azimuth``, the
     ``hp3.json`` that ``seislvl hp3`` wrote beside the record, or the Fig. 24 default."""
@@ -229,4 +246,4 @@ def _source_azimuth(args: argparse.Namespace) -> tuple[float, str]:
             return round(math.degrees(math.atan2(float(y), float(x))), 9), str(meta)
         except (ValueError, KeyError, TypeError):
             raise DataError("hp3.json", str(meta), "the JSON that seislvl hp3 writes") from None
-    return SOURCE_AZIMUTH_DEG, "default (Fig. 24)"
+    return FIG24_AZIMUTH_DEG, "default (Fig. 24)"

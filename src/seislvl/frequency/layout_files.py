@@ -14,7 +14,7 @@ from typing import Any
 
 import tomli_w
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.frequency.layout import MARS_GRAVITY_M_S2, Sensor, SensorLayout
 from seislvl.io_safe import atomic_write_text
 
@@ -143,12 +143,14 @@ def load_layout(path: str | Path) -> SensorLayout:
     Raises
     ------
     ConfigError
-        For a file that cannot be read, is not UTF-8 TOML, or holds an invalid layout.
+        For a file that is not UTF-8 TOML, or holds an invalid layout.
+    DataError
+        For a file that cannot be read.
     """
     try:
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError("layout file", str(path), f"valid UTF-8 TOML ({exc})") from None
     except OSError as exc:
-        raise ConfigError("layout file", str(path), f"a readable file ({exc.strerror})") from None
+        raise DataError("layout file", str(path), f"a readable file ({exc.strerror})") from None
     return layout_from_dict(data)

@@ -36,7 +36,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError, SolverError
 from seislvl.model import (
     LVLConfig,
     constrained_reduction,
@@ -348,7 +348,13 @@ def _direct(
     """Outputs (n_out, n_in, n_freq) from one complex solve per frequency."""
     a = red.k[None, :, :] - omega2[:, None, None] * red.m[None, :, :]
     rhs = red.rhs0[None] + omega2[:, None, None] * red.rhs2[None]
-    z = np.linalg.solve(a, rhs)  # (n_freq, r, n_in)
+    try:
+        z = np.linalg.solve(a, rhs)  # (n_freq, r, n_in)
+    except np.linalg.LinAlgError:
+        raise SolverError(
+            "transfer function: K - w^2 M is singular at a frequency of the grid (an undamped "
+            "resonance exactly on it; give a finite q or move the grid)"
+        ) from None
     return np.einsum("or,fri->oif", out, z, optimize=True)
 
 
@@ -470,25 +476,25 @@ def load_measured_gain(path: str) -> tuple[NDArray[np.float64], NDArray[np.float
 
     Raises
     ------
-    ConfigError
+    DataError
         If the file does not hold two numeric columns with positive frequencies.
     """
     try:
         data = np.genfromtxt(path, delimiter=",", comments="#", dtype=float, encoding="utf-8")
     except OSError as exc:
-        raise ConfigError("measured file", path, f"a readable CSV ({exc})") from None
+        raise DataError("measured file", path, f"a readable CSV ({exc})") from None
     except UnicodeDecodeError as exc:
-        raise ConfigError(
+        raise DataError(
             "measured file", path, f"a UTF-8 CSV ({exc.reason} at byte {exc.start})"
         ) from None
     except ValueError as exc:  # rows of different lengths
-        raise ConfigError("measured file", path, f"a CSV of two numeric columns ({exc})") from None
+        raise DataError("measured file", path, f"a CSV of two numeric columns ({exc})") from None
     data = np.atleast_2d(data)
     data = data[~np.all(np.isnan(data), axis=1)]  # a header line reads as NaN
     if data.ndim != 2 or data.shape[1] < 2 or data.shape[0] < 2 or np.isnan(data[:, :2]).any():
-        raise ConfigError("measured file", path, "two numeric columns: frequency [Hz], gain")
+        raise DataError("measured file", path, "two numeric columns: frequency [Hz], gain")
     if not np.all(np.isfinite(data[:, :2])):
-        raise ConfigError("measured file", path, "finite frequencies and gains")
+        raise DataError("measured file", path, "finite frequencies and gains")
     if np.any(data[:, 0] <= 0):
-        raise ConfigError("measured file", path, "frequencies > 0")
+        raise DataError("measured file", path, "frequencies > 0")
     return data[:, 0], data[:, 1]

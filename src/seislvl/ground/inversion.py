@@ -32,8 +32,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import scipy.stats
 from numpy.typing import NDArray
 
+from seislvl.defaults import PRIOR_C_G, PRIOR_KH_G
 from seislvl.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -50,8 +52,9 @@ __all__ = [
     "fit_trade_off",
 ]
 
-#: 95 % region of a chi2 with two degrees of freedom.
-DELTA_CHI2_95 = 5.991
+#: 95 % region of a chi2 with two degrees of freedom (``scipy.stats.chi2.ppf(0.95, 2)``,
+#: 5.99): the joint confidence region of the two parameters (kh_g, C_g).
+DELTA_CHI2_95 = float(scipy.stats.chi2.ppf(0.95, 2))
 
 
 @dataclass(frozen=True)
@@ -59,8 +62,8 @@ class Priors:
     """Log-uniform prior ranges (min, max) [N/m, N m/rad]; ``kv_g=None`` keeps the
     configuration's value."""
 
-    kh_g: tuple[float, float] = (1e4, 1e7)
-    c_g: tuple[float, float] = (1e2, 1e6)
+    kh_g: tuple[float, float] = PRIOR_KH_G
+    c_g: tuple[float, float] = PRIOR_C_G
     kv_g: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.defaults import SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
 from seislvl.ground.inversion import Priors, chi2
@@ -109,7 +110,7 @@ def mcmc(
     config: LVLConfig,
     data_hz: Sequence[float],
     *,
-    sigma_hz: float = 0.3,
+    sigma_hz: float = SIGMA_FREQ_HZ,
     parameters: str = "kh_c",
     radius_m: float = FOOT_DISK_RADIUS_M,
     nu_range: tuple[float, float] = (0.1, 0.4),

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.defaults import MC_DRAWS, SIGMA_DIRECTION_DEG, SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
 from seislvl.ground.inversion import (
@@ -47,7 +48,12 @@ from seislvl.model import LVLConfig
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["MonteCarloResult", "monte_carlo"]
+__all__ = ["KEEP_CHI2", "MonteCarloResult", "monte_carlo"]
+
+#: Draws with chi2 above this are not kept (memory: only the near ones matter).  Far above
+#: any acceptance region (chi2_min + :data:`~seislvl.ground.inversion.DELTA_CHI2_95`) of a
+#: model that fits.
+KEEP_CHI2 = 50.0
 
 
 def _draw(
@@ -150,6 +156,7 @@ class MonteCarloResult:
     chi2_min: float
     best: dict[str, Any]
     delta_chi2: float = DELTA_CHI2_95
+    keep_chi2: float = math.inf
     trade_off: TradeOff | None = field(default=None)
     directions_deg: tuple[float, float] | None = None
     sigma_direction_deg: float | None = None
@@ -168,13 +175,13 @@ class MonteCarloResult:
 
     @property
     def fit_limit(self) -> float:
-        """95 % point of chi2 for the number of data (SciPy's ``chi2.ppf``): 5.991 for the
-        two frequencies, 9.488 with the two azimuths too.  ``chi2_min`` above it: the model
-        does not fit."""
+        """95 % point of chi2 for the number of data (SciPy's ``chi2.ppf`` with 2 degrees of
+        freedom for the two frequencies, 4 with the two azimuths too).  ``chi2_min`` above
+        it: the model does not fit."""
         import scipy.stats
 
         n_data = 2 if self.directions_deg is None else 4
-        return round(float(scipy.stats.chi2.ppf(0.95, n_data)), 3)
+        return float(scipy.stats.chi2.ppf(0.95, n_data))
 
     def curve_check(
         self, *, max_residual: float = 0.1, min_span_decades: float = 0.3
@@ -220,6 +227,8 @@ class MonteCarloResult:
             "seed": self.seed,
             "per_foot": self.per_foot,
             "chi2_min": self.chi2_min,
+            "delta_chi2": self.delta_chi2,
+            "keep_chi2": self.keep_chi2,
             "best": {k: np.asarray(v).tolist() for k, v in self.best.items()},
             "n_accepted": int(acc.sum()),
             "n_accepted_ambiguous": int(self.ambiguous[acc].sum()),
@@ -253,9 +262,9 @@ class MonteCarloResult:
             f"{self.n_draws} draws, data {self.data_hz[0]:.2f}/{self.data_hz[1]:.2f} Hz, "
             f"sigma {self.sigma_hz} Hz{directions}: chi2_min = {self.chi2_min:.3g}, "
             + (
-                f"{d['n_accepted']} accepted (chi2 <= chi2_min + {self.delta_chi2})"
+                f"{d['n_accepted']} accepted (chi2 <= chi2_min + {self.delta_chi2:.4g})"
                 if d["n_accepted"]
-                else "no draw kept (each had chi2 above the keep limit of 50)"
+                else f"no draw kept (each had chi2 above the keep limit of {self.keep_chi2:g})"
             )
         ]
         best = ", ".join(
@@ -281,7 +290,7 @@ class MonteCarloResult:
             )
             lines.append(
                 f"the model does not fit these {misfit}: chi2_min {self.chi2_min:.3g} > "
-                f"{self.fit_limit} (95 % of chi2 for the data); {tail}"
+                f"{self.fit_limit:.4g} (95 % of chi2 for the data); {tail}"
             )
         if d["accepted_log10_kh_g_range"] is not None:
             lo, hi = d["accepted_log10_kh_g_range"]
@@ -339,17 +348,17 @@ def monte_carlo(
     config: LVLConfig,
     data_hz: Sequence[float],
     *,
-    sigma_hz: float = 0.3,
-    draws: int = 1_000_000,
+    sigma_hz: float = SIGMA_FREQ_HZ,
+    draws: int = MC_DRAWS,
     seed: int | None = 0,
     priors: Priors | None = None,
     per_foot: bool = False,
     chunk_size: int = 200_000,
-    keep_chi2: float = 50.0,
+    keep_chi2: float = KEEP_CHI2,
     progress: bool | None = None,
     dask: str | Any | None = None,
     directions_deg: Sequence[float] | None = None,
-    sigma_direction_deg: float = 5.0,
+    sigma_direction_deg: float = SIGMA_DIRECTION_DEG,
 ) -> MonteCarloResult:
     """Monte Carlo inversion of the two horizontal frequencies (Eq. 18, Fig. 21).
 
@@ -480,6 +489,7 @@ def monte_carlo(
         sigma_direction_deg=None if dirs is None else float(sigma_direction_deg),
         ambiguous=cat["ambiguous"],
         best_ambiguous=best_ambiguous,
+        keep_chi2=float(keep_chi2),
     )
     acc = result.accepted
     if not per_foot and acc.sum() >= 3:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.defaults import FOOT_DISK_RADIUS_M
 from seislvl.errors import ConfigError
 
 __all__ = [
@@ -40,9 +41,6 @@ __all__ = [
     "youngs_modulus_from_p_modulus_relation",
     "youngs_modulus_from_vs",
 ]
-
-#: Radius of the SEIS foot disk (60 mm diameter, Sect. 5.1.1, Fig. 17) [m].
-FOOT_DISK_RADIUS_M = 0.03
 
 
 def _check(

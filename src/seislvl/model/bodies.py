@@ -126,7 +126,7 @@ def bodies_from_key(key: tuple) -> LVLBodies:
     j_p = 0.5 * (j_p + j_p.T)
     if not _positive_definite(j_p):
         raise ConfigError(
-            "total_inertia_kg_m2",
+            "total_inertia_kg_m2/leg_masses_kg",
             total_inertia,
             "large enough that the platform inertia left after removing the legs (Eq. 11) "
             "is positive definite",

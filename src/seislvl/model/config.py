@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.io_safe import atomic_write_text
 from seislvl.model.bodies import LVLBodies, bodies_from_key
 from seislvl.model.table2 import (
@@ -265,9 +265,11 @@ class LVLConfig:
         legs_mass = sum(masses)
         if legs_mass >= self.total_mass_kg:
             raise ConfigError(
-                "total_mass_kg",
-                self.total_mass_kg,
-                f"> the legs' total mass {legs_mass:.4g} kg (the platform mass must be positive)",
+                "total_mass_kg/leg_masses_kg",
+                (self.total_mass_kg, tuple(masses)),
+                "legs lighter in total than the whole assembly (the platform mass "
+                f"total_mass_kg - sum(leg_masses_kg) = {self.total_mass_kg - legs_mass:.4g} kg "
+                "must be positive)",
             )
         # Platform inertia (Eq. 11) must be positive definite (computed once, cached).
         bodies_from_key(self.geometry_key)
@@ -424,19 +426,21 @@ def load_config(path: str | Path) -> LVLConfig:
     Raises
     ------
     ConfigError
-        For a file that cannot be read, is not UTF-8 or not valid TOML, unknown fields or
-        invalid values (each naming the field).
+        For a file that is not valid TOML, unknown fields or invalid values (each naming the
+        field).
+    DataError
+        For a file that cannot be read or is not UTF-8 text.
     """
     try:
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("config file", str(path), f"valid TOML ({exc})") from None
     except UnicodeDecodeError as exc:
-        raise ConfigError(
+        raise DataError(
             "config file", str(path), f"UTF-8 text ({exc.reason} at byte {exc.start})"
         ) from None
     except OSError as exc:
-        raise ConfigError("config file", str(path), f"a readable file ({exc.strerror})") from None
+        raise DataError("config file", str(path), f"a readable file ({exc.strerror})") from None
     return config_from_dict(data)
 
 

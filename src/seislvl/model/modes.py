@@ -33,7 +33,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError, SeislvlError
+from seislvl.errors import ConfigError, SeislvlError, SolverError
 from seislvl.frames import rotate_horizontal
 from seislvl.model.config import LVLConfig
 from seislvl.model.horizontal import (
@@ -376,8 +376,9 @@ def solve_modes(
 
     Raises
     ------
-    SeislvlError
-        If an eigenvalue is negative beyond round-off (``K`` not positive semi-definite).
+    SolverError
+        If the eigensolver fails, or an eigenvalue is negative beyond round-off (``K`` not
+        positive semi-definite).
     """
     if c is not None and c.shape[0]:
         red = constrained_reduction(c)  # rigid links: the free coordinates (Eqs. 1-13)
@@ -386,11 +387,16 @@ def solve_modes(
         basis, mr, kr = None, m, k
     if mr.shape[0] == 0:
         return _empty(names, m.shape[0])
-    lam, psi = scipy.linalg.eigh(kr, mr, check_finite=False)
+    try:
+        lam, psi = scipy.linalg.eigh(kr, mr, check_finite=False)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(
+            f"eigenmodes: the eigenproblem K phi = w^2 M phi failed ({exc})"
+        ) from None
     phi = psi if basis is None else basis @ psi
     scale = max(float(np.max(np.abs(lam))), 1e-300)
     if lam[0] < -_ZERO_TOL * scale:
-        raise SeislvlError(f"stiffness matrix is not positive semi-definite (eigenvalue {lam[0]})")
+        raise SolverError(f"stiffness matrix is not positive semi-definite (eigenvalue {lam[0]})")
     lossy = k if ground is None else ground
     return _finish(lam, phi, m, lambda p: np.einsum("im,ij,jm->m", p, lossy, p), names)
 
@@ -431,6 +437,8 @@ def solve_link_modes(
     ------
     ConfigError
         For stiffnesses that are not finite and >= 0, or mis-shaped links.
+    SolverError
+        If the mass matrix cannot be factored or the SVD fails.
     """
     if rows.ndim != 2 or weights.shape != (rows.shape[0],) or rows.shape[1] != m.shape[0]:
         raise ConfigError(
@@ -450,9 +458,14 @@ def solve_link_modes(
     r = mr.shape[0]
     if r == 0:
         return _empty(names, m.shape[0])
-    lower = np.linalg.cholesky(mr)
-    g = scipy.linalg.solve_triangular(lower, a.T, lower=True, check_finite=False).T
-    _, sigma, vt = scipy.linalg.svd(g, full_matrices=True, check_finite=False)
+    try:
+        lower = np.linalg.cholesky(mr)
+        g = scipy.linalg.solve_triangular(lower, a.T, lower=True, check_finite=False).T
+        _, sigma, vt = scipy.linalg.svd(g, full_matrices=True, check_finite=False)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(
+            f"eigenmodes: the factored stiffness could not be solved ({exc})"
+        ) from None
     lam = np.zeros(r)
     lam[: sigma.size] = sigma**2
     order = np.argsort(lam, kind="stable")

@@ -37,7 +37,11 @@ def plot_trade_off(
         raise ConfigError("result", "per-foot parameters", "shared parameters (one per draw)")
     if kh.size == 0:
         ax.text(
-            0.5, 0.5, "no draw kept (all chi2 above keep_chi2)", ha="center", transform=ax.transAxes
+            0.5,
+            0.5,
+            f"no draw kept (all chi2 above {result.keep_chi2:g})",
+            ha="center",
+            transform=ax.transAxes,
         )
         return ax
     order = np.argsort(-c2)[-max_points:]  # best on top

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 from seislvl.plotting.common import new_axes
 
@@ -231,7 +232,7 @@ def plot_calibration_spectra(result: object, *, fig: Figure | None = None) -> Fi
 
 
 def plot_calibration_traces(
-    result: object, *, band_hz: tuple[float, float] = (30.0, 40.0), fig: Figure | None = None
+    result: object, *, band_hz: tuple[float, float] = PHASE_BAND_HZ, fig: Figure | None = None
 ) -> Figure:
     """Fig. 25: band-passed vertical acceleration and transverse rotation rate with the
     calibration noise (estimate minus truth) of the kept draws, and the rate computed from the

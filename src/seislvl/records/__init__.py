@@ -19,6 +19,7 @@ from seislvl.records.files import (
     relative_transfer_from_files,
 )
 from seislvl.records.picking import (
+    MAX_SUB_WINDOWS_LEFT_OUT,
     MIN_PICK_COHERENCE,
     MIN_PROMINENCE,
     ResonancePicks,
@@ -55,6 +56,7 @@ from seislvl.records.streams import (
     channel_component,
     check_streams,
     rotate_horizontal,
+    turn_horizontal,
 )
 from seislvl.records.synthetic import (
     COLOUR_TIME_CONSTANTS,
@@ -78,6 +80,7 @@ __all__ = [
     "COLOUR_TIME_CONSTANTS",
     "HISTORY_S",
     "HORIZONTAL_CODES",
+    "MAX_SUB_WINDOWS_LEFT_OUT",
     "MIN_PICK_COHERENCE",
     "MIN_PROMINENCE",
     "MIN_SEGMENTS_PSD",
@@ -118,6 +121,7 @@ __all__ = [
     "synthetic_lab_record",
     "track_resonances",
     "transfer_from_spectra",
+    "turn_horizontal",
     "unit_scale",
     "welch_cross_spectra",
     "welch_length",

@@ -18,7 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from seislvl.errors import ConfigError
+from seislvl.defaults import PICK_BAND_HZ
+from seislvl.errors import ConfigError, DataError
 from seislvl.model import LVLConfig, eigenmodes
 from seislvl.records.band import BandCheck, check_band
 from seislvl.records.files import record_span, relative_transfer_from_files
@@ -129,7 +130,7 @@ def analyse_records(
     test: Any,
     reference: Any | None = None,
     *,
-    band_hz: tuple[float, float] = (20.0, 60.0),
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
     segment_s: float = 20.0,
     window_s: float = 3600.0,
     force: bool = False,
@@ -216,7 +217,7 @@ def analyse_record_files(
     test_path: str,
     reference_path: str,
     *,
-    band_hz: tuple[float, float] = (20.0, 60.0),
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
     segment_s: float = 20.0,
     window_s: float = 3600.0,
     force: bool = False,
@@ -280,7 +281,7 @@ def invert_picks(
 
     picks = analysis.picks
     if picks is None:
-        raise ConfigError("picks", None, "resonance picks (the band check refused the record)")
+        raise DataError("picks", None, "resonance picks (the band check refused the record)")
     reasons = []
     if picks.flagged:
         reasons.append(f"flagged picks ({picks.flag_text()})")

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import ConfigError, DataError
 from seislvl.records.picking import pick_from_transfer
 from seislvl.records.relative import (
@@ -64,7 +65,7 @@ class WindowedTransfer:
     flags: tuple[str, ...]
 
     def track(
-        self, *, band_hz: tuple[float, float] = (20.0, 60.0), min_coherence: float = 0.5
+        self, *, band_hz: tuple[float, float] = PICK_BAND_HZ, min_coherence: float = 0.5
     ) -> ResonanceTrack:
         """Picks in each window; faulty windows and flagged picks get NaN and the reason."""
         freq, direc, flags = [], [], []
@@ -73,7 +74,7 @@ class WindowedTransfer:
             if w is not None:
                 try:
                     p = pick_from_transfer(w, band_hz=band_hz, min_coherence=min_coherence)
-                except ConfigError as exc:
+                except DataError as exc:
                     why = str(exc)
                 else:
                     why = "" if p.reliable else f"flagged picks ({p.flag_text()})"
@@ -107,7 +108,7 @@ class WindowedTransfer:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, band_hz: tuple[float, float] = (20.0, 60.0)) -> Any:
+    def plot(self, ax: Any = None, *, band_hz: tuple[float, float] = PICK_BAND_HZ) -> Any:
         """The picks of each window against time (:meth:`track`, drawn by
         :func:`seislvl.plotting.plot_track`); returns the Axes."""
         return self.track(band_hz=band_hz).plot(ax=ax)
@@ -183,7 +184,7 @@ def relative_transfer_from_files(
             nperseg = welch_length(
                 x.shape[1], fs, segment_s, MIN_SEGMENTS_TRANSFER, "a transfer function"
             )
-        except ConfigError as exc:
+        except DataError as exc:
             spectra.append(None)
             flags.append(str(exc))
             continue
@@ -195,7 +196,7 @@ def relative_transfer_from_files(
         flags.append("")
     good = [sp for sp in spectra if sp is not None]
     if not good or scale is None:
-        raise ConfigError("record", flags[0], "at least one usable window")
+        raise DataError("record", flags[0], "at least one usable window")
     whole = CrossSpectra.average(good)
     angle = 0.0
     if align:

@@ -11,14 +11,18 @@ is where it peaks, along its singular vector; the second is the peak of the gain
 perpendicular direction.  Peaks are refined by a parabola through the three highest bins;
 the uncertainty is the spectral resolution over sqrt(12) combined with the half-width of the
 parabola's vertex shift, and with the scatter of the picks in up to four sub-windows of the
-record.  Every pick carries its quality (prominence over the band's background, half-power
-width, distance to the band edges, coherence with the reference) and is flagged when it sits
-at a band edge, is not prominent or not coherent.
+record.  A sub-window that cannot be picked (no coherent band, a flagged pick) is left out
+with its reason, counted and warned about; when more than half of them are left out, both
+picks are flagged "unstable in sub-windows", since the scatter of the survivors would
+understate the uncertainty.  Every pick carries its quality (prominence over the band's
+background, half-power width, distance to the band edges, coherence with the reference) and
+is flagged when it sits at a band edge, is not prominent or not coherent.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -26,7 +30,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.defaults import PICK_BAND_HZ
+from seislvl.errors import ConfigError, DataError
 from seislvl.records.relative import RelativeTransfer
 from seislvl.records.spectra import (
     MIN_SEGMENTS_PSD,
@@ -38,6 +43,7 @@ from seislvl.records.spectra import (
 from seislvl.records.streams import check_streams
 
 __all__ = [
+    "MAX_SUB_WINDOWS_LEFT_OUT",
     "MIN_PICK_COHERENCE",
     "MIN_PROMINENCE",
     "ResonancePicks",
@@ -50,6 +56,9 @@ __all__ = [
 MIN_PROMINENCE = 3.0
 #: A pick is flagged below this coherence with the reference (transfer picks).
 MIN_PICK_COHERENCE = 0.5
+#: Picks are flagged "unstable in sub-windows" when more than this fraction of the
+#: sub-windows cannot be picked: the scatter of the rest would understate the uncertainty.
+MAX_SUB_WINDOWS_LEFT_OUT = 0.5
 
 
 def _nan2() -> NDArray[np.float64]:
@@ -88,9 +97,16 @@ class ResonancePicks:
         reference.
     flags
         One tuple of reasons per pick (empty: a good pick): ``"band edge"``,
-        ``"low prominence"``, ``"low coherence"``, ``"no half-power width"``.
+        ``"low prominence"``, ``"low coherence"``, ``"no half-power width"``,
+        ``"unstable in sub-windows"``.
     uncertainty_note
         What the uncertainty is made of.
+    sub_windows
+        How many sub-windows the record was cut into for the scatter (0: too short).
+    sub_windows_left_out
+        The reason for each sub-window that could not be picked or whose picks were
+        flagged; these count against the scatter estimate (see
+        :data:`MAX_SUB_WINDOWS_LEFT_OUT`).
     curve_freq_hz, curves
         (n,) frequencies of the band and (2, n) the gain (or PSD) along each pick's
         direction there: the curves the peaks were read from.
@@ -108,6 +124,8 @@ class ResonancePicks:
     coherence: NDArray[np.float64] = field(default_factory=_nan2)
     flags: tuple[tuple[str, ...], ...] = ((), ())
     uncertainty_note: str = "spectral resolution"
+    sub_windows: int = 0
+    sub_windows_left_out: tuple[str, ...] = ()
     curve_freq_hz: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     curves: NDArray[np.float64] = field(default_factory=lambda: np.zeros((2, 0)))
 
@@ -171,6 +189,8 @@ class ResonancePicks:
             "flagged": self.flagged,
             "reliable": self.reliable,
             "uncertainty_note": self.uncertainty_note,
+            "sub_windows": self.sub_windows,
+            "sub_windows_left_out": list(self.sub_windows_left_out),
             "statement": self.statement(),
         }
 
@@ -340,7 +360,7 @@ def _transfer_picks(
     sel = (tf.freq_hz >= band_hz[0]) & (tf.freq_hz <= band_hz[1])
     sel &= (tf.coherence[0] >= min_coherence) & (tf.coherence[1] >= min_coherence)
     if sel.sum() < 5:
-        raise ConfigError(
+        raise DataError(
             "band_hz/min_coherence",
             (band_hz, min_coherence),
             "a band with at least 5 coherent frequencies",
@@ -353,7 +373,7 @@ def _transfer_picks(
 def pick_from_transfer(
     tf: RelativeTransfer,
     *,
-    band_hz: tuple[float, float] = (20.0, 60.0),
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
     min_coherence: float = 0.5,
 ) -> ResonancePicks:
     """The two horizontal resonances from the 2 x 2 horizontal block of H1.
@@ -368,14 +388,8 @@ def pick_from_transfer(
         If no frequency of the band is coherent enough.
     """
     picks = _transfer_picks(tf, band_hz, min_coherence)
-    parts = []
-    for part in tf.parts:
-        try:
-            p = _transfer_picks(part, band_hz, min_coherence)
-        except ConfigError:
-            continue
-        if not p.flagged:
-            parts.append(p)
+    parts = [_try_pick(lambda part=part: _transfer_picks(part, band_hz, min_coherence))
+             for part in tf.parts]  # fmt: skip
     return _with_scatter(picks, parts)
 
 
@@ -383,7 +397,7 @@ def pick_from_psd(
     test: Any,
     *,
     segment_s: float = 20.0,
-    band_hz: tuple[float, float] = (20.0, 60.0),
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
 ) -> ResonancePicks:
     """The two horizontal resonances from the test sensor alone (no reference, Sect. 3.4).
 
@@ -424,38 +438,64 @@ def _psd_picks(
     return _pick_2x2(f[sel], np.real(s[..., sel]), "psd")  # co-spectrum: real directions
 
 
+def _try_pick(pick: Callable[[], ResonancePicks]) -> ResonancePicks | str:
+    """The picks of one sub-window, or the reason they cannot be used: unusable data
+    (:class:`~seislvl.errors.DataError`, e.g. no coherent band) or flagged picks.  Bad
+    settings and bugs are not caught: they are the same in every sub-window."""
+    try:
+        p = pick()
+    except DataError as exc:
+        return str(exc)
+    return f"flagged picks ({p.flag_text()})" if p.flagged else p
+
+
 def _sub_picks(
     x: NDArray, nperseg: int, min_segments: int, pick: Callable[[NDArray], ResonancePicks]
-) -> list[ResonancePicks]:
+) -> list[ResonancePicks | str]:
     """Picks in up to :data:`SUB_WINDOWS` contiguous parts of the record, each long enough for
-    ``min_segments`` Welch segments; parts that cannot be picked are left out."""
+    ``min_segments`` Welch segments; a part that cannot be picked gives its reason instead."""
     n = x.shape[-1]
     need = (min_segments + 1) * nperseg // 2
     k = min(SUB_WINDOWS, n // max(need, 1))
-    out: list[ResonancePicks] = []
     if k < 2:
-        return out
-    for j in range(k):
-        part = x[..., j * n // k : (j + 1) * n // k]
-        try:
-            p = pick(part)
-        except ConfigError:
-            continue
-        if not p.flagged:
-            out.append(p)
-    return out
+        return []
+    return [_try_pick(lambda j=j: pick(x[..., j * n // k : (j + 1) * n // k])) for j in range(k)]
 
 
-def _with_scatter(picks: ResonancePicks, parts: list[ResonancePicks]) -> ResonancePicks:
+def _with_scatter(picks: ResonancePicks, parts: list[ResonancePicks | str]) -> ResonancePicks:
     """Add the sub-windows' scatter to the stated uncertainty: the spectral-resolution term
-    of the full record combined with the standard error of the sub-window picks; with fewer
-    than two usable sub-windows the uncertainty is the resolution term alone, and the note
-    says so."""
-    if len(parts) < 2:
+    of the full record combined with the standard error of the sub-window picks.
+
+    Sub-windows left out (their reasons in ``parts``) are counted: the note names them, a
+    warning lists them, and when more than :data:`MAX_SUB_WINDOWS_LEFT_OUT` of them are
+    left out both picks are flagged "unstable in sub-windows".  With no sub-windows (a
+    record too short to cut) or fewer than two usable ones, the uncertainty is the
+    resolution term alone and the note says why."""
+    used = [p for p in parts if isinstance(p, ResonancePicks)]
+    left = tuple(p for p in parts if isinstance(p, str))
+    picks = replace(picks, sub_windows=len(parts), sub_windows_left_out=left)
+    if not parts:
         note = "uncertainty from the resolution only (record too short for sub-windows)"
         return replace(picks, uncertainty_note=note)
-    f = np.array([p.freq_hz for p in parts])
-    sem = np.std(f, axis=0, ddof=1) / math.sqrt(len(parts))
+    if left:
+        warnings.warn(
+            f"{len(left)} of {len(parts)} sub-windows left out of the pick scatter: "
+            + "; ".join(left),
+            stacklevel=3,
+        )
+    if len(left) > MAX_SUB_WINDOWS_LEFT_OUT * len(parts):
+        flag = "unstable in sub-windows"
+        picks = replace(picks, flags=tuple((*fl, flag) for fl in picks.flags))
+    if len(used) < 2:
+        note = (
+            f"uncertainty from the resolution only ({len(used)} of {len(parts)} sub-windows "
+            "could be picked)"
+        )
+        return replace(picks, uncertainty_note=note)
+    f = np.array([p.freq_hz for p in used])
+    sem = np.std(f, axis=0, ddof=1) / math.sqrt(len(used))
     unc = np.hypot(picks.uncertainty_hz, sem)
-    note = f"resolution and the scatter of {len(parts)} sub-windows"
+    note = f"resolution and the scatter of {len(used)} sub-windows"
+    if left:
+        note += f" ({len(left)} of {len(parts)} left out)"
     return replace(picks, uncertainty_hz=unc, uncertainty_note=note)

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError, SeislvlError
 from seislvl.records.streams import channel_component
 
 __all__ = ["PreparedRecord", "prepare_record"]
@@ -79,8 +79,10 @@ def prepare_record(
     Raises
     ------
     ConfigError
-        If U/V/W channels come without an inventory, or ObsPy cannot apply it (channel not
-        in the inventory, no response or orientation).
+        If U/V/W channels come without an inventory, or for bad options.
+    DataError
+        If ObsPy cannot apply the inventory to the record (channel not in the inventory, no
+        response or orientation).
     """
     steps: list[str] = []
     units = "counts"
@@ -128,10 +130,10 @@ def prepare_record(
                 "U/V/W rotated to Z/N/E with the inventory's azimuths and dips (ObsPy "
                 'Stream.rotate("->ZNE"))'
             )
-    except ConfigError:
+    except SeislvlError:
         raise
     except Exception as exc:  # ObsPy raises many types for a mismatched inventory
-        raise ConfigError(
+        raise DataError(
             "--inventory",
             " ".join(str(exc).split())[:200],
             "an inventory with the record's channels, their responses and orientations",

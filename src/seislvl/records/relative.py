@@ -18,7 +18,7 @@ import numpy as np
 import scipy.optimize
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.frames import rotation_about_vertical
 from seislvl.records.spectra import (
     MIN_SEGMENTS_TRANSFER,
@@ -29,7 +29,7 @@ from seislvl.records.spectra import (
     welch_cross_spectra,
     welch_length,
 )
-from seislvl.records.streams import check_streams, rotate_horizontal
+from seislvl.records.streams import check_streams, turn_horizontal
 
 __all__ = [
     "ALIGNMENT_BAND_HZ",
@@ -147,7 +147,7 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
 
     Raises
     ------
-    ConfigError
+    DataError
         If the reference's (or the cross-) spectral matrix is singular.
     """
     f, s_rr, s_rt, s_tt = spectra.freq_hz, spectra.s_rr, spectra.s_rt, spectra.s_tt
@@ -157,7 +157,7 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
         inv_rr = np.linalg.inv(np.moveaxis(s_rr, -1, 0))
         inv_rt = np.linalg.inv(np.moveaxis(s_rt, -1, 0))
     except np.linalg.LinAlgError:
-        raise ConfigError(
+        raise DataError(
             "reference", "cross-spectral matrix singular", "three independent components"
         ) from None
     h1 = np.einsum("ikf,kjf->ijf", s_tr, np.moveaxis(inv_rr, 0, -1))
@@ -202,7 +202,7 @@ def relative_transfer(
     t *= a  # check_streams returned fresh arrays: scale them in place
     r *= b
     angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
-    t = rotate_horizontal(t, angle, in_place=True)
+    t = turn_horizontal(t, angle, in_place=True)
     g = b / a  # undo the scales: H = H' b / a
     n = t.shape[1]
     need = (MIN_SEGMENTS_TRANSFER + 1) * nperseg // 2

@@ -26,7 +26,7 @@ import numpy as np
 import scipy.signal
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.frames import rotation_about_vertical
 
 __all__ = [
@@ -96,7 +96,7 @@ def welch_length(n: int, fs: float, segment_s: float, minimum: int, what: str) -
         raise ConfigError("segment_s", segment_s, f"16 samples to the record length ({n / fs:g} s)")
     n_seg = welch_segments(n, nperseg)
     if n_seg < minimum:
-        raise ConfigError(
+        raise DataError(
             "record length",
             f"{n / fs:g} s ({n_seg} Welch segments of {segment_s:g} s)",
             f">= {(minimum + 1) * segment_s / 2:g} s for {what} ({minimum} segments), "
@@ -160,7 +160,7 @@ class CrossSpectra:
 
     def rotated(self, angle_deg: float) -> CrossSpectra:
         """The spectra with the test horizontals turned by ``angle_deg`` as
-        :func:`seislvl.records.rotate_horizontal` turns the samples (``t' = R t``:
+        :func:`seislvl.records.turn_horizontal` turns the samples (``t' = R t``:
         ``S_tt -> R S_tt R^T``, ``S_rt -> S_rt R^T``)."""
         rot = rotation_about_vertical(angle_deg)
         tt = np.einsum("ij,jkf,lk->ilf", rot, self.s_tt, rot)
@@ -178,7 +178,7 @@ class CrossSpectra:
             For no part.
         """
         if not parts:
-            raise ConfigError("spectra", 0, "at least one window")
+            raise DataError("spectra", 0, "at least one window")
         n = sum(p.n_segments for p in parts)
         rr, rt, tt = (sum(getattr(p, m) * p.n_segments for p in parts) / n
                       for m in ("s_rr", "s_rt", "s_tt"))  # fmt: skip

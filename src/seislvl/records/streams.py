@@ -3,21 +3,28 @@
 :func:`check_streams` turns ObsPy Streams of components ``1``/``E``/``X``, ``2``/``N``/``Y``
 and ``Z`` into (3, n) arrays, with errors that name the problem: gaps, missing or duplicated
 components, mismatched rates, start times or lengths, dead channels, NaNs and clipping.
-:func:`rotate_horizontal` turns the horizontal components of such an array about the
+:func:`turn_horizontal` turns the horizontal components of such an array about the
 vertical (the sign convention is :mod:`seislvl.frames`'s).
 """
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import DataError
 from seislvl.frames import rotation_about_vertical
 
-__all__ = ["HORIZONTAL_CODES", "channel_component", "check_streams", "rotate_horizontal"]
+__all__ = [
+    "HORIZONTAL_CODES",
+    "channel_component",
+    "check_streams",
+    "rotate_horizontal",
+    "turn_horizontal",
+]
 
 #: Component codes of the first and the second horizontal axis (SEED: ``1``/``2`` for
 #: sensors not aligned with north/east, ``E``/``N`` for aligned ones, ``X``/``Y``).
@@ -34,7 +41,7 @@ def _arrays(st: Any, label: str) -> tuple[NDArray, float, Any]:
     gaps = st.get_gaps()
     if gaps:
         g = gaps[0]
-        raise ConfigError(
+        raise DataError(
             f"{label} stream",
             f"{len(gaps)} gap(s), first {g[0]}.{g[1]}.{g[2]}.{g[3]} {g[4]} - {g[5]}",
             "continuous traces (split or merge)",
@@ -44,7 +51,7 @@ def _arrays(st: Any, label: str) -> tuple[NDArray, float, Any]:
         comp = channel_component(tr)
         key = "1" if comp in HORIZONTAL_CODES[0] else "2" if comp in HORIZONTAL_CODES[1] else comp
         if key in found:
-            raise ConfigError(f"{label} component", comp, "one trace per component")
+            raise DataError(f"{label} component", comp, "one trace per component")
         found[key] = tr
     missing = [c for c in ("1", "2", "Z") if c not in found]
     if missing:
@@ -53,28 +60,28 @@ def _arrays(st: Any, label: str) -> tuple[NDArray, float, Any]:
             if {"U", "V", "W"} <= set(found)
             else ""
         )
-        raise ConfigError(f"{label} components", sorted(found), "1/E, 2/N and Z" + hint)
+        raise DataError(f"{label} components", sorted(found), "1/E, 2/N and Z" + hint)
     trs = [found[c] for c in ("1", "2", "Z")]
     rates = {float(tr.stats.sampling_rate) for tr in trs}
     starts = [tr.stats.starttime for tr in trs]
     lengths = {tr.stats.npts for tr in trs}
     if len(rates) > 1:
-        raise ConfigError(f"{label} sampling rates", sorted(rates), "equal on all components")
+        raise DataError(f"{label} sampling rates", sorted(rates), "equal on all components")
     fs = rates.pop()
     if max(starts) - min(starts) > 0.5 / fs:
-        raise ConfigError(f"{label} start times", [str(s) for s in starts], "within half a sample")
+        raise DataError(f"{label} start times", [str(s) for s in starts], "within half a sample")
     if len(lengths) > 1:
-        raise ConfigError(f"{label} lengths", sorted(lengths), "equal on all components")
+        raise DataError(f"{label} lengths", sorted(lengths), "equal on all components")
     data = np.array([np.asarray(tr.data, dtype=float) for tr in trs])
     for tr, x in zip(trs, data, strict=True):
         sid = tr.id
         if not np.all(np.isfinite(x)):
-            raise ConfigError(sid, "NaN or inf samples", "finite samples")
+            raise DataError(sid, "NaN or inf samples", "finite samples")
         if np.ptp(x) == 0:
-            raise ConfigError(sid, "constant (dead) channel", "a live channel")
+            raise DataError(sid, "constant (dead) channel", "a live channel")
         extreme = np.abs(x).max()
         if np.count_nonzero(np.abs(x) == extreme) > max(3, 1e-3 * x.size):
-            raise ConfigError(sid, f"clipped at {extreme:g}", "unclipped data")
+            raise DataError(sid, f"clipped at {extreme:g}", "unclipped data")
     return data, fs, starts[0]
 
 
@@ -86,7 +93,7 @@ def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDA
 
     Raises
     ------
-    ConfigError
+    DataError
         Naming the problem: gaps (with their times; split the record or merge it first),
         missing/duplicate components, different sampling rates, start times or lengths,
         dead (constant) channels, NaNs, or clipped channels (more than 0.1 % of the
@@ -97,18 +104,22 @@ def check_streams(test: Any, reference: Any | None = None) -> tuple[NDArray, NDA
         return t, None, fs
     r, fs_r, r0 = _arrays(reference, "reference")
     if r.shape == t.shape and np.array_equal(r, t):
-        raise ConfigError("reference", "identical to the test record", "a separate sensor")
+        raise DataError("reference", "identical to the test record", "a separate sensor")
     if fs_r != fs:
-        raise ConfigError("sampling rates", (fs, fs_r), "the same for test and reference")
+        raise DataError("sampling rates", (fs, fs_r), "the same for test and reference")
     if abs(r0 - t0) > 0.5 / fs:
-        raise ConfigError("start times", (str(t0), str(r0)), "the same for test and reference")
+        raise DataError("start times", (str(t0), str(r0)), "the same for test and reference")
     if r.shape != t.shape:
-        raise ConfigError("lengths", (t.shape[1], r.shape[1]), "the same for test and reference")
+        raise DataError("lengths", (t.shape[1], r.shape[1]), "the same for test and reference")
     return t, r, fs
 
 
-def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False) -> NDArray:
-    """Turn components 1, 2 of (3, n) data anticlockwise by ``angle_deg`` about the vertical.
+def turn_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False) -> NDArray:
+    """Turn the horizontal vectors of (3, n) data anticlockwise by ``angle_deg`` about the
+    vertical (an active rotation of the motion; the frame stays).
+
+    It is the opposite of :func:`seislvl.frames.rotate_horizontal`, which gives the
+    components in a turned frame (a passive rotation); hence its own name.
 
     This undoes a sensor turned by ``angle_deg``: the result is the motion in the frame the
     sensor would have had unturned.  The matrix is
@@ -136,3 +147,19 @@ def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False
     out[1] = m[1, 0] * data[0] + m[1, 1] * data[1]
     out[0] = first
     return out
+
+
+def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False) -> NDArray:
+    """Deprecated name of :func:`turn_horizontal` (it read as
+    :func:`seislvl.frames.rotate_horizontal`, which turns the frame, the opposite sense).
+
+    .. deprecated:: 0.2
+        Use :func:`turn_horizontal`; this name goes in the next release.
+    """
+    warnings.warn(
+        "seislvl.records.rotate_horizontal is deprecated: use seislvl.records.turn_horizontal "
+        "(the same operation; seislvl.frames.rotate_horizontal turns the frame instead)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return turn_horizontal(data, angle_deg, in_place=in_place)

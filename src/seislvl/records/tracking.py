@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.defaults import PICK_BAND_HZ
+from seislvl.errors import ConfigError, DataError
 from seislvl.records.picking import pick_from_psd, pick_from_transfer
 from seislvl.records.relative import relative_transfer
 
@@ -113,7 +114,7 @@ def _pick_window(
         else:
             tf, _ = relative_transfer(test, reference, segment_s=segment_s)
             p = pick_from_transfer(tf, band_hz=band_hz)
-    except ConfigError as exc:
+    except DataError as exc:
         return np.full(2, np.nan), np.full(2, np.nan), str(exc)
     if p.flagged:  # a band-edge or weak pick is not a measurement
         return np.full(2, np.nan), np.full(2, np.nan), f"flagged picks ({p.flag_text()})"
@@ -126,7 +127,7 @@ def track_resonances(
     *,
     window_s: float = 3600.0,
     segment_s: float = 20.0,
-    band_hz: tuple[float, float] = (20.0, 60.0),
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
     progress: bool | None = None,
     dask: str | Any | None = None,
 ) -> ResonanceTrack:

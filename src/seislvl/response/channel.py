@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 from seislvl.frequency import SensorLayout, default_layout, sensor_response
 from seislvl.model import LVLConfig
 
@@ -138,9 +138,7 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
     try:
         inv = obspy.read_inventory(str(path))
     except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise ConfigError(
-            "inventory file", str(path), f"a StationXML or RESP file ({exc})"
-        ) from None
+        raise DataError("inventory file", str(path), f"a StationXML or RESP file ({exc})") from None
     found = []
     for net in inv:
         for sta in net:

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency import SensorLayout, default_layout, with_channel_orientation
 from seislvl.model import LVLConfig, eigenmodes
 from seislvl.response.channel import (
@@ -310,7 +310,7 @@ def write_lvl_inventory(
 
     Raises
     ------
-    ConfigError
+    SolverError
         With the numbers, if the file read back differs from the model (nothing is
         written).
     DataError
@@ -329,11 +329,11 @@ def write_lvl_inventory(
                 (check[k] for k in VERIFIED_BY),
                 key=lambda c: c["max_gain_error"] / gain_tol + c["max_phase_error_deg"],
             )
-            raise ConfigError(
-                "LVL stage read back",
+            raise SolverError(
+                "LVL stage read back: "
                 f"{100 * worst['max_gain_error']:.2f} % at {worst['at_hz']:.3g} Hz, "
-                f"{worst['max_phase_error_deg']:.2f} deg at {worst['phase_at_hz']:.3g} Hz",
-                f"within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model over "
-                f"{export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written",
+                f"{worst['max_phase_error_deg']:.2f} deg at {worst['phase_at_hz']:.3g} Hz; "
+                f"needed: within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model "
+                f"over {export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written"
             )
     return check

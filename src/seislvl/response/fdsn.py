@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, DataError
 
 __all__ = ["fetch_inventory", "fetch_waveforms"]
 
@@ -20,7 +20,7 @@ def _fdsn_client(data_centre: str, timeout_s: float) -> Any:
     try:
         return Client(data_centre, timeout=timeout_s)
     except Exception as exc:  # unknown name, unreachable host, bad URL
-        raise ConfigError(
+        raise DataError(
             "FDSN data centre", data_centre, f"a reachable FDSN service ({_one_line(exc)})"
         ) from None
 
@@ -54,7 +54,7 @@ def fetch_inventory(
             network=network, station=station, location=location, channel=channel, level="response"
         )
     except Exception as exc:  # connection, HTTP and 'no data' errors all end here
-        raise ConfigError(
+        raise DataError(
             "FDSN request",
             f"{data_centre}: {network}.{station}.{location}.{channel}",
             f"a reachable data centre serving that channel ({_one_line(exc)})",
@@ -94,7 +94,7 @@ def fetch_waveforms(
     try:
         return client.get_waveforms(network, station, location, channel, t1, t2)
     except Exception as exc:  # connection, HTTP and 'no data' errors all end here
-        raise ConfigError(
+        raise DataError(
             "FDSN request",
             f"{data_centre}: {network}.{station}.{location}.{channel} {t1} - {t2}",
             f"a reachable data centre serving that data ({_one_line(exc)})",

@@ -27,7 +27,7 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency import (
     SensorLayout,
     ground_forcing,
@@ -268,6 +268,14 @@ def minimal_poles_zeros(
     LVLPolesZeros
         The reduced realisation; :func:`~seislvl.response.verify_lvl_response` checks it
         against the model.
+
+    Raises
+    ------
+    ConfigError
+        For a band or threshold outside its range.
+    SolverError
+        If the far poles and zeros do not come in conjugate pairs (their product, folded
+        into the gain, would not be real).
     """
     if not (0 < band_hz[0] < band_hz[1] and math.isfinite(band_hz[1])):
         raise ConfigError("band_hz", band_hz, "0 < low < high, finite")
@@ -291,7 +299,10 @@ def minimal_poles_zeros(
     zeros = [z for z in zeros if abs(z) <= w_far]
     poles = [p for p in poles if abs(p) <= w_far]
     if abs(gain.imag) > 1e-6 * abs(gain):  # far singularities come in conjugate pairs
-        raise ConfigError("far singularities", gain, "conjugate pairs (a real gain)")
+        raise SolverError(
+            f"far singularities: not in conjugate pairs (complex gain {gain:.6g}); the "
+            "poles and zeros of the state space are not those of a real system"
+        )
     return LVLPolesZeros(
         np.array(zeros, dtype=complex), np.array(poles, dtype=complex), gain.real, pz.reference_hz
     )

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from seislvl.defaults import CALIBRATION_BANDS_HZ, CALIBRATION_DRAWS
 from seislvl.dsp import fft_apply, integrate, rfft_grid
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
@@ -33,7 +34,7 @@ from seislvl.frequency import (
 from seislvl.model import LVLConfig
 from seislvl.rotation.feet import transverse_axis
 from seislvl.rotation.ground_frame import platform_rigid_response, solve_rigid
-from seislvl.rotation.hp3 import HP3Record
+from seislvl.rotation.hp3 import HP3Record, check_feet
 from seislvl.rotation.phase_velocity import band_pass, fit_phase_velocity
 from seislvl.rotation.six_sensors import MIN_INVERSION_FREQ_HZ, decimate_records, through_feet
 
@@ -283,10 +284,10 @@ def calibration_monte_carlo(
     record: HP3Record,
     *,
     layout: SensorLayout | None = None,
-    draws: int = 200,
+    draws: int = CALIBRATION_DRAWS,
     seed: int | None = 0,
     errors: Mapping[str, float] | None = None,
-    phase_bands: Sequence[tuple[float, float]] = ((10.0, 20.0), (30.0, 40.0)),
+    phase_bands: Sequence[tuple[float, float]] = CALIBRATION_BANDS_HZ,
     one_at_a_time_draws: int = 40,
     min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
 ) -> CalibrationResult:
@@ -305,9 +306,11 @@ def calibration_monte_carlo(
     Raises
     ------
     ConfigError
-        For ``draws < 1``, a band or ``min_freq_hz`` out of range, or a record whose rate is
-        not a multiple of 100 sps (above it).
+        For ``draws < 1``, a band or ``min_freq_hz`` out of range, a record whose rate is
+        not a multiple of 100 sps (above it), or whose feet are not the configuration's
+        (:func:`~seislvl.rotation.hp3.check_feet`).
     """
+    check_feet(config, record.feet_xy)
     layout = default_layout() if layout is None else layout
     errors = dict(CALIBRATION_ERRORS if errors is None else errors)
     if not (isinstance(draws, int | np.integer) and draws >= 1):

@@ -29,15 +29,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.defaults import FIG24_AZIMUTH_DEG, FIG24_FOOT_SPREAD_DEG, SURFACE_WAVE_SPEED_M_S
 from seislvl.dsp import fft_apply
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
 from seislvl.model import leg_axis_xy
 
 __all__ = [
+    "FEET_MATCH_TOL_M",
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
     "HP3Record",
+    "check_feet",
     "fig24_distance_m",
     "hp3_wavefield",
     "plane_love_wave",
@@ -45,11 +48,43 @@ __all__ = [
     "write_hp3",
 ]
 
-#: Azimuth of HP3 in the LVL frame (leg 1 on +X): opposite foot 1 (Fig. 24 caption: HP3 at
-#: 8 deg, foot 1 at -172 deg).
-FIG24_AZIMUTH_DEG = 180.0
-#: Half the angle under which HP3 sees the two feet on its side (Fig. 24: 13.8 - 8 = 8 - 2.2).
-FIG24_FOOT_SPREAD_DEG = 5.8
+#: A record's feet and the configuration's may differ by this much [m]: far below the
+#: millimetre lever arms that matter here, far above the round-off of a JSON round trip.
+FEET_MATCH_TOL_M = 1e-6
+
+
+def check_feet(config: Any, feet_xy: NDArray[np.float64], *, what: str = "record") -> None:
+    """Refuse ground motion recorded under feet other than the configuration's.
+
+    The LVL model is driven at its own feet (``leg_axis_xy(config.leg_circle_radius_m)``);
+    ground motion computed or recorded at other positions would be applied at the wrong
+    points without a word.
+
+    Parameters
+    ----------
+    config
+        The :class:`~seislvl.model.LVLConfig` that will be driven.
+    feet_xy
+        (3, 2) positions of the feet under which the ground motion was taken [m].
+    what
+        Names the record in the message.
+
+    Raises
+    ------
+    ConfigError
+        If a foot is more than :data:`FEET_MATCH_TOL_M` from the configuration's.
+    """
+    model = leg_axis_xy(config.leg_circle_radius_m)
+    feet = np.asarray(feet_xy, dtype=float)
+    if feet.shape != (3, 2) or not np.all(np.abs(feet - model) <= FEET_MATCH_TOL_M):
+        radius = np.hypot(*feet.T) if feet.shape == (3, 2) else feet
+        raise ConfigError(
+            "leg_circle_radius_m",
+            config.leg_circle_radius_m,
+            f"the radius of the {what}'s feet (at {np.round(radius, 6).tolist()} m from the "
+            f"centre, feet within {FEET_MATCH_TOL_M:g} m of the model's); build the record "
+            "with the same configuration",
+        )
 
 
 def fig24_distance_m(leg_circle_radius_m: float = 0.125) -> float:
@@ -162,7 +197,7 @@ def hp3_wavefield(
     *,
     distance_m: float | None = None,
     azimuth_deg: float = FIG24_AZIMUTH_DEG,
-    phase_velocity: float | Callable = 150.0,
+    phase_velocity: float | Callable = SURFACE_WAVE_SPEED_M_S,
     q: float = math.inf,
     radial_ratio: float = 0.68,
     peak_hz: float = 25.0,

@@ -16,6 +16,7 @@ import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 
 __all__ = ["MIN_CORRELATION", "PhaseVelocityFit", "band_pass", "fit_phase_velocity"]
@@ -166,7 +167,7 @@ def fit_phase_velocity(
     vertical_acceleration: ArrayLike,
     fs_hz: float,
     *,
-    band_hz: tuple[float, float] = (30.0, 40.0),
+    band_hz: tuple[float, float] = PHASE_BAND_HZ,
     order: int = 5,
 ) -> PhaseVelocityFit:
     """Fit ``rotation_rate = vertical_acceleration / c`` (Eq. 20) after a zero-phase

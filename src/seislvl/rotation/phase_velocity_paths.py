@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 from seislvl.frequency import SensorLayout
 from seislvl.model import LVLConfig
@@ -160,7 +161,7 @@ def phase_velocities_from_hp3(
     record: HP3Record,
     *,
     layout: SensorLayout | None = None,
-    band_hz: tuple[float, float] = (30.0, 40.0),
+    band_hz: tuple[float, float] = PHASE_BAND_HZ,
     geometric_correction: bool = True,
 ) -> PhaseVelocities:
     """Eq. 20 from the feet, from the modelled six sensors and in the ground frame, for
@@ -213,7 +214,7 @@ def phase_velocities_from_six_channels(
     stream: Any,
     *,
     layout: SensorLayout,
-    band_hz: tuple[float, float] = (30.0, 40.0),
+    band_hz: tuple[float, float] = PHASE_BAND_HZ,
     source_azimuth_deg: float = 180.0,
 ) -> PhaseVelocities:
     """Eq. 20 from six recorded SEIS channels (Eq. 22 inverted) and in the ground frame.

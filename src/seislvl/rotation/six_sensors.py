@@ -26,7 +26,7 @@ from seislvl.dsp import fft_apply, integrate
 from seislvl.errors import ConfigError, DataError
 from seislvl.frequency import SensorLayout, default_layout, sensor_response, transfer_matrix
 from seislvl.model import LVLConfig
-from seislvl.rotation.hp3 import HP3Record
+from seislvl.rotation.hp3 import HP3Record, check_feet
 
 __all__ = [
     "MIN_INVERSION_FREQ_HZ",
@@ -196,8 +196,10 @@ def lvl_motion_from_sensors(
     Raises
     ------
     ConfigError
-        If the decimation factor is not an integer.
+        If the decimation factor is not an integer, or the record's feet are not the
+        configuration's (:func:`~seislvl.rotation.hp3.check_feet`).
     """
+    check_feet(config, record.feet_xy)
     layout = default_layout() if layout is None else layout
     y = through_feet(
         record, lambda f: sensor_response(config, f, layout=layout, inputs="feet").values

@@ -1,0 +1,91 @@
+"""Defaults shared by the library and the command line, each defined once with its source.
+
+Library functions take them as keyword defaults and the command line shows them in its help,
+so that a default cannot differ between the two.  This module imports nothing, so that the
+command line can read it without loading the numerical packages.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "CALIBRATION_BANDS_HZ",
+    "CALIBRATION_DRAWS",
+    "FIG24_AZIMUTH_DEG",
+    "FIG24_FOOT_SPREAD_DEG",
+    "FOOT_DISK_RADIUS_M",
+    "MC_DRAWS",
+    "PHASE_BANDS_HZ",
+    "PHASE_BAND_HZ",
+    "PICK_BAND_HZ",
+    "POISSON_RATIO",
+    "PRIOR_C_G",
+    "PRIOR_KH_G",
+    "SIGMA_DIRECTION_DEG",
+    "SIGMA_FREQ_HZ",
+    "SURFACE_WAVE_SPEED_M_S",
+    "format_band",
+]
+
+#: The band in which the two horizontal resonances are picked [Hz]: the 35-50 Hz of the
+#: paper's resonances (Sect. 3.3, Fig. 8; Table 1) with room for softer and stiffer ground
+#: on either side, and below the 100 sps channels' 50 Hz Nyquist frequency cut (Sect. 6).
+PICK_BAND_HZ: tuple[float, float] = (20.0, 60.0)
+
+#: The two band-passes of the Eq. 20 phase-velocity fits [Hz]: 10-20 Hz and 30-40 Hz, 5th
+#: order Butterworth (Sect. 5.2, Figs. 23-26).
+PHASE_BANDS_HZ: tuple[tuple[float, float], tuple[float, float]] = ((10.0, 20.0), (30.0, 40.0))
+
+#: The band-pass of a single phase-velocity fit [Hz]: the paper's 30-40 Hz (Fig. 25).
+PHASE_BAND_HZ: tuple[float, float] = PHASE_BANDS_HZ[1]
+
+#: The bands of the calibration Monte Carlo (Table 3, Fig. 26): the two of Eq. 20.
+CALIBRATION_BANDS_HZ: tuple[tuple[float, float], ...] = PHASE_BANDS_HZ
+
+
+#: Azimuth of HP3 in the LVL frame (leg 1 on +X): opposite foot 1 (Fig. 24 caption: HP3 at
+#: 8 deg, foot 1 at -172 deg) [deg].
+FIG24_AZIMUTH_DEG = 180.0
+
+#: Half the angle under which HP3 sees the two feet on its side (Fig. 24: 13.8 - 8 = 8 - 2.2)
+#: [deg].
+FIG24_FOOT_SPREAD_DEG = 5.8
+
+
+#: Uncertainty of a measured resonance frequency in Eq. 18 [Hz]: "0.3 Hz as discussed in
+#: Sect. 3.4" (Sect. 5.1.2).
+SIGMA_FREQ_HZ = 0.3
+
+#: Uncertainty of a measured mode azimuth [deg]: not in the paper; a few degrees is what the
+#: 2 x 2 picks of :mod:`seislvl.records.picking` scatter by on the synthetic hourly records.
+SIGMA_DIRECTION_DEG = 5.0
+
+#: Monte Carlo draws of the ground inversion: "one million times" (Sect. 5.1.2, Fig. 21).
+MC_DRAWS = 1_000_000
+
+#: Log-uniform prior of the horizontal ground stiffness kh_g [N/m].  The paper does not give
+#: its ranges (Sect. 5.1.2); this one holds the fitted values of Figs. 13-15 and the Poulos &
+#: Davis range of Sect. 5.1.1 with at least a factor of 5 to spare on either side.
+PRIOR_KH_G: tuple[float, float] = (1e4, 1e7)
+
+#: Log-uniform prior of the ground torque stiffness C_g [N m/rad], chosen as
+#: :data:`PRIOR_KH_G` (Figs. 13-15 and Sect. 5.1.1 inside it with a factor of 5 to spare).
+PRIOR_C_G: tuple[float, float] = (1e2, 1e6)
+
+#: Radius of the SEIS foot disk (60 mm diameter, Sect. 5.1.1, Fig. 17) [m].
+FOOT_DISK_RADIUS_M = 0.03
+
+#: Poisson's ratio of the regolith simulant (Sect. 5.1.1: nu = 0.22 with a = 3 cm).
+POISSON_RATIO = 0.22
+
+#: Surface-wave phase velocity of the HP3 wavefield [m/s]: "about 150 m/s for the surface
+#: materials" (Sect. 5.2).
+SURFACE_WAVE_SPEED_M_S = 150.0
+
+#: Draws of the calibration Monte Carlo: "200 random values of the transfer function"
+#: (Fig. 24 caption).
+CALIBRATION_DRAWS = 200
+
+
+def format_band(band_hz: tuple[float, float]) -> str:
+    """``"20 60"``: a band as the command line's ``--band FMIN FMAX`` takes it."""
+    return f"{band_hz[0]:g} {band_hz[1]:g}"

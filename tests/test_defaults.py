@@ -1,0 +1,115 @@
+"""One source for every default (:mod:`seislvl.defaults`): the library's keyword defaults and
+the command line's option defaults and help texts are the same constants."""
+
+import argparse
+import ast
+import inspect
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import seislvl.defaults as D
+from seislvl.cli.app import build_parser
+from seislvl.ground import Priors, mcmc, monte_carlo, plate_stiffness
+from seislvl.model import PRESETS
+from seislvl.records import analyse_records, pick_from_psd, pick_from_transfer, track_resonances
+from seislvl.rotation import (
+    calibration_monte_carlo,
+    fit_phase_velocity,
+    hp3_wavefield,
+    phase_velocities_from_hp3,
+    phase_velocities_from_six_channels,
+)
+
+
+def _command(name: str) -> argparse.ArgumentParser:
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return sub.choices[name]
+
+
+def _default(function, name):
+    return inspect.signature(function).parameters[name].default
+
+
+def test_defaults_module_imports_nothing():
+    """The command line reads it at start-up: no NumPy, no package of its own."""
+    tree = ast.parse(Path(D.__file__).read_text())
+    imports = [n for n in ast.walk(tree) if isinstance(n, ast.Import | ast.ImportFrom)]
+    assert [n.module for n in imports] == ["__future__"]
+
+
+@pytest.mark.parametrize(
+    ("function", "name", "value"),
+    [
+        (pick_from_transfer, "band_hz", D.PICK_BAND_HZ),
+        (pick_from_psd, "band_hz", D.PICK_BAND_HZ),
+        (analyse_records, "band_hz", D.PICK_BAND_HZ),
+        (track_resonances, "band_hz", D.PICK_BAND_HZ),
+        (fit_phase_velocity, "band_hz", D.PHASE_BAND_HZ),
+        (phase_velocities_from_hp3, "band_hz", D.PHASE_BAND_HZ),
+        (phase_velocities_from_six_channels, "band_hz", D.PHASE_BAND_HZ),
+        (calibration_monte_carlo, "phase_bands", D.CALIBRATION_BANDS_HZ),
+        (calibration_monte_carlo, "draws", D.CALIBRATION_DRAWS),
+        (hp3_wavefield, "azimuth_deg", D.FIG24_AZIMUTH_DEG),
+        (hp3_wavefield, "phase_velocity", D.SURFACE_WAVE_SPEED_M_S),
+        (monte_carlo, "sigma_hz", D.SIGMA_FREQ_HZ),
+        (monte_carlo, "draws", D.MC_DRAWS),
+        (monte_carlo, "sigma_direction_deg", D.SIGMA_DIRECTION_DEG),
+        (mcmc, "sigma_hz", D.SIGMA_FREQ_HZ),
+        (plate_stiffness, "radius_m", D.FOOT_DISK_RADIUS_M),
+    ],
+)
+def test_library_defaults_are_the_shared_constants(function, name, value):
+    assert _default(function, name) == value
+
+
+@pytest.mark.parametrize(
+    ("command", "dest", "value", "shown"),
+    [
+        ("resonance", "band", list(D.PICK_BAND_HZ), D.format_band(D.PICK_BAND_HZ)),
+        ("rotation", "band", list(D.PHASE_BAND_HZ), D.format_band(D.PHASE_BAND_HZ)),
+        ("hp3", "azimuth", D.FIG24_AZIMUTH_DEG, f"{D.FIG24_AZIMUTH_DEG:g}"),
+        ("hp3", "c", D.SURFACE_WAVE_SPEED_M_S, f"{D.SURFACE_WAVE_SPEED_M_S:g}"),
+        ("calibration", "draws", D.CALIBRATION_DRAWS, f"{D.CALIBRATION_DRAWS}"),
+        ("invert", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
+        ("ground", "nu", D.POISSON_RATIO, f"{D.POISSON_RATIO:g}"),
+        ("ground", "radius", D.FOOT_DISK_RADIUS_M, f"{D.FOOT_DISK_RADIUS_M:g}"),
+    ],
+)
+def test_command_line_defaults_and_help_come_from_the_same_constants(command, dest, value, shown):
+    p = _command(command)
+    assert p.get_default(dest) == value
+    action = next(a for a in p._actions if a.dest == dest)
+    assert f"default {shown}" in action.help
+
+
+def test_options_of_one_method_default_to_none_and_name_the_library_default():
+    """``invert`` options that only one method uses are None unless given, and their help
+    shows the library's value."""
+    p = _command("invert")
+    for dest, shown in [
+        ("draws", "1e6"),
+        ("radius", f"{D.FOOT_DISK_RADIUS_M:g}"),
+        ("sigma_dir", f"{D.SIGMA_DIRECTION_DEG:g}"),
+        ("kh_range", "1e4 1e7"),
+        ("c_range", "100 1e6"),
+    ]:
+        assert p.get_default(dest) is None
+        action = next(a for a in p._actions if a.dest == dest)
+        assert f"default {shown}" in action.help, action.help
+    assert Priors().kh_g == D.PRIOR_KH_G and Priors().c_g == D.PRIOR_C_G
+
+
+def test_priors_hold_every_presets_ground_with_room_to_spare():
+    """The claim in :data:`seislvl.defaults.PRIOR_KH_G`: every fitted ground of the presets
+    (Figs. 13-15, Table 1 rows) and the Poulos & Davis ranges of Sect. 5.1.1 (8e5-2e6 N/m,
+    5e2-1.4e3 N m/rad) lie inside the priors with a factor of 5 or more on either side."""
+    kh = [np.min(p.config.kh_g) for p in PRESETS.values()] + [8e5]
+    kh_hi = [np.max(p.config.kh_g) for p in PRESETS.values()] + [2e6]
+    c = [np.min(p.config.c_g) for p in PRESETS.values()] + [5e2]
+    c_hi = [np.max(p.config.c_g) for p in PRESETS.values()] + [1.4e3]
+    finite = [x for x in kh_hi if np.isfinite(x)]
+    assert min(kh) / D.PRIOR_KH_G[0] >= 5 and D.PRIOR_KH_G[1] / max(finite) >= 5
+    finite = [x for x in c_hi if np.isfinite(x)]
+    assert min(c) / D.PRIOR_C_G[0] >= 5 and D.PRIOR_C_G[1] / max(finite) >= 5
