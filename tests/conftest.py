@@ -1,3 +1,4 @@
+import importlib
 import os
 
 import matplotlib
@@ -40,6 +41,25 @@ def series_tripod():
     )
 
 
+def _under_ci() -> bool:
+    return os.environ.get("CI", "").lower() == "true"
+
+
+def require(module: str):
+    """Import an optional test dependency (e.g. ``distributed`` of the ``test`` extra).
+
+    The ``test`` extra installs it, so under ``CI=true`` a missing module fails the test;
+    elsewhere the test is skipped, saying what to install.
+    """
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        msg = f"{module} is not installed ({exc}); pip install '.[test]'"
+        if _under_ci():
+            pytest.fail(msg)
+        pytest.skip(msg)
+
+
 def insight_path(role: str):
     """Path of a real InSight file (roles of ``seislvl.data.INSIGHT_FILES``), found as the
     package finds it (``SEISLVL_DATA``, then the repository's ../shared/data/insight).
@@ -53,7 +73,7 @@ def insight_path(role: str):
     if path is None:
         where = f"{d.path} (from {d.source})" if d is not None else "no data folder"
         msg = f"InSight file {name} not found: {where}; set {DATA_ENV} or provide ../shared"
-        if os.environ.get("CI", "").lower() == "true":
+        if _under_ci():
             pytest.fail(msg)
         pytest.skip(msg)
     return path

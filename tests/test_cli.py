@@ -9,6 +9,7 @@ import pytest
 
 from seislvl.cli import main
 from seislvl.model import PRESETS, load_config
+from seislvl.report.published import paper_value
 
 
 def run(capsys, *argv):
@@ -149,7 +150,7 @@ def test_console_script_entry_point():
 def test_tf_summary_json_csv_and_plot(capsys, tmp_path):
     code, out, _ = run(capsys, "tf", "--preset", "fig13", "--n", "2000")
     assert code == 0 and "platform x" in out and "45." in out
-    code, out, _ = run(capsys, "tf", "--output", "SP1", "--n", "5", "--json")
+    code, out, _ = run(capsys, "tf", "--response", "SP1", "--n", "5", "--json")
     data = json.loads(out)
     assert code == 0 and data["outputs"] == ["SP1"] and len(data["gain"][0][0]) == 5
     measured = tmp_path / "m.csv"
@@ -180,7 +181,7 @@ def test_tf_summary_json_csv_and_plot(capsys, tmp_path):
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["tf", "--output", "nowhere"], "--output"),
+        (["tf", "--response", "nowhere"], "--response"),
         (["tf", "--fmin", "10", "--fmax", "1"], "--fmin"),
         (["tf", "--plot", "x.png", "--measured", "/nonexistent.csv"], "measured file"),
     ],
@@ -256,6 +257,7 @@ def test_invert_and_ground_commands(capsys, tmp_path):
     code, out, _ = run(
         capsys,
         "invert",
+        "mc",
         "--preset",
         "table1-1",
         "--fx",
@@ -272,6 +274,7 @@ def test_invert_and_ground_commands(capsys, tmp_path):
     code, out, _ = run(
         capsys,
         "invert",
+        "mc",
         "--fx",
         "45.4",
         "--fy",
@@ -287,12 +290,13 @@ def test_invert_and_ground_commands(capsys, tmp_path):
     assert data["n_draws"] == 5000 and data["chi2_min"] < 1
     code, out, _ = run(capsys, "ground", "--E", "2e7", "--nu", "0.22", "--json")
     g = json.loads(out)
-    assert g["kh_over_c_rad_m2"] == pytest.approx(1548, abs=1)
+    assert paper_value("poulos_davis.ratio").agrees(g["kh_over_c_rad_m2"])  # Sect. 5.1.1
     code, out, _ = run(capsys, "ground", "--rho", "1300", "--v-p-modulus", "110", "--json")
-    assert json.loads(out)["E_pa"] == pytest.approx(13.8e6, rel=0.01)
+    e_paper = paper_value("poulos_davis.youngs_modulus")  # 13.8-35.3 MPa, lower end
+    assert abs(json.loads(out)["E_pa"] / 1e6 - e_paper.value[0]) <= e_paper.tolerance[0]
     code, _, err = run(capsys, "ground", "--nu", "0.2")
     assert code == 2 and "--E" in err
-    code, _, err = run(capsys, "invert", "--fx", "45", "--fy", "45", "--sigma", "-1")
+    code, _, err = run(capsys, "invert", "mc", "--fx", "45", "--fy", "45", "--sigma", "-1")
     assert code == 2 and "sigma" in err
 
 
@@ -319,7 +323,7 @@ def test_layout_command_and_layout_files(capsys, tmp_path):
         if t["name"].startswith("VBB"):
             t["position_m"][2] = 0.05  # the VBB proof masses 5 cm above the CoG
     text = tomli_w.dumps(data)
-    code, out, _ = run(capsys, "tf", "--output", "sensors", "--n", "5", "--layout", str(lay))
+    code, out, _ = run(capsys, "tf", "--response", "sensors", "--n", "5", "--layout", str(lay))
     assert code == 0 and "SP1" in out
     code, out, _ = run(capsys, "calibration", "--draws", "4", "--layout", str(lay), "--json")
     data = json.loads(out)

@@ -28,9 +28,18 @@ def _one_error_line(code, err, *needles):
     )
 
 
+def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    sub = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return dict(sub[0].choices) if sub else {}
+
+
 def _commands() -> dict[str, argparse.ArgumentParser]:
-    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return dict(sub.choices)
+    """Every command that runs, by its words: ``modes``, ..., ``invert mc``, ``invert mcmc``."""
+    out = {}
+    for name, parser in _subcommands(build_parser()).items():
+        nested = _subcommands(parser)
+        out.update({f"{name} {k}": v for k, v in nested.items()} if nested else {name: parser})
+    return out
 
 
 def _shown(value) -> set[str]:
@@ -46,8 +55,9 @@ _FLAGS = (argparse._StoreTrueAction, argparse._HelpAction, argparse._VersionActi
 
 
 def test_every_command_is_registered_with_description_and_example():
+    assert len(_subcommands(build_parser())) == len(COMMANDS) == 18
     commands = _commands()
-    assert len(commands) == len(COMMANDS) == 18
+    assert {"invert mc", "invert mcmc"} <= set(commands) and "invert" not in commands
     for name, parser in commands.items():
         assert parser.description and len(parser.description) > 40, name
         assert parser.epilog and parser.epilog.startswith(f"Example: seislvl {name}"), name
@@ -60,7 +70,7 @@ def test_every_example_parses(name):
     example = _commands()[name].epilog.removeprefix("Example: ")
     argv = shlex.split(example)[1:]
     args = build_parser().parse_args(argv)
-    assert args.command == name
+    assert " ".join([args.command, getattr(args, "method", None) or ""]).strip() == name
 
 
 def _undocumented(commands: dict[str, argparse.ArgumentParser]) -> dict[str, list[str]]:
@@ -115,20 +125,20 @@ def test_the_help_check_finds_undocumented_options():
 
 
 REFUSED = [
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--plot", "p.png"], "--plot"),
-    (["invert", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"], "--plot"),
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--draws", "10"], "--draws"),
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--kv-range", "1e5", "1e7"],
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--plot", "p.png"], "--plot"),
+    (["invert", "mc", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"], "--plot"),
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--draws", "10"], "--draws"),
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--kv-range", "1e5", "1e7"],
      "--kv-range"),
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--dask"], "--dask"),
-    (["invert", "--fx", "45", "--fy", "46", "--parameters", "E_nu"], "--parameters"),
-    (["invert", "--fx", "45", "--fy", "46", "--radius", "0.05"], "--radius"),
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--radius", "0.05"], "--radius"),
-    (["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--parameters", "E_nu",
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--dask"], "--dask"),
+    (["invert", "mc", "--fx", "45", "--fy", "46", "--parameters", "E_nu"], "--parameters"),
+    (["invert", "mc", "--fx", "45", "--fy", "46", "--radius", "0.05"], "--radius"),
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--radius", "0.05"], "--radius"),
+    (["invert", "mcmc", "--fx", "45", "--fy", "46", "--parameters", "E_nu",
       "--kh-range", "1e4", "1e6"], "--kh-range"),
     (["tf", "--n", "5", "--measured", "m.csv"], "--measured"),
     (["tf", "--n", "5", "--layout", "lay.toml"], "--layout"),
-    (["tf", "--n", "5", "--output", "0.05,0,0", "--layout", "lay.toml"], "--layout"),
+    (["tf", "--n", "5", "--response", "0.05,0,0", "--layout", "lay.toml"], "--layout"),
     (["ground", "--E", "2e7", "--vs", "100"], "--vs"),
     (["ground", "--E", "2e7", "--v-p-modulus", "100"], "--v-p-modulus"),
     (["ground", "--E", "2e7", "--rho", "1300"], "--rho"),
@@ -178,7 +188,7 @@ def test_tf_sensors_plot_draws_all_six(capsys, tmp_path, monkeypatch):
     real_close = plt.close
     monkeypatch.setattr(plt, "close", lambda fig=None: figures.append(fig))
     png = tmp_path / "s.png"
-    code, out, _ = run(capsys, "tf", "--output", "sensors", "--n", "20", "--plot", str(png))
+    code, out, _ = run(capsys, "tf", "--response", "sensors", "--n", "20", "--plot", str(png))
     assert code == 0 and png.stat().st_size > 1000 and f"wrote {png}" in out
     (fig,) = figures
     titles = [ax.get_title() for ax in fig.axes if ax.get_visible()]
@@ -214,7 +224,7 @@ def test_every_written_file_is_reported(capsys, tmp_path):
     wrote(["tf", "--n", "5", "--plot", str(t / "tf.svg"), "--json"], t / "tf.svg", json_out=True)
     wrote(["config", "-o", str(t / "c.toml")], t / "c.toml")
     wrote(["layout", "-o", str(t / "l.toml"), "--json"], t / "l.toml", json_out=True)
-    wrote(["invert", "--fx", "45", "--fy", "45", "--draws", "2000", "--quiet", "--plot",
+    wrote(["invert", "mc", "--fx", "45", "--fy", "45", "--draws", "2000", "--quiet", "--plot",
            str(t / "inv.png")], t / "inv.png")  # fmt: skip
     wrote(["calibration", "--draws", "2", "--plot", str(t / "cal.png")], t / "cal.png")
     wrote(["hp3", "--seed", "1", "-o", str(t / "hp3")], t / "hp3/hp3_feet.mseed",
@@ -229,14 +239,14 @@ def test_every_written_file_is_reported(capsys, tmp_path):
 
 
 def test_a_library_result_is_emitted_through_its_protocol(capsys):
-    """``Result.of``: ``to_dict()`` for --json, ``format_text()`` for the text."""
-    from seislvl.cli.emit import Result, emit
+    """``CommandOutput.of``: ``to_dict()`` for --json, ``format_text()`` for the text."""
+    from seislvl.cli.emit import CommandOutput, emit
     from seislvl.model import ground_tilt
 
     t = ground_tilt([0.0788, 0.1333, 0.11])
-    assert emit(Result.of(t), argparse.Namespace(json=False)) == 0
+    assert emit(CommandOutput.of(t), argparse.Namespace(json=False)) == 0
     assert capsys.readouterr().out == t.format_text() + "\n"
-    emit(Result.of(t), argparse.Namespace(json=True))
+    emit(CommandOutput.of(t), argparse.Namespace(json=True))
     assert json.loads(capsys.readouterr().out) == t.to_dict()
 
 
@@ -254,3 +264,50 @@ def test_negative_numbers_in_e_notation_are_values(capsys, value):
 def test_a_sweep_of_one_value_is_refused(capsys):
     code, _, err = run(capsys, "sweep", "kv_g", "--min", "2e5", "--max", "2e5", "--n", "3")
     assert _one_error_line(code, err, "--min/--max", "two different values")
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "argv"),
+    [
+        ("--output", "--response", ["tf", "--n", "5", "{opt}", "SP1", "--json"]),
+        ("--azimuth", "--source-azimuth", ["hp3", "--distance", "3", "{opt}", "90", "-o", "{dir}"]),
+    ],
+)
+def test_renamed_options_keep_their_old_name_for_one_release(capsys, tmp_path, old, new, argv):
+    """One name for one thing: ``tf --response`` (``--output`` is a path everywhere else) and
+    ``hp3 --source-azimuth`` (as in ``rotation``).  The old names give the same result and a
+    DeprecationWarning naming the new one."""
+    from seislvl.cli import main
+
+    def line(opt, d):
+        return [a.format(opt=opt, dir=d) for a in argv]
+
+    assert main(line(new, tmp_path / "a")) == 0
+    a = capsys.readouterr()
+    assert "deprecated" not in a.err
+    assert main(line(old, tmp_path / "b")) == 0
+    b = capsys.readouterr()
+    assert f"{old} is deprecated here: use {new}" in b.err
+    assert a.out.replace(str(tmp_path / "a"), "D") == b.out.replace(str(tmp_path / "b"), "D")
+
+
+def test_invert_methods_are_sub_commands_and_the_old_form_still_works(capsys):
+    """``invert mc`` and ``invert mcmc`` (two commands, each with only its own options);
+    ``invert [--method M] ...`` still gives the same result for one release, with a warning
+    naming the new form."""
+    from seislvl.cli import main
+
+    base = ["--fx", "45.4", "--fy", "45.4", "--draws", "3000", "--quiet", "--json"]
+    assert main(["invert", "mc", *base]) == 0
+    new = capsys.readouterr()
+    assert main(["invert", *base]) == 0
+    old = capsys.readouterr()
+    assert old.out == new.out
+    assert "seislvl: warning: seislvl invert --method mc is deprecated: use seislvl invert mc" in (
+        old.err
+    )
+    assert main(["invert", "--method=mc", *base]) == 0
+    assert capsys.readouterr().out == new.out
+    assert main(["invert", "mcmc", *base]) == 2  # --draws belongs to invert mc
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "--draws" in err[0]

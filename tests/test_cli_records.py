@@ -251,12 +251,12 @@ def test_resonance_reads_a_long_record_window_by_window(capsys, tmp_path):
 
 
 def test_rotation_takes_the_source_azimuth_from_hp3_json(capsys, tmp_path):
-    """A six-channel record written by ``seislvl hp3 --azimuth 90`` is analysed with that
+    """A six-channel record written by ``seislvl hp3 --source-azimuth 90`` is analysed with that
     source (from the hp3.json beside it), not the Fig. 24 default: the ground-frame phase
     velocity is a phase velocity (positive, flagged reliable); ``--source-azimuth`` wins."""
     from seislvl.cli import main
 
-    assert main(["hp3", "--azimuth", "90", "-o", str(tmp_path)]) == 0
+    assert main(["hp3", "--source-azimuth", "90", "-o", str(tmp_path)]) == 0
     capsys.readouterr()
     rec = str(tmp_path / "six_sensors.mseed")
     assert main(["rotation", rec, "--json"]) == 0

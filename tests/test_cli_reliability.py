@@ -238,7 +238,7 @@ def test_report_is_written_whole_or_not_at_all(capsys, tmp_path, monkeypatch):
 def test_invert_directions_reach_the_inversion(capsys):
     """--directions add the azimuth misfit: the accepted set changes (shared ground with the
     unequal legs of Fig. 14, and per foot); --sigma-dir alone is refused."""
-    base = ["invert", "--preset", "fig14", "--fx", "26", "--fy", "30", "--draws", "20000"]
+    base = ["invert", "mc", "--preset", "fig14", "--fx", "26", "--fy", "30", "--draws", "20000"]
     base += ["--quiet", "--json"]
 
     def accepted(*extra):
@@ -256,14 +256,17 @@ def test_invert_directions_reach_the_inversion(capsys):
     assert foot_dir["best"] != foot["best"] and foot_dir["n_accepted"] != foot["n_accepted"]
     code, out, err = run(capsys, *base, "--sigma-dir", "3")
     assert _one_error_line(code, out, err) and "--sigma-dir" in err and "--directions" in err
-    code, out, err = run(capsys, *base, "--method", "mcmc", "--directions", "0", "90")
+    mcmc = ["invert", "mcmc", *base[2:-4], "--quiet", "--json"]  # no --draws: an mc option
+    code, out, err = run(capsys, *mcmc, "--directions", "0", "90")
     assert _one_error_line(code, out, err) and "--directions" in err
 
 
-@pytest.mark.parametrize("command", ["invert", "synth-noise", "hp3", "calibration"])
+@pytest.mark.parametrize(
+    "command", [["invert", "mc"], ["invert", "mcmc"], ["synth-noise"], ["hp3"], ["calibration"]]
+)
 def test_seed_help_gives_the_default(capsys, command):
     with pytest.raises(SystemExit):
-        main([command, "--help"])
+        main([*command, "--help"])
     out = " ".join(capsys.readouterr().out.split())
     assert "--seed" in out and "default 0" in out and ">= 0" in out
 

@@ -4,6 +4,7 @@ picking samples only."""
 import dataclasses
 
 import numpy as np
+import obspy
 import pytest
 import scipy.signal
 
@@ -15,8 +16,6 @@ from seislvl.response import (
     fir_stages,
     read_channel_response,
 )
-
-obspy = pytest.importorskip("obspy")
 
 
 @pytest.fixture

@@ -24,8 +24,11 @@ from seislvl.rotation import (
 
 
 def _command(name: str) -> argparse.ArgumentParser:
-    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return sub.choices[name]
+    parser = build_parser()
+    for word in name.split():
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        parser = sub.choices[word]
+    return parser
 
 
 def _default(function, name):
@@ -69,10 +72,12 @@ def test_library_defaults_are_the_shared_constants(function, name, value):
     [
         ("resonance", "band", list(D.PICK_BAND_HZ), D.format_band(D.PICK_BAND_HZ)),
         ("rotation", "band", list(D.PHASE_BAND_HZ), D.format_band(D.PHASE_BAND_HZ)),
-        ("hp3", "azimuth", D.FIG24_AZIMUTH_DEG, f"{D.FIG24_AZIMUTH_DEG:g}"),
+        ("hp3", "source_azimuth", D.FIG24_AZIMUTH_DEG, f"{D.FIG24_AZIMUTH_DEG:g}"),
         ("hp3", "c", D.SURFACE_WAVE_SPEED_M_S, f"{D.SURFACE_WAVE_SPEED_M_S:g}"),
         ("calibration", "draws", D.CALIBRATION_DRAWS, f"{D.CALIBRATION_DRAWS}"),
-        ("invert", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
+        ("invert mc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
+        ("invert mcmc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
+        ("invert mc", "draws", D.MC_DRAWS, "1e6"),
         ("ground", "nu", D.POISSON_RATIO, f"{D.POISSON_RATIO:g}"),
         ("ground", "radius", D.FOOT_DISK_RADIUS_M, f"{D.FOOT_DISK_RADIUS_M:g}"),
     ],
@@ -84,17 +89,17 @@ def test_command_line_defaults_and_help_come_from_the_same_constants(command, de
     assert f"default {shown}" in action.help
 
 
-def test_options_of_one_method_default_to_none_and_name_the_library_default():
-    """``invert`` options that only one method uses are None unless given, and their help
-    shows the library's value."""
-    p = _command("invert")
-    for dest, shown in [
-        ("draws", "1e6"),
-        ("radius", f"{D.FOOT_DISK_RADIUS_M:g}"),
-        ("sigma_dir", f"{D.SIGMA_DIRECTION_DEG:g}"),
-        ("kh_range", "1e4 1e7"),
-        ("c_range", "100 1e6"),
+def test_options_given_only_sometimes_default_to_none_and_name_the_library_default():
+    """Options refused unless another is given (``--sigma-dir`` without ``--directions``,
+    ``--radius`` without ``--parameters E_nu``) and the prior ranges are None unless given;
+    their help shows the library's value."""
+    for command, dest, shown in [
+        ("invert mcmc", "radius", f"{D.FOOT_DISK_RADIUS_M:g}"),
+        ("invert mc", "sigma_dir", f"{D.SIGMA_DIRECTION_DEG:g}"),
+        ("invert mc", "kh_range", "1e4 1e7"),
+        ("invert mcmc", "c_range", "100 1e6"),
     ]:
+        p = _command(command)
         assert p.get_default(dest) is None
         action = next(a for a in p._actions if a.dest == dest)
         assert f"default {shown}" in action.help, action.help
@@ -113,3 +118,14 @@ def test_priors_hold_every_presets_ground_with_room_to_spare():
     assert min(kh) / D.PRIOR_KH_G[0] >= 5 and D.PRIOR_KH_G[1] / max(finite) >= 5
     finite = [x for x in c_hi if np.isfinite(x)]
     assert min(c) / D.PRIOR_C_G[0] >= 5 and D.PRIOR_C_G[1] / max(finite) >= 5
+
+
+def test_library_defaults_that_are_paper_values_agree_with_the_report():
+    """The report's stored paper value (:mod:`seislvl.report.published`) and the library's
+    default are the same number: the 0.3 Hz of Sect. 3.4 and Eq. 18, the draws of Sect. 5.1.2
+    and of the Fig. 24 caption."""
+    from seislvl.report import published
+
+    assert float(published.RESONANCE_SIGMA.value) == D.SIGMA_FREQ_HZ
+    assert float(published.paper_value("inversion.draws").value) == D.MC_DRAWS
+    assert float(published.paper_value("calibration.draws").value) == D.CALIBRATION_DRAWS

@@ -41,11 +41,18 @@ def test_plane_wave_far_from_the_source_gives_c_within_2pct(far, band):
     assert fit.c_err_m_s < 0.02 * fit.c_m_s
 
 
-def test_feet_rotation_matches_obspy_array_rotation_strain(far):
-    """ObsPy's array_rotation_strain on the same three feet: within 1 % RMS."""
-    ours = rotation_from_feet(far, geometric_correction=False).rotation_rate
-    theirs = rotation_from_feet_obspy(far)
-    assert rms(theirs[:2] - ours[:2]) < 0.01 * rms(ours[:2])
+@pytest.mark.parametrize("azimuth", [180.0, 135.0])
+def test_feet_rotation_matches_obspy_array_rotation_strain(azimuth):
+    """ObsPy's array_rotation_strain (Spudich et al. 1995) on the same three feet gives the
+    same three rotation rates to round-off, as the README says: every component within 1e-12
+    of the rotation's RMS (a plane fit through three points is exact in both), on Rayleigh
+    waves from -X (one tilt only) and from 135 deg (both tilts)."""
+    rec = hp3_wavefield(distance_m=300.0, azimuth_deg=azimuth)
+    ours = rotation_from_feet(rec, geometric_correction=False).rotation_rate
+    theirs = rotation_from_feet_obspy(rec)
+    scale = rms(ours)
+    for k in range(3):
+        assert rms(theirs[k] - ours[k]) < 1e-12 * scale
 
 
 def test_near_source_bias_and_geometric_correction(near):
@@ -78,8 +85,8 @@ def test_near_source_bias_and_geometric_correction(near):
 def test_vertical_rotation_from_the_feet_on_a_plane_love_wave(azimuth):
     """All three rotations from the feet: the rotation about the vertical comes from the
     feet's horizontal motion, omega_z = (dv_y/dx - dv_x/dy) / 2, which for a plane Love wave
-    (10 Hz, 150 m/s) is -a_t / (2 c).  Within 5 % of that and equal to ObsPy's
-    array_rotation_strain (ts_w3) to round-off."""
+    (10 Hz, 150 m/s) is -a_t / (2 c).  Within 1.5 % of that (as the README states; 1.44 %
+    at azimuth 0) and equal to ObsPy's array_rotation_strain (ts_w3) to round-off."""
     rec = plane_love_wave(azimuth_deg=azimuth, phase_velocity=150.0, freq_hz=10.0)
     ours = rotation_from_feet(rec, geometric_correction=False).rotation_rate[2]
     theirs = rotation_from_feet_obspy(rec)[2]
@@ -88,7 +95,7 @@ def test_vertical_rotation_from_the_feet_on_a_plane_love_wave(azimuth):
     acc = np.gradient(np.gradient(rec.displacement[:, :2].mean(axis=0), axis=-1), axis=-1)
     a_t = t_hat @ acc * rec.fs_hz**2
     expected = -0.5 * a_t / 150.0
-    assert rms(ours - expected) < 0.05 * rms(expected)
+    assert rms(ours - expected) < 0.015 * rms(expected)
     assert rms(ours - theirs) < 1e-12 * rms(theirs)
 
 

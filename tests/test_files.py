@@ -4,6 +4,7 @@ import json
 
 import matplotlib.pyplot as plt
 import numpy as np
+import obspy
 import pytest
 
 from seislvl.errors import ConfigError, DataError
@@ -17,16 +18,12 @@ from seislvl.records import (
     write_lab_record,
 )
 
-obspy = pytest.importorskip("obspy")
-
 
 def test_long_records_read_window_by_window(tmp_path):
     """relative_transfer_from_files reads a record window by window from disk (bounded
     memory): its whole-record picks equal the in-memory estimate's within their
     uncertainty, the rotation is found as well, and a gap in one window flags only that
     window (the rest is picked) instead of aborting."""
-    import obspy
-
     from seislvl.records import relative_transfer_from_files, write_lab_record
 
     c = get_preset("fig13").config

@@ -58,8 +58,8 @@ def _number_cases() -> list[list[str]]:
     add(["tf"], "--fmax", NONFINITE + NEGATIVE + HUGE + ["0", "1e5"])
     add(["tf"], "--n", BAD_INTS + ["1", "0", "-1", "100000000", "1e9"])
     add(["tf", "--fmin", "10"], "--fmax", ["1", "10"])
-    add(["tf", "--n", "5"], "--output", ["nowhere", "1,2", "a,b,c", "nan,0,0x", ""])
-    add(["tf", "--n", "5"], "--output", ["nan,0,0", "0,inf,0", "1e308,0,0", "0,0,11"])
+    add(["tf", "--n", "5"], "--response", ["nowhere", "1,2", "a,b,c", "nan,0,0x", ""])
+    add(["tf", "--n", "5"], "--response", ["nan,0,0", "0,inf,0", "1e308,0,0", "0,0,11"])
     add(["tf"], "--input", ["foot4", "", "rigid2"])
     add(["level"], "--tilt-x", NONFINITE + ["20", "-16", "1e300"])
     add(["level", "--tilt-x", "1"], "--tilt-y", NONFINITE + ["16"])
@@ -68,13 +68,13 @@ def _number_cases() -> list[list[str]]:
             lengths = ["0.08", "0.09", "0.1"]
             lengths[k] = v
             cases.append(["tilt", *lengths])
-    add(["invert", "--fy", "46"], "--fx", NONFINITE + NEGATIVE + HUGE + ["0"])
-    add(["invert", "--fx", "45"], "--fy", NONFINITE + NEGATIVE + HUGE + ["0"])
-    add(["invert", *fx], "--sigma", NONFINITE + NEGATIVE + ["0", "1e300"])
-    add(["invert", *fx], "--draws", BAD_INTS + ["0", "-1", "1e12"])
-    add(["invert", *fx], "--seed", BAD_INTS + ["-1", "-99"])
-    add(["invert", *fx], "--radius", NONFINITE + NEGATIVE + ["0", "1e9"])
-    add(["invert", *fx], "--sigma-dir", ["0", "-1", "nan", "91"], ["--directions", "0", "90"])
+    add(["invert", "mc", "--fy", "46"], "--fx", NONFINITE + NEGATIVE + HUGE + ["0"])
+    add(["invert", "mc", "--fx", "45"], "--fy", NONFINITE + NEGATIVE + HUGE + ["0"])
+    add(["invert", "mc", *fx], "--sigma", NONFINITE + NEGATIVE + ["0", "1e300"])
+    add(["invert", "mc", *fx], "--draws", BAD_INTS + ["0", "-1", "1e12"])
+    add(["invert", "mc", *fx], "--seed", BAD_INTS + ["-1", "-99"])
+    add(["invert", "mc", *fx], "--radius", NONFINITE + NEGATIVE + ["0", "1e9"])
+    add(["invert", "mc", *fx], "--sigma-dir", ["0", "-1", "nan", "91"], ["--directions", "0", "90"])
     for opt in ("--kh-range", "--c-range", "--kv-range"):
         for lo, hi in [
             ("nan", "1e5"),
@@ -83,9 +83,9 @@ def _number_cases() -> list[list[str]]:
             ("-1", "1e5"),
             ("1e4", "1e13"),
         ]:
-            cases.append(["invert", *fx, opt, lo, hi])
+            cases.append(["invert", "mc", *fx, opt, lo, hi])
     for dx, dy in [("nan", "0"), ("0", "inf"), ("x", "0")]:
-        cases.append(["invert", *fx, "--directions", dx, dy])
+        cases.append(["invert", "mc", *fx, "--directions", dx, dy])
     add(["ground"], "--E", NONFINITE + NEGATIVE + ["0", "1e300"])
     add(["ground", "--E", "2e7"], "--nu", NONFINITE + ["0.5", "0.6", "-1", "-2"])
     add(["ground", "--E", "2e7"], "--radius", NONFINITE + NEGATIVE + ["0", "1e9"])
@@ -105,7 +105,7 @@ def _number_cases() -> list[list[str]]:
         cases.append(["resonance", "REC", "--band", lo, hi])
         cases.append(["rotation", "REC", "--band", lo, hi])
     add(["hp3", *out], "--distance", NONFINITE + NEGATIVE + ["0", "1e300", "0.01"])
-    add(["hp3", *out], "--azimuth", NONFINITE)
+    add(["hp3", *out], "--source-azimuth", NONFINITE)
     add(["hp3", *out], "--c", NONFINITE + NEGATIVE + ["0", "1e300"])
     add(["hp3", *out], "--seed", BAD_INTS + ["-1"])
     add(["rotation", "REC"], "--x-azimuth", NONFINITE)
@@ -135,13 +135,13 @@ def _set_cases() -> list[list[str]]:
         ["modes", "--preset", ""],
         ["modes", "--preset", "fig13", "--config", "C.toml"],
         ["tf", "--n", "5", "--set", "q=1e-308"],
-        ["invert", "--fx", "45", "--fy", "46", "--sigma-dir", "3"],
-        ["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--directions", "0", "90"],
-        ["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--per-foot"],
-        ["invert", "--fx", "45", "--fy", "46", "--kh-range", "1e7", "1e4"],
+        ["invert", "mc", "--fx", "45", "--fy", "46", "--sigma-dir", "3"],
+        ["invert", "mcmc", "--fx", "45", "--fy", "46", "--directions", "0", "90"],
+        ["invert", "mcmc", "--fx", "45", "--fy", "46", "--per-foot"],
+        ["invert", "mc", "--fx", "45", "--fy", "46", "--kh-range", "1e7", "1e4"],
         ["invert", "--fx", "45", "--fy", "46", "--method", "bogus"],
-        ["invert", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"],
-        ["invert", "--fx", "45", "--fy", "46", "--method", "mcmc", "--plot", "p.png"],
+        ["invert", "mc", "--fx", "45", "--fy", "46", "--per-foot", "--plot", "p.png"],
+        ["invert", "mcmc", "--fx", "45", "--fy", "46", "--plot", "p.png"],
         ["ground"],
         ["ground", "--rho", "1300"],
         ["bogus"],
@@ -222,7 +222,7 @@ def _output_cases() -> list[list[str]]:
     for p in bad_plots:
         cases.append(["sweep", "kh_g", "--n", "3", "--plot", p.replace(".out", ".png")])
         cases.append(["tf", "--n", "5", "--plot", p.replace(".out", ".png")])
-        invert = ["invert", "--fx", "45", "--fy", "46", "--draws", "100", "--quiet"]
+        invert = ["invert", "mc", "--fx", "45", "--fy", "46", "--draws", "100", "--quiet"]
         cases.append([*invert, "--plot", p.replace(".out", ".png")])
         cases.append(["calibration", "--draws", "2", "--plot", p.replace(".out", ".png")])
         cases.append(["rotation", "REC", "--plot", p.replace(".out", ".png")])
@@ -321,7 +321,7 @@ def test_number_errors_name_option_value_and_range(capsys):
     assert "--hours" in err and "GiB" in err and "1000" in err
     code, _, err = _run(capsys, ["modes", "--set", "kh_g=1e308"])
     assert "kh_g[0]" in err and "1e+12" in err and "rigid" in err
-    code, _, err = _run(capsys, ["invert", "--fx", "45", "--fy", "45", "--seed", "-1"])
+    code, _, err = _run(capsys, ["invert", "mc", "--fx", "45", "--fy", "45", "--seed", "-1"])
     assert "--seed" in err and "'-1'" in err and ">= 0" in err
 
 
@@ -340,9 +340,9 @@ def test_number_errors_name_option_value_and_range(capsys):
         ["level", "--tilt-x", "-15", "--tilt-y", "0", "--json"],
         ["tilt", "0.0755", "0.1345", "0.0755", "--json"],
         ["ground", "--E", "1e13", "--nu", "-0.99", "--radius", "1", "--json"],
-        ["invert", "--fx", "45", "--fy", "46", "--draws", "1", "--seed", "9223372036854775807",
-         "--quiet", "--json"],
-        ["invert", "--fx", "45", "--fy", "46", "--draws", "1e3", "--quiet", "--json"],
+        ["invert", "mc", "--fx", "45", "--fy", "46", "--draws", "1",
+         "--seed", "9223372036854775807", "--quiet", "--json"],
+        ["invert", "mc", "--fx", "45", "--fy", "46", "--draws", "1e3", "--quiet", "--json"],
     ],
 )  # fmt: skip
 def test_edge_values_that_are_valid_give_strict_json(capsys, argv):
@@ -365,8 +365,8 @@ def test_all_rigid_is_the_rigid_ground_motion(capsys):
 
 _POSITIVE_OPTIONS = [
     (["tf"], "--fmax"),
-    (["invert", "--fx", "45"], "--fy"),
-    (["invert", "--fx", "45", "--fy", "46"], "--sigma"),
+    (["invert", "mc", "--fx", "45"], "--fy"),
+    (["invert", "mc", "--fx", "45", "--fy", "46"], "--sigma"),
     (["ground"], "--E"),
     (["synth-noise", "-o", "x"], "--hours"),
     (["synth-noise", "-o", "x"], "--fs"),

@@ -11,29 +11,55 @@ from seislvl.ground import (
     youngs_modulus_from_p_modulus_relation,
     youngs_modulus_from_vs,
 )
+from seislvl.report.published import as_printed, paper_value
+
+#: Sect. 5.1.1's inputs of Eq. 17, as the report reads them from the one store of paper values.
+NU = float(paper_value("poulos_davis.nu").value)
+RADIUS_M = float(paper_value("poulos_davis.radius").value) / 100.0  # printed in cm
+RHO = np.array(paper_value("poulos_davis.density").value)
+SPEED = np.array(paper_value("poulos_davis.speed").value)
+E_PAPER_PA = np.array(paper_value("poulos_davis.youngs_modulus").value) * 1e6  # printed in MPa
 
 
-def test_ratio_is_1548_for_3cm_and_nu_0p22():
-    assert stiffness_ratio(0.22, radius_m=0.03) == pytest.approx(1548, abs=0.5)
-    p = plate_stiffness(2e7, 0.22)
-    assert p.kh_n_m / p.c_n_m_rad == pytest.approx(stiffness_ratio(0.22))
+def test_ratio_is_the_papers_1548_for_3cm_and_nu_0p22():
+    """Eq. 17: k_h / C = 12 (1 - nu)^2 / ((7 - 8 nu) a^2), "about 1548 rad/m^2" for a = 3 cm
+    and nu = 0.22 (Sect. 5.1.1), within the printed precision."""
+    ratio = paper_value("poulos_davis.ratio")
+    assert ratio.agrees(stiffness_ratio(NU, radius_m=RADIUS_M))
+    p = plate_stiffness(2e7, NU, radius_m=RADIUS_M)
+    assert p.kh_n_m / p.c_n_m_rad == pytest.approx(stiffness_ratio(NU, radius_m=RADIUS_M))
 
 
 def test_paper_E_range_comes_from_the_p_modulus_relation():
-    """13.8-35.3 MPa from rho 1300-1500 kg/m^3 and 110-164 m/s needs
-    E = rho V^2 (1+nu)(1-2nu)/(1-nu); the shear-wave relation gives 38-98 MPa."""
-    e = youngs_modulus_from_p_modulus_relation([1300, 1500], [110, 164], 0.22)
-    assert e / 1e6 == pytest.approx([13.8, 35.3], abs=0.05)
-    e_s = youngs_modulus_from_vs([1300, 1500], [110, 164], 0.22)
-    assert e_s / 1e6 == pytest.approx([38.4, 98.4], abs=0.05)
+    """The paper's 13.8-35.3 MPa from rho 1300-1500 kg/m^3 and 110-164 m/s (Sect. 5.1.1)
+    needs E = rho V^2 (1+nu)(1-2nu)/(1-nu); the shear-wave relation the paper's words name
+    gives 2 (1 - nu) / (1 - 2 nu) = 2.79 times more, 38-98 MPa, which does not agree."""
+    paper = paper_value("poulos_davis.youngs_modulus")
+    e = youngs_modulus_from_p_modulus_relation(RHO, SPEED, NU) / 1e6
+    assert paper.agrees(tuple(e))
+    e_s = youngs_modulus_from_vs(RHO, SPEED, NU) / 1e6
+    assert not paper.agrees(tuple(e_s))
+    assert e_s / e == pytest.approx(2 * (1 - NU) / (1 - 2 * NU), rel=1e-12)
 
 
-def test_paper_kh_and_c_ranges():
-    """With a = 3 cm and nu = 0.22: kh_g 8e5-2e6 N/m and C_g 5e2-1.4e3 N m/rad (printed to
-    one or two digits)."""
-    p = plate_stiffness(np.array([13.8e6, 35.3e6]), 0.22, radius_m=0.03)
-    assert p.kh_n_m == pytest.approx([8e5, 2e6], rel=0.05)
-    assert p.c_n_m_rad == pytest.approx([5e2, 1.4e3], rel=0.06)
+def test_paper_kh_and_c_ranges_as_the_report_compares_them():
+    """Eq. 17 with E from the paper's density and wave speed (13.8-35.3 MPa, Sect. 5.1.1),
+    a = 3 cm, nu = 0.22, as the report computes it: kh_g 8.1e5-2.1e6 N/m agrees with the
+    printed 8e5-2e6.  C_g is 521-1337 N m/rad: the lower end agrees with 5e2, the upper differs
+    from 1.4e3 by more than its printed precision (+-50), and the report marks the range
+    "differs".  The reason it gives: the paper's own printed upper E, 35.3 MPa, gives a C_g
+    (1335 N m/rad) that prints as 1.3e3, not 1.4e3 (a rounding in the paper)."""
+    e = youngs_modulus_from_p_modulus_relation(RHO, SPEED, NU)
+    p = plate_stiffness(e, NU, radius_m=RADIUS_M)
+    assert paper_value("poulos_davis.kh_g").agrees(tuple(p.kh_n_m))
+    c_paper = paper_value("poulos_davis.c_g")
+    assert not c_paper.agrees(tuple(p.c_n_m_rad))
+    (lo, hi), (tol_lo, tol_hi) = c_paper.value, c_paper.tolerance
+    assert abs(p.c_n_m_rad[0] - lo) <= tol_lo
+    assert abs(p.c_n_m_rad[1] - hi) > tol_hi
+    from_printed_e = plate_stiffness(E_PAPER_PA[1], NU, radius_m=RADIUS_M).c_n_m_rad
+    assert as_printed(float(from_printed_e), c_paper.printed_parts[1]) == "1.3e3"
+    assert not c_paper.agrees((lo, float(from_printed_e)))
 
 
 @pytest.mark.parametrize("nu", [0.0, 0.1, 0.22, 0.35, 0.49])
@@ -44,9 +70,38 @@ def test_inverse_round_trip(nu):
     assert m.youngs_modulus_pa == pytest.approx(3e7, rel=1e-9)
 
 
-def test_vertical_stiffness_and_inverse_without_solution():
-    p = plate_stiffness(1e7, 0.25, radius_m=0.03)
-    assert p.kv_n_m == pytest.approx(2 * 1e7 * 0.03 / (1 - 0.25**2))
+def test_stiffnesses_are_the_rigid_disk_results_in_shear_modulus_form():
+    """Cross-check of Eq. 17 (and of the vertical stiffness, which the paper does not print)
+    against the rigid circular foundation on a half-space in its shear-modulus form
+    (Poulos & Davis 1974; e.g. Richart, Hall & Woods 1970): vertical 4 G a / (1 - nu), sliding
+    32 (1 - nu) G a / (7 - 8 nu), rocking 8 G a^3 / (3 (1 - nu)), with G = E / (2 (1 + nu))."""
+    e, a = 3.0e7, 0.03
+    for nu in (0.0, 0.22, 0.45):
+        g = e / (2 * (1 + nu))
+        p = plate_stiffness(e, nu, radius_m=a)
+        assert p.kv_n_m == pytest.approx(4 * g * a / (1 - nu), rel=1e-12)
+        assert p.kh_n_m == pytest.approx(32 * (1 - nu) * g * a / (7 - 8 * nu), rel=1e-12)
+        assert p.c_n_m_rad == pytest.approx(8 * g * a**3 / (3 * (1 - nu)), rel=1e-12)
+
+
+def test_stiffnesses_scale_as_an_elastic_half_space():
+    """Dimensional analysis of a rigid disk on a linear half-space: every translational
+    stiffness is E a times a function of nu, the rocking one E a^3 times one; rocking over
+    vertical is then a pure geometric factor, 2 a^2 / 3, whatever E and nu."""
+    base = plate_stiffness(1e7, 0.3, radius_m=0.02)
+    twice_e = plate_stiffness(2e7, 0.3, radius_m=0.02)
+    twice_a = plate_stiffness(1e7, 0.3, radius_m=0.04)
+    for name in ("kh_n_m", "kv_n_m", "c_n_m_rad"):
+        assert getattr(twice_e, name) == pytest.approx(2 * getattr(base, name), rel=1e-12)
+    assert twice_a.kh_n_m == pytest.approx(2 * base.kh_n_m, rel=1e-12)
+    assert twice_a.kv_n_m == pytest.approx(2 * base.kv_n_m, rel=1e-12)
+    assert twice_a.c_n_m_rad == pytest.approx(8 * base.c_n_m_rad, rel=1e-12)
+    for nu in (0.0, 0.25, 0.49):
+        p = plate_stiffness(5e6, nu, radius_m=0.03)
+        assert p.c_n_m_rad / p.kv_n_m == pytest.approx(2 * 0.03**2 / 3, rel=1e-12)
+
+
+def test_inverse_without_solution():
     with pytest.raises(ConfigError, match="no elastic half-space"):
         moduli_from_plate(3.15e5, 3.7e4)  # the Fig. 13 fit: ratio 0.008, far from 1-1.71
 

@@ -46,3 +46,20 @@ def test_result_protocol(fig13):
     ax = m.plot()
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("log10_kh_g", "log10_c_g")
     plt.close(ax.figure)
+
+
+@pytest.mark.parametrize("parameters", ["kh_c", "E_nu"])
+def test_mcmc_chains_follow_the_seed(fig13, parameters):
+    """The seed fixes the whole chain (Sect. 5.1.2 sampling; README: "the same seed gives the
+    same draws"): the walkers' start and emcee's stretch moves both come from it, so the same
+    seed gives identical samples and log-probabilities, and another seed other ones."""
+    kw = {"parameters": parameters, "n_walkers": 8, "n_steps": 30, "burn": 10, "progress": False}
+    a = mcmc(fig13, (45.4, 45.4), seed=7, **kw)
+    b = mcmc(fig13, (45.4, 45.4), seed=7, **kw)
+    c = mcmc(fig13, (45.4, 45.4), seed=8, **kw)
+    assert np.array_equal(a.samples, b.samples) and np.array_equal(a.log_prob, b.log_prob)
+    assert a.acceptance_fraction == b.acceptance_fraction
+    for k in a.derived:
+        assert np.array_equal(a.derived[k], b.derived[k])
+    assert a.samples.shape == c.samples.shape
+    assert not np.any(np.all(a.samples == c.samples, axis=1))  # no sample shared

@@ -16,6 +16,7 @@ from seislvl.model import (
     stiffness_matrix,
     sweep,
 )
+from seislvl.report.published import table1_value
 
 ISOTROPIC = ((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108))
 
@@ -141,23 +142,36 @@ def test_to_dict_is_json_ready(fig13):
     json.dumps(d, allow_nan=False)
 
 
+def _against_table1(name):
+    """The preset's pair and Table 1's published values of its row, both sorted low/high, as
+    the report compares them (``seislvl.report.published.table1_value``: the printed value
+    with the 0.3 Hz measurement uncertainty of Sect. 3.4)."""
+    preset = get_preset(name)
+    row = preset.measured
+    cols = sorted(("fx_hz", "fy_hz"), key=lambda c: getattr(row, c))
+    paper = [table1_value(row.number, c) for c in cols]
+    return paper, eigenmodes(preset.config).horizontal_frequencies_hz
+
+
 def test_fig13_published_fit_against_table1_row1():
     """Fig. 13 fit (Q = 33, kh_g = 3.15e5 N/m, C_g = 3.7e4 N m/rad) against the measured
-    45.4/45.4 Hz of Table 1 row 1.  The model gives 45.17/45.19 Hz, 0.5 % low, with the two
-    quantities the paper does not give at their defaults (CoG in the attachment plane,
-    kv_g = 1e6 N/m); a CoG 3 cm above the plane would give 48.4/49.6 Hz at this kv_g (veering
-    with rocking) and 44.76 Hz at 1e7 N/m.  The tolerance, 2 %, covers those assumptions; the
-    paper's 0.3 Hz measurement scatter is 0.7 %."""
-    f = eigenmodes(get_preset("fig13").config).horizontal_frequencies_hz
-    assert f == pytest.approx([45.4, 45.4], rel=0.02)
+    45.4/45.4 Hz of Table 1 row 1: the model's 45.17/45.19 Hz (0.5 % low) agree within the
+    paper's 0.3 Hz measurement uncertainty (Sect. 3.4), with the two quantities the paper
+    does not give at their defaults (CoG in the attachment plane, kv_g = 1e6 N/m); a CoG 3 cm
+    above the plane would give 48.4/49.6 Hz at this kv_g (veering with rocking) and 44.76 Hz
+    at 1e7 N/m."""
+    paper, f = _against_table1("fig13")
+    assert [p.value for p in paper] == [45.4, 45.4]
+    assert all(p.agrees(float(x)) for p, x in zip(paper, f, strict=True))
 
 
 def test_fig15_published_fit_against_table1_row6():
-    """Fig. 15 fit (Q = 40, kh_g = 2.9e5 N/m, C_g = 1.72e4 N m/rad) against 40.2/40.1 Hz
-    (Table 1 row 6, measured on the SP axes).  The model gives 40.21/40.21 Hz (within
-    0.3 %)."""
-    f = eigenmodes(get_preset("fig15").config).horizontal_frequencies_hz
-    assert f == pytest.approx([40.1, 40.2], rel=0.01)
+    """Fig. 15 fit (Q = 40, kh_g = 2.9e5 N/m, C_g = 1.72e4 N m/rad) against 40.1/40.2 Hz
+    (Table 1 row 6, measured on the SP axes): the model's 40.21/40.21 Hz agree within the
+    0.3 Hz measurement uncertainty (Sect. 3.4)."""
+    paper, f = _against_table1("fig15")
+    assert [p.value for p in paper] == [40.1, 40.2]
+    assert all(p.agrees(float(x)) for p, x in zip(paper, f, strict=True))
 
 
 def test_fig14_published_fit_disagrees_with_table1_row5():
@@ -173,8 +187,10 @@ def test_fig14_published_fit_disagrees_with_table1_row5():
     import itertools
 
     c = get_preset("fig14").config
-    f = eigenmodes(c).horizontal_frequencies_hz
-    assert 27.0 < f[0] < 29.0 and 33.0 < f[1] < 35.0 < 36.1
+    paper, f = _against_table1("fig14")
+    assert [p.value for p in paper] == [36.1, 37.6]
+    assert not any(p.agrees(float(x)) for p, x in zip(paper, f, strict=True))
+    assert 27.0 < f[0] < 29.0 and 33.0 < f[1] < 35.0
     best_low = max(
         eigenmodes(
             dataclasses.replace(
@@ -183,7 +199,7 @@ def test_fig14_published_fit_disagrees_with_table1_row5():
         ).horizontal_frequencies_hz[0]
         for p in itertools.permutations(range(3))
     )
-    assert best_low < 30.0 < 36.1
+    assert best_low < 30.0 and not paper[0].agrees(best_low)
 
 
 def test_only_two_modes_below_50hz_needs_stiff_vertical_ground():

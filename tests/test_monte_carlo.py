@@ -91,7 +91,9 @@ def test_dask_local_cluster_gives_the_in_process_result(fig13):
     chi2 agrees to 1e-12 relative: bit for bit when both sides load the compiled kernel from
     Numba's cache; the process that compiles it first runs its own fresh compilation, which
     may round the last bit differently (seen on a clean install)."""
-    pytest.importorskip("distributed")
+    from conftest import require
+
+    require("distributed")
     kw = {"draws": 40_000, "seed": 9, "chunk_size": 10_000, "progress": False}
     local = monte_carlo(fig13, (45.4, 45.4), **kw)
     remote = monte_carlo(fig13, (45.4, 45.4), dask="local:2", **kw)
@@ -200,3 +202,20 @@ def test_curve_check_refuses_per_foot_runs(fig13):
     r = monte_carlo(fig13, (45.0, 46.0), draws=2000, per_foot=True, progress=False)
     with pytest.raises(ConfigError, match="shared ground parameters"):
         r.curve_check()
+
+
+def test_the_text_and_json_state_the_limits_the_run_used(fig13):
+    """The keep limit and the acceptance width are the run's own, in the text and the JSON
+    (a far-off datum keeps nothing: the text names the limit that was used)."""
+    import scipy.stats
+
+    from seislvl.ground import DELTA_CHI2_95, KEEP_CHI2
+
+    assert DELTA_CHI2_95 == scipy.stats.chi2.ppf(0.95, 2)
+    r = monte_carlo(fig13, (200.0, 201.0), draws=2_000, seed=0, keep_chi2=7.5, progress=False)
+    assert r.chi2.size == 0 and "keep limit of 7.5" in r.format_text()
+    d = r.to_dict()
+    assert d["keep_chi2"] == 7.5 and d["delta_chi2"] == DELTA_CHI2_95
+    r = monte_carlo(fig13, (45.4, 45.4), draws=2_000, seed=0, progress=False)
+    assert r.keep_chi2 == KEEP_CHI2 and np.all(r.chi2 <= KEEP_CHI2)
+    assert r.fit_limit == scipy.stats.chi2.ppf(0.95, 2)

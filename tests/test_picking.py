@@ -36,17 +36,19 @@ def quarter13():
 @pytest.mark.parametrize("which", ["hour13", "hour14"])
 def test_end_to_end_recovers_model_frequencies_rotation_and_psd_picks(which, request):
     """One synthetic hour (200 sps): the two resonances within 0.3 Hz of the model's, the
-    test sensor's rotation within 1 degree, and the PSD-only picks (no reference) within
-    0.3 Hz of the transfer-function picks (the paper's Fig. 8 agreement)."""
+    test sensor's rotation within 0.004 degree (the README's claim for one hour), and the
+    PSD-only picks (no reference) within the paper's largest PSD-transfer deviation of the
+    transfer-function picks (0.3 Hz, Sect. 3.4, Fig. 8)."""
     rec = request.getfixturevalue(which)
     tf, angle = relative_transfer(rec.test, rec.reference)
     picks = pick_from_transfer(tf)
     model = eigenmodes(rec.config).horizontal_frequencies_hz
     assert picks.freq_hz == pytest.approx(model, abs=0.3)
-    assert angle == pytest.approx(rec.rotation_deg, abs=1.0)
+    assert angle == pytest.approx(rec.rotation_deg, abs=0.004)  # README: "to 0.004 degree"
     psd = pick_from_psd(rec.test)
     fig8 = float(paper_value("fig8.psd_minus_tf_max_hz").value)  # the paper's largest, 0.3 Hz
     assert np.all(np.abs(psd.freq_hz - picks.freq_hz) <= fig8)
+    assert np.all(np.abs(psd.freq_hz - picks.freq_hz) <= 0.1)  # README: "within 0.1 Hz"
     assert np.all(tf.coherence[:2, (tf.freq_hz > 1) & (tf.freq_hz < 20)] > 0.95)
 
 

@@ -10,8 +10,6 @@ import pytest
 from seislvl.model import get_preset
 from seislvl.records import pick_from_transfer, relative_transfer, synthetic_lab_record
 
-obspy = pytest.importorskip("obspy")
-
 
 @pytest.fixture(scope="module")
 def hour13():
@@ -49,7 +47,8 @@ def test_alignment_is_the_synthetic_rotation_in_the_frames_convention(hour13):
     below the resonances is large."""
     tf, angle = relative_transfer(hour13.test, hour13.reference)
     raw, zero = relative_transfer(hour13.test, hour13.reference, align=False)
-    assert zero == 0.0 and angle == pytest.approx(12.0, abs=0.05)
+    # README (Checks): one synthetic hour finds the rotation "to 0.004 degree"
+    assert zero == 0.0 and angle == pytest.approx(12.0, abs=0.004)
     low = (tf.freq_hz > 2) & (tf.freq_hz < 15)
     assert np.abs(tf.h1[0, 1, low]).max() < 0.02
     assert np.median(np.abs(raw.h1[0, 1, low])) == pytest.approx(np.sin(np.radians(12)), rel=0.05)

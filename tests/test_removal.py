@@ -1,14 +1,13 @@
 """The LVL applied to and removed from records in the frequency domain."""
 
 import numpy as np
+import obspy
 import pytest
 import scipy.signal
 
 from seislvl.errors import ConfigError
 from seislvl.model import eigenmodes
 from seislvl.response import apply_lvl_response, channel_lvl_response, remove_lvl_response
-
-obspy = pytest.importorskip("obspy")
 
 
 def test_remove_lvl_response_round_trip(fig13):

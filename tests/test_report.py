@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from seislvl.cli import main
-from seislvl.model import TABLE1, get_preset
+from seislvl.model import TABLE1, get_preset, validation_ladder
+from seislvl.report.published import ladder_value, paper_value, table1_value
 
 
 @pytest.fixture(scope="module")
@@ -51,20 +52,23 @@ def test_results_json_pairs_paper_and_model(report):
     res = json.loads((report / "results.json").read_text())
     rows = {r["row"]: r for r in res["table1"]}
     assert set(rows) == {1, 2, 3, 4, 5, 6}
-    for r in rows.values():
-        assert abs(r["tilt_x_deg"]["model"] - r["tilt_x_deg"]["paper"]) < 0.2
+    for n, r in rows.items():
+        for col in ("tilt_x_deg", "tilt_y_deg"):
+            assert r[col]["paper"] == table1_value(n, col).value
+            assert table1_value(n, col).agrees(r[col]["model"])
     assert rows[1]["measured_hz"] == [45.4, 45.4]
-    assert rows[1]["model_hz"][0] == pytest.approx(45.4, rel=0.02)
+    assert table1_value(1, "fx_hz").agrees(rows[1]["model_hz"][0])
     ladder = {s["step"]: s for s in res["ladder"]}
-    assert ladder["b"]["paper_hz"] == 119.7
-    assert ladder["b"]["model_vertical_hz"] == pytest.approx(119.7, abs=0.05)
-    assert res["ladder_step_c_massless_legs_hz"] == pytest.approx(104.9, abs=0.05)
+    steps = {s.key: s for s in validation_ladder()}
+    assert ladder["b"]["paper_hz"] == ladder_value(steps["b"]).value
+    assert ladder_value(steps["b"]).agrees(ladder["b"]["model_vertical_hz"])
+    assert ladder_value(steps["c"]).agrees(res["ladder_step_c_massless_legs_hz"])
     assert res["two_modes_below_50hz_kv_g_range"]["fig13"]["lower_n_m"] > 1e6
     assert len(res["fig11"]["frequencies_hz"]) == 21
     assert set(res["fig16"]) == {"kh_g", "kv_g", "c_g"}
     tf = res["transfer_functions"]
-    assert tf["fig13"]["peak_hz"][0] == pytest.approx(45.4, rel=0.02)
-    assert tf["fig15"]["peak_hz"][0] == pytest.approx(40.2, rel=0.01)
+    assert table1_value(1, "fx_hz").agrees(tf["fig13"]["peak_hz"][0])
+    assert table1_value(6, "fx_hz").agrees(tf["fig15"]["peak_hz"][0])
     assert res["transfer_matrix"]["default layout"]["vbb_translation_cond"] < 1.5
     inv = {e["row"]: e for e in res["table1_inversions"]}
     assert inv[1]["kv_g_fixed"]["chi2_min"] < 1 and inv[6]["kv_g_fixed"]["chi2_min"] < 1
@@ -74,8 +78,9 @@ def test_results_json_pairs_paper_and_model(report):
     assert all(e["kv_g_free"]["chi2_min"] < 5.99 for e in inv.values())
     assert all(e["kv_g_fixed"]["chi2_min"] < 5.99 for e in inv.values())
     assert abs(inv[1]["published_fit"]["trade_off_residual"]) < 0.1
-    assert res["poulos_davis"]["ratio"] == pytest.approx(1548, abs=1)
-    assert res["resonance_measurement"]["max_abs_diff_hz"] < 0.3
+    assert paper_value("poulos_davis.ratio").agrees(res["poulos_davis"]["ratio"])
+    fig8 = float(paper_value("fig8.psd_minus_tf_max_hz").value)  # Sect. 3.4: at most 0.3 Hz
+    assert res["resonance_measurement"]["max_abs_diff_hz"] <= fig8
     assert (report / "fig8_psd_vs_tf.png").exists()
     pv = res["phase_velocity"]["10-20 Hz"]
     assert pv["plane wave, 300 m"] == pytest.approx(150, rel=0.02)
@@ -175,6 +180,12 @@ def test_every_difference_has_its_reason(report):
         assert (c["status"] == "differs") == bool(c["explanation"])
     fig14 = [c for c in comps if "fig14" in c["quantity"]]
     assert fig14 and all(c["status"] == "differs" and "leg 3" in c["explanation"] for c in fig14)
+    # Sect. 5.1.1's C_g range: differs at its upper end, for the reason tests/test_ground.py
+    # asserts on the library (the printed upper E gives a C_g that prints as 1.3e3)
+    (cg,) = [c for c in comps if c["quantity"] == "C_g range"]
+    assert cg["status"] == "differs" and "1.3e3" in cg["explanation"]
+    (kh,) = [c for c in comps if c["quantity"] == "kh_g range"]
+    assert kh["status"] == "agrees"
     fits = [c for c in comps if "(fig13)" in c["quantity"] or "(fig15)" in c["quantity"]]
     assert len(fits) == 4 and all(c["status"] == "agrees" for c in fits)
     for c in res["checks"]:
@@ -241,7 +252,9 @@ def test_calibration_acceleration_is_compared_band_by_band(report):
     ]
     for c, band in zip(acc, ("10-20 Hz", "30-40 Hz"), strict=True):
         assert c["model"] == pytest.approx(100 * summ[band][0])
-        assert c["status"] == "differs" and abs(c["model"] - 0.35) > 0.005
+        paper = paper_value("calibration.acceleration")
+        assert c["paper"]["value"] == paper.value and c["paper"]["tolerance"] == paper.tolerance
+        assert c["status"] == "differs" and not paper.agrees(c["model"])
         assert f"in {band}, the error is {c['model']:.2f} %" in c["explanation"]
     assert acc[0]["explanation"] != acc[1]["explanation"]
     html = (report / "index.html").read_text()

@@ -7,15 +7,19 @@ from seislvl.data import DataDir
 from seislvl.report import Context, PaperValue, SectionResult, Settings, statement
 
 
-def test_comparisons_keep_the_explanation_only_where_they_differ():
+def test_comparisons_build_the_explanation_only_where_they_differ():
     sec = SectionResult("s", "S")
     v = PaperValue("x", "45.4", "Hz", "Table 1")
-    ok = sec.compare("a", v, 45.41, "not needed")
-    bad = sec.compare("b", v, 40.0, "the reason")
+
+    def never() -> str:
+        raise AssertionError("an agreement builds no explanation")
+
+    ok = sec.compare("a", v, 45.41, never)
+    bad = sec.compare("b", v, 40.0, lambda: "the model's mode is at 40.0 Hz")
     silent = sec.compare("c", v, 40.0)
     assert ok.status == "agrees" and ok.explanation == "" and not ok.unexplained
-    assert bad.status == "differs" and bad.explanation == "the reason" and not bad.unexplained
-    assert silent.unexplained
+    assert bad.status == "differs" and bad.explanation == "the model's mode is at 40.0 Hz"
+    assert not bad.unexplained and silent.unexplained
     assert bad.relative_percent == (40.0 - 45.4) / 45.4 * 100
     d = bad.to_dict()
     assert d["status"] == "differs" and d["paper"]["source"] == "Table 1"
@@ -24,8 +28,8 @@ def test_comparisons_keep_the_explanation_only_where_they_differ():
 
 def test_checks_and_blocks():
     sec = SectionResult("s", "S")
-    c = sec.check(statement("sect6.decimation"), True, "numbers", "ignored")
-    n = sec.check(statement("sect51.two_modes"), False, "4 modes", "")
+    c = sec.check(statement("sect6.decimation"), True, "numbers", lambda: "not built: 1.0")
+    n = sec.check(statement("sect51.two_modes"), False, "4 modes")
     assert c.status == "holds" and c.explanation == "" and n.unexplained
     sec.text("p")
     sec.table(["a"], [[1.0]])

@@ -36,24 +36,96 @@ def test_pure_translation_reads_the_axis_projection():
         assert np.allclose(t[k, 3:, 0], np.cross(s.position_m, s.axis))
 
 
-def test_vbb_rotation_terms_of_eq31():
-    """The inertial term kappa D is constant, the gravity term falls as 1/f^2; at 10 Hz and
-    c = 150 m/s the inertial term is about 2 % of the acceleration (Appendix)."""
-    on, off = default_layout(), dataclasses.replace(default_layout(), rotation_sensitivity=False)
+#: The VBB pendulum of the Appendix (below Eq. 31): J about the pivot, mobile mass m, pivot
+#: to centre of gravity D.
+VBB_J_KG_M2, VBB_M_KG, VBB_D_M = 2.56e-4, 0.190, 0.0256
+
+
+def _about_line(axis, point):
+    """Rigid-body input (a at the CoG, alpha) of a unit angular acceleration about the line
+    through ``point`` along ``axis``: every point x accelerates by alpha x (x - point)."""
+    alpha = np.asarray(axis, dtype=float)
+    return np.concatenate([np.cross(alpha, -np.asarray(point, dtype=float)), alpha])
+
+
+def test_vbb_rotation_response_is_that_of_a_physical_pendulum():
+    """Eq. 31's inertial terms against the mechanics of a rigid pendulum (Appendix), gravity
+    off: turned about its own pivot line a pendulum reads J / (m D) per unit angular
+    acceleration (52.6 mm from the Appendix's J, m and D); turned about the parallel line
+    through its centre of percussion, J / (m D) from the pivot along the arm, it reads
+    nothing; about the line through its centre of gravity, only the non-point term
+    (J - m D^2) / (m D) remains.  A point mass at the centre of gravity (Eq. 31's terms off)
+    reads the acceleration of its position only: D, D - J / (m D) and 0."""
+    j, m, d = VBB_J_KG_M2, VBB_M_KG, VBB_D_M
+    on = dataclasses.replace(default_layout(), gravity_m_s2=0.0)
+    off = dataclasses.replace(on, rotation_sensitivity=False)
+    t_on, t_off = transfer_matrix(on, [10.0])[..., 0], transfer_matrix(off, [10.0])[..., 0]
+    vbbs = [k for k, s in enumerate(on.sensors) if s.is_pendulum]
+    assert len(vbbs) == 3
+    for k in vbbs:
+        s = on.sensors[k]
+        g_point = np.array(s.position_m)
+        pivot_point = g_point - s.arm_m * s.arm
+        percussion = pivot_point + j / (m * d) * s.arm
+        cases = ((pivot_point, j / (m * d), d), (percussion, 0.0, d - j / (m * d)),
+                 (g_point, (j - m * d * d) / (m * d), 0.0))  # fmt: skip
+        for point, pendulum, point_mass in cases:
+            x = _about_line(s.pivot, point)
+            assert t_on[k] @ x == pytest.approx(pendulum, abs=1e-12)
+            assert t_off[k] @ x == pytest.approx(point_mass, abs=1e-12)
+    assert np.allclose(t_on[3:], t_off[3:])  # the SPs have no rotation sensitivity (Table 3)
+
+
+def test_vbb_gravity_term_is_the_tilt_of_gravity_on_the_axis():
+    """Eq. 31's last term, -g0 cos(alpha) Omega_F, computed another way: a tilt theta about
+    any horizontal axis turns the sensing axis n, and the specific force along it changes by
+    g up . (R(theta) n - n), found here by turning n with SciPy; a harmonic tilt is
+    theta = -alpha / omega^2, so the term falls as 1/f^2 (VBB rows only, as in the
+    Appendix)."""
+    from scipy.spatial.transform import Rotation
+
+    lay = default_layout()
+    g = lay.gravity_m_s2
     f = np.array([1.0, 10.0, 100.0])
-    d = transfer_matrix(on, f) - transfer_matrix(off, f)
-    u = on.sensors[0]
-    inertial = u.inertia_ratio * u.arm_m * u.pivot
-    gravity = 3.721 * math.cos(math.radians(30)) / (2 * np.pi * f) ** 2
-    for j in range(3):
-        assert np.allclose(d[0, 3 + j], inertial[j] + gravity * u.pivot[j], atol=1e-15)
-    assert np.allclose(d[3:], 0.0)
-    omega, c = 2 * np.pi * 10, 150.0
-    ratio = u.arm_m * omega / (c * math.sin(math.radians(30)))
-    assert ratio == pytest.approx(0.02, abs=0.002)
+    diff = transfer_matrix(lay, f) - transfer_matrix(dataclasses.replace(lay, gravity_m_s2=0.0), f)
+    up = np.array([0.0, 0.0, 1.0])
+    h = 1e-6
+    for k, s in enumerate(lay.sensors):
+        if not s.is_pendulum:
+            assert np.all(diff[k] == 0.0)
+            continue
+        n = np.array(s.axis)
+        for j, e in enumerate(np.eye(3)):
+            turned = [Rotation.from_rotvec(sign * h * e).apply(n) for sign in (1, -1)]
+            dg = g * up @ (turned[0] - turned[1]) / (2 * h)  # per radian of tilt
+            expected = -dg / (2 * np.pi * f) ** 2
+            assert diff[k, 3 + j] == pytest.approx(expected, abs=1e-9 * g)
+        assert np.all(diff[k, :3] == 0.0)
+
+
+def test_vbb_rotation_terms_are_the_papers_numbers():
+    """Appendix: "(J - mD^2)/(mD^2) is about 1.06" from J = 2.56e-4 kg m^2, D = 0.0256 m,
+    m = 190 g; "the ratio of the second term to acceleration is D omega / (c sin alpha) = 2 %
+    for 10 Hz and c = 150 m/s": the VBB rows' inertial term, for a plane wave whose
+    rotation rate is a_z / c about the pendulum's pivot (angular acceleration omega a_z / c),
+    against their reading of a_z (sin alpha, the axis 30 deg above horizontal)."""
+    j, m, d = VBB_J_KG_M2, VBB_M_KG, VBB_D_M
+    on = dataclasses.replace(default_layout(), gravity_m_s2=0.0)
+    off = dataclasses.replace(on, rotation_sensitivity=False)
+    omega, c = 2 * np.pi * 10.0, 150.0
+    t_on, t_off = transfer_matrix(on, [10.0])[..., 0], transfer_matrix(off, [10.0])[..., 0]
+    for k, s in enumerate(on.sensors):
+        if not s.is_pendulum:
+            continue
+        assert s.inertia_ratio == pytest.approx((j - m * d * d) / (m * d * d), rel=1e-12)
+        assert round(s.inertia_ratio, 2) == 1.06
+        inertial = (t_on[k] - t_off[k])[3:] @ s.pivot * omega / c
+        reading_of_az = t_on[k, 2]
+        assert reading_of_az == pytest.approx(math.sin(math.radians(30)), abs=0.01)
+        assert round(100 * abs(inertial / reading_of_az)) == 2  # "2 %", one digit
     with pytest.raises(ConfigError):
-        transfer_matrix(on, [0.0])
-    assert transfer_matrix(dataclasses.replace(on, gravity_m_s2=0.0), [0.0]).shape == (6, 6, 1)
+        transfer_matrix(default_layout(), [0.0])
+    assert transfer_matrix(on, [0.0]).shape == (6, 6, 1)
 
 
 def test_sensor_chain_low_frequency_and_resonance(fig13):

@@ -29,27 +29,35 @@ def near():
     return hp3_wavefield(distance_m=1.0)
 
 
-def test_sensors_recover_the_lvl_motion(near):
+@pytest.mark.parametrize(("kv_g", "difference"), [(1e6, -0.118), (1e7, -0.035)])
+def test_sensors_recover_the_lvl_motion(near, kv_g, difference):
     """Six outputs (VBB rotation sensitivity on), decimated to 100 sps, inverted with the
-    same transfer matrix: the LVL's vertical acceleration and transverse rotation rate; below
-    the LVL resonance they nearly follow the ground: phase velocity 136 m/s in 10-20 Hz for
-    the fig13 configuration on stiff vertical ground (kv_g = 1e7 N/m; 137 m/s on rigid
-    vertical ground) against 146 m/s from the feet, -7 %.  The difference is the
-    horizontal resonance (45 Hz) leaking into the transverse rotation, which the assumed
-    six-sensor layout resolves with a lever arm of only a few millimetres (see the README,
-    rotational seismology); with the CoG 3 cm above the attachment plane it happened to be
-    144 m/s.  At the preset's kv_g = 1e6 N/m the rocking modes sit at 42-45 Hz and the
-    estimate drops to 124 m/s: the LVL then does not follow the ground, which Eq. 20 needs."""
-    c = dataclasses.replace(get_preset("fig13").config, kv_g=1e7)
+    same transfer matrix (Eq. 22): the LVL's vertical acceleration and transverse rotation
+    rate.  Eq. 20 on them is compared with the same fit on the plane through the feet
+    (Eq. 21, without the 1/sqrt(r) correction: the rigid motion the feet impose), 10-20 Hz.
+
+    They differ, by the measured amounts pinned here to half a per cent: -11.8 % at the
+    preset's kv_g = 1e6 N/m, where the rocking modes sit at 42.5/44.7 Hz, and -3.5 % at
+    1e7 N/m (rocking at 77/81 Hz).  The reason is the LVL, not the inversion (which has no
+    calibration error here): the platform does not follow the ground exactly in 10-20 Hz, the
+    less so the nearer its rocking modes, and removing the LVL's response to rigid ground
+    motion (Eq. 14 with the feet inputs: the ground frame) gives the feet's velocity within
+    the README's 0.5 %."""
+    from seislvl.rotation import ground_motion_from_platform
+
+    c = dataclasses.replace(get_preset("fig13").config, kv_g=kv_g)
     m = lvl_motion_from_sensors(c, near)
     assert m.fs_hz == 100.0 and m.outputs.shape[0] == 6
-    rate = transverse_axis(near) @ m.rotation_rate
-    fit = fit_phase_velocity(rate, m.acceleration[2], m.fs_hz, band_hz=(10, 20))
-    feet = rotation_from_feet(near)
+    t = transverse_axis(near)
+    fit = fit_phase_velocity(t @ m.rotation_rate, m.acceleration[2], m.fs_hz, band_hz=(10, 20))
+    feet = rotation_from_feet(near, geometric_correction=False)
     ref = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, near.fs_hz, band_hz=(10, 20)
     )
-    assert fit.c_m_s == pytest.approx(ref.c_m_s, rel=0.08)
+    assert fit.c_m_s / ref.c_m_s - 1 == pytest.approx(difference, abs=0.005)
+    g = ground_motion_from_platform(c, m.acceleration, m.rotation_rate, m.fs_hz)
+    ground = fit_phase_velocity(t @ g.rotation_rate, g.acceleration[2], g.fs_hz, band_hz=(10, 20))
+    assert ground.c_m_s == pytest.approx(ref.c_m_s, rel=0.005)
     with pytest.raises(ConfigError):
         lvl_motion_from_sensors(c, near, decimate_to_hz=70.0)
 

@@ -1,11 +1,10 @@
 """The LVL as an ObsPy response stage: A0 positive, the sign in the stage gain."""
 
 import numpy as np
+import obspy
 import pytest
 
 from seislvl.response import LVLPolesZeros, lvl_poles_zeros, lvl_response_stage, minimal_poles_zeros
-
-obspy = pytest.importorskip("obspy")
 
 
 def test_stage_is_unit_at_low_frequency(fig13):
@@ -19,7 +18,6 @@ def test_stage_is_unit_at_low_frequency(fig13):
 def test_negative_gain_is_carried_by_the_stage_gain(fig13):
     """A polarity-inverting LVL (k < 0): A0 stays positive and the stage gain is negative, so
     ObsPy (which evaluates |A0|) and freqs_zpk both give -1 x the magnitude model."""
-    import obspy
     from obspy.core.inventory.response import InstrumentSensitivity, Response
 
     pz = minimal_poles_zeros(lvl_poles_zeros(fig13, sensor="SP1"), band_hz=(0.01, 56.0))

@@ -9,8 +9,8 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "seislvl"
 STAGES = ("model", "frequency", "response", "ground", "records", "rotation", "plotting",
           "report", "cli")  # fmt: skip
-#: Longest module allowed [lines]; "about 500" with room for a docstring.
-MAX_LINES = 560
+#: Longest module allowed [lines].
+MAX_LINES = 500
 
 
 def _modules():

@@ -5,13 +5,12 @@ import json
 
 import matplotlib.pyplot as plt
 import numpy as np
+import obspy
 import pytest
 
 from seislvl.errors import ConfigError
 from seislvl.model import get_preset
 from seislvl.records import ResonanceTrack, synthetic_lab_record, track_resonances, window_starts
-
-obspy = pytest.importorskip("obspy")
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +40,9 @@ def test_tracking_flags_bad_windows(hour14):
 
 
 def test_tracking_on_dask_gives_the_same_picks(hour14):
-    pytest.importorskip("distributed")
+    from conftest import require
+
+    require("distributed")
     local = track_resonances(hour14.test, hour14.reference, window_s=1200, progress=False)
     remote = track_resonances(
         hour14.test, hour14.reference, window_s=1200, progress=False, dask="local:2"

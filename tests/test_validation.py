@@ -13,6 +13,7 @@ from seislvl.model import (
     validation_ladder,
     vertical_frequency_hz,
 )
+from seislvl.report.published import ladder_value
 
 
 @pytest.fixture(scope="module")
@@ -26,13 +27,13 @@ def massless_ladder():
     return {s.key: s for s in validation_ladder(base=base)}
 
 
-def test_analytic_steps_match_the_papers_printed_values():
-    """Eq. 16: 3 x 1e6 N/m under 5.3 kg is 119.7 Hz; with kv_p = 3.3e6 N/m in series 104.9 Hz
-    (both printed to 0.1 Hz)."""
-    assert vertical_frequency_hz(1e6, 5.3) == pytest.approx(119.7, abs=0.05)
-    assert vertical_frequency_hz(series_stiffness(3.3e6, 1e6), 5.3) == pytest.approx(
-        104.9, abs=0.05
-    )
+def test_analytic_steps_match_the_papers_printed_values(ladder):
+    """Eq. 16: 3 x 1e6 N/m under 5.3 kg is the paper's 119.7 Hz; with kv_p = 3.3e6 N/m in
+    series its 104.9 Hz (Sect. 4.2; both printed to 0.1 Hz, the tolerance of
+    ``seislvl.report.published.ladder_value``)."""
+    assert ladder_value(ladder["b"]).agrees(vertical_frequency_hz(1e6, 5.3))
+    series = series_stiffness(3.3e6, 1e6)
+    assert ladder_value(ladder["c"]).agrees(vertical_frequency_hz(series, 5.3))
 
 
 def test_step_a_two_zero_horizontal_modes(ladder):
@@ -51,16 +52,19 @@ def test_step_b_vertical_mode_at_119p7_hz(ladder):
     three springs, exactly Eq. 16, whatever the leg masses."""
     b = ladder["b"]
     assert b.n_zero_modes == 2
-    assert b.vertical_mode_hz == pytest.approx(119.7, abs=0.05)
+    assert ladder_value(b).agrees(b.vertical_mode_hz)
     assert b.vertical_mode_hz == pytest.approx(b.analytic_hz, rel=1e-12)
 
 
 def test_step_c_two_springs_in_series_104p9_hz(ladder, massless_ladder):
     """(c) kv_p released: 104.9 Hz for massless legs.  With the 75 g legs of the length law
     the platform mode is 105.8 Hz (the legs' mass sits between the two springs)."""
-    assert massless_ladder["c"].vertical_mode_hz == pytest.approx(104.9, abs=0.05)
+    assert ladder_value(massless_ladder["c"]).agrees(massless_ladder["c"].vertical_mode_hz)
     c = ladder["c"]
-    assert 104.9 < c.vertical_mode_hz < 107.0
+    # the total stays 5.3 kg: the legs' share of it sits between the two springs and moves
+    # less than the platform, so the mode rises above Eq. 16's, by more than the printed 0.1 Hz
+    assert c.vertical_mode_hz > massless_ladder["c"].vertical_mode_hz
+    assert not ladder_value(c).agrees(c.vertical_mode_hz)
     # the three feet's vertical modes appear, far above
     assert len(c.modes) == 6
     feet = [

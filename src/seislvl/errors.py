@@ -7,7 +7,7 @@ command line can print it as one line.
 
 from __future__ import annotations
 
-__all__ = ["ConfigError", "DataError", "SeislvlError", "SolverError"]
+__all__ = ["ConfigError", "DataError", "SeislvlDeprecationWarning", "SeislvlError", "SolverError"]
 
 
 class SeislvlError(Exception):
@@ -48,3 +48,9 @@ class DataError(SeislvlError, ValueError):
 
 class SolverError(SeislvlError, ArithmeticError):
     """A numerical step that failed or could not be certified (with the reason)."""
+
+
+class SeislvlDeprecationWarning(DeprecationWarning):
+    """A name or option that still works for one release, with its replacement in the
+    message.  The command line always shows it; Python shows it as any DeprecationWarning
+    (in ``__main__``, notebooks and test runs)."""

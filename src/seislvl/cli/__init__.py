@@ -1,5 +1,5 @@
 """The ``seislvl`` command line: one module per command (``register(subparsers)`` and a handler
-that returns a :class:`seislvl.cli.emit.Result`), the parser and the one error boundary in
+that returns a :class:`seislvl.cli.emit.CommandOutput`), the parser and the one error boundary in
 :mod:`seislvl.cli.app`, the shared options in :mod:`seislvl.cli.common` and the one output
 path in :mod:`seislvl.cli.emit`."""
 

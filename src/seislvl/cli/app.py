@@ -47,7 +47,7 @@ from seislvl.cli import (
 )
 from seislvl.cli.common import Parser
 from seislvl.cli.emit import emit
-from seislvl.errors import SeislvlError
+from seislvl.errors import SeislvlDeprecationWarning, SeislvlError
 from seislvl.io_safe import check_output_dir, check_output_path, check_plot_path
 
 __all__ = ["COMMANDS", "build_parser", "main"]
@@ -136,7 +136,10 @@ def _show(caught: list[warnings.WarningMessage]) -> None:
     """Print the warnings a successful command raised, once each, on standard error."""
     seen = set()
     for w in caught:
-        text = warnings.formatwarning(w.message, w.category, w.filename, w.lineno, w.line)
+        if issubclass(w.category, SeislvlDeprecationWarning):  # ours: one plain line
+            text = f"seislvl: warning: {w.message}\n"
+        else:
+            text = warnings.formatwarning(w.message, w.category, w.filename, w.lineno, w.line)
         if text not in seen:
             seen.add(text)
             sys.stderr.write(text)
@@ -166,8 +169,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     debug = "--debug" in arguments
     arguments = [a for a in arguments if a != "--debug"]
     with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SeislvlDeprecationWarning)  # an old name: always said
         try:
-            args = build_parser().parse_args(arguments)
+            args = build_parser().parse_args(invert.legacy_argv(arguments))
             _check_outputs(args)
             with np.errstate(over="warn", invalid="warn", divide="warn"):
                 code = emit(args.handler(args), args)

@@ -17,7 +17,7 @@ from seislvl.cli.common import (
     layout_from_args,
     number,
 )
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import CALIBRATION_DRAWS
 
 __all__ = ["MAX_CALIBRATION_DRAWS", "register", "run"]
@@ -58,7 +58,7 @@ def register(subparsers: Any) -> None:
     add_plot_arg(p, "the phase-velocity histograms (Fig. 26)")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The calibration-error Monte Carlo and its summary."""
     from seislvl.frequency import inversion_quality
     from seislvl.plotting import plot_phase_velocity_histograms
@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> Result:
     res = calibration_monte_carlo(
         config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed
     )
-    return Result.of(
+    return CommandOutput.of(
         res,
         data={**res.to_dict(), "inversion": quality.to_dict()},
         lines=[*res.format_text().splitlines(), quality.format_text()],

@@ -13,11 +13,12 @@ import argparse
 import contextlib
 import math
 import re
+import warnings
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from seislvl.errors import ConfigError, DataError, SeislvlError
+from seislvl.errors import ConfigError, DataError, SeislvlDeprecationWarning, SeislvlError
 from seislvl.model import LVLConfig, get_preset, load_config, parse_field_value, with_fields
 
 __all__ = [
@@ -136,6 +137,30 @@ DISTANCE = number(0, 1e3, lo_open=True, what="[m]")
 SPEED = number(0, 1e5, lo_open=True, what="[m/s]")
 
 
+class DeprecatedAlias(argparse.Action):
+    """An option also reachable by an old name, which still works for one release and
+    warns (the warning is shown when the command succeeds)."""
+
+    def __init__(self, *args: Any, old: str, new: str, **kwargs: Any) -> None:
+        self.old, self.new = old, new
+        super().__init__(*args, **kwargs)
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        if option_string == self.old:
+            warnings.warn(
+                f"{self.old} is deprecated here: use {self.new} (the same option)",
+                SeislvlDeprecationWarning,
+                stacklevel=2,
+            )
+        setattr(namespace, self.dest, values)
+
+
 def compact(x: float) -> str:
     """A number in its shortest plain or exponent form: ``1e6``, ``2e5``, ``0.03``, ``150``."""
     plain = f"{x:g}"
@@ -158,7 +183,7 @@ def add_command(
 ) -> argparse.ArgumentParser:
     """Add command ``name`` with its one-line ``help`` (the command list), ``description``
     and ``Example:`` line (``seislvl NAME -h``); ``handler(args)`` returns the
-    :class:`seislvl.cli.emit.Result`.  ``outputs`` maps option destinations to the kind of
+    :class:`seislvl.cli.emit.CommandOutput`.  ``outputs`` maps option destinations to the kind of
     path they name (``"plot"``, ``"file"`` or ``"dir"``), checked before anything is
     computed."""
     p = subparsers.add_parser(

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, add_config_args, config_from_args
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.io_safe import atomic_write_text
 from seislvl.model import config_to_dict
 
@@ -29,12 +29,12 @@ def register(subparsers: Any) -> None:
     p.add_argument("-o", "--output", metavar="FILE.toml", help="write it there (default: print it)")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The configuration as TOML, printed or written to ``-o``."""
     import tomli_w
 
     text = tomli_w.dumps(config_to_dict(config_from_args(args)))
     if args.output is None:
-        return Result(lines=[text.rstrip("\n")])
+        return CommandOutput(lines=[text.rstrip("\n")])
     atomic_write_text(args.output, text, "--output")
-    return Result(written=[Written(args.output, "the configuration as TOML")])
+    return CommandOutput(written=[Written(args.output, "the configuration as TOML")])

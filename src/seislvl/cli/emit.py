@@ -1,6 +1,6 @@
 """The one way a command's result reaches the user: :func:`emit`.
 
-A command's handler computes and returns a :class:`Result`; :func:`emit` writes the table
+A command's handler computes and returns a :class:`CommandOutput`; :func:`emit` writes the table
 (``--csv``) and the figures (``--plot``), prints the text, or the JSON (``--json``), and then
 one ``wrote FILE`` line per file written, the handler's files first (on standard error with
 ``--json``, so that standard output stays one JSON document).  JSON is strict: a NaN or
@@ -23,7 +23,7 @@ import numpy as np
 from seislvl.errors import ConfigError
 from seislvl.io_safe import atomic_path, save_figure
 
-__all__ = ["Result", "Table", "Written", "emit", "json_safe", "print_json"]
+__all__ = ["CommandOutput", "Table", "Written", "emit", "json_safe", "print_json"]
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ class Table:
 
 
 @dataclass
-class Result:
+class CommandOutput:
     """What a command hands to :func:`emit`.
 
     Attributes
@@ -79,8 +79,8 @@ class Result:
     message: str | None = None
 
     @classmethod
-    def of(cls, result: Any, **fields: Any) -> Result:
-        """The view of a library result that follows :class:`seislvl.model.Result`: its
+    def of(cls, result: Any, **fields: Any) -> CommandOutput:
+        """The view of a library result that follows :class:`seislvl.model.CommandOutput`: its
         ``to_dict()`` for ``--json``, its ``format_text()`` for the text and its ``plot()``
         for ``--plot``; ``fields`` replace or add to them."""
         view = cls(
@@ -138,7 +138,7 @@ def _write_table(table: Table, path: Path) -> Written:
     return Written(path)
 
 
-def _save_plots(result: Result, path: Path) -> list[Written]:
+def _save_plots(result: CommandOutput, path: Path) -> list[Written]:
     import matplotlib.pyplot as plt
 
     if not result.plots:  # the handler refuses --plot where it draws nothing
@@ -154,7 +154,7 @@ def _save_plots(result: Result, path: Path) -> list[Written]:
     return out
 
 
-def emit(result: Result, args: argparse.Namespace) -> int:
+def emit(result: CommandOutput, args: argparse.Namespace) -> int:
     """Write the table and figures the options ask for, print the result, then one ``wrote
     FILE`` line per file written; returns the exit code.
 

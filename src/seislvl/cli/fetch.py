@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, number, refuse
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.io_safe import atomic_path
 
 __all__ = ["register", "run"]
@@ -54,7 +54,7 @@ def register(subparsers: Any) -> None:
     )
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The inventory (and waveforms) downloaded into ``-o DIR``."""
     from seislvl.data import DATA_ENV
     from seislvl.response import fetch_inventory, fetch_waveforms
@@ -84,6 +84,6 @@ def run(args: argparse.Namespace) -> Result:
             st.write(str(tmp), format="MSEED")
         samples = sum(tr.stats.npts for tr in st)
         written.append(Written(mseed, f"{len(st)} trace(s), {samples} samples"))
-    return Result(
+    return CommandOutput(
         lines=[f"use it with --data {args.output} or {DATA_ENV}={args.output}"], written=written
     )

@@ -15,7 +15,7 @@ from seislvl.cli.common import (
     number,
     refuse,
 )
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import FOOT_DISK_RADIUS_M, POISSON_RATIO
 
 __all__ = ["register", "run"]
@@ -69,7 +69,7 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "the stiffnesses")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The stiffnesses of one foot (Eq. 17)."""
     from seislvl.ground import (
         plate_stiffness,
@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> Result:
             "kh_over_c_rad_m2": float(stiffness_ratio(args.nu, radius_m=args.radius)),
         }
     )
-    return Result(data=out, lines=[f"{_LABELS[k]:58s} {v:.5g}" for k, v in out.items()])
+    return CommandOutput(data=out, lines=[f"{_LABELS[k]:58s} {v:.5g}" for k, v in out.items()])
 
 
 #: What each number is, with its unit, for the text output (the JSON keeps the names).

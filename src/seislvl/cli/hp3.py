@@ -11,6 +11,7 @@ from seislvl.cli.common import (
     DISTANCE,
     FINITE,
     SPEED,
+    DeprecatedAlias,
     add_command,
     add_config_args,
     add_layout_arg,
@@ -18,7 +19,7 @@ from seislvl.cli.common import (
     config_from_args,
     layout_from_args,
 )
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.defaults import FIG24_AZIMUTH_DEG, FIG24_FOOT_SPREAD_DEG, SURFACE_WAVE_SPEED_M_S
 from seislvl.io_safe import atomic_dir
 
@@ -47,11 +48,16 @@ def register(subparsers: Any) -> None:
         f"{FIG24_FOOT_SPREAD_DEG:g} deg off foot 1)",
     )
     p.add_argument(
+        "--source-azimuth",
         "--azimuth",
+        dest="source_azimuth",
         type=FINITE,
+        action=DeprecatedAlias,
+        old="--azimuth",
+        new="--source-azimuth",
         default=FIG24_AZIMUTH_DEG,
         help=f"source azimuth from +X [deg] (default {FIG24_AZIMUTH_DEG:g}: opposite foot 1, "
-        "Fig. 24)",
+        "Fig. 24; --azimuth is its old name, deprecated)",
     )
     p.add_argument(
         "--c",
@@ -67,7 +73,7 @@ def register(subparsers: Any) -> None:
     add_layout_arg(p)
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The HP3 wavefield and the six sensor outputs, written into ``-o DIR``."""
     from seislvl.rotation import (
         hp3_wavefield,
@@ -79,7 +85,7 @@ def run(args: argparse.Namespace) -> Result:
     config, layout = config_from_args(args), layout_from_args(args)
     rec = hp3_wavefield(
         distance_m=args.distance,
-        azimuth_deg=args.azimuth,
+        azimuth_deg=args.source_azimuth,
         phase_velocity=args.c,
         seed=args.seed,
         leg_circle_radius_m=config.leg_circle_radius_m,  # the feet of the LVL it drives
@@ -91,7 +97,7 @@ def run(args: argparse.Namespace) -> Result:
             str(tmp / "six_sensors.mseed"), format="MSEED", encoding="FLOAT64"
         )
     mseed, meta = (args.output / name for name in names)
-    return Result(
+    return CommandOutput(
         lines=rec.format_text().splitlines(),
         written=[
             Written(mseed, "ground displacement at the three feet [m]"),

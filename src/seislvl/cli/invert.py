@@ -1,8 +1,10 @@
-"""``seislvl invert``: the ground parameters from two resonance frequencies (Sect. 5.1)."""
+"""``seislvl invert mc`` and ``seislvl invert mcmc``: the ground parameters from two resonance
+frequencies (Sect. 5.1.2)."""
 
 from __future__ import annotations
 
 import argparse
+import warnings
 from typing import Any
 
 from seislvl.cli.common import (
@@ -22,7 +24,7 @@ from seislvl.cli.common import (
     number,
     refuse,
 )
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import (
     FOOT_DISK_RADIUS_M,
     MC_DRAWS,
@@ -31,32 +33,137 @@ from seislvl.defaults import (
     SIGMA_DIRECTION_DEG,
     SIGMA_FREQ_HZ,
 )
+from seislvl.errors import SeislvlDeprecationWarning
 
-__all__ = ["register", "run"]
+__all__ = ["METHODS", "legacy_argv", "register", "run_mc", "run_mcmc"]
 
-# The options that only some methods use default to None (so that a given one can be told
-# from an unused default); their defaults are the library's, from seislvl.defaults.
-DRAWS = MC_DRAWS
-RADIUS_M = FOOT_DISK_RADIUS_M
-KH_RANGE = PRIOR_KH_G
-C_RANGE = PRIOR_C_G
-SIGMA_DIR_DEG = SIGMA_DIRECTION_DEG
+#: The two methods, each a sub-command: ``seislvl invert mc`` and ``seislvl invert mcmc``.
+METHODS = ("mc", "mcmc")
+
+
+def legacy_argv(arguments: list[str]) -> list[str]:
+    """``seislvl invert [--method mc|mcmc] ...``, the form before the sub-commands, turned
+    into ``seislvl invert mc|mcmc ...``, with a deprecation warning (one release)."""
+    if arguments[:1] != ["invert"] or (
+        len(arguments) > 1 and arguments[1] in (*METHODS, "-h", "--help")
+    ):
+        return arguments
+    rest, method = list(arguments[1:]), "mc"
+    for k, a in enumerate(rest):
+        if a == "--method" and k + 1 < len(rest):
+            method = rest[k + 1]
+            del rest[k : k + 2]
+            break
+        if a.startswith("--method="):
+            method = a.split("=", 1)[1]
+            del rest[k]
+            break
+    warnings.warn(
+        f"seislvl invert --method {method} is deprecated: use seislvl invert {method}",
+        SeislvlDeprecationWarning,
+        stacklevel=2,
+    )
+    return ["invert", method, *rest]
 
 
 def register(subparsers: Any) -> None:
-    """Add ``seislvl invert`` and its options to ``subparsers``."""
-    p = add_command(
-        subparsers,
+    """Add ``seislvl invert mc`` and ``seislvl invert mcmc`` to ``subparsers``."""
+    p = subparsers.add_parser(
         "invert",
         help="ground parameters from two resonance frequencies",
         description="Invert the two measured horizontal resonances for the ground "
-        "stiffnesses (Eq. 18): Monte Carlo draws (--method mc; the plot is Fig. 21's "
-        "trade-off A/kh_g + B/C_g = 1) or an emcee posterior (--method mcmc).",
-        example="seislvl invert --preset table1-1 --fx 45.4 --fy 45.4 --draws 100000 "
+        "stiffnesses (Eq. 18), by Monte Carlo draws (invert mc; its plot is Fig. 21's "
+        "trade-off A/kh_g + B/C_g = 1) or by an emcee posterior (invert mcmc).",
+        epilog="Example: seislvl invert mc --preset table1-1 --fx 45.4 --fy 45.4 "
+        "--draws 100000 --plot fig21.png",
+    )
+    methods = p.add_subparsers(dest="method", required=True, parser_class=type(p))
+    mc = add_command(
+        methods,
+        "mc",
+        help="Monte Carlo draws kept within delta chi2 of the best (Eq. 18, Fig. 21)",
+        description="Draw the ground parameters log-uniformly, keep those within delta chi2 "
+        "of the best fit of the two frequencies (Eq. 18), and fit Fig. 21's trade-off "
+        "A/kh_g + B/C_g = 1 (Eq. 19); per foot with --per-foot.",
+        example="seislvl invert mc --preset table1-1 --fx 45.4 --fy 45.4 --draws 100000 "
         "--plot fig21.png",
-        handler=run,
+        handler=run_mc,
         outputs={"plot": "plot"},
     )
+    _shared(mc)
+    mc.add_argument(
+        "--draws",
+        type=number(1, MAX_DRAWS, integer=True),
+        default=MC_DRAWS,
+        help=f"number of draws, at most {compact(MAX_DRAWS)} (default {compact(MC_DRAWS)})",
+    )
+    mc.add_argument(
+        "--per-foot",
+        action="store_true",
+        help="six unknowns, kh_g and C_g per foot (default: the same ground under the three feet)",
+    )
+    mc.add_argument(
+        "--kv-range",
+        type=STIFF,
+        nargs=2,
+        metavar=("MIN", "MAX"),
+        help="also draw kv_g, log-uniform in this range [N/m] (default: the configuration's kv_g)",
+    )
+    mc.add_argument(
+        "--directions",
+        type=FINITE,
+        nargs=2,
+        metavar=("DX", "DY"),
+        help="measured mode azimuths [deg from +X, modulo 180] in the order of --fx --fy; "
+        "they add ((model - measured) / sigma-dir)^2 to chi2.  They constrain the draws where "
+        "the azimuths depend on the ground: per foot (--per-foot), or with legs of different "
+        "lengths; with three equal legs and the same ground under each foot the azimuths are "
+        "fixed by the inertia and only test the fit (default: none)",
+    )
+    mc.add_argument(
+        "--sigma-dir",
+        type=number(0, 90, lo_open=True, what="[deg]"),
+        help=f"with --directions: azimuth uncertainty [deg] (default {SIGMA_DIRECTION_DEG:g})",
+    )
+    mc.add_argument(
+        "--dask",
+        nargs="?",
+        const="local",
+        metavar="local|ADDRESS",
+        help="split the draws over Dask workers, local ones when given bare or a scheduler "
+        "ADDRESS (default: no Dask)",
+    )
+    mc.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
+    add_json_arg(mc, "the summary")
+    add_plot_arg(mc, "with shared ground parameters: Fig. 21's trade-off")
+    mcmc = add_command(
+        methods,
+        "mcmc",
+        help="the emcee posterior of (kh_g, C_g) or (E, nu)",
+        description="Sample the posterior of the ground parameters given the two "
+        "frequencies (Eq. 18 as the likelihood, log-uniform priors) with emcee, in (kh_g, "
+        "C_g) or in (E, nu) through Eq. 17, with shared ground under the three feet.",
+        example="seislvl invert mcmc --preset table1-1 --fx 45.4 --fy 45.4 --parameters E_nu",
+        handler=run_mcmc,
+    )
+    _shared(mcmc)
+    mcmc.add_argument(
+        "--parameters",
+        choices=["kh_c", "E_nu"],
+        default="kh_c",
+        help="sample (kh_g, C_g), or (E, nu) through Eq. 17 (default kh_c)",
+    )
+    mcmc.add_argument(
+        "--radius",
+        type=RADIUS,
+        help=f"with --parameters E_nu: foot disk radius [m] (default {FOOT_DISK_RADIUS_M:g})",
+    )
+    mcmc.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
+    add_json_arg(mcmc, "the summary")
+
+
+def _shared(p: argparse.ArgumentParser) -> None:
+    """The options of both methods: the configuration, the data, the priors, the seed."""
     add_config_args(p)
     p.add_argument(
         "--fx",
@@ -77,36 +184,7 @@ def register(subparsers: Any) -> None:
         default=SIGMA_FREQ_HZ,
         help=f"uncertainty of the frequencies [Hz] (default {SIGMA_FREQ_HZ:g}, Sect. 3.4)",
     )
-    p.add_argument(
-        "--method",
-        choices=["mc", "mcmc"],
-        default="mc",
-        help="mc: Monte Carlo draws kept within delta chi2 of the best (Eq. 18, Fig. 21); "
-        "mcmc: the emcee posterior (default mc)",
-    )
-    p.add_argument(
-        "--draws",
-        type=number(1, MAX_DRAWS, integer=True),
-        help=f"--method mc: number of draws, at most {compact(MAX_DRAWS)} "
-        f"(default {compact(DRAWS)})",
-    )
-    p.add_argument(
-        "--per-foot",
-        action="store_true",
-        help="--method mc: six unknowns, kh_g and C_g per foot (default: the same ground "
-        "under the three feet)",
-    )
-    p.add_argument(
-        "--parameters",
-        choices=["kh_c", "E_nu"],
-        help="--method mcmc: sample (kh_g, C_g), or (E, nu) through Eq. 17 (default kh_c)",
-    )
-    p.add_argument(
-        "--radius",
-        type=RADIUS,
-        help=f"--parameters E_nu: foot disk radius [m] (default {RADIUS_M:g})",
-    )
-    for name, (lo, hi), unit in (("kh", KH_RANGE, "N/m"), ("c", C_RANGE, "N m/rad")):
+    for name, (lo, hi), unit in (("kh", PRIOR_KH_G, "N/m"), ("c", PRIOR_C_G, "N m/rad")):
         p.add_argument(
             f"--{name}-range",
             type=STIFF,
@@ -114,126 +192,61 @@ def register(subparsers: Any) -> None:
             metavar=("MIN", "MAX"),
             help=f"log-uniform prior of {name}_g [{unit}] (default {compact(lo)} {compact(hi)})",
         )
-    p.add_argument(
-        "--kv-range",
-        type=STIFF,
-        nargs=2,
-        metavar=("MIN", "MAX"),
-        help="--method mc: also draw kv_g, log-uniform in this range [N/m] (default: the "
-        "configuration's kv_g)",
-    )
-    p.add_argument(
-        "--directions",
-        type=FINITE,
-        nargs=2,
-        metavar=("DX", "DY"),
-        help="--method mc: measured mode azimuths [deg from +X, modulo 180] in the order of "
-        "--fx --fy; they add ((model - measured) / sigma-dir)^2 to chi2.  They constrain the "
-        "draws where the azimuths depend on the ground: per foot (--per-foot), or with legs "
-        "of different lengths; with three equal legs and the same ground under each foot "
-        "the azimuths are fixed by the inertia and only test the fit (default: none)",
-    )
-    p.add_argument(
-        "--sigma-dir",
-        type=number(0, 90, lo_open=True, what="[deg]"),
-        help=f"with --directions: azimuth uncertainty [deg] (default {SIGMA_DIR_DEG:g})",
-    )
     add_seed_arg(p)
-    p.add_argument(
-        "--dask",
-        nargs="?",
-        const="local",
-        metavar="local|ADDRESS",
-        help="--method mc: split the draws over Dask workers, local ones when given bare or "
-        "a scheduler ADDRESS (default: no Dask)",
-    )
-    p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
-    add_json_arg(p, "the summary")
-    add_plot_arg(p, "--method mc with shared ground: Fig. 21's trade-off")
-
-
-def _check(args: argparse.Namespace) -> None:
-    """Refuse every option the chosen method would not use."""
-    if args.sigma_dir is not None and args.directions is None:
-        raise refuse("--sigma-dir", args.sigma_dir, "only with --directions DX DY")
-    if args.plot is not None and (args.per_foot or args.method == "mcmc"):
-        raise refuse(
-            "--plot",
-            args.plot,
-            "only with --method mc and shared ground parameters (the Fig. 21 trade-off)",
-        )
-    mc_only = {
-        "--per-foot": args.per_foot or None,
-        "--dask": args.dask,
-        "--directions": args.directions,
-        "--kv-range": args.kv_range,
-        "--draws": args.draws,
-    }
-    mcmc_only = {"--parameters": args.parameters, "--radius": args.radius}
-    if args.method == "mcmc":
-        for option, value in mc_only.items():
-            if value is not None:
-                raise refuse(
-                    option, value, "only with --method mc (the emcee sampler fits the two "
-                    "frequencies with shared kh_g, C_g and the configuration's kv_g)",
-                )  # fmt: skip
-    else:
-        for option, value in mcmc_only.items():
-            if value is not None:
-                raise refuse(option, value, "only with --method mcmc")
-    if args.radius is not None and args.parameters != "E_nu":
-        raise refuse("--radius", args.radius, "only with --parameters E_nu")
-    if args.parameters == "E_nu":
-        for option, value in (("--kh-range", args.kh_range), ("--c-range", args.c_range)):
-            if value is not None:
-                raise refuse(option, value, "only with --parameters kh_c (E_nu samples E, nu)")
 
 
 def _priors(args: argparse.Namespace) -> Any:
     from seislvl.ground import Priors
 
     return Priors(
-        kh_g=tuple(args.kh_range or KH_RANGE),
-        c_g=tuple(args.c_range or C_RANGE),
-        kv_g=tuple(args.kv_range) if args.kv_range else None,
+        kh_g=tuple(args.kh_range or PRIOR_KH_G),
+        c_g=tuple(args.c_range or PRIOR_C_G),
+        kv_g=tuple(args.kv_range) if getattr(args, "kv_range", None) else None,
     )
 
 
-def _mcmc(args: argparse.Namespace) -> Result:
-    from seislvl.ground import mcmc
-
-    res = mcmc(
-        config_from_args(args),
-        (args.fx, args.fy),
-        sigma_hz=args.sigma,
-        parameters=args.parameters or "kh_c",
-        radius_m=RADIUS_M if args.radius is None else args.radius,
-        priors=_priors(args),
-        seed=args.seed,
-        progress=False if args.quiet else None,
-    )
-    return Result.of(res, plots=())
-
-
-def run(args: argparse.Namespace) -> Result:
-    """The ground parameters from the two frequencies (Monte Carlo or emcee)."""
+def run_mc(args: argparse.Namespace) -> CommandOutput:
+    """``invert mc``: the Monte Carlo inversion (:func:`seislvl.ground.monte_carlo`)."""
     from seislvl.ground import monte_carlo
 
-    _check(args)
-    if args.method == "mcmc":
-        return _mcmc(args)
-    sigma_dir = SIGMA_DIR_DEG if args.sigma_dir is None else args.sigma_dir
+    if args.sigma_dir is not None and args.directions is None:
+        raise refuse("--sigma-dir", args.sigma_dir, "only with --directions DX DY")
+    if args.plot is not None and args.per_foot:
+        raise refuse("--plot", args.plot, "only with shared ground parameters (Fig. 21)")
     res = monte_carlo(
         config_from_args(args),
         (args.fx, args.fy),
         sigma_hz=args.sigma,
-        draws=DRAWS if args.draws is None else args.draws,
+        draws=args.draws,
         seed=args.seed,
         priors=_priors(args),
         per_foot=args.per_foot,
         progress=False if args.quiet else None,
         dask=args.dask,
         directions_deg=args.directions,
-        sigma_direction_deg=sigma_dir,
+        sigma_direction_deg=(SIGMA_DIRECTION_DEG if args.sigma_dir is None else args.sigma_dir),
     )
-    return Result.of(res)
+    return CommandOutput.of(res)
+
+
+def run_mcmc(args: argparse.Namespace) -> CommandOutput:
+    """``invert mcmc``: the emcee posterior (:func:`seislvl.ground.mcmc`)."""
+    from seislvl.ground import mcmc
+
+    if args.radius is not None and args.parameters != "E_nu":
+        raise refuse("--radius", args.radius, "only with --parameters E_nu")
+    if args.parameters == "E_nu":
+        for option, value in (("--kh-range", args.kh_range), ("--c-range", args.c_range)):
+            if value is not None:
+                raise refuse(option, value, "only with --parameters kh_c (E_nu samples E, nu)")
+    res = mcmc(
+        config_from_args(args),
+        (args.fx, args.fy),
+        sigma_hz=args.sigma,
+        parameters=args.parameters,
+        radius_m=FOOT_DISK_RADIUS_M if args.radius is None else args.radius,
+        priors=_priors(args),
+        seed=args.seed,
+        progress=False if args.quiet else None,
+    )
+    return CommandOutput.of(res, plots=())

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, add_json_arg, add_layout_arg, layout_from_args
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.io_safe import atomic_write_text
 
 __all__ = ["register", "run"]
@@ -47,7 +47,7 @@ def _lines(layout: Any, quality: Any) -> list[str]:
     return lines
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The layout, its sources and its inversion (and, with ``-o``, the TOML file)."""
     import tomli_w
 
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> Result:
     if args.output is not None:
         atomic_write_text(args.output, tomli_w.dumps(layout_to_dict(layout)), "--output")
         written.append(Written(args.output, "the layout as TOML (pass it back with --layout)"))
-    return Result(
+    return CommandOutput(
         data={**layout_to_dict(layout), "inversion": quality.to_dict()},
         lines=_lines(layout, quality),
         written=written,

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import FINITE, add_command, add_json_arg
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.model import level_leg_lengths
 
 __all__ = ["register", "run"]
@@ -32,10 +32,10 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "the leg lengths")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The leg lengths that level the platform."""
     lengths = level_leg_lengths(args.tilt_x, args.tilt_y)
-    return Result(
+    return CommandOutput(
         data={"leg_lengths_m": list(lengths)},
         lines=["leg lengths [m]: " + ", ".join(f"{x:.4f}" for x in lengths)],
     )

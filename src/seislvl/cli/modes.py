@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, add_config_args, add_json_arg, config_from_args
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.model import eigenmodes
 
 __all__ = ["register", "run"]
@@ -33,6 +33,6 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "the modes")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """Every eigenmode of the configuration, the horizontal pair starred."""
-    return Result.of(eigenmodes(config_from_args(args), rotations=not args.translation_only))
+    return CommandOutput.of(eigenmodes(config_from_args(args), rotations=not args.translation_only))

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, add_json_arg
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.model import PRESETS
 
 __all__ = ["register", "run"]
@@ -26,9 +26,9 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "every preset with its fields")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The presets and their sources."""
-    return Result(
+    return CommandOutput(
         data=[p.to_dict() for p in PRESETS.values()],
         lines=[f"{p.name:14s} {p.source}" for p in PRESETS.values()],
     )

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import add_command, add_data_arg
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 
 __all__ = ["register", "run"]
 
@@ -50,12 +50,12 @@ def register(subparsers: Any) -> None:
     add_data_arg(p)
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The report, built by :func:`seislvl.report.reproduce`."""
     from seislvl.report import reproduce
 
     rep = reproduce(args.output, quick=args.quick, data=args.data, sections=args.section)
-    return Result(
+    return CommandOutput(
         written=[
             Written(rep.index_html, "the report"),
             Written(rep.out_dir / "results.json", "the report's numbers"),

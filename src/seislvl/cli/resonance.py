@@ -24,7 +24,7 @@ from seislvl.cli.common import (
     refuse,
     renamed_fields,
 )
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import PICK_BAND_HZ, format_band
 from seislvl.errors import ConfigError
 
@@ -208,7 +208,7 @@ def _plots(args: argparse.Namespace, analysis: Any, test: Any) -> list:
     return plots
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """Band check, picks, tracking and, with ``--invert``, the gated inversion; exit
     code 2 with the output when nothing can be picked or the inversion is refused."""
     from seislvl.records import analyse_record_files, analyse_records, invert_picks, prepare_record
@@ -247,10 +247,10 @@ def run(args: argparse.Namespace) -> Result:
     plots = _plots(args, analysis, test)
     if analysis.picks is None:
         message = f"seislvl: no picks: {analysis.band_check.statement}"
-        return Result(data=out, lines=lines, plots=plots, code=2, message=message)
+        return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
     lines += analysis.format_text().splitlines()
     if not args.invert:
-        return Result(data=out, lines=lines, plots=plots)
+        return CommandOutput(data=out, lines=lines, plots=plots)
     inversion = invert_picks(
         config, analysis, draws=DRAWS if args.draws is None else args.draws, force=args.force,
         progress=progress,
@@ -261,11 +261,11 @@ def run(args: argparse.Namespace) -> Result:
             f"seislvl: error: --invert: refused: {inversion['refused']}; allowed: unflagged "
             "picks (or --force)"
         )
-        return Result(data=out, lines=lines, plots=plots, code=2, message=message)
+        return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
     lines.append(_inversion_line(inversion))
     for reason in inversion.get("forced_despite", []):
         lines.append(f"inversion forced (--force) despite: {reason}")
-    return Result(data=out, lines=lines, plots=plots)
+    return CommandOutput(data=out, lines=lines, plots=plots)
 
 
 def _inversion_line(inv: dict[str, Any]) -> str:

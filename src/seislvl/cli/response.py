@@ -17,7 +17,7 @@ from seislvl.cli.common import (
     refuse,
     renamed_fields,
 )
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 
 __all__ = ["register", "run"]
 
@@ -75,7 +75,7 @@ def register(subparsers: Any) -> None:
     )
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The LVL stage appended to the channel's response, written and verified."""
     from seislvl.response import lvl_channel_export, read_channel_response, write_lvl_inventory
 
@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> Result:
         f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
         f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz",
     ]
-    return Result(
+    return CommandOutput(
         data={"output": str(args.output), **export.to_dict(), "verification": check},
         lines=lines,
         written=[Written(args.output, f"StationXML, {cr.seed_id} with the LVL stage")],

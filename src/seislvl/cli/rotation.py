@@ -24,7 +24,7 @@ from seislvl.cli.common import (
     refuse,
     renamed_fields,
 )
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.defaults import FIG24_AZIMUTH_DEG, PHASE_BAND_HZ, format_band
 from seislvl.errors import ConfigError, DataError
 from seislvl.io_safe import atomic_path
@@ -163,7 +163,7 @@ def _write_rotation(args: argparse.Namespace, pv: Any, stream: Any) -> Written:
     return Written(args.output, f"{frame} rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """Phase velocities from an HP3 directory or six recorded channels (and, with
     ``-o``, the rotation rates)."""
     import obspy
@@ -216,7 +216,7 @@ def run(args: argparse.Namespace) -> Result:
     if written:
         out["wrote"] = str(args.output)
     lines = [head, *pv.format_text().splitlines(), quality.format_text()]
-    return Result(data=out, lines=lines, plots=plots, written=written)
+    return CommandOutput(data=out, lines=lines, plots=plots, written=written)
 
 
 def _check_feet_beside(args: argparse.Namespace, config: Any) -> None:

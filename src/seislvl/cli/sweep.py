@@ -17,7 +17,7 @@ from seislvl.cli.common import (
     number,
     refuse,
 )
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.model import SWEEP_PARAMETERS, default_sweep_values, sweep
 
 __all__ = ["SWEEP_MAX_POINTS", "register", "run"]
@@ -83,6 +83,6 @@ def _values(args: argparse.Namespace) -> np.ndarray:
     return np.geomspace(lo, hi, args.n) if log else np.linspace(lo, hi, args.n)
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The modes along the swept parameter (Figs. 12, 16)."""
-    return Result.of(sweep(config_from_args(args), args.parameter, _values(args)))
+    return CommandOutput.of(sweep(config_from_args(args), args.parameter, _values(args)))

@@ -17,7 +17,7 @@ from seislvl.cli.common import (
     number,
     refuse,
 )
-from seislvl.cli.emit import Result, Written
+from seislvl.cli.emit import CommandOutput, Written
 from seislvl.io_safe import atomic_dir
 
 __all__ = ["SYNTH_BYTES_PER_SAMPLE", "SYNTH_MAX_SAMPLES", "register", "run"]
@@ -97,7 +97,7 @@ def _check_size(args: argparse.Namespace) -> None:
         )
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The synthetic lab record, written into ``-o DIR``."""
     from seislvl.records import write_lab_record
 
@@ -112,7 +112,7 @@ def run(args: argparse.Namespace) -> Result:
             )
         ]  # fmt: skip
     test, ref = (args.output / name for name in names)
-    return Result(
+    return CommandOutput(
         lines=[
             f"synthetic lab record: {args.hours:g} h at {args.fs:g} sps, test sensor rotated "
             f"{args.rotate:g} deg"

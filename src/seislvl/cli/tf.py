@@ -8,6 +8,7 @@ from typing import Any
 
 from seislvl.cli.common import (
     FREQ,
+    DeprecatedAlias,
     add_command,
     add_config_args,
     add_json_arg,
@@ -19,7 +20,7 @@ from seislvl.cli.common import (
     refuse,
     renamed_fields,
 )
-from seislvl.cli.emit import Result, Table
+from seislvl.cli.emit import CommandOutput, Table
 from seislvl.errors import ConfigError
 from seislvl.frequency import (
     INPUT_CHOICES,
@@ -38,7 +39,7 @@ __all__ = ["TF_MAX_POINTS", "register", "run"]
 #: for the platform, 2.4 kB from the feet: 1.2-2.3 GiB at 1e6).
 TF_MAX_POINTS = 1_000_000
 
-_FIELDS = {"fmin_hz/fmax_hz": "--fmin/--fmax", "output": "--output", "input": "--input"}
+_FIELDS = {"fmin_hz/fmax_hz": "--fmin/--fmax", "output": "--response", "input": "--input"}
 
 
 def register(subparsers: Any) -> None:
@@ -51,7 +52,7 @@ def register(subparsers: Any) -> None:
         "assembly CoG and rotation, Eq. 14; rotations in rad/m), to the six SEIS sensors "
         "(Eq. 22 with Eq. 31), to one sensor or to a point of the platform. Without --json "
         "or --csv: the peak gain of each output.",
-        example="seislvl tf --output sensors --n 500 --plot sensors.png",
+        example="seislvl tf --response sensors --n 500 --plot sensors.png",
         handler=run,
         outputs={"plot": "plot", "csv": "file"},
     )
@@ -64,10 +65,16 @@ def register(subparsers: Any) -> None:
         "(default rigid)",
     )
     p.add_argument(
+        "--response",
         "--output",
+        dest="response",
         default="platform",
-        help="platform, sensors (all six), a sensor name (e.g. SP1, 'VBB U') or a point "
-        "x,y,z of the platform from the assembly CoG [m] (default platform)",
+        action=DeprecatedAlias,
+        old="--output",
+        new="--response",
+        help="where the response is taken: platform, sensors (all six), a sensor name (e.g. "
+        "SP1, 'VBB U') or a point x,y,z of the platform from the assembly CoG [m] (default "
+        "platform; --output is its old name, deprecated: elsewhere --output is a path)",
     )
     p.add_argument("--fmin", type=FREQ, default=0.1, help="lowest frequency [Hz] (default 0.1)")
     p.add_argument("--fmax", type=FREQ, default=100.0, help="highest frequency [Hz] (default 100)")
@@ -85,7 +92,7 @@ def register(subparsers: Any) -> None:
         help="write the gains and phases [deg] as CSV, one column per output and input "
         "(default: none)",
     )
-    add_plot_arg(p, "the gains (every sensor with --output sensors)")
+    add_plot_arg(p, "the gains (every sensor with --response sensors)")
     p.add_argument(
         "--measured",
         type=Path,
@@ -114,21 +121,21 @@ def _reads_sensors(output: str) -> bool:
         return True
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The selected transfer function: the peak of each gain, ``--json``, ``--csv`` and
     ``--plot``."""
     if args.measured is not None and args.plot is None:
         raise refuse("--measured", args.measured, "only with --plot (it is drawn, not fitted)")
-    if args.layout is not None and not _reads_sensors(args.output):
-        raise refuse("--layout", args.layout, "only with --output sensors or a sensor name")
+    if args.layout is not None and not _reads_sensors(args.response):
+        raise refuse("--layout", args.layout, "only with --response sensors or a sensor name")
     measured = None if args.measured is None else load_measured_gain(str(args.measured))
     layout = layout_from_args(args)
     with renamed_fields(_FIELDS):
         freq = frequency_grid(args.fmin, args.fmax, args.n)
         tf = selected_response(
-            config_from_args(args), freq, output=args.output, input=args.input, layout=layout
+            config_from_args(args), freq, output=args.response, input=args.input, layout=layout
         )
-    return Result.of(
+    return CommandOutput.of(
         tf,
         table=None if args.csv is None else Table(*gain_phase_columns(tf)),
         plots=[("", lambda: _figure(tf, measured))],

@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from seislvl.cli.common import FINITE, add_command, add_json_arg
-from seislvl.cli.emit import Result
+from seislvl.cli.emit import CommandOutput
 from seislvl.model import ground_tilt
 
 __all__ = ["register", "run"]
@@ -27,6 +27,6 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "the tilt")
 
 
-def run(args: argparse.Namespace) -> Result:
+def run(args: argparse.Namespace) -> CommandOutput:
     """The ground tilt under the three leg lengths."""
-    return Result.of(ground_tilt(args.lengths))
+    return CommandOutput.of(ground_tilt(args.lengths))

@@ -1,5 +1,6 @@
-"""Frequency domain: transfer functions of the platform (Eq. 14), the six SEIS sensors and their
-layout, and the sensor transfer matrix (Eq. 22).
+"""Frequency domain: transfer functions of the platform (Eq. 14) and their peaks, the six SEIS
+sensors and their layout, and the sensor transfer matrix (Eq. 22) with the frequencies where it
+is singular.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from seislvl.frequency.outputs import (
     peak_gains,
     selected_response,
 )
+from seislvl.frequency.peaks import PEAK_XTOL_HZ, refined_peak
 from seislvl.frequency.sensors import (
     condition_number,
     recover_motion,
@@ -49,6 +51,7 @@ from seislvl.frequency.sensors import (
     transfer_matrix,
     transfer_matrix_parts,
 )
+from seislvl.frequency.singular import MOTION_NAMES, SingularFrequency, singular_frequencies
 from seislvl.frequency.transfer import (
     PLATFORM_OUTPUTS,
     POINT_MAX_M,
@@ -64,6 +67,8 @@ from seislvl.frequency.transfer import (
 __all__ = [
     "INPUT_CHOICES",
     "MARS_GRAVITY_M_S2",
+    "MOTION_NAMES",
+    "PEAK_XTOL_HZ",
     "PLATFORM_OUTPUTS",
     "POINT_MAX_M",
     "QUALITY_FREQ_HZ",
@@ -76,6 +81,7 @@ __all__ = [
     "PeakGain",
     "Sensor",
     "SensorLayout",
+    "SingularFrequency",
     "TransferFunction",
     "axis_from_azimuth_dip",
     "condition_number",
@@ -98,10 +104,12 @@ __all__ = [
     "platform_output_operator",
     "point_output_operator",
     "recover_motion",
+    "refined_peak",
     "rotation_lever_arms",
     "save_layout",
     "selected_response",
     "sensor_response",
+    "singular_frequencies",
     "transfer_matrix",
     "transfer_matrix_parts",
     "vbb_inertia_ratio",

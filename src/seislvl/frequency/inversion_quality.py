@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.frequency.layout import SensorLayout
 from seislvl.frequency.sensors import (
     condition_number,
@@ -73,10 +74,9 @@ class InversionQuality:
     def plot(self, ax: Axes | None = None) -> Axes:
         """The lever arm about each axis [mm] as bars, cond(T) in the title; returns the
         Axes."""
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(4.0, 3.0), layout="constrained")
+            ax = new_figure((4.0, 3.0)).subplots()
         ax.bar(["X", "Y", "Z"], self.lever_arm_m * 1e3, color="tab:blue")
         ax.set_ylabel("lever arm [mm]")
         ax.set_xlabel("rotation axis")

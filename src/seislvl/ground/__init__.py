@@ -1,5 +1,5 @@
 """The ground: plate and half-space stiffness, the certified forward kernel, Monte Carlo and MCMC
-inversion (Sect. 5.1).
+inversion and the Monte Carlo uncertainty of a run (Sect. 5.1).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from seislvl.ground.mcmc import (
     mcmc,
 )
 from seislvl.ground.monte_carlo import (
+    KEEP_CHI2,
     MonteCarloResult,
     monte_carlo,
 )
@@ -38,10 +39,13 @@ from seislvl.ground.plate import (
     youngs_modulus_from_p_modulus_relation,
     youngs_modulus_from_vs,
 )
+from seislvl.ground.split_half import MIN_HALF_ACCEPTED, split_half
 
 __all__ = [
     "DELTA_CHI2_95",
     "FOOT_DISK_RADIUS_M",
+    "KEEP_CHI2",
+    "MIN_HALF_ACCEPTED",
     "CurveCheck",
     "ForwardGeometry",
     "GroundModuli",
@@ -61,6 +65,7 @@ __all__ = [
     "moduli_from_plate",
     "monte_carlo",
     "plate_stiffness",
+    "split_half",
     "stiffness_ratio",
     "youngs_modulus_from_p_modulus_relation",
     "youngs_modulus_from_vs",

@@ -114,6 +114,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.errors import ConfigError
 from seislvl.ground.kernel import certified_pairs
 from seislvl.model import (
@@ -316,10 +317,9 @@ class HorizontalModes:
     def plot(self, ax: Axes | None = None) -> Axes:
         """Upper against lower frequency of every draw, coloured by the lower mode's azimuth,
         ambiguous pairs ringed; returns the Axes."""
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(5.0, 4.5), layout="constrained")
+            ax = new_figure((5.0, 4.5)).subplots()
         sc = ax.scatter(
             self.freq_hz[:, 0],
             self.freq_hz[:, 1],

@@ -35,6 +35,7 @@ import numpy as np
 import scipy.stats
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.defaults import PRIOR_C_G, PRIOR_KH_G
 from seislvl.errors import ConfigError
 
@@ -163,10 +164,9 @@ class TradeOff:
         kh_range
             kh_g range [N/m]; default from just above A to 100 A.
         """
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(6.0, 4.5), layout="constrained")
+            ax = new_figure((6.0, 4.5)).subplots()
         lo, hi = (1.001 * self.a_n_m, 100 * self.a_n_m) if kh_range is None else kh_range
         x = np.geomspace(max(lo, 1.001 * self.a_n_m), hi, 300)
         ax.plot(x, self.c_g(x), "r-", lw=1.5, label=self.format_text())

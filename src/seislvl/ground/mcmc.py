@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.defaults import SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
@@ -89,10 +90,9 @@ class MCMCResult:
     def plot(self, ax: Axes | None = None) -> Axes:
         """The samples in the plane of the two sampled parameters, coloured by log
         probability; returns the Axes."""
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(5.5, 4.5), layout="constrained")
+            ax = new_figure((5.5, 4.5)).subplots()
         sc = ax.scatter(
             self.samples[:, 0], self.samples[:, 1], c=self.log_prob, s=3, cmap="viridis"
         )

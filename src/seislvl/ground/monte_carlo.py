@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.defaults import MC_DRAWS, SIGMA_DIRECTION_DEG, SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
@@ -318,10 +319,9 @@ class MonteCarloResult:
             from seislvl.plotting import plot_trade_off
 
             return plot_trade_off(self, ax=ax)
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(6.0, 4.5), layout="constrained")
+            ax = new_figure((6.0, 4.5)).subplots()
         acc = self.accepted
         for foot, colour in enumerate(("tab:blue", "tab:orange", "tab:green")):
             kh, cg = self.kh_g[:, foot], self.c_g[:, foot]

@@ -1,6 +1,6 @@
 """The mechanical model: Table 2, configuration, presets, geometry, bodies, matrices, the
-constrained reduction, modes and their labels, the horizontal pair, sweeps and the Sect. 4.2
-validation (Sects. 3-4).
+constrained reduction, modes and their labels, the horizontal pair, sweeps, the Sect. 4.2
+validation (Sects. 3-4) and how far a published fit is from its Table 1 pair.
 """
 
 from __future__ import annotations
@@ -21,6 +21,14 @@ from seislvl.model.config import (
     parse_field_value,
     save_config,
     with_fields,
+)
+from seislvl.model.fit_gap import (
+    SCALE_SEARCH_MAX,
+    FitGap,
+    fit_gap,
+    ground_scale_for_mode,
+    leg_assignment_pairs,
+    scaled_ground,
 )
 from seislvl.model.geometry import (
     LEG_AZIMUTHS_DEG,
@@ -61,6 +69,7 @@ from seislvl.model.matrices import (
     stiffness_matrix,
     structural_stiffness,
 )
+from seislvl.model.mode_count import ModeCountRange, mode_count_range
 from seislvl.model.modes import (
     Modes,
     eigenmodes,
@@ -86,10 +95,8 @@ from seislvl.model.results import (
 )
 from seislvl.model.sweeps import (
     SWEEP_PARAMETERS,
-    ModeCountRange,
     Sweep,
     default_sweep_values,
-    mode_count_range,
     sweep,
     swept_config,
 )
@@ -137,6 +144,7 @@ __all__ = [
     "N_DOF",
     "PRESETS",
     "Q_MIN",
+    "SCALE_SEARCH_MAX",
     "STIFFNESS_MAX",
     "SWEEP_PARAMETERS",
     "TABLE1",
@@ -146,6 +154,7 @@ __all__ = [
     "TRANSLATION_DOFS",
     "VISIBILITY_RATIO",
     "ConstrainedReduction",
+    "FitGap",
     "GroundTilt",
     "HorizontalPair",
     "LVLBodies",
@@ -168,9 +177,11 @@ __all__ = [
     "dof_indices",
     "dof_names",
     "eigenmodes",
+    "fit_gap",
     "foot_operator",
     "get_preset",
     "ground_link_mask",
+    "ground_scale_for_mode",
     "ground_stiffness",
     "ground_stiffness_basis",
     "ground_tilt",
@@ -178,6 +189,7 @@ __all__ = [
     "kh_p_from_length",
     "kv_g_for_surface",
     "ladder_base",
+    "leg_assignment_pairs",
     "leg_axis_xy",
     "leg_mass_from_length",
     "level_leg_lengths",
@@ -195,6 +207,7 @@ __all__ = [
     "preset_config",
     "preset_names",
     "save_config",
+    "scaled_ground",
     "scaled_mass",
     "series_stiffness",
     "share_along",

@@ -1,17 +1,17 @@
 """Physical configuration of the SEIS leveling system (LVL).
 
-One frozen dataclass, :class:`LVLConfig`, holds every number the 21-degree-of-freedom model
-of Sect. 4.1 of Fayon et al. (2018) needs, in SI units.  Variants are made with
+One frozen dataclass, :class:`LVLConfig`, holds every number the 21-degree-of-freedom model of
+Sect. 4.1 of Fayon et al. (2018) needs, in SI units.  Variants are made with
 :func:`dataclasses.replace` (or :func:`with_fields`, which also accepts field names given as
-strings, as on the command line).  Configurations are saved to and loaded from TOML with an
-exact round trip (:func:`save_config`, :func:`load_config`).
+strings, as on the command line); TOML files round-trip exactly (:func:`save_config`,
+:func:`load_config`).
 
-The defaults and the leg-length laws come from Table 2 (:mod:`seislvl.model.table2`).
-Table 1's tilt columns follow from the leg lengths with the leg axes on a circle of radius
-0.125 m (the ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is
-15.0 degrees (see :mod:`seislvl.model.geometry`).  Building a configuration lays out its
-bodies (:func:`lvl_bodies`, Eqs. 11-13) once, so a platform whose inertia would not be
-positive definite is refused at construction.
+The defaults and the leg-length laws come from Table 2 (:mod:`seislvl.model.table2`).  Table 1's
+tilt columns follow from the leg lengths with the leg axes on a circle of radius 0.125 m (the
+ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is 15.0 degrees (see
+:mod:`seislvl.model.geometry`).  Building a configuration lays out its bodies (:func:`lvl_bodies`,
+Eqs. 11-13) once, so a platform whose inertia would not be positive definite is refused at
+construction.
 """
 
 from __future__ import annotations
@@ -127,20 +127,20 @@ class LVLConfig:
 
     Parameters
     ----------
-    total_mass_kg
-        Total mass of the assembly, platform plus legs (Table 2: 9.082 kg).
-    total_inertia_kg_m2
+    total_mass_kg : float
+        Total mass of the assembly, platform plus legs [kg] (Table 2: 9.082 kg).
+    total_inertia_kg_m2 : sequence of sequence of float, shape (3, 3)
         Total inertia matrix about the assembly centre of gravity, 3 x 3, symmetric positive
-        definite (Table 2).
-    leg_lengths_m
+        definite [kg m^2] (Table 2).
+    leg_lengths_m : float or sequence of float
         Leg lengths from the foot tip to the attachment point on the ring (as Table 1 defines
-        them), 0.0755-0.1345 m.  Default 75.5 mm for all legs (fully retracted, Table 1 row 1).
-    leg_circle_radius_m
-        Radius of the circle carrying the three leg axes.  0.125 m: the ring's 25 cm diameter
+        them) [m], 0.0755-0.1345 m.  Default 75.5 mm for all legs (fully retracted, Table 1 row 1).
+    leg_circle_radius_m : float
+        Radius of the circle carrying the three leg axes [m].  0.125 m: the ring's 25 cm diameter
         (Sect. 2); with it Table 1's tilt columns follow from the leg lengths.
-    cg_height_m
+    cg_height_m : float
         Height of the assembly centre of gravity above the plane of the leg attachment points
-        (where the platform-leg springs act).  Not given in the paper.  Default 0, argued from
+        (where the platform-leg springs act) [m].  Not given in the paper.  Default 0, argued from
         the paper's own statements rather than from a frequency: in this model the height
         couples the platform's horizontal translation to its rocking, and only through that
         coupling does ``kv_g`` reach the horizontal modes.  The paper finds that "if k_v^g
@@ -153,40 +153,39 @@ class LVLConfig:
         spring ends relative to the platform's centre of mass and the paper gives no offset, so
         0 is also the plain reading of its equations.  The dependence of every Table 1 row on
         this field is in the report (``seislvl reproduce``, "Centre-of-gravity height").
-    leg_tube_radius_m
-        Radius of a leg seen as a solid cylinder, for its own inertia (Eq. 13).  Not given in
+    leg_tube_radius_m : float
+        Radius of a leg seen as a solid cylinder, for its own inertia (Eq. 13) [m].  Not given in
         the paper; default 0.01 m (the foot cone is 10 mm wide, Sect. 2, and the tube is
         wider).  The legs are light, so the frequencies hardly depend on it.
-    leg_masses_kg
-        Leg masses; ``None`` (default) derives them from the leg lengths with
+    leg_masses_kg : float or sequence of float or None
+        Leg masses [kg]; ``None`` (default) derives them from the leg lengths with
         :func:`~seislvl.model.table2.leg_mass_from_length` (Table 2 range).
-    kv_p
-        Platform-leg vertical spring constant (Table 2: 3.3e6 N/m).
-    kh_p
-        Platform-leg horizontal spring constant; ``None`` (default) derives it from the leg
+    kv_p : float or sequence of float
+        Platform-leg vertical spring constant [N/m] (Table 2: 3.3e6 N/m).
+    kh_p : float or sequence of float or None
+        Platform-leg horizontal spring constant [N/m]; ``None`` (default) derives it from the leg
         lengths with :func:`~seislvl.model.table2.kh_p_from_length` (Table 2 range).
-    kr_p
+    kr_p : float or sequence of float
         Platform-leg tilt stiffness [N m/rad], resisting the relative rotation of a leg and the
         platform about horizontal axes.  Default 0, the paper's model: Eqs. 7-9 join each leg
         to the platform by one point spring at the top of the leg, which transmits no moment,
         so without ground a leg swings freely about its top (six zero-frequency mechanisms on
         top of the six rigid-body modes).  The real legs are screwed to the ring at two places
         (Sect. 2), which resists that rotation; a positive value models it.
-    kv_g
+    kv_g : float or sequence of float
         Foot-ground vertical spring constant [N/m].  The paper fits no value for Figs. 13-15
-        ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1).  Default
-        1e6 N/m, the value the paper uses in its validation (Fig. 10, step b) and in the
-        Fig. 12 caption; the sand and Mars presets use the 5.5e5 N/m measured for one SEIS
-        foot in simulant (Fig. 20).  With ``cg_height_m`` = 0 the horizontal frequencies do
-        not depend on it (< 0.1 %); it sets the rocking and vertical modes, which at 1e6 N/m
-        lie below 50 Hz (the paper's "only two modes below 50 Hz", Sect. 5.1, then does not
-        hold; see the README).
-    kh_g
+        ("values for k_h^p and k_v^g can be selected arbitrarily", Sect. 4.1).  Default 1e6 N/m,
+        the value the paper uses in its validation (Fig. 10, step b) and in the Fig. 12 caption;
+        the sand and Mars presets use the 5.5e5 N/m measured for one SEIS foot in simulant
+        (Fig. 20).  With ``cg_height_m`` = 0 the horizontal frequencies do not depend on it
+        (< 0.1 %); it sets the rocking and vertical modes, which at 1e6 N/m lie below 50 Hz (the
+        paper's "only two modes below 50 Hz", Sect. 5.1, then does not hold; see the README).
+    kh_g : float or sequence of float
         Foot-ground horizontal spring constant [N/m] (Fig. 13 fit: 3.15e5).
-    c_g
+    c_g : float or sequence of float
         Ground torque on each leg for tilts perpendicular to the vertical [N m/rad] (Eq. 10;
         Fig. 13 fit: 3.7e4).
-    q
+    q : float
         Attenuation quality factor of the ground's elastic forces (Sect. 4.1; Fig. 13 fit: 33).
         It does not change eigenfrequencies; transfer functions scale the ground stiffnesses by
         (1 + i/Q).  At least :data:`Q_MIN` (1); ``math.inf`` means no attenuation.
@@ -196,6 +195,25 @@ class LVLConfig:
     ConfigError
         For any value out of its range, and when the platform's inertia (total inertia less the
         legs', Eq. 11) or mass is not positive.
+
+    Notes
+    -----
+    Sect. 4.1 (Eqs. 1-13): 21 degrees of freedom, six for the platform and five per leg.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> from seislvl import LVLConfig  # Table 1 row 2 on the ground of Fig. 12
+    >>> config = LVLConfig(leg_lengths_m=(0.0755, 0.1257, 0.1257), kh_g=3.0e5, c_g=5.73e3)
+    >>> [round(k) for k in config.effective_kh_p]  # kh_p by the Table 2 length law [N/m]
+    [1250000, 526780, 526780]
+    >>> LVLConfig(q=0.5)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    seislvl.errors.ConfigError: q: invalid value 0.5; allowed: >= 1, or inf (math.inf) for no...
     """
 
     total_mass_kg: float = TABLE2_TOTAL_MASS_KG
@@ -420,16 +438,38 @@ def save_config(config: LVLConfig, path: str | Path) -> None:
 def load_config(path: str | Path) -> LVLConfig:
     """Read a TOML configuration written by :func:`save_config` or by hand.
 
-    Values must have their TOML types: ``q = "33"``, ``q = true`` or
-    ``kh_g = [true, true, true]`` are refused, not converted.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file; its keys are fields of :class:`LVLConfig`, in its SI units (Table 2).
+
+    Returns
+    -------
+    LVLConfig
+        The configuration, checked as at construction.
 
     Raises
     ------
     ConfigError
         For a file that is not valid TOML, unknown fields or invalid values (each naming the
-        field).
+        field).  Values must have their TOML types: ``q = "33"``, ``q = true`` or ``kh_g =
+        [true, true, true]`` are refused, not converted.
     DataError
         For a file that cannot be read or is not UTF-8 text.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from seislvl import load_config, preset_config, save_config
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "fig14.toml"
+    >>> save_config(preset_config("fig14"), path)
+    >>> load_config(path) == preset_config("fig14")
+    True
     """
     try:
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.errors import ConfigError
 from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 
@@ -93,10 +94,9 @@ class GroundTilt:
     def plot(self, ax: Axes | None = None) -> Axes:
         """Top view: the leg axes (leg 1 on +X) and an arrow down the slope, its length the
         tilt over the 15 degree design limit; returns the Axes."""
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(4.5, 4.5), layout="constrained")
+            ax = new_figure((4.5, 4.5)).subplots()
         xy = leg_axis_xy(1.0)
         ax.plot(xy[:, 0], xy[:, 1], "o", color="tab:blue")
         for i, (x, y) in enumerate(xy, start=1):
@@ -179,18 +179,18 @@ def level_leg_lengths(
     radius_m: float = 0.125,
     shortest_m: float = LEG_LENGTH_MIN_M,
 ) -> tuple[float, float, float]:
-    """Leg lengths that keep the platform level on a given ground slope.
+    """Return the leg lengths that keep the platform level on a given ground slope.
 
     The uphill leg is set to ``shortest_m`` (default fully retracted, the lowest deployment,
     as planned on Mars) and the others are extended to reach the ground.
 
     Parameters
     ----------
-    tilt_x_deg, tilt_y_deg
+    tilt_x_deg, tilt_y_deg : float
         Ground slope along X and Y as in :func:`ground_tilt` [deg].
-    radius_m
+    radius_m : float, default 0.125
         Radius of the leg-axis circle [m].
-    shortest_m
+    shortest_m : float, default 0.0755
         Length of the shortest (uphill) leg [m].
 
     Returns
@@ -201,8 +201,27 @@ def level_leg_lengths(
     Raises
     ------
     ConfigError
-        If the slope exceeds 15 degrees (the LVL's design limit, Sect. 2) or a leg would
-        leave the actuator's 75.5-134.5 mm range.
+        If a tilt is not finite within +-90 degrees, the slope exceeds 15 degrees (the LVL's
+        design limit, Sect. 2), ``shortest_m`` is outside the actuator's 75.5-134.5 mm, or a
+        leg would leave that range.
+
+    Notes
+    -----
+    The inverse of :func:`ground_tilt`: the tilt columns of Table 1 are the slopes under the
+    feet of a level platform, the leg axes on the 0.125 m circle of the ring (Sect. 2).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    Table 1 row 2 (15 degrees along X) in millimetres:
+
+    >>> from seislvl import level_leg_lengths
+    >>> [round(length * 1e3, 1) for length in level_leg_lengths(15.0, 0.0)]
+    [75.5, 125.7, 125.7]
     """
     for name, value in (("tilt_x_deg", tilt_x_deg), ("tilt_y_deg", tilt_y_deg)):
         if not (math.isfinite(value) and abs(value) < 90):

@@ -57,6 +57,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import new_figure
 from seislvl.errors import ConfigError
 from seislvl.frames import rotate_horizontal
 
@@ -281,10 +282,9 @@ class HorizontalPair:
     def plot(self, ax: Axes | None = None) -> Axes:
         """The pair's margins as bars (share and peak fractions of each runner-up), the
         ambiguity limit dashed; returns the Axes."""
-        import matplotlib.pyplot as plt
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(4.5, 3.0), layout="constrained")
+            ax = new_figure((4.5, 3.0)).subplots()
         x = np.arange(2)
         m = np.nan_to_num(self.margin, nan=0.0, posinf=10.0)
         ax.bar(x - 0.18, m[:, 0], 0.36, label="share fraction")

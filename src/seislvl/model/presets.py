@@ -234,5 +234,51 @@ def get_preset(name: str) -> Preset:
 
 
 def preset_config(name: str, **changes: Any) -> LVLConfig:
-    """Configuration of preset ``name``, optionally with fields replaced."""
+    """Return the configuration of a named preset, optionally with fields replaced.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`preset_names`: ``table1-1`` ... ``table1-6``, ``fig12``, ``fig13``,
+        ``fig14``, ``fig15``, ``mars-nominal`` (see the module docstring for their sources).
+    **changes : Any
+        Fields of :class:`~seislvl.model.config.LVLConfig` to replace, in its SI units (e.g.
+        ``q=50.0``, ``kh_g=2e5`` [N/m]).
+
+    Returns
+    -------
+    LVLConfig
+        The preset's configuration, or a copy with ``changes`` applied and checked.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown preset name (the message lists the known ones) or an invalid value.
+    TypeError
+        For a keyword that is not a field (:func:`~seislvl.model.config.with_fields` turns
+        that into a ConfigError).
+
+    Notes
+    -----
+    The ``table1-N`` presets are the six measurements of Table 1 (mass and leg lengths) on the
+    ground of Fig. 12; ``fig13``, ``fig14`` and ``fig15`` add the ground parameters and Q the
+    paper fitted to Table 1 rows 1, 5 and 6 (captions of Figs. 13-15); ``mars-nominal`` takes
+    ``kh_g`` and ``C_g`` inside the ranges of Sect. 5.1.1 and ``kv_g`` from Fig. 20.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> from seislvl import preset_config
+    >>> preset_config("fig14").kh_g  # per foot [N/m] (Fig. 14)
+    (130000.0, 610000.0, 63000.0)
+    >>> preset_config("fig13", q=50.0).q
+    50.0
+    >>> preset_config("fig16")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    seislvl.errors.ConfigError: preset: invalid value 'fig16'; allowed: one of table1-1, ...
+    """
     return replace(get_preset(name).config, **changes)

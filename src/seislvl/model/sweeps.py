@@ -52,10 +52,9 @@ __all__ = [
     "JUMP_MIN",
     "JUMP_WIDTH",
     "SWEEP_PARAMETERS",
-    "ModeCountRange",
     "Sweep",
+    "check_sweep_parameter",
     "default_sweep_values",
-    "mode_count_range",
     "sweep",
     "swept_config",
 ]
@@ -71,14 +70,21 @@ SWEEP_PARAMETERS: dict[str, tuple[str, float, float, bool]] = {
 }
 
 
-def _check_parameter(parameter: str) -> None:
+def check_sweep_parameter(parameter: str) -> None:
+    """Refuse a parameter :func:`sweep` does not know.
+
+    Raises
+    ------
+    ConfigError
+        Listing the names of :data:`SWEEP_PARAMETERS`.
+    """
     if parameter not in SWEEP_PARAMETERS:
         raise ConfigError("parameter", parameter, f"one of {', '.join(SWEEP_PARAMETERS)}")
 
 
 def default_sweep_values(parameter: str, *, n: int = 41) -> NDArray[np.float64]:
     """Default grid for ``parameter``: linear, or logarithmic for the stiffnesses."""
-    _check_parameter(parameter)
+    check_sweep_parameter(parameter)
     if n < 2:
         raise ConfigError("n", n, ">= 2")
     _, lo, hi, log = SWEEP_PARAMETERS[parameter]
@@ -86,8 +92,29 @@ def default_sweep_values(parameter: str, *, n: int = 41) -> NDArray[np.float64]:
 
 
 def swept_config(config: LVLConfig, parameter: str, value: float) -> LVLConfig:
-    """``config`` with ``parameter`` set to ``value`` (see the module docstring)."""
-    _check_parameter(parameter)
+    """Return ``config`` with ``parameter`` set to ``value`` (see the module docstring).
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The starting configuration.
+    parameter : str
+        One of :data:`SWEEP_PARAMETERS`.
+    value : float
+        The new value, in the parameter's unit (:data:`SWEEP_PARAMETERS`: kg, m, N/m or
+        N m/rad).
+
+    Returns
+    -------
+    LVLConfig
+        The changed configuration.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown parameter or a value the configuration rejects.
+    """
+    check_sweep_parameter(parameter)
     value = float(value)
     if parameter == "mass":
         return scaled_mass(config, value)
@@ -210,30 +237,56 @@ class Sweep:
 def sweep(
     config: LVLConfig, parameter: str, values: ArrayLike | None = None, *, n: int = 41
 ) -> Sweep:
-    """Eigenfrequencies of ``config`` as ``parameter`` varies (Figs. 12 and 16).
+    """Compute the eigenfrequencies of ``config`` as one parameter varies (Figs. 12 and 16).
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         Starting configuration; only ``parameter`` changes.
-    parameter
-        One of :data:`SWEEP_PARAMETERS`.
-    values
-        Values to visit; default :func:`default_sweep_values` with ``n`` points.
-    n
+    parameter : str
+        One of :data:`SWEEP_PARAMETERS`: ``mass`` [kg], ``leg-length`` [m], ``kh_g``,
+        ``kv_g`` [N/m], ``c_g`` [N m/rad] or ``cg-height`` [m].
+    values : array_like of float, optional
+        Values to visit, in the parameter's unit; default :func:`default_sweep_values` with
+        ``n`` points over the parameter's range.
+    n : int, default 41
         Number of default points.
 
     Returns
     -------
     Sweep
+        All eigenfrequencies [Hz] at each value, the horizontal pair, its continuity from
+        one value to the next and the jumps of the pair (see the module docstring).
 
     Raises
     ------
     ConfigError
-        For an unknown parameter or a value the configuration rejects.
+        For an unknown parameter, empty or non 1-D ``values``, or a value the configuration
+        rejects.
+
+    Notes
+    -----
+    ``mass`` scales the inertia with the total mass (Fig. 12a); ``leg-length`` sets all
+    three legs, with their masses and ``kh_p`` from the Table 2 length laws (Fig. 12b); the
+    ground parameters are swept over decades under all three feet (Fig. 16, Sect. 5.1).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    The horizontal pair falls as the mass grows (Fig. 12a):
+
+    >>> from seislvl import preset_config
+    >>> from seislvl.model import sweep
+    >>> result = sweep(preset_config("fig12"), "mass", [6.0, 9.082, 12.0])
+    >>> result.horizontal_hz.round(1).tolist()  # [Hz]
+    [[50.0, 50.0], [40.5, 40.5], [35.2, 35.2]]
     """
     grid = default_sweep_values(parameter, n=n) if values is None else np.asarray(values, float)
-    _check_parameter(parameter)
+    check_sweep_parameter(parameter)
     if grid.ndim != 1 or grid.size == 0:
         raise ConfigError("values", values, "a non-empty 1-D sequence")
     modes = [eigenmodes(swept_config(config, parameter, v)) for v in grid]
@@ -391,114 +444,3 @@ def pair_continuity(
     overlap = before.T @ m_after
     sigma = np.linalg.svd(overlap, compute_uv=False)
     return float(min(1.0, sigma[-1] ** 2))
-
-
-@dataclass(frozen=True)
-class ModeCountRange:
-    """Where along a parameter exactly ``count`` modes lie below ``freq_hz``.
-
-    Attributes
-    ----------
-    parameter, freq_hz, count
-        What was asked.
-    lower, upper
-        Bounds of the interval of the searched range where the count holds (refined by
-        bisection); ``None`` if it never holds; ``upper`` is the end of the searched range
-        when the count still holds there.
-    """
-
-    parameter: str
-    freq_hz: float
-    count: int
-    lower: float | None
-    upper: float | None
-
-    @property
-    def found(self) -> bool:
-        """Whether the count holds anywhere in the searched range."""
-        return self.lower is not None
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready view (``None`` bounds where the count never holds)."""
-        return {
-            "parameter": self.parameter,
-            "freq_hz": self.freq_hz,
-            "count": self.count,
-            "lower": self.lower,
-            "upper": self.upper,
-        }
-
-    def format_text(self) -> str:
-        """One line: where exactly ``count`` modes lie below ``freq_hz``."""
-        unit = SWEEP_PARAMETERS[self.parameter][0]
-        head = f"exactly {self.count} modes below {self.freq_hz:g} Hz"
-        if self.lower is None or self.upper is None:
-            return f"{head}: nowhere in the searched range of {self.parameter}"
-        return f"{head}: {self.parameter} from {self.lower:.4g} to {self.upper:.4g} {unit}"
-
-    def __str__(self) -> str:
-        return self.format_text()
-
-    def plot(self, ax: Axes | None = None) -> Axes:
-        """The interval as a shaded band on the parameter axis; returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6.0, 2.0), layout="constrained")
-        if SWEEP_PARAMETERS[self.parameter][3]:
-            ax.set_xscale("log")
-        if self.lower is not None and self.upper is not None:
-            ax.axvspan(self.lower, self.upper, color="tab:green", alpha=0.4)
-            ax.set_xlim(self.lower / 10, self.upper * 10)
-        ax.set_yticks([])
-        ax.set_xlabel(f"{self.parameter} [{SWEEP_PARAMETERS[self.parameter][0]}]")
-        ax.set_title(self.format_text(), fontsize="small")
-        return ax
-
-
-def _count(config: LVLConfig, parameter: str, value: float, freq_hz: float) -> int:
-    return eigenmodes(swept_config(config, parameter, value)).count_below(freq_hz)
-
-
-def mode_count_range(
-    config: LVLConfig,
-    parameter: str = "kv_g",
-    *,
-    freq_hz: float = 50.0,
-    count: int = 2,
-    lo: float = 1e4,
-    hi: float = 1e12,
-    n: int = 81,
-) -> ModeCountRange:
-    """Find the range of ``parameter`` where exactly ``count`` modes lie below ``freq_hz``.
-
-    Tests the statement of Sect. 5.1 that only two modes lie below 50 Hz.  A logarithmic
-    grid locates the first interval where the count holds; its ends are refined by bisection
-    to 0.1 % of the value.
-
-    Returns
-    -------
-    ModeCountRange
-    """
-    _check_parameter(parameter)
-    grid = np.geomspace(lo, hi, n)
-    ok = np.array([_count(config, parameter, v, freq_hz) == count for v in grid])
-    if not ok.any():
-        return ModeCountRange(parameter, freq_hz, count, None, None)
-    first = int(np.argmax(ok))
-    last = first
-    while last + 1 < n and ok[last + 1]:
-        last += 1
-
-    def refine(bad: float, good: float) -> float:
-        while abs(math.log(good / bad)) > 1e-3:
-            mid = math.sqrt(bad * good)
-            if _count(config, parameter, mid, freq_hz) == count:
-                good = mid
-            else:
-                bad = mid
-        return good
-
-    lower = float(grid[0]) if first == 0 else refine(grid[first - 1], grid[first])
-    upper = float(grid[-1]) if last == n - 1 else refine(grid[last + 1], grid[last])
-    return ModeCountRange(parameter, freq_hz, count, lower, upper)

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
+
+from seislvl.canvas import new_figure
 
 __all__ = ["new_axes"]
 
@@ -15,5 +16,5 @@ def new_axes(ax: Axes | None, figsize: tuple[float, float] = (6.0, 4.0)) -> Axes
     can fill a panel of a larger figure or stand alone.
     """
     if ax is None:
-        _, ax = plt.subplots(figsize=figsize, layout="constrained")
+        ax = new_figure(figsize).subplots()
     return ax

@@ -7,10 +7,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from seislvl.canvas import new_figure
 from seislvl.frequency import TransferFunction
 
 __all__ = ["plot_gain_panels"]
@@ -52,7 +52,7 @@ def plot_gain_panels(
     ncols = max(1, min(ncols, n))
     nrows = math.ceil(n / ncols)
     if fig is None:
-        fig = plt.figure(figsize=(3.2 * ncols, 2.6 * nrows), layout="constrained")
+        fig = new_figure((3.2 * ncols, 2.6 * nrows))
     axes = fig.subplots(nrows, ncols, sharex=True, squeeze=False).ravel()
     for ax, (out, inp) in zip(axes, pairs, strict=False):
         if measured and out in measured:

@@ -15,6 +15,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from seislvl.canvas import new_figure
 from seislvl.model import SWEEP_PARAMETERS, LadderStep, LVLConfig, Modes, Sweep, lvl_bodies
 from seislvl.plotting.common import new_axes
 
@@ -73,7 +74,7 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
 def plot_ladder(steps: Sequence[LadderStep], *, fig: Figure | None = None) -> Figure:
     """The validation ladder of Fig. 10: one panel per step."""
     if fig is None:
-        fig = plt.figure(figsize=(11, 6.5), layout="constrained")
+        fig = new_figure((11, 6.5))
     axes = fig.subplots(2, 3).ravel()
     for ax, step in zip(axes, steps, strict=False):
         plot_modes(step.modes, ax=ax, title=f"({step.key}) {step.description}")

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from seislvl.canvas import new_figure
 from seislvl.plotting.common import new_axes
 
 __all__ = ["plot_horizontal_psd", "plot_relative_transfer", "plot_track"]
@@ -25,7 +25,7 @@ def plot_relative_transfer(
     """Gain, phase and coherence of a measured reference -> test transfer function
     (:class:`seislvl.records.RelativeTransfer`), with the resonance picks."""
     if fig is None:
-        fig = plt.figure(figsize=(7, 7), layout="constrained")
+        fig = new_figure((7, 7))
     ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
     names = ("1 (X)", "2 (Y)", "Z")
     for i, name in enumerate(names):

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from seislvl.canvas import new_figure
 from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 from seislvl.plotting.common import new_axes
@@ -201,7 +201,7 @@ def plot_phase_velocity_histograms(
     rows = list(_FRAMES) if frame == "both" else [frame]
     bands = list(result.phase_velocity)
     if fig is None:
-        fig = plt.figure(figsize=(4 * len(bands), 3.2 * len(rows)), layout="constrained")
+        fig = new_figure((4 * len(bands), 3.2 * len(rows)))
     axes = np.atleast_2d(fig.subplots(len(rows), len(bands)))
     for name, row in zip(rows, axes, strict=True):
         for ax, b in zip(row, bands, strict=True):
@@ -213,7 +213,7 @@ def plot_calibration_spectra(result: object, *, fig: Figure | None = None) -> Fi
     """Fig. 24: signal (thick) and calibration-error (thin) amplitude spectra of the
     vertical acceleration, the transverse and the vertical rotation rate."""
     if fig is None:
-        fig = plt.figure(figsize=(13, 3.6), layout="constrained")
+        fig = new_figure((13, 3.6))
     axes = fig.subplots(1, 3)
     names = ("(A) vertical acceleration", "(B) transverse rotation", "(C) vertical rotation")
     units = ("m/s^2 / Hz", "rad/s / Hz", "rad/s / Hz")
@@ -240,7 +240,7 @@ def plot_calibration_traces(
     import scipy.signal
 
     if fig is None:
-        fig = plt.figure(figsize=(8, 5), layout="constrained")
+        fig = new_figure((8, 5))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
     fs = result.fs_hz
     sos = scipy.signal.butter(5, band_hz, btype="band", fs=fs, output="sos")

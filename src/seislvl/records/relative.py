@@ -151,7 +151,9 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
         If the reference's (or the cross-) spectral matrix is singular.
     """
     f, s_rr, s_rt, s_tt = spectra.freq_hz, spectra.s_rr, spectra.s_rt, spectra.s_tt
-    # H1: T = H R  ->  S_rt[j, i] = sum_k H[i, k] S_rr[j, k]  ->  H = S_tr S_rr^-1
+    # SciPy's csd(x, y) is E[X* Y], so S_rt[j, i] = E[R_j* T_i] and S_tr = E[T* R] = S_rt^H.
+    # H1: T = H R  ->  S_rt[j, i] = sum_k S_rr[j, k] H[i, k], i.e. S_rt = S_rr H^T, and
+    # S_tr S_rr^-1 = conj(H): H1 is its conjugate.  H2 likewise: S_tt S_rt^-1 = conj(H).
     s_tr = spectra.s_tr
     try:
         inv_rr = np.linalg.inv(np.moveaxis(s_rr, -1, 0))
@@ -160,8 +162,8 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
         raise DataError(
             "reference", "cross-spectral matrix singular", "three independent components"
         ) from None
-    h1 = np.einsum("ikf,kjf->ijf", s_tr, np.moveaxis(inv_rr, 0, -1))
-    h2 = np.einsum("ikf,kjf->ijf", s_tt, np.moveaxis(inv_rt, 0, -1))
+    h1 = np.conj(np.einsum("ikf,kjf->ijf", s_tr, np.moveaxis(inv_rr, 0, -1)))
+    h2 = np.conj(np.einsum("ikf,kjf->ijf", s_tt, np.moveaxis(inv_rt, 0, -1)))
     diag_tt = np.einsum("iif->if", s_tt).real
     diag_rr = np.einsum("iif->if", s_rr).real
     diag_rt = np.einsum("iif->if", s_rt)

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.errors import DataError
+from seislvl.errors import DataError, SeislvlDeprecationWarning
 from seislvl.frames import rotation_about_vertical
 
 __all__ = [
@@ -159,7 +159,7 @@ def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False
     warnings.warn(
         "seislvl.records.rotate_horizontal is deprecated: use seislvl.records.turn_horizontal "
         "(the same operation; seislvl.frames.rotate_horizontal turns the frame instead)",
-        DeprecationWarning,
+        SeislvlDeprecationWarning,
         stacklevel=2,
     )
     return turn_horizontal(data, angle_deg, in_place=in_place)

@@ -10,14 +10,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FormatStrFormatter, NullFormatter
 
+from seislvl.canvas import new_figure
 from seislvl.plotting import (
     plot_layout_sensitivity,
     plot_mode_shape,
@@ -42,7 +39,8 @@ __all__ = [
 
 def modes_figure(config: Any, modes: Any, title: str) -> Figure:
     """Fig. 11: all modes and the two horizontal platform modes (top view)."""
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.3), layout="constrained")
+    fig = new_figure((13, 4.3))
+    axes = fig.subplots(1, 3)
     plot_modes(modes, ax=axes[0], title=title)
     i, j = modes.horizontal_pair()
     plot_mode_shape(config, modes, i, ax=axes[1])
@@ -50,11 +48,16 @@ def modes_figure(config: Any, modes: Any, title: str) -> Figure:
     return fig
 
 
-def sweeps_figure(sweeps: Sequence[Any], width_in: float) -> Figure:
-    """One panel per :class:`seislvl.model.Sweep` (Figs. 12 and 16)."""
-    fig, axes = plt.subplots(1, len(sweeps), figsize=(width_in, 4), layout="constrained")
+def sweeps_figure(
+    sweeps: Sequence[Any], width_in: float, all_modes_below_hz: float | None = None
+) -> Figure:
+    """One panel per :class:`seislvl.model.Sweep` (Figs. 12 and 16), with every other mode
+    below ``all_modes_below_hz`` drawn faintly (None: the plotting default)."""
+    fig = new_figure((width_in, 4))
+    axes = fig.subplots(1, len(sweeps))
+    extra = {} if all_modes_below_hz is None else {"all_modes_below_hz": all_modes_below_hz}
     for ax, s in zip(np.atleast_1d(axes), sweeps, strict=True):
-        plot_sweep(s, ax=ax)
+        plot_sweep(s, ax=ax, **extra)
     return fig
 
 
@@ -66,14 +69,8 @@ def transfer_figure(panels: Sequence[dict[str, Any]]) -> Figure:
     Each panel: ``title``, ``freq_hz`` and ``curves``, a list of dicts with ``label``,
     ``values`` (complex), ``measured_hz`` and ``peak_hz``.
     """
-    fig, axes = plt.subplots(
-        2,
-        len(panels),
-        figsize=(5 * len(panels), 6.2),
-        layout="constrained",
-        sharex="col",
-        gridspec_kw={"height_ratios": [2, 1]},
-    )
+    fig = new_figure((5 * len(panels), 6.2))
+    axes = fig.subplots(2, len(panels), sharex="col", gridspec_kw={"height_ratios": [2, 1]})
     axes = np.atleast_2d(axes.T).T if len(panels) == 1 else axes
     styles = (("tab:red", "-"), ("tab:purple", "--"))
     for k, panel in enumerate(panels):
@@ -112,7 +109,8 @@ def condition_figure(
     freq_hz: np.ndarray, conditions: dict[str, np.ndarray], singular_hz: dict[str, list[float]]
 ) -> Figure:
     """Condition number of the Eq. 22 matrix per layout, with its singular frequencies."""
-    fig, ax = plt.subplots(figsize=(6.5, 4), layout="constrained")
+    fig = new_figure((6.5, 4))
+    ax = fig.subplots()
     for name, cond in conditions.items():
         (line,) = ax.loglog(freq_hz, cond, label=name)
         for f in singular_hz.get(name, []):
@@ -130,7 +128,8 @@ def decimation_figure(
     curves: Sequence[tuple[str, str, np.ndarray, np.ndarray]],
 ) -> Figure:
     """Sect. 6: PSD at 500 sps and after the two decimations (label, colour, f, PSD)."""
-    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    fig = new_figure((7, 4))
+    ax = fig.subplots()
     ax.semilogy(f_full, p_full, color="0.6", label="500 sps on the LVL")
     for label, colour, f, p in curves:
         ax.semilogy(f, p, color=colour, label=label)
@@ -150,7 +149,8 @@ def trade_off_figure(result: Any, title: str, published: dict | None = None) -> 
 
 def histogram_figure(differences_hz: np.ndarray, limit_hz: float) -> Figure:
     """Fig. 8: PSD pick minus transfer-function pick, with the paper's largest difference."""
-    fig, ax = plt.subplots(figsize=(5, 3.5), layout="constrained")
+    fig = new_figure((5, 3.5))
+    ax = fig.subplots()
     edge = max(0.4, float(np.max(np.abs(differences_hz), initial=0.0)) + 0.05)
     ax.hist(differences_hz, bins=np.arange(-edge, edge + 1e-9, 0.05), color="tab:blue")
     for x in (-limit_hz, limit_hz):
@@ -167,7 +167,8 @@ def rotation_figure(
     import scipy.signal
 
     bands = list(fits)
-    fig, axes = plt.subplots(2, len(bands), figsize=(12, 6), layout="constrained", sharex="col")
+    fig = new_figure((12, 6))
+    axes = fig.subplots(2, len(bands), sharex="col")
     t = np.arange(rate.size) / fs_hz
     for k, b in enumerate(bands):
         sos = scipy.signal.butter(5, b, btype="band", fs=fs_hz, output="sos")

@@ -30,6 +30,7 @@ __all__ = [
     "TABLE1_TILT_DECIMALS",
     "PaperStatement",
     "PaperValue",
+    "as_printed",
     "half_unit",
     "ladder_value",
     "paper_value",
@@ -55,6 +56,25 @@ def half_unit(printed: str) -> float:
     decimals = len(m.group(2) or "")
     exponent = int(m.group(3) or 0)
     return 0.5 * 10.0 ** (exponent - decimals)
+
+
+def as_printed(value: float, like: str) -> str:
+    """``value`` written with the precision and exponent of a printed number: ``1336.8`` like
+    ``"1.4e3"`` -> ``"1.3e3"``, ``35.337`` like ``"35.3"`` -> ``"35.3"``.
+
+    Raises
+    ------
+    ConfigError
+        If ``like`` is not a plain decimal number.
+    """
+    m = _NUMBER.match(like.strip())
+    if m is None:
+        raise ConfigError("printed", like, "a decimal number such as 45.4, 15 or 1.4e3")
+    decimals = len(m.group(2) or "")
+    if m.group(3) is None:
+        return f"{value:.{decimals}f}"
+    exponent = int(m.group(3))
+    return f"{value / 10.0**exponent:.{decimals}f}e{exponent}"
 
 
 @dataclass(frozen=True)
@@ -87,6 +107,11 @@ class PaperValue:
     def _parts(self) -> tuple[str, ...]:
         head, sep, tail = self.printed.partition("-")
         return (head, tail) if sep and head and not head.endswith("e") else (self.printed,)
+
+    @property
+    def printed_parts(self) -> tuple[str, ...]:
+        """The printed number, or the two printed ends of a range (``"5e2"``, ``"1.4e3"``)."""
+        return self._parts()
 
     @property
     def is_range(self) -> bool:
@@ -178,6 +203,21 @@ _VALUES = (
     PaperValue("calibration.acceleration", "0.35", "%", "Sect. 5.2, Fig. 24"),
     PaperValue("calibration.rotation_worst", "10", "%", "Sect. 5.2, Fig. 24 caption"),
     PaperValue("calibration.phase_velocity_spread", "5", "%", "Fig. 26 caption (+-5 %)"),
+    PaperValue("inversion.draws", "1e6", "", "Sect. 5.1.2 ('one million times')"),
+    PaperValue(
+        "calibration.draws",
+        "200",
+        "",
+        "Sect. 5.2, Fig. 24 caption ('200 random values of the transfer function')",
+    ),
+    PaperValue("sect51.two_modes_below_hz", "50", "Hz", "Sect. 5.1 ('below 50 Hz')"),
+    PaperValue("sect5.horizontal_range_hz", "35-50", "Hz", "Sect. 5 ('between 35 and 50 Hz')"),
+    PaperValue("sect331.sampling_rate_hz", "200", "Hz", "Sect. 3.3.1 (MPS: 'sampled at 200 Hz')"),
+    PaperValue(
+        "sect332.sampling_rate_hz", "100", "Hz", "Sect. 3.3.2 (CNES sand: 'sampled at 100 Hz')"
+    ),
+    PaperValue("sect6.input_rate_hz", "500", "Hz", "Sect. 6 ('initially 500 sps')"),
+    PaperValue("sect6.output_rate_hz", "100", "Hz", "Sect. 6 ('the 100 sps acquisition')"),
 )
 
 #: Every report-only paper value, by key.

@@ -64,7 +64,7 @@ class Section:
 SECTIONS: tuple[Section, ...] = (
     Section("table1", "model", table1_section, "Table 1: tilts and resonances of every row"),
     Section("ladder", "model", ladder_section, "Fig. 10 validation ladder, Eqs. 15-16"),
-    Section("fig11", "model", fig11_section, "Fig. 11: the 21 modes"),
+    Section("fig11", "model", fig11_section, "Fig. 11: the modes"),
     Section("sweeps", "model", sweeps_section, "Figs. 12 and 16: sweeps"),
     Section(
         "assumptions",

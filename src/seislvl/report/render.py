@@ -35,18 +35,15 @@ DPI = 110
 
 def draw_figure(spec: FigureSpec, path: str) -> str:
     """Draw ``spec`` and save it as PNG at ``path``; returns the file name.  Runs in the
-    helper process as well as in this one."""
-    import matplotlib
+    helper process as well as in this one.  The figure is drawn on a canvas of its own
+    (:func:`seislvl.canvas.detached_figures`): the report never switches Matplotlib's
+    backend nor leaves a figure open in pyplot."""
+    from seislvl.canvas import detached_figures
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out = spec.draw(*spec.args, **spec.kwargs)
+    with detached_figures():  # figures with their own canvas: pyplot and its backend untouched
+        out = spec.draw(*spec.args, **spec.kwargs)
     fig = getattr(out, "figure", out)
-    try:
-        fig.savefig(path, dpi=DPI)
-    finally:
-        plt.close(fig)
+    fig.savefig(path, dpi=DPI)
     return Path(path).name
 
 

@@ -13,6 +13,13 @@ drawing function and its data, so that it can be drawn where and when the render
   (:class:`seislvl.report.published.PaperStatement`) that holds in the model or does not, and
   why not.
 
+An explanation is given as a function that builds it from the section's numbers, and it is
+called only where the model differs (or the statement does not hold): an agreement has none.
+What it returns must state a quantity the model computed, a number other than those of the
+paper value, the compared quantity's name or the statement (:func:`explanation_problem`);
+one that only restates the verdict raises :class:`ExplanationError` when the section is
+built.  A difference given no explanation is shown as unexplained.
+
 :class:`Settings` are the quick or full sizes (draws, record lengths, grid points), and
 :class:`Context` gives a section the settings, the data folder and a cache shared between the
 sections of one run (results one section computes and another reuses).
@@ -21,17 +28,21 @@ sections of one run (results one section computes and another reuses).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Hashable
+import re
+from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
 from seislvl.data import INSIGHT_FILES, DataDir
-from seislvl.report.published import PaperStatement, PaperValue
+from seislvl.errors import SeislvlError
+from seislvl.report.published import PaperStatement, PaperValue, paper_value
 
 __all__ = [
     "Check",
     "Comparison",
     "Context",
+    "Explanation",
+    "ExplanationError",
     "FigureSpec",
     "Heading",
     "Paragraph",
@@ -39,8 +50,61 @@ __all__ = [
     "SectionResult",
     "Settings",
     "Table",
+    "explanation_problem",
+    "formula",
+    "numbers_in",
     "percent",
 ]
+
+#: An explanation: called, only where the model differs, to build the text from the numbers.
+Explanation = Callable[[], str]
+
+#: A number as written in prose: ``45.4``, ``-3``, ``+6``, ``1.4e3``, ``2,000`` (not the digits
+#: of a name such as ``fig13`` or ``SP2``, nor an exponent ``^2``).
+_NUMBER = re.compile(r"(?<![\w.^])[+-]?\d+(?:,\d{3})*(?:\.\d+)?(?:e[+-]?\d+)?(?![\w^])")
+#: A reference to a numbered part of the paper (``Fig. 14``, ``Eqs. 1-10``, ``Sect. 5.1.2``,
+#: ``Table 1 row 5``): its numbers are no computed quantity.
+_REFERENCE = re.compile(
+    r"\b(?:Figs?|Eqs?|Tables?|Sects?)\.?\s+\d+(?:\.\d+)*(?:\s*(?:-|,|and)\s*\d+(?:\.\d+)*)*"
+    r"(?:\s+rows?\s+\d+)?"
+)
+
+
+class ExplanationError(SeislvlError, ValueError):
+    """An explanation that states no computed quantity: it only restates the verdict."""
+
+
+def numbers_in(text: str) -> set[float]:
+    """The magnitudes of the numbers written in ``text`` (``"13.8-35.3"``: 13.8 and 35.3),
+    references to the paper's figures, equations, sections and tables left out."""
+    plain = _REFERENCE.sub(" ", text)
+    return {abs(float(m.group().replace(",", ""))) for m in _NUMBER.finditer(plain)}
+
+
+def explanation_problem(text: str, given: Iterable[str] = ()) -> str | None:
+    """Why ``text`` does not explain a difference, or None where it does.
+
+    An explanation states the measured quantity that causes the difference: it must hold a
+    number that is not one of the numbers of ``given`` (the paper's printed value, the name
+    of the compared quantity, the statement), and must not be one of ``given`` itself.
+    """
+    given = [g for g in given if g]
+    if not text.strip():
+        return "it is empty"
+    if any(text.strip() == g.strip() for g in given):
+        return "it repeats the verdict's evidence or the paper"
+    known: set[float] = set()
+    for g in given:
+        known |= numbers_in(g)
+    if not numbers_in(text) - known:
+        return "it states no computed quantity (no number beyond the paper's and the label's)"
+    return None
+
+
+def formula(text: str) -> str:
+    """``text`` unchanged: marks an algebraic formula in prose (``1/k = 1/kh_p + 1/kh_g``),
+    whose integer constants are algebra, not data (the report's number scan allows them)."""
+    return text
 
 
 @dataclass(frozen=True)
@@ -102,7 +166,7 @@ class Comparison:
         The model's value, or ``(low, high)`` (a range, or for a single paper value the span of
         the model's values it should lie in, e.g. over two frequency bands).
     explanation
-        Why the model differs (empty when it agrees).
+        Why the model differs, built from the numbers (empty when it agrees).
     """
 
     quantity: str
@@ -253,20 +317,43 @@ class SectionResult:
         quantity: str,
         paper: PaperValue,
         model: float | tuple[float, float],
-        explanation: str = "",
+        explanation: Explanation | None = None,
     ) -> Comparison:
-        """Append a comparison; the explanation is kept only where the model differs."""
+        """Append a comparison; ``explanation()`` is called only where the model differs.
+
+        Raises
+        ------
+        ExplanationError
+            If the explanation states no computed quantity (:func:`explanation_problem`).
+        TypeError
+            If ``explanation`` is not callable (a text written in advance would be built
+            whatever the numbers say).
+        """
         c = Comparison(quantity, paper, _plain(model), "")
         if not c.agrees:
-            c = Comparison(quantity, paper, c.model, explanation)
+            text = _build(explanation, f"comparison {quantity!r}", (quantity, paper.printed))
+            c = Comparison(quantity, paper, c.model, text)
         self.comparisons.append(c)
         return c
 
     def check(
-        self, statement: PaperStatement, holds: bool, evidence: str, explanation: str = ""
+        self,
+        statement: PaperStatement,
+        holds: bool,
+        evidence: str,
+        explanation: Explanation | None = None,
     ) -> Check:
-        """Append a check; the explanation is kept only where the statement does not hold."""
-        c = Check(statement, bool(holds), evidence, "" if holds else explanation)
+        """Append a check; ``explanation()`` is called only where the statement does not hold.
+
+        Raises
+        ------
+        ExplanationError, TypeError
+            As :meth:`compare` (the evidence counts as given: repeating it explains nothing).
+        """
+        text = ""
+        if not holds:
+            text = _build(explanation, f"check {statement.key!r}", (statement.text,), evidence)
+        c = Check(statement, bool(holds), evidence, text)
         self.checks.append(c)
         return c
 
@@ -279,6 +366,27 @@ class SectionResult:
     def figures(self) -> list[FigureSpec]:
         """The figures, in order."""
         return [b for b in self.blocks if isinstance(b, FigureSpec)]
+
+
+def _build(
+    explanation: Explanation | None, what: str, given: tuple[str, ...], evidence: str = ""
+) -> str:
+    """The explanation of a difference, built now and checked to state a computed quantity
+    (numbers beyond those of ``given``); the ``evidence`` may hold such numbers, but
+    repeating it whole explains nothing."""
+    if explanation is None:
+        return ""
+    if not callable(explanation):
+        raise TypeError(f"{what}: the explanation must be a function building the text")
+    text = explanation()
+    if not text.strip():
+        return ""
+    problem = explanation_problem(text, given)
+    if problem is None and evidence and text.strip() == evidence.strip():
+        problem = "it repeats the evidence"
+    if problem is not None:
+        raise ExplanationError(f"{what}: the explanation {text!r} is rejected: {problem}")
+    return text
 
 
 def _plain(model: Any) -> float | tuple[float, float]:
@@ -301,13 +409,15 @@ class Settings:
     transfer_points
         Frequencies of the transfer functions of Figs. 13-15 (5-100 Hz).
     inversion_draws
-        Monte Carlo draws per Table 1 row with kv_g fixed (the paper drew one million).
+        Monte Carlo draws per Table 1 row with kv_g fixed (full: the paper's one million,
+        ``inversion.draws`` of :data:`seislvl.report.published.PUBLISHED`).
     inversion_draws_kv_free
         Draws per row with kv_g drawn too.
     record_hours
         One-hour synthetic lab records per preset (Sects. 3.3-3.4).
     calibration_draws, one_at_a_time_draws
-        Table 3 Monte Carlo draws (the paper: 200), and per error source alone.
+        Table 3 Monte Carlo draws (full: the paper's, ``calibration.draws``), and per error
+        source alone.
     layout_draws
         Calibration draws per layout variant.
     """
@@ -327,7 +437,9 @@ class Settings:
         """The quick or the full sizes."""
         if quick:
             return cls(True, 13, 800, 30_000, 15_000, 1, 40, 10, 10)
-        return cls(False, 41, 2400, 1_000_000, 200_000, 2, 200, 30, 60)
+        paper_draws = int(paper_value("inversion.draws").value)  # type: ignore[arg-type]
+        paper_calibration = int(paper_value("calibration.draws").value)  # type: ignore[arg-type]
+        return cls(False, 41, 2400, paper_draws, 200_000, 2, paper_calibration, 30, 60)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready record."""

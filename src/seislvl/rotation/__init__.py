@@ -1,9 +1,11 @@
 """Six-axis rotational seismology (Sect. 5.2): HP3 wavefields, rotation from the feet, the phase
-velocity of Eq. 20, the six sensors inverted, the ground frame, calibration errors (Table 3).
+velocity of Eq. 20, the six sensors inverted, the ground frame, calibration errors (Table 3)
+and the bootstrap uncertainty of their statistics.
 """
 
 from __future__ import annotations
 
+from seislvl.rotation.bootstrap import BOOTSTRAP_RESAMPLES, bootstrap_error
 from seislvl.rotation.calibration import (
     CALIBRATION_ERRORS,
     KEPT_TRACES,
@@ -28,9 +30,11 @@ from seislvl.rotation.ground_frame import (
     solve_rigid,
 )
 from seislvl.rotation.hp3 import (
+    FEET_MATCH_TOL_M,
     FIG24_AZIMUTH_DEG,
     FIG24_FOOT_SPREAD_DEG,
     HP3Record,
+    check_feet,
     fig24_distance_m,
     hp3_wavefield,
     plane_love_wave,
@@ -59,7 +63,9 @@ from seislvl.rotation.six_sensors import (
 )
 
 __all__ = [
+    "BOOTSTRAP_RESAMPLES",
     "CALIBRATION_ERRORS",
+    "FEET_MATCH_TOL_M",
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
     "GROUND_NAMES",
@@ -76,7 +82,9 @@ __all__ = [
     "PhaseVelocities",
     "PhaseVelocityFit",
     "band_pass",
+    "bootstrap_error",
     "calibration_monte_carlo",
+    "check_feet",
     "decimate_records",
     "fig24_distance_m",
     "fit_phase_velocity",

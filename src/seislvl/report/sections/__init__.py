@@ -1,24 +1,24 @@
 """The report's sections, one module per stage of the data flow: the mechanical model, frequency
-responses and the instrument, the ground, records, rotation.  Each section is a function
-``Context -> SectionResult`` (:mod:`seislvl.report.results`); :mod:`seislvl.report.registry`
-lists them in report order."""
+responses and the instrument, the ground, records, rotation (and the layout it depends on).
+Each section is a function ``Context -> SectionResult`` (:mod:`seislvl.report.results`) that
+assembles what the library computes; :mod:`seislvl.report.registry` lists them in report
+order."""
 
 from __future__ import annotations
 
 from seislvl.report.sections.assumptions import assumptions_section
 from seislvl.report.sections.frequency import (
     decimation_section,
-    refined_peak,
-    singular_frequencies,
     transfer_matrix_section,
     transfer_section,
 )
-from seislvl.report.sections.ground import ground_section, inversion_section, split_half
+from seislvl.report.sections.ground import ground_section, inversion_section
+from seislvl.report.sections.layout import layout_section
 from seislvl.report.sections.model import (
     FITTED,
     fig11_section,
-    fig14_difference,
-    fig14_explanation,
+    fig14_gap,
+    fit_gap_cause,
     ladder_section,
     sweeps_section,
     table1_preset,
@@ -27,9 +27,7 @@ from seislvl.report.sections.model import (
 from seislvl.report.sections.records import LAB_RECORDS, lab_hour, resonance_section
 from seislvl.report.sections.rotation import (
     BANDS,
-    bootstrap_error,
     calibration_section,
-    layout_section,
     phase_velocity_section,
 )
 
@@ -38,22 +36,18 @@ __all__ = [
     "FITTED",
     "LAB_RECORDS",
     "assumptions_section",
-    "bootstrap_error",
     "calibration_section",
     "decimation_section",
     "fig11_section",
-    "fig14_difference",
-    "fig14_explanation",
+    "fig14_gap",
+    "fit_gap_cause",
     "ground_section",
     "inversion_section",
     "lab_hour",
     "ladder_section",
     "layout_section",
     "phase_velocity_section",
-    "refined_peak",
     "resonance_section",
-    "singular_frequencies",
-    "split_half",
     "sweeps_section",
     "table1_preset",
     "table1_section",

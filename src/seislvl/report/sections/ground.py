@@ -12,20 +12,29 @@ from seislvl.ground import (
     MonteCarloResult,
     Priors,
     chi2,
-    fit_trade_off,
     horizontal_frequencies,
     monte_carlo,
     plate_stiffness,
+    split_half,
     stiffness_ratio,
     youngs_modulus_from_p_modulus_relation,
     youngs_modulus_from_vs,
 )
 from seislvl.model import PRESETS, TABLE1, get_preset, kv_g_for_surface
 from seislvl.report.figures import trade_off_figure
-from seislvl.report.published import RESONANCE_SIGMA, paper_value, statement
-from seislvl.report.results import Context, SectionResult
+from seislvl.report.published import RESONANCE_SIGMA, as_printed, paper_value, statement
+from seislvl.report.results import Context, SectionResult, formula
 
-__all__ = ["ground_section", "inversion_section", "split_half"]
+__all__ = ["FIG21_ROW", "KV_G_FREE_N_M", "ground_section", "inversion_section"]
+
+#: Prior range of kv_g when it is drawn too [N/m].
+KV_G_FREE_N_M = (1e5, 1e8)
+#: The Table 1 row whose kv_g-free run is drawn as the Fig. 21 analogue (CNES sand).
+FIG21_ROW = 3
+
+#: Young's modulus from rho V^2 taken as the P-wave modulus, and from the shear-wave speed.
+_P_RELATION = formula("rho V^2 (1+nu)(1-2nu)/(1-nu)")
+_S_RELATION = formula("2 rho Vs^2 (1+nu)")
 
 
 def ground_section(ctx: Context) -> SectionResult:
@@ -46,32 +55,57 @@ def ground_section(ctx: Context) -> SectionResult:
         "kh_g_n_m": p.kh_n_m,
         "c_g_n_m_rad": p.c_n_m_rad,
     }
-    e_hi = float(paper_value("poulos_davis.youngs_modulus").value[1]) * 1e6  # type: ignore[index]
+    pv_ratio = paper_value("poulos_davis.ratio")
+    pv_e = paper_value("poulos_davis.youngs_modulus")
+    pv_kh, pv_c = paper_value("poulos_davis.kh_g"), paper_value("poulos_davis.c_g")
+    e_hi = float(pv_e.value[1]) * 1e6  # type: ignore[index]
     c_from_printed = float(plate_stiffness(e_hi, nu, radius_m=a).c_n_m_rad)
-    sec.compare("kh_g / C_g", paper_value("poulos_davis.ratio"), ratio)
     sec.compare(
-        "E from rho V^2 (1+nu)(1-2nu)/(1-nu), V taken as the P-wave modulus' speed",
-        paper_value("poulos_davis.youngs_modulus"),
+        "kh_g / C_g",
+        pv_ratio,
+        ratio,
+        lambda: f"Eq. 17 with a = {100 * a:g} cm and nu = {nu:g} gives {ratio:.1f} rad/m^2.",
+    )
+    sec.compare(
+        f"E from {_P_RELATION}, V taken as the P-wave modulus' speed",
+        pv_e,
         (e[0] / 1e6, e[1] / 1e6),
+        lambda: (
+            f"With rho = {rho[0]:g}-{rho[1]:g} kg/m^3 and V = {speed[0]:g}-{speed[1]:g} m/s the "
+            f"relation gives {e[0] / 1e6:.2f}-{e[1] / 1e6:.2f} MPa."
+        ),
     )
     factor = float(e_s[0] / e[0])
     sec.compare(
-        "E from 2 rho Vs^2 (1+nu), V taken as the shear-wave speed the paper names",
-        paper_value("poulos_davis.youngs_modulus"),
+        f"E from {_S_RELATION}, V taken as the shear-wave speed the paper names",
+        pv_e,
         (e_s[0] / 1e6, e_s[1] / 1e6),
-        f"The paper calls V 'a shear wave velocity', but its E range is what the other "
-        f"relation gives: with V = Vs, E = 2 rho Vs^2 (1+nu) = {e_s[0] / 1e6:.1f}-"
-        f"{e_s[1] / 1e6:.1f} MPa, 2 (1-nu) / (1-2nu) = {factor:.3f} times the P-wave-modulus "
-        f"relation's {e[0] / 1e6:.1f}-{e[1] / 1e6:.1f} MPa for nu = {nu:g}.",
+        lambda: (
+            "The paper calls V 'a shear wave velocity', but its E range is what the other "
+            f"relation gives: with V = Vs, E = {_S_RELATION} = {e_s[0] / 1e6:.1f}-"
+            f"{e_s[1] / 1e6:.1f} MPa, {formula('2 (1-nu) / (1-2nu)')} = {factor:.3f} times the "
+            f"P-wave-modulus relation's {e[0] / 1e6:.1f}-{e[1] / 1e6:.1f} MPa for nu = {nu:g}."
+        ),
     )
-    sec.compare("kh_g range", paper_value("poulos_davis.kh_g"), tuple(p.kh_n_m))
+    sec.compare(
+        "kh_g range",
+        pv_kh,
+        tuple(p.kh_n_m),
+        lambda: (
+            f"Eq. 17 with the model's E range gives kh_g = {p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g} N/m."
+        ),
+    )
+    printed_hi = pv_c.printed_parts[-1]
     sec.compare(
         "C_g range",
-        paper_value("poulos_davis.c_g"),
+        pv_c,
         tuple(p.c_n_m_rad),
-        f"Eq. 17 with the paper's own upper E = {e_hi / 1e6:g} MPa, a = {a * 100:g} cm and "
-        f"nu = {nu:g} gives C_g = {c_from_printed:.3g} N m/rad, which would print as 1.3e3; "
-        "the printed 1.4e3 does not follow from the printed inputs (a rounding in the paper).",
+        lambda: (
+            f"Eq. 17 with the paper's own upper E = {e_hi / 1e6:g} MPa, a = {a * 100:g} cm and "
+            f"nu = {nu:g} gives C_g = {c_from_printed:.4g} N m/rad, which would print as "
+            f"{as_printed(c_from_printed, printed_hi)}; the printed {printed_hi} does not "
+            "follow from the printed inputs (a rounding in the paper)."
+        ),
     )
     sec.text(
         f"The paper's E range for 'a shear wave velocity between {speed[0]:g} and "
@@ -82,47 +116,18 @@ def ground_section(ctx: Context) -> SectionResult:
     sec.table(
         ["quantity", "paper", "seislvl"],
         [
-            ["kh_g / C_g (a = 3 cm, nu = 0.22) [rad/m^2]", "1548", ratio],
+            [f"kh_g / C_g (a = {100 * a:g} cm, nu = {nu:g}) [rad/m^2]", pv_ratio.printed, ratio],
+            [f"E, {_P_RELATION} [MPa]", pv_e.printed, f"{e[0] / 1e6:.1f}-{e[1] / 1e6:.1f}"],
             [
-                "E, rho V^2 (1+nu)(1-2nu)/(1-nu) [MPa]",
-                "13.8-35.3",
-                f"{e[0] / 1e6:.1f}-{e[1] / 1e6:.1f}",
-            ],
-            [
-                "E, 2 rho Vs^2 (1+nu) [MPa]",
+                f"E, {_S_RELATION} [MPa]",
                 "(not in the paper)",
                 f"{e_s[0] / 1e6:.1f}-{e_s[1] / 1e6:.1f}",
             ],
-            ["kh_g [N/m]", "8e5-2e6", f"{p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g}"],
-            ["C_g [N m/rad]", "5e2-1.4e3", f"{p.c_n_m_rad[0]:.3g}-{p.c_n_m_rad[1]:.3g}"],
+            ["kh_g [N/m]", pv_kh.printed, f"{p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g}"],
+            ["C_g [N m/rad]", pv_c.printed, f"{p.c_n_m_rad[0]:.3g}-{p.c_n_m_rad[1]:.3g}"],
         ],
     )
     return sec
-
-
-def split_half(result: MonteCarloResult) -> dict[str, float | None]:
-    """Monte Carlo uncertainty of chi2_min, A and B: half the difference between the values
-    from the two halves of the kept draws (alternate draws, so each half is a random half
-    of the run).  None where a half has fewer than three accepted draws."""
-    out: dict[str, float | None] = {"chi2_min": None, "A_n_m": None, "B_n_m_rad": None}
-    if result.chi2.size < 6 or result.kh_g.ndim != 1:
-        return out
-    halves = []
-    for k in (0, 1):
-        c2 = result.chi2[k::2]
-        lo = float(c2.min())
-        acc = c2 <= lo + result.delta_chi2
-        t = None
-        if acc.sum() >= 3:
-            t = fit_trade_off(
-                result.kh_g[k::2][acc], result.c_g[k::2][acc], np.exp(-0.5 * (c2[acc] - lo))
-            )
-        halves.append((lo, t))
-    out["chi2_min"] = abs(halves[0][0] - halves[1][0]) / 2
-    if halves[0][1] is not None and halves[1][1] is not None:
-        out["A_n_m"] = abs(halves[0][1].a_n_m - halves[1][1].a_n_m) / 2
-        out["B_n_m_rad"] = abs(halves[0][1].b_n_m_rad - halves[1][1].b_n_m_rad) / 2
-    return out
 
 
 def _log_range(result: MonteCarloResult, name: str) -> str:
@@ -162,7 +167,7 @@ def inversion_section(ctx: Context) -> SectionResult:
             seed=row.number,
             progress=False,
             sigma_hz=sigma,
-            priors=Priors(kv_g=(1e5, 1e8)),
+            priors=Priors(kv_g=KV_G_FREE_N_M),
         )
         mc = split_half(fixed)
         delta = fixed.delta_chi2
@@ -193,8 +198,8 @@ def inversion_section(ctx: Context) -> SectionResult:
                 "in_95_percent_region": inside,
             }
             note = (
-                f"{name} fit: A/kh + B/C - 1 = {resid:+.3f}, chi2 = {c2:.2g} "
-                f"({'inside' if inside else 'outside'} the 95 % region)"
+                f"{name} fit: {formula('A/kh + B/C - 1')} = {resid:+.3f}, chi2 = {c2:.2g} "
+                f"({'inside' if inside else 'outside'} the accepted region)"
             )
         results.append(entry)
         rows.append(
@@ -214,24 +219,28 @@ def inversion_section(ctx: Context) -> SectionResult:
                 note,
             ]
         )
-        if row.number == 3:
+        if row.number == FIG21_ROW:
             fig21 = free
     sec.results["table1_inversions"] = results
+    pri = Priors()
+    paper_draws = int(paper_value("inversion.draws").value)  # type: ignore[arg-type]
+    fitted_rows = " and ".join(str(n) for n in sorted(published))
     sec.text(
-        f"{draws:,} log-uniform draws per row (kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, shared "
-        f"by the feet), sigma = {sigma:g} Hz (Eq. 18); first with kv_g fixed by surface "
+        f"{draws:,} log-uniform draws per row (kh_g {pri.kh_g[0]:.0e}-{pri.kh_g[1]:.0e} N/m, "
+        f"C_g {pri.c_g[0]:.0e}-{pri.c_g[1]:.0e} N m/rad, shared by the feet), sigma = "
+        f"{sigma:g} Hz (Eq. 18); first with kv_g fixed by surface "
         f"({kv_g_for_surface('Floor coating'):.3g} N/m on hard floors, "
-        f"{kv_g_for_surface('Sand'):.3g} N/m on sand), then with kv_g drawn too (1e5-1e8 N/m, "
-        f"{draws_free:,} draws). The paper drew one million times. With the centre of gravity "
-        "in the attachment plane kv_g hardly matters, so both fit alike; a split between the "
-        "two measured frequencies comes only from the unequal leg lengths, since the feet "
-        "share their ground parameters here. Any best point is one of many on the trade-off "
-        "curve A/kh_g + B/C_g = 1: the data fix the curve, not the point, so the table gives "
-        f"the curve (A, B) and the ranges the accepted draws span (chi2 <= chi2_min + "
-        f"{delta:.3g}), not a best point, which moves by up to 100x between runs. The "
-        "+- after chi2_min, A and B is the Monte Carlo uncertainty of this run (half the "
-        "difference between the two halves of the draws). For rows 1 and 6 the paper's fits "
-        "are compared with the curve (0 = on it)."
+        f"{kv_g_for_surface('Sand'):.3g} N/m on sand), then with kv_g drawn too "
+        f"({KV_G_FREE_N_M[0]:.0e}-{KV_G_FREE_N_M[1]:.0e} N/m, {draws_free:,} draws). The paper "
+        f"drew {paper_draws:,} times. With the centre of gravity in the attachment plane kv_g "
+        "hardly matters, so both fit alike; a split between the two measured frequencies "
+        "comes only from the unequal leg lengths, since the feet share their ground "
+        "parameters here. Any best point is one of many on the trade-off curve "
+        f"{formula('A/kh_g + B/C_g = 1')}: the data fix the curve, not the point, so the table "
+        "gives the curve (A, B) and the ranges the accepted draws span (chi2 <= chi2_min + "
+        f"{delta:.3g}), not a best point. The +- after chi2_min, A and B is the Monte Carlo "
+        "uncertainty of this run (half the difference between the two halves of the draws). "
+        f"For rows {fitted_rows} the paper's fits are compared with the curve (zero: on it)."
     )
     sec.table(
         [
@@ -257,18 +266,21 @@ def inversion_section(ctx: Context) -> SectionResult:
         statement("eq19.trade_off"),
         all(c.holds for _, c in curve_checks),
         f"every row's accepted draws lie within {100 * worst:.1f} % of their fitted curve "
-        f"(|A/kh + B/C - 1|); the narrowest, row {row_n}, spans {narrowest.span_decades:.3f} "
+        f"(|{formula('A/kh + B/C - 1')}|); the narrowest, row {row_n}, spans "
+        f"{narrowest.span_decades:.3f} "
         f"decades of kh_g with its {narrowest.n_accepted} accepted draws (a sample of that "
         f"size may fall {narrowest.span_shortfall:.3f} short of its distribution's span; the "
         f"limit is {narrowest.min_span_decades:g})",
-        "; ".join(f"row {n}: {c.reason}" for n, c in curve_checks if not c.holds),
+        lambda: "; ".join(f"row {n}: {c.reason}" for n, c in curve_checks if not c.holds),
     )
     if fig21 is not None:
+        r21 = TABLE1[FIG21_ROW - 1]
         sec.figure(
             "fig21_trade_off.png",
-            "Fig. 21 analogue: Table 1 row 3, the run with kv_g drawn too",
+            f"Fig. 21 analogue: Table 1 row {FIG21_ROW}, the run with kv_g drawn too",
             trade_off_figure,
             fig21,
-            "Table 1 row 3 (CNES sand), kv_g drawn too: Fig. 21 analogue",
+            f"Table 1 row {FIG21_ROW} ({r21.location} {r21.surface.lower()}), kv_g drawn too: "
+            "Fig. 21 analogue",
         )
     return sec

@@ -4,34 +4,43 @@
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import replace
-from typing import Any
 
 import numpy as np
-import scipy.optimize
 
 from seislvl.model import (
+    AMBIGUITY_RATIO,
+    CONTENDER_SHARE,
     PRESETS,
     TABLE1,
+    FitGap,
     eigenmodes,
+    fit_gap,
     get_preset,
     ground_tilt,
     ladder_base,
+    leg_axis_xy,
     leg_mass_from_length,
     sweep,
     validation_ladder,
 )
+from seislvl.model.sweeps import JUMP_WIDTH
 from seislvl.plotting import plot_ladder
 from seislvl.report.figures import modes_figure, sweeps_figure
-from seislvl.report.published import ladder_value, statement, table1_value
-from seislvl.report.results import Context, SectionResult, percent
+from seislvl.report.published import (
+    RESONANCE_SIGMA,
+    ladder_value,
+    paper_value,
+    statement,
+    table1_value,
+)
+from seislvl.report.results import Context, SectionResult, formula, percent
 
 __all__ = [
     "FITTED",
     "fig11_section",
-    "fig14_difference",
-    "fig14_explanation",
+    "fig14_gap",
+    "fit_gap_cause",
     "ladder_section",
     "sweeps_section",
     "table1_preset",
@@ -40,6 +49,14 @@ __all__ = [
 
 #: Table 1 row -> the preset carrying the paper's fit of it (Figs. 13-15).
 FITTED = {PRESETS[n].measured.number: n for n in ("fig13", "fig14", "fig15")}
+#: Leg mass standing for Eq. 16's massless legs in the ladder [kg].
+LIGHT_LEG_KG = 1e-6
+#: Largest change of the pair over the kv_g sweep that counts as "not impacted" [%] (Fig. 16).
+KV_G_FLAT_PERCENT = 1.0
+#: Smallest range over the kh_g and C_g sweeps that counts as "considerably" [%] (Fig. 16).
+GROUND_RAISE_PERCENT = 10.0
+#: Other modes drawn faintly in the sweep figures below this frequency [Hz].
+OTHER_MODES_BELOW_HZ = 100.0
 
 
 def table1_preset(row: int) -> str:
@@ -47,63 +64,46 @@ def table1_preset(row: int) -> str:
     return FITTED.get(row, f"table1-{row}")
 
 
-def fig14_difference(ctx: Context) -> dict[str, Any]:
-    """Why the published Fig. 14 fit misses Table 1 row 5, from the model (computed once).
-
-    Returns the pair for every assignment of the published per-leg (kh_g, C_g) pairs to the
-    legs, and the common factor on all six ground values that lifts the lower mode to the
-    measured 36.1 Hz, with the upper mode it then gives.
-    """
-
-    def compute() -> dict[str, Any]:
-        c = get_preset("fig14").config
-        orders = {}
-        for perm in itertools.permutations(range(3)):
-            cc = replace(c, kh_g=tuple(c.kh_g[i] for i in perm), c_g=tuple(c.c_g[i] for i in perm))
-            orders["".join(str(i + 1) for i in perm)] = eigenmodes(cc).horizontal_frequencies_hz
-        low = min(TABLE1[4].fx_hz, TABLE1[4].fy_hz)
-
-        def scaled(s: float) -> np.ndarray:
-            cc = replace(c, kh_g=tuple(s * x for x in c.kh_g), c_g=tuple(s * x for x in c.c_g))
-            return eigenmodes(cc).horizontal_frequencies_hz
-
-        factor = scipy.optimize.brentq(lambda s: scaled(s)[0] - low, 1.0, 10.0, xtol=1e-4)
-        best = max(orders.values(), key=lambda f: f[0])
-        return {
-            "orderings_hz": {k: v.tolist() for k, v in orders.items()},
-            "best_lower_hz": float(best[0]),
-            "scale_for_lower": float(factor),
-            "upper_at_scale_hz": float(scaled(factor)[1]),
-            "measured_hz": sorted((TABLE1[4].fx_hz, TABLE1[4].fy_hz)),
-            "kh_g_n_m": list(c.kh_g),
-            "c_g_n_m_rad": list(c.c_g),
-        }
-
-    return ctx.shared("fig14_difference", compute)
+def fig14_gap(ctx: Context) -> FitGap:
+    """:func:`seislvl.model.fit_gap` of the Fig. 14 fit (computed once per run)."""
+    return ctx.shared("fig14_gap", lambda: fit_gap("fig14"))
 
 
-def fig14_explanation(d: dict[str, Any]) -> str:
-    """The reason the Fig. 14 fit differs from Table 1 row 5, in words, from
-    :func:`fig14_difference`'s numbers."""
-    kh = "/".join(f"{x:.3g}" for x in d["kh_g_n_m"])
-    cg = "/".join(f"{x:.3g}" for x in d["c_g_n_m_rad"])
-    low, high = d["measured_hz"]
+def fit_gap_cause(g: FitGap) -> str:
+    """Why a published fit misses its Table 1 pair, in words, from :class:`FitGap`'s numbers."""
+    kh = "/".join(f"{x:.3g}" for x in g.kh_g_n_m)
+    cg = "/".join(f"{x:.3g}" for x in g.c_g_n_m_rad)
+    low, high = g.measured_hz
+    best = (
+        "the published assignment is the best"
+        if g.best_ordering == "".join(str(k + 1) for k in range(len(g.kh_g_n_m)))
+        else f"legs carrying the pairs of legs {g.best_ordering}"
+    )
     return (
-        f"The published Fig. 14 fit (per-leg kh_g {kh} N/m, C_g {cg} N m/rad) cannot give the "
-        "measured pair in this model: leg 3's soft values dominate that leg's compliance "
-        "(1/k = 1/kh_p + 1/kh_g + L^2/C_g), and no assignment of the three published pairs to "
-        f"the legs lifts the lower mode above {d['best_lower_hz']:.1f} Hz. Scaling all six "
-        f"values by {d['scale_for_lower']:.2f} brings the lower mode to {low:g} Hz but the "
-        f"upper one to {d['upper_at_scale_hz']:.1f} Hz (measured {high:g}): the published set "
-        "is too soft by about that factor overall and too uneven between the legs. The "
-        "paper's fit presumably used a model or a leg numbering that differs from Eqs. 1-10 "
-        "as printed; the preset is kept as published."
+        f"The published {g.preset} fit (per-leg kh_g {kh} N/m, C_g {cg} N m/rad) makes leg "
+        f"{g.softest_leg} the softest: its series compliance "
+        f"{formula('1/kh_p + 1/kh_g + L^2/C_g')} is {g.compliance_ratio:.1f} times the "
+        f"stiffest leg's, {100 * g.softest_ground_share:.0f} % of it in the ground. No "
+        "assignment of the three published pairs to the legs lifts the lower mode above "
+        f"{g.best_lower_hz:.1f} Hz ({best}). Scaling all six values by "
+        f"{g.scale_for_lower:.2f} brings the lower mode to {low:g} Hz but the upper one to "
+        f"{g.upper_at_scale_hz:.1f} Hz (measured {high:g}): the published set is too soft "
+        "overall and too uneven between the legs for Eqs. 1-10 as printed; the preset is "
+        "kept as published."
+    )
+
+
+def _off_pair(what: str, model_hz: float, measured_hz: float, g: FitGap) -> str:
+    return (
+        f"{what} is {model_hz:.2f} Hz, {model_hz - measured_hz:+.2f} Hz from the measured "
+        f"{measured_hz:g} Hz. " + fit_gap_cause(g)
     )
 
 
 def table1_section(ctx: Context) -> SectionResult:
     """Table 1: tilts from the leg lengths and the horizontal resonances of every row."""
     sec = SectionResult("table1", "Table 1: tilts and horizontal resonances")
+    below = float(paper_value("sect51.two_modes_below_hz").value)  # type: ignore[arg-type]
     rows_tilt, rows_f, results = [], [], []
     for row in TABLE1:
         tilt = ground_tilt(row.leg_lengths_m)
@@ -122,7 +122,6 @@ def table1_section(ctx: Context) -> SectionResult:
                 f"row {row.number} {col[:6].replace('_', ' ')}",
                 table1_value(row.number, col),
                 model,
-                "",
             )
         name = table1_preset(row.number)
         modes = eigenmodes(get_preset(name).config)
@@ -138,7 +137,7 @@ def table1_section(ctx: Context) -> SectionResult:
                 measured[1],
                 f2,
                 percent(f2, measured[1]),
-                modes.count_below(50.0),
+                modes.count_below(below),
             ]
         )
         results.append(
@@ -150,27 +149,36 @@ def table1_section(ctx: Context) -> SectionResult:
                 "tilt_y_deg": {"paper": row.tilt_y_deg, "model": tilt.tilt_y_deg},
                 "measured_hz": measured,
                 "model_hz": [f1, f2],
-                "modes_below_50hz": modes.count_below(50.0),
+                "modes_below_50hz": modes.count_below(below),
             }
         )
         if row.number in FITTED:
             cols = sorted(("fx_hz", "fy_hz"), key=lambda c: getattr(row, c))
-            why = fig14_explanation(fig14_difference(ctx)) if row.number == 5 else ""
-            for which, col, model in zip(("lower", "upper"), cols, (f1, f2), strict=True):
+            for which, col, model, meas in zip(
+                ("lower", "upper"), cols, (f1, f2), measured, strict=True
+            ):
                 sec.compare(
                     f"row {row.number} ({name}), {which} resonance",
                     table1_value(row.number, col),
                     model,
-                    why,
+                    lambda w=which, m=model, x=meas: _off_pair(
+                        f"The model's {w} mode", m, x, fig14_gap(ctx)
+                    ),
                 )
     sec.results["table1"] = results
+    radius = float(np.hypot(*leg_axis_xy()[0]))
+    unfitted = [r.number for r in TABLE1 if r.number not in FITTED]
+    on_sp = [r.number for r in TABLE1 if r.measured_on_sp_axes]
     sec.text(
-        "Tilts follow from the leg lengths with leg axes on a 0.125 m circle. Frequencies: "
-        "rows 1, 5, 6 use the ground parameters the paper fitted (Figs. 13-15) and are "
-        "compared with the measurement within its 0.3 Hz uncertainty (Sect. 3.4); rows 2-4 "
-        "have no published fit and carry the generic ground set of Fig. 12, so their "
-        "differences only show how far that set is from each measurement (the inversion "
-        "section fits them). Pairs are sorted (low, high); row 6 was measured on the SP axes."
+        f"Tilts follow from the leg lengths with leg axes on a {radius:g} m circle. "
+        f"Frequencies: rows {', '.join(str(n) for n in FITTED)} use the ground parameters the "
+        "paper fitted (Figs. 13-15) and are compared with the measurement within its "
+        f"{RESONANCE_SIGMA.printed} Hz uncertainty ({RESONANCE_SIGMA.source}); rows "
+        f"{', '.join(str(n) for n in unfitted)} have no published fit and carry the generic "
+        "ground set of Fig. 12, so their differences only show how far that set is from each "
+        "measurement (the inversion section fits them). Pairs are sorted (low, high); "
+        f"{'rows' if len(on_sp) > 1 else 'row'} {', '.join(str(n) for n in on_sp)} "
+        f"{'were' if len(on_sp) > 1 else 'was'} measured on the SP axes."
     )
     sec.table(
         ["row", "surface", "tilt X paper", "tilt X model", "tilt Y paper", "tilt Y model"],
@@ -186,19 +194,29 @@ def table1_section(ctx: Context) -> SectionResult:
             "f2 measured",
             "f2 model",
             "diff %",
-            "modes < 50 Hz",
+            f"modes < {below:g} Hz",
         ],
         rows_f,
     )
     fits = [c for c in sec.comparisons if "resonance" in c.quantity]
+    missed = [c for c in fits if not c.agrees]
+
+    def why_fits() -> str:
+        listed = "; ".join(
+            f"{c.quantity}: {c.model:.2f} Hz against {c.paper.printed} Hz" for c in missed
+        )
+        return (
+            f"{len(fits) - len(missed)} of the {len(fits)} fitted resonances are within the "
+            f"measurement uncertainty; {listed}. " + fit_gap_cause(fig14_gap(ctx))
+        )
+
     sec.check(
         statement("figs13_15.fits"),
-        all(c.agrees for c in fits),
+        not missed,
         "; ".join(f"{c.quantity}: {c.model:.2f} Hz vs {c.paper.printed} Hz" for c in fits),
-        "Figs. 13 and 15 are reproduced within the measurement uncertainty; Fig. 14 is not: "
-        + fig14_explanation(fig14_difference(ctx)),
+        why_fits,
     )
-    sec.results["fig14_difference"] = fig14_difference(ctx)
+    sec.results["fig14_difference"] = fig14_gap(ctx).to_dict()
     return sec
 
 
@@ -236,44 +254,47 @@ def ladder_section(ctx: Context) -> SectionResult:
             }
         )
     sec.results["ladder"] = results
-    light = validation_ladder(base=replace(ladder_base(), leg_masses_kg=(1e-6,) * 3))
+    base = ladder_base()
+    light = validation_ladder(base=replace(base, leg_masses_kg=(LIGHT_LEG_KG,) * 3))
     step = {s.key: s for s in steps}
     c_model, c_light = step["c"].vertical_mode_hz, light[2].vertical_mode_hz
+    mg = f"{LIGHT_LEG_KG * 1e6:g} mg"
     sec.results["ladder_step_c_massless_legs_hz"] = c_light
     sec.compare("step (b) vertical mode", ladder_value(step["b"]), step["b"].vertical_mode_hz)
     sec.compare(
-        "step (c) vertical mode, 1 mg legs (Eq. 16's massless legs)",
+        f"step (c) vertical mode, {mg} legs (Eq. 16's massless legs)",
         ladder_value(step["c"]),
         c_light,
     )
+    leg_kg = leg_mass_from_length(step["c"].config.leg_lengths_m[0])
     sec.compare(
         "step (c) vertical mode, legs of the length law",
         ladder_value(step["c"]),
         c_model,
-        "Eq. 16 assumes massless legs; the model's legs weigh "
-        f"{leg_mass_from_length(step['c'].config.leg_lengths_m[0]):.3f} kg each (Table 2 "
-        "length law) and move with the platform; with 1 mg legs the model "
-        f"gives {c_light:.2f} Hz.",
+        lambda: (
+            f"Eq. 16 assumes massless legs; the model's legs weigh {leg_kg:.3f} kg each (Table "
+            f"2 length law) and move with the platform, which puts the mode at "
+            f"{c_model:.2f} Hz, {c_model - c_light:+.2f} Hz from the {c_light:.2f} Hz of "
+            f"{mg} legs."
+        ),
     )
     sec.check(
         statement("ladder.a"),
         step["a"].n_zero_modes == 2,
-        f"{step['a'].n_zero_modes} modes at 0 Hz, {len(step['a'].modes)} modes in all "
-        "(rigid links eliminated, so no spurious finite mode)",
-        "",
+        f"{step['a'].n_zero_modes} modes at zero frequency, {len(step['a'].modes)} modes in "
+        "all (rigid links eliminated, so no spurious finite mode)",
     )
     sec.check(
         statement("ladder.e"),
         step["e"].n_zero_modes == 0,
-        f"{step['e'].n_zero_modes} modes at 0 Hz in step (e)",
-        "",
+        f"{step['e'].n_zero_modes} modes at zero frequency in step (e)",
     )
     sec.text(
-        "5.3 kg, legs at half stroke. Rigid links are eliminated, so each step has as many "
-        "modes as free DOF. Eq. 16 assumes massless legs; the model's vertical mode in step (c) "
-        f"includes the legs' mass and is {percent(c_model, step['c'].paper_hz):+.2f} % from "
-        f"{step['c'].paper_hz} Hz; with "
-        f"1 mg legs it is {c_light:.2f} Hz."
+        f"{base.total_mass_kg:g} kg, legs at half stroke. Rigid links are eliminated, so each "
+        "step has as many modes as free DOF. Eq. 16 assumes massless legs; the model's "
+        "vertical mode in step (c) includes the legs' mass and is "
+        f"{percent(c_model, step['c'].paper_hz):+.2f} % from {step['c'].paper_hz} Hz; with "
+        f"{mg} legs it is {c_light:.2f} Hz."
     )
     sec.table(
         [
@@ -293,10 +314,11 @@ def ladder_section(ctx: Context) -> SectionResult:
 
 
 def fig11_section(ctx: Context) -> SectionResult:
-    """Fig. 11: the 21 modes of the fig13 preset and its two horizontal platform modes."""
-    sec = SectionResult("fig11", "Fig. 11: the 21 modes and the two horizontal platform modes")
+    """Fig. 11: the modes of the fig13 preset and its two horizontal platform modes."""
     config = get_preset("fig13").config
     modes = eigenmodes(config)
+    n = len(modes.frequencies_hz)
+    sec = SectionResult("fig11", f"Fig. 11: the {n} modes and the two horizontal platform modes")
     sec.results["fig11"] = {"preset": "fig13", **modes.to_dict()}
     pair = modes.horizontal_resonances()
     i, j = pair
@@ -308,7 +330,7 @@ def fig11_section(ctx: Context) -> SectionResult:
         + (
             f"Ambiguous: {pair.reason}."
             if pair.ambiguous
-            else "No other mode has a tenth of either one's share along its azimuth."
+            else f"No other mode has {CONTENDER_SHARE:g} of either one's share along its azimuth."
             if np.isnan(pair.margin).all()
             else "Unambiguous: " + pair.format_text().replace("\n", "; ") + "."
         )
@@ -328,9 +350,21 @@ def fig11_section(ctx: Context) -> SectionResult:
         modes_figure,
         config,
         modes,
-        "fig13 preset: all 21 modes",
+        f"fig13 preset: all {n} modes",
     )
     return sec
+
+
+def _rises(s: object) -> str:
+    """Where the lower mode of a sweep does not fall, in words."""
+    h, v = s.horizontal_hz, s.values  # type: ignore[attr-defined]
+    bad = np.flatnonzero(np.diff(h, axis=0).max(axis=1) >= 0)
+    k = int(bad[0])
+    return (
+        f"{s.parameter}: between {v[k]:.4g} and {v[k + 1]:.4g} the pair goes from "  # type: ignore[attr-defined]
+        f"{h[k, 0]:.2f}/{h[k, 1]:.2f} to {h[k + 1, 0]:.2f}/{h[k + 1, 1]:.2f} Hz "
+        f"({bad.size} non-decreasing step(s))"
+    )
 
 
 def sweeps_section(ctx: Context) -> SectionResult:
@@ -349,25 +383,27 @@ def sweeps_section(ctx: Context) -> SectionResult:
         )
     sec.heading("Fig. 12: frequency against mass and leg length")
     sec.text(
-        "Fig. 12 parameter set (kv_g = 1e6 N/m, kh_g = 3e5 N/m, C_g = 5.73e3 N m/rad). Mass "
-        "changes scale the inertia with it; leg masses and kh_p follow the length laws. The "
-        "paper states that both horizontal frequencies decrease when either grows."
+        f"Fig. 12 parameter set (kv_g = {base.kv_g[0]:.3g} N/m, kh_g = {base.kh_g[0]:.3g} N/m, "
+        f"C_g = {base.c_g[0]:.3g} N m/rad). Mass changes scale the inertia with it; leg masses "
+        "and kh_p follow the length laws. The paper states that both horizontal frequencies "
+        "decrease when either grows."
     )
     sec.table(
         ["parameter", "paper's trend", "model monotone", "f at start [Hz]", "f at end [Hz]"], rows12
     )
     sec.figure(
         "fig12_sweeps.png",
-        "Fig. 12 analogue (grey: other modes below 100 Hz)",
+        f"Fig. 12 analogue (grey: other modes below {OTHER_MODES_BELOW_HZ:g} Hz)",
         sweeps_figure,
         s12,
         11.0,
+        OTHER_MODES_BELOW_HZ,
     )
     sec.check(
         statement("fig12.decrease"),
         all(r[2] for r in rows12),
         "; ".join(f"{r[0]}: {r[3]:.1f} -> {r[4]:.1f} Hz (lower mode)" for r in rows12),
-        "",
+        lambda: "; ".join(_rises(s) for s, r in zip(s12, rows12, strict=True) if not r[2]),
     )
 
     names16 = ("kh_g", "kv_g", "c_g")
@@ -392,15 +428,16 @@ def sweeps_section(ctx: Context) -> SectionResult:
     sec.heading("Fig. 16: sensitivity to the ground parameters")
     sec.text(
         "Same base set. The paper: kh_g and C_g raise the horizontal frequencies considerably, "
-        f"kv_g over six decades does not change them. The model agrees: kv_g moves the pair by "
+        f"kv_g over six decades does not change them. In the model kv_g moves the pair by "
         f"{spread['kv_g']:.2f} % over the sweep, with the centre of gravity in the attachment "
         "plane (the default, see 'Centre-of-gravity height' below). Each curve is one branch: "
         "the pair is named at every value by the package's rule (gated by share, chosen by "
         "the peak a horizontal sensor sees), neighbouring values are checked to carry the same "
         "pair of mode shapes (the smaller matched MAC) and to follow the modes' own "
-        "derivatives, and a step that does not is bisected to a relative 1e-9; 'branch "
-        "switches' counts the jumps that survive (drawn as gaps), 'ambiguous' the values "
-        "where a third resonance is within a factor of 2 of the pair."
+        f"derivatives, and a step that does not is bisected to a relative {JUMP_WIDTH:g}; "
+        "'branch switches' counts the jumps that survive (drawn as gaps), 'ambiguous' the "
+        f"values where a third resonance is within a factor of {1 / AMBIGUITY_RATIO:g} of the "
+        "pair."
     )
     sec.table(
         [
@@ -414,18 +451,31 @@ def sweeps_section(ctx: Context) -> SectionResult:
         ],
         rows16,
     )
-    sec.figure("fig16_sensitivity.png", "Fig. 16 analogue", sweeps_figure, s16, 14.0)
+    sec.figure(
+        "fig16_sensitivity.png", "Fig. 16 analogue", sweeps_figure, s16, 14.0, OTHER_MODES_BELOW_HZ
+    )
+    kv = s16[1].values
     sec.check(
         statement("fig16.kv_g"),
-        spread["kv_g"] < 1.0,
-        f"the pair moves by {spread['kv_g']:.3f} % over kv_g = "
-        f"{s16[1].values[0]:.0e}-{s16[1].values[-1]:.0e} N/m (threshold 1 %)",
-        "",
+        spread["kv_g"] < KV_G_FLAT_PERCENT,
+        f"the pair moves by {spread['kv_g']:.3f} % over kv_g = {kv[0]:.0e}-{kv[-1]:.0e} N/m "
+        f"(threshold {KV_G_FLAT_PERCENT:g} %)",
+        lambda: (
+            f"over kv_g = {kv[0]:.0e}-{kv[-1]:.0e} N/m the lower mode goes from "
+            f"{s16[1].horizontal_hz[0, 0]:.2f} to {s16[1].horizontal_hz[-1, 0]:.2f} Hz: kv_g "
+            "reaches the horizontal modes through the height of the centre of gravity "
+            f"({base.cg_height_m:g} m here)"
+        ),
     )
     sec.check(
         statement("fig16.kh_g_c_g"),
-        min(spread["kh_g"], spread["c_g"]) > 10.0,
-        f"range {spread['kh_g']:.0f} % over kh_g, {spread['c_g']:.0f} % over C_g (threshold 10 %)",
-        "",
+        min(spread["kh_g"], spread["c_g"]) > GROUND_RAISE_PERCENT,
+        f"range {spread['kh_g']:.0f} % over kh_g, {spread['c_g']:.0f} % over C_g (threshold "
+        f"{GROUND_RAISE_PERCENT:g} %)",
+        lambda: "; ".join(
+            f"{r[0]}: the pair spans {r[1]:.2f}-{r[2]:.2f} Hz over the sweep"
+            for r in rows16
+            if r[0] != "kv_g" and r[3] <= GROUND_RAISE_PERCENT
+        ),
     )
     return sec

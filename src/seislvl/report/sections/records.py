@@ -9,14 +9,14 @@ from typing import Any
 
 import numpy as np
 
-from seislvl.errors import ConfigError
+from seislvl.errors import DataError
 from seislvl.model import eigenmodes, get_preset
 from seislvl.plotting import plot_relative_transfer
 from seislvl.records import (
-    lab_record_blocks,
     pick_from_psd,
     pick_from_transfer,
     relative_transfer,
+    synthetic_lab_record,
     track_resonances,
 )
 from seislvl.report.figures import histogram_figure
@@ -25,62 +25,32 @@ from seislvl.report.results import Context, SectionResult
 
 __all__ = ["LAB_RECORDS", "lab_hour", "resonance_section"]
 
-#: The synthetic measurements: preset, sampling rate as in the paper's campaign (MPS at
-#: 200 sps, Sect. 3.3.1; the CNES sand box at 100 sps, Sect. 3.3.2) and the test sensor's
-#: misalignment [deg].
-LAB_RECORDS = {"fig13": (200.0, 12.0), "fig14": (100.0, -25.0)}
-
-#: Block length of the generated records [s] (bounds the memory of the FFT filter).
-_BLOCK_S = 600.0
+#: The campaign of each synthetic measurement: the paper's sampling rate (MPS, Sect. 3.3.1;
+#: the CNES sand box, Sect. 3.3.2).
+_CAMPAIGN = {"fig13": ("MPS", "sect331"), "fig14": ("CNES sand", "sect332")}
+#: The synthetic measurements: preset -> (sampling rate [Hz] as in the paper's campaign, the
+#: test sensor's misalignment [deg], chosen to exercise the rotation search).
+LAB_RECORDS = {
+    "fig13": (float(paper_value("sect331.sampling_rate_hz").value), 12.0),  # type: ignore[arg-type]
+    "fig14": (float(paper_value("sect332.sampling_rate_hz").value), -25.0),  # type: ignore[arg-type]
+}
 
 
 def lab_hour(name: str, seed: int) -> tuple[Any, Any]:
     """One synthetic lab hour of ``name`` (:data:`LAB_RECORDS`) as ObsPy Streams (test on the
-    platform, reference on the ground), generated block by block with
-    :func:`seislvl.records.lab_record_blocks`; channels ``HH1``, ``HH2``, ``HHZ`` of stations
-    ``LVL`` and ``REF``."""
-    import obspy
-
+    platform, reference on the ground), from :func:`seislvl.records.synthetic_lab_record`."""
     fs, rotate = LAB_RECORDS[name]
-    parts = list(
-        lab_record_blocks(
-            get_preset(name).config,
-            hours=1.0,
-            fs_hz=fs,
-            rotate_deg=rotate,
-            seed=seed,
-            block_s=_BLOCK_S,
-        )
+    rec = synthetic_lab_record(
+        get_preset(name).config, hours=1.0, fs_hz=fs, rotate_deg=rotate, seed=seed
     )
-    streams = []
-    for k, station in enumerate(("LVL", "REF")):
-        data = np.concatenate([p[k] for p in parts], axis=1)
-        streams.append(
-            obspy.Stream(
-                [
-                    obspy.Trace(
-                        np.ascontiguousarray(data[i]),
-                        header={
-                            "network": "XX",
-                            "station": station,
-                            "location": "00",
-                            "channel": f"HH{c}",
-                            "sampling_rate": fs,
-                            "starttime": obspy.UTCDateTime("2018-01-01"),
-                        },
-                    )
-                    for i, c in enumerate("12Z")
-                ]
-            )
-        )
-    return streams[0], streams[1]
+    return rec.test, rec.reference
 
 
 def _window_picks(part: Any) -> np.ndarray:
     """TF picks of one part of a record, NaN where it cannot be picked or is flagged."""
     try:
         p = pick_from_transfer(part)
-    except ConfigError:
+    except DataError:  # a quiet or incoherent part; bad settings are not caught
         return np.full(2, np.nan)
     return np.full(2, np.nan) if p.flagged else p.freq_hz
 
@@ -99,7 +69,7 @@ def resonance_section(ctx: Context) -> SectionResult:
         "resonance", "Sects. 3.3-3.4: measuring the resonances (synthetic lab records)"
     )
     hours = ctx.settings.record_hours
-    rows, results, diffs = [], {}, []
+    rows, results, diffs, origin = [], {}, [], []
     window_s = math.nan
     for name, (fs, rot) in LAB_RECORDS.items():
         model = eigenmodes(get_preset(name).config).horizontal_frequencies_hz
@@ -113,6 +83,7 @@ def resonance_section(ctx: Context) -> SectionResult:
             psd_win = track_resonances(test, window_s=window_s, progress=False).freq_hz
             d = (psd_win[: len(tf_win)] - tf_win).ravel()
             diffs.append(d[np.isfinite(d)])
+            origin += [name] * diffs[-1].size
             if hour == 0:
                 results[name] = {
                     "model_hz": model,
@@ -153,9 +124,13 @@ def resonance_section(ctx: Context) -> SectionResult:
         "psd_minus_tf_hz": d,
         "max_abs_diff_hz": worst,
     }
+    campaigns = "; ".join(
+        f"{_CAMPAIGN[n][0]} {fs:g} sps, {paper_value(_CAMPAIGN[n][1] + '.sampling_rate_hz').source}"
+        for n, (fs, _) in LAB_RECORDS.items()
+    )
     sec.text(
-        f"{hours} synthetic hour(s) per preset, sampled as in the paper's campaigns (MPS "
-        "200 sps, Sect. 3.3.1; CNES sand 100 sps, Sect. 3.3.2): coloured ground noise, the "
+        f"{hours} synthetic hour(s) per preset, sampled as in the paper's campaigns "
+        f"({campaigns}): coloured ground noise, the "
         "model's transfer function to a test sensor on the platform rotated by a known angle, "
         "independent self-noise on both sensors. Each hour gives the transfer-function and PSD "
         "picks below (+- their stated uncertainty: resolution and scatter of the sub-windows); "
@@ -176,11 +151,25 @@ def resonance_section(ctx: Context) -> SectionResult:
         ],
         rows,
     )
+
+    def why() -> str:
+        over = np.abs(d) > limit
+        by = {
+            n: int(sum(o for o, m in zip(over, origin, strict=True) if m == n)) for n in LAB_RECORDS
+        }
+        at = origin[int(np.argmax(np.abs(d)))]
+        return (
+            f"{int(over.sum())} of {d.size} window differences exceed {limit:g} Hz ("
+            + ", ".join(f"{n}: {k}" for n, k in by.items())
+            + f"); the largest, {worst:.2f} Hz, is in the {at} records, over windows of "
+            f"{window_s / 60:.0f} min"
+        )
+
     sec.check(
         statement("fig8.agreement"),
         worst <= limit,
         f"largest |PSD - TF| over {d.size} window picks: {worst:.2f} Hz",
-        "The synthetic picks differ by more than the paper's largest deviation.",
+        why,
     )
     sec.figure(
         "fig8_psd_vs_tf.png",

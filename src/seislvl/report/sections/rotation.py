@@ -1,6 +1,6 @@
 """Report sections on rotational seismology (Sect. 5.2): phase velocity from rotation and
-acceleration (Eq. 20, Fig. 23), the Table 3 calibration-error Monte Carlo (Figs. 24-26) and how
-its result depends on the sensor layout.
+acceleration (Eq. 20, Fig. 23) and the Table 3 calibration-error Monte Carlo (Figs. 24-26); how
+its result depends on the sensor layout is :mod:`seislvl.report.sections.layout`.
 """
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from seislvl.defaults import CALIBRATION_BANDS_HZ
 from seislvl.frequency import (
     condition_number,
     default_layout,
@@ -22,16 +23,19 @@ from seislvl.plotting import (
     plot_calibration_traces,
     plot_phase_velocity_histograms,
 )
-from seislvl.report.figures import layout_figure, rotation_figure
+from seislvl.report.figures import rotation_figure
 from seislvl.report.published import paper_value, statement
-from seislvl.report.results import Context, SectionResult
+from seislvl.report.results import Comparison, Context, SectionResult, formula
 from seislvl.rotation import (
+    BOOTSTRAP_RESAMPLES,
+    MIN_INVERSION_FREQ_HZ,
+    band_pass,
+    bootstrap_error,
     calibration_monte_carlo,
     fig24_distance_m,
     fit_phase_velocity,
     ground_motion_from_platform,
     hp3_wavefield,
-    layout_sensitivity,
     lvl_motion_from_sensors,
     rotation_from_feet,
     transverse_axis,
@@ -39,45 +43,54 @@ from seislvl.rotation import (
 
 __all__ = [
     "BANDS",
-    "bootstrap_error",
+    "CALIBRATION_SEED",
+    "COND_FREQ_HZ",
+    "FAR_DISTANCE_M",
+    "band_label",
+    "calibration_run",
     "calibration_section",
-    "layout_section",
+    "near_record",
     "phase_velocity_section",
 ]
 
-#: The two bands of Figs. 23-26 [Hz].
-BANDS = ((10.0, 20.0), (30.0, 40.0))
-#: Bootstrap resamples for the Monte Carlo uncertainty of a statistic of the draws.
-_BOOTSTRAP = 300
+#: The two bands of Figs. 23-26 [Hz] (the library's default, :mod:`seislvl.defaults`).
+BANDS = CALIBRATION_BANDS_HZ
+#: Distance of the plane-wave reference record [m].
+FAR_DISTANCE_M = 300.0
+#: Frequency of the condition number and lever arms of the six-sensor inversion [Hz] (that of
+#: :func:`seislvl.rotation.layout_sensitivity`).
+COND_FREQ_HZ = 15.0
+#: Condition number above which a layout's inversion counts as singular.
+SINGULAR_COND = 1e10
+#: Seed of the calibration Monte Carlo.
+CALIBRATION_SEED = 0
+#: The error sources the paper names as the largest (Sect. 5.2): the VBB dip, the SP and VBB
+#: gains (Table 3's names).
+PAPER_SOURCES = {"vbb_dip_deg", "vbb_gain", "sp_gain"}
 
 
-def _band(b: tuple[float, float]) -> str:
+def band_label(b: tuple[float, float]) -> str:
+    """``"10-20 Hz"``: a band as the results name it."""
     return f"{b[0]:g}-{b[1]:g} Hz"
 
 
-def bootstrap_error(values: np.ndarray, statistic: Any, *, seed: int = 0) -> np.ndarray:
-    """Standard deviation of ``statistic(values, axis=0)`` over bootstrap resamples of the
-    draws (axis 0): the Monte Carlo uncertainty of a median or percentile of few draws."""
-    v = np.asarray(values)
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, v.shape[0], (_BOOTSTRAP, v.shape[0]))
-    return np.std(statistic(v[idx], axis=1), axis=0)
-
-
-def _near(ctx: Context) -> Any:
+def near_record(ctx: Context) -> Any:
+    """The HP3 record in the Fig. 24 geometry (computed once per run)."""
     return ctx.shared("hp3_near", hp3_wavefield)  # the Fig. 24 geometry
 
 
-def _calibration(ctx: Context) -> Any:
+def calibration_run(ctx: Context) -> Any:
+    """The Table 3 calibration Monte Carlo of the default layout (computed once per run)."""
     s = ctx.settings
     return ctx.shared(
         "calibration",
         lambda: calibration_monte_carlo(
             get_preset("fig13").config,
-            _near(ctx),
+            near_record(ctx),
             draws=s.calibration_draws,
-            seed=0,
+            seed=CALIBRATION_SEED,
             one_at_a_time_draws=s.one_at_a_time_draws,
+            phase_bands=BANDS,
         ),
     )
 
@@ -85,7 +98,7 @@ def _calibration(ctx: Context) -> Any:
 def _transverse_arm_mm(layout: Any) -> float | None:
     """Lever arm about the transverse axis (Y in the Fig. 24 geometry) [mm], None if the
     layout's matrix is singular."""
-    if not float(condition_number(transfer_matrix(layout, [15.0]))[0]) < 1e10:
+    if not float(condition_number(transfer_matrix(layout, [COND_FREQ_HZ]))[0]) < SINGULAR_COND:
         return None
     return float(rotation_lever_arms(layout)[1] * 1e3)
 
@@ -95,6 +108,10 @@ def _rocking(config: Any) -> list[float]:
     return [float(f) for f, lab in zip(m.frequencies_hz, m.labels, strict=True) if "rocking" in lab]
 
 
+def _rms(x: np.ndarray, fs: float, band: tuple[float, float]) -> float:
+    return float(np.sqrt(np.mean(band_pass(x, fs, band) ** 2)))
+
+
 def phase_velocity_section(ctx: Context) -> SectionResult:
     """Fig. 23: Eq. 20 from the feet, from the six sensors and in the ground frame."""
     sec = SectionResult(
@@ -102,7 +119,7 @@ def phase_velocity_section(ctx: Context) -> SectionResult:
         "Sect. 5.2, Fig. 23: phase velocity from rotation and acceleration (Eq. 20)",
     )
     config = get_preset("fig13").config
-    near, far = _near(ctx), hp3_wavefield(distance_m=300.0)
+    near, far = near_record(ctx), hp3_wavefield(distance_m=FAR_DISTANCE_M)
     d_near = fig24_distance_m()
     motion = lvl_motion_from_sensors(config, near)
     tvec = transverse_axis(near)
@@ -110,14 +127,17 @@ def phase_velocity_section(ctx: Context) -> SectionResult:
     ground = ground_motion_from_platform(
         config, motion.acceleration, motion.rotation_rate, motion.fs_hz
     )
-    rows, results, fits = [], {}, {}
-    six, removed, feet = f"{d_near:.2f} m, six sensors at 100 sps", "", ""
+    plane = f"plane wave, {FAR_DISTANCE_M:g} m"
+    feet = f"{d_near:.2f} m, uncorrected"
+    six = f"{d_near:.2f} m, six sensors at {motion.fs_hz:g} sps"
+    removed = f"{d_near:.2f} m, six sensors, LVL response removed"
+    rows, results, fits, rocking_ratio = [], {}, {}, {}
     for b in BANDS:
         vals = {}
         for label, rec, corr in (
-            ("plane wave, 300 m", far, False),
-            (f"{d_near:.2f} m, uncorrected", near, False),
-            (f"{d_near:.2f} m, 1/sqrt(r) corrected", near, True),
+            (plane, far, False),
+            (feet, near, False),
+            (f"{d_near:.2f} m, {formula('1/sqrt(r)')} corrected", near, True),
         ):
             r = rotation_from_feet(rec, geometric_correction=corr)
             vals[label] = fit_phase_velocity(
@@ -125,61 +145,89 @@ def phase_velocity_section(ctx: Context) -> SectionResult:
             ).c_m_s
         fits[b] = fit_phase_velocity(rate, motion.acceleration[2], motion.fs_hz, band_hz=b)
         vals[six] = fits[b].c_m_s
-        removed = f"{d_near:.2f} m, six sensors, LVL response removed"
-        feet = f"{d_near:.2f} m, uncorrected"
         vals[removed] = fit_phase_velocity(
             tvec @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=b
         ).c_m_s
-        results[_band(b)] = vals
+        results[band_label(b)] = vals
+        rocking_ratio[b] = _rms(rate, motion.fs_hz, b) / _rms(
+            tvec @ ground.rotation_rate, ground.fs_hz, b
+        )
         paper = paper_value(f"phase_velocity.{b[0]:g}-{b[1]:g}")
-        rows += [[_band(b), k, v, paper.printed if k == six else ""] for k, v in vals.items()]
+        rows += [[band_label(b), k, v, paper.printed if k == six else ""] for k, v in vals.items()]
     sec.results["phase_velocity"] = results
+    sec.results["platform_over_ground_rotation"] = {
+        band_label(b): v for b, v in rocking_ratio.items()
+    }
     lay = default_layout()
     arms = rotation_lever_arms(lay) * 1e3
-    cond = float(condition_number(transfer_matrix(lay, [15.0]))[0])
+    cond = float(condition_number(transfer_matrix(lay, [COND_FREQ_HZ]))[0])
     sec.results["six_sensor_inversion"] = {"lever_arm_mm": arms.tolist(), "cond_T": cond}
     rock = _rocking(config)
+    kv = config.kv_g[0]
     c_true = near.phase_velocity
-    curvature = 100 * (results[_band(BANDS[0])][feet] / c_true - 1)
+    curvature = {b: 100 * (results[band_label(b)][feet] / c_true - 1) for b in BANDS}
     pole = paper_value("rayleigh_pole").printed
-    for b in BANDS:
-        paper = paper_value(f"phase_velocity.{b[0]:g}-{b[1]:g}")
-        v = results[_band(b)]
-        why = (
-            f"The paper fitted Kedar et al.'s simulated wavefield (body and surface waves, "
-            f"attenuation, Rayleigh pole about {pole} m/s), which is not available; here a pure "
-            f"Rayleigh wave of {c_true:g} m/s in the Fig. 24 geometry. Eq. 20 on the platform "
-            f"motion mixes the wave with the LVL's response; the ground frame gives "
-            f"{v[removed]:.0f} m/s, the feet's plane fit {v[feet]:.0f} m/s "
-            f"({curvature:+.0f} %: the curvature of the wavefront at {d_near:.2f} m)."
-        )
-        if b == BANDS[1]:
-            why += (
-                f" In 30-40 Hz the rocking modes ({', '.join(f'{x:.1f}' for x in rock)} Hz at "
-                "the paper's kv_g = 1e6 N/m) make the platform rotate more than the ground, "
-                "where Eq. 20 fails."
+    far_foot = 1 + int(np.argmax(np.hypot(*(near.feet_xy - near.source_xy).T)))
+    found = [paper_value(f"phase_velocity.{b[0]:g}-{b[1]:g}") for b in BANDS]
+    verdicts = {}
+    for b, paper in zip(BANDS, found, strict=True):
+        v = results[band_label(b)]
+
+        def why(b: tuple[float, float] = b, v: dict = v) -> str:
+            return (
+                f"In {band_label(b)}: the paper fitted Kedar et al.'s simulated wavefield "
+                "(body and surface waves, attenuation, Rayleigh pole about "
+                f"{pole} m/s), which is not "
+                f"available; here a pure Rayleigh wave of {c_true:g} m/s in the Fig. 24 "
+                f"geometry. Eq. 20 on the platform motion gives {v[six]:.1f} m/s, mixing the "
+                "wave with the LVL's response: the platform rotates "
+                f"{rocking_ratio[b]:.2f} times as much as the ground in this band (rocking "
+                f"modes at {', '.join(f'{x:.1f}' for x in rock)} Hz with kv_g = {kv:.3g} N/m). "
+                f"The ground frame gives {v[removed]:.1f} m/s, the feet's plane fit "
+                f"{v[feet]:.1f} m/s ({curvature[b]:+.1f} %: the curvature of the wavefront at "
+                f"{d_near:.2f} m)."
             )
-        sec.compare(f"c, six sensors at 100 sps, {_band(b)}", paper, v[six], why)
+
+        verdicts[b] = sec.compare(
+            f"c, six sensors at {motion.fs_hz:g} sps, {band_label(b)}", paper, v[six], why
+        )
+    same = max(
+        abs(results[band_label(b)][removed] / results[band_label(b)][feet] - 1) for b in BANDS
+    )
     sec.text(
         f"Synthetic Rayleigh waves at {c_true:g} m/s from HP3 {d_near:.3f} m away in the Fig. 24 "
-        "geometry (foot 1 opposite the mole; no body waves: the paper used Kedar et al.'s "
-        f"simulations, Rayleigh pole {pole} m/s, and found 141 and 131 m/s). The fig13 "
-        "configuration carries the sensors; its rocking modes ("
+        f"geometry (foot {far_foot} opposite the mole; no body waves: the paper used Kedar et "
+        "al.'s "
+        f"simulations, Rayleigh pole {pole} m/s, and found "
+        + " and ".join(
+            f"{p.printed} m/s in {band_label(b)}" for p, b in zip(found, BANDS, strict=True)
+        )
+        + "). The fig13 configuration carries the sensors; its rocking modes ("
         + "/".join(f"{x:.1f}" for x in rock)
-        + " Hz at kv_g = 1e6 N/m) make the LVL rotate more than the ground at 30-40 Hz, where "
-        "Eq. 20 then fails. The default layout's inversion has lever arms of "
+        + f" Hz at kv_g = {kv:.3g} N/m) make the platform rotate "
+        + " and ".join(f"{rocking_ratio[b]:.2f} times" for b in BANDS)
+        + f" as much as the ground in {' and '.join(band_label(b) for b in BANDS)}; Eq. 20 on the "
+        "platform motion then "
+        + "; ".join(
+            f"{'agrees with' if verdicts[b].agrees else 'differs from'} the paper in "
+            f"{band_label(b)} ({verdicts[b].model:.1f} m/s)"
+            for b in BANDS
+        )
+        + ". The default layout's inversion has lever arms of "
         f"{arms[0]:.1f} / {arms[1]:.1f} / {arms[2]:.1f} mm about X / Y / Z and cond(T) "
-        f"{cond:.0f} at 15 Hz: the transverse axis (Y here) is barely sensed. Removing the "
-        "LVL's mechanical response with the model (its response to rigid ground motion, "
-        "seislvl.rotation.ground_frame) gives Eq. 20 the ground's motion: the estimate then "
-        "equals the plane fit through the feet without correction, in both bands. The remaining "
-        f"{curvature:+.0f} % at {d_near:.2f} m is the wavefront's curvature across the feet "
-        f"(300 m away: {results[_band(BANDS[0])]['plane wave, 300 m']:.0f} m/s)."
+        f"{cond:.0f} at {COND_FREQ_HZ:g} Hz: the transverse axis (Y here) is barely sensed. "
+        "Removing the LVL's mechanical response with the model (its response to rigid ground "
+        "motion, seislvl.rotation.ground_frame) gives Eq. 20 the ground's motion: the "
+        "estimate then equals the plane fit through the feet without correction to "
+        f"{100 * same:.2f} % in both bands. The remaining "
+        + " and ".join(f"{curvature[b]:+.1f} %" for b in BANDS)
+        + f" at {d_near:.2f} m is the wavefront's curvature across the feet ({FAR_DISTANCE_M:g} m "
+        "away: " + " and ".join(f"{results[band_label(b)][plane]:.1f} m/s" for b in BANDS) + ")."
     )
     sec.table(["band", "estimate", "c [m/s]", "paper [m/s]"], rows)
     sec.figure(
         "fig23_rotation.png",
-        "Fig. 23 analogue: six-sensor estimates, 100 sps",
+        f"Fig. 23 analogue: six-sensor estimates, {motion.fs_hz:g} sps",
         rotation_figure,
         rate,
         motion.acceleration[2],
@@ -189,27 +237,36 @@ def phase_velocity_section(ctx: Context) -> SectionResult:
     return sec
 
 
+def _percentiles(x: np.ndarray, axis: int) -> np.ndarray:
+    """p5, p50, p95 of ``x`` along ``axis``, on a new last axis."""
+    return np.moveaxis(np.percentile(x, [5, 50, 95], axis=axis), 0, -1)
+
+
+def _uncertainties(cal: Any) -> tuple[dict, dict]:
+    """Bootstrap uncertainties of the medians of the RMS ratios and of the phase-velocity
+    percentiles, per band."""
+    err_median = {band_label(b): bootstrap_error(v, np.median) for b, v in cal.rms_ratio.items()}
+    pv_err = {
+        key: {band_label(b): bootstrap_error(v, _percentiles) for b, v in getattr(cal, key).items()}
+        for key in ("phase_velocity", "phase_velocity_ground")
+    }
+    return err_median, pv_err
+
+
 def calibration_section(ctx: Context) -> SectionResult:
     """Table 3, Figs. 24-26: the calibration-error Monte Carlo."""
     sec = SectionResult("calibration", "Table 3, Figs. 24-26: calibration errors")
-    cal = _calibration(ctx)
+    cal = calibration_run(ctx)
     summ = cal.summary()
     draws = ctx.settings.calibration_draws
     arms = rotation_lever_arms(default_layout()) * 1e3
-    err_median = {_band(b): bootstrap_error(v, np.median) for b, v in cal.rms_ratio.items()}
-    pv_err = {
-        key: {
-            _band(b): bootstrap_error(v, lambda x, axis: np.percentile(x, [5, 50, 95], axis=axis).T)
-            for b, v in getattr(cal, key).items()
-        }
-        for key in ("phase_velocity", "phase_velocity_ground")
-    }
+    err_median, pv_err = _uncertainties(cal)
     summ["monte_carlo_uncertainty"] = {
         "rms_ratio_median": {k: v.tolist() for k, v in err_median.items()},
         "phase_velocity_p5_median_p95": {
             k: {b: e.tolist() for b, e in v.items()} for k, v in pv_err.items()
         },
-        "method": f"bootstrap standard deviation over {_BOOTSTRAP} resamples of the draws",
+        "method": f"bootstrap standard deviation over {BOOTSTRAP_RESAMPLES} resamples of the draws",
     }
     sec.results["calibration"] = summ
     acc = [100 * v[0] for v in summ["rms_ratio_median"].values()]
@@ -217,80 +274,118 @@ def calibration_section(ctx: Context) -> SectionResult:
     weight = cal.rotation_per_acceleration()
     rocking = ", ".join(f"{f:.1f}" for f in _rocking(get_preset("fig13").config))
     through_rotation = ("vbb_position_m", "vbb_rotation_sensitivity")
+    pv_acc = paper_value("calibration.acceleration")
+    pv_rot = paper_value("calibration.rotation_worst")
+    pv_spread = paper_value("calibration.phase_velocity_spread")
+    acc_cmp: list[Comparison] = []
     for b, a in zip(BANDS, acc, strict=True):
         alone = {name: 100 * float(v[b][0]) for name, v in cal.one_at_a_time_by_band.items()}
         lead = sorted(alone, key=lambda k: -alone[k])[:2]
         others = [w for c, w in weight.items() if c != b]
-        sec.compare(
-            f"vertical acceleration RMS error, {_band(b)}",
-            paper_value("calibration.acceleration"),
-            a,
-            f"The paper gives one value and names no band. Here, in {_band(b)}, the error is "
-            f"{a:.2f} %, led by {lead[0]} ({alone[lead[0]]:.2f} % alone) and {lead[1]} "
-            f"({alone[lead[1]]:.2f} %); the errors acting through the platform's rotation ("
-            + ", ".join(f"{k} {alone[k]:.2f} %" for k in through_rotation)
-            + f" alone) weigh with its angular acceleration per vertical acceleration, "
-            f"{weight[b]:.3g} rad/m in this band against "
-            + ", ".join(f"{w:.3g}" for w in others)
-            + f" in the other (the rocking modes at {rocking} Hz).",
+        acc_cmp.append(
+            sec.compare(
+                f"vertical acceleration RMS error, {band_label(b)}",
+                pv_acc,
+                a,
+                lambda b=b, a=a, alone=alone, lead=lead, others=others: (
+                    f"The paper gives one value and names no band. Here, in {band_label(b)}, the "
+                    f"error is {a:.2f} %, led by {lead[0]} ({alone[lead[0]]:.2f} % alone) and "
+                    f"{lead[1]} ({alone[lead[1]]:.2f} %); the errors acting through the "
+                    "platform's rotation ("
+                    + ", ".join(f"{k} {alone[k]:.2f} %" for k in through_rotation)
+                    + " alone) weigh with its angular acceleration per vertical acceleration, "
+                    f"{weight[b]:.3g} rad/m in this band against "
+                    + ", ".join(f"{w:.3g}" for w in others)
+                    + f" in the other (the rocking modes at {rocking} Hz)."
+                ),
+            )
         )
+    worst = max(rot)
+    output_mm = worst / 100 * arms[1]  # rotation error x lever arm: the sensors' output error
     arm_of = {name: _transverse_arm_mm(lay) for name, lay in layout_variants().items()}
-    scaled = "; ".join(
-        f"{name}: {arm:.1f} mm, about {max(rot) * arms[1] / arm:.0f} %"
-        for name, arm in arm_of.items()
-        if name != "default" and arm
-    )
-    sec.compare(
-        "transverse rotation RMS error, worst band",
-        paper_value("calibration.rotation_worst"),
-        max(rot),
-        f"The rotation error is about the 2 mm sensor-output error over the lever arm about the "
-        f"transverse axis, {arms[1]:.1f} mm in the default layout, which the paper's sources "
-        "do not fix (VBB arm direction, proof-mass heights, SP positions). Scaled by the lever "
-        f"arm of each layout variant: {scaled} (the layout-sensitivity section computes them).",
-    )
-    for b in BANDS:
-        v = summ["phase_velocity"][_band(b)]
+
+    def why_rotation() -> str:
+        scaled = "; ".join(
+            f"{name}: {arm:.1f} mm, about {worst * arms[1] / arm:.0f} %"
+            for name, arm in arm_of.items()
+            if name != "default" and arm
+        )
+        return (
+            f"The rotation error, {worst:.1f} % in the worst band, is {output_mm:.2f} mm of "
+            "sensor-output error over the lever arm about the transverse axis, "
+            f"{arms[1]:.2f} mm in the default layout, which the paper's sources do not fix "
+            "(VBB arm direction, proof-mass heights, SP positions). Scaled by the lever arm of "
+            f"each layout variant: {scaled} (the layout-sensitivity section computes them)."
+        )
+
+    rot_cmp = sec.compare("transverse rotation RMS error, worst band", pv_rot, worst, why_rotation)
+    for k, b in enumerate(BANDS):
+        v = summ["phase_velocity"][band_label(b)]
         half = 50 * (v["p95"] - v["p5"]) / v["nominal"]
         sec.compare(
-            f"phase-velocity spread (half p5-p95 / no-error value), platform, {_band(b)}",
-            paper_value("calibration.phase_velocity_spread"),
+            f"phase-velocity spread (half p5-p95 / no-error value), platform, {band_label(b)}",
+            pv_spread,
             half,
-            "The spread follows the rotation error, which the default layout makes large "
-            f"({rot[BANDS.index(b)]:.0f} % in this band); see the layout sensitivity.",
+            lambda b=b, v=v, half=half, r=rot[k]: (
+                f"In {band_label(b)} the draws span {v['p5']:.0f} to {v['p95']:.0f} m/s about the "
+                f"no-error {v['nominal']:.1f} m/s (half-width {half:.0f} %): Eq. 20 divides "
+                f"by the rotation, whose error is {r:.1f} % in this band with the default "
+                f"layout's {arms[1]:.2f} mm lever arm; see the layout sensitivity."
+            ),
         )
     sources = summ["largest_error_sources"]
-    sec.check(
+    first = cal.one_at_a_time
+    ranked = sorted(first, key=lambda e: -first[e][1])
+
+    def why_sources() -> str:
+        missing = sorted(PAPER_SOURCES - set(sources))
+        return (
+            f"One at a time, in {band_label(BANDS[0])}, the transverse rotation error is "
+            "largest for "
+            + ", ".join(f"{e} ({100 * first[e][1]:.1f} %)" for e in sources)
+            + "; the paper's "
+            + ", ".join(
+                f"{e} ranks {ranked.index(e) + 1} ({100 * first[e][1]:.1f} %)" for e in missing
+            )
+            + f" of {len(ranked)}."
+        )
+
+    src = sec.check(
         statement("sect52.sources"),
-        set(sources) == {"vbb_dip_deg", "vbb_gain", "sp_gain"},
+        set(sources) == PAPER_SOURCES,
         f"the three largest, one at a time: {', '.join(sources)}",
-        "The ranking of the error sources differs.",
+        why_sources,
     )
+    nominal = {k: v["nominal"] for k, v in summ["phase_velocity"].items()}
+    nominal_ground = {k: v["nominal"] for k, v in summ["phase_velocity_ground"].items()}
+    true = cal.true_phase_velocity
+    n_agree = sum(c.agrees for c in acc_cmp)
     sec.text(
-        f"{draws} random draws of Table 3's errors (seed 0; the paper: 200), inverted with the "
-        "nominal transfer matrix. The paper: acceleration recovered to "
-        f"{paper_value('calibration.acceleration').printed} %, rotation to about 10 % in the "
-        "worst case, phase velocity +-5 %, largest sources the VBB dip and the SP and VBB "
-        "gains. Here the acceleration error is "
-        + " and ".join(f"{a:.2f} %" for a in acc)
-        + " in the two bands (compared band by band above) and the ranking of the sources is "
-        + ("the same" if set(sources) == {"vbb_dip_deg", "vbb_gain", "sp_gain"} else "not")
-        + ", and the transverse rotation error is several times larger: it is about 2 mm "
-        "(the sensor-output error) over the lever arm, and the default layout's lever arm "
-        f"about the transverse axis is {arms[1]:.1f} mm (see the layout sensitivity below). "
-        "Frequencies below 1 Hz are not inverted (the VBB gravity term makes T singular "
-        f"there). Largest sources: {', '.join(sources)}. Phase velocity: Eq. 20 on the "
-        "platform motion, as the paper, gives "
-        + " and ".join(f"{v['nominal']:.0f}" for v in summ["phase_velocity"].values())
-        + " m/s without calibration errors (10-20 and 30-40 Hz); the rocking modes near 42 Hz "
-        "make the platform rotate more than the ground in 30-40 Hz. With the LVL's response "
-        "removed (ground motion) it gives "
-        + " and ".join(f"{v['nominal']:.0f}" for v in summ["phase_velocity_ground"].values())
-        + " m/s, high by the wavefront's curvature across the feet. The spread about it "
-        "follows the rotation error, which the default layout makes large; the layout "
-        "sensitivity below gives it for each variant, the paper's +-10 % of the true value "
-        "holds in none (the no-error estimate is already about +6 %). Every median and "
-        "percentile carries its Monte Carlo uncertainty (+-, bootstrap over the draws)."
+        f"{draws} random draws of Table 3's errors (seed {CALIBRATION_SEED}; the paper: "
+        f"{paper_value('calibration.draws').printed}), inverted with the nominal transfer "
+        f"matrix. The paper: acceleration recovered to {pv_acc.printed} %, rotation to about "
+        f"{pv_rot.printed} % in the worst case, phase velocity +-{pv_spread.printed} %, largest "
+        "sources the VBB dip and the SP and VBB gains. Here the acceleration error is "
+        + " and ".join(f"{a:.2f} % in {band_label(b)}" for a, b in zip(acc, BANDS, strict=True))
+        + f": {n_agree} of the {len(acc_cmp)} bands within the paper's tolerance. The "
+        f"transverse rotation error is {worst:.1f} % in the worst band ({rot_cmp.status}: "
+        f"{worst / float(pv_rot.value):.1f} times the paper's): {output_mm:.2f} mm of "  # type: ignore[arg-type]
+        "sensor-output error over the default layout's lever arm about the transverse axis, "
+        f"{arms[1]:.2f} mm (see the layout sensitivity below). The largest sources, one at a "
+        f"time, are {', '.join(sources)}: the paper's statement {src.status}. Frequencies "
+        f"below {MIN_INVERSION_FREQ_HZ:g} Hz are not inverted (the VBB gravity term makes T "
+        "singular there). Phase velocity: Eq. 20 on the platform motion, as the paper, gives "
+        + " and ".join(f"{c:.1f} m/s in {k}" for k, c in nominal.items())
+        + f" without calibration errors (the rocking modes at {rocking} Hz move the platform). "
+        "With the LVL's response removed (ground motion) it gives "
+        + " and ".join(
+            f"{c:.1f} m/s ({100 * (c / true - 1):+.1f} % from the true {true:g})"
+            for c in nominal_ground.values()
+        )
+        + ", high by the wavefront's curvature across the feet. The spread about it follows "
+        "the rotation error, which the default layout makes large; the layout sensitivity "
+        "below gives it for each variant. Every median and percentile carries its Monte Carlo "
+        f"uncertainty (+-, bootstrap over the draws, {BOOTSTRAP_RESAMPLES} resamples)."
     )
     sec.table(
         [
@@ -353,9 +448,10 @@ def calibration_section(ctx: Context) -> SectionResult:
     )
     sec.figure(
         "fig25_calibration_traces.png",
-        "Fig. 25 analogue: calibration noise in the time domain, 30-40 Hz",
+        f"Fig. 25 analogue: calibration noise in the time domain, {band_label(BANDS[-1])}",
         plot_calibration_traces,
         cal,
+        band_hz=BANDS[-1],
     )
     sec.figure(
         "fig26_phase_velocity.png",
@@ -364,95 +460,5 @@ def calibration_section(ctx: Context) -> SectionResult:
         plot_phase_velocity_histograms,
         cal,
         frame="both",
-    )
-    return sec
-
-
-def _layout_rows(ctx: Context) -> list[dict[str, Any]]:
-    """The layout sensitivity; its default row is the calibration run's (computed once)."""
-    variants = layout_variants()
-    base = variants.pop("default")
-    cal = _calibration(ctx)
-    summ = cal.summary()
-    default = {
-        "variant": "default",
-        "cond_T": float(condition_number(transfer_matrix(base, [15.0]))[0]),
-        "singular": False,
-        "lever_arm_mm": (rotation_lever_arms(base) * 1e3).tolist(),
-        "rotation_error": {b: v[1] for b, v in summ["rms_ratio_median"].items()},
-        "acceleration_error": {b: v[0] for b, v in summ["rms_ratio_median"].items()},
-        "phase_velocity_p5_p95": {
-            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity"].items()
-        },
-        "ground_phase_velocity_p5_p95": {
-            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity_ground"].items()
-        },
-        "draws": ctx.settings.calibration_draws,
-    }
-    rows = layout_sensitivity(
-        get_preset("fig13").config, _near(ctx), layouts=variants, draws=ctx.settings.layout_draws
-    )
-    for r in rows:
-        r["draws"] = ctx.settings.layout_draws
-    return [default, *rows]
-
-
-def layout_section(ctx: Context) -> SectionResult:
-    """Sect. 5.2: the rotation error against the layout quantities the sources do not give."""
-    sec = SectionResult(
-        "layout-sensitivity", "Sect. 5.2: what the rotation error depends on (layout sensitivity)"
-    )
-    sens = ctx.shared("layout_rows", lambda: _layout_rows(ctx))
-    sec.results["layout_sensitivity"] = sens
-
-    def err(row: dict, band: str) -> str:
-        return "singular" if row["singular"] else f"{100 * row['rotation_error'][band]:.1f}"
-
-    def spread(row: dict, band: str) -> str:
-        if row["singular"]:
-            return "-"
-        lo, hi = row["ground_phase_velocity_p5_p95"][band]
-        return f"{lo:.0f} to {hi:.0f}"
-
-    sec.text(
-        "The sources do not give the direction of the VBB pendulum arms, the heights of the "
-        "proof masses relative to the CoG, nor which SP sits by which leg. Each row changes "
-        "one of them from the default. The rotation error scales as one over the lever arm "
-        "about the transverse axis; the paper's 10 % needs about 20 mm. It is reached if "
-        "the VBB axes point inwards (their arms then lean outwards), if the VBB or the SP "
-        "proof masses sit 5 cm above or below the centre of gravity, or without the Eq. 31 "
-        "term; the vertical SP by leg 1 makes the matrix singular in this layout. The default "
-        f"row is the calibration run above ({ctx.settings.calibration_draws} draws); every "
-        f"variant has {ctx.settings.layout_draws} draws with the same seed, so the p5-p95 "
-        "columns are rough estimates of the spread."
-    )
-    sec.table(
-        [
-            "variant",
-            "cond(T)",
-            "lever arm X/Y/Z [mm]",
-            "rotation error 10-20 Hz [%]",
-            "30-40 Hz [%]",
-            "ground-frame c p5-p95, 10-20 Hz [m/s]",
-            "30-40 Hz [m/s]",
-        ],
-        [
-            [
-                r["variant"],
-                r["cond_T"] if not r["singular"] else "singular",
-                "-" if r["singular"] else "/".join(f"{x:.1f}" for x in r["lever_arm_mm"]),
-                err(r, "10-20 Hz"),
-                err(r, "30-40 Hz"),
-                spread(r, "10-20 Hz"),
-                spread(r, "30-40 Hz"),
-            ]
-            for r in sens
-        ],
-    )
-    sec.figure(
-        "layout_sensitivity.png",
-        "Median transverse-rotation error by layout variant (dashed: the paper's 10 %)",
-        layout_figure,
-        sens,
     )
     return sec
