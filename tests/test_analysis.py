@@ -59,8 +59,9 @@ def test_resonances_above_nyquist_are_not_picked_unless_forced(fig14):
     )
     assert forced.picks is not None
     refused = invert_picks(fig14, forced, draws=1000, progress=False)
-    assert "cannot be in this record" in refused["refused"]
-    done = invert_picks(fig14, forced, draws=1000, force=True, progress=False)
+    assert refused.refused and "cannot be in this record" in refused.to_dict()["refused"]
+    assert str(refused).startswith("inversion refused: ")
+    done = invert_picks(fig14, forced, draws=1000, force=True, progress=False).to_dict()
     assert "chi2_min" in done and any("Nyquist" in r for r in done["forced_despite"])
 
 
@@ -75,11 +76,17 @@ def test_flagged_picks_are_refused_unless_forced(fig14, record):
     """A band cutting a resonance flags its pick at the band edge."""
     a = analyse_records(fig14, record.test, record.reference, band_hz=(20.0, 29.0), window_s=0)
     assert a.picks.flagged
-    assert "flagged picks" in invert_picks(fig14, a, draws=1000, progress=False)["refused"]
-    forced = invert_picks(fig14, a, draws=1000, force=True, progress=False)
+    refused = invert_picks(fig14, a, draws=1000, progress=False)
+    assert "flagged picks" in refused.to_dict()["refused"] and refused.result is None
+    inv = invert_picks(fig14, a, draws=1000, force=True, progress=False)
+    forced = inv.to_dict()
     assert forced["n_draws"] == 1000 and forced["forced_despite"][0].startswith("flagged")
+    assert inv.forced and inv.result.n_draws == 1000
+    assert "inversion forced (--force) despite: flagged" in str(inv)
+    drawn = inv.plot()  # Fig. 21 of the forced inversion
+    assert drawn.ax.get_xscale() == "log" and refused.plot().ax.texts
     good = analyse_records(fig14, record.test, record.reference, window_s=0)
-    out = invert_picks(fig14, good, draws=2000, seed=3, progress=False)
+    out = invert_picks(fig14, good, draws=2000, seed=3, progress=False).to_dict()
     assert "forced_despite" not in out and out["seed"] == 3 and out["n_draws"] == 2000
 
 

@@ -47,7 +47,7 @@ def test_band_check_json_text_and_plot():
     assert str(c) == c.format_text() == f"band check: {c.statement}"
     rec = synthetic_lab_record(get_preset("fig13").config, hours=0.05, fs_hz=10.0, seed=0)
     low = check_band((1.0, 4.0), 10.0, (44.76, 44.78))
-    ax = low.plot(record=rec.test)
+    ax = low.plot(record=rec.test).ax
     assert len(ax.get_lines()) == 3
     assert any("above the Nyquist frequency (5 Hz)" in t.get_text() for t in ax.texts)
     plt.close(ax.figure)

@@ -115,9 +115,9 @@ def test_calibration_result_protocol(near):
     text = str(r)
     assert text == r.format_text() and "largest rotation error sources" in text
     assert "10-20 Hz: phase velocity (ground motion)" in text
-    ax = r.plot()
+    ax = r.plot().ax
     assert "10-20 Hz, platform motion (4 draws)" in ax.get_title() and ax.patches
-    ax = r.plot(band=(30, 40), frame="ground")
+    ax = r.plot(band=(30, 40), frame="ground").ax
     assert "30-40 Hz, ground motion" in ax.get_title()
     with pytest.raises(ConfigError, match="band"):
         r.plot(band=(1.0, 2.0))

@@ -30,9 +30,9 @@ def test_result_plots_inside_the_report_context_are_detached(fig13):
 
     before = set(plt.get_fignums())
     with detached_figures():
-        ax = eigenmodes(fig13).horizontal_resonances().plot()
+        ax = eigenmodes(fig13).horizontal_resonances().plot().ax
     assert set(plt.get_fignums()) == before and ax.figure.canvas is not None
-    ax = eigenmodes(fig13).horizontal_resonances().plot()
+    ax = eigenmodes(fig13).horizontal_resonances().plot().ax
     assert ax.figure.number in plt.get_fignums()
     plt.close(ax.figure)
 
@@ -74,3 +74,33 @@ def test_no_module_calls_matplotlib_use():
         if "matplotlib.use(" in p.read_text() or "plt.switch_backend" in p.read_text()
     ]
     assert offenders == []
+
+
+def test_every_plot_returns_one_kind_of_object_with_or_without_ax(fig13):
+    """``plot()`` returns a :class:`Plot` (figure, axes drawn on, lines) whether it makes
+    its own figure or draws on the ``ax`` given, and for one panel or several (the measured
+    transfer function draws three panels alone, one on a given ``ax``)."""
+    import warnings
+
+    from seislvl.canvas import Plot
+    from seislvl.model import eigenmodes
+    from seislvl.records import relative_transfer, synthetic_lab_record
+
+    drawn = eigenmodes(fig13).plot()
+    assert isinstance(drawn, Plot) and drawn.ax is drawn.axes[0]
+    assert drawn.figure is drawn.ax.figure and len(drawn.lines) == len(drawn.ax.get_lines())
+    fig, ax = plt.subplots()
+    given = eigenmodes(fig13).plot(ax=ax)
+    assert isinstance(given, Plot) and given.ax is ax and given.figure is fig
+    rec = synthetic_lab_record(fig13, hours=0.05, seed=3)
+    tf, _ = relative_transfer(rec.test, rec.reference, segment_s=10.0)
+    alone, on_ax = tf.plot(), tf.plot(ax)
+    assert isinstance(alone, Plot) and len(alone.axes) == 3
+    assert isinstance(on_ax, Plot) and on_ax.axes == (ax,) and on_ax.figure is fig
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        label = given.get_xlabel()  # the Axes it used to return: still answers, and warns
+    assert label == ax.get_xlabel()
+    assert any("use .ax.get_xlabel" in str(w.message) for w in caught)
+    for f in (drawn.figure, fig, alone.figure):
+        plt.close(f)

@@ -35,7 +35,7 @@ def test_channel_json_text_and_plot(vbb_inventory_path, sp_resp_path):
     assert d["seed_id"] == "XB.ELYSE.03.BHU" and d["azimuth_deg"] == cr.channel.azimuth
     assert d["n_stages"] == len(cr.response.response_stages) and d["sensitivity"] > 0
     assert str(cr).startswith("XB.ELYSE.03.BHU: azimuth") and "sensitivity" in str(cr)
-    ax = cr.plot()
+    ax = cr.plot().ax
     assert len(ax.get_lines()) == 1 and ax.get_lines()[0].get_xdata()[-1] == pytest.approx(5.0)
     plt.close(ax.figure)
     resp = read_channel_response(sp_resp_path)

@@ -13,7 +13,13 @@ import seislvl.defaults as D
 from seislvl.cli.app import build_parser
 from seislvl.ground import Priors, mcmc, monte_carlo, plate_stiffness
 from seislvl.model import PRESETS
-from seislvl.records import analyse_records, pick_from_psd, pick_from_transfer, track_resonances
+from seislvl.records import (
+    analyse_records,
+    invert_picks,
+    pick_from_psd,
+    pick_from_transfer,
+    track_resonances,
+)
 from seislvl.rotation import (
     calibration_monte_carlo,
     fit_phase_velocity,
@@ -61,6 +67,7 @@ def test_defaults_module_imports_nothing():
         (monte_carlo, "sigma_direction_deg", D.SIGMA_DIRECTION_DEG),
         (mcmc, "sigma_hz", D.SIGMA_FREQ_HZ),
         (plate_stiffness, "radius_m", D.FOOT_DISK_RADIUS_M),
+        (invert_picks, "draws", D.PICK_INVERSION_DRAWS),
     ],
 )
 def test_library_defaults_are_the_shared_constants(function, name, value):
@@ -78,6 +85,7 @@ def test_library_defaults_are_the_shared_constants(function, name, value):
         ("invert mc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
         ("invert mcmc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
         ("invert mc", "draws", D.MC_DRAWS, "1e6"),
+        ("resonance", "draws", None, "2e5"),
         ("ground", "nu", D.POISSON_RATIO, f"{D.POISSON_RATIO:g}"),
         ("ground", "radius", D.FOOT_DISK_RADIUS_M, f"{D.FOOT_DISK_RADIUS_M:g}"),
     ],

@@ -47,7 +47,7 @@ def test_stationxml_export_matches_product_within_2pct_2deg(fig13, tmp_path, rol
     ex = lvl_channel_export(fig13, cr, sensor=sensor)
     path = tmp_path / "with_lvl.xml"
     check = write_lvl_inventory(ex, path)
-    assert check["ok"]
+    assert check.ok and check.to_dict()["ok"]
     back = read_channel_response(path, cr.seed_id)
     stages = back.response.response_stages
     assert len(stages) == len(cr.response.response_stages) + 1
@@ -142,9 +142,39 @@ def test_export_json_text_and_plot(fig13, sp_resp_path):
     text = str(ex)
     assert text == ex.format_text() and text.startswith(f"{cr.seed_id} with an LVL stage (SP2")
     assert text.splitlines()[1] == f"orientation: {ex.orientation}"
-    ax = ex.plot(n_freq=200)
+    ax = ex.plot(n_freq=200).ax
     stage, model = (line.get_ydata() for line in ax.get_lines())
     assert np.abs(stage / model - 1).max() < 0.02  # the stage on the model, as verified
     plt.close(ax.figure)
     check = verify_lvl_response(ex, ex.inventory.select(station="ELYSE")[0][0][0].response)
-    assert check["ok"] and all(k in check for k in VERIFIED_BY)
+    assert check.ok and all(k in check.to_dict() for k in VERIFIED_BY)
+
+
+def test_the_verification_is_a_result_with_its_ratios(fig13, sp_resp_path, tmp_path):
+    """write_lvl_inventory returns a ResponseCheck: the ratio of each evaluation to the
+    model, the worst errors, strict JSON, one line of text and a plot; indexing it as the
+    dict it used to be still works and warns."""
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.canvas import Plot
+    from seislvl.errors import SeislvlDeprecationWarning
+    from seislvl.response import ResponseCheck
+
+    cr = read_channel_response(sp_resp_path)
+    check = write_lvl_inventory(lvl_channel_export(fig13, cr, sensor="SP1"), tmp_path / "sp.xml")
+    assert isinstance(check, ResponseCheck) and check.ok
+    d = json.loads(json.dumps(check.to_dict(), allow_nan=False))
+    for name in VERIFIED_BY:
+        e = check.errors(name)
+        assert d[name] == e and e["max_gain_error"] <= check.gain_tol
+        g = np.abs(np.abs(check.ratios[name]) - 1)
+        assert e["max_gain_error"] == g.max() and e["at_hz"] == check.freq_hz[np.argmax(g)]
+    assert check.worst() in [check.errors(n) for n in VERIFIED_BY]
+    assert "verified" in str(check) and len(str(check).splitlines()) == 1
+    drawn = check.plot()
+    assert isinstance(drawn, Plot) and len(drawn.lines) == len(VERIFIED_BY) + 2
+    plt.close(drawn.figure)
+    with pytest.warns(SeislvlDeprecationWarning, match="ResponseCheck"):
+        assert check["ok"] is True

@@ -125,7 +125,7 @@ def test_feet_rotation_protocol(far):
     assert d["samples"] == far.displacement.shape[-1] and len(d["rms_rotation_rate_rad_s"]) == 3
     assert d["rms_transverse_rate_rad_s"] == pytest.approx(rms(r.transverse_rate))
     assert "Eq. 21" in str(r) and str(r) == r.format_text()
-    ax = r.plot()
+    ax = r.plot().ax
     assert len(ax.lines) == 3 and "rad/s" in ax.get_ylabel()
     plt.close(ax.figure)
 

@@ -52,7 +52,7 @@ def test_windowed_transfer_json_text_plot_and_errors(tmp_path):
     assert d["windows_used"] == 3 and d["flags"] == ["", "", ""]
     assert d["n_segments"] == w.transfer.n_segments == 3 * 11
     assert str(w).startswith("3 windows read from disk, 3 used\ntest sensor rotated")
-    ax = w.plot()
+    ax = w.plot().ax
     assert len(ax.get_lines()) == 2
     plt.close(ax.figure)
     t0, t1, fs = record_span(str(test))

@@ -237,7 +237,7 @@ def test_horizontal_modes_result_protocol(fig13):
     assert text.startswith(f"horizontal modes of 20 ground parameter sets ({res.n_fallback} ")
     assert f"{int(res.ambiguous.sum())} ambiguous" in text
     assert f"lower: {res.freq_hz[:, 0].min():.3f}-" in text
-    ax = res.plot()
+    ax = res.plot().ax
     assert ax.get_xlabel() == "lower horizontal frequency [Hz]"
     plt.close(ax.figure)
     empty = horizontal_modes(fig13, np.ones((0, 3)), np.ones((0, 3)), np.ones((0, 3)))

@@ -94,10 +94,10 @@ def test_ground_tilt_result_protocol():
     }
     assert json.loads(json.dumps(t.to_dict())) == t.to_dict()
     assert str(t) == "tilt X 14.99 deg, tilt Y 0.00 deg, total 14.99 deg"  # Table 1: 15
-    ax = t.plot()
+    ax = t.plot().ax
     assert len(ax.patches) == 1  # the arrow down the slope
     plt.close(ax.figure)
     flat = ground_tilt((0.0755,) * 3)
-    ax = flat.plot()
+    ax = flat.plot().ax
     assert not ax.patches  # no downhill direction on flat ground
     plt.close(ax.figure)

@@ -117,3 +117,42 @@ def test_inverse_without_solution():
 def test_validation(kw, field):
     with pytest.raises(ConfigError, match=field):
         plate_stiffness(**kw)
+
+
+def test_plate_stiffness_keeps_its_inputs_and_follows_the_result_protocol():
+    """The stiffnesses carry E, nu and the radius that made them (Eq. 17), print one
+    labelled line per number, give strict JSON and draw (the result protocol)."""
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.canvas import Plot
+    from seislvl.ground import foot_stiffness
+
+    p = plate_stiffness(2e7, 0.22, radius_m=0.03)
+    assert (p.youngs_modulus_pa, p.nu, p.radius_m, p.modulus_from) == (2e7, 0.22, 0.03, "given")
+    d = json.loads(json.dumps(p.to_dict(), allow_nan=False))
+    assert d["kh_over_c_rad_m2"] == pytest.approx(stiffness_ratio(0.22, radius_m=0.03), rel=1e-12)
+    assert len(str(p).splitlines()) == len(d) and "[N m/rad]" in str(p)
+    drawn = p.plot()
+    assert isinstance(drawn, Plot) and len(drawn.lines) == 3
+    plt.close(drawn.figure)
+    many = plate_stiffness(np.array([1e7, 2e7, 4e7]), 0.22)
+    assert json.loads(json.dumps(many.to_dict()))["kh_g_n_m"][2] == pytest.approx(
+        4 * many.to_dict()["kh_g_n_m"][0], rel=1e-12
+    )  # linear in E
+    vs = foot_stiffness(density_kg_m3=1300.0, vs_m_s=110.0)
+    assert vs.modulus_from == "vs" and "E_from_vs_pa" in vs.to_dict()
+    assert vs.youngs_modulus_pa == pytest.approx(youngs_modulus_from_vs(1300.0, 110.0, 0.22))
+    pm = foot_stiffness(density_kg_m3=1300.0, p_modulus_speed_m_s=110.0)
+    assert pm.youngs_modulus_pa == pytest.approx(
+        youngs_modulus_from_p_modulus_relation(1300.0, 110.0, 0.22)
+    )
+    for bad in (
+        {},
+        {"youngs_modulus_pa": 2e7, "density_kg_m3": 1300.0},
+        {"density_kg_m3": 1300.0},
+        {"density_kg_m3": 1300.0, "vs_m_s": 110.0, "p_modulus_speed_m_s": 110.0},
+    ):
+        with pytest.raises(ConfigError):
+            foot_stiffness(**bad)

@@ -185,9 +185,9 @@ def test_ground_motion_protocol(fig13):
     g = ground_motion_from_platform(fig13, m.acceleration, m.rotation_rate, m.fs_hz)
     json.dumps(g.to_dict(), allow_nan=False)
     assert str(g) == g.format_text() and "largest condition number" in str(g)
-    ax = g.plot()
+    ax = g.plot().ax
     assert len(ax.lines) == 3 and "ground rotation rate" in ax.get_ylabel()
-    assert "m/s^2" in g.plot(quantity="acceleration").get_ylabel()
+    assert "m/s^2" in g.plot(quantity="acceleration").ax.get_ylabel()
     with pytest.raises(ConfigError, match="quantity"):
         g.plot(quantity="jerk")
     plt.close("all")

@@ -107,7 +107,7 @@ def test_pair_errors_and_protocol(fig13):
     assert json.loads(json.dumps(d, allow_nan=False)) == d
     assert d["indices"] == list(pair) and d["margin"] == [[None, None], [None, None]]
     assert str(pair) == pair.format_text() and "no other mode" in str(pair)
-    ax = pair.plot()
+    ax = pair.plot().ax
     assert ax.get_ylabel() == "runner-up / resonance"
     plt.close(ax.figure)
 

@@ -68,10 +68,10 @@ def test_hp3_record_protocol(tmp_path):
     back = read_hp3(str(tmp_path))
     assert math.isnan(back.phase_velocity) and "unknown" in str(back)
     json.dumps(back.to_dict(), allow_nan=False)
-    ax = rec.plot()
+    ax = rec.plot().ax
     assert len(ax.lines) == 3 and "displacement" in ax.get_ylabel()
     _, given = plt.subplots()
-    assert dataclasses.replace(rec).plot(ax=given) is given
+    assert dataclasses.replace(rec).plot(ax=given).ax is given
     plt.close("all")
 
 

@@ -41,7 +41,7 @@ def test_trade_off_follows_the_result_protocol():
     d = t.to_dict()
     assert d == {"A_n_m": 3e5, "A_err": 1e3, "B_n_m_rad": 1800.0, "B_err": 20.0, "n_points": 50}
     assert str(t) == t.format_text() and "A = 3e+05 +- 1e+03 N/m" in str(t)
-    ax = t.plot()
+    ax = t.plot().ax
     (line,) = ax.get_lines()
     kh, cg = line.get_data()
     assert np.allclose(t.residual(kh, cg), 0.0, atol=1e-12)

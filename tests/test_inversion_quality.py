@@ -44,7 +44,7 @@ def test_follows_the_result_protocol():
 
     q = inversion_quality(default_layout())
     assert isinstance(q, Result) and str(q) == q.format_text()
-    ax = q.plot()
+    ax = q.plot().ax
     heights = [bar.get_height() for bar in ax.patches]
     assert heights == pytest.approx((q.lever_arm_m * 1e3).tolist())
     assert f"{q.cond:.3g}" in ax.get_title()

@@ -138,3 +138,24 @@ def test_layout_variants_change_one_quantity_each():
     lay = variants["vertical SP by leg 1"]
     assert lay.sensor("SP1").position_m == base.sensor("SP2").position_m
     assert lay.sensor("SP2").position_m == base.sensor("SP1").position_m
+
+
+def test_sensor_layout_follows_the_result_protocol(tmp_path):
+    """A layout prints its table (what ``seislvl layout`` shows), gives the TOML/JSON view
+    that loads back to the same layout, and draws its sensors from above."""
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from seislvl.canvas import Plot
+    from seislvl.frequency import default_layout, layout_from_dict
+
+    lay = default_layout()
+    text = str(lay)
+    assert text == lay.format_text() and len(text.splitlines()) == len(lay.sensors) + 2
+    assert all(name in text for name in lay.names)
+    back = layout_from_dict(json.loads(json.dumps(lay.to_dict())))
+    assert back.to_dict() == lay.to_dict() and back.names == lay.names
+    drawn = lay.plot()
+    assert isinstance(drawn, Plot) and len(drawn.lines) >= len(lay.sensors)
+    plt.close(drawn.figure)

@@ -43,7 +43,7 @@ def test_result_protocol(fig13):
     assert set(d["quantiles_5_50_95"]) == {"log10_kh_g", "log10_c_g", "kh_g", "c_g"}
     text = str(m)
     assert text.startswith(f"emcee, {m.samples.shape[0]} samples") and "log10_c_g" in text
-    ax = m.plot()
+    ax = m.plot().ax
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("log10_kh_g", "log10_c_g")
     plt.close(ax.figure)
 

@@ -326,7 +326,7 @@ def test_result_protocol(fig13):
     assert len(rows) == 21 + 2 + len(pair_lines) and rows[-len(pair_lines) :] == pair_lines
     marked = [k for k, row in enumerate(rows[1:22]) if row.endswith(" *")]
     assert marked == list(modes.horizontal_pair())
-    ax = modes.plot()
+    ax = modes.plot().ax
     assert ax.get_ylabel() == "frequency [Hz]" and len(ax.get_lines()) == 21
     plt.close(ax.figure)
 

@@ -137,7 +137,7 @@ def test_result_protocol_shared_and_per_foot(fig13):
     text = str(r)
     assert text == r.format_text()
     assert text.startswith("20000 draws, data 45.40/45.40 Hz") and "trade-off A/kh_g" in text
-    ax = r.plot()
+    ax = r.plot().ax
     assert ax.get_xlabel() == "kh_g [N/m]" and ax.get_lines()  # the fitted curve
     plt.close(ax.figure)
     p = monte_carlo(
@@ -152,7 +152,7 @@ def test_result_protocol_shared_and_per_foot(fig13):
     d = p.to_dict()
     assert d["directions_deg"] == [10.0, 100.0] and d["sigma_direction_deg"] == 5.0
     assert "azimuths 10/100 +- 5 deg" in p.format_text()
-    ax = p.plot()
+    ax = p.plot().ax
     assert len(ax.collections) == 6  # kept and accepted draws of each foot
     plt.close(ax.figure)
 

@@ -85,7 +85,7 @@ def test_phase_velocity_fit_protocol(far):
     assert d["c_m_s"] == pytest.approx(150.0, rel=0.02) and d["band_hz"] == [30.0, 40.0]
     assert d["samples"] == r.transverse_rate.size and d["fs_hz"] == far.fs_hz
     assert str(fit).startswith("Eq. 20, 30-40 Hz: c = 149") and str(fit) == fit.format_text()
-    ax = fit.plot()
+    ax = fit.plot().ax
     assert len(ax.lines) == 2 and ax.get_title() == "30-40 Hz"
     plt.close(ax.figure)
     bare = PhaseVelocityFit(150.0, 1.0, (30.0, 40.0))

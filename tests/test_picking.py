@@ -142,7 +142,7 @@ def test_picks_text_json_curves_and_plot(hour13):
     for k in range(2):
         assert p.curve_freq_hz[np.argmax(p.curves[k])] == pytest.approx(p.freq_hz[k], abs=df)
         assert p.curves[k].max() == pytest.approx(p.amplitude[k], rel=1e-12)
-    ax = p.plot()
+    ax = p.plot().ax
     assert len(ax.get_lines()) == 2
     plt.close(ax.figure)
     q = pick_from_psd(hour13.test, band_hz=(30.0, 44.0))

@@ -80,7 +80,7 @@ def test_poles_zeros_json_text_and_plot(fig13):
     assert text.startswith(f"{len(pz.poles)} poles, {len(pz.zeros)} zeros")
     f1 = eigenmodes(fig13).horizontal_frequencies_hz[0]
     assert f"{f1:.2f} Hz" in text and "damping ratio" in text
-    ax = pz.plot()
+    ax = pz.plot().ax
     assert len(ax.get_lines()) == 1
     plt.close(ax.figure)
     with pytest.raises(ConfigError, match="kh_g"):

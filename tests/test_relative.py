@@ -33,11 +33,11 @@ def test_relative_transfer_json_text_and_plots(hour13):
     text = str(tf)
     assert text == tf.format_text() and len(text.splitlines()) == 4
     assert f"{tf.n_segments} segments" in text and "component 1 (X): |H1| peaks at 45" in text
-    fig = tf.plot(picks=pick_from_transfer(tf))
+    fig = tf.plot(picks=pick_from_transfer(tf)).figure
     assert len(fig.axes) == 3
     plt.close(fig)
     fig, ax = plt.subplots()
-    assert tf.plot(ax) is ax and len(ax.get_lines()) == 3
+    assert tf.plot(ax).ax is ax and len(ax.get_lines()) == 3
     plt.close(fig)
 
 

@@ -143,9 +143,9 @@ def test_lvl_motion_protocol(near):
     assert d["fs_hz"] == 100.0 and d["samples"] == m.acceleration.shape[-1]
     assert len(d["rms_rotation_rate_rad_s"]) == 3 and len(d["rms_outputs_m_s2"]) == 6
     assert "Eq. 22" in str(m) and str(m) == m.format_text()
-    ax = m.plot()
+    ax = m.plot().ax
     assert len(ax.lines) == 3 and "rad/s" in ax.get_ylabel()
-    ax = m.plot(quantity="acceleration")
+    ax = m.plot(quantity="acceleration").ax
     assert "m/s^2" in ax.get_ylabel()
     with pytest.raises(ConfigError, match="quantity"):
         m.plot(quantity="velocity")

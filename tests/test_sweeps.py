@@ -204,7 +204,7 @@ def test_sweep_result_protocol(fig12):
     assert isinstance(s, Result)
     assert json.loads(json.dumps(s.to_dict())) == s.to_dict()
     assert str(s) == s.format_text() and len(s.format_text().splitlines()) == 4
-    ax = s.plot()
+    ax = s.plot().ax
     assert ax.get_xscale() == "log" and ax.get_xlabel() == "c_g [N m/rad]"
     plt.close(ax.figure)
 
@@ -221,7 +221,7 @@ def test_mode_count_range_result_protocol(fig12):
     d = r.to_dict()
     assert json.loads(json.dumps(d)) == d and d["count"] == 21
     assert str(r).startswith("exactly 21 modes below 1e+08 Hz: kv_g from 1e+04 to 1e+12 N/m")
-    ax = r.plot()
+    ax = r.plot().ax
     assert ax.get_xscale() == "log" and len(ax.patches) == 1
     plt.close(ax.figure)
     none = ModeCountRange("kv_g", 50.0, 30, None, None)

@@ -122,6 +122,6 @@ def test_synthetic_record_json_text_and_plot():
     assert d["duration_s"] == pytest.approx(72.0) and d["rotation_deg"] == 7.5
     assert d["config"]["q"] == pytest.approx(c.q)
     assert str(rec) == rec.format_text() and "turned 7.5 deg" in str(rec)
-    ax = rec.plot(segment_s=5.0)
+    ax = rec.plot(segment_s=5.0).ax
     assert len(ax.get_lines()) == 3
     plt.close(ax.figure)

@@ -176,10 +176,10 @@ def test_transfer_function_result_protocol(fig13):
     peak = next(line for line in text.splitlines() if "platform x / ground x" in line)
     k = int(np.argmax(h.gain[0, 0]))
     assert f"at {h.freq_hz[k]:9.3f} Hz" in peak
-    ax = h.plot()
+    ax = h.plot().ax
     labels = [line.get_label() for line in ax.get_lines()]
     assert labels == [f"model platform {c} / ground {c}" for c in "xyz"]
     plt.close(ax.figure)
-    ax = h.select("platform rz").plot()  # no matching component: every pair
+    ax = h.select("platform rz").plot().ax  # no matching component: every pair
     assert len(ax.get_lines()) == 3
     plt.close(ax.figure)

@@ -138,6 +138,6 @@ def test_steps_follow_the_result_protocol(ladder):
     assert text.startswith("(b) kv_g = 1e6 N/m released: 3 modes, 2 at 0 Hz (expected 2)")
     assert "Eq. 16 119.74 Hz" in text and "paper 119.7 Hz" in text
     assert "vertical mode" not in str(ladder["a"])  # no platform vertical mode in step a
-    ax = ladder["f"].plot()
+    ax = ladder["f"].plot().ax
     assert ax.get_title().startswith("(f) rotations added") and len(ax.get_lines()) == 21
     plt.close(ax.figure)

@@ -1,4 +1,8 @@
-"""Where the package's figures are created: through pyplot for the user, detached for files.
+"""Where the package's figures are created, and what a result's ``plot()`` returns.
+
+Every result's ``plot(ax=None)`` returns a :class:`Plot`: the figure, the axes drawn on and
+the lines (as python-control's ``ControlPlot``), whatever the number of panels and whether
+an ``ax`` was given.
 
 Every figure the package makes starts in :func:`new_figure`.  Called by a user (a script, a
 notebook), it is a pyplot figure on whatever backend the user runs, so that it shows inline
@@ -11,13 +15,97 @@ is never switched (the package never calls ``matplotlib.use``).
 from __future__ import annotations
 
 import contextvars
-from collections.abc import Iterator
+import functools
+import warnings
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, TypeVar
 
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
-__all__ = ["detached_figures", "new_figure"]
+from seislvl.errors import SeislvlDeprecationWarning
+
+__all__ = ["Plot", "as_plot", "detached_figures", "new_figure", "returns_plot"]
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+@dataclass(frozen=True, eq=False)
+class Plot:
+    """What a result's ``plot()`` returns: the figure, the axes drawn on, their lines.
+
+    Attributes
+    ----------
+    figure
+        The figure drawn on (the one of the ``ax`` given, or a new one).
+    axes
+        The axes drawn on, in panel order: one for a single panel.
+
+    Notes
+    -----
+    Until the next release a :class:`Plot` also answers as its first axes (``ax``) did,
+    when ``plot()`` returned an :class:`~matplotlib.axes.Axes`, with a
+    :class:`~seislvl.errors.SeislvlDeprecationWarning`: use ``.ax``.
+    """
+
+    figure: Figure
+    axes: tuple[Axes, ...]
+
+    @property
+    def ax(self) -> Axes:
+        """The first (or only) axes."""
+        return self.axes[0]
+
+    @property
+    def lines(self) -> tuple[Line2D, ...]:
+        """Every line drawn, axes by axes."""
+        return tuple(line for a in self.axes for line in a.get_lines())
+
+    def savefig(self, path: Any, **kwargs: Any) -> None:
+        """:meth:`matplotlib.figure.Figure.savefig` of the figure."""
+        self.figure.savefig(path, **kwargs)
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        warnings.warn(
+            f"plot() returns a seislvl.canvas.Plot: use .ax.{name} (its first axes) "
+            f"instead of .{name}",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(self.axes[0], name)
+
+
+def as_plot(drawn: Plot | Axes | Figure) -> Plot:
+    """The :class:`Plot` of what a drawing function returned (an Axes or a Figure).
+
+    Raises
+    ------
+    TypeError
+        For anything else (a bug in the caller).
+    """
+    if isinstance(drawn, Plot):
+        return drawn
+    if isinstance(drawn, Axes):
+        return Plot(drawn.figure, (drawn,))
+    if isinstance(drawn, Figure):
+        return Plot(drawn, tuple(drawn.axes))
+    raise TypeError(f"not a drawing: {type(drawn).__name__}")
+
+
+def returns_plot(method: _F) -> _F:
+    """Decorate a result's ``plot`` so that it returns a :class:`Plot`."""
+
+    @functools.wraps(method)
+    def plot(*args: Any, **kwargs: Any) -> Plot:
+        return as_plot(method(*args, **kwargs))
+
+    return plot  # type: ignore[return-value]
+
 
 _DETACHED: contextvars.ContextVar[bool] = contextvars.ContextVar("detached", default=False)
 

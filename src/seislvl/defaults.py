@@ -17,6 +17,7 @@ __all__ = [
     "PHASE_BANDS_HZ",
     "PHASE_BAND_HZ",
     "PICK_BAND_HZ",
+    "PICK_INVERSION_DRAWS",
     "POISSON_RATIO",
     "PRIOR_C_G",
     "PRIOR_KH_G",
@@ -61,6 +62,11 @@ SIGMA_DIRECTION_DEG = 5.0
 
 #: Monte Carlo draws of the ground inversion: "one million times" (Sect. 5.1.2, Fig. 21).
 MC_DRAWS = 1_000_000
+
+#: Monte Carlo draws of the inversion of a record's picks (``resonance --invert``): a fifth
+#: of the paper's, to keep a record's analysis short; the shared-ground trade-off of Eq. 19
+#: needs far fewer.
+PICK_INVERSION_DRAWS = 200_000
 
 #: Log-uniform prior of the horizontal ground stiffness kh_g [N/m].  The paper does not give
 #: its ranges (Sect. 5.1.2); this one holds the fitted values of Figs. 13-15 and the Poulos &

@@ -70,51 +70,21 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> CommandOutput:
-    """The stiffnesses of one foot (Eq. 17)."""
-    from seislvl.ground import (
-        plate_stiffness,
-        stiffness_ratio,
-        youngs_modulus_from_p_modulus_relation,
-        youngs_modulus_from_vs,
-    )
+    """The stiffnesses of one foot (Eq. 17, :func:`seislvl.ground.foot_stiffness`)."""
+    from seislvl.ground import foot_stiffness
 
-    out: dict[str, float] = {}
-    if args.E is not None:
-        if args.rho is not None:
-            raise refuse("--rho", args.rho, "only with --vs or --v-p-modulus, not with --E")
-        e = args.E
-    elif args.rho is not None and args.vs is not None:
-        e = youngs_modulus_from_vs(args.rho, args.vs, args.nu)
-        out["E_from_vs_pa"] = e
-    elif args.rho is not None and args.vp_modulus is not None:
-        e = youngs_modulus_from_p_modulus_relation(args.rho, args.vp_modulus, args.nu)
-        out["E_from_p_modulus_relation_pa"] = e
-    else:
+    if args.E is not None and args.rho is not None:
+        raise refuse("--rho", args.rho, "only with --vs or --v-p-modulus, not with --E")
+    if args.E is None and (args.rho is None or (args.vs is None) == (args.vp_modulus is None)):
         raise UsageError("give --E, or --rho with --vs (or --v-p-modulus)")
-    p = plate_stiffness(e, args.nu, radius_m=args.radius)
-    out.update(
-        {
-            "E_pa": float(e),
-            "nu": args.nu,
-            "radius_m": args.radius,
-            "kh_g_n_m": float(p.kh_n_m),
-            "c_g_n_m_rad": float(p.c_n_m_rad),
-            "kv_g_n_m": float(p.kv_n_m),
-            "kh_over_c_rad_m2": float(stiffness_ratio(args.nu, radius_m=args.radius)),
-        }
+    return CommandOutput.of(
+        foot_stiffness(
+            nu=args.nu,
+            youngs_modulus_pa=args.E,
+            density_kg_m3=args.rho,
+            vs_m_s=args.vs,
+            p_modulus_speed_m_s=args.vp_modulus,
+            radius_m=args.radius,
+        ),
+        plots=(),
     )
-    return CommandOutput(data=out, lines=[f"{_LABELS[k]:58s} {v:.5g}" for k, v in out.items()])
-
-
-#: What each number is, with its unit, for the text output (the JSON keeps the names).
-_LABELS = {
-    "E_from_vs_pa": "Young's modulus from 2 rho Vs^2 (1 + nu) [Pa]",
-    "E_from_p_modulus_relation_pa": "Young's modulus from rho V^2 as the P-wave modulus [Pa]",
-    "E_pa": "Young's modulus used [Pa]",
-    "nu": "Poisson's ratio",
-    "radius_m": "foot (disk) radius [m]",
-    "kh_g_n_m": "horizontal stiffness of one foot kh_g (Eq. 17) [N/m]",
-    "c_g_n_m_rad": "torque stiffness of one foot C_g (Eq. 17) [N m/rad]",
-    "kv_g_n_m": "vertical stiffness of one foot kv_g [N/m]",
-    "kh_over_c_rad_m2": "kh_g / C_g [rad/m^2]",
-}

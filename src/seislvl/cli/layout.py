@@ -32,21 +32,6 @@ def register(subparsers: Any) -> None:
     add_json_arg(p, "the layout and its inversion")
 
 
-def _lines(layout: Any, quality: Any) -> list[str]:
-    lines = [f"{'sensor':7s} {'position [mm]':>24s} {'axis':>22s} {'arm':>22s}  source"]
-    for sn in layout.sensors:
-        pos = ", ".join(f"{1e3 * x:6.1f}" for x in sn.position_m)
-        ax = ", ".join(f"{x:6.3f}" for x in sn.axis)
-        arm = ", ".join(f"{x:6.3f}" for x in sn.arm) if sn.is_pendulum else "-"
-        lines.append(f"{sn.name:7s} {pos:>24s} {ax:>22s} {arm:>22s}  {sn.source}")
-    lines.append(
-        f"gravity {layout.gravity_m_s2} m/s^2, VBB rotation terms (Eq. 31) "
-        f"{'on' if layout.rotation_sensitivity else 'off'}"
-    )
-    lines.append(quality.format_text())
-    return lines
-
-
 def run(args: argparse.Namespace) -> CommandOutput:
     """The layout, its sources and its inversion (and, with ``-o``, the TOML file)."""
     import tomli_w
@@ -61,6 +46,6 @@ def run(args: argparse.Namespace) -> CommandOutput:
         written.append(Written(args.output, "the layout as TOML (pass it back with --layout)"))
     return CommandOutput(
         data={**layout_to_dict(layout), "inversion": quality.to_dict()},
-        lines=_lines(layout, quality),
+        lines=[*layout.format_text().splitlines(), quality.format_text()],
         written=written,
     )

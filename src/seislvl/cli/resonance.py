@@ -17,6 +17,7 @@ from seislvl.cli.common import (
     add_data_arg,
     add_json_arg,
     add_plot_arg,
+    compact,
     config_from_args,
     data_file,
     model_name,
@@ -25,13 +26,12 @@ from seislvl.cli.common import (
     renamed_fields,
 )
 from seislvl.cli.emit import CommandOutput
-from seislvl.defaults import PICK_BAND_HZ, format_band
+from seislvl.defaults import PICK_BAND_HZ, PICK_INVERSION_DRAWS, format_band
 from seislvl.errors import ConfigError
 
 __all__ = ["register", "run"]
 
 #: Draws of ``--invert`` unless ``--draws``.
-DRAWS = 200_000
 _FIELDS = {"dask": "--dask"}
 
 
@@ -115,7 +115,7 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--draws",
         type=number(1, MAX_DRAWS, integer=True),
-        help=f"with --invert: number of draws (default {DRAWS})",
+        help=f"with --invert: number of draws (default {compact(PICK_INVERSION_DRAWS)})",
     )
     add_config_args(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
@@ -251,39 +251,14 @@ def run(args: argparse.Namespace) -> CommandOutput:
     lines += analysis.format_text().splitlines()
     if not args.invert:
         return CommandOutput(data=out, lines=lines, plots=plots)
-    inversion = invert_picks(
-        config, analysis, draws=DRAWS if args.draws is None else args.draws, force=args.force,
-        progress=progress,
-    )  # fmt: skip
-    out["inversion"] = inversion
-    if "refused" in inversion:
+    draws = PICK_INVERSION_DRAWS if args.draws is None else args.draws
+    inversion = invert_picks(config, analysis, draws=draws, force=args.force, progress=progress)
+    out["inversion"] = inversion.to_dict()
+    if inversion.refused:
         message = (
-            f"seislvl: error: --invert: refused: {inversion['refused']}; allowed: unflagged "
-            "picks (or --force)"
+            f"seislvl: error: --invert: refused: {'; '.join(inversion.reasons)}; allowed: "
+            "unflagged picks (or --force)"
         )
         return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
-    lines.append(_inversion_line(inversion))
-    for reason in inversion.get("forced_despite", []):
-        lines.append(f"inversion forced (--force) despite: {reason}")
+    lines += inversion.format_text().splitlines()
     return CommandOutput(data=out, lines=lines, plots=plots)
-
-
-def _inversion_line(inv: dict[str, Any]) -> str:
-    """One line for the inversion of the picks: the fit, the accepted count, the curve."""
-    fit = (
-        "fits the picks"
-        if inv.get("fits_data")
-        else "does NOT fit the picks (one ground under every foot cannot give them)"
-    )
-    line = (
-        f"inversion (Sect. 5.1, the same ground under every foot): chi2_min "
-        f"{inv['chi2_min']:.3g}, {inv['n_accepted']} of {inv['n_draws']} draws accepted; "
-        f"the model {fit}"
-    )
-    t = inv.get("trade_off")
-    if t:
-        line += (
-            f"; trade-off A/kh_g + B/C_g = 1: A = {t['A_n_m']:.4g} +- {t['A_err']:.2g} N/m, "
-            f"B = {t['B_n_m_rad']:.4g} +- {t['B_err']:.2g} N m/rad"
-        )
-    return line

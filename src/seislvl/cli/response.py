@@ -95,16 +95,9 @@ def run(args: argparse.Namespace) -> CommandOutput:
             x_azimuth_deg=0.0 if args.x_azimuth is None else args.x_azimuth,
         )
     check = write_lvl_inventory(export, args.output)
-    checks = [check[k] for k in ("obspy_response", "obspy_stage", "scipy_freqs_zpk")]
-    gain_err = max(c["max_gain_error"] for c in checks)
-    phase_err = max(c["max_phase_error_deg"] for c in checks)
-    lines = [
-        *export.format_text().splitlines(),
-        f"read back with ObsPy (and SciPy freqs_zpk): within {100 * gain_err:.2f} % and "
-        f"{phase_err:.2f} deg of the model over {export.band_hz[0]:g}-{export.band_hz[1]:.1f} Hz",
-    ]
+    lines = [*export.format_text().splitlines(), check.format_text()]
     return CommandOutput(
-        data={"output": str(args.output), **export.to_dict(), "verification": check},
+        data={"output": str(args.output), **export.to_dict(), "verification": check.to_dict()},
         lines=lines,
         written=[Written(args.output, f"StationXML, {cr.seed_id} with the LVL stage")],
     )

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.frequency.layout import SensorLayout
 from seislvl.frequency.sensors import (
     condition_number,
@@ -71,7 +71,8 @@ class InversionQuality:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """The lever arm about each axis [mm] as bars, cond(T) in the title; returns the
         Axes."""
 

@@ -35,13 +35,18 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
 from seislvl.model import LEG_AZIMUTHS_DEG
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "MARS_GRAVITY_M_S2",
@@ -251,6 +256,52 @@ class SensorLayout:
         return replace(
             self, sensors=tuple(sensor if s.name == sensor.name else s for s in self.sensors)
         )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON- and TOML-ready view (:func:`seislvl.frequency.layout_to_dict`)."""
+        from seislvl.frequency.layout_files import layout_to_dict
+
+        return layout_to_dict(self)
+
+    def format_text(self) -> str:
+        """One line per sensor (position [mm] from the CoG, axis, pendulum arm, source) and
+        the physics of the outputs."""
+        lines = [f"{'sensor':7s} {'position [mm]':>24s} {'axis':>22s} {'arm':>22s}  source"]
+        for sn in self.sensors:
+            pos = ", ".join(f"{1e3 * x:6.1f}" for x in sn.position_m)
+            axis = ", ".join(f"{x:6.3f}" for x in sn.axis)
+            arm = ", ".join(f"{x:6.3f}" for x in sn.arm) if sn.is_pendulum else "-"
+            lines.append(f"{sn.name:7s} {pos:>24s} {axis:>22s} {arm:>22s}  {sn.source}")
+        lines.append(
+            f"gravity {self.gravity_m_s2} m/s^2, VBB rotation terms (Eq. 31) "
+            f"{'on' if self.rotation_sensitivity else 'off'}"
+        )
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """Top view: each sensor at its position [mm] with the horizontal part of its axis
+        (an arrow; a vertical axis shows as a ring); returns the Plot."""
+        ax = new_figure((4.5, 4.5)).subplots() if ax is None else ax
+        for sn in self.sensors:
+            x, y = 1e3 * sn.position_m[0], 1e3 * sn.position_m[1]
+            ax.plot([x], [y], "o", color="0.3")
+            ax.annotate(
+                "", xy=(x + 30 * sn.axis[0], y + 30 * sn.axis[1]), xytext=(x, y),
+                arrowprops={"arrowstyle": "->"},
+            )  # fmt: skip
+            if abs(sn.axis[2]) > 0.5:
+                ax.plot([x], [y], "o", mfc="none", ms=12, color="tab:red")
+            ax.annotate(sn.name, (x, y), textcoords="offset points", xytext=(4, -10))
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm] (leg 1)")
+        ax.set_ylabel("y [mm]")
+        ax.set_title("sensors seen from above (axes: arrows; vertical: rings)", fontsize="small")
+        ax.grid(True, alpha=0.3)
+        return ax
 
 
 #: Radius of the VBB proof masses (half-way to the ring, Sect. 2) and of the SPs (on the ring

@@ -124,7 +124,7 @@ def sensor_response(
     inputs: InputKind = "rigid",
     method: str = "modal",
 ) -> TransferFunction:
-    """Full chain ground motion -> LVL -> the six sensors.
+    """Compute the full chain ground motion -> LVL -> the six sensors.
 
     The LVL transfer function (:func:`seislvl.frequency.transfer.frequency_response`, platform
     translation at the CoG and rotation) times the sensor transfer matrix.  Outputs are
@@ -132,10 +132,54 @@ def sensor_response(
     velocity or displacement), so a sensor along X on a rigid platform reads 1 at low
     frequency.
 
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration; its ``q`` sets the attenuation.
+    freq_hz : array_like of float
+        Frequencies [Hz]; > 0 when the layout's VBBs carry the gravity term of Eq. 31.
+    layout : SensorLayout, optional
+        The sensors (positions [m], axes, gains); default
+        :func:`~seislvl.frequency.layout.default_layout`.
+    inputs : {"rigid", "feet"}, default "rigid"
+        Ground motion under all feet (3 inputs) or under each foot (9 inputs).
+    method : {"modal", "direct"}, default "modal"
+        Solver of the LVL transfer function (:func:`~seislvl.frequency.frequency_response`).
+
     Returns
     -------
     TransferFunction
-        ``values`` (6 sensors, n_in, n_freq).
+        ``values`` (n_sensors, n_in, n_freq), named by the layout's sensors.
+
+    Raises
+    ------
+    ConfigError
+        At 0 Hz with the VBB gravity term, or for invalid frequencies, inputs or method.
+    SolverError
+        If the LVL system is singular at a frequency of a direct solve.
+
+    Notes
+    -----
+    Each sensor reads ``n_k . (a + alpha x r_k)`` (Eq. 22, with the platform acceleration
+    ``a`` and angular acceleration ``alpha`` from Eq. 14), plus for the VBBs the pendulum's
+    rotation terms of the Appendix (Eq. 31); see the module docstring.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    At 1 Hz the platform follows the ground: a sensor reads the X component of its axis.
+
+    >>> from seislvl import preset_config
+    >>> from seislvl.frequency import sensor_response
+    >>> response = sensor_response(preset_config("fig13"), [1.0])
+    >>> response.output_names
+    ('VBB U', 'VBB V', 'VBB W', 'SP1', 'SP2', 'SP3')
+    >>> abs(response.values[:, 0, 0]).round(3).tolist()  # per ground x
+    [0.433, 0.866, 0.433, 0.0, 1.0, 0.5]
     """
     layout = default_layout() if layout is None else layout
     t0, t2 = transfer_matrix_parts(layout)

@@ -1,29 +1,23 @@
 """Transfer functions of the LVL: ground motion -> platform, points and sensors (Eq. 14).
 
-Inputs are ground displacements under the feet, either the same under all three feet
-(``inputs="rigid"``: ground x, y, z; long wavelengths) or independent under each foot
-(``inputs="feet"``: foot1 x, y, z, foot2 x, ... ; short wavelengths such as the HP3 waves of
-Sect. 5.2).  Outputs are displacements (and rotations, in rad) of the platform.  Because the
-system is linear and time-invariant, the same transfer function maps ground velocity to
-platform velocity and ground acceleration to platform acceleration: the arrays are
-dimensionless for translations and in rad/m for rotations.
+Inputs are ground displacements under the feet: the same under all three (``inputs="rigid"``:
+ground x, y, z; long wavelengths) or independent (``inputs="feet"``: foot1 x, y, z, foot2 x, ...;
+short wavelengths such as the HP3 waves of Sect. 5.2).  Outputs are platform displacements and
+rotations [rad].  The system is linear and time-invariant, so the same transfer function maps
+velocity to velocity and acceleration to acceleration: dimensionless, rad/m for rotations.
 
 Attenuation (Sect. 4.1): the ground's elastic forces are scaled by ``(1 + i/Q)`` (a complex
 "hysteretic" stiffness, frequency-independent loss), so the equations of motion are
-
-    (K_s + (1 + i/Q) K_g - omega^2 M) q = (1 + i/Q) F d,
-
-with ``K_s`` the platform-leg springs, ``K_g`` the foot-ground springs and torques, ``F`` the
-forcing of the foot-ground springs by the ground displacement ``d``.  The ground does not
-rotate: the ground torque of Eq. 10 acts on the legs' absolute tilt.  Rigid links
-(infinite stiffness) become constraints ``C q = G d`` (a rigid foot-ground link makes the
-foot follow the ground).
+``(K_s + (1 + i/Q) K_g - omega^2 M) q = (1 + i/Q) F d``, with ``K_s`` the platform-leg springs,
+``K_g`` the foot-ground springs and torques, ``F`` the forcing of the foot-ground springs by the
+ground displacement ``d``.  The ground does not rotate: the ground torque of Eq. 10 acts on the
+legs' absolute tilt.  Rigid links (infinite stiffness) become constraints ``C q = G d`` (a rigid
+foot-ground link makes the foot follow the ground).
 
 Two solvers give the same answer: ``method="direct"`` solves the complex system at every
-frequency; ``method="modal"`` (default, faster) expands it on the complex eigenvectors of the
-damped system, ``(K - omega^2 M)^-1 = Psi (Lambda - omega^2)^-1 Psi^-1 M^-1``, which is exact
-for any diagonalisable system (degenerate modes included), unlike a real-mode superposition
-with non-proportional damping.
+frequency; ``method="modal"`` (default, faster) expands it on the complex eigenvectors of the damped
+system, ``(K - omega^2 M)^-1 = Psi (Lambda - omega^2)^-1 Psi^-1 M^-1``, exact for any
+diagonalisable system (degenerate modes included), unlike real modes with non-proportional damping.
 """
 
 from __future__ import annotations
@@ -36,6 +30,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError, SolverError
 from seislvl.model import (
     LVLConfig,
@@ -89,8 +84,7 @@ class TransferFunction:
     freq_hz
         (n_freq,) frequencies [Hz].
     values
-        (n_out, n_in, n_freq) complex.  Output displacement per input ground displacement
-        (equally velocity per velocity, acceleration per acceleration); rotations in rad/m.
+        (n_out, n_in, n_freq) complex: output per input ground motion (module docstring).
     output_names, input_names
         Labels of the two first axes.
     """
@@ -166,8 +160,7 @@ class TransferFunction:
         }
 
     def format_text(self) -> str:
-        """One line per (output, input) pair: the largest gain and where it is, and the gain
-        at the lowest and highest frequency."""
+        """One line per (output, input) pair: the largest gain, where it is, and the end gains."""
         f = self.freq_hz
         lines = [
             f"transfer function: {len(self.output_names)} outputs x {len(self.input_names)} "
@@ -189,9 +182,10 @@ class TransferFunction:
     def __str__(self) -> str:
         return self.format_text()
 
+    @returns_plot
     def plot(
         self, ax: Axes | None = None, *, pairs: Sequence[tuple[str, str]] | None = None
-    ) -> Axes:
+    ) -> Plot:
         """Gain against frequency (Figs. 13-15, :func:`seislvl.plotting.plot_transfer_gain`).
 
         Parameters
@@ -199,9 +193,8 @@ class TransferFunction:
         ax
             Axes to draw on (a new figure when ``None``).
         pairs
-            ``(output, input)`` names to draw; default: each output with the input along the
-            same component (``platform x`` / ``ground x`` ...), or every pair where no names
-            match.
+            ``(output, input)`` names to draw; default: each output with the input along the same
+            component (``platform x`` / ``ground x`` ...), or every pair where no names match.
 
         Returns
         -------
@@ -388,44 +381,54 @@ def frequency_response(
     output_names: Sequence[str] | None = None,
     method: Method = "modal",
 ) -> TransferFunction:
-    """Transfer function from ground motion to platform motion (Eq. 14).
+    """Compute the transfer function from ground motion to platform motion (Eq. 14).
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         The LVL configuration; its ``q`` sets the attenuation.
-    freq_hz
-        Frequencies [Hz], >= 0 (at 0 Hz the ground must hold the structure: every
-        ``kh_g``/``kv_g``/``c_g`` combination that leaves a rigid-body mode makes it singular).
-    inputs
-        ``"rigid"`` (3 inputs) or ``"feet"`` (9 inputs).
-    outputs
-        Output operator (n_out, 21); default :func:`platform_output_operator` (6 outputs).
-    output_names
+    freq_hz : array_like of float
+        Frequencies [Hz], >= 0 (0 Hz is singular where the ground leaves a rigid-body mode).
+    inputs : {"rigid", "feet"}, default "rigid"
+        Ground x, y, z under all feet (3 inputs) or under each foot (9 inputs) [m].
+    outputs : ndarray of float, shape (n_out, 21), optional
+        Output operator; default :func:`platform_output_operator` (6 outputs).
+    output_names : sequence of str, optional
         Names of the outputs (default ``platform x`` ... ``platform rz`` or ``out0`` ...).
-    method
-        ``"modal"`` (default) or ``"direct"``; they agree to ~1e-10 relative for the presets.
-        For an assembly the ground barely holds, the small response is a cancellation of
-        large rigid-body terms in the modal sum, which keeps only about 6 digits there: the
-        modal result is therefore checked against a direct solve at up to 8 of the
-        frequencies and replaced by the direct solve everywhere when they differ by more
-        than 1e-9 of the response.
+    method : {"modal", "direct"}, default "modal"
+        They agree to ~1e-10 for the presets; the modal sum is checked against a direct solve
+        at up to 8 frequencies and replaced by it where they differ by more than 1e-9 (a barely
+        held assembly, whose response is a cancellation of rigid-body terms: ~6 digits).
 
     Returns
     -------
     TransferFunction
-        ``values`` of shape (n_out, n_in, n_freq).
-
-    Notes
-    -----
-    With every link rigid no degree of freedom is left: the assembly moves with the ground
-    and the response is that rigid motion at every frequency.
+        ``values`` (n_out, n_in, n_freq), per input ground displacement (module docstring).
 
     Raises
     ------
     ConfigError
         For invalid frequencies, inputs, method or output operator.
+    SolverError
+        If ``K - omega^2 M`` is singular at a frequency of a direct solve (undamped resonance).
+
+    Notes
+    -----
+    The response ``[R]`` of Eq. 14 with the ground's stiffnesses scaled by ``(1 + i/Q)``
+    (Sect. 4.1).  With every link rigid the assembly moves with the ground at all frequencies.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018), Space Sci. Rev. 214:119 (Sect. 4.1, Eq. 14).
+
+    Examples
+    --------
+    >>> from seislvl import frequency, preset_config
+    >>> tf = frequency.frequency_response(preset_config("fig13"), [1.0, 45.2])  # [Hz]
+    >>> tf.gain[0, 0].round(1).tolist()  # platform x / ground x: 1, then the Fig. 13 peak
+    [1.0, 40.5]
     """
+
     f = _check_freq(freq_hz)
     names_in = input_names(inputs)
     if method not in ("modal", "direct"):
@@ -451,9 +454,7 @@ def frequency_response(
         dyn = np.zeros((op.shape[0], red.particular.shape[1], f.size), dtype=complex)
     elif method == "modal":
         dyn = _modal(red, omega2, out)
-        # certificate: the modal sum against one direct solve at a few of the frequencies;
-        # where it has lost digits (an assembly the ground barely holds, where the response
-        # is a cancellation of large rigid-body terms) the direct solve answers everywhere
+        # certificate of the modal sum by a direct solve (see ``method`` in the docstring)
         probe = np.unique(np.linspace(0, f.size - 1, min(f.size, _MODAL_PROBES)).astype(int))
         ref = _direct(red, omega2[probe], out)
         scale = max(float(np.abs(ref).max()), 1e-300)
@@ -465,8 +466,7 @@ def frequency_response(
     return TransferFunction(f, h, names_out, names_in)
 
 
-#: Frequencies at which the modal sum is checked against a direct solve, and the agreement
-#: (relative to the largest response there) below which the direct solve is used instead.
+#: Frequencies of the direct solve certifying a modal sum, and the relative agreement it needs.
 _MODAL_PROBES = 8
 _MODAL_TOL = 1e-9
 

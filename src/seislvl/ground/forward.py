@@ -114,7 +114,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.ground.kernel import certified_pairs
 from seislvl.model import (
@@ -314,9 +314,10 @@ class HorizontalModes:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """Upper against lower frequency of every draw, coloured by the lower mode's azimuth,
-        ambiguous pairs ringed; returns the Axes."""
+        ambiguous pairs ringed; returns the Plot."""
 
         if ax is None:
             ax = new_figure((5.0, 4.5)).subplots()

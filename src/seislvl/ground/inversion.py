@@ -35,7 +35,7 @@ import numpy as np
 import scipy.stats
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.defaults import PRIOR_C_G, PRIOR_KH_G
 from seislvl.errors import ConfigError
 
@@ -154,8 +154,9 @@ class TradeOff:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None, *, kh_range: tuple[float, float] | None = None) -> Axes:
-        """The curve C_g(kh_g) on logarithmic axes (Fig. 21); returns the Axes.
+    @returns_plot
+    def plot(self, ax: Axes | None = None, *, kh_range: tuple[float, float] | None = None) -> Plot:
+        """The curve C_g(kh_g) on logarithmic axes (Fig. 21); returns the Plot.
 
         Parameters
         ----------

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.defaults import SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
@@ -87,9 +87,10 @@ class MCMCResult:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """The samples in the plane of the two sampled parameters, coloured by log
-        probability; returns the Axes."""
+        probability; returns the Plot."""
 
         if ax is None:
             ax = new_figure((5.5, 4.5)).subplots()
@@ -123,17 +124,82 @@ def mcmc(
     seed: int | None = 0,
     progress: bool | None = None,
 ) -> MCMCResult:
-    """Sample the posterior with emcee.
+    """Sample the posterior of the ground parameters with emcee (Sect. 5.1.2).
 
     ``parameters="kh_c"``: (log10 kh_g, log10 C_g), uniform within the prior ranges (the
-    log-uniform priors of :func:`monte_carlo`).  ``parameters="E_nu"``: (log10 E, nu) with
-    kh_g and C_g from Eq. 17 for a foot disk of ``radius_m``, nu uniform in ``nu_range``.
-    The same Gaussian likelihood as Eq. 18.
+    log-uniform priors of :func:`~seislvl.ground.monte_carlo.monte_carlo`).
+    ``parameters="E_nu"``: (log10 E, nu) with kh_g and C_g from Eq. 17 for a foot disk of
+    ``radius_m``, nu uniform in ``nu_range``.  The same Gaussian likelihood as Eq. 18.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        LVL configuration (mass, legs, ``kv_g`` of foot 1 for all feet).
+    data_hz : sequence of float
+        The two measured horizontal resonance frequencies [Hz].
+    sigma_hz : float, default 0.3
+        Measurement uncertainty [Hz] (Sect. 3.4).
+    parameters : {"kh_c", "E_nu"}, default "kh_c"
+        What is sampled (see above).
+    radius_m : float, default 0.03
+        Foot disk radius [m] of Eq. 17 (``"E_nu"`` only).
+    nu_range : tuple of float, default (0.1, 0.4)
+        Uniform prior of Poisson's ratio (``"E_nu"``; the 0.1-0.4 of Sect. 5.1.2).
+    log10_e_range : tuple of float, default (5.0, 10.0)
+        Uniform prior of log10 of Young's modulus [log10 Pa] (``"E_nu"``).
+    priors : Priors, optional
+        Ranges of kh_g [N/m] and C_g [N m/rad] (``"kh_c"``); default
+        :class:`~seislvl.ground.inversion.Priors`.
+    n_walkers : int, default 32
+        Walkers of the ensemble, >= 4.
+    n_steps : int, default 3000
+        Steps per walker.
+    burn : int, default 1000
+        Steps discarded at the start, < ``n_steps``.
+    thin : int, default 5
+        Keep every ``thin``-th step, >= 1.
+    seed : int or None, default 0
+        Seed of the starting positions and of the sampler.
+    progress : bool or None, optional
+        Progress bar; default: on when standard error is a terminal.
+
+    Returns
+    -------
+    MCMCResult
+        The thinned samples after burn-in, their log probability, the mean acceptance and
+        ``kh_g``, ``c_g`` (and ``E_pa``) per sample.
 
     Raises
     ------
     ConfigError
-        For an unknown parameterisation or bad settings.
+        For an unknown parameterisation, a sigma <= 0, data that are not two finite
+        frequencies > 0, a ``nu_range`` outside [0, 0.5), inconsistent chain settings, or a
+        configuration the batched solver does not take.
+
+    Notes
+    -----
+    The log probability is ``-chi2 / 2`` with chi2 of Eq. 18 summed over both frequencies,
+    ``-inf`` outside the priors; the frequencies come from the batched forward model
+    (:func:`seislvl.ground.forward.horizontal_frequencies`) and the sampler is emcee's
+    affine-invariant ensemble [2]_.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+    .. [2] Foreman-Mackey, D., Hogg, D. W., Lang, D. & Goodman, J. (2013). emcee: The MCMC
+       Hammer. Publ. Astron. Soc. Pac. 125:306.
+
+    Examples
+    --------
+    A short chain (the defaults run 3000 steps of 32 walkers):
+
+    >>> from seislvl import ground, preset_config
+    >>> result = ground.mcmc(
+    ...     preset_config("fig13"), (45.4, 45.4), n_walkers=8, n_steps=60, burn=20, progress=False
+    ... )
+    >>> result.parameters, result.samples.shape
+    (('log10_kh_g', 'log10_c_g'), (64, 2))
     """
     import emcee
 

@@ -1,22 +1,22 @@
 """Monte Carlo inversion of the horizontal resonances (Sect. 5.1.2, Eq. 18, Fig. 21).
 
-N log-uniform random draws of the ground parameters, ``chi2 = sum (f_model - f_data)^2 /
-sigma^2`` over both horizontal frequencies (Eq. 18, sigma = 0.3 Hz), the best fits, the
-accepted set (``chi2 <= chi2_min + delta``) with likelihood weights ``exp(-chi2/2)``, and the
-trade-off curve ``A/kh_g + B/C_g = 1`` (Eq. 19) fitted to the accepted solutions.  Draws are
-processed in chunks (bounded memory), each chunk with its own child of one ``SeedSequence``, so
-a seed gives the same result in-process and on Dask (``dask="local"`` or a scheduler address).
-The frequencies come from the certified batched forward model
+N log-uniform random draws of the ground parameters, ``chi2 = sum (f_model - f_data)^2 / sigma^2``
+over both horizontal frequencies (Eq. 18, sigma = 0.3 Hz), the best fits, the accepted set
+(``chi2 <= chi2_min + delta``, delta = 5.99: 95 % for two parameters) with likelihood weights
+``exp(-chi2/2)``, and the trade-off curve ``A/kh_g + B/C_g = 1`` (Eq. 19) fitted to the accepted
+solutions.  Draws are processed in chunks (bounded memory), each with its own child of one
+``SeedSequence``, so a seed gives the same result in-process and on Dask (``dask="local"`` or a
+scheduler address).  The frequencies come from the certified batched forward model
 (:func:`seislvl.ground.forward.horizontal_modes`); priors, misfit and curve from
 :mod:`seislvl.ground.inversion`.
 
 Where the feet differ, a draw often has a third resonance carrying horizontal motion within a
-factor of 2 of one of the pair in share and peak (the pair is then flagged ambiguous by
-:func:`seislvl.model.horizontal.horizontal_pair_indices`; about two thirds of per-foot draws
-over the default priors, a few per thousand with shared feet).  The misfit of such a draw
-compares the data with the rule's pair, as for any other draw: the result marks these draws
-(:attr:`MonteCarloResult.ambiguous`) and says how many of the accepted ones are, so that an
-estimate resting on them is read as one choice among the resonances a sensor would see.
+factor of 2 of one of the pair in share and peak (flagged ambiguous by
+:func:`seislvl.model.horizontal.horizontal_pair_indices`: about two thirds of per-foot draws over
+the default priors, a few per thousand with shared feet).  Its misfit compares the data with the
+rule's pair, as for any draw; the result marks these draws (:attr:`MonteCarloResult.ambiguous`)
+and counts the accepted ones, so that an estimate resting on them is read as one choice among
+the resonances a sensor would see.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.defaults import MC_DRAWS, SIGMA_DIRECTION_DEG, SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
@@ -51,9 +51,8 @@ if TYPE_CHECKING:
 
 __all__ = ["KEEP_CHI2", "MonteCarloResult", "monte_carlo"]
 
-#: Draws with chi2 above this are not kept (memory: only the near ones matter).  Far above
-#: any acceptance region (chi2_min + :data:`~seislvl.ground.inversion.DELTA_CHI2_95`) of a
-#: model that fits.
+#: Draws with chi2 above this are not kept (memory: only the near ones matter); far above the
+#: acceptance region (chi2_min + :data:`~seislvl.ground.inversion.DELTA_CHI2_95`) of a fit.
 KEEP_CHI2 = 50.0
 
 
@@ -116,32 +115,24 @@ class MonteCarloResult:
 
     Attributes
     ----------
-    data_hz, sigma_hz
-        Measured pair (sorted) and its uncertainty.
-    n_draws, seed, per_foot
-        What was run.
-    kh_g, c_g, kv_g
-        Kept draws (chi2 below ``keep_chi2``): (n,) or (n, 3) per foot.
-    freq_hz
-        (n, 2) their model frequencies.
-    chi2
-        (n,).
-    chi2_min
-        Over all draws.
+    data_hz, sigma_hz, n_draws, seed, per_foot
+        What was run: the measured pair (sorted) and its uncertainty [Hz], draws, seed, per foot.
+    kh_g, c_g, kv_g, keep_chi2
+        Kept draws (chi2 below ``keep_chi2``): (n,) or (n, 3) per foot [N/m, N m/rad, N/m].
+    freq_hz, chi2
+        (n, 2) their model frequencies [Hz] and (n,) their chi2 (Eq. 18).
+    chi2_min, delta_chi2
+        Over all draws; acceptance ``chi2 <= chi2_min + delta_chi2`` (95 % for two parameters).
     best
         Parameters of the best draw: ``{"kh_g", "c_g", "kv_g"}``.
-    delta_chi2
-        Acceptance: ``chi2 <= chi2_min + delta_chi2`` (95 % for two parameters).
     trade_off
         Eq. 19 fitted to the accepted shared-parameter solutions (None per foot).
     directions_deg, sigma_direction_deg
-        Measured mode azimuths in the order of ``data_hz`` (modulo 180) and their uncertainty,
+        Measured mode azimuths (order of ``data_hz``, modulo 180) and their uncertainty [deg],
         where they were fitted too; else ``None``.
-    ambiguous
+    ambiguous, best_ambiguous
         (n,) the kept draws whose pair is ambiguous (a third horizontal resonance within a
-        factor of 2, see the module docstring).
-    best_ambiguous
-        Whether the best draw's pair is ambiguous.
+        factor of 2, see the module docstring), and whether the best draw's is.
     """
 
     data_hz: tuple[float, float]
@@ -176,9 +167,8 @@ class MonteCarloResult:
 
     @property
     def fit_limit(self) -> float:
-        """95 % point of chi2 for the number of data (SciPy's ``chi2.ppf`` with 2 degrees of
-        freedom for the two frequencies, 4 with the two azimuths too).  ``chi2_min`` above
-        it: the model does not fit."""
+        """95 % point of chi2 for the data (``scipy.stats.chi2.ppf``, 2 degrees of freedom, 4
+        with the two azimuths); ``chi2_min`` above it: the model does not fit."""
         import scipy.stats
 
         n_data = 2 if self.directions_deg is None else 4
@@ -193,7 +183,7 @@ class MonteCarloResult:
         Raises
         ------
         ConfigError
-            Per foot (no single curve) or with fewer than two accepted draws.
+            Per foot (no single curve) or with fewer than three accepted draws (no curve).
         """
         acc = self.accepted
         n = int(acc.sum())
@@ -218,8 +208,7 @@ class MonteCarloResult:
         return self.to_dict()
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary: what was run, the best draw, the accepted ranges and the
-        trade-off curve (the kept draws themselves are left out)."""
+        """JSON-ready summary: the run, the best draw, the accepted ranges, the Eq. 19 curve."""
         acc = self.accepted
         out: dict[str, Any] = {
             "data_hz": list(self.data_hz),
@@ -311,10 +300,11 @@ class MonteCarloResult:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """Fig. 21: C_g against kh_g of the kept draws with the trade-off curve
         (:func:`seislvl.plotting.plot_trade_off`); per foot, every foot's kept draws in its
-        own colour, the accepted ones filled.  Returns the Axes."""
+        own colour, the accepted ones filled.  Returns the :class:`~seislvl.canvas.Plot`."""
         if not self.per_foot:
             from seislvl.plotting import plot_trade_off
 
@@ -360,50 +350,62 @@ def monte_carlo(
     directions_deg: Sequence[float] | None = None,
     sigma_direction_deg: float = SIGMA_DIRECTION_DEG,
 ) -> MonteCarloResult:
-    """Monte Carlo inversion of the two horizontal frequencies (Eq. 18, Fig. 21).
+    """Invert the two horizontal resonance frequencies for the ground (Eq. 18, Fig. 21).
+
+    Eq. 18 over both frequencies, the 95 % region and Eq. 19 (see the module docstring).
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         LVL configuration (mass, legs, ``kv_g`` unless ``priors.kv_g`` is set).
-    data_hz
+    data_hz : sequence of float
         The two measured horizontal resonance frequencies [Hz].
-    sigma_hz
-        Measurement uncertainty (0.3 Hz, Sect. 3.4).
-    draws
-        Number of random parameter sets.
-    seed
+    sigma_hz : float, default 0.3
+        Measurement uncertainty [Hz] (Sect. 3.4).
+    draws : int, default 1000000
+        Number of random parameter sets (the paper's one million, Sect. 5.1.2).
+    seed : int or None, default 0
         Seed of the ``SeedSequence``; the same seed gives the same result with or without Dask.
-    priors
+    priors : Priors, optional
         Log-uniform ranges (defaults kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad).
-    per_foot
+    per_foot : bool, default False
         Draw kh_g and C_g (and kv_g if ranged) independently for each foot (six unknowns).
-    chunk_size
+    chunk_size : int, default 200000
         Draws per chunk; memory is about 200 bytes per draw of a chunk.
-    keep_chi2
-        Draws with chi2 above this are discarded (bounded memory); the acceptance region is
-        decided afterwards from the overall minimum.
-    progress
+    keep_chi2 : float, default 50
+        Draws above this chi2 are discarded (memory); acceptance is decided afterwards.
+    progress : bool or None, optional
         Progress bar (tqdm); default: on when standard error is a terminal.
-    dask
-        ``None`` (in process), ``"local"`` (a ``dask.distributed.LocalCluster``), a
-        scheduler address, or a ``distributed.Client``.
-    directions_deg
-        Optional measured azimuths (from +X, modulo 180) of the two modes, in the order of
-        ``data_hz``; they add ``(angle difference / sigma_direction_deg)^2`` to chi2.  The
-        mode directions are what can break the symmetry between the feet in a per-foot
-        inversion (Sect. 3.3.1: the modes "do or do not align with X and Y").
-    sigma_direction_deg
+    dask : str or distributed.Client or None, optional
+        ``None`` (in process), ``"local"`` (a ``LocalCluster``), a scheduler address or a client.
+    directions_deg : sequence of float, optional
+        Measured azimuths of the two modes (from +X, modulo 180) [deg], in the order of
+        ``data_hz``; they add ``(difference / sigma_direction_deg)^2`` to chi2 and can break
+        the symmetry between the feet of a per-foot inversion (Sect. 3.3.1).
+    sigma_direction_deg : float, default 5
         Uncertainty of the azimuths [deg].
 
     Returns
     -------
     MonteCarloResult
+        The kept draws, the best one, the acceptance region and the Eq. 19 curve.
 
     Raises
     ------
     ConfigError
-        For invalid data, sigma, draws or chunk size.
+        For invalid data, sigma, draws, chunk size or azimuths, or a configuration the
+        batched solver does not take (``kr_p`` not 0, infinite platform-leg stiffness).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018), Space Sci. Rev. 214:119 (Sect. 5.1.2, Eqs. 18-19).
+
+    Examples
+    --------
+    >>> from seislvl import ground, preset_config
+    >>> result = ground.monte_carlo(preset_config("fig13"), (45.4, 45.4), draws=2000)
+    >>> result.chi2_min < result.fit_limit  # the model fits Table 1 row 1
+    True
     """
     data = np.asarray(data_hz, dtype=float)
     if data.shape != (2,) or not np.all(np.isfinite(data)) or np.any(data <= 0):

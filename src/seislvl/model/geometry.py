@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 
@@ -91,9 +91,10 @@ class GroundTilt:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """Top view: the leg axes (leg 1 on +X) and an arrow down the slope, its length the
-        tilt over the 15 degree design limit; returns the Axes."""
+        tilt over the 15 degree design limit; returns the Plot."""
 
         if ax is None:
             ax = new_figure((4.5, 4.5)).subplots()

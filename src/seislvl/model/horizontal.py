@@ -57,7 +57,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.frames import rotate_horizontal
 
@@ -279,9 +279,10 @@ class HorizontalPair:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """The pair's margins as bars (share and peak fractions of each runner-up), the
-        ambiguity limit dashed; returns the Axes."""
+        ambiguity limit dashed; returns the Plot."""
 
         if ax is None:
             ax = new_figure((4.5, 3.0)).subplots()

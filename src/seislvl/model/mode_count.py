@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from seislvl.canvas import new_figure
+from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import eigenmodes
 from seislvl.model.sweeps import SWEEP_PARAMETERS, check_sweep_parameter, swept_config
@@ -66,8 +66,9 @@ class ModeCountRange:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
-        """The interval as a shaded band on the parameter axis; returns the Axes."""
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """The interval as a shaded band on the parameter axis; returns the Plot."""
 
         if ax is None:
             ax = new_figure((6.0, 2.0)).subplots()

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import SeislvlError
 from seislvl.model.horizontal import (
     HorizontalPair,
@@ -241,9 +242,10 @@ class Modes:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """Frequencies against mode number (Figs. 10 and 11a,
-        :func:`seislvl.plotting.plot_modes`); returns the Axes."""
+        :func:`seislvl.plotting.plot_modes`); returns the Plot."""
         from seislvl.plotting import plot_modes
 
         return plot_modes(self, ax=ax)

@@ -8,7 +8,9 @@ modes, an inversion) answers three questions the same way:
 * ``format_text()`` (and ``str(result)``): a readable summary, what the command line prints
   without ``--json``;
 * ``plot(ax=None)``: draws the result on a Matplotlib ``Axes`` (a new figure when ``None``)
-  with the functions of :mod:`seislvl.plotting`, imported when called, and returns the Axes.
+  with the functions of :mod:`seislvl.plotting`, imported when called, and returns a
+  :class:`seislvl.canvas.Plot` (the figure, the axes drawn on and their lines), however many
+  panels it draws.
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+
+    from seislvl.canvas import Plot
 
 __all__ = ["Result"]
 
@@ -33,6 +37,6 @@ class Result(Protocol):
         """Readable summary (also ``str(result)``)."""
         ...
 
-    def plot(self, ax: Axes | None = None) -> Axes:
-        """Draw the result; returns the Axes."""
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """Draw the result; returns the Plot."""
         ...

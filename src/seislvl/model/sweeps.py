@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import Modes, eigenmodes
@@ -226,9 +227,10 @@ class Sweep:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """The pair against the parameter, branch switches as gaps (Figs. 12 and 16,
-        :func:`seislvl.plotting.plot_sweep`); returns the Axes."""
+        :func:`seislvl.plotting.plot_sweep`); returns the Plot."""
         from seislvl.plotting import plot_sweep
 
         return plot_sweep(self, ax=ax)

@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import Modes, eigenmodes
 
@@ -152,9 +153,10 @@ class LadderStep:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Axes | None = None) -> Axes:
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
         """The step's frequencies against mode number (one panel of Fig. 10,
-        :func:`seislvl.plotting.plot_modes`); returns the Axes."""
+        :func:`seislvl.plotting.plot_modes`); returns the Plot."""
         from seislvl.plotting import plot_modes
 
         return plot_modes(self.modes, ax=ax, title=f"({self.key}) {self.description}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from seislvl.records.analysis import (
+    PickInversion,
     ResonanceAnalysis,
     analyse_record_files,
     analyse_records,
@@ -90,6 +91,7 @@ __all__ = [
     "SYNTHETIC_COMPONENTS",
     "BandCheck",
     "CrossSpectra",
+    "PickInversion",
     "PreparedRecord",
     "RelativeTransfer",
     "ResonanceAnalysis",

@@ -14,11 +14,12 @@ overrode.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from seislvl.defaults import PICK_BAND_HZ
+from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.defaults import PICK_BAND_HZ, PICK_INVERSION_DRAWS
 from seislvl.errors import ConfigError, DataError
 from seislvl.model import LVLConfig, eigenmodes
 from seislvl.records.band import BandCheck, check_band
@@ -27,7 +28,11 @@ from seislvl.records.picking import ResonancePicks, pick_from_psd, pick_from_tra
 from seislvl.records.relative import RelativeTransfer, relative_transfer
 from seislvl.records.tracking import ResonanceTrack, track_resonances
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 __all__ = [
+    "PickInversion",
     "ResonanceAnalysis",
     "analyse_record_files",
     "analyse_records",
@@ -138,36 +143,69 @@ def analyse_records(
     progress: bool | None = None,
     dask: str | Any | None = None,
 ) -> ResonanceAnalysis:
-    """Band check, picks and (for a record longer than ``window_s``) tracking of records in
-    memory.
+    """Find the LVL's horizontal resonances in records held in memory (Sects. 3.3-3.4).
+
+    A band check against the model, the two picks and, for a record longer than
+    ``window_s``, their tracking window by window.
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         The configuration whose predicted resonances the band is checked against.
-    test, reference
-        ObsPy Streams (Z/N/E or 1/2/Z, e.g. from
-        :func:`seislvl.records.prepare_record`); without a reference the picks
-        come from the test sensor's PSDs.
-    band_hz
+    test, reference : obspy.Stream
+        ObsPy Streams (Z/N/E or 1/2/Z, e.g. from :func:`seislvl.records.prepare_record`);
+        ``reference`` may be ``None``: the picks then come from the test sensor's PSDs.
+    band_hz : tuple of float, default (20.0, 60.0)
         Picking band [Hz].
-    segment_s
+    segment_s : float, default 20.0
         Welch segment [s].
-    window_s
+    window_s : float, default 3600.0
         Tracking window [s]; 0 for none.
-    force
+    force : bool, default False
         Pick although the band check finds that the resonances cannot be in the record.
-    model
+    model : str, default "the model"
         How to name the configuration in the band check's statement.
-    progress, dask
-        Progress bar and Dask scheduler of the tracking
-        (:func:`seislvl.records.track_resonances`).
+    progress : bool or None, optional
+        Progress bar of the tracking (:func:`seislvl.records.track_resonances`).
+    dask : str or distributed.Client or None, optional
+        Dask scheduler of the tracking (``"local"`` or an address).
+
+    Returns
+    -------
+    ResonanceAnalysis
+        The band check, the picks (``None`` when the band check refused the record and
+        ``force`` is off), the transfer function and rotation with a reference, the track.
 
     Raises
     ------
     ConfigError
-        For a band the record cannot be picked in, ``dask`` without tracking (``window_s``
-        0 or not shorter than the record), or a record that cannot be picked.
+        For a band the record cannot be picked in, a bad Welch segment, or ``dask`` without
+        tracking (``window_s`` 0 or not shorter than the record).
+    DataError
+        For records that cannot be used (gaps, missing or dead channels, NaNs, clipping,
+        test and reference that differ in rate, start or length, too short a record).
+
+    Notes
+    -----
+    With a reference the picks come from the H1 transfer function of the 2 x 2 horizontal
+    block, as in the measurements of Sect. 3.3 (Figs. 7, 8); without one from the
+    horizontal PSDs (Sect. 3.4).  The 0.3 Hz scatter of Sect. 3.4 is the uncertainty the
+    ground inversion takes (Eq. 18, :func:`invert_picks`).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> from seislvl import preset_config
+    >>> from seislvl.records import analyse_records, synthetic_lab_record
+    >>> config = preset_config("fig13")
+    >>> record = synthetic_lab_record(config, hours=0.1, seed=1)
+    >>> analysis = analyse_records(config, record.test, record.reference)
+    >>> analysis.picks.method, analysis.picks.freq_hz.round().tolist()
+    ('transfer', [45.0, 45.0])
     """
     fs = float(test[0].stats.sampling_rate)
     duration = test[0].stats.npts * test[0].stats.delta
@@ -249,15 +287,93 @@ def analyse_record_files(
     return ResonanceAnalysis(check, picks, w.transfer, track, w.angle_deg, read, window_s)
 
 
+@dataclass(frozen=True)
+class PickInversion:
+    """The Monte Carlo inversion (Eq. 18) of a record's two picks, or why it was refused.
+
+    Attributes
+    ----------
+    data_hz
+        The two picked frequencies [Hz].
+    result
+        The :class:`~seislvl.ground.MonteCarloResult`; None when refused.
+    reasons
+        Why the picks are not measurements of the LVL resonances (flagged picks, a failed
+        band check): the inversion is refused for them, or ``forced`` past them.
+    forced
+        Inverted despite the reasons.
+    """
+
+    data_hz: tuple[float, float]
+    result: Any
+    reasons: tuple[str, ...] = ()
+    forced: bool = False
+
+    @property
+    def refused(self) -> bool:
+        """True when there is no inversion (see :attr:`reasons`)."""
+        return self.result is None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view: ``{"refused": REASONS}``, or the inversion's summary
+        (:meth:`~seislvl.ground.MonteCarloResult.summary`) with ``forced_despite``."""
+        if self.refused:
+            return {"refused": "; ".join(self.reasons)}
+        out = self.result.summary()
+        if self.forced and self.reasons:
+            out["forced_despite"] = list(self.reasons)
+        return out
+
+    def format_text(self) -> str:
+        """The fit, the accepted count and the trade-off curve, or the refusal, in words."""
+        if self.refused:
+            return "inversion refused: " + "; ".join(self.reasons)
+        inv = self.to_dict()
+        fit = (
+            "fits the picks"
+            if inv.get("fits_data")
+            else "does NOT fit the picks (one ground under every foot cannot give them; "
+            "seislvl invert mc --per-foot draws each foot's ground)"
+        )
+        line = (
+            f"inversion (Sect. 5.1, the same ground under every foot): chi2_min "
+            f"{inv['chi2_min']:.3g}, {inv['n_accepted']} of {inv['n_draws']} draws accepted; "
+            f"the model {fit}"
+        )
+        t = inv.get("trade_off")
+        if t:
+            line += (
+                f"; trade-off A/kh_g + B/C_g = 1: A = {t['A_n_m']:.4g} +- {t['A_err']:.2g} "
+                f"N/m, B = {t['B_n_m_rad']:.4g} +- {t['B_err']:.2g} N m/rad"
+            )
+        forced = [f"inversion forced (--force) despite: {r}" for r in inv.get("forced_despite", [])]
+        return "\n".join([line, *forced])
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """Fig. 21 of the inversion (:meth:`~seislvl.ground.MonteCarloResult.plot`), or the
+        refusal written on empty axes; returns the Plot."""
+        if not self.refused:
+            return self.result.plot(ax=ax)
+        ax = new_figure((6.0, 4.5)).subplots() if ax is None else ax
+        ax.text(0.5, 0.5, self.format_text(), ha="center", va="center", wrap=True,
+                transform=ax.transAxes, fontsize="small")  # fmt: skip
+        ax.set_axis_off()
+        return ax
+
+
 def invert_picks(
     config: LVLConfig,
     analysis: ResonanceAnalysis,
     *,
-    draws: int = 200_000,
+    draws: int = PICK_INVERSION_DRAWS,
     force: bool = False,
     seed: int = 0,
     progress: bool | None = None,
-) -> dict[str, Any]:
+) -> PickInversion:
     """Pass the picks to the Monte Carlo inversion (Eq. 18), or refuse and say why.
 
     Flagged picks (:class:`seislvl.records.ResonancePicks`) and a record whose
@@ -266,14 +382,13 @@ def invert_picks(
 
     Returns
     -------
-    dict
-        ``{"refused": REASONS}``, or the inversion's summary
-        (:meth:`seislvl.ground.inversion.MonteCarloResult.summary`) with
-        ``forced_despite`` (the reasons overridden) when forced.
+    PickInversion
+        Refused with the reasons, or the inversion (``forced`` past the reasons when
+        ``force``).
 
     Raises
     ------
-    ConfigError
+    DataError
         If there are no picks (the band check refused the record and picking was not
         forced).
     """
@@ -287,10 +402,8 @@ def invert_picks(
         reasons.append(f"flagged picks ({picks.flag_text()})")
     if not analysis.band_check.can_pick:
         reasons.append(analysis.band_check.statement)
+    data = (float(picks.freq_hz[0]), float(picks.freq_hz[1]))
     if reasons and not force:
-        return {"refused": "; ".join(reasons)}
+        return PickInversion(data, None, tuple(reasons))
     res = monte_carlo(config, picks.freq_hz, draws=draws, seed=seed, progress=progress)
-    out = res.summary()
-    if reasons:
-        out["forced_despite"] = reasons
-    return out
+    return PickInversion(data, res, tuple(reasons), forced=bool(reasons))

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError
 
 __all__ = ["BandCheck", "check_band"]
@@ -65,9 +66,10 @@ class BandCheck:
     def __str__(self) -> str:
         return self.format_text()
 
+    @returns_plot
     def plot(
         self, ax: Any = None, *, record: Any, segment_s: float = 20.0, units: str = "counts"
-    ) -> Any:
+    ) -> Plot:
         """The record's PSDs up to the Nyquist frequency with the predicted resonances
         (dashed, or named as out of the record's band), by
         :func:`seislvl.plotting.plot_horizontal_psd`.

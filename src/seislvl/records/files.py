@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import ConfigError, DataError
 from seislvl.records.picking import pick_from_transfer
@@ -108,9 +109,10 @@ class WindowedTransfer:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, band_hz: tuple[float, float] = PICK_BAND_HZ) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, band_hz: tuple[float, float] = PICK_BAND_HZ) -> Plot:
         """The picks of each window against time (:meth:`track`, drawn by
-        :func:`seislvl.plotting.plot_track`); returns the Axes."""
+        :func:`seislvl.plotting.plot_track`); returns the Plot."""
         return self.track(band_hz=band_hz).plot(ax=ax)
 
 

@@ -201,11 +201,25 @@ def pick_from_transfer(
     band_hz: tuple[float, float] = PICK_BAND_HZ,
     min_coherence: float = 0.5,
 ) -> ResonancePicks:
-    """The two horizontal resonances from the 2 x 2 horizontal block of H1.
+    """Pick the two horizontal resonances from the 2 x 2 horizontal block of H1.
 
     Only frequencies in ``band_hz`` where both horizontal coherences exceed
     ``min_coherence`` are used.  The parts of ``tf`` (sub-windows of the record) are picked
     the same way; the scatter of their unflagged picks enters the uncertainty.
+
+    Parameters
+    ----------
+    tf : RelativeTransfer
+        Reference -> test transfer function (:func:`~seislvl.records.relative_transfer`).
+    band_hz : tuple of float, default (20.0, 60.0)
+        Band of the picks [Hz].
+    min_coherence : float, default 0.5
+        Smallest coherence of both horizontal components at a frequency used.
+
+    Returns
+    -------
+    ResonancePicks
+        The two resonances [Hz], their directions [deg] and the quality of each pick.
 
     Raises
     ------
@@ -224,7 +238,7 @@ def pick_from_psd(
     segment_s: float = 20.0,
     band_hz: tuple[float, float] = PICK_BAND_HZ,
 ) -> ResonancePicks:
-    """The two horizontal resonances from the test sensor alone (no reference, Sect. 3.4).
+    """Pick the two horizontal resonances from the test sensor alone (no reference, Sect. 3.4).
 
     The 2 x 2 horizontal co-spectral matrix is picked as in :func:`pick_from_transfer`, as
     the paper reads the peaks from the raw horizontal PSDs.  No background is divided out:
@@ -233,12 +247,53 @@ def pick_from_psd(
     rocking peaks of a soft-ground configuration above the resonances.  The ambient-noise
     slope biases the picks by far less than the 0.3 Hz scatter (Sect. 3.4).
 
+    Parameters
+    ----------
+    test : obspy.Stream
+        The test sensor's record, components 1/E/X, 2/N/Y and Z (one trace each).
+    segment_s : float, default 20.0
+        Welch segment [s] (frequency resolution ``1 / segment_s``).
+    band_hz : tuple of float, default (20.0, 60.0)
+        Band of the picks [Hz].
+
+    Returns
+    -------
+    ResonancePicks
+        The two resonances [Hz] (lower first), the azimuths of their motion from component 1
+        [deg], the PSD at the peaks and the quality and uncertainty of each pick.
+
     Raises
     ------
+    DataError
+        For records that cannot be used (gaps, missing or dead channels, NaNs, clipping,
+        different rates or lengths) or that are too short for
+        :data:`~seislvl.records.spectra.MIN_SEGMENTS_PSD` segments.
     ConfigError
-        For bad records, a record too short for
-        :data:`~seislvl.records.spectra.MIN_SEGMENTS_PSD` segments, or a band outside the
+        For a segment outside 16 samples to the record's length, or a band outside the
         record's frequencies.
+
+    Notes
+    -----
+    The resonance frequencies are read from the horizontal power spectral densities, as for
+    the measurements of Table 1 (Sects. 3.3-3.4, Fig. 8); the spectra are Welch estimates [2]_
+    (Hann window, half overlap).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+    .. [2] Welch, P. D. (1967). The use of fast Fourier transform for the estimation of power
+       spectra: a method based on time averaging over short, modified periodograms. IEEE
+       Trans. Audio Electroacoust. 15:70-73.
+
+    Examples
+    --------
+    >>> from seislvl import preset_config
+    >>> from seislvl.records import pick_from_psd, synthetic_lab_record
+    >>> record = synthetic_lab_record(preset_config("fig13"), hours=0.1, seed=1)
+    >>> picks = pick_from_psd(record.test)
+    >>> [round(float(f)) for f in picks.freq_hz]  # the model's pair is 45.2 Hz (Fig. 13)
+    [45, 45]
     """
     t, _, fs = check_streams(test)
     nperseg = welch_length(t.shape[1], fs, segment_s, MIN_SEGMENTS_PSD, "a PSD pick")

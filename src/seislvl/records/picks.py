@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError
 
 __all__ = [
@@ -184,9 +185,10 @@ class ResonancePicks:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
         """The gain (or PSD) along each pick's direction in the band, the curves the peaks
-        were read from, by :func:`seislvl.plotting.plot_transfer_gain`; returns the Axes.
+        were read from, by :func:`seislvl.plotting.plot_transfer_gain`; returns the Plot.
 
         Raises
         ------

@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError, SeislvlError
 from seislvl.records.streams import channel_component
 
@@ -42,9 +43,10 @@ class PreparedRecord:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Plot:
         """PSDs of the three components in the record's units
-        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Axes."""
+        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Plot."""
         from seislvl.plotting import plot_horizontal_psd
 
         return plot_horizontal_psd(self.stream, segment_s=segment_s, units=self.units, ax=ax)

@@ -18,6 +18,7 @@ import numpy as np
 import scipy.optimize
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError
 from seislvl.frames import rotation_about_vertical
 from seislvl.records.spectra import (
@@ -115,7 +116,8 @@ class RelativeTransfer:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, picks: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, picks: Any = None) -> Plot:
         """Draw the estimate with :mod:`seislvl.plotting`.
 
         Without ``ax``: gain, phase and coherence in three panels with the ``picks``

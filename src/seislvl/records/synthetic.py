@@ -2,9 +2,8 @@
 
 Ground motion (three components, coloured Gaussian noise) is recorded by a reference sensor
 on the ground and, through the LVL transfer function of the model (rigid ground motion ->
-platform translation at the assembly CoG,
-:func:`seislvl.frequency.transfer.frequency_response`), by a
-test sensor on the platform, optionally rotated about the vertical by a known angle; both
+platform translation at the assembly CoG, :func:`seislvl.frequency.transfer.frequency_response`),
+by a test sensor on the platform, optionally rotated about the vertical by a known angle; both
 sensors add independent self-noise.  Channels follow SEED conventions for sensors not aligned
 with north/east: component ``1`` along the LVL's X axis (the reference's), ``2`` along Y,
 ``Z`` up; band code ``H`` (>= 80 sps), instrument ``H``; network ``XX``, stations ``REF``
@@ -22,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.dsp import fft_apply, rfft_grid
 from seislvl.errors import ConfigError
 from seislvl.frames import rotate_horizontal
@@ -47,7 +47,20 @@ SYNTHETIC_COMPONENTS = ("1", "2", "Z")
 def colour_spectrum(
     freq_hz: NDArray[np.float64], *, slope: float = -1.0, corner_hz: float = 1.0
 ) -> NDArray[np.float64]:
-    """The amplitude spectrum of the ground noise, ``(1 + (f/corner)^2)^(slope/2)``."""
+    """Return the amplitude spectrum of the ground noise, ``(1 + (f/corner)^2)^(slope/2)``.
+
+    Parameters
+    ----------
+    freq_hz : ndarray of float
+        Frequencies [Hz].
+    slope, corner_hz : float
+        Spectral slope above the corner (default -1; 0: white) and the corner [Hz] (default 1).
+
+    Returns
+    -------
+    ndarray of float
+        The amplitude (dimensionless, 1 at 0 Hz), shaped as ``freq_hz``.
+    """
     return (1.0 + (freq_hz / corner_hz) ** 2) ** (slope / 2.0)
 
 
@@ -76,9 +89,23 @@ def coloured_noise(
     its start, and the first and last samples are as independent as the spectrum makes
     samples that far apart.
 
+    Parameters
+    ----------
+    n : int
+        Samples per channel, >= 16.
+    fs_hz : float
+        Sampling rate [Hz].
+    rng : numpy.random.Generator
+        Source of the white noise.
+    slope, corner_hz : float
+        As for :func:`colour_spectrum`.
+    channels : int, default 3
+        Number of independent channels.
+
     Returns
     -------
     ndarray, shape (channels, n)
+        Unit-variance noise per channel.
 
     Raises
     ------
@@ -126,8 +153,7 @@ class SyntheticRecord:
         return paths
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready view: the channels, the rate, the span, the rotation and the
-        configuration."""
+        """JSON-ready view: the channels, rate, span, rotation and configuration."""
         tr = self.test[0]  # type: ignore[index]
         return {
             "test": [t.id for t in self.test],  # type: ignore[attr-defined]
@@ -151,9 +177,10 @@ class SyntheticRecord:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Plot:
         """PSDs of the test sensor's components
-        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Axes."""
+        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Plot."""
         from seislvl.plotting import plot_horizontal_psd
 
         return plot_horizontal_psd(self.test, segment_s=segment_s, ax=ax)
@@ -243,10 +270,27 @@ def lab_record_blocks(
     variance from its spectrum.  The test sensor's horizontals are turned by
     ``rotate_deg`` with :func:`seislvl.frames.rotate_horizontal`.
 
+    Parameters
+    ----------
+    config, hours, fs_hz, rotate_deg, self_noise, slope
+        As for :func:`synthetic_lab_record`.
+    corner_hz : float, default 1.0
+        Corner frequency of the noise colouring [Hz].
+    vertical_scale, seed
+        As for :func:`synthetic_lab_record`.
+    block_s : float, default 3600.0
+        Length of a block [s].
+
     Yields
     ------
     (test, reference) : ndarray, shape (3, n_block) each
         Components 1, 2, Z.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`synthetic_lab_record`, and for a non-positive block, corner or a
+        non-finite slope.
     """
     _check(hours, fs_hz, self_noise, rotate_deg, vertical_scale)
     if not (math.isfinite(block_s) and block_s > 0):
@@ -321,10 +365,28 @@ def write_lab_record(
     time).  Each file is written under a temporary name and renamed into place when
     complete, so an interrupted run leaves the previous files or none, never a half record.
 
+    Parameters
+    ----------
+    config
+        As for :func:`synthetic_lab_record`.
+    directory : str or pathlib.Path
+        Folder of the two files (created if needed).
+    hours, fs_hz, rotate_deg, seed, starttime
+        As for :func:`synthetic_lab_record`.
+    block_s : float, default 3600.0
+        Length of a block [s] (the memory used).
+    **kwargs : float
+        ``self_noise``, ``slope``, ``corner_hz``, ``vertical_scale`` (:func:`lab_record_blocks`).
+
     Returns
     -------
     (Path, Path)
         The test and reference files.
+
+    Raises
+    ------
+    ConfigError
+        If ``directory`` is a file, or as :func:`lab_record_blocks`.
     """
     import os
 
@@ -367,30 +429,50 @@ def synthetic_lab_record(
     seed: int | None = 0,
     starttime: str = "2018-01-01T00:00:00",
 ) -> SyntheticRecord:
-    """Ambient noise through the LVL model to a test sensor, and a reference on the ground.
+    """Simulate a lab measurement (Sect. 3.3): ambient noise on the ground and through the LVL.
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         Configuration whose transfer function (with its Q) shapes the test record.
-    hours, fs_hz
-        Duration and sampling rate (200 sps as at MPS; 100 sps for Mars-like data).
-    rotate_deg
+    hours, fs_hz : float
+        Duration [h] and sampling rate [Hz] (200 sps as at MPS; 100 sps for Mars-like data).
+    rotate_deg : float, default 0.0
         Misalignment of the test sensor about the vertical [deg].
-    self_noise
-        Standard deviation of each sensor's independent white self-noise, relative to the
-        ground noise.
-    slope
+    self_noise : float, default 0.02
+        Standard deviation of each sensor's white self-noise, relative to the ground noise.
+    slope : float, default -1.0
         Spectral slope of the ground noise (see :func:`coloured_noise`).
-    vertical_scale
+    vertical_scale : float, default 1.0
         Amplitude of the vertical ground noise relative to the horizontal (1: isotropic).
-    seed
+    seed : int or None, default 0
         Random seed.
+    starttime : str, default "2018-01-01T00:00:00"
+        Start time of the traces (UTC, as ``obspy.UTCDateTime`` reads it).
+
+    Returns
+    -------
+    SyntheticRecord
+        Streams ``test`` and ``reference`` (components 1, 2, Z; unit-variance ground noise).
 
     Raises
     ------
     ConfigError
-        For non-positive durations or rates or negative noise.
+        For non-positive or non-finite durations or rates, negative noise or vertical scale,
+        a non-finite angle, or a record shorter than 16 samples.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> from seislvl import preset_config
+    >>> from seislvl.records import synthetic_lab_record
+    >>> record = synthetic_lab_record(preset_config("fig13"), hours=0.1)  # 6 min at 200 sps
+    >>> [tr.id for tr in record.test], record.test[0].stats.npts
+    (['XX.LVL.00.HH1', 'XX.LVL.00.HH2', 'XX.LVL.00.HHZ'], 72000)
     """
     import obspy
 

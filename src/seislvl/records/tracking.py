@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import ConfigError, DataError
 from seislvl.records.picking import pick_from_psd, pick_from_transfer
@@ -76,8 +77,9 @@ class ResonanceTrack:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
-        """Frequency against time (:func:`seislvl.plotting.plot_track`); returns the Axes."""
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
+        """Frequency against time (:func:`seislvl.plotting.plot_track`); returns the Plot."""
         from seislvl.plotting import plot_track
 
         return plot_track(self, ax=ax)

@@ -20,6 +20,7 @@ from seislvl.response.decimation import (
 from seislvl.response.export import (
     VERIFIED_BY,
     LVLExport,
+    ResponseCheck,
     lvl_channel_export,
     verify_lvl_response,
     write_lvl_inventory,
@@ -50,6 +51,7 @@ __all__ = [
     "ChannelResponse",
     "LVLExport",
     "LVLPolesZeros",
+    "ResponseCheck",
     "append_lvl_stage",
     "apply_lvl_response",
     "channel_lvl_response",

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError
 from seislvl.frequency import SensorLayout, default_layout, sensor_response
 from seislvl.model import LVLConfig
@@ -97,9 +98,10 @@ class ChannelResponse:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, freq_hz: ArrayLike | None = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, freq_hz: ArrayLike | None = None) -> Plot:
         """Gain of the whole response to ground velocity (ObsPy's evaluation), by
-        :func:`seislvl.plotting.plot_transfer_gain`; returns the Axes.
+        :func:`seislvl.plotting.plot_transfer_gain`; returns the Plot.
 
         ``freq_hz`` defaults to 0.01 Hz up to the channel's Nyquist frequency (50 Hz when
         the file gives no rate).

@@ -11,13 +11,16 @@ keeping it.
 from __future__ import annotations
 
 import copy
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError, SolverError
+from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.errors import ConfigError, SeislvlDeprecationWarning, SolverError
 from seislvl.frequency import SensorLayout, default_layout, with_channel_orientation
 from seislvl.model import LVLConfig, eigenmodes
 from seislvl.response.channel import (
@@ -34,9 +37,13 @@ from seislvl.response.poles_zeros import (
 )
 from seislvl.response.stage import append_lvl_stage, lvl_response_stage
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 __all__ = [
     "VERIFIED_BY",
     "LVLExport",
+    "ResponseCheck",
     "lvl_channel_export",
     "verify_lvl_response",
     "write_lvl_inventory",
@@ -120,10 +127,11 @@ class LVLExport:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, n_freq: int = 400) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, n_freq: int = 400) -> Plot:
         """Gain of the stage (``A0 * stage gain`` with its poles and zeros) and of the model
         (hysteretic Q) over the export's band, by
-        :func:`seislvl.plotting.plot_transfer_gain`; returns the Axes."""
+        :func:`seislvl.plotting.plot_transfer_gain`; returns the Plot."""
         from seislvl.frequency import TransferFunction
         from seislvl.plotting import plot_transfer_gain
 
@@ -246,6 +254,109 @@ def _stage_response(stage: Any) -> Any:
     return Response(instrument_sensitivity=sens, response_stages=[copy.deepcopy(stage)])
 
 
+@dataclass(frozen=True)
+class ResponseCheck:
+    """How a written response compares with the model over the export's band.
+
+    Attributes
+    ----------
+    band_hz
+        The band compared [Hz].
+    gain_tol, phase_tol_deg
+        The limits: relative gain error and phase error [deg].
+    freq_hz
+        The frequencies compared [Hz].
+    ratios
+        For each evaluation of :data:`VERIFIED_BY`, the complex ratio of the evaluated
+        response to the model's.
+    """
+
+    band_hz: tuple[float, float]
+    gain_tol: float
+    phase_tol_deg: float
+    freq_hz: NDArray[np.float64]
+    ratios: dict[str, NDArray[np.complex128]]
+
+    def errors(self, name: str) -> dict[str, float]:
+        """The worst gain error (fraction) and phase error [deg] of one evaluation, and the
+        frequencies [Hz] where they occur."""
+        ratio = self.ratios[name]
+        g = np.abs(np.abs(ratio) - 1)
+        ph = np.abs(np.degrees(np.angle(ratio)))
+        return {
+            "max_gain_error": float(g.max()),
+            "at_hz": float(self.freq_hz[np.argmax(g)]),
+            "max_phase_error_deg": float(ph.max()),
+            "phase_at_hz": float(self.freq_hz[np.argmax(ph)]),
+        }
+
+    @property
+    def ok(self) -> bool:
+        """Every evaluation within both limits."""
+        return all(
+            e["max_gain_error"] <= self.gain_tol and e["max_phase_error_deg"] <= self.phase_tol_deg
+            for e in map(self.errors, self.ratios)
+        )
+
+    def worst(self) -> dict[str, float]:
+        """The errors of the evaluation furthest outside (or nearest to) its limits."""
+        return max(
+            map(self.errors, self.ratios),
+            key=lambda e: (
+                e["max_gain_error"] / self.gain_tol + e["max_phase_error_deg"] / self.phase_tol_deg
+            ),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view: the band, the limits, ``ok`` and each evaluation's errors."""
+        return {
+            "band_hz": list(self.band_hz),
+            "gain_tol": self.gain_tol,
+            "phase_tol_deg": self.phase_tol_deg,
+            "ok": self.ok,
+            **{name: self.errors(name) for name in self.ratios},
+        }
+
+    def format_text(self) -> str:
+        """One line: the largest errors of the read-back against the limits."""
+        w = self.worst()
+        return (
+            f"read back with ObsPy (and SciPy freqs_zpk): within {100 * w['max_gain_error']:.2f} % "
+            f"and {w['max_phase_error_deg']:.2f} deg of the model over {self.band_hz[0]:g}-"
+            f"{self.band_hz[1]:.1f} Hz (limits {100 * self.gain_tol:g} % and "
+            f"{self.phase_tol_deg:g} deg): " + ("verified" if self.ok else "NOT verified")
+        )
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    def __getitem__(self, key: str) -> Any:
+        """The :meth:`to_dict` entry (this was a dict until this release; it warns)."""
+        warnings.warn(
+            "verify_lvl_response returns a ResponseCheck: use .to_dict()[key], .ok or "
+            ".errors(name)",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        return self.to_dict()[key]
+
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """The gain error [%] of each evaluation against frequency, with the limit dashed;
+        returns the Plot."""
+        ax = new_figure((6.0, 3.5)).subplots() if ax is None else ax
+        for name, ratio in self.ratios.items():
+            ax.semilogx(self.freq_hz, 100 * (np.abs(ratio) - 1), label=name)
+        for sign in (-1, 1):
+            ax.axhline(sign * 100 * self.gain_tol, color="0.4", ls="--", lw=1)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("gain / model - 1 [%]")
+        ax.set_title(self.format_text().split(":")[0], fontsize="small")
+        ax.legend(fontsize="small")
+        ax.grid(True, which="both", alpha=0.3)
+        return ax
+
+
 def verify_lvl_response(
     export: LVLExport,
     response: Any,
@@ -253,7 +364,7 @@ def verify_lvl_response(
     n_freq: int = 400,
     gain_tol: float = 0.02,
     phase_tol_deg: float = 2.0,
-) -> dict[str, Any]:
+) -> ResponseCheck:
     """Compare a response holding the LVL stage with the model over the export's band.
 
     Three evaluations against seislvl's hysteretic LVL transfer function
@@ -263,9 +374,9 @@ def verify_lvl_response(
 
     Returns
     -------
-    dict
-        ``max_gain_error`` (fraction), ``max_phase_error_deg`` and the frequency of each
-        for every evaluation, and ``ok`` (all within the tolerances).
+    ResponseCheck
+        The ratio of each evaluation to the model; ``ok`` when all are within the
+        tolerances.
     """
     f = np.geomspace(*export.band_hz, n_freq)
     model = channel_lvl_response(export.config, f, sensor=export.sensor, layout=export.layout)
@@ -275,19 +386,13 @@ def verify_lvl_response(
     alone = _stage_response(stage).get_evalresp_response_for_frequencies(f, output="VEL")
     k = stage.normalization_factor * stage.stage_gain
     zpk = zpk_response(stage.zeros, stage.poles, k, f)
-    out: dict[str, Any] = {"band_hz": list(export.band_hz), "ok": True}
-    for name, h in zip(VERIFIED_BY, (whole, alone, zpk), strict=True):
-        ratio = h / model
-        g = np.abs(np.abs(ratio) - 1)
-        ph = np.abs(np.degrees(np.angle(ratio)))
-        out[name] = {
-            "max_gain_error": float(g.max()),
-            "at_hz": float(f[np.argmax(g)]),
-            "max_phase_error_deg": float(ph.max()),
-            "phase_at_hz": float(f[np.argmax(ph)]),
-        }
-        out["ok"] &= bool(g.max() <= gain_tol and ph.max() <= phase_tol_deg)
-    return out
+    return ResponseCheck(
+        (float(export.band_hz[0]), float(export.band_hz[1])),
+        float(gain_tol),
+        float(phase_tol_deg),
+        f,
+        {name: h / model for name, h in zip(VERIFIED_BY, (whole, alone, zpk), strict=True)},
+    )
 
 
 def write_lvl_inventory(
@@ -305,7 +410,7 @@ def write_lvl_inventory(
 
     Returns
     -------
-    dict
+    ResponseCheck
         The verification.
 
     Raises
@@ -324,11 +429,8 @@ def write_lvl_inventory(
         check = verify_lvl_response(
             export, back.response, gain_tol=gain_tol, phase_tol_deg=phase_tol_deg
         )
-        if not check["ok"]:
-            worst = max(
-                (check[k] for k in VERIFIED_BY),
-                key=lambda c: c["max_gain_error"] / gain_tol + c["max_phase_error_deg"],
-            )
+        if not check.ok:
+            worst = check.worst()
             raise SolverError(
                 "LVL stage read back: "
                 f"{100 * worst['max_gain_error']:.2f} % at {worst['at_hz']:.3g} Hz, "

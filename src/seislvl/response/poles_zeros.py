@@ -27,6 +27,7 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency import (
     SensorLayout,
@@ -119,9 +120,10 @@ class LVLPolesZeros:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, freq_hz: ArrayLike | None = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, freq_hz: ArrayLike | None = None) -> Plot:
         """Gain of ``H`` by :func:`seislvl.plotting.plot_transfer_gain` (default: 100 times
-        below to 3 times above the reference frequency); returns the Axes."""
+        below to 3 times above the reference frequency); returns the Plot."""
         from seislvl.frequency import TransferFunction
         from seislvl.plotting import plot_transfer_gain
 

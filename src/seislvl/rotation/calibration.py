@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import CALIBRATION_BANDS_HZ, CALIBRATION_DRAWS
 from seislvl.dsp import fft_apply, integrate, rfft_grid
 from seislvl.errors import ConfigError
@@ -258,11 +259,12 @@ class CalibrationResult:
     def __str__(self) -> str:
         return self.format_text()
 
+    @returns_plot
     def plot(
         self, ax: Any = None, *, band: tuple[float, float] | None = None, frame: str = "platform"
-    ) -> Any:
+    ) -> Plot:
         """Fig. 26, one panel: the phase velocities of one band (default the first)
-        (:func:`seislvl.plotting.plot_phase_velocity_histogram`); returns the Axes."""
+        (:func:`seislvl.plotting.plot_phase_velocity_histogram`); returns the Plot."""
         from seislvl.plotting import plot_phase_velocity_histogram
 
         band = next(iter(self.phase_velocity)) if band is None else band

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.dsp import derivative
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
@@ -84,9 +85,10 @@ class FeetRotation:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
         """The three rotation rates against time
-        (:func:`seislvl.plotting.plot_time_series`); returns the Axes."""
+        (:func:`seislvl.plotting.plot_time_series`); returns the Plot."""
         from seislvl.plotting import plot_time_series
 
         return plot_time_series(

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.dsp import fft_apply
 from seislvl.errors import ConfigError
 from seislvl.frequency import TransferFunction, frequency_response
@@ -168,7 +169,8 @@ class GroundMotion:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Plot:
         """The ground's rotation rate (or, with ``quantity="acceleration"``, acceleration)
         about each axis against time (:func:`seislvl.plotting.plot_motion`).
 

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import FIG24_AZIMUTH_DEG, FIG24_FOOT_SPREAD_DEG, SURFACE_WAVE_SPEED_M_S
 from seislvl.dsp import fft_apply
 from seislvl.errors import ConfigError
@@ -173,9 +174,10 @@ class HP3Record:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
         """The vertical displacement of the three feet against time
-        (:func:`seislvl.plotting.plot_time_series`); returns the Axes."""
+        (:func:`seislvl.plotting.plot_time_series`); returns the Plot."""
         from seislvl.plotting import plot_time_series
 
         return plot_time_series(
@@ -208,31 +210,66 @@ def hp3_wavefield(
     seed: int | None = 0,
     amplitude_m: float = 1e-9,
 ) -> HP3Record:
-    """Rayleigh waves from a hammering mole, at the three feet (see the module docstring).
+    """Simulate Rayleigh waves from the hammering HP3 mole at the three feet (Sect. 5.2).
 
     Parameters
     ----------
-    distance_m, azimuth_deg
-        Source position from the LVL centre (azimuth from +X, anticlockwise) [m, deg];
-        default the Fig. 24 geometry (:func:`fig24_distance_m`, :data:`FIG24_AZIMUTH_DEG`).
-    phase_velocity
-        Constant [m/s] or a function ``c(f_hz)`` for a dispersive wave.
-    q
+    distance_m : float or None, optional
+        Source distance from the LVL centre [m]; default the Fig. 24 geometry
+        (:func:`fig24_distance_m`, 1.128 m for the 0.125 m leg circle).
+    azimuth_deg : float, default 180.0
+        Source azimuth from +X, anticlockwise [deg] (:data:`FIG24_AZIMUTH_DEG`).
+    phase_velocity : float or callable, default 150.0
+        Constant [m/s] or a function ``c(f_hz)`` [m/s] for a dispersive wave.
+    q : float, default inf
         Attenuation quality factor of the surface waves (inf: none).
-    radial_ratio
+    radial_ratio : float, default 0.68
         Horizontal/vertical amplitude ratio (Rayleigh ellipticity).
-    peak_hz, strokes, interval_s
-        Ricker pulses of peak frequency ``peak_hz`` every ``interval_s`` seconds, with a small
-        random jitter of the stroke times (the hammering is not synchronised with sampling).
-    fs_hz
-        Sampling rate.
-    amplitude_m
+    peak_hz : float, default 25.0
+        Peak frequency of the Ricker pulse of a stroke [Hz].
+    strokes : int, default 3
+        Number of hammer strokes.
+    interval_s : float, default 3.0
+        Time between strokes [s], with a small random jitter of the stroke times (the
+        hammering is not synchronised with sampling).
+    fs_hz : float, default 500.0
+        Sampling rate [Hz] (the SEIS acquisition before decimation).
+    leg_circle_radius_m : float, default 0.125
+        Radius of the circle of the feet [m] (the configuration's ``leg_circle_radius_m``).
+    seed : int or None, default 0
+        Seed of the stroke-time jitter.
+    amplitude_m : float, default 1e-9
         Vertical displacement amplitude at 1 m [m].
+
+    Returns
+    -------
+    HP3Record
+        Ground displacement (3 feet, x/y/z, n samples) [m] in the LVL frame, the feet and
+        source positions [m] and the phase velocity; ``strokes * interval_s + 1`` s long.
 
     Raises
     ------
     ConfigError
-        For a source inside the tripod or non-positive parameters.
+        For a source inside the tripod, non-finite positions, or non-positive rates, stroke
+        counts, intervals, frequencies, Q, amplitudes or phase velocity.
+
+    Notes
+    -----
+    A stand-in for the Kedar et al. (2017) simulations of Sect. 5.2 (module docstring):
+    cylindrical spreading ``1/sqrt(r)``, attenuation ``exp(-pi f r / (Q c))`` and the
+    geometry of Fig. 24, whose waves the feet sample for the rotation of Eq. 21.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> from seislvl.rotation import hp3_wavefield
+    >>> record = hp3_wavefield()  # Fig. 24: HP3 opposite foot 1, 150 m/s
+    >>> record.displacement.shape, record.fs_hz
+    ((3, 3, 5000), 500.0)
     """
     feet = leg_axis_xy(leg_circle_radius_m)
     if distance_m is None:

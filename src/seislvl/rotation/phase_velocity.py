@@ -16,6 +16,7 @@ import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 
@@ -144,9 +145,10 @@ class PhaseVelocityFit:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
         """Fig. 23 (lower): the band-passed rotation rate and vertical acceleration / c
-        (:func:`seislvl.plotting.plot_rotation_fit`); returns the Axes.
+        (:func:`seislvl.plotting.plot_rotation_fit`); returns the Plot.
 
         Raises
         ------

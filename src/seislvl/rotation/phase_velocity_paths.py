@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 from seislvl.frequency import SensorLayout
@@ -135,9 +136,10 @@ class PhaseVelocities:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None) -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
         """Fig. 23 (lower) for the feet's fit, or the six sensors' fit without feet
-        (:meth:`seislvl.rotation.phase_velocity.PhaseVelocityFit.plot`); returns the Axes."""
+        (:meth:`seislvl.rotation.phase_velocity.PhaseVelocityFit.plot`); returns the Plot."""
         return (self.feet if self.feet is not None else self.sensors).plot(ax=ax)
 
 

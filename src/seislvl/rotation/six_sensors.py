@@ -22,6 +22,7 @@ import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from seislvl.canvas import Plot, returns_plot
 from seislvl.dsp import fft_apply, integrate
 from seislvl.errors import ConfigError, DataError
 from seislvl.frequency import SensorLayout, default_layout, sensor_response, transfer_matrix
@@ -104,7 +105,8 @@ class LVLMotion:
     def __str__(self) -> str:
         return self.format_text()
 
-    def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Any:
+    @returns_plot
+    def plot(self, ax: Any = None, *, quantity: str = "rotation_rate") -> Plot:
         """The rotation rate (or, with ``quantity="acceleration"``, the acceleration) about
         each axis against time (:func:`seislvl.plotting.plot_motion`).
 
