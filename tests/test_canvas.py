@@ -93,7 +93,7 @@ def test_every_plot_returns_one_kind_of_object_with_or_without_ax(fig13):
     given = eigenmodes(fig13).plot(ax=ax)
     assert isinstance(given, Plot) and given.ax is ax and given.figure is fig
     rec = synthetic_lab_record(fig13, hours=0.05, seed=3)
-    tf, _ = relative_transfer(rec.test, rec.reference, segment_s=10.0)
+    tf = relative_transfer(rec.test, rec.reference, segment_s=10.0)
     alone, on_ax = tf.plot(), tf.plot(ax)
     assert isinstance(alone, Plot) and len(alone.axes) == 3
     assert isinstance(on_ax, Plot) and on_ax.axes == (ax,) and on_ax.figure is fig

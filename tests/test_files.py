@@ -29,7 +29,8 @@ def test_long_records_read_window_by_window(tmp_path):
     c = get_preset("fig13").config
     test, ref = write_lab_record(c, tmp_path, hours=0.5, rotate_deg=12, seed=5)
     w = relative_transfer_from_files(str(test), str(ref), window_s=300)
-    mem, angle = relative_transfer(obspy.read(str(test)), obspy.read(str(ref)))
+    mem = relative_transfer(obspy.read(str(test)), obspy.read(str(ref)))
+    angle = mem.rotation_deg
     a, b = pick_from_transfer(w.transfer), pick_from_transfer(mem)
     assert w.angle_deg == pytest.approx(angle, abs=0.01) == pytest.approx(12.0, abs=0.05)
     assert np.all(np.abs(a.freq_hz - b.freq_hz) < a.uncertainty_hz)

@@ -371,7 +371,8 @@ def _calibration():
 def _record_picks(name, seed, rotate_deg):
     """Transfer picks of one synthetic hour and the error of the rotation found [deg]."""
     rec = synthetic_lab_record(get_preset(name).config, hours=1, rotate_deg=rotate_deg, seed=seed)
-    tf, angle = relative_transfer(rec.test, rec.reference)
+    tf = relative_transfer(rec.test, rec.reference)
+    angle = tf.rotation_deg
     return pick_from_transfer(tf).freq_hz, angle - rotate_deg
 
 

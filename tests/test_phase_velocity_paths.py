@@ -72,7 +72,7 @@ def test_follows_the_result_protocol(from_hp3):
     text = pv.format_text()
     assert text.startswith("band 10-20 Hz: phase velocity from the feet")
     assert f"{pv.sensors.c_m_s:.1f}" in text and "ground motion from the platform" in text
-    ax = pv.plot()  # the feet's fit (Fig. 23).ax
+    ax = pv.plot().ax  # the feet's fit (Fig. 23)
     assert "10-20 Hz" in ax.get_title()
     plt.close(ax.figure)
 

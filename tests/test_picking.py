@@ -40,7 +40,8 @@ def test_end_to_end_recovers_model_frequencies_rotation_and_psd_picks(which, req
     PSD-only picks (no reference) within the paper's largest PSD-transfer deviation of the
     transfer-function picks (0.3 Hz, Sect. 3.4, Fig. 8)."""
     rec = request.getfixturevalue(which)
-    tf, angle = relative_transfer(rec.test, rec.reference)
+    tf = relative_transfer(rec.test, rec.reference)
+    angle = tf.rotation_deg
     picks = pick_from_transfer(tf)
     model = eigenmodes(rec.config).horizontal_frequencies_hz
     assert picks.freq_hz == pytest.approx(model, abs=0.3)
@@ -55,7 +56,7 @@ def test_end_to_end_recovers_model_frequencies_rotation_and_psd_picks(which, req
 def test_directions_of_a_split_pair(hour14):
     """Fig. 14's tilted configuration: modes not along X and Y; the picked azimuths match the
     model's within a few degrees (in the reference frame, after alignment)."""
-    tf, _ = relative_transfer(hour14.test, hour14.reference)
+    tf = relative_transfer(hour14.test, hour14.reference)
     picks = pick_from_transfer(tf)
     m = eigenmodes(hour14.config)
     model_dir = m.direction_deg[list(m.horizontal_pair())]
@@ -66,7 +67,7 @@ def test_directions_of_a_split_pair(hour14):
 def test_found_frequencies_feed_the_inversion(hour13):
     """The picks of the Fig. 13 hour, inverted, give a trade-off curve on which the preset's
     own ground parameters lie (within the 95 % region)."""
-    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    tf = relative_transfer(hour13.test, hour13.reference)
     picks = pick_from_transfer(tf)
     c = hour13.config
     r = monte_carlo(c, picks.freq_hz, draws=60_000, seed=0, progress=False)
@@ -76,7 +77,7 @@ def test_found_frequencies_feed_the_inversion(hour13):
 def test_picks_carry_their_quality(hour13):
     """Good picks: prominent, narrow, away from the edges, coherent; a band cut just above
     the first resonance flags the second pick at the band edge."""
-    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    tf = relative_transfer(hour13.test, hour13.reference)
     p = pick_from_transfer(tf)
     assert not p.flagged and p.flag_text() == ""
     assert np.all(p.prominence > 5) and np.all(p.coherence > 0.9)
@@ -99,7 +100,7 @@ def test_records_without_a_resonance_say_so(quarter13):
     p = pick_from_psd(white)
     assert not p.reliable and p.statement().startswith("no reliable resonance")
     assert p.to_dict()["reliable"] is False
-    swapped = pick_from_transfer(relative_transfer(quarter13.reference, quarter13.test)[0])
+    swapped = pick_from_transfer(relative_transfer(quarter13.reference, quarter13.test))
     assert not swapped.reliable and swapped.statement().startswith("no reliable resonance")
     with pytest.raises(DataError, match="identical to the test record"):
         relative_transfer(quarter13.test, quarter13.test.copy())
@@ -117,7 +118,7 @@ def test_stated_uncertainty_covers_the_model(name):
     z = []
     for seed in range(8):
         rec = synthetic_lab_record(c, hours=0.25, seed=seed, rotate_deg=10)
-        p = pick_from_transfer(relative_transfer(rec.test, rec.reference)[0])
+        p = pick_from_transfer(relative_transfer(rec.test, rec.reference))
         assert p.reliable and "sub-windows" in p.uncertainty_note
         z.append((p.freq_hz - model) / p.uncertainty_hz)
     z = np.abs(np.array(z))
@@ -130,7 +131,7 @@ def test_picks_text_json_curves_and_plot(hour13):
     them."""
     import matplotlib.pyplot as plt
 
-    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    tf = relative_transfer(hour13.test, hour13.reference)
     p = pick_from_transfer(tf)
     assert json.loads(json.dumps(p.to_dict()))["freq_hz"] == pytest.approx(p.freq_hz.tolist())
     text = str(p)

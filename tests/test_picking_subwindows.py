@@ -27,7 +27,7 @@ from seislvl.records import (
 @pytest.fixture(scope="module")
 def tf13():
     rec = synthetic_lab_record(get_preset("fig13").config, hours=0.5, rotate_deg=10.0, seed=4)
-    tf, _ = relative_transfer(rec.test, rec.reference)
+    tf = relative_transfer(rec.test, rec.reference)
     assert len(tf.parts) == 4
     return tf, rec
 

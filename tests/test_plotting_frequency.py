@@ -39,13 +39,13 @@ def test_plot_transfer_gain_with_measured_and_condition(fig13, tmp_path):
 def test_load_measured_gain_errors(tmp_path):
     import pytest
 
-    from seislvl.errors import ConfigError
+    from seislvl.errors import DataError
     from seislvl.frequency import load_measured_gain
 
     bad = tmp_path / "bad.csv"
     bad.write_text("1,2,3\n")
-    with pytest.raises(ConfigError):
+    with pytest.raises(DataError):
         load_measured_gain(str(bad))
     bad.write_text("0,1\n1,2\n")
-    with pytest.raises(ConfigError, match="frequencies"):
+    with pytest.raises(DataError, match="frequencies"):
         load_measured_gain(str(bad))

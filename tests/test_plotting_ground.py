@@ -11,7 +11,7 @@ from seislvl.plotting import plot_trade_off
 
 
 def _result(kh, cg, chi2):
-    return SimpleNamespace(kh_g=kh, c_g=cg, chi2=chi2, trade_off=None)
+    return SimpleNamespace(kh_g=kh, c_g=cg, chi2=chi2, trade_off=None, keep_chi2=50.0)
 
 
 def test_plot_trade_off_draws_the_kept_draws_with_published_fits():

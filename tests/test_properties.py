@@ -98,8 +98,9 @@ def test_random_invalid_leg_length_raises_config_error(length):
 def test_random_invalid_mass_raises_config_error(mass):
     try:
         LVLConfig(total_mass_kg=mass)
-    except ConfigError as exc:
-        assert exc.field == "total_mass_kg"
+    except ConfigError as exc:  # positive but lighter than the legs: both fields named
+        legs = math.isfinite(mass) and mass > 0
+        assert exc.field == ("total_mass_kg/leg_masses_kg" if legs else "total_mass_kg")
     else:
         raise AssertionError("no ConfigError")
 

@@ -56,7 +56,8 @@ def record():
 
 @pytest.fixture(scope="module")
 def analysis(record):
-    tf, angle = relative_transfer(record.test, record.reference)
+    tf = relative_transfer(record.test, record.reference)
+    angle = tf.rotation_deg
     return {
         "tf": tf,
         "angle": angle,
@@ -243,7 +244,7 @@ def test_stated_uncertainty_covers_independent_records():
     z = []
     for seed in range(8):
         rec = two_mode_record(duration_s=900.0, seed=seed)
-        p = pick_from_transfer(relative_transfer(rec.test, rec.reference)[0])
+        p = pick_from_transfer(relative_transfer(rec.test, rec.reference))
         assert p.reliable and "sub-windows" in p.uncertainty_note
         truth = np.array([transmissibility_peak_hz(fn, rec.q) for fn in rec.f_hz])
         z.append((p.freq_hz - truth) / p.uncertainty_hz)

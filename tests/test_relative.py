@@ -8,7 +8,12 @@ import numpy as np
 import pytest
 
 from seislvl.model import get_preset
-from seislvl.records import pick_from_transfer, relative_transfer, synthetic_lab_record
+from seislvl.records import (
+    RelativeTransfer,
+    pick_from_transfer,
+    relative_transfer,
+    synthetic_lab_record,
+)
 
 
 @pytest.fixture(scope="module")
@@ -17,7 +22,7 @@ def hour13():
 
 
 def test_h1_h2_and_psd_ratio_agree_where_coherent(hour13):
-    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    tf = relative_transfer(hour13.test, hour13.reference)
     band = (tf.freq_hz > 2) & (tf.freq_hz < 30)
     h1 = np.abs(tf.h1[0, 0, band])
     assert np.abs(tf.h2[0, 0, band]) == pytest.approx(h1, rel=0.05)
@@ -25,7 +30,7 @@ def test_h1_h2_and_psd_ratio_agree_where_coherent(hour13):
 
 
 def test_relative_transfer_json_text_and_plots(hour13):
-    tf, _ = relative_transfer(hour13.test, hour13.reference)
+    tf = relative_transfer(hour13.test, hour13.reference)
     d = json.loads(json.dumps(tf.to_dict()))
     assert len(d["freq_hz"]) == tf.freq_hz.size
     assert np.array(d["h1_gain"]).shape == tf.h1.shape and d["n_parts"] == len(tf.parts) == 4
@@ -45,10 +50,26 @@ def test_alignment_is_the_synthetic_rotation_in_the_frames_convention(hour13):
     """The synthetic test sensor is turned by +12 degrees with seislvl.frames; the angle
     found has the same sign, and without alignment the cross-coupling of the horizontals
     below the resonances is large."""
-    tf, angle = relative_transfer(hour13.test, hour13.reference)
-    raw, zero = relative_transfer(hour13.test, hour13.reference, align=False)
+    tf = relative_transfer(hour13.test, hour13.reference)
+    angle = tf.rotation_deg
+    raw = relative_transfer(hour13.test, hour13.reference, align=False)
+    zero = raw.rotation_deg
     # README (Checks): one synthetic hour finds the rotation "to 0.004 degree"
     assert zero == 0.0 and angle == pytest.approx(12.0, abs=0.004)
     low = (tf.freq_hz > 2) & (tf.freq_hz < 15)
     assert np.abs(tf.h1[0, 1, low]).max() < 0.02
     assert np.median(np.abs(raw.h1[0, 1, low])) == pytest.approx(np.sin(np.radians(12)), rel=0.05)
+
+
+def test_relative_transfer_is_one_result_and_the_old_unpacking_warns(hour13):
+    """One result type: the transfer function carries the rotation applied to the test
+    sensor (also in its JSON); ``tf, angle = relative_transfer(...)`` still unpacks for one
+    release, with a warning."""
+    from seislvl.errors import SeislvlDeprecationWarning
+
+    tf = relative_transfer(hour13.test, hour13.reference)
+    assert isinstance(tf, RelativeTransfer) and tf.to_dict()["rotation_deg"] == tf.rotation_deg
+    assert relative_transfer(hour13.test, hour13.reference, align=False).rotation_deg == 0.0
+    with pytest.warns(SeislvlDeprecationWarning, match="rotation_deg"):
+        old, angle = tf
+    assert old is tf and angle == tf.rotation_deg

@@ -36,15 +36,15 @@ def test_picks_do_not_depend_on_the_amplitude_scale(quarter13):
     """Records scaled by 1e-200 or 1e200 give the same picks (the spectra are computed on
     data brought to unit scale by an exact power of two) instead of band-edge or SVD
     failures."""
-    ref = pick_from_transfer(relative_transfer(quarter13.test, quarter13.reference)[0])
+    ref = pick_from_transfer(relative_transfer(quarter13.test, quarter13.reference))
     psd = pick_from_psd(quarter13.test)
     for factor in (1e-200, 1e200):
-        tf, _ = relative_transfer(_scaled(quarter13.test, factor), quarter13.reference)
+        tf = relative_transfer(_scaled(quarter13.test, factor), quarter13.reference)
         assert pick_from_transfer(tf).freq_hz == pytest.approx(ref.freq_hz, abs=1e-9)
         assert pick_from_psd(_scaled(quarter13.test, factor)).freq_hz == pytest.approx(
             psd.freq_hz, abs=1e-9
         )
-    tf, _ = relative_transfer(_scaled(quarter13.test, 1e-200), quarter13.reference)
+    tf = relative_transfer(_scaled(quarter13.test, 1e-200), quarter13.reference)
     assert np.abs(tf.h1).max() < 1e-150  # the gain keeps its scale
 
 

@@ -30,7 +30,7 @@ def test_mars_like_100_sps_and_miniseed_round_trip(tmp_path):
     test_path, ref_path = rec.write(tmp_path)
     test, ref = obspy.read(str(test_path)), obspy.read(str(ref_path))
     assert test[0].stats.channel == "HH1" and test[0].stats.sampling_rate == 100.0
-    tf, _ = relative_transfer(test, ref)
+    tf = relative_transfer(test, ref)
     picks = pick_from_transfer(tf, band_hz=(20.0, 49.0))
     assert picks.freq_hz == pytest.approx(eigenmodes(c).horizontal_frequencies_hz, abs=0.3)
     with pytest.raises(ConfigError):

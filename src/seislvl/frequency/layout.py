@@ -43,6 +43,14 @@ from numpy.typing import NDArray
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
+from seislvl.frequency.sensor_axes import (
+    MARS_GRAVITY_M_S2,
+    VBB_ARM_M,
+    VBB_INERTIA_KG_M2,
+    VBB_MASS_KG,
+    axis_from_azimuth_dip,
+    vbb_inertia_ratio,
+)
 from seislvl.model import LEG_AZIMUTHS_DEG
 
 if TYPE_CHECKING:
@@ -65,43 +73,7 @@ __all__ = [
     "with_channel_orientation",
 ]
 
-#: Mars surface gravity [m/s^2].
-MARS_GRAVITY_M_S2 = 3.721
-#: VBB pendulum inertia about the pivot, arm and mobile mass (Appendix) [kg m^2, m, kg].
-VBB_INERTIA_KG_M2 = 2.56e-4
-VBB_ARM_M = 0.0256
-VBB_MASS_KG = 0.19
 _UP = np.array([0.0, 0.0, 1.0])
-
-
-def vbb_inertia_ratio(
-    inertia_kg_m2: float = VBB_INERTIA_KG_M2, arm_m: float = VBB_ARM_M, mass_kg: float = VBB_MASS_KG
-) -> float:
-    """``(J - m D^2) / (m D^2)`` of Eq. 31 (about 1.06 for the VBBs)."""
-    md2 = mass_kg * arm_m**2
-    return (inertia_kg_m2 - md2) / md2
-
-
-def axis_from_azimuth_dip(
-    azimuth_deg: float, dip_deg: float, *, x_azimuth_deg: float = 0.0
-) -> NDArray[np.float64]:
-    """Unit vector in the LVL frame from a SEED azimuth and dip.
-
-    Parameters
-    ----------
-    azimuth_deg
-        Clockwise from north [deg] (SEED).
-    dip_deg
-        Positive downwards [deg] (SEED); the VBBs have about -30 (axes pointing up).
-    x_azimuth_deg
-        Geographic azimuth of the LVL's +X axis (the LVL frame is right-handed with Z up, so
-        +Y is 90 degrees anticlockwise of +X seen from the top).
-    """
-    d = math.radians(dip_deg)
-    # the axis at azimuth +X with the dip, turned anticlockwise by x_azimuth - azimuth
-    return rotation_about_vertical(x_azimuth_deg - azimuth_deg) @ np.array(
-        [math.cos(d), 0.0, -math.sin(d)]
-    )
 
 
 @dataclass(frozen=True)
@@ -258,10 +230,27 @@ class SensorLayout:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON- and TOML-ready view (:func:`seislvl.frequency.layout_to_dict`)."""
-        from seislvl.frequency.layout_files import layout_to_dict
-
-        return layout_to_dict(self)
+        """Plain data for JSON and TOML: every field of every sensor (``arm_direction``
+        written out); :func:`seislvl.frequency.layout_from_dict` reads it back."""
+        sensors = []
+        for s in self.sensors:
+            d = {
+                "name": s.name,
+                "position_m": list(s.position_m),
+                "axis": list(s.axis),
+                "inertia_ratio": s.inertia_ratio,
+                "arm_m": s.arm_m,
+                "gain": s.gain,
+                "source": s.source,
+            }
+            if s.is_pendulum:
+                d["arm_direction"] = s.arm.tolist()
+            sensors.append(d)
+        return {
+            "gravity_m_s2": self.gravity_m_s2,
+            "rotation_sensitivity": self.rotation_sensitivity,
+            "sensor": sensors,
+        }
 
     def format_text(self) -> str:
         """One line per sensor (position [mm] from the CoG, axis, pendulum arm, source) and

@@ -34,26 +34,8 @@ _SENSOR_FIELDS = (
 
 
 def layout_to_dict(layout: SensorLayout) -> dict[str, Any]:
-    """Plain data for TOML: every field of every sensor (``arm_direction`` written out)."""
-    sensors = []
-    for s in layout.sensors:
-        d = {
-            "name": s.name,
-            "position_m": list(s.position_m),
-            "axis": list(s.axis),
-            "inertia_ratio": s.inertia_ratio,
-            "arm_m": s.arm_m,
-            "gain": s.gain,
-            "source": s.source,
-        }
-        if s.is_pendulum:
-            d["arm_direction"] = s.arm.tolist()
-        sensors.append(d)
-    return {
-        "gravity_m_s2": layout.gravity_m_s2,
-        "rotation_sensitivity": layout.rotation_sensitivity,
-        "sensor": sensors,
-    }
+    """Plain data for TOML: :meth:`SensorLayout.to_dict`."""
+    return layout.to_dict()
 
 
 def _typed(where: str, value: Any, kind: type | tuple[type, ...], allowed: str) -> Any:

@@ -79,7 +79,22 @@ class Priors:
 
 
 def chi2(model_hz: NDArray, data_hz: Sequence[float], sigma_hz: float) -> NDArray:
-    """Eq. 18 summed over both horizontal frequencies (both sides sorted), (N,)."""
+    """Eq. 18 summed over both horizontal frequencies (both sides sorted), (N,).
+
+    Parameters
+    ----------
+    model_hz : ndarray of float
+        (N, 2) model frequencies [Hz].
+    data_hz : sequence of float
+        The two measured frequencies [Hz].
+    sigma_hz : float
+        Their uncertainty [Hz] (0.3 Hz, Sect. 3.4).
+
+    Returns
+    -------
+    ndarray of float
+        (N,) chi2 of each model pair.
+    """
     d = np.sort(np.asarray(data_hz, dtype=float))
     return (((np.sort(model_hz, axis=-1) - d) / sigma_hz) ** 2).sum(axis=-1)
 
@@ -90,6 +105,20 @@ def direction_chi2(model_deg: NDArray, data_deg: Sequence[float], sigma_deg: flo
     A model pair without directions (NaN: a degenerate pair, any two perpendicular axes are
     its modes) is given the perpendicular pair of axes nearest to the data: with
     ``e = data_1 - (data_2 - 90)`` folded into [-90, 90), chi2 ``= e^2 / (2 sigma^2)``.
+
+    Parameters
+    ----------
+    model_deg : ndarray of float
+        (N, 2) model azimuths [deg] (NaN for a degenerate pair).
+    data_deg : sequence of float
+        The two measured azimuths [deg], in the order of the frequencies.
+    sigma_deg : float
+        Their uncertainty [deg].
+
+    Returns
+    -------
+    ndarray of float
+        (N,) chi2 of each model pair.
     """
     model = np.asarray(model_deg, dtype=float)
     data = np.asarray(data_deg, dtype=float)
@@ -181,6 +210,20 @@ class TradeOff:
 
 def fit_trade_off(kh_g: NDArray, c_g: NDArray, weights: NDArray | None = None) -> TradeOff:
     """Least-squares fit of ``A x + B y = 1`` with ``x = 1/kh_g``, ``y = 1/C_g`` (Eq. 19).
+
+    Parameters
+    ----------
+    kh_g : ndarray of float
+        (n,) horizontal ground stiffnesses of the solutions [N/m].
+    c_g : ndarray of float
+        (n,) their ground torques [N m/rad].
+    weights : ndarray of float, optional
+        (n,) least-squares weights (e.g. the likelihoods ``exp(-chi2/2)``); default equal.
+
+    Returns
+    -------
+    TradeOff
+        ``A`` [N/m] and ``B`` [N m/rad] with their standard errors.
 
     Raises
     ------

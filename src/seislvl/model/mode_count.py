@@ -103,6 +103,21 @@ def mode_count_range(
     grid locates the first interval where the count holds; its ends are refined by bisection
     to 0.1 % of the value.
 
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration; only ``parameter`` changes.
+    parameter : str, default "kv_g"
+        One of :data:`seislvl.model.sweeps.SWEEP_PARAMETERS`.
+    freq_hz : float, default 50.0
+        The frequency the modes are counted below [Hz].
+    count : int, default 2
+        The number of modes wanted below ``freq_hz``.
+    lo, hi : float
+        Range of the grid, in the parameter's unit (default 1e4-1e12).
+    n : int, default 81
+        Points of the logarithmic grid.
+
     Returns
     -------
     ModeCountRange

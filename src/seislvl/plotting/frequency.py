@@ -34,12 +34,21 @@ def plot_transfer_gain(
         A :class:`seislvl.frequency.transfer.TransferFunction`.
     pairs
         ``(output name, input name)`` to draw, e.g. ``[("platform x", "ground x")]``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
     measured
         Optional measured curves keyed by output name: ``(freq_hz, gain)``, drawn in blue
         beneath the model (red), as in the paper.
     offset_decades
         Shift each successive curve down by this many decades (the paper separates the x and
         y curves this way); 0 draws them on top of each other.
+    title : str, optional
+        Title of the axes.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = new_axes(ax)
     for k, (out, inp) in enumerate(pairs):
@@ -66,7 +75,24 @@ def plot_transfer_gain(
 def plot_condition_number(
     freq_hz: np.ndarray, cond: np.ndarray, *, ax: Axes | None = None, label: str | None = None
 ) -> Axes:
-    """Condition number of the 6 x 6 transfer matrix against frequency."""
+    """Condition number of the 6 x 6 transfer matrix against frequency.
+
+    Parameters
+    ----------
+    freq_hz : ndarray of float
+        (n,) frequencies [Hz].
+    cond : ndarray of float
+        (n,) condition numbers (:func:`seislvl.frequency.condition_number`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+    label : str, optional
+        Legend label of the curve.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = new_axes(ax)
     ax.loglog(freq_hz, cond, label=label)
     ax.set_xlabel("frequency [Hz]")

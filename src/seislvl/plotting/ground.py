@@ -28,8 +28,17 @@ def plot_trade_off(
     ----------
     result
         A :class:`seislvl.ground.MonteCarloResult` (shared parameters).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
     published
         ``{label: (kh_g, C_g)}`` drawn as stars.
+    max_points : int, default 20000
+        Most kept draws drawn: those of lowest chi2.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = new_axes(ax, (6.0, 4.5))
     kh, cg, c2 = np.asarray(result.kh_g), np.asarray(result.c_g), np.asarray(result.chi2)

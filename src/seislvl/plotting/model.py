@@ -44,6 +44,20 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
     """Frequencies of all modes against mode number (Figs. 10 and 11a).
 
     Zero-frequency modes are drawn at the bottom of the log axis as open markers.
+
+    Parameters
+    ----------
+    modes : Modes
+        From :func:`seislvl.eigenmodes`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+    title : str, optional
+        Title of the axes.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = new_axes(ax)
     f = modes.frequencies_hz
@@ -85,6 +99,22 @@ def plot_mode_shape(config: LVLConfig, modes: Modes, index: int, *, ax: Axes | N
     """Top view of one mode: horizontal motion of the platform and leg centres (Fig. 11b-c).
 
     Arrows start at each body's centre of gravity; lengths are scaled to the plot.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration the modes are of (body positions).
+    modes : Modes
+        From :func:`seislvl.eigenmodes`.
+    index : int
+        The mode, 0-based in ``modes``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = new_axes(ax, (5.0, 5.0))
     b = lvl_bodies(config)
@@ -133,6 +163,8 @@ def plot_sweep(
     ----------
     result
         A :class:`seislvl.model.sweeps.Sweep`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
     all_modes_below_hz
         Also draw, faintly, every other mode below this frequency (None: none).
     measured_hz

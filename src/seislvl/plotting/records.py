@@ -23,7 +23,22 @@ def plot_relative_transfer(
     tf: object, picks: object | None = None, *, fig: Figure | None = None
 ) -> Figure:
     """Gain, phase and coherence of a measured reference -> test transfer function
-    (:class:`seislvl.records.RelativeTransfer`), with the resonance picks."""
+    (:class:`seislvl.records.RelativeTransfer`), with the resonance picks.
+
+    Parameters
+    ----------
+    tf : RelativeTransfer
+        The measured transfer function (:func:`seislvl.records.relative_transfer`).
+    picks : ResonancePicks, optional
+        Picks drawn as vertical lines.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (a new one when ``None``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     if fig is None:
         fig = new_figure((7, 7))
     ax_g, ax_p, ax_c = fig.subplots(3, 1, sharex=True)
@@ -61,11 +76,24 @@ def plot_horizontal_psd(
 
     Parameters
     ----------
+    test : obspy.Stream
+        The test sensor's record (components 1/E, 2/N, Z).
+    picks : ResonancePicks, optional
+        Picks drawn as vertical lines.
+    segment_s : float, default 20.0
+        Welch segment [s].
     units
         Units of the samples (``"counts"``, ``"m/s"``): the axis reads ``units^2/Hz``.
     predicted_hz
         The model's horizontal resonances: drawn as dashed lines when below the Nyquist
         frequency, else named in a note as out of this record's band (Sect. 6).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     import scipy.signal
 

@@ -45,6 +45,24 @@ def plot_motion(
     :class:`seislvl.rotation.GroundMotion` (anything with ``fs_hz`` and those two (3, n)
     records).  ``prefix`` starts the axis label (``"ground "``).
 
+    Parameters
+    ----------
+    motion : LVLMotion or GroundMotion
+        The recovered motion.
+    quantity : {"rotation_rate", "acceleration"}, default "rotation_rate"
+        What is drawn ([rad/s] or [m/s^2]).
+    title : str
+        Title of the axes.
+    prefix : str, default ""
+        Start of the axis label.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
     Raises
     ------
     ConfigError
@@ -74,7 +92,28 @@ def plot_time_series(
 ) -> Axes:
     """Records against time, one line per row of ``traces`` ((k, n) or (n,)), sampled at
     ``fs_hz`` [Hz] from t = 0: the feet's ground motion, the rotation rates from the feet,
-    from the six sensors or of the ground."""
+    from the six sensors or of the ground.
+
+    Parameters
+    ----------
+    traces : ndarray of float
+        (k, n) or (n,) records.
+    fs_hz : float
+        Their sampling rate [Hz].
+    labels : sequence of str, optional
+        Legend label of each row.
+    ylabel : str, default ""
+        Label of the vertical axis (with the unit).
+    title : str, optional
+        Title of the axes.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = new_axes(ax, (7, 3.5))
     y = np.atleast_2d(np.asarray(traces, dtype=float))
     t = np.arange(y.shape[-1]) / fs_hz
@@ -105,6 +144,24 @@ def plot_rotation_fit(
 
     ``fit`` is a :class:`seislvl.rotation.phase_velocity.PhaseVelocityFit`; the records are
     band-passed as it was (its ``band_hz`` and ``order``, 5 by default).
+
+    Parameters
+    ----------
+    rotation_rate : ndarray of float
+        (n,) transverse rotation rate [rad/s].
+    vertical_acceleration : ndarray of float
+        (n,) vertical acceleration [m/s^2].
+    fs_hz : float
+        Their sampling rate [Hz].
+    fit : PhaseVelocityFit
+        The fit of Eq. 20 to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     import scipy.signal
 
@@ -152,6 +209,22 @@ def plot_phase_velocity_histogram(
     ``frame`` is ``"platform"`` (Eq. 20 on the platform motion, as the paper) or
     ``"ground"`` (the LVL's response removed).
 
+    Parameters
+    ----------
+    result : CalibrationResult
+        From :func:`seislvl.rotation.calibration_monte_carlo`.
+    band : tuple of float
+        One of the result's bands [Hz].
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+    frame : {"platform", "ground"}, default "platform"
+        The motion the velocities were fitted on.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
     Raises
     ------
     ConfigError
@@ -190,6 +263,20 @@ def plot_phase_velocity_histograms(
 
     ``frame`` is ``"platform"`` (Eq. 20 on the platform motion, as the paper), ``"ground"``
     (the LVL's response removed) or ``"both"`` (two rows).
+
+    Parameters
+    ----------
+    result : CalibrationResult
+        From :func:`seislvl.rotation.calibration_monte_carlo`.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (a new one when ``None``).
+    frame : {"platform", "ground", "both"}, default "platform"
+        The motion the velocities were fitted on.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
 
     Raises
     ------
@@ -236,7 +323,22 @@ def plot_calibration_traces(
 ) -> Figure:
     """Fig. 25: band-passed vertical acceleration and transverse rotation rate with the
     calibration noise (estimate minus truth) of the kept draws, and the rate computed from the
-    acceleration and the phase velocity without calibration errors."""
+    acceleration and the phase velocity without calibration errors.
+
+    Parameters
+    ----------
+    result : CalibrationResult
+        From :func:`seislvl.rotation.calibration_monte_carlo` (with kept traces).
+    band_hz : tuple of float, default (30.0, 40.0)
+        The band-pass [Hz].
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (a new one when ``None``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     import scipy.signal
 
     if fig is None:

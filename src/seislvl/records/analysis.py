@@ -223,7 +223,8 @@ def analyse_records(
     band = check.band_hz
     transfer, rotation = None, None
     if reference is not None:
-        transfer, rotation = relative_transfer(test, reference, segment_s=segment_s)
+        transfer = relative_transfer(test, reference, segment_s=segment_s)
+        rotation = transfer.rotation_deg
         picks = pick_from_transfer(transfer, band_hz=band)
     else:
         picks = pick_from_psd(test, segment_s=segment_s, band_hz=band)
@@ -379,6 +380,21 @@ def invert_picks(
     Flagged picks (:class:`seislvl.records.ResonancePicks`) and a record whose
     band check failed are not measurements of the LVL resonances: they are refused unless
     ``force``.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration the ground is inverted for (:func:`seislvl.ground.monte_carlo`).
+    analysis : ResonanceAnalysis
+        From :func:`analyse_records` or :func:`analyse_record_files`.
+    draws : int
+        Monte Carlo draws (:data:`~seislvl.defaults.PICK_INVERSION_DRAWS`).
+    force : bool, default False
+        Invert flagged picks, or picks of a record whose band check failed.
+    seed : int, default 0
+        Seed of the draws.
+    progress : bool or None, optional
+        Progress bar; default: on when standard error is a terminal.
 
     Returns
     -------

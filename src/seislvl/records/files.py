@@ -155,6 +155,22 @@ def relative_transfer_from_files(
     (``S_tt -> R S_tt R^T``, ``S_rt -> S_rt R^T``).  A faulty window (a gap, a dead or
     clipped channel, a mismatch) is left out with its reason, and the rest goes on.
 
+    Parameters
+    ----------
+    test_path, reference_path : str
+        MiniSEED (or any ObsPy-readable) files of the test and the reference sensor.
+    window_s : float, default 3600.0
+        Window read at a time [s].
+    segment_s : float, default 20.0
+        Welch segment [s].
+    align : bool, default True
+        Find and undo the test sensor's rotation about the vertical.
+
+    Returns
+    -------
+    WindowedTransfer
+        The whole record's transfer function, the windows' and the rotation [deg].
+
     Raises
     ------
     ConfigError

@@ -74,6 +74,17 @@ def prepare_record(
     ``Stream.rotate("->ZNE", inventory=..., components=("UVW",))`` uses the channels'
     azimuths and dips.  Streams already in Z/N/E (or 1/2/Z) only get the response step.
 
+    Parameters
+    ----------
+    stream : obspy.Stream
+        Raw (counts) or Z/N/E record.
+    inventory : obspy.Inventory, optional
+        Orientations and responses of the channels; needed for U/V/W channels.
+    remove_response : bool, default False
+        Remove the whole instrument response (to m/s) rather than the flat sensitivity.
+    pre_filt_fraction : float, default 0.8
+        Upper end of the cosine pre-filter, as a fraction of the Nyquist frequency.
+
     Returns
     -------
     PreparedRecord

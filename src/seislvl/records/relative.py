@@ -11,6 +11,8 @@
 from __future__ import annotations
 
 import math
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -19,7 +21,7 @@ import scipy.optimize
 from numpy.typing import NDArray
 
 from seislvl.canvas import Plot, returns_plot
-from seislvl.errors import ConfigError, DataError
+from seislvl.errors import ConfigError, DataError, SeislvlDeprecationWarning
 from seislvl.frames import rotation_about_vertical
 from seislvl.records.spectra import (
     MIN_SEGMENTS_TRANSFER,
@@ -66,6 +68,9 @@ class RelativeTransfer:
         The same estimate in up to :data:`~seislvl.records.spectra.SUB_WINDOWS` contiguous
         parts of the record (for the scatter of the picks); empty when the record is too
         short.
+    rotation_deg
+        The angle [deg] by which the test sensor's horizontals were turned onto the
+        reference's before the estimate (:func:`alignment_angle`; 0 without alignment).
     """
 
     freq_hz: NDArray[np.float64]
@@ -75,6 +80,18 @@ class RelativeTransfer:
     coherence: NDArray[np.float64]
     n_segments: int
     parts: tuple[RelativeTransfer, ...] = ()
+    rotation_deg: float = 0.0
+
+    def __iter__(self) -> Iterator[Any]:
+        """``tf, angle = relative_transfer(...)``, the form of the last release: it still
+        unpacks (into the transfer function and :attr:`rotation_deg`), and warns."""
+        warnings.warn(
+            "relative_transfer returns one RelativeTransfer: use tf = relative_transfer(...) "
+            "and tf.rotation_deg",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        return iter((self, self.rotation_deg))
 
     @property
     def phase_deg(self) -> NDArray[np.float64]:
@@ -93,6 +110,7 @@ class RelativeTransfer:
             "coherence": self.coherence.tolist(),
             "n_segments": self.n_segments,
             "n_parts": len(self.parts),
+            "rotation_deg": self.rotation_deg,
         }
 
     def format_text(self) -> str:
@@ -177,7 +195,7 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
 
 def relative_transfer(
     test: Any, reference: Any, *, segment_s: float = 20.0, align: bool = True
-) -> tuple[RelativeTransfer, float]:
+) -> RelativeTransfer:
     """Transfer function of the LVL from a reference on the ground to a test sensor on it.
 
     Parameters
@@ -191,7 +209,8 @@ def relative_transfer(
 
     Returns
     -------
-    (RelativeTransfer, rotation angle [deg] applied to the test sensor's horizontals)
+    RelativeTransfer
+        With the rotation applied to the test sensor's horizontals (``rotation_deg``).
 
     Raises
     ------
@@ -216,7 +235,7 @@ def relative_transfer(
         transfer_from_spectra(cross_spectra(t[:, i:j], r[:, i:j], fs, nperseg), g) for i, j in cuts
     )
     whole = transfer_from_spectra(cross_spectra(t, r, fs, nperseg), g)
-    return replace(whole, parts=parts), angle
+    return replace(whole, parts=parts, rotation_deg=float(angle))
 
 
 def alignment_angle(

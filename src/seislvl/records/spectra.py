@@ -114,6 +114,21 @@ def welch_cross_spectra(
     SciPy's Welch estimate (Hann window, half overlap, mean of the segments), computed over
     chunks of :data:`SEGMENTS_PER_CHUNK` segments and averaged with their counts: the same
     number as one call on the whole record, in memory that does not grow with its length.
+
+    Parameters
+    ----------
+    x, y : ndarray of float
+        (n_x, n) and (n_y, n) records.
+    fs : float
+        Their sampling rate [Hz].
+    nperseg : int
+        Samples per Welch segment.
+
+    Returns
+    -------
+    f, s : ndarray
+        (n_freq,) frequencies [Hz] and the (n_x, n_y, n_freq) cross-spectral densities
+        [units^2/Hz].
     """
     n = x.shape[-1]
     hop = nperseg - nperseg // 2
@@ -187,7 +202,22 @@ class CrossSpectra:
 
 def cross_spectra(t: NDArray, r: NDArray, fs: float, nperseg: int) -> CrossSpectra:
     """The :class:`CrossSpectra` of (3, n) test and reference arrays (Welch segments of
-    ``nperseg`` samples)."""
+    ``nperseg`` samples).
+
+    Parameters
+    ----------
+    t, r : ndarray of float
+        (3, n) test and reference records, components 1, 2, Z.
+    fs : float
+        Their sampling rate [Hz].
+    nperseg : int
+        Samples per Welch segment.
+
+    Returns
+    -------
+    CrossSpectra
+        The test, cross and reference spectral matrices and their segment count.
+    """
     f, s_rr = welch_cross_spectra(r, r, fs, nperseg)
     _, s_rt = welch_cross_spectra(r, t, fs, nperseg)  # (ref, test, f): E[R* T]
     _, s_tt = welch_cross_spectra(t, t, fs, nperseg)

@@ -155,6 +155,16 @@ def rotate_horizontal(data: NDArray, angle_deg: float, *, in_place: bool = False
 
     .. deprecated:: 0.2
         Use :func:`turn_horizontal`; this name goes in the next release.
+
+    Parameters
+    ----------
+    data, angle_deg, in_place
+        As for :func:`turn_horizontal`.
+
+    Returns
+    -------
+    ndarray
+        As :func:`turn_horizontal`.
     """
     warnings.warn(
         "seislvl.records.rotate_horizontal is deprecated: use seislvl.records.turn_horizontal "

@@ -114,7 +114,7 @@ def _pick_window(
         if reference is None:
             p = pick_from_psd(test, segment_s=segment_s, band_hz=band_hz)
         else:
-            tf, _ = relative_transfer(test, reference, segment_s=segment_s)
+            tf = relative_transfer(test, reference, segment_s=segment_s)
             p = pick_from_transfer(tf, band_hz=band_hz)
     except DataError as exc:
         return np.full(2, np.nan), np.full(2, np.nan), str(exc)

@@ -175,33 +175,35 @@ def reproduce(
     sections: Iterable[str] | None = None,
     figure_workers: int = 1,
 ) -> Report:
-    """Regenerate the paper's model results into ``out_dir``.
+    """Regenerate the paper's model results into ``out_dir`` as an HTML report.
 
     Parameters
     ----------
-    out_dir
+    out_dir : str or pathlib.Path, default "seislvl-report"
         Folder for ``index.html``, ``results.json`` and the figures (created if needed).
         The report is built in a temporary sibling folder that replaces ``out_dir`` when
         complete: an error or an interruption leaves the previous report (or nothing).  An
         existing ``out_dir`` must be empty or a previous report.
-    quick
+    quick : bool, default False
         Smaller sizes (:meth:`seislvl.report.results.Settings.for_mode`): coarser sweeps,
         fewer Monte Carlo draws, one synthetic lab hour per preset.  Every Monte Carlo
         result states its uncertainty either way.
-    data
+    data : str or pathlib.Path, optional
         Folder with the real InSight files (:func:`seislvl.data.find_data_dir`: default
         ``SEISLVL_DATA``, then the repository's ``../shared/data/insight``).  The report lists
         which sections ran on real data and which were skipped, and why.
-    sections
+    sections : iterable of str, optional
         Names of the sections to build (:func:`seislvl.report.registry.section_names`), in
         any order (they are built in report order); default all.
-    figure_workers
+    figure_workers : int, default 1
         Helper processes that draw the figures while the sections compute (0: draw them in
         this process).
 
     Returns
     -------
     Report
+        The folder, the content of ``results.json``, the figures written and what each
+        section returned.
 
     Raises
     ------
@@ -210,6 +212,31 @@ def reproduce(
         name is unknown (the message lists the valid names).
     DataError
         If ``out_dir`` is a file, is not writable, or is a folder holding other files.
+
+    Notes
+    -----
+    Sections for Table 1, the validation ladder of Sect. 4.2 (Fig. 10), the modes of Fig. 11,
+    the sweeps of Figs. 12 and 16, the assumptions the paper leaves open, the transfer functions of
+    Figs. 13-15 (Eq. 14) and matrix (Eq. 22), the decimation of Sect. 6, the ground of
+    Eq. 17 and its inversion (Eqs. 18-19, Fig. 21), the lab records (Sect. 3.3), and the
+    rotational seismology of Sect. 5.2 (Eq. 20, Table 3, Figs. 23-26).  Each compares its
+    numbers with the paper's (:mod:`seislvl.report.published`) and says why they differ.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    Table 1 alone, in a fresh folder:
+
+    >>> import pathlib, tempfile
+    >>> from seislvl.report import reproduce
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "report"
+    >>> report = reproduce(out, quick=True, sections=["table1"], figure_workers=0)
+    >>> report.sections, sorted(p.name for p in out.iterdir())
+    (('table1',), ['index.html', 'results.json'])
     """
     chosen = tuple(s.name for s in select_sections(sections))
     data_dir = find_data_dir(data)

@@ -187,6 +187,24 @@ def channel_lvl_response(
 
     ``gravity=False`` (default) leaves out the VBB gravity-tilt term, as the response stage
     does.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration (its ``q`` sets the attenuation).
+    freq_hz : array_like of float
+        Frequencies [Hz].
+    sensor : str
+        Sensor of ``layout`` (e.g. ``"SP1"``, ``"VBB U"``).
+    layout : SensorLayout, optional
+        Sensor layout (default :func:`seislvl.frequency.default_layout`).
+    gravity : bool, default False
+        Keep the VBB gravity-tilt term of Eq. 31.
+
+    Returns
+    -------
+    ndarray of complex
+        (n_freq,) sensor output per ground motion along its axis.
     """
     lay = default_layout() if layout is None else layout
     if not gravity:
@@ -209,6 +227,26 @@ def ground_to_counts(
 
     ``output`` is the ground-motion quantity of ObsPy's evaluation (``"DISP"``, ``"VEL"``,
     ``"ACC"``); the LVL ratio is the same for all three.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration.
+    response : obspy.core.inventory.response.Response
+        The channel's instrument response.
+    freq_hz : array_like of float
+        Frequencies [Hz].
+    sensor : str
+        Sensor of ``layout`` the channel records.
+    layout : SensorLayout, optional
+        Sensor layout (default :func:`seislvl.frequency.default_layout`).
+    output : {"DISP", "VEL", "ACC"}, default "VEL"
+        Ground-motion quantity of the evaluation.
+
+    Returns
+    -------
+    ndarray of complex
+        (n_freq,) counts per unit of ground motion along the sensor's axis.
     """
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
     inst = response.get_evalresp_response_for_frequencies(f, output=output)

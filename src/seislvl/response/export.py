@@ -157,36 +157,66 @@ def lvl_channel_export(
     x_azimuth_deg: float = 0.0,
     band_hz: tuple[float, float] | None = None,
 ) -> LVLExport:
-    """The LVL response stage of a channel (Sect. 5.2, 7): one path for the command line and
-    the library.
+    """Build the LVL response stage of a channel (Sects. 5.2, 6), ready for StationXML.
+
+    One path for the command line and the library.
 
     Parameters
     ----------
-    config
+    config : LVLConfig
         LVL configuration (finite ground stiffnesses).
-    channel
+    channel : ChannelResponse
         From :func:`read_channel_response`.
-    sensor
+    sensor : str, optional
         Sensor of the layout; default from the channel code (:func:`sensor_for_channel`).
-    layout
+    layout : SensorLayout, optional
         Base layout (default :func:`seislvl.frequency.default_layout`).
-    use_orientation
+    use_orientation : bool, default True
         Take the sensor's axis from the channel's azimuth and dip (default).  A file without
         them (a RESP file) keeps the layout's axis, and ``orientation`` says so.
-    x_azimuth_deg
+    x_azimuth_deg : float, default 0.0
         Geographic azimuth of the LVL's +X axis [deg].
-    band_hz
+    band_hz : tuple of float, optional
         Band of the stage [Hz]; default 0.01 Hz to 1.25 times the upper horizontal
         resonance (above it the viscous equivalent of Q drifts from the hysteretic model).
 
     Returns
     -------
     LVLExport
+        The stage (poles and zeros [rad/s], normalisation, gain), first in a copy of the
+        channel's inventory, with the minimal realisation it holds and the band.
 
     Raises
     ------
     ConfigError
-        If the sensor cannot be told from the channel code, or for invalid values.
+        If the sensor cannot be told from the channel code or is not in the layout, for an
+        infinite ground stiffness, or for invalid values.
+    SolverError
+        If the reduction to a minimal realisation leaves singularities that are not in
+        conjugate pairs.
+
+    Notes
+    -----
+    The LVL transfer function of one sensor (Eqs. 14 and 22, with the VBB terms of Eq. 31)
+    as poles and zeros, the hysteretic ``(1 + i/Q)`` replaced by its viscous equivalent at
+    the horizontal resonances; the stage goes before the sensor's own, so that removing the
+    response with it removes the LVL resonances too (Sects. 3.4, 6).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> import obspy
+    >>> from seislvl import preset_config
+    >>> from seislvl.response import ChannelResponse, lvl_channel_export
+    >>> inv = obspy.read_inventory().select(station="FUR", channel="HHN")  # ObsPy's example
+    >>> channel = ChannelResponse("GR.FUR..HHN", inv[0][0][0], inv)
+    >>> export = lvl_channel_export(preset_config("fig13"), channel, sensor="SP2")
+    >>> export.sensor, len(export.stage.poles) > 0
+    ('SP2', True)
     """
     code = channel.seed_id.split(".")[-1]
     if sensor is None:
@@ -408,6 +438,17 @@ def write_lvl_inventory(
     evaluated (:func:`verify_lvl_response`); it replaces ``path`` only when every
     evaluation is within ``gain_tol`` and ``phase_tol_deg`` over the export's band.
 
+    Parameters
+    ----------
+    export : LVLExport
+        From :func:`lvl_channel_export`.
+    path : str or pathlib.Path
+        The StationXML file to write.
+    gain_tol : float, default 0.02
+        Largest relative gain error accepted (2 %).
+    phase_tol_deg : float, default 2.0
+        Largest phase error accepted [deg].
+
     Returns
     -------
     ResponseCheck
@@ -420,6 +461,23 @@ def write_lvl_inventory(
         written).
     DataError
         If ``path`` cannot be written (nothing is written).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, obspy
+    >>> from seislvl import preset_config
+    >>> from seislvl.response import ChannelResponse, lvl_channel_export, write_lvl_inventory
+    >>> inv = obspy.read_inventory().select(station="FUR", channel="HHN")  # ObsPy's example
+    >>> channel = ChannelResponse("GR.FUR..HHN", inv[0][0][0], inv)
+    >>> export = lvl_channel_export(preset_config("fig13"), channel, sensor="SP2")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "GR.FUR.xml"
+    >>> write_lvl_inventory(export, path).ok, path.exists()
+    (True, True)
     """
     from seislvl.io_safe import atomic_path
 

@@ -59,7 +59,22 @@ def zpk_response(
     zeros: ArrayLike, poles: ArrayLike, gain: float, freq_hz: ArrayLike
 ) -> NDArray[np.complex128]:
     """``gain * prod(s - z) / prod(s - p)`` at ``s = 2 pi i f`` (SciPy's ``freqs_zpk``),
-    (n_freq,)."""
+    (n_freq,).
+
+    Parameters
+    ----------
+    zeros, poles : array_like of complex
+        Zeros and poles [rad/s].
+    gain : float
+        The gain ``k``.
+    freq_hz : array_like of float
+        Frequencies [Hz].
+
+    Returns
+    -------
+    ndarray of complex
+        (n_freq,) the response.
+    """
     w = 2 * np.pi * np.atleast_1d(np.asarray(freq_hz, dtype=float))
     z = np.asarray(zeros, dtype=complex)
     p = np.asarray(poles, dtype=complex)
@@ -146,6 +161,17 @@ def lvl_state_space(
     reading (``sensor_row`` (21,) maps the degrees of freedom to it).  The constraints are
     eliminated with their null-space basis, and the hysteretic loss is replaced by dashpots
     ``K_g / (Q w_ref)`` beside the ground springs, which also act on the ground motion.
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration (finite ground stiffnesses).
+    sensor_row : ndarray of float
+        (21,) the sensor's reading per degree of freedom.
+    axis : ndarray of float
+        (3,) unit direction of the rigid ground displacement.
+    w_ref : float
+        Angular frequency where the dashpots match the hysteretic loss [rad/s].
 
     Returns
     -------

@@ -305,6 +305,30 @@ def calibration_monte_carlo(
     paper's) and on the ground's rigid-body motion after removing the LVL's response with
     the nominal ``config`` (:func:`seislvl.rotation.ground_frame.solve_rigid`).
 
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration driven at its feet.
+    record : HP3Record
+        Ground displacement under the feet [m].
+    layout : SensorLayout, optional
+        Nominal sensors (default :func:`seislvl.frequency.default_layout`).
+    draws, seed : int
+        Draws of all errors together (default 200) and their seed.
+    errors : mapping of str to float, optional
+        Standard deviations by name (:data:`CALIBRATION_ERRORS`, Table 3: m, deg, fractions).
+    phase_bands : sequence of tuple of float
+        Bands of the Eq. 20 fits [Hz] (default 10-20 and 30-40 Hz).
+    one_at_a_time_draws : int, default 40
+        Draws of each error alone.
+    min_freq_hz : float
+        Lowest frequency inverted [Hz] (:data:`MIN_INVERSION_FREQ_HZ`).
+
+    Returns
+    -------
+    CalibrationResult
+        The errors of the recovered motion and the phase velocities per band and draw.
+
     Raises
     ------
     ConfigError
@@ -431,6 +455,8 @@ def layout_sensitivity(
 
     Parameters
     ----------
+    config, record
+        As for :func:`calibration_monte_carlo`.
     layouts
         Name -> layout; default :func:`seislvl.frequency.layout_variants` (the default
         layout with one unstated quantity changed at a time).

@@ -132,7 +132,7 @@ def _feet_plane(feet_xy: NDArray) -> NDArray:
 
 
 def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) -> FeetRotation:
-    """Transverse rotation rate by finite differences between the feet (Eq. 21).
+    """Compute the transverse rotation rate by finite differences between the feet (Eq. 21).
 
     ``geometric_correction`` scales each foot's vertical velocity by ``sqrt(r_i / r_0)`` (the
     paper's correction of the 1/sqrt(d) spreading, ``r_0`` the source-centre distance) before
@@ -140,10 +140,46 @@ def rotation_from_feet(record: HP3Record, *, geometric_correction: bool = True) 
     vertical comes from a plane fitted through the feet's horizontal velocities, without that
     correction (Love-type motion; it equals ObsPy's ``array_rotation_strain`` ``ts_w3``).
 
+    Parameters
+    ----------
+    record : HP3Record
+        Ground displacement at the three feet [m] with their positions and the source's
+        (e.g. :func:`~seislvl.rotation.hp3_wavefield`).
+    geometric_correction : bool, default True
+        Correct the vertical velocities for the spreading before the differences.
+
+    Returns
+    -------
+    FeetRotation
+        The rotation rate (3, n) [rad/s], its transverse component (n,) [rad/s] and the
+        mean vertical velocity [m/s] and acceleration [m/s^2] of the feet.
+
     Raises
     ------
     ConfigError
-        If the three feet are collinear.
+        If the three feet are collinear, or the source lies at the LVL centre (no transverse
+        axis).
+
+    Notes
+    -----
+    Eq. 21, ``Omega_eta = dv_z/dx ~ Delta v_z / Delta x``, as the gradient of a plane through
+    the three feet, with the vertical velocity the mean of the feet (Sect. 5.2); for a plane
+    Rayleigh wave the transverse rate is ``a_z / c`` (Eq. 20).
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    The Fig. 24 wavefield at 150 m/s: acceleration over rotation rate is close to 150 m/s.
+
+    >>> from seislvl.rotation import hp3_wavefield, rotation_from_feet
+    >>> rot = rotation_from_feet(hp3_wavefield())
+    >>> rate, acc = rot.transverse_rate, rot.vertical_acceleration
+    >>> round(float(1 / ((rate @ acc) / (acc @ acc))))  # [m/s]
+    154
     """
     fs = record.fs_hz
     a = _feet_plane(record.feet_xy)

@@ -172,25 +172,56 @@ def fit_phase_velocity(
     band_hz: tuple[float, float] = PHASE_BAND_HZ,
     order: int = 5,
 ) -> PhaseVelocityFit:
-    """Fit ``rotation_rate = vertical_acceleration / c`` (Eq. 20) after a zero-phase
-    Butterworth band-pass (:func:`band_pass`).
+    """Fit the phase velocity ``c`` of ``rotation_rate = vertical_acceleration / c`` (Eq. 20).
+
+    Both records first pass a zero-phase Butterworth band-pass (:func:`band_pass`).
 
     Parameters
     ----------
-    rotation_rate
+    rotation_rate : array_like of float
         (n,) rotation rate about the transverse axis [rad/s].
-    vertical_acceleration
+    vertical_acceleration : array_like of float
         (n,) vertical acceleration [m/s^2].
-    fs_hz
+    fs_hz : float
         Their sampling rate [Hz].
-    band_hz, order
-        The band-pass.
+    band_hz : tuple of float, default (30.0, 40.0)
+        Corners of the band-pass [Hz], ``0 < low < high < fs_hz / 2``.
+    order : int, default 5
+        Butterworth order, 1 to 10.
+
+    Returns
+    -------
+    PhaseVelocityFit
+        ``c_m_s`` and its standard error [m/s], the correlation of the band-passed records
+        and the records themselves; :attr:`~PhaseVelocityFit.reliable` tells whether Eq. 20
+        holds in the band.
 
     Raises
     ------
     ConfigError
-        For a band outside (0, Nyquist), records of unequal shape, or a signal without
-        energy (or without rotation correlated with it) in the band.
+        For a band outside (0, Nyquist), an order out of range, records of unequal shape,
+        or a signal without energy (or without rotation correlated with it) in the band.
+
+    Notes
+    -----
+    Eq. 20 (Sect. 5.2, after Bernauer et al. 2009 as cited there), fitted by least squares as
+    in Fig. 23, with the paper's 5th-order Butterworth bands of 10-20 Hz and 30-40 Hz.
+
+    References
+    ----------
+    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
+       matrix and resonances. Space Sci. Rev. 214:119.
+
+    Examples
+    --------
+    The HP3 wavefield of Fig. 24, a 150 m/s Rayleigh wave seen across the feet 1.1 m away:
+
+    >>> from seislvl.rotation import fit_phase_velocity, hp3_wavefield, rotation_from_feet
+    >>> record = hp3_wavefield()
+    >>> rot = rotation_from_feet(record)
+    >>> fit = fit_phase_velocity(rot.transverse_rate, rot.vertical_acceleration, record.fs_hz)
+    >>> round(fit.c_m_s), fit.band_hz, fit.reliable
+    (154, (30.0, 40.0), True)
     """
     rate = np.asarray(rotation_rate, dtype=float)
     acc = np.asarray(vertical_acceleration, dtype=float)

@@ -160,6 +160,15 @@ def decimate_records(
 
     ``None`` (or ``to_hz == fs_hz``) keeps the records as they are.
 
+    Parameters
+    ----------
+    records : array_like of float
+        (..., n) records, decimated along the last axis.
+    fs_hz : float
+        Their sampling rate [Hz].
+    to_hz : float or None
+        The new rate [Hz]; ``None`` keeps ``fs_hz``.
+
     Returns
     -------
     records, fs_hz
@@ -194,6 +203,25 @@ def lvl_motion_from_sensors(
     The decimation is a zero-phase FIR anti-alias filter and a factor ``fs / decimate_to_hz``
     (500 -> 100 sps, :func:`decimate_records`); ``None`` keeps the record's rate.  Frequencies
     below ``min_freq_hz`` are not inverted (set to zero, see :data:`MIN_INVERSION_FREQ_HZ`).
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL configuration driven at its feet.
+    record : HP3Record
+        Ground displacement under the feet [m] (:func:`~seislvl.rotation.hp3_wavefield`).
+    layout : SensorLayout, optional
+        The six sensors (default :func:`seislvl.frequency.default_layout`).
+    decimate_to_hz : float or None, default 100.0
+        Rate of the sensor outputs [Hz] (the SEIS 100 sps, Sect. 6); ``None`` keeps the
+        record's.
+    min_freq_hz : float
+        Lowest frequency inverted [Hz] (:data:`MIN_INVERSION_FREQ_HZ`).
+
+    Returns
+    -------
+    LVLMotion
+        The acceleration [m/s^2] and rotation rate [rad/s] recovered, and the outputs.
 
     Raises
     ------
@@ -271,6 +299,20 @@ def six_sensor_stream(
     VBB U/V/W at location 02 (``?HU``/``?HV``/``?HW``), SP1/SP2/SP3 at location 65 (the same
     components), in m/s^2, in the default layout's order; band code H at 80 sps and above,
     else B.
+
+    Parameters
+    ----------
+    outputs : array_like of float
+        (6, n) sensor outputs [m/s^2], VBB U, V, W, SP1, SP2, SP3.
+    fs_hz : float
+        Sampling rate [Hz].
+    network, station : str
+        SEED network and station codes (default ``XX``, ``LVL``).
+
+    Returns
+    -------
+    obspy.Stream
+        Six traces.
     """
     import obspy
 
@@ -332,7 +374,20 @@ def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray[np.f
 
 def rotation_stream(motion: LVLMotion, *, network: str = "XX", station: str = "LVL") -> Any:
     """The recovered rotation rates as MiniSEED-ready traces with the SEED rotation instrument
-    code J: ``?J1``, ``?J2``, ``?JZ`` about the LVL's X, Y and Z axes [rad/s], location 00."""
+    code J: ``?J1``, ``?J2``, ``?JZ`` about the LVL's X, Y and Z axes [rad/s], location 00.
+
+    Parameters
+    ----------
+    motion : LVLMotion
+        From :func:`lvl_motion_from_sensors` or :func:`lvl_motion_from_outputs`.
+    network, station : str
+        SEED network and station codes (default ``XX``, ``LVL``).
+
+    Returns
+    -------
+    obspy.Stream
+        Three traces [rad/s].
+    """
     import obspy
 
     band = "H" if motion.fs_hz >= 80 else "B"

@@ -75,7 +75,8 @@ def resonance_section(ctx: Context) -> SectionResult:
         model = eigenmodes(get_preset(name).config).horizontal_frequencies_hz
         for hour in range(hours):
             test, ref = lab_hour(name, seed=7 + hour)
-            tf, angle = relative_transfer(test, ref)
+            tf = relative_transfer(test, ref)
+            angle = tf.rotation_deg
             tf_picks = pick_from_transfer(tf)
             psd_picks = pick_from_psd(test)
             window_s = test[0].stats.npts / fs / max(len(tf.parts), 1)
