@@ -58,7 +58,7 @@ def main() -> None:
 
     t0 = time.perf_counter()
     geo = forward_geometry(config)
-    horizontal_modes(geo, [3e5], [3e4], [1e6])  # compiles, or loads the cache
+    horizontal_modes(geo, kh_g=[3e5], c_g=[3e4], kv_g=[1e6])  # compiles, or loads the cache
     t_first = time.perf_counter() - t0
 
     print(f"first call (compile or cache load): {t_first:.2f} s")
@@ -77,7 +77,7 @@ def main() -> None:
         t_kernel = np.inf
         for _ in range(args.repeat):  # best of: the machine may be shared
             t0 = time.perf_counter()
-            res = horizontal_modes(geo, kh, cg, kv)
+            res = horizontal_modes(geo, kh_g=kh, c_g=cg, kv_g=kv)
             t_kernel = min(t_kernel, (time.perf_counter() - t0) / args.draws * 1e6)
         t0 = time.perf_counter()
         for i in range(args.naive):
@@ -109,7 +109,8 @@ def main() -> None:
     for name in ("fig13", "fig14"):
         geo_n = forward_geometry(get_preset(name).config)
         for label, per_foot in (("shared", False), ("per-foot", True)):
-            res = horizontal_modes(geo_n, *_draws(np.random.default_rng(0), args.draws, per_foot))
+            kh, cg, kv = _draws(np.random.default_rng(0), args.draws, per_foot)
+            res = horizontal_modes(geo_n, kh_g=kh, c_g=cg, kv_g=kv)
             split = 1.0 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
             print(
                 f"{name:10s} {label:10s} {res.n_fallback:10d} {int(res.ambiguous.sum()):10d} "

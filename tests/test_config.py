@@ -264,3 +264,11 @@ def test_model_frequency_and_ground_have_no_import_cycle_nor_private_imports():
         if node not in state:
             visit(node, [])
     assert "seislvl.model.config" not in graph["seislvl.model.bodies"]
+
+
+def test_preset_config_refuses_an_unknown_field_by_name():
+    from seislvl.model import preset_config
+
+    with pytest.raises(ConfigError, match="bogus"):
+        preset_config("fig13", bogus=1)
+    assert preset_config("fig13", q=50.0).q == 50.0

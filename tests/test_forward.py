@@ -92,7 +92,7 @@ def test_matches_the_single_configuration_solver(name):
     the 21-DOF solver's own round-off of its frequencies and directions."""
     c = PRESETS[name].config
     kh, cg, kv = _draws(np.random.default_rng(11), 150)
-    res = horizontal_modes(forward_geometry(c), kh, cg, kv)
+    res = horizontal_modes(forward_geometry(c), kh_g=kh, c_g=cg, kv_g=kv)
     for i in range(kh.shape[0]):
         _compare(c, kh[i], cg[i], kv[i], res, i, svd=res.n_fallback == 0)
 
@@ -103,10 +103,10 @@ def test_shared_parameters_and_scalar_kv(fig13):
     inertia axes), margins and flags still follow the 21-DOF solver's, within its round-off."""
     rng = np.random.default_rng(5)
     kh, cg = 10 ** rng.uniform(4, 7, 200), 10 ** rng.uniform(2, 6, 200)
-    res = horizontal_modes(fig13, kh, cg, 1e7)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=1e7)
     for i in range(200):
         _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [1e7] * 3, res, i)
-    f = horizontal_frequencies(fig13, kh, cg, 1e7)
+    f = horizontal_frequencies(fig13, kh_g=kh, c_g=cg, kv_g=1e7)
     np.testing.assert_array_equal(f, res.freq_hz)
     assert not res.degenerate.any()
     np.testing.assert_allclose(
@@ -115,17 +115,17 @@ def test_shared_parameters_and_scalar_kv(fig13):
 
 
 def test_preset_values(fig13):
-    f = horizontal_frequencies(fig13, [3.15e5], [3.7e4], [fig13.kv_g[0]])
+    f = horizontal_frequencies(fig13, kh_g=[3.15e5], c_g=[3.7e4], kv_g=[fig13.kv_g[0]])
     assert f[0] == pytest.approx(eigenmodes(fig13).horizontal_frequencies_hz, rel=1e-10)
 
 
 def test_errors(fig13):
     with pytest.raises(ConfigError, match="kh_g"):
-        horizontal_frequencies(fig13, [-1.0], [1e3], [1e7])
+        horizontal_frequencies(fig13, kh_g=[-1.0], c_g=[1e3], kv_g=[1e7])
     with pytest.raises(ConfigError, match="c_g"):
-        horizontal_frequencies(fig13, [1e5, 1e5], [1e3], [1e7])
+        horizontal_frequencies(fig13, kh_g=[1e5, 1e5], c_g=[1e3], kv_g=[1e7])
     with pytest.raises(ConfigError, match="kv_g"):
-        horizontal_frequencies(fig13, [1e5], [1e3], [np.inf])
+        horizontal_frequencies(fig13, kh_g=[1e5], c_g=[1e3], kv_g=[np.inf])
     with pytest.raises(ConfigError, match="kr_p"):
         forward_geometry(LVLConfig(kr_p=1e3))
     with pytest.raises(ConfigError, match="kv_p"):
@@ -133,7 +133,9 @@ def test_errors(fig13):
 
 
 def test_empty_batch(fig13):
-    res = horizontal_modes(fig13, np.zeros((0, 3)) + 1, np.ones((0, 3)), np.ones((0, 3)))
+    res = horizontal_modes(
+        fig13, kh_g=np.zeros((0, 3)) + 1, c_g=np.ones((0, 3)), kv_g=np.ones((0, 3))
+    )
     assert res.freq_hz.shape == (0, 2) and res.n_fallback == 0
 
 
@@ -142,7 +144,7 @@ def test_directions_match_the_single_configuration_solver():
     c = PRESETS["fig14"].config
     rng = np.random.default_rng(2)
     kh, cg = 10 ** rng.uniform(4.5, 6.5, (40, 3)), 10 ** rng.uniform(3, 5, (40, 3))
-    res = horizontal_modes(c, kh, cg, 5.5e5)
+    res = horizontal_modes(c, kh_g=kh, c_g=cg, kv_g=5.5e5)
     for i in range(40):
         m = eigenmodes(dataclasses.replace(c, kh_g=tuple(kh[i]), c_g=tuple(cg[i])))
         j = list(m.horizontal_pair())
@@ -155,7 +157,7 @@ def test_cluster_of_three_nearly_equal_modes():
     identity and the answer is the 21-DOF solver's."""
     c = PRESETS["table1-5"].config
     kh, cg, kv = 138755.26617518, 36193.62674437, 121834.1090358
-    res = horizontal_modes(c, [kh], [cg], [kv])
+    res = horizontal_modes(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
     _compare(c, [kh] * 3, [cg] * 3, [kv] * 3, res, 0)
 
 
@@ -172,7 +174,7 @@ def test_uncertified_draw_falls_back_to_the_full_solver():
         platform_mass_kg=geo.platform_mass_kg,
     )
     assert code[0] == 1
-    res = horizontal_modes(c, [kh], [cg], [kv])
+    res = horizontal_modes(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
     assert res.n_fallback == 1
     _compare(c, kh, cg, kv, res, 0)
 
@@ -187,7 +189,7 @@ def test_centre_of_gravity_above_the_legs():
             leg_lengths_m=tuple(rng.uniform(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 3)),
         )
         kh, cg, kv = _draws(rng, 40)
-        res = horizontal_modes(c, kh, cg, kv)
+        res = horizontal_modes(c, kh_g=kh, c_g=cg, kv_g=kv)
         for i in range(40):
             _compare(c, kh[i], cg[i], kv[i], res, i)
 
@@ -210,7 +212,7 @@ def test_50k_random_geometries_and_per_foot_draws():
             leg_lengths_m=tuple(rng.uniform(LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, 3)),
         )
         kh, cg, kv = _draws(rng, 100)
-        res = horizontal_modes(forward_geometry(c), kh, cg, kv)
+        res = horizontal_modes(forward_geometry(c), kh_g=kh, c_g=cg, kv_g=kv)
         n_fallback += res.n_fallback
         for i in range(100):
             _compare(c, kh[i], cg[i], kv[i], res, i)
@@ -226,7 +228,8 @@ def test_horizontal_modes_result_protocol(fig13):
     from seislvl.model import Result
 
     rng = np.random.default_rng(3)
-    res = horizontal_modes(fig13, *_draws(rng, 20))
+    kh, cg, kv = _draws(rng, 20)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv)
     assert isinstance(res, Result) and len(res) == 20
     d = res.to_dict()
     assert json.loads(json.dumps(d)) == d
@@ -240,7 +243,7 @@ def test_horizontal_modes_result_protocol(fig13):
     ax = res.plot().ax
     assert ax.get_xlabel() == "lower horizontal frequency [Hz]"
     plt.close(ax.figure)
-    empty = horizontal_modes(fig13, np.ones((0, 3)), np.ones((0, 3)), np.ones((0, 3)))
+    empty = horizontal_modes(fig13, kh_g=np.ones((0, 3)), c_g=np.ones((0, 3)), kv_g=np.ones((0, 3)))
     assert str(empty).count("\n") == 0
 
 
@@ -294,7 +297,7 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
     rng = np.random.default_rng(5)
     n = 4000
     kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
-    res = horizontal_modes(fig13, kh, cg, kv)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv)
     split = 1 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
     picks = [np.flatnonzero((split >= lo) & (split < 10 * lo))[0] for lo in (1e-9, 1e-8, 1e-7)]
     for i in picks:
@@ -314,3 +317,17 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
             d = np.abs(e.direction_deg[list(e.horizontal_pair())] - exact)
             assert split[i] == pytest.approx(4.4e-9, rel=0.01)
             assert np.all(np.minimum(d, 180 - d) > 1.0)
+
+
+def test_ground_parameters_are_keyword_only_and_positional_use_warns(fig13):
+    """One order for the ground triple: by name.  The positional form of the last release
+    still gives the same answer, with a warning."""
+    from seislvl.errors import SeislvlDeprecationWarning
+
+    new = horizontal_frequencies(fig13, kh_g=[3.15e5], c_g=[3.7e4], kv_g=[1e7])
+    with pytest.warns(SeislvlDeprecationWarning, match="kh_g=, c_g=, kv_g= by keyword"):
+        old = horizontal_frequencies(fig13, [3.15e5], [3.7e4], [1e7])
+    assert np.array_equal(new, old)
+    with pytest.warns(SeislvlDeprecationWarning, match="kh_g=, c_g= by keyword"):
+        mixed = horizontal_modes(fig13, [3.15e5], [3.7e4], kv_g=[1e7])
+    assert np.array_equal(mixed.freq_hz, new)

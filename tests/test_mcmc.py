@@ -16,7 +16,9 @@ def test_mcmc_kh_c_and_E_nu(fig13):
     kh_g/C_g through nu) while nu stays spread over its 0.1-0.4 prior."""
     m = mcmc(fig13, (45.4, 45.4), n_steps=800, burn=300, seed=0, progress=False)
     assert 0.1 < m.acceptance_fraction < 0.9
-    f = horizontal_frequencies(fig13, m.derived["kh_g"][:200], m.derived["c_g"][:200], 1e7)
+    f = horizontal_frequencies(
+        fig13, kh_g=m.derived["kh_g"][:200], c_g=m.derived["c_g"][:200], kv_g=1e7
+    )
     assert np.median(np.abs(f - 45.4)) < 0.6
     e = mcmc(fig13, (45.4, 45.4), parameters="E_nu", n_steps=800, burn=300, seed=0, progress=False)
     q = e.quantiles()
@@ -63,3 +65,13 @@ def test_mcmc_chains_follow_the_seed(fig13, parameters):
         assert np.array_equal(a.derived[k], b.derived[k])
     assert a.samples.shape == c.samples.shape
     assert not np.any(np.all(a.samples == c.samples, axis=1))  # no sample shared
+
+
+def test_unequal_vertical_ground_is_refused_not_replaced(fig13):
+    """The sampler draws one ground for the three feet: a kv_g that differs between the feet
+    is refused by name instead of being replaced by foot 1's."""
+    import dataclasses
+
+    uneven = dataclasses.replace(fig13, kv_g=(1e6, 2e6, 1e6))
+    with pytest.raises(ConfigError, match=r"kv_g.*same under the three feet"):
+        mcmc(uneven, (45.4, 45.4), n_steps=20, burn=5, seed=0, progress=False)

@@ -29,7 +29,9 @@ def test_flat_configurations_reach_chi2_below_one(name):
     row = preset.measured
     r = monte_carlo(preset.config, (row.fx_hz, row.fy_hz), draws=100_000, seed=0, progress=False)
     assert r.chi2_min < 1.0
-    best = horizontal_frequencies(preset.config, r.best["kh_g"], r.best["c_g"], r.best["kv_g"])
+    best = horizontal_frequencies(
+        preset.config, kh_g=r.best["kh_g"], c_g=r.best["c_g"], kv_g=r.best["kv_g"]
+    )
     assert chi2(best, (row.fx_hz, row.fy_hz), 0.3)[0] == pytest.approx(r.chi2_min)
 
 
@@ -49,7 +51,7 @@ def test_synthetic_recovery_coverage_over_seeds(fig13):
     """Truth -> frequencies + N(0, 0.3 Hz) -> Monte Carlo: the truth lies in the 95 %
     region (chi2 <= chi2_min + 5.99) for most seeds (binomial: >= 8 of 10 expected)."""
     truth_kh, truth_cg = 4e5, 2e4
-    f_true = horizontal_frequencies(fig13, [truth_kh], [truth_cg], [1e7])[0]
+    f_true = horizontal_frequencies(fig13, kh_g=[truth_kh], c_g=[truth_cg], kv_g=[1e7])[0]
     inside = 0
     for seed in range(10):
         rng = np.random.default_rng(100 + seed)
@@ -109,7 +111,7 @@ def test_mode_directions_narrow_the_per_foot_inversion():
     from seislvl.ground import horizontal_modes
 
     c = get_preset("fig14").config
-    truth = horizontal_modes(c, [c.kh_g], [c.c_g], [c.kv_g])
+    truth = horizontal_modes(c, kh_g=[c.kh_g], c_g=[c.c_g], kv_g=[c.kv_g])
     f, d = truth.freq_hz[0], truth.direction_deg[0]
     kw = {
         "draws": 60_000,

@@ -116,8 +116,10 @@ def test_random_inertia_is_accepted_or_rejected_cleanly(a, b, c, d):
     inertia = ((a, b, 0.0), (b, c, 0.0), (0.0, 0.0, d))
     try:
         config = LVLConfig(total_inertia_kg_m2=inertia)
-    except ConfigError as exc:
-        assert exc.field == "total_inertia_kg_m2"
+    except ConfigError as exc:  # not positive definite, or not once the legs are removed
+        assert exc.field in ("total_inertia_kg_m2", "total_inertia_kg_m2/leg_masses_kg")
+        if exc.field.endswith("leg_masses_kg"):
+            assert np.linalg.eigvalsh(np.array(inertia)).min() > 0
     else:
         assert np.linalg.eigvalsh(config.inertia_matrix).min() > 0
 
@@ -171,5 +173,5 @@ def test_batched_forward_model_never_crashes_and_stays_positive(kh, cg, kv):
     from seislvl.ground import horizontal_frequencies
     from seislvl.model import get_preset
 
-    f = horizontal_frequencies(get_preset("fig13").config, [kh], [cg], [kv])
+    f = horizontal_frequencies(get_preset("fig13").config, kh_g=[kh], c_g=[cg], kv_g=[kv])
     assert np.all(np.isfinite(f)) and np.all(f > 0) and f[0, 0] <= f[0, 1]

@@ -47,6 +47,18 @@ def frequency_grid(fmin_hz: float, fmax_hz: float, n: int) -> NDArray[np.float64
     """``n`` frequencies from ``fmin_hz`` to ``fmax_hz`` [Hz]: log-spaced when
     ``fmin_hz > 0``, linear from 0 Hz otherwise.
 
+    Parameters
+    ----------
+    fmin_hz, fmax_hz : float
+        First and last frequency [Hz].
+    n : int
+        Number of frequencies.
+
+    Returns
+    -------
+    ndarray of float
+        (n,) frequencies [Hz].
+
     Raises
     ------
     ConfigError

@@ -30,7 +30,22 @@ VBB_MASS_KG = 0.19
 def vbb_inertia_ratio(
     inertia_kg_m2: float = VBB_INERTIA_KG_M2, arm_m: float = VBB_ARM_M, mass_kg: float = VBB_MASS_KG
 ) -> float:
-    """``(J - m D^2) / (m D^2)`` of Eq. 31 (about 1.06 for the VBBs)."""
+    """``(J - m D^2) / (m D^2)`` of Eq. 31 (about 1.06 for the VBBs).
+
+    Parameters
+    ----------
+    inertia_kg_m2 : float, default 2.56e-4
+        Pendulum inertia ``J`` about the pivot [kg m^2].
+    arm_m : float, default 0.0256
+        Distance ``D`` from the pivot to the centre of gravity [m].
+    mass_kg : float, default 0.19
+        Mobile mass ``m`` [kg].
+
+    Returns
+    -------
+    float
+        The ratio (dimensionless).
+    """
     md2 = mass_kg * arm_m**2
     return (inertia_kg_m2 - md2) / md2
 

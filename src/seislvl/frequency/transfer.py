@@ -198,7 +198,7 @@ class TransferFunction:
 
         Returns
         -------
-        Axes
+        Plot
         """
         from seislvl.plotting import plot_transfer_gain
 
@@ -254,16 +254,16 @@ def point_output_operator(
 
     Parameters
     ----------
-    points_m
-        (n, 3) points of the platform relative to the assembly CoG [m].
-    axes
-        (n, 3) directions; normalised here.
+    config : LVLConfig
+        The configuration (the platform's centre of gravity).
+    points_m, axes : array_like of float
+        (n, 3) platform points relative to the assembly CoG [m] and directions (normalised).
 
     Raises
     ------
     ConfigError
-        For wrong shapes, points that are not finite or farther than :data:`POINT_MAX_M`
-        from the CoG, or zero-length axes.
+        For wrong shapes, non-finite points or ones over :data:`POINT_MAX_M` from the CoG, or
+        zero-length axes.
     """
     p = np.atleast_2d(np.asarray(points_m, dtype=float))
     a = np.atleast_2d(np.asarray(axes, dtype=float))

@@ -115,6 +115,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.deprecation import keyword_only
 from seislvl.errors import ConfigError
 from seislvl.ground.kernel import certified_pairs
 from seislvl.model import (
@@ -212,8 +213,10 @@ def _per_foot(name: str, values: ArrayLike, n: int | None) -> NDArray[np.float64
     return np.ascontiguousarray(arr)
 
 
+@keyword_only("kh_g", "c_g", "kv_g")
 def horizontal_frequencies(
     geometry: ForwardGeometry | LVLConfig,
+    *,
     kh_g: ArrayLike,
     c_g: ArrayLike,
     kv_g: ArrayLike,
@@ -239,7 +242,7 @@ def horizontal_frequencies(
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
-    return horizontal_modes(geometry, kh_g, c_g, kv_g).freq_hz
+    return horizontal_modes(geometry, kh_g=kh_g, c_g=c_g, kv_g=kv_g).freq_hz
 
 
 @dataclass(frozen=True)
@@ -354,8 +357,9 @@ class HorizontalModes:
         return ax
 
 
+@keyword_only("kh_g", "c_g", "kv_g")
 def horizontal_modes(
-    geometry: ForwardGeometry | LVLConfig, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
+    geometry: ForwardGeometry | LVLConfig, *, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
 ) -> HorizontalModes:
     """Frequencies, directions and margins of the two horizontal modes of N parameter sets.
 

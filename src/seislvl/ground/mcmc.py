@@ -134,7 +134,8 @@ def mcmc(
     Parameters
     ----------
     config : LVLConfig
-        LVL configuration (mass, legs, ``kv_g`` of foot 1 for all feet).
+        LVL configuration (mass, legs, ``kv_g``, which must be the same under the three
+        feet).
     data_hz : sequence of float
         The two measured horizontal resonance frequencies [Hz].
     sigma_hz : float, default 0.3
@@ -173,8 +174,9 @@ def mcmc(
     ------
     ConfigError
         For an unknown parameterisation, a sigma <= 0, data that are not two finite
-        frequencies > 0, a ``nu_range`` outside [0, 0.5), inconsistent chain settings, or a
-        configuration the batched solver does not take.
+        frequencies > 0, a ``nu_range`` outside [0, 0.5), inconsistent chain settings, a
+        ``kv_g`` that differs between the feet, or a configuration the batched solver does
+        not take.
 
     Notes
     -----
@@ -221,6 +223,10 @@ def mcmc(
     data = np.sort(np.asarray(data_hz, dtype=float))
     priors = Priors() if priors is None else priors
     geo = forward_geometry(config)
+    if len(set(config.kv_g)) != 1:
+        raise ConfigError(
+            "kv_g", config.kv_g, "the same under the three feet (the sampler draws one ground)"
+        )
     kv = config.kv_g[0]
     if parameters == "kh_c":
         lo = np.log10([priors.kh_g[0], priors.c_g[0]])
@@ -243,7 +249,7 @@ def mcmc(
         out = np.full(theta.shape[0], -np.inf)
         if inside.any():
             kh, cg = to_ground(theta[inside])
-            f = horizontal_frequencies(geo, kh, cg, np.full(kh.size, kv))
+            f = horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=np.full(kh.size, kv))
             out[inside] = -0.5 * chi2(f, data, sigma_hz)
         return out
 

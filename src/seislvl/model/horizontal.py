@@ -162,7 +162,18 @@ def own_peak_per_q(
     h: NDArray[np.float64], gamma: NDArray[np.float64], ground_share: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """:func:`peak_per_q` of each mode along its own azimuth ``n = h / |h|``, (n,):
-    ``|h . Gamma| / eps`` (0 for a mode without platform horizontal motion)."""
+    ``|h . Gamma| / eps`` (0 for a mode without platform horizontal motion).
+
+    Parameters
+    ----------
+    h, gamma, ground_share
+        As for :func:`peak_per_q`.
+
+    Returns
+    -------
+    ndarray
+        (n,) the peak over Q of each mode.
+    """
     num = np.abs((h * gamma).sum(axis=0))
     with np.errstate(divide="ignore", invalid="ignore"):
         out = num / ground_share

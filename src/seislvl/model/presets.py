@@ -21,11 +21,11 @@ on it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from seislvl.errors import ConfigError
-from seislvl.model.config import LVLConfig, config_to_dict
+from seislvl.model.config import LVLConfig, config_to_dict, with_fields
 
 __all__ = [
     "PRESETS",
@@ -253,10 +253,8 @@ def preset_config(name: str, **changes: Any) -> LVLConfig:
     Raises
     ------
     ConfigError
-        For an unknown preset name (the message lists the known ones) or an invalid value.
-    TypeError
-        For a keyword that is not a field (:func:`~seislvl.model.config.with_fields` turns
-        that into a ConfigError).
+        For an unknown preset name (the message lists the known ones), a keyword that is
+        not a field, or an invalid value.
 
     Notes
     -----
@@ -281,4 +279,4 @@ def preset_config(name: str, **changes: Any) -> LVLConfig:
     Traceback (most recent call last):
     seislvl.errors.ConfigError: preset: invalid value 'fig16'; allowed: one of table1-1, ...
     """
-    return replace(get_preset(name).config, **changes)
+    return with_fields(get_preset(name).config, **changes)

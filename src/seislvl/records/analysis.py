@@ -267,6 +267,20 @@ def analyse_record_files(
     (:func:`seislvl.records.relative_transfer_from_files`); the whole record's
     picks come from the windows' averaged cross-spectra and each window is tracked.
 
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration whose predicted resonances the band is checked against.
+    test_path, reference_path : str
+        Files of the test and the reference sensor (MiniSEED or any ObsPy-readable format).
+    band_hz, segment_s, window_s, force, model
+        As for :func:`analyse_records`.
+
+    Returns
+    -------
+    ResonanceAnalysis
+        As :func:`analyse_records`, with ``read`` saying how the files were read.
+
     Raises
     ------
     ConfigError

@@ -281,6 +281,22 @@ def angle_from_spectra(
     sign): the angle kept is the one for which test and reference are in phase below the
     resonances.  Returns the angle in [-180, 180).
 
+    Parameters
+    ----------
+    f : ndarray of float
+        (n_freq,) frequencies [Hz].
+    s_tt, s_tr, s_rr : ndarray of complex
+        (2, 2, n_freq) test, test-reference and reference horizontal spectral matrices.
+    fs : float
+        Sampling rate of the records [Hz].
+    band_hz : tuple of float
+        Band the angle is found in [Hz] (:data:`ALIGNMENT_BAND_HZ`, below the resonances).
+
+    Returns
+    -------
+    float
+        The test sensor's rotation from the reference [deg], in [-180, 180).
+
     Raises
     ------
     ConfigError

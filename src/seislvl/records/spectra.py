@@ -88,8 +88,10 @@ def welch_length(n: int, fs: float, segment_s: float, minimum: int, what: str) -
     Raises
     ------
     ConfigError
-        For a segment outside 16 samples to the record's length, or a record too short;
-        the message names the length the estimate needs.
+        For a segment outside 16 samples to the record's length.
+    DataError
+        For a record too short for ``minimum`` segments; the message names the length the
+        estimate needs.
     """
     nperseg = round(segment_s * fs)
     if nperseg < 16 or nperseg > n:

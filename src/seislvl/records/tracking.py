@@ -89,6 +89,18 @@ def window_starts(t0: Any, t1: Any, window_s: float) -> list[Any]:
     """Start times of the whole windows of ``window_s`` seconds from ``t0`` to ``t1`` (the
     end of the last sample).
 
+    Parameters
+    ----------
+    t0, t1 : obspy.UTCDateTime
+        Start of the record and end of its last sample.
+    window_s : float
+        Window length [s].
+
+    Returns
+    -------
+    list of obspy.UTCDateTime
+        The start of each whole window.
+
     Raises
     ------
     ConfigError

@@ -116,7 +116,22 @@ def _version(name: str) -> str:
 
 
 def run_metadata(settings: Settings, data: DataDir | None, names: Iterable[str]) -> dict[str, Any]:
-    """What identifies a run: version, command line, date, mode, sizes, libraries, data."""
+    """What identifies a run: version, command line, date, mode, sizes, libraries, data.
+
+    Parameters
+    ----------
+    settings : Settings
+        The sizes of the run (quick or full).
+    data : DataDir or None
+        The folder of real InSight files found, if any.
+    names : iterable of str
+        The sections run.
+
+    Returns
+    -------
+    dict
+        JSON-ready metadata.
+    """
     return {
         "seislvl_version": __version__,
         "command_line": shlex.join(sys.argv) if sys.argv and sys.argv[0] else "(Python call)",
@@ -271,6 +286,17 @@ def run_section_by_name(
     This is what the helper process runs for a self-contained section
     (:attr:`seislvl.report.registry.Section.self_contained`).  The figures in the returned
     result keep their names and captions but not their data (they are drawn already).
+
+    Parameters
+    ----------
+    name : str
+        The section (:func:`seislvl.report.registry.section_names`).
+    quick : bool
+        Quick sizes (:meth:`seislvl.report.results.Settings.for_mode`).
+    data : DataDir or None
+        The folder of real InSight files, if any.
+    out_dir : str
+        Folder the figures are drawn into.
 
     Returns
     -------

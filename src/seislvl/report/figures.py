@@ -38,7 +38,22 @@ __all__ = [
 
 
 def modes_figure(config: Any, modes: Any, title: str) -> Figure:
-    """Fig. 11: all modes and the two horizontal platform modes (top view)."""
+    """Fig. 11: all modes and the two horizontal platform modes (top view).
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration the modes are of.
+    modes : Modes
+        From :func:`seislvl.eigenmodes`.
+    title : str
+        Title of the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = new_figure((13, 4.3))
     axes = fig.subplots(1, 3)
     plot_modes(modes, ax=axes[0], title=title)
@@ -52,7 +67,22 @@ def sweeps_figure(
     sweeps: Sequence[Any], width_in: float, all_modes_below_hz: float | None = None
 ) -> Figure:
     """One panel per :class:`seislvl.model.Sweep` (Figs. 12 and 16), with every other mode
-    below ``all_modes_below_hz`` drawn faintly (None: the plotting default)."""
+    below ``all_modes_below_hz`` drawn faintly (None: the plotting default).
+
+    Parameters
+    ----------
+    sweeps : sequence of Sweep
+        From :func:`seislvl.model.sweep`.
+    width_in : float
+        Width of the figure [inch].
+    all_modes_below_hz : float or None, optional
+        See above.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = new_figure((width_in, 4))
     axes = fig.subplots(1, len(sweeps))
     extra = {} if all_modes_below_hz is None else {"all_modes_below_hz": all_modes_below_hz}
@@ -108,7 +138,22 @@ def transfer_figure(panels: Sequence[dict[str, Any]]) -> Figure:
 def condition_figure(
     freq_hz: np.ndarray, conditions: dict[str, np.ndarray], singular_hz: dict[str, list[float]]
 ) -> Figure:
-    """Condition number of the Eq. 22 matrix per layout, with its singular frequencies."""
+    """Condition number of the Eq. 22 matrix per layout, with its singular frequencies.
+
+    Parameters
+    ----------
+    freq_hz : ndarray of float
+        (n,) frequencies [Hz].
+    conditions : dict of str to ndarray
+        Layout name -> (n,) condition numbers.
+    singular_hz : dict of str to list of float
+        Layout name -> frequencies where the matrix is singular [Hz] (dotted lines).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = new_figure((6.5, 4))
     ax = fig.subplots()
     for name, cond in conditions.items():
@@ -127,7 +172,20 @@ def decimation_figure(
     p_full: np.ndarray,
     curves: Sequence[tuple[str, str, np.ndarray, np.ndarray]],
 ) -> Figure:
-    """Sect. 6: PSD at 500 sps and after the two decimations (label, colour, f, PSD)."""
+    """Sect. 6: PSD at 500 sps and after the two decimations (label, colour, f, PSD).
+
+    Parameters
+    ----------
+    f_full, p_full : ndarray of float
+        Frequencies [Hz] and PSD of the 500 sps record.
+    curves : sequence of tuple
+        ``(label, colour, f, psd)`` of each decimated record.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = new_figure((7, 4))
     ax = fig.subplots()
     ax.semilogy(f_full, p_full, color="0.6", label="500 sps on the LVL")
@@ -141,7 +199,22 @@ def decimation_figure(
 
 
 def trade_off_figure(result: Any, title: str, published: dict | None = None) -> Figure:
-    """Fig. 21: a Monte Carlo inversion's kept draws and trade-off curve."""
+    """Fig. 21: a Monte Carlo inversion's kept draws and trade-off curve.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        From :func:`seislvl.ground.monte_carlo` (shared ground parameters).
+    title : str
+        Title of the axes.
+    published : dict, optional
+        ``{label: (kh_g, C_g)}`` drawn as stars.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     ax = plot_trade_off(result, published=published)
     ax.set_title(title, fontsize="small")
     return ax.figure
@@ -163,7 +236,24 @@ def histogram_figure(differences_hz: np.ndarray, limit_hz: float) -> Figure:
 def rotation_figure(
     rate: np.ndarray, acceleration: np.ndarray, fs_hz: float, fits: dict[tuple, Any]
 ) -> Figure:
-    """Fig. 23: band-passed vertical acceleration (top) and the rotation fit (bottom)."""
+    """Fig. 23: band-passed vertical acceleration (top) and the rotation fit (bottom).
+
+    Parameters
+    ----------
+    rate : ndarray of float
+        (n,) transverse rotation rate [rad/s].
+    acceleration : ndarray of float
+        (n,) vertical acceleration [m/s^2].
+    fs_hz : float
+        Their sampling rate [Hz].
+    fits : dict of tuple to PhaseVelocityFit
+        Band [Hz] -> the Eq. 20 fit in it; one column per band.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     import scipy.signal
 
     bands = list(fits)

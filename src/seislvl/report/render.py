@@ -232,10 +232,16 @@ def render_html(
 
     Parameters
     ----------
+    path : pathlib.Path
+        The HTML file to write.
+    title : str
+        Title of the page.
     metadata
         (label, value) rows of the run metadata.
     sections
         (stage, result) in report order.
+    stages : tuple of str
+        The stages, in report order (:data:`seislvl.report.registry.STAGES`).
     real_data
         The ``results.json`` ``real_data`` entry.
     """

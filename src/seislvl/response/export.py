@@ -159,8 +159,6 @@ def lvl_channel_export(
 ) -> LVLExport:
     """Build the LVL response stage of a channel (Sects. 5.2, 6), ready for StationXML.
 
-    One path for the command line and the library.
-
     Parameters
     ----------
     config : LVLConfig
@@ -192,15 +190,13 @@ def lvl_channel_export(
         If the sensor cannot be told from the channel code or is not in the layout, for an
         infinite ground stiffness, or for invalid values.
     SolverError
-        If the reduction to a minimal realisation leaves singularities that are not in
-        conjugate pairs.
+        If the minimal realisation leaves singularities that are not in conjugate pairs.
 
     Notes
     -----
-    The LVL transfer function of one sensor (Eqs. 14 and 22, with the VBB terms of Eq. 31)
-    as poles and zeros, the hysteretic ``(1 + i/Q)`` replaced by its viscous equivalent at
-    the horizontal resonances; the stage goes before the sensor's own, so that removing the
-    response with it removes the LVL resonances too (Sects. 3.4, 6).
+    One sensor's LVL transfer function (Eqs. 14, 22, 31) as poles and zeros, the hysteretic
+    ``(1 + i/Q)`` as its viscous equivalent at the horizontal resonances; the stage comes
+    first, so removing the response removes the LVL resonances too (Sects. 3.4, 6).
 
     References
     ----------
@@ -402,6 +398,13 @@ def verify_lvl_response(
     original response (``get_evalresp_response_for_frequencies``), ObsPy's evaluation of
     the LVL stage alone, and SciPy's ``freqs_zpk`` with ``k = A0 * stage_gain``.
 
+    Parameters
+    ----------
+    export, response
+        The export (:func:`lvl_channel_export`) and a response holding its stage first.
+    n_freq, gain_tol, phase_tol_deg
+        Log-spaced frequencies over the band, and the limits of :func:`write_lvl_inventory`.
+
     Returns
     -------
     ResponseCheck
@@ -431,7 +434,7 @@ def write_lvl_inventory(
     *,
     gain_tol: float = 0.02,
     phase_tol_deg: float = 2.0,
-) -> dict[str, Any]:
+) -> ResponseCheck:
     """Write the inventory with the LVL stage as StationXML, only if it reads back right.
 
     The file is written next to ``path`` under a temporary name, read back with ObsPy and
@@ -444,10 +447,8 @@ def write_lvl_inventory(
         From :func:`lvl_channel_export`.
     path : str or pathlib.Path
         The StationXML file to write.
-    gain_tol : float, default 0.02
-        Largest relative gain error accepted (2 %).
-    phase_tol_deg : float, default 2.0
-        Largest phase error accepted [deg].
+    gain_tol, phase_tol_deg : float
+        Largest relative gain error (default 0.02) and phase error [deg] (default 2) accepted.
 
     Returns
     -------
@@ -464,8 +465,7 @@ def write_lvl_inventory(
 
     References
     ----------
-    .. [1] Fayon, L. et al. (2018). A numerical model of the SEIS leveling system transfer
-       matrix and resonances. Space Sci. Rev. 214:119.
+    .. [1] Fayon, L. et al. (2018), Space Sci. Rev. 214:119 (Sects. 5.2, 6).
 
     Examples
     --------

@@ -43,9 +43,25 @@ def fetch_inventory(
     The InSight SEIS products (network XB, station ELYSE) are served by IPGP and IRIS, with
     ObsPy's FDSN client (``obspy.clients.fdsn.Client.get_stations``, ``level="response"``).
 
+    Parameters
+    ----------
+    network, station, location, channel : str
+        SEED codes (default ``XB.ELYSE.03.BH?``, the VBB 20 sps channels).
+    data_centre : str, default "IPGP"
+        Name or URL of the FDSN service (ObsPy's ``Client``).
+    timeout_s : float, default 60.0
+        Timeout of the request [s].
+
+    Returns
+    -------
+    obspy.Inventory
+        The channels with their responses.
+
     Raises
     ------
     ConfigError
+        For a timeout that is not a positive number.
+    DataError
         If the data centre cannot be reached or has no such channel (one line).
     """
     client = _fdsn_client(data_centre, timeout_s)
@@ -77,10 +93,28 @@ def fetch_waveforms(
     ``starttime``/``endtime`` are anything ``obspy.UTCDateTime`` reads (e.g. the S0173a record
     of the shared data: 2019-05-22T23:19:27 to 2019-05-23T02:24:23).
 
+    Parameters
+    ----------
+    starttime, endtime : obspy.UTCDateTime or str
+        Start and end of the record (UTC).
+    network, station, location, channel : str
+        SEED codes (default ``XB.ELYSE.03.BH?``, the VBB 20 sps channels).
+    data_centre : str, default "IPGP"
+        Name or URL of the FDSN service (ObsPy's ``Client``).
+    timeout_s : float, default 60.0
+        Timeout of the request [s].
+
+    Returns
+    -------
+    obspy.Stream
+        The raw traces [counts].
+
     Raises
     ------
     ConfigError
-        For unreadable times, an unreachable data centre or no data (one line).
+        For unreadable times, an end before the start or a bad timeout.
+    DataError
+        For an unreachable data centre or no data (one line).
     """
     import obspy
 

@@ -111,6 +111,14 @@ def remove_lvl_response(
 
     Parameters
     ----------
+    stream : obspy.Stream
+        The record of the channel (one or more traces, already in ground units).
+    config : LVLConfig
+        The LVL configuration.
+    sensor : str
+        Sensor of ``layout`` the channel records (e.g. ``"SP1"``).
+    layout : SensorLayout, optional
+        Sensor layout (default :func:`seislvl.frequency.default_layout`).
     water_level
         Fraction of the largest gain below which ``|H|`` is clipped before dividing, so
         frequencies the LVL suppresses are not blown up.

@@ -30,6 +30,20 @@ def lvl_response_stage(
     zeros near 1e8 rad/s that turn the shape's sign at the normalisation frequency, and the
     stage gain then comes out as -1 for a channel of gain +1.
 
+    Parameters
+    ----------
+    pz : LVLPolesZeros
+        Poles and zeros [rad/s] and gain of the channel (:func:`minimal_poles_zeros`).
+    stage_sequence_number : int, default 1
+        Number of the stage in the response.
+    normalization_frequency_hz : float, default 1.0
+        Frequency of ``A0`` [Hz], in the flat band below the resonances.
+
+    Returns
+    -------
+    obspy.core.inventory.response.PolesZerosResponseStage
+        The stage (Laplace, rad/s).
+
     Raises
     ------
     ConfigError
@@ -65,6 +79,20 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
 
     The other stages are renumbered and the overall sensitivity is recomputed, so the
     response reads ground velocity -> counts through the LVL.
+
+    Parameters
+    ----------
+    inventory : obspy.Inventory
+        The inventory holding the channel (left unchanged).
+    seed_id : str
+        ``NET.STA.LOC.CHA`` of the channel.
+    stage : obspy.core.inventory.response.PolesZerosResponseStage
+        From :func:`lvl_response_stage`.
+
+    Returns
+    -------
+    obspy.Inventory
+        The copy.
 
     Raises
     ------

@@ -230,8 +230,7 @@ def hp3_wavefield(
     strokes : int, default 3
         Number of hammer strokes.
     interval_s : float, default 3.0
-        Time between strokes [s], with a small random jitter of the stroke times (the
-        hammering is not synchronised with sampling).
+        Time between strokes [s], with a small jitter (hammering is not synchronised with sampling).
     fs_hz : float, default 500.0
         Sampling rate [Hz] (the SEIS acquisition before decimation).
     leg_circle_radius_m : float, default 0.125
@@ -334,11 +333,16 @@ def plane_love_wave(
 ) -> HP3Record:
     """A plane Love wave (horizontal motion transverse to propagation) at the three feet.
 
-    A tapered sine of ``cycles`` periods at ``freq_hz`` travels along ``azimuth_deg`` (from
-    +X, anticlockwise) with ``phase_velocity``.  Its rotation about the vertical axis is
-    ``omega_z = (dv_y/dx - dv_x/dy) / 2 = -(1/2) a_t / c`` with ``a_t`` the transverse
-    acceleration (transverse unit vector ``z x p``); used to check the vertical-axis rotation
-    from the feet against ObsPy's ``array_rotation_strain``.
+    ``omega_z = (dv_y/dx - dv_x/dy) / 2 = -a_t / (2 c)``, ``a_t`` the acceleration along ``z x p``:
+    it checks the feet's vertical-axis rotation against ObsPy's ``array_rotation_strain``.
+
+    Parameters
+    ----------
+    azimuth_deg, phase_velocity, freq_hz, cycles : float
+        A tapered sine of ``cycles`` periods at ``freq_hz`` [Hz] travels along ``azimuth_deg``
+        (from +X, anticlockwise) [deg] with ``phase_velocity`` [m/s].
+    fs_hz, leg_circle_radius_m, amplitude_m : float
+        Sampling rate [Hz], radius of the feet's circle [m] and displacement amplitude [m].
 
     Raises
     ------

@@ -185,7 +185,9 @@ def inversion_section(ctx: Context) -> SectionResult:
             curve_checks.append((row.number, curve))
         if row.number in published and t is not None:
             name, kh, cg = published[row.number]
-            f = horizontal_frequencies(preset.config, [kh], [cg], preset.config.kv_g[0])
+            f = horizontal_frequencies(
+                preset.config, kh_g=[kh], c_g=[cg], kv_g=preset.config.kv_g[0]
+            )
             c2 = float(chi2(f, data, sigma)[0])
             resid = t.residual(kh, cg)
             inside = fixed.contains(c2)
