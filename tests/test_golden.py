@@ -284,7 +284,7 @@ def _sp_peak(sensor):
 
 @functools.cache
 def _fig12_mass():
-    return sweep(get_preset("fig12").config, "mass", [5.0, 12.0]).horizontal_hz
+    return sweep(get_preset("fig12").config, "mass", [5.0, 12.0]).horizontal_frequencies_hz
 
 
 def _kh_p_hz(value):
@@ -297,7 +297,7 @@ def _cg_spread(height_m):
     """Per mode, the range of the pair over kv_g = 1e5-1e11 N/m (13 values) over its lowest
     value [%]."""
     c = dataclasses.replace(get_preset("fig13").config, cg_height_m=height_m)
-    f = sweep(c, "kv_g", np.geomspace(1e5, 1e11, 13)).horizontal_hz
+    f = sweep(c, "kv_g", np.geomspace(1e5, 1e11, 13)).horizontal_frequencies_hz
     return tuple(sorted(100 * np.ptp(f, axis=0) / f.min(axis=0)))
 
 

@@ -242,7 +242,7 @@ def test_kv_g_leaves_the_pair_alone_with_the_cog_in_the_attachment_plane():
     grid = np.geomspace(1e5, 1e11, 13)
     spread = {}
     for h in (0.0, 0.01, 0.03):
-        f = sweep(dataclasses.replace(c, cg_height_m=h), "kv_g", grid).horizontal_hz
+        f = sweep(dataclasses.replace(c, cg_height_m=h), "kv_g", grid).horizontal_frequencies_hz
         spread[h] = np.ptp(f, axis=0).max() / f.min()
     assert spread[0.0] < 1e-3
     assert 0.01 < spread[0.01] < 0.05
@@ -258,13 +258,13 @@ def test_higher_centre_of_gravity_lowers_horizontal_modes():
     1 cm on four modes share the horizontal motion and the pair is flagged ambiguous."""
     c = get_preset("fig13").config
     s = sweep(dataclasses.replace(c, kv_g=1e7), "cg-height", np.linspace(0.0, 0.1, 11))
-    assert np.all(np.diff(s.horizontal_hz[:, 0]) < 0) and not s.branch_switch.any()
+    assert np.all(np.diff(s.horizontal_frequencies_hz[:, 0]) < 0) and not s.branch_switch.any()
     soft = sweep(c, "cg-height", np.linspace(0.0, 0.1, 11))
     # one mode of the pair passes to the lower branch between 1 and 2 cm, the other between
     # 5 and 6 cm; each step replaces one mode (a mean MAC of 0.5 would not flag it)
     assert np.flatnonzero(soft.branch_switch).tolist() == [1, 5]
     assert np.all(soft.continuity[[1, 5]] < 0.01)
-    assert np.all(np.diff(soft.horizontal_hz[:2, 0]) > 0)
+    assert np.all(np.diff(soft.horizontal_frequencies_hz[:2, 0]) > 0)
     assert soft.ambiguous[1:].all()
 
 

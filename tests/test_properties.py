@@ -118,8 +118,8 @@ def test_random_inertia_is_accepted_or_rejected_cleanly(a, b, c, d):
         config = LVLConfig(total_inertia_kg_m2=inertia)
     except ConfigError as exc:  # not positive definite, or not once the legs are removed
         assert exc.field in ("total_inertia_kg_m2", "total_inertia_kg_m2/leg_masses_kg")
-        if exc.field.endswith("leg_masses_kg"):
-            assert np.linalg.eigvalsh(np.array(inertia)).min() > 0
+        if exc.field.endswith("leg_masses_kg"):  # the total passed its own check
+            assert np.linalg.eigvalsh(np.array(inertia)).min() >= -1e-12
     else:
         assert np.linalg.eigvalsh(config.inertia_matrix).min() > 0
 

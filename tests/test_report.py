@@ -105,7 +105,7 @@ def test_cg_height_and_kh_p_sections(report):
         flat = [grid[f"0.0/{kv:g}"][0] for kv in (5.5e5, 1e6, 1e7)]
         high = [grid[f"0.03/{kv:g}"][0] for kv in (5.5e5, 1e6, 1e7)]
         assert max(flat) / min(flat) - 1 < 2e-3 < max(high) / min(high) - 1
-    f = [x[0] for x in res["kh_p_dependence"]["horizontal_hz"]]
+    f = [x[0] for x in res["kh_p_dependence"]["horizontal_frequencies_hz"]]
     assert np.all(np.diff(f) > 0) and f[-1] / f[0] > 1.2
     assert res["fig16_kv_g_spread_percent"] < 0.1
     html = (report / "index.html").read_text()

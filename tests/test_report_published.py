@@ -11,12 +11,12 @@ from seislvl.report import (
     PUBLISHED,
     STATEMENTS,
     PaperValue,
-    half_unit,
     ladder_value,
     paper_value,
     statement,
     table1_value,
 )
+from seislvl.report.published import half_unit
 
 
 @pytest.mark.parametrize(

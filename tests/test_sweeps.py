@@ -27,27 +27,27 @@ def fig12():
 def test_fig12a_frequencies_fall_with_mass(fig12):
     """Fig. 12a: both horizontal frequencies decrease as the mass grows (5-12 kg)."""
     s = sweep(fig12, "mass", n=15)
-    assert np.all(np.diff(s.horizontal_hz, axis=0) < 0)
+    assert np.all(np.diff(s.horizontal_frequencies_hz, axis=0) < 0)
 
 
 def test_mass_scaling_is_close_to_inverse_square_root(fig12):
     """The legs' 0.16 kg stays fixed, so f ~ M^-1/2 holds to about 1 % over 5-12 kg."""
     s = sweep(fig12, "mass", [5.0, 12.0])
-    ratio = s.horizontal_hz[0] / s.horizontal_hz[1]
+    ratio = s.horizontal_frequencies_hz[0] / s.horizontal_frequencies_hz[1]
     assert ratio == pytest.approx([np.sqrt(12 / 5)] * 2, rel=0.015)
 
 
 def test_fig12b_frequencies_fall_with_leg_length(fig12):
     """Fig. 12b: both decrease as the legs extend (softer kh_p, longer lever on C_g)."""
     s = sweep(fig12, "leg-length", n=15)
-    assert np.all(np.diff(s.horizontal_hz, axis=0) < 0)
+    assert np.all(np.diff(s.horizontal_frequencies_hz, axis=0) < 0)
 
 
 def test_fig16_kh_g_and_c_g_raise_the_frequencies(fig12):
     """Fig. 16: an increase of kh_g or C_g considerably increases both frequencies."""
     for param in ("kh_g", "c_g"):
         s = sweep(fig12, param, n=25)
-        h = s.horizontal_hz
+        h = s.horizontal_frequencies_hz
         assert np.all(np.diff(h[:, 0]) > -1e-9), param
         assert h[-1, 0] > 2 * h[0, 0], param
 
@@ -59,10 +59,11 @@ def test_fig16_kv_g_has_no_effect_as_in_the_paper(fig12):
     moves by more than 5 % and the sweep flags the step where the horizontal character passes
     to the other branch."""
     grid = np.geomspace(1e4, 1e10, 25)
-    h = sweep(fig12, "kv_g", grid).horizontal_hz
+    h = sweep(fig12, "kv_g", grid).horizontal_frequencies_hz
     assert np.ptp(h, axis=0).max() / h.min() < 1e-3
     high = sweep(dataclasses.replace(fig12, cg_height_m=0.03), "kv_g", grid)
-    assert np.ptp(high.horizontal_hz[:, 0]) / high.horizontal_hz[:, 0].max() > 0.05
+    low_mode = high.horizontal_frequencies_hz[:, 0]
+    assert np.ptp(low_mode) / low_mode.max() > 0.05
     assert high.branch_switch.sum() == 1
 
 
@@ -95,7 +96,7 @@ def _excess_jumps_hz(config, parameter, values):
     x = np.log(values) if SWEEP_PARAMETERS[parameter][3] else np.asarray(values)
     d = np.abs(_own_change(config, parameter, values))
     allowed = 1.5 * np.maximum(d[:-1], d[1:]) * np.diff(x)[:, None]
-    return s, np.max(np.abs(np.diff(s.horizontal_hz, axis=0)) - allowed, axis=1)
+    return s, np.max(np.abs(np.diff(s.horizontal_frequencies_hz, axis=0)) - allowed, axis=1)
 
 
 def _excess_jump_hz(config, parameter, values):
@@ -130,7 +131,7 @@ def test_fine_sweeps_are_continuous_branches(name, parameter):
         for side in (1 - 1e-8, 1 + 1e-8):
             m = eigenmodes(swept_config(config, parameter, x * side))
             assert m.horizontal_resonances().ambiguous, (name, parameter, x)
-    assert np.max(s.horizontal_hz[:, 1] / s.horizontal_hz[:, 0] - 1) < 0.06
+    assert np.max(s.horizontal_frequencies_hz[:, 1] / s.horizontal_frequencies_hz[:, 0] - 1) < 0.06
 
 
 @pytest.mark.parametrize("parameter", ["kh_g", "c_g"])
@@ -190,7 +191,7 @@ def test_sweep_rejects_unknown_parameter(fig12):
 def test_sweep_to_dict(fig12):
     d = sweep(fig12, "c_g", n=3).to_dict()
     assert d["parameter"] == "c_g" and d["unit"] == "N m/rad"
-    assert len(d["values"]) == len(d["horizontal_hz"]) == 3
+    assert len(d["values"]) == len(d["horizontal_frequencies_hz"]) == 3
 
 
 def test_sweep_result_protocol(fig12):
@@ -331,3 +332,12 @@ def test_a_jump_and_its_return_within_one_step_needs_a_finer_grid():
     near = [x for j in fine.jumps for x in j if 2.3e5 < x < 2.5e5]
     assert len(near) == 2 and (near[1] - near[0]) / near[0] < 5e-4
     assert not any(2.3e5 < x < 2.5e5 for j in coarse.jumps for x in j)
+
+
+def test_the_old_name_of_the_pair_still_works_and_warns(fig12):
+    from seislvl.errors import SeislvlDeprecationWarning
+
+    s = sweep(fig12, "mass", [6.0, 8.0])
+    with pytest.warns(SeislvlDeprecationWarning, match="horizontal_frequencies_hz"):
+        old = s.horizontal_hz
+    assert old is s.horizontal_frequencies_hz

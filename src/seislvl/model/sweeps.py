@@ -33,6 +33,7 @@ silently.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
@@ -40,7 +41,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, returns_plot
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SeislvlDeprecationWarning
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import Modes, eigenmodes
 from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
@@ -138,8 +139,9 @@ class Sweep:
         (n,) parameter values.
     frequencies_hz
         (n, n_modes) all eigenfrequencies at each value.
-    horizontal_hz
-        (n, 2) the two horizontal resonances, lower first.
+    horizontal_frequencies_hz
+        (n, 2) the two horizontal resonances, lower first (as
+        :attr:`seislvl.model.Modes.horizontal_frequencies_hz` at each value).
     horizontal_share
         (n, 2) their share of kinetic energy in platform horizontal translation.
     continuity
@@ -158,11 +160,22 @@ class Sweep:
     unit: str
     values: NDArray[np.float64]
     frequencies_hz: NDArray[np.float64]
-    horizontal_hz: NDArray[np.float64]
+    horizontal_frequencies_hz: NDArray[np.float64]
     horizontal_share: NDArray[np.float64]
     continuity: NDArray[np.float64]
     jumps: tuple[tuple[float, ...], ...]
     ambiguous: NDArray[np.bool_]
+
+    @property
+    def horizontal_hz(self) -> NDArray[np.float64]:
+        """The old name of :attr:`horizontal_frequencies_hz`: it still works for one release
+        and warns."""
+        warnings.warn(
+            "Sweep.horizontal_hz is deprecated: use Sweep.horizontal_frequencies_hz",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        return self.horizontal_frequencies_hz
 
     @property
     def branch_switch(self) -> NDArray[np.bool_]:
@@ -185,7 +198,7 @@ class Sweep:
             "parameter": self.parameter,
             "unit": self.unit,
             "values": self.values.tolist(),
-            "horizontal_hz": self.horizontal_hz.tolist(),
+            "horizontal_frequencies_hz": self.horizontal_frequencies_hz.tolist(),
             "horizontal_share": self.horizontal_share.tolist(),
             "continuity": self.continuity.tolist(),
             "branch_switch_after_index": np.flatnonzero(self.branch_switch).tolist(),
@@ -202,7 +215,7 @@ class Sweep:
         switch = np.append(self.branch_switch, False)
         for v, (f1, f2), c, sw, amb in zip(
             self.values,
-            self.horizontal_hz,
+            self.horizontal_frequencies_hz,
             self.count_below(50.0),
             switch,
             self.ambiguous,
@@ -284,7 +297,7 @@ def sweep(
     >>> from seislvl import preset_config
     >>> from seislvl.model import sweep
     >>> result = sweep(preset_config("fig12"), "mass", [6.0, 9.082, 12.0])
-    >>> result.horizontal_hz.round(1).tolist()  # [Hz]
+    >>> result.horizontal_frequencies_hz.round(1).tolist()  # [Hz]
     [[50.0, 50.0], [40.5, 40.5], [35.2, 35.2]]
     """
     grid = default_sweep_values(parameter, n=n) if values is None else np.asarray(values, float)

@@ -178,7 +178,7 @@ def plot_sweep(
     # a branch switch (Sweep.branch_switch) is drawn as a gap, never joined by a line
     cut = np.flatnonzero(result.branch_switch) + 1
     xs = np.insert(np.asarray(x, dtype=float), cut, np.nan)
-    h = np.insert(result.horizontal_hz, cut, np.nan, axis=0)
+    h = np.insert(result.horizontal_frequencies_hz, cut, np.nan, axis=0)
     ax.plot(xs, h[:, 0], "-", color="tab:blue", label="horizontal resonance 1")
     ax.plot(xs, h[:, 1], "--", color="tab:red", label="horizontal resonance 2")
     for k in cut:

@@ -1,20 +1,17 @@
 """The ``seislvl reproduce`` report: sections in a registry, paper values in one place, an HTML
-page from a jinja2 template."""
+page from a jinja2 template.
+
+The package exports what a user or a section's author needs: :func:`reproduce` (and
+:class:`Report`), the registry of sections, the paper's values with their sources and
+tolerances (:mod:`seislvl.report.published`), and the blocks a section is built from
+(:mod:`seislvl.report.results`).  The figures (:mod:`seislvl.report.figures`) and the
+rendering (:mod:`seislvl.report.render`) are internal to the report; import them from their
+modules.
+"""
 
 from __future__ import annotations
 
-from seislvl.report.build import LIBRARIES, Report, reproduce, run_metadata, run_section_by_name
-from seislvl.report.figures import (
-    condition_figure,
-    decimation_figure,
-    histogram_figure,
-    layout_figure,
-    modes_figure,
-    rotation_figure,
-    sweeps_figure,
-    trade_off_figure,
-    transfer_figure,
-)
+from seislvl.report.build import Report, reproduce
 from seislvl.report.published import (
     PUBLISHED,
     RESONANCE_SIGMA,
@@ -22,7 +19,6 @@ from seislvl.report.published import (
     TABLE1_TILT_DECIMALS,
     PaperStatement,
     PaperValue,
-    half_unit,
     ladder_value,
     paper_value,
     statement,
@@ -36,15 +32,6 @@ from seislvl.report.registry import (
     section_names,
     select_sections,
 )
-from seislvl.report.render import (
-    DPI,
-    FigureRenderer,
-    draw_figure,
-    json_default,
-    render_html,
-    start_method,
-    write_json,
-)
 from seislvl.report.results import (
     Check,
     Comparison,
@@ -56,12 +43,9 @@ from seislvl.report.results import (
     SectionResult,
     Settings,
     Table,
-    percent,
 )
 
 __all__ = [
-    "DPI",
-    "LIBRARIES",
     "PUBLISHED",
     "RESONANCE_SIGMA",
     "SECTIONS",
@@ -71,7 +55,6 @@ __all__ = [
     "Check",
     "Comparison",
     "Context",
-    "FigureRenderer",
     "FigureSpec",
     "Heading",
     "PaperStatement",
@@ -83,30 +66,12 @@ __all__ = [
     "SectionResult",
     "Settings",
     "Table",
-    "condition_figure",
-    "decimation_figure",
-    "draw_figure",
-    "half_unit",
-    "histogram_figure",
-    "json_default",
     "ladder_value",
-    "layout_figure",
-    "modes_figure",
     "paper_value",
-    "percent",
-    "render_html",
     "reproduce",
-    "rotation_figure",
-    "run_metadata",
-    "run_section_by_name",
     "section",
     "section_names",
     "select_sections",
-    "start_method",
     "statement",
-    "sweeps_figure",
     "table1_value",
-    "trade_off_figure",
-    "transfer_figure",
-    "write_json",
 ]

@@ -183,7 +183,7 @@ def _kh_p(sec: SectionResult) -> None:
     sec.results["kh_p_dependence"] = {
         "preset": "fig13",
         "kh_p_n_m": [None if math.isinf(v) else v for v in values],
-        "horizontal_hz": f,
+        "horizontal_frequencies_hz": f,
     }
     series = formula("1/k = 1/kh_p + 1/kh_g + L^2/C_g")
     sec.heading("Sect. 4.1: 'k_h^p can be selected arbitrarily' - not in this model")

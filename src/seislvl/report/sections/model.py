@@ -357,7 +357,7 @@ def fig11_section(ctx: Context) -> SectionResult:
 
 def _rises(s: object) -> str:
     """Where the lower mode of a sweep does not fall, in words."""
-    h, v = s.horizontal_hz, s.values  # type: ignore[attr-defined]
+    h, v = s.horizontal_frequencies_hz, s.values  # type: ignore[attr-defined]
     bad = np.flatnonzero(np.diff(h, axis=0).max(axis=1) >= 0)
     k = int(bad[0])
     return (
@@ -377,7 +377,7 @@ def sweeps_section(ctx: Context) -> SectionResult:
     sec.results["fig12"] = {p: s.to_dict() for p, s in zip(names12, s12, strict=True)}
     rows12 = []
     for p, s in zip(names12, s12, strict=True):
-        h = s.horizontal_hz
+        h = s.horizontal_frequencies_hz
         rows12.append(
             [p, "decrease", bool(np.all(np.diff(h, axis=0) < 0)), h[0].min(), h[-1].min()]
         )
@@ -411,7 +411,7 @@ def sweeps_section(ctx: Context) -> SectionResult:
     sec.results["fig16"] = {p: s.to_dict() for p, s in zip(names16, s16, strict=True)}
     rows16 = []
     for p, s in zip(names16, s16, strict=True):
-        h = s.horizontal_hz
+        h = s.horizontal_frequencies_hz
         rows16.append(
             [
                 p,
@@ -462,7 +462,8 @@ def sweeps_section(ctx: Context) -> SectionResult:
         f"(threshold {KV_G_FLAT_PERCENT:g} %)",
         lambda: (
             f"over kv_g = {kv[0]:.0e}-{kv[-1]:.0e} N/m the lower mode goes from "
-            f"{s16[1].horizontal_hz[0, 0]:.2f} to {s16[1].horizontal_hz[-1, 0]:.2f} Hz: kv_g "
+            f"{s16[1].horizontal_frequencies_hz[0, 0]:.2f} to "
+            f"{s16[1].horizontal_frequencies_hz[-1, 0]:.2f} Hz: kv_g "
             "reaches the horizontal modes through the height of the centre of gravity "
             f"({base.cg_height_m:g} m here)"
         ),
