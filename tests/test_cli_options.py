@@ -308,6 +308,8 @@ def test_invert_methods_are_sub_commands_and_the_old_form_still_works(capsys):
     )
     assert main(["invert", "--method=mc", *base]) == 0
     assert capsys.readouterr().out == new.out
+    assert main(["invert"]) == 2  # bare: the usage names the two methods
+    assert "required: mc|mcmc" in capsys.readouterr().err
     assert main(["invert", "mcmc", *base]) == 2  # --draws belongs to invert mc
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and "--draws" in err[0]

@@ -44,10 +44,12 @@ METHODS = ("mc", "mcmc")
 def legacy_argv(arguments: list[str]) -> list[str]:
     """``seislvl invert [--method mc|mcmc] ...``, the form before the sub-commands, turned
     into ``seislvl invert mc|mcmc ...``, with a deprecation warning (one release)."""
-    if arguments[:1] != ["invert"] or (
-        len(arguments) > 1 and arguments[1] in (*METHODS, "-h", "--help")
+    if (
+        arguments[:1] != ["invert"]
+        or len(arguments) == 1
+        or arguments[1] in (*METHODS, "-h", "--help")
     ):
-        return arguments
+        return arguments  # the new form, or bare `invert`: its usage names the two methods
     rest, method = list(arguments[1:]), "mc"
     for k, a in enumerate(rest):
         if a == "--method" and k + 1 < len(rest):
@@ -77,7 +79,9 @@ def register(subparsers: Any) -> None:
         epilog="Example: seislvl invert mc --preset table1-1 --fx 45.4 --fy 45.4 "
         "--draws 100000 --plot fig21.png",
     )
-    methods = p.add_subparsers(dest="method", required=True, parser_class=type(p))
+    methods = p.add_subparsers(
+        dest="method", required=True, metavar="mc|mcmc", parser_class=type(p)
+    )
     mc = add_command(
         methods,
         "mc",
