@@ -11,7 +11,6 @@ from seislvl.cli.common import (
     FREQ,
     MAX_DRAWS,
     POSITIVE,
-    UsageError,
     add_command,
     add_config_args,
     add_data_arg,
@@ -27,7 +26,7 @@ from seislvl.cli.common import (
 )
 from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import PICK_BAND_HZ, PICK_INVERSION_DRAWS, format_band
-from seislvl.errors import ConfigError
+from seislvl.errors import DataError
 
 __all__ = ["register", "run"]
 
@@ -139,29 +138,12 @@ def _check(args: argparse.Namespace) -> None:
 
 
 def _read_stream(path: Path | str, args: argparse.Namespace) -> Any:
-    """A MiniSEED (or any ObsPy-readable) file, or NET.STA.LOC.CHA from an SDS archive."""
-    import obspy
+    """A record file (found as --data says), or NET.STA.LOC.CHA from an SDS archive."""
+    from seislvl.records import read_record
 
-    if args.sds is not None:
-        from obspy.clients.filesystem.sds import Client
-
-        if not (args.start and args.end):
-            raise UsageError("--sds needs --start and --end")
-        parts = str(path).split(".")
-        if len(parts) != 4:
-            raise UsageError(f"with --sds give NET.STA.LOC.CHA (wildcards allowed), got {path}")
-        try:
-            t1, t2 = obspy.UTCDateTime(args.start), obspy.UTCDateTime(args.end)
-        except Exception as exc:  # ObsPy raises several types for bad times
-            raise UsageError(f"bad --start/--end: {exc}") from None
-        st = Client(str(args.sds)).get_waveforms(*parts, t1, t2)
-        if not st:
-            raise UsageError(f"no data for {path} in {args.sds} between {t1} and {t2}")
-        return st
-    try:
-        return obspy.read(str(data_file(path, args)))
-    except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise UsageError(f"cannot read {path}: {exc}") from None
+    source = path if args.sds is not None else data_file(path, args)
+    with renamed_fields({"start/end": "--start/--end", "seed_id": "TEST/--reference"}):
+        return read_record(source, sds_root=args.sds, start=args.start, end=args.end)
 
 
 def _inventory(args: argparse.Namespace) -> Any:
@@ -173,7 +155,7 @@ def _inventory(args: argparse.Namespace) -> Any:
     try:
         return obspy.read_inventory(str(path))
     except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
+        raise DataError("--inventory", str(path), f"a StationXML file ({exc})") from None
 
 
 def _windowed(args: argparse.Namespace, inventory: Any) -> bool:
@@ -188,12 +170,11 @@ def _windowed(args: argparse.Namespace, inventory: Any) -> bool:
 
 def _plots(args: argparse.Namespace, analysis: Any, test: Any) -> list:
     from seislvl.plotting import plot_horizontal_psd, plot_relative_transfer, plot_track
-    from seislvl.records import prepare_record
 
     def main_figure() -> Any:
         if analysis.transfer is not None:
             return plot_relative_transfer(analysis.transfer, analysis.picks)
-        record = test if test is not None else prepare_record(_read_stream(args.test, args))
+        record = test  # PSD picks come from a record held in memory (no reference)
         return plot_horizontal_psd(
             record.stream,
             analysis.picks,

@@ -32,6 +32,7 @@ from seislvl.records.prepare import (
     PreparedRecord,
     prepare_record,
 )
+from seislvl.records.reading import read_record
 from seislvl.records.relative import (
     ALIGNMENT_BAND_HZ,
     RelativeTransfer,
@@ -116,6 +117,7 @@ __all__ = [
     "pick_from_transfer",
     "pick_quality",
     "prepare_record",
+    "read_record",
     "record_span",
     "relative_transfer",
     "relative_transfer_from_files",
