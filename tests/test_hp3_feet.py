@@ -66,3 +66,26 @@ def test_hp3_command_builds_the_feet_of_the_configuration(tmp_path, capsys):
     assert (
         main(["rotation", str(out / "six_sensors.mseed"), "--set", "leg_circle_radius_m=0.15"]) == 0
     )
+
+
+def test_the_geometry_beside_a_record_is_read_by_the_library(tmp_path):
+    """``record_geometry``: None without an hp3.json, the source azimuth and feet with one,
+    DataError for a file that is not what ``seislvl hp3`` writes."""
+    from seislvl.errors import DataError
+    from seislvl.rotation import record_geometry
+
+    record = tmp_path / "six_sensors.mseed"
+    assert record_geometry(record) is None
+    meta = tmp_path / "hp3.json"
+    feet = leg_axis_xy(0.125).tolist()
+    meta.write_text(json.dumps({"source_xy_m": [0.0, 2.0], "feet_xy_m": feet}))
+    g = record_geometry(record)
+    assert g.source_azimuth_deg == 90.0 and g.feet_xy_m.shape == (3, 2) and g.path == meta
+    for bad in (
+        "{",
+        json.dumps({"feet_xy_m": feet}),
+        json.dumps({"source_xy_m": [0, "x"], "feet_xy_m": feet}),
+    ):
+        meta.write_text(bad)
+        with pytest.raises(DataError, match=r"hp3\.json"):
+            record_geometry(record)

@@ -4,8 +4,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +24,7 @@ from seislvl.cli.common import (
 )
 from seislvl.cli.emit import CommandOutput, Written
 from seislvl.defaults import FIG24_AZIMUTH_DEG, PHASE_BAND_HZ, format_band
-from seislvl.errors import ConfigError, DataError
+from seislvl.errors import ConfigError
 from seislvl.io_safe import atomic_path
 
 __all__ = ["register", "run"]
@@ -166,13 +164,14 @@ def _write_rotation(args: argparse.Namespace, pv: Any, stream: Any) -> Written:
 def run(args: argparse.Namespace) -> CommandOutput:
     """Phase velocities from an HP3 directory or six recorded channels (and, with
     ``-o``, the rotation rates)."""
-    import obspy
-
     from seislvl.frequency import inversion_quality
+    from seislvl.records import read_record
     from seislvl.rotation import (
+        check_feet,
         phase_velocities_from_hp3,
         phase_velocities_from_six_channels,
         read_hp3,
+        record_geometry,
     )
 
     six_channels = args.records.is_file()
@@ -183,13 +182,13 @@ def run(args: argparse.Namespace) -> CommandOutput:
     out: dict[str, Any] = {"band_hz": list(band), "sensor_orientation": orientation}
     written, plots = [], []
     if six_channels:
-        try:
-            stream = obspy.read(str(args.records))
-        except Exception as exc:  # ObsPy raises many types for unreadable files
-            raise DataError("records", str(args.records), f"a MiniSEED file ({exc})") from None
-        azimuth, azimuth_from = _source_azimuth(args)
+        with renamed_fields({"record": "RECORDS"}):
+            stream = read_record(args.records)
+        beside = record_geometry(args.records)  # the hp3.json `seislvl hp3` wrote, if any
+        azimuth, azimuth_from = _source_azimuth(args, beside)
         config = config_from_args(args)
-        _check_feet_beside(args, config)
+        if beside is not None:  # the LVL response is removed at the configuration's feet
+            check_feet(config, beside.feet_xy_m, what=str(beside.path))
         with renamed_fields(_FIELDS):
             pv = phase_velocities_from_six_channels(
                 config, stream, layout=layout, band_hz=band,
@@ -219,31 +218,11 @@ def run(args: argparse.Namespace) -> CommandOutput:
     return CommandOutput(data=out, lines=lines, plots=plots, written=written)
 
 
-def _check_feet_beside(args: argparse.Namespace, config: Any) -> None:
-    """Refuse a six-channel record whose ``hp3.json`` puts the feet elsewhere than the
-    configuration (the ground frame removes the LVL response at the configuration's feet)."""
-    from seislvl.rotation import check_feet
-
-    meta = Path(args.records).with_name("hp3.json")
-    if not meta.is_file():
-        return
-    try:
-        feet = json.loads(meta.read_text())["feet_xy_m"]
-    except (ValueError, KeyError, TypeError):
-        raise DataError("hp3.json", str(meta), "the JSON that seislvl hp3 writes") from None
-    check_feet(config, feet, what=str(meta))
-
-
-def _source_azimuth(args: argparse.Namespace) -> tuple[float, str]:
+def _source_azimuth(args: argparse.Namespace, beside: Any) -> tuple[float, str]:
     """The source azimuth [deg] and where it came from: ``--source-azimuth``, the
     ``hp3.json`` that ``seislvl hp3`` wrote beside the record, or the Fig. 24 default."""
     if args.source_azimuth is not None:
         return float(args.source_azimuth), "--source-azimuth"
-    meta = Path(args.records).with_name("hp3.json")
-    if meta.is_file():
-        try:
-            x, y = json.loads(meta.read_text())["source_xy_m"]
-            return round(math.degrees(math.atan2(float(y), float(x))), 9), str(meta)
-        except (ValueError, KeyError, TypeError):
-            raise DataError("hp3.json", str(meta), "the JSON that seislvl hp3 writes") from None
+    if beside is not None:
+        return beside.source_azimuth_deg, str(beside.path)
     return FIG24_AZIMUTH_DEG, "default (Fig. 24)"

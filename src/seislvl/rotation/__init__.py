@@ -5,6 +5,7 @@ and the bootstrap uncertainty of their statistics.
 
 from __future__ import annotations
 
+from seislvl.rotation.beside import RecordGeometry, record_geometry
 from seislvl.rotation.bootstrap import BOOTSTRAP_RESAMPLES, bootstrap_error
 from seislvl.rotation.calibration import (
     CALIBRATION_ERRORS,
@@ -81,6 +82,7 @@ __all__ = [
     "LVLMotion",
     "PhaseVelocities",
     "PhaseVelocityFit",
+    "RecordGeometry",
     "band_pass",
     "bootstrap_error",
     "calibration_monte_carlo",
@@ -100,6 +102,7 @@ __all__ = [
     "plane_love_wave",
     "platform_rigid_response",
     "read_hp3",
+    "record_geometry",
     "rigid_feet_operator",
     "rotation_from_feet",
     "rotation_from_feet_obspy",
