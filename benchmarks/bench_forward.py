@@ -111,7 +111,10 @@ def main() -> None:
         for label, per_foot in (("shared", False), ("per-foot", True)):
             kh, cg, kv = _draws(np.random.default_rng(0), args.draws, per_foot)
             res = horizontal_modes(geo_n, kh_g=kh, c_g=cg, kv_g=kv)
-            split = 1.0 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
+            split = (
+                1.0
+                - (res.horizontal_frequencies_hz[:, 0] / res.horizontal_frequencies_hz[:, 1]) ** 2
+            )
             print(
                 f"{name:10s} {label:10s} {res.n_fallback:10d} {int(res.ambiguous.sum()):10d} "
                 f"{int(res.degenerate.sum()):10d} {float(np.min(split)):15.2e}"

@@ -66,8 +66,10 @@ def _compare(c, kh, cg, kv, res, i, svd=False):
             dataclasses.replace(c, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv))
         )
         exact = np.sqrt(lam[[np.argmin(np.abs(lam - (2 * np.pi * x) ** 2)) for x in f]])
-        np.testing.assert_allclose(res.freq_hz[i], exact / (2 * np.pi), rtol=1e-11)
-    np.testing.assert_allclose(res.freq_hz[i], f, rtol=max(1e-11, rel))
+        np.testing.assert_allclose(
+            res.horizontal_frequencies_hz[i], exact / (2 * np.pi), rtol=1e-11
+        )
+    np.testing.assert_allclose(res.horizontal_frequencies_hz[i], f, rtol=max(1e-11, rel))
     assert np.array_equal(np.isnan(res.direction_deg[i]), np.isnan(d))
     delta = np.abs(res.direction_deg[i] - d)[~np.isnan(d)]
     assert np.all(np.minimum(delta, 180 - delta) <= max(1e-6, np.degrees(ang)))
@@ -107,7 +109,7 @@ def test_shared_parameters_and_scalar_kv(fig13):
     for i in range(200):
         _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [1e7] * 3, res, i)
     f = horizontal_frequencies(fig13, kh_g=kh, c_g=cg, kv_g=1e7)
-    np.testing.assert_array_equal(f, res.freq_hz)
+    np.testing.assert_array_equal(f, res.horizontal_frequencies_hz)
     assert not res.degenerate.any()
     np.testing.assert_allclose(
         np.sort(res.direction_deg, axis=1), [[36.93, 126.93]] * 200, atol=0.01
@@ -136,7 +138,7 @@ def test_empty_batch(fig13):
     res = horizontal_modes(
         fig13, kh_g=np.zeros((0, 3)) + 1, c_g=np.ones((0, 3)), kv_g=np.ones((0, 3))
     )
-    assert res.freq_hz.shape == (0, 2) and res.n_fallback == 0
+    assert res.horizontal_frequencies_hz.shape == (0, 2) and res.n_fallback == 0
 
 
 def test_directions_match_the_single_configuration_solver():
@@ -233,13 +235,15 @@ def test_horizontal_modes_result_protocol(fig13):
     assert isinstance(res, Result) and len(res) == 20
     d = res.to_dict()
     assert json.loads(json.dumps(d)) == d
-    assert d["n_draws"] == 20 and np.array_equal(d["freq_hz"], res.freq_hz)
+    assert d["n_draws"] == 20 and np.array_equal(
+        d["horizontal_frequencies_hz"], res.horizontal_frequencies_hz
+    )
     assert d["n_ambiguous"] == int(res.ambiguous.sum()) and len(d["margin"]) == 20
     json.dumps(d, allow_nan=False)
     text = str(res)
     assert text.startswith(f"horizontal modes of 20 ground parameter sets ({res.n_fallback} ")
     assert f"{int(res.ambiguous.sum())} ambiguous" in text
-    assert f"lower: {res.freq_hz[:, 0].min():.3f}-" in text
+    assert f"lower: {res.horizontal_frequencies_hz[:, 0].min():.3f}-" in text
     ax = res.plot().ax
     assert ax.get_xlabel() == "lower horizontal frequency [Hz]"
     plt.close(ax.figure)
@@ -298,11 +302,11 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
     n = 4000
     kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
     res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv)
-    split = 1 - (res.freq_hz[:, 0] / res.freq_hz[:, 1]) ** 2
+    split = 1 - (res.horizontal_frequencies_hz[:, 0] / res.horizontal_frequencies_hz[:, 1]) ** 2
     picks = [np.flatnonzero((split >= lo) & (split < 10 * lo))[0] for lo in (1e-9, 1e-8, 1e-7)]
     for i in picks:
         c = dataclasses.replace(fig13, kh_g=(kh[i],) * 3, c_g=(cg[i],) * 3, kv_g=(kv[i],) * 3)
-        exact = _exact_directions(c, res.freq_hz[i])
+        exact = _exact_directions(c, res.horizontal_frequencies_hz[i])
         m = eigenmodes(c)
         fallback = m.direction_deg[list(m.horizontal_pair())]
         for got, tol in (
@@ -330,4 +334,12 @@ def test_ground_parameters_are_keyword_only_and_positional_use_warns(fig13):
     assert np.array_equal(new, old)
     with pytest.warns(SeislvlDeprecationWarning, match="kh_g=, c_g= by keyword"):
         mixed = horizontal_modes(fig13, [3.15e5], [3.7e4], kv_g=[1e7])
-    assert np.array_equal(mixed.freq_hz, new)
+    assert np.array_equal(mixed.horizontal_frequencies_hz, new)
+
+
+def test_the_old_name_of_the_pair_warns(fig13):
+    from seislvl.errors import SeislvlDeprecationWarning
+
+    res = horizontal_modes(fig13, kh_g=[3.15e5], c_g=[3.7e4], kv_g=[1e7])
+    with pytest.warns(SeislvlDeprecationWarning, match="horizontal_frequencies_hz"):
+        assert res.freq_hz is res.horizontal_frequencies_hz

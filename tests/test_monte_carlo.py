@@ -112,7 +112,7 @@ def test_mode_directions_narrow_the_per_foot_inversion():
 
     c = get_preset("fig14").config
     truth = horizontal_modes(c, kh_g=[c.kh_g], c_g=[c.c_g], kv_g=[c.kv_g])
-    f, d = truth.freq_hz[0], truth.direction_deg[0]
+    f, d = truth.horizontal_frequencies_hz[0], truth.direction_deg[0]
     kw = {
         "draws": 60_000,
         "seed": 5,

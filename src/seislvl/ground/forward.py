@@ -108,6 +108,7 @@ finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
@@ -116,7 +117,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.deprecation import keyword_only
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SeislvlDeprecationWarning
 from seislvl.ground.kernel import certified_pairs
 from seislvl.model import (
     LVLConfig,
@@ -242,7 +243,7 @@ def horizontal_frequencies(
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
-    return horizontal_modes(geometry, kh_g=kh_g, c_g=c_g, kv_g=kv_g).freq_hz
+    return horizontal_modes(geometry, kh_g=kh_g, c_g=c_g, kv_g=kv_g).horizontal_frequencies_hz
 
 
 @dataclass(frozen=True)
@@ -251,8 +252,9 @@ class HorizontalModes:
 
     Attributes
     ----------
-    freq_hz
-        (N, 2) lower and upper frequency [Hz].
+    horizontal_frequencies_hz
+        (N, 2) lower and upper frequency [Hz] (``freq_hz`` was its old name: it still works
+        for one release and warns).
     direction_deg
         (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
         :attr:`seislvl.model.modes.Modes.direction_deg`; NaN for a degenerate pair.
@@ -269,15 +271,25 @@ class HorizontalModes:
         Draws whose certificate failed and that the 21-DOF solver solved instead.
     """
 
-    freq_hz: NDArray[np.float64]
+    horizontal_frequencies_hz: NDArray[np.float64]
     direction_deg: NDArray[np.float64]
     margin: NDArray[np.float64]
     ambiguous: NDArray[np.bool_]
     degenerate: NDArray[np.bool_]
     n_fallback: int = 0
 
+    @property
+    def freq_hz(self) -> NDArray[np.float64]:
+        """The old name of :attr:`horizontal_frequencies_hz` (it warns)."""
+        warnings.warn(
+            "HorizontalModes.freq_hz is deprecated: use horizontal_frequencies_hz",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        return self.horizontal_frequencies_hz
+
     def __len__(self) -> int:
-        return int(self.freq_hz.shape[0])
+        return int(self.horizontal_frequencies_hz.shape[0])
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view: every draw's frequencies, azimuths, margins and flags (``None``
@@ -291,7 +303,7 @@ class HorizontalModes:
             "n_fallback": self.n_fallback,
             "n_ambiguous": int(self.ambiguous.sum()),
             "n_degenerate": int(self.degenerate.sum()),
-            "freq_hz": self.freq_hz.tolist(),
+            "horizontal_frequencies_hz": self.horizontal_frequencies_hz.tolist(),
             "direction_deg": plain(self.direction_deg),
             "margin": plain(self.margin),
             "ambiguous": self.ambiguous.tolist(),
@@ -308,7 +320,7 @@ class HorizontalModes:
         ]
         if len(self):
             for k, name in enumerate(("lower", "upper")):
-                f = self.freq_hz[:, k]
+                f = self.horizontal_frequencies_hz[:, k]
                 lines.append(
                     f"  {name}: {np.min(f):.3f}-{np.max(f):.3f} Hz (median {np.median(f):.3f})"
                 )
@@ -325,8 +337,8 @@ class HorizontalModes:
         if ax is None:
             ax = new_figure((5.0, 4.5)).subplots()
         sc = ax.scatter(
-            self.freq_hz[:, 0],
-            self.freq_hz[:, 1],
+            self.horizontal_frequencies_hz[:, 0],
+            self.horizontal_frequencies_hz[:, 1],
             c=self.direction_deg[:, 0],
             s=4,
             cmap="twilight",
@@ -336,8 +348,8 @@ class HorizontalModes:
         )
         if self.ambiguous.any():
             ax.scatter(
-                self.freq_hz[self.ambiguous, 0],
-                self.freq_hz[self.ambiguous, 1],
+                self.horizontal_frequencies_hz[self.ambiguous, 0],
+                self.horizontal_frequencies_hz[self.ambiguous, 1],
                 s=16,
                 facecolors="none",
                 edgecolors="k",
@@ -401,7 +413,7 @@ def horizontal_modes(
         out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
     flags = out[:, 8].astype(np.int64)
     return HorizontalModes(
-        freq_hz=out[:, :2].copy(),
+        horizontal_frequencies_hz=out[:, :2].copy(),
         direction_deg=out[:, 2:4].copy(),
         margin=out[:, 4:8].reshape(n, 2, 2).copy(),
         ambiguous=(flags & 1).astype(bool),

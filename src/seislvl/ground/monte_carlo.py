@@ -90,7 +90,7 @@ def _chunk(
     rng = np.random.default_rng(seed)
     p = _draw(rng, n, priors, per_foot, kv_default)
     modes = horizontal_modes(geo, kh_g=p["kh_g"], c_g=p["c_g"], kv_g=p["kv_g"])
-    f = modes.freq_hz
+    f = modes.horizontal_frequencies_hz
     c2 = chi2(f, data, sigma)
     c2[~np.isfinite(c2)] = np.inf  # a draw the solver could not converge on is never accepted
     if directions is not None:
