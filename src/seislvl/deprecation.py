@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 
 from seislvl.errors import SeislvlDeprecationWarning
 
-__all__ = ["keyword_only"]
+__all__ = ["keyword_only", "renamed_attribute"]
 
 _F = TypeVar("_F", bound=Callable[..., Any])
 
@@ -57,3 +57,26 @@ def keyword_only(*names: str) -> Callable[[_F], _F]:
         return call  # type: ignore[return-value]
 
     return decorate
+
+
+def renamed_attribute(obj: object, old: str, new: str) -> Any:
+    """The value of ``obj.new`` for code that still reads ``obj.old``, with a warning.
+
+    Parameters
+    ----------
+    obj
+        The result object.
+    old, new
+        The former and the present attribute names.
+
+    Returns
+    -------
+    object
+        ``getattr(obj, new)``.
+    """
+    warnings.warn(
+        f"{type(obj).__name__}.{old} is deprecated: use {type(obj).__name__}.{new}",
+        SeislvlDeprecationWarning,
+        stacklevel=3,
+    )
+    return getattr(obj, new)

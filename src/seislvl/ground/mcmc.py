@@ -9,7 +9,6 @@ the Poulos & Davis stiffnesses of Eq. 17 (:func:`seislvl.ground.plate.plate_stif
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -24,6 +23,7 @@ from seislvl.ground.forward import forward_geometry, horizontal_frequencies
 from seislvl.ground.inversion import Priors, chi2
 from seislvl.ground.plate import FOOT_DISK_RADIUS_M, plate_stiffness
 from seislvl.model import LVLConfig
+from seislvl.progress import show_progress
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -257,9 +257,7 @@ def mcmc(
     start = lo + (hi - lo) * rng.uniform(0.05, 0.95, (n_walkers, 2))
     sampler = emcee.EnsembleSampler(n_walkers, 2, log_prob, vectorize=True)
     sampler.random_state = np.random.RandomState(int(rng.integers(2**31))).get_state()
-    if progress is None:
-        progress = sys.stderr.isatty()
-    sampler.run_mcmc(start, n_steps, progress=progress)
+    sampler.run_mcmc(start, n_steps, progress=show_progress(progress))
     samples = sampler.get_chain(discard=burn, thin=thin, flat=True)
     lp = sampler.get_log_prob(discard=burn, thin=thin, flat=True)
     kh, cg = to_ground(samples)

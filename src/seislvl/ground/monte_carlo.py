@@ -22,7 +22,6 @@ the resonances a sensor would see.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -32,6 +31,7 @@ from numpy.typing import NDArray
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.defaults import MC_DRAWS, SIGMA_DIRECTION_DEG, SIGMA_FREQ_HZ
+from seislvl.deprecation import renamed_attribute
 from seislvl.errors import ConfigError
 from seislvl.ground.forward import ForwardGeometry, forward_geometry, horizontal_modes
 from seislvl.ground.inversion import (
@@ -45,6 +45,7 @@ from seislvl.ground.inversion import (
     fit_trade_off,
 )
 from seislvl.model import LVLConfig
+from seislvl.progress import progress_bar
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -119,8 +120,8 @@ class MonteCarloResult:
         What was run: the measured pair (sorted) and its uncertainty [Hz], draws, seed, per foot.
     kh_g, c_g, kv_g, keep_chi2
         Kept draws (chi2 below ``keep_chi2``): (n,) or (n, 3) per foot [N/m, N m/rad, N/m].
-    freq_hz, chi2
-        (n, 2) their model frequencies [Hz] and (n,) their chi2 (Eq. 18).
+    horizontal_frequencies_hz, chi2
+        (n, 2) their model pairs [Hz] (old name ``freq_hz``, warns) and (n,) chi2 (Eq. 18).
     chi2_min, delta_chi2
         Over all draws; acceptance ``chi2 <= chi2_min + delta_chi2`` (95 % for two parameters).
     best
@@ -143,7 +144,7 @@ class MonteCarloResult:
     kh_g: NDArray
     c_g: NDArray
     kv_g: NDArray
-    freq_hz: NDArray
+    horizontal_frequencies_hz: NDArray
     chi2: NDArray
     chi2_min: float
     best: dict[str, Any]
@@ -154,6 +155,11 @@ class MonteCarloResult:
     sigma_direction_deg: float | None = None
     ambiguous: NDArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     best_ambiguous: bool = False
+
+    @property
+    def freq_hz(self) -> NDArray:
+        """The old name of :attr:`horizontal_frequencies_hz` (it warns)."""
+        return renamed_attribute(self, "freq_hz", "horizontal_frequencies_hz")
 
     @property
     def accepted(self) -> NDArray[np.bool_]:
@@ -326,14 +332,6 @@ class MonteCarloResult:
         return ax
 
 
-def _progress(total: int, enabled: bool | None):
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, unit="draw", unit_scale=True, disable=not enabled, desc="Monte Carlo")
-
-
 def monte_carlo(
     config: LVLConfig,
     data_hz: Sequence[float],
@@ -442,7 +440,9 @@ def monte_carlo(
         dirs,
         float(sigma_direction_deg),
     )
-    bar = _progress(draws, progress)
+    bar = progress_bar(
+        total=draws, progress=progress, unit="draw", unit_scale=True, desc="Monte Carlo"
+    )
     parts: list[dict[str, NDArray]] = []
     if dask is None:
         for s, n in zip(seeds, sizes, strict=True):
@@ -483,7 +483,7 @@ def monte_carlo(
         kh_g=cat["kh_g"],
         c_g=cat["c_g"],
         kv_g=cat["kv_g"],
-        freq_hz=cat["freq_hz"],
+        horizontal_frequencies_hz=cat["freq_hz"],
         chi2=cat["chi2"],
         chi2_min=chi2_min,
         best=best,

@@ -4,7 +4,6 @@ scatter over 42 hourly windows), in process or on Dask workers."""
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,6 +13,7 @@ from numpy.typing import NDArray
 from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import ConfigError, DataError
+from seislvl.progress import progress_bar, show_progress
 from seislvl.records.picking import pick_from_psd, pick_from_transfer
 from seislvl.records.relative import relative_transfer
 
@@ -172,8 +172,6 @@ def track_resonances(
     ConfigError
         For a non-positive or too long window, or a band that is not ``0 < low < high``.
     """
-    from tqdm.auto import tqdm
-
     if not window_s > 0:
         raise ConfigError("window_s", window_s, "> 0")
     if not (0 < band_hz[0] < band_hz[1]):  # else every window would only be flagged
@@ -186,11 +184,10 @@ def track_resonances(
         return st.slice(s, s + window_s - 0.5 * st[0].stats.delta, nearest_sample=False)
 
     windows = [(cut(test, s), None if reference is None else cut(reference, s)) for s in starts]
-    if progress is None:
-        progress = sys.stderr.isatty()
+    progress = show_progress(progress)
     results = []
     if dask is None:
-        for w in tqdm(windows, disable=not progress, desc="windows"):
+        for w in progress_bar(windows, progress=progress, desc="windows"):
             results.append(_pick_window(w, segment_s, band_hz))
     else:
         from seislvl.scale import dask_client
