@@ -27,7 +27,7 @@ def _run(rng, n=2000, noise=0.02):
         kh_g=1 / x,
         c_g=1 / y,
         kv_g=np.full(n, 1e6),
-        freq_hz=np.zeros((n, 2)),
+        horizontal_frequencies_hz=np.zeros((n, 2)),
         chi2=c2,
         chi2_min=float(c2.min()),
         best={},
