@@ -57,7 +57,7 @@ def require(module: str):
         msg = f"{module} is not installed ({exc}); pip install '.[test]'"
         if _under_ci():
             pytest.fail(msg)
-        pytest.skip(msg)
+        pytest.skip(msg, allow_module_level=True)  # also when called at import time
 
 
 def insight_path(role: str):

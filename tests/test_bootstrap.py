@@ -52,3 +52,8 @@ def test_bad_input_is_refused():
         bootstrap_error(np.ones(1), np.median)
     with pytest.raises(ConfigError):
         bootstrap_error(np.ones(10), np.median, resamples=1)
+
+
+def test_non_finite_draws_are_refused():
+    with pytest.raises(ConfigError, match="non-finite"):
+        bootstrap_error(np.array([1.0, np.nan, 2.0]), np.mean)

@@ -104,3 +104,17 @@ def test_every_plot_returns_one_kind_of_object_with_or_without_ax(fig13):
     assert any("use .ax.get_xlabel" in str(w.message) for w in caught)
     for f in (drawn.figure, fig, alone.figure):
         plt.close(f)
+
+
+def test_display_hooks_do_not_warn(fig13):
+    """A notebook asks a displayed object for ``_repr_html_`` and the like: a Plot answers
+    that it has none, without the deprecation warning meant for Axes methods."""
+    import warnings
+
+    from seislvl.model import eigenmodes
+
+    drawn = eigenmodes(fig13).plot()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert not hasattr(drawn, "_repr_html_") and not hasattr(drawn, "_ipython_display_")
+    plt.close(drawn.figure)

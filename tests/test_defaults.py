@@ -11,6 +11,7 @@ import pytest
 
 import seislvl.defaults as D
 from seislvl.cli.app import build_parser
+from seislvl.cli.common import compact
 from seislvl.ground import Priors, mcmc, monte_carlo, plate_stiffness
 from seislvl.model import PRESETS
 from seislvl.records import (
@@ -84,8 +85,8 @@ def test_library_defaults_are_the_shared_constants(function, name, value):
         ("calibration", "draws", D.CALIBRATION_DRAWS, f"{D.CALIBRATION_DRAWS}"),
         ("invert mc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
         ("invert mcmc", "sigma", D.SIGMA_FREQ_HZ, f"{D.SIGMA_FREQ_HZ:g}"),
-        ("invert mc", "draws", D.MC_DRAWS, "1e6"),
-        ("resonance", "draws", None, "2e5"),
+        ("invert mc", "draws", D.MC_DRAWS, compact(D.MC_DRAWS)),
+        ("resonance", "draws", None, compact(D.PICK_INVERSION_DRAWS)),
         ("ground", "nu", D.POISSON_RATIO, f"{D.POISSON_RATIO:g}"),
         ("ground", "radius", D.FOOT_DISK_RADIUS_M, f"{D.FOOT_DISK_RADIUS_M:g}"),
     ],

@@ -6,10 +6,6 @@ it, the tolerance that printing allows (half a unit of the last printed digit un
 row says otherwise) and the README's wording; :data:`COMPUTE` says how the library computes
 it.  The values are typed from the README, never taken from the implementation, so a change
 of a pinned number fails here until the README and this table are updated together.
-
-Rows whose README number does not reproduce at its printed precision are kept, marked
-``xfail`` (strict) with what the code gives: they fail loudly when the code or the README
-changes so that they agree.
 """
 
 import dataclasses
@@ -67,7 +63,6 @@ class Golden(NamedTuple):
     value: float
     tolerance: float
     wording: str
-    differs: str = ""  # empty, or what the code gives where the README number differs
 
 
 # Sect. 5.1.1 inputs of Eq. 17 (the paper's density, wave speed, Poisson ratio, foot radius,
@@ -97,7 +92,7 @@ GOLDEN = [
     Golden("ladder.c_hz", 105.81, 0.005, "(c) 105.81 Hz with the 75 g legs"),
     Golden("ladder.c_leg_mass_kg", 0.075, 0.0005, "(c) the 75 g legs of the length law"),
     Golden("ladder.d_feet_low_hz", 517.0, 0.5, "(d) feet's horizontal modes 517-528 Hz"),
-    Golden("ladder.d_feet_high_hz", 528.0, 0.5, "(d) feet's horizontal modes 516-528 Hz"),
+    Golden("ladder.d_feet_high_hz", 528.0, 0.5, "(d) feet's horizontal modes 517-528 Hz"),
     Golden("ladder.e_pair_hz", 35.8, 0.05, "(e) lowest pair 35.8 Hz"),
     Golden("ladder.e_series_law_hz", 35.7, 0.05, "(e) (series law: 35.7 Hz)"),
     Golden("ladder.f_pair_low_hz", 33.2, 0.05, "(f) 21 modes: 33.2/33.2 Hz horizontal"),
@@ -136,7 +131,7 @@ GOLDEN = [
     Golden("cg.spread_0cm_pct", 0.0, 0.1, "moves by < 0.1 % at a height of 0"),
     Golden("cg.spread_1cm_low_pct", 2.0, 0.5, "by 2-3 % at 1 cm"),
     Golden("cg.spread_1cm_high_pct", 3.0, 0.5, "by 2-3 % at 1 cm"),
-    Golden("cg.spread_3cm_low_pct", 9.0, 0.5, "and 9-12 % at 3 cm"),
+    Golden("cg.spread_3cm_low_pct", 9.0, 0.5, "and 9-13 % at 3 cm"),
     Golden("cg.spread_3cm_high_pct", 13.0, 0.5, "and 9-13 % at 3 cm"),
     Golden("veer.pair1_hz", 40.78, 0.005, "the Fig. 12 set gives 40.78/48.37 Hz"),
     Golden("veer.pair2_hz", 48.37, 0.005, "the Fig. 12 set gives 40.78/48.37 Hz"),
@@ -506,9 +501,7 @@ COMPUTE = {
 
 
 def _param(g):
-    reason = f"README number not reproduced: {g.differs}"
-    marks = [pytest.mark.xfail(strict=True, reason=reason)] if g.differs else []
-    return pytest.param(g, id=g.name, marks=marks)
+    return pytest.param(g, id=g.name)
 
 
 def test_every_golden_value_has_one_computation():

@@ -221,3 +221,9 @@ def test_the_text_and_json_state_the_limits_the_run_used(fig13):
     r = monte_carlo(fig13, (45.4, 45.4), draws=2_000, seed=0, progress=False)
     assert r.keep_chi2 == KEEP_CHI2 and np.all(r.chi2 <= KEEP_CHI2)
     assert r.fit_limit == scipy.stats.chi2.ppf(0.95, 2)
+
+
+@pytest.mark.parametrize("keep", [0.0, -1.0, float("nan")])
+def test_a_keep_limit_that_keeps_nothing_is_refused(fig13, keep):
+    with pytest.raises(ConfigError, match="keep_chi2"):
+        monte_carlo(fig13, (45.4, 45.4), draws=100, keep_chi2=keep, progress=False)

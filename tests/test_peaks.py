@@ -49,7 +49,16 @@ def test_recovers_analytic_peaks_far_below_the_grid_step(gain, peak):
 
 def test_a_peak_at_the_grids_edge_stays_there():
     f = np.linspace(5.0, 30.0, 50)  # the gain still rises at 30 Hz
-    assert refined_peak(f, _hysteretic(f), _hysteretic) == pytest.approx(30.0, abs=1e-6)
+    with pytest.warns(UserWarning, match="grid's edge, 30 Hz; no peak inside 5-30 Hz"):
+        assert refined_peak(f, _hysteretic(f), _hysteretic) == pytest.approx(30.0, abs=1e-6)
+
+
+def test_a_non_finite_gain_is_refused():
+    from seislvl.errors import SolverError
+
+    f = np.linspace(5.0, 30.0, 50)
+    with pytest.raises(SolverError, match="not a gain"):
+        refined_peak(f, _hysteretic(f), lambda x: np.full(np.shape(x), np.nan))
 
 
 def test_fig15_sp2_peak_matches_a_dense_grid():

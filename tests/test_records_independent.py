@@ -119,6 +119,8 @@ def test_transfer_picks_recover_both_modes_and_their_axes(record, analysis):
     assert not p.flagged
     assert np.all(p.uncertainty_hz <= PAPER_RESONANCE_UNCERTAINTY_HZ)
     assert np.all(np.abs(p.freq_hz - truth) <= 4 * p.uncertainty_hz)
+    # and a bound that does not lean on the stated sigma: two bins of the 20 s segments
+    assert np.all(np.abs(p.freq_hz - truth) <= 2 / SEGMENT_S)
     axes = record.mode_azimuth_deg + np.array([0.0, 90.0])
     for k in range(2):
         fk = np.array([truth[k]])

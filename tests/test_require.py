@@ -28,3 +28,27 @@ def test_a_missing_module_skips_elsewhere(monkeypatch, ci):
         monkeypatch.setenv("CI", ci)
     with pytest.raises(pytest.skip.Exception, match=MISSING):
         require(MISSING)
+
+
+def test_require_at_import_time_skips_the_module_outside_ci(tmp_path, monkeypatch):
+    """A test module that calls ``require`` at its top is skipped as a whole when the module
+    is missing (outside CI), instead of breaking the collection."""
+    import subprocess
+    import sys
+
+    (tmp_path / "conftest.py").write_text(
+        (__import__("pathlib").Path(__file__).parent / "conftest.py").read_text()
+    )
+    (tmp_path / "test_top.py").write_text(
+        "from conftest import require\nrequire('no_such_module_xyz')\n\n"
+        "def test_x():\n    assert False\n"
+    )
+    env = {k: v for k, v in __import__("os").environ.items() if k != "CI"}
+    out = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+    )
+    assert out.returncode in (0, 5) and "1 skipped" in out.stdout, out.stdout + out.stderr

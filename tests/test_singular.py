@@ -87,4 +87,5 @@ def test_no_singular_frequency_without_the_gravity_term():
     lay = dataclasses.replace(default_layout(), rotation_sensitivity=False)
     assert singular_frequencies(lay) == []
     sub = dataclasses.replace(default_layout(), sensors=default_layout().sensors[:5])
-    assert singular_frequencies(sub) == []
+    with pytest.warns(UserWarning, match="5 sensors has no 6 x 6 transfer matrix"):
+        assert singular_frequencies(sub) == []

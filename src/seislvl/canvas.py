@@ -69,7 +69,7 @@ class Plot:
         self.figure.savefig(path, **kwargs)
 
     def __getattr__(self, name: str) -> Any:
-        if name.startswith("__"):
+        if name.startswith("_"):  # private and display hooks (IPython's _repr_*_): not Axes API
             raise AttributeError(name)
         warnings.warn(
             f"plot() returns a seislvl.canvas.Plot: use .ax.{name} (its first axes) "

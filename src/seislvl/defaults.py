@@ -29,7 +29,8 @@ __all__ = [
 
 #: The band in which the two horizontal resonances are picked [Hz]: the 35-50 Hz of the
 #: paper's resonances (Sect. 3.3, Fig. 8; Table 1) with room for softer and stiffer ground
-#: on either side, and below the 100 sps channels' 50 Hz Nyquist frequency cut (Sect. 6).
+#: on either side.  A record sampled too slowly for the band is cut at its Nyquist frequency,
+#: and the cut is said (:func:`seislvl.records.check_band`, Sect. 6).
 PICK_BAND_HZ: tuple[float, float] = (20.0, 60.0)
 
 #: The two band-passes of the Eq. 20 phase-velocity fits [Hz]: 10-20 Hz and 30-40 Hz, 5th
@@ -56,16 +57,16 @@ FIG24_FOOT_SPREAD_DEG = 5.8
 #: Sect. 3.4" (Sect. 5.1.2).
 SIGMA_FREQ_HZ = 0.3
 
-#: Uncertainty of a measured mode azimuth [deg]: not in the paper; a few degrees is what the
-#: 2 x 2 picks of :mod:`seislvl.records.picking` scatter by on the synthetic hourly records.
+#: Uncertainty of a measured mode azimuth [deg]: not in the paper, a chosen default; give the
+#: measurement's own (``invert mc --sigma-dir``).
 SIGMA_DIRECTION_DEG = 5.0
 
 #: Monte Carlo draws of the ground inversion: "one million times" (Sect. 5.1.2, Fig. 21).
 MC_DRAWS = 1_000_000
 
 #: Monte Carlo draws of the inversion of a record's picks (``resonance --invert``): a fifth
-#: of the paper's, to keep a record's analysis short; the shared-ground trade-off of Eq. 19
-#: needs far fewer.
+#: of the paper's, to keep a record's analysis short (the tests fit the shared-ground
+#: trade-off of Eq. 19 from 2e4 draws).
 PICK_INVERSION_DRAWS = 200_000
 
 #: Log-uniform prior of the horizontal ground stiffness kh_g [N/m].  The paper does not give

@@ -4,13 +4,15 @@
 
 from __future__ import annotations
 
+import math
+import warnings
 from collections.abc import Callable
 
 import numpy as np
 import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SolverError
 
 __all__ = ["PEAK_XTOL_HZ", "refined_peak"]
 
@@ -50,6 +52,14 @@ def refined_peak(
     ConfigError
         If the grid is not increasing, does not match the gain's shape, has fewer than two
         points or non-finite gains, or if ``xtol_hz`` is not positive.
+    SolverError
+        If ``evaluate`` returns a non-finite gain.
+
+    Warns
+    -----
+    UserWarning
+        When the grid's largest gain is at its first or last point: the value returned is
+        then the edge, not a peak.
 
     Notes
     -----
@@ -71,8 +81,18 @@ def refined_peak(
     k = int(np.argmax(g))
     lo, hi = float(f[max(k - 1, 0)]), float(f[min(k + 1, f.size - 1)])
 
+    if k in (0, f.size - 1):  # no maximum inside the grid: the edge is not a peak
+        warnings.warn(
+            f"refined_peak: the gain is largest at the grid's edge, {f[k]:g} Hz; no peak "
+            f"inside {f[0]:g}-{f[-1]:g} Hz",
+            stacklevel=2,
+        )
+
     def minus(x: float) -> float:
-        return -float(np.asarray(evaluate(np.array([x])), dtype=float).ravel()[0])
+        value = float(np.asarray(evaluate(np.array([x])), dtype=float).ravel()[0])
+        if not math.isfinite(value):
+            raise SolverError(f"refined_peak: evaluate({x:g} Hz) gave {value}, not a gain")
+        return -value
 
     res = scipy.optimize.minimize_scalar(
         minus, bounds=(lo, hi), method="bounded", options={"xatol": xtol_hz}

@@ -10,6 +10,7 @@ where one combination of LVL motions produces no output at all.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -121,7 +122,8 @@ def singular_frequencies(layout: SensorLayout) -> list[SingularFrequency]:
     -------
     list of SingularFrequency
         By increasing frequency; empty when ``T`` has no gravity term (Eq. 31 off), when the
-        layout does not have six sensors, or when no real positive ``mu`` exists.
+        layout does not have six sensors (with a warning), or when no real positive ``mu``
+        exists.
 
     Raises
     ------
@@ -142,7 +144,14 @@ def singular_frequencies(layout: SensorLayout) -> list[SingularFrequency]:
     -T2[i, k] / T0[i, k]``.
     """
     t0, t2 = transfer_matrix_parts(layout)
-    if t0.shape != (6, 6) or not np.any(t2):
+    if t0.shape != (6, 6):  # no square Eq. 22 to invert: nothing to find, and it is said
+        warnings.warn(
+            f"singular_frequencies: a layout of {t0.shape[0]} sensors has no 6 x 6 transfer "
+            "matrix (Eq. 22); no singular frequency is sought",
+            stacklevel=2,
+        )
+        return []
+    if not np.any(t2):  # without Eq. 31's gravity term T does not depend on frequency
         return []
     scale = max(np.abs(t0).max(), np.abs(t2).max())
     zero = _ZERO * scale

@@ -391,7 +391,7 @@ def monte_carlo(
     Raises
     ------
     ConfigError
-        For invalid data, sigma, draws, chunk size or azimuths, or a configuration the
+        For invalid data, sigma, draws, chunk size, keep limit or azimuths, or a configuration the
         batched solver does not take (``kr_p`` not 0, infinite platform-leg stiffness).
 
     References
@@ -410,10 +410,10 @@ def monte_carlo(
         raise ConfigError("data_hz", data_hz, "two finite frequencies > 0")
     if not (math.isfinite(sigma_hz) and sigma_hz > 0):
         raise ConfigError("sigma_hz", sigma_hz, "> 0")
-    if int(draws) < 1:
-        raise ConfigError("draws", draws, ">= 1")
-    if int(chunk_size) < 1:
-        raise ConfigError("chunk_size", chunk_size, ">= 1")
+    if int(draws) < 1 or int(chunk_size) < 1:
+        raise ConfigError("draws/chunk_size", (draws, chunk_size), ">= 1 each")
+    if not keep_chi2 > 0:  # NaN or <= 0 would keep nothing without a word
+        raise ConfigError("keep_chi2", keep_chi2, "> 0 (inf keeps every draw)")
     priors = Priors() if priors is None else priors
     draws, chunk_size = int(draws), int(chunk_size)
     geo = forward_geometry(config)

@@ -47,7 +47,7 @@ def bootstrap_error(
     Raises
     ------
     ConfigError
-        For fewer than two draws or two resamples.
+        For fewer than two draws, non-finite draws or fewer than two resamples.
 
     Notes
     -----
@@ -59,6 +59,8 @@ def bootstrap_error(
     v = np.asarray(values, dtype=float)
     if v.ndim < 1 or v.shape[0] < 2:
         raise ConfigError("values", v.shape, "at least two draws along axis 0")
+    if not np.all(np.isfinite(v)):  # one NaN draw would make every resample NaN
+        raise ConfigError("values", "non-finite draws", "finite values")
     if int(resamples) < 2:
         raise ConfigError("resamples", resamples, ">= 2")
     rng = np.random.default_rng(seed)

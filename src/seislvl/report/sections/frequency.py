@@ -25,7 +25,7 @@ from seislvl.model import eigenmodes, get_preset
 from seislvl.report.figures import condition_figure, decimation_figure, transfer_figure
 from seislvl.report.published import paper_value, statement, table1_value
 from seislvl.report.results import Context, SectionResult, formula, percent
-from seislvl.report.sections.model import fig14_gap, fit_gap_cause
+from seislvl.report.sections.model import fit_gap_cause, preset_gap
 from seislvl.response import (
     apply_lvl_response,
     channel_lvl_response,
@@ -103,9 +103,9 @@ def transfer_section(ctx: Context) -> SectionResult:
                 f"{name} peak of {out} / {inp}",
                 table1_value(row_number, col),
                 pk,
-                lambda what=f"The gain of {out} / {inp} peaks at", p=pk, m=measured: (
+                lambda what=f"The gain of {out} / {inp} peaks at", p=pk, m=measured, n=name: (
                     f"{what} {p:.2f} Hz, {p - m:+.2f} Hz from the measured {m:g} Hz. "
-                    + fit_gap_cause(fig14_gap(ctx))
+                    + fit_gap_cause(preset_gap(ctx, n))
                 ),
             )
         results[name] = {
@@ -319,7 +319,6 @@ def decimation_section(ctx: Context) -> SectionResult:
     on_lvl = apply_lvl_response(ground, config, sensor="SP2")[0].data
     f5, p5 = scipy.signal.welch(on_lvl, fs, nperseg=4096)
     peaks, where, curves = {}, {}, []
-    fs2 = fs
     for antialias, colour, kind in ((True, "tab:blue", "FIR"), (False, "tab:red", "picked")):
         x, fs2 = decimate_like_seis(on_lvl, fs, response, antialias=antialias)
         label = f"{fs2:g} sps, FIR ({path.name})" if antialias else f"{fs2:g} sps, samples picked"

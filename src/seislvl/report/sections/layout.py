@@ -88,6 +88,8 @@ def layout_section(ctx: Context) -> SectionResult:
     usable = [r for r in sens if not r["singular"]]
     worst = {r["variant"]: max(r["rotation_error"].values()) for r in usable}
     needed_mm = default["lever_arm_mm"][1] * worst["default"] / paper_rot
+    # the scaling behind needed_mm, checked on the variants: error x transverse lever arm
+    product = [worst[r["variant"]] * r["lever_arm_mm"][1] for r in usable]
     reach = [v for v, w in worst.items() if w <= paper_rot]
     singular = [r["variant"] for r in sens if r["singular"]]
     within = [
@@ -105,6 +107,7 @@ def layout_section(ctx: Context) -> SectionResult:
     ]
     sec.results["layout_sensitivity_summary"] = {
         "lever_arm_for_paper_rotation_error_mm": needed_mm,
+        "rotation_error_times_arm_range_pct_mm": [100 * min(product), 100 * max(product)],
         "variants_reaching_paper_rotation_error": reach,
         "variants_singular": singular,
         "variants_within_paper_spread": within,
@@ -112,10 +115,12 @@ def layout_section(ctx: Context) -> SectionResult:
     sec.text(
         "The sources do not give the direction of the VBB pendulum arms, the heights of the "
         "proof masses relative to the CoG, nor which SP sits by which leg. Each row changes "
-        "one of them from the default. The rotation error scales as one over the lever arm "
-        f"about the transverse axis: the default's {100 * worst['default']:.1f} % at "
-        f"{default['lever_arm_mm'][1]:.2f} mm, so the paper's {pv_rot.printed} % needs about "
-        f"{needed_mm:.0f} mm. The worst band's error is within it for: "
+        "one of them from the default. The rotation error goes as one over the lever arm "
+        "about the transverse axis: over the variants below, error x arm lies within "
+        f"{100 * min(product):.1f}-{100 * max(product):.1f} % mm. From the default's "
+        f"{100 * worst['default']:.1f} % at {default['lever_arm_mm'][1]:.2f} mm, the paper's "
+        f"{pv_rot.printed} % needs about {needed_mm:.0f} mm (extrapolated by that law). The "
+        "worst band's error is within it for: "
         + (", ".join(f"{v} ({100 * worst[v]:.1f} %)" for v in reach) or "no variant")
         + "; the matrix is singular for: "
         + (", ".join(singular) or "no variant")

@@ -42,6 +42,7 @@ __all__ = [
     "fig14_gap",
     "fit_gap_cause",
     "ladder_section",
+    "preset_gap",
     "sweeps_section",
     "table1_preset",
     "table1_section",
@@ -66,7 +67,12 @@ def table1_preset(row: int) -> str:
 
 def fig14_gap(ctx: Context) -> FitGap:
     """:func:`seislvl.model.fit_gap` of the Fig. 14 fit (computed once per run)."""
-    return ctx.shared("fig14_gap", lambda: fit_gap("fig14"))
+    return preset_gap(ctx, "fig14")
+
+
+def preset_gap(ctx: Context, name: str) -> FitGap:
+    """:func:`seislvl.model.fit_gap` of a fitted preset (fig13-fig15), once per run."""
+    return ctx.shared(f"{name}_gap", lambda: fit_gap(name))
 
 
 def fit_gap_cause(g: FitGap) -> str:
@@ -87,10 +93,18 @@ def fit_gap_cause(g: FitGap) -> str:
         "assignment of the three published pairs to the legs lifts the lower mode above "
         f"{g.best_lower_hz:.1f} Hz ({best}). Scaling all six values by "
         f"{g.scale_for_lower:.2f} brings the lower mode to {low:g} Hz but the upper one to "
-        f"{g.upper_at_scale_hz:.1f} Hz (measured {high:g}): the published set is too soft "
-        "overall and too uneven between the legs for Eqs. 1-10 as printed; the preset is "
-        "kept as published."
+        f"{g.upper_at_scale_hz:.1f} Hz (measured {high:g}): the published set is "
+        + ("too soft" if g.scale_for_lower > 1 else "too stiff")
+        + " overall"
+        + (" and too uneven between the legs" if g.compliance_ratio > 1 + 1e-9 else "")
+        + " for Eqs. 1-10 as printed; the preset is kept as published."
     )
+
+
+def _missed_gaps(ctx: Context, missed: list) -> list[FitGap]:
+    """The gaps of the fitted presets whose comparisons missed, each once."""
+    names = {table1_preset(int(c.quantity.split()[1])) for c in missed}
+    return [preset_gap(ctx, n) for n in sorted(names)]
 
 
 def _off_pair(what: str, model_hz: float, measured_hz: float, g: FitGap) -> str:
@@ -161,8 +175,8 @@ def table1_section(ctx: Context) -> SectionResult:
                     f"row {row.number} ({name}), {which} resonance",
                     table1_value(row.number, col),
                     model,
-                    lambda w=which, m=model, x=meas: _off_pair(
-                        f"The model's {w} mode", m, x, fig14_gap(ctx)
+                    lambda w=which, m=model, x=meas, n=name: _off_pair(
+                        f"The model's {w} mode", m, x, preset_gap(ctx, n)
                     ),
                 )
     sec.results["table1"] = results
@@ -207,7 +221,8 @@ def table1_section(ctx: Context) -> SectionResult:
         )
         return (
             f"{len(fits) - len(missed)} of the {len(fits)} fitted resonances are within the "
-            f"measurement uncertainty; {listed}. " + fit_gap_cause(fig14_gap(ctx))
+            f"measurement uncertainty; {listed}. "
+            + " ".join(fit_gap_cause(g) for g in _missed_gaps(ctx, missed))
         )
 
     sec.check(
