@@ -15,6 +15,7 @@ from seislvl.model import (
     get_preset,
     ground_scale_for_mode,
     leg_assignment_pairs,
+    leg_compliances,
     scaled_ground,
 )
 
@@ -62,6 +63,25 @@ def test_ground_scale_refuses_what_it_cannot_reach(series_tripod):
         ground_scale_for_mode(series_tripod, 40.0, mode=2)
 
 
+def test_leg_compliances_give_the_eigenmodes_and_their_limits(series_tripod):
+    """Equal legs, CoG in the attachment plane: the pair is sqrt(3 / (m c_leg)) / 2 pi by the
+    eigen solver; a rigid platform link leaves the ground alone, an infinite ground torque
+    leaves 1/kh_g, and a ground s times stiffer is s times less compliant."""
+    c = series_tripod
+    legs, ground = leg_compliances(c)
+    f0 = eigenmodes(c).horizontal_frequencies_hz[0]
+    assert math.sqrt(3 / (c.total_mass_kg * legs[0])) / (2 * math.pi) == pytest.approx(f0, rel=1e-4)
+    rigid_link = leg_compliances(dataclasses.replace(c, kh_p=math.inf))
+    assert rigid_link[0] == pytest.approx(ground, rel=1e-12) == rigid_link[1]
+    no_torque = leg_compliances(dataclasses.replace(c, c_g=math.inf))[1]
+    assert no_torque == pytest.approx(tuple(1 / k for k in c.kh_g), rel=1e-12)
+    fig14 = get_preset("fig14").config
+    s = 2.5
+    assert leg_compliances(scaled_ground(fig14, s))[1] == pytest.approx(
+        tuple(x / s for x in leg_compliances(fig14)[1]), rel=1e-12
+    )
+
+
 def test_leg_assignments_are_equivalent_on_a_symmetric_tripod(series_tripod):
     """Equal legs and isotropic inertia: exchanging the legs' ground values is a rotation or a
     mirror image of the tripod, so every assignment gives the same pair; with unequal leg
@@ -89,10 +109,7 @@ def test_fit_gap_of_fig14():
     scaled = eigenmodes(scaled_ground(c, g.scale_for_lower)).horizontal_frequencies_hz
     assert scaled[0] == pytest.approx(g.measured_hz[0], abs=1e-4)
     assert scaled[1] == pytest.approx(g.upper_at_scale_hz, rel=1e-12)
-    for i in range(3):  # the series law, leg by leg
-        ground = 1 / c.kh_g[i] + c.leg_lengths_m[i] ** 2 / c.c_g[i]
-        assert g.ground_compliance_m_n[i] == pytest.approx(ground, rel=1e-12)
-        assert g.leg_compliance_m_n[i] == pytest.approx(1 / c.effective_kh_p[i] + ground, rel=1e-12)
+    assert (g.leg_compliance_m_n, g.ground_compliance_m_n) == leg_compliances(c)
     assert g.softest_leg == 3  # its C_g of 1.1e4 N m/rad is the smallest by far
     assert 0 < g.softest_ground_share < 1 and g.compliance_ratio > 1
     json.dumps(g.to_dict())

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from seislvl.report import PaperValue, SectionResult, statement
-from seislvl.report.results import ExplanationError, explanation_problem
+from seislvl.report.results import ExplanationError, explanation_problem, restated_values
 
 #: Explanations the report once gave: each restates its verdict and names no measured value.
 RESTATED = (
@@ -40,6 +40,54 @@ def test_an_explanation_that_restates_the_verdict_is_rejected(kind, key, text):
     assert not sec.comparisons and not sec.checks
 
 
+#: Explanations the report once gave that state only the model's own value and its difference
+#: (the paper's printed value, the model value and the gap, each to the precision written).
+RESTATED_MODEL = (
+    ("kh_g / C_g", "1548", "Sect. 5.1.1, Eq. 17 (a = 3 cm, nu = 0.22)", 1600.04,
+     "Eq. 17 with a = 3 cm and nu = 0.22 gives 1600.0 rad/m^2."),
+    ("kh_g range", "8e5-2e6", "Sect. 5.1.1, Eq. 17", (8.97e5, 2.07e6),
+     "Eq. 17 with the model's E range gives kh_g = 8.97e+05-2.07e+06 N/m."),
+    ("fig15 peak of SP3", "40.1", "Table 1 row 6", 40.213,
+     "The gain of SP3 peaks at 40.21 Hz, +0.11 Hz from the measured 40.1 Hz on the SP axes."),
+    ("fig15 peak of SP3", "40.1", "Table 1 row 6", 40.213,
+     "The peak is 0.3 % above the measured value."),
+)  # fmt: skip
+
+
+@pytest.mark.parametrize(("quantity", "printed", "source", "model", "text"), RESTATED_MODEL)
+def test_an_explanation_that_restates_the_model_value_is_rejected(
+    quantity, printed, source, model, text
+):
+    sec = SectionResult("s", "S")
+    with pytest.raises(ExplanationError, match="model value"):
+        sec.compare(quantity, PaperValue("x", printed, "", source), model, lambda: text)
+    # one computed cause beyond them is enough
+    sec.compare(
+        quantity,
+        PaperValue("x", printed, "", source),
+        model,
+        lambda: text + " The softest leg is 4.27 times softer.",
+    )
+    assert sec.comparisons[0].explanation.endswith("4.27 times softer.")
+
+
+def test_written_precision_decides_what_restates():
+    """A written number restates a model value when it rounds to it at its own last digit."""
+    from seislvl.report.results import written_numbers
+
+    assert written_numbers("27.99 Hz, 1.3e+05 N/m, -8.11, 2,000") == [
+        (27.99, pytest.approx(0.005)),
+        (1.3e5, pytest.approx(5e3)),
+        (8.11, pytest.approx(0.005)),
+        (2000.0, 0.5),
+    ]
+    given = ("q", "36.1")
+    assert explanation_problem("at 27.99 Hz", given, model_values=(27.993,))
+    assert explanation_problem("at 28 Hz", given, model_values=(27.993,))  # 28 +- 0.5
+    assert explanation_problem("at 27.9 Hz", given, model_values=(27.993,)) is None
+    assert explanation_problem("at 27.99 Hz", given, model_values=(27.98,)) is None
+
+
 def test_what_an_explanation_must_hold():
     given = ("c, six sensors at 100 sps, 10-20 Hz", "141")
     assert explanation_problem("In 10-20 Hz at 100 sps it differs from 141.", given)
@@ -49,7 +97,7 @@ def test_what_an_explanation_must_hold():
     sec = SectionResult("s", "S")
     with pytest.raises(ExplanationError, match="repeats the evidence"):
         sec.check(statement("fig8.agreement"), False, "largest 0.42 Hz", lambda: "largest 0.42 Hz")
-    with pytest.raises(TypeError, match="function"):
+    with pytest.raises(TypeError, match="function"):  # a text written in advance
         sec.compare("q", PaperValue("x", "1", "Hz", "Table 1"), 2.0, "a text written in advance")
 
 
@@ -67,12 +115,16 @@ def built(tmp_path_factory):
 
     def forced_compare(self, quantity, paper, model, explanation=None):
         if explanation is not None:
-            forced.append((quantity, explanation(), (quantity, paper.printed)))
+            m = tuple(model) if isinstance(model, tuple | list) else float(model)
+            forced.append(
+                (quantity, explanation(), (quantity, paper.printed, paper.source))
+                + (restated_values(paper, m),)
+            )
         return compare(self, quantity, paper, model, explanation)
 
     def forced_check(self, stmt, holds, evidence, explanation=None):
         if explanation is not None:
-            forced.append((stmt.key, explanation(), (stmt.text,)))
+            forced.append((stmt.key, explanation(), (stmt.text,), ()))
         return check(self, stmt, holds, evidence, explanation)
 
     mp = pytest.MonkeyPatch()
@@ -104,7 +156,10 @@ def test_every_explanation_builds_from_the_numbers(built):
     where it has anything to say (an explanation listing only failed criteria may be empty)."""
     _, forced = built
     assert len(forced) >= 25
-    for what, text, given in forced:
+    for what, text, given, model_values in forced:
         assert isinstance(text, str), what
         if text.strip():
-            assert explanation_problem(text, given) is None, (what, text)
+            assert explanation_problem(text, given, model_values=model_values) is None, (
+                what,
+                text,
+            )

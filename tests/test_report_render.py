@@ -56,7 +56,7 @@ def test_html_marks_a_difference_without_a_reason(tmp_path):
     sec.text("a <b> paragraph")
     sec.table(["x", "y"], [[1.23456, float("nan")]])
     v = PaperValue("v", "10", "Hz", "Table 9")
-    sec.compare("explained", v, 20.0, lambda: "because the model gives 20.0 Hz")
+    sec.compare("explained", v, 20.0, lambda: "because the legs are 1.7 times softer")
     sec.compare("silent", v, 20.0)
     sec.check(statement("sect6.decimation"), True, "evidence")
     render_html(
@@ -71,7 +71,7 @@ def test_html_marks_a_difference_without_a_reason(tmp_path):
     assert "a &lt;b&gt; paragraph" in html  # escaped
     assert "<td>1.235</td><td></td>" in html
     assert 'href="#demo"' in html and "Contents" in html and "mode" in html
-    assert "because the model gives 20.0 Hz" in html
+    assert "because the legs are 1.7 times softer" in html
     assert "(no explanation)" in html and 'class="unexplained"' in html
     assert "0 values agree and 2 differ" in html and "1 without an explanation" in html
     assert "Real InSight data" in html

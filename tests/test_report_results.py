@@ -15,10 +15,10 @@ def test_comparisons_build_the_explanation_only_where_they_differ():
         raise AssertionError("an agreement builds no explanation")
 
     ok = sec.compare("a", v, 45.41, never)
-    bad = sec.compare("b", v, 40.0, lambda: "the model's mode is at 40.0 Hz")
+    bad = sec.compare("b", v, 40.0, lambda: "the ground is 2.3 times softer")
     silent = sec.compare("c", v, 40.0)
     assert ok.status == "agrees" and ok.explanation == "" and not ok.unexplained
-    assert bad.status == "differs" and bad.explanation == "the model's mode is at 40.0 Hz"
+    assert bad.status == "differs" and bad.explanation == "the ground is 2.3 times softer"
     assert not bad.unexplained and silent.unexplained
     assert bad.relative_percent == (40.0 - 45.4) / 45.4 * 100
     d = bad.to_dict()

@@ -20,6 +20,13 @@ from seislvl.rotation import (
 )
 
 
+def _modes(config):
+    from seislvl.model import eigenmodes
+
+    m = eigenmodes(config)
+    return m.frequencies_hz, m.labels
+
+
 def rms(x):
     return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
 
@@ -29,20 +36,20 @@ def near():
     return hp3_wavefield(distance_m=1.0)
 
 
-@pytest.mark.parametrize(("kv_g", "difference"), [(1e6, -0.118), (1e7, -0.035)])
-def test_sensors_recover_the_lvl_motion(near, kv_g, difference):
+@pytest.mark.parametrize("kv_g", [1e6, 1e7])
+def test_sensors_recover_the_lvl_motion(near, kv_g):
     """Six outputs (VBB rotation sensitivity on), decimated to 100 sps, inverted with the
     same transfer matrix (Eq. 22): the LVL's vertical acceleration and transverse rotation
     rate.  Eq. 20 on them is compared with the same fit on the plane through the feet
     (Eq. 21, without the 1/sqrt(r) correction: the rigid motion the feet impose), 10-20 Hz.
 
-    They differ, by the measured amounts pinned here to half a per cent: -11.8 % at the
-    preset's kv_g = 1e6 N/m, where the rocking modes sit at 42.5/44.7 Hz, and -3.5 % at
-    1e7 N/m (rocking at 77/81 Hz).  The reason is the LVL, not the inversion (which has no
-    calibration error here): the platform does not follow the ground exactly in 10-20 Hz, the
-    less so the nearer its rocking modes, and removing the LVL's response to rigid ground
-    motion (Eq. 14 with the feet inputs: the ground frame) gives the feet's velocity within
-    the README's 0.5 %."""
+    They differ because of the LVL, not the inversion (which has no calibration error here):
+    below its rocking modes f_r the platform rotates more than the ground, by the
+    transmissibility of a base-driven oscillator, 1 / (1 - (f/f_r)^2), so Eq. 20 gives
+    c (1 - (f/f_r)^2).  The difference lies between that law at the band's edges and, at the
+    band's centre, follows it within 15 % (f_r the geometric mean of the two rocking modes of
+    the eigenmodes); removing the LVL's response to rigid ground motion (Eq. 14 with the feet
+    inputs: the ground frame) gives the feet's velocity within the README's 0.5 %."""
     from seislvl.rotation import ground_motion_from_platform
 
     c = dataclasses.replace(get_preset("fig13").config, kv_g=kv_g)
@@ -54,7 +61,11 @@ def test_sensors_recover_the_lvl_motion(near, kv_g, difference):
     ref = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, near.fs_hz, band_hz=(10, 20)
     )
-    assert fit.c_m_s / ref.c_m_s - 1 == pytest.approx(difference, abs=0.005)
+    rocking = [f for f, lab in zip(*_modes(c), strict=True) if "rocking" in lab]
+    f_r = float(np.sqrt(rocking[0] * rocking[1]))
+    difference = fit.c_m_s / ref.c_m_s - 1
+    assert -((20 / f_r) ** 2) < difference < -((10 / f_r) ** 2)
+    assert difference == pytest.approx(-((15 / f_r) ** 2), rel=0.15)
     g = ground_motion_from_platform(c, m.acceleration, m.rotation_rate, m.fs_hz)
     ground = fit_phase_velocity(t @ g.rotation_rate, g.acceleration[2], g.fs_hz, band_hz=(10, 20))
     assert ground.c_m_s == pytest.approx(ref.c_m_s, rel=0.005)

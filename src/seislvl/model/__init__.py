@@ -28,6 +28,7 @@ from seislvl.model.fit_gap import (
     fit_gap,
     ground_scale_for_mode,
     leg_assignment_pairs,
+    leg_compliances,
     scaled_ground,
 )
 from seislvl.model.geometry import (
@@ -191,6 +192,7 @@ __all__ = [
     "ladder_base",
     "leg_assignment_pairs",
     "leg_axis_xy",
+    "leg_compliances",
     "leg_mass_from_length",
     "level_leg_lengths",
     "link_rows",

@@ -24,6 +24,7 @@ from seislvl.errors import ConfigError, SolverError
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import eigenmodes
 from seislvl.model.presets import get_preset
+from seislvl.model.validation import series_stiffness
 
 __all__ = [
     "SCALE_SEARCH_MAX",
@@ -31,6 +32,7 @@ __all__ = [
     "fit_gap",
     "ground_scale_for_mode",
     "leg_assignment_pairs",
+    "leg_compliances",
     "scaled_ground",
 ]
 
@@ -222,6 +224,39 @@ class FitGap:
         return out
 
 
+def leg_compliances(config: LVLConfig) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Each leg's horizontal series compliance, whole and the ground's part [m/N].
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration.
+
+    Returns
+    -------
+    (legs, ground) : tuple of tuple of float
+        ``1/kh_p + 1/kh_g + L^2/C_g`` and ``1/kh_g + L^2/C_g`` per leg (the ground torque
+        C_g acts at the leg's lever L, a translational stiffness C_g / L^2).
+
+    Notes
+    -----
+    The series law of the leg (Eqs. 1-10 for one leg with the platform held): with equal
+    legs and the CoG in the attachment plane the horizontal pair is
+    ``sqrt(3 / (m c_leg)) / 2 pi`` (tested against the eigenmodes).  ``kh_p`` is the
+    platform-leg stiffness in use (:attr:`seislvl.model.LVLConfig.effective_kh_p`).
+    """
+    springs = tuple(
+        (kh, cg / length**2)
+        for kh, cg, length in zip(config.kh_g, config.c_g, config.leg_lengths_m, strict=True)
+    )
+    ground = tuple(float(1 / series_stiffness(*k)) for k in springs)
+    legs = tuple(
+        float(1 / series_stiffness(kp, *k))
+        for kp, k in zip(config.effective_kh_p, springs, strict=True)
+    )
+    return legs, ground
+
+
 def fit_gap(name: str) -> FitGap:
     """How a preset's published fit stands against its Table 1 measurement.
 
@@ -257,11 +292,7 @@ def fit_gap(name: str) -> FitGap:
     best = max(orders, key=lambda k: orders[k][0])
     factor = ground_scale_for_mode(c, low, mode=0)
     upper = float(eigenmodes(scaled_ground(c, factor)).horizontal_frequencies_hz[1])
-    ground = tuple(
-        1 / kh + length**2 / cg
-        for kh, cg, length in zip(c.kh_g, c.c_g, c.leg_lengths_m, strict=True)
-    )
-    legs = tuple(1 / kp + g for kp, g in zip(c.effective_kh_p, ground, strict=True))
+    legs, ground = leg_compliances(c)
     return FitGap(
         preset=name,
         row=row.number,

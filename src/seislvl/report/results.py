@@ -16,7 +16,8 @@ drawing function and its data, so that it can be drawn where and when the render
 An explanation is given as a function that builds it from the section's numbers, and it is
 called only where the model differs (or the statement does not hold): an agreement has none.
 What it returns must state a quantity the model computed, a number other than those of the
-paper value, the compared quantity's name or the statement (:func:`explanation_problem`);
+paper value and its source, the compared quantity's name or the statement, and other than the
+model value and its difference from the paper's (:func:`explanation_problem`);
 one that only restates the verdict raises :class:`ExplanationError` when the section is
 built.  A difference given no explanation is shown as unexplained.
 
@@ -54,6 +55,8 @@ __all__ = [
     "formula",
     "numbers_in",
     "percent",
+    "restated_values",
+    "written_numbers",
 ]
 
 #: An explanation: called, only where the model differs, to build the text from the numbers.
@@ -81,12 +84,31 @@ def numbers_in(text: str) -> set[float]:
     return {abs(float(m.group().replace(",", ""))) for m in _NUMBER.finditer(plain)}
 
 
-def explanation_problem(text: str, given: Iterable[str] = ()) -> str | None:
+def written_numbers(text: str) -> list[tuple[float, float]]:
+    """The magnitudes of the numbers written in ``text`` with half a unit of each one's last
+    written digit (``"27.99"``: 27.99 and 0.005; ``"1.3e+05"``: 1.3e5 and 5e3), references to
+    the paper's figures, equations, sections and tables left out."""
+    plain = _REFERENCE.sub(" ", text)
+    out = []
+    for m in _NUMBER.finditer(plain):
+        word = m.group().replace(",", "").lstrip("+-")
+        mantissa, _, exponent = word.lower().partition("e")
+        decimals = len(mantissa.partition(".")[2])
+        half = 0.5 * 10.0 ** (int(exponent or 0) - decimals)
+        out.append((abs(float(word)), half))
+    return out
+
+
+def explanation_problem(
+    text: str, given: Iterable[str] = (), *, model_values: Iterable[float] = ()
+) -> str | None:
     """Why ``text`` does not explain a difference, or None where it does.
 
     An explanation states the measured quantity that causes the difference: it must hold a
-    number that is not one of the numbers of ``given`` (the paper's printed value, the name
-    of the compared quantity, the statement), and must not be one of ``given`` itself.
+    number that is not one of the numbers of ``given`` (the paper's printed value and its
+    source, the name of the compared quantity, the statement), nor, to the precision it is
+    written, one of ``model_values`` (the model's value and its difference from the paper's:
+    restating them explains nothing), and must not be one of ``given`` itself.
     """
     given = [g for g in given if g]
     if not text.strip():
@@ -96,9 +118,34 @@ def explanation_problem(text: str, given: Iterable[str] = ()) -> str | None:
     known: set[float] = set()
     for g in given:
         known |= numbers_in(g)
-    if not numbers_in(text) - known:
-        return "it states no computed quantity (no number beyond the paper's and the label's)"
+    restated = [abs(float(v)) for v in model_values if math.isfinite(v)]
+    new = [
+        (x, half)
+        for x, half in written_numbers(text)
+        if x not in known and not any(abs(x - v) <= half * (1 + 1e-9) for v in restated)
+    ]
+    if not new:
+        return (
+            "it states no computed quantity (no number beyond the paper's, the label's and "
+            "the model value's)"
+        )
     return None
+
+
+def restated_values(paper: PaperValue, model: float | tuple[float, float]) -> tuple[float, ...]:
+    """The numbers an explanation of ``model`` against ``paper`` may not count as its cause:
+    the model value (or range ends), and its difference from the paper's, absolute and in
+    percent (per end for ranges)."""
+    p = paper.value
+    ps = p if isinstance(p, tuple) else (p,)
+    ms = model if isinstance(model, tuple) else (model,)
+    pairs = zip(ps, ms, strict=True) if len(ps) == len(ms) else ((a, b) for a in ps for b in ms)
+    out = list(ms)
+    for pv, mv in pairs:
+        out.append(mv - pv)
+        if pv:
+            out.append(100.0 * (mv - pv) / pv)
+    return tuple(float(v) for v in out)
 
 
 def formula(text: str) -> str:
@@ -331,7 +378,12 @@ class SectionResult:
         """
         c = Comparison(quantity, paper, _plain(model), "")
         if not c.agrees:
-            text = _build(explanation, f"comparison {quantity!r}", (quantity, paper.printed))
+            text = _build(
+                explanation,
+                f"comparison {quantity!r}",
+                (quantity, paper.printed, paper.source),
+                model_values=restated_values(paper, c.model),
+            )
             c = Comparison(quantity, paper, c.model, text)
         self.comparisons.append(c)
         return c
@@ -369,7 +421,12 @@ class SectionResult:
 
 
 def _build(
-    explanation: Explanation | None, what: str, given: tuple[str, ...], evidence: str = ""
+    explanation: Explanation | None,
+    what: str,
+    given: tuple[str, ...],
+    evidence: str = "",
+    *,
+    model_values: tuple[float, ...] = (),
 ) -> str:
     """The explanation of a difference, built now and checked to state a computed quantity
     (numbers beyond those of ``given``); the ``evidence`` may hold such numbers, but
@@ -381,7 +438,7 @@ def _build(
     text = explanation()
     if not text.strip():
         return ""
-    problem = explanation_problem(text, given)
+    problem = explanation_problem(text, given, model_values=model_values)
     if problem is None and evidence and text.strip() == evidence.strip():
         problem = "it repeats the evidence"
     if problem is not None:

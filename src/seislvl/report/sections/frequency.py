@@ -142,7 +142,7 @@ def transfer_section(ctx: Context) -> SectionResult:
             pk,
             lambda s=sensor, p=pk, m=measured: (
                 f"The gain of {s} peaks at {p:.2f} Hz, {p - m:+.2f} Hz from the measured {m:g} "
-                "Hz on the SP axes."
+                "Hz on the SP axes. " + fit_gap_cause(preset_gap(ctx, "fig15"))
             ),
         )
     results["fig15"] = {

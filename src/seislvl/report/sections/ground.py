@@ -37,6 +37,26 @@ _P_RELATION = formula("rho V^2 (1+nu)(1-2nu)/(1-nu)")
 _S_RELATION = formula("2 rho Vs^2 (1+nu)")
 
 
+def _ratio_cause(printed: float, radius_m: float, nu: float) -> str:
+    """What Eq. 17 needs to give the printed kh_g / C_g: the radius at the printed nu, or the
+    nu at the printed radius (the ratio falls as 1/a^2 and as nu grows)."""
+    from scipy.optimize import brentq
+
+    ratio = float(stiffness_ratio(nu, radius_m=radius_m))
+    radius_needed = radius_m * np.sqrt(ratio / printed)
+    lo, hi = -0.99, 0.499
+    f = lambda v: float(stiffness_ratio(v, radius_m=radius_m)) - printed  # noqa: E731
+    nu_text = (
+        f"nu = {brentq(f, lo, hi, xtol=1e-12):.4f}"
+        if f(lo) * f(hi) < 0
+        else f"no nu in ({lo:g}, {hi:g})"
+    )
+    return (
+        f"Eq. 17 gives the printed {printed:g} rad/m^2 with a = {100 * radius_needed:.4g} cm at "
+        f"nu = {nu:g}, or with {nu_text} at a = {100 * radius_m:g} cm."
+    )
+
+
 def ground_section(ctx: Context) -> SectionResult:
     """Sect. 5.1.1: Eq. 17 with the paper's density, wave speed, Poisson ratio and radius."""
     sec = SectionResult("ground", "Sect. 5.1.1: Poulos & Davis (Eq. 17)")
@@ -60,19 +80,16 @@ def ground_section(ctx: Context) -> SectionResult:
     pv_kh, pv_c = paper_value("poulos_davis.kh_g"), paper_value("poulos_davis.c_g")
     e_hi = float(pv_e.value[1]) * 1e6  # type: ignore[index]
     c_from_printed = float(plate_stiffness(e_hi, nu, radius_m=a).c_n_m_rad)
-    sec.compare(
-        "kh_g / C_g",
-        pv_ratio,
-        ratio,
-        lambda: f"Eq. 17 with a = {100 * a:g} cm and nu = {nu:g} gives {ratio:.1f} rad/m^2.",
-    )
+    sec.compare("kh_g / C_g", pv_ratio, ratio, lambda: _ratio_cause(float(pv_ratio.value), a, nu))
+    e_paper = np.array(pv_e.value) * 1e6
     sec.compare(
         f"E from {_P_RELATION}, V taken as the P-wave modulus' speed",
         pv_e,
         (e[0] / 1e6, e[1] / 1e6),
-        lambda: (
-            f"With rho = {rho[0]:g}-{rho[1]:g} kg/m^3 and V = {speed[0]:g}-{speed[1]:g} m/s the "
-            f"relation gives {e[0] / 1e6:.2f}-{e[1] / 1e6:.2f} MPa."
+        lambda: (  # E grows as V^2: the speeds that would give the printed ends
+            f"The printed {pv_e.printed} MPa would need V = "
+            f"{speed[0] * np.sqrt(e_paper[0] / e[0]):.4g}-"
+            f"{speed[1] * np.sqrt(e_paper[1] / e[1]):.4g} m/s at the printed densities."
         ),
     )
     factor = float(e_s[0] / e[0])
@@ -91,8 +108,11 @@ def ground_section(ctx: Context) -> SectionResult:
         "kh_g range",
         pv_kh,
         tuple(p.kh_n_m),
-        lambda: (
-            f"Eq. 17 with the model's E range gives kh_g = {p.kh_n_m[0]:.3g}-{p.kh_n_m[1]:.3g} N/m."
+        lambda: (  # kh_g grows as E (Eq. 17): the moduli that would give the printed ends
+            f"The printed {pv_kh.printed} N/m would need E = "
+            f"{e[0] * float(pv_kh.value[0]) / p.kh_n_m[0] / 1e6:.3g}-"  # type: ignore[index]
+            f"{e[1] * float(pv_kh.value[1]) / p.kh_n_m[1] / 1e6:.3g} MPa in Eq. 17, "  # type: ignore[index]
+            f"against the E range's {pv_e.printed} MPa."
         ),
     )
     printed_hi = pv_c.printed_parts[-1]

@@ -13,7 +13,6 @@ from seislvl.defaults import CALIBRATION_BANDS_HZ
 from seislvl.frequency import (
     condition_number,
     default_layout,
-    layout_variants,
     rotation_lever_arms,
     transfer_matrix,
 )
@@ -93,14 +92,6 @@ def calibration_run(ctx: Context) -> Any:
             phase_bands=BANDS,
         ),
     )
-
-
-def _transverse_arm_mm(layout: Any) -> float | None:
-    """Lever arm about the transverse axis (Y in the Fig. 24 geometry) [mm], None if the
-    layout's matrix is singular."""
-    if not float(condition_number(transfer_matrix(layout, [COND_FREQ_HZ]))[0]) < SINGULAR_COND:
-        return None
-    return float(rotation_lever_arms(layout)[1] * 1e3)
 
 
 def _rocking(config: Any) -> list[float]:
@@ -301,21 +292,26 @@ def calibration_section(ctx: Context) -> SectionResult:
             )
         )
     worst = max(rot)
-    output_mm = worst / 100 * arms[1]  # rotation error x lever arm: the sensors' output error
-    arm_of = {name: _transverse_arm_mm(lay) for name, lay in layout_variants().items()}
+    worst_band = BANDS[rot.index(worst)]
+    # the rotation's part of the sensors' outputs: angular acceleration x lever arm, per
+    # vertical acceleration (what a calibration error of the outputs is divided by)
+    share = {b: weight[b] * arms[1] / 1e3 for b in BANDS}
+    rot_alone = {n: 100 * float(v[worst_band][1]) for n, v in cal.one_at_a_time_by_band.items()}
+    rot_lead = sorted(rot_alone, key=lambda k: -rot_alone[k])[:3]
 
     def why_rotation() -> str:
-        scaled = "; ".join(
-            f"{name}: {arm:.1f} mm, about {worst * arms[1] / arm:.0f} %"
-            for name, arm in arm_of.items()
-            if name != "default" and arm
-        )
         return (
-            f"The rotation error, {worst:.1f} % in the worst band, is {output_mm:.2f} mm of "
-            "sensor-output error over the lever arm about the transverse axis, "
-            f"{arms[1]:.2f} mm in the default layout, which the paper's sources do not fix "
-            "(VBB arm direction, proof-mass heights, SP positions). Scaled by the lever arm of "
-            f"each layout variant: {scaled} (the layout-sensitivity section computes them)."
+            f"In {band_label(worst_band)} the platform's rotation moves the sensors by its "
+            f"angular acceleration times the lever arm about the transverse axis, "
+            f"{weight[worst_band]:.3g} rad/m x {arms[1]:.2f} mm = {100 * share[worst_band]:.2g} "
+            "% of their vertical acceleration (default layout; the paper's sources do not fix "
+            "the arm: VBB arm direction, proof-mass heights, SP positions), against "
+            + ", ".join(
+                f"{100 * share[b]:.2g} % in {band_label(b)}" for b in BANDS if b != worst_band
+            )
+            + ". Calibration errors of the outputs of that order are divided by it: alone, "
+            + ", ".join(f"{k} gives {rot_alone[k]:.1f} %" for k in rot_lead)
+            + " of rotation error there (the layout-sensitivity section measures other arms)."
         )
 
     rot_cmp = sec.compare("transverse rotation RMS error, worst band", pv_rot, worst, why_rotation)
@@ -369,9 +365,10 @@ def calibration_section(ctx: Context) -> SectionResult:
         + " and ".join(f"{a:.2f} % in {band_label(b)}" for a, b in zip(acc, BANDS, strict=True))
         + f": {n_agree} of the {len(acc_cmp)} bands within the paper's tolerance. The "
         f"transverse rotation error is {worst:.1f} % in the worst band ({rot_cmp.status}: "
-        f"{worst / float(pv_rot.value):.1f} times the paper's): {output_mm:.2f} mm of "  # type: ignore[arg-type]
-        "sensor-output error over the default layout's lever arm about the transverse axis, "
-        f"{arms[1]:.2f} mm (see the layout sensitivity below). The largest sources, one at a "
+        f"{worst / float(pv_rot.value):.1f} times the paper's): there the rotation moves the "  # type: ignore[arg-type]
+        f"sensors by only {100 * share[worst_band]:.2g} % of their vertical acceleration over "
+        f"the default layout's lever arm about the transverse axis, {arms[1]:.2f} mm (see the "
+        "layout sensitivity below). The largest sources, one at a "
         f"time, are {', '.join(sources)}: the paper's statement {src.status}. Frequencies "
         f"below {MIN_INVERSION_FREQ_HZ:g} Hz are not inverted (the VBB gravity term makes T "
         "singular there). Phase velocity: Eq. 20 on the platform motion, as the paper, gives "
