@@ -23,8 +23,13 @@ import obspy
 
 from seislvl import eigenmodes, get_preset
 from seislvl.data import data_file
-from seislvl.plotting import plot_horizontal_psd
-from seislvl.records import check_band, pick_from_psd, prepare_record, synthetic_lab_record
+from seislvl.records import (
+    check_band,
+    pick_from_psd,
+    prepare_record,
+    record_psd,
+    synthetic_lab_record,
+)
 
 out_dir = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
 out_dir.mkdir(parents=True, exist_ok=True)
@@ -44,7 +49,7 @@ for step in record.steps:
 fs = record.stream[0].stats.sampling_rate
 check = check_band((1.0, fs / 2), fs, predicted, model="preset fig13")
 print(f"S0173a: {check.statement}")
-ax = plot_horizontal_psd(record.stream, segment_s=100.0, units=record.units, predicted_hz=predicted)
+ax = record.psd(segment_s=100.0).plot(predicted_hz=predicted).ax
 ax.set_title("S0173a, VBB Z/N/E (10 sps): LVL resonances out of band")
 ax.figure.savefig(out_dir / "real_record_s0173a.png", dpi=110)
 
@@ -60,6 +65,6 @@ for f0, prom, flags in zip(picks.freq_hz, picks.prominence, picks.flags, strict=
     status = ", ".join(flags) if flags else "not flagged"
     print(f"pick {f0:.2f} Hz, prominence {prom:.0f} ({status})")
 # unit-variance ground noise: the samples are in arbitrary units
-ax = plot_horizontal_psd(synthetic.test, picks, units="a.u.", predicted_hz=predicted)
+ax = record_psd(synthetic.test, units="a.u.").plot(picks=picks, predicted_hz=predicted).ax
 ax.set_title("synthetic 100 sps record on the LVL: resonances in band")
 ax.figure.savefig(out_dir / "real_record_synthetic_100sps.png", dpi=110)

@@ -133,10 +133,6 @@ class IndependentRecord:
     sensor_azimuth_deg: float
     self_noise: float
 
-    @property
-    def fs_hz(self) -> float:
-        return FS_HZ
-
     def mode_vectors(self) -> NDArray[np.float64]:
         """(2, 2): rows the unit vectors of modes 1 and 2 in the lab frame."""
         a = math.radians(self.mode_azimuth_deg)

@@ -5,8 +5,8 @@ import json
 import matplotlib.pyplot as plt
 import pytest
 
-from seislvl.errors import ConfigError
-from seislvl.records import BandCheck, check_band
+from seislvl.errors import ConfigError, SeislvlDeprecationWarning
+from seislvl.records import BandCheck, check_band, record_psd
 
 
 def test_check_band_against_nyquist_and_model():
@@ -47,7 +47,12 @@ def test_band_check_json_text_and_plot():
     assert str(c) == c.format_text() == f"band check: {c.statement}"
     rec = synthetic_lab_record(get_preset("fig13").config, hours=0.05, fs_hz=10.0, seed=0)
     low = check_band((1.0, 4.0), 10.0, (44.76, 44.78))
-    ax = low.plot(record=rec.test).ax
+    ax = low.plot(psd=record_psd(rec.test)).ax
     assert len(ax.get_lines()) == 3
     assert any("above the Nyquist frequency (5 Hz)" in t.get_text() for t in ax.texts)
     plt.close(ax.figure)
+    bare = low.plot().ax  # without the record: the band, the Nyquist frequency, the modes
+    assert [ln.get_xdata()[0] for ln in bare.get_lines()] == [44.76, 44.78, 5.0]
+    plt.close(bare.figure)
+    with pytest.warns(SeislvlDeprecationWarning, match="psd="):
+        plt.close(low.plot(record=rec.test).figure)

@@ -48,7 +48,12 @@ def test_prepared_record_json_text_and_plot():
     assert json.loads(json.dumps(pr.to_dict())) == {"steps": [], "units": "counts"}
     done = PreparedRecord(rec.test, "m/s", ("one", "two"))
     assert str(done) == "done: one\ndone: two" and done.to_dict()["units"] == "m/s"
-    ax = done.plot(segment_s=5.0).ax
+    ax = done.plot().ax  # the record against time, in its units
+    assert len(ax.get_lines()) == 3 and ax.get_ylabel() == "m/s"
+    plt.close(ax.figure)
+    psd = done.psd(segment_s=5.0)
+    assert psd.units == "m/s" and psd.segment_s == 5.0
+    ax = psd.plot().ax
     assert len(ax.get_lines()) == 3 and "m/s" in ax.get_ylabel()
     plt.close(ax.figure)
     with pytest.raises(ConfigError, match="--remove-response"):

@@ -191,35 +191,27 @@ def _half_power_width(f, power):
     return float(above[-1] - above[0])
 
 
-def test_psd_pick_width_is_the_half_power_width(record, analysis):
-    """The PSD pick's ``width_hz`` (documented as the half-power full width) is that of the
-    analytic test PSD |H_k|^2 S_g (about f_n / Q).  The package counts the bins from the
-    first one at or below half power on either side, so the width lies between the true one
-    and two bins (0.1 Hz) more, give or take the Welch scatter: the peak bin's relative
-    error e (1/sqrt(n_seg) = 5 %) narrows a resonance's width by e, and each half-power
-    crossing moves by e / 2 of a half-width, so sigma = w sqrt(1.5 / n_seg) (0.1 Hz)."""
-    p = analysis["psd"]
+@pytest.mark.parametrize("method", ["psd", "transfer"])
+def test_pick_width_is_the_half_power_width(record, analysis, method):
+    """A pick's ``width_hz`` is documented as the half-power full width: that of the analytic
+    test PSD |H_k|^2 S_g for a PSD pick, of |H_k|^2 for a transfer pick (about f_n / Q = 1.6
+    and 1.9 Hz here).  The package counts the bins from the first one at or below half power
+    on either side, so the width lies between the true one and two bins (0.1 Hz) more, give
+    or take the estimate's scatter.  For the PSD the peak bin's relative error e
+    (1/sqrt(n_seg) = 5 %) narrows a resonance's width by e, and each half-power crossing
+    moves by e / 2 of a half-width, so sigma = w sqrt(1.5 / n_seg) (0.1 Hz); H1 divides the
+    ground's scatter out, leaving 0.05 Hz."""
+    p = analysis[method]
     df = 1 / SEGMENT_S
     for k in range(2):
         fn = record.f_hz[k]
         grid = np.arange(fn - 3, fn + 3, 1e-4)
-        power = np.abs(transmissibility(grid, fn, record.q)) ** 2 * record.ground_psd(grid)
+        power = np.abs(transmissibility(grid, fn, record.q)) ** 2
+        if method == "psd":
+            power = power * record.ground_psd(grid)
         true = _half_power_width(grid, power)
-        sigma = true * math.sqrt(1.5 / analysis["n_seg"])
-        assert true - 4 * sigma <= p.width_hz[k] <= true + 2 * df + 4 * sigma
-
-
-def test_transfer_pick_width_is_the_half_power_width(record, analysis):
-    """The transfer pick's ``width_hz`` is documented as the half-power full width; for a
-    gain curve |H| that is where |H|^2 falls to half its peak (about f_n / Q = 1.6 and
-    1.9 Hz here), within the same quantisation as the PSD picks'."""
-    p = analysis["transfer"]
-    df = 1 / SEGMENT_S
-    for k in range(2):
-        fn = record.f_hz[k]
-        grid = np.arange(fn - 3, fn + 3, 1e-4)
-        true = _half_power_width(grid, np.abs(transmissibility(grid, fn, record.q)) ** 2)
-        assert true - 0.05 <= p.width_hz[k] <= true + 2 * df + 0.05
+        slack = 4 * true * math.sqrt(1.5 / analysis["n_seg"]) if method == "psd" else 0.05
+        assert true - slack <= p.width_hz[k] <= true + 2 * df + slack
 
 
 def test_h1_phase_is_the_physical_lag(record, analysis):

@@ -122,6 +122,7 @@ def test_synthetic_record_json_text_and_plot():
     assert d["duration_s"] == pytest.approx(72.0) and d["rotation_deg"] == 7.5
     assert d["config"]["q"] == pytest.approx(c.q)
     assert str(rec) == rec.format_text() and "turned 7.5 deg" in str(rec)
-    ax = rec.plot(segment_s=5.0).ax
+    ax = rec.plot().ax  # the test sensor's components against time
     assert len(ax.get_lines()) == 3
+    assert np.array_equal(ax.get_lines()[2].get_ydata(), rec.test.select(component="Z")[0].data)
     plt.close(ax.figure)

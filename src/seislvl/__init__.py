@@ -28,11 +28,15 @@ subpackages (``seislvl.model``, ``frequency``, ``ground``, ``records``, ``rotati
 * a synthetic lab record (Sect. 3.3) -> :func:`seislvl.records.synthetic_lab_record`
 * resonances picked in records (Sects. 3.3-3.4) -> :func:`seislvl.records.analyse_records`
 * resonances from one sensor's PSDs (Sect. 3.4) -> :func:`seislvl.records.pick_from_psd`
+* resonances from record files or an SDS archive (``seislvl resonance``)
+  -> :func:`seislvl.records.analyse_sources`
 * the HP3 hammering wavefield at the feet (Sect. 5.2, Fig. 24)
   -> :func:`seislvl.rotation.hp3_wavefield`
 * rotation from the feet (Eq. 21) -> :func:`seislvl.rotation.rotation_from_feet`
 * phase velocity from rotation and acceleration (Eq. 20, Fig. 23)
   -> :func:`seislvl.rotation.fit_phase_velocity`
+* phase velocities from an HP3 folder or a six-channel record (``seislvl rotation``)
+  -> :func:`seislvl.rotation.phase_velocities_from_records`
 * the LVL response stage of a channel (poles and zeros)
   -> :func:`seislvl.response.lvl_channel_export`
 * StationXML with the LVL stage, verified -> :func:`seislvl.response.write_lvl_inventory`

@@ -13,6 +13,8 @@ __all__ = [
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
     "FOOT_DISK_RADIUS_M",
+    "LAB_RECORD_BYTES_PER_SAMPLE",
+    "LAB_RECORD_MAX_SAMPLES",
     "MC_DRAWS",
     "PHASE_BANDS_HZ",
     "PHASE_BAND_HZ",
@@ -91,6 +93,15 @@ SURFACE_WAVE_SPEED_M_S = 150.0
 #: Draws of the calibration Monte Carlo: "200 random values of the transfer function"
 #: (Fig. 24 caption).
 CALIBRATION_DRAWS = 200
+
+#: Most samples per channel of a synthetic lab record (hours x 3600 x fs_hz, ``synth-noise``):
+#: 48 h at 200 sps.  It is written hour by hour (memory stays near 0.5 GiB); the bound is the
+#: disk.
+LAB_RECORD_MAX_SAMPLES = 34_560_000
+
+#: MiniSEED of a synthetic lab record per sample per channel: two files, three channels,
+#: 8-byte samples and the record headers [bytes].
+LAB_RECORD_BYTES_PER_SAMPLE = 49
 
 
 def format_band(band_hz: tuple[float, float]) -> str:

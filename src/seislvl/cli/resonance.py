@@ -26,12 +26,16 @@ from seislvl.cli.common import (
 )
 from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import PICK_BAND_HZ, PICK_INVERSION_DRAWS, format_band
-from seislvl.errors import DataError
 
 __all__ = ["register", "run"]
 
-#: Draws of ``--invert`` unless ``--draws``.
-_FIELDS = {"dask": "--dask"}
+#: Library fields named by the options that set them.
+_FIELDS = {
+    "dask": "--dask",
+    "inventory": "--inventory",
+    "start/end": "--start/--end",
+    "seed_id": "TEST/--reference",
+}
 
 
 def register(subparsers: Any) -> None:
@@ -137,99 +141,36 @@ def _check(args: argparse.Namespace) -> None:
         raise refuse("--draws", args.draws, "only with --invert")
 
 
-def _read_stream(path: Path | str, args: argparse.Namespace) -> Any:
-    """A record file (found as --data says), or NET.STA.LOC.CHA from an SDS archive."""
-    from seislvl.records import read_record
-
-    source = path if args.sds is not None else data_file(path, args)
-    with renamed_fields({"start/end": "--start/--end", "seed_id": "TEST/--reference"}):
-        return read_record(source, sds_root=args.sds, start=args.start, end=args.end)
-
-
-def _inventory(args: argparse.Namespace) -> Any:
-    import obspy
-
-    if args.inventory is None:
-        return None
-    path = data_file(args.inventory, args)
-    try:
-        return obspy.read_inventory(str(path))
-    except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise DataError("--inventory", str(path), f"a StationXML file ({exc})") from None
-
-
-def _windowed(args: argparse.Namespace, inventory: Any) -> bool:
-    """Read window by window from disk: a test and a reference file (no SDS, inventory or
-    Dask) longer than one window."""
-    from seislvl.records import longer_than
-
-    if args.sds or inventory is not None or not args.reference or not args.window or args.dask:
-        return False
-    return longer_than(str(data_file(args.test, args)), args.window)
-
-
-def _plots(args: argparse.Namespace, analysis: Any, test: Any) -> list:
-    from seislvl.plotting import plot_horizontal_psd, plot_relative_transfer, plot_track
-
-    def main_figure() -> Any:
-        if analysis.transfer is not None:
-            return plot_relative_transfer(analysis.transfer, analysis.picks)
-        record = test  # PSD picks come from a record held in memory (no reference)
-        return plot_horizontal_psd(
-            record.stream,
-            analysis.picks,
-            segment_s=args.segment,
-            units=record.units,
-            predicted_hz=analysis.band_check.predicted_hz,
-        ).figure
-
-    plots = [("", main_figure)]
-    if analysis.track is not None:
-        plots.append(("_track", lambda: plot_track(analysis.track).figure))
-    return plots
-
-
 def run(args: argparse.Namespace) -> CommandOutput:
     """Band check, picks, tracking and, with ``--invert``, the gated inversion; exit
     code 2 with the output when nothing can be picked or the inversion is refused."""
-    from seislvl.records import analyse_record_files, analyse_records, invert_picks, prepare_record
+    from seislvl.records import analyse_sources, invert_picks
 
     _check(args)
     config = config_from_args(args)
-    inventory = _inventory(args)
     progress = False if args.quiet else None
-    band = (args.band[0], args.band[1])
-    test = None
-    if _windowed(args, inventory):  # a long lab record: read window by window from disk
-        analysis = analyse_record_files(
-            config, str(data_file(args.test, args)), str(data_file(args.reference, args)),
-            band_hz=band, segment_s=args.segment, window_s=args.window, force=args.force,
-            model=model_name(args),
+    sds = args.sds is not None
+    with renamed_fields(_FIELDS):
+        result = analyse_sources(
+            config,
+            args.test if sds else data_file(args.test, args),
+            None if not args.reference else args.reference if sds
+            else data_file(args.reference, args),
+            sds_root=args.sds, start=args.start, end=args.end,
+            inventory=None if args.inventory is None else data_file(args.inventory, args),
+            remove_response=args.remove_response, band_hz=(args.band[0], args.band[1]),
+            segment_s=args.segment, window_s=args.window, force=args.force,
+            model=model_name(args), progress=progress, dask=args.dask,
         )  # fmt: skip
-        steps, units = (), "counts"
-    else:
-
-        def prepared(name: str) -> Any:
-            return prepare_record(
-                _read_stream(name, args), inventory, remove_response=args.remove_response
-            )
-
-        test = prepared(args.test)
-        ref = None if not args.reference else prepared(args.reference)
-        with renamed_fields(_FIELDS):
-            analysis = analyse_records(
-                config, test.stream, None if ref is None else ref.stream, band_hz=band,
-                segment_s=args.segment, window_s=args.window, force=args.force,
-                model=model_name(args), progress=progress, dask=args.dask,
-            )  # fmt: skip
-        steps, units = test.steps, test.units
-    out = {"steps": list(steps), "units": units, **analysis.to_dict()}
-    lines = [f"done: {step}" for step in steps]
-    plots = _plots(args, analysis, test)
+    analysis = result.analysis
+    out = result.to_dict()
+    lines = result.format_text().splitlines()
+    plots = [("", lambda: result.plot().figure)]
+    if analysis.track is not None:
+        plots.append(("_track", lambda: analysis.track.plot().figure))
     if analysis.picks is None:
         message = f"seislvl: no picks: {analysis.band_check.statement}"
         return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
-    lines += analysis.format_text().splitlines()
     if not args.invert:
         return CommandOutput(data=out, lines=lines, plots=plots)
     draws = PICK_INVERSION_DRAWS if args.draws is None else args.draws

@@ -24,12 +24,16 @@ from seislvl.cli.common import (
 )
 from seislvl.cli.emit import CommandOutput, Written
 from seislvl.defaults import FIG24_AZIMUTH_DEG, PHASE_BAND_HZ, format_band
-from seislvl.errors import ConfigError
-from seislvl.io_safe import atomic_path
 
 __all__ = ["register", "run"]
 
-_FIELDS = {"band_hz": "--band"}
+#: Library parameters -> the options (or argument) that set them, in messages.
+_FIELDS = {
+    "band_hz": "--band",
+    "path": "RECORDS",
+    "inventory_path": "--inventory",
+    "rotation_path": "--output",
+}
 
 
 def register(subparsers: Any) -> None:
@@ -124,105 +128,24 @@ def _check(args: argparse.Namespace, six_channels: bool) -> None:
             raise refuse(option, value, "only with a six-channel MiniSEED record (not a folder)")
 
 
-def _layout(args: argparse.Namespace) -> tuple[Any, str]:
-    """The layout (with the inventory's VBB orientations) and how it was made, in words."""
-    import obspy
-
-    from seislvl.frequency import layout_from_inventory
-
-    layout = layout_from_args(args)
-    orientation = "default layout" if args.layout is None else f"layout {args.layout}"
-    if args.inventory is None:
-        return layout, orientation
-    path = data_file(args.inventory, args)
-    try:
-        inv = obspy.read_inventory(str(path))
-    except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise ConfigError("--inventory", str(path), f"a StationXML file ({exc})") from None
-    x_azimuth = 0.0 if args.x_azimuth is None else args.x_azimuth
-    layout = layout_from_inventory(inv, x_azimuth_deg=x_azimuth, base=layout)
-    orientation += (
-        f", VBB U/V/W azimuths and dips from {path.name} (LVL +X at azimuth {x_azimuth:g} deg)"
-    )
-    return layout, orientation
-
-
-def _write_rotation(args: argparse.Namespace, pv: Any, stream: Any) -> Written:
-    from seislvl.rotation import LVLMotion, rotation_stream
-
-    frame = args.frame or "platform"
-    motion = pv.motion
-    if frame == "ground":
-        g = pv.ground_motion
-        motion = LVLMotion(motion.fs_hz, g.acceleration, g.rotation_rate, motion.outputs)
-    rot = rotation_stream(motion, network=stream[0].stats.network, station=stream[0].stats.station)
-    with atomic_path(args.output, "--output") as tmp:
-        rot.write(str(tmp), format="MSEED", encoding="FLOAT64")
-    return Written(args.output, f"{frame} rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)")
-
-
 def run(args: argparse.Namespace) -> CommandOutput:
     """Phase velocities from an HP3 directory or six recorded channels (and, with
     ``-o``, the rotation rates)."""
-    from seislvl.frequency import inversion_quality
-    from seislvl.records import read_record
-    from seislvl.rotation import (
-        check_feet,
-        phase_velocities_from_hp3,
-        phase_velocities_from_six_channels,
-        read_hp3,
-        record_geometry,
-    )
+    from seislvl.rotation import phase_velocities_from_records
 
-    six_channels = args.records.is_file()
-    _check(args, six_channels)
-    layout, orientation = _layout(args)
-    band = (args.band[0], args.band[1])
-    quality = inversion_quality(layout)
-    out: dict[str, Any] = {"band_hz": list(band), "sensor_orientation": orientation}
-    written, plots = [], []
-    if six_channels:
-        with renamed_fields({"record": "RECORDS"}):
-            stream = read_record(args.records)
-        beside = record_geometry(args.records)  # the hp3.json `seislvl hp3` wrote, if any
-        azimuth, azimuth_from = _source_azimuth(args, beside)
-        config = config_from_args(args)
-        if beside is not None:  # the LVL response is removed at the configuration's feet
-            check_feet(config, beside.feet_xy_m, what=str(beside.path))
-        with renamed_fields(_FIELDS):
-            pv = phase_velocities_from_six_channels(
-                config, stream, layout=layout, band_hz=band,
-                source_azimuth_deg=azimuth,
-            )  # fmt: skip
-        out["source_azimuth_deg"] = azimuth
-        out["source_azimuth_from"] = azimuth_from
-        out.update(pv.to_dict())
-        out["frame_written"] = (args.frame or "platform") if args.output is not None else None
-        head = f"sensor orientations: {orientation}; six channels at {pv.motion.fs_hz:g} sps"
-        if args.output is not None:
-            written.append(_write_rotation(args, pv, stream))
-    else:
-        rec = read_hp3(str(args.records))
-        with renamed_fields(_FIELDS):
-            pv = phase_velocities_from_hp3(
-                config_from_args(args), rec, layout=layout, band_hz=band,
-                geometric_correction=not args.no_correction,
-            )  # fmt: skip
-        out.update(pv.to_dict())
-        head = f"sensor orientations: {orientation}"
-        plots.append(("", lambda: pv.plot().figure))
-    out["inversion"] = quality.to_dict()
-    if written:
-        out["wrote"] = str(args.output)
-    lines = [head, *pv.format_text().splitlines(), quality.format_text()]
-    return CommandOutput(data=out, lines=lines, plots=plots, written=written)
-
-
-def _source_azimuth(args: argparse.Namespace, beside: Any) -> tuple[float, str]:
-    """The source azimuth [deg] and where it came from: ``--source-azimuth``, the
-    ``hp3.json`` that ``seislvl hp3`` wrote beside the record, or the Fig. 24 default."""
-    if args.source_azimuth is not None:
-        return float(args.source_azimuth), "--source-azimuth"
-    if beside is not None:
-        return beside.source_azimuth_deg, str(beside.path)
-    return FIG24_AZIMUTH_DEG, "default (Fig. 24)"
+    _check(args, args.records.is_file())
+    inventory = None if args.inventory is None else data_file(args.inventory, args)
+    with renamed_fields(_FIELDS):
+        result = phase_velocities_from_records(
+            config_from_args(args), args.records, layout=layout_from_args(args),
+            layout_name="default layout" if args.layout is None else f"layout {args.layout}",
+            band_hz=(args.band[0], args.band[1]), source_azimuth_deg=args.source_azimuth,
+            source_azimuth_from="--source-azimuth", geometric_correction=not args.no_correction,
+            inventory_path=inventory, x_azimuth_deg=args.x_azimuth, rotation_path=args.output,
+            frame=args.frame or "platform",
+        )  # fmt: skip
+    written = []
+    if result.rotation_path is not None:
+        what = f"{result.frame_written} rotation rates about X, Y, Z [rad/s] (?J1, ?J2, ?JZ)"
+        written.append(Written(result.rotation_path, what))
+    return CommandOutput.of(result, written=written)

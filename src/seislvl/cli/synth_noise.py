@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import shutil
 from typing import Any
 
 from seislvl.cli.common import (
@@ -15,19 +14,22 @@ from seislvl.cli.common import (
     add_seed_arg,
     config_from_args,
     number,
-    refuse,
+    renamed_fields,
 )
 from seislvl.cli.emit import CommandOutput, Written
+from seislvl.defaults import LAB_RECORD_BYTES_PER_SAMPLE, LAB_RECORD_MAX_SAMPLES
 from seislvl.io_safe import atomic_dir
 
 __all__ = ["SYNTH_BYTES_PER_SAMPLE", "SYNTH_MAX_SAMPLES", "register", "run"]
 
 #: Most samples per channel of ``seislvl synth-noise`` (``--hours`` x 3600 x ``--fs``): 48 h
-#: at 200 sps.  It writes hour by hour (memory stays near 0.5 GiB); the bound is the disk.
-SYNTH_MAX_SAMPLES = 34_560_000
-#: MiniSEED written by ``synth-noise`` per sample per channel: two files, three channels,
-#: 8-byte samples and the record headers [bytes].
-SYNTH_BYTES_PER_SAMPLE = 49
+#: at 200 sps (:data:`seislvl.defaults.LAB_RECORD_MAX_SAMPLES`).
+SYNTH_MAX_SAMPLES = LAB_RECORD_MAX_SAMPLES
+#: MiniSEED written by ``synth-noise`` per sample per channel [bytes]
+#: (:data:`seislvl.defaults.LAB_RECORD_BYTES_PER_SAMPLE`).
+SYNTH_BYTES_PER_SAMPLE = LAB_RECORD_BYTES_PER_SAMPLE
+#: Library parameters -> the options that set them, in messages.
+_FIELDS = {"hours": "--hours", "directory": "--output"}
 
 
 def register(subparsers: Any) -> None:
@@ -70,38 +72,12 @@ def register(subparsers: Any) -> None:
     )
 
 
-def _check_size(args: argparse.Namespace) -> None:
-    """Refuse a record longer than :data:`SYNTH_MAX_SAMPLES` or than the disk holds."""
-    samples = args.hours * 3600.0 * args.fs
-    if samples > SYNTH_MAX_SAMPLES:
-        gib = samples * SYNTH_BYTES_PER_SAMPLE / 2**30
-        longest = SYNTH_MAX_SAMPLES / (3600.0 * args.fs)
-        raise refuse(
-            "--hours",
-            args.hours,
-            f"<= {longest:.3g} h at --fs {args.fs:g} ({SYNTH_MAX_SAMPLES:.1e} samples per "
-            f"channel, about {SYNTH_MAX_SAMPLES * SYNTH_BYTES_PER_SAMPLE / 2**30:.1f} GiB of "
-            f"MiniSEED; {args.hours:g} h would write about {gib:.3g} GiB)",
-        )
-    if samples < 2:
-        raise refuse("--hours", args.hours, f"at least two samples at --fs {args.fs:g}")
-    need = samples * SYNTH_BYTES_PER_SAMPLE
-    free = shutil.disk_usage(args.output.parent if not args.output.exists() else args.output)
-    if free.total == 0:  # /proc, /sys: a file system without storage
-        raise refuse("--output", args.output, "a folder on a disk (this one stores nothing)")
-    if need > 0.9 * free.free:
-        raise refuse(
-            "--output",
-            args.output,
-            f"a folder with room for {need / 2**30:.3g} GiB ({free.free / 2**30:.3g} GiB free)",
-        )
-
-
 def run(args: argparse.Namespace) -> CommandOutput:
     """The synthetic lab record, written into ``-o DIR``."""
-    from seislvl.records import write_lab_record
+    from seislvl.records import check_lab_record_size, write_lab_record
 
-    _check_size(args)
+    with renamed_fields(_FIELDS):
+        check_lab_record_size(args.output, hours=args.hours, fs_hz=args.fs, rate_name="--fs")
     config = config_from_args(args)
     with atomic_dir(args.output, "--output") as tmp:
         names = [

@@ -5,6 +5,7 @@ is singular.
 
 from __future__ import annotations
 
+from seislvl.frequency.inventory_layout import layout_from_inventory_file
 from seislvl.frequency.inversion_quality import (
     QUALITY_FREQ_HZ,
     InversionQuality,
@@ -95,6 +96,7 @@ __all__ = [
     "inversion_quality",
     "layout_from_dict",
     "layout_from_inventory",
+    "layout_from_inventory_file",
     "layout_to_dict",
     "layout_variants",
     "load_layout",

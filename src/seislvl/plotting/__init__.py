@@ -10,7 +10,12 @@ from seislvl.plotting.gain_panels import (
 )
 from seislvl.plotting.ground import plot_trade_off
 from seislvl.plotting.model import plot_ladder, plot_mode_shape, plot_modes, plot_sweep
-from seislvl.plotting.records import plot_horizontal_psd, plot_relative_transfer, plot_track
+from seislvl.plotting.records import (
+    plot_horizontal_psd,
+    plot_record,
+    plot_relative_transfer,
+    plot_track,
+)
 from seislvl.plotting.rotation import (
     plot_calibration_spectra,
     plot_calibration_traces,
@@ -36,6 +41,7 @@ __all__ = [
     "plot_motion",
     "plot_phase_velocity_histogram",
     "plot_phase_velocity_histograms",
+    "plot_record",
     "plot_relative_transfer",
     "plot_rotation_fit",
     "plot_sweep",

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from seislvl.canvas import new_figure
 from seislvl.plotting.common import new_axes
 
-__all__ = ["plot_horizontal_psd", "plot_relative_transfer", "plot_track"]
+__all__ = ["plot_horizontal_psd", "plot_record", "plot_relative_transfer", "plot_track"]
 
 
 def plot_relative_transfer(
@@ -63,27 +63,29 @@ def plot_relative_transfer(
 
 
 def plot_horizontal_psd(
-    test: object,
+    psd: object,
     picks: object | None = None,
     *,
-    segment_s: float = 20.0,
-    units: str = "counts",
+    segment_s: float | None = None,
+    units: str | None = None,
     predicted_hz: Sequence[float] | None = None,
     ax: Axes | None = None,
 ) -> Axes:
-    """PSDs of the test sensor's three components (Welch) up to the Nyquist frequency, with
-    the resonance picks and the model's predicted resonances.
+    """PSDs of the test sensor's three components up to the Nyquist frequency, with the
+    resonance picks and the model's predicted resonances.
 
     Parameters
     ----------
-    test : obspy.Stream
-        The test sensor's record (components 1/E, 2/N, Z).
+    psd : RecordPSD
+        The PSDs (:func:`seislvl.records.record_psd`): the figure draws them, it computes
+        nothing.  An :class:`obspy.Stream` is still taken (its PSDs computed by
+        :func:`~seislvl.records.record_psd` with ``segment_s`` and ``units``) until the next
+        release, with a :class:`~seislvl.errors.SeislvlDeprecationWarning`.
     picks : ResonancePicks, optional
         Picks drawn as vertical lines.
-    segment_s : float, default 20.0
-        Welch segment [s].
-    units
-        Units of the samples (``"counts"``, ``"m/s"``): the axis reads ``units^2/Hz``.
+    segment_s, units
+        Only with a Stream (deprecated): Welch segment [s] (default 20) and units of the
+        samples (default ``"counts"``).
     predicted_hz
         The model's horizontal resonances: drawn as dashed lines when below the Nyquist
         frequency, else named in a note as out of this record's band (Sect. 6).
@@ -94,23 +96,40 @@ def plot_horizontal_psd(
     -------
     matplotlib.axes.Axes
         The axes drawn on.
+
+    Raises
+    ------
+    ConfigError
+        For ``segment_s`` or ``units`` given with a RecordPSD (it holds its own).
     """
-    import scipy.signal
+    import warnings
 
-    from seislvl.records import check_streams
+    from seislvl.errors import ConfigError, SeislvlDeprecationWarning
+    from seislvl.records import RecordPSD, record_psd
 
-    data, _, fs = check_streams(test)
+    if not isinstance(psd, RecordPSD):
+        warnings.warn(
+            "plot_horizontal_psd(stream) is deprecated: pass "
+            "seislvl.records.record_psd(stream, segment_s=..., units=...)",
+            SeislvlDeprecationWarning,
+            stacklevel=2,
+        )
+        psd = record_psd(
+            psd,
+            segment_s=20.0 if segment_s is None else segment_s,
+            units="counts" if units is None else units,
+        )
+    else:
+        for name, value in (("segment_s", segment_s), ("units", units)):
+            if value is not None:
+                raise ConfigError(name, value, "only with a Stream: a RecordPSD holds its own")
     ax = new_axes(ax)
-    names = {}
-    for tr in test:  # type: ignore[attr-defined]
-        c = tr.stats.channel[-1:].upper()
-        names["1" if c in "1EX" else "2" if c in "2NY" else c] = tr.stats.channel
-    for x, key in zip(data, ("1", "2", "Z"), strict=True):
-        f, p = scipy.signal.welch(x, fs=fs, nperseg=int(segment_s * fs))
-        ax.semilogy(f, p, lw=0.8, label=names.get(key, key))
+    for p, ch in zip(psd.psd, psd.channels, strict=True):
+        ax.semilogy(psd.freq_hz, p, lw=0.8, label=ch)
+    units = psd.units
     for f0 in getattr(picks, "freq_hz", ()):
         ax.axvline(f0, color="k", ls=":", lw=0.8)
-    nyq = fs / 2
+    nyq = psd.nyquist_hz
     if predicted_hz is not None:
         inside = [f0 for f0 in predicted_hz if f0 <= nyq]
         outside = [f0 for f0 in predicted_hz if f0 > nyq]
@@ -150,5 +169,44 @@ def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
     ax.set_xlabel(f"hours after {t0}")
     ax.set_ylabel("frequency [Hz]")
     ax.legend(fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def plot_record(stream: object, *, units: str = "counts", ax: Axes | None = None) -> Axes:
+    """The three components of a record against time since its start.
+
+    Parameters
+    ----------
+    stream : obspy.Stream
+        Components 1/E/X, 2/N/Y and Z, one trace each.
+    units : str, default "counts"
+        Units of the samples, for the axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure when ``None``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    DataError
+        For records that cannot be used (:func:`seislvl.records.check_streams`).
+    """
+    from seislvl.records import check_streams
+
+    data, _, fs = check_streams(stream)
+    ax = new_axes(ax)
+    t = np.arange(data.shape[1]) / fs
+    channels = {tr.stats.channel[-1:].upper(): tr.stats.channel for tr in stream}  # type: ignore[attr-defined]
+    for x, keys in zip(data, ("1EX", "2NY", "Z"), strict=True):
+        label = next((channels[k] for k in keys if k in channels), keys[0])
+        ax.plot(t, x, lw=0.5, label=label)
+    start = stream[0].stats.starttime  # type: ignore[index]
+    ax.set_xlabel(f"time since {start} [s]")
+    ax.set_ylabel(units)
+    ax.legend(fontsize="small", loc="upper right")
     ax.grid(True, alpha=0.3)
     return ax

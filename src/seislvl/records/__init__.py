@@ -19,6 +19,11 @@ from seislvl.records.files import (
     record_span,
     relative_transfer_from_files,
 )
+from seislvl.records.lab_size import (
+    LAB_RECORD_BYTES_PER_SAMPLE,
+    LAB_RECORD_MAX_SAMPLES,
+    check_lab_record_size,
+)
 from seislvl.records.picking import (
     MAX_SUB_WINDOWS_LEFT_OUT,
     MIN_PICK_COHERENCE,
@@ -32,6 +37,7 @@ from seislvl.records.prepare import (
     PreparedRecord,
     prepare_record,
 )
+from seislvl.records.psd import RecordPSD, record_psd
 from seislvl.records.reading import read_record
 from seislvl.records.relative import (
     ALIGNMENT_BAND_HZ,
@@ -41,6 +47,7 @@ from seislvl.records.relative import (
     relative_transfer,
     transfer_from_spectra,
 )
+from seislvl.records.sources import SourceAnalysis, analyse_sources, read_inventory
 from seislvl.records.spectra import (
     MIN_SEGMENTS_PSD,
     MIN_SEGMENTS_TRANSFER,
@@ -82,6 +89,8 @@ __all__ = [
     "COLOUR_TIME_CONSTANTS",
     "HISTORY_S",
     "HORIZONTAL_CODES",
+    "LAB_RECORD_BYTES_PER_SAMPLE",
+    "LAB_RECORD_MAX_SAMPLES",
     "MAX_SUB_WINDOWS_LEFT_OUT",
     "MIN_PICK_COHERENCE",
     "MIN_PROMINENCE",
@@ -94,18 +103,22 @@ __all__ = [
     "CrossSpectra",
     "PickInversion",
     "PreparedRecord",
+    "RecordPSD",
     "RelativeTransfer",
     "ResonanceAnalysis",
     "ResonancePicks",
     "ResonanceTrack",
+    "SourceAnalysis",
     "SyntheticRecord",
     "WindowedTransfer",
     "alignment_angle",
     "analyse_record_files",
     "analyse_records",
+    "analyse_sources",
     "angle_from_spectra",
     "channel_component",
     "check_band",
+    "check_lab_record_size",
     "check_streams",
     "colour_spectrum",
     "coloured_noise",
@@ -117,7 +130,9 @@ __all__ = [
     "pick_from_transfer",
     "pick_quality",
     "prepare_record",
+    "read_inventory",
     "read_record",
+    "record_psd",
     "record_span",
     "relative_transfer",
     "relative_transfer_from_files",

@@ -25,6 +25,7 @@ from seislvl.model import LVLConfig, eigenmodes
 from seislvl.records.band import BandCheck, check_band
 from seislvl.records.files import record_span, relative_transfer_from_files
 from seislvl.records.picking import ResonancePicks, pick_from_psd, pick_from_transfer
+from seislvl.records.psd import RecordPSD, record_psd
 from seislvl.records.relative import RelativeTransfer, relative_transfer
 from seislvl.records.tracking import ResonanceTrack, track_resonances
 
@@ -67,6 +68,10 @@ class ResonanceAnalysis:
         How the record was read, in words, when it was read window by window from disk.
     window_s
         The tracking window [s] (0 without a track).
+    psd
+        The test sensor's PSDs up to the Nyquist frequency: those the picks were read from
+        (no reference), or those that show why nothing was picked (``None`` with a
+        reference and picks).
     """
 
     band_check: BandCheck
@@ -76,6 +81,7 @@ class ResonanceAnalysis:
     rotation_deg: float | None = None
     read: str | None = None
     window_s: float = 0.0
+    psd: RecordPSD | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``band_check``, ``rotation_deg`` and ``read`` (where known),
@@ -122,6 +128,26 @@ class ResonanceAnalysis:
     def __str__(self) -> str:
         return self.format_text()
 
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
+        """The curves the picks come from, with the picks: the transfer function
+        (:meth:`seislvl.records.RelativeTransfer.plot`: gain, phase and coherence without
+        ``ax``), or the PSDs with the predicted resonances
+        (:meth:`seislvl.records.RecordPSD.plot`); without picks, the band check."""
+        if self.transfer is not None:
+            return self.transfer.plot(ax, picks=self.picks)
+        if self.psd is not None:
+            return self.psd.plot(ax, picks=self.picks, predicted_hz=self.band_check.predicted_hz)
+        return self.band_check.plot(ax)
+
+
+def _psd_or_none(test: Any, segment_s: float, units: str) -> RecordPSD | None:
+    """The record's PSDs, or None for a record too short for the segment."""
+    try:
+        return record_psd(test, segment_s=segment_s, units=units)
+    except ConfigError:
+        return None
+
 
 def _band_check(
     config: LVLConfig, band_hz: tuple[float, float], fs_hz: float, model: str
@@ -142,6 +168,7 @@ def analyse_records(
     model: str = "the model",
     progress: bool | None = None,
     dask: str | Any | None = None,
+    units: str = "counts",
 ) -> ResonanceAnalysis:
     """Find the LVL's horizontal resonances in records held in memory (Sects. 3.3-3.4).
 
@@ -169,6 +196,8 @@ def analyse_records(
         Progress bar of the tracking (:func:`seislvl.records.track_resonances`).
     dask : str or distributed.Client or None, optional
         Dask scheduler of the tracking (``"local"`` or an address).
+    units : str, default "counts"
+        Units of the test record's samples, kept with its PSDs (picks without a reference).
 
     Returns
     -------
@@ -218,16 +247,17 @@ def analyse_records(
             f"({duration:g} s)",
         )
     check = _band_check(config, band_hz, fs, model)
-    if not check.can_pick and not force:
-        return ResonanceAnalysis(check, None)
+    if not check.can_pick and not force:  # the test sensor's PSDs show why
+        return ResonanceAnalysis(check, None, psd=_psd_or_none(test, segment_s, units))
     band = check.band_hz
-    transfer, rotation = None, None
+    transfer, rotation, psd = None, None, None
     if reference is not None:
         transfer = relative_transfer(test, reference, segment_s=segment_s)
         rotation = transfer.rotation_deg
         picks = pick_from_transfer(transfer, band_hz=band)
     else:
         picks = pick_from_psd(test, segment_s=segment_s, band_hz=band)
+        psd = record_psd(test, segment_s=segment_s, units=units)
     track = None
     if tracked:
         track = track_resonances(
@@ -240,7 +270,7 @@ def analyse_records(
             dask=dask,
         )
     return ResonanceAnalysis(
-        check, picks, transfer, track, rotation, window_s=window_s if tracked else 0.0
+        check, picks, transfer, track, rotation, window_s=window_s if tracked else 0.0, psd=psd
     )
 
 
@@ -290,7 +320,7 @@ def analyse_record_files(
     """
     _, _, fs = record_span(str(test_path))
     check = _band_check(config, band_hz, fs, model)
-    if not check.can_pick and not force:
+    if not check.can_pick and not force:  # the test sensor's PSDs show why
         return ResonanceAnalysis(check, None)
     band = check.band_hz
     w = relative_transfer_from_files(

@@ -67,31 +67,56 @@ class BandCheck:
         return self.format_text()
 
     @returns_plot
-    def plot(
-        self, ax: Any = None, *, record: Any, segment_s: float = 20.0, units: str = "counts"
-    ) -> Plot:
-        """The record's PSDs up to the Nyquist frequency with the predicted resonances
-        (dashed, or named as out of the record's band), by
-        :func:`seislvl.plotting.plot_horizontal_psd`.
+    def plot(self, ax: Any = None, *, psd: Any = None, record: Any = None) -> Plot:
+        """The predicted resonances against the record's band: dashed lines below the Nyquist
+        frequency, else named as out of the record's band, over the record's PSDs when
+        given (:func:`seislvl.plotting.plot_horizontal_psd`); the picking band shaded.
 
         Parameters
         ----------
         ax
             Matplotlib Axes to draw on (default: a new figure).
-        record
-            The test Stream the band was checked for.
-        segment_s, units
-            Welch segment [s] and units of the samples, as for the plotting function.
+        psd : RecordPSD, optional
+            The PSDs of the record the band was checked for
+            (:func:`seislvl.records.record_psd`); without them only the band and the
+            predicted resonances are drawn.
+        record : obspy.Stream, optional
+            Deprecated (until the next release, with a warning): the record, whose PSDs
+            are then computed here with 20 s segments; pass ``psd``.
 
         Returns
         -------
-        matplotlib.axes.Axes
+        Plot
         """
         from seislvl.plotting import plot_horizontal_psd
+        from seislvl.plotting.common import new_axes
 
-        return plot_horizontal_psd(
-            record, segment_s=segment_s, units=units, predicted_hz=self.predicted_hz, ax=ax
-        )
+        if record is not None:
+            import warnings
+
+            from seislvl.errors import SeislvlDeprecationWarning
+            from seislvl.records.psd import record_psd
+
+            warnings.warn(
+                "BandCheck.plot(record=stream) is deprecated: pass "
+                "psd=seislvl.records.record_psd(stream)",
+                SeislvlDeprecationWarning,
+                stacklevel=3,
+            )
+            psd = record_psd(record)
+        if psd is not None:
+            ax = plot_horizontal_psd(psd, predicted_hz=self.predicted_hz, ax=ax)
+        else:
+            ax = new_axes(ax)
+            for i, f0 in enumerate(self.predicted_hz):
+                ax.axvline(f0, color="tab:red", ls="--", lw=1.0,
+                           label="predicted LVL resonance" if i == 0 else None)  # fmt: skip
+            ax.set_xlim(0, max(self.nyquist_hz, *self.predicted_hz) * 1.05)
+            ax.axvline(self.nyquist_hz, color="k", lw=1.0, label="Nyquist frequency")
+            ax.set_xlabel("frequency [Hz]")
+            ax.legend(fontsize="small")
+        ax.axvspan(*self.band_hz, color="tab:green", alpha=0.1, label="picking band")
+        return ax
 
 
 def check_band(

@@ -9,6 +9,7 @@ from typing import Any
 
 from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError, SeislvlError
+from seislvl.records.psd import RecordPSD, record_psd
 from seislvl.records.streams import channel_component
 
 __all__ = ["PreparedRecord", "prepare_record"]
@@ -43,13 +44,18 @@ class PreparedRecord:
     def __str__(self) -> str:
         return self.format_text()
 
-    @returns_plot
-    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Plot:
-        """PSDs of the three components in the record's units
-        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Plot."""
-        from seislvl.plotting import plot_horizontal_psd
+    def psd(self, *, segment_s: float = 20.0) -> RecordPSD:
+        """The record's PSDs in its units (:func:`seislvl.records.record_psd`)."""
+        return record_psd(self.stream, segment_s=segment_s, units=self.units)
 
-        return plot_horizontal_psd(self.stream, segment_s=segment_s, units=self.units, ax=ax)
+    @returns_plot
+    def plot(self, ax: Any = None) -> Plot:
+        """The three components against time, in the record's units
+        (:func:`seislvl.plotting.plot_record`; the PSDs: ``psd().plot()``); returns the
+        Plot."""
+        from seislvl.plotting import plot_record
+
+        return plot_record(self.stream, units=self.units, ax=ax)
 
 
 def _has_uvw(st: Any) -> bool:

@@ -178,12 +178,12 @@ class SyntheticRecord:
         return self.format_text()
 
     @returns_plot
-    def plot(self, ax: Any = None, *, segment_s: float = 20.0) -> Plot:
-        """PSDs of the test sensor's components
-        (:func:`seislvl.plotting.plot_horizontal_psd`); returns the Plot."""
-        from seislvl.plotting import plot_horizontal_psd
+    def plot(self, ax: Any = None) -> Plot:
+        """The test sensor's components against time (:func:`seislvl.plotting.plot_record`;
+        the PSDs: :func:`seislvl.records.record_psd`); returns the Plot."""
+        from seislvl.plotting import plot_record
 
-        return plot_horizontal_psd(self.test, segment_s=segment_s, ax=ax)
+        return plot_record(self.test, ax=ax)
 
 
 def _stream(data: NDArray, fs: float, station: str, start: object) -> object:

@@ -1,6 +1,6 @@
 """Six-axis rotational seismology (Sect. 5.2): HP3 wavefields, rotation from the feet, the phase
-velocity of Eq. 20, the six sensors inverted, the ground frame, calibration errors (Table 3)
-and the bootstrap uncertainty of their statistics.
+velocity of Eq. 20 (also of a record on disk), the six sensors inverted, the ground frame,
+calibration errors (Table 3) and the bootstrap uncertainty of their statistics.
 """
 
 from __future__ import annotations
@@ -20,6 +20,11 @@ from seislvl.rotation.feet import (
     rotation_from_feet,
     rotation_from_feet_obspy,
     transverse_axis,
+)
+from seislvl.rotation.from_records import (
+    ROTATION_FRAMES,
+    RecordPhaseVelocities,
+    phase_velocities_from_records,
 )
 from seislvl.rotation.ground_frame import (
     GROUND_NAMES,
@@ -73,6 +78,7 @@ __all__ = [
     "KEPT_TRACES",
     "MAX_CONDITION",
     "MIN_INVERSION_FREQ_HZ",
+    "ROTATION_FRAMES",
     "SP_LOCATIONS",
     "VBB_LOCATIONS",
     "CalibrationResult",
@@ -83,6 +89,7 @@ __all__ = [
     "PhaseVelocities",
     "PhaseVelocityFit",
     "RecordGeometry",
+    "RecordPhaseVelocities",
     "band_pass",
     "bootstrap_error",
     "calibration_monte_carlo",
@@ -98,6 +105,7 @@ __all__ = [
     "outputs_from_stream",
     "perturb_layout",
     "phase_velocities_from_hp3",
+    "phase_velocities_from_records",
     "phase_velocities_from_six_channels",
     "plane_love_wave",
     "platform_rigid_response",

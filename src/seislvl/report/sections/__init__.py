@@ -12,13 +12,12 @@ from seislvl.report.sections.frequency import (
     transfer_matrix_section,
     transfer_section,
 )
+from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause
 from seislvl.report.sections.ground import ground_section, inversion_section
 from seislvl.report.sections.layout import layout_section
 from seislvl.report.sections.model import (
     FITTED,
     fig11_section,
-    fig14_gap,
-    fit_gap_cause,
     ladder_section,
     sweeps_section,
     table1_preset,

@@ -21,7 +21,8 @@ from seislvl.model import (
 )
 from seislvl.report.published import paper_value, statement
 from seislvl.report.results import Context, SectionResult, formula
-from seislvl.report.sections.model import fig14_gap, fit_gap_cause, table1_preset
+from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause
+from seislvl.report.sections.model import table1_preset
 
 __all__ = ["CG_HEIGHTS_M", "KV_G_SEARCH_N_M", "assumptions_section"]
 

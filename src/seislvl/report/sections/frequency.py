@@ -25,7 +25,7 @@ from seislvl.model import eigenmodes, get_preset
 from seislvl.report.figures import condition_figure, decimation_figure, transfer_figure
 from seislvl.report.published import paper_value, statement, table1_value
 from seislvl.report.results import Context, SectionResult, formula, percent
-from seislvl.report.sections.model import fit_gap_cause, preset_gap
+from seislvl.report.sections.gaps import fit_gap_cause, preset_gap
 from seislvl.response import (
     apply_lvl_response,
     channel_lvl_response,
