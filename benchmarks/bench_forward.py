@@ -27,7 +27,8 @@ import numpy as np
 import scipy.linalg
 
 from seislvl.ground import forward_geometry, horizontal_modes
-from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix, structural_stiffness
+from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix
+from seislvl.model.matrices import structural_stiffness
 
 
 def _draws(rng: np.random.Generator, n: int, per_foot: bool) -> tuple[np.ndarray, ...]:

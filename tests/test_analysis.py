@@ -9,9 +9,9 @@ from seislvl.records import (
     analyse_record_files,
     analyse_records,
     invert_picks,
-    longer_than,
     synthetic_lab_record,
 )
+from seislvl.records.analysis import longer_than
 
 
 @pytest.fixture(scope="module")

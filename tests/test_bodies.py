@@ -12,9 +12,9 @@ from seislvl.model import (
     dof_names,
     lvl_bodies,
     mass_matrix,
-    solve_modes,
     stiffness_matrix,
 )
+from seislvl.model.modes import solve_modes
 
 
 def _parallel(m, r):

@@ -1,6 +1,7 @@
 """Rotation from the three feet (Sect. 5.2, Eq. 21) and its ObsPy cross-check."""
 
 import dataclasses
+import importlib
 import json
 
 import numpy as np
@@ -131,7 +132,8 @@ def test_feet_rotation_protocol(far):
 
 
 def test_the_package_keeps_its_names():
-    """Every name the package exported before its modules were split is still exported."""
+    """Every name the package exported before its modules were split is still exported, or
+    importable from its module."""
     before = """CALIBRATION_ERRORS FIG24_AZIMUTH_DEG FIG24_FOOT_SPREAD_DEG GROUND_NAMES
     MAX_CONDITION MIN_INVERSION_FREQ_HZ SP_LOCATIONS VBB_LOCATIONS CalibrationResult FeetRotation
     GroundMotion HP3Record LVLMotion PhaseVelocityFit calibration_monte_carlo fig24_distance_m
@@ -140,5 +142,17 @@ def test_the_package_keeps_its_names():
     platform_rigid_response read_hp3 rigid_feet_operator rotation_from_feet
     rotation_from_feet_obspy rotation_stream six_sensor_stream solve_rigid transverse_axis
     write_hp3""".split()
-    assert set(before) <= set(seislvl.rotation.__all__)
+    # the numerical pieces left the package's namespace for their modules' (README, "Where
+    # names live")
+    moved = {
+        "GROUND_NAMES": "ground_frame",
+        "platform_rigid_response": "ground_frame",
+        "rigid_feet_operator": "ground_frame",
+        "solve_rigid": "ground_frame",
+        "outputs_from_stream": "six_sensors",
+    }
+    assert set(before) - set(moved) <= set(seislvl.rotation.__all__)
+    assert not set(moved) & set(seislvl.rotation.__all__)
+    for name, module in moved.items():
+        assert hasattr(importlib.import_module(f"seislvl.rotation.{module}"), name)
     assert all(hasattr(seislvl.rotation, name) for name in seislvl.rotation.__all__)

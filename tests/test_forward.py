@@ -290,13 +290,8 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
     (``solve_modes``) is off by eps lambda_max / gap: more than a degree on the pair split by
     4e-9 here (the previous 1e-7 alignment threshold also turned such pairs onto 0 / 90
     degrees)."""
-    from seislvl.model import (
-        constraint_matrix,
-        dof_names,
-        ground_stiffness,
-        solve_modes,
-        stiffness_matrix,
-    )
+    from seislvl.model import constraint_matrix, dof_names, ground_stiffness, stiffness_matrix
+    from seislvl.model.modes import solve_modes
 
     rng = np.random.default_rng(5)
     n = 4000

@@ -3,7 +3,8 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from seislvl.frequency import gain_plot_pairs, selected_response
+from seislvl.frequency import selected_response
+from seislvl.frequency.outputs import gain_plot_pairs
 from seislvl.plotting import plot_gain_panels
 
 

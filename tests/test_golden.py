@@ -23,8 +23,8 @@ from seislvl.frequency import (
     layout_variants,
     refined_peak,
     singular_frequencies,
-    vbb_inertia_ratio,
 )
+from seislvl.frequency.layout import vbb_inertia_ratio
 from seislvl.ground import (
     plate_stiffness,
     stiffness_ratio,
@@ -37,7 +37,6 @@ from seislvl.model import (
     fit_gap,
     get_preset,
     ground_tilt,
-    ladder_base,
     leg_mass_from_length,
     mode_count_range,
     series_stiffness,
@@ -45,6 +44,7 @@ from seislvl.model import (
     validation_ladder,
     vertical_frequency_hz,
 )
+from seislvl.model.validation import ladder_base
 from seislvl.records import pick_from_transfer, relative_transfer, synthetic_lab_record
 from seislvl.response import channel_lvl_response
 from seislvl.rotation import (

@@ -15,11 +15,10 @@ from seislvl.rotation import (
     ground_motion_from_platform,
     hp3_wavefield,
     lvl_motion_from_sensors,
-    platform_rigid_response,
-    rigid_feet_operator,
     rotation_from_feet,
     transverse_axis,
 )
+from seislvl.rotation.ground_frame import platform_rigid_response, rigid_feet_operator
 
 BANDS = ((10.0, 20.0), (30.0, 40.0))
 

@@ -11,16 +11,16 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from seislvl.errors import ConfigError
-from seislvl.frequency import frequency_response, point_output_operator
-from seislvl.frequency.transfer import ground_forcing
+from seislvl.frequency import frequency_response
+from seislvl.frequency.transfer import ground_forcing, point_output_operator
 from seislvl.model import (
     AMBIGUITY_RATIO,
     eigenmodes,
     get_preset,
     horizontal_pair_indices,
     lvl_bodies,
-    share_along,
 )
+from seislvl.model.horizontal import share_along
 
 ISOTROPIC = ((0.24, 0.0, 0.0), (0.0, 0.24, 0.0), (0.0, 0.0, 0.108))
 
@@ -257,7 +257,9 @@ def test_bad_mode_data_is_refused_with_the_field(modes, field, value):
 
 
 def test_link_modes_refuse_bad_stiffnesses(fig13):
-    from seislvl.model import link_rows, mass_matrix, solve_link_modes
+    from seislvl.model import mass_matrix
+    from seislvl.model.matrices import link_rows
+    from seislvl.model.modes import solve_link_modes
 
     rows, m = link_rows(fig13), mass_matrix(fig13)
     with pytest.raises(ConfigError, match="weights"):

@@ -20,9 +20,9 @@ from seislvl.frequency import (
     layout_from_inventory,
     layout_variants,
     transfer_matrix,
-    vbb_inertia_ratio,
     with_channel_orientation,
 )
+from seislvl.frequency.layout import vbb_inertia_ratio
 from seislvl.model import LEG_AZIMUTHS_DEG
 
 F = np.array([0.5, 5.0, 20.0, 45.0])

@@ -17,8 +17,8 @@ from seislvl.model import (
     lvl_bodies,
     mass_matrix,
     stiffness_matrix,
-    structural_stiffness,
 )
+from seislvl.model.matrices import structural_stiffness
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -5,16 +5,9 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.frequency import (
-    PLATFORM_OUTPUTS,
-    default_layout,
-    frequency_grid,
-    gain_phase_columns,
-    gain_plot_pairs,
-    output_kind,
-    peak_gains,
-    selected_response,
-)
+from seislvl.frequency import default_layout, frequency_grid, peak_gains, selected_response
+from seislvl.frequency.outputs import gain_phase_columns, gain_plot_pairs, output_kind
+from seislvl.frequency.transfer import PLATFORM_OUTPUTS
 
 FREQ = np.geomspace(1.0, 100.0, 60)
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.frequency import PEAK_XTOL_HZ, refined_peak
+from seislvl.frequency import refined_peak
+from seislvl.frequency.peaks import PEAK_XTOL_HZ
 from seislvl.model import get_preset
 from seislvl.response import channel_lvl_response
 

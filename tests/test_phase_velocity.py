@@ -7,13 +7,8 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.rotation import (
-    PhaseVelocityFit,
-    band_pass,
-    fit_phase_velocity,
-    hp3_wavefield,
-    rotation_from_feet,
-)
+from seislvl.rotation import PhaseVelocityFit, fit_phase_velocity, hp3_wavefield, rotation_from_feet
+from seislvl.rotation.phase_velocity import band_pass
 
 
 @pytest.fixture(scope="module")

@@ -11,13 +11,12 @@ from seislvl.errors import ConfigError
 from seislvl.model import (
     LVLConfig,
     constrained_reduction,
-    constraint_ground_input,
     constraint_matrix,
     eigenmodes,
-    foot_operator,
     mass_matrix,
     stiffness_matrix,
 )
+from seislvl.model.matrices import constraint_ground_input, foot_operator
 
 RIGID = LVLConfig(kv_g=math.inf, kh_p=math.inf, c_g=(math.inf, 2e4, 3e4))
 

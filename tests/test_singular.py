@@ -9,14 +9,14 @@ import pytest
 
 from seislvl.errors import ConfigError
 from seislvl.frequency import (
-    MOTION_NAMES,
     condition_number,
     default_layout,
     layout_variants,
     singular_frequencies,
     transfer_matrix,
-    transfer_matrix_parts,
 )
+from seislvl.frequency.sensors import transfer_matrix_parts
+from seislvl.frequency.singular import MOTION_NAMES
 
 
 def _svd_ratios(layout, f_hz):

@@ -82,12 +82,8 @@ def test_six_channel_record_recovers_the_rotation_it_was_made_with(near, tmp_pat
 
     from seislvl.dsp import integrate
     from seislvl.frequency import default_layout, frequency_response
-    from seislvl.rotation import (
-        lvl_motion_from_outputs,
-        outputs_from_stream,
-        rotation_stream,
-        six_sensor_stream,
-    )
+    from seislvl.rotation import lvl_motion_from_outputs, rotation_stream, six_sensor_stream
+    from seislvl.rotation.six_sensors import outputs_from_stream
 
     c = get_preset("fig13").config
     m = lvl_motion_from_sensors(c, near)
@@ -114,7 +110,8 @@ def test_six_channel_record_with_a_gap_is_refused(near):
     """A six-channel record merged across a gap (masked samples) is refused, not inverted
     with the mask dropped."""
     from seislvl.frequency import default_layout
-    from seislvl.rotation import outputs_from_stream, six_sensor_stream
+    from seislvl.rotation import six_sensor_stream
+    from seislvl.rotation.six_sensors import outputs_from_stream
 
     m = lvl_motion_from_sensors(get_preset("fig13").config, near)
     st = six_sensor_stream(m.outputs, m.fs_hz)

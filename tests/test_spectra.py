@@ -8,14 +8,16 @@ import scipy.signal
 from seislvl.errors import DataError
 from seislvl.model import get_preset
 from seislvl.records import (
-    SEGMENTS_PER_CHUNK,
-    CrossSpectra,
-    cross_spectra,
     pick_from_psd,
     pick_from_transfer,
     relative_transfer,
     synthetic_lab_record,
     turn_horizontal,
+)
+from seislvl.records.spectra import (
+    SEGMENTS_PER_CHUNK,
+    CrossSpectra,
+    cross_spectra,
     welch_cross_spectra,
 )
 

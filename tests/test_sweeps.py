@@ -8,15 +8,14 @@ import pytest
 from seislvl.errors import ConfigError
 from seislvl.model import (
     SWEEP_PARAMETERS,
-    default_sweep_values,
     eigenmodes,
     get_preset,
     mass_matrix,
     mode_count_range,
     stiffness_matrix,
     sweep,
-    swept_config,
 )
+from seislvl.model.sweeps import default_sweep_values, swept_config
 
 
 @pytest.fixture(scope="module")

@@ -15,13 +15,12 @@ from seislvl import frames
 from seislvl.errors import ConfigError
 from seislvl.model import eigenmodes, get_preset
 from seislvl.records import (
-    colour_spectrum,
     coloured_noise,
-    lab_record_blocks,
     pick_from_transfer,
     relative_transfer,
     synthetic_lab_record,
 )
+from seislvl.records.synthetic import colour_spectrum, lab_record_blocks
 
 
 def test_mars_like_100_sps_and_miniseed_round_trip(tmp_path):
@@ -44,7 +43,8 @@ def test_lab_records_are_made_block_by_block_without_seams(tmp_path):
     acausal tail), and the files written block by block read back as the in-memory record."""
     import obspy
 
-    from seislvl.records import lab_record_blocks, write_lab_record
+    from seislvl.records import write_lab_record
+    from seislvl.records.synthetic import lab_record_blocks
 
     c = get_preset("fig13").config
 

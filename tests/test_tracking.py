@@ -10,7 +10,8 @@ import pytest
 
 from seislvl.errors import ConfigError
 from seislvl.model import get_preset
-from seislvl.records import ResonanceTrack, synthetic_lab_record, track_resonances, window_starts
+from seislvl.records import ResonanceTrack, synthetic_lab_record, track_resonances
+from seislvl.records.tracking import window_starts
 
 
 @pytest.fixture(scope="module")

@@ -8,11 +8,8 @@ import numpy as np
 import pytest
 
 from seislvl.errors import ConfigError
-from seislvl.frequency import (
-    PLATFORM_OUTPUTS,
-    frequency_response,
-    point_output_operator,
-)
+from seislvl.frequency import frequency_response
+from seislvl.frequency.transfer import PLATFORM_OUTPUTS, point_output_operator
 from seislvl.model import PRESETS, LVLConfig, eigenmodes, get_preset, mass_matrix, stiffness_matrix
 
 F = np.linspace(0.05, 120.0, 3001)

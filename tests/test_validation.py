@@ -6,13 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from seislvl.model import (
-    ladder_base,
-    scaled_mass,
-    series_stiffness,
-    validation_ladder,
-    vertical_frequency_hz,
-)
+from seislvl.model import scaled_mass, series_stiffness, validation_ladder, vertical_frequency_hz
+from seislvl.model.validation import ladder_base
 from seislvl.report.published import ladder_value
 
 

@@ -18,7 +18,8 @@ from seislvl.cli.common import (
     refuse,
 )
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import SWEEP_PARAMETERS, default_sweep_values, sweep
+from seislvl.model import SWEEP_PARAMETERS, sweep
+from seislvl.model.sweeps import default_sweep_values
 
 __all__ = ["SWEEP_MAX_POINTS", "register", "run"]
 

@@ -23,14 +23,16 @@ from seislvl.cli.common import (
 from seislvl.cli.emit import CommandOutput, Table
 from seislvl.errors import ConfigError
 from seislvl.frequency import (
-    INPUT_CHOICES,
     TransferFunction,
     frequency_grid,
+    load_measured_gain,
+    selected_response,
+)
+from seislvl.frequency.outputs import (
+    INPUT_CHOICES,
     gain_phase_columns,
     gain_plot_pairs,
-    load_measured_gain,
     output_kind,
-    selected_response,
 )
 
 __all__ = ["TF_MAX_POINTS", "register", "run"]

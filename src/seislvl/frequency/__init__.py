@@ -24,7 +24,6 @@ from seislvl.frequency.layout import (
     default_layout,
     layout_from_inventory,
     layout_variants,
-    vbb_inertia_ratio,
     with_channel_orientation,
 )
 from seislvl.frequency.layout_files import (
@@ -33,45 +32,20 @@ from seislvl.frequency.layout_files import (
     load_layout,
     save_layout,
 )
-from seislvl.frequency.outputs import (
-    INPUT_CHOICES,
-    PeakGain,
-    frequency_grid,
-    gain_phase_columns,
-    gain_plot_pairs,
-    output_kind,
-    peak_gains,
-    selected_response,
-)
-from seislvl.frequency.peaks import PEAK_XTOL_HZ, refined_peak
+from seislvl.frequency.outputs import PeakGain, frequency_grid, peak_gains, selected_response
+from seislvl.frequency.peaks import refined_peak
 from seislvl.frequency.sensors import (
     condition_number,
     recover_motion,
     rotation_lever_arms,
     sensor_response,
     transfer_matrix,
-    transfer_matrix_parts,
 )
-from seislvl.frequency.singular import MOTION_NAMES, SingularFrequency, singular_frequencies
-from seislvl.frequency.transfer import (
-    PLATFORM_OUTPUTS,
-    POINT_MAX_M,
-    TransferFunction,
-    frequency_response,
-    ground_forcing,
-    input_names,
-    load_measured_gain,
-    platform_output_operator,
-    point_output_operator,
-)
+from seislvl.frequency.singular import SingularFrequency, singular_frequencies
+from seislvl.frequency.transfer import TransferFunction, frequency_response, load_measured_gain
 
 __all__ = [
-    "INPUT_CHOICES",
     "MARS_GRAVITY_M_S2",
-    "MOTION_NAMES",
-    "PEAK_XTOL_HZ",
-    "PLATFORM_OUTPUTS",
-    "POINT_MAX_M",
     "QUALITY_FREQ_HZ",
     "SP_RADIUS_M",
     "VBB_ARM_M",
@@ -89,10 +63,6 @@ __all__ = [
     "default_layout",
     "frequency_grid",
     "frequency_response",
-    "gain_phase_columns",
-    "gain_plot_pairs",
-    "ground_forcing",
-    "input_names",
     "inversion_quality",
     "layout_from_dict",
     "layout_from_inventory",
@@ -101,10 +71,7 @@ __all__ = [
     "layout_variants",
     "load_layout",
     "load_measured_gain",
-    "output_kind",
     "peak_gains",
-    "platform_output_operator",
-    "point_output_operator",
     "recover_motion",
     "refined_peak",
     "rotation_lever_arms",
@@ -113,7 +80,5 @@ __all__ = [
     "sensor_response",
     "singular_frequencies",
     "transfer_matrix",
-    "transfer_matrix_parts",
-    "vbb_inertia_ratio",
     "with_channel_orientation",
 ]

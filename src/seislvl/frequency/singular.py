@@ -1,7 +1,7 @@
 """Where the sensor transfer matrix of Eq. 22 is singular, and why (Sect. 5.2, Eq. 31).
 
 With the VBB rotation sensitivity of Eq. 31 the matrix is ``T(f) = T0 + T2 / omega^2``
-(:func:`seislvl.frequency.transfer_matrix_parts`): a constant part (sensing axes, lever arms
+(:func:`seislvl.frequency.sensors.transfer_matrix_parts`): a constant part (sensing axes, lever arms
 and pendulum inertia) and a gravity-tilt part that falls as ``1/omega^2``.  ``det T = 0`` is a
 generalised eigenproblem in ``mu = 1 / omega^2``, and each real positive ``mu`` is a frequency
 where one combination of LVL motions produces no output at all.

@@ -1,10 +1,8 @@
 """Transfer functions of the LVL: ground motion -> platform, points and sensors (Eq. 14).
 
-Inputs are ground displacements under the feet: the same under all three (``inputs="rigid"``:
-ground x, y, z; long wavelengths) or independent (``inputs="feet"``: foot1 x, y, z, foot2 x, ...;
-short wavelengths such as the HP3 waves of Sect. 5.2).  Outputs are platform displacements and
-rotations [rad].  The system is linear and time-invariant, so the same transfer function maps
-velocity to velocity and acceleration to acceleration: dimensionless, rad/m for rotations.
+Inputs are ground displacements under the feet, the same under all three (``"rigid"``: ground
+x, y, z) or each its own (``"feet"``: foot1 x, y, z, ...; HP3 waves, Sect. 5.2); outputs are
+platform displacements and rotations [rad], and velocity maps to velocity likewise (rad/m).
 
 Attenuation (Sect. 4.1): the ground's elastic forces are scaled by ``(1 + i/Q)`` (a complex
 "hysteretic" stiffness, frequency-independent loss), so the equations of motion are
@@ -35,12 +33,14 @@ from seislvl.errors import ConfigError, DataError, SolverError
 from seislvl.model import (
     LVLConfig,
     constrained_reduction,
-    constraint_ground_input,
     constraint_matrix,
-    foot_operator,
     ground_stiffness,
     lvl_bodies,
     mass_matrix,
+)
+from seislvl.model.matrices import (
+    constraint_ground_input,
+    foot_operator,
     point_transforms,
     structural_stiffness,
 )

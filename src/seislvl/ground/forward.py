@@ -119,13 +119,8 @@ from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.deprecation import keyword_only
 from seislvl.errors import ConfigError, SeislvlDeprecationWarning
 from seislvl.ground.kernel import certified_pairs
-from seislvl.model import (
-    LVLConfig,
-    eigenmodes,
-    lvl_bodies,
-    mass_matrix,
-    point_transforms,
-)
+from seislvl.model import LVLConfig, eigenmodes, lvl_bodies, mass_matrix
+from seislvl.model.matrices import point_transforms
 
 __all__ = [
     "ForwardGeometry",

@@ -5,10 +5,7 @@ validation (Sects. 3-4) and how far a published fit is from its Table 1 pair.
 
 from __future__ import annotations
 
-from seislvl.model.bodies import (
-    LVLBodies,
-    bodies_from_key,
-)
+from seislvl.model.bodies import LVLBodies
 from seislvl.model.config import (
     FIELD_NAMES,
     Q_MIN,
@@ -46,37 +43,21 @@ from seislvl.model.horizontal import (
     VISIBILITY_RATIO,
     HorizontalPair,
     horizontal_pair_indices,
-    own_peak_per_q,
     peak_per_q,
-    share_along,
 )
 from seislvl.model.matrices import (
     DOF_NAMES,
     N_DOF,
     TRANSLATION_DOFS,
-    constraint_ground_input,
     constraint_matrix,
-    dof_indices,
     dof_names,
-    foot_operator,
-    ground_link_mask,
     ground_stiffness,
     ground_stiffness_basis,
-    link_rows,
-    link_stiffness,
     mass_matrix,
-    point_transform,
-    point_transforms,
     stiffness_matrix,
-    structural_stiffness,
 )
 from seislvl.model.mode_count import ModeCountRange, mode_count_range
-from seislvl.model.modes import (
-    Modes,
-    eigenmodes,
-    solve_link_modes,
-    solve_modes,
-)
+from seislvl.model.modes import Modes, eigenmodes
 from seislvl.model.presets import (
     PRESETS,
     TABLE1,
@@ -87,20 +68,11 @@ from seislvl.model.presets import (
     preset_config,
     preset_names,
 )
-from seislvl.model.reduction import (
-    ConstrainedReduction,
-    constrained_reduction,
-)
+from seislvl.model.reduction import constrained_reduction
 from seislvl.model.results import (
     Result,
 )
-from seislvl.model.sweeps import (
-    SWEEP_PARAMETERS,
-    Sweep,
-    default_sweep_values,
-    sweep,
-    swept_config,
-)
+from seislvl.model.sweeps import SWEEP_PARAMETERS, Sweep, sweep
 from seislvl.model.table2 import (
     ACTUATOR_STROKE_M,
     KH_P_EXTRACTED_N_M,
@@ -119,7 +91,6 @@ from seislvl.model.table2 import (
 from seislvl.model.validation import (
     LADDER_MASS_KG,
     LadderStep,
-    ladder_base,
     scaled_mass,
     series_stiffness,
     validation_ladder,
@@ -154,7 +125,6 @@ __all__ = [
     "TABLE2_TOTAL_MASS_KG",
     "TRANSLATION_DOFS",
     "VISIBILITY_RATIO",
-    "ConstrainedReduction",
     "FitGap",
     "GroundTilt",
     "HorizontalPair",
@@ -167,21 +137,15 @@ __all__ = [
     "Result",
     "Sweep",
     "Table1Row",
-    "bodies_from_key",
     "check_leg_length",
     "config_from_dict",
     "config_to_dict",
     "constrained_reduction",
-    "constraint_ground_input",
     "constraint_matrix",
-    "default_sweep_values",
-    "dof_indices",
     "dof_names",
     "eigenmodes",
     "fit_gap",
-    "foot_operator",
     "get_preset",
-    "ground_link_mask",
     "ground_scale_for_mode",
     "ground_stiffness",
     "ground_stiffness_basis",
@@ -189,36 +153,25 @@ __all__ = [
     "horizontal_pair_indices",
     "kh_p_from_length",
     "kv_g_for_surface",
-    "ladder_base",
     "leg_assignment_pairs",
     "leg_axis_xy",
     "leg_compliances",
     "leg_mass_from_length",
     "level_leg_lengths",
-    "link_rows",
-    "link_stiffness",
     "load_config",
     "lvl_bodies",
     "mass_matrix",
     "mode_count_range",
-    "own_peak_per_q",
     "parse_field_value",
     "peak_per_q",
-    "point_transform",
-    "point_transforms",
     "preset_config",
     "preset_names",
     "save_config",
     "scaled_ground",
     "scaled_mass",
     "series_stiffness",
-    "share_along",
-    "solve_link_modes",
-    "solve_modes",
     "stiffness_matrix",
-    "structural_stiffness",
     "sweep",
-    "swept_config",
     "validation_ladder",
     "vertical_frequency_hz",
     "with_fields",

@@ -8,7 +8,6 @@ from seislvl.records.analysis import (
     analyse_record_files,
     analyse_records,
     invert_picks,
-    longer_than,
 )
 from seislvl.records.band import (
     BandCheck,
@@ -43,52 +42,26 @@ from seislvl.records.relative import (
     ALIGNMENT_BAND_HZ,
     RelativeTransfer,
     alignment_angle,
-    angle_from_spectra,
     relative_transfer,
-    transfer_from_spectra,
 )
 from seislvl.records.sources import SourceAnalysis, analyse_sources, read_inventory
-from seislvl.records.spectra import (
-    MIN_SEGMENTS_PSD,
-    MIN_SEGMENTS_TRANSFER,
-    SEGMENTS_PER_CHUNK,
-    SUB_WINDOWS,
-    CrossSpectra,
-    cross_spectra,
-    unit_scale,
-    welch_cross_spectra,
-    welch_length,
-    welch_segments,
-)
+from seislvl.records.spectra import MIN_SEGMENTS_PSD, MIN_SEGMENTS_TRANSFER, SUB_WINDOWS
 from seislvl.records.streams import (
-    HORIZONTAL_CODES,
     channel_component,
     check_streams,
     rotate_horizontal,
     turn_horizontal,
 )
 from seislvl.records.synthetic import (
-    COLOUR_TIME_CONSTANTS,
-    HISTORY_S,
-    SYNTHETIC_COMPONENTS,
     SyntheticRecord,
-    colour_spectrum,
     coloured_noise,
-    lab_record_blocks,
     synthetic_lab_record,
     write_lab_record,
 )
-from seislvl.records.tracking import (
-    ResonanceTrack,
-    track_resonances,
-    window_starts,
-)
+from seislvl.records.tracking import ResonanceTrack, track_resonances
 
 __all__ = [
     "ALIGNMENT_BAND_HZ",
-    "COLOUR_TIME_CONSTANTS",
-    "HISTORY_S",
-    "HORIZONTAL_CODES",
     "LAB_RECORD_BYTES_PER_SAMPLE",
     "LAB_RECORD_MAX_SAMPLES",
     "MAX_SUB_WINDOWS_LEFT_OUT",
@@ -96,11 +69,8 @@ __all__ = [
     "MIN_PROMINENCE",
     "MIN_SEGMENTS_PSD",
     "MIN_SEGMENTS_TRANSFER",
-    "SEGMENTS_PER_CHUNK",
     "SUB_WINDOWS",
-    "SYNTHETIC_COMPONENTS",
     "BandCheck",
-    "CrossSpectra",
     "PickInversion",
     "PreparedRecord",
     "RecordPSD",
@@ -115,17 +85,12 @@ __all__ = [
     "analyse_record_files",
     "analyse_records",
     "analyse_sources",
-    "angle_from_spectra",
     "channel_component",
     "check_band",
     "check_lab_record_size",
     "check_streams",
-    "colour_spectrum",
     "coloured_noise",
-    "cross_spectra",
     "invert_picks",
-    "lab_record_blocks",
-    "longer_than",
     "pick_from_psd",
     "pick_from_transfer",
     "pick_quality",
@@ -139,12 +104,6 @@ __all__ = [
     "rotate_horizontal",
     "synthetic_lab_record",
     "track_resonances",
-    "transfer_from_spectra",
     "turn_horizontal",
-    "unit_scale",
-    "welch_cross_spectra",
-    "welch_length",
-    "welch_segments",
-    "window_starts",
     "write_lab_record",
 ]

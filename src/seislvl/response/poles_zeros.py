@@ -29,12 +29,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, SolverError
-from seislvl.frequency import (
-    SensorLayout,
-    ground_forcing,
-    platform_output_operator,
-    transfer_matrix,
-)
+from seislvl.frequency import SensorLayout, transfer_matrix
+from seislvl.frequency.transfer import ground_forcing, platform_output_operator
 from seislvl.model import (
     LVLConfig,
     constrained_reduction,
@@ -42,8 +38,8 @@ from seislvl.model import (
     eigenmodes,
     ground_stiffness,
     mass_matrix,
-    structural_stiffness,
 )
+from seislvl.model.matrices import structural_stiffness
 from seislvl.response.channel import layout_without_gravity
 
 __all__ = [

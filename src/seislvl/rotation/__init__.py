@@ -9,7 +9,6 @@ from seislvl.rotation.beside import RecordGeometry, record_geometry
 from seislvl.rotation.bootstrap import BOOTSTRAP_RESAMPLES, bootstrap_error
 from seislvl.rotation.calibration import (
     CALIBRATION_ERRORS,
-    KEPT_TRACES,
     CalibrationResult,
     calibration_monte_carlo,
     layout_sensitivity,
@@ -26,15 +25,7 @@ from seislvl.rotation.from_records import (
     RecordPhaseVelocities,
     phase_velocities_from_records,
 )
-from seislvl.rotation.ground_frame import (
-    GROUND_NAMES,
-    MAX_CONDITION,
-    GroundMotion,
-    ground_motion_from_platform,
-    platform_rigid_response,
-    rigid_feet_operator,
-    solve_rigid,
-)
+from seislvl.rotation.ground_frame import MAX_CONDITION, GroundMotion, ground_motion_from_platform
 from seislvl.rotation.hp3 import (
     FEET_MATCH_TOL_M,
     FIG24_AZIMUTH_DEG,
@@ -47,7 +38,7 @@ from seislvl.rotation.hp3 import (
     read_hp3,
     write_hp3,
 )
-from seislvl.rotation.phase_velocity import PhaseVelocityFit, band_pass, fit_phase_velocity
+from seislvl.rotation.phase_velocity import PhaseVelocityFit, fit_phase_velocity
 from seislvl.rotation.phase_velocity_paths import (
     PhaseVelocities,
     phase_velocities_from_hp3,
@@ -62,7 +53,6 @@ from seislvl.rotation.six_sensors import (
     decimate_records,
     lvl_motion_from_outputs,
     lvl_motion_from_sensors,
-    outputs_from_stream,
     rotation_stream,
     six_sensor_stream,
     through_feet,
@@ -74,8 +64,6 @@ __all__ = [
     "FEET_MATCH_TOL_M",
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
-    "GROUND_NAMES",
-    "KEPT_TRACES",
     "MAX_CONDITION",
     "MIN_INVERSION_FREQ_HZ",
     "ROTATION_FRAMES",
@@ -90,7 +78,6 @@ __all__ = [
     "PhaseVelocityFit",
     "RecordGeometry",
     "RecordPhaseVelocities",
-    "band_pass",
     "bootstrap_error",
     "calibration_monte_carlo",
     "check_feet",
@@ -102,21 +89,17 @@ __all__ = [
     "layout_sensitivity",
     "lvl_motion_from_outputs",
     "lvl_motion_from_sensors",
-    "outputs_from_stream",
     "perturb_layout",
     "phase_velocities_from_hp3",
     "phase_velocities_from_records",
     "phase_velocities_from_six_channels",
     "plane_love_wave",
-    "platform_rigid_response",
     "read_hp3",
     "record_geometry",
-    "rigid_feet_operator",
     "rotation_from_feet",
     "rotation_from_feet_obspy",
     "rotation_stream",
     "six_sensor_stream",
-    "solve_rigid",
     "through_feet",
     "transverse_axis",
     "transverse_axis_from_azimuth",

@@ -11,7 +11,6 @@ import numpy as np
 import scipy.signal
 
 from seislvl.frequency import (
-    PEAK_XTOL_HZ,
     SingularFrequency,
     condition_number,
     default_layout,
@@ -21,6 +20,7 @@ from seislvl.frequency import (
     singular_frequencies,
     transfer_matrix,
 )
+from seislvl.frequency.peaks import PEAK_XTOL_HZ
 from seislvl.model import eigenmodes, get_preset
 from seislvl.report.figures import condition_figure, decimation_figure, transfer_figure
 from seislvl.report.published import paper_value, statement, table1_value

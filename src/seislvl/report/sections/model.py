@@ -17,13 +17,13 @@ from seislvl.model import (
     eigenmodes,
     get_preset,
     ground_tilt,
-    ladder_base,
     leg_axis_xy,
     leg_mass_from_length,
     sweep,
     validation_ladder,
 )
 from seislvl.model.sweeps import JUMP_WIDTH
+from seislvl.model.validation import ladder_base
 from seislvl.plotting import plot_ladder
 from seislvl.report.figures import modes_figure, sweeps_figure
 from seislvl.report.published import (

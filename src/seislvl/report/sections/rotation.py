@@ -28,7 +28,6 @@ from seislvl.report.results import Comparison, Context, SectionResult, formula
 from seislvl.rotation import (
     BOOTSTRAP_RESAMPLES,
     MIN_INVERSION_FREQ_HZ,
-    band_pass,
     bootstrap_error,
     calibration_monte_carlo,
     fig24_distance_m,
@@ -39,6 +38,7 @@ from seislvl.rotation import (
     rotation_from_feet,
     transverse_axis,
 )
+from seislvl.rotation.phase_velocity import band_pass
 
 __all__ = [
     "BANDS",
