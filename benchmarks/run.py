@@ -13,6 +13,7 @@ for name in (
     "bench_resonance.py",
     "bench_memory.py",
     "bench_report.py",
+    "bench_startup.py",
 ):
     print(f"== {name}")
     sys.argv = [name]

@@ -37,7 +37,7 @@ def test_picks_rotation_and_track_with_a_reference(fig14, record):
     text = a.format_text().splitlines()
     assert text[0] == f"band check: {a.band_check.statement}" and str(a) == a.format_text()
     assert text[1].startswith("test sensor rotated") and text[2].startswith("resonance ")
-    assert text[-1].startswith("3 windows of 300 s (")
+    assert text[-1].startswith("3 windows of 300 s, 0 flagged (set to NaN): scatter ")
 
 
 def test_psd_picks_without_a_reference_and_no_tracking(fig14, record):

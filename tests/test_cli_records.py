@@ -206,17 +206,17 @@ def test_rotation_on_a_six_channel_record(capsys, tmp_path):
     assert code == 0 and data["sensors"]["c_m_s"] == pytest.approx(modelled, rel=1e-6)
     assert [t.stats.channel for t in obspy.read(str(rot))] == ["HJ1", "HJ2", "HJZ"]
     assert data["ground"]["c_m_s"] == pytest.approx(modelled_ground, rel=1e-6)
-    assert data["frame_written"] == "platform"
-    # --frame ground writes the ground's rotation, which differs from the platform's by the
-    # LVL response (the record holds the 42 Hz rocking modes)
-    grot = tmp_path / "grot.mseed"
+    assert data["frame_written"] == "ground"  # the default
+    # --frame platform writes the platform's rotation, which differs from the ground's by
+    # the LVL response (the record holds the 42 Hz rocking modes)
+    prot = tmp_path / "prot.mseed"
     code, out, _ = run(
-        capsys, "rotation", str(tmp_path / "six_sensors.mseed"), "-o", str(grot),
-        "--frame", "ground", "--json",
+        capsys, "rotation", str(tmp_path / "six_sensors.mseed"), "-o", str(prot),
+        "--frame", "platform", "--json",
     )  # fmt: skip
-    assert code == 0 and json.loads(out)["frame_written"] == "ground"
-    g = obspy.read(str(grot)).select(channel="HJ2")[0].data
-    p = obspy.read(str(rot)).select(channel="HJ2")[0].data
+    assert code == 0 and json.loads(out)["frame_written"] == "platform"
+    g = obspy.read(str(rot)).select(channel="HJ2")[0].data
+    p = obspy.read(str(prot)).select(channel="HJ2")[0].data
     assert 0.05 < np.sqrt(np.mean((g - p) ** 2) / np.mean(p**2)) < 3
     st = obspy.read(str(tmp_path / "six_sensors.mseed"))
     st[0].stats.sampling_rate = 50.0

@@ -46,7 +46,7 @@ def test_refusals_end_as_one_line_with_exit_2(capsys, monkeypatch, exc):
         warnings.warn("overflow encountered in multiply", RuntimeWarning, stacklevel=1)
         raise exc
 
-    monkeypatch.setattr("seislvl.cli.modes.eigenmodes", fail)
+    monkeypatch.setattr("seislvl.model.eigenmodes", fail)
     code, out, err = run(capsys, "modes")
     assert _one_error_line(code, out, err), err
     assert "Traceback" not in err and "RuntimeWarning" not in err
@@ -70,7 +70,7 @@ def test_anything_else_is_an_internal_error_with_exit_1(capsys, monkeypatch, exc
     def fail(*args, **kwargs):
         raise exc
 
-    monkeypatch.setattr("seislvl.cli.modes.eigenmodes", fail)
+    monkeypatch.setattr("seislvl.model.eigenmodes", fail)
     code, _, err = run(capsys, "modes")
     lines = err.splitlines()
     assert code == 1 and len(lines) == 1, err
@@ -98,7 +98,7 @@ def test_warnings_are_shown_when_the_command_succeeds(capsys, monkeypatch):
         warnings.warn("a warning on the way", UserWarning, stacklevel=1)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr("seislvl.cli.modes.eigenmodes", noisy)
+    monkeypatch.setattr("seislvl.model.eigenmodes", noisy)
     code, out, err = run(capsys, "modes", "--json")
     assert code == 0 and json.loads(out) and "a warning on the way" in err
 

@@ -96,7 +96,7 @@ def test_fetch_command_writes_the_inventory_and_waveforms(capsys, tmp_path, monk
     monkeypatch.setattr(obspy.clients.fdsn, "Client", Offline)
     assert main(["fetch", "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
-    assert "FDSN data centre" in err and "name resolution" in err
+    assert err.startswith("seislvl: error: network:") and "name resolution" in err  # not the name
     assert len(err.strip().splitlines()) == 1
     assert main(["fetch", "-o", str(tmp_path), "--start", "2019-05-22"]) == 2
     assert "--start/--end" in capsys.readouterr().err

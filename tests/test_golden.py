@@ -196,6 +196,13 @@ GOLDEN = [
     Golden("calibration.c_p95_m_s", 690.0, 5.0, "p5-p95 -700 to +690 m/s at 10-20 Hz"),
     Golden("calibration.ground_c_p5_m_s", -790.0, 5.0, "(-790 to +790 m/s on the ground frame)"),
     Golden("calibration.ground_c_p95_m_s", 790.0, 5.0, "(-790 to +790 m/s on the ground frame)"),
+    # the LVL stage of fig13 on BHU (README, Python block and "One export path")
+    Golden("export.fig13_bhu_gain_error", 0.0088, 0.00005, "max_gain_error  # 0.0088"),
+    Golden("export.fig13_bhu_poles", 8, 0, "8 poles, 7 zeros"),
+    Golden("export.fig13_bhu_zeros", 7, 0, "8 poles, 7 zeros"),
+    # the platform-frame bias (README, "Platform-frame bias")
+    Golden("platform_bias.fig13_10_20_pct", -12, 0.5, "-12 % at 10-20 Hz"),
+    Golden("platform_bias.fig13_30_40_pct", -64, 0.5, "-64 % at 30-40 Hz"),
 ]
 
 
@@ -363,6 +370,36 @@ def _calibration():
 
 
 @functools.cache
+def _bhu_written():
+    """fig13's LVL stage on BHU, written to a temporary file and read back."""
+    import tempfile
+    from pathlib import Path
+
+    from conftest import insight_path
+
+    from seislvl.response import lvl_channel_export, read_channel_response, write_lvl_inventory
+
+    cr = read_channel_response(insight_path("vbb_inventory"), "XB.ELYSE.03.BHU")
+    export = lvl_channel_export(get_preset("fig13").config, cr)
+    check = write_lvl_inventory(export, Path(tempfile.mkdtemp()) / "bhu.xml")
+    return export, check
+
+
+def _bhu_export():
+    return _bhu_written()[1]
+
+
+def _bhu_stage():
+    return _bhu_written()[0].stage
+
+
+def _platform_bias(band):
+    from seislvl.rotation import platform_bias
+
+    return platform_bias(get_preset("fig13").config, band).bias
+
+
+@functools.cache
 def _record_picks(name, seed, rotate_deg):
     """Transfer picks of one synthetic hour and the error of the rotation found [deg]."""
     rec = synthetic_lab_record(get_preset(name).config, hours=1, rotate_deg=rotate_deg, seed=seed)
@@ -497,6 +534,11 @@ COMPUTE = {
     "calibration.ground_c_p95_m_s": lambda: _calibration()["phase_velocity_ground"]["10-20 Hz"][
         "p95"
     ],
+    "export.fig13_bhu_gain_error": lambda: _bhu_export().errors("obspy_response")["max_gain_error"],
+    "export.fig13_bhu_poles": lambda: len(_bhu_stage().poles),
+    "export.fig13_bhu_zeros": lambda: len(_bhu_stage().zeros),
+    "platform_bias.fig13_10_20_pct": lambda: 100 * _platform_bias((10.0, 20.0)),
+    "platform_bias.fig13_30_40_pct": lambda: 100 * _platform_bias((30.0, 40.0)),
 }
 
 

@@ -31,7 +31,7 @@ def test_the_feet_recover_the_phase_velocity(from_hp3):
     assert pv.band_hz == (10.0, 20.0) and pv.feet.fs_hz == rec.fs_hz
     assert 0.8 * 150 < pv.sensors.c_m_s < 1.05 * 150
     d = pv.to_dict()
-    assert list(d) == ["feet", "sensors", "ground"] and d["sensors"]["fs_hz"] == 100.0
+    assert list(d) == ["ground", "feet", "sensors"] and d["sensors"]["fs_hz"] == 100.0
     assert {"c_m_s", "c_err_m_s", "max_condition", "samples"} <= set(d["ground"])
 
 
@@ -70,7 +70,7 @@ def test_follows_the_result_protocol(from_hp3):
     _, _, pv = from_hp3
     assert isinstance(pv, Result)
     text = pv.format_text()
-    assert text.startswith("band 10-20 Hz: phase velocity from the feet")
+    assert text.startswith("band 10-20 Hz: phase velocity in the ground frame")
     assert f"{pv.sensors.c_m_s:.1f}" in text and "ground motion from the platform" in text
     ax = pv.plot().ax  # the feet's fit (Fig. 23)
     assert "10-20 Hz" in ax.get_title()

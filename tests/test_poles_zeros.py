@@ -36,13 +36,18 @@ def test_poles_zeros_reproduce_the_hysteretic_model(fig13, sensor):
 
 
 def test_minimal_realisation_removes_spurious_zeros(fig13):
-    """The state-space zeros include numerically infinite ones (beyond 1e7 rad/s, one in the
-    right half-plane) and near-cancelling pairs; the minimal realisation drops them and still
-    matches the model within 1 % / 1.5 deg up to 50 Hz."""
+    """The state-space zeros include far ones (beyond 100 times the band, the leg modes') and
+    near-cancelling pairs; the minimal realisation drops them and still matches the model
+    within 1 % / 1.5 deg up to 50 Hz (the far zeros' side of the imaginary axis moves the
+    phase in the band by well under a degree)."""
     full = lvl_poles_zeros(fig13, sensor="VBB U")
-    assert np.abs(full.zeros).max() > 1e7
+    assert np.abs(full.zeros).max() > 100 * 2 * np.pi * 56.0
     pz = minimal_poles_zeros(full, band_hz=(0.01, 56.0))
-    assert np.abs(pz.zeros).max() < 2e4 and np.all(pz.zeros.real < 0)
+    assert np.abs(pz.zeros).max() < 2e4
+    # zeros within ten times the band are minimum phase; the leg modes' zeros beyond it
+    # (1-2 kHz) may cross with the modal stand-in for Q, off the band by far
+    near = pz.zeros[np.abs(pz.zeros) < 10 * 2 * np.pi * 56.0]
+    assert near.size >= 6 and np.all(near.real < 0)
     assert len(pz.poles) < len(full.poles)
     f = np.geomspace(0.1, 50.0, 300)
     ratio = pz.evaluate(f) / channel_lvl_response(fig13, f, sensor="VBB U")

@@ -52,11 +52,11 @@ def test_an_hp3_directory_gives_the_feet_and_the_modelled_sensors(records):
     assert not result.six_channels and result.source_azimuth_from is None
     assert result.phase_velocities.feet.c_m_s == pytest.approx(direct.feet.c_m_s, rel=1e-12)
     d = result.to_dict()
-    assert list(d) == ["band_hz", "sensor_orientation", "feet", "sensors", "ground", "inversion"]
+    assert list(d) == ["band_hz", "sensor_orientation", "ground", "feet", "sensors", "inversion"]
     assert d["band_hz"] == [10.0, 20.0] and d["sensor_orientation"] == "default layout"
     lines = result.format_text().splitlines()
     assert lines[0] == "sensor orientations: default layout"
-    assert lines[1].startswith("band 10-20 Hz: phase velocity from the feet")
+    assert lines[1].startswith("band 10-20 Hz: phase velocity in the ground frame")
     assert lines[-1].startswith("six-sensor inversion at")
     import matplotlib.pyplot as plt
 
@@ -88,7 +88,7 @@ def test_the_source_azimuth_given_then_beside_the_record_then_fig24(records):
     d = beside.to_dict()
     assert list(d)[:4] == ["band_hz", "sensor_orientation", "source_azimuth_deg",
                            "source_azimuth_from"]  # fmt: skip
-    assert list(d)[4:] == ["sensors", "ground", "frame_written", "inversion"]
+    assert list(d)[4:] == ["ground", "sensors", "frame_written", "inversion"]
     assert d["frame_written"] is None and "wrote" not in d
     assert beside.format_text().startswith(
         "sensor orientations: default layout; six channels at 100 sps\n"
@@ -110,8 +110,8 @@ def test_ground_and_platform_rotation_streams(records, tmp_path):
     config, _, six, _ = records
     result = phase_velocities_from_records(config, six, band_hz=BAND_HZ)
     pv = result.phase_velocities
-    platform = result.rotation_stream()
-    ground = result.rotation_stream(frame="ground")
+    platform = result.rotation_stream(frame="platform")
+    ground = result.rotation_stream()  # the default frame
     assert [t.stats.channel for t in ground] == ["HJ1", "HJ2", "HJZ"]
     assert {(t.stats.network, t.stats.station, t.stats.location) for t in ground} == {
         ("XX", "LVL", "00")

@@ -14,6 +14,7 @@ from seislvl.rotation import (
     fit_phase_velocity,
     hp3_wavefield,
     lvl_motion_from_sensors,
+    platform_bias,
     rotation_from_feet,
     through_feet,
     transverse_axis,
@@ -66,6 +67,7 @@ def test_sensors_recover_the_lvl_motion(near, kv_g):
     difference = fit.c_m_s / ref.c_m_s - 1
     assert -((20 / f_r) ** 2) < difference < -((10 / f_r) ** 2)
     assert difference == pytest.approx(-((15 / f_r) ** 2), rel=0.15)
+    assert difference == pytest.approx(platform_bias(c, (10, 20)).bias, rel=0.15)
     g = ground_motion_from_platform(c, m.acceleration, m.rotation_rate, m.fs_hz)
     ground = fit_phase_velocity(t @ g.rotation_rate, g.acceleration[2], g.fs_hz, band_hz=(10, 20))
     assert ground.c_m_s == pytest.approx(ref.c_m_s, rel=0.005)

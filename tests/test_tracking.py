@@ -78,7 +78,9 @@ def test_track_json_text_and_plot():
     assert d["freq_hz"][1] == [None, None] and d["start_times"][1] == str(t0 + 600)
     assert d["scatter_hz"] == pytest.approx([0.05, 0.05]) and d["flags"][1].endswith("gap")
     assert str(track) == track.format_text()
-    assert str(track).startswith("3 windows (1 flagged, NaN; psd picks): scatter 0.05/0.05 Hz")
+    assert str(track).startswith(
+        "3 windows (1 flagged, set to NaN; psd picks): scatter 0.05/0.05 Hz"
+    )
     ax = track.plot().ax
     assert len(ax.get_lines()) == 2
     plt.close(ax.figure)

@@ -43,25 +43,10 @@ subpackages (``seislvl.model``, ``frequency``, ``ground``, ``records``, ``rotati
 * the HTML report of the paper's results -> :func:`seislvl.report.reproduce`
 """
 
+import importlib
+from typing import Any
+
 from seislvl.errors import ConfigError, SeislvlError
-from seislvl.model import (
-    PRESETS,
-    TABLE1,
-    LVLConfig,
-    Modes,
-    constraint_matrix,
-    eigenmodes,
-    get_preset,
-    ground_stiffness_basis,
-    ground_tilt,
-    level_leg_lengths,
-    load_config,
-    mass_matrix,
-    preset_config,
-    save_config,
-    stiffness_matrix,
-    with_fields,
-)
 
 __version__ = "0.1.0"
 
@@ -85,3 +70,19 @@ __all__ = [
     "stiffness_matrix",
     "with_fields",
 ]
+
+#: The names of :mod:`seislvl.model` this package exports, imported on first use (PEP 562), so
+#: that ``import seislvl`` (and the command line's start) loads no numerical package.
+_FROM_MODEL = frozenset(__all__) - {"ConfigError", "SeislvlError"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _FROM_MODEL:
+        value = getattr(importlib.import_module("seislvl.model"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'seislvl' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -20,13 +20,14 @@ import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, TypeVar
-
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from seislvl.errors import SeislvlDeprecationWarning
+
+if TYPE_CHECKING:  # Matplotlib is imported when something is drawn, not with the package
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
 __all__ = ["Plot", "as_plot", "detached_figures", "new_figure", "returns_plot"]
 
@@ -88,6 +89,9 @@ def as_plot(drawn: Plot | Axes | Figure) -> Plot:
     TypeError
         For anything else (a bug in the caller).
     """
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
     if isinstance(drawn, Plot):
         return drawn
     if isinstance(drawn, Axes):
@@ -128,6 +132,7 @@ def new_figure(figsize: tuple[float, float], **kwargs: Any) -> Figure:
     kwargs.setdefault("layout", "constrained")
     if _DETACHED.get():
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
         fig = Figure(figsize=figsize, **kwargs)
         FigureCanvasAgg(fig)

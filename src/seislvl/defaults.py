@@ -8,6 +8,7 @@ command line can read it without loading the numerical packages.
 from __future__ import annotations
 
 __all__ = [
+    "ACTUATOR_STROKE_M",
     "CALIBRATION_BANDS_HZ",
     "CALIBRATION_DRAWS",
     "FIG24_AZIMUTH_DEG",
@@ -15,6 +16,8 @@ __all__ = [
     "FOOT_DISK_RADIUS_M",
     "LAB_RECORD_BYTES_PER_SAMPLE",
     "LAB_RECORD_MAX_SAMPLES",
+    "LEG_LENGTH_MAX_M",
+    "LEG_LENGTH_MIN_M",
     "MC_DRAWS",
     "PHASE_BANDS_HZ",
     "PHASE_BAND_HZ",
@@ -23,9 +26,12 @@ __all__ = [
     "POISSON_RATIO",
     "PRIOR_C_G",
     "PRIOR_KH_G",
+    "REPORT_SECTIONS",
     "SIGMA_DIRECTION_DEG",
     "SIGMA_FREQ_HZ",
     "SURFACE_WAVE_SPEED_M_S",
+    "SWEEP_PARAMETERS",
+    "TF_INPUTS",
     "format_band",
 ]
 
@@ -102,6 +108,38 @@ LAB_RECORD_MAX_SAMPLES = 34_560_000
 #: MiniSEED of a synthetic lab record per sample per channel: two files, three channels,
 #: 8-byte samples and the record headers [bytes].
 LAB_RECORD_BYTES_PER_SAMPLE = 49
+
+
+#: Fully retracted leg length, foot tip to ring attachment (Table 1, rows 1-2) [m].
+LEG_LENGTH_MIN_M = 0.0755
+#: Actuator stroke (Sect. 2: "extracted and retracted up to 59 mm") [m].
+ACTUATOR_STROKE_M = 0.059
+#: Fully extracted leg length: 75.5 mm + 59 mm [m].
+LEG_LENGTH_MAX_M = LEG_LENGTH_MIN_M + ACTUATOR_STROKE_M
+
+#: Parameters :func:`seislvl.model.sweep` knows: unit, default range and whether the default
+#: grid is logarithmic (the ranges of Figs. 12 and 16, widened to the stiffness decades the
+#: ground inversion explores).
+SWEEP_PARAMETERS: dict[str, tuple[str, float, float, bool]] = {
+    "mass": ("kg", 5.0, 12.0, False),
+    "leg-length": ("m", LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, False),
+    "kh_g": ("N/m", 1e4, 1e8, True),
+    "kv_g": ("N/m", 1e4, 1e10, True),
+    "c_g": ("N m/rad", 1e2, 1e7, True),
+    "cg-height": ("m", -0.02, 0.1, False),
+}
+
+#: The ground inputs of ``seislvl tf --input`` (:func:`seislvl.frequency.selected_response`):
+#: the same motion under all feet, or under one foot only.
+TF_INPUTS = ("rigid", "foot1", "foot2", "foot3")
+
+#: The report's sections in report order (:func:`seislvl.report.section_names`, which is
+#: tested to give these), for the command line's help without loading the report.
+REPORT_SECTIONS = (
+    "table1", "ladder", "fig11", "sweeps", "assumptions", "transfer", "transfer-matrix",
+    "decimation", "ground", "inversion", "resonance", "phase-velocity", "calibration",
+    "layout-sensitivity",
+)  # fmt: skip
 
 
 def format_band(band_hz: tuple[float, float]) -> str:

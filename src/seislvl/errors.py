@@ -32,7 +32,15 @@ class ConfigError(SeislvlError, ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field}: invalid value {value!r}; allowed: {allowed}")
+        super().__init__(_message(field, value, allowed))
+
+
+def _message(field: str, value: object, allowed: str) -> str:
+    """``FIELD: invalid value VALUE; allowed: RANGE``, or ``FIELD: missing; required: ...``
+    for a value that was not given (None)."""
+    if value is None:
+        return f"{field}: missing; required: {allowed}"
+    return f"{field}: invalid value {value!r}; allowed: {allowed}"
 
 
 class DataError(SeislvlError, ValueError):
@@ -43,7 +51,7 @@ class DataError(SeislvlError, ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field}: invalid value {value!r}; allowed: {allowed}")
+        super().__init__(_message(field, value, allowed))
 
 
 class SolverError(SeislvlError, ArithmeticError):

@@ -16,10 +16,12 @@ import re
 import warnings
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from seislvl.errors import ConfigError, DataError, SeislvlDeprecationWarning, SeislvlError
-from seislvl.model import LVLConfig, get_preset, load_config, parse_field_value, with_fields
+
+if TYPE_CHECKING:
+    from seislvl.model import LVLConfig
 
 __all__ = [
     "DISTANCE",
@@ -204,13 +206,32 @@ def add_seed_arg(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_layout_arg(p: argparse.ArgumentParser) -> None:
-    """``--layout FILE.toml``: a six-sensor layout instead of the built-in one."""
+def add_layout_arg(p: argparse.ArgumentParser, *, inventory: bool = True) -> None:
+    """``--layout FILE.toml``: a six-sensor layout instead of the built-in one; with
+    ``inventory``, also ``--inventory FILE.xml`` and ``--x-azimuth DEG``: the VBB U/V/W
+    azimuths and dips of a StationXML file on top of it."""
     p.add_argument(
         "--layout",
         type=Path,
         metavar="FILE.toml",
         help="six-sensor layout (default: the built-in one; `seislvl layout -o FILE` writes it)",
+    )
+    if not inventory:
+        return
+    p.add_argument(
+        "--inventory",
+        dest="layout_inventory",
+        type=Path,
+        metavar="FILE.xml",
+        help="StationXML: the VBB U/V/W azimuths and dips of BHU/BHV/BHW replace the layout's "
+        "(default: none; a bare name is also looked up in the data folder)",
+    )
+    p.add_argument(
+        "--x-azimuth",
+        dest="layout_x_azimuth",
+        type=FINITE,
+        metavar="DEG",
+        help="with --inventory: geographic azimuth of the LVL +X axis [deg] (default 0)",
     )
 
 
@@ -291,12 +312,22 @@ def data_file(path: Path | str, args: argparse.Namespace) -> Path:
     p = Path(path)
     if p.exists() or p.parent != Path("."):
         return p
-    return lookup(p.name, getattr(args, "data", None))
+    try:
+        return lookup(p.name, getattr(args, "data", None))
+    except DataError as exc:  # neither here nor in the data folder: the user's file is missing
+        raise DataError(
+            str(path),
+            "no such file",
+            f"an existing file (not in {Path.cwd()}; a bare name is also looked up in the data "
+            f"folder: {exc.allowed if exc.value is None else exc.value})",
+        ) from None
 
 
 def config_from_args(args: argparse.Namespace) -> LVLConfig:
     """The configuration of ``--config FILE`` or ``--preset NAME`` (default fig13), with every
     ``--set FIELD=VALUE`` applied."""
+    from seislvl.model import get_preset, load_config, parse_field_value, with_fields
+
     if args.config is not None:
         config = load_config(args.config)
     else:
@@ -324,4 +355,18 @@ def layout_from_args(args: argparse.Namespace) -> Any:
     from seislvl.frequency import default_layout, load_layout
 
     path = getattr(args, "layout", None)
-    return default_layout() if path is None else load_layout(path)
+    layout = default_layout() if path is None else load_layout(path)
+    inventory = getattr(args, "layout_inventory", None)
+    x_azimuth = getattr(args, "layout_x_azimuth", None)
+    if inventory is None:
+        if x_azimuth is not None:
+            raise refuse("--x-azimuth", x_azimuth, "only with --inventory FILE.xml")
+        return layout
+    from seislvl.frequency import layout_from_inventory_file
+
+    with renamed_fields({"inventory_path": "--inventory", "x_azimuth_deg": "--x-azimuth"}):
+        return layout_from_inventory_file(
+            data_file(inventory, args),
+            x_azimuth_deg=0.0 if x_azimuth is None else x_azimuth,
+            base=layout,
+        )

@@ -8,7 +8,6 @@ from typing import Any
 from seislvl.cli.common import add_command, add_config_args, config_from_args
 from seislvl.cli.emit import CommandOutput, Written
 from seislvl.io_safe import atomic_write_text
-from seislvl.model import config_to_dict
 
 __all__ = ["register", "run"]
 
@@ -32,6 +31,8 @@ def register(subparsers: Any) -> None:
 def run(args: argparse.Namespace) -> CommandOutput:
     """The configuration as TOML, printed or written to ``-o``."""
     import tomli_w
+
+    from seislvl.model import config_to_dict
 
     text = tomli_w.dumps(config_to_dict(config_from_args(args)))
     if args.output is None:

@@ -7,7 +7,6 @@ from typing import Any
 
 from seislvl.cli.common import FINITE, add_command, add_json_arg
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import level_leg_lengths
 
 __all__ = ["register", "run"]
 
@@ -34,6 +33,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The leg lengths that level the platform."""
+    from seislvl.model import level_leg_lengths
+
     lengths = level_leg_lengths(args.tilt_x, args.tilt_y)
     return CommandOutput(
         data={"leg_lengths_m": list(lengths)},

@@ -7,7 +7,6 @@ from typing import Any
 
 from seislvl.cli.common import add_command, add_config_args, add_json_arg, config_from_args
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import eigenmodes
 
 __all__ = ["register", "run"]
 
@@ -35,4 +34,6 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """Every eigenmode of the configuration, the horizontal pair starred."""
+    from seislvl.model import eigenmodes
+
     return CommandOutput.of(eigenmodes(config_from_args(args), rotations=not args.translation_only))

@@ -7,7 +7,6 @@ from typing import Any
 
 from seislvl.cli.common import add_command, add_json_arg
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import PRESETS
 
 __all__ = ["register", "run"]
 
@@ -28,6 +27,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The presets and their sources."""
+    from seislvl.model import PRESETS
+
     return CommandOutput(
         data=[p.to_dict() for p in PRESETS.values()],
         lines=[f"{p.name:14s} {p.source}" for p in PRESETS.values()],

@@ -7,6 +7,7 @@ from typing import Any
 
 from seislvl.cli.common import add_command, add_data_arg
 from seislvl.cli.emit import CommandOutput, Written
+from seislvl.defaults import REPORT_SECTIONS
 
 __all__ = ["register", "run"]
 
@@ -37,15 +38,13 @@ def register(subparsers: Any) -> None:
         action="store_true",
         help="coarser sweeps, fewer draws, shorter records (default: the full report)",
     )
-    from seislvl.report import section_names
-
     p.add_argument(
         "--section",
         action="extend",
         nargs="+",
         metavar="NAME",
         help="build only this section (repeat for several; default all): "
-        + ", ".join(section_names()),
+        + ", ".join(REPORT_SECTIONS),
     )
     add_data_arg(p)
 

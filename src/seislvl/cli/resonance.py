@@ -174,7 +174,12 @@ def run(args: argparse.Namespace) -> CommandOutput:
     if not args.invert:
         return CommandOutput(data=out, lines=lines, plots=plots)
     draws = PICK_INVERSION_DRAWS if args.draws is None else args.draws
-    inversion = invert_picks(config, analysis, draws=draws, force=args.force, progress=progress)
+    model = model_name(args)
+    if args.preset is None and args.config is None:
+        model += " (the default: --preset or --config for the LVL that was recorded)"
+    inversion = invert_picks(
+        config, analysis, draws=draws, force=args.force, progress=progress, model=model
+    )
     out["inversion"] = inversion.to_dict()
     if inversion.refused:
         message = (

@@ -14,6 +14,7 @@ from seislvl.cli.common import (
     add_json_arg,
     config_from_args,
     data_file,
+    number,
     refuse,
     renamed_fields,
 )
@@ -32,7 +33,8 @@ def register(subparsers: Any) -> None:
         help="append the LVL stage to a channel's response",
         description="Append the LVL as the first stage (minimal poles and zeros, the sensor "
         "axis from the channel's azimuth and dip) to one channel's response; the file is read "
-        "back with ObsPy and written only if it is within 2 % / 2 deg of the model.",
+        "back with ObsPy and written only if it is within --gain-tol / --phase-tol of the "
+        "model (2 % / 2 deg).",
         example="seislvl response --inventory XB.ELYSE.03.BH_inventory.xml "
         "--channel XB.ELYSE.03.BHU -o bhu_lvl.xml",
         handler=run,
@@ -69,6 +71,18 @@ def register(subparsers: Any) -> None:
         help="geographic azimuth of the LVL +X axis [deg], to place the inventory's azimuths "
         "in the LVL frame (default 0)",
     )
+    p.add_argument(
+        "--gain-tol",
+        type=number(0.001, 50.0, what="[%]"),
+        default=2.0,
+        help="largest gain error of the stage read back against the model [%%] (default 2)",
+    )
+    p.add_argument(
+        "--phase-tol",
+        type=number(0.01, 90.0, what="[deg]"),
+        default=2.0,
+        help="largest phase error [deg] (default 2)",
+    )
     add_json_arg(p, "the stage and its verification")
     p.add_argument(
         "-o", "--output", required=True, metavar="OUT.xml", help="StationXML to write, required"
@@ -94,7 +108,10 @@ def run(args: argparse.Namespace) -> CommandOutput:
             use_orientation=not args.ignore_orientation,
             x_azimuth_deg=0.0 if args.x_azimuth is None else args.x_azimuth,
         )
-    check = write_lvl_inventory(export, args.output)
+    with renamed_fields({"gain_tol": "--gain-tol", "phase_tol_deg": "--phase-tol"}):
+        check = write_lvl_inventory(
+            export, args.output, gain_tol=args.gain_tol / 100, phase_tol_deg=args.phase_tol
+        )
     lines = [*export.format_text().splitlines(), check.format_text()]
     return CommandOutput(
         data={"output": str(args.output), **export.to_dict(), "verification": check.to_dict()},

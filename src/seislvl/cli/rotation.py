@@ -46,8 +46,10 @@ def register(subparsers: Any) -> None:
         "feet: rotation from the feet and from the modelled six sensors), or a MiniSEED file "
         "with the six SEIS channels (VBB U/V/W at location 0x, SP1-SP3 as ?HU/?HV/?HW at "
         "6x, in m/s^2): Eq. 22 is inverted with the layout and the rotation rates can be "
-        "written with -o. The phase velocity of Eq. 20 is fitted on the platform motion and "
-        "with the LVL response removed (ground).",
+        "written with -o. The phase velocity of Eq. 20 is fitted in the ground frame (the "
+        "LVL response removed) and on the platform motion, which is marked not a phase "
+        "velocity when the LVL's rocking modes bias it by more than 5 % (-(f/f_r)^2 at the "
+        "band centre) or lie in the band; its error bar includes that bias.",
         example="seislvl rotation hp3/six_sensors.mseed -o rot.mseed",
         handler=run,
         outputs={"output": "file", "plot": "plot"},
@@ -98,13 +100,13 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--frame",
         choices=("platform", "ground"),
-        help="with -o: which rotation to write, the platform's (Eq. 22 inverted) or the "
-        "ground's (the LVL's mechanical response of the configuration removed) (default "
-        "platform)",
+        help="with -o: which rotation to write, the ground's (the LVL's mechanical response "
+        "of the configuration removed) or the platform's (Eq. 22 inverted; biased by the "
+        "LVL's rocking modes) (default ground)",
     )
     add_data_arg(p)
     add_config_args(p)
-    add_layout_arg(p)
+    add_layout_arg(p, inventory=False)
     add_json_arg(p, "the phase velocities")
     add_plot_arg(p, "HP3 directories: the fit from the feet (Fig. 23)")
 
@@ -142,7 +144,7 @@ def run(args: argparse.Namespace) -> CommandOutput:
             band_hz=(args.band[0], args.band[1]), source_azimuth_deg=args.source_azimuth,
             source_azimuth_from="--source-azimuth", geometric_correction=not args.no_correction,
             inventory_path=inventory, x_azimuth_deg=args.x_azimuth, rotation_path=args.output,
-            frame=args.frame or "platform",
+            frame=args.frame or "ground",
         )  # fmt: skip
     written = []
     if result.rotation_path is not None:

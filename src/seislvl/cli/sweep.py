@@ -18,8 +18,7 @@ from seislvl.cli.common import (
     refuse,
 )
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import SWEEP_PARAMETERS, sweep
-from seislvl.model.sweeps import default_sweep_values
+from seislvl.defaults import SWEEP_PARAMETERS
 
 __all__ = ["SWEEP_MAX_POINTS", "register", "run"]
 
@@ -71,6 +70,8 @@ def register(subparsers: Any) -> None:
 
 
 def _values(args: argparse.Namespace) -> np.ndarray:
+    from seislvl.model.sweeps import default_sweep_values
+
     values = default_sweep_values(args.parameter, n=args.n)
     if args.min is None and args.max is None:
         return values
@@ -86,4 +87,6 @@ def _values(args: argparse.Namespace) -> np.ndarray:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The modes along the swept parameter (Figs. 12, 16)."""
+    from seislvl.model import sweep
+
     return CommandOutput.of(sweep(config_from_args(args), args.parameter, _values(args)))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from seislvl.cli.common import (
     FREQ,
@@ -21,19 +21,11 @@ from seislvl.cli.common import (
     renamed_fields,
 )
 from seislvl.cli.emit import CommandOutput, Table
+from seislvl.defaults import TF_INPUTS
 from seislvl.errors import ConfigError
-from seislvl.frequency import (
-    TransferFunction,
-    frequency_grid,
-    load_measured_gain,
-    selected_response,
-)
-from seislvl.frequency.outputs import (
-    INPUT_CHOICES,
-    gain_phase_columns,
-    gain_plot_pairs,
-    output_kind,
-)
+
+if TYPE_CHECKING:
+    from seislvl.frequency import TransferFunction
 
 __all__ = ["TF_MAX_POINTS", "register", "run"]
 
@@ -62,7 +54,7 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--input",
         default="rigid",
-        choices=list(INPUT_CHOICES),
+        choices=list(TF_INPUTS),
         help="ground motion: the same under all feet (rigid), or under one foot only "
         "(default rigid)",
     )
@@ -105,6 +97,7 @@ def register(subparsers: Any) -> None:
 
 
 def _figure(tf: TransferFunction, measured: tuple | None) -> Any:
+    from seislvl.frequency.outputs import gain_plot_pairs
     from seislvl.plotting import plot_gain_panels, plot_transfer_gain
 
     pairs = gain_plot_pairs(tf)
@@ -117,6 +110,8 @@ def _figure(tf: TransferFunction, measured: tuple | None) -> Any:
 def _reads_sensors(output: str) -> bool:
     """True unless ``output`` names the platform or a point (a name is checked later against
     the layout's sensors)."""
+    from seislvl.frequency.outputs import output_kind
+
     try:
         return output_kind(output, ()) == "sensors"
     except ConfigError:
@@ -126,6 +121,9 @@ def _reads_sensors(output: str) -> bool:
 def run(args: argparse.Namespace) -> CommandOutput:
     """The selected transfer function: the peak of each gain, ``--json``, ``--csv`` and
     ``--plot``."""
+    from seislvl.frequency import frequency_grid, load_measured_gain, selected_response
+    from seislvl.frequency.outputs import gain_phase_columns
+
     if args.measured is not None and args.plot is None:
         raise refuse("--measured", args.measured, "only with --plot (it is drawn, not fitted)")
     if args.layout is not None and not _reads_sensors(args.response):

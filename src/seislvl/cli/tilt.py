@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from seislvl.cli.common import FINITE, add_command, add_json_arg
+from seislvl.cli.common import FINITE, add_command, add_json_arg, refuse
 from seislvl.cli.emit import CommandOutput
-from seislvl.model import ground_tilt
 
 __all__ = ["register", "run"]
 
@@ -23,10 +22,18 @@ def register(subparsers: Any) -> None:
         example="seislvl tilt 0.0788 0.1333 0.11",
         handler=run,
     )
-    p.add_argument("lengths", type=FINITE, nargs=3, metavar="L", help="leg lengths 1, 2, 3 [m]")
+    p.add_argument(
+        "lengths", type=FINITE, nargs="*", metavar="L", help="the three leg lengths 1, 2, 3 [m]"
+    )
     add_json_arg(p, "the tilt")
 
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The ground tilt under the three leg lengths."""
+    if len(args.lengths) != 3:
+        raise refuse(
+            "L", " ".join(f"{x:g}" for x in args.lengths) or "none", "three leg lengths [m]"
+        )
+    from seislvl.model import ground_tilt
+
     return CommandOutput.of(ground_tilt(args.lengths))

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from seislvl.defaults import TF_INPUTS
 from seislvl.errors import ConfigError
 from seislvl.frequency.layout import SensorLayout, default_layout
 from seislvl.frequency.sensors import sensor_response
@@ -40,7 +41,7 @@ __all__ = [
 
 #: Ground inputs :func:`selected_response` takes: the same motion under all feet, or the
 #: motion under one foot (the other two held still).
-INPUT_CHOICES = ("rigid", "foot1", "foot2", "foot3")
+INPUT_CHOICES = TF_INPUTS
 
 
 def frequency_grid(fmin_hz: float, fmax_hz: float, n: int) -> NDArray[np.float64]:

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.ground.certificate import identify_pair
+from seislvl.ground.compile import compiling
 from seislvl.ground.lanes import (
     LANES,
     eigen_residual,
@@ -231,7 +232,7 @@ def certified_pairs(
     for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
             nchunks = max(1, min(-(-todo.size // LANES), 32 * numba.get_num_threads()))
-            with numba.parallel_chunksize(1):  # chunks handed out as threads free up
+            with compiling(_kernel), numba.parallel_chunksize(1):  # chunks as threads free up
                 _kernel(
                     u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref,
                     sweeps, steps, out, code, nchunks,

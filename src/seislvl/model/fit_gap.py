@@ -17,7 +17,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-import scipy.optimize
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError, SolverError
@@ -147,6 +146,8 @@ def ground_scale_for_mode(
             lo, hi = s, lo
         if (miss(s) > 0) == (step > 1):
             break
+    import scipy.optimize
+
     return float(scipy.optimize.brentq(miss, lo, hi, rtol=rtol, xtol=rtol * lo))
 
 

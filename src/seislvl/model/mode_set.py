@@ -178,7 +178,11 @@ class Modes:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: frequencies, labels, shares, directions, each mode's peak per
-        unit Q along its azimuth, and the pair with its margin (``horizontal_resonances``)."""
+        unit Q along its azimuth, and the pair with its margin (``horizontal_resonances``).
+
+        ``horizontal_direction_deg`` is None for a mode without horizontal platform motion or
+        a degenerate one (:attr:`direction_deg` is NaN), and ``peak_per_q`` None where it is
+        infinite (no ground loss)."""
         d = self.direction_deg
         peak = self.own_peak_per_q()
         out = {

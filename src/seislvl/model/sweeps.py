@@ -41,10 +41,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, returns_plot
+from seislvl.defaults import SWEEP_PARAMETERS
 from seislvl.errors import ConfigError, SeislvlDeprecationWarning
 from seislvl.model.config import LVLConfig
 from seislvl.model.modes import Modes, eigenmodes
-from seislvl.model.table2 import LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 from seislvl.model.validation import scaled_mass
 
 if TYPE_CHECKING:
@@ -60,16 +60,6 @@ __all__ = [
     "sweep",
     "swept_config",
 ]
-
-#: Parameters :func:`sweep` knows, with their unit and default range.
-SWEEP_PARAMETERS: dict[str, tuple[str, float, float, bool]] = {
-    "mass": ("kg", 5.0, 12.0, False),
-    "leg-length": ("m", LEG_LENGTH_MIN_M, LEG_LENGTH_MAX_M, False),
-    "kh_g": ("N/m", 1e4, 1e8, True),
-    "kv_g": ("N/m", 1e4, 1e10, True),
-    "c_g": ("N m/rad", 1e2, 1e7, True),
-    "cg-height": ("m", -0.02, 0.1, False),
-}
 
 
 def check_sweep_parameter(parameter: str) -> None:

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 
+from seislvl.defaults import ACTUATOR_STROKE_M, LEG_LENGTH_MAX_M, LEG_LENGTH_MIN_M
 from seislvl.errors import ConfigError
 
 __all__ = [
@@ -41,12 +42,8 @@ __all__ = [
     "leg_mass_from_length",
 ]
 
-#: Fully retracted leg length, foot tip to ring attachment (Table 1, rows 1-2) [m].
-LEG_LENGTH_MIN_M = 0.0755
-#: Actuator stroke (Sect. 2: "extracted and retracted up to 59 mm") [m].
-ACTUATOR_STROKE_M = 0.059
-#: Fully extracted leg length: 75.5 mm + 59 mm [m].
-LEG_LENGTH_MAX_M = LEG_LENGTH_MIN_M + ACTUATOR_STROKE_M
+# The leg-length range (Table 1, Sect. 2) is defined in seislvl.defaults, which the command
+# line reads without loading the model.
 #: Leg mass, fully retracted and fully extracted (Table 2 range) [kg].
 LEG_MASS_RETRACTED_KG = 0.052
 LEG_MASS_EXTRACTED_KG = 0.098

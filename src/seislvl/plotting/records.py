@@ -159,13 +159,16 @@ def plot_track(track: object, *, ax: Axes | None = None) -> Axes:
     t0 = track.start_times[0]
     hours = np.array([(t - t0) / 3600.0 for t in track.start_times])
     for k, marker in ((0, "o"), (1, "s")):
-        ax.plot(
-            hours,
-            track.freq_hz[:, k],
-            marker,
-            ms=4,
-            label=f"resonance {k + 1} (scatter {track.scatter_hz[k]:.2f} Hz)",
-        )
+        scatter = track.scatter_hz[k]
+        spread = f"scatter {scatter:.2f} Hz" if np.isfinite(scatter) else "no scatter"
+        ax.plot(hours, track.freq_hz[:, k], marker, ms=4, label=f"resonance {k + 1} ({spread})")
+    picked = np.isfinite(track.freq_hz).any(axis=1)
+    flagged = [fl for fl in getattr(track, "flags", ()) if fl]
+    if not picked.any():  # nothing to draw: say why instead of empty axes
+        reason = flagged[0] if flagged else "no picks"
+        ax.text(0.5, 0.5, f"no window could be picked ({hours.size} windows)\n{reason}",
+                transform=ax.transAxes, ha="center", va="center", wrap=True)  # fmt: skip
+        ax.set_xlim(hours.min() - 0.5, hours.max() + 0.5)
     ax.set_xlabel(f"hours after {t0}")
     ax.set_ylabel("frequency [Hz]")
     ax.legend(fontsize="small")

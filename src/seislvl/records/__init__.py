@@ -22,6 +22,7 @@ from seislvl.records.lab_size import (
     LAB_RECORD_BYTES_PER_SAMPLE,
     LAB_RECORD_MAX_SAMPLES,
     check_lab_record_size,
+    warn_above_nyquist,
 )
 from seislvl.records.picking import (
     MAX_SUB_WINDOWS_LEFT_OUT,
@@ -105,5 +106,6 @@ __all__ = [
     "synthetic_lab_record",
     "track_resonances",
     "turn_horizontal",
+    "warn_above_nyquist",
     "write_lab_record",
 ]

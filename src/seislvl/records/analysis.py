@@ -117,11 +117,15 @@ class ResonanceAnalysis:
             )
         if self.track is not None:
             n_bad = sum(1 for fl in self.track.flags if fl)
+            scatter = self.track.scatter_hz
+            spread = (
+                "scatter " + "/".join(f"{x:.2f}" for x in scatter) + " Hz"
+                if np.all(np.isfinite(scatter))
+                else "scatter n/a (fewer than two windows picked)"
+            )
             lines.append(
-                f"{len(self.track.start_times)} windows of {self.window_s:g} s ({n_bad} "
-                "flagged, NaN): scatter "
-                + "/".join(f"{x:.2f}" for x in self.track.scatter_hz)
-                + " Hz"
+                f"{len(self.track.start_times)} windows of {self.window_s:g} s, {n_bad} "
+                f"flagged (set to NaN): {spread}"
             )
         return "\n".join(lines)
 
@@ -347,12 +351,15 @@ class PickInversion:
         band check): the inversion is refused for them, or ``forced`` past them.
     forced
         Inverted despite the reasons.
+    model
+        The LVL geometry the ground was inverted on, in words (``"preset fig13"``).
     """
 
     data_hz: tuple[float, float]
     result: Any
     reasons: tuple[str, ...] = ()
     forced: bool = False
+    model: str = "the model"
 
     @property
     def refused(self) -> bool:
@@ -364,7 +371,7 @@ class PickInversion:
         (:meth:`~seislvl.ground.MonteCarloResult.summary`) with ``forced_despite``."""
         if self.refused:
             return {"refused": "; ".join(self.reasons)}
-        out = self.result.summary()
+        out = {"model": self.model, **self.result.summary()}
         if self.forced and self.reasons:
             out["forced_despite"] = list(self.reasons)
         return out
@@ -381,7 +388,8 @@ class PickInversion:
             "seislvl invert mc --per-foot draws each foot's ground)"
         )
         line = (
-            f"inversion (Sect. 5.1, the same ground under every foot): chi2_min "
+            f"inversion (Sect. 5.1, on the geometry of {self.model}, the same ground under "
+            "every foot): chi2_min "
             f"{inv['chi2_min']:.3g}, {inv['n_accepted']} of {inv['n_draws']} draws accepted; "
             f"the model {fit}"
         )
@@ -418,6 +426,7 @@ def invert_picks(
     force: bool = False,
     seed: int = 0,
     progress: bool | None = None,
+    model: str = "the model",
 ) -> PickInversion:
     """Pass the picks to the Monte Carlo inversion (Eq. 18), or refuse and say why.
 
@@ -439,6 +448,8 @@ def invert_picks(
         Seed of the draws.
     progress : bool or None, optional
         Progress bar; default: on when standard error is a terminal.
+    model : str, default "the model"
+        How to name ``config`` in the result (the geometry inverted on).
 
     Returns
     -------
@@ -464,6 +475,6 @@ def invert_picks(
         reasons.append(analysis.band_check.statement)
     data = (float(picks.freq_hz[0]), float(picks.freq_hz[1]))
     if reasons and not force:
-        return PickInversion(data, None, tuple(reasons))
+        return PickInversion(data, None, tuple(reasons), model=model)
     res = monte_carlo(config, picks.freq_hz, draws=draws, seed=seed, progress=progress)
-    return PickInversion(data, res, tuple(reasons), forced=bool(reasons))
+    return PickInversion(data, res, tuple(reasons), forced=bool(reasons), model=model)

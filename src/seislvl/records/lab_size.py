@@ -5,11 +5,17 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
+from typing import Any
 
 from seislvl.defaults import LAB_RECORD_BYTES_PER_SAMPLE, LAB_RECORD_MAX_SAMPLES
 from seislvl.errors import ConfigError
 
-__all__ = ["LAB_RECORD_BYTES_PER_SAMPLE", "LAB_RECORD_MAX_SAMPLES", "check_lab_record_size"]
+__all__ = [
+    "LAB_RECORD_BYTES_PER_SAMPLE",
+    "LAB_RECORD_MAX_SAMPLES",
+    "check_lab_record_size",
+    "warn_above_nyquist",
+]
 
 #: Share of the free space a record may take.
 _FREE_SHARE = 0.9
@@ -87,3 +93,38 @@ def check_lab_record_size(
             f"a folder with room for {need / 2**30:.3g} GiB ({free.free / 2**30:.3g} GiB free)",
         )
     return need
+
+
+def warn_above_nyquist(config: Any, fs_hz: float) -> str | None:
+    """Warn when the configuration's horizontal resonances lie above the Nyquist frequency of
+    a record sampled at ``fs_hz``: the record cannot hold them (Sect. 6), and picking in it
+    is refused (:func:`seislvl.records.check_band`).
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The configuration the record is made with.
+    fs_hz : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    str or None
+        The warning's text (also raised as a :class:`UserWarning`), or None.
+    """
+    import warnings
+
+    from seislvl.model import eigenmodes
+
+    pair = eigenmodes(config).horizontal_frequencies_hz
+    nyquist = fs_hz / 2
+    if not float(max(pair)) > nyquist:
+        return None
+    text = (
+        "the horizontal resonances "
+        + "/".join(f"{f:.1f}" for f in pair)
+        + f" Hz lie above the Nyquist frequency {nyquist:g} Hz of {fs_hz:g} sps: the record "
+        "cannot hold them and picking in it will be refused (a higher rate keeps them)"
+    )
+    warnings.warn(text, stacklevel=3)
+    return text

@@ -4,10 +4,8 @@ Ground motion (three components, coloured Gaussian noise) is recorded by a refer
 on the ground and, through the LVL transfer function of the model (rigid ground motion ->
 platform translation at the assembly CoG, :func:`seislvl.frequency.transfer.frequency_response`),
 by a test sensor on the platform, optionally rotated about the vertical by a known angle; both
-sensors add independent self-noise.  Channels follow SEED conventions for sensors not aligned
-with north/east: component ``1`` along the LVL's X axis (the reference's), ``2`` along Y,
-``Z`` up; band code ``H`` (>= 80 sps), instrument ``H``; network ``XX``, stations ``REF``
-(ground) and ``LVL`` (platform).
+sensors add independent self-noise.  Channels ``HH1`` (LVL X), ``HH2`` (Y), ``HHZ`` (up) of
+network ``XX``, stations ``REF`` (ground) and ``LVL`` (platform).
 """
 
 from __future__ import annotations
@@ -27,6 +25,7 @@ from seislvl.errors import ConfigError
 from seislvl.frames import rotate_horizontal
 from seislvl.frequency import frequency_response
 from seislvl.model import LVLConfig, config_to_dict
+from seislvl.records.lab_size import warn_above_nyquist
 
 __all__ = [
     "COLOUR_TIME_CONSTANTS",
@@ -293,6 +292,7 @@ def lab_record_blocks(
         non-finite slope.
     """
     _check(hours, fs_hz, self_noise, rotate_deg, vertical_scale)
+    warn_above_nyquist(config, fs_hz)
     if not (math.isfinite(block_s) and block_s > 0):
         raise ConfigError("block_s", block_s, "> 0")
     if not (corner_hz > 0 and math.isfinite(corner_hz) and math.isfinite(slope)):

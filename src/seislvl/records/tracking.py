@@ -69,9 +69,14 @@ class ResonanceTrack:
     def format_text(self) -> str:
         """One line: the windows, how many are flagged, and the scatter."""
         n_bad = sum(1 for fl in self.flags if fl)
-        return (
-            f"{len(self.start_times)} windows ({n_bad} flagged, NaN; {self.method} picks): "
+        spread = (
             "scatter " + "/".join(f"{x:.2f}" for x in self.scatter_hz) + " Hz"
+            if np.all(np.isfinite(self.scatter_hz))
+            else "scatter n/a (fewer than two windows picked)"
+        )
+        return (
+            f"{len(self.start_times)} windows ({n_bad} flagged, set to NaN; {self.method} "
+            f"picks): {spread}"
         )
 
     def __str__(self) -> str:

@@ -2,10 +2,9 @@
 
 :func:`lvl_channel_export` builds the stage for a channel, with the channel's orientation
 from the inventory: the poles and zeros of the model (:func:`~seislvl.response.lvl_poles_zeros`),
-reduced to a minimal realisation for the band, as a response stage put first in a copy of
-the channel's inventory.  :func:`write_lvl_inventory` writes the file, reads it back and
-evaluates it with ObsPy and SciPy against the model (:func:`verify_lvl_response`) before
-keeping it.
+reduced to a minimal realisation for the band, first in a copy of the channel's inventory.
+:func:`write_lvl_inventory` writes, reads back and checks it with ObsPy and SciPy against the
+model (:func:`verify_lvl_response`); a failure says why (``response.rational``).
 """
 
 from __future__ import annotations
@@ -35,6 +34,7 @@ from seislvl.response.poles_zeros import (
     minimal_poles_zeros,
     zpk_response,
 )
+from seislvl.response.rational import rational_limit
 from seislvl.response.stage import append_lvl_stage, lvl_response_stage
 
 if TYPE_CHECKING:
@@ -120,8 +120,8 @@ class LVLExport:
         return (
             f"{self.seed_id} with an LVL stage ({self.sensor}, {len(st.poles)} poles, "
             f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
-            f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; Q equivalent "
-            f"at {self.poles_zeros.reference_hz:.2f} Hz)\norientation: {self.orientation}"
+            f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; "
+            f"{self.poles_zeros.q_text})\norientation: {self.orientation}"
         )
 
     def __str__(self) -> str:
@@ -494,6 +494,7 @@ def write_lvl_inventory(
                 f"{100 * worst['max_gain_error']:.2f} % at {worst['at_hz']:.3g} Hz, "
                 f"{worst['max_phase_error_deg']:.2f} deg at {worst['phase_at_hz']:.3g} Hz; "
                 f"needed: within {100 * gain_tol:g} % and {phase_tol_deg:g} deg of the model "
-                f"over {export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written"
+                f"over {export.band_hz[0]:g}-{export.band_hz[1]:g} Hz; nothing written. "
+                + rational_limit(export.config, float(worst["at_hz"]))
             )
     return check

@@ -20,13 +20,43 @@ def _fdsn_client(data_centre: str, timeout_s: float) -> Any:
     try:
         return Client(data_centre, timeout=timeout_s)
     except Exception as exc:  # unknown name, unreachable host, bad URL
+        from obspy.clients.fdsn.header import URL_MAPPINGS
+
+        if _offline(exc) or data_centre.upper() in URL_MAPPINGS:  # a known name: the network
+            raise DataError(
+                "network",
+                f"no connection to {data_centre} ({_one_line(exc)})",
+                "network access to the FDSN service (this machine may be offline; the shared "
+                "InSight files need none: --data DIR or SEISLVL_DATA)",
+            ) from None
         raise DataError(
-            "FDSN data centre", data_centre, f"a reachable FDSN service ({_one_line(exc)})"
+            "FDSN data centre", data_centre, f"a name or URL ObsPy knows ({_one_line(exc)})"
         ) from None
 
 
 def _one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:300]
+
+
+#: Words of the errors ObsPy passes on when the network, not the name, is the problem.
+_OFFLINE_WORDS = (
+    "timed out", "name or service not known", "temporary failure in name resolution",
+    "network is unreachable", "connection refused", "no route to host", "urlopen error",
+    "nodename nor servname", "failed to establish", "connection reset",
+)  # fmt: skip
+
+
+def _offline(exc: BaseException) -> bool:
+    """Whether ``exc`` (or what it wraps) says the network failed: a socket or URL error, a
+    timeout or a failed name lookup."""
+    seen: BaseException | None = exc
+    while seen is not None:
+        if isinstance(seen, OSError | TimeoutError):
+            return True
+        if any(w in str(seen).lower() for w in _OFFLINE_WORDS):
+            return True
+        seen = seen.__cause__ or seen.__context__
+    return False
 
 
 def fetch_inventory(

@@ -2,9 +2,10 @@
 model (Sects. 4, 5.2, 7).
 
 The hysteretic loss ``(1 + i/Q)`` of the ground springs has no rational representation; it
-is replaced by its viscous equivalent at the lower horizontal eigenfrequency ``w_h``: a
-dashpot ``K_g / (Q w_h)`` in parallel with each ground spring (equal loss at ``w_h``,
-damping ratio ``1/(2Q)`` times the ground's share of the modal strain energy).  The
+is replaced by its viscous equivalent mode by mode: in the undamped modes, the damping of
+mode ``i`` is the ground's stiffness over ``Q w_i`` (equal loss at the mode's own frequency,
+damping ratio ``1/(2Q)`` times the ground's share of its strain energy), so that every
+resonance keeps its height and width (:func:`lvl_state_space`).  The
 state-space model of the system then gives the poles (its eigenvalues) and the transmission
 zeros (generalised eigenvalues of the Rosenbrock pencil), exactly, for every mode.  The VBB
 gravity-tilt term of Eq. 31, which grows as 1/f^2, is left out (the paper neglects it above
@@ -89,13 +90,25 @@ class LVLPolesZeros:
     gain
         ``k`` (real).
     reference_hz
-        Frequency where the viscous damping equals the hysteretic loss (lower horizontal mode).
+        The lower horizontal resonance [Hz]: where the single-reference dashpots match the
+        hysteretic loss (``damping="reference"``).
+    damping
+        The viscous stand-in for Q (:func:`lvl_state_space`): ``"modal"``, matched at each
+        mode's own frequency, or ``"reference"``.
     """
 
     zeros: NDArray[np.complex128]
     poles: NDArray[np.complex128]
     gain: float
     reference_hz: float
+    damping: str = "modal"
+
+    @property
+    def q_text(self) -> str:
+        """How the hysteretic Q is represented, in words."""
+        if self.damping == "modal":
+            return "viscous equivalent of Q at each mode's frequency"
+        return f"viscous equivalent of Q at {self.reference_hz:.2f} Hz"
 
     def evaluate(self, freq_hz: ArrayLike) -> NDArray[np.complex128]:
         """``H(2 pi i f)``, (n_freq,) (:func:`zpk_response`)."""
@@ -113,13 +126,14 @@ class LVLPolesZeros:
             "poles_rad_s": pairs(self.poles),
             "gain": self.gain,
             "reference_hz": self.reference_hz,
+            "damping": self.damping,
         }
 
     def format_text(self) -> str:
         """The counts, the gain, and the poles as frequencies and damping ratios."""
         lines = [
             f"{len(self.poles)} poles, {len(self.zeros)} zeros, gain {self.gain:.6g} "
-            f"(viscous equivalent of Q at {self.reference_hz:.2f} Hz)"
+            f"({self.q_text})"
         ]
         for p in sorted(self.poles, key=abs):
             if p.imag >= 0:
@@ -149,14 +163,26 @@ class LVLPolesZeros:
 
 
 def lvl_state_space(
-    config: LVLConfig, sensor_row: NDArray, axis: NDArray, w_ref: float
+    config: LVLConfig,
+    sensor_row: NDArray,
+    axis: NDArray,
+    w_ref: float,
+    *,
+    damping: str = "modal",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """State-space model ``x' = A x + b u``, ``y = c x`` of one channel.
 
     Input ``u``: rigid ground displacement along ``axis``; output ``y``: the sensor's
     reading (``sensor_row`` (21,) maps the degrees of freedom to it).  The constraints are
-    eliminated with their null-space basis, and the hysteretic loss is replaced by dashpots
-    ``K_g / (Q w_ref)`` beside the ground springs, which also act on the ground motion.
+    eliminated with their null-space basis, and the hysteretic loss ``(1 + i/Q)`` of the
+    ground springs (which also acts on the ground motion) is replaced by a viscous one:
+
+    * ``damping="modal"`` (default): in the undamped modes ``phi_i`` (``M``-normalised),
+      row ``i`` of the damping is ``phi_i^T K_g phi_j / (Q w_i)``, equal to the hysteretic
+      loss at each mode's own frequency ``w_i``, so every resonance keeps its height and
+      width whatever the spread of the modes (fig14's run from 28 to 45 Hz);
+    * ``damping="reference"``: dashpots ``K_g / (Q w_ref)`` beside the ground springs, exact
+      only at ``w_ref`` (the loss of a mode at ``w`` is scaled by ``w / w_ref``).
 
     Parameters
     ----------
@@ -167,7 +193,9 @@ def lvl_state_space(
     axis : ndarray of float
         (3,) unit direction of the rigid ground displacement.
     w_ref : float
-        Angular frequency where the dashpots match the hysteretic loss [rad/s].
+        With ``damping="reference"``: where the dashpots match the hysteretic loss [rad/s].
+    damping : {"modal", "reference"}, default "modal"
+        The viscous equivalent, as above.
 
     Returns
     -------
@@ -177,27 +205,36 @@ def lvl_state_space(
     Raises
     ------
     ConfigError
-        If a ground stiffness is infinite (no pole-zero representation).
+        If a ground stiffness is infinite (no pole-zero representation), or for an unknown
+        ``damping``.
     """
     if any(np.isinf(x) for x in (*config.kh_g, *config.kv_g)):
         raise ConfigError(
             "kh_g/kv_g", (config.kh_g, config.kv_g), "finite for a pole-zero representation"
         )
+    if damping not in ("modal", "reference"):
+        raise ConfigError("damping", damping, "'modal' or 'reference'")
     red = constrained_reduction(constraint_matrix(config))
     basis = red.basis
     m = red.reduce(mass_matrix(config))
-    kg = ground_stiffness(config)
-    k = red.reduce(structural_stiffness(config) + kg)
-    loss = 0.0 if np.isinf(config.q) else 1.0 / (config.q * w_ref)
-    damp = loss * red.reduce(kg)
+    kg = red.reduce(ground_stiffness(config))
+    k = red.reduce(structural_stiffness(config)) + kg
     force = ground_forcing(config) @ np.tile(np.eye(3), (3, 1)) @ axis  # (21,)
     b0 = red.project(force)
-    b1 = loss * b0
+    w2, phi = scipy.linalg.eigh(k, m)  # phi^T m phi = I
+    w = np.sqrt(np.clip(w2, 0.0, None))
+    q = math.inf if np.isinf(config.q) else float(config.q)
+    if damping == "modal":
+        scale = (1.0 / (q * np.where(w > 0, w, 1.0)))[:, None]
+    else:
+        scale = np.full((w.size, 1), 1.0 / (q * w_ref))
+    c_m = scale * (phi.T @ kg @ phi)  # row i: the loss of mode i at its own frequency
+    f0 = phi.T @ b0
+    f1 = scale[:, 0] * f0
     n = m.shape[0]
-    minv = np.linalg.inv(m)
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ damp]])
-    b = np.concatenate([minv @ b1, minv @ (b0 - damp @ minv @ b1)])
-    cc = np.concatenate([sensor_row @ basis, np.zeros(n)])
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(w2), -c_m]])
+    b = np.concatenate([f1, f0 - c_m @ f1])
+    cc = np.concatenate([sensor_row @ basis @ phi, np.zeros(n)])
     return a, b, cc
 
 
@@ -207,6 +244,7 @@ def lvl_poles_zeros(
     sensor: str,
     layout: SensorLayout | None = None,
     cancel_rtol: float = 1e-7,
+    damping: str = "modal",
 ) -> LVLPolesZeros:
     """Poles and zeros of one channel's LVL transfer function (viscous equivalent of Q).
 
@@ -220,6 +258,9 @@ def lvl_poles_zeros(
         Sensor layout (default :func:`seislvl.frequency.default_layout`).
     cancel_rtol
         Pole-zero pairs closer than this (relative) cancel: modes the channel does not see.
+    damping
+        The viscous stand-in for Q, ``"modal"`` (default) or ``"reference"``
+        (:func:`lvl_state_space`).
 
     Returns
     -------
@@ -232,7 +273,7 @@ def lvl_poles_zeros(
     row = t @ platform_output_operator(config)
     axis = np.array(s_obj.axis)
     w_ref = 2 * np.pi * float(eigenmodes(config).horizontal_frequencies_hz[0])
-    a, b, cc = lvl_state_space(config, row, axis, w_ref)
+    a, b, cc = lvl_state_space(config, row, axis, w_ref, damping=damping)
     poles = np.linalg.eigvals(a)
     n = a.shape[0]
     pencil_a = np.block([[a, b[:, None]], [cc[None, :], np.zeros((1, 1))]])
@@ -256,7 +297,7 @@ def lvl_poles_zeros(
     s0 = 2j * np.pi * 1.0  # the gain: the exact state-space response at 1 Hz
     exact = cc @ np.linalg.solve(s0 * np.eye(n) - a, b)
     gain = exact / zpk_response(z, p, 1.0, 1.0)[0]
-    return LVLPolesZeros(z, p, float(gain.real), w_ref / (2 * np.pi))
+    return LVLPolesZeros(z, p, float(gain.real), w_ref / (2 * np.pi), damping)
 
 
 def minimal_poles_zeros(
@@ -328,5 +369,6 @@ def minimal_poles_zeros(
             "poles and zeros of the state space are not those of a real system"
         )
     return LVLPolesZeros(
-        np.array(zeros, dtype=complex), np.array(poles, dtype=complex), gain.real, pz.reference_hz
-    )
+        np.array(zeros, dtype=complex), np.array(poles, dtype=complex), gain.real,
+        pz.reference_hz, pz.damping,
+    )  # fmt: skip

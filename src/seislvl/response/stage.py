@@ -68,7 +68,7 @@ def lvl_response_stage(
         poles=[complex(x) for x in pz.poles],
         normalization_factor=a0,
         name="LVL",
-        description=f"SEIS leveling system, viscous equivalent of Q at {pz.reference_hz:.2f} Hz",
+        description=f"SEIS leveling system, {pz.q_text}",
         input_units_description="Ground velocity along the channel axis",
         output_units_description="Velocity at the sensor",
     )

@@ -45,6 +45,12 @@ from seislvl.rotation.phase_velocity_paths import (
     phase_velocities_from_six_channels,
     transverse_axis_from_azimuth,
 )
+from seislvl.rotation.platform_bias import (
+    MAX_PLATFORM_BIAS,
+    ROCKING_SHARE_MIN,
+    PlatformBias,
+    platform_bias,
+)
 from seislvl.rotation.six_sensors import (
     MIN_INVERSION_FREQ_HZ,
     SP_LOCATIONS,
@@ -65,7 +71,9 @@ __all__ = [
     "FIG24_AZIMUTH_DEG",
     "FIG24_FOOT_SPREAD_DEG",
     "MAX_CONDITION",
+    "MAX_PLATFORM_BIAS",
     "MIN_INVERSION_FREQ_HZ",
+    "ROCKING_SHARE_MIN",
     "ROTATION_FRAMES",
     "SP_LOCATIONS",
     "VBB_LOCATIONS",
@@ -76,6 +84,7 @@ __all__ = [
     "LVLMotion",
     "PhaseVelocities",
     "PhaseVelocityFit",
+    "PlatformBias",
     "RecordGeometry",
     "RecordPhaseVelocities",
     "bootstrap_error",
@@ -94,6 +103,7 @@ __all__ = [
     "phase_velocities_from_records",
     "phase_velocities_from_six_channels",
     "plane_love_wave",
+    "platform_bias",
     "read_hp3",
     "record_geometry",
     "rotation_from_feet",

@@ -124,7 +124,7 @@ class RecordPhaseVelocities:
         (:meth:`seislvl.rotation.PhaseVelocities.plot`); returns the Plot."""
         return self.phase_velocities.plot(ax=ax)
 
-    def rotation_stream(self, *, frame: str = "platform") -> Any:
+    def rotation_stream(self, *, frame: str = "ground") -> Any:
         """Give the rotation rates of ``frame`` as ``?J1``, ``?J2``, ``?JZ`` traces [rad/s].
 
         About X, Y and Z (:func:`seislvl.rotation.rotation_stream`), with the record's network
@@ -132,7 +132,7 @@ class RecordPhaseVelocities:
 
         Parameters
         ----------
-        frame : {"platform", "ground"}, default "platform"
+        frame : {"platform", "ground"}, default "ground"
             The platform's rotation (Eq. 22 inverted) or the ground's (the LVL response of the
             configuration removed).
 
@@ -155,7 +155,7 @@ class RecordPhaseVelocities:
         return rotation_stream(motion, network=self.network, station=self.station)
 
     def write_rotation(
-        self, rotation_path: str | os.PathLike[str], *, frame: str = "platform"
+        self, rotation_path: str | os.PathLike[str], *, frame: str = "ground"
     ) -> RecordPhaseVelocities:
         """Write :meth:`rotation_stream` as MiniSEED (float64), atomically.
 
@@ -165,7 +165,7 @@ class RecordPhaseVelocities:
         ----------
         rotation_path : str or os.PathLike
             The MiniSEED file.
-        frame : {"platform", "ground"}, default "platform"
+        frame : {"platform", "ground"}, default "ground"
             As for :meth:`rotation_stream`.
 
         Returns
@@ -199,7 +199,7 @@ def phase_velocities_from_records(
     inventory_path: str | Path | None = None,
     x_azimuth_deg: float | None = None,
     rotation_path: str | os.PathLike[str] | None = None,
-    frame: str = "platform",
+    frame: str = "ground",
 ) -> RecordPhaseVelocities:
     """Fit Eq. 20 along each path of a record on disk (an HP3 directory or six channels).
 
@@ -236,7 +236,7 @@ def phase_velocities_from_records(
         With ``inventory_path``: geographic azimuth of the LVL +X axis [deg] (None: 0).
     rotation_path : str, os.PathLike or None, default None
         Write the rotation rates of ``frame`` there (:meth:`RecordPhaseVelocities.write_rotation`).
-    frame : {"platform", "ground"}, default "platform"
+    frame : {"platform", "ground"}, default "ground"
         The frame of the rotation rates written.
 
     Returns

@@ -30,6 +30,7 @@ from seislvl.rotation.feet import rotation_from_feet, transverse_axis
 from seislvl.rotation.ground_frame import GroundMotion, ground_motion_from_platform
 from seislvl.rotation.hp3 import HP3Record
 from seislvl.rotation.phase_velocity import PhaseVelocityFit, fit_phase_velocity
+from seislvl.rotation.platform_bias import PlatformBias, platform_bias
 from seislvl.rotation.six_sensors import (
     MIN_INVERSION_FREQ_HZ,
     LVLMotion,
@@ -67,6 +68,9 @@ class PhaseVelocities:
     source_azimuth_deg
         The source azimuth the transverse axis was taken from (six recorded channels;
         ``None`` for HP3 records, which know their source).
+    platform
+        The predicted bias of the platform-frame (six-sensor) velocity from the LVL's
+        rocking modes (:func:`seislvl.rotation.platform_bias`).
     """
 
     band_hz: tuple[float, float]
@@ -76,6 +80,7 @@ class PhaseVelocities:
     ground_motion: GroundMotion
     feet: PhaseVelocityFit | None = None
     source_azimuth_deg: float | None = None
+    platform: PlatformBias | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``feet`` (when known), ``sensors`` and ``ground``, each with
@@ -87,13 +92,44 @@ class PhaseVelocities:
             return {"c_m_s": f.c_m_s, "c_err_m_s": f.c_err_m_s, "reliable": f.reliable,
                     "problem": f.problem}  # fmt: skip
 
-        if self.feet is not None:
-            out["feet"] = fit(self.feet)
-        out["sensors"] = {**fit(self.sensors), "fs_hz": self.motion.fs_hz}
         problem = self.ground_problem
         out["ground"] = {**fit(self.ground), **self.ground_motion.to_dict(),
                          "reliable": problem is None, "problem": problem}  # fmt: skip
+        if self.feet is not None:
+            out["feet"] = fit(self.feet)
+        platform = self.platform_problem
+        bias = None if self.platform is None else self.platform.to_dict()
+        err = self.platform_error_m_s
+        out["sensors"] = {
+            **fit(self.sensors),
+            "c_err_m_s": err if math.isfinite(err) else None,
+            "c_err_fit_m_s": self.sensors.c_err_m_s,
+            "fs_hz": self.motion.fs_hz,
+            "reliable": platform is None,
+            "problem": platform,
+            "bias": bias,
+        }
         return out
+
+    @property
+    def platform_problem(self) -> str | None:
+        """Why the platform-frame (six-sensor) velocity is not a phase velocity, or None: the
+        fit's own problem, or the LVL's rocking modes in or near the band
+        (:attr:`seislvl.rotation.PlatformBias.problem`)."""
+        if self.sensors.problem is not None:
+            return self.sensors.problem
+        return None if self.platform is None else self.platform.problem
+
+    @property
+    def platform_error_m_s(self) -> float:
+        """The platform-frame velocity's error bar [m/s]: the fit's, and the predicted bias
+        (:attr:`seislvl.rotation.PlatformBias.bias`) times the velocity, in quadrature
+        (infinite where the bias is undefined: a rocking mode in the band)."""
+        if self.platform is None:
+            return self.sensors.c_err_m_s
+        if not math.isfinite(self.platform.bias):
+            return math.inf
+        return math.hypot(self.sensors.c_err_m_s, self.platform.bias * self.sensors.c_m_s)
 
     @property
     def ground_problem(self) -> str | None:
@@ -126,10 +162,15 @@ class PhaseVelocities:
         ground_text = f"{g.c_m_s:.1f} +- {g.c_err_m_s:.2g} m/s" + (
             "" if problem is None else f" (not a phase velocity: {problem})"
         )
+        platform = self.platform_problem
+        err = self.platform_error_m_s
+        platform_text = f"{s.c_m_s:.1f} +- {err:.2g} m/s" + (
+            "" if platform is None else f" (not a phase velocity: {platform})"
+        )
         return (
-            f"band {lo:g}-{hi:g} Hz: phase velocity {feet}from the six sensors "
-            f"({self.motion.fs_hz:g} sps{source}) {s.value_text()}, "
-            f"with the LVL response removed {ground_text}\n"
+            f"band {lo:g}-{hi:g} Hz: phase velocity in the ground frame (six sensors at "
+            f"{self.motion.fs_hz:g} sps{source}, the LVL response removed) {ground_text}; "
+            f"{feet}on the platform (LVL response not removed) {platform_text}\n"
             f"{self.ground_motion.format_text()}"
         )
 
@@ -208,7 +249,10 @@ def phase_velocities_from_hp3(
     fit_ground = fit_phase_velocity(
         axis @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=band
     )
-    return PhaseVelocities(band, fit_sensors, fit_ground, motion, ground, fit_feet)
+    return PhaseVelocities(
+        band, fit_sensors, fit_ground, motion, ground, fit_feet,
+        platform=platform_bias(config, band),
+    )  # fmt: skip
 
 
 def phase_velocities_from_six_channels(
@@ -257,5 +301,6 @@ def phase_velocities_from_six_channels(
         axis @ ground.rotation_rate, ground.acceleration[2], fs, band_hz=band
     )
     return PhaseVelocities(
-        band, fit_sensors, fit_ground, motion, ground, source_azimuth_deg=float(source_azimuth_deg)
-    )
+        band, fit_sensors, fit_ground, motion, ground,
+        source_azimuth_deg=float(source_azimuth_deg), platform=platform_bias(config, band),
+    )  # fmt: skip

@@ -1,0 +1,115 @@
+"""The forward kernel's one-off compilation: said when it happens, and made shorter.
+
+Numba compiles :mod:`seislvl.ground.kernel` on its first call and caches the machine code on
+disk (``cache=True``), so a process after the first loads it in well under a second.  The
+first call after an install (or after a change to the kernel's sources) compiles it: this
+module says so on standard error before it starts and when it ends, with the time taken
+(and an elapsed-time bar on a terminal), and compiles at LLVM optimisation level
+:data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` is set.  The trade-off is measured by
+``benchmarks/bench_startup.py --opt-levels`` (README, Benchmarks): level 1 compiles in less
+than half the time of Numba's default level 3, and the compiled kernel runs about a tenth
+slower (its inner loops are laid out across lanes by hand, :mod:`seislvl.ground.lanes`, so
+LLVM's deeper passes add little); ``NUMBA_OPT=3`` with an empty cache chooses the other.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+__all__ = ["KERNEL_OPT_LEVEL", "compiling", "is_cached"]
+
+#: LLVM optimisation level of the kernel's compilation (Numba's ``NUMBA_OPT``; its default is
+#: 3).  An environment variable ``NUMBA_OPT`` takes precedence.
+KERNEL_OPT_LEVEL = 1
+
+
+def is_cached(dispatcher: Any) -> bool:
+    """Whether Numba's disk cache holds an index for ``dispatcher`` (a ``cache=True``
+    function): the next call loads it instead of compiling.
+
+    Parameters
+    ----------
+    dispatcher
+        A Numba dispatcher compiled with ``cache=True``.
+
+    Returns
+    -------
+    bool
+        True when an index file of the function is in its cache folder.
+    """
+    path = getattr(getattr(dispatcher, "stats", None), "cache_path", None)
+    if not path:
+        return False
+    name = getattr(dispatcher, "py_func", dispatcher).__qualname__
+    stem = Path(dispatcher.py_func.__code__.co_filename).stem
+    return any(Path(path).glob(f"{stem}.{name}-*.nbi"))
+
+
+@contextmanager
+def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[None]:
+    """Around the first call of ``dispatcher``: when it is not cached, say that it compiles
+    (once) and how long it took, and compile at :data:`KERNEL_OPT_LEVEL`.
+
+    The level applies to the passes run while the block runs; the first Numba compilation of
+    a process also fixes its target machine's level, which later compilations share.
+
+    Parameters
+    ----------
+    dispatcher
+        The Numba dispatcher about to be called.
+    what
+        Its name in the messages.
+
+    Yields
+    ------
+    None
+        The block that calls ``dispatcher``.
+    """
+    if dispatcher.signatures or is_cached(dispatcher):  # compiled in this process, or on disk
+        yield
+        return
+    import numba
+    from numba.core import config
+
+    where = dispatcher.stats.cache_path
+    print(
+        f"seislvl: compiling {what} (once: it is cached in {where}); this takes about a "
+        "minute on two cores",
+        file=sys.stderr,
+        flush=True,
+    )
+    old = config.OPT
+    if "NUMBA_OPT" not in os.environ:
+        config.OPT = type(old)(KERNEL_OPT_LEVEL)  # Numba's own int subclass
+    done = threading.Event()
+    ticker = threading.Thread(target=_tick, args=(done,), daemon=True)
+    ticker.start()
+    t0 = time.perf_counter()
+    try:
+        yield
+    finally:
+        config.OPT = old
+        done.set()
+        ticker.join()
+        print(
+            f"seislvl: {what} compiled in {time.perf_counter() - t0:.0f} s "
+            f"(numba {numba.__version__})",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
+def _tick(done: threading.Event) -> None:
+    """An elapsed-time bar on a terminal until ``done``."""
+    from seislvl.progress import progress_bar
+
+    with progress_bar(total=None, desc="compiling", unit="s", progress=None) as bar:
+        while not done.wait(1.0):
+            bar.update(1)

@@ -1,0 +1,152 @@
+"""What a new user meets first: messages that point the right way, warnings where a result
+cannot hold what it should, and texts that say n/a instead of NaN (issue of the first hour)."""
+
+import json
+import warnings
+
+import matplotlib.pyplot as plt
+import numpy as np
+import obspy
+import pytest
+
+from seislvl.cli import main
+from seislvl.errors import ConfigError, DataError
+from seislvl.model import get_preset
+from seislvl.records import ResonanceTrack, synthetic_lab_record, warn_above_nyquist
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_a_value_not_given_is_missing_not_invalid():
+    assert str(ConfigError("--preset", None, "a preset name")) == (
+        "--preset: missing; required: a preset name"
+    )
+    assert "invalid value 3" in str(DataError("x", 3, "4"))
+
+
+def test_a_missing_record_of_the_user_is_named_as_such(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "resonance", "nofile.mseed")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "nofile.mseed: invalid value 'no such file'" in err and str(tmp_path) in err
+    assert "fetch" not in err
+
+
+def test_tilt_asks_for_three_lengths(capsys):
+    for argv in (("tilt", "0.08", "0.09"), ("tilt",)):
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "L: invalid value" in err and "three leg lengths [m]" in err
+    code, out, _ = run(capsys, "tilt", "0.08", "0.09", "0.1")
+    assert code == 0 and "tilt X" in out
+
+
+def test_a_record_sampled_below_the_resonances_warns(capsys, tmp_path):
+    c = get_preset("fig13").config
+    with pytest.warns(UserWarning, match="above the Nyquist frequency 25 Hz"):
+        synthetic_lab_record(c, hours=0.01, fs_hz=50.0, seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert warn_above_nyquist(c, 200.0) is None
+    code, _, err = run(capsys, "synth-noise", "--fs", "50", "--hours", "0.01", "-o",
+                         str(tmp_path / "rec"))  # fmt: skip
+    assert code == 0 and "Nyquist frequency 25 Hz" in err
+
+
+def test_an_offline_machine_blames_the_network_not_the_name(monkeypatch):
+    import obspy.clients.fdsn
+    from obspy.clients.fdsn.header import FDSNNoServiceException
+
+    from seislvl.response import fetch_inventory
+
+    class Offline:
+        def __init__(self, base_url, timeout):
+            raise FDSNNoServiceException(f"No FDSN services could be discovered at {base_url}")
+
+    monkeypatch.setattr(obspy.clients.fdsn, "Client", Offline)
+    with pytest.raises(DataError, match=r"^network: .*no connection to IPGP"):
+        fetch_inventory()
+
+    class Unknown:
+        def __init__(self, base_url, timeout):
+            raise ValueError(f"The FDSN service shortcut `{base_url}` is unknown.")
+
+    monkeypatch.setattr(obspy.clients.fdsn, "Client", Unknown)
+    with pytest.raises(DataError, match=r"^FDSN data centre: invalid value 'NOPE'"):
+        fetch_inventory(data_centre="NOPE")
+
+    class Refused:
+        def __init__(self, base_url, timeout):
+            raise OSError("[Errno 111] Connection refused")
+
+    monkeypatch.setattr(obspy.clients.fdsn, "Client", Refused)
+    with pytest.raises(DataError, match=r"^network: "):
+        fetch_inventory(data_centre="https://example.org")
+
+
+def test_a_track_without_picks_says_so():
+    t0 = obspy.UTCDateTime(2019, 1, 1)
+    track = ResonanceTrack(
+        start_times=(t0, t0 + 3600),
+        freq_hz=np.full((2, 2), np.nan),
+        direction_deg=np.full((2, 2), np.nan),
+        method="psd",
+        flags=("band edge", "band edge"),
+    )
+    assert "scatter n/a" in str(track) and "2 flagged, set to NaN" in str(track)
+    ax = track.plot().ax
+    assert any("no window could be picked" in t.get_text() for t in ax.texts)
+    plt.close(ax.figure)
+
+
+def test_the_inversion_names_the_geometry_it_used(capsys, tmp_path):
+    rec = synthetic_lab_record(get_preset("fig13").config, hours=0.1, seed=3)
+    paths = rec.write(tmp_path)
+    code, out, _ = run(capsys, "resonance", str(paths[0]), "--reference", str(paths[1]),
+                       "--window", "0", "--invert", "--draws", "2000", "--json")  # fmt: skip
+    d = json.loads(out)
+    assert code in (0, 2) and "inversion" in d
+    assert d["inversion"]["model"].startswith("preset fig13 (the default: --preset or --config")
+
+
+def test_every_command_with_a_layout_takes_the_inventory_orientations(capsys):
+    from seislvl.cli.app import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    for name in ("tf", "hp3", "layout", "calibration", "rotation"):
+        options = {o for a in sub.choices[name]._actions for o in a.option_strings}
+        assert {"--layout", "--inventory", "--x-azimuth"} <= options, name
+
+
+def test_tf_with_the_inventory_is_the_exported_stages_model(capsys):
+    """``tf --response "VBB U" --inventory`` is the model the BHU stage is verified against:
+    the same sensor axis (the inventory's azimuth and dip), to the VBB gravity-tilt term the
+    stage leaves out (below 1e-4 of the output from 1 Hz); without ``--inventory`` the
+    layout's own axis differs by far more."""
+    from conftest import insight_path
+
+    from seislvl.response import channel_lvl_response, lvl_channel_export, read_channel_response
+
+    xml = insight_path("vbb_inventory")
+    code, out, _ = run(capsys, "tf", "--response", "VBB U", "--n", "50", "--fmin", "1",
+                       "--fmax", "60", "--inventory", str(xml), "--json")  # fmt: skip
+    assert code == 0
+    d = json.loads(out)
+    cr = read_channel_response(xml, "XB.ELYSE.03.BHU")
+    export = lvl_channel_export(get_preset("fig13").config, cr)
+    f = np.array(d["freq_hz"])
+    along = channel_lvl_response(
+        get_preset("fig13").config, f, sensor="VBB U", layout=export.layout
+    )
+    axis = np.array(export.layout.sensor("VBB U").axis)
+    h = np.array(d["gain"])[0] * np.exp(1j * np.radians(np.array(d["phase_deg"])[0]))  # (3, n)
+    np.testing.assert_allclose(axis @ h, along, rtol=1e-4)
+    code, out, _ = run(capsys, "tf", "--response", "VBB U", "--n", "50", "--fmin", "1",
+                       "--fmax", "60", "--json")  # fmt: skip
+    d0 = json.loads(out)
+    h0 = np.array(d0["gain"])[0] * np.exp(1j * np.radians(np.array(d0["phase_deg"])[0]))
+    assert np.max(np.abs(axis @ h0 / along - 1)) > 0.01
