@@ -150,3 +150,59 @@ def test_tf_with_the_inventory_is_the_exported_stages_model(capsys):
     d0 = json.loads(out)
     h0 = np.array(d0["gain"])[0] * np.exp(1j * np.radians(np.array(d0["phase_deg"])[0]))
     assert np.max(np.abs(axis @ h0 / along - 1)) > 0.01
+
+
+def test_a_fifo_is_refused_not_waited_for(capsys, tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.toml"
+    os.mkfifo(fifo)
+    for argv in (("modes", "--config", str(fifo)),
+                 ("tf", "--response", "sensors", "--layout", str(fifo), "--n", "3"),
+                 ("resonance", str(fifo))):  # fmt: skip
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "a regular file (not a FIFO, device or folder)" in err, argv
+
+
+def test_a_tracking_window_shorter_than_its_segments_is_refused(capsys, tmp_path):
+    rec = synthetic_lab_record(get_preset("fig13").config, hours=0.05, seed=1)
+    test, ref = rec.write(tmp_path)
+    code, _, err = run(capsys, "resonance", str(test), "--reference", str(ref), "--window=0.001")
+    assert code == 2 and "--window: invalid value 0.001" in err and ">= 90 s" in err
+    from seislvl.records import track_resonances
+
+    with pytest.raises(ConfigError, match="window_s"):
+        track_resonances(rec.test, None, window_s=10.0, segment_s=20.0)
+
+
+def test_the_calibration_shows_its_progress(capsys):
+    from seislvl.rotation import calibration_monte_carlo, hp3_wavefield
+
+    calibration_monte_carlo(get_preset("fig13").config, hp3_wavefield(seed=0), draws=2,
+                            one_at_a_time_draws=1, progress=True)  # fmt: skip
+    err = capsys.readouterr().err
+    assert "calibration draws" in err and "11/11" in err  # 2 draws + 9 error sources alone
+
+
+def test_a_channel_without_a_usable_response_is_refused_in_one_line(capsys, tmp_path):
+    import copy
+
+    from conftest import insight_path
+
+    inv = obspy.read_inventory(str(insight_path("vbb_inventory")))
+    none, empty = copy.deepcopy(inv), copy.deepcopy(inv)
+    none[0][0][0].response = None
+    empty[0][0][0].response.response_stages = []
+    sid = f"XB.ELYSE.03.{inv[0][0][0].code}"
+    text = insight_path("sp_resp").read_text()
+    (tmp_path / "cut.resp").write_text(text[: len(text) // 3])
+    for name, inventory, what in (("none.xml", none, "no response"),
+                                  ("empty.xml", empty, "a response without stages")):  # fmt: skip
+        inventory.write(str(tmp_path / name), format="STATIONXML")
+        code, _, err = run(capsys, "response", "--inventory", str(tmp_path / name), "--channel",
+                           sid, "-o", str(tmp_path / "o.xml"))  # fmt: skip
+        assert code == 2 and f"{sid}: invalid value '{what}'" in err
+        assert len(err.strip().splitlines()) == 1 and not (tmp_path / "o.xml").exists()
+    code, _, err = run(capsys, "response", "--inventory", str(tmp_path / "cut.resp"), "--sensor",
+                       "SP1", "-o", str(tmp_path / "o.xml"))  # fmt: skip
+    assert code == 2 and "internal error" not in err and len(err.strip().splitlines()) == 1

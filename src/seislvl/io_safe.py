@@ -28,6 +28,7 @@ __all__ = [
     "atomic_path",
     "atomic_write_bytes",
     "atomic_write_text",
+    "check_input_file",
     "check_output_dir",
     "check_output_path",
     "check_plot_path",
@@ -48,6 +49,23 @@ def _check_parent(parent: Path, field: str, path: object) -> None:
         raise _fail(field, path, f"a path in a folder ({parent} is not a folder)")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise _fail(field, path, f"a path in a writable folder ({parent} is not writable)")
+
+
+def check_input_file(path: str | os.PathLike[str], field: str = "input") -> Path:
+    """``path`` as a :class:`~pathlib.Path`, after checking that it is a regular file: a
+    FIFO, a device or a folder would block or make no sense as an input.
+
+    Raises
+    ------
+    DataError
+        For a missing path or one that is not a regular file (naming ``field``).
+    """
+    p = Path(path)
+    if not p.exists():
+        raise _fail(field, path, "an existing file")
+    if not p.is_file():
+        raise _fail(field, path, "a regular file (not a FIFO, device or folder)")
+    return p
 
 
 def check_output_path(path: str | os.PathLike[str], field: str = "output") -> Path:

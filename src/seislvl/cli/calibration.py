@@ -54,6 +54,7 @@ def register(subparsers: Any) -> None:
     add_seed_arg(p)
     add_config_args(p)
     add_layout_arg(p)
+    p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
     add_json_arg(p, "the summary")
     add_plot_arg(p, "the phase-velocity histograms (Fig. 26)")
 
@@ -68,8 +69,9 @@ def run(args: argparse.Namespace) -> CommandOutput:
     quality = inversion_quality(layout)
     rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
     res = calibration_monte_carlo(
-        config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed
-    )
+        config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed,
+        progress=False if args.quiet else None,
+    )  # fmt: skip
     return CommandOutput.of(
         res,
         data={**res.to_dict(), "inversion": quality.to_dict()},

@@ -32,6 +32,7 @@ __all__ = ["register", "run"]
 #: Library fields named by the options that set them.
 _FIELDS = {
     "dask": "--dask",
+    "window_s": "--window",
     "inventory": "--inventory",
     "start/end": "--start/--end",
     "seed_id": "TEST/--reference",

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from seislvl.errors import DataError
 from seislvl.frequency.layout import SensorLayout, layout_from_inventory
+from seislvl.io_safe import check_input_file
 
 __all__ = ["layout_from_inventory_file"]
 
@@ -62,6 +63,7 @@ def layout_from_inventory_file(
     """
     import obspy
 
+    check_input_file(inventory_path, "inventory_path")  # a FIFO would block ObsPy
     try:
         inventory = obspy.read_inventory(str(inventory_path))
     except Exception as exc:  # ObsPy raises many types for unreadable files

@@ -16,7 +16,7 @@ import tomli_w
 
 from seislvl.errors import ConfigError, DataError
 from seislvl.frequency.layout import MARS_GRAVITY_M_S2, Sensor, SensorLayout
-from seislvl.io_safe import atomic_write_text
+from seislvl.io_safe import atomic_write_text, check_input_file
 
 __all__ = ["layout_from_dict", "layout_to_dict", "load_layout", "save_layout"]
 
@@ -130,7 +130,7 @@ def load_layout(path: str | Path) -> SensorLayout:
         For a file that cannot be read.
     """
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        data = tomllib.loads(check_input_file(path, "layout file").read_text(encoding="utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError("layout file", str(path), f"valid UTF-8 TOML ({exc})") from None
     except OSError as exc:

@@ -30,7 +30,7 @@ import numpy as np
 import tomli_w
 
 from seislvl.errors import ConfigError, DataError
-from seislvl.io_safe import atomic_write_text
+from seislvl.io_safe import atomic_write_text, check_input_file
 from seislvl.model.bodies import LVLBodies, bodies_from_key
 from seislvl.model.table2 import (
     LEG_LENGTH_MIN_M,
@@ -472,7 +472,7 @@ def load_config(path: str | Path) -> LVLConfig:
     True
     """
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        data = tomllib.loads(check_input_file(path, "config file").read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("config file", str(path), f"valid TOML ({exc})") from None
     except UnicodeDecodeError as exc:

@@ -9,7 +9,6 @@ linearly with the record.  A faulty window is left out with its reason.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -17,7 +16,7 @@ import numpy as np
 
 from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PICK_BAND_HZ
-from seislvl.errors import ConfigError, DataError
+from seislvl.errors import DataError
 from seislvl.records.picking import pick_from_transfer
 from seislvl.records.relative import (
     ALIGNMENT_BAND_HZ,
@@ -34,7 +33,7 @@ from seislvl.records.spectra import (
     welch_length,
 )
 from seislvl.records.streams import check_streams
-from seislvl.records.tracking import ResonanceTrack, window_starts
+from seislvl.records.tracking import ResonanceTrack, check_window, window_starts
 
 __all__ = ["WindowedTransfer", "record_span", "relative_transfer_from_files"]
 
@@ -180,8 +179,7 @@ def relative_transfer_from_files(
     """
     import obspy
 
-    if not (math.isfinite(window_s) and window_s > 0):
-        raise ConfigError("window_s", window_s, "> 0")
+    check_window(window_s, segment_s, reference=True)
     t0, t1, fs_head = record_span(test_path)
     starts = window_starts(t0, t1, window_s)
     delta = 1.0 / fs_head

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from seislvl.errors import ConfigError, DataError
+from seislvl.io_safe import check_input_file
 
 __all__ = ["read_record"]
 
@@ -48,6 +49,7 @@ def read_record(
     if sds_root is None:
         if start is not None or end is not None:
             raise ConfigError("start/end", (start, end), "only with an SDS archive (sds_root)")
+        check_input_file(source, "record")  # a FIFO or a folder would block ObsPy
         try:
             return obspy.read(str(source))
         except Exception as exc:  # ObsPy raises many types for unreadable files

@@ -10,6 +10,7 @@ from typing import Any
 from seislvl.canvas import Plot, returns_plot
 from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import DataError
+from seislvl.io_safe import check_input_file
 from seislvl.model import LVLConfig
 from seislvl.records.analysis import (
     ResonanceAnalysis,
@@ -42,6 +43,7 @@ def read_inventory(path: str | Path) -> Any:
     """
     import obspy
 
+    check_input_file(path, "inventory")  # a FIFO would block ObsPy
     try:
         return obspy.read_inventory(str(path))
     except Exception as exc:  # ObsPy raises many types for unreadable files

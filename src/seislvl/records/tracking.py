@@ -16,8 +16,14 @@ from seislvl.errors import ConfigError, DataError
 from seislvl.progress import progress_bar, show_progress
 from seislvl.records.picking import pick_from_psd, pick_from_transfer
 from seislvl.records.relative import relative_transfer
+from seislvl.records.spectra import MIN_SEGMENTS_PSD, MIN_SEGMENTS_TRANSFER
 
-__all__ = ["ResonanceTrack", "track_resonances", "window_starts"]
+__all__ = [
+    "ResonanceTrack",
+    "check_window",
+    "track_resonances",
+    "window_starts",
+]
 
 
 @dataclass(frozen=True)
@@ -140,6 +146,28 @@ def _pick_window(
     return p.freq_hz, p.direction_deg, ""
 
 
+def check_window(window_s: float, segment_s: float, *, reference: bool) -> None:
+    """Refuse a tracking window that cannot hold the Welch segments a pick needs
+    (:data:`~seislvl.records.spectra.MIN_SEGMENTS_TRANSFER` with a reference,
+    :data:`~seislvl.records.spectra.MIN_SEGMENTS_PSD` without): every window of it would only
+    be flagged, and a long record would be cut into millions of them.
+
+    Raises
+    ------
+    ConfigError
+        For a window that is not finite and positive, or is shorter than the segments.
+    """
+    minimum = MIN_SEGMENTS_TRANSFER if reference else MIN_SEGMENTS_PSD
+    need = (minimum + 1) * segment_s / 2
+    if not (math.isfinite(window_s) and window_s >= need):
+        raise ConfigError(
+            "window_s",
+            window_s,
+            f">= {need:g} s ({minimum} half-overlapping Welch segments of {segment_s:g} s), "
+            "or 0 for no tracking",
+        )
+
+
 def track_resonances(
     test: Any,
     reference: Any | None = None,
@@ -177,8 +205,7 @@ def track_resonances(
     ConfigError
         For a non-positive or too long window, or a band that is not ``0 < low < high``.
     """
-    if not window_s > 0:
-        raise ConfigError("window_s", window_s, "> 0")
+    check_window(window_s, segment_s, reference=reference is not None)
     if not (0 < band_hz[0] < band_hz[1]):  # else every window would only be flagged
         raise ConfigError("band_hz", band_hz, "0 < low < high")
     t0 = max(tr.stats.starttime for tr in test)

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, DataError
 from seislvl.frequency import SensorLayout, default_layout, sensor_response
+from seislvl.io_safe import check_input_file
 from seislvl.model import LVLConfig
 
 __all__ = [
@@ -133,10 +134,14 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
     Raises
     ------
     ConfigError
-        If the file cannot be read or the channel is not (uniquely) there.
+        If the channel is not (uniquely) there.
+    DataError
+        If the file cannot be read, or the channel has no response, no stages or no overall
+        sensitivity.
     """
     import obspy
 
+    check_input_file(path, "inventory file")  # a FIFO would block ObsPy
     try:
         inv = obspy.read_inventory(str(path))
     except Exception as exc:  # ObsPy raises many types for unreadable files
@@ -153,7 +158,23 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
     if not found:
         raise ConfigError("seed_id", seed_id, f"a channel of {path}")
     sid, ch = found[0]
+    _check_response(sid, ch)
     return ChannelResponse(sid, ch, inv)
+
+
+def _check_response(sid: str, channel: Any) -> None:
+    """Refuse a channel whose response cannot carry the LVL stage: none, no stages, or no
+    overall sensitivity (a truncated RESP file)."""
+    response = getattr(channel, "response", None)
+    if response is None:
+        raise DataError(sid, "no response", "a channel with its instrument response")
+    if not response.response_stages:
+        raise DataError(sid, "a response without stages", "a response with its stages")
+    sens = response.instrument_sensitivity
+    if sens is None or not sens.value:
+        raise DataError(
+            sid, "no overall sensitivity", "a complete response (the file may be truncated)"
+        )
 
 
 def sensor_for_channel(code: str) -> str | None:

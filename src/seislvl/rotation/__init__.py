@@ -11,7 +11,6 @@ from seislvl.rotation.calibration import (
     CALIBRATION_ERRORS,
     CalibrationResult,
     calibration_monte_carlo,
-    layout_sensitivity,
     perturb_layout,
 )
 from seislvl.rotation.feet import (
@@ -38,6 +37,7 @@ from seislvl.rotation.hp3 import (
     read_hp3,
     write_hp3,
 )
+from seislvl.rotation.layout_sensitivity import layout_sensitivity
 from seislvl.rotation.phase_velocity import PhaseVelocityFit, fit_phase_velocity
 from seislvl.rotation.phase_velocity_paths import (
     PhaseVelocities,

@@ -33,6 +33,7 @@ from seislvl.frequency import (
     transfer_matrix,
 )
 from seislvl.model import LVLConfig
+from seislvl.progress import progress_bar
 from seislvl.rotation.feet import transverse_axis
 from seislvl.rotation.ground_frame import platform_rigid_response, solve_rigid
 from seislvl.rotation.hp3 import HP3Record, check_feet
@@ -44,7 +45,6 @@ __all__ = [
     "KEPT_TRACES",
     "CalibrationResult",
     "calibration_monte_carlo",
-    "layout_sensitivity",
     "perturb_layout",
 ]
 
@@ -292,14 +292,14 @@ def calibration_monte_carlo(
     phase_bands: Sequence[tuple[float, float]] = CALIBRATION_BANDS_HZ,
     one_at_a_time_draws: int = 40,
     min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
+    progress: bool | None = None,
 ) -> CalibrationResult:
     """Monte Carlo of Table 3's calibration errors on the recovery of LVL motion.
 
-    The true sensor outputs come from a perturbed layout (:func:`perturb_layout`); they are
-    inverted with the nominal transfer matrix.  All at 100 sps after decimation, as recorded
-    (:func:`seislvl.rotation.six_sensors.decimate_records`).  Frequencies below
-    ``min_freq_hz`` are left out of the inversion (and so of the errors), where the VBB
-    gravity term makes the matrix singular.  The seed defaults to 0.
+    The true sensor outputs come from a perturbed layout (:func:`perturb_layout`), inverted
+    with the nominal transfer matrix, at 100 sps after decimation, as recorded.  Frequencies
+    below ``min_freq_hz`` (the VBB gravity term makes the matrix singular there) are left out
+    of the inversion and of the errors.  The seed defaults to 0.
 
     Each estimate gives two phase velocities per band: Eq. 20 on the platform motion (the
     paper's) and on the ground's rigid-body motion after removing the LVL's response with
@@ -323,6 +323,8 @@ def calibration_monte_carlo(
         Draws of each error alone.
     min_freq_hz : float
         Lowest frequency inverted [Hz] (:data:`MIN_INVERSION_FREQ_HZ`).
+    progress : bool or None, optional
+        Progress bar of the draws (:func:`seislvl.progress.progress_bar`).
 
     Returns
     -------
@@ -388,7 +390,8 @@ def calibration_monte_carlo(
     for d in den.values():
         d[2] = d[1]  # a Rayleigh wave hardly rotates about the vertical: compare with Omega_t
 
-    def one_draw(err: dict[str, float]) -> tuple[NDArray, dict, NDArray, NDArray]:
+    def one_draw(err: dict[str, float], bar: Any) -> tuple[NDArray, dict, NDArray, NDArray]:
+        bar.update(1)
         lay = perturb_layout(layout, rng, errors=err)
         t_true = np.moveaxis(transfer_matrix(lay, ff[keep]), -1, 0)
         est6, ground6 = fft_apply(x_true, fs, solved(t_true))
@@ -403,8 +406,10 @@ def calibration_monte_carlo(
     rms: dict[tuple[float, float], list] = {b: [] for b in bands}
     fits: dict[tuple[float, float], list] = {b: [] for b in bands}
     fits_ground: dict[tuple[float, float], list] = {b: [] for b in bands}
+    bar = progress_bar(total=draws + len(errors) * one_at_a_time_draws, progress=progress,
+                       desc="calibration draws")  # fmt: skip
     for k in range(draws):
-        e, r, est, est_ground = one_draw(errors)
+        e, r, est, est_ground = one_draw(errors, bar)
         err_spectra.append(e)
         if k < KEPT_TRACES:
             kept.append(est)
@@ -417,9 +422,10 @@ def calibration_monte_carlo(
     single, single_by_band = {}, {}
     for name in errors:
         only = {k: (v if k == name else 0.0) for k, v in errors.items()}
-        runs = [one_draw(only)[1] for _ in range(one_at_a_time_draws)]
+        runs = [one_draw(only, bar)[1] for _ in range(one_at_a_time_draws)]
         single_by_band[name] = {b: np.median([r[b] for r in runs], axis=0) for b in bands}
         single[name] = single_by_band[name][bands[0]]
+    bar.close()
     nominal = {b: fit_phase_velocity(truth[1], truth[0], fs, band_hz=b).c_m_s for b in bands}
     nominal_ground = {
         b: fit_phase_velocity(g_truth[1], g_truth[0], fs, band_hz=b).c_m_s for b in bands
@@ -441,59 +447,3 @@ def calibration_monte_carlo(
         nominal_ground,
         single_by_band,
     )
-
-
-def layout_sensitivity(
-    config: LVLConfig,
-    record: HP3Record,
-    *,
-    layouts: dict[str, SensorLayout] | None = None,
-    draws: int = 40,
-    seed: int | None = 0,
-) -> list[dict[str, Any]]:
-    """The calibration Monte Carlo for each layout variant (Sect. 5.2).
-
-    Parameters
-    ----------
-    config, record
-        As for :func:`calibration_monte_carlo`.
-    layouts
-        Name -> layout; default :func:`seislvl.frequency.layout_variants` (the default
-        layout with one unstated quantity changed at a time).
-    draws, seed
-        Per variant (seed 0 by default: every variant sees the same error draws).
-
-    Returns
-    -------
-    list of dict
-        Per variant: ``variant``, ``cond_T`` and ``lever_arm_mm`` (X, Y, Z) at 15 Hz,
-        ``rotation_error`` and ``acceleration_error`` (median RMS ratios per band), the
-        phase-velocity ``p5``/``p95`` per band, and ``singular`` with ``rotation_error`` None
-        where the transfer matrix cannot be inverted.
-    """
-    from seislvl.frequency import condition_number, layout_variants, rotation_lever_arms
-
-    layouts = layout_variants() if layouts is None else layouts
-    rows = []
-    for name, layout in layouts.items():
-        cond = float(condition_number(transfer_matrix(layout, [15.0]))[0])
-        row: dict[str, Any] = {"variant": name, "cond_T": cond, "singular": not cond < 1e10}
-        if row["singular"]:
-            row.update(lever_arm_mm=None, rotation_error=None, acceleration_error=None)
-            rows.append(row)
-            continue
-        res = calibration_monte_carlo(
-            config, record, layout=layout, draws=draws, seed=seed, one_at_a_time_draws=1
-        )
-        summ = res.summary()
-        row["lever_arm_mm"] = (rotation_lever_arms(layout) * 1e3).tolist()
-        row["rotation_error"] = {b: v[1] for b, v in summ["rms_ratio_median"].items()}
-        row["acceleration_error"] = {b: v[0] for b, v in summ["rms_ratio_median"].items()}
-        row["phase_velocity_p5_p95"] = {
-            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity"].items()
-        }
-        row["ground_phase_velocity_p5_p95"] = {
-            b: [v["p5"], v["p95"]] for b, v in summ["phase_velocity_ground"].items()
-        }
-        rows.append(row)
-    return rows
