@@ -58,7 +58,10 @@ def test_synth_noise_and_resonance_commands(capsys, tmp_path):
     )
     assert code == 0 and "psd" in out and psd_png.stat().st_size > 1000
     code, _, err = run(capsys, "resonance", str(tmp_path / "nothing.mseed"))
-    assert code == 2 and "nothing.mseed" in err and "a file ObsPy reads" in err
+    assert code == 2 and "nothing.mseed" in err and "an existing file" in err
+    (tmp_path / "garbage.mseed").write_bytes(b"not a record")
+    code, _, err = run(capsys, "resonance", str(tmp_path / "garbage.mseed"))
+    assert code == 2 and "garbage.mseed" in err and "a file ObsPy reads" in err
 
 
 def test_resonance_from_an_sds_archive(capsys, tmp_path):

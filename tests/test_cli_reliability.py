@@ -220,7 +220,11 @@ def test_report_is_written_whole_or_not_at_all(capsys, tmp_path, monkeypatch):
     assert os.listdir(tmp_path) == []
     monkeypatch.setattr(report, "_build", quick_build)
     code, out, _ = run(capsys, "reproduce", "-o", str(out_dir), "--quick")
-    assert code == 0 and sorted(os.listdir(out_dir)) == ["index.html", "results.json"]
+    assert code == 0 and sorted(os.listdir(out_dir)) == [
+        ".seislvl-report.json",
+        "index.html",
+        "results.json",
+    ]
     assert str(out_dir / "index.html") in out
     before = (out_dir / "results.json").read_text()
     monkeypatch.setattr(report, "_build", failing)

@@ -132,7 +132,7 @@ def test_bad_toml_file(tmp_path):
     path.write_text("kh_g = [1e5,\n")
     with pytest.raises(ConfigError, match="config file"):
         load_config(path)
-    with pytest.raises(DataError, match="config file: .*missing.toml.*an existing file"):
+    with pytest.raises(DataError, match=r"config file: .*missing.toml.*an existing file"):
         load_config(tmp_path / "missing.toml")
     path.write_text("kh_g = -4.0\n")
     with pytest.raises(ConfigError, match=r"kh_g\[0\]"):

@@ -206,3 +206,40 @@ def test_a_channel_without_a_usable_response_is_refused_in_one_line(capsys, tmp_
     code, _, err = run(capsys, "response", "--inventory", str(tmp_path / "cut.resp"), "--sensor",
                        "SP1", "-o", str(tmp_path / "o.xml"))  # fmt: skip
     assert code == 2 and "internal error" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_report_over_a_previous_one_keeps_the_users_files(tmp_path):
+    from seislvl.report import reproduce
+
+    out = tmp_path / "report"
+    reproduce(out, quick=True, sections=["table1"], figure_workers=0)
+    manifest = json.loads((out / ".seislvl-report.json").read_text())
+    assert manifest["written"] == ["index.html", "results.json"]
+    (out / "my_notes.txt").write_text("mine")
+    with pytest.warns(UserWarning, match=r"kept 1 file\(s\) .* my_notes.txt"):
+        reproduce(out, quick=True, sections=["table1"], figure_workers=0)
+    assert (out / "my_notes.txt").read_text() == "mine"
+    assert not list(tmp_path.glob(".report.*"))  # no temporary folder left beside it
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "data.csv").write_text("1")
+    with pytest.raises(DataError, match="a new or empty folder, or a previous report"):
+        reproduce(tmp_path / "other", quick=True, sections=["table1"], figure_workers=0)
+
+
+def test_a_killed_runs_temporary_folders_are_removed_on_the_next_run(tmp_path):
+    import os
+
+    from seislvl.io_safe import remove_stale_siblings, replace_dir
+
+    target = tmp_path / "out"
+    dead = tmp_path / ".out.999999999.abc.tmp"  # no such process
+    alive = tmp_path / f".out.{os.getppid()}.def.tmp"  # a running process: in use
+    other = tmp_path / ".outer.1.x.tmp"  # another target's
+    for d in (dead, alive, other):
+        d.mkdir()
+    (tmp_path / ".out.999999999.ghi.tmp.xml").write_text("half")
+    with replace_dir(target) as tmp:
+        (tmp / "a.txt").write_text("a")
+    assert (target / "a.txt").exists() and alive.exists() and other.exists()
+    assert not dead.exists() and not (tmp_path / ".out.999999999.ghi.tmp.xml").exists()
+    assert remove_stale_siblings(target) == []

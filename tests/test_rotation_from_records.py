@@ -184,3 +184,23 @@ def test_layout_from_an_inventory_file(records, vbb_inventory_path, tmp_path):
     )
     default = phase_velocities_from_records(config, folder, band_hz=BAND_HZ)
     assert result.inversion.to_dict()["lever_arm_mm"] != default.inversion.to_dict()["lever_arm_mm"]
+
+
+def test_a_dead_channel_and_a_band_below_the_inversion_are_refused(records, tmp_path):
+    """A constant channel would be inverted as no motion (c of 57 m/s from a dead SP1 was
+    once marked reliable), and below 1 Hz the inversion leaves every bin out."""
+    import obspy
+
+    from seislvl.errors import DataError
+    from seislvl.rotation import phase_velocities_from_six_channels
+
+    config, _, six, _ = records
+    st = obspy.read(str(six))
+    dead = st.copy()
+    dead[3].data[:] = 0.0
+    from seislvl.frequency import default_layout
+
+    with pytest.raises(DataError, match="a constant \\(dead\\) channel"):
+        phase_velocities_from_six_channels(config, dead, layout=default_layout())
+    with pytest.raises(ConfigError, match=r"low >= 1 Hz"):
+        phase_velocities_from_six_channels(config, st, layout=default_layout(), band_hz=(0.5, 0.9))

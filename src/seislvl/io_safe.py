@@ -33,6 +33,7 @@ __all__ = [
     "check_output_path",
     "check_plot_path",
     "plot_formats",
+    "remove_stale_siblings",
     "replace_dir",
     "save_figure",
 ]
@@ -194,8 +195,9 @@ def atomic_path(path: str | os.PathLike[str], field: str = "output") -> Iterator
         raise _fail(field, path, "a regular file (this is a device, pipe or socket)")
     parent = target.parent
     try:
+        remove_stale_siblings(target)
         fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.name}.", suffix=f".tmp{target.suffix}", dir=parent
+            prefix=_sibling_prefix(target), suffix=f".tmp{target.suffix}", dir=parent
         )
         os.close(fd)
     except OSError as exc:
@@ -264,7 +266,8 @@ def atomic_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator[
     target = check_output_dir(path, field)
     try:
         target.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target))
+        remove_stale_siblings(target / target.name)  # a killed run's folder inside target
+        tmp = Path(tempfile.mkdtemp(prefix=_sibling_prefix(target), suffix=".tmp", dir=target))
     except OSError as exc:
         raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
     try:
@@ -276,6 +279,49 @@ def atomic_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator[
             raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _sibling_prefix(target: Path) -> str:
+    """``.NAME.PID.``: the temporary siblings of ``target`` name the process that made them."""
+    return f".{target.name}.{os.getpid()}."
+
+
+def remove_stale_siblings(target: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary siblings (``.NAME.PID.*.tmp[.ext]`` / ``.old``) that a killed
+    run of :func:`atomic_path`, :func:`atomic_dir` or :func:`replace_dir` left beside
+    ``target``: those whose process is no longer running.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders removed.
+    """
+    t = Path(target).absolute()
+    removed = []
+    for p in t.parent.glob(f".{t.name}.*"):
+        parts = p.name[len(t.name) + 2 :].split(".")
+        temporary = ".tmp" in p.name or p.suffix == ".old"
+        if not (temporary and len(parts) > 1 and parts[0].isdigit()):
+            continue
+        pid = int(parts[0])
+        if pid == os.getpid() or _running(pid):
+            continue
+        if p.is_dir():
+            shutil.rmtree(p, ignore_errors=True)
+        else:
+            p.unlink(missing_ok=True)
+        removed.append(p)
+    return removed
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 @contextlib.contextmanager
@@ -295,7 +341,8 @@ def replace_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator
     parent = target.absolute().parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent))
+        remove_stale_siblings(target)
+        tmp = Path(tempfile.mkdtemp(prefix=_sibling_prefix(target), suffix=".tmp", dir=parent))
     except OSError as exc:
         raise _fail(field, path, f"a writable folder ({exc.strerror or exc})") from None
     old = None
@@ -303,7 +350,7 @@ def replace_dir(path: str | os.PathLike[str], field: str = "output") -> Iterator
         yield tmp
         os.chmod(tmp, 0o777 & ~_umask())
         if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=parent))
+            old = Path(tempfile.mkdtemp(prefix=_sibling_prefix(target), suffix=".old", dir=parent))
             os.replace(target, old / target.name)
         try:
             os.replace(tmp, target)

@@ -17,6 +17,7 @@ one progress line on standard error.  ``reproduce(..., sections=[...])`` builds 
 from __future__ import annotations
 
 import datetime
+import json
 import shlex
 import sys
 import time
@@ -251,31 +252,76 @@ def reproduce(
     >>> out = pathlib.Path(tempfile.mkdtemp()) / "report"
     >>> report = reproduce(out, quick=True, sections=["table1"], figure_workers=0)
     >>> report.sections, sorted(p.name for p in out.iterdir())
-    (('table1',), ['index.html', 'results.json'])
+    (('table1',), ['.seislvl-report.json', 'index.html', 'results.json'])
     """
     chosen = tuple(s.name for s in select_sections(sections))
     data_dir = find_data_dir(data)
-    out = _check_report_dir(out_dir)
+    out, keep = _check_report_dir(out_dir)
     with replace_dir(out, "output") as tmp:  # the report appears whole or not at all
         rep = _build(
             Report(tmp, sections=chosen, figure_workers=int(figure_workers)), quick, data_dir
         )
+        written = sorted(p.name for p in tmp.iterdir())
+        (tmp / MANIFEST).write_text(json.dumps({"written": written}, indent=1) + "\n")
+        _carry(out, tmp, keep)
     return replace(rep, out_dir=out)
 
 
-def _check_report_dir(out_dir: str | Path) -> Path:
-    """The report folder: new, empty or a previous report (which is replaced whole)."""
+#: The file, in the report folder, that lists what the report wrote (so that a later run
+#: replaces only those and keeps the user's own files).
+MANIFEST = ".seislvl-report.json"
+
+
+def _check_report_dir(out_dir: str | Path) -> tuple[Path, list[str]]:
+    """The report folder (new, empty or a previous report) and the files in it that the
+    previous report did not write (kept in the new one)."""
     out = check_output_dir(out_dir, "output")
-    if out.is_dir():
-        names = {p.name for p in out.iterdir()}
-        if names and not {"index.html", "results.json"} <= names:
-            raise DataError(
-                "output",
-                str(out_dir),
-                "a new or empty folder, or a previous report (holding index.html and "
-                "results.json), which is replaced as a whole",
-            )
-    return out
+    if not out.is_dir():
+        return out, []
+    names = {p.name for p in out.iterdir()}
+    if not names:
+        return out, []
+    manifest = out / MANIFEST
+    if manifest.is_file():
+        try:
+            ours = set(json.loads(manifest.read_text())["written"]) | {MANIFEST}
+        except (ValueError, KeyError, TypeError, OSError):
+            ours = None
+        if ours is not None:
+            return out, sorted(names - ours)
+    if {"index.html", "results.json"} <= names:  # a report written before the manifest
+        return out, sorted(n for n in names if n not in ("index.html", "results.json")
+                           and not n.endswith(".png"))  # fmt: skip
+    raise DataError(
+        "output",
+        str(out_dir),
+        "a new or empty folder, or a previous report (holding index.html and results.json), "
+        "whose files are replaced",
+    )
+
+
+def _carry(old: Path, new: Path, names: list[str]) -> None:
+    """Copy the user's files of the previous report folder into the new one, and say so."""
+    import shutil
+    import warnings
+
+    kept = []
+    for name in names:
+        src, dst = old / name, new / name
+        if dst.exists():  # the report writes a file of that name now: the report's wins
+            continue
+        if src.is_dir():
+            shutil.copytree(src, dst, symlinks=True)
+        else:
+            shutil.copy2(src, dst, follow_symlinks=False)
+        kept.append(name)
+    if kept:
+        warnings.warn(
+            f"kept {len(kept)} file(s) in {old} that the report did not write: "
+            + ", ".join(kept[:10])
+            + (" ..." if len(kept) > 10 else ""),
+            stacklevel=3,
+        )
 
 
 def run_section_by_name(

@@ -288,6 +288,11 @@ def phase_velocities_from_six_channels(
         For a band outside (0, Nyquist) or without energy, or an angle that is not finite.
     """
     band = (float(band_hz[0]), float(band_hz[1]))
+    if not band[0] >= MIN_INVERSION_FREQ_HZ:  # below it the inversion leaves the bins out
+        raise ConfigError(
+            "band_hz", band, f"low >= {MIN_INVERSION_FREQ_HZ:g} Hz (the six-sensor inversion's "
+            "lower limit: the VBB gravity term makes T singular below it)",
+        )  # fmt: skip
     axis = transverse_axis_from_azimuth(source_azimuth_deg)
     y, fs = outputs_from_stream(stream, layout)
     motion = lvl_motion_from_outputs(y, fs, layout=layout)

@@ -369,6 +369,9 @@ def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray[np.f
     y = np.array([np.asarray(t.data, dtype=float) for t in trs])
     if not np.all(np.isfinite(y)):
         raise DataError("record", "gaps or non-finite samples", "complete, finite traces")
+    for t, row in zip(trs, y, strict=True):  # a dead sensor would be inverted as no motion
+        if np.ptp(row) == 0:
+            raise DataError(t.id, "a constant (dead) channel", "six live channels")
     return y, rate
 
 
