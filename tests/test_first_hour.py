@@ -243,3 +243,18 @@ def test_a_killed_runs_temporary_folders_are_removed_on_the_next_run(tmp_path):
     assert (target / "a.txt").exists() and alive.exists() and other.exists()
     assert not dead.exists() and not (tmp_path / ".out.999999999.ghi.tmp.xml").exists()
     assert remove_stale_siblings(target) == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "field"),
+    [
+        (("modes", "--set", "leg_circle_radius_m=1e308"), "leg_circle_radius_m"),
+        (("modes", "--set", "leg_masses_kg=1e-308"), "leg_masses_kg[0]"),
+        (("sweep", "mass", "--max", "1e308", "--n", "3"), "total_mass_kg"),
+        (("invert", "mc", "--fx", "45", "--fy", "45", "--sigma", "1e-308"), "--sigma"),
+        (("ground", "--radius", "1e-308", "--E", "2e7"), "--radius"),
+    ],
+)
+def test_values_outside_their_physical_range_are_refused_by_name(capsys, argv, field):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == "" and field in err and "internal error" not in err

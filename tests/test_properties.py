@@ -99,7 +99,7 @@ def test_random_invalid_mass_raises_config_error(mass):
     try:
         LVLConfig(total_mass_kg=mass)
     except ConfigError as exc:  # positive but lighter than the legs: both fields named
-        legs = math.isfinite(mass) and mass > 0
+        legs = math.isfinite(mass) and mass >= 1e-3  # below 1 g: out of the physical range
         assert exc.field == ("total_mass_kg/leg_masses_kg" if legs else "total_mass_kg")
     else:
         raise AssertionError("no ConfigError")

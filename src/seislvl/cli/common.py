@@ -134,7 +134,7 @@ POSITIVE = number(0, lo_open=True)
 FREQ = number(0, FREQ_MAX_HZ, what="[Hz]")
 SEED = number(0, 2**63 - 1, integer=True)
 STIFF = number(0, 1e12, lo_open=True)
-RADIUS = number(0, 1, lo_open=True, what="[m]")
+RADIUS = number(1e-4, 1, what="[m]")  # a foot disk: 0.1 mm to 1 m
 DISTANCE = number(0, 1e3, lo_open=True, what="[m]")
 SPEED = number(0, 1e5, lo_open=True, what="[m/s]")
 

@@ -126,8 +126,9 @@ def register(subparsers: Any) -> None:
     )
     mc.add_argument(
         "--sigma-dir",
-        type=number(0, 90, lo_open=True, what="[deg]"),
-        help=f"with --directions: azimuth uncertainty [deg] (default {SIGMA_DIRECTION_DEG:g})",
+        type=number(0.01, 90, what="[deg]"),
+        help=f"with --directions: azimuth uncertainty [deg], 0.01-90 (default "
+        f"{SIGMA_DIRECTION_DEG:g})",
     )
     mc.add_argument(
         "--dask",
@@ -184,9 +185,10 @@ def _shared(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--sigma",
-        type=number(0, FREQ_MAX_HZ, lo_open=True, what="[Hz]"),
+        type=number(1e-4, FREQ_MAX_HZ, what="[Hz]"),
         default=SIGMA_FREQ_HZ,
-        help=f"uncertainty of the frequencies [Hz] (default {SIGMA_FREQ_HZ:g}, Sect. 3.4)",
+        help=f"uncertainty of the frequencies [Hz], at least 1e-4 (default {SIGMA_FREQ_HZ:g}, "
+        "Sect. 3.4)",
     )
     for name, (lo, hi), unit in (("kh", PRIOR_KH_G, "N/m"), ("c", PRIOR_C_G, "N m/rad")):
         p.add_argument(

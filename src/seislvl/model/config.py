@@ -6,12 +6,10 @@ Sect. 4.1 of Fayon et al. (2018) needs, in SI units.  Variants are made with
 strings, as on the command line); TOML files round-trip exactly (:func:`save_config`,
 :func:`load_config`).
 
-The defaults and the leg-length laws come from Table 2 (:mod:`seislvl.model.table2`).  Table 1's
-tilt columns follow from the leg lengths with the leg axes on a circle of radius 0.125 m (the
-ring's 25 cm diameter): 50.2 mm of length difference over 1.5 R = 0.1875 m is 15.0 degrees (see
-:mod:`seislvl.model.geometry`).  Building a configuration lays out its bodies (:func:`lvl_bodies`,
-Eqs. 11-13) once, so a platform whose inertia would not be positive definite is refused at
-construction.
+The defaults and the leg-length laws come from Table 2 (:mod:`seislvl.model.table2`); the leg
+axes stand on a circle of radius 0.125 m (the ring's 25 cm diameter, Table 1's tilts:
+:mod:`seislvl.model.geometry`).  Building a configuration lays out its bodies once
+(:func:`lvl_bodies`, Eqs. 11-13): a platform whose inertia is not positive definite is refused.
 """
 
 from __future__ import annotations
@@ -97,11 +95,17 @@ def _triple(name: str, value: Any) -> tuple[float, float, float]:
     return (out[0], out[1], out[2])
 
 
+#: Physical ranges [kg, m]: wide enough for any seismometer on any stand, narrow enough for
+#: double precision; checked before the numerics, so that the message names the field.
+_RANGES = {"total_mass_kg": (1e-3, 1e4), "leg_circle_radius_m": (1e-3, 10.0)}
+_RANGES["leg_masses_kg"] = (1e-9, 1e3)
+
+
 def _check_positive(name: str, value: float, *, allow_inf: bool = False) -> None:
-    ok = value > 0 and (math.isfinite(value) or (allow_inf and value == math.inf))
-    if not ok:
+    lo, hi = _RANGES.get(name.split("[")[0], (0.0, math.inf))
+    if not (lo <= value <= hi and value > 0) or not (math.isfinite(value) or allow_inf):
         rng = "> 0 (math.inf allowed)" if allow_inf else "> 0 and finite"
-        raise ConfigError(name, value, rng)
+        raise ConfigError(name, value, rng if hi == math.inf else f"{lo:g} to {hi:g}")
 
 
 def _check_stiffness(name: str, value: float) -> None:
@@ -118,9 +122,8 @@ class LVLConfig:
     Per-leg quantities accept one number (the same for all legs) or three (legs 1, 2, 3) and
     are stored as 3-tuples.  Stiffnesses may be ``0`` (no link), up to :data:`STIFFNESS_MAX`
     (1e12 N/m or N m/rad, where the eigen-solver still resolves the low modes), or
-    ``math.inf`` (a rigid link, applied by eliminating degrees of freedom, see
-    :func:`seislvl.model.matrices.constraint_matrix`).  Numbers must be numbers: text and booleans
-    are refused, not converted.
+    ``math.inf`` (a rigid link: :func:`seislvl.model.matrices.constraint_matrix`).  Text and
+    booleans are refused, not converted.
 
     The defaults are the paper's baseline: the LVL flight model with all legs fully retracted
     and the ground parameters fitted in Fig. 13 (Table 1, first row).
@@ -128,7 +131,7 @@ class LVLConfig:
     Parameters
     ----------
     total_mass_kg : float
-        Total mass of the assembly, platform plus legs [kg] (Table 2: 9.082 kg).
+        Total mass of the assembly, platform plus legs [kg] (Table 2: 9.082 kg), 1e-3-1e4 kg.
     total_inertia_kg_m2 : sequence of sequence of float, shape (3, 3)
         Total inertia matrix about the assembly centre of gravity, 3 x 3, symmetric positive
         definite [kg m^2] (Table 2).
@@ -136,12 +139,11 @@ class LVLConfig:
         Leg lengths from the foot tip to the attachment point on the ring (as Table 1 defines
         them) [m], 0.0755-0.1345 m.  Default 75.5 mm for all legs (fully retracted, Table 1 row 1).
     leg_circle_radius_m : float
-        Radius of the circle carrying the three leg axes [m].  0.125 m: the ring's 25 cm diameter
-        (Sect. 2); with it Table 1's tilt columns follow from the leg lengths.
+        Radius of the circle of the leg axes [m], 1e-3-10 m; 0.125 m: the ring's 25 cm diameter.
     cg_height_m : float
-        Height of the assembly centre of gravity above the plane of the leg attachment points
-        (where the platform-leg springs act) [m].  Not given in the paper.  Default 0, argued from
-        the paper's own statements rather than from a frequency: in this model the height
+        Height of the assembly CoG above the plane of the leg attachments (where the
+        platform-leg springs act) [m].  Not in the paper.  Default 0, argued from the paper's
+        statements rather than from a frequency: in this model the height
         couples the platform's horizontal translation to its rocking, and only through that
         coupling does ``kv_g`` reach the horizontal modes.  The paper finds that "if k_v^g
         increases by six orders of magnitude, neither of the horizontal resonance frequencies
@@ -154,12 +156,10 @@ class LVLConfig:
         0 is also the plain reading of its equations.  The dependence of every Table 1 row on
         this field is in the report (``seislvl reproduce``, "Centre-of-gravity height").
     leg_tube_radius_m : float
-        Radius of a leg seen as a solid cylinder, for its own inertia (Eq. 13) [m].  Not given in
-        the paper; default 0.01 m (the foot cone is 10 mm wide, Sect. 2, and the tube is
-        wider).  The legs are light, so the frequencies hardly depend on it.
+        Radius of a leg as a solid cylinder, for its inertia (Eq. 13) [m].  Not in the paper;
+        0.01 m (the foot cone is 10 mm wide, Sect. 2); the light legs make it matter little.
     leg_masses_kg : float or sequence of float or None
-        Leg masses [kg]; ``None`` (default) derives them from the leg lengths with
-        :func:`~seislvl.model.table2.leg_mass_from_length` (Table 2 range).
+        Leg masses [kg], 1e-9-1e3 kg; ``None`` (default): the length law of Table 2.
     kv_p : float or sequence of float
         Platform-leg vertical spring constant [N/m] (Table 2: 3.3e6 N/m).
     kh_p : float or sequence of float or None
