@@ -258,3 +258,83 @@ def test_a_killed_runs_temporary_folders_are_removed_on_the_next_run(tmp_path):
 def test_values_outside_their_physical_range_are_refused_by_name(capsys, argv, field):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == "" and field in err and "internal error" not in err
+
+
+def test_a_sensor_far_away_and_a_huge_toml_integer_are_refused(tmp_path):
+    import dataclasses
+
+    from seislvl.frequency import default_layout
+    from seislvl.model import load_config
+
+    s = default_layout().sensors[0]
+    with pytest.raises(ConfigError, match=r"position_m.*within 10 m"):
+        dataclasses.replace(s, position_m=(1e300, 0.0, 0.0))
+    path = tmp_path / "huge.toml"
+    path.write_text("kh_g = 1" + "0" * 400 + "\n")
+    with pytest.raises(ConfigError, match=r"kh_g: .*within double precision"):
+        load_config(path)
+
+
+def test_an_ill_conditioned_layout_is_refused_by_the_calibration(capsys, tmp_path):
+    from seislvl.frequency import layout_variants, save_layout
+    from seislvl.rotation import calibration_monte_carlo, hp3_wavefield
+
+    bad = layout_variants()["vertical SP by leg 1"]  # cond(T) about 1e17: singular
+    with pytest.raises(ConfigError, match=r"layout: invalid value 'cond\(T\)"):
+        calibration_monte_carlo(get_preset("fig13").config, hp3_wavefield(seed=0), layout=bad)
+    save_layout(bad, tmp_path / "bad.toml")
+    code, _, err = run(capsys, "calibration", "--layout", str(tmp_path / "bad.toml"), "--draws",
+                       "2")  # fmt: skip
+    assert code == 2 and "<= 1e+06" in err and "--force" in err
+
+
+def test_a_helper_process_ends_with_its_parent(tmp_path):
+    """The figure helper watches the process that started it: killed, the helper ends too."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = (
+        "import os, sys, time\n"
+        "from seislvl.report.render import end_with_parent\n"
+        "pid = os.fork()\n"
+        "if pid == 0:\n"
+        "    end_with_parent(os.getppid(), poll_s=0.1)\n"
+        "    time.sleep(30)\n"
+        "    os._exit(1)\n"
+        "print(pid, flush=True)\n"
+        "time.sleep(30)\n"
+    )
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    for _ in range(50):
+        try:
+            os.kill(child, 0)
+        except ProcessLookupError:
+            break
+        try:  # reap it if it became ours
+            os.waitpid(child, os.WNOHANG)
+        except ChildProcessError:
+            pass
+        time.sleep(0.1)
+    else:
+        os.kill(child, signal.SIGKILL)
+        raise AssertionError("the helper outlived its parent")
+
+
+def test_the_export_says_how_the_overall_sensitivity_moved():
+    """ObsPy recomputes the overall sensitivity from the stages: for InSight's EHU RESP that
+    is +0.19 % from the stated value, of which +0.175 % is the RESP's own stages."""
+    from conftest import insight_path
+
+    from seislvl.response import lvl_channel_export, read_channel_response
+
+    cr = read_channel_response(insight_path("sp_resp"), None)
+    text = lvl_channel_export(get_preset("fig13").config, cr, sensor="SP1").format_text()
+    line = text.splitlines()[2]
+    assert "recomputed from the stages: +0.191 % from the stated" in line
+    assert "(the original stages alone: +0.175 %)" in line

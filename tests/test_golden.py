@@ -17,12 +17,14 @@ import numpy as np
 import pytest
 
 from seislvl.frequency import (
+    condition_number,
     default_layout,
     frequency_response,
     inversion_quality,
     layout_variants,
     refined_peak,
     singular_frequencies,
+    transfer_matrix,
 )
 from seislvl.frequency.layout import vbb_inertia_ratio
 from seislvl.ground import (
@@ -203,6 +205,11 @@ GOLDEN = [
     # the platform-frame bias (README, "Platform-frame bias")
     Golden("platform_bias.fig13_10_20_pct", -12, 0.5, "-12 % at 10-20 Hz"),
     Golden("platform_bias.fig13_30_40_pct", -64, 0.5, "-64 % at 30-40 Hz"),
+    # the 6 x 6 matrix with the InSight VBB orientations (README, "Sensors")
+    Golden("layout.inventory_cond_1hz", 44.0, 0.5, "44 at 1 Hz"),
+    Golden("layout.inventory_cond_10hz", 965.0, 0.5, "965 at 10 Hz"),
+    Golden("layout.inventory_cond_100hz", 742.0, 0.5, "742 at 100 Hz"),
+    Golden("layout.default_cond_10hz", 763.0, 0.5, "the default layout: 763 at 10 Hz"),
 ]
 
 
@@ -393,6 +400,16 @@ def _bhu_stage():
     return _bhu_written()[0].stage
 
 
+def _inventory_cond(freq_hz):
+    import obspy
+    from conftest import insight_path
+
+    from seislvl.frequency import layout_from_inventory
+
+    lay = layout_from_inventory(obspy.read_inventory(str(insight_path("vbb_inventory"))))
+    return float(condition_number(transfer_matrix(lay, [freq_hz]))[0])
+
+
 def _platform_bias(band):
     from seislvl.rotation import platform_bias
 
@@ -539,6 +556,12 @@ COMPUTE = {
     "export.fig13_bhu_zeros": lambda: len(_bhu_stage().zeros),
     "platform_bias.fig13_10_20_pct": lambda: 100 * _platform_bias((10.0, 20.0)),
     "platform_bias.fig13_30_40_pct": lambda: 100 * _platform_bias((30.0, 40.0)),
+    "layout.inventory_cond_1hz": lambda: _inventory_cond(1.0),
+    "layout.inventory_cond_10hz": lambda: _inventory_cond(10.0),
+    "layout.inventory_cond_100hz": lambda: _inventory_cond(100.0),
+    "layout.default_cond_10hz": lambda: float(
+        condition_number(transfer_matrix(default_layout(), [10.0]))[0]
+    ),
 }
 
 

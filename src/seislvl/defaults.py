@@ -18,6 +18,7 @@ __all__ = [
     "LAB_RECORD_MAX_SAMPLES",
     "LEG_LENGTH_MAX_M",
     "LEG_LENGTH_MIN_M",
+    "MAX_LAYOUT_CONDITION",
     "MC_DRAWS",
     "PHASE_BANDS_HZ",
     "PHASE_BAND_HZ",
@@ -140,6 +141,12 @@ REPORT_SECTIONS = (
     "decimation", "ground", "inversion", "resonance", "phase-velocity", "calibration",
     "layout-sensitivity",
 )  # fmt: skip
+
+
+#: Largest condition number of a layout's 6 x 6 matrix (Eq. 22) at 15 Hz that the calibration
+#: Monte Carlo runs without ``force`` (the default layout: 673): an error of the outputs is
+#: amplified up to that factor in the recovered motion.
+MAX_LAYOUT_CONDITION = 1e6
 
 
 def format_band(band_hz: tuple[float, float]) -> str:

@@ -18,7 +18,7 @@ from seislvl.cli.common import (
     number,
 )
 from seislvl.cli.emit import CommandOutput
-from seislvl.defaults import CALIBRATION_DRAWS
+from seislvl.defaults import CALIBRATION_DRAWS, MAX_LAYOUT_CONDITION
 
 __all__ = ["MAX_CALIBRATION_DRAWS", "register", "run"]
 
@@ -55,6 +55,12 @@ def register(subparsers: Any) -> None:
     add_config_args(p)
     add_layout_arg(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help=f"run a layout whose cond(T) at 15 Hz exceeds {MAX_LAYOUT_CONDITION:g} (default: "
+        "refused)",
+    )
     add_json_arg(p, "the summary")
     add_plot_arg(p, "the phase-velocity histograms (Fig. 26)")
 
@@ -70,7 +76,7 @@ def run(args: argparse.Namespace) -> CommandOutput:
     rec = hp3_wavefield(distance_m=args.distance, seed=args.seed)
     res = calibration_monte_carlo(
         config_from_args(args), rec, layout=layout, draws=args.draws, seed=args.seed,
-        progress=False if args.quiet else None,
+        progress=False if args.quiet else None, force=args.force,
     )  # fmt: skip
     return CommandOutput.of(
         res,

@@ -115,8 +115,10 @@ class Sensor:
     def __post_init__(self) -> None:
         pos = np.asarray(self.position_m, dtype=float)
         ax = np.asarray(self.axis, dtype=float)
-        if pos.shape != (3,) or not np.all(np.isfinite(pos)):
-            raise ConfigError(f"{self.name}.position_m", self.position_m, "three finite numbers")
+        if pos.shape != (3,) or not (np.all(np.isfinite(pos)) and np.abs(pos).max() <= 10.0):
+            raise ConfigError(  # 10 m: any seismometer on any stand, as POINT_MAX_M
+                f"{self.name}.position_m", self.position_m, "three finite numbers within 10 m"
+            )
         norm = float(np.linalg.norm(ax)) if ax.shape == (3,) else 0.0
         if not (norm > 0 and math.isfinite(norm)):
             raise ConfigError(f"{self.name}.axis", self.axis, "a finite non-zero 3-vector")

@@ -57,12 +57,10 @@ __all__ = [
 #: Largest finite stiffness accepted [N/m for kv/kh, N m/rad for kr_p and c_g]; stiffer links
 #: are ``math.inf`` (rigid, eliminated exactly).  Up to 1e12 the eigenfrequencies are within
 #: 0.1 % of the rigid limit; above about 1e13 the stiffness matrix spans more than the ~16
-#: digits of double precision against the masses, and the solver loses the low modes (a
-#: c_g of 1e14 N m/rad gave 0 Hz horizontal modes, 1e308 overflowed).
+#: digits of double precision against the masses, and the low modes are lost.
 STIFFNESS_MAX = 1e12
-#: Smallest quality factor accepted: below 1 the ground's loss term (1/Q) exceeds its elastic
-#: force, outside the small-damping reading of Sect. 4.1 (1e-308 overflowed the transfer
-#: function).
+#: Smallest quality factor: below 1 the ground's loss (1/Q) exceeds its elastic force, outside
+#: the small-damping reading of Sect. 4.1.
 Q_MIN = 1.0
 
 _PER_FOOT = ("kv_g", "kh_g", "c_g")
@@ -78,6 +76,8 @@ def _is_number(item: Any) -> bool:
 def _as_float(name: str, item: Any, whole: Any, allowed: str = "a number") -> float:
     if not _is_number(item):
         raise ConfigError(name, whole, f"{allowed} (not text or true/false)")
+    if isinstance(item, numbers.Integral) and abs(item) > 2**1023:  # TOML allows huge ones
+        raise ConfigError(name, whole, f"{allowed} within double precision")
     return float(item)
 
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing
+import os
+import threading
 import time
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -23,6 +25,7 @@ __all__ = [
     "DPI",
     "FigureRenderer",
     "draw_figure",
+    "end_with_parent",
     "json_default",
     "render_html",
     "start_method",
@@ -62,6 +65,19 @@ def start_method() -> str:
     return "fork" if sys.platform.startswith("linux") else "spawn"
 
 
+def end_with_parent(parent_pid: int, *, poll_s: float = 1.0) -> None:
+    """In a helper process: end it when the process that started it is gone (a killed
+    ``reproduce`` would otherwise leave its helper drawing), checked every ``poll_s``."""
+
+    def watch() -> None:
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent_pid:  # re-parented: the parent has ended
+                os._exit(0)
+
+    threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
+
+
 class FigureRenderer:
     """Draws the sections' figures into a folder.
 
@@ -89,7 +105,10 @@ class FigureRenderer:
         if self._pool is None and self.workers > 0 and not self._failed:
             try:
                 self._pool = ProcessPoolExecutor(
-                    max_workers=self.workers, mp_context=multiprocessing.get_context(start_method())
+                    max_workers=self.workers,
+                    mp_context=multiprocessing.get_context(start_method()),
+                    initializer=end_with_parent,
+                    initargs=(os.getpid(),),
                 )
             except (OSError, ValueError):  # no processes here: draw in this one
                 self._failed = True

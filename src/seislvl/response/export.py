@@ -35,7 +35,7 @@ from seislvl.response.poles_zeros import (
     zpk_response,
 )
 from seislvl.response.rational import rational_limit
-from seislvl.response.stage import append_lvl_stage, lvl_response_stage
+from seislvl.response.stage import append_lvl_stage, lvl_response_stage, sensitivity_note
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -59,10 +59,8 @@ class LVLExport:
 
     Attributes
     ----------
-    seed_id
-        ``NET.STA.LOC.CHA``.
-    sensor
-        Sensor of ``layout`` the stage models.
+    seed_id, sensor
+        ``NET.STA.LOC.CHA``, and the sensor of ``layout`` the stage models.
     layout
         The layout used (with the channel's orientation from the inventory by default).
     orientation
@@ -115,13 +113,14 @@ class LVLExport:
         }
 
     def format_text(self) -> str:
-        """The stage and where the sensor's axis came from, in two lines."""
+        """The stage, where the sensor's axis came from and the overall sensitivity."""
         st = self.stage
+        note = sensitivity_note(self.original_response, self.inventory, self.seed_id)
         return (
             f"{self.seed_id} with an LVL stage ({self.sensor}, {len(st.poles)} poles, "
             f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
             f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; "
-            f"{self.poles_zeros.q_text})\norientation: {self.orientation}"
+            f"{self.poles_zeros.q_text})\norientation: {self.orientation}\n{note}"
         )
 
     def __str__(self) -> str:

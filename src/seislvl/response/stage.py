@@ -13,7 +13,7 @@ from typing import Any
 from seislvl.errors import ConfigError
 from seislvl.response.poles_zeros import LVLPolesZeros, zpk_response
 
-__all__ = ["append_lvl_stage", "lvl_response_stage"]
+__all__ = ["append_lvl_stage", "lvl_response_stage", "sensitivity_note"]
 
 
 def lvl_response_stage(
@@ -123,3 +123,40 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
         f = resp.instrument_sensitivity.frequency if resp.instrument_sensitivity else 1.0
         resp.recalculate_overall_sensitivity(f)
     return inv
+
+
+def sensitivity_note(original: Any, inventory: Any, seed_id: str) -> str:
+    """How the overall sensitivity written with the LVL stage compares with the channel's
+    stated one: ObsPy recomputes it from the stages, which can differ from the stated value
+    when the original stages do not multiply to it (InSight's EHU RESP: +0.175 %).
+
+    Parameters
+    ----------
+    original : obspy.core.inventory.response.Response
+        The channel's response as read.
+    inventory : obspy.Inventory
+        The inventory with the LVL stage (:func:`append_lvl_stage`).
+    seed_id : str
+        ``NET.STA.LOC.CHA`` of the channel.
+
+    Returns
+    -------
+    str
+        One line: the written and the stated sensitivity and their relative difference,
+        with that of the original stages alone.
+    """
+    stated = original.instrument_sensitivity
+    net, sta, loc, cha = seed_id.split(".")
+    ch = inventory.select(network=net, station=sta, location=loc, channel=cha)[0][0][0]
+    written = ch.response.instrument_sensitivity
+    if stated is None or written is None or not stated.value:
+        return "overall sensitivity: not stated in the original"
+    own = copy.deepcopy(original)
+    own.recalculate_overall_sensitivity(stated.frequency)
+    moved = round(100 * (written.value / stated.value - 1), 3) + 0.0  # no "-0.000"
+    alone = round(100 * (own.instrument_sensitivity.value / stated.value - 1), 3) + 0.0
+    return (
+        f"overall sensitivity {written.value:.6g} at {written.frequency:g} Hz, recomputed from "
+        f"the stages: {moved:+.3f} % from the stated {stated.value:.6g} (the original stages "
+        f"alone: {alone:+.3f} %)"
+    )

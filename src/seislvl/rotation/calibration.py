@@ -21,13 +21,14 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from seislvl.canvas import Plot, returns_plot
-from seislvl.defaults import CALIBRATION_BANDS_HZ, CALIBRATION_DRAWS
+from seislvl.defaults import CALIBRATION_BANDS_HZ, CALIBRATION_DRAWS, MAX_LAYOUT_CONDITION
 from seislvl.dsp import fft_apply, integrate, rfft_grid
 from seislvl.errors import ConfigError
 from seislvl.frames import rotation_about_vertical
 from seislvl.frequency import (
     Sensor,
     SensorLayout,
+    condition_number,
     default_layout,
     frequency_response,
     transfer_matrix,
@@ -43,6 +44,7 @@ from seislvl.rotation.six_sensors import MIN_INVERSION_FREQ_HZ, decimate_records
 __all__ = [
     "CALIBRATION_ERRORS",
     "KEPT_TRACES",
+    "MAX_LAYOUT_CONDITION",
     "CalibrationResult",
     "calibration_monte_carlo",
     "perturb_layout",
@@ -293,6 +295,7 @@ def calibration_monte_carlo(
     one_at_a_time_draws: int = 40,
     min_freq_hz: float = MIN_INVERSION_FREQ_HZ,
     progress: bool | None = None,
+    force: bool = False,
 ) -> CalibrationResult:
     """Monte Carlo of Table 3's calibration errors on the recovery of LVL motion.
 
@@ -325,6 +328,9 @@ def calibration_monte_carlo(
         Lowest frequency inverted [Hz] (:data:`MIN_INVERSION_FREQ_HZ`).
     progress : bool or None, optional
         Progress bar of the draws (:func:`seislvl.progress.progress_bar`).
+    force : bool, default False
+        Run a layout whose 6 x 6 matrix has a condition number above
+        :data:`MAX_LAYOUT_CONDITION` at 15 Hz (refused otherwise: its errors are meaningless).
 
     Returns
     -------
@@ -340,6 +346,12 @@ def calibration_monte_carlo(
     """
     check_feet(config, record.feet_xy)
     layout = default_layout() if layout is None else layout
+    cond = float(condition_number(transfer_matrix(layout, [15.0]))[0])
+    if not (cond <= MAX_LAYOUT_CONDITION or force):
+        raise ConfigError(
+            "layout", f"cond(T) {cond:.3g} at 15 Hz", f"<= {MAX_LAYOUT_CONDITION:g} (the "
+            "inversion would amplify the sensor errors that much; force=True / --force runs it)",
+        )  # fmt: skip
     errors = dict(CALIBRATION_ERRORS if errors is None else errors)
     if not (isinstance(draws, int | np.integer) and draws >= 1):
         raise ConfigError("draws", draws, "an integer >= 1")

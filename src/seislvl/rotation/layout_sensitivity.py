@@ -54,8 +54,9 @@ def layout_sensitivity(
             rows.append(row)
             continue
         res = calibration_monte_carlo(
-            config, record, layout=layout, draws=draws, seed=seed, one_at_a_time_draws=1
-        )
+            config, record, layout=layout, draws=draws, seed=seed, one_at_a_time_draws=1,
+            force=True,  # the variant's condition number is reported beside its errors
+        )  # fmt: skip
         summ = res.summary()
         row["lever_arm_mm"] = (rotation_lever_arms(layout) * 1e3).tolist()
         row["rotation_error"] = {b: v[1] for b, v in summ["rms_ratio_median"].items()}
