@@ -202,6 +202,14 @@ GOLDEN = [
     Golden("export.fig13_bhu_gain_error", 0.0088, 0.00005, "max_gain_error  # 0.0088"),
     Golden("export.fig13_bhu_poles", 8, 0, "8 poles, 7 zeros"),
     Golden("export.fig13_bhu_zeros", 7, 0, "8 poles, 7 zeros"),
+    Golden("export.fig13_bhu_full_poles", 16, 0, "16 poles / 15 zeros become 8 / 7"),
+    Golden("export.fig13_bhv_poles", 12, 0, "BHV and BHW: 12 / 11"),
+    Golden("export.fig13_bhu_phase_deg", 1.28, 0.005, "BHU 0.88 % / 1.28 deg"),
+    Golden("export.fig13_bhv_gain_pct", 0.84, 0.005, "BHV 0.84 % / 1.27 deg"),
+    Golden("export.fig13_bhw_gain_pct", 0.83, 0.005, "BHW 0.83 % / 1.29 deg"),
+    Golden("export.fig13_sp1_gain_pct", 0.06, 0.005, "EHU as SP1 (vertical) 0.06 % / 0.39 deg"),
+    Golden("export.fig13_sp2_gain_pct", 0.83, 0.005, "(SP2) 0.83 % / 0.99 deg"),
+    Golden("export.fig13_q5_gain_pct", 6.3, 0.05, "A low Q (`--set q=5`) is refused: 6.3 %"),
     # the platform-frame bias (README, "Platform-frame bias")
     Golden("platform_bias.fig13_10_20_pct", -12, 0.5, "-12 % at 10-20 Hz"),
     Golden("platform_bias.fig13_30_40_pct", -64, 0.5, "-64 % at 30-40 Hz"),
@@ -392,6 +400,40 @@ def _bhu_written():
     return export, check
 
 
+@functools.cache
+def _export_check(channel, sensor=None, q=None):
+    """fig13's stage on a channel (EHU: the SP RESP file) and its largest gain error, from
+    the verification of the written file, or of the refusal's numbers (nothing written)."""
+    import tempfile
+    from pathlib import Path
+
+    from conftest import insight_path
+
+    from seislvl.errors import SolverError
+    from seislvl.response import (
+        lvl_channel_export,
+        read_channel_response,
+        verify_lvl_response,
+        write_lvl_inventory,
+    )
+
+    if channel == "EHU":
+        cr = read_channel_response(insight_path("sp_resp"), None)
+    else:
+        cr = read_channel_response(insight_path("vbb_inventory"), f"XB.ELYSE.03.{channel}")
+    config = get_preset("fig13").config
+    if q is not None:
+        config = dataclasses.replace(config, q=q)
+    export = lvl_channel_export(config, cr, sensor=sensor)
+    try:
+        check = write_lvl_inventory(export, Path(tempfile.mkdtemp()) / "x.xml")
+    except SolverError:  # refused: the same numbers, evaluated on the stage in memory
+        check = verify_lvl_response(
+            export, export.inventory.select(channel=cr.seed_id[-3:])[0][0][0].response
+        )
+    return export, check.worst()["max_gain_error"]
+
+
 def _bhu_export():
     return _bhu_written()[1]
 
@@ -554,6 +596,14 @@ COMPUTE = {
     "export.fig13_bhu_gain_error": lambda: _bhu_export().errors("obspy_response")["max_gain_error"],
     "export.fig13_bhu_poles": lambda: len(_bhu_stage().poles),
     "export.fig13_bhu_zeros": lambda: len(_bhu_stage().zeros),
+    "export.fig13_bhu_full_poles": lambda: _bhu_written()[0].full_size[0],
+    "export.fig13_bhv_poles": lambda: len(_export_check("BHV")[0].stage.poles),
+    "export.fig13_bhu_phase_deg": lambda: _bhu_export().worst()["max_phase_error_deg"],
+    "export.fig13_bhv_gain_pct": lambda: 100 * _export_check("BHV")[1],
+    "export.fig13_bhw_gain_pct": lambda: 100 * _export_check("BHW")[1],
+    "export.fig13_sp1_gain_pct": lambda: 100 * _export_check("EHU", "SP1")[1],
+    "export.fig13_sp2_gain_pct": lambda: 100 * _export_check("EHU", "SP2")[1],
+    "export.fig13_q5_gain_pct": lambda: 100 * _export_check("BHU", q=5.0)[1],
     "platform_bias.fig13_10_20_pct": lambda: 100 * _platform_bias((10.0, 20.0)),
     "platform_bias.fig13_30_40_pct": lambda: 100 * _platform_bias((30.0, 40.0)),
     "layout.inventory_cond_1hz": lambda: _inventory_cond(1.0),

@@ -204,3 +204,7 @@ def test_a_dead_channel_and_a_band_below_the_inversion_are_refused(records, tmp_
         phase_velocities_from_six_channels(config, dead, layout=default_layout())
     with pytest.raises(ConfigError, match=r"low >= 1 Hz"):
         phase_velocities_from_six_channels(config, st, layout=default_layout(), band_hz=(0.5, 0.9))
+    from seislvl.rotation import hp3_wavefield, phase_velocities_from_hp3
+
+    with pytest.raises(ConfigError, match=r"1 <= low < high"):  # the HP3 path inverts too
+        phase_velocities_from_hp3(config, hp3_wavefield(seed=1), band_hz=(0.5, 0.9))

@@ -80,8 +80,8 @@ def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[Non
 
     where = dispatcher.stats.cache_path
     print(
-        f"seislvl: compiling {what} (once: it is cached in {where}); this takes about a "
-        "minute on two cores",
+        f"seislvl: compiling {what} (once: it is cached in {where}); the time it takes is "
+        "printed when it ends",
         file=sys.stderr,
         flush=True,
     )

@@ -12,8 +12,8 @@ gravity-tilt term of Eq. 31, which grows as 1/f^2, is left out (the paper neglec
 7 Hz; for rigid ground motion it stays below 1e-4 of the output).
 
 :func:`minimal_poles_zeros` reduces the realisation for a band: pole-zero pairs that nearly
-cancel (modes the channel barely sees) are removed, and the numerically infinite zeros of the
-singular pencil (beyond 1e7 rad/s, some in the right half-plane) are absorbed into the gain.
+cancel (modes the channel barely sees) are removed, and the poles and zeros far beyond the
+band (the legs' modes) are absorbed into the gain.
 Evaluation is SciPy's ``freqs_zpk``.
 """
 
@@ -316,8 +316,8 @@ def minimal_poles_zeros(
       these are modes the channel barely excites or sees;
     * a pole or zero beyond ``far_factor`` times the band's upper angular frequency is
       replaced by its value at ``s = 0`` (``s - x -> -x``, absorbed into the gain), changing
-      the band by about ``1 / far_factor`` at most.  This removes the numerically infinite
-      zeros of the Rosenbrock pencil (near 1e8 rad/s, some in the right half-plane).
+      the band by about ``1 / far_factor`` at most.  This removes the legs' modes and any
+      numerically infinite zeros of the Rosenbrock pencil (some in the right half-plane).
 
     Parameters
     ----------

@@ -26,9 +26,9 @@ def lvl_response_stage(
     ``stage_gain * A0 * prod(s - z) / prod(s - p)`` equals ``H(s)`` as SciPy's ``freqs_zpk``
     (``k = A0 * stage_gain``) and ObsPy (which evaluates ``|A0|``) both compute it.  The
     normalisation frequency belongs in the flat band, below the resonances (Sect. 3).  Give
-    it a realisation from :func:`minimal_poles_zeros`: the unreduced one has right-half-plane
-    zeros near 1e8 rad/s that turn the shape's sign at the normalisation frequency, and the
-    stage gain then comes out as -1 for a channel of gain +1.
+    it a realisation from :func:`minimal_poles_zeros`: far right-half-plane zeros of an
+    unreduced one can turn the shape's sign at the normalisation frequency, and the stage
+    gain then comes out as -1 for a channel of gain +1.
 
     Parameters
     ----------

@@ -230,10 +230,11 @@ def phase_velocities_from_hp3(
     """
     band = (float(band_hz[0]), float(band_hz[1]))
     nyquist = min(record.fs_hz, 100.0) / 2  # the six sensors are read at 100 sps
-    if not 0 < band[0] < band[1] < nyquist:
+    if not MIN_INVERSION_FREQ_HZ <= band[0] < band[1] < nyquist:
         raise ConfigError(
-            "band_hz", band, f"0 < low < high < {nyquist:g} Hz (the six sensors at 100 sps)"
-        )
+            "band_hz", band, f"{MIN_INVERSION_FREQ_HZ:g} <= low < high < {nyquist:g} Hz (the "
+            "six-sensor inversion's lower limit; the six sensors at 100 sps)",
+        )  # fmt: skip
     feet = rotation_from_feet(record, geometric_correction=geometric_correction)
     fit_feet = fit_phase_velocity(
         feet.transverse_rate, feet.vertical_acceleration, record.fs_hz, band_hz=band
