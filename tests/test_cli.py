@@ -344,3 +344,20 @@ def test_bare_command_prints_the_usage(capsys):
     cap = capsys.readouterr()
     assert code == 2 and len(cap.err.splitlines()) == 1 and "a command is required" in cap.err
     assert "usage: seislvl" in cap.out and "reproduce" in cap.out and "resonance" in cap.out
+
+
+def test_response_fit_option(capsys, tmp_path, vbb_inventory_path):
+    """fig14 on BHV: the default refits the zeros (the state space is 5.2 % off) and writes
+    the file; --fit state-space refuses it and names --fit refit as the remedy."""
+    import json
+
+    base = ["response", "--inventory", str(vbb_inventory_path), "--channel", "XB.ELYSE.03.BHV"]
+    base += ["--preset", "fig14"]
+    code, out, _ = run(capsys, *base, "--json", "-o", str(tmp_path / "a.xml"))
+    data = json.loads(out)
+    assert code == 0 and data["refit"] == "used" and data["verification"]["ok"]
+    assert data["fit"].startswith("zeros and gain fitted") and (tmp_path / "a.xml").exists()
+    code, _, err = run(capsys, *base, "--fit", "state-space", "-o", str(tmp_path / "b.xml"))
+    assert code == 2 and "--fit refit" in err and not (tmp_path / "b.xml").exists()
+    code, _, err = run(capsys, *base, "--fit", "vector", "-o", str(tmp_path / "c.xml"))
+    assert code == 2 and "--fit" in err

@@ -210,6 +210,12 @@ GOLDEN = [
     Golden("export.fig13_sp1_gain_pct", 0.06, 0.005, "EHU as SP1 (vertical) 0.06 % / 0.39 deg"),
     Golden("export.fig13_sp2_gain_pct", 0.83, 0.005, "(SP2) 0.83 % / 0.99 deg"),
     Golden("export.fig13_q5_gain_pct", 6.3, 0.05, "A low Q (`--set q=5`) is refused: 6.3 %"),
+    Golden("export.fig14_bhv_state_space_pct", 5.2, 0.05, "fig14 on BHV (5.2 % at 34.5 Hz)"),
+    Golden("export.table1_5_bhw_state_space_pct", 2.1, 0.05, "BHW (2.1 % at 40.6 Hz)"),
+    Golden("export.fig14_bhv_refit_pct", 0.75, 0.005, "fig14 on BHV 0.75 % / 0.84 deg"),
+    Golden("export.fig14_bhv_refit_deg", 0.84, 0.005, "fig14 on BHV 0.75 % / 0.84 deg"),
+    Golden("export.table1_5_bhw_refit_pct", 1.14, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
+    Golden("export.table1_5_bhw_refit_deg", 1.42, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
     # the platform-frame bias (README, "Platform-frame bias")
     Golden("platform_bias.fig13_10_20_pct", -12, 0.5, "-12 % at 10-20 Hz"),
     Golden("platform_bias.fig13_30_40_pct", -64, 0.5, "-64 % at 30-40 Hz"),
@@ -401,9 +407,10 @@ def _bhu_written():
 
 
 @functools.cache
-def _export_check(channel, sensor=None, q=None):
-    """fig13's stage on a channel (EHU: the SP RESP file) and its largest gain error, from
-    the verification of the written file, or of the refusal's numbers (nothing written)."""
+def _export_check(channel, sensor=None, q=None, preset="fig13", fit="auto"):
+    """A preset's stage on a channel (EHU: the SP RESP file), its largest gain error and its
+    largest phase error [deg], from the verification of the written file, or of the refusal's
+    numbers (nothing written)."""
     import tempfile
     from pathlib import Path
 
@@ -421,17 +428,18 @@ def _export_check(channel, sensor=None, q=None):
         cr = read_channel_response(insight_path("sp_resp"), None)
     else:
         cr = read_channel_response(insight_path("vbb_inventory"), f"XB.ELYSE.03.{channel}")
-    config = get_preset("fig13").config
+    config = get_preset(preset).config
     if q is not None:
         config = dataclasses.replace(config, q=q)
-    export = lvl_channel_export(config, cr, sensor=sensor)
+    export = lvl_channel_export(config, cr, sensor=sensor, fit=fit)
     try:
         check = write_lvl_inventory(export, Path(tempfile.mkdtemp()) / "x.xml")
     except SolverError:  # refused: the same numbers, evaluated on the stage in memory
         check = verify_lvl_response(
             export, export.inventory.select(channel=cr.seed_id[-3:])[0][0][0].response
         )
-    return export, check.worst()["max_gain_error"]
+    worst = check.worst()
+    return export, worst["max_gain_error"], worst["max_phase_error_deg"]
 
 
 def _bhu_export():
@@ -604,6 +612,16 @@ COMPUTE = {
     "export.fig13_sp1_gain_pct": lambda: 100 * _export_check("EHU", "SP1")[1],
     "export.fig13_sp2_gain_pct": lambda: 100 * _export_check("EHU", "SP2")[1],
     "export.fig13_q5_gain_pct": lambda: 100 * _export_check("BHU", q=5.0)[1],
+    "export.fig14_bhv_state_space_pct": lambda: (
+        100 * _export_check("BHV", preset="fig14", fit="state space")[1]
+    ),
+    "export.table1_5_bhw_state_space_pct": lambda: (
+        100 * _export_check("BHW", preset="table1-5", fit="state space")[1]
+    ),
+    "export.fig14_bhv_refit_pct": lambda: 100 * _export_check("BHV", preset="fig14")[1],
+    "export.fig14_bhv_refit_deg": lambda: _export_check("BHV", preset="fig14")[2],
+    "export.table1_5_bhw_refit_pct": lambda: 100 * _export_check("BHW", preset="table1-5")[1],
+    "export.table1_5_bhw_refit_deg": lambda: _export_check("BHW", preset="table1-5")[2],
     "platform_bias.fig13_10_20_pct": lambda: 100 * _platform_bias((10.0, 20.0)),
     "platform_bias.fig13_30_40_pct": lambda: 100 * _platform_bias((30.0, 40.0)),
     "layout.inventory_cond_1hz": lambda: _inventory_cond(1.0),

@@ -83,6 +83,14 @@ def register(subparsers: Any) -> None:
         default=2.0,
         help="largest phase error [deg] (default 2)",
     )
+    p.add_argument(
+        "--fit",
+        choices=("auto", "state-space", "refit"),
+        default="auto",
+        help="the stage's zeros and gain: the viscous stand-in's state space, or refitted to "
+        "the hysteretic model with its poles kept; auto (default) refits only where the state "
+        "space is outside --gain-tol/--phase-tol (overlapping modes: fig14, table1-5)",
+    )
     add_json_arg(p, "the stage and its verification")
     p.add_argument(
         "-o", "--output", required=True, metavar="OUT.xml", help="StationXML to write, required"
@@ -107,6 +115,9 @@ def run(args: argparse.Namespace) -> CommandOutput:
             sensor=args.sensor,
             use_orientation=not args.ignore_orientation,
             x_azimuth_deg=0.0 if args.x_azimuth is None else args.x_azimuth,
+            fit=args.fit.replace("-", " "),
+            gain_tol=args.gain_tol / 100,
+            phase_tol_deg=args.phase_tol,
         )
     with renamed_fields({"gain_tol": "--gain-tol", "phase_tol_deg": "--phase-tol"}):
         check = write_lvl_inventory(

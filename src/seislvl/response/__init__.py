@@ -18,11 +18,8 @@ from seislvl.response.decimation import (
     fir_stages,
 )
 from seislvl.response.export import (
-    VERIFIED_BY,
     LVLExport,
-    ResponseCheck,
     lvl_channel_export,
-    verify_lvl_response,
     write_lvl_inventory,
 )
 from seislvl.response.fdsn import (
@@ -43,6 +40,11 @@ from seislvl.response.removal import (
 from seislvl.response.stage import (
     append_lvl_stage,
     lvl_response_stage,
+)
+from seislvl.response.verify import (
+    VERIFIED_BY,
+    ResponseCheck,
+    verify_lvl_response,
 )
 
 __all__ = [

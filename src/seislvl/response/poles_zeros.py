@@ -48,6 +48,7 @@ __all__ = [
     "lvl_poles_zeros",
     "lvl_state_space",
     "minimal_poles_zeros",
+    "transmission_zeros",
     "zpk_response",
 ]
 
@@ -95,6 +96,10 @@ class LVLPolesZeros:
     damping
         The viscous stand-in for Q (:func:`lvl_state_space`): ``"modal"``, matched at each
         mode's own frequency, or ``"reference"``.
+    fit
+        Where the zeros and gain come from: ``"state space"`` (the stand-in's own), or, from
+        :func:`~seislvl.response.refit.refit_zeros`, a least-squares fit to the hysteretic
+        model over a band, in words.
     """
 
     zeros: NDArray[np.complex128]
@@ -102,13 +107,16 @@ class LVLPolesZeros:
     gain: float
     reference_hz: float
     damping: str = "modal"
+    fit: str = "state space"
 
     @property
     def q_text(self) -> str:
         """How the hysteretic Q is represented, in words."""
         if self.damping == "modal":
-            return "viscous equivalent of Q at each mode's frequency"
-        return f"viscous equivalent of Q at {self.reference_hz:.2f} Hz"
+            text = "viscous equivalent of Q at each mode's frequency"
+        else:
+            text = f"viscous equivalent of Q at {self.reference_hz:.2f} Hz"
+        return text if self.fit == "state space" else f"{text}; {self.fit}"
 
     def evaluate(self, freq_hz: ArrayLike) -> NDArray[np.complex128]:
         """``H(2 pi i f)``, (n_freq,) (:func:`zpk_response`)."""
@@ -127,6 +135,7 @@ class LVLPolesZeros:
             "gain": self.gain,
             "reference_hz": self.reference_hz,
             "damping": self.damping,
+            "fit": self.fit,
         }
 
     def format_text(self) -> str:
@@ -238,6 +247,40 @@ def lvl_state_space(
     return a, b, cc
 
 
+def transmission_zeros(
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    c: NDArray[np.float64],
+    d: float = 0.0,
+    *,
+    limit: float,
+) -> NDArray[np.complex128]:
+    """The transmission zeros of ``x' = A x + b u``, ``y = c x + d u``: the finite generalised
+    eigenvalues of the Rosenbrock pencil ``[[A, b], [c, d]] - s [[I, 0], [0, 0]]``.
+
+    Parameters
+    ----------
+    a, b, c, d
+        ``(n, n)``, ``(n,)``, ``(n,)`` and the direct term.
+    limit
+        Eigenvalues beyond this modulus [rad/s] are numerically infinite (the singular
+        pencil's) and are dropped.
+
+    Returns
+    -------
+    ndarray of complex
+        The zeros [rad/s].
+    """
+    n = a.shape[0]
+    pencil_a = np.block([[a, b[:, None]], [c[None, :], np.full((1, 1), d)]])
+    pencil_b = np.zeros((n + 1, n + 1))
+    pencil_b[:n, :n] = np.eye(n)
+    alpha, beta = scipy.linalg.eig(pencil_a, pencil_b, right=False, homogeneous_eigvals=True)
+    finite = np.abs(beta) > 1e-12 * np.abs(alpha)
+    zeros = alpha[finite] / beta[finite]
+    return zeros[np.abs(zeros) < limit]
+
+
 def lvl_poles_zeros(
     config: LVLConfig,
     *,
@@ -276,14 +319,7 @@ def lvl_poles_zeros(
     a, b, cc = lvl_state_space(config, row, axis, w_ref, damping=damping)
     poles = np.linalg.eigvals(a)
     n = a.shape[0]
-    pencil_a = np.block([[a, b[:, None]], [cc[None, :], np.zeros((1, 1))]])
-    pencil_b = np.zeros((n + 1, n + 1))
-    pencil_b[:n, :n] = np.eye(n)
-    alpha, beta = scipy.linalg.eig(pencil_a, pencil_b, right=False, homogeneous_eigvals=True)
-    finite = np.abs(beta) > 1e-12 * np.abs(alpha)
-    zeros = alpha[finite] / beta[finite]
-    # eigenvalues of the singular pencil far beyond every pole are numerically infinite
-    zeros = zeros[np.abs(zeros) < 1e3 * np.abs(poles).max()]
+    zeros = transmission_zeros(a, b, cc, limit=1e3 * np.abs(poles).max())
     # cancel pole-zero pairs (modes this channel neither excites nor sees)
     poles_left, zeros_left = list(poles), []
     for z in zeros:
@@ -370,5 +406,5 @@ def minimal_poles_zeros(
         )
     return LVLPolesZeros(
         np.array(zeros, dtype=complex), np.array(poles, dtype=complex), gain.real,
-        pz.reference_hz, pz.damping,
+        pz.reference_hz, pz.damping, pz.fit,
     )  # fmt: skip
