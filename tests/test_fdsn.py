@@ -38,5 +38,5 @@ def test_fetch_inventory_asks_the_data_centre(monkeypatch):
             raise ConnectionError("no route to host")
 
     monkeypatch.setattr(obspy.clients.fdsn, "Client", Unreachable)
-    with pytest.raises(DataError, match="FDSN request"):
+    with pytest.raises(DataError, match=r"^network: .*no route to host"):
         fetch_inventory()

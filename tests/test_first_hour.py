@@ -338,3 +338,29 @@ def test_the_export_says_how_the_overall_sensitivity_moved():
     line = text.splitlines()[2]
     assert "recomputed from the stages: +0.191 % from the stated" in line
     assert "(the original stages alone: +0.175 %)" in line
+
+
+def test_a_connection_lost_during_the_request_blames_the_network(monkeypatch):
+    """The client is made (services discovered), then the request itself times out: the
+    message names the network; a request the data centre answers with no data names the
+    request."""
+    import obspy.clients.fdsn
+    from obspy.clients.fdsn.header import FDSNNoDataException
+
+    from seislvl.response import fetch_inventory, fetch_waveforms
+
+    class Client:
+        def __init__(self, base_url, timeout):
+            pass
+
+        def get_stations(self, **kw):
+            raise TimeoutError("timed out")
+
+        def get_waveforms(self, *a):
+            raise FDSNNoDataException("No data available for request.")
+
+    monkeypatch.setattr(obspy.clients.fdsn, "Client", Client)
+    with pytest.raises(DataError, match=r"^network: .*while requesting XB\.ELYSE\.03\.BH\?"):
+        fetch_inventory()
+    with pytest.raises(DataError, match=r"^FDSN request: .*No data available"):
+        fetch_waveforms("2019-05-22T23:19:27", "2019-05-22T23:29:27")

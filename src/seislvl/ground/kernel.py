@@ -9,14 +9,16 @@ uncertified draws with the 21-DOF solver.
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.ground.certificate import identify_pair
-from seislvl.ground.compile import compiling
+from seislvl.ground.compile import compiling, is_cached
 from seislvl.ground.lanes import (
+    JIT_OPTIONS,
     LANES,
     eigen_residual,
     guyan_start,
@@ -24,7 +26,7 @@ from seislvl.ground.lanes import (
     participation,
 )
 
-__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "projectors"]
+__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
 #: SHA-256 of ``lanes.py`` and ``certificate.py`` (in that order), whose functions this
 #: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
@@ -37,150 +39,156 @@ _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined a
 _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-off errors)
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def _kernel(
-    u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps, out, code_out,
-    nchunks,
+@numba.njit(nogil=True, **JIT_OPTIONS)
+def _chunk(
+    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps, out,
+    code_out,
 ):  # fmt: skip
-    """The draws ``todo`` in blocks of LANES lanes, ``nchunks`` chunks of blocks in parallel:
-    start (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps
-    or more), what a horizontal sensor
-    sees of them, the rule, its certificate and the returned modes' eigen-residuals.  Writes
-    ``out[j]`` (lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate
-    pair), the share and peak fractions of the lower and of the upper resonance's runner-up
-    (NaN without one), the flags (1 ambiguous, 2 degenerate); all NaN where not certified)
-    and ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`)."""
+    """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start
+    (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps or
+    more), what a horizontal sensor sees of them, the rule, its certificate and the returned
+    modes' eigen-residuals.  Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths
+    [deg] (NaN for a degenerate pair), the share and peak fractions of the lower and of the
+    upper resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate); all
+    NaN where not certified) and ``code_out[j]`` (0: certified, 7: eigen-residual, else as
+    :func:`identify_pair`).  It releases the GIL: :func:`certified_pairs` runs chunks of
+    blocks in threads (a plain compiled function compiles in about half the time of Numba's
+    ``parallel=True`` loop around it, which links and optimises every callee again)."""
     n = todo.shape[0]
-    nblocks = (n + LANES - 1) // LANES
-    for chunk in numba.prange(nchunks):
-        khg = np.empty((3, LANES))
-        kvg = np.empty((3, LANES))
-        cg = np.empty((3, LANES))
-        y = np.empty((6, 6, LANES))
-        lam0 = np.empty((6, LANES))
-        lam = np.empty((6, LANES))
-        s = np.empty((6, LANES))
-        hx = np.empty((6, LANES))
-        hy = np.empty((6, LANES))
-        ke = np.empty((6, LANES))
-        z = np.empty((6, 6, LANES))
-        step = np.empty((6, LANES))
-        dd = np.empty((6, 9, LANES))
-        dks = np.empty((6, 6, LANES))
-        gx = np.empty((6, LANES))
-        gy = np.empty((6, LANES))
-        gnd = np.empty((6, LANES))
-        pq = np.empty((2, LANES), dtype=np.int64)
-        code = np.empty(LANES, dtype=np.int64)
-        margin = np.empty((4, LANES))
-        flags = np.empty(LANES, dtype=np.int64)
-        kh = np.empty((3, LANES))
-        kv = np.empty((3, LANES))
-        dkh = np.empty((3, LANES))
-        dkv = np.empty((3, LANES))
-        acc = np.empty(LANES)
-        wk_start = (
-            np.empty((6, 6, LANES)),
-            np.empty((6, 6, LANES)),
-            np.zeros((6, 6, LANES)),
-            np.empty((6, LANES)),
-            np.empty((6, 6, LANES)),
-            np.empty((6, 6, LANES)),
-            kh,
-            kv,
-            dkh,
-            dkv,
-            np.empty(LANES),
-            acc,
-            np.empty((6, 6, LANES)),
-            np.empty((6, 6, LANES)),
-            np.empty(LANES),
-            np.empty(LANES),
-            np.empty(LANES),
+    khg = np.empty((3, LANES))
+    kvg = np.empty((3, LANES))
+    cg = np.empty((3, LANES))
+    y = np.empty((6, 6, LANES))
+    lam0 = np.empty((6, LANES))
+    lam = np.empty((6, LANES))
+    s = np.empty((6, LANES))
+    hx = np.empty((6, LANES))
+    hy = np.empty((6, LANES))
+    ke = np.empty((6, LANES))
+    z = np.empty((6, 6, LANES))
+    step = np.empty((6, LANES))
+    dd = np.empty((6, 9, LANES))
+    dks = np.empty((6, 6, LANES))
+    gx = np.empty((6, LANES))
+    gy = np.empty((6, LANES))
+    gnd = np.empty((6, LANES))
+    pq = np.empty((2, LANES), dtype=np.int64)
+    code = np.empty(LANES, dtype=np.int64)
+    margin = np.empty((4, LANES))
+    flags = np.empty(LANES, dtype=np.int64)
+    kh = np.empty((3, LANES))
+    kv = np.empty((3, LANES))
+    dkh = np.empty((3, LANES))
+    dkv = np.empty((3, LANES))
+    acc = np.empty(LANES)
+    wk_start = (
+        np.empty((6, 6, LANES)),
+        np.empty((6, 6, LANES)),
+        np.zeros((6, 6, LANES)),
+        np.empty((6, LANES)),
+        np.empty((6, 6, LANES)),
+        np.empty((6, 6, LANES)),
+        kh,
+        kv,
+        dkh,
+        dkv,
+        np.empty(LANES),
+        acc,
+        np.empty((6, 6, LANES)),
+        np.empty((6, 6, LANES)),
+        np.empty(LANES),
+        np.empty(LANES),
+        np.empty(LANES),
+    )
+    wk_refine = (
+        np.empty((9, 6, LANES)),
+        np.empty((6, 21, LANES)),
+        np.empty((21, LANES)),
+        np.empty((21, LANES)),
+        np.empty((5, 6, LANES)),
+        np.empty((5, LANES)),
+        np.empty((6, LANES)),
+        np.empty(LANES),
+        kh,
+        kv,
+        dkh,
+        dkv,
+        acc,
+        np.empty((9, LANES)),
+        np.empty((6, LANES)),
+        np.empty(LANES),
+    )
+    wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
+    res0 = np.empty(LANES)
+    res1 = np.empty(LANES)
+    for blk in range(first, last):
+        base = blk * LANES
+        for i in range(3):
+            for ln in range(LANES):
+                j = todo[min(base + ln, n - 1)]
+                khg[i, ln] = kh_g[j, i]
+                kvg[i, ln] = kv_g[j, i]
+                cg[i, ln] = c_g[j, i]
+        guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
+        newton_refine(
+            u,
+            khg,
+            kvg,
+            cg,
+            legs,
+            y,
+            lam0,
+            nref,
+            min_steps,
+            lam,
+            s,
+            hx,
+            hy,
+            ke,
+            z,
+            dd,
+            dks,
+            step,
+            wk_refine,
         )
-        wk_refine = (
-            np.empty((9, 6, LANES)),
-            np.empty((6, 21, LANES)),
-            np.empty((21, LANES)),
-            np.empty((21, LANES)),
-            np.empty((5, 6, LANES)),
-            np.empty((5, LANES)),
-            np.empty((6, LANES)),
-            np.empty(LANES),
-            kh,
-            kv,
-            dkh,
-            dkv,
-            acc,
-            np.empty((9, LANES)),
-            np.empty((6, LANES)),
-            np.empty(LANES),
-        )
-        wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
-        res0 = np.empty(LANES)
-        res1 = np.empty(LANES)
-        for blk in range(chunk * nblocks // nchunks, (chunk + 1) * nblocks // nchunks):
-            base = blk * LANES
-            for i in range(3):
-                for ln in range(LANES):
-                    j = todo[min(base + ln, n - 1)]
-                    khg[i, ln] = kh_g[j, i]
-                    kvg[i, ln] = kv_g[j, i]
-                    cg[i, ln] = c_g[j, i]
-            guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
-            newton_refine(
-                u,
-                khg,
-                kvg,
-                cg,
-                legs,
-                y,
-                lam0,
-                nref,
-                min_steps,
-                lam,
-                s,
-                hx,
-                hy,
-                ke,
-                z,
-                dd,
-                dks,
-                step,
-                wk_refine,
-            )
-            participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
-            identify_pair(
-                lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
-                cg, pq, code, margin, flags,
-            )  # fmt: skip
-            eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
-            eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
-            for ln in range(min(LANES, n - base)):
-                j = todo[base + ln]
-                c = code[ln]
-                if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
-                    c = 7
-                code_out[j] = c
-                if c != 0:
-                    for k in range(9):
-                        out[j, k] = np.nan
-                    continue
-                for k in range(4):
-                    out[j, 4 + k] = margin[k, ln]
-                out[j, 8] = flags[ln]
-                for slot in range(2):
-                    m = pq[slot, ln]
-                    out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
-                    ux = hx[m, ln]
-                    uy = hy[m, ln]
-                    if ux < 0.0 or (ux == 0.0 and uy < 0.0):
-                        ux = -ux
-                        uy = -uy
-                    az = math.degrees(math.atan2(uy, ux))
-                    if abs(az) < 1e-9:
-                        az = 0.0
-                    out[j, 2 + slot] = np.nan if flags[ln] & 2 else az % 180.0
+        participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
+        identify_pair(
+            lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
+            cg, pq, code, margin, flags,
+        )  # fmt: skip
+        eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
+        eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
+        for ln in range(min(LANES, n - base)):
+            j = todo[base + ln]
+            c = code[ln]
+            if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
+                c = 7
+            code_out[j] = c
+            if c != 0:
+                for k in range(9):
+                    out[j, k] = np.nan
+                continue
+            for k in range(4):
+                out[j, 4 + k] = margin[k, ln]
+            out[j, 8] = flags[ln]
+            for slot in range(2):
+                m = pq[slot, ln]
+                out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
+                ux = hx[m, ln]
+                uy = hy[m, ln]
+                if ux < 0.0 or (ux == 0.0 and uy < 0.0):
+                    ux = -ux
+                    uy = -uy
+                az = math.degrees(math.atan2(uy, ux))
+                if abs(az) < 1e-9:
+                    az = 0.0
+                out[j, 2 + slot] = np.nan if flags[ln] & 2 else az % 180.0
+
+
+def is_compiled() -> bool:
+    """Whether the compiled driver is ready without compiling: compiled in this process, or
+    in Numba's disk cache (:func:`seislvl.ground.compile.is_cached`)."""
+    return bool(_chunk.signatures) or is_cached(_chunk)
 
 
 def projectors(u: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -231,11 +239,29 @@ def certified_pairs(
     # the three most horizontal start modes, then, where needed, all six from a finer start
     for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
-            nchunks = max(1, min(-(-todo.size // LANES), 32 * numba.get_num_threads()))
-            with compiling(_kernel), numba.parallel_chunksize(1):  # chunks as threads free up
-                _kernel(
-                    u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref,
-                    sweeps, steps, out, code, nchunks,
-                )  # fmt: skip
+            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref)
+            _run_chunks((*args, sweeps, steps, out, code))
             todo = np.flatnonzero(code)
     return out, code
+
+
+def _run_chunks(args: tuple) -> None:
+    """:func:`_chunk` over all blocks of ``args``' draws: the first chunk in this thread
+    (where the one-off compilation is said, :func:`seislvl.ground.compile.compiling`), the
+    others in ``numba.get_num_threads()`` threads as they free up.  Each draw's result
+    depends on its own parameters only, so it does not depend on the chunks or threads."""
+    threads = numba.get_num_threads()
+    nblocks = -(-args[8].size // LANES)
+    nchunks = max(1, min(nblocks, 32 * threads))
+    bounds = [(c * nblocks // nchunks, (c + 1) * nblocks // nchunks) for c in range(nchunks)]
+    with compiling(_chunk):
+        _chunk(*bounds[0], *args)
+    if nchunks == 1:
+        return
+    if threads == 1:
+        for first, last in bounds[1:]:
+            _chunk(first, last, *args)
+        return
+    with ThreadPoolExecutor(threads) as pool:
+        for done in [pool.submit(_chunk, first, last, *args) for first, last in bounds[1:]]:
+            done.result()

@@ -359,6 +359,41 @@ def run_section_by_name(
     return result, time.perf_counter() - t0
 
 
+class _KernelCompile:
+    """The forward kernel's compilation in a process of its own
+    (:func:`seislvl.ground.warm.start_background_compile`), or nothing to wait for."""
+
+    def __init__(self, handle: Any = None) -> None:
+        self._handle = handle
+
+    @property
+    def running(self) -> bool:
+        return self._handle is not None
+
+    def wait(self) -> float:
+        if self._handle is None:
+            return 0.0
+        seconds, self._handle = self._handle.wait(), None
+        return seconds
+
+    def __enter__(self) -> _KernelCompile:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._handle is not None:
+            self._handle.stop()
+
+
+def _start_kernel_compile(chosen: tuple[Any, ...]) -> _KernelCompile:
+    """Start the kernel's compilation beside the other sections when a section needs it, the
+    cache is empty, and other sections can run meanwhile."""
+    if len(chosen) < 2 or not any(s.uses_kernel for s in chosen):
+        return _KernelCompile()
+    from seislvl.ground.warm import start_background_compile
+
+    return _KernelCompile(start_background_compile())
+
+
 def _progress(text: str) -> None:
     print(f"reproduce: {text}", file=sys.stderr, flush=True)
 
@@ -372,7 +407,9 @@ def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
     rep.results.update(seislvl_version=__version__, quick=quick, metadata=meta)
     timings: dict[str, float] = {}
     t_start = time.perf_counter()
-    with FigureRenderer(rep.out_dir, workers=rep.figure_workers) as renderer:
+    # with an empty cache the kernel compiles in a process of its own meanwhile
+    kernel = _start_kernel_compile(chosen)
+    with FigureRenderer(rep.out_dir, workers=rep.figure_workers) as renderer, kernel:
         # self-contained sections go to the helper first; the others compute meanwhile and
         # the helper's results are collected after them
         helped = {
@@ -382,9 +419,14 @@ def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
         }
         done: dict[str, SectionResult] = {}
         drawn_in_helper: list[str] = []
-        order = [s for s in chosen if helped.get(s.name) is None]
+        here = [s for s in chosen if helped.get(s.name) is None]
+        order = [s for s in here if not (kernel.running and s.uses_kernel)]
+        order += [s for s in here if kernel.running and s.uses_kernel]
         order += [s for s in chosen if helped.get(s.name) is not None]
         for k, sec in enumerate(order, start=1):
+            waited = kernel.wait() if sec.uses_kernel else 0.0
+            if waited > 0.05:
+                _progress(f"waited {waited:.1f} s for the forward kernel's compilation")
             t0 = time.perf_counter()
             future = helped.get(sec.name)
             if future is not None:

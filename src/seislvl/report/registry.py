@@ -51,6 +51,10 @@ class Section:
     self_contained
         It shares no cached result with another section, so it may run in the helper process
         while the others compute.
+    uses_kernel
+        It calls the compiled forward kernel (:mod:`seislvl.ground.kernel`): with an empty
+        cache the kernel compiles in a process of its own while the other sections run
+        (:mod:`seislvl.ground.warm`), and this section runs after them.
     """
 
     name: str
@@ -58,6 +62,7 @@ class Section:
     run: Callable[[Context], SectionResult]
     summary: str
     self_contained: bool = False
+    uses_kernel: bool = False
 
 
 #: Every section, in report order.
@@ -91,7 +96,13 @@ SECTIONS: tuple[Section, ...] = (
         "Sect. 6: SEIS decimation of a resonance above 50 Hz",
     ),
     Section("ground", "ground", ground_section, "Sect. 5.1.1: Poulos & Davis (Eq. 17)"),
-    Section("inversion", "ground", inversion_section, "Sect. 5.1.2: Table 1 inversions, Fig. 21"),
+    Section(
+        "inversion",
+        "ground",
+        inversion_section,
+        "Sect. 5.1.2: Table 1 inversions, Fig. 21",
+        uses_kernel=True,
+    ),
     Section(
         "resonance",
         "records",

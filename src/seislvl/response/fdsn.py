@@ -34,6 +34,19 @@ def _fdsn_client(data_centre: str, timeout_s: float) -> Any:
         ) from None
 
 
+def _request_failed(exc: BaseException, data_centre: str, what: str, wanted: str) -> DataError:
+    """A failed request as one line: the network when the connection failed (the machine may
+    be offline), else the request (no such data, an HTTP error)."""
+    if _offline(exc):
+        return DataError(
+            "network",
+            f"no connection to {data_centre} while requesting {what} ({_one_line(exc)})",
+            "network access to the FDSN service (this machine may be offline; the shared "
+            "InSight files need none: --data DIR or SEISLVL_DATA)",
+        )
+    return DataError("FDSN request", f"{data_centre}: {what}", f"{wanted} ({_one_line(exc)})")
+
+
 def _one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:300]
 
@@ -100,11 +113,8 @@ def fetch_inventory(
             network=network, station=station, location=location, channel=channel, level="response"
         )
     except Exception as exc:  # connection, HTTP and 'no data' errors all end here
-        raise DataError(
-            "FDSN request",
-            f"{data_centre}: {network}.{station}.{location}.{channel}",
-            f"a reachable data centre serving that channel ({_one_line(exc)})",
-        ) from None
+        what = f"{network}.{station}.{location}.{channel}"
+        raise _request_failed(exc, data_centre, what, "a data centre with that channel") from None
 
 
 def fetch_waveforms(
@@ -158,8 +168,5 @@ def fetch_waveforms(
     try:
         return client.get_waveforms(network, station, location, channel, t1, t2)
     except Exception as exc:  # connection, HTTP and 'no data' errors all end here
-        raise DataError(
-            "FDSN request",
-            f"{data_centre}: {network}.{station}.{location}.{channel} {t1} - {t2}",
-            f"a reachable data centre serving that data ({_one_line(exc)})",
-        ) from None
+        what = f"{network}.{station}.{location}.{channel} {t1} - {t2}"
+        raise _request_failed(exc, data_centre, what, "a data centre serving that data") from None

@@ -1,0 +1,91 @@
+"""The forward kernel compiled in a process of its own, while other work goes on.
+
+A first run after an install compiles the kernel once (about 35 s on a 2-core machine,
+:mod:`seislvl.ground.compile`).  A program with other work to do first (the report's model,
+response and rotation sections) starts the compilation here, in a separate process that fills
+Numba's disk cache, and waits for it only where it needs the kernel; the kernel then loads
+from the cache in well under a second.  ``python -m seislvl.ground.warm`` is that process:
+one certified forward solve of fig13, which compiles the driver with the types every caller
+passes (C-contiguous float64, :func:`seislvl.ground.kernel.certified_pairs`).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import threading
+import time
+
+__all__ = ["BackgroundCompile", "start_background_compile", "warm_up"]
+
+
+class BackgroundCompile:
+    """The compiling process (:func:`start_background_compile`)."""
+
+    def __init__(self, process: subprocess.Popen) -> None:
+        self._process = process
+        self._t0 = time.perf_counter()
+
+    def wait(self) -> float:
+        """Wait until the compilation ends; returns the seconds waited (0 if it had ended).
+        A failed compilation is not an error: the kernel then compiles where it is called."""
+        t0 = time.perf_counter()
+        self._process.wait()
+        return time.perf_counter() - t0
+
+    def stop(self) -> None:
+        """End the process if it is still running (the caller is ending)."""
+        if self._process.poll() is None:
+            self._process.terminate()
+            self._process.wait()
+
+
+def start_background_compile() -> BackgroundCompile | None:
+    """Start compiling the forward kernel in another process, unless it is ready.
+
+    Returns
+    -------
+    BackgroundCompile or None
+        The running compilation (its messages go to this process's standard error), or
+        None when the kernel is compiled or in the disk cache already.
+    """
+    from seislvl.ground.kernel import is_compiled
+
+    if is_compiled():
+        return None
+    process = subprocess.Popen(
+        [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+    )
+    return BackgroundCompile(process)
+
+
+def warm_up() -> None:
+    """Compile the forward kernel (or load it from the cache): one forward solve of fig13."""
+    import numpy as np
+
+    from seislvl.ground.forward import forward_geometry, horizontal_frequencies
+    from seislvl.model import preset_config
+
+    geometry = forward_geometry(preset_config("fig13"))
+    one = {"kh_g": np.array([2.9e5]), "c_g": np.array([1.7e4]), "kv_g": np.array([1e6])}
+    horizontal_frequencies(geometry, **one)
+
+
+def _end_with(parent_pid: int) -> None:
+    """End this process when ``parent_pid`` is gone (killed without being able to stop it)."""
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 1:
+        _end_with(int(sys.argv[1]))
+    warm_up()
