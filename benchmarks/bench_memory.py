@@ -6,9 +6,11 @@ in-memory estimate measured in the same run on the same files:
 
 1. ``seislvl synth-noise`` writes the record hour by hour;
 2. ``relative_transfer_from_files`` reads it window by window (1 h) from disk;
-3. the in-memory ``relative_transfer`` on the whole record read at once (the baseline).
+3. the in-memory ``relative_transfer`` on the whole record read at once (the baseline);
+4. without a reference: ``psd_from_file`` (the test sensor's PSDs, window by window from
+   disk) against ``pick_from_psd`` and ``record_psd`` on the whole test record read at once.
 
-The budget is 2 GiB of peak memory for step 2.
+The budget is 2 GiB of peak memory for steps 2 and 4.
 """
 
 from __future__ import annotations
@@ -29,6 +31,15 @@ _WHOLE = (
     "import obspy; from seislvl.records import relative_transfer as f, pick_from_transfer as p;"
     "tf, a = f(obspy.read('{d}/LVL.mseed'), obspy.read('{d}/REF.mseed'));"
     "print(p(tf).statement());"
+)
+
+_PSD_WINDOWED = (
+    "from seislvl.records.psd_files import psd_from_file as f;"
+    "w = f('{d}/LVL.mseed', window_s=3600); print(w.picks.statement());"
+)
+_PSD_WHOLE = (
+    "import obspy; from seislvl.records import pick_from_psd as p, record_psd as r;"
+    "st = obspy.read('{d}/LVL.mseed'); r(st); print(p(st).statement());"
 )
 
 
@@ -60,6 +71,14 @@ def main() -> None:
         print(f"window by window from disk: {t_w:.1f} s, peak {gib_w:.2f} GiB: {line}")
         t_m, gib_m, line = _run(_WHOLE.format(d=d))
         print(f"whole record in memory (baseline): {t_m:.1f} s, peak {gib_m:.2f} GiB: {line}")
+        print(
+            f"ratios windowed / in-memory: time {t_w / t_m:.2f}, memory {gib_w / gib_m:.2f}; "
+            f"budget 2 GiB: {'met' if gib_w <= 2.0 else 'NOT met'}"
+        )
+        t_w, gib_w, line = _run(_PSD_WINDOWED.format(d=d))
+        print(f"no reference, windows from disk: {t_w:.1f} s, peak {gib_w:.2f} GiB: {line}")
+        t_m, gib_m, line = _run(_PSD_WHOLE.format(d=d))
+        print(f"no reference, whole record in memory: {t_m:.1f} s, peak {gib_m:.2f} GiB: {line}")
         print(
             f"ratios windowed / in-memory: time {t_w / t_m:.2f}, memory {gib_w / gib_m:.2f}; "
             f"budget 2 GiB: {'met' if gib_w <= 2.0 else 'NOT met'}"

@@ -11,7 +11,7 @@ from seislvl.records import (
     invert_picks,
     synthetic_lab_record,
 )
-from seislvl.records.analysis import longer_than
+from seislvl.records.analysis_files import longer_than
 
 
 @pytest.fixture(scope="module")

@@ -51,7 +51,9 @@ def test_windowed_transfer_json_text_plot_and_errors(tmp_path):
     assert isinstance(w, WindowedTransfer) and len(w.windows) == 3
     d = json.loads(json.dumps(w.to_dict()))
     assert d["windows_used"] == 3 and d["flags"] == ["", "", ""]
-    assert d["n_segments"] == w.transfer.n_segments == 3 * 11
+    # every segment of the record read at once: (360 s - 20 s) / 10 s + 1 = 35, the 3 x 11
+    # inside the windows and the 2 across their boundaries
+    assert d["n_segments"] == w.transfer.n_segments == 35
     assert str(w).startswith("3 windows read from disk, 3 used\ntest sensor rotated")
     ax = w.plot().ax
     assert len(ax.get_lines()) == 2

@@ -4,6 +4,7 @@ and what the result holds."""
 import json
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 
 from seislvl.errors import DataError
@@ -56,3 +57,22 @@ def test_unreadable_inputs_name_their_field(lab, tmp_path):
         analyse_sources(get_preset("fig13").config, lab[0], inventory=bad)
     with pytest.raises(DataError, match="record"):
         analyse_sources(get_preset("fig13").config, tmp_path / "missing.mseed")
+
+
+def test_dask_and_the_windows_from_disk_give_the_same_numbers(lab):
+    """With Dask the record is read at once and its windows tracked on the workers; without,
+    it is read window by window from disk.  Both take every Welch segment of the record and
+    turn each window by the whole record's rotation: the same picks and the same track, with
+    a reference and without."""
+    from distributed import Client, LocalCluster
+
+    test, ref = lab
+    config = get_preset("fig13").config
+    with LocalCluster(n_workers=1, processes=False) as cluster, Client(cluster) as client:
+        for reference in (ref, None):
+            disk = analyse_sources(config, test, reference, window_s=120.0).analysis
+            dask = analyse_sources(config, test, reference, window_s=120.0, dask=client).analysis
+            assert "window by window" in disk.read and dask.read is None
+            np.testing.assert_allclose(disk.picks.freq_hz, dask.picks.freq_hz, rtol=1e-12)
+            np.testing.assert_allclose(disk.track.freq_hz, dask.track.freq_hz, rtol=1e-12)
+            assert disk.track.flags == dask.track.flags

@@ -5,9 +5,12 @@ from __future__ import annotations
 from seislvl.records.analysis import (
     PickInversion,
     ResonanceAnalysis,
-    analyse_record_files,
     analyse_records,
     invert_picks,
+)
+from seislvl.records.analysis_files import (
+    analyse_psd_file,
+    analyse_record_files,
 )
 from seislvl.records.band import (
     BandCheck,
@@ -83,6 +86,7 @@ __all__ = [
     "SyntheticRecord",
     "WindowedTransfer",
     "alignment_angle",
+    "analyse_psd_file",
     "analyse_record_files",
     "analyse_records",
     "analyse_sources",

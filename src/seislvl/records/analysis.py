@@ -23,7 +23,6 @@ from seislvl.defaults import PICK_BAND_HZ, PICK_INVERSION_DRAWS
 from seislvl.errors import ConfigError, DataError
 from seislvl.model import LVLConfig, eigenmodes
 from seislvl.records.band import BandCheck, check_band
-from seislvl.records.files import record_span, relative_transfer_from_files
 from seislvl.records.picking import ResonancePicks, pick_from_psd, pick_from_transfer
 from seislvl.records.psd import RecordPSD, record_psd
 from seislvl.records.relative import RelativeTransfer, relative_transfer
@@ -35,10 +34,9 @@ if TYPE_CHECKING:
 __all__ = [
     "PickInversion",
     "ResonanceAnalysis",
-    "analyse_record_files",
     "analyse_records",
+    "config_band_check",
     "invert_picks",
-    "longer_than",
 ]
 
 
@@ -153,9 +151,11 @@ def _psd_or_none(test: Any, segment_s: float, units: str) -> RecordPSD | None:
         return None
 
 
-def _band_check(
+def config_band_check(
     config: LVLConfig, band_hz: tuple[float, float], fs_hz: float, model: str
 ) -> BandCheck:
+    """:func:`~seislvl.records.check_band` of a band against ``config``'s predicted horizontal
+    resonances (:func:`seislvl.model.eigenmodes`) and a record's rate ``fs_hz``."""
     predicted = eigenmodes(config).horizontal_frequencies_hz
     return check_band(tuple(band_hz), fs_hz, predicted, model=model)
 
@@ -250,7 +250,7 @@ def analyse_records(
             f"only when the record is tracked: a window > 0 s shorter than the record "
             f"({duration:g} s)",
         )
-    check = _band_check(config, band_hz, fs, model)
+    check = config_band_check(config, band_hz, fs, model)
     if not check.can_pick and not force:  # the test sensor's PSDs show why
         return ResonanceAnalysis(check, None, psd=_psd_or_none(test, segment_s, units))
     band = check.band_hz
@@ -272,68 +272,11 @@ def analyse_records(
             band_hz=band,
             progress=progress,
             dask=dask,
+            rotation_deg=rotation,
         )
     return ResonanceAnalysis(
         check, picks, transfer, track, rotation, window_s=window_s if tracked else 0.0, psd=psd
     )
-
-
-def longer_than(path: str, window_s: float) -> bool:
-    """True if the record file ``path`` lasts longer than ``window_s`` (read from its
-    headers only)."""
-    t0, t1, _ = record_span(str(path))
-    return t1 - t0 > window_s
-
-
-def analyse_record_files(
-    config: LVLConfig,
-    test_path: str,
-    reference_path: str,
-    *,
-    band_hz: tuple[float, float] = PICK_BAND_HZ,
-    segment_s: float = 20.0,
-    window_s: float = 3600.0,
-    force: bool = False,
-    model: str = "the model",
-) -> ResonanceAnalysis:
-    """:func:`analyse_records` for a test and a reference file too long to hold: read window
-    by window from disk, so memory stays at one window
-    (:func:`seislvl.records.relative_transfer_from_files`); the whole record's
-    picks come from the windows' averaged cross-spectra and each window is tracked.
-
-    Parameters
-    ----------
-    config : LVLConfig
-        The configuration whose predicted resonances the band is checked against.
-    test_path, reference_path : str
-        Files of the test and the reference sensor (MiniSEED or any ObsPy-readable format).
-    band_hz, segment_s, window_s, force, model
-        As for :func:`analyse_records`.
-
-    Returns
-    -------
-    ResonanceAnalysis
-        As :func:`analyse_records`, with ``read`` saying how the files were read.
-
-    Raises
-    ------
-    ConfigError
-        As :func:`analyse_records`.
-    DataError
-        If the test file cannot be read.
-    """
-    _, _, fs = record_span(str(test_path))
-    check = _band_check(config, band_hz, fs, model)
-    if not check.can_pick and not force:  # the test sensor's PSDs show why
-        return ResonanceAnalysis(check, None)
-    band = check.band_hz
-    w = relative_transfer_from_files(
-        str(test_path), str(reference_path), window_s=window_s, segment_s=segment_s
-    )
-    picks = pick_from_transfer(w.transfer, band_hz=band)
-    read = f"window by window from disk ({window_s:g} s windows)"
-    track = w.track(band_hz=band)
-    return ResonanceAnalysis(check, picks, w.transfer, track, w.angle_deg, read, window_s)
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ from seislvl.records.relative import (
     ALIGNMENT_BAND_HZ,
     RelativeTransfer,
     angle_from_spectra,
+    spectra_with_parts,
     transfer_from_spectra,
 )
 from seislvl.records.spectra import (
@@ -31,6 +32,7 @@ from seislvl.records.spectra import (
     cross_spectra,
     unit_scale,
     welch_length,
+    window_share,
 )
 from seislvl.records.streams import check_streams
 from seislvl.records.tracking import ResonanceTrack, check_window, window_starts
@@ -122,14 +124,18 @@ def record_span(path: str) -> tuple[Any, Any, float]:
     Raises
     ------
     DataError
-        If ObsPy cannot read the file.
+        If the file is missing, not a regular file, or ObsPy cannot read it.
     """
     import obspy
 
+    from seislvl.io_safe import check_input_file
+
+    check_input_file(path, "record")  # a missing file, a FIFO: said as such
     try:
         head = obspy.read(str(path), headonly=True)
     except Exception as exc:  # ObsPy raises many types for unreadable files
-        raise DataError("record", str(path), f"a readable MiniSEED file ({exc})") from None
+        reason = " ".join(str(exc).split())[:200]
+        raise DataError("record", str(path), f"a file ObsPy reads ({reason})") from None
     t0 = min(tr.stats.starttime for tr in head)
     t1 = max(tr.stats.endtime for tr in head) + head[0].stats.delta
     return t0, t1, float(head[0].stats.sampling_rate)
@@ -148,8 +154,12 @@ def relative_transfer_from_files(
 
     Each window is read by time span (ObsPy), checked
     (:func:`~seislvl.records.check_streams`) and reduced to its 3 x 3 Welch cross-spectral
-    matrices; the whole record's estimate averages them with their segment counts, so
-    memory grows with one window, not with the record, and time linearly with it.  The
+    matrices of its share of the record's continuous Welch segments (those that start in
+    it, read into the next window where they straddle the boundary,
+    :func:`~seislvl.records.spectra.window_share`); the whole record's estimate averages
+    them with their segment counts, so it is the estimate of the record read at once (to
+    round-off), while memory grows with one window, not with the record, and time linearly
+    with it.  The
     test sensor's rotation is found once from the summed spectra and applied to them
     (``S_tt -> R S_tt R^T``, ``S_rt -> S_rt R^T``).  A faulty window (a gap, a dead or
     clipped channel, a mismatch) is left out with its reason, and the rest goes on.
@@ -183,18 +193,25 @@ def relative_transfer_from_files(
     t0, t1, fs_head = record_span(test_path)
     starts = window_starts(t0, t1, window_s)
     delta = 1.0 / fs_head
-    spectra: list[CrossSpectra | None] = []
+    n_window, nperseg_head = round(window_s * fs_head), round(segment_s * fs_head)
+    spectra: list[CrossSpectra | None] = []  # each window's share of the record's segments
+    own: list[tuple[CrossSpectra, tuple[CrossSpectra, ...]] | None] = []  # its own, and parts
     flags: list[str] = []
     scale: tuple[float, float] | None = None
-    for s0 in starts:
-        s1 = s0 + window_s - 0.5 * delta
+    for w, s0 in enumerate(starts):
+        last = w == len(starts) - 1  # its share runs to the record's end
+        end = t1 if last else s0 + window_s + (nperseg_head - 0.5) * delta
         try:
-            tw = obspy.read(str(test_path), starttime=s0, endtime=s1, nearest_sample=False)
-            rw = obspy.read(str(reference_path), starttime=s0, endtime=s1, nearest_sample=False)
+            tr_ = obspy.read(str(test_path), starttime=s0, endtime=end, nearest_sample=False)
+            rr_ = obspy.read(str(reference_path), starttime=s0, endtime=end, nearest_sample=False)
         except Exception as exc:  # ObsPy raises many types for unreadable files
             spectra.append(None)
+            own.append(None)
             flags.append(f"unreadable ({exc})")
             continue
+        s1 = s0 + window_s - 0.5 * delta
+        tw = tr_.slice(s0, s1, nearest_sample=False)
+        rw = rr_.slice(s0, s1, nearest_sample=False)
         try:
             x, y, fs = check_streams(tw, rw)
             nperseg = welch_length(
@@ -202,13 +219,19 @@ def relative_transfer_from_files(
             )
         except DataError as exc:
             spectra.append(None)
+            own.append(None)
             flags.append(str(exc))
             continue
+        try:  # the window's share of the record's continuous segments (window_share)
+            xe, ye, _ = check_streams(tr_, rr_)
+        except DataError:  # a fault just after the window: its own samples
+            xe, ye = x, y
+        share = window_share(w * n_window, xe.shape[1] if last else n_window, xe.shape[1], nperseg)
         if scale is None:  # one exact scale for every window (see unit_scale)
             scale = (unit_scale(x), unit_scale(y))
-        x *= scale[0]
-        y *= scale[1]
-        spectra.append(cross_spectra(x, y, fs, nperseg))
+        xs, ys = xe[:, share] * scale[0], ye[:, share] * scale[1]
+        spectra.append(cross_spectra(xs, ys, fs, nperseg))
+        own.append(spectra_with_parts(x * scale[0], y * scale[1], fs, nperseg))
         flags.append("")
     good = [sp for sp in spectra if sp is not None]
     if not good or scale is None:
@@ -229,7 +252,11 @@ def relative_transfer_from_files(
     def finish(sp: CrossSpectra) -> RelativeTransfer:
         return transfer_from_spectra(sp.rotated(angle), g)
 
-    windows = tuple(None if sp is None else finish(sp) for sp in spectra)
+    def finish_own(sp: tuple[CrossSpectra, tuple[CrossSpectra, ...]]) -> RelativeTransfer:
+        return replace(finish(sp[0]), parts=tuple(finish(p) for p in sp[1]), rotation_deg=angle)
+
+    # each window as relative_transfer estimates it alone, turned by the whole record's angle
+    windows = tuple(None if sp is None else finish_own(sp) for sp in own)
     k = min(SUB_WINDOWS, len(good))
     groups = [good[j * len(good) // k : (j + 1) * len(good) // k] for j in range(k)]
     parts = tuple(finish(CrossSpectra.average(grp)) for grp in groups) if k >= 2 else ()

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -54,6 +54,7 @@ __all__ = [
     "MIN_PROMINENCE",
     "ResonancePicks",
     "pick_from_psd",
+    "pick_from_psd_spectra",
     "pick_from_transfer",
     "pick_quality",
 ]
@@ -312,10 +313,65 @@ def _psd_picks(
     t2: NDArray, fs: float, nperseg: int, band_hz: tuple[float, float]
 ) -> ResonancePicks:
     f, s = welch_cross_spectra(t2, t2, fs, nperseg)
+    return _cospectra_picks(f, s, fs, band_hz)
+
+
+def _cospectra_picks(
+    f: NDArray, s: NDArray, fs: float, band_hz: tuple[float, float]
+) -> ResonancePicks:
     sel = (f >= band_hz[0]) & (f <= min(band_hz[1], fs / 2))
     if sel.sum() < 5:
         raise ConfigError("band_hz", band_hz, f"a band inside 0-{fs / 2:g} Hz")
     return _pick_2x2(f[sel], np.real(s[..., sel]), "psd")  # co-spectrum: real directions
+
+
+def pick_from_psd_spectra(
+    freq_hz: NDArray[np.float64],
+    spectra: NDArray[np.complex128],
+    *,
+    fs_hz: float,
+    band_hz: tuple[float, float] = PICK_BAND_HZ,
+    parts: Sequence[NDArray[np.complex128]] = (),
+    scale: float = 1.0,
+) -> ResonancePicks:
+    """:func:`pick_from_psd` from horizontal cross-spectral matrices already estimated (a
+    record read window by window from disk, :func:`seislvl.records.psd_files.psd_from_file`).
+
+    Parameters
+    ----------
+    freq_hz : ndarray of float
+        (n_freq,) frequencies of the spectra [Hz].
+    spectra : ndarray of complex
+        (2, 2, n_freq) Welch cross-spectral matrix of components 1 and 2, of the samples
+        multiplied by ``scale``.
+    fs_hz : float
+        Sampling rate [Hz].
+    band_hz : tuple of float, default (20.0, 60.0)
+        Band of the picks [Hz].
+    parts : sequence of ndarray
+        The same matrices of contiguous parts of the record (for the scatter of the picks,
+        as the sub-windows of :func:`pick_from_psd`); a part that cannot be picked is left
+        out with its reason.
+    scale : float, default 1.0
+        The factor the samples were multiplied by (the PSD at the peaks is divided by its
+        square).
+
+    Returns
+    -------
+    ResonancePicks
+        As :func:`pick_from_psd`.
+
+    Raises
+    ------
+    ConfigError
+        For a band outside the record's frequencies.
+    """
+    picks = _cospectra_picks(freq_hz, spectra, fs_hz, band_hz)
+    sub = [_try_pick(lambda x=x: _cospectra_picks(freq_hz, x, fs_hz, band_hz)) for x in parts]
+    with np.errstate(over="ignore"):  # a PSD beyond float range is inf, not an error
+        amplitude = picks.amplitude * (1 / scale) * (1 / scale)
+        curves = picks.curves * (1 / scale) * (1 / scale)
+    return _with_scatter(replace(picks, amplitude=amplitude, curves=curves), sub)
 
 
 def _try_pick(pick: Callable[[], ResonancePicks]) -> ResonancePicks | str:

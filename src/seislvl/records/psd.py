@@ -16,7 +16,7 @@ from seislvl.errors import ConfigError
 from seislvl.records.spectra import unit_scale
 from seislvl.records.streams import check_streams
 
-__all__ = ["RecordPSD", "record_psd"]
+__all__ = ["RecordPSD", "psd_channels", "record_psd"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,13 +129,19 @@ def record_psd(stream: Any, *, segment_s: float = 20.0, units: str = "counts") -
     nperseg = round(segment_s * fs)
     if not 16 <= nperseg <= n:
         raise ConfigError("segment_s", segment_s, f"16 samples to the record length ({n / fs:g} s)")
-    names: dict[str, str] = {}
-    for tr in stream:
-        c = tr.stats.channel[-1:].upper()
-        names["1" if c in "1EX" else "2" if c in "2NY" else c] = tr.stats.channel
     scale = unit_scale(data)  # exact power of two: no under- or overflow in the spectra
     f, p = scipy.signal.welch(data * scale, fs=fs, nperseg=nperseg, axis=-1)
     with np.errstate(over="ignore"):
         p = p * (1 / scale) * (1 / scale)
-    channels = tuple(names.get(k, k) for k in ("1", "2", "Z"))
+    channels = psd_channels(stream)
     return RecordPSD(f, p, channels, str(units), float(segment_s), float(fs))  # type: ignore[arg-type]
+
+
+def psd_channels(stream: Any) -> tuple[str, str, str]:
+    """The channel codes of a three-component record's components 1, 2 and Z (the first
+    trace's code ending in 1/E/X, 2/N/Y and Z), as :class:`RecordPSD` names them."""
+    names: dict[str, str] = {}
+    for tr in stream:
+        c = tr.stats.channel[-1:].upper()
+        names["1" if c in "1EX" else "2" if c in "2NY" else c] = tr.stats.channel
+    return tuple(names.get(k, k) for k in ("1", "2", "Z"))  # type: ignore[return-value]

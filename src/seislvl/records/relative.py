@@ -194,7 +194,12 @@ def transfer_from_spectra(spectra: CrossSpectra, gain: float = 1.0) -> RelativeT
 
 
 def relative_transfer(
-    test: Any, reference: Any, *, segment_s: float = 20.0, align: bool = True
+    test: Any,
+    reference: Any,
+    *,
+    segment_s: float = 20.0,
+    align: bool = True,
+    rotation_deg: float | None = None,
 ) -> RelativeTransfer:
     """Transfer function of the LVL from a reference on the ground to a test sensor on it.
 
@@ -206,6 +211,9 @@ def relative_transfer(
         Welch segment length [s] (resolution 1/segment_s; 20 s gives 0.05 Hz).
     align
         First rotate the test horizontals by :func:`alignment_angle`.
+    rotation_deg
+        Rotate them by this angle [deg] instead (found on a longer record: a window of a
+        tracked record takes the whole record's, as when it is read from disk).
 
     Returns
     -------
@@ -224,18 +232,33 @@ def relative_transfer(
     a, b = unit_scale(t), unit_scale(r)  # exact powers of two, undone below
     t *= a  # check_streams returned fresh arrays: scale them in place
     r *= b
-    angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
+    if rotation_deg is not None:
+        angle = float(rotation_deg)
+    else:
+        angle = alignment_angle(t, r, fs, nperseg=nperseg) if align else 0.0
     t = turn_horizontal(t, angle, in_place=True)
     g = b / a  # undo the scales: H = H' b / a
+    whole_sp, parts_sp = spectra_with_parts(t, r, fs, nperseg)
+    parts = tuple(transfer_from_spectra(sp, g) for sp in parts_sp)
+    whole = transfer_from_spectra(whole_sp, g)
+    return replace(whole, parts=parts, rotation_deg=float(angle))
+
+
+def spectra_with_parts(
+    t: NDArray, r: NDArray, fs: float, nperseg: int
+) -> tuple[CrossSpectra, tuple[CrossSpectra, ...]]:
+    """The :class:`~seislvl.records.spectra.CrossSpectra` of (3, n) test and reference
+    samples, and those of up to :data:`~seislvl.records.spectra.SUB_WINDOWS` contiguous
+    parts of them, each long enough for
+    :data:`~seislvl.records.spectra.MIN_SEGMENTS_TRANSFER` segments (none when fewer than
+    two fit): the estimate of :func:`relative_transfer` and the parts its scatter comes
+    from."""
     n = t.shape[1]
     need = (MIN_SEGMENTS_TRANSFER + 1) * nperseg // 2
     k = min(SUB_WINDOWS, n // need)
     cuts = [(j * n // k, (j + 1) * n // k) for j in range(k)] if k >= 2 else []
-    parts = tuple(
-        transfer_from_spectra(cross_spectra(t[:, i:j], r[:, i:j], fs, nperseg), g) for i, j in cuts
-    )
-    whole = transfer_from_spectra(cross_spectra(t, r, fs, nperseg), g)
-    return replace(whole, parts=parts, rotation_deg=float(angle))
+    parts = tuple(cross_spectra(t[:, i:j], r[:, i:j], fs, nperseg) for i, j in cuts)
+    return cross_spectra(t, r, fs, nperseg), parts
 
 
 def alignment_angle(

@@ -12,12 +12,8 @@ from seislvl.defaults import PICK_BAND_HZ
 from seislvl.errors import DataError
 from seislvl.io_safe import check_input_file
 from seislvl.model import LVLConfig
-from seislvl.records.analysis import (
-    ResonanceAnalysis,
-    analyse_record_files,
-    analyse_records,
-    longer_than,
-)
+from seislvl.records.analysis import ResonanceAnalysis, analyse_records
+from seislvl.records.analysis_files import analyse_psd_file, analyse_record_files, longer_than
 from seislvl.records.prepare import prepare_record
 from seislvl.records.reading import read_record
 
@@ -111,9 +107,10 @@ def analyse_sources(
 ) -> SourceAnalysis:
     """Read a test (and reference) record and find the LVL's resonances (Sects. 3.3-3.4).
 
-    A test and a reference file longer than ``window_s`` (without an archive, inventory or
-    Dask) are read window by window from disk
-    (:func:`~seislvl.records.analyse_record_files`, bounded memory); otherwise both are
+    A test file (and a reference file) longer than ``window_s`` (without an archive,
+    inventory or Dask) are read window by window from disk
+    (:func:`~seislvl.records.analyse_record_files`, and without a reference
+    :func:`~seislvl.records.analyse_psd_file`: bounded memory); otherwise both are
     read (:func:`~seislvl.records.read_record`), made ready with the inventory
     (:func:`~seislvl.records.prepare_record`) and analysed in memory
     (:func:`~seislvl.records.analyse_records`).
@@ -185,16 +182,18 @@ def analyse_sources(
     windowed = (
         sds_root is None
         and inv is None
-        and reference is not None
         and bool(window_s)
         and dask is None
         and longer_than(str(test), window_s)
     )
     common = {"band_hz": band_hz, "segment_s": segment_s, "window_s": window_s}
-    if windowed:  # a long lab record: read window by window from disk
+    if windowed and reference is not None:  # a long record: read window by window from disk
         analysis = analyse_record_files(
             config, str(test), str(reference), force=force, model=model, **common
         )
+        return SourceAnalysis(analysis)
+    if windowed:  # the same without a reference: the test sensor's PSDs
+        analysis = analyse_psd_file(config, str(test), force=force, model=model, **common)
         return SourceAnalysis(analysis)
 
     def prepared(source: str | Path) -> Any:

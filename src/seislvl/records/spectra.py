@@ -40,6 +40,7 @@ __all__ = [
     "welch_cross_spectra",
     "welch_length",
     "welch_segments",
+    "window_share",
 ]
 
 #: Welch segments a transfer-function estimate needs (3 x 3 cross-spectral matrices and their
@@ -68,6 +69,39 @@ def unit_scale(x: NDArray) -> float:
 def welch_segments(n: int, nperseg: int) -> int:
     """Number of half-overlapping Welch segments of ``nperseg`` samples in ``n`` samples."""
     return max(0, (n - nperseg) // (nperseg // 2) + 1) if n >= nperseg else 0
+
+
+def window_share(start: int, n_window: int, n_read: int, nperseg: int) -> slice:
+    """The samples of one window that hold its share of a continuous record's Welch segments.
+
+    The record's segments start every ``hop = nperseg - nperseg // 2`` samples from its first
+    (:func:`welch_cross_spectra`); a window's share is those that start inside it, read into
+    the next window where they straddle the boundary.  Estimated window by window on these
+    slices and averaged with their segment counts, the spectra are the whole record's.
+
+    Parameters
+    ----------
+    start : int
+        Index of the window's first sample in the record.
+    n_window : int
+        Samples in the window.
+    n_read : int
+        Samples read from ``start`` (the window and up to ``nperseg`` beyond it).
+    nperseg : int
+        Samples per Welch segment.
+
+    Returns
+    -------
+    slice
+        Of the samples read: from the first segment starting in the window to the end of the
+        last; empty when no whole segment starts in it.
+    """
+    hop = nperseg - nperseg // 2
+    first = -(-start // hop) * hop - start  # the first segment start at or after ``start``
+    last = min(n_window - 1, n_read - nperseg)  # a segment starting here still ends in time
+    if last < first:
+        return slice(first, first)
+    return slice(first, first + (last - first) // hop * hop + nperseg)
 
 
 def welch_length(n: int, fs: float, segment_s: float, minimum: int, what: str) -> int:

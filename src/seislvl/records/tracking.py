@@ -129,7 +129,10 @@ def window_starts(t0: Any, t1: Any, window_s: float) -> list[Any]:
 
 
 def _pick_window(
-    window: tuple[Any, Any | None], segment_s: float, band_hz: tuple[float, float]
+    window: tuple[Any, Any | None],
+    segment_s: float,
+    band_hz: tuple[float, float],
+    rotation_deg: float | None = None,
 ) -> tuple[NDArray, NDArray, str]:
     """Picks of one (test, reference or None) window, or NaN and the reason."""
     test, reference = window
@@ -137,7 +140,7 @@ def _pick_window(
         if reference is None:
             p = pick_from_psd(test, segment_s=segment_s, band_hz=band_hz)
         else:
-            tf = relative_transfer(test, reference, segment_s=segment_s)
+            tf = relative_transfer(test, reference, segment_s=segment_s, rotation_deg=rotation_deg)
             p = pick_from_transfer(tf, band_hz=band_hz)
     except DataError as exc:
         return np.full(2, np.nan), np.full(2, np.nan), str(exc)
@@ -177,6 +180,7 @@ def track_resonances(
     band_hz: tuple[float, float] = PICK_BAND_HZ,
     progress: bool | None = None,
     dask: str | Any | None = None,
+    rotation_deg: float | None = None,
 ) -> ResonanceTrack:
     """Pick the resonances in consecutive windows of a long record (Sect. 3.3.1: 0.3 Hz
     scatter over 42 hourly windows).
@@ -199,6 +203,11 @@ def track_resonances(
     dask
         Run the windows on Dask workers (``"local"`` or a scheduler address), with the same
         result.
+    rotation_deg
+        With a reference: the test sensor's rotation [deg] found on the whole record, applied
+        to every window (:func:`~seislvl.records.relative_transfer`); default: each window
+        finds its own.  :func:`~seislvl.records.analyse_records` passes the whole record's,
+        as the record read from disk uses it, so that both give the same track.
 
     Raises
     ------
@@ -220,13 +229,16 @@ def track_resonances(
     results = []
     if dask is None:
         for w in progress_bar(windows, progress=progress, desc="windows"):
-            results.append(_pick_window(w, segment_s, band_hz))
+            results.append(_pick_window(w, segment_s, band_hz, rotation_deg))
     else:
         from seislvl.scale import dask_client
 
         with dask_client(dask) as client:
             data = client.scatter(windows)  # ship the samples once, not inside the graph
-            futures = [client.submit(_pick_window, w, segment_s, band_hz, pure=False) for w in data]
+            futures = [
+                client.submit(_pick_window, w, segment_s, band_hz, rotation_deg, pure=False)
+                for w in data
+            ]
             results = client.gather(futures)
     return ResonanceTrack(
         tuple(starts),
