@@ -320,3 +320,59 @@ def test_synth_noise_into_a_file_system_without_storage(capsys):
     """/proc has no storage: the folder is refused as such, not as short of space."""
     code, out, err = run(capsys, "synth-noise", "--hours", "0.01", "-o", "/proc/seislvl-rec")
     assert _one_error_line(code, out, err) and "stores nothing" in err
+
+
+def test_rotation_marks_implausible_six_channel_records_not_reliable(capsys, tmp_path):
+    """A six-channel record with SP2's sign flipped, or with the VBBs in nm/s^2 beside SPs in
+    m/s^2, once gave 0.7 / 1.8 m/s in the ground frame marked reliable (the truth: 150 m/s).
+    Now both are not reliable with the failing check, its value and its limit, in the text
+    and the JSON; the command succeeds (exit 0).  A dead channel is still refused (exit 2)."""
+    import obspy
+
+    assert main(["hp3", "--seed", "1", "-o", str(tmp_path / "hp3")]) == 0
+    capsys.readouterr()
+    st = obspy.read(str(tmp_path / "hp3" / "six_sensors.mseed"))
+    flipped, mixed, dead = st.copy(), st.copy(), st.copy()
+    flipped.select(location="65", channel="HHV")[0].data *= -1
+    for tr in mixed.select(location="02"):
+        tr.data *= 1e9
+    dead[3].data[:] = 0.0
+    cases = {"flipped": flipped, "mixed": mixed, "dead": dead}
+    for name, stream in cases.items():
+        stream.write(str(tmp_path / f"{name}.mseed"), format="MSEED", encoding="FLOAT64")
+    expect = {
+        "flipped": ("rigid-body residual 0.85 > 0.3", 0.68),
+        "mixed": ("channel RMS ratio 1.9e+09 > 1e+05", 1.8),
+    }
+    for name, (words, c) in expect.items():
+        code, out, err = run(capsys, "rotation", str(tmp_path / f"{name}.mseed"), "--json")
+        assert code == 0, err
+        d = json.loads(out)
+        assert d["ground"]["c_m_s"] == pytest.approx(c, rel=0.05)
+        assert d["ground"]["reliable"] is False and d["sensors"]["reliable"] is False
+        assert d["ground"]["problem"].startswith(words) and not d["plausibility"]["passed"]
+        assert "outside the physical range 20-10000 m/s" in d["ground"]["problem"]
+        code, out, _ = run(capsys, "rotation", str(tmp_path / f"{name}.mseed"))
+        assert code == 0 and f"(not a phase velocity: {words}" in out
+        assert "plausibility (30-40 Hz): " in out and "failed: " + words in out
+    code, out, err = run(capsys, "rotation", str(tmp_path / "dead.mseed"))
+    assert _one_error_line(code, out, err) and "a constant (dead) channel" in err
+
+
+def test_rotation_help_states_the_plausibility_limits(capsys):
+    """The help gives the library's limits (written out: the parser loads no numerics)."""
+    from seislvl.rotation import plausibility as p
+
+    with pytest.raises(SystemExit):
+        main(["rotation", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "marked reliable only if it is physically plausible" in out
+    lo, hi = p.PLAUSIBLE_C_M_S
+    for text in (
+        f"c within {lo:g}-{hi:g} m/s",
+        f"over {100 * p.MAX_FLAT_FRACTION:g} % of the record",
+        f"({100 * p.MAX_CLIPPED_FRACTION:g} % of its samples at its extremes)",
+        f"within a ratio of {p.MAX_RMS_RATIO:.0e}",
+        f"most {p.MAX_RIGID_RESIDUAL:g}:",
+    ):
+        assert text in out, text

@@ -52,11 +52,15 @@ def test_an_hp3_directory_gives_the_feet_and_the_modelled_sensors(records):
     assert not result.six_channels and result.source_azimuth_from is None
     assert result.phase_velocities.feet.c_m_s == pytest.approx(direct.feet.c_m_s, rel=1e-12)
     d = result.to_dict()
-    assert list(d) == ["band_hz", "sensor_orientation", "ground", "feet", "sensors", "inversion"]
+    assert list(d) == ["band_hz", "sensor_orientation", "ground", "feet", "sensors",
+                       "plausibility", "inversion"]  # fmt: skip
     assert d["band_hz"] == [10.0, 20.0] and d["sensor_orientation"] == "default layout"
+    assert d["plausibility"]["passed"] and d["feet"]["reliable"] and d["ground"]["reliable"]
     lines = result.format_text().splitlines()
     assert lines[0] == "sensor orientations: default layout"
     assert lines[1].startswith("band 10-20 Hz: phase velocity in the ground frame")
+    assert lines[-2].startswith("plausibility (10-20 Hz): rigid-body residual")
+    assert lines[-2].endswith("channels passed")
     assert lines[-1].startswith("six-sensor inversion at")
     import matplotlib.pyplot as plt
 
@@ -88,7 +92,13 @@ def test_the_source_azimuth_given_then_beside_the_record_then_fig24(records):
     d = beside.to_dict()
     assert list(d)[:4] == ["band_hz", "sensor_orientation", "source_azimuth_deg",
                            "source_azimuth_from"]  # fmt: skip
-    assert list(d)[4:] == ["ground", "sensors", "frame_written", "inversion"]
+    assert list(d)[4:] == ["ground", "sensors", "plausibility", "frame_written", "inversion"]
+    assert d["plausibility"]["channels"][4] == "SP2 (XX.LVL.65.HHV)"
+    # a source azimuth 90 deg off: the channels pass their checks and c (2.7 km/s in the
+    # ground frame) is within the physical range, so nothing here can tell; the azimuth must
+    # be right (from hp3.json or --source-azimuth)
+    assert given.plausibility.problem is None
+    assert given.phase_velocities.ground.c_m_s > 10 * beside.phase_velocities.ground.c_m_s
     assert d["frame_written"] is None and "wrote" not in d
     assert beside.format_text().startswith(
         "sensor orientations: default layout; six channels at 100 sps\n"

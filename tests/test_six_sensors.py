@@ -160,3 +160,20 @@ def test_lvl_motion_protocol(near):
     with pytest.raises(ConfigError, match="quantity"):
         m.plot(quantity="velocity")
     plt.close("all")
+
+
+def test_channel_names_give_the_sensor_and_its_seed_id(near):
+    """The reasons of the plausibility checks name a channel by its sensor and SEED id, in
+    the layout's order whatever the stream's."""
+    from seislvl.frequency import default_layout
+    from seislvl.rotation import six_sensor_stream
+    from seislvl.rotation.six_sensors import channel_names
+
+    m = lvl_motion_from_sensors(get_preset("fig13").config, near)
+    st = six_sensor_stream(m.outputs, m.fs_hz, network="XB", station="ELYSE")
+    st.traces.reverse()
+    names = channel_names(st, default_layout())
+    assert names[0] == "VBB U (XB.ELYSE.02.HHU)" and names[4] == "SP2 (XB.ELYSE.65.HHV)"
+    st.remove(st.select(location="65", channel="HHW")[0])
+    with pytest.raises(DataError, match="SP3"):
+        channel_names(st, default_layout())

@@ -35,6 +35,21 @@ _FIELDS = {
     "rotation_path": "--output",
 }
 
+#: The plausibility checks of :mod:`seislvl.rotation.plausibility`, for the help (the parser
+#: loads no numerical package, so the limits are written out; a test holds them to the
+#: library's constants).
+PLAUSIBILITY_HELP = (
+    "A velocity is marked reliable only if it is physically plausible: no channel stuck (one "
+    "run of equal samples over 5 % of the record) or clipped (1 % of its samples at its "
+    "extremes); the six channels' RMS in the band within a ratio of 1e+05 (mixed units: "
+    "nm/s^2 beside m/s^2 is 1e9); the six channels moving as one rigid platform (a rigid-body "
+    "residual, the share of the band-passed outputs that no rigid translation explains, of at "
+    "most 0.3: a flipped sign gives 0.3-0.9, a rigid platform about omega * 7 cm / c, so waves "
+    "slower than about 60 m/s at 40 Hz fail too); and c within 20-10000 m/s (regolith to "
+    "rock). A failing check is named with its value and limit (problem in --json); the "
+    "command still succeeds."
+)
+
 
 def register(subparsers: Any) -> None:
     """Add ``seislvl rotation`` and its options to ``subparsers``."""
@@ -49,7 +64,7 @@ def register(subparsers: Any) -> None:
         "written with -o. The phase velocity of Eq. 20 is fitted in the ground frame (the "
         "LVL response removed) and on the platform motion, which is marked not a phase "
         "velocity when the LVL's rocking modes bias it by more than 5 % (-(f/f_r)^2 at the "
-        "band centre) or lie in the band; its error bar includes that bias.",
+        "band centre) or lie in the band; its error bar includes that bias. " + PLAUSIBILITY_HELP,
         example="seislvl rotation hp3/six_sensors.mseed -o rot.mseed",
         handler=run,
         outputs={"output": "file", "plot": "plot"},

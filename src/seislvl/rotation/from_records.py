@@ -8,6 +8,11 @@ else the source of the ``hp3.json`` that ``seislvl hp3`` wrote beside the record
 (:func:`seislvl.rotation.record_geometry`), else :data:`seislvl.defaults.FIG24_AZIMUTH_DEG`
 (HP3 in the Fig. 24 geometry).  With an ``hp3.json``, the configuration's feet must be the
 record's (:func:`seislvl.rotation.check_feet`): the LVL response is removed there.
+
+Every velocity is marked reliable only when it passes the physical plausibility checks of
+:mod:`seislvl.rotation.plausibility` (no stuck or clipped channel, the channels' RMS within a
+ratio of 1e5, the six outputs moving as one rigid platform, c within 20 m/s-10 km/s); a
+failing check names itself, its value and its limit in ``problem``.
 """
 
 from __future__ import annotations
@@ -37,7 +42,8 @@ from seislvl.rotation.phase_velocity_paths import (
     phase_velocities_from_hp3,
     phase_velocities_from_six_channels,
 )
-from seislvl.rotation.six_sensors import LVLMotion, rotation_stream
+from seislvl.rotation.plausibility import Plausibility, check_outputs, check_phase_velocities
+from seislvl.rotation.six_sensors import LVLMotion, channel_names, rotation_stream
 
 __all__ = ["ROTATION_FRAMES", "RecordPhaseVelocities", "phase_velocities_from_records"]
 
@@ -59,7 +65,8 @@ class RecordPhaseVelocities:
     six_channels
         Whether it is a six-channel record (else an HP3 directory).
     phase_velocities
-        The fits (:class:`seislvl.rotation.PhaseVelocities`).
+        The fits (:class:`seislvl.rotation.PhaseVelocities`), marked not reliable where a
+        plausibility check fails (:func:`seislvl.rotation.plausibility.check_phase_velocities`).
     inversion
         The six-sensor inversion of the layout used (:func:`seislvl.frequency.inversion_quality`).
     sensor_orientation
@@ -72,6 +79,9 @@ class RecordPhaseVelocities:
         The rotation rates written, as given, or ``None``.
     frame_written
         Their frame (:data:`ROTATION_FRAMES`), or ``None``.
+    plausibility
+        The checks on the six outputs that were inverted
+        (:func:`seislvl.rotation.plausibility.check_outputs`), or ``None``.
     """
 
     path: Path
@@ -84,6 +94,7 @@ class RecordPhaseVelocities:
     station: str = "LVL"
     rotation_path: str | os.PathLike[str] | None = None
     frame_written: str | None = None
+    plausibility: Plausibility | None = None
 
     @property
     def band_hz(self) -> tuple[float, float]:
@@ -93,6 +104,7 @@ class RecordPhaseVelocities:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``band_hz``, ``sensor_orientation``, the source azimuth and where it came
         from (six channels), the fits (:meth:`seislvl.rotation.PhaseVelocities.to_dict`),
+        ``plausibility`` (:meth:`seislvl.rotation.plausibility.Plausibility.to_dict`),
         ``frame_written`` (six channels), ``inversion``, and ``wrote`` when written."""
         pv = self.phase_velocities
         out: dict[str, Any] = {"band_hz": list(pv.band_hz)}
@@ -101,6 +113,8 @@ class RecordPhaseVelocities:
             out["source_azimuth_deg"] = pv.source_azimuth_deg
             out["source_azimuth_from"] = self.source_azimuth_from
         out.update(pv.to_dict())
+        if self.plausibility is not None:
+            out["plausibility"] = self.plausibility.to_dict()
         if self.six_channels or self.rotation_path is not None:
             out["frame_written"] = self.frame_written
         out["inversion"] = self.inversion.to_dict()
@@ -109,11 +123,15 @@ class RecordPhaseVelocities:
         return out
 
     def format_text(self) -> str:
-        """The layout (and the rate of six channels), the fits, then the inversion's quality."""
+        """The layout (and the rate of six channels), the fits, the plausibility checks, then
+        the inversion's quality."""
         head = f"sensor orientations: {self.sensor_orientation}"
         if self.six_channels:
             head += f"; six channels at {self.phase_velocities.motion.fs_hz:g} sps"
-        return "\n".join([head, self.phase_velocities.format_text(), self.inversion.format_text()])
+        lines = [head, self.phase_velocities.format_text()]
+        if self.plausibility is not None:
+            lines.append(self.plausibility.format_text())
+        return "\n".join([*lines, self.inversion.format_text()])
 
     def __str__(self) -> str:
         return self.format_text()
@@ -207,6 +225,25 @@ def phase_velocities_from_records(
     the ground frame; a six-channel MiniSEED file from the six sensors (Eq. 22 inverted) and
     in the ground frame.
 
+    A velocity is marked reliable only when it passes the physical plausibility checks
+    (:mod:`seislvl.rotation.plausibility`; a failing one is named in ``problem`` with its
+    value and limit, nothing is raised):
+
+    * no channel stuck (one run of equal samples over 5 % of the record) or clipped
+      (1 % of its samples at its largest or smallest value);
+    * the six channels' RMS in the band within a ratio of
+      :data:`~seislvl.rotation.plausibility.MAX_RMS_RATIO` (1e5; mixed units differ by 1e3,
+      1e6 or 1e9);
+    * the rigid-body residual, the share of the band-passed outputs that no rigid
+      translation of the platform explains, at most
+      :data:`~seislvl.rotation.plausibility.MAX_RIGID_RESIDUAL` (0.3; a channel's flipped
+      sign gives 0.3-0.9, a rigid platform about ``omega * 7 cm / c``);
+    * c within :data:`~seislvl.rotation.plausibility.PLAUSIBLE_C_M_S` (20 m/s to 10 km/s:
+      regolith to rock), for the feet's fit too.
+
+    The first three apply to the six-sensor and ground-frame velocities (both Eq. 22
+    inverted); units common to the six channels change none of them.
+
     Parameters
     ----------
     config : LVLConfig
@@ -242,7 +279,8 @@ def phase_velocities_from_records(
     Returns
     -------
     RecordPhaseVelocities
-        The fits, the layout's inversion quality and what was read and written.
+        The fits, the plausibility checks, the layout's inversion quality and what was read
+        and written.
 
     Raises
     ------
@@ -280,7 +318,7 @@ def phase_velocities_from_records(
     layout, orientation = _layout(layout, layout_name, inventory_path, x_azimuth_deg)
     band = (float(band_hz[0]), float(band_hz[1]))
     if six_channels:
-        pv, azimuth_from, codes = _from_six_channels(
+        pv, azimuth_from, codes, names = _from_six_channels(
             config, Path(path), layout, band, source_azimuth_deg, source_azimuth_from
         )
     else:
@@ -288,10 +326,14 @@ def phase_velocities_from_records(
         pv = phase_velocities_from_hp3(
             config, rec, layout=layout, band_hz=band, geometric_correction=geometric_correction
         )
-        azimuth_from, codes = None, ("XX", "LVL")
-    result = RecordPhaseVelocities(
-        Path(path), six_channels, pv, inversion_quality(layout), orientation, azimuth_from, *codes
+        azimuth_from, codes, names = None, ("XX", "LVL"), None
+    checks = check_outputs(
+        pv.motion.outputs, pv.motion.fs_hz, pv.band_hz, layout=layout, names=names
     )
+    result = RecordPhaseVelocities(
+        Path(path), six_channels, check_phase_velocities(pv, checks), inversion_quality(layout),
+        orientation, azimuth_from, *codes, plausibility=checks,
+    )  # fmt: skip
     if rotation_path is not None:
         result = result.write_rotation(rotation_path, frame=frame)
     return result
@@ -339,9 +381,9 @@ def _from_six_channels(
     band: tuple[float, float],
     source_azimuth_deg: float | None,
     source_azimuth_from: str,
-) -> tuple[PhaseVelocities, str, tuple[str, str]]:
-    """The fits of six channels, where their source azimuth came from, and the record's
-    network and station codes."""
+) -> tuple[PhaseVelocities, str, tuple[str, str], tuple[str, ...]]:
+    """The fits of six channels, where their source azimuth came from, the record's network
+    and station codes, and the channels' names (sensor and SEED id)."""
     try:
         stream = read_record(path)
     except DataError as exc:  # the record named by its parameter
@@ -358,4 +400,5 @@ def _from_six_channels(
     pv = phase_velocities_from_six_channels(
         config, stream, layout=layout, band_hz=band, source_azimuth_deg=azimuth
     )
-    return pv, azimuth_from, (stream[0].stats.network, stream[0].stats.station)
+    names = channel_names(stream, layout)
+    return pv, azimuth_from, (stream[0].stats.network, stream[0].stats.station), names

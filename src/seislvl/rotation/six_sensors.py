@@ -7,8 +7,9 @@
   transfer matrix (Eq. 22) -> LVL acceleration and rotation rate.
 * :func:`lvl_motion_from_outputs`: the inversion alone, on six recorded outputs.
 * MiniSEED: :func:`six_sensor_stream` writes six outputs with InSight-like channel codes,
-  :func:`outputs_from_stream` reads them back in a layout's order, and
-  :func:`rotation_stream` gives the recovered rotation rates as ``?J?`` channels.
+  :func:`outputs_from_stream` reads them back in a layout's order (:func:`channel_names`
+  names them), and :func:`rotation_stream` gives the recovered rotation rates as ``?J?``
+  channels.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ __all__ = [
     "SP_LOCATIONS",
     "VBB_LOCATIONS",
     "LVLMotion",
+    "channel_names",
     "decimate_records",
     "lvl_motion_from_outputs",
     "lvl_motion_from_sensors",
@@ -326,18 +328,8 @@ def six_sensor_stream(
     return obspy.Stream(traces)
 
 
-def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray[np.float64], float]:
-    """Six sensor outputs (6, n) in ``layout``'s order from a Stream, and their rate.
-
-    Channels are matched by location code (VBB: 0x, SP: 6x, as on InSight) and component
-    (U, V, W; SP1 is the vertical SP ?HU).
-
-    Raises
-    ------
-    DataError
-        For a missing or duplicated channel, unequal rates, start times or lengths, gaps or
-        non-finite samples.
-    """
+def _matched_traces(stream: Any, layout: SensorLayout) -> list[Any]:
+    """The traces of ``layout``'s sensors, in its order (see :func:`outputs_from_stream`)."""
     found: dict[str, Any] = {}
     for tr in stream:
         loc, comp = tr.stats.location, tr.stats.channel[-1:]
@@ -355,7 +347,36 @@ def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray[np.f
             f"no channel for {', '.join(missing)}",
             "VBB U/V/W at location 0x and SP U/V/W at 6x",
         )
-    trs = [found[n] for n in layout.names]
+    return [found[n] for n in layout.names]
+
+
+def channel_names(stream: Any, layout: SensorLayout) -> tuple[str, ...]:
+    """``"SP2 (XX.LVL.65.HHV)"``: each sensor of ``layout`` with the SEED id of its trace.
+
+    Raises
+    ------
+    DataError
+        For a missing or duplicated channel (as :func:`outputs_from_stream`).
+    """
+    return tuple(
+        f"{name} ({tr.id})"
+        for name, tr in zip(layout.names, _matched_traces(stream, layout), strict=True)
+    )
+
+
+def outputs_from_stream(stream: Any, layout: SensorLayout) -> tuple[NDArray[np.float64], float]:
+    """Six sensor outputs (6, n) in ``layout``'s order from a Stream, and their rate.
+
+    Channels are matched by location code (VBB: 0x, SP: 6x, as on InSight) and component
+    (U, V, W; SP1 is the vertical SP ?HU).
+
+    Raises
+    ------
+    DataError
+        For a missing or duplicated channel, unequal rates, start times or lengths, gaps or
+        non-finite samples.
+    """
+    trs = _matched_traces(stream, layout)
     fs = {float(t.stats.sampling_rate) for t in trs}
     starts = {float(t.stats.starttime.timestamp) for t in trs}
     lengths = {t.stats.npts for t in trs}
