@@ -31,7 +31,8 @@ def test_the_feet_recover_the_phase_velocity(from_hp3):
     assert pv.band_hz == (10.0, 20.0) and pv.feet.fs_hz == rec.fs_hz
     assert 0.8 * 150 < pv.sensors.c_m_s < 1.05 * 150
     d = pv.to_dict()
-    assert list(d) == ["ground", "feet", "sensors"] and d["sensors"]["fs_hz"] == 100.0
+    assert list(d) == ["ground", "feet", "sensors", "curvature_bias"]
+    assert d["sensors"]["fs_hz"] == 100.0
     assert {"c_m_s", "c_err_m_s", "max_condition", "samples"} <= set(d["ground"])
 
 

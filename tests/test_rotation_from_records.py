@@ -53,7 +53,7 @@ def test_an_hp3_directory_gives_the_feet_and_the_modelled_sensors(records):
     assert result.phase_velocities.feet.c_m_s == pytest.approx(direct.feet.c_m_s, rel=1e-12)
     d = result.to_dict()
     assert list(d) == ["band_hz", "sensor_orientation", "ground", "feet", "sensors",
-                       "plausibility", "inversion"]  # fmt: skip
+                       "curvature_bias", "plausibility", "inversion"]  # fmt: skip
     assert d["band_hz"] == [10.0, 20.0] and d["sensor_orientation"] == "default layout"
     assert d["plausibility"]["passed"] and d["feet"]["reliable"] and d["ground"]["reliable"]
     lines = result.format_text().splitlines()

@@ -26,6 +26,7 @@ from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
 from seislvl.frequency import SensorLayout
 from seislvl.model import LVLConfig
+from seislvl.rotation.curvature import CurvatureBias, curvature_bias
 from seislvl.rotation.feet import rotation_from_feet, transverse_axis
 from seislvl.rotation.ground_frame import GroundMotion, ground_motion_from_platform
 from seislvl.rotation.hp3 import HP3Record
@@ -71,6 +72,10 @@ class PhaseVelocities:
     platform
         The predicted bias of the platform-frame (six-sensor) velocity from the LVL's
         rocking modes (:func:`seislvl.rotation.platform_bias`).
+    curvature
+        The wavefront-curvature bias of each estimate for the record's known source
+        (:func:`seislvl.rotation.curvature.curvature_bias`; HP3 records, ``None`` for six
+        recorded channels, whose source distance is not known).
     """
 
     band_hz: tuple[float, float]
@@ -81,6 +86,7 @@ class PhaseVelocities:
     feet: PhaseVelocityFit | None = None
     source_azimuth_deg: float | None = None
     platform: PlatformBias | None = None
+    curvature: CurvatureBias | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``feet`` (when known), ``sensors`` and ``ground``, each with
@@ -94,9 +100,12 @@ class PhaseVelocities:
 
         problem = self.ground_problem
         out["ground"] = {**fit(self.ground), **self.ground_motion.to_dict(),
+                         "c_err_m_s": self.ground_error_m_s,
+                         "c_err_fit_m_s": self.ground.c_err_m_s,
                          "reliable": problem is None, "problem": problem}  # fmt: skip
         if self.feet is not None:
-            out["feet"] = fit(self.feet)
+            out["feet"] = {**fit(self.feet), "c_err_m_s": self.feet_error_m_s,
+                           "c_err_fit_m_s": self.feet.c_err_m_s}  # fmt: skip
         platform = self.platform_problem
         bias = None if self.platform is None else self.platform.to_dict()
         err = self.platform_error_m_s
@@ -109,6 +118,8 @@ class PhaseVelocities:
             "problem": platform,
             "bias": bias,
         }
+        if self.curvature is not None:
+            out["curvature_bias"] = self.curvature.to_dict()
         return out
 
     @property
@@ -132,6 +143,29 @@ class PhaseVelocities:
         return math.hypot(self.sensors.c_err_m_s, self.platform.bias * self.sensors.c_m_s)
 
     @property
+    def feet_error_m_s(self) -> float:
+        """The feet's velocity's error bar [m/s]: the fit's and the wavefront-curvature
+        bias (:attr:`curvature`) times the velocity, in quadrature."""
+        if self.feet is None:
+            return math.nan
+        bias = 0.0 if self.curvature is None else self.curvature.feet
+        return math.hypot(self.feet.c_err_m_s, bias * self.feet.c_m_s)
+
+    @property
+    def ground_error_m_s(self) -> float:
+        """The ground-frame velocity's error bar [m/s]: the fit's and the curvature bias of
+        the rigid plane under the feet (:attr:`curvature`) times the velocity, in
+        quadrature."""
+        bias = 0.0 if self.curvature is None else self.curvature.plane
+        return math.hypot(self.ground.c_err_m_s, bias * self.ground.c_m_s)
+
+    def _bias_text(self, which: str) -> str:
+        if self.curvature is None:
+            return ""
+        b = getattr(self.curvature, which)
+        return f" (the error bar includes the wavefront-curvature bias, {100 * b:+.1f} %)"
+
+    @property
     def ground_problem(self) -> str | None:
         """Why the ground-frame velocity is not a phase velocity, or None: the fit's own
         problem, or bins of the band that the LVL-response removal left out (their
@@ -151,7 +185,13 @@ class PhaseVelocities:
     def format_text(self) -> str:
         """The velocity along each path, then the ground-frame inversion in one line."""
         lo, hi = self.band_hz
-        feet = "" if self.feet is None else f"from the feet {self.feet.value_text()}, "
+        feet = ""
+        if self.feet is not None:
+            f = self.feet
+            value = f"{f.c_m_s:.1f} +- {self.feet_error_m_s:.2g} m/s{self._bias_text('feet')}"
+            if not f.reliable:
+                value += f" (not a phase velocity: {f.problem})"
+            feet = f"from the feet {value}, "
         source = (
             ""
             if self.source_azimuth_deg is None
@@ -159,8 +199,10 @@ class PhaseVelocities:
         )
         s, g = self.sensors, self.ground
         problem = self.ground_problem
-        ground_text = f"{g.c_m_s:.1f} +- {g.c_err_m_s:.2g} m/s" + (
-            "" if problem is None else f" (not a phase velocity: {problem})"
+        ground_text = (
+            f"{g.c_m_s:.1f} +- {self.ground_error_m_s:.2g} m/s"
+            + (self._bias_text("plane"))
+            + ("" if problem is None else f" (not a phase velocity: {problem})")
         )
         platform = self.platform_problem
         err = self.platform_error_m_s
@@ -250,9 +292,13 @@ def phase_velocities_from_hp3(
     fit_ground = fit_phase_velocity(
         axis @ ground.rotation_rate, ground.acceleration[2], ground.fs_hz, band_hz=band
     )
+    curvature = curvature_bias(
+        record.feet_xy, record.source_xy, band, fit_feet.c_m_s,
+        geometric_correction=geometric_correction,
+    ) if math.isfinite(fit_feet.c_m_s) and fit_feet.c_m_s > 0 else None  # fmt: skip
     return PhaseVelocities(
         band, fit_sensors, fit_ground, motion, ground, fit_feet,
-        platform=platform_bias(config, band),
+        platform=platform_bias(config, band), curvature=curvature,
     )  # fmt: skip
 
 
