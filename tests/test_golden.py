@@ -216,6 +216,11 @@ GOLDEN = [
     Golden("export.fig14_bhv_refit_deg", 0.84, 0.005, "fig14 on BHV 0.75 % / 0.84 deg"),
     Golden("export.table1_5_bhw_refit_pct", 1.14, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
     Golden("export.table1_5_bhw_refit_deg", 1.42, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
+    # the error bars with the curvature bias (README, "Phase velocity against the paper's")
+    Golden("curvature.feet_err_m_s", 4.2, 0.05, "the feet 154.0 +- 4.2 m/s"),
+    Golden("curvature.feet_c_m_s", 154.0, 0.05, "the feet 154.0 +- 4.2 m/s"),
+    Golden("curvature.ground_err_m_s", 9.6, 0.05, "158.3 +- 9.6 m/s (+5.5 %"),
+    Golden("curvature.ground_c_m_s", 158.3, 0.05, "158.3 +- 9.6 m/s (+5.5 %"),
     # the platform-frame bias (README, "Platform-frame bias")
     Golden("platform_bias.fig13_10_20_pct", -12, 0.5, "-12 % at 10-20 Hz"),
     Golden("platform_bias.fig13_30_40_pct", -64, 0.5, "-64 % at 30-40 Hz"),
@@ -442,6 +447,14 @@ def _export_check(channel, sensor=None, q=None, preset="fig13", fit="auto"):
     return export, worst["max_gain_error"], worst["max_phase_error_deg"]
 
 
+@functools.cache
+def _fig24_velocities():
+    from seislvl.rotation import hp3_wavefield
+    from seislvl.rotation.phase_velocity_paths import phase_velocities_from_hp3
+
+    return phase_velocities_from_hp3(get_preset("fig13").config, hp3_wavefield())
+
+
 def _bhu_export():
     return _bhu_written()[1]
 
@@ -601,6 +614,10 @@ COMPUTE = {
     "calibration.ground_c_p95_m_s": lambda: _calibration()["phase_velocity_ground"]["10-20 Hz"][
         "p95"
     ],
+    "curvature.feet_err_m_s": lambda: _fig24_velocities().feet_error_m_s,
+    "curvature.feet_c_m_s": lambda: _fig24_velocities().feet.c_m_s,
+    "curvature.ground_err_m_s": lambda: _fig24_velocities().ground_error_m_s,
+    "curvature.ground_c_m_s": lambda: _fig24_velocities().ground.c_m_s,
     "export.fig13_bhu_gain_error": lambda: _bhu_export().errors("obspy_response")["max_gain_error"],
     "export.fig13_bhu_poles": lambda: len(_bhu_stage().poles),
     "export.fig13_bhu_zeros": lambda: len(_bhu_stage().zeros),
