@@ -8,9 +8,12 @@ bar here, so the rule is the same everywhere.
 from __future__ import annotations
 
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["progress_bar", "show_progress"]
+__all__ = ["elapsed", "progress_bar", "show_progress"]
 
 
 def show_progress(progress: bool | None) -> bool:
@@ -27,3 +30,27 @@ def progress_bar(
     from tqdm.auto import tqdm
 
     return tqdm(iterable, total=total, disable=not show_progress(progress), **kwargs)
+
+
+@contextmanager
+def elapsed(desc: str, *, progress: bool | None = None) -> Iterator[None]:
+    """An elapsed-time bar (seconds, ticking once a second) while the block runs, for work
+    with no count of steps (a report section, a compilation); removed when the block ends.
+    Shown as :func:`progress_bar` decides (``progress``; by default on a terminal)."""
+    if not show_progress(progress):
+        yield
+        return
+    done = threading.Event()
+
+    def tick() -> None:
+        with progress_bar(total=None, desc=desc, unit="s", leave=False, progress=True) as bar:
+            while not done.wait(1.0):
+                bar.update(1)
+
+    ticker = threading.Thread(target=tick, daemon=True)
+    ticker.start()
+    try:
+        yield
+    finally:
+        done.set()
+        ticker.join()

@@ -46,6 +46,11 @@ def register(subparsers: Any) -> None:
         help="build only this section (repeat for several; default all): "
         + ", ".join(REPORT_SECTIONS),
     )
+    p.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no elapsed-time bars while the sections run (they are drawn only on a terminal)",
+    )
     add_data_arg(p)
 
 
@@ -53,7 +58,13 @@ def run(args: argparse.Namespace) -> CommandOutput:
     """The report, built by :func:`seislvl.report.reproduce`."""
     from seislvl.report import reproduce
 
-    rep = reproduce(args.output, quick=args.quick, data=args.data, sections=args.section)
+    rep = reproduce(
+        args.output,
+        quick=args.quick,
+        data=args.data,
+        sections=args.section,
+        progress=False if args.quiet else None,
+    )
     return CommandOutput(
         written=[
             Written(rep.index_html, "the report"),

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import os
 import sys
-import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -88,28 +87,17 @@ def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[Non
     old = config.OPT
     if "NUMBA_OPT" not in os.environ:
         config.OPT = type(old)(KERNEL_OPT_LEVEL)  # Numba's own int subclass
-    done = threading.Event()
-    ticker = threading.Thread(target=_tick, args=(done,), daemon=True)
-    ticker.start()
+    from seislvl.progress import elapsed
+
     t0 = time.perf_counter()
     try:
-        yield
+        with elapsed("compiling"):
+            yield
     finally:
         config.OPT = old
-        done.set()
-        ticker.join()
         print(
             f"seislvl: {what} compiled in {time.perf_counter() - t0:.0f} s "
             f"(numba {numba.__version__})",
             file=sys.stderr,
             flush=True,
         )
-
-
-def _tick(done: threading.Event) -> None:
-    """An elapsed-time bar on a terminal until ``done``."""
-    from seislvl.progress import progress_bar
-
-    with progress_bar(total=None, desc="compiling", unit="s", progress=None) as bar:
-        while not done.wait(1.0):
-            bar.update(1)

@@ -30,6 +30,7 @@ from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
 from seislvl.errors import DataError
 from seislvl.io_safe import check_output_dir, replace_dir
+from seislvl.progress import elapsed
 from seislvl.report.registry import SECTIONS, STAGES, section, select_sections
 from seislvl.report.render import FigureRenderer, draw_figure, render_html, write_json
 from seislvl.report.results import Context, FigureSpec, SectionResult, Settings
@@ -66,6 +67,8 @@ class Report:
         (label, value) rows of the run metadata shown at the top of the page.
     figure_workers
         Helper processes drawing the figures (0: in this process).
+    progress
+        Elapsed-time bars while each section runs (None: on a terminal).
     """
 
     out_dir: Path
@@ -76,6 +79,7 @@ class Report:
     section_results: list[SectionResult] = field(default_factory=list)
     metadata: list[tuple[str, str]] = field(default_factory=list)
     figure_workers: int = 1
+    progress: bool | None = None
 
     @property
     def index_html(self) -> Path:
@@ -190,6 +194,7 @@ def reproduce(
     data: str | Path | None = None,
     sections: Iterable[str] | None = None,
     figure_workers: int = 1,
+    progress: bool | None = None,
 ) -> Report:
     """Regenerate the paper's model results into ``out_dir`` as an HTML report.
 
@@ -214,6 +219,9 @@ def reproduce(
     figure_workers : int, default 1
         Helper processes that draw the figures while the sections compute (0: draw them in
         this process).
+    progress : bool or None, optional
+        An elapsed-time bar on standard error while each section runs (and while the
+        kernel's compilation is awaited); default: when standard error is a terminal.
 
     Returns
     -------
@@ -259,7 +267,9 @@ def reproduce(
     out, keep = _check_report_dir(out_dir)
     with replace_dir(out, "output") as tmp:  # the report appears whole or not at all
         rep = _build(
-            Report(tmp, sections=chosen, figure_workers=int(figure_workers)), quick, data_dir
+            Report(tmp, sections=chosen, figure_workers=int(figure_workers), progress=progress),
+            quick,
+            data_dir,
         )
         written = sorted(p.name for p in tmp.iterdir())
         (tmp / MANIFEST).write_text(json.dumps({"written": written}, indent=1) + "\n")
@@ -424,17 +434,21 @@ def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
         order += [s for s in here if kernel.running and s.uses_kernel]
         order += [s for s in chosen if helped.get(s.name) is not None]
         for k, sec in enumerate(order, start=1):
-            waited = kernel.wait() if sec.uses_kernel else 0.0
+            with elapsed("waiting for the kernel", progress=rep.progress):
+                waited = kernel.wait() if sec.uses_kernel else 0.0
             if waited > 0.05:
                 _progress(f"waited {waited:.1f} s for the forward kernel's compilation")
             t0 = time.perf_counter()
             future = helped.get(sec.name)
+            bar = elapsed(f"[{k}/{len(order)}] {sec.name}", progress=rep.progress)
             if future is not None:
-                done[sec.name], seconds = future.result()
+                with bar:
+                    done[sec.name], seconds = future.result()
                 drawn_in_helper += [f.name for f in done[sec.name].figures]
                 where = f" (in the helper process; {time.perf_counter() - t0:.1f} s waited)"
             else:
-                done[sec.name] = sec.run(ctx)
+                with bar:
+                    done[sec.name] = sec.run(ctx)
                 for spec in done[sec.name].figures:
                     renderer.submit(spec)
                 seconds, where = time.perf_counter() - t0, ""
