@@ -181,20 +181,57 @@ def test_dask_without_tracking_is_refused(capsys, tmp_path):
     assert _one_error_line(code, err, "--dask", "tracked"), err
 
 
-def test_tf_sensors_plot_draws_all_six(capsys, tmp_path, monkeypatch):
+def _figure_of(capsys, monkeypatch, *argv):
+    """The figure a command draws (caught where the command closes it), and its exit code."""
     import matplotlib.pyplot as plt
 
     figures = []
-    real_close = plt.close
     monkeypatch.setattr(plt, "close", lambda fig=None: figures.append(fig))
-    png = tmp_path / "s.png"
-    code, out, _ = run(capsys, "tf", "--response", "sensors", "--n", "20", "--plot", str(png))
-    assert code == 0 and png.stat().st_size > 1000 and f"wrote {png}" in out
+    code, out, _ = run(capsys, *argv)
     (fig,) = figures
-    titles = [ax.get_title() for ax in fig.axes if ax.get_visible()]
+    return code, out, fig
+
+
+def test_tf_sensors_plot_draws_all_six(capsys, tmp_path, monkeypatch):
+    """Gain over phase of each sensor, against the input it responds to most, which the
+    titles name and the figure's title says is picked (it was not said)."""
+    from seislvl.cli.tf import PICKED_INPUT_NOTE
+
+    png = tmp_path / "s.png"
+    argv = ("tf", "--response", "sensors", "--n", "20", "--plot", str(png))
+    code, out, fig = _figure_of(capsys, monkeypatch, *argv)
+    assert code == 0 and png.stat().st_size > 1000 and f"wrote {png}" in out
+    shown = [ax for ax in fig.axes if ax.get_visible()]
+    gains = [ax for ax in shown if ax.get_yscale() == "log"]
+    phases = [ax for ax in shown if ax.get_yscale() == "linear"]
+    titles = [ax.get_title() for ax in gains]
     assert [t.split(" / ")[0] for t in titles] == ["VBB U", "VBB V", "VBB W", "SP1", "SP2", "SP3"]
-    assert all(len(ax.get_lines()) == 1 for ax in fig.axes)
-    real_close(fig)
+    assert all(t.split(" / ")[1].startswith("ground ") for t in titles)
+    assert PICKED_INPUT_NOTE in fig.get_suptitle()
+    assert len(phases) == 6 and all(ax.get_ylabel() in ("", "phase [deg]") for ax in phases)
+    assert all(len(ax.get_lines()) == 1 for ax in shown)
+    colours = [ax.get_lines()[0].get_color() for ax in gains]
+    assert len(set(colours)) == 6
+    assert colours == [ax.get_lines()[0].get_color() for ax in phases]
+
+
+def test_tf_plot_has_a_phase_panel_and_a_colour_per_curve(capsys, tmp_path, monkeypatch):
+    """x and y were both red (y hidden under x) and there was no phase."""
+    code, _, fig = _figure_of(capsys, monkeypatch, "tf", "--n", "50", "--plot", str(tmp_path / "p"))
+    gain, phase = fig.axes
+    assert code == 0 and phase.get_ylabel() == "phase [deg]"
+    assert gain.get_shared_x_axes().joined(gain, phase)
+    styles = {(ln.get_color(), ln.get_linestyle()) for ln in gain.get_lines()}
+    assert len(styles) == 2 and len({c for c, _ in styles}) == 2
+    labels = [ln.get_label() for ln in gain.get_lines()]
+    assert labels == ["model platform x / ground x", "model platform y / ground y"]
+    code, _, fig = _figure_of(
+        capsys, monkeypatch, "tf", "--response", "SP1", "--n", "50", "--plot", str(tmp_path / "q")
+    )
+    from seislvl.cli.tf import PICKED_INPUT_NOTE
+
+    assert PICKED_INPUT_NOTE in fig.axes[0].get_title()
+    assert fig.axes[0].get_lines()[0].get_label() == "model SP1 / ground z"
 
 
 # --- one "wrote FILE" line per file written ---------------------------------------------

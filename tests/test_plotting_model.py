@@ -45,3 +45,42 @@ def test_the_package_keeps_its_names():
     plot_track plot_trade_off plot_transfer_gain""".split()
     assert set(before) <= set(seislvl.plotting.__all__)
     assert all(callable(getattr(seislvl.plotting, n)) for n in seislvl.plotting.__all__)
+
+
+def _zero_markers(ax):
+    """The lines of ``ax`` drawn in axes coordinates along y (at the axis edge)."""
+    return [ln for ln in ax.lines if ln.get_transform() == ax.get_xaxis_transform()]
+
+
+def test_zero_hz_modes_sit_on_the_axis_edge_not_at_a_frequency():
+    """Step (a) has only 0 Hz modes: they were drawn at 1 Hz on the log axis (and others at
+    a third of the lowest mode), as if they had that frequency."""
+    steps = validation_ladder()
+    for step in steps:
+        ax = plot_modes(step.modes)
+        zeros = _zero_markers(ax)
+        assert len(zeros) == step.n_zero_modes
+        assert all(ln.get_ydata()[0] == 0.0 and not ln.get_clip_on() for ln in zeros)
+        drawn = [ln.get_ydata()[0] for ln in ax.lines if ln not in zeros]
+        positive = step.modes.frequencies_hz[step.modes.frequencies_hz > 0]
+        assert sorted(drawn) == sorted(positive)  # every other mode at its own frequency
+        if step.n_zero_modes:
+            labels = [t.get_text() for t in ax.get_legend().get_texts()]
+            assert any("0 Hz" in t for t in labels)
+        plt.close(ax.figure)
+
+
+def test_every_kind_of_mode_has_its_own_colour():
+    """'horizontal translation' and 'translation X' were both tab:blue."""
+    from seislvl.plotting.model import MODE_KINDS
+
+    colours = [c for _, c in MODE_KINDS.values()]
+    assert len(set(colours)) == len(colours)
+    fig = plot_ladder(validation_ladder())
+    (legend,) = fig.legends
+    handles = legend.legend_handles
+    kinds = [h for h in handles if h.get_marker() == "o"]
+    assert len({h.get_color() for h in kinds}) == len(kinds) >= 5
+    assert any("0 Hz" in t.get_text() for t in legend.get_texts())
+    assert all(ax.get_legend() is None for ax in fig.axes)  # one legend, hiding no data
+    plt.close(fig)

@@ -29,3 +29,27 @@ def test_plot_track_in_hours():
     ax = plot_track(track)
     assert len(ax.lines) == 2 and list(ax.lines[0].get_xdata()) == [0.0, 1.0, 2.0]
     plt.close(ax.figure)
+
+
+def test_phase_is_not_drawn_where_the_coherence_is_low():
+    """Above about 50 Hz the measured phase is +-180 deg wrap noise: it is masked (NaN) where
+    the coherence is below PHASE_MIN_COHERENCE, and the legend says so."""
+    from seislvl.plotting.records import PHASE_MIN_COHERENCE
+
+    f = np.linspace(1, 100, 200)
+    rng = np.random.default_rng(0)
+    h1 = np.exp(1j * rng.uniform(-np.pi, np.pi, (3, 3, f.size)))
+    coherence = np.where(f < 50, 0.99, 0.1) * np.ones((3, 1))
+    coherence[2, f < 10] = PHASE_MIN_COHERENCE  # at the threshold: still drawn
+    tf = SimpleNamespace(freq_hz=f, h1=h1, coherence=coherence)
+    fig = plot_relative_transfer(tf)
+    phase = fig.axes[1]
+    for i, line in enumerate(phase.lines[:3]):
+        y = np.asarray(line.get_ydata(), dtype=float)
+        assert np.isnan(y[f >= 50]).all()
+        np.testing.assert_allclose(y[f < 50], np.degrees(np.angle(h1[i, i, f < 50])))
+    title = phase.get_legend().get_title().get_text()
+    assert f"coherence >= {PHASE_MIN_COHERENCE:g}" in title
+    coh = fig.axes[2]
+    assert any(ln.get_ydata()[0] == PHASE_MIN_COHERENCE for ln in coh.lines[3:])
+    plt.close(fig)

@@ -74,12 +74,36 @@ def test_phase_velocity_histograms(calibration):
 def test_calibration_spectra_and_traces(calibration):
     fig = plot_calibration_spectra(calibration)
     assert len(fig.axes) == 3 and all(ax.get_xscale() == "log" for ax in fig.axes)
-    assert len(fig.axes[0].lines) == len(calibration.error_spectra) + 1
     plt.close(fig)
     fig = plot_calibration_traces(calibration)
     ax1, ax2 = fig.axes
     assert len(ax1.lines) == len(calibration.traces) + 1
     assert len(ax2.lines) == len(calibration.traces) + 2  # with acceleration / c
+    plt.close(fig)
+
+
+def test_calibration_spectra_can_be_read(calibration):
+    """Fig. 24 drew 50 comb-like error spectra in grey and the signal in black, each filling a
+    band of decades: now per panel the signal and the draws' median error, smoothed in
+    log-spaced bins, the draws' spread as a band, in distinct colours, units in SI, and one
+    legend outside the panels."""
+    from matplotlib.collections import PolyCollection
+
+    from seislvl.plotting.rotation import SPECTRUM_BINS_PER_DECADE
+
+    fig = plot_calibration_spectra(calibration)
+    f = calibration.freq_hz
+    shown = f[(f > 1.0) & (f < calibration.fs_hz / 2)]
+    most = np.ceil(np.log10(shown.max() / shown.min()) * SPECTRUM_BINS_PER_DECADE) + 1
+    for ax in fig.axes:
+        assert ax.get_yscale() == "log" and ax.get_legend() is None
+        assert len(ax.lines) == 2 and all(len(ln.get_xdata()) <= most for ln in ax.lines)
+        assert len({ln.get_color() for ln in ax.lines}) == 2
+        assert len([c for c in ax.collections if isinstance(c, PolyCollection)]) == 1
+        assert "Hz$^{-1}$" in ax.get_ylabel() and "/ Hz" not in ax.get_ylabel()
+    (legend,) = fig.legends
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert any("median" in t for t in texts) and any("signal" in t for t in texts)
     plt.close(fig)
 
 

@@ -27,7 +27,7 @@ from seislvl.errors import ConfigError
 if TYPE_CHECKING:
     from seislvl.frequency import TransferFunction
 
-__all__ = ["TF_MAX_POINTS", "register", "run"]
+__all__ = ["PICKED_INPUT_NOTE", "TF_MAX_POINTS", "register", "run"]
 
 #: Most frequencies of ``seislvl tf --n`` (measured working memory: about 1.3 kB per frequency
 #: for the platform, 2.4 kB from the feet: 1.2-2.3 GiB at 1e6).
@@ -86,7 +86,11 @@ def register(subparsers: Any) -> None:
         help="write the gains and phases [deg] as CSV, one column per output and input "
         "(default: none)",
     )
-    add_plot_arg(p, "the gains (every sensor with --response sensors)")
+    add_plot_arg(
+        p,
+        "the gains over the phases (every sensor with --response sensors, each against the "
+        "input it responds to most)",
+    )
     p.add_argument(
         "--measured",
         type=Path,
@@ -96,15 +100,24 @@ def register(subparsers: Any) -> None:
     add_layout_arg(p)
 
 
+#: The note a figure of sensor outputs carries: each sensor is drawn against one input.
+PICKED_INPUT_NOTE = "each sensor against the ground input it responds to most (its largest gain)"
+
+
 def _figure(tf: TransferFunction, measured: tuple | None) -> Any:
+    """Gain over phase of each pair :func:`~seislvl.frequency.outputs.gain_plot_pairs` picks:
+    the horizontal gains of the platform or a point, or each sensor against the input it
+    responds to most (named in the panel titles and said in the figure's title)."""
     from seislvl.frequency.outputs import gain_plot_pairs
-    from seislvl.plotting import plot_gain_panels, plot_transfer_gain
+    from seislvl.plotting import plot_gain_panels, plot_transfer_gain_phase
 
     pairs = gain_plot_pairs(tf)
     curves = None if measured is None else {pairs[0][0]: measured}
+    picked = all(out.split()[-1] not in ("x", "y", "z") for out, _ in pairs)
+    note = f"{PICKED_INPUT_NOTE}; every input: --csv" if picked else None
     if len(pairs) > 2:  # the six sensors: one panel each
-        return plot_gain_panels(tf, pairs, measured=curves)
-    return plot_transfer_gain(tf, pairs, measured=curves).figure
+        return plot_gain_panels(tf, pairs, measured=curves, title=note, phase=True)
+    return plot_transfer_gain_phase(tf, pairs, measured=curves, title=note)
 
 
 def _reads_sensors(output: str) -> bool:

@@ -4,7 +4,12 @@ in one module per stage of the data flow (model, frequency, ground, records, rot
 from __future__ import annotations
 
 from seislvl.plotting.common import new_axes
-from seislvl.plotting.frequency import plot_condition_number, plot_transfer_gain
+from seislvl.plotting.frequency import (
+    plot_condition_number,
+    plot_transfer_gain,
+    plot_transfer_gain_phase,
+    plot_transfer_phase,
+)
 from seislvl.plotting.gain_panels import (
     plot_gain_panels,
 )
@@ -49,4 +54,6 @@ __all__ = [
     "plot_track",
     "plot_trade_off",
     "plot_transfer_gain",
+    "plot_transfer_gain_phase",
+    "plot_transfer_phase",
 ]

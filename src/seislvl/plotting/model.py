@@ -9,41 +9,111 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
 from seislvl.canvas import new_figure
 from seislvl.model import SWEEP_PARAMETERS, LadderStep, LVLConfig, Modes, Sweep, lvl_bodies
 from seislvl.plotting.common import new_axes
 
-__all__ = ["plot_ladder", "plot_mode_shape", "plot_modes", "plot_sweep"]
+__all__ = [
+    "MODE_KINDS",
+    "ZERO_LABEL",
+    "ZERO_MARKER",
+    "mode_kind",
+    "mode_legend_handles",
+    "plot_ladder",
+    "plot_mode_shape",
+    "plot_modes",
+    "plot_sweep",
+]
 
-#: Colour of each kind of mode (matched as a substring of the mode's label).
-_KIND_COLOURS = {
-    "horizontal translation": "tab:blue",
-    "translation X": "tab:blue",
-    "translation Y": "tab:orange",
-    "translation Z": "tab:green",
-    "rocking": "tab:purple",
-    "yaw": "tab:brown",
-    "leg": "tab:gray",
+#: Kinds of mode, each in its own colour: kind -> (what the mode's label holds, any of them;
+#: the first kind that matches is the mode's), in legend order.
+MODE_KINDS = {
+    "platform horizontal translation": (
+        ("horizontal translation", "translation X", "translation Y"),
+        "tab:blue",
+    ),
+    "platform vertical translation": (("translation Z",), "tab:green"),
+    "platform rocking": (("rocking",), "tab:purple"),
+    "platform yaw": (("yaw",), "tab:brown"),
+    "leg horizontal": (("horizontal",), "tab:orange"),
+    "leg vertical": (("vertical",), "tab:gray"),
+    "leg tilt": (("tilt",), "tab:olive"),
 }
+#: Colour of a mode whose label matches no kind.
+OTHER_COLOUR = "k"
+#: How a 0 Hz mode is drawn: on the bottom edge of the log axis, which cannot show 0 Hz.
+ZERO_MARKER = {"marker": "v", "ms": 8, "mfc": "none", "mew": 1.4, "ls": ""}
+#: Its legend entry.
+ZERO_LABEL = "0 Hz mode (on the axis edge: off the log scale)"
+
+
+def mode_kind(label: str) -> str | None:
+    """The kind of a mode from its label.
+
+    Parameters
+    ----------
+    label : str
+        The mode's label (:attr:`seislvl.model.Modes.labels`).
+
+    Returns
+    -------
+    str or None
+        A key of :data:`MODE_KINDS`, or None when none matches.
+    """
+    for kind, (keys, _) in MODE_KINDS.items():
+        if any(key in label for key in keys):
+            return kind
+    return None
 
 
 def _colour(label: str) -> str:
-    for key, colour in _KIND_COLOURS.items():
-        if key in label:
-            return colour
-    return _KIND_COLOURS["leg"]
+    kind = mode_kind(label)
+    return OTHER_COLOUR if kind is None else MODE_KINDS[kind][1]
 
 
-def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None) -> Axes:
+def mode_legend_handles(labels: Sequence[str], zero: bool) -> list[Line2D]:
+    """Legend entries for the kinds of the modes ``labels`` (in :data:`MODE_KINDS` order),
+    and the 0 Hz marker when ``zero``.
+
+    Parameters
+    ----------
+    labels : sequence of str
+        The labels of the modes drawn.
+    zero : bool
+        Whether a 0 Hz mode is drawn (:data:`ZERO_MARKER`).
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        Handles for ``legend(handles=...)``.
+    """
+    kinds = {mode_kind(lab) for lab in labels}
+    handles = [
+        Line2D([], [], marker="o", ls="", color=colour, label=kind)
+        for kind, (_, colour) in MODE_KINDS.items()
+        if kind in kinds
+    ]
+    if None in kinds:
+        handles.append(Line2D([], [], marker="o", ls="", color=OTHER_COLOUR, label="other"))
+    if zero:
+        handles.append(Line2D([], [], color="k", label=ZERO_LABEL, **ZERO_MARKER))
+    return handles
+
+
+def plot_modes(
+    modes: Modes, *, ax: Axes | None = None, title: str | None = None, legend: bool = True
+) -> Axes:
     """Frequencies of all modes against mode number (Figs. 10 and 11a).
 
-    Zero-frequency modes are drawn at the bottom of the log axis as open markers.
+    A log axis cannot show 0 Hz: zero-frequency modes are drawn as open down-pointing
+    triangles on the bottom edge of the axes (:data:`ZERO_MARKER`), whatever its limits,
+    and the legend says so; an axes holding only such modes says that in its middle.
 
     Parameters
     ----------
@@ -53,6 +123,8 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
         Axes to draw on (a new figure when ``None``).
     title : str, optional
         Title of the axes.
+    legend : bool
+        Draw a legend of the kinds of mode shown (:func:`mode_legend_handles`).
 
     Returns
     -------
@@ -62,23 +134,23 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
     ax = new_axes(ax)
     f = modes.frequencies_hz
     number = np.arange(1, f.size + 1)
-    positive = f[f > 0]
-    floor = positive.min() / 3 if positive.size else 1.0
     for k, (freq, label) in enumerate(zip(f, modes.labels, strict=True)):
         if freq > 0:
             ax.plot(number[k], freq, "o", color=_colour(label))
-        else:
-            ax.plot(number[k], floor, "o", mfc="none", color=_colour(label))
+        else:  # x in data, y in axes coordinates: the bottom edge
+            ax.plot(number[k], 0.0, color=_colour(label), transform=ax.get_xaxis_transform(),
+                    clip_on=False, zorder=3, **ZERO_MARKER)  # fmt: skip
     ax.set_yscale("log")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    if np.any(f == 0):
-        ax.text(0.02, 0.02, "open markers: 0 Hz", transform=ax.transAxes, fontsize="x-small")
+    ax.set_xlim(0.5, f.size + 0.5)
+    if f.size and not np.any(f > 0):
+        ax.text(0.5, 0.5, f"all {f.size} modes at 0 Hz", transform=ax.transAxes,
+                ha="center", va="center", fontsize="small")  # fmt: skip
     ax.set_xlabel("mode number")
     ax.set_ylabel("frequency [Hz]")
-    handles = [
-        plt.Line2D([], [], marker="o", ls="", color=c, label=k) for k, c in _KIND_COLOURS.items()
-    ]
-    ax.legend(handles=handles, fontsize="x-small", loc="lower right")
+    if legend:
+        handles = mode_legend_handles(modes.labels, bool(np.any(f == 0)))
+        ax.legend(handles=handles, fontsize="x-small", loc="upper left")
     if title:
         ax.set_title(title, fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
@@ -86,12 +158,34 @@ def plot_modes(modes: Modes, *, ax: Axes | None = None, title: str | None = None
 
 
 def plot_ladder(steps: Sequence[LadderStep], *, fig: Figure | None = None) -> Figure:
-    """The validation ladder of Fig. 10: one panel per step."""
+    """The validation ladder of Fig. 10: one panel per step, on one frequency axis, with one
+    legend for all panels beneath them (0 Hz modes on the bottom edge, :func:`plot_modes`).
+
+    Parameters
+    ----------
+    steps : sequence of LadderStep
+        From :func:`seislvl.model.validation_ladder`.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (a new one when ``None``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     if fig is None:
-        fig = new_figure((11, 6.5))
-    axes = fig.subplots(2, 3).ravel()
-    for ax, step in zip(axes, steps, strict=False):
-        plot_modes(step.modes, ax=ax, title=f"({step.key}) {step.description}")
+        fig = new_figure((11, 7.0))
+    axes = fig.subplots(2, 3, sharey=True).ravel()
+    for k, (ax, step) in enumerate(zip(axes, steps, strict=False)):
+        plot_modes(step.modes, ax=ax, title=f"({step.key}) {step.description}", legend=False)
+        if k % 3:
+            ax.set_ylabel("")
+    for ax in axes[len(steps) :]:
+        ax.set_visible(False)
+    labels = [lab for step in steps for lab in step.modes.labels]
+    zero = any(np.any(step.modes.frequencies_hz == 0) for step in steps)
+    fig.legend(handles=mode_legend_handles(labels, zero), loc="outside lower center",
+               ncols=4, fontsize="small")  # fmt: skip
     return fig
 
 

@@ -16,7 +16,17 @@ from matplotlib.figure import Figure
 from seislvl.canvas import new_figure
 from seislvl.plotting.common import new_axes
 
-__all__ = ["plot_horizontal_psd", "plot_record", "plot_relative_transfer", "plot_track"]
+__all__ = [
+    "PHASE_MIN_COHERENCE",
+    "plot_horizontal_psd",
+    "plot_record",
+    "plot_relative_transfer",
+    "plot_track",
+]
+
+#: Least coherence at which :func:`plot_relative_transfer` draws the phase: below it the
+#: phase is that of the noise (NaN, not drawn).
+PHASE_MIN_COHERENCE = 0.5
 
 
 def plot_relative_transfer(
@@ -24,6 +34,12 @@ def plot_relative_transfer(
 ) -> Figure:
     """Gain, phase and coherence of a measured reference -> test transfer function
     (:class:`seislvl.records.RelativeTransfer`), with the resonance picks.
+
+    The phase is drawn only where the coherence of its component is at least
+    :data:`PHASE_MIN_COHERENCE` (0.5): elsewhere it is NaN, not drawn, since there the
+    phase of the noise fills the panel with +-180 deg wraps (above about 50 Hz in the lab
+    records).  The threshold is drawn on the coherence panel and named in the phase
+    panel's legend.
 
     Parameters
     ----------
@@ -45,9 +61,13 @@ def plot_relative_transfer(
     names = ("1 (X)", "2 (Y)", "Z")
     for i, name in enumerate(names):
         h = tf.h1[i, i]
+        coherent = np.asarray(tf.coherence[i]) >= PHASE_MIN_COHERENCE
         ax_g.semilogy(tf.freq_hz, np.abs(h), lw=0.8, label=name)
-        ax_p.plot(tf.freq_hz, np.degrees(np.angle(h)), lw=0.6)
+        ax_p.plot(tf.freq_hz, np.where(coherent, np.degrees(np.angle(h)), np.nan), lw=0.6,
+                  label=name)  # fmt: skip
         ax_c.plot(tf.freq_hz, tf.coherence[i], lw=0.6)
+    ax_c.axhline(PHASE_MIN_COHERENCE, color="0.4", ls="--", lw=0.8,
+                 label=f"{PHASE_MIN_COHERENCE:g}: phase shown above")  # fmt: skip
     if picks is not None:
         for f in picks.freq_hz:
             for ax in (ax_g, ax_p, ax_c):
@@ -55,7 +75,13 @@ def plot_relative_transfer(
     ax_g.set_ylabel("gain |H1|")
     ax_g.legend(fontsize="small")
     ax_p.set_ylabel("phase [deg]")
+    ax_p.set_ylim(-190, 190)
+    ax_p.set_yticks((-180, -90, 0, 90, 180))
+    ax_p.legend(fontsize="x-small", title_fontsize="x-small", loc="lower left", ncols=3,
+                title=f"phase drawn where coherence >= {PHASE_MIN_COHERENCE:g}")  # fmt: skip
     ax_c.set_ylabel("coherence")
+    ax_c.set_ylim(0, 1.05)
+    ax_c.legend(fontsize="x-small", loc="lower left")
     ax_c.set_xlabel("frequency [Hz]")
     for ax in (ax_g, ax_p, ax_c):
         ax.grid(True, alpha=0.3)

@@ -18,9 +18,11 @@ from matplotlib.figure import Figure
 from seislvl.canvas import new_figure
 from seislvl.defaults import PHASE_BAND_HZ
 from seislvl.errors import ConfigError
-from seislvl.plotting.common import new_axes
+from seislvl.plotting.common import log_bin_rms, new_axes, tidy_log_ticks
 
 __all__ = [
+    "ERROR_BAND_PERCENTILES",
+    "SPECTRUM_BINS_PER_DECADE",
     "plot_calibration_spectra",
     "plot_calibration_traces",
     "plot_layout_sensitivity",
@@ -30,6 +32,13 @@ __all__ = [
     "plot_rotation_fit",
     "plot_time_series",
 ]
+
+#: Bins per decade in which the Fig. 24 spectra are averaged for display.
+SPECTRUM_BINS_PER_DECADE = 20
+#: Percentiles of the draws' error spectra shaded in Fig. 24 [%].
+ERROR_BAND_PERCENTILES = (5.0, 95.0)
+#: Colour of the calibration error in Figs. 24-25's spectra.
+ERROR_COLOUR = "tab:red"
 
 
 def plot_motion(
@@ -297,24 +306,63 @@ def plot_phase_velocity_histograms(
 
 
 def plot_calibration_spectra(result: object, *, fig: Figure | None = None) -> Figure:
-    """Fig. 24: signal (thick) and calibration-error (thin) amplitude spectra of the
-    vertical acceleration, the transverse and the vertical rotation rate."""
+    """Fig. 24: Fourier amplitude spectra of the vertical acceleration, the transverse and the
+    vertical rotation rate (one panel each), and of their calibration errors.
+
+    Each spectrum is ``|DFT| / fs`` (the Fourier amplitude, in the quantity's unit per Hz)
+    averaged for display over :data:`SPECTRUM_BINS_PER_DECADE` bins per decade
+    (:func:`seislvl.plotting.common.log_bin_rms`): the raw spectra are comb-like and would
+    fill bands of decades.  A panel holds the signal, the median error over the draws and,
+    shaded, their :data:`ERROR_BAND_PERCENTILES` percentiles; one legend for the three
+    panels sits beneath them.
+
+    Parameters
+    ----------
+    result : CalibrationResult
+        From :func:`seislvl.rotation.calibration_monte_carlo`.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (a new one when ``None``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
     if fig is None:
-        fig = new_figure((13, 3.6))
+        fig = new_figure((13, 4.2))
     axes = fig.subplots(1, 3)
-    names = ("(A) vertical acceleration", "(B) transverse rotation", "(C) vertical rotation")
-    units = ("m/s^2 / Hz", "rad/s / Hz", "rad/s / Hz")
+    names = ("(A) vertical acceleration", "(B) transverse rotation rate",
+             "(C) vertical rotation rate")  # fmt: skip
+    units = (r"m s$^{-2}$ Hz$^{-1}$", r"rad s$^{-1}$ Hz$^{-1}$", r"rad s$^{-1}$ Hz$^{-1}$")
     f = result.freq_hz
     sel = (f > 1.0) & (f < result.fs_hz / 2)
+    dt = 1.0 / result.fs_hz
+    n_draws = len(result.error_spectra)
+    lo, hi = ERROR_BAND_PERCENTILES
+    per = SPECTRUM_BINS_PER_DECADE
     for k, ax in enumerate(axes):
-        for e in result.error_spectra[:50, k]:
-            ax.loglog(f[sel], e[sel], color="0.6", lw=0.4)
-        ax.loglog(f[sel], result.signal_spectrum[k, sel], color="k", lw=1.6, label="signal")
+        fb, signal = log_bin_rms(f[sel], dt * result.signal_spectrum[k, sel], per_decade=per)
+        _, errors = log_bin_rms(f[sel], dt * result.error_spectra[:, k, sel], per_decade=per)
+        band = np.percentile(errors, (lo, hi), axis=0)
+        ax.fill_between(fb, band[0], band[1], color=ERROR_COLOUR, alpha=0.25, lw=0)
+        ax.loglog(fb, np.median(errors, axis=0), color=ERROR_COLOUR, lw=1.3)
+        ax.loglog(fb, signal, color="k", lw=1.6)
         ax.set_title(names[k], fontsize="small")
         ax.set_xlabel("frequency [Hz]")
-        ax.set_ylabel(f"amplitude [{units[k]}]")
+        ax.set_ylabel(f"Fourier amplitude [{units[k]}]")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(["calibration error"], fontsize="x-small")
+        tidy_log_ticks(ax)
+    handles = [
+        Line2D([], [], color="k", lw=1.6, label="signal"),
+        Line2D([], [], color=ERROR_COLOUR, lw=1.3,
+               label=f"calibration error, median of {n_draws} draws"),
+        Patch(color=ERROR_COLOUR, alpha=0.25, label=f"{lo:g}-{hi:g} % of the draws"),
+    ]  # fmt: skip
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize="small",
+               title=f"RMS over 1/{per:g} decade", title_fontsize="small")  # fmt: skip
     return fig
 
 

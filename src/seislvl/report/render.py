@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from seislvl.data import DATA_ENV
+from seislvl.report.numbers import percent_text, relative_text
 from seislvl.report.results import FigureSpec, Heading, Paragraph, SectionResult, Table
 
 __all__ = [
@@ -214,13 +215,18 @@ def write_json(path: Path, results: dict[str, Any]) -> None:
     )
 
 
-def _cell(x: Any) -> str:
+def _cell(x: Any, percent: bool = False) -> str:
+    """A table cell: a float to 4 significant figures (NaN empty), in a column of
+    percentages to 3 (:func:`seislvl.report.numbers.percent_text`: zero to round-off as
+    ``< 1e-10``, NaN as "n/a")."""
     if isinstance(x, bool | np.bool_):
         return str(bool(x))
     if isinstance(x, float | np.floating):
+        if percent:
+            return percent_text(float(x))
         return "" if not math.isfinite(x) else f"{float(x):.4g}"
     if isinstance(x, tuple | list):
-        return "-".join(_cell(v) for v in x)
+        return "-".join(_cell(v, percent) for v in x)
     return str(x)
 
 
@@ -230,10 +236,11 @@ def _block(b: Paragraph | Heading | Table | FigureSpec) -> dict[str, Any]:
     if isinstance(b, Heading):
         return {"kind": "heading", "text": b.text}
     if isinstance(b, Table):
+        percent = ["%" in h for h in b.header]  # "diff %", "error [%]": percentages
         return {
             "kind": "table",
             "header": b.header,
-            "rows": [[_cell(c) for c in r] for r in b.rows],
+            "rows": [[_cell(c, p) for c, p in zip(r, percent, strict=False)] for r in b.rows],
         }
     return {"kind": "figure", "name": b.name, "caption": b.caption}
 
@@ -290,7 +297,7 @@ def render_html(
                         "unit": c.paper.unit,
                         "tolerance": c.paper.tolerance_note,
                         "model": _cell(c.model),
-                        "relative": c.relative_percent,
+                        "relative": relative_text(c),
                         "status": c.status,
                         "explanation": c.explanation
                         or ("(no explanation)" if c.unexplained else ""),

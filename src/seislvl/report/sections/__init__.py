@@ -12,7 +12,7 @@ from seislvl.report.sections.frequency import (
     transfer_matrix_section,
     transfer_section,
 )
-from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause
+from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause, fit_gap_reason
 from seislvl.report.sections.ground import ground_section, inversion_section
 from seislvl.report.sections.layout import layout_section
 from seislvl.report.sections.model import (
@@ -40,6 +40,7 @@ __all__ = [
     "fig11_section",
     "fig14_gap",
     "fit_gap_cause",
+    "fit_gap_reason",
     "ground_section",
     "inversion_section",
     "lab_hour",

@@ -21,7 +21,7 @@ from seislvl.model import (
 )
 from seislvl.report.published import paper_value, statement
 from seislvl.report.results import Context, SectionResult, formula
-from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause
+from seislvl.report.sections.gaps import fig14_gap, fit_gap_reason
 from seislvl.report.sections.model import table1_preset
 
 __all__ = ["CG_HEIGHTS_M", "KV_G_SEARCH_N_M", "assumptions_section"]
@@ -104,7 +104,8 @@ def assumptions_section(ctx: Context) -> SectionResult:
             f"{f_hi:g} Hz"
             for k, p in outside.items()
         )
-        cause = fit_gap_cause(fig14_gap(ctx)) if "fig14" in outside else ""
+        where = f"'{sec.title}', the horizontal range of the fits"
+        cause = fit_gap_reason(ctx, fig14_gap(ctx), where) if "fig14" in outside else ""
         return (lead + ". " + cause).strip()
 
     sec.check(

@@ -25,7 +25,7 @@ from seislvl.model import eigenmodes, get_preset
 from seislvl.report.figures import condition_figure, decimation_figure, transfer_figure
 from seislvl.report.published import paper_value, statement, table1_value
 from seislvl.report.results import Context, SectionResult, formula, percent
-from seislvl.report.sections.gaps import fit_gap_cause, preset_gap
+from seislvl.report.sections.gaps import fit_gap_reason, preset_gap
 from seislvl.response import (
     apply_lvl_response,
     channel_lvl_response,
@@ -99,15 +99,19 @@ def transfer_section(ctx: Context) -> SectionResult:
                 {"label": f"{out} / {inp}", "values": h, "measured_hz": measured, "peak_hz": pk}
             )
             rows.append([name, out[-1], measured, pk, percent(pk, measured), gains[-1]])
-            sec.compare(
-                f"{name} peak of {out} / {inp}",
-                table1_value(row_number, col),
-                pk,
-                lambda what=f"The gain of {out} / {inp} peaks at", p=pk, m=measured, n=name: (
-                    f"{what} {p:.2f} Hz, {p - m:+.2f} Hz from the measured {m:g} Hz. "
-                    + fit_gap_cause(preset_gap(ctx, n))
-                ),
-            )
+            quantity = f"{name} peak of {out} / {inp}"
+
+            def why(
+                p: float = pk, m: float = measured, n: str = name, q: str = quantity,
+                label: str = f"{out} / {inp}",
+            ) -> str:  # fmt: skip
+                return (
+                    f"The gain of {label} peaks at {p:.2f} Hz, {p - m:+.2f} Hz from the "
+                    f"measured {m:g} Hz. "
+                    + fit_gap_reason(ctx, preset_gap(ctx, n), f"'{sec.title}', {q}")
+                )
+
+            sec.compare(quantity, table1_value(row_number, col), pk, why)
         results[name] = {
             "peak_hz": peaks,
             "peak_gain": gains,
@@ -142,7 +146,8 @@ def transfer_section(ctx: Context) -> SectionResult:
             pk,
             lambda s=sensor, p=pk, m=measured: (
                 f"The gain of {s} peaks at {p:.2f} Hz, {p - m:+.2f} Hz from the measured {m:g} "
-                "Hz on the SP axes. " + fit_gap_cause(preset_gap(ctx, "fig15"))
+                "Hz on the SP axes. "
+                + fit_gap_reason(ctx, preset_gap(ctx, "fig15"), f"'{sec.title}', fig15 peak of {s}")
             ),
         )
     results["fig15"] = {

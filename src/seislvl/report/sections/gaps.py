@@ -6,7 +6,13 @@ from __future__ import annotations
 from seislvl.model import FitGap, fit_gap
 from seislvl.report.results import Context, formula
 
-__all__ = ["fig14_gap", "fit_gap_cause", "preset_gap"]
+__all__ = [
+    "fig14_gap",
+    "fit_gap_cause",
+    "fit_gap_reason",
+    "fit_gap_reference",
+    "preset_gap",
+]
 
 
 def fig14_gap(ctx: Context) -> FitGap:
@@ -47,8 +53,65 @@ def fit_gap_cause(g: FitGap) -> str:
         legs + f" Scaling all six values by "
         f"{g.scale_for_lower:.2f} brings the lower mode to {low:g} Hz and the upper one to "
         f"{g.upper_at_scale_hz:.1f} Hz (measured {high:g}): the published set is "
-        + ("too soft" if g.scale_for_lower > 1 else "too stiff")
-        + " overall"
-        + (" and too uneven between the legs" if uneven else "")
+        + _verdict(g)
         + " for Eqs. 1-10 as printed; the preset is kept as published."
     )
+
+
+def _verdict(g: FitGap) -> str:
+    """'too soft overall and too uneven between the legs', or what of it applies."""
+    uneven = g.compliance_ratio > 1 + 1e-9
+    return (
+        ("too soft" if g.scale_for_lower > 1 else "too stiff")
+        + " overall"
+        + (" and too uneven between the legs" if uneven else "")
+    )
+
+
+def fit_gap_reference(g: FitGap, where: str) -> str:
+    """A short reference to :func:`fit_gap_cause`, given in full at ``where``: the verdict, the
+    softest leg and the scale that fits the lower mode.
+
+    Parameters
+    ----------
+    g : FitGap
+        The fit's numbers.
+    where : str
+        Where the cause is given in full (a section title and the quantity).
+
+    Returns
+    -------
+    str
+        One sentence.
+    """
+    softest = f" (leg {g.softest_leg} the softest)" if g.compliance_ratio > 1 + 1e-9 else ""
+    return (
+        f"The published {g.preset} set is {_verdict(g)}{softest}: scaled by "
+        f"{g.scale_for_lower:.2f} it puts the lower mode at {g.measured_hz[0]:g} Hz (the cause "
+        f"in full: {where})."
+    )
+
+
+def fit_gap_reason(ctx: Context, g: FitGap, where: str) -> str:
+    """Why a published fit misses its Table 1 pair: in full (:func:`fit_gap_cause`) the first
+    time a report run gives it, at ``where``; everywhere after, a short reference to there
+    (:func:`fit_gap_reference`), so that the same paragraph is not repeated.
+
+    Parameters
+    ----------
+    ctx : Context
+        The run (it remembers, per preset, where the cause was first given).
+    g : FitGap
+        The fit's numbers.
+    where : str
+        Where this explanation goes: the section's title and the quantity, unique in the
+        report.
+
+    Returns
+    -------
+    str
+        The cause, or the reference.
+    """
+    said: dict[str, str] = ctx.shared("fit_gap_causes_given", dict)
+    first = said.setdefault(g.preset, where)
+    return fit_gap_cause(g) if first == where else fit_gap_reference(g, first)

@@ -25,7 +25,13 @@ from seislvl.report.figures import trade_off_figure
 from seislvl.report.published import RESONANCE_SIGMA, as_printed, paper_value, statement
 from seislvl.report.results import Context, SectionResult, formula
 
-__all__ = ["FIG21_ROW", "KV_G_FREE_N_M", "ground_section", "inversion_section"]
+__all__ = [
+    "FIG21_ROW",
+    "KV_G_FREE_N_M",
+    "accepted_range",
+    "ground_section",
+    "inversion_section",
+]
 
 #: Prior range of kv_g when it is drawn too [N/m].
 KV_G_FREE_N_M = (1e5, 1e8)
@@ -150,10 +156,34 @@ def ground_section(ctx: Context) -> SectionResult:
     return sec
 
 
-def _log_range(result: MonteCarloResult, name: str) -> str:
-    """The accepted draws' range of one parameter, as 'low-high' (or '-')."""
-    r = result.summary().get(f"accepted_log10_{name}_range")
-    return "-" if not r else f"{10 ** r[0]:.2g}-{10 ** r[1]:.2g}"
+def accepted_range(result: MonteCarloResult, name: str) -> str:
+    """The range the accepted draws of a Monte Carlo run span in one parameter, as
+    ``"low-high"`` (two significant figures), or ``"-"`` when no draw is accepted.
+
+    Read from the draws themselves (``result.kh_g``, ``c_g`` or ``kv_g`` where
+    ``result.accepted``): the run's summary gives the ranges of kh_g and C_g only, so the
+    kv_g column, looked up there, was always ``"-"``.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        The run (:func:`seislvl.ground.monte_carlo`).
+    name : {"kh_g", "c_g", "kv_g"}
+        The parameter [N/m, N m/rad, N/m].
+
+    Returns
+    -------
+    str
+        The range, as a table cell.
+    """
+    span = _span(result, name)
+    return "-" if span is None else f"{span[0]:.2g}-{span[1]:.2g}"
+
+
+def _span(result: MonteCarloResult, name: str) -> list[float] | None:
+    """``[min, max]`` of one parameter over the accepted draws, or None without any."""
+    values = np.asarray(getattr(result, name))[result.accepted]
+    return None if values.size == 0 else [float(np.min(values)), float(np.max(values))]
 
 
 def _pm(value: float | None, err: float | None, fmt: str = ".3g") -> str:
@@ -194,7 +224,7 @@ def inversion_section(ctx: Context) -> SectionResult:
         entry: dict[str, Any] = {
             "row": row.number,
             "kv_g_fixed": fixed.summary(),
-            "kv_g_free": free.summary(),
+            "kv_g_free": {**free.summary(), "accepted_kv_g_range_n_m": _span(free, "kv_g")},
             "monte_carlo_uncertainty": mc,
         }
         note = ""
@@ -235,9 +265,9 @@ def inversion_section(ctx: Context) -> SectionResult:
                 _pm(t.b_n_m_rad if t else None, mc["B_n_m_rad"]),
                 free.chi2_min,
                 int(fixed.accepted.sum()),
-                _log_range(fixed, "kh_g"),
-                _log_range(fixed, "c_g"),
-                _log_range(free, "kv_g"),
+                accepted_range(fixed, "kh_g"),
+                accepted_range(fixed, "c_g"),
+                accepted_range(free, "kv_g"),
                 note,
             ]
         )
@@ -277,7 +307,7 @@ def inversion_section(ctx: Context) -> SectionResult:
             "accepted draws",
             "accepted kh_g [N/m]",
             "accepted C_g [N m/rad]",
-            "accepted kv_g (free)",
+            "accepted kv_g [N/m] (kv_g drawn)",
             "published fit",
         ],
         rows,

@@ -26,6 +26,7 @@ from seislvl.model.sweeps import JUMP_WIDTH
 from seislvl.model.validation import ladder_base
 from seislvl.plotting import plot_ladder
 from seislvl.report.figures import modes_figure, sweeps_figure
+from seislvl.report.numbers import round_off
 from seislvl.report.published import (
     RESONANCE_SIGMA,
     ladder_value,
@@ -34,7 +35,7 @@ from seislvl.report.published import (
     table1_value,
 )
 from seislvl.report.results import Context, SectionResult, percent
-from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause, preset_gap
+from seislvl.report.sections.gaps import fig14_gap, fit_gap_reason, preset_gap
 
 __all__ = [
     "FITTED",
@@ -68,10 +69,10 @@ def _missed_gaps(ctx: Context, missed: list) -> list[FitGap]:
     return [preset_gap(ctx, n) for n in sorted(names)]
 
 
-def _off_pair(what: str, model_hz: float, measured_hz: float, g: FitGap) -> str:
+def _off_pair(what: str, model_hz: float, measured_hz: float, cause: str) -> str:
     return (
         f"{what} is {model_hz:.2f} Hz, {model_hz - measured_hz:+.2f} Hz from the measured "
-        f"{measured_hz:g} Hz. " + fit_gap_cause(g)
+        f"{measured_hz:g} Hz. " + cause
     )
 
 
@@ -132,12 +133,16 @@ def table1_section(ctx: Context) -> SectionResult:
             for which, col, model, meas in zip(
                 ("lower", "upper"), cols, (f1, f2), measured, strict=True
             ):
+                quantity = f"row {row.number} ({name}), {which} resonance"
                 sec.compare(
-                    f"row {row.number} ({name}), {which} resonance",
+                    quantity,
                     table1_value(row.number, col),
                     model,
-                    lambda w=which, m=model, x=meas, n=name: _off_pair(
-                        f"The model's {w} mode", m, x, preset_gap(ctx, n)
+                    lambda w=which, m=model, x=meas, n=name, q=quantity: _off_pair(
+                        f"The model's {w} mode",
+                        m,
+                        x,
+                        fit_gap_reason(ctx, preset_gap(ctx, n), f"'{sec.title}', {q}"),
                     ),
                 )
     sec.results["table1"] = results
@@ -183,7 +188,10 @@ def table1_section(ctx: Context) -> SectionResult:
         return (
             f"{len(fits) - len(missed)} of the {len(fits)} fitted resonances are within the "
             f"measurement uncertainty; {listed}. "
-            + " ".join(fit_gap_cause(g) for g in _missed_gaps(ctx, missed))
+            + " ".join(
+                fit_gap_reason(ctx, g, f"'{sec.title}', the fitted resonances")
+                for g in _missed_gaps(ctx, missed)
+            )
         )
 
     sec.check(
@@ -285,7 +293,13 @@ def ladder_section(ctx: Context) -> SectionResult:
         ],
         rows,
     )
-    sec.figure("fig10_ladder.png", "Fig. 10 analogue: all modes per step", plot_ladder, steps)
+    sec.figure(
+        "fig10_ladder.png",
+        "Fig. 10 analogue: all modes per step, on one frequency axis; open triangles on the "
+        "bottom edge are the zero-frequency modes (a log axis cannot show them)",
+        plot_ladder,
+        steps,
+    )
     return sec
 
 
@@ -314,7 +328,7 @@ def fig11_section(ctx: Context) -> SectionResult:
     sec.table(
         ["mode", "f [Hz]", "label", "platform share"],
         [
-            [k + 1, f, lab, s]
+            [k + 1, f, lab, round_off(s)]
             for k, (f, lab, s) in enumerate(
                 zip(modes.frequencies_hz, modes.labels, modes.platform_share, strict=True)
             )

@@ -12,6 +12,7 @@ import numpy as np
 from seislvl.errors import DataError
 from seislvl.model import eigenmodes, get_preset
 from seislvl.plotting import plot_relative_transfer
+from seislvl.plotting.records import PHASE_MIN_COHERENCE
 from seislvl.records import (
     pick_from_psd,
     pick_from_transfer,
@@ -110,7 +111,8 @@ def resonance_section(ctx: Context) -> SectionResult:
                 if name == "fig14":
                     sec.figure(
                         "sect33_relative_tf.png",
-                        "Synthetic lab hour (fig14): gain, phase, coherence and picks",
+                        "Synthetic lab hour (fig14): gain, phase (drawn where the coherence is "
+                        f"at least {PHASE_MIN_COHERENCE:g}), coherence and picks",
                         plot_relative_transfer,
                         tf,
                         tf_picks,

@@ -22,7 +22,9 @@ from seislvl.plotting import (
     plot_calibration_traces,
     plot_phase_velocity_histograms,
 )
+from seislvl.plotting.rotation import ERROR_BAND_PERCENTILES, SPECTRUM_BINS_PER_DECADE
 from seislvl.report.figures import rotation_figure
+from seislvl.report.numbers import percent_text
 from seislvl.report.published import paper_value, statement
 from seislvl.report.results import Comparison, Context, SectionResult, formula
 from seislvl.rotation import (
@@ -415,8 +417,14 @@ def calibration_section(ctx: Context) -> SectionResult:
                     f"{v['p95']:.0f} +- {e[2]:.0f}",
                     v["nominal"],
                     v["true"],
-                    ", ".join(f"{100 * x:+.0f} %" for x in v["p5_p95_relative_to_true"]),
-                    ", ".join(f"{100 * x:+.0f} %" for x in v["p5_p95_relative_to_nominal"]),
+                    ", ".join(
+                        f"{percent_text(100 * x, sign=True)} %"
+                        for x in v["p5_p95_relative_to_true"]
+                    ),
+                    ", ".join(
+                        f"{percent_text(100 * x, sign=True)} %"
+                        for x in v["p5_p95_relative_to_nominal"]
+                    ),
                 ]
             )
     sec.table(
@@ -439,7 +447,9 @@ def calibration_section(ctx: Context) -> SectionResult:
     )
     sec.figure(
         "fig24_calibration_spectra.png",
-        "Fig. 24 analogue: signal and calibration-error spectra",
+        "Fig. 24 analogue: Fourier amplitude spectra of the signal and of the calibration "
+        f"error (median and {ERROR_BAND_PERCENTILES[0]:g}-{ERROR_BAND_PERCENTILES[1]:g} % of "
+        f"the draws), RMS in bins of equal log width, {SPECTRUM_BINS_PER_DECADE:g} per decade",
         plot_calibration_spectra,
         cal,
     )
