@@ -361,3 +361,18 @@ def test_response_fit_option(capsys, tmp_path, vbb_inventory_path):
     assert code == 2 and "--fit refit" in err and not (tmp_path / "b.xml").exists()
     code, _, err = run(capsys, *base, "--fit", "vector", "-o", str(tmp_path / "c.xml"))
     assert code == 2 and "--fit" in err
+
+
+def test_every_null_of_modes_json_is_explained(capsys):
+    """For every preset, each field of ``modes --json`` that holds a null is named in
+    ``null_values`` with what the null means."""
+    import json
+
+    from seislvl.model import PRESETS
+
+    for name in PRESETS:
+        code, out, _ = run(capsys, "modes", "--preset", name, "--json")
+        d = json.loads(out)
+        nulls = {k for k, v in d.items() if isinstance(v, list) and None in v}
+        assert code == 0 and nulls and nulls <= set(d["null_values"]), name
+        assert "horizontal platform motion" in d["null_values"]["horizontal_direction_deg"]

@@ -125,9 +125,13 @@ def print_json(data: object) -> None:
     bad: dict[str, dict[str, int]] = {}
     safe = json_safe(data, "", bad)
     if bad and isinstance(safe, dict):
+        said = safe.get("null_values")  # what the result says of its own nulls, kept
         safe["null_values"] = {
-            where: "written as null: " + ", ".join(f"{n} {k}" for k, n in counts.items())
-            for where, counts in bad.items()
+            **(said if isinstance(said, dict) else {}),
+            **{
+                where: "written as null: " + ", ".join(f"{n} {k}" for k, n in counts.items())
+                for where, counts in bad.items()
+            },
         }
     print(json.dumps(safe, indent=1, allow_nan=False))
 

@@ -182,7 +182,7 @@ class Modes:
 
         ``horizontal_direction_deg`` is None for a mode without horizontal platform motion or
         a degenerate one (:attr:`direction_deg` is NaN), and ``peak_per_q`` None where it is
-        infinite (no ground loss)."""
+        infinite (no ground loss); a ``null_values`` entry then says so."""
         d = self.direction_deg
         peak = self.own_peak_per_q()
         out = {
@@ -201,6 +201,15 @@ class Modes:
             pair = self.horizontal_resonances()
             out["horizontal_pair"] = list(pair.indices)
             out["horizontal_resonances"] = pair.to_dict()
+        nulls = {
+            "horizontal_direction_deg": (
+                "null for a mode without horizontal platform motion, or a degenerate one"
+            ),
+            "peak_per_q": "null where it is infinite (no ground loss)",
+        }
+        said = {k: v for k, v in nulls.items() if None in out[k]}
+        if said:  # a reader of the JSON sees what a null means
+            out["null_values"] = said
         return out
 
     def format_text(self) -> str:
