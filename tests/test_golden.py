@@ -216,6 +216,17 @@ GOLDEN = [
     Golden("export.fig14_bhv_refit_deg", 0.84, 0.005, "fig14 on BHV 0.75 % / 0.84 deg"),
     Golden("export.table1_5_bhw_refit_pct", 1.14, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
     Golden("export.table1_5_bhw_refit_deg", 1.42, 0.005, "table1-5 on BHW 1.14 % / 1.42"),
+    # the foot impedance (README, "Foot impedance")
+    Golden("impedance.kh", 7.84e5, 0.005e5, "Kh 7.84e5 and Kv 9.53e5 N/m"),
+    Golden("impedance.kv", 9.53e5, 0.005e5, "Kh 7.84e5 and Kv 9.53e5 N/m"),
+    Golden("impedance.kr", 572, 0.5, "Kr 572 and Kt 800 N m/rad"),
+    Golden("impedance.kt", 800, 0.5, "Kr 572 and Kt 800 N m/rad"),
+    Golden("impedance.dashpot_h", 249, 0.5, "dashpots of 249 N s/m (horizontal)"),
+    Golden("impedance.dashpot_v", 471, 0.5, "471 N s/m (vertical, Vp 119 m/s)"),
+    Golden("impedance.eq17_03_pct", 3.5, 0.05, "by 3.5 % at nu 0.3"),
+    Golden("impedance.eq17_022_pct", 6.0, 0.05, "and 6.0 % at nu 0.22"),
+    Golden("impedance.fig20_vs_low", 44, 0.5, "Vs 44-53 m/s"),
+    Golden("impedance.fig20_vs_high", 53, 0.5, "Vs 44-53 m/s"),
     # the error bars with the curvature bias (README, "Phase velocity against the paper's")
     Golden("curvature.feet_err_m_s", 4.2, 0.05, "the feet 154.0 +- 4.2 m/s"),
     Golden("curvature.feet_c_m_s", 154.0, 0.05, "the feet 154.0 +- 4.2 m/s"),
@@ -447,6 +458,31 @@ def _export_check(channel, sensor=None, q=None, preset="fig13", fit="auto"):
     return export, worst["max_gain_error"], worst["max_phase_error_deg"]
 
 
+def _site_static():
+    from seislvl.ground.impedance import HalfSpace, static_disk_stiffness
+
+    return static_disk_stiffness(HalfSpace(1400.0, 63.0, 0.30), 0.03)
+
+
+def _site_dashpots(vp):
+    from seislvl.ground.impedance import HalfSpace, disk_impedance
+
+    g = HalfSpace(1400.0, 63.0, 0.30) if vp is None else HalfSpace.from_velocities(1400, 63, vp)
+    return disk_impedance(g, 0.03, [45.0]).dashpot[:, 0]
+
+
+def _eq17_excess(nu):
+    from seislvl.ground.impedance import eq17_horizontal_excess
+
+    return eq17_horizontal_excess(nu)
+
+
+def _fig20_vs(kv):
+    from seislvl.ground.impedance import shear_speed_from_vertical
+
+    return shear_speed_from_vertical(kv, 0.03, poisson=0.3, density_kg_m3=1640.0)[1]
+
+
 @functools.cache
 def _fig24_velocities():
     from seislvl.rotation import hp3_wavefield
@@ -614,6 +650,16 @@ COMPUTE = {
     "calibration.ground_c_p95_m_s": lambda: _calibration()["phase_velocity_ground"]["10-20 Hz"][
         "p95"
     ],
+    "impedance.kh": lambda: _site_static()["horizontal"],
+    "impedance.kv": lambda: _site_static()["vertical"],
+    "impedance.kr": lambda: _site_static()["rocking"],
+    "impedance.kt": lambda: _site_static()["torsion"],
+    "impedance.dashpot_h": lambda: _site_dashpots(None)[0],
+    "impedance.dashpot_v": lambda: _site_dashpots(119.0)[1],
+    "impedance.eq17_03_pct": lambda: 100 * _eq17_excess(0.3),
+    "impedance.eq17_022_pct": lambda: 100 * _eq17_excess(0.22),
+    "impedance.fig20_vs_low": lambda: _fig20_vs(5.54e5),
+    "impedance.fig20_vs_high": lambda: _fig20_vs(8.03e5),
     "curvature.feet_err_m_s": lambda: _fig24_velocities().feet_error_m_s,
     "curvature.feet_c_m_s": lambda: _fig24_velocities().feet.c_m_s,
     "curvature.ground_err_m_s": lambda: _fig24_velocities().ground_error_m_s,
