@@ -178,3 +178,35 @@ def test_the_verification_is_a_result_with_its_ratios(fig13, sp_resp_path, tmp_p
     plt.close(drawn.figure)
     with pytest.warns(SeislvlDeprecationWarning, match="ResponseCheck"):
         assert check["ok"] is True
+
+
+def test_only_the_chosen_epoch_of_a_channel_gets_the_stage(tmp_path):
+    """The SP RESP file holds 9 epochs of EHU, each with its own response: the stage goes
+    into one (the first, or the one in force at ``time``), the others are written unchanged
+    (their sensitivities too: an 8.8 % shift of two of them when every epoch got the stage),
+    and the output says so."""
+    import obspy
+    from conftest import insight_path
+
+    from seislvl import preset_config
+    from seislvl.errors import ConfigError
+
+    path = insight_path("sp_resp")
+    original = [c for n in obspy.read_inventory(str(path)) for s in n for c in s]
+    for time, expected in ((None, original[0]), ("2019-05-23T00:00:00", original[-1])):
+        cr = read_channel_response(path, None, time=time)
+        export = lvl_channel_export(preset_config("fig13"), cr, sensor="SP1")
+        out = tmp_path / "ehu.xml"
+        assert write_lvl_inventory(export, out).ok
+        written = [c for n in obspy.read_inventory(str(out)) for s in n for c in s]
+        assert len(written) == len(original) == 9
+        for before, after in zip(original, written, strict=True):
+            chosen = before.start_date == expected.start_date
+            assert (after.response.response_stages[0].name == "LVL") is chosen
+            if not chosen:
+                assert after.response.instrument_sensitivity.value == pytest.approx(
+                    before.response.instrument_sensitivity.value, rel=1e-12
+                )
+        assert "(1 of its 9 epochs)" in str(export) and "written unchanged" in str(export)
+    with pytest.raises(ConfigError, match="time"):
+        read_channel_response(path, None, time="2010-01-01")

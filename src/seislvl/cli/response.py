@@ -22,7 +22,7 @@ from seislvl.cli.emit import CommandOutput, Written
 
 __all__ = ["register", "run"]
 
-_FIELDS = {"seed_id": "--channel", "sensor": "--sensor"}
+_FIELDS = {"seed_id": "--channel", "sensor": "--sensor", "time": "--time"}
 
 
 def register(subparsers: Any) -> None:
@@ -84,6 +84,12 @@ def register(subparsers: Any) -> None:
         help="largest phase error [deg] (default 2)",
     )
     p.add_argument(
+        "--time",
+        metavar="T",
+        help="the channel epoch in force at this UTC time (a file may hold several, each with "
+        "its own response; default the first); only that epoch gets the LVL stage",
+    )
+    p.add_argument(
         "--fit",
         choices=("auto", "state-space", "refit"),
         default="auto",
@@ -108,7 +114,7 @@ def run(args: argparse.Namespace) -> CommandOutput:
         )  # fmt: skip
     config = config_from_args(args)
     with renamed_fields(_FIELDS):
-        cr = read_channel_response(data_file(args.inventory, args), args.channel)
+        cr = read_channel_response(data_file(args.inventory, args), args.channel, time=args.time)
         export = lvl_channel_export(
             config,
             cr,

@@ -121,7 +121,9 @@ class ChannelResponse:
         )
 
 
-def read_channel_response(path: str | Path, seed_id: str | None = None) -> ChannelResponse:
+def read_channel_response(
+    path: str | Path, seed_id: str | None = None, *, time: Any = None
+) -> ChannelResponse:
     """Read one channel's response from a StationXML or RESP file with ObsPy.
 
     Parameters
@@ -130,6 +132,9 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
         StationXML or SEED RESP file (format detected by ObsPy).
     seed_id
         ``NET.STA.LOC.CHA``; may be omitted when the file holds one channel.
+    time
+        Anything ``obspy.UTCDateTime`` reads: the channel epoch in force then (a file may
+        hold several, each with its own response); default the file's first epoch.
 
     Raises
     ------
@@ -157,6 +162,15 @@ def read_channel_response(path: str | Path, seed_id: str | None = None) -> Chann
         raise ConfigError("seed_id", None, f"one of {', '.join(sorted({s for s, _ in found}))}")
     if not found:
         raise ConfigError("seed_id", seed_id, f"a channel of {path}")
+    if time is not None:
+        try:
+            t = obspy.UTCDateTime(time)
+        except Exception as exc:  # ObsPy raises several types for bad times
+            raise ConfigError("time", time, f"a time ObsPy reads ({exc})") from None
+        found = [(sid, ch) for sid, ch in found
+                 if ch.start_date <= t and (ch.end_date is None or t <= ch.end_date)]  # fmt: skip
+        if not found:
+            raise ConfigError("time", str(t), f"a time within an epoch of {seed_id or path}")
     sid, ch = found[0]
     _check_response(sid, ch)
     return ChannelResponse(sid, ch, inv)

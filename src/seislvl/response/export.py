@@ -72,6 +72,9 @@ class LVLExport:
         The channel's response without the LVL.
     band_hz
         Band the stage is checked over [Hz].
+    epoch
+        The channel epoch (ObsPy ``Channel``) that carries the stage; the file's other
+        epochs of the channel are written unchanged.
     refit
         Whether the zeros were refitted to the hysteretic model (``fit`` of
         :func:`lvl_channel_export`): ``"not tried"``, ``"used"``, or ``"worse"`` (tried, and
@@ -90,6 +93,20 @@ class LVLExport:
     original_response: Any
     band_hz: tuple[float, float]
     refit: str = "not tried"
+    epoch: Any = None
+
+    @property
+    def file_text(self) -> str:
+        """What the written file holds beside the stage, in words: the channel's epoch that
+        carries it, and the channels and epochs written unchanged."""
+        chans = [c for n in self.inventory for s in n for c in s]
+        same = [c for n in self.inventory for s in n for c in s
+                if f"{n.code}.{s.code}.{c.location_code}.{c.code}" == self.seed_id]  # fmt: skip
+        text = f"the file holds {len(chans)} channel epoch(s); only {self.seed_id}"
+        if self.epoch is not None and len(same) > 1:
+            end = self.epoch.end_date or "open"
+            text += f" from {self.epoch.start_date} to {end} (1 of its {len(same)} epochs)"
+        return text + " carries the LVL stage, the others are written unchanged"
 
     def to_dict(self) -> dict[str, Any]:
         """Summary for JSON output."""
@@ -107,6 +124,7 @@ class LVLExport:
             "band_hz": list(self.band_hz),
             "fit": self.poles_zeros.fit,
             "refit": self.refit,
+            "file": self.file_text,
             "max_singularity_rad_s": float(
                 np.abs(np.concatenate([self.poles_zeros.poles, self.poles_zeros.zeros])).max()
             ),
@@ -115,12 +133,15 @@ class LVLExport:
     def format_text(self) -> str:
         """The stage, where the sensor's axis came from and the overall sensitivity."""
         st = self.stage
-        note = sensitivity_note(self.original_response, self.inventory, self.seed_id)
+        note = sensitivity_note(
+            self.original_response, self.inventory, self.seed_id, epoch=self.epoch
+        )
         return (
             f"{self.seed_id} with an LVL stage ({self.sensor}, {len(st.poles)} poles, "
             f"{len(st.zeros)} zeros, A0 {st.normalization_factor:.6g} at "
             f"{st.normalization_frequency:g} Hz, stage gain {st.stage_gain:.6g}; "
-            f"{self.poles_zeros.q_text})\norientation: {self.orientation}\n{note}"
+            f"{self.poles_zeros.q_text})\norientation: {self.orientation}\n{note}\n"
+            f"{self.file_text}"
         )
 
     def __str__(self) -> str:
@@ -275,7 +296,7 @@ def lvl_channel_export(
     if not (band_hz[0] <= f_norm <= 0.1 * float(f_h[0])):
         f_norm = 0.1 * float(f_h[0])  # flat band: a decade below the lower resonance
     stage = lvl_response_stage(pz, normalization_frequency_hz=f_norm)
-    inv = append_lvl_stage(channel.inventory, channel.seed_id, stage)
+    inv = append_lvl_stage(channel.inventory, channel.seed_id, stage, epoch=channel.channel)
     return LVLExport(
         channel.seed_id,
         sensor,
@@ -289,6 +310,7 @@ def lvl_channel_export(
         channel.response,
         band_hz,
         refit_state,
+        channel.channel,
     )
 
 
@@ -347,7 +369,8 @@ def write_lvl_inventory(
 
     with atomic_path(Path(path), "output") as tmp:  # renamed into place only if it reads back
         export.inventory.write(str(tmp), format="STATIONXML")
-        back = read_channel_response(tmp, export.seed_id)
+        when = None if export.epoch is None else export.epoch.start_date  # the same epoch
+        back = read_channel_response(tmp, export.seed_id, time=when)
         check = verify_lvl_response(
             export, back.response, gain_tol=gain_tol, phase_tol_deg=phase_tol_deg
         )

@@ -74,7 +74,11 @@ def lvl_response_stage(
     )
 
 
-def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
+def _same_epoch(a: Any, b: Any) -> bool:
+    return a.start_date == b.start_date and a.end_date == b.end_date
+
+
+def append_lvl_stage(inventory: Any, seed_id: str, stage: Any, *, epoch: Any = None) -> Any:
     """Copy of ``inventory`` with ``stage`` put first in the response of ``seed_id``.
 
     The other stages are renumbered and the overall sensitivity is recomputed, so the
@@ -88,6 +92,9 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
         ``NET.STA.LOC.CHA`` of the channel.
     stage : obspy.core.inventory.response.PolesZerosResponseStage
         From :func:`lvl_response_stage`.
+    epoch : obspy.core.inventory.Channel, optional
+        Only the epoch of the channel with this one's start and end dates (a file may hold
+        several epochs of one channel, each with its own response); default every epoch.
 
     Returns
     -------
@@ -107,6 +114,8 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
         for s in n_
         for c in s
     ]
+    if epoch is not None:
+        chans = [c for c in chans if _same_epoch(c, epoch)]
     if not chans:
         raise ConfigError("seed_id", seed_id, "a channel of the inventory")
     # select() returns views on the same objects: modify them in place
@@ -125,7 +134,7 @@ def append_lvl_stage(inventory: Any, seed_id: str, stage: Any) -> Any:
     return inv
 
 
-def sensitivity_note(original: Any, inventory: Any, seed_id: str) -> str:
+def sensitivity_note(original: Any, inventory: Any, seed_id: str, *, epoch: Any = None) -> str:
     """How the overall sensitivity written with the LVL stage compares with the channel's
     stated one: ObsPy recomputes it from the stages, which can differ from the stated value
     when the original stages do not multiply to it (InSight's EHU RESP: +0.175 %).
@@ -138,6 +147,8 @@ def sensitivity_note(original: Any, inventory: Any, seed_id: str) -> str:
         The inventory with the LVL stage (:func:`append_lvl_stage`).
     seed_id : str
         ``NET.STA.LOC.CHA`` of the channel.
+    epoch : obspy.core.inventory.Channel, optional
+        The epoch that carries the stage (default the first of ``seed_id``).
 
     Returns
     -------
@@ -147,8 +158,14 @@ def sensitivity_note(original: Any, inventory: Any, seed_id: str) -> str:
     """
     stated = original.instrument_sensitivity
     net, sta, loc, cha = seed_id.split(".")
-    ch = inventory.select(network=net, station=sta, location=loc, channel=cha)[0][0][0]
-    written = ch.response.instrument_sensitivity
+    chans = [
+        c
+        for n_ in inventory.select(network=net, station=sta, location=loc, channel=cha)
+        for s in n_
+        for c in s
+        if epoch is None or _same_epoch(c, epoch)
+    ]
+    written = chans[0].response.instrument_sensitivity
     if stated is None or written is None or not stated.value:
         return "overall sensitivity: not stated in the original"
     own = copy.deepcopy(original)
