@@ -354,7 +354,7 @@ def test_rotation_marks_implausible_six_channel_records_not_reliable(capsys, tmp
         assert "outside the physical range 20-10000 m/s" in d["ground"]["problem"]
         code, out, _ = run(capsys, "rotation", str(tmp_path / f"{name}.mseed"))
         assert code == 0 and f"(not a phase velocity: {words}" in out
-        assert "plausibility (30-40 Hz): " in out and "failed: " + words in out
+        assert "plausibility of the channels (30-40 Hz): " in out and "failed: " + words in out
     code, out, err = run(capsys, "rotation", str(tmp_path / "dead.mseed"))
     assert _one_error_line(code, out, err) and "a constant (dead) channel" in err
 

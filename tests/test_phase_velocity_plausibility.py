@@ -106,7 +106,7 @@ def test_the_good_records_stay_reliable(config, fig24):
     result = analyse(config, y, fs)
     assert result.plausibility.problem is None and result.phase_velocities.ground.reliable
     assert result.phase_velocities.ground.c_m_s == pytest.approx(150.0, rel=0.06)
-    assert "channels passed" in result.plausibility.format_text()
+    assert ": passed (each velocity is checked" in result.plausibility.format_text()
     m = lvl_motion_from_sensors(config, hp3_wavefield(distance_m=50.0, seed=2))
     for band in ((10.0, 20.0), (30.0, 40.0)):
         ground = analyse(config, m.outputs, m.fs_hz, band).phase_velocities.ground

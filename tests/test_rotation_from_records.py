@@ -59,8 +59,8 @@ def test_an_hp3_directory_gives_the_feet_and_the_modelled_sensors(records):
     lines = result.format_text().splitlines()
     assert lines[0] == "sensor orientations: default layout"
     assert lines[1].startswith("band 10-20 Hz: phase velocity in the ground frame")
-    assert lines[-2].startswith("plausibility (10-20 Hz): rigid-body residual")
-    assert lines[-2].endswith("channels passed")
+    assert lines[-2].startswith("plausibility of the channels (10-20 Hz): rigid-body residual")
+    assert ": passed (each velocity is checked" in lines[-2]
     assert lines[-1].startswith("six-sensor inversion at")
     import matplotlib.pyplot as plt
 
@@ -92,7 +92,14 @@ def test_the_source_azimuth_given_then_beside_the_record_then_fig24(records):
     d = beside.to_dict()
     assert list(d)[:4] == ["band_hz", "sensor_orientation", "source_azimuth_deg",
                            "source_azimuth_from"]  # fmt: skip
-    assert list(d)[4:] == ["ground", "sensors", "plausibility", "frame_written", "inversion"]
+    assert list(d)[4:] == [
+        "ground",
+        "sensors",
+        "curvature_bias",
+        "plausibility",
+        "frame_written",
+        "inversion",
+    ]
     assert d["plausibility"]["channels"][4] == "SP2 (XX.LVL.65.HHV)"
     # a source azimuth 90 deg off: the channels pass their checks and c (2.7 km/s in the
     # ground frame) is within the physical range, so nothing here can tell; the azimuth must
@@ -218,3 +225,22 @@ def test_a_dead_channel_and_a_band_below_the_inversion_are_refused(records, tmp_
 
     with pytest.raises(ConfigError, match=r"1 <= low < high"):  # the HP3 path inverts too
         phase_velocities_from_hp3(config, hp3_wavefield(seed=1), band_hz=(0.5, 0.9))
+
+
+def test_the_six_channels_beside_their_hp3_json_carry_the_curvature_bias(records):
+    """The six channels with the hp3.json beside them know the source's distance: their
+    ground-frame error bar includes the wavefield-sampling bias as the folder's does (the
+    bias is evaluated at each path's own fitted c, so they agree within 0.5 %); alone, with
+    no distance, they carry none."""
+    config, folder, _, alone = records
+    files = phase_velocities_from_records(config, folder / "six_sensors.mseed", band_hz=BAND_HZ)
+    whole = phase_velocities_from_records(config, folder, band_hz=BAND_HZ)
+    pv, ref = files.phase_velocities, whole.phase_velocities
+    assert pv.curvature is not None and pv.curvature.plane == pytest.approx(
+        ref.curvature.plane, abs=0.005
+    )
+    assert pv.ground_error_m_s == pytest.approx(ref.ground_error_m_s, rel=0.05)
+    bare = phase_velocities_from_records(
+        config, alone, band_hz=BAND_HZ, source_azimuth_deg=90.0
+    ).phase_velocities
+    assert bare.curvature is None and bare.ground_error_m_s == bare.ground.c_err_m_s

@@ -17,6 +17,7 @@ failing check names itself, its value and its limit in ``problem``.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -36,6 +37,7 @@ from seislvl.io_safe import atomic_path
 from seislvl.model import LVLConfig
 from seislvl.records import read_record
 from seislvl.rotation.beside import record_geometry
+from seislvl.rotation.curvature import curvature_bias
 from seislvl.rotation.hp3 import check_feet, read_hp3
 from seislvl.rotation.phase_velocity_paths import (
     PhaseVelocities,
@@ -400,5 +402,9 @@ def _from_six_channels(
     pv = phase_velocities_from_six_channels(
         config, stream, layout=layout, band_hz=band, source_azimuth_deg=azimuth
     )
+    if beside is not None and source_azimuth_deg is None and pv.ground.c_m_s > 0:
+        # the source's distance is known: the wavefield-sampling bias, as for the folder
+        bias = curvature_bias(beside.feet_xy_m, beside.source_xy_m, band, pv.ground.c_m_s)
+        pv = dataclasses.replace(pv, curvature=bias)
     names = channel_names(stream, layout)
     return pv, azimuth_from, (stream[0].stats.network, stream[0].stats.station), names

@@ -205,12 +205,16 @@ class Plausibility:
         """One line: the values against their limits, then passed or the failing checks."""
         lo, hi = self.band_hz
         head = (
-            f"plausibility ({lo:g}-{hi:g} Hz): rigid-body residual {self.rigid_residual:.2g} "
-            f"(limit {MAX_RIGID_RESIDUAL:g}), channel RMS ratio {self.rms_ratio:.3g} (limit "
-            f"{MAX_RMS_RATIO:.0e}), c within {PLAUSIBLE_C_M_S[0]:g}-{PLAUSIBLE_C_M_S[1]:g} m/s"
+            f"plausibility of the channels ({lo:g}-{hi:g} Hz): rigid-body residual "
+            f"{self.rigid_residual:.2g} (limit {MAX_RIGID_RESIDUAL:g}), channel RMS ratio "
+            f"{self.rms_ratio:.3g} (limit {MAX_RMS_RATIO:.0e}), no stuck or clipped channel"
         )
         problem = self.problem
-        return f"{head}: " + ("channels passed" if problem is None else f"failed: {problem}")
+        verdict = "passed" if problem is None else f"failed: {problem}"
+        return (
+            f"{head}: {verdict} (each velocity is checked against "
+            f"{PLAUSIBLE_C_M_S[0]:g}-{PLAUSIBLE_C_M_S[1]:g} m/s in its own line)"
+        )
 
     def __str__(self) -> str:
         return self.format_text()
