@@ -374,5 +374,9 @@ def test_every_null_of_modes_json_is_explained(capsys):
         code, out, _ = run(capsys, "modes", "--preset", name, "--json")
         d = json.loads(out)
         nulls = {k for k, v in d.items() if isinstance(v, list) and None in v}
+        pair = d["horizontal_resonances"]
+        for k in ("margin", "runner_up"):
+            if "null" in json.dumps(pair[k]):
+                nulls.add(f"horizontal_resonances.{k}")
         assert code == 0 and nulls and nulls <= set(d["null_values"]), name
         assert "horizontal platform motion" in d["null_values"]["horizontal_direction_deg"]

@@ -193,8 +193,18 @@ def test_bad_input_is_refused():
         HalfSpace.from_velocities(1400.0, 63.0, 70.0)  # Vp/Vs 1.11: nu below -1
     with pytest.raises(ConfigError, match="radius_m"):
         static_disk_stiffness(SITE, 0.0)
-    with pytest.raises(ConfigError, match="freq_hz"):
-        disk_impedance(SITE, A, [-1.0])
+    with pytest.raises(ConfigError, match=r"freq_hz: invalid value -1.0"):
+        disk_impedance(SITE, A, [10.0, -1.0])
+    for bad in ([], [[10.0, 20.0]], ["x"]):
+        with pytest.raises(ConfigError, match="freq_hz"):
+            disk_impedance(SITE, A, bad)
+    with pytest.raises(ConfigError, match=r"vs_m_s: .*allowed: > 0"):
+        HalfSpace(1400.0, 0.0, 0.3)
+    with pytest.raises(ConfigError, match="kg/m"):
+        HalfSpace(0.0, 63.0, 0.3)
+    with pytest.raises(ConfigError, match="vs_m_s"):
+        HalfSpace(1400.0, "63", 0.3)
+    assert "c undefined at 0 Hz" in str(disk_impedance(SITE, A, [0.0]))
 
 
 def test_the_lab_stiffnesses_of_fig20_imply_a_shear_speed():

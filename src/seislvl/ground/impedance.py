@@ -95,14 +95,18 @@ class HalfSpace:
 
     def __post_init__(self) -> None:
         checks = (
-            ("density_kg_m3", self.density_kg_m3, 0 < self.density_kg_m3 < 1e5, "0 to 1e5"),
-            ("vs_m_s", self.vs_m_s, 0 < self.vs_m_s < 1e5, "0 to 1e5 m/s"),
-            ("poisson", self.poisson, -1 < self.poisson < 0.5, "-1 < nu < 0.5"),
-            ("xi", self.xi, 0 <= self.xi < 0.5, "0 <= xi < 0.5"),
+            ("density_kg_m3", self.density_kg_m3, (0, 1e5), "> 0 and < 1e5 kg/m^3"),
+            ("vs_m_s", self.vs_m_s, (0, 1e5), "> 0 and < 1e5 m/s"),
+            ("poisson", self.poisson, (-1, 0.5), "-1 < nu < 0.5"),
         )
-        for name, value, ok, allowed in checks:
-            if not (isinstance(value, int | float) and math.isfinite(value) and ok):
+        for name, value, (lo, hi), allowed in checks:
+            number = isinstance(value, int | float) and not isinstance(value, bool)
+            if not (number and math.isfinite(value) and lo < value < hi):
                 raise ConfigError(name, value, allowed)
+        xi = self.xi
+        if not (isinstance(xi, int | float) and not isinstance(xi, bool) and math.isfinite(xi)
+                and 0 <= xi < 0.5):  # fmt: skip
+            raise ConfigError("xi", xi, "0 <= xi < 0.5")
 
     @classmethod
     def from_velocities(
@@ -288,18 +292,19 @@ class FootImpedance:
         }
 
     def format_text(self) -> str:
-        """The static values and, at the highest frequency, k and c of each motion."""
+        """The static values and, at the highest frequency, ``k = Re K / K_static`` and
+        ``c = Im K / (a0 K_static)`` of each motion (``c`` undefined at 0 Hz)."""
         lines = [
             f"{self.model}: disk a = {self.radius_m:g} m on rho {self.ground.density_kg_m3:g} "
             f"kg/m^3, Vs {self.ground.vs_m_s:g} m/s, nu {self.ground.poisson:.3f}, xi "
             f"{self.ground.xi:g}"
         ]
         j = -1
+        lines.append("k = Re K / K_static, c = Im K / (a0 K_static) (the radiation)")
         for i, m in enumerate(MOTIONS):
-            lines.append(
-                f"{m:10s} static {self.static[i]:.4g}; at {self.freq_hz[j]:g} Hz (a0 "
-                f"{self.a0[j]:.3g}) k {self.k[i, j]:.3f}, c {self.c[i, j]:.3f}"
-            )
+            at = f"at {self.freq_hz[j]:g} Hz (a0 {self.a0[j]:.3g}) k {self.k[i, j]:.3f}, "
+            at += f"c {self.c[i, j]:.3f}" if self.a0[j] > 0 else "c undefined at 0 Hz"
+            lines.append(f"{m:10s} static {self.static[i]:.4g}; {at}")
         if self.outside_validity.any():
             lines.append(f"a0 beyond {CONE_A0_MAX:g} (not checked against rigorous results)")
         return "\n".join(lines)
@@ -368,9 +373,15 @@ def disk_impedance(ground: HalfSpace, radius_m: float, freq_hz: ArrayLike) -> Fo
     (7.84, 249)
     """
     a = _radius(radius_m)
-    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
-    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
-        raise ConfigError("freq_hz", "negative or non-finite", "finite frequencies >= 0")
+    try:
+        f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    except (TypeError, ValueError):
+        raise ConfigError("freq_hz", freq_hz, "numbers [Hz]") from None
+    if f.ndim != 1 or f.size == 0:
+        raise ConfigError("freq_hz", f"shape {f.shape}", "one or more frequencies, a 1-D array")
+    bad = f[~(np.isfinite(f) & (f >= 0))]
+    if bad.size:
+        raise ConfigError("freq_hz", float(bad[0]), "finite frequencies >= 0 Hz")
     rho, vs, nu = ground.density_kg_m3, ground.vs_m_s, ground.poisson
     w = 2 * np.pi * f
     static = static_disk_stiffness(ground, a)

@@ -208,6 +208,12 @@ class Modes:
             "peak_per_q": "null where it is infinite (no ground loss)",
         }
         said = {k: v for k, v in nulls.items() if None in out[k]}
+        pair = out["horizontal_resonances"]
+        if pair is not None and None in pair["runner_up"]:
+            said["horizontal_resonances.margin"] = (
+                "null where a resonance has no runner-up mode to be compared with"
+            )
+            said["horizontal_resonances.runner_up"] = "null: no runner-up mode"
         if said:  # a reader of the JSON sees what a null means
             out["null_values"] = said
         return out
