@@ -71,3 +71,17 @@ def test_a_band_the_record_cannot_hold_keeps_the_psds_and_picks_nothing(on_disk)
     decimated.write(str(slow), format="MSEED", encoding="FLOAT64")
     a = analyse_psd_file(get_preset("fig13").config, str(slow), window_s=300.0)
     assert a.picks is None and a.psd is not None and not a.band_check.can_pick
+
+
+def test_the_untracked_end_of_the_record_is_said(fig14, on_disk):
+    """A 900 s record in 250 s windows: three windows, and the last 150 s not tracked, said
+    in the text and the JSON on both paths (from disk and in memory)."""
+    record, path = on_disk
+    for a in (
+        analyse_psd_file(fig14, str(path), window_s=250.0),
+        analyse_records(fig14, record.test, None, window_s=250.0),
+    ):
+        assert len(a.track.start_times) == 3
+        assert a.track.untracked_s == pytest.approx(150.0, abs=0.05)
+        assert a.to_dict()["track"]["untracked_s"] == pytest.approx(150.0, abs=0.05)
+        assert "the last 150 s of the record, shorter than a window, are not tracked" in str(a)

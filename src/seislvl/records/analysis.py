@@ -125,6 +125,13 @@ class ResonanceAnalysis:
                 f"{len(self.track.start_times)} windows of {self.window_s:g} s, {n_bad} "
                 f"flagged (set to NaN): {spread}"
             )
+            if self.track.untracked_s > 0:
+                lines.append(
+                    f"the last {self.track.untracked_s:.3g} s of the record, shorter than a "
+                    "window, are not tracked (the whole-record picks include them)"
+                )
+        if self.read is not None:
+            lines.append(f"record read {self.read}")
         return "\n".join(lines)
 
     def __str__(self) -> str:

@@ -58,6 +58,9 @@ class WindowedTransfer:
         Per window: its estimate (aligned with the whole record's angle), or ``None``.
     flags
         Per window: empty, or why it was left out (gap, dead channel, ...).
+    untracked_s
+        The end of the record after the last whole window [s] (in the whole-record
+        estimate, not in the track).
     """
 
     transfer: RelativeTransfer
@@ -65,6 +68,7 @@ class WindowedTransfer:
     start_times: tuple[Any, ...]
     windows: tuple[RelativeTransfer | None, ...]
     flags: tuple[str, ...]
+    untracked_s: float = 0.0
 
     def track(
         self, *, band_hz: tuple[float, float] = PICK_BAND_HZ, min_coherence: float = 0.5
@@ -85,8 +89,9 @@ class WindowedTransfer:
             direc.append(p.direction_deg if ok else np.full(2, np.nan))
             flags.append(why)
         return ResonanceTrack(
-            self.start_times, np.array(freq), np.array(direc), "transfer", tuple(flags)
-        )
+            self.start_times, np.array(freq), np.array(direc), "transfer", tuple(flags),
+            self.untracked_s,
+        )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view: the rotation, the windows and why any was left out."""
@@ -261,4 +266,5 @@ def relative_transfer_from_files(
     groups = [good[j * len(good) // k : (j + 1) * len(good) // k] for j in range(k)]
     parts = tuple(finish(CrossSpectra.average(grp)) for grp in groups) if k >= 2 else ()
     transfer = replace(finish(whole), parts=parts)
-    return WindowedTransfer(transfer, angle, tuple(starts), windows, tuple(flags))
+    untracked = max(0.0, float(t1 - (starts[-1] + window_s)))
+    return WindowedTransfer(transfer, angle, tuple(starts), windows, tuple(flags), untracked)

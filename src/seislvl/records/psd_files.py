@@ -170,7 +170,10 @@ def psd_from_file(
         picks = pick_from_psd_spectra(
             f, whole[:2, :2], fs_hz=fs, band_hz=band_hz, parts=parts, scale=scale
         )
-        track = ResonanceTrack(tuple(starts), np.array(freq), np.array(direc), "psd", tuple(flags))
+        untracked = max(0.0, float(t1 - (starts[-1] + window_s)))
+        track = ResonanceTrack(
+            tuple(starts), np.array(freq), np.array(direc), "psd", tuple(flags), untracked
+        )
     with np.errstate(over="ignore"):  # a PSD beyond float range is inf, not an error
         p = np.real(np.einsum("iif->if", whole)) * (1 / scale) * (1 / scale)
     psd = RecordPSD(f, p, channels, str(units), float(segment_s), float(fs))

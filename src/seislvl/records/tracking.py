@@ -40,6 +40,9 @@ class ResonanceTrack:
         ``"transfer"`` (with a reference) or ``"psd"``.
     flags
         One message per window: empty when picked, else why not (gap, dead channel, ...).
+    untracked_s
+        The end of the record after the last whole window [s]: not tracked (the whole
+        record's picks include it).
     """
 
     start_times: tuple[Any, ...]
@@ -47,6 +50,7 @@ class ResonanceTrack:
     direction_deg: NDArray[np.float64]
     method: str
     flags: tuple[str, ...]
+    untracked_s: float = 0.0
 
     @property
     def scatter_hz(self) -> NDArray[np.float64]:
@@ -70,6 +74,7 @@ class ResonanceTrack:
             "freq_hz": clean(self.freq_hz),
             "scatter_hz": clean(self.scatter_hz),
             "flags": list(self.flags),
+            "untracked_s": self.untracked_s,
         }
 
     def format_text(self) -> str:
@@ -246,4 +251,5 @@ def track_resonances(
         np.array([r[1] for r in results]),
         "psd" if reference is None else "transfer",
         tuple(r[2] for r in results),
+        max(0.0, float(t1 - (starts[-1] + window_s))),
     )
