@@ -135,7 +135,8 @@ def test_picks_text_json_curves_and_plot(hour13):
     p = pick_from_transfer(tf)
     assert json.loads(json.dumps(p.to_dict()))["freq_hz"] == pytest.approx(p.freq_hz.tolist())
     text = str(p)
-    assert text == p.format_text() and len(text.splitlines()) == 2
+    # two resonances, and the line saying their directions are undetermined (0.02 Hz apart)
+    assert text == p.format_text() and len(text.splitlines()) == 3
     assert f"resonance {p.freq_hz[0]:7.2f} +- {p.uncertainty_hz[0]:.2f} Hz" in text
     assert "coherence" in text and "FLAGGED" not in text
     df = float(tf.freq_hz[1] - tf.freq_hz[0])
@@ -150,3 +151,22 @@ def test_picks_text_json_curves_and_plot(hour13):
     assert "FLAGGED: band edge" in str(q) and "coherence" not in str(q)
     for k in range(2):
         assert q.curves[k].max() == pytest.approx(q.amplitude[k], rel=1e-12)
+
+
+def test_directions_of_overlapping_resonances_are_said_undetermined():
+    """fig13's pair lies 0.02 Hz apart in the model, far within its half-power width (about
+    1 Hz at Q 33): the picked directions are noise and the picks say so, in the text, the
+    statement and the JSON; fig14's pair (28 and 34 Hz) keeps its directions."""
+    from seislvl.model import get_preset
+    from seislvl.records import synthetic_lab_record
+
+    for name, undetermined in (("fig13", True), ("fig14", False)):
+        rec = synthetic_lab_record(get_preset(name).config, hours=0.1, seed=2)
+        p = pick_from_psd(rec.test)
+        assert (p.direction_problem is not None) is undetermined, name
+        if undetermined:
+            assert (
+                "directions undetermined" in str(p) and "directions undetermined" in p.statement()
+            )
+            assert p.to_dict()["direction_problem"].startswith("directions undetermined")
+        assert p.reliable  # the frequencies stay measurements

@@ -113,6 +113,8 @@ class ResonanceAnalysis:
                 f"resonance {p.freq_hz[k]:7.2f} +- {p.uncertainty_hz[k]:.2f} Hz, "
                 f"direction {p.direction_deg[k]:6.1f} deg ({p.method}; {quality}){flag}"
             )
+        if p is not None and p.direction_problem is not None:
+            lines.append(p.direction_problem)
         if self.track is not None:
             n_bad = sum(1 for fl in self.track.flags if fl)
             scatter = self.track.scatter_hz

@@ -108,6 +108,21 @@ class ResonancePicks:
         """False if either pick is flagged: then there is no reliable resonance."""
         return not self.flagged
 
+    @property
+    def direction_problem(self) -> str | None:
+        """Why the two directions are not measurements, or None: the two resonances lie
+        within a half-power width of each other, so their peaks overlap and the directions
+        of the 2 x 2 matrix's singular vectors are set by noise (fig13's pair, 0.02 Hz
+        apart in the model).  The frequencies stay measurements."""
+        gap = abs(float(self.freq_hz[1] - self.freq_hz[0]))
+        widths = self.width_hz[np.isfinite(self.width_hz)]
+        if widths.size and gap < float(widths.max()):
+            return (
+                f"directions undetermined: the resonances are {gap:.2f} Hz apart, within "
+                f"their half-power width ({float(widths.max()):.2f} Hz)"
+            )
+        return None
+
     def statement(self) -> str:
         """One line: the picks with their uncertainty, or "no reliable resonance" and why."""
         if self.flagged:
@@ -123,6 +138,7 @@ class ResonancePicks:
                 )
             )
             + f" (uncertainty: {self.uncertainty_note})"
+            + ("" if self.direction_problem is None else f"; {self.direction_problem}")
         )
 
     def flag_text(self) -> str:
@@ -157,6 +173,7 @@ class ResonancePicks:
             "flags": [list(fl) for fl in self.flags],
             "flagged": self.flagged,
             "reliable": self.reliable,
+            "direction_problem": self.direction_problem,
             "uncertainty_note": self.uncertainty_note,
             "sub_windows": self.sub_windows,
             "sub_windows_left_out": list(self.sub_windows_left_out),
@@ -180,6 +197,8 @@ class ResonancePicks:
                 f"resonance {self.freq_hz[k]:7.2f} +- {self.uncertainty_hz[k]:.2f} Hz, "
                 f"direction {self.direction_deg[k]:6.1f} deg ({self.method}; {quality}){flag}"
             )
+        if self.direction_problem is not None:
+            lines.append(self.direction_problem)
         return "\n".join(lines)
 
     def __str__(self) -> str:
