@@ -73,7 +73,9 @@ def test_html_marks_a_difference_without_a_reason(tmp_path):
     assert 'href="#demo"' in html and "Contents" in html and "mode" in html
     assert "because the legs are 1.7 times softer" in html
     assert "(no explanation)" in html and 'class="unexplained"' in html
-    assert "0 values agree and 2 differ" in html and "1 without an explanation" in html
+    text = " ".join(html.split())
+    assert "0 values agree and 2 differ" in text and "1 without an explanation" in text
+    assert "1 statement holds and 0 do not" in text  # singular where it is one
     assert "Real InSight data" in html
 
 

@@ -55,7 +55,7 @@ def rational_limit(config: LVLConfig, at_hz: float, *, refit: str = "not tried")
         }[refit]
     )
     close = [(f1, f2) for f1, f2 in itertools.pairwise(platform) if f2 - f1 < 2 * f2 / config.q]
-    if close:
+    if close and config.q >= LOW_Q:  # at a low Q every pair is "close": the loss angle says it
         names = sorted({f for pair in close for f in pair})
         gap = min(f2 - f1 for f1, f2 in close)
         cause += (
