@@ -53,3 +53,20 @@ def test_phase_is_not_drawn_where_the_coherence_is_low():
     coh = fig.axes[2]
     assert any(ln.get_ydata()[0] == PHASE_MIN_COHERENCE for ln in coh.lines[3:])
     plt.close(fig)
+
+
+def test_the_picks_are_labelled_on_the_psd_and_transfer_figures():
+    """The dotted pick lines carry a legend entry, once, on the PSD and on the transfer
+    function's gain panel."""
+    from seislvl.model import get_preset
+    from seislvl.records import analyse_records, synthetic_lab_record
+
+    config = get_preset("fig14").config
+    rec = synthetic_lab_record(config, hours=0.1, seed=3)
+    for reference in (None, rec.reference):
+        a = analyse_records(config, rec.test, reference, window_s=0)
+        drawn = a.plot()
+        labels = [t.get_text() for ax in drawn.figure.axes if ax.get_legend()
+                  for t in ax.get_legend().get_texts()]  # fmt: skip
+        assert labels.count("picked resonance") == 1, reference is None
+        plt.close(drawn.figure)

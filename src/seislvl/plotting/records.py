@@ -69,9 +69,10 @@ def plot_relative_transfer(
     ax_c.axhline(PHASE_MIN_COHERENCE, color="0.4", ls="--", lw=0.8,
                  label=f"{PHASE_MIN_COHERENCE:g}: phase shown above")  # fmt: skip
     if picks is not None:
-        for f in picks.freq_hz:
+        for i, f in enumerate(picks.freq_hz):
             for ax in (ax_g, ax_p, ax_c):
-                ax.axvline(f, color="k", ls=":", lw=0.8)
+                label = "picked resonance" if i == 0 and ax is ax_g else None
+                ax.axvline(f, color="k", ls=":", lw=0.8, label=label)
     ax_g.set_ylabel("gain |H1|")
     ax_g.legend(fontsize="small")
     ax_p.set_ylabel("phase [deg]")
@@ -153,8 +154,8 @@ def plot_horizontal_psd(
     for p, ch in zip(psd.psd, psd.channels, strict=True):
         ax.semilogy(psd.freq_hz, p, lw=0.8, label=ch)
     units = psd.units
-    for f0 in getattr(picks, "freq_hz", ()):
-        ax.axvline(f0, color="k", ls=":", lw=0.8)
+    for i, f0 in enumerate(getattr(picks, "freq_hz", ())):
+        ax.axvline(f0, color="k", ls=":", lw=0.8, label="picked resonance" if i == 0 else None)
     nyq = psd.nyquist_hz
     if predicted_hz is not None:
         inside = [f0 for f0 in predicted_hz if f0 <= nyq]
