@@ -114,6 +114,8 @@ def _number_cases() -> list[list[str]]:
     add(["calibration"], "--distance", NONFINITE + NEGATIVE + ["0", "0.01"])
     add(["calibration"], "--seed", BAD_INTS + ["-1"])
     add(["response", "--inventory", "x.xml", *out], "--x-azimuth", NONFINITE)
+    add(["response", "--inventory", "x.xml", *out], "--fit", ["", "vector", "auto,refit"])
+    add(["response", "--inventory", "x.xml", *out], "--time", ["", "x", "2019-13-45", "1e400"])
     add(["fetch", *out], "--timeout", NONFINITE + NEGATIVE + ["0", "1e9"])
     cases.append(["fetch", *out, "--start", "2019-01-01"])
     return cases

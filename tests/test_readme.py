@@ -28,3 +28,4 @@ def test_readme_python_blocks_run(tmp_path, monkeypatch, vbb_inventory_path):
         exec(compile(code, f"README.md python block {k}", "exec"), namespace)
     assert os.path.exists("with_lvl.xml") and os.path.exists("LVL.mseed")
     assert namespace["picks"].reliable
+    assert round(namespace["dashpot_h"]) == 249 and round(namespace["dashpot_v"]) == 471
