@@ -173,9 +173,10 @@ class TransferFunction:
                 g = gain[a, b]
                 k = int(np.argmax(g))
                 pair = f"{out} / {inp}"
+                half = max(np.diff(f[max(k - 1, 0) : k + 2]), default=0.0) / 2  # on the grid
                 lines.append(
-                    f"  {pair:{width}s}  peak {g[k]:10.4g} at {f[k]:9.3f} Hz; "
-                    f"{g[0]:.4g} at {f[0]:g} Hz, {g[-1]:.4g} at {f[-1]:g} Hz"
+                    f"  {pair:{width}s}  peak {g[k]:10.4g} at {f[k]:9.3f} Hz (+- {half:.2g} Hz, "
+                    f"half the grid step); {g[0]:.4g} at {f[0]:g} Hz, {g[-1]:.4g} at {f[-1]:g} Hz"
                 )
         return "\n".join(lines)
 
@@ -440,11 +441,8 @@ def frequency_response(
         op = np.atleast_2d(np.asarray(outputs, dtype=float))
         if op.ndim != 2 or op.shape[1] != 21:
             raise ConfigError("outputs", op.shape, "an (n_out, 21) output operator")
-        names_out = (
-            tuple(f"out{i}" for i in range(op.shape[0]))
-            if output_names is None
-            else tuple(output_names)
-        )
+        default = (f"out{i}" for i in range(op.shape[0]))
+        names_out = tuple(default if output_names is None else output_names)
     if len(names_out) != op.shape[0]:
         raise ConfigError("output_names", output_names, f"{op.shape[0]} names")
     red = _reduce(config, inputs)
