@@ -88,8 +88,9 @@ def test_numbers_in_significant_figures_round_off_and_not_applicable(tmp_path):
     sec = SectionResult("demo", "Demo section")
     sec.table(
         ["error", "acceleration [%]", "share", "diff %"],
-        [["a", 6.789e-14, round_off(7.057e-29), float("nan")], ["b", 0.03473, 0.9897, -22.46]],
-    )
+        [["a", 6.789e-14, round_off(7.057e-29), float("nan")], ["b", 0.03473, 0.9897, -22.46],
+         ["c", 1.5, 0.5, 5.79]],
+    )  # fmt: skip
     spread = PaperValue("spread", "5", "%", "Fig. 26")
     hz = PaperValue("f", "36.1", "Hz", "Table 1")
     tilt = PaperValue("tilt", "0.0", "deg", "Table 1")
@@ -106,6 +107,7 @@ def test_numbers_in_significant_figures_round_off_and_not_applicable(tmp_path):
     floor = f"&lt; {100 * ROUND_OFF:g}"
     assert f"<td>a</td><td>{floor}</td><td>&lt; {ROUND_OFF:g}</td><td>n/a</td>" in html
     assert "<td>b</td><td>0.0347</td><td>0.9897</td><td>-22.5</td>" in html
+    assert "<td>c</td><td>1.50</td><td>0.5</td><td>+5.79</td>" in html  # a diff: signed
     assert "<td>+1710 pp</td>" in html  # percentage points, not +34232.18
     assert "<td>-22.5 %</td>" in html  # (27.99 - 36.1) / 36.1, three figures
     assert html.count("<td>n/a</td>") == 3  # the table's NaN, against 0, a range

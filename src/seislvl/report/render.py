@@ -215,18 +215,18 @@ def write_json(path: Path, results: dict[str, Any]) -> None:
     )
 
 
-def _cell(x: Any, percent: bool = False) -> str:
+def _cell(x: Any, percent: bool = False, signed: bool = False) -> str:
     """A table cell: a float to 4 significant figures (NaN empty), in a column of
     percentages to 3 (:func:`seislvl.report.numbers.percent_text`: zero to round-off as
-    ``< 1e-10``, NaN as "n/a")."""
+    ``< 1e-10``, NaN as "n/a"), with its sign in a column of differences."""
     if isinstance(x, bool | np.bool_):
         return str(bool(x))
     if isinstance(x, float | np.floating):
         if percent:
-            return percent_text(float(x))
+            return percent_text(float(x), sign=signed)
         return "" if not math.isfinite(x) else f"{float(x):.4g}"
     if isinstance(x, tuple | list):
-        return "-".join(_cell(v, percent) for v in x)
+        return "-".join(_cell(v, percent, signed) for v in x)
     return str(x)
 
 
@@ -237,11 +237,10 @@ def _block(b: Paragraph | Heading | Table | FigureSpec) -> dict[str, Any]:
         return {"kind": "heading", "text": b.text}
     if isinstance(b, Table):
         percent = ["%" in h for h in b.header]  # "diff %", "error [%]": percentages
-        return {
-            "kind": "table",
-            "header": b.header,
-            "rows": [[_cell(c, p) for c, p in zip(r, percent, strict=False)] for r in b.rows],
-        }
+        signed = ["diff" in h.lower() for h in b.header]  # a difference: with its sign
+        flags = list(zip(percent, signed, strict=True))
+        rows = [[_cell(c, p, sg) for c, (p, sg) in zip(r, flags, strict=False)] for r in b.rows]
+        return {"kind": "table", "header": b.header, "rows": rows}
     return {"kind": "figure", "name": b.name, "caption": b.caption}
 
 

@@ -227,7 +227,7 @@ def inversion_section(ctx: Context) -> SectionResult:
             "kv_g_free": {**free.summary(), "accepted_kv_g_range_n_m": _span(free, "kv_g")},
             "monte_carlo_uncertainty": mc,
         }
-        note = ""
+        note = "none published"
         t = fixed.trade_off
         if t is not None:
             curve = fixed.curve_check()
@@ -263,7 +263,7 @@ def inversion_section(ctx: Context) -> SectionResult:
                 _pm(fixed.chi2_min, mc["chi2_min"], ".2g"),
                 _pm(t.a_n_m if t else None, mc["A_n_m"]),
                 _pm(t.b_n_m_rad if t else None, mc["B_n_m_rad"]),
-                free.chi2_min,
+                f"{free.chi2_min:.2g}",
                 int(fixed.accepted.sum()),
                 accepted_range(fixed, "kh_g"),
                 accepted_range(fixed, "c_g"),
