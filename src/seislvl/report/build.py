@@ -434,8 +434,10 @@ def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
         order += [s for s in here if kernel.running and s.uses_kernel]
         order += [s for s in chosen if helped.get(s.name) is not None]
         for k, sec in enumerate(order, start=1):
-            with elapsed("waiting for the kernel", progress=rep.progress):
-                waited = kernel.wait() if sec.uses_kernel else 0.0
+            waited = 0.0
+            if sec.uses_kernel and kernel.running:
+                with elapsed("waiting for the kernel", progress=rep.progress):
+                    waited = kernel.wait()
             if waited > 0.05:
                 _progress(f"waited {waited:.1f} s for the forward kernel's compilation")
             t0 = time.perf_counter()
