@@ -77,3 +77,5 @@ def test_bad_geometry_is_refused(fig24):
         curvature_bias(fig24.feet_xy, fig24.source_xy, (30, 40), -1.0)
     with pytest.raises(ConfigError, match="source_xy"):
         curvature_bias(fig24.feet_xy, [0.0, 0.0], (30, 40), 150.0)
+    with pytest.raises(ConfigError, match="n_freq"):
+        curvature_bias(fig24.feet_xy, fig24.source_xy, (30, 40), 150.0, n_freq=0)

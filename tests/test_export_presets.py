@@ -134,6 +134,13 @@ def test_state_space_alone_is_refused_with_the_refit_as_remedy(tmp_path):
     assert float(text.split("read back: ")[1].split(" %")[0]) == pytest.approx(5.2, abs=0.05)
     with pytest.raises(ConfigError, match="fit"):
         lvl_channel_export(get_preset("fig14").config, cr, fit="vector")
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ConfigError, match="gain_tol"):
+            lvl_channel_export(get_preset("fig14").config, cr, gain_tol=bad)
+    with pytest.raises(ConfigError, match="phase_tol_deg"):
+        lvl_channel_export(get_preset("fig14").config, cr, phase_tol_deg=0.0)
+    with pytest.raises(ConfigError, match="h: "):
+        fit_numerator(np.array([-1 + 10j, -1 - 10j]), np.array([1.0, 2.0]), np.zeros(2))
 
 
 def test_each_mode_is_damped_as_the_hysteretic_loss_at_its_own_frequency():

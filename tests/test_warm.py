@@ -44,12 +44,22 @@ def test_nothing_starts_when_the_kernel_is_ready():
 
 
 def test_the_compiling_process_ends_when_its_parent_is_gone():
-    """Given a parent id that is not (or no longer) its parent, it ends at once, without
-    compiling (exit code 1)."""
+    """Given the id of a process that has ended (its parent is gone), it ends at once,
+    without compiling (exit code 1)."""
+    gone = subprocess.Popen([sys.executable, "-c", "pass"])
+    gone.wait()
     done = subprocess.run(
-        [sys.executable, "-m", "seislvl.ground.warm", "1"], capture_output=True, timeout=120
-    )
-    assert done.returncode == 1
+        [sys.executable, "-m", "seislvl.ground.warm", str(gone.pid)],
+        capture_output=True, timeout=120,
+    )  # fmt: skip
+    assert done.returncode == 1 and b"compiling" not in done.stderr
+
+
+def test_an_idle_compile_waits_for_nothing():
+    from seislvl.ground.warm import BackgroundCompile
+
+    with BackgroundCompile() as idle:
+        assert not idle.running and idle.wait() == 0.0
 
 
 def test_threads_do_not_change_a_draw():

@@ -240,18 +240,19 @@ def certified_pairs(
     for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
             args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref)
-            _run_chunks((*args, sweeps, steps, out, code))
+            _run_chunks((*args, sweeps, steps, out, code), todo.size)
             todo = np.flatnonzero(code)
     return out, code
 
 
-def _run_chunks(args: tuple) -> None:
-    """:func:`_chunk` over all blocks of ``args``' draws: the first chunk in this thread
-    (where the one-off compilation is said, :func:`seislvl.ground.compile.compiling`), the
-    others in ``numba.get_num_threads()`` threads as they free up.  Each draw's result
-    depends on its own parameters only, so it does not depend on the chunks or threads."""
+def _run_chunks(args: tuple, n_draws: int) -> None:
+    """:func:`_chunk` over all blocks of the ``n_draws`` draws of ``args``: the first chunk
+    in this thread (where the one-off compilation is said,
+    :func:`seislvl.ground.compile.compiling`), the others in ``numba.get_num_threads()``
+    threads as they free up.  Each draw's result depends on its own parameters only, so it
+    does not depend on the chunks or threads."""
     threads = numba.get_num_threads()
-    nblocks = -(-args[8].size // LANES)
+    nblocks = -(-n_draws // LANES)
     nchunks = max(1, min(nblocks, 32 * threads))
     bounds = [(c * nblocks // nchunks, (c + 1) * nblocks // nchunks) for c in range(nchunks)]
     with compiling(_chunk):

@@ -21,24 +21,39 @@ __all__ = ["BackgroundCompile", "start_background_compile", "warm_up"]
 
 
 class BackgroundCompile:
-    """The compiling process (:func:`start_background_compile`)."""
+    """The compiling process (:func:`start_background_compile`), or nothing to wait for
+    (``process`` None); a context manager that ends the process with the block."""
 
-    def __init__(self, process: subprocess.Popen) -> None:
+    def __init__(self, process: subprocess.Popen | None = None) -> None:
         self._process = process
-        self._t0 = time.perf_counter()
+
+    @property
+    def running(self) -> bool:
+        """Whether a compilation was started and not yet waited for."""
+        return self._process is not None
 
     def wait(self) -> float:
-        """Wait until the compilation ends; returns the seconds waited (0 if it had ended).
-        A failed compilation is not an error: the kernel then compiles where it is called."""
+        """Wait until the compilation ends; returns the seconds waited (0 if there was none
+        or it was waited for already).  A failed compilation is not an error: the kernel
+        then compiles where it is called."""
+        if self._process is None:
+            return 0.0
         t0 = time.perf_counter()
         self._process.wait()
+        self._process = None
         return time.perf_counter() - t0
 
     def stop(self) -> None:
         """End the process if it is still running (the caller is ending)."""
-        if self._process.poll() is None:
+        if self._process is not None and self._process.poll() is None:
             self._process.terminate()
             self._process.wait()
+
+    def __enter__(self) -> BackgroundCompile:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
 
 
 def start_background_compile() -> BackgroundCompile | None:

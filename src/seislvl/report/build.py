@@ -369,39 +369,15 @@ def run_section_by_name(
     return result, time.perf_counter() - t0
 
 
-class _KernelCompile:
-    """The forward kernel's compilation in a process of its own
-    (:func:`seislvl.ground.warm.start_background_compile`), or nothing to wait for."""
-
-    def __init__(self, handle: Any = None) -> None:
-        self._handle = handle
-
-    @property
-    def running(self) -> bool:
-        return self._handle is not None
-
-    def wait(self) -> float:
-        if self._handle is None:
-            return 0.0
-        seconds, self._handle = self._handle.wait(), None
-        return seconds
-
-    def __enter__(self) -> _KernelCompile:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self._handle is not None:
-            self._handle.stop()
-
-
-def _start_kernel_compile(chosen: tuple[Any, ...]) -> _KernelCompile:
+def _start_kernel_compile(chosen: tuple[Any, ...]) -> Any:
     """Start the kernel's compilation beside the other sections when a section needs it, the
-    cache is empty, and other sections can run meanwhile."""
-    if len(chosen) < 2 or not any(s.uses_kernel for s in chosen):
-        return _KernelCompile()
-    from seislvl.ground.warm import start_background_compile
+    cache is empty, and other sections can run meanwhile (a
+    :class:`seislvl.ground.warm.BackgroundCompile`, idle otherwise)."""
+    from seislvl.ground.warm import BackgroundCompile, start_background_compile
 
-    return _KernelCompile(start_background_compile())
+    if len(chosen) < 2 or not any(s.uses_kernel for s in chosen):
+        return BackgroundCompile()
+    return start_background_compile() or BackgroundCompile()
 
 
 def _progress(text: str) -> None:

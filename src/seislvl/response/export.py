@@ -9,6 +9,7 @@ model (:func:`verify_lvl_response`); a failure says why (``response.rational``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -279,6 +280,9 @@ def lvl_channel_export(
     pz = minimal_poles_zeros(full, band_hz=band_hz)
     if fit not in ("auto", "state space", "refit"):
         raise ConfigError("fit", fit, "'auto', 'state space' or 'refit'")
+    for name, tol in (("gain_tol", gain_tol), ("phase_tol_deg", phase_tol_deg)):
+        if not (isinstance(tol, int | float) and math.isfinite(tol) and tol > 0):
+            raise ConfigError(name, tol, "> 0, finite")
     where = {"sensor": sensor, "layout": lay, "band_hz": band_hz}
 
     def excess(x: LVLPolesZeros) -> float:  # the larger error, in units of its limit

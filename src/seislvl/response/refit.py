@@ -15,6 +15,8 @@ The zeros are the transmission zeros of ``(A, b, c)``.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -23,6 +25,7 @@ from seislvl.frequency import SensorLayout
 from seislvl.model import LVLConfig
 from seislvl.response.channel import channel_lvl_response
 from seislvl.response.poles_zeros import LVLPolesZeros, transmission_zeros, zpk_response
+from seislvl.response.verify import ResponseCheck
 
 __all__ = ["FIT_TOP_FACTOR", "fit_numerator", "real_modal_form", "refit_zeros", "stage_errors"]
 
@@ -91,6 +94,9 @@ def fit_numerator(
     a, b = real_modal_form(poles)
     n = a.shape[0]
     f = np.asarray(freq_hz, dtype=float)
+    h = np.asarray(h, dtype=complex)
+    if f.shape != h.shape or not (np.all(np.isfinite(h)) and np.all(h != 0)):
+        raise ConfigError("h", "zero, non-finite or mis-shaped", "a finite, non-zero response")
     s = 2j * np.pi * f
     rhs = np.broadcast_to(b[:, None], (f.size, n, 1))
     rows = np.linalg.solve(s[:, None, None] * np.eye(n) - a, rhs)[..., 0] / h[:, None]
@@ -192,4 +198,6 @@ def stage_errors(
     :func:`~seislvl.response.verify_lvl_response` samples it)."""
     f = np.geomspace(float(band_hz[0]), float(band_hz[1]), n_freq)
     ratio = pz.evaluate(f) / channel_lvl_response(config, f, sensor=sensor, layout=layout)
-    return float(np.abs(np.abs(ratio) - 1).max()), float(np.abs(np.angle(ratio, deg=True)).max())
+    band = (float(band_hz[0]), float(band_hz[1]))
+    e = ResponseCheck(band, math.inf, math.inf, f, {"stage": ratio}).errors("stage")
+    return e["max_gain_error"], e["max_phase_error_deg"]

@@ -119,6 +119,8 @@ def curvature_bias(
         raise ConfigError("c_m_s", c_m_s, "> 0, finite")
     if not (0 < band_hz[0] < band_hz[1] and math.isfinite(band_hz[1])):
         raise ConfigError("band_hz", band_hz, "0 < low < high, finite")
+    if isinstance(n_freq, bool) or not isinstance(n_freq, int) or n_freq < 1:
+        raise ConfigError("n_freq", n_freq, "an integer >= 1")
     r0 = float(np.linalg.norm(src))
     r = np.linalg.norm(feet - src, axis=1)
     if r0 == 0 or np.any(r == 0):
@@ -126,8 +128,7 @@ def curvature_bias(
     plane = np.column_stack([np.ones(3), feet])
     if abs(np.linalg.det(plane)) < 1e-12:
         raise ConfigError("feet_xy", feet.tolist(), "three feet not in a line")
-    axis = np.array([-src[1], src[0]]) / r0  # z x p with p = -src/r0 (away from the source)
-    axis = -axis
+    axis = np.array([src[1], -src[0]]) / r0  # z x p, p = -src / r0 (away from the source)
     freqs = np.geomspace(band_hz[0], band_hz[1], int(n_freq))
 
     def fitted(correct: bool) -> float:
