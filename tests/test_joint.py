@@ -24,7 +24,7 @@ from seislvl.ground.ground_priors import (
     load_priors,
     priors_from_dict,
 )
-from seislvl.ground.site import PhysicalGround
+from seislvl.ground.site import PhysicalGround, with_ground_fields
 
 LVL = preset_config("mars-nominal")
 TRUTH = PhysicalGround(vs_m_s=75.0, poisson=0.3, density_kg_m3=1450.0, xi=0.01,
@@ -208,9 +208,28 @@ def test_the_command_line(capsys):
 
 def test_a_candidate_that_cannot_be_solved_is_left_out_and_counted(truth_modes, monkeypatch):
     """A draw whose damped pair does not converge gets no weight and is counted in the
-    flags; if none converges, the inversion says so."""
+    flags, on the batched path and on a layer's (damped_modes per draw); if none converges,
+    the inversion says so."""
+    import dataclasses
+
     import seislvl.frequency.joint as joint
     from seislvl.errors import SolverError
+
+    real_batch = joint.predict_pair
+
+    def half_converged(*args, **kwargs):
+        pred = real_batch(*args, **kwargs)
+        bad = np.arange(pred.converged.size) % 2 == 1
+        for x in (pred.freq_hz, pred.q):
+            x[bad] = np.nan
+        return dataclasses.replace(pred, converged=pred.converged & ~bad)
+
+    monkeypatch.setattr(joint, "predict_pair", half_converged)
+    data = JointData(tuple(truth_modes.frequencies_hz), (0.3, 0.3))
+    r = joint_inversion(LVL, data, PRIOR_PRESETS["insight"], draws=4000, seed=2, max_exact=20)
+    assert r.n_candidates > 20 and r.chi2.size == 20
+    assert np.isinf(r.chi2).sum() == 10 and (r.weights[np.isinf(r.chi2)] == 0).all()
+    assert any("had no damped pair" in f for f in r.flags)
 
     real, calls = joint.damped_modes, {"n": 0}
 
@@ -221,18 +240,18 @@ def test_a_candidate_that_cannot_be_solved_is_left_out_and_counted(truth_modes, 
         return real(*args, **kwargs)
 
     monkeypatch.setattr(joint, "damped_modes", every_other)
-    data = JointData(tuple(truth_modes.frequencies_hz), (0.3, 0.3))
-    r = joint_inversion(LVL, data, PRIOR_PRESETS["insight"], draws=4000, seed=2, max_exact=20)
-    assert r.n_candidates > 20 and r.chi2.size == 20
-    assert np.isinf(r.chi2).sum() == 10 and (r.weights[np.isinf(r.chi2)] == 0).all()
-    assert any("had no damped pair" in f for f in r.flags)
+    base = PRIOR_PRESETS["insight"]
+    layered = dataclasses.replace(base, base=with_ground_fields(base.base, layer_depth_m=2.0))
+    r = joint_inversion(LVL, data, layered, draws=4000, seed=2, max_exact=20)
+    assert r.chi2.size == 20 and r.check is None
+    assert np.isinf(r.chi2).sum() == 10 and any("had no damped pair" in f for f in r.flags)
 
     def never(*args, **kwargs):
         raise SolverError("no fixed point")
 
     monkeypatch.setattr(joint, "damped_modes", never)
     with pytest.raises(SolverError, match="no candidate"):
-        joint_inversion(LVL, data, PRIOR_PRESETS["insight"], draws=4000, seed=2, max_exact=20)
+        joint_inversion(LVL, data, layered, draws=4000, seed=2, max_exact=20)
 
 
 def test_priors_that_never_give_a_valid_nu_are_refused():

@@ -32,11 +32,12 @@ def register(methods: Any) -> None:
         methods,
         "ground",
         help="the ground's Vs, nu, density and damping from the frequencies (and Q)",
-        description="Monte Carlo draws of the ground's physical properties from priors, each "
-        "solved on the physical ground (the feet's impedances), weighted by the chi2 of the "
-        "frequencies and, if given, their Q; the median and 68 / 95 % intervals, the "
-        "effective sample size (no interval below 50), and which parameters the data "
-        "constrain.",
+        description="Monte Carlo draws of the ground's physical properties from priors, or an "
+        "emcee chain (--method mcmc), each solved on the physical ground (the feet's "
+        "impedances) and weighted by the chi2 of the frequencies and, if given, their Q and "
+        "directions; the median and 68 / 95 % intervals, the effective sample size (no "
+        "interval below 50, or for a chain that has not converged), the predicted "
+        "frequencies and Q against the data, and which parameters the data constrain.",
         example="seislvl invert ground --preset mars-nominal --ground-prior insight --fx 31.6 "
         "--fy 31.7 --sigma 0.2",
         handler=run,
@@ -77,37 +78,94 @@ def register(methods: Any) -> None:
         help="with --q: their uncertainties (dimensionless; default: none, required with --q)",
     )
     p.add_argument(
+        "--azimuth",
+        type=number(-360.0, 360.0),
+        nargs=2,
+        metavar=("AX", "AY"),
+        help="the directions of the two resonances' motion [deg from the LVL's x axis, "
+        "modulo 180], in the order of --fx --fy; used where the feet differ (default: none)",
+    )
+    p.add_argument(
+        "--sigma-deg",
+        type=number(1e-3, 90.0, lo_open=True),
+        nargs=2,
+        metavar=("SX", "SY"),
+        help="with --azimuth: their uncertainties [deg] (default: none, required with --azimuth)",
+    )
+    p.add_argument(
+        "--method",
+        choices=("mc", "mcmc"),
+        default="mc",
+        help="mc: draws from the priors weighted by the likelihood; mcmc: emcee's ensemble "
+        "sampler with a convergence test (default mc)",
+    )
+    p.add_argument(
+        "--walkers",
+        type=number(4, 1024, integer=True),
+        default=32,
+        help="with --method mcmc: walkers, at least twice the free parameters (default 32)",
+    )
+    p.add_argument(
+        "--steps",
+        type=number(500, 1_000_000, integer=True),
+        default=20_000,
+        help="with --method mcmc: most steps; the chain stops once converged (default 20000)",
+    )
+    p.add_argument(
         "--draws",
         type=number(100, 10_000_000, integer=True),
-        default=100_000,
-        help="draws from the priors, 100 to 1e7 (default 100000)",
+        default=None,
+        help="with --method mc: draws from the priors, 100 to 1e7 (default 100000)",
     )
     p.add_argument(
         "--max-exact",
-        type=number(10, 100_000, integer=True),
-        default=1500,
-        help="most draws solved exactly on the physical ground, about 6 ms each (default 1500)",
+        type=number(10, 1_000_000, integer=True),
+        default=None,
+        help="most draws solved on the physical ground (default 100000 on a half-space, "
+        "batched, about 0.2 ms each; 1500 on a layer, about 6 ms each)",
     )
     add_seed_arg(p)
     add_json_arg(p, "the summary")
-    add_plot_arg(p, "the posterior of Vs")
+    add_plot_arg(p, "the posterior of Vs; FILE_corner.png: the corner plot of the parameters")
 
 
 def run(args: argparse.Namespace) -> CommandOutput:
-    """The joint inversion of the frequencies (and Q) for the ground."""
+    """The joint inversion of the frequencies (and Q, and directions) for the ground."""
     from seislvl.frequency.joint import JointData, joint_inversion
+    from seislvl.frequency.joint_mcmc import joint_mcmc
     from seislvl.ground.ground_priors import priors_from_text
 
     if len(args.sigma) not in (1, 2):
         raise refuse("--sigma", args.sigma, "one value, or two (one per frequency)")
-    if (args.q is None) != (args.sigma_q is None):
-        raise refuse("--sigma-q" if args.q is not None else "--q",
-                     args.sigma_q or args.q, "--q and --sigma-q together")  # fmt: skip
+    for a, b in (("q", "sigma_q"), ("azimuth", "sigma_deg")):
+        if (getattr(args, a) is None) != (getattr(args, b) is None):
+            given = a if getattr(args, a) is not None else b
+            raise refuse(
+                f"--{given.replace('_', '-')}",
+                getattr(args, given),
+                f"--{a.replace('_', '-')} and --{b.replace('_', '-')} together",
+            )
+    mc_only = {"--draws": args.draws, "--max-exact": args.max_exact}
+    for option, value in mc_only.items():
+        if value is not None and args.method != "mc":
+            raise refuse(option, value, "only with --method mc")
     sigma = tuple(args.sigma) * (2 // len(args.sigma))
-    data = JointData((args.fx, args.fy), sigma,
-                     None if args.q is None else tuple(args.q),
-                     None if args.sigma_q is None else tuple(args.sigma_q))  # fmt: skip
+    data = JointData(
+        (args.fx, args.fy), sigma,
+        None if args.q is None else tuple(args.q),
+        None if args.sigma_q is None else tuple(args.sigma_q),
+        None if args.azimuth is None else tuple(args.azimuth),
+        None if args.sigma_deg is None else tuple(args.sigma_deg),
+    )  # fmt: skip
     priors = priors_from_text(args.ground_prior)
-    result = joint_inversion(config_from_args(args), data, priors, draws=args.draws,
-                             seed=args.seed, max_exact=args.max_exact)  # fmt: skip
-    return CommandOutput.of(result)
+    config = config_from_args(args)
+    if args.method == "mcmc":
+        result: Any = joint_mcmc(config, data, priors, walkers=args.walkers, steps=args.steps,
+                                 seed=args.seed)  # fmt: skip
+    else:
+        result = joint_inversion(config, data, priors,
+                                 draws=100_000 if args.draws is None else args.draws,
+                                 seed=args.seed, max_exact=args.max_exact)  # fmt: skip
+    out = CommandOutput.of(result)
+    out.plots.append(("_corner", lambda: result.corner().figure))
+    return out

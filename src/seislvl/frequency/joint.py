@@ -15,16 +15,22 @@ proportional to ``G = rho Vs^2`` at a given Poisson's ratio, read from a table o
 springs of the certified batched forward model (:func:`~seislvl.ground.forward.
 horizontal_frequencies`): the frequencies, about 0.1 % above the damped ones (the rocking
 impedance softens with frequency).  (2) The draws within :data:`CANDIDATE_CHI2` of the best
-stage-1 chi2 (at most ``max_exact``, drawn at random from them if more, said): the damped
-modes on the physical ground (:func:`~seislvl.frequency.damped_modes.damped_modes`), their
-exact frequencies and Q, and the chi2 above.  The summaries are weighted quantiles of these.
+stage-1 chi2, then every draw whose stage-1 chi2 alone is within :data:`CANDIDATE_CHI2` of the
+best full chi2 (at most ``max_exact``, drawn at random if more, said): the damped pair on the
+physical ground, its exact frequencies and Q, and the chi2 above.  On a half-space the pair
+comes from the batched :func:`~seislvl.frequency.joint_forward.predict_pair`, compared with
+:func:`~seislvl.frequency.damped_modes.damped_modes` on eight of the draws (a difference above
+:data:`CHECK_TOL` is flagged); on a layer each draw is solved by damped_modes.  The summaries
+are weighted quantiles of these.
 
 Convergence: the effective sample size of the weights, ``(sum w)^2 / sum w^2``; below
-:data:`MIN_ESS` no interval is reported (more draws are needed).  Identifiability: each
-parameter's posterior 68 % width against its prior's; below :data:`CONSTRAINED` of it the data
-constrain the parameter, and the text says by how much.  The static springs depend on ``G``
-and nu only, so Vs and density trade off along ``rho Vs^2`` unless the radiation (``rho Vs``)
-and the Q separate them: their weighted correlation is stated.
+:data:`MIN_ESS` no interval is reported (more draws are needed, or the MCMC of
+:mod:`seislvl.frequency.joint_mcmc`).  Identifiability
+(:func:`~seislvl.frequency.joint_summary.summarize`): each parameter's posterior 68 % width
+against its prior's; below half of it the data constrain the parameter, and the text says by
+how much.  The static springs depend on ``G`` and nu only, so Vs and density trade off along
+``rho Vs^2`` unless the radiation (``rho Vs``) and the Q separate them: their weighted
+correlation is stated.
 """
 
 from __future__ import annotations
@@ -35,10 +41,24 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.stats import chi2 as chi2_dist
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.damped_modes import damped_modes
+from seislvl.frequency.joint_data import JointData, joint_chi2
+from seislvl.frequency.joint_forward import (
+    check_against_damped_modes,
+    pair_forward,
+    predict_pair,
+)
+from seislvl.frequency.joint_summary import (
+    QUANTILES,
+    corner_plot,
+    predictive_lines,
+    predictive_quantiles,
+    summarize,
+)
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
 from seislvl.ground.foundation import static_foot_stiffness
 from seislvl.ground.ground_priors import GroundPriors
@@ -52,7 +72,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CANDIDATE_CHI2",
-    "CONSTRAINED",
     "MIN_ESS",
     "JointData",
     "JointResult",
@@ -64,51 +83,10 @@ __all__ = [
 CANDIDATE_CHI2 = 30.0
 #: Fewest effective draws for which intervals are reported.
 MIN_ESS = 50.0
-#: A posterior 68 % width below this share of the prior's: the data constrain the parameter.
-CONSTRAINED = 0.5
-_QUANTILES = (0.025, 0.16, 0.5, 0.84, 0.975)
-
-
-@dataclass(frozen=True)
-class JointData:
-    """The measured resonances.
-
-    Attributes
-    ----------
-    freq_hz, sigma_hz
-        Frequencies [Hz] and their uncertainties (one to two), e.g. from
-        ``ResonancePicks``.
-    q, sigma_q
-        Their Q and its uncertainty, NaN (or ``None`` for all) where not measured.
-    """
-
-    freq_hz: tuple[float, ...]
-    sigma_hz: tuple[float, ...]
-    q: tuple[float, ...] | None = None
-    sigma_q: tuple[float, ...] | None = None
-
-    def __post_init__(self) -> None:
-        f, s = tuple(map(float, self.freq_hz)), tuple(map(float, self.sigma_hz))
-        if not 1 <= len(f) <= 2 or len(s) != len(f):
-            raise ConfigError("freq_hz/sigma_hz", (f, s), "one or two of each")
-        if not all(math.isfinite(x) and x > 0 for x in f + s):
-            raise ConfigError("freq_hz/sigma_hz", (f, s), "finite and > 0")
-        order = np.argsort(f)
-        object.__setattr__(self, "freq_hz", tuple(f[i] for i in order))
-        object.__setattr__(self, "sigma_hz", tuple(s[i] for i in order))
-        if self.q is None:
-            return
-        q = tuple(map(float, self.q))
-        sq = tuple(map(float, self.sigma_q if self.sigma_q is not None else ()))
-        if len(q) != len(f) or len(sq) != len(f):
-            raise ConfigError("q/sigma_q", (q, sq), f"{len(f)} of each, NaN where missing")
-        for x, sx in zip(q, sq, strict=True):
-            if math.isnan(x):
-                continue
-            if not (math.isfinite(x) and x > 0 and math.isfinite(sx) and sx > 0):
-                raise ConfigError("q/sigma_q", (x, sx), "Q > 0 with sigma > 0, or NaN")
-        object.__setattr__(self, "q", tuple(q[i] for i in order))
-        object.__setattr__(self, "sigma_q", tuple(sq[i] for i in order))
+#: Relative frequency difference (and ten times it for Q) between the batched forward model
+#: and damped_modes, on the sample checked, above which the result is flagged.
+CHECK_TOL = 1e-5
+_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 
 
 @dataclass(frozen=True)
@@ -137,6 +115,13 @@ class JointResult:
         Stage-1 draws, and how many were within :data:`CANDIDATE_CHI2`.
     flags
         What limits the result.
+    predicted_hz, predicted_q
+        (n_exact, 2) each exactly solved draw's frequencies and Q.
+    check
+        The batched forward model against damped_modes on a sample of the candidates (the
+        best four and four at random): their number and largest relative differences of
+        frequency and Q; ``None`` on a layered ground (every candidate solved by
+        damped_modes).
     """
 
     data: JointData
@@ -152,6 +137,20 @@ class JointResult:
     n_draws: int
     n_candidates: int
     flags: tuple[str, ...]
+    check: dict[str, Any] | None = None
+    predicted_hz: NDArray[np.float64] | None = None
+    predicted_q: NDArray[np.float64] | None = None
+
+    def predictive(self) -> dict[str, list[tuple[float, ...]]]:
+        """The posterior-predictive quantiles (:data:`~seislvl.frequency.joint_summary.
+        QUANTILES`) of the two frequencies and their Q, to set against the data."""
+        return predictive_quantiles(self.predicted_hz, self.predicted_q, self.weights)
+
+    def corner(self, *, truth: dict[str, float] | None = None, fig: Any = None) -> Plot:
+        """The corner plot of the free parameters (:func:`~seislvl.frequency.joint_summary.
+        corner_plot`), weighted."""
+        return corner_plot(self.samples, self.priors.free, weights=self.weights, truth=truth,
+                           log=self.priors.log_uniform, fig=fig)  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view (the samples are left out: ``samples`` holds them)."""
@@ -163,13 +162,16 @@ class JointResult:
                        "lines": self.priors.describe()},
             "ess": self.ess,
             "summary": {k: None if v is None else list(v) for k, v in self.summary.items()},
-            "quantiles": list(_QUANTILES),
+            "quantiles": list(QUANTILES),
             "prior_width_68": self.prior_width,
             "statements": list(self.statements),
             "best": self.best,
             "n_draws": self.n_draws,
             "n_candidates": self.n_candidates,
             "n_exact": int(self.chi2.size),
+            "check": self.check,
+            "predictive": None if self.predicted_hz is None or self.ess < MIN_ESS
+            else self.predictive(),
             "flags": list(self.flags),
         }  # fmt: skip
 
@@ -191,6 +193,8 @@ class JointResult:
                 continue
             lines.append(f"{name:14s} median {q[2]:.4g}, 68 % {q[1]:.4g}-{q[3]:.4g}, "
                          f"95 % {q[0]:.4g}-{q[4]:.4g}")  # fmt: skip
+        if self.predicted_hz is not None and self.ess >= MIN_ESS:
+            lines += predictive_lines(self.predictive(), self.data)
         b = self.best
         lines.append(f"best: chi2 {b['chi2']:.3g}, f {', '.join(f'{x:.4g}' for x in b['freq_hz'])}"
                      f" Hz, Q {', '.join(f'{x:.3g}' for x in b['q'])}")  # fmt: skip
@@ -218,25 +222,6 @@ class JointResult:
         return ax
 
 
-def _quantiles(x: NDArray, w: NDArray) -> tuple[float, ...]:
-    order = np.argsort(x)
-    cw = np.cumsum(w[order])
-    cw = cw / cw[-1]
-    return tuple(float(np.interp(p, cw, x[order])) for p in _QUANTILES)
-
-
-def _chi2(f: NDArray, q: NDArray | None, data: JointData) -> NDArray[np.float64]:
-    """(n,) chi2 of sorted model frequencies ``f`` (n, k) and their Q (n, k) against the data."""
-    k = len(data.freq_hz)
-    chi = (((f[:, :k] - np.array(data.freq_hz)) / np.array(data.sigma_hz)) ** 2).sum(axis=1)
-    if q is not None and data.q is not None:
-        dq, sq = np.array(data.q), np.array(data.sigma_q)
-        given = ~np.isnan(dq)
-        if given.any():
-            chi = chi + (((q[:, :k][:, given] - dq[given]) / sq[given]) ** 2).sum(axis=1)
-    return chi
-
-
 def _static_springs(priors: GroundPriors, g: NDArray, nu: NDArray) -> tuple[NDArray, ...]:
     """(n, 3) horizontal, rocking and vertical static springs of each foot: ``G`` times the
     foot's stiffness per unit ``G``, interpolated over nu on a table of 401 values (the
@@ -254,6 +239,39 @@ def _static_springs(priors: GroundPriors, g: NDArray, nu: NDArray) -> tuple[NDAr
     return kh, kr, kv
 
 
+def _candidates(chi_1: NDArray, best: float, cap: int, rng: np.random.Generator,
+                flags: list[str]) -> tuple[NDArray, int]:  # fmt: skip
+    """The draws whose stage-1 chi2 is within :data:`CANDIDATE_CHI2` of ``best``, at most
+    ``cap`` of them (at random, said in ``flags``)."""
+    near = np.flatnonzero(chi_1 <= best + CANDIDATE_CHI2)
+    if near.size <= cap:
+        return near, int(near.size)
+    note = (f"{near.size} draws were within chi2 {CANDIDATE_CHI2:g} of the best; {cap} of "
+            "them, at random, were solved exactly")  # fmt: skip
+    if note not in flags:
+        flags.append(note)
+    return np.sort(rng.choice(near, cap, replace=False)), int(near.size)
+
+
+def _solve_batched(forward: Any, p: dict[str, NDArray], pick: NDArray) -> tuple[NDArray, ...]:
+    pred = predict_pair(forward, **{k: p[k][pick] for k in _GROUND})
+    return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged
+
+
+def _solve_each(config: LVLConfig, priors: GroundPriors, p: dict[str, NDArray],
+                pick: NDArray) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
+    f_ex, q_ex, az = (np.full((pick.size, 2), np.nan) for _ in range(3))
+    for n, k in enumerate(pick):
+        ground = with_ground_fields(priors.base, **{name: float(p[name][k]) for name in _GROUND})
+        try:
+            modes = damped_modes(config, ground, check=False).modes
+        except SolverError:  # counted and left out, never a weight
+            continue
+        f_ex[n], q_ex[n] = [m.freq_hz for m in modes[:2]], [m.q for m in modes[:2]]
+        az[n] = [m.azimuth_deg for m in modes[:2]]
+    return f_ex, q_ex, az
+
+
 def joint_inversion(
     config: LVLConfig,
     data: JointData,
@@ -261,7 +279,7 @@ def joint_inversion(
     *,
     draws: int = 20_000,
     seed: int | None = 0,
-    max_exact: int = 1500,
+    max_exact: int | None = None,
 ) -> JointResult:
     """Invert the resonances for the ground's physical properties (module docstring).
 
@@ -277,8 +295,11 @@ def joint_inversion(
         Stage-1 draws from the priors, 100 to 1e7.
     seed : int or None, keyword-only, default 0
         Seed of the draws; the same seed gives the same result.
-    max_exact : int, keyword-only, default 1500
-        Most draws solved exactly (about 6 ms each), 10 to 1e5.
+    max_exact : int or None, keyword-only
+        Most draws solved on the physical ground, 10 to 1e6; default 100000 on a half-space
+        (the batched :func:`~seislvl.frequency.joint_forward.predict_pair`, about 0.2 ms
+        each) and 1500 on a layer (:func:`~seislvl.frequency.damped_modes.damped_modes`,
+        about 6 ms each).
 
     Returns
     -------
@@ -295,34 +316,62 @@ def joint_inversion(
 
     if not (isinstance(draws, int) and 100 <= draws <= 10_000_000):
         raise ConfigError("draws", draws, "an integer, 100 to 1e7")
-    if not (isinstance(max_exact, int) and 10 <= max_exact <= 100_000):
-        raise ConfigError("max_exact", max_exact, "an integer, 10 to 1e5")
+    if max_exact is not None and not (isinstance(max_exact, int) and 10 <= max_exact <= 10**6):
+        raise ConfigError("max_exact", max_exact, "an integer, 10 to 1e6, or None")
     rng = np.random.default_rng(seed)
     p = priors.draw(rng, draws)
     g = p["density_kg_m3"] * p["vs_m_s"] ** 2
     kh, kr, kv = _static_springs(priors, g, p["poisson"])
     f1 = horizontal_frequencies(forward_geometry(config), kh_g=kh, c_g=kr, kv_g=kv)
-    chi_1 = _chi2(np.sort(f1, axis=1), None, data)
-    near = np.flatnonzero(chi_1 <= np.nanmin(chi_1) + CANDIDATE_CHI2)
-    flags = []
-    pick = near
-    if near.size > max_exact:
-        pick = np.sort(rng.choice(near, max_exact, replace=False))
-        flags.append(f"{near.size} draws were within chi2 {CANDIDATE_CHI2:g} of the best; "
-                     f"{max_exact} of them, at random, were solved exactly")  # fmt: skip
-    f_ex, q_ex = np.full((pick.size, 2), np.nan), np.full((pick.size, 2), np.nan)
-    for n, k in enumerate(pick):
-        ground = with_ground_fields(
-            priors.base, vs_m_s=float(p["vs_m_s"][k]), poisson=float(p["poisson"][k]),
-            density_kg_m3=float(p["density_kg_m3"][k]), xi=float(p["xi"][k]),
-            structure_q=float(p["structure_q"][k]),
-        )  # fmt: skip
-        try:
-            modes = damped_modes(config, ground, check=False).modes
-        except SolverError:  # counted and left out below, never a weight
-            continue
-        f_ex[n], q_ex[n] = [m.freq_hz for m in modes[:2]], [m.q for m in modes[:2]]
-    chi2 = _chi2(f_ex, q_ex, data)
+    chi_1 = joint_chi2(np.sort(f1, axis=1), None, data)
+    flags: list[str] = []
+    use_dir = data.azimuth_deg is not None and len(
+        {(priors.base.foot(i), priors.base.layer_depth_m[i]) for i in range(3)}) > 1  # fmt: skip
+    if data.azimuth_deg is not None and not use_dir:
+        flags.append("directions not used: with the feet alike the model's horizontal pair "
+                     "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
+    batched = not any(math.isfinite(h) for h in priors.base.layer_depth_m)
+    cap = max_exact if max_exact is not None else (100_000 if batched else 1500)
+    pick, n_near = _candidates(chi_1, np.nanmin(chi_1), cap, rng, flags)
+    check = None
+    if batched:
+        forward = pair_forward(config, priors.base)
+        f_ex, q_ex, az_ex, conv = _solve_batched(forward, p, pick)
+        chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
+        best = float(np.nanmin(chi2)) if np.isfinite(chi2).any() else math.inf
+        # a draw whose frequencies alone are within CANDIDATE_CHI2 of the best full chi2
+        # may still weigh (the first bound is on the best frequency chi2): take those too
+        wider = np.flatnonzero(chi_1 <= best + CANDIDATE_CHI2) if math.isfinite(best) \
+            else pick  # fmt: skip
+        extra = np.setdiff1d(wider, pick)
+        n_near = max(n_near, int(wider.size))
+        if extra.size > cap - pick.size:
+            extra = np.sort(rng.choice(extra, cap - pick.size, replace=False))
+            flags.append(
+                f"{wider.size} draws could weigh (their frequency chi2 within "
+                f"{CANDIDATE_CHI2:g} of the best chi2); {cap} of them were solved"
+            )
+        if extra.size:
+            more = _solve_batched(forward, p, extra)
+            pick = np.concatenate([pick, extra])
+            f_ex, q_ex, az_ex = (
+                np.vstack([x, y]) for x, y in zip((f_ex, q_ex, az_ex), more[:3], strict=True)
+            )
+            conv = np.r_[conv, more[3]]
+            chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
+        order = np.argsort(np.where(np.isfinite(chi2), chi2, np.inf))
+        sample = np.unique(np.r_[order[:4], rng.choice(pick.size, min(4, pick.size), False)])
+        sample = sample[conv[sample]]
+        check = check_against_damped_modes(forward, p, pick[sample]) if sample.size else None
+        if check is not None and (check["max_rel_freq"] > CHECK_TOL
+                                  or check["max_rel_q"] > 10 * CHECK_TOL):  # fmt: skip
+            flags.append(f"the batched forward model differs from damped_modes by "
+                         f"{check['max_rel_freq']:.2g} (frequency) and {check['max_rel_q']:.2g} "
+                         f"(Q) on {check['n']} draws: not certified")  # fmt: skip
+    else:
+        flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
+        f_ex, q_ex, az_ex = _solve_each(config, priors, p, pick)
+        chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
     failed = ~np.isfinite(chi2)
     if failed.all():
         raise SolverError("joint inversion: no candidate draw could be solved exactly")
@@ -335,35 +384,21 @@ def joint_inversion(
     ess = float(1.0 / np.sum(w**2))
     samples = {name: p[name][pick] for name in (*priors.free, "poisson")}
     samples["G_pa"] = g[pick]
-    summary: dict[str, tuple[float, ...] | None] = {}
-    prior_width: dict[str, float] = {}
-    statements: list[str] = []
-    for name in (*dict.fromkeys((*priors.free, "poisson")), "G_pa"):
-        values = p[name] if name != "G_pa" else g
-        lo, hi = np.percentile(values, [16, 84])
-        prior_width[name] = float(hi - lo)
-        summary[name] = _quantiles(samples[name], w) if ess >= MIN_ESS else None
-        if summary[name] is None or prior_width[name] == 0:
-            continue
-        q = summary[name]
-        ratio = (q[3] - q[1]) / prior_width[name]
-        if ratio < CONSTRAINED:
-            statements.append(f"{name} is constrained to +-{50 * (q[3] - q[1]) / q[2]:.2g} % "
-                              f"(68 %; {100 * ratio:.2g} % of the prior's width)")  # fmt: skip
-        else:
-            statements.append(f"{name} is not constrained by these data (its 68 % width is "
-                              f"{100 * ratio:.2g} % of the prior's)")  # fmt: skip
+    names = (*dict.fromkeys((*priors.free, "poisson")), "G_pa")
+    summary, prior_width, statements = summarize(
+        samples, w, {**p, "G_pa": g}, names, report=ess >= MIN_ESS
+    )
     if ess < MIN_ESS:
         flags.append(f"effective sample size {ess:.0f} below {MIN_ESS:g}: no interval is "
                      "reported; draw more")  # fmt: skip
-    elif "density_kg_m3" in priors.free and "vs_m_s" in priors.free:
-        lv, lr = np.log(samples["vs_m_s"]), np.log(samples["density_kg_m3"])
-        cov = np.cov(lv, lr, aweights=w)
-        corr = cov[0, 1] / math.sqrt(cov[0, 0] * cov[1, 1])
-        statements.append(f"Vs and density trade off along G = rho Vs^2 (weighted correlation "
-                          f"of their logarithms {corr:.2f})")  # fmt: skip
+    n_data = len(data.freq_hz) + (0 if data.q is None else int(np.isfinite(data.q).sum()))
+    if chi2.min() > chi2_dist.ppf(0.999, n_data):
+        flags.append(f"the best draw's chi2 {chi2.min():.3g} for {n_data} data is beyond "
+                     "their 99.9 % point: the priors do not reach the data, and the "
+                     "intervals describe the priors' edge, not the ground")  # fmt: skip
     b = int(np.argmin(chi2))
     best = {name: float(p[name][pick[b]]) for name in (*priors.free, "poisson")}
     best.update(chi2=float(chi2[b]), freq_hz=f_ex[b].tolist(), q=q_ex[b].tolist())
     return JointResult(data, priors, samples, chi2, w, ess, summary, prior_width,
-                       tuple(statements), best, draws, int(near.size), tuple(flags))  # fmt: skip
+                       tuple(statements), best, draws, n_near, tuple(flags), check, f_ex,
+                       q_ex)  # fmt: skip

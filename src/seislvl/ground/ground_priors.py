@@ -115,6 +115,27 @@ class ParameterPrior:
             out = np.concatenate([out, x[(x >= self.low) & (x <= self.high)]])
         return out[:n]
 
+    def log_density(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The log of the prior density at ``x``, up to a constant: ``-inf`` outside
+        ``low``-``high``; 0 within a uniform; ``-ln x`` for a log-uniform; the normal's (the
+        split normal's with the sigma of each side: it is continuous at the mean, as drawn
+        by :meth:`draw`).  A fixed prior has no density (it is not sampled)."""
+        if self.kind == "fixed":
+            raise ConfigError("kind", "fixed", "a prior that is drawn (a fixed one has no "
+                              "density)")  # fmt: skip
+        x = np.asarray(x, dtype=float)
+        inside = (x >= self.low) & (x <= self.high)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.kind == "uniform":
+                out = np.zeros(x.shape)
+            elif self.kind == "log-uniform":
+                out = -np.log(x)
+            else:
+                s = self.sigma if self.kind == "normal" else np.where(
+                    x < self.mean, self.sigma, self.sigma_high)  # fmt: skip
+                out = -0.5 * ((x - self.mean) / s) ** 2
+        return np.where(inside, out, -np.inf)
+
     def describe(self) -> str:
         """One line, e.g. ``split-normal 63 -7/+11, within 20-300``."""
         if self.kind == "fixed":
@@ -172,6 +193,11 @@ class GroundPriors:
         """The parameters that are drawn (not fixed), in :data:`PARAMETERS` order."""
         return tuple(p for p in PARAMETERS if p in self.priors
                      and self.priors[p].kind != "fixed")  # fmt: skip
+
+    @property
+    def log_uniform(self) -> tuple[str, ...]:
+        """The parameters with a log-uniform prior (plotted as their logarithm)."""
+        return tuple(p for p in self.free if self.priors[p].kind == "log-uniform")
 
     def draw(self, rng: np.random.Generator, n: int) -> dict[str, NDArray[np.float64]]:
         """``n`` draws of every parameter (``xi`` 0 and ``structure_q`` inf if absent), and

@@ -1,0 +1,102 @@
+"""The data of a joint inversion (:mod:`seislvl.frequency.joint`,
+:mod:`seislvl.frequency.joint_mcmc`): the resonances' frequencies, Q and directions with their
+uncertainties, and the misfit of Eq. 18 extended to them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+
+__all__ = ["JointData", "joint_chi2"]
+
+
+@dataclass(frozen=True)
+class JointData:
+    """The measured resonances.
+
+    Attributes
+    ----------
+    freq_hz, sigma_hz
+        Frequencies [Hz] and their uncertainties (one to two), e.g. from
+        ``ResonancePicks``.
+    q, sigma_q
+        Their Q and its uncertainty, NaN (or ``None`` for all) where not measured.
+    azimuth_deg, sigma_deg
+        The direction of each resonance's motion [deg from the model's x axis, modulo 180]
+        and its uncertainty [deg], or ``None``; the difference is taken modulo 180 (a
+        direction has no sign).  Used only where the feet differ: on feet alike the
+        model's pair is degenerate and has no direction.
+    """
+
+    freq_hz: tuple[float, ...]
+    sigma_hz: tuple[float, ...]
+    q: tuple[float, ...] | None = None
+    sigma_q: tuple[float, ...] | None = None
+    azimuth_deg: tuple[float, ...] | None = None
+    sigma_deg: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        self._check_directions()
+        self._check_frequencies_and_q()
+
+    def _check_directions(self) -> None:
+        if (self.azimuth_deg is None) != (self.sigma_deg is None):
+            raise ConfigError("azimuth_deg/sigma_deg", (self.azimuth_deg, self.sigma_deg),
+                              "both or neither")  # fmt: skip
+        if self.azimuth_deg is None:
+            return
+        az, sa = tuple(map(float, self.azimuth_deg)), tuple(map(float, self.sigma_deg or ()))
+        if len(az) != len(self.freq_hz) or len(sa) != len(az):
+            raise ConfigError("azimuth_deg/sigma_deg", (az, sa),
+                              f"{len(self.freq_hz)} of each, in the order of freq_hz")  # fmt: skip
+        if not all(math.isfinite(a) for a in az) or not all(0 < x <= 90 for x in sa):
+            raise ConfigError("azimuth_deg/sigma_deg", (az, sa),
+                              "finite azimuths [deg] with sigma 0-90 deg")  # fmt: skip
+        order = np.argsort(np.asarray(self.freq_hz, dtype=float))
+        object.__setattr__(self, "azimuth_deg", tuple(az[i] % 180.0 for i in order))
+        object.__setattr__(self, "sigma_deg", tuple(sa[i] for i in order))
+
+    def _check_frequencies_and_q(self) -> None:
+        f, s = tuple(map(float, self.freq_hz)), tuple(map(float, self.sigma_hz))
+        if not 1 <= len(f) <= 2 or len(s) != len(f):
+            raise ConfigError("freq_hz/sigma_hz", (f, s), "one or two of each")
+        if not all(math.isfinite(x) and x > 0 for x in f + s):
+            raise ConfigError("freq_hz/sigma_hz", (f, s), "finite and > 0")
+        order = np.argsort(f)
+        object.__setattr__(self, "freq_hz", tuple(f[i] for i in order))
+        object.__setattr__(self, "sigma_hz", tuple(s[i] for i in order))
+        if self.q is None:
+            return
+        q = tuple(map(float, self.q))
+        sq = tuple(map(float, self.sigma_q if self.sigma_q is not None else ()))
+        if len(q) != len(f) or len(sq) != len(f):
+            raise ConfigError("q/sigma_q", (q, sq), f"{len(f)} of each, NaN where missing")
+        for x, sx in zip(q, sq, strict=True):
+            if math.isnan(x):
+                continue
+            if not (math.isfinite(x) and x > 0 and math.isfinite(sx) and sx > 0):
+                raise ConfigError("q/sigma_q", (x, sx), "Q > 0 with sigma > 0, or NaN")
+        object.__setattr__(self, "q", tuple(q[i] for i in order))
+        object.__setattr__(self, "sigma_q", tuple(sq[i] for i in order))
+
+
+def joint_chi2(f: NDArray, q: NDArray | None, data: JointData,
+          az: NDArray | None = None) -> NDArray[np.float64]:  # fmt: skip
+    """(n,) chi2 of sorted model frequencies ``f`` (n, k), their Q (n, k) and azimuths (n, k)
+    against the data."""
+    k = len(data.freq_hz)
+    chi = (((f[:, :k] - np.array(data.freq_hz)) / np.array(data.sigma_hz)) ** 2).sum(axis=1)
+    if az is not None and data.azimuth_deg is not None:
+        diff = (az[:, :k] - np.array(data.azimuth_deg) + 90.0) % 180.0 - 90.0
+        chi = chi + ((diff / np.array(data.sigma_deg)) ** 2).sum(axis=1)
+    if q is not None and data.q is not None:
+        dq, sq = np.array(data.q), np.array(data.sigma_q)
+        given = ~np.isnan(dq)
+        if given.any():
+            chi = chi + (((q[:, :k][:, given] - dq[given]) / sq[given]) ** 2).sum(axis=1)
+    return chi

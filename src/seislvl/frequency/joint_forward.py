@@ -1,0 +1,456 @@
+"""The damped horizontal pair for many grounds at once: the batched forward model of the joint
+inversion (:mod:`seislvl.frequency.joint`).
+
+For N grounds on half-spaces (Vs, Poisson's ratio, density, material damping ``xi``, the legs'
+``Q_s``) and a fixed foot, this solves the nonlinear eigenproblem of
+:mod:`seislvl.frequency.damped_modes`,
+
+    ``K(omega) phi = lambda M phi``,  ``Re lambda = omega^2``,
+
+for the two horizontal resonances of each ground, in arrays:
+
+1. The feet's impedances are ``G`` times a function of (nu, a0 = omega a / Vs) for a given
+   foot (every term of :func:`~seislvl.ground.foundation.foot_impedance` on a half-space:
+   springs ``G a``, dashpots ``rho Vs a^2``, added masses ``rho a^3``), the material damping
+   on the springs: ``Z = G (z_el(nu, a0) + 2 i xi z_spring(nu, a0))``.  Both are tabulated
+   once per foot on a grid of nu and a0 (:data:`NU_POINTS` x :data:`A0_POINTS`) from
+   :func:`~seislvl.ground.foundation.foot_impedance` itself, and read bilinearly.
+2. The undamped modes of the static springs (``Z`` at a0 = 0), batched ``eigh``; the pair is
+   the eigenvalues nearest the certified batched kernel's two frequencies
+   (:func:`~seislvl.ground.forward.horizontal_frequencies`, the rule of Sect. 5.1).
+3. Each mode is followed from its undamped shape; where the iterate leaves that shape (MAC
+   below 0.5) or the second mode meets the first, it starts again from the complex
+   eigenvector at the undamped frequency that matches the undamped shape best.
+4. Rayleigh-quotient iteration (the problem is complex symmetric: ``lambda = y^T A y / y^T
+   y``, then ``y <- (A - lambda)^-1 y``) with ``A`` at the current frequency, until the
+   frequency and the eigenvalue move by less than :data:`TOL` (relative; the imaginary part,
+   the loss, settles last).
+
+The frequency is ``sqrt(Re lambda) / 2 pi``, ``Q = Re lambda / Im lambda`` and the azimuth
+that of the platform's motion, as in :func:`~seislvl.frequency.damped_modes.damped_modes`,
+to which the result is compared on a sample by :func:`check_against_damped_modes` (tested
+to 1e-6).  A layered ground is not taken: its cut-offs make the impedances step in a0 at a
+place that moves with nu, which a table cannot follow (the joint inversion then solves each
+draw with :func:`~seislvl.frequency.damped_modes.damped_modes`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+from seislvl.frequency.damped_modes import damped_modes
+from seislvl.frequency.physical import ground_system
+from seislvl.ground.forward import forward_geometry, horizontal_frequencies
+from seislvl.ground.foundation import foot_impedance
+from seislvl.ground.impedance import HalfSpace
+from seislvl.ground.site import PhysicalGround, with_ground_fields
+from seislvl.model import LVLConfig
+
+__all__ = [
+    "A0_MAX",
+    "A0_POINTS",
+    "NU_POINTS",
+    "NU_STATIC",
+    "TOL",
+    "FootTable",
+    "PairForward",
+    "PairPrediction",
+    "check_against_damped_modes",
+    "pair_forward",
+    "predict_pair",
+]
+
+#: Points of the impedance tables: the static values over Poisson's ratio 0 to
+#: :data:`NU_MAX`, and the dynamic ratio over nu and a0 (0 to :data:`A0_MAX`).  Both nu grids
+#: have 1/3 as a node (steps 1/6000 and 1/600): there the cone models' trapped mass and
+#: wave speed change (Wolf 1994), a kink a straddling cell would smear.  Linear reading
+#: differs from the exact impedances by about 1e-8 in frequency and 3e-7 in Q at these sizes
+#: (measured against damped_modes, tests/test_joint_forward.py).
+NU_STATIC, NU_POINTS, A0_POINTS = 2941, 295, 2049
+NU_MAX = 0.49
+#: Largest a0 the tables hold; an iterate beyond it is not converged (its mode has left the
+#: range of the horizontal pair).
+A0_MAX = 20.0
+_S_MAX = A0_MAX / (1 + A0_MAX)
+#: Relative split of the undamped pair below which its two modes are solved together
+#: (:func:`_follow_pair`).
+SPLIT = 1e-4
+#: Relative change of frequency at which the Rayleigh-quotient iteration stops.
+TOL = 1e-9
+_MAX_ITER = 12
+#: The impedance rows the model uses (vertical, horizontal, rocking), as in
+#: :mod:`seislvl.frequency.physical`.
+_USED = [1, 0, 2]
+
+
+@dataclass(frozen=True)
+class PairPrediction:
+    """The damped horizontal pair of N grounds.
+
+    Attributes
+    ----------
+    freq_hz, q, azimuth_deg
+        (N, 2) frequencies [Hz] (ascending), Q and azimuth of the platform's motion [deg,
+        0-180) of the two resonances.
+    undamped_hz
+        (N, 2) the static-spring frequencies they start from.
+    converged
+        (N,) whether both iterations converged with a MAC above 0.5 to the undamped
+        shape; where not, the values are NaN.
+    """
+
+    freq_hz: NDArray[np.float64]
+    q: NDArray[np.float64]
+    azimuth_deg: NDArray[np.float64]
+    undamped_hz: NDArray[np.float64]
+    converged: NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class FootTable:
+    """One foot's impedances per unit ``G``: ``static`` (3 [kv, kh, c], :data:`NU_STATIC`)
+    at a0 = 0 over nu, and ``ratio`` (2 [elastic, spring], 3, :data:`NU_POINTS`,
+    :data:`A0_POINTS`) of the elastic impedance and of the spring part to it, over nu and
+    ``s = a0 / (1 + a0)`` (fine at small a0, reaching :data:`A0_MAX`)."""
+
+    static: NDArray[np.float64]
+    ratio: NDArray[np.complex128]
+
+    @classmethod
+    def build(cls, foot: Any, radius_m: float) -> FootTable:
+        """Tabulate :func:`~seislvl.ground.foundation.foot_impedance` for ``foot``."""
+        s = np.linspace(0.0, A0_MAX / (1 + A0_MAX), A0_POINTS)
+        freq = s / (1 - s) / (2 * math.pi * radius_m)  # a0 at Vs = 1 m/s
+        static = np.array(
+            [
+                foot_impedance(HalfSpace(1.0, 1.0, float(nu)), foot, [0.0]).radiation[_USED, 0].real
+                for nu in np.linspace(0.0, NU_MAX, NU_STATIC)
+            ]
+        ).T
+        ratio = np.empty((2, 3, NU_POINTS, A0_POINTS), dtype=complex)
+        for j, nu in enumerate(np.linspace(0.0, NU_MAX, NU_POINTS)):
+            z = foot_impedance(HalfSpace(1.0, 1.0, float(nu), 0.25), foot, freq)
+            k0 = z.radiation[_USED, :1].real
+            ratio[0, :, j] = z.radiation[_USED] / k0  # elastic: no material damping
+            ratio[1, :, j] = 2.0 * (z.impedance - z.radiation)[_USED].imag / k0  # spring
+        return cls(static, ratio)
+
+    def read(self, nu: NDArray, a0: NDArray) -> tuple[NDArray, NDArray]:
+        """(N, 3) elastic impedance and spring part per unit G at ``nu``, ``a0`` (N,)
+        (linear in nu and s; ``a0`` beyond :data:`A0_MAX` is read at it)."""
+        x = np.clip(nu, 0.0, NU_MAX) / NU_MAX * (NU_STATIC - 1)
+        i = np.minimum(x.astype(int), NU_STATIC - 2)
+        u = x - i
+        k0 = (1 - u) * self.static[:, i] + u * self.static[:, i + 1]  # (3, N)
+        x = np.clip(nu, 0.0, NU_MAX) / NU_MAX * (NU_POINTS - 1)
+        i = np.minimum(x.astype(int), NU_POINTS - 2)
+        u = x - i
+        y = np.clip(a0 / (1 + a0), 0.0, _S_MAX) / _S_MAX * (A0_POINTS - 1)
+        k = np.minimum(y.astype(int), A0_POINTS - 2)
+        v = y - k
+        t = self.ratio
+        r = ((1 - u) * (1 - v) * t[:, :, i, k] + u * (1 - v) * t[:, :, i + 1, k]
+             + (1 - u) * v * t[:, :, i, k + 1] + u * v * t[:, :, i + 1, k + 1])  # fmt: skip
+        return (r[0] * k0).T, (r[1] * k0).T.real
+
+
+@dataclass(frozen=True)
+class PairForward:
+    """:func:`pair_forward` prepared for one configuration and foot: the matrices and the
+    feet's impedance tables (built once)."""
+
+    config: LVLConfig
+    base: PhysicalGround
+    a_s: NDArray[np.float64]
+    a_g: NDArray[np.float64]
+    basis_xy: NDArray[np.float64]
+    radius_m: NDArray[np.float64]
+    tables: tuple[FootTable, ...]
+    same_feet: bool
+
+    def impedances(self, nu: NDArray, a0: NDArray, xi: NDArray, g: NDArray) -> NDArray:
+        """(N, 3 feet, 3 [kv, kh, c]) impedances at each draw's nu, a0 (N, 3), xi and G."""
+        out = np.empty((nu.size, 3, 3), dtype=complex)
+        for foot in range(1 if self.same_feet else 3):
+            el, spring = self.tables[foot].read(nu, a0[:, foot])
+            out[:, foot] = g[:, None] * (el + 2j * xi[:, None] * spring)
+        if self.same_feet:
+            out[:, 1:] = out[:, :1]
+        return out
+
+    def matrices(self, z: NDArray, qs: NDArray) -> NDArray[np.complex128]:
+        """(N, r, r) ``L^-1 K L^-T`` for impedances ``z`` (N, 3, 3) and legs' Q ``qs``."""
+        loss = np.where(np.isinf(qs), 0.0, 1.0 / qs)
+        r = self.a_s.shape[0]
+        zz = z.reshape(len(z), 9)
+        g = self.a_g.reshape(9, r * r)  # real: two real products beat one mixed-type one
+        a = np.empty((len(z), r * r), dtype=complex)
+        a.real, a.imag = zz.real @ g, zz.imag @ g
+        a = a.reshape(-1, r, r)
+        a += (1.0 + 1j * loss)[:, None, None] * self.a_s[None]
+        return a
+
+
+def pair_forward(config: LVLConfig, base: PhysicalGround) -> PairForward:
+    """Prepare the batched forward model for ``config`` on feet like ``base``'s (cached: its
+    tables are built once).
+
+    Raises
+    ------
+    ConfigError
+        If a foot of ``base`` stands on a layer (module docstring), or the configuration does
+        not suit the batched kernel.
+    """
+    return _pair_forward(config, with_ground_fields(base, structure_q=math.inf))
+
+
+@functools.lru_cache(maxsize=8)
+def _pair_forward(config: LVLConfig, base: PhysicalGround) -> PairForward:
+    if any(math.isfinite(h) for h in base.layer_depth_m):
+        raise ConfigError("layer_depth_m", base.layer_depth_m,
+                          "inf (a half-space) for the batched forward model")  # fmt: skip
+    forward_geometry(config)  # refuses what the kernel does not take
+    system = ground_system(config, base, "rigid")
+    l_inv = np.linalg.inv(np.linalg.cholesky(system.m))
+    r = system.m.shape[0]
+    a_s = l_inv @ system.ks.real @ l_inv.T
+    a_g = np.einsum("ia,kab,jb->kij", l_inv, system.kg.reshape(9, r, r), l_inv)
+    radius = np.array(base.radius_m, dtype=float)
+    built: dict[Any, FootTable] = {}
+    for i in range(3):
+        key = (base.foot(i), radius[i])
+        if key not in built:
+            built[key] = FootTable.build(base.foot(i), float(radius[i]))
+    tables = tuple(built[(base.foot(i), radius[i])] for i in range(3))
+    return PairForward(config, base, a_s, a_g, system.basis[:2] @ l_inv.T, radius, tables,
+                       len(built) == 1)  # fmt: skip
+
+
+def predict_pair(
+    forward: PairForward,
+    *,
+    vs_m_s: NDArray,
+    poisson: NDArray,
+    density_kg_m3: NDArray,
+    xi: NDArray,
+    structure_q: NDArray,
+) -> PairPrediction:
+    """The damped horizontal pair of N grounds (module docstring), (N,) arrays in; solved in
+    chunks of :data:`CHUNK` (the (N, 21, 21) matrices stay below 40 MB)."""
+    vs, nu = np.atleast_1d(np.asarray(vs_m_s, float)), np.atleast_1d(np.asarray(poisson, float))
+    rho, xi_, qs = (np.broadcast_to(np.asarray(x, float), vs.shape)
+                    for x in (density_kg_m3, xi, structure_q))  # fmt: skip
+    if vs.size > CHUNK:
+        parts = [_predict(forward, *(x[k:k + CHUNK] for x in (vs, nu, rho, xi_, qs)))
+                 for k in range(0, vs.size, CHUNK)]  # fmt: skip
+        return PairPrediction(*(np.concatenate([getattr(p, name) for p in parts])
+                                for name in ("freq_hz", "q", "azimuth_deg", "undamped_hz",
+                                             "converged")))  # fmt: skip
+    return _predict(forward, vs, nu, rho, xi_, qs)
+
+
+#: Grounds per chunk of :func:`predict_pair`.
+CHUNK = 5000
+
+
+def _predict(forward: PairForward, vs: NDArray, nu: NDArray, rho: NDArray, xi_: NDArray,
+             qs: NDArray) -> PairPrediction:  # fmt: skip
+    n = vs.size
+    g = rho * vs**2
+    zero = np.zeros((n, 3))
+    z0 = forward.impedances(nu, zero, np.zeros(n), g).real
+    f_k = np.sort(horizontal_frequencies(forward_geometry(forward.config), kh_g=z0[:, :, 1],
+                                         c_g=z0[:, :, 2], kv_g=z0[:, :, 0]), axis=1)  # fmt: skip
+    w2, vecs = np.linalg.eigh(forward.matrices(z0.astype(complex), np.full(n, np.inf)).real)
+    target = (2 * math.pi * f_k) ** 2
+    near = np.argsort(np.abs(w2[:, None, :] - target[:, :, None]), axis=2)
+    idx = near[:, :, 0].copy()
+    same = idx[:, 0] == idx[:, 1]  # a degenerate pair: its two vectors
+    idx[same, 1] = near[same, 1, 1]
+    y0 = np.stack([vecs[np.arange(n), :, idx[:, m]] for m in range(2)], axis=2).astype(complex)
+    ground = (vs, nu, xi_, g, qs)
+    y, lam, ok = np.empty_like(y0), np.full((n, 2), np.nan + 0j), np.zeros(n, dtype=bool)
+    close = np.abs(f_k[:, 1] - f_k[:, 0]) <= SPLIT * f_k[:, 0]
+    for rows, solve in ((np.flatnonzero(close), _follow_pair),
+                        (np.flatnonzero(~close), _follow_modes)):  # fmt: skip
+        if rows.size:
+            y[rows], lam[rows], ok[rows] = solve(forward, y0[rows], f_k[rows],
+                                                 tuple(x[rows] for x in ground))  # fmt: skip
+    # each converged vector must lie in the undamped pair's plane
+    inside = (np.abs(y0.conj().transpose(0, 2, 1) @ y) ** 2).sum(axis=1)
+    ok &= (inside > 0.5).all(axis=1) & (lam.real > 0).all(axis=1)
+    with np.errstate(invalid="ignore"):
+        freq = np.sqrt(np.maximum(lam.real, 0.0)) / (2 * math.pi)
+        q = np.where(lam.imag > 0, lam.real / lam.imag, np.inf)
+    xy = np.einsum("ci,nim->nmc", forward.basis_xy, y)  # (n, 2 modes, x/y)
+    big = np.argmax(np.abs(xy), axis=2)
+    xy = xy * np.exp(-1j * np.angle(np.take_along_axis(xy, big[:, :, None], axis=2)))
+    az = np.degrees(np.arctan2(xy[:, :, 1].real, xy[:, :, 0].real)) % 180.0
+    order = np.argsort(freq, axis=1)
+    freq, q, az = (np.take_along_axis(x, order, axis=1) for x in (freq, q, az))
+    for x in (freq, q, az):
+        x[~ok] = np.nan
+    return PairPrediction(freq, q, az, f_k, ok)
+
+
+def _follow_modes(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[NDArray, ...]
+                  ) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
+    """A split pair: each mode by Rayleigh-quotient iteration from its undamped shape; one
+    that leaves it, or meets the other, again from the complex eigenvector at its undamped
+    frequency that matches its shape best."""
+    n = f0.shape[0]
+    y, lam, ok = np.empty_like(y0), np.empty((n, 2), dtype=complex), np.ones(n, dtype=bool)
+    vs, nu, xi, g, qs = ground
+    for mode in range(2):
+        ym, f, lm, good = _follow(forward, y0[:, :, mode], f0[:, mode], ground)
+        redo = ~good | (np.abs(np.einsum("ni,ni->n", y0[:, :, mode].conj(), ym)) ** 2 < 0.5)
+        if mode == 1:
+            redo |= np.abs(np.einsum("ni,ni->n", y[:, :, 0].conj(), ym)) ** 2 > 0.5
+        sub = np.flatnonzero(redo)
+        if sub.size:
+            a0 = _a0(forward, f0[sub, mode], vs[sub])
+            _, v = np.linalg.eig(forward.matrices(
+                forward.impedances(nu[sub], a0, xi[sub], g[sub]), qs[sub]))  # fmt: skip
+            v = v / np.linalg.norm(v, axis=1, keepdims=True)
+            mac = np.abs(np.einsum("ni,nik->nk", y0[sub, :, mode].conj(), v)) ** 2
+            if mode == 1:  # not the vector the first mode took
+                mac *= np.abs(np.einsum("ni,nik->nk", y[sub, :, 0].conj(), v)) ** 2 < 0.5
+            best = np.argmax(mac, axis=1)
+            start = v[np.arange(sub.size), :, best]
+            ym[sub], f[sub], lm[sub], good[sub] = _follow(
+                forward, start, f0[sub, mode], tuple(x[sub] for x in ground)
+            )
+            good[sub] &= mac[np.arange(sub.size), best] > 0.5
+        y[:, :, mode], lam[:, mode] = ym, lm
+        ok &= good
+    return y, lam, ok
+
+
+def _follow_pair(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[NDArray, ...]
+                 ) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
+    """A (nearly) degenerate pair: block inverse iteration on the pair's plane with
+    Rayleigh-Ritz (the complex-symmetric pencil ``Y^T A Y``, ``Y^T Y``), ``A`` at the pair's
+    mean frequency.  The two modes are within :data:`SPLIT` of each other, so the impedance
+    at one frequency serves both (its change over the split is below 1e-7 of it); two
+    single iterations would fall into the same vector of the plane."""
+    vs, nu, xi, g, qs = ground
+    n = f0.shape[0]
+    y = y0 / np.linalg.norm(y0, axis=1, keepdims=True)
+    lam = np.full((n, 2), np.nan + 0j)
+    f = f0.mean(axis=1)
+    done, lost = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    eye = np.eye(y.shape[1])
+    act = np.arange(n)
+    for _ in range(_MAX_ITER):
+        a0 = _a0(forward, f[act], vs[act])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            moved = ~(np.abs(np.log(f[act] / f0[act, 0])) < math.log(2.0))
+        lost[act] = (a0 > A0_MAX).any(axis=1) | moved
+        a = forward.matrices(forward.impedances(nu[act], a0, xi[act], g[act]), qs[act])
+        ya = y[act]
+        yt = ya.transpose(0, 2, 1)
+        b, c = yt @ (a @ ya), yt @ ya
+        with np.errstate(all="ignore"):
+            mu, w = np.linalg.eig(np.linalg.solve(c, b))
+        order = np.argsort(mu.real, axis=1)
+        mu, w = np.take_along_axis(mu, order, 1), np.take_along_axis(w, order[:, None, :], 2)
+        ya = ya @ w
+        ya = ya / np.linalg.norm(ya, axis=1, keepdims=True)
+        with np.errstate(invalid="ignore"):
+            done[act] = (np.abs(mu - lam[act]) <= 2 * TOL * np.abs(mu)).all(axis=1)
+        lam[act], y[act] = mu, ya
+        f[act] = np.where(
+            lost[act], f[act], np.sqrt(np.maximum(mu.real, 0.0)).mean(axis=1) / (2 * math.pi)
+        )
+        keep = ~(done[act] | lost[act])
+        act, a, ya, mu = act[keep], a[keep], ya[keep], mu[keep]
+        if act.size == 0:
+            break
+        shifted = a - mu.mean(axis=1)[:, None, None] * eye
+        with np.errstate(all="ignore"):
+            try:
+                y_new = np.linalg.solve(shifted, ya)
+            except np.linalg.LinAlgError:  # exactly on an eigenvalue: least squares, each
+                y_new = np.array([np.linalg.lstsq(m, v, rcond=None)[0]
+                                  for m, v in zip(shifted, ya, strict=True)])  # fmt: skip
+        norm = np.linalg.norm(y_new, axis=1)
+        fine = np.isfinite(norm).all(axis=1) & (norm > 0).all(axis=1)
+        y[act[fine]] = y_new[fine] / norm[fine, None, :]
+    return y, lam, done & ~lost
+
+
+def _follow(forward: PairForward, y: NDArray, f: NDArray, ground: tuple[NDArray, ...]
+            ) -> tuple[NDArray, NDArray, NDArray, NDArray]:  # fmt: skip
+    """Rayleigh-quotient iteration from the vectors ``y`` at frequencies ``f``: the vectors,
+    frequencies, eigenvalues and whether each converged (a row stops once it has)."""
+    vs, nu, xi, g, qs = ground
+    y = y / np.linalg.norm(y, axis=1, keepdims=True)
+    f, f_start = f.copy(), f.copy()
+    lam = np.full(f.size, np.nan + 0j)
+    done = np.zeros(f.size, dtype=bool)
+    lost = np.zeros(f.size, dtype=bool)  # left the table or went to another mode
+    eye = np.eye(y.shape[1])
+    act = np.arange(f.size)
+    for _ in range(_MAX_ITER):
+        a0 = _a0(forward, f[act], vs[act])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            moved = ~(np.abs(np.log(f[act] / f_start[act])) < math.log(2.0))
+        lost[act] = (a0 > A0_MAX).any(axis=1) | moved
+        a = forward.matrices(forward.impedances(nu[act], a0, xi[act], g[act]), qs[act])
+        ya = y[act]
+        lam_new = (ya[:, None, :] @ (a @ ya[:, :, None]))[:, 0, 0] / (ya * ya).sum(axis=1)
+        f_new = np.sqrt(np.maximum(lam_new.real, 0.0)) / (2 * math.pi)
+        # converged: the frequency, and the whole eigenvalue (its imaginary part, the loss,
+        # is small and settles last)
+        with np.errstate(invalid="ignore"):
+            done[act] = (np.abs(f_new - f[act]) <= TOL * f[act]) & (
+                np.abs(lam_new - lam[act]) <= 2 * TOL * np.abs(lam_new)
+            )
+        f[act], lam[act] = np.where(lost[act], f[act], f_new), lam_new
+        keep = ~(done[act] | lost[act])
+        act, a, lam_a = act[keep], a[keep], lam_new[keep]
+        if act.size == 0:
+            break
+        shifted = a - lam_a[:, None, None] * eye
+        with np.errstate(all="ignore"):
+            try:
+                y_new = np.linalg.solve(shifted, y[act][:, :, None])[:, :, 0]
+            except np.linalg.LinAlgError:  # one exactly converged: least squares, each
+                y_new = np.array([np.linalg.lstsq(m, v, rcond=None)[0]
+                                  for m, v in zip(shifted, y[act], strict=True)])  # fmt: skip
+        norm = np.linalg.norm(y_new, axis=1)
+        fine = np.isfinite(norm) & (norm > 0)
+        y[act[fine]] = y_new[fine] / norm[fine, None]
+    return y, f, lam, done & ~lost
+
+
+def _a0(forward: PairForward, f: NDArray, vs: NDArray) -> NDArray:
+    return 2 * math.pi * f[:, None] * forward.radius_m[None, :] / vs[:, None]
+
+
+def check_against_damped_modes(
+    forward: PairForward, draws: dict[str, NDArray], sample: NDArray
+) -> dict[str, Any]:
+    """Solve the draws ``sample`` (indices) with :func:`~seislvl.frequency.damped_modes.
+    damped_modes` and compare: the largest relative differences of the frequencies and Q.
+    """
+    names = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
+    fast = predict_pair(forward, **{k: draws[k][sample] for k in names})
+    df, dq = 0.0, 0.0
+    for row, k in enumerate(sample):
+        ground = with_ground_fields(forward.base, **{p: float(draws[p][k]) for p in names})
+        modes = damped_modes(forward.config, ground, check=False).modes[:2]
+        f = np.array([m.freq_hz for m in modes])
+        qq = np.array([m.q for m in modes])
+        df = max(df, float(np.nanmax(np.abs(fast.freq_hz[row] / f - 1))))
+        fin = np.isfinite(qq)
+        if fin.any():
+            dq = max(dq, float(np.nanmax(np.abs(fast.q[row][fin] / qq[fin] - 1))))
+    return {"n": len(sample), "max_rel_freq": df, "max_rel_q": dq}

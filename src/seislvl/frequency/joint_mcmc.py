@@ -1,0 +1,338 @@
+"""The joint inversion by MCMC: emcee's ensemble sampler in the ground's physical parameters,
+with a convergence test, beside the Monte Carlo of :mod:`seislvl.frequency.joint`.
+
+The posterior is the priors' density (:meth:`~seislvl.ground.ground_priors.ParameterPrior.
+log_density`; a parameter whose range excludes 0 is sampled in its logarithm, with the
+Jacobian: the trade-off of Vs and density along ``G = rho Vs^2`` is then a straight line,
+which the affine-invariant stretch move follows) times
+``exp(-chi2 / 2)`` with the chi2 of :func:`~seislvl.frequency.joint_data.joint_chi2` (the
+frequencies, their Q and, where the feet differ, their directions), each step's walkers
+solved together by :func:`~seislvl.frequency.joint_forward.predict_pair`.  A Vp prior is
+sampled with Vs; a pair giving Poisson's ratio outside 0-0.49 has zero prior, as the Monte
+Carlo's draws leave it out.
+
+The moves are differential evolution (80 %) and its snooker update (20 %; ter Braak & Vrugt
+2008), the mixture emcee's documentation gives for such posteriors: on the InSight priors
+with frequencies and Q its autocorrelation times were about half the stretch move's
+(measured, 32 walkers).
+
+Convergence (Foreman-Mackey et al. 2013; Goodman & Weare 2010): every :data:`CHECK_EVERY`
+steps the integrated autocorrelation time ``tau`` of every parameter is estimated
+(``emcee``'s ``get_autocorr_time``); the chain has converged when it is longer than
+:data:`TAU_FACTOR` ``tau`` for every parameter and ``tau`` has changed by less than
+:data:`TAU_CHANGE` since the last check.  Then ``2 tau_max`` steps are discarded as burn-in,
+the chain is thinned by ``tau_min / 2``, and the effective sample size of each parameter is
+``walkers (steps - burn) / tau``.  A chain that has not converged in ``steps`` reports no
+interval (the flags say how long it would need to be).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.errors import ConfigError
+from seislvl.frequency.joint_data import JointData, joint_chi2
+from seislvl.frequency.joint_forward import (
+    check_against_damped_modes,
+    pair_forward,
+    predict_pair,
+)
+from seislvl.frequency.joint_summary import (
+    QUANTILES,
+    corner_plot,
+    predictive_lines,
+    predictive_quantiles,
+    summarize,
+)
+from seislvl.ground.ground_priors import GroundPriors
+from seislvl.progress import show_progress
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from seislvl.model import LVLConfig
+
+__all__ = ["CHECK_EVERY", "TAU_CHANGE", "TAU_FACTOR", "JointMCMCResult", "joint_mcmc"]
+
+#: Steps between convergence checks.
+CHECK_EVERY = 250
+#: The chain must be longer than this many autocorrelation times (emcee's recommendation).
+TAU_FACTOR = 50.0
+#: Largest relative change of tau between two checks for convergence.
+TAU_CHANGE = 0.05
+_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
+
+
+@dataclass(frozen=True)
+class JointMCMCResult:
+    """An MCMC joint inversion (:func:`joint_mcmc`).
+
+    Attributes
+    ----------
+    data, priors
+        What was inverted, with which priors.
+    parameters
+        The sampled parameters (the priors' free ones).
+    samples
+        Parameter -> (n,) thinned samples after burn-in (``poisson`` and ``G_pa`` too).
+    log_prob
+        (n,) their log posterior (up to a constant).
+    tau, ess
+        Parameter -> autocorrelation time [steps] and effective sample size.
+    steps, burn, thin, walkers
+        The chain's length, the steps discarded, the thinning, the walkers.
+    acceptance_fraction
+        Mean acceptance of the walkers.
+    converged
+        Whether the convergence test (module docstring) passed.
+    summary, prior_width, statements
+        As :class:`~seislvl.frequency.joint.JointResult` (``None`` summaries unless
+        converged).
+    predicted_hz, predicted_q
+        (n, 2) each sample's frequencies and Q.
+    check
+        The batched forward model against damped_modes on four samples.
+    flags
+        What limits the result.
+    """
+
+    data: JointData
+    priors: GroundPriors
+    parameters: tuple[str, ...]
+    samples: dict[str, NDArray[np.float64]]
+    log_prob: NDArray[np.float64]
+    tau: dict[str, float]
+    ess: dict[str, float]
+    steps: int
+    burn: int
+    thin: int
+    walkers: int
+    acceptance_fraction: float
+    converged: bool
+    summary: dict[str, tuple[float, ...] | None]
+    prior_width: dict[str, float]
+    statements: tuple[str, ...]
+    predicted_hz: NDArray[np.float64]
+    predicted_q: NDArray[np.float64]
+    check: dict[str, Any] | None
+    flags: tuple[str, ...]
+
+    def predictive(self) -> dict[str, list[tuple[float, ...]]]:
+        """The posterior-predictive quantiles of the two frequencies and their Q."""
+        return predictive_quantiles(self.predicted_hz, self.predicted_q, None)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready view (the samples are left out)."""
+        return {
+            "method": "mcmc",
+            "priors": {"name": self.priors.name, "source": self.priors.source,
+                       "lines": self.priors.describe()},
+            "parameters": list(self.parameters),
+            "walkers": self.walkers, "steps": self.steps, "burn": self.burn,
+            "thin": self.thin, "n_samples": int(self.log_prob.size),
+            "acceptance_fraction": self.acceptance_fraction,
+            "converged": self.converged,
+            "tau": self.tau, "ess": self.ess,
+            "summary": {k: None if v is None else list(v) for k, v in self.summary.items()},
+            "quantiles": list(QUANTILES),
+            "prior_width_68": self.prior_width,
+            "statements": list(self.statements),
+            "predictive": self.predictive() if self.converged else None,
+            "check": self.check,
+            "flags": list(self.flags),
+        }  # fmt: skip
+
+    def format_text(self) -> str:
+        """The chain, its convergence, each parameter's median and intervals, the
+        statements."""
+        lines = [f"emcee, {self.walkers} walkers x {self.steps} steps (burn {self.burn}, "
+                 f"thin {self.thin}: {self.log_prob.size} samples), acceptance "
+                 f"{self.acceptance_fraction:.2f}; priors {self.priors.name}: "
+                 f"{self.priors.source}"]  # fmt: skip
+        lines.append("autocorrelation time [steps] / effective samples: " + ", ".join(
+            f"{p} {self.tau[p]:.3g} / {self.ess[p]:.0f}" for p in self.parameters))  # fmt: skip
+        for name, q in self.summary.items():
+            if q is None:
+                lines.append(f"{name:14s} not reported (the chain has not converged)")
+                continue
+            lines.append(f"{name:14s} median {q[2]:.4g}, 68 % {q[1]:.4g}-{q[3]:.4g}, "
+                         f"95 % {q[0]:.4g}-{q[4]:.4g}")  # fmt: skip
+        if self.converged:
+            lines += predictive_lines(self.predictive(), self.data)
+        lines += list(self.statements)
+        lines += [f"note: {f}" for f in self.flags]
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format_text()
+
+    @returns_plot
+    def plot(self, ax: Axes | None = None) -> Plot:
+        """The posterior of Vs (histogram), its 68 % interval shaded; returns the Plot."""
+        ax = new_figure((5.0, 3.4)).subplots() if ax is None else ax
+        ax.hist(self.samples["vs_m_s"], bins=40, color="C0", alpha=0.7, label="posterior")
+        q = self.summary.get("vs_m_s")
+        if q is not None:
+            ax.axvspan(q[1], q[3], color="C1", alpha=0.2, label="68 %")
+            ax.axvline(q[2], color="C1", label="median")
+        ax.set_xlabel("Vs [m/s]")
+        ax.set_ylabel("samples")
+        ax.legend(fontsize="small")
+        return ax
+
+    def corner(self, *, truth: dict[str, float] | None = None, fig: Any = None) -> Plot:
+        """The corner plot of the sampled parameters."""
+        return corner_plot(self.samples, self.parameters, truth=truth,
+                           log=self.priors.log_uniform, fig=fig)  # fmt: skip
+
+
+def joint_mcmc(
+    config: LVLConfig,
+    data: JointData,
+    priors: GroundPriors,
+    *,
+    walkers: int = 32,
+    steps: int = 6000,
+    seed: int | None = 0,
+    progress: bool | None = None,
+) -> JointMCMCResult:
+    """Sample the joint posterior of the ground's parameters with emcee (module docstring).
+
+    Parameters
+    ----------
+    config : LVLConfig
+        The LVL (its springs and q are replaced by the sampled grounds).
+    data : JointData
+        The frequencies, and optionally their Q and directions, with their uncertainties.
+    priors : GroundPriors
+        The priors; their base must be a half-space (the batched forward model).
+    walkers : int, keyword-only, default 32
+        Walkers, at least twice the free parameters and at most 1024.
+    steps : int, keyword-only, default 6000
+        Most steps per walker, 500 to 1e6; the chain stops early once converged.
+    seed : int or None, keyword-only, default 0
+        Seed of the starting draws and of the sampler.
+    progress : bool or None, keyword-only
+        Progress bar; default: on when standard error is a terminal.
+
+    Returns
+    -------
+    JointMCMCResult
+
+    Raises
+    ------
+    ConfigError
+        For invalid counts, a layered base, fewer than one free parameter, or a
+        configuration the batched forward model does not take.
+    """
+    import emcee
+
+    names = priors.free
+    if not names:
+        raise ConfigError("priors", priors.describe(), "at least one parameter not fixed")
+    if not (isinstance(walkers, int) and 2 * len(names) <= walkers <= 1024):
+        raise ConfigError("walkers", walkers, f"an integer, {2 * len(names)} to 1024")
+    if not (isinstance(steps, int) and 500 <= steps <= 1_000_000):
+        raise ConfigError("steps", steps, "an integer, 500 to 1e6")
+    forward = pair_forward(config, priors.base)
+    # every parameter bounded away from 0 is sampled in its logarithm: the Vs-density
+    # trade-off along G = rho Vs^2 is then a straight line, which the stretch move follows
+    logs = [priors.priors[p].low > 0 for p in names]
+    fixed = {p: float(priors.priors[p].low) for p in priors.priors if p not in names}
+    use_dir = data.azimuth_deg is not None and len(
+        {(priors.base.foot(i), priors.base.layer_depth_m[i]) for i in range(3)}) > 1  # fmt: skip
+    flags: list[str] = []
+    if data.azimuth_deg is not None and not use_dir:
+        flags.append("directions not used: with the feet alike the model's horizontal pair "
+                     "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
+
+    def physical(theta: NDArray) -> dict[str, NDArray]:
+        out = {p: np.full(theta.shape[0], v) for p, v in fixed.items()}
+        for j, p in enumerate(names):
+            out[p] = np.exp(theta[:, j]) if logs[j] else theta[:, j]
+        out.setdefault("xi", np.zeros(theta.shape[0]))
+        out.setdefault("structure_q", np.full(theta.shape[0], math.inf))
+        if "vp_m_s" in out:
+            r2 = (out["vp_m_s"] / out["vs_m_s"]) ** 2
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out["poisson"] = (r2 - 2) / (2 * (r2 - 1))
+        return out
+
+    def log_prob(theta: NDArray) -> NDArray:
+        theta = np.atleast_2d(theta)
+        p = physical(theta)
+        lp = np.zeros(theta.shape[0])
+        for j, name in enumerate(names):
+            # the density of u = ln x is p(x) x: the Jacobian's ln x = u
+            lp += priors.priors[name].log_density(p[name]) + (theta[:, j] if logs[j] else 0.0)
+        lp[~((p["poisson"] > 0) & (p["poisson"] < 0.49))] = -np.inf
+        out = np.full((theta.shape[0], 5), np.nan)
+        out[:, 0] = -np.inf
+        ok = np.isfinite(lp)
+        if ok.any():
+            pred = predict_pair(forward, **{k: p[k][ok] for k in _GROUND})
+            chi = joint_chi2(pred.freq_hz, pred.q, data, pred.azimuth_deg if use_dir else None)
+            good = pred.converged & np.isfinite(chi)
+            rows = np.flatnonzero(ok)
+            out[rows, 0] = np.where(good, lp[ok] - 0.5 * chi, -np.inf)
+            out[rows, 1:3], out[rows, 3:5] = pred.freq_hz, pred.q
+        return out
+
+    rng = np.random.default_rng(seed)
+    start_draws = priors.draw(rng, walkers)
+    start = np.column_stack([np.log(start_draws[p]) if logs[j] else start_draws[p]
+                             for j, p in enumerate(names)])  # fmt: skip
+    moves = [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]
+    sampler = emcee.EnsembleSampler(walkers, len(names), log_prob, vectorize=True, moves=moves)
+    sampler.random_state = np.random.RandomState(int(rng.integers(2**31))).get_state()
+    converged, tau_old = False, np.full(len(names), np.inf)
+    for _ in sampler.sample(start, iterations=steps, progress=show_progress(progress)):
+        it = sampler.iteration
+        if it % CHECK_EVERY:
+            continue
+        tau = sampler.get_autocorr_time(tol=0)
+        if (np.all(np.isfinite(tau)) and np.all(it > TAU_FACTOR * tau)
+                and np.all(np.abs(tau_old - tau) <= TAU_CHANGE * tau)):  # fmt: skip
+            converged = True
+            break
+        tau_old = tau
+    it = sampler.iteration
+    tau = sampler.get_autocorr_time(tol=0)
+    tau_max = float(np.nanmax(tau))
+    burn = min(int(2 * tau_max), it // 2) if math.isfinite(tau_max) else it // 2
+    thin = max(1, int(0.5 * float(np.nanmin(tau)))) if math.isfinite(tau_max) else 1
+    chain = sampler.get_chain(discard=burn, thin=thin, flat=True)
+    lp = sampler.get_log_prob(discard=burn, thin=thin, flat=True)
+    blobs = sampler.get_blobs(discard=burn, thin=thin, flat=True)
+    if not converged:
+        need = TAU_FACTOR * tau_max if math.isfinite(tau_max) else math.nan
+        flags.append(
+            f"not converged in {it} steps (the test needs more than "
+            f"{TAU_FACTOR:g} autocorrelation times, {need:.0f} steps, and tau "
+            f"stable to {TAU_CHANGE:.0%}): no interval reported; run more steps"
+        )
+    full = physical(chain)
+    samples = {k: full[k] for k in (*names, "poisson")}
+    samples["G_pa"] = full["density_kg_m3"] * full["vs_m_s"] ** 2
+    prior = priors.draw(np.random.default_rng(rng.integers(2**31)), 20_000)
+    prior["G_pa"] = prior["density_kg_m3"] * prior["vs_m_s"] ** 2
+    summary, prior_width, statements = summarize(
+        samples, None, prior, (*dict.fromkeys((*names, "poisson")), "G_pa"), report=converged
+    )
+    pick = rng.choice(chain.shape[0], min(4, chain.shape[0]), replace=False)
+    check = check_against_damped_modes(forward, full, pick)
+    samples_taken = it - burn
+    return JointMCMCResult(
+        data, priors, names, samples, lp,
+        {p: float(t) for p, t in zip(names, tau, strict=True)},
+        {p: float(walkers * samples_taken / t) for p, t in zip(names, tau, strict=True)},
+        it, burn, thin, walkers, float(np.mean(sampler.acceptance_fraction)), converged,
+        summary, prior_width, tuple(statements),
+        np.asarray(blobs)[:, :2], np.asarray(blobs)[:, 2:4], check, tuple(flags),
+    )  # fmt: skip
