@@ -280,6 +280,7 @@ def joint_inversion(
     draws: int = 20_000,
     seed: int | None = 0,
     max_exact: int | None = None,
+    check: bool = True,
 ) -> JointResult:
     """Invert the resonances for the ground's physical properties (module docstring).
 
@@ -300,6 +301,9 @@ def joint_inversion(
         (the batched :func:`~seislvl.frequency.joint_forward.predict_pair`, about 0.2 ms
         each) and 1500 on a layer (:func:`~seislvl.frequency.damped_modes.damped_modes`,
         about 6 ms each).
+    check : bool, keyword-only, default True
+        Compare the batched pair with damped_modes on eight candidates (about 50 ms); off,
+        the result says it was not checked.
 
     Returns
     -------
@@ -333,7 +337,6 @@ def joint_inversion(
     batched = not any(math.isfinite(h) for h in priors.base.layer_depth_m)
     cap = max_exact if max_exact is not None else (100_000 if batched else 1500)
     pick, n_near = _candidates(chi_1, np.nanmin(chi_1), cap, rng, flags)
-    check = None
     if batched:
         forward = pair_forward(config, priors.base)
         f_ex, q_ex, az_ex, conv = _solve_batched(forward, p, pick)
@@ -361,17 +364,21 @@ def joint_inversion(
             chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
         order = np.argsort(np.where(np.isfinite(chi2), chi2, np.inf))
         sample = np.unique(np.r_[order[:4], rng.choice(pick.size, min(4, pick.size), False)])
-        sample = sample[conv[sample]]
-        check = check_against_damped_modes(forward, p, pick[sample]) if sample.size else None
-        if check is not None and (check["max_rel_freq"] > CHECK_TOL
-                                  or check["max_rel_q"] > 10 * CHECK_TOL):  # fmt: skip
+        sample = sample[conv[sample]] if check else sample[:0]
+        if not check:
+            flags.append("the batched pair was not compared with damped_modes (check=False)")
+        checked = check_against_damped_modes(forward, p, pick[sample]) if sample.size else None
+        if checked is not None and (checked["max_rel_freq"] > CHECK_TOL
+                                    or checked["max_rel_q"] > 10 * CHECK_TOL):  # fmt: skip
             flags.append(f"the batched forward model differs from damped_modes by "
-                         f"{check['max_rel_freq']:.2g} (frequency) and {check['max_rel_q']:.2g} "
-                         f"(Q) on {check['n']} draws: not certified")  # fmt: skip
+                         f"{checked['max_rel_freq']:.2g} (frequency) and "
+                         f"{checked['max_rel_q']:.2g} (Q) on {checked['n']} draws: not "
+                         "certified")  # fmt: skip
     else:
         flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
         f_ex, q_ex, az_ex = _solve_each(config, priors, p, pick)
         chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
+        checked = None
     failed = ~np.isfinite(chi2)
     if failed.all():
         raise SolverError("joint inversion: no candidate draw could be solved exactly")
@@ -400,5 +407,5 @@ def joint_inversion(
     best = {name: float(p[name][pick[b]]) for name in (*priors.free, "poisson")}
     best.update(chi2=float(chi2[b]), freq_hz=f_ex[b].tolist(), q=q_ex[b].tolist())
     return JointResult(data, priors, samples, chi2, w, ess, summary, prior_width,
-                       tuple(statements), best, draws, n_near, tuple(flags), check, f_ex,
+                       tuple(statements), best, draws, n_near, tuple(flags), checked, f_ex,
                        q_ex)  # fmt: skip

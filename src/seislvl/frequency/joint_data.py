@@ -86,17 +86,35 @@ class JointData:
 
 
 def joint_chi2(f: NDArray, q: NDArray | None, data: JointData,
-          az: NDArray | None = None) -> NDArray[np.float64]:  # fmt: skip
-    """(n,) chi2 of sorted model frequencies ``f`` (n, k), their Q (n, k) and azimuths (n, k)
-    against the data."""
+               az: NDArray | None = None) -> NDArray[np.float64]:  # fmt: skip
+    """(n,) misfit of the model's two resonances (frequencies ``f`` (n, 2), their Q and
+    azimuths) against the data, as a chi2: ``-2 ln`` of the likelihood up to a constant.
+
+    Which measured resonance is which mode is not known: the likelihood is the mean over
+    the assignments of the data to the two modes (both orders for two data, either mode for
+    one), each the Gaussian of Eq. 18 extended to the Q and directions given.  Where the
+    pair is split by many sigma only the sorted order counts and this is Eq. 18's chi2 plus
+    ``2 ln 2``; where the modes are closer than the noise (the feet alike: a degenerate pair)
+    sorting both sides would pair each datum with the wrong order statistic, and the mean
+    does not."""
     k = len(data.freq_hz)
-    chi = (((f[:, :k] - np.array(data.freq_hz)) / np.array(data.sigma_hz)) ** 2).sum(axis=1)
-    if az is not None and data.azimuth_deg is not None:
-        diff = (az[:, :k] - np.array(data.azimuth_deg) + 90.0) % 180.0 - 90.0
-        chi = chi + ((diff / np.array(data.sigma_deg)) ** 2).sum(axis=1)
-    if q is not None and data.q is not None:
-        dq, sq = np.array(data.q), np.array(data.sigma_q)
-        given = ~np.isnan(dq)
-        if given.any():
-            chi = chi + (((q[:, :k][:, given] - dq[given]) / sq[given]) ** 2).sum(axis=1)
-    return chi
+    orders = ((0, 1), (1, 0)) if k == 2 else ((0,), (1,))
+    parts = []
+    for order in orders:
+        cols = list(order)
+        chi = (((f[:, cols] - np.array(data.freq_hz)) / np.array(data.sigma_hz)) ** 2).sum(1)
+        if az is not None and data.azimuth_deg is not None:
+            diff = (az[:, cols] - np.array(data.azimuth_deg) + 90.0) % 180.0 - 90.0
+            chi = chi + ((diff / np.array(data.sigma_deg)) ** 2).sum(axis=1)
+        if q is not None and data.q is not None:
+            dq, sq = np.array(data.q), np.array(data.sigma_q)
+            given = ~np.isnan(dq)
+            if given.any():
+                model_q = q[:, cols][:, given]
+                chi = chi + (((model_q - dq[given]) / sq[given]) ** 2).sum(axis=1)
+        parts.append(chi)
+    both = np.stack(parts)
+    low = np.min(both, axis=0)
+    with np.errstate(invalid="ignore"):
+        mixed = low - 2 * np.log(0.5 * np.exp(-(both - low) / 2).sum(axis=0))
+    return np.where(np.isposinf(low), np.inf, mixed)  # no assignment fits: no weight
