@@ -114,7 +114,7 @@ class IndependentRecord:
     f_hz
         Natural frequencies of modes 1 and 2 [Hz].
     q
-        Quality factor of both.
+        Quality factor of both modes, or of each (a pair).
     mode_azimuth_deg
         Azimuth of mode 1 in the lab (reference) frame, anticlockwise from +X [deg].
     sensor_azimuth_deg
@@ -128,10 +128,15 @@ class IndependentRecord:
     test: obspy.Stream
     reference: obspy.Stream
     f_hz: tuple[float, float]
-    q: float
+    q: float | tuple[float, float]
     mode_azimuth_deg: float
     sensor_azimuth_deg: float
     self_noise: float
+
+    @property
+    def qs(self) -> tuple[float, float]:
+        """The quality factor of each mode."""
+        return (self.q, self.q) if isinstance(self.q, float) else self.q
 
     def mode_vectors(self) -> NDArray[np.float64]:
         """(2, 2): rows the unit vectors of modes 1 and 2 in the lab frame."""
@@ -142,7 +147,7 @@ class IndependentRecord:
         """(2, 2, n) ground -> platform horizontal displacement in the lab frame:
         ``H1 e1 e1^T + H2 e2 e2^T``."""
         e = self.mode_vectors()
-        h = [transmissibility(f_hz, fn, self.q) for fn in self.f_hz]
+        h = [transmissibility(f_hz, fn, qk) for fn, qk in zip(self.f_hz, self.qs, strict=True)]
         return sum(np.multiply.outer(np.outer(e[k], e[k]), h[k]) for k in range(2))
 
     def ground_psd(self, f_hz: NDArray) -> NDArray[np.float64]:
@@ -176,7 +181,7 @@ class IndependentRecord:
         the resonant PSD, is left out)."""
         fn = self.f_hz[mode]
         f = np.arange(fn - 1.0, fn + 1.0, step_hz)
-        p = np.abs(transmissibility(f, fn, self.q)) ** 2 * self.ground_psd(f)
+        p = np.abs(transmissibility(f, fn, self.qs[mode])) ** 2 * self.ground_psd(f)
         return float(f[np.argmax(p)])
 
 
@@ -202,7 +207,7 @@ def _stream(data: NDArray, station: str, start: obspy.UTCDateTime) -> obspy.Stre
 def two_mode_record(
     *,
     f_hz: tuple[float, float] = (40.63, 47.27),
-    q: float = 25.0,
+    q: float | tuple[float, float] = 25.0,
     mode_azimuth_deg: float = 28.0,
     sensor_azimuth_deg: float = 17.0,
     duration_s: float = 1800.0,
@@ -214,7 +219,8 @@ def two_mode_record(
     Parameters
     ----------
     f_hz, q
-        Natural frequencies [Hz] and quality factor of the two modes.
+        Natural frequencies [Hz] and quality factor of the two modes (one for both, or
+        one each).
     mode_azimuth_deg
         Azimuth of mode 1 in the lab frame [deg], anticlockwise from +X.
     sensor_azimuth_deg
@@ -242,8 +248,9 @@ def two_mode_record(
     e2 = np.array([-math.sin(a), math.cos(a)])
     g1 = e1 @ ground[:2]
     g2 = e2 @ ground[:2]
-    x1 = scipy.signal.lfilter(*_resonator(f_hz[0], q, fs), g1)
-    x2 = scipy.signal.lfilter(*_resonator(f_hz[1], q, fs), g2)
+    q1, q2 = (q, q) if isinstance(q, int | float) else q
+    x1 = scipy.signal.lfilter(*_resonator(f_hz[0], q1, fs), g1)
+    x2 = scipy.signal.lfilter(*_resonator(f_hz[1], q2, fs), g2)
     platform = np.outer(e1, x1) + np.outer(e2, x2)  # (2, n) in the lab frame
 
     # the turned test sensor projects the platform motion on its own axes
@@ -269,7 +276,7 @@ def two_mode_record(
         test=_stream(test, "LVL", start),
         reference=_stream(ref, "REF", start),
         f_hz=(float(f_hz[0]), float(f_hz[1])),
-        q=float(q),
+        q=float(q) if isinstance(q, int | float) else (float(q[0]), float(q[1])),
         mode_azimuth_deg=float(mode_azimuth_deg),
         sensor_azimuth_deg=float(sensor_azimuth_deg),
         self_noise=float(self_noise),

@@ -119,7 +119,23 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--draws",
         type=number(1, MAX_DRAWS, integer=True),
-        help=f"with --invert: number of draws (default {compact(PICK_INVERSION_DRAWS)})",
+        help=f"with --invert: number of draws (default {compact(PICK_INVERSION_DRAWS)}; "
+        "100000 with --ground-prior)",
+    )
+    p.add_argument(
+        "--ground-prior",
+        metavar="NAME|FILE.toml",
+        help="with --invert: invert the picks for the ground's Vs, nu, density and damping "
+        "(the joint inversion, seislvl invert ground) with these priors: insight, sect511, "
+        "none or a TOML file (default: the springs of Eq. 18)",
+    )
+    p.add_argument(
+        "--sigma-deg",
+        type=number(1e-3, 90.0, lo_open=True),
+        metavar="S",
+        help="with --ground-prior: uncertainty of the picks' directions [deg], which are then "
+        "fitted where the feet differ (components 1 and 2 must be the LVL's x and y; "
+        "default: directions not used)",
     )
     add_config_args(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
@@ -138,8 +154,13 @@ def _check(args: argparse.Namespace) -> None:
                 raise refuse(option, value, "only with --sds ROOT")
     if args.remove_response and args.inventory is None:
         raise refuse("--remove-response", True, "only with --inventory FILE.xml")
-    if args.draws is not None and not args.invert:
-        raise refuse("--draws", args.draws, "only with --invert")
+    for option, value in (("--draws", args.draws), ("--ground-prior", args.ground_prior)):
+        if value is not None and not args.invert:
+            raise refuse(option, value, "only with --invert")
+    if args.sigma_deg is not None and args.ground_prior is None:
+        raise refuse("--sigma-deg", args.sigma_deg, "only with --ground-prior")
+    if args.draws is not None and args.ground_prior is not None and args.draws < 100:
+        raise refuse("--draws", args.draws, "at least 100 with --ground-prior")
 
 
 def run(args: argparse.Namespace) -> CommandOutput:
@@ -174,6 +195,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
         return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
     if not args.invert:
         return CommandOutput(data=out, lines=lines, plots=plots)
+    if args.ground_prior is not None:
+        return _invert_ground(args, config, analysis, out, lines, plots, progress)
     draws = PICK_INVERSION_DRAWS if args.draws is None else args.draws
     model = model_name(args)
     if args.preset is None and args.config is None:
@@ -187,6 +210,32 @@ def run(args: argparse.Namespace) -> CommandOutput:
             f"seislvl: error: --invert: refused: {'; '.join(inversion.reasons)}; allowed: "
             "unflagged picks (or --force)"
         )
+        return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
+    lines += inversion.format_text().splitlines()
+    return CommandOutput(data=out, lines=lines, plots=plots)
+
+
+def _invert_ground(
+    args: argparse.Namespace,
+    config: Any,
+    analysis: Any,
+    out: dict[str, Any],
+    lines: list[str],
+    plots: list[Any],
+    progress: bool | None,
+) -> CommandOutput:
+    """``--invert --ground-prior``: the joint inversion of the picks for the ground."""
+    from seislvl.ground.ground_priors import priors_from_text
+    from seislvl.records.ground_picks import invert_picks_for_ground
+
+    inversion = invert_picks_for_ground(
+        config, analysis, priors_from_text(args.ground_prior), draws=args.draws or 100_000,
+        sigma_deg=args.sigma_deg, force=args.force, progress=progress,
+    )  # fmt: skip
+    out["inversion"] = inversion.to_dict()
+    if inversion.refused:
+        message = (f"seislvl: error: --invert: refused: {'; '.join(inversion.reasons)}; "
+                   "allowed: unflagged picks (or --force)")  # fmt: skip
         return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
     lines += inversion.format_text().splitlines()
     return CommandOutput(data=out, lines=lines, plots=plots)

@@ -155,9 +155,7 @@ class JointResult:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view (the samples are left out: ``samples`` holds them)."""
         return {
-            "data": {"freq_hz": list(self.data.freq_hz), "sigma_hz": list(self.data.sigma_hz),
-                     "q": None if self.data.q is None else list(self.data.q),
-                     "sigma_q": None if self.data.sigma_q is None else list(self.data.sigma_q)},
+            "data": self.data.to_dict(),
             "priors": {"name": self.priors.name, "source": self.priors.source,
                        "lines": self.priors.describe()},
             "ess": self.ess,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,12 @@ class JointData:
     sigma_q: tuple[float, ...] | None = None
     azimuth_deg: tuple[float, ...] | None = None
     sigma_deg: tuple[float, ...] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (``None`` for what was not given)."""
+        return {name: None if getattr(self, name) is None else list(getattr(self, name))
+                for name in ("freq_hz", "sigma_hz", "q", "sigma_q", "azimuth_deg",
+                             "sigma_deg")}  # fmt: skip
 
     def __post_init__(self) -> None:
         self._check_directions()

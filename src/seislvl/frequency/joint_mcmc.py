@@ -131,6 +131,7 @@ class JointMCMCResult:
         """JSON-ready view (the samples are left out)."""
         return {
             "method": "mcmc",
+            "data": self.data.to_dict(),
             "priors": {"name": self.priors.name, "source": self.priors.source,
                        "lines": self.priors.describe()},
             "parameters": list(self.parameters),
