@@ -118,18 +118,18 @@ def test_outside_its_range_a_prior_has_no_density(low, span, x):
 
 
 def test_the_command_line_runs_the_chain_and_draws_the_corner(tmp_path, capsys):
-    """seislvl invert ground --method mcmc: the chain's text, JSON without NaN, the posterior
+    """seislvl invert ground --sampler mcmc: the chain's text, JSON without NaN, the posterior
     and corner figures; --draws with mcmc refused by name (exit 2, one line)."""
     png = tmp_path / "post.png"
     code = main(["invert", "ground", "--ground-prior", "insight", "--fx", "31.6", "--fy", "31.7",
-                 "--method", "mcmc", "--steps", "500", "--walkers", "12", "--json",
+                 "--sampler", "mcmc", "--steps", "500", "--walkers", "12", "--json",
                  "--plot", str(png)])  # fmt: skip
     out = capsys.readouterr().out
     assert code == 0
     doc = json.loads(out[: out.rindex("}") + 1])
     assert doc["method"] == "mcmc" and doc["converged"] is False
     assert png.exists() and (tmp_path / "post_corner.png").exists()
-    code = main(["invert", "ground", "--fx", "31.6", "--fy", "31.7", "--method", "mcmc",
+    code = main(["invert", "ground", "--fx", "31.6", "--fy", "31.7", "--sampler", "mcmc",
                  "--draws", "1000"])  # fmt: skip
     err = capsys.readouterr().err
     assert code == 2 and "--draws" in err and len(err.strip().splitlines()) == 1

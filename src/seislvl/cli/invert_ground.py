@@ -33,7 +33,7 @@ def register(methods: Any) -> None:
         "ground",
         help="the ground's Vs, nu, density and damping from the frequencies (and Q)",
         description="Monte Carlo draws of the ground's physical properties from priors, or an "
-        "emcee chain (--method mcmc), each solved on the physical ground (the feet's "
+        "emcee chain (--sampler mcmc), each solved on the physical ground (the feet's "
         "impedances) and weighted by the chi2 of the frequencies and, if given, their Q and "
         "directions; the median and 68 / 95 % intervals, the effective sample size (no "
         "interval below 50, or for a chain that has not converged), the predicted "
@@ -93,7 +93,7 @@ def register(methods: Any) -> None:
         help="with --azimuth: their uncertainties [deg] (default: none, required with --azimuth)",
     )
     p.add_argument(
-        "--method",
+        "--sampler",
         choices=("mc", "mcmc"),
         default="mc",
         help="mc: draws from the priors weighted by the likelihood; mcmc: emcee's ensemble "
@@ -103,19 +103,19 @@ def register(methods: Any) -> None:
         "--walkers",
         type=number(4, 1024, integer=True),
         default=32,
-        help="with --method mcmc: walkers, at least twice the free parameters (default 32)",
+        help="with --sampler mcmc: walkers, at least twice the free parameters (default 32)",
     )
     p.add_argument(
         "--steps",
         type=number(500, 1_000_000, integer=True),
         default=20_000,
-        help="with --method mcmc: most steps; the chain stops once converged (default 20000)",
+        help="with --sampler mcmc: most steps; the chain stops once converged (default 20000)",
     )
     p.add_argument(
         "--draws",
         type=number(100, 10_000_000, integer=True),
         default=None,
-        help="with --method mc: draws from the priors, 100 to 1e7 (default 100000)",
+        help="with --sampler mc: draws from the priors, 100 to 1e7 (default 100000)",
     )
     p.add_argument(
         "--max-exact",
@@ -147,8 +147,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
             )
     mc_only = {"--draws": args.draws, "--max-exact": args.max_exact}
     for option, value in mc_only.items():
-        if value is not None and args.method != "mc":
-            raise refuse(option, value, "only with --method mc")
+        if value is not None and args.sampler != "mc":
+            raise refuse(option, value, "only with --sampler mc")
     sigma = tuple(args.sigma) * (2 // len(args.sigma))
     data = JointData(
         (args.fx, args.fy), sigma,
@@ -159,7 +159,7 @@ def run(args: argparse.Namespace) -> CommandOutput:
     )  # fmt: skip
     priors = priors_from_text(args.ground_prior)
     config = config_from_args(args)
-    if args.method == "mcmc":
+    if args.sampler == "mcmc":
         result: Any = joint_mcmc(config, data, priors, walkers=args.walkers, steps=args.steps,
                                  seed=args.seed)  # fmt: skip
     else:
