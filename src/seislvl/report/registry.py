@@ -17,6 +17,7 @@ from seislvl.report.sections import (
     decimation_section,
     fig11_section,
     ground_section,
+    insight_forecast_section,
     inversion_section,
     ladder_section,
     layout_section,
@@ -109,6 +110,12 @@ SECTIONS: tuple[Section, ...] = (
         "ground",
         predicted_q_section,
         "Predicted Q: resonances and damping from the ground's properties",
+    ),
+    Section(
+        "insight-forecast",
+        "ground",
+        insight_forecast_section,
+        "The resonances and Q the InSight priors predict, at 100 sps",
     ),
     Section(
         "resonance",
