@@ -7,6 +7,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+import numpy as np
+
 from seislvl.cli.common import (
     FREQ,
     FREQ_MAX_HZ,
@@ -126,13 +128,19 @@ def register(methods: Any) -> None:
     )
     add_seed_arg(p)
     add_json_arg(p, "the summary")
-    add_plot_arg(p, "the posterior of Vs; FILE_corner.png: the corner plot of the parameters")
+    add_plot_arg(
+        p,
+        "the posterior of Vs; FILE_corner.png: the corner plot of the parameters; "
+        "FILE_tf.png: the posterior-predictive transfer function (platform x per "
+        "ground x) with its 68 / 95 % bands, where intervals are reported",
+    )
 
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The joint inversion of the frequencies (and Q, and directions) for the ground."""
     from seislvl.frequency.joint import JointData, joint_inversion
     from seislvl.frequency.joint_mcmc import joint_mcmc
+    from seislvl.frequency.joint_predictive import predictive_transfer
     from seislvl.ground.ground_priors import priors_from_text
 
     if len(args.sigma) not in (1, 2):
@@ -168,4 +176,12 @@ def run(args: argparse.Namespace) -> CommandOutput:
                                  seed=args.seed, max_exact=args.max_exact)  # fmt: skip
     out = CommandOutput.of(result)
     out.plots.append(("_corner", lambda: result.corner().figure))
+    if any(v is not None for v in result.summary.values()):
+        freq = np.linspace(PREDICTIVE_LOW_HZ, PREDICTIVE_TOP * max(data.freq_hz), 600)
+        out.plots.append(("_tf", lambda: predictive_transfer(config, result, freq).plot().figure))
     return out
+
+
+#: The posterior-predictive transfer function's band: from this frequency [Hz] to this many
+#: times the higher measured resonance.
+PREDICTIVE_LOW_HZ, PREDICTIVE_TOP = 1.0, 2.0
