@@ -212,7 +212,7 @@ def test_a_candidate_that_cannot_be_solved_is_left_out_and_counted(truth_modes, 
     the inversion says so."""
     import dataclasses
 
-    import seislvl.frequency.joint as joint
+    import seislvl.frequency.joint_chunks as joint
     from seislvl.errors import SolverError
 
     real_batch = joint.predict_pair

@@ -115,9 +115,10 @@ def register(methods: Any) -> None:
     )
     p.add_argument(
         "--draws",
-        type=number(100, 10_000_000, integer=True),
+        type=number(100, 1_000_000_000, integer=True),
         default=None,
-        help="with --sampler mc: draws from the priors, 100 to 1e7 (default 100000)",
+        help="with --sampler mc: draws from the priors, 100 to 1e9, streamed in chunks "
+        "(default 100000)",
     )
     p.add_argument(
         "--max-exact",
@@ -125,6 +126,14 @@ def register(methods: Any) -> None:
         default=None,
         help="most draws solved on the physical ground (default 100000 on a half-space, "
         "batched, about 0.2 ms each; 1500 on a layer, about 6 ms each)",
+    )
+    p.add_argument(
+        "--dask",
+        nargs="?",
+        const="local",
+        metavar="local|ADDRESS",
+        help="with --sampler mc: run the chunks of draws on Dask workers, local ones when "
+        "given bare or a scheduler ADDRESS; the same result as in-process (default: no Dask)",
     )
     add_seed_arg(p)
     add_json_arg(p, "the summary")
@@ -153,7 +162,7 @@ def run(args: argparse.Namespace) -> CommandOutput:
                 getattr(args, given),
                 f"--{a.replace('_', '-')} and --{b.replace('_', '-')} together",
             )
-    mc_only = {"--draws": args.draws, "--max-exact": args.max_exact}
+    mc_only = {"--draws": args.draws, "--max-exact": args.max_exact, "--dask": args.dask}
     for option, value in mc_only.items():
         if value is not None and args.sampler != "mc":
             raise refuse(option, value, "only with --sampler mc")
@@ -173,7 +182,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
     else:
         result = joint_inversion(config, data, priors,
                                  draws=100_000 if args.draws is None else args.draws,
-                                 seed=args.seed, max_exact=args.max_exact)  # fmt: skip
+                                 seed=args.seed, max_exact=args.max_exact,
+                                 dask=args.dask)  # fmt: skip
     out = CommandOutput.of(result)
     out.plots.append(("_corner", lambda: result.corner().figure))
     if any(v is not None for v in result.summary.values()):

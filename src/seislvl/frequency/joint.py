@@ -45,13 +45,9 @@ from scipy.stats import chi2 as chi2_dist
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError, SolverError
-from seislvl.frequency.damped_modes import damped_modes
-from seislvl.frequency.joint_data import JointData, joint_chi2
-from seislvl.frequency.joint_forward import (
-    check_against_damped_modes,
-    pair_forward,
-    predict_pair,
-)
+from seislvl.frequency.joint_chunks import CANDIDATE_CHI2, chunk_setup, joint_chunk
+from seislvl.frequency.joint_data import JointData
+from seislvl.frequency.joint_forward import check_against_damped_modes, pair_forward
 from seislvl.frequency.joint_summary import (
     QUANTILES,
     corner_plot,
@@ -59,11 +55,9 @@ from seislvl.frequency.joint_summary import (
     predictive_quantiles,
     summarize,
 )
-from seislvl.ground.forward import forward_geometry, horizontal_frequencies
-from seislvl.ground.foundation import static_foot_stiffness
+from seislvl.ground.forward import forward_geometry
 from seislvl.ground.ground_priors import GroundPriors
-from seislvl.ground.impedance import HalfSpace
-from seislvl.ground.site import with_ground_fields
+from seislvl.progress import progress_bar
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -78,15 +72,15 @@ __all__ = [
     "joint_inversion",
 ]
 
-#: Stage-1 draws within this chi2 of the best go to the exact stage (their weight beyond it
-#: is below exp(-15) of the best's, with the ~0.1 % frequency offset of stage 1 allowed for).
-CANDIDATE_CHI2 = 30.0
 #: Fewest effective draws for which intervals are reported.
 MIN_ESS = 50.0
+#: Draws per chunk of the Monte Carlo.
+CHUNK_DRAWS = 100_000
+#: Draws of the priors for their widths.
+PRIOR_WIDTH_DRAWS = 20_000
 #: Relative frequency difference (and ten times it for Q) between the batched forward model
 #: and damped_modes, on the sample checked, above which the result is flagged.
 CHECK_TOL = 1e-5
-_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 
 
 @dataclass(frozen=True)
@@ -220,54 +214,31 @@ class JointResult:
         return ax
 
 
-def _static_springs(priors: GroundPriors, g: NDArray, nu: NDArray) -> tuple[NDArray, ...]:
-    """(n, 3) horizontal, rocking and vertical static springs of each foot: ``G`` times the
-    foot's stiffness per unit ``G``, interpolated over nu on a table of 401 values (the
-    stiffnesses are smooth in nu: rational in the disk's, logarithmic in the cone's)."""
-    grid = np.linspace(nu.min(), nu.max(), 401) if nu.max() > nu.min() else nu[:1]
-    kh, kr, kv = (np.empty((g.size, 3)) for _ in range(3))
-    base = priors.base
-    for i in range(3):
-        table = np.array([[s["horizontal"], s["rocking"], s["vertical"]] for s in (
-            static_foot_stiffness(HalfSpace(1.0, 1.0, float(v)), base.foot(i),
-                                  layer_depth_m=base.layer_depth_m[i]) for v in grid)])  # fmt: skip
-        for out, col in ((kh, 0), (kr, 1), (kv, 2)):
-            out[:, i] = g * (np.interp(nu, grid, table[:, col]) if grid.size > 1
-                             else table[0, col])  # fmt: skip
-    return kh, kr, kv
+def _run_chunks(setup: Any, seeds: list, sizes: list[int], caps: list[int], dask: Any,
+                progress: bool | None) -> list[dict[str, Any]]:  # fmt: skip
+    """Every chunk, in this process or on Dask, in submission order (the same result)."""
+    bar = progress_bar(total=sum(sizes), progress=progress, unit="draw", unit_scale=True,
+                       desc="joint Monte Carlo")  # fmt: skip
+    parts: list[dict[str, Any]] = []
+    if dask is None:
+        for s, n, c in zip(seeds, sizes, caps, strict=True):
+            parts.append(joint_chunk(setup, s, n, c))
+            bar.update(n)
+    else:
+        from seislvl.scale import dask_client
 
+        with dask_client(dask) as client:
+            from distributed import as_completed
 
-def _candidates(chi_1: NDArray, best: float, cap: int, rng: np.random.Generator,
-                flags: list[str]) -> tuple[NDArray, int]:  # fmt: skip
-    """The draws whose stage-1 chi2 is within :data:`CANDIDATE_CHI2` of ``best``, at most
-    ``cap`` of them (at random, said in ``flags``)."""
-    near = np.flatnonzero(chi_1 <= best + CANDIDATE_CHI2)
-    if near.size <= cap:
-        return near, int(near.size)
-    note = (f"{near.size} draws were within chi2 {CANDIDATE_CHI2:g} of the best; {cap} of "
-            "them, at random, were solved exactly")  # fmt: skip
-    if note not in flags:
-        flags.append(note)
-    return np.sort(rng.choice(near, cap, replace=False)), int(near.size)
-
-
-def _solve_batched(forward: Any, p: dict[str, NDArray], pick: NDArray) -> tuple[NDArray, ...]:
-    pred = predict_pair(forward, **{k: p[k][pick] for k in _GROUND})
-    return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged
-
-
-def _solve_each(config: LVLConfig, priors: GroundPriors, p: dict[str, NDArray],
-                pick: NDArray) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
-    f_ex, q_ex, az = (np.full((pick.size, 2), np.nan) for _ in range(3))
-    for n, k in enumerate(pick):
-        ground = with_ground_fields(priors.base, **{name: float(p[name][k]) for name in _GROUND})
-        try:
-            modes = damped_modes(config, ground, check=False).modes
-        except SolverError:  # counted and left out, never a weight
-            continue
-        f_ex[n], q_ex[n] = [m.freq_hz for m in modes[:2]], [m.q for m in modes[:2]]
-        az[n] = [m.azimuth_deg for m in modes[:2]]
-    return f_ex, q_ex, az
+            shared = client.scatter(setup, broadcast=True)
+            futures = client.map(joint_chunk, [shared] * len(sizes), seeds, sizes, caps,
+                                 pure=False)  # fmt: skip
+            size_of = {fut.key: n for fut, n in zip(futures, sizes, strict=True)}
+            for fut in as_completed(futures):
+                bar.update(size_of[fut.key])
+            parts = client.gather(futures)
+    bar.close()
+    return parts
 
 
 def joint_inversion(
@@ -279,6 +250,8 @@ def joint_inversion(
     seed: int | None = 0,
     max_exact: int | None = None,
     check: bool = True,
+    dask: str | Any | None = None,
+    progress: bool | None = None,
 ) -> JointResult:
     """Invert the resonances for the ground's physical properties (module docstring).
 
@@ -291,7 +264,9 @@ def joint_inversion(
     priors : GroundPriors
         The priors (:data:`seislvl.ground.ground_priors.PRIOR_PRESETS` or a TOML file).
     draws : int, keyword-only, default 20000
-        Stage-1 draws from the priors, 100 to 1e7.
+        Draws from the priors, 100 to 1e9, in chunks of :data:`CHUNK_DRAWS` (each with its
+        own child of the seed's ``SeedSequence``; the memory is that of a chunk and of the
+        draws solved).
     seed : int or None, keyword-only, default 0
         Seed of the draws; the same seed gives the same result.
     max_exact : int or None, keyword-only
@@ -302,6 +277,11 @@ def joint_inversion(
     check : bool, keyword-only, default True
         Compare the batched pair with damped_modes on eight candidates (about 50 ms); off,
         the result says it was not checked.
+    dask : str or distributed.Client or None, keyword-only
+        Run the chunks on Dask: ``"local"``, ``"local:N"`` or a scheduler's address
+        (:func:`seislvl.scale.dask_client`); the result is the same as in this process.
+    progress : bool or None, keyword-only
+        Progress bar over the draws; default: on when standard error is a terminal.
 
     Returns
     -------
@@ -316,56 +296,44 @@ def joint_inversion(
         counted in the flags).
     """
 
-    if not (isinstance(draws, int) and 100 <= draws <= 10_000_000):
-        raise ConfigError("draws", draws, "an integer, 100 to 1e7")
+    if not (isinstance(draws, int) and 100 <= draws <= 10**9):
+        raise ConfigError("draws", draws, "an integer, 100 to 1e9")
     if max_exact is not None and not (isinstance(max_exact, int) and 10 <= max_exact <= 10**6):
         raise ConfigError("max_exact", max_exact, "an integer, 10 to 1e6, or None")
-    rng = np.random.default_rng(seed)
-    p = priors.draw(rng, draws)
-    g = p["density_kg_m3"] * p["vs_m_s"] ** 2
-    kh, kr, kv = _static_springs(priors, g, p["poisson"])
-    f1 = horizontal_frequencies(forward_geometry(config), kh_g=kh, c_g=kr, kv_g=kv)
-    chi_1 = joint_chi2(np.sort(f1, axis=1), None, data)
     flags: list[str] = []
     use_dir = data.azimuth_deg is not None and len(
         {(priors.base.foot(i), priors.base.layer_depth_m[i]) for i in range(3)}) > 1  # fmt: skip
     if data.azimuth_deg is not None and not use_dir:
         flags.append("directions not used: with the feet alike the model's horizontal pair "
                      "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
-    batched = not any(math.isfinite(h) for h in priors.base.layer_depth_m)
-    cap = max_exact if max_exact is not None else (100_000 if batched else 1500)
-    pick, n_near = _candidates(chi_1, np.nanmin(chi_1), cap, rng, flags)
-    if batched:
-        forward = pair_forward(config, priors.base)
-        f_ex, q_ex, az_ex, conv = _solve_batched(forward, p, pick)
-        chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
-        best = float(np.nanmin(chi2)) if np.isfinite(chi2).any() else math.inf
-        # a draw whose frequencies alone are within CANDIDATE_CHI2 of the best full chi2
-        # may still weigh (the first bound is on the best frequency chi2): take those too
-        wider = np.flatnonzero(chi_1 <= best + CANDIDATE_CHI2) if math.isfinite(best) \
-            else pick  # fmt: skip
-        extra = np.setdiff1d(wider, pick)
-        n_near = max(n_near, int(wider.size))
-        if extra.size > cap - pick.size:
-            extra = np.sort(rng.choice(extra, cap - pick.size, replace=False))
-            flags.append(
-                f"{wider.size} draws could weigh (their frequency chi2 within "
-                f"{CANDIDATE_CHI2:g} of the best chi2); {cap} of them were solved"
-            )
-        if extra.size:
-            more = _solve_batched(forward, p, extra)
-            pick = np.concatenate([pick, extra])
-            f_ex, q_ex, az_ex = (
-                np.vstack([x, y]) for x, y in zip((f_ex, q_ex, az_ex), more[:3], strict=True)
-            )
-            conv = np.r_[conv, more[3]]
-            chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
+    setup = chunk_setup(config, forward_geometry(config), data, priors, use_dir)
+    cap = max_exact if max_exact is not None else (100_000 if setup.batched else 1500)
+    sizes = [min(CHUNK_DRAWS, draws - k) for k in range(0, draws, CHUNK_DRAWS)]
+    children = np.random.SeedSequence(seed).spawn(len(sizes) + 1)
+    caps = [max(1, math.ceil(cap * n / draws)) for n in sizes]
+    parts = _run_chunks(setup, children[:-1], sizes, caps, dask, progress)
+    cat = {
+        k: np.concatenate([c[k] for c in parts])
+        for k in ("chi2", "f", "q", "az", "converged", "stands_for")
+    }
+    params = {k: np.concatenate([c["params"][k] for c in parts]) for k in parts[0]["params"]}
+    chi2, f_ex, q_ex = cat["chi2"], cat["f"], cat["q"]
+    n_near, n_solved = sum(c["n_near"] for c in parts), int(chi2.size)
+    if n_solved < n_near:
+        flags.append(f"{n_near} draws could weigh (their frequency chi2 within "
+                     f"{CANDIDATE_CHI2:g} of the best); {n_solved} of them, at random, were "
+                     "solved, each standing for its share")  # fmt: skip
+    checked = None
+    if not setup.batched:
+        flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
+    elif check:
+        rng = np.random.default_rng(children[-1])
         order = np.argsort(np.where(np.isfinite(chi2), chi2, np.inf))
-        sample = np.unique(np.r_[order[:4], rng.choice(pick.size, min(4, pick.size), False)])
-        sample = sample[conv[sample]] if check else sample[:0]
-        if not check:
-            flags.append("the batched pair was not compared with damped_modes (check=False)")
-        checked = check_against_damped_modes(forward, p, pick[sample]) if sample.size else None
+        sample = np.unique(np.r_[order[:4], rng.choice(chi2.size, min(4, chi2.size), False)])
+        sample = sample[cat["converged"][sample]]
+        if sample.size:
+            checked = check_against_damped_modes(pair_forward(config, priors.base), params,
+                                                 sample)  # fmt: skip
         if checked is not None and (checked["max_rel_freq"] > CHECK_TOL
                                     or checked["max_rel_q"] > 10 * CHECK_TOL):  # fmt: skip
             flags.append(f"the batched forward model differs from damped_modes by "
@@ -373,26 +341,22 @@ def joint_inversion(
                          f"{checked['max_rel_q']:.2g} (Q) on {checked['n']} draws: not "
                          "certified")  # fmt: skip
     else:
-        flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
-        f_ex, q_ex, az_ex = _solve_each(config, priors, p, pick)
-        chi2 = joint_chi2(f_ex, q_ex, data, az_ex if use_dir else None)
-        checked = None
+        flags.append("the batched pair was not compared with damped_modes (check=False)")
     failed = ~np.isfinite(chi2)
     if failed.all():
         raise SolverError("joint inversion: no candidate draw could be solved exactly")
     if failed.any():
-        flags.append(f"{int(failed.sum())} of the {pick.size} candidates had no damped pair "
+        flags.append(f"{int(failed.sum())} of the {chi2.size} candidates had no damped pair "
                      "(their iteration did not converge): left out")  # fmt: skip
         chi2 = np.where(failed, np.inf, chi2)
-    w = np.exp(-(chi2 - chi2.min()) / 2)
+    w = np.exp(-(chi2 - chi2.min()) / 2) * cat["stands_for"]
     w = w / w.sum()
     ess = float(1.0 / np.sum(w**2))
-    samples = {name: p[name][pick] for name in (*priors.free, "poisson")}
-    samples["G_pa"] = g[pick]
+    samples = {name: params[name] for name in (*priors.free, "poisson", "G_pa")}
     names = (*dict.fromkeys((*priors.free, "poisson")), "G_pa")
-    summary, prior_width, statements = summarize(
-        samples, w, {**p, "G_pa": g}, names, report=ess >= MIN_ESS
-    )
+    prior = priors.draw(np.random.default_rng(children[-1]), PRIOR_WIDTH_DRAWS)
+    prior["G_pa"] = prior["density_kg_m3"] * prior["vs_m_s"] ** 2
+    summary, prior_width, statements = summarize(samples, w, prior, names, report=ess >= MIN_ESS)
     if ess < MIN_ESS:
         flags.append(f"effective sample size {ess:.0f} below {MIN_ESS:g}: no interval is "
                      "reported; draw more")  # fmt: skip
@@ -402,7 +366,7 @@ def joint_inversion(
                      "their 99.9 % point: the priors do not reach the data, and the "
                      "intervals describe the priors' edge, not the ground")  # fmt: skip
     b = int(np.argmin(chi2))
-    best = {name: float(p[name][pick[b]]) for name in (*priors.free, "poisson")}
+    best = {name: float(params[name][b]) for name in (*priors.free, "poisson")}
     best.update(chi2=float(chi2[b]), freq_hz=f_ex[b].tolist(), q=q_ex[b].tolist())
     return JointResult(data, priors, samples, chi2, w, ess, summary, prior_width,
                        tuple(statements), best, draws, n_near, tuple(flags), checked, f_ex,

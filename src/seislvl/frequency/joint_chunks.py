@@ -1,0 +1,163 @@
+"""One chunk of the joint Monte Carlo (:func:`seislvl.frequency.joint.joint_inversion`): its own
+draws, both stages, and what it keeps, so that chunks run one after another or on Dask workers
+with the same result.
+
+A chunk draws ``n`` grounds from the priors with its own generator (a child of the seed's
+``SeedSequence``), computes every draw's static-spring frequencies with the certified kernel
+(stage 1), and solves on the physical ground the draws whose frequency chi2 is within
+``CANDIDATE_CHI2`` of the chunk's best full chi2 (stage 2; at most ``cap``, drawn at random,
+with the share solved returned so that the weights can stand for the draws left out).  The
+chunk's best is never below the inversion's best, so what a chunk keeps holds every draw the
+whole inversion would.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import SolverError
+from seislvl.frequency.damped_modes import damped_modes
+from seislvl.frequency.joint_data import JointData, joint_chi2
+from seislvl.frequency.joint_forward import pair_forward, predict_pair
+from seislvl.ground.forward import ForwardGeometry, horizontal_frequencies
+from seislvl.ground.foundation import static_foot_stiffness
+from seislvl.ground.ground_priors import GroundPriors
+from seislvl.ground.impedance import HalfSpace
+from seislvl.ground.site import with_ground_fields
+
+__all__ = ["CANDIDATE_CHI2", "ChunkSetup", "chunk_setup", "joint_chunk"]
+
+#: Draws within this chi2 of the best go to the exact stage (their weight beyond it is below
+#: exp(-15) of the best's, with the ~0.1 % frequency offset of stage 1 allowed for).
+CANDIDATE_CHI2 = 30.0
+_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
+_NU_TABLE = 2941  # static springs over nu 0-0.49, step 1/6000 (1/3 a node)
+
+
+@dataclass(frozen=True)
+class ChunkSetup:
+    """What every chunk shares (picklable, sent once to each worker).
+
+    Attributes
+    ----------
+    config, geometry
+        The LVL and its :func:`~seislvl.ground.forward.forward_geometry`.
+    data, priors
+        The data and the priors.
+    static
+        (3 feet, 3 [kh, c, kv], :data:`_NU_TABLE`) static springs per unit G over nu.
+    batched
+        The batched pair on a half-space (a layer: damped_modes per draw).
+    use_directions
+        Whether the directions enter the misfit (the feet differ).
+    """
+
+    config: Any
+    geometry: ForwardGeometry
+    data: JointData
+    priors: GroundPriors
+    static: NDArray[np.float64]
+    batched: bool
+    use_directions: bool
+
+
+def chunk_setup(config: Any, geometry: ForwardGeometry, data: JointData,
+                priors: GroundPriors, use_directions: bool) -> ChunkSetup:  # fmt: skip
+    """The shared part of the chunks: the static springs per unit G, tabulated over nu from
+    :func:`~seislvl.ground.foundation.static_foot_stiffness` (smooth in nu but for the cone
+    models' kink at 1/3, a node of the table)."""
+    base = priors.base
+    grid = np.linspace(0.0, 0.49, _NU_TABLE)
+    static = np.empty((3, 3, grid.size))
+    done: dict[Any, NDArray] = {}
+    for i in range(3):
+        key = (base.foot(i), base.layer_depth_m[i])
+        if key not in done:
+            rows = [
+                static_foot_stiffness(
+                    HalfSpace(1.0, 1.0, float(v)), base.foot(i), layer_depth_m=base.layer_depth_m[i]
+                )
+                for v in grid
+            ]
+            done[key] = np.array([[r["horizontal"] for r in rows], [r["rocking"] for r in rows],
+                                  [r["vertical"] for r in rows]])  # fmt: skip
+        static[i] = done[key]
+    batched = not any(math.isfinite(h) for h in base.layer_depth_m)
+    return ChunkSetup(config, geometry, data, priors, static, batched, use_directions)
+
+
+def _springs(setup: ChunkSetup, g: NDArray, nu: NDArray) -> tuple[NDArray, ...]:
+    x = np.clip(nu, 0.0, 0.49) / 0.49 * (_NU_TABLE - 1)
+    i = np.minimum(x.astype(int), _NU_TABLE - 2)
+    u = x - i
+    k = (1 - u) * setup.static[:, :, i] + u * setup.static[:, :, i + 1]  # (3, 3, n)
+    return tuple(g[:, None] * k[:, c].T for c in range(3))
+
+
+def _solve(setup: ChunkSetup, p: dict[str, NDArray], pick: NDArray) -> tuple[NDArray, ...]:
+    """Frequencies, Q, azimuths (each (n, 2)) and convergence of the draws ``pick``."""
+    if setup.batched:
+        pred = predict_pair(pair_forward(setup.config, setup.priors.base),
+                            **{k: p[k][pick] for k in _GROUND})  # fmt: skip
+        return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged
+    f, q, az = (np.full((pick.size, 2), np.nan) for _ in range(3))
+    for n, k in enumerate(pick):
+        ground = with_ground_fields(setup.priors.base, **{x: float(p[x][k]) for x in _GROUND})
+        try:
+            modes = damped_modes(setup.config, ground, check=False).modes[:2]
+        except SolverError:  # counted and left out, never a weight
+            continue
+        f[n], q[n] = [m.freq_hz for m in modes], [m.q for m in modes]
+        az[n] = [m.azimuth_deg for m in modes]
+    return f, q, az, np.isfinite(f).all(axis=1)
+
+
+def joint_chunk(setup: ChunkSetup, seed: np.random.SeedSequence, n: int, cap: int
+                ) -> dict[str, Any]:  # fmt: skip
+    """Draw and solve one chunk (module docstring).
+
+    Returns
+    -------
+    dict
+        ``params`` (name -> (m,) values of the solved draws, ``G_pa`` too), ``chi2``, ``f``,
+        ``q``, ``az`` (the solved draws'), ``converged``, ``stands_for`` (how many of the
+        chunk's draws each solved one stands for: 1, or more where a random ``cap`` of them
+        was solved), ``n_near`` (the draws that could weigh) and ``n_solved``.
+    """
+    rng = np.random.default_rng(seed)
+    p = setup.priors.draw(rng, n)
+    g = p["density_kg_m3"] * p["vs_m_s"] ** 2
+    kh, kr, kv = _springs(setup, g, p["poisson"])
+    f1 = horizontal_frequencies(setup.geometry, kh_g=kh, c_g=kr, kv_g=kv)
+    chi_1 = joint_chi2(np.sort(f1, axis=1), None, setup.data)
+    az_use = setup.use_directions
+    near = np.flatnonzero(chi_1 <= np.nanmin(chi_1) + CANDIDATE_CHI2)
+    pick = near if near.size <= cap else np.sort(rng.choice(near, cap, replace=False))
+    stands_for = np.full(pick.size, near.size / max(pick.size, 1))  # draws per solved draw
+    f, q, az, conv = _solve(setup, p, pick)
+    chi2 = joint_chi2(f, q, setup.data, az if az_use else None)
+    best = float(np.nanmin(chi2)) if np.isfinite(chi2).any() else math.inf
+    if math.isfinite(best):  # every draw whose frequencies alone leave it within reach
+        wider = np.flatnonzero(chi_1 <= best + CANDIDATE_CHI2)
+        extra = np.setdiff1d(wider, near)  # the first set is solved (or sampled) already
+        near = np.union1d(near, wider)
+        total, room = extra.size, max(cap - pick.size, 0)
+        if extra.size > room:
+            extra = np.sort(rng.choice(extra, room, replace=False))
+        if extra.size:
+            more = _solve(setup, p, extra)
+            stands_for = np.r_[stands_for, np.full(extra.size, total / extra.size)]
+            pick = np.concatenate([pick, extra])
+            f, q, az = (np.vstack([x, y]) for x, y in zip((f, q, az), more[:3], strict=True))
+            conv = np.r_[conv, more[3]]
+            chi2 = joint_chi2(f, q, setup.data, az if az_use else None)
+    params = {k: p[k][pick] for k in p}
+    params["G_pa"] = g[pick]
+    return {"params": params, "chi2": chi2, "f": f, "q": q, "az": az, "converged": conv,
+            "stands_for": stands_for, "n_near": int(near.size),
+            "n_solved": int(pick.size)}  # fmt: skip
