@@ -26,7 +26,7 @@ def test_the_intervals_cover_the_truth_as_often_as_they_say():
     damped_modes (not the inversion's batched forward model), noise of 0.5 Hz on both
     frequencies and 10 % on both Q; inverted with 6000 draws.  The 95 % and 68 % intervals
     must hold the truth within the binomial's 0.1-99.9 % points of such counts (179-198 and
-    115-156 of 200), every trial reporting intervals (measured: 189 and 127)."""
+    115-156 of 200), every trial reporting intervals (measured: 193 and 128)."""
     rng = np.random.default_rng(2024)
     vs = PRIORS.priors["vs_m_s"].draw(rng, TRIALS)
     inside95 = inside68 = 0

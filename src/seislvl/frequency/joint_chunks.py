@@ -13,6 +13,7 @@ whole inversion would.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -72,23 +73,20 @@ def chunk_setup(config: Any, geometry: ForwardGeometry, data: JointData,
     :func:`~seislvl.ground.foundation.static_foot_stiffness` (smooth in nu but for the cone
     models' kink at 1/3, a node of the table)."""
     base = priors.base
-    grid = np.linspace(0.0, 0.49, _NU_TABLE)
-    static = np.empty((3, 3, grid.size))
-    done: dict[Any, NDArray] = {}
-    for i in range(3):
-        key = (base.foot(i), base.layer_depth_m[i])
-        if key not in done:
-            rows = [
-                static_foot_stiffness(
-                    HalfSpace(1.0, 1.0, float(v)), base.foot(i), layer_depth_m=base.layer_depth_m[i]
-                )
-                for v in grid
-            ]
-            done[key] = np.array([[r["horizontal"] for r in rows], [r["rocking"] for r in rows],
-                                  [r["vertical"] for r in rows]])  # fmt: skip
-        static[i] = done[key]
+    static = np.stack([_static_table(base.foot(i), base.layer_depth_m[i]) for i in range(3)])
     batched = not any(math.isfinite(h) for h in base.layer_depth_m)
     return ChunkSetup(config, geometry, data, priors, static, batched, use_directions)
+
+
+@functools.lru_cache(maxsize=16)
+def _static_table(foot: Any, layer_depth_m: float) -> NDArray[np.float64]:
+    """(3 [kh, c, kv], :data:`_NU_TABLE`) one foot's static springs per unit G over nu."""
+    grid = np.linspace(0.0, 0.49, _NU_TABLE)
+    rows = [static_foot_stiffness(HalfSpace(1.0, 1.0, float(v)), foot,
+                                  layer_depth_m=layer_depth_m) for v in grid]  # fmt: skip
+    table = np.array([[r[k] for r in rows] for k in ("horizontal", "rocking", "vertical")])
+    table.flags.writeable = False
+    return table
 
 
 def _springs(setup: ChunkSetup, g: NDArray, nu: NDArray) -> tuple[NDArray, ...]:
