@@ -56,7 +56,7 @@ from seislvl.frequency.joint_summary import (
     summarize,
 )
 from seislvl.ground.forward import forward_geometry
-from seislvl.ground.ground_priors import GroundPriors
+from seislvl.ground.ground_priors import GroundPriors, feet_can_differ, shear_modulus
 from seislvl.progress import progress_bar
 
 if TYPE_CHECKING:
@@ -143,8 +143,9 @@ class JointResult:
     def corner(self, *, truth: dict[str, float] | None = None, fig: Any = None) -> Plot:
         """The corner plot of the free parameters (:func:`~seislvl.frequency.joint_summary.
         corner_plot`), weighted."""
-        return corner_plot(self.samples, self.priors.free, weights=self.weights, truth=truth,
-                           log=self.priors.log_uniform, fig=fig)  # fmt: skip
+        return corner_plot(self.samples, self.priors.columns(self.priors.free),
+                           weights=self.weights, truth=truth,
+                           log=self.priors.columns(self.priors.log_uniform), fig=fig)  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view (the samples are left out: ``samples`` holds them)."""
@@ -301,8 +302,7 @@ def joint_inversion(
     if max_exact is not None and not (isinstance(max_exact, int) and 10 <= max_exact <= 10**6):
         raise ConfigError("max_exact", max_exact, "an integer, 10 to 1e6, or None")
     flags: list[str] = []
-    use_dir = data.azimuth_deg is not None and len(
-        {(priors.base.foot(i), priors.base.layer_depth_m[i]) for i in range(3)}) > 1  # fmt: skip
+    use_dir = data.azimuth_deg is not None and feet_can_differ(priors)
     if data.azimuth_deg is not None and not use_dir:
         flags.append("directions not used: with the feet alike the model's horizontal pair "
                      "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
@@ -314,7 +314,7 @@ def joint_inversion(
     parts = _run_chunks(setup, children[:-1], sizes, caps, dask, progress)
     cat = {
         k: np.concatenate([c[k] for c in parts])
-        for k in ("chi2", "f", "q", "az", "converged", "stands_for")
+        for k in ("chi2", "f", "q", "az", "converged", "exact", "stands_for")
     }
     params = {k: np.concatenate([c["params"][k] for c in parts]) for k in parts[0]["params"]}
     chi2, f_ex, q_ex = cat["chi2"], cat["f"], cat["q"]
@@ -324,13 +324,18 @@ def joint_inversion(
                      f"{CANDIDATE_CHI2:g} of the best); {n_solved} of them, at random, were "
                      "solved, each standing for its share")  # fmt: skip
     checked = None
+    n_exact = int(cat["exact"].sum())
+    if setup.batched and n_exact:
+        flags.append(f"{n_exact} of the {n_solved} draws solved were not certified by the "
+                     "batched pair (its modes mixing with a third one) and were solved by "
+                     "damped_modes")  # fmt: skip
     if not setup.batched:
         flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
     elif check:
         rng = np.random.default_rng(children[-1])
         order = np.argsort(np.where(np.isfinite(chi2), chi2, np.inf))
         sample = np.unique(np.r_[order[:4], rng.choice(chi2.size, min(4, chi2.size), False)])
-        sample = sample[cat["converged"][sample]]
+        sample = sample[cat["converged"][sample] & ~cat["exact"][sample]]
         if sample.size:
             checked = check_against_damped_modes(pair_forward(config, priors.base), params,
                                                  sample)  # fmt: skip
@@ -352,10 +357,10 @@ def joint_inversion(
     w = np.exp(-(chi2 - chi2.min()) / 2) * cat["stands_for"]
     w = w / w.sum()
     ess = float(1.0 / np.sum(w**2))
-    samples = {name: params[name] for name in (*priors.free, "poisson", "G_pa")}
-    names = (*dict.fromkeys((*priors.free, "poisson")), "G_pa")
+    samples = priors.flatten({name: params[name] for name in (*priors.free, "poisson", "G_pa")})
+    names = priors.columns((*dict.fromkeys((*priors.free, "poisson")), "G_pa"))
     prior = priors.draw(np.random.default_rng(children[-1]), PRIOR_WIDTH_DRAWS)
-    prior["G_pa"] = prior["density_kg_m3"] * prior["vs_m_s"] ** 2
+    prior = priors.flatten({**prior, "G_pa": shear_modulus(prior)})
     summary, prior_width, statements = summarize(samples, w, prior, names, report=ess >= MIN_ESS)
     if ess < MIN_ESS:
         flags.append(f"effective sample size {ess:.0f} below {MIN_ESS:g}: no interval is "
@@ -366,7 +371,7 @@ def joint_inversion(
                      "their 99.9 % point: the priors do not reach the data, and the "
                      "intervals describe the priors' edge, not the ground")  # fmt: skip
     b = int(np.argmin(chi2))
-    best = {name: float(params[name][b]) for name in (*priors.free, "poisson")}
+    best = {name: float(samples[name][b]) for name in names if name in samples}
     best.update(chi2=float(chi2[b]), freq_hz=f_ex[b].tolist(), q=q_ex[b].tolist())
     return JointResult(data, priors, samples, chi2, w, ess, summary, prior_width,
                        tuple(statements), best, draws, n_near, tuple(flags), checked, f_ex,

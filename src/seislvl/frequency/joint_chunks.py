@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from seislvl.errors import SolverError
 from seislvl.frequency.damped_modes import damped_modes
 from seislvl.frequency.joint_data import JointData, joint_chi2
-from seislvl.frequency.joint_forward import pair_forward, predict_pair
+from seislvl.frequency.joint_forward import ground_values, pair_forward, predict_pair
 from seislvl.ground.forward import ForwardGeometry, horizontal_frequencies
 from seislvl.ground.foundation import static_foot_stiffness
 from seislvl.ground.ground_priors import GroundPriors
@@ -89,12 +89,29 @@ def _static_table(foot: Any, layer_depth_m: float) -> NDArray[np.float64]:
     return table
 
 
+def _feet(x: NDArray) -> NDArray:
+    """(n,) or (n, 3) as (n, 3)."""
+    return x if x.ndim == 2 else np.repeat(x[:, None], 3, axis=1)
+
+
 def _springs(setup: ChunkSetup, g: NDArray, nu: NDArray) -> tuple[NDArray, ...]:
+    """(n, 3) horizontal, rocking and vertical static springs of each foot."""
+    g, nu = _feet(g), _feet(nu)
     x = np.clip(nu, 0.0, 0.49) / 0.49 * (_NU_TABLE - 1)
     i = np.minimum(x.astype(int), _NU_TABLE - 2)
     u = x - i
-    k = (1 - u) * setup.static[:, :, i] + u * setup.static[:, :, i + 1]  # (3, 3, n)
-    return tuple(g[:, None] * k[:, c].T for c in range(3))
+    out = []
+    for c in range(3):
+        k = np.stack(
+            [
+                (1 - u[:, f]) * setup.static[f, c, i[:, f]]
+                + u[:, f] * setup.static[f, c, i[:, f] + 1]
+                for f in range(3)
+            ],
+            axis=1,
+        )
+        out.append(g * k)
+    return tuple(out)
 
 
 def _solve(setup: ChunkSetup, p: dict[str, NDArray], pick: NDArray) -> tuple[NDArray, ...]:
@@ -102,17 +119,18 @@ def _solve(setup: ChunkSetup, p: dict[str, NDArray], pick: NDArray) -> tuple[NDA
     if setup.batched:
         pred = predict_pair(pair_forward(setup.config, setup.priors.base),
                             **{k: p[k][pick] for k in _GROUND})  # fmt: skip
-        return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged
+        return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged, pred.exact
     f, q, az = (np.full((pick.size, 2), np.nan) for _ in range(3))
     for n, k in enumerate(pick):
-        ground = with_ground_fields(setup.priors.base, **{x: float(p[x][k]) for x in _GROUND})
+        ground = with_ground_fields(setup.priors.base, **ground_values(p, k))
         try:
             modes = damped_modes(setup.config, ground, check=False).modes[:2]
         except SolverError:  # counted and left out, never a weight
             continue
         f[n], q[n] = [m.freq_hz for m in modes], [m.q for m in modes]
         az[n] = [m.azimuth_deg for m in modes]
-    return f, q, az, np.isfinite(f).all(axis=1)
+    ok = np.isfinite(f).all(axis=1)
+    return f, q, az, ok, ok
 
 
 def joint_chunk(setup: ChunkSetup, seed: np.random.SeedSequence, n: int, cap: int
@@ -123,13 +141,15 @@ def joint_chunk(setup: ChunkSetup, seed: np.random.SeedSequence, n: int, cap: in
     -------
     dict
         ``params`` (name -> (m,) values of the solved draws, ``G_pa`` too), ``chi2``, ``f``,
-        ``q``, ``az`` (the solved draws'), ``converged``, ``stands_for`` (how many of the
-        chunk's draws each solved one stands for: 1, or more where a random ``cap`` of them
-        was solved), ``n_near`` (the draws that could weigh) and ``n_solved``.
+        ``q``, ``az`` (the solved draws'), ``converged``, ``exact`` (solved by damped_modes),
+        ``stands_for`` (how many of the chunk's draws each solved one stands for: 1, or more
+        where a random ``cap`` of them was solved), ``n_near`` (the draws that could weigh)
+        and ``n_solved``.
     """
     rng = np.random.default_rng(seed)
     p = setup.priors.draw(rng, n)
-    g = p["density_kg_m3"] * p["vs_m_s"] ** 2
+    rho, vs = p["density_kg_m3"], p["vs_m_s"]
+    g = _feet(rho) * _feet(vs) ** 2 if rho.ndim != vs.ndim else rho * vs**2
     kh, kr, kv = _springs(setup, g, p["poisson"])
     f1 = horizontal_frequencies(setup.geometry, kh_g=kh, c_g=kr, kv_g=kv)
     chi_1 = joint_chi2(np.sort(f1, axis=1), None, setup.data)
@@ -137,7 +157,7 @@ def joint_chunk(setup: ChunkSetup, seed: np.random.SeedSequence, n: int, cap: in
     near = np.flatnonzero(chi_1 <= np.nanmin(chi_1) + CANDIDATE_CHI2)
     pick = near if near.size <= cap else np.sort(rng.choice(near, cap, replace=False))
     stands_for = np.full(pick.size, near.size / max(pick.size, 1))  # draws per solved draw
-    f, q, az, conv = _solve(setup, p, pick)
+    f, q, az, conv, exact = _solve(setup, p, pick)
     chi2 = joint_chi2(f, q, setup.data, az if az_use else None)
     best = float(np.nanmin(chi2)) if np.isfinite(chi2).any() else math.inf
     if math.isfinite(best):  # every draw whose frequencies alone leave it within reach
@@ -152,10 +172,10 @@ def joint_chunk(setup: ChunkSetup, seed: np.random.SeedSequence, n: int, cap: in
             stands_for = np.r_[stands_for, np.full(extra.size, total / extra.size)]
             pick = np.concatenate([pick, extra])
             f, q, az = (np.vstack([x, y]) for x, y in zip((f, q, az), more[:3], strict=True))
-            conv = np.r_[conv, more[3]]
+            conv, exact = np.r_[conv, more[3]], np.r_[exact, more[4]]
             chi2 = joint_chi2(f, q, setup.data, az if az_use else None)
     params = {k: p[k][pick] for k in p}
     params["G_pa"] = g[pick]
     return {"params": params, "chi2": chi2, "f": f, "q": q, "az": az, "converged": conv,
-            "stands_for": stands_for, "n_near": int(near.size),
+            "stands_for": stands_for, "exact": exact, "n_near": int(near.size),
             "n_solved": int(pick.size)}  # fmt: skip

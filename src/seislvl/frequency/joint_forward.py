@@ -36,6 +36,7 @@ draw with :func:`~seislvl.frequency.damped_modes.damped_modes`).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -44,7 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.damped_modes import damped_modes
 from seislvl.frequency.physical import ground_system
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
@@ -63,6 +64,7 @@ __all__ = [
     "PairForward",
     "PairPrediction",
     "check_against_damped_modes",
+    "ground_values",
     "pair_forward",
     "predict_pair",
 ]
@@ -102,8 +104,12 @@ class PairPrediction:
     undamped_hz
         (N, 2) the static-spring frequencies they start from.
     converged
-        (N,) whether both iterations converged with a MAC above 0.5 to the undamped
-        shape; where not, the values are NaN.
+        (N,) whether the pair was found: both iterations converged inside the undamped
+        pair's plane, or (``exact``) damped_modes solved the draw; where not, NaN.
+    exact
+        (N,) the draws the batched iteration did not certify, solved by damped_modes (the
+        pair's modes mixing with a third one as the damping turns them, in some per-foot
+        draws).
     """
 
     freq_hz: NDArray[np.float64]
@@ -111,6 +117,7 @@ class PairPrediction:
     azimuth_deg: NDArray[np.float64]
     undamped_hz: NDArray[np.float64]
     converged: NDArray[np.bool_]
+    exact: NDArray[np.bool_] | None = None
 
 
 @dataclass(frozen=True)
@@ -176,12 +183,14 @@ class PairForward:
     same_feet: bool
 
     def impedances(self, nu: NDArray, a0: NDArray, xi: NDArray, g: NDArray) -> NDArray:
-        """(N, 3 feet, 3 [kv, kh, c]) impedances at each draw's nu, a0 (N, 3), xi and G."""
-        out = np.empty((nu.size, 3, 3), dtype=complex)
-        for foot in range(1 if self.same_feet else 3):
-            el, spring = self.tables[foot].read(nu, a0[:, foot])
-            out[:, foot] = g[:, None] * (el + 2j * xi[:, None] * spring)
-        if self.same_feet:
+        """(N, 3 feet, 3 [kv, kh, c]) impedances at each draw's and foot's nu, a0, xi and G
+        (each (N, 3))."""
+        out = np.empty((nu.shape[0], 3, 3), dtype=complex)
+        alike = self.same_feet and all((x == x[:, :1]).all() for x in (nu, xi, g))
+        for foot in range(1 if alike else 3):
+            el, spring = self.tables[foot].read(nu[:, foot], a0[:, foot])
+            out[:, foot] = g[:, foot, None] * (el + 2j * xi[:, foot, None] * spring)
+        if alike:
             out[:, 1:] = out[:, :1]
         return out
 
@@ -241,19 +250,44 @@ def predict_pair(
     density_kg_m3: NDArray,
     xi: NDArray,
     structure_q: NDArray,
+    fallback: bool = True,
 ) -> PairPrediction:
-    """The damped horizontal pair of N grounds (module docstring), (N,) arrays in; solved in
-    chunks of :data:`CHUNK` (the (N, 21, 21) matrices stay below 40 MB)."""
-    vs, nu = np.atleast_1d(np.asarray(vs_m_s, float)), np.atleast_1d(np.asarray(poisson, float))
-    rho, xi_, qs = (np.broadcast_to(np.asarray(x, float), vs.shape)
-                    for x in (density_kg_m3, xi, structure_q))  # fmt: skip
-    if vs.size > CHUNK:
-        parts = [_predict(forward, *(x[k:k + CHUNK] for x in (vs, nu, rho, xi_, qs)))
-                 for k in range(0, vs.size, CHUNK)]  # fmt: skip
-        return PairPrediction(*(np.concatenate([getattr(p, name) for p in parts])
-                                for name in ("freq_hz", "q", "azimuth_deg", "undamped_hz",
-                                             "converged")))  # fmt: skip
-    return _predict(forward, vs, nu, rho, xi_, qs)
+    """The damped horizontal pair of N grounds (module docstring): (N,) arrays in, or (N, 3)
+    for a value per foot; solved in chunks of :data:`CHUNK` (the (N, 21, 21) matrices stay
+    below 40 MB).  With ``fallback`` a draw the iteration does not certify is solved by
+    :func:`~seislvl.frequency.damped_modes.damped_modes` (:attr:`PairPrediction.exact`)."""
+    qs = np.atleast_1d(np.asarray(structure_q, float))
+    n = qs.shape[0]
+    vs, nu, rho, xi_ = (_per_foot(x, n) for x in (vs_m_s, poisson, density_kg_m3, xi))
+    parts = [_predict(forward, *(x[k:k + CHUNK] for x in (vs, nu, rho, xi_, qs)))
+             for k in range(0, max(n, 1), CHUNK)]  # fmt: skip
+    pred = PairPrediction(*(np.concatenate([getattr(p, name) for p in parts])
+                            for name in ("freq_hz", "q", "azimuth_deg", "undamped_hz",
+                                         "converged")))  # fmt: skip
+    exact = np.zeros(n, dtype=bool)
+    if fallback:
+        draws = {"vs_m_s": vs, "poisson": nu, "density_kg_m3": rho, "xi": xi_, "structure_q": qs}
+        for k in np.flatnonzero(~pred.converged):
+            ground = with_ground_fields(forward.base, **ground_values(draws, int(k)))
+            try:
+                modes = damped_modes(forward.config, ground, check=False).modes[:2]
+            except SolverError:  # no pair there either: left NaN, not converged
+                continue
+            pred.freq_hz[k] = [m.freq_hz for m in modes]
+            pred.q[k] = [m.q for m in modes]
+            pred.azimuth_deg[k] = [m.azimuth_deg for m in modes]
+            pred.converged[k] = exact[k] = True
+    return dataclasses.replace(pred, exact=exact)
+
+
+def _per_foot(x: Any, n: int) -> NDArray[np.float64]:
+    """(n,) or (n, 3) values as (n, 3): the same under each foot, or each foot's."""
+    a = np.asarray(x, dtype=float)
+    if a.ndim < 2:
+        a = np.broadcast_to(a.reshape(-1, 1) if a.ndim == 1 else a, (n, 3))
+    if a.shape != (n, 3):
+        raise ConfigError("ground values", a.shape, f"({n},) or ({n}, 3)")
+    return np.ascontiguousarray(a)
 
 
 #: Grounds per chunk of :func:`predict_pair`.
@@ -262,10 +296,10 @@ CHUNK = 5000
 
 def _predict(forward: PairForward, vs: NDArray, nu: NDArray, rho: NDArray, xi_: NDArray,
              qs: NDArray) -> PairPrediction:  # fmt: skip
-    n = vs.size
+    n = vs.shape[0]
     g = rho * vs**2
     zero = np.zeros((n, 3))
-    z0 = forward.impedances(nu, zero, np.zeros(n), g).real
+    z0 = forward.impedances(nu, zero, zero, g).real
     f_k = np.sort(horizontal_frequencies(forward_geometry(forward.config), kh_g=z0[:, :, 1],
                                          c_g=z0[:, :, 2], kv_g=z0[:, :, 0]), axis=1)  # fmt: skip
     w2, vecs = np.linalg.eigh(forward.matrices(z0.astype(complex), np.full(n, np.inf)).real)
@@ -277,15 +311,19 @@ def _predict(forward: PairForward, vs: NDArray, nu: NDArray, rho: NDArray, xi_: 
     y0 = np.stack([vecs[np.arange(n), :, idx[:, m]] for m in range(2)], axis=2).astype(complex)
     ground = (vs, nu, xi_, g, qs)
     y, lam, ok = np.empty_like(y0), np.full((n, 2), np.nan + 0j), np.zeros(n, dtype=bool)
+    restarted = np.zeros(n, dtype=bool)
     close = np.abs(f_k[:, 1] - f_k[:, 0]) <= SPLIT * f_k[:, 0]
-    for rows, solve in ((np.flatnonzero(close), _follow_pair),
-                        (np.flatnonzero(~close), _follow_modes)):  # fmt: skip
-        if rows.size:
-            y[rows], lam[rows], ok[rows] = solve(forward, y0[rows], f_k[rows],
-                                                 tuple(x[rows] for x in ground))  # fmt: skip
-    # each converged vector must lie in the undamped pair's plane
+    rows = np.flatnonzero(close)
+    if rows.size:
+        y[rows], lam[rows], ok[rows] = _follow_pair(forward, y0[rows], f_k[rows],
+                                                    tuple(x[rows] for x in ground))  # fmt: skip
+    rows = np.flatnonzero(~close)
+    if rows.size:
+        y[rows], lam[rows], ok[rows], restarted[rows] = _follow_modes(
+            forward, y0[rows], f_k[rows], tuple(x[rows] for x in ground))  # fmt: skip
+    # each vector followed from its undamped shape must still lie in the pair's plane
     inside = (np.abs(y0.conj().transpose(0, 2, 1) @ y) ** 2).sum(axis=1)
-    ok &= (inside > 0.5).all(axis=1) & (lam.real > 0).all(axis=1)
+    ok &= ((inside > 0.5).all(axis=1) | restarted) & (lam.real > 0).all(axis=1)
     with np.errstate(invalid="ignore"):
         freq = np.sqrt(np.maximum(lam.real, 0.0)) / (2 * math.pi)
         q = np.where(lam.imag > 0, lam.real / lam.imag, np.inf)
@@ -301,12 +339,16 @@ def _predict(forward: PairForward, vs: NDArray, nu: NDArray, rho: NDArray, xi_: 
 
 
 def _follow_modes(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[NDArray, ...]
-                  ) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
+                  ) -> tuple[NDArray, ...]:  # fmt: skip
     """A split pair: each mode by Rayleigh-quotient iteration from its undamped shape; one
     that leaves it, or meets the other, again from the complex eigenvector at its undamped
-    frequency that matches its shape best."""
+    frequency that matches its shape best (damped_modes' rule: the damping can turn a mode
+    of the pair towards a third one, and the best match is then the continuation, however
+    far it has turned).  Returns the vectors, eigenvalues, convergence and which draws were
+    restarted so."""
     n = f0.shape[0]
     y, lam, ok = np.empty_like(y0), np.empty((n, 2), dtype=complex), np.ones(n, dtype=bool)
+    restarted = np.zeros(n, dtype=bool)
     vs, nu, xi, g, qs = ground
     for mode in range(2):
         ym, f, lm, good = _follow(forward, y0[:, :, mode], f0[:, mode], ground)
@@ -327,10 +369,10 @@ def _follow_modes(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[
             ym[sub], f[sub], lm[sub], good[sub] = _follow(
                 forward, start, f0[sub, mode], tuple(x[sub] for x in ground)
             )
-            good[sub] &= mac[np.arange(sub.size), best] > 0.5
+            restarted[sub] = True
         y[:, :, mode], lam[:, mode] = ym, lm
         ok &= good
-    return y, lam, ok
+    return y, lam, ok, restarted
 
 
 def _follow_pair(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[NDArray, ...]
@@ -432,7 +474,18 @@ def _follow(forward: PairForward, y: NDArray, f: NDArray, ground: tuple[NDArray,
 
 
 def _a0(forward: PairForward, f: NDArray, vs: NDArray) -> NDArray:
-    return 2 * math.pi * f[:, None] * forward.radius_m[None, :] / vs[:, None]
+    """(N, 3) each foot's a0 at frequencies ``f`` (N,) with its Vs (N, 3)."""
+    return 2 * math.pi * f[:, None] * forward.radius_m[None, :] / vs
+
+
+def ground_values(draws: dict[str, NDArray], k: int) -> dict[str, Any]:
+    """Draw ``k``'s ground fields for :func:`~seislvl.ground.site.with_ground_fields`: a
+    float, or a per-foot value's three."""
+    out: dict[str, Any] = {}
+    for p in ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q"):
+        v = np.asarray(draws[p][k], dtype=float)
+        out[p] = float(v) if v.ndim == 0 else tuple(float(x) for x in v)
+    return out
 
 
 def check_against_damped_modes(
@@ -442,10 +495,10 @@ def check_against_damped_modes(
     damped_modes` and compare: the largest relative differences of the frequencies and Q.
     """
     names = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
-    fast = predict_pair(forward, **{k: draws[k][sample] for k in names})
+    fast = predict_pair(forward, **{k: draws[k][sample] for k in names}, fallback=False)
     df, dq = 0.0, 0.0
     for row, k in enumerate(sample):
-        ground = with_ground_fields(forward.base, **{p: float(draws[p][k]) for p in names})
+        ground = with_ground_fields(forward.base, **ground_values(draws, k))
         modes = damped_modes(forward.config, ground, check=False).modes[:2]
         f = np.array([m.freq_hz for m in modes])
         qq = np.array([m.q for m in modes])

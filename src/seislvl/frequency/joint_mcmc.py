@@ -50,7 +50,12 @@ from seislvl.frequency.joint_summary import (
     predictive_quantiles,
     summarize,
 )
-from seislvl.ground.ground_priors import GroundPriors
+from seislvl.ground.ground_priors import (
+    GroundPriors,
+    feet_can_differ,
+    poisson_from_speeds,
+    shear_modulus,
+)
 from seislvl.progress import show_progress
 
 if TYPE_CHECKING:
@@ -78,7 +83,7 @@ class JointMCMCResult:
     data, priors
         What was inverted, with which priors.
     parameters
-        The sampled parameters (the priors' free ones).
+        The sampled parameters (the priors' free ones; a per-foot one as its three columns).
     samples
         Parameter -> (n,) thinned samples after burn-in (``poisson`` and ``G_pa`` too).
     log_prob
@@ -190,7 +195,7 @@ class JointMCMCResult:
     def corner(self, *, truth: dict[str, float] | None = None, fig: Any = None) -> Plot:
         """The corner plot of the sampled parameters."""
         return corner_plot(self.samples, self.parameters, truth=truth,
-                           log=self.priors.log_uniform, fig=fig)  # fmt: skip
+                           log=self.priors.columns(self.priors.log_uniform), fig=fig)  # fmt: skip
 
 
 def joint_mcmc(
@@ -237,42 +242,46 @@ def joint_mcmc(
     names = priors.free
     if not names:
         raise ConfigError("priors", priors.describe(), "at least one parameter not fixed")
-    if not (isinstance(walkers, int) and 2 * len(names) <= walkers <= 1024):
-        raise ConfigError("walkers", walkers, f"an integer, {2 * len(names)} to 1024")
+    cols = priors.columns(names)  # the sampled coordinates: a per-foot parameter has three
+    coords = [(c.split(".")[0], int(c.split(".")[1]) - 1 if "." in c else None) for c in cols]
+    if not (isinstance(walkers, int) and 2 * len(cols) <= walkers <= 1024):
+        raise ConfigError("walkers", walkers, f"an integer, {2 * len(cols)} to 1024")
     if not (isinstance(steps, int) and 500 <= steps <= 1_000_000):
         raise ConfigError("steps", steps, "an integer, 500 to 1e6")
     forward = pair_forward(config, priors.base)
     # every parameter bounded away from 0 is sampled in its logarithm: the Vs-density
-    # trade-off along G = rho Vs^2 is then a straight line, which the stretch move follows
-    logs = [priors.priors[p].low > 0 for p in names]
+    # trade-off along G = rho Vs^2 is then a straight line, which the moves follow
+    logs = np.array([priors.priors[p].low > 0 for p, _ in coords])
     fixed = {p: float(priors.priors[p].low) for p in priors.priors if p not in names}
-    use_dir = data.azimuth_deg is not None and len(
-        {(priors.base.foot(i), priors.base.layer_depth_m[i]) for i in range(3)}) > 1  # fmt: skip
+    use_dir = data.azimuth_deg is not None and feet_can_differ(priors)
     flags: list[str] = []
     if data.azimuth_deg is not None and not use_dir:
         flags.append("directions not used: with the feet alike the model's horizontal pair "
                      "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
 
     def physical(theta: NDArray) -> dict[str, NDArray]:
-        out = {p: np.full(theta.shape[0], v) for p, v in fixed.items()}
-        for j, p in enumerate(names):
-            out[p] = np.exp(theta[:, j]) if logs[j] else theta[:, j]
-        out.setdefault("xi", np.zeros(theta.shape[0]))
-        out.setdefault("structure_q", np.full(theta.shape[0], math.inf))
+        n = theta.shape[0]
+        x = np.where(logs, np.exp(np.where(logs, theta, 0.0)), theta)
+        out: dict[str, NDArray] = {p: np.full(n, v) for p, v in fixed.items()}
+        for p in names:
+            j = [k for k, (q, _) in enumerate(coords) if q == p]
+            out[p] = x[:, j] if len(j) == 3 else x[:, j[0]]
+        out.setdefault("xi", np.zeros(n))
+        out.setdefault("structure_q", np.full(n, math.inf))
         if "vp_m_s" in out:
-            r2 = (out["vp_m_s"] / out["vs_m_s"]) ** 2
-            with np.errstate(divide="ignore", invalid="ignore"):
-                out["poisson"] = (r2 - 2) / (2 * (r2 - 1))
+            out["poisson"] = poisson_from_speeds(out["vs_m_s"], out["vp_m_s"])
         return out
 
     def log_prob(theta: NDArray) -> NDArray:
         theta = np.atleast_2d(theta)
         p = physical(theta)
+        x = np.where(logs, np.exp(np.where(logs, theta, 0.0)), theta)
         lp = np.zeros(theta.shape[0])
-        for j, name in enumerate(names):
+        for j, (name, _) in enumerate(coords):
             # the density of u = ln x is p(x) x: the Jacobian's ln x = u
-            lp += priors.priors[name].log_density(p[name]) + (theta[:, j] if logs[j] else 0.0)
-        lp[~((p["poisson"] > 0) & (p["poisson"] < 0.49))] = -np.inf
+            lp += priors.priors[name].log_density(x[:, j]) + (theta[:, j] if logs[j] else 0.0)
+        valid = (p["poisson"] > 0) & (p["poisson"] < 0.49)
+        lp[~(valid.all(axis=1) if valid.ndim == 2 else valid)] = -np.inf
         out = np.full((theta.shape[0], 5), np.nan)
         out[:, 0] = -np.inf
         ok = np.isfinite(lp)
@@ -286,13 +295,13 @@ def joint_mcmc(
         return out
 
     rng = np.random.default_rng(seed)
-    start_draws = priors.draw(rng, walkers)
-    start = np.column_stack([np.log(start_draws[p]) if logs[j] else start_draws[p]
-                             for j, p in enumerate(names)])  # fmt: skip
+    start_draws = priors.flatten(priors.draw(rng, walkers))
+    start = np.column_stack([np.log(start_draws[c]) if logs[j] else start_draws[c]
+                             for j, c in enumerate(cols)])  # fmt: skip
     moves = [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]
-    sampler = emcee.EnsembleSampler(walkers, len(names), log_prob, vectorize=True, moves=moves)
+    sampler = emcee.EnsembleSampler(walkers, len(cols), log_prob, vectorize=True, moves=moves)
     sampler.random_state = np.random.RandomState(int(rng.integers(2**31))).get_state()
-    converged, tau_old = False, np.full(len(names), np.inf)
+    converged, tau_old = False, np.full(len(cols), np.inf)
     for _ in sampler.sample(start, iterations=steps, progress=show_progress(progress)):
         it = sampler.iteration
         if it % CHECK_EVERY:
@@ -319,20 +328,20 @@ def joint_mcmc(
             f"stable to {TAU_CHANGE:.0%}): no interval reported; run more steps"
         )
     full = physical(chain)
-    samples = {k: full[k] for k in (*names, "poisson")}
-    samples["G_pa"] = full["density_kg_m3"] * full["vs_m_s"] ** 2
+    shown = (*dict.fromkeys((*names, "poisson")), "G_pa")
+    samples = priors.flatten({**{k: full[k] for k in shown[:-1]}, "G_pa": shear_modulus(full)})
     prior = priors.draw(np.random.default_rng(rng.integers(2**31)), 20_000)
-    prior["G_pa"] = prior["density_kg_m3"] * prior["vs_m_s"] ** 2
+    prior = priors.flatten({**prior, "G_pa": shear_modulus(prior)})
     summary, prior_width, statements = summarize(
-        samples, None, prior, (*dict.fromkeys((*names, "poisson")), "G_pa"), report=converged
+        samples, None, prior, priors.columns(shown), report=converged
     )
     pick = rng.choice(chain.shape[0], min(4, chain.shape[0]), replace=False)
     check = check_against_damped_modes(forward, full, pick)
     samples_taken = it - burn
     return JointMCMCResult(
-        data, priors, names, samples, lp,
-        {p: float(t) for p, t in zip(names, tau, strict=True)},
-        {p: float(walkers * samples_taken / t) for p, t in zip(names, tau, strict=True)},
+        data, priors, cols, samples, lp,
+        {p: float(t) for p, t in zip(cols, tau, strict=True)},
+        {p: float(walkers * samples_taken / t) for p, t in zip(cols, tau, strict=True)},
         it, burn, thin, walkers, float(np.mean(sampler.acceptance_fraction)), converged,
         summary, prior_width, tuple(statements),
         np.asarray(blobs)[:, :2], np.asarray(blobs)[:, 2:4], check, tuple(flags),

@@ -138,8 +138,9 @@ def predictive_transfer(
     fixed |= {p: float(pr.low) for p, pr in result.priors.priors.items() if pr.kind == "fixed"}
     gains = np.empty((samples, f.size))
     for row, k in enumerate(pick):
-        values = {p: float(result.samples[p][k]) if p in result.samples else fixed[p]
-                  for p in _GROUND}  # fmt: skip
+        values = {p: (float(result.samples[p][k]) if p in result.samples
+                      else tuple(float(result.samples[f"{p}.{i}"][k]) for i in (1, 2, 3))
+                      if f"{p}.1" in result.samples else fixed[p]) for p in _GROUND}  # fmt: skip
         ground = with_ground_fields(result.priors.base, **values)
         h = frequency_response(config, f, ground=ground).values
         gains[row] = np.abs(h[0, 0])

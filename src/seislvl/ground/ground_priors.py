@@ -36,10 +36,13 @@ __all__ = [
     "PRIOR_PRESETS",
     "GroundPriors",
     "ParameterPrior",
+    "feet_can_differ",
     "get_prior_preset",
     "load_priors",
+    "poisson_from_speeds",
     "priors_from_dict",
     "priors_from_text",
+    "shear_modulus",
 ]
 
 #: The kinds of distribution.
@@ -169,12 +172,17 @@ class GroundPriors:
         The foot, embedment, cone and layer kept fixed (its ground values are replaced).
     name, source
         How to name the priors, and where they come from.
+    per_foot
+        Parameters drawn for each foot on its own, from the same prior (a tilted
+        deployment, Table 1 rows 2-5: the feet on different ground); their samples are
+        named ``vs_m_s.1`` ... ``vs_m_s.3``.  Not ``structure_q`` (the legs' loss is one).
     """
 
     priors: dict[str, ParameterPrior]
     base: PhysicalGround = field(default_factory=PhysicalGround)
     name: str = "priors"
     source: str = ""
+    per_foot: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         keys = set(self.priors)
@@ -187,6 +195,11 @@ class GroundPriors:
         if ("poisson" in keys) == ("vp_m_s" in keys):
             raise ConfigError("poisson/vp_m_s", sorted(keys & {"poisson", "vp_m_s"}),
                               "a prior for exactly one of them")  # fmt: skip
+        object.__setattr__(self, "per_foot", tuple(self.per_foot))
+        for key in self.per_foot:
+            if key not in keys or key == "structure_q" or self.priors[key].kind == "fixed":
+                raise ConfigError("per_foot", key, "a drawn ground parameter of these priors "
+                                  "(not structure_q, not a fixed one)")  # fmt: skip
 
     @property
     def free(self) -> tuple[str, ...]:
@@ -205,15 +218,14 @@ class GroundPriors:
         outside 0-0.49 are drawn again."""
         out: dict[str, NDArray[np.float64]] = {}
         for _ in range(_MAX_ROUNDS):
-            d = {p: self.priors[p].draw(rng, n) for p in PARAMETERS if p in self.priors}
+            d = {p: self._draw_one(p, rng, n) for p in PARAMETERS if p in self.priors}
             if "vp_m_s" in d:
-                r2 = (d["vp_m_s"] / d["vs_m_s"]) ** 2
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    d["poisson"] = (r2 - 2) / (2 * (r2 - 1))
+                d["poisson"] = poisson_from_speeds(d["vs_m_s"], d["vp_m_s"])
             ok = (d["poisson"] > 0) & (d["poisson"] < 0.49)
+            ok = ok.all(axis=1) if ok.ndim == 2 else ok  # every foot's
             for p, v in d.items():
-                out[p] = np.concatenate([out.get(p, np.zeros(0)), v[ok]])
-            if out["vs_m_s"].size >= n:
+                out[p] = v[ok] if p not in out else np.concatenate([out[p], v[ok]])
+            if out["vs_m_s"].shape[0] >= n:
                 break
         else:
             raise ConfigError(
@@ -225,15 +237,71 @@ class GroundPriors:
         out.setdefault("structure_q", np.full(n, math.inf))
         return out
 
+    def _draw_one(self, name: str, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
+        if name in self.per_foot:
+            return self.priors[name].draw(rng, 3 * n).reshape(n, 3)
+        return self.priors[name].draw(rng, n)
+
     def describe(self) -> list[str]:
         """One line per prior."""
-        return [f"{p}: {self.priors[p].describe()}" for p in PARAMETERS if p in self.priors]
+        return [f"{p}: {self.priors[p].describe()}" + (", each foot its own"
+                if p in self.per_foot else "") for p in PARAMETERS if p in self.priors]  # fmt: skip
+
+    def columns(self, names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+        """``names`` with each per-foot parameter as its three columns ``name.1`` ...
+        ``name.3`` (Poisson's ratio and ``G_pa`` per foot with ``vs_m_s`` or ``vp_m_s``)."""
+        return tuple(c for name in names for c in (
+            [f"{name}.{i}" for i in (1, 2, 3)] if self._foot_wise(name) else [name]))  # fmt: skip
+
+    def _foot_wise(self, name: str) -> bool:
+        if name in self.per_foot:
+            return True
+        if name == "poisson":
+            return "vp_m_s" in self.priors and bool({"vs_m_s", "vp_m_s"} & set(self.per_foot))
+        return name == "G_pa" and bool({"vs_m_s", "density_kg_m3"} & set(self.per_foot))
+
+    def flatten(self, values: dict[str, NDArray[np.float64]]) -> dict[str, NDArray]:
+        """``values`` (name -> (n,) or, per foot, (n, 3)) as :meth:`columns`: name -> (n,)."""
+        out: dict[str, NDArray] = {}
+        for name, v in values.items():
+            v = np.asarray(v)
+            if v.ndim == 2:
+                out.update({f"{name}.{i + 1}": v[:, i] for i in range(3)})
+            else:
+                out[name] = v
+        return out
+
+
+def poisson_from_speeds(vs: NDArray[np.float64], vp: NDArray[np.float64]) -> NDArray:
+    """Poisson's ratio ``(r^2 - 2) / (2 (r^2 - 1))`` with ``r = Vp / Vs``, per foot where
+    either is (n, 3)."""
+    if vs.ndim != vp.ndim:
+        vs, vp = (x if x.ndim == 2 else x[:, None] for x in (vs, vp))
+    r2 = (vp / vs) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (r2 - 2) / (2 * (r2 - 1))
+
+
+def shear_modulus(draws: dict[str, NDArray[np.float64]]) -> NDArray[np.float64]:
+    """``G = rho Vs^2`` of draws, per foot where either is (n, 3)."""
+    rho, vs = draws["density_kg_m3"], draws["vs_m_s"]
+    if rho.ndim != vs.ndim:
+        rho, vs = (x if x.ndim == 2 else x[:, None] for x in (rho, vs))
+    return rho * vs**2
+
+
+def feet_can_differ(priors: GroundPriors) -> bool:
+    """Whether the feet of these priors' grounds can differ (their geometry or layer, or a
+    parameter drawn per foot): only then has the horizontal pair directions."""
+    base = priors.base
+    geometry = {(base.foot(i), base.layer_depth_m[i]) for i in range(3)}
+    return len(geometry) > 1 or bool(priors.per_foot)
 
 
 def priors_from_dict(data: dict[str, Any], *, name: str = "priors") -> GroundPriors:
     """Priors from plain data: a table per parameter (``kind``, ``low``, ``high``, ``mean``,
-    ``sigma``, ``sigma_high``), optional ``source`` and a ``[ground]`` table for the fixed
-    foot and layer.
+    ``sigma``, ``sigma_high``), optional ``source``, ``per_foot`` (a list of the parameters
+    each foot draws on its own) and a ``[ground]`` table for the fixed foot and layer.
 
     Raises
     ------
@@ -243,6 +311,9 @@ def priors_from_dict(data: dict[str, Any], *, name: str = "priors") -> GroundPri
     data = dict(data)
     source = str(data.pop("source", ""))
     name = str(data.pop("name", name))
+    per_foot = data.pop("per_foot", ())
+    if isinstance(per_foot, str) or not all(isinstance(x, str) for x in per_foot):
+        raise ConfigError("per_foot", per_foot, "a list of parameter names")
     base = ground_from_dict(data.pop("ground", {}))
     priors = {}
     for key, table in data.items():
@@ -258,7 +329,7 @@ def priors_from_dict(data: dict[str, Any], *, name: str = "priors") -> GroundPri
             raise ConfigError(f"{key}.{exc.field}", exc.value, exc.allowed) from None
         except TypeError:
             raise ConfigError(key, table, "kind, low and high (and mean, sigma)") from None
-    return GroundPriors(priors, base, name, source)
+    return GroundPriors(priors, base, name, source, tuple(per_foot))
 
 
 def load_priors(path: str | Path) -> GroundPriors:
