@@ -21,6 +21,7 @@ __all__ = [
     "CONSTRAINED",
     "QUANTILES",
     "UNITS",
+    "combinations",
     "corner_plot",
     "predictive_lines",
     "predictive_quantiles",
@@ -91,7 +92,52 @@ def summarize(
         corr = cov[0, 1] / math.sqrt(cov[0, 0] * cov[1, 1])
         statements.append(f"Vs and density trade off along G = rho Vs^2 (weighted correlation "
                           f"of their logarithms {corr:.2f})")  # fmt: skip
+    if report:
+        statements += combinations(samples, weights, prior, names)
     return summary, prior_width, statements
+
+
+#: A coefficient of a combination below this (relative to its largest) is left out.
+_SMALL = 0.05
+#: A spread of a logarithm below this is written in per cent, above as a factor.
+_PERCENT = 0.3
+
+
+def combinations(
+    samples: Mapping[str, NDArray],
+    weights: NDArray | None,
+    prior: Mapping[str, NDArray],
+    names: Sequence[str],
+) -> list[str]:
+    """The combinations of the parameters the data constrain best and least, as power laws.
+
+    Over the parameters sampled in ``names`` that are positive and vary (not Poisson's
+    ratio nor ``G_pa``, which follow from them), in their logarithms: the generalised
+    eigenvectors of the posterior covariance against the prior's, ``C_post v = l C_prior v``.
+    The smallest ``l`` is the product ``prod p_i^v_i`` the data narrow most (its spread is
+    ``sqrt(l)`` of the prior's), the largest the one they leave as the prior had it: the
+    trade-off of Eq. 19 in physical units.  Each is written with its largest exponent 1.
+    """
+    use = [n for n in names if n not in ("poisson", "G_pa") and not n.startswith(("poisson.",
+           "G_pa.")) and n in samples and np.all(samples[n] > 0) and np.all(prior[n] > 0)
+           and np.ptp(samples[n]) > 0 and np.ptp(prior[n]) > 0]  # fmt: skip
+    if len(use) < 2:
+        return []
+    post = np.cov(np.log([samples[n] for n in use]), aweights=weights)
+    pri = np.cov(np.log([prior[n] for n in use]))
+    import scipy.linalg
+
+    lam, vec = scipy.linalg.eigh(post, pri)
+    out = []
+    for k, word in ((0, "best"), (-1, "least")):
+        v = vec[:, k] / vec[np.argmax(np.abs(vec[:, k])), k]
+        terms = [f"{n}^{c:.2g}" for n, c in zip(use, v, strict=True) if abs(c) >= _SMALL]
+        spread = math.sqrt(max(lam[k], 0.0))
+        sd = math.sqrt(max(float(v @ post @ v), 0.0))
+        within = f"+-{100 * sd:.2g} %" if sd < _PERCENT else f"a factor {math.exp(sd):.3g}"
+        out.append(f"the combination the data constrain {word}: {' '.join(terms)}, to "
+                   f"{within} (68 %; {100 * spread:.2g} % of the prior's spread)")  # fmt: skip
+    return out
 
 
 def corner_plot(
