@@ -141,7 +141,7 @@ def register(methods: Any) -> None:
         p,
         "the posterior of Vs; FILE_corner.png: the corner plot of the parameters; "
         "FILE_tf.png: the posterior-predictive transfer function (platform x per "
-        "ground x) with its 68 / 95 % bands, where intervals are reported",
+        "ground x) with its 68 / 95 %% bands, where intervals are reported",
     )
 
 

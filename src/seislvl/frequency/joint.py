@@ -2,23 +2,24 @@
 frequencies and their Q for Vs, Poisson's ratio (or Vp), density, the ground's damping and the
 legs' Q, with priors (:mod:`seislvl.ground.ground_priors`).
 
-Eq. 18's chi2, extended to the Q and to a sigma per datum:
+Eq. 18's chi2, extended to the Q and the directions with a sigma per datum
+(:func:`~seislvl.frequency.joint_data.joint_chi2`: a missing datum is left out, never set to
+zero, and which datum is which mode is not assumed).  The draws come from the priors, so a
+draw's posterior weight is its likelihood ``exp(-chi2 / 2)``.
 
-    ``chi2 = sum_i ((f_i - F_i) / sigma_i)^2 + sum_i ((q_i - Q_i) / sigma_q,i)^2``
-
-over the data given (a missing Q is left out, never set to zero), both sides sorted by
-frequency.  The draws come from the priors, so a draw's posterior weight is its likelihood
-``exp(-chi2 / 2)``.
-
-Two stages.  (1) Every draw: the feet's static impedances (:mod:`seislvl.ground.foundation`;
-proportional to ``G = rho Vs^2`` at a given Poisson's ratio, read from a table over nu) as the
-springs of the certified batched forward model (:func:`~seislvl.ground.forward.
-horizontal_frequencies`): the frequencies, about 0.1 % above the damped ones (the rocking
-impedance softens with frequency).  (2) The draws within :data:`CANDIDATE_CHI2` of the best
-stage-1 chi2, then every draw whose stage-1 chi2 alone is within :data:`CANDIDATE_CHI2` of the
-best full chi2 (at most ``max_exact``, drawn at random if more, said): the damped pair on the
-physical ground, its exact frequencies and Q, and the chi2 above.  On a half-space the pair
-comes from the batched :func:`~seislvl.frequency.joint_forward.predict_pair`, compared with
+The draws stream through in chunks of :data:`CHUNK_DRAWS`, each with its own child of the
+seed's ``SeedSequence`` and both stages of its own (:func:`~seislvl.frequency.joint_chunks.
+joint_chunk`), in this process or on Dask with the same result.  (1) Every draw: the feet's
+static impedances (:mod:`seislvl.ground.foundation`; proportional to ``G = rho Vs^2`` at a
+given Poisson's ratio, read from a table over nu) as the springs of the certified batched
+forward model (:func:`~seislvl.ground.forward.horizontal_frequencies`): the frequencies,
+about 0.1 % above the damped ones (the rocking impedance softens with frequency).  (2) The
+draws within :data:`CANDIDATE_CHI2` of the chunk's best stage-1 chi2, then every draw whose
+stage-1 chi2 alone is within it of the chunk's best full chi2 (at most a share of
+``max_exact``, drawn at random if more, each solved draw then standing for its share of those
+left out, said): the damped pair on the physical ground, its frequencies, Q and directions,
+and the chi2 above.  On a half-space the pair comes from the batched
+:func:`~seislvl.frequency.joint_forward.predict_pair`, compared with
 :func:`~seislvl.frequency.damped_modes.damped_modes` on eight of the draws (a difference above
 :data:`CHECK_TOL` is flagged); on a layer each draw is solved by damped_modes.  The summaries
 are weighted quantiles of these.

@@ -204,7 +204,7 @@ def joint_mcmc(
     priors: GroundPriors,
     *,
     walkers: int = 32,
-    steps: int = 6000,
+    steps: int = 20_000,
     seed: int | None = 0,
     progress: bool | None = None,
 ) -> JointMCMCResult:
@@ -220,7 +220,7 @@ def joint_mcmc(
         The priors; their base must be a half-space (the batched forward model).
     walkers : int, keyword-only, default 32
         Walkers, at least twice the free parameters and at most 1024.
-    steps : int, keyword-only, default 6000
+    steps : int, keyword-only, default 20000
         Most steps per walker, 500 to 1e6; the chain stops early once converged.
     seed : int or None, keyword-only, default 0
         Seed of the starting draws and of the sampler.
