@@ -338,3 +338,40 @@ def test_the_old_name_of_the_pair_warns(fig13):
     res = horizontal_modes(fig13, kh_g=[3.15e5], c_g=[3.7e4], kv_g=[1e7])
     with pytest.warns(SeislvlDeprecationWarning, match="horizontal_frequencies_hz"):
         assert res.freq_hz is res.horizontal_frequencies_hz
+
+
+def test_frequencies_alone_are_the_certified_pair(fig13):
+    """horizontal_frequencies certifies the pair without the margins (they do not change
+    it): the same frequencies as horizontal_modes to round-off, and each an exact eigenvalue
+    (singular values of the factored stiffness) to 1e-11."""
+    c = PRESETS["fig14"].config
+    kh, cg, kv = _draws(np.random.default_rng(23), 3000)
+    geo = forward_geometry(c)
+    f = horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=kv)
+    res = horizontal_modes(geo, kh_g=kh, c_g=cg, kv_g=kv)
+    np.testing.assert_allclose(f, res.horizontal_frequencies_hz, rtol=1e-12)
+    for i in range(0, 3000, 15):
+        lam = _svd_eigenvalues(
+            dataclasses.replace(c, kh_g=tuple(kh[i]), c_g=tuple(cg[i]), kv_g=tuple(kv[i]))
+        )
+        got = (2 * np.pi * f[i]) ** 2
+        assert np.all(np.min(np.abs(lam[None, :] - got[:, None]), axis=1) <= 1e-11 * got)
+
+
+def test_shared_feet_near_the_degenerate_gap_are_certified(fig13):
+    """1e5 shared-foot draws on the symmetric tripod: the pair is split by as little as 1e-10
+    (relative, in omega^2); hardly any draw falls back (none per 1e6 on this seed's
+    benchmark), and the most nearly degenerate pairs are the exact eigenvalues and the 21-DOF
+    solver's pair."""
+    rng = np.random.default_rng(0)
+    n = 100_000
+    kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv)
+    assert res.n_fallback <= 1
+    f = horizontal_frequencies(fig13, kh_g=kh, c_g=cg, kv_g=kv)
+    np.testing.assert_allclose(f, res.horizontal_frequencies_hz, rtol=1e-12)
+    split = 1 - (f[:, 0] / f[:, 1]) ** 2
+    closest = np.argsort(split)[:12]
+    assert split[closest[0]] < 1e-9
+    for i in closest:
+        _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [kv[i]] * 3, res, i, svd=True)

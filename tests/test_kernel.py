@@ -64,3 +64,25 @@ def test_projectors_split_each_attachment(fig13):
     rows = geo.u.reshape(3, 3, 6)
     for i in range(3):
         assert np.allclose(ph[i] + pv[i], rows[i].T @ rows[i])
+
+
+def test_pair_without_margins(fig13):
+    """margins=False: the same pair where both certify it, the margins NaN, no draw failed on
+    a margin (code 10), and no more uncertified draws than with the margins."""
+    rng = np.random.default_rng(8)
+    n = 4 * LANES
+    kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
+    geo = forward_geometry(fig13)
+    args = (geo.u, geo.legs, kh, cg, kv)
+    full, code = kernel.certified_pairs(*args, platform_mass_kg=geo.platform_mass_kg)
+    bare, code_bare = kernel.certified_pairs(
+        *args, platform_mass_kg=geo.platform_mass_kg, margins=False
+    )
+    assert not np.any(code_bare == 10)
+    assert np.count_nonzero(code_bare) <= np.count_nonzero(code)
+    both = (code == 0) & (code_bare == 0)
+    np.testing.assert_allclose(bare[both, :2], full[both, :2], rtol=1e-12)
+    d = np.abs(bare[both, 2:4] - full[both, 2:4])
+    assert np.all(np.isnan(d) == np.isnan(full[both, 2:4]))
+    assert np.all(np.nan_to_num(np.minimum(d, 180 - d)) < 1e-9)
+    assert np.all(np.isnan(bare[code_bare == 0, 4:8]))

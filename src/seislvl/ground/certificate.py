@@ -50,23 +50,31 @@ _FUZZ = 8.0
 
 
 @numba.njit(**JIT_OPTIONS)
-def _leg_gap(legs, khg, kvg, cg, lam, nref, ln):
-    """Smallest distance of the refined eigenvalues to the legs' own modes with their top
-    held (the poles of the condensed stiffnesses, near which the 21-DOF problem's leg modes
-    lie)."""
-    gap = np.inf
+def _leg_poles(legs, khg, kvg, cg, poles):
+    """The legs' own modes with their top held (the poles of the condensed stiffnesses, near
+    which the 21-DOF problem's leg modes lie), by lanes: ``poles`` (6, LANES), per leg the
+    lower horizontal (translation and tilt) and the vertical eigenvalue."""
     for i in range(3):
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-        g = khg[i, ln]
-        a11 = (khp + g) / m
-        a22 = ((khp + g) * h * h + cg[i, ln]) / jt
-        a12 = (khp - g) * h
-        det = a11 * a22 - a12 * a12 / (m * jt)
-        half = 0.5 * (a11 + a22)
-        low = det / (half + math.sqrt(max(half * half - det, 0.0)))
-        vert = (kvp + kvg[i, ln]) / m
+        for ln in range(LANES):
+            g = khg[i, ln]
+            a11 = (khp + g) / m
+            a22 = ((khp + g) * h * h + cg[i, ln]) / jt
+            a12 = (khp - g) * h
+            det = a11 * a22 - a12 * a12 / (m * jt)
+            half = 0.5 * (a11 + a22)
+            poles[2 * i, ln] = det / (half + math.sqrt(max(half * half - det, 0.0)))
+            poles[2 * i + 1, ln] = (kvp + kvg[i, ln]) / m
+
+
+@numba.njit(**JIT_OPTIONS)
+def _leg_gap(poles, lam, nref, ln):
+    """Smallest distance of the refined eigenvalues of lane ``ln`` to the legs' own modes
+    (:func:`_leg_poles`)."""
+    gap = np.inf
+    for i in range(6):
         for j in range(nref):
-            gap = min(gap, abs(lam[j, ln] - low), abs(lam[j, ln] - vert))
+            gap = min(gap, abs(lam[j, ln] - poles[i, ln]))
     return gap
 
 
@@ -77,16 +85,16 @@ def _rel(share, delta):
 
 
 @numba.njit(**JIT_OPTIONS)
-def _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln):
+def _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln):
     """Share of mode ``j`` along the unit vector (nx, ny) and its peak per unit Q there (up to
     the common factor ``1 / sqrt(M_p)``)."""
     ph = nx * hx[j, ln] + ny * hy[j, ln]
     pg = nx * gx[j, ln] + ny * gy[j, ln]
-    return ph * ph / ke[j, ln], lam[j, ln] * abs(ph) * abs(pg) / gnd[j, ln]
+    return ph * ph * ike[j, ln], pw[j, ln] * abs(ph) * abs(pg)
 
 
 @numba.njit(**JIT_OPTIONS)
-def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
+def _across(p, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln):
     """Step 2 of the rule across ``p``'s azimuth: the mode with the highest peak among those
     whose share is at least VISIBILITY_RATIO of the largest; the modes ``s1``, ``s2`` (a
     degenerate pair in the solver's basis, -1 if none) are left out if their largest share
@@ -98,7 +106,7 @@ def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
     top = 0.0
     total = 0.0
     for j in range(nref):
-        a, _ = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        a, _ = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
         total += a
         if j != p:
             top = max(top, a)
@@ -115,7 +123,7 @@ def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
     for j in range(nref):
         if j == p or j == s1 or j == s2:
             continue
-        a, pk = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        a, pk = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
         if not abs(a - thr) > 2.0 * delta:
             return -1, 4
         if a >= thr:
@@ -131,7 +139,7 @@ def _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln):
 
 
 @numba.njit(**JIT_OPTIONS)
-def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, out, ln):
+def _margin(k, p, q, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, out, ln):
     """The margin of resonance ``k`` of the pair (p, q) along its own azimuth: the runner-up's
     share and peak fractions into ``out`` (NaN without a contender) and its index (-1); code
     0, or 10 where an unrefined mode, the degenerate pair ``s1``, ``s2``, a contender limit,
@@ -139,14 +147,14 @@ def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ou
     nrm = math.sqrt(hx[k, ln] ** 2 + hy[k, ln] ** 2)
     nx = hx[k, ln] / nrm
     ny = hy[k, ln] / nrm
-    ak, pk = _along(k, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+    ak, pk = _along(k, nx, ny, pw, hx, hy, ike, gx, gy, ln)
     if not pk > 0.0:
         return -1, 10
     rk = _rel(ak, delta)
     floor = _CONTENDER * ak
     total = 0.0
     for j in range(nref):
-        a, _ = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        a, _ = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
         total += a
     if not (1.0 - total < floor - 2.0 * delta and h_hi < floor - 2.0 * delta):
         return -1, 10  # an unrefined mode (or the degenerate pair) could be a contender
@@ -160,7 +168,7 @@ def _margin(k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ou
     for j in range(nref):
         if j == p or j == q or j == s1 or j == s2:
             continue
-        a, pj = _along(j, nx, ny, lam, hx, hy, ke, gx, gy, gnd, ln)
+        a, pj = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
         if not abs(a - floor) > 2.0 * delta:
             return -1, 10
         if a < floor:
@@ -227,7 +235,7 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 @numba.njit(**JIT_OPTIONS)
 def identify_pair(
     lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg, cg,
-    pq, code, margin, flags,
+    margins, pq, code, margin, flags,
 ):  # fmt: skip
     """The rule of seislvl.model.horizontal.horizontal_pair_indices on the refined modes of each
     lane, and its certificate: ``pq`` (2, LANES) the pair (mode indices, lower first), ``code``
@@ -235,8 +243,20 @@ def identify_pair(
     resonance, 4 the gate across it, 5 a tie of peaks across it, 6 nothing across it, 8 a
     pair at the degeneracy limit, 9 a degenerate pair whose basis matters, 10 a margin),
     ``margin`` (4, LANES) the share and peak fractions of the lower and the upper
-    resonance's runner-up (NaN without one), ``flags`` bit 1 ambiguous, bit 2 degenerate."""
+    resonance's runner-up (NaN without one), ``flags`` bit 1 ambiguous, bit 2 degenerate.
+    With ``margins`` False the margins are neither computed nor certified (they do not
+    change the pair, only what is said of it): ``margin`` stays NaN and bit 1 of ``flags``
+    says only that a pair member is degenerate with another mode."""
     out = np.empty(2)
+    # per mode, 1 / E and lam / G (a share is h^2 / E, a peak lam |h| |Gamma| / G), by lanes
+    ike = np.empty((6, LANES))
+    pw = np.empty((6, LANES))
+    for j in range(nref):
+        for ln in range(LANES):
+            ike[j, ln] = 1.0 / ke[j, ln]
+            pw[j, ln] = lam[j, ln] / gnd[j, ln]
+    poles = np.empty((6, LANES))
+    _leg_poles(legs, khg, kvg, cg, poles)
     for ln in range(LANES):
         pq[0, ln] = 0
         pq[1, ln] = 1
@@ -276,7 +296,7 @@ def identify_pair(
         for i in range(nref):
             for j in range(nref, 6):
                 gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
-        gap = min(gap, 0.5 * _leg_gap(legs, khg, kvg, cg, lam, nref, ln))
+        gap = min(gap, 0.5 * _leg_gap(poles, lam, nref, ln))
         # this solver's error: the last Newton step and the round-off of T(lambda), of the
         # size of the largest refined eigenvalue, but within the closest pair's plane (in
         # the start basis, where T is nearly diagonal) of the size of the pair's own
@@ -298,6 +318,8 @@ def identify_pair(
         h_hi = 0.0
         if degenerate:
             h_lo, h_hi = _align(di, dj, s, hx, hy, ke, z, dd, dks, ln)
+            ike[di, ln] = 1.0 / ke[di, ln]
+            ike[dj, ln] = 1.0 / ke[dj, ln]
             # seislvl.model.modes turns the pair onto +X if both shares exceed _HORIZONTAL in
             # its basis (any basis' shares lie in [h_lo, h_hi])
             aligned = h_lo > _HORIZONTAL + 0.01
@@ -332,7 +354,7 @@ def identify_pair(
                 code[ln] = 3
                 break
             if s[j, ln] >= thr:
-                pk = lam[j, ln] * abs(hx[j, ln] * gx[j, ln] + hy[j, ln] * gy[j, ln]) / gnd[j, ln]
+                pk = pw[j, ln] * abs(hx[j, ln] * gx[j, ln] + hy[j, ln] * gy[j, ln])
                 r = _rel(s[j, ln], delta)
                 if pk > pk1:
                     p2, pk2, r2 = p, pk1, r1
@@ -341,10 +363,10 @@ def identify_pair(
                     p2, pk2, r2 = j, pk, r
         if code[ln] != 0:
             continue
-        q, c = _across(p, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln)
+        q, c = _across(p, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln)
         if p2 >= 0 and not pk1 * (1.0 - r1) > pk2 * (1.0 + r2):
             # p and the next are too close to rank, but each names the other
-            q2, c2 = _across(p2, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, ln)
+            q2, c2 = _across(p2, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln)
             if c != 0 or c2 != 0 or q != p2 or q2 != p:
                 code[ln] = 3
                 continue
@@ -356,11 +378,9 @@ def identify_pair(
         pq[1, ln] = hi
         # 3. the margins along each resonance's own azimuth
         ambiguous = False
-        for slot in range(2):
+        for slot in range(2 if margins else 0):
             k = lo if slot == 0 else hi
-            r, c = _margin(
-                k, p, q, nref, s1, s2, h_hi, lam, hx, hy, ke, gx, gy, gnd, delta, out, ln
-            )
+            r, c = _margin(k, p, q, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, out, ln)
             if c != 0:
                 code[ln] = c
                 break

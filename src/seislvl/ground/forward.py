@@ -55,10 +55,11 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    up to ``1 / sqrt(M_p)``); the first resonance gated by ``s``, chosen by its peak along
    its azimuth; the second gated by the share across it, chosen by its peak across it; then
    each one's runner-up along its azimuth, the margin and the flags.
-4. The draws whose certificate (below) fails, ~0.3 % over the prior ranges, are solved again
-   from a start with twice the Jacobi sweeps and three Newton steps, refining all six
-   platform modes; the few that still fail are solved with
-   :func:`seislvl.model.modes.eigenmodes`.
+4. The draws whose certificate (below) fails, ~4 % of per-foot draws over the prior ranges
+   (most on a margin; 0.4 % for :func:`horizontal_frequencies`, which certifies the pair
+   without the margins: they do not change it), are solved again from a start with twice
+   the Jacobi sweeps and three Newton steps, refining all six platform modes; the few that
+   still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
 
 Certificate
 -----------
@@ -231,13 +232,15 @@ def horizontal_frequencies(
     ndarray, shape (N, 2)
         Lower and upper horizontal frequency [Hz], as
         ``eigenmodes(config).horizontal_frequencies_hz`` (see :func:`horizontal_modes`).
+        The same as ``horizontal_modes(...).horizontal_frequencies_hz``, sooner: the margins,
+        which do not change the pair, are neither computed nor certified.
 
     Raises
     ------
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
-    return horizontal_modes(geometry, kh_g=kh_g, c_g=c_g, kv_g=kv_g).horizontal_frequencies_hz
+    return _solve(geometry, kh_g, c_g, kv_g, margins=False).horizontal_frequencies_hz
 
 
 @dataclass(frozen=True)
@@ -390,6 +393,20 @@ def horizontal_modes(
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
+    return _solve(geometry, kh_g, c_g, kv_g, margins=True)
+
+
+def _solve(
+    geometry: ForwardGeometry | LVLConfig,
+    kh_g: ArrayLike,
+    c_g: ArrayLike,
+    kv_g: ArrayLike,
+    *,
+    margins: bool,
+) -> HorizontalModes:
+    """:func:`horizontal_modes`, its margins certified where ``margins`` (else NaN, and
+    ``ambiguous`` only where a pair member is degenerate with another mode, but on the draws
+    the 21-DOF solver answers)."""
     geo = forward_geometry(geometry) if isinstance(geometry, LVLConfig) else geometry
     kh = _per_foot("kh_g", kh_g, None)
     n = kh.shape[0]
@@ -399,7 +416,9 @@ def horizontal_modes(
     # command that needs only the ground's description does not load it
     from seislvl.ground.kernel import certified_pairs
 
-    out, code = certified_pairs(geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg)
+    out, code = certified_pairs(
+        geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg, margins=margins
+    )
     failed = np.flatnonzero(code != 0)
     for j in failed:
         m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))

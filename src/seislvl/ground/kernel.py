@@ -32,7 +32,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
 #: file of the cached function itself, so a change to either must change this line too
 #: (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "6ae3da84d885f41027e68cdd807bd055ec43e22c28eb40d8727ac6ddc1b6bb74"
+KERNEL_SOURCES_SHA256 = "6812b47a583cf6d18ffceb8eb05d3b891e6d8e30414adcc6a80398b0d5d5ff17"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -41,13 +41,14 @@ _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-of
 
 @numba.njit(nogil=True, **JIT_OPTIONS)
 def _chunk(
-    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps, out,
-    code_out,
+    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps,
+    margins, out, code_out,
 ):  # fmt: skip
     """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start
     (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps or
-    more), what a horizontal sensor sees of them, the rule, its certificate and the returned
-    modes' eigen-residuals.  Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths
+    more), what a horizontal sensor sees of them, the rule, its certificate (with the
+    margins where ``margins``, :func:`identify_pair`) and the returned modes'
+    eigen-residuals.  Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths
     [deg] (NaN for a degenerate pair), the share and peak fractions of the lower and of the
     upper resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate); all
     NaN where not certified) and ``code_out[j]`` (0: certified, 7: eigen-residual, else as
@@ -154,7 +155,7 @@ def _chunk(
         participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
         identify_pair(
             lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
-            cg, pq, code, margin, flags,
+            cg, margins, pq, code, margin, flags,
         )  # fmt: skip
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
@@ -208,6 +209,7 @@ def certified_pairs(
     kv: NDArray[np.float64],
     *,
     platform_mass_kg: float,
+    margins: bool = True,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
@@ -220,6 +222,11 @@ def certified_pairs(
     platform_mass_kg
         :attr:`seislvl.ground.forward.ForwardGeometry.platform_mass_kg` (the platform's
         weight against the legs' in the participation).
+    margins
+        Whether to compute and certify the margins (and the ambiguity they give).  False
+        where only the pair is wanted (:func:`seislvl.ground.forward.horizontal_frequencies`):
+        the pair is the same, and fewer draws need the second pass; the margins are then
+        NaN and flag 1 says only that a pair member is degenerate with another mode.
 
     Returns
     -------
@@ -240,7 +247,7 @@ def certified_pairs(
     for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
             args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref)
-            _run_chunks((*args, sweeps, steps, out, code), todo.size)
+            _run_chunks((*args, sweeps, steps, margins, out, code), todo.size)
             todo = np.flatnonzero(code)
     return out, code
 
