@@ -9,24 +9,31 @@ kv_g 1e5-1e8 N/m):
 * ``numpy.linalg.eigh`` batched over stacked 21 x 21 mass-normalised matrices (a subsample,
   extrapolated);
 * :func:`seislvl.ground.forward.horizontal_modes` (compiled once and cached on disk; certified
-  answers, uncertified draws re-solved by the 21-DOF solver; best of ``--repeat`` runs);
+  answers with their margins, uncertified draws re-solved by the 21-DOF solver; best of
+  ``--repeat`` runs);
+* :func:`seislvl.ground.forward.horizontal_frequencies` (the certified pair without the
+  margins, which do not change it; best of ``--repeat`` runs);
 
-and prints the ratios.  Then, once per geometry (fig13, fig14) and kind of draw, what the
-batched model flagged over the 1e6 draws: the fallbacks to the 21-DOF solver, the ambiguous
-pairs (a third horizontal resonance within a factor of 2), the degenerate ones, and the
-smallest relative split of the pair (in omega^2).  Baselines and kernel use the same threads
-(``NUMBA_NUM_THREADS``, ``OMP_NUM_THREADS``).
+and prints the ratios, the batched ``numpy.linalg.eigh`` against the frequencies (targets:
+1e6 per-foot draws in 0.3 s, 150 times the batched eigh), and the load average before and
+after (the machine may be shared: a loaded machine slows the kernel more than the
+subsampled baselines, which run on fewer draws).  Then, once per geometry (fig13, fig14)
+and kind of draw, what the batched model flagged over the 1e6 draws: the fallbacks to the
+21-DOF solver, the ambiguous pairs (a third horizontal resonance within a factor of 2), the
+degenerate ones, and the smallest relative split of the pair (in omega^2).  Baselines and
+kernel use the same threads (``NUMBA_NUM_THREADS``, ``OMP_NUM_THREADS``).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
 import scipy.linalg
 
-from seislvl.ground import forward_geometry, horizontal_modes
+from seislvl.ground import forward_geometry, horizontal_frequencies, horizontal_modes
 from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix
 from seislvl.model.matrices import structural_stiffness
 
@@ -63,9 +70,10 @@ def main() -> None:
     t_first = time.perf_counter() - t0
 
     print(f"first call (compile or cache load): {t_first:.2f} s")
+    print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)")
     print(
-        f"{'draws':10s} {'naive eigh':>12s} {'stacked eigh':>13s} {'kernel':>9s}"
-        f" {'naive/kernel':>13s} {'stacked/kernel':>15s} {'fallbacks':>10s}"
+        f"{'draws':10s} {'naive eigh':>12s} {'stacked eigh':>13s} {'modes':>9s} {'freqs':>9s}"
+        f" {'naive/freqs':>12s} {'stacked/freqs':>14s} {'fallbacks':>10s}"
     )
     results = {}
     for label, per_foot in (("shared", False), ("per-foot", True)):
@@ -75,11 +83,15 @@ def main() -> None:
 
         # the kernel first: BLAS threads left spinning by the baselines would slow it
         time.sleep(0.5)
-        t_kernel = np.inf
+        t_modes = t_kernel = np.inf
         for _ in range(args.repeat):  # best of: the machine may be shared
             t0 = time.perf_counter()
             res = horizontal_modes(geo, kh_g=kh, c_g=cg, kv_g=kv)
+            t_modes = min(t_modes, (time.perf_counter() - t0) / args.draws * 1e6)
+            t0 = time.perf_counter()
+            freqs = horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=kv)
             t_kernel = min(t_kernel, (time.perf_counter() - t0) / args.draws * 1e6)
+        assert np.allclose(freqs, res.horizontal_frequencies_hz, rtol=1e-12, atol=0)
         t0 = time.perf_counter()
         for i in range(args.naive):
             k = ks + np.einsum("f,fab->ab", kv3[i], g[:, 0])
@@ -95,14 +107,17 @@ def main() -> None:
         np.linalg.eigh(l_inv @ k @ l_inv.T)
         t_stacked = (time.perf_counter() - t0) / ns * 1e6
 
-        results[label] = t_kernel
+        results[label] = (t_kernel, t_stacked / t_kernel)
         print(
-            f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_kernel:7.2f} s"
-            f" {t_naive / t_kernel:13.0f} {t_stacked / t_kernel:15.1f} {res.n_fallback:10d}"
+            f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_modes:7.2f} s {t_kernel:7.2f} s"
+            f" {t_naive / t_kernel:12.0f} {t_stacked / t_kernel:14.1f} {res.n_fallback:10d}"
         )
-    print("(seconds per 1e6 draws)")
-    target = results["per-foot"] <= 1.0
-    print(f"target 1e6 per-foot draws <= 1 s: {'met' if target else 'NOT met'}")
+    print("(seconds per 1e6 draws; fallbacks of horizontal_modes)")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+    t_pf, ratio = results["per-foot"]
+    met = {True: "met", False: "NOT met"}
+    print(f"target 1e6 per-foot draws <= 0.3 s: {met[t_pf <= 0.3]} ({t_pf:.2f} s)")
+    print(f"target stacked eigh / frequencies >= 150: {met[ratio >= 150]} ({ratio:.0f})")
     print(
         f"\n{'geometry':10s} {'draws':10s} {'fallbacks':>10s} {'ambiguous':>10s} "
         f"{'degenerate':>10s} {'smallest split':>15s}   (per {args.draws:.0e} draws)"
