@@ -253,18 +253,22 @@ def certified_pairs(
 
 
 def _run_chunks(args: tuple, n_draws: int) -> None:
-    """:func:`_chunk` over all blocks of the ``n_draws`` draws of ``args``: the first chunk
+    """:func:`_chunk` over all blocks of the ``n_draws`` draws of ``args``: the first block
     in this thread (where the one-off compilation is said,
-    :func:`seislvl.ground.compile.compiling`), the others in ``numba.get_num_threads()``
-    threads as they free up.  Each draw's result depends on its own parameters only, so it
-    does not depend on the chunks or threads."""
+    :func:`seislvl.ground.compile.compiling`; one block, so that little runs on one thread
+    alone), the others in chunks in ``numba.get_num_threads()`` threads as they free up.
+    Each draw's result depends on its own parameters only, so it does not depend on the
+    chunks or threads."""
     threads = numba.get_num_threads()
     nblocks = -(-n_draws // LANES)
-    nchunks = max(1, min(nblocks, 32 * threads))
-    bounds = [(c * nblocks // nchunks, (c + 1) * nblocks // nchunks) for c in range(nchunks)]
+    rest = nblocks - 1
+    nchunks = min(rest, 32 * threads)
+    bounds = [(0, 1)] + [
+        (1 + c * rest // nchunks, 1 + (c + 1) * rest // nchunks) for c in range(nchunks)
+    ]
     with compiling(_chunk):
         _chunk(*bounds[0], *args)
-    if nchunks == 1:
+    if nchunks == 0:
         return
     if threads == 1:
         for first, last in bounds[1:]:
