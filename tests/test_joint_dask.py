@@ -13,8 +13,10 @@ DATA = JointData((31.6, 31.7), (0.2, 0.2), (20.0, 20.0), (4.0, 4.0))
 
 
 def test_dask_gives_the_local_result():
-    """Three chunks (2.5 chunk lengths of draws) on two local Dask workers: every solved
-    draw, its chi2 and weight, and the summaries, identical to the run in this process."""
+    """Three chunks (2.5 chunk lengths of draws) on two local Dask workers: the same draws
+    solved, bit for bit, and the same candidates; their chi2, weights and summaries within
+    1e-10 (the damped pair's linear algebra may sum in another order in a worker process
+    with one thread: 2e-13 of the chi2 was measured)."""
     draws = int(2.5 * CHUNK_DRAWS)
     here = joint_inversion(LVL, DATA, PRIOR_PRESETS["insight"], draws=draws, seed=5,
                            max_exact=3000)  # fmt: skip
@@ -22,9 +24,11 @@ def test_dask_gives_the_local_result():
                             max_exact=3000, dask="local:2")  # fmt: skip
     for name in here.samples:
         np.testing.assert_array_equal(here.samples[name], there.samples[name])
-    np.testing.assert_array_equal(here.chi2, there.chi2)
-    np.testing.assert_array_equal(here.weights, there.weights)
-    assert here.summary == there.summary and here.n_candidates == there.n_candidates
+    np.testing.assert_allclose(here.chi2, there.chi2, rtol=1e-10)
+    np.testing.assert_allclose(here.weights, there.weights, rtol=1e-10)
+    assert here.n_candidates == there.n_candidates and here.summary.keys() == there.summary.keys()
+    for name, q in here.summary.items():
+        np.testing.assert_allclose(q, there.summary[name], rtol=1e-10)
 
 
 def test_a_capped_stage_weighs_each_solved_draw_for_its_share():

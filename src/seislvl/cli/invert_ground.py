@@ -133,7 +133,7 @@ def register(methods: Any) -> None:
         const="local",
         metavar="local|ADDRESS",
         help="with --sampler mc: run the chunks of draws on Dask workers, local ones when "
-        "given bare or a scheduler ADDRESS; the same result as in-process (default: no Dask)",
+        "given bare or a scheduler ADDRESS; the same draws as in-process (default: no Dask)",
     )
     add_seed_arg(p)
     add_json_arg(p, "the summary")

@@ -281,7 +281,8 @@ def joint_inversion(
         the result says it was not checked.
     dask : str or distributed.Client or None, keyword-only
         Run the chunks on Dask: ``"local"``, ``"local:N"`` or a scheduler's address
-        (:func:`seislvl.scale.dask_client`); the result is the same as in this process.
+        (:func:`seislvl.scale.dask_client`); the same draws as in this process, their chi2
+        within 1e-10 (a worker's linear algebra may sum in another order).
     progress : bool or None, keyword-only
         Progress bar over the draws; default: on when standard error is a terminal.
 
