@@ -25,7 +25,8 @@ def test_dask_gives_the_local_result():
     for name in here.samples:
         np.testing.assert_array_equal(here.samples[name], there.samples[name])
     np.testing.assert_allclose(here.chi2, there.chi2, rtol=1e-10)
-    np.testing.assert_allclose(here.weights, there.weights, rtol=1e-10)
+    # a weight exp(-chi2 / 2) far down the tail moves by chi2 / 2 times the chi2's rounding
+    np.testing.assert_allclose(here.weights, there.weights, rtol=1e-10, atol=1e-15)
     assert here.n_candidates == there.n_candidates and here.summary.keys() == there.summary.keys()
     for name, q in here.summary.items():
         np.testing.assert_allclose(q, there.summary[name], rtol=1e-10)
