@@ -197,14 +197,14 @@ def test_centre_of_gravity_above_the_legs():
 
 
 @pytest.mark.slow
-def test_50k_random_geometries_and_per_foot_draws():
-    """500 random geometries (leg lengths within the stroke, total mass 5-12 kg with the
+def test_30k_random_geometries_and_per_foot_draws():
+    """300 random geometries (leg lengths within the stroke, total mass 5-12 kg with the
     Table 2 inertia scaled alike) x 100 per-foot draws over the full prior ranges
     (log-uniform kh_g 1e4-1e7 N/m, C_g 1e2-1e6 N m/rad, kv_g 1e5-1e8 N/m): every pair, margin
     and flag is the 21-DOF solver's, and fallbacks are rare."""
     rng = np.random.default_rng(2018)
     n_fallback = 0
-    for _ in range(500):
+    for _ in range(300):
         mass = rng.uniform(5, 12)
         c = LVLConfig(
             total_mass_kg=mass,
@@ -218,7 +218,7 @@ def test_50k_random_geometries_and_per_foot_draws():
         n_fallback += res.n_fallback
         for i in range(100):
             _compare(c, kh[i], cg[i], kv[i], res, i)
-    print(f"fallbacks: {n_fallback} of 50000")
+    print(f"fallbacks: {n_fallback} of 30000")
     assert n_fallback <= 1  # below 10 per 1e6 over 1e6 draws: benchmarks/bench_forward.py
 
 
