@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.stats import chi2 as chi2_dist
 
-from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.joint_chunks import CANDIDATE_CHI2, chunk_setup, joint_chunk
 from seislvl.frequency.joint_data import JointData
@@ -55,6 +55,7 @@ from seislvl.frequency.joint_summary import (
     predictive_lines,
     predictive_quantiles,
     summarize,
+    vs_posterior_plot,
 )
 from seislvl.ground.forward import forward_geometry
 from seislvl.ground.ground_priors import GroundPriors, feet_can_differ, shear_modulus
@@ -201,19 +202,9 @@ class JointResult:
 
     @returns_plot
     def plot(self, ax: Axes | None = None) -> Plot:
-        """The weighted posterior of Vs (histogram), its 68 % interval shaded; returns the
-        Plot."""
-        ax = new_figure((5.0, 3.4)).subplots() if ax is None else ax
-        vs = self.samples["vs_m_s"]
-        ax.hist(vs, bins=40, weights=self.weights, color="C0", alpha=0.7, label="posterior")
-        q = self.summary.get("vs_m_s")
-        if q is not None:
-            ax.axvspan(q[1], q[3], color="C1", alpha=0.2, label="68 %")
-            ax.axvline(q[2], color="C1", label="median")
-        ax.set_xlabel("Vs [m/s]")
-        ax.set_ylabel("weight")
-        ax.legend(fontsize="small")
-        return ax
+        """The posterior of Vs (histogram; per foot where Vs was drawn per foot), its 68 %
+        interval shaded; returns the Plot."""
+        return vs_posterior_plot(ax, self.samples, self.weights, self.summary)
 
 
 def _run_chunks(setup: Any, seeds: list, sizes: list[int], caps: list[int], dask: Any,

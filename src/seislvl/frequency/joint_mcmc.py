@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import Plot, new_figure, returns_plot
+from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError
 from seislvl.frequency.joint_data import JointData, joint_chi2
 from seislvl.frequency.joint_forward import (
@@ -49,6 +49,7 @@ from seislvl.frequency.joint_summary import (
     predictive_lines,
     predictive_quantiles,
     summarize,
+    vs_posterior_plot,
 )
 from seislvl.ground.ground_priors import (
     GroundPriors,
@@ -180,17 +181,9 @@ class JointMCMCResult:
 
     @returns_plot
     def plot(self, ax: Axes | None = None) -> Plot:
-        """The posterior of Vs (histogram), its 68 % interval shaded; returns the Plot."""
-        ax = new_figure((5.0, 3.4)).subplots() if ax is None else ax
-        ax.hist(self.samples["vs_m_s"], bins=40, color="C0", alpha=0.7, label="posterior")
-        q = self.summary.get("vs_m_s")
-        if q is not None:
-            ax.axvspan(q[1], q[3], color="C1", alpha=0.2, label="68 %")
-            ax.axvline(q[2], color="C1", label="median")
-        ax.set_xlabel("Vs [m/s]")
-        ax.set_ylabel("samples")
-        ax.legend(fontsize="small")
-        return ax
+        """The posterior of Vs (histogram; per foot where Vs was drawn per foot), its 68 %
+        interval shaded; returns the Plot."""
+        return vs_posterior_plot(ax, self.samples, None, self.summary)
 
     def corner(self, *, truth: dict[str, float] | None = None, fig: Any = None) -> Plot:
         """The corner plot of the sampled parameters."""

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from seislvl.canvas import Plot, new_figure
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 __all__ = [
@@ -26,6 +27,7 @@ __all__ = [
     "predictive_lines",
     "predictive_quantiles",
     "summarize",
+    "vs_posterior_plot",
     "weighted_quantiles",
 ]
 
@@ -240,3 +242,28 @@ def predictive_lines(pred: dict[str, list[tuple[float, ...]]], data: object) -> 
             text += f" against {q_data[k]:.3g}"
         lines.append(text)
     return lines
+
+
+def vs_posterior_plot(
+    ax: Axes | None,
+    samples: Mapping[str, NDArray],
+    weights: NDArray | None,
+    summary: Mapping[str, tuple[float, ...] | None],
+) -> Axes:
+    """The posterior of Vs as a histogram (weighted), its 68 % interval shaded and its
+    median marked; one histogram per foot where Vs was drawn per foot."""
+    ax = new_figure((5.0, 3.4)).subplots() if ax is None else ax
+    names = ["vs_m_s"] if "vs_m_s" in samples else [f"vs_m_s.{i}" for i in (1, 2, 3)]
+    for k, name in enumerate(names):
+        label = "posterior" if len(names) == 1 else f"foot {name[-1]}"
+        ax.hist(samples[name], bins=40, weights=weights, color=f"C{2 * k}", alpha=0.6,
+                label=label)  # fmt: skip
+        q = summary.get(name)
+        if q is not None:
+            ax.axvspan(q[1], q[3], color=f"C{2 * k + 1}", alpha=0.15,
+                       label="68 %" if len(names) == 1 else None)  # fmt: skip
+            ax.axvline(q[2], color=f"C{2 * k + 1}", label="median" if len(names) == 1 else None)
+    ax.set_xlabel("Vs [m/s]")
+    ax.set_ylabel("weight" if weights is not None else "samples")
+    ax.legend(fontsize="small")
+    return ax
