@@ -60,3 +60,11 @@ def test_the_nyquist_share_and_the_degenerate_pair(section):
     assert (top < SAMPLING_HZ / 2) == (r["share_below_nyquist"] > 0.975)
     assert r["largest_split"] < 1e-5
     assert section.figures and section.figures[0].name == "insight_forecast"
+
+
+def test_the_q_spread_is_the_ground_damping_s(section):
+    """The rank correlations the text states: log Q falls with the ground's material damping
+    xi (more loss, lower Q), the strongest of the drawn parameters over the InSight priors."""
+    rho = section.results["forecast"]["q_rank_correlation"]
+    assert set(rho) == set(PRIOR_PRESETS["insight"].free)
+    assert rho["xi"] < -0.5 and all(abs(v) < abs(rho["xi"]) for k, v in rho.items() if k != "xi")

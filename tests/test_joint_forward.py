@@ -83,3 +83,13 @@ def test_a_layer_is_refused_by_name():
     """Cut-offs that move with nu cannot be tabulated: refused naming layer_depth_m."""
     with pytest.raises(ConfigError, match="layer_depth_m"):
         jf.pair_forward(LVL, with_ground_fields(PhysicalGround(), layer_depth_m=1.0))
+
+
+def test_a_poisson_ratio_outside_the_tables_is_refused_by_name():
+    """nu below 0 or above 0.49 (a ground the half-space allows but the tables do not hold):
+    refused naming poisson, not read at the table's edge."""
+    forward = jf.pair_forward(LVL, PhysicalGround())
+    for nu in (-0.1, 0.495):
+        with pytest.raises(ConfigError, match="poisson"):
+            jf.predict_pair(forward, vs_m_s=[63.0], poisson=[nu], density_kg_m3=[1400.0],
+                            xi=[0.0], structure_q=[math.inf])  # fmt: skip

@@ -133,3 +133,29 @@ def test_the_command_line_runs_the_chain_and_draws_the_corner(tmp_path, capsys):
                  "--draws", "1000"])  # fmt: skip
     err = capsys.readouterr().err
     assert code == 2 and "--draws" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_sampler_options_of_the_other_sampler_are_refused(capsys):
+    """--walkers or --steps with the Monte Carlo, --draws with the chain: refused by name
+    (exit 2, one line), never silently ignored."""
+    base = ["invert", "ground", "--fx", "31.6", "--fy", "31.7"]
+    for extra, name in ((["--walkers", "16"], "--walkers"), (["--steps", "600"], "--steps"),
+                        (["--sampler", "mcmc", "--max-exact", "100"], "--max-exact")):  # fmt: skip
+        code = main([*base, *extra])
+        err = capsys.readouterr().err
+        assert code == 2 and name in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_chain_on_an_uncertified_forward_model_says_so(monkeypatch):
+    """Where the batched pair differs from damped_modes on the chain's check beyond
+    CHECK_TOL, the chain's flags say it is not certified."""
+    import seislvl.frequency.joint_mcmc as jm
+
+    monkeypatch.setattr(
+        jm,
+        "check_against_damped_modes",
+        lambda *a, **k: {"n": 4, "max_rel_freq": 1e-3, "max_rel_q": 1e-2},
+    )
+    data = JointData((31.6, 31.7), (0.2, 0.2))
+    r = joint_mcmc(LVL, data, PRIOR_PRESETS["insight"], walkers=12, steps=500, progress=False)
+    assert any("not certified" in f for f in r.flags)

@@ -104,13 +104,13 @@ def register(methods: Any) -> None:
     p.add_argument(
         "--walkers",
         type=number(4, 1024, integer=True),
-        default=32,
+        default=None,
         help="with --sampler mcmc: walkers, at least twice the free parameters (default 32)",
     )
     p.add_argument(
         "--steps",
         type=number(500, 1_000_000, integer=True),
-        default=20_000,
+        default=None,
         help="with --sampler mcmc: most steps; the chain stops once converged (default 20000)",
     )
     p.add_argument(
@@ -166,6 +166,9 @@ def run(args: argparse.Namespace) -> CommandOutput:
     for option, value in mc_only.items():
         if value is not None and args.sampler != "mc":
             raise refuse(option, value, "only with --sampler mc")
+    for option, value in (("--walkers", args.walkers), ("--steps", args.steps)):
+        if value is not None and args.sampler != "mcmc":
+            raise refuse(option, value, "only with --sampler mcmc")
     sigma = tuple(args.sigma) * (2 // len(args.sigma))
     data = JointData(
         (args.fx, args.fy), sigma,
@@ -177,8 +180,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
     priors = priors_from_text(args.ground_prior)
     config = config_from_args(args)
     if args.sampler == "mcmc":
-        result: Any = joint_mcmc(config, data, priors, walkers=args.walkers, steps=args.steps,
-                                 seed=args.seed)  # fmt: skip
+        result: Any = joint_mcmc(config, data, priors, walkers=args.walkers or 32,
+                                 steps=args.steps or 20_000, seed=args.seed)  # fmt: skip
     else:
         result = joint_inversion(config, data, priors,
                                  draws=100_000 if args.draws is None else args.draws,

@@ -196,7 +196,15 @@ def run(args: argparse.Namespace) -> CommandOutput:
     if not args.invert:
         return CommandOutput(data=out, lines=lines, plots=plots)
     if args.ground_prior is not None:
-        return _invert_ground(args, config, analysis, out, lines, plots, progress)
+        from seislvl.ground.ground_priors import priors_from_text
+        from seislvl.records.ground_picks import invert_picks_for_ground
+
+        inversion: Any = invert_picks_for_ground(
+            config, analysis, priors_from_text(args.ground_prior),
+            draws=args.draws or 100_000, sigma_deg=args.sigma_deg, force=args.force,
+            progress=progress,
+        )  # fmt: skip
+        return _inverted(inversion, out, lines, plots)
     draws = PICK_INVERSION_DRAWS if args.draws is None else args.draws
     model = model_name(args)
     if args.preset is None and args.config is None:
@@ -204,38 +212,18 @@ def run(args: argparse.Namespace) -> CommandOutput:
     inversion = invert_picks(
         config, analysis, draws=draws, force=args.force, progress=progress, model=model
     )
+    return _inverted(inversion, out, lines, plots)
+
+
+def _inverted(inversion: Any, out: dict[str, Any], lines: list[str],
+              plots: list[Any]) -> CommandOutput:  # fmt: skip
+    """The output of an inversion of the picks, or of its refusal (exit code 2)."""
     out["inversion"] = inversion.to_dict()
     if inversion.refused:
         message = (
             f"seislvl: error: --invert: refused: {'; '.join(inversion.reasons)}; allowed: "
             "unflagged picks (or --force)"
         )
-        return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
-    lines += inversion.format_text().splitlines()
-    return CommandOutput(data=out, lines=lines, plots=plots)
-
-
-def _invert_ground(
-    args: argparse.Namespace,
-    config: Any,
-    analysis: Any,
-    out: dict[str, Any],
-    lines: list[str],
-    plots: list[Any],
-    progress: bool | None,
-) -> CommandOutput:
-    """``--invert --ground-prior``: the joint inversion of the picks for the ground."""
-    from seislvl.ground.ground_priors import priors_from_text
-    from seislvl.records.ground_picks import invert_picks_for_ground
-
-    inversion = invert_picks_for_ground(
-        config, analysis, priors_from_text(args.ground_prior), draws=args.draws or 100_000,
-        sigma_deg=args.sigma_deg, force=args.force, progress=progress,
-    )  # fmt: skip
-    out["inversion"] = inversion.to_dict()
-    if inversion.refused:
-        message = (f"seislvl: error: --invert: refused: {'; '.join(inversion.reasons)}; "
-                   "allowed: unflagged picks (or --force)")  # fmt: skip
         return CommandOutput(data=out, lines=lines, plots=plots, code=2, message=message)
     lines += inversion.format_text().splitlines()
     return CommandOutput(data=out, lines=lines, plots=plots)

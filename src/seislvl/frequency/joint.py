@@ -47,18 +47,23 @@ from scipy.stats import chi2 as chi2_dist
 from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.joint_chunks import CANDIDATE_CHI2, chunk_setup, joint_chunk
-from seislvl.frequency.joint_data import JointData
-from seislvl.frequency.joint_forward import check_against_damped_modes, pair_forward
+from seislvl.frequency.joint_data import JointData, directions_used
+from seislvl.frequency.joint_forward import (
+    check_against_damped_modes,
+    check_flag,
+    pair_forward,
+)
 from seislvl.frequency.joint_summary import (
     QUANTILES,
     corner_plot,
     predictive_lines,
     predictive_quantiles,
     summarize,
+    summary_lines,
     vs_posterior_plot,
 )
 from seislvl.ground.forward import forward_geometry
-from seislvl.ground.ground_priors import GroundPriors, feet_can_differ, shear_modulus
+from seislvl.ground.ground_priors import GroundPriors, shear_modulus
 from seislvl.progress import progress_bar
 
 if TYPE_CHECKING:
@@ -80,9 +85,6 @@ MIN_ESS = 50.0
 CHUNK_DRAWS = 100_000
 #: Draws of the priors for their widths.
 PRIOR_WIDTH_DRAWS = 20_000
-#: Relative frequency difference (and ten times it for Q) between the batched forward model
-#: and damped_modes, on the sample checked, above which the result is flagged.
-CHECK_TOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -181,13 +183,7 @@ class JointResult:
         lines.append(f"{self.n_draws} draws, {self.n_candidates} within chi2 "
                      f"{CANDIDATE_CHI2:g} of the best, {self.chi2.size} solved exactly; "
                      f"effective sample size {self.ess:.0f}")  # fmt: skip
-        for name, q in self.summary.items():
-            if q is None:
-                lines.append(f"{name:14s} not reported (effective sample size below "
-                             f"{MIN_ESS:g})")  # fmt: skip
-                continue
-            lines.append(f"{name:14s} median {q[2]:.4g}, 68 % {q[1]:.4g}-{q[3]:.4g}, "
-                         f"95 % {q[0]:.4g}-{q[4]:.4g}")  # fmt: skip
+        lines += summary_lines(self.summary, f"effective sample size below {MIN_ESS:g}")
         if self.predicted_hz is not None and self.ess >= MIN_ESS:
             lines += predictive_lines(self.predictive(), self.data)
         b = self.best
@@ -294,11 +290,7 @@ def joint_inversion(
         raise ConfigError("draws", draws, "an integer, 100 to 1e9")
     if max_exact is not None and not (isinstance(max_exact, int) and 10 <= max_exact <= 10**6):
         raise ConfigError("max_exact", max_exact, "an integer, 10 to 1e6, or None")
-    flags: list[str] = []
-    use_dir = data.azimuth_deg is not None and feet_can_differ(priors)
-    if data.azimuth_deg is not None and not use_dir:
-        flags.append("directions not used: with the feet alike the model's horizontal pair "
-                     "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
+    use_dir, flags = directions_used(data, priors)
     setup = chunk_setup(config, forward_geometry(config), data, priors, use_dir)
     cap = max_exact if max_exact is not None else (100_000 if setup.batched else 1500)
     sizes = [min(CHUNK_DRAWS, draws - k) for k in range(0, draws, CHUNK_DRAWS)]
@@ -323,7 +315,7 @@ def joint_inversion(
                      "batched pair (its modes mixing with a third one) and were solved by "
                      "damped_modes")  # fmt: skip
     if not setup.batched:
-        flags.append("a layered ground: each candidate solved with damped_modes (about 6 ms)")
+        flags.append("a layered ground: each candidate solved with damped_modes, one by one")
     elif check:
         rng = np.random.default_rng(children[-1])
         order = np.argsort(np.where(np.isfinite(chi2), chi2, np.inf))
@@ -332,12 +324,7 @@ def joint_inversion(
         if sample.size:
             checked = check_against_damped_modes(pair_forward(config, priors.base), params,
                                                  sample)  # fmt: skip
-        if checked is not None and (checked["max_rel_freq"] > CHECK_TOL
-                                    or checked["max_rel_q"] > 10 * CHECK_TOL):  # fmt: skip
-            flags.append(f"the batched forward model differs from damped_modes by "
-                         f"{checked['max_rel_freq']:.2g} (frequency) and "
-                         f"{checked['max_rel_q']:.2g} (Q) on {checked['n']} draws: not "
-                         "certified")  # fmt: skip
+        flags += check_flag(checked)
     else:
         flags.append("the batched pair was not compared with damped_modes (check=False)")
     failed = ~np.isfinite(chi2)

@@ -24,7 +24,12 @@ from numpy.typing import NDArray
 from seislvl.errors import SolverError
 from seislvl.frequency.damped_modes import damped_modes
 from seislvl.frequency.joint_data import JointData, joint_chi2
-from seislvl.frequency.joint_forward import ground_values, pair_forward, predict_pair
+from seislvl.frequency.joint_forward import (
+    GROUND_FIELDS,
+    ground_values,
+    pair_forward,
+    predict_pair,
+)
 from seislvl.ground.forward import ForwardGeometry, horizontal_frequencies
 from seislvl.ground.foundation import static_foot_stiffness
 from seislvl.ground.ground_priors import GroundPriors
@@ -36,7 +41,6 @@ __all__ = ["CANDIDATE_CHI2", "ChunkSetup", "chunk_setup", "joint_chunk"]
 #: Draws within this chi2 of the best go to the exact stage (their weight beyond it is below
 #: exp(-15) of the best's, with the ~0.1 % frequency offset of stage 1 allowed for).
 CANDIDATE_CHI2 = 30.0
-_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 _NU_TABLE = 2941  # static springs over nu 0-0.49, step 1/6000 (1/3 a node)
 
 
@@ -118,7 +122,7 @@ def _solve(setup: ChunkSetup, p: dict[str, NDArray], pick: NDArray) -> tuple[NDA
     """Frequencies, Q, azimuths (each (n, 2)) and convergence of the draws ``pick``."""
     if setup.batched:
         pred = predict_pair(pair_forward(setup.config, setup.priors.base),
-                            **{k: p[k][pick] for k in _GROUND})  # fmt: skip
+                            **{k: p[k][pick] for k in GROUND_FIELDS})  # fmt: skip
         return pred.freq_hz, pred.q, pred.azimuth_deg, pred.converged, pred.exact
     f, q, az = (np.full((pick.size, 2), np.nan) for _ in range(3))
     for n, k in enumerate(pick):

@@ -12,8 +12,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError
+from seislvl.ground.ground_priors import GroundPriors, feet_can_differ
 
-__all__ = ["JointData", "joint_chi2"]
+__all__ = ["JointData", "directions_used", "joint_chi2"]
 
 
 @dataclass(frozen=True)
@@ -90,6 +91,17 @@ class JointData:
                 raise ConfigError("q/sigma_q", (x, sx), "Q > 0 with sigma > 0, or NaN")
         object.__setattr__(self, "q", tuple(q[i] for i in order))
         object.__setattr__(self, "sigma_q", tuple(sq[i] for i in order))
+
+
+def directions_used(data: JointData, priors: GroundPriors) -> tuple[bool, list[str]]:
+    """Whether the data's directions enter the misfit (given, and the priors' feet can
+    differ: :func:`~seislvl.ground.ground_priors.feet_can_differ`), and the flag when given
+    but not used."""
+    use = data.azimuth_deg is not None and feet_can_differ(priors)
+    if data.azimuth_deg is not None and not use:
+        return False, ["directions not used: with the feet alike the model's horizontal pair "
+                       "is degenerate and has no direction (Sect. 5.1)"]  # fmt: skip
+    return use, []
 
 
 def joint_chi2(f: NDArray, q: NDArray | None, data: JointData,

@@ -47,17 +47,20 @@ from numpy.typing import NDArray
 
 from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.damped_modes import damped_modes
-from seislvl.frequency.foot_tables import A0_MAX, FootTable
+from seislvl.frequency.foot_tables import A0_MAX, NU_MAX, FootTable
 from seislvl.frequency.physical import ground_system
 from seislvl.ground.forward import forward_geometry, horizontal_frequencies
 from seislvl.ground.site import PhysicalGround, with_ground_fields
 from seislvl.model import LVLConfig
 
 __all__ = [
+    "CHECK_TOL",
+    "GROUND_FIELDS",
     "TOL",
     "PairForward",
     "PairPrediction",
     "check_against_damped_modes",
+    "check_flag",
     "ground_values",
     "pair_forward",
     "predict_pair",
@@ -190,6 +193,10 @@ def predict_pair(
     qs = np.atleast_1d(np.asarray(structure_q, float))
     n = qs.shape[0]
     vs, nu, rho, xi_ = (_per_foot(x, n) for x in (vs_m_s, poisson, density_kg_m3, xi))
+    bad = ~((nu >= 0) & (nu <= NU_MAX))
+    if bad.any():  # the tables hold 0 to NU_MAX: a value beyond would be read at the edge
+        raise ConfigError("poisson", float(nu[bad][0]), f"0 to {NU_MAX:g} (the impedance "
+                          "tables' range)")  # fmt: skip
     parts = [_predict(forward, *(x[k:k + CHUNK] for x in (vs, nu, rho, xi_, qs)))
              for k in range(0, max(n, 1), CHUNK)]  # fmt: skip
     pred = PairPrediction(*(np.concatenate([getattr(p, name) for p in parts])
@@ -311,7 +318,8 @@ def _follow_pair(forward: PairForward, y0: NDArray, f0: NDArray, ground: tuple[N
     """A (nearly) degenerate pair: block inverse iteration on the pair's plane with
     Rayleigh-Ritz (the complex-symmetric pencil ``Y^T A Y``, ``Y^T Y``), ``A`` at the pair's
     mean frequency.  The two modes are within :data:`SPLIT` of each other, so the impedance
-    at one frequency serves both (its change over the split is below 1e-7 of it); two
+    at one frequency serves both (it changes over the split by the split times its own
+    relative change with frequency, the ~0.1 % of the rocking's softening); two
     single iterations would fall into the same vector of the plane."""
     vs, nu, xi, g, qs = ground
     n = f0.shape[0]
@@ -409,11 +417,29 @@ def _a0(forward: PairForward, f: NDArray, vs: NDArray) -> NDArray:
     return 2 * math.pi * f[:, None] * forward.radius_m[None, :] / vs
 
 
+#: The ground fields a draw holds, in the keyword names of :func:`predict_pair`.
+GROUND_FIELDS = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
+#: Relative frequency difference (and ten times it for Q) between the batched pair and
+#: damped_modes on a checked sample above which a result is flagged.
+CHECK_TOL = 1e-5
+
+
+def check_flag(checked: dict[str, Any] | None) -> list[str]:
+    """The flag of :func:`check_against_damped_modes`'s result beyond :data:`CHECK_TOL`
+    (empty within it, or when nothing was checked)."""
+    if checked is None or (checked["max_rel_freq"] <= CHECK_TOL
+                           and checked["max_rel_q"] <= 10 * CHECK_TOL):  # fmt: skip
+        return []
+    return [f"the batched forward model differs from damped_modes by "
+            f"{checked['max_rel_freq']:.2g} (frequency) and {checked['max_rel_q']:.2g} (Q) on "
+            f"{checked['n']} draws: not certified"]  # fmt: skip
+
+
 def ground_values(draws: dict[str, NDArray], k: int) -> dict[str, Any]:
     """Draw ``k``'s ground fields for :func:`~seislvl.ground.site.with_ground_fields`: a
     float, or a per-foot value's three."""
     out: dict[str, Any] = {}
-    for p in ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q"):
+    for p in GROUND_FIELDS:
         v = np.asarray(draws[p][k], dtype=float)
         out[p] = float(v) if v.ndim == 0 else tuple(float(x) for x in v)
     return out
@@ -425,7 +451,7 @@ def check_against_damped_modes(
     """Solve the draws ``sample`` (indices) with :func:`~seislvl.frequency.damped_modes.
     damped_modes` and compare: the largest relative differences of the frequencies and Q.
     """
-    names = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
+    names = GROUND_FIELDS
     fast = predict_pair(forward, **{k: draws[k][sample] for k in names}, fallback=False)
     df, dq = 0.0, 0.0
     for row, k in enumerate(sample):

@@ -37,9 +37,11 @@ from numpy.typing import NDArray
 
 from seislvl.canvas import Plot, returns_plot
 from seislvl.errors import ConfigError
-from seislvl.frequency.joint_data import JointData, joint_chi2
+from seislvl.frequency.joint_data import JointData, directions_used, joint_chi2
 from seislvl.frequency.joint_forward import (
+    GROUND_FIELDS,
     check_against_damped_modes,
+    check_flag,
     pair_forward,
     predict_pair,
 )
@@ -49,11 +51,11 @@ from seislvl.frequency.joint_summary import (
     predictive_lines,
     predictive_quantiles,
     summarize,
+    summary_lines,
     vs_posterior_plot,
 )
 from seislvl.ground.ground_priors import (
     GroundPriors,
-    feet_can_differ,
     poisson_from_speeds,
     shear_modulus,
 )
@@ -72,7 +74,6 @@ CHECK_EVERY = 250
 TAU_FACTOR = 50.0
 #: Largest relative change of tau between two checks for convergence.
 TAU_CHANGE = 0.05
-_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 
 
 @dataclass(frozen=True)
@@ -164,12 +165,7 @@ class JointMCMCResult:
                  f"{self.priors.source}"]  # fmt: skip
         lines.append("autocorrelation time [steps] / effective samples: " + ", ".join(
             f"{p} {self.tau[p]:.3g} / {self.ess[p]:.0f}" for p in self.parameters))  # fmt: skip
-        for name, q in self.summary.items():
-            if q is None:
-                lines.append(f"{name:14s} not reported (the chain has not converged)")
-                continue
-            lines.append(f"{name:14s} median {q[2]:.4g}, 68 % {q[1]:.4g}-{q[3]:.4g}, "
-                         f"95 % {q[0]:.4g}-{q[4]:.4g}")  # fmt: skip
+        lines += summary_lines(self.summary, "the chain has not converged")
         if self.converged:
             lines += predictive_lines(self.predictive(), self.data)
         lines += list(self.statements)
@@ -246,11 +242,7 @@ def joint_mcmc(
     # trade-off along G = rho Vs^2 is then a straight line, which the moves follow
     logs = np.array([priors.priors[p].low > 0 for p, _ in coords])
     fixed = {p: float(priors.priors[p].low) for p in priors.priors if p not in names}
-    use_dir = data.azimuth_deg is not None and feet_can_differ(priors)
-    flags: list[str] = []
-    if data.azimuth_deg is not None and not use_dir:
-        flags.append("directions not used: with the feet alike the model's horizontal pair "
-                     "is degenerate and has no direction (Sect. 5.1)")  # fmt: skip
+    use_dir, flags = directions_used(data, priors)
 
     def physical(theta: NDArray) -> dict[str, NDArray]:
         n = theta.shape[0]
@@ -279,7 +271,7 @@ def joint_mcmc(
         out[:, 0] = -np.inf
         ok = np.isfinite(lp)
         if ok.any():
-            pred = predict_pair(forward, **{k: p[k][ok] for k in _GROUND})
+            pred = predict_pair(forward, **{k: p[k][ok] for k in GROUND_FIELDS})
             chi = joint_chi2(pred.freq_hz, pred.q, data, pred.azimuth_deg if use_dir else None)
             good = pred.converged & np.isfinite(chi)
             rows = np.flatnonzero(ok)
@@ -330,6 +322,7 @@ def joint_mcmc(
     )
     pick = rng.choice(chain.shape[0], min(4, chain.shape[0]), replace=False)
     check = check_against_damped_modes(forward, full, pick)
+    flags += check_flag(check)  # a chain on a forward model that is not certified says so
     samples_taken = it - burn
     return JointMCMCResult(
         data, priors, cols, samples, lp,

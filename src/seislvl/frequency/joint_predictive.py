@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError, DataError
+from seislvl.frequency.joint_forward import GROUND_FIELDS
 from seislvl.frequency.joint_summary import QUANTILES
 from seislvl.frequency.transfer import frequency_response
 from seislvl.ground.site import with_ground_fields
@@ -28,8 +29,6 @@ if TYPE_CHECKING:
     from seislvl.model import LVLConfig
 
 __all__ = ["PredictiveTransfer", "predictive_transfer"]
-
-_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 
 
 @dataclass(frozen=True)
@@ -138,10 +137,17 @@ def predictive_transfer(
     fixed |= {p: float(pr.low) for p, pr in result.priors.priors.items() if pr.kind == "fixed"}
     gains = np.empty((samples, f.size))
     for row, k in enumerate(pick):
-        values = {p: (float(result.samples[p][k]) if p in result.samples
-                      else tuple(float(result.samples[f"{p}.{i}"][k]) for i in (1, 2, 3))
-                      if f"{p}.1" in result.samples else fixed[p]) for p in _GROUND}  # fmt: skip
+        values = {p: _value(result.samples, p, int(k), fixed) for p in GROUND_FIELDS}
         ground = with_ground_fields(result.priors.base, **values)
         h = frequency_response(config, f, ground=ground).values
         gains[row] = np.abs(h[0, 0])
     return PredictiveTransfer(f, np.quantile(gains, QUANTILES, axis=0), samples, seed)
+
+
+def _value(samples: dict[str, NDArray], name: str, k: int, fixed: dict[str, float]) -> Any:
+    """Sample ``k``'s ``name``: a float, each foot's three (``name.1`` ...), or fixed."""
+    if name in samples:
+        return float(samples[name][k])
+    if f"{name}.1" in samples:
+        return tuple(float(samples[f"{name}.{i}"][k]) for i in (1, 2, 3))
+    return fixed[name]

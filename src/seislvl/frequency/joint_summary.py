@@ -27,6 +27,7 @@ __all__ = [
     "predictive_lines",
     "predictive_quantiles",
     "summarize",
+    "summary_lines",
     "vs_posterior_plot",
     "weighted_quantiles",
 ]
@@ -211,6 +212,19 @@ def corner_plot(
                 ax.set_yticklabels([])
             ax.tick_params(labelsize="x-small")
     return Plot(fig, tuple(a for a in axes.ravel() if a.get_visible()))
+
+
+def summary_lines(summary: Mapping[str, tuple[float, ...] | None], missing: str) -> list[str]:
+    """One line per parameter: its median and 68 / 95 % intervals, or "not reported" with
+    the reason ``missing``."""
+    lines = []
+    for name, q in summary.items():
+        if q is None:
+            lines.append(f"{name:14s} not reported ({missing})")
+        else:
+            lines.append(f"{name:14s} median {q[2]:.4g}, 68 % {q[1]:.4g}-{q[3]:.4g}, "
+                         f"95 % {q[0]:.4g}-{q[4]:.4g}")  # fmt: skip
+    return lines
 
 
 def predictive_quantiles(

@@ -37,6 +37,7 @@ __all__ = [
     "analyse_records",
     "config_band_check",
     "invert_picks",
+    "pick_refusals",
 ]
 
 
@@ -370,6 +371,27 @@ class PickInversion:
         return ax
 
 
+def pick_refusals(analysis: ResonanceAnalysis) -> list[str]:
+    """Why a record's picks are not measurements of the LVL's resonances: flagged picks, a
+    failed band check (empty: they are).
+
+    Raises
+    ------
+    DataError
+        If there are no picks (the band check refused the record and picking was not
+        forced).
+    """
+    picks = analysis.picks
+    if picks is None:
+        raise DataError("picks", None, "resonance picks (the band check refused the record)")
+    reasons = []
+    if picks.flagged:
+        reasons.append(f"flagged picks ({picks.flag_text()})")
+    if not analysis.band_check.can_pick:
+        reasons.append(analysis.band_check.statement)
+    return reasons
+
+
 def invert_picks(
     config: LVLConfig,
     analysis: ResonanceAnalysis,
@@ -417,14 +439,8 @@ def invert_picks(
     """
     from seislvl.ground import monte_carlo
 
+    reasons = pick_refusals(analysis)
     picks = analysis.picks
-    if picks is None:
-        raise DataError("picks", None, "resonance picks (the band check refused the record)")
-    reasons = []
-    if picks.flagged:
-        reasons.append(f"flagged picks ({picks.flag_text()})")
-    if not analysis.band_check.can_pick:
-        reasons.append(analysis.band_check.statement)
     data = (float(picks.freq_hz[0]), float(picks.freq_hz[1]))
     if reasons and not force:
         return PickInversion(data, None, tuple(reasons), model=model)

@@ -20,9 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from seislvl.errors import ConfigError, DataError
+from seislvl.errors import ConfigError
 from seislvl.frequency.joint import JointData, joint_inversion
 from seislvl.frequency.joint_mcmc import joint_mcmc
+from seislvl.records.analysis import pick_refusals
 
 if TYPE_CHECKING:
     from seislvl.ground.ground_priors import GroundPriors
@@ -180,15 +181,9 @@ def invert_picks_for_ground(
     ConfigError
         For an unknown method or invalid counts.
     """
-    picks = analysis.picks
-    if picks is None:
-        raise DataError("picks", None, "resonance picks (the band check refused the record)")
-    data, notes = joint_data_from_picks(picks, sigma_deg=sigma_deg, q=q, sigma_q=sigma_q)
-    reasons = []
-    if picks.flagged:
-        reasons.append(f"flagged picks ({picks.flag_text()})")
-    if not analysis.band_check.can_pick:
-        reasons.append(analysis.band_check.statement)
+    reasons = pick_refusals(analysis)
+    data, notes = joint_data_from_picks(analysis.picks, sigma_deg=sigma_deg, q=q,
+                                        sigma_q=sigma_q)  # fmt: skip
     if reasons and not force:
         return GroundPickInversion(data, None, tuple(reasons), notes)
     if method == "mcmc":

@@ -14,9 +14,11 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from scipy.stats import spearmanr
 
 from seislvl.canvas import new_figure
 from seislvl.frequency.joint_forward import (
+    GROUND_FIELDS,
     check_against_damped_modes,
     pair_forward,
     predict_pair,
@@ -36,7 +38,6 @@ SAMPLING_HZ = 100.0
 DRAWS, QUICK_DRAWS = 20_000, 2_000
 #: Draws compared with damped_modes.
 CHECKED = 8
-_GROUND = ("vs_m_s", "poisson", "density_kg_m3", "xi", "structure_q")
 
 
 def forecast_figure(data: dict[str, Any]) -> Any:
@@ -65,7 +66,7 @@ def insight_forecast_section(ctx: Context) -> SectionResult:
     rng = np.random.default_rng(FORECAST_SEED)
     draws = priors.draw(rng, n)
     forward = pair_forward(config, priors.base)
-    pred = predict_pair(forward, **{k: draws[k] for k in _GROUND})
+    pred = predict_pair(forward, **{k: draws[k] for k in GROUND_FIELDS})
     ok = pred.converged
     check = check_against_damped_modes(forward, draws, np.flatnonzero(ok)[:CHECKED])
     nyquist = SAMPLING_HZ / 2
@@ -78,11 +79,13 @@ def insight_forecast_section(ctx: Context) -> SectionResult:
         rows.append([f"{name} resonance: f [Hz]", *(f"{x:.3g}" for x in fq)])
         rows.append([f"{name} resonance: Q", *(f"{x:.3g}" for x in qq)])
     split = np.abs(pred.freq_hz[ok, 1] - pred.freq_hz[ok, 0]) / pred.freq_hz[ok, 0]
+    q_drivers = {name: float(spearmanr(draws[name][ok], pred.q[ok, 0]).statistic)
+                 for name in priors.free}  # fmt: skip
     sec.results["forecast"] = {
         "draws": n, "seed": FORECAST_SEED, "converged": int(ok.sum()),
         "quantiles": list(QUANTILES), "resonances": quant,
         "sampling_hz": SAMPLING_HZ, "share_below_nyquist": below,
-        "largest_split": float(split.max()), "check": check,
+        "largest_split": float(split.max()), "check": check, "q_rank_correlation": q_drivers,
         "priors": priors.describe(), "source": priors.source,
     }  # fmt: skip
     sec.text(
@@ -99,9 +102,10 @@ def insight_forecast_section(ctx: Context) -> SectionResult:
         "rate should hold them; the rest would be folded by the decimation (the decimation "
         "section). With the three feet alike the pair is degenerate (the largest split "
         f"of the two frequencies over the draws is {split.max():.1g} of the frequency): one "
-        "peak, with no direction of its own. The spread is the prior's alone: the legs' Q "
-        "spans its whole log-uniform range, and the Q's lower tail is the ground's material "
-        "damping; what the model leaves out is listed in the Predicted Q section."
+        "peak, with no direction of its own. What sets the spread of the lower resonance's "
+        "Q, as the rank correlation of log Q with each drawn parameter over the draws: "
+        + ", ".join(f"{name} {rho:+.2f}" for name, rho in q_drivers.items())
+        + "; what the model leaves out is listed in the Predicted Q section."
     )
     sec.figure(
         "insight_forecast",
