@@ -12,6 +12,7 @@ import pytest
 
 from seislvl.cli import main
 from seislvl.errors import ConfigError
+from seislvl.frequency.instrument_registry import SHIPPED
 from seislvl.model import eigenmodes, get_preset
 from seislvl.model.instrument import load_instrument
 from seislvl.model.instrument_modes import instrument_modes
@@ -48,9 +49,10 @@ def test_instruments_are_listed_and_written(capsys, tmp_path):
     """`seislvl instruments` lists every shipped instrument with its source (text and
     JSON); --write gives a TOML description that reads back as the same instrument."""
     code, out, _ = run(capsys, "instruments")
-    assert code == 0 and all(name in out for name in INSTRUMENTS)
+    assert code == 0 and all(name in out for name in SHIPPED)
     code, out, _ = run(capsys, "instruments", "--json")
-    assert {d["name"] for d in json.loads(out)} == set(INSTRUMENTS)
+    assert {d["name"] for d in json.loads(out)} == set(SHIPPED)
+    assert set(INSTRUMENTS) | {"geophone-plate", "lander"} == set(SHIPPED)
     path = tmp_path / "lsa.toml"
     code, out, _ = run(capsys, "instruments", "--write", "insight-lvl-lsa-open", str(path),
                        "--preset", "table1-6")  # fmt: skip

@@ -42,7 +42,7 @@ def test_vertical_and_yaw_have_their_closed_forms():
     jz = MASS_KG * DECK_RADIUS_M**2 / 2
     vertical = math.sqrt(3 * k["vertical"] / MASS_KG) / (2 * math.pi)
     yaw = math.sqrt(3 * k["horizontal"] * DECK_RADIUS_M**2 / jz) / (2 * math.pi)
-    assert f["deck uz"] == pytest.approx(vertical, rel=1e-9)
-    assert f["deck rz"] == pytest.approx(yaw, rel=1e-9)
+    assert f["platform uz"] == pytest.approx(vertical, rel=1e-9)
+    assert f["platform rz"] == pytest.approx(yaw, rel=1e-9)
     fr = m.frequencies_hz
     assert abs(fr[1] / fr[0] - 1) < 1e-9 and abs(fr[5] / fr[4] - 1) < 1e-9

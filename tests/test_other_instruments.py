@@ -47,3 +47,33 @@ def test_the_section_is_in_the_report():
     """Listed in the report's order, after the InSight forecast."""
     assert REPORT_SECTIONS.index("other-instruments") == REPORT_SECTIONS.index(
         "insight-forecast") + 1  # fmt: skip
+
+
+def test_the_geophone_plate_is_judged_by_its_own_numbers(section):
+    """The plate's rows are plate_on_ground's on each ground preset; "brackets 100 Hz" is
+    true exactly where the two spike models straddle it; the Vs bracket in the text is
+    vs_for_horizontal_hz's and grows as sqrt(mass); the verdict names exactly the presets
+    that bracket it."""
+    from seislvl.frequency.geophone_plate import plate_on_ground, vs_for_horizontal_hz
+    from seislvl.ground.ground_presets import GROUND_PRESETS
+    from seislvl.model.geophone_plate import PUBLISHED_HZ
+
+    plate = section.results["other_instruments"]["geophone_plate"]
+    assert [r["preset"] for r in plate["presets"]] == list(GROUND_PRESETS)
+    for row in plate["presets"]:
+        g = GROUND_PRESETS[row["preset"]].ground.material(0)
+        m = plate_on_ground(g.vs_m_s, spike_model="sunk", density_kg_m3=g.density_kg_m3,
+                            poisson=g.poisson)  # fmt: skip
+        assert row["horizontal_hz"]["sunk"] == pytest.approx(
+            m.frequencies_hz[m.horizontal_resonances().indices[0]], rel=1e-12)  # fmt: skip
+        lo, hi = sorted(row["horizontal_hz"].values())
+        assert row["brackets_published"] == (lo <= PUBLISHED_HZ <= hi)
+    need = plate["vs_for_published"]
+    assert need["sunk"] < need["surface"] == pytest.approx(vs_for_horizontal_hz(), rel=1e-12)
+    light, heavy = plate["vs_for_published_by_mass"]["surface"]
+    masses = plate["vs_for_published_by_mass"]["mass_kg"]
+    assert heavy / light == pytest.approx(math.sqrt(masses[1] / masses[0]), rel=1e-8)
+    text = " ".join(b.text for b in section.blocks if hasattr(b, "text") and b.text)
+    assert f"{need['sunk']:.3g} (sunk spike) and {need['surface']:.3g} m/s" in text
+    inside = [r["preset"] for r in plate["presets"] if r["brackets_published"]]
+    assert inside and f"presets {', '.join(inside)}" in text

@@ -455,14 +455,15 @@ def layout_from_args(args: argparse.Namespace) -> Any:
 
 
 def instrument_from_args(args: argparse.Namespace, config: LVLConfig) -> Any:
-    """The instrument of ``--instrument NAME|FILE.toml``: a shipped name built on the
-    configuration, or a description file, of which the configuration gives only its ``q``
-    (``--set`` of anything else is refused: the file holds its springs)."""
-    from seislvl.model.instruments import INSTRUMENTS, instrument_from_text
+    """The instrument of ``--instrument NAME|FILE.toml``: a shipped name (the LVL's built on
+    the configuration, the others on their ground preset), or a description file; of the
+    configuration, an instrument not built on it takes only its ``q`` (``--set`` of anything
+    else is refused: the description holds its springs)."""
+    from seislvl.frequency.instrument_registry import shipped_from_text, uses_configuration
 
-    if args.instrument not in INSTRUMENTS:
+    if not uses_configuration(args.instrument):
         unused = [s for s in args.set if s.split("=", 1)[0].strip() != "q"]
         if unused:
-            raise refuse("--set", unused[0], "only q=... with --instrument FILE.toml (the "
-                         "file holds its springs)")  # fmt: skip
-    return instrument_from_text(args.instrument, config)
+            raise refuse("--set", unused[0], f"only q=... with --instrument {args.instrument} "
+                         "(its description holds its springs)")  # fmt: skip
+    return shipped_from_text(args.instrument, config)

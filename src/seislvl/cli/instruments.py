@@ -22,7 +22,8 @@ def register(subparsers: Any) -> None:
         description="List the instruments that ship, each with its source; with --write, "
         "write one as a TOML description (its bodies and links) to edit and pass to "
         "`seislvl modes --instrument FILE.toml`. The LVL's are built on the configuration "
-        "(--preset/--config/--set: its legs and its ground).",
+        "(--preset/--config/--set: its legs and its ground), the geophone plate and the "
+        "lander on their ground preset.",
         example="seislvl instruments --write insight-lvl lvl.toml --preset fig13",
         handler=run,
     )
@@ -38,16 +39,16 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The instruments and their sources; with ``--write``, one written as TOML."""
+    from seislvl.frequency.instrument_registry import SHIPPED, get_shipped
     from seislvl.model.instrument import save_instrument
-    from seislvl.model.instruments import INSTRUMENTS, get_instrument
 
     out = CommandOutput(
-        data=[{"name": s.name, "source": s.source} for s in INSTRUMENTS.values()],
-        lines=[f"{s.name:24s} {s.source}" for s in INSTRUMENTS.values()],
+        data=[{"name": s.name, "source": s.source} for s in SHIPPED.values()],
+        lines=[f"{s.name:24s} {s.source}" for s in SHIPPED.values()],
     )
     if args.write is not None:
         name, path = args.write
-        instrument = get_instrument(name, config_from_args(args))
+        instrument = get_shipped(name, config_from_args(args))
         save_instrument(instrument, path)
         out.written.append(Written(Path(path), f"instrument {name}"))
     return out

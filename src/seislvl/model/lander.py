@@ -14,7 +14,8 @@ Numbers and their sources (each a named constant):
 * :data:`FOOTPAD_RADIUS_M`: footpads of about 0.3 m diameter;
 * the inertia of a uniform disk of the deck's radius and :data:`DECK_THICKNESS_M` (assumed).
 
-The legs are rigid here: each footpad is a point spring and a tilt spring to the ground at
+The deck is the body named ``platform`` (the pair rule's and the transfer function's
+body).  The legs are rigid here: each footpad is a point spring and a tilt spring to the ground at
 its centre.  A real lander's telescopic legs and deck flex; where their own modes lie below
 the rigid-body modes this model gives, those modes, not the ground, set the lander's
 response (see :mod:`seislvl.frequency.lander`).
@@ -57,14 +58,14 @@ def lander_instrument(kh_n_m: float, kv_n_m: float, c_nm_rad: float, *,
     r, h = DECK_RADIUS_M, DECK_THICKNESS_M
     jx = MASS_KG * (3 * r**2 + h**2) / 12
     jz = MASS_KG * r**2 / 2
-    deck = Body("deck", MASS_KG, (0.0, 0.0, CG_HEIGHT_M), ((jx, 0, 0), (0, jx, 0), (0, 0, jz)))
+    deck = Body("platform", MASS_KG, (0.0, 0.0, CG_HEIGHT_M), ((jx, 0, 0), (0, jx, 0), (0, 0, jz)))
     links: list[PointLink | TiltLink] = []
     for i in range(3):
         az = math.radians(90.0 + 120.0 * i)
         p = (r * math.cos(az), r * math.sin(az), 0.0)
-        links += [PointLink(f"footpad{i + 1}", "deck", GROUND, p, kh_n_m, kv_n_m,
+        links += [PointLink(f"footpad{i + 1}", "platform", GROUND, p, kh_n_m, kv_n_m,
                             ground_loss=True),
-                  TiltLink(f"footpad{i + 1} rocking", "deck", GROUND, c_nm_rad, c_nm_rad,
+                  TiltLink(f"footpad{i + 1} rocking", "platform", GROUND, c_nm_rad, c_nm_rad,
                            ground_loss=True)]  # fmt: skip
     source = ("a lander-sized deck: InSight's 360 kg (DLR) on three 0.3 m footpads under the "
               "rim of its 2 m deck, centre of gravity 0.9 m up (assumed from the deck's "

@@ -1,7 +1,9 @@
 """Report section "Other instruments": the general assembler against the hand-derived LVL,
 the LVL's Load Shunt Assembly against its measured resonances (Sect. 3.1), the field tripod
 of Myhill et al. (2018) against the paper's "vertical resonance at frequencies above 20 Hz",
-and a lander-sized deck against the trend Murdoch et al. (2018) report."""
+a geophone on a three-spike base plate against the "about 100 Hz" the paper quotes from
+Bagaini and Barajas-Olalde (2007), and a lander-sized deck against the trend Murdoch et al.
+(2018) report."""
 
 from __future__ import annotations
 
@@ -12,7 +14,15 @@ import numpy as np
 
 from seislvl.canvas import new_figure
 from seislvl.frequency.field_tripod import tripod_vertical, vs_for_vertical_hz
+from seislvl.frequency.geophone_plate import (
+    DENSITY_KG_M3,
+    POISSON,
+    SPIKE_MODELS,
+    plate_on_ground,
+    vs_for_horizontal_hz,
+)
 from seislvl.frequency.lander import lander_modes
+from seislvl.ground.ground_presets import GROUND_PRESETS
 from seislvl.model import (
     get_preset,
     ground_stiffness,
@@ -35,17 +45,27 @@ from seislvl.model.field_tripod import (
     SPACING_RATIO,
     VERTICAL_ABOVE_HZ,
 )
+from seislvl.model.geophone_plate import CITATION as PLATE_CITATION
+from seislvl.model.geophone_plate import MASS_KG as PLATE_MASS_KG
+from seislvl.model.geophone_plate import PUBLISHED_HZ, SPACING_M, SPACING_RANGE_M
 from seislvl.model.instrument_modes import instrument_modes
 from seislvl.model.lander import FOOTPAD_RADIUS_M, MASS_KG, TREND_CITATION
 from seislvl.model.lvl_instrument import lvl_instrument
 from seislvl.model.presets import preset_names
 from seislvl.report.results import Context, SectionResult
 
-__all__ = ["LANDER_VS_M_S", "TRIPOD_VS_M_S", "other_instruments_section"]
+__all__ = [
+    "LANDER_VS_M_S",
+    "PLATE_MASS_RANGE_KG",
+    "TRIPOD_VS_M_S",
+    "other_instruments_section",
+]
 
 #: The shear-wave speeds the tripod and the lander are shown on [m/s].
 TRIPOD_VS_M_S = (20.0, 50.0, 100.0, 200.0)
 LANDER_VS_M_S = (30.0, 63.0, 120.0)
+#: The plate masses [kg] the Vs its resonance needs is shown for (its mass is assumed).
+PLATE_MASS_RANGE_KG = (0.25, 1.0)
 #: The frequency the paper's tripod resonance lies above [Hz] (Myhill et al. 2018).
 TRIPOD_ABOVE_HZ = VERTICAL_ABOVE_HZ
 
@@ -64,6 +84,65 @@ def _lvl_check() -> dict[str, float]:
         worst["k_ground"] = max(worst["k_ground"], _rel(a.stiffness(ground=True),
                                                         ground_stiffness(cfg)))  # fmt: skip
     return worst
+
+
+def _plate_on_presets() -> list[dict[str, Any]]:
+    """The plate's lower horizontal resonance on every ground preset, both spike models."""
+    rows = []
+    for name, preset in GROUND_PRESETS.items():
+        g = preset.ground.material(0)
+        hz = {}
+        for model in SPIKE_MODELS:
+            m = plate_on_ground(g.vs_m_s, spike_model=model, density_kg_m3=g.density_kg_m3,
+                                poisson=g.poisson)  # fmt: skip
+            hz[model] = float(m.frequencies_hz[m.horizontal_resonances().indices[0]])
+        inside = min(hz.values()) <= PUBLISHED_HZ <= max(hz.values())
+        rows.append({"preset": name, "vs_m_s": g.vs_m_s, "density_kg_m3": g.density_kg_m3,
+                     "horizontal_hz": hz, "brackets_published": inside})  # fmt: skip
+    return rows
+
+
+def _plate_text(sec: SectionResult) -> dict[str, Any]:
+    """The geophone plate's paragraph and table; returns its results."""
+    rows = _plate_on_presets()
+    need = {m: vs_for_horizontal_hz(PUBLISHED_HZ, spike_model=m) for m in SPIKE_MODELS}
+    span = {m: [vs_for_horizontal_hz(PUBLISHED_HZ, spike_model=m, mass_kg=w)
+                for w in PLATE_MASS_RANGE_KG] for m in SPIKE_MODELS}  # fmt: skip
+    sec.text(
+        f"The geophone on a three-spike base plate of {PLATE_CITATION}, the case the paper "
+        f"builds on (spikes {SPACING_RANGE_M[0] * 1000:g}-{SPACING_RANGE_M[1] * 1000:g} mm "
+        f"apart, resonances of about {PUBLISHED_HZ:g} Hz): one rigid body of "
+        f"{PLATE_MASS_KG:g} kg on spikes {SPACING_M * 1000:g} mm apart (the mass, its height "
+        "and the spikes' size are assumptions: the paper gives none). The foot-impedance "
+        "library has no laterally loaded spike, so a spike is bracketed between its top as "
+        "a surface disk and a cylinder sunk its whole length (past the embedment formulas' "
+        "range, flagged). Its lower horizontal resonance on each ground preset (as a half-space: "
+        "a preset's layer is left out):"
+    )
+    sec.table(["ground preset", "Vs [m/s]", "surface spike [Hz]", "sunk spike [Hz]",
+               f"brackets {PUBLISHED_HZ:g} Hz"],
+              [[r["preset"], f"{r['vs_m_s']:g}", f"{r['horizontal_hz']['surface']:.1f}",
+                f"{r['horizontal_hz']['sunk']:.1f}", "yes" if r["brackets_published"] else "no"]
+               for r in rows])  # fmt: skip
+    inside = [r["preset"] for r in rows if r["brackets_published"]]
+    above = [r["preset"] for r in rows if min(r["horizontal_hz"].values()) > PUBLISHED_HZ]
+    verdict = (
+        f"a stiffness real grounds have: the bracket holds it on the presets {', '.join(inside)}"
+        if inside else "on none of the ground presets"
+    )  # fmt: skip
+    sec.text(
+        f"On a ground of {DENSITY_KG_M3:g} kg/m^3 and Poisson's ratio {POISSON:g}, "
+        f"{PUBLISHED_HZ:g} Hz needs Vs between {need['sunk']:.3g} (sunk spike) and "
+        f"{need['surface']:.3g} m/s (surface spike); the Vs goes as the square root of the "
+        f"mass, so {PLATE_MASS_RANGE_KG[0]:g} to {PLATE_MASS_RANGE_KG[1]:g} kg moves the "
+        f"bracket to {span['sunk'][0]:.3g}-{span['surface'][0]:.3g} and "
+        f"{span['sunk'][1]:.3g}-{span['surface'][1]:.3g} m/s. The published resonance thus "
+        f"asks for a soft ground, {verdict}. On "
+        f"{', '.join(above) if above else 'no preset'} both spike models put it above; "
+        "which soil they planted in, the paper does not say."
+    )
+    return {"presets": rows, "vs_for_published": need,
+            "vs_for_published_by_mass": {"mass_kg": list(PLATE_MASS_RANGE_KG), **span}}  # fmt: skip
 
 
 def tripod_figure(data: dict[str, Any]) -> Any:
@@ -139,6 +218,7 @@ def other_instruments_section(ctx: Context) -> SectionResult:
         "not say, and the tripod's springs and contact are not known: the model cannot be "
         "held to more than that bound."
     )
+    plate = _plate_text(sec)
     lander = lander_modes(LANDER_VS_M_S)
     sec.text(
         f"A lander-sized deck ({MASS_KG:g} kg, InSight's, on three footpads of "
@@ -156,6 +236,7 @@ def other_instruments_section(ctx: Context) -> SectionResult:
                 "pair_before_hz": pair0.tolist(), "pair_open_hz": pair1.tolist(),
                 "lift_predicted": lift},
         "tripod": {**tri.to_dict(), "vs_for_above_hz": need},
+        "geophone_plate": plate,
         "lander": lander.to_dict(),
     }  # fmt: skip
     sec.figure(
