@@ -16,6 +16,7 @@ __all__ = [
     "FIG24_FOOT_SPREAD_DEG",
     "FOOT_DISK_RADIUS_M",
     "GROUND_PRESET_NAMES",
+    "INSTRUMENT_DRAWS",
     "LAB_RECORD_BYTES_PER_SAMPLE",
     "LAB_RECORD_MAX_SAMPLES",
     "LEG_LENGTH_MAX_M",
@@ -74,6 +75,10 @@ SIGMA_DIRECTION_DEG = 5.0
 
 #: Monte Carlo draws of the ground inversion: "one million times" (Sect. 5.1.2, Fig. 21).
 MC_DRAWS = 1_000_000
+
+#: Monte Carlo draws of a described instrument's inversion (``invert mc --instrument``): the
+#: exact solver per draw, a few milliseconds each, so about ten seconds.
+INSTRUMENT_DRAWS = 3000
 
 #: Monte Carlo draws of the inversion of a record's picks (``resonance --invert``): a fifth
 #: of the paper's, to keep a record's analysis short (the tests fit the shared-ground

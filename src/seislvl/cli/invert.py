@@ -22,12 +22,14 @@ from seislvl.cli.common import (
     add_seed_arg,
     compact,
     config_from_args,
+    instrument_from_args,
     number,
     refuse,
 )
 from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import (
     FOOT_DISK_RADIUS_M,
+    INSTRUMENT_DRAWS,
     MC_DRAWS,
     PRIOR_C_G,
     PRIOR_KH_G,
@@ -102,8 +104,16 @@ def register(subparsers: Any) -> None:
     mc.add_argument(
         "--draws",
         type=number(1, MAX_DRAWS, integer=True),
-        default=MC_DRAWS,
-        help=f"number of draws, at most {compact(MAX_DRAWS)} (default {compact(MC_DRAWS)})",
+        help=f"number of draws, at most {compact(MAX_DRAWS)} (default {compact(MC_DRAWS)}; "
+        f"{compact(INSTRUMENT_DRAWS)} with --instrument, solved draw by draw)",
+    )
+    mc.add_argument(
+        "--instrument",
+        metavar="NAME|FILE.toml",
+        help="invert for the ground springs of a described instrument (see `seislvl "
+        "instruments`): kh_g, C_g (and kv_g with --kv-range) on every link to the ground, "
+        "the pair of its body named platform, by the exact solver per draw (default: the "
+        "LVL of the configuration, by the batched kernel)",
     )
     mc.add_argument(
         "--per-foot",
@@ -224,11 +234,13 @@ def run_mc(args: argparse.Namespace) -> CommandOutput:
         raise refuse("--sigma-dir", args.sigma_dir, "only with --directions DX DY")
     if args.plot is not None and args.per_foot:
         raise refuse("--plot", args.plot, "only with shared ground parameters (Fig. 21)")
+    if args.instrument is not None:
+        return _run_instrument(args)
     res = monte_carlo(
         config_from_args(args),
         (args.fx, args.fy),
         sigma_hz=args.sigma,
-        draws=args.draws,
+        draws=MC_DRAWS if args.draws is None else args.draws,
         seed=args.seed,
         priors=_priors(args),
         per_foot=args.per_foot,
@@ -236,6 +248,27 @@ def run_mc(args: argparse.Namespace) -> CommandOutput:
         dask=args.dask,
         directions_deg=args.directions,
         sigma_direction_deg=(SIGMA_DIRECTION_DEG if args.sigma_dir is None else args.sigma_dir),
+    )
+    return CommandOutput.of(res)
+
+
+def _run_instrument(args: argparse.Namespace) -> CommandOutput:
+    """``invert mc --instrument`` (:mod:`seislvl.ground.instrument_inversion`)."""
+    from seislvl.ground.instrument_inversion import instrument_monte_carlo
+
+    for option, value in (("--per-foot", args.per_foot or None), ("--directions", args.directions),
+                          ("--dask", args.dask)):  # fmt: skip
+        if value is not None:
+            raise refuse(option, value, "not with --instrument (shared springs, frequencies "
+                         "only, in process)")  # fmt: skip
+    res = instrument_monte_carlo(
+        instrument_from_args(args, config_from_args(args)),
+        (args.fx, args.fy),
+        sigma_hz=args.sigma,
+        draws=INSTRUMENT_DRAWS if args.draws is None else args.draws,
+        seed=args.seed,
+        priors=_priors(args),
+        progress=False if args.quiet else None,
     )
     return CommandOutput.of(res)
 

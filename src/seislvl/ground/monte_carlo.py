@@ -50,16 +50,16 @@ from seislvl.progress import progress_bar
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["KEEP_CHI2", "MonteCarloResult", "monte_carlo"]
+__all__ = ["KEEP_CHI2", "MonteCarloResult", "draw_springs", "monte_carlo"]
 
 #: Draws with chi2 above this are not kept (memory: only the near ones matter); far above the
 #: acceptance region (chi2_min + :data:`~seislvl.ground.inversion.DELTA_CHI2_95`) of a fit.
 KEEP_CHI2 = 50.0
 
 
-def _draw(
-    rng: np.random.Generator, n: int, priors: Priors, per_foot: bool, kv_default: NDArray
-) -> dict[str, NDArray]:
+def draw_springs(rng: np.random.Generator, n: int, priors: Priors, per_foot: bool,
+                 kv_default: NDArray) -> dict[str, NDArray]:  # fmt: skip
+    """``n`` log-uniform draws of kh_g, C_g (and kv_g where ranged, else ``kv_default``)."""
     shape = (n, 3) if per_foot else (n,)
 
     def log_uniform(lo_hi: tuple[float, float]) -> NDArray:
@@ -89,7 +89,7 @@ def _chunk(
     sigma_dir: float = 5.0,
 ) -> dict[str, NDArray]:
     rng = np.random.default_rng(seed)
-    p = _draw(rng, n, priors, per_foot, kv_default)
+    p = draw_springs(rng, n, priors, per_foot, kv_default)
     modes = horizontal_modes(geo, kh_g=p["kh_g"], c_g=p["c_g"], kv_g=p["kv_g"])
     f = modes.horizontal_frequencies_hz
     c2 = chi2(f, data, sigma)
