@@ -17,7 +17,10 @@ def test_names_are_unique_and_in_report_order():
 
 
 def test_selection_keeps_report_order_and_each_once():
-    assert select_sections(None) == SECTIONS
+    from seislvl.defaults import ON_REQUEST_SECTIONS
+
+    assert select_sections(None) == tuple(s for s in SECTIONS if s.name not in ON_REQUEST_SECTIONS)
+    assert ON_REQUEST_SECTIONS == ("instrument",) and select_sections(["instrument"])
     got = select_sections(["inversion", "table1", "inversion"])
     assert [s.name for s in got] == ["table1", "inversion"]
     assert [s.name for s in select_sections("ground")] == ["ground"]

@@ -23,6 +23,7 @@ __all__ = [
     "LEG_LENGTH_MIN_M",
     "MAX_LAYOUT_CONDITION",
     "MC_DRAWS",
+    "ON_REQUEST_SECTIONS",
     "PHASE_BANDS_HZ",
     "PHASE_BAND_HZ",
     "PICK_BAND_HZ",
@@ -152,10 +153,14 @@ TF_INPUTS = ("rigid", "foot1", "foot2", "foot3")
 REPORT_SECTIONS = (
     "table1", "ladder", "fig11", "sweeps", "assumptions", "transfer", "transfer-matrix",
     "decimation", "ground", "inversion", "predicted-q", "insight-forecast", "other-instruments",
-    "resonance",
+    "instrument", "resonance",
     "phase-velocity", "calibration",
     "layout-sensitivity",
 )  # fmt: skip
+
+#: Sections built only when asked for (``--section NAME`` or ``--instrument``), not in the
+#: default report: "instrument" describes one instrument the user names.
+ON_REQUEST_SECTIONS = ("instrument",)
 
 
 #: Largest condition number of a layout's 6 x 6 matrix (Eq. 22) at 15 Hz that the calibration

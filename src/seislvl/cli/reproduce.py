@@ -47,6 +47,14 @@ def register(subparsers: Any) -> None:
         + ", ".join(REPORT_SECTIONS),
     )
     p.add_argument(
+        "--instrument",
+        metavar="NAME|FILE.toml",
+        help="describe this instrument in the section 'instrument' (see `seislvl "
+        "instruments`: a shipped name, the LVL's on preset fig13, or a TOML description), "
+        "then the default and only section (default: no instrument; the section, asked for "
+        "alone, describes insight-lvl)",
+    )
+    p.add_argument(
         "--quiet",
         action="store_true",
         help="no elapsed-time bars while the sections run (they are drawn only on a terminal)",
@@ -58,12 +66,20 @@ def run(args: argparse.Namespace) -> CommandOutput:
     """The report, built by :func:`seislvl.report.reproduce`."""
     from seislvl.report import reproduce
 
+    instrument = None
+    if args.instrument is not None:
+        from seislvl.frequency.instrument_registry import shipped_from_text
+        from seislvl.model import get_preset
+        from seislvl.report.sections.instrument import DEFAULT_PRESET
+
+        instrument = shipped_from_text(args.instrument, get_preset(DEFAULT_PRESET).config)
     rep = reproduce(
         args.output,
         quick=args.quick,
         data=args.data,
         sections=args.section,
         progress=False if args.quiet else None,
+        instrument=instrument,
     )
     return CommandOutput(
         written=[

@@ -28,7 +28,7 @@ from typing import Any
 
 from seislvl import __version__
 from seislvl.data import DATA_ENV, INSIGHT_FILES, DataDir, find_data_dir
-from seislvl.errors import DataError
+from seislvl.errors import ConfigError, DataError
 from seislvl.io_safe import check_output_dir, replace_dir
 from seislvl.progress import elapsed
 from seislvl.report.registry import SECTIONS, STAGES, section, select_sections
@@ -195,6 +195,7 @@ def reproduce(
     sections: Iterable[str] | None = None,
     figure_workers: int = 1,
     progress: bool | None = None,
+    instrument: Any = None,
 ) -> Report:
     """Regenerate the paper's model results into ``out_dir`` as an HTML report.
 
@@ -222,6 +223,10 @@ def reproduce(
     progress : bool or None, optional
         An elapsed-time bar on standard error while each section runs (and while the
         kernel's compilation is awaited); default: when standard error is a terminal.
+    instrument : Instrument, optional
+        A described instrument (:class:`seislvl.model.instrument.Instrument`) for the
+        section "instrument", which is then the default selection and the only one allowed
+        (the others reproduce the paper's LVL).
 
     Returns
     -------
@@ -232,8 +237,9 @@ def reproduce(
     Raises
     ------
     ConfigError
-        If ``data`` or ``SEISLVL_DATA`` names something that is not a folder, or a section
-        name is unknown (the message lists the valid names).
+        If ``data`` or ``SEISLVL_DATA`` names something that is not a folder, a section
+        name is unknown (the message lists the valid names), or a section other than
+        "instrument" is asked for with ``instrument``.
     DataError
         If ``out_dir`` is a file, is not writable, or is a folder holding other files.
 
@@ -262,6 +268,13 @@ def reproduce(
     >>> report.sections, sorted(p.name for p in out.iterdir())
     (('table1',), ['.seislvl-report.json', 'index.html', 'results.json'])
     """
+    if instrument is not None:
+        wanted = ["instrument"] if sections is None else list(sections)
+        other = [n for n in wanted if n != "instrument"]
+        if other:
+            raise ConfigError("section", other[0], "only instrument with an instrument (the "
+                              "other sections reproduce the paper's LVL)")  # fmt: skip
+        sections = wanted
     chosen = tuple(s.name for s in select_sections(sections))
     data_dir = find_data_dir(data)
     out, keep = _check_report_dir(out_dir)
@@ -270,6 +283,7 @@ def reproduce(
             Report(tmp, sections=chosen, figure_workers=int(figure_workers), progress=progress),
             quick,
             data_dir,
+            instrument,
         )
         written = sorted(p.name for p in tmp.iterdir())
         (tmp / MANIFEST).write_text(json.dumps({"written": written}, indent=1) + "\n")
@@ -384,11 +398,11 @@ def _progress(text: str) -> None:
     print(f"reproduce: {text}", file=sys.stderr, flush=True)
 
 
-def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
+def _build(rep: Report, quick: bool, data_dir: DataDir | None, instrument: Any = None) -> Report:
     """Run the report's sections (``rep.sections``, default all) and write the report."""
     settings = Settings.for_mode(quick)
     chosen = select_sections(rep.sections or None)
-    ctx = Context(settings, data_dir)
+    ctx = Context(settings, data_dir, instrument)
     meta = run_metadata(settings, data_dir, [s.name for s in chosen])
     rep.results.update(seislvl_version=__version__, quick=quick, metadata=meta)
     timings: dict[str, float] = {}

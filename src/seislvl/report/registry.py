@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
+from seislvl.defaults import ON_REQUEST_SECTIONS
 from seislvl.errors import ConfigError
 from seislvl.report.results import Context, SectionResult
 from seislvl.report.sections import (
@@ -18,6 +19,7 @@ from seislvl.report.sections import (
     fig11_section,
     ground_section,
     insight_forecast_section,
+    instrument_section,
     inversion_section,
     ladder_section,
     layout_section,
@@ -125,6 +127,12 @@ SECTIONS: tuple[Section, ...] = (
         "Other instruments: the assembler, the LSA, a field tripod, a lander",
     ),
     Section(
+        "instrument",
+        "ground",
+        instrument_section,
+        "One described instrument (--instrument): its modes, pair and transfer function",
+    ),
+    Section(
         "resonance",
         "records",
         resonance_section,
@@ -166,7 +174,8 @@ def section(name: str) -> Section:
 
 
 def select_sections(names: Iterable[str] | None = None) -> tuple[Section, ...]:
-    """The sections named (all when ``names`` is None), in report order, each once.
+    """The sections named (when ``names`` is None, all but those built only on request,
+    :data:`seislvl.defaults.ON_REQUEST_SECTIONS`), in report order, each once.
 
     Raises
     ------
@@ -174,7 +183,7 @@ def select_sections(names: Iterable[str] | None = None) -> tuple[Section, ...]:
         For an unknown name or an empty selection; the message lists the valid names.
     """
     if names is None:
-        return SECTIONS
+        return tuple(s for s in SECTIONS if s.name not in ON_REQUEST_SECTIONS)
     if isinstance(names, str):
         names = [names]
     wanted = list(names)

@@ -429,10 +429,14 @@ class Context:
         Quick or full sizes.
     data
         The InSight data folder, or None when none was found.
+    instrument
+        The described instrument (:class:`seislvl.model.instrument.Instrument`) the section
+        "instrument" describes, or None for its default.
     """
 
     settings: Settings
     data: DataDir | None = None
+    instrument: Any = None
     _cache: dict[Hashable, Any] = field(default_factory=dict, repr=False)
 
     def shared(self, key: Hashable, compute: Callable[[], Any]) -> Any:

@@ -15,6 +15,7 @@ from seislvl.report.sections.frequency import (
 from seislvl.report.sections.gaps import fig14_gap, fit_gap_cause, fit_gap_reason
 from seislvl.report.sections.ground import ground_section, inversion_section
 from seislvl.report.sections.insight_forecast import insight_forecast_section
+from seislvl.report.sections.instrument import instrument_section
 from seislvl.report.sections.layout import layout_section
 from seislvl.report.sections.model import (
     FITTED,
@@ -46,6 +47,7 @@ __all__ = [
     "fit_gap_reason",
     "ground_section",
     "insight_forecast_section",
+    "instrument_section",
     "inversion_section",
     "lab_hour",
     "ladder_section",
