@@ -79,7 +79,7 @@ def test_modes_of_a_described_instrument(capsys, tmp_path):
     "argv, name",
     [
         (["modes", "--instrument", "nowhere"], "instrument"),
-        (["modes", "--instrument", "insight-lvl", "--ground", "insight"], "--ground"),
+        (["modes", "--instrument", "insight-lvl", "--all"], "--all"),
         (["modes", "--instrument", "insight-lvl", "--translation-only"], "--translation-only"),
         (["instruments", "--write", "nowhere", "x.toml"], "instrument"),
     ],

@@ -49,7 +49,9 @@ def register(subparsers: Any) -> None:
         metavar="NAME|FILE.toml",
         help="the modes of a described instrument (see `seislvl instruments`: a shipped "
         "name, built on the configuration, or a TOML description): each mode's frequency and "
-        "where its kinetic energy lies (default: the LVL's 21-DOF model)",
+        "where its kinetic energy lies; with --ground, its resonances and Q on its feet's "
+        "impedances (a shipped lander, plate or tripod on its own feet, a file on the "
+        "ground's foot) (default: the LVL's 21-DOF model)",
     )
     p.add_argument(
         "--translation-only",
@@ -85,12 +87,25 @@ def run(args: argparse.Namespace) -> CommandOutput:
 
 
 def _instrument(args: argparse.Namespace, config: Any, ground: Any) -> CommandOutput:
-    """The modes of ``--instrument`` (a shipped name built on ``config``, or a file)."""
-    for option, value in (("--ground", ground), ("--all", args.all or None),
-                          ("--translation-only", args.translation_only or None)):  # fmt: skip
-        if value is not None:
-            raise refuse(option, True, "not with --instrument (a described instrument's "
-                         "springs are its own)")  # fmt: skip
-    from seislvl.model.instrument_modes import instrument_modes
+    """The modes of ``--instrument`` (a shipped name built on ``config``, or a file); with
+    ``--ground``, its resonances with their Q on that physical ground
+    (:func:`seislvl.frequency.instrument_ground.instrument_damped_modes`)."""
+    if args.translation_only:
+        raise refuse("--translation-only", True, "not with --instrument (a described "
+                     "instrument keeps the degrees of freedom its bodies name)")  # fmt: skip
+    instrument = instrument_from_args(args, config)
+    if ground is None:
+        if args.all:
+            raise refuse("--all", True, "only with --ground (every mode is listed without it)")
+        from seislvl.model.instrument_modes import instrument_modes
 
-    return CommandOutput.of(instrument_modes(instrument_from_args(args, config)))
+        return CommandOutput.of(instrument_modes(instrument))
+    from seislvl.frequency.instrument_ground import instrument_damped_modes
+    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
+
+    if args.instrument in SHIPPED_FEET:  # its own feet, not the ground preset's SEIS foot
+        ground = with_feet(ground, SHIPPED_FEET[args.instrument])
+    out = CommandOutput.of(instrument_damped_modes(
+        instrument, ground, which="all" if args.all else "horizontal"), plots=())  # fmt: skip
+    out.lines = [f"instrument {instrument.name} on its feet's impedances", *out.lines]
+    return out

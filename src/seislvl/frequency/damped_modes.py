@@ -49,7 +49,16 @@ from seislvl.model import LVLConfig, eigenmodes
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["HALF_POWER_TOL", "MAC_MIN", "Q_RESONANT", "DampedMode", "DampedModes", "damped_modes"]
+__all__ = [
+    "DEGENERATE_REL",
+    "HALF_POWER_TOL",
+    "MAC_MIN",
+    "Q_RESONANT",
+    "DampedMode",
+    "DampedModes",
+    "damped_modes",
+    "follow_damped_mode",
+]
 
 #: Relative disagreement of the half-power Q and the eigenvalue's Q that is flagged.
 HALF_POWER_TOL = 0.05
@@ -199,9 +208,15 @@ def _json(v: Any) -> Any:
     return None if isinstance(v, float) and math.isinf(v) else v
 
 
-def _follow(system: Any, ground: PhysicalGround, f0: float, start: NDArray, tol: float,
-            max_iter: int) -> tuple[float, complex, NDArray, int, float]:  # fmt: skip
-    """Fixed point of ``Re lambda(omega) = omega^2`` for the mode that starts as ``start``."""
+def follow_damped_mode(
+    system: Any, ground: PhysicalGround, f0: float, start: NDArray, tol: float, max_iter: int
+) -> tuple[float, complex, NDArray, int, float]:
+    """Fixed point of ``Re lambda(omega) = omega^2`` for the mode that starts as ``start``
+    (free coordinates of ``system``, which gives ``m`` and ``stiffness(z)`` for the feet's
+    impedances ``z``): frequency [Hz], ``lambda``, the vector, iterations and the last MAC.
+    Where the best match has degenerate twins (eigenvalues within :data:`DEGENERATE_REL`,
+    as an exactly symmetric instrument's pair), the mode followed is the previous one's
+    projection on their plane, and the MAC is that projection's share."""
     m = system.m
     chol = np.linalg.cholesky(m)  # M = L L^T: a standard eigenproblem in L^T phi
     l_inv = np.linalg.inv(chol)
@@ -214,7 +229,14 @@ def _follow(system: Any, ground: PhysicalGround, f0: float, start: NDArray, tol:
         overlap = np.abs(y.conj() @ vecs) ** 2  # the mass-weighted MAC
         k = int(np.argmax(overlap))
         mac = float(overlap[k])
-        y = vecs[:, k]
+        twins = np.flatnonzero(np.abs(lam - lam[k]) <= DEGENERATE_REL * abs(lam[k]))
+        if twins.size > 1:  # any vector of a degenerate plane is a mode: keep the closest
+            plane = vecs[:, twins]
+            proj = plane @ np.linalg.lstsq(plane, y, rcond=None)[0]
+            mac = float(np.linalg.norm(proj) ** 2)
+            y = proj / np.linalg.norm(proj)
+        else:
+            y = vecs[:, k]
         v = l_inv.T @ y
         if not lam[k].real > 0:
             raise SolverError(f"damped mode near {f0:.4g} Hz: eigenvalue {lam[k]:.4g} not > 0")
@@ -229,6 +251,9 @@ def _follow(system: Any, ground: PhysicalGround, f0: float, start: NDArray, tol:
                       "(the frequency keeps moving by more than tol)")  # fmt: skip
 
 
+#: Relative gap of two complex eigenvalues below which :func:`follow_damped_mode` takes them
+#: as one degenerate plane.
+DEGENERATE_REL = 1e-8
 #: Multiple of the machine epsilon times the largest eigenvalue taken as the eigensolver's
 #: resolution of a mode's eigenvalue.
 _ROUND_OFF = 100 * np.finfo(float).eps
@@ -375,7 +400,7 @@ def damped_modes(
     found = []
     for k in targets:
         start = basis.T @ undamped.shapes[:, k]
-        f, lam, v, its, mac = _follow(
+        f, lam, v, its, mac = follow_damped_mode(
             system, ground, float(undamped.frequencies_hz[k]), start, tol, max_iter
         )
         if mac < MAC_MIN:

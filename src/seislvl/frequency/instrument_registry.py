@@ -10,9 +10,11 @@ import dataclasses
 from pathlib import Path
 
 from seislvl.errors import ConfigError
-from seislvl.frequency.geophone_plate import plate_springs
+from seislvl.frequency.field_tripod import field_tripod_feet
+from seislvl.frequency.geophone_plate import plate_springs, spike_foot
 from seislvl.ground.foundation import FootGeometry, static_foot_stiffness
 from seislvl.ground.ground_presets import get_ground_preset
+from seislvl.ground.site import PhysicalGround
 from seislvl.model.config import LVLConfig
 from seislvl.model.geophone_plate import CITATION, geophone_plate_instrument
 from seislvl.model.instrument import Instrument, load_instrument
@@ -23,9 +25,11 @@ __all__ = [
     "LANDER_GROUND",
     "PLATE_GROUND",
     "SHIPPED",
+    "SHIPPED_FEET",
     "get_shipped",
     "shipped_from_text",
     "uses_configuration",
+    "with_feet",
 ]
 
 #: The ground preset the lander stands on: InSight's (Brinkman et al. 2022).
@@ -95,3 +99,20 @@ def shipped_from_text(text: str, config: LVLConfig) -> Instrument:
     if text.endswith(".toml") or Path(text).exists():
         return load_instrument(text)
     return get_shipped(text, config)
+
+
+#: The feet of the shipped instruments that are not the SEIS foot: on a physical ground
+#: (``--ground``) these replace the ground's foot geometry (:func:`with_feet`).
+SHIPPED_FEET: dict[str, FootGeometry] = {
+    "lander": FootGeometry(FOOTPAD_RADIUS_M),
+    "geophone-plate": spike_foot("surface"),
+    "field-tripod": field_tripod_feet(63.0).foot(0),
+}
+
+
+def with_feet(ground: PhysicalGround, foot: FootGeometry) -> PhysicalGround:
+    """``ground`` with ``foot`` under all three feet (its material and layer kept)."""
+    return dataclasses.replace(ground, radius_m=(foot.radius_m,) * 3,
+                               embedment_m=(foot.embedment_m,) * 3,
+                               cone_length_m=(foot.cone_length_m,) * 3,
+                               cone_diameter_m=(foot.cone_diameter_m,) * 3)  # fmt: skip

@@ -1,0 +1,296 @@
+"""A described instrument (:mod:`seislvl.model.instrument`) on a physical ground: its feet's
+springs from the foot-impedance library, and its resonances with their Q from the
+frequency-dependent impedances, as :mod:`seislvl.frequency.physical` and
+:func:`seislvl.frequency.damped_modes.damped_modes` give them for the LVL.
+
+The feet
+--------
+A foot is a point link to the ground (its horizontal and vertical springs) with, where
+there is one, its tilt link to the ground (the rocking spring): the tilt link whose name is
+the point link's followed by a space and more (``"spike1 rocking"`` for ``"spike1"``), else
+the only tilt link to the ground on the same body (the LVL's ``ground_tilt1`` on ``leg1``,
+which also holds ``foot1``).  Feet are taken in the order of their point links.  Three feet
+take the physical ground's three (:class:`~seislvl.ground.site.PhysicalGround` is per foot);
+any other number take its one foot, which must then be the same under all three.  A tilt
+link to the ground with a stiffness about z (torsion) is refused: the impedances used are
+the vertical, horizontal and rocking ones (:func:`~seislvl.frequency.physical.feet_impedances`).
+
+The equations
+-------------
+At each frequency the stiffness on the free coordinates ``z`` of the rigid links
+(``q = N z``) is
+
+    ``K(omega) = N^T K_s (1 + i/Q_s) N + sum_feet,c Z_c(omega) N^T B_c^T B_c N``,
+
+``K_s`` the links not to the ground with the structural loss ``1/Q_s``
+(:attr:`~seislvl.ground.site.PhysicalGround.structure_q`), and ``B_c`` the rows of the
+foot's links along its channel ``c`` (vertical, horizontal, rocking) from the assembler.
+The rows are told apart by assembling once with marker stiffnesses (1, 2 and 3).  Each mode
+is the fixed point ``Re lambda(omega) = omega^2`` of
+:func:`~seislvl.frequency.damped_modes.follow_damped_mode`, started from the undamped mode of
+the feet's static springs, with ``Q = Re lambda / Im lambda`` and the damping budget of
+:func:`~seislvl.frequency.damped_modes.damped_modes`.  On the described LVL this gives what
+``damped_modes`` gives (tested), through the general assembler instead of Eqs. 1-13.  The
+half-power check of ``damped_modes`` is not made here (``q_half_power`` is NaN).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from seislvl.errors import ConfigError
+from seislvl.frequency.damped_modes import (
+    MAC_MIN,
+    Q_RESONANT,
+    DampedMode,
+    DampedModes,
+    follow_damped_mode,
+)
+from seislvl.frequency.physical import feet_impedances
+from seislvl.ground.site import PhysicalGround
+from seislvl.model import constrained_reduction
+from seislvl.model.assembly import assemble
+from seislvl.model.instrument import GROUND, Instrument, PointLink, TiltLink
+from seislvl.model.instrument_modes import instrument_modes
+
+__all__ = [
+    "InstrumentGroundSystem",
+    "instrument_damped_modes",
+    "instrument_feet",
+    "instrument_ground_system",
+    "instrument_on_ground",
+]
+
+#: The channels of a foot, in the order of :func:`~seislvl.frequency.physical.feet_impedances`.
+_CHANNELS = ("vertical", "horizontal", "rocking")
+#: Marker stiffnesses that tell a foot's rows apart (horizontal, vertical, rocking).
+_MARK = {"horizontal": 1.0, "vertical": 2.0, "rocking": 3.0}
+
+
+def instrument_feet(instrument: Instrument) -> tuple[tuple[str, str | None], ...]:
+    """The feet (module docstring): per foot, its point link's name and its tilt link's
+    (None without one).
+
+    Raises
+    ------
+    ConfigError
+        For a description without point links to the ground, a tilt link to the ground
+        that belongs to no foot or to several, or one with torsion.
+    """
+    points = [k for k in instrument.links if isinstance(k, PointLink) and GROUND in (k.a, k.b)]
+    tilts = [k for k in instrument.links if isinstance(k, TiltLink) and GROUND in (k.a, k.b)]
+    if not points:
+        raise ConfigError("instrument", instrument.name, "a description with point links to "
+                          "the ground (its feet)")  # fmt: skip
+
+    def body(link: PointLink | TiltLink) -> str:
+        return link.b if link.a == GROUND else link.a
+
+    owner: dict[str, str] = {}
+    for t in tilts:
+        if t.k_rz != 0:
+            raise ConfigError(f"links.{t.name}.k_rz", t.k_rz, "0 on a physical ground (the "
+                              "feet's torsion is not modelled)")  # fmt: skip
+        named = [p.name for p in points if t.name.startswith(p.name + " ")]
+        same = [p.name for p in points if body(p) == body(t)]
+        found = named if named else same
+        if len(found) != 1:
+            raise ConfigError(f"links.{t.name}", t.name, "a tilt link to the ground named "
+                              "after its foot's point link, or the only one on that foot's "
+                              "body")  # fmt: skip
+        if found[0] in owner:
+            raise ConfigError(f"links.{t.name}", t.name, f"one tilt link per foot "
+                              f"({found[0]} has {owner[found[0]]})")  # fmt: skip
+        owner[found[0]] = t.name
+    return tuple((p.name, owner.get(p.name)) for p in points)
+
+
+def _foot_of(ground: PhysicalGround, n_feet: int) -> list[int]:
+    if n_feet == 3:
+        return [0, 1, 2]
+    if ground.feet_differ:
+        raise ConfigError("ground", ground.describe(), "the same ground and foot under "
+                          f"all three with {n_feet} feet (they may differ for three)")  # fmt: skip
+    return [0] * n_feet
+
+
+def _static(ground: PhysicalGround, feet: list[int]) -> list[dict[str, float]]:
+    z, _, _, _ = feet_impedances(ground, np.zeros(1))
+    return [{c: float(z[i, j, 0].real) for j, c in enumerate(_CHANNELS)} for i in feet]
+
+
+def _replaced(instrument: Instrument, springs: list[dict[str, float]]) -> Instrument:
+    """``instrument`` with each foot's links set to ``springs`` (per foot, by channel)."""
+    feet = instrument_feet(instrument)
+    links = list(instrument.links)
+    where = {k.name: i for i, k in enumerate(links)}
+    for (point, tilt), k in zip(feet, springs, strict=True):
+        links[where[point]] = dataclasses.replace(links[where[point]], k_h=k["horizontal"],
+                                                  k_v=k["vertical"])  # fmt: skip
+        if tilt is not None:
+            links[where[tilt]] = dataclasses.replace(links[where[tilt]], k_rx=k["rocking"],
+                                                     k_ry=k["rocking"])  # fmt: skip
+    return dataclasses.replace(instrument, links=tuple(links))
+
+
+def instrument_on_ground(instrument: Instrument, ground: PhysicalGround) -> Instrument:
+    """``instrument`` with each foot's springs the static impedances of ``ground``'s foot
+    (module docstring): the spring model the physical ground reduces to at 0 Hz."""
+    feet = instrument_feet(instrument)
+    return _replaced(instrument, _static(ground, _foot_of(ground, len(feet))))
+
+
+@dataclass(frozen=True)
+class InstrumentGroundSystem:
+    """A described instrument's matrices on a physical ground, on the free coordinates.
+
+    Attributes
+    ----------
+    instrument
+        :func:`instrument_on_ground` of the description.
+    basis
+        ``N`` (n_dof, r) of the rigid links.
+    m, ks
+        ``N^T M N`` and ``N^T K_s (1 + i/Q_s) N`` (r, r).
+    kg
+        (3, 3 [vertical, horizontal, rocking], r, r): the unit ground matrices of the
+        physical ground's three feet (the sum over the instrument's feet on each).
+    """
+
+    instrument: Instrument
+    basis: NDArray[np.float64]
+    m: NDArray[np.float64]
+    ks: NDArray[np.complex128]
+    kg: NDArray[np.float64]
+
+    def stiffness(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """``K(omega)`` for the feet's impedances ``z`` (3, 3, n_freq): (n_freq, r, r)."""
+        r = self.m.shape[0]
+        k = z.reshape(9, -1).T @ self.kg.reshape(9, r * r)
+        return (k + self.ks.reshape(1, -1)).reshape(-1, r, r)
+
+
+def instrument_ground_system(instrument: Instrument,
+                             ground: PhysicalGround) -> InstrumentGroundSystem:  # fmt: skip
+    """Assemble :class:`InstrumentGroundSystem` (module docstring)."""
+    feet = instrument_feet(instrument)
+    which = _foot_of(ground, len(feet))
+    marked = assemble(_replaced(instrument, [dict(_MARK)] * len(feet)))
+    on_ground = instrument_on_ground(instrument, ground)
+    basis = constrained_reduction(marked.constraints).basis
+    rows = marked.rows @ basis
+    foot_of_link = {}
+    for i, (point, tilt) in zip(which, feet, strict=True):
+        foot_of_link[point] = i
+        if tilt is not None:
+            foot_of_link[tilt] = i
+    r = basis.shape[1]
+    kg = np.zeros((3, 3, r, r))
+    ks = np.zeros((r, r), dtype=complex)
+    loss = 1.0 + (0.0 if ground.structure_q == math.inf else 1.0 / ground.structure_q) * 1j
+    for row, w, name in zip(rows, marked.weights, marked.link_names, strict=True):
+        if not (math.isfinite(w) and w != 0):
+            continue
+        if name in foot_of_link:
+            channel = next(c for c, v in _MARK.items() if v == w)
+            kg[foot_of_link[name], _CHANNELS.index(channel)] += np.outer(row, row)
+        else:
+            ks += w * loss * np.outer(row, row)
+    return InstrumentGroundSystem(on_ground, basis, basis.T @ marked.m @ basis, ks, kg)
+
+
+def instrument_damped_modes(
+    instrument: Instrument,
+    ground: PhysicalGround,
+    *,
+    which: Literal["horizontal", "all"] = "horizontal",
+    platform: str = "platform",
+    tol: float = 1e-10,
+    max_iter: int = 60,
+) -> DampedModes:
+    """The resonances of ``instrument`` on ``ground`` with their Q and damping budget
+    (module docstring).
+
+    Parameters
+    ----------
+    instrument : Instrument
+        The description; its feet's springs are replaced by ``ground``'s impedances.
+    ground : PhysicalGround
+        The ground and the feet.
+    which : {"horizontal", "all"}, keyword-only
+        The horizontal pair of ``platform`` (default) or every mode.
+    platform : str, keyword-only, default "platform"
+        The body whose pair is followed and whose azimuth is given.
+    tol, max_iter : keyword-only
+        As :func:`~seislvl.frequency.damped_modes.damped_modes`.
+
+    Returns
+    -------
+    DampedModes
+        ``q_half_power`` NaN (not checked here).
+
+    Raises
+    ------
+    ConfigError
+        For feet the module cannot map (:func:`instrument_feet`), an unknown ``which``, a
+        ``tol`` outside 1e-14 to 1e-3 or a ``platform`` without ``ux`` and ``uy``.
+    SolverError
+        If a mode's iteration does not converge.
+    """
+    if which not in ("horizontal", "all"):
+        raise ConfigError("which", which, "'horizontal' or 'all'")
+    if not (isinstance(tol, float | int) and 1e-14 <= tol <= 1e-3):
+        raise ConfigError("tol", tol, "1e-14 to 1e-3")
+    system = instrument_ground_system(instrument, ground)
+    undamped = instrument_modes(system.instrument)
+    pair = undamped.horizontal_resonances(platform)
+    targets = (list(pair.indices) if which == "horizontal"
+               else [k for k, f in enumerate(undamped.frequencies_hz) if f > 0])  # fmt: skip
+    flags: list[str] = ["Q from the complex eigenvalue alone: the half-power check is not "
+                        "made for a described instrument"]
+    if which == "horizontal" and (pair.ambiguous or pair.degenerate):
+        flags.append(f"the undamped horizontal pair is flagged: {pair.reason}")
+    ux = undamped.dof_names.index(f"{platform} ux")
+    uy = undamped.dof_names.index(f"{platform} uy")
+    basis = system.basis
+    modes = []
+    for k in targets:
+        start = np.linalg.lstsq(basis, undamped.shapes[:, k], rcond=None)[0]
+        f, lam, v, its, mac = follow_damped_mode(system, ground, float(undamped.frequencies_hz[k]),
+                                                 start, tol, max_iter)  # fmt: skip
+        label = undamped.dominant(k)[0]
+        if mac < MAC_MIN:
+            flags.append(f"mode {k + 1} ({label}) at {f:.4g} Hz: MAC {mac:.3f} between "
+                         f"iterates, below {MAC_MIN} (not certified)")  # fmt: skip
+        q_full = basis @ v
+        q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
+        az = math.degrees(math.atan2(q_full[uy].real, q_full[ux].real)) % 180.0
+        z_tot, z_el, foot_flags, valid = feet_impedances(ground, np.array([f]))
+        flags.extend(x for x in foot_flags if x not in flags)
+        if not valid[0]:
+            flags.append(f"{f:.4g} Hz: an impedance formula is used outside its stated range")
+        e = np.einsum("i,pcij,j->pc", v.conj(), system.kg, v).real
+        lost = {"radiation": float((z_el[:, :, 0].imag * e).sum()),
+                "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
+                "structure": float((v.conj() @ system.ks.imag @ v).real)}  # fmt: skip
+        total = sum(lost.values())
+        stored = float((v.conj() @ system.stiffness(z_tot)[0] @ v).real)
+        q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
+        modes.append(DampedMode(
+            freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,
+            budget={n: (x / total if total > 0 else 0.0) for n, x in lost.items()},
+            ground_strain_share=float((z_tot[:, :, 0].real * e).sum() / stored),
+            iterations=its, mac=mac,
+        ))  # fmt: skip
+    modes.sort(key=lambda m: m.freq_hz)
+    for m in modes:
+        if m.q < Q_RESONANT:
+            flags.append(f"{m.freq_hz:.4g} Hz ({m.label}): Q {m.q:.2g} below {Q_RESONANT:g}, "
+                         "overdamped: no resonance peak there")  # fmt: skip
+    return DampedModes(tuple(modes), ground, tuple(dict.fromkeys(flags)))
