@@ -109,7 +109,8 @@ def register(subparsers: Any) -> None:
         metavar="NAME|FILE.toml",
         help="the transfer function of a described instrument (see `seislvl instruments`; a "
         "shipped name is built on the configuration): ground x, y, z -> its platform's "
-        "translation at its centre of gravity and rotations, with the configuration's Q on "
+        "translation at its centre of gravity and rotations, a point or the layout's sensors "
+        "(--response, positions from its centre of gravity), with the configuration's Q on "
         "the links that carry the ground's loss (default: the LVL's model)",
     )
 
@@ -179,15 +180,15 @@ def run(args: argparse.Namespace) -> CommandOutput:
 
 def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, layout: Any,
                          freq: Any) -> TransferFunction:  # fmt: skip
-    """``--instrument``: the described instrument's platform response to rigid ground motion
-    (:func:`seislvl.frequency.instrument_transfer.instrument_response`)."""
-    for option, value, used in (("--ground", ground, None), ("--layout", args.layout, None),
-                                ("--input", args.input, "rigid"),
-                                ("--response", args.response, "platform")):  # fmt: skip
+    """``--instrument``: the described instrument's response to rigid ground motion, at its
+    platform, a point or the layout's sensors
+    (:func:`seislvl.frequency.instrument_sensors.instrument_output`)."""
+    for option, value, used in (("--ground", ground, None), ("--input", args.input, "rigid")):
         if value is not None and value != used:
             raise refuse(option, value if isinstance(value, str) else True,
-                         "not with --instrument (its response is the platform's to rigid "
-                         "ground motion)")  # fmt: skip
-    from seislvl.frequency.instrument_transfer import instrument_response
+                         "not with --instrument (its response is to rigid ground motion, "
+                         "on the configuration's Q)")  # fmt: skip
+    from seislvl.frequency.instrument_sensors import instrument_output
 
-    return instrument_response(instrument_from_args(args, config), freq, q=config.q)
+    return instrument_output(instrument_from_args(args, config), freq, output=args.response,
+                             layout=layout, q=config.q)  # fmt: skip

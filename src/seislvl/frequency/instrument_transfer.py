@@ -28,7 +28,7 @@ from seislvl.model import Q_MIN, constrained_reduction
 from seislvl.model.assembly import AssembledInstrument, assemble
 from seislvl.model.instrument import DOFS, Instrument
 
-__all__ = ["SINGULAR", "instrument_response"]
+__all__ = ["SINGULAR", "centre_of_gravity", "instrument_response"]
 
 #: Smallest ratio of the reduced dynamic matrix's singular values below which a frequency is
 #: an undamped resonance (the solve would return round-off).
@@ -48,6 +48,12 @@ def _platform_operator(a: AssembledInstrument, platform: str, point: NDArray) ->
         if k >= 3:
             op[k, start + j] = 1.0
     return op
+
+
+def centre_of_gravity(instrument: Instrument) -> NDArray[np.float64]:
+    """The instrument's centre of gravity [m] (the LVL's assembly CoG), in its frame."""
+    masses = np.array([b.mass_kg for b in instrument.bodies])
+    return masses @ np.array([b.cg_m for b in instrument.bodies]) / masses.sum()
 
 
 def instrument_response(
@@ -99,9 +105,7 @@ def instrument_response(
         raise ConfigError("platform", platform, "the body whose motion is the output, one of "
                           f"{[b.name for b in a.instrument.bodies]}")  # fmt: skip
     if point_m is None:
-        masses = np.array([b.mass_kg for b in a.instrument.bodies])
-        cgs = np.array([b.cg_m for b in a.instrument.bodies])
-        point = masses @ cgs / masses.sum()
+        point = centre_of_gravity(a.instrument)
     else:
         point = np.asarray(point_m, dtype=float)
         if point.shape != (3,) or not np.all(np.isfinite(point)):
