@@ -69,6 +69,8 @@ class Report:
         Helper processes drawing the figures (0: in this process).
     progress
         Elapsed-time bars while each section runs (None: on a terminal).
+    instrument
+        The described instrument of the section "instrument" (None: its default).
     """
 
     out_dir: Path
@@ -80,6 +82,7 @@ class Report:
     metadata: list[tuple[str, str]] = field(default_factory=list)
     figure_workers: int = 1
     progress: bool | None = None
+    instrument: Any = None
 
     @property
     def index_html(self) -> Path:
@@ -280,10 +283,15 @@ def reproduce(
     out, keep = _check_report_dir(out_dir)
     with replace_dir(out, "output") as tmp:  # the report appears whole or not at all
         rep = _build(
-            Report(tmp, sections=chosen, figure_workers=int(figure_workers), progress=progress),
+            Report(
+                tmp,
+                sections=chosen,
+                figure_workers=int(figure_workers),
+                progress=progress,
+                instrument=instrument,
+            ),
             quick,
             data_dir,
-            instrument,
         )
         written = sorted(p.name for p in tmp.iterdir())
         (tmp / MANIFEST).write_text(json.dumps({"written": written}, indent=1) + "\n")
@@ -398,11 +406,11 @@ def _progress(text: str) -> None:
     print(f"reproduce: {text}", file=sys.stderr, flush=True)
 
 
-def _build(rep: Report, quick: bool, data_dir: DataDir | None, instrument: Any = None) -> Report:
+def _build(rep: Report, quick: bool, data_dir: DataDir | None) -> Report:
     """Run the report's sections (``rep.sections``, default all) and write the report."""
     settings = Settings.for_mode(quick)
     chosen = select_sections(rep.sections or None)
-    ctx = Context(settings, data_dir, instrument)
+    ctx = Context(settings, data_dir, rep.instrument)
     meta = run_metadata(settings, data_dir, [s.name for s in chosen])
     rep.results.update(seislvl_version=__version__, quick=quick, metadata=meta)
     timings: dict[str, float] = {}
