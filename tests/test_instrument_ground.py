@@ -20,9 +20,13 @@ from seislvl.frequency.instrument_ground import (
     instrument_damped_modes,
     instrument_feet,
     instrument_on_ground,
+    instrument_response_on_ground,
 )
 from seislvl.frequency.instrument_registry import SHIPPED_FEET, get_shipped, with_feet
+from seislvl.frequency.instrument_sensors import instrument_output
 from seislvl.frequency.physical import spring_config
+from seislvl.frequency.sensors import sensor_response
+from seislvl.frequency.transfer import frequency_response
 from seislvl.ground.foundation import static_foot_stiffness
 from seislvl.ground.ground_presets import get_ground_preset
 from seislvl.ground.site import PhysicalGround
@@ -130,3 +134,41 @@ def test_modes_of_an_instrument_on_a_ground_preset(capsys):
     assert doc["ground"]["radius_m"] == [0.15, 0.15, 0.15] and len(doc["modes"]) == 2
     assert main(["modes", "--instrument", "lander", "--translation-only"]) == 2
     assert "--translation-only" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("preset", ["fig13", "fig14"])
+@pytest.mark.parametrize("ground", list(GROUNDS), ids=str)
+def test_the_described_lvls_response_on_a_ground_is_eq14s(preset, ground):
+    """The platform's response and the six sensors' on a physical ground, solved on the
+    assembler's matrices, against frequency_response / sensor_response on Eqs. 1-14 and 22
+    with the same impedances (direct solves): 1e-11 relative."""
+    cfg = get_preset(preset).config
+    g = GROUNDS[ground]
+    f = np.linspace(0.5, 80.0, 90)
+    got = instrument_response_on_ground(lvl_instrument(cfg), g, f)
+    ref = frequency_response(cfg, f, ground=g, method="direct")
+    assert got.output_names == ref.output_names
+    assert np.max(np.abs(got.values - ref.values)) <= 1e-11 * np.max(np.abs(ref.values))
+    got = instrument_output(lvl_instrument(cfg), f, output="sensors", ground=g)
+    ref = sensor_response(cfg, f, ground=g, method="direct")
+    assert np.max(np.abs(got.values - ref.values)) <= 1e-11 * np.max(np.abs(ref.values))
+
+
+def test_a_lander_on_a_ground_follows_it_slowly_and_peaks_at_its_damped_mode(capsys):
+    """At 0.01 Hz the deck moves with the ground (1e-4); the gain x/x peaks within the
+    damped pair's half-power band, f (1 +- 1/(2Q)); `tf --instrument lander --ground
+    insight` names the footpads' radius and the instrument, and refuses --input foot1."""
+    lander = get_shipped("lander", get_preset("fig13").config)
+    g = with_feet(get_ground_preset("insight").ground, SHIPPED_FEET["lander"])
+    slow = instrument_response_on_ground(lander, g, [0.01])
+    assert abs(slow.get("platform x", "ground x")[0] - 1) < 1e-4
+    pair = instrument_damped_modes(lander, g).modes[0]
+    f = np.linspace(0.5 * pair.freq_hz, 1.5 * pair.freq_hz, 2001)
+    gain = np.abs(instrument_response_on_ground(lander, g, f).get("platform x", "ground x"))
+    peak = f[np.argmax(gain)]
+    assert abs(peak / pair.freq_hz - 1) < 1 / (2 * pair.q)
+    assert main(["tf", "--instrument", "lander", "--ground", "insight", "--n", "30"]) == 0
+    out = capsys.readouterr().out
+    assert "instrument lander" in out and "disk a 0.15 m" in out
+    assert main(["tf", "--instrument", "lander", "--input", "foot1"]) == 2
+    assert "--input" in capsys.readouterr().err

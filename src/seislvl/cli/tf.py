@@ -162,8 +162,9 @@ def run(args: argparse.Namespace) -> CommandOutput:
     with renamed_fields(_FIELDS):
         freq = frequency_grid(args.fmin, args.fmax, args.n)
         if args.instrument is not None:
-            tf = _instrument_response(args, config, ground, layout, freq)
+            tf, ground, title = _instrument_response(args, config, ground, layout, freq)
         else:
+            title = f"LVL: {model_name(args)}"
             tf = selected_response(
                 config, freq, output=args.response, input=args.input, layout=layout,
                 ground=ground,
@@ -174,21 +175,26 @@ def run(args: argparse.Namespace) -> CommandOutput:
         plots=[("", lambda: _figure(tf, measured))],
     )
     if ground is not None:
-        out.lines = [f"LVL: {model_name(args)}", *ground_lines(ground, tf.freq_hz), *out.lines]
+        out.lines = [title, *ground_lines(ground, tf.freq_hz), *out.lines]
     return out
 
 
 def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, layout: Any,
-                         freq: Any) -> TransferFunction:  # fmt: skip
+                         freq: Any) -> tuple[TransferFunction, Any, str]:  # fmt: skip
     """``--instrument``: the described instrument's response to rigid ground motion, at its
-    platform, a point or the layout's sensors
-    (:func:`seislvl.frequency.instrument_sensors.instrument_output`)."""
-    for option, value, used in (("--ground", ground, None), ("--input", args.input, "rigid")):
-        if value is not None and value != used:
-            raise refuse(option, value if isinstance(value, str) else True,
-                         "not with --instrument (its response is to rigid ground motion, "
-                         "on the configuration's Q)")  # fmt: skip
+    platform, a point or the layout's sensors, on its springs or on a physical ground (a
+    shipped lander, plate or tripod on its own feet)
+    (:func:`seislvl.frequency.instrument_sensors.instrument_output`); the response, the
+    ground used and the title of its lines."""
+    if args.input not in (None, "rigid"):
+        raise refuse("--input", args.input, "rigid with --instrument (its response is to "
+                     "rigid ground motion)")  # fmt: skip
+    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
     from seislvl.frequency.instrument_sensors import instrument_output
 
-    return instrument_output(instrument_from_args(args, config), freq, output=args.response,
-                             layout=layout, q=config.q)  # fmt: skip
+    if ground is not None and args.instrument in SHIPPED_FEET:  # its own feet
+        ground = with_feet(ground, SHIPPED_FEET[args.instrument])
+    instrument = instrument_from_args(args, config)
+    tf = instrument_output(instrument, freq, output=args.response, layout=layout, q=config.q,
+                           ground=ground)  # fmt: skip
+    return tf, ground, f"instrument {instrument.name} on its feet's impedances"

@@ -42,9 +42,9 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
-from seislvl.errors import ConfigError
+from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.damped_modes import (
     MAC_MIN,
     Q_RESONANT,
@@ -52,10 +52,12 @@ from seislvl.frequency.damped_modes import (
     DampedModes,
     follow_damped_mode,
 )
+from seislvl.frequency.instrument_transfer import SINGULAR, platform_operator
 from seislvl.frequency.physical import feet_impedances
+from seislvl.frequency.transfer import TransferFunction, input_names
 from seislvl.ground.site import PhysicalGround
 from seislvl.model import constrained_reduction
-from seislvl.model.assembly import assemble
+from seislvl.model.assembly import AssembledInstrument, assemble
 from seislvl.model.instrument import GROUND, Instrument, PointLink, TiltLink
 from seislvl.model.instrument_modes import instrument_modes
 
@@ -65,6 +67,7 @@ __all__ = [
     "instrument_feet",
     "instrument_ground_system",
     "instrument_on_ground",
+    "instrument_response_on_ground",
 ]
 
 #: The channels of a foot, in the order of :func:`~seislvl.frequency.physical.feet_impedances`.
@@ -161,6 +164,10 @@ class InstrumentGroundSystem:
     kg
         (3, 3 [vertical, horizontal, rocking], r, r): the unit ground matrices of the
         physical ground's three feet (the sum over the instrument's feet on each).
+    fg
+        (3, 3, r, 3): the unit forcings by a rigid ground translation, the same way.
+    assembled
+        The description assembled with marker stiffnesses (its ``m``, dof names, bodies).
     """
 
     instrument: Instrument
@@ -168,6 +175,8 @@ class InstrumentGroundSystem:
     m: NDArray[np.float64]
     ks: NDArray[np.complex128]
     kg: NDArray[np.float64]
+    fg: NDArray[np.float64]
+    assembled: AssembledInstrument
 
     def stiffness(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """``K(omega)`` for the feet's impedances ``z`` (3, 3, n_freq): (n_freq, r, r)."""
@@ -192,17 +201,60 @@ def instrument_ground_system(instrument: Instrument,
             foot_of_link[tilt] = i
     r = basis.shape[1]
     kg = np.zeros((3, 3, r, r))
+    fg = np.zeros((3, 3, r, 3))
     ks = np.zeros((r, r), dtype=complex)
     loss = 1.0 + (0.0 if ground.structure_q == math.inf else 1.0 / ground.structure_q) * 1j
-    for row, w, name in zip(rows, marked.weights, marked.link_names, strict=True):
+    for row, e, w, name in zip(rows, marked.ground_rows, marked.weights, marked.link_names,
+                               strict=True):  # fmt: skip
         if not (math.isfinite(w) and w != 0):
             continue
         if name in foot_of_link:
-            channel = next(c for c, v in _MARK.items() if v == w)
-            kg[foot_of_link[name], _CHANNELS.index(channel)] += np.outer(row, row)
+            foot, ch = foot_of_link[name], _CHANNELS.index(next(c for c, v in _MARK.items()
+                                                                if v == w))  # fmt: skip
+            kg[foot, ch] += np.outer(row, row)
+            fg[foot, ch] -= np.outer(row, e)
         else:
             ks += w * loss * np.outer(row, row)
-    return InstrumentGroundSystem(on_ground, basis, basis.T @ marked.m @ basis, ks, kg)
+    return InstrumentGroundSystem(on_ground, basis, basis.T @ marked.m @ basis, ks, kg, fg,
+                                  marked)  # fmt: skip
+
+
+def instrument_response_on_ground(
+    instrument: Instrument,
+    ground: PhysicalGround,
+    freq_hz: ArrayLike,
+    *,
+    platform: str = "platform",
+    point_m: ArrayLike | None = None,
+) -> TransferFunction:
+    """Ground x, y, z -> ``instrument``'s platform x, y, z, rx, ry, rz on ``ground``'s
+    impedances, solved directly at each frequency (module docstring; outputs as
+    :func:`~seislvl.frequency.instrument_transfer.instrument_response`).
+
+    Raises
+    ------
+    ConfigError
+        For feet the module cannot map, bad frequencies, platform or point.
+    SolverError
+        Where the dynamic matrix is singular (no loss at a resonance).
+    """
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    if f.ndim != 1 or not np.all(np.isfinite(f) & (f >= 0)):
+        raise ConfigError("freq_hz", "array", "finite frequencies >= 0 Hz")
+    system = instrument_ground_system(instrument, ground)
+    op = platform_operator(system.assembled, platform, point_m) @ system.basis
+    z_tot = feet_impedances(ground, f)[0]
+    k = system.stiffness(z_tot)
+    rhs = np.einsum("pcf,pcij->fij", z_tot, system.fg)
+    out = np.empty((6, 3, f.size), dtype=complex)
+    for i, fi in enumerate(f):
+        lhs = k[i] - (2 * math.pi * fi) ** 2 * system.m
+        s = np.linalg.svd(lhs, compute_uv=False)
+        if not s[-1] > SINGULAR * s[0]:
+            raise SolverError(f"the dynamic matrix is singular at {fi:g} Hz")
+        out[:, :, i] = op @ np.linalg.solve(lhs, rhs[i])
+    names = tuple(f"{platform} {c}" for c in ("x", "y", "z", "rx", "ry", "rz"))
+    return TransferFunction(f, out, names, input_names("rigid"))
 
 
 def instrument_damped_modes(
@@ -252,8 +304,10 @@ def instrument_damped_modes(
     pair = undamped.horizontal_resonances(platform)
     targets = (list(pair.indices) if which == "horizontal"
                else [k for k, f in enumerate(undamped.frequencies_hz) if f > 0])  # fmt: skip
-    flags: list[str] = ["Q from the complex eigenvalue alone: the half-power check is not "
-                        "made for a described instrument"]
+    flags: list[str] = [
+        "Q from the complex eigenvalue alone: the half-power check is not "
+        "made for a described instrument"
+    ]
     if which == "horizontal" and (pair.ambiguous or pair.degenerate):
         flags.append(f"the undamped horizontal pair is flagged: {pair.reason}")
     ux = undamped.dof_names.index(f"{platform} ux")

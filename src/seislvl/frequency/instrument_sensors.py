@@ -7,7 +7,8 @@ A layout's positions are taken, as for the LVL, from the instrument's centre of 
 (the LVL's assembly CoG), on the body named ``platform``; each sensor reads the transfer
 matrix of Eq. 22 with the VBB terms of Eq. 31
 (:func:`~seislvl.frequency.sensors.transfer_matrix_parts`) times the platform's translation
-at the centre of gravity and its rotations.  On the described LVL every output is
+at the centre of gravity and its rotations, on the feet's springs and ``q`` or on a physical
+ground's impedances.  On the described LVL every output is
 :func:`~seislvl.frequency.outputs.selected_response`'s (tested).  The inputs are rigid
 ground translation only.
 """
@@ -18,14 +19,16 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError
+from seislvl.frequency.instrument_ground import instrument_response_on_ground
 from seislvl.frequency.instrument_transfer import centre_of_gravity, instrument_response
 from seislvl.frequency.layout import SensorLayout, default_layout
 from seislvl.frequency.outputs import output_kind
 from seislvl.frequency.sensors import transfer_matrix_parts
 from seislvl.frequency.transfer import TransferFunction
+from seislvl.ground.site import PhysicalGround
 from seislvl.model.instrument import Instrument
 
 __all__ = ["instrument_output"]
@@ -39,6 +42,7 @@ def instrument_output(
     layout: SensorLayout | None = None,
     q: float = math.inf,
     platform: str = "platform",
+    ground: PhysicalGround | None = None,
 ) -> TransferFunction:
     """Ground x, y, z -> the chosen output of ``instrument`` (module docstring).
 
@@ -58,6 +62,9 @@ def instrument_output(
         The ground's quality factor (:func:`instrument_response`).
     platform : str, keyword-only, default "platform"
         The body that carries the sensors.
+    ground : PhysicalGround, keyword-only, optional
+        A physical ground for the feet, in place of their springs and ``q``
+        (:func:`~seislvl.frequency.instrument_ground.instrument_response_on_ground`).
 
     Returns
     -------
@@ -74,19 +81,25 @@ def instrument_output(
     layout = default_layout() if layout is None else layout
     kind = output_kind(output, layout.names)
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+
+    def respond(point: NDArray | None) -> TransferFunction:
+        if ground is None:
+            return instrument_response(instrument, f, q=q, platform=platform, point_m=point)
+        return instrument_response_on_ground(instrument, ground, f, platform=platform,
+                                             point_m=point)  # fmt: skip
+
     if kind == "platform":
-        return instrument_response(instrument, f, q=q, platform=platform)
+        return respond(None)
     cog = centre_of_gravity(instrument)
     if kind == "point":
         parts = output.split(",") if isinstance(output, str) else list(output)
-        point = cog + np.array([float(x) for x in parts])
-        tf = instrument_response(instrument, f, q=q, platform=platform, point_m=point)
+        tf = respond(cog + np.array([float(x) for x in parts]))
         return TransferFunction(f, tf.values[:3], tuple(f"point {c}" for c in "xyz"),
                                 tf.input_names)  # fmt: skip
     t0, t2 = transfer_matrix_parts(layout)
     if np.any(t2) and np.any(f == 0):
         raise ConfigError("freq_hz", 0.0, "> 0 with the VBB gravity term")
-    tf = instrument_response(instrument, f, q=q, platform=platform, point_m=cog)
+    tf = respond(cog)
     with np.errstate(divide="ignore", invalid="ignore"):
         inv_w2 = np.where(f > 0, 1.0 / (2 * math.pi * np.where(f > 0, f, 1.0)) ** 2, 0.0)
     values = np.einsum("kj,jif->kif", t0, tf.values)

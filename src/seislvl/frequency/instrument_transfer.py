@@ -28,15 +28,32 @@ from seislvl.model import Q_MIN, constrained_reduction
 from seislvl.model.assembly import AssembledInstrument, assemble
 from seislvl.model.instrument import DOFS, Instrument
 
-__all__ = ["SINGULAR", "centre_of_gravity", "instrument_response"]
+__all__ = ["SINGULAR", "centre_of_gravity", "instrument_response", "platform_operator"]
 
 #: Smallest ratio of the reduced dynamic matrix's singular values below which a frequency is
 #: an undamped resonance (the solve would return round-off).
 SINGULAR = 1e-13
 
 
-def _platform_operator(a: AssembledInstrument, platform: str, point: NDArray) -> NDArray:
-    """(6, n_dof): translation of ``point`` carried by ``platform`` and its rotations."""
+def platform_operator(a: AssembledInstrument, platform: str = "platform",
+                      point_m: ArrayLike | None = None) -> NDArray[np.float64]:  # fmt: skip
+    """(6, n_dof): the translation of ``point_m`` (default the centre of gravity) carried by
+    ``platform``, and its rotations.
+
+    Raises
+    ------
+    ConfigError
+        For a ``platform`` that is not a body, or a point that is not 3 finite numbers.
+    """
+    if platform not in [b.name for b in a.instrument.bodies]:
+        raise ConfigError("platform", platform, "the body whose motion is the output, one of "
+                          f"{[b.name for b in a.instrument.bodies]}")  # fmt: skip
+    if point_m is None:
+        point = centre_of_gravity(a.instrument)
+    else:
+        point = np.asarray(point_m, dtype=float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise ConfigError("point_m", point_m, "3 finite coordinates [m]")
     body = a.instrument.body(platform)
     start = a.dof_names.index(f"{platform} {body.dofs[0]}")
     op = np.zeros((6, a.m.shape[0]))
@@ -101,16 +118,7 @@ def instrument_response(
         raise ConfigError("freq_hz", "array", "finite frequencies >= 0 Hz")
     if isinstance(q, bool) or not (isinstance(q, int | float) and q >= Q_MIN):
         raise ConfigError("q", q, f">= {Q_MIN:g} (inf: no loss)")
-    if platform not in [b.name for b in a.instrument.bodies]:
-        raise ConfigError("platform", platform, "the body whose motion is the output, one of "
-                          f"{[b.name for b in a.instrument.bodies]}")  # fmt: skip
-    if point_m is None:
-        point = centre_of_gravity(a.instrument)
-    else:
-        point = np.asarray(point_m, dtype=float)
-        if point.shape != (3,) or not np.all(np.isfinite(point)):
-            raise ConfigError("point_m", point_m, "3 finite coordinates [m]")
-    op = _platform_operator(a, platform, point)
+    op = platform_operator(a, platform, point_m)
     loss = 1.0 + (0.0 if math.isinf(q) else 1.0 / q) * 1j
     finite = np.isfinite(a.weights)
     w = np.where(a.ground_loss, loss, 1.0) * np.where(finite, a.weights, 0.0)
