@@ -139,9 +139,10 @@ def test_modes_of_an_instrument_on_a_ground_preset(capsys):
 @pytest.mark.parametrize("preset", ["fig13", "fig14"])
 @pytest.mark.parametrize("ground", list(GROUNDS), ids=str)
 def test_the_described_lvls_response_on_a_ground_is_eq14s(preset, ground):
-    """The platform's response and the six sensors' on a physical ground, solved on the
-    assembler's matrices, against frequency_response / sensor_response on Eqs. 1-14 and 22
-    with the same impedances (direct solves): 1e-11 relative."""
+    """The platform's response (to rigid ground motion and to each foot's) and the six
+    sensors' on a physical ground, solved on the assembler's matrices, against
+    frequency_response / sensor_response on Eqs. 1-14 and 22 with the same impedances
+    (direct solves): 1e-11 relative."""
     cfg = get_preset(preset).config
     g = GROUNDS[ground]
     f = np.linspace(0.5, 80.0, 90)
@@ -152,12 +153,16 @@ def test_the_described_lvls_response_on_a_ground_is_eq14s(preset, ground):
     got = instrument_output(lvl_instrument(cfg), f, output="sensors", ground=g)
     ref = sensor_response(cfg, f, ground=g, method="direct")
     assert np.max(np.abs(got.values - ref.values)) <= 1e-11 * np.max(np.abs(ref.values))
+    got = instrument_response_on_ground(lvl_instrument(cfg), g, f, inputs="feet")
+    ref = frequency_response(cfg, f, ground=g, method="direct", inputs="feet")
+    assert got.input_names == ref.input_names
+    assert np.max(np.abs(got.values - ref.values)) <= 1e-11 * np.max(np.abs(ref.values))
 
 
 def test_a_lander_on_a_ground_follows_it_slowly_and_peaks_at_its_damped_mode(capsys):
     """At 0.01 Hz the deck moves with the ground (1e-4); the gain x/x peaks within the
     damped pair's half-power band, f (1 +- 1/(2Q)); `tf --instrument lander --ground
-    insight` names the footpads' radius and the instrument, and refuses --input foot1."""
+    insight` names the footpads' radius and the instrument, and takes --input foot1."""
     lander = get_shipped("lander", get_preset("fig13").config)
     g = with_feet(get_ground_preset("insight").ground, SHIPPED_FEET["lander"])
     slow = instrument_response_on_ground(lander, g, [0.01])
@@ -170,5 +175,6 @@ def test_a_lander_on_a_ground_follows_it_slowly_and_peaks_at_its_damped_mode(cap
     assert main(["tf", "--instrument", "lander", "--ground", "insight", "--n", "30"]) == 0
     out = capsys.readouterr().out
     assert "instrument lander" in out and "disk a 0.15 m" in out
-    assert main(["tf", "--instrument", "lander", "--input", "foot1"]) == 2
-    assert "--input" in capsys.readouterr().err
+    assert main(["tf", "--instrument", "lander", "--ground", "insight", "--input", "foot1",
+                 "--n", "20"]) == 0  # fmt: skip
+    assert "foot1 x" in capsys.readouterr().out

@@ -48,13 +48,44 @@ def test_a_sensor_on_any_instrument_follows_the_ground_at_low_frequency():
 
 
 def test_bad_outputs_are_refused(capsys):
-    """An unknown output names itself; `tf --instrument --input foot1` ends in one line."""
+    """An unknown output names itself; `tf --instrument --input foot4` ends in one line."""
     plate = get_shipped("geophone-plate", get_preset("fig13").config)
     with pytest.raises(ConfigError, match="output"):
         instrument_output(plate, [10.0], output="SP9")
-    assert main(["tf", "--instrument", "lander", "--input", "foot1"]) == 2
+    assert main(["tf", "--instrument", "lander", "--input", "foot4"]) == 2
     err = capsys.readouterr().err
     assert "--input" in err and len(err.strip().splitlines()) == 1
     assert main(["tf", "--instrument", "lander", "--response", "SP1", "--json", "--n", "20"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert json.dumps(doc, allow_nan=False)
+
+
+@pytest.mark.parametrize("foot", ["foot1", "foot3"])
+def test_one_foots_input_reads_as_the_lvls(foot):
+    """`input="footN"` on the described LVL: selected_response's, 5e-12."""
+    cfg = get_preset("fig14").config
+    f = np.linspace(1.0, 80.0, 60)
+    got = instrument_output(lvl_instrument(cfg), f, output="sensors", q=cfg.q, input=foot)
+    ref = selected_response(cfg, f, output="sensors", input=foot)
+    assert got.input_names == ref.input_names
+    assert np.max(np.abs(got.values - ref.values)) <= 5e-12 * np.max(np.abs(ref.values))
+
+
+def test_the_feet_add_up_to_the_rigid_ground():
+    """Superposition: the three feet's responses sum to the rigid ground's (1e-12), on
+    springs (the lander) and on a physical ground (the plate); a foot beyond the feet is
+    refused by name."""
+    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
+    from seislvl.ground.ground_presets import get_ground_preset
+
+    cfg = get_preset("fig13").config
+    f = np.linspace(1.0, 200.0, 40)
+    spikes = with_feet(get_ground_preset("insight").ground, SHIPPED_FEET["geophone-plate"])
+    cases = [(get_shipped("lander", cfg), None), (get_shipped("geophone-plate", cfg), spikes)]
+    for inst, ground in cases:
+        rigid = instrument_output(inst, f, q=30.0, ground=ground).values
+        feet = sum(instrument_output(inst, f, q=30.0, ground=ground, input=foot).values
+                   for foot in ("foot1", "foot2", "foot3"))  # fmt: skip
+        assert np.max(np.abs(feet - rigid)) <= 1e-12 * np.max(np.abs(rigid))
+    with pytest.raises(ConfigError, match="input"):
+        instrument_output(cases[0][0], f, input="foot4")

@@ -74,14 +74,14 @@ def run(capsys, *argv):
 
 def test_tf_takes_an_instrument(capsys, tmp_path):
     """`seislvl tf --instrument FILE.toml` gives the platform's response (JSON), the same as
-    the library's; options its response does not take (feet inputs, a layout without sensor
-    outputs) end in one line (exit 2)."""
+    the library's; a foot it does not have and a layout without sensor outputs end in one line
+    (exit 2)."""
     path = tmp_path / "lvl.toml"
     run(capsys, "instruments", "--write", "insight-lvl", str(path), "--preset", "fig14")
     code, out, _ = run(capsys, "tf", "--instrument", str(path), "--preset", "fig14",
                        "--fmin", "10", "--fmax", "60", "--n", "50", "--json")  # fmt: skip
     assert code == 0 and '"platform x"' in out
-    for extra in (["--input", "foot1"], ["--layout", "x.toml"]):
+    for extra in (["--input", "foot4"], ["--layout", "x.toml"]):
         code, _, err = run(capsys, "tf", "--instrument", "insight-lvl", *extra)
         assert code == 2 and extra[0] in err and len(err.strip().splitlines()) == 1
 

@@ -186,9 +186,6 @@ def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, lay
     shipped lander, plate or tripod on its own feet)
     (:func:`seislvl.frequency.instrument_sensors.instrument_output`); the response, the
     ground used and the title of its lines."""
-    if args.input not in (None, "rigid"):
-        raise refuse("--input", args.input, "rigid with --instrument (its response is to "
-                     "rigid ground motion)")  # fmt: skip
     from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
     from seislvl.frequency.instrument_sensors import instrument_output
 
@@ -196,5 +193,5 @@ def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, lay
         ground = with_feet(ground, SHIPPED_FEET[args.instrument])
     instrument = instrument_from_args(args, config)
     tf = instrument_output(instrument, freq, output=args.response, layout=layout, q=config.q,
-                           ground=ground)  # fmt: skip
+                           ground=ground, input=args.input or "rigid")  # fmt: skip
     return tf, ground, f"instrument {instrument.name} on its feet's impedances"

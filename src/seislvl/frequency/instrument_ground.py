@@ -52,9 +52,9 @@ from seislvl.frequency.damped_modes import (
     DampedModes,
     follow_damped_mode,
 )
-from seislvl.frequency.instrument_transfer import SINGULAR, platform_operator
+from seislvl.frequency.instrument_transfer import SINGULAR, ground_inputs, platform_operator
 from seislvl.frequency.physical import feet_impedances
-from seislvl.frequency.transfer import TransferFunction, input_names
+from seislvl.frequency.transfer import TransferFunction
 from seislvl.ground.site import PhysicalGround
 from seislvl.model import constrained_reduction
 from seislvl.model.assembly import AssembledInstrument, assemble
@@ -162,10 +162,14 @@ class InstrumentGroundSystem:
     m, ks
         ``N^T M N`` and ``N^T K_s (1 + i/Q_s) N`` (r, r).
     kg
-        (3, 3 [vertical, horizontal, rocking], r, r): the unit ground matrices of the
-        physical ground's three feet (the sum over the instrument's feet on each).
+        (n_feet, 3 [vertical, horizontal, rocking], r, r): the unit ground matrices of the
+        instrument's feet.
     fg
-        (3, 3, r, 3): the unit forcings by a rigid ground translation, the same way.
+        (n_feet, 3, r, n_in): their unit forcings by the inputs.
+    which
+        (n_feet,) the physical ground's foot under each of the instrument's.
+    input_names
+        The inputs (:func:`~seislvl.frequency.instrument_transfer.ground_inputs`).
     assembled
         The description assembled with marker stiffnesses (its ``m``, dof names, bodies).
     """
@@ -176,18 +180,30 @@ class InstrumentGroundSystem:
     ks: NDArray[np.complex128]
     kg: NDArray[np.float64]
     fg: NDArray[np.float64]
+    which: tuple[int, ...]
+    input_names: tuple[str, ...]
     assembled: AssembledInstrument
+
+    def feet(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """The physical ground's impedances ``z`` (3, 3, n_freq) under each of the
+        instrument's feet: (n_feet, 3, n_freq)."""
+        return z[list(self.which)]
 
     def stiffness(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """``K(omega)`` for the feet's impedances ``z`` (3, 3, n_freq): (n_freq, r, r)."""
-        r = self.m.shape[0]
-        k = z.reshape(9, -1).T @ self.kg.reshape(9, r * r)
+        r, n = self.m.shape[0], 3 * len(self.which)
+        k = self.feet(z).reshape(n, -1).T @ self.kg.reshape(n, r * r)
         return (k + self.ks.reshape(1, -1)).reshape(-1, r, r)
 
+    def forcing(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """The right-hand side per unit input: (n_freq, r, n_in)."""
+        return np.einsum("pcf,pcij->fij", self.feet(z), self.fg)
 
-def instrument_ground_system(instrument: Instrument,
-                             ground: PhysicalGround) -> InstrumentGroundSystem:  # fmt: skip
-    """Assemble :class:`InstrumentGroundSystem` (module docstring)."""
+
+def instrument_ground_system(instrument: Instrument, ground: PhysicalGround,
+                             inputs: str = "rigid") -> InstrumentGroundSystem:  # fmt: skip
+    """Assemble :class:`InstrumentGroundSystem` (module docstring) for ``inputs``
+    (``"rigid"`` or ``"feet"``, :func:`~seislvl.frequency.instrument_transfer.ground_inputs`)."""
     feet = instrument_feet(instrument)
     which = _foot_of(ground, len(feet))
     marked = assemble(_replaced(instrument, [dict(_MARK)] * len(feet)))
@@ -195,17 +211,17 @@ def instrument_ground_system(instrument: Instrument,
     basis = constrained_reduction(marked.constraints).basis
     rows = marked.rows @ basis
     foot_of_link = {}
-    for i, (point, tilt) in zip(which, feet, strict=True):
+    for i, (point, tilt) in enumerate(feet):
         foot_of_link[point] = i
         if tilt is not None:
             foot_of_link[tilt] = i
     r = basis.shape[1]
-    kg = np.zeros((3, 3, r, r))
-    fg = np.zeros((3, 3, r, 3))
+    e_in, names = ground_inputs(marked, inputs)
+    kg = np.zeros((len(feet), 3, r, r))
+    fg = np.zeros((len(feet), 3, r, e_in.shape[1]))
     ks = np.zeros((r, r), dtype=complex)
     loss = 1.0 + (0.0 if ground.structure_q == math.inf else 1.0 / ground.structure_q) * 1j
-    for row, e, w, name in zip(rows, marked.ground_rows, marked.weights, marked.link_names,
-                               strict=True):  # fmt: skip
+    for row, e, w, name in zip(rows, e_in, marked.weights, marked.link_names, strict=True):
         if not (math.isfinite(w) and w != 0):
             continue
         if name in foot_of_link:
@@ -216,7 +232,7 @@ def instrument_ground_system(instrument: Instrument,
         else:
             ks += w * loss * np.outer(row, row)
     return InstrumentGroundSystem(on_ground, basis, basis.T @ marked.m @ basis, ks, kg, fg,
-                                  marked)  # fmt: skip
+                                  tuple(which), names, marked)  # fmt: skip
 
 
 def instrument_response_on_ground(
@@ -226,9 +242,11 @@ def instrument_response_on_ground(
     *,
     platform: str = "platform",
     point_m: ArrayLike | None = None,
+    inputs: str = "rigid",
 ) -> TransferFunction:
-    """Ground x, y, z -> ``instrument``'s platform x, y, z, rx, ry, rz on ``ground``'s
-    impedances, solved directly at each frequency (module docstring; outputs as
+    """Ground x, y, z (or each foot's, ``inputs="feet"``) -> ``instrument``'s platform x, y,
+    z, rx, ry, rz on ``ground``'s impedances, solved directly at each frequency (module
+    docstring; outputs and inputs as
     :func:`~seislvl.frequency.instrument_transfer.instrument_response`).
 
     Raises
@@ -241,12 +259,12 @@ def instrument_response_on_ground(
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
     if f.ndim != 1 or not np.all(np.isfinite(f) & (f >= 0)):
         raise ConfigError("freq_hz", "array", "finite frequencies >= 0 Hz")
-    system = instrument_ground_system(instrument, ground)
+    system = instrument_ground_system(instrument, ground, inputs)
     op = platform_operator(system.assembled, platform, point_m) @ system.basis
     z_tot = feet_impedances(ground, f)[0]
     k = system.stiffness(z_tot)
-    rhs = np.einsum("pcf,pcij->fij", z_tot, system.fg)
-    out = np.empty((6, 3, f.size), dtype=complex)
+    rhs = system.forcing(z_tot)
+    out = np.empty((6, rhs.shape[2], f.size), dtype=complex)
     for i, fi in enumerate(f):
         lhs = k[i] - (2 * math.pi * fi) ** 2 * system.m
         s = np.linalg.svd(lhs, compute_uv=False)
@@ -254,7 +272,7 @@ def instrument_response_on_ground(
             raise SolverError(f"the dynamic matrix is singular at {fi:g} Hz")
         out[:, :, i] = op @ np.linalg.solve(lhs, rhs[i])
     names = tuple(f"{platform} {c}" for c in ("x", "y", "z", "rx", "ry", "rz"))
-    return TransferFunction(f, out, names, input_names("rigid"))
+    return TransferFunction(f, out, names, system.input_names)
 
 
 def instrument_damped_modes(
@@ -325,16 +343,17 @@ def instrument_damped_modes(
         q_full = basis @ v
         q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
         az = math.degrees(math.atan2(q_full[uy].real, q_full[ux].real)) % 180.0
-        z_tot, z_el, foot_flags, valid = feet_impedances(ground, np.array([f]))
+        z_ground, z_elastic, foot_flags, valid = feet_impedances(ground, np.array([f]))
         flags.extend(x for x in foot_flags if x not in flags)
         if not valid[0]:
             flags.append(f"{f:.4g} Hz: an impedance formula is used outside its stated range")
         e = np.einsum("i,pcij,j->pc", v.conj(), system.kg, v).real
+        z_tot, z_el = system.feet(z_ground), system.feet(z_elastic)
         lost = {"radiation": float((z_el[:, :, 0].imag * e).sum()),
                 "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
                 "structure": float((v.conj() @ system.ks.imag @ v).real)}  # fmt: skip
         total = sum(lost.values())
-        stored = float((v.conj() @ system.stiffness(z_tot)[0] @ v).real)
+        stored = float((v.conj() @ system.stiffness(z_ground)[0] @ v).real)
         q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
         modes.append(DampedMode(
             freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,

@@ -8,9 +8,8 @@ A layout's positions are taken, as for the LVL, from the instrument's centre of 
 matrix of Eq. 22 with the VBB terms of Eq. 31
 (:func:`~seislvl.frequency.sensors.transfer_matrix_parts`) times the platform's translation
 at the centre of gravity and its rotations, on the feet's springs and ``q`` or on a physical
-ground's impedances.  On the described LVL every output is
-:func:`~seislvl.frequency.outputs.selected_response`'s (tested).  The inputs are rigid
-ground translation only.
+ground's impedances, from rigid ground translation or one foot's.  On the described LVL every
+output is :func:`~seislvl.frequency.outputs.selected_response`'s (tested).
 """
 
 from __future__ import annotations
@@ -29,7 +28,7 @@ from seislvl.frequency.outputs import output_kind
 from seislvl.frequency.sensors import transfer_matrix_parts
 from seislvl.frequency.transfer import TransferFunction
 from seislvl.ground.site import PhysicalGround
-from seislvl.model.instrument import Instrument
+from seislvl.model.instrument import GROUND, Instrument, PointLink
 
 __all__ = ["instrument_output"]
 
@@ -43,6 +42,7 @@ def instrument_output(
     q: float = math.inf,
     platform: str = "platform",
     ground: PhysicalGround | None = None,
+    input: str = "rigid",
 ) -> TransferFunction:
     """Ground x, y, z -> the chosen output of ``instrument`` (module docstring).
 
@@ -65,6 +65,9 @@ def instrument_output(
     ground : PhysicalGround, keyword-only, optional
         A physical ground for the feet, in place of their springs and ``q``
         (:func:`~seislvl.frequency.instrument_ground.instrument_response_on_ground`).
+    input : str, keyword-only, default "rigid"
+        ``"rigid"`` (inputs ``ground x/y/z``) or ``"footN"`` (inputs ``footN x/y/z``: that
+        foot moves, the others stay; the feet are the point links to the ground, in order).
 
     Returns
     -------
@@ -74,7 +77,7 @@ def instrument_output(
     Raises
     ------
     ConfigError
-        For an unknown output, or 0 Hz with the VBB gravity term.
+        For an unknown output or input, or 0 Hz with the VBB gravity term.
     SolverError
         At an undamped resonance.
     """
@@ -82,11 +85,25 @@ def instrument_output(
     kind = output_kind(output, layout.names)
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
 
+    n_feet = sum(1 for k in instrument.links
+                 if isinstance(k, PointLink) and GROUND in (k.a, k.b))  # fmt: skip
+    feet = [f"foot{j + 1}" for j in range(n_feet)]
+    if input != "rigid" and input not in feet:
+        raise ConfigError("input", input, f"rigid or one of {', '.join(feet)}")
+    inputs = "rigid" if input == "rigid" else "feet"
+
     def respond(point: NDArray | None) -> TransferFunction:
         if ground is None:
-            return instrument_response(instrument, f, q=q, platform=platform, point_m=point)
-        return instrument_response_on_ground(instrument, ground, f, platform=platform,
-                                             point_m=point)  # fmt: skip
+            tf = instrument_response(instrument, f, q=q, platform=platform, point_m=point,
+                                     inputs=inputs)  # fmt: skip
+        else:
+            tf = instrument_response_on_ground(instrument, ground, f, platform=platform,
+                                               point_m=point, inputs=inputs)  # fmt: skip
+        if inputs == "rigid":
+            return tf
+        keep = [i for i, name in enumerate(tf.input_names) if name.startswith(input + " ")]
+        return TransferFunction(tf.freq_hz, tf.values[:, keep], tf.output_names,
+                                tuple(tf.input_names[i] for i in keep))  # fmt: skip
 
     if kind == "platform":
         return respond(None)

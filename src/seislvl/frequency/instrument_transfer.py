@@ -26,9 +26,15 @@ from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.transfer import TransferFunction, input_names
 from seislvl.model import Q_MIN, constrained_reduction
 from seislvl.model.assembly import AssembledInstrument, assemble
-from seislvl.model.instrument import DOFS, Instrument
+from seislvl.model.instrument import DOFS, GROUND, Instrument, PointLink
 
-__all__ = ["SINGULAR", "centre_of_gravity", "instrument_response", "platform_operator"]
+__all__ = [
+    "SINGULAR",
+    "centre_of_gravity",
+    "ground_inputs",
+    "instrument_response",
+    "platform_operator",
+]
 
 #: Smallest ratio of the reduced dynamic matrix's singular values below which a frequency is
 #: an undamped resonance (the solve would return round-off).
@@ -73,6 +79,32 @@ def centre_of_gravity(instrument: Instrument) -> NDArray[np.float64]:
     return masses @ np.array([b.cg_m for b in instrument.bodies]) / masses.sum()
 
 
+def ground_inputs(
+    a: AssembledInstrument, inputs: str = "rigid"
+) -> tuple[NDArray[np.float64], tuple[str, ...]]:
+    """How each link row moves with the inputs: ``"rigid"``, the ground's x, y, z under
+    every foot (``a.ground_rows``), or ``"feet"``, each foot's x, y, z (``foot1 x`` ...: the
+    point links to the ground, in their order); (n_rows, n_in) and the inputs' names.
+
+    Raises
+    ------
+    ConfigError
+        For another ``inputs``.
+    """
+    if inputs == "rigid":
+        return a.ground_rows, input_names("rigid")
+    if inputs != "feet":
+        raise ConfigError("inputs", inputs, "'rigid' or 'feet'")
+    feet = [k.name for k in a.instrument.links
+            if isinstance(k, PointLink) and GROUND in (k.a, k.b)]  # fmt: skip
+    e = np.zeros((a.rows.shape[0], 3 * len(feet)))
+    names = np.array(a.link_names)
+    for j, name in enumerate(feet):
+        mine = names == name
+        e[mine, 3 * j : 3 * j + 3] = a.ground_rows[mine]
+    return e, tuple(f"foot{j + 1} {c}" for j in range(len(feet)) for c in "xyz")
+
+
 def instrument_response(
     instrument: Instrument | AssembledInstrument,
     freq_hz: ArrayLike,
@@ -80,6 +112,7 @@ def instrument_response(
     q: float = math.inf,
     platform: str = "platform",
     point_m: ArrayLike | None = None,
+    inputs: str = "rigid",
 ) -> TransferFunction:
     """The transfer function ground x, y, z -> platform x, y, z, rx, ry, rz (module
     docstring).
@@ -98,11 +131,13 @@ def instrument_response(
     point_m : array_like of float, keyword-only, optional
         The point whose translation is output [m]; default the instrument's centre of
         gravity.
+    inputs : {"rigid", "feet"}, keyword-only, default "rigid"
+        The ground's x, y, z under every foot, or each foot's (:func:`ground_inputs`).
 
     Returns
     -------
     TransferFunction
-        ``values`` (6, 3, n_freq) [m/m, rad/m]; outputs ``"<platform> x"`` ...
+        ``values`` (6, n_in, n_freq) [m/m, rad/m]; outputs ``"<platform> x"`` ...
         ``"<platform> rz"``.
 
     Raises
@@ -123,10 +158,11 @@ def instrument_response(
     finite = np.isfinite(a.weights)
     w = np.where(a.ground_loss, loss, 1.0) * np.where(finite, a.weights, 0.0)
     k = (a.rows.T * w) @ a.rows
-    force = -(a.rows.T * w) @ a.ground_rows  # (n_dof, 3)
-    red = constrained_reduction(a.rows[~finite], -a.ground_rows[~finite])
+    e, in_names = ground_inputs(a, inputs)
+    force = -(a.rows.T * w) @ e  # (n_dof, n_in)
+    red = constrained_reduction(a.rows[~finite], -e[~finite])
     n, p = red.basis, red.particular
-    out = np.empty((6, 3, f.size), dtype=complex)
+    out = np.empty((6, e.shape[1], f.size), dtype=complex)
     for i, fi in enumerate(f):
         dyn = k - (2 * math.pi * fi) ** 2 * a.m
         lhs = n.T @ dyn @ n
@@ -138,4 +174,4 @@ def instrument_response(
         z = np.linalg.solve(lhs, rhs)
         out[:, :, i] = op @ (p + n @ z)
     names = tuple(f"{platform} {c}" for c in ("x", "y", "z", "rx", "ry", "rz"))
-    return TransferFunction(f, out, names, input_names("rigid"))
+    return TransferFunction(f, out, names, in_names)
