@@ -105,7 +105,7 @@ def register(subparsers: Any) -> None:
         "--draws",
         type=number(1, MAX_DRAWS, integer=True),
         help=f"number of draws, at most {compact(MAX_DRAWS)} (default {compact(MC_DRAWS)}; "
-        f"{compact(INSTRUMENT_DRAWS)} with --instrument, solved draw by draw)",
+        f"with --instrument default {compact(INSTRUMENT_DRAWS)}, solved draw by draw)",
     )
     mc.add_argument(
         "--instrument",
