@@ -183,7 +183,9 @@ def _chunk(
                 az = math.degrees(math.atan2(uy, ux))
                 if abs(az) < 1e-9:
                     az = 0.0
-                out[j, 2 + slot] = np.nan if flags[ln] & 2 else az % 180.0
+                # az is in [-90, 90]: a branch, not the float modulo (a libm call per draw,
+                # about 0.1 s per 1e6 draws on one thread)
+                out[j, 2 + slot] = np.nan if flags[ln] & 2 else (az + 180.0 if az < 0.0 else az)
 
 
 def is_compiled() -> bool:
