@@ -57,7 +57,9 @@ __all__ = [
     "DampedMode",
     "DampedModes",
     "damped_modes",
+    "finish_modes",
     "follow_damped_mode",
+    "follow_modes",
 ]
 
 #: Relative disagreement of the half-power Q and the eigenvalue's Q that is flagged.
@@ -397,49 +399,10 @@ def damped_modes(
         why = "degenerate (no direction)" if pair.degenerate else "ambiguous (a third "
         why += "" if pair.degenerate else "resonance carries horizontal motion)"
         flags.append(f"the undamped horizontal pair is {why}")
-    found = []
-    for k in targets:
-        start = basis.T @ undamped.shapes[:, k]
-        f, lam, v, its, mac = follow_damped_mode(
-            system, ground, float(undamped.frequencies_hz[k]), start, tol, max_iter
-        )
-        if mac < MAC_MIN:
-            flags.append(f"mode {undamped.labels[k]} at {f:.4g} Hz: MAC {mac:.3f} between "
-                         f"iterates, below {MAC_MIN} (not certified)")  # fmt: skip
-        twin = next((g for g in found if _same(g[1], g[2], lam, v, system.m)), None)
-        if twin is not None:  # two undamped modes led to one damped mode: keep it once
-            flags.append(f"mode {undamped.labels[k]}: its iteration converged to the damped "
-                         f"mode of {twin[5]} at {f:.4g} Hz; its own damped mode was not "
-                         "found (not certified)")  # fmt: skip
-            continue
-        found.append((f, lam, v, its, mac, undamped.labels[k]))
-    modes = []
-    for f, lam, v, its, mac, label in found:
-        q_full = basis @ v
-        q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
-        az = math.degrees(math.atan2(q_full[1].real, q_full[0].real)) % 180.0
-        z_tot, z_el, foot_flags, valid = feet_impedances(ground, np.array([f]))
-        flags.extend(flag for flag in foot_flags if flag not in flags)
-        outside = f"{f:.4g} Hz: an impedance formula is used outside its stated range there"
-        if not valid[0] and outside not in flags:
-            flags.append(outside)
-        e = np.einsum("i,pfij,j->pf", v.conj(), system.kg, v).real  # (3, 3) >= 0
-        lost = {
-            "radiation": float((z_el[:, :, 0].imag * e).sum()),
-            "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
-            "structure": float((v.conj() @ system.ks.imag @ v).real),
-        }
-        total = sum(lost.values())
-        stored = float((v.conj() @ system.stiffness(z_tot)[0] @ v).real)
-        # no loss anywhere (every part's dissipation exactly zero): Q is infinite, whatever
-        # round-off is left in Im lambda
-        q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
-        modes.append(DampedMode(
-            freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,
-            budget={k: (v_ / total if total > 0 else 0.0) for k, v_ in lost.items()},
-            ground_strain_share=float((z_tot[:, :, 0].real * e).sum() / stored),
-            iterations=its, mac=mac,
-        ))  # fmt: skip
+    starts = [(float(undamped.frequencies_hz[k]), basis.T @ undamped.shapes[:, k],
+               undamped.labels[k]) for k in targets]  # fmt: skip
+    modes = follow_modes(system, ground, starts, (0, 1), tol=tol, max_iter=max_iter,
+                         flags=flags)  # fmt: skip
     if check:
         checked = [k for k, m in enumerate(modes) if math.isfinite(m.q)]
         peaks = [(modes[k].freq_hz, modes[k].q, modes[k].azimuth_deg) for k in checked]
@@ -449,9 +412,71 @@ def damped_modes(
                 flags.append(f"{modes[k].freq_hz:.4g} Hz: the half-power Q {hp:.3g} differs "
                              f"from the eigenvalue's {modes[k].q:.3g} by more than "
                              f"{HALF_POWER_TOL:.0%}")  # fmt: skip
+    return finish_modes(modes, ground, flags)
+
+
+def finish_modes(modes: list[DampedMode], ground: PhysicalGround,
+                 flags: list[str]) -> DampedModes:  # fmt: skip
+    """The modes by frequency, an overdamped one (Q below :data:`Q_RESONANT`) flagged, as
+    :class:`DampedModes`."""
     modes.sort(key=lambda m: m.freq_hz)
     for m in modes:
         if m.q < Q_RESONANT:
             flags.append(f"{m.freq_hz:.4g} Hz ({m.label}): Q {m.q:.2g} below {Q_RESONANT:g}, "
                          "overdamped: no resonance peak there")  # fmt: skip
     return DampedModes(tuple(modes), ground, tuple(dict.fromkeys(flags)))
+
+
+def follow_modes(system: Any, ground: PhysicalGround,
+                 starts: list[tuple[float, NDArray, str]], horizontal: tuple[int, int], *,
+                 tol: float, max_iter: int, flags: list[str]) -> list[DampedMode]:  # fmt: skip
+    """Each start ``(frequency [Hz], free coordinates, label)`` followed to its damped mode
+    (:func:`follow_damped_mode`), with its Q, damping budget, ground strain share and the
+    azimuth of the coordinates ``horizontal`` (x, y) of ``system.basis @ v``.  ``system``
+    gives ``m``, ``ks``, ``kg`` (per foot and channel), ``basis``, ``stiffness(z)`` and
+    ``feet(z)`` (the ground's impedances under each of its feet).  What cannot be certified
+    (a low MAC between iterates, two starts converging to one mode, kept once) and the
+    impedances' flags are appended to ``flags``; returns the modes, unsorted."""
+    found: list[tuple[float, complex, NDArray, int, float, str]] = []
+    for f0, start, label in starts:
+        f, lam, v, its, mac = follow_damped_mode(system, ground, f0, start, tol, max_iter)
+        if mac < MAC_MIN:
+            flags.append(f"mode {label} at {f:.4g} Hz: MAC {mac:.3f} between iterates, below "
+                         f"{MAC_MIN} (not certified)")  # fmt: skip
+        twin = next((g for g in found if _same(g[1], g[2], lam, v, system.m)), None)
+        if twin is not None:  # two undamped modes led to one damped mode: keep it once
+            flags.append(f"mode {label}: its iteration converged to the damped mode of "
+                         f"{twin[5]} at {f:.4g} Hz; its own damped mode was not found (not "
+                         "certified)")  # fmt: skip
+            continue
+        found.append((f, lam, v, its, mac, label))
+    modes = []
+    for f, lam, v, its, mac, label in found:
+        q_full = system.basis @ v
+        q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
+        az = math.degrees(math.atan2(q_full[horizontal[1]].real,
+                                     q_full[horizontal[0]].real)) % 180.0  # fmt: skip
+        z_ground, z_elastic, foot_flags, valid = feet_impedances(ground, np.array([f]))
+        flags.extend(flag for flag in foot_flags if flag not in flags)
+        outside = f"{f:.4g} Hz: an impedance formula is used outside its stated range there"
+        if not valid[0] and outside not in flags:
+            flags.append(outside)
+        e = np.einsum("i,pfij,j->pf", v.conj(), system.kg, v).real  # (feet, 3) >= 0
+        z_tot, z_el = system.feet(z_ground), system.feet(z_elastic)
+        lost = {
+            "radiation": float((z_el[:, :, 0].imag * e).sum()),
+            "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
+            "structure": float((v.conj() @ system.ks.imag @ v).real),
+        }
+        total = sum(lost.values())
+        stored = float((v.conj() @ system.stiffness(z_ground)[0] @ v).real)
+        # no loss anywhere (every part's dissipation exactly zero): Q is infinite, whatever
+        # round-off is left in Im lambda
+        q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
+        modes.append(DampedMode(
+            freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,
+            budget={k: (v_ / total if total > 0 else 0.0) for k, v_ in lost.items()},
+            ground_strain_share=float((z_tot[:, :, 0].real * e).sum() / stored),
+            iterations=its, mac=mac,
+        ))  # fmt: skip
+    return modes

@@ -45,13 +45,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError, SolverError
-from seislvl.frequency.damped_modes import (
-    MAC_MIN,
-    Q_RESONANT,
-    DampedMode,
-    DampedModes,
-    follow_damped_mode,
-)
+from seislvl.frequency.damped_modes import DampedModes, finish_modes, follow_modes
 from seislvl.frequency.instrument_transfer import SINGULAR, ground_inputs, platform_operator
 from seislvl.frequency.physical import feet_impedances
 from seislvl.frequency.transfer import TransferFunction
@@ -328,42 +322,11 @@ def instrument_damped_modes(
     ]
     if which == "horizontal" and (pair.ambiguous or pair.degenerate):
         flags.append(f"the undamped horizontal pair is flagged: {pair.reason}")
-    ux = undamped.dof_names.index(f"{platform} ux")
-    uy = undamped.dof_names.index(f"{platform} uy")
-    basis = system.basis
-    modes = []
-    for k in targets:
-        start = np.linalg.lstsq(basis, undamped.shapes[:, k], rcond=None)[0]
-        f, lam, v, its, mac = follow_damped_mode(system, ground, float(undamped.frequencies_hz[k]),
-                                                 start, tol, max_iter)  # fmt: skip
-        label = undamped.dominant(k)[0]
-        if mac < MAC_MIN:
-            flags.append(f"mode {k + 1} ({label}) at {f:.4g} Hz: MAC {mac:.3f} between "
-                         f"iterates, below {MAC_MIN} (not certified)")  # fmt: skip
-        q_full = basis @ v
-        q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
-        az = math.degrees(math.atan2(q_full[uy].real, q_full[ux].real)) % 180.0
-        z_ground, z_elastic, foot_flags, valid = feet_impedances(ground, np.array([f]))
-        flags.extend(x for x in foot_flags if x not in flags)
-        if not valid[0]:
-            flags.append(f"{f:.4g} Hz: an impedance formula is used outside its stated range")
-        e = np.einsum("i,pcij,j->pc", v.conj(), system.kg, v).real
-        z_tot, z_el = system.feet(z_ground), system.feet(z_elastic)
-        lost = {"radiation": float((z_el[:, :, 0].imag * e).sum()),
-                "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
-                "structure": float((v.conj() @ system.ks.imag @ v).real)}  # fmt: skip
-        total = sum(lost.values())
-        stored = float((v.conj() @ system.stiffness(z_ground)[0] @ v).real)
-        q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
-        modes.append(DampedMode(
-            freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,
-            budget={n: (x / total if total > 0 else 0.0) for n, x in lost.items()},
-            ground_strain_share=float((z_tot[:, :, 0].real * e).sum() / stored),
-            iterations=its, mac=mac,
-        ))  # fmt: skip
-    modes.sort(key=lambda m: m.freq_hz)
-    for m in modes:
-        if m.q < Q_RESONANT:
-            flags.append(f"{m.freq_hz:.4g} Hz ({m.label}): Q {m.q:.2g} below {Q_RESONANT:g}, "
-                         "overdamped: no resonance peak there")  # fmt: skip
-    return DampedModes(tuple(modes), ground, tuple(dict.fromkeys(flags)))
+    horizontal = (undamped.dof_names.index(f"{platform} ux"),
+                  undamped.dof_names.index(f"{platform} uy"))  # fmt: skip
+    starts = [(float(undamped.frequencies_hz[k]),
+               np.linalg.lstsq(system.basis, undamped.shapes[:, k], rcond=None)[0],
+               f"{k + 1} ({undamped.dominant(k)[0]})") for k in targets]  # fmt: skip
+    modes = follow_modes(system, ground, starts, horizontal, tol=tol, max_iter=max_iter,
+                         flags=flags)  # fmt: skip
+    return finish_modes(modes, ground, flags)

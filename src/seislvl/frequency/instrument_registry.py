@@ -7,9 +7,7 @@ static springs)."""
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
-from seislvl.errors import ConfigError
 from seislvl.frequency.field_tripod import field_tripod_feet
 from seislvl.frequency.geophone_plate import plate_springs, spike_foot
 from seislvl.ground.foundation import FootGeometry, static_foot_stiffness
@@ -17,8 +15,13 @@ from seislvl.ground.ground_presets import get_ground_preset
 from seislvl.ground.site import PhysicalGround
 from seislvl.model.config import LVLConfig
 from seislvl.model.geophone_plate import CITATION, geophone_plate_instrument
-from seislvl.model.instrument import Instrument, load_instrument
-from seislvl.model.instruments import INSTRUMENTS, ShippedInstrument
+from seislvl.model.instrument import Instrument
+from seislvl.model.instruments import (
+    INSTRUMENTS,
+    ShippedInstrument,
+    get_instrument,
+    instrument_from_text,
+)
 from seislvl.model.lander import FOOTPAD_RADIUS_M, TREND_CITATION, lander_instrument
 
 __all__ = [
@@ -87,18 +90,12 @@ def get_shipped(name: str, config: LVLConfig) -> Instrument:
     ConfigError
         For an unknown name.
     """
-    if name not in SHIPPED:
-        raise ConfigError("instrument", name, f"one of {', '.join(SHIPPED)} or a TOML file")
-    return SHIPPED[name].build(config)
+    return get_instrument(name, config, registry=SHIPPED)
 
 
 def shipped_from_text(text: str, config: LVLConfig) -> Instrument:
     """A shipped instrument's name, or a TOML description file."""
-    if text in SHIPPED:
-        return get_shipped(text, config)
-    if text.endswith(".toml") or Path(text).exists():
-        return load_instrument(text)
-    return get_shipped(text, config)
+    return instrument_from_text(text, config, registry=SHIPPED)
 
 
 #: The feet of the shipped instruments that are not the SEIS foot: on a physical ground

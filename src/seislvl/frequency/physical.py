@@ -150,6 +150,10 @@ class GroundSystem:
     ug: NDArray[np.float64]
     relaxation_s: tuple[float, ...] = (0.0,) * 9
 
+    def feet(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """The impedances ``z`` (3, 3, n_freq) under each of the LVL's feet: ``z`` itself."""
+        return z
+
     def stiffness(self, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """``K(omega)`` on the free coordinates for impedances ``z`` (3, 3, n_freq):
         (n_freq, r, r)."""

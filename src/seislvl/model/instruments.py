@@ -69,23 +69,28 @@ INSTRUMENTS: dict[str, ShippedInstrument] = {
 }  # fmt: skip
 
 
-def get_instrument(name: str, config: LVLConfig) -> Instrument:
-    """The shipped instrument ``name`` built on ``config``.
+def get_instrument(name: str, config: LVLConfig, *,
+                   registry: dict[str, ShippedInstrument] | None = None) -> Instrument:  # fmt: skip
+    """The shipped instrument ``name`` of ``registry`` (default :data:`INSTRUMENTS`) built
+    on ``config``.
 
     Raises
     ------
     ConfigError
         For an unknown name.
     """
-    if name not in INSTRUMENTS:
-        raise ConfigError("instrument", name, f"one of {', '.join(INSTRUMENTS)} or a TOML file")
-    return INSTRUMENTS[name].build(config)
+    known = INSTRUMENTS if registry is None else registry
+    if name not in known:
+        raise ConfigError("instrument", name, f"one of {', '.join(known)} or a TOML file")
+    return known[name].build(config)
 
 
-def instrument_from_text(text: str, config: LVLConfig) -> Instrument:
-    """A shipped instrument's name, or a TOML description file."""
-    if text in INSTRUMENTS:
-        return get_instrument(text, config)
-    if text.endswith(".toml") or Path(text).exists():
+def instrument_from_text(
+    text: str, config: LVLConfig, *, registry: dict[str, ShippedInstrument] | None = None
+) -> Instrument:
+    """A shipped instrument's name (of ``registry``, default :data:`INSTRUMENTS`), or a TOML
+    description file."""
+    known = INSTRUMENTS if registry is None else registry
+    if text not in known and (text.endswith(".toml") or Path(text).exists()):
         return load_instrument(text)
-    return get_instrument(text, config)
+    return get_instrument(text, config, registry=known)
