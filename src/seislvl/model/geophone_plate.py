@@ -31,7 +31,8 @@ from __future__ import annotations
 import math
 
 from seislvl.errors import ConfigError
-from seislvl.model.instrument import GROUND, Body, Instrument, PointLink, TiltLink
+from seislvl.model.disk_on_feet import disk_platform, three_feet
+from seislvl.model.instrument import Instrument
 
 __all__ = [
     "CG_HEIGHT_M",
@@ -85,19 +86,8 @@ def geophone_plate_instrument(kh_n_m: float, kv_n_m: float, c_nm_rad: float, *,
         ):
             raise ConfigError(field, value, "a positive finite number")
     r = spacing_m / math.sqrt(3.0)
-    h = 2.0 * cg_height_m
-    jx = mass_kg * (3 * r**2 + h**2) / 12
-    jz = mass_kg * r**2 / 2
-    plate = Body("platform", mass_kg, (0.0, 0.0, cg_height_m),
-                 ((jx, 0, 0), (0, jx, 0), (0, 0, jz)))  # fmt: skip
-    links: list[PointLink | TiltLink] = []
-    for i in range(3):
-        az = math.radians(90.0 + 120.0 * i)
-        p = (r * math.cos(az), r * math.sin(az), 0.0)
-        links += [PointLink(f"spike{i + 1}", "platform", GROUND, p, kh_n_m, kv_n_m,
-                            ground_loss=True),
-                  TiltLink(f"spike{i + 1} rocking", "platform", GROUND, c_nm_rad, c_nm_rad,
-                           ground_loss=True)]  # fmt: skip
+    plate = disk_platform(mass_kg, r, 2.0 * cg_height_m, cg_height_m)
+    links = three_feet("spike", r, kh_n_m, kv_n_m, c_nm_rad)
     source = (f"a three-component geophone on a plate with three spikes {spacing_m * 1000:g} mm "
               f"apart ({CITATION}, as the paper describes it); {mass_kg:g} kg, centre of "
               f"gravity {cg_height_m * 1000:g} mm up (assumed)")  # fmt: skip

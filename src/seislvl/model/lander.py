@@ -23,9 +23,8 @@ response (see :mod:`seislvl.frequency.lander`).
 
 from __future__ import annotations
 
-import math
-
-from seislvl.model.instrument import GROUND, Body, Instrument, PointLink, TiltLink
+from seislvl.model.disk_on_feet import disk_platform, three_feet
+from seislvl.model.instrument import Instrument
 
 __all__ = [
     "CG_HEIGHT_M",
@@ -55,18 +54,8 @@ def lander_instrument(kh_n_m: float, kv_n_m: float, c_nm_rad: float, *,
                       name: str = "lander") -> Instrument:  # fmt: skip
     """The lander (module docstring) on three footpads, each with horizontal and vertical
     springs ``kh_n_m``, ``kv_n_m`` [N/m] and a rocking spring ``c_nm_rad`` [N m/rad]."""
-    r, h = DECK_RADIUS_M, DECK_THICKNESS_M
-    jx = MASS_KG * (3 * r**2 + h**2) / 12
-    jz = MASS_KG * r**2 / 2
-    deck = Body("platform", MASS_KG, (0.0, 0.0, CG_HEIGHT_M), ((jx, 0, 0), (0, jx, 0), (0, 0, jz)))
-    links: list[PointLink | TiltLink] = []
-    for i in range(3):
-        az = math.radians(90.0 + 120.0 * i)
-        p = (r * math.cos(az), r * math.sin(az), 0.0)
-        links += [PointLink(f"footpad{i + 1}", "platform", GROUND, p, kh_n_m, kv_n_m,
-                            ground_loss=True),
-                  TiltLink(f"footpad{i + 1} rocking", "platform", GROUND, c_nm_rad, c_nm_rad,
-                           ground_loss=True)]  # fmt: skip
+    deck = disk_platform(MASS_KG, DECK_RADIUS_M, DECK_THICKNESS_M, CG_HEIGHT_M)
+    links = three_feet("footpad", DECK_RADIUS_M, kh_n_m, kv_n_m, c_nm_rad)
     source = ("a lander-sized deck: InSight's 360 kg (DLR) on three 0.3 m footpads under the "
               "rim of its 2 m deck, centre of gravity 0.9 m up (assumed from the deck's "
               "0.83-1.08 m, NASA press kit); rigid legs")  # fmt: skip
