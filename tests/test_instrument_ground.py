@@ -17,12 +17,13 @@ from seislvl.cli import main
 from seislvl.errors import ConfigError
 from seislvl.frequency.damped_modes import MAC_MIN, damped_modes
 from seislvl.frequency.instrument_ground import (
+    ground_under,
     instrument_damped_modes,
     instrument_feet,
     instrument_on_ground,
     instrument_response_on_ground,
 )
-from seislvl.frequency.instrument_registry import SHIPPED_FEET, get_shipped, with_feet
+from seislvl.frequency.instrument_registry import get_shipped
 from seislvl.frequency.instrument_sensors import instrument_output
 from seislvl.frequency.physical import spring_config
 from seislvl.frequency.sensors import sensor_response
@@ -76,9 +77,8 @@ def test_a_landers_q_does_not_depend_on_vs():
     the Vs, twice the frequencies (1e-8), the same Q (1e-6); the static springs are
     static_foot_stiffness of the footpad."""
     lander = get_shipped("lander", get_preset("fig13").config)
-    foot = SHIPPED_FEET["lander"]
-    slow = with_feet(PhysicalGround(vs_m_s=(40.0,) * 3, xi=(0.0,) * 3), foot)
-    fast = with_feet(PhysicalGround(vs_m_s=(80.0,) * 3, xi=(0.0,) * 3), foot)
+    slow = ground_under(lander, PhysicalGround(vs_m_s=(40.0,) * 3, xi=(0.0,) * 3))
+    fast = ground_under(lander, PhysicalGround(vs_m_s=(80.0,) * 3, xi=(0.0,) * 3))
     a = instrument_damped_modes(lander, slow, which="all")
     b = instrument_damped_modes(lander, fast, which="all")
     np.testing.assert_allclose(b.frequencies_hz / a.frequencies_hz, 2.0, rtol=1e-8)
@@ -94,7 +94,7 @@ def test_an_exactly_degenerate_pair_is_followed_as_a_plane():
     frequency, each iteration's MAC at least MAC_MIN, nothing uncertified, JSON without
     NaN."""
     plate = get_shipped("geophone-plate", get_preset("fig13").config)
-    g = with_feet(get_ground_preset("insight-prelanding").ground, SHIPPED_FEET["geophone-plate"])
+    g = get_ground_preset("insight-prelanding").ground
     r = instrument_damped_modes(plate, g)
     assert len(r.modes) == 2 and r.frequencies_hz[1] == pytest.approx(r.frequencies_hz[0],
                                                                        rel=1e-9)  # fmt: skip
@@ -164,7 +164,7 @@ def test_a_lander_on_a_ground_follows_it_slowly_and_peaks_at_its_damped_mode(cap
     damped pair's half-power band, f (1 +- 1/(2Q)); `tf --instrument lander --ground
     insight` names the footpads' radius and the instrument, and takes --input foot1."""
     lander = get_shipped("lander", get_preset("fig13").config)
-    g = with_feet(get_ground_preset("insight").ground, SHIPPED_FEET["lander"])
+    g = ground_under(lander, get_ground_preset("insight").ground)
     slow = instrument_response_on_ground(lander, g, [0.01])
     assert abs(slow.get("platform x", "ground x")[0] - 1) < 1e-4
     pair = instrument_damped_modes(lander, g).modes[0]
@@ -178,3 +178,29 @@ def test_a_lander_on_a_ground_follows_it_slowly_and_peaks_at_its_damped_mode(cap
     assert main(["tf", "--instrument", "lander", "--ground", "insight", "--input", "foot1",
                  "--n", "20"]) == 0  # fmt: skip
     assert "foot1 x" in capsys.readouterr().out
+
+
+def test_a_written_instrument_keeps_its_feet(tmp_path, capsys):
+    """`instruments --write lander FILE` then `modes --instrument FILE --ground insight`
+    gives the shipped name's numbers (its 0.15 m footpads travel in the file's [foot]); the
+    TOML round trip is exact; a bad foot is refused by name, one without stands on the
+    ground's own foot."""
+    from seislvl.model.instrument import Foot, load_instrument
+
+    path = tmp_path / "lander.toml"
+    assert main(["instruments", "--write", "lander", str(path)]) == 0
+    capsys.readouterr()
+    shipped = get_shipped("lander", get_preset("fig13").config)
+    assert load_instrument(path) == shipped and shipped.foot == Foot(0.15)
+    outs = []
+    for name in ("lander", str(path)):
+        assert main(["modes", "--instrument", name, "--ground", "insight", "--json"]) == 0
+        outs.append(json.loads(capsys.readouterr().out))
+    assert outs[0]["modes"] == outs[1]["modes"] and outs[1]["ground"]["radius_m"] == [0.15] * 3
+    bad = path.read_text().replace("radius_m = 0.15", "radius_m = -1")
+    (tmp_path / "bad.toml").write_text(bad)
+    assert main(["modes", "--instrument", str(tmp_path / "bad.toml")]) == 2
+    assert "foot.radius_m" in capsys.readouterr().err
+    bare = dataclasses.replace(shipped, foot=None)
+    g = get_ground_preset("insight").ground
+    assert ground_under(bare, g) is g and ground_under(shipped, g).radius_m == (0.15,) * 3

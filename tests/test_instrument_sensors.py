@@ -75,12 +75,11 @@ def test_the_feet_add_up_to_the_rigid_ground():
     """Superposition: the three feet's responses sum to the rigid ground's (1e-12), on
     springs (the lander) and on a physical ground (the plate); a foot beyond the feet is
     refused by name."""
-    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
     from seislvl.ground.ground_presets import get_ground_preset
 
     cfg = get_preset("fig13").config
     f = np.linspace(1.0, 200.0, 40)
-    spikes = with_feet(get_ground_preset("insight").ground, SHIPPED_FEET["geophone-plate"])
+    spikes = get_ground_preset("insight").ground
     cases = [(get_shipped("lander", cfg), None), (get_shipped("geophone-plate", cfg), spikes)]
     for inst, ground in cases:
         rigid = instrument_output(inst, f, q=30.0, ground=ground).values

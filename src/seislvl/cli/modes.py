@@ -101,10 +101,7 @@ def _instrument(args: argparse.Namespace, config: Any, ground: Any) -> CommandOu
 
         return CommandOutput.of(instrument_modes(instrument))
     from seislvl.frequency.instrument_ground import instrument_damped_modes
-    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
 
-    if args.instrument in SHIPPED_FEET:  # its own feet, not the ground preset's SEIS foot
-        ground = with_feet(ground, SHIPPED_FEET[args.instrument])
     out = CommandOutput.of(instrument_damped_modes(
         instrument, ground, which="all" if args.all else "horizontal"), plots=())  # fmt: skip
     out.lines = [f"instrument {instrument.name} on its feet's impedances", *out.lines]

@@ -186,12 +186,13 @@ def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, lay
     shipped lander, plate or tripod on its own feet)
     (:func:`seislvl.frequency.instrument_sensors.instrument_output`); the response, the
     ground used and the title of its lines."""
-    from seislvl.frequency.instrument_registry import SHIPPED_FEET, with_feet
     from seislvl.frequency.instrument_sensors import instrument_output
 
-    if ground is not None and args.instrument in SHIPPED_FEET:  # its own feet
-        ground = with_feet(ground, SHIPPED_FEET[args.instrument])
     instrument = instrument_from_args(args, config)
+    if ground is not None:
+        from seislvl.frequency.instrument_ground import ground_under
+
+        ground = ground_under(instrument, ground)  # its own feet, where it has them
     tf = instrument_output(instrument, freq, output=args.response, layout=layout, q=config.q,
                            ground=ground, input=args.input or "rigid")  # fmt: skip
     return tf, ground, f"instrument {instrument.name} on its feet's impedances"

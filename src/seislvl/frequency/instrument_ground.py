@@ -5,8 +5,11 @@ frequency-dependent impedances, as :mod:`seislvl.frequency.physical` and
 
 The feet
 --------
-A foot is a point link to the ground (its horizontal and vertical springs) with, where
-there is one, its tilt link to the ground (the rocking spring): the tilt link whose name is
+A description with its own :attr:`~seislvl.model.instrument.Instrument.foot` (the shipped
+lander, geophone plate and field tripod) stands on that foot, not on the ground's
+(:func:`ground_under`); one without stands on the ground's.  A foot is a point link to the
+ground (its horizontal and vertical springs) with, where there is one, its tilt link to the
+ground (the rocking spring): the tilt link whose name is
 the point link's followed by a space and more (``"spike1 rocking"`` for ``"spike1"``), else
 the only tilt link to the ground on the same body (the LVL's ``ground_tilt1`` on ``leg1``,
 which also holds ``foot1``).  Feet are taken in the order of their point links.  Three feet
@@ -49,6 +52,7 @@ from seislvl.frequency.damped_modes import DampedModes, finish_modes, follow_mod
 from seislvl.frequency.instrument_transfer import SINGULAR, ground_inputs, platform_operator
 from seislvl.frequency.physical import feet_impedances
 from seislvl.frequency.transfer import TransferFunction
+from seislvl.ground.foundation import FootGeometry
 from seislvl.ground.site import PhysicalGround
 from seislvl.model import constrained_reduction
 from seislvl.model.assembly import AssembledInstrument, assemble
@@ -57,11 +61,13 @@ from seislvl.model.instrument_modes import instrument_modes
 
 __all__ = [
     "InstrumentGroundSystem",
+    "ground_under",
     "instrument_damped_modes",
     "instrument_feet",
     "instrument_ground_system",
     "instrument_on_ground",
     "instrument_response_on_ground",
+    "with_feet",
 ]
 
 #: The channels of a foot, in the order of :func:`~seislvl.frequency.physical.feet_impedances`.
@@ -108,6 +114,31 @@ def instrument_feet(instrument: Instrument) -> tuple[tuple[str, str | None], ...
     return tuple((p.name, owner.get(p.name)) for p in points)
 
 
+def with_feet(ground: PhysicalGround, foot: FootGeometry) -> PhysicalGround:
+    """``ground`` with ``foot`` under all three feet (its material and layer kept)."""
+    return dataclasses.replace(ground, radius_m=(foot.radius_m,) * 3,
+                               embedment_m=(foot.embedment_m,) * 3,
+                               cone_length_m=(foot.cone_length_m,) * 3,
+                               cone_diameter_m=(foot.cone_diameter_m,) * 3)  # fmt: skip
+
+
+def ground_under(instrument: Instrument, ground: PhysicalGround) -> PhysicalGround:
+    """``ground`` with the instrument's own feet (:attr:`~seislvl.model.instrument.
+    Instrument.foot`) under all three, or ``ground`` as it is where it has none.
+
+    Raises
+    ------
+    ConfigError
+        For a foot the foot-impedance library does not take (naming its field).
+    """
+    f = instrument.foot
+    if f is None:
+        return ground
+    foot = FootGeometry(f.radius_m, embedment_m=f.embedment_m, cone_length_m=f.cone_length_m,
+                        cone_diameter_m=f.cone_diameter_m)  # fmt: skip
+    return with_feet(ground, foot)
+
+
 def _foot_of(ground: PhysicalGround, n_feet: int) -> list[int]:
     if n_feet == 3:
         return [0, 1, 2]
@@ -140,6 +171,7 @@ def instrument_on_ground(instrument: Instrument, ground: PhysicalGround) -> Inst
     """``instrument`` with each foot's springs the static impedances of ``ground``'s foot
     (module docstring): the spring model the physical ground reduces to at 0 Hz."""
     feet = instrument_feet(instrument)
+    ground = ground_under(instrument, ground)
     return _replaced(instrument, _static(ground, _foot_of(ground, len(feet))))
 
 
@@ -197,8 +229,10 @@ class InstrumentGroundSystem:
 def instrument_ground_system(instrument: Instrument, ground: PhysicalGround,
                              inputs: str = "rigid") -> InstrumentGroundSystem:  # fmt: skip
     """Assemble :class:`InstrumentGroundSystem` (module docstring) for ``inputs``
-    (``"rigid"`` or ``"feet"``, :func:`~seislvl.frequency.instrument_transfer.ground_inputs`)."""
+    (``"rigid"`` or ``"feet"``, :func:`~seislvl.frequency.instrument_transfer.ground_inputs`),
+    on ``ground`` under the instrument's own feet where it has them (:func:`ground_under`)."""
     feet = instrument_feet(instrument)
+    ground = ground_under(instrument, ground)
     which = _foot_of(ground, len(feet))
     marked = assemble(_replaced(instrument, [dict(_MARK)] * len(feet)))
     on_ground = instrument_on_ground(instrument, ground)
@@ -253,6 +287,7 @@ def instrument_response_on_ground(
     f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
     if f.ndim != 1 or not np.all(np.isfinite(f) & (f >= 0)):
         raise ConfigError("freq_hz", "array", "finite frequencies >= 0 Hz")
+    ground = ground_under(instrument, ground)
     system = instrument_ground_system(instrument, ground, inputs)
     op = platform_operator(system.assembled, platform, point_m) @ system.basis
     z_tot = feet_impedances(ground, f)[0]
@@ -311,6 +346,7 @@ def instrument_damped_modes(
         raise ConfigError("which", which, "'horizontal' or 'all'")
     if not (isinstance(tol, float | int) and 1e-14 <= tol <= 1e-3):
         raise ConfigError("tol", tol, "1e-14 to 1e-3")
+    ground = ground_under(instrument, ground)
     system = instrument_ground_system(instrument, ground)
     undamped = instrument_modes(system.instrument)
     pair = undamped.horizontal_resonances(platform)

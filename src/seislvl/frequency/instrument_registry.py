@@ -8,14 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 
-from seislvl.frequency.field_tripod import field_tripod_feet
 from seislvl.frequency.geophone_plate import plate_springs, spike_foot
 from seislvl.ground.foundation import FootGeometry, static_foot_stiffness
 from seislvl.ground.ground_presets import get_ground_preset
-from seislvl.ground.site import PhysicalGround
 from seislvl.model.config import LVLConfig
 from seislvl.model.geophone_plate import CITATION, geophone_plate_instrument
-from seislvl.model.instrument import Instrument
+from seislvl.model.instrument import Foot, Instrument
 from seislvl.model.instruments import (
     INSTRUMENTS,
     ShippedInstrument,
@@ -28,11 +26,9 @@ __all__ = [
     "LANDER_GROUND",
     "PLATE_GROUND",
     "SHIPPED",
-    "SHIPPED_FEET",
     "get_shipped",
     "shipped_from_text",
     "uses_configuration",
-    "with_feet",
 ]
 
 #: The ground preset the lander stands on: InSight's (Brinkman et al. 2022).
@@ -46,15 +42,17 @@ def _lander(_: LVLConfig) -> Instrument:
     k = static_foot_stiffness(g.material(0), FootGeometry(FOOTPAD_RADIUS_M))
     return dataclasses.replace(
         lander_instrument(k["horizontal"], k["vertical"], k["rocking"]),
-        source=SHIPPED_SOURCES["lander"],
-    )
+        source=SHIPPED_SOURCES["lander"], foot=Foot(FOOTPAD_RADIUS_M),
+    )  # fmt: skip
 
 
 def _plate(_: LVLConfig) -> Instrument:
     k = plate_springs(get_ground_preset(PLATE_GROUND).ground.material(0))
+    spike = spike_foot("surface")
     return dataclasses.replace(
         geophone_plate_instrument(k["horizontal"], k["vertical"], k["rocking"]),
         source=SHIPPED_SOURCES["geophone-plate"],
+        foot=Foot(spike.radius_m, spike.embedment_m, spike.cone_length_m, spike.cone_diameter_m),
     )
 
 
@@ -96,20 +94,3 @@ def get_shipped(name: str, config: LVLConfig) -> Instrument:
 def shipped_from_text(text: str, config: LVLConfig) -> Instrument:
     """A shipped instrument's name, or a TOML description file."""
     return instrument_from_text(text, config, registry=SHIPPED)
-
-
-#: The feet of the shipped instruments that are not the SEIS foot: on a physical ground
-#: (``--ground``) these replace the ground's foot geometry (:func:`with_feet`).
-SHIPPED_FEET: dict[str, FootGeometry] = {
-    "lander": FootGeometry(FOOTPAD_RADIUS_M),
-    "geophone-plate": spike_foot("surface"),
-    "field-tripod": field_tripod_feet(63.0).foot(0),
-}
-
-
-def with_feet(ground: PhysicalGround, foot: FootGeometry) -> PhysicalGround:
-    """``ground`` with ``foot`` under all three feet (its material and layer kept)."""
-    return dataclasses.replace(ground, radius_m=(foot.radius_m,) * 3,
-                               embedment_m=(foot.embedment_m,) * 3,
-                               cone_length_m=(foot.cone_length_m,) * 3,
-                               cone_diameter_m=(foot.cone_diameter_m,) * 3)  # fmt: skip

@@ -15,7 +15,8 @@ bracket such as the LVL's Load Shunt Assembly) is a list of:
   ``1/2 d^T (k_h (I - n n^T) + k_v n n^T) d`` with ``d`` the relative displacement of the
   point (Eq. 5's form);
 * :class:`TiltLink`: a rotational spring on the relative rotation about x and y (the LVL's
-  ground torque ``C_g``, Eq. 10, and the platform-leg ``kr_p``), optionally about z.
+  ground torque ``C_g``, Eq. 10, and the platform-leg ``kr_p``), optionally about z;
+* optionally a :class:`Foot`: the shape of its feet where it stands on a physical ground.
 
 An infinite stiffness is a rigid link (a constraint); a zero one is no link.  Positions are
 in the instrument's frame, metres, z up.
@@ -39,6 +40,7 @@ __all__ = [
     "DOFS",
     "GROUND",
     "Body",
+    "Foot",
     "Instrument",
     "PointLink",
     "TiltLink",
@@ -229,6 +231,27 @@ def _check_ends(name: str, a: str, b: str) -> None:
 
 
 @dataclass(frozen=True)
+class Foot:
+    """The shape of an instrument's feet where it stands on a physical ground (the foot of
+    :class:`seislvl.ground.foundation.FootGeometry`, which checks it when it is used): a
+    disk of ``radius_m``, sunk ``embedment_m``, with a cone of ``cone_length_m`` and
+    ``cone_diameter_m`` under it (0 and 0: none) [m]."""
+
+    radius_m: float
+    embedment_m: float = 0.0
+    cone_length_m: float = 0.0
+    cone_diameter_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("radius_m", "embedment_m", "cone_length_m", "cone_diameter_m"):
+            x = _finite_float(getattr(self, name))
+            if x is None or x < 0 or (name == "radius_m" and x == 0):
+                why = "a finite length [m], > 0 for the radius, >= 0 otherwise"
+                raise ConfigError(f"foot.{name}", getattr(self, name), why)
+            object.__setattr__(self, name, x)
+
+
+@dataclass(frozen=True)
 class Instrument:
     """Bodies and the links between them.
 
@@ -240,14 +263,20 @@ class Instrument:
         :class:`PointLink` and :class:`TiltLink` entries.
     name, source
         How to name it and where its numbers come from.
+    foot
+        The shape of its feet on a physical ground (:class:`Foot`), or None: the ground's
+        own foot is used.
     """
 
     bodies: tuple[Body, ...]
     links: tuple[PointLink | TiltLink, ...]
     name: str = "instrument"
     source: str = ""
+    foot: Foot | None = None
 
     def __post_init__(self) -> None:
+        if self.foot is not None and not isinstance(self.foot, Foot):
+            raise ConfigError("foot", self.foot, "a Foot (or none)")
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "links", tuple(self.links))
         names = [b.name for b in self.bodies]
@@ -305,8 +334,11 @@ def instrument_to_dict(instrument: Instrument) -> dict[str, Any]:
             links.append({"kind": "tilt", "name": k.name, "a": k.a, "b": k.b,
                           "k_rx": _plain(k.k_rx), "k_ry": _plain(k.k_ry),
                           "k_rz": _plain(k.k_rz), "ground_loss": k.ground_loss})  # fmt: skip
-    return {"name": instrument.name, "source": instrument.source, "bodies": bodies,
-            "links": links}  # fmt: skip
+    out = {"name": instrument.name, "source": instrument.source, "bodies": bodies,
+           "links": links}  # fmt: skip
+    if instrument.foot is not None:
+        out["foot"] = {k: getattr(instrument.foot, k) for k in _FOOT_KEYS}
+    return out
 
 
 _BODY_KEYS = ("name", "mass_kg", "cg_m", "inertia_kg_m2", "dofs")
@@ -316,6 +348,7 @@ _LINK_KEYS = {
 }
 _LINK_REQUIRED = {"point": 6, "tilt": 5}  # the leading keys without a default
 _STIFFNESS_KEYS = ("k_h", "k_v", "k_rx", "k_ry", "k_rz")
+_FOOT_KEYS = ("radius_m", "embedment_m", "cone_length_m", "cone_diameter_m")
 
 
 def _tables(data: dict[str, Any], key: str) -> list[dict[str, Any]]:
@@ -346,9 +379,15 @@ def instrument_from_dict(data: dict[str, Any]) -> Instrument:
     """
     if not isinstance(data, dict):
         raise ConfigError("instrument", data, "a table")
-    unknown = set(data) - {"name", "source", "bodies", "links"}
+    unknown = set(data) - {"name", "source", "bodies", "links", "foot"}
     if unknown:
-        raise ConfigError(sorted(unknown)[0], "a key", "name, source, bodies, links")
+        raise ConfigError(sorted(unknown)[0], "a key", "name, source, bodies, links, foot")
+    foot = data.get("foot")
+    if foot is not None:
+        if not isinstance(foot, dict):
+            raise ConfigError("foot", foot, "a table ([foot])")
+        _entry(foot, _FOOT_KEYS, 1, "foot")
+        foot = Foot(**foot)
     bodies = []
     for entry in _tables(data, "bodies"):
         _entry(entry, _BODY_KEYS, 3, "bodies")
@@ -363,7 +402,7 @@ def instrument_from_dict(data: dict[str, Any]) -> Instrument:
         entry = {k: _number(v) if k in _STIFFNESS_KEYS else v for k, v in entry.items()}
         links.append(PointLink(**entry) if kind == "point" else TiltLink(**entry))
     return Instrument(tuple(bodies), tuple(links), str(data.get("name", "instrument")),
-                      str(data.get("source", "")))  # fmt: skip
+                      str(data.get("source", "")), foot)  # fmt: skip
 
 
 def save_instrument(instrument: Instrument, path: str | Path) -> None:

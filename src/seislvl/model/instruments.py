@@ -12,13 +12,19 @@ from pathlib import Path
 from seislvl.errors import ConfigError
 from seislvl.model.attachments import lsa_instrument
 from seislvl.model.config import LVLConfig
-from seislvl.model.field_tripod import field_tripod_config
-from seislvl.model.instrument import Instrument, load_instrument
+from seislvl.model.field_tripod import (
+    CONE_DIAMETER_M,
+    CONE_LENGTH_M,
+    CONTACT_RADIUS_M,
+    field_tripod_config,
+)
+from seislvl.model.instrument import Foot, Instrument, load_instrument
 from seislvl.model.lvl_instrument import lvl_instrument
 
 __all__ = [
     "INSTRUMENTS",
     "INSTRUMENT_SOURCES",
+    "TRIPOD_FOOT",
     "ShippedInstrument",
     "get_instrument",
     "instrument_from_text",
@@ -33,6 +39,10 @@ class ShippedInstrument:
     build: Callable[[LVLConfig], Instrument]
     source: str
 
+
+#: The field tripod's feet on a physical ground: its cones, without a disk (assumed; the
+#: constants of :mod:`seislvl.model.field_tripod`).
+TRIPOD_FOOT = Foot(CONTACT_RADIUS_M, 0.0, CONE_LENGTH_M, CONE_DIAMETER_M)
 
 #: Sources written into descriptions whose builder does not set its own.
 INSTRUMENT_SOURCES = {
@@ -61,7 +71,7 @@ INSTRUMENTS: dict[str, ShippedInstrument] = {
         ShippedInstrument(
             "field-tripod", lambda c: dataclasses.replace(
                 lvl_instrument(field_tripod_config(c), name="field-tripod"),
-                source=INSTRUMENT_SOURCES["field-tripod"]),
+                source=INSTRUMENT_SOURCES["field-tripod"], foot=TRIPOD_FOOT),
             "a field tripod as the paper describes Myhill et al. (2018)'s against the LVL: a "
             "third of its mass, legs 40 % wider apart (on the configuration's springs)",
         ),
