@@ -113,3 +113,22 @@ def test_a_description_file_takes_no_other_springs(capsys, tmp_path):
     assert code == 2 and "--set" in err and len(err.strip().splitlines()) == 1
     code, _, _ = run(capsys, "tf", "--instrument", str(path), "--set", "q=20", "--n", "20")
     assert code == 0
+
+
+def test_an_instrument_held_rigidly_moves_with_the_ground(tmp_path, capsys):
+    """Every ground link rigid: no free coordinate is left, and the platform moves with
+    the ground (gains 1 and 0, no crash); one foot moving alone would stretch the rigid
+    feet, refused by name."""
+    path = tmp_path / "rigid.toml"
+    run(capsys, "instruments", "--write", "geophone-plate", str(path))
+    text = "\n".join('k_h = "inf"' if line.startswith("k_h =") else
+                     'k_v = "inf"' if line.startswith("k_v =") else line
+                     for line in path.read_text().splitlines())  # fmt: skip
+    path.write_text(text + "\n")
+    from seislvl.model.instrument import load_instrument
+
+    tf = instrument_response(load_instrument(path), [1.0, 50.0], q=30.0)
+    np.testing.assert_allclose(np.abs(tf.values[:3, :, :]), np.eye(3)[:, :, None] * np.ones(2),
+                               atol=1e-12)  # fmt: skip
+    code, _, err = run(capsys, "tf", "--instrument", str(path), "--input", "foot1", "--n", "3")
+    assert code == 2 and "--input" in err and len(err.strip().splitlines()) == 1

@@ -38,7 +38,12 @@ __all__ = ["PICKED_INPUT_NOTE", "TF_MAX_POINTS", "register", "run"]
 #: for the platform, 2.4 kB from the feet: 1.2-2.3 GiB at 1e6).
 TF_MAX_POINTS = 1_000_000
 
-_FIELDS = {"fmin_hz/fmax_hz": "--fmin/--fmax", "output": "--response", "input": "--input"}
+_FIELDS = {
+    "fmin_hz/fmax_hz": "--fmin/--fmax",
+    "output": "--response",
+    "input": "--input",
+    "inputs": "--input",
+}
 
 
 def register(subparsers: Any) -> None:

@@ -93,12 +93,17 @@ def instrument_output(
     inputs = "rigid" if input == "rigid" else "feet"
 
     def respond(point: NDArray | None) -> TransferFunction:
-        if ground is None:
-            tf = instrument_response(instrument, f, q=q, platform=platform, point_m=point,
-                                     inputs=inputs)  # fmt: skip
-        else:
-            tf = instrument_response_on_ground(instrument, ground, f, platform=platform,
-                                               point_m=point, inputs=inputs)  # fmt: skip
+        try:
+            if ground is None:
+                tf = instrument_response(instrument, f, q=q, platform=platform,
+                                         point_m=point, inputs=inputs)  # fmt: skip
+            else:
+                tf = instrument_response_on_ground(instrument, ground, f, platform=platform,
+                                                   point_m=point, inputs=inputs)  # fmt: skip
+        except ConfigError as exc:
+            if exc.field != "inputs":
+                raise
+            raise ConfigError("input", input, exc.allowed) from None
         if inputs == "rigid":
             return tf
         keep = [i for i, name in enumerate(tf.input_names) if name.startswith(input + " ")]

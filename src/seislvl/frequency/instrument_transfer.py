@@ -143,7 +143,8 @@ def instrument_response(
     Raises
     ------
     ConfigError
-        For invalid frequencies, Q, platform or point.
+        For invalid frequencies, Q, platform or point, or inputs that rigid links to the
+        ground cannot follow (two rigid feet moving apart).
     SolverError
         At an undamped resonance (``K - omega^2 M`` singular).
     """
@@ -162,7 +163,16 @@ def instrument_response(
     force = -(a.rows.T * w) @ e  # (n_dof, n_in)
     red = constrained_reduction(a.rows[~finite], -e[~finite])
     n, p = red.basis, red.particular
+    miss = a.rows[~finite] @ p + e[~finite]  # the rigid links' stretch the inputs ask for
+    if miss.size and np.max(np.abs(miss)) > 1e-9 * max(1.0, float(np.max(np.abs(e)))):
+        raise ConfigError("inputs", inputs, "inputs the rigid links can follow (rigid links "
+                          "to the ground at feet that move apart would have to stretch: give "
+                          "them a finite stiffness, or move the ground rigidly)")  # fmt: skip
+    names = tuple(f"{platform} {c}" for c in ("x", "y", "z", "rx", "ry", "rz"))
     out = np.empty((6, e.shape[1], f.size), dtype=complex)
+    if n.shape[1] == 0:  # every motion held by rigid links: it moves with the ground
+        out[:] = (op @ p)[:, :, None]
+        return TransferFunction(f, out, names, in_names)
     for i, fi in enumerate(f):
         dyn = k - (2 * math.pi * fi) ** 2 * a.m
         lhs = n.T @ dyn @ n
@@ -173,5 +183,4 @@ def instrument_response(
                               "resonance): give the ground a finite Q") from None  # fmt: skip
         z = np.linalg.solve(lhs, rhs)
         out[:, :, i] = op @ (p + n @ z)
-    names = tuple(f"{platform} {c}" for c in ("x", "y", "z", "rx", "ry", "rz"))
     return TransferFunction(f, out, names, in_names)
