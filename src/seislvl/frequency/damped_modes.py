@@ -29,16 +29,24 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.canvas import Plot, new_figure, returns_plot
-from seislvl.errors import ConfigError, SolverError
+from seislvl.errors import ConfigError
+from seislvl.frequency.damped_follow import (
+    DEGENERATE_REL,
+    MAC_MIN,
+    NO_DIRECTION,
+    Q_RESONANT,
+    DampedMode,
+    DampedModes,
+    finish_modes,
+    follow_damped_mode,
+    follow_modes,
+)
 from seislvl.frequency.physical import (
-    feet_impedances,
     ground_system,
     physical_values,
     spring_config,
@@ -47,12 +55,13 @@ from seislvl.ground.site import PhysicalGround
 from seislvl.model import LVLConfig, eigenmodes
 
 if TYPE_CHECKING:
-    from matplotlib.axes import Axes
+    pass
 
 __all__ = [
     "DEGENERATE_REL",
     "HALF_POWER_TOL",
     "MAC_MIN",
+    "NO_DIRECTION",
     "Q_RESONANT",
     "DampedMode",
     "DampedModes",
@@ -64,210 +73,8 @@ __all__ = [
 
 #: Relative disagreement of the half-power Q and the eigenvalue's Q that is flagged.
 HALF_POWER_TOL = 0.05
-#: Below this Q a mode is overdamped: it makes no peak in the transfer function (flagged).
-Q_RESONANT = 2.0
-#: Smallest mass-weighted MAC between successive iterates of a followed mode.
-MAC_MIN = 0.9
-_BUDGET = ("radiation", "material", "structure")
 #: Frequencies of the half-power check's coarse pass (+-4 widths) and of each fine one.
 _COARSE, _FINE = 41, 11
-
-
-@dataclass(frozen=True)
-class DampedMode:
-    """One resonance with its damping.
-
-    Attributes
-    ----------
-    freq_hz, q
-        ``sqrt(Re lambda) / 2 pi`` [Hz] and ``Re lambda / Im lambda``.
-    q_half_power
-        ``f_peak / (f_2 - f_1)`` of the transfer function's peak; NaN where the check was not
-        made or no -3 dB points were found on the grid.
-    label
-        The undamped mode's label.
-    azimuth_deg
-        Direction of the platform's horizontal motion, 0-180 deg from X.
-    budget
-        Shares of the energy lost per cycle: ``radiation``, ``material``, ``structure``
-        (all zero, and ``None`` in :meth:`to_dict`, where nothing is lost: ``Q`` infinite).
-    ground_strain_share
-        Share of the mode's strain energy in the foot-ground links.
-    iterations, mac
-        Fixed-point iterations and the last MAC between iterates.
-    """
-
-    freq_hz: float
-    q: float
-    q_half_power: float
-    label: str
-    azimuth_deg: float
-    budget: dict[str, float]
-    ground_strain_share: float
-    iterations: int
-    mac: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready; an infinite Q (no loss) and a NaN half-power Q are ``None``."""
-        hp = self.q_half_power
-        return {
-            "freq_hz": self.freq_hz,
-            "q": self.q if math.isfinite(self.q) else None,
-            "q_half_power": None if math.isnan(hp) else hp,
-            "label": self.label,
-            "azimuth_deg": self.azimuth_deg,
-            "budget": {k: (v if math.isfinite(self.q) else None) for k, v in self.budget.items()},
-            "ground_strain_share": self.ground_strain_share,
-            "iterations": self.iterations,
-            "mac": self.mac,
-        }
-
-
-@dataclass(frozen=True)
-class DampedModes:
-    """Resonances with their Q on a physical ground (:func:`damped_modes`).
-
-    Attributes
-    ----------
-    modes
-        The resonances, by frequency.
-    ground
-        The physical ground.
-    flags
-        What the numbers rest on (the impedances' flags) and what could not be certified.
-    """
-
-    modes: tuple[DampedMode, ...]
-    ground: PhysicalGround
-    flags: tuple[str, ...]
-
-    @property
-    def frequencies_hz(self) -> NDArray[np.float64]:
-        """(n,) frequencies [Hz]."""
-        return np.array([m.freq_hz for m in self.modes])
-
-    @property
-    def q(self) -> NDArray[np.float64]:
-        """(n,) quality factors."""
-        return np.array([m.q for m in self.modes])
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready view."""
-        from seislvl.ground.site import ground_to_dict
-
-        ground = {k: _json(v) for k, v in ground_to_dict(self.ground).items()}
-        return {
-            "method": "complex eigenvalues of K(omega) phi = lambda M phi at Re lambda = "
-            "omega^2 (fixed point); Q = Re lambda / Im lambda; checked by the half-power width",
-            "ground": ground,
-            "modes": [m.to_dict() for m in self.modes],
-            "flags": list(self.flags),
-        }
-
-    def format_text(self) -> str:
-        """A table: frequency, Q, half-power Q, azimuth and the damping budget."""
-        lines = [f"physical ground: {self.ground.describe()}"]
-        lines.append(
-            f"{'f [Hz]':>9} {'Q':>8} {'Q(-3 dB)':>9} {'az [deg]':>8}  radiation material "
-            "structure  label"
-        )
-        for m in self.modes:
-            hp = "n/a" if math.isnan(m.q_half_power) else f"{m.q_half_power:.4g}"
-            shares = "  ".join(f"{100 * m.budget[k]:7.1f}%" if math.isfinite(m.q) else
-                               f"{'n/a':>8}" for k in _BUDGET)  # fmt: skip
-            lines.append(
-                f"{m.freq_hz:9.4g} {m.q:8.4g} {hp:>9} {m.azimuth_deg:8.1f}  {shares}  {m.label}"
-            )
-        lines.extend(f"note: {flag}" for flag in self.flags)
-        return "\n".join(lines)
-
-    def __str__(self) -> str:
-        return self.format_text()
-
-    @returns_plot
-    def plot(self, ax: Axes | None = None) -> Plot:
-        """The damping budget of each resonance as stacked bars, its Q on top; returns the
-        Plot."""
-        ax = new_figure((5.0, 3.4)).subplots() if ax is None else ax
-        x = np.arange(len(self.modes))
-        bottom = np.zeros(x.size)
-        for key in _BUDGET:
-            share = np.array([m.budget[key] for m in self.modes])
-            ax.bar(x, share, bottom=bottom, label=key)
-            bottom += share
-        for i, m in enumerate(self.modes):
-            ax.text(i, 1.02, f"Q {m.q:.3g}", ha="center", fontsize="small")
-        ax.set_xticks(x, [f"{m.freq_hz:.4g} Hz" for m in self.modes])
-        ax.set_ylim(0, 1.15)
-        ax.set_ylabel("share of the energy lost per cycle")
-        ax.legend(fontsize="small", loc="lower right")
-        return ax
-
-
-def _json(v: Any) -> Any:
-    if isinstance(v, list):
-        return [_json(x) for x in v]
-    return None if isinstance(v, float) and math.isinf(v) else v
-
-
-def follow_damped_mode(
-    system: Any, ground: PhysicalGround, f0: float, start: NDArray, tol: float, max_iter: int
-) -> tuple[float, complex, NDArray, int, float]:
-    """Fixed point of ``Re lambda(omega) = omega^2`` for the mode that starts as ``start``
-    (free coordinates of ``system``, which gives ``m`` and ``stiffness(z)`` for the feet's
-    impedances ``z``): frequency [Hz], ``lambda``, the vector, iterations and the last MAC.
-    Where the best match has degenerate twins (eigenvalues within :data:`DEGENERATE_REL`,
-    as an exactly symmetric instrument's pair), the mode followed is the previous one's
-    projection on their plane, and the MAC is that projection's share."""
-    m = system.m
-    chol = np.linalg.cholesky(m)  # M = L L^T: a standard eigenproblem in L^T phi
-    l_inv = np.linalg.inv(chol)
-    f, y, mac = f0, chol.T @ start.astype(complex), 1.0
-    y = y / np.linalg.norm(y)
-    for it in range(1, max_iter + 1):
-        z = feet_impedances(ground, np.array([f]))[0]
-        lam, vecs = np.linalg.eig(l_inv @ system.stiffness(z)[0] @ l_inv.T)
-        vecs = vecs / np.linalg.norm(vecs, axis=0)
-        overlap = np.abs(y.conj() @ vecs) ** 2  # the mass-weighted MAC
-        k = int(np.argmax(overlap))
-        mac = float(overlap[k])
-        twins = np.flatnonzero(np.abs(lam - lam[k]) <= DEGENERATE_REL * abs(lam[k]))
-        if twins.size > 1:  # any vector of a degenerate plane is a mode: keep the closest
-            plane = vecs[:, twins]
-            proj = plane @ np.linalg.lstsq(plane, y, rcond=None)[0]
-            mac = float(np.linalg.norm(proj) ** 2)
-            y = proj / np.linalg.norm(proj)
-        else:
-            y = vecs[:, k]
-        v = l_inv.T @ y
-        if not lam[k].real > 0:
-            raise SolverError(f"damped mode near {f0:.4g} Hz: eigenvalue {lam[k]:.4g} not > 0")
-        f_new = math.sqrt(lam[k].real) / (2 * math.pi)
-        # the eigensolver resolves lambda to about eps |lambda|_max: a mode far below the
-        # stiffest ones (a very soft ground) cannot be fixed to better than that
-        floor = _ROUND_OFF * np.abs(lam).max() / lam[k].real
-        if abs(f_new - f) <= max(tol, floor) * f:
-            return f_new, complex(lam[k]), v, it, mac
-        f = f_new
-    raise SolverError(f"damped mode near {f0:.4g} Hz: no fixed point in {max_iter} iterations "
-                      "(the frequency keeps moving by more than tol)")  # fmt: skip
-
-
-#: Relative gap of two complex eigenvalues below which :func:`follow_damped_mode` takes them
-#: as one degenerate plane.
-DEGENERATE_REL = 1e-8
-#: Multiple of the machine epsilon times the largest eigenvalue taken as the eigensolver's
-#: resolution of a mode's eigenvalue.
-_ROUND_OFF = 100 * np.finfo(float).eps
-
-
-def _same(lam_a: complex, v_a: NDArray, lam_b: complex, v_b: NDArray, m: NDArray) -> bool:
-    """Whether two converged modes are one: the same eigenvalue and a mass-weighted MAC above
-    :data:`MAC_MIN`."""
-    if abs(lam_a - lam_b) > 1e-8 * abs(lam_b):
-        return False
-    mac = abs(np.vdot(v_a, m @ v_b)) ** 2
-    return bool(mac > MAC_MIN * abs(np.vdot(v_a, m @ v_a) * np.vdot(v_b, m @ v_b)))
 
 
 def _gain2(config: LVLConfig, ground: PhysicalGround, f: NDArray, az: NDArray) -> NDArray:
@@ -405,78 +212,13 @@ def damped_modes(
                          flags=flags)  # fmt: skip
     if check:
         checked = [k for k, m in enumerate(modes) if math.isfinite(m.q)]
-        peaks = [(modes[k].freq_hz, modes[k].q, modes[k].azimuth_deg) for k in checked]
+        # a mode without a direction is driven along X (its peak may then not show: n/a)
+        peaks = [(modes[k].freq_hz, modes[k].q, 0.0 if math.isnan(modes[k].azimuth_deg)
+                  else modes[k].azimuth_deg) for k in checked]  # fmt: skip
         for k, hp in zip(checked, _half_power(config, ground, peaks) if peaks else [], strict=True):
             modes[k] = dataclasses.replace(modes[k], q_half_power=hp)
             if math.isfinite(hp) and abs(hp / modes[k].q - 1) > HALF_POWER_TOL:
                 flags.append(f"{modes[k].freq_hz:.4g} Hz: the half-power Q {hp:.3g} differs "
                              f"from the eigenvalue's {modes[k].q:.3g} by more than "
                              f"{HALF_POWER_TOL:.0%}")  # fmt: skip
-    return finish_modes(modes, ground, flags)
-
-
-def finish_modes(modes: list[DampedMode], ground: PhysicalGround,
-                 flags: list[str]) -> DampedModes:  # fmt: skip
-    """The modes by frequency, an overdamped one (Q below :data:`Q_RESONANT`) flagged, as
-    :class:`DampedModes`."""
-    modes.sort(key=lambda m: m.freq_hz)
-    for m in modes:
-        if m.q < Q_RESONANT:
-            flags.append(f"{m.freq_hz:.4g} Hz ({m.label}): Q {m.q:.2g} below {Q_RESONANT:g}, "
-                         "overdamped: no resonance peak there")  # fmt: skip
-    return DampedModes(tuple(modes), ground, tuple(dict.fromkeys(flags)))
-
-
-def follow_modes(system: Any, ground: PhysicalGround,
-                 starts: list[tuple[float, NDArray, str]], horizontal: tuple[int, int], *,
-                 tol: float, max_iter: int, flags: list[str]) -> list[DampedMode]:  # fmt: skip
-    """Each start ``(frequency [Hz], free coordinates, label)`` followed to its damped mode
-    (:func:`follow_damped_mode`), with its Q, damping budget, ground strain share and the
-    azimuth of the coordinates ``horizontal`` (x, y) of ``system.basis @ v``.  ``system``
-    gives ``m``, ``ks``, ``kg`` (per foot and channel), ``basis``, ``stiffness(z)`` and
-    ``feet(z)`` (the ground's impedances under each of its feet).  What cannot be certified
-    (a low MAC between iterates, two starts converging to one mode, kept once) and the
-    impedances' flags are appended to ``flags``; returns the modes, unsorted."""
-    found: list[tuple[float, complex, NDArray, int, float, str]] = []
-    for f0, start, label in starts:
-        f, lam, v, its, mac = follow_damped_mode(system, ground, f0, start, tol, max_iter)
-        if mac < MAC_MIN:
-            flags.append(f"mode {label} at {f:.4g} Hz: MAC {mac:.3f} between iterates, below "
-                         f"{MAC_MIN} (not certified)")  # fmt: skip
-        twin = next((g for g in found if _same(g[1], g[2], lam, v, system.m)), None)
-        if twin is not None:  # two undamped modes led to one damped mode: keep it once
-            flags.append(f"mode {label}: its iteration converged to the damped mode of "
-                         f"{twin[5]} at {f:.4g} Hz; its own damped mode was not found (not "
-                         "certified)")  # fmt: skip
-            continue
-        found.append((f, lam, v, its, mac, label))
-    modes = []
-    for f, lam, v, its, mac, label in found:
-        q_full = system.basis @ v
-        q_full = q_full * np.exp(-1j * np.angle(q_full[np.argmax(np.abs(q_full))]))
-        az = math.degrees(math.atan2(q_full[horizontal[1]].real,
-                                     q_full[horizontal[0]].real)) % 180.0  # fmt: skip
-        z_ground, z_elastic, foot_flags, valid = feet_impedances(ground, np.array([f]))
-        flags.extend(flag for flag in foot_flags if flag not in flags)
-        outside = f"{f:.4g} Hz: an impedance formula is used outside its stated range there"
-        if not valid[0] and outside not in flags:
-            flags.append(outside)
-        e = np.einsum("i,pfij,j->pf", v.conj(), system.kg, v).real  # (feet, 3) >= 0
-        z_tot, z_el = system.feet(z_ground), system.feet(z_elastic)
-        lost = {
-            "radiation": float((z_el[:, :, 0].imag * e).sum()),
-            "material": float(((z_tot - z_el)[:, :, 0].imag * e).sum()),
-            "structure": float((v.conj() @ system.ks.imag @ v).real),
-        }
-        total = sum(lost.values())
-        stored = float((v.conj() @ system.stiffness(z_ground)[0] @ v).real)
-        # no loss anywhere (every part's dissipation exactly zero): Q is infinite, whatever
-        # round-off is left in Im lambda
-        q = lam.real / lam.imag if lam.imag > 0 and total > 0 else math.inf
-        modes.append(DampedMode(
-            freq_hz=f, q=q, q_half_power=math.nan, label=label, azimuth_deg=az,
-            budget={k: (v_ / total if total > 0 else 0.0) for k, v_ in lost.items()},
-            ground_strain_share=float((z_tot[:, :, 0].real * e).sum() / stored),
-            iterations=its, mac=mac,
-        ))  # fmt: skip
-    return modes
+    return finish_modes(modes, ground, flags, checked=check)

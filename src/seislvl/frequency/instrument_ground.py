@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seislvl.errors import ConfigError, SolverError
-from seislvl.frequency.damped_modes import DampedModes, finish_modes, follow_modes
+from seislvl.frequency.damped_follow import DampedModes, finish_modes, follow_modes
 from seislvl.frequency.instrument_transfer import SINGULAR, ground_inputs, platform_operator
 from seislvl.frequency.physical import feet_impedances
 from seislvl.frequency.transfer import TransferFunction
@@ -362,7 +362,7 @@ def instrument_damped_modes(
                   undamped.dof_names.index(f"{platform} uy"))  # fmt: skip
     starts = [(float(undamped.frequencies_hz[k]),
                np.linalg.lstsq(system.basis, undamped.shapes[:, k], rcond=None)[0],
-               f"{k + 1} ({undamped.dominant(k)[0]})") for k in targets]  # fmt: skip
+               f"{k + 1}: {undamped.dominant(k)[0]}") for k in targets]  # fmt: skip
     modes = follow_modes(system, ground, starts, horizontal, tol=tol, max_iter=max_iter,
                          flags=flags)  # fmt: skip
-    return finish_modes(modes, ground, flags)
+    return finish_modes(modes, ground, flags, checked=False)
