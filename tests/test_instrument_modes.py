@@ -21,13 +21,14 @@ from seislvl.model.lvl_instrument import lvl_instrument
 
 
 def test_the_lvls_modes_are_eigenmodes():
-    """The described LVL's modes: eigenmodes' frequencies within its 1e-9 floor, each
+    """The described LVL's modes: eigenmodes' frequencies within 1e-12 (both from squared
+    singular values of the factored stiffness), each
     mode's kinetic energy shares summing to 1, the pair's (fig13, 45.2 Hz) held by the
     platform's horizontal translations and tilts."""
     cfg = get_preset("fig13").config
     m = instrument_modes(lvl_instrument(cfg))
     np.testing.assert_allclose(m.frequencies_hz, np.sort(eigenmodes(cfg).frequencies_hz),
-                               rtol=1e-9)  # fmt: skip
+                               rtol=1e-12)  # fmt: skip
     np.testing.assert_allclose(m.energy.sum(axis=1), 1.0, atol=1e-12)
     np.testing.assert_allclose(m.body_shares().sum(axis=1), 1.0, atol=1e-12)
     pair = np.flatnonzero(np.abs(m.frequencies_hz - 45.18) < 0.05)
@@ -168,3 +169,16 @@ def test_a_description_file_takes_no_set_and_says_when_it_has_no_pair(capsys, tm
     assert "no horizontal pair" in instrument_modes(renamed).format_text()
     with pytest.raises(ConfigError, match="an unknown key"):
         instrument_from_dict({"bodies": [{"name": "b", "mas_kg": 1.0, "cg_m": [0, 0, 0]}]})
+
+
+@pytest.mark.parametrize("rocking", [5.0, 1e8, 1e12])
+def test_a_symmetric_pair_stays_degenerate_however_stiff_the_rocking(rocking):
+    """The plate's threefold symmetry makes its sway pair degenerate; the eigenvalues come
+    from squared singular values (error eps sqrt(lambda_max / lambda)), so the pair's split
+    stays below the rule's degeneracy limit even with rocking springs up to the allowed
+    1e12 N m/rad (a generalised eigensolver's eps lambda_max / lambda split it by 1e-10 at
+    1e8)."""
+    from seislvl.model.geophone_plate import geophone_plate_instrument
+
+    m = instrument_modes(geophone_plate_instrument(4.7e5, 5.4e5, rocking))
+    assert m.horizontal_resonances().degenerate

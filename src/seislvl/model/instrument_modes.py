@@ -191,6 +191,24 @@ class InstrumentModes:
         return as_plot(ax)
 
 
+def _exact_eigenvalues(a: AssembledInstrument, basis: NDArray, m_r: NDArray,
+                       n: int) -> NDArray[np.float64]:  # fmt: skip
+    """The eigenvalues as the squared singular values of ``sqrt(W) B N L^-T`` (``K = B^T W
+    B`` over the finite links, ``N^T M N = L L^T``), ascending: each to about
+    ``eps sqrt(lambda_max / lambda)`` instead of the generalised eigensolver's
+    ``eps lambda_max / lambda``, so that a pair degenerate by symmetry stays within the
+    rule's degeneracy limit however stiff the other links are."""
+    keep = np.isfinite(a.weights) & (a.weights > 0)
+    rows = np.sqrt(a.weights[keep])[:, None] * (a.rows[keep] @ basis)
+    chol = np.linalg.cholesky(m_r)
+    op = scipy.linalg.solve_triangular(chol, rows.T, lower=True).T  # rows @ L^-T
+    sig = np.linalg.svd(op, compute_uv=False) if op.size else np.zeros(0)
+    lam = np.zeros(n)
+    k = min(n, sig.size)
+    lam[n - k:] = np.sort(sig[:k] ** 2)
+    return lam
+
+
 def instrument_modes(instrument: Instrument | AssembledInstrument) -> InstrumentModes:
     """The natural modes of ``instrument`` (module docstring).
 
@@ -210,7 +228,9 @@ def instrument_modes(instrument: Instrument | AssembledInstrument) -> Instrument
     """
     a = instrument if isinstance(instrument, AssembledInstrument) else assemble(instrument)
     basis = constrained_reduction(a.constraints).basis
-    lam, v = scipy.linalg.eigh(basis.T @ a.k @ basis, basis.T @ a.m @ basis)
+    m_r = basis.T @ a.m @ basis
+    lam, v = scipy.linalg.eigh(basis.T @ a.k @ basis, m_r)
+    lam = _exact_eigenvalues(a, basis, m_r, lam.size)
     shapes = basis @ v
     m_phi = a.m @ shapes
     energy = (shapes * m_phi).T
