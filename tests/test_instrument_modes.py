@@ -182,3 +182,22 @@ def test_a_symmetric_pair_stays_degenerate_however_stiff_the_rocking(rocking):
 
     m = instrument_modes(geophone_plate_instrument(4.7e5, 5.4e5, rocking))
     assert m.horizontal_resonances().degenerate
+
+
+@pytest.mark.parametrize(
+    "argv, name",
+    [
+        (["instruments", "--preset", "nosuch"], "preset"),
+        (["instruments", "--preset", "fig14"], "--preset"),
+        (["instruments", "--set", "kh_g=1e5", "--write", "lander", "x.toml"], "--set"),
+        (["instruments", "--config", "c.toml", "--write", "geophone-plate", "x.toml"], "--config"),
+    ],
+)
+def test_instruments_never_ignore_a_configuration(capsys, tmp_path, monkeypatch, argv, name):
+    """A configuration is used only to write an instrument built on it: otherwise it is
+    refused by name (one line, exit 2), and a bad one is refused even without --write."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "c.toml").write_text("", encoding="utf-8")
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and name in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "x.toml").exists()

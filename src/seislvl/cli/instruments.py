@@ -7,7 +7,13 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from seislvl.cli.common import add_command, add_config_args, add_json_arg, config_from_args
+from seislvl.cli.common import (
+    add_command,
+    add_config_args,
+    add_json_arg,
+    config_from_args,
+    refuse,
+)
 from seislvl.cli.emit import CommandOutput, Written
 
 __all__ = ["register", "run"]
@@ -39,16 +45,23 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> CommandOutput:
     """The instruments and their sources; with ``--write``, one written as TOML."""
-    from seislvl.frequency.instrument_registry import SHIPPED, get_shipped
+    from seislvl.frequency.instrument_registry import SHIPPED, get_shipped, uses_configuration
     from seislvl.model.instrument import save_instrument
+    from seislvl.model.instruments import INSTRUMENTS
 
+    given = [(o, v) for o, v in (("--preset", args.preset), ("--config", args.config),
+                                  ("--set", args.set[0] if args.set else None)) if v]  # fmt: skip
+    config = config_from_args(args)
+    if given and (args.write is None or not uses_configuration(args.write[0])):
+        raise refuse(given[0][0], given[0][1], "only with --write NAME of an instrument built "
+                     f"on the configuration ({', '.join(INSTRUMENTS)})")  # fmt: skip
     out = CommandOutput(
         data=[{"name": s.name, "source": s.source} for s in SHIPPED.values()],
         lines=[f"{s.name:24s} {s.source}" for s in SHIPPED.values()],
     )
     if args.write is not None:
         name, path = args.write
-        instrument = get_shipped(name, config_from_args(args))
+        instrument = get_shipped(name, config)
         save_instrument(instrument, path)
         out.written.append(Written(Path(path), f"instrument {name}"))
     return out
