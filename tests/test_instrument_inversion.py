@@ -24,11 +24,12 @@ from seislvl.model.lvl_instrument import lvl_instrument
 
 
 def test_the_described_lvl_agrees_with_the_batched_kernel_draw_for_draw():
-    """Same seed, same draws (the kept kh_g, C_g identical); the assembler's pairs within
+    """With monte_carlo's priors and seed, the same draws (the kept kh_g, C_g identical); the
+    assembler's pairs within
     1e-9 of the certified kernel's, chi2 within 1e-6, the same accepted set and trade-off."""
     cfg = get_preset("fig13").config
     mine = instrument_monte_carlo(lvl_instrument(cfg), (45.4, 45.4), draws=1500,
-                                  progress=False).result  # fmt: skip
+                                  priors=Priors(), progress=False).result  # fmt: skip
     ref = monte_carlo(cfg, (45.4, 45.4), draws=1500, progress=False)
     np.testing.assert_array_equal(mine.kh_g, ref.kh_g)
     np.testing.assert_array_equal(mine.c_g, ref.c_g)
@@ -104,3 +105,21 @@ def test_invert_mc_takes_an_instrument(capsys):
         assert main([*argv, *extra]) == 2
         err = capsys.readouterr().err
         assert extra[0] in err and len(err.strip().splitlines()) == 1
+
+
+def test_default_priors_are_centred_on_the_description_and_edges_are_flagged():
+    """By default each drawn spring's prior spans a hundred times below and above the
+    description's own value (the plate's 5.75 N m/rad rocking is inside, where the LVL's
+    1e2-1e6 N m/rad would leave it out); accepted draws at a prior's end are flagged."""
+    from seislvl.ground.instrument_inversion import PRIOR_SPAN, instrument_priors
+
+    truth = geophone_plate_instrument(4.7e5, 5.4e5, 5.75)
+    p = instrument_priors(truth)
+    assert p.kh_g == pytest.approx((4.7e5 / PRIOR_SPAN, 4.7e5 * PRIOR_SPAN))
+    assert p.c_g[0] < 5.75 < p.c_g[1] and p.kv_g is None
+    m = instrument_modes(truth)
+    f = m.frequencies_hz[list(m.horizontal_resonances().indices)]
+    narrow = Priors(kh_g=(1e5, 3e5), c_g=p.c_g)
+    res = instrument_monte_carlo(truth, f, draws=300, priors=narrow, progress=False)
+    assert any("high end" in flag for flag in res.flags)  # kh_g, or C_g making up for it
+    assert res.to_dict()["prior_flags"] == list(res.flags) and "note:" in str(res)

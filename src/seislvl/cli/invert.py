@@ -25,6 +25,7 @@ from seislvl.cli.common import (
     instrument_from_args,
     number,
     refuse,
+    renamed_fields,
 )
 from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import (
@@ -254,20 +255,28 @@ def run_mc(args: argparse.Namespace) -> CommandOutput:
 
 def _run_instrument(args: argparse.Namespace) -> CommandOutput:
     """``invert mc --instrument`` (:mod:`seislvl.ground.instrument_inversion`)."""
-    from seislvl.ground.instrument_inversion import instrument_monte_carlo
+    from seislvl.ground.instrument_inversion import instrument_monte_carlo, instrument_priors
 
     for option, value in (("--per-foot", args.per_foot or None), ("--directions", args.directions),
                           ("--dask", args.dask)):  # fmt: skip
         if value is not None:
             raise refuse(option, value, "not with --instrument (shared springs, frequencies "
                          "only, in process)")  # fmt: skip
+    instrument = instrument_from_args(args, config_from_args(args))
+    with renamed_fields({"prior kh_g": "--kh-range", "prior c_g": "--c-range",
+                         "prior kv_g": "--kv-range"}):  # fmt: skip
+        priors = instrument_priors(
+            instrument, kh_g=tuple(args.kh_range) if args.kh_range else None,
+            c_g=tuple(args.c_range) if args.c_range else None,
+            kv_g=tuple(args.kv_range) if args.kv_range else None,
+        )  # fmt: skip
     res = instrument_monte_carlo(
-        instrument_from_args(args, config_from_args(args)),
+        instrument,
         (args.fx, args.fy),
         sigma_hz=args.sigma,
         draws=INSTRUMENT_DRAWS if args.draws is None else args.draws,
         seed=args.seed,
-        priors=_priors(args),
+        priors=priors,
         progress=False if args.quiet else None,
     )
     return CommandOutput.of(res)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -36,7 +36,15 @@ from seislvl.model.instrument import GROUND, Instrument, PointLink, TiltLink
 from seislvl.model.instrument_modes import instrument_modes
 from seislvl.progress import progress_bar
 
-__all__ = ["CHUNK_DRAWS", "INSTRUMENT_DRAWS", "InstrumentInversion", "instrument_monte_carlo"]
+__all__ = [
+    "CHUNK_DRAWS",
+    "EDGE_SHARE",
+    "INSTRUMENT_DRAWS",
+    "PRIOR_SPAN",
+    "InstrumentInversion",
+    "instrument_monte_carlo",
+    "instrument_priors",
+]
 
 #: The chunk size of the draws' seeding, that of :func:`seislvl.ground.monte_carlo.monte_carlo`.
 CHUNK_DRAWS = 200_000
@@ -72,6 +80,61 @@ def _pair(instrument: Instrument, platform: str) -> tuple[NDArray, bool] | None:
     return np.sort(modes.frequencies_hz[list(pair.indices)]), bool(pair.ambiguous)
 
 
+#: The default prior of each drawn spring: this factor below and above the description's own
+#: value (four decades, as the LVL's default kh_g prior spans three and C_g's four).
+PRIOR_SPAN = 100.0
+#: The share of a prior's log-width at either end where accepted draws are flagged: the data
+#: may want values the prior leaves out.
+EDGE_SHARE = 0.02
+
+
+def instrument_priors(instrument: Instrument, *, kh_g: tuple[float, float] | None = None,
+                      c_g: tuple[float, float] | None = None,
+                      kv_g: tuple[float, float] | None = None) -> Priors:  # fmt: skip
+    """Priors for :func:`instrument_monte_carlo`: the ranges given, and for kh_g and C_g not
+    given, :data:`PRIOR_SPAN` below and above the description's own value (the geometric
+    mean over its links to the ground; the LVL's default range where that value is 0 or
+    infinite, or where it has no tilt link to the ground).
+
+    Raises
+    ------
+    ConfigError
+        For a description without point links to the ground, or a range that is not
+        ``0 < min < max < inf``.
+    """
+    point, tilt = _ground_links(instrument)
+    base = Priors()
+
+    def around(values: list[float], default: tuple[float, float]) -> tuple[float, float]:
+        good = [v for v in values if 0 < v < math.inf]
+        if not good or len(good) != len(values):
+            return default
+        mid = math.exp(sum(math.log(v) for v in good) / len(good))
+        return (mid / PRIOR_SPAN, mid * PRIOR_SPAN)
+
+    own_kh = [instrument.links[i].k_h for i in point]
+    own_c = [instrument.links[i].k_rx for i in tilt]
+    c_default = around(own_c, base.c_g) if tilt else base.c_g
+    return Priors(kh_g=kh_g or around(own_kh, base.kh_g), c_g=c_g or c_default, kv_g=kv_g)
+
+
+def _edge_flags(result: MonteCarloResult, priors: Priors) -> tuple[str, ...]:
+    acc = result.accepted
+    if not acc.any():
+        return ()
+    out = []
+    for name, values, (lo, hi) in (("kh_g", result.kh_g[acc], priors.kh_g),
+                                   ("C_g", result.c_g[acc], priors.c_g)):  # fmt: skip
+        width = math.log(hi / lo)
+        low = math.log(values.min() / lo) <= EDGE_SHARE * width
+        high = math.log(hi / values.max()) <= EDGE_SHARE * width
+        for hit, end, value in ((low, "low", lo), (high, "high", hi)):
+            if hit:
+                out.append(f"accepted {name} draws reach the prior's {end} end ({value:.3g}): "
+                           "the data may want values the prior leaves out (widen it)")  # fmt: skip
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class InstrumentInversion:
     """A described instrument's Monte Carlo inversion.
@@ -87,6 +150,10 @@ class InstrumentInversion:
         How many links to the ground carry the drawn springs.
     n_unpaired
         Draws whose pair the rule could not name (never accepted).
+    priors
+        The priors drawn from (:func:`instrument_priors`).
+    flags
+        Accepted draws at a prior's end (:data:`EDGE_SHARE`).
     """
 
     instrument: str
@@ -94,12 +161,17 @@ class InstrumentInversion:
     n_point_links: int
     n_tilt_links: int
     n_unpaired: int
+    priors: Priors = field(default_factory=Priors)
+    flags: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view: the inversion's, with the instrument and its links."""
         return {"instrument": self.instrument, "n_point_links": self.n_point_links,
                 "n_tilt_links": self.n_tilt_links, "n_unpaired": self.n_unpaired,
-                **self.result.to_dict()}  # fmt: skip
+                "priors": {"kh_g": list(self.priors.kh_g), "c_g": list(self.priors.c_g),
+                           "kv_g": None if self.priors.kv_g is None
+                           else list(self.priors.kv_g)},
+                "prior_flags": list(self.flags), **self.result.to_dict()}  # fmt: skip
 
     def format_text(self) -> str:
         """The instrument, its drawn links, the unpaired draws, then the inversion's text."""
@@ -108,7 +180,10 @@ class InstrumentInversion:
             f"the ground, C_g on {self.n_tilt_links} tilt links; {self.n_unpaired} of "
             f"{self.result.n_draws} draws without a nameable pair (never accepted)"
         )
-        return head + "\n" + self.result.format_text()
+        (kh0, kh1), (c0, c1) = self.priors.kh_g, self.priors.c_g
+        prior = f"priors: kh_g {kh0:.3g}-{kh1:.3g} N/m, C_g {c0:.3g}-{c1:.3g} N m/rad (log-uniform)"
+        notes = [f"note: {f}" for f in self.flags]
+        return "\n".join([head, prior, self.result.format_text(), *notes])
 
     def __str__(self) -> str:
         return self.format_text()
@@ -146,7 +221,8 @@ def instrument_monte_carlo(
     seed : int or None, default 0
         Seed of the ``SeedSequence`` (the same draws as ``monte_carlo``'s for that seed).
     priors : Priors, optional
-        kh_g, C_g (and kv_g) ranges; default those of ``monte_carlo``.
+        kh_g, C_g (and kv_g) ranges; default :func:`instrument_priors` (a hundred times
+        below and above the description's own springs).
     platform : str, default "platform"
         The body whose pair is compared with the data.
     keep_chi2 : float, default 50
@@ -176,7 +252,7 @@ def instrument_monte_carlo(
         raise ConfigError("keep_chi2", keep_chi2, "> 0 (inf keeps every draw)")
     if platform not in {b.name for b in instrument.bodies}:
         raise ConfigError("platform", platform, f"one of {[b.name for b in instrument.bodies]}")
-    priors = Priors() if priors is None else priors
+    priors = instrument_priors(instrument) if priors is None else priors
     point, tilt = _ground_links(instrument)
     own_kv = {instrument.links[i].k_v for i in point}
     if priors.kv_g is None and len(own_kv) != 1:
@@ -219,4 +295,5 @@ def instrument_monte_carlo(
         trade = fit_trade_off(result.kh_g[acc], result.c_g[acc], result.weights[acc])
         result = dataclasses.replace(result, trade_off=trade)
     n_unpaired = int(np.count_nonzero(~np.isfinite(freq[:, 0])))
-    return InstrumentInversion(instrument.name, result, len(point), len(tilt), n_unpaired)
+    return InstrumentInversion(instrument.name, result, len(point), len(tilt), n_unpaired,
+                               priors, _edge_flags(result, priors))  # fmt: skip

@@ -205,7 +205,7 @@ def _exact_eigenvalues(a: AssembledInstrument, basis: NDArray, m_r: NDArray,
     sig = np.linalg.svd(op, compute_uv=False) if op.size else np.zeros(0)
     lam = np.zeros(n)
     k = min(n, sig.size)
-    lam[n - k:] = np.sort(sig[:k] ** 2)
+    lam[n - k :] = np.sort(sig[:k] ** 2)
     return lam
 
 
