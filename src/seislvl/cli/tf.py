@@ -181,6 +181,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
     )
     if ground is not None:
         out.lines = [title, *ground_lines(ground, tf.freq_hz), *out.lines]
+    elif args.instrument is not None:
+        out.lines = [title, *out.lines]
     return out
 
 
@@ -200,4 +202,8 @@ def _instrument_response(args: argparse.Namespace, config: Any, ground: Any, lay
         ground = ground_under(instrument, ground)  # its own feet, where it has them
     tf = instrument_output(instrument, freq, output=args.response, layout=layout, q=config.q,
                            ground=ground, input=args.input or "rigid")  # fmt: skip
-    return tf, ground, f"instrument {instrument.name} on its feet's impedances"
+    if ground is not None:
+        return tf, ground, f"instrument {instrument.name} on its feet's impedances"
+    return tf, ground, (f"instrument {instrument.name}: Q {config.q:g} on the links carrying "
+                        "the ground's loss (the configuration's: --set q=... sets it, "
+                        "--ground puts it on a physical ground)")  # fmt: skip
