@@ -123,3 +123,36 @@ def test_default_priors_are_centred_on_the_description_and_edges_are_flagged():
     res = instrument_monte_carlo(truth, f, draws=300, priors=narrow, progress=False)
     assert any("high end" in flag for flag in res.flags)  # kh_g, or C_g making up for it
     assert res.to_dict()["prior_flags"] == list(res.flags) and "note:" in str(res)
+
+
+def test_the_mcmc_of_an_instrument_says_whether_it_converged(capsys):
+    """instrument_mcmc samples (log10 kh_g, log10 C_g) of the plate around its own springs;
+    a short chain is reported as not converged (fewer than 50 autocorrelation times), in the
+    text and in the JSON; the same seed gives the same samples; `invert mcmc --instrument`
+    refuses --parameters E_nu by name."""
+    from seislvl.ground.instrument_inversion import instrument_mcmc
+
+    plate = geophone_plate_instrument(4.7e5, 5.4e5, 5.75)
+    m = instrument_modes(plate)
+    f = m.frequencies_hz[list(m.horizontal_resonances().indices)]
+    a = instrument_mcmc(plate, f, n_walkers=8, n_steps=40, seed=2, progress=False)
+    b = instrument_mcmc(plate, f, n_walkers=8, n_steps=40, seed=2, progress=False)
+    np.testing.assert_array_equal(a.samples, b.samples)
+    assert a.parameters == ("log10_kh_g", "log10_c_g") and not a.converged
+    assert "not converged" in str(a) and a.to_dict()["converged"] is False
+    assert np.all(np.isfinite(a.log_prob))
+    argv = ["invert", "mcmc", "--instrument", "geophone-plate", "--fx", "154.6", "--fy",
+            "154.6", "--parameters", "E_nu"]  # fmt: skip
+    assert main(argv) == 2
+    assert "--parameters" in capsys.readouterr().err
+
+
+def test_the_lvls_mcmc_reports_its_convergence():
+    """The LVL's own emcee posterior now carries its autocorrelation time and the verdict;
+    a chain of 60 steps is not converged, and the summary says so."""
+    from seislvl.ground import mcmc
+
+    r = mcmc(get_preset("fig13").config, (45.4, 45.4), n_walkers=8, n_steps=60, burn=20,
+             progress=False)  # fmt: skip
+    assert r.n_steps == 60 and not r.converged and "not converged" in str(r)
+    assert json.dumps(r.to_dict(), allow_nan=False)

@@ -17,11 +17,13 @@ __all__ = [
     "FOOT_DISK_RADIUS_M",
     "GROUND_PRESET_NAMES",
     "INSTRUMENT_DRAWS",
+    "INSTRUMENT_MCMC_STEPS",
     "LAB_RECORD_BYTES_PER_SAMPLE",
     "LAB_RECORD_MAX_SAMPLES",
     "LEG_LENGTH_MAX_M",
     "LEG_LENGTH_MIN_M",
     "MAX_LAYOUT_CONDITION",
+    "MCMC_STEPS",
     "MC_DRAWS",
     "ON_REQUEST_SECTIONS",
     "PHASE_BANDS_HZ",
@@ -80,6 +82,11 @@ MC_DRAWS = 1_000_000
 #: Monte Carlo draws of a described instrument's inversion (``invert mc --instrument``): the
 #: exact solver per draw, a few milliseconds each, so about ten seconds.
 INSTRUMENT_DRAWS = 3000
+
+#: emcee steps per walker of ``invert mcmc`` (a third burn-in), and with ``--instrument``
+#: (16 walkers, the exact solver per sample: about half a minute).
+MCMC_STEPS = 3000
+INSTRUMENT_MCMC_STEPS = 600
 
 #: Monte Carlo draws of the inversion of a record's picks (``resonance --invert``): a fifth
 #: of the paper's, to keep a record's analysis short (the tests fit the shared-ground

@@ -31,7 +31,9 @@ from seislvl.cli.emit import CommandOutput
 from seislvl.defaults import (
     FOOT_DISK_RADIUS_M,
     INSTRUMENT_DRAWS,
+    INSTRUMENT_MCMC_STEPS,
     MC_DRAWS,
+    MCMC_STEPS,
     PRIOR_C_G,
     PRIOR_KH_G,
     SIGMA_DIRECTION_DEG,
@@ -178,6 +180,20 @@ def register(subparsers: Any) -> None:
         type=RADIUS,
         help=f"with --parameters E_nu: foot disk radius [m] (default {FOOT_DISK_RADIUS_M:g})",
     )
+    mcmc.add_argument(
+        "--steps",
+        type=number(30, 1_000_000, integer=True),
+        help=f"steps per walker, a third of them burn-in (default {MCMC_STEPS}; with "
+        f"--instrument default {INSTRUMENT_MCMC_STEPS}); the summary says whether the chain "
+        "is longer than 50 autocorrelation times",
+    )
+    mcmc.add_argument(
+        "--instrument",
+        metavar="NAME|FILE.toml",
+        help="sample the ground springs of a described instrument (see `seislvl "
+        "instruments`; kh_c only, 16 walkers, the exact solver per sample; priors centred on "
+        "its own springs unless given) (default: the LVL of the configuration)",
+    )
     mcmc.add_argument("--quiet", action="store_true", help="no progress bar (default: shown)")
     add_json_arg(mcmc, "the summary")
     invert_ground.register(methods)
@@ -255,7 +271,7 @@ def run_mc(args: argparse.Namespace) -> CommandOutput:
 
 def _run_instrument(args: argparse.Namespace) -> CommandOutput:
     """``invert mc --instrument`` (:mod:`seislvl.ground.instrument_inversion`)."""
-    from seislvl.ground.instrument_inversion import instrument_monte_carlo, instrument_priors
+    from seislvl.ground.instrument_inversion import instrument_monte_carlo
 
     for option, value in (("--per-foot", args.per_foot or None), ("--directions", args.directions),
                           ("--dask", args.dask)):  # fmt: skip
@@ -263,13 +279,7 @@ def _run_instrument(args: argparse.Namespace) -> CommandOutput:
             raise refuse(option, value, "not with --instrument (shared springs, frequencies "
                          "only, in process)")  # fmt: skip
     instrument = instrument_from_args(args, config_from_args(args))
-    with renamed_fields({"prior kh_g": "--kh-range", "prior c_g": "--c-range",
-                         "prior kv_g": "--kv-range"}):  # fmt: skip
-        priors = instrument_priors(
-            instrument, kh_g=tuple(args.kh_range) if args.kh_range else None,
-            c_g=tuple(args.c_range) if args.c_range else None,
-            kv_g=tuple(args.kv_range) if args.kv_range else None,
-        )  # fmt: skip
+    priors = _instrument_priors(args, instrument)
     res = instrument_monte_carlo(
         instrument,
         (args.fx, args.fy),
@@ -288,6 +298,8 @@ def run_mcmc(args: argparse.Namespace) -> CommandOutput:
 
     if args.radius is not None and args.parameters != "E_nu":
         raise refuse("--radius", args.radius, "only with --parameters E_nu")
+    if args.instrument is not None:
+        return _run_instrument_mcmc(args)
     if args.parameters == "E_nu":
         for option, value in (("--kh-range", args.kh_range), ("--c-range", args.c_range)):
             if value is not None:
@@ -301,5 +313,41 @@ def run_mcmc(args: argparse.Namespace) -> CommandOutput:
         priors=_priors(args),
         seed=args.seed,
         progress=False if args.quiet else None,
+        n_steps=MCMC_STEPS if args.steps is None else args.steps,
+        burn=(MCMC_STEPS if args.steps is None else args.steps) // 3,
     )
     return CommandOutput.of(res, plots=())
+
+
+def _run_instrument_mcmc(args: argparse.Namespace) -> CommandOutput:
+    """``invert mcmc --instrument`` (:mod:`seislvl.ground.instrument_inversion`)."""
+    from seislvl.ground.instrument_inversion import instrument_mcmc
+
+    if args.parameters != "kh_c":
+        raise refuse("--parameters", args.parameters, "kh_c with --instrument")
+    instrument = instrument_from_args(args, config_from_args(args))
+    res = instrument_mcmc(
+        instrument,
+        (args.fx, args.fy),
+        sigma_hz=args.sigma,
+        priors=_instrument_priors(args, instrument),
+        n_steps=INSTRUMENT_MCMC_STEPS if args.steps is None else args.steps,
+        seed=args.seed,
+        progress=False if args.quiet else None,
+    )
+    return CommandOutput.of(res, plots=())
+
+
+def _instrument_priors(args: argparse.Namespace, instrument: Any) -> Any:
+    """The priors of an instrument's inversion: the ranges given, the others around its own
+    springs (:func:`seislvl.ground.instrument_inversion.instrument_priors`)."""
+    from seislvl.ground.instrument_inversion import instrument_priors
+
+    kv = getattr(args, "kv_range", None)
+    with renamed_fields({"prior kh_g": "--kh-range", "prior c_g": "--c-range",
+                         "prior kv_g": "--kv-range"}):  # fmt: skip
+        return instrument_priors(
+            instrument, kh_g=tuple(args.kh_range) if args.kh_range else None,
+            c_g=tuple(args.c_range) if args.c_range else None,
+            kv_g=tuple(kv) if kv else None,
+        )  # fmt: skip

@@ -28,9 +28,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.canvas import Plot
-from seislvl.defaults import INSTRUMENT_DRAWS, SIGMA_FREQ_HZ
+from seislvl.defaults import INSTRUMENT_DRAWS, INSTRUMENT_MCMC_STEPS, SIGMA_FREQ_HZ
 from seislvl.errors import ConfigError, SeislvlError
 from seislvl.ground.inversion import DELTA_CHI2_95, Priors, chi2, fit_trade_off
+from seislvl.ground.mcmc import MCMCResult, mcmc
 from seislvl.ground.monte_carlo import KEEP_CHI2, MonteCarloResult, draw_springs
 from seislvl.model.instrument import GROUND, Instrument, PointLink, TiltLink
 from seislvl.model.instrument_modes import instrument_modes
@@ -40,8 +41,10 @@ __all__ = [
     "CHUNK_DRAWS",
     "EDGE_SHARE",
     "INSTRUMENT_DRAWS",
+    "INSTRUMENT_MCMC_STEPS",
     "PRIOR_SPAN",
     "InstrumentInversion",
+    "instrument_mcmc",
     "instrument_monte_carlo",
     "instrument_priors",
 ]
@@ -133,6 +136,66 @@ def _edge_flags(result: MonteCarloResult, priors: Priors) -> tuple[str, ...]:
                 out.append(f"accepted {name} draws reach the prior's {end} end ({value:.3g}): "
                            "the data may want values the prior leaves out (widen it)")  # fmt: skip
     return tuple(out)
+
+
+def _pairs(instrument: Instrument, kh: NDArray, cg: NDArray, kv: NDArray | None,
+           platform: str, bar: Any = None) -> tuple[NDArray, NDArray]:  # fmt: skip
+    """(N, 2) each draw's pair [Hz] (``inf`` where the rule names none) and (N,) whether it
+    is ambiguous."""
+    point, tilt = _ground_links(instrument)
+    freq = np.full((kh.size, 2), np.inf)
+    ambiguous = np.zeros(kh.size, dtype=bool)
+    for j in range(kh.size):
+        got = _pair(_with_springs(instrument, point, tilt, float(kh[j]), float(cg[j]),
+                                  None if kv is None else float(kv[j])), platform)  # fmt: skip
+        if got is not None:
+            freq[j], ambiguous[j] = got
+        if bar is not None:
+            bar.update(1)
+    return freq, ambiguous
+
+
+def instrument_mcmc(
+    instrument: Instrument,
+    data_hz: Sequence[float],
+    *,
+    sigma_hz: float = SIGMA_FREQ_HZ,
+    priors: Priors | None = None,
+    n_walkers: int = 16,
+    n_steps: int = INSTRUMENT_MCMC_STEPS,
+    burn: int | None = None,
+    thin: int = 5,
+    seed: int | None = 0,
+    platform: str = "platform",
+    progress: bool | None = None,
+) -> MCMCResult:
+    """The emcee posterior of (log10 kh_g, log10 C_g) of a described instrument's links to
+    the ground (:func:`seislvl.ground.mcmc.mcmc` with the general solver per sample; the
+    springs as :func:`instrument_monte_carlo` draws them, kv_g the description's own).
+
+    ``burn`` defaults to a third of ``n_steps``; the other parameters are those of
+    :func:`seislvl.ground.mcmc.mcmc` (``priors`` default :func:`instrument_priors`).  The
+    result says whether the chain is long enough (:attr:`MCMCResult.converged`).
+
+    Raises
+    ------
+    ConfigError
+        As :func:`seislvl.ground.mcmc.mcmc`, and for a description without point links to
+        the ground or a ``platform`` that is not one of its bodies.
+    """
+    if platform not in {b.name for b in instrument.bodies}:
+        raise ConfigError("platform", platform, f"one of {[b.name for b in instrument.bodies]}")
+    priors = instrument_priors(instrument) if priors is None else priors
+    if priors.kv_g is not None:
+        raise ConfigError("prior kv_g", priors.kv_g, "none: the sampler draws kh_g and C_g "
+                          "(kv_g stays the description's own)")  # fmt: skip
+
+    def forward(kh: NDArray, cg: NDArray) -> NDArray:
+        return _pairs(instrument, kh, cg, None, platform)[0]
+
+    return mcmc(None, data_hz, sigma_hz=sigma_hz, priors=priors, n_walkers=n_walkers,
+                n_steps=n_steps, burn=n_steps // 3 if burn is None else burn, thin=thin,
+                seed=seed, progress=progress, forward=forward)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -265,16 +328,9 @@ def instrument_monte_carlo(
     p = {k: np.concatenate([v[k] for v in (
         draw_springs(np.random.default_rng(s), n, priors, False, kv0)
         for s, n in zip(seeds, sizes, strict=True))]) for k in ("kh_g", "c_g", "kv_g")}  # fmt: skip
-    freq = np.full((draws, 2), np.inf)
-    ambiguous = np.zeros(draws, dtype=bool)
     bar = progress_bar(total=draws, progress=progress, unit="draw", desc="Monte Carlo")
-    for j in range(draws):
-        kv = None if priors.kv_g is None else float(p["kv_g"][j])
-        got = _pair(_with_springs(instrument, point, tilt, float(p["kh_g"][j]),
-                                  float(p["c_g"][j]), kv), platform)  # fmt: skip
-        if got is not None:
-            freq[j], ambiguous[j] = got
-        bar.update(1)
+    freq, ambiguous = _pairs(instrument, p["kh_g"], p["c_g"],
+                             None if priors.kv_g is None else p["kv_g"], platform, bar)  # fmt: skip
     bar.close()
     order = np.sort(data)
     c2 = chi2(freq, (float(order[0]), float(order[1])), float(sigma_hz))

@@ -9,7 +9,7 @@ the Poulos & Davis stiffnesses of Eq. 17 (:func:`seislvl.ground.plate.plate_stif
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -28,7 +28,11 @@ from seislvl.progress import show_progress
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["MCMCResult", "mcmc"]
+__all__ = ["MIN_AUTOCORR_TIMES", "MCMCResult", "mcmc"]
+
+#: Autocorrelation times the kept chain must hold to count as converged (emcee's guide:
+#: about 50).
+MIN_AUTOCORR_TIMES = 50
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,11 @@ class MCMCResult:
         Mean acceptance of the walkers.
     derived
         Derived quantities per sample, e.g. ``kh_g`` and ``c_g`` for the (E, nu) sampling.
+    autocorr_steps
+        emcee's integrated autocorrelation time [steps], the largest over the parameters
+        (NaN where it could not be estimated).
+    n_steps
+        Steps per walker of the whole chain.
     """
 
     parameters: tuple[str, ...]
@@ -55,6 +64,15 @@ class MCMCResult:
     log_prob: NDArray
     acceptance_fraction: float
     derived: dict[str, NDArray]
+    autocorr_steps: float = math.nan
+    n_steps: int = 0
+
+    @property
+    def converged(self) -> bool:
+        """Whether the chain is longer than :data:`MIN_AUTOCORR_TIMES` autocorrelation times
+        (emcee's recommendation, as :mod:`seislvl.frequency.joint_mcmc` asks)."""
+        return bool(math.isfinite(self.autocorr_steps)
+                    and self.n_steps > MIN_AUTOCORR_TIMES * self.autocorr_steps)  # fmt: skip
 
     def quantiles(self, q: Sequence[float] = (0.05, 0.5, 0.95)) -> dict[str, list[float]]:
         """Quantiles of every parameter and derived quantity."""
@@ -71,8 +89,12 @@ class MCMCResult:
             "method": "mcmc",
             "parameters": list(self.parameters),
             "acceptance_fraction": self.acceptance_fraction,
+            "autocorrelation_steps": (self.autocorr_steps if math.isfinite(self.autocorr_steps)
+                                      else None),
+            "n_steps": self.n_steps,
+            "converged": self.converged,
             "quantiles_5_50_95": self.quantiles(),
-        }
+        }  # fmt: skip
 
     def format_text(self) -> str:
         """The number of samples, the acceptance and every quantity's 5/50/95 % quantiles."""
@@ -82,6 +104,15 @@ class MCMCResult:
         ]
         for k, q in self.quantiles().items():
             lines.append(f"  {k:12s} " + "  ".join(f"{x:.4g}" for x in q))
+        tau = self.autocorr_steps
+        if not self.converged:
+            lines.append(
+                f"not converged: {self.n_steps} steps against an autocorrelation time of "
+                f"{tau:.3g} steps (more than {MIN_AUTOCORR_TIMES} times it are needed): these "
+                "quantiles are not an estimate (run more steps)"
+                if math.isfinite(tau) else "not converged: no autocorrelation time could be "
+                "estimated (run more steps)"
+            )  # fmt: skip
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -108,7 +139,7 @@ class MCMCResult:
 
 
 def mcmc(
-    config: LVLConfig,
+    config: LVLConfig | None,
     data_hz: Sequence[float],
     *,
     sigma_hz: float = SIGMA_FREQ_HZ,
@@ -123,6 +154,7 @@ def mcmc(
     thin: int = 5,
     seed: int | None = 0,
     progress: bool | None = None,
+    forward: Callable[[NDArray, NDArray], NDArray] | None = None,
 ) -> MCMCResult:
     """Sample the posterior of the ground parameters with emcee (Sect. 5.1.2).
 
@@ -163,6 +195,10 @@ def mcmc(
         Seed of the starting positions and of the sampler.
     progress : bool or None, optional
         Progress bar; default: on when standard error is a terminal.
+    forward : callable, optional
+        ``(kh_g, c_g) -> (N, 2)`` frequencies [Hz] (``inf`` where no pair), in place of the
+        LVL's batched forward model of ``config`` (which may then be None): a described
+        instrument's (:func:`seislvl.ground.instrument_inversion.instrument_mcmc`).
 
     Returns
     -------
@@ -222,12 +258,19 @@ def mcmc(
         )
     data = np.sort(np.asarray(data_hz, dtype=float))
     priors = Priors() if priors is None else priors
-    geo = forward_geometry(config)
-    if len(set(config.kv_g)) != 1:
-        raise ConfigError(
-            "kv_g", config.kv_g, "the same under the three feet (the sampler draws one ground)"
-        )
-    kv = config.kv_g[0]
+    if forward is None:
+        if config is None:
+            raise ConfigError("config", None, "an LVL configuration, or a forward model")
+        geo = forward_geometry(config)
+        if len(set(config.kv_g)) != 1:
+            raise ConfigError(
+                "kv_g", config.kv_g, "the same under the three feet (the sampler draws one ground)"
+            )
+        kv = config.kv_g[0]
+
+        def forward(kh: NDArray, cg: NDArray) -> NDArray:
+            return horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=np.full(kh.size, kv))
+
     if parameters == "kh_c":
         lo = np.log10([priors.kh_g[0], priors.c_g[0]])
         hi = np.log10([priors.kh_g[1], priors.c_g[1]])
@@ -249,8 +292,8 @@ def mcmc(
         out = np.full(theta.shape[0], -np.inf)
         if inside.any():
             kh, cg = to_ground(theta[inside])
-            f = horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=np.full(kh.size, kv))
-            out[inside] = -0.5 * chi2(f, data, sigma_hz)
+            c2 = chi2(forward(kh, cg), data, sigma_hz)
+            out[inside] = np.where(np.isfinite(c2), -0.5 * c2, -np.inf)
         return out
 
     rng = np.random.default_rng(seed)
@@ -264,4 +307,7 @@ def mcmc(
     derived = {"kh_g": kh, "c_g": cg}
     if parameters == "E_nu":
         derived["E_pa"] = 10.0 ** samples[:, 0]
-    return MCMCResult(names, samples, lp, float(np.mean(sampler.acceptance_fraction)), derived)
+    tau = sampler.get_autocorr_time(tol=0, quiet=True)
+    tau_max = float(np.max(tau)) if np.all(np.isfinite(tau)) else math.nan
+    return MCMCResult(names, samples, lp, float(np.mean(sampler.acceptance_fraction)), derived,
+                      tau_max, n_steps)  # fmt: skip
