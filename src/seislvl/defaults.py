@@ -17,6 +17,7 @@ __all__ = [
     "FOOT_DISK_RADIUS_M",
     "GROUND_PRESET_NAMES",
     "INSTRUMENT_DRAWS",
+    "INSTRUMENT_GROUND_DRAWS",
     "INSTRUMENT_MCMC_STEPS",
     "LAB_RECORD_BYTES_PER_SAMPLE",
     "LAB_RECORD_MAX_SAMPLES",
@@ -87,6 +88,10 @@ INSTRUMENT_DRAWS = 3000
 #: (16 walkers, the exact solver per sample: about half a minute).
 MCMC_STEPS = 3000
 INSTRUMENT_MCMC_STEPS = 600
+
+#: Draws of a described instrument's ground inversion (``invert ground --instrument``): each
+#: solved by the general path, about 10 ms a draw, so about twenty seconds.
+INSTRUMENT_GROUND_DRAWS = 2000
 
 #: Monte Carlo draws of the inversion of a record's picks (``resonance --invert``): a fifth
 #: of the paper's, to keep a record's analysis short (the tests fit the shared-ground

@@ -18,10 +18,12 @@ from seislvl.cli.common import (
     add_plot_arg,
     add_seed_arg,
     config_from_args,
+    instrument_from_args,
     number,
     refuse,
 )
 from seislvl.cli.emit import CommandOutput
+from seislvl.defaults import INSTRUMENT_GROUND_DRAWS
 
 __all__ = ["register", "run"]
 
@@ -135,6 +137,14 @@ def register(methods: Any) -> None:
         help="with --sampler mc: run the chunks of draws on Dask workers, local ones when "
         "given bare or a scheduler ADDRESS; the same draws as in-process (default: no Dask)",
     )
+    p.add_argument(
+        "--instrument",
+        metavar="NAME|FILE.toml",
+        help="the ground under a described instrument (see `seislvl instruments`): every "
+        f"draw solved by its damped pair, one at a time (--sampler mc, --draws default "
+        f"{INSTRUMENT_GROUND_DRAWS}, at most 1e5; no --azimuth) (default: the LVL of the "
+        "configuration, by its batched forward model)",
+    )
     add_seed_arg(p)
     add_json_arg(p, "the summary")
     add_plot_arg(
@@ -179,6 +189,8 @@ def run(args: argparse.Namespace) -> CommandOutput:
     )  # fmt: skip
     priors = priors_from_text(args.ground_prior)
     config = config_from_args(args)
+    if args.instrument is not None:
+        return _instrument(args, data, priors, config)
     if args.sampler == "mcmc":
         result: Any = joint_mcmc(config, data, priors, walkers=args.walkers or 32,
                                  steps=args.steps or 20_000, seed=args.seed)  # fmt: skip
@@ -198,3 +210,24 @@ def run(args: argparse.Namespace) -> CommandOutput:
 #: The posterior-predictive transfer function's band: from this frequency [Hz] to this many
 #: times the higher measured resonance.
 PREDICTIVE_LOW_HZ, PREDICTIVE_TOP = 1.0, 2.0
+
+
+def _instrument(args: argparse.Namespace, data: Any, priors: Any, config: Any) -> CommandOutput:
+    """``--instrument`` (:mod:`seislvl.frequency.instrument_joint`)."""
+    from seislvl.frequency.instrument_joint import instrument_joint_inversion
+
+    for option, value in (("--sampler", None if args.sampler == "mc" else args.sampler),
+                          ("--max-exact", args.max_exact), ("--dask", args.dask),
+                          ("--azimuth", args.azimuth)):  # fmt: skip
+        if value is not None:
+            raise refuse(option, value, "not with --instrument (every draw is solved by its "
+                         "damped pair, in process; no directions)")  # fmt: skip
+    if args.draws is not None and args.draws > 100_000:
+        raise refuse("--draws", args.draws, "100 to 1e5 with --instrument")
+    result = instrument_joint_inversion(
+        instrument_from_args(args, config), data, priors,
+        draws=INSTRUMENT_GROUND_DRAWS if args.draws is None else args.draws, seed=args.seed,
+    )  # fmt: skip
+    out = CommandOutput.of(result)
+    out.plots.append(("_corner", lambda: result.corner().figure))
+    return out

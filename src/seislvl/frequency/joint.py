@@ -77,6 +77,7 @@ __all__ = [
     "JointData",
     "JointResult",
     "joint_inversion",
+    "joint_result",
 ]
 
 #: Fewest effective draws for which intervals are reported.
@@ -328,6 +329,27 @@ def joint_inversion(
         flags += check_flag(checked)
     else:
         flags.append("the batched pair was not compared with damped_modes (check=False)")
+    return joint_result(data, priors, params, chi2, f_ex, q_ex, cat["stands_for"],
+                        n_draws=draws, n_near=n_near, flags=flags, check=checked,
+                        seed=children[-1])  # fmt: skip
+
+
+def joint_result(data: JointData, priors: GroundPriors, params: dict[str, NDArray],
+                 chi2: NDArray, f_ex: NDArray, q_ex: NDArray, stands_for: NDArray, *,
+                 n_draws: int, n_near: int, flags: list[str], check: dict[str, Any] | None,
+                 seed: Any) -> JointResult:  # fmt: skip
+    """The :class:`JointResult` of draws solved exactly: ``params`` (parameter -> values,
+    with ``G_pa``), their ``chi2``, frequencies ``f_ex`` and Q ``q_ex`` (n, 2), each
+    standing for ``stands_for`` draws; the weights ``exp(-chi2 / 2)``, the effective sample
+    size, the summaries and statements against the priors (drawn from ``seed``), the best
+    draw and the flags (a draw without a solution is left out and counted).
+
+    Raises
+    ------
+    SolverError
+        If no draw could be solved.
+    """
+    flags = list(flags)
     failed = ~np.isfinite(chi2)
     if failed.all():
         raise SolverError("joint inversion: no candidate draw could be solved exactly")
@@ -335,12 +357,12 @@ def joint_inversion(
         flags.append(f"{int(failed.sum())} of the {chi2.size} candidates had no damped pair "
                      "(their iteration did not converge): left out")  # fmt: skip
         chi2 = np.where(failed, np.inf, chi2)
-    w = np.exp(-(chi2 - chi2.min()) / 2) * cat["stands_for"]
+    w = np.exp(-(chi2 - chi2.min()) / 2) * stands_for
     w = w / w.sum()
     ess = float(1.0 / np.sum(w**2))
     samples = priors.flatten({name: params[name] for name in (*priors.free, "poisson", "G_pa")})
     names = priors.columns((*dict.fromkeys((*priors.free, "poisson")), "G_pa"))
-    prior = priors.draw(np.random.default_rng(children[-1]), PRIOR_WIDTH_DRAWS)
+    prior = priors.draw(np.random.default_rng(seed), PRIOR_WIDTH_DRAWS)
     prior = priors.flatten({**prior, "G_pa": shear_modulus(prior)})
     summary, prior_width, statements = summarize(samples, w, prior, names, report=ess >= MIN_ESS)
     if ess < MIN_ESS:
@@ -355,5 +377,5 @@ def joint_inversion(
     best = {name: float(samples[name][b]) for name in names if name in samples}
     best.update(chi2=float(chi2[b]), freq_hz=f_ex[b].tolist(), q=q_ex[b].tolist())
     return JointResult(data, priors, samples, chi2, w, ess, summary, prior_width,
-                       tuple(statements), best, draws, n_near, tuple(flags), checked, f_ex,
+                       tuple(statements), best, n_draws, n_near, tuple(flags), check, f_ex,
                        q_ex)  # fmt: skip
