@@ -77,3 +77,20 @@ def test_what_it_cannot_take_is_refused(capsys):
         assert main([*base, *extra]) == 2
         err = capsys.readouterr().err
         assert extra[0] in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_posterior_predictive_gain_of_an_instrument():
+    """predictive_transfer(instrument=...) on the described LVL picks the same posterior
+    samples as the LVL's and gives the same gain band (1e-8: the LVL's Eq. 14 against the
+    assembler's direct solve on the same impedances)."""
+    from seislvl.frequency.joint_predictive import predictive_transfer
+
+    cfg = get_preset("fig13").config
+    lvl = lvl_instrument(cfg)
+    r = instrument_joint_inversion(lvl, JointData((27.0, 27.0), (5.0, 5.0)), PRIORS,
+                                   draws=150, seed=1, progress=False)  # fmt: skip
+    assert r.ess >= 50
+    f = np.linspace(5.0, 60.0, 40)
+    mine = predictive_transfer(None, r, f, instrument=lvl, samples=6)
+    ref = predictive_transfer(cfg, r, f, samples=6)
+    np.testing.assert_allclose(mine.gain, ref.gain, rtol=1e-8)

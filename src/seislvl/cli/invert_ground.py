@@ -224,10 +224,17 @@ def _instrument(args: argparse.Namespace, data: Any, priors: Any, config: Any) -
                          "damped pair, in process; no directions)")  # fmt: skip
     if args.draws is not None and args.draws > 100_000:
         raise refuse("--draws", args.draws, "100 to 1e5 with --instrument")
+    instrument = instrument_from_args(args, config)
     result = instrument_joint_inversion(
-        instrument_from_args(args, config), data, priors,
+        instrument, data, priors,
         draws=INSTRUMENT_GROUND_DRAWS if args.draws is None else args.draws, seed=args.seed,
     )  # fmt: skip
     out = CommandOutput.of(result)
     out.plots.append(("_corner", lambda: result.corner().figure))
+    if any(v is not None for v in result.summary.values()):
+        from seislvl.frequency.joint_predictive import predictive_transfer
+
+        freq = np.linspace(PREDICTIVE_LOW_HZ, PREDICTIVE_TOP * max(data.freq_hz), 600)
+        out.plots.append(("_tf", lambda: predictive_transfer(
+            None, result, freq, instrument=instrument).plot().figure))  # fmt: skip
     return out

@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import ConfigError, DataError
+from seislvl.frequency.instrument_ground import instrument_response_on_ground
 from seislvl.frequency.joint_fields import ground_fields
 from seislvl.frequency.joint_summary import QUANTILES
 from seislvl.frequency.transfer import frequency_response
@@ -86,12 +87,13 @@ class PredictiveTransfer:
 
 
 def predictive_transfer(
-    config: LVLConfig,
+    config: LVLConfig | None,
     result: Any,
     freq_hz: ArrayLike,
     *,
     samples: int = 40,
     seed: int | None = 0,
+    instrument: Any = None,
 ) -> PredictiveTransfer:
     """The posterior-predictive transfer function of ``result`` (module docstring).
 
@@ -107,6 +109,11 @@ def predictive_transfer(
         Posterior samples solved, 2 to 1000 (about 20 ms each on 500 frequencies).
     seed : int or None, keyword-only, default 0
         Seed of the choice of samples.
+    instrument : Instrument, keyword-only, optional
+        A described instrument the result was inverted on
+        (:func:`~seislvl.frequency.instrument_joint.instrument_joint_inversion`), in place
+        of ``config`` (which is then not used): its platform's gain on each sample's ground
+        (:func:`~seislvl.frequency.instrument_ground.instrument_response_on_ground`).
 
     Returns
     -------
@@ -140,7 +147,10 @@ def predictive_transfer(
         values = {p: _value(result.samples, p, int(k), fixed)
                   for p in ground_fields(result.priors.priors)}  # fmt: skip
         ground = with_ground_fields(result.priors.base, **values)
-        h = frequency_response(config, f, ground=ground).values
+        if instrument is None:
+            h = frequency_response(config, f, ground=ground).values
+        else:
+            h = instrument_response_on_ground(instrument, ground, f).values
         gains[row] = np.abs(h[0, 0])
     return PredictiveTransfer(f, np.quantile(gains, QUANTILES, axis=0), samples, seed)
 
