@@ -94,3 +94,17 @@ def test_the_posterior_predictive_gain_of_an_instrument():
     mine = predictive_transfer(None, r, f, instrument=lvl, samples=6)
     ref = predictive_transfer(cfg, r, f, samples=6)
     np.testing.assert_allclose(mine.gain, ref.gain, rtol=1e-8)
+
+
+def test_feet_the_ground_cannot_go_under_are_refused_not_counted():
+    """Per-foot priors (three feet that differ) under an instrument of four feet: the
+    ConfigError of the feet's mapping is raised, not hidden as draws without a pair."""
+    import dataclasses
+
+    plate = get_shipped("geophone-plate", get_preset("fig13").config)
+    four = dataclasses.replace(plate, links=(*plate.links, dataclasses.replace(
+        plate.links[0], name="spike4", point_m=(0.0, 0.0, 0.0))))  # fmt: skip
+    per_foot = dataclasses.replace(PRIORS, per_foot=("vs_m_s",))
+    with pytest.raises(ConfigError, match="ground"):
+        instrument_joint_inversion(four, JointData((78.0, 78.0), (2.0, 2.0)), per_foot,
+                                   draws=100, progress=False)  # fmt: skip

@@ -88,3 +88,12 @@ def test_the_feet_add_up_to_the_rigid_ground():
         assert np.max(np.abs(feet - rigid)) <= 1e-12 * np.max(np.abs(rigid))
     with pytest.raises(ConfigError, match="input"):
         instrument_output(cases[0][0], f, input="foot4")
+
+
+@pytest.mark.parametrize("point", ["nan,0,0", "0,inf,0"])
+def test_a_point_that_is_not_finite_is_refused_as_typed(capsys, point):
+    """A point output with a NaN or an infinite coordinate: one line naming --response and
+    the value as typed (not a shifted array), exit 2."""
+    assert main(["tf", "--instrument", "lander", "--response", point, "--n", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "--response" in err and point in err and len(err.strip().splitlines()) == 1

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.defaults import INSTRUMENT_GROUND_DRAWS
-from seislvl.errors import ConfigError, SeislvlError
+from seislvl.errors import ConfigError, SolverError
 from seislvl.frequency.instrument_ground import instrument_damped_modes
 from seislvl.frequency.joint import JointResult, joint_result
 from seislvl.frequency.joint_chunks import CANDIDATE_CHI2
@@ -40,7 +40,7 @@ def _pair(instrument: Instrument, ground: object, platform: str) -> tuple[NDArra
     """The damped pair's frequencies [Hz] and Q, ``inf`` where it cannot be followed."""
     try:
         modes = instrument_damped_modes(instrument, ground, platform=platform).modes  # type: ignore[arg-type]
-    except SeislvlError:
+    except SolverError:  # no fixed point: no weight (a ConfigError is the input's: raised)
         return np.full(2, np.inf), np.full(2, np.inf)
     if len(modes) != 2:
         return np.full(2, np.inf), np.full(2, np.inf)
@@ -88,7 +88,8 @@ def instrument_joint_inversion(
     ------
     ConfigError
         For a draw count out of range, data with directions, or feet the physical ground
-        cannot be put under.
+        cannot be put under (say, three feet that differ under an instrument of four),
+        raised as it is rather than counted as draws without a pair.
     SolverError
         If no draw has a pair.
     """

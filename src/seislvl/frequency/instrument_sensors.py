@@ -115,7 +115,11 @@ def instrument_output(
     cog = centre_of_gravity(instrument)
     if kind == "point":
         parts = output.split(",") if isinstance(output, str) else list(output)
-        tf = respond(cog + np.array([float(x) for x in parts]))
+        offset = np.array([float(x) for x in parts])
+        if not np.all(np.isfinite(offset)):
+            raise ConfigError("output", output, "x,y,z: three finite coordinates [m] from the "
+                              "centre of gravity")  # fmt: skip
+        tf = respond(cog + offset)
         return TransferFunction(f, tf.values[:3], tuple(f"point {c}" for c in "xyz"),
                                 tf.input_names)  # fmt: skip
     t0, t2 = transfer_matrix_parts(layout)
