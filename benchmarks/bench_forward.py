@@ -13,6 +13,9 @@ kv_g 1e5-1e8 N/m):
   ``--repeat`` runs);
 * :func:`seislvl.ground.forward.horizontal_frequencies` (the certified pair without the
   margins, which do not change it; best of ``--repeat`` runs);
+* the same with each mode's Q (``horizontal_modes(..., loss=LinkLoss.ground(33),
+  margins=False)``, the modal strain energy method; targets: 0.5 s per 1e6 per-foot draws),
+  and its Q on ``--q-check`` draws against the complex eigenvalues of the 21-DOF model;
 
 and prints the ratios, the batched ``numpy.linalg.eigh`` against the frequencies (targets:
 1e6 per-foot draws in 0.3 s, 150 times the batched eigh), and the load average before and
@@ -29,13 +32,19 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from dataclasses import replace
 
 import numpy as np
 import scipy.linalg
 
-from seislvl.ground import forward_geometry, horizontal_frequencies, horizontal_modes
+from seislvl.ground import LinkLoss, forward_geometry, horizontal_frequencies, horizontal_modes
 from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix
-from seislvl.model.matrices import structural_stiffness
+from seislvl.model.matrices import (
+    ground_link_mask,
+    link_rows,
+    link_stiffness,
+    structural_stiffness,
+)
 
 
 def _draws(rng: np.random.Generator, n: int, per_foot: bool) -> tuple[np.ndarray, ...]:
@@ -51,12 +60,45 @@ def _per_foot(x: np.ndarray) -> np.ndarray:
     return x if x.ndim == 2 else np.repeat(x[:, None], 3, axis=1)
 
 
+#: The links' loss of the timed Q: the paper's, one ground Q (Fig. 13's 33, Sect. 4.1).
+LOSS = LinkLoss.ground(33.0)
+
+
+def _check_q(config, res, draws, n: int) -> None:
+    """The first ``n`` per-foot draws' Q against the complex eigenvalues of the 21-DOF model
+    with the ground's stiffness times (1 + i/Q) (``scipy.linalg.eigvals``)."""
+    rows = link_rows(config)
+    err = []
+    for j in range(n):
+        kh, cg, kv = (x[j] for x in draws)
+        c = replace(config, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv))
+        w = link_stiffness(c)
+        lossy = np.where(ground_link_mask(), 1 + 1j / 33.0, 1.0)
+        k = (rows.T * (np.where(np.isfinite(w), w, 0.0) * lossy)) @ rows
+        lam = scipy.linalg.eigvals(k, mass_matrix(c))
+        for i in range(2):
+            q = res.quality_factor[j, i]
+            undamped = (2 * np.pi * res.horizontal_frequencies_hz[j, i]) ** 2
+            mu = lam[np.argmin(np.abs(lam - undamped * (1 + 1j / q)))]
+            err.append(abs(q / (mu.real / mu.imag) - 1))
+    e = np.array(err).reshape(n, 2).max(axis=1)
+    flagged = res.q_coupled[:n]
+    print(
+        f"Q against the complex eigenvalues ({n} per-foot draws, ground Q 33): relative "
+        f"error median {np.median(e):.1e}, largest {e.max():.1e} (unflagged "
+        f"{e[~flagged].max():.1e}); flagged {int(flagged.sum())} here, "
+        f"{int(res.q_coupled.sum())} of {len(res)} in all; error above the estimate "
+        f"{int(np.sum(e > res.q_coupling[:n]))}"
+    )
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--draws", type=int, default=1_000_000)
     p.add_argument("--naive", type=int, default=2000, help="draws for the scipy loop")
     p.add_argument("--stacked", type=int, default=20000, help="draws for batched numpy eigh")
     p.add_argument("--repeat", type=int, default=3, help="kernel runs (the best is kept)")
+    p.add_argument("--q-check", type=int, default=300, help="draws checked for Q")
     args = p.parse_args()
     config = get_preset("fig13").config
     m = mass_matrix(config)
@@ -73,7 +115,7 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)")
     print(
         f"{'draws':10s} {'naive eigh':>12s} {'stacked eigh':>13s} {'modes':>9s} {'freqs':>9s}"
-        f" {'naive/freqs':>12s} {'stacked/freqs':>14s} {'fallbacks':>10s}"
+        f" {'freqs+Q':>9s} {'naive/freqs':>12s} {'stacked/freqs':>14s} {'fallbacks':>10s}"
     )
     results = {}
     for label, per_foot in (("shared", False), ("per-foot", True)):
@@ -83,7 +125,7 @@ def main() -> None:
 
         # the kernel first: BLAS threads left spinning by the baselines would slow it
         time.sleep(0.5)
-        t_modes = t_kernel = np.inf
+        t_modes = t_kernel = t_q = np.inf
         for _ in range(args.repeat):  # best of: the machine may be shared
             t0 = time.perf_counter()
             res = horizontal_modes(geo, kh_g=kh, c_g=cg, kv_g=kv)
@@ -91,6 +133,10 @@ def main() -> None:
             t0 = time.perf_counter()
             freqs = horizontal_frequencies(geo, kh_g=kh, c_g=cg, kv_g=kv)
             t_kernel = min(t_kernel, (time.perf_counter() - t0) / args.draws * 1e6)
+            t0 = time.perf_counter()
+            res_q = horizontal_modes(geo, kh_g=kh, c_g=cg, kv_g=kv, loss=LOSS, margins=False)
+            t_q = min(t_q, (time.perf_counter() - t0) / args.draws * 1e6)
+        assert np.allclose(res_q.horizontal_frequencies_hz, freqs, rtol=1e-12, atol=0)
         assert np.allclose(freqs, res.horizontal_frequencies_hz, rtol=1e-12, atol=0)
         t0 = time.perf_counter()
         for i in range(args.naive):
@@ -107,17 +153,20 @@ def main() -> None:
         np.linalg.eigh(l_inv @ k @ l_inv.T)
         t_stacked = (time.perf_counter() - t0) / ns * 1e6
 
-        results[label] = (t_kernel, t_stacked / t_kernel)
+        results[label] = (t_kernel, t_stacked / t_kernel, t_q, res_q, (kh3, cg3, kv3))
         print(
             f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_modes:7.2f} s {t_kernel:7.2f} s"
-            f" {t_naive / t_kernel:12.0f} {t_stacked / t_kernel:14.1f} {res.n_fallback:10d}"
+            f" {t_q:7.2f} s {t_naive / t_kernel:12.0f} {t_stacked / t_kernel:14.1f}"
+            f" {res.n_fallback:10d}"
         )
     print("(seconds per 1e6 draws; fallbacks of horizontal_modes)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
-    t_pf, ratio = results["per-foot"]
+    t_pf, ratio, t_q, res_q, draws = results["per-foot"]
     met = {True: "met", False: "NOT met"}
     print(f"target 1e6 per-foot draws <= 0.3 s: {met[t_pf <= 0.3]} ({t_pf:.2f} s)")
+    print(f"target 1e6 per-foot draws with Q <= 0.5 s: {met[t_q <= 0.5]} ({t_q:.2f} s)")
     print(f"target stacked eigh / frequencies >= 150: {met[ratio >= 150]} ({ratio:.0f})")
+    _check_q(config, res_q, draws, args.q_check)
     print(
         f"\n{'geometry':10s} {'draws':10s} {'fallbacks':>10s} {'ambiguous':>10s} "
         f"{'degenerate':>10s} {'smallest split':>15s}   (per {args.draws:.0e} draws)"

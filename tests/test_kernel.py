@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 import seislvl.ground as ground
-from seislvl.ground import certificate, forward_geometry, kernel
+from seislvl.ground import certificate, forward_geometry, kernel, loss_lanes
 from seislvl.ground.lanes import LANES
 
 GROUND = Path(ground.__file__).parent
@@ -26,7 +26,8 @@ def test_cache_stamps_match_the_sources():
     module's digest, so changing one changes the other (set the value the message gives)."""
     lanes = _sha256("lanes.py")
     assert certificate.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
-    both = _sha256("lanes.py", "certificate.py")
+    assert loss_lanes.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
+    both = _sha256("lanes.py", "certificate.py", "loss_lanes.py")
     assert kernel.KERNEL_SOURCES_SHA256 == both, f"KERNEL_SOURCES_SHA256 = {both!r}"
 
 
@@ -49,7 +50,7 @@ def test_certified_pairs_over_several_blocks(fig13):
     out, code = kernel.certified_pairs(
         geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg
     )
-    assert out.shape == (n, 9) and code.shape == (n,)
+    assert out.shape == (n, 14) and code.shape == (n,)
     ok = code == 0
     assert ok.mean() > 0.95
     assert np.all(np.isnan(out[~ok]))

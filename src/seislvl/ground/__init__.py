@@ -20,6 +20,7 @@ from seislvl.ground.inversion import (
     direction_chi2,
     fit_trade_off,
 )
+from seislvl.ground.link_loss import LinkLoss
 from seislvl.ground.mcmc import (
     MCMCResult,
     mcmc,
@@ -51,6 +52,7 @@ __all__ = [
     "ForwardGeometry",
     "GroundModuli",
     "HorizontalModes",
+    "LinkLoss",
     "MCMCResult",
     "MonteCarloResult",
     "PlateStiffness",

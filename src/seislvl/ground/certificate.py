@@ -21,7 +21,7 @@ __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "9e6ae4a5325b2b224fe2b24a851154966e542c1b26713192ed7da4fe7d7a81b8"
+LANES_SOURCE_SHA256 = "edde733c6d03f7429e47efab5a8439a08a0156f03e2232e80161bd5373462cef"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues

@@ -109,29 +109,26 @@ finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.deprecation import keyword_only
-from seislvl.errors import ConfigError, SeislvlDeprecationWarning
+from seislvl.errors import ConfigError
+from seislvl.ground.link_loss import Q_SAFETY, LinkLoss, modal_loss
+from seislvl.ground.pair_result import Q_COUPLING_LIMIT, HorizontalModes
 from seislvl.model import LVLConfig, eigenmodes, lvl_bodies, mass_matrix
 from seislvl.model.matrices import point_transforms
 
 __all__ = [
+    "Q_COUPLING_LIMIT",
     "ForwardGeometry",
     "HorizontalModes",
     "forward_geometry",
     "horizontal_frequencies",
     "horizontal_modes",
 ]
-
-if TYPE_CHECKING:
-    from matplotlib.axes import Axes
 
 
 @dataclass(frozen=True)
@@ -243,132 +240,15 @@ def horizontal_frequencies(
     return _solve(geometry, kh_g, c_g, kv_g, margins=False).horizontal_frequencies_hz
 
 
-@dataclass(frozen=True)
-class HorizontalModes:
-    """The two horizontal platform modes of N parameter sets, with their margins.
-
-    Attributes
-    ----------
-    horizontal_frequencies_hz
-        (N, 2) lower and upper frequency [Hz] (``freq_hz`` was its old name: it still works
-        for one release and warns).
-    direction_deg
-        (N, 2) azimuth of their platform translation from +X, in [0, 180) degrees, as
-        :attr:`seislvl.model.modes.Modes.direction_deg`; NaN for a degenerate pair.
-    margin
-        (N, 2, 2) for the lower and the upper resonance, the share and peak fractions of its
-        runner-up (:class:`seislvl.model.horizontal.HorizontalPair`); NaN where no other mode
-        has a tenth of its share.
-    ambiguous
-        (N,) a third resonance within a factor of 2 in share and peak (or a pair member
-        degenerate with another mode): the pair is the rule's choice among three.
-    degenerate
-        (N,) the pair is degenerate: its directions are undefined.
-    n_fallback
-        Draws whose certificate failed and that the 21-DOF solver solved instead.
-    """
-
-    horizontal_frequencies_hz: NDArray[np.float64]
-    direction_deg: NDArray[np.float64]
-    margin: NDArray[np.float64]
-    ambiguous: NDArray[np.bool_]
-    degenerate: NDArray[np.bool_]
-    n_fallback: int = 0
-
-    @property
-    def freq_hz(self) -> NDArray[np.float64]:
-        """The old name of :attr:`horizontal_frequencies_hz` (it warns)."""
-        warnings.warn(
-            "HorizontalModes.freq_hz is deprecated: use horizontal_frequencies_hz",
-            SeislvlDeprecationWarning,
-            stacklevel=2,
-        )
-        return self.horizontal_frequencies_hz
-
-    def __len__(self) -> int:
-        return int(self.horizontal_frequencies_hz.shape[0])
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready view: every draw's frequencies, azimuths, margins and flags (``None``
-        for an undefined azimuth or a margin without a runner-up), and the fallbacks."""
-
-        def plain(a: NDArray) -> list:
-            return np.where(np.isnan(a), None, a).tolist()
-
-        return {
-            "n_draws": len(self),
-            "n_fallback": self.n_fallback,
-            "n_ambiguous": int(self.ambiguous.sum()),
-            "n_degenerate": int(self.degenerate.sum()),
-            "horizontal_frequencies_hz": self.horizontal_frequencies_hz.tolist(),
-            "direction_deg": plain(self.direction_deg),
-            "margin": plain(self.margin),
-            "ambiguous": self.ambiguous.tolist(),
-            "degenerate": self.degenerate.tolist(),
-        }
-
-    def format_text(self) -> str:
-        """The number of draws, fallbacks and flagged pairs and the range of each frequency."""
-        lines = [
-            f"horizontal modes of {len(self)} ground parameter sets "
-            f"({self.n_fallback} solved by the 21-DOF solver; {int(self.ambiguous.sum())} "
-            f"ambiguous, a third resonance within a factor of 2; {int(self.degenerate.sum())} "
-            "degenerate, no direction)"
-        ]
-        if len(self):
-            for k, name in enumerate(("lower", "upper")):
-                f = self.horizontal_frequencies_hz[:, k]
-                lines.append(
-                    f"  {name}: {np.min(f):.3f}-{np.max(f):.3f} Hz (median {np.median(f):.3f})"
-                )
-        return "\n".join(lines)
-
-    def __str__(self) -> str:
-        return self.format_text()
-
-    @returns_plot
-    def plot(self, ax: Axes | None = None) -> Plot:
-        """Upper against lower frequency of every draw, coloured by the lower mode's azimuth,
-        ambiguous pairs ringed; returns the Plot."""
-
-        if ax is None:
-            ax = new_figure((5.0, 4.5)).subplots()
-        sc = ax.scatter(
-            self.horizontal_frequencies_hz[:, 0],
-            self.horizontal_frequencies_hz[:, 1],
-            c=self.direction_deg[:, 0],
-            s=4,
-            cmap="twilight",
-            vmin=0.0,
-            vmax=180.0,
-            plotnonfinite=True,
-        )
-        if self.ambiguous.any():
-            ax.scatter(
-                self.horizontal_frequencies_hz[self.ambiguous, 0],
-                self.horizontal_frequencies_hz[self.ambiguous, 1],
-                s=16,
-                facecolors="none",
-                edgecolors="k",
-                linewidths=0.5,
-                label="ambiguous (a third resonance)",
-            )
-            ax.legend(fontsize="x-small")
-        ax.figure.colorbar(sc, ax=ax, label="azimuth of the lower mode [deg]")
-        ax.set_xlabel("lower horizontal frequency [Hz]")
-        ax.set_ylabel("upper horizontal frequency [Hz]")
-        ax.set_title(
-            f"{len(self)} draws, {self.n_fallback} fallbacks, "
-            f"{int(self.ambiguous.sum())} ambiguous",
-            fontsize="small",
-        )
-        ax.grid(True, alpha=0.3)
-        return ax
-
-
 @keyword_only("kh_g", "c_g", "kv_g")
 def horizontal_modes(
-    geometry: ForwardGeometry | LVLConfig, *, kh_g: ArrayLike, c_g: ArrayLike, kv_g: ArrayLike
+    geometry: ForwardGeometry | LVLConfig,
+    *,
+    kh_g: ArrayLike,
+    c_g: ArrayLike,
+    kv_g: ArrayLike,
+    loss: LinkLoss | None = None,
+    margins: bool = True,
 ) -> HorizontalModes:
     """Frequencies, directions and margins of the two horizontal modes of N parameter sets.
 
@@ -383,6 +263,12 @@ def horizontal_modes(
     kh_g, c_g, kv_g
         (N,) values shared by the three feet, or (N, 3) per foot [N/m, N m/rad, N/m]; a
         scalar ``kv_g`` is used for every draw.
+    loss
+        The links' quality factors: with them, each mode's Q
+        (:attr:`HorizontalModes.quality_factor`).
+    margins
+        False: the margins are neither computed nor certified (NaN; the pair is the same),
+        as :func:`horizontal_frequencies`, sooner.
 
     Returns
     -------
@@ -391,9 +277,20 @@ def horizontal_modes(
     Raises
     ------
     ConfigError
-        For non-positive, non-finite or mis-shaped parameters.
+        For non-positive, non-finite or mis-shaped parameters or quality factors.
+
+    Notes
+    -----
+    Each mode's Q is ``1 / sum_e eta_e U_e / U`` over the links' loss factors
+    ``eta_e = 1 / Q_e`` and strain energies (first order in the loss factors;
+    :mod:`seislvl.ground.loss_lanes`); with one ground Q (Sect. 4.1) it is
+    ``Q / ground_share``.  :attr:`HorizontalModes.q_coupling` estimates how far the loss's
+    coupling of the modes moves it from the complex eigenvalue of the 21-DOF model with
+    ``K_e (1 + i eta_e)``; a draw above :data:`Q_COUPLING_LIMIT` is flagged
+    (:attr:`HorizontalModes.q_coupled`).  With a loss the first pass refines all six
+    platform modes (the estimate needs them).
     """
-    return _solve(geometry, kh_g, c_g, kv_g, margins=True)
+    return _solve(geometry, kh_g, c_g, kv_g, margins=margins, loss=loss)
 
 
 def _solve(
@@ -403,6 +300,7 @@ def _solve(
     kv_g: ArrayLike,
     *,
     margins: bool,
+    loss: LinkLoss | None = None,
 ) -> HorizontalModes:
     """:func:`horizontal_modes`, its margins certified where ``margins`` (else NaN, and
     ``ambiguous`` only where a pair member is degenerate with another mode, but on the draws
@@ -412,13 +310,15 @@ def _solve(
     n = kh.shape[0]
     cg = _per_foot("c_g", c_g, n)
     kv = _per_foot("kv_g", kv_g, n)
+    eta = None if loss is None else loss.loss_factors(n)
     # the compiled kernel (Numba) is loaded where it is used, not with the package: a
     # command that needs only the ground's description does not load it
     from seislvl.ground.kernel import certified_pairs
 
     out, code = certified_pairs(
-        geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg, margins=margins
-    )
+        geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg, margins=margins,
+        loss=eta,
+    )  # fmt: skip
     failed = np.flatnonzero(code != 0)
     for j in failed:
         m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))
@@ -428,7 +328,10 @@ def _solve(
         out[j, 2:4] = m.direction_deg[idx]
         out[j, 4:8] = pair.margin.ravel()
         out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
+        if eta is not None:
+            out[j, 9:] = modal_loss(m, geo.config, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
     flags = out[:, 8].astype(np.int64)
+    lossy = eta is not None
     return HorizontalModes(
         horizontal_frequencies_hz=out[:, :2].copy(),
         direction_deg=out[:, 2:4].copy(),
@@ -436,4 +339,7 @@ def _solve(
         ambiguous=(flags & 1).astype(bool),
         degenerate=(flags & 2).astype(bool),
         n_fallback=int(failed.size),
+        ground_share=out[:, 9:11].copy() if lossy else None,
+        quality_factor=1.0 / out[:, 11:13] if lossy else None,
+        q_coupling=Q_SAFETY * out[:, 13] if lossy else None,
     )

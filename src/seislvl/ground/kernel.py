@@ -25,14 +25,15 @@ from seislvl.ground.lanes import (
     newton_refine,
     participation,
 )
+from seislvl.ground.loss_lanes import mode_loss, pair_loss
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
-#: SHA-256 of ``lanes.py`` and ``certificate.py`` (in that order), whose functions this
-#: module's compiled driver holds.  Numba's disk cache is invalidated only by a change to the
-#: file of the cached function itself, so a change to either must change this line too
-#: (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "6812b47a583cf6d18ffceb8eb05d3b891e6d8e30414adcc6a80398b0d5d5ff17"
+#: SHA-256 of ``lanes.py``, ``certificate.py`` and ``loss_lanes.py`` (in that order), whose
+#: functions this module's compiled driver holds.  Numba's disk cache is invalidated only by a
+#: change to the file of the cached function itself, so a change to any must change this line
+#: too (``tests/test_kernel.py`` checks it).
+KERNEL_SOURCES_SHA256 = "b05be51aa8dc4adf6577fd01a74c90b056349ab3ba116841019b58090c5ad504"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -41,8 +42,8 @@ _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-of
 
 @numba.njit(nogil=True, **JIT_OPTIONS)
 def _chunk(
-    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, todo, nref, sweeps, min_steps,
-    margins, out, code_out,
+    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, loss, todo, nref, sweeps,
+    min_steps, margins, out, code_out,
 ):  # fmt: skip
     """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start
     (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps or
@@ -50,10 +51,14 @@ def _chunk(
     margins where ``margins``, :func:`identify_pair`) and the returned modes'
     eigen-residuals.  Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths
     [deg] (NaN for a degenerate pair), the share and peak fractions of the lower and of the
-    upper resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate); all
-    NaN where not certified) and ``code_out[j]`` (0: certified, 7: eigen-residual, else as
-    :func:`identify_pair`).  It releases the GIL: :func:`certified_pairs` runs chunks of
-    blocks in threads (a plain compiled function compiles in about half the time of Numba's
+    upper resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate),
+    and the pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
+    :func:`seislvl.ground.loss_lanes.pair_loss`: ground shares, loss factors and the
+    estimated change of their Q by the modes' coupling); all NaN where not certified) and
+    ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`).  The
+    modal loss is computed only where ``loss`` has a row with a lossy link (columns 9-13
+    are NaN otherwise).  It releases the GIL: :func:`certified_pairs` runs chunks of blocks
+    in threads (a plain compiled function compiles in about half the time of Numba's
     ``parallel=True`` loop around it, which links and optimises every callee again)."""
     n = todo.shape[0]
     khg = np.empty((3, LANES))
@@ -122,6 +127,27 @@ def _chunk(
     wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
     res0 = np.empty(LANES)
     res1 = np.empty(LANES)
+    eta = np.empty((10, LANES))
+    lres = np.empty((5, LANES))
+    modes = (
+        np.empty((6, LANES)),
+        np.empty((6, LANES)),
+        np.empty((6, LANES)),
+        np.zeros((6, 6, LANES)),
+        np.empty((6, 3, 3, LANES)),
+        np.empty((3, 3, 2, LANES)),
+    )
+    wk_loss = (
+        np.empty((6, 3, 4, LANES)),
+        np.empty(LANES),
+        np.empty(LANES),
+        np.empty(LANES),
+        np.empty((3, 4, LANES)),
+    )
+    nloss = loss.shape[0]
+    lossy = False
+    for k in range(10):
+        lossy = lossy or loss[0, k] > 0.0
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
@@ -130,6 +156,9 @@ def _chunk(
                 khg[i, ln] = kh_g[j, i]
                 kvg[i, ln] = kv_g[j, i]
                 cg[i, ln] = c_g[j, i]
+        for k in range(10):
+            for ln in range(LANES):
+                eta[k, ln] = loss[min(todo[min(base + ln, n - 1)], nloss - 1), k]
         guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
         newton_refine(
             u,
@@ -159,6 +188,9 @@ def _chunk(
         )  # fmt: skip
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
+        if lossy:
+            mode_loss(lam, ke, dd, nref, u, legs, khg, kvg, cg, eta, modes, wk_loss)
+            pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, lres)
         for ln in range(min(LANES, n - base)):
             j = todo[base + ln]
             c = code[ln]
@@ -166,12 +198,14 @@ def _chunk(
                 c = 7
             code_out[j] = c
             if c != 0:
-                for k in range(9):
+                for k in range(out.shape[1]):
                     out[j, k] = np.nan
                 continue
             for k in range(4):
                 out[j, 4 + k] = margin[k, ln]
             out[j, 8] = flags[ln]
+            for k in range(5):
+                out[j, 9 + k] = lres[k, ln] if lossy else np.nan
             for slot in range(2):
                 m = pq[slot, ln]
                 out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
@@ -212,6 +246,7 @@ def certified_pairs(
     *,
     platform_mass_kg: float,
     margins: bool = True,
+    loss: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
@@ -229,26 +264,37 @@ def certified_pairs(
         where only the pair is wanted (:func:`seislvl.ground.forward.horizontal_frequencies`):
         the pair is the same, and fewer draws need the second pass; the margins are then
         NaN and flag 1 says only that a pair member is degenerate with another mode.
+    loss
+        (1, 10) or (N, 10) C-contiguous loss factors of the links, in the order of
+        :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (columns 9-13
+        NaN), and the first pass refines three modes only.
 
     Returns
     -------
-    out : ndarray, shape (N, 9)
+    out : ndarray, shape (N, 14)
         Lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate pair),
         the share and peak fractions of the lower and of the upper resonance's runner-up (NaN
-        without one), and the flags (1 ambiguous, 2 degenerate); all NaN where not certified.
+        without one), the flags (1 ambiguous, 2 degenerate), with a ``loss`` the ground's share
+        of the lower
+        and the upper mode's strain energy, their loss factors and the estimated relative
+        change of their Q by the loss's coupling of the modes
+        (:mod:`seislvl.ground.loss_lanes`); all NaN where not certified.
     code : ndarray, shape (N,)
         The certificate's code per draw: 0 certified, 7 eigen-residual, else the failed
         condition of :func:`seislvl.ground.certificate.identify_pair`.
     """
     n = kh.shape[0]
-    out = np.empty((n, 9))
+    out = np.empty((n, 14))
     code = np.zeros(n, dtype=np.int64)
+    eta = np.zeros((1, 10)) if loss is None else loss
     ph, pv = projectors(u)
     todo = np.arange(n)
     # the three most horizontal start modes, then, where needed, all six from a finer start
-    for nref, sweeps, steps in ((3, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
+    # (with a loss, all six first: the bound on the loss's coupling needs every platform mode)
+    first = 3 if loss is None else 6
+    for nref, sweeps, steps in ((first, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
-            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, todo, nref)
+            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, todo, nref)
             _run_chunks((*args, sweeps, steps, margins, out, code), todo.size)
             todo = np.flatnonzero(code)
     return out, code

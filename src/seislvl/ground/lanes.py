@@ -26,6 +26,7 @@ __all__ = [
     "MAX_STEPS",
     "eigen_residual",
     "guyan_start",
+    "leg_weights",
     "newton_refine",
     "participation",
 ]
@@ -41,7 +42,7 @@ MAX_STEPS = 4
 
 
 @numba.njit(**JIT_OPTIONS)
-def _leg_weights(khp, m, jt, h, g, c, lam):
+def leg_weights(khp, m, jt, h, g, c, lam):
     """A leg's horizontal translation and tilt per unit attachment displacement at ``lam``,
     ``(w1, w2) = kh_p A^-1 v`` (module docstring of :mod:`seislvl.ground.forward`)."""
     a11 = khp + g - lam * m
@@ -61,7 +62,7 @@ def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
         jt = legs[i, 3]
         h = legs[i, 4]
         for ln in range(LANES):
-            w1, w2 = _leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[ln])
+            w1, w2 = leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[ln])
             kh[i, ln] = khp - khp * (w1 + h * w2)
             dkh[i, ln] = -(m * w1 * w1 + jt * w2 * w2)
             az = kvg[i, ln] - lam[ln] * m
@@ -398,7 +399,7 @@ def participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gn
             h = legs[i, 4]
             for ln in range(LANES):
                 g = khg[i, ln]
-                w1, w2 = _leg_weights(khp, m, jt, h, g, cg[i, ln], lam[j, ln])
+                w1, w2 = leg_weights(khp, m, jt, h, g, cg[i, ln], lam[j, ln])
                 wz = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
                 ax = dd[j, 3 * i, ln]
                 ay = dd[j, 3 * i + 1, ln]
