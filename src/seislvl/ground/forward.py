@@ -60,6 +60,11 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    without the margins: they do not change it), are solved again from a start with twice
    the Jacobi sweeps and three Newton steps, refining all six platform modes; the few that
    still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
+5. With the links' loss (:class:`~seislvl.ground.link_loss.LinkLoss`), all six platform
+   modes are refined in the first pass, and the pair's quality factors follow from each
+   link's share of its strain energy with an estimate of the change the loss's coupling of
+   the modes makes (:mod:`seislvl.ground.loss_lanes`; the draws of step 4's last solver by
+   :func:`seislvl.ground.link_loss.modal_loss`).
 
 Certificate
 -----------
