@@ -38,7 +38,7 @@ import numpy as np
 import scipy.linalg
 
 from seislvl.ground import LinkLoss, forward_geometry, horizontal_frequencies, horizontal_modes
-from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix
+from seislvl.model import eigenmodes, get_preset, ground_stiffness_basis, mass_matrix
 from seislvl.model.matrices import (
     ground_link_mask,
     link_rows,
@@ -66,7 +66,8 @@ LOSS = LinkLoss.ground(33.0)
 
 def _check_q(config, res, draws, n: int) -> None:
     """The first ``n`` per-foot draws' Q against the complex eigenvalues of the 21-DOF model
-    with the ground's stiffness times (1 + i/Q) (``scipy.linalg.eigvals``)."""
+    with the ground's stiffness times (1 + i/Q) (``scipy.linalg.eig``; each damped mode
+    matched by its mass-weighted overlap with the undamped one)."""
     rows = link_rows(config)
     err = []
     for j in range(n):
@@ -75,17 +76,18 @@ def _check_q(config, res, draws, n: int) -> None:
         w = link_stiffness(c)
         lossy = np.where(ground_link_mask(), 1 + 1j / 33.0, 1.0)
         k = (rows.T * (np.where(np.isfinite(w), w, 0.0) * lossy)) @ rows
-        lam = scipy.linalg.eigvals(k, mass_matrix(c))
-        for i in range(2):
-            q = res.quality_factor[j, i]
-            undamped = (2 * np.pi * res.horizontal_frequencies_hz[j, i]) ** 2
-            mu = lam[np.argmin(np.abs(lam - undamped * (1 + 1j / q)))]
-            err.append(abs(q / (mu.real / mu.imag) - 1))
-    e = np.array(err).reshape(n, 2).max(axis=1)
+        m = mass_matrix(c)
+        lam, vec = scipy.linalg.eig(k, m)
+        modes = eigenmodes(c)
+        phi = modes.shapes[:, list(modes.horizontal_resonances().indices)]
+        norm = np.sqrt(np.abs(np.einsum("ik,ij,jk->k", vec.conj(), m, vec)))
+        mu = lam[np.argmax(np.abs(phi.T @ m @ vec) / norm, axis=1)]
+        err.append(np.abs(res.quality_factor[j] / (mu.real / mu.imag) - 1))
+    e = np.array(err).max(axis=1)
     flagged = res.q_coupled[:n]
     print(
         f"Q against the complex eigenvalues ({n} per-foot draws, ground Q 33): relative "
-        f"error median {np.median(e):.1e}, largest {e.max():.1e} (unflagged "
+        f"error median {np.median(err):.1e}, largest {e.max():.1e} (unflagged "
         f"{e[~flagged].max():.1e}); flagged {int(flagged.sum())} here, "
         f"{int(res.q_coupled.sum())} of {len(res)} in all; error above the estimate "
         f"{int(np.sum(e > res.q_coupling[:n]))}"

@@ -315,6 +315,8 @@ def _solve(
     n = kh.shape[0]
     cg = _per_foot("c_g", c_g, n)
     kv = _per_foot("kv_g", kv_g, n)
+    if not (loss is None or isinstance(loss, LinkLoss)):
+        raise ConfigError("loss", loss, "a LinkLoss (the links' Q) or None")
     eta = None if loss is None else loss.loss_factors(n)
     # the compiled kernel (Numba) is loaded where it is used, not with the package: a
     # command that needs only the ground's description does not load it
@@ -326,7 +328,8 @@ def _solve(
     )  # fmt: skip
     failed = np.flatnonzero(code != 0)
     for j in failed:
-        m = eigenmodes(replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j])))
+        draw = replace(geo.config, kh_g=tuple(kh[j]), c_g=tuple(cg[j]), kv_g=tuple(kv[j]))
+        m = eigenmodes(draw)
         pair = m.horizontal_resonances()
         idx = list(pair.indices)
         out[j, :2] = m.frequencies_hz[idx]
@@ -334,9 +337,11 @@ def _solve(
         out[j, 4:8] = pair.margin.ravel()
         out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
         if eta is not None:
-            out[j, 9:] = modal_loss(m, geo.config, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
+            out[j, 9:] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
     flags = out[:, 8].astype(np.int64)
     lossy = eta is not None
+    with np.errstate(divide="ignore"):  # a lossless mode: Q inf
+        quality = 1.0 / out[:, 11:13] if lossy else None
     return HorizontalModes(
         horizontal_frequencies_hz=out[:, :2].copy(),
         direction_deg=out[:, 2:4].copy(),
@@ -345,6 +350,6 @@ def _solve(
         degenerate=(flags & 2).astype(bool),
         n_fallback=int(failed.size),
         ground_share=out[:, 9:11].copy() if lossy else None,
-        quality_factor=1.0 / out[:, 11:13] if lossy else None,
+        quality_factor=quality,
         q_coupling=Q_SAFETY * out[:, 13] if lossy else None,
     )

@@ -33,7 +33,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: functions this module's compiled driver holds.  Numba's disk cache is invalidated only by a
 #: change to the file of the cached function itself, so a change to any must change this line
 #: too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "b05be51aa8dc4adf6577fd01a74c90b056349ab3ba116841019b58090c5ad504"
+KERNEL_SOURCES_SHA256 = "04224fd25a9c049254f19084d592c44b94b5819a57709ac17fd80f6bb655df3b"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -42,8 +42,8 @@ _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-of
 
 @numba.njit(nogil=True, **JIT_OPTIONS)
 def _chunk(
-    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, loss, todo, nref, sweeps,
-    min_steps, margins, out, code_out,
+    first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, loss, lossy, todo, nref,
+    sweeps, min_steps, margins, out, code_out,
 ):  # fmt: skip
     """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start
     (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps or
@@ -56,10 +56,10 @@ def _chunk(
     :func:`seislvl.ground.loss_lanes.pair_loss`: ground shares, loss factors and the
     estimated change of their Q by the modes' coupling); all NaN where not certified) and
     ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`).  The
-    modal loss is computed only where ``loss`` has a row with a lossy link (columns 9-13
-    are NaN otherwise).  It releases the GIL: :func:`certified_pairs` runs chunks of blocks
-    in threads (a plain compiled function compiles in about half the time of Numba's
-    ``parallel=True`` loop around it, which links and optimises every callee again)."""
+    modal loss is computed only where ``lossy`` (columns 9-13 are NaN otherwise).  It
+    releases the GIL: :func:`certified_pairs` runs chunks of blocks in threads (a plain
+    compiled function compiles in about half the time of Numba's ``parallel=True`` loop
+    around it, which links and optimises every callee again)."""
     n = todo.shape[0]
     khg = np.empty((3, LANES))
     kvg = np.empty((3, LANES))
@@ -145,9 +145,6 @@ def _chunk(
         np.empty((3, 4, LANES)),
     )
     nloss = loss.shape[0]
-    lossy = False
-    for k in range(10):
-        lossy = lossy or loss[0, k] > 0.0
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
@@ -287,6 +284,7 @@ def certified_pairs(
     out = np.empty((n, 14))
     code = np.zeros(n, dtype=np.int64)
     eta = np.zeros((1, 10)) if loss is None else loss
+    lossy = loss is not None
     ph, pv = projectors(u)
     todo = np.arange(n)
     # the three most horizontal start modes, then, where needed, all six from a finer start
@@ -294,7 +292,8 @@ def certified_pairs(
     first = 3 if loss is None else 6
     for nref, sweeps, steps in ((first, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
         if todo.size:
-            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, todo, nref)
+            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy, todo)
+            args = (*args, nref)
             _run_chunks((*args, sweeps, steps, margins, out, code), todo.size)
             todo = np.flatnonzero(code)
     return out, code

@@ -23,19 +23,21 @@ from seislvl.model import LVLConfig
 from seislvl.model.matrices import ground_link_mask, link_rows, link_stiffness
 from seislvl.model.mode_set import Modes
 
-__all__ = ["Q_SAFETY", "LinkLoss", "modal_loss"]
+__all__ = ["Q_MIN", "Q_SAFETY", "LinkLoss", "modal_loss"]
 
 #: Factor on the estimated change of Q by the modes' coupling
 #: (:attr:`seislvl.ground.forward.HorizontalModes.q_coupling`): the legs' modes are taken
-#: with their top held and far modes to leading order; the change measured against the
-#: complex eigenvalues of the 21-DOF model reached 1.6 times the bare estimate
+#: with their top held and far modes to leading order.  Against the complex eigenvalues of
+#: the 21-DOF model the change reached 3.1 times the bare estimate on feet alike with a Q
+#: per foot (the pair's two Q compared as a set) and 2.1 times it on per-foot grounds
 #: (tests/test_link_loss.py).
-Q_SAFETY = 2.0
+Q_SAFETY = 4.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LinkLoss:
-    """Quality factors of the links (``math.inf``: lossless).
+    """Quality factors of the links (``math.inf``: lossless), each >= 1 (the modal strain
+    energy method is first order in the loss factors ``1/Q``).
 
     Attributes
     ----------
@@ -51,6 +53,10 @@ class LinkLoss:
     kv_g_q: ArrayLike = math.inf
     structure_q: ArrayLike = math.inf
 
+    def __post_init__(self) -> None:
+        for name, feet in _FIELDS:
+            _values(name, getattr(self, name), feet)
+
     @classmethod
     def ground(cls, q: ArrayLike, *, structure_q: ArrayLike = math.inf) -> LinkLoss:
         """The paper's loss: one ``q`` on every foot-ground link (Sect. 4.1), and optionally
@@ -64,8 +70,8 @@ class LinkLoss:
         Raises
         ------
         ConfigError
-            For a Q that is not > 0 (``inf`` allowed), a shape other than scalar, (n,) or
-            (n, 3) ((n,) or scalar for ``structure_q``), or no lossy link at all.
+            For a Q that is not >= :data:`Q_MIN` (``inf`` allowed), a shape other than
+            scalar, (n,) or (n, 3) ((n,) or scalar for ``structure_q``), or no lossy link.
         """
         cols = [_eta(name, getattr(self, name), n, feet) for name, feet in _FIELDS]
         rows = max(c.shape[0] for c in cols)
@@ -90,12 +96,30 @@ class LinkLoss:
 _FIELDS = (("kh_g_q", True), ("c_g_q", True), ("kv_g_q", True), ("structure_q", False))
 
 
-def _eta(name: str, q: ArrayLike, n: int, feet: bool) -> NDArray[np.float64]:
-    """``1/q`` as (1 or n, 3) per foot (or (1 or n, 1))."""
+#: Smallest quality factor taken.
+Q_MIN = 1.0
+
+
+def _values(name: str, q: ArrayLike, feet: bool) -> NDArray[np.float64]:
+    """``q`` as a float array of at most 2 (feet) or 1 dimensions, each >= Q_MIN or inf."""
+    allowed = f"a number >= {Q_MIN:g} (inf: lossless), or an array of them"
+    if q is None or isinstance(q, (str, bytes, bool, np.bool_)):
+        raise ConfigError(name, q, allowed)
     try:
         a = np.asarray(q, dtype=float)
     except (TypeError, ValueError):
-        raise ConfigError(name, q, "a number > 0 (inf: lossless), or an array of them") from None
+        raise ConfigError(name, q, allowed) from None
+    if a.ndim > (2 if feet else 1) or a.size == 0:
+        raise ConfigError(name, a.shape, "a scalar, (N,)" + (" or (N, 3)" if feet else ""))
+    bad = ~(a >= Q_MIN)
+    if np.any(bad):
+        raise ConfigError(name, float(a[bad][0]), f">= {Q_MIN:g} (inf: lossless)")
+    return a
+
+
+def _eta(name: str, q: ArrayLike, n: int, feet: bool) -> NDArray[np.float64]:
+    """``1/q`` as (1 or n, 3) per foot (or (1 or n, 1))."""
+    a = _values(name, q, feet)
     width = 3 if feet else 1
     if a.ndim == 0:
         a = np.full((1, width), float(a))
@@ -104,9 +128,6 @@ def _eta(name: str, q: ArrayLike, n: int, feet: bool) -> NDArray[np.float64]:
     elif not (feet and a.shape == (n, 3)):
         shapes = f"scalar, ({n},) or ({n}, 3)" if feet else f"scalar or ({n},)"
         raise ConfigError(name, a.shape, shapes)
-    bad = np.isnan(a) | (a <= 0)
-    if np.any(bad):
-        raise ConfigError(name, float(a[bad][0]), "> 0 (inf: lossless)")
     return 1.0 / a
 
 
@@ -154,11 +175,18 @@ def modal_loss(
     for slot, a in enumerate(pair):
         out[slot] = w[ground_link_mask()] @ d[ground_link_mask(), a] ** 2 / lam[a]
         out[2 + slot] = c[a, a] / lam[a]
-        other = np.arange(lam.size) != a
-        # each other mode's 2 x 2 problem with this one (seislvl.ground.loss_lanes)
+        if not c[a, a] > 0:  # lossless: exactly so without a lossy link, else not bounded
+            worst = max(worst, 0.0 if not np.any(eta > 0) else np.inf)
+            continue
+        other = (np.arange(lam.size) != a) & (c[a] != 0)
+        # each other mode's 2 x 2 problem with this one (seislvl.ground.loss_lanes); an
+        # exactly degenerate one moves c_aa by +-c
         half = 0.5 * ((lam[a] - lam[other]) + 1j * (c[a, a] - np.diag(c)[other]))
-        x = c[a, other] / half
-        delta = -half * x * x / (1 + np.sqrt(1 - x * x))
-        worst = max(worst, np.sum(np.abs(delta.real) / lam[a] + np.abs(delta.imag) / c[a, a]))
+        cn = np.abs(c[a, other])
+        same = half == 0
+        x = cn / np.where(same, 1.0, half)
+        delta = np.where(same, 1j * cn, -half * x * x / (1 + np.sqrt(1 - x * x)))
+        part = np.abs(delta.real) / lam[a] + np.abs(delta.imag) / c[a, a]
+        worst = max(worst, float(np.sum(np.where(same, cn / lam[a] + cn / c[a, a], part))))
     out[4] = worst
     return out

@@ -25,8 +25,9 @@ own modes with their top held) their part is bounded by the leading terms
 ``2 rest / (g lambda_a) + rest (c_aa + eta_max (lambda_a + g)) / (g^2 c_aa)`` and the
 next, ``2 rest^2 / (g^3 c_aa)``, where ``sqrt(rest) <= g / 4`` (else no bound: infinite).
 The larger sum over the pair is the reported estimate of the relative change of the pair's
-Q (:attr:`seislvl.ground.forward.HorizontalModes.q_coupling`); against the complex
-eigenvalues of the 21-DOF model it was above the change measured on every tested draw.
+Q (:attr:`seislvl.ground.forward.HorizontalModes.q_coupling`, times
+:data:`seislvl.ground.link_loss.Q_SAFETY`).  A lossless mode (``c_aa = 0``) has none where
+the draw has no lossy link, and an unbounded one (infinite) where it has.
 """
 
 from __future__ import annotations
@@ -184,6 +185,8 @@ def _near(la, lk, ca, ck, c):
     if c == 0.0:
         return 0.0
     w = 0.5 * complex(la - lk, ca - ck)
+    if w == 0.0:  # an exactly degenerate pair: the 2 x 2 problem moves c_aa by +-c
+        return c / la + c / ca
     x = c / w
     delta = -w * x * x / (1.0 + np.sqrt(1.0 - x * x))
     return abs(delta.real) / la + abs(delta.imag) / ca
@@ -249,12 +252,18 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res):
     share, cself, fnorm, cross, legc, legm = modes
     for ln in range(LANES):
         worst = 0.0
+        top = 0.0
+        for k in range(10):
+            top = max(top, eta[k, ln])
         for slot in range(2):
             a = pq[slot, ln]
             la = lam[a, ln]
             ca = cself[a, ln]
             res[slot, ln] = share[a, ln]
             res[2 + slot, ln] = ca / la
+            if not ca > 0.0:  # lossless: exactly so without a lossy link, else not bounded
+                worst = max(worst, 0.0 if top == 0.0 else math.inf)
+                continue
             near = 0.0
             rest = fnorm[a, ln] - ca * ca
             for k in range(nref):
