@@ -101,6 +101,32 @@ def test_warnings_are_shown_when_the_command_succeeds(capsys, monkeypatch):
     monkeypatch.setattr("seislvl.model.eigenmodes", noisy)
     code, out, err = run(capsys, "modes", "--json")
     assert code == 0 and json.loads(out) and "a warning on the way" in err
+    # one line, with the category and the place of a warning raised outside the package
+    assert err.splitlines() == [
+        f"seislvl: warning: UserWarning: a warning on the way (at {Path(__file__).name}:"
+        f"{noisy.__code__.co_firstlineno + 1})"
+    ]
+
+
+def test_the_packages_own_warnings_are_one_plain_line(capsys, monkeypatch):
+    """A warning the package raises on purpose (here as from seislvl.records.tracking) reads
+    ``seislvl: warning: MESSAGE``, its newlines folded, without the source line."""
+    import warnings
+
+    import seislvl.records.tracking as tracking
+
+    real = eigenmodes
+
+    def noisy(*args, **kwargs):
+        warnings.warn_explicit(
+            "2 of 4 sub-windows left out:\n  flagged", UserWarning, tracking.__file__, 146
+        )
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr("seislvl.model.eigenmodes", noisy)
+    code, _, err = run(capsys, "modes", "--json")
+    assert code == 0
+    assert err.splitlines() == ["seislvl: warning: 2 of 4 sub-windows left out: flagged"]
 
 
 def test_json_has_no_nan_or_inf(capsys):

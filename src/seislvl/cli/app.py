@@ -134,14 +134,22 @@ def _error_line(exc: BaseException) -> str:
     return "seislvl: error: " + " ".join(text.split())
 
 
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
 def _show(caught: list[warnings.WarningMessage]) -> None:
-    """Print the warnings a successful command raised, once each, on standard error."""
+    """Print the warnings a successful command raised, once each, on standard error, one
+    line each: the package's own as ``seislvl: warning: MESSAGE``, any other with its
+    category and where it was raised."""
     seen = set()
     for w in caught:
-        if issubclass(w.category, SeislvlDeprecationWarning):  # ours: one plain line
-            text = f"seislvl: warning: {w.message}\n"
+        message = " ".join(str(w.message).split())
+        ours = os.path.abspath(w.filename).startswith(_PACKAGE + os.sep)
+        if issubclass(w.category, SeislvlDeprecationWarning) or ours:
+            text = f"seislvl: warning: {message}\n"
         else:
-            text = warnings.formatwarning(w.message, w.category, w.filename, w.lineno, w.line)
+            where = f"{os.path.basename(w.filename)}:{w.lineno}"
+            text = f"seislvl: warning: {w.category.__name__}: {message} (at {where})\n"
         if text not in seen:
             seen.add(text)
             sys.stderr.write(text)
