@@ -14,14 +14,14 @@ import math
 import numba
 import numpy as np
 
-from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES
+from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, leg_poles
 
 __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "edde733c6d03f7429e47efab5a8439a08a0156f03e2232e80161bd5373462cef"
+LANES_SOURCE_SHA256 = "dc9d5a5195b775cea3c067dfbbafef68f78c450340cf47c00e451ee31867514a"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -57,14 +57,9 @@ def _leg_poles(legs, khg, kvg, cg, poles):
     for i in range(3):
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
         for ln in range(LANES):
-            g = khg[i, ln]
-            a11 = (khp + g) / m
-            a22 = ((khp + g) * h * h + cg[i, ln]) / jt
-            a12 = (khp - g) * h
-            det = a11 * a22 - a12 * a12 / (m * jt)
-            half = 0.5 * (a11 + a22)
-            poles[2 * i, ln] = det / (half + math.sqrt(max(half * half - det, 0.0)))
-            poles[2 * i + 1, ln] = (kvp + kvg[i, ln]) / m
+            hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
+            poles[2 * i, ln] = hor
+            poles[2 * i + 1, ln] = ver
 
 
 @numba.njit(**JIT_OPTIONS)

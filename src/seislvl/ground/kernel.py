@@ -33,7 +33,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: functions this module's compiled driver holds.  Numba's disk cache is invalidated only by a
 #: change to the file of the cached function itself, so a change to any must change this line
 #: too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "04224fd25a9c049254f19084d592c44b94b5819a57709ac17fd80f6bb655df3b"
+KERNEL_SOURCES_SHA256 = "5a7fa1c72ee962e1c76b8803ee8ee101c91449c38ae6a88716b82a9a321013ee"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

@@ -26,6 +26,7 @@ __all__ = [
     "MAX_STEPS",
     "eigen_residual",
     "guyan_start",
+    "leg_poles",
     "leg_weights",
     "newton_refine",
     "participation",
@@ -50,6 +51,19 @@ def leg_weights(khp, m, jt, h, g, c, lam):
     a22 = (khp + g) * h * h + c - lam * jt
     f = khp / (a11 * a22 - a12 * a12)
     return (a22 - a12 * h) * f, (a11 * h - a12) * f
+
+
+@numba.njit(**JIT_OPTIONS)
+def leg_poles(khp, kvp, m, jt, h, g, c, kvg):
+    """A leg's own modes with its top held (the poles of its condensed stiffnesses, near
+    which the 21-DOF problem's leg modes lie): the lower horizontal (translation and tilt)
+    and the vertical eigenvalue."""
+    a11 = (khp + g) / m
+    a22 = ((khp + g) * h * h + c) / jt
+    a12 = (khp - g) * h
+    det = a11 * a22 - a12 * a12 / (m * jt)
+    half = 0.5 * (a11 + a22)
+    return det / (half + math.sqrt(max(half * half - det, 0.0))), (kvp + kvg) / m
 
 
 @numba.njit(**JIT_OPTIONS)

@@ -37,7 +37,7 @@ import math
 import numba
 import numpy as np
 
-from seislvl.ground.lanes import JIT_OPTIONS, LANES, leg_weights
+from seislvl.ground.lanes import JIT_OPTIONS, LANES, leg_poles, leg_weights
 
 __all__ = ["LANES_SOURCE_SHA256", "LOSS_COLUMNS", "mode_loss", "pair_loss"]
 
@@ -45,7 +45,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "edde733c6d03f7429e47efab5a8439a08a0156f03e2232e80161bd5373462cef"
+LANES_SOURCE_SHA256 = "dc9d5a5195b775cea3c067dfbbafef68f78c450340cf47c00e451ee31867514a"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
@@ -231,14 +231,8 @@ def _far_gap(la, lam0, nref, legs, khg, kvg, cg, ln):
         gap = min(gap, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
     for i in range(3):
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-        g = khg[i, ln]
-        a11 = (khp + g) / m
-        a22 = ((khp + g) * h * h + cg[i, ln]) / jt
-        a12 = (khp - g) * h
-        det = a11 * a22 - a12 * a12 / (m * jt)
-        half = 0.5 * (a11 + a22)
-        pole = det / (half + math.sqrt(max(half * half - det, 0.0)))
-        gap = min(gap, 0.5 * abs(la - pole), 0.5 * abs(la - (kvp + kvg[i, ln]) / m))
+        hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
+        gap = min(gap, 0.5 * abs(la - hor), 0.5 * abs(la - ver))
     return gap
 
 
