@@ -93,7 +93,9 @@ class HorizontalModes:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready view: every draw's frequencies, azimuths, margins and flags (``None``
-        for an undefined azimuth or a margin without a runner-up), and the fallbacks."""
+        for an undefined azimuth or a margin without a runner-up), the fallbacks, and with a
+        loss the shares, Q (``None`` for a lossless mode's infinite Q) and estimates
+        (``None`` where the estimate cannot bound the change: infinite)."""
 
         def plain(a: NDArray) -> list:
             return np.where(np.isfinite(a), a, None).tolist()
