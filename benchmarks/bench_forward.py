@@ -14,8 +14,8 @@ kv_g 1e5-1e8 N/m):
 * :func:`seislvl.ground.forward.horizontal_frequencies` (the certified pair without the
   margins, which do not change it; best of ``--repeat`` runs);
 * the same with each mode's Q (``horizontal_modes(..., loss=LinkLoss.ground(33),
-  margins=False)``, the modal strain energy method; targets: 0.5 s per 1e6 per-foot draws),
-  and its Q on ``--q-check`` draws against the complex eigenvalues of the 21-DOF model;
+  margins=False)``, the modal strain energy method; target: 0.5 s per 1e6 per-foot draws),
+  and how many draws its estimate flags (its accuracy: ``bench_link_loss.py``);
 
 and prints the ratios, the batched ``numpy.linalg.eigh`` against the frequencies (targets:
 1e6 per-foot draws in 0.3 s, 150 times the batched eigh), and the load average before and
@@ -32,17 +32,13 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from dataclasses import replace
 
 import numpy as np
 import scipy.linalg
 
 from seislvl.ground import LinkLoss, forward_geometry, horizontal_frequencies, horizontal_modes
-from seislvl.model import eigenmodes, get_preset, ground_stiffness_basis, mass_matrix
+from seislvl.model import get_preset, ground_stiffness_basis, mass_matrix
 from seislvl.model.matrices import (
-    ground_link_mask,
-    link_rows,
-    link_stiffness,
     structural_stiffness,
 )
 
@@ -64,43 +60,12 @@ def _per_foot(x: np.ndarray) -> np.ndarray:
 LOSS = LinkLoss.ground(33.0)
 
 
-def _check_q(config, res, draws, n: int) -> None:
-    """The first ``n`` per-foot draws' Q against the complex eigenvalues of the 21-DOF model
-    with the ground's stiffness times (1 + i/Q) (``scipy.linalg.eig``; each damped mode
-    matched by its mass-weighted overlap with the undamped one)."""
-    rows = link_rows(config)
-    err = []
-    for j in range(n):
-        kh, cg, kv = (x[j] for x in draws)
-        c = replace(config, kh_g=tuple(kh), c_g=tuple(cg), kv_g=tuple(kv))
-        w = link_stiffness(c)
-        lossy = np.where(ground_link_mask(), 1 + 1j / 33.0, 1.0)
-        k = (rows.T * (np.where(np.isfinite(w), w, 0.0) * lossy)) @ rows
-        m = mass_matrix(c)
-        lam, vec = scipy.linalg.eig(k, m)
-        modes = eigenmodes(c)
-        phi = modes.shapes[:, list(modes.horizontal_resonances().indices)]
-        norm = np.sqrt(np.abs(np.einsum("ik,ij,jk->k", vec.conj(), m, vec)))
-        mu = lam[np.argmax(np.abs(phi.T @ m @ vec) / norm, axis=1)]
-        err.append(np.abs(res.quality_factor[j] / (mu.real / mu.imag) - 1))
-    e = np.array(err).max(axis=1)
-    flagged = res.q_coupled[:n]
-    print(
-        f"Q against the complex eigenvalues ({n} per-foot draws, ground Q 33): relative "
-        f"error median {np.median(err):.1e}, largest {e.max():.1e} (unflagged "
-        f"{e[~flagged].max():.1e}); flagged {int(flagged.sum())} here, "
-        f"{int(res.q_coupled.sum())} of {len(res)} in all; error above the estimate "
-        f"{int(np.sum(e > res.q_coupling[:n]))}"
-    )
-
-
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--draws", type=int, default=1_000_000)
     p.add_argument("--naive", type=int, default=2000, help="draws for the scipy loop")
     p.add_argument("--stacked", type=int, default=20000, help="draws for batched numpy eigh")
     p.add_argument("--repeat", type=int, default=3, help="kernel runs (the best is kept)")
-    p.add_argument("--q-check", type=int, default=300, help="draws checked for Q")
     args = p.parse_args()
     config = get_preset("fig13").config
     m = mass_matrix(config)
@@ -155,7 +120,7 @@ def main() -> None:
         np.linalg.eigh(l_inv @ k @ l_inv.T)
         t_stacked = (time.perf_counter() - t0) / ns * 1e6
 
-        results[label] = (t_kernel, t_stacked / t_kernel, t_q, res_q, (kh3, cg3, kv3))
+        results[label] = (t_kernel, t_stacked / t_kernel, t_q, res_q)
         print(
             f"{label:10s} {t_naive:10.1f} s {t_stacked:11.1f} s {t_modes:7.2f} s {t_kernel:7.2f} s"
             f" {t_q:7.2f} s {t_naive / t_kernel:12.0f} {t_stacked / t_kernel:14.1f}"
@@ -163,12 +128,15 @@ def main() -> None:
         )
     print("(seconds per 1e6 draws; fallbacks of horizontal_modes)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
-    t_pf, ratio, t_q, res_q, draws = results["per-foot"]
+    t_pf, ratio, t_q, res_q = results["per-foot"]
     met = {True: "met", False: "NOT met"}
     print(f"target 1e6 per-foot draws <= 0.3 s: {met[t_pf <= 0.3]} ({t_pf:.2f} s)")
     print(f"target 1e6 per-foot draws with Q <= 0.5 s: {met[t_q <= 0.5]} ({t_q:.2f} s)")
     print(f"target stacked eigh / frequencies >= 150: {met[ratio >= 150]} ({ratio:.0f})")
-    _check_q(config, res_q, draws, args.q_check)
+    print(
+        f"Q flagged (q_coupled): {int(res_q.q_coupled.sum())} of {len(res_q)} per-foot draws "
+        "(its accuracy: benchmarks/bench_link_loss.py)"
+    )
     print(
         f"\n{'geometry':10s} {'draws':10s} {'fallbacks':>10s} {'ambiguous':>10s} "
         f"{'degenerate':>10s} {'smallest split':>15s}   (per {args.draws:.0e} draws)"

@@ -11,6 +11,7 @@ for name in (
     "bench_transfer.py",
     "bench_ground.py",
     "bench_forward.py",
+    "bench_link_loss.py",
     "bench_joint.py",
     "bench_resonance.py",
     "bench_memory.py",

@@ -110,7 +110,8 @@ def test_warnings_are_shown_when_the_command_succeeds(capsys, monkeypatch):
 
 def test_the_packages_own_warnings_are_one_plain_line(capsys, monkeypatch):
     """A warning the package raises on purpose (here as from seislvl.records.tracking) reads
-    ``seislvl: warning: MESSAGE``, its newlines folded, without the source line."""
+    ``seislvl: warning: MESSAGE``, its newlines folded, without the source line; NumPy's
+    floating-point warnings keep their category and place even from the package's code."""
     import warnings
 
     import seislvl.records.tracking as tracking
@@ -121,12 +122,16 @@ def test_the_packages_own_warnings_are_one_plain_line(capsys, monkeypatch):
         warnings.warn_explicit(
             "2 of 4 sub-windows left out:\n  flagged", UserWarning, tracking.__file__, 146
         )
+        warnings.warn_explicit("overflow encountered", RuntimeWarning, tracking.__file__, 150)
         return real(*args, **kwargs)
 
     monkeypatch.setattr("seislvl.model.eigenmodes", noisy)
     code, _, err = run(capsys, "modes", "--json")
     assert code == 0
-    assert err.splitlines() == ["seislvl: warning: 2 of 4 sub-windows left out: flagged"]
+    assert err.splitlines() == [
+        "seislvl: warning: 2 of 4 sub-windows left out: flagged",
+        "seislvl: warning: RuntimeWarning: overflow encountered (at tracking.py:150)",
+    ]
 
 
 def test_json_has_no_nan_or_inf(capsys):

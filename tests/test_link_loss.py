@@ -98,7 +98,9 @@ def test_structural_loss_alone(fig13):
 
 def test_the_21_dof_path_gives_the_kernels_numbers(fig13):
     """modal_loss (the draws the 21-DOF solver answers) against the kernel: the shares and
-    loss factors from the full mode shapes agree with the condensed legs'."""
+    loss factors from the full mode shapes agree with the condensed legs', and its own
+    estimate (every other mode's 2 x 2 problem) bounds its error against the complex
+    eigenvalues."""
     rng = np.random.default_rng(4)
     kh, cg, kv = _draws(rng, 12)
     loss = LinkLoss(rng.uniform(10, 100, (12, 3)), 20.0, 40.0, 80.0)
@@ -111,6 +113,8 @@ def test_the_21_dof_path_gives_the_kernels_numbers(fig13):
         np.testing.assert_allclose(out[:2], r.ground_share[j], rtol=1e-9)
         np.testing.assert_allclose(1 / out[2:4], r.quality_factor[j], rtol=1e-9)
         assert Q_SAFETY * out[4] >= 0.0
+        q_ref = _complex_eigenvalues(c, *(1 / eta[j, k:9:3] for k in range(3)), 1 / eta[j, 9])
+        assert np.max(np.abs(1 / out[2:4] / q_ref - 1)) <= Q_SAFETY * out[4]
 
 
 def test_shared_feet_with_per_foot_loss_against_the_complex_eigenvalues(fig13):
@@ -118,8 +122,8 @@ def test_shared_feet_with_per_foot_loss_against_the_complex_eigenvalues(fig13):
     not exactly three-fold) and the loss, which breaks the symmetry, mixes the two modes.
     Compared as a set (which damped mode is the lower is not defined where the pair is
     split by less than its loss), each Q is within the estimate of the complex eigenvalues,
-    and within Q_COUPLING_LIMIT where not flagged (measured: 0.6 of the estimate here, 0.78
-    on 300 such draws, i.e. 3.1 times the estimate without Q_SAFETY)."""
+    and within Q_COUPLING_LIMIT where not flagged (measured: 0.6 of the estimate here, 0.73
+    on benchmarks/bench_link_loss.py's 300 such draws, 2.9 times the bare estimate)."""
     rng = np.random.default_rng(21)
     n = 60
     kh, cg, kv = (x[:, 0] for x in _draws(rng, n))

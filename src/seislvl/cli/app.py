@@ -139,12 +139,14 @@ _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def _show(caught: list[warnings.WarningMessage]) -> None:
     """Print the warnings a successful command raised, once each, on standard error, one
-    line each: the package's own as ``seislvl: warning: MESSAGE``, any other with its
-    category and where it was raised."""
+    line each: the package's own (a ``UserWarning`` it raises on purpose) as
+    ``seislvl: warning: MESSAGE``, any other (NumPy's floating-point warnings included,
+    wherever raised) with its category and where it was raised."""
     seen = set()
     for w in caught:
         message = " ".join(str(w.message).split())
-        ours = os.path.abspath(w.filename).startswith(_PACKAGE + os.sep)
+        inside = os.path.abspath(w.filename).startswith(_PACKAGE + os.sep)
+        ours = inside and issubclass(w.category, UserWarning)
         if issubclass(w.category, SeislvlDeprecationWarning) or ours:
             text = f"seislvl: warning: {message}\n"
         else:

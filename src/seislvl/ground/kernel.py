@@ -33,7 +33,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: functions this module's compiled driver holds.  Numba's disk cache is invalidated only by a
 #: change to the file of the cached function itself, so a change to any must change this line
 #: too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "5a7fa1c72ee962e1c76b8803ee8ee101c91449c38ae6a88716b82a9a321013ee"
+KERNEL_SOURCES_SHA256 = "9e6234d5a29fec90577ae563b4c00d25d9d027dbc3831d4081f36c97fc4483a9"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

@@ -28,9 +28,9 @@ __all__ = ["Q_MIN", "Q_SAFETY", "LinkLoss", "modal_loss"]
 #: Factor on the estimated change of Q by the modes' coupling
 #: (:attr:`seislvl.ground.forward.HorizontalModes.q_coupling`): the legs' modes are taken
 #: with their top held and far modes to leading order.  Against the complex eigenvalues of
-#: the 21-DOF model the change reached 3.1 times the bare estimate on feet alike with a Q
-#: per foot (the pair's two Q compared as a set) and 2.1 times it on per-foot grounds
-#: (tests/test_link_loss.py).
+#: the 21-DOF model the change reached 2.9 times the bare estimate on feet alike with a Q
+#: per foot (the pair's two Q compared as a set) and 1.6 times it on per-foot grounds
+#: (``benchmarks/bench_link_loss.py``, 300 draws per loss).
 Q_SAFETY = 4.0
 
 

@@ -17,11 +17,14 @@ The first-order value holds while the loss couples each mode weakly to the other
 moves ``a``'s first-order eigenvalue by ``delta = -w x^2 / (1 + sqrt(1 - x^2))``,
 ``w = ((lambda_a - lambda_k) + i (c_aa - c_kk)) / 2``, ``x = c_ak / w``, and its Q by about
 ``|Re delta| / lambda_a + |Im delta| / c_aa`` (relative).  That is summed over the other
-refined modes (a loss is solved with all six platform modes refined).  The modes left
-unrefined, the legs', are taken together: the sum of ``c_ak^2`` over all modes is
-``f^T M^-1 f`` with ``f = K_eta phi_a`` (from the condensed legs), so theirs is that less the
-refined modes' (``rest``), and with ``g`` the smallest gap to them (half that to the legs'
-own modes with their top held) their part is bounded by the leading terms
+refined modes (a loss is solved with all six platform modes refined) and, to leading order
+(``c^2 / D``), over the legs' own modes with their top held (two horizontal and one
+vertical per leg), which stand in for the 21-DOF problem's leg modes.  What those leave is
+taken together: the sum of ``c_ak^2`` over all modes is ``f^T M^-1 f`` with
+``f = K_eta phi_a`` (from the condensed legs), so the rest is that less the refined and the
+legs' modes' (``rest``), and with ``g`` the smallest gap to the legs' modes (half the
+distance to their top-held poles, as the certificate takes them) it is bounded by the
+leading terms
 ``2 rest / (g lambda_a) + rest (c_aa + eta_max (lambda_a + g)) / (g^2 c_aa)`` and the
 next, ``2 rest^2 / (g^3 c_aa)``, where ``sqrt(rest) <= g / 4`` (else no bound: infinite).
 The larger sum over the pair is the reported estimate of the relative change of the pair's
