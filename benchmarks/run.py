@@ -12,6 +12,7 @@ for name in (
     "bench_ground.py",
     "bench_forward.py",
     "bench_link_loss.py",
+    "check_exact.py",
     "bench_joint.py",
     "bench_resonance.py",
     "bench_memory.py",

@@ -318,6 +318,54 @@ def test_directions_of_near_degenerate_pairs_are_the_exact_ones(fig13):
             assert np.all(np.minimum(d, 180 - d) > 1.0)
 
 
+def test_directions_of_close_per_foot_pairs_are_the_exact_ones(fig13):
+    """Per-foot draws split a pair by 1e-6 to 1e-4 now and then (no symmetry holds it): each
+    Newton vector is solved at the eigenvalue before its last update, which mixed such a
+    pair's members by the last step over the split (against the 50-digit reference: up to
+    3.7e-7 degrees on the three closest pairs of these 3e5 draws, 1.3e-4 degrees at a split
+    of 4e-6 in 1e6 draws), unseen by the eigen-residual.  Taken from the null vectors of the
+    pair's plane (seislvl.ground.pair_plane) they are within 1e-8 degrees (about 4e-10)."""
+    from seislvl.ground.pair_plane import CLOSE_PAIR
+
+    rng = np.random.default_rng(1)
+    kh, cg, kv = _draws(rng, 300_000)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv, margins=False)
+    f = res.horizontal_frequencies_hz
+    split = 1 - (f[:, 0] / f[:, 1]) ** 2
+    closest = np.argsort(np.nan_to_num(split, nan=1.0))[:3]
+    assert np.all((split[closest] > CLOSE_PAIR[0]) & (split[closest] < 1e-4)), split[closest]
+    for i in closest:
+        c = dataclasses.replace(fig13, kh_g=tuple(kh[i]), c_g=tuple(cg[i]), kv_g=tuple(kv[i]))
+        exact = _exact_directions(c, f[i])
+        d = np.abs(res.direction_deg[i] - exact)
+        assert np.all(np.minimum(d, 180 - d) < 1e-8), (split[i], res.direction_deg[i], exact)
+
+
+@pytest.mark.parametrize("name", ["fig13", "fig14"])
+def test_directions_of_close_pairs_of_feet_alike_are_the_exact_ones(name):
+    """Feet alike keep the Newton vectors (seislvl.ground.pair_plane): on the symmetric tripod
+    (fig13) the start basis resolves a pair split by 1e-7 to 1e-4, and under the tilted
+    geometry (fig14) the closest pairs of 2e5 draws (split about 5e-5) are resolved as well:
+    the closest pair in the range and those nearest a split of 1e-5 and 1e-4 are within 1e-6
+    degrees of the 50-digit reference."""
+    from seislvl.ground.pair_plane import CLOSE_PAIR
+
+    c0 = PRESETS[name].config
+    rng = np.random.default_rng(3)
+    n = 200_000
+    kh, cg, kv = 10 ** rng.uniform(4, 7, n), 10 ** rng.uniform(2, 6, n), 10 ** rng.uniform(5, 8, n)
+    res = horizontal_modes(c0, kh_g=kh, c_g=cg, kv_g=kv, margins=False)
+    f = res.horizontal_frequencies_hz
+    split = 1 - (f[:, 0] / f[:, 1]) ** 2
+    inside = np.flatnonzero((split > CLOSE_PAIR[0]) & (split < CLOSE_PAIR[1]))
+    near = [inside[np.argmin(np.abs(np.log(split[inside] / x)))] for x in (1e-5, 1e-4)]
+    for i in {inside[np.argmin(split[inside])], *near}:
+        c = dataclasses.replace(c0, kh_g=(kh[i],) * 3, c_g=(cg[i],) * 3, kv_g=(kv[i],) * 3)
+        exact = _exact_directions(c, f[i])
+        d = np.abs(res.direction_deg[i] - exact)
+        assert np.all(np.minimum(d, 180 - d) < 1e-6), (split[i], res.direction_deg[i], exact)
+
+
 def test_ground_parameters_are_keyword_only_and_positional_use_warns(fig13):
     """One order for the ground triple: by name.  The positional form of the last release
     still gives the same answer, with a warning."""
@@ -358,6 +406,31 @@ def test_frequencies_alone_are_the_certified_pair(fig13):
         assert np.all(np.min(np.abs(lam[None, :] - got[:, None]), axis=1) <= 1e-11 * got)
 
 
+def test_each_draw_is_solved_as_alone_in_a_mixed_batch(fig13):
+    """Draws whose feet are alike start from a float64 Jacobi, the others from a float32 one
+    (seislvl.ground.kernel.certified_pairs): in a batch that mixes them, interleaved, every
+    draw's result is bit for bit the one it gets in a batch of its own kind."""
+    geo = forward_geometry(fig13)
+    rng = np.random.default_rng(8)
+    kh, cg, kv = _draws(rng, 1500)
+    shared = [np.repeat(a[:, :1], 3, axis=1) for a in _draws(rng, 1500)]
+    mixed = [np.empty((3000, 3)) for _ in range(3)]
+    for m, a, b in zip(mixed, (kh, cg, kv), shared, strict=True):
+        m[0::2] = a
+        m[1::2] = b
+
+    def solve(h, c, v):
+        args = [np.ascontiguousarray(x) for x in (h, c, v)]
+        out, code = certified_pairs(geo.u, geo.legs, *args, platform_mass_kg=geo.platform_mass_kg)
+        return out, code
+
+    out, code = solve(*mixed)
+    for sl, arrays in ((slice(0, None, 2), (kh, cg, kv)), (slice(1, None, 2), shared)):
+        alone, alone_code = solve(*arrays)
+        assert np.array_equal(code[sl], alone_code)
+        assert np.array_equal(out[sl], alone, equal_nan=True)
+
+
 def test_shared_feet_near_the_degenerate_gap_are_certified(fig13):
     """1e5 shared-foot draws on the symmetric tripod: the pair is split by as little as 1e-10
     (relative, in omega^2); hardly any draw falls back (none per 1e6 on this seed's
@@ -375,3 +448,30 @@ def test_shared_feet_near_the_degenerate_gap_are_certified(fig13):
     assert split[closest[0]] < 1e-9
     for i in closest:
         _compare(fig13, [kh[i]] * 3, [cg[i]] * 3, [kv[i]] * 3, res, i, svd=True)
+
+
+def test_the_exactness_check_runs_and_agrees():
+    """benchmarks/check_exact.py (the README's exactness figures on 1e6 draws) on a few
+    thousand draws: every frequency within 1e-11 of the exact eigenvalues, exit code 0, and
+    the four geometry and draw kinds reported."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "check_exact.py"
+    out = subprocess.run(
+        [sys.executable, str(script), "--draws", "3000", "--seed", "4"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    rows = [line.split() for line in out.stdout.splitlines()[1:]]
+    assert [r[:2] for r in rows] == [
+        ["fig13", "per-foot"],
+        ["fig13", "shared"],
+        ["fig14", "per-foot"],
+        ["fig14", "shared"],
+    ]
+    for r in rows:
+        assert float(r[2]) < 1e-11 and r[3] == "0"

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 import seislvl.ground as ground
-from seislvl.ground import certificate, forward_geometry, kernel, loss_lanes
+from seislvl.ground import certificate, forward_geometry, kernel, loss_lanes, pair_plane
 from seislvl.ground.lanes import LANES
 
 GROUND = Path(ground.__file__).parent
@@ -27,7 +27,8 @@ def test_cache_stamps_match_the_sources():
     lanes = _sha256("lanes.py")
     assert certificate.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
     assert loss_lanes.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
-    both = _sha256("lanes.py", "certificate.py", "loss_lanes.py")
+    assert pair_plane.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
+    both = _sha256("lanes.py", "certificate.py", "loss_lanes.py", "pair_plane.py")
     assert kernel.KERNEL_SOURCES_SHA256 == both, f"KERNEL_SOURCES_SHA256 = {both!r}"
 
 

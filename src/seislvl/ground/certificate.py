@@ -14,14 +14,14 @@ import math
 import numba
 import numpy as np
 
-from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, leg_poles
+from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, closest_pair, leg_poles
 
 __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "dc9d5a5195b775cea3c067dfbbafef68f78c450340cf47c00e451ee31867514a"
+LANES_SOURCE_SHA256 = "7114510b49ba1a8dec89513ff72b3952c9f9be71bcc72095c7783b792e3e571f"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -273,15 +273,7 @@ def identify_pair(
         if code[ln] != 0:
             continue
         # the closest pair of refined eigenvalues and the smallest gap between the others
-        di = 0
-        dj = 1
-        for i in range(nref):
-            for j in range(i + 1, nref):
-                if abs(lam[i, ln] - lam[j, ln]) < abs(lam[di, ln] - lam[dj, ln]):
-                    di = i
-                    dj = j
-        if lam[dj, ln] < lam[di, ln]:
-            di, dj = dj, di
+        di, dj = closest_pair(lam, nref, ln)
         gap = np.inf
         for i in range(nref):
             for j in range(i + 1, nref):

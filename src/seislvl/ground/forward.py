@@ -40,15 +40,21 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    ``K(0) y = lambda (I - K'(0)) y``, solved by Cholesky and a few sweeps of cyclic Jacobi:
    six eigenpairs within ~1e-4 in ``lambda`` of the six platform modes, and a basis ``Y`` in
    which ``T(lambda)`` is nearly diagonal.  ``y^T (I - K'(0)) y = 1``, so a start mode's
-   horizontal share is ``|y_xy|^2``; the modes are sorted by it.
+   horizontal share is ``|y_xy|^2``; the modes are sorted by it.  The Jacobi runs in
+   float32 where the three feet differ and in float64 where they are alike, whose nearly
+   degenerate pairs need its resolution (:func:`seislvl.ground.kernel.certified_pairs`).
 2. Refinement of the three most horizontal start modes: Newton steps on ``lambda`` (two, more
    in a block where one has not converged), each with one inverse iteration
    ``T(lambda) z = alpha Y^-T e_j`` solved in the basis ``Y`` through the Schur complement of
    the mode's own (nearly singular) pivot, so that nearly degenerate modes keep their
    identity.  The step is ``alpha / E`` (the derivative of ``y^T T(lambda) y`` is ``-E``); two
    steps reach the round-off of ``T`` (~1e-14 relative, free of the leg-tilt stiffness,
-   which the condensation removes).  Each refined mode's participation and ground strain
-   energy follow from its legs (:func:`seislvl.ground.lanes.participation`).
+   which the condensation removes).  Each step's vector is solved at the eigenvalue before
+   its update, so the closest refined pair, where its relative gap is 1e-7 to 1e-3, takes
+   its members from the null vectors of the 2 x 2 problem of its plane at their own
+   eigenvalues (:mod:`seislvl.ground.pair_plane`; without it a pair split by 4e-6 was
+   mixed by 1e-4 degrees).  Each refined mode's participation and ground strain energy
+   follow from its legs (:func:`seislvl.ground.lanes.participation`).
 3. The rule on the refined modes: shares ``s = |y_xy|^2 / E`` (the platform's translations
    and rotations are uncoupled in ``M_p``), along an axis ``n`` ``(n . y_xy)^2 / E``, peaks
    ``lambda |n . y_xy| |n . Gamma| / G`` (``G`` twice the ground strain energy; per unit Q,
@@ -102,7 +108,8 @@ prints the count) are solved with :func:`seislvl.model.modes.eigenmodes`; their 
 :attr:`HorizontalModes.n_fallback`.  That solver's frequencies agree with this one's to
 1e-11 or better and its directions to ``eps sqrt(lambda_max / lambda) / gap`` (within 1e-3
 degrees of 50-digit arithmetic for a pair split by 1e-9, 1e-4 above 1e-8), where this one is
-within 1e-5 degrees (tested).
+within 1e-5 degrees for the pairs of feet alike split by 1e-9 to 1e-7 and within 1e-8 degrees
+for per-foot pairs split by 1e-5 (tested).
 
 The compiled code is in three modules: :mod:`seislvl.ground.lanes` (steps 1-2, the
 participation and the eigen-residual), :mod:`seislvl.ground.certificate` (step 3 and the

@@ -26,14 +26,15 @@ from seislvl.ground.lanes import (
     participation,
 )
 from seislvl.ground.loss_lanes import mode_loss, pair_loss
+from seislvl.ground.pair_plane import resolve_close_pair
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
-#: SHA-256 of ``lanes.py``, ``certificate.py`` and ``loss_lanes.py`` (in that order), whose
-#: functions this module's compiled driver holds.  Numba's disk cache is invalidated only by a
-#: change to the file of the cached function itself, so a change to any must change this line
-#: too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "9e6234d5a29fec90577ae563b4c00d25d9d027dbc3831d4081f36c97fc4483a9"
+#: SHA-256 of ``lanes.py``, ``certificate.py``, ``loss_lanes.py`` and ``pair_plane.py`` (in
+#: that order), whose functions this module's compiled driver holds.  Numba's disk cache is
+#: invalidated only by a change to the file of the cached function itself, so a change to any
+#: must change this line too (``tests/test_kernel.py`` checks it).
+KERNEL_SOURCES_SHA256 = "3bcfcabcc2d521914dd47fc28e781057fdfae8a8635fb01773ddf1b50fa813d8"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -43,20 +44,20 @@ _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-of
 @numba.njit(nogil=True, **JIT_OPTIONS)
 def _chunk(
     first, last, u, ph, pv, legs, sqrt_mp, kh_g, kv_g, c_g, loss, lossy, todo, nref,
-    sweeps, min_steps, margins, out, code_out,
+    sweeps, single, min_steps, margins, out, code_out,
 ):  # fmt: skip
-    """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start
-    (``sweeps`` Jacobi sweeps), refinement of ``nref`` modes (``min_steps`` Newton steps or
-    more), what a horizontal sensor sees of them, the rule, its certificate (with the
-    margins where ``margins``, :func:`identify_pair`) and the returned modes'
-    eigen-residuals.  Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths
-    [deg] (NaN for a degenerate pair), the share and peak fractions of the lower and of the
-    upper resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate),
-    and the pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
+    """Blocks ``first`` to ``last - 1`` of LANES lanes of the draws ``todo``: start (``sweeps``
+    Jacobi sweeps, in float32 where ``single``), refinement of ``nref`` modes (``min_steps``
+    Newton steps or more), what a horizontal sensor sees of them, the rule, its certificate
+    (with the margins where ``margins``, :func:`identify_pair`) and the returned modes'
+    eigen-residuals. Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths [deg]
+    (NaN for a degenerate pair), the share and peak fractions of the lower and of the upper
+    resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate), and the
+    pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
     :func:`seislvl.ground.loss_lanes.pair_loss`: ground shares, loss factors and the
     estimated change of their Q by the modes' coupling); all NaN where not certified) and
-    ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`).  The
-    modal loss is computed only where ``lossy`` (columns 9-13 are NaN otherwise).  It
+    ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`). The
+    modal loss is computed only where ``lossy`` (columns 9-13 are NaN otherwise). It
     releases the GIL: :func:`certified_pairs` runs chunks of blocks in threads (a plain
     compiled function compiles in about half the time of Numba's ``parallel=True`` loop
     around it, which links and optimises every callee again)."""
@@ -100,11 +101,21 @@ def _chunk(
         dkv,
         np.empty(LANES),
         acc,
+    )
+    # the Jacobi's workspaces, float64 and float32 (lanes.guyan_start)
+    jw = (
         np.empty((6, 6, LANES)),
         np.empty((6, 6, LANES)),
         np.empty(LANES),
         np.empty(LANES),
         np.empty(LANES),
+    )
+    jw32 = (
+        np.empty((6, 6, LANES), dtype=np.float32),
+        np.empty((6, 6, LANES), dtype=np.float32),
+        np.empty(LANES, dtype=np.float32),
+        np.empty(LANES, dtype=np.float32),
+        np.empty(LANES, dtype=np.float32),
     )
     wk_refine = (
         np.empty((9, 6, LANES)),
@@ -131,19 +142,20 @@ def _chunk(
     lres = np.empty((5, LANES))
     modes = (
         np.empty((6, LANES)),
-        np.empty((6, LANES)),
-        np.empty((6, LANES)),
-        np.zeros((6, 6, LANES)),
-        np.empty((6, 3, 3, LANES)),
+        np.empty((2, LANES)),
+        np.empty((2, LANES)),
+        np.empty((2, 6, LANES)),
+        np.empty((2, 3, 3, LANES)),
         np.empty((3, 3, 2, LANES)),
     )
     wk_loss = (
         np.empty((6, 3, 4, LANES)),
-        np.empty(LANES),
-        np.empty(LANES),
-        np.empty(LANES),
         np.empty((3, 4, LANES)),
+        np.empty((2, 9, LANES)),
+        np.empty((2, 3, 4, LANES)),
+        np.empty((2, LANES)),
     )
+    wk_pair = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((2, LANES)))
     nloss = loss.shape[0]
     for blk in range(first, last):
         base = blk * LANES
@@ -156,7 +168,7 @@ def _chunk(
         for k in range(10):
             for ln in range(LANES):
                 eta[k, ln] = loss[min(todo[min(base + ln, n - 1)], nloss - 1), k]
-        guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk_start)
+        guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk_start, jw, jw32)
         newton_refine(
             u,
             khg,
@@ -178,6 +190,8 @@ def _chunk(
             step,
             wk_refine,
         )
+        if single:  # the feet differ (certified_pairs)
+            resolve_close_pair(legs, khg, kvg, cg, lam, nref, s, hx, hy, ke, z, dd, dks)
         participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
         identify_pair(
             lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
@@ -186,8 +200,8 @@ def _chunk(
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
         if lossy:
-            mode_loss(lam, ke, dd, nref, u, legs, khg, kvg, cg, eta, modes, wk_loss)
-            pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, lres)
+            mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, modes, wk_loss)
+            pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, lres, wk_pair)
         for ln in range(min(LANES, n - base)):
             j = todo[base + ln]
             c = code[ln]
@@ -247,6 +261,13 @@ def certified_pairs(
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
+    The first pass starts draws whose three feet differ from a float32 Jacobi (about twice as
+    fast as float64's, and as good: the float64 Newton steps that follow work in any basis),
+    and draws whose feet are alike from a float64 one: the symmetric tripod splits their pair
+    by 1e-10 to 1e-7, a plane float32 resolves only to 1e-7 (from a float32 start many such
+    draws fail the certificate).  The draws it leaves are refined again with all six platform
+    modes from a finer float64 start.  Each draw's result depends on its own parameters only.
+
     Parameters
     ----------
     u, legs
@@ -272,9 +293,8 @@ def certified_pairs(
         Lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate pair),
         the share and peak fractions of the lower and of the upper resonance's runner-up (NaN
         without one), the flags (1 ambiguous, 2 degenerate), with a ``loss`` the ground's share
-        of the lower
-        and the upper mode's strain energy, their loss factors and the estimated relative
-        change of their Q by the loss's coupling of the modes
+        of the lower and the upper mode's strain energy, their loss factors and the estimated
+        relative change of their Q by the loss's coupling of the modes
         (:mod:`seislvl.ground.loss_lanes`); all NaN where not certified.
     code : ndarray, shape (N,)
         The certificate's code per draw: 0 certified, 7 eigen-residual, else the failed
@@ -286,16 +306,23 @@ def certified_pairs(
     eta = np.zeros((1, 10)) if loss is None else loss
     lossy = loss is not None
     ph, pv = projectors(u)
-    todo = np.arange(n)
-    # the three most horizontal start modes, then, where needed, all six from a finer start
-    # (with a loss, all six first: the bound on the loss's coupling needs every platform mode)
+    # the three most horizontal start modes (with a loss all six: the bound on the loss's
+    # coupling needs every platform mode), from a float32 start where the feet differ and a
+    # float64 one where they are alike (their nearly degenerate pairs need its resolution);
+    # then, where needed, all six from a finer float64 start
     first = 3 if loss is None else 6
-    for nref, sweeps, steps in ((first, _SWEEPS, _STEPS), (6, 2 * _SWEEPS, _STEPS + 1)):
+    alike = np.ones(n, dtype=bool)
+    for a in (kh, cg, kv):  # (np.ptp along the short axis takes ten times as long)
+        alike &= (a[:, 0] == a[:, 1]) & (a[:, 1] == a[:, 2])
+    base = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy)
+    for todo, single in ((np.flatnonzero(~alike), True), (np.flatnonzero(alike), False)):
         if todo.size:
-            args = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy, todo)
-            args = (*args, nref)
-            _run_chunks((*args, sweeps, steps, margins, out, code), todo.size)
-            todo = np.flatnonzero(code)
+            args = (*base, todo, first, _SWEEPS, single, _STEPS, margins, out, code)
+            _run_chunks(args, todo.size)
+    todo = np.flatnonzero(code)
+    if todo.size:
+        args = (*base, todo, 6, 2 * _SWEEPS, False, _STEPS + 1, margins, out, code)
+        _run_chunks(args, todo.size)
     return out, code
 
 

@@ -1,14 +1,18 @@
 """Compiled lanes of the batched forward model: the condensed 6 x 6 problem of each draw.
 
 The algorithm is described in :mod:`seislvl.ground.forward` (and
-``../shared/design/forward-kernel.md``).  Every array's last axis runs over :data:`LANES`
-draws and every loop over lanes is innermost and branch-free, so that the compiler vectorises
-across draws.  This module holds the condensed attachment stiffnesses of the legs, the start
-(the Guyan pencil solved by Cholesky and cyclic Jacobi), the Newton refinement of the start
-modes, what a horizontal sensor sees of each (its participation in rigid ground translation
-and its strain energy in the foot-ground links) and the eigen-residual of a returned mode;
-:mod:`seislvl.ground.certificate` applies
-the rule and its certificate, :mod:`seislvl.ground.kernel` drives the blocks in parallel.
+``../shared/design/forward-kernel.md``).  Every array's last axis runs over :data:`LANES` draws
+and every loop over lanes is innermost, or holds only short loops of fixed length, which the
+compiler unrolls, and is branch-free, so that the compiler vectorises across draws (a sum over
+six rows kept in a register that way, instead of in an array of lanes, saves a load and a store
+per term; a whole 6 x 6 product written out in one loop is not vectorised: the compiler's
+run-time aliasing checks give up).  This module holds the condensed attachment stiffnesses of
+the legs, the start (the Guyan pencil solved by Cholesky and cyclic Jacobi), the Newton
+refinement of the start modes, what a horizontal sensor sees of each (its participation in
+rigid ground translation and its strain energy in the foot-ground links) and the eigen-residual
+of a returned mode; :mod:`seislvl.ground.pair_plane` resolves a close pair's plane,
+:mod:`seislvl.ground.certificate` applies the rule and its certificate,
+:mod:`seislvl.ground.kernel` drives the blocks in parallel.
 
 The functions are compiled with Numba on first use and cached on disk (``cache=True``).
 """
@@ -24,6 +28,7 @@ __all__ = [
     "JIT_OPTIONS",
     "LANES",
     "MAX_STEPS",
+    "closest_pair",
     "eigen_residual",
     "guyan_start",
     "leg_poles",
@@ -67,6 +72,19 @@ def leg_poles(khp, kvp, m, jt, h, g, c, kvg):
 
 
 @numba.njit(**JIT_OPTIONS)
+def closest_pair(lam, nref, ln):
+    """The two closest of the first ``nref`` eigenvalues of lane ``ln`` (lower first)."""
+    di = 0
+    dj = 1
+    for i in range(nref):
+        for j in range(i + 1, nref):
+            if abs(lam[i, ln] - lam[j, ln]) < abs(lam[di, ln] - lam[dj, ln]):
+                di = i
+                dj = j
+    return (dj, di) if lam[dj, ln] < lam[di, ln] else (di, dj)
+
+
+@numba.njit(**JIT_OPTIONS)
 def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
     """Condensed attachment stiffnesses k_h, k_v of each leg at ``lam`` and d/dlambda."""
     for i in range(3):
@@ -88,21 +106,26 @@ def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
 @numba.njit(**JIT_OPTIONS)
 def _jacobi(a, v, sweeps, cs, sn, tp):
     """Cyclic Jacobi on the symmetric (6, 6, LANES) ``a`` (upper triangle used): its diagonal
-    becomes the eigenvalues, ``v`` the eigenvectors (columns)."""
+    becomes the eigenvalues, ``v`` the eigenvectors (columns).  It runs in the precision of
+    ``a`` (``v``, ``cs``, ``sn``, ``tp`` alike), float64 or float32 (:func:`guyan_start`)."""
+    one = a.dtype.type(1.0)
+    zero = a.dtype.type(0.0)
+    four = a.dtype.type(4.0)
+    tiny = a.dtype.type(1e-30)
     for r in range(6):
         for c in range(6):
             for ln in range(LANES):
-                v[r, c, ln] = 1.0 if r == c else 0.0
+                v[r, c, ln] = one if r == c else zero
     for _ in range(sweeps):
         for p in range(5):
             for q in range(p + 1, 6):
                 for ln in range(LANES):
                     apq = a[p, q, ln]
                     d = a[q, q, ln] - a[p, p, ln]
-                    t = (2.0 * apq * math.copysign(1.0, d)) / (
-                        abs(d) + math.sqrt(d * d + 4.0 * apq * apq) + 1e-300
-                    )
-                    c = 1.0 / math.sqrt(1.0 + t * t)
+                    # tan of the angle, the smaller root: 2 apq sign(d) / (|d| + sqrt(...))
+                    root = math.sqrt(d * d + four * apq * apq) + tiny
+                    t = (apq + apq) / (d + root if d >= zero else d - root)
+                    c = one / math.sqrt(one + t * t)
                     cs[ln] = c
                     sn[ln] = t * c
                     tp[ln] = t * apq
@@ -119,7 +142,7 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
                 for ln in range(LANES):
                     a[p, p, ln] -= tp[ln]
                     a[q, q, ln] += tp[ln]
-                    a[p, q, ln] = 0.0
+                    a[p, q, ln] = zero
                 for r in range(6):
                     for ln in range(LANES):
                         vrp = v[r, p, ln]
@@ -129,10 +152,35 @@ def _jacobi(a, v, sweeps, cs, sn, tp):
 
 
 @numba.njit(**JIT_OPTIONS)
-def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
+def _eigen(c, sweeps, lam, v, jw):
+    """Eigenvalues ``lam`` (6, LANES) and eigenvectors ``v`` (6, 6, LANES, float64) of the
+    symmetric ``c`` (upper triangle used) by :func:`_jacobi` in the precision of the
+    workspace ``jw = (a, v, cs, sn, tp)``."""
+    aj, vj, cs, sn, tp = jw
+    for col in range(6):
+        for i in range(col + 1):
+            for ln in range(LANES):
+                aj[i, col, ln] = c[i, col, ln]
+    _jacobi(aj, vj, sweeps, cs, sn, tp)
+    for m in range(6):
+        for ln in range(LANES):
+            lam[m, ln] = aj[m, m, ln]
+        for r in range(6):
+            for ln in range(LANES):
+                v[r, m, ln] = vj[r, m, ln]
+
+
+@numba.njit(**JIT_OPTIONS)
+def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw32):
     """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, LANES) and
-    eigenvectors ``y`` (6, 6, LANES), ``y^T (I - K'(0)) y = I``."""
-    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc, aj, vj, cs, sn, tp = wk
+    eigenvectors ``y`` (6, 6, LANES), ``y^T (I - K'(0)) y = I`` (to the Jacobi's precision).
+
+    The Jacobi runs in float64 on the workspace ``jw`` or, where ``single``, in float32 on
+    ``jw32`` (each ``(a, v, cs, sn, tp)``): about twice as fast, and enough where the feet
+    differ (the Newton steps that follow are float64 and work in any basis), but it resolves
+    a nearly degenerate pair's plane only to float32's 1e-7, which the pairs of feet alike
+    need (:func:`seislvl.ground.kernel.certified_pairs`)."""
+    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc = wk
     for ln in range(LANES):
         zero[ln] = 0.0
     _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
@@ -190,17 +238,10 @@ def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, y, lam0, wk):
                     acc[ln] -= rl[i, k, ln] * bmat[k, c, ln]
             for ln in range(LANES):
                 bmat[i, c, ln] = acc[ln] * rinv[i, ln]
-    for c in range(6):
-        for i in range(c + 1):
-            for ln in range(LANES):
-                aj[i, c, ln] = bmat[i, c, ln]
-    _jacobi(aj, vj, sweeps, cs, sn, tp)
-    for m in range(6):
-        for ln in range(LANES):
-            lam0[m, ln] = aj[m, m, ln]
-        for r in range(6):
-            for ln in range(LANES):
-                v[r, m, ln] = vj[r, m, ln]
+    if single:
+        _eigen(bmat, sweeps, lam0, v, jw32)
+    else:
+        _eigen(bmat, sweeps, lam0, v, jw)
     # y = R^-T v
     for m in range(6):
         for i in range(5, -1, -1):
@@ -261,24 +302,18 @@ def newton_refine(
     for jc in range(9):
         for m in range(6):
             for ln in range(LANES):
-                acc[ln] = 0.0
-            for r in range(6):
-                c = u[jc, r]
-                if c != 0.0:
-                    for ln in range(LANES):
-                        acc[ln] += c * y[r, m, ln]
-            for ln in range(LANES):
-                w[jc, m, ln] = acc[ln]
+                sm = 0.0
+                for r in range(6):
+                    sm += u[jc, r] * y[r, m, ln]
+                w[jc, m, ln] = sm
     for a in range(6):
         for b in range(a, 6):
             k = _pk(a, b)
             for ln in range(LANES):
-                acc[ln] = 0.0
-            for r in range(6):
-                for ln in range(LANES):
-                    acc[ln] += y[r, a, ln] * y[r, b, ln]
-            for ln in range(LANES):
-                gm[k, ln] = acc[ln]
+                sm = 0.0
+                for r in range(6):
+                    sm += y[r, a, ln] * y[r, b, ln]
+                gm[k, ln] = sm
             for i in range(3):
                 for ln in range(LANES):
                     hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
@@ -297,12 +332,10 @@ def newton_refine(
             _coefficients(lamc, legs, khg, kvg, cg, kh, kv, dkh, dkv)
             for k in range(21):
                 for ln in range(LANES):
-                    acc[ln] = -lamc[ln] * gm[k, ln]
-                for i in range(3):
-                    for ln in range(LANES):
-                        acc[ln] += kh[i, ln] * q[2 * i, k, ln] + kv[i, ln] * q[2 * i + 1, k, ln]
-                for ln in range(LANES):
-                    t[k, ln] = acc[ln]
+                    sm = -lamc[ln] * gm[k, ln]
+                    for i in range(3):
+                        sm += kh[i, ln] * q[2 * i, k, ln] + kv[i, ln] * q[2 * i + 1, k, ln]
+                    t[k, ln] = sm
             # Schur complement of mode j's pivot: solve T_RR x_R = -T_Rj (no pivoting: T_RR
             # is dominated by its diagonal, the start's eigenvalue gaps)
             for k1 in range(5):
@@ -337,24 +370,39 @@ def newton_refine(
             for ln in range(LANES):
                 x[j, ln] = 1.0
             # alpha = (T x)_j, zz = x^T G x, d = w x; Newton step alpha / E, E = zz - z^T K' z
+            k0 = _pk(0, j)
+            k1 = _pk(min(1, j), max(1, j))
+            k2 = _pk(min(2, j), max(2, j))
+            k3 = _pk(min(3, j), max(3, j))
+            k4 = _pk(min(4, j), max(4, j))
+            k5 = _pk(j, 5)
             for ln in range(LANES):
-                acc[ln] = 0.0
-                fl[ln] = 0.0
-            for a in range(6):
-                k = _pk(min(a, j), max(a, j))
+                acc[ln] = (
+                    t[k0, ln] * x[0, ln]
+                    + t[k1, ln] * x[1, ln]
+                    + t[k2, ln] * x[2, ln]
+                    + t[k3, ln] * x[3, ln]
+                    + t[k4, ln] * x[4, ln]
+                    + t[k5, ln] * x[5, ln]
+                )
+            # z = Y x, and x^T G x = |z|^2 (G = Y^T Y)
+            for r in range(6):
                 for ln in range(LANES):
-                    acc[ln] += t[k, ln] * x[a, ln]
-                for b in range(a, 6):
-                    k = _pk(a, b)
-                    f = 1.0 if a == b else 2.0
-                    for ln in range(LANES):
-                        fl[ln] += f * gm[k, ln] * x[a, ln] * x[b, ln]
+                    sm = 0.0
+                    for m in range(6):
+                        sm += y[r, m, ln] * x[m, ln]
+                    zv[r, ln] = sm
+            for ln in range(LANES):
+                sm = 0.0
+                for r in range(6):
+                    sm += zv[r, ln] * zv[r, ln]
+                fl[ln] = sm
             for jc in range(9):
                 for ln in range(LANES):
-                    d[jc, ln] = 0.0
-                for m in range(6):
-                    for ln in range(LANES):
-                        d[jc, ln] += w[jc, m, ln] * x[m, ln]
+                    sm = 0.0
+                    for m in range(6):
+                        sm += w[jc, m, ln] * x[m, ln]
+                    d[jc, ln] = sm
             for ln in range(LANES):
                 e = fl[ln]
                 for i in range(3):
@@ -364,13 +412,7 @@ def newton_refine(
                 lamc[ln] += inc
                 ke[j, ln] = e
                 step[j, ln] = inc / lamc[ln]
-        # the mode's vector z = Y x
-        for r in range(6):
-            for ln in range(LANES):
-                zv[r, ln] = 0.0
-            for m in range(6):
-                for ln in range(LANES):
-                    zv[r, ln] += y[r, m, ln] * x[m, ln]
+        # the mode's vector z = Y x (of the last step)
         for ln in range(LANES):
             lam[j, ln] = lamc[ln]
             hx[j, ln] = zv[0, ln]

@@ -38,7 +38,6 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 
 from seislvl.ground.lanes import JIT_OPTIONS, LANES, leg_poles, leg_weights
 
@@ -48,7 +47,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "dc9d5a5195b775cea3c067dfbbafef68f78c450340cf47c00e451ee31867514a"
+LANES_SOURCE_SHA256 = "7114510b49ba1a8dec89513ff72b3952c9f9be71bcc72095c7783b792e3e571f"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
@@ -56,20 +55,23 @@ LOSS_COLUMNS = ("kh_g", "c_g", "kv_g") * 3 + ("structure",)
 
 
 @numba.njit(**JIT_OPTIONS)
-def mode_loss(lam, ke, dd, nref, u, legs, khg, kvg, cg, eta, out, wk):
-    """The loss of each of the ``nref`` refined modes, and between them.
+def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
+    """The loss of each of the ``nref`` refined modes, and between the pair ``pq`` (2, LANES)
+    and the others.
 
     ``lam``, ``ke``, ``dd`` are :func:`seislvl.ground.lanes.newton_refine`'s eigenvalues,
     kinetic energies and attachment displacements, ``u`` the attachment rows
     (:attr:`seislvl.ground.forward.ForwardGeometry.u`), ``eta`` (10, LANES) the loss factors
-    in the order of :data:`LOSS_COLUMNS`.  ``out`` is ``(share, cself, fnorm, cross, legc,
-    legm)``: per mode the ground's share of its strain energy, ``c_aa`` and ``f^T M^-1 f``
-    (both mass-normalised), (6, 6, LANES) ``|c_ak|``, (6, 3, 3, LANES) ``c_ak^2`` with the
-    legs' own modes with their top held (per leg the lower and the upper horizontal one,
-    both directions, and the vertical one) and (3, 3, 2, LANES) those modes' eigenvalues and
-    ``c_kk`` (module docstring)."""
-    share, cself, fnorm, cross, legc, legm = out
-    wts, gacc, lacc, f, vec = wk
+    in the order of :data:`LOSS_COLUMNS`.  ``out`` is ``(cself, share, fnorm, cross, legc,
+    legm)``: (6, LANES) each mode's ``c_aa`` (mass-normalised); per pair member (first axis
+    2) the ground's share of its strain energy, its ``f^T M^-1 f`` (mass-normalised),
+    (2, 6, LANES) ``|c_ak|`` with every refined mode (zero for itself) and (2, 3, 3, LANES)
+    ``c_ak^2`` with the legs' own modes with their top held (per leg the lower and the upper
+    horizontal one, both directions, and the vertical one); and (3, 3, 2, LANES) those
+    modes' eigenvalues and ``c_kk`` (module docstring).  The pair members' values are
+    gathered into ``wk`` first, so that every loop runs across the lanes."""
+    cself, share, fnorm, cross, legc, legm = out
+    wts, vec, pdd, pw, pke = wk
     for i in range(3):  # the legs' own modes, top held: (u, tilt) whitened by diag(m, J)
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
         sm = math.sqrt(m)
@@ -114,165 +116,223 @@ def mode_loss(lam, ke, dd, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 wts[j, i, 1, ln] = w2  # the tilt
                 wts[j, i, 2, ln] = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
                 wts[j, i, 3, ln] = 1.0 - (w1 + h * w2)  # the top spring's extension
-    for j in range(nref):
-        for k in range(j, nref):
-            for ln in range(LANES):
-                gacc[ln] = 0.0
-                lacc[ln] = 0.0
-            for i in range(3):
-                for ln in range(LANES):
-                    hh = dd[j, 3 * i, ln] * dd[k, 3 * i, ln]
-                    hh += dd[j, 3 * i + 1, ln] * dd[k, 3 * i + 1, ln]
-                    t_h = khg[i, ln] * wts[j, i, 0, ln] * wts[k, i, 0, ln] * hh
-                    t_c = cg[i, ln] * wts[j, i, 1, ln] * wts[k, i, 1, ln] * hh
-                    t_v = kvg[i, ln] * wts[j, i, 2, ln] * wts[k, i, 2, ln]
-                    t_v *= dd[j, 3 * i + 2, ln] * dd[k, 3 * i + 2, ln]
-                    gacc[ln] += t_h + t_c + t_v
-                    lacc[ln] += eta[3 * i, ln] * t_h + eta[3 * i + 1, ln] * t_c
-                    lacc[ln] += eta[3 * i + 2, ln] * t_v
-            for ln in range(LANES):
-                e_s = eta[9, ln]
-                if k == j:
-                    total = lam[j, ln] * ke[j, ln]
-                    share[j, ln] = gacc[ln] / total
-                    cself[j, ln] = (lacc[ln] + e_s * (total - gacc[ln])) / ke[j, ln]
-                else:
-                    # the structural part is minus the ground's: the total strain energy
-                    # between two modes is lambda times their mass product, zero
-                    c = abs(lacc[ln] - e_s * gacc[ln]) / math.sqrt(ke[j, ln] * ke[k, ln])
-                    cross[j, k, ln] = c
-                    cross[k, j, ln] = c
+    # each mode's own loss: the ground's strain energy (twice) and its loss-weighted part,
+    # the structure's the rest of lambda E
     for j in range(nref):
         for ln in range(LANES):
-            fnorm[j, ln] = 0.0
-        for r in range(6):  # the platform, in the coordinates of ``u`` (M_p = I)
-            for ln in range(LANES):
-                f[ln] = 0.0
+            ga = 0.0
+            la = 0.0
             for i in range(3):
-                khp = legs[i, 0]
-                kvp = legs[i, 1]
-                ux = u[3 * i, r]
-                uy = u[3 * i + 1, r]
-                uz = u[3 * i + 2, r]
-                for ln in range(LANES):
-                    hu = dd[j, 3 * i, ln] * ux + dd[j, 3 * i + 1, ln] * uy
-                    f[ln] += khp * wts[j, i, 3, ln] * hu
-                    f[ln] += kvp * (1.0 - wts[j, i, 2, ln]) * dd[j, 3 * i + 2, ln] * uz
+                hh = dd[j, 3 * i, ln] ** 2 + dd[j, 3 * i + 1, ln] ** 2
+                t_h = khg[i, ln] * wts[j, i, 0, ln] ** 2 * hh
+                t_c = cg[i, ln] * wts[j, i, 1, ln] ** 2 * hh
+                t_v = kvg[i, ln] * (wts[j, i, 2, ln] * dd[j, 3 * i + 2, ln]) ** 2
+                ga += t_h + t_c + t_v
+                la += eta[3 * i, ln] * t_h + eta[3 * i + 1, ln] * t_c + eta[3 * i + 2, ln] * t_v
+            total = lam[j, ln] * ke[j, ln]
+            cself[j, ln] = (la + eta[9, ln] * (total - ga)) / ke[j, ln]
+    # gather the pair members' attachment displacements, weights and energies
+    for ln in range(LANES):
+        for slot in range(2):
+            a = pq[slot, ln]
+            pke[slot, ln] = ke[a, ln]
+            for c in range(9):
+                pdd[slot, c, ln] = dd[a, c, ln]
+            for i in range(3):
+                for c in range(4):
+                    pw[slot, i, c, ln] = wts[a, i, c, ln]
+    for slot in range(2):
+        # the ground's share of the member's strain energy, and its coupling to each mode
+        for ln in range(LANES):
+            a = pq[slot, ln]
+            ga = 0.0
+            for i in range(3):
+                hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
+                ga += (
+                    khg[i, ln] * pw[slot, i, 0, ln] ** 2 + cg[i, ln] * pw[slot, i, 1, ln] ** 2
+                ) * hh
+                ga += kvg[i, ln] * (pw[slot, i, 2, ln] * pdd[slot, 3 * i + 2, ln]) ** 2
+            share[slot, ln] = ga / (lam[a, ln] * pke[slot, ln])
+        for k in range(nref):
             for ln in range(LANES):
-                fnorm[j, ln] += (eta[9, ln] * f[ln]) ** 2
+                ga = 0.0
+                la = 0.0
+                for i in range(3):
+                    hh = pdd[slot, 3 * i, ln] * dd[k, 3 * i, ln]
+                    hh += pdd[slot, 3 * i + 1, ln] * dd[k, 3 * i + 1, ln]
+                    t_h = khg[i, ln] * pw[slot, i, 0, ln] * wts[k, i, 0, ln] * hh
+                    t_c = cg[i, ln] * pw[slot, i, 1, ln] * wts[k, i, 1, ln] * hh
+                    t_v = kvg[i, ln] * pw[slot, i, 2, ln] * wts[k, i, 2, ln]
+                    t_v *= pdd[slot, 3 * i + 2, ln] * dd[k, 3 * i + 2, ln]
+                    ga += t_h + t_c + t_v
+                    la += eta[3 * i, ln] * t_h + eta[3 * i + 1, ln] * t_c
+                    la += eta[3 * i + 2, ln] * t_v
+                # the structural part is minus the ground's: the total strain energy between
+                # two modes is lambda times their mass product, zero
+                c = abs(la - eta[9, ln] * ga) / math.sqrt(pke[slot, ln] * ke[k, ln])
+                cross[slot, k, ln] = 0.0 if k == pq[slot, ln] else c
+        # f = K_eta phi: its norm through M^-1, on the platform (in the coordinates of ``u``,
+        # M_p = I) and on each leg, and its projections on the legs' own modes
+        for ln in range(LANES):
+            fnorm[slot, ln] = 0.0
+        for r in range(6):
+            for ln in range(LANES):
+                fs = 0.0
+                for i in range(3):
+                    hu = pdd[slot, 3 * i, ln] * u[3 * i, r]
+                    hu += pdd[slot, 3 * i + 1, ln] * u[3 * i + 1, r]
+                    fs += legs[i, 0] * pw[slot, i, 3, ln] * hu
+                    fs += (
+                        legs[i, 1]
+                        * (1.0 - pw[slot, i, 2, ln])
+                        * pdd[slot, 3 * i + 2, ln]
+                        * u[3 * i + 2, r]
+                    )
+                fnorm[slot, ln] += (eta[9, ln] * fs) ** 2
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
             for ln in range(LANES):
-                top = eta[9, ln] * khp * wts[j, i, 3, ln]
-                foot = eta[3 * i, ln] * khg[i, ln] * wts[j, i, 0, ln]
-                tilt = eta[3 * i + 1, ln] * cg[i, ln] * wts[j, i, 1, ln]
+                top = eta[9, ln] * khp * pw[slot, i, 3, ln]
+                foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
+                tilt = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln]
                 fu = foot - top
                 ft = tilt - (top + foot) * h
-                hh = dd[j, 3 * i, ln] ** 2 + dd[j, 3 * i + 1, ln] ** 2
-                wz = wts[j, i, 2, ln]
+                hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
+                wz = pw[slot, i, 2, ln]
                 fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
-                fnorm[j, ln] += (fu * fu / m + ft * ft / jt) * hh
-                fnorm[j, ln] += fz * fz / m * dd[j, 3 * i + 2, ln] ** 2
+                vz = fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
+                fnorm[slot, ln] += (fu * fu / m + ft * ft / jt) * hh + vz
+                ike = 1.0 / pke[slot, ln]
                 for k in range(2):
                     p = fu * vec[i, 2 * k, ln] + ft * vec[i, 2 * k + 1, ln]
-                    legc[j, i, k, ln] = p * p * hh / ke[j, ln]
-                legc[j, i, 2, ln] = fz * fz / m * dd[j, 3 * i + 2, ln] ** 2 / ke[j, ln]
+                    legc[slot, i, k, ln] = p * p * hh * ike
+                legc[slot, i, 2, ln] = vz * ike
         for ln in range(LANES):
-            fnorm[j, ln] /= ke[j, ln]
+            fnorm[slot, ln] /= pke[slot, ln]
 
 
 @numba.njit(**JIT_OPTIONS)
-def _near(la, lk, ca, ck, c):
+def _near(la, lk, ca, ck, c, ila, ica):
     """The change of mode ``a``'s Q, relative, by its coupling ``c`` to mode ``k`` (the 2 x 2
-    problem of the two, module docstring)."""
-    if c == 0.0:
-        return 0.0
-    w = 0.5 * complex(la - lk, ca - ck)
-    if w == 0.0:  # an exactly degenerate pair: the 2 x 2 problem moves c_aa by +-c
-        return c / la + c / ca
-    x = c / w
-    delta = -w * x * x / (1.0 + np.sqrt(1.0 - x * x))
-    return abs(delta.real) / la + abs(delta.imag) / ca
+    problem of the two, module docstring), in real arithmetic and branch-free (the lanes
+    vectorise); ``ila``, ``ica`` are ``1 / la``, ``1 / ca``."""
+    wr = 0.5 * (la - lk)
+    wi = 0.5 * (ca - ck)
+    w2 = wr * wr + wi * wi
+    iw2 = 1.0 / max(w2, 1e-300)
+    # q = c^2 / w, z = 1 - c^2 / w^2 = 1 - q / w
+    c2 = c * c
+    qr = c2 * wr * iw2
+    qi = -c2 * wi * iw2
+    zr = 1.0 - (qr * wr + qi * wi) * iw2
+    zi = -(qi * wr - qr * wi) * iw2
+    # the principal square root of z, the stable branch of each sign of Re z
+    r = math.sqrt(zr * zr + zi * zi)
+    t = math.sqrt(0.5 * (r + abs(zr)))
+    o = abs(zi) / max(2.0 * t, 1e-300)
+    pos = zr >= 0.0
+    sr = t if pos else o
+    si = math.copysign(o if pos else t, zi)
+    # delta = -q / (1 + sqrt(z))
+    dr = 1.0 + sr
+    id2 = 1.0 / (dr * dr + si * si)
+    er = (qr * dr + qi * si) * id2
+    ei = (qi * dr - qr * si) * id2
+    near = abs(er) * ila + abs(ei) * ica
+    # an exactly degenerate pair: the 2 x 2 problem moves c_aa by +-c
+    near = c * ila + c * ica if w2 == 0.0 else near
+    return 0.0 if c == 0.0 else near
 
 
 @numba.njit(**JIT_OPTIONS)
-def _leading(la, lk, ca, ck, c2):
+def _leading(la, lk, ca, ck, c2, ila, ica):
     """:func:`_near` to leading order for a mode far from ``a`` (``c2 = c_ak^2``): the real
     and imaginary parts of ``c^2 / D`` with a margin for the next term, or the 2 x 2
     problem's bound where ``|x| > 1/2``."""
     dr = la - lk
     di = ca - ck
-    d2 = dr * dr + di * di
-    x2 = 4.0 * c2 / max(d2, 1e-300)
-    if x2 > 0.25:
-        m = math.sqrt(d2) + math.sqrt(c2)
-        return m / la + m / ca
-    return c2 / d2 * (abs(dr) / la + abs(di) / ca) * (1.0 + 0.5 * x2)
+    d2 = max(dr * dr + di * di, 1e-300)
+    f = c2 / d2
+    x2 = 4.0 * f
+    m = math.sqrt(d2) + math.sqrt(c2)
+    lead = f * (abs(dr) * ila + abs(di) * ica) * (1.0 + 0.5 * x2)
+    return m * ila + m * ica if x2 > 0.25 else lead
 
 
 @numba.njit(**JIT_OPTIONS)
-def _far(rest, gap, la, ca, eta, ln):
+def _far(rest, gap, la, ca, top):
     """Bound on the relative change of Q by the modes left unrefined, whose ``sum c_ak^2`` is
-    ``rest`` and whose eigenvalues are ``gap`` or more from ``la`` (module docstring)."""
-    if not (gap > 0.0 and math.sqrt(rest) <= 0.25 * gap):
-        return math.inf
-    top = 0.0
-    for k in range(10):
-        top = max(top, eta[k, ln])
+    ``rest`` and whose eigenvalues are ``gap`` or more from ``la``; ``top`` the largest loss
+    factor (module docstring)."""
     real = 2.0 * rest / gap / la
-    imag = (rest * (ca + top * (la + gap)) / gap**2 + 2.0 * rest * rest / gap**3) / ca
-    return real + imag
+    imag = (rest * (ca + top * (la + gap)) / (gap * gap) + 2.0 * rest * rest / gap**3) / ca
+    bounded = gap > 0.0 and math.sqrt(rest) <= 0.25 * gap
+    return real + imag if bounded else math.inf
 
 
 @numba.njit(**JIT_OPTIONS)
-def _far_gap(la, lam0, nref, legs, khg, kvg, cg, ln):
-    """Smallest distance of ``la`` to the modes left unrefined: the unrefined start modes
-    (less the start's error) and half the distance to the legs' own modes with their top
-    held (as the certificate takes them)."""
-    gap = math.inf
-    for k in range(nref, 6):
-        gap = min(gap, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
-    for i in range(3):
-        khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-        hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
-        gap = min(gap, 0.5 * abs(la - hor), 0.5 * abs(la - ver))
-    return gap
-
-
-@numba.njit(**JIT_OPTIONS)
-def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res):
+def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
     """Modal loss of the pair ``pq`` (2, LANES) of each lane from :func:`mode_loss`'s
     ``modes``; ``lam0`` the start's eigenvalues.  Writes ``res`` (5, LANES): the ground's
     share of each mode's strain energy (``pq[0]``, ``pq[1]``), their loss factors ``eta``
     and the estimate of the relative change of their Q by their coupling to the other modes
-    (the larger of the two; module docstring)."""
-    share, cself, fnorm, cross, legc, legm = modes
+    (the larger of the two; module docstring).  Each pair member's values are gathered into
+    ``wk`` first, so that the rest runs branch-free across the lanes."""
+    cself, share, fnorm, cross, legc, legm = modes
+    top, gap, va, acc = wk
     for ln in range(LANES):
-        worst = 0.0
-        top = 0.0
-        for k in range(10):
-            top = max(top, eta[k, ln])
-        for slot in range(2):
+        top[ln] = 0.0
+        res[4, ln] = 0.0
+    for k in range(10):
+        for ln in range(LANES):
+            top[ln] = max(top[ln], eta[k, ln])
+    for slot in range(2):
+        for ln in range(LANES):  # gather the pair member's values
             a = pq[slot, ln]
-            la = lam[a, ln]
-            ca = cself[a, ln]
-            res[slot, ln] = share[a, ln]
+            va[0, ln] = lam[a, ln]
+            va[1, ln] = cself[a, ln]
+            va[2, ln] = fnorm[slot, ln]
+            res[slot, ln] = share[slot, ln]
+        for ln in range(LANES):
+            la = va[0, ln]
+            ca = va[1, ln]
             res[2 + slot, ln] = ca / la
-            if not ca > 0.0:  # lossless: exactly so without a lossy link, else not bounded
-                worst = max(worst, 0.0 if top == 0.0 else math.inf)
-                continue
-            near = 0.0
-            rest = fnorm[a, ln] - ca * ca
-            for k in range(nref):
-                if k != a:
-                    c = cross[a, k, ln]
-                    near += _near(la, lam[k, ln], ca, cself[k, ln], c)
-                    rest -= c * c
-            for i in range(3):
-                for k in range(3):
-                    c2 = legc[a, i, k, ln]
-                    near += _leading(la, legm[i, k, 0, ln], ca, legm[i, k, 1, ln], c2)
-                    rest -= c2
-            gap = _far_gap(la, lam0, nref, legs, khg, kvg, cg, ln)
-            worst = max(worst, near + _far(max(rest, 0.0), gap, la, ca, eta, ln))
-        res[4, ln] = worst
+            va[3, ln] = 1.0 / la
+            va[4, ln] = 1.0 / max(ca, 1e-300)
+            acc[0, ln] = 0.0
+            acc[1, ln] = va[2, ln] - ca * ca
+            g = math.inf
+            for k in range(nref, 6):
+                g = min(g, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
+            gap[ln] = g
+        for k in range(nref):
+            for ln in range(LANES):
+                c = cross[slot, k, ln]
+                near = _near(
+                    va[0, ln], lam[k, ln], va[1, ln], cself[k, ln], c, va[3, ln], va[4, ln]
+                )
+                acc[0, ln] += near
+                acc[1, ln] -= c * c
+        for i in range(3):
+            khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+            for ln in range(LANES):
+                la = va[0, ln]
+                # half the distance to the legs' own modes with their top held (as the
+                # certificate takes them)
+                hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
+                gap[ln] = min(gap[ln], 0.5 * abs(la - hor), 0.5 * abs(la - ver))
+            for k in range(3):
+                for ln in range(LANES):
+                    c2 = legc[slot, i, k, ln]
+                    acc[0, ln] += _leading(
+                        va[0, ln], legm[i, k, 0, ln], va[1, ln], legm[i, k, 1, ln], c2,
+                        va[3, ln], va[4, ln],
+                    )  # fmt: skip
+                    acc[1, ln] -= c2
+        for ln in range(LANES):
+            la = va[0, ln]
+            ca = va[1, ln]
+            est = acc[0, ln] + _far(max(acc[1, ln], 0.0), gap[ln], la, ca, top[ln])
+            # lossless: exactly so without a lossy link, else not bounded
+            est = est if ca > 0.0 else (0.0 if top[ln] == 0.0 else math.inf)
+            res[4, ln] = max(res[4, ln], est)
