@@ -366,6 +366,29 @@ def test_directions_of_close_pairs_of_feet_alike_are_the_exact_ones(name):
         assert np.all(np.minimum(d, 180 - d) < 1e-6), (split[i], res.direction_deg[i], exact)
 
 
+def test_feet_nearly_alike_on_the_symmetric_tripod_keep_their_directions(fig13):
+    """Per-foot draws whose feet differ by one ulp keep the symmetric tripod's pair split by
+    1e-10 to 1e-7, which a float32 start does not resolve and the close-pair step does not
+    reach: such draws go to the float64 second pass (code 11 after the first), so their
+    directions are the 21-DOF solver's within its own accuracy at that split (0.05 degrees;
+    from the float32 start half of them were certified up to 0.9 degrees off)."""
+    rng = np.random.default_rng(11)
+    n = 4000
+    kh, cg, kv = (np.repeat(10 ** rng.uniform(lo, hi, (n, 1)), 3, axis=1) for lo, hi in (
+        (4, 7), (2, 6), (5, 8)))  # fmt: skip
+    kh[:, 2] = np.nextafter(kh[:, 2], np.inf)
+    res = horizontal_modes(fig13, kh_g=kh, c_g=cg, kv_g=kv, margins=False)
+    f = res.horizontal_frequencies_hz
+    split = 1 - (f[:, 0] / f[:, 1]) ** 2
+    close = np.flatnonzero(split < 1e-7)
+    assert close.size > 100
+    for i in close[:30]:
+        c = dataclasses.replace(fig13, kh_g=tuple(kh[i]), c_g=tuple(cg[i]), kv_g=tuple(kv[i]))
+        m = eigenmodes(c)
+        d = np.abs(res.direction_deg[i] - m.direction_deg[list(m.horizontal_pair())])
+        assert np.all(np.minimum(d, 180 - d) < 0.05), (split[i], res.direction_deg[i])
+
+
 def test_ground_parameters_are_keyword_only_and_positional_use_warns(fig13):
     """One order for the ground triple: by name.  The positional form of the last release
     still gives the same answer, with a warning."""

@@ -109,11 +109,14 @@ prints the count) are solved with :func:`seislvl.model.modes.eigenmodes`; their 
 1e-11 or better and its directions to ``eps sqrt(lambda_max / lambda) / gap`` (within 1e-3
 degrees of 50-digit arithmetic for a pair split by 1e-9, 1e-4 above 1e-8), where this one is
 within 1e-5 degrees for the pairs of feet alike split by 1e-9 to 1e-7 and within 1e-8 degrees
-for per-foot pairs split by 1e-5 (tested).
+for per-foot pairs split by 1e-5 (tested); per-foot draws whose pair is split by less than
+1e-7 (feet nearly alike) are taken from the float64 second pass (code 11 after the first).
 
-The compiled code is in three modules: :mod:`seislvl.ground.lanes` (steps 1-2, the
-participation and the eigen-residual), :mod:`seislvl.ground.certificate` (step 3 and the
-certificate) and :mod:`seislvl.ground.kernel` (the parallel driver and step 4's second pass).
+The compiled code is in five modules: :mod:`seislvl.ground.lanes` (steps 1-2, the
+participation and the eigen-residual), :mod:`seislvl.ground.pair_plane` (a close pair's
+directions), :mod:`seislvl.ground.certificate` (step 3 and the certificate),
+:mod:`seislvl.ground.loss_lanes` (step 5) and :mod:`seislvl.ground.kernel` (the parallel
+driver and step 4's second pass).
 They are compiled with Numba on first use and cached on disk (``cache=True``).  Requires
 finite platform-leg stiffnesses and ``kr_p = 0`` (the paper's joint).
 """

@@ -20,13 +20,14 @@ from seislvl.ground.compile import compiling, is_cached
 from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
+    closest_pair,
     eigen_residual,
     guyan_start,
     newton_refine,
     participation,
 )
 from seislvl.ground.loss_lanes import mode_loss, pair_loss
-from seislvl.ground.pair_plane import resolve_close_pair
+from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
@@ -34,7 +35,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: that order), whose functions this module's compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "3bcfcabcc2d521914dd47fc28e781057fdfae8a8635fb01773ddf1b50fa813d8"
+KERNEL_SOURCES_SHA256 = "ff3a0af29e416962bc9146147bc166159db0da5d65526c75d53a600064ed5422"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -56,7 +57,9 @@ def _chunk(
     pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
     :func:`seislvl.ground.loss_lanes.pair_loss`: ground shares, loss factors and the
     estimated change of their Q by the modes' coupling); all NaN where not certified) and
-    ``code_out[j]`` (0: certified, 7: eigen-residual, else as :func:`identify_pair`). The
+    ``code_out[j]`` (0: certified, 7: eigen-residual, 11: a pair split by less than
+    :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` from a float32 start, else as
+    :func:`identify_pair`). The
     modal loss is computed only where ``lossy`` (columns 9-13 are NaN otherwise). It
     releases the GIL: :func:`certified_pairs` runs chunks of blocks in threads (a plain
     compiled function compiles in about half the time of Numba's ``parallel=True`` loop
@@ -207,6 +210,13 @@ def _chunk(
             c = code[ln]
             if c == 0 and not (res0[ln] < _RESIDUAL and res1[ln] < _RESIDUAL):
                 c = 7
+            if c == 0 and single:
+                # a float32 start resolves a pair's plane to 1e-7 only, and resolve_close_pair
+                # does not reach below CLOSE_PAIR: such a pair (feet nearly alike on a
+                # symmetric tripod) goes to the float64 second pass
+                lo, hi = closest_pair(lam, nref, ln)
+                if not lam[hi, ln] - lam[lo, ln] > CLOSE_PAIR[0] * lam[hi, ln]:
+                    c = 11
             code_out[j] = c
             if c != 0:
                 for k in range(out.shape[1]):
@@ -262,11 +272,16 @@ def certified_pairs(
     """The compiled solver alone, without the 21-DOF fallback.
 
     The first pass starts draws whose three feet differ from a float32 Jacobi (about twice as
-    fast as float64's, and as good: the float64 Newton steps that follow work in any basis),
-    and draws whose feet are alike from a float64 one: the symmetric tripod splits their pair
-    by 1e-10 to 1e-7, a plane float32 resolves only to 1e-7 (from a float32 start many such
-    draws fail the certificate).  The draws it leaves are refined again with all six platform
-    modes from a finer float64 start.  Each draw's result depends on its own parameters only.
+    fast as float64's; the float64 Newton steps that follow work in any basis), and draws
+    whose feet are alike from a float64 one: the symmetric tripod splits many of their pairs
+    by 1e-10 to 1e-7, a plane float32 resolves only to 1e-7.  A draw from the float32 start
+    whose closest pair is split by less than the lower end of
+    :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` (feet nearly alike on a symmetric tripod:
+    its directions were off by up to 0.9 degrees, and certified) is left, code 11, with the
+    uncertified ones, to the second pass, which refines all six platform modes from a finer
+    float64 start.  Each draw's result depends on its own parameters and, at the round-off,
+    on the other draws of its block of :data:`~seislvl.ground.lanes.LANES` (a block takes
+    another Newton step where one of its lanes needs it).
 
     Parameters
     ----------
@@ -297,7 +312,9 @@ def certified_pairs(
         relative change of their Q by the loss's coupling of the modes
         (:mod:`seislvl.ground.loss_lanes`); all NaN where not certified.
     code : ndarray, shape (N,)
-        The certificate's code per draw: 0 certified, 7 eigen-residual, else the failed
+        The certificate's code per draw: 0 certified, 7 eigen-residual, 11 a pair split by
+        less than :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` after a float32 start (the
+        second pass takes it from float64; none is left after it), else the failed
         condition of :func:`seislvl.ground.certificate.identify_pair`.
     """
     n = kh.shape[0]
@@ -331,8 +348,8 @@ def _run_chunks(args: tuple, n_draws: int) -> None:
     in this thread (where the one-off compilation is said,
     :func:`seislvl.ground.compile.compiling`; one block, so that little runs on one thread
     alone), the others in chunks in ``numba.get_num_threads()`` threads as they free up.
-    Each draw's result depends on its own parameters only, so it does not depend on the
-    chunks or threads."""
+    A draw's result depends on its own parameters and, at the round-off, on the other draws
+    of its block (:func:`certified_pairs`), not on the chunks or threads."""
     threads = numba.get_num_threads()
     nblocks = -(-n_draws // LANES)
     rest = nblocks - 1

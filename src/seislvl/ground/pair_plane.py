@@ -12,8 +12,10 @@ feet differ (:func:`seislvl.ground.kernel.certified_pairs`; tested within 1e-8 d
 50-digit arithmetic). Where the feet are alike the Newton vectors are kept: on the symmetric
 tripod the start basis already resolves the pair, whose split falls in :data:`CLOSE_PAIR` for
 most draws, so that resolving every such lane would cost much of the kernel's time for nothing;
-under a tilted geometry the pairs of feet alike stay within 1e-6 degrees (both tested). The
-lanes are laid out as in :mod:`seislvl.ground.lanes`.
+under a tilted geometry the pairs of feet alike stay within 1e-6 degrees (both tested). A
+pair split by less than the range after a float32 start is left to the float64 second pass
+(:func:`seislvl.ground.kernel.certified_pairs`).  The lanes are laid out as in
+:mod:`seislvl.ground.lanes`.
 """
 
 from __future__ import annotations
