@@ -65,9 +65,20 @@ def exact_eigenvalues(config, kh: np.ndarray, cg: np.ndarray, kv: np.ndarray) ->
     return lam
 
 
+def _positive(text: str) -> int:
+    """A positive whole number of draws (argparse ends a bad one with a line and code 2)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--draws must be a whole number >= 1, got {text!r}")
+    return value
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--draws", type=int, default=1_000_000)
+    p.add_argument("--draws", type=_positive, default=1_000_000)
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args()
     failed = False

@@ -498,3 +498,8 @@ def test_the_exactness_check_runs_and_agrees():
     ]
     for r in rows:
         assert float(r[2]) < 1e-11 and r[3] == "0"
+    bad = subprocess.run(
+        [sys.executable, str(script), "--draws", "0"], capture_output=True, text=True
+    )
+    assert bad.returncode == 2 and "--draws must be a whole number >= 1, got '0'" in bad.stderr
+    assert "Traceback" not in bad.stderr
