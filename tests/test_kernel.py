@@ -7,7 +7,15 @@ from pathlib import Path
 import numpy as np
 
 import seislvl.ground as ground
-from seislvl.ground import certificate, forward_geometry, kernel, loss_lanes, pair_plane
+from seislvl.ground import (
+    certificate,
+    forward_geometry,
+    kernel,
+    loss_lanes,
+    pair_plane,
+    refine,
+)
+from seislvl.ground import lanes as lanes_module
 from seislvl.ground.lanes import LANES
 
 GROUND = Path(ground.__file__).parent
@@ -20,6 +28,17 @@ def _sha256(*names):
     return h.hexdigest()
 
 
+#: The files whose functions the compiled driver of kernel.py holds, in the order of its stamp.
+KERNEL_FILES = (
+    "fused.py",
+    "lanes.py",
+    "certificate.py",
+    "loss_lanes.py",
+    "pair_plane.py",
+    "refine.py",
+)
+
+
 def test_cache_stamps_match_the_sources():
     """Numba's disk cache is invalidated only by a change to the file of the cached function:
     the modules whose compiled code holds another module's functions or constants carry that
@@ -28,7 +47,11 @@ def test_cache_stamps_match_the_sources():
     assert certificate.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
     assert loss_lanes.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
     assert pair_plane.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
-    both = _sha256("lanes.py", "certificate.py", "loss_lanes.py", "pair_plane.py")
+    assert refine.LANES_SOURCE_SHA256 == lanes, f"LANES_SOURCE_SHA256 = {lanes!r}"
+    fused = _sha256("fused.py")
+    assert lanes_module.FUSED_SOURCE_SHA256 == fused, f"FUSED_SOURCE_SHA256 = {fused!r}"
+    assert refine.FUSED_SOURCE_SHA256 == fused, f"FUSED_SOURCE_SHA256 = {fused!r}"
+    both = _sha256(*KERNEL_FILES)
     assert kernel.KERNEL_SOURCES_SHA256 == both, f"KERNEL_SOURCES_SHA256 = {both!r}"
 
 

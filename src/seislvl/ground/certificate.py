@@ -21,7 +21,7 @@ __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "7114510b49ba1a8dec89513ff72b3952c9f9be71bcc72095c7783b792e3e571f"
+LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -89,19 +89,47 @@ def _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln):
 
 
 @numba.njit(**JIT_OPTIONS)
-def _across(p, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln):
-    """Step 2 of the rule across ``p``'s azimuth: the mode with the highest peak among those
-    whose share is at least VISIBILITY_RATIO of the largest; the modes ``s1``, ``s2`` (a
-    degenerate pair in the solver's basis, -1 if none) are left out if their largest share
-    ``h_hi`` in any basis is below the gate.  Returns the mode and the code (0, or 4 a share
-    near the gate, 5 a tie of peaks, 6 nothing across)."""
+def _across_values(p, nref, pw, hx, hy, ike, gx, gy, sa, sp, ln):
+    """Share ``sa[p, j, ln]`` and peak ``sp[p, j, ln]`` of each mode j across ``p``'s azimuth
+    (:func:`_along` on the unit vector normal to it) of lane ``ln``."""
     nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
     nx = -hy[p, ln] / nrm
     ny = hx[p, ln] / nrm
+    for j in range(nref):
+        a, pk = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
+        sa[p, j, ln] = a
+        sp[p, j, ln] = pk
+
+
+@numba.njit(**JIT_OPTIONS)
+def _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nx, ny):
+    """:func:`_across_values` of every refined mode ``p`` on every lane, across the lanes (the
+    same arithmetic, vectorised)."""
+    for p in range(nref):
+        for ln in range(LANES):
+            nrm = math.sqrt(hx[p, ln] ** 2 + hy[p, ln] ** 2)
+            nx[ln] = -hy[p, ln] / nrm
+            ny[ln] = hx[p, ln] / nrm
+        for j in range(nref):
+            for ln in range(LANES):
+                ph = nx[ln] * hx[j, ln] + ny[ln] * hy[j, ln]
+                pg = nx[ln] * gx[j, ln] + ny[ln] * gy[j, ln]
+                sa[p, j, ln] = ph * ph * ike[j, ln]
+                sp[p, j, ln] = pw[j, ln] * abs(ph) * abs(pg)
+
+
+@numba.njit(**JIT_OPTIONS)
+def _across(p, nref, s1, s2, h_hi, sa, sp, delta, ln):
+    """Step 2 of the rule across ``p``'s azimuth: the mode with the highest peak among those
+    whose share is at least VISIBILITY_RATIO of the largest; the modes ``s1``, ``s2`` (a
+    degenerate pair in the solver's basis, -1 if none) are left out if their largest share
+    ``h_hi`` in any basis is below the gate.  ``sa``, ``sp`` are the shares and peaks across
+    (:func:`_across_values`).  Returns the mode and the code (0, or 4 a share near the gate,
+    5 a tie of peaks, 6 nothing across)."""
     top = 0.0
     total = 0.0
     for j in range(nref):
-        a, _ = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
+        a = sa[p, j, ln]
         total += a
         if j != p:
             top = max(top, a)
@@ -118,7 +146,8 @@ def _across(p, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln):
     for j in range(nref):
         if j == p or j == s1 or j == s2:
             continue
-        a, pk = _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln)
+        a = sa[p, j, ln]
+        pk = sp[p, j, ln]
         if not abs(a - thr) > 2.0 * delta:
             return -1, 4
         if a >= thr:
@@ -252,6 +281,13 @@ def identify_pair(
             pw[j, ln] = lam[j, ln] / gnd[j, ln]
     poles = np.empty((6, LANES))
     _leg_poles(legs, khg, kvg, cg, poles)
+    # every mode's share and peak across every refined mode's azimuth (step 2 of the rule;
+    # recomputed for a lane whose degenerate pair _align turns)
+    sa = np.empty((6, 6, LANES))
+    nxs = np.empty(LANES)
+    nys = np.empty(LANES)
+    sp = np.empty((6, 6, LANES))
+    _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nxs, nys)
     for ln in range(LANES):
         pq[0, ln] = 0
         pq[1, ln] = 1
@@ -350,10 +386,13 @@ def identify_pair(
                     p2, pk2, r2 = j, pk, r
         if code[ln] != 0:
             continue
-        q, c = _across(p, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln)
+        if degenerate:  # _align turned the pair: its shares and peaks across change
+            for k in range(nref):
+                _across_values(k, nref, pw, hx, hy, ike, gx, gy, sa, sp, ln)
+        q, c = _across(p, nref, s1, s2, h_hi, sa, sp, delta, ln)
         if p2 >= 0 and not pk1 * (1.0 - r1) > pk2 * (1.0 + r2):
             # p and the next are too close to rank, but each names the other
-            q2, c2 = _across(p2, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, ln)
+            q2, c2 = _across(p2, nref, s1, s2, h_hi, sa, sp, delta, ln)
             if c != 0 or c2 != 0 or q != p2 or q2 != p:
                 code[ln] = 3
                 continue

@@ -252,7 +252,7 @@ def horizontal_frequencies(
     ConfigError
         For non-positive, non-finite or mis-shaped parameters.
     """
-    return _solve(geometry, kh_g, c_g, kv_g, margins=False).horizontal_frequencies_hz
+    return _solve(geometry, kh_g, c_g, kv_g, margins=False, frequencies_only=True)
 
 
 @keyword_only("kh_g", "c_g", "kv_g")
@@ -316,10 +316,11 @@ def _solve(
     *,
     margins: bool,
     loss: LinkLoss | None = None,
-) -> HorizontalModes:
+    frequencies_only: bool = False,
+) -> HorizontalModes | NDArray[np.float64]:
     """:func:`horizontal_modes`, its margins certified where ``margins`` (else NaN, and
     ``ambiguous`` only where a pair member is degenerate with another mode, but on the draws
-    the 21-DOF solver answers)."""
+    the 21-DOF solver answers); where ``frequencies_only``, only the (N, 2) frequencies."""
     geo = forward_geometry(geometry) if isinstance(geometry, LVLConfig) else geometry
     kh = _per_foot("kh_g", kh_g, None)
     n = kh.shape[0]
@@ -348,6 +349,8 @@ def _solve(
         out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
         if eta is not None:
             out[j, 9:] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
+    if frequencies_only:  # horizontal_frequencies: the rest would only be copied to be dropped
+        return out[:, :2].copy()
     flags = out[:, 8].astype(np.int64)
     lossy = eta is not None
     with np.errstate(divide="ignore"):  # a lossless mode: Q inf

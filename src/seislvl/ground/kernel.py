@@ -20,22 +20,24 @@ from seislvl.ground.compile import compiling, is_cached
 from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
+    ROW,
     closest_pair,
     eigen_residual,
     guyan_start,
-    newton_refine,
     participation,
 )
 from seislvl.ground.loss_lanes import mode_loss, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
+from seislvl.ground.refine import BUFFER_SIZE, newton_refine
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
-#: SHA-256 of ``lanes.py``, ``certificate.py``, ``loss_lanes.py`` and ``pair_plane.py`` (in
-#: that order), whose functions this module's compiled driver holds.  Numba's disk cache is
+#: SHA-256 of ``fused.py``, ``lanes.py``, ``certificate.py``, ``loss_lanes.py``,
+#: ``pair_plane.py`` and ``refine.py`` (in that order), whose functions this module's
+#: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "ff3a0af29e416962bc9146147bc166159db0da5d65526c75d53a600064ed5422"
+KERNEL_SOURCES_SHA256 = "47cc8681312fe544cd94fef90bc3a407d9e48c9334928f252a80ad582ca726b1"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -65,11 +67,11 @@ def _chunk(
     compiled function compiles in about half the time of Numba's ``parallel=True`` loop
     around it, which links and optimises every callee again)."""
     n = todo.shape[0]
-    khg = np.empty((3, LANES))
-    kvg = np.empty((3, LANES))
-    cg = np.empty((3, LANES))
-    y = np.empty((6, 6, LANES))
-    lam0 = np.empty((6, LANES))
+    khg = np.empty((3, ROW))
+    kvg = np.empty((3, ROW))
+    cg = np.empty((3, ROW))
+    y = np.empty((6, 6, ROW))
+    lam0 = np.empty((6, ROW))
     lam = np.empty((6, LANES))
     s = np.empty((6, LANES))
     hx = np.empty((6, LANES))
@@ -90,20 +92,15 @@ def _chunk(
     kv = np.empty((3, LANES))
     dkh = np.empty((3, LANES))
     dkv = np.empty((3, LANES))
-    acc = np.empty(LANES)
+    # the start's (lanes.guyan_start): C, its Cholesky factor, inverse diagonal, eigenvectors
+    # and two scratch arrays
     wk_start = (
+        np.empty((6, 6, ROW)),
+        np.empty((6, 6, ROW)),
+        np.empty((6, ROW)),
+        np.empty((6, 6, ROW)),
         np.empty((6, 6, LANES)),
-        np.empty((6, 6, LANES)),
-        np.zeros((6, 6, LANES)),
-        np.empty((6, LANES)),
-        np.empty((6, 6, LANES)),
-        np.empty((6, 6, LANES)),
-        kh,
-        kv,
-        dkh,
-        dkv,
         np.empty(LANES),
-        acc,
     )
     # the Jacobi's workspaces, float64 and float32 (lanes.guyan_start)
     jw = (
@@ -120,24 +117,7 @@ def _chunk(
         np.empty(LANES, dtype=np.float32),
         np.empty(LANES, dtype=np.float32),
     )
-    wk_refine = (
-        np.empty((9, 6, LANES)),
-        np.empty((6, 21, LANES)),
-        np.empty((21, LANES)),
-        np.empty((21, LANES)),
-        np.empty((5, 6, LANES)),
-        np.empty((5, LANES)),
-        np.empty((6, LANES)),
-        np.empty(LANES),
-        kh,
-        kv,
-        dkh,
-        dkv,
-        acc,
-        np.empty((9, LANES)),
-        np.empty((6, LANES)),
-        np.empty(LANES),
-    )
+    buf = np.empty(BUFFER_SIZE)  # the Newton steps' (refine.newton_refine)
     wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
     res0 = np.empty(LANES)
     res1 = np.empty(LANES)
@@ -191,7 +171,7 @@ def _chunk(
             dd,
             dks,
             step,
-            wk_refine,
+            buf,
         )
         if single:  # the feet differ (certified_pairs)
             resolve_close_pair(legs, khg, kvg, cg, lam, nref, s, hx, hy, ke, z, dd, dks)

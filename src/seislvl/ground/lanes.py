@@ -2,15 +2,18 @@
 
 The algorithm is described in :mod:`seislvl.ground.forward` (and
 ``../shared/design/forward-kernel.md``).  Every array's last axis runs over :data:`LANES` draws
+(some arrays' rows are :data:`ROW` long, padded past the lanes: :mod:`seislvl.ground.fused`)
 and every loop over lanes is innermost, or holds only short loops of fixed length, which the
 compiler unrolls, and is branch-free, so that the compiler vectorises across draws (a sum over
 six rows kept in a register that way, instead of in an array of lanes, saves a load and a store
-per term; a whole 6 x 6 product written out in one loop is not vectorised: the compiler's
-run-time aliasing checks give up).  This module holds the condensed attachment stiffnesses of
-the legs, the start (the Guyan pencil solved by Cholesky and cyclic Jacobi), the Newton
-refinement of the start modes, what a horizontal sensor sees of each (its participation in
-rigid ground translation and its strain energy in the foot-ground links) and the eigen-residual
-of a returned mode; :mod:`seislvl.ground.pair_plane` resolves a close pair's plane,
+per term).  A longer body over the rows of arrays is not vectorised (the compiler's run-time
+aliasing checks give up): the loops that gain from one, the Newton step and the start's
+pencil, are written out on flat arrays at fixed offsets in :mod:`seislvl.ground.fused`.  This
+module holds the condensed attachment stiffnesses of the legs, the start (the Guyan pencil
+solved by Cholesky and cyclic Jacobi), what a horizontal sensor sees of each refined mode (its
+participation in rigid ground translation and its strain energy in the foot-ground links) and
+the eigen-residual of a returned mode; :mod:`seislvl.ground.refine` refines the start modes,
+:mod:`seislvl.ground.pair_plane` resolves a close pair's plane,
 :mod:`seislvl.ground.certificate` applies the rule and its certificate,
 :mod:`seislvl.ground.kernel` drives the blocks in parallel.
 
@@ -23,24 +26,31 @@ import math
 
 import numba
 
+from seislvl.ground.fused import (
+    JIT_OPTIONS,
+    LANES,
+    ROW,
+    start_pre,
+)
+
 __all__ = [
     "CONVERGED",
+    "FUSED_SOURCE_SHA256",
     "JIT_OPTIONS",
     "LANES",
     "MAX_STEPS",
+    "ROW",
     "closest_pair",
     "eigen_residual",
     "guyan_start",
     "leg_poles",
     "leg_weights",
-    "newton_refine",
     "participation",
 ]
 
-#: Draws per SIMD block ("lanes").
-LANES = 128
-#: Numba options of every lane function (``error_model="numpy"`` lets the loops vectorise).
-JIT_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
+#: SHA-256 of ``fused.py``, whose functions and constants this module's compiled functions
+#: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
+FUSED_SOURCE_SHA256 = "942d6bd72b5debf580ba0718110e494916ae1f6c391793589d126babbdb2d52d"
 #: Relative size of the last Newton step below which a mode has converged.
 CONVERGED = 1e-9
 #: Newton steps per mode (two, more where a lane has not converged).
@@ -180,64 +190,11 @@ def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw3
     differ (the Newton steps that follow are float64 and work in any basis), but it resolves
     a nearly degenerate pair's plane only to float32's 1e-7, which the pairs of feet alike
     need (:func:`seislvl.ground.kernel.certified_pairs`)."""
-    kmat, bmat, rl, rinv, x, v, kh, kv, dkh, dkv, zero, acc = wk
-    for ln in range(LANES):
-        zero[ln] = 0.0
-    _coefficients(zero, legs, khg, kvg, cg, kh, kv, dkh, dkv)
-    for r in range(6):
-        for c in range(r, 6):
-            for ln in range(LANES):
-                acc[ln] = 0.0
-                x[0, 0, ln] = 1.0 if r == c else 0.0
-            for i in range(3):
-                a = ph[i, r, c]
-                b = pv[i, r, c]
-                for ln in range(LANES):
-                    acc[ln] += kh[i, ln] * a + kv[i, ln] * b
-                    x[0, 0, ln] -= dkh[i, ln] * a + dkv[i, ln] * b
-            for ln in range(LANES):
-                kmat[r, c, ln] = acc[ln]
-                kmat[c, r, ln] = acc[ln]
-                bmat[r, c, ln] = x[0, 0, ln]
-                bmat[c, r, ln] = x[0, 0, ln]
-    # Cholesky I - K'(0) = R R^T
-    for j in range(6):
-        for ln in range(LANES):
-            acc[ln] = bmat[j, j, ln]
-        for k in range(j):
-            for ln in range(LANES):
-                acc[ln] -= rl[j, k, ln] * rl[j, k, ln]
-        for ln in range(LANES):
-            d = math.sqrt(acc[ln])
-            rl[j, j, ln] = d
-            rinv[j, ln] = 1.0 / d
-        for i in range(j + 1, 6):
-            for ln in range(LANES):
-                acc[ln] = bmat[i, j, ln]
-            for k in range(j):
-                for ln in range(LANES):
-                    acc[ln] -= rl[i, k, ln] * rl[j, k, ln]
-            for ln in range(LANES):
-                rl[i, j, ln] = acc[ln] * rinv[j, ln]
-    # x = R^-1 K, then C = R^-1 x^T (symmetric; its upper triangle into bmat, then mirrored)
-    for c in range(6):
-        for i in range(6):
-            for ln in range(LANES):
-                acc[ln] = kmat[i, c, ln]
-            for k in range(i):
-                for ln in range(LANES):
-                    acc[ln] -= rl[i, k, ln] * x[k, c, ln]
-            for ln in range(LANES):
-                x[i, c, ln] = acc[ln] * rinv[i, ln]
-    for c in range(6):
-        for i in range(c + 1):
-            for ln in range(LANES):
-                acc[ln] = x[c, i, ln]
-            for k in range(i):
-                for ln in range(LANES):
-                    acc[ln] -= rl[i, k, ln] * bmat[k, c, ln]
-            for ln in range(LANES):
-                bmat[i, c, ln] = acc[ln] * rinv[i, ln]
+    bmat, rl, rinv, v, x, acc = wk
+    start_pre(
+        khg.reshape(3 * ROW), kvg.reshape(3 * ROW), cg.reshape(3 * ROW), ph, pv, legs,
+        rl.reshape(36 * ROW), rinv.reshape(6 * ROW), bmat.reshape(36 * ROW),
+    )  # fmt: skip
     if single:
         _eigen(bmat, sweeps, lam0, v, jw32)
     else:
@@ -274,160 +231,6 @@ def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw3
                     b = y[r, m + 1, ln]
                     y[r, m, ln] = b if swap else a
                     y[r, m + 1, ln] = a if swap else b
-
-
-@numba.njit(**JIT_OPTIONS)
-def _pk(a, b):
-    """Index of (a, b), a <= b, in a packed upper triangle of a 6 x 6 matrix."""
-    return a * 6 - (a * (a - 1)) // 2 + b - a
-
-
-@numba.njit(**JIT_OPTIONS)
-def newton_refine(
-    u, khg, kvg, cg, legs, y, lam0, nref, min_steps, lam, s, hx, hy, ke, z, dd, dks, step, wk
-):  # fmt: skip
-    """``min_steps`` Newton steps (more where needed, up to :data:`MAX_STEPS`) on each of the
-    first ``nref`` start modes (see the module docstring).  The last step's size bounds the
-    error the certificate allows for; a third step makes it round-off.
-
-    Outputs, per mode (first axis) and lane: ``lam``, the share ``s``, the platform
-    translation ``hx, hy`` of ``z``, its kinetic energy ``ke``, the vector ``z`` (6, 6, LANES),
-    its displacements at the attachments ``dd`` (6, 9, LANES), the legs' ``dk/dlambda``
-    ``dks`` (6, 6, LANES: per leg horizontal, vertical) and the last relative Newton step
-    ``step``."""
-    w, q, gm, t, aug, pinv, x, lamc, kh, kv, dkh, dkv, acc, d, zv, fl = wk
-    # w = Y^T u (the attachments' displacements per basis vector); packed upper triangles
-    # (index _pk(a, b), a <= b) of G = Y^T Y and, per leg, of Y^T (u_x u_x^T + u_y u_y^T) Y
-    # and Y^T u_z u_z^T Y, so that Y^T T(lambda) Y = sum k q - lambda G
-    for jc in range(9):
-        for m in range(6):
-            for ln in range(LANES):
-                sm = 0.0
-                for r in range(6):
-                    sm += u[jc, r] * y[r, m, ln]
-                w[jc, m, ln] = sm
-    for a in range(6):
-        for b in range(a, 6):
-            k = _pk(a, b)
-            for ln in range(LANES):
-                sm = 0.0
-                for r in range(6):
-                    sm += y[r, a, ln] * y[r, b, ln]
-                gm[k, ln] = sm
-            for i in range(3):
-                for ln in range(LANES):
-                    hxa = w[3 * i, a, ln] * w[3 * i, b, ln]
-                    q[2 * i, k, ln] = hxa + w[3 * i + 1, a, ln] * w[3 * i + 1, b, ln]
-                    q[2 * i + 1, k, ln] = w[3 * i + 2, a, ln] * w[3 * i + 2, b, ln]
-    for j in range(nref):
-        for ln in range(LANES):
-            lamc[ln] = lam0[j, ln]
-        for it in range(MAX_STEPS):
-            if it >= min_steps:  # another step only where a lane of the block has not converged
-                worst = 0.0
-                for ln in range(LANES):
-                    worst = max(worst, abs(step[j, ln]))
-                if worst < CONVERGED:
-                    break
-            _coefficients(lamc, legs, khg, kvg, cg, kh, kv, dkh, dkv)
-            for k in range(21):
-                for ln in range(LANES):
-                    sm = -lamc[ln] * gm[k, ln]
-                    for i in range(3):
-                        sm += kh[i, ln] * q[2 * i, k, ln] + kv[i, ln] * q[2 * i + 1, k, ln]
-                    t[k, ln] = sm
-            # Schur complement of mode j's pivot: solve T_RR x_R = -T_Rj (no pivoting: T_RR
-            # is dominated by its diagonal, the start's eigenvalue gaps)
-            for k1 in range(5):
-                a1 = k1 + (k1 >= j)
-                for k2 in range(5):
-                    a2 = k2 + (k2 >= j)
-                    k = _pk(min(a1, a2), max(a1, a2))
-                    for ln in range(LANES):
-                        aug[k1, k2, ln] = t[k, ln]
-                k = _pk(min(a1, j), max(a1, j))
-                for ln in range(LANES):
-                    aug[k1, 5, ln] = -t[k, ln]
-            for k in range(5):
-                for ln in range(LANES):
-                    pinv[k, ln] = 1.0 / aug[k, k, ln]
-                for i in range(k + 1, 5):
-                    for ln in range(LANES):
-                        fl[ln] = aug[i, k, ln] * pinv[k, ln]
-                    for c in range(k + 1, 6):
-                        for ln in range(LANES):
-                            aug[i, c, ln] -= fl[ln] * aug[k, c, ln]
-            for k in range(4, -1, -1):
-                a1 = k + (k >= j)
-                for ln in range(LANES):
-                    acc[ln] = aug[k, 5, ln]
-                for c in range(k + 1, 5):
-                    a2 = c + (c >= j)
-                    for ln in range(LANES):
-                        acc[ln] -= aug[k, c, ln] * x[a2, ln]
-                for ln in range(LANES):
-                    x[a1, ln] = acc[ln] * pinv[k, ln]
-            for ln in range(LANES):
-                x[j, ln] = 1.0
-            # alpha = (T x)_j, zz = x^T G x, d = w x; Newton step alpha / E, E = zz - z^T K' z
-            k0 = _pk(0, j)
-            k1 = _pk(min(1, j), max(1, j))
-            k2 = _pk(min(2, j), max(2, j))
-            k3 = _pk(min(3, j), max(3, j))
-            k4 = _pk(min(4, j), max(4, j))
-            k5 = _pk(j, 5)
-            for ln in range(LANES):
-                acc[ln] = (
-                    t[k0, ln] * x[0, ln]
-                    + t[k1, ln] * x[1, ln]
-                    + t[k2, ln] * x[2, ln]
-                    + t[k3, ln] * x[3, ln]
-                    + t[k4, ln] * x[4, ln]
-                    + t[k5, ln] * x[5, ln]
-                )
-            # z = Y x, and x^T G x = |z|^2 (G = Y^T Y)
-            for r in range(6):
-                for ln in range(LANES):
-                    sm = 0.0
-                    for m in range(6):
-                        sm += y[r, m, ln] * x[m, ln]
-                    zv[r, ln] = sm
-            for ln in range(LANES):
-                sm = 0.0
-                for r in range(6):
-                    sm += zv[r, ln] * zv[r, ln]
-                fl[ln] = sm
-            for jc in range(9):
-                for ln in range(LANES):
-                    sm = 0.0
-                    for m in range(6):
-                        sm += w[jc, m, ln] * x[m, ln]
-                    d[jc, ln] = sm
-            for ln in range(LANES):
-                e = fl[ln]
-                for i in range(3):
-                    e -= dkh[i, ln] * (d[3 * i, ln] ** 2 + d[3 * i + 1, ln] ** 2)
-                    e -= dkv[i, ln] * d[3 * i + 2, ln] ** 2
-                inc = acc[ln] / e
-                lamc[ln] += inc
-                ke[j, ln] = e
-                step[j, ln] = inc / lamc[ln]
-        # the mode's vector z = Y x (of the last step)
-        for ln in range(LANES):
-            lam[j, ln] = lamc[ln]
-            hx[j, ln] = zv[0, ln]
-            hy[j, ln] = zv[1, ln]
-            s[j, ln] = (zv[0, ln] ** 2 + zv[1, ln] ** 2) / ke[j, ln]
-        for r in range(6):
-            for ln in range(LANES):
-                z[j, r, ln] = zv[r, ln]
-        for c in range(9):
-            for ln in range(LANES):
-                dd[j, c, ln] = d[c, ln]
-        for i in range(3):
-            for ln in range(LANES):
-                dks[j, 2 * i, ln] = dkh[i, ln]
-                dks[j, 2 * i + 1, ln] = dkv[i, ln]
 
 
 @numba.njit(**JIT_OPTIONS)

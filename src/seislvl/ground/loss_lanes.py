@@ -47,7 +47,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "7114510b49ba1a8dec89513ff72b3952c9f9be71bcc72095c7783b792e3e571f"
+LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
@@ -59,7 +59,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     """The loss of each of the ``nref`` refined modes, and between the pair ``pq`` (2, LANES)
     and the others.
 
-    ``lam``, ``ke``, ``dd`` are :func:`seislvl.ground.lanes.newton_refine`'s eigenvalues,
+    ``lam``, ``ke``, ``dd`` are :func:`seislvl.ground.refine.newton_refine`'s eigenvalues,
     kinetic energies and attachment displacements, ``u`` the attachment rows
     (:attr:`seislvl.ground.forward.ForwardGeometry.u`), ``eta`` (10, LANES) the loss factors
     in the order of :data:`LOSS_COLUMNS`.  ``out`` is ``(cself, share, fnorm, cross, legc,

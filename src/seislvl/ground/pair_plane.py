@@ -1,7 +1,7 @@
 """Compiled directions of a close pair in the batched forward model: each member from the pair's
 own plane, lane by lane.
 
-Each Newton step of :func:`seislvl.ground.lanes.newton_refine` solves the mode's vector at the
+Each Newton step of :func:`seislvl.ground.refine.newton_refine` solves the mode's vector at the
 eigenvalue before that step's update, so a mode's mixture with a partner ``g`` away (relative,
 in omega^2) is off by about the last step over ``g``, for instance 1e-6 rad (1e-4 degrees) on a
 pair split by 4e-6; the eigen-residual does not show it (the mixture's residual is that times
@@ -30,7 +30,7 @@ __all__ = ["CLOSE_PAIR", "LANES_SOURCE_SHA256", "resolve_close_pair"]
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled functions
 #: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "7114510b49ba1a8dec89513ff72b3952c9f9be71bcc72095c7783b792e3e571f"
+LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
 
 #: Relative gaps (in omega^2) of the closest refined pair within which
 #: :func:`resolve_close_pair` takes their directions from their plane.  Below it the null
