@@ -52,9 +52,13 @@ def _legs(legs, khg, cg, kvg, lam):
 
 @pytest.fixture(scope="module")
 def geometry():
+    """Fig. 14's geometry: its three legs differ (the levelled tripod of fig13 has three
+    alike, on which a loop that read one leg's constants for all three would pass)."""
     from seislvl.model import get_preset
 
-    return forward_geometry(get_preset("fig13").config)
+    geo = forward_geometry(get_preset("fig14").config)
+    assert len({tuple(row) for row in geo.legs}) == 3
+    return geo
 
 
 def _ground(rng):

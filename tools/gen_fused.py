@@ -5,11 +5,12 @@ dozens.
 Run: ``python tools/gen_fused.py`` (``tests/test_fused.py`` checks that the module is what
 this script writes).  Each function is one loop over the lanes whose body holds every
 intermediate in registers (the Newton step: the condensed legs, T(lambda), its 5 x 5 Schur
-system and the new vector; the start: the Guyan pencil, its Cholesky factor and transforms,
-the start vectors and their sort) and reads and writes a few flat arrays at offsets fixed
-here, so that the compiler proves its loads and stores independent and vectorises it without
-run-time aliasing checks (with rows of arrays of unknown shape it needs a check per pair of
-rows, gives up, and leaves the loop scalar).  Every array's rows are :data:`ROW` doubles
+system and the new vector; the start: the Guyan pencil, its Cholesky factor and transform)
+and reads and writes flat arrays at offsets fixed here: the Newton step one buffer, so that
+the compiler proves its loads and stores independent and vectorises it without run-time
+aliasing checks; the start a few arrays, one check per pair of them (with the rows of
+arrays of unknown shape the compiler needs a check per pair of rows, gives up, and leaves
+the loop scalar).  Every array's rows are :data:`ROW` doubles
 apart, a little more than the lanes: a power-of-two row stride puts the rows one lane reads
 on a few cache sets, which evict each other (the Newton step took twice as long).
 """

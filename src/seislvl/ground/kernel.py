@@ -37,7 +37,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "47cc8681312fe544cd94fef90bc3a407d9e48c9334928f252a80ad582ca726b1"
+KERNEL_SOURCES_SHA256 = "89f7bc64db3c6f3d5d98a9dcfb15554bfa49f58d782c69f19727223f293aabf6"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

@@ -182,8 +182,14 @@ def _eigen(c, sweeps, lam, v, jw):
 
 @numba.njit(**JIT_OPTIONS)
 def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw32):
-    """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, LANES) and
-    eigenvectors ``y`` (6, 6, LANES), ``y^T (I - K'(0)) y = I`` (to the Jacobi's precision).
+    """Guyan pencil K(0) y = lambda (I - K'(0)) y: eigenvalues ``lam0`` (6, ROW) and
+    eigenvectors ``y`` (6, 6, ROW), ``y^T (I - K'(0)) y = I`` (to the Jacobi's precision),
+    from the ground's ``khg``, ``kvg``, ``cg`` (3, ROW) and the legs' projectors ``ph``, ``pv``
+    (3, 6, 6; :func:`seislvl.ground.kernel.projectors`); the first LANES of each row are the
+    draws (:func:`seislvl.ground.fused.start_pre` reads and writes the rows flat).  ``wk`` is
+    ``(c, rl, rinv, v, x, acc)``: C = R^-1 K R^-T (6, 6, ROW, upper triangle), the Cholesky
+    factor R (6, 6, ROW, lower triangle) and its inverse diagonal (6, ROW), the Jacobi's
+    eigenvectors (6, 6, ROW) and scratch (6, 6, LANES) and (LANES).
 
     The Jacobi runs in float64 on the workspace ``jw`` or, where ``single``, in float32 on
     ``jw32`` (each ``(a, v, cs, sn, tp)``): about twice as fast, and enough where the feet

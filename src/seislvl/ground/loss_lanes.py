@@ -47,7 +47,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
+LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.

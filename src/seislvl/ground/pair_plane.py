@@ -30,7 +30,7 @@ __all__ = ["CLOSE_PAIR", "LANES_SOURCE_SHA256", "resolve_close_pair"]
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled functions
 #: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
+LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
 
 #: Relative gaps (in omega^2) of the closest refined pair within which
 #: :func:`resolve_close_pair` takes their directions from their plane.  Below it the null

@@ -11,6 +11,7 @@ fills and reads.  The lanes are laid out as in :mod:`seislvl.ground.lanes`.
 from __future__ import annotations
 
 import numba
+import numpy as np
 
 from seislvl.ground.fused import (
     OFFSET,
@@ -29,7 +30,7 @@ __all__ = ["BUFFER_SIZE", "FUSED_SOURCE_SHA256", "LANES_SOURCE_SHA256", "newton_
 
 #: SHA-256 of ``lanes.py`` and of ``fused.py``, whose constants and functions this
 #: module's compiled function holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "20c913b7e15360ed75e67838f0a5adfee9ceb8fccb326310bf433398b0f19f6b"
+LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
 FUSED_SOURCE_SHA256 = "942d6bd72b5debf580ba0718110e494916ae1f6c391793589d126babbdb2d52d"
 
 #: Doubles of the buffer :func:`newton_refine` takes (``ROWS`` rows of ``ROW``).
@@ -131,6 +132,7 @@ def newton_refine(
     for j in range(nref):
         for ln in range(LANES):
             b[_LAM, ln] = lam0[j, ln]
+            b[_STEP, ln] = np.inf  # no step yet: the convergence check takes one
         for it in range(MAX_STEPS):
             if it >= min_steps:  # another step only where a lane of the block has not converged
                 worst = 0.0
