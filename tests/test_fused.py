@@ -172,13 +172,20 @@ def test_the_start_is_the_cholesky_transformed_guyan_pencil(geometry):
 
 
 def test_the_buffer_regions_do_not_overlap():
-    """Every region of the Newton steps' buffer has its own rows, and the rows are padded
-    past the lanes (a row stride that is not a power of two)."""
+    """Every region of the Newton steps' buffer has its own rows (the sizes the steps and
+    ``refine`` use, as the generator lays them out), and the rows are padded past the lanes
+    (a row stride that is not a power of two)."""
     rows = {"lam": 1, "khg": 3, "kvg": 3, "cg": 3, "gm": 21, "q": 126, "y": 36, "w": 54,
             "z": 6, "d": 9, "dk": 6, "ke": 1, "step": 1}  # fmt: skip
     taken = np.zeros(ROWS, dtype=int)
     for name, n in rows.items():
         taken[OFFSET[name] : OFFSET[name] + n] += 1
     assert np.all(taken == 1)
+    assert dict(_generator().REGIONS) == rows
     assert ROW > LANES and ROW & (ROW - 1) != 0
+    # the packed upper triangle: the generator's index and this test's agree, one slot each
+    gen = _generator()
+    slots = [_pk(a, b) for a in range(6) for b in range(a, 6)]
+    assert slots == [gen._pk(a, b) for a in range(6) for b in range(a, 6)]
+    assert sorted(slots) == list(range(21))
     assert _pk(5, 5) == 20
