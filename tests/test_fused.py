@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from seislvl.ground import forward_geometry, fused
-from seislvl.ground.fused import LANES, OFFSET, ROW, ROWS, start_pre
+from seislvl.ground.fused import LANES, OFFSET, ROW, ROWS, residual, start_pre, start_sort
 from seislvl.ground.kernel import projectors
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -169,6 +169,61 @@ def test_the_start_is_the_cholesky_transformed_guyan_pencil(geometry):
         up = np.triu_indices(6)
         scale = np.abs(cc).max()
         np.testing.assert_allclose(c[:, :, ln][up], cc[up], rtol=1e-9, atol=1e-12 * scale)
+
+
+def test_the_start_sort_is_a_stable_descending_sort_of_the_horizontal_shares():
+    """``start_sort``: each lane's columns of y (and its lam0) in the order of NumPy's stable
+    argsort of the shares ``y_x^2 + y_y^2``, the largest first, ties (lanes 0-31, two or
+    three equal shares) kept in their order."""
+    rng = np.random.default_rng(12)
+    y = rng.normal(size=(6, 6, LANES))
+    lam0 = rng.uniform(1e3, 1e9, (6, LANES))
+    for ln in range(32):  # equal shares: the same first two rows in two or three columns
+        cols = rng.choice(6, 2 + ln % 2, replace=False)
+        y[:2, cols, ln] = y[:2, cols[:1], ln]
+    share = y[0] ** 2 + y[1] ** 2
+    order = np.argsort(-share, axis=0, kind="stable")
+    yy, ll = _padded(y), _padded(lam0)
+    start_sort(yy.reshape(-1), ll.reshape(-1))
+    for ln in range(LANES):
+        np.testing.assert_array_equal(yy[:, :, ln], y[:, order[:, ln], ln])
+        np.testing.assert_array_equal(ll[:, ln], lam0[order[:, ln], ln])
+    assert np.all(yy[:, :, LANES:] == 0) and np.all(ll[:, LANES:] == 0)  # padding untouched
+
+
+def test_the_residual_is_the_condensed_problem_s(geometry):
+    """``residual``: ``|T(lambda) z| / (lambda |z|)`` with T(lambda) = sum_i (kh_i u_xy u_xy^T
+    + kv_i u_z u_z^T) - lambda from the condensed legs solved by NumPy, for random
+    ``lambda`` and ``z``, and 0 (to round-off) for an eigenpair of T from ``numpy.linalg``."""
+    rng = np.random.default_rng(13)
+    khg, cg, kvg = _ground(rng)
+    lam = 10 ** rng.uniform(3, 6, LANES)
+    z = rng.normal(size=(6, LANES))
+    kh, kv, _, _ = _legs(geometry.legs, khg, cg, kvg, lam)
+    u = geometry.u
+
+    def t_of(ln):
+        k = np.zeros((6, 6))
+        for jc in range(9):
+            k += (kv if jc % 3 == 2 else kh)[jc // 3, ln] * np.outer(u[jc], u[jc])
+        return k - lam[ln] * np.eye(6)
+
+    flat = [_padded(a).reshape(-1) for a in (khg, kvg, cg)]
+    res = np.empty(LANES)
+    residual(lam, _padded(z).reshape(-1), *flat, geometry.legs, u, res)
+    want = [
+        np.linalg.norm(t_of(ln) @ z[:, ln]) / (lam[ln] * np.linalg.norm(z[:, ln]))
+        for ln in range(LANES)
+    ]
+    np.testing.assert_allclose(res, want, rtol=1e-10)
+    # at a fixed point of T's own eigenproblem the residual is round-off: K(lam) z = mu z with
+    # lam = mu is found by fixing lam, taking mu and z, and checking the residual is |mu - lam|
+    for ln in range(4):
+        mu, vec = np.linalg.eigh(t_of(ln) + lam[ln] * np.eye(6))
+        z[:, ln] = vec[:, 0]
+        want = abs(mu[0] - lam[ln]) / lam[ln]
+        residual(lam, _padded(z).reshape(-1), *flat, geometry.legs, u, res)
+        np.testing.assert_allclose(res[ln], want, rtol=1e-9, atol=1e-14)
 
 
 def test_the_buffer_regions_do_not_overlap():

@@ -5,7 +5,8 @@ dozens.
 Run: ``python tools/gen_fused.py`` (``tests/test_fused.py`` checks that the module is what
 this script writes).  Each function is one loop over the lanes whose body holds every
 intermediate in registers (the Newton step: the condensed legs, T(lambda), its 5 x 5 Schur
-system and the new vector; the start: the Guyan pencil, its Cholesky factor and transform)
+system and the new vector; the start: the Guyan pencil, its Cholesky factor and transform,
+and the sorting network of its modes; the eigen-residual)
 and reads and writes flat arrays at offsets fixed here: the Newton step one buffer, so that
 the compiler proves its loads and stores independent and vectorises it without run-time
 aliasing checks; the start a few arrays, one check per pair of them (with the rows of
@@ -214,6 +215,95 @@ def _start_pre() -> list[str]:
     return o
 
 
+def _start_sort() -> list[str]:
+    """The sort of :func:`seislvl.ground.lanes.guyan_start`'s modes, most horizontal first:
+    the same network of compare-and-swaps, in registers (the loop it replaced loaded and
+    stored eight rows per compare)."""
+    o = [
+        "",
+        "",
+        "@numba.njit(**JIT_OPTIONS)",
+        "def start_sort(y, lam0):",
+        '    """The start\'s modes of each lane sorted by their horizontal share',
+        "    ``y_x^2 + y_y^2`` (``y^T (I - K'(0)) y = 1``), the largest first, by a branch-free",
+        "    network of compare-and-swaps (a stable sort): the columns of the flat ``y`` (36 rows,",
+        '    ``6 r + m``) and the flat ``lam0`` (6 rows) in place."""',
+        f"    for ln in range({LANES}):",
+    ]
+    a = o.append
+    ind = "        "
+    for m in range(6):
+        a(ind + f"l{m} = lam0[{_flat(m)}]")
+        for r in range(6):
+            a(ind + f"y{r}{m} = y[{_flat(r * 6 + m)}]")
+        a(ind + f"x{m} = y0{m}**2 + y1{m}**2")
+    for sweep in range(5):  # each sweep moves the least horizontal of the rest to its end
+        for m in range(5 - sweep):
+            n = m + 1
+            a(ind + f"sw = x{n} > x{m}")
+            for v in ("x", "l", *(f"y{r}" for r in range(6))):
+                a(ind + f"{v}{m}, {v}{n} = ({v}{n}, {v}{m}) if sw else ({v}{m}, {v}{n})")
+    for m in range(6):
+        a(ind + f"lam0[{_flat(m)}] = l{m}")
+        for r in range(6):
+            a(ind + f"y[{_flat(r * 6 + m)}] = y{r}{m}")
+    return o
+
+
+def _residual() -> list[str]:
+    """The eigen-residual of :func:`seislvl.ground.lanes.eigen_residual` on the gathered
+    modes, in the order its loops took it."""
+    o = [
+        "",
+        "",
+        "@numba.njit(**JIT_OPTIONS)",
+        "def residual(lam, z, khg, kvg, cg, legs, u, res):",
+        '    """``|T(lambda) z| / (lambda |z|)`` of each lane\'s mode from the flat ``lam``',
+        "    (1 row), ``z`` (6 rows) and the ground's flat ``khg``, ``kvg``, ``cg`` (3 rows), into",
+        '    the flat ``res`` (1 row)."""',
+    ]
+    for i in range(3):
+        o.append(f"    khp{i}, kvp{i}, m{i}, jt{i}, h{i} = legs[{i}, 0], legs[{i}, 1], "
+                 f"legs[{i}, 2], legs[{i}, 3], legs[{i}, 4]")  # fmt: skip
+    for jc in range(9):
+        for r in range(6):
+            o.append(f"    u{jc}{r} = u[{jc}, {r}]")
+    o.append(f"    for ln in range({LANES}):")
+    a = o.append
+    ind = "        "
+    a(ind + "lm = lam[ln]")
+    for i in range(3):  # lanes._coefficients
+        a(ind + f"g = khg[{_flat(i)}]")
+        a(ind + f"cc = cg[{_flat(i)}]")
+        a(ind + f"a11 = khp{i} + g - lm * m{i}")
+        a(ind + f"a12 = (khp{i} - g) * h{i}")
+        a(ind + f"a22 = (khp{i} + g) * h{i} * h{i} + cc - lm * jt{i}")
+        a(ind + f"f = khp{i} / (a11 * a22 - a12 * a12)")
+        a(ind + f"w1 = (a22 - a12 * h{i}) * f")
+        a(ind + f"w2 = (a11 * h{i} - a12) * f")
+        a(ind + f"kh{i} = khp{i} - khp{i} * (w1 + h{i} * w2)")
+        a(ind + f"az = kvg[{_flat(i)}] - lm * m{i}")
+        a(ind + f"wz = kvp{i} / (kvp{i} + az)")
+        a(ind + f"kv{i} = wz * az")
+    for r in range(6):
+        a(ind + f"z{r} = z[{_flat(r)}]")
+        a(ind + f"acc{r} = -lm * z{r}")
+    for jc in range(9):
+        a(ind + "dot = 0.0")
+        for r in range(6):
+            a(ind + f"dot += u{jc}{r} * z{r}")
+        k = f"kv{jc // 3}" if jc % 3 == 2 else f"kh{jc // 3}"
+        for r in range(6):
+            a(ind + f"acc{r} += {k} * dot * u{jc}{r}")
+    a(ind + "num = 0.0")
+    a(ind + "den = 0.0")
+    for r in range(6):
+        a(ind + f"num += acc{r}**2")
+        a(ind + f"den += z{r}**2")
+    a(ind + "res[ln] = math.sqrt(num / den) / lm")
+    return o
+
+
 def source() -> str:
     """The module's text."""
     head = [
@@ -225,8 +315,10 @@ def source() -> str:
         ":data:`ROWS` rows of :data:`ROW` doubles (the first",
         ":data:`~seislvl.ground.lanes.LANES` of each used), laid out as :data:`OFFSET` says (row",
         "offsets of its regions). ``start_pre`` is the part of",
-        ":func:`seislvl.ground.lanes.guyan_start` before its Jacobi. The generator's docstring",
-        "says why they are written out.",
+        ":func:`seislvl.ground.lanes.guyan_start` before its Jacobi, ``start_sort`` its sort of",
+        "the modes after it, ``residual`` the eigen-residual of",
+        ":func:`seislvl.ground.lanes.eigen_residual`. The generator's docstring says why they",
+        "are written out.",
         '"""',
         "",
         "from __future__ import annotations",
@@ -242,7 +334,9 @@ def source() -> str:
                 "OFFSET",
                 "ROW",
                 "ROWS",
+                "residual",
                 "start_pre",
+                "start_sort",
                 *(f"step_{j}" for j in range(6)),
             )
         ),
@@ -262,7 +356,7 @@ def source() -> str:
     ]
     head += [f'    "{name}": {OFFSET[name]},' for name, _ in REGIONS]
     head.append("}")
-    body = _start_pre()
+    body = _start_pre() + _start_sort() + _residual()
     for j in range(6):
         body += _step(j)
     return "\n".join([*head, *body, ""])

@@ -14,14 +14,14 @@ import math
 import numba
 import numpy as np
 
-from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, closest_pair, leg_poles
+from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, fmax, fmin, leg_poles
 
 __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
+LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c220c5452"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -62,24 +62,13 @@ def _leg_poles(legs, khg, kvg, cg, poles):
             poles[2 * i + 1, ln] = ver
 
 
-@numba.njit(**JIT_OPTIONS)
-def _leg_gap(poles, lam, nref, ln):
-    """Smallest distance of the refined eigenvalues of lane ``ln`` to the legs' own modes
-    (:func:`_leg_poles`)."""
-    gap = np.inf
-    for i in range(6):
-        for j in range(nref):
-            gap = min(gap, abs(lam[j, ln] - poles[i, ln]))
-    return gap
-
-
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def _rel(share, delta):
     """Relative error of a peak (and of a share) whose share along the axis is ``share``."""
-    return 2.0 * delta * (1.0 + 1.0 / max(share, 1e-300))
+    return 2.0 * delta * (1.0 + 1.0 / fmax(share, 1e-300))
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def _along(j, nx, ny, pw, hx, hy, ike, gx, gy, ln):
     """Share of mode ``j`` along the unit vector (nx, ny) and its peak per unit Q there (up to
     the common factor ``1 / sqrt(M_p)``)."""
@@ -132,7 +121,7 @@ def _across(p, nref, s1, s2, h_hi, sa, sp, delta, ln):
         a = sa[p, j, ln]
         total += a
         if j != p:
-            top = max(top, a)
+            top = fmax(top, a)
     if not top > _TOP_MIN:
         return -1, 6
     thr = _VISIBILITY * top
@@ -199,7 +188,7 @@ def _margin(k, p, q, nref, s1, s2, h_hi, pw, hx, hy, ike, gx, gy, delta, out, ln
             continue
         fs = a / ak
         fp = pj / pk
-        key = min(fs, fp)
+        key = fmin(fs, fp)
         tol = key * (_rel(a, delta) + rk)
         if key > key1:
             key2, tol2 = key1, tol1
@@ -257,6 +246,101 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 
 
 @numba.njit(**JIT_OPTIONS)
+def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
+    """The per-lane conditions of :func:`identify_pair` before the rule, across the lanes:
+    ``code`` 1 (convergence), else 2 (distinctness), 8 (at the degeneracy limit) or 0;
+    ``pair`` (2, LANES) the closest pair of refined modes (lower first,
+    :func:`~seislvl.ground.lanes.closest_pair`); ``pre`` (7, LANES) the largest
+    ``|step| lam``, the largest ``lam``, the smallest gap to the other modes, ``lam`` of the
+    pair's lower and upper member, the error ``delta`` of the shares and whether the pair is
+    degenerate (1.0 or 0.0)."""
+    for ln in range(LANES):
+        code[ln] = 0
+        pre[0, ln] = 0.0
+        pre[1, ln] = 0.0
+    for j in range(nref):
+        for ln in range(LANES):
+            a = abs(step[j, ln])
+            moved = abs(lam[j, ln] - lam0[j, ln])
+            ok = a < CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0 and gnd[j, ln] > 0.0
+            # a start this far off: the unrefined start values are in doubt
+            ok = ok and (nref == 6 or moved <= _START * lam0[j, ln])
+            code[ln] = code[ln] if ok else 1
+            pre[0, ln] = fmax(pre[0, ln], a * lam[j, ln])
+            pre[1, ln] = fmax(pre[1, ln], lam[j, ln])
+    # the closest pair of refined eigenvalues (closest_pair: the first of the closest)
+    for ln in range(LANES):
+        pair[0, ln] = 0
+        pair[1, ln] = 1
+        pre[3, ln] = abs(lam[0, ln] - lam[1, ln])
+    for i in range(nref):
+        for j in range(i + 1, nref):
+            for ln in range(LANES):
+                d = abs(lam[i, ln] - lam[j, ln])
+                closer = d < pre[3, ln]
+                pre[3, ln] = d if closer else pre[3, ln]
+                pair[0, ln] = i if closer else pair[0, ln]
+                pair[1, ln] = j if closer else pair[1, ln]
+    for ln in range(LANES):
+        pre[2, ln] = np.inf
+    # the smallest gap between the others, to the unrefined modes (at their start values,
+    # within ~1e-4 relative) and to the legs' own modes
+    for i in range(nref):
+        for j in range(i + 1, nref):
+            for ln in range(LANES):
+                di = pair[0, ln]
+                dj = pair[1, ln]
+                same = (i == di and j == dj) or (i == dj and j == di)
+                d = abs(lam[i, ln] - lam[j, ln])
+                pre[2, ln] = pre[2, ln] if same else fmin(pre[2, ln], d)
+        for j in range(nref, 6):
+            for ln in range(LANES):
+                d = fmax(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0)
+                pre[2, ln] = fmin(pre[2, ln], d)
+    for ln in range(LANES):
+        pre[3, ln] = np.inf
+    for i in range(6):
+        for j in range(nref):
+            for ln in range(LANES):
+                pre[3, ln] = fmin(pre[3, ln], abs(lam[j, ln] - poles[i, ln]))
+    for ln in range(LANES):
+        pre[2, ln] = fmin(pre[2, ln], 0.5 * pre[3, ln])
+    for ln in range(LANES):  # the pair's members, lower first
+        di = pair[0, ln]
+        dj = pair[1, ln]
+        li = lam[di, ln]
+        lj = lam[dj, ln]
+        swap = lj < li
+        pair[0, ln] = dj if swap else di
+        pair[1, ln] = di if swap else dj
+        pre[3, ln] = lj if swap else li
+        pre[4, ln] = li if swap else lj
+    for ln in range(LANES):
+        # this solver's error: the last Newton step and the round-off of T(lambda), of the
+        # size of the largest refined eigenvalue, but within the closest pair's plane (in
+        # the start basis, where T is nearly diagonal) of the size of the pair's own
+        worst = pre[0, ln]
+        gap = pre[2, ln]
+        lo = pre[3, ln]
+        hi = pre[4, ln]
+        big = _ROUND * _EPS * pre[1, ln] + worst
+        big_pair = _ROUND * _EPS * hi + worst
+        pair_gap = hi - lo
+        distinct = gap / hi >= _DISTINCT  # else a second close pair: not handled
+        delta = _MARGIN + 10.0 * big / gap
+        # the rule's degeneracy limit, decided on this solver's eigenvalues
+        gr = pair_gap / hi
+        fuzz = _FUZZ * big_pair / hi
+        degenerate = gr < _DEGENERATE - fuzz
+        decided = degenerate or gr > _DEGENERATE + fuzz
+        pre[5, ln] = delta if degenerate else delta + 12.0 * big_pair / pair_gap
+        pre[6, ln] = 1.0 if degenerate else 0.0
+        c = code[ln]
+        c = c if c != 0 else (0 if distinct else 2)
+        code[ln] = c if c != 0 else (0 if decided else 8)
+
+
+@numba.njit(**JIT_OPTIONS)
 def identify_pair(
     lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg, cg,
     margins, pq, code, margin, flags,
@@ -287,56 +371,22 @@ def identify_pair(
     nxs = np.empty(LANES)
     nys = np.empty(LANES)
     sp = np.empty((6, 6, LANES))
+    pre = np.empty((7, LANES))
+    cpair = np.empty((2, LANES), dtype=np.int64)
     _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nxs, nys)
+    _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, cpair)
     for ln in range(LANES):
         pq[0, ln] = 0
         pq[1, ln] = 1
-        code[ln] = 0
         flags[ln] = 0
         for c in range(4):
             margin[c, ln] = np.nan
-        worst = 0.0
-        top = 0.0
-        for j in range(nref):
-            a = abs(step[j, ln])
-            moved = abs(lam[j, ln] - lam0[j, ln])
-            if not (a < CONVERGED and lam[j, ln] > 0.0 and ke[j, ln] > 0.0 and gnd[j, ln] > 0.0):
-                code[ln] = 1
-            if nref < 6 and not moved <= _START * lam0[j, ln]:
-                code[ln] = 1  # a start this far off: the unrefined start values are in doubt
-            worst = max(worst, a * lam[j, ln])
-            top = max(top, lam[j, ln])
         if code[ln] != 0:
             continue
-        # the closest pair of refined eigenvalues and the smallest gap between the others
-        di, dj = closest_pair(lam, nref, ln)
-        gap = np.inf
-        for i in range(nref):
-            for j in range(i + 1, nref):
-                if not ((i == di and j == dj) or (i == dj and j == di)):
-                    gap = min(gap, abs(lam[i, ln] - lam[j, ln]))
-        # unrefined modes: at their start values, within ~1e-4 (relative)
-        for i in range(nref):
-            for j in range(nref, 6):
-                gap = min(gap, max(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0))
-        gap = min(gap, 0.5 * _leg_gap(poles, lam, nref, ln))
-        # this solver's error: the last Newton step and the round-off of T(lambda), of the
-        # size of the largest refined eigenvalue, but within the closest pair's plane (in
-        # the start basis, where T is nearly diagonal) of the size of the pair's own
-        big = _ROUND * _EPS * top + worst
-        big_pair = _ROUND * _EPS * lam[dj, ln] + worst
-        pair_gap = lam[dj, ln] - lam[di, ln]
-        if not gap / lam[dj, ln] >= _DISTINCT:  # a second close pair: not handled
-            code[ln] = 2
-            continue
-        delta = _MARGIN + 10.0 * big / gap
-        # the rule's degeneracy limit, decided on this solver's eigenvalues
-        gr = pair_gap / lam[dj, ln]
-        fuzz = _FUZZ * big_pair / lam[dj, ln]
-        degenerate = gr < _DEGENERATE - fuzz
-        if not degenerate and not gr > _DEGENERATE + fuzz:
-            code[ln] = 8
-            continue
+        di = cpair[0, ln]
+        dj = cpair[1, ln]
+        delta = pre[5, ln]
+        degenerate = pre[6, ln] != 0.0
         aligned = False
         h_hi = 0.0
         if degenerate:
@@ -349,8 +399,6 @@ def identify_pair(
             if not (aligned or h_hi < _HORIZONTAL - 0.01):
                 code[ln] = 9
                 continue
-        else:
-            delta += 12.0 * big_pair / pair_gap
         # a degenerate pair in the solver's own basis must be too small to matter anywhere
         s1 = di if degenerate and not aligned else -1
         s2 = dj if degenerate and not aligned else -1
@@ -359,7 +407,7 @@ def identify_pair(
         smax = 0.0
         for j in range(nref):
             total += s[j, ln]
-            smax = max(smax, s[j, ln])
+            smax = fmax(smax, s[j, ln])
         thr = _VISIBILITY * smax
         if not (2.0 - total < thr - 2.0 * delta and h_hi < thr - 2.0 * delta):
             code[ln] = 3
@@ -412,7 +460,7 @@ def identify_pair(
                 break
             margin[2 * slot, ln] = out[0]
             margin[2 * slot + 1, ln] = out[1]
-            if r >= 0 and min(out[0], out[1]) >= _AMBIGUITY:
+            if r >= 0 and fmin(out[0], out[1]) >= _AMBIGUITY:
                 ambiguous = True
         if code[ln] != 0:
             continue

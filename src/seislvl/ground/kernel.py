@@ -21,8 +21,10 @@ from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
     ROW,
+    azimuth_deg,
     closest_pair,
     eigen_residual,
+    fmin,
     guyan_start,
     participation,
 )
@@ -37,7 +39,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "89f7bc64db3c6f3d5d98a9dcfb15554bfa49f58d782c69f19727223f293aabf6"
+KERNEL_SOURCES_SHA256 = "a5ab3f084f637d2b022941ca7ecbfd64e024ada1ac0d5665f3129b246d627dcb"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -88,18 +90,13 @@ def _chunk(
     code = np.empty(LANES, dtype=np.int64)
     margin = np.empty((4, LANES))
     flags = np.empty(LANES, dtype=np.int64)
-    kh = np.empty((3, LANES))
-    kv = np.empty((3, LANES))
-    dkh = np.empty((3, LANES))
-    dkv = np.empty((3, LANES))
     # the start's (lanes.guyan_start): C, its Cholesky factor, inverse diagonal, eigenvectors
-    # and two scratch arrays
+    # and a scratch row
     wk_start = (
         np.empty((6, 6, ROW)),
         np.empty((6, 6, ROW)),
         np.empty((6, ROW)),
         np.empty((6, 6, ROW)),
-        np.empty((6, 6, LANES)),
         np.empty(LANES),
     )
     # the Jacobi's workspaces, float64 and float32 (lanes.guyan_start)
@@ -118,7 +115,7 @@ def _chunk(
         np.empty(LANES, dtype=np.float32),
     )
     buf = np.empty(BUFFER_SIZE)  # the Newton steps' (refine.newton_refine)
-    wk_res = (np.empty(LANES), np.empty((6, LANES)), kh, kv, dkh, dkv, np.empty((6, LANES)))
+    wk_res = (np.empty(LANES), np.empty((6, ROW)))
     res0 = np.empty(LANES)
     res1 = np.empty(LANES)
     eta = np.empty((10, LANES))
@@ -139,18 +136,19 @@ def _chunk(
         np.empty((2, LANES)),
     )
     wk_pair = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((2, LANES)))
+    pair = np.empty((6, LANES))  # the pair's frequencies, azimuths and hy
     nloss = loss.shape[0]
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
             for ln in range(LANES):
-                j = todo[min(base + ln, n - 1)]
+                j = todo[fmin(base + ln, n - 1)]
                 khg[i, ln] = kh_g[j, i]
                 kvg[i, ln] = kv_g[j, i]
                 cg[i, ln] = c_g[j, i]
         for k in range(10):
             for ln in range(LANES):
-                eta[k, ln] = loss[min(todo[min(base + ln, n - 1)], nloss - 1), k]
+                eta[k, ln] = loss[fmin(todo[fmin(base + ln, n - 1)], nloss - 1), k]
         guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk_start, jw, jw32)
         newton_refine(
             u,
@@ -185,6 +183,16 @@ def _chunk(
         if lossy:
             mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, modes, wk_loss)
             pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, lres, wk_pair)
+        # the pair's frequencies and azimuths, across the lanes (its members gathered first)
+        for slot in range(2):
+            for ln in range(LANES):
+                m = pq[slot, ln]
+                pair[slot, ln] = lam[m, ln]
+                pair[2 + slot, ln] = hx[m, ln]
+                pair[4 + slot, ln] = hy[m, ln]
+            for ln in range(LANES):
+                pair[slot, ln] = math.sqrt(pair[slot, ln]) / (2.0 * math.pi)
+                pair[2 + slot, ln] = azimuth_deg(pair[2 + slot, ln], pair[4 + slot, ln])
         for ln in range(min(LANES, n - base)):
             j = todo[base + ln]
             c = code[ln]
@@ -208,19 +216,8 @@ def _chunk(
             for k in range(5):
                 out[j, 9 + k] = lres[k, ln] if lossy else np.nan
             for slot in range(2):
-                m = pq[slot, ln]
-                out[j, slot] = math.sqrt(lam[m, ln]) / (2.0 * math.pi)
-                ux = hx[m, ln]
-                uy = hy[m, ln]
-                if ux < 0.0 or (ux == 0.0 and uy < 0.0):
-                    ux = -ux
-                    uy = -uy
-                az = math.degrees(math.atan2(uy, ux))
-                if abs(az) < 1e-9:
-                    az = 0.0
-                # az is in [-90, 90]: a branch, not the float modulo (a libm call per draw,
-                # about 0.1 s per 1e6 draws on one thread)
-                out[j, 2 + slot] = np.nan if flags[ln] & 2 else (az + 180.0 if az < 0.0 else az)
+                out[j, slot] = pair[slot, ln]
+                out[j, 2 + slot] = np.nan if flags[ln] & 2 else pair[2 + slot, ln]
 
 
 def is_compiled() -> bool:

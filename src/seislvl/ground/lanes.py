@@ -30,7 +30,9 @@ from seislvl.ground.fused import (
     JIT_OPTIONS,
     LANES,
     ROW,
+    residual,
     start_pre,
+    start_sort,
 )
 
 __all__ = [
@@ -40,8 +42,11 @@ __all__ = [
     "LANES",
     "MAX_STEPS",
     "ROW",
+    "azimuth_deg",
     "closest_pair",
     "eigen_residual",
+    "fmax",
+    "fmin",
     "guyan_start",
     "leg_poles",
     "leg_weights",
@@ -50,14 +55,28 @@ __all__ = [
 
 #: SHA-256 of ``fused.py``, whose functions and constants this module's compiled functions
 #: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-FUSED_SOURCE_SHA256 = "942d6bd72b5debf580ba0718110e494916ae1f6c391793589d126babbdb2d52d"
+FUSED_SOURCE_SHA256 = "c4f9c8e8d296df9d0a206308c5caf6e3d4d588ab81228b06fde1a48f0283b564"
 #: Relative size of the last Newton step below which a mode has converged.
 CONVERGED = 1e-9
 #: Newton steps per mode (two, more where a lane has not converged).
 MAX_STEPS = 4
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
+def fmax(a, b):
+    """``max(a, b)`` as Python takes it (``b`` where ``b > a``, else ``a``), inlined: Numba's
+    builtin ``max`` is a call, which keeps the loop around it from vectorising."""
+    return b if b > a else a
+
+
+@numba.njit(inline="always", **JIT_OPTIONS)
+def fmin(a, b):
+    """``min(a, b)`` as Python takes it (``b`` where ``b < a``, else ``a``), inlined (see
+    :func:`fmax`)."""
+    return b if b < a else a
+
+
+@numba.njit(inline="always", **JIT_OPTIONS)
 def leg_weights(khp, m, jt, h, g, c, lam):
     """A leg's horizontal translation and tilt per unit attachment displacement at ``lam``,
     ``(w1, w2) = kh_p A^-1 v`` (module docstring of :mod:`seislvl.ground.forward`)."""
@@ -68,7 +87,7 @@ def leg_weights(khp, m, jt, h, g, c, lam):
     return (a22 - a12 * h) * f, (a11 * h - a12) * f
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def leg_poles(khp, kvp, m, jt, h, g, c, kvg):
     """A leg's own modes with its top held (the poles of its condensed stiffnesses, near
     which the 21-DOF problem's leg modes lie): the lower horizontal (translation and tilt)
@@ -78,7 +97,56 @@ def leg_poles(khp, kvp, m, jt, h, g, c, kvg):
     a12 = (khp - g) * h
     det = a11 * a22 - a12 * a12 / (m * jt)
     half = 0.5 * (a11 + a22)
-    return det / (half + math.sqrt(max(half * half - det, 0.0))), (kvp + kvg) / m
+    return det / (half + math.sqrt(fmax(half * half - det, 0.0))), (kvp + kvg) / m
+
+
+#: Cephes' ``atan`` (Moshier, ``atan.c``): the rational approximation on [0, 0.66] after
+#: the reduction by tan(3 pi / 8) and 0.66, relative error 1.8e-16 in double precision.
+_ATAN_P = (
+    -8.750608600031904122785e-1,
+    -1.615753718733365076637e1,
+    -7.500855792314704667340e1,
+    -1.228866684490136173410e2,
+    -6.485021904942025371773e1,
+)
+_ATAN_Q = (
+    2.485846490142306297962e1,
+    1.650270098316988542046e2,
+    4.328810604912902668951e2,
+    4.853903996359136964868e2,
+    1.945506571482613964425e2,
+)
+_MOREBITS = 6.123233995736765886130e-17  # pi / 2 less its double
+
+
+@numba.njit(inline="always", **JIT_OPTIONS)
+def azimuth_deg(ux, uy):
+    """The azimuth in [0, 180) degrees of the direction (ux, uy) (sign free), as
+    ``math.degrees(math.atan2(uy, ux))`` of the representative with ``ux > 0`` (or ``ux = 0,
+    uy > 0``) taken into [0, 180), and 0 where that is within 1e-9 degrees of 0.  Branch-free
+    (the lanes vectorise; libm's scalar ``atan2`` took about a tenth of the kernel): Cephes'
+    ``atan`` on ``min(|ux|, |uy|) / max(|ux|, |uy|)``, its reductions and octants as
+    selects."""
+    ax = abs(ux)
+    ay = abs(uy)
+    big = fmax(ax, ay)
+    t = fmin(ax, ay) / big if big > 0.0 else 0.0  # in [0, 1]
+    # t <= 0.66: atan(t); above: pi/4 + atan((t - 1) / (t + 1))
+    hi = t > 0.66
+    x = (t - 1.0) / (t + 1.0) if hi else t
+    z = x * x
+    p = (((_ATAN_P[0] * z + _ATAN_P[1]) * z + _ATAN_P[2]) * z + _ATAN_P[3]) * z + _ATAN_P[4]
+    q = ((((z + _ATAN_Q[0]) * z + _ATAN_Q[1]) * z + _ATAN_Q[2]) * z + _ATAN_Q[3]) * z
+    q += _ATAN_Q[4]
+    a = x * (z * p / q) + x
+    a = (0.25 * math.pi + (a + 0.5 * _MOREBITS)) if hi else a
+    # the octant: |uy| > |ux| is pi/2 - a
+    a = (0.5 * math.pi - a + _MOREBITS) if ay > ax else a
+    # the sign: ux and uy of the same sign is the first quadrant, else the fourth
+    neg = (ux < 0.0) != (uy < 0.0) and ax != 0.0 and ay != 0.0
+    deg = a * (180.0 / math.pi)
+    deg = 0.0 if deg < 1e-9 else deg
+    return 180.0 - deg if neg and deg != 0.0 else deg
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -92,25 +160,6 @@ def closest_pair(lam, nref, ln):
                 di = i
                 dj = j
     return (dj, di) if lam[dj, ln] < lam[di, ln] else (di, dj)
-
-
-@numba.njit(**JIT_OPTIONS)
-def _coefficients(lam, legs, khg, kvg, cg, kh, kv, dkh, dkv):
-    """Condensed attachment stiffnesses k_h, k_v of each leg at ``lam`` and d/dlambda."""
-    for i in range(3):
-        khp = legs[i, 0]
-        kvp = legs[i, 1]
-        m = legs[i, 2]
-        jt = legs[i, 3]
-        h = legs[i, 4]
-        for ln in range(LANES):
-            w1, w2 = leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[ln])
-            kh[i, ln] = khp - khp * (w1 + h * w2)
-            dkh[i, ln] = -(m * w1 * w1 + jt * w2 * w2)
-            az = kvg[i, ln] - lam[ln] * m
-            wz = kvp / (kvp + az)
-            kv[i, ln] = wz * az
-            dkv[i, ln] = -m * wz * wz
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -186,17 +235,19 @@ def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw3
     eigenvectors ``y`` (6, 6, ROW), ``y^T (I - K'(0)) y = I`` (to the Jacobi's precision),
     from the ground's ``khg``, ``kvg``, ``cg`` (3, ROW) and the legs' projectors ``ph``, ``pv``
     (3, 6, 6; :func:`seislvl.ground.kernel.projectors`); the first LANES of each row are the
-    draws (:func:`seislvl.ground.fused.start_pre` reads and writes the rows flat).  ``wk`` is
-    ``(c, rl, rinv, v, x, acc)``: C = R^-1 K R^-T (6, 6, ROW, upper triangle), the Cholesky
+    draws (:func:`seislvl.ground.fused.start_pre` and
+    :func:`~seislvl.ground.fused.start_sort` read and write the rows flat).  ``wk`` is
+    ``(c, rl, rinv, v, acc)``: C = R^-1 K R^-T (6, 6, ROW, upper triangle), the Cholesky
     factor R (6, 6, ROW, lower triangle) and its inverse diagonal (6, ROW), the Jacobi's
-    eigenvectors (6, 6, ROW) and scratch (6, 6, LANES) and (LANES).
+    eigenvectors (6, 6, ROW) and a scratch row (LANES).  The modes are sorted most
+    horizontal first.
 
     The Jacobi runs in float64 on the workspace ``jw`` or, where ``single``, in float32 on
     ``jw32`` (each ``(a, v, cs, sn, tp)``): about twice as fast, and enough where the feet
     differ (the Newton steps that follow are float64 and work in any basis), but it resolves
     a nearly degenerate pair's plane only to float32's 1e-7, which the pairs of feet alike
     need (:func:`seislvl.ground.kernel.certified_pairs`)."""
-    bmat, rl, rinv, v, x, acc = wk
+    bmat, rl, rinv, v, acc = wk
     start_pre(
         khg.reshape(3 * ROW), kvg.reshape(3 * ROW), cg.reshape(3 * ROW), ph, pv, legs,
         rl.reshape(36 * ROW), rinv.reshape(6 * ROW), bmat.reshape(36 * ROW),
@@ -215,28 +266,8 @@ def guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk, jw, jw3
                     acc[ln] -= rl[k, i, ln] * y[k, m, ln]
             for ln in range(LANES):
                 y[i, m, ln] = acc[ln] * rinv[i, ln]
-    # most horizontal first (y^T (I - K'(0)) y = 1: the share is y_x^2 + y_y^2), by a
-    # branch-free sorting network
-    for m in range(6):
-        for ln in range(LANES):
-            x[0, m, ln] = y[0, m, ln] ** 2 + y[1, m, ln] ** 2
-    for sweep in range(5):
-        for m in range(5 - sweep):
-            for ln in range(LANES):
-                swap = x[0, m + 1, ln] > x[0, m, ln]
-                a = x[0, m, ln]
-                b = x[0, m + 1, ln]
-                x[0, m, ln] = b if swap else a
-                x[0, m + 1, ln] = a if swap else b
-                a = lam0[m, ln]
-                b = lam0[m + 1, ln]
-                lam0[m, ln] = b if swap else a
-                lam0[m + 1, ln] = a if swap else b
-                for r in range(6):
-                    a = y[r, m, ln]
-                    b = y[r, m + 1, ln]
-                    y[r, m, ln] = b if swap else a
-                    y[r, m + 1, ln] = a if swap else b
+    # most horizontal first (y^T (I - K'(0)) y = 1: the share is y_x^2 + y_y^2)
+    start_sort(y.reshape(36 * ROW), lam0.reshape(6 * ROW))
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -245,7 +276,7 @@ def participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gn
 
     At the mode's ``lam`` each leg answers an attachment displacement ``a`` with translation
     ``w1 a`` and tilt ``w2 a`` (horizontal; ``(w1, w2) = kh_p A^-1 v``, see
-    :func:`_coefficients`) and vertical translation ``wz a_z``; the foot moves by
+    :func:`leg_weights`) and vertical translation ``wz a_z``; the foot moves by
     ``(w1 - L/2 w2) a``.  Outputs per mode (unnormalised, as ``z``): ``gx, gy`` the
     participation in rigid ground translation ``sqrt(M_p) z_xy + sum_i m_i w1_i a_i,xy``
     (``phi^T M r`` times ``sqrt(E)``) and ``gnd`` twice the strain energy in the foot-ground
@@ -278,30 +309,16 @@ def participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gn
 
 @numba.njit(**JIT_OPTIONS)
 def eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, slot, res, wk):
-    """Eigen-residual |T(lambda) z| / (lambda |z|) of mode ``pq[slot]`` of each lane."""
-    lamg, zg, kh, kv, dkh, dkv, acc = wk
+    """Eigen-residual |T(lambda) z| / (lambda |z|) of mode ``pq[slot]`` of each lane: the
+    modes gathered into ``wk = (lamg, zg)`` ((LANES), (6, ROW)), then
+    :func:`seislvl.ground.fused.residual` (``khg``, ``kvg``, ``cg`` (3, ROW))."""
+    lamg, zg = wk
     for ln in range(LANES):
         m = pq[slot, ln]
         lamg[ln] = lam[m, ln]
         for r in range(6):
             zg[r, ln] = z[m, r, ln]
-    _coefficients(lamg, legs, khg, kvg, cg, kh, kv, dkh, dkv)
-    for r in range(6):
-        for ln in range(LANES):
-            acc[r, ln] = -lamg[ln] * zg[r, ln]
-    for jc in range(9):
-        i = jc // 3
-        for ln in range(LANES):
-            dot = 0.0
-            for r in range(6):
-                dot += u[jc, r] * zg[r, ln]
-            k = kv[i, ln] if jc % 3 == 2 else kh[i, ln]
-            for r in range(6):
-                acc[r, ln] += k * dot * u[jc, r]
-    for ln in range(LANES):
-        num = 0.0
-        den = 0.0
-        for r in range(6):
-            num += acc[r, ln] ** 2
-            den += zg[r, ln] ** 2
-        res[ln] = math.sqrt(num / den) / lamg[ln]
+    residual(
+        lamg, zg.reshape(6 * ROW), khg.reshape(3 * ROW), kvg.reshape(3 * ROW),
+        cg.reshape(3 * ROW), legs, u, res,
+    )  # fmt: skip

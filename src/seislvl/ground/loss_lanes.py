@@ -39,7 +39,7 @@ import math
 
 import numba
 
-from seislvl.ground.lanes import JIT_OPTIONS, LANES, leg_poles, leg_weights
+from seislvl.ground.lanes import JIT_OPTIONS, LANES, fmax, fmin, leg_poles, leg_weights
 
 __all__ = ["LANES_SOURCE_SHA256", "LOSS_COLUMNS", "mode_loss", "pair_loss"]
 
@@ -47,7 +47,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
+LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c220c5452"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
@@ -87,8 +87,8 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
             rad = math.sqrt(dif * dif + k12 * k12)
             # eigenvector of the lower eigenvalue half - rad, by the half-angle
             cos2 = -dif / rad if rad > 0.0 else 1.0
-            cs = math.sqrt(max(0.5 * (1.0 + cos2), 0.0))
-            sn = math.copysign(math.sqrt(max(0.5 * (1.0 - cos2), 0.0)), -k12)
+            cs = math.sqrt(fmax(0.5 * (1.0 + cos2), 0.0))
+            sn = math.copysign(math.sqrt(fmax(0.5 * (1.0 - cos2), 0.0)), -k12)
             vec[i, 0, ln] = cs / sm  # lower mode (u, tilt), mass-normalised
             vec[i, 1, ln] = sn / sj
             vec[i, 2, ln] = -sn / sm  # upper mode
@@ -211,7 +211,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
             fnorm[slot, ln] /= pke[slot, ln]
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def _near(la, lk, ca, ck, c, ila, ica):
     """The change of mode ``a``'s Q, relative, by its coupling ``c`` to mode ``k`` (the 2 x 2
     problem of the two, module docstring), in real arithmetic and branch-free (the lanes
@@ -219,7 +219,7 @@ def _near(la, lk, ca, ck, c, ila, ica):
     wr = 0.5 * (la - lk)
     wi = 0.5 * (ca - ck)
     w2 = wr * wr + wi * wi
-    iw2 = 1.0 / max(w2, 1e-300)
+    iw2 = 1.0 / fmax(w2, 1e-300)
     # q = c^2 / w, z = 1 - c^2 / w^2 = 1 - q / w
     c2 = c * c
     qr = c2 * wr * iw2
@@ -229,7 +229,7 @@ def _near(la, lk, ca, ck, c, ila, ica):
     # the principal square root of z, the stable branch of each sign of Re z
     r = math.sqrt(zr * zr + zi * zi)
     t = math.sqrt(0.5 * (r + abs(zr)))
-    o = abs(zi) / max(2.0 * t, 1e-300)
+    o = abs(zi) / fmax(2.0 * t, 1e-300)
     pos = zr >= 0.0
     sr = t if pos else o
     si = math.copysign(o if pos else t, zi)
@@ -244,14 +244,14 @@ def _near(la, lk, ca, ck, c, ila, ica):
     return 0.0 if c == 0.0 else near
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def _leading(la, lk, ca, ck, c2, ila, ica):
     """:func:`_near` to leading order for a mode far from ``a`` (``c2 = c_ak^2``): the real
     and imaginary parts of ``c^2 / D`` with a margin for the next term, or the 2 x 2
     problem's bound where ``|x| > 1/2``."""
     dr = la - lk
     di = ca - ck
-    d2 = max(dr * dr + di * di, 1e-300)
+    d2 = fmax(dr * dr + di * di, 1e-300)
     f = c2 / d2
     x2 = 4.0 * f
     m = math.sqrt(d2) + math.sqrt(c2)
@@ -259,7 +259,7 @@ def _leading(la, lk, ca, ck, c2, ila, ica):
     return m * ila + m * ica if x2 > 0.25 else lead
 
 
-@numba.njit(**JIT_OPTIONS)
+@numba.njit(inline="always", **JIT_OPTIONS)
 def _far(rest, gap, la, ca, top):
     """Bound on the relative change of Q by the modes left unrefined, whose ``sum c_ak^2`` is
     ``rest`` and whose eigenvalues are ``gap`` or more from ``la``; ``top`` the largest loss
@@ -285,7 +285,7 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
         res[4, ln] = 0.0
     for k in range(10):
         for ln in range(LANES):
-            top[ln] = max(top[ln], eta[k, ln])
+            top[ln] = fmax(top[ln], eta[k, ln])
     for slot in range(2):
         for ln in range(LANES):  # gather the pair member's values
             a = pq[slot, ln]
@@ -298,12 +298,12 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
             ca = va[1, ln]
             res[2 + slot, ln] = ca / la
             va[3, ln] = 1.0 / la
-            va[4, ln] = 1.0 / max(ca, 1e-300)
+            va[4, ln] = 1.0 / fmax(ca, 1e-300)
             acc[0, ln] = 0.0
             acc[1, ln] = va[2, ln] - ca * ca
             g = math.inf
             for k in range(nref, 6):
-                g = min(g, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
+                g = fmin(g, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
             gap[ln] = g
         for k in range(nref):
             for ln in range(LANES):
@@ -320,7 +320,7 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
                 # half the distance to the legs' own modes with their top held (as the
                 # certificate takes them)
                 hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
-                gap[ln] = min(gap[ln], 0.5 * abs(la - hor), 0.5 * abs(la - ver))
+                gap[ln] = fmin(fmin(gap[ln], 0.5 * abs(la - hor)), 0.5 * abs(la - ver))
             for k in range(3):
                 for ln in range(LANES):
                     c2 = legc[slot, i, k, ln]
@@ -332,7 +332,7 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
         for ln in range(LANES):
             la = va[0, ln]
             ca = va[1, ln]
-            est = acc[0, ln] + _far(max(acc[1, ln], 0.0), gap[ln], la, ca, top[ln])
+            est = acc[0, ln] + _far(fmax(acc[1, ln], 0.0), gap[ln], la, ca, top[ln])
             # lossless: exactly so without a lossy link, else not bounded
             est = est if ca > 0.0 else (0.0 if top[ln] == 0.0 else math.inf)
-            res[4, ln] = max(res[4, ln], est)
+            res[4, ln] = fmax(res[4, ln], est)

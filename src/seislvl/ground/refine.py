@@ -24,14 +24,14 @@ from seislvl.ground.fused import (
     step_4,
     step_5,
 )
-from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, MAX_STEPS
+from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, MAX_STEPS, fmax
 
 __all__ = ["BUFFER_SIZE", "FUSED_SOURCE_SHA256", "LANES_SOURCE_SHA256", "newton_refine"]
 
 #: SHA-256 of ``lanes.py`` and of ``fused.py``, whose constants and functions this
 #: module's compiled function holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "48aed5ad4c0ebad03acbd576b022938066138d5e520b77909c6fc73aaa102b6c"
-FUSED_SOURCE_SHA256 = "942d6bd72b5debf580ba0718110e494916ae1f6c391793589d126babbdb2d52d"
+LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c220c5452"
+FUSED_SOURCE_SHA256 = "c4f9c8e8d296df9d0a206308c5caf6e3d4d588ab81228b06fde1a48f0283b564"
 
 #: Doubles of the buffer :func:`newton_refine` takes (``ROWS`` rows of ``ROW``).
 BUFFER_SIZE = ROWS * ROW
@@ -137,7 +137,7 @@ def newton_refine(
             if it >= min_steps:  # another step only where a lane of the block has not converged
                 worst = 0.0
                 for ln in range(LANES):
-                    worst = max(worst, abs(b[_STEP, ln]))
+                    worst = fmax(worst, abs(b[_STEP, ln]))
                 if worst < CONVERGED:
                     break
             _step(j, buf, legs)

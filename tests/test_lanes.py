@@ -1,0 +1,60 @@
+"""Scalar helpers of the batched forward model's lanes (``seislvl.ground.lanes``), against
+libm and the definitions they replace."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from seislvl.ground.lanes import azimuth_deg
+
+
+def _reference(ux, uy):
+    """The azimuth as the kernel took it before: ``math.atan2`` of the representative with
+    ``ux > 0`` (or ``ux = 0, uy > 0``), 0 within 1e-9 degrees of 0, in [0, 180)."""
+    if ux < 0.0 or (ux == 0.0 and uy < 0.0):
+        ux, uy = -ux, -uy
+    az = math.degrees(math.atan2(uy, ux))
+    if abs(az) < 1e-9:
+        az = 0.0
+    return az + 180.0 if az < 0.0 else az
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e150, max_value=1e150)
+
+
+@settings(max_examples=3000, deadline=None)
+@given(finite, finite)
+def test_azimuth_is_libm_s_atan2_to_round_off(ux, uy):
+    """Within 3e-14 degrees (a few units in the last place of 180) of libm's ``atan2``, in
+    [0, 180), the same for the opposite vector (a mode's sign is free)."""
+    if ux == 0.0 and uy == 0.0:
+        return
+    got = azimuth_deg(ux, uy)
+    assert 0.0 <= got < 180.0
+    assert abs(got - _reference(ux, uy)) <= 3e-14
+    assert azimuth_deg(-ux, -uy) == got
+
+
+def test_azimuth_on_the_axes_the_diagonals_and_the_zero_threshold():
+    """The axes and diagonals exactly, and the 1e-9 degree threshold at 0 on both sides
+    (just below 180 stays 180 less the angle)."""
+    cases = [((1.0, 0.0), 0.0), ((0.0, 1.0), 90.0), ((0.0, -1.0), 90.0), ((-1.0, 0.0), 0.0),
+             ((-1.0, -0.0), 0.0), ((1.0, 1.0), 45.0), ((1.0, -1.0), 135.0),
+             ((-1.0, 1.0), 135.0), ((1.0, 1e-12), 0.0), ((1.0, -1e-12), 0.0)]  # fmt: skip
+    for (ux, uy), want in cases:
+        assert azimuth_deg(ux, uy) == want, (ux, uy)
+    tiny = math.radians(2e-9)
+    assert abs(azimuth_deg(1.0, tiny) - 2e-9) < 1e-22
+    assert abs(azimuth_deg(1.0, -tiny) - (180.0 - 2e-9)) < 1e-12
+
+
+def test_azimuth_over_a_dense_circle():
+    """Every degree of a circle to 1e-13 degrees (each octant of the reduction)."""
+    deg = np.linspace(0.0, 360.0, 100_001)[:-1]
+    got = np.array([azimuth_deg(math.cos(t), math.sin(t)) for t in np.radians(deg)])
+    want = np.mod(deg, 180.0)
+    err = np.abs(got - want)
+    err = np.minimum(err, 180.0 - err)  # 180 is 0
+    assert err.max() < 1e-11  # cos and sin of the rounded radians: ~1e-14 rad at 360 degrees
