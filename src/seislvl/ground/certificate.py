@@ -249,15 +249,18 @@ def _align(i, j, s, hx, hy, ke, z, dd, dks, ln):
 def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
     """The per-lane conditions of :func:`identify_pair` before the rule, across the lanes:
     ``code`` 1 (convergence), else 2 (distinctness), 8 (at the degeneracy limit) or 0;
-    ``pair`` (2, LANES) the closest pair of refined modes (lower first,
-    :func:`~seislvl.ground.lanes.closest_pair`); ``pre`` (7, LANES) the largest
-    ``|step| lam``, the largest ``lam``, the smallest gap to the other modes, ``lam`` of the
-    pair's lower and upper member, the error ``delta`` of the shares and whether the pair is
-    degenerate (1.0 or 0.0)."""
+    ``pair = (di, dj)`` the closest pair of refined modes (lower first,
+    :func:`~seislvl.ground.lanes.closest_pair`); ``pre = (worst, top, gap, lo, hi, delta,
+    degen)`` the largest ``|step| lam``, the largest ``lam``, the smallest gap to the other
+    modes, ``lam`` of the pair's lower and upper member, the error ``delta`` of the shares
+    and whether the pair is degenerate (1.0 or 0.0).  Each is an array of its own (LANES):
+    a loop that writes several rows of one array is not vectorised."""
+    worst, top, gap, lo, hi, delta, degen = pre
+    di, dj = pair
     for ln in range(LANES):
         code[ln] = 0
-        pre[0, ln] = 0.0
-        pre[1, ln] = 0.0
+        worst[ln] = 0.0
+        top[ln] = 0.0
     for j in range(nref):
         for ln in range(LANES):
             a = abs(step[j, ln])
@@ -266,75 +269,69 @@ def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
             # a start this far off: the unrefined start values are in doubt
             ok = ok and (nref == 6 or moved <= _START * lam0[j, ln])
             code[ln] = code[ln] if ok else 1
-            pre[0, ln] = fmax(pre[0, ln], a * lam[j, ln])
-            pre[1, ln] = fmax(pre[1, ln], lam[j, ln])
+            worst[ln] = fmax(worst[ln], a * lam[j, ln])
+            top[ln] = fmax(top[ln], lam[j, ln])
     # the closest pair of refined eigenvalues (closest_pair: the first of the closest)
     for ln in range(LANES):
-        pair[0, ln] = 0
-        pair[1, ln] = 1
-        pre[3, ln] = abs(lam[0, ln] - lam[1, ln])
+        di[ln] = 0
+        dj[ln] = 1
+        lo[ln] = abs(lam[0, ln] - lam[1, ln])
     for i in range(nref):
         for j in range(i + 1, nref):
             for ln in range(LANES):
                 d = abs(lam[i, ln] - lam[j, ln])
-                closer = d < pre[3, ln]
-                pre[3, ln] = d if closer else pre[3, ln]
-                pair[0, ln] = i if closer else pair[0, ln]
-                pair[1, ln] = j if closer else pair[1, ln]
+                closer = d < lo[ln]
+                lo[ln] = d if closer else lo[ln]
+                di[ln] = i if closer else di[ln]
+                dj[ln] = j if closer else dj[ln]
     for ln in range(LANES):
-        pre[2, ln] = np.inf
+        gap[ln] = np.inf
     # the smallest gap between the others, to the unrefined modes (at their start values,
     # within ~1e-4 relative) and to the legs' own modes
     for i in range(nref):
         for j in range(i + 1, nref):
             for ln in range(LANES):
-                di = pair[0, ln]
-                dj = pair[1, ln]
-                same = (i == di and j == dj) or (i == dj and j == di)
+                same = (i == di[ln] and j == dj[ln]) or (i == dj[ln] and j == di[ln])
                 d = abs(lam[i, ln] - lam[j, ln])
-                pre[2, ln] = pre[2, ln] if same else fmin(pre[2, ln], d)
+                gap[ln] = gap[ln] if same else fmin(gap[ln], d)
         for j in range(nref, 6):
             for ln in range(LANES):
                 d = fmax(abs(lam[i, ln] - lam0[j, ln]) - _START * lam0[j, ln], 0.0)
-                pre[2, ln] = fmin(pre[2, ln], d)
+                gap[ln] = fmin(gap[ln], d)
     for ln in range(LANES):
-        pre[3, ln] = np.inf
+        lo[ln] = np.inf
     for i in range(6):
         for j in range(nref):
             for ln in range(LANES):
-                pre[3, ln] = fmin(pre[3, ln], abs(lam[j, ln] - poles[i, ln]))
+                lo[ln] = fmin(lo[ln], abs(lam[j, ln] - poles[i, ln]))
     for ln in range(LANES):
-        pre[2, ln] = fmin(pre[2, ln], 0.5 * pre[3, ln])
+        gap[ln] = fmin(gap[ln], 0.5 * lo[ln])
     for ln in range(LANES):  # the pair's members, lower first
-        di = pair[0, ln]
-        dj = pair[1, ln]
-        li = lam[di, ln]
-        lj = lam[dj, ln]
+        i = di[ln]
+        j = dj[ln]
+        li = lam[i, ln]
+        lj = lam[j, ln]
         swap = lj < li
-        pair[0, ln] = dj if swap else di
-        pair[1, ln] = di if swap else dj
-        pre[3, ln] = lj if swap else li
-        pre[4, ln] = li if swap else lj
+        di[ln] = j if swap else i
+        dj[ln] = i if swap else j
+        lo[ln] = lj if swap else li
+        hi[ln] = li if swap else lj
     for ln in range(LANES):
         # this solver's error: the last Newton step and the round-off of T(lambda), of the
         # size of the largest refined eigenvalue, but within the closest pair's plane (in
         # the start basis, where T is nearly diagonal) of the size of the pair's own
-        worst = pre[0, ln]
-        gap = pre[2, ln]
-        lo = pre[3, ln]
-        hi = pre[4, ln]
-        big = _ROUND * _EPS * pre[1, ln] + worst
-        big_pair = _ROUND * _EPS * hi + worst
-        pair_gap = hi - lo
-        distinct = gap / hi >= _DISTINCT  # else a second close pair: not handled
-        delta = _MARGIN + 10.0 * big / gap
+        big = _ROUND * _EPS * top[ln] + worst[ln]
+        big_pair = _ROUND * _EPS * hi[ln] + worst[ln]
+        pair_gap = hi[ln] - lo[ln]
+        distinct = gap[ln] / hi[ln] >= _DISTINCT  # else a second close pair: not handled
+        dl = _MARGIN + 10.0 * big / gap[ln]
         # the rule's degeneracy limit, decided on this solver's eigenvalues
-        gr = pair_gap / hi
-        fuzz = _FUZZ * big_pair / hi
+        gr = pair_gap / hi[ln]
+        fuzz = _FUZZ * big_pair / hi[ln]
         degenerate = gr < _DEGENERATE - fuzz
         decided = degenerate or gr > _DEGENERATE + fuzz
-        pre[5, ln] = delta if degenerate else delta + 12.0 * big_pair / pair_gap
-        pre[6, ln] = 1.0 if degenerate else 0.0
+        delta[ln] = dl if degenerate else dl + 12.0 * big_pair / pair_gap
+        degen[ln] = 1.0 if degenerate else 0.0
         c = code[ln]
         c = c if c != 0 else (0 if distinct else 2)
         code[ln] = c if c != 0 else (0 if decided else 8)
@@ -371,8 +368,12 @@ def identify_pair(
     nxs = np.empty(LANES)
     nys = np.empty(LANES)
     sp = np.empty((6, 6, LANES))
-    pre = np.empty((7, LANES))
-    cpair = np.empty((2, LANES), dtype=np.int64)
+    # _checks' worst, top, gap, lo, hi, delta, degen: each its own array
+    pre = (
+        np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES),
+        np.empty(LANES), np.empty(LANES),
+    )  # fmt: skip
+    cpair = (np.empty(LANES, dtype=np.int64), np.empty(LANES, dtype=np.int64))
     _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nxs, nys)
     _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, cpair)
     for ln in range(LANES):
@@ -383,10 +384,10 @@ def identify_pair(
             margin[c, ln] = np.nan
         if code[ln] != 0:
             continue
-        di = cpair[0, ln]
-        dj = cpair[1, ln]
-        delta = pre[5, ln]
-        degenerate = pre[6, ln] != 0.0
+        di = cpair[0][ln]
+        dj = cpair[1][ln]
+        delta = pre[5][ln]
+        degenerate = pre[6][ln] != 0.0
         aligned = False
         h_hi = 0.0
         if degenerate:

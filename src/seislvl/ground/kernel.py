@@ -39,7 +39,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "a5ab3f084f637d2b022941ca7ecbfd64e024ada1ac0d5665f3129b246d627dcb"
+KERNEL_SOURCES_SHA256 = "54f26699f5302542aac162f6ff9ed38b20c82d06eefd4ad535bfd25d9bbf564d"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -190,8 +190,9 @@ def _chunk(
                 pair[slot, ln] = lam[m, ln]
                 pair[2 + slot, ln] = hx[m, ln]
                 pair[4 + slot, ln] = hy[m, ln]
-            for ln in range(LANES):
+            for ln in range(LANES):  # one row per loop: two were not vectorised
                 pair[slot, ln] = math.sqrt(pair[slot, ln]) / (2.0 * math.pi)
+            for ln in range(LANES):
                 pair[2 + slot, ln] = azimuth_deg(pair[2 + slot, ln], pair[4 + slot, ln])
         for ln in range(min(LANES, n - base)):
             j = todo[base + ln]

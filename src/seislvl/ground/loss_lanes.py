@@ -72,10 +72,19 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     gathered into ``wk`` first, so that every loop runs across the lanes."""
     cself, share, fnorm, cross, legc, legm = out
     wts, vec, pdd, pw, pke = wk
+    # the loops that write several rows of one array write them through its flat view, at
+    # constant offsets from a row of their own (the compiler then proves the stores apart;
+    # through the rows of a multi-dimensional array the loops ran about six times slower)
+    legm_f = legm.reshape(legm.size)
+    vec_f = vec.reshape(vec.size)
+    wts_f = wts.reshape(wts.size)
+    legc_f = legc.reshape(legc.size)
     for i in range(3):  # the legs' own modes, top held: (u, tilt) whitened by diag(m, J)
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
         sm = math.sqrt(m)
         sj = math.sqrt(jt)
+        ov = i * 4 * LANES  # vec[i, k]: ov + k * LANES
+        om = i * 6 * LANES  # legm[i, k, c]: om + (2 k + c) * LANES
         for ln in range(LANES):
             g = khg[i, ln]
             c = cg[i, ln]
@@ -89,33 +98,38 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
             cos2 = -dif / rad if rad > 0.0 else 1.0
             cs = math.sqrt(fmax(0.5 * (1.0 + cos2), 0.0))
             sn = math.copysign(math.sqrt(fmax(0.5 * (1.0 - cos2), 0.0)), -k12)
-            vec[i, 0, ln] = cs / sm  # lower mode (u, tilt), mass-normalised
-            vec[i, 1, ln] = sn / sj
-            vec[i, 2, ln] = -sn / sm  # upper mode
-            vec[i, 3, ln] = cs / sj
-            legm[i, 0, 0, ln] = half - rad
-            legm[i, 1, 0, ln] = half + rad
-            legm[i, 2, 0, ln] = (kvp + kvg[i, ln]) / m
+            p0 = cs / sm  # lower mode (u, tilt), mass-normalised
+            p1 = sn / sj
+            p2 = -sn / sm  # upper mode
+            p3 = cs / sj
+            vec_f[ov + ln] = p0
+            vec_f[ov + LANES + ln] = p1
+            vec_f[ov + 2 * LANES + ln] = p2
+            vec_f[ov + 3 * LANES + ln] = p3
+            legm_f[om + ln] = half - rad
+            legm_f[om + 2 * LANES + ln] = half + rad
+            legm_f[om + 4 * LANES + ln] = (kvp + kvg[i, ln]) / m
             for k in range(2):
-                pu = vec[i, 2 * k, ln]
-                pt = vec[i, 2 * k + 1, ln]
+                pu = p0 if k == 0 else p2
+                pt = p1 if k == 0 else p3
                 top = pu + h * pt
                 foot = pu - h * pt
-                legm[i, k, 1, ln] = (
+                legm_f[om + (2 * k + 1) * LANES + ln] = (
                     eta[9, ln] * khp * top * top
                     + eta[3 * i, ln] * g * foot * foot
                     + eta[3 * i + 1, ln] * c * pt * pt
                 )
-            legm[i, 2, 1, ln] = (eta[9, ln] * kvp + eta[3 * i + 2, ln] * kvg[i, ln]) / m
+            legm_f[om + 5 * LANES + ln] = (eta[9, ln] * kvp + eta[3 * i + 2, ln] * kvg[i, ln]) / m
     for j in range(nref):
         for i in range(3):
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+            ow = (j * 3 + i) * 4 * LANES  # wts[j, i, k]: ow + k * LANES
             for ln in range(LANES):
                 w1, w2 = leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[j, ln])
-                wts[j, i, 0, ln] = w1 - h * w2  # the foot
-                wts[j, i, 1, ln] = w2  # the tilt
-                wts[j, i, 2, ln] = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
-                wts[j, i, 3, ln] = 1.0 - (w1 + h * w2)  # the top spring's extension
+                wts_f[ow + ln] = w1 - h * w2  # the foot
+                wts_f[ow + LANES + ln] = w2  # the tilt
+                wts_f[ow + 2 * LANES + ln] = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
+                wts_f[ow + 3 * LANES + ln] = 1.0 - (w1 + h * w2)  # the top spring's extension
     # each mode's own loss: the ground's strain energy (twice) and its loss-weighted part,
     # the structure's the rest of lambda E
     for j in range(nref):
@@ -191,6 +205,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 fnorm[slot, ln] += (eta[9, ln] * fs) ** 2
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+            oc = (slot * 3 + i) * 3 * LANES  # legc[slot, i, k]: oc + k * LANES
             for ln in range(LANES):
                 top = eta[9, ln] * khp * pw[slot, i, 3, ln]
                 foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
@@ -205,8 +220,8 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 ike = 1.0 / pke[slot, ln]
                 for k in range(2):
                     p = fu * vec[i, 2 * k, ln] + ft * vec[i, 2 * k + 1, ln]
-                    legc[slot, i, k, ln] = p * p * hh * ike
-                legc[slot, i, 2, ln] = vz * ike
+                    legc_f[oc + k * LANES + ln] = p * p * hh * ike
+                legc_f[oc + 2 * LANES + ln] = vz * ike
         for ln in range(LANES):
             fnorm[slot, ln] /= pke[slot, ln]
 
@@ -280,6 +295,9 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
     ``wk`` first, so that the rest runs branch-free across the lanes."""
     cself, share, fnorm, cross, legc, legm = modes
     top, gap, va, acc = wk
+    # the rows of va and acc written in one loop through their flat views (mode_loss)
+    va_f = va.reshape(va.size)
+    acc_f = acc.reshape(acc.size)
     for ln in range(LANES):
         top[ln] = 0.0
         res[4, ln] = 0.0
@@ -294,29 +312,31 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
             va[2, ln] = fnorm[slot, ln]
             res[slot, ln] = share[slot, ln]
         for ln in range(LANES):
-            la = va[0, ln]
-            ca = va[1, ln]
+            la = va_f[ln]
+            ca = va_f[LANES + ln]
             res[2 + slot, ln] = ca / la
-            va[3, ln] = 1.0 / la
-            va[4, ln] = 1.0 / fmax(ca, 1e-300)
-            acc[0, ln] = 0.0
-            acc[1, ln] = va[2, ln] - ca * ca
-            g = math.inf
-            for k in range(nref, 6):
-                g = fmin(g, abs(la - lam0[k, ln]) - _START * lam0[k, ln])
-            gap[ln] = g
+            va_f[3 * LANES + ln] = 1.0 / la
+            va_f[4 * LANES + ln] = 1.0 / fmax(ca, 1e-300)
+            acc_f[ln] = 0.0
+            acc_f[LANES + ln] = va_f[2 * LANES + ln] - ca * ca
+            gap[ln] = math.inf
+        for k in range(nref, 6):
+            for ln in range(LANES):
+                la = va_f[ln]
+                gap[ln] = fmin(gap[ln], abs(la - lam0[k, ln]) - _START * lam0[k, ln])
         for k in range(nref):
             for ln in range(LANES):
                 c = cross[slot, k, ln]
                 near = _near(
-                    va[0, ln], lam[k, ln], va[1, ln], cself[k, ln], c, va[3, ln], va[4, ln]
-                )
-                acc[0, ln] += near
-                acc[1, ln] -= c * c
+                    va_f[ln], lam[k, ln], va_f[LANES + ln], cself[k, ln], c,
+                    va_f[3 * LANES + ln], va_f[4 * LANES + ln],
+                )  # fmt: skip
+                acc_f[ln] += near
+                acc_f[LANES + ln] -= c * c
         for i in range(3):
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
             for ln in range(LANES):
-                la = va[0, ln]
+                la = va_f[ln]
                 # half the distance to the legs' own modes with their top held (as the
                 # certificate takes them)
                 hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
@@ -324,15 +344,15 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
             for k in range(3):
                 for ln in range(LANES):
                     c2 = legc[slot, i, k, ln]
-                    acc[0, ln] += _leading(
-                        va[0, ln], legm[i, k, 0, ln], va[1, ln], legm[i, k, 1, ln], c2,
-                        va[3, ln], va[4, ln],
+                    acc_f[ln] += _leading(
+                        va_f[ln], legm[i, k, 0, ln], va_f[LANES + ln], legm[i, k, 1, ln], c2,
+                        va_f[3 * LANES + ln], va_f[4 * LANES + ln],
                     )  # fmt: skip
-                    acc[1, ln] -= c2
+                    acc_f[LANES + ln] -= c2
         for ln in range(LANES):
-            la = va[0, ln]
-            ca = va[1, ln]
-            est = acc[0, ln] + _far(fmax(acc[1, ln], 0.0), gap[ln], la, ca, top[ln])
+            la = va_f[ln]
+            ca = va_f[LANES + ln]
+            est = acc_f[ln] + _far(fmax(acc_f[LANES + ln], 0.0), gap[ln], la, ca, top[ln])
             # lossless: exactly so without a lossy link, else not bounded
             est = est if ca > 0.0 else (0.0 if top[ln] == 0.0 else math.inf)
             res[4, ln] = fmax(res[4, ln], est)

@@ -95,10 +95,12 @@ def newton_refine(
     ``dks`` (6, 6, LANES: per leg horizontal, vertical) and the last relative Newton step
     ``step``."""
     b = buf.reshape((ROWS, ROW))
-    for i in range(3):
+    for i in range(3):  # one row of b per loop: the loops writing several were not vectorised
         for ln in range(LANES):
             b[_KHG + i, ln] = khg[i, ln]
+        for ln in range(LANES):
             b[_KVG + i, ln] = kvg[i, ln]
+        for ln in range(LANES):
             b[_CG + i, ln] = cg[i, ln]
     for r in range(6):
         for m in range(6):
@@ -125,10 +127,11 @@ def newton_refine(
             for i in range(3):
                 wa = _W + 3 * i * 6 + a
                 wc = _W + 3 * i * 6 + c
+                qh = _Q + 2 * i * 21 + k
                 for ln in range(LANES):
-                    hxa = b[wa, ln] * b[wc, ln]
-                    b[_Q + 2 * i * 21 + k, ln] = hxa + b[wa + 6, ln] * b[wc + 6, ln]
-                    b[_Q + (2 * i + 1) * 21 + k, ln] = b[wa + 12, ln] * b[wc + 12, ln]
+                    b[qh, ln] = b[wa, ln] * b[wc, ln] + b[wa + 6, ln] * b[wc + 6, ln]
+                for ln in range(LANES):
+                    b[qh + 21, ln] = b[wa + 12, ln] * b[wc + 12, ln]
     for j in range(nref):
         for ln in range(LANES):
             b[_LAM, ln] = lam0[j, ln]
