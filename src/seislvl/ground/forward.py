@@ -66,8 +66,10 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    without the margins: they do not change it), are solved again from a start with twice
    the Jacobi sweeps and three Newton steps, refining all six platform modes; the few that
    still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
-5. With the links' loss (:class:`~seislvl.ground.link_loss.LinkLoss`), all six platform
-   modes are refined in the first pass, and the pair's quality factors follow from each
+5. With the links' loss (:class:`~seislvl.ground.link_loss.LinkLoss`), the pair is found
+   and certified as without it (three modes refined), the other three platform modes are
+   refined by one Newton step each for the loss's coupling only (from the start's 1e-3 to
+   about 1e-10 in ``lambda``), and the pair's quality factors follow from each
    link's share of its strain energy with an estimate of the change the loss's coupling of
    the modes makes (:mod:`seislvl.ground.loss_lanes`; the draws of step 4's last solver by
    :func:`seislvl.ground.link_loss.modal_loss`).
@@ -302,8 +304,9 @@ def horizontal_modes(
     ``Q / ground_share``.  :attr:`HorizontalModes.q_coupling` estimates how far the loss's
     coupling of the modes moves it from the complex eigenvalue of the 21-DOF model with
     ``K_e (1 + i eta_e)``; a draw above :data:`Q_COUPLING_LIMIT` is flagged
-    (:attr:`HorizontalModes.q_coupled`).  With a loss the first pass refines all six
-    platform modes (the estimate needs them).
+    (:attr:`HorizontalModes.q_coupled`).  With a loss the pair is the one found without it;
+    the other three platform modes, which the estimate needs, are refined by one Newton step
+    each.
     """
     return _solve(geometry, kh_g, c_g, kv_g, margins=margins, loss=loss)
 

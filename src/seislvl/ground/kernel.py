@@ -30,7 +30,7 @@ from seislvl.ground.lanes import (
 )
 from seislvl.ground.loss_lanes import mode_loss, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
-from seislvl.ground.refine import BUFFER_SIZE, newton_refine
+from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
 
 __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
 
@@ -39,11 +39,14 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "54f26699f5302542aac162f6ff9ed38b20c82d06eefd4ad535bfd25d9bbf564d"
+KERNEL_SOURCES_SHA256 = "fefcfcd0cfb4454cc27e1a8cf0722b883cdb6327d5cbb062cc38f15e7e76936c"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
 _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-off errors)
+#: Newton steps of the modes refined for the loss's coupling only (the pair is certified
+#: without them): one takes the start's 1e-3 to about 1e-10 in lambda
+_LOSS_STEPS = 1
 
 
 @numba.njit(nogil=True, **JIT_OPTIONS)
@@ -181,8 +184,14 @@ def _chunk(
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
         if lossy:
-            mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, modes, wk_loss)
-            pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, lres, wk_pair)
+            # the loss's coupling bound needs every platform mode: the others (not in the
+            # rule, which certified the pair without them) from _LOSS_STEPS Newton steps
+            refine_modes(
+                legs, lam0, nref, 6, _LOSS_STEPS, _LOSS_STEPS, lam, s, hx, hy, ke, z, dd, dks,
+                step, buf,
+            )  # fmt: skip
+            mode_loss(lam, ke, dd, pq, 6, u, legs, khg, kvg, cg, eta, modes, wk_loss)
+            pair_loss(lam, lam0, pq, 6, legs, khg, kvg, cg, eta, modes, lres, wk_pair)
         # the pair's frequencies and azimuths, across the lanes (its members gathered first)
         for slot in range(2):
             for ln in range(LANES):
@@ -278,7 +287,7 @@ def certified_pairs(
     loss
         (1, 10) or (N, 10) C-contiguous loss factors of the links, in the order of
         :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (columns 9-13
-        NaN), and the first pass refines three modes only.
+        NaN), and the three modes outside the rule are not refined.
 
     Returns
     -------
@@ -301,11 +310,11 @@ def certified_pairs(
     eta = np.zeros((1, 10)) if loss is None else loss
     lossy = loss is not None
     ph, pv = projectors(u)
-    # the three most horizontal start modes (with a loss all six: the bound on the loss's
-    # coupling needs every platform mode), from a float32 start where the feet differ and a
+    # the three most horizontal start modes (with a loss the other three too, for the
+    # loss's coupling only: _chunk), from a float32 start where the feet differ and a
     # float64 one where they are alike (their nearly degenerate pairs need its resolution);
     # then, where needed, all six from a finer float64 start
-    first = 3 if loss is None else 6
+    first = 3
     alike = np.ones(n, dtype=bool)
     for a in (kh, cg, kv):  # (np.ptp along the short axis takes ten times as long)
         alike &= (a[:, 0] == a[:, 1]) & (a[:, 1] == a[:, 2])

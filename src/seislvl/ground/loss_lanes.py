@@ -17,7 +17,8 @@ The first-order value holds while the loss couples each mode weakly to the other
 moves ``a``'s first-order eigenvalue by ``delta = -w x^2 / (1 + sqrt(1 - x^2))``,
 ``w = ((lambda_a - lambda_k) + i (c_aa - c_kk)) / 2``, ``x = c_ak / w``, and its Q by about
 ``|Re delta| / lambda_a + |Im delta| / c_aa`` (relative).  That is summed over the other
-refined modes (a loss is solved with all six platform modes refined) and, to leading order
+refined modes (with a loss all six platform modes are refined, the three outside the
+pair's rule by one Newton step) and, to leading order
 (``c^2 / D``), over the legs' own modes with their top held (two horizontal and one
 vertical per leg), which stand in for the 21-DOF problem's leg modes.  What those leave is
 taken together: the sum of ``c_ak^2`` over all modes is ``f^T M^-1 f`` with

@@ -26,7 +26,13 @@ from seislvl.ground.fused import (
 )
 from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, MAX_STEPS, fmax
 
-__all__ = ["BUFFER_SIZE", "FUSED_SOURCE_SHA256", "LANES_SOURCE_SHA256", "newton_refine"]
+__all__ = [
+    "BUFFER_SIZE",
+    "FUSED_SOURCE_SHA256",
+    "LANES_SOURCE_SHA256",
+    "newton_refine",
+    "refine_modes",
+]
 
 #: SHA-256 of ``lanes.py`` and of ``fused.py``, whose constants and functions this
 #: module's compiled function holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
@@ -132,11 +138,24 @@ def newton_refine(
                     b[qh, ln] = b[wa, ln] * b[wc, ln] + b[wa + 6, ln] * b[wc + 6, ln]
                 for ln in range(LANES):
                     b[qh + 21, ln] = b[wa + 12, ln] * b[wc + 12, ln]
-    for j in range(nref):
+    refine_modes(
+        legs, lam0, 0, nref, min_steps, MAX_STEPS, lam, s, hx, hy, ke, z, dd, dks, step, buf
+    )
+
+
+@numba.njit(**JIT_OPTIONS)
+def refine_modes(
+    legs, lam0, first, last, min_steps, max_steps, lam, s, hx, hy, ke, z, dd, dks, step, buf
+):  # fmt: skip
+    """Newton steps on the start modes ``first`` to ``last - 1`` of the buffer ``buf`` that
+    :func:`newton_refine` set up: ``min_steps`` or more, up to ``max_steps`` (more only where a
+    lane of the block has not converged); outputs as :func:`newton_refine`'s."""
+    b = buf.reshape((ROWS, ROW))
+    for j in range(first, last):
         for ln in range(LANES):
             b[_LAM, ln] = lam0[j, ln]
             b[_STEP, ln] = np.inf  # no step yet: the convergence check takes one
-        for it in range(MAX_STEPS):
+        for it in range(max_steps):
             if it >= min_steps:  # another step only where a lane of the block has not converged
                 worst = 0.0
                 for ln in range(LANES):
