@@ -39,7 +39,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "fefcfcd0cfb4454cc27e1a8cf0722b883cdb6327d5cbb062cc38f15e7e76936c"
+KERNEL_SOURCES_SHA256 = "2ce420f0655b03dcd794583c2641b24262184bf102533132d55e8379e66dd2fa"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -136,6 +136,7 @@ def _chunk(
         np.empty((3, 4, LANES)),
         np.empty((2, 9, LANES)),
         np.empty((2, 3, 4, LANES)),
+        np.empty((2, LANES)),
         np.empty((2, LANES)),
     )
     wk_pair = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((2, LANES)))

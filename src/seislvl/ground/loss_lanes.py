@@ -55,6 +55,21 @@ LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c2
 LOSS_COLUMNS = ("kh_g", "c_g", "kv_g") * 3 + ("structure",)
 
 
+@numba.njit(inline="always", **JIT_OPTIONS)
+def _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw):
+    """``f = K_eta phi`` of pair member ``slot`` on leg ``i`` (its constants ``khp``, ``kvp``,
+    ``m``, ``h``), lane ``ln``: its (u, tilt) components per unit horizontal attachment
+    displacement, the squared horizontal attachment displacement and the vertical part of
+    ``f^T M^-1 f``."""
+    top = eta[9, ln] * khp * pw[slot, i, 3, ln]
+    foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
+    tilt = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln]
+    hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
+    wz = pw[slot, i, 2, ln]
+    fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
+    return foot - top, tilt - (top + foot) * h, hh, fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
+
+
 @numba.njit(**JIT_OPTIONS)
 def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     """The loss of each of the ``nref`` refined modes, and between the pair ``pq`` (2, LANES)
@@ -72,7 +87,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     modes' eigenvalues and ``c_kk`` (module docstring).  The pair members' values are
     gathered into ``wk`` first, so that every loop runs across the lanes."""
     cself, share, fnorm, cross, legc, legm = out
-    wts, vec, pdd, pw, pke = wk
+    wts, vec, pdd, pw, pke, plam = wk
     # the loops that write several rows of one array write them through its flat view, at
     # constant offsets from a row of their own (the compiler then proves the stores apart;
     # through the rows of a multi-dimensional array the loops ran about six times slower)
@@ -151,6 +166,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
         for slot in range(2):
             a = pq[slot, ln]
             pke[slot, ln] = ke[a, ln]
+            plam[slot, ln] = lam[a, ln]
             for c in range(9):
                 pdd[slot, c, ln] = dd[a, c, ln]
             for i in range(3):
@@ -159,7 +175,6 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     for slot in range(2):
         # the ground's share of the member's strain energy, and its coupling to each mode
         for ln in range(LANES):
-            a = pq[slot, ln]
             ga = 0.0
             for i in range(3):
                 hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
@@ -167,7 +182,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                     khg[i, ln] * pw[slot, i, 0, ln] ** 2 + cg[i, ln] * pw[slot, i, 1, ln] ** 2
                 ) * hh
                 ga += kvg[i, ln] * (pw[slot, i, 2, ln] * pdd[slot, 3 * i + 2, ln]) ** 2
-            share[slot, ln] = ga / (lam[a, ln] * pke[slot, ln])
+            share[slot, ln] = ga / (plam[slot, ln] * pke[slot, ln])
         for k in range(nref):
             for ln in range(LANES):
                 ga = 0.0
@@ -207,17 +222,13 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
             oc = (slot * 3 + i) * 3 * LANES  # legc[slot, i, k]: oc + k * LANES
+            # two loops, the same values: fnorm's and legc's (one loop writing both was not
+            # vectorised)
             for ln in range(LANES):
-                top = eta[9, ln] * khp * pw[slot, i, 3, ln]
-                foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
-                tilt = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln]
-                fu = foot - top
-                ft = tilt - (top + foot) * h
-                hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
-                wz = pw[slot, i, 2, ln]
-                fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
-                vz = fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
+                fu, ft, hh, vz = _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw)
                 fnorm[slot, ln] += (fu * fu / m + ft * ft / jt) * hh + vz
+            for ln in range(LANES):
+                fu, ft, hh, vz = _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw)
                 ike = 1.0 / pke[slot, ln]
                 for k in range(2):
                     p = fu * vec[i, 2 * k, ln] + ft * vec[i, 2 * k + 1, ln]

@@ -116,11 +116,16 @@ def newton_refine(
     # (index _pk(a, b), a <= b) of G = Y^T Y and, per leg, of Y^T (u_x u_x^T + u_y u_y^T) Y
     # and Y^T u_z u_z^T Y, so that Y^T T(lambda) Y = sum k q - lambda G
     for jc in range(9):
+        u0, u1, u2, u3, u4, u5 = u[jc, 0], u[jc, 1], u[jc, 2], u[jc, 3], u[jc, 4], u[jc, 5]
         for m in range(6):
             for ln in range(LANES):
                 sm = 0.0
-                for r in range(6):
-                    sm += u[jc, r] * y[r, m, ln]
+                sm += u0 * y[0, m, ln]
+                sm += u1 * y[1, m, ln]
+                sm += u2 * y[2, m, ln]
+                sm += u3 * y[3, m, ln]
+                sm += u4 * y[4, m, ln]
+                sm += u5 * y[5, m, ln]
                 b[_W + jc * 6 + m, ln] = sm
     for a in range(6):
         for c in range(a, 6):
