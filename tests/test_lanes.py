@@ -58,3 +58,45 @@ def test_azimuth_over_a_dense_circle():
     err = np.abs(got - want)
     err = np.minimum(err, 180.0 - err)  # 180 is 0
     assert err.max() < 1e-11  # cos and sin of the rounded radians: ~1e-14 rad at 360 degrees
+
+
+def test_no_loop_over_the_lanes_calls_the_builtin_max_or_min():
+    """Numba's builtin ``max`` and ``min`` are calls, and a loop with a call is not vectorised
+    (LLVM's vectoriser remarks): the compiled modules' loops over the lanes take
+    ``lanes.fmax`` and ``lanes.fmin`` (compiled inline) instead.  Checked on their source:
+    no ``max(``/``min(`` call in the body of a ``for ln in range(...)`` loop, and the helpers
+    those loops call are compiled inline."""
+    import ast
+    from pathlib import Path
+
+    import seislvl.ground as ground
+
+    root = Path(ground.__file__).parent
+    inline = set()
+    trees = {}
+    for name in ("lanes", "certificate", "loss_lanes", "refine", "pair_plane", "kernel", "fused"):
+        tree = ast.parse((root / f"{name}.py").read_text())
+        trees[name] = tree
+        for fn in ast.walk(tree):
+            if isinstance(fn, ast.FunctionDef):
+                for dec in fn.decorator_list:
+                    kw = {k.arg: k.value for k in getattr(dec, "keywords", [])}
+                    if (
+                        isinstance(kw.get("inline"), ast.Constant)
+                        and kw["inline"].value == "always"
+                    ):
+                        inline.add(fn.name)
+    assert {"fmax", "fmin", "leg_weights", "leg_poles", "azimuth_deg"} <= inline
+    lane_loops = 0
+    for name, tree in trees.items():
+        for loop in ast.walk(tree):
+            if not (isinstance(loop, ast.For) and isinstance(loop.target, ast.Name)):
+                continue
+            if loop.target.id != "ln":
+                continue
+            lane_loops += 1
+            body = [node for stmt in loop.body for node in ast.walk(stmt)]
+            for node in body:
+                if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                    assert node.func.id not in ("max", "min"), (name, node.lineno)
+    assert lane_loops > 60
