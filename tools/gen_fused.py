@@ -50,6 +50,41 @@ def _at(region: str, row: int = 0) -> str:
     return f"b[{(OFFSET[region] + row) * ROW} + ln]"
 
 
+def _leg_constants() -> list[str]:
+    """Each leg's constants as scalars, before a function's loop over the lanes."""
+    return [
+        f"    khp{i}, kvp{i}, m{i}, jt{i}, h{i} = legs[{i}, 0], legs[{i}, 1], "
+        f"legs[{i}, 2], legs[{i}, 3], legs[{i}, 4]"
+        for i in range(3)
+    ]
+
+
+def _condensed_legs(lam: str, khg, cg, kvg, c: str, derivatives: bool) -> list[str]:
+    """Per leg the condensed attachment stiffnesses ``kh{i}``, ``kv{i}`` at ``lam`` (and, where
+    ``derivatives``, ``dkh{i}``, ``dkv{i}``: their d/dlambda), as :func:`lanes.leg_weights`
+    and the vertical link take them; ``khg(i)``, ``cg(i)``, ``kvg(i)`` the expressions of the
+    ground's values, ``c`` the name of the torque's variable."""
+    o = []
+    for i in range(3):
+        o += [
+            f"g = {khg(i)}",
+            f"{c} = {cg(i)}",
+            f"a11 = khp{i} + g - {lam} * m{i}",
+            f"a12 = (khp{i} - g) * h{i}",
+            f"a22 = (khp{i} + g) * h{i} * h{i} + {c} - {lam} * jt{i}",
+            f"f = khp{i} / (a11 * a22 - a12 * a12)",
+            f"w1 = (a22 - a12 * h{i}) * f",
+            f"w2 = (a11 * h{i} - a12) * f",
+            f"kh{i} = khp{i} - khp{i} * (w1 + h{i} * w2)",
+        ]
+        if derivatives:
+            o.append(f"dkh{i} = -(m{i} * w1 * w1 + jt{i} * w2 * w2)")
+        o += [f"az = {kvg(i)} - {lam} * m{i}", f"wz = kvp{i} / (kvp{i} + az)", f"kv{i} = wz * az"]
+        if derivatives:
+            o.append(f"dkv{i} = -m{i} * wz * wz")
+    return o
+
+
 def _step(j: int) -> list[str]:
     """The step of mode ``j`` of :func:`seislvl.ground.refine.newton_refine`: the condensed
     legs at ``lam``, ``T(lam)``, the Schur system of the mode's pivot (no pivoting), the new
@@ -61,28 +96,16 @@ def _step(j: int) -> list[str]:
         f"def step_{j}(b, legs):",
         f'    """Newton step of mode {j} on every lane of the buffer ``b`` (module docstring)."""',
     ]
-    for i in range(3):
-        o.append(f"    khp{i}, kvp{i}, m{i}, jt{i}, h{i} = legs[{i}, 0], legs[{i}, 1], "
-                 f"legs[{i}, 2], legs[{i}, 3], legs[{i}, 4]")  # fmt: skip
+    o += _leg_constants()
     o.append(f"    for ln in range({LANES}):")
     a = o.append
     ind = "        "
     a(ind + f"lam = {_at('lam')}")
-    for i in range(3):  # the condensed legs at lam (lanes._coefficients, lanes.leg_weights)
-        a(ind + f"g = {_at('khg', i)}")
-        a(ind + f"c = {_at('cg', i)}")
-        a(ind + f"a11 = khp{i} + g - lam * m{i}")
-        a(ind + f"a12 = (khp{i} - g) * h{i}")
-        a(ind + f"a22 = (khp{i} + g) * h{i} * h{i} + c - lam * jt{i}")
-        a(ind + f"f = khp{i} / (a11 * a22 - a12 * a12)")
-        a(ind + f"w1 = (a22 - a12 * h{i}) * f")
-        a(ind + f"w2 = (a11 * h{i} - a12) * f")
-        a(ind + f"kh{i} = khp{i} - khp{i} * (w1 + h{i} * w2)")
-        a(ind + f"dkh{i} = -(m{i} * w1 * w1 + jt{i} * w2 * w2)")
-        a(ind + f"az = {_at('kvg', i)} - lam * m{i}")
-        a(ind + f"wz = kvp{i} / (kvp{i} + az)")
-        a(ind + f"kv{i} = wz * az")
-        a(ind + f"dkv{i} = -m{i} * wz * wz")
+    # the condensed legs at lam (lanes.leg_weights)
+    legs_at = _condensed_legs(
+        "lam", lambda i: _at("khg", i), lambda i: _at("cg", i), lambda i: _at("kvg", i), "c", True
+    )
+    o += [ind + line for line in legs_at]
     for k in range(21):  # T(lam) = sum k q - lam G, packed
         a(ind + f"t{k} = -lam * {_at('gm', k)}")
         for i in range(3):
@@ -137,6 +160,11 @@ def _flat(row: int) -> str:
     return f"{row * ROW} + ln" if row else "ln"
 
 
+def _row(name: str):
+    """Row ``i`` of the flat array ``name`` as an expression of the lane ``ln``."""
+    return lambda i: f"{name}[{_flat(i)}]"
+
+
 def _start_pre() -> list[str]:
     """The Guyan pencil of :func:`seislvl.ground.lanes.guyan_start` and its transform, in
     the order the loops it replaced took them."""
@@ -151,9 +179,7 @@ def _start_pre() -> list[str]:
         "    ``C = R^-1 K R^-T`` into the upper triangle of the flat ``c`` (36 rows, ``6 i + k``",
         '    for i <= k)."""',
     ]
-    for i in range(3):
-        o.append(f"    khp{i}, kvp{i}, m{i}, jt{i}, h{i} = legs[{i}, 0], legs[{i}, 1], "
-                 f"legs[{i}, 2], legs[{i}, 3], legs[{i}, 4]")  # fmt: skip
+    o += _leg_constants()
     for i in range(3):
         for r in range(6):
             for cc in range(r, 6):
@@ -162,21 +188,8 @@ def _start_pre() -> list[str]:
     o.append(f"    for ln in range({LANES}):")
     a = o.append
     ind = "        "
-    for i in range(3):  # lanes._coefficients at lambda = 0
-        a(ind + f"g = khg[{_flat(i)}]")
-        a(ind + f"cc = cg[{_flat(i)}]")
-        a(ind + f"a11 = khp{i} + g - 0.0 * m{i}")
-        a(ind + f"a12 = (khp{i} - g) * h{i}")
-        a(ind + f"a22 = (khp{i} + g) * h{i} * h{i} + cc - 0.0 * jt{i}")
-        a(ind + f"f = khp{i} / (a11 * a22 - a12 * a12)")
-        a(ind + f"w1 = (a22 - a12 * h{i}) * f")
-        a(ind + f"w2 = (a11 * h{i} - a12) * f")
-        a(ind + f"kh{i} = khp{i} - khp{i} * (w1 + h{i} * w2)")
-        a(ind + f"dkh{i} = -(m{i} * w1 * w1 + jt{i} * w2 * w2)")
-        a(ind + f"az = kvg[{_flat(i)}] - 0.0 * m{i}")
-        a(ind + f"wz = kvp{i} / (kvp{i} + az)")
-        a(ind + f"kv{i} = wz * az")
-        a(ind + f"dkv{i} = -m{i} * wz * wz")
+    legs_at = _condensed_legs("0.0", _row("khg"), _row("cg"), _row("kvg"), "cc", True)
+    o += [ind + line for line in legs_at]  # the condensed legs at lambda = 0
     for r in range(6):
         for cc in range(r, 6):
             a(ind + f"k{r}{cc} = 0.0")
@@ -262,9 +275,7 @@ def _residual() -> list[str]:
         "    (1 row), ``z`` (6 rows) and the ground's flat ``khg``, ``kvg``, ``cg`` (3 rows), into",
         '    the flat ``res`` (1 row)."""',
     ]
-    for i in range(3):
-        o.append(f"    khp{i}, kvp{i}, m{i}, jt{i}, h{i} = legs[{i}, 0], legs[{i}, 1], "
-                 f"legs[{i}, 2], legs[{i}, 3], legs[{i}, 4]")  # fmt: skip
+    o += _leg_constants()
     for jc in range(9):
         for r in range(6):
             o.append(f"    u{jc}{r} = u[{jc}, {r}]")
@@ -272,19 +283,8 @@ def _residual() -> list[str]:
     a = o.append
     ind = "        "
     a(ind + "lm = lam[ln]")
-    for i in range(3):  # lanes._coefficients
-        a(ind + f"g = khg[{_flat(i)}]")
-        a(ind + f"cc = cg[{_flat(i)}]")
-        a(ind + f"a11 = khp{i} + g - lm * m{i}")
-        a(ind + f"a12 = (khp{i} - g) * h{i}")
-        a(ind + f"a22 = (khp{i} + g) * h{i} * h{i} + cc - lm * jt{i}")
-        a(ind + f"f = khp{i} / (a11 * a22 - a12 * a12)")
-        a(ind + f"w1 = (a22 - a12 * h{i}) * f")
-        a(ind + f"w2 = (a11 * h{i} - a12) * f")
-        a(ind + f"kh{i} = khp{i} - khp{i} * (w1 + h{i} * w2)")
-        a(ind + f"az = kvg[{_flat(i)}] - lm * m{i}")
-        a(ind + f"wz = kvp{i} / (kvp{i} + az)")
-        a(ind + f"kv{i} = wz * az")
+    legs_at = _condensed_legs("lm", _row("khg"), _row("cg"), _row("kvg"), "cc", False)
+    o += [ind + line for line in legs_at]  # the condensed legs at lm
     for r in range(6):
         a(ind + f"z{r} = z[{_flat(r)}]")
         a(ind + f"acc{r} = -lm * z{r}")
