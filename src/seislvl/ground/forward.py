@@ -68,8 +68,9 @@ Algorithm (per draw, the draws laid out across SIMD lanes)
    still fail are solved with :func:`seislvl.model.modes.eigenmodes`.
 5. With the links' loss (:class:`~seislvl.ground.link_loss.LinkLoss`), the pair is found
    and certified as without it (three modes refined), the other three platform modes are
-   refined by one Newton step each for the loss's coupling only (from the start's 1e-3 to
-   about 1e-10 in ``lambda``), and the pair's quality factors follow from each
+   refined by one Newton step each for the loss's coupling only (within 1e-6 of their
+   converged eigenvalues, most at round-off: ``tests/test_refine.py``), and the pair's
+   quality factors follow from each
    link's share of its strain energy with an estimate of the change the loss's coupling of
    the modes makes (:mod:`seislvl.ground.loss_lanes`; the draws of step 4's last solver by
    :func:`seislvl.ground.link_loss.modal_loss`).

@@ -45,7 +45,8 @@ _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
 _STEPS = 2  # Newton steps per mode (three for the draws refined again: round-off errors)
 #: Newton steps of the modes refined for the loss's coupling only (the pair is certified
-#: without them): one takes the start's 1e-3 to about 1e-10 in lambda
+#: without them): one leaves them within 1e-6 of their converged eigenvalues
+#: (``tests/test_refine.py``)
 _LOSS_STEPS = 1
 
 
