@@ -194,7 +194,8 @@ def test_the_start_sort_is_a_stable_descending_sort_of_the_horizontal_shares():
 def test_the_residual_is_the_condensed_problem_s(geometry):
     """``residual``: ``|T(lambda) z| / (lambda |z|)`` with T(lambda) = sum_i (kh_i u_xy u_xy^T
     + kv_i u_z u_z^T) - lambda from the condensed legs solved by NumPy, for random
-    ``lambda`` and ``z``, and 0 (to round-off) for an eigenpair of T from ``numpy.linalg``."""
+    ``lambda`` and ``z``; and, for an eigenvector ``z`` of K(lambda) with eigenvalue ``mu``
+    (``numpy.linalg.eigh``), ``|mu - lambda| / lambda``."""
     rng = np.random.default_rng(13)
     khg, cg, kvg = _ground(rng)
     lam = 10 ** rng.uniform(3, 6, LANES)

@@ -51,13 +51,14 @@ def test_azimuth_on_the_axes_the_diagonals_and_the_zero_threshold():
 
 
 def test_azimuth_over_a_dense_circle():
-    """Every degree of a circle to 1e-13 degrees (each octant of the reduction)."""
+    """100,000 directions around the circle (each octant of the reduction) within 1e-13
+    degrees of their angle taken into [0, 180)."""
     deg = np.linspace(0.0, 360.0, 100_001)[:-1]
     got = np.array([azimuth_deg(math.cos(t), math.sin(t)) for t in np.radians(deg)])
     want = np.mod(deg, 180.0)
     err = np.abs(got - want)
     err = np.minimum(err, 180.0 - err)  # 180 is 0
-    assert err.max() < 1e-11  # cos and sin of the rounded radians: ~1e-14 rad at 360 degrees
+    assert err.max() < 1e-13  # cos and sin of the rounded radians: ~1e-14 rad at 360 degrees
 
 
 def test_no_loop_over_the_lanes_calls_the_builtin_max_or_min():

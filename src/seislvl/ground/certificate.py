@@ -21,7 +21,7 @@ __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c220c5452"
+LANES_SOURCE_SHA256 = "784d78f93362faab2706b61492c56717a5c895bf256eee5bcf4f3b456c1cc65a"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues

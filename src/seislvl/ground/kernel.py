@@ -39,7 +39,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "2ce420f0655b03dcd794583c2641b24262184bf102533132d55e8379e66dd2fa"
+KERNEL_SOURCES_SHA256 = "91076a4e7cc41a102a11615a708a3243a534ae0f67450786587dbeb2fc82cc8b"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

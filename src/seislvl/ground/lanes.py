@@ -124,9 +124,9 @@ def azimuth_deg(ux, uy):
     """The azimuth in [0, 180) degrees of the direction (ux, uy) (sign free), as
     ``math.degrees(math.atan2(uy, ux))`` of the representative with ``ux > 0`` (or ``ux = 0,
     uy > 0``) taken into [0, 180), and 0 where that is within 1e-9 degrees of 0.  Branch-free
-    (the lanes vectorise; libm's scalar ``atan2`` took about a tenth of the kernel): Cephes'
-    ``atan`` on ``min(|ux|, |uy|) / max(|ux|, |uy|)``, its reductions and octants as
-    selects."""
+    (the lanes vectorise; libm's ``atan2`` is a scalar call per draw, and a loop with a call
+    is not vectorised): Cephes' ``atan`` on ``min(|ux|, |uy|) / max(|ux|, |uy|)``, its
+    reductions and octants as selects."""
     ax = abs(ux)
     ay = abs(uy)
     big = fmax(ax, ay)

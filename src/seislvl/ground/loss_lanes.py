@@ -48,7 +48,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "9ebaab7db7e02dc1dc3540b800a2529e3395f59a30c4e9c64ff40f2c220c5452"
+LANES_SOURCE_SHA256 = "784d78f93362faab2706b61492c56717a5c895bf256eee5bcf4f3b456c1cc65a"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
