@@ -25,6 +25,10 @@ and kind of draw, what the batched model flagged over the 1e6 draws: the fallbac
 21-DOF solver, the ambiguous pairs (a third horizontal resonance within a factor of 2), the
 degenerate ones, and the smallest relative split of the pair (in omega^2).  Baselines and
 kernel use the same threads (``NUMBA_NUM_THREADS``, ``OMP_NUM_THREADS``).
+
+``--alignment`` times only the generated Newton step on a buffer that starts on a cache line
+(as the kernel allocates its arrays, ``seislvl.ground.lanes.aligned_empty``) against the same
+buffer 32 bytes off, in turn, and prints the ratio.
 """
 
 from __future__ import annotations
@@ -60,13 +64,57 @@ def _per_foot(x: np.ndarray) -> np.ndarray:
 LOSS = LinkLoss.ground(33.0)
 
 
+def _alignment(draws: int, repeat: int = 15) -> None:
+    """The generated Newton step (``seislvl.ground.fused.step_0``) over ``draws`` lanes on a
+    buffer that starts on a 64-byte boundary, as ``seislvl.ground.lanes.aligned_empty``
+    allocates it, and on the same buffer 32 bytes off (where Numba's own 32-byte alignment
+    may put it), in turn: the median ratio of the pairs."""
+    import numba
+
+    from seislvl.ground.fused import LANES, step_0
+    from seislvl.ground.refine import BUFFER_SIZE
+
+    @numba.njit
+    def steps(buf, legs, blocks):
+        for _ in range(blocks):
+            step_0(buf, legs)
+
+    raw = np.empty(BUFFER_SIZE + 16)
+    first = (-raw.ctypes.data % 64) // 8
+    legs = forward_geometry(get_preset("fig13").config).legs
+    fill = np.random.default_rng(0).uniform(1.0, 2.0, BUFFER_SIZE)
+    bufs = {"on a line": raw[first : first + BUFFER_SIZE], "32 bytes off": None}
+    bufs["32 bytes off"] = raw[first + 4 : first + 4 + BUFFER_SIZE]
+    blocks = max(1, draws // LANES)
+    times = {k: [] for k in bufs}
+    for rep in range(repeat):
+        for name in list(bufs)[:: 1 if rep % 2 else -1]:
+            bufs[name][:] = fill  # the same values: only the address differs
+            steps(bufs[name], legs, 1)
+            t0 = time.perf_counter()
+            steps(bufs[name], legs, blocks)
+            times[name].append((time.perf_counter() - t0) / (blocks * LANES) * 1e6)
+    ratio = np.median(np.array(times["32 bytes off"]) / np.array(times["on a line"]))
+    for name, t in times.items():
+        print(f"Newton step, buffer {name}: {min(t):.4f} s per 1e6 lanes (best of {repeat})")
+    print(f"32 bytes off / on a line: {ratio:.2f} (median of {repeat} pairs in turn)")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--draws", type=int, default=1_000_000)
     p.add_argument("--naive", type=int, default=2000, help="draws for the scipy loop")
     p.add_argument("--stacked", type=int, default=20000, help="draws for batched numpy eigh")
     p.add_argument("--repeat", type=int, default=3, help="kernel runs (the best is kept)")
+    p.add_argument(
+        "--alignment",
+        action="store_true",
+        help="only time the Newton step on a buffer on a cache line against one 32 bytes off",
+    )
     args = p.parse_args()
+    if args.alignment:
+        _alignment(args.draws)
+        return
     config = get_preset("fig13").config
     m = mass_matrix(config)
     ks = structural_stiffness(config)

@@ -101,3 +101,71 @@ def test_no_loop_over_the_lanes_calls_the_builtin_max_or_min():
                 if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
                     assert node.func.id not in ("max", "min"), (name, node.lineno)
     assert lane_loops > 60
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.integers(min_value=1, max_value=40), min_size=1, max_size=4),
+    st.sampled_from([np.float64, np.float32, np.int64]),
+)
+def test_aligned_empty_starts_on_a_cache_line(shape, dtype):
+    """The kernel's arrays start on a 64-byte boundary, whatever their shape and dtype (Numba
+    aligns its own to 32 bytes only), C-contiguous, of the shape and dtype asked for, and
+    writable to their last element."""
+    from seislvl.ground.lanes import aligned_empty
+
+    a = aligned_empty(tuple(shape), dtype)
+    assert a.ctypes.data % 64 == 0
+    assert a.shape == tuple(shape) and a.dtype == np.dtype(dtype)
+    assert a.flags.c_contiguous
+    a.ravel()[-1] = 1
+    assert a.ravel()[-1] == 1
+
+
+def test_the_compiled_modules_take_their_arrays_on_a_cache_line():
+    """No compiled function of the kernel's modules allocates with ``np.empty``, ``np.zeros``
+    or ``np.ones`` but :func:`seislvl.ground.lanes.aligned_empty` itself (an array from
+    Numba's allocator may start mid-line: ``benchmarks/bench_forward.py --alignment``)."""
+    import ast
+    from pathlib import Path
+
+    import seislvl.ground as ground
+
+    root = Path(ground.__file__).parent
+    compiled = 0
+    for name in ("lanes", "certificate", "loss_lanes", "refine", "pair_plane", "kernel", "fused"):
+        tree = ast.parse((root / f"{name}.py").read_text())
+        for fn in ast.walk(tree):
+            if not isinstance(fn, ast.FunctionDef) or fn.name == "aligned_empty":
+                continue
+            decorators = [ast.unparse(d) for d in fn.decorator_list]
+            if not any(d.startswith("numba.njit") for d in decorators):
+                continue
+            compiled += 1
+            for node in ast.walk(fn):
+                if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+                    call = ast.unparse(node.func)
+                    assert call not in ("np.empty", "np.zeros", "np.ones"), (name, fn.name)
+    assert compiled > 30
+
+
+def test_the_alignment_benchmark_runs():
+    """``benchmarks/bench_forward.py --alignment`` (the figure :func:`aligned_empty`'s
+    docstring cites) runs on a few blocks and prints both timings and their ratio; their
+    values are the benchmark's to judge, not a unit test's."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_forward.py"
+    out = subprocess.run(
+        [sys.executable, str(script), "--alignment", "--draws", "1280"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "buffer on a line" in out.stdout and "buffer 32 bytes off" in out.stdout
+    ratio = re.search(r"32 bytes off / on a line: ([0-9.]+)", out.stdout)
+    assert ratio is not None and float(ratio.group(1)) > 0

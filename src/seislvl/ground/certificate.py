@@ -14,14 +14,14 @@ import math
 import numba
 import numpy as np
 
-from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, fmax, fmin, leg_poles
+from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, aligned_empty, fmax, fmin, leg_poles
 
 __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "784d78f93362faab2706b61492c56717a5c895bf256eee5bcf4f3b456c1cc65a"
+LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a477065874314b9"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -352,28 +352,33 @@ def identify_pair(
     With ``margins`` False the margins are neither computed nor certified (they do not
     change the pair, only what is said of it): ``margin`` stays NaN and bit 1 of ``flags``
     says only that a pair member is degenerate with another mode."""
-    out = np.empty(2)
+    out = aligned_empty((2,), np.float64)
     # per mode, 1 / E and lam / G (a share is h^2 / E, a peak lam |h| |Gamma| / G), by lanes
-    ike = np.empty((6, LANES))
-    pw = np.empty((6, LANES))
+    ike = aligned_empty((6, LANES), np.float64)
+    pw = aligned_empty((6, LANES), np.float64)
     for j in range(nref):
         for ln in range(LANES):
             ike[j, ln] = 1.0 / ke[j, ln]
             pw[j, ln] = lam[j, ln] / gnd[j, ln]
-    poles = np.empty((6, LANES))
+    poles = aligned_empty((6, LANES), np.float64)
     _leg_poles(legs, khg, kvg, cg, poles)
     # every mode's share and peak across every refined mode's azimuth (step 2 of the rule;
     # recomputed for a lane whose degenerate pair _align turns)
-    sa = np.empty((6, 6, LANES))
-    nxs = np.empty(LANES)
-    nys = np.empty(LANES)
-    sp = np.empty((6, 6, LANES))
+    sa = aligned_empty((6, 6, LANES), np.float64)
+    nxs = aligned_empty((LANES,), np.float64)
+    nys = aligned_empty((LANES,), np.float64)
+    sp = aligned_empty((6, 6, LANES), np.float64)
     # _checks' worst, top, gap, lo, hi, delta, degen: each its own array
     pre = (
-        np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES),
-        np.empty(LANES), np.empty(LANES),
-    )  # fmt: skip
-    cpair = (np.empty(LANES, dtype=np.int64), np.empty(LANES, dtype=np.int64))
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+    )
+    cpair = (aligned_empty((LANES,), np.int64), aligned_empty((LANES,), np.int64))
     _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nxs, nys)
     _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, cpair)
     for ln in range(LANES):

@@ -21,6 +21,7 @@ from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
     ROW,
+    aligned_empty,
     azimuth_deg,
     closest_pair,
     eigen_residual,
@@ -39,7 +40,7 @@ __all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projector
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "91076a4e7cc41a102a11615a708a3243a534ae0f67450786587dbeb2fc82cc8b"
+KERNEL_SOURCES_SHA256 = "864154f4e8a853b2eecbd756c1bd3e6c25ed13b73e6b403c2bc326ff570558f6"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -73,75 +74,81 @@ def _chunk(
     compiled function compiles in about half the time of Numba's ``parallel=True`` loop
     around it, which links and optimises every callee again)."""
     n = todo.shape[0]
-    khg = np.empty((3, ROW))
-    kvg = np.empty((3, ROW))
-    cg = np.empty((3, ROW))
-    y = np.empty((6, 6, ROW))
-    lam0 = np.empty((6, ROW))
-    lam = np.empty((6, LANES))
-    s = np.empty((6, LANES))
-    hx = np.empty((6, LANES))
-    hy = np.empty((6, LANES))
-    ke = np.empty((6, LANES))
-    z = np.empty((6, 6, LANES))
-    step = np.empty((6, LANES))
-    dd = np.empty((6, 9, LANES))
-    dks = np.empty((6, 6, LANES))
-    gx = np.empty((6, LANES))
-    gy = np.empty((6, LANES))
-    gnd = np.empty((6, LANES))
-    pq = np.empty((2, LANES), dtype=np.int64)
-    code = np.empty(LANES, dtype=np.int64)
-    margin = np.empty((4, LANES))
-    flags = np.empty(LANES, dtype=np.int64)
+    # every array starts on a cache line (lanes.aligned_empty)
+    khg = aligned_empty((3, ROW), np.float64)
+    kvg = aligned_empty((3, ROW), np.float64)
+    cg = aligned_empty((3, ROW), np.float64)
+    y = aligned_empty((6, 6, ROW), np.float64)
+    lam0 = aligned_empty((6, ROW), np.float64)
+    lam = aligned_empty((6, LANES), np.float64)
+    s = aligned_empty((6, LANES), np.float64)
+    hx = aligned_empty((6, LANES), np.float64)
+    hy = aligned_empty((6, LANES), np.float64)
+    ke = aligned_empty((6, LANES), np.float64)
+    z = aligned_empty((6, 6, LANES), np.float64)
+    step = aligned_empty((6, LANES), np.float64)
+    dd = aligned_empty((6, 9, LANES), np.float64)
+    dks = aligned_empty((6, 6, LANES), np.float64)
+    gx = aligned_empty((6, LANES), np.float64)
+    gy = aligned_empty((6, LANES), np.float64)
+    gnd = aligned_empty((6, LANES), np.float64)
+    pq = aligned_empty((2, LANES), np.int64)
+    code = aligned_empty((LANES,), np.int64)
+    margin = aligned_empty((4, LANES), np.float64)
+    flags = aligned_empty((LANES,), np.int64)
     # the start's (lanes.guyan_start): C, its Cholesky factor, inverse diagonal, eigenvectors
     # and a scratch row
     wk_start = (
-        np.empty((6, 6, ROW)),
-        np.empty((6, 6, ROW)),
-        np.empty((6, ROW)),
-        np.empty((6, 6, ROW)),
-        np.empty(LANES),
+        aligned_empty((6, 6, ROW), np.float64),
+        aligned_empty((6, 6, ROW), np.float64),
+        aligned_empty((6, ROW), np.float64),
+        aligned_empty((6, 6, ROW), np.float64),
+        aligned_empty((LANES,), np.float64),
     )
     # the Jacobi's workspaces, float64 and float32 (lanes.guyan_start)
     jw = (
-        np.empty((6, 6, LANES)),
-        np.empty((6, 6, LANES)),
-        np.empty(LANES),
-        np.empty(LANES),
-        np.empty(LANES),
+        aligned_empty((6, 6, LANES), np.float64),
+        aligned_empty((6, 6, LANES), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
     )
     jw32 = (
-        np.empty((6, 6, LANES), dtype=np.float32),
-        np.empty((6, 6, LANES), dtype=np.float32),
-        np.empty(LANES, dtype=np.float32),
-        np.empty(LANES, dtype=np.float32),
-        np.empty(LANES, dtype=np.float32),
+        aligned_empty((6, 6, LANES), np.float32),
+        aligned_empty((6, 6, LANES), np.float32),
+        aligned_empty((LANES,), np.float32),
+        aligned_empty((LANES,), np.float32),
+        aligned_empty((LANES,), np.float32),
     )
-    buf = np.empty(BUFFER_SIZE)  # the Newton steps' (refine.newton_refine)
-    wk_res = (np.empty(LANES), np.empty((6, ROW)))
-    res0 = np.empty(LANES)
-    res1 = np.empty(LANES)
-    eta = np.empty((10, LANES))
-    lres = np.empty((5, LANES))
+    buf = aligned_empty((BUFFER_SIZE,), np.float64)  # the Newton steps' (refine.newton_refine)
+    wk_res = (aligned_empty((LANES,), np.float64), aligned_empty((6, ROW), np.float64))
+    res0 = aligned_empty((LANES,), np.float64)
+    res1 = aligned_empty((LANES,), np.float64)
+    eta = aligned_empty((10, LANES), np.float64)
+    lres = aligned_empty((5, LANES), np.float64)
     modes = (
-        np.empty((6, LANES)),
-        np.empty((2, LANES)),
-        np.empty((2, LANES)),
-        np.empty((2, 6, LANES)),
-        np.empty((2, 3, 3, LANES)),
-        np.empty((3, 3, 2, LANES)),
+        aligned_empty((6, LANES), np.float64),
+        aligned_empty((2, LANES), np.float64),
+        aligned_empty((2, LANES), np.float64),
+        aligned_empty((2, 6, LANES), np.float64),
+        aligned_empty((2, 3, 3, LANES), np.float64),
+        aligned_empty((3, 3, 2, LANES), np.float64),
     )
     wk_loss = (
-        np.empty((6, 3, 4, LANES)),
-        np.empty((3, 4, LANES)),
-        np.empty((2, 9, LANES)),
-        np.empty((2, 3, 4, LANES)),
-        np.empty((2, LANES)),
-        np.empty((2, LANES)),
+        aligned_empty((6, 3, 4, LANES), np.float64),
+        aligned_empty((3, 4, LANES), np.float64),
+        aligned_empty((2, 9, LANES), np.float64),
+        aligned_empty((2, 3, 4, LANES), np.float64),
+        aligned_empty((2, LANES), np.float64),
+        aligned_empty((2, LANES), np.float64),
     )
-    wk_pair = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((2, LANES)))
-    pair = np.empty((6, LANES))  # the pair's frequencies, azimuths and hy
+    wk_pair = (
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((5, LANES), np.float64),
+        aligned_empty((2, LANES), np.float64),
+    )
+    pair = aligned_empty((6, LANES), np.float64)  # the pair's frequencies, azimuths and hy
     nloss = loss.shape[0]
     for blk in range(first, last):
         base = blk * LANES

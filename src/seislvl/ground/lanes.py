@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 from seislvl.ground.fused import (
     JIT_OPTIONS,
@@ -42,6 +43,7 @@ __all__ = [
     "LANES",
     "MAX_STEPS",
     "ROW",
+    "aligned_empty",
     "azimuth_deg",
     "closest_pair",
     "eigen_residual",
@@ -60,6 +62,25 @@ FUSED_SOURCE_SHA256 = "c4f9c8e8d296df9d0a206308c5caf6e3d4d588ab81228b06fde1a48f0
 CONVERGED = 1e-9
 #: Newton steps per mode (two, more where a lane has not converged).
 MAX_STEPS = 4
+
+
+@numba.njit(**JIT_OPTIONS)
+def aligned_empty(shape, dtype):
+    """``np.empty(shape, dtype)`` whose data start on a 64-byte boundary (a cache line).
+
+    Numba aligns an array to 32 bytes only: about half of a block's arrays started mid-line,
+    so that every 64-byte vector load across their lanes spanned two cache lines (rows of
+    :data:`LANES` or :data:`ROW` doubles keep the alignment of the first).  On a buffer 32
+    bytes off a line the Newton step takes about half as long again
+    (``benchmarks/bench_forward.py --alignment`` measures it); every array of the kernel's
+    blocks is taken from here."""
+    n = 1
+    for size in shape:
+        n *= size
+    item = np.empty(1, dtype).itemsize
+    raw = np.empty(n + 64 // item, dtype)
+    off = ((-raw.ctypes.data) % 64) // item
+    return raw[off : off + n].reshape(shape)
 
 
 @numba.njit(inline="always", **JIT_OPTIONS)

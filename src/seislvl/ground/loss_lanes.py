@@ -48,7 +48,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "784d78f93362faab2706b61492c56717a5c895bf256eee5bcf4f3b456c1cc65a"
+LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a477065874314b9"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
