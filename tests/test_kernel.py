@@ -5,6 +5,8 @@ import hashlib
 from pathlib import Path
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import seislvl.ground as ground
 from seislvl.ground import (
@@ -111,3 +113,43 @@ def test_pair_without_margins(fig13):
     assert np.all(np.isnan(d) == np.isnan(full[both, 2:4]))
     assert np.all(np.nan_to_num(np.minimum(d, 180 - d)) < 1e-9)
     assert np.all(np.isnan(bare[code_bare == 0, 4:8]))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(min_value=0, max_value=300), st.integers(min_value=0, max_value=2**32 - 1))
+def test_split_alike_is_numpy_s_comparison(n, seed):
+    """:func:`seislvl.ground.kernel.split_alike`: the draws whose three feet differ and those
+    whose feet are alike (all three of ``kh_g``, ``C_g``, ``kv_g``), ascending, as NumPy's
+    comparisons of the columns name them; draws alike in one or two of the three count as
+    differing."""
+    rng = np.random.default_rng(seed)
+    cols = [rng.choice([1.0, 2.0], size=(n, 3)) for _ in range(3)]
+    for c in cols:  # many rows alike in every parameter
+        same = rng.random(n) < 0.5
+        c[same] = c[same, :1]
+    kh, cg, kv = (np.ascontiguousarray(c) for c in cols)
+    alike = np.ones(n, dtype=bool)
+    for a in (kh, cg, kv):
+        alike &= (a[:, 0] == a[:, 1]) & (a[:, 1] == a[:, 2])
+    differ, equal = kernel.split_alike(kh, cg, kv)
+    np.testing.assert_array_equal(differ, np.flatnonzero(~alike))
+    np.testing.assert_array_equal(equal, np.flatnonzero(alike))
+
+
+def test_certified_pairs_frequencies_only(fig13):
+    """``frequencies_only``: the (N, 2) frequencies and the codes of the 14-column output
+    without margins, bit for bit (the kernel writes the two columns only)."""
+    rng = np.random.default_rng(11)
+    n = 3 * LANES + 5
+    kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
+    kh[:40] = kh[:40, :1]  # some draws with their feet alike
+    cg[:40] = cg[:40, :1]
+    kv[:40] = kv[:40, :1]
+    geo = forward_geometry(fig13)
+    args = (geo.u, geo.legs, kh, cg, kv)
+    kw = {"platform_mass_kg": geo.platform_mass_kg, "margins": False}
+    wide, code = kernel.certified_pairs(*args, **kw)
+    narrow, code_narrow = kernel.certified_pairs(*args, **kw, frequencies_only=True)
+    assert narrow.shape == (n, 2)
+    np.testing.assert_array_equal(code_narrow, code)
+    np.testing.assert_array_equal(narrow, wide[:, :2])

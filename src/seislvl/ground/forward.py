@@ -339,7 +339,7 @@ def _solve(
 
     out, code = certified_pairs(
         geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg, margins=margins,
-        loss=eta,
+        loss=eta, frequencies_only=frequencies_only,
     )  # fmt: skip
     failed = np.flatnonzero(code != 0)
     for j in failed:
@@ -348,13 +348,15 @@ def _solve(
         pair = m.horizontal_resonances()
         idx = list(pair.indices)
         out[j, :2] = m.frequencies_hz[idx]
+        if frequencies_only:
+            continue
         out[j, 2:4] = m.direction_deg[idx]
         out[j, 4:8] = pair.margin.ravel()
         out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
         if eta is not None:
             out[j, 9:] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
-    if frequencies_only:  # horizontal_frequencies: the rest would only be copied to be dropped
-        return out[:, :2].copy()
+    if frequencies_only:  # horizontal_frequencies: the kernel wrote the frequencies only
+        return out
     flags = out[:, 8].astype(np.int64)
     lossy = eta is not None
     with np.errstate(divide="ignore"):  # a lossless mode: Q inf

@@ -33,14 +33,14 @@ from seislvl.ground.loss_lanes import mode_loss, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
 from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
 
-__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors"]
+__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors", "split_alike"]
 
 #: SHA-256 of ``fused.py``, ``lanes.py``, ``certificate.py``, ``loss_lanes.py``,
 #: ``pair_plane.py`` and ``refine.py`` (in that order), whose functions this module's
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "864154f4e8a853b2eecbd756c1bd3e6c25ed13b73e6b403c2bc326ff570558f6"
+KERNEL_SOURCES_SHA256 = "a8871656480593a5dfd85e7ec5fc78c6521dcb7a21e0a2ad33e6c0b0163d7d87"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -60,7 +60,8 @@ def _chunk(
     Jacobi sweeps, in float32 where ``single``), refinement of ``nref`` modes (``min_steps``
     Newton steps or more), what a horizontal sensor sees of them, the rule, its certificate
     (with the margins where ``margins``, :func:`identify_pair`) and the returned modes'
-    eigen-residuals. Writes ``out[j]`` (lower and upper frequency [Hz], their azimuths [deg]
+    eigen-residuals. Writes ``out[j]`` (lower and upper frequency [Hz]; where ``out`` has
+    14 columns, their azimuths [deg]
     (NaN for a degenerate pair), the share and peak fractions of the lower and of the upper
     resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate), and the
     pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
@@ -229,14 +230,45 @@ def _chunk(
                 for k in range(out.shape[1]):
                     out[j, k] = np.nan
                 continue
+            out[j, 0] = pair[0, ln]
+            out[j, 1] = pair[1, ln]
+            if out.shape[1] == 2:  # the frequencies only (certified_pairs)
+                continue
+            for slot in range(2):
+                out[j, 2 + slot] = np.nan if flags[ln] & 2 else pair[2 + slot, ln]
             for k in range(4):
                 out[j, 4 + k] = margin[k, ln]
             out[j, 8] = flags[ln]
             for k in range(5):
                 out[j, 9 + k] = lres[k, ln] if lossy else np.nan
-            for slot in range(2):
-                out[j, slot] = pair[slot, ln]
-                out[j, 2 + slot] = np.nan if flags[ln] & 2 else pair[2 + slot, ln]
+
+
+@numba.njit(nogil=True, **JIT_OPTIONS)
+def split_alike(kh, cg, kv):
+    """Indices of the draws whose three feet differ, and of those whose feet are alike (the
+    same ``kh_g``, ``C_g`` and ``kv_g`` at each), in one pass (in NumPy, six comparisons of
+    strided columns and their temporaries took several times as long)."""
+    n = kh.shape[0]
+    alike = aligned_empty((n,), np.bool_)
+    count = 0
+    for j in range(n):
+        same = kh[j, 0] == kh[j, 1] and kh[j, 1] == kh[j, 2]
+        same = same and cg[j, 0] == cg[j, 1] and cg[j, 1] == cg[j, 2]
+        same = same and kv[j, 0] == kv[j, 1] and kv[j, 1] == kv[j, 2]
+        alike[j] = same
+        count += same
+    differ = aligned_empty((n - count,), np.int64)
+    equal = aligned_empty((count,), np.int64)
+    d = 0
+    e = 0
+    for j in range(n):
+        if alike[j]:
+            equal[e] = j
+            e += 1
+        else:
+            differ[d] = j
+            d += 1
+    return differ, equal
 
 
 def is_compiled() -> bool:
@@ -264,6 +296,7 @@ def certified_pairs(
     platform_mass_kg: float,
     margins: bool = True,
     loss: NDArray[np.float64] | None = None,
+    frequencies_only: bool = False,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
@@ -297,10 +330,14 @@ def certified_pairs(
         (1, 10) or (N, 10) C-contiguous loss factors of the links, in the order of
         :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (columns 9-13
         NaN), and the three modes outside the rule are not refined.
+    frequencies_only
+        Whether ``out`` holds the two frequencies only (N, 2): for
+        :func:`seislvl.ground.forward.horizontal_frequencies`, which would drop the rest
+        (with ``margins`` False; the pair is the same).
 
     Returns
     -------
-    out : ndarray, shape (N, 14)
+    out : ndarray, shape (N, 14), or (N, 2) where ``frequencies_only``
         Lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate pair),
         the share and peak fractions of the lower and of the upper resonance's runner-up (NaN
         without one), the flags (1 ambiguous, 2 degenerate), with a ``loss`` the ground's share
@@ -314,7 +351,7 @@ def certified_pairs(
         condition of :func:`seislvl.ground.certificate.identify_pair`.
     """
     n = kh.shape[0]
-    out = np.empty((n, 14))
+    out = np.empty((n, 2 if frequencies_only else 14))
     code = np.zeros(n, dtype=np.int64)
     eta = np.zeros((1, 10)) if loss is None else loss
     lossy = loss is not None
@@ -324,11 +361,9 @@ def certified_pairs(
     # float64 one where they are alike (their nearly degenerate pairs need its resolution);
     # then, where needed, all six from a finer float64 start
     first = 3
-    alike = np.ones(n, dtype=bool)
-    for a in (kh, cg, kv):  # (np.ptp along the short axis takes ten times as long)
-        alike &= (a[:, 0] == a[:, 1]) & (a[:, 1] == a[:, 2])
+    differ, alike = split_alike(kh, cg, kv)
     base = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy)
-    for todo, single in ((np.flatnonzero(~alike), True), (np.flatnonzero(alike), False)):
+    for todo, single in ((differ, True), (alike, False)):
         if todo.size:
             args = (*base, todo, first, _SWEEPS, single, _STEPS, margins, out, code)
             _run_chunks(args, todo.size)

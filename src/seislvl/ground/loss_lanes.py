@@ -55,21 +55,6 @@ LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a4770658
 LOSS_COLUMNS = ("kh_g", "c_g", "kv_g") * 3 + ("structure",)
 
 
-@numba.njit(inline="always", **JIT_OPTIONS)
-def _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw):
-    """``f = K_eta phi`` of pair member ``slot`` on leg ``i`` (its constants ``khp``, ``kvp``,
-    ``m``, ``h``), lane ``ln``: its (u, tilt) components per unit horizontal attachment
-    displacement, the squared horizontal attachment displacement and the vertical part of
-    ``f^T M^-1 f``."""
-    top = eta[9, ln] * khp * pw[slot, i, 3, ln]
-    foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
-    tilt = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln]
-    hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
-    wz = pw[slot, i, 2, ln]
-    fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
-    return foot - top, tilt - (top + foot) * h, hh, fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
-
-
 @numba.njit(**JIT_OPTIONS)
 def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     """The loss of each of the ``nref`` refined modes, and between the pair ``pq`` (2, LANES)
@@ -222,13 +207,18 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
             oc = (slot * 3 + i) * 3 * LANES  # legc[slot, i, k]: oc + k * LANES
-            # two loops, the same values: fnorm's and legc's (one loop writing both was not
-            # vectorised)
             for ln in range(LANES):
-                fu, ft, hh, vz = _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw)
+                # f = K_eta phi on the leg: its (u, tilt) components per unit horizontal
+                # attachment displacement, and the vertical part of f^T M^-1 f
+                top = eta[9, ln] * khp * pw[slot, i, 3, ln]
+                foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
+                fu = foot - top
+                ft = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln] - (top + foot) * h
+                hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
+                wz = pw[slot, i, 2, ln]
+                fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
+                vz = fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
                 fnorm[slot, ln] += (fu * fu / m + ft * ft / jt) * hh + vz
-            for ln in range(LANES):
-                fu, ft, hh, vz = _leg_force(slot, i, ln, khp, kvp, m, h, khg, kvg, cg, eta, pdd, pw)
                 ike = 1.0 / pke[slot, ln]
                 for k in range(2):
                     p = fu * vec[i, 2 * k, ln] + ft * vec[i, 2 * k + 1, ln]
