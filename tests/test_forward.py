@@ -445,7 +445,7 @@ def test_each_draw_is_solved_as_alone_in_a_mixed_batch(fig13):
     def solve(h, c, v):
         args = [np.ascontiguousarray(x) for x in (h, c, v)]
         out, code = certified_pairs(geo.u, geo.legs, *args, platform_mass_kg=geo.platform_mass_kg)
-        return out, code
+        return out.stacked(), code
 
     out, code = solve(*mixed)
     for sl, arrays in ((slice(0, None, 2), (kh, cg, kv)), (slice(1, None, 2), shared)):

@@ -73,10 +73,13 @@ def test_certified_pairs_over_several_blocks(fig13):
     n = 2 * LANES + 37
     kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
     geo = forward_geometry(fig13)
-    out, code = kernel.certified_pairs(
+    cols, code = kernel.certified_pairs(
         geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg
     )
+    out = cols.stacked()
     assert out.shape == (n, 14) and code.shape == (n,)
+    assert all(f.flags.c_contiguous and f.shape[0] == n for f in cols[:4])
+    assert cols.loss.shape == (0, 5)  # no loss asked for
     ok = code == 0
     assert ok.mean() > 0.95
     assert np.all(np.isnan(out[~ok]))
@@ -105,6 +108,7 @@ def test_pair_without_margins(fig13):
     bare, code_bare = kernel.certified_pairs(
         *args, platform_mass_kg=geo.platform_mass_kg, margins=False
     )
+    full, bare = full.stacked(), bare.stacked()
     assert not np.any(code_bare == 10)
     assert np.count_nonzero(code_bare) <= np.count_nonzero(code)
     both = (code == 0) & (code_bare == 0)
@@ -137,8 +141,9 @@ def test_split_alike_is_numpy_s_comparison(n, seed):
 
 
 def test_certified_pairs_frequencies_only(fig13):
-    """``frequencies_only``: the (N, 2) frequencies and the codes of the 14-column output
-    without margins, bit for bit (the kernel writes the two columns only)."""
+    """``frequencies_only``: the frequencies and the codes of the full output without
+    margins, bit for bit, and no rows in the fields not asked for (the kernel writes the
+    frequencies only)."""
     rng = np.random.default_rng(11)
     n = 3 * LANES + 5
     kh, cg, kv = (10 ** rng.uniform(lo, hi, (n, 3)) for lo, hi in ((4, 7), (2, 6), (5, 8)))
@@ -150,6 +155,7 @@ def test_certified_pairs_frequencies_only(fig13):
     kw = {"platform_mass_kg": geo.platform_mass_kg, "margins": False}
     wide, code = kernel.certified_pairs(*args, **kw)
     narrow, code_narrow = kernel.certified_pairs(*args, **kw, frequencies_only=True)
-    assert narrow.shape == (n, 2)
+    assert narrow.frequency_hz.shape == (n, 2)
+    assert [f.shape[0] for f in narrow[1:]] == [0, 0, 0, 0]
     np.testing.assert_array_equal(code_narrow, code)
-    np.testing.assert_array_equal(narrow, wide[:, :2])
+    np.testing.assert_array_equal(narrow.frequency_hz, wide.frequency_hz)

@@ -337,7 +337,7 @@ def _solve(
     # command that needs only the ground's description does not load it
     from seislvl.ground.kernel import certified_pairs
 
-    out, code = certified_pairs(
+    cols, code = certified_pairs(
         geo.u, geo.legs, kh, cg, kv, platform_mass_kg=geo.platform_mass_kg, margins=margins,
         loss=eta, frequencies_only=frequencies_only,
     )  # fmt: skip
@@ -347,28 +347,29 @@ def _solve(
         m = eigenmodes(draw)
         pair = m.horizontal_resonances()
         idx = list(pair.indices)
-        out[j, :2] = m.frequencies_hz[idx]
+        cols.frequency_hz[j] = m.frequencies_hz[idx]
         if frequencies_only:
             continue
-        out[j, 2:4] = m.direction_deg[idx]
-        out[j, 4:8] = pair.margin.ravel()
-        out[j, 8] = int(pair.ambiguous) | 2 * int(pair.degenerate)
+        cols.direction_deg[j] = m.direction_deg[idx]
+        cols.margin[j] = pair.margin.ravel()
+        cols.flags[j] = int(pair.ambiguous) | 2 * int(pair.degenerate)
         if eta is not None:
-            out[j, 9:] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
+            cols.loss[j] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
     if frequencies_only:  # horizontal_frequencies: the kernel wrote the frequencies only
-        return out
-    flags = out[:, 8].astype(np.int64)
+        return cols.frequency_hz
+    # the kernel's arrays are the result's (no copies of a strided table)
+    flags = cols.flags.astype(np.int64)
     lossy = eta is not None
     with np.errstate(divide="ignore"):  # a lossless mode: Q inf
-        quality = 1.0 / out[:, 11:13] if lossy else None
+        quality = 1.0 / cols.loss[:, 2:4] if lossy else None
     return HorizontalModes(
-        horizontal_frequencies_hz=out[:, :2].copy(),
-        direction_deg=out[:, 2:4].copy(),
-        margin=out[:, 4:8].reshape(n, 2, 2).copy(),
+        horizontal_frequencies_hz=cols.frequency_hz,
+        direction_deg=cols.direction_deg,
+        margin=cols.margin.reshape(n, 2, 2),
         ambiguous=(flags & 1).astype(bool),
         degenerate=(flags & 2).astype(bool),
         n_fallback=int(failed.size),
-        ground_share=out[:, 9:11].copy() if lossy else None,
+        ground_share=np.ascontiguousarray(cols.loss[:, :2]) if lossy else None,
         quality_factor=quality,
-        q_coupling=Q_SAFETY * out[:, 13] if lossy else None,
+        q_coupling=Q_SAFETY * cols.loss[:, 4] if lossy else None,
     )

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -33,7 +34,14 @@ from seislvl.ground.loss_lanes import mode_loss, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
 from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
 
-__all__ = ["KERNEL_SOURCES_SHA256", "certified_pairs", "is_compiled", "projectors", "split_alike"]
+__all__ = [
+    "KERNEL_SOURCES_SHA256",
+    "PairColumns",
+    "certified_pairs",
+    "is_compiled",
+    "projectors",
+    "split_alike",
+]
 
 #: SHA-256 of ``fused.py``, ``lanes.py``, ``certificate.py``, ``loss_lanes.py``,
 #: ``pair_plane.py`` and ``refine.py`` (in that order), whose functions this module's
@@ -60,17 +68,14 @@ def _chunk(
     Jacobi sweeps, in float32 where ``single``), refinement of ``nref`` modes (``min_steps``
     Newton steps or more), what a horizontal sensor sees of them, the rule, its certificate
     (with the margins where ``margins``, :func:`identify_pair`) and the returned modes'
-    eigen-residuals. Writes ``out[j]`` (lower and upper frequency [Hz]; where ``out`` has
-    14 columns, their azimuths [deg]
-    (NaN for a degenerate pair), the share and peak fractions of the lower and of the upper
-    resonance's runner-up (NaN without one), the flags (1 ambiguous, 2 degenerate), and the
-    pair's modal loss with the loss factors ``loss`` (one row, or a row per draw;
-    :func:`seislvl.ground.loss_lanes.pair_loss`: ground shares, loss factors and the
-    estimated change of their Q by the modes' coupling); all NaN where not certified) and
+    eigen-residuals. Writes row ``j`` of each array of ``out`` (the fields of
+    :class:`PairColumns`; its azimuths, margins and flags where they have rows, its loss
+    where it has rows, with the loss factors ``loss``: one row, or a row per draw; all NaN
+    where not certified) and
     ``code_out[j]`` (0: certified, 7: eigen-residual, 11: a pair split by less than
     :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` from a float32 start, else as
     :func:`identify_pair`). The
-    modal loss is computed only where ``lossy`` (columns 9-13 are NaN otherwise). It
+    modal loss is computed only where ``lossy``. It
     releases the GIL: :func:`certified_pairs` runs chunks of blocks in threads (a plain
     compiled function compiles in about half the time of Numba's ``parallel=True`` loop
     around it, which links and optimises every callee again)."""
@@ -151,6 +156,9 @@ def _chunk(
     )
     pair = aligned_empty((6, LANES), np.float64)  # the pair's frequencies, azimuths and hy
     nloss = loss.shape[0]
+    freq, azim, marg, flag, lsv = out
+    wide = azim.shape[0] != 0
+    lossy_out = lsv.shape[0] != 0
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
@@ -227,20 +235,28 @@ def _chunk(
                     c = 11
             code_out[j] = c
             if c != 0:
-                for k in range(out.shape[1]):
-                    out[j, k] = np.nan
+                for k in range(2):
+                    freq[j, k] = np.nan
+                for k in range(azim.shape[1] if wide else 0):
+                    azim[j, k] = np.nan
+                for k in range(marg.shape[1] if wide else 0):
+                    marg[j, k] = np.nan
+                if wide:
+                    flag[j] = np.nan
+                for k in range(lsv.shape[1] if lossy_out else 0):
+                    lsv[j, k] = np.nan
                 continue
-            out[j, 0] = pair[0, ln]
-            out[j, 1] = pair[1, ln]
-            if out.shape[1] == 2:  # the frequencies only (certified_pairs)
+            freq[j, 0] = pair[0, ln]
+            freq[j, 1] = pair[1, ln]
+            for k in range(lsv.shape[1] if lossy_out else 0):
+                lsv[j, k] = lres[k, ln]
+            if not wide:  # the frequencies only (certified_pairs)
                 continue
             for slot in range(2):
-                out[j, 2 + slot] = np.nan if flags[ln] & 2 else pair[2 + slot, ln]
+                azim[j, slot] = np.nan if flags[ln] & 2 else pair[2 + slot, ln]
             for k in range(4):
-                out[j, 4 + k] = margin[k, ln]
-            out[j, 8] = flags[ln]
-            for k in range(5):
-                out[j, 9 + k] = lres[k, ln] if lossy else np.nan
+                marg[j, k] = margin[k, ln]
+            flag[j] = flags[ln]
 
 
 @numba.njit(nogil=True, **JIT_OPTIONS)
@@ -271,6 +287,39 @@ def split_alike(kh, cg, kv):
     return differ, equal
 
 
+class PairColumns(NamedTuple):
+    """What :func:`certified_pairs` returns per draw, each field an array of its own
+    (C-contiguous: the result's fields are these arrays, not strided copies of one table).
+    A field not asked for has no rows."""
+
+    #: (N, 2) lower and upper frequency [Hz].
+    frequency_hz: NDArray[np.float64]
+    #: (N, 2) their azimuths [deg] (NaN for a degenerate pair).
+    direction_deg: NDArray[np.float64]
+    #: (N, 4) the share and peak fractions of the lower and of the upper resonance's
+    #: runner-up (NaN without one).
+    margin: NDArray[np.float64]
+    #: (N,) the flags (1 ambiguous, 2 degenerate), as floats (NaN where not certified).
+    flags: NDArray[np.float64]
+    #: (N, 5) with a loss, the ground's share of the lower and the upper mode's strain
+    #: energy, their loss factors and the estimated relative change of their Q by the loss's
+    #: coupling of the modes (:mod:`seislvl.ground.loss_lanes`).
+    loss: NDArray[np.float64]
+
+    def stacked(self) -> NDArray[np.float64]:
+        """The fields side by side, (N, 14) in the order above (NaN for a field without
+        rows)."""
+        n = self.frequency_hz.shape[0]
+        out = np.full((n, 14), np.nan)
+        out[:, :2] = self.frequency_hz
+        for lo, field in ((2, self.direction_deg), (4, self.margin), (9, self.loss)):
+            if field.shape[0]:
+                out[:, lo : lo + field.shape[1]] = field
+        if self.flags.shape[0]:
+            out[:, 8] = self.flags
+        return out
+
+
 def is_compiled() -> bool:
     """Whether the compiled driver is ready without compiling: compiled in this process, or
     in Numba's disk cache (:func:`seislvl.ground.compile.is_cached`)."""
@@ -297,7 +346,7 @@ def certified_pairs(
     margins: bool = True,
     loss: NDArray[np.float64] | None = None,
     frequencies_only: bool = False,
-) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+) -> tuple[PairColumns, NDArray[np.int64]]:
     """The compiled solver alone, without the 21-DOF fallback.
 
     The first pass starts draws whose three feet differ from a float32 Jacobi (about twice as
@@ -328,22 +377,18 @@ def certified_pairs(
         NaN and flag 1 says only that a pair member is degenerate with another mode.
     loss
         (1, 10) or (N, 10) C-contiguous loss factors of the links, in the order of
-        :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (columns 9-13
-        NaN), and the three modes outside the rule are not refined.
+        :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (the loss
+        field has no rows), and the three modes outside the rule are not refined.
     frequencies_only
-        Whether ``out`` holds the two frequencies only (N, 2): for
+        Whether only the frequencies are written (the other fields have no rows): for
         :func:`seislvl.ground.forward.horizontal_frequencies`, which would drop the rest
         (with ``margins`` False; the pair is the same).
 
     Returns
     -------
-    out : ndarray, shape (N, 14), or (N, 2) where ``frequencies_only``
-        Lower and upper frequency [Hz], their azimuths [deg] (NaN for a degenerate pair),
-        the share and peak fractions of the lower and of the upper resonance's runner-up (NaN
-        without one), the flags (1 ambiguous, 2 degenerate), with a ``loss`` the ground's share
-        of the lower and the upper mode's strain energy, their loss factors and the estimated
-        relative change of their Q by the loss's coupling of the modes
-        (:mod:`seislvl.ground.loss_lanes`); all NaN where not certified.
+    out : PairColumns
+        The pair's frequencies, azimuths, margins, flags and (with a ``loss``) modal loss;
+        all NaN where not certified.
     code : ndarray, shape (N,)
         The certificate's code per draw: 0 certified, 7 eigen-residual, 11 a pair split by
         less than :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` after a float32 start (the
@@ -351,10 +396,18 @@ def certified_pairs(
         condition of :func:`seislvl.ground.certificate.identify_pair`.
     """
     n = kh.shape[0]
-    out = np.empty((n, 2 if frequencies_only else 14))
     code = np.zeros(n, dtype=np.int64)
     eta = np.zeros((1, 10)) if loss is None else loss
     lossy = loss is not None
+    wide = 0 if frequencies_only else n
+    cols = PairColumns(
+        np.empty((n, 2)),
+        np.empty((wide, 2)),
+        np.empty((wide, 4)),
+        np.empty(wide),
+        np.empty((wide if lossy else 0, 5)),
+    )
+    out = tuple(cols)
     ph, pv = projectors(u)
     # the three most horizontal start modes (with a loss the other three too, for the
     # loss's coupling only: _chunk), from a float32 start where the feet differ and a
@@ -371,7 +424,7 @@ def certified_pairs(
     if todo.size:
         args = (*base, todo, 6, 2 * _SWEEPS, False, _STEPS + 1, margins, out, code)
         _run_chunks(args, todo.size)
-    return out, code
+    return cols, code
 
 
 def _run_chunks(args: tuple, n_draws: int) -> None:
