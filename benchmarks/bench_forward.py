@@ -71,7 +71,8 @@ def _alignment(draws: int, repeat: int = 15) -> None:
     may put it), in turn: the median ratio of the pairs."""
     import numba
 
-    from seislvl.ground.fused import LANES, step_0
+    from seislvl.ground.fused import step_0
+    from seislvl.ground.lanes import LANES
     from seislvl.ground.refine import BUFFER_SIZE
 
     @numba.njit

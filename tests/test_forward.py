@@ -181,6 +181,29 @@ def test_uncertified_draw_falls_back_to_the_full_solver():
     _compare(c, kh, cg, kv, res, 0)
 
 
+def test_frequencies_only_on_an_uncertified_draw():
+    """``frequencies_only`` on the draw above that the kernel cannot certify (code 1): NaN
+    frequencies and no other field written, and ``horizontal_frequencies`` takes its pair
+    from the 21-DOF solver, as ``horizontal_modes`` does."""
+    c = PRESETS["fig14"].config
+    kh, cg, kv = [5642281.970861313] * 3, [78457.78916945189] * 3, [789068.2770849898] * 3
+    geo = forward_geometry(c)
+    cols, code = certified_pairs(
+        geo.u,
+        geo.legs,
+        *(np.array([x]) for x in (kh, cg, kv)),
+        platform_mass_kg=geo.platform_mass_kg,
+        margins=False,
+        frequencies_only=True,
+    )
+    assert code[0] == 1 and np.all(np.isnan(cols.frequency_hz))
+    assert [f.shape[0] for f in cols[1:]] == [0, 0, 0, 0]
+    freqs = horizontal_frequencies(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
+    modes = horizontal_modes(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
+    assert np.all(np.isfinite(freqs))
+    np.testing.assert_array_equal(freqs, modes.horizontal_frequencies_hz)
+
+
 def test_centre_of_gravity_above_the_legs():
     """With the centre of gravity 0-3 cm above the attachment plane translation and rocking
     veer (Sect. 5.1): the rule's pair is still matched."""

@@ -106,7 +106,7 @@ def test_no_loop_over_the_lanes_calls_the_builtin_max_or_min():
 @settings(max_examples=60, deadline=None)
 @given(
     st.lists(st.integers(min_value=1, max_value=40), min_size=1, max_size=4),
-    st.sampled_from([np.float64, np.float32, np.int64]),
+    st.sampled_from([np.float64, np.float32, np.int64, np.bool_]),
 )
 def test_aligned_empty_starts_on_a_cache_line(shape, dtype):
     """The kernel's arrays start on a 64-byte boundary, whatever their shape and dtype (Numba
@@ -123,8 +123,9 @@ def test_aligned_empty_starts_on_a_cache_line(shape, dtype):
 
 
 def test_the_compiled_modules_take_their_arrays_on_a_cache_line():
-    """No compiled function of the kernel's modules allocates with ``np.empty``, ``np.zeros``
-    or ``np.ones`` but :func:`seislvl.ground.lanes.aligned_empty` itself (an array from
+    """No compiled function of the kernel's modules allocates with NumPy's ``empty``,
+    ``zeros``, ``ones``, ``full``, their ``*_like``, ``copy`` or ``array`` but
+    :func:`seislvl.ground.lanes.aligned_empty` itself (an array from
     Numba's allocator may start mid-line: ``benchmarks/bench_forward.py --alignment``)."""
     import ast
     from pathlib import Path
@@ -145,7 +146,9 @@ def test_the_compiled_modules_take_their_arrays_on_a_cache_line():
             for node in ast.walk(fn):
                 if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
                     call = ast.unparse(node.func)
-                    assert call not in ("np.empty", "np.zeros", "np.ones"), (name, fn.name)
+                    allocations = ("empty", "zeros", "ones", "full", "copy", "array")
+                    allocations += tuple(f"{a}_like" for a in ("empty", "zeros", "ones", "full"))
+                    assert call not in [f"np.{a}" for a in allocations], (name, fn.name)
     assert compiled > 30
 
 

@@ -21,7 +21,7 @@ __all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a477065874314b9"
+LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues

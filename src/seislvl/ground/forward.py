@@ -357,7 +357,7 @@ def _solve(
             cols.loss[j] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
     if frequencies_only:  # horizontal_frequencies: the kernel wrote the frequencies only
         return cols.frequency_hz
-    # the kernel's arrays are the result's (no copies of a strided table)
+    # the kernel's arrays are the result's fields (only the ground's share is a copy)
     flags = cols.flags.astype(np.int64)
     lossy = eta is not None
     with np.errstate(divide="ignore"):  # a lossless mode: Q inf

@@ -48,7 +48,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "a8871656480593a5dfd85e7ec5fc78c6521dcb7a21e0a2ad33e6c0b0163d7d87"
+KERNEL_SOURCES_SHA256 = "3981883e187b6f5f34b8e763f4a30dc7a17fef8a789c342d8c50037ff6b40701"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -158,7 +158,7 @@ def _chunk(
     nloss = loss.shape[0]
     freq, azim, marg, flag, lsv = out
     wide = azim.shape[0] != 0
-    lossy_out = lsv.shape[0] != 0
+    lossy_out = lossy and lsv.shape[0] != 0
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
@@ -262,8 +262,8 @@ def _chunk(
 @numba.njit(nogil=True, **JIT_OPTIONS)
 def split_alike(kh, cg, kv):
     """Indices of the draws whose three feet differ, and of those whose feet are alike (the
-    same ``kh_g``, ``C_g`` and ``kv_g`` at each), in one pass (in NumPy, six comparisons of
-    strided columns and their temporaries took several times as long)."""
+    same ``kh_g``, ``C_g`` and ``kv_g`` at each), in one compiled call (in NumPy, six
+    comparisons of strided columns and their temporaries took several times as long)."""
     n = kh.shape[0]
     alike = aligned_empty((n,), np.bool_)
     count = 0
@@ -290,7 +290,8 @@ def split_alike(kh, cg, kv):
 class PairColumns(NamedTuple):
     """What :func:`certified_pairs` returns per draw, each field an array of its own
     (C-contiguous: the result's fields are these arrays, not strided copies of one table).
-    A field not asked for has no rows."""
+    A field not written has no rows: all but the frequencies where ``frequencies_only``, the
+    loss without a loss (margins not computed are NaN)."""
 
     #: (N, 2) lower and upper frequency [Hz].
     frequency_hz: NDArray[np.float64]
@@ -380,15 +381,15 @@ def certified_pairs(
         :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (the loss
         field has no rows), and the three modes outside the rule are not refined.
     frequencies_only
-        Whether only the frequencies are written (the other fields have no rows): for
-        :func:`seislvl.ground.forward.horizontal_frequencies`, which would drop the rest
-        (with ``margins`` False; the pair is the same).
+        Whether only the frequencies are written (the other fields have no rows, and no
+        loss is computed): for :func:`seislvl.ground.forward.horizontal_frequencies`,
+        which would drop the rest (with ``margins`` False; the pair is the same).
 
     Returns
     -------
     out : PairColumns
-        The pair's frequencies, azimuths, margins, flags and (with a ``loss``) modal loss;
-        all NaN where not certified.
+        The pair's frequencies and, unless ``frequencies_only``, azimuths, margins, flags
+        and (with a ``loss``) modal loss; all NaN where not certified.
     code : ndarray, shape (N,)
         The certificate's code per draw: 0 certified, 7 eigen-residual, 11 a pair split by
         less than :data:`~seislvl.ground.pair_plane.CLOSE_PAIR` after a float32 start (the
@@ -397,8 +398,8 @@ def certified_pairs(
     """
     n = kh.shape[0]
     code = np.zeros(n, dtype=np.int64)
-    eta = np.zeros((1, 10)) if loss is None else loss
-    lossy = loss is not None
+    lossy = loss is not None and not frequencies_only
+    eta = loss if lossy else np.zeros((1, 10))
     wide = 0 if frequencies_only else n
     cols = PairColumns(
         np.empty((n, 2)),
@@ -414,7 +415,10 @@ def certified_pairs(
     # float64 one where they are alike (their nearly degenerate pairs need its resolution);
     # then, where needed, all six from a finer float64 start
     first = 3
-    differ, alike = split_alike(kh, cg, kv)
+    # on a cold cache the first compilation of a process fixes the target machine's level
+    # (seislvl.ground.compile.compiling): this one, not the kernel's, comes first
+    with compiling(split_alike, "the forward kernel's draw split"):
+        differ, alike = split_alike(kh, cg, kv)
     base = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy)
     for todo, single in ((differ, True), (alike, False)):
         if todo.size:

@@ -68,8 +68,8 @@ MAX_STEPS = 4
 def aligned_empty(shape, dtype):
     """``np.empty(shape, dtype)`` whose data start on a 64-byte boundary (a cache line).
 
-    Numba aligns an array to 32 bytes only: about half of a block's arrays started mid-line,
-    so that every 64-byte vector load across their lanes spanned two cache lines (rows of
+    Numba aligns an array to 32 bytes only: an array that starts mid-line has every 64-byte
+    vector load across its lanes span two cache lines (rows of
     :data:`LANES` or :data:`ROW` doubles keep the alignment of the first).  On a buffer 32
     bytes off a line the Newton step takes about half as long again
     (``benchmarks/bench_forward.py --alignment`` measures it); every array of the kernel's
@@ -77,9 +77,8 @@ def aligned_empty(shape, dtype):
     n = 1
     for size in shape:
         n *= size
-    item = np.empty(1, dtype).itemsize
-    raw = np.empty(n + 64 // item, dtype)
-    off = ((-raw.ctypes.data) % 64) // item
+    raw = np.empty(n + 64, dtype)  # 64 elements: at least a line for any item size
+    off = ((-raw.ctypes.data) % 64) // raw.itemsize  # Numba's 32-byte alignment: a multiple
     return raw[off : off + n].reshape(shape)
 
 

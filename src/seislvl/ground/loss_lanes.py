@@ -48,11 +48,31 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a477065874314b9"
+LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
 LOSS_COLUMNS = ("kh_g", "c_g", "kv_g") * 3 + ("structure",)
+
+
+@numba.njit(inline="always", **JIT_OPTIONS)
+def _leg_force(
+    khp, kvp, m, h, e_top, e_foot, e_tilt, e_v, khg, cg, kvg, w_foot, w_tilt, wz, w_top, dx, dy,
+    dz,
+):  # fmt: skip
+    """``f = K_eta phi`` of a pair member on one leg (the leg's ``khp``, ``kvp``, ``m``,
+    ``h``; the loss factors of its top spring, foot, torque and vertical link; the ground's
+    values; the member's leg weights and attachment displacement ``dx, dy, dz``): its (u,
+    tilt) components per unit horizontal attachment displacement, the squared horizontal
+    attachment displacement and the vertical part of ``f^T M^-1 f``.  It takes scalars: a
+    helper compiled inline that takes arrays leaves Numba's reference counting of them in
+    the loop, calls that keep the loop from vectorising."""
+    top = e_top * khp * w_top
+    foot = e_foot * khg * w_foot
+    tilt = e_tilt * cg * w_tilt
+    hh = dx**2 + dy**2
+    fz = e_v * kvg * wz - e_top * kvp * (1.0 - wz)
+    return foot - top, tilt - (top + foot) * h, hh, fz * fz / m * dz**2
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -79,7 +99,6 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     legm_f = legm.reshape(legm.size)
     vec_f = vec.reshape(vec.size)
     wts_f = wts.reshape(wts.size)
-    legc_f = legc.reshape(legc.size)
     for i in range(3):  # the legs' own modes, top held: (u, tilt) whitened by diag(m, J)
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
         sm = math.sqrt(m)
@@ -206,24 +225,34 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 fnorm[slot, ln] += (eta[9, ln] * fs) ** 2
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-            oc = (slot * 3 + i) * 3 * LANES  # legc[slot, i, k]: oc + k * LANES
+            # two loops, the same values: fnorm's and legc's (one loop writing both is not
+            # vectorised: the compiler cannot prove legc's stores apart from fnorm's), legc's
+            # three rows each through a view of its own (not through the flat view at a
+            # run-time offset, whose stores it cannot prove apart either)
+            lo = legc[slot, i, 0]
+            up = legc[slot, i, 1]
+            vert = legc[slot, i, 2]
             for ln in range(LANES):
-                # f = K_eta phi on the leg: its (u, tilt) components per unit horizontal
-                # attachment displacement, and the vertical part of f^T M^-1 f
-                top = eta[9, ln] * khp * pw[slot, i, 3, ln]
-                foot = eta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
-                fu = foot - top
-                ft = eta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln] - (top + foot) * h
-                hh = pdd[slot, 3 * i, ln] ** 2 + pdd[slot, 3 * i + 1, ln] ** 2
-                wz = pw[slot, i, 2, ln]
-                fz = eta[3 * i + 2, ln] * kvg[i, ln] * wz - eta[9, ln] * kvp * (1.0 - wz)
-                vz = fz * fz / m * pdd[slot, 3 * i + 2, ln] ** 2
+                fu, ft, hh, vz = _leg_force(
+                    khp, kvp, m, h, eta[9, ln], eta[3 * i, ln], eta[3 * i + 1, ln],
+                    eta[3 * i + 2, ln], khg[i, ln], cg[i, ln], kvg[i, ln], pw[slot, i, 0, ln],
+                    pw[slot, i, 1, ln], pw[slot, i, 2, ln], pw[slot, i, 3, ln],
+                    pdd[slot, 3 * i, ln], pdd[slot, 3 * i + 1, ln], pdd[slot, 3 * i + 2, ln],
+                )  # fmt: skip
                 fnorm[slot, ln] += (fu * fu / m + ft * ft / jt) * hh + vz
+            for ln in range(LANES):
+                fu, ft, hh, vz = _leg_force(
+                    khp, kvp, m, h, eta[9, ln], eta[3 * i, ln], eta[3 * i + 1, ln],
+                    eta[3 * i + 2, ln], khg[i, ln], cg[i, ln], kvg[i, ln], pw[slot, i, 0, ln],
+                    pw[slot, i, 1, ln], pw[slot, i, 2, ln], pw[slot, i, 3, ln],
+                    pdd[slot, 3 * i, ln], pdd[slot, 3 * i + 1, ln], pdd[slot, 3 * i + 2, ln],
+                )  # fmt: skip
                 ike = 1.0 / pke[slot, ln]
-                for k in range(2):
-                    p = fu * vec[i, 2 * k, ln] + ft * vec[i, 2 * k + 1, ln]
-                    legc_f[oc + k * LANES + ln] = p * p * hh * ike
-                legc_f[oc + 2 * LANES + ln] = vz * ike
+                p = fu * vec[i, 0, ln] + ft * vec[i, 1, ln]
+                lo[ln] = p * p * hh * ike
+                p = fu * vec[i, 2, ln] + ft * vec[i, 3, ln]
+                up[ln] = p * p * hh * ike
+                vert[ln] = vz * ike
         for ln in range(LANES):
             fnorm[slot, ln] /= pke[slot, ln]
 

@@ -30,7 +30,7 @@ __all__ = ["CLOSE_PAIR", "LANES_SOURCE_SHA256", "resolve_close_pair"]
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled functions
 #: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "2e0d2840d72a2070325b3fd8c0e25c27c19a6600f31f91cd7a477065874314b9"
+LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
 
 #: Relative gaps (in omega^2) of the closest refined pair within which
 #: :func:`resolve_close_pair` takes their directions from their plane.  Below it the null
