@@ -163,18 +163,26 @@ def test_cluster_of_three_nearly_equal_modes():
     _compare(c, [kh] * 3, [cg] * 3, [kv] * 3, res, 0)
 
 
+#: A fig14 draw with shared feet whose Newton refinement does not converge within its steps
+#: (4 of 1e6 such draws): per-foot kh_g, C_g, kv_g.
+_UNCERTIFIED = ([5642281.970861313] * 3, [78457.78916945189] * 3, [789068.2770849898] * 3)
+
+
+def _kernel_alone(config, **options):
+    """certified_pairs on the one draw of _UNCERTIFIED."""
+    geo = forward_geometry(config)
+    arrays = (np.array([x]) for x in _UNCERTIFIED)
+    return certified_pairs(
+        geo.u, geo.legs, *arrays, platform_mass_kg=geo.platform_mass_kg, **options
+    )
+
+
 def test_uncertified_draw_falls_back_to_the_full_solver():
     """A draw whose Newton refinement does not converge within its steps (fig14 geometry,
     shared feet; 4 of 1e6 such draws) is not certified: the 21-DOF solver answers it."""
     c = PRESETS["fig14"].config
-    kh, cg, kv = [5642281.970861313] * 3, [78457.78916945189] * 3, [789068.2770849898] * 3
-    geo = forward_geometry(c)
-    _, code = certified_pairs(
-        geo.u,
-        geo.legs,
-        *(np.array([x]) for x in (kh, cg, kv)),
-        platform_mass_kg=geo.platform_mass_kg,
-    )
+    kh, cg, kv = _UNCERTIFIED
+    _, code = _kernel_alone(c)
     assert code[0] == 1
     res = horizontal_modes(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
     assert res.n_fallback == 1
@@ -186,16 +194,8 @@ def test_frequencies_only_on_an_uncertified_draw():
     frequencies and no other field written, and ``horizontal_frequencies`` takes its pair
     from the 21-DOF solver, as ``horizontal_modes`` does."""
     c = PRESETS["fig14"].config
-    kh, cg, kv = [5642281.970861313] * 3, [78457.78916945189] * 3, [789068.2770849898] * 3
-    geo = forward_geometry(c)
-    cols, code = certified_pairs(
-        geo.u,
-        geo.legs,
-        *(np.array([x]) for x in (kh, cg, kv)),
-        platform_mass_kg=geo.platform_mass_kg,
-        margins=False,
-        frequencies_only=True,
-    )
+    kh, cg, kv = _UNCERTIFIED
+    cols, code = _kernel_alone(c, margins=False, frequencies_only=True)
     assert code[0] == 1 and np.all(np.isnan(cols.frequency_hz))
     assert [f.shape[0] for f in cols[1:]] == [0, 0, 0, 0]
     freqs = horizontal_frequencies(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
