@@ -1,5 +1,6 @@
 import importlib
 import os
+import tempfile
 
 import matplotlib
 
@@ -9,6 +10,48 @@ import pytest
 
 from seislvl.data import DATA_ENV, INSIGHT_FILES, find_data_dir
 from seislvl.model import get_preset
+
+#: The run's compilation of the forward kernel (:func:`pytest_sessionstart`): the running
+#: :class:`seislvl.ground.warm.BackgroundCompile` and the file of its messages, or absent when
+#: the kernel was in Numba's disk cache already.
+_SESSION_COMPILE: dict = {}
+
+
+def pytest_sessionstart(session):
+    """With the kernel not yet in Numba's disk cache (a fresh install), start compiling it
+    once, in the process the package uses for that (:mod:`seislvl.ground.warm`), while the
+    first tests run.
+
+    The first test that calls the kernel waits for it (:func:`seislvl.ground.compile.compiling`)
+    and loads it from the cache, as every later one does; ``test_warm`` checks this very
+    compilation instead of compiling the kernel a second time into an empty cache of its own.
+    """
+    from seislvl.ground.warm import start_background_compile
+
+    log = tempfile.TemporaryFile("w+")
+    job = start_background_compile(stderr=log)
+    if job is None:
+        log.close()
+        return
+    _SESSION_COMPILE.update(job=job, log=log)
+
+
+def pytest_sessionfinish(session):
+    if _SESSION_COMPILE:
+        _SESSION_COMPILE["job"].stop()
+        _SESSION_COMPILE["log"].close()
+
+
+@pytest.fixture
+def session_compile() -> tuple[int, str] | None:
+    """The run's own compilation of the kernel (:func:`pytest_sessionstart`), waited for: its
+    exit status and its messages; None when the kernel was cached before the run began."""
+    if not _SESSION_COMPILE:
+        return None
+    job, log = _SESSION_COMPILE["job"], _SESSION_COMPILE["log"]
+    job.wait()
+    log.seek(0)
+    return job.returncode, log.read()
 
 
 @pytest.fixture

@@ -2,12 +2,18 @@
 (seislvl.ground.compile)."""
 
 import importlib.util
+import subprocess
 import sys
 
 import pytest
 from numba.core import config
 
-from seislvl.ground.compile import KERNEL_OPT_LEVEL, compiling, is_cached
+from seislvl.ground.compile import (
+    KERNEL_OPT_LEVEL,
+    compiling,
+    expect_background_compile,
+    is_cached,
+)
 
 SOURCE = """
 import numba
@@ -15,6 +21,11 @@ import numba
 @numba.njit(cache=True)
 def twice(x):
     return 2.0 * x
+
+
+@numba.njit(cache=True)
+def thrice(x):
+    return 3.0 * x
 """
 
 
@@ -57,3 +68,63 @@ def test_numba_opt_set_by_the_user_is_kept(fresh, capsys, monkeypatch):
         seen = int(config.OPT)
         fresh(1.0)
     assert seen == before and "compiled in" in capsys.readouterr().err
+
+
+class _CompileElsewhere:
+    """A compilation in another process (as :mod:`seislvl.ground.warm` starts one): a Python
+    that imports the same module file and calls the function, filling the shared cache."""
+
+    def __init__(self, dispatcher):
+        self.path = dispatcher.py_func.__code__.co_filename
+        self.waited = 0
+
+    def wait(self):
+        code = (
+            "import importlib.util as u; s = u.spec_from_file_location('tiny_kernel', "
+            f"{self.path!r}); m = u.module_from_spec(s); s.loader.exec_module(m); m.twice(1.0)"
+        )
+        if not self.waited:  # a process that has ended returns at once
+            subprocess.run([sys.executable, "-c", code], check=True, timeout=300)
+        self.waited += 1
+        return 0.0
+
+
+def test_a_first_call_waits_for_a_compile_elsewhere_and_loads_its_cache(fresh, capsys):
+    """With a compilation of the same function expected from another process
+    (``expect_background_compile``), the first call waits for it and loads the machine code
+    it cached: nothing is compiled here.  A compilation into another cache folder is not
+    waited for."""
+    job, elsewhere = _CompileElsewhere(fresh), _CompileElsewhere(fresh)
+    expect_background_compile(elsewhere, cache_path=fresh.stats.cache_path + "-another")
+    expect_background_compile(job, cache_path=fresh.stats.cache_path)
+    assert not is_cached(fresh)
+    with compiling(fresh, "the tiny kernel"):
+        assert fresh(2.0) == 4.0
+    err = capsys.readouterr().err
+    assert job.waited == 1 and "waiting for the tiny kernel to compile in another process" in err
+    assert "compiling the tiny kernel" not in err
+    assert sum(fresh.stats.cache_hits.values()) == 1 and not fresh.stats.cache_misses
+    with compiling(fresh, "the tiny kernel"):  # waited for once: nothing more to wait for
+        fresh(3.0)
+    assert job.waited == 1 and capsys.readouterr().err == ""
+    assert elsewhere.waited == 0  # it fills another folder
+    with compiling(fresh, "the tiny kernel"):
+        fresh(4.0)
+    assert elsewhere.waited == 0
+
+
+def test_a_function_cached_already_does_not_use_up_the_wait(fresh, capsys):
+    """The compilation elsewhere has cached one function and goes on with the others: a call
+    of the cached one loads it without waiting, and the wait is kept for the next uncached
+    function of the same folder."""
+    job = _CompileElsewhere(fresh)
+    expect_background_compile(job, cache_path=fresh.stats.cache_path)
+    job.wait()  # as if it had cached ``twice`` and were compiling the next function
+    with compiling(fresh, "the tiny kernel"):
+        fresh(1.0)
+    assert job.waited == 1 and capsys.readouterr().err == ""
+    thrice = fresh.py_func.__globals__["thrice"]  # the same module: the same cache folder
+    with compiling(thrice, "the other tiny kernel"):
+        assert thrice(1.0) == 3.0
+    err = capsys.readouterr().err
+    assert job.waited == 2 and "waiting for the other tiny kernel to compile" in err

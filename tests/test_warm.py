@@ -22,15 +22,25 @@ print("READY" if ready else "COLD")
 """
 
 
-def test_a_background_compile_fills_the_cache_for_the_next_process(tmp_path):
+def test_a_background_compile_fills_the_cache_for_the_next_process(tmp_path, session_compile):
     """With an empty cache, ``python -m seislvl.ground.warm`` compiles (and says so); a later
-    process finds the kernel in the cache and calls it without compiling."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    first = subprocess.run(
-        [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
-        env=env, capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
-    assert first.returncode == 0 and "compiling the forward kernel" in first.stderr
+    process finds the kernel in the cache and calls it without compiling.
+
+    On a fresh install the run itself compiles the kernel that way from its start (conftest's
+    ``pytest_sessionstart``), into the cache every test uses, and that process is the one
+    checked; with the kernel cached before the run, it compiles into an empty cache folder of
+    its own.
+    """
+    if session_compile is not None:
+        env, (status, said) = dict(os.environ), session_compile
+    else:
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+        first = subprocess.run(
+            [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
+            env=env, capture_output=True, text=True, timeout=600,
+        )  # fmt: skip
+        status, said = first.returncode, first.stderr
+    assert status == 0 and "compiling the forward kernel" in said
     second = subprocess.run(
         [sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, timeout=600
     )

@@ -22,11 +22,34 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["KERNEL_OPT_LEVEL", "compiling", "is_cached"]
+__all__ = ["KERNEL_OPT_LEVEL", "compiling", "expect_background_compile", "is_cached"]
 
 #: LLVM optimisation level of the kernel's compilation (Numba's ``NUMBA_OPT``; its default is
 #: 3).  An environment variable ``NUMBA_OPT`` takes precedence.
 KERNEL_OPT_LEVEL = 1
+
+#: Compilations that this process started in other processes and has not yet waited for,
+#: by the cache folder they fill (:func:`expect_background_compile`).
+_BACKGROUND: dict[str, list[Any]] = {}
+
+
+def expect_background_compile(job: Any, *, cache_path: str) -> None:
+    """Have this process's first uncached compilation into ``cache_path`` wait for ``job``.
+
+    ``job`` compiles in another process and fills the disk cache folder ``cache_path``
+    (:class:`seislvl.ground.warm.BackgroundCompile`, anything with a ``wait()``).  A call
+    that needs a function cached there before its caller waited for ``job`` then waits in
+    :func:`compiling` and loads what ``job`` cached, instead of compiling the same code a
+    second time beside it.  Functions cached elsewhere do not wait.
+
+    Parameters
+    ----------
+    job
+        The running compilation; its ``wait()`` returns when it has ended.
+    cache_path
+        The Numba cache folder it fills (a dispatcher's ``stats.cache_path``).
+    """
+    _BACKGROUND.setdefault(str(cache_path), []).append(job)
 
 
 def is_cached(dispatcher: Any) -> bool:
@@ -71,6 +94,16 @@ def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[Non
     None
         The block that calls ``dispatcher``.
     """
+    folder = str(getattr(dispatcher.stats, "cache_path", ""))
+    if _BACKGROUND.get(folder) and not (dispatcher.signatures or is_cached(dispatcher)):
+        jobs = _BACKGROUND.pop(folder)  # a function it compiled already does not wait
+        print(
+            f"seislvl: waiting for {what} to compile in another process",
+            file=sys.stderr,
+            flush=True,
+        )
+        for job in jobs:
+            job.wait()
     if dispatcher.signatures or is_cached(dispatcher):  # compiled in this process, or on disk
         yield
         return

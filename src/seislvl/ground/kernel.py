@@ -321,6 +321,11 @@ class PairColumns(NamedTuple):
         return out
 
 
+def cache_folder() -> str:
+    """The folder of the kernel's machine code in Numba's disk cache (one for its modules)."""
+    return str(_chunk.stats.cache_path)
+
+
 def is_compiled() -> bool:
     """Whether the compiled driver is ready without compiling: compiled in this process, or
     in Numba's disk cache (:func:`seislvl.ground.compile.is_cached`)."""

@@ -16,6 +16,9 @@ import subprocess
 import sys
 import threading
 import time
+from typing import IO, Any
+
+from seislvl.ground.compile import expect_background_compile
 
 __all__ = ["BackgroundCompile", "start_background_compile", "warm_up"]
 
@@ -26,6 +29,12 @@ class BackgroundCompile:
 
     def __init__(self, process: subprocess.Popen | None = None) -> None:
         self._process = process
+        #: The process's exit status once waited for (0: compiled), else None.
+        self.returncode: int | None = None
+        if process is not None:  # a first call of the kernel here waits for it
+            from seislvl.ground.kernel import cache_folder
+
+            expect_background_compile(self, cache_path=cache_folder())
 
     @property
     def running(self) -> bool:
@@ -39,7 +48,7 @@ class BackgroundCompile:
         if self._process is None:
             return 0.0
         t0 = time.perf_counter()
-        self._process.wait()
+        self.returncode = self._process.wait()
         self._process = None
         return time.perf_counter() - t0
 
@@ -56,14 +65,22 @@ class BackgroundCompile:
         self.stop()
 
 
-def start_background_compile() -> BackgroundCompile | None:
+def start_background_compile(*, stderr: IO[Any] | None = None) -> BackgroundCompile | None:
     """Start compiling the forward kernel in another process, unless it is ready.
+
+    Until it is waited for, a call of the kernel in this process waits for it in
+    :func:`seislvl.ground.compile.compiling` and then loads the kernel from the cache.
+
+    Parameters
+    ----------
+    stderr
+        An open file for the process's messages; default: this process's standard error.
 
     Returns
     -------
     BackgroundCompile or None
-        The running compilation (its messages go to this process's standard error), or
-        None when the kernel is compiled or in the disk cache already.
+        The running compilation, or None when the kernel is compiled or in the disk cache
+        already.
     """
     from seislvl.ground.kernel import is_compiled
 
@@ -73,6 +90,7 @@ def start_background_compile() -> BackgroundCompile | None:
         [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
         stdin=subprocess.DEVNULL,
         stdout=subprocess.DEVNULL,
+        stderr=stderr,
     )
     return BackgroundCompile(process)
 
