@@ -1,6 +1,10 @@
 import importlib
 import os
+import shutil
+import subprocess
+import sys
 import tempfile
+from pathlib import Path
 
 import matplotlib
 
@@ -11,47 +15,55 @@ import pytest
 from seislvl.data import DATA_ENV, INSIGHT_FILES, find_data_dir
 from seislvl.model import get_preset
 
-#: The run's compilation of the forward kernel (:func:`pytest_sessionstart`): the running
-#: :class:`seislvl.ground.warm.BackgroundCompile` and the file of its messages, or absent when
-#: the kernel was in Numba's disk cache already.
-_SESSION_COMPILE: dict = {}
+#: The run's first run of the forward kernel (:func:`pytest_sessionstart`): its process, the
+#: files of its messages and answers, or absent when the kernel was in Numba's disk cache.
+_FIRST_RUN: dict = {}
 
 
 def pytest_sessionstart(session):
-    """With the kernel not yet in Numba's disk cache (a fresh install), start compiling it
-    once, in the process the package uses for that (:mod:`seislvl.ground.warm`), while the
-    first tests run.
+    """With the kernel not yet in Numba's disk cache (a fresh install), start a first run of
+    it (``tests/first_run.py``) while the first tests run: it compiles the kernel once, as
+    any first call does (in a process of its own), and loads it from the cache.
 
-    The first test that calls the kernel waits for it (:func:`seislvl.ground.compile.compiling`)
-    and loads it from the cache, as every later one does; ``test_warm`` checks this very
-    compilation instead of compiling the kernel a second time into an empty cache of its own.
+    The first test that calls the kernel waits for it (as for a
+    :class:`seislvl.ground.warm.BackgroundCompile`) and loads the kernel from the cache, as
+    every later one does; ``test_warm`` checks this very run instead of compiling the kernel
+    a second time into an empty cache of its own.
     """
-    from seislvl.ground.warm import start_background_compile
+    from seislvl.ground.kernel import is_compiled
+    from seislvl.ground.warm import BackgroundCompile
 
-    log = tempfile.TemporaryFile("w+")
-    job = start_background_compile(stderr=log)
-    if job is None:
-        log.close()
+    if is_compiled():
         return
-    _SESSION_COMPILE.update(job=job, log=log)
+    folder = Path(tempfile.mkdtemp(prefix="seislvl-first-run-"))
+    log = (folder / "stderr.txt").open("w+")
+    script = Path(__file__).with_name("first_run.py")  # tests/ may not be on sys.path here
+    process = subprocess.Popen(
+        [sys.executable, str(script), str(folder / "answers.npy")],
+        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log,
+    )  # fmt: skip
+    job = BackgroundCompile(process)
+    _FIRST_RUN.update(job=job, log=log, folder=folder)
 
 
 def pytest_sessionfinish(session):
-    if _SESSION_COMPILE:
-        _SESSION_COMPILE["job"].stop()
-        _SESSION_COMPILE["log"].close()
+    if _FIRST_RUN:
+        _FIRST_RUN["job"].stop()
+        _FIRST_RUN["log"].close()
+        shutil.rmtree(_FIRST_RUN["folder"], ignore_errors=True)
 
 
-@pytest.fixture
-def session_compile() -> tuple[int, str] | None:
-    """The run's own compilation of the kernel (:func:`pytest_sessionstart`), waited for: its
-    exit status and its messages; None when the kernel was cached before the run began."""
-    if not _SESSION_COMPILE:
+@pytest.fixture(scope="session")
+def session_first_run() -> tuple[int, str, Path] | None:
+    """The run's own first run of the kernel (:func:`pytest_sessionstart`), waited for: its
+    exit status, its messages and the file of its answers; None when the kernel was cached
+    before the run began."""
+    if not _FIRST_RUN:
         return None
-    job, log = _SESSION_COMPILE["job"], _SESSION_COMPILE["log"]
+    job, log = _FIRST_RUN["job"], _FIRST_RUN["log"]
     job.wait()
     log.seek(0)
-    return job.returncode, log.read()
+    return job.returncode, log.read(), _FIRST_RUN["folder"] / "answers.npy"
 
 
 @pytest.fixture

@@ -38,6 +38,7 @@ def fresh(tmp_path, monkeypatch):
     path.write_text(SOURCE)
     spec = importlib.util.spec_from_file_location("tiny_kernel", path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules["tiny_kernel"] = module  # importable, as Numba's cache needs when it loads
     spec.loader.exec_module(module)
     yield module.twice
     sys.modules.pop("tiny_kernel", None)
@@ -80,8 +81,9 @@ class _CompileElsewhere:
 
     def wait(self):
         code = (
-            "import importlib.util as u; s = u.spec_from_file_location('tiny_kernel', "
-            f"{self.path!r}); m = u.module_from_spec(s); s.loader.exec_module(m); m.twice(1.0)"
+            "import importlib.util as u, sys; s = u.spec_from_file_location('tiny_kernel', "
+            f"{self.path!r}); m = u.module_from_spec(s); sys.modules['tiny_kernel'] = m; "
+            "s.loader.exec_module(m); m.twice(1.0)"
         )
         if not self.waited:  # a process that has ended returns at once
             subprocess.run([sys.executable, "-c", code], check=True, timeout=300)
@@ -128,3 +130,44 @@ def test_a_function_cached_already_does_not_use_up_the_wait(fresh, capsys):
         assert thrice(1.0) == 3.0
     err = capsys.readouterr().err
     assert job.waited == 2 and "waiting for the other tiny kernel to compile" in err
+
+
+def test_a_compile_elsewhere_is_loaded_here(fresh, capsys):
+    """Given ``elsewhere`` (a compilation in a process of its own), a cache miss runs it and
+    the call loads what it cached: it compiles nothing here and says nothing of its own."""
+    job = _CompileElsewhere(fresh)
+    with compiling(fresh, "the tiny kernel", elsewhere=lambda: job.wait() or 0):
+        assert fresh(2.0) == 4.0
+    assert job.waited == 1 and capsys.readouterr().err == ""
+    assert sum(fresh.stats.cache_hits.values()) == 1 and not fresh.stats.cache_misses
+    with compiling(fresh, "the tiny kernel", elsewhere=lambda: job.wait() or 0):
+        fresh(3.0)  # compiled: nothing to run elsewhere
+    assert job.waited == 1
+
+
+def test_a_compile_elsewhere_that_caches_nothing_compiles_here(fresh, capsys):
+    """``elsewhere`` failed (exit status 3, the cache still empty): the call says so and
+    compiles here, as without it."""
+    with compiling(fresh, "the tiny kernel", elsewhere=lambda: 3):
+        assert fresh(2.0) == 4.0
+    err = capsys.readouterr().err
+    assert "the tiny kernel did not compile in a process of its own (exit status 3)" in err
+    assert "compiling the tiny kernel (once" in err and is_cached(fresh)
+
+
+def test_an_index_of_an_older_source_is_not_cached(fresh):
+    """Numba ignores an index written for an older version of the source file (and compiles
+    again): ``is_cached`` says so too for a process that imports the edited file, so that
+    the compilation is said (and, given ``elsewhere``, made in a process of its own)."""
+    fresh(1.0)
+    assert is_cached(fresh)
+    source = fresh.py_func.__code__.co_filename
+    with open(source, "a") as f:
+        f.write("\n# edited\n")
+    spec = importlib.util.spec_from_file_location("tiny_kernel", source)
+    edited = importlib.util.module_from_spec(spec)
+    sys.modules["tiny_kernel"] = edited
+    spec.loader.exec_module(edited)
+    assert not is_cached(edited.twice)
+    edited.twice(1.0)  # compiled again, for the file as it is now
+    assert is_cached(edited.twice)

@@ -89,10 +89,9 @@ def test_bad_input(fig13):
 
 
 def test_dask_local_cluster_gives_the_in_process_result(fig13):
-    """Two worker processes, same seed: the in-process result.  The same draws are kept and
-    chi2 agrees to 1e-12 relative: bit for bit when both sides load the compiled kernel from
-    Numba's cache; the process that compiles it first runs its own fresh compilation, which
-    may round the last bit differently (seen on a clean install)."""
+    """Two worker processes, same seed: the in-process result, bit for bit (every process
+    runs the kernel as loaded from Numba's cache; a first call compiles it in a process of
+    its own, ``tests/test_warm.py``)."""
     from conftest import require
 
     require("distributed")
@@ -100,8 +99,8 @@ def test_dask_local_cluster_gives_the_in_process_result(fig13):
     local = monte_carlo(fig13, (45.4, 45.4), **kw)
     remote = monte_carlo(fig13, (45.4, 45.4), dask="local:2", **kw)
     assert np.array_equal(local.kh_g, remote.kh_g) and np.array_equal(local.c_g, remote.c_g)
-    assert np.allclose(local.chi2, remote.chi2, rtol=1e-12, atol=1e-12)
-    assert local.chi2_min == pytest.approx(remote.chi2_min, rel=1e-12, abs=1e-12)
+    np.testing.assert_array_equal(local.chi2, remote.chi2)
+    assert local.chi2_min == remote.chi2_min
 
 
 def test_mode_directions_narrow_the_per_foot_inversion():

@@ -1,11 +1,13 @@
-"""The forward kernel compiled in a process of its own (seislvl.ground.warm), as the report
-does on a first run while its other sections compute."""
+"""The forward kernel compiled in a process of its own (seislvl.ground.warm): by a first call
+of the kernel, and by the report on a first run while its other sections compute."""
 
 import os
 import subprocess
 import sys
 
 import numpy as np
+import pytest
+from first_run import answers, first_run_process
 
 from seislvl import preset_config
 from seislvl.ground import forward_geometry, horizontal_frequencies
@@ -22,30 +24,46 @@ print("READY" if ready else "COLD")
 """
 
 
-def test_a_background_compile_fills_the_cache_for_the_next_process(tmp_path, session_compile):
-    """With an empty cache, ``python -m seislvl.ground.warm`` compiles (and says so); a later
-    process finds the kernel in the cache and calls it without compiling.
+@pytest.fixture(scope="module")
+def first_run(session_first_run, tmp_path_factory):
+    """A first run on a cold cache (``tests/first_run.py``): its environment, exit status,
+    messages and answers.  On a fresh install it is the run's own, started with it (conftest's
+    ``pytest_sessionstart``) into the cache every test uses; with the kernel cached before
+    the run, one into an empty cache folder of its own."""
+    if session_first_run is not None:
+        status, said, out = session_first_run
+        return dict(os.environ), status, said, out
+    folder = tmp_path_factory.mktemp("first-run")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(folder / "cache")}
+    proc = first_run_process(folder / "answers.npy", env=env, stderr=subprocess.PIPE)
+    _, err = proc.communicate(timeout=900)
+    return env, proc.returncode, err.decode(), folder / "answers.npy"
 
-    On a fresh install the run itself compiles the kernel that way from its start (conftest's
-    ``pytest_sessionstart``), into the cache every test uses, and that process is the one
-    checked; with the kernel cached before the run, it compiles into an empty cache folder of
-    its own.
-    """
-    if session_compile is not None:
-        env, (status, said) = dict(os.environ), session_compile
-    else:
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-        first = subprocess.run(
-            [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
-            env=env, capture_output=True, text=True, timeout=600,
-        )  # fmt: skip
-        status, said = first.returncode, first.stderr
-    assert status == 0 and "compiling the forward kernel" in said
+
+def test_a_first_run_compiles_once_and_the_next_process_loads_it(first_run):
+    """With an empty cache, the first call of the kernel compiles it once, in a process of its
+    own (``python -m seislvl.ground.warm``, whose messages it passes on), not again in the
+    calling process; a later process finds the kernel in the cache and calls it without
+    compiling."""
+    env, status, said, _ = first_run
+    assert status == 0, said
+    assert said.count("seislvl: compiling the forward kernel (once") == 1
+    assert "did not compile in a process of its own" not in said
     second = subprocess.run(
         [sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, timeout=600
     )
     assert second.returncode == 0 and second.stdout.strip() == "READY"
     assert "compiling" not in second.stderr
+
+
+def test_a_first_run_gives_the_bits_of_the_cached_kernel(first_run):
+    """The first run's answers are bit for bit those of this process, which loaded the kernel
+    from the cache: the process that compiles the kernel is not the one that answers.  (The
+    code compiled in the calling process rounded the last bits otherwise on most of these
+    draws.)"""
+    _, status, said, out = first_run
+    assert status == 0, said
+    np.testing.assert_array_equal(np.load(out), answers())
 
 
 def test_nothing_starts_when_the_kernel_is_ready():

@@ -17,7 +17,7 @@ from __future__ import annotations
 import os
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -64,18 +64,39 @@ def is_cached(dispatcher: Any) -> bool:
     Returns
     -------
     bool
-        True when an index file of the function is in its cache folder.
+        True when an index file of the function, current for its source file and this
+        Numba, is in its cache folder.
     """
     path = getattr(getattr(dispatcher, "stats", None), "cache_path", None)
     if not path:
         return False
     name = getattr(dispatcher, "py_func", dispatcher).__qualname__
     stem = Path(dispatcher.py_func.__code__.co_filename).stem
-    return any(Path(path).glob(f"{stem}.{name}-*.nbi"))
+    return any(Path(path).glob(f"{stem}.{name}-*.nbi")) and _current(dispatcher)
+
+
+def _current(dispatcher: Any) -> bool:
+    """Whether Numba would load ``dispatcher`` from its cache index: one written by this
+    Numba for its source file as it is now (Numba ignores an index of an older file and
+    compiles again).  Numba's own reading of the index decides; where this Numba has no such
+    reader, an index counts as current."""
+    index = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    reader = getattr(index, "_load_index", None)
+    if reader is None:
+        return True
+    try:
+        return bool(reader())
+    except Exception:  # an index it cannot read: it would compile again
+        return False
 
 
 @contextmanager
-def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[None]:
+def compiling(
+    dispatcher: Any,
+    what: str = "the forward kernel",
+    *,
+    elsewhere: Callable[[], int] | None = None,
+) -> Iterator[None]:
     """Around the first call of ``dispatcher``: when it is not cached, say that it compiles
     (once) and how long it took, and compile at :data:`KERNEL_OPT_LEVEL`.
 
@@ -88,6 +109,12 @@ def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[Non
         The Numba dispatcher about to be called.
     what
         Its name in the messages.
+    elsewhere
+        Compiles ``dispatcher`` into its cache folder in another process and returns that
+        process's exit status.  Given, a cache miss calls it (unless a compilation expected
+        with :func:`expect_background_compile` is waited for instead) and the block then
+        loads what it cached; only where the cache is still empty after it does the block
+        compile here, saying so.
 
     Yields
     ------
@@ -104,6 +131,15 @@ def compiling(dispatcher: Any, what: str = "the forward kernel") -> Iterator[Non
         )
         for job in jobs:
             job.wait()
+    elif elsewhere is not None and not (dispatcher.signatures or is_cached(dispatcher)):
+        status = elsewhere()
+        if not is_cached(dispatcher):
+            print(
+                f"seislvl: {what} did not compile in a process of its own (exit status "
+                f"{status}): it compiles in this one",
+                file=sys.stderr,
+                flush=True,
+            )
     if dispatcher.signatures or is_cached(dispatcher):  # compiled in this process, or on disk
         yield
         return

@@ -6,7 +6,9 @@ response and rotation sections) starts the compilation here, in a separate proce
 Numba's disk cache, and waits for it only where it needs the kernel; the kernel then loads
 from the cache in well under a second.  ``python -m seislvl.ground.warm`` is that process:
 one certified forward solve of fig13, which compiles the driver with the types every caller
-passes (C-contiguous float64, :func:`seislvl.ground.kernel.certified_pairs`).
+passes (C-contiguous float64, :func:`seislvl.ground.kernel.certified_pairs`).  It is also
+the process in which any other first call compiles the kernel (and waits for it), so that
+every process runs the machine code loaded from the cache.
 """
 
 from __future__ import annotations
@@ -121,4 +123,7 @@ def _end_with(parent_pid: int) -> None:
 if __name__ == "__main__":
     if len(sys.argv) > 1:
         _end_with(int(sys.argv[1]))
+    from seislvl.ground.kernel import compile_here
+
+    compile_here()  # this is the process of its own that compiles the kernel for the others
     warm_up()
