@@ -218,7 +218,8 @@ def _per_foot(name: str, values: ArrayLike, n: int | None) -> NDArray[np.float64
         arr = np.full((1 if n is None else n, 3), float(arr))
     if arr.ndim != 2 or arr.shape[1] != 3 or (n is not None and arr.shape[0] != n):
         raise ConfigError(name, arr.shape, f"(N,) or (N, 3) with N = {n}")
-    if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+    # two reductions without temporaries (a NaN makes both NaN, and fails the test)
+    if arr.size and not (arr.min() > 0.0 and arr.max() < np.inf):
         bad = arr[~(np.isfinite(arr) & (arr > 0))].ravel()[0]
         raise ConfigError(name, float(bad), "finite and > 0")
     return np.ascontiguousarray(arr)
