@@ -151,7 +151,7 @@ def test_a_compile_elsewhere_that_caches_nothing_compiles_here(fresh, capsys):
     with compiling(fresh, "the tiny kernel", elsewhere=lambda: 3):
         assert fresh(2.0) == 4.0
     err = capsys.readouterr().err
-    assert "the tiny kernel did not compile in a process of its own (exit status 3)" in err
+    assert "after compiling in a process of its own (exit status 3): it compiles in this" in err
     assert "compiling the tiny kernel (once" in err and is_cached(fresh)
 
 
@@ -171,3 +171,74 @@ def test_an_index_of_an_older_source_is_not_cached(fresh):
     assert not is_cached(edited.twice)
     edited.twice(1.0)  # compiled again, for the file as it is now
     assert is_cached(edited.twice)
+
+
+def test_two_first_calls_at_once_compile_elsewhere_once(fresh, capsys):
+    """Two threads reach the first call together: one runs ``elsewhere``, the other waits for
+    it and loads the cache (two processes of their own would compile the same code twice)."""
+    import threading
+
+    job, calls = _CompileElsewhere(fresh), []
+
+    def elsewhere():
+        calls.append(threading.get_ident())
+        return job.wait() or 0
+
+    start = threading.Barrier(2)
+    results = []
+
+    def first_call():
+        start.wait()
+        with compiling(fresh, "the tiny kernel", elsewhere=elsewhere):
+            results.append(fresh(2.0))
+
+    threads = [threading.Thread(target=first_call) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(calls) == 1 and results == [4.0, 4.0]
+    assert "compiling the tiny kernel" not in capsys.readouterr().err
+
+
+class _Stopped:
+    """A background compilation that was stopped before it cached anything."""
+
+    running = False
+
+    def wait(self):
+        return 0.0
+
+
+def test_a_stopped_background_compile_leaves_the_call_to_elsewhere(fresh, capsys):
+    """The expected compilation was stopped (or failed): the call does not say it waits, and
+    compiles in a process of its own, as without it."""
+    expect_background_compile(_Stopped(), cache_path=fresh.stats.cache_path)
+    job = _CompileElsewhere(fresh)
+    with compiling(fresh, "the tiny kernel", elsewhere=lambda: job.wait() or 0):
+        assert fresh(2.0) == 4.0
+    err = capsys.readouterr().err
+    assert job.waited == 1 and "waiting" not in err and "compiling the tiny kernel" not in err
+
+
+def test_a_child_process_imports_this_copy_of_the_package(tmp_path):
+    """A process that imported seislvl from a copy of its own (a folder put first on
+    ``sys.path``) gives its compiling child that copy too (``python_child_environment``)."""
+    import shutil
+    from pathlib import Path
+
+    import seislvl
+
+    copy = tmp_path / "other"
+    shutil.copytree(Path(seislvl.__file__).parent, copy / "seislvl",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nb[ic]"))  # fmt: skip
+    code = (
+        f"import sys; sys.path.insert(0, {str(copy)!r}); import subprocess, seislvl; "
+        "from seislvl.ground.compile import python_child_environment as env; "
+        "print(seislvl.__file__); sys.stdout.flush(); "
+        "subprocess.run([sys.executable, '-c', 'import seislvl; print(seislvl.__file__)'], "
+        "env=env())"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    parent, child = done.stdout.split()
+    assert parent == child and parent.startswith(str(copy))

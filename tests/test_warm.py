@@ -103,3 +103,14 @@ def test_threads_do_not_change_a_draw():
     many = horizontal_frequencies(geometry, **draws)
     few = horizontal_frequencies(geometry, **{k: v[4321:4330] for k, v in draws.items()})
     np.testing.assert_array_equal(few, many[4321:4330])
+
+
+def test_a_stopped_compile_has_nothing_to_wait_for():
+    """``stop()`` ends the process and leaves nothing to wait for: a later call of the kernel
+    compiles it in a process of its own instead (seislvl.ground.compile)."""
+    from seislvl.ground.warm import BackgroundCompile
+
+    job = BackgroundCompile(subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"]))
+    assert job.running
+    job.stop()
+    assert not job.running and job.returncode is not None and job.wait() == 0.0

@@ -16,21 +16,46 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["KERNEL_OPT_LEVEL", "compiling", "expect_background_compile", "is_cached"]
+__all__ = [
+    "KERNEL_OPT_LEVEL",
+    "compiling",
+    "expect_background_compile",
+    "is_cached",
+    "python_child_environment",
+]
 
 #: LLVM optimisation level of the kernel's compilation (Numba's ``NUMBA_OPT``; its default is
 #: 3).  An environment variable ``NUMBA_OPT`` takes precedence.
 KERNEL_OPT_LEVEL = 1
 
+#: Held while a compilation runs in a process of its own (:func:`compiling`'s ``elsewhere``).
+_ELSEWHERE = threading.Lock()
+
 #: Compilations that this process started in other processes and has not yet waited for,
 #: by the cache folder they fill (:func:`expect_background_compile`).
 _BACKGROUND: dict[str, list[Any]] = {}
+
+
+def python_child_environment() -> dict[str, str]:
+    """The environment for a Python child process that must import this very copy of
+    seislvl (a compilation for this process's cache): this one's, with the folder that holds
+    the package first on ``PYTHONPATH`` unless it is a site-packages folder (an installed
+    copy, which the child imports anyway; put first, it could hide standard modules)."""
+    import site
+
+    home = Path(__file__).resolve().parents[2]
+    sites = [*site.getsitepackages(), site.getusersitepackages()]
+    if any(Path(p).resolve() == home for p in sites if Path(p).is_dir()):
+        return dict(os.environ)
+    path = [str(home), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(path)}
 
 
 def expect_background_compile(job: Any, *, cache_path: str) -> None:
@@ -111,10 +136,11 @@ def compiling(
         Its name in the messages.
     elsewhere
         Compiles ``dispatcher`` into its cache folder in another process and returns that
-        process's exit status.  Given, a cache miss calls it (unless a compilation expected
-        with :func:`expect_background_compile` is waited for instead) and the block then
-        loads what it cached; only where the cache is still empty after it does the block
-        compile here, saying so.
+        process's exit status.  Given, a cache miss calls it (after waiting for any
+        compilation expected with :func:`expect_background_compile`, where that left the
+        cache empty; one thread at a time, so that two first calls at once start one) and
+        the block then loads what it cached; only where the cache is still empty after it
+        does the block compile here, saying so.
 
     Yields
     ------
@@ -124,19 +150,21 @@ def compiling(
     folder = str(getattr(dispatcher.stats, "cache_path", ""))
     if _BACKGROUND.get(folder) and not (dispatcher.signatures or is_cached(dispatcher)):
         jobs = _BACKGROUND.pop(folder)  # a function it compiled already does not wait
-        print(
-            f"seislvl: waiting for {what} to compile in another process",
-            file=sys.stderr,
-            flush=True,
-        )
+        if any(getattr(job, "running", True) for job in jobs):  # not one stopped already
+            print(
+                f"seislvl: waiting for {what} to compile in another process",
+                file=sys.stderr,
+                flush=True,
+            )
         for job in jobs:
             job.wait()
-    elif elsewhere is not None and not (dispatcher.signatures or is_cached(dispatcher)):
-        status = elsewhere()
-        if not is_cached(dispatcher):
+    if elsewhere is not None and not (dispatcher.signatures or is_cached(dispatcher)):
+        with _ELSEWHERE:  # one process of its own at a time: another thread's fills the cache
+            status = None if is_cached(dispatcher) else elsewhere()
+        if status is not None and not is_cached(dispatcher):
             print(
-                f"seislvl: {what} did not compile in a process of its own (exit status "
-                f"{status}): it compiles in this one",
+                f"seislvl: {what} is still not in this process's cache after compiling in a "
+                f"process of its own (exit status {status}): it compiles in this one",
                 file=sys.stderr,
                 flush=True,
             )

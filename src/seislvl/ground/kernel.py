@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.ground.certificate import identify_pair
-from seislvl.ground.compile import compiling, is_cached
+from seislvl.ground.compile import compiling, is_cached, python_child_environment
 from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
@@ -346,7 +346,7 @@ def _compile_elsewhere() -> int:
 
     done = subprocess.run(
         [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, check=False,
+        env=python_child_environment(), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
     )  # fmt: skip
     return done.returncode
 

@@ -1,8 +1,9 @@
 """The forward kernel compiled in a process of its own, while other work goes on.
 
-A first run after an install compiles the kernel once (about 35 s on a 2-core machine,
-:mod:`seislvl.ground.compile`).  A program with other work to do first (the report's model,
-response and rotation sections) starts the compilation here, in a separate process that fills
+A first run after an install compiles the kernel once (about a minute or more on a 2-core
+machine: ``benchmarks/bench_startup.py --first-run``, :mod:`seislvl.ground.compile`).  A
+program with other work to do first (the report's model, response and rotation sections)
+starts the compilation here, in a separate process that fills
 Numba's disk cache, and waits for it only where it needs the kernel; the kernel then loads
 from the cache in well under a second.  ``python -m seislvl.ground.warm`` is that process:
 one certified forward solve of fig13, which compiles the driver with the types every caller
@@ -20,7 +21,7 @@ import threading
 import time
 from typing import IO, Any
 
-from seislvl.ground.compile import expect_background_compile
+from seislvl.ground.compile import expect_background_compile, python_child_environment
 
 __all__ = ["BackgroundCompile", "start_background_compile", "warm_up"]
 
@@ -56,9 +57,12 @@ class BackgroundCompile:
 
     def stop(self) -> None:
         """End the process if it is still running (the caller is ending)."""
-        if self._process is not None and self._process.poll() is None:
+        if self._process is None:
+            return
+        if self._process.poll() is None:
             self._process.terminate()
-            self._process.wait()
+        self.returncode = self._process.wait()
+        self._process = None  # nothing to wait for (a call of the kernel compiles elsewhere)
 
     def __enter__(self) -> BackgroundCompile:
         return self
@@ -90,6 +94,7 @@ def start_background_compile(*, stderr: IO[Any] | None = None) -> BackgroundComp
         return None
     process = subprocess.Popen(
         [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
+        env=python_child_environment(),
         stdin=subprocess.DEVNULL,
         stdout=subprocess.DEVNULL,
         stderr=stderr,

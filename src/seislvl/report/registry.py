@@ -119,6 +119,7 @@ SECTIONS: tuple[Section, ...] = (
         "ground",
         insight_forecast_section,
         "The resonances and Q the InSight priors predict, at 100 sps",
+        uses_kernel=True,
     ),
     Section(
         "other-instruments",
