@@ -242,3 +242,16 @@ def test_a_child_process_imports_this_copy_of_the_package(tmp_path):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     parent, child = done.stdout.split()
     assert parent == child and parent.startswith(str(copy))
+
+
+def test_an_interrupted_compile_is_not_said_to_be_compiled(fresh, capsys):
+    """The block ends before the function compiled (Ctrl-C, say): the message says so, not
+    "compiled in"."""
+
+    class Interrupted(Exception):
+        pass
+
+    with pytest.raises(Interrupted), compiling(fresh, "the tiny kernel"):
+        raise Interrupted
+    err = capsys.readouterr().err
+    assert "the tiny kernel not compiled: stopped after" in err and "compiled in" not in err

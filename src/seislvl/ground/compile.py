@@ -192,9 +192,10 @@ def compiling(
             yield
     finally:
         config.OPT = old
+        # an interrupted (or failed) compilation is not said to be compiled
+        state = "compiled in" if dispatcher.signatures else "not compiled: stopped after"
         print(
-            f"seislvl: {what} compiled in {time.perf_counter() - t0:.0f} s "
-            f"(numba {numba.__version__})",
+            f"seislvl: {what} {state} {time.perf_counter() - t0:.0f} s (numba {numba.__version__})",
             file=sys.stderr,
             flush=True,
         )
