@@ -255,3 +255,17 @@ def test_an_interrupted_compile_is_not_said_to_be_compiled(fresh, capsys):
         raise Interrupted
     err = capsys.readouterr().err
     assert "the tiny kernel not compiled: stopped after" in err and "compiled in" not in err
+
+
+def test_the_kernel_compiles_elsewhere_unless_this_process_compiles_it():
+    """``kernel_elsewhere`` gives a compilation in a process of its own for a cache folder;
+    none without a folder, and none in the process that compiles the kernel for the others
+    (``compile_here``, set in a process of its own here: it lasts for the process)."""
+    code = (
+        "from seislvl.ground.compile import compile_here, kernel_elsewhere as where\n"
+        "assert callable(where('/some/cache')) and where('') is None\n"
+        "compile_here()\n"
+        "assert where('/some/cache') is None\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

@@ -25,9 +25,11 @@ from typing import Any
 
 __all__ = [
     "KERNEL_OPT_LEVEL",
+    "compile_here",
     "compiling",
     "expect_background_compile",
     "is_cached",
+    "kernel_elsewhere",
     "python_child_environment",
 ]
 
@@ -56,6 +58,44 @@ def python_child_environment() -> dict[str, str]:
         return dict(os.environ)
     path = [str(home), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
     return {**os.environ, "PYTHONPATH": os.pathsep.join(path)}
+
+
+#: Whether a cold cache compiles the forward kernel in this process (:func:`compile_here`);
+#: by default it compiles in a process of its own (:func:`kernel_elsewhere`).
+_COMPILE = {"here": False}
+
+
+def compile_here() -> None:
+    """Have a cold cache compile the forward kernel in this process: for the process that
+    compiles it for the others (``python -m seislvl.ground.warm``)."""
+    _COMPILE["here"] = True
+
+
+def kernel_elsewhere(cache_path: str) -> Callable[[], int] | None:
+    """:func:`compiling`'s ``elsewhere`` for the forward kernel, whose cache folder is
+    ``cache_path``: it compiles the kernel there in a process of its own
+    (``python -m seislvl.ground.warm``, its messages on this one's standard error) and
+    returns its exit status; None where this process compiles it itself
+    (:func:`compile_here`) or has no cache folder.
+
+    Every process then runs the code loaded from the cache: compiled in the calling process
+    itself, it rounded the last bits of some results otherwise (each process
+    deterministic), and a first run gave other bits than later ones.
+    """
+    if _COMPILE["here"] or not cache_path:
+        return None
+
+    def elsewhere() -> int:
+        import subprocess
+
+        done = subprocess.run(
+            [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
+            env=python_child_environment(), stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+        )  # fmt: skip
+        return done.returncode
+
+    return elsewhere
 
 
 def expect_background_compile(job: Any, *, cache_path: str) -> None:

@@ -9,9 +9,6 @@ uncertified draws with the 21-DOF solver.
 from __future__ import annotations
 
 import math
-import os
-import sys
-from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
@@ -20,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seislvl.ground.certificate import identify_pair
-from seislvl.ground.compile import compiling, is_cached, python_child_environment
+from seislvl.ground.compile import compiling, is_cached, kernel_elsewhere
 from seislvl.ground.lanes import (
     JIT_OPTIONS,
     LANES,
@@ -42,7 +39,6 @@ __all__ = [
     "PairColumns",
     "cache_folder",
     "certified_pairs",
-    "compile_here",
     "is_compiled",
     "projectors",
     "split_alike",
@@ -326,36 +322,6 @@ class PairColumns(NamedTuple):
         return out
 
 
-#: Whether a cold cache compiles the kernel in this process (:func:`compile_here`); by
-#: default it compiles in a process of its own (:func:`_compile_elsewhere`).
-_COMPILE = {"here": False}
-
-
-def compile_here() -> None:
-    """Have a cold cache compile the kernel in this process: for the process that compiles
-    it for the others (``python -m seislvl.ground.warm``)."""
-    _COMPILE["here"] = True
-
-
-def _compile_elsewhere() -> int:
-    """Compile the kernel into the disk cache in a process of its own (its messages on this
-    one's standard error); its exit status.  Every process then runs the code loaded from
-    the cache: compiled in the calling process itself, it rounded the last bits of some
-    results otherwise (each process deterministic), and a first run gave other bits."""
-    import subprocess
-
-    done = subprocess.run(
-        [sys.executable, "-m", "seislvl.ground.warm", str(os.getpid())],
-        env=python_child_environment(), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-    )  # fmt: skip
-    return done.returncode
-
-
-def _where_to_compile() -> Callable[[], int] | None:
-    """``compiling``'s ``elsewhere``: :func:`_compile_elsewhere`, or None (compile here)."""
-    return None if _COMPILE["here"] or not cache_folder() else _compile_elsewhere
-
-
 def cache_folder() -> str:
     """The folder of the kernel's machine code in Numba's disk cache (one for its modules)."""
     return str(_chunk.stats.cache_path or "")
@@ -401,8 +367,9 @@ def certified_pairs(
     float64 start.  Each draw's result depends on its own parameters and, at the round-off,
     on the other draws of its block of :data:`~seislvl.ground.lanes.LANES` (a block takes
     another Newton step where one of its lanes needs it).  On a cold cache the kernel
-    compiles in a process of its own (``python -m seislvl.ground.warm``) and this one loads
-    it from the cache, as every later process does: the same machine code everywhere.
+    compiles in a process of its own (:func:`seislvl.ground.compile.kernel_elsewhere`) and
+    this one loads it from the cache, as every later process does: the same machine code
+    everywhere.
 
     Parameters
     ----------
@@ -459,7 +426,8 @@ def certified_pairs(
     first = 3
     # on a cold cache the first compilation of a process fixes the target machine's level
     # (seislvl.ground.compile.compiling): this one, not the kernel's, comes first
-    with compiling(split_alike, "the forward kernel's draw split", elsewhere=_where_to_compile()):
+    elsewhere = kernel_elsewhere(cache_folder())  # a cold cache: compiled in a process of its own
+    with compiling(split_alike, "the forward kernel's draw split", elsewhere=elsewhere):
         differ, alike = split_alike(kh, cg, kv)
     base = (u, ph, pv, legs, math.sqrt(platform_mass_kg), kh, kv, cg, eta, lossy)
     for todo, single in ((differ, True), (alike, False)):
@@ -487,7 +455,7 @@ def _run_chunks(args: tuple, n_draws: int) -> None:
     bounds = [(0, 1)] + [
         (1 + c * rest // nchunks, 1 + (c + 1) * rest // nchunks) for c in range(nchunks)
     ]
-    with compiling(_chunk, elsewhere=_where_to_compile()):
+    with compiling(_chunk, elsewhere=kernel_elsewhere(cache_folder())):
         _chunk(*bounds[0], *args)
     if nchunks == 0:
         return

@@ -21,7 +21,11 @@ import threading
 import time
 from typing import IO, Any
 
-from seislvl.ground.compile import expect_background_compile, python_child_environment
+from seislvl.ground.compile import (
+    compile_here,
+    expect_background_compile,
+    python_child_environment,
+)
 
 __all__ = ["BackgroundCompile", "start_background_compile", "warm_up"]
 
@@ -128,7 +132,5 @@ def _end_with(parent_pid: int) -> None:
 if __name__ == "__main__":
     if len(sys.argv) > 1:
         _end_with(int(sys.argv[1]))
-    from seislvl.ground.kernel import compile_here
-
     compile_here()  # this is the process of its own that compiles the kernel for the others
     warm_up()
