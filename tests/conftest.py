@@ -37,13 +37,17 @@ def pytest_sessionstart(session):
         return
     folder = Path(tempfile.mkdtemp(prefix="seislvl-first-run-"))
     log = (folder / "stderr.txt").open("w+")
-    script = Path(__file__).with_name("first_run.py")  # tests/ may not be on sys.path here
-    process = subprocess.Popen(
-        [sys.executable, str(script), str(folder / "answers.npy")],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log,
-    )  # fmt: skip
-    job = BackgroundCompile(process)
+    job = BackgroundCompile(first_run_process(folder / "answers.npy", stderr=log))
     _FIRST_RUN.update(job=job, log=log, folder=folder)
+
+
+def first_run_process(out: Path, *, env: dict | None = None, stderr=None) -> subprocess.Popen:
+    """``tests/first_run.py`` in a process of its own, writing its answers into ``out``."""
+    script = Path(__file__).with_name("first_run.py")
+    return subprocess.Popen(
+        [sys.executable, str(script), str(out)],
+        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=stderr,
+    )  # fmt: skip
 
 
 def pytest_sessionfinish(session):

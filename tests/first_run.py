@@ -1,5 +1,5 @@
 """The forward kernel's answers to fixed draws, from a process of their own:
-``python tests/first_run.py OUT.npy`` writes them.
+``python tests/first_run.py OUT.npy`` writes them (``conftest.first_run_process``).
 
 On a cold cache that process is a first run: it compiles the kernel (in a process of its
 own, :func:`seislvl.ground.kernel.certified_pairs`) and then loads it from the cache.
@@ -7,9 +7,7 @@ own, :func:`seislvl.ground.kernel.certified_pairs`) and then loads it from the c
 answers with those of processes that found the kernel cached.
 """
 
-import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -38,14 +36,6 @@ def answers() -> np.ndarray:
             res.q_coupling,
         ]
     )
-
-
-def first_run_process(out: Path, *, env: dict | None = None, stderr=None) -> subprocess.Popen:
-    """This script in a process of its own, writing its answers into ``out``."""
-    return subprocess.Popen(
-        [sys.executable, __file__, str(out)],
-        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=stderr,
-    )  # fmt: skip
 
 
 if __name__ == "__main__":

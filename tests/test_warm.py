@@ -7,7 +7,8 @@ import sys
 
 import numpy as np
 import pytest
-from first_run import answers, first_run_process
+from conftest import first_run_process
+from first_run import answers
 
 from seislvl import preset_config
 from seislvl.ground import forward_geometry, horizontal_frequencies
@@ -48,7 +49,7 @@ def test_a_first_run_compiles_once_and_the_next_process_loads_it(first_run):
     env, status, said, _ = first_run
     assert status == 0, said
     assert said.count("seislvl: compiling the forward kernel (once") == 1
-    assert "did not compile in a process of its own" not in said
+    assert "it compiles in this one" not in said  # compiling.elsewhere left the cache empty
     second = subprocess.run(
         [sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, timeout=600
     )
@@ -106,8 +107,8 @@ def test_threads_do_not_change_a_draw():
 
 
 def test_a_stopped_compile_has_nothing_to_wait_for():
-    """``stop()`` ends the process and leaves nothing to wait for: a later call of the kernel
-    compiles it in a process of its own instead (seislvl.ground.compile)."""
+    """``stop()`` ends the process and leaves nothing to wait for (what a later call of the
+    kernel then does: ``tests/test_compile.py``, a stopped background compile)."""
     from seislvl.ground.warm import BackgroundCompile
 
     job = BackgroundCompile(subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"]))
