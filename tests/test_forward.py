@@ -197,7 +197,7 @@ def test_frequencies_only_on_an_uncertified_draw():
     kh, cg, kv = _UNCERTIFIED
     cols, code = _kernel_alone(c, margins=False, frequencies_only=True)
     assert code[0] == 1 and np.all(np.isnan(cols.frequency_hz))
-    assert [f.shape[0] for f in cols[1:]] == [0, 0, 0, 0]
+    assert [f.shape[0] for f in cols[1:]] == [0] * 6
     freqs = horizontal_frequencies(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
     modes = horizontal_modes(c, kh_g=[kh], c_g=[cg], kv_g=[kv])
     assert np.all(np.isfinite(freqs))

@@ -79,7 +79,8 @@ def test_certified_pairs_over_several_blocks(fig13):
     out = cols.stacked()
     assert out.shape == (n, 14) and code.shape == (n,)
     assert all(f.flags.c_contiguous and f.shape[0] == n for f in cols[:4])
-    assert cols.loss.shape == (0, 5)  # no loss asked for
+    assert cols.ground_share.shape == cols.loss_factor.shape == (0, 2)  # no loss asked for
+    assert cols.q_change.shape == (0,)
     ok = code == 0
     assert ok.mean() > 0.95
     assert np.all(np.isnan(out[~ok]))
@@ -156,6 +157,6 @@ def test_certified_pairs_frequencies_only(fig13):
     wide, code = kernel.certified_pairs(*args, **kw)
     narrow, code_narrow = kernel.certified_pairs(*args, **kw, frequencies_only=True)
     assert narrow.frequency_hz.shape == (n, 2)
-    assert [f.shape[0] for f in narrow[1:]] == [0, 0, 0, 0]
+    assert [f.shape[0] for f in narrow[1:]] == [0] * 6
     np.testing.assert_array_equal(code_narrow, code)
     np.testing.assert_array_equal(narrow.frequency_hz, wide.frequency_hz)

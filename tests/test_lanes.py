@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from seislvl.ground.lanes import azimuth_deg
+from seislvl.ground.lanes import LANES, azimuth_deg, closest_pairs
 
 
 def _reference(ux, uy):
@@ -172,3 +172,41 @@ def test_the_alignment_benchmark_runs():
     assert "buffer on a line" in out.stdout and "buffer 32 bytes off" in out.stdout
     ratio = re.search(r"32 bytes off / on a line: ([0-9.]+)", out.stdout)
     assert ratio is not None and float(ratio.group(1)) > 0
+
+
+def _closest_pair(lam, nref):
+    """The closest two of the first ``nref`` values, lane by lane: the first pair of the
+    closest in the order (0, 1), (0, 2), ..., (1, 2), ..., lower value first."""
+    best = None
+    for i in range(nref):
+        for j in range(i + 1, nref):
+            if best is None or abs(lam[i] - lam[j]) < abs(lam[best[0]] - lam[best[1]]):
+                best = (i, j)
+    i, j = best
+    return (j, i) if lam[j] < lam[i] else (i, j)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    nref=st.integers(2, 6),
+    seed=st.integers(0, 2**32 - 1),
+    levels=st.integers(2, 50),
+)
+def test_closest_pairs_across_the_lanes(nref, seed, levels):
+    """closest_pairs against the pair found lane by lane, ties included (eigenvalues drawn
+    from a few levels, so that equal gaps and equal values occur): the indices, the gap
+    lam[dj] - lam[di] and lam[dj], bit for bit."""
+    rng = np.random.default_rng(seed)
+    lam = rng.integers(1, levels + 1, (6, LANES)) * 1.25e3
+    pair = (
+        np.empty(LANES, np.int64),
+        np.empty(LANES, np.int64),
+        np.empty(LANES),
+        np.empty(LANES),
+    )
+    closest_pairs(lam, nref, pair)
+    for ln in range(LANES):
+        di, dj = _closest_pair(lam[:, ln], nref)
+        assert (pair[0][ln], pair[1][ln]) == (di, dj)
+        assert pair[2][ln] == lam[dj, ln] - lam[di, ln]
+        assert pair[3][ln] == lam[dj, ln]

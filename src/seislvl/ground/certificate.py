@@ -16,12 +16,12 @@ import numpy as np
 
 from seislvl.ground.lanes import CONVERGED, JIT_OPTIONS, LANES, aligned_empty, fmax, fmin, leg_poles
 
-__all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair"]
+__all__ = ["LANES_SOURCE_SHA256", "RULE_CONSTANTS", "identify_pair", "pair_workspace"]
 
 #: SHA-256 of ``lanes.py``, whose constants this module's compiled functions hold.  Numba's
 #: disk cache is invalidated only by a change to the file of the cached function itself, so
 #: a change to ``lanes.py`` must change this line too (``tests/test_kernel.py`` checks it).
-LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
+LANES_SOURCE_SHA256 = "6af02537a74a459a4a4ce06d7b4e74eb21d1ad0ce3355f73f2f73bcd4646d5f2"
 
 _EPS = 2.220446049250313e-16
 _DISTINCT = 1e-6  # smallest relative gap between refined eigenvalues
@@ -250,7 +250,7 @@ def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
     """The per-lane conditions of :func:`identify_pair` before the rule, across the lanes:
     ``code`` 1 (convergence), else 2 (distinctness), 8 (at the degeneracy limit) or 0;
     ``pair = (di, dj)`` the closest pair of refined modes (lower first,
-    :func:`~seislvl.ground.lanes.closest_pair`); ``pre = (worst, top, gap, lo, hi, delta,
+    :func:`~seislvl.ground.lanes.closest_pairs`); ``pre = (worst, top, gap, lo, hi, delta,
     degen)`` the largest ``|step| lam``, the largest ``lam``, the smallest gap to the other
     modes, ``lam`` of the pair's lower and upper member, the error ``delta`` of the shares
     and whether the pair is degenerate (1.0 or 0.0).  Each is an array of its own (LANES):
@@ -271,7 +271,7 @@ def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
             code[ln] = code[ln] if ok else 1
             worst[ln] = fmax(worst[ln], a * lam[j, ln])
             top[ln] = fmax(top[ln], lam[j, ln])
-    # the closest pair of refined eigenvalues (closest_pair: the first of the closest)
+    # the closest pair of refined eigenvalues (closest_pairs: the first of the closest)
     for ln in range(LANES):
         di[ln] = 0
         dj[ln] = 1
@@ -338,37 +338,12 @@ def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
 
 
 @numba.njit(**JIT_OPTIONS)
-def identify_pair(
-    lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg, cg,
-    margins, pq, code, margin, flags,
-):  # fmt: skip
-    """The rule of seislvl.model.horizontal.horizontal_pair_indices on the refined modes of each
-    lane, and its certificate: ``pq`` (2, LANES) the pair (mode indices, lower first), ``code``
-    0 where certified, else the failed condition (1 convergence, 2 distinctness, 3 first
-    resonance, 4 the gate across it, 5 a tie of peaks across it, 6 nothing across it, 8 a
-    pair at the degeneracy limit, 9 a degenerate pair whose basis matters, 10 a margin),
-    ``margin`` (4, LANES) the share and peak fractions of the lower and the upper
-    resonance's runner-up (NaN without one), ``flags`` bit 1 ambiguous, bit 2 degenerate.
-    With ``margins`` False the margins are neither computed nor certified (they do not
-    change the pair, only what is said of it): ``margin`` stays NaN and bit 1 of ``flags``
-    says only that a pair member is degenerate with another mode."""
-    out = aligned_empty((2,), np.float64)
-    # per mode, 1 / E and lam / G (a share is h^2 / E, a peak lam |h| |Gamma| / G), by lanes
-    ike = aligned_empty((6, LANES), np.float64)
-    pw = aligned_empty((6, LANES), np.float64)
-    for j in range(nref):
-        for ln in range(LANES):
-            ike[j, ln] = 1.0 / ke[j, ln]
-            pw[j, ln] = lam[j, ln] / gnd[j, ln]
-    poles = aligned_empty((6, LANES), np.float64)
-    _leg_poles(legs, khg, kvg, cg, poles)
-    # every mode's share and peak across every refined mode's azimuth (step 2 of the rule;
-    # recomputed for a lane whose degenerate pair _align turns)
-    sa = aligned_empty((6, 6, LANES), np.float64)
-    nxs = aligned_empty((LANES,), np.float64)
-    nys = aligned_empty((LANES,), np.float64)
-    sp = aligned_empty((6, 6, LANES), np.float64)
-    # _checks' worst, top, gap, lo, hi, delta, degen: each its own array
+def pair_workspace():
+    """The workspaces of :func:`identify_pair`: ``(out, ike, pw, poles, sa, nxs, nys, sp, pre,
+    cpair)``, a margin's (2,); per mode 1 / E and lam / G and the legs' poles (6, LANES);
+    every mode's share and peak across every refined mode's azimuth (6, 6, LANES) and the
+    azimuths (LANES); ``_checks``' worst, top, gap, lo, hi, delta and degen, and the closest
+    pair (LANES each: each its own array)."""
     pre = (
         aligned_empty((LANES,), np.float64),
         aligned_empty((LANES,), np.float64),
@@ -379,6 +354,45 @@ def identify_pair(
         aligned_empty((LANES,), np.float64),
     )
     cpair = (aligned_empty((LANES,), np.int64), aligned_empty((LANES,), np.int64))
+    return (
+        aligned_empty((2,), np.float64),
+        aligned_empty((6, LANES), np.float64),
+        aligned_empty((6, LANES), np.float64),
+        aligned_empty((6, LANES), np.float64),
+        aligned_empty((6, 6, LANES), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((6, 6, LANES), np.float64),
+        pre,
+        cpair,
+    )
+
+
+@numba.njit(**JIT_OPTIONS)
+def identify_pair(
+    lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg, cg,
+    margins, pq, code, margin, flags, wk,
+):  # fmt: skip
+    """The rule of seislvl.model.horizontal.horizontal_pair_indices on the refined modes of each
+    lane, and its certificate: ``pq`` (2, LANES) the pair (mode indices, lower first), ``code``
+    0 where certified, else the failed condition (1 convergence, 2 distinctness, 3 first
+    resonance, 4 the gate across it, 5 a tie of peaks across it, 6 nothing across it, 8 a
+    pair at the degeneracy limit, 9 a degenerate pair whose basis matters, 10 a margin),
+    ``margin`` (4, LANES) the share and peak fractions of the lower and the upper
+    resonance's runner-up (NaN without one), ``flags`` bit 1 ambiguous, bit 2 degenerate.
+    With ``margins`` False the margins are neither computed nor certified (they do not
+    change the pair, only what is said of it): ``margin`` stays NaN and bit 1 of ``flags``
+    says only that a pair member is degenerate with another mode.  ``wk`` holds the
+    workspaces (:func:`pair_workspace`: allocated once by the caller, not per block)."""
+    out, ike, pw, poles, sa, nxs, nys, sp, pre, cpair = wk
+    # per mode, 1 / E and lam / G (a share is h^2 / E, a peak lam |h| |Gamma| / G), by lanes
+    for j in range(nref):
+        for ln in range(LANES):
+            ike[j, ln] = 1.0 / ke[j, ln]
+            pw[j, ln] = lam[j, ln] / gnd[j, ln]
+    _leg_poles(legs, khg, kvg, cg, poles)
+    # every mode's share and peak across every refined mode's azimuth (step 2 of the rule;
+    # recomputed for a lane whose degenerate pair _align turns)
     _across_lanes(nref, pw, hx, hy, ike, gx, gy, sa, sp, nxs, nys)
     _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, cpair)
     for ln in range(LANES):

@@ -355,14 +355,17 @@ def _solve(
         cols.margin[j] = pair.margin.ravel()
         cols.flags[j] = int(pair.ambiguous) | 2 * int(pair.degenerate)
         if eta is not None:
-            cols.loss[j] = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
+            loss_j = modal_loss(m, draw, (idx[0], idx[1]), eta[min(j, len(eta) - 1)])
+            cols.ground_share[j] = loss_j[:2]
+            cols.loss_factor[j] = loss_j[2:4]
+            cols.q_change[j] = loss_j[4]
     if frequencies_only:  # horizontal_frequencies: the kernel wrote the frequencies only
         return cols.frequency_hz
-    # the kernel's arrays are the result's fields (only the ground's share is a copy)
+    # the kernel's arrays are the result's fields
     flags = cols.flags.astype(np.int64)
     lossy = eta is not None
     with np.errstate(divide="ignore"):  # a lossless mode: Q inf
-        quality = 1.0 / cols.loss[:, 2:4] if lossy else None
+        quality = 1.0 / cols.loss_factor if lossy else None
     return HorizontalModes(
         horizontal_frequencies_hz=cols.frequency_hz,
         direction_deg=cols.direction_deg,
@@ -370,7 +373,7 @@ def _solve(
         ambiguous=(flags & 1).astype(bool),
         degenerate=(flags & 2).astype(bool),
         n_fallback=int(failed.size),
-        ground_share=np.ascontiguousarray(cols.loss[:, :2]) if lossy else None,
+        ground_share=cols.ground_share if lossy else None,
         quality_factor=quality,
-        q_coupling=Q_SAFETY * cols.loss[:, 4] if lossy else None,
+        q_coupling=Q_SAFETY * cols.q_change if lossy else None,
     )

@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import ThreadPoolExecutor
-from typing import NamedTuple
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from seislvl.ground.certificate import identify_pair
+from seislvl.ground.certificate import identify_pair, pair_workspace
 from seislvl.ground.compile import compiling, is_cached, kernel_elsewhere
 from seislvl.ground.lanes import (
     JIT_OPTIONS,
@@ -24,7 +23,7 @@ from seislvl.ground.lanes import (
     ROW,
     aligned_empty,
     azimuth_deg,
-    closest_pair,
+    closest_pairs,
     eigen_residual,
     fmin,
     guyan_start,
@@ -32,6 +31,7 @@ from seislvl.ground.lanes import (
 )
 from seislvl.ground.loss_lanes import mode_loss, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
+from seislvl.ground.pair_result import PairColumns
 from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
 
 __all__ = [
@@ -49,7 +49,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "3981883e187b6f5f34b8e763f4a30dc7a17fef8a789c342d8c50037ff6b40701"
+KERNEL_SOURCES_SHA256 = "c866de6f62e5285c09f2533db07d51e3a909bb3e2ce9ac2ff116e4673432917c"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -138,16 +138,19 @@ def _chunk(
         aligned_empty((2, LANES), np.float64),
         aligned_empty((2, LANES), np.float64),
         aligned_empty((2, 6, LANES), np.float64),
-        aligned_empty((2, 3, 3, LANES), np.float64),
+        aligned_empty((2, 3, 4, LANES), np.float64),
         aligned_empty((3, 3, 2, LANES), np.float64),
     )
     wk_loss = (
-        aligned_empty((6, 3, 4, LANES), np.float64),
+        aligned_empty((6, 3, 3, LANES), np.float64),
         aligned_empty((3, 4, LANES), np.float64),
         aligned_empty((2, 9, LANES), np.float64),
         aligned_empty((2, 3, 4, LANES), np.float64),
         aligned_empty((2, LANES), np.float64),
         aligned_empty((2, LANES), np.float64),
+        aligned_empty((9, LANES), np.float64),
+        aligned_empty((6, LANES), np.float64),
+        aligned_empty((2, 11, LANES), np.float64),
     )
     wk_pair = (
         aligned_empty((LANES,), np.float64),
@@ -156,10 +159,21 @@ def _chunk(
         aligned_empty((2, LANES), np.float64),
     )
     pair = aligned_empty((6, LANES), np.float64)  # the pair's frequencies, azimuths and hy
+    wk_pair_rule = pair_workspace()  # identify_pair's
+    poles = wk_pair_rule[3]  # the legs' own modes, top held, as identify_pair computes them
+    # the closest refined pair (lanes.closest_pairs)
+    close = (
+        aligned_empty((LANES,), np.int64),
+        aligned_empty((LANES,), np.int64),
+        aligned_empty((LANES,), np.float64),
+        aligned_empty((LANES,), np.float64),
+    )
+    close_gap = close[2]
+    close_top = close[3]
     nloss = loss.shape[0]
-    freq, azim, marg, flag, lsv = out
+    freq, azim, marg, flag, lshare, leta, lchange = out
     wide = azim.shape[0] != 0
-    lossy_out = lossy and lsv.shape[0] != 0
+    lossy_out = lossy and lshare.shape[0] != 0
     for blk in range(first, last):
         base = blk * LANES
         for i in range(3):
@@ -168,9 +182,15 @@ def _chunk(
                 khg[i, ln] = kh_g[j, i]
                 kvg[i, ln] = kv_g[j, i]
                 cg[i, ln] = c_g[j, i]
-        for k in range(10):
-            for ln in range(LANES):
-                eta[k, ln] = loss[fmin(todo[fmin(base + ln, n - 1)], nloss - 1), k]
+        if nloss == 1:  # one row of loss factors for all draws: the same in every lane
+            for k in range(10):
+                e = loss[0, k]
+                for ln in range(LANES):
+                    eta[k, ln] = e
+        else:
+            for k in range(10):
+                for ln in range(LANES):
+                    eta[k, ln] = loss[fmin(todo[fmin(base + ln, n - 1)], nloss - 1), k]
         guyan_start(ph, pv, khg, kvg, cg, legs, sweeps, single, y, lam0, wk_start, jw, jw32)
         newton_refine(
             u,
@@ -194,11 +214,14 @@ def _chunk(
             buf,
         )
         if single:  # the feet differ (certified_pairs)
-            resolve_close_pair(legs, khg, kvg, cg, lam, nref, s, hx, hy, ke, z, dd, dks)
+            # the closest pair of the refined modes (the loss's refinement below does not
+            # move them)
+            closest_pairs(lam, nref, close)
+            resolve_close_pair(legs, khg, kvg, cg, lam, close, s, hx, hy, ke, z, dd, dks)
         participation(lam, hx, hy, dd, legs, khg, kvg, cg, sqrt_mp, nref, gx, gy, gnd)
         identify_pair(
             lam, lam0, nref, s, hx, hy, ke, z, dd, dks, step, gx, gy, gnd, legs, khg, kvg,
-            cg, margins, pq, code, margin, flags,
+            cg, margins, pq, code, margin, flags, wk_pair_rule,
         )  # fmt: skip
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 0, res0, wk_res)
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
@@ -210,7 +233,7 @@ def _chunk(
                 step, buf,
             )  # fmt: skip
             mode_loss(lam, ke, dd, pq, 6, u, legs, khg, kvg, cg, eta, modes, wk_loss)
-            pair_loss(lam, lam0, pq, 6, legs, khg, kvg, cg, eta, modes, lres, wk_pair)
+            pair_loss(lam, lam0, pq, 6, poles, eta, modes, lres, wk_pair)
         # the pair's frequencies and azimuths, across the lanes (its members gathered first)
         for slot in range(2):
             for ln in range(LANES):
@@ -231,8 +254,7 @@ def _chunk(
                 # a float32 start resolves a pair's plane to 1e-7 only, and resolve_close_pair
                 # does not reach below CLOSE_PAIR: such a pair (feet nearly alike on a
                 # symmetric tripod) goes to the float64 second pass
-                lo, hi = closest_pair(lam, nref, ln)
-                if not lam[hi, ln] - lam[lo, ln] > CLOSE_PAIR[0] * lam[hi, ln]:
+                if not close_gap[ln] > CLOSE_PAIR[0] * close_top[ln]:
                     c = 11
             code_out[j] = c
             if c != 0:
@@ -244,13 +266,19 @@ def _chunk(
                     marg[j, k] = np.nan
                 if wide:
                     flag[j] = np.nan
-                for k in range(lsv.shape[1] if lossy_out else 0):
-                    lsv[j, k] = np.nan
+                if lossy_out:
+                    for k in range(2):
+                        lshare[j, k] = np.nan
+                        leta[j, k] = np.nan
+                    lchange[j] = np.nan
                 continue
             freq[j, 0] = pair[0, ln]
             freq[j, 1] = pair[1, ln]
-            for k in range(lsv.shape[1] if lossy_out else 0):
-                lsv[j, k] = lres[k, ln]
+            if lossy_out:
+                for k in range(2):
+                    lshare[j, k] = lres[k, ln]
+                    leta[j, k] = lres[2 + k, ln]
+                lchange[j] = lres[4, ln]
             if not wide:  # the frequencies only (certified_pairs)
                 continue
             for slot in range(2):
@@ -286,40 +314,6 @@ def split_alike(kh, cg, kv):
             differ[d] = j
             d += 1
     return differ, equal
-
-
-class PairColumns(NamedTuple):
-    """What :func:`certified_pairs` returns per draw, each field an array of its own
-    (C-contiguous: the result's fields are these arrays, not strided copies of one table).
-    A field not written has no rows: all but the frequencies where ``frequencies_only``, the
-    loss without a loss (margins not computed are NaN)."""
-
-    #: (N, 2) lower and upper frequency [Hz].
-    frequency_hz: NDArray[np.float64]
-    #: (N, 2) their azimuths [deg] (NaN for a degenerate pair).
-    direction_deg: NDArray[np.float64]
-    #: (N, 4) the share and peak fractions of the lower and of the upper resonance's
-    #: runner-up (NaN without one).
-    margin: NDArray[np.float64]
-    #: (N,) the flags (1 ambiguous, 2 degenerate), as floats (NaN where not certified).
-    flags: NDArray[np.float64]
-    #: (N, 5) with a loss, the ground's share of the lower and the upper mode's strain
-    #: energy, their loss factors and the estimated relative change of their Q by the loss's
-    #: coupling of the modes (:mod:`seislvl.ground.loss_lanes`).
-    loss: NDArray[np.float64]
-
-    def stacked(self) -> NDArray[np.float64]:
-        """The fields side by side, (N, 14) in the order above (NaN for a field without
-        rows)."""
-        n = self.frequency_hz.shape[0]
-        out = np.full((n, 14), np.nan)
-        out[:, :2] = self.frequency_hz
-        for lo, field in ((2, self.direction_deg), (4, self.margin), (9, self.loss)):
-            if field.shape[0]:
-                out[:, lo : lo + field.shape[1]] = field
-        if self.flags.shape[0]:
-            out[:, 8] = self.flags
-        return out
 
 
 def cache_folder() -> str:
@@ -387,8 +381,8 @@ def certified_pairs(
         NaN and flag 1 says only that a pair member is degenerate with another mode.
     loss
         (1, 10) or (N, 10) C-contiguous loss factors of the links, in the order of
-        :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (the loss
-        field has no rows), and the three modes outside the rule are not refined.
+        :data:`seislvl.ground.loss_lanes.LOSS_COLUMNS`; None: no modal loss (its three
+        fields have no rows), and the three modes outside the rule are not refined.
     frequencies_only
         Whether only the frequencies are written (the other fields have no rows, and no
         loss is computed): for :func:`seislvl.ground.forward.horizontal_frequencies`,
@@ -410,12 +404,15 @@ def certified_pairs(
     lossy = loss is not None and not frequencies_only
     eta = loss if lossy else np.zeros((1, 10))
     wide = 0 if frequencies_only else n
+    rows = wide if lossy else 0
     cols = PairColumns(
         np.empty((n, 2)),
         np.empty((wide, 2)),
         np.empty((wide, 4)),
         np.empty(wide),
-        np.empty((wide if lossy else 0, 5)),
+        np.empty((rows, 2)),
+        np.empty((rows, 2)),
+        np.empty(rows),
     )
     out = tuple(cols)
     ph, pv = projectors(u)

@@ -45,7 +45,7 @@ __all__ = [
     "ROW",
     "aligned_empty",
     "azimuth_deg",
-    "closest_pair",
+    "closest_pairs",
     "eigen_residual",
     "fmax",
     "fmin",
@@ -170,16 +170,35 @@ def azimuth_deg(ux, uy):
 
 
 @numba.njit(**JIT_OPTIONS)
-def closest_pair(lam, nref, ln):
-    """The two closest of the first ``nref`` eigenvalues of lane ``ln`` (lower first)."""
-    di = 0
-    dj = 1
+def closest_pairs(lam, nref, pair):
+    """The two closest of the first ``nref`` eigenvalues of each lane, across the lanes:
+    ``pair = (di, dj, gap, top)`` (LANES each) their indices (lower first; the first pair
+    of the closest in the order (0, 1), (0, 2), ..., (1, 2), ...), ``lam[dj] - lam[di]``
+    and ``lam[dj]``.  Each is an array of its own: a loop that writes several rows of one
+    array is not vectorised."""
+    di, dj, gap, top = pair
+    for ln in range(LANES):
+        a = lam[0, ln]
+        b = lam[1, ln]
+        low = b < a
+        di[ln] = 1 if low else 0
+        dj[ln] = 0 if low else 1
+        gap[ln] = abs(a - b)
+        top[ln] = fmax(a, b)
     for i in range(nref):
         for j in range(i + 1, nref):
-            if abs(lam[i, ln] - lam[j, ln]) < abs(lam[di, ln] - lam[dj, ln]):
-                di = i
-                dj = j
-    return (dj, di) if lam[dj, ln] < lam[di, ln] else (di, dj)
+            if i == 0 and j == 1:
+                continue
+            for ln in range(LANES):
+                a = lam[i, ln]
+                b = lam[j, ln]
+                d = abs(a - b)
+                closer = d < gap[ln]
+                low = b < a
+                di[ln] = (j if low else i) if closer else di[ln]
+                dj[ln] = (i if low else j) if closer else dj[ln]
+                gap[ln] = d if closer else gap[ln]
+                top[ln] = fmax(a, b) if closer else top[ln]
 
 
 @numba.njit(**JIT_OPTIONS)

@@ -40,7 +40,7 @@ import math
 
 import numba
 
-from seislvl.ground.lanes import JIT_OPTIONS, LANES, fmax, fmin, leg_poles, leg_weights
+from seislvl.ground.lanes import JIT_OPTIONS, LANES, fmax, fmin, leg_weights
 
 __all__ = ["LANES_SOURCE_SHA256", "LOSS_COLUMNS", "mode_loss", "pair_loss"]
 
@@ -48,7 +48,7 @@ _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled function
 #: holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
+LANES_SOURCE_SHA256 = "6af02537a74a459a4a4ce06d7b4e74eb21d1ad0ce3355f73f2f73bcd4646d5f2"
 
 #: Columns of the loss factors: per foot (``3 i + k``) ``kh_g``, ``C_g``, ``kv_g``, then the
 #: platform-leg springs.
@@ -57,10 +57,10 @@ LOSS_COLUMNS = ("kh_g", "c_g", "kv_g") * 3 + ("structure",)
 
 @numba.njit(inline="always", **JIT_OPTIONS)
 def _leg_force(
-    khp, kvp, m, h, e_top, e_foot, e_tilt, e_v, khg, cg, kvg, w_foot, w_tilt, wz, w_top, dx, dy,
-    dz,
+    khp, kvp, im, h, e_top, e_foot, e_tilt, e_v, khg, cg, kvg, w_foot, w_tilt, wz, w_top, dx,
+    dy, dz,
 ):  # fmt: skip
-    """``f = K_eta phi`` of a pair member on one leg (the leg's ``khp``, ``kvp``, ``m``,
+    """``f = K_eta phi`` of a pair member on one leg (the leg's ``khp``, ``kvp``, ``1 / m``,
     ``h``; the loss factors of its top spring, foot, torque and vertical link; the ground's
     values; the member's leg weights and attachment displacement ``dx, dy, dz``): its (u,
     tilt) components per unit horizontal attachment displacement, the squared horizontal
@@ -72,7 +72,7 @@ def _leg_force(
     tilt = e_tilt * cg * w_tilt
     hh = dx**2 + dy**2
     fz = e_v * kvg * wz - e_top * kvp * (1.0 - wz)
-    return foot - top, tilt - (top + foot) * h, hh, fz * fz / m * dz**2
+    return foot - top, tilt - (top + foot) * h, hh, fz * fz * im * dz**2
 
 
 @numba.njit(**JIT_OPTIONS)
@@ -86,31 +86,57 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     in the order of :data:`LOSS_COLUMNS`.  ``out`` is ``(cself, share, fnorm, cross, legc,
     legm)``: (6, LANES) each mode's ``c_aa`` (mass-normalised); per pair member (first axis
     2) the ground's share of its strain energy, its ``f^T M^-1 f`` (mass-normalised),
-    (2, 6, LANES) ``|c_ak|`` with every refined mode (zero for itself) and (2, 3, 3, LANES)
+    (2, 6, LANES) ``|c_ak|`` with every refined mode (zero for itself) and (2, 3, 4, LANES)
     ``c_ak^2`` with the legs' own modes with their top held (per leg the lower and the upper
-    horizontal one, both directions, and the vertical one); and (3, 3, 2, LANES) those
-    modes' eigenvalues and ``c_kk`` (module docstring).  The pair members' values are
-    gathered into ``wk`` first, so that every loop runs across the lanes."""
+    horizontal one, both directions, and the vertical one; the fourth row the leg's part of
+    ``f^T M^-1 f``, not normalised); and (3, 3, 2, LANES) those modes' eigenvalues and
+    ``c_kk`` (module docstring).  ``wk`` holds the workspaces
+    ``(wts, vec, pdd, pw, pke, plam, deta, rke, coef)``: (6, 3, 3, LANES), (3, 4, LANES),
+    (2, 9, LANES), (2, 3, 4, LANES), (2, LANES), (2, LANES), (9, LANES), (6, LANES) and
+    (2, 11, LANES).
+
+    A link's loss enters through ``eta_e - eta_s`` (``eta_s`` the platform-leg springs'):
+    between two modes the strain energies of all links sum to zero, so the loss-weighted sum
+    is that of the ground's links with those differences (exactly zero where every link has
+    the structure's loss factor), and a mode's own is that plus ``eta_s lambda E``.  The
+    pair members' attachment displacements and energies are gathered into ``wk`` first, so
+    that every loop runs across the lanes; their leg weights are computed again from their
+    eigenvalues (the same arithmetic as the refined modes': the same values, without a
+    gather), and the per-member factors of the couplings once per member, not per mode."""
     cself, share, fnorm, cross, legc, legm = out
-    wts, vec, pdd, pw, pke, plam = wk
+    wts, vec, pdd, pw, pke, plam, deta, rke, coef = wk
     # the loops that write several rows of one array write them through its flat view, at
     # constant offsets from a row of their own (the compiler then proves the stores apart;
     # through the rows of a multi-dimensional array the loops ran about six times slower)
     legm_f = legm.reshape(legm.size)
     vec_f = vec.reshape(vec.size)
     wts_f = wts.reshape(wts.size)
+    deta_f = deta.reshape(deta.size)
+    pw_f = pw.reshape(pw.size)
+    coef_f = coef.reshape(coef.size)
+    legc_f = legc.reshape(legc.size)
+    dd_f = dd.reshape(dd.size)
+    cross_f = cross.reshape(cross.size)
+    pdd_f = pdd.reshape(pdd.size)
+    for ln in range(LANES):  # each ground link's loss factor less the structure's
+        for e in range(9):
+            deta_f[e * LANES + ln] = eta[e, ln] - eta[9, ln]
     for i in range(3):  # the legs' own modes, top held: (u, tilt) whitened by diag(m, J)
         khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
         sm = math.sqrt(m)
         sj = math.sqrt(jt)
+        im = 1.0 / m
+        ij = 1.0 / jt
+        ism = 1.0 / sm
+        isj = 1.0 / sj
         ov = i * 4 * LANES  # vec[i, k]: ov + k * LANES
         om = i * 6 * LANES  # legm[i, k, c]: om + (2 k + c) * LANES
         for ln in range(LANES):
             g = khg[i, ln]
             c = cg[i, ln]
-            k11 = (khp + g) / m
-            k22 = ((khp + g) * h * h + c) / jt
-            k12 = (khp - g) * h / (sm * sj)
+            k11 = (khp + g) * im
+            k22 = ((khp + g) * h * h + c) * ij
+            k12 = (khp - g) * h * (ism * isj)
             half = 0.5 * (k11 + k22)
             dif = 0.5 * (k11 - k22)
             rad = math.sqrt(dif * dif + k12 * k12)
@@ -118,17 +144,17 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
             cos2 = -dif / rad if rad > 0.0 else 1.0
             cs = math.sqrt(fmax(0.5 * (1.0 + cos2), 0.0))
             sn = math.copysign(math.sqrt(fmax(0.5 * (1.0 - cos2), 0.0)), -k12)
-            p0 = cs / sm  # lower mode (u, tilt), mass-normalised
-            p1 = sn / sj
-            p2 = -sn / sm  # upper mode
-            p3 = cs / sj
+            p0 = cs * ism  # lower mode (u, tilt), mass-normalised
+            p1 = sn * isj
+            p2 = -sn * ism  # upper mode
+            p3 = cs * isj
             vec_f[ov + ln] = p0
             vec_f[ov + LANES + ln] = p1
             vec_f[ov + 2 * LANES + ln] = p2
             vec_f[ov + 3 * LANES + ln] = p3
             legm_f[om + ln] = half - rad
             legm_f[om + 2 * LANES + ln] = half + rad
-            legm_f[om + 4 * LANES + ln] = (kvp + kvg[i, ln]) / m
+            legm_f[om + 4 * LANES + ln] = (kvp + kvg[i, ln]) * im
             for k in range(2):
                 pu = p0 if k == 0 else p2
                 pt = p1 if k == 0 else p3
@@ -139,33 +165,33 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                     + eta[3 * i, ln] * g * foot * foot
                     + eta[3 * i + 1, ln] * c * pt * pt
                 )
-            legm_f[om + 5 * LANES + ln] = (eta[9, ln] * kvp + eta[3 * i + 2, ln] * kvg[i, ln]) / m
+            legm_f[om + 5 * LANES + ln] = (eta[9, ln] * kvp + eta[3 * i + 2, ln] * kvg[i, ln]) * im
     for j in range(nref):
         for i in range(3):
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-            ow = (j * 3 + i) * 4 * LANES  # wts[j, i, k]: ow + k * LANES
+            ow = (j * 3 + i) * 3 * LANES  # wts[j, i, k]: ow + k * LANES
             for ln in range(LANES):
                 w1, w2 = leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], lam[j, ln])
                 wts_f[ow + ln] = w1 - h * w2  # the foot
                 wts_f[ow + LANES + ln] = w2  # the tilt
                 wts_f[ow + 2 * LANES + ln] = kvp / (kvp + kvg[i, ln] - lam[j, ln] * m)
-                wts_f[ow + 3 * LANES + ln] = 1.0 - (w1 + h * w2)  # the top spring's extension
-    # each mode's own loss: the ground's strain energy (twice) and its loss-weighted part,
-    # the structure's the rest of lambda E
+    # each mode's own loss: the ground's strain energy (twice) weighted by its links' loss
+    # factors less the structure's, and the structure's on all of lambda E
     for j in range(nref):
         for ln in range(LANES):
-            ga = 0.0
             la = 0.0
             for i in range(3):
                 hh = dd[j, 3 * i, ln] ** 2 + dd[j, 3 * i + 1, ln] ** 2
                 t_h = khg[i, ln] * wts[j, i, 0, ln] ** 2 * hh
                 t_c = cg[i, ln] * wts[j, i, 1, ln] ** 2 * hh
                 t_v = kvg[i, ln] * (wts[j, i, 2, ln] * dd[j, 3 * i + 2, ln]) ** 2
-                ga += t_h + t_c + t_v
-                la += eta[3 * i, ln] * t_h + eta[3 * i + 1, ln] * t_c + eta[3 * i + 2, ln] * t_v
-            total = lam[j, ln] * ke[j, ln]
-            cself[j, ln] = (la + eta[9, ln] * (total - ga)) / ke[j, ln]
-    # gather the pair members' attachment displacements, weights and energies
+                la += deta[3 * i, ln] * t_h + deta[3 * i + 1, ln] * t_c
+                la += deta[3 * i + 2, ln] * t_v
+            cself[j, ln] = (la + eta[9, ln] * lam[j, ln] * ke[j, ln]) / ke[j, ln]
+    for j in range(nref):
+        for ln in range(LANES):
+            rke[j, ln] = 1.0 / math.sqrt(ke[j, ln])
+    # gather the pair members' attachment displacements and energies
     for ln in range(LANES):
         for slot in range(2):
             a = pq[slot, ln]
@@ -173,11 +199,18 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
             plam[slot, ln] = lam[a, ln]
             for c in range(9):
                 pdd[slot, c, ln] = dd[a, c, ln]
-            for i in range(3):
-                for c in range(4):
-                    pw[slot, i, c, ln] = wts[a, i, c, ln]
     for slot in range(2):
-        # the ground's share of the member's strain energy, and its coupling to each mode
+        # the member's leg weights (as wts's), through pw's flat view
+        for i in range(3):
+            khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
+            ow = ((slot * 3) + i) * 4 * LANES  # pw[slot, i, k]: ow + k * LANES
+            for ln in range(LANES):
+                w1, w2 = leg_weights(khp, m, jt, h, khg[i, ln], cg[i, ln], plam[slot, ln])
+                pw_f[ow + ln] = w1 - h * w2
+                pw_f[ow + LANES + ln] = w2
+                pw_f[ow + 2 * LANES + ln] = kvp / (kvp + kvg[i, ln] - plam[slot, ln] * m)
+                pw_f[ow + 3 * LANES + ln] = 1.0 - (w1 + h * w2)
+        # the ground's share of the member's strain energy
         for ln in range(LANES):
             ga = 0.0
             for i in range(3):
@@ -187,24 +220,48 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 ) * hh
                 ga += kvg[i, ln] * (pw[slot, i, 2, ln] * pdd[slot, 3 * i + 2, ln]) ** 2
             share[slot, ln] = ga / (plam[slot, ln] * pke[slot, ln])
-        for k in range(nref):
-            for ln in range(LANES):
-                ga = 0.0
-                la = 0.0
-                for i in range(3):
-                    hh = pdd[slot, 3 * i, ln] * dd[k, 3 * i, ln]
-                    hh += pdd[slot, 3 * i + 1, ln] * dd[k, 3 * i + 1, ln]
-                    t_h = khg[i, ln] * pw[slot, i, 0, ln] * wts[k, i, 0, ln] * hh
-                    t_c = cg[i, ln] * pw[slot, i, 1, ln] * wts[k, i, 1, ln] * hh
-                    t_v = kvg[i, ln] * pw[slot, i, 2, ln] * wts[k, i, 2, ln]
-                    t_v *= pdd[slot, 3 * i + 2, ln] * dd[k, 3 * i + 2, ln]
-                    ga += t_h + t_c + t_v
-                    la += eta[3 * i, ln] * t_h + eta[3 * i + 1, ln] * t_c
-                    la += eta[3 * i + 2, ln] * t_v
-                # the structural part is minus the ground's: the total strain energy between
-                # two modes is lambda times their mass product, zero
-                c = abs(la - eta[9, ln] * ga) / math.sqrt(pke[slot, ln] * ke[k, ln])
-                cross[slot, k, ln] = 0.0 if k == pq[slot, ln] else c
+        # the member's factors of its couplings (coef[slot, 3 i + c] per leg and link,
+        # coef[slot, 9] its 1 / sqrt(E), coef[slot, 10] its 1 / E), through coef's flat view
+        oc = slot * 11 * LANES  # coef[slot, c]: oc + c * LANES
+        for ln in range(LANES):
+            for i in range(3):
+                coef_f[oc + 3 * i * LANES + ln] = deta[3 * i, ln] * khg[i, ln] * pw[slot, i, 0, ln]
+                coef_f[oc + (3 * i + 1) * LANES + ln] = (
+                    deta[3 * i + 1, ln] * cg[i, ln] * pw[slot, i, 1, ln]
+                )
+                coef_f[oc + (3 * i + 2) * LANES + ln] = (
+                    deta[3 * i + 2, ln] * kvg[i, ln] * pw[slot, i, 2, ln] * pdd[slot, 3 * i + 2, ln]
+                )
+            coef_f[oc + 9 * LANES + ln] = 1.0 / math.sqrt(pke[slot, ln])
+            coef_f[oc + 10 * LANES + ln] = 1.0 / pke[slot, ln]
+    # each member's coupling to each mode, the loss-weighted strain energy between the two:
+    # both members in one loop, which reads each mode's rows once
+    for k in range(nref):
+        od = k * 9 * LANES  # dd[k, c] and wts[k, i, c]: od + c * LANES, od + (3 i + c) * LANES
+        ox = k * LANES  # cross[slot, k]: ox + slot * 6 * LANES
+        for ln in range(LANES):
+            l0 = 0.0
+            l1 = 0.0
+            for i in range(3):
+                ox_ = dd_f[od + 3 * i * LANES + ln]
+                oy_ = dd_f[od + (3 * i + 1) * LANES + ln]
+                oz_ = dd_f[od + (3 * i + 2) * LANES + ln]
+                wf = wts_f[od + 3 * i * LANES + ln]
+                wt = wts_f[od + (3 * i + 1) * LANES + ln]
+                wz = wts_f[od + (3 * i + 2) * LANES + ln] * oz_
+                hh = pdd_f[3 * i * LANES + ln] * ox_ + pdd_f[(3 * i + 1) * LANES + ln] * oy_
+                t = coef_f[3 * i * LANES + ln] * wf + coef_f[(3 * i + 1) * LANES + ln] * wt
+                l0 += t * hh + coef_f[(3 * i + 2) * LANES + ln] * wz
+                hh = pdd_f[(9 + 3 * i) * LANES + ln] * ox_
+                hh += pdd_f[(10 + 3 * i) * LANES + ln] * oy_
+                t = coef_f[(11 + 3 * i) * LANES + ln] * wf
+                t += coef_f[(12 + 3 * i) * LANES + ln] * wt
+                l1 += t * hh + coef_f[(13 + 3 * i) * LANES + ln] * wz
+            c0 = abs(l0) * coef_f[9 * LANES + ln] * rke[k, ln]
+            c1 = abs(l1) * coef_f[20 * LANES + ln] * rke[k, ln]
+            cross_f[ox + ln] = 0.0 if k == pq[0, ln] else c0
+            cross_f[ox + 6 * LANES + ln] = 0.0 if k == pq[1, ln] else c1
+    for slot in range(2):
         # f = K_eta phi: its norm through M^-1, on the platform (in the coordinates of ``u``,
         # M_p = I) and on each leg, and its projections on the legs' own modes
         for ln in range(LANES):
@@ -225,36 +282,32 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
                 fnorm[slot, ln] += (eta[9, ln] * fs) ** 2
         for i in range(3):  # each leg: (u, tilt) per horizontal direction, and vertically
             khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
-            # two loops, the same values: fnorm's and legc's (one loop writing both is not
-            # vectorised: the compiler cannot prove legc's stores apart from fnorm's), legc's
-            # three rows each through a view of its own (not through the flat view at a
-            # run-time offset, whose stores it cannot prove apart either)
-            lo = legc[slot, i, 0]
-            up = legc[slot, i, 1]
-            vert = legc[slot, i, 2]
+            im = 1.0 / m
+            ij = 1.0 / jt
+            # legc[slot, i, 3] (its part of f^T M^-1 f) written with the rest, through legc's
+            # flat view (its rows as views of their own, or fnorm's row, would be stores the
+            # compiler cannot prove apart, and the loop would not be vectorised)
+            ol = (slot * 3 + i) * 4 * LANES  # legc[slot, i, k]: ol + k * LANES
             for ln in range(LANES):
                 fu, ft, hh, vz = _leg_force(
-                    khp, kvp, m, h, eta[9, ln], eta[3 * i, ln], eta[3 * i + 1, ln],
+                    khp, kvp, im, h, eta[9, ln], eta[3 * i, ln], eta[3 * i + 1, ln],
                     eta[3 * i + 2, ln], khg[i, ln], cg[i, ln], kvg[i, ln], pw[slot, i, 0, ln],
                     pw[slot, i, 1, ln], pw[slot, i, 2, ln], pw[slot, i, 3, ln],
                     pdd[slot, 3 * i, ln], pdd[slot, 3 * i + 1, ln], pdd[slot, 3 * i + 2, ln],
                 )  # fmt: skip
-                fnorm[slot, ln] += (fu * fu / m + ft * ft / jt) * hh + vz
-            for ln in range(LANES):
-                fu, ft, hh, vz = _leg_force(
-                    khp, kvp, m, h, eta[9, ln], eta[3 * i, ln], eta[3 * i + 1, ln],
-                    eta[3 * i + 2, ln], khg[i, ln], cg[i, ln], kvg[i, ln], pw[slot, i, 0, ln],
-                    pw[slot, i, 1, ln], pw[slot, i, 2, ln], pw[slot, i, 3, ln],
-                    pdd[slot, 3 * i, ln], pdd[slot, 3 * i + 1, ln], pdd[slot, 3 * i + 2, ln],
-                )  # fmt: skip
-                ike = 1.0 / pke[slot, ln]
+                ike = coef[slot, 10, ln]
                 p = fu * vec[i, 0, ln] + ft * vec[i, 1, ln]
-                lo[ln] = p * p * hh * ike
+                legc_f[ol + ln] = p * p * hh * ike
                 p = fu * vec[i, 2, ln] + ft * vec[i, 3, ln]
-                up[ln] = p * p * hh * ike
-                vert[ln] = vz * ike
+                legc_f[ol + LANES + ln] = p * p * hh * ike
+                legc_f[ol + 2 * LANES + ln] = vz * ike
+                legc_f[ol + 3 * LANES + ln] = (fu * fu * im + ft * ft * ij) * hh + vz
+        lg = legc[slot]
         for ln in range(LANES):
-            fnorm[slot, ln] /= pke[slot, ln]
+            f = fnorm[slot, ln] + lg[0, 3, ln]
+            f += lg[1, 3, ln]
+            f += lg[2, 3, ln]
+            fnorm[slot, ln] = f * coef[slot, 10, ln]
 
 
 @numba.njit(inline="always", **JIT_OPTIONS)
@@ -293,16 +346,26 @@ def _near(la, lk, ca, ck, c, ila, ica):
 @numba.njit(inline="always", **JIT_OPTIONS)
 def _leading(la, lk, ca, ck, c2, ila, ica):
     """:func:`_near` to leading order for a mode far from ``a`` (``c2 = c_ak^2``): the real
-    and imaginary parts of ``c^2 / D`` with a margin for the next term, or the 2 x 2
-    problem's bound where ``|x| > 1/2``."""
+    and imaginary parts of ``c^2 / D`` with a margin for the next term, and ``x^2``; where
+    ``|x| > 1/2`` the 2 x 2 problem's bound (:func:`_strong`) takes its place."""
     dr = la - lk
     di = ca - ck
     d2 = fmax(dr * dr + di * di, 1e-300)
     f = c2 / d2
     x2 = 4.0 * f
+    return f * (abs(dr) * ila + abs(di) * ica) * (1.0 + 0.5 * x2), x2
+
+
+@numba.njit(inline="always", **JIT_OPTIONS)
+def _strong(la, lk, ca, ck, c2, ila, ica):
+    """The 2 x 2 problem's bound in place of :func:`_leading` where ``|x| > 1/2``, and
+    ``x^2`` (computed as there)."""
+    dr = la - lk
+    di = ca - ck
+    d2 = fmax(dr * dr + di * di, 1e-300)
+    x2 = 4.0 * (c2 / d2)
     m = math.sqrt(d2) + math.sqrt(c2)
-    lead = f * (abs(dr) * ila + abs(di) * ica) * (1.0 + 0.5 * x2)
-    return m * ila + m * ica if x2 > 0.25 else lead
+    return m * ila + m * ica, x2
 
 
 @numba.njit(inline="always", **JIT_OPTIONS)
@@ -317,13 +380,17 @@ def _far(rest, gap, la, ca, top):
 
 
 @numba.njit(**JIT_OPTIONS)
-def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
+def pair_loss(lam, lam0, pq, nref, poles, eta, modes, res, wk):
     """Modal loss of the pair ``pq`` (2, LANES) of each lane from :func:`mode_loss`'s
-    ``modes``; ``lam0`` the start's eigenvalues.  Writes ``res`` (5, LANES): the ground's
-    share of each mode's strain energy (``pq[0]``, ``pq[1]``), their loss factors ``eta``
-    and the estimate of the relative change of their Q by their coupling to the other modes
-    (the larger of the two; module docstring).  Each pair member's values are gathered into
-    ``wk`` first, so that the rest runs branch-free across the lanes."""
+    ``modes``; ``lam0`` the start's eigenvalues, ``poles`` (6, LANES) the legs' own modes
+    with their top held (per leg the lower horizontal and the vertical eigenvalue,
+    :func:`seislvl.ground.lanes.leg_poles`, as the certificate computed them).  Writes
+    ``res`` (5, LANES): the ground's share of each mode's strain energy (``pq[0]``,
+    ``pq[1]``), their loss factors ``eta`` and the estimate of the relative change of their
+    Q by their coupling to the other modes (the larger of the two; module docstring).  Each
+    pair member's values are gathered into ``wk`` first, so that the rest runs branch-free
+    across the lanes; the 2 x 2 bound of a strongly coupled leg mode (its two square roots)
+    is computed only in a block that has one."""
     cself, share, fnorm, cross, legc, legm = modes
     top, gap, va, acc = wk
     # the rows of va and acc written in one loop through their flat views (mode_loss)
@@ -365,21 +432,35 @@ def pair_loss(lam, lam0, pq, nref, legs, khg, kvg, cg, eta, modes, res, wk):
                 acc_f[ln] += near
                 acc_f[LANES + ln] -= c * c
         for i in range(3):
-            khp, kvp, m, jt, h = legs[i, 0], legs[i, 1], legs[i, 2], legs[i, 3], legs[i, 4]
             for ln in range(LANES):
                 la = va_f[ln]
                 # half the distance to the legs' own modes with their top held (as the
                 # certificate takes them)
-                hor, ver = leg_poles(khp, kvp, m, jt, h, khg[i, ln], cg[i, ln], kvg[i, ln])
+                hor = poles[2 * i, ln]
+                ver = poles[2 * i + 1, ln]
                 gap[ln] = fmin(fmin(gap[ln], 0.5 * abs(la - hor)), 0.5 * abs(la - ver))
             for k in range(3):
+                strong = 0
                 for ln in range(LANES):
                     c2 = legc[slot, i, k, ln]
-                    acc_f[ln] += _leading(
+                    lead, x2 = _leading(
                         va_f[ln], legm[i, k, 0, ln], va_f[LANES + ln], legm[i, k, 1, ln], c2,
                         va_f[3 * LANES + ln], va_f[4 * LANES + ln],
                     )  # fmt: skip
+                    weak = not x2 > 0.25
+                    acc_f[ln] += lead if weak else 0.0
                     acc_f[LANES + ln] -= c2
+                    strong += 0 if weak else 1
+                if strong == 0:
+                    continue
+                # the lanes where |x| > 1/2: the 2 x 2 bound, added where the lead was not
+                # (the same sum in the same order: the other adds zero)
+                for ln in range(LANES):
+                    bound, x2 = _strong(
+                        va_f[ln], legm[i, k, 0, ln], va_f[LANES + ln], legm[i, k, 1, ln],
+                        legc[slot, i, k, ln], va_f[3 * LANES + ln], va_f[4 * LANES + ln],
+                    )  # fmt: skip
+                    acc_f[ln] += bound if x2 > 0.25 else 0.0
         for ln in range(LANES):
             la = va_f[ln]
             ca = va_f[LANES + ln]

@@ -24,13 +24,13 @@ import math
 
 import numba
 
-from seislvl.ground.lanes import JIT_OPTIONS, LANES, closest_pair, leg_weights
+from seislvl.ground.lanes import JIT_OPTIONS, LANES, leg_weights
 
 __all__ = ["CLOSE_PAIR", "LANES_SOURCE_SHA256", "resolve_close_pair"]
 
 #: SHA-256 of ``lanes.py``, whose functions and constants this module's compiled functions
 #: hold (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
+LANES_SOURCE_SHA256 = "6af02537a74a459a4a4ce06d7b4e74eb21d1ad0ce3355f73f2f73bcd4646d5f2"
 
 #: Relative gaps (in omega^2) of the closest refined pair within which
 #: :func:`resolve_close_pair` takes their directions from their plane.  Below it the null
@@ -72,7 +72,7 @@ def _plane_form(legs, khg, kvg, cg, lam, z, dd, i, j, ln, dks, m):
 
 
 @numba.njit(**JIT_OPTIONS)
-def resolve_close_pair(legs, khg, kvg, cg, lam, nref, s, hx, hy, ke, z, dd, dks):
+def resolve_close_pair(legs, khg, kvg, cg, lam, pair, s, hx, hy, ke, z, dd, dks):
     """The directions of the closest refined pair where it is close, from its own plane.
 
     Where the closest refined pair's relative gap lies within :data:`CLOSE_PAIR`, each
@@ -84,9 +84,11 @@ def resolve_close_pair(legs, khg, kvg, cg, lam, nref, s, hx, hy, ke, z, dd, dks)
     rare where the feet differ (about 4 in 1e4 draws over the prior ranges), so only the
     lanes that hold one do the work."""
     lo_gap, hi_gap = CLOSE_PAIR
+    pdi, pdj, pgap, ptop = pair
     for ln in range(LANES):
-        di, dj = closest_pair(lam, nref, ln)
-        gap = (lam[dj, ln] - lam[di, ln]) / lam[dj, ln]
+        di = pdi[ln]
+        dj = pdj[ln]
+        gap = pgap[ln] / ptop[ln]
         if not (lo_gap < gap < hi_gap):
             continue
         # each member: the null vector of its 2 x 2 form, from the partner's row, turned

@@ -1,12 +1,13 @@
 """The answer of the batched forward model: the two horizontal modes of N parameter sets
 (:func:`seislvl.ground.forward.horizontal_modes`), with their margins, flags, ground shares
-and, given the links' loss, their quality factors."""
+and, given the links' loss, their quality factors; and the compiled solver's columns it is
+made of (:class:`PairColumns`, :func:`seislvl.ground.kernel.certified_pairs`)."""
 
 from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -14,7 +15,7 @@ from numpy.typing import NDArray
 from seislvl.canvas import Plot, new_figure, returns_plot
 from seislvl.errors import SeislvlDeprecationWarning
 
-__all__ = ["Q_COUPLING_LIMIT", "HorizontalModes"]
+__all__ = ["Q_COUPLING_LIMIT", "HorizontalModes", "PairColumns"]
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -188,3 +189,50 @@ class HorizontalModes:
         )
         ax.grid(True, alpha=0.3)
         return ax
+
+
+class PairColumns(NamedTuple):
+    """What :func:`seislvl.ground.kernel.certified_pairs` returns per draw, each field an
+    array of its own (C-contiguous: the result's fields are these arrays, not strided copies
+    of one table).  A field not written has no rows: all but the frequencies where
+    ``frequencies_only``, the three of the modal loss without a loss (margins not computed
+    are NaN)."""
+
+    #: (N, 2) lower and upper frequency [Hz].
+    frequency_hz: NDArray[np.float64]
+    #: (N, 2) their azimuths [deg] (NaN for a degenerate pair).
+    direction_deg: NDArray[np.float64]
+    #: (N, 4) the share and peak fractions of the lower and of the upper resonance's
+    #: runner-up (NaN without one).
+    margin: NDArray[np.float64]
+    #: (N,) the flags (1 ambiguous, 2 degenerate), as floats (NaN where not certified).
+    flags: NDArray[np.float64]
+    #: (N, 2) with a loss, the ground's share of the lower and the upper mode's strain
+    #: energy (:mod:`seislvl.ground.loss_lanes`).
+    ground_share: NDArray[np.float64]
+    #: (N, 2) with a loss, their loss factors (1 / Q).
+    loss_factor: NDArray[np.float64]
+    #: (N,) with a loss, the estimated relative change of their Q by the loss's coupling of
+    #: the modes (the larger of the two).
+    q_change: NDArray[np.float64]
+
+    def stacked(self) -> NDArray[np.float64]:
+        """The fields side by side, (N, 14) in the order above (NaN for a field without
+        rows)."""
+        n = self.frequency_hz.shape[0]
+        out = np.full((n, 14), np.nan)
+        out[:, :2] = self.frequency_hz
+        fields = (
+            (2, self.direction_deg),
+            (4, self.margin),
+            (9, self.ground_share),
+            (11, self.loss_factor),
+        )
+        for lo, field in fields:
+            if field.shape[0]:
+                out[:, lo : lo + field.shape[1]] = field
+        if self.flags.shape[0]:
+            out[:, 8] = self.flags
+        if self.q_change.shape[0]:
+            out[:, 13] = self.q_change
+        return out

@@ -36,7 +36,7 @@ __all__ = [
 
 #: SHA-256 of ``lanes.py`` and of ``fused.py``, whose constants and functions this
 #: module's compiled function holds (see :data:`seislvl.ground.certificate.LANES_SOURCE_SHA256`).
-LANES_SOURCE_SHA256 = "5bee752830610a17cdf1be34c623012ed16fe5b7d7d5e42449aec5060fd63f66"
+LANES_SOURCE_SHA256 = "6af02537a74a459a4a4ce06d7b4e74eb21d1ad0ce3355f73f2f73bcd4646d5f2"
 FUSED_SOURCE_SHA256 = "c4f9c8e8d296df9d0a206308c5caf6e3d4d588ab81228b06fde1a48f0283b564"
 
 #: Doubles of the buffer :func:`newton_refine` takes (``ROWS`` rows of ``ROW``).
