@@ -79,3 +79,35 @@ def test_one_newton_step_brings_the_other_modes_to_their_converged_eigenvalues()
         assert start_err.max() > 1e-4  # the start alone would not do
         assert one_err.max() < 1e-6, one_err.max()
         assert np.median(one_err) < 1e-13
+
+
+def test_the_modes_for_the_loss_alone_keep_what_it_reads():
+    """``vectors=False`` (the modes refined for the loss's coupling only): the same
+    eigenvalues, energies and attachment displacements as with every output, bit for bit,
+    and the vectors, shares and steps of those modes left as they were."""
+    geo = forward_geometry(get_preset("fig14").config)
+    ph, pv = projectors(geo.u)
+    rng = np.random.default_rng(7)
+    khg, kvg, cg = (np.zeros((3, ROW)) for _ in range(3))
+    khg[:, :LANES] = 10 ** rng.uniform(4, 7, (3, LANES))
+    cg[:, :LANES] = 10 ** rng.uniform(2, 6, (3, LANES))
+    kvg[:, :LANES] = 10 ** rng.uniform(5, 8, (3, LANES))
+    runs = []
+    for vectors in (True, False):
+        w = _workspace()
+        y, lam0 = w["y"], w["lam0"]
+        guyan_start(ph, pv, khg, kvg, cg, geo.legs, 3, True, y, lam0, w["wk"], w["jw"], w["jw32"])
+        out = w["out"]
+        for a in out:
+            a.fill(-7.0)
+        modes = (*out, w["buf"])
+        newton_refine(geo.u, khg, kvg, cg, geo.legs, y, lam0, 3, 2, *modes)
+        refine_modes(geo.legs, lam0, 3, 6, 1, 1, *modes, vectors)
+        runs.append(out)
+    full, bare = runs
+    lam, s, hx, hy, ke, z, dd, dks, step = range(9)
+    for f in (lam, ke, dd):
+        np.testing.assert_array_equal(bare[f], full[f])
+    for f in (s, hx, hy, z, dks, step):
+        np.testing.assert_array_equal(bare[f][:3], full[f][:3])
+        assert np.all(bare[f][3:] == -7.0)

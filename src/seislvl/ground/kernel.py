@@ -49,7 +49,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "c866de6f62e5285c09f2533db07d51e3a909bb3e2ce9ac2ff116e4673432917c"
+KERNEL_SOURCES_SHA256 = "95d122220e40b2dece256cd83b7c4be4f98640da921f99bd19c051226a7b5847"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -176,9 +176,9 @@ def _chunk(
     lossy_out = lossy and lshare.shape[0] != 0
     for blk in range(first, last):
         base = blk * LANES
-        for i in range(3):
-            for ln in range(LANES):
-                j = todo[fmin(base + ln, n - 1)]
+        for ln in range(LANES):  # a gather lane by lane: each draw's index found once
+            j = todo[fmin(base + ln, n - 1)]
+            for i in range(3):
                 khg[i, ln] = kh_g[j, i]
                 kvg[i, ln] = kv_g[j, i]
                 cg[i, ln] = c_g[j, i]
@@ -227,10 +227,11 @@ def _chunk(
         eigen_residual(u, legs, khg, kvg, cg, lam, z, pq, 1, res1, wk_res)
         if lossy:
             # the loss's coupling bound needs every platform mode: the others (not in the
-            # rule, which certified the pair without them) from _LOSS_STEPS Newton steps
+            # rule, which certified the pair without them) from _LOSS_STEPS Newton steps,
+            # their eigenvalues, energies and attachment displacements only
             refine_modes(
                 legs, lam0, nref, 6, _LOSS_STEPS, _LOSS_STEPS, lam, s, hx, hy, ke, z, dd, dks,
-                step, buf,
+                step, buf, False,
             )  # fmt: skip
             mode_loss(lam, ke, dd, pq, 6, u, legs, khg, kvg, cg, eta, modes, wk_loss)
             pair_loss(lam, lam0, pq, 6, poles, eta, modes, lres, wk_pair)

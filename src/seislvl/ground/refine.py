@@ -150,11 +150,14 @@ def newton_refine(
 
 @numba.njit(**JIT_OPTIONS)
 def refine_modes(
-    legs, lam0, first, last, min_steps, max_steps, lam, s, hx, hy, ke, z, dd, dks, step, buf
+    legs, lam0, first, last, min_steps, max_steps, lam, s, hx, hy, ke, z, dd, dks, step, buf,
+    vectors=True,
 ):  # fmt: skip
     """Newton steps on the start modes ``first`` to ``last - 1`` of the buffer ``buf`` that
     :func:`newton_refine` set up: ``min_steps`` or more, up to ``max_steps`` (more only where a
-    lane of the block has not converged); outputs as :func:`newton_refine`'s."""
+    lane of the block has not converged); outputs as :func:`newton_refine`'s, where
+    ``vectors`` is False only ``lam``, ``ke`` and ``dd`` (all the modal loss reads of the
+    modes refined for it alone)."""
     b = buf.reshape((ROWS, ROW))
     for j in range(first, last):
         for ln in range(LANES):
@@ -172,6 +175,12 @@ def refine_modes(
         for ln in range(LANES):
             lam[j, ln] = b[_LAM, ln]
             ke[j, ln] = b[_KE, ln]
+        for c in range(9):
+            for ln in range(LANES):
+                dd[j, c, ln] = b[_D + c, ln]
+        if not vectors:
+            continue
+        for ln in range(LANES):
             step[j, ln] = b[_STEP, ln]
             hx[j, ln] = b[_Z, ln]
             hy[j, ln] = b[_Z + 1, ln]
@@ -179,9 +188,6 @@ def refine_modes(
         for r in range(6):
             for ln in range(LANES):
                 z[j, r, ln] = b[_Z + r, ln]
-        for c in range(9):
-            for ln in range(LANES):
-                dd[j, c, ln] = b[_D + c, ln]
         for c in range(6):
             for ln in range(LANES):
                 dks[j, c, ln] = b[_DK + c, ln]
