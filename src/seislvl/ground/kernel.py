@@ -29,7 +29,7 @@ from seislvl.ground.lanes import (
     guyan_start,
     participation,
 )
-from seislvl.ground.loss_lanes import mode_loss, pair_loss
+from seislvl.ground.loss_lanes import mode_loss, mode_views, pair_loss
 from seislvl.ground.pair_plane import CLOSE_PAIR, resolve_close_pair
 from seislvl.ground.pair_result import PairColumns
 from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
@@ -49,7 +49,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "95d122220e40b2dece256cd83b7c4be4f98640da921f99bd19c051226a7b5847"
+KERNEL_SOURCES_SHA256 = "898198dce3eaa2199c53cd37517c8835b71d807a866fd46e5f39d0cb2b4428b9"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -159,6 +159,7 @@ def _chunk(
         aligned_empty((2, LANES), np.float64),
     )
     pair = aligned_empty((6, LANES), np.float64)  # the pair's frequencies, azimuths and hy
+    views = mode_views(dd, modes, wk_loss)  # mode_loss's flat views
     wk_pair_rule = pair_workspace()  # identify_pair's
     poles = wk_pair_rule[3]  # the legs' own modes, top held, as identify_pair computes them
     # the closest refined pair (lanes.closest_pairs)
@@ -233,7 +234,7 @@ def _chunk(
                 legs, lam0, nref, 6, _LOSS_STEPS, _LOSS_STEPS, lam, s, hx, hy, ke, z, dd, dks,
                 step, buf, False,
             )  # fmt: skip
-            mode_loss(lam, ke, dd, pq, 6, u, legs, khg, kvg, cg, eta, modes, wk_loss)
+            mode_loss(lam, ke, dd, pq, 6, u, legs, khg, kvg, cg, eta, modes, wk_loss, views)
             pair_loss(lam, lam0, pq, 6, poles, eta, modes, lres, wk_pair)
         # the pair's frequencies and azimuths, across the lanes (its members gathered first)
         for slot in range(2):

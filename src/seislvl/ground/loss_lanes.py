@@ -42,7 +42,7 @@ import numba
 
 from seislvl.ground.lanes import JIT_OPTIONS, LANES, fmax, fmin, leg_weights
 
-__all__ = ["LANES_SOURCE_SHA256", "LOSS_COLUMNS", "mode_loss", "pair_loss"]
+__all__ = ["LANES_SOURCE_SHA256", "LOSS_COLUMNS", "mode_loss", "mode_views", "pair_loss"]
 
 _START = 1e-3  # bound on the start's relative error (seislvl.ground.certificate)
 
@@ -76,7 +76,27 @@ def _leg_force(
 
 
 @numba.njit(**JIT_OPTIONS)
-def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
+def mode_views(dd, out, wk):
+    """The flat views :func:`mode_loss` takes as ``flat``, of its arrays ``dd``, ``out`` and
+    ``wk``."""
+    cross, legc, legm = out[3], out[4], out[5]
+    wts, vec, pdd, pw, deta, coef = wk[0], wk[1], wk[2], wk[3], wk[6], wk[8]
+    return (
+        legm.reshape(legm.size),
+        vec.reshape(vec.size),
+        wts.reshape(wts.size),
+        deta.reshape(deta.size),
+        pw.reshape(pw.size),
+        coef.reshape(coef.size),
+        legc.reshape(legc.size),
+        dd.reshape(dd.size),
+        cross.reshape(cross.size),
+        pdd.reshape(pdd.size),
+    )
+
+
+@numba.njit(**JIT_OPTIONS)
+def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk, flat):
     """The loss of each of the ``nref`` refined modes, and between the pair ``pq`` (2, LANES)
     and the others.
 
@@ -93,7 +113,9 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     ``c_kk`` (module docstring).  ``wk`` holds the workspaces
     ``(wts, vec, pdd, pw, pke, plam, deta, rke, coef)``: (6, 3, 3, LANES), (3, 4, LANES),
     (2, 9, LANES), (2, 3, 4, LANES), (2, LANES), (2, LANES), (9, LANES), (6, LANES) and
-    (2, 11, LANES).
+    (2, 11, LANES); ``flat`` the flat views (:func:`mode_views`) of ``legm``, ``vec``,
+    ``wts``, ``deta``, ``pw``, ``coef``, ``legc``, ``dd``, ``cross`` and ``pdd``, made once
+    by the caller (a reshape of a 4-D array in each call took about a tenth of it).
 
     A link's loss enters through ``eta_e - eta_s`` (``eta_s`` the platform-leg springs'):
     between two modes the strain energies of all links sum to zero, so the loss-weighted sum
@@ -103,21 +125,12 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk):
     that every loop runs across the lanes; their leg weights are computed again from their
     eigenvalues (the same arithmetic as the refined modes': the same values, without a
     gather), and the per-member factors of the couplings once per member, not per mode."""
-    cself, share, fnorm, cross, legc, legm = out
+    cself, share, fnorm, _, legc, _ = out
     wts, vec, pdd, pw, pke, plam, deta, rke, coef = wk
     # the loops that write several rows of one array write them through its flat view, at
     # constant offsets from a row of their own (the compiler then proves the stores apart;
     # through the rows of a multi-dimensional array the loops ran about six times slower)
-    legm_f = legm.reshape(legm.size)
-    vec_f = vec.reshape(vec.size)
-    wts_f = wts.reshape(wts.size)
-    deta_f = deta.reshape(deta.size)
-    pw_f = pw.reshape(pw.size)
-    coef_f = coef.reshape(coef.size)
-    legc_f = legc.reshape(legc.size)
-    dd_f = dd.reshape(dd.size)
-    cross_f = cross.reshape(cross.size)
-    pdd_f = pdd.reshape(pdd.size)
+    legm_f, vec_f, wts_f, deta_f, pw_f, coef_f, legc_f, dd_f, cross_f, pdd_f = flat
     for ln in range(LANES):  # each ground link's loss factor less the structure's
         for e in range(9):
             deta_f[e * LANES + ln] = eta[e, ln] - eta[9, ln]
