@@ -4,13 +4,18 @@ lane at a time), and a physical limit: a loss factor the same on every link (a l
 proportional to the stiffness) couples no modes."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from seislvl.ground import LinkLoss, forward_geometry, horizontal_modes
-from seislvl.ground.lanes import LANES
-from seislvl.ground.loss_lanes import pair_loss
+from seislvl.ground.kernel import projectors
+from seislvl.ground.lanes import LANES, ROW, guyan_start
+from seislvl.ground.loss_lanes import mode_loss, mode_views, pair_loss
+from seislvl.ground.refine import BUFFER_SIZE, newton_refine
+from seislvl.model import eigenmodes, get_preset
+from seislvl.model.matrices import ground_link_mask, link_rows, link_stiffness
 
 _START = 1e-3  # the start's relative error that the far modes' gap allows for (the module's)
 
@@ -94,17 +99,29 @@ def _inputs(rng, *, strong_share):
     legm[..., 0, :] = lam.max(axis=0) * 10 ** rng.uniform(0.5, 2, (3, 3, LANES))
     legm[..., 1, :] = legm[..., 0, :] * rng.uniform(0.0, 0.05, (3, 3, LANES))
     legc = lam.max(axis=0) ** 2 * 10 ** rng.uniform(-8, -4, (2, 3, 4, LANES))
-    strong = rng.uniform(size=LANES) < strong_share
-    a = pq[0, strong], np.flatnonzero(strong)
-    legm[0, 0, 0, strong] = lam[a] * 1.001  # next to the pair's lower mode
-    legm[0, 0, 1, strong] = cself[a]  # with its c_aa: D real, 1e-3 lambda
-    legc[0, 0, 0, strong] = (lam[a] * 0.01) ** 2  # c = 1e-2 lambda, |x| = 20
+    # on the lanes drawn, one (member, leg, leg mode) each: a leg mode next to the member
+    # with its c_aa (D real, 1e-3 lambda) and c = 1e-2 lambda (|x| = 20)
+    planted = np.zeros((2, 3, 3, LANES), dtype=bool)
+    for ln in np.flatnonzero(rng.uniform(size=LANES) < strong_share):
+        slot, i, k = rng.integers(0, 2), rng.integers(0, 3), rng.integers(0, 3)
+        a = pq[slot, ln]
+        legm[i, k, 0, ln] = lam[a, ln] * 1.001
+        legm[i, k, 1, ln] = cself[a, ln]
+        legc[slot, i, k, ln] = (lam[a, ln] * 0.01) ** 2
+        planted[slot, i, k, ln] = True
+    # lane 0: a leg mode at |x| = 1/2 exactly (powers of two), which takes the lead, not the
+    # bound (the bound is for |x| > 1/2)
+    a = pq[0, 0]
+    lam[a, 0], cself[a, 0] = 1024.0, 32.0
+    legm[1, 2, 0, 0], legm[1, 2, 1, 0] = 1088.0, 32.0
+    legc[0, 1, 2, 0] = 256.0  # x^2 = 4 c^2 / D^2 = 4 * 256 / 64^2
+    planted[:, :, :, 0] = False
     members = cself[pq, np.arange(LANES)]
     fnorm = members**2 + (cross**2).sum(axis=1) + legc[:, :, :3].sum(axis=(1, 2))
     fnorm += members**2 * 10 ** rng.uniform(-8, -4, (2, LANES))
     poles = lam.max(axis=0) * 10 ** rng.uniform(0.5, 2, (6, LANES))
     modes = (cself, share, fnorm, cross, legc, legm)
-    return lam, lam0, pq, poles, eta, tuple(np.ascontiguousarray(m) for m in modes)
+    return lam, lam0, pq, poles, eta, tuple(np.ascontiguousarray(m) for m in modes), planted
 
 
 @pytest.mark.parametrize("nref", [3, 6])
@@ -115,22 +132,27 @@ def test_pair_loss_against_its_formulas(seed, strong_share, nref):
     unrefined (nref 3) or none (6); with lanes whose leg mode is strongly coupled (|x| >
     1/2: the 2 x 2 bound) and without (the compiled code then skips that bound's loop)."""
     rng = np.random.default_rng(seed)
-    lam, lam0, pq, poles, eta, modes = _inputs(rng, strong_share=strong_share)
-    wk = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((2, LANES)))
+    lam, lam0, pq, poles, eta, modes, planted = _inputs(rng, strong_share=strong_share)
+    wk = (np.empty(LANES), np.empty(LANES), np.empty((5, LANES)), np.empty((3, LANES)))
     res = np.empty((5, LANES))
     pair_loss(lam, lam0, pq, nref, poles, eta, modes, res, wk)
     ref = _reference(lam, lam0, pq, nref, poles, eta, modes)
     assert np.all(np.isfinite(ref))  # every term enters the comparison
     np.testing.assert_allclose(res, ref, rtol=1e-12, atol=0)
-    # the 2 x 2 bound is taken on the strongly coupled lanes, and only there
+    # the strongly coupled leg modes, planted at every kind of (member, leg, mode)
     cself, legc, legm = modes[0], modes[4], modes[5]
-    a = pq[0], np.arange(LANES)
-    d2 = (lam[a] - legm[0, 0, 0]) ** 2 + (cself[a] - legm[0, 0, 1]) ** 2
-    strong = 4 * legc[0, 0, 0] / d2 > 0.25
-    assert strong.sum() == (0 if strong_share == 0 else np.count_nonzero(strong))
+    la, ca = lam[pq, np.arange(LANES)], cself[pq, np.arange(LANES)]  # (2, LANES)
+    d2 = (la[:, None, None] - legm[None, :, :, 0]) ** 2
+    d2 += (ca[:, None, None] - legm[None, :, :, 1]) ** 2
+    x2 = 4 * legc[:, :, :3] / d2
+    strong = x2 > 0.25
+    assert np.all(strong[planted])  # the planted ones, and any a planted mode is near too
+    assert strong.any() == bool(strong_share)
+    assert x2[0, 1, 2, 0] == 0.25  # the lane at the threshold
     if strong_share:
-        assert 10 < strong.sum() < LANES - 10
-        assert np.all(res[4, strong] >= np.sqrt(legc[0, 0, 0, strong]) / lam[a][strong])
+        assert 10 < planted.any(axis=(0, 1, 2)).sum() < LANES - 10
+        assert all(planted[slot].any() for slot in range(2))  # both members
+        assert all(planted[:, :, k].any() for k in range(3))  # every kind of leg mode
 
 
 def test_one_loss_factor_on_every_link_couples_no_modes(fig13):
@@ -146,3 +168,98 @@ def test_one_loss_factor_on_every_link_couples_no_modes(fig13):
     # not modes of the whole: what it gives here is that approximation, not a coupling
     assert np.all(r.q_coupling < 1e-4), np.max(r.q_coupling)
     assert not np.any(r.q_coupled)
+
+
+def test_mode_loss_against_the_21_dof_modes():
+    """mode_loss on one block of converged modes (Fig. 14's three different legs, per-foot
+    grounds, a loss factor per link and foot and a lossy structure, different in every
+    lane) against the 21-DOF model (eigenmodes, mass-normalised): with C = D^T diag(w eta) D
+    over every link (D = B Phi, link_rows and link_stiffness), each mode's c_aa, the pair
+    members' |c_ak| with every other platform mode, their ground share of the strain energy
+    and f^T M^-1 f = sum over all 21 modes of c_ak^2, the platform modes matched by their
+    eigenvalues."""
+    config = get_preset("fig14").config
+    geo = forward_geometry(config)
+    ph, pv = projectors(geo.u)
+    rng = np.random.default_rng(12)
+    khg, kvg, cg = (np.zeros((3, ROW)) for _ in range(3))
+    khg[:, :LANES] = 10 ** rng.uniform(4, 7, (3, LANES))
+    cg[:, :LANES] = 10 ** rng.uniform(2, 6, (3, LANES))
+    kvg[:, :LANES] = 10 ** rng.uniform(5, 8, (3, LANES))
+    eta = np.ascontiguousarray(rng.uniform(0.005, 0.1, (10, LANES)))
+    y, lam0 = np.empty((6, 6, ROW)), np.empty((6, ROW))
+    wk_start = (
+        np.empty((6, 6, ROW)),
+        np.empty((6, 6, ROW)),
+        np.empty((6, ROW)),
+        np.empty((6, 6, ROW)),
+        np.empty(LANES),
+    )
+    jw = (np.empty((6, 6, LANES)), np.empty((6, 6, LANES)), *(np.empty(LANES) for _ in range(3)))
+    jw32 = (
+        np.empty((6, 6, LANES), np.float32),
+        np.empty((6, 6, LANES), np.float32),
+        *(np.empty(LANES, np.float32) for _ in range(3)),
+    )
+    guyan_start(ph, pv, khg, kvg, cg, geo.legs, 6, False, y, lam0, wk_start, jw, jw32)
+    lam, s, hx, hy, ke, step = (np.empty((6, LANES)) for _ in range(6))
+    z, dks, dd = np.empty((6, 6, LANES)), np.empty((6, 6, LANES)), np.empty((6, 9, LANES))
+    buf = np.empty(BUFFER_SIZE)
+    newton_refine(
+        geo.u, khg, kvg, cg, geo.legs, y, lam0, 6, 3, lam, s, hx, hy, ke, z, dd, dks, step, buf
+    )
+    pq = np.stack([rng.integers(0, 3, LANES), rng.integers(3, 6, LANES)]).astype(np.int64)
+    out = (
+        np.empty((6, LANES)),
+        np.empty((2, LANES)),
+        np.empty((2, LANES)),
+        np.empty((2, 6, LANES)),
+        np.empty((2, 3, 4, LANES)),
+        np.empty((3, 3, 2, LANES)),
+    )
+    wk = (
+        np.empty((6, 3, 3, LANES)),
+        np.empty((3, 4, LANES)),
+        np.empty((2, 9, LANES)),
+        np.empty((2, 3, 4, LANES)),
+        *(np.empty((2, LANES)) for _ in range(2)),
+        np.empty((9, LANES)),
+        np.empty((6, LANES)),
+        np.empty((2, 11, LANES)),
+    )
+    kh3, cg3, kv3 = khg[:, :LANES].copy(), cg[:, :LANES].copy(), kvg[:, :LANES].copy()
+    mode_loss(
+        lam, ke, dd, pq, 6, geo.u, geo.legs, kh3, kv3, cg3, eta, out, wk, mode_views(dd, out, wk)
+    )
+    cself, share, fnorm, cross = out[:4]
+    b = link_rows(config)
+    ground = ground_link_mask()
+    for ln in range(0, LANES, 8):
+        draw = replace(
+            config, kh_g=tuple(kh3[:, ln]), c_g=tuple(cg3[:, ln]), kv_g=tuple(kv3[:, ln])
+        )
+        m = eigenmodes(draw)
+        w = link_stiffness(draw)
+        w = np.where(np.isfinite(w), w, 0.0)
+        e = eta[:, ln]
+        per_link = np.empty((3, 10))  # link_rows' order per leg: top x y z, foot x y z, kr_p, C_g
+        per_link[:, :3] = e[9]
+        per_link[:, 3:5] = e[0:9:3, None]
+        per_link[:, 5] = e[2:9:3]
+        per_link[:, 6:8] = 0.0
+        per_link[:, 8:] = e[1:9:3, None]
+        d = b @ m.shapes
+        c = d.T @ ((w * per_link.ravel())[:, None] * d)
+        lam21 = (2 * np.pi * m.frequencies_hz) ** 2
+        idx = [int(np.argmin(np.abs(lam21 / lam[j, ln] - 1))) for j in range(6)]
+        np.testing.assert_allclose(lam21[idx], lam[:, ln], rtol=1e-9)
+        np.testing.assert_allclose(cself[:, ln], np.diag(c)[idx], rtol=1e-8)
+        for slot in range(2):
+            a = idx[pq[slot, ln]]
+            scale = np.sqrt(c[a, a] * np.diag(c)[idx])
+            want = np.abs(c[a, idx])
+            want[pq[slot, ln]] = 0.0
+            np.testing.assert_allclose(cross[slot, :, ln], want, rtol=1e-6, atol=1e-9 * scale.max())
+            np.testing.assert_allclose(fnorm[slot, ln], np.sum(c[a] ** 2), rtol=1e-8)
+            g = w[ground] @ d[ground, a] ** 2 / lam21[a]
+            np.testing.assert_allclose(share[slot, ln], g, rtol=1e-8)

@@ -340,10 +340,11 @@ def _checks(lam, lam0, nref, ke, step, gnd, poles, code, pre, pair):
 @numba.njit(**JIT_OPTIONS)
 def pair_workspace():
     """The workspaces of :func:`identify_pair`: ``(out, ike, pw, poles, sa, nxs, nys, sp, pre,
-    cpair)``, a margin's (2,); per mode 1 / E and lam / G and the legs' poles (6, LANES);
-    every mode's share and peak across every refined mode's azimuth (6, 6, LANES) and the
-    azimuths (LANES); ``_checks``' worst, top, gap, lo, hi, delta and degen, and the closest
-    pair (LANES each: each its own array)."""
+    cpair)``: a margin's (2,); per mode 1 / E and lam / G, and the legs' poles (6, LANES);
+    every mode's share across every refined mode's azimuth (6, 6, LANES), the azimuths' x
+    and y (LANES each) and every mode's peak across them (6, 6, LANES); ``_checks``' worst,
+    top, gap, lo, hi, delta and degen, and the closest pair (LANES each: each its own
+    array)."""
     pre = (
         aligned_empty((LANES,), np.float64),
         aligned_empty((LANES,), np.float64),

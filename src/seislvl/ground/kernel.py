@@ -49,7 +49,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "898198dce3eaa2199c53cd37517c8835b71d807a866fd46e5f39d0cb2b4428b9"
+KERNEL_SOURCES_SHA256 = "cd402f43098056348ee4fe5a4ad84d4e896975b4434c4911584423ef154eeb3b"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)
@@ -156,7 +156,7 @@ def _chunk(
         aligned_empty((LANES,), np.float64),
         aligned_empty((LANES,), np.float64),
         aligned_empty((5, LANES), np.float64),
-        aligned_empty((2, LANES), np.float64),
+        aligned_empty((3, LANES), np.float64),
     )
     pair = aligned_empty((6, LANES), np.float64)  # the pair's frequencies, azimuths and hy
     views = mode_views(dd, modes, wk_loss)  # mode_loss's flat views

@@ -19,8 +19,10 @@ moves ``a``'s first-order eigenvalue by ``delta = -w x^2 / (1 + sqrt(1 - x^2))``
 ``|Re delta| / lambda_a + |Im delta| / c_aa`` (relative).  That is summed over the other
 refined modes (with a loss all six platform modes are refined, the three outside the
 pair's rule by one Newton step) and, to leading order
-(``c^2 / D``), over the legs' own modes with their top held (two horizontal and one
-vertical per leg), which stand in for the 21-DOF problem's leg modes.  What those leave is
+(``c^2 / D``, its real and imaginary parts each times ``1 + x^2 / 2`` for the next term;
+where ``|x| > 1/2`` the 2 x 2 problem's bound ``(|D| + |c|) (1 / lambda_a + 1 / c_aa)``),
+over the legs' own modes with their top held (two horizontal and one vertical per leg),
+which stand in for the 21-DOF problem's leg modes.  What those leave is
 taken together: the sum of ``c_ak^2`` over all modes is ``f^T M^-1 f`` with
 ``f = K_eta phi_a`` (from the condensed legs), so the rest is that less the refined and the
 legs' modes' (``rest``), and with ``g`` the smallest gap to the legs' modes (half the
@@ -371,14 +373,12 @@ def _leading(la, lk, ca, ck, c2, ila, ica):
 
 @numba.njit(inline="always", **JIT_OPTIONS)
 def _strong(la, lk, ca, ck, c2, ila, ica):
-    """The 2 x 2 problem's bound in place of :func:`_leading` where ``|x| > 1/2``, and
-    ``x^2`` (computed as there)."""
+    """The 2 x 2 problem's bound in place of :func:`_leading` where ``|x| > 1/2``:
+    ``(|D| + |c|) (1 / lambda_a + 1 / c_aa)``."""
     dr = la - lk
     di = ca - ck
-    d2 = fmax(dr * dr + di * di, 1e-300)
-    x2 = 4.0 * (c2 / d2)
-    m = math.sqrt(d2) + math.sqrt(c2)
-    return m * ila + m * ica, x2
+    m = math.sqrt(fmax(dr * dr + di * di, 1e-300)) + math.sqrt(c2)
+    return m * ila + m * ica
 
 
 @numba.njit(inline="always", **JIT_OPTIONS)
@@ -403,7 +403,8 @@ def pair_loss(lam, lam0, pq, nref, poles, eta, modes, res, wk):
     Q by their coupling to the other modes (the larger of the two; module docstring).  Each
     pair member's values are gathered into ``wk`` first, so that the rest runs branch-free
     across the lanes; the 2 x 2 bound of a strongly coupled leg mode (its two square roots)
-    is computed only in a block that has one."""
+    is computed only in a block that has one, on the lanes the leading-order pass marked.
+    ``wk`` is ``(top, gap, va, acc)``: (LANES), (LANES), (5, LANES) and (3, LANES)."""
     cself, share, fnorm, cross, legc, legm = modes
     top, gap, va, acc = wk
     # the rows of va and acc written in one loop through their flat views (mode_loss)
@@ -463,17 +464,19 @@ def pair_loss(lam, lam0, pq, nref, poles, eta, modes, res, wk):
                     weak = not x2 > 0.25
                     acc_f[ln] += lead if weak else 0.0
                     acc_f[LANES + ln] -= c2
+                    acc_f[2 * LANES + ln] = 0.0 if weak else 1.0  # which lanes take the bound
                     strong += 0 if weak else 1
                 if strong == 0:
                     continue
-                # the lanes where |x| > 1/2: the 2 x 2 bound, added where the lead was not
-                # (the same sum in the same order: the other adds zero)
+                # the lanes where |x| > 1/2 (as the pass above decided them): the 2 x 2 bound,
+                # added where the lead was not (the same sum in the same order: the other
+                # lanes add zero)
                 for ln in range(LANES):
-                    bound, x2 = _strong(
+                    bound = _strong(
                         va_f[ln], legm[i, k, 0, ln], va_f[LANES + ln], legm[i, k, 1, ln],
                         legc[slot, i, k, ln], va_f[3 * LANES + ln], va_f[4 * LANES + ln],
                     )  # fmt: skip
-                    acc_f[ln] += bound if x2 > 0.25 else 0.0
+                    acc_f[ln] += bound if acc_f[2 * LANES + ln] != 0.0 else 0.0
         for ln in range(LANES):
             la = va_f[ln]
             ca = va_f[LANES + ln]
