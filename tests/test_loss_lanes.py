@@ -8,12 +8,13 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from kernel_blocks import ground_block, start_workspace
 
 from seislvl.ground import LinkLoss, forward_geometry, horizontal_modes
 from seislvl.ground.kernel import projectors
-from seislvl.ground.lanes import LANES, ROW, guyan_start
+from seislvl.ground.lanes import LANES, guyan_start
 from seislvl.ground.loss_lanes import mode_loss, mode_views, pair_loss
-from seislvl.ground.refine import BUFFER_SIZE, newton_refine
+from seislvl.ground.refine import newton_refine
 from seislvl.model import eigenmodes, get_preset
 from seislvl.model.matrices import ground_link_mask, link_rows, link_stiffness
 
@@ -182,32 +183,13 @@ def test_mode_loss_against_the_21_dof_modes():
     geo = forward_geometry(config)
     ph, pv = projectors(geo.u)
     rng = np.random.default_rng(12)
-    khg, kvg, cg = (np.zeros((3, ROW)) for _ in range(3))
-    khg[:, :LANES] = 10 ** rng.uniform(4, 7, (3, LANES))
-    cg[:, :LANES] = 10 ** rng.uniform(2, 6, (3, LANES))
-    kvg[:, :LANES] = 10 ** rng.uniform(5, 8, (3, LANES))
+    khg, kvg, cg = ground_block(rng)
     eta = np.ascontiguousarray(rng.uniform(0.005, 0.1, (10, LANES)))
-    y, lam0 = np.empty((6, 6, ROW)), np.empty((6, ROW))
-    wk_start = (
-        np.empty((6, 6, ROW)),
-        np.empty((6, 6, ROW)),
-        np.empty((6, ROW)),
-        np.empty((6, 6, ROW)),
-        np.empty(LANES),
-    )
-    jw = (np.empty((6, 6, LANES)), np.empty((6, 6, LANES)), *(np.empty(LANES) for _ in range(3)))
-    jw32 = (
-        np.empty((6, 6, LANES), np.float32),
-        np.empty((6, 6, LANES), np.float32),
-        *(np.empty(LANES, np.float32) for _ in range(3)),
-    )
-    guyan_start(ph, pv, khg, kvg, cg, geo.legs, 6, False, y, lam0, wk_start, jw, jw32)
-    lam, s, hx, hy, ke, step = (np.empty((6, LANES)) for _ in range(6))
-    z, dks, dd = np.empty((6, 6, LANES)), np.empty((6, 6, LANES)), np.empty((6, 9, LANES))
-    buf = np.empty(BUFFER_SIZE)
-    newton_refine(
-        geo.u, khg, kvg, cg, geo.legs, y, lam0, 6, 3, lam, s, hx, hy, ke, z, dd, dks, step, buf
-    )
+    w = start_workspace()
+    y, lam0 = w["y"], w["lam0"]
+    guyan_start(ph, pv, khg, kvg, cg, geo.legs, 6, False, y, lam0, w["wk"], w["jw"], w["jw32"])
+    lam, ke, dd = w["out"][0], w["out"][4], w["out"][6]
+    newton_refine(geo.u, khg, kvg, cg, geo.legs, y, lam0, 6, 3, *w["out"], w["buf"])
     pq = np.stack([rng.integers(0, 3, LANES), rng.integers(3, 6, LANES)]).astype(np.int64)
     out = (
         np.empty((6, LANES)),

@@ -3,41 +3,13 @@ that a loss's coupling estimate needs beyond the rule's three take one Newton st
 (``kernel._LOSS_STEPS``); that step brings them to their converged eigenvalues."""
 
 import numpy as np
+from kernel_blocks import ground_block, start_workspace
 
 from seislvl.ground import forward_geometry
 from seislvl.ground.kernel import projectors
-from seislvl.ground.lanes import LANES, ROW, guyan_start
-from seislvl.ground.refine import BUFFER_SIZE, newton_refine, refine_modes
+from seislvl.ground.lanes import LANES, guyan_start
+from seislvl.ground.refine import newton_refine, refine_modes
 from seislvl.model import get_preset
-
-
-def _workspace():
-    f32 = np.float32
-    return dict(
-        y=np.empty((6, 6, ROW)),
-        lam0=np.empty((6, ROW)),
-        wk=(
-            np.empty((6, 6, ROW)),
-            np.empty((6, 6, ROW)),
-            np.empty((6, ROW)),
-            np.empty((6, 6, ROW)),
-            np.empty(LANES),
-        ),
-        jw=(np.empty((6, 6, LANES)), np.empty((6, 6, LANES)), *(np.empty(LANES) for _ in range(3))),
-        jw32=(
-            np.empty((6, 6, LANES), f32),
-            np.empty((6, 6, LANES), f32),
-            *(np.empty(LANES, f32) for _ in range(3)),
-        ),
-        out=(
-            *(np.empty((6, LANES)) for _ in range(5)),
-            np.empty((6, 6, LANES)),
-            np.empty((6, 9, LANES)),
-            np.empty((6, 6, LANES)),
-            np.empty((6, LANES)),
-        ),
-        buf=np.empty(BUFFER_SIZE),
-    )
 
 
 def test_one_newton_step_brings_the_other_modes_to_their_converged_eigenvalues():
@@ -54,13 +26,8 @@ def test_one_newton_step_brings_the_other_modes_to_their_converged_eigenvalues()
     for single in (True, False):
         one_err, start_err = [], []
         for _ in range(20):
-            khg = np.zeros((3, ROW))
-            kvg = np.zeros((3, ROW))
-            cg = np.zeros((3, ROW))
-            khg[:, :LANES] = 10 ** rng.uniform(4, 7, (3, LANES))
-            cg[:, :LANES] = 10 ** rng.uniform(2, 6, (3, LANES))
-            kvg[:, :LANES] = 10 ** rng.uniform(5, 8, (3, LANES))
-            w = _workspace()
+            khg, kvg, cg = ground_block(rng)
+            w = start_workspace()
             y, lam0 = w["y"], w["lam0"]
             guyan_start(
                 ph, pv, khg, kvg, cg, geo.legs, 3, single, y, lam0, w["wk"], w["jw"], w["jw32"]
@@ -88,13 +55,10 @@ def test_the_modes_for_the_loss_alone_keep_what_it_reads():
     geo = forward_geometry(get_preset("fig14").config)
     ph, pv = projectors(geo.u)
     rng = np.random.default_rng(7)
-    khg, kvg, cg = (np.zeros((3, ROW)) for _ in range(3))
-    khg[:, :LANES] = 10 ** rng.uniform(4, 7, (3, LANES))
-    cg[:, :LANES] = 10 ** rng.uniform(2, 6, (3, LANES))
-    kvg[:, :LANES] = 10 ** rng.uniform(5, 8, (3, LANES))
+    khg, kvg, cg = ground_block(rng)
     runs = []
     for vectors in (True, False):
-        w = _workspace()
+        w = start_workspace()
         y, lam0 = w["y"], w["lam0"]
         guyan_start(ph, pv, khg, kvg, cg, geo.legs, 3, True, y, lam0, w["wk"], w["jw"], w["jw32"])
         out = w["out"]

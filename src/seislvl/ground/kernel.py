@@ -49,7 +49,7 @@ __all__ = [
 #: compiled driver holds.  Numba's disk cache is
 #: invalidated only by a change to the file of the cached function itself, so a change to any
 #: must change this line too (``tests/test_kernel.py`` checks it).
-KERNEL_SOURCES_SHA256 = "cd402f43098056348ee4fe5a4ad84d4e896975b4434c4911584423ef154eeb3b"
+KERNEL_SOURCES_SHA256 = "f7116855b126e66447d665ff24e449807c149939007706051766082fb587f4b7"
 
 _RESIDUAL = 1e-10  # eigen-residual of a returned mode, relative
 _SWEEPS = 3  # Jacobi sweeps of the start (twice as many for the draws refined again)

@@ -117,7 +117,7 @@ def mode_loss(lam, ke, dd, pq, nref, u, legs, khg, kvg, cg, eta, out, wk, flat):
     (2, 9, LANES), (2, 3, 4, LANES), (2, LANES), (2, LANES), (9, LANES), (6, LANES) and
     (2, 11, LANES); ``flat`` the flat views (:func:`mode_views`) of ``legm``, ``vec``,
     ``wts``, ``deta``, ``pw``, ``coef``, ``legc``, ``dd``, ``cross`` and ``pdd``, made once
-    by the caller (a reshape of a 4-D array in each call took about a tenth of it).
+    by the caller (reshaping the 4-D arrays in each call took a measurable part of it).
 
     A link's loss enters through ``eta_e - eta_s`` (``eta_s`` the platform-leg springs'):
     between two modes the strain energies of all links sum to zero, so the loss-weighted sum
